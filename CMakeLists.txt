@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.20)
+project(framegraph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(FG_BUILD_TESTS "Build the test suite" ON)
+option(FG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(FG_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+if(FG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+
+set(FG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+add_subdirectory(framegraph)
+add_subdirectory(passes)
+add_subdirectory(tools)
+
+if(FG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,37 @@
+# core: pure C++, no Vulkan. Everything else builds on it.
+add_library(fg_core
+  core/access.cpp
+  core/barriers.cpp
+  core/builder.cpp
+  core/cull.cpp
+  core/diagnostics.cpp
+  core/format.cpp
+  core/memory.cpp
+  core/plan.cpp
+  core/print.cpp
+  core/validate.cpp
+)
+target_include_directories(fg_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(fg_core PRIVATE ${FG_WARNINGS})
+target_link_libraries(fg_core PRIVATE nlohmann_json::nlohmann_json)
+add_library(fg::core ALIAS fg_core)
+
+# registry: pass type schemas and the typed-pass binding step.
+add_library(fg_registry
+  registry/pass_type.cpp
+  registry/registry.cpp
+)
+target_include_directories(fg_registry PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(fg_registry PRIVATE ${FG_WARNINGS})
+target_link_libraries(fg_registry PUBLIC fg_core)
+add_library(fg::registry ALIAS fg_registry)
+
+# yaml: YAML files -> GraphDesc with file:line:column diagnostics.
+add_library(fg_yaml
+  yaml/loader.cpp
+  yaml/tree.cpp
+)
+target_include_directories(fg_yaml PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(fg_yaml PRIVATE ${FG_WARNINGS})
+target_link_libraries(fg_yaml PUBLIC fg_registry PRIVATE yaml-cpp)
+add_library(fg::yaml ALIAS fg_yaml)

@@ -1,0 +1,259 @@
+// Phase 6: the barrier plan. Each physical resource is simulated alone through its uses in
+// schedule order; a barrier is emitted only for a layout change or a real hazard (read after
+// write not yet visible to that stage, write after read, write after write). A resource that
+// takes over aliased memory starts from UNDEFINED and waits for the previous occupants.
+#include <algorithm>
+#include <array>
+#include <map>
+
+#include "framegraph/core/compile.hpp"
+#include "framegraph/core/detail/sync.hpp"
+
+namespace fg {
+namespace {
+
+constexpr AccessMask kWriteBits = kAccessShaderStorageWrite | kAccessColorAttachmentWrite |
+                                  kAccessDepthStencilWrite | kAccessTransferWrite | kAccessMemoryWrite;
+constexpr int kStageBits = 8;
+
+struct Use {
+  int pos;
+  AccessState state;
+  bool write;
+};
+
+struct SimState {
+  Layout layout = Layout::undefined;
+  StageMask dep_stages = kStageNone;  // what the next hazard must wait for (last write or transition)
+  AccessMask dep_access = kAccessNone;  // writes still to be made available
+  StageMask read_stages = kStageNone;  // reads since then (write-after-read hazards)
+  std::array<AccessMask, kStageBits> visible{};  // per stage: accesses that already see the last write
+  bool aliased = false;  // the first barrier takes memory over from other resources
+
+  void reset_visible() { visible.fill(kAccessNone); }
+  void make_visible(StageMask stages, AccessMask access) {
+    for (int s = 0; s < kStageBits; ++s)
+      if (stages & (1u << s)) visible[static_cast<std::size_t>(s)] |= access;
+  }
+  bool sees(StageMask stages, AccessMask access) const {
+    for (int s = 0; s < kStageBits; ++s)
+      if ((stages & (1u << s)) && (access & ~visible[static_cast<std::size_t>(s)])) return false;
+    return true;
+  }
+};
+
+// Runs one resource through its uses; emits barriers through `emit`. Returns the final state.
+template <typename Emit>
+SimState simulate(SimState st, const std::vector<Use>& uses, bool image, Emit&& emit) {
+  for (const auto& u : uses) {
+    const auto& need = u.state;
+    Barrier b;
+    b.old_layout = st.layout;
+    b.new_layout = need.layout;
+    b.dst_stages = need.stages;
+    b.dst_access = need.access;
+    b.aliasing = st.aliased;
+    bool needed = false;
+    if (image && need.layout != st.layout) {
+      needed = true;
+      b.src_stages = st.dep_stages | st.read_stages;
+      b.src_access = st.dep_access;
+    } else if (u.write) {
+      needed = (st.dep_stages | st.read_stages) != 0;
+      b.src_stages = st.dep_stages | st.read_stages;
+      b.src_access = st.dep_access;  // write after read needs only the execution dependency
+    } else if (st.dep_stages != 0 && !st.sees(need.stages, need.access)) {
+      needed = true;
+      b.src_stages = st.dep_stages;
+      b.src_access = st.dep_access;
+    }
+    if (needed) emit(u.pos, b);
+    const bool transition = needed && b.old_layout != b.new_layout;
+    st.layout = need.layout;
+    st.aliased = false;
+    if (u.write) {
+      st.dep_stages = need.stages;
+      st.dep_access = need.access & kWriteBits;
+      st.read_stages = kStageNone;
+      st.reset_visible();
+    } else {
+      if (transition) {
+        // The transition is itself a write, ordered before this use's stages and made visible to
+        // them; later hazards chain through those stages.
+        st.dep_stages = need.stages;
+        st.dep_access = kAccessNone;
+        st.reset_visible();
+      }
+      if (needed) st.make_visible(need.stages, need.access);
+      st.read_stages |= need.stages;
+    }
+  }
+  return st;
+}
+
+// Memory ranges of one heap, painted with the resource that used them last.
+class Painter {
+ public:
+  // Resources that last used any part of [begin, end); returns whether all of it was covered.
+  bool query(std::uint64_t begin, std::uint64_t end, std::vector<int>& out) const {
+    std::uint64_t covered = 0;
+    auto it = spans_.upper_bound(begin);
+    if (it != spans_.begin()) --it;
+    for (; it != spans_.end() && it->first < end; ++it) {
+      const auto [s, e_id] = *it;
+      const auto [e, id] = e_id;
+      if (e <= begin) continue;
+      covered += std::min(e, end) - std::max(s, begin);
+      if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
+    }
+    return covered >= end - begin;
+  }
+  void paint(std::uint64_t begin, std::uint64_t end, int id) {
+    // Split spans straddling the edges, then replace everything inside.
+    split(begin);
+    split(end);
+    spans_.erase(spans_.lower_bound(begin), spans_.lower_bound(end));
+    spans_[begin] = {end, id};
+  }
+
+ private:
+  void split(std::uint64_t at) {
+    auto it = spans_.upper_bound(at);
+    if (it == spans_.begin()) return;
+    --it;
+    const auto s = it->first;
+    const auto [e, id] = it->second;
+    if (s < at && at < e) {
+      it->second.first = at;
+      spans_[at] = {e, id};
+    }
+  }
+  std::map<std::uint64_t, std::pair<std::uint64_t, int>> spans_;  // begin -> (end, resource)
+};
+
+}  // namespace
+
+BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
+                          const MemoryPlan& mem) {
+  const auto& phys = life.phys;
+  const std::size_t n = phys.size();
+  BarrierPlan plan;
+  plan.before_pass.resize(order.size());
+  plan.initial_layout.assign(n, Layout::undefined);
+
+  // Uses per physical resource, accesses of one pass merged into one state.
+  std::vector<std::vector<Use>> uses(n);
+  for (std::size_t pos = 0; pos < order.size(); ++pos) {
+    const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
+    auto add = [&](const ResolvedAccess& a, bool write) {
+      const int pi = life.physical_of(a);
+      if (pi < 0) return;
+      const bool image = g.resources[static_cast<std::size_t>(a.resource)].kind == ResourceKind::texture;
+      const AccessState s = access_state(a.access, rp.queue, image);
+      auto& list = uses[static_cast<std::size_t>(pi)];
+      if (!list.empty() && list.back().pos == static_cast<int>(pos)) {
+        auto& m = list.back();
+        m.state.layout = detail::merge_layouts(m.state.layout, s.layout).value_or(s.layout);
+        m.state.stages |= s.stages;
+        m.state.access |= s.access;
+        m.write = m.write || write;
+      } else {
+        list.push_back({static_cast<int>(pos), s, write});
+      }
+    };
+    for (const auto& a : rp.reads) add(a, false);
+    for (const auto& a : rp.writes) add(a, true);
+  }
+
+  auto emit_for = [&](int pi) {
+    return [&plan, pi](int pos, Barrier b) {
+      b.resource = pi;
+      plan.before_pass[static_cast<std::size_t>(pos)].push_back(b);
+    };
+  };
+  auto is_image = [&](std::size_t pi) {
+    return g.resources[static_cast<std::size_t>(phys[pi].logical)].kind == ResourceKind::texture;
+  };
+  auto fresh = [&](std::size_t pi) {
+    SimState s;
+    s.layout = is_image(pi) ? Layout::undefined : Layout::none;
+    return s;
+  };
+  auto no_emit = [](int, const Barrier&) {};
+
+  // End-of-frame state of every resource as if it started fresh: what later resources in the same
+  // memory wait for, and what a history copy carries into the next frame.
+  std::vector<SimState> final_state(n);
+  for (std::size_t i = 0; i < n; ++i) final_state[i] = simulate(fresh(i), uses[i], is_image(i), no_emit);
+
+  // Who used each memory range before: painted in first-use order per heap.
+  std::vector<int> by_first(n);
+  for (std::size_t i = 0; i < n; ++i) by_first[i] = static_cast<int>(i);
+  std::stable_sort(by_first.begin(), by_first.end(),
+                   [&](int a, int b) { return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use; });
+  std::vector<Painter> painters(mem.heaps.size());
+  std::vector<std::vector<int>> preds(n);
+  std::vector<bool> gaps(n, false);
+  for (int i : by_first) {
+    const auto& pl = mem.placements[static_cast<std::size_t>(i)];
+    if (pl.heap < 0) continue;
+    auto& painter = painters[static_cast<std::size_t>(pl.heap)];
+    gaps[static_cast<std::size_t>(i)] = !painter.query(pl.offset, pl.offset + pl.size, preds[static_cast<std::size_t>(i)]);
+    painter.paint(pl.offset, pl.offset + pl.size, i);
+  }
+  // Parts of a range nobody used earlier this frame were last used at the end of the previous
+  // frame: by the same heap, or for a history slot by its partner (the memory swapped roles).
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& pl = mem.placements[i];
+    if (pl.heap < 0 || !gaps[i] || phys[i].role == Role::history_prev) continue;
+    const auto& heap = mem.heaps[static_cast<std::size_t>(pl.heap)];
+    const int last_frame_heap = heap.partner >= 0 ? heap.partner : heap.index;
+    std::vector<int> prior;
+    painters[static_cast<std::size_t>(last_frame_heap)].query(pl.offset, pl.offset + pl.size, prior);
+    // The resource itself counts: last frame's accesses to it must finish before this frame's.
+    for (int q : prior) preds[i].push_back(q);
+  }
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = phys[i];
+    const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
+    SimState st = fresh(i);
+    if (p.role == Role::imported) {
+      // Contents that do not matter on entry are discarded by starting from UNDEFINED.
+      const bool keep = res.keep_contents && res.entry.layout != Layout::none;
+      if (is_image(i)) st.layout = keep ? res.entry.layout : Layout::undefined;
+      st.dep_stages = res.entry.stages;
+      st.dep_access = res.entry.access & kWriteBits;
+    } else if (p.role == Role::history_prev) {
+      st = final_state[static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(p.logical)])];
+      st.aliased = false;
+    } else {
+      for (int q : preds[i]) {
+        const auto& fq = final_state[static_cast<std::size_t>(q)];
+        st.dep_stages |= fq.dep_stages | fq.read_stages;
+        st.dep_access |= fq.dep_access;
+        st.aliased = st.aliased || q != static_cast<int>(i);
+      }
+    }
+    plan.initial_layout[i] = st.layout;
+    const SimState end = simulate(st, uses[i], is_image(i), emit_for(static_cast<int>(i)));
+    const bool leaves = p.role == Role::imported || res.exported;
+    const bool wants_exit = res.exit.layout != Layout::undefined || res.exit.stages != kStageNone;
+    if (leaves && wants_exit) {
+      Barrier b;
+      b.resource = static_cast<int>(i);
+      b.old_layout = end.layout;
+      b.new_layout = is_image(i) && res.exit.layout != Layout::undefined ? res.exit.layout : end.layout;
+      b.src_stages = end.dep_stages | end.read_stages;
+      b.src_access = end.dep_access;
+      b.dst_stages = res.exit.stages;
+      b.dst_access = res.exit.access;
+      if (b.old_layout != b.new_layout || b.src_stages != 0) plan.frame_end.push_back(b);
+    }
+  }
+  for (auto& list : plan.before_pass)
+    std::stable_sort(list.begin(), list.end(), [](const Barrier& a, const Barrier& b) { return a.resource < b.resource; });
+  return plan;
+}
+
+}  // namespace fg

@@ -1,0 +1,145 @@
+#include "framegraph/core/builder.hpp"
+
+namespace fg {
+
+const ResourceDesc* GraphDesc::find_resource(const std::string& name) const {
+  for (const auto& r : resources)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+ResourceDesc* GraphDesc::find_resource(const std::string& name) {
+  for (auto& r : resources)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+ResourceDesc& ResourceBuilder::r() { return g_->resources[index_]; }
+
+ResourceBuilder& ResourceBuilder::extent(std::uint32_t w, std::uint32_t h) {
+  r().extent = ExtentDesc::fixed(w, h);
+  return *this;
+}
+ResourceBuilder& ResourceBuilder::scale(float s) { return scale(s, s); }
+ResourceBuilder& ResourceBuilder::scale(float sx, float sy) {
+  auto& e = r().extent;
+  e.relative = true;
+  e.scale_x = sx;
+  e.scale_y = sy;
+  return *this;
+}
+ResourceBuilder& ResourceBuilder::scale_of(const std::string& other, float s) {
+  r().extent = ExtentDesc::scale_of(other, s);
+  return *this;
+}
+ResourceBuilder& ResourceBuilder::mips(std::uint32_t n) {
+  r().mips = n;
+  return *this;
+}
+ResourceBuilder& ResourceBuilder::layers(std::uint32_t n) {
+  r().layers = n;
+  return *this;
+}
+ResourceBuilder& ResourceBuilder::history(FirstFrame first) {
+  r().history = true;
+  r().first_frame = first;
+  return *this;
+}
+ResourceBuilder& ResourceBuilder::imported(ExternalState entry, ExternalState exit, bool keep_contents) {
+  r().imported = true;
+  r().entry = entry;
+  r().exit = exit;
+  r().keep_contents = keep_contents;
+  return *this;
+}
+ResourceBuilder& ResourceBuilder::exported(ExternalState exit) {
+  r().exported = true;
+  r().exit = exit;
+  return *this;
+}
+ResourceBuilder& ResourceBuilder::at(SourceLoc loc) {
+  r().loc = std::move(loc);
+  return *this;
+}
+
+PassDesc& PassBuilder::p() { return g_->passes[index_]; }
+
+PassBuilder& PassBuilder::read(const std::string& resource, Access a, const std::string& slot) {
+  p().reads.push_back({resource, a, false, slot, {}});
+  last_ = &p().reads.back();
+  return *this;
+}
+PassBuilder& PassBuilder::read_prev(const std::string& resource, Access a, const std::string& slot) {
+  p().reads.push_back({resource, a, true, slot, {}});
+  last_ = &p().reads.back();
+  return *this;
+}
+PassBuilder& PassBuilder::write(const std::string& resource, Access a, const std::string& slot) {
+  p().writes.push_back({resource, a, false, slot, {}});
+  last_ = &p().writes.back();
+  return *this;
+}
+PassBuilder& PassBuilder::queue(Queue q) {
+  p().queue = q;
+  return *this;
+}
+PassBuilder& PassBuilder::side_effect(bool on) {
+  p().side_effect = on;
+  return *this;
+}
+PassBuilder& PassBuilder::param(const std::string& name, ParamValue v) {
+  p().params[name] = std::move(v);
+  return *this;
+}
+PassBuilder& PassBuilder::at(SourceLoc loc) {
+  p().loc = std::move(loc);
+  return *this;
+}
+PassBuilder& PassBuilder::access_at(SourceLoc loc) {
+  if (last_) last_->loc = std::move(loc);
+  return *this;
+}
+
+GraphBuilder::GraphBuilder(Extent2D output_size, std::string source) {
+  g_.output_size = output_size;
+  g_.source = std::move(source);
+}
+
+ResourceBuilder GraphBuilder::texture(const std::string& name, Format format) {
+  ResourceDesc r;
+  r.name = name;
+  r.kind = ResourceKind::texture;
+  r.format = format;
+  g_.resources.push_back(std::move(r));
+  return ResourceBuilder(&g_, g_.resources.size() - 1);
+}
+
+ResourceBuilder GraphBuilder::buffer(const std::string& name, std::uint64_t bytes) {
+  ResourceDesc r;
+  r.name = name;
+  r.kind = ResourceKind::buffer;
+  r.buffer_bytes = bytes;
+  g_.resources.push_back(std::move(r));
+  return ResourceBuilder(&g_, g_.resources.size() - 1);
+}
+
+PassBuilder GraphBuilder::pass(const std::string& name, const std::string& type) {
+  PassDesc p;
+  p.name = name;
+  p.type = type;
+  g_.passes.push_back(std::move(p));
+  return PassBuilder(&g_, g_.passes.size() - 1);
+}
+
+GraphBuilder& GraphBuilder::output(const std::string& resource, SourceLoc loc) {
+  g_.outputs.push_back(resource);
+  g_.output_locs.push_back(std::move(loc));
+  return *this;
+}
+
+GraphBuilder& GraphBuilder::output_size(Extent2D size) {
+  g_.output_size = size;
+  return *this;
+}
+
+}  // namespace fg

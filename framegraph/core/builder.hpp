@@ -1,0 +1,89 @@
+#pragma once
+// GraphBuilder: declare a graph in code. The YAML loader uses it too, so both paths produce the
+// same GraphDesc.
+//
+//   fg::GraphBuilder b({1280, 720});
+//   b.texture("hdr", fg::Format::rgba16f);
+//   b.texture("taa_out", fg::Format::rgba16f).history();
+//   b.pass("taa", "taa").read("hdr").read_prev("taa_out").write("taa_out", fg::Access::storage_write);
+//   b.output("taa_out");
+//   fg::GraphDesc g = b.build();
+
+#include <string>
+
+#include "framegraph/core/graph.hpp"
+
+namespace fg {
+
+class GraphBuilder;
+
+/// Fluent setters for one resource; valid until the next resource is declared.
+class ResourceBuilder {
+ public:
+  ResourceBuilder& extent(std::uint32_t w, std::uint32_t h);
+  ResourceBuilder& scale(float s);
+  ResourceBuilder& scale(float sx, float sy);
+  ResourceBuilder& scale_of(const std::string& other, float s);
+  ResourceBuilder& mips(std::uint32_t n);
+  ResourceBuilder& layers(std::uint32_t n);
+  ResourceBuilder& history(FirstFrame first = FirstFrame::invalid);
+  ResourceBuilder& imported(ExternalState entry = {}, ExternalState exit = {}, bool keep_contents = true);
+  ResourceBuilder& exported(ExternalState exit = {});
+  ResourceBuilder& at(SourceLoc loc);
+
+ private:
+  friend class GraphBuilder;
+  ResourceBuilder(GraphDesc* g, std::size_t i) : g_(g), index_(i) {}
+  ResourceDesc& r();
+  GraphDesc* g_;
+  std::size_t index_;
+};
+
+/// Fluent setters for one pass; valid until the next pass is declared.
+class PassBuilder {
+ public:
+  /// Reads the current frame's contents of `resource`.
+  PassBuilder& read(const std::string& resource, Access a = Access::sampled, const std::string& slot = {});
+  /// Reads last frame's contents of a history resource (`resource@prev`).
+  PassBuilder& read_prev(const std::string& resource, Access a = Access::sampled, const std::string& slot = {});
+  /// Writes `resource`, making a new version of it.
+  PassBuilder& write(const std::string& resource, Access a = Access::storage_write, const std::string& slot = {});
+  PassBuilder& queue(Queue q);
+  PassBuilder& side_effect(bool on = true);
+  PassBuilder& param(const std::string& name, ParamValue v);
+  PassBuilder& at(SourceLoc loc);
+  /// Sets the location of the most recently added read or write.
+  PassBuilder& access_at(SourceLoc loc);
+
+ private:
+  friend class GraphBuilder;
+  PassBuilder(GraphDesc* g, std::size_t i) : g_(g), index_(i) {}
+  PassDesc& p();
+  GraphDesc* g_;
+  std::size_t index_;
+  PassAccess* last_ = nullptr;
+};
+
+/// Declares resources, passes and outputs, in order. Validation happens at compile time, so the
+/// builder accepts anything and never throws.
+class GraphBuilder {
+ public:
+  explicit GraphBuilder(Extent2D output_size = {1920, 1080}, std::string source = {});
+
+  ResourceBuilder texture(const std::string& name, Format format);
+  ResourceBuilder buffer(const std::string& name, std::uint64_t bytes);
+  /// Declares a pass. `type` is a registry key, or empty for an abstract pass.
+  PassBuilder pass(const std::string& name, const std::string& type = {});
+  GraphBuilder& output(const std::string& resource, SourceLoc loc = {});
+  GraphBuilder& output_size(Extent2D size);
+
+  const GraphDesc& peek() const { return g_; }
+  GraphDesc& edit() { return g_; }
+  GraphDesc build() && { return std::move(g_); }
+  GraphDesc build() const& { return g_; }
+
+ private:
+  GraphDesc g_;
+};
+
+}  // namespace fg

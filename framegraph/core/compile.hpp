@@ -1,0 +1,187 @@
+#pragma once
+// The graph compiler as separate phases, each a function with explicit inputs and outputs, so
+// each can be tested alone:
+//
+//   validate -> cull -> schedule -> compute_lifetimes -> plan_memory -> plan_barriers
+//
+// compile() runs them all and returns a CompiledGraph (plan.hpp). Pure CPU code, deterministic:
+// the same description and options always give the same plan.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/graph.hpp"
+
+namespace fg {
+
+/// A resource with its extent and mip count resolved.
+struct ResolvedResource {
+  std::string name;
+  ResourceKind kind = ResourceKind::texture;
+  Format format = Format::undefined;
+  Extent2D extent{};
+  std::uint32_t mips = 1;
+  std::uint32_t layers = 1;
+  std::uint64_t buffer_bytes = 0;
+  bool history = false;
+  bool imported = false;
+  bool exported = false;
+  bool output = false;  ///< named in the graph's outputs
+  FirstFrame first_frame = FirstFrame::invalid;
+  ExternalState entry;
+  ExternalState exit;
+  bool keep_contents = true;
+};
+
+/// An access with its resource and version resolved. Version k is the contents written by
+/// writers[resource][k]; -1 is the imported (entry) contents. `@prev` reads have no version.
+struct ResolvedAccess {
+  int resource = -1;
+  Access access = Access::sampled;
+  bool prev = false;
+  int version = -1;
+  std::string slot;
+};
+
+/// A pass with resolved accesses and the passes it must run after (its dependencies).
+struct ResolvedPass {
+  std::string name;
+  std::string type;
+  Queue queue = Queue::compute;
+  bool side_effect = false;  ///< declared, or writes an imported or exported resource
+  std::vector<ResolvedAccess> reads;
+  std::vector<ResolvedAccess> writes;
+  std::vector<int> deps;  ///< declaration indices, sorted, unique
+};
+
+/// Phase 1 output: names resolved, extents resolved, dependency edges built.
+struct ValidatedGraph {
+  Extent2D output_size{};
+  std::vector<ResolvedResource> resources;
+  std::vector<ResolvedPass> passes;
+  std::vector<int> outputs;              ///< resource indices
+  std::vector<std::vector<int>> writers;  ///< per resource: writing passes in version order
+};
+
+/// Phase 2 output: what survives.
+struct CullResult {
+  std::vector<bool> pass_alive;
+  std::vector<bool> resource_alive;
+  std::vector<bool> history_kept;  ///< per resource: two copies are needed (a live pass reads @prev)
+};
+
+/// The role a physical resource plays in a frame.
+enum class Role : std::uint8_t {
+  transient,        ///< lives inside the frame only
+  imported,         ///< owned by the engine; not placed
+  history_current,  ///< this frame's copy of a history resource (alive from first write to frame end)
+  history_prev,     ///< last frame's copy (alive from frame start to its last @prev read)
+};
+
+/// Phase 4 output: one physical resource with its lifetime in schedule positions.
+struct PhysicalResource {
+  std::string name;  ///< `x`, or `x@prev` for a history resource's previous copy
+  int logical = -1;  ///< index into ValidatedGraph::resources
+  Role role = Role::transient;
+  int first_use = -1;
+  int last_use = -1;
+};
+
+/// Every physical resource, and for each logical resource which physical copy plays which role.
+struct Lifetimes {
+  std::vector<PhysicalResource> phys;
+  std::vector<int> current_of;  ///< per logical resource: physical index of the current copy, or -1
+  std::vector<int> prev_of;     ///< per logical resource: physical index of the @prev copy, or -1
+
+  /// The physical resource an access touches (current or previous copy); -1 when culled.
+  int physical_of(const ResolvedAccess& a) const {
+    return a.prev ? prev_of[static_cast<std::size_t>(a.resource)] : current_of[static_cast<std::size_t>(a.resource)];
+  }
+};
+
+/// Size and alignment of one resource in device memory.
+struct MemoryRequirements {
+  std::uint64_t size = 0;
+  std::uint64_t alignment = 1;
+};
+
+/// Supplies memory requirements; the Vulkan backend passes vkGet*MemoryRequirements values.
+using RequirementsFn = std::function<MemoryRequirements(const ResolvedResource&)>;
+
+/// The CPU default: texels times texel size over the mip chain and layers, rounded to `alignment`.
+MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t alignment = 65536);
+
+/// What a heap is for. History slot heaps swap their physical memory at each frame boundary.
+enum class HeapRole : std::uint8_t { general, history_prev_slot, history_current_slot };
+
+struct Heap {
+  int index = 0;
+  std::uint64_t bytes = 0;
+  HeapRole role = HeapRole::general;
+  int history_resource = -1;  ///< logical resource for slot heaps
+  int partner = -1;           ///< the other slot heap of the same history resource
+};
+
+/// Where one physical resource lives; heap -1 for imported resources.
+struct Placement {
+  int heap = -1;
+  std::uint64_t offset = 0;
+  std::uint64_t size = 0;
+  std::uint64_t alignment = 1;
+};
+
+/// Phase 5 output.
+struct MemoryPlan {
+  std::vector<Placement> placements;  ///< parallel to the physical resources
+  std::vector<Heap> heaps;
+  std::uint64_t unaliased_bytes = 0;  ///< every placed resource in its own memory
+  std::uint64_t aliased_bytes = 0;    ///< the sum of heap sizes
+  std::uint64_t peak_live_bytes = 0;  ///< the largest sum of sizes alive at one position (a lower bound)
+};
+
+/// One barrier: a layout transition and/or an execution and memory dependency.
+struct Barrier {
+  int resource = -1;  ///< physical index
+  Layout old_layout = Layout::undefined;
+  Layout new_layout = Layout::undefined;
+  StageMask src_stages = kStageNone;
+  StageMask dst_stages = kStageNone;
+  AccessMask src_access = kAccessNone;
+  AccessMask dst_access = kAccessNone;
+  bool aliasing = false;  ///< the resource takes over memory another resource used
+};
+
+/// Phase 6 output: per scheduled pass, the barriers recorded right before it; and the barriers
+/// at frame end that return imported and exported resources to their exit state.
+struct BarrierPlan {
+  std::vector<std::vector<Barrier>> before_pass;  ///< indexed by schedule position
+  std::vector<Barrier> frame_end;
+  std::vector<Layout> initial_layout;  ///< per physical: the layout it is in when the frame starts
+};
+
+struct CompileOptions {
+  std::optional<Extent2D> output_size;  ///< overrides the graph's size
+  std::uint32_t max_extent = 16384;      ///< largest texture dimension accepted
+  std::uint64_t max_heap_bytes = 2ull << 30;  ///< heaps are split at this size (maxMemoryAllocationSize)
+  bool alias = true;                     ///< place transients so that non-overlapping lifetimes share memory
+  RequirementsFn requirements;           ///< empty: texel_size_model
+};
+
+/// Phase 1. Resolves names, versions and extents; reports every error it finds into `diags`.
+ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags);
+/// Phase 2. Keeps passes that reach an output or have side effects, and history read as @prev.
+CullResult cull(const ValidatedGraph& g);
+/// Phase 3. Topological order of the live passes, ties broken by declaration order.
+std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c);
+/// Phase 4. Physical resources and their first and last schedule positions.
+Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const std::vector<int>& order);
+/// Phase 5. Places every non-imported physical resource in a heap.
+MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts);
+/// Phase 6. Barriers before each pass and at frame end.
+BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
+                          const MemoryPlan& mem);
+
+}  // namespace fg

@@ -1,0 +1,128 @@
+// Phase 2 (cull) and phase 3 (schedule).
+#include <queue>
+
+#include "framegraph/core/compile.hpp"
+
+namespace fg {
+
+CullResult cull(const ValidatedGraph& g) {
+  const std::size_t n = g.passes.size();
+  CullResult c;
+  c.pass_alive.assign(n, false);
+  c.resource_alive.assign(g.resources.size(), false);
+  c.history_kept.assign(g.resources.size(), false);
+
+  std::vector<int> work;
+  auto keep = [&](int p) {
+    if (p >= 0 && !c.pass_alive[static_cast<std::size_t>(p)]) {
+      c.pass_alive[static_cast<std::size_t>(p)] = true;
+      work.push_back(p);
+    }
+  };
+  // The final version of an output must be produced, so every writer of it is needed.
+  for (int r : g.outputs)
+    for (int w : g.writers[static_cast<std::size_t>(r)]) keep(w);
+  for (std::size_t i = 0; i < n; ++i)
+    if (g.passes[i].side_effect) keep(static_cast<int>(i));
+
+  while (!work.empty()) {
+    const int p = work.back();
+    work.pop_back();
+    const auto& rp = g.passes[static_cast<std::size_t>(p)];
+    for (int d : rp.deps) keep(d);
+    // Reading x@prev next frame needs this frame's x written in full: keep all of its writers.
+    for (const auto& a : rp.reads) {
+      if (!a.prev) continue;
+      c.history_kept[static_cast<std::size_t>(a.resource)] = true;
+      for (int w : g.writers[static_cast<std::size_t>(a.resource)]) keep(w);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!c.pass_alive[i]) continue;
+    for (const auto& a : g.passes[i].reads) c.resource_alive[static_cast<std::size_t>(a.resource)] = true;
+    for (const auto& a : g.passes[i].writes) c.resource_alive[static_cast<std::size_t>(a.resource)] = true;
+  }
+  for (int r : g.outputs) c.resource_alive[static_cast<std::size_t>(r)] = true;
+  return c;
+}
+
+std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c) {
+  const std::size_t n = g.passes.size();
+  std::vector<int> indegree(n, 0);
+  std::vector<std::vector<int>> consumers(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!c.pass_alive[i]) continue;
+    for (int d : g.passes[i].deps) {
+      if (!c.pass_alive[static_cast<std::size_t>(d)]) continue;
+      ++indegree[i];
+      consumers[static_cast<std::size_t>(d)].push_back(static_cast<int>(i));
+    }
+  }
+  // Kahn's algorithm with the lowest declaration index first: deterministic, and the declared
+  // order whenever it is already valid.
+  std::priority_queue<int, std::vector<int>, std::greater<>> ready;
+  for (std::size_t i = 0; i < n; ++i)
+    if (c.pass_alive[i] && indegree[i] == 0) ready.push(static_cast<int>(i));
+  std::vector<int> order;
+  order.reserve(n);
+  while (!ready.empty()) {
+    const int p = ready.top();
+    ready.pop();
+    order.push_back(p);
+    for (int q : consumers[static_cast<std::size_t>(p)])
+      if (--indegree[static_cast<std::size_t>(q)] == 0) ready.push(q);
+  }
+  return order;  // shorter than the live set only when validation already reported a cycle
+}
+
+Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const std::vector<int>& order) {
+  Lifetimes life;
+  const std::size_t nr = g.resources.size();
+  life.current_of.assign(nr, -1);
+  life.prev_of.assign(nr, -1);
+  const int last = static_cast<int>(order.size()) - 1;
+  for (std::size_t r = 0; r < nr; ++r) {
+    if (!c.resource_alive[r]) continue;
+    const auto& res = g.resources[r];
+    PhysicalResource p;
+    p.name = res.name;
+    p.logical = static_cast<int>(r);
+    p.role = res.imported ? Role::imported : (c.history_kept[r] ? Role::history_current : Role::transient);
+    life.current_of[r] = static_cast<int>(life.phys.size());
+    life.phys.push_back(p);
+    if (c.history_kept[r]) {
+      PhysicalResource q;
+      q.name = res.name + "@prev";
+      q.logical = static_cast<int>(r);
+      q.role = Role::history_prev;
+      q.first_use = 0;  // alive from frame start
+      life.prev_of[r] = static_cast<int>(life.phys.size());
+      life.phys.push_back(q);
+    }
+  }
+  auto touch = [&](int phys, int pos) {
+    if (phys < 0) return;
+    auto& p = life.phys[static_cast<std::size_t>(phys)];
+    if (p.first_use < 0 || pos < p.first_use) p.first_use = pos;
+    if (pos > p.last_use) p.last_use = pos;
+  };
+  for (int pos = 0; pos <= last; ++pos) {
+    const auto& rp = g.passes[static_cast<std::size_t>(order[static_cast<std::size_t>(pos)])];
+    for (const auto& a : rp.reads) touch(life.physical_of(a), pos);
+    for (const auto& a : rp.writes) touch(life.physical_of(a), pos);
+  }
+  for (auto& p : life.phys) {
+    const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
+    // What must survive the frame stays alive to its end: the current copy of a kept history
+    // resource (next frame's @prev), outputs, exported and imported resources.
+    if (p.role == Role::history_current || res.output || res.exported || res.imported) p.last_use = last;
+    if (p.role == Role::imported && p.first_use < 0) p.first_use = 0;
+    if (p.first_use < 0) {  // an output nothing writes or reads (reported by validation)
+      p.first_use = 0;
+      p.last_use = std::max(last, 0);
+    }
+  }
+  return life;
+}
+
+}  // namespace fg

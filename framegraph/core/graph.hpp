@@ -1,0 +1,113 @@
+#pragma once
+// The graph description: what the user declares. Plain data; GraphBuilder fills it, the YAML
+// loader fills it through GraphBuilder, and compile() turns it into a plan.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "framegraph/core/access.hpp"
+#include "framegraph/core/diagnostics.hpp"
+#include "framegraph/core/format.hpp"
+
+namespace fg {
+
+enum class ResourceKind : std::uint8_t { texture, buffer };
+
+/// A 2D extent in texels.
+struct Extent2D {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  bool operator==(const Extent2D&) const = default;
+};
+
+/// A texture's extent: absolute, or a scale of the output (`relative_to` empty) or of another
+/// resource's resolved extent.
+struct ExtentDesc {
+  bool relative = true;
+  Extent2D absolute{};
+  float scale_x = 1.0f;
+  float scale_y = 1.0f;
+  std::string relative_to;  ///< empty: the graph's output size
+
+  static ExtentDesc fixed(std::uint32_t w, std::uint32_t h) { return {false, {w, h}, 1, 1, {}}; }
+  static ExtentDesc output_scale(float s) { return {true, {}, s, s, {}}; }
+  static ExtentDesc scale_of(std::string resource, float s) { return {true, {}, s, s, std::move(resource)}; }
+};
+
+/// What the first frame finds in a history resource's `@prev` copy.
+enum class FirstFrame : std::uint8_t {
+  clear,    ///< cleared to zero before the first read
+  invalid,  ///< contents undefined; the reading pass is told to reset
+};
+
+/// How an imported resource enters and leaves the graph (engine-owned images).
+struct ExternalState {
+  Layout layout = Layout::undefined;
+  StageMask stages = kStageNone;
+  AccessMask access = kAccessNone;
+};
+
+/// One resource the graph knows.
+struct ResourceDesc {
+  std::string name;
+  ResourceKind kind = ResourceKind::texture;
+  Format format = Format::undefined;
+  ExtentDesc extent;                 ///< textures
+  std::uint32_t mips = 1;            ///< 0: the full chain
+  std::uint32_t layers = 1;
+  std::uint64_t buffer_bytes = 0;    ///< buffers
+  bool history = false;              ///< readable as `name@prev`
+  bool imported = false;             ///< owned by the engine
+  bool exported = false;             ///< kept for the engine after the frame
+  FirstFrame first_frame = FirstFrame::invalid;
+  ExternalState entry;               ///< imported: state on entry
+  ExternalState exit;                ///< imported/exported: state wanted at frame end (undefined: leave as is)
+  bool keep_contents = true;         ///< imported: contents on entry matter
+  SourceLoc loc;
+};
+
+/// A typed parameter value.
+struct ParamValue {
+  using Vec = std::vector<double>;
+  std::variant<bool, std::int64_t, double, std::string, Vec> value;
+  SourceLoc loc;
+};
+
+/// One access of a pass to a resource. `prev` reads last frame's contents of a history resource.
+struct PassAccess {
+  std::string resource;
+  Access access = Access::sampled;
+  bool prev = false;
+  std::string slot;  ///< the slot name for typed passes; empty for abstract ones
+  SourceLoc loc;
+};
+
+/// One pass: a name, a type (a registry key; empty for an abstract pass), params and accesses.
+struct PassDesc {
+  std::string name;
+  std::string type;
+  Queue queue = Queue::compute;
+  std::map<std::string, ParamValue> params;
+  std::vector<PassAccess> reads;
+  std::vector<PassAccess> writes;
+  bool side_effect = false;  ///< kept even when nothing reads its outputs
+  SourceLoc loc;
+};
+
+/// A whole graph: resources, passes in declaration order, and the outputs that keep passes alive.
+struct GraphDesc {
+  Extent2D output_size{1920, 1080};
+  std::vector<ResourceDesc> resources;
+  std::vector<PassDesc> passes;
+  std::vector<std::string> outputs;
+  std::vector<SourceLoc> output_locs;  ///< parallel to outputs; may be shorter
+  std::string source;                  ///< the file it came from, if any
+
+  const ResourceDesc* find_resource(const std::string& name) const;
+  ResourceDesc* find_resource(const std::string& name);
+};
+
+}  // namespace fg

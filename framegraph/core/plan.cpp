@@ -1,0 +1,76 @@
+// compile() and the CompiledGraph queries.
+#include "framegraph/core/plan.hpp"
+
+namespace fg {
+
+int CompiledGraph::pass_index(const std::string& pass) const {
+  for (std::size_t i = 0; i < graph.passes.size(); ++i)
+    if (graph.passes[i].name == pass) return static_cast<int>(i);
+  return -1;
+}
+
+int CompiledGraph::position_of(const std::string& pass) const {
+  const int i = pass_index(pass);
+  for (std::size_t pos = 0; pos < order.size(); ++pos)
+    if (order[pos] == i) return static_cast<int>(pos);
+  return -1;
+}
+
+bool CompiledGraph::is_culled(const std::string& pass) const {
+  const int i = pass_index(pass);
+  return i >= 0 && !culled.pass_alive[static_cast<std::size_t>(i)];
+}
+
+int CompiledGraph::physical_index(const std::string& name) const {
+  for (std::size_t i = 0; i < lifetimes.phys.size(); ++i)
+    if (lifetimes.phys[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+const PhysicalResource* CompiledGraph::physical(const std::string& name) const {
+  const int i = physical_index(name);
+  return i < 0 ? nullptr : &lifetimes.phys[static_cast<std::size_t>(i)];
+}
+
+const Placement* CompiledGraph::placement(const std::string& name) const {
+  const int i = physical_index(name);
+  return i < 0 ? nullptr : &memory.placements[static_cast<std::size_t>(i)];
+}
+
+const std::vector<Barrier>& CompiledGraph::barriers_before(const std::string& pass) const {
+  static const std::vector<Barrier> kNone;
+  const int pos = position_of(pass);
+  return pos < 0 ? kNone : barriers.before_pass[static_cast<std::size_t>(pos)];
+}
+
+CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags) {
+  CompiledGraph plan;
+  Diagnostics local;
+  plan.graph = validate(g, opts, local);
+  const bool ok = !local.has_errors();
+  diags.append(local);
+  if (!ok) return plan;
+  plan.culled = cull(plan.graph);
+  plan.order = schedule(plan.graph, plan.culled);
+  plan.lifetimes = compute_lifetimes(plan.graph, plan.culled, plan.order);
+  plan.memory = plan_memory(plan.graph, plan.lifetimes, opts);
+  plan.barriers = plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory);
+  if (plan.order.empty() && !g.passes.empty()) {
+    diags.warning({g.source, 0, 0}, "every pass was culled: nothing reaches an output or has a side effect",
+                  "list the resources you want under `outputs:`");
+  }
+  std::vector<bool> used(g.resources.size(), false);
+  for (const auto& p : plan.graph.passes) {
+    for (const auto& a : p.reads) used[static_cast<std::size_t>(a.resource)] = true;
+    for (const auto& a : p.writes) used[static_cast<std::size_t>(a.resource)] = true;
+  }
+  for (std::size_t r = 0; r < g.resources.size(); ++r) {
+    if (used[r] || plan.graph.resources[r].output) continue;
+    SourceLoc l = g.resources[r].loc;
+    if (l.file.empty()) l.file = g.source;
+    diags.warning(l, "resource '" + g.resources[r].name + "' is declared but no pass uses it", "remove it");
+  }
+  return plan;
+}
+
+}  // namespace fg

@@ -1,0 +1,47 @@
+#pragma once
+// CompiledGraph: the result of compile(), queryable by tests and printable as text, JSON and DOT.
+
+#include <string>
+#include <vector>
+
+#include "framegraph/core/compile.hpp"
+
+namespace fg {
+
+/// The whole plan: every phase's output, kept together.
+struct CompiledGraph {
+  ValidatedGraph graph;
+  CullResult culled;
+  std::vector<int> order;  ///< declaration indices of live passes, in execution order
+  Lifetimes lifetimes;
+  MemoryPlan memory;
+  BarrierPlan barriers;
+
+  /// Schedule position of a pass by name; -1 when culled or unknown.
+  int position_of(const std::string& pass) const;
+  /// Declaration index of a pass by name; -1 when unknown.
+  int pass_index(const std::string& pass) const;
+  /// True when the named pass exists and was culled.
+  bool is_culled(const std::string& pass) const;
+  /// Physical resource by name (`x` or `x@prev`); nullptr when absent or culled.
+  const PhysicalResource* physical(const std::string& name) const;
+  /// Index of a physical resource by name; -1 when absent.
+  int physical_index(const std::string& name) const;
+  /// Placement of a physical resource by name; nullptr when absent.
+  const Placement* placement(const std::string& name) const;
+  /// Barriers recorded before the named pass (empty when culled).
+  const std::vector<Barrier>& barriers_before(const std::string& pass) const;
+};
+
+/// Runs every phase. On errors `diags` lists them all and the returned plan is incomplete: check
+/// `diags.has_errors()` before using it.
+CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags);
+
+/// Human-readable plan: order, resources with lifetimes and placements, barriers, memory totals.
+std::string to_text(const CompiledGraph& plan);
+/// JSON with stable field names (see README).
+std::string to_json(const CompiledGraph& plan, int indent = 2);
+/// Graphviz DOT: passes as boxes, resources as ellipses, culled ones dashed.
+std::string to_dot(const CompiledGraph& plan);
+
+}  // namespace fg

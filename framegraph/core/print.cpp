@@ -1,0 +1,232 @@
+// Text, JSON and Graphviz DOT renderings of a compiled plan.
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "framegraph/core/plan.hpp"
+
+namespace fg {
+namespace {
+
+std::string_view role_name(Role r) {
+  switch (r) {
+    case Role::transient: return "transient";
+    case Role::imported: return "imported";
+    case Role::history_current: return "history_current";
+    case Role::history_prev: return "history_prev";
+  }
+  return "transient";
+}
+
+std::string_view heap_role_name(HeapRole r) {
+  switch (r) {
+    case HeapRole::general: return "general";
+    case HeapRole::history_prev_slot: return "history_prev_slot";
+    case HeapRole::history_current_slot: return "history_current_slot";
+  }
+  return "general";
+}
+
+std::string access_resource_name(const CompiledGraph& plan, const ResolvedAccess& a) {
+  const int pi = plan.culled.pass_alive.empty() ? -1 : plan.lifetimes.physical_of(a);
+  if (pi >= 0) return plan.lifetimes.phys[static_cast<std::size_t>(pi)].name;
+  const auto& name = plan.graph.resources[static_cast<std::size_t>(a.resource)].name;
+  return a.prev ? name + "@prev" : name;
+}
+
+nlohmann::ordered_json barrier_json(const CompiledGraph& plan, const Barrier& b) {
+  return {{"resource", plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name},
+          {"old_layout", to_string(b.old_layout)},
+          {"new_layout", to_string(b.new_layout)},
+          {"src_stage", stage_names(b.src_stages)},
+          {"dst_stage", stage_names(b.dst_stages)},
+          {"src_access", access_bit_names(b.src_access)},
+          {"dst_access", access_bit_names(b.dst_access)},
+          {"aliasing", b.aliasing}};
+}
+
+std::string human_bytes(std::uint64_t b) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(2);
+  if (b >= (1ull << 20)) o << static_cast<double>(b) / (1 << 20) << " MiB";
+  else if (b >= 1024) o << static_cast<double>(b) / 1024 << " KiB";
+  else o << b << " B";
+  return o.str();
+}
+
+std::string extent_text(const ResolvedResource& r) {
+  if (r.kind == ResourceKind::buffer) return std::to_string(r.buffer_bytes) + " B buffer";
+  return std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height) + " " + std::string(to_string(r.format));
+}
+
+}  // namespace
+
+std::string to_json(const CompiledGraph& plan, int indent) {
+  using json = nlohmann::ordered_json;
+  const auto& g = plan.graph;
+  json passes = json::array();
+  std::vector<int> position(g.passes.size(), -1);
+  for (std::size_t pos = 0; pos < plan.order.size(); ++pos) position[static_cast<std::size_t>(plan.order[pos])] = static_cast<int>(pos);
+  for (std::size_t i = 0; i < g.passes.size(); ++i) {
+    const auto& p = g.passes[i];
+    json j;
+    j["name"] = p.name;
+    j["type"] = p.type.empty() ? json(nullptr) : json(p.type);
+    j["queue"] = to_string(p.queue);
+    const bool alive = position[i] >= 0;
+    j["order"] = alive ? json(position[i]) : json(nullptr);
+    j["culled"] = !alive;
+    auto list = [&](const std::vector<ResolvedAccess>& v) {
+      json a = json::array();
+      for (const auto& x : v) {
+        json e{{"resource", access_resource_name(plan, x)}, {"access", to_string(x.access)}};
+        if (!x.slot.empty()) e["slot"] = x.slot;
+        a.push_back(e);
+      }
+      return a;
+    };
+    j["reads"] = list(p.reads);
+    j["writes"] = list(p.writes);
+    json bs = json::array();
+    if (alive)
+      for (const auto& b : plan.barriers.before_pass[static_cast<std::size_t>(position[i])]) bs.push_back(barrier_json(plan, b));
+    j["barriers"] = bs;
+    passes.push_back(j);
+  }
+  json resources = json::array();
+  for (std::size_t i = 0; i < plan.lifetimes.phys.size(); ++i) {
+    const auto& p = plan.lifetimes.phys[i];
+    const auto& r = g.resources[static_cast<std::size_t>(p.logical)];
+    const auto& pl = plan.memory.placements[i];
+    json j{{"name", p.name},
+           {"kind", r.kind == ResourceKind::texture ? "texture" : "buffer"},
+           {"format", r.kind == ResourceKind::texture ? json(to_string(r.format)) : json(nullptr)},
+           {"extent", json::array({r.extent.width, r.extent.height})},
+           {"mips", r.mips},
+           {"layers", r.layers},
+           {"bytes", pl.size},
+           {"history", r.history},
+           {"imported", r.imported},
+           {"exported", r.exported},
+           {"output", r.output},
+           {"role", role_name(p.role)},
+           {"first_use", p.first_use},
+           {"last_use", p.last_use},
+           {"heap", pl.heap},
+           {"offset", pl.offset},
+           {"initial_layout", to_string(plan.barriers.initial_layout[i])}};
+    if (r.history) j["first_frame"] = r.first_frame == FirstFrame::clear ? "clear" : "invalid";
+    resources.push_back(j);
+  }
+  json heaps = json::array();
+  for (const auto& h : plan.memory.heaps) {
+    json j{{"index", h.index}, {"bytes", h.bytes}, {"role", heap_role_name(h.role)}};
+    if (h.history_resource >= 0) j["history"] = g.resources[static_cast<std::size_t>(h.history_resource)].name;
+    heaps.push_back(j);
+  }
+  json frame_end = json::array();
+  for (const auto& b : plan.barriers.frame_end) frame_end.push_back(barrier_json(plan, b));
+  json out{{"output_size", json::array({g.output_size.width, g.output_size.height})},
+           {"passes", passes},
+           {"resources", resources},
+           {"memory",
+            {{"unaliased_bytes", plan.memory.unaliased_bytes},
+             {"aliased_bytes", plan.memory.aliased_bytes},
+             {"peak_live_bytes", plan.memory.peak_live_bytes},
+             {"heaps", heaps}}},
+           {"frame_end_barriers", frame_end}};
+  return out.dump(indent) + "\n";
+}
+
+std::string to_text(const CompiledGraph& plan) {
+  const auto& g = plan.graph;
+  std::ostringstream o;
+  o << "output " << g.output_size.width << "x" << g.output_size.height << ", " << plan.order.size() << " of "
+    << g.passes.size() << " passes live\n\npasses (execution order):\n";
+  for (std::size_t pos = 0; pos < plan.order.size(); ++pos) {
+    const auto& p = g.passes[static_cast<std::size_t>(plan.order[pos])];
+    o << "  " << pos << ". " << p.name << (p.type.empty() ? " (abstract)" : " [" + p.type + "]") << "\n";
+    for (const auto& b : plan.barriers.before_pass[pos]) {
+      o << "       barrier " << plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name << ": "
+        << to_string(b.old_layout) << " -> " << to_string(b.new_layout) << ", " << stage_names(b.src_stages) << " -> "
+        << stage_names(b.dst_stages) << (b.aliasing ? " (aliasing)" : "") << "\n";
+    }
+    for (const auto& a : p.reads) o << "       reads  " << access_resource_name(plan, a) << " as " << to_string(a.access) << "\n";
+    for (const auto& a : p.writes) o << "       writes " << access_resource_name(plan, a) << " as " << to_string(a.access) << "\n";
+  }
+  bool any_culled = false;
+  for (std::size_t i = 0; i < g.passes.size(); ++i) {
+    if (plan.culled.pass_alive[i]) continue;
+    if (!any_culled) o << "\nculled (nothing live reads their outputs):\n";
+    any_culled = true;
+    o << "  " << g.passes[i].name << "\n";
+  }
+  o << "\nresources:\n";
+  for (std::size_t i = 0; i < plan.lifetimes.phys.size(); ++i) {
+    const auto& p = plan.lifetimes.phys[i];
+    const auto& r = g.resources[static_cast<std::size_t>(p.logical)];
+    const auto& pl = plan.memory.placements[i];
+    o << "  " << p.name << "  " << extent_text(r) << "  " << role_name(p.role) << "  uses " << p.first_use << ".."
+      << p.last_use;
+    if (pl.heap >= 0) o << "  heap " << pl.heap << " @ " << pl.offset << "  " << human_bytes(pl.size);
+    o << "\n";
+  }
+  const auto& m = plan.memory;
+  o << "\nmemory: unaliased " << human_bytes(m.unaliased_bytes) << ", aliased " << human_bytes(m.aliased_bytes)
+    << ", peak live " << human_bytes(m.peak_live_bytes) << ", " << m.heaps.size() << " heap(s)\n";
+  for (const auto& b : plan.barriers.frame_end) {
+    o << "frame end: " << plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name << " "
+      << to_string(b.old_layout) << " -> " << to_string(b.new_layout) << "\n";
+  }
+  return o.str();
+}
+
+std::string to_dot(const CompiledGraph& plan) {
+  const auto& g = plan.graph;
+  auto q = [](const std::string& s) {
+    std::string r = "\"";
+    for (char ch : s) {
+      if (ch == '"' || ch == '\\') r += '\\';
+      r += ch;
+    }
+    return r + "\"";
+  };
+  std::ostringstream o;
+  o << "digraph framegraph {\n  rankdir=LR;\n  node [fontname=\"Helvetica\"];\n";
+  std::vector<int> position(g.passes.size(), -1);
+  for (std::size_t pos = 0; pos < plan.order.size(); ++pos) position[static_cast<std::size_t>(plan.order[pos])] = static_cast<int>(pos);
+  for (std::size_t i = 0; i < g.passes.size(); ++i) {
+    const auto& p = g.passes[i];
+    const bool alive = position[i] >= 0;
+    std::string label = p.name + (p.type.empty() ? "" : "\\n[" + p.type + "]");
+    if (alive) label = std::to_string(position[i]) + ". " + label;
+    o << "  " << q("pass:" + p.name) << " [shape=box, label=\"" << label << "\"" << (alive ? "" : ", style=dashed, color=gray")
+      << "];\n";
+  }
+  for (std::size_t r = 0; r < g.resources.size(); ++r) {
+    const auto& res = g.resources[r];
+    const bool alive = !plan.culled.resource_alive.empty() && plan.culled.resource_alive[r];
+    o << "  " << q("res:" + res.name) << " [shape=ellipse, label=" << q(res.name + "\n" + extent_text(res))
+      << (alive ? "" : ", style=dashed, color=gray") << (res.output ? ", peripheries=2" : "") << "];\n";
+    if (res.history) {
+      o << "  " << q("res:" + res.name + "@prev") << " [shape=ellipse, style=dotted, label=" << q(res.name + "@prev")
+        << "];\n";
+    }
+  }
+  for (std::size_t i = 0; i < g.passes.size(); ++i) {
+    const auto& p = g.passes[i];
+    for (const auto& a : p.reads) {
+      const auto& name = g.resources[static_cast<std::size_t>(a.resource)].name;
+      o << "  " << q("res:" + name + (a.prev ? "@prev" : "")) << " -> " << q("pass:" + p.name) << " [label=\""
+        << to_string(a.access) << "\"" << (a.prev ? ", style=dotted" : "") << "];\n";
+    }
+    for (const auto& a : p.writes) {
+      o << "  " << q("pass:" + p.name) << " -> " << q("res:" + g.resources[static_cast<std::size_t>(a.resource)].name)
+        << " [label=\"" << to_string(a.access) << "\"];\n";
+    }
+  }
+  o << "}\n";
+  return o.str();
+}
+
+}  // namespace fg

@@ -1,0 +1,534 @@
+// Phase 1: resolve names, extents and versions, build dependency edges, report every error.
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "framegraph/core/compile.hpp"
+#include "framegraph/core/detail/sync.hpp"
+
+namespace fg {
+namespace {
+
+struct Ctx {
+  const GraphDesc& g;
+  const CompileOptions& opts;
+  Diagnostics& d;
+  ValidatedGraph& v;
+  std::unordered_map<std::string, int> res_index;
+
+  SourceLoc loc(SourceLoc l, const SourceLoc& fallback = {}) const {
+    if (!l.known() && fallback.known()) l = fallback;
+    if (l.file.empty()) l.file = g.source;
+    return l;
+  }
+  std::vector<std::string> resource_names() const {
+    std::vector<std::string> n;
+    for (const auto& r : g.resources) n.push_back(r.name);
+    return n;
+  }
+};
+
+std::string where(const SourceLoc& l) {
+  if (!l.known()) return {};
+  return " (first declared at line " + std::to_string(l.line) + ")";
+}
+
+void check_names(Ctx& c) {
+  for (std::size_t i = 0; i < c.g.resources.size(); ++i) {
+    const auto& r = c.g.resources[i];
+    if (r.name.empty()) {
+      c.d.error(c.loc(r.loc), "a resource has an empty name", "give every resource a unique name");
+      continue;
+    }
+    if (r.name.find('@') != std::string::npos) {
+      c.d.error(c.loc(r.loc), "resource name '" + r.name + "' contains '@'",
+                "'@' is reserved for '@prev'; rename the resource");
+    }
+    auto [it, inserted] = c.res_index.emplace(r.name, static_cast<int>(i));
+    if (!inserted) {
+      c.d.error(c.loc(r.loc), "resource '" + r.name + "' is declared twice" +
+                                  where(c.loc(c.g.resources[static_cast<std::size_t>(it->second)].loc)),
+                "rename one of them or remove the duplicate");
+    }
+  }
+  std::unordered_map<std::string, std::size_t> pass_index;
+  for (std::size_t i = 0; i < c.g.passes.size(); ++i) {
+    const auto& p = c.g.passes[i];
+    if (p.name.empty()) {
+      c.d.error(c.loc(p.loc), "a pass has an empty name", "give every pass a unique name");
+      continue;
+    }
+    auto [it, inserted] = pass_index.emplace(p.name, i);
+    if (!inserted) {
+      c.d.error(c.loc(p.loc), "pass '" + p.name + "' is declared twice" + where(c.loc(c.g.passes[it->second].loc)),
+                "pass names must be unique; rename one of them");
+    }
+  }
+}
+
+std::uint32_t full_mip_chain(Extent2D e) {
+  std::uint32_t m = 1;
+  for (std::uint32_t s = std::max(e.width, e.height); s > 1; s >>= 1) ++m;
+  return m;
+}
+
+// Resolves extents depth-first so `scale_of` chains work in any declaration order.
+void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
+  auto& out = c.v.resources[static_cast<std::size_t>(i)];
+  const auto& r = c.g.resources[static_cast<std::size_t>(i)];
+  if (state[static_cast<std::size_t>(i)] == 2) return;
+  if (state[static_cast<std::size_t>(i)] == 1) {
+    c.d.error(c.loc(r.loc), "the extent of '" + r.name + "' is defined relative to itself through a chain of resources",
+              "make one resource in the chain absolute or relative to the output");
+    state[static_cast<std::size_t>(i)] = 2;
+    return;
+  }
+  state[static_cast<std::size_t>(i)] = 1;
+  if (r.kind == ResourceKind::buffer) {
+    state[static_cast<std::size_t>(i)] = 2;
+    return;
+  }
+  const auto& e = r.extent;
+  Extent2D base = c.v.output_size;
+  bool ok = true;
+  if (!e.relative) {
+    out.extent = e.absolute;
+  } else {
+    if (!e.relative_to.empty()) {
+      auto it = c.res_index.find(e.relative_to);
+      if (it == c.res_index.end()) {
+        c.d.error(c.loc(r.loc), "the extent of '" + r.name + "' is relative to unknown resource '" + e.relative_to + "'",
+                  suggest(e.relative_to, c.resource_names(), "resources"));
+        ok = false;
+      } else if (c.g.resources[static_cast<std::size_t>(it->second)].kind != ResourceKind::texture) {
+        c.d.error(c.loc(r.loc), "the extent of '" + r.name + "' is relative to '" + e.relative_to + "', which is a buffer",
+                  "scale relative to a texture or to the output");
+        ok = false;
+      } else {
+        resolve_extent(c, it->second, state);
+        base = c.v.resources[static_cast<std::size_t>(it->second)].extent;
+      }
+    }
+    if (!(std::isfinite(e.scale_x) && std::isfinite(e.scale_y)) || e.scale_x <= 0 || e.scale_y <= 0) {
+      c.d.error(c.loc(r.loc), "the scale of '" + r.name + "' must be a positive number",
+                "use a scale such as 0.5 (half the size) or 1 (the same size)");
+      ok = false;
+    }
+    if (ok) {
+      const double w = std::floor(static_cast<double>(base.width) * e.scale_x);
+      const double h = std::floor(static_cast<double>(base.height) * e.scale_y);
+      out.extent = {static_cast<std::uint32_t>(std::min(w, 4294967295.0)),
+                    static_cast<std::uint32_t>(std::min(h, 4294967295.0))};
+    }
+  }
+  if (ok) {
+    const bool base_ok = base.width > 0 && base.height > 0;
+    if ((out.extent.width == 0 || out.extent.height == 0) && base_ok) {
+      c.d.error(c.loc(r.loc),
+                "the extent of '" + r.name + "' resolves to " + std::to_string(out.extent.width) + "x" +
+                    std::to_string(out.extent.height),
+                "every texture needs at least 1x1 texels; raise the scale or the size");
+    } else if (out.extent.width > c.opts.max_extent || out.extent.height > c.opts.max_extent) {
+      c.d.error(c.loc(r.loc),
+                "the extent of '" + r.name + "' resolves to " + std::to_string(out.extent.width) + "x" +
+                    std::to_string(out.extent.height) + ", beyond the limit of " + std::to_string(c.opts.max_extent),
+                "lower the scale or the size");
+    }
+  }
+  state[static_cast<std::size_t>(i)] = 2;
+}
+
+void resolve_resources(Ctx& c) {
+  const auto& g = c.g;
+  auto& v = c.v;
+  if (v.output_size.width == 0 || v.output_size.height == 0 || v.output_size.width > c.opts.max_extent ||
+      v.output_size.height > c.opts.max_extent) {
+    c.d.error(c.loc({}), "the output size " + std::to_string(v.output_size.width) + "x" +
+                             std::to_string(v.output_size.height) + " is outside 1.." + std::to_string(c.opts.max_extent),
+              "set `size: [width, height]` or pass --size WxH");
+  }
+  v.resources.resize(g.resources.size());
+  for (std::size_t i = 0; i < g.resources.size(); ++i) {
+    const auto& r = g.resources[i];
+    auto& o = v.resources[i];
+    o.name = r.name;
+    o.kind = r.kind;
+    o.format = r.format;
+    o.mips = r.mips;
+    o.layers = r.layers;
+    o.buffer_bytes = r.buffer_bytes;
+    o.history = r.history;
+    o.imported = r.imported;
+    o.exported = r.exported;
+    o.first_frame = r.first_frame;
+    o.entry = r.entry;
+    o.exit = r.exit;
+    o.keep_contents = r.keep_contents;
+    if (r.kind == ResourceKind::texture && r.format == Format::undefined) {
+      c.d.error(c.loc(r.loc), "texture '" + r.name + "' has no format", "add `format:`, for example `format: rgba16f`");
+    }
+    if (r.kind == ResourceKind::buffer && r.buffer_bytes == 0) {
+      c.d.error(c.loc(r.loc), "buffer '" + r.name + "' has size 0", "add `size:` in bytes");
+    }
+    if (r.history && r.imported) {
+      c.d.error(c.loc(r.loc), "'" + r.name + "' is both history and imported",
+                "the graph owns history resources; import the engine's copy as a separate resource");
+    }
+    if (r.layers == 0) c.d.error(c.loc(r.loc), "'" + r.name + "' has 0 layers", "use `layers: 1` or more");
+  }
+  std::vector<int> state(g.resources.size(), 0);
+  for (std::size_t i = 0; i < g.resources.size(); ++i) {
+    if (g.resources[i].kind != ResourceKind::texture) continue;
+    resolve_extent(c, static_cast<int>(i), state);
+    auto& o = v.resources[i];
+    const std::uint32_t full = full_mip_chain(o.extent);
+    if (o.mips == 0) {
+      o.mips = full;
+    } else if (o.mips > full && o.extent.width > 0 && o.extent.height > 0) {
+      c.d.error(c.loc(g.resources[i].loc),
+                "'" + o.name + "' asks for " + std::to_string(o.mips) + " mips but its extent " +
+                    std::to_string(o.extent.width) + "x" + std::to_string(o.extent.height) + " has only " +
+                    std::to_string(full),
+                "use `mips: full` for the whole chain, or fewer mips");
+    }
+  }
+}
+
+void resolve_outputs(Ctx& c) {
+  for (std::size_t i = 0; i < c.g.outputs.size(); ++i) {
+    const std::string& name = c.g.outputs[i];
+    const SourceLoc l = c.loc(i < c.g.output_locs.size() ? c.g.output_locs[i] : SourceLoc{});
+    if (name.size() > 5 && name.ends_with("@prev")) {
+      c.d.error(l, "output '" + name + "' names a previous-frame copy", "outputs name resources; drop '@prev'");
+      continue;
+    }
+    auto it = c.res_index.find(name);
+    if (it == c.res_index.end()) {
+      c.d.error(l, "output '" + name + "' is not a declared resource", suggest(name, c.resource_names(), "resources"));
+      continue;
+    }
+    c.v.resources[static_cast<std::size_t>(it->second)].output = true;
+    if (std::find(c.v.outputs.begin(), c.v.outputs.end(), it->second) == c.v.outputs.end())
+      c.v.outputs.push_back(it->second);
+  }
+}
+
+// Access kind against the resource's kind and format.
+void check_access(Ctx& c, const PassDesc& p, const PassAccess& a, int ri) {
+  const auto& r = c.v.resources[static_cast<std::size_t>(ri)];
+  const SourceLoc l = c.loc(a.loc, p.loc);
+  const std::string what = "pass '" + p.name + "' uses '" + a.resource + "' as " + std::string(to_string(a.access));
+  if (r.kind == ResourceKind::buffer) {
+    if (a.access == Access::sampled || a.access == Access::color || needs_depth_format(a.access) ||
+        a.access == Access::present) {
+      c.d.error(l, what + ", but it is a buffer", "buffers take storage_read, storage_write, transfer_src or transfer_dst");
+    }
+    return;
+  }
+  if (r.format == Format::undefined) return;
+  if (needs_depth_format(a.access) && !is_depth(r.format)) {
+    c.d.error(l, what + ", which needs a depth format, but it is " + std::string(to_string(r.format)),
+              "give it a depth format (d32f) or use another access");
+  } else if (forbids_depth_format(a.access) && is_depth(r.format)) {
+    c.d.error(l, what + ", which a depth format (" + std::string(to_string(r.format)) + ") cannot take",
+              "depth is written as depth_write and read as sampled or depth_read");
+  }
+}
+
+int resolve_access(Ctx& c, const PassDesc& p, const PassAccess& a, bool is_write_access) {
+  const SourceLoc l = c.loc(a.loc, p.loc);
+  auto it = c.res_index.find(a.resource);
+  if (it == c.res_index.end()) {
+    c.d.error(l, "pass '" + p.name + "' " + (is_write_access ? "writes" : "reads") + " undefined resource '" +
+                     a.resource + "'",
+              suggest(a.resource, c.resource_names(), "resources"));
+    return -1;
+  }
+  const auto& r = c.v.resources[static_cast<std::size_t>(it->second)];
+  if (a.prev && is_write_access) {
+    c.d.error(l, "pass '" + p.name + "' writes '" + a.resource + "@prev'",
+              "last frame's copy is read-only; write '" + a.resource + "' and read it as '@prev' next frame");
+    return -1;
+  }
+  if (a.prev && !r.history) {
+    c.d.error(l, "pass '" + p.name + "' reads '" + a.resource + "@prev', but '" + a.resource + "' is not a history resource",
+              "add `history: true` to '" + a.resource + "' so the graph keeps last frame's copy");
+    return -1;
+  }
+  if (is_write(a.access) != is_write_access) {
+    c.d.error(l, "pass '" + p.name + "' lists '" + a.resource + "' under " + (is_write_access ? "writes" : "reads") +
+                     " with access " + std::string(to_string(a.access)),
+              is_write_access ? "writes take storage_write, color, depth_write or transfer_dst"
+                              : "reads take sampled, storage_read, depth_read, transfer_src or present");
+    return -1;
+  }
+  check_access(c, p, a, it->second);
+  return it->second;
+}
+
+// Accesses of one pass to the same physical copy must agree on a layout.
+void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
+  struct Use {
+    int resource;
+    bool prev;
+    Access access;
+    bool write;
+  };
+  std::vector<Use> uses;
+  for (const auto& a : rp.reads) uses.push_back({a.resource, a.prev, a.access, false});
+  for (const auto& a : rp.writes) uses.push_back({a.resource, a.prev, a.access, true});
+  for (std::size_t i = 0; i < uses.size(); ++i) {
+    for (std::size_t j = i + 1; j < uses.size(); ++j) {
+      const auto& x = uses[i];
+      const auto& y = uses[j];
+      if (x.resource != y.resource || x.prev != y.prev || x.resource < 0) continue;
+      const auto& r = c.v.resources[static_cast<std::size_t>(x.resource)];
+      const bool image = r.kind == ResourceKind::texture;
+      if (x.write && y.write) {
+        c.d.error(c.loc(p.loc), "pass '" + p.name + "' writes '" + r.name + "' twice",
+                  "write each resource through one slot; declare a second resource for a second output");
+        continue;
+      }
+      const auto sx = access_state(x.access, rp.queue, image);
+      const auto sy = access_state(y.access, rp.queue, image);
+      if (!detail::merge_layouts(sx.layout, sy.layout)) {
+        c.d.error(c.loc(p.loc),
+                  "pass '" + p.name + "' accesses '" + r.name + "' as " + std::string(to_string(x.access)) + " and " +
+                      std::string(to_string(y.access)) + " at once, which need different layouts (" +
+                      std::string(to_string(sx.layout)) + ", " + std::string(to_string(sy.layout)) + ")",
+                  "read-modify-write needs storage_read with storage_write; otherwise write a new resource");
+      }
+    }
+  }
+}
+
+void resolve_passes(Ctx& c) {
+  const auto& g = c.g;
+  auto& v = c.v;
+  v.passes.resize(g.passes.size());
+  v.writers.assign(v.resources.size(), {});
+  for (std::size_t i = 0; i < g.passes.size(); ++i) {
+    const auto& p = g.passes[i];
+    auto& rp = v.passes[i];
+    rp.name = p.name;
+    rp.type = p.type;
+    rp.queue = p.queue;
+    rp.side_effect = p.side_effect;
+    for (const auto& a : p.reads) {
+      const int ri = resolve_access(c, p, a, false);
+      if (ri >= 0) rp.reads.push_back({ri, a.access, a.prev, -1, a.slot});
+    }
+    for (const auto& a : p.writes) {
+      const int ri = resolve_access(c, p, a, true);
+      if (ri < 0) continue;
+      rp.writes.push_back({ri, a.access, false, -1, a.slot});
+      const auto& r = v.resources[static_cast<std::size_t>(ri)];
+      if (r.imported || r.exported) rp.side_effect = true;
+    }
+    check_layouts(c, p, rp);
+    for (auto& w : rp.writes) {
+      auto& ws = v.writers[static_cast<std::size_t>(w.resource)];
+      if (ws.empty() || ws.back() != static_cast<int>(i)) ws.push_back(static_cast<int>(i));
+      w.version = static_cast<int>(ws.size()) - 1;
+    }
+  }
+}
+
+// A read sees the newest version written by a pass declared before it; with none before, the
+// imported contents, or else the final version (so passes may be declared in any order).
+void resolve_versions(Ctx& c) {
+  const auto& g = c.g;
+  auto& v = c.v;
+  for (std::size_t i = 0; i < v.passes.size(); ++i) {
+    auto& rp = v.passes[i];
+    const auto& p = g.passes[i];
+    for (std::size_t k = 0; k < rp.reads.size(); ++k) {
+      auto& a = rp.reads[k];
+      const auto& r = v.resources[static_cast<std::size_t>(a.resource)];
+      const auto& ws = v.writers[static_cast<std::size_t>(a.resource)];
+      SourceLoc l = c.loc({}, p.loc);
+      for (const auto& pa : p.reads)
+        if (pa.resource == r.name && pa.prev == a.prev && pa.slot == a.slot) l = c.loc(pa.loc, p.loc);
+      if (a.prev) {
+        if (ws.empty()) {
+          c.d.error(l, "pass '" + p.name + "' reads '" + r.name + "@prev', but no pass writes '" + r.name + "'",
+                    "a previous frame's copy exists only if some pass writes the resource each frame");
+        }
+        continue;
+      }
+      auto before = std::lower_bound(ws.begin(), ws.end(), static_cast<int>(i));
+      if (before != ws.begin()) {
+        a.version = static_cast<int>(std::distance(ws.begin(), before)) - 1;
+      } else if (r.imported) {
+        a.version = -1;
+      } else if (ws.empty()) {
+        c.d.error(l, "pass '" + p.name + "' reads '" + r.name + "', but no pass writes it",
+                  "add a pass that writes it, mark it `imported: true` if the engine provides it, or remove the read");
+      } else if (ws.back() == static_cast<int>(i)) {
+        c.d.error(l, "pass '" + p.name + "' reads '" + r.name + "' before any pass writes it",
+                  "declare the pass that produces it first, or read last frame's value as '" + r.name + "@prev'");
+      } else {
+        a.version = static_cast<int>(ws.size()) - 1;
+      }
+    }
+  }
+}
+
+void build_edges(ValidatedGraph& v) {
+  // readers[r][version + 1]: passes reading that version (version -1: imported contents).
+  std::vector<std::vector<std::vector<int>>> readers(v.resources.size());
+  for (std::size_t r = 0; r < v.resources.size(); ++r) readers[r].resize(v.writers[r].size() + 1);
+  for (std::size_t i = 0; i < v.passes.size(); ++i) {
+    for (const auto& a : v.passes[i].reads) {
+      if (a.prev || a.resource < 0) continue;
+      if (a.version < -1) continue;
+      readers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version + 1)].push_back(static_cast<int>(i));
+    }
+  }
+  for (std::size_t i = 0; i < v.passes.size(); ++i) {
+    auto& rp = v.passes[i];
+    for (const auto& a : rp.reads) {
+      if (!a.prev && a.version >= 0) rp.deps.push_back(v.writers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version)]);
+    }
+    for (const auto& w : rp.writes) {
+      const auto r = static_cast<std::size_t>(w.resource);
+      if (w.version > 0) rp.deps.push_back(v.writers[r][static_cast<std::size_t>(w.version - 1)]);  // write after write
+      for (int reader : readers[r][static_cast<std::size_t>(w.version)]) rp.deps.push_back(reader);  // write after read
+    }
+    std::sort(rp.deps.begin(), rp.deps.end());
+    rp.deps.erase(std::unique(rp.deps.begin(), rp.deps.end()), rp.deps.end());
+    rp.deps.erase(std::remove(rp.deps.begin(), rp.deps.end(), static_cast<int>(i)), rp.deps.end());
+  }
+}
+
+// Tarjan's strongly connected components, iterative so 10 000-pass graphs do not overflow the stack.
+std::vector<std::vector<int>> find_cycles(const ValidatedGraph& v) {
+  const int n = static_cast<int>(v.passes.size());
+  std::vector<int> index(static_cast<std::size_t>(n), -1), low(static_cast<std::size_t>(n), 0);
+  std::vector<bool> on_stack(static_cast<std::size_t>(n), false);
+  std::vector<int> stack;
+  std::vector<std::vector<int>> sccs;
+  int counter = 0;
+  struct Frame {
+    int node;
+    std::size_t next;
+  };
+  for (int s = 0; s < n; ++s) {
+    if (index[static_cast<std::size_t>(s)] >= 0) continue;
+    std::vector<Frame> call{{s, 0}};
+    index[static_cast<std::size_t>(s)] = low[static_cast<std::size_t>(s)] = counter++;
+    stack.push_back(s);
+    on_stack[static_cast<std::size_t>(s)] = true;
+    while (!call.empty()) {
+      auto& f = call.back();
+      const auto u = static_cast<std::size_t>(f.node);
+      const auto& deps = v.passes[u].deps;
+      if (f.next < deps.size()) {
+        const int w = deps[f.next++];
+        const auto wi = static_cast<std::size_t>(w);
+        if (index[wi] < 0) {
+          index[wi] = low[wi] = counter++;
+          stack.push_back(w);
+          on_stack[wi] = true;
+          call.push_back({w, 0});
+        } else if (on_stack[wi]) {
+          low[u] = std::min(low[u], index[wi]);
+        }
+        continue;
+      }
+      if (low[u] == index[u]) {
+        std::vector<int> comp;
+        int w;
+        do {
+          w = stack.back();
+          stack.pop_back();
+          on_stack[static_cast<std::size_t>(w)] = false;
+          comp.push_back(w);
+        } while (w != f.node);
+        if (comp.size() > 1) {
+          std::sort(comp.begin(), comp.end());
+          sccs.push_back(std::move(comp));
+        }
+      }
+      const int done = f.node;
+      call.pop_back();
+      if (!call.empty()) {
+        const auto parent = static_cast<std::size_t>(call.back().node);
+        low[parent] = std::min(low[parent], low[static_cast<std::size_t>(done)]);
+      }
+    }
+  }
+  std::sort(sccs.begin(), sccs.end());
+  return sccs;
+}
+
+// One concrete cycle through the component, producer before consumer, starting at its first pass.
+std::vector<int> cycle_path(const ValidatedGraph& v, const std::vector<int>& comp) {
+  const int start = comp.front();
+  auto in_comp = [&](int x) { return std::binary_search(comp.begin(), comp.end(), x); };
+  // Walk dependency edges backwards from start (consumer -> producer) until we return to start,
+  // breadth-first for the shortest cycle, then reverse into producer-first order.
+  std::unordered_map<int, int> parent;
+  std::vector<int> queue{start};
+  parent[start] = -1;
+  for (std::size_t qi = 0; qi < queue.size(); ++qi) {
+    const int u = queue[qi];
+    for (int w : v.passes[static_cast<std::size_t>(u)].deps) {
+      if (!in_comp(w)) continue;
+      if (w == start) {
+        // parent links run consumer -> producer: u ... start. Producer-first is start, u, ...
+        std::vector<int> result{start};
+        for (int x = u; x != start; x = parent[x]) result.push_back(x);
+        return result;
+      }
+      if (!parent.count(w)) {
+        parent[w] = u;
+        queue.push_back(w);
+      }
+    }
+  }
+  return comp;
+}
+
+void report_cycles(Ctx& c) {
+  for (const auto& comp : find_cycles(c.v)) {
+    const auto path = cycle_path(c.v, comp);
+    std::string names;
+    for (int p : path) names += "'" + c.v.passes[static_cast<std::size_t>(p)].name + "' -> ";
+    names += "'" + c.v.passes[static_cast<std::size_t>(path.front())].name + "'";
+    c.d.error(c.loc(c.g.passes[static_cast<std::size_t>(path.front())].loc), "dependency cycle: " + names,
+              "each pass needs the output of the one before it; break the cycle by reading last frame's value "
+              "(a history resource read as '@prev') or by writing a separate resource");
+  }
+}
+
+void check_outputs_written(Ctx& c) {
+  for (std::size_t i = 0; i < c.g.outputs.size(); ++i) {
+    auto it = c.res_index.find(c.g.outputs[i]);
+    if (it == c.res_index.end()) continue;
+    const auto r = static_cast<std::size_t>(it->second);
+    if (c.v.writers[r].empty() && !c.v.resources[r].imported) {
+      const SourceLoc l = c.loc(i < c.g.output_locs.size() ? c.g.output_locs[i] : SourceLoc{});
+      c.d.error(l, "output '" + c.g.outputs[i] + "' is never written", "add a pass that writes it, or remove it from outputs");
+    }
+  }
+}
+
+}  // namespace
+
+ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags) {
+  ValidatedGraph v;
+  v.output_size = opts.output_size.value_or(g.output_size);
+  Ctx c{g, opts, diags, v, {}};
+  check_names(c);
+  resolve_resources(c);
+  resolve_outputs(c);
+  resolve_passes(c);
+  resolve_versions(c);
+  check_outputs_written(c);
+  build_edges(v);
+  report_cycles(c);
+  return v;
+}
+
+}  // namespace fg

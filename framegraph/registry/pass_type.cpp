@@ -1,0 +1,98 @@
+#include "framegraph/registry/pass_type.hpp"
+
+namespace fg {
+
+std::string_view to_string(ParamType t) {
+  switch (t) {
+    case ParamType::boolean: return "bool";
+    case ParamType::integer: return "int";
+    case ParamType::number: return "float";
+    case ParamType::enumeration: return "enum";
+    case ParamType::vec2: return "vec2";
+    case ParamType::vec3: return "vec3";
+    case ParamType::vec4: return "vec4";
+  }
+  return "float";
+}
+
+const SlotSchema* PassType::input(const std::string& slot) const {
+  for (const auto& s : inputs)
+    if (s.name == slot) return &s;
+  return nullptr;
+}
+
+const SlotSchema* PassType::output(const std::string& slot) const {
+  for (const auto& s : outputs)
+    if (s.name == slot) return &s;
+  return nullptr;
+}
+
+const ParamSchema* PassType::param(const std::string& n) const {
+  for (const auto& p : params)
+    if (p.name == n) return &p;
+  return nullptr;
+}
+
+const SlotBinding* PassDecl::input(const std::string& slot) const {
+  for (const auto& b : inputs)
+    if (b.slot == slot) return &b;
+  return nullptr;
+}
+
+std::string PassDecl::enum_param(const std::string& n) const {
+  auto it = params.find(n);
+  if (it == params.end()) return {};
+  if (const auto* s = std::get_if<std::string>(&it->second.value)) return *s;
+  return {};
+}
+
+ParamSchema param_bool(std::string name, bool def, std::string doc) {
+  return {std::move(name), ParamType::boolean, {def, {}}, std::nullopt, std::nullopt, {}, std::move(doc)};
+}
+
+ParamSchema param_int(std::string name, std::int64_t def, std::int64_t min, std::int64_t max, std::string doc) {
+  return {std::move(name), ParamType::integer, {def, {}}, static_cast<double>(min), static_cast<double>(max), {},
+          std::move(doc)};
+}
+
+ParamSchema param_float(std::string name, double def, double min, double max, std::string doc) {
+  return {std::move(name), ParamType::number, {def, {}}, min, max, {}, std::move(doc)};
+}
+
+ParamSchema param_enum(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
+  return {std::move(name), ParamType::enumeration, {std::move(def), {}}, std::nullopt, std::nullopt, std::move(choices),
+          std::move(doc)};
+}
+
+ParamSchema param_vec(std::string name, std::vector<double> def, double min, double max, std::string doc) {
+  const ParamType t = def.size() == 2 ? ParamType::vec2 : def.size() == 3 ? ParamType::vec3 : ParamType::vec4;
+  return {std::move(name), t, {std::move(def), {}}, min, max, {}, std::move(doc)};
+}
+
+SlotSchema in_texture(std::string name, std::vector<Format> formats, std::string doc, bool optional) {
+  SlotSchema s;
+  s.name = std::move(name);
+  s.access = Access::sampled;
+  s.formats = std::move(formats);
+  s.optional = optional;
+  s.doc = std::move(doc);
+  return s;
+}
+
+SlotSchema in_history(std::string name, std::vector<Format> formats, std::string doc, bool optional) {
+  SlotSchema s = in_texture(std::move(name), std::move(formats), std::move(doc), optional);
+  s.expects_prev = true;
+  return s;
+}
+
+SlotSchema out_texture(std::string name, Access access, Format def, std::vector<Format> formats, std::string doc) {
+  SlotSchema s;
+  s.name = std::move(name);
+  s.access = access;
+  s.default_format = def;
+  s.formats = std::move(formats);
+  s.doc = std::move(doc);
+  return s;
+}
+
+}  // namespace fg

@@ -1,0 +1,102 @@
+#pragma once
+// A pass type's schema: its slots and typed params. The schema is the single source for
+// validation, `fg passes` and the docs.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/graph.hpp"
+
+namespace fg {
+
+enum class ParamType : std::uint8_t { boolean, integer, number, enumeration, vec2, vec3, vec4 };
+
+/// "bool", "int", "float", "enum", "vec2", "vec3", "vec4".
+std::string_view to_string(ParamType t);
+
+/// One typed parameter with its default, range and doc.
+struct ParamSchema {
+  std::string name;
+  ParamType type = ParamType::number;
+  ParamValue default_value;
+  std::optional<double> min;  ///< inclusive; for vectors, per component
+  std::optional<double> max;
+  std::vector<std::string> choices;  ///< enumerations
+  std::string doc;                   ///< one line, with units
+};
+
+/// One input or output slot.
+struct SlotSchema {
+  std::string name;
+  ResourceKind kind = ResourceKind::texture;
+  Access access = Access::sampled;
+  std::vector<Format> formats;  ///< accepted formats; empty: any
+  bool optional = false;
+  bool expects_prev = false;  ///< inputs: should be bound to last frame's value (`x@prev`)
+  // Outputs only: what an undeclared resource bound here is created as.
+  Format default_format = Format::undefined;
+  float default_scale = 1.0f;  ///< of the output size, or of `extent_from`'s resource
+  std::string extent_from;     ///< an input slot whose resource sets the extent
+  std::uint32_t default_mips = 1;  ///< 0: full chain
+  std::string doc;
+};
+
+struct PassDecl;
+
+/// A pass type: name, slots, params, and optional extra checks across params and slots.
+struct PassType {
+  std::string name;    ///< registry key, e.g. `ssr.hiz`
+  std::string family;  ///< swappable group, e.g. `ssr`
+  std::string doc;
+  Queue queue = Queue::compute;
+  std::vector<SlotSchema> inputs;
+  std::vector<SlotSchema> outputs;
+  std::vector<ParamSchema> params;
+  /// Checks that need more than one field (a method that needs an optional input, say).
+  std::function<void(const PassDecl&, const PassType&, Diagnostics&)> check;
+
+  const SlotSchema* input(const std::string& slot) const;
+  const SlotSchema* output(const std::string& slot) const;
+  const ParamSchema* param(const std::string& name) const;
+};
+
+/// A slot bound to a resource (`depth`, or `depth@prev`).
+struct SlotBinding {
+  std::string slot;
+  std::string resource;
+  bool prev = false;
+  SourceLoc loc;        ///< of the value
+  SourceLoc slot_loc;   ///< of the key
+};
+
+/// A typed pass as the user declares it, before it becomes a core PassDesc.
+struct PassDecl {
+  std::string name;
+  std::string type;
+  std::map<std::string, ParamValue> params;
+  std::map<std::string, SourceLoc> param_key_locs;
+  std::vector<SlotBinding> inputs;
+  std::vector<SlotBinding> outputs;
+  SourceLoc loc;
+  SourceLoc type_loc;
+
+  /// The bound input, or nullptr.
+  const SlotBinding* input(const std::string& slot) const;
+  /// A param's value as a string (enumerations); empty when absent or not a string.
+  std::string enum_param(const std::string& name) const;
+};
+
+/// Builders for schemas, to keep pass registrations short and readable.
+ParamSchema param_bool(std::string name, bool def, std::string doc);
+ParamSchema param_int(std::string name, std::int64_t def, std::int64_t min, std::int64_t max, std::string doc);
+ParamSchema param_float(std::string name, double def, double min, double max, std::string doc);
+ParamSchema param_enum(std::string name, std::string def, std::vector<std::string> choices, std::string doc);
+ParamSchema param_vec(std::string name, std::vector<double> def, double min, double max, std::string doc);
+
+SlotSchema in_texture(std::string name, std::vector<Format> formats, std::string doc, bool optional = false);
+SlotSchema in_history(std::string name, std::vector<Format> formats, std::string doc, bool optional = false);
+SlotSchema out_texture(std::string name, Access access, Format def, std::vector<Format> formats, std::string doc);
+
+}  // namespace fg

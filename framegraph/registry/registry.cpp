@@ -1,0 +1,263 @@
+#include "framegraph/registry/registry.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace fg {
+
+bool Registry::add(PassType type) {
+  if (find(type.name)) return false;
+  types_.push_back(std::move(type));
+  return true;
+}
+
+const PassType* Registry::find(const std::string& name) const {
+  for (const auto& t : types_)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+std::vector<std::string> Registry::names() const {
+  std::vector<std::string> n;
+  for (const auto& t : types_) n.push_back(t.name);
+  return n;
+}
+
+std::string param_to_string(const ParamValue& v) {
+  std::ostringstream o;
+  std::visit(
+      [&](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, bool>) o << (x ? "true" : "false");
+        else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          o << '[';
+          for (std::size_t i = 0; i < x.size(); ++i) o << (i ? ", " : "") << x[i];
+          o << ']';
+        } else o << x;
+      },
+      v.value);
+  return o.str();
+}
+
+namespace {
+
+std::string range_text(const ParamSchema& s) {
+  std::ostringstream o;
+  o << "[" << (s.min ? *s.min : -INFINITY) << ", " << (s.max ? *s.max : INFINITY) << "]";
+  return o.str();
+}
+
+std::string kind_of(const ParamValue& v) {
+  switch (v.value.index()) {
+    case 0: return "a bool";
+    case 1: return "an integer";
+    case 2: return "a number";
+    case 3: return "a string";
+    default: return "a list";
+  }
+}
+
+bool in_range(const ParamSchema& s, double x) {
+  return std::isfinite(x) && (!s.min || x >= *s.min) && (!s.max || x <= *s.max);
+}
+
+std::string names_of(const std::vector<SlotSchema>& slots) {
+  std::string s;
+  for (const auto& x : slots) s += (s.empty() ? "" : ", ") + x.name;
+  return s.empty() ? "none" : s;
+}
+
+std::string formats_of(const std::vector<Format>& fs) {
+  std::string s;
+  for (auto f : fs) s += (s.empty() ? "" : ", ") + std::string(to_string(f));
+  return s;
+}
+
+}  // namespace
+
+std::optional<ParamValue> coerce_param(const ParamSchema& s, const ParamValue& v, const std::string& pass,
+                                       Diagnostics& diags) {
+  const std::string what = "param '" + s.name + "' of pass '" + pass + "'";
+  auto fail = [&](const std::string& msg, const std::string& hint) {
+    diags.error(v.loc, what + " " + msg, hint);
+    return std::nullopt;
+  };
+  ParamValue out{{}, v.loc};
+  switch (s.type) {
+    case ParamType::boolean:
+      if (!std::holds_alternative<bool>(v.value)) return fail("expects a bool, got " + kind_of(v), "use true or false");
+      out.value = v.value;
+      return out;
+    case ParamType::integer: {
+      std::int64_t x = 0;
+      if (const auto* i = std::get_if<std::int64_t>(&v.value)) x = *i;
+      else return fail("expects an integer, got " + kind_of(v), "use a whole number in " + range_text(s));
+      if (!in_range(s, static_cast<double>(x)))
+        return fail("is " + std::to_string(x) + ", outside " + range_text(s), "use a value in " + range_text(s));
+      out.value = x;
+      return out;
+    }
+    case ParamType::number: {
+      double x = 0;
+      if (const auto* i = std::get_if<std::int64_t>(&v.value)) x = static_cast<double>(*i);
+      else if (const auto* d = std::get_if<double>(&v.value)) x = *d;
+      else return fail("expects a number, got " + kind_of(v), "use a number in " + range_text(s));
+      if (!in_range(s, x)) return fail("is " + param_to_string(v) + ", outside " + range_text(s), "use a value in " + range_text(s));
+      out.value = x;
+      return out;
+    }
+    case ParamType::enumeration: {
+      const auto* str = std::get_if<std::string>(&v.value);
+      std::string choices;
+      for (const auto& c : s.choices) choices += (choices.empty() ? "" : ", ") + c;
+      if (!str) return fail("expects one of " + choices + ", got " + kind_of(v), "valid values: " + choices);
+      for (const auto& c : s.choices)
+        if (c == *str) {
+          out.value = *str;
+          return out;
+        }
+      return fail("has no value '" + *str + "'", suggest(*str, s.choices, "values"));
+    }
+    case ParamType::vec2:
+    case ParamType::vec3:
+    case ParamType::vec4: {
+      const std::size_t n = s.type == ParamType::vec2 ? 2 : s.type == ParamType::vec3 ? 3 : 4;
+      const auto* vec = std::get_if<std::vector<double>>(&v.value);
+      if (!vec || vec->size() != n)
+        return fail("expects " + std::string(to_string(s.type)) + " (a list of " + std::to_string(n) + " numbers), got " +
+                        (vec ? "a list of " + std::to_string(vec->size()) : kind_of(v)),
+                    "write it as [" + std::string(n == 2 ? "x, y" : n == 3 ? "x, y, z" : "x, y, z, w") + "]");
+      for (double x : *vec)
+        if (!in_range(s, x)) return fail("has component " + std::to_string(x) + " outside " + range_text(s), "use components in " + range_text(s));
+      out.value = *vec;
+      return out;
+    }
+  }
+  return std::nullopt;
+}
+
+bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, Diagnostics& diags) {
+  const int errors_before = diags.error_count();
+  const PassType* type = reg.find(decl.type);
+  if (!type) {
+    diags.error(decl.type_loc.known() ? decl.type_loc : decl.loc,
+                "pass '" + decl.name + "' has unknown type '" + decl.type + "'",
+                suggest(decl.type, reg.names(), "types") + " (`fg passes` lists them)");
+    return false;
+  }
+  // Params: known, well typed, in range; defaults for the rest.
+  std::map<std::string, ParamValue> params;
+  for (const auto& [name, value] : decl.params) {
+    const ParamSchema* s = type->param(name);
+    if (!s) {
+      std::vector<std::string> valid;
+      for (const auto& p : type->params) valid.push_back(p.name);
+      auto kl = decl.param_key_locs.find(name);
+      diags.error(kl != decl.param_key_locs.end() ? kl->second : value.loc,
+                  "pass '" + decl.name + "' (" + decl.type + ") has no param '" + name + "'",
+                  valid.empty() ? "this type takes no params" : suggest(name, valid, "params"));
+      continue;
+    }
+    if (auto v = coerce_param(*s, value, decl.name, diags)) params[name] = *v;
+  }
+  for (const auto& s : type->params)
+    if (!params.count(s.name)) params[s.name] = s.default_value;
+
+  // Slots: known, required ones bound, history slots bound to @prev.
+  auto check_bindings = [&](const std::vector<SlotBinding>& bound, const std::vector<SlotSchema>& slots,
+                            const char* dir) {
+    for (std::size_t i = 0; i < bound.size(); ++i) {
+      const auto& sb = bound[i];
+      const SlotSchema* s = nullptr;
+      for (const auto& x : slots)
+        if (x.name == sb.slot) s = &x;
+      if (!s) {
+        std::vector<std::string> valid;
+        for (const auto& x : slots) valid.push_back(x.name);
+        diags.error(sb.slot_loc.known() ? sb.slot_loc : sb.loc,
+                    "pass '" + decl.name + "' (" + decl.type + ") has no " + dir + " slot '" + sb.slot + "'",
+                    valid.empty() ? std::string("this type has no ") + dir + " slots"
+                                  : suggest(sb.slot, valid, std::string(dir) + " slots") + "; " + dir + " slots: " +
+                                        names_of(slots));
+        continue;
+      }
+      for (std::size_t j = 0; j < i; ++j)
+        if (bound[j].slot == sb.slot)
+          diags.error(sb.slot_loc.known() ? sb.slot_loc : sb.loc, "slot '" + sb.slot + "' of pass '" + decl.name + "' is bound twice",
+                      "bind each slot once");
+      if (s->expects_prev && !sb.prev) {
+        diags.error(sb.loc, "slot '" + sb.slot + "' of pass '" + decl.name + "' reads last frame's value, but '" +
+                                sb.resource + "' is this frame's",
+                    "bind it to '" + sb.resource + "@prev' (and mark '" + sb.resource + "' `history: true`)");
+      }
+    }
+    for (const auto& s : slots) {
+      if (s.optional) continue;
+      bool found = false;
+      for (const auto& sb : bound) found = found || sb.slot == s.name;
+      if (!found) {
+        diags.error(decl.loc, "pass '" + decl.name + "' (" + decl.type + ") needs " + dir + " slot '" + s.name + "'",
+                    "bind it: `" + std::string(dir) + "s: { " + s.name + ": <resource> }`" +
+                        (s.doc.empty() ? "" : " (" + s.doc + ")"));
+      }
+    }
+  };
+  check_bindings(decl.inputs, type->inputs, "input");
+  check_bindings(decl.outputs, type->outputs, "output");
+  if (type->check) {
+    PassDecl resolved = decl;
+    resolved.params = params;
+    type->check(resolved, *type, diags);
+  }
+  if (diags.error_count() > errors_before) return false;
+
+  // Undeclared outputs take the slot's defaults.
+  for (const auto& sb : decl.outputs) {
+    const SlotSchema* s = type->output(sb.slot);
+    if (b.peek().find_resource(sb.resource)) continue;
+    if (s->kind == ResourceKind::buffer) continue;  // buffers need an explicit size
+    auto r = b.texture(sb.resource, s->default_format).mips(s->default_mips).at(sb.loc);
+    const SlotBinding* from = s->extent_from.empty() ? nullptr : decl.input(s->extent_from);
+    if (from) r.scale_of(from->resource, s->default_scale);
+    else r.scale(s->default_scale);
+  }
+  auto p = b.pass(decl.name, decl.type).queue(type->queue).at(decl.loc);
+  for (const auto& [k, v] : params) p.param(k, v);
+  for (const auto& sb : decl.inputs) {
+    const SlotSchema* s = type->input(sb.slot);
+    (sb.prev ? p.read_prev(sb.resource, s->access, sb.slot) : p.read(sb.resource, s->access, sb.slot)).access_at(sb.loc);
+  }
+  for (const auto& sb : decl.outputs) p.write(sb.resource, type->output(sb.slot)->access, sb.slot).access_at(sb.loc);
+  return true;
+}
+
+void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& diags) {
+  for (const auto& p : g.passes) {
+    const PassType* type = p.type.empty() ? nullptr : reg.find(p.type);
+    if (!type) continue;
+    auto check = [&](const PassAccess& a, const SlotSchema* s) {
+      if (!s) return;
+      const ResourceDesc* r = g.find_resource(a.resource);
+      if (!r) return;  // validation reports undefined resources
+      SourceLoc l = a.loc.known() ? a.loc : p.loc;
+      if (l.file.empty()) l.file = g.source;
+      if (r->kind != s->kind) {
+        diags.error(l, "slot '" + s->name + "' of pass '" + p.name + "' takes a " +
+                           (s->kind == ResourceKind::texture ? "texture" : "buffer") + ", but '" + r->name + "' is a " +
+                           (r->kind == ResourceKind::texture ? "texture" : "buffer"),
+                    "bind a resource of the right kind");
+        return;
+      }
+      if (s->formats.empty() || r->format == Format::undefined) return;
+      for (auto f : s->formats)
+        if (f == r->format) return;
+      diags.error(l, "slot '" + s->name + "' of pass '" + p.name + "' (" + p.type + ") takes " + formats_of(s->formats) +
+                         ", but '" + r->name + "' is " + std::string(to_string(r->format)),
+                  "change the format of '" + r->name + "' or bind another resource");
+    };
+    for (const auto& a : p.reads) check(a, type->input(a.slot));
+    for (const auto& a : p.writes) check(a, type->output(a.slot));
+  }
+}
+
+}  // namespace fg

@@ -1,0 +1,43 @@
+#pragma once
+// The registry of pass types, and the step that turns a typed PassDecl into core accesses.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/builder.hpp"
+#include "framegraph/registry/pass_type.hpp"
+
+namespace fg {
+
+/// Pass types by name. Built-ins and plugins register the same way.
+class Registry {
+ public:
+  /// Adds a type; returns false (and changes nothing) when the name is taken.
+  bool add(PassType type);
+  const PassType* find(const std::string& name) const;
+  std::vector<std::string> names() const;
+  const std::vector<PassType>& types() const { return types_; }
+
+ private:
+  std::vector<PassType> types_;
+};
+
+/// Checks a typed pass against its schema (type, params, slots), fills in default params, declares
+/// undeclared output resources from the slot defaults, and adds the pass to the builder. Reports
+/// every problem; returns false if any was an error (the pass is then not added).
+bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, Diagnostics& diags);
+
+/// Checks every typed pass's bound resources against its slots' formats and kinds. Run once the
+/// whole graph is declared (resources may be declared after the passes that use them).
+void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& diags);
+
+/// Converts a param value to the schema's type (an integer is a valid float, for instance), or
+/// reports why it cannot. Returns nullopt on error.
+std::optional<ParamValue> coerce_param(const ParamSchema& schema, const ParamValue& v, const std::string& pass,
+                                       Diagnostics& diags);
+
+/// A param value as text (`0.5`, `true`, `[1, 0, 0]`).
+std::string param_to_string(const ParamValue& v);
+
+}  // namespace fg

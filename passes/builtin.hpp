@@ -1,0 +1,29 @@
+#pragma once
+// Registration of the built-in pass types. Each family registers itself from its own folder.
+
+#include "framegraph/registry/registry.hpp"
+
+namespace fg::passes {
+
+void register_scene(Registry& reg);
+void register_hiz(Registry& reg);
+void register_ssr(Registry& reg);
+void register_reproject(Registry& reg);
+void register_composite(Registry& reg);
+void register_taa(Registry& reg);
+void register_dof(Registry& reg);
+void register_tonemap(Registry& reg);
+
+/// Every built-in type.
+void register_builtins(Registry& reg);
+/// A registry holding every built-in type.
+Registry builtin_registry();
+
+/// Formats shared by many slots.
+inline const std::vector<Format> kHdrFormats{Format::rgba16f, Format::rgba32f, Format::r11g11b10f};
+inline const std::vector<Format> kDepthFormats{Format::d32f, Format::d16, Format::d24s8, Format::d32fs8};
+inline const std::vector<Format> kMotionFormats{Format::rg16f, Format::rg32f};
+inline const std::vector<Format> kNormalFormats{Format::rgba16f, Format::rgba32f, Format::rgb10a2};
+inline const std::vector<Format> kAlbedoFormats{Format::rgba8, Format::rgba8_srgb, Format::rgba16f};
+
+}  // namespace fg::passes

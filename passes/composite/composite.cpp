@@ -1,0 +1,20 @@
+// composite: adds the resolved reflection onto the lit colour.
+#include "passes/builtin.hpp"
+
+namespace fg::passes {
+
+void register_composite(Registry& reg) {
+  PassType t;
+  t.name = "composite";
+  t.family = "composite";
+  t.doc = "Adds reflections to lit colour, weighted by Fresnel and roughness";
+  t.inputs = {in_texture("color", kHdrFormats, "lit HDR colour"),
+              in_texture("reflection", kHdrFormats, "reflection colour, alpha = confidence"),
+              in_texture("normal", kNormalFormats, "view-space normal + roughness"),
+              in_texture("albedo", kAlbedoFormats, "base colour + metalness")};
+  t.outputs = {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "HDR colour with reflections")};
+  t.params = {param_float("reflection_intensity", 1.0, 0.0, 4.0, "scale of the reflection term")};
+  reg.add(std::move(t));
+}
+
+}  // namespace fg::passes

@@ -1,0 +1,43 @@
+// reflect.reproject: resolves SSR hits into reflection colour and accumulates it over frames,
+// reprojecting last frame's reflection by one of the origin document's methods.
+#include "passes/builtin.hpp"
+
+namespace fg::passes {
+
+void register_reproject(Registry& reg) {
+  PassType t;
+  t.name = "reflect.reproject";
+  t.family = "reproject";
+  t.doc = "Temporal accumulation of reflections with a choice of reprojection method";
+  t.inputs = {
+      in_texture("hit", {Format::rgba16f, Format::rgba32f}, "SSR hit UV + confidence"),
+      in_texture("color", kHdrFormats, "HDR colour the hits look up"),
+      in_texture("depth", kDepthFormats, "reverse-Z depth"),
+      in_texture("normal", kNormalFormats, "view-space normal + roughness"),
+      in_texture("motion", kMotionFormats, "surface motion in pixels"),
+      in_history("history", kHdrFormats, "last frame's accumulated reflection (reflection@prev)"),
+      in_history("depth_history", kDepthFormats, "last frame's depth (depth@prev); needed by method depth_history",
+                 true),
+  };
+  t.outputs = {out_texture("reflection", Access::storage_write, Format::rgba16f, kHdrFormats,
+                           "accumulated reflection colour, alpha = confidence")};
+  t.params = {
+      param_enum("method", "candidates", {"surface", "depth_history", "candidates", "parallax_candidates"},
+                 "surface: motion at the incidence point; depth_history: the exact 10-step reconstruction; "
+                 "candidates: smallest of camera rotation / translation / object motion; parallax_candidates: the "
+                 "published 4-vector variant"),
+      param_enum("clamp", "variance", {"none", "aabb", "variance"}, "neighbourhood clamp of the history"),
+      param_float("blend", 0.9, 0.0, 1.0, "weight of the history when it is valid"),
+      param_float("variance_gamma", 1.0, 0.1, 4.0, "width of the variance box in standard deviations"),
+      param_float("parallax_k", 0.5, 0.0, 10.0, "parallax_candidates: v * saturate(1 - ray_length * k)"),
+  };
+  t.check = [](const PassDecl& d, const PassType&, Diagnostics& diags) {
+    if (d.enum_param("method") == "depth_history" && !d.input("depth_history")) {
+      diags.error(d.loc, "pass '" + d.name + "' uses method depth_history but binds no 'depth_history' input",
+                  "bind `depth_history: depth@prev` and mark depth `history: true`, or choose another method");
+    }
+  };
+  reg.add(std::move(t));
+}
+
+}  // namespace fg::passes

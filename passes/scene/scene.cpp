@@ -1,0 +1,47 @@
+// scene.gbuffer and scene.lighting: the passes that turn a scene into lit HDR colour.
+#include "passes/builtin.hpp"
+
+namespace fg::passes {
+
+void register_scene(Registry& reg) {
+  PassType g;
+  g.name = "scene.gbuffer";
+  g.family = "scene";
+  g.queue = Queue::graphics;
+  g.doc = "Rasterises the scene: reverse-Z depth, view-space normal + roughness, base colour + metalness, motion";
+  g.outputs = {
+      out_texture("depth", Access::depth_write, Format::d32f, kDepthFormats, "reverse-Z depth (1 near, 0 far)"),
+      out_texture("normal", Access::color, Format::rgba16f, kNormalFormats,
+                  "view-space normal in xyz, perceptual roughness in w"),
+      out_texture("albedo", Access::color, Format::rgba8, kAlbedoFormats, "base colour in rgb, metalness in a"),
+      out_texture("motion", Access::color, Format::rg16f, kMotionFormats,
+                  "screen motion to last frame in pixels, camera and object motion"),
+  };
+  for (auto& s : g.outputs) s.optional = s.name != "depth";
+  g.params = {
+      param_bool("jitter", true, "apply the camera's sub-pixel Halton(2,3) jitter (for TAA)"),
+      param_int("jitter_phases", 8, 1, 1024, "length of the Halton jitter sequence before it repeats"),
+      param_bool("object_motion", true, "include object motion in the motion vectors (else camera only)"),
+  };
+  reg.add(std::move(g));
+
+  PassType l;
+  l.name = "scene.lighting";
+  l.family = "lighting";
+  l.doc = "A directional light and ambient over the G-buffer, into HDR colour";
+  l.inputs = {
+      in_texture("depth", kDepthFormats, "reverse-Z depth"),
+      in_texture("normal", kNormalFormats, "view-space normal + roughness"),
+      in_texture("albedo", kAlbedoFormats, "base colour + metalness"),
+  };
+  l.outputs = {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "lit HDR colour, linear")};
+  l.params = {
+      param_vec("sun_direction", {-0.4, -1.0, -0.3}, -1.0, 1.0, "direction the light travels, world space"),
+      param_vec("sun_color", {1.0, 0.95, 0.9}, 0.0, 1e4, "linear RGB radiance scale of the light"),
+      param_float("sun_intensity", 3.0, 0.0, 1e5, "light intensity multiplier"),
+      param_float("ambient", 0.3, 0.0, 1e4, "uniform ambient term"),
+  };
+  reg.add(std::move(l));
+}
+
+}  // namespace fg::passes

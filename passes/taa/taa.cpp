@@ -1,0 +1,30 @@
+// taa: temporal anti-aliasing on graph-owned history.
+#include "passes/builtin.hpp"
+
+namespace fg::passes {
+
+void register_taa(Registry& reg) {
+  PassType t;
+  t.name = "taa";
+  t.family = "taa";
+  t.doc = "Temporal anti-aliasing: reprojected history, neighbourhood rectification in YCoCg";
+  t.inputs = {
+      in_texture("color", kHdrFormats, "this frame's jittered HDR colour"),
+      in_history("history", kHdrFormats, "last frame's TAA output (taa_out@prev)"),
+      in_texture("depth", kDepthFormats, "reverse-Z depth, for closest-depth motion dilation", true),
+      in_texture("motion", kMotionFormats, "motion in pixels; without it the camera is taken as static", true),
+  };
+  t.outputs = {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "anti-aliased HDR colour")};
+  t.params = {
+      param_enum("history_filter", "catmull_rom", {"bilinear", "catmull_rom"}, "history sampling filter"),
+      param_enum("rectification", "variance_clip", {"none", "aabb_clamp", "aabb_clip", "variance_clip"},
+                 "how history is constrained to the current neighbourhood"),
+      param_float("variance_gamma", 1.25, 0.25, 4.0, "variance box half-width in standard deviations"),
+      param_float("blend", 0.1, 0.01, 1.0, "weight of the current frame"),
+      param_bool("luma_weighting", true, "weight samples by 1/(1+luma) against HDR fireflies"),
+      param_bool("dilate_motion", true, "take motion from the closest depth in 3x3"),
+  };
+  reg.add(std::move(t));
+}
+
+}  // namespace fg::passes

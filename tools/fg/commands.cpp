@@ -1,0 +1,166 @@
+#include "tools/fg/commands.hpp"
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <cstdio>
+#include <iostream>
+
+#include "framegraph/core/plan.hpp"
+#include "framegraph/yaml/loader.hpp"
+
+namespace fg::cli {
+
+bool parse_size(const std::string& s, Extent2D& out) {
+  const auto x = s.find_first_of("xX");
+  if (x == std::string::npos) return false;
+  std::uint32_t w = 0, h = 0;
+  auto [p1, e1] = std::from_chars(s.data(), s.data() + x, w);
+  auto [p2, e2] = std::from_chars(s.data() + x + 1, s.data() + s.size(), h);
+  if (e1 != std::errc() || e2 != std::errc() || p1 != s.data() + x || p2 != s.data() + s.size()) return false;
+  if (w == 0 || h == 0) return false;
+  out = {w, h};
+  return true;
+}
+
+int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {
+  CompileOptions opts;
+  if (!args.size.empty()) {
+    Extent2D e;
+    if (!parse_size(args.size, e)) {
+      std::cerr << "fg: --size takes WIDTHxHEIGHT, for example 1280x720 (got '" << args.size << "')\n";
+      return kExitUsage;
+    }
+    opts.output_size = e;
+  }
+  opts.alias = !args.no_alias;
+  if (args.max_heap_bytes > 0) opts.max_heap_bytes = args.max_heap_bytes;
+
+  Diagnostics diags;
+  GraphDesc partial;
+  auto graph = yaml::load_graph_file(args.graph, reg, diags, {}, &partial);
+  CompiledGraph plan;
+  // Compile even a graph with load errors, so one run reports cycles and undefined resources too.
+  if (graph || !partial.passes.empty() || !partial.resources.empty()) plan = compile(graph ? *graph : partial, opts, diags);
+  std::cerr << diags.format();
+  if (diags.has_errors()) {
+    std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
+    return kExitInvalid;
+  }
+  spdlog::info("{}: {} passes, {} live, {} physical resources", args.graph, plan.graph.passes.size(), plan.order.size(),
+               plan.lifetimes.phys.size());
+  if (validate_only) {
+    std::cout << args.graph << ": ok (" << plan.order.size() << " of " << plan.graph.passes.size()
+              << " passes live, " << plan.lifetimes.phys.size() << " resources)\n";
+    return kExitOk;
+  }
+  if (args.json) std::cout << to_json(plan);
+  else if (args.dot) std::cout << to_dot(plan);
+  else std::cout << to_text(plan);
+  std::cout.flush();
+  return std::cout ? kExitOk : kExitInvalid;
+}
+
+namespace {
+
+std::string formats_text(const std::vector<Format>& fs) {
+  if (fs.empty()) return "any";
+  std::string s;
+  for (auto f : fs) s += (s.empty() ? "" : "|") + std::string(to_string(f));
+  return s;
+}
+
+nlohmann::json slot_json(const SlotSchema& s, bool output) {
+  nlohmann::json j{{"name", s.name},
+                   {"kind", s.kind == ResourceKind::texture ? "texture" : "buffer"},
+                   {"access", to_string(s.access)},
+                   {"formats", nlohmann::json::array()},
+                   {"optional", s.optional},
+                   {"doc", s.doc}};
+  for (auto f : s.formats) j["formats"].push_back(to_string(f));
+  if (s.expects_prev) j["expects_prev"] = true;
+  if (output) {
+    j["default_format"] = to_string(s.default_format);
+    j["default_scale"] = s.default_scale;
+    if (!s.extent_from.empty()) j["extent_from"] = s.extent_from;
+    j["default_mips"] = s.default_mips == 0 ? nlohmann::json("full") : nlohmann::json(s.default_mips);
+  }
+  return j;
+}
+
+nlohmann::json param_json(const ParamSchema& p) {
+  nlohmann::json j{{"name", p.name}, {"type", to_string(p.type)}, {"default", param_to_string(p.default_value)}, {"doc", p.doc}};
+  if (p.min) j["min"] = *p.min;
+  if (p.max) j["max"] = *p.max;
+  if (!p.choices.empty()) j["choices"] = p.choices;
+  return j;
+}
+
+void print_type(const PassType& t) {
+  std::cout << t.name << "  (" << t.family << ", " << to_string(t.queue) << ")\n  " << t.doc << "\n";
+  auto slots = [](const char* title, const std::vector<SlotSchema>& v) {
+    if (v.empty()) return;
+    std::cout << "  " << title << ":\n";
+    for (const auto& s : v) {
+      std::cout << "    " << s.name << (s.optional ? "?" : "") << (s.expects_prev ? " (@prev)" : "") << "  "
+                << to_string(s.access) << "  " << formats_text(s.formats);
+      if (s.default_format != Format::undefined) std::cout << "  default " << to_string(s.default_format);
+      std::cout << "\n      " << s.doc << "\n";
+    }
+  };
+  slots("inputs", t.inputs);
+  slots("outputs", t.outputs);
+  if (!t.params.empty()) {
+    std::cout << "  params:\n";
+    for (const auto& p : t.params) {
+      std::cout << "    " << p.name << "  " << to_string(p.type) << " = " << param_to_string(p.default_value);
+      if (!p.choices.empty()) {
+        std::cout << "  {";
+        for (std::size_t i = 0; i < p.choices.size(); ++i) std::cout << (i ? ", " : "") << p.choices[i];
+        std::cout << "}";
+      } else if (p.min || p.max) {
+        std::cout << "  [" << (p.min ? *p.min : 0) << ", " << (p.max ? *p.max : 0) << "]";
+      }
+      std::cout << "\n      " << p.doc << "\n";
+    }
+  }
+}
+
+}  // namespace
+
+int run_passes(const PassesArgs& args, const Registry& reg) {
+  std::vector<const PassType*> shown;
+  if (!args.type.empty()) {
+    const PassType* t = reg.find(args.type);
+    if (!t) {
+      std::cerr << "fg: unknown pass type '" << args.type << "'\n  hint: " << suggest(args.type, reg.names(), "types") << "\n";
+      return kExitInvalid;
+    }
+    shown.push_back(t);
+  } else {
+    for (const auto& t : reg.types()) shown.push_back(&t);
+  }
+  if (args.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto* t : shown) {
+      nlohmann::json j{{"name", t->name}, {"family", t->family}, {"doc", t->doc}, {"queue", to_string(t->queue)}};
+      j["inputs"] = nlohmann::json::array();
+      for (const auto& s : t->inputs) j["inputs"].push_back(slot_json(s, false));
+      j["outputs"] = nlohmann::json::array();
+      for (const auto& s : t->outputs) j["outputs"].push_back(slot_json(s, true));
+      j["params"] = nlohmann::json::array();
+      for (const auto& p : t->params) j["params"].push_back(param_json(p));
+      out.push_back(j);
+    }
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  for (std::size_t i = 0; i < shown.size(); ++i) {
+    if (i) std::cout << "\n";
+    print_type(*shown[i]);
+  }
+  return kExitOk;
+}
+
+}  // namespace fg::cli

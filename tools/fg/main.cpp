@@ -1,0 +1,60 @@
+// fg: the framegraph command line. Exit codes: 0 success, 1 invalid input, 2 usage error.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "passes/builtin.hpp"
+#include "tools/fg/commands.hpp"
+
+int main(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("fg");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("%^%l%$: %v");
+  spdlog::set_level(spdlog::level::warn);
+
+  CLI::App app{"framegraph: declare render graphs in YAML, compile them, run them"};
+  app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "log what happens to stderr");
+
+  fg::cli::PlanArgs plan;
+  auto* plan_cmd = app.add_subcommand("plan", "compile a graph and print its plan (text, JSON or DOT)");
+  plan_cmd->add_option("graph", plan.graph, "pipeline YAML file")->required();
+  auto* json_flag = plan_cmd->add_flag("--json", plan.json, "print the plan as JSON");
+  auto* dot_flag = plan_cmd->add_flag("--dot", plan.dot, "print the graph as Graphviz DOT");
+  json_flag->excludes(dot_flag);
+  plan_cmd->add_option("--size", plan.size, "output size WxH, overriding the file's `size`");
+  plan_cmd->add_flag("--no-alias", plan.no_alias, "give every transient its own memory (to compare)");
+  plan_cmd->add_option("--max-heap-bytes", plan.max_heap_bytes, "split heaps at this size (default 2 GiB)");
+
+  fg::cli::PlanArgs val;
+  auto* validate_cmd = app.add_subcommand("validate", "check a graph and report every error");
+  validate_cmd->add_option("graph", val.graph, "pipeline YAML file")->required();
+  validate_cmd->add_option("--size", val.size, "output size WxH");
+
+  fg::cli::PassesArgs passes;
+  auto* passes_cmd = app.add_subcommand("passes", "list pass types with their slots and params");
+  passes_cmd->add_option("type", passes.type, "show one type only");
+  passes_cmd->add_flag("--json", passes.json, "print as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return fg::cli::kExitUsage;
+  }
+  if (verbose) spdlog::set_level(spdlog::level::info);
+
+  const fg::Registry reg = fg::passes::builtin_registry();
+  if (*plan_cmd) return fg::cli::run_plan(plan, reg, false);
+  if (*validate_cmd) return fg::cli::run_plan(val, reg, true);
+  if (*passes_cmd) return fg::cli::run_passes(passes, reg);
+  return fg::cli::kExitUsage;
+}
