@@ -34,14 +34,16 @@ void register_dof(Registry& reg) {
   g.params.push_back(param_float("alpha_scale", 1.0, 0.1, 4.0, "foreground alpha constant (the origin's 2)"));
   g.params.push_back(param_float("background_range", 2.5, 0.01, 100.0, "tile_depth separation range, metres"));
   g.params.push_back(param_bool("median", true, "3x3 median post-filter of the gathered layers"));
+  const auto slots_in = g.inputs;
+  const auto slots_out = g.outputs;
   reg.add(std::move(g));
 
   PassType n;
   n.name = "dof.naive";
   n.family = "dof";
   n.doc = "The origin document's gather shader as written (abs CoC, no spread term), as a baseline";
-  n.inputs = g.inputs;
-  n.outputs = g.outputs;
+  n.inputs = slots_in;
+  n.outputs = slots_out;
   n.params = lens_params();
   n.params.push_back(param_int("num_samples", 5, 1, 16, "samples per axis each side (the origin's NUM_SAMPLES)"));
   n.params.push_back(param_int("tile_size", 20, 4, 64, "tile edge in pixels"));

@@ -1,1 +1,5 @@
-
+find_package(benchmark REQUIRED)
+add_executable(fg_bench_compile bench_compile.cpp)
+target_compile_options(fg_bench_compile PRIVATE ${FG_WARNINGS})
+target_compile_definitions(fg_bench_compile PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(fg_bench_compile PRIVATE fg_passes fg_yaml fg_core benchmark::benchmark)

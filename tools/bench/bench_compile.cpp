@@ -1,0 +1,78 @@
+// Declare + compile cost of synthetic graphs, and the memory the plan needs with and without
+// aliasing. Run: ./build/tools/bench/fg_bench_compile [--benchmark_repetitions=5]
+#include <benchmark/benchmark.h>
+
+#include "framegraph/core/plan.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/builtin.hpp"
+#include "tools/bench/synthetic.hpp"
+
+namespace {
+
+void report_memory(benchmark::State& state, const fg::CompiledGraph& plan) {
+  const double mib = 1024.0 * 1024.0;
+  state.counters["unaliased_MiB"] = static_cast<double>(plan.memory.unaliased_bytes) / mib;
+  state.counters["aliased_MiB"] = static_cast<double>(plan.memory.aliased_bytes) / mib;
+  state.counters["peak_live_MiB"] = static_cast<double>(plan.memory.peak_live_bytes) / mib;
+  state.counters["aliased_over_peak"] =
+      static_cast<double>(plan.memory.aliased_bytes) / static_cast<double>(std::max<std::uint64_t>(plan.memory.peak_live_bytes, 1));
+}
+
+// Declaring the graph is part of the measured work: that is what an engine pays each time it
+// rebuilds its graph.
+void BM_DeclareAndCompile(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  fg::CompiledGraph plan;
+  for (auto _ : state) {
+    fg::GraphDesc g = fg::bench::synthetic_chain(n);
+    fg::Diagnostics diags;
+    plan = fg::compile(g, {}, diags);
+    benchmark::DoNotOptimize(plan.order.data());
+    if (diags.has_errors()) state.SkipWithError("synthetic graph failed to compile");
+  }
+  state.counters["per_pass"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                                              benchmark::Counter::kInvert);
+  state.SetComplexityN(n);
+  report_memory(state, plan);
+}
+BENCHMARK(BM_DeclareAndCompile)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Complexity();
+
+// Compile only, the graph declared once.
+void BM_CompileOnly(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const fg::GraphDesc g = fg::bench::synthetic_chain(n);
+  for (auto _ : state) {
+    fg::Diagnostics diags;
+    auto plan = fg::compile(g, {}, diags);
+    benchmark::DoNotOptimize(plan.order.data());
+  }
+  state.counters["per_pass"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                                              benchmark::Counter::kInvert);
+  state.SetComplexityN(n);
+}
+BENCHMARK(BM_CompileOnly)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Complexity();
+
+// The default pipeline at 1920x1080: load + compile, and its memory totals.
+void BM_DefaultGraph(benchmark::State& state) {
+  const fg::Registry reg = fg::passes::builtin_registry();
+  const std::string path = std::string(FG_SOURCE_DIR) + "/graphs/default.yaml";
+  fg::CompileOptions opts;
+  opts.output_size = fg::Extent2D{1920, 1080};
+  fg::CompiledGraph plan;
+  for (auto _ : state) {
+    fg::Diagnostics diags;
+    auto g = fg::yaml::load_graph_file(path, reg, diags);
+    if (!g) {
+      state.SkipWithError("graphs/default.yaml failed to load");
+      break;
+    }
+    plan = fg::compile(*g, opts, diags);
+    benchmark::DoNotOptimize(plan.order.data());
+  }
+  report_memory(state, plan);
+}
+BENCHMARK(BM_DefaultGraph)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
