@@ -6,13 +6,20 @@
 namespace fg {
 namespace {
 
-constexpr std::array<std::string_view, 9> kAccessNames{
-    "sampled", "storage_read", "storage_write", "color", "depth_read",
-    "depth_write", "transfer_src", "transfer_dst", "present"};
+constexpr std::array<std::string_view, 9> kAccessNames{"sampled",      "storage_read", "storage_write",
+                                                       "color",        "depth_read",   "depth_write",
+                                                       "transfer_src", "transfer_dst", "present"};
 constexpr std::array<std::string_view, 3> kQueueNames{"graphics", "compute", "transfer"};
-constexpr std::array<std::string_view, 10> kLayoutNames{
-    "none", "undefined", "general", "color_attachment", "depth_attachment",
-    "depth_read_only", "shader_read_only", "transfer_src", "transfer_dst", "present_src"};
+constexpr std::array<std::string_view, 10> kLayoutNames{"none",
+                                                        "undefined",
+                                                        "general",
+                                                        "color_attachment",
+                                                        "depth_attachment",
+                                                        "depth_read_only",
+                                                        "shader_read_only",
+                                                        "transfer_src",
+                                                        "transfer_dst",
+                                                        "present_src"};
 
 template <std::size_t N>
 std::string join_bits(std::uint32_t m, const std::array<std::pair<std::uint32_t, std::string_view>, N>& names) {

@@ -12,8 +12,8 @@
 namespace fg {
 namespace {
 
-constexpr AccessMask kWriteBits = kAccessShaderStorageWrite | kAccessColorAttachmentWrite |
-                                  kAccessDepthStencilWrite | kAccessTransferWrite | kAccessMemoryWrite;
+constexpr AccessMask kWriteBits = kAccessShaderStorageWrite | kAccessColorAttachmentWrite | kAccessDepthStencilWrite |
+                                  kAccessTransferWrite | kAccessMemoryWrite;
 constexpr int kStageBits = 8;
 
 struct Use {
@@ -24,11 +24,11 @@ struct Use {
 
 struct SimState {
   Layout layout = Layout::undefined;
-  StageMask dep_stages = kStageNone;  // what the next hazard must wait for (last write or transition)
-  AccessMask dep_access = kAccessNone;  // writes still to be made available
-  StageMask read_stages = kStageNone;  // reads since then (write-after-read hazards)
+  StageMask dep_stages = kStageNone;             // what the next hazard must wait for (last write or transition)
+  AccessMask dep_access = kAccessNone;           // writes still to be made available
+  StageMask read_stages = kStageNone;            // reads since then (write-after-read hazards)
   std::array<AccessMask, kStageBits> visible{};  // per stage: accesses that already see the last write
-  bool aliased = false;  // the first barrier takes memory over from other resources
+  bool aliased = false;                          // the first barrier takes memory over from other resources
 
   void reset_visible() { visible.fill(kAccessNone); }
   void make_visible(StageMask stages, AccessMask access) {
@@ -189,8 +189,9 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   // Who used each memory range before: painted in first-use order per heap.
   std::vector<int> by_first(n);
   for (std::size_t i = 0; i < n; ++i) by_first[i] = static_cast<int>(i);
-  std::stable_sort(by_first.begin(), by_first.end(),
-                   [&](int a, int b) { return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use; });
+  std::stable_sort(by_first.begin(), by_first.end(), [&](int a, int b) {
+    return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use;
+  });
   std::vector<Painter> painters(mem.heaps.size());
   std::vector<std::vector<int>> preds(n);
   std::vector<bool> gaps(n, false);
@@ -198,7 +199,8 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     const auto& pl = mem.placements[static_cast<std::size_t>(i)];
     if (pl.heap < 0) continue;
     auto& painter = painters[static_cast<std::size_t>(pl.heap)];
-    gaps[static_cast<std::size_t>(i)] = !painter.query(pl.offset, pl.offset + pl.size, preds[static_cast<std::size_t>(i)]);
+    gaps[static_cast<std::size_t>(i)] =
+        !painter.query(pl.offset, pl.offset + pl.size, preds[static_cast<std::size_t>(i)]);
     painter.paint(pl.offset, pl.offset + pl.size, i);
   }
   // Parts of a range nobody used earlier this frame were last used at the end of the previous
@@ -252,7 +254,8 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     }
   }
   for (auto& list : plan.before_pass)
-    std::stable_sort(list.begin(), list.end(), [](const Barrier& a, const Barrier& b) { return a.resource < b.resource; });
+    std::stable_sort(list.begin(), list.end(),
+                     [](const Barrier& a, const Barrier& b) { return a.resource < b.resource; });
   return plan;
 }
 

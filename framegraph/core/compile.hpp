@@ -62,7 +62,7 @@ struct ValidatedGraph {
   Extent2D output_size{};
   std::vector<ResolvedResource> resources;
   std::vector<ResolvedPass> passes;
-  std::vector<int> outputs;              ///< resource indices
+  std::vector<int> outputs;               ///< resource indices
   std::vector<std::vector<int>> writers;  ///< per resource: writing passes in version order
 };
 
@@ -163,11 +163,11 @@ struct BarrierPlan {
 };
 
 struct CompileOptions {
-  std::optional<Extent2D> output_size;  ///< overrides the graph's size
-  std::uint32_t max_extent = 16384;      ///< largest texture dimension accepted
+  std::optional<Extent2D> output_size;        ///< overrides the graph's size
+  std::uint32_t max_extent = 16384;           ///< largest texture dimension accepted
   std::uint64_t max_heap_bytes = 2ull << 30;  ///< heaps are split at this size (maxMemoryAllocationSize)
-  bool alias = true;                     ///< place transients so that non-overlapping lifetimes share memory
-  RequirementsFn requirements;           ///< empty: texel_size_model
+  bool alias = true;                          ///< place transients so that non-overlapping lifetimes share memory
+  RequirementsFn requirements;                ///< empty: texel_size_model
 };
 
 /// Phase 1. Resolves names, versions and extents; reports every error it finds into `diags`.

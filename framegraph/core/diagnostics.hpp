@@ -55,7 +55,6 @@ std::vector<std::string> nearest_names(const std::string& word, const std::vecto
                                        std::size_t max_results = 3);
 
 /// "did you mean 'a' or 'b'?" from nearest_names, or the full list when nothing is close.
-std::string suggest(const std::string& word, const std::vector<std::string>& candidates,
-                    const std::string& what);
+std::string suggest(const std::string& word, const std::vector<std::string>& candidates, const std::string& what);
 
 }  // namespace fg

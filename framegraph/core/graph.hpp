@@ -55,17 +55,17 @@ struct ResourceDesc {
   std::string name;
   ResourceKind kind = ResourceKind::texture;
   Format format = Format::undefined;
-  ExtentDesc extent;                 ///< textures
-  std::uint32_t mips = 1;            ///< 0: the full chain
+  ExtentDesc extent;       ///< textures
+  std::uint32_t mips = 1;  ///< 0: the full chain
   std::uint32_t layers = 1;
-  std::uint64_t buffer_bytes = 0;    ///< buffers
-  bool history = false;              ///< readable as `name@prev`
-  bool imported = false;             ///< owned by the engine
-  bool exported = false;             ///< kept for the engine after the frame
+  std::uint64_t buffer_bytes = 0;  ///< buffers
+  bool history = false;            ///< readable as `name@prev`
+  bool imported = false;           ///< owned by the engine
+  bool exported = false;           ///< kept for the engine after the frame
   FirstFrame first_frame = FirstFrame::invalid;
-  ExternalState entry;               ///< imported: state on entry
-  ExternalState exit;                ///< imported/exported: state wanted at frame end (undefined: leave as is)
-  bool keep_contents = true;         ///< imported: contents on entry matter
+  ExternalState entry;        ///< imported: state on entry
+  ExternalState exit;         ///< imported/exported: state wanted at frame end (undefined: leave as is)
+  bool keep_contents = true;  ///< imported: contents on entry matter
   SourceLoc loc;
 };
 

@@ -77,8 +77,10 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
   std::vector<std::int64_t> delta(static_cast<std::size_t>(last_pos) + 2, 0);
   for (int i : placeable) {
     const auto& p = phys[static_cast<std::size_t>(i)];
-    delta[static_cast<std::size_t>(p.first_use)] += static_cast<std::int64_t>(plan.placements[static_cast<std::size_t>(i)].size);
-    delta[static_cast<std::size_t>(p.last_use) + 1] -= static_cast<std::int64_t>(plan.placements[static_cast<std::size_t>(i)].size);
+    delta[static_cast<std::size_t>(p.first_use)] +=
+        static_cast<std::int64_t>(plan.placements[static_cast<std::size_t>(i)].size);
+    delta[static_cast<std::size_t>(p.last_use) + 1] -=
+        static_cast<std::int64_t>(plan.placements[static_cast<std::size_t>(i)].size);
   }
   std::int64_t live = 0;
   for (auto d : delta) {

@@ -9,19 +9,26 @@ namespace {
 
 std::string_view role_name(Role r) {
   switch (r) {
-    case Role::transient: return "transient";
-    case Role::imported: return "imported";
-    case Role::history_current: return "history_current";
-    case Role::history_prev: return "history_prev";
+    case Role::transient:
+      return "transient";
+    case Role::imported:
+      return "imported";
+    case Role::history_current:
+      return "history_current";
+    case Role::history_prev:
+      return "history_prev";
   }
   return "transient";
 }
 
 std::string_view heap_role_name(HeapRole r) {
   switch (r) {
-    case HeapRole::general: return "general";
-    case HeapRole::history_prev_slot: return "history_prev_slot";
-    case HeapRole::history_current_slot: return "history_current_slot";
+    case HeapRole::general:
+      return "general";
+    case HeapRole::history_prev_slot:
+      return "history_prev_slot";
+    case HeapRole::history_current_slot:
+      return "history_current_slot";
   }
   return "general";
 }
@@ -48,15 +55,19 @@ std::string human_bytes(std::uint64_t b) {
   std::ostringstream o;
   o.setf(std::ios::fixed);
   o.precision(2);
-  if (b >= (1ull << 20)) o << static_cast<double>(b) / (1 << 20) << " MiB";
-  else if (b >= 1024) o << static_cast<double>(b) / 1024 << " KiB";
-  else o << b << " B";
+  if (b >= (1ull << 20))
+    o << static_cast<double>(b) / (1 << 20) << " MiB";
+  else if (b >= 1024)
+    o << static_cast<double>(b) / 1024 << " KiB";
+  else
+    o << b << " B";
   return o.str();
 }
 
 std::string extent_text(const ResolvedResource& r) {
   if (r.kind == ResourceKind::buffer) return std::to_string(r.buffer_bytes) + " B buffer";
-  return std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height) + " " + std::string(to_string(r.format));
+  return std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height) + " " +
+         std::string(to_string(r.format));
 }
 
 }  // namespace
@@ -66,7 +77,8 @@ std::string to_json(const CompiledGraph& plan, int indent) {
   const auto& g = plan.graph;
   json passes = json::array();
   std::vector<int> position(g.passes.size(), -1);
-  for (std::size_t pos = 0; pos < plan.order.size(); ++pos) position[static_cast<std::size_t>(plan.order[pos])] = static_cast<int>(pos);
+  for (std::size_t pos = 0; pos < plan.order.size(); ++pos)
+    position[static_cast<std::size_t>(plan.order[pos])] = static_cast<int>(pos);
   for (std::size_t i = 0; i < g.passes.size(); ++i) {
     const auto& p = g.passes[i];
     json j;
@@ -89,7 +101,8 @@ std::string to_json(const CompiledGraph& plan, int indent) {
     j["writes"] = list(p.writes);
     json bs = json::array();
     if (alive)
-      for (const auto& b : plan.barriers.before_pass[static_cast<std::size_t>(position[i])]) bs.push_back(barrier_json(plan, b));
+      for (const auto& b : plan.barriers.before_pass[static_cast<std::size_t>(position[i])])
+        bs.push_back(barrier_json(plan, b));
     j["barriers"] = bs;
     passes.push_back(j);
   }
@@ -151,8 +164,10 @@ std::string to_text(const CompiledGraph& plan) {
         << to_string(b.old_layout) << " -> " << to_string(b.new_layout) << ", " << stage_names(b.src_stages) << " -> "
         << stage_names(b.dst_stages) << (b.aliasing ? " (aliasing)" : "") << "\n";
     }
-    for (const auto& a : p.reads) o << "       reads  " << access_resource_name(plan, a) << " as " << to_string(a.access) << "\n";
-    for (const auto& a : p.writes) o << "       writes " << access_resource_name(plan, a) << " as " << to_string(a.access) << "\n";
+    for (const auto& a : p.reads)
+      o << "       reads  " << access_resource_name(plan, a) << " as " << to_string(a.access) << "\n";
+    for (const auto& a : p.writes)
+      o << "       writes " << access_resource_name(plan, a) << " as " << to_string(a.access) << "\n";
   }
   bool any_culled = false;
   for (std::size_t i = 0; i < g.passes.size(); ++i) {
@@ -183,30 +198,34 @@ std::string to_text(const CompiledGraph& plan) {
 
 std::string to_dot(const CompiledGraph& plan) {
   const auto& g = plan.graph;
-  auto q = [](const std::string& s) {
-    std::string r = "\"";
+  auto esc = [](const std::string& s) {
+    std::string r;
     for (char ch : s) {
       if (ch == '"' || ch == '\\') r += '\\';
       r += ch;
     }
-    return r + "\"";
+    return r;
   };
+  auto q = [&](const std::string& s) { return "\"" + esc(s) + "\""; };
+  // Two-line labels: each line escaped, joined by DOT's own line break.
+  auto label2 = [&](const std::string& a, const std::string& b) { return "\"" + esc(a) + "\\n" + esc(b) + "\""; };
   std::ostringstream o;
   o << "digraph framegraph {\n  rankdir=LR;\n  node [fontname=\"Helvetica\"];\n";
   std::vector<int> position(g.passes.size(), -1);
-  for (std::size_t pos = 0; pos < plan.order.size(); ++pos) position[static_cast<std::size_t>(plan.order[pos])] = static_cast<int>(pos);
+  for (std::size_t pos = 0; pos < plan.order.size(); ++pos)
+    position[static_cast<std::size_t>(plan.order[pos])] = static_cast<int>(pos);
   for (std::size_t i = 0; i < g.passes.size(); ++i) {
     const auto& p = g.passes[i];
     const bool alive = position[i] >= 0;
-    std::string label = p.name + (p.type.empty() ? "" : "\\n[" + p.type + "]");
-    if (alive) label = std::to_string(position[i]) + ". " + label;
-    o << "  " << q("pass:" + p.name) << " [shape=box, label=\"" << label << "\"" << (alive ? "" : ", style=dashed, color=gray")
+    const std::string title = (alive ? std::to_string(position[i]) + ". " : std::string()) + p.name;
+    o << "  " << q("pass:" + p.name) << " [shape=box, label="
+      << (p.type.empty() ? q(title) : label2(title, "[" + p.type + "]")) << (alive ? "" : ", style=dashed, color=gray")
       << "];\n";
   }
   for (std::size_t r = 0; r < g.resources.size(); ++r) {
     const auto& res = g.resources[r];
     const bool alive = !plan.culled.resource_alive.empty() && plan.culled.resource_alive[r];
-    o << "  " << q("res:" + res.name) << " [shape=ellipse, label=" << q(res.name + "\n" + extent_text(res))
+    o << "  " << q("res:" + res.name) << " [shape=ellipse, label=" << label2(res.name, extent_text(res))
       << (alive ? "" : ", style=dashed, color=gray") << (res.output ? ", peripheries=2" : "") << "];\n";
     if (res.history) {
       o << "  " << q("res:" + res.name + "@prev") << " [shape=ellipse, style=dotted, label=" << q(res.name + "@prev")

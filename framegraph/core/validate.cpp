@@ -46,8 +46,9 @@ void check_names(Ctx& c) {
     }
     auto [it, inserted] = c.res_index.emplace(r.name, static_cast<int>(i));
     if (!inserted) {
-      c.d.error(c.loc(r.loc), "resource '" + r.name + "' is declared twice" +
-                                  where(c.loc(c.g.resources[static_cast<std::size_t>(it->second)].loc)),
+      c.d.error(c.loc(r.loc),
+                "resource '" + r.name + "' is declared twice" +
+                    where(c.loc(c.g.resources[static_cast<std::size_t>(it->second)].loc)),
                 "rename one of them or remove the duplicate");
     }
   }
@@ -97,11 +98,13 @@ void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
     if (!e.relative_to.empty()) {
       auto it = c.res_index.find(e.relative_to);
       if (it == c.res_index.end()) {
-        c.d.error(c.loc(r.loc), "the extent of '" + r.name + "' is relative to unknown resource '" + e.relative_to + "'",
+        c.d.error(c.loc(r.loc),
+                  "the extent of '" + r.name + "' is relative to unknown resource '" + e.relative_to + "'",
                   suggest(e.relative_to, c.resource_names(), "resources"));
         ok = false;
       } else if (c.g.resources[static_cast<std::size_t>(it->second)].kind != ResourceKind::texture) {
-        c.d.error(c.loc(r.loc), "the extent of '" + r.name + "' is relative to '" + e.relative_to + "', which is a buffer",
+        c.d.error(c.loc(r.loc),
+                  "the extent of '" + r.name + "' is relative to '" + e.relative_to + "', which is a buffer",
                   "scale relative to a texture or to the output");
         ok = false;
       } else {
@@ -143,8 +146,9 @@ void resolve_resources(Ctx& c) {
   auto& v = c.v;
   if (v.output_size.width == 0 || v.output_size.height == 0 || v.output_size.width > c.opts.max_extent ||
       v.output_size.height > c.opts.max_extent) {
-    c.d.error(c.loc({}), "the output size " + std::to_string(v.output_size.width) + "x" +
-                             std::to_string(v.output_size.height) + " is outside 1.." + std::to_string(c.opts.max_extent),
+    c.d.error(c.loc({}),
+              "the output size " + std::to_string(v.output_size.width) + "x" + std::to_string(v.output_size.height) +
+                  " is outside 1.." + std::to_string(c.opts.max_extent),
               "set `size: [width, height]` or pass --size WxH");
   }
   v.resources.resize(g.resources.size());
@@ -221,7 +225,8 @@ void check_access(Ctx& c, const PassDesc& p, const PassAccess& a, int ri) {
   if (r.kind == ResourceKind::buffer) {
     if (a.access == Access::sampled || a.access == Access::color || needs_depth_format(a.access) ||
         a.access == Access::present) {
-      c.d.error(l, what + ", but it is a buffer", "buffers take storage_read, storage_write, transfer_src or transfer_dst");
+      c.d.error(l, what + ", but it is a buffer",
+                "buffers take storage_read, storage_write, transfer_src or transfer_dst");
     }
     return;
   }
@@ -239,9 +244,10 @@ int resolve_access(Ctx& c, const PassDesc& p, const PassAccess& a, bool is_write
   const SourceLoc l = c.loc(a.loc, p.loc);
   auto it = c.res_index.find(a.resource);
   if (it == c.res_index.end()) {
-    c.d.error(l, "pass '" + p.name + "' " + (is_write_access ? "writes" : "reads") + " undefined resource '" +
-                     a.resource + "'",
-              suggest(a.resource, c.resource_names(), "resources"));
+    c.d.error(
+        l,
+        "pass '" + p.name + "' " + (is_write_access ? "writes" : "reads") + " undefined resource '" + a.resource + "'",
+        suggest(a.resource, c.resource_names(), "resources"));
     return -1;
   }
   const auto& r = c.v.resources[static_cast<std::size_t>(it->second)];
@@ -251,13 +257,15 @@ int resolve_access(Ctx& c, const PassDesc& p, const PassAccess& a, bool is_write
     return -1;
   }
   if (a.prev && !r.history) {
-    c.d.error(l, "pass '" + p.name + "' reads '" + a.resource + "@prev', but '" + a.resource + "' is not a history resource",
-              "add `history: true` to '" + a.resource + "' so the graph keeps last frame's copy");
+    c.d.error(
+        l, "pass '" + p.name + "' reads '" + a.resource + "@prev', but '" + a.resource + "' is not a history resource",
+        "add `history: true` to '" + a.resource + "' so the graph keeps last frame's copy");
     return -1;
   }
   if (is_write(a.access) != is_write_access) {
-    c.d.error(l, "pass '" + p.name + "' lists '" + a.resource + "' under " + (is_write_access ? "writes" : "reads") +
-                     " with access " + std::string(to_string(a.access)),
+    c.d.error(l,
+              "pass '" + p.name + "' lists '" + a.resource + "' under " + (is_write_access ? "writes" : "reads") +
+                  " with access " + std::string(to_string(a.access)),
               is_write_access ? "writes take storage_write, color, depth_write or transfer_dst"
                               : "reads take sampled, storage_read, depth_read, transfer_src or present");
     return -1;
@@ -382,13 +390,15 @@ void build_edges(ValidatedGraph& v) {
     for (const auto& a : v.passes[i].reads) {
       if (a.prev || a.resource < 0) continue;
       if (a.version < -1) continue;
-      readers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version + 1)].push_back(static_cast<int>(i));
+      readers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version + 1)].push_back(
+          static_cast<int>(i));
     }
   }
   for (std::size_t i = 0; i < v.passes.size(); ++i) {
     auto& rp = v.passes[i];
     for (const auto& a : rp.reads) {
-      if (!a.prev && a.version >= 0) rp.deps.push_back(v.writers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version)]);
+      if (!a.prev && a.version >= 0)
+        rp.deps.push_back(v.writers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version)]);
     }
     for (const auto& w : rp.writes) {
       const auto r = static_cast<std::size_t>(w.resource);
@@ -509,7 +519,8 @@ void check_outputs_written(Ctx& c) {
     const auto r = static_cast<std::size_t>(it->second);
     if (c.v.writers[r].empty() && !c.v.resources[r].imported) {
       const SourceLoc l = c.loc(i < c.g.output_locs.size() ? c.g.output_locs[i] : SourceLoc{});
-      c.d.error(l, "output '" + c.g.outputs[i] + "' is never written", "add a pass that writes it, or remove it from outputs");
+      c.d.error(l, "output '" + c.g.outputs[i] + "' is never written",
+                "add a pass that writes it, or remove it from outputs");
     }
   }
 }

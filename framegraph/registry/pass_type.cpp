@@ -4,13 +4,20 @@ namespace fg {
 
 std::string_view to_string(ParamType t) {
   switch (t) {
-    case ParamType::boolean: return "bool";
-    case ParamType::integer: return "int";
-    case ParamType::number: return "float";
-    case ParamType::enumeration: return "enum";
-    case ParamType::vec2: return "vec2";
-    case ParamType::vec3: return "vec3";
-    case ParamType::vec4: return "vec4";
+    case ParamType::boolean:
+      return "bool";
+    case ParamType::integer:
+      return "int";
+    case ParamType::number:
+      return "float";
+    case ParamType::enumeration:
+      return "enum";
+    case ParamType::vec2:
+      return "vec2";
+    case ParamType::vec3:
+      return "vec3";
+    case ParamType::vec4:
+      return "vec4";
   }
   return "float";
 }
@@ -60,8 +67,8 @@ ParamSchema param_float(std::string name, double def, double min, double max, st
 }
 
 ParamSchema param_enum(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
-  return {std::move(name), ParamType::enumeration, {std::move(def), {}}, std::nullopt, std::nullopt, std::move(choices),
-          std::move(doc)};
+  return {std::move(name), ParamType::enumeration, {std::move(def), {}}, std::nullopt,
+          std::nullopt,    std::move(choices),     std::move(doc)};
 }
 
 ParamSchema param_vec(std::string name, std::vector<double> def, double min, double max, std::string doc) {

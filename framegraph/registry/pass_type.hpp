@@ -37,8 +37,8 @@ struct SlotSchema {
   bool expects_prev = false;  ///< inputs: should be bound to last frame's value (`x@prev`)
   // Outputs only: what an undeclared resource bound here is created as.
   Format default_format = Format::undefined;
-  float default_scale = 1.0f;  ///< of the output size, or of `extent_from`'s resource
-  std::string extent_from;     ///< an input slot whose resource sets the extent
+  float default_scale = 1.0f;      ///< of the output size, or of `extent_from`'s resource
+  std::string extent_from;         ///< an input slot whose resource sets the extent
   std::uint32_t default_mips = 1;  ///< 0: full chain
   std::string doc;
 };
@@ -67,8 +67,8 @@ struct SlotBinding {
   std::string slot;
   std::string resource;
   bool prev = false;
-  SourceLoc loc;        ///< of the value
-  SourceLoc slot_loc;   ///< of the key
+  SourceLoc loc;       ///< of the value
+  SourceLoc slot_loc;  ///< of the key
 };
 
 /// A typed pass as the user declares it, before it becomes a core PassDesc.

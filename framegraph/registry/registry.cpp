@@ -28,12 +28,14 @@ std::string param_to_string(const ParamValue& v) {
   std::visit(
       [&](const auto& x) {
         using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, bool>) o << (x ? "true" : "false");
+        if constexpr (std::is_same_v<T, bool>)
+          o << (x ? "true" : "false");
         else if constexpr (std::is_same_v<T, std::vector<double>>) {
           o << '[';
           for (std::size_t i = 0; i < x.size(); ++i) o << (i ? ", " : "") << x[i];
           o << ']';
-        } else o << x;
+        } else
+          o << x;
       },
       v.value);
   return o.str();
@@ -49,11 +51,16 @@ std::string range_text(const ParamSchema& s) {
 
 std::string kind_of(const ParamValue& v) {
   switch (v.value.index()) {
-    case 0: return "a bool";
-    case 1: return "an integer";
-    case 2: return "a number";
-    case 3: return "a string";
-    default: return "a list";
+    case 0:
+      return "a bool";
+    case 1:
+      return "an integer";
+    case 2:
+      return "a number";
+    case 3:
+      return "a string";
+    default:
+      return "a list";
   }
 }
 
@@ -90,8 +97,10 @@ std::optional<ParamValue> coerce_param(const ParamSchema& s, const ParamValue& v
       return out;
     case ParamType::integer: {
       std::int64_t x = 0;
-      if (const auto* i = std::get_if<std::int64_t>(&v.value)) x = *i;
-      else return fail("expects an integer, got " + kind_of(v), "use a whole number in " + range_text(s));
+      if (const auto* i = std::get_if<std::int64_t>(&v.value))
+        x = *i;
+      else
+        return fail("expects an integer, got " + kind_of(v), "use a whole number in " + range_text(s));
       if (!in_range(s, static_cast<double>(x)))
         return fail("is " + std::to_string(x) + ", outside " + range_text(s), "use a value in " + range_text(s));
       out.value = x;
@@ -99,10 +108,14 @@ std::optional<ParamValue> coerce_param(const ParamSchema& s, const ParamValue& v
     }
     case ParamType::number: {
       double x = 0;
-      if (const auto* i = std::get_if<std::int64_t>(&v.value)) x = static_cast<double>(*i);
-      else if (const auto* d = std::get_if<double>(&v.value)) x = *d;
-      else return fail("expects a number, got " + kind_of(v), "use a number in " + range_text(s));
-      if (!in_range(s, x)) return fail("is " + param_to_string(v) + ", outside " + range_text(s), "use a value in " + range_text(s));
+      if (const auto* i = std::get_if<std::int64_t>(&v.value))
+        x = static_cast<double>(*i);
+      else if (const auto* d = std::get_if<double>(&v.value))
+        x = *d;
+      else
+        return fail("expects a number, got " + kind_of(v), "use a number in " + range_text(s));
+      if (!in_range(s, x))
+        return fail("is " + param_to_string(v) + ", outside " + range_text(s), "use a value in " + range_text(s));
       out.value = x;
       return out;
     }
@@ -124,11 +137,17 @@ std::optional<ParamValue> coerce_param(const ParamSchema& s, const ParamValue& v
       const std::size_t n = s.type == ParamType::vec2 ? 2 : s.type == ParamType::vec3 ? 3 : 4;
       const auto* vec = std::get_if<std::vector<double>>(&v.value);
       if (!vec || vec->size() != n)
-        return fail("expects " + std::string(to_string(s.type)) + " (a list of " + std::to_string(n) + " numbers), got " +
-                        (vec ? "a list of " + std::to_string(vec->size()) : kind_of(v)),
-                    "write it as [" + std::string(n == 2 ? "x, y" : n == 3 ? "x, y, z" : "x, y, z, w") + "]");
+        return fail("expects " + std::string(to_string(s.type)) + " (a list of " + std::to_string(n) +
+                        " numbers), got " + (vec ? "a list of " + std::to_string(vec->size()) : kind_of(v)),
+                    "write it as [" +
+                        std::string(n == 2   ? "x, y"
+                                    : n == 3 ? "x, y, z"
+                                             : "x, y, z, w") +
+                        "]");
       for (double x : *vec)
-        if (!in_range(s, x)) return fail("has component " + std::to_string(x) + " outside " + range_text(s), "use components in " + range_text(s));
+        if (!in_range(s, x))
+          return fail("has component " + std::to_string(x) + " outside " + range_text(s),
+                      "use components in " + range_text(s));
       out.value = *vec;
       return out;
     }
@@ -177,17 +196,18 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
         diags.error(sb.slot_loc.known() ? sb.slot_loc : sb.loc,
                     "pass '" + decl.name + "' (" + decl.type + ") has no " + dir + " slot '" + sb.slot + "'",
                     valid.empty() ? std::string("this type has no ") + dir + " slots"
-                                  : suggest(sb.slot, valid, std::string(dir) + " slots") + "; " + dir + " slots: " +
-                                        names_of(slots));
+                                  : suggest(sb.slot, valid, std::string(dir) + " slots") + "; " + dir +
+                                        " slots: " + names_of(slots));
         continue;
       }
       for (std::size_t j = 0; j < i; ++j)
         if (bound[j].slot == sb.slot)
-          diags.error(sb.slot_loc.known() ? sb.slot_loc : sb.loc, "slot '" + sb.slot + "' of pass '" + decl.name + "' is bound twice",
-                      "bind each slot once");
+          diags.error(sb.slot_loc.known() ? sb.slot_loc : sb.loc,
+                      "slot '" + sb.slot + "' of pass '" + decl.name + "' is bound twice", "bind each slot once");
       if (s->expects_prev && !sb.prev) {
-        diags.error(sb.loc, "slot '" + sb.slot + "' of pass '" + decl.name + "' reads last frame's value, but '" +
-                                sb.resource + "' is this frame's",
+        diags.error(sb.loc,
+                    "slot '" + sb.slot + "' of pass '" + decl.name + "' reads last frame's value, but '" + sb.resource +
+                        "' is this frame's",
                     "bind it to '" + sb.resource + "@prev' (and mark '" + sb.resource + "' `history: true`)");
       }
     }
@@ -218,14 +238,17 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
     if (s->kind == ResourceKind::buffer) continue;  // buffers need an explicit size
     auto r = b.texture(sb.resource, s->default_format).mips(s->default_mips).at(sb.loc);
     const SlotBinding* from = s->extent_from.empty() ? nullptr : decl.input(s->extent_from);
-    if (from) r.scale_of(from->resource, s->default_scale);
-    else r.scale(s->default_scale);
+    if (from)
+      r.scale_of(from->resource, s->default_scale);
+    else
+      r.scale(s->default_scale);
   }
   auto p = b.pass(decl.name, decl.type).queue(type->queue).at(decl.loc);
   for (const auto& [k, v] : params) p.param(k, v);
   for (const auto& sb : decl.inputs) {
     const SlotSchema* s = type->input(sb.slot);
-    (sb.prev ? p.read_prev(sb.resource, s->access, sb.slot) : p.read(sb.resource, s->access, sb.slot)).access_at(sb.loc);
+    (sb.prev ? p.read_prev(sb.resource, s->access, sb.slot) : p.read(sb.resource, s->access, sb.slot))
+        .access_at(sb.loc);
   }
   for (const auto& sb : decl.outputs) p.write(sb.resource, type->output(sb.slot)->access, sb.slot).access_at(sb.loc);
   return true;
@@ -242,17 +265,19 @@ void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& di
       SourceLoc l = a.loc.known() ? a.loc : p.loc;
       if (l.file.empty()) l.file = g.source;
       if (r->kind != s->kind) {
-        diags.error(l, "slot '" + s->name + "' of pass '" + p.name + "' takes a " +
-                           (s->kind == ResourceKind::texture ? "texture" : "buffer") + ", but '" + r->name + "' is a " +
-                           (r->kind == ResourceKind::texture ? "texture" : "buffer"),
+        diags.error(l,
+                    "slot '" + s->name + "' of pass '" + p.name + "' takes a " +
+                        (s->kind == ResourceKind::texture ? "texture" : "buffer") + ", but '" + r->name + "' is a " +
+                        (r->kind == ResourceKind::texture ? "texture" : "buffer"),
                     "bind a resource of the right kind");
         return;
       }
       if (s->formats.empty() || r->format == Format::undefined) return;
       for (auto f : s->formats)
         if (f == r->format) return;
-      diags.error(l, "slot '" + s->name + "' of pass '" + p.name + "' (" + p.type + ") takes " + formats_of(s->formats) +
-                         ", but '" + r->name + "' is " + std::string(to_string(r->format)),
+      diags.error(l,
+                  "slot '" + s->name + "' of pass '" + p.name + "' (" + p.type + ") takes " + formats_of(s->formats) +
+                      ", but '" + r->name + "' is " + std::string(to_string(r->format)),
                   "change the format of '" + r->name + "' or bind another resource");
     };
     for (const auto& a : p.reads) check(a, type->input(a.slot));

@@ -89,7 +89,8 @@ struct Loader {
     auto h = int_of(*n.items[1], what + " height");
     if (!w || !h) return std::nullopt;
     if (*w <= 0 || *h <= 0 || *w > 65535 || *h > 65535) {
-      error(n, what + " must be positive and at most 65535, got [" + std::to_string(*w) + ", " + std::to_string(*h) + "]",
+      error(n,
+            what + " must be positive and at most 65535, got [" + std::to_string(*w) + ", " + std::to_string(*h) + "]",
             "for example [1920, 1080]");
       return std::nullopt;
     }
@@ -156,29 +157,37 @@ struct Loader {
       return;
     }
     if (!expect_map(&val, what)) return;
-    check_keys(val, {"kind", "format", "scale", "extent", "relative_to", "mips", "layers", "size", "history",
-                     "first_frame", "imported", "exported", "entry_layout", "exit_layout", "keep_contents"},
+    check_keys(val,
+               {"kind", "format", "scale", "extent", "relative_to", "mips", "layers", "size", "history", "first_frame",
+                "imported", "exported", "entry_layout", "exit_layout", "keep_contents"},
                what);
     ResourceKind kind = ResourceKind::texture;
     if (const Node* k = val.get("kind")) {
-      if (k->is_scalar() && k->value == "buffer") kind = ResourceKind::buffer;
-      else if (!(k->is_scalar() && k->value == "texture")) error(*k, "kind must be texture or buffer", "write `kind: texture` or `kind: buffer`");
+      if (k->is_scalar() && k->value == "buffer")
+        kind = ResourceKind::buffer;
+      else if (!(k->is_scalar() && k->value == "texture"))
+        error(*k, "kind must be texture or buffer", "write `kind: texture` or `kind: buffer`");
     }
     Format format = Format::undefined;
     if (const Node* f = val.get("format")) {
       if (auto s = string_of(*f, "format")) {
-        if (auto pf = parse_format(*s)) format = *pf;
-        else error(*f, "unknown format '" + *s + "' for " + what, format_hint(*s));
+        if (auto pf = parse_format(*s))
+          format = *pf;
+        else
+          error(*f, "unknown format '" + *s + "' for " + what, format_hint(*s));
       }
     } else if (kind == ResourceKind::texture) {
       error(val, what + " has no format", "add `format:`, for example `format: rgba16f`");
     }
     std::uint64_t bytes = 0;
     if (const Node* s = val.get("size")) {
-      if (kind != ResourceKind::buffer) error(*s, "`size` is for buffers; " + what + " is a texture", "use `extent: [w, h]` or `scale:` for textures");
+      if (kind != ResourceKind::buffer)
+        error(*s, "`size` is for buffers; " + what + " is a texture", "use `extent: [w, h]` or `scale:` for textures");
       else if (auto x = int_of(*s, "buffer size")) {
-        if (*x <= 0) error(*s, "buffer size must be positive", "give the size in bytes");
-        else bytes = static_cast<std::uint64_t>(*x);
+        if (*x <= 0)
+          error(*s, "buffer size must be positive", "give the size in bytes");
+        else
+          bytes = static_cast<std::uint64_t>(*x);
       }
     } else if (kind == ResourceKind::buffer) {
       error(val, "buffer '" + name + "' has no size", "add `size:` in bytes");
@@ -188,7 +197,8 @@ struct Loader {
     const Node* extent = val.get("extent");
     const Node* scale = val.get("scale");
     const Node* rel = val.get("relative_to");
-    if (extent && (scale || rel)) error(*extent, what + " has both `extent` and `scale`", "an extent is absolute; a scale is relative: keep one");
+    if (extent && (scale || rel))
+      error(*extent, what + " has both `extent` and `scale`", "an extent is absolute; a scale is relative: keep one");
     if (extent) {
       if (auto e = extent_of(*extent, what + " extent")) r.extent(e->width, e->height);
     } else {
@@ -211,16 +221,21 @@ struct Loader {
       }
     }
     if (const Node* m = val.get("mips")) {
-      if (m->is_scalar() && m->value == "full") r.mips(0);
+      if (m->is_scalar() && m->value == "full")
+        r.mips(0);
       else if (auto x = int_of(*m, "mips")) {
-        if (*x < 1 || *x > 16) error(*m, "mips must be 1..16 or `full`", "use `mips: full` for the whole chain");
-        else r.mips(static_cast<std::uint32_t>(*x));
+        if (*x < 1 || *x > 16)
+          error(*m, "mips must be 1..16 or `full`", "use `mips: full` for the whole chain");
+        else
+          r.mips(static_cast<std::uint32_t>(*x));
       }
     }
     if (const Node* l = val.get("layers")) {
       if (auto x = int_of(*l, "layers")) {
-        if (*x < 1 || *x > 2048) error(*l, "layers must be 1..2048", "use `layers: 1` for a plain 2D texture");
-        else r.layers(static_cast<std::uint32_t>(*x));
+        if (*x < 1 || *x > 2048)
+          error(*l, "layers must be 1..2048", "use `layers: 1` for a plain 2D texture");
+        else
+          r.layers(static_cast<std::uint32_t>(*x));
       }
     }
     if (const Node* h = val.get("history")) {
@@ -228,9 +243,13 @@ struct Loader {
     }
     if (const Node* ff = val.get("first_frame")) {
       if (!val.get("history")) error(*ff, "`first_frame` applies to history resources only", "add `history: true`");
-      if (ff->is_scalar() && ff->value == "clear") r.history(FirstFrame::clear);
-      else if (ff->is_scalar() && ff->value == "invalid") r.history(FirstFrame::invalid);
-      else error(*ff, "first_frame must be clear or invalid", "clear: zeroed before the first read; invalid: the reader resets");
+      if (ff->is_scalar() && ff->value == "clear")
+        r.history(FirstFrame::clear);
+      else if (ff->is_scalar() && ff->value == "invalid")
+        r.history(FirstFrame::invalid);
+      else
+        error(*ff, "first_frame must be clear or invalid",
+              "clear: zeroed before the first read; invalid: the reader resets");
     }
     const ExternalState any_write{Layout::undefined, kStageAllCommands, kAccessMemoryWrite};
     const ExternalState any_read{Layout::undefined, kStageAllCommands, kAccessMemoryRead | kAccessMemoryWrite};
@@ -288,18 +307,24 @@ struct Loader {
   void abstract_accesses(PassBuilder& p, const Node& map, bool writes) {
     for (const auto& [k, v] : map.entries) {
       if (!k->is_scalar() || !v->is_scalar()) {
-        error(*k, std::string(writes ? "writes" : "reads") + " map a resource to an access", "write `resource: access`");
+        error(*k, std::string(writes ? "writes" : "reads") + " map a resource to an access",
+              "write `resource: access`");
         continue;
       }
       std::string a = v->value;
-      if (a == "storage") a = writes ? "storage_write" : "storage_read";
-      else if (a == "depth") a = writes ? "depth_write" : "depth_read";
-      else if (a == "transfer") a = writes ? "transfer_dst" : "transfer_src";
+      if (a == "storage")
+        a = writes ? "storage_write" : "storage_read";
+      else if (a == "depth")
+        a = writes ? "depth_write" : "depth_read";
+      else if (a == "transfer")
+        a = writes ? "transfer_dst" : "transfer_src";
       auto access = parse_access(a);
       if (!access) {
-        error(*v, "unknown access '" + v->value + "'",
-              writes ? "writes take storage (storage_write), color, depth (depth_write) or transfer (transfer_dst)"
-                     : "reads take sampled, storage (storage_read), depth (depth_read), transfer (transfer_src) or present");
+        error(
+            *v, "unknown access '" + v->value + "'",
+            writes
+                ? "writes take storage (storage_write), color, depth (depth_write) or transfer (transfer_dst)"
+                : "reads take sampled, storage (storage_read), depth (depth_read), transfer (transfer_src) or present");
         continue;
       }
       auto [res, prev] = split_ref(k->value);
@@ -307,9 +332,12 @@ struct Loader {
         error(*k, "cannot write '" + k->value + "'", "last frame's copy is read-only; write '" + res + "' instead");
         continue;
       }
-      if (writes) p.write(res, *access).access_at(k->loc);
-      else if (prev) p.read_prev(res, *access).access_at(k->loc);
-      else p.read(res, *access).access_at(k->loc);
+      if (writes)
+        p.write(res, *access).access_at(k->loc);
+      else if (prev)
+        p.read_prev(res, *access).access_at(k->loc);
+      else
+        p.read(res, *access).access_at(k->loc);
     }
   }
 
@@ -340,8 +368,9 @@ struct Loader {
 
     if (!type) {
       for (const Node* x : {params, inputs, outputs})
-        if (x) error(*x, "pass '" + name + "' has no type, so it cannot take params, inputs or outputs",
-                     "give it a `type:` (see `fg passes`), or declare accesses with `reads:` and `writes:`");
+        if (x)
+          error(*x, "pass '" + name + "' has no type, so it cannot take params, inputs or outputs",
+                "give it a `type:` (see `fg passes`), or declare accesses with `reads:` and `writes:`");
       auto p = b.pass(name).at(n.loc).side_effect(side_effect);
       if (reads && expect_map(reads, "reads")) abstract_accesses(p, *reads, false);
       if (writes && expect_map(writes, "writes")) abstract_accesses(p, *writes, true);
@@ -354,8 +383,9 @@ struct Loader {
       return;
     }
     for (const Node* x : {reads, writes})
-      if (x) error(*x, "pass '" + name + "' has a type, so it binds slots with `inputs:` and `outputs:`",
-                   "`reads:` and `writes:` are for abstract passes (no type)");
+      if (x)
+        error(*x, "pass '" + name + "' has a type, so it binds slots with `inputs:` and `outputs:`",
+              "`reads:` and `writes:` are for abstract passes (no type)");
     if (const Node* q = n.get("queue")) error(*q, "the queue of a typed pass comes from its type", "remove `queue:`");
     PassDecl decl;
     decl.name = name;
@@ -388,7 +418,8 @@ struct Loader {
     }
     auto p = b.pass(decl.name, decl.type).at(decl.loc);
     for (const auto& i : decl.inputs)
-      (i.prev ? p.read_prev(i.resource, Access::transfer_src, i.slot) : p.read(i.resource, Access::transfer_src, i.slot))
+      (i.prev ? p.read_prev(i.resource, Access::transfer_src, i.slot)
+              : p.read(i.resource, Access::transfer_src, i.slot))
           .access_at(i.loc);
     for (const auto& o : decl.outputs) p.write(o.resource, Access::transfer_dst, o.slot).access_at(o.loc);
   }
@@ -460,8 +491,9 @@ std::optional<GraphDesc> load_graph_string(const std::string& text, const std::s
                                            Diagnostics& diags, const LoadLimits& limits, GraphDesc* partial) {
   const int errors_before = diags.error_count();
   if (text.size() > limits.max_file_bytes) {
-    diags.error({filename, 0, 0}, "the file is " + std::to_string(text.size()) + " bytes, over the limit of " +
-                                      std::to_string(limits.max_file_bytes),
+    diags.error({filename, 0, 0},
+                "the file is " + std::to_string(text.size()) + " bytes, over the limit of " +
+                    std::to_string(limits.max_file_bytes),
                 "a pipeline is a few kilobytes; is this the right file?");
     return std::nullopt;
   }
@@ -487,8 +519,9 @@ std::optional<GraphDesc> load_graph_file(const std::string& path, const Registry
     return std::nullopt;
   }
   if (static_cast<std::size_t>(size) > limits.max_file_bytes) {
-    diags.error({path, 0, 0}, "the file is " + std::to_string(static_cast<long long>(size)) + " bytes, over the limit of " +
-                                  std::to_string(limits.max_file_bytes),
+    diags.error({path, 0, 0},
+                "the file is " + std::to_string(static_cast<long long>(size)) + " bytes, over the limit of " +
+                    std::to_string(limits.max_file_bytes),
                 "a pipeline is a few kilobytes; is this the right file?");
     return std::nullopt;
   }

@@ -13,8 +13,8 @@ namespace fg::yaml {
 /// Limits that keep hostile input (deep nesting, alias bombs, huge files) cheap to reject.
 struct LoadLimits {
   std::size_t max_file_bytes = 8u << 20;
-  int max_depth = 64;                     ///< nesting of maps and sequences
-  std::size_t max_nodes = 200000;         ///< nodes in the document, aliases counted expanded
+  int max_depth = 64;              ///< nesting of maps and sequences
+  std::size_t max_nodes = 200000;  ///< nodes in the document, aliases counted expanded
 };
 
 /// The schema versions this loader reads.

@@ -22,7 +22,8 @@ namespace {
 struct LimitHit : std::runtime_error {
   SourceLoc loc;
   std::string hint;
-  LimitHit(SourceLoc l, const std::string& msg, std::string h) : std::runtime_error(msg), loc(std::move(l)), hint(std::move(h)) {}
+  LimitHit(SourceLoc l, const std::string& msg, std::string h)
+      : std::runtime_error(msg), loc(std::move(l)), hint(std::move(h)) {}
 };
 
 class Builder : public YAML::EventHandler {
@@ -45,17 +46,20 @@ class Builder : public YAML::EventHandler {
     count(it->second->weight, mark);
     attach(it->second);
   }
-  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor, const std::string& value) override {
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
+                const std::string& value) override {
     auto n = make(mark, Node::Kind::scalar);
     n->value = value;
     n->quoted = tag == "!";
     finish(n, anchor);
   }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
     open(make(mark, Node::Kind::sequence), anchor);
   }
   void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
     open(make(mark, Node::Kind::map), anchor);
   }
   void OnMapEnd() override {
@@ -75,10 +79,10 @@ class Builder : public YAML::EventHandler {
   void count(std::size_t n, const YAML::Mark& mark) {
     total_ += n;
     if (total_ > limits_.max_nodes) {
-      throw LimitHit(loc(mark),
-                     "the document has more than " + std::to_string(limits_.max_nodes) +
-                         " nodes once aliases are expanded",
-                     "a pipeline needs far fewer; check for an alias that refers to itself many times over");
+      throw LimitHit(
+          loc(mark),
+          "the document has more than " + std::to_string(limits_.max_nodes) + " nodes once aliases are expanded",
+          "a pipeline needs far fewer; check for an alias that refers to itself many times over");
     }
   }
 

@@ -17,7 +17,7 @@ struct Node {
   std::string value;    ///< scalars
   bool quoted = false;  ///< a quoted scalar is always a string
   SourceLoc loc;
-  std::vector<std::shared_ptr<Node>> items;  ///< sequences
+  std::vector<std::shared_ptr<Node>> items;                                      ///< sequences
   std::vector<std::pair<std::shared_ptr<Node>, std::shared_ptr<Node>>> entries;  ///< maps, in order
   std::size_t weight = 1;  ///< nodes in this subtree, aliases expanded
 

@@ -12,7 +12,8 @@ void register_composite(Registry& reg) {
               in_texture("reflection", kHdrFormats, "reflection colour, alpha = confidence"),
               in_texture("normal", kNormalFormats, "view-space normal + roughness"),
               in_texture("albedo", kAlbedoFormats, "base colour + metalness")};
-  t.outputs = {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "HDR colour with reflections")};
+  t.outputs = {
+      out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "HDR colour with reflections")};
   t.params = {param_float("reflection_intensity", 1.0, 0.0, 4.0, "scale of the reflection term")};
   reg.add(std::move(t));
 }

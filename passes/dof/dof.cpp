@@ -22,7 +22,8 @@ void register_dof(Registry& reg) {
   g.family = "dof";
   g.doc = "Scatter-as-gather depth of field: signed CoC, tiles, presort, gather, median, composite";
   g.inputs = {in_texture("color", kHdrFormats, "HDR colour"), in_texture("depth", kDepthFormats, "reverse-Z depth")};
-  g.outputs = {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "HDR colour with depth of field")};
+  g.outputs = {
+      out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "HDR colour with depth of field")};
   g.params = lens_params();
   g.params.push_back(param_int("tile_size", 16, 4, 64, "tile edge in pixels for max-CoC / min-depth"));
   g.params.push_back(param_int("rings", 3, 1, 8, "sample rings of the gather kernel"));

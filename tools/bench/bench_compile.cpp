@@ -14,8 +14,8 @@ void report_memory(benchmark::State& state, const fg::CompiledGraph& plan) {
   state.counters["unaliased_MiB"] = static_cast<double>(plan.memory.unaliased_bytes) / mib;
   state.counters["aliased_MiB"] = static_cast<double>(plan.memory.aliased_bytes) / mib;
   state.counters["peak_live_MiB"] = static_cast<double>(plan.memory.peak_live_bytes) / mib;
-  state.counters["aliased_over_peak"] =
-      static_cast<double>(plan.memory.aliased_bytes) / static_cast<double>(std::max<std::uint64_t>(plan.memory.peak_live_bytes, 1));
+  state.counters["aliased_over_peak"] = static_cast<double>(plan.memory.aliased_bytes) /
+                                        static_cast<double>(std::max<std::uint64_t>(plan.memory.peak_live_bytes, 1));
 }
 
 // Declaring the graph is part of the measured work: that is what an engine pays each time it
@@ -30,8 +30,8 @@ void BM_DeclareAndCompile(benchmark::State& state) {
     benchmark::DoNotOptimize(plan.order.data());
     if (diags.has_errors()) state.SkipWithError("synthetic graph failed to compile");
   }
-  state.counters["per_pass"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
-                                                                              benchmark::Counter::kInvert);
+  state.counters["per_pass"] = benchmark::Counter(
+      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetComplexityN(n);
   report_memory(state, plan);
 }
@@ -46,8 +46,8 @@ void BM_CompileOnly(benchmark::State& state) {
     auto plan = fg::compile(g, {}, diags);
     benchmark::DoNotOptimize(plan.order.data());
   }
-  state.counters["per_pass"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
-                                                                              benchmark::Counter::kInvert);
+  state.counters["per_pass"] = benchmark::Counter(
+      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetComplexityN(n);
 }
 BENCHMARK(BM_CompileOnly)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Complexity();

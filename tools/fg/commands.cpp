@@ -1,7 +1,7 @@
 #include "tools/fg/commands.hpp"
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <charconv>
 #include <cstdio>
@@ -42,7 +42,8 @@ int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {
   auto graph = yaml::load_graph_file(args.graph, reg, diags, {}, &partial);
   CompiledGraph plan;
   // Compile even a graph with load errors, so one run reports cycles and undefined resources too.
-  if (graph || !partial.passes.empty() || !partial.resources.empty()) plan = compile(graph ? *graph : partial, opts, diags);
+  if (graph || !partial.passes.empty() || !partial.resources.empty())
+    plan = compile(graph ? *graph : partial, opts, diags);
   std::cerr << diags.format();
   if (diags.has_errors()) {
     std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
@@ -51,13 +52,16 @@ int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {
   spdlog::info("{}: {} passes, {} live, {} physical resources", args.graph, plan.graph.passes.size(), plan.order.size(),
                plan.lifetimes.phys.size());
   if (validate_only) {
-    std::cout << args.graph << ": ok (" << plan.order.size() << " of " << plan.graph.passes.size()
-              << " passes live, " << plan.lifetimes.phys.size() << " resources)\n";
+    std::cout << args.graph << ": ok (" << plan.order.size() << " of " << plan.graph.passes.size() << " passes live, "
+              << plan.lifetimes.phys.size() << " resources)\n";
     return kExitOk;
   }
-  if (args.json) std::cout << to_json(plan);
-  else if (args.dot) std::cout << to_dot(plan);
-  else std::cout << to_text(plan);
+  if (args.json)
+    std::cout << to_json(plan);
+  else if (args.dot)
+    std::cout << to_dot(plan);
+  else
+    std::cout << to_text(plan);
   std::cout.flush();
   return std::cout ? kExitOk : kExitInvalid;
 }
@@ -90,7 +94,8 @@ nlohmann::json slot_json(const SlotSchema& s, bool output) {
 }
 
 nlohmann::json param_json(const ParamSchema& p) {
-  nlohmann::json j{{"name", p.name}, {"type", to_string(p.type)}, {"default", param_to_string(p.default_value)}, {"doc", p.doc}};
+  nlohmann::json j{
+      {"name", p.name}, {"type", to_string(p.type)}, {"default", param_to_string(p.default_value)}, {"doc", p.doc}};
   if (p.min) j["min"] = *p.min;
   if (p.max) j["max"] = *p.max;
   if (!p.choices.empty()) j["choices"] = p.choices;
@@ -134,7 +139,8 @@ int run_passes(const PassesArgs& args, const Registry& reg) {
   if (!args.type.empty()) {
     const PassType* t = reg.find(args.type);
     if (!t) {
-      std::cerr << "fg: unknown pass type '" << args.type << "'\n  hint: " << suggest(args.type, reg.names(), "types") << "\n";
+      std::cerr << "fg: unknown pass type '" << args.type << "'\n  hint: " << suggest(args.type, reg.names(), "types")
+                << "\n";
       return kExitInvalid;
     }
     shown.push_back(t);

@@ -1,7 +1,7 @@
 // fg: the framegraph command line. Exit codes: 0 success, 1 invalid input, 2 usage error.
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
