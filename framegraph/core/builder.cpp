@@ -62,7 +62,17 @@ ResourceBuilder& ResourceBuilder::at(SourceLoc loc) {
   return *this;
 }
 
+ResourceBuilder& ResourceBuilder::reported() {
+  r().reported = true;
+  return *this;
+}
+
 PassDesc& PassBuilder::p() { return g_->passes[index_]; }
+
+PassBuilder& PassBuilder::reported() {
+  p().reported = true;
+  return *this;
+}
 
 PassBuilder& PassBuilder::read(const std::string& resource, Access a, const std::string& slot) {
   p().reads.push_back({resource, a, false, slot, {}});

@@ -30,6 +30,8 @@ class ResourceBuilder {
   ResourceBuilder& imported(ExternalState entry = {}, ExternalState exit = {}, bool keep_contents = true);
   ResourceBuilder& exported(ExternalState exit = {});
   ResourceBuilder& at(SourceLoc loc);
+  /// Marks the resource as already diagnosed (see ResourceDesc::reported).
+  ResourceBuilder& reported();
 
  private:
   friend class GraphBuilder;
@@ -52,6 +54,8 @@ class PassBuilder {
   PassBuilder& side_effect(bool on = true);
   PassBuilder& param(const std::string& name, ParamValue v);
   PassBuilder& at(SourceLoc loc);
+  /// Marks the pass as already diagnosed (see PassDesc::reported).
+  PassBuilder& reported();
   /// Sets the location of the most recently added read or write.
   PassBuilder& access_at(SourceLoc loc);
 

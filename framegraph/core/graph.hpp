@@ -66,6 +66,9 @@ struct ResourceDesc {
   ExternalState entry;        ///< imported: state on entry
   ExternalState exit;         ///< imported/exported: state wanted at frame end (undefined: leave as is)
   bool keep_contents = true;  ///< imported: contents on entry matter
+  /// A loader already reported a problem with this resource (an unknown format, say); validation
+  /// skips its own checks of the same fields so one mistake gives one error.
+  bool reported = false;
   SourceLoc loc;
 };
 
@@ -94,6 +97,9 @@ struct PassDesc {
   std::vector<PassAccess> reads;
   std::vector<PassAccess> writes;
   bool side_effect = false;  ///< kept even when nothing reads its outputs
+  /// A loader already reported this pass as invalid and kept it with neutral accesses, so that
+  /// validation still sees its dependencies; format and layout checks skip it.
+  bool reported = false;
   SourceLoc loc;
 };
 

@@ -218,9 +218,9 @@ std::string to_dot(const CompiledGraph& plan) {
     const auto& p = g.passes[i];
     const bool alive = position[i] >= 0;
     const std::string title = (alive ? std::to_string(position[i]) + ". " : std::string()) + p.name;
-    o << "  " << q("pass:" + p.name) << " [shape=box, label="
-      << (p.type.empty() ? q(title) : label2(title, "[" + p.type + "]")) << (alive ? "" : ", style=dashed, color=gray")
-      << "];\n";
+    o << "  " << q("pass:" + p.name)
+      << " [shape=box, label=" << (p.type.empty() ? q(title) : label2(title, "[" + p.type + "]"))
+      << (alive ? "" : ", style=dashed, color=gray") << "];\n";
   }
   for (std::size_t r = 0; r < g.resources.size(); ++r) {
     const auto& res = g.resources[r];

@@ -168,7 +168,7 @@ void resolve_resources(Ctx& c) {
     o.entry = r.entry;
     o.exit = r.exit;
     o.keep_contents = r.keep_contents;
-    if (r.kind == ResourceKind::texture && r.format == Format::undefined) {
+    if (r.kind == ResourceKind::texture && r.format == Format::undefined && !r.reported) {
       c.d.error(c.loc(r.loc), "texture '" + r.name + "' has no format", "add `format:`, for example `format: rgba16f`");
     }
     if (r.kind == ResourceKind::buffer && r.buffer_bytes == 0) {
@@ -219,6 +219,7 @@ void resolve_outputs(Ctx& c) {
 
 // Access kind against the resource's kind and format.
 void check_access(Ctx& c, const PassDesc& p, const PassAccess& a, int ri) {
+  if (p.reported) return;
   const auto& r = c.v.resources[static_cast<std::size_t>(ri)];
   const SourceLoc l = c.loc(a.loc, p.loc);
   const std::string what = "pass '" + p.name + "' uses '" + a.resource + "' as " + std::string(to_string(a.access));
@@ -276,6 +277,7 @@ int resolve_access(Ctx& c, const PassDesc& p, const PassAccess& a, bool is_write
 
 // Accesses of one pass to the same physical copy must agree on a layout.
 void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
+  if (p.reported) return;
   struct Use {
     int resource;
     bool prev;

@@ -1,5 +1,6 @@
 #include "framegraph/registry/registry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -185,6 +186,7 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
   // Slots: known, required ones bound, history slots bound to @prev.
   auto check_bindings = [&](const std::vector<SlotBinding>& bound, const std::vector<SlotSchema>& slots,
                             const char* dir) {
+    std::vector<std::string> misspelt;
     for (std::size_t i = 0; i < bound.size(); ++i) {
       const auto& sb = bound[i];
       const SlotSchema* s = nullptr;
@@ -196,8 +198,10 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
         diags.error(sb.slot_loc.known() ? sb.slot_loc : sb.loc,
                     "pass '" + decl.name + "' (" + decl.type + ") has no " + dir + " slot '" + sb.slot + "'",
                     valid.empty() ? std::string("this type has no ") + dir + " slots"
-                                  : suggest(sb.slot, valid, std::string(dir) + " slots") + "; " + dir +
-                                        " slots: " + names_of(slots));
+                                  : suggest(sb.slot, valid, std::string(dir) + " slots") + " (" + dir +
+                                        " slots: " + names_of(slots) + ")");
+        // A misspelt slot is reported once: not again as a missing required one.
+        for (const auto& near : nearest_names(sb.slot, valid, 1)) misspelt.push_back(near);
         continue;
       }
       for (std::size_t j = 0; j < i; ++j)
@@ -213,7 +217,7 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
     }
     for (const auto& s : slots) {
       if (s.optional) continue;
-      bool found = false;
+      bool found = std::find(misspelt.begin(), misspelt.end(), s.name) != misspelt.end();
       for (const auto& sb : bound) found = found || sb.slot == s.name;
       if (!found) {
         diags.error(decl.loc, "pass '" + decl.name + "' (" + decl.type + ") needs " + dir + " slot '" + s.name + "'",

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -72,8 +73,8 @@ struct Loader {
 
   std::optional<bool> bool_of(const Node& n, const std::string& what) {
     if (n.is_scalar() && !n.quoted) {
-      if (n.value == "true" || n.value == "yes" || n.value == "on") return true;
-      if (n.value == "false" || n.value == "no" || n.value == "off") return false;
+      if (n.value == "true") return true;
+      if (n.value == "false") return false;
     }
     error(n, what + " must be true or false", "write true or false");
     return std::nullopt;
@@ -149,11 +150,9 @@ struct Loader {
     const std::string what = "resource '" + name + "'";
     if (val.is_scalar()) {  // `hdr: rgba16f` shorthand
       auto f = parse_format(val.value);
-      if (!f) {
-        error(val, "unknown format '" + val.value + "' for " + what, format_hint(val.value));
-        return;
-      }
-      b.texture(name, *f).at(key.loc);
+      if (!f) error(val, "unknown format '" + val.value + "' for " + what, format_hint(val.value));
+      auto r = b.texture(name, f.value_or(Format::undefined)).at(key.loc);
+      if (!f) r.reported();
       return;
     }
     if (!expect_map(&val, what)) return;
@@ -169,15 +168,20 @@ struct Loader {
         error(*k, "kind must be texture or buffer", "write `kind: texture` or `kind: buffer`");
     }
     Format format = Format::undefined;
+    bool format_reported = false;
     if (const Node* f = val.get("format")) {
+      format_reported = true;
       if (auto s = string_of(*f, "format")) {
-        if (auto pf = parse_format(*s))
+        if (auto pf = parse_format(*s)) {
           format = *pf;
-        else
+          format_reported = false;
+        } else {
           error(*f, "unknown format '" + *s + "' for " + what, format_hint(*s));
+        }
       }
     } else if (kind == ResourceKind::texture) {
       error(val, what + " has no format", "add `format:`, for example `format: rgba16f`");
+      format_reported = true;
     }
     std::uint64_t bytes = 0;
     if (const Node* s = val.get("size")) {
@@ -194,6 +198,7 @@ struct Loader {
     }
     auto r = kind == ResourceKind::texture ? b.texture(name, format) : b.buffer(name, bytes == 0 ? 1 : bytes);
     r.at(key.loc);
+    if (format_reported) r.reported();
     const Node* extent = val.get("extent");
     const Node* scale = val.get("scale");
     const Node* rel = val.get("relative_to");
@@ -416,11 +421,14 @@ struct Loader {
       const SlotSchema* s = type ? type->output(o.slot) : nullptr;
       b.texture(o.resource, s ? s->default_format : Format::rgba16f).at(o.loc);
     }
-    auto p = b.pass(decl.name, decl.type).at(decl.loc);
-    for (const auto& i : decl.inputs)
+    auto p = b.pass(decl.name, decl.type).at(decl.loc).reported();
+    for (const auto& i : decl.inputs) {
+      const SlotSchema* s = type ? type->input(i.slot) : nullptr;
+      if (s && s->expects_prev && !i.prev) continue;  // already reported; as a this-frame read it would mislead
       (i.prev ? p.read_prev(i.resource, Access::transfer_src, i.slot)
               : p.read(i.resource, Access::transfer_src, i.slot))
           .access_at(i.loc);
+    }
     for (const auto& o : decl.outputs) p.write(o.resource, Access::transfer_dst, o.slot).access_at(o.loc);
   }
 
@@ -431,10 +439,12 @@ struct Loader {
     }
     check_keys(root, {"framegraph", "size", "resources", "passes", "outputs"}, "the pipeline");
     if (const Node* v = root.get("framegraph")) {
-      auto x = v->is_scalar() && !v->quoted ? int_of(*v, "framegraph") : std::nullopt;
-      if (!x) {
-        if (v->is_scalar() && v->quoted) error(*v, "the schema version must be a number", "write `framegraph: 1`");
-      } else if (*x != kSchemaVersion) {
+      std::optional<std::int64_t> x;
+      if (v->is_scalar() && !v->quoted)
+        x = int_of(*v, "framegraph");
+      else
+        error(*v, "the schema version must be a number", "write `framegraph: 1`");
+      if (x && *x != kSchemaVersion) {
         error(*v, "schema version " + std::to_string(*x) + " is not supported",
               "this build reads version " + std::to_string(kSchemaVersion) + "; write `framegraph: 1`");
       }
@@ -507,6 +517,11 @@ std::optional<GraphDesc> load_graph_string(const std::string& text, const std::s
 
 std::optional<GraphDesc> load_graph_file(const std::string& path, const Registry& reg, Diagnostics& diags,
                                          const LoadLimits& limits, GraphDesc* partial) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    diags.error({path, 0, 0}, "is a directory, not a pipeline file", "give the path of a .yaml file");
+    return std::nullopt;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     diags.error({path, 0, 0}, "cannot open the file", "check the path");

@@ -28,8 +28,11 @@ struct LimitHit : std::runtime_error {
 
 class Builder : public YAML::EventHandler {
  public:
-  Builder(std::string file, const Limits& limits, Diagnostics& diags)
-      : file_(std::move(file)), limits_(limits), diags_(diags) {}
+  Builder(std::string file, const std::string& text, const Limits& limits, Diagnostics& diags)
+      : file_(std::move(file)), text_(text), limits_(limits), diags_(diags) {}
+
+  /// Where the innermost open collection starts (for errors raised by the parser itself).
+  SourceLoc innermost() const { return stack_.empty() ? SourceLoc{file_, 1, 1} : stack_.back().node->loc; }
 
   std::shared_ptr<Node> root() const { return root_; }
 
@@ -51,6 +54,7 @@ class Builder : public YAML::EventHandler {
     auto n = make(mark, Node::Kind::scalar);
     n->value = value;
     n->quoted = tag == "!";
+    if (n->quoted) check_closed_quote(mark);
     finish(n, anchor);
   }
   void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
@@ -127,24 +131,53 @@ class Builder : public YAML::EventHandler {
     } else if (!top.pending_key) {
       top.pending_key = n;
     } else {
-      top.node->entries.emplace_back(std::move(top.pending_key), n);
+      // An empty value has no text of its own; point at its key rather than the next token.
+      const bool unshared = n.use_count() == 1;  // not an anchor another node may alias
+      auto value = n;
+      if (n->kind == Node::Kind::null && unshared) value->loc = top.pending_key->loc;
+      top.node->entries.emplace_back(std::move(top.pending_key), value);
       top.pending_key = nullptr;
     }
   }
 
-  void check_duplicates(const Node& map) {
+  // Reports every repeated key and drops the repeats, so every reader of the tree sees the first.
+  void check_duplicates(Node& map) {
     std::map<std::string, SourceLoc> seen;
-    for (const auto& [k, v] : map.entries) {
-      if (!k->is_scalar()) continue;
+    std::erase_if(map.entries, [&](const auto& entry) {
+      const auto& k = entry.first;
+      if (!k->is_scalar()) return false;
       auto [it, inserted] = seen.emplace(k->value, k->loc);
-      if (!inserted) {
-        diags_.error(k->loc, "duplicate key '" + k->value + "' (first at line " + std::to_string(it->second.line) + ")",
-                     "YAML keeps only one of them; remove or rename the duplicate");
+      if (inserted) return false;
+      diags_.error(k->loc, "duplicate key '" + k->value + "' (first at line " + std::to_string(it->second.line) + ")",
+                   "a map holds each key once; remove or rename the duplicate (the first one is used)");
+      return true;
+    });
+  }
+
+  // yaml-cpp accepts a quoted scalar left open to the end of the input; find its closing quote.
+  void check_closed_quote(const YAML::Mark& mark) const {
+    if (mark.pos < 0 || static_cast<std::size_t>(mark.pos) >= text_.size()) return;
+    const char q = text_[static_cast<std::size_t>(mark.pos)];
+    if (q != '"' && q != '\'') return;
+    for (std::size_t i = static_cast<std::size_t>(mark.pos) + 1; i < text_.size(); ++i) {
+      if (q == '"' && text_[i] == '\\') {
+        ++i;
+      } else if (text_[i] == q) {
+        if (q == '\'' && i + 1 < text_.size() && text_[i + 1] == '\'') {
+          ++i;  // '' is an escaped quote
+        } else {
+          return;
+        }
       }
     }
+    throw LimitHit(
+        loc(mark),
+        std::string("YAML syntax error: unterminated ") + (q == '"' ? "double" : "single") + "-quoted string",
+        std::string("close it with ") + q);
   }
 
   std::string file_;
+  const std::string& text_;
   Limits limits_;
   Diagnostics& diags_;
   std::vector<Open> stack_;
@@ -159,7 +192,7 @@ class Builder : public YAML::EventHandler {
 std::shared_ptr<Node> parse(const std::string& text, const std::string& filename, const Limits& limits,
                             Diagnostics& diags) {
   std::istringstream in(text);
-  Builder b(filename, limits, diags);
+  Builder b(filename, text, limits, diags);
   try {
     YAML::Parser parser(in);
     if (!parser.HandleNextDocument(b)) {
@@ -167,17 +200,17 @@ std::shared_ptr<Node> parse(const std::string& text, const std::string& filename
       return nullptr;
     }
     // Duplicate-free single document: a second document is almost certainly a mistake.
-    Builder rest(filename, limits, diags);
+    Builder rest(filename, text, limits, diags);
     if (parser.HandleNextDocument(rest)) {
       diags.warning({filename, 0, 0}, "the file holds more than one YAML document; only the first is read",
                     "remove the `---` separators after the first document");
     }
   } catch (const YAML::DeepRecursion& e) {
-    diags.error({filename, e.mark.line + 1, e.mark.column + 1}, "nesting too deep for the YAML parser",
+    diags.error(b.innermost(), "nesting too deep for the YAML parser (" + std::to_string(e.depth()) + " levels)",
                 "pipelines nest a few levels at most; flatten the document");
     return nullptr;
   } catch (const YAML::Exception& e) {
-    diags.error({filename, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg,
+    diags.error({filename, std::max(e.mark.line + 1, 1), std::max(e.mark.column + 1, 1)}, "YAML syntax error: " + e.msg,
                 "check indentation, brackets and quotes near this position");
     return nullptr;
   } catch (const LimitHit& e) {

@@ -19,7 +19,7 @@ bool parse_size(const std::string& s, Extent2D& out) {
   auto [p1, e1] = std::from_chars(s.data(), s.data() + x, w);
   auto [p2, e2] = std::from_chars(s.data() + x + 1, s.data() + s.size(), h);
   if (e1 != std::errc() || e2 != std::errc() || p1 != s.data() + x || p2 != s.data() + s.size()) return false;
-  if (w == 0 || h == 0) return false;
+  if (w == 0 || h == 0 || w > CompileOptions{}.max_extent || h > CompileOptions{}.max_extent) return false;
   out = {w, h};
   return true;
 }
@@ -29,7 +29,8 @@ int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {
   if (!args.size.empty()) {
     Extent2D e;
     if (!parse_size(args.size, e)) {
-      std::cerr << "fg: --size takes WIDTHxHEIGHT, for example 1280x720 (got '" << args.size << "')\n";
+      std::cerr << "fg: --size takes WIDTHxHEIGHT, each 1.." << CompileOptions{}.max_extent
+                << ", for example 1280x720 (got '" << args.size << "')\n";
       return kExitUsage;
     }
     opts.output_size = e;

@@ -1,0 +1,395 @@
+// The `fg` command line, run as a process: exit codes (0 ok, 1 invalid input, 2 usage error),
+// what goes to stdout and stderr, and the stable fields of `fg plan --json`.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace fg {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+using json = nlohmann::json;
+
+const std::string kFg = std::string(FG_BINARY_DIR) + "/fg";
+const std::string kDefaultGraph = std::string(FG_SOURCE_DIR) + "/graphs/default.yaml";
+
+struct Output {
+  int code = -1;  ///< exit status; -1 when the process did not exit normally
+  std::string out;
+  std::string err;
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+// Each test gets a fresh directory for its YAML files and the captured streams.
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string tmpl = ::testing::TempDir() + "fg_cli_XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl.data()), nullptr) << "mkdtemp " << tmpl;
+    dir_ = tmpl;
+    ASSERT_TRUE(std::filesystem::exists(kFg)) << kFg << " is not built";
+  }
+  void TearDown() override {
+    std::error_code ec;
+    if (!dir_.empty()) std::filesystem::remove_all(dir_, ec);
+  }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  }
+
+  // Runs `fg ARGS` (ARGS is shell text) and captures its exit code, stdout and stderr.
+  Output fg(const std::string& args) {
+    const std::string out = dir_ + "/stdout.txt", err = dir_ + "/stderr.txt";
+    const std::string cmd = quoted(kFg) + " " + args + " >" + quoted(out) + " 2>" + quoted(err) + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    Output o;
+    o.code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    o.out = read_file(out);
+    o.err = read_file(err);
+    return o;
+  }
+
+  std::string dir_;
+};
+
+// A graph with a pass nothing needs (`unused`) next to a live one.
+constexpr const char* kCulledGraph = R"(framegraph: 1
+size: [320, 180]
+resources:
+  hdr: { format: rgba16f, imported: true }
+  scratch: { format: rgba16f }
+passes:
+  - name: unused
+    reads: { hdr: sampled }
+    writes: { scratch: storage }
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)";
+
+// The undefined resource `hrd` is at line 7, column 22.
+constexpr const char* kInvalidGraph = R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hrd }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)";
+
+TEST_F(Cli, PlanOfTheDefaultGraphPrintsText) {
+  const auto r = fg("plan " + quoted(kDefaultGraph));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, StartsWith("output 1920x1080"));
+  EXPECT_THAT(r.out, HasSubstr("passes (execution order):"));
+  EXPECT_THAT(r.out, HasSubstr("tonemap [tonemap]"));
+  EXPECT_THAT(r.out, HasSubstr("memory: unaliased"));
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("error")));
+}
+
+TEST_F(Cli, PlanJsonHasTheStableFields) {
+  const auto r = fg("plan " + quoted(kDefaultGraph) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j;
+  ASSERT_NO_THROW(j = json::parse(r.out)) << r.out;
+  ASSERT_TRUE(j.contains("passes") && j["passes"].is_array());
+  ASSERT_TRUE(j.contains("resources") && j["resources"].is_array());
+  ASSERT_TRUE(j.contains("memory") && j["memory"].is_object());
+  EXPECT_EQ(j["output_size"], json::array({1920, 1080}));
+
+  // Every pass of the default graph is live.
+  const std::size_t n = j["passes"].size();
+  ASSERT_GE(n, 9u);
+  std::set<int> orders;
+  for (const auto& p : j["passes"]) {
+    SCOPED_TRACE(p.dump());
+    for (const char* k : {"name", "type", "order", "culled", "reads", "writes", "barriers"})
+      EXPECT_TRUE(p.contains(k)) << k;
+    EXPECT_TRUE(p["name"].is_string());
+    EXPECT_TRUE(p["type"].is_string());
+    EXPECT_TRUE(p["culled"].is_boolean());
+    EXPECT_FALSE(p["culled"].get<bool>());
+    ASSERT_TRUE(p["order"].is_number_integer());
+    orders.insert(p["order"].get<int>());
+    EXPECT_TRUE(p["reads"].is_array());
+    EXPECT_TRUE(p["writes"].is_array());
+    EXPECT_TRUE(p["barriers"].is_array());
+    for (const auto& a : p["reads"]) EXPECT_TRUE(a.contains("resource") && a.contains("access"));
+    for (const auto& a : p["writes"]) EXPECT_TRUE(a.contains("resource") && a.contains("access"));
+  }
+  EXPECT_EQ(orders.size(), n);  // each position once
+  EXPECT_EQ(*orders.begin(), 0);
+  EXPECT_EQ(*orders.rbegin(), static_cast<int>(n) - 1);
+
+  for (const auto& res : j["resources"]) {
+    SCOPED_TRACE(res.dump());
+    for (const char* k : {"name", "kind", "format", "extent", "bytes", "history", "imported", "first_use", "last_use",
+                          "heap", "offset"})
+      EXPECT_TRUE(res.contains(k)) << k;
+    EXPECT_TRUE(res["name"].is_string());
+    EXPECT_EQ(res["kind"], "texture");
+    EXPECT_TRUE(res["format"].is_string());
+    ASSERT_TRUE(res["extent"].is_array());
+    EXPECT_EQ(res["extent"].size(), 2u);
+    EXPECT_TRUE(res["bytes"].is_number_unsigned());
+    EXPECT_GT(res["bytes"].get<std::uint64_t>(), 0u);
+    EXPECT_TRUE(res["history"].is_boolean());
+    EXPECT_TRUE(res["imported"].is_boolean());
+    EXPECT_TRUE(res["first_use"].is_number_integer());
+    EXPECT_TRUE(res["last_use"].is_number_integer());
+    EXPECT_LE(res["first_use"].get<int>(), res["last_use"].get<int>());
+    EXPECT_TRUE(res["heap"].is_number_integer());
+    EXPECT_TRUE(res["offset"].is_number_unsigned());
+  }
+
+  const auto& m = j["memory"];
+  for (const char* k : {"unaliased_bytes", "aliased_bytes", "peak_live_bytes", "heaps"})
+    EXPECT_TRUE(m.contains(k)) << k;
+  ASSERT_TRUE(m["heaps"].is_array());
+  EXPECT_FALSE(m["heaps"].empty());
+  const auto unaliased = m["unaliased_bytes"].get<std::uint64_t>();
+  const auto aliased = m["aliased_bytes"].get<std::uint64_t>();
+  const auto peak = m["peak_live_bytes"].get<std::uint64_t>();
+  EXPECT_GT(peak, 0u);
+  EXPECT_LE(peak, aliased);
+  EXPECT_LE(aliased, unaliased);
+}
+
+TEST_F(Cli, SizeOverridesTheFilesSize) {
+  const auto r = fg("plan " + quoted(kDefaultGraph) + " --json --size 320x180");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  EXPECT_EQ(j["output_size"], json::array({320, 180}));
+  for (const auto& res : j["resources"])
+    if (res["name"] == "ldr") {
+      EXPECT_EQ(res["extent"], json::array({320, 180}));
+    }
+}
+
+TEST_F(Cli, PlanDotIsADigraph) {
+  const auto r = fg("plan " + quoted(kDefaultGraph) + " --dot");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, StartsWith("digraph"));
+  EXPECT_THAT(r.out, HasSubstr("\"pass:taa\""));
+  EXPECT_EQ(r.out.back(), '\n');
+  EXPECT_THAT(r.out, HasSubstr("}\n"));
+}
+
+TEST_F(Cli, JsonAndDotTogetherIsAUsageError) {
+  const auto r = fg("plan " + quoted(kDefaultGraph) + " --json --dot");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST_F(Cli, HistoryResourceAppearsAsNameAndPrev) {
+  const auto r = fg("plan " + quoted(kDefaultGraph) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  std::set<std::string> names;
+  for (const auto& res : j["resources"]) names.insert(res["name"].get<std::string>());
+  for (const char* h : {"taa_out", "reflection"}) {
+    EXPECT_TRUE(names.count(h)) << h;
+    EXPECT_TRUE(names.count(std::string(h) + "@prev")) << h << "@prev";
+  }
+  EXPECT_FALSE(names.count("ldr@prev"));  // not history
+  for (const auto& res : j["resources"])
+    if (res["name"] == "taa_out" || res["name"] == "taa_out@prev") {
+      EXPECT_TRUE(res["history"].get<bool>());
+    }
+
+  // The TAA pass reads the previous copy by that name.
+  bool taa_reads_prev = false;
+  for (const auto& p : j["passes"])
+    if (p["name"] == "taa")
+      for (const auto& a : p["reads"]) taa_reads_prev = taa_reads_prev || a["resource"] == "taa_out@prev";
+  EXPECT_TRUE(taa_reads_prev);
+
+  const auto dot = fg("plan " + quoted(kDefaultGraph) + " --dot");
+  EXPECT_THAT(dot.out, HasSubstr("\"res:taa_out\""));
+  EXPECT_THAT(dot.out, HasSubstr("\"res:taa_out@prev\""));
+}
+
+TEST_F(Cli, CulledPassesHaveCulledTrueAndNullOrder) {
+  const auto path = write("culled.yaml", kCulledGraph);
+  const auto r = fg("plan " + quoted(path) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  ASSERT_EQ(j["passes"].size(), 2u);
+  const auto& unused = j["passes"][0];
+  const auto& tonemap = j["passes"][1];
+  EXPECT_EQ(unused["name"], "unused");
+  EXPECT_TRUE(unused["culled"].get<bool>());
+  EXPECT_TRUE(unused["order"].is_null());
+  EXPECT_TRUE(unused["type"].is_null());  // abstract
+  EXPECT_TRUE(unused["barriers"].empty());
+  EXPECT_EQ(tonemap["name"], "tonemap");
+  EXPECT_FALSE(tonemap["culled"].get<bool>());
+  EXPECT_EQ(tonemap["order"], 0);
+
+  const auto text = fg("plan " + quoted(path));
+  EXPECT_THAT(text.out, HasSubstr("culled (nothing live reads their outputs):\n  unused\n"));
+}
+
+TEST_F(Cli, InvalidGraphExits1WithLocatedErrorsOnStderrOnly) {
+  const auto path = write("bad.yaml", kInvalidGraph);
+  for (const char* cmd : {"plan", "plan --json", "plan --dot", "validate"}) {
+    SCOPED_TRACE(cmd);
+    std::string c = cmd;
+    const auto sp = c.find(' ');
+    const std::string args =
+        sp == std::string::npos ? c + " " + quoted(path) : c.substr(0, sp) + " " + quoted(path) + c.substr(sp);
+    const auto r = fg(args);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_TRUE(r.out.empty()) << "stdout: " << r.out;
+    EXPECT_THAT(r.err, StartsWith(path + ":7:22: error: pass 'tonemap' reads undefined resource 'hrd'\n"));
+    EXPECT_THAT(r.err, HasSubstr("  hint: did you mean 'hdr'?"));
+    EXPECT_THAT(r.err, HasSubstr(path + ": 1 error(s)"));
+  }
+}
+
+TEST_F(Cli, SyntaxErrorExits1) {
+  const auto path = write("syntax.yaml", "framegraph: 1\nresources:\n  hdr: format: rgba16f\n");
+  const auto r = fg("validate " + quoted(path));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_THAT(r.err, StartsWith(path + ":3:14: error: YAML syntax error"));
+}
+
+TEST_F(Cli, MissingGraphFileExits1) {
+  const std::string path = dir_ + "/does_not_exist.yaml";
+  const auto r = fg("plan " + quoted(path));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_THAT(r.err, StartsWith(path + ": error: cannot open the file"));
+}
+
+TEST_F(Cli, ValidatePrintsOkForAValidGraph) {
+  const auto r = fg("validate " + quoted(kDefaultGraph));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, StartsWith(kDefaultGraph + ": ok ("));
+  EXPECT_THAT(r.out, HasSubstr(" passes live, "));
+}
+
+TEST_F(Cli, UsageErrorsExit2) {
+  const std::string g = quoted(kDefaultGraph);
+  const std::vector<std::string> cases = {
+      "",                        // no subcommand
+      "frobnicate",              // unknown subcommand
+      "plan",                    // missing GRAPH
+      "plan " + g + " --bogus",  // unknown flag
+      "--bogus plan " + g,       // unknown global flag
+      "plan " + g + " --size",   // missing value
+      "plan " + g + " --size 0x5",
+      "plan " + g + " --size 1280",
+      "plan " + g + " --size 1280x",
+      "plan " + g + " --size x720",
+      "plan " + g + " --size 12a0x720",
+      "plan " + g + " --size -5x5",
+      "validate " + g + " --size big",
+      "plan " + g + " --max-heap-bytes lots",
+      "passes taa --bogus",
+  };
+  for (const auto& args : cases) {
+    SCOPED_TRACE("fg " + args);
+    const auto r = fg(args);
+    EXPECT_EQ(r.code, 2) << "stderr: " << r.err;
+    EXPECT_FALSE(r.err.empty());
+    EXPECT_TRUE(r.out.empty()) << "stdout: " << r.out;
+  }
+}
+
+TEST_F(Cli, SizeBeyondTheExtentLimitIsOneUsageError) {
+  // A WxH that parses but exceeds the largest texture (16384) is as bad a --size as "0x5": one
+  // message and exit 2, not one error per resource of the graph.
+  const auto r = fg("plan " + quoted(kDefaultGraph) + " --size 20000x20000");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_THAT(r.err, HasSubstr("16384"));
+  EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;  // a message and perhaps a hint
+}
+
+TEST_F(Cli, HelpExits0) {
+  for (const char* args : {"--help", "-h", "plan --help", "passes --help"}) {
+    SCOPED_TRACE(args);
+    const auto r = fg(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("Usage"));
+  }
+  const auto top = fg("--help");
+  for (const char* sub : {"plan", "validate", "passes"}) EXPECT_THAT(top.out, HasSubstr(sub));
+  EXPECT_THAT(fg("plan --help").out, HasSubstr("--json"));
+}
+
+TEST_F(Cli, PassesTaaListsItsSlotsAndParams) {
+  const auto r = fg("passes taa");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, StartsWith("taa  (taa, compute)"));
+  for (const char* p :
+       {"history_filter", "rectification", "variance_gamma", "blend", "luma_weighting", "dilate_motion"})
+    EXPECT_THAT(r.out, HasSubstr("    " + std::string(p) + "  ")) << p;
+  EXPECT_THAT(r.out, HasSubstr("{none, aabb_clamp, aabb_clip, variance_clip}"));
+  EXPECT_THAT(r.out, HasSubstr("[0.25, 4]"));
+  EXPECT_THAT(r.out, HasSubstr("history (@prev)"));
+  EXPECT_EQ(r.out.find("tonemap"), std::string::npos) << "only the named type is listed";
+
+  const auto j = fg("passes taa --json");
+  ASSERT_EQ(j.code, 0) << j.err;
+  const auto parsed = json::parse(j.out);
+  ASSERT_EQ(parsed.size(), 1u);
+  EXPECT_EQ(parsed[0]["name"], "taa");
+  std::set<std::string> params;
+  for (const auto& p : parsed[0]["params"]) params.insert(p["name"].get<std::string>());
+  EXPECT_TRUE(params.count("rectification") && params.count("history_filter") && params.count("blend"));
+}
+
+TEST_F(Cli, PassesWithoutATypeListsEveryType) {
+  const auto r = fg("passes --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  std::set<std::string> names;
+  for (const auto& t : j) names.insert(t["name"].get<std::string>());
+  EXPECT_EQ(names.size(), j.size());
+  for (const char* t : {"scene.gbuffer", "scene.lighting", "hiz.build", "ssr.linear", "ssr.hiz", "reflect.reproject",
+                        "composite", "taa", "dof.gather", "dof.naive", "tonemap"})
+    EXPECT_TRUE(names.count(t)) << t;
+}
+
+TEST_F(Cli, PassesOfAnUnknownTypeExits1) {
+  const auto r = fg("passes nope");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_THAT(r.err, HasSubstr("unknown pass type 'nope'"));
+  EXPECT_THAT(r.err, HasSubstr("hint:"));
+
+  const auto near = fg("passes ssr.hix");
+  EXPECT_EQ(near.code, 1);
+  EXPECT_THAT(near.err, HasSubstr("did you mean 'ssr.hiz'"));
+}
+
+}  // namespace
+}  // namespace fg

@@ -1,0 +1,713 @@
+// The YAML loader's diagnostics: one test per kind of error, each checking the file, line and
+// column it points at and that the message or hint tells the author what to do. Every YAML text
+// starts on line 1 right after `R"(`, so the line numbers in the comments are the file's.
+//
+// Each text goes through the same path as `fg plan`: load, then compile the partial graph, so
+// errors the core finds (undefined resources, cycles, duplicate passes) come out in the same run.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "framegraph/core/plan.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/builtin.hpp"
+
+namespace fg {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr const char* kFile = "pipeline.yaml";
+
+const Registry& registry() {
+  static const Registry reg = passes::builtin_registry();
+  return reg;
+}
+
+struct LoadRun {
+  Diagnostics diags;
+  std::optional<GraphDesc> graph;
+  bool compiled = false;
+};
+
+// Loads `text` as tools/fg/commands.cpp run_plan does: a graph with load errors is still
+// compiled, so one run reports the core's errors too.
+LoadRun load_and_compile(const std::string& text, const yaml::LoadLimits& limits = {}) {
+  LoadRun r;
+  GraphDesc partial;
+  r.graph = yaml::load_graph_string(text, kFile, registry(), r.diags, limits, &partial);
+  if (r.graph || !partial.passes.empty() || !partial.resources.empty()) {
+    CompileOptions opts;
+    compile(r.graph ? *r.graph : partial, opts, r.diags);
+    r.compiled = true;
+  }
+  return r;
+}
+
+// The first error whose message contains `needle`, or nullptr.
+const Diagnostic* find_error(const Diagnostics& d, std::string_view needle) {
+  for (const auto& x : d.items())
+    if (x.severity == Severity::error && x.message.find(needle) != std::string::npos) return &x;
+  return nullptr;
+}
+
+// An error containing `needle` exists and points at kFile:line:column.
+::testing::AssertionResult ErrorAt(const Diagnostics& d, std::string_view needle, int line, int column,
+                                   const std::string& file = kFile) {
+  const Diagnostic* e = find_error(d, needle);
+  if (!e) return ::testing::AssertionFailure() << "no error containing \"" << needle << "\"; got:\n" << d.format();
+  if (e->loc.file != file || e->loc.line != line || e->loc.column != column) {
+    return ::testing::AssertionFailure() << "error \"" << e->message << "\" is at " << e->loc.file << ":" << e->loc.line
+                                         << ":" << e->loc.column << ", expected " << file << ":" << line << ":"
+                                         << column << "; all diagnostics:\n"
+                                         << d.format();
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// The hint of the error containing `needle` (empty when there is none).
+std::string hint_of(const Diagnostics& d, std::string_view needle) {
+  const Diagnostic* e = find_error(d, needle);
+  return e ? e->hint : std::string();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pass schemas: types, params, slots.
+
+TEST(YamlDiagnostics, UnknownPassTypeSuggestsTheNearestType) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  depth: { format: d32f }
+  normal: { format: rgba16f }
+passes:
+  - name: gbuffer
+    type: scene.gbuffer
+    outputs: { depth: depth, normal: normal }
+  - name: ssr
+    type: ssr.hix
+    inputs: { depth: depth, normal: normal }
+    outputs: { hit: hit }
+outputs: [ hit ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "unknown type 'ssr.hix'", 10, 11));
+  EXPECT_THAT(hint_of(r.diags, "unknown type"), HasSubstr("did you mean 'ssr.hiz'"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, UnknownParamSuggestsOrListsTheValidParams) {
+  // A typo gets "did you mean"; a name close to nothing gets the whole list.
+  const auto typo = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    params: { exposur: 1.0 }
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(typo.diags, "has no param 'exposur'", 7, 15));
+  EXPECT_THAT(hint_of(typo.diags, "has no param"), HasSubstr("'exposure'"));
+  EXPECT_EQ(typo.diags.error_count(), 1) << typo.diags.format();
+
+  const auto far = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    params:
+      operator: aces
+      gain: 2
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(far.diags, "has no param 'gain'", 9, 7));
+  const std::string hint = hint_of(far.diags, "has no param");
+  EXPECT_THAT(hint, HasSubstr("'operator'"));
+  EXPECT_THAT(hint, HasSubstr("'exposure'"));
+  EXPECT_EQ(far.diags.error_count(), 1) << far.diags.format();
+}
+
+TEST(YamlDiagnostics, WrongParamTypeNamesExpectedAndActualKinds) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    params: { exposure: bright }
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "param 'exposure' of pass 'tonemap' expects a number, got a string", 7, 25));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+
+  // A float where an integer is expected is not silently truncated.
+  const auto f = load_and_compile(R"(framegraph: 1
+resources:
+  depth: { format: d32f }
+  normal: { format: rgba16f }
+passes:
+  - name: gbuffer
+    type: scene.gbuffer
+    outputs: { depth: depth, normal: normal }
+  - name: ssr
+    type: ssr.linear
+    params: { max_steps: 12.5 }
+    inputs: { depth: depth, normal: normal }
+    outputs: { hit: hit }
+outputs: [ hit ]
+)");
+  EXPECT_TRUE(ErrorAt(f.diags, "param 'max_steps' of pass 'ssr' expects an integer, got a number", 11, 26));
+  EXPECT_EQ(f.diags.error_count(), 1) << f.diags.format();
+}
+
+TEST(YamlDiagnostics, ParamOutOfRangeStatesTheRange) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    params: { exposure: 20 }
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "param 'exposure' of pass 'tonemap' is 20, outside [-16, 16]", 7, 25));
+  EXPECT_THAT(hint_of(r.diags, "outside"), HasSubstr("[-16, 16]"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, BadEnumValueListsTheChoices) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    params: { operator: filmic }
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "param 'operator' of pass 'tonemap' has no value 'filmic'", 7, 25));
+  const std::string hint = hint_of(r.diags, "has no value");
+  for (const char* choice : {"aces", "reinhard", "hable", "clamp"}) EXPECT_THAT(hint, HasSubstr(choice));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+
+  // A near miss is suggested.
+  const auto near = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    params: { operator: reinhart }
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(near.diags, "has no value 'reinhart'", 7, 25));
+  EXPECT_THAT(hint_of(near.diags, "has no value"), HasSubstr("did you mean 'reinhard'"));
+}
+
+TEST(YamlDiagnostics, SlotFormatMismatchNamesAcceptedFormats) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba8, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags,
+                      "slot 'color' of pass 'tonemap' (tonemap) takes rgba16f, rgba32f, r11g11b10f, but 'hdr' is rgba8",
+                      7, 22));
+  EXPECT_THAT(hint_of(r.diags, "slot 'color'"), HasSubstr("'hdr'"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, MissingRequiredInputSlotNamesTheSlot) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+  taa_out: { format: rgba16f, history: true }
+passes:
+  - name: taa
+    type: taa
+    inputs: { color: hdr }
+    outputs: { color: taa_out }
+outputs: [ taa_out ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "pass 'taa' (taa) needs input slot 'history'", 6, 5));
+  EXPECT_THAT(hint_of(r.diags, "needs input slot"), HasSubstr("history:"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, HistorySlotBoundToThisFramesValue) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+  taa_out: { format: rgba16f, history: true }
+passes:
+  - name: taa
+    type: taa
+    inputs: { color: hdr, history: taa_out }
+    outputs: { color: taa_out }
+outputs: [ taa_out ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "slot 'history' of pass 'taa' reads last frame's value", 8, 36));
+  EXPECT_THAT(hint_of(r.diags, "slot 'history'"), HasSubstr("'taa_out@prev'"));
+  // One mistake, one error: the placeholder pass must not add layout or read-before-write errors.
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Resources and references, found by the core on the partial graph.
+
+TEST(YamlDiagnostics, UndefinedResourceSuggestsTheNearestName) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hrd }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "pass 'tonemap' reads undefined resource 'hrd'", 7, 22));
+  EXPECT_THAT(hint_of(r.diags, "undefined resource"), HasSubstr("did you mean 'hdr'"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, PrevOfANonHistoryResource) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+  taa_out: { format: rgba16f }
+passes:
+  - name: taa
+    type: taa
+    inputs: { color: hdr, history: taa_out@prev }
+    outputs: { color: taa_out }
+outputs: [ taa_out ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "reads 'taa_out@prev', but 'taa_out' is not a history resource", 8, 36));
+  EXPECT_THAT(hint_of(r.diags, "not a history resource"), HasSubstr("history: true"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, UnknownFormatSuggestsTheNearestFormat) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "unknown format 'rgba16' for resource 'hdr'", 3, 18));
+  EXPECT_THAT(hint_of(r.diags, "unknown format"), HasSubstr("'rgba16f'"));
+  // The resource does have a format, misspelt: no second "has no format" error.
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, UnknownFormatInShorthandIsNotReportedAsUndefined) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: rgba16
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "unknown format 'rgba16' for resource 'hdr'", 3, 8));
+  EXPECT_THAT(hint_of(r.diags, "unknown format"), HasSubstr("'rgba16f'"));
+  // `hdr` is declared (with a bad format): it is not "undefined".
+  EXPECT_EQ(find_error(r.diags, "undefined resource 'hdr'"), nullptr) << r.diags.format();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Duplicate keys: yaml-cpp keeps one silently; the loader reports them wherever they are.
+
+TEST(YamlDiagnostics, DuplicateKeyAtTopLevel) {
+  const auto r = load_and_compile(R"(framegraph: 1
+size: [320, 180]
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+size: [640, 360]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "duplicate key 'size' (first at line 2)", 11, 1));
+  EXPECT_THAT(hint_of(r.diags, "duplicate key"), HasSubstr("remove or rename"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, DuplicateKeyInsideResources) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+  hdr: { format: rgba32f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "duplicate key 'hdr' (first at line 3)", 4, 3));
+}
+
+TEST(YamlDiagnostics, DuplicateResourceKeyIsReportedOnce) {
+  // tree.hpp: "the first value is kept". The loader walks every entry, so the core sees the
+  // resource twice and reports "declared twice" about the same mistake.
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+  hdr: { format: rgba32f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, DuplicateKeyInsideAPass) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    type: taa
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "duplicate key 'type' (first at line 6)", 8, 5));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+
+  // Inside a pass's flow maps too.
+  const auto inner = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    params: { exposure: 1, operator: aces, exposure: 2 }
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(inner.diags, "duplicate key 'exposure' (first at line 7)", 7, 44));
+}
+
+TEST(YamlDiagnostics, DuplicateParamKeepsTheFirstValue) {
+  // tree.hpp promises the first value is kept. With the second out of range, keeping the first
+  // means the duplicate is the only error.
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    params: { exposure: 1, exposure: 99 }
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "duplicate key 'exposure'", 7, 28));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Graph structure.
+
+TEST(YamlDiagnostics, CycleNamesThePasses) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  a: { format: rgba16f }
+  b: { format: rgba16f }
+passes:
+  - name: first
+    reads: { b: sampled }
+    writes: { a: storage }
+  - name: second
+    reads: { a: sampled }
+    writes: { b: storage }
+outputs: [ b ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "dependency cycle: 'first' -> 'second' -> 'first'", 6, 5));
+  EXPECT_THAT(hint_of(r.diags, "dependency cycle"), HasSubstr("@prev"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, DuplicatePassNamePointsAtTheSecond) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr2 }
+outputs: [ ldr, ldr2 ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "pass 'tonemap' is declared twice (first declared at line 5)", 9, 5));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The file as a whole.
+
+constexpr const char* kValidBody = R"(resources:
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: tonemap
+    type: tonemap
+    inputs: { color: hdr }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)";
+
+TEST(YamlDiagnostics, ValidBodyHasNoErrors) {
+  // The control for the schema-version tests below.
+  const auto r = load_and_compile(std::string("framegraph: 1\n") + kValidBody);
+  EXPECT_TRUE(r.graph.has_value());
+  EXPECT_EQ(r.diags.error_count(), 0) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, UnsupportedSchemaVersionNamesVersionOne) {
+  const auto r = load_and_compile(std::string("framegraph: 2\n") + kValidBody);
+  EXPECT_TRUE(ErrorAt(r.diags, "schema version 2 is not supported", 1, 13));
+  EXPECT_THAT(hint_of(r.diags, "schema version"), HasSubstr("version 1"));
+  EXPECT_FALSE(r.graph.has_value());
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, MissingSchemaVersion) {
+  const auto r = load_and_compile(kValidBody);
+  EXPECT_TRUE(ErrorAt(r.diags, "missing the schema version", 1, 1));
+  EXPECT_THAT(hint_of(r.diags, "schema version"), HasSubstr("framegraph: 1"));
+  EXPECT_FALSE(r.graph.has_value());
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, SchemaVersionThatIsNotANumber) {
+  const auto word = load_and_compile(std::string("framegraph: one\n") + kValidBody);
+  EXPECT_TRUE(ErrorAt(word.diags, "framegraph must be an integer", 1, 13));
+  EXPECT_FALSE(word.graph.has_value());
+
+  const auto quoted = load_and_compile(std::string("framegraph: \"1\"\n") + kValidBody);
+  EXPECT_TRUE(ErrorAt(quoted.diags, "the schema version must be a number", 1, 13));
+
+  // A list or an empty value is no version either; neither may load as if it were version 1.
+  const auto list = load_and_compile(std::string("framegraph: [1]\n") + kValidBody);
+  EXPECT_FALSE(list.graph.has_value()) << "`framegraph: [1]` was accepted";
+  EXPECT_EQ(list.diags.error_count(), 1) << list.diags.format();
+  for (const auto& d : list.diags.items()) EXPECT_EQ(d.loc.line, 1) << format_diagnostic(d);
+
+  const auto empty = load_and_compile(std::string("framegraph:\n") + kValidBody);
+  EXPECT_FALSE(empty.graph.has_value()) << "`framegraph:` with no value was accepted";
+  EXPECT_EQ(empty.diags.error_count(), 1) << empty.diags.format();
+  for (const auto& d : empty.diags.items()) EXPECT_EQ(d.loc.line, 1) << format_diagnostic(d);
+}
+
+TEST(YamlDiagnostics, UnknownTopLevelKeySuggestsTheNearestKey) {
+  const auto r = load_and_compile(std::string("framegraph: 1\nsise: [320, 180]\n") + kValidBody);
+  EXPECT_TRUE(ErrorAt(r.diags, "unknown key 'sise' in the pipeline", 2, 1));
+  EXPECT_THAT(hint_of(r.diags, "unknown key"), HasSubstr("did you mean 'size'"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, SyntaxErrorAtTheParseErrorPosition) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: format: rgba16f
+passes: []
+outputs: [ hdr ]
+)");
+  // The second `:` on line 3 is where the map value becomes illegal.
+  EXPECT_TRUE(ErrorAt(r.diags, "YAML syntax error", 3, 14));
+  EXPECT_THAT(find_error(r.diags, "YAML syntax error")->message, HasSubstr("illegal map value"));
+  EXPECT_FALSE(r.graph.has_value());
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+
+  const auto indent = load_and_compile(R"(framegraph: 1
+resources:
+  hdr: { format: rgba16f }
+   ldr: { format: rgba8 }
+)");
+  EXPECT_TRUE(ErrorAt(indent.diags, "YAML syntax error", 4, 4));
+  EXPECT_EQ(indent.diags.error_count(), 1) << indent.diags.format();
+}
+
+TEST(YamlDiagnostics, UnterminatedQuoteIsASyntaxError) {
+  // Without the closing quote the rest of the file would become part of the pass name.
+  const auto r = load_and_compile(R"(framegraph: 1
+passes:
+  - name: "tonemap
+    type: tonemap
+outputs: [ ldr ]
+)");
+  EXPECT_NE(find_error(r.diags, "YAML syntax error"), nullptr) << r.diags.format();
+  EXPECT_FALSE(r.graph.has_value());
+}
+
+TEST(YamlDiagnostics, DeepNestingIsRejectedQuickly) {
+  const std::string text = "framegraph: " + std::string(10000, '[') + std::string(10000, ']') + "\n";
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = load_and_compile(text);
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
+  // Depth 1 is the root map, so the 64th `[` (column 13 + 63) is the first too many.
+  EXPECT_TRUE(ErrorAt(r.diags, "nesting deeper than 64 levels", 1, 76));
+  EXPECT_FALSE(r.graph.has_value());
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+  EXPECT_LT(ms, 1000);
+}
+
+TEST(YamlDiagnostics, DeepNestingBeyondTheParsersOwnLimitDoesNotCrash) {
+  // With the loader's limit raised, yaml-cpp's depth guard is the one that stops it.
+  yaml::LoadLimits limits;
+  limits.max_depth = 1 << 20;
+  const std::string text = std::string(10000, '[') + std::string(10000, ']') + "\n";
+  const auto r = load_and_compile(text, limits);
+  ASSERT_EQ(r.diags.error_count(), 1) << r.diags.format();
+  const Diagnostic& d = r.diags.items().front();
+  EXPECT_THAT(d.message, HasSubstr("nesting too deep"));
+  EXPECT_EQ(d.loc.file, kFile);
+  // Everything is on line 1; line 2 is only the end of the input.
+  EXPECT_EQ(d.loc.line, 1) << r.diags.format();
+  EXPECT_FALSE(r.graph.has_value());
+}
+
+TEST(YamlDiagnostics, AliasBombIsRejectedQuickly) {
+  // Nine levels of nine aliases: 9^9 nodes once expanded, a handful of bytes on disk.
+  std::string text = "framegraph: 1\na: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (char c = 'b'; c <= 'i'; ++c) {
+    const std::string prev = std::string("*") + static_cast<char>(c - 1);
+    text += std::string(1, c) + ": &" + c + " [";
+    for (int i = 0; i < 9; ++i) text += (i ? ", " : "") + prev;
+    text += "]\n";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = load_and_compile(text);
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
+  // Counting nodes with aliases expanded, the total passes 200000 at the second `*e` of line 7:
+  // 74742 nodes before `f`'s items, each `*e` adds 66430.
+  EXPECT_TRUE(ErrorAt(r.diags, "more than 200000 nodes once aliases are expanded", 7, 12));
+  EXPECT_THAT(hint_of(r.diags, "aliases are expanded"), HasSubstr("alias"));
+  EXPECT_FALSE(r.graph.has_value());
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+  EXPECT_LT(ms, 1000);
+}
+
+TEST(YamlDiagnostics, EmptyFile) {
+  for (const char* text : {"", "\n\n", "# only a comment\n"}) {
+    const auto r = load_and_compile(text);
+    EXPECT_TRUE(ErrorAt(r.diags, "the file is empty", 1, 1)) << "text: \"" << text << "\"";
+    EXPECT_THAT(hint_of(r.diags, "empty"), HasSubstr("framegraph: 1"));
+    EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+    EXPECT_FALSE(r.graph.has_value());
+  }
+}
+
+TEST(YamlDiagnostics, MissingFileIsNamed) {
+  const std::string path = ::testing::TempDir() + "fg_no_such_dir/no_such_graph.yaml";
+  Diagnostics diags;
+  GraphDesc partial;
+  auto g = yaml::load_graph_file(path, registry(), diags, {}, &partial);
+  EXPECT_FALSE(g.has_value());
+  // The line is unknown (0), so it renders as `path: error: ...`.
+  EXPECT_TRUE(ErrorAt(diags, "cannot open the file", 0, 0, path));
+  EXPECT_EQ(diags.error_count(), 1) << diags.format();
+  EXPECT_THAT(diags.format(), HasSubstr(path + ": error: cannot open the file"));
+  EXPECT_TRUE(partial.passes.empty());
+}
+
+TEST(YamlDiagnostics, DirectoryIsNotReadAsAFile) {
+  std::string dir = ::testing::TempDir() + "fg_yaml_dir_XXXXXX";
+  ASSERT_NE(mkdtemp(dir.data()), nullptr);
+  Diagnostics diags;
+  auto g = yaml::load_graph_file(dir, registry(), diags);
+  rmdir(dir.c_str());
+  EXPECT_FALSE(g.has_value());
+  ASSERT_EQ(diags.error_count(), 1) << diags.format();
+  const Diagnostic& d = diags.items().front();
+  EXPECT_EQ(d.loc.file, dir);
+  EXPECT_EQ(d.loc.line, 0);
+  // A directory has no size to complain about; say what it is.
+  EXPECT_THAT(d.message, ::testing::Not(HasSubstr("bytes"))) << format_diagnostic(d);
+  EXPECT_THAT(d.message + " " + d.hint, HasSubstr("directory")) << format_diagnostic(d);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Everything in one run.
+
+TEST(YamlDiagnostics, SeveralErrorsAreAllReportedInOneRun) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  a: { format: rgba16f }
+  b: { format: rgba16f }
+  hdr: { format: rgba16f, imported: true }
+passes:
+  - name: first
+    reads: { b: sampled }
+    writes: { a: storage }
+  - name: second
+    reads: { a: sampled }
+    writes: { b: storage }
+  - name: blur
+    type: blurr
+    inputs: { color: hdr }
+    outputs: { color: blurred }
+  - name: tonemap
+    type: tonemap
+    params: { exposur: 1.0 }
+    inputs: { color: missing }
+    outputs: { color: ldr }
+outputs: [ ldr, b, blurred ]
+)");
+  EXPECT_TRUE(r.compiled);
+  EXPECT_TRUE(ErrorAt(r.diags, "unknown type 'blurr'", 14, 11));
+  EXPECT_TRUE(ErrorAt(r.diags, "has no param 'exposur'", 19, 15));
+  EXPECT_TRUE(ErrorAt(r.diags, "reads undefined resource 'missing'", 20, 22));
+  EXPECT_TRUE(ErrorAt(r.diags, "dependency cycle: 'first' -> 'second' -> 'first'", 7, 5));
+  EXPECT_EQ(r.diags.error_count(), 4) << r.diags.format();
+}
+
+}  // namespace
+}  // namespace fg
