@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <optional>
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/detail/sync.hpp"
@@ -181,10 +182,49 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   };
   auto no_emit = [](int, const Barrier&) {};
 
-  // End-of-frame state of every resource as if it started fresh: what later resources in the same
-  // memory wait for, and what a history copy carries into the next frame.
+  // End-of-frame state of every resource: what later resources in the same memory wait for, and
+  // what a history copy carries into the next frame.
   std::vector<SimState> final_state(n);
-  for (std::size_t i = 0; i < n; ++i) final_state[i] = simulate(fresh(i), uses[i], is_image(i), no_emit);
+  // The barrier that hands an imported or exported resource back to the engine at frame end.
+  auto exit_barrier = [&](std::size_t i, const SimState& end) -> std::optional<Barrier> {
+    const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
+    const bool leaves = phys[i].role == Role::imported || (res.exported && phys[i].role != Role::history_prev);
+    const bool wants_exit = res.exit.layout != Layout::undefined || res.exit.stages != kStageNone;
+    if (!leaves || !wants_exit) return std::nullopt;
+    Barrier b;
+    b.resource = static_cast<int>(i);
+    b.old_layout = end.layout;
+    b.new_layout = is_image(i) && res.exit.layout != Layout::undefined ? res.exit.layout : end.layout;
+    b.src_stages = end.dep_stages | end.read_stages;
+    b.src_access = end.dep_access;
+    b.dst_stages = res.exit.stages;
+    b.dst_access = res.exit.access;
+    if (b.old_layout == b.new_layout && b.src_stages == 0) return std::nullopt;
+    return b;
+  };
+  // After the exit barrier the engine owns the resource until next frame's first use waits for it.
+  auto after_exit = [&](SimState s, const Barrier& b) {
+    s.layout = b.new_layout;
+    s.dep_stages = b.dst_stages;
+    s.dep_access = b.dst_access & kWriteBits;
+    s.read_stages = kStageNone;
+    s.reset_visible();
+    return s;
+  };
+  auto simulate_frame = [&](std::size_t i, SimState start) {
+    SimState end = simulate(start, uses[i], is_image(i), no_emit);
+    if (auto b = exit_barrier(i, end)) end = after_exit(end, *b);
+    return end;
+  };
+  // Current copies first: a previous copy starts each frame as its current copy ended the last.
+  for (std::size_t i = 0; i < n; ++i)
+    if (phys[i].role != Role::history_prev) final_state[i] = simulate_frame(i, fresh(i));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (phys[i].role != Role::history_prev) continue;
+    SimState start = final_state[static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(phys[i].logical)])];
+    start.aliased = false;
+    final_state[i] = simulate_frame(i, start);
+  }
 
   // Who used each memory range before: painted in first-use order per heap.
   std::vector<int> by_first(n);
@@ -239,19 +279,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     }
     plan.initial_layout[i] = st.layout;
     const SimState end = simulate(st, uses[i], is_image(i), emit_for(static_cast<int>(i)));
-    const bool leaves = p.role == Role::imported || res.exported;
-    const bool wants_exit = res.exit.layout != Layout::undefined || res.exit.stages != kStageNone;
-    if (leaves && wants_exit) {
-      Barrier b;
-      b.resource = static_cast<int>(i);
-      b.old_layout = end.layout;
-      b.new_layout = is_image(i) && res.exit.layout != Layout::undefined ? res.exit.layout : end.layout;
-      b.src_stages = end.dep_stages | end.read_stages;
-      b.src_access = end.dep_access;
-      b.dst_stages = res.exit.stages;
-      b.dst_access = res.exit.access;
-      if (b.old_layout != b.new_layout || b.src_stages != 0) plan.frame_end.push_back(b);
-    }
+    if (auto b = exit_barrier(i, end)) plan.frame_end.push_back(*b);
   }
   for (auto& list : plan.before_pass)
     std::stable_sort(list.begin(), list.end(),

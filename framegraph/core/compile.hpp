@@ -54,7 +54,11 @@ struct ResolvedPass {
   bool side_effect = false;  ///< declared, or writes an imported or exported resource
   std::vector<ResolvedAccess> reads;
   std::vector<ResolvedAccess> writes;
-  std::vector<int> deps;  ///< declaration indices, sorted, unique
+  std::vector<int> deps;       ///< every ordering constraint (RAW, WAW, WAR): declaration indices, sorted, unique
+  /// The passes whose results this one builds on: the writers of what it reads, and the previous
+  /// writer of what it writes (a write may update part of a resource). Sorted, unique. Culling
+  /// follows these; write-after-read edges only order passes and keep nothing alive.
+  std::vector<int> producers;
 };
 
 /// Phase 1 output: names resolved, extents resolved, dependency edges built.

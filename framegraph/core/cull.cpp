@@ -19,9 +19,15 @@ CullResult cull(const ValidatedGraph& g) {
       work.push_back(p);
     }
   };
-  // The final version of an output must be produced, so every writer of it is needed.
-  for (int r : g.outputs)
-    for (int w : g.writers[static_cast<std::size_t>(r)]) keep(w);
+  // Liveness follows data: a pass is needed when something needed reads what it wrote or writes
+  // on top of it. The writer of an output's final version is a root (it keeps the earlier
+  // writers); write-after-read edges only order passes, so a reader of an old version whose own
+  // output nobody needs is culled.
+  auto keep_final = [&](int r) {
+    const auto& ws = g.writers[static_cast<std::size_t>(r)];
+    if (!ws.empty()) keep(ws.back());
+  };
+  for (int r : g.outputs) keep_final(r);
   for (std::size_t i = 0; i < n; ++i)
     if (g.passes[i].side_effect) keep(static_cast<int>(i));
 
@@ -29,12 +35,12 @@ CullResult cull(const ValidatedGraph& g) {
     const int p = work.back();
     work.pop_back();
     const auto& rp = g.passes[static_cast<std::size_t>(p)];
-    for (int d : rp.deps) keep(d);
-    // Reading x@prev next frame needs this frame's x written in full: keep all of its writers.
+    for (int d : rp.producers) keep(d);
+    // Reading x@prev needs this frame's final x, which is next frame's previous one.
     for (const auto& a : rp.reads) {
       if (!a.prev) continue;
       c.history_kept[static_cast<std::size_t>(a.resource)] = true;
-      for (int w : g.writers[static_cast<std::size_t>(a.resource)]) keep(w);
+      keep_final(a.resource);
     }
   }
   for (std::size_t i = 0; i < n; ++i) {

@@ -41,85 +41,34 @@ MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t ali
   return {align_up(bytes, alignment), alignment};
 }
 
-MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts) {
-  // Outputs and exported resources are read after the frame, so for placement they occupy their
-  // memory for the whole frame: nothing of this frame or the next can overwrite them early.
-  std::vector<PhysicalResource> phys = life.phys;
-  int frame_end = 0;
-  for (const auto& p : phys) frame_end = std::max(frame_end, p.last_use);
-  for (auto& p : phys) {
-    const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
-    if (p.role == Role::transient && (res.output || res.exported)) {
-      p.first_use = 0;
-      p.last_use = frame_end;
-    }
-  }
-  const std::size_t n = phys.size();
+namespace {
+
+// Placement state shared by the two strategies.
+struct Placer {
+  const std::vector<PhysicalResource>& phys;
+  const Lifetimes& life;
+  const CompileOptions& opts;
   MemoryPlan plan;
-  plan.placements.resize(n);
+  std::vector<std::uint64_t> capacity;  // slot heaps: their fixed size; general heaps are not listed
 
-  std::vector<int> placeable;
-  int last_pos = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (phys[i].role == Role::imported) continue;
-    const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
-    MemoryRequirements req = opts.requirements ? opts.requirements(res) : texel_size_model(res);
-    req.alignment = std::max<std::uint64_t>(req.alignment, 1);
-    req.size = align_up(std::max<std::uint64_t>(req.size, 1), req.alignment);
-    plan.placements[i].size = req.size;
-    plan.placements[i].alignment = req.alignment;
-    plan.unaliased_bytes += req.size;
-    placeable.push_back(static_cast<int>(i));
-    last_pos = std::max(last_pos, phys[i].last_use);
-  }
-
-  // Peak live bytes: a sweep over schedule positions.
-  std::vector<std::int64_t> delta(static_cast<std::size_t>(last_pos) + 2, 0);
-  for (int i : placeable) {
-    const auto& p = phys[static_cast<std::size_t>(i)];
-    delta[static_cast<std::size_t>(p.first_use)] +=
-        static_cast<std::int64_t>(plan.placements[static_cast<std::size_t>(i)].size);
-    delta[static_cast<std::size_t>(p.last_use) + 1] -=
-        static_cast<std::int64_t>(plan.placements[static_cast<std::size_t>(i)].size);
-  }
-  std::int64_t live = 0;
-  for (auto d : delta) {
-    live += d;
-    plan.peak_live_bytes = std::max<std::uint64_t>(plan.peak_live_bytes, static_cast<std::uint64_t>(live));
-  }
-
-  auto new_heap = [&](HeapRole role, int history) {
+  int new_heap(HeapRole role, int history) {
     Heap h;
     h.index = static_cast<int>(plan.heaps.size());
     h.role = role;
     h.history_resource = history;
     plan.heaps.push_back(h);
     return h.index;
-  };
-  auto place = [&](int i, int heap, std::uint64_t offset) {
+  }
+  void place(int i, int heap, std::uint64_t offset) {
     auto& pl = plan.placements[static_cast<std::size_t>(i)];
     pl.heap = heap;
     pl.offset = offset;
     auto& h = plan.heaps[static_cast<std::size_t>(heap)];
     h.bytes = std::max(h.bytes, offset + pl.size);
-  };
-
-  if (!opts.alias) {
-    // Every resource in its own range, packed into heaps no larger than the limit.
-    int heap = -1;
-    std::uint64_t cursor = 0;
-    for (int i : placeable) {
-      const auto& pl = plan.placements[static_cast<std::size_t>(i)];
-      std::uint64_t offset = align_up(cursor, pl.alignment);
-      if (heap < 0 || (offset > 0 && offset + pl.size > opts.max_heap_bytes)) {
-        heap = new_heap(HeapRole::general, -1);
-        offset = 0;
-      }
-      place(i, heap, offset);
-      cursor = offset + pl.size;
-    }
-  } else {
-    std::vector<std::uint64_t> capacity;
+  }
+  // Each history pair sits alone at the start of two slot heaps, whatever the strategy: the
+  // backend swaps their memory at the frame boundary.
+  void place_history(const std::vector<int>& placeable) {
     for (int i : placeable) {
       const auto& p = phys[static_cast<std::size_t>(i)];
       if (p.role != Role::history_prev) continue;
@@ -133,26 +82,57 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
       capacity.push_back(plan.placements[static_cast<std::size_t>(i)].size);
       capacity.push_back(plan.placements[static_cast<std::size_t>(cur)].size);
     }
+  }
+  bool placed(int i) const { return plan.placements[static_cast<std::size_t>(i)].heap >= 0; }
+
+  // Every resource in its own range, packed into general heaps no larger than the limit; the
+  // most aligned first, so padding is rare.
+  void unaliased(const std::vector<int>& placeable) {
+    place_history(placeable);
+    std::vector<int> order = placeable;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return plan.placements[static_cast<std::size_t>(a)].alignment >
+             plan.placements[static_cast<std::size_t>(b)].alignment;
+    });
+    int heap = -1;
+    std::uint64_t cursor = 0;
+    for (int i : order) {
+      if (placed(i)) continue;
+      const auto& pl = plan.placements[static_cast<std::size_t>(i)];
+      std::uint64_t offset = align_up(cursor, pl.alignment);
+      if (heap < 0 || (offset > 0 && offset + pl.size > opts.max_heap_bytes)) {
+        heap = new_heap(HeapRole::general, -1);
+        offset = 0;
+      }
+      place(i, heap, offset);
+      cursor = offset + pl.size;
+    }
+  }
+
+  // Greedy by decreasing size: the lowest offset, in the first heap (slots first), that misses
+  // every placed resource alive at the same time.
+  void aliased(const std::vector<int>& placeable, int last_pos) {
+    place_history(placeable);
     // Placed resources by schedule position, so overlap queries touch only what is alive then.
     std::vector<std::vector<int>> alive_at(static_cast<std::size_t>(last_pos) + 1);
     auto record = [&](int i) {
       const auto& p = phys[static_cast<std::size_t>(i)];
       for (int t = p.first_use; t <= p.last_use; ++t) alive_at[static_cast<std::size_t>(t)].push_back(i);
     };
-    for (int i : placeable)
-      if (plan.placements[static_cast<std::size_t>(i)].heap >= 0) record(i);
-
     std::vector<int> order;
-    for (int i : placeable)
-      if (plan.placements[static_cast<std::size_t>(i)].heap < 0) order.push_back(i);
+    for (int i : placeable) {
+      if (placed(i))
+        record(i);
+      else
+        order.push_back(i);
+    }
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
       const auto sa = plan.placements[static_cast<std::size_t>(a)].size;
       const auto sb = plan.placements[static_cast<std::size_t>(b)].size;
       if (sa != sb) return sa > sb;
       return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use;
     });
-
-    std::vector<int> stamp(n, -1);
+    std::vector<int> stamp(phys.size(), -1);
     std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> busy;
     for (int i : order) {
       const auto& p = phys[static_cast<std::size_t>(i)];
@@ -184,7 +164,73 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
       record(i);
     }
   }
+
+  std::uint64_t total() const {
+    std::uint64_t t = 0;
+    for (const auto& h : plan.heaps) t += h.bytes;
+    return t;
+  }
+};
+
+}  // namespace
+
+MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts) {
+  // Outputs and exported resources are read after the frame, so for placement they occupy their
+  // memory for the whole frame: nothing of this frame or the next can overwrite them early.
+  std::vector<PhysicalResource> phys = life.phys;
+  int last_pos = 0;
+  for (const auto& p : phys) last_pos = std::max(last_pos, p.last_use);
+  for (auto& p : phys) {
+    const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
+    if (p.role == Role::transient && (res.output || res.exported)) {
+      p.first_use = 0;
+      p.last_use = last_pos;
+    }
+  }
+  const std::size_t n = phys.size();
+  std::vector<Placement> sized(n);
+  std::vector<int> placeable;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (phys[i].role == Role::imported) continue;
+    const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
+    MemoryRequirements req = opts.requirements ? opts.requirements(res) : texel_size_model(res);
+    req.alignment = std::max<std::uint64_t>(req.alignment, 1);
+    sized[i].size = align_up(std::max<std::uint64_t>(req.size, 1), req.alignment);
+    sized[i].alignment = req.alignment;
+    placeable.push_back(static_cast<int>(i));
+  }
+
+  // Without aliasing: the reference the aliased plan is measured against (padding included).
+  Placer flat{phys, life, opts, {}, {}};
+  flat.plan.placements = sized;
+  flat.unaliased(placeable);
+  MemoryPlan plan = flat.plan;
+  plan.unaliased_bytes = flat.total();
+  if (opts.alias) {
+    Placer packed{phys, life, opts, {}, {}};
+    packed.plan.placements = sized;
+    packed.aliased(placeable, last_pos);
+    // Aliasing that saves nothing (odd alignments can cost padding) is not worth its barriers.
+    if (packed.total() <= plan.unaliased_bytes) {
+      plan = packed.plan;
+      plan.unaliased_bytes = flat.total();
+    }
+  }
   for (const auto& h : plan.heaps) plan.aliased_bytes += h.bytes;
+
+  // Peak live bytes, the lower bound: a sweep over schedule positions.
+  std::vector<std::int64_t> delta(static_cast<std::size_t>(last_pos) + 2, 0);
+  for (int i : placeable) {
+    const auto& p = phys[static_cast<std::size_t>(i)];
+    const auto size = static_cast<std::int64_t>(sized[static_cast<std::size_t>(i)].size);
+    delta[static_cast<std::size_t>(p.first_use)] += size;
+    delta[static_cast<std::size_t>(p.last_use) + 1] -= size;
+  }
+  std::int64_t live = 0;
+  for (auto d : delta) {
+    live += d;
+    plan.peak_live_bytes = std::max<std::uint64_t>(plan.peak_live_bytes, static_cast<std::uint64_t>(live));
+  }
   return plan;
 }
 

@@ -400,16 +400,21 @@ void build_edges(ValidatedGraph& v) {
     auto& rp = v.passes[i];
     for (const auto& a : rp.reads) {
       if (!a.prev && a.version >= 0)
-        rp.deps.push_back(v.writers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version)]);
+        rp.producers.push_back(v.writers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version)]);
     }
     for (const auto& w : rp.writes) {
       const auto r = static_cast<std::size_t>(w.resource);
-      if (w.version > 0) rp.deps.push_back(v.writers[r][static_cast<std::size_t>(w.version - 1)]);  // write after write
+      if (w.version > 0) rp.producers.push_back(v.writers[r][static_cast<std::size_t>(w.version - 1)]);  // write after write
       for (int reader : readers[r][static_cast<std::size_t>(w.version)]) rp.deps.push_back(reader);  // write after read
     }
-    std::sort(rp.deps.begin(), rp.deps.end());
-    rp.deps.erase(std::unique(rp.deps.begin(), rp.deps.end()), rp.deps.end());
-    rp.deps.erase(std::remove(rp.deps.begin(), rp.deps.end(), static_cast<int>(i)), rp.deps.end());
+    auto tidy = [&](std::vector<int>& list) {
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+      list.erase(std::remove(list.begin(), list.end(), static_cast<int>(i)), list.end());
+    };
+    tidy(rp.producers);
+    rp.deps.insert(rp.deps.end(), rp.producers.begin(), rp.producers.end());
+    tidy(rp.deps);
   }
 }
 

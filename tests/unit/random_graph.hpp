@@ -1,0 +1,233 @@
+#pragma once
+// Seeded random render graphs for the property tests (memory and barriers). Every graph is valid
+// by construction: passes read only resources already written (or imported), so the declaration
+// order is a topological order, and each pass uses each resource through one layout.
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/builder.hpp"
+
+namespace fg::test {
+
+/// What the generator may put in a graph.
+struct RandomGraphOptions {
+  bool history = true;   ///< history resources, some read as @prev
+  bool external = true;  ///< imported and exported resources
+};
+
+/// A valid graph of `passes` passes drawn from `seed`: mixed formats, extents and buffers, dead
+/// chains, read-modify-write chains, re-writes, side effects and a few outputs.
+inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions opt = {}) {
+  std::mt19937 rng(seed);
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  auto chance = [&](int percent) { return pick(0, 99) < percent; };
+
+  enum class Kind { color, depth, buffer };
+  struct Res {
+    std::string name;
+    Kind kind;
+    bool history = false;
+    bool imported = false;
+  };
+  static const Format kColor[] = {Format::r8,    Format::rgba8,   Format::rgba16f,    Format::r32f,
+                                  Format::rg16f, Format::rgba32f, Format::r11g11b10f, Format::rg32ui};
+  static const Format kDepth[] = {Format::d16, Format::d32f, Format::d24s8};
+  static const float kScales[] = {0.125f, 0.25f, 0.5f, 1.0f};
+
+  const Extent2D sizes[] = {{640, 360}, {1280, 720}, {1920, 1080}, {333, 217}};
+  GraphBuilder b(sizes[pick(0, 3)]);
+  std::vector<Res> res;
+  std::vector<int> readable;  // resources with contents this frame (written, or imported)
+  std::vector<int> textures;
+
+  auto new_texture = [&](bool depth) {
+    Res r{"t" + std::to_string(res.size()), depth ? Kind::depth : Kind::color};
+    auto rb = b.texture(r.name, depth ? kDepth[pick(0, 2)] : kColor[pick(0, 7)]);
+    const int e = pick(0, 9);
+    bool base = true;
+    if (e < 2) {
+      rb.extent(static_cast<std::uint32_t>(pick(16, 1500)), static_cast<std::uint32_t>(pick(16, 1500)));
+    } else if (e < 4 && !textures.empty()) {
+      // One level deep, at most halving: never collapses to zero texels.
+      rb.scale_of(res[static_cast<std::size_t>(
+                          textures[static_cast<std::size_t>(pick(0, static_cast<int>(textures.size()) - 1))])]
+                      .name,
+                  kScales[pick(2, 3)]);
+      base = false;
+    } else {
+      rb.scale(kScales[pick(0, 3)]);
+    }
+    if (chance(10)) rb.mips(0);
+    if (chance(5)) rb.layers(static_cast<std::uint32_t>(pick(2, 4)));
+    if (base) textures.push_back(static_cast<int>(res.size()));
+    res.push_back(r);
+    return rb;
+  };
+  auto new_buffer = [&]() {
+    Res r{"b" + std::to_string(res.size()), Kind::buffer};
+    auto rb = b.buffer(r.name, static_cast<std::uint64_t>(pick(1, 1 << 22)));
+    res.push_back(r);
+    return rb;
+  };
+
+  if (opt.external) {
+    const ExternalState states[] = {
+        {},
+        {Layout::shader_read_only, kStageFragmentShader, kAccessShaderSampledRead},
+        {Layout::general, kStageComputeShader, kAccessShaderStorageWrite},
+        {Layout::transfer_dst, kStageTransfer, kAccessTransferWrite},
+        {Layout::color_attachment, kStageColorAttachmentOutput, kAccessColorAttachmentWrite},
+    };
+    for (int k = pick(0, 3); k > 0; --k) {
+      const bool buffer = chance(30);
+      ExternalState entry = states[pick(0, 4)];
+      ExternalState exit = chance(50) ? ExternalState{} : states[pick(1, 4)];
+      if (buffer) {
+        entry.layout = Layout::undefined;
+        exit.layout = Layout::undefined;
+        new_buffer().imported(entry, exit, chance(70));
+      } else {
+        new_texture(false).imported(entry, exit, chance(70));
+      }
+      res.back().imported = true;
+      readable.push_back(static_cast<int>(res.size()) - 1);
+    }
+  }
+
+  auto read_access = [&](Kind k) {
+    switch (k) {
+      case Kind::color: {
+        const Access a[] = {Access::sampled, Access::storage_read, Access::transfer_src};
+        return a[pick(0, 2)];
+      }
+      case Kind::depth: {
+        const Access a[] = {Access::sampled, Access::depth_read, Access::transfer_src};
+        return a[pick(0, 2)];
+      }
+      case Kind::buffer: {
+        const Access a[] = {Access::storage_read, Access::transfer_src};
+        return a[pick(0, 1)];
+      }
+    }
+    return Access::sampled;
+  };
+  auto write_access = [&](Kind k) {
+    switch (k) {
+      case Kind::color: {
+        const Access a[] = {Access::storage_write, Access::color, Access::transfer_dst};
+        return a[pick(0, 2)];
+      }
+      case Kind::depth: {
+        const Access a[] = {Access::depth_write, Access::transfer_dst};
+        return a[pick(0, 1)];
+      }
+      case Kind::buffer: {
+        const Access a[] = {Access::storage_write, Access::transfer_dst};
+        return a[pick(0, 1)];
+      }
+    }
+    return Access::storage_write;
+  };
+
+  for (int i = 0; i < passes; ++i) {
+    auto pb = b.pass("p" + std::to_string(i));
+    const int q = pick(0, 19);
+    pb.queue(q < 9 ? Queue::graphics : q < 18 ? Queue::compute : Queue::transfer);
+    std::vector<int> reads, writes;
+    // Reads lean towards recent resources (long chains) with a tail of old ones (long lifetimes).
+    for (int k = pick(0, 3); k > 0 && !readable.empty(); --k) {
+      const int n = static_cast<int>(readable.size());
+      const int idx = chance(70) ? std::max(0, n - 1 - pick(0, 6)) : pick(0, n - 1);
+      const int r = readable[static_cast<std::size_t>(idx)];
+      if (std::find(reads.begin(), reads.end(), r) != reads.end()) continue;
+      const Res& rr = res[static_cast<std::size_t>(r)];
+      Access a = read_access(rr.kind);
+      // Read-modify-write: storage (or depth) read plus write of the same resource.
+      if (chance(12) && rr.kind != Kind::depth) {
+        pb.read(rr.name, Access::storage_read).write(rr.name, Access::storage_write);
+        writes.push_back(r);
+      } else if (chance(10) && rr.kind == Kind::depth) {
+        pb.read(rr.name, Access::depth_read).write(rr.name, Access::depth_write);
+        writes.push_back(r);
+      } else {
+        pb.read(rr.name, a);
+      }
+      reads.push_back(r);
+    }
+    if (opt.history && chance(12)) {
+      std::vector<int> hist;
+      for (int r : readable)
+        if (res[static_cast<std::size_t>(r)].history) hist.push_back(r);
+      if (!hist.empty()) {
+        const Res& rr =
+            res[static_cast<std::size_t>(hist[static_cast<std::size_t>(pick(0, static_cast<int>(hist.size()) - 1))])];
+        pb.read_prev(rr.name, rr.kind == Kind::buffer ? Access::storage_read
+                                                      : (chance(50) ? Access::sampled : read_access(rr.kind)));
+      }
+    }
+    // A new version of something already written, not touched otherwise by this pass.
+    if (chance(10) && !readable.empty()) {
+      const int r = readable[static_cast<std::size_t>(pick(0, static_cast<int>(readable.size()) - 1))];
+      if (std::find(reads.begin(), reads.end(), r) == reads.end() &&
+          std::find(writes.begin(), writes.end(), r) == writes.end()) {
+        pb.write(res[static_cast<std::size_t>(r)].name, write_access(res[static_cast<std::size_t>(r)].kind));
+        writes.push_back(r);
+      }
+    }
+    const int fresh = writes.empty() ? (chance(80) ? 1 : 2) : pick(0, 1);
+    for (int k = 0; k < fresh; ++k) {
+      const int kind = pick(0, 9);
+      if (kind < 6) {
+        auto rb = new_texture(false);
+        if (opt.history && chance(10)) {
+          rb.history(chance(50) ? FirstFrame::clear : FirstFrame::invalid);
+          res.back().history = true;
+        } else if (opt.external && chance(3)) {
+          rb.exported(chance(50)
+                          ? ExternalState{}
+                          : ExternalState{Layout::shader_read_only, kStageFragmentShader, kAccessShaderSampledRead});
+        }
+      } else if (kind < 8) {
+        auto rb = new_texture(true);
+        if (opt.history && chance(5)) {
+          rb.history();
+          res.back().history = true;
+        }
+      } else {
+        auto rb = new_buffer();
+        if (opt.history && chance(8)) {
+          rb.history();
+          res.back().history = true;
+        }
+      }
+      const int r = static_cast<int>(res.size()) - 1;
+      pb.write(res.back().name, write_access(res.back().kind));
+      writes.push_back(r);
+      readable.push_back(r);
+    }
+    if (chance(3)) pb.side_effect();
+  }
+  // A few outputs, mostly late resources; never imported-only ones that nothing wrote.
+  const int n_out = pick(1, 4);
+  for (int k = 0; k < n_out; ++k) {
+    const int n = static_cast<int>(readable.size());
+    const int idx = chance(60) ? std::max(0, n - 1 - pick(0, 3)) : pick(0, n - 1);
+    const Res& rr = res[static_cast<std::size_t>(readable[static_cast<std::size_t>(idx)])];
+    b.output(rr.name);
+  }
+  return std::move(b).build();
+}
+
+/// Graph sizes for a property run: `count` seeds, pass counts spread over [10, 500] with more
+/// small graphs than large ones so the suite stays fast.
+inline int random_pass_count(std::uint32_t seed) {
+  std::mt19937 rng(seed * 2654435761u + 1);
+  const double t = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  return 10 + static_cast<int>(490.0 * t * t * t);
+}
+
+}  // namespace fg::test

@@ -1,0 +1,537 @@
+// The memory plan, checked by brute force: on hand-made graphs and on several hundred seeded
+// random DAGs (10 to 500 passes), no two resources alive at the same time share bytes of a heap,
+// the totals are ordered, heaps respect their limit, alignments hold and the plan is deterministic.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/builder.hpp"
+#include "framegraph/core/plan.hpp"
+#include "random_graph.hpp"
+
+namespace fg {
+namespace {
+
+std::uint64_t align_up(std::uint64_t x, std::uint64_t a) { return a <= 1 ? x : (x + a - 1) / a * a; }
+
+CompiledGraph compile_ok(const GraphDesc& g, const CompileOptions& opts, const std::string& what) {
+  Diagnostics d;
+  CompiledGraph plan = compile(g, opts, d);
+  EXPECT_FALSE(d.has_errors()) << what << "\n" << d.format();
+  return plan;
+}
+
+struct Interval {
+  int first = 0;
+  int last = 0;
+};
+
+// The schedule positions a physical resource holds its memory: its lifetime, or the whole frame
+// for transient outputs and exported resources (read after the frame).
+std::vector<Interval> placement_intervals(const CompiledGraph& plan) {
+  const auto& phys = plan.lifetimes.phys;
+  int end = 0;
+  for (const auto& p : phys) end = std::max(end, p.last_use);
+  std::vector<Interval> out;
+  for (const auto& p : phys) {
+    const auto& r = plan.graph.resources[static_cast<std::size_t>(p.logical)];
+    if (p.role == Role::transient && (r.output || r.exported))
+      out.push_back({0, end});
+    else
+      out.push_back({p.first_use, p.last_use});
+  }
+  return out;
+}
+
+// Every property of a memory plan; returns the violations found (empty when all hold).
+// `totals_order`: also require peak_live_bytes <= aliased_bytes <= unaliased_bytes.
+std::vector<std::string> memory_violations(const CompiledGraph& plan, const CompileOptions& opts,
+                                           bool totals_order = true) {
+  std::vector<std::string> bad;
+  auto fail = [&](std::string s) {
+    if (bad.size() < 20) bad.push_back(std::move(s));
+  };
+  const auto& phys = plan.lifetimes.phys;
+  const auto& mem = plan.memory;
+  if (mem.placements.size() != phys.size()) {
+    fail("placements not parallel to physical resources");
+    return bad;
+  }
+  const auto iv = placement_intervals(plan);
+  std::uint64_t unaliased = 0;
+  std::vector<std::uint64_t> heap_end(mem.heaps.size(), 0);
+  std::vector<int> residents(mem.heaps.size(), 0);
+  for (std::size_t i = 0; i < phys.size(); ++i) {
+    const auto& p = phys[i];
+    const auto& pl = mem.placements[i];
+    const auto& r = plan.graph.resources[static_cast<std::size_t>(p.logical)];
+    if (!plan.order.empty() && p.first_use > p.last_use)
+      fail(p.name + ": lifetime " + std::to_string(p.first_use) + ".." + std::to_string(p.last_use));
+    if (p.role == Role::imported) {
+      if (pl.heap != -1) fail(p.name + ": imported but placed in heap " + std::to_string(pl.heap));
+      continue;
+    }
+    if (pl.heap < 0 || pl.heap >= static_cast<int>(mem.heaps.size())) {
+      fail(p.name + ": not placed");
+      continue;
+    }
+    const MemoryRequirements req = opts.requirements ? opts.requirements(r) : texel_size_model(r);
+    const std::uint64_t alignment = std::max<std::uint64_t>(req.alignment, 1);
+    const std::uint64_t size = align_up(std::max<std::uint64_t>(req.size, 1), alignment);
+    if (pl.alignment != alignment)
+      fail(p.name + ": alignment " + std::to_string(pl.alignment) + " != " + std::to_string(alignment));
+    if (pl.size != size) fail(p.name + ": size " + std::to_string(pl.size) + " != " + std::to_string(size));
+    if (pl.offset % alignment != 0)
+      fail(p.name + ": offset " + std::to_string(pl.offset) + " not aligned to " + std::to_string(alignment));
+    unaliased += pl.size;
+    const auto h = static_cast<std::size_t>(pl.heap);
+    heap_end[h] = std::max(heap_end[h], pl.offset + pl.size);
+    ++residents[h];
+  }
+  // The invariant, pair by pair.
+  for (std::size_t i = 0; i < phys.size(); ++i) {
+    const auto& a = mem.placements[i];
+    if (a.heap < 0) continue;
+    for (std::size_t j = i + 1; j < phys.size(); ++j) {
+      const auto& b = mem.placements[j];
+      if (b.heap != a.heap) continue;
+      const bool bytes = a.offset < b.offset + b.size && b.offset < a.offset + a.size;
+      const bool time = iv[i].first <= iv[j].last && iv[j].first <= iv[i].last;
+      if (bytes && (time || !opts.alias))
+        fail(phys[i].name + " [" + std::to_string(iv[i].first) + "," + std::to_string(iv[i].last) + "] and " +
+             phys[j].name + " [" + std::to_string(iv[j].first) + "," + std::to_string(iv[j].last) + "] share heap " +
+             std::to_string(a.heap) + " bytes");
+    }
+  }
+  std::uint64_t heaps_total = 0;
+  for (std::size_t h = 0; h < mem.heaps.size(); ++h) {
+    const auto& heap = mem.heaps[h];
+    heaps_total += heap.bytes;
+    if (heap.index != static_cast<int>(h))
+      fail("heap " + std::to_string(h) + " has index " + std::to_string(heap.index));
+    if (residents[h] == 0) fail("heap " + std::to_string(h) + " is empty");
+    if (heap.bytes < heap_end[h]) fail("heap " + std::to_string(h) + " smaller than its contents");
+    if (heap.bytes > opts.max_heap_bytes) {
+      // Allowed only when one resource alone is larger than the limit.
+      bool single = false;
+      for (std::size_t i = 0; i < phys.size(); ++i) {
+        const auto& pl = mem.placements[i];
+        if (pl.heap == static_cast<int>(h) && pl.offset == 0 && pl.size == heap.bytes) single = true;
+      }
+      if (!single)
+        fail("heap " + std::to_string(h) + " has " + std::to_string(heap.bytes) + " bytes, over the limit of " +
+             std::to_string(opts.max_heap_bytes));
+    }
+  }
+  // Unaliased is the no-aliasing packing, so alignment padding may add to the plain sum.
+  if (mem.unaliased_bytes < unaliased)
+    fail("unaliased_bytes " + std::to_string(mem.unaliased_bytes) + " < sum of sizes " + std::to_string(unaliased));
+  if (mem.aliased_bytes != heaps_total)
+    fail("aliased_bytes " + std::to_string(mem.aliased_bytes) + " != sum of heaps " + std::to_string(heaps_total));
+  // Peak live bytes by brute force over positions.
+  int end = 0;
+  for (const auto& v : iv) end = std::max(end, v.last);
+  std::uint64_t peak = 0;
+  for (int t = 0; t <= end; ++t) {
+    std::uint64_t live = 0;
+    for (std::size_t i = 0; i < phys.size(); ++i)
+      if (mem.placements[i].heap >= 0 && iv[i].first <= t && t <= iv[i].last) live += mem.placements[i].size;
+    peak = std::max(peak, live);
+  }
+  if (mem.peak_live_bytes != peak)
+    fail("peak_live_bytes " + std::to_string(mem.peak_live_bytes) + " != " + std::to_string(peak));
+  if (totals_order && !(mem.peak_live_bytes <= mem.aliased_bytes))
+    fail("peak_live_bytes > aliased_bytes: " + std::to_string(mem.peak_live_bytes) + " > " +
+         std::to_string(mem.aliased_bytes));
+  if (totals_order && !(mem.aliased_bytes <= mem.unaliased_bytes))
+    fail("aliased_bytes > unaliased_bytes: " + std::to_string(mem.aliased_bytes) + " > " +
+         std::to_string(mem.unaliased_bytes));
+
+  // History copies: alone at offset 0 of two partnered slot heaps of the same size.
+  if (opts.alias) {
+    for (std::size_t r = 0; r < plan.graph.resources.size(); ++r) {
+      const int prev = plan.lifetimes.prev_of[r];
+      const int cur = plan.lifetimes.current_of[r];
+      if (prev < 0) continue;
+      const auto& pp = mem.placements[static_cast<std::size_t>(prev)];
+      const auto& pc = mem.placements[static_cast<std::size_t>(cur)];
+      if (pp.heap < 0 || pc.heap < 0) continue;
+      const auto& hp = mem.heaps[static_cast<std::size_t>(pp.heap)];
+      const auto& hc = mem.heaps[static_cast<std::size_t>(pc.heap)];
+      const std::string n = plan.graph.resources[r].name;
+      if (pp.offset != 0 || pc.offset != 0) fail(n + ": history copy not at offset 0");
+      if (hp.role != HeapRole::history_prev_slot || hc.role != HeapRole::history_current_slot)
+        fail(n + ": wrong slot heap roles");
+      if (hp.partner != hc.index || hc.partner != hp.index) fail(n + ": slot heaps not partners");
+      if (hp.history_resource != static_cast<int>(r) || hc.history_resource != static_cast<int>(r))
+        fail(n + ": slot heap names another resource");
+      if (hp.bytes != hc.bytes) fail(n + ": slot heaps differ in size");
+    }
+  }
+  return bad;
+}
+
+void expect_same_plan(const CompiledGraph& a, const CompiledGraph& b, const std::string& what) {
+  ASSERT_EQ(a.order, b.order) << what;
+  ASSERT_EQ(a.lifetimes.phys.size(), b.lifetimes.phys.size()) << what;
+  for (std::size_t i = 0; i < a.lifetimes.phys.size(); ++i) {
+    EXPECT_EQ(a.lifetimes.phys[i].name, b.lifetimes.phys[i].name) << what;
+    EXPECT_EQ(a.lifetimes.phys[i].first_use, b.lifetimes.phys[i].first_use) << what;
+    EXPECT_EQ(a.lifetimes.phys[i].last_use, b.lifetimes.phys[i].last_use) << what;
+    const auto& x = a.memory.placements[i];
+    const auto& y = b.memory.placements[i];
+    EXPECT_TRUE(x.heap == y.heap && x.offset == y.offset && x.size == y.size && x.alignment == y.alignment)
+        << what << ": " << a.lifetimes.phys[i].name;
+  }
+  ASSERT_EQ(a.memory.heaps.size(), b.memory.heaps.size()) << what;
+  for (std::size_t h = 0; h < a.memory.heaps.size(); ++h) {
+    EXPECT_EQ(a.memory.heaps[h].bytes, b.memory.heaps[h].bytes) << what;
+    EXPECT_EQ(a.memory.heaps[h].role, b.memory.heaps[h].role) << what;
+  }
+  EXPECT_EQ(a.memory.aliased_bytes, b.memory.aliased_bytes) << what;
+  EXPECT_EQ(a.memory.peak_live_bytes, b.memory.peak_live_bytes) << what;
+}
+
+std::string describe(std::uint32_t seed, int passes) {
+  return "seed " + std::to_string(seed) + ", " + std::to_string(passes) + " passes";
+}
+
+void run_property(std::uint32_t first_seed, int count, const CompileOptions& opts, test::RandomGraphOptions gopt = {},
+                  bool totals_order = true) {
+  int failures = 0;
+  for (std::uint32_t seed = first_seed; seed < first_seed + static_cast<std::uint32_t>(count) && failures < 5; ++seed) {
+    const int n = test::random_pass_count(seed);
+    const GraphDesc g = test::random_graph(seed, n, gopt);
+    const std::string what = describe(seed, n);
+    Diagnostics d;
+    const auto plan = compile(g, opts, d);
+    ASSERT_FALSE(d.has_errors()) << what << "\n" << d.format();
+    const auto bad = memory_violations(plan, opts, totals_order);
+    if (!bad.empty()) {
+      ++failures;
+      std::string msg;
+      for (const auto& s : bad) msg += "  " + s + "\n";
+      ADD_FAILURE() << what << ":\n" << msg;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hand-made graphs
+
+TEST(Memory, DisjointTransientsShareMemoryAndOverlappingOnesDoNot) {
+  GraphBuilder b({512, 512});
+  for (const char* r : {"a", "b", "c", "out"}) b.texture(r, Format::rgba16f);
+  b.pass("pa").write("a");            // a: [0, 1]
+  b.pass("pb").read("a").write("b");  // b: [1, 2]
+  b.pass("pc").read("b").write("c");  // c: [2, 3]  may take a's memory
+  b.pass("pd").read("c").write("out");
+  b.output("out");
+  CompileOptions o;
+  const auto plan = compile_ok(b.build(), o, "chain");
+  EXPECT_TRUE(memory_violations(plan, o).empty());
+  const auto* a = plan.placement("a");
+  const auto* c = plan.placement("c");
+  const auto* bb = plan.placement("b");
+  ASSERT_TRUE(a && bb && c);
+  EXPECT_EQ(a->heap, c->heap);
+  EXPECT_EQ(a->offset, c->offset);
+  EXPECT_FALSE(a->heap == bb->heap && a->offset == bb->offset);
+  const std::uint64_t one = 512ull * 512 * 8;
+  EXPECT_EQ(plan.memory.unaliased_bytes, 4 * one);
+  EXPECT_EQ(plan.memory.aliased_bytes, 3 * one);  // out for the whole frame, a/c, b
+  EXPECT_EQ(plan.memory.peak_live_bytes, 3 * one);
+}
+
+TEST(Memory, OutputsAreNeverReusedBeforeOrAfterTheirWrite) {
+  GraphBuilder b({256, 256});
+  for (const char* r : {"early", "out", "late"}) b.texture(r, Format::rgba8);
+  b.texture("final", Format::rgba8);
+  b.pass("p0").write("early");
+  b.pass("p1").read("early").write("out");
+  b.pass("p2").read("out").write("late");
+  b.pass("p3").read("late").write("final");
+  b.output("out").output("final");
+  CompileOptions o;
+  const auto plan = compile_ok(b.build(), o, "outputs");
+  EXPECT_TRUE(memory_violations(plan, o).empty());
+  const auto* out = plan.placement("out");
+  for (const char* other : {"early", "late", "final"}) {
+    const auto* p = plan.placement(other);
+    ASSERT_NE(p, nullptr);
+    EXPECT_FALSE(p->heap == out->heap && p->offset < out->offset + out->size && out->offset < p->offset + p->size)
+        << other << " shares the output's memory";
+  }
+}
+
+TEST(Memory, ExportedResourcesKeepTheirMemoryAllFrame) {
+  GraphBuilder b({256, 256});
+  for (const char* r : {"early", "late", "out"}) b.texture(r, Format::rgba8);
+  b.texture("exp", Format::rgba8).exported();
+  b.pass("p0").write("early");
+  b.pass("p1").read("early").write("exp");
+  b.pass("p2").read("exp").write("late");
+  b.pass("p3").read("late").write("out");
+  b.output("out");
+  CompileOptions o;
+  const auto plan = compile_ok(b.build(), o, "exported");
+  EXPECT_TRUE(memory_violations(plan, o).empty());
+  const auto* exp = plan.physical("exp");
+  ASSERT_NE(exp, nullptr);
+  EXPECT_EQ(exp->first_use, 1);
+  EXPECT_EQ(exp->last_use, 3);  // to the last position
+  const auto* pe = plan.placement("exp");
+  for (const char* other : {"early", "late"}) {
+    const auto* p = plan.placement(other);
+    ASSERT_NE(p, nullptr);
+    EXPECT_FALSE(p->heap == pe->heap && p->offset < pe->offset + pe->size && pe->offset < p->offset + p->size)
+        << other << " shares the exported resource's memory";
+  }
+}
+
+TEST(Memory, ImportedResourcesAreNotPlacedAndLiveToTheLastPosition) {
+  GraphBuilder b;
+  b.texture("env", Format::rgba16f).imported();
+  b.texture("a", Format::rgba16f);
+  b.texture("out", Format::rgba16f);
+  b.pass("p0").write("a");
+  b.pass("p1").read("a").read("env").write("out");
+  b.pass("p2").read("out", Access::storage_read).write("out", Access::storage_write);
+  b.output("out");
+  CompileOptions o;
+  const auto plan = compile_ok(b.build(), o, "imported");
+  const auto* env = plan.physical("env");
+  ASSERT_NE(env, nullptr);
+  EXPECT_EQ(env->role, Role::imported);
+  EXPECT_EQ(env->first_use, 1);
+  EXPECT_EQ(env->last_use, 2);
+  EXPECT_EQ(plan.placement("env")->heap, -1);
+  EXPECT_EQ(plan.physical("a")->last_use, 1);
+  EXPECT_EQ(plan.memory.unaliased_bytes, plan.placement("a")->size + plan.placement("out")->size);
+  EXPECT_TRUE(memory_violations(plan, o).empty());
+}
+
+TEST(Memory, NoAliasingGivesEveryResourceItsOwnBytes) {
+  GraphBuilder b({512, 512});
+  for (const char* r : {"a", "b", "c", "out"}) b.texture(r, Format::rgba16f);
+  b.pass("pa").write("a");
+  b.pass("pb").read("a").write("b");
+  b.pass("pc").read("b").write("c");
+  b.pass("pd").read("c").write("out");
+  b.output("out");
+  CompileOptions o;
+  o.alias = false;
+  const auto plan = compile_ok(b.build(), o, "no alias");
+  EXPECT_TRUE(memory_violations(plan, o).empty());
+  EXPECT_EQ(plan.memory.aliased_bytes, plan.memory.unaliased_bytes);
+}
+
+TEST(Memory, HeapsAreSplitAtTheLimitAndOversizeResourcesGetTheirOwn) {
+  GraphBuilder b({1024, 1024});
+  b.texture("big", Format::rgba32f);  // 16 MiB
+  b.texture("s1", Format::r8).extent(256, 256);
+  b.texture("s2", Format::r8).extent(256, 256);
+  b.texture("s3", Format::r8).extent(256, 256);
+  b.pass("p").write("big").write("s1").write("s2").write("s3");
+  b.output("big").output("s1").output("s2").output("s3");
+  for (bool alias : {true, false}) {
+    CompileOptions o;
+    o.alias = alias;
+    o.max_heap_bytes = 2 * 65536;  // two small resources per heap
+    const auto plan = compile_ok(b.peek(), o, "limits");
+    const auto bad = memory_violations(plan, o);
+    EXPECT_TRUE(bad.empty()) << (bad.empty() ? "" : bad.front());
+    const auto* big = plan.placement("big");
+    ASSERT_NE(big, nullptr);
+    EXPECT_EQ(big->size, 16u << 20);
+    EXPECT_EQ(plan.memory.heaps[static_cast<std::size_t>(big->heap)].bytes, 16u << 20);
+    EXPECT_GE(plan.memory.heaps.size(), 3u) << "alias " << alias;
+  }
+}
+
+TEST(Memory, CustomRequirementsSetSizesAndAlignments) {
+  GraphBuilder b({100, 100});
+  for (const char* r : {"a", "b", "c", "out"}) b.texture(r, Format::rgba8);
+  b.buffer("buf", 1000);
+  b.pass("pa").write("a").write("buf");
+  b.pass("pb").read("a").read("buf", Access::storage_read).write("b");
+  b.pass("pc").read("b").write("c");
+  b.pass("pd").read("c").write("out");
+  b.output("out");
+  CompileOptions o;
+  o.requirements = [](const ResolvedResource& r) {
+    if (r.kind == ResourceKind::buffer) return MemoryRequirements{1000, 256};
+    return MemoryRequirements{r.extent.width * r.extent.height * 4ull + 3, 4096};
+  };
+  const auto plan = compile_ok(b.build(), o, "custom");
+  EXPECT_TRUE(memory_violations(plan, o).empty());
+  EXPECT_EQ(plan.placement("buf")->size, 1024u);
+  EXPECT_EQ(plan.placement("buf")->alignment, 256u);
+  EXPECT_EQ(plan.placement("a")->size, 40960u);  // 40003 rounded up to 4096
+}
+
+// The checker itself must reject broken plans.
+TEST(MemoryChecker, RejectsOverlapsMisalignmentAndWrongTotals) {
+  GraphBuilder b({512, 512});
+  for (const char* r : {"a", "b", "c", "out"}) b.texture(r, Format::rgba16f);
+  b.pass("pa").write("a");
+  b.pass("pb").read("a").write("b");
+  b.pass("pc").read("b").write("c");
+  b.pass("pd").read("c").write("out");
+  b.output("out");
+  CompileOptions o;
+  const auto good = compile_ok(b.build(), o, "chain");
+  ASSERT_TRUE(memory_violations(good, o).empty());
+  const auto ia = static_cast<std::size_t>(good.physical_index("a"));
+  const auto ib = static_cast<std::size_t>(good.physical_index("b"));
+  {
+    auto bad = good;  // b is alive with a: put it on top of a
+    bad.memory.placements[ib] = bad.memory.placements[ia];
+    EXPECT_FALSE(memory_violations(bad, o).empty());
+  }
+  {
+    auto bad = good;
+    bad.memory.placements[ib].offset += 256;
+    EXPECT_FALSE(memory_violations(bad, o).empty());
+  }
+  {
+    auto bad = good;
+    bad.memory.aliased_bytes = bad.memory.unaliased_bytes + 1;
+    EXPECT_FALSE(memory_violations(bad, o).empty());
+  }
+  {
+    auto bad = good;
+    bad.memory.peak_live_bytes -= 1;
+    EXPECT_FALSE(memory_violations(bad, o).empty());
+  }
+  {
+    CompileOptions small = o;
+    small.max_heap_bytes = 1u << 20;  // each 2 MiB resource alone may exceed it, the 6 MiB heap may not
+    EXPECT_FALSE(memory_violations(good, small).empty());
+  }
+}
+
+// Two resources alive together: 5 bytes aligned to 1, then 4 bytes aligned to 4. Packed in that
+// order they would need 5 + 3 (padding) + 4 = 12 bytes; the packer puts the most aligned first and
+// needs 9, and the aliased total must not exceed the unaliased one.
+TEST(Memory, AliasedNeverExceedsUnaliasedWithMixedAlignments) {
+  GraphBuilder b;
+  b.buffer("a", 5);
+  b.buffer("b", 4);
+  b.pass("p").write("a").write("b");
+  b.output("a").output("b");
+  for (bool alias : {true, false}) {
+    CompileOptions o;
+    o.alias = alias;
+    o.requirements = [](const ResolvedResource& r) {
+      return r.name == "a" ? MemoryRequirements{5, 1} : MemoryRequirements{4, 4};
+    };
+    const auto plan = compile_ok(b.peek(), o, "mixed alignments");
+    EXPECT_TRUE(memory_violations(plan, o, false).empty());
+    EXPECT_EQ(plan.memory.unaliased_bytes, 9u);
+    EXPECT_LE(plan.memory.aliased_bytes, plan.memory.unaliased_bytes) << "alias " << alias;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Random DAGs
+
+TEST(MemoryProperty, RandomDagsNeverOverlapAndTotalsAreOrdered) { run_property(1, 300, {}); }
+
+TEST(MemoryProperty, RandomDagsWithoutHistoryOrExternals) { run_property(5000, 60, {}, {false, false}); }
+
+TEST(MemoryProperty, RandomDagsWithoutAliasingNeverShareAByte) {
+  CompileOptions o;
+  o.alias = false;
+  run_property(1000, 120, o);
+  for (std::uint32_t seed = 1000; seed < 1040; ++seed) {
+    const GraphDesc g = test::random_graph(seed, test::random_pass_count(seed));
+    const auto plan = compile_ok(g, o, describe(seed, 0));
+    EXPECT_EQ(plan.memory.aliased_bytes, plan.memory.unaliased_bytes) << "seed " << seed;
+  }
+}
+
+TEST(MemoryProperty, RandomDagsRespectMaxHeapBytes) {
+  for (std::uint64_t limit : {std::uint64_t{1} << 20, std::uint64_t{8} << 20, std::uint64_t{64} << 20}) {
+    for (bool alias : {true, false}) {
+      CompileOptions o;
+      o.alias = alias;
+      o.max_heap_bytes = limit;
+      run_property(2000 + static_cast<std::uint32_t>(limit >> 20), 40, o);
+    }
+  }
+}
+
+// Alignments from 1 to 64 KiB and sizes that are not multiples of them.
+MemoryRequirements odd_requirements(const ResolvedResource& r) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (char ch : r.name) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  const std::uint64_t alignment = std::uint64_t{1} << (h % 17);
+  const MemoryRequirements base = texel_size_model(r, 1);
+  return {base.size + (h >> 20) % 777, alignment};
+}
+
+TEST(MemoryProperty, RandomDagsWithCustomAlignmentsStayAligned) {
+  // Everything but the order of the totals, which the next tests cover on their own.
+  CompileOptions o;
+  o.requirements = odd_requirements;
+  run_property(3000, 150, o, {}, false);
+  o.alias = false;
+  run_property(3500, 50, o, {}, false);
+}
+
+TEST(MemoryProperty, RandomDagsWithCustomAlignmentsKeepTheTotalsOrdered) {
+  CompileOptions o;
+  o.requirements = odd_requirements;
+  run_property(3000, 150, o);
+  o.alias = false;
+  run_property(3500, 50, o);
+}
+
+TEST(MemoryProperty, CompilingTwiceGivesIdenticalPlacements) {
+  for (std::uint32_t seed = 4000; seed < 4060; ++seed) {
+    const int n = test::random_pass_count(seed);
+    const GraphDesc g = test::random_graph(seed, n);
+    const GraphDesc g2 = test::random_graph(seed, n);  // rebuilt from the seed, not copied
+    for (bool alias : {true, false}) {
+      CompileOptions o;
+      o.alias = alias;
+      o.max_heap_bytes = 32u << 20;
+      const auto a = compile_ok(g, o, describe(seed, n));
+      const auto b = compile_ok(g, o, describe(seed, n));
+      const auto c = compile_ok(g2, o, describe(seed, n));
+      expect_same_plan(a, b, describe(seed, n));
+      expect_same_plan(a, c, describe(seed, n));
+      if (HasFailure()) return;
+    }
+  }
+}
+
+TEST(MemoryProperty, GeneratorCoversWhatThePropertiesAreAbout) {
+  // Guard against a generator that quietly stops producing the interesting cases.
+  int history = 0, imported = 0, big = 0, aliased = 0, culled = 0;
+  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+    const int n = test::random_pass_count(seed);
+    big += n >= 300;
+    const auto plan = compile_ok(test::random_graph(seed, n), {}, describe(seed, n));
+    for (const auto& p : plan.lifetimes.phys) {
+      history += p.role == Role::history_prev;
+      imported += p.role == Role::imported;
+    }
+    aliased += plan.memory.aliased_bytes < plan.memory.unaliased_bytes;
+    culled += plan.order.size() < plan.graph.passes.size();
+  }
+  const std::string counts = "history " + std::to_string(history) + ", imported " + std::to_string(imported) +
+                             ", big " + std::to_string(big) + ", aliased " + std::to_string(aliased) + ", culled " +
+                             std::to_string(culled);
+  EXPECT_GT(history, 50) << counts;
+  EXPECT_GT(imported, 50) << counts;
+  EXPECT_GT(big, 10) << counts;
+  EXPECT_GT(aliased, 200) << counts;
+  EXPECT_GT(culled, 200) << counts;
+}
+
+}  // namespace
+}  // namespace fg
