@@ -35,3 +35,27 @@ target_include_directories(fg_yaml PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(fg_yaml PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_yaml PUBLIC fg_registry PRIVATE yaml-cpp)
 add_library(fg::yaml ALIAS fg_yaml)
+
+# vk: the Vulkan backend that executes compiled plans.
+find_package(Vulkan REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/shaders.cmake)
+add_library(fg_vk
+  vk/bypass.cpp
+  vk/check.cpp
+  vk/compute.cpp
+  vk/context.cpp
+  vk/gpu_graph.cpp
+  vk/runner.cpp
+  vk/translate.cpp
+  vk/upload.cpp
+)
+target_include_directories(fg_vk PUBLIC ${PROJECT_SOURCE_DIR})
+# `VkFoo x{VK_STRUCTURE_TYPE_FOO}` value-initialises the rest on purpose.
+target_compile_options(fg_vk PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
+target_link_libraries(fg_vk PUBLIC fg_core Vulkan::Vulkan PRIVATE spdlog::spdlog)
+fg_add_shaders(TARGET fg_vk SOURCES
+  ${PROJECT_SOURCE_DIR}/shaders/util/copy.comp
+  ${PROJECT_SOURCE_DIR}/shaders/util/clear.comp
+)
+add_library(fg::vk ALIAS fg_vk)
+add_subdirectory(io)

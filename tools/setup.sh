@@ -6,6 +6,8 @@ packages=(
   cmake ninja-build g++ pkg-config
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
+  libglm-dev libstb-dev libtinygltf-dev libtinyexr-dev
 )
 
 missing=()

@@ -141,6 +141,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   BarrierPlan plan;
   plan.before_pass.resize(order.size());
   plan.initial_layout.assign(n, Layout::undefined);
+  plan.final_layout.assign(n, Layout::undefined);
 
   // Uses per physical resource, accesses of one pass merged into one state.
   std::vector<std::vector<Use>> uses(n);
@@ -279,7 +280,11 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     }
     plan.initial_layout[i] = st.layout;
     const SimState end = simulate(st, uses[i], is_image(i), emit_for(static_cast<int>(i)));
-    if (auto b = exit_barrier(i, end)) plan.frame_end.push_back(*b);
+    plan.final_layout[i] = end.layout;
+    if (auto b = exit_barrier(i, end)) {
+      plan.frame_end.push_back(*b);
+      plan.final_layout[i] = b->new_layout;
+    }
   }
   for (auto& list : plan.before_pass)
     std::stable_sort(list.begin(), list.end(),

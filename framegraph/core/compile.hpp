@@ -164,6 +164,7 @@ struct BarrierPlan {
   std::vector<std::vector<Barrier>> before_pass;  ///< indexed by schedule position
   std::vector<Barrier> frame_end;
   std::vector<Layout> initial_layout;  ///< per physical: the layout it is in when the frame starts
+  std::vector<Layout> final_layout;    ///< per physical: the layout it is left in (after frame_end)
 };
 
 struct CompileOptions {

@@ -17,7 +17,7 @@ void register_scene(Registry& reg) {
       out_texture("motion", Access::color, Format::rg16f, kMotionFormats,
                   "screen motion to last frame in pixels, camera and object motion"),
   };
-  for (auto& s : g.outputs) s.optional = s.name != "depth";
+  g.outputs.back().optional = true;  // motion: only temporal passes need it
   g.params = {
       param_bool("jitter", true, "apply the camera's sub-pixel Halton(2,3) jitter (for TAA)"),
       param_int("jitter_phases", 8, 1, 1024, "length of the Halton jitter sequence before it repeats"),

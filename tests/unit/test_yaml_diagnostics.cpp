@@ -89,7 +89,7 @@ resources:
 passes:
   - name: gbuffer
     type: scene.gbuffer
-    outputs: { depth: depth, normal: normal }
+    outputs: { depth: depth, normal: normal, albedo: albedo }
   - name: ssr
     type: ssr.hix
     inputs: { depth: depth, normal: normal }
@@ -161,7 +161,7 @@ resources:
 passes:
   - name: gbuffer
     type: scene.gbuffer
-    outputs: { depth: depth, normal: normal }
+    outputs: { depth: depth, normal: normal, albedo: albedo }
   - name: ssr
     type: ssr.linear
     params: { max_steps: 12.5 }

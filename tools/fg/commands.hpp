@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "framegraph/registry/registry.hpp"
 
@@ -21,6 +22,19 @@ struct PlanArgs {
   std::uint64_t max_heap_bytes = 0;
 };
 
+struct RunArgs {
+  std::string graph;
+  std::string scene = "room";
+  std::string camera;
+  int frames = 1;
+  std::string size;
+  std::string out = "out";
+  std::vector<std::string> sets;
+  std::vector<std::string> dumps;
+  bool validate = false;
+  std::string device;
+};
+
 struct PassesArgs {
   std::string type;
   bool json = false;
@@ -28,6 +42,8 @@ struct PassesArgs {
 
 /// `fg plan` (validate_only false) and `fg validate` (true).
 int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only);
+/// `fg run`: renders frames on the device, writes images and report.json.
+int run_graph(const RunArgs& args, const Registry& reg);
 /// `fg passes [TYPE]`.
 int run_passes(const PassesArgs& args, const Registry& reg);
 /// Parses `WxH`; false when malformed.

@@ -35,6 +35,19 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("graph", val.graph, "pipeline YAML file")->required();
   validate_cmd->add_option("--size", val.size, "output size WxH");
 
+  fg::cli::RunArgs run;
+  auto* run_cmd = app.add_subcommand("run", "render frames of a graph on the GPU (or lavapipe), write images and a report");
+  run_cmd->add_option("graph", run.graph, "pipeline YAML file")->required();
+  run_cmd->add_option("--scene", run.scene, "built-in scene name (room, plane) or a .gltf/.glb file")->capture_default_str();
+  run_cmd->add_option("--camera", run.camera, "camera path: static, rotating, translating (default: the scene's)");
+  run_cmd->add_option("--frames", run.frames, "frames to render")->capture_default_str();
+  run_cmd->add_option("--size", run.size, "output size WxH, overriding the file's `size`");
+  run_cmd->add_option("--out", run.out, "directory for images and report.json")->capture_default_str();
+  run_cmd->add_option("--set", run.sets, "override a param: pass.param=value (repeatable)");
+  run_cmd->add_option("--dump", run.dumps, "also write this resource as EXR (repeatable)");
+  run_cmd->add_flag("--validate", run.validate, "enable the Vulkan validation layer (synchronization included)");
+  run_cmd->add_option("--device", run.device, "pick the device whose name contains this (or set FG_DEVICE)");
+
   fg::cli::PassesArgs passes;
   auto* passes_cmd = app.add_subcommand("passes", "list pass types with their slots and params");
   passes_cmd->add_option("type", passes.type, "show one type only");
@@ -56,5 +69,6 @@ int main(int argc, char** argv) {
   if (*plan_cmd) return fg::cli::run_plan(plan, reg, false);
   if (*validate_cmd) return fg::cli::run_plan(val, reg, true);
   if (*passes_cmd) return fg::cli::run_passes(passes, reg);
+  if (*run_cmd) return fg::cli::run_graph(run, reg);
   return fg::cli::kExitUsage;
 }

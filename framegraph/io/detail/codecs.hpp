@@ -1,0 +1,24 @@
+#pragma once
+// Decoders behind read_image, one per format, each given the file's bytes already in memory.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "framegraph/core/diagnostics.hpp"
+#include "framegraph/io/image.hpp"
+
+namespace fg::io::detail {
+
+/// True when `bytes` start with the PNG signature.
+bool is_png(std::span<const std::uint8_t> bytes);
+/// True when `bytes` start with the OpenEXR magic number.
+bool is_exr(std::span<const std::uint8_t> bytes);
+
+/// Decodes a PNG held in `bytes`; `path` only names the file in diagnostics.
+std::optional<Image> decode_png(const std::string& path, std::span<const std::uint8_t> bytes, Diagnostics& diags);
+/// Decodes a single-part scanline OpenEXR held in `bytes`; `path` only names the file in diagnostics.
+std::optional<Image> decode_exr(const std::string& path, std::span<const std::uint8_t> bytes, Diagnostics& diags);
+
+}  // namespace fg::io::detail

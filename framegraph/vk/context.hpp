@@ -1,0 +1,97 @@
+#pragma once
+// The Vulkan instance, device and queue, with the validation layer and a messenger that counts
+// what it reports so a test can fail on any validation error.
+
+#include <vulkan/vulkan.h>
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framegraph/vk/handle.hpp"
+
+namespace fg::vk {
+
+struct ContextOptions {
+  bool validation = false;     ///< Khronos validation layer, synchronization validation included
+  std::string device;          ///< substring of the device name to pick; empty: FG_DEVICE, else the best
+  bool enable_gpu_timing = true;
+};
+
+/// What the debug messenger saw.
+struct ValidationCounts {
+  int errors = 0;
+  int warnings = 0;
+  std::vector<std::string> messages;  ///< error and warning texts, first 64 kept
+};
+
+/// Instance, physical device, logical device, one queue and a command pool. Vulkan 1.3 with
+/// synchronization2 and dynamic rendering.
+class Context {
+ public:
+  /// Throws vk::Error with a message saying what is missing (no device, no validation layer...).
+  explicit Context(const ContextOptions& opts = {});
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  VkInstance instance() const { return instance_; }
+  VkPhysicalDevice physical() const { return physical_; }
+  VkDevice device() const { return device_; }
+  VkQueue queue() const { return queue_; }
+  std::uint32_t queue_family() const { return queue_family_; }
+  VkCommandPool command_pool() const { return pool_; }
+  const VkPhysicalDeviceProperties& properties() const { return props_; }
+  const VkPhysicalDeviceMemoryProperties& memory_properties() const { return mem_props_; }
+  std::string device_name() const { return props_.deviceName; }
+  bool validation_enabled() const { return validation_; }
+  /// Nanoseconds per timestamp tick; 0 when the queue has no timestamps.
+  double timestamp_period_ns() const { return timestamp_period_ns_; }
+
+  /// Counts so far (thread-safe snapshot).
+  ValidationCounts validation_counts() const;
+  /// Forgets the counts (tests call it between phases).
+  void reset_validation_counts();
+
+  /// A memory type index among `type_bits` with `props`, preferring exactly those flags; -1 if none.
+  int find_memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags props) const;
+
+  /// Records commands into a one-time command buffer, submits it and waits.
+  template <typename F>
+  void submit_and_wait(F&& record);
+
+  /// Every physical device's name, for errors and `--device` help.
+  static std::vector<std::string> list_devices();
+
+ private:
+  void destroy();
+  VkCommandBuffer begin_one_time();
+  void end_and_wait(VkCommandBuffer cmd);
+  static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                    VkDebugUtilsMessageTypeFlagsEXT type,
+                                                    const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
+
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  std::uint32_t queue_family_ = 0;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkPhysicalDeviceProperties props_{};
+  VkPhysicalDeviceMemoryProperties mem_props_{};
+  bool validation_ = false;
+  double timestamp_period_ns_ = 0;
+  struct Counts;
+  std::unique_ptr<Counts> counts_;
+};
+
+template <typename F>
+void Context::submit_and_wait(F&& record) {
+  VkCommandBuffer cmd = begin_one_time();
+  record(cmd);
+  end_and_wait(cmd);
+}
+
+}  // namespace fg::vk

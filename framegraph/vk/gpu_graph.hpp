@@ -1,0 +1,82 @@
+#pragma once
+// A compiled graph made real on a device: heaps allocated per the memory plan (with the device's
+// own sizes and alignments fed back into it), images and buffers bound at their planned offsets,
+// history copies that swap roles at each frame boundary, pass instances, and a recorder that
+// emits the planned barriers, a debug label and a timestamp pair per pass.
+
+#include <vulkan/vulkan.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/plan.hpp"
+#include "framegraph/vk/context.hpp"
+#include "framegraph/vk/handle.hpp"
+#include "framegraph/vk/pass.hpp"
+
+namespace fg::vk {
+
+/// Host copy of one image's first mip and layer, tightly packed.
+struct Readback {
+  Extent2D extent{};
+  Format format = Format::undefined;
+  std::vector<std::uint8_t> bytes;
+};
+
+/// Options for building a GpuGraph.
+struct GpuGraphOptions {
+  CompileOptions compile;
+  void* user = nullptr;  ///< handed to every pass factory (the scene, for scene passes)
+  /// Abstract passes and types without an implementation: forwarded by `bypass` when false,
+  /// an error when true.
+  bool require_implementations = false;
+};
+
+class GpuGraph {
+ public:
+  /// Compiles `g` with real memory requirements and creates everything. On a problem in the
+  /// graph, reports to `diags` and leaves the object invalid (ok() false); Vulkan failures throw.
+  GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, const GpuGraphOptions& opts, Diagnostics& diags);
+  ~GpuGraph();
+  GpuGraph(const GpuGraph&) = delete;
+  GpuGraph& operator=(const GpuGraph&) = delete;
+
+  bool ok() const { return ok_; }
+  const CompiledGraph& plan() const { return plan_; }
+  /// Passes that ran as a bypass (no implementation yet), by name.
+  const std::vector<std::string>& bypassed() const { return bypassed_; }
+
+  /// Records frame `frame_index` into `cmd` (which the caller begins, ends and submits). Frames
+  /// must be submitted in order on one queue; the next frame may be recorded once this one's
+  /// timestamps are no longer needed.
+  void record(VkCommandBuffer cmd, std::uint64_t frame_index);
+
+  /// GPU milliseconds per scheduled pass of the frame last recorded, once it has completed.
+  std::vector<double> pass_milliseconds();
+
+  /// Copies a physical resource (`x` or `x@prev`) as it stands after frame `frame_index`
+  /// completed; submits and waits.
+  std::optional<Readback> read(const std::string& physical_name, std::uint64_t frame_index);
+
+  /// The image a physical resource uses on a frame (tests poke at it).
+  const BoundImage* image(const std::string& physical_name, std::uint64_t frame_index) const;
+
+  /// The plan the recorder follows. Tests break it on purpose to prove validation catches it.
+  CompiledGraph& plan_for_testing() { return plan_; }
+
+  /// Bytes of device memory allocated for the graph's heaps.
+  std::uint64_t allocated_bytes() const { return allocated_bytes_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Context& ctx_;
+  CompiledGraph plan_;
+  std::vector<std::string> bypassed_;
+  std::uint64_t allocated_bytes_ = 0;
+  bool ok_ = false;
+};
+
+}  // namespace fg::vk

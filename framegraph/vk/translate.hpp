@@ -1,0 +1,18 @@
+#pragma once
+// The core's abstract formats, layouts, stages and accesses as Vulkan values.
+
+#include <vulkan/vulkan.h>
+
+#include "framegraph/core/access.hpp"
+#include "framegraph/core/format.hpp"
+
+namespace fg::vk {
+
+VkFormat to_vk(Format f);
+VkImageLayout to_vk(Layout l);
+VkPipelineStageFlags2 to_vk_stages(StageMask m);
+VkAccessFlags2 to_vk_access(AccessMask m);
+/// Depth aspect for depth formats (with stencil for the stencil ones), else colour.
+VkImageAspectFlags aspect_of(Format f);
+
+}  // namespace fg::vk

@@ -1,0 +1,105 @@
+#include "framegraph/vk/upload.hpp"
+
+#include <cstring>
+
+#include "framegraph/vk/check.hpp"
+
+namespace fg::vk {
+
+HostBuffer::HostBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage) : size_(size) {
+  VkDevice dev = ctx.device();
+  VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  bi.size = std::max<VkDeviceSize>(size, 4);
+  bi.usage = usage;
+  VkBuffer buf = VK_NULL_HANDLE;
+  check(vkCreateBuffer(dev, &bi, nullptr, &buf), "vkCreateBuffer");
+  buffer_ = Unique<VkBuffer>(buf, [dev](VkBuffer b) { vkDestroyBuffer(dev, b, nullptr); });
+  VkMemoryRequirements req;
+  vkGetBufferMemoryRequirements(dev, buf, &req);
+  const int type = ctx.find_memory_type(req.memoryTypeBits,
+                                        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  if (type < 0) throw Error("no host-visible coherent memory type for a buffer");
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
+  VkDeviceMemory m = VK_NULL_HANDLE;
+  check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory");
+  // Freeing mapped memory unmaps it implicitly.
+  memory_ = Unique<VkDeviceMemory>(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
+  check(vkBindBufferMemory(dev, buf, m, 0), "vkBindBufferMemory");
+  check(vkMapMemory(dev, m, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+}
+
+void HostBuffer::write(const void* bytes, VkDeviceSize count, VkDeviceSize offset) {
+  if (offset + count > size_) throw Error("HostBuffer::write past the end");
+  std::memcpy(static_cast<std::uint8_t*>(mapped_) + offset, bytes, count);
+}
+
+Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format,
+                     std::span<const std::uint8_t> rgba8) {
+  VkDevice dev = ctx.device();
+  if (width == 0 || height == 0 || rgba8.size() != std::size_t{width} * height * 4)
+    throw Error("Texture2D: size does not match the pixel data");
+  VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ci.imageType = VK_IMAGE_TYPE_2D;
+  ci.format = format;
+  ci.extent = {width, height, 1};
+  ci.mipLevels = 1;
+  ci.arrayLayers = 1;
+  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+  ci.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  VkImage img = VK_NULL_HANDLE;
+  check(vkCreateImage(dev, &ci, nullptr, &img), "vkCreateImage (texture)");
+  image_ = Unique<VkImage>(img, [dev](VkImage x) { vkDestroyImage(dev, x, nullptr); });
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(dev, img, &req);
+  const int type = ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  if (type < 0) throw Error("no device-local memory type for a texture");
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
+  VkDeviceMemory m = VK_NULL_HANDLE;
+  check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory (texture)");
+  memory_ = Unique<VkDeviceMemory>(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
+  check(vkBindImageMemory(dev, img, m, 0), "vkBindImageMemory (texture)");
+
+  HostBuffer staging(ctx, rgba8.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  staging.write(rgba8.data(), rgba8.size());
+  ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = VK_PIPELINE_STAGE_2_NONE;
+    b.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    b.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = img;
+    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    di.imageMemoryBarrierCount = 1;
+    di.pImageMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &di);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {width, height, 1};
+    vkCmdCopyBufferToImage(cmd, staging.get(), img, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+    b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    b.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    b.dstAccessMask = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+    b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    vkCmdPipelineBarrier2(cmd, &di);
+  });
+  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  vi.image = img;
+  vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  vi.format = format;
+  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  VkImageView v = VK_NULL_HANDLE;
+  check(vkCreateImageView(dev, &vi, nullptr, &v), "vkCreateImageView (texture)");
+  view_ = Unique<VkImageView>(v, [dev](VkImageView x) { vkDestroyImageView(dev, x, nullptr); });
+}
+
+}  // namespace fg::vk

@@ -1,0 +1,44 @@
+#pragma once
+// Device objects that passes own outside the graph's heaps: host-visible buffers (vertex,
+// index, per-frame uniforms) and sampled textures uploaded once.
+
+#include <cstdint>
+#include <span>
+
+#include "framegraph/vk/context.hpp"
+#include "framegraph/vk/handle.hpp"
+
+namespace fg::vk {
+
+/// A buffer in host-visible, coherent memory, mapped for its whole life.
+class HostBuffer {
+ public:
+  HostBuffer() = default;
+  HostBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage);
+  VkBuffer get() const { return buffer_.get(); }
+  void* data() const { return mapped_; }
+  VkDeviceSize size() const { return size_; }
+  /// Copies `bytes` at `offset`; throws if it does not fit.
+  void write(const void* bytes, VkDeviceSize count, VkDeviceSize offset = 0);
+
+ private:
+  Unique<VkDeviceMemory> memory_;
+  Unique<VkBuffer> buffer_;
+  void* mapped_ = nullptr;
+  VkDeviceSize size_ = 0;
+};
+
+/// A 2D RGBA8 texture, uploaded once and left in SHADER_READ_ONLY_OPTIMAL.
+class Texture2D {
+ public:
+  Texture2D() = default;
+  Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format, std::span<const std::uint8_t> rgba8);
+  VkImageView view() const { return view_.get(); }
+
+ private:
+  Unique<VkDeviceMemory> memory_;
+  Unique<VkImage> image_;
+  Unique<VkImageView> view_;
+};
+
+}  // namespace fg::vk

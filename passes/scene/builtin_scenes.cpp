@@ -1,0 +1,113 @@
+#include "passes/scene/builtin_scenes.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "passes/scene/primitives.hpp"
+
+namespace fg::scene {
+
+namespace {
+
+int add_material(Scene& s, std::string name, glm::vec3 color, float roughness, float metalness,
+                 int base_color_texture = -1) {
+  Material m;
+  m.name = std::move(name);
+  m.base_color = glm::vec4(color, 1.0f);
+  m.roughness = roughness;
+  m.metalness = metalness;
+  m.base_color_texture = base_color_texture;
+  s.materials.push_back(std::move(m));
+  return static_cast<int>(s.materials.size()) - 1;
+}
+
+Object& add_object(Scene& s, std::string name, Mesh mesh, glm::mat4 transform) {
+  mesh.name = name;
+  s.meshes.push_back(std::move(mesh));
+  Object o;
+  o.name = std::move(name);
+  o.mesh = static_cast<int>(s.meshes.size()) - 1;
+  o.transform = transform;
+  s.objects.push_back(std::move(o));
+  return s.objects.back();
+}
+
+glm::mat4 at(glm::vec3 p, float yaw_radians = 0.0f) {
+  return glm::rotate(glm::translate(glm::mat4(1.0f), p), yaw_radians, glm::vec3(0.0f, 1.0f, 0.0f));
+}
+
+void finish(Scene& s) {
+  s.sun_direction = glm::normalize(s.sun_direction);
+  s.bounds = compute_bounds(s);
+}
+
+Scene make_room() {
+  Scene s;
+  s.name = "room";
+  const int floor_mat = add_material(s, "floor_mirror", {0.90f, 0.90f, 0.92f}, 0.02f, 1.0f);
+  const int white = add_material(s, "wall_white", {0.80f, 0.80f, 0.78f}, 0.9f, 0.0f);
+  const int red = add_material(s, "wall_red", {0.75f, 0.15f, 0.12f}, 0.9f, 0.0f);
+  const int green = add_material(s, "wall_green", {0.15f, 0.60f, 0.20f}, 0.9f, 0.0f);
+  s.textures.push_back(make_checker_texture(64, 8, {230, 230, 230, 255}, {40, 40, 40, 255}));
+  const int glossy_blue = add_material(s, "glossy_blue", {0.10f, 0.25f, 0.80f}, 0.05f, 0.0f);
+  const int checker = add_material(s, "checker", {1.0f, 1.0f, 1.0f}, 0.6f, 0.0f, 0);
+  const int rough_tan = add_material(s, "rough_tan", {0.70f, 0.55f, 0.35f}, 0.9f, 0.0f);
+  const int gold = add_material(s, "gold", {1.00f, 0.78f, 0.34f}, 0.3f, 1.0f);
+  const int glossy_red = add_material(s, "glossy_red", {0.80f, 0.10f, 0.10f}, 0.05f, 0.0f);
+  const int satin_white = add_material(s, "satin_white", {0.90f, 0.90f, 0.90f}, 0.6f, 0.0f);
+
+  const glm::mat4 id(1.0f);
+  constexpr float kHalf = 5.0f;   // the room spans [-5, 5] in x and z
+  constexpr float kWallH = 1.5f;  // half height: walls span y in [0, 3]
+  const glm::vec3 y(0.0f, kWallH, 0.0f);
+  // Walls face inwards: cross(u, v) points into the room.
+  add_object(s, "floor", make_quad({0, 0, 0}, {kHalf, 0, 0}, {0, 0, -kHalf}, glm::vec2(5.0f), floor_mat), id);
+  add_object(s, "wall_back", make_quad({0, kWallH, -kHalf}, {kHalf, 0, 0}, y, glm::vec2(1.0f), white), id);
+  add_object(s, "wall_front", make_quad({0, kWallH, kHalf}, {-kHalf, 0, 0}, y, glm::vec2(1.0f), white), id);
+  add_object(s, "wall_left", make_quad({-kHalf, kWallH, 0}, {0, 0, -kHalf}, y, glm::vec2(1.0f), red), id);
+  add_object(s, "wall_right", make_quad({kHalf, kWallH, 0}, {0, 0, kHalf}, y, glm::vec2(1.0f), green), id);
+
+  add_object(s, "box_glossy", make_box({0.5f, 0.5f, 0.5f}, glossy_blue), at({-2.2f, 0.5f, -1.2f}, 0.44f));
+  add_object(s, "box_checker", make_box({0.4f, 0.8f, 0.4f}, checker), at({2.3f, 0.8f, -1.6f}, -0.3f));
+  add_object(s, "box_rough", make_box({0.7f, 0.35f, 0.5f}, rough_tan), at({0.2f, 0.35f, -3.0f}, 0.1f));
+  add_object(s, "sphere_gold", make_uv_sphere(0.6f, 48, 24, gold), at({-1.6f, 0.6f, 1.2f}));
+  add_object(s, "sphere_glossy", make_uv_sphere(0.45f, 48, 24, glossy_red), at({1.6f, 0.45f, 0.9f}));
+  // The one moving object floats 0.15 m above the floor and sweeps x in [-1, 1] along a clear lane.
+  Object& moving = add_object(s, "sphere_moving", make_uv_sphere(0.35f, 32, 16, satin_white), at({0.0f, 0.5f, -0.6f}));
+  moving.motion.kind = Motion::Kind::sine_translation;
+  moving.motion.amplitude = {1.0f, 0.0f, 0.0f};
+  moving.motion.angular_frequency = 1.0f;
+
+  s.camera_home = {{0.0f, 1.7f, 4.0f}, {0.0f, 0.8f, 0.0f}};
+  s.default_camera_path = "static";
+  finish(s);
+  return s;
+}
+
+Scene make_plane() {
+  Scene s;
+  s.name = "plane";
+  const int grey = add_material(s, "grey", {0.5f, 0.5f, 0.5f}, 0.5f, 0.0f);
+  add_object(s, "plane", make_quad({0, 0, 0}, {100, 0, 0}, {0, 0, -100}, glm::vec2(100.0f), grey), glm::mat4(1.0f));
+  s.camera_home = {{0.0f, 2.0f, 5.0f}, {0.0f, 0.0f, 0.0f}};
+  s.default_camera_path = "static";
+  finish(s);
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> builtin_scene_names() { return {"room", "plane"}; }
+
+std::optional<Scene> make_builtin_scene(const std::string& name, Diagnostics& diags) {
+  if (name == "room") return make_room();
+  if (name == "plane") return make_plane();
+  std::string list;
+  for (const auto& n : builtin_scene_names()) list += (list.empty() ? "'" : ", '") + n + "'";
+  // The message already lists every name, so the hint only carries a close match, if any.
+  const bool close = !nearest_names(name, builtin_scene_names()).empty();
+  diags.error({}, "unknown built-in scene '" + name + "'; valid scenes: " + list,
+              close ? suggest(name, builtin_scene_names(), "scenes") : std::string());
+  return std::nullopt;
+}
+
+}  // namespace fg::scene

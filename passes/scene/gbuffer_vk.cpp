@@ -1,0 +1,395 @@
+// scene.gbuffer on Vulkan: rasterises the run's scene with dynamic rendering into reverse-Z depth,
+// view-space normal + roughness, base colour + metalness and motion vectors.
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cstring>
+
+#include "fg_passes_vk_shaders.hpp"
+#include "framegraph/vk/check.hpp"
+#include "framegraph/vk/compute.hpp"
+#include "framegraph/vk/upload.hpp"
+#include "passes/scene/scene_runtime.hpp"
+#include "passes/vk_builtin.hpp"
+
+namespace fg::passes {
+namespace {
+
+struct FrameUniforms {
+  glm::mat4 view;
+  glm::mat4 view_proj_jittered;
+  glm::mat4 view_proj;
+  glm::mat4 prev_view_proj;
+  glm::vec4 size;
+};
+
+struct ObjectPush {
+  glm::mat4 model;
+  glm::mat4 prev_model;
+  glm::vec4 base_color;
+  glm::vec4 material;
+};
+
+constexpr const char* kColorSlots[3] = {"normal", "albedo", "motion"};
+
+class GBuffer : public vk::PassImpl {
+ public:
+  explicit GBuffer(vk::CreateContext& cc) : ctx_(cc.ctx) {
+    rt_ = static_cast<const SceneRuntime*>(cc.user);
+    if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.gbuffer) needs a scene; run it through fg run");
+    jitter_ = vk::param_bool(cc.params, "jitter", true);
+    phases_ = static_cast<int>(vk::param_number(cc.params, "jitter_phases", 8));
+    object_motion_ = vk::param_bool(cc.params, "object_motion", true);
+    VkDevice dev = ctx_.device();
+    const auto& sc = rt_->scene;
+
+    // Geometry: every mesh in one vertex and one index buffer.
+    std::vector<scene::Vertex> vertices;
+    std::vector<std::uint32_t> indices;
+    for (const auto& m : sc.meshes) {
+      draws_.push_back({static_cast<std::uint32_t>(indices.size()), static_cast<std::int32_t>(vertices.size()),
+                        static_cast<std::uint32_t>(m.indices.size()), m.material});
+      vertices.insert(vertices.end(), m.vertices.begin(), m.vertices.end());
+      indices.insert(indices.end(), m.indices.begin(), m.indices.end());
+    }
+    vbo_ = vk::HostBuffer(ctx_, vertices.size() * sizeof(scene::Vertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    if (!vertices.empty()) vbo_.write(vertices.data(), vertices.size() * sizeof(scene::Vertex));
+    ibo_ = vk::HostBuffer(ctx_, indices.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    if (!indices.empty()) ibo_.write(indices.data(), indices.size() * sizeof(std::uint32_t));
+    for (auto& u : ubo_) u = vk::HostBuffer(ctx_, sizeof(FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    // Per-object data in a storage buffer indexed by a 4-byte push constant: lavapipe allows only
+    // 128 bytes of push constants.
+    const std::size_t objects = std::max<std::size_t>(sc.objects.size(), 1);
+    for (auto& o : objects_) o = vk::HostBuffer(ctx_, objects * sizeof(ObjectPush), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+
+    // Textures: the scene's, plus white for materials without one.
+    const std::uint8_t white[4] = {255, 255, 255, 255};
+    textures_.emplace_back(ctx_, 1, 1, VK_FORMAT_R8G8B8A8_UNORM, std::span<const std::uint8_t>(white, 4));
+    std::vector<int> srgb_view(sc.textures.size(), -1), linear_view(sc.textures.size(), -1);
+    auto texture_for = [&](int index, bool srgb) -> VkImageView {
+      if (index < 0 || index >= static_cast<int>(sc.textures.size())) return textures_.front().view();
+      auto& slot = (srgb ? srgb_view : linear_view)[static_cast<std::size_t>(index)];
+      if (slot < 0) {
+        const auto& t = sc.textures[static_cast<std::size_t>(index)];
+        textures_.emplace_back(ctx_, t.width, t.height, srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM,
+                               std::span<const std::uint8_t>(t.rgba8));
+        slot = static_cast<int>(textures_.size()) - 1;
+      }
+      return textures_[static_cast<std::size_t>(slot)].view();
+    };
+
+    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    VkSampler s = VK_NULL_HANDLE;
+    vk::check(vkCreateSampler(dev, &si, nullptr, &s), "vkCreateSampler");
+    sampler_ = vk::Unique<VkSampler>(s, [dev](VkSampler x) { vkDestroySampler(dev, x, nullptr); });
+
+    // Set 0: per-frame uniforms (one set per parity). Set 1: one per material.
+    const VkDescriptorSetLayoutBinding frame_bindings[2] = {
+        {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+        {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+    const VkDescriptorSetLayoutBinding mat_bindings[2] = {
+        {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+        {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+    frame_layout_ = make_set_layout(frame_bindings, 2);
+    material_layout_ = make_set_layout(mat_bindings, 2);
+    const std::size_t materials = std::max<std::size_t>(sc.materials.size(), 1);
+    const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2},
+                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
+                                           {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, static_cast<std::uint32_t>(2 * materials)}};
+    VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pi.maxSets = static_cast<std::uint32_t>(2 + materials);
+    pi.poolSizeCount = 3;
+    pi.pPoolSizes = sizes;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    vk::check(vkCreateDescriptorPool(dev, &pi, nullptr, &pool), "vkCreateDescriptorPool");
+    pool_ = vk::Unique<VkDescriptorPool>(pool, [dev](VkDescriptorPool x) { vkDestroyDescriptorPool(dev, x, nullptr); });
+    for (int parity = 0; parity < 2; ++parity) {
+      frame_sets_[parity] = allocate(frame_layout_.get());
+      const VkDescriptorBufferInfo bi[2] = {{ubo_[parity].get(), 0, sizeof(FrameUniforms)},
+                                            {objects_[parity].get(), 0, VK_WHOLE_SIZE}};
+      VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
+      for (std::uint32_t i = 0; i < 2; ++i) {
+        w[i].dstSet = frame_sets_[parity];
+        w[i].dstBinding = i;
+        w[i].descriptorCount = 1;
+        w[i].descriptorType = i == 0 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w[i].pBufferInfo = &bi[i];
+      }
+      vkUpdateDescriptorSets(dev, 2, w, 0, nullptr);
+    }
+    for (std::size_t m = 0; m < materials; ++m) {
+      const scene::Material mat = m < sc.materials.size() ? sc.materials[m] : scene::Material{};
+      material_sets_.push_back(allocate(material_layout_.get()));
+      VkDescriptorImageInfo ii[2] = {
+          {sampler_.get(), texture_for(mat.base_color_texture, true), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+          {sampler_.get(), texture_for(mat.metal_rough_texture, false), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+      VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
+      for (std::uint32_t i = 0; i < 2; ++i) {
+        w[i].dstSet = material_sets_.back();
+        w[i].dstBinding = i;
+        w[i].descriptorCount = 1;
+        w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        w[i].pImageInfo = &ii[i];
+      }
+      vkUpdateDescriptorSets(dev, 2, w, 0, nullptr);
+    }
+    build_pipeline(cc);
+  }
+
+  void record(vk::RecordContext& rc) override {
+    const vk::BoundImage* depth = rc.res.image("depth", rc.frame.parity, vk::Side::output);
+    if (!depth) throw vk::Error("scene.gbuffer without a depth output");
+    const Extent2D size = depth->extent;
+    const auto cur = rt_->camera(rc.frame.index, size, jitter_, phases_);
+    // Frame 0 has no previous frame: motion is measured against the same pose (zero for statics).
+    const auto prev = rt_->camera(rc.frame.index > 0 ? rc.frame.index - 1 : 0, size, jitter_, phases_);
+    FrameUniforms u{cur.view, cur.view_proj_jittered, cur.view_proj, prev.view_proj,
+                    glm::vec4(static_cast<float>(size.width), static_cast<float>(size.height), 1.0f / static_cast<float>(size.width), 1.0f / static_cast<float>(size.height))};
+    ubo_[rc.frame.parity].write(&u, sizeof(u));
+
+    VkRenderingAttachmentInfo colors[3];
+    for (int i = 0; i < 3; ++i) {
+      colors[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+      const vk::BoundImage* img = rc.res.image(kColorSlots[i], rc.frame.parity, vk::Side::output);
+      colors[i].imageView = img ? img->view : VK_NULL_HANDLE;
+      colors[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+      colors[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+      colors[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    }
+    VkRenderingAttachmentInfo depth_att{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth_att.imageView = depth->view;
+    depth_att.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+    depth_att.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth_att.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    depth_att.clearValue.depthStencil = {0.0f, 0};  // reverse-Z: far
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {size.width, size.height}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = colors[2].imageView ? 3 : 2;
+    ri.pColorAttachments = colors;
+    ri.pDepthAttachment = &depth_att;
+    vkCmdBeginRendering(rc.cmd, &ri);
+    const VkViewport vp{0, 0, static_cast<float>(size.width), static_cast<float>(size.height), 0, 1};
+    const VkRect2D scissor{{0, 0}, {size.width, size.height}};
+    vkCmdSetViewport(rc.cmd, 0, 1, &vp);
+    vkCmdSetScissor(rc.cmd, 0, 1, &scissor);
+    vkCmdBindPipeline(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.get());
+    vkCmdBindDescriptorSets(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &frame_sets_[rc.frame.parity],
+                            0, nullptr);
+    const VkDeviceSize zero = 0;
+    VkBuffer vb = vbo_.get();
+    vkCmdBindVertexBuffers(rc.cmd, 0, 1, &vb, &zero);
+    vkCmdBindIndexBuffer(rc.cmd, ibo_.get(), 0, VK_INDEX_TYPE_UINT32);
+    const auto& sc = rt_->scene;
+    for (std::uint32_t oi = 0; oi < sc.objects.size(); ++oi) {
+      const auto& obj = sc.objects[oi];
+      if (obj.mesh < 0 || obj.mesh >= static_cast<int>(draws_.size())) continue;
+      const auto& d = draws_[static_cast<std::size_t>(obj.mesh)];
+      if (d.count == 0) continue;
+      const int mi = d.material >= 0 && d.material < static_cast<int>(material_sets_.size()) ? d.material : 0;
+      const scene::Material mat = mi < static_cast<int>(sc.materials.size()) ? sc.materials[static_cast<std::size_t>(mi)]
+                                                                            : scene::Material{};
+      ObjectPush push{obj.model_at(cur.seconds), obj.model_at(object_motion_ ? prev.seconds : cur.seconds),
+                      mat.base_color, glm::vec4(mat.roughness, mat.metalness, 0, 0)};
+      vkCmdBindDescriptorSets(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 1, 1,
+                              &material_sets_[static_cast<std::size_t>(mi)], 0, nullptr);
+      objects_[rc.frame.parity].write(&push, sizeof(push), oi * sizeof(ObjectPush));
+      vkCmdPushConstants(rc.cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                         sizeof(oi), &oi);
+      vkCmdDrawIndexed(rc.cmd, d.count, 1, d.first, d.vertex_offset, 0);
+    }
+    vkCmdEndRendering(rc.cmd);
+  }
+
+ private:
+  struct Draw {
+    std::uint32_t first;
+    std::int32_t vertex_offset;
+    std::uint32_t count;
+    int material;
+  };
+
+  vk::Unique<VkDescriptorSetLayout> make_set_layout(const VkDescriptorSetLayoutBinding* b, std::uint32_t n) {
+    VkDevice dev = ctx_.device();
+    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    ci.bindingCount = n;
+    ci.pBindings = b;
+    VkDescriptorSetLayout l = VK_NULL_HANDLE;
+    vk::check(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &l), "vkCreateDescriptorSetLayout");
+    return vk::Unique<VkDescriptorSetLayout>(l, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
+  }
+
+  VkDescriptorSet allocate(VkDescriptorSetLayout layout) {
+    VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    ai.descriptorPool = pool_.get();
+    ai.descriptorSetCount = 1;
+    ai.pSetLayouts = &layout;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    vk::check(vkAllocateDescriptorSets(ctx_.device(), &ai, &set), "vkAllocateDescriptorSets");
+    return set;
+  }
+
+  void build_pipeline(vk::CreateContext& cc) {
+    VkDevice dev = ctx_.device();
+    const VkDescriptorSetLayout sets[2] = {frame_layout_.get(), material_layout_.get()};
+    const VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(std::uint32_t)};
+    VkPipelineLayoutCreateInfo li{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    li.setLayoutCount = 2;
+    li.pSetLayouts = sets;
+    li.pushConstantRangeCount = 1;
+    li.pPushConstantRanges = &range;
+    VkPipelineLayout pl = VK_NULL_HANDLE;
+    vk::check(vkCreatePipelineLayout(dev, &li, nullptr, &pl), "vkCreatePipelineLayout");
+    layout_ = vk::Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
+
+    auto vs = vk::make_shader_module(ctx_, vk::shaders::fg_passes_vk("scene/gbuffer.vert"));
+    const bool motion = cc.res.image("motion", 0, vk::Side::output) != nullptr;
+    auto fs = vk::make_shader_module(
+        ctx_, vk::shaders::fg_passes_vk(motion ? "scene/gbuffer.frag" : "scene/gbuffer_no_motion.frag"));
+    VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
+                                                 {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
+    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+    stages[0].module = vs.get();
+    stages[0].pName = "main";
+    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[1].module = fs.get();
+    stages[1].pName = "main";
+    const VkVertexInputBindingDescription vb{0, sizeof(scene::Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    const VkVertexInputAttributeDescription attrs[3] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                                                        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
+                                                        {2, 0, VK_FORMAT_R32G32_SFLOAT, 24}};
+    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vi.vertexBindingDescriptionCount = 1;
+    vi.pVertexBindingDescriptions = &vb;
+    vi.vertexAttributeDescriptionCount = 3;
+    vi.pVertexAttributeDescriptions = attrs;
+    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo vps{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    vps.viewportCount = 1;
+    vps.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.cullMode = VK_CULL_MODE_NONE;  // scenes and glTF files disagree on winding; both faces are shaded
+    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    rs.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    ds.depthTestEnable = VK_TRUE;
+    ds.depthWriteEnable = VK_TRUE;
+    ds.depthCompareOp = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reverse-Z
+    VkPipelineColorBlendAttachmentState blend[3]{};
+    for (auto& b : blend) b.colorWriteMask = 0xF;
+    const std::uint32_t colors = motion ? 3 : 2;
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    cb.attachmentCount = colors;
+    cb.pAttachments = blend;
+    const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dy.dynamicStateCount = 2;
+    dy.pDynamicStates = dyn;
+    VkFormat formats[3];
+    for (int i = 0; i < 3; ++i) {
+      const vk::BoundImage* img = cc.res.image(kColorSlots[i], 0, vk::Side::output);
+      formats[i] = img ? img->format : VK_FORMAT_UNDEFINED;
+    }
+    const vk::BoundImage* depth = cc.res.image("depth", 0, vk::Side::output);
+    if (!depth) throw vk::Error("pass '" + cc.pass.name + "' (scene.gbuffer) has no depth output");
+    VkPipelineRenderingCreateInfo pr{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    pr.colorAttachmentCount = colors;
+    pr.pColorAttachmentFormats = formats;
+    pr.depthAttachmentFormat = depth->format;
+    VkGraphicsPipelineCreateInfo gi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    gi.pNext = &pr;
+    gi.stageCount = 2;
+    gi.pStages = stages;
+    gi.pVertexInputState = &vi;
+    gi.pInputAssemblyState = &ia;
+    gi.pViewportState = &vps;
+    gi.pRasterizationState = &rs;
+    gi.pMultisampleState = &ms;
+    gi.pDepthStencilState = &ds;
+    gi.pColorBlendState = &cb;
+    gi.pDynamicState = &dy;
+    gi.layout = pl;
+    VkPipeline p = VK_NULL_HANDLE;
+    vk::check(vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &gi, nullptr, &p), "vkCreateGraphicsPipelines");
+    pipeline_ = vk::Unique<VkPipeline>(p, [dev](VkPipeline x) { vkDestroyPipeline(dev, x, nullptr); });
+  }
+
+  vk::Context& ctx_;
+  const SceneRuntime* rt_ = nullptr;
+  bool jitter_ = true;
+  int phases_ = 8;
+  bool object_motion_ = true;
+  std::vector<Draw> draws_;
+  vk::HostBuffer vbo_, ibo_;
+  vk::HostBuffer ubo_[2];
+  vk::HostBuffer objects_[2];
+  std::vector<vk::Texture2D> textures_;
+  vk::Unique<VkSampler> sampler_;
+  vk::Unique<VkDescriptorSetLayout> frame_layout_, material_layout_;
+  vk::Unique<VkDescriptorPool> pool_;
+  VkDescriptorSet frame_sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+  std::vector<VkDescriptorSet> material_sets_;
+  vk::Unique<VkPipelineLayout> layout_;
+  vk::Unique<VkPipeline> pipeline_;
+};
+
+// scene.lighting: one compute dispatch; the light direction goes to view space on the CPU.
+class Lighting : public vk::ComputePass {
+ public:
+  explicit Lighting(vk::CreateContext& cc)
+      : ComputePass(cc, vk::shaders::fg_passes_vk("scene/lighting.comp"),
+                    {{"depth", vk::ComputeBinding::Kind::sampled},
+                     {"normal", vk::ComputeBinding::Kind::sampled},
+                     {"albedo", vk::ComputeBinding::Kind::sampled},
+                     {"color", vk::ComputeBinding::Kind::storage_image}},
+                    sizeof(Push), "color") {
+    rt_ = static_cast<const SceneRuntime*>(cc.user);
+    if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.lighting) needs a scene; run it through fg run");
+    auto vec = [&](const char* name, glm::vec3 fallback) {
+      auto it = cc.params.find(name);
+      if (it == cc.params.end()) return fallback;
+      const auto* v = std::get_if<std::vector<double>>(&it->second.value);
+      return v && v->size() == 3 ? glm::vec3((*v)[0], (*v)[1], (*v)[2]) : fallback;
+    };
+    sun_dir_ = vec("sun_direction", rt_->scene.sun_direction);
+    sun_color_ = vec("sun_color", glm::vec3(1.0f)) * static_cast<float>(vk::param_number(cc.params, "sun_intensity", 3));
+    ambient_ = static_cast<float>(vk::param_number(cc.params, "ambient", 0.3));
+  }
+  void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
+    const Extent2D size = dispatch_extent(rc);
+    const auto cam = rt_->camera(rc.frame.index, size, false, 1);
+    Push p;
+    p.inv_proj = glm::inverse(cam.proj);
+    const glm::vec3 towards = glm::normalize(glm::mat3(cam.view) * -glm::normalize(sun_dir_));
+    p.light_dir = glm::vec4(towards, 0);
+    p.light_color = glm::vec4(sun_color_, 0);
+    p.ambient = glm::vec4(glm::vec3(ambient_), 0);
+    std::memcpy(push.data(), &p, sizeof(p));
+  }
+
+ private:
+  struct Push {
+    glm::mat4 inv_proj;
+    glm::vec4 light_dir;
+    glm::vec4 light_color;
+    glm::vec4 ambient;
+  };
+  const SceneRuntime* rt_ = nullptr;
+  glm::vec3 sun_dir_{0, -1, 0};
+  glm::vec3 sun_color_{3.0f};
+  float ambient_ = 0.3f;
+};
+
+}  // namespace
+
+void register_scene_vk(vk::PassLibrary& lib) {
+  lib.add("scene.gbuffer", [](vk::CreateContext& cc) { return std::make_unique<GBuffer>(cc); });
+  lib.add("scene.lighting", [](vk::CreateContext& cc) { return std::make_unique<Lighting>(cc); });
+}
+
+}  // namespace fg::passes

@@ -1,0 +1,401 @@
+#include "passes/scene/gltf_loader.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <new>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <tiny_gltf.h>
+
+#include "passes/scene/detail/checked_math.hpp"
+#include "passes/scene/detail/gltf_mesh.hpp"
+#include "passes/scene/detail/image_decode.hpp"
+
+namespace fg::scene {
+
+namespace {
+
+using detail::checked_add;
+
+// tinygltf reports several problems as newline-separated text; one diagnostic reads better.
+std::string one_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  for (std::size_t i = 0; (i = s.find('\n', i)) != std::string::npos;) s.replace(i, 1, "; ");
+  return s;
+}
+
+// tinygltf's default image callback would decode images whose bufferView it never bounds-checked.
+// This one only keeps the encoded bytes of uri images; bufferView images are decoded by the loader
+// after it has validated the view (for those, `bytes` is not trusted and not read).
+bool capture_image(tinygltf::Image* image, const int, std::string* err, std::string*, int, int,
+                   const unsigned char* bytes, int size, void*) {
+  if (image->bufferView >= 0) return true;
+  if (bytes == nullptr || size <= 0) {
+    if (err) *err += "image data is empty\n";
+    return false;
+  }
+  image->image.assign(bytes, bytes + size);
+  image->as_is = true;
+  return true;
+}
+
+std::string label(const char* kind, std::size_t index, const std::string& name) {
+  std::string s = std::string(kind) + " " + std::to_string(index);
+  if (!name.empty()) s += " '" + name + "'";
+  return s;
+}
+
+bool all_finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+// The node's local transform: its matrix, or T * R * S; `error` is set when it is malformed.
+glm::mat4 local_transform(const tinygltf::Node& n, std::string& error) {
+  if (!all_finite(n.matrix) || !all_finite(n.translation) || !all_finite(n.rotation) || !all_finite(n.scale)) {
+    error = "has a non-finite transform";
+    return glm::mat4(1.0f);
+  }
+  if (!n.matrix.empty()) {
+    if (n.matrix.size() != 16) {
+      error = "has a matrix with " + std::to_string(n.matrix.size()) + " elements (16 expected)";
+      return glm::mat4(1.0f);
+    }
+    glm::mat4 m(1.0f);
+    for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = static_cast<float>(n.matrix[static_cast<std::size_t>(i)]);
+    return m;  // glTF matrices are column-major, as glm's
+  }
+  if ((!n.translation.empty() && n.translation.size() != 3) || (!n.rotation.empty() && n.rotation.size() != 4) ||
+      (!n.scale.empty() && n.scale.size() != 3)) {
+    error = "has a translation, rotation or scale of the wrong length (3, 4 and 3 expected)";
+    return glm::mat4(1.0f);
+  }
+  glm::mat4 m(1.0f);
+  if (!n.translation.empty()) {
+    m = glm::translate(m, glm::vec3(static_cast<float>(n.translation[0]), static_cast<float>(n.translation[1]),
+                                    static_cast<float>(n.translation[2])));
+  }
+  if (!n.rotation.empty()) {
+    // glTF stores x, y, z, w; glm's constructor takes w first.
+    glm::quat q(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),
+                static_cast<float>(n.rotation[1]), static_cast<float>(n.rotation[2]));
+    const float len = glm::length(q);
+    if (!(len > 1e-6f)) {
+      error = "has a zero rotation quaternion";
+      return glm::mat4(1.0f);
+    }
+    m = m * glm::mat4_cast(q / len);
+  }
+  if (!n.scale.empty()) {
+    m = glm::scale(m, glm::vec3(static_cast<float>(n.scale[0]), static_cast<float>(n.scale[1]),
+                                static_cast<float>(n.scale[2])));
+  }
+  return m;
+}
+
+// Converts one parsed model; every problem is reported against the file at `path`.
+class Converter {
+ public:
+  Converter(const std::string& path, const tinygltf::Model& model, Diagnostics& diags)
+      : path_(path), model_(model), diags_(diags) {
+    images_.assign(model.images.size(), kNotDecoded);
+    meshes_.resize(model.meshes.size());
+  }
+
+  std::optional<Scene> run();
+
+ private:
+  static constexpr int kNotDecoded = -1;
+  static constexpr int kFailed = -2;
+  struct MeshEntry {
+    bool done = false;
+    std::vector<int> meshes;  // Scene::meshes indices, one per primitive; empty when it failed
+  };
+
+  void error(std::string message, std::string hint = {}) { diags_.error({path_, 0, 0}, std::move(message), std::move(hint)); }
+  void warning(std::string message) { diags_.warning({path_, 0, 0}, std::move(message)); }
+  bool check_extensions();
+  int texture(const tinygltf::TextureInfo& info, const std::string& what);
+  void convert_materials();
+  int default_material();
+  const std::vector<int>& meshes_of(int mesh_index);
+  void add_nodes(const tinygltf::Scene& gs);
+
+  const std::string& path_;
+  const tinygltf::Model& model_;
+  Diagnostics& diags_;
+  Scene scene_;
+  std::vector<int> images_;  // glTF image -> Scene::textures index, or kNotDecoded / kFailed
+  std::vector<MeshEntry> meshes_;
+  int default_material_ = -1;
+};
+
+bool Converter::check_extensions() {
+  bool ok = true;
+  for (const auto& ext : model_.extensionsRequired) {
+    error("requires extension '" + ext + "', which this loader does not support",
+          "re-export the file without that extension");
+    ok = false;
+  }
+  return ok;
+}
+
+// The Scene::textures index for a material's texture slot, decoding its image on first use.
+int Converter::texture(const tinygltf::TextureInfo& info, const std::string& what) {
+  if (info.index < 0) return -1;
+  if (static_cast<std::size_t>(info.index) >= model_.textures.size()) {
+    error(what + " refers to texture " + std::to_string(info.index) + ", which does not exist");
+    return -1;
+  }
+  if (info.texCoord != 0) warning(what + " uses TEXCOORD_" + std::to_string(info.texCoord) + "; TEXCOORD_0 is used");
+  const int source = model_.textures[static_cast<std::size_t>(info.index)].source;
+  if (source < 0 || static_cast<std::size_t>(source) >= model_.images.size()) {
+    error(what + ": texture " + std::to_string(info.index) + " has no usable image (source " + std::to_string(source) +
+          ")");
+    return -1;
+  }
+  int& slot = images_[static_cast<std::size_t>(source)];
+  if (slot != kNotDecoded) return slot == kFailed ? -1 : slot;
+  slot = kFailed;
+  const tinygltf::Image& img = model_.images[static_cast<std::size_t>(source)];
+  const std::string img_what = label("image", static_cast<std::size_t>(source), img.name.empty() ? img.uri : img.name);
+  const std::uint8_t* bytes = img.image.data();
+  std::size_t size = img.image.size();
+  if (img.bufferView >= 0) {
+    const auto bv_index = static_cast<std::size_t>(img.bufferView);
+    if (bv_index >= model_.bufferViews.size()) {
+      error(img_what + " refers to bufferView " + std::to_string(img.bufferView) + ", which does not exist");
+      return -1;
+    }
+    const tinygltf::BufferView& bv = model_.bufferViews[bv_index];
+    const auto end = checked_add(bv.byteOffset, bv.byteLength);
+    if (bv.buffer < 0 || static_cast<std::size_t>(bv.buffer) >= model_.buffers.size() || !end ||
+        *end > model_.buffers[static_cast<std::size_t>(bv.buffer)].data.size()) {
+      error(img_what + ": bufferView " + std::to_string(img.bufferView) + " lies outside its buffer");
+      return -1;
+    }
+    bytes = model_.buffers[static_cast<std::size_t>(bv.buffer)].data.data() + bv.byteOffset;
+    size = bv.byteLength;
+  } else if (img.image.empty()) {
+    error(img_what + " could not be read", "check that the image file exists next to the glTF file");
+    return -1;
+  }
+  std::string why;
+  auto tex = detail::decode_image_rgba8(bytes, size, why);
+  if (!tex) {
+    error(img_what + ": " + why);
+    return -1;
+  }
+  tex->name = img.name.empty() ? img.uri : img.name;
+  scene_.textures.push_back(std::move(*tex));
+  slot = static_cast<int>(scene_.textures.size()) - 1;
+  return slot;
+}
+
+void Converter::convert_materials() {
+  for (std::size_t i = 0; i < model_.materials.size(); ++i) {
+    const tinygltf::Material& gm = model_.materials[i];
+    const tinygltf::PbrMetallicRoughness& pbr = gm.pbrMetallicRoughness;
+    const std::string what = label("material", i, gm.name);
+    Material m;
+    m.name = gm.name;
+    const auto& f = pbr.baseColorFactor;
+    if (f.size() != 4 || !all_finite(f) || !std::isfinite(pbr.metallicFactor) || !std::isfinite(pbr.roughnessFactor)) {
+      error(what + " has a malformed baseColorFactor, metallicFactor or roughnessFactor");
+    } else {
+      m.base_color = glm::clamp(glm::vec4(static_cast<float>(f[0]), static_cast<float>(f[1]),
+                                          static_cast<float>(f[2]), static_cast<float>(f[3])),
+                                0.0f, 1.0f);
+      m.metalness = std::clamp(static_cast<float>(pbr.metallicFactor), 0.0f, 1.0f);
+      m.roughness = std::clamp(static_cast<float>(pbr.roughnessFactor), 0.0f, 1.0f);
+    }
+    m.base_color_texture = texture(pbr.baseColorTexture, what + " baseColorTexture");
+    m.metal_rough_texture = texture(pbr.metallicRoughnessTexture, what + " metallicRoughnessTexture");
+    scene_.materials.push_back(std::move(m));
+  }
+}
+
+// glTF's default material (white, metallic 1, roughness 1) for primitives that name none.
+int Converter::default_material() {
+  if (default_material_ < 0) {
+    Material m;
+    m.name = "default";
+    m.metalness = 1.0f;
+    m.roughness = 1.0f;
+    scene_.materials.push_back(m);
+    default_material_ = static_cast<int>(scene_.materials.size()) - 1;
+  }
+  return default_material_;
+}
+
+// The Scene meshes made from glTF mesh `mesh_index`, converted once however many nodes use it,
+// so a broken mesh is reported once.
+const std::vector<int>& Converter::meshes_of(int mesh_index) {
+  MeshEntry& entry = meshes_[static_cast<std::size_t>(mesh_index)];
+  if (entry.done) return entry.meshes;
+  entry.done = true;
+  const tinygltf::Mesh& gm = model_.meshes[static_cast<std::size_t>(mesh_index)];
+  std::vector<int> made;
+  for (std::size_t p = 0; p < gm.primitives.size(); ++p) {
+    const tinygltf::Primitive& prim = gm.primitives[p];
+    const std::string what = label("mesh", static_cast<std::size_t>(mesh_index), gm.name) + " primitive " +
+                             std::to_string(p);
+    int material = prim.material;
+    if (material < 0) {
+      material = default_material();
+    } else if (static_cast<std::size_t>(material) >= model_.materials.size()) {
+      error(what + " refers to material " + std::to_string(material) + ", which does not exist");
+      return entry.meshes;
+    }
+    auto result = detail::convert_primitive(model_, prim, material);
+    if (!result.mesh) {
+      error(what + " " + result.error);
+      return entry.meshes;
+    }
+    if (!result.warning.empty()) warning(what + ": " + result.warning);
+    result.mesh->name = gm.name.empty() ? "mesh " + std::to_string(mesh_index) : gm.name;
+    if (gm.primitives.size() > 1) result.mesh->name += "/" + std::to_string(p);
+    scene_.meshes.push_back(std::move(*result.mesh));
+    made.push_back(static_cast<int>(scene_.meshes.size()) - 1);
+  }
+  entry.meshes = std::move(made);
+  return entry.meshes;
+}
+
+void Converter::add_nodes(const tinygltf::Scene& gs) {
+  std::vector<bool> seen(model_.nodes.size(), false);
+  std::vector<std::pair<int, glm::mat4>> stack;
+  for (auto it = gs.nodes.rbegin(); it != gs.nodes.rend(); ++it) stack.emplace_back(*it, glm::mat4(1.0f));
+  while (!stack.empty()) {
+    const auto [index, parent] = stack.back();
+    stack.pop_back();
+    if (index < 0 || static_cast<std::size_t>(index) >= model_.nodes.size()) {
+      error("node " + std::to_string(index) + " does not exist (the file has " + std::to_string(model_.nodes.size()) +
+            " nodes)");
+      continue;
+    }
+    const tinygltf::Node& node = model_.nodes[static_cast<std::size_t>(index)];
+    const std::string what = label("node", static_cast<std::size_t>(index), node.name);
+    // glTF nodes form disjoint trees; a second visit means a cycle or a shared child, and
+    // following it could loop forever.
+    if (seen[static_cast<std::size_t>(index)]) {
+      error(what + " is reached more than once; glTF node hierarchies must be trees");
+      continue;
+    }
+    seen[static_cast<std::size_t>(index)] = true;
+    std::string why;
+    const glm::mat4 world = parent * local_transform(node, why);
+    if (!why.empty()) {
+      error(what + " " + why);
+      continue;
+    }
+    if (node.mesh >= 0 && static_cast<std::size_t>(node.mesh) >= model_.meshes.size()) {
+      error(what + " refers to mesh " + std::to_string(node.mesh) + ", which does not exist");
+    } else if (node.mesh >= 0) {
+      for (int m : meshes_of(node.mesh)) {
+        Object o;
+        o.name = node.name.empty() ? "node " + std::to_string(index) : node.name;
+        o.mesh = m;
+        o.transform = world;
+        scene_.objects.push_back(std::move(o));
+      }
+    }
+    for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) stack.emplace_back(*c, world);
+  }
+}
+
+std::optional<Scene> Converter::run() {
+  if (!check_extensions()) return std::nullopt;
+  if (model_.scenes.empty()) {
+    error("the file defines no scene", "add a 'scenes' entry listing the root nodes");
+    return std::nullopt;
+  }
+  std::size_t scene_index = 0;
+  if (model_.defaultScene >= 0) {
+    if (static_cast<std::size_t>(model_.defaultScene) >= model_.scenes.size()) {
+      error("the default scene " + std::to_string(model_.defaultScene) + " does not exist");
+      return std::nullopt;
+    }
+    scene_index = static_cast<std::size_t>(model_.defaultScene);
+  }
+  const tinygltf::Scene& gs = model_.scenes[scene_index];
+  scene_.name = gs.name.empty() ? std::filesystem::path(path_).stem().string() : gs.name;
+  convert_materials();
+  add_nodes(gs);
+  if (diags_.has_errors()) return std::nullopt;
+  if (scene_.objects.empty()) {
+    error(label("scene", scene_index, gs.name) + " contains no triangle meshes",
+          "the scene's nodes (and their children) must reference at least one mesh");
+    return std::nullopt;
+  }
+  scene_.sun_direction = glm::normalize(scene_.sun_direction);
+  scene_.bounds = compute_bounds(scene_);
+  scene_.camera_home = camera_home_for(scene_.bounds);
+  return std::move(scene_);
+}
+
+// Checks that `path` is a readable file and reports whether it starts with the GLB magic.
+std::optional<bool> probe_file(const std::string& path, Diagnostics& diags) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    diags.error({path, 0, 0}, "cannot open glTF file: it is a directory");
+    return std::nullopt;
+  }
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    diags.error({path, 0, 0}, std::string("cannot open glTF file: ") + std::strerror(errno),
+                "check the path; relative paths are resolved against the working directory");
+    return std::nullopt;
+  }
+  char magic[4] = {};
+  const std::size_t got = std::fread(magic, 1, sizeof magic, f);
+  std::fclose(f);
+  if (got == 0) {
+    diags.error({path, 0, 0}, "glTF file is empty");
+    return std::nullopt;
+  }
+  return got == 4 && std::memcmp(magic, "glTF", 4) == 0;
+}
+
+std::optional<Scene> load(const std::string& path, Diagnostics& diags) {
+  const auto binary = probe_file(path, diags);
+  if (!binary) return std::nullopt;
+  tinygltf::TinyGLTF gltf;
+  gltf.SetImageLoader(&capture_image, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool ok = *binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path)
+                          : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!warn.empty()) diags.warning({path, 0, 0}, one_line(warn));
+  if (!ok || !err.empty()) {
+    const std::string what = err.empty() ? std::string("unknown tinygltf error") : one_line(err);
+    const bool missing = what.find("File not found") != std::string::npos;
+    diags.error({path, 0, 0}, "cannot load glTF: " + what,
+                missing ? "buffers and images with relative URIs are looked up next to the glTF file" : "");
+    return std::nullopt;
+  }
+  return Converter(path, model, diags).run();
+}
+
+}  // namespace
+
+std::optional<Scene> load_gltf(const std::string& path, Diagnostics& diags) {
+  // Exceptions stay inside this module: tinygltf and the standard library may throw (bad_alloc on a
+  // huge declared size, filesystem errors), and callers only ever see diagnostics.
+  try {
+    return load(path, diags);
+  } catch (const std::bad_alloc&) {
+    diags.error({path, 0, 0}, "out of memory while loading glTF file");
+  } catch (const std::exception& e) {
+    diags.error({path, 0, 0}, std::string("failed to load glTF file: ") + e.what());
+  } catch (...) {
+    diags.error({path, 0, 0}, "failed to load glTF file: unknown error");
+  }
+  return std::nullopt;
+}
+
+}  // namespace fg::scene

@@ -1,0 +1,37 @@
+#version 450
+// G-buffer vertex stage. Positions in object space (metres); the rasteriser uses the jittered
+// view-projection, motion uses the unjittered current and previous ones.
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+
+layout(set = 0, binding = 0) uniform Frame {
+  mat4 view;
+  mat4 view_proj_jittered;
+  mat4 view_proj;
+  mat4 prev_view_proj;
+  vec4 size;  // width, height, 1 / width, 1 / height in pixels
+} frame;
+
+struct ObjectData {
+  mat4 model;
+  mat4 prev_model;  // equal to model when object motion is off
+  vec4 base_color;
+  vec4 material;    // roughness, metalness
+};
+layout(std430, set = 0, binding = 1) readonly buffer Objects { ObjectData objects[]; };
+layout(push_constant) uniform Push { uint index; } pc;
+
+layout(location = 0) out vec3 v_normal_view;
+layout(location = 1) out vec2 v_uv;
+layout(location = 2) out vec4 v_clip;       // unjittered, this frame
+layout(location = 3) out vec4 v_prev_clip;  // unjittered, last frame
+
+void main() {
+  const vec4 world = objects[pc.index].model * vec4(in_position, 1.0);
+  gl_Position = frame.view_proj_jittered * world;
+  v_clip = frame.view_proj * world;
+  v_prev_clip = frame.prev_view_proj * (objects[pc.index].prev_model * vec4(in_position, 1.0));
+  v_normal_view = transpose(inverse(mat3(frame.view * objects[pc.index].model))) * in_normal;
+  v_uv = in_uv;
+}

@@ -1,0 +1,46 @@
+// G-buffer fragment stage: view-space normal + roughness, base colour + metalness, and motion in
+// pixels = (pixel last frame) - (pixel this frame), both unjittered.
+layout(location = 0) in vec3 v_normal_view;
+layout(location = 1) in vec2 v_uv;
+layout(location = 2) in vec4 v_clip;
+layout(location = 3) in vec4 v_prev_clip;
+
+layout(set = 0, binding = 0) uniform Frame {
+  mat4 view;
+  mat4 view_proj_jittered;
+  mat4 view_proj;
+  mat4 prev_view_proj;
+  vec4 size;
+} frame;
+
+struct ObjectData {
+  mat4 model;
+  mat4 prev_model;  // equal to model when object motion is off
+  vec4 base_color;
+  vec4 material;    // roughness, metalness
+};
+layout(std430, set = 0, binding = 1) readonly buffer Objects { ObjectData objects[]; };
+layout(push_constant) uniform Push { uint index; } pc;
+
+layout(set = 1, binding = 0) uniform sampler2D base_color_tex;   // sRGB view: sampled as linear
+layout(set = 1, binding = 1) uniform sampler2D metal_rough_tex;  // G roughness, B metalness
+
+layout(location = 0) out vec4 out_normal;
+layout(location = 1) out vec4 out_albedo;
+#ifndef FG_GBUFFER_NO_MOTION
+layout(location = 2) out vec2 out_motion;
+#endif
+
+vec2 to_pixels(vec4 clip) { return (clip.xy / max(abs(clip.w), 1e-8) * sign(clip.w) * 0.5 + 0.5) * frame.size.xy; }
+
+void main() {
+  vec3 n = normalize(v_normal_view);
+  if (!gl_FrontFacing) n = -n;
+  const vec4 mr = texture(metal_rough_tex, v_uv);
+  const vec4 base = objects[pc.index].base_color * texture(base_color_tex, v_uv);
+  out_normal = vec4(n, clamp(objects[pc.index].material.x * mr.g, 0.0, 1.0));
+  out_albedo = vec4(base.rgb, clamp(objects[pc.index].material.y * mr.b, 0.0, 1.0));
+#ifndef FG_GBUFFER_NO_MOTION
+  out_motion = to_pixels(v_prev_clip) - to_pixels(v_clip);
+#endif
+}

@@ -1,0 +1,190 @@
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <vector>
+
+#include "passes/scene/gltf_loader.hpp"
+
+namespace fg::scene {
+namespace {
+
+// Assets written by tests/data/gltf/make_assets.py, which documents the scene these tests expect.
+std::string asset(const std::string& name) { return std::string(FG_SOURCE_DIR) + "/tests/data/gltf/" + name; }
+
+const Object* find_object(const Scene& s, const std::string& name) {
+  for (const auto& o : s.objects) {
+    if (o.name == name) return &o;
+  }
+  return nullptr;
+}
+
+glm::vec3 world_position(const Object& o, const Vertex& v) { return glm::vec3(o.transform * glm::vec4(v.position, 1.0f)); }
+
+void expect_near(glm::vec3 got, glm::vec3 want, float eps = 1e-5f) {
+  EXPECT_NEAR(got.x, want.x, eps);
+  EXPECT_NEAR(got.y, want.y, eps);
+  EXPECT_NEAR(got.z, want.z, eps);
+}
+
+void expect_two_boxes(const std::string& file) {
+  SCOPED_TRACE(file);
+  Diagnostics d;
+  const auto s = load_gltf(asset(file), d);
+  ASSERT_TRUE(s.has_value()) << d.format();
+  EXPECT_FALSE(d.has_errors()) << d.format();
+  EXPECT_EQ(s->name, "two_boxes");
+  ASSERT_EQ(s->meshes.size(), 2u);
+  ASSERT_EQ(s->objects.size(), 2u);
+  ASSERT_EQ(s->materials.size(), 2u);
+  ASSERT_EQ(s->textures.size(), 2u);
+
+  const Object* a = find_object(*s, "box_a");
+  const Object* b = find_object(*s, "box_b");
+  ASSERT_TRUE(a && b);
+  const Mesh& ma = s->meshes[a->mesh];
+  const Mesh& mb = s->meshes[b->mesh];
+  EXPECT_EQ(ma.vertices.size(), 24u);
+  EXPECT_EQ(ma.indices.size(), 36u);
+  EXPECT_EQ(mb.vertices.size(), 36u);  // no normals in the file: flat normals, one vertex per corner
+  EXPECT_EQ(mb.indices.size(), 36u);
+
+  // box_a vertex 0 is (0.5, -0.5, 0.5) with normal +X and uv (0, 1). Its world position by hand:
+  // T(0, 0.5, 0) -> (0.5, 0, 0.5); S(2) -> (1, 0, 2 * 0.5); R_y(90): (x, y, z) -> (z, y, -x) gives
+  // (1, 0, -1); T(1, 0, 0) -> (2, 0, -1).
+  expect_near(ma.vertices[0].position, {0.5f, -0.5f, 0.5f});
+  expect_near(world_position(*a, ma.vertices[0]), {2.0f, 0.0f, -1.0f});
+  expect_near(ma.vertices[0].normal, {1, 0, 0});
+  EXPECT_EQ(ma.vertices[0].uv, glm::vec2(0.0f, 1.0f));
+  // box_b vertex 0: S(1, 2, 1) -> (0.5, -1, 0.5); holder T(0, 0, -2) -> (0.5, -1, -1.5);
+  // S(2) -> (1, -2, -3); R_y(90) -> (-3, -2, -1); T(1, 0, 0) -> (-2, -2, -1).
+  expect_near(world_position(*b, mb.vertices[0]), {-2.0f, -2.0f, -1.0f});
+  for (std::size_t i = 0; i < 6; ++i) expect_near(mb.vertices[i].normal, {1, 0, 0});  // the +X face
+  for (const auto& v : mb.vertices) EXPECT_NEAR(glm::length(v.normal), 1.0f, 1e-6f);
+
+  const Material& red = s->materials[ma.material];
+  EXPECT_EQ(red.name, "red_plastic");
+  expect_near(glm::vec3(red.base_color), {0.8f, 0.1f, 0.1f});
+  EXPECT_FLOAT_EQ(red.base_color.a, 1.0f);
+  EXPECT_FLOAT_EQ(red.roughness, 0.25f);
+  EXPECT_FLOAT_EQ(red.metalness, 0.0f);
+  EXPECT_EQ(red.base_color_texture, -1);
+  EXPECT_EQ(red.metal_rough_texture, -1);
+
+  const Material& metal = s->materials[mb.material];
+  EXPECT_EQ(metal.name, "textured_metal");
+  EXPECT_FLOAT_EQ(metal.roughness, 0.5f);
+  EXPECT_FLOAT_EQ(metal.metalness, 1.0f);
+  ASSERT_GE(metal.base_color_texture, 0);
+  ASSERT_GE(metal.metal_rough_texture, 0);
+  const Texture& base = s->textures[metal.base_color_texture];
+  EXPECT_EQ(base.width, 2u);
+  EXPECT_EQ(base.height, 2u);
+  // An RGB PNG comes back as RGBA8 with opaque alpha: red, green / blue, white.
+  EXPECT_EQ(base.rgba8, (std::vector<std::uint8_t>{255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255}));
+  const Texture& mr = s->textures[metal.metal_rough_texture];
+  ASSERT_EQ(mr.rgba8.size(), 16u);
+  for (std::size_t i = 0; i < 16; i += 4) {
+    EXPECT_EQ(mr.rgba8[i + 1], 128);  // G = roughness
+    EXPECT_EQ(mr.rgba8[i + 2], 255);  // B = metalness
+  }
+  EXPECT_FALSE(s->bounds.empty());
+  // box_a ends up in [0, 2] x [0, 2] x [-1, 1], box_b in [-4, -2] x [-2, 2] x [-1, 1].
+  expect_near(s->bounds.min, {-4.0f, -2.0f, -1.0f}, 1e-4f);
+  expect_near(s->bounds.max, {2.0f, 2.0f, 1.0f}, 1e-4f);
+}
+
+TEST(SceneGltf, LoadsTheValidTextFile) { expect_two_boxes("two_boxes.gltf"); }
+
+TEST(SceneGltf, LoadsTheValidBinaryFile) { expect_two_boxes("two_boxes.glb"); }
+
+struct Broken {
+  const char* file;
+  const char* message;  // a substring the one error must contain
+};
+
+class SceneGltfBroken : public testing::TestWithParam<Broken> {};
+
+TEST_P(SceneGltfBroken, GivesExactlyOneClearError) {
+  const Broken& b = GetParam();
+  Diagnostics d;
+  const auto s = load_gltf(asset(b.file), d);
+  EXPECT_FALSE(s.has_value());
+  ASSERT_EQ(d.error_count(), 1) << d.format();
+  for (const auto& item : d.items()) {
+    if (item.severity != Severity::error) continue;
+    EXPECT_EQ(item.loc.file, asset(b.file));
+    EXPECT_NE(item.message.find(b.message), std::string::npos) << "got: " << item.message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SceneGltf, SceneGltfBroken,
+    testing::Values(
+        Broken{"broken_missing_buffer.gltf", "cannot load glTF: File not found : missing_buffer.bin"},
+        Broken{"broken_index_out_of_range.gltf",
+               "mesh 0 'box_a' primitive 0 index 5 has value 99, out of range of the vertex count 24"},
+        Broken{"broken_non_finite_position.gltf", "mesh 1 'box_b' primitive 0 POSITION of vertex 3 is not finite"},
+        Broken{"broken_position_type.gltf", "POSITION must be VEC3 of FLOAT, but accessor is VEC2 of FLOAT"},
+        Broken{"broken_accessor_out_of_range.gltf",
+               "POSITION: accessor 4 (offset 0, 1000 x VEC3 of FLOAT, stride 12) extends beyond the end of "
+               "bufferView 2 (288 bytes)"},
+        Broken{"broken_buffer_view_out_of_range.gltf", "bufferView 2 (offset"},
+        Broken{"broken_points_mode.gltf", "primitive 0 has unsupported mode 0 (POINTS)"},
+        Broken{"broken_empty_scene.gltf", "scene 0 'two_boxes' contains no triangle meshes"},
+        Broken{"broken_node_cycle.gltf", "node 2 'holder' is reached more than once"},
+        Broken{"broken_not_json.gltf", "cannot load glTF: [json.exception.parse_error.101]"}),
+    [](const testing::TestParamInfo<Broken>& param) {
+      std::string n = param.param.file;
+      return n.substr(7, n.find('.') - 7);  // "broken_index_out_of_range.gltf" -> "index_out_of_range"
+    });
+
+TEST(SceneGltf, MissingFileIsOneError) {
+  Diagnostics d;
+  const std::string path = asset("no_such_file.gltf");
+  EXPECT_FALSE(load_gltf(path, d).has_value());
+  ASSERT_EQ(d.error_count(), 1);
+  EXPECT_EQ(d.items()[0].loc.file, path);
+  EXPECT_NE(d.items()[0].message.find("cannot open glTF file"), std::string::npos) << d.items()[0].message;
+}
+
+TEST(SceneGltf, DirectoryAndEmptyFileAreErrors) {
+  Diagnostics d;
+  EXPECT_FALSE(load_gltf(asset(""), d).has_value());
+  EXPECT_EQ(d.error_count(), 1);
+  const auto empty = std::filesystem::path(testing::TempDir()) / "fg_scene_empty.gltf";
+  std::ofstream(empty).close();
+  Diagnostics d2;
+  EXPECT_FALSE(load_gltf(empty.string(), d2).has_value());
+  EXPECT_EQ(d2.error_count(), 1);
+  std::filesystem::remove(empty);
+}
+
+// Truncated and corrupted copies of the valid GLB must load or fail with errors, never crash or
+// throw; this is what catches a missed bounds check (run it under FG_SANITIZE to be sure).
+TEST(SceneGltf, CorruptedBinaryFilesNeverCrash) {
+  std::ifstream in(asset("two_boxes.glb"), std::ios::binary);
+  const std::vector<char> good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(good.size(), 100u);
+  const auto tmp = std::filesystem::path(testing::TempDir()) / "fg_scene_corrupt.glb";
+  auto try_load = [&](const std::vector<char>& bytes) {
+    std::ofstream(tmp, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    Diagnostics d;
+    const auto s = load_gltf(tmp.string(), d);
+    EXPECT_EQ(s.has_value(), !d.has_errors()) << d.format();
+  };
+  for (std::size_t len = 0; len < good.size(); len += 37) try_load(std::vector<char>(good.begin(), good.begin() + len));
+  std::mt19937 rng(1234);
+  for (int i = 0; i < 200; ++i) {
+    std::vector<char> bad = good;
+    for (int k = 0; k < 4; ++k) bad[rng() % bad.size()] = static_cast<char>(rng() & 0xff);
+    try_load(bad);
+  }
+  std::filesystem::remove(tmp);
+}
+
+}  // namespace
+}  // namespace fg::scene

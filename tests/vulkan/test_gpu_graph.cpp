@@ -1,0 +1,238 @@
+// The Vulkan backend on lavapipe: aliasing that really shares memory, barriers that really
+// synchronise (and validation that fires when one is broken), history that really swaps.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "fg_vulkan_tests_shaders.hpp"
+#include "framegraph/core/builder.hpp"
+#include "framegraph/vk/compute.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "vk_test_util.hpp"
+
+namespace fg {
+namespace {
+
+using vk::ComputeBinding;
+using Kind = vk::ComputeBinding::Kind;
+
+class FillPass : public vk::ComputePass {
+ public:
+  explicit FillPass(vk::CreateContext& cc)
+      : ComputePass(cc, vk::shaders::fg_vulkan_tests("test/fill.comp"), {{"out", Kind::storage_image}}, 4, "out"),
+        base_(static_cast<float>(vk::param_number(cc.params, "base", 0))) {}
+  void fill_push(vk::RecordContext&, std::vector<std::uint8_t>& push) override { std::memcpy(push.data(), &base_, 4); }
+
+ private:
+  float base_;
+};
+
+class MadPass : public vk::ComputePass {
+ public:
+  explicit MadPass(vk::CreateContext& cc)
+      : ComputePass(cc, vk::shaders::fg_vulkan_tests("test/mad.comp"),
+                    {{"in", Kind::sampled}, {"out", Kind::storage_image}}, 8, "out"),
+        k_{static_cast<float>(vk::param_number(cc.params, "scale", 1)),
+           static_cast<float>(vk::param_number(cc.params, "offset", 0))} {}
+  void fill_push(vk::RecordContext&, std::vector<std::uint8_t>& push) override { std::memcpy(push.data(), k_, 8); }
+
+ private:
+  float k_[2];
+};
+
+class AccumulatePass : public vk::ComputePass {
+ public:
+  explicit AccumulatePass(vk::CreateContext& cc)
+      : ComputePass(cc, vk::shaders::fg_vulkan_tests("test/accumulate.comp"),
+                    {{"prev", Kind::sampled}, {"out", Kind::storage_image}}, 8, "out") {}
+  void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
+    const float k[2] = {rc.res.history_valid("prev", rc.frame) ? 1.0f : 0.0f, 100.0f};
+    std::memcpy(push.data(), k, 8);
+  }
+};
+
+vk::PassLibrary test_library() {
+  vk::PassLibrary lib;
+  lib.add("test.fill", [](vk::CreateContext& cc) { return std::make_unique<FillPass>(cc); });
+  lib.add("test.mad", [](vk::CreateContext& cc) { return std::make_unique<MadPass>(cc); });
+  lib.add("test.accumulate", [](vk::CreateContext& cc) { return std::make_unique<AccumulatePass>(cc); });
+  return lib;
+}
+
+constexpr std::uint32_t kW = 64, kH = 48;
+
+float pattern(std::uint32_t x, std::uint32_t y, float base) {
+  return base + static_cast<float>(x) * 0.5f + static_cast<float>(y) * 0.25f;
+}
+
+// a = fill(1); b = 2a; c = b + 3; d = c / 2 + 1. `a` is dead once b exists, so c can take its memory.
+GraphDesc chain_graph() {
+  GraphBuilder b({kW, kH});
+  for (const char* n : {"a", "b", "c", "d"}) b.texture(n, Format::r32f);
+  b.pass("fill", "test.fill").param("base", {1.0, {}}).write("a", Access::storage_write, "out");
+  b.pass("double", "test.mad").param("scale", {2.0, {}}).param("offset", {0.0, {}})
+      .read("a", Access::sampled, "in").write("b", Access::storage_write, "out");
+  b.pass("shift", "test.mad").param("scale", {1.0, {}}).param("offset", {3.0, {}})
+      .read("b", Access::sampled, "in").write("c", Access::storage_write, "out");
+  b.pass("halve", "test.mad").param("scale", {0.5, {}}).param("offset", {1.0, {}})
+      .read("c", Access::sampled, "in").write("d", Access::storage_write, "out");
+  b.output("d");
+  return std::move(b).build();
+}
+
+void expect_chain_result(vk::GpuGraph& g, std::uint64_t frame) {
+  auto r = g.read("d", frame);
+  ASSERT_TRUE(r.has_value());
+  const auto v = test::floats_of(*r);
+  ASSERT_EQ(v.size(), std::size_t{kW} * kH);
+  int wrong = 0;
+  for (std::uint32_t y = 0; y < kH; ++y)
+    for (std::uint32_t x = 0; x < kW; ++x) {
+      const float want = pattern(x, y, 1.0f) + 2.5f;  // ((f * 2) + 3) / 2 + 1
+      if (std::abs(v[y * kW + x] - want) > 1e-5f && wrong++ < 5)
+        ADD_FAILURE() << "d(" << x << ", " << y << ") = " << v[y * kW + x] << ", want " << want;
+    }
+  EXPECT_EQ(wrong, 0) << "frame " << frame;
+}
+
+TEST(VkGpuGraph, AliasedResourcesProduceCorrectResultsInSequence) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Diagnostics d;
+  const auto lib = test_library();
+  vk::GpuGraph g(ctx, chain_graph(), lib, {}, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  // The test means something only if the plan really aliases: c reuses a's memory.
+  const auto* pa = g.plan().placement("a");
+  const auto* pc = g.plan().placement("c");
+  ASSERT_TRUE(pa && pc);
+  ASSERT_EQ(pa->heap, pc->heap);
+  ASSERT_EQ(pa->offset, pc->offset) << "expected c to alias a";
+  EXPECT_LT(g.plan().memory.aliased_bytes, g.plan().memory.unaliased_bytes);
+  vk::Runner run(ctx);
+  for (std::uint64_t f = 0; f < 3; ++f) {
+    run.run_frame(g, f);
+    expect_chain_result(g, f);
+  }
+  const auto ms = g.pass_milliseconds();
+  EXPECT_EQ(ms.size(), 4u);
+  for (double m : ms) EXPECT_GE(m, 0.0);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+TEST(VkGpuGraph, UnaliasedPlanGivesTheSameResult) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Diagnostics d;
+  vk::GpuGraphOptions o;
+  o.compile.alias = false;
+  const auto lib = test_library();
+  vk::GpuGraph g(ctx, chain_graph(), lib, o, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  EXPECT_NE(g.plan().placement("a")->offset, g.plan().placement("c")->offset);
+  vk::Runner run(ctx);
+  run.run_frame(g, 0);
+  expect_chain_result(g, 0);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// Proof that the check can fail: drop the dependency that makes `double`'s write of b visible
+// to `shift`'s read, and synchronization validation must report a hazard.
+TEST(VkGpuGraph, BrokenBarrierIsCaughtBySynchronizationValidation) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Diagnostics d;
+  const auto lib = test_library();
+  vk::GpuGraph g(ctx, chain_graph(), lib, {}, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  auto& plan = g.plan_for_testing();
+  const int shift = plan.position_of("shift");
+  const int b = plan.physical_index("b");
+  bool broke = false;
+  for (auto& barrier : plan.barriers.before_pass[static_cast<std::size_t>(shift)]) {
+    if (barrier.resource != b) continue;
+    barrier.src_stages = kStageNone;
+    barrier.src_access = kAccessNone;
+    broke = true;
+  }
+  ASSERT_TRUE(broke);
+  vk::Runner run(ctx);
+  run.run_frame(g, 0);
+  const auto counts = ctx.validation_counts();
+  EXPECT_GT(counts.errors, 0);
+  EXPECT_NE(test::validation_text(ctx).find("SYNC-HAZARD"), std::string::npos) << test::validation_text(ctx);
+  ctx.reset_validation_counts();
+}
+
+GraphDesc history_graph(FirstFrame policy) {
+  GraphBuilder b({kW, kH});
+  b.texture("x", Format::r32f).history(policy);
+  b.pass("acc", "test.accumulate").read_prev("x", Access::sampled, "prev").write("x", Access::storage_write, "out");
+  b.output("x");
+  return std::move(b).build();
+}
+
+float uniform_value(vk::GpuGraph& g, const std::string& name, std::uint64_t frame) {
+  auto r = g.read(name, frame);
+  EXPECT_TRUE(r.has_value());
+  if (!r) return -1;
+  const auto v = test::floats_of(*r);
+  for (float x : v)
+    if (x != v.front()) {
+      ADD_FAILURE() << name << " is not uniform after frame " << frame;
+      break;
+    }
+  return v.front();
+}
+
+TEST(VkGpuGraph, HistoryReadsExactlyThePreviousFrameAndSwapsWithoutCopies) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Diagnostics d;
+  const auto lib = test_library();
+  vk::GpuGraph g(ctx, history_graph(FirstFrame::clear), lib, {}, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  ASSERT_NE(g.plan().physical("x@prev"), nullptr);
+  // The two copies trade places: this frame's x is next frame's x@prev, the same image.
+  EXPECT_EQ(g.image("x", 0)->image, g.image("x@prev", 1)->image);
+  EXPECT_EQ(g.image("x", 1)->image, g.image("x@prev", 0)->image);
+  EXPECT_NE(g.image("x", 0)->image, g.image("x", 1)->image);
+  vk::Runner run(ctx);
+  for (std::uint64_t f = 0; f < 6; ++f) {
+    run.run_frame(g, f);
+    EXPECT_EQ(uniform_value(g, "x", f), static_cast<float>(f + 1)) << "frame " << f;
+    EXPECT_EQ(uniform_value(g, "x@prev", f), static_cast<float>(f)) << "frame " << f;  // cleared on frame 0
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+TEST(VkGpuGraph, InvalidFirstFrameHistoryMakesTheReaderReset) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Diagnostics d;
+  const auto lib = test_library();
+  vk::GpuGraph g(ctx, history_graph(FirstFrame::invalid), lib, {}, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  vk::Runner run(ctx);
+  for (std::uint64_t f = 0; f < 4; ++f) {
+    run.run_frame(g, f);
+    EXPECT_EQ(uniform_value(g, "x", f), 100.0f + static_cast<float>(f)) << "frame " << f;
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+TEST(VkGpuGraph, AbstractPassesAreRefused) {
+  auto& ctx = test::vk_context();
+  GraphBuilder b({kW, kH});
+  b.texture("a", Format::r32f);
+  b.pass("model").write("a", Access::storage_write);
+  b.output("a");
+  Diagnostics d;
+  const auto lib = test_library();
+  vk::GpuGraph g(ctx, std::move(b).build(), lib, {}, d);
+  EXPECT_FALSE(g.ok());
+  EXPECT_NE(d.format().find("abstract"), std::string::npos) << d.format();
+}
+
+}  // namespace
+}  // namespace fg

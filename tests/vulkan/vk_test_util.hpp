@@ -1,0 +1,41 @@
+#pragma once
+// Shared by the Vulkan tests: one validated context for the whole binary, and readback helpers.
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framegraph/vk/context.hpp"
+#include "framegraph/vk/gpu_graph.hpp"
+
+namespace fg::test {
+
+/// The context every Vulkan test shares: validation with synchronization checks on. A machine
+/// with no Vulkan device fails here, loudly; it never skips.
+inline vk::Context& vk_context() {
+  static std::unique_ptr<vk::Context> ctx = [] {
+    vk::ContextOptions o;
+    o.validation = true;
+    return std::make_unique<vk::Context>(o);
+  }();
+  return *ctx;
+}
+
+/// The r32f texels of a readback as floats.
+inline std::vector<float> floats_of(const vk::Readback& r) {
+  std::vector<float> out(r.bytes.size() / sizeof(float));
+  std::memcpy(out.data(), r.bytes.data(), out.size() * sizeof(float));
+  return out;
+}
+
+/// Every validation message seen so far, one per line.
+inline std::string validation_text(const vk::Context& ctx) {
+  std::string s;
+  for (const auto& m : ctx.validation_counts().messages) s += m + "\n";
+  return s;
+}
+
+}  // namespace fg::test

@@ -1,0 +1,287 @@
+// `fg run`: renders frames of a graph on the device and writes images and a JSON report.
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "framegraph/io/image.hpp"
+#include "framegraph/vk/check.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/scene/builtin_scenes.hpp"
+#include "passes/scene/gltf_loader.hpp"
+#include "passes/scene/scene_runtime.hpp"
+#include "passes/vk_builtin.hpp"
+#include "tools/fg/commands.hpp"
+
+namespace fg::cli {
+namespace {
+
+// `--set pass.param=value`: the value typed like YAML, then checked against the param's schema.
+bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagnostics& diags, bool& usage) {
+  const auto eq = text.find('=');
+  const auto dot = text.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+    usage = true;
+    diags.error({}, "--set takes pass.param=value, got '" + text + "'", "for example --set taa.blend=0.05");
+    return false;
+  }
+  const std::string pass = text.substr(0, dot), param = text.substr(dot + 1, eq - dot - 1), value = text.substr(eq + 1);
+  PassDesc* p = nullptr;
+  std::vector<std::string> names;
+  for (auto& x : g.passes) {
+    names.push_back(x.name);
+    if (x.name == pass) p = &x;
+  }
+  if (!p) {
+    diags.error({}, "--set names unknown pass '" + pass + "'", suggest(pass, names, "passes"));
+    return false;
+  }
+  const PassType* type = reg.find(p->type);
+  const ParamSchema* schema = type ? type->param(param) : nullptr;
+  if (!schema) {
+    std::vector<std::string> valid;
+    if (type)
+      for (const auto& s : type->params) valid.push_back(s.name);
+    diags.error({}, "pass '" + pass + "' has no param '" + param + "'", suggest(param, valid, "params"));
+    return false;
+  }
+  ParamValue v;
+  auto number = [](const std::string& s, double& out) {
+    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && ptr == s.data() + s.size();
+  };
+  std::int64_t i = 0;
+  double d = 0;
+  if (value == "true" || value == "false") {
+    v.value = value == "true";
+  } else if (auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), i);
+             ec == std::errc() && ptr == value.data() + value.size()) {
+    v.value = i;
+  } else if (number(value, d)) {
+    v.value = d;
+  } else if (value.size() >= 2 && value.front() == '[' && value.back() == ']') {
+    std::vector<double> xs;
+    std::string inner = value.substr(1, value.size() - 2);
+    std::size_t start = 0;
+    while (start <= inner.size()) {
+      auto comma = inner.find(',', start);
+      std::string part = inner.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      part.erase(0, part.find_first_not_of(' '));
+      part.erase(part.find_last_not_of(' ') + 1);
+      double x = 0;
+      if (!number(part, x)) {
+        diags.error({}, "--set " + text + ": '" + part + "' is not a number", "write vectors as [x, y, z]");
+        return false;
+      }
+      xs.push_back(x);
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    v.value = xs;
+  } else {
+    v.value = value;
+  }
+  auto coerced = coerce_param(*schema, v, pass, diags);
+  if (!coerced) return false;
+  p->params[param] = *coerced;
+  return true;
+}
+
+bool write_text_atomically(const std::string& path, const std::string& text, Diagnostics& diags) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) {
+      diags.error({path, 0, 0}, "cannot write the file", "check the directory exists and is writable");
+      std::remove(tmp.c_str());
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    diags.error({path, 0, 0}, "cannot write the file: " + ec.message(), "check the directory is writable");
+    std::remove(tmp.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool is_ldr(Format f) { return f == Format::rgba8 || f == Format::rgba8_srgb || f == Format::bgra8 || f == Format::bgra8_srgb; }
+
+// A readback as an image file: LDR formats as PNG (already display-encoded), the rest as EXR.
+bool write_resource(const vk::Readback& r, const std::string& dir, const std::string& name, bool force_exr,
+                    std::vector<std::string>& written, Diagnostics& diags) {
+  std::string file = name;
+  for (auto& c : file)
+    if (c == '@' || c == '/' || c == '\\') c = '_';
+  const auto w = r.extent.width, h = r.extent.height;
+  if (is_ldr(r.format) && !force_exr) {
+    io::Image8 img = io::from_rgba8(r.bytes.data(), w, h, std::size_t{w} * 4, 4);
+    if (r.format == Format::bgra8 || r.format == Format::bgra8_srgb)
+      for (std::size_t i = 0; i + 3 < img.pixels.size(); i += 4) std::swap(img.pixels[i], img.pixels[i + 2]);
+    const std::string path = dir + "/" + file + ".png";
+    if (!io::write_png(path, img, diags)) return false;
+    written.push_back(path);
+    return true;
+  }
+  io::Image img;
+  const std::uint32_t channels = std::max(1u, texel_bytes(r.format) / (r.format == Format::rgba16f || r.format == Format::rg16f || r.format == Format::r16f ? 2u : 4u));
+  switch (r.format) {
+    case Format::rgba16f:
+    case Format::rg16f:
+    case Format::r16f: img = io::from_rgba16f(r.bytes.data(), w, h, std::size_t{w} * texel_bytes(r.format), channels); break;
+    case Format::rgba32f:
+    case Format::rg32f:
+    case Format::r32f:
+    case Format::d32f: img = io::from_rgba32f(r.bytes.data(), w, h, std::size_t{w} * texel_bytes(r.format), channels); break;
+    case Format::rgba8:
+    case Format::rgba8_srgb: {
+      auto i8 = io::from_rgba8(r.bytes.data(), w, h, std::size_t{w} * 4, 4);
+      img = {w, h, 4, std::vector<float>(i8.pixels.begin(), i8.pixels.end())};
+      for (auto& x : img.pixels) x /= 255.0f;
+      break;
+    }
+    default:
+      diags.warning({}, "cannot write '" + name + "' (" + std::string(to_string(r.format)) + ") as an image", "");
+      return true;
+  }
+  const std::string path = dir + "/" + file + ".exr";
+  if (!io::write_exr(path, img, diags)) return false;
+  written.push_back(path);
+  return true;
+}
+
+}  // namespace
+
+int run_graph(const RunArgs& args, const Registry& reg) {
+  Diagnostics diags;
+  CompileOptions copts;
+  if (!args.size.empty()) {
+    Extent2D e;
+    if (!parse_size(args.size, e)) {
+      std::cerr << "fg: --size takes WIDTHxHEIGHT, for example 1280x720 (got '" << args.size << "')\n";
+      return kExitUsage;
+    }
+    copts.output_size = e;
+  }
+  if (args.frames < 1 || args.frames > 100000) {
+    std::cerr << "fg: --frames takes 1..100000 (got " << args.frames << ")\n";
+    return kExitUsage;
+  }
+  auto graph = yaml::load_graph_file(args.graph, reg, diags);
+  if (!graph) {
+    std::cerr << diags.format() << args.graph << ": " << diags.error_count() << " error(s)\n";
+    return kExitInvalid;
+  }
+  bool usage = false;
+  for (const auto& s : args.sets) apply_set(s, *graph, reg, diags, usage);
+  // Dumped resources become outputs so their memory survives the frame.
+  for (const auto& d : args.dumps) {
+    if (!graph->find_resource(d)) {
+      std::vector<std::string> names;
+      for (const auto& r : graph->resources) names.push_back(r.name);
+      diags.error({}, "--dump names unknown resource '" + d + "'", suggest(d, names, "resources"));
+    } else if (std::find(graph->outputs.begin(), graph->outputs.end(), d) == graph->outputs.end()) {
+      graph->outputs.push_back(d);
+    }
+  }
+
+  passes::SceneRuntime rt;
+  const bool is_file = args.scene.ends_with(".gltf") || args.scene.ends_with(".glb");
+  auto sc = is_file ? scene::load_gltf(args.scene, diags) : scene::make_builtin_scene(args.scene, diags);
+  if (sc) {
+    rt.scene = std::move(*sc);
+    const std::string cam = args.camera.empty() ? rt.scene.default_camera_path : args.camera;
+    if (auto path = scene::camera_path(cam, rt.scene, diags)) rt.path = *path;
+  }
+  if (diags.has_errors()) {
+    std::cerr << diags.format();
+    return usage ? kExitUsage : kExitInvalid;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(args.out, ec);
+  if (ec || !std::filesystem::is_directory(args.out)) {
+    std::cerr << "fg: cannot create the output directory '" << args.out << "': " << ec.message() << "\n";
+    return kExitInvalid;
+  }
+
+  try {
+    vk::ContextOptions vo;
+    vo.validation = args.validate;
+    vo.device = args.device;
+    vk::Context ctx(vo);
+    const auto lib = passes::builtin_pass_library();
+    vk::GpuGraphOptions go;
+    go.compile = copts;
+    go.user = &rt;
+    vk::GpuGraph gpu(ctx, *graph, lib, go, diags);
+    std::cerr << diags.format();
+    if (!gpu.ok()) {
+      std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
+      return kExitInvalid;
+    }
+    vk::Runner runner(ctx);
+    nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+    const auto& plan = gpu.plan();
+    for (int f = 0; f < args.frames; ++f) {
+      runner.run_frame(gpu, static_cast<std::uint64_t>(f));
+      const auto ms = gpu.pass_milliseconds();
+      nlohmann::ordered_json per;
+      for (std::size_t i = 0; i < ms.size(); ++i)
+        per[plan.graph.passes[static_cast<std::size_t>(plan.order[i])].name] = ms[i];
+      frames.push_back(per);
+      if (args.frames >= 8 && ((f + 1) % std::max(1, args.frames / 8) == 0 || f + 1 == args.frames))
+        std::cerr << "\rframe " << (f + 1) << "/" << args.frames << std::flush;
+    }
+    if (args.frames >= 8) std::cerr << "\n";
+    const auto last = static_cast<std::uint64_t>(args.frames - 1);
+    std::vector<std::string> written;
+    bool ok = true;
+    for (const auto& name : graph->outputs) {
+      auto r = gpu.read(name, last);
+      if (!r) continue;
+      const bool dumped = std::find(args.dumps.begin(), args.dumps.end(), name) != args.dumps.end();
+      ok = write_resource(*r, args.out, name, dumped, written, diags) && ok;
+    }
+    const auto counts = ctx.validation_counts();
+    nlohmann::ordered_json report;
+    report["device"] = ctx.device_name();
+    report["graph"] = args.graph;
+    report["scene"] = args.scene;
+    report["camera"] = rt.path.name;
+    report["size"] = {plan.graph.output_size.width, plan.graph.output_size.height};
+    report["frames"] = args.frames;
+    report["bypassed"] = gpu.bypassed();
+    report["gpu_ms"] = frames;
+    report["memory"] = {{"unaliased_bytes", plan.memory.unaliased_bytes},
+                        {"aliased_bytes", plan.memory.aliased_bytes},
+                        {"peak_live_bytes", plan.memory.peak_live_bytes},
+                        {"allocated_bytes", gpu.allocated_bytes()}};
+    report["validation"] = {{"enabled", ctx.validation_enabled()}, {"errors", counts.errors}, {"warnings", counts.warnings}};
+    report["images"] = written;
+    ok = write_text_atomically(args.out + "/report.json", report.dump(2) + "\n", diags) && ok;
+    std::cerr << diags.format();
+    if (!ok) return kExitInvalid;
+    std::cout << "rendered " << args.frames << " frame(s) of " << args.graph << " on " << ctx.device_name() << "\n";
+    for (const auto& w : written) std::cout << "  " << w << "\n";
+    std::cout << "  " << args.out << "/report.json\n";
+    if (counts.errors > 0) {
+      std::cerr << "fg: " << counts.errors << " validation error(s)\n";
+      return kExitInvalid;
+    }
+    return kExitOk;
+  } catch (const vk::Error& e) {
+    std::cerr << "fg: " << e.what() << "\n";
+    return kExitInvalid;
+  }
+}
+
+}  // namespace fg::cli
