@@ -27,7 +27,11 @@ struct ExrError {
   ~ExrError() {
     if (text != nullptr) FreeEXRErrorMessage(text);
   }
-  std::string str() const { return text != nullptr ? text : "unknown error"; }
+  std::string str() const {
+    std::string s = text != nullptr ? text : "unknown error";
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();  // tinyexr ends lines with \n
+    return s;
+  }
 };
 
 struct ExrBuffer {
@@ -68,8 +72,7 @@ std::vector<std::uint32_t> sorted_channel_order(std::uint32_t channels) {
 
 // tinyexr takes one plane per channel rather than interleaved pixels.
 template <typename T, typename Convert>
-std::vector<std::vector<T>> split_planes(const Image& image, const std::vector<std::uint32_t>& order,
-                                         Convert convert) {
+std::vector<std::vector<T>> split_planes(const Image& image, const std::vector<std::uint32_t>& order, Convert convert) {
   const std::size_t pixels = image.pixels.size() / image.channels;
   std::vector<std::vector<T>> planes(order.size(), std::vector<T>(pixels));
   for (std::size_t i = 0; i < order.size(); ++i) {
@@ -139,8 +142,10 @@ float sample_at(const EXRImage& image, const EXRHeader& header, int channel, std
 
 // Interleaves the picked planes; halves were already widened by tinyexr (exactly: every half is a float).
 Image interleave(const EXRImage& exr, const EXRHeader& header, const std::vector<int>& picked) {
-  Image image{static_cast<std::uint32_t>(exr.width), static_cast<std::uint32_t>(exr.height),
-              static_cast<std::uint32_t>(picked.size()), {}};
+  Image image{static_cast<std::uint32_t>(exr.width),
+              static_cast<std::uint32_t>(exr.height),
+              static_cast<std::uint32_t>(picked.size()),
+              {}};
   const std::size_t pixels = static_cast<std::size_t>(exr.width) * static_cast<std::size_t>(exr.height);
   image.pixels.assign(pixels * picked.size(), 0.0f);
   for (std::size_t i = 0; i < picked.size(); ++i) {
@@ -219,8 +224,7 @@ std::optional<Image> decode_exr(const std::string& path, std::span<const std::ui
   }
   ExrHeaderOwner header;
   ExrError error;
-  if (ParseEXRHeaderFromMemory(&header.header, &version, bytes.data(), bytes.size(), &error.text) !=
-      TINYEXR_SUCCESS) {
+  if (ParseEXRHeaderFromMemory(&header.header, &version, bytes.data(), bytes.size(), &error.text) != TINYEXR_SUCCESS) {
     report(diags, path, "cannot read: corrupt or truncated EXR header: " + error.str());
     return std::nullopt;
   }
@@ -258,8 +262,9 @@ std::optional<Image> decode_exr(const std::string& path, std::span<const std::ui
   // tinyexr sets num_channels only on success, so its own cleanup after a failed decode frees the
   // plane array but not the planes; presetting it lets that cleanup free everything.
   exr.image.num_channels = h.num_channels;
-  if (LoadEXRImageFromMemory(&exr.image, &h, bytes.data(), bytes.size(), &error.text) != TINYEXR_SUCCESS) {
-    report(diags, path, "cannot read: corrupt or truncated EXR pixel data: " + error.str());
+  ExrError load_error;
+  if (LoadEXRImageFromMemory(&exr.image, &h, bytes.data(), bytes.size(), &load_error.text) != TINYEXR_SUCCESS) {
+    report(diags, path, "cannot read: corrupt or truncated EXR pixel data: " + load_error.str());
     return std::nullopt;
   }
   exr.loaded = true;

@@ -55,7 +55,9 @@ bool write_exr(const std::string& path, const Image& image, Diagnostics& diags, 
 /// Reads a PNG or OpenEXR file, recognised by its magic bytes (the extension only shapes the
 /// error message). PNG samples become value / 255 (or / 65535 for 16-bit files) with NO sRGB
 /// decoding: the floats are the stored code values, so a PNG written by to_srgb8 reads back
-/// encoded. EXR gives R, G, B, A (or Y, or a lone channel) as stored, half widened exactly.
+/// encoded. EXR (single-part scanline) channels R, G, B, A give 1 to 4 channels up to the last one
+/// present (a gap reads as 0); a Y file gives Y or Y, A; a lone channel of another name is taken
+/// as is; anything else stored is left out with a warning. Half samples widen exactly.
 /// nullopt on error, with the reason in `diags`.
 std::optional<Image> read_image(const std::string& path, Diagnostics& diags);
 

@@ -95,8 +95,8 @@ std::string stb_reason() {
 // Widens decoded samples to float by the full-scale value, without any transfer function.
 template <typename Sample>
 Image widen(const Sample* data, int width, int height, int channels, float full_scale) {
-  Image image{static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height),
-              static_cast<std::uint32_t>(channels), {}};
+  Image image{
+      static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height), static_cast<std::uint32_t>(channels), {}};
   image.pixels.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * channels);
   for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = static_cast<float>(data[i]) / full_scale;
   return image;

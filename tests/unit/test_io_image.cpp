@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -19,14 +20,29 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh, empty directory per test under gtest's temp dir, so tests never see each other's files.
-std::string test_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / (std::string("fg_io_") + info->test_suite_name() + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
+// A fresh, empty directory for one test, removed when the test ends. The process id is in the
+// name because two build trees may run this binary at the same time on one machine.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = (fs::path(::testing::TempDir()) /
+             ("fg_io_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name()))
+                .string();
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 std::vector<std::uint8_t> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -97,9 +113,9 @@ TEST(IoHalf, KnownValues) {
   EXPECT_EQ(float_to_half(0.5f), 0x3800);
   EXPECT_EQ(float_to_half(0.1f), 0x2e66);
   EXPECT_EQ(float_to_half(1.0f / 3.0f), 0x3555);
-  EXPECT_EQ(float_to_half(65504.0f), 0x7bff);         // largest finite half
-  EXPECT_EQ(float_to_half(65519.99f), 0x7bff);        // just below the midpoint to infinity
-  EXPECT_EQ(float_to_half(65520.0f), 0x7c00);         // the midpoint: ties to even, which is infinity
+  EXPECT_EQ(float_to_half(65504.0f), 0x7bff);   // largest finite half
+  EXPECT_EQ(float_to_half(65519.99f), 0x7bff);  // just below the midpoint to infinity
+  EXPECT_EQ(float_to_half(65520.0f), 0x7c00);   // the midpoint: ties to even, which is infinity
   EXPECT_EQ(float_to_half(1e10f), 0x7c00);
   EXPECT_EQ(float_to_half(-std::numeric_limits<float>::max()), 0xfc00);
   EXPECT_EQ(float_to_half(std::ldexp(1.0f, -14)), 0x0400);  // smallest normal
@@ -243,7 +259,8 @@ TEST(IoConvert, CountsPixelsWithAnyNonFiniteChannel) {
 // PNG and EXR round trips
 
 TEST(IoPng, RoundTripsEveryChannelCountWithoutSrgbDecoding) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   for (std::uint32_t c = 1; c <= 4; ++c) {
     const Image8 image = noise8(7, 5, c, c);
     const std::string path = dir + "/noise" + std::to_string(c) + ".png";
@@ -263,7 +280,8 @@ TEST(IoPng, RoundTripsEveryChannelCountWithoutSrgbDecoding) {
 }
 
 TEST(IoPng, EncodedSrgbReadsBackAsCodeValues) {
-  const std::string path = test_dir() + "/grey.png";
+  const ScratchDir scratch;
+  const std::string path = scratch.path() + "/grey.png";
   Diagnostics diags;
   ASSERT_TRUE(write_png(path, to_srgb8(Image{1, 1, 1, {0.5f}}), diags)) << diags.format();
   const auto back = read_image(path, diags);
@@ -272,9 +290,16 @@ TEST(IoPng, EncodedSrgbReadsBackAsCodeValues) {
 }
 
 TEST(IoExr, FloatRoundTripIsBitExact) {
-  const std::string dir = test_dir();
-  const float specials[] = {0.0f, -0.0f, 1e-40f, -3e38f, std::numeric_limits<float>::infinity(),
-                            -std::numeric_limits<float>::infinity(), std::bit_cast<float>(0x7fc01234u), 65536.5f};
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
+  const float specials[] = {0.0f,
+                            -0.0f,
+                            1e-40f,
+                            -3e38f,
+                            std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(),
+                            std::bit_cast<float>(0x7fc01234u),
+                            65536.5f};
   for (const ExrCompression compression : {ExrCompression::none, ExrCompression::zip}) {
     for (std::uint32_t c = 1; c <= 4; ++c) {
       Image image = noise_float(37, 41, c, 1e6f, c);  // 41 rows: not a multiple of ZIP's 16-line blocks
@@ -297,7 +322,8 @@ TEST(IoExr, FloatRoundTripIsBitExact) {
 }
 
 TEST(IoExr, HalfRoundTripKeepsHalfPrecision) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   for (std::uint32_t c = 1; c <= 4; ++c) {
     Image image = noise_float(19, 17, c, 1000.0f, 10 + c);
     image.pixels[0] = std::numeric_limits<float>::quiet_NaN();
@@ -320,7 +346,8 @@ TEST(IoExr, HalfRoundTripKeepsHalfPrecision) {
 }
 
 TEST(IoRead, RecognisesFormatByMagicNotExtension) {
-  const std::string path = test_dir() + "/actually_exr.png";
+  const ScratchDir scratch;
+  const std::string path = scratch.path() + "/actually_exr.png";
   Diagnostics diags;
   ASSERT_TRUE(write_exr(path, Image{2, 1, 1, {0.25f, 8.0f}}, diags)) << diags.format();
   const auto back = read_image(path, diags);
@@ -332,12 +359,17 @@ TEST(IoRead, RecognisesFormatByMagicNotExtension) {
 // Validation and atomic writes
 
 TEST(IoValidate, RejectsBadDimensionsWithoutTouchingTheDisk) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   const std::string png = dir + "/bad.png";
   const std::string exr = dir + "/bad.exr";
-  const std::vector<Image8> bad8{
-      {0, 4, 3, {}}, {4, 0, 3, {}}, {2, 2, 0, {}}, {2, 2, 5, std::vector<std::uint8_t>(20)},
-      {2, 2, 3, std::vector<std::uint8_t>(11)}, {0x80000000u, 1, 1, {}}, {0x7fffffffu, 0x7fffffffu, 4, {}}};
+  const std::vector<Image8> bad8{{0, 4, 3, {}},
+                                 {4, 0, 3, {}},
+                                 {2, 2, 0, {}},
+                                 {2, 2, 5, std::vector<std::uint8_t>(20)},
+                                 {2, 2, 3, std::vector<std::uint8_t>(11)},
+                                 {0x80000000u, 1, 1, {}},
+                                 {0x7fffffffu, 0x7fffffffu, 4, {}}};
   for (const Image8& image : bad8) {
     Diagnostics diags;
     EXPECT_FALSE(write_png(png, image, diags)) << image.width << "x" << image.height << "x" << image.channels;
@@ -355,7 +387,8 @@ TEST(IoValidate, RejectsBadDimensionsWithoutTouchingTheDisk) {
 }
 
 TEST(IoAtomicWrite, MissingDirectoryFailsNamingThePath) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   const std::string path = dir + "/missing/out.png";
   Diagnostics diags;
   EXPECT_FALSE(write_png(path, noise8(4, 4, 3, 1), diags));
@@ -366,7 +399,8 @@ TEST(IoAtomicWrite, MissingDirectoryFailsNamingThePath) {
 }
 
 TEST(IoAtomicWrite, ParentThatIsAFileFailsAndIsLeftAlone) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   const std::string blocker = dir + "/blocker";
   write_bytes(blocker, {'k', 'e', 'e', 'p'}, 4);
   const std::string path = blocker + "/out.exr";
@@ -402,7 +436,8 @@ class FileSizeLimit {
 };
 
 TEST(IoAtomicWrite, FailedWriteLeavesExistingFileUntouched) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   for (const bool exr : {false, true}) {
     const std::string path = dir + (exr ? "/good.exr" : "/good.png");
     Diagnostics diags;
@@ -427,7 +462,8 @@ TEST(IoAtomicWrite, FailedWriteLeavesExistingFileUntouched) {
 }
 
 TEST(IoAtomicWrite, ReplacesAnExistingFileWhole) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   const std::string path = dir + "/frame.png";
   Diagnostics diags;
   ASSERT_TRUE(write_png(path, noise8(64, 64, 4, 1), diags)) << diags.format();
@@ -440,7 +476,8 @@ TEST(IoAtomicWrite, ReplacesAnExistingFileWhole) {
 }
 
 TEST(IoAtomicWrite, DirectoryAtThePathFails) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   fs::create_directory(dir + "/taken.png");
   Diagnostics diags;
   EXPECT_FALSE(write_png(dir + "/taken.png", noise8(2, 2, 1, 1), diags));
@@ -452,7 +489,8 @@ TEST(IoAtomicWrite, DirectoryAtThePathFails) {
 // Reading bad files
 
 TEST(IoRead, MissingEmptyAndDirectoryPathsFailClearly) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   Diagnostics missing;
   EXPECT_FALSE(read_image(dir + "/nope.exr", missing).has_value());
   EXPECT_NE(missing.format().find("not found"), std::string::npos) << missing.format();
@@ -469,7 +507,8 @@ TEST(IoRead, MissingEmptyAndDirectoryPathsFailClearly) {
 }
 
 TEST(IoRead, GarbageIsRejectedByItsSignature) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   const std::vector<std::uint8_t> garbage{'n', 'o', 't', ' ', 'a', 'n', ' ', 'i', 'm', 'a', 'g', 'e'};
   for (const char* name : {"/x.png", "/x.exr", "/x.jpg"}) {
     write_bytes(dir + name, garbage, garbage.size());
@@ -493,17 +532,20 @@ void expect_truncations_fail(const std::string& path, const std::string& cut_pat
 }
 
 TEST(IoRead, TruncatedPngFails) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   Diagnostics diags;
   ASSERT_TRUE(write_png(dir + "/full.png", noise8(16, 16, 3, 4), diags)) << diags.format();
   expect_truncations_fail(dir + "/full.png", dir + "/cut.png");
 }
 
 TEST(IoRead, TruncatedExrFails) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   Diagnostics diags;
   for (const ExrCompression compression : {ExrCompression::none, ExrCompression::zip}) {
-    ASSERT_TRUE(write_exr(dir + "/full.exr", noise_float(16, 40, 4, 10.0f, 4), diags, {ExrPixelType::half, compression}))
+    ASSERT_TRUE(
+        write_exr(dir + "/full.exr", noise_float(16, 40, 4, 10.0f, 4), diags, {ExrPixelType::half, compression}))
         << diags.format();
     expect_truncations_fail(dir + "/full.exr", dir + "/cut.exr");
   }
@@ -517,7 +559,8 @@ std::size_t after(const std::vector<std::uint8_t>& bytes, const std::string& mar
 }
 
 TEST(IoRead, ImplausibleExrDataWindowIsRejectedBeforeAllocating) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   Diagnostics diags;
   ASSERT_TRUE(write_exr(dir + "/a.exr", Image{4, 4, 1, std::vector<float>(16, 1.0f)}, diags));
   auto bytes = read_bytes(dir + "/a.exr");
@@ -535,7 +578,8 @@ TEST(IoRead, ImplausibleExrDataWindowIsRejectedBeforeAllocating) {
 }
 
 TEST(IoRead, ExrChannelsArePickedByName) {
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   Diagnostics diags;
   ASSERT_TRUE(write_exr(dir + "/rgba.exr", Image{1, 1, 4, {0.25f, 0.5f, 0.75f, 1.0f}}, diags));
   ASSERT_TRUE(write_exr(dir + "/r.exr", Image{1, 1, 1, {3.0f}}, diags));
@@ -566,7 +610,8 @@ TEST(IoRead, ExrChannelsArePickedByName) {
 TEST(IoRead, CorruptedBytesNeverCrash) {
   // Flipped bytes may or may not be detected (a flipped pixel is still a valid file), so this only
   // checks that decoding survives and that any result it returns is a consistent image.
-  const std::string dir = test_dir();
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
   Diagnostics diags;
   ASSERT_TRUE(write_png(dir + "/a.png", noise8(16, 16, 4, 5), diags));
   ASSERT_TRUE(write_exr(dir + "/a.exr", noise_float(16, 33, 3, 10.0f, 5), diags));
