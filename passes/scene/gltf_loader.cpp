@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <new>
 
+#include <tiny_gltf.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
-#include <tiny_gltf.h>
 
 #include "passes/scene/detail/checked_math.hpp"
 #include "passes/scene/detail/gltf_mesh.hpp"
@@ -22,10 +22,16 @@ namespace {
 
 using detail::checked_add;
 
-// tinygltf reports several problems as newline-separated text; one diagnostic reads better.
+// tinygltf reports several problems as newline-separated text, and quotes whole data URIs (which
+// can be megabytes) in some; one line with the URIs shortened reads better.
 std::string one_line(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
   for (std::size_t i = 0; (i = s.find('\n', i)) != std::string::npos;) s.replace(i, 1, "; ");
+  constexpr std::size_t kKeep = 40;
+  for (std::size_t i = 0; (i = s.find("data:", i)) != std::string::npos; i += kKeep + 3) {
+    const std::size_t end = std::min(s.find(' ', i), s.size());
+    if (end - i > kKeep + 3) s.replace(i + kKeep, end - i - kKeep, "...");
+  }
   return s;
 }
 
@@ -81,8 +87,8 @@ glm::mat4 local_transform(const tinygltf::Node& n, std::string& error) {
   }
   if (!n.rotation.empty()) {
     // glTF stores x, y, z, w; glm's constructor takes w first.
-    glm::quat q(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]),
-                static_cast<float>(n.rotation[1]), static_cast<float>(n.rotation[2]));
+    glm::quat q(static_cast<float>(n.rotation[3]), static_cast<float>(n.rotation[0]), static_cast<float>(n.rotation[1]),
+                static_cast<float>(n.rotation[2]));
     const float len = glm::length(q);
     if (!(len > 1e-6f)) {
       error = "has a zero rotation quaternion";
@@ -91,8 +97,8 @@ glm::mat4 local_transform(const tinygltf::Node& n, std::string& error) {
     m = m * glm::mat4_cast(q / len);
   }
   if (!n.scale.empty()) {
-    m = glm::scale(m, glm::vec3(static_cast<float>(n.scale[0]), static_cast<float>(n.scale[1]),
-                                static_cast<float>(n.scale[2])));
+    m = glm::scale(
+        m, glm::vec3(static_cast<float>(n.scale[0]), static_cast<float>(n.scale[1]), static_cast<float>(n.scale[2])));
   }
   return m;
 }
@@ -116,7 +122,9 @@ class Converter {
     std::vector<int> meshes;  // Scene::meshes indices, one per primitive; empty when it failed
   };
 
-  void error(std::string message, std::string hint = {}) { diags_.error({path_, 0, 0}, std::move(message), std::move(hint)); }
+  void error(std::string message, std::string hint = {}) {
+    diags_.error({path_, 0, 0}, std::move(message), std::move(hint));
+  }
   void warning(std::string message) { diags_.warning({path_, 0, 0}, std::move(message)); }
   bool check_extensions();
   int texture(const tinygltf::TextureInfo& info, const std::string& what);
@@ -207,8 +215,8 @@ void Converter::convert_materials() {
     if (f.size() != 4 || !all_finite(f) || !std::isfinite(pbr.metallicFactor) || !std::isfinite(pbr.roughnessFactor)) {
       error(what + " has a malformed baseColorFactor, metallicFactor or roughnessFactor");
     } else {
-      m.base_color = glm::clamp(glm::vec4(static_cast<float>(f[0]), static_cast<float>(f[1]),
-                                          static_cast<float>(f[2]), static_cast<float>(f[3])),
+      m.base_color = glm::clamp(glm::vec4(static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2]),
+                                          static_cast<float>(f[3])),
                                 0.0f, 1.0f);
       m.metalness = std::clamp(static_cast<float>(pbr.metallicFactor), 0.0f, 1.0f);
       m.roughness = std::clamp(static_cast<float>(pbr.roughnessFactor), 0.0f, 1.0f);
@@ -242,8 +250,8 @@ const std::vector<int>& Converter::meshes_of(int mesh_index) {
   std::vector<int> made;
   for (std::size_t p = 0; p < gm.primitives.size(); ++p) {
     const tinygltf::Primitive& prim = gm.primitives[p];
-    const std::string what = label("mesh", static_cast<std::size_t>(mesh_index), gm.name) + " primitive " +
-                             std::to_string(p);
+    const std::string what =
+        label("mesh", static_cast<std::size_t>(mesh_index), gm.name) + " primitive " + std::to_string(p);
     int material = prim.material;
     if (material < 0) {
       material = default_material();
@@ -368,8 +376,8 @@ std::optional<Scene> load(const std::string& path, Diagnostics& diags) {
   gltf.SetImageLoader(&capture_image, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  const bool ok = *binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path)
-                          : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
+  const bool ok =
+      *binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path) : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!warn.empty()) diags.warning({path, 0, 0}, one_line(warn));
   if (!ok || !err.empty()) {
     const std::string what = err.empty() ? std::string("unknown tinygltf error") : one_line(err);

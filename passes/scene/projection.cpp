@@ -74,8 +74,8 @@ glm::mat4 jitter_projection(const glm::mat4& proj, glm::vec2 jitter_px, Extent2D
   return glm::translate(glm::mat4(1.0f), ndc_offset) * proj;
 }
 
-FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float fov_y_radians, float near,
-                         float far, bool jitter, int jitter_phases) {
+FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float fov_y_radians, float near, float far,
+                         bool jitter, int jitter_phases) {
   sanitise_planes(near, far);
   FrameCamera cam;
   cam.frame = frame;
@@ -99,8 +99,8 @@ glm::vec3 project_to_pixel(const glm::mat4& view_proj, glm::vec3 world, Extent2D
   const glm::vec4 clip = view_proj * glm::vec4(world, 1.0f);
   if (!(clip.w > 0.0f)) return glm::vec3(nan_f());
   const glm::vec3 ndc = glm::vec3(clip) / clip.w;
-  return {(ndc.x + 1.0f) * 0.5f * static_cast<float>(size.width), (ndc.y + 1.0f) * 0.5f * static_cast<float>(size.height),
-          ndc.z};
+  return {(ndc.x + 1.0f) * 0.5f * static_cast<float>(size.width),
+          (ndc.y + 1.0f) * 0.5f * static_cast<float>(size.height), ndc.z};
 }
 
 float linearize_depth(float reverse_z, float near, float far) {

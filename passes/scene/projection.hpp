@@ -62,8 +62,8 @@ struct FrameCamera {
 /// The camera of `path` at `frame` (time frame / 60 s) for an image of `size`. `near` must be > 0
 /// and `far` > `near` (far may be +infinity); other values are clamped so the matrices stay finite.
 /// With `jitter`, jitter_px = halton_jitter(frame, jitter_phases).
-FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float fov_y_radians, float near,
-                         float far, bool jitter, int jitter_phases);
+FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float fov_y_radians, float near, float far,
+                         bool jitter, int jitter_phases);
 
 /// Where `world` lands: (pixel x, pixel y, reverse-Z depth), pixel coordinates as documented above.
 /// A point on or behind the camera plane (clip w <= 0) gives NaN in all three components.

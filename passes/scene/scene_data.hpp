@@ -26,9 +26,9 @@ inline double frame_time(int frame) { return static_cast<double>(frame) / kFrame
 
 /// One vertex as the G-buffer pass uploads it: 32 bytes, tightly packed, object space.
 struct Vertex {
-  glm::vec3 position{0.0f};  ///< offset 0, metres
+  glm::vec3 position{0.0f};            ///< offset 0, metres
   glm::vec3 normal{0.0f, 1.0f, 0.0f};  ///< offset 12, unit length
-  glm::vec2 uv{0.0f};  ///< offset 24, glTF convention: (0,0) is the image's top-left texel
+  glm::vec2 uv{0.0f};                  ///< offset 24, glTF convention: (0,0) is the image's top-left texel
 };
 static_assert(sizeof(Vertex) == 32, "Vertex must stay tightly packed for the vertex buffer layout");
 static_assert(offsetof(Vertex, normal) == 12 && offsetof(Vertex, uv) == 24, "Vertex layout changed");
@@ -37,9 +37,9 @@ static_assert(offsetof(Vertex, normal) == 12 && offsetof(Vertex, uv) == 24, "Ver
 /// the texture is multiplied by the factor, as glTF specifies.
 struct Material {
   std::string name;
-  glm::vec4 base_color{1.0f};  ///< linear RGBA factor
-  float roughness = 1.0f;      ///< perceptual roughness, 0 = mirror
-  float metalness = 0.0f;      ///< 0 dielectric, 1 metal
+  glm::vec4 base_color{1.0f};    ///< linear RGBA factor
+  float roughness = 1.0f;        ///< perceptual roughness, 0 = mirror
+  float metalness = 0.0f;        ///< 0 dielectric, 1 metal
   int base_color_texture = -1;   ///< sRGB-encoded RGBA8 (sample with an _SRGB format); -1 none
   int metal_rough_texture = -1;  ///< linear RGBA8: G = roughness, B = metalness (glTF layout); -1 none
 };

@@ -100,7 +100,8 @@ TEST(SceneBuiltin, RoomHasExactlyOneMovingObject) {
 
 TEST(SceneBuiltin, RoomFloorIsTheLowestFlattestAndMostReflectiveSurface) {
   const Scene s = must_build("room");
-  const auto floor = std::find_if(s.objects.begin(), s.objects.end(), [](const Object& o) { return o.name == "floor"; });
+  const auto floor =
+      std::find_if(s.objects.begin(), s.objects.end(), [](const Object& o) { return o.name == "floor"; });
   ASSERT_NE(floor, s.objects.end());
   const Mesh& fm = s.meshes[floor->mesh];
   Aabb fbox;

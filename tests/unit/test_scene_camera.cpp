@@ -211,7 +211,8 @@ TEST(SceneCamera, MovingObjectMotionUnderAStaticCamera) {
     auto centre = [&](double t) {
       return rest + sphere->motion.amplitude * static_cast<float>(std::sin(sphere->motion.angular_frequency * t));
     };
-    const glm::vec3 want = pinhole(pose, centre(prev.seconds), kSize, kFov) - pinhole(pose, centre(cur.seconds), kSize, kFov);
+    const glm::vec3 want =
+        pinhole(pose, centre(prev.seconds), kSize, kFov) - pinhole(pose, centre(cur.seconds), kSize, kFov);
     const glm::vec2 got = motion_px(prev, cur, *sphere, glm::vec3(0.0f));
     EXPECT_NEAR(got.x, want.x, 1e-3f) << "frame " << frame;
     EXPECT_NEAR(got.y, want.y, 1e-3f) << "frame " << frame;
@@ -288,7 +289,8 @@ TEST(SceneCamera, ViewSpaceNormalOfTheFloorPointsUpInView) {
   EXPECT_GT(n.y, 0.0f);  // up in view space
   EXPECT_GT(n.z, 0.0f);  // tilted towards the camera, which looks down at it
   // Non-uniform scale: the normal of a plane stretched in x stays perpendicular to it.
-  const glm::mat4 stretch = glm::mat4(glm::vec4(4, 0, 0, 0), glm::vec4(1, 1, 0, 0), glm::vec4(0, 0, 1, 0), glm::vec4(0, 0, 0, 1));
+  const glm::mat4 stretch =
+      glm::mat4(glm::vec4(4, 0, 0, 0), glm::vec4(1, 1, 0, 0), glm::vec4(0, 0, 1, 0), glm::vec4(0, 0, 0, 1));
   const glm::vec3 nw = view_space_normal(glm::mat4(1.0f), stretch, glm::normalize(glm::vec3(-1, 1, 0)));
   EXPECT_NEAR(glm::dot(nw, glm::vec3(stretch * glm::vec4(1, 1, 0, 0))), 0.0f, 1e-5f);
 }

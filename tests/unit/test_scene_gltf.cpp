@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "passes/scene/gltf_loader.hpp"
 
 namespace fg::scene {
@@ -22,7 +24,9 @@ const Object* find_object(const Scene& s, const std::string& name) {
   return nullptr;
 }
 
-glm::vec3 world_position(const Object& o, const Vertex& v) { return glm::vec3(o.transform * glm::vec4(v.position, 1.0f)); }
+glm::vec3 world_position(const Object& o, const Vertex& v) {
+  return glm::vec3(o.transform * glm::vec4(v.position, 1.0f));
+}
 
 void expect_near(glm::vec3 got, glm::vec3 want, float eps = 1e-5f) {
   EXPECT_NEAR(got.x, want.x, eps);
@@ -84,7 +88,8 @@ void expect_two_boxes(const std::string& file) {
   EXPECT_EQ(base.width, 2u);
   EXPECT_EQ(base.height, 2u);
   // An RGB PNG comes back as RGBA8 with opaque alpha: red, green / blue, white.
-  EXPECT_EQ(base.rgba8, (std::vector<std::uint8_t>{255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255}));
+  EXPECT_EQ(base.rgba8,
+            (std::vector<std::uint8_t>{255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255}));
   const Texture& mr = s->textures[metal.metal_rough_texture];
   ASSERT_EQ(mr.rgba8.size(), 16u);
   for (std::size_t i = 0; i < 16; i += 4) {
@@ -161,6 +166,80 @@ TEST(SceneGltf, DirectoryAndEmptyFileAreErrors) {
   EXPECT_FALSE(load_gltf(empty.string(), d2).has_value());
   EXPECT_EQ(d2.error_count(), 1);
   std::filesystem::remove(empty);
+}
+
+std::filesystem::path temp_path(const std::string& name) { return std::filesystem::path(testing::TempDir()) / name; }
+
+template <typename T>
+void append(std::vector<char>& out, std::initializer_list<T> values) {
+  for (T v : values) {
+    const char* p = reinterpret_cast<const char*>(&v);
+    out.insert(out.end(), p, p + sizeof(T));
+  }
+}
+
+TEST(SceneGltf, ExternalBufferNonIndexedPrimitiveU32IndicesAndNormalizedUvs) {
+  // One triangle in the z = 0 plane, counter-clockwise seen from +Z; uv as normalised u16.
+  std::vector<char> bin;
+  append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});         // 36 bytes of positions
+  append<std::uint16_t>(bin, {0, 0, 65535, 0, 0, 65535});  // 12 bytes of uv
+  append<std::uint32_t>(bin, {0, 1, 2});                   // 12 bytes of indices
+  std::ofstream(temp_path("fg_scene_tri.bin"), std::ios::binary)
+      .write(bin.data(), static_cast<std::streamsize>(bin.size()));
+  const nlohmann::json doc = {
+      {"asset", {{"version", "2.0"}}},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"mesh", 0}}}},
+      {"meshes",
+       {{{"primitives",
+          {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}},
+           {{"attributes", {{"POSITION", 0}}}, {"indices", 2}}}}}}},
+      {"accessors",
+       {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
+        {{"bufferView", 1}, {"componentType", 5123}, {"normalized", true}, {"count", 3}, {"type", "VEC2"}},
+        {{"bufferView", 2}, {"componentType", 5125}, {"count", 3}, {"type", "SCALAR"}}}},
+      {"bufferViews",
+       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
+        {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 12}},
+        {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 12}}}},
+      {"buffers", {{{"uri", "fg_scene_tri.bin"}, {"byteLength", bin.size()}}}},
+  };
+  const auto path = temp_path("fg_scene_tri.gltf");
+  std::ofstream(path) << doc.dump();
+  Diagnostics d;
+  const auto s = load_gltf(path.string(), d);
+  ASSERT_TRUE(s.has_value()) << d.format();
+  ASSERT_EQ(s->meshes.size(), 2u);
+  ASSERT_EQ(s->materials.size(), 1u);  // glTF's default material: metallic 1, roughness 1
+  EXPECT_EQ(s->materials[0].metalness, 1.0f);
+  EXPECT_EQ(s->materials[0].roughness, 1.0f);
+  for (const Mesh& m : s->meshes) {
+    ASSERT_EQ(m.vertices.size(), 3u);
+    EXPECT_EQ(m.indices, (std::vector<std::uint32_t>{0, 1, 2}));
+    for (const auto& v : m.vertices) expect_near(v.normal, {0, 0, 1});  // computed flat normal
+  }
+  EXPECT_EQ(s->meshes[0].vertices[1].uv, glm::vec2(1, 0));
+  EXPECT_EQ(s->meshes[0].vertices[2].uv, glm::vec2(0, 1));
+  std::filesystem::remove(path);
+  std::filesystem::remove(temp_path("fg_scene_tri.bin"));
+}
+
+TEST(SceneGltf, MissingImageFileIsOneError) {
+  std::ifstream in(asset("two_boxes.gltf"));
+  nlohmann::json doc = nlohmann::json::parse(in);
+  doc["images"][0] = {{"name", "base_color"}, {"uri", "fg_scene_no_such_image.png"}};
+  const auto path = temp_path("fg_scene_missing_image.gltf");
+  std::ofstream(path) << doc.dump();
+  Diagnostics d;
+  EXPECT_FALSE(load_gltf(path.string(), d).has_value());
+  ASSERT_EQ(d.error_count(), 1) << d.format();
+  bool found = false;
+  for (const auto& item : d.items()) {
+    if (item.severity == Severity::error)
+      found = item.message.find("image 0 'base_color' could not be read") != std::string::npos;
+  }
+  EXPECT_TRUE(found) << d.format();
+  std::filesystem::remove(path);
 }
 
 // Truncated and corrupted copies of the valid GLB must load or fail with errors, never crash or

@@ -177,6 +177,11 @@ std::optional<AccessorView> view_accessor(const tinygltf::Model& model, int inde
   }
   const std::size_t elem = csize * static_cast<std::size_t>(v.components);
   if (acc.bufferView < 0) {
+    if (acc.count > kMaxZeroFilledElements) {
+      error = what + " has no bufferView and count " + std::to_string(acc.count) + ", over the loader's limit of " +
+              std::to_string(kMaxZeroFilledElements) + " for zero-filled accessors";
+      return std::nullopt;
+    }
     v.stride = elem;
     return v;  // no bufferView: all zeros, as glTF specifies
   }
@@ -211,8 +216,8 @@ std::optional<AccessorView> view_accessor(const tinygltf::Model& model, int inde
   if (!end_in_view || *end_in_view > bv.byteLength) {
     error = what + " (offset " + std::to_string(acc.byteOffset) + ", " + std::to_string(acc.count) + " x " +
             type_name(acc.type) + " of " + component_type_name(acc.componentType) + ", stride " +
-            std::to_string(v.stride) + ") extends beyond the end of " + bv_what + " (" +
-            std::to_string(bv.byteLength) + " bytes)";
+            std::to_string(v.stride) + ") extends beyond the end of " + bv_what + " (" + std::to_string(bv.byteLength) +
+            " bytes)";
     return std::nullopt;
   }
   v.data = buf.data() + bv.byteOffset + acc.byteOffset;

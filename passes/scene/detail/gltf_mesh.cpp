@@ -110,8 +110,8 @@ std::string check_attributes(const tinygltf::Model& model, const tinygltf::Primi
   out.position = *pos;
   out.normal = attribute(model, prim, "NORMAL", error);
   if (!error.empty()) return error;
-  if (out.normal && (out.normal->type != TINYGLTF_TYPE_VEC3 ||
-                     out.normal->component_type != TINYGLTF_COMPONENT_TYPE_FLOAT)) {
+  if (out.normal &&
+      (out.normal->type != TINYGLTF_TYPE_VEC3 || out.normal->component_type != TINYGLTF_COMPONENT_TYPE_FLOAT)) {
     return "NORMAL must be VEC3 of FLOAT, but accessor is " + layout(*out.normal);
   }
   out.uv = attribute(model, prim, "TEXCOORD_0", error);
@@ -154,8 +154,7 @@ std::string read_indices(const tinygltf::Model& model, const tinygltf::Primitive
   if (view->type != TINYGLTF_TYPE_SCALAR ||
       (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
        ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)) {
-    return "indices must be SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT, but accessor is " +
-           layout(*view);
+    return "indices must be SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT, but accessor is " + layout(*view);
   }
   if (view->count % 3 != 0) {
     return "has " + std::to_string(view->count) + " indices, which is not a multiple of 3";
