@@ -164,7 +164,12 @@ Context::Context(const ContextOptions& opts) : counts_(std::make_unique<Counts>(
       throw Error(want.empty() ? "no Vulkan 1.3 device found (devices: " + (names.empty() ? "none" : names) + ")"
                                : "no Vulkan 1.3 device matches '" + want + "' (devices: " + names + ")");
     }
-    vkGetPhysicalDeviceProperties(physical_, &props_);
+    VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+    VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    p2.pNext = &m3;
+    vkGetPhysicalDeviceProperties2(physical_, &p2);
+    props_ = p2.properties;
+    max_allocation_ = m3.maxMemoryAllocationSize;
     vkGetPhysicalDeviceMemoryProperties(physical_, &mem_props_);
 
     vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);

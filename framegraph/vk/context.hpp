@@ -46,6 +46,8 @@ class Context {
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return mem_props_; }
   std::string device_name() const { return props_.deviceName; }
   bool validation_enabled() const { return validation_; }
+  /// The largest single allocation the device allows (maxMemoryAllocationSize).
+  VkDeviceSize max_allocation_bytes() const { return max_allocation_; }
   /// Nanoseconds per timestamp tick; 0 when the queue has no timestamps.
   double timestamp_period_ns() const { return timestamp_period_ns_; }
 
@@ -83,6 +85,7 @@ class Context {
   VkPhysicalDeviceMemoryProperties mem_props_{};
   bool validation_ = false;
   double timestamp_period_ns_ = 0;
+  VkDeviceSize max_allocation_ = VkDeviceSize{1} << 30;
   struct Counts;
   std::unique_ptr<Counts> counts_;
 };

@@ -179,7 +179,8 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
       has_buffers && has_images ? ctx.properties().limits.bufferImageGranularity : VkDeviceSize{1};
 
   CompileOptions copts = opts.compile;
-  copts.max_heap_bytes = std::min<std::uint64_t>(copts.max_heap_bytes, 2ull << 30);
+  // Heaps split where the device's largest allocation ends (2 GiB on lavapipe).
+  copts.max_heap_bytes = std::min<std::uint64_t>(copts.max_heap_bytes, ctx.max_allocation_bytes());
   copts.requirements = [&](const ResolvedResource& r) {
     const std::size_t li = index.at(r.name);
     VkMemoryRequirements req{};
@@ -259,8 +260,39 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
   std::map<std::tuple<VkDeviceMemory, VkDeviceSize, int>, int> shared;
   for (std::size_t i = 0; i < phys.size(); ++i) {
     const auto& p = phys[i];
-    if (p.role == Role::imported) continue;  // engine images come with execute(); not yet supported
     const auto& r = plan_.graph.resources[static_cast<std::size_t>(p.logical)];
+    if (p.role == Role::imported) {
+      auto it = opts.imports.find(r.name);
+      if (r.kind != ResourceKind::texture) {
+        diags.error({g.source, 0, 0}, "imported buffer '" + r.name + "' is not supported by the Vulkan backend yet",
+                    "import images only, or let the graph own the buffer");
+        continue;
+      }
+      if (it == opts.imports.end() || !it->second.image || !it->second.view) {
+        diags.error({g.source, 0, 0}, "imported resource '" + r.name + "' was not given an image",
+                    "pass it in GpuGraphOptions::imports");
+        continue;
+      }
+      if (!(it->second.extent == r.extent)) {
+        diags.error({g.source, 0, 0},
+                    "imported image '" + r.name + "' is " + std::to_string(it->second.extent.width) + "x" +
+                        std::to_string(it->second.extent.height) + " but the graph resolves it to " +
+                        std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height),
+                    "give the resource an absolute extent or import an image of that size");
+        continue;
+      }
+      auto o = std::make_unique<Impl::OwnedImage>();  // owns nothing: the engine's handles
+      o->bound.image = it->second.image;
+      o->bound.view = it->second.view;
+      o->bound.mip_views.push_back(it->second.view);
+      o->bound.format = to_vk(r.format);
+      o->bound.fg_format = r.format;
+      o->bound.extent = r.extent;
+      o->bound.mips = it->second.mips;
+      im.images.push_back(std::move(o));
+      im.phys_image[i] = {static_cast<int>(im.images.size()) - 1, static_cast<int>(im.images.size()) - 1};
+      continue;
+    }
     const auto& pl = mem.placements[i];
     for (int parity = 0; parity < 2; ++parity) {
       VkDeviceMemory m = im.heap_memory[static_cast<std::size_t>(pl.heap)][static_cast<std::size_t>(parity)];
@@ -317,6 +349,8 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
       }
     }
   }
+
+  if (diags.has_errors()) return;
 
   // Pass instances, each seeing its own slots.
   im.pass_slots.assign(plan_.graph.passes.size(), {});

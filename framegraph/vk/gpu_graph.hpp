@@ -6,6 +6,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,8 +26,21 @@ struct Readback {
   std::vector<std::uint8_t> bytes;
 };
 
+/// An engine-owned image the graph uses as an `imported` resource. The graph never creates,
+/// destroys or allocates it; its entry and exit layouts, stages and accesses are those declared on
+/// the resource (ResourceBuilder::imported), and `record` leaves it in the exit state.
+struct ImportedImage {
+  VkImage image = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;  ///< a view of every mip the graph uses
+  Extent2D extent{};                  ///< must match the resource's resolved extent
+  std::uint32_t mips = 1;
+};
+
 /// Options for building a GpuGraph.
 struct GpuGraphOptions {
+  /// Engine images by resource name, one for every imported texture that survives culling. They
+  /// are bound when the graph is built and stay bound for its life.
+  std::map<std::string, ImportedImage> imports;
   CompileOptions compile;
   void* user = nullptr;  ///< handed to every pass factory (the scene, for scene passes)
   /// Abstract passes and types without an implementation: forwarded by `bypass` when false,
@@ -48,9 +62,10 @@ class GpuGraph {
   /// Passes that ran as a bypass (no implementation yet), by name.
   const std::vector<std::string>& bypassed() const { return bypassed_; }
 
-  /// Records frame `frame_index` into `cmd` (which the caller begins, ends and submits). Frames
-  /// must be submitted in order on one queue; the next frame may be recorded once this one's
-  /// timestamps are no longer needed.
+  /// Records frame `frame_index` into `cmd`, which the caller begins, ends and submits: this never
+  /// submits. Frames must be submitted in order on one queue; the next frame may be recorded once
+  /// this one's timestamps are no longer needed. Imported images enter in their declared entry
+  /// state and leave in their exit state.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index);
 
   /// GPU milliseconds per scheduled pass of the frame last recorded, once it has completed.

@@ -1,0 +1,181 @@
+// Engine integration: the graph records into the engine's command buffer (and never submits),
+// reading and writing images the engine owns, entering and leaving them in the declared states.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "fg_vulkan_tests_shaders.hpp"
+#include "framegraph/core/builder.hpp"
+#include "framegraph/vk/check.hpp"
+#include "framegraph/vk/compute.hpp"
+#include "framegraph/vk/upload.hpp"
+#include "vk_test_util.hpp"
+
+namespace fg {
+namespace {
+
+constexpr std::uint32_t kW = 40, kH = 24;
+
+class Mad : public vk::ComputePass {
+ public:
+  explicit Mad(vk::CreateContext& cc)
+      : ComputePass(cc, vk::shaders::fg_vulkan_tests("test/mad.comp"),
+                    {{"in", vk::ComputeBinding::Kind::sampled}, {"out", vk::ComputeBinding::Kind::storage_image}}, 8,
+                    "out"),
+        k_{static_cast<float>(vk::param_number(cc.params, "scale", 1)),
+           static_cast<float>(vk::param_number(cc.params, "offset", 0))} {}
+  void fill_push(vk::RecordContext&, std::vector<std::uint8_t>& push) override { std::memcpy(push.data(), k_, 8); }
+
+ private:
+  float k_[2];
+};
+
+// An image the "engine" owns.
+struct EngineImage {
+  vk::Unique<VkImage> image;
+  vk::Unique<VkDeviceMemory> memory;
+  vk::Unique<VkImageView> view;
+};
+
+EngineImage make_engine_image(vk::Context& ctx) {
+  VkDevice dev = ctx.device();
+  EngineImage e;
+  VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ci.imageType = VK_IMAGE_TYPE_2D;
+  ci.format = VK_FORMAT_R32_SFLOAT;
+  ci.extent = {kW, kH, 1};
+  ci.mipLevels = 1;
+  ci.arrayLayers = 1;
+  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+             VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  VkImage img = VK_NULL_HANDLE;
+  vk::check(vkCreateImage(dev, &ci, nullptr, &img), "vkCreateImage");
+  e.image = vk::Unique<VkImage>(img, [dev](VkImage x) { vkDestroyImage(dev, x, nullptr); });
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(dev, img, &req);
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = static_cast<std::uint32_t>(ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
+  VkDeviceMemory m = VK_NULL_HANDLE;
+  vk::check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory");
+  e.memory = vk::Unique<VkDeviceMemory>(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
+  vk::check(vkBindImageMemory(dev, img, m, 0), "vkBindImageMemory");
+  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  vi.image = img;
+  vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  vi.format = ci.format;
+  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  VkImageView v = VK_NULL_HANDLE;
+  vk::check(vkCreateImageView(dev, &vi, nullptr, &v), "vkCreateImageView");
+  e.view = vk::Unique<VkImageView>(v, [dev](VkImageView x) { vkDestroyImageView(dev, x, nullptr); });
+  return e;
+}
+
+void image_barrier(VkCommandBuffer cmd, VkImage img, VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 src,
+                   VkAccessFlags2 src_access, VkPipelineStageFlags2 dst, VkAccessFlags2 dst_access) {
+  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+  b.srcStageMask = src;
+  b.srcAccessMask = src_access;
+  b.dstStageMask = dst;
+  b.dstAccessMask = dst_access;
+  b.oldLayout = from;
+  b.newLayout = to;
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = img;
+  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  di.imageMemoryBarrierCount = 1;
+  di.pImageMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cmd, &di);
+}
+
+TEST(VkEngineImport, RecordsIntoTheCallersCommandBufferWithImportedImages) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  auto src = make_engine_image(ctx);
+  auto target = make_engine_image(ctx);
+
+  // The engine clears `src` to 5 and hands it over in TRANSFER_DST after its transfer write; it
+  // wants `target` back ready to copy from.
+  GraphBuilder b({kW, kH});
+  b.texture("src", Format::r32f)
+      .extent(kW, kH)
+      .imported({Layout::transfer_dst, kStageTransfer, kAccessTransferWrite},
+                {Layout::transfer_src, kStageTransfer, kAccessTransferRead}, true);
+  b.texture("mid", Format::r32f);
+  b.texture("target", Format::r32f)
+      .extent(kW, kH)
+      .imported({Layout::undefined, kStageNone, kAccessNone}, {Layout::transfer_src, kStageTransfer, kAccessTransferRead},
+                false);
+  b.pass("scale", "test.mad").param("scale", {2.0, {}}).param("offset", {1.0, {}})
+      .read("src", Access::sampled, "in").write("mid", Access::storage_write, "out");
+  b.pass("copy_out", "test.mad").param("scale", {1.0, {}}).param("offset", {0.0, {}})
+      .read("mid", Access::sampled, "in").write("target", Access::storage_write, "out");
+  vk::PassLibrary lib;
+  lib.add("test.mad", [](vk::CreateContext& cc) { return std::make_unique<Mad>(cc); });
+  vk::GpuGraphOptions o;
+  o.imports["src"] = {src.image.get(), src.view.get(), {kW, kH}, 1};
+  o.imports["target"] = {target.image.get(), target.view.get(), {kW, kH}, 1};
+  Diagnostics d;
+  vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  EXPECT_FALSE(g.plan().is_culled("copy_out")) << "writing an imported image is a side effect";
+  EXPECT_EQ(g.plan().placement("target")->heap, -1) << "imported images take no graph memory";
+
+  vk::HostBuffer readback(ctx, std::size_t{kW} * kH * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  for (std::uint64_t frame = 0; frame < 2; ++frame) {
+    ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+      image_barrier(cmd, src.image.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT);
+      const VkClearColorValue five{{5.0f + static_cast<float>(frame), 0, 0, 0}};
+      const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+      vkCmdClearColorImage(cmd, src.image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &five, 1, &range);
+      g.record(cmd, frame);  // the graph's commands, in the engine's command buffer
+      VkBufferImageCopy copy{};
+      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.imageExtent = {kW, kH, 1};
+      vkCmdCopyImageToBuffer(cmd, target.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &copy);
+    });
+    std::vector<float> v(std::size_t{kW} * kH);
+    std::memcpy(v.data(), readback.data(), v.size() * 4);
+    const float want = (5.0f + static_cast<float>(frame)) * 2.0f + 1.0f;
+    int wrong = 0;
+    for (float x : v) wrong += x != want;
+    EXPECT_EQ(wrong, 0) << "frame " << frame << ": target[0] = " << v[0] << ", want " << want;
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+TEST(VkEngineImport, MissingOrMismatchedImportsAreErrors) {
+  auto& ctx = test::vk_context();
+  auto img = make_engine_image(ctx);
+  auto graph = [] {
+    GraphBuilder b({kW, kH});
+    b.texture("target", Format::r32f).scale(0.5f).imported({}, {Layout::general, kStageComputeShader, kAccessNone}, false);
+    b.texture("a", Format::r32f);
+    b.pass("fill", "test.mad").read("a", Access::sampled, "in").write("target", Access::storage_write, "out");
+    b.pass("make_a", "test.mad").write("a", Access::storage_write, "out");
+    return std::move(b).build();
+  };
+  vk::PassLibrary lib;
+  lib.add("test.mad", [](vk::CreateContext& cc) { return std::make_unique<Mad>(cc); });
+  {
+    Diagnostics d;
+    vk::GpuGraph g(ctx, graph(), lib, {}, d);
+    EXPECT_FALSE(g.ok());
+    EXPECT_NE(d.format().find("was not given an image"), std::string::npos) << d.format();
+  }
+  {
+    Diagnostics d;
+    vk::GpuGraphOptions o;
+    o.imports["target"] = {img.image.get(), img.view.get(), {kW, kH}, 1};  // the graph wants half size
+    vk::GpuGraph g(ctx, graph(), lib, o, d);
+    EXPECT_FALSE(g.ok());
+    EXPECT_NE(d.format().find("resolves it to 20x12"), std::string::npos) << d.format();
+  }
+}
+
+}  // namespace
+}  // namespace fg
