@@ -97,6 +97,7 @@ struct GpuGraph::Impl : PassResources {
 
   Unique<VkQueryPool> queries;
   bool timing = false;
+  bool serialize = false;
   PFN_vkCmdBeginDebugUtilsLabelEXT begin_label = nullptr;
   PFN_vkCmdEndDebugUtilsLabelEXT end_label = nullptr;
 
@@ -380,6 +381,7 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
   }
 
   im.timing = ctx.timestamp_period_ns() > 0 && !plan_.order.empty();
+  im.serialize = opts.serialize_for_timing;
   if (im.timing) {
     VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -535,6 +537,17 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
     RecordContext rc{ctx_, cmd, frame, im};
     im.impls[pos]->record(rc);
     im.current_slots = nullptr;
+    if (im.timing && im.serialize) {
+      VkMemoryBarrier2 all{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+      all.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+      all.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+      all.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+      all.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+      VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+      di.memoryBarrierCount = 1;
+      di.pMemoryBarriers = &all;
+      vkCmdPipelineBarrier2(cmd, &di);
+    }
     if (im.timing)
       vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, im.queries.get(),
                            static_cast<std::uint32_t>(2 * pos + 1));

@@ -46,6 +46,10 @@ struct GpuGraphOptions {
   /// Abstract passes and types without an implementation: forwarded by `bypass` when false,
   /// an error when true.
   bool require_implementations = false;
+  /// Waits for each pass to finish before its closing timestamp (a full barrier), so per-pass
+  /// times do not leak into the next pass. Drivers that run work asynchronously behind the
+  /// timestamps (lavapipe) need it for meaningful per-pass numbers; it costs some overlap.
+  bool serialize_for_timing = false;
 };
 
 class GpuGraph {

@@ -3,3 +3,8 @@ add_executable(fg_bench_compile bench_compile.cpp)
 target_compile_options(fg_bench_compile PRIVATE ${FG_WARNINGS})
 target_compile_definitions(fg_bench_compile PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fg_bench_compile PRIVATE fg_passes fg_yaml fg_core benchmark::benchmark)
+
+add_executable(fg_bench_gpu bench_gpu.cpp ${PROJECT_SOURCE_DIR}/tools/fg/commands.cpp)
+target_compile_options(fg_bench_gpu PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
+target_compile_definitions(fg_bench_gpu PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(fg_bench_gpu PRIVATE fg_passes_vk fg_yaml fg_passes fg_core spdlog::spdlog nlohmann_json::nlohmann_json)

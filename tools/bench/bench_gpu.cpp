@@ -1,0 +1,198 @@
+// GPU cost of the built-in pipeline: per-pass GPU milliseconds (timestamps, median over frames),
+// each pass against a compute copy of the same bytes measured in the same run, CPU time to record
+// a frame, and transient memory with and without aliasing.
+//
+//   ./build/tools/bench/fg_bench_gpu [graph.yaml] [--size 1280x720] [--frames 20] [--scene room]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <string>
+#include <tuple>
+
+#include "framegraph/core/builder.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/builtin.hpp"
+#include "passes/scene/builtin_scenes.hpp"
+#include "passes/scene/scene_runtime.hpp"
+#include "passes/vk_builtin.hpp"
+#include "tools/fg/commands.hpp"
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Median wall time of a submitted-and-waited frame of `g`, after warm-up (the first dispatch of
+// each pipeline pays its LLVM compile on lavapipe).
+double frame_wall_ms(fg::vk::Context& ctx, fg::vk::GpuGraph& g, int frames) {
+  fg::vk::Runner run(ctx);
+  std::vector<double> ms;
+  for (int f = 0; f < frames + 3; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run.run_frame(g, static_cast<std::uint64_t>(f));
+    if (f >= 3) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return median(ms);
+}
+
+// Wall time of one compute copy of a `format` texture of `extent`: a frame that clears and copies,
+// minus a frame that only clears. Both passes run the backend's own bypass shaders.
+double copy_ms(fg::vk::Context& ctx, fg::Format format, fg::Extent2D extent, int frames) {
+  auto build = [&](bool with_copy) {
+    fg::GraphBuilder b(extent);
+    b.texture("src", format).extent(extent.width, extent.height);
+    b.texture("dst", format).extent(extent.width, extent.height);
+    b.pass("fill", "bench.source").write("src", fg::Access::storage_write, "out");
+    if (with_copy) {
+      b.pass("copy", "bench.copy").read("src", fg::Access::sampled, "color").write("dst", fg::Access::storage_write, "color");
+      b.output("dst");
+    } else {
+      b.output("src");
+    }
+    return std::move(b).build();
+  };
+  fg::vk::PassLibrary none;
+  fg::Diagnostics d;
+  fg::vk::GpuGraph with(ctx, build(true), none, {}, d);
+  fg::vk::GpuGraph without(ctx, build(false), none, {}, d);
+  if (!with.ok() || !without.ok()) return 0;
+  return std::max(0.0, frame_wall_ms(ctx, with, frames) - frame_wall_ms(ctx, without, frames));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string graph_path = std::string(FG_SOURCE_DIR) + "/graphs/default.yaml";
+  std::string size = "1280x720", scene_name = "room";
+  int frames = 20;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--size" && i + 1 < argc) size = argv[++i];
+    else if (a == "--frames" && i + 1 < argc) frames = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--scene" && i + 1 < argc) scene_name = argv[++i];
+    else graph_path = a;
+  }
+  fg::Extent2D extent;
+  if (!fg::cli::parse_size(size, extent)) {
+    std::cerr << "bad --size\n";
+    return 2;
+  }
+  const fg::Registry reg = fg::passes::builtin_registry();
+  fg::Diagnostics diags;
+  auto graph = fg::yaml::load_graph_file(graph_path, reg, diags);
+  fg::passes::SceneRuntime rt;
+  auto sc = fg::scene::make_builtin_scene(scene_name, diags);
+  if (!graph || !sc) {
+    std::cerr << diags.format();
+    return 1;
+  }
+  rt.scene = std::move(*sc);
+  rt.path = *fg::scene::camera_path("rotating", rt.scene, diags);
+
+  fg::vk::Context ctx;
+  const auto lib = fg::passes::builtin_pass_library();
+  std::printf("device: %s\ngraph: %s at %ux%u, scene %s, %d frames after 3 warm-up frames\n\n", ctx.device_name().c_str(),
+              graph_path.c_str(), extent.width, extent.height, scene_name.c_str(), frames);
+
+  std::map<bool, std::uint64_t> allocated, planned, unaliased, peak;
+  std::vector<std::vector<double>> per_pass;
+  std::vector<double> record_ms;
+  std::vector<std::string> names;
+  std::vector<const fg::ResolvedPass*> passes;
+  fg::CompiledGraph plan_copy;
+  for (bool alias : {false, true}) {
+    fg::vk::GpuGraphOptions o;
+    o.compile.output_size = extent;
+    o.compile.alias = alias;
+    o.user = &rt;
+    o.serialize_for_timing = true;
+    fg::vk::GpuGraph g(ctx, *graph, lib, o, diags);
+    if (!g.ok()) {
+      std::cerr << diags.format();
+      return 1;
+    }
+    allocated[alias] = g.allocated_bytes();
+    planned[alias] = g.plan().memory.aliased_bytes;
+    unaliased[alias] = g.plan().memory.unaliased_bytes;
+    peak[alias] = g.plan().memory.peak_live_bytes;
+    if (!alias) continue;
+    plan_copy = g.plan();
+    per_pass.assign(g.plan().order.size(), {});
+    fg::vk::Runner run(ctx);
+    for (int f = 0; f < frames + 3; ++f) {
+      run.run_frame(g, static_cast<std::uint64_t>(f));
+      if (f < 3) continue;
+      const auto ms = g.pass_milliseconds();
+      for (std::size_t i = 0; i < ms.size(); ++i) per_pass[i].push_back(ms[i]);
+    }
+    // CPU cost of recording alone: record into a command buffer many times, never submitted.
+    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO, nullptr, ctx.command_pool(),
+                                   VK_COMMAND_BUFFER_LEVEL_PRIMARY, 1};
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    vkAllocateCommandBuffers(ctx.device(), &ai, &cmd);
+    for (int r = 0; r < 50; ++r) {
+      vkResetCommandBuffer(cmd, 0);
+      VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+      vkBeginCommandBuffer(cmd, &bi);
+      const auto t0 = std::chrono::steady_clock::now();
+      g.record(cmd, static_cast<std::uint64_t>(frames + 3 + r));
+      record_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      vkEndCommandBuffer(cmd);
+    }
+    vkFreeCommandBuffers(ctx.device(), ctx.command_pool(), 1, &cmd);
+    for (const auto& n : g.bypassed()) names.push_back(n);
+  }
+
+  // Per-pass wall time: frames of growing prefixes of the schedule (passes up to i kept as side
+  // effects, everything after culled), each minus the one before. Timestamps are reported too, but
+  // lavapipe runs work behind them, so on it the prefix differences are the numbers to trust.
+  std::vector<double> prefix_ms;
+  for (std::size_t i = 0; i < plan_copy.order.size(); ++i) {
+    fg::GraphDesc g = *graph;
+    g.outputs.clear();
+    g.output_locs.clear();
+    for (std::size_t j = 0; j <= i; ++j) g.passes[static_cast<std::size_t>(plan_copy.order[j])].side_effect = true;
+    fg::vk::GpuGraphOptions o;
+    o.compile.output_size = extent;
+    o.user = &rt;
+    fg::vk::GpuGraph pg(ctx, g, lib, o, diags);
+    prefix_ms.push_back(pg.ok() ? frame_wall_ms(ctx, pg, frames) : 0.0);
+  }
+  std::printf("| pass | type | wall ms (prefix difference) | timestamp ms | same-bytes copy ms | ratio | note |\n"
+              "|---|---|---|---|---|---|---|\n");
+  double total = 0;
+  std::map<std::tuple<fg::Format, std::uint32_t, std::uint32_t>, double> copies;  // one baseline per format and size
+  for (std::size_t i = 0; i < plan_copy.order.size(); ++i) {
+    const auto& p = plan_copy.graph.passes[static_cast<std::size_t>(plan_copy.order[i])];
+    const double stamp = median(per_pass[i]);
+    const double ms = std::max(0.0, prefix_ms[i] - (i > 0 ? prefix_ms[i - 1] : 0.0));
+    total += ms;
+    // The copy moves the bytes of the pass's first output.
+    double copy = 0;
+    if (!p.writes.empty()) {
+      const auto& r = plan_copy.graph.resources[static_cast<std::size_t>(p.writes.front().resource)];
+      const fg::Format f = fg::is_depth(r.format) ? fg::Format::r32f : r.format;
+      const auto key = std::make_tuple(f, r.extent.width, r.extent.height);
+      if (!copies.count(key)) copies[key] = copy_ms(ctx, f, r.extent, std::max(frames, 30));
+      copy = copies[key];
+    }
+    const bool bypass = std::find(names.begin(), names.end(), p.name) != names.end();
+    std::printf("| %s | %s | %.3f | %.3f | %.3f | %.2f | %s |\n", p.name.c_str(), p.type.c_str(), ms, stamp, copy,
+                copy > 0 ? ms / copy : 0.0, bypass ? "bypass (not implemented yet)" : "");
+  }
+  std::printf("\nwhole frame, submitted and waited: median %.3f ms (sum of the prefix differences %.3f ms)\n",
+              prefix_ms.empty() ? 0.0 : prefix_ms.back(), total);
+  std::printf("CPU time to record a frame: median %.4f ms over %zu recordings\n", median(record_ms), record_ms.size());
+  auto mib = [](std::uint64_t b) { return static_cast<double>(b) / (1024.0 * 1024.0); };
+  std::printf("\ntransient memory: unaliased %.2f MiB, aliased %.2f MiB (peak live %.2f MiB); allocated on the device: "
+              "%.2f MiB without aliasing, %.2f MiB with (ratio %.3f)\n",
+              mib(unaliased[true]), mib(planned[true]), mib(peak[true]), mib(allocated[false]), mib(allocated[true]),
+              static_cast<double>(allocated[true]) / static_cast<double>(std::max<std::uint64_t>(allocated[false], 1)));
+  return 0;
+}
