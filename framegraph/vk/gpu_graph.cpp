@@ -95,7 +95,8 @@ struct GpuGraph::Impl : PassResources {
   const Slots* current_slots = nullptr;
   std::vector<std::unique_ptr<PassImpl>> impls;  // per schedule position
 
-  Unique<VkQueryPool> queries;
+  Unique<VkQueryPool> queries[2];  // per frame parity: a frame in flight keeps its own results
+  std::uint64_t last_recorded = 0;
   bool timing = false;
   bool serialize = false;
   PFN_vkCmdBeginDebugUtilsLabelEXT begin_label = nullptr;
@@ -386,9 +387,11 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
     VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
     qi.queryCount = static_cast<std::uint32_t>(2 * plan_.order.size());
-    VkQueryPool pool = VK_NULL_HANDLE;
-    check(vkCreateQueryPool(dev, &qi, nullptr, &pool), "vkCreateQueryPool");
-    im.queries = Unique<VkQueryPool>(pool, [dev](VkQueryPool q) { vkDestroyQueryPool(dev, q, nullptr); });
+    for (auto& q : im.queries) {
+      VkQueryPool pool = VK_NULL_HANDLE;
+      check(vkCreateQueryPool(dev, &qi, nullptr, &pool), "vkCreateQueryPool");
+      q = Unique<VkQueryPool>(pool, [dev](VkQueryPool x) { vkDestroyQueryPool(dev, x, nullptr); });
+    }
   }
   im.begin_label = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
       vkGetInstanceProcAddr(ctx.instance(), "vkCmdBeginDebugUtilsLabelEXT"));
@@ -520,7 +523,9 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
     batch.flush(cmd);
   }
 
-  if (im.timing) vkCmdResetQueryPool(cmd, im.queries.get(), 0, static_cast<std::uint32_t>(2 * plan_.order.size()));
+  im.last_recorded = frame_index;
+  VkQueryPool queries = im.timing ? im.queries[parity].get() : VK_NULL_HANDLE;
+  if (im.timing) vkCmdResetQueryPool(cmd, queries, 0, static_cast<std::uint32_t>(2 * plan_.order.size()));
   for (std::size_t pos = 0; pos < plan_.order.size(); ++pos) {
     const int p = plan_.order[pos];
     const auto& rp = plan_.graph.passes[static_cast<std::size_t>(p)];
@@ -532,7 +537,7 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
       im.begin_label(cmd, &label);
     }
     if (im.timing)
-      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, im.queries.get(), static_cast<std::uint32_t>(2 * pos));
+      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, static_cast<std::uint32_t>(2 * pos));
     im.current_slots = &im.pass_slots[static_cast<std::size_t>(p)];
     RecordContext rc{ctx_, cmd, frame, im};
     im.impls[pos]->record(rc);
@@ -549,7 +554,7 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
       vkCmdPipelineBarrier2(cmd, &di);
     }
     if (im.timing)
-      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, im.queries.get(),
+      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries,
                            static_cast<std::uint32_t>(2 * pos + 1));
     if (im.end_label) im.end_label(cmd);
   }
@@ -558,13 +563,20 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
 }
 
 std::vector<double> GpuGraph::pass_milliseconds() {
+  auto ms = try_pass_milliseconds(impl_->last_recorded, true);
+  return ms ? *ms : std::vector<double>(plan_.order.size(), 0.0);
+}
+
+std::optional<std::vector<double>> GpuGraph::try_pass_milliseconds(std::uint64_t frame_index, bool wait) {
   auto& im = *impl_;
   std::vector<double> ms(plan_.order.size(), 0.0);
   if (!im.timing) return ms;
   std::vector<std::uint64_t> ticks(2 * plan_.order.size());
-  const VkResult r = vkGetQueryPoolResults(ctx_.device(), im.queries.get(), 0, static_cast<std::uint32_t>(ticks.size()),
-                                           ticks.size() * sizeof(std::uint64_t), ticks.data(), sizeof(std::uint64_t),
-                                           VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+  const VkResult r = vkGetQueryPoolResults(ctx_.device(), im.queries[frame_index & 1].get(), 0,
+                                           static_cast<std::uint32_t>(ticks.size()), ticks.size() * sizeof(std::uint64_t),
+                                           ticks.data(), sizeof(std::uint64_t),
+                                           VK_QUERY_RESULT_64_BIT | (wait ? VK_QUERY_RESULT_WAIT_BIT : 0));
+  if (r == VK_NOT_READY) return std::nullopt;
   check(r, "vkGetQueryPoolResults");
   for (std::size_t i = 0; i < ms.size(); ++i)
     ms[i] = static_cast<double>(ticks[2 * i + 1] - ticks[2 * i]) * ctx_.timestamp_period_ns() * 1e-6;

@@ -72,8 +72,12 @@ class GpuGraph {
   /// state and leave in their exit state.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index);
 
-  /// GPU milliseconds per scheduled pass of the frame last recorded, once it has completed.
+  /// GPU milliseconds per scheduled pass of the frame last recorded (waits for it to complete).
   std::vector<double> pass_milliseconds();
+  /// The same for `frame_index`, one of the last two frames recorded (each parity has its own
+  /// queries, so reading last frame's times never waits on the frame in flight). Without `wait`,
+  /// nullopt while its results are not ready yet.
+  std::optional<std::vector<double>> try_pass_milliseconds(std::uint64_t frame_index, bool wait = false);
 
   /// Copies a physical resource (`x` or `x@prev`) as it stands after frame `frame_index`
   /// completed; submits and waits.

@@ -256,5 +256,34 @@ TEST(VkRun, RendersTheDefaultGraphToPngAndReport) {
   EXPECT_NE(text.find("\"errors\": 0"), std::string::npos) << text;
 }
 
+int run_fg(const std::string& args, std::string* output = nullptr) {
+  const std::string log = ::testing::TempDir() + "fg_run_cli.log";
+  const int status = std::system((std::string(FG_BINARY_DIR) + "/fg " + args + " > " + log + " 2>&1").c_str());
+  if (output) {
+    std::ifstream in(log);
+    *output = std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(VkRun, SetAndDumpOverrideParamsAndWriteExr) {
+  const std::string out = ::testing::TempDir() + "fg_run_set";
+  std::filesystem::remove_all(out);
+  const std::string graph = std::string(FG_SOURCE_DIR) + "/graphs/taa_only.yaml --size 64x36 --out " + out;
+  std::string text;
+  EXPECT_EQ(run_fg("run " + graph + " --set tonemap.exposure=1.5 --set gbuffer.jitter=false --dump hdr", &text), 0) << text;
+  EXPECT_TRUE(std::filesystem::exists(out + "/ldr.png"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/hdr.exr"));
+  EXPECT_EQ(run_fg("run " + graph + " --set taa.blend=5", &text), 1);
+  EXPECT_NE(text.find("outside [0.01, 1]"), std::string::npos) << text;
+  EXPECT_EQ(run_fg("run " + graph + " --set tonemap.exposur=1", &text), 1);
+  EXPECT_NE(text.find("did you mean 'exposure'"), std::string::npos) << text;
+  EXPECT_EQ(run_fg("run " + graph + " --set nonsense", &text), 2) << text;
+  EXPECT_EQ(run_fg("run " + graph + " --dump nope", &text), 1) << text;
+  EXPECT_EQ(run_fg("run " + graph + " --frames 0", &text), 2) << text;
+  EXPECT_EQ(run_fg("run " + graph + " --scene nowhere", &text), 1) << text;
+  EXPECT_NE(text.find("room"), std::string::npos) << "the error should list the scenes: " << text;
+}
+
 }  // namespace
 }  // namespace fg

@@ -117,6 +117,12 @@ TEST(VkGpuGraph, AliasedResourcesProduceCorrectResultsInSequence) {
   const auto ms = g.pass_milliseconds();
   EXPECT_EQ(ms.size(), 4u);
   for (double m : ms) EXPECT_GE(m, 0.0);
+  // Each parity keeps its own timestamps: the previous frame's stay readable, without waiting.
+  for (std::uint64_t f : {1u, 2u}) {
+    const auto t = g.try_pass_milliseconds(f, false);
+    ASSERT_TRUE(t.has_value()) << "frame " << f;
+    EXPECT_EQ(t->size(), 4u);
+  }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
