@@ -16,7 +16,8 @@ class AttachmentClear : public PassImpl {
     if (!img) return;
     VkRenderingAttachmentInfo att{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     att.imageView = img->view;
-    att.imageLayout = depth_ ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    att.imageLayout =
+        depth_ ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     att.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     att.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
@@ -59,11 +60,11 @@ class Bypass : public PassImpl {
         if (!a->slot.empty() && a->slot == w.slot) from = a;
       if (!from && p.reads.size() == 1 && inputs.size() == 1) from = inputs.front();
       if (from) {
-        steps_.push_back(std::make_unique<ComputePass>(
-            cc, shaders::fg_vk("util/copy.comp"),
-            std::vector<ComputeBinding>{{key(*from, ""), ComputeBinding::Kind::sampled},
-                                        {out, ComputeBinding::Kind::storage_image}},
-            0, out));
+        steps_.push_back(
+            std::make_unique<ComputePass>(cc, shaders::fg_vk("util/copy.comp"),
+                                          std::vector<ComputeBinding>{{key(*from, ""), ComputeBinding::Kind::sampled},
+                                                                      {out, ComputeBinding::Kind::storage_image}},
+                                          0, out));
       } else {
         steps_.push_back(std::make_unique<ComputePass>(
             cc, shaders::fg_vk("util/clear.comp"),

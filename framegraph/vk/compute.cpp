@@ -54,11 +54,14 @@ ComputePass::ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv
 
   auto type_of = [](ComputeBinding::Kind k) {
     switch (k) {
-      case ComputeBinding::Kind::sampled: return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      case ComputeBinding::Kind::sampled:
+        return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       case ComputeBinding::Kind::storage_image:
-      case ComputeBinding::Kind::storage_image_in: return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+      case ComputeBinding::Kind::storage_image_in:
+        return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
       case ComputeBinding::Kind::storage_buffer:
-      case ComputeBinding::Kind::storage_buffer_in: return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      case ComputeBinding::Kind::storage_buffer_in:
+        return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     }
     return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
   };
@@ -73,7 +76,8 @@ ComputePass::ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv
   li.pBindings = lb.data();
   VkDescriptorSetLayout sl = VK_NULL_HANDLE;
   check(vkCreateDescriptorSetLayout(dev, &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
-  set_layout_ = Unique<VkDescriptorSetLayout>(sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
+  set_layout_ = Unique<VkDescriptorSetLayout>(
+      sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
   VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_};
   VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   pli.setLayoutCount = 1;

@@ -36,11 +36,16 @@ std::string lower(std::string s) {
 
 int device_rank(const VkPhysicalDeviceProperties& p) {
   switch (p.deviceType) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
-    default: return 4;
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return 3;
+    default:
+      return 4;
   }
 }
 
@@ -64,8 +69,9 @@ VkInstance create_instance(bool validation, bool& messenger_ok) {
   VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   if (validation) {
     if (!has_layer(kValidationLayer))
-      throw Error("validation was asked for but the Khronos validation layer is not installed "
-                  "(Debian: apt-get install vulkan-validationlayers)");
+      throw Error(
+          "validation was asked for but the Khronos validation layer is not installed "
+          "(Debian: apt-get install vulkan-validationlayers)");
     layers.push_back(kValidationLayer);
     features.enabledValidationFeatureCount = 1;
     features.pEnabledValidationFeatures = enables;
@@ -109,16 +115,20 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::on_message(VkDebugUtilsMessageSeverityFl
   auto* counts = static_cast<Counts*>(user);
   const bool error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
   const bool warning = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT;
-  const bool validation = type & (VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT);
+  const bool validation =
+      type & (VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT);
   const char* text = data && data->pMessage ? data->pMessage : "";
   if ((error || warning) && validation) {
     std::lock_guard lock(counts->mutex);
     (error ? counts->counts.errors : counts->counts.warnings)++;
     if (counts->counts.messages.size() < 64) counts->counts.messages.emplace_back(text);
   }
-  if (error) spdlog::error("vulkan: {}", text);
-  else if (warning) spdlog::warn("vulkan: {}", text);
-  else spdlog::debug("vulkan: {}", text);
+  if (error)
+    spdlog::error("vulkan: {}", text);
+  else if (warning)
+    spdlog::warn("vulkan: {}", text);
+  else
+    spdlog::debug("vulkan: {}", text);
   return VK_FALSE;
 }
 
@@ -129,7 +139,8 @@ Context::Context(const ContextOptions& opts) : counts_(std::make_unique<Counts>(
   try {
     if (messenger_ok) {
       VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-      mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT;
+      mi.messageSeverity =
+          VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT;
       mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                        VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
       mi.pfnUserCallback = &Context::on_message;

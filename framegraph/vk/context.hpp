@@ -14,8 +14,8 @@
 namespace fg::vk {
 
 struct ContextOptions {
-  bool validation = false;     ///< Khronos validation layer, synchronization validation included
-  std::string device;          ///< substring of the device name to pick; empty: FG_DEVICE, else the best
+  bool validation = false;  ///< Khronos validation layer, synchronization validation included
+  std::string device;       ///< substring of the device name to pick; empty: FG_DEVICE, else the best
   bool enable_gpu_timing = true;
 };
 
@@ -71,8 +71,8 @@ class Context {
   VkCommandBuffer begin_one_time();
   void end_and_wait(VkCommandBuffer cmd);
   static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                                    VkDebugUtilsMessageTypeFlagsEXT type,
-                                                    const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
+                                                   VkDebugUtilsMessageTypeFlagsEXT type,
+                                                   const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
 
   VkInstance instance_ = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;

@@ -10,21 +10,29 @@
 #include "framegraph/vk/bypass.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/translate.hpp"
+#include "framegraph/vk/upload.hpp"
 
 namespace fg::vk {
 namespace {
 
 VkImageUsageFlags image_usage(Access a) {
   switch (a) {
-    case Access::sampled: return VK_IMAGE_USAGE_SAMPLED_BIT;
+    case Access::sampled:
+      return VK_IMAGE_USAGE_SAMPLED_BIT;
     case Access::storage_read:
-    case Access::storage_write: return VK_IMAGE_USAGE_STORAGE_BIT;
-    case Access::color: return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    case Access::storage_write:
+      return VK_IMAGE_USAGE_STORAGE_BIT;
+    case Access::color:
+      return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
     case Access::depth_read:
-    case Access::depth_write: return VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
-    case Access::transfer_src: return VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    case Access::transfer_dst: return VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    case Access::present: return 0;
+    case Access::depth_write:
+      return VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    case Access::transfer_src:
+      return VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    case Access::transfer_dst:
+      return VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    case Access::present:
+      return 0;
   }
   return 0;
 }
@@ -32,10 +40,14 @@ VkImageUsageFlags image_usage(Access a) {
 VkBufferUsageFlags buffer_usage(Access a) {
   switch (a) {
     case Access::storage_read:
-    case Access::storage_write: return VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    case Access::transfer_src: return VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
-    case Access::transfer_dst: return VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-    default: return 0;
+    case Access::storage_write:
+      return VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    case Access::transfer_src:
+      return VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    case Access::transfer_dst:
+      return VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    default:
+      return 0;
   }
 }
 
@@ -301,7 +313,8 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
       const bool history = p.role == Role::history_current || p.role == Role::history_prev;
       const auto key = std::make_tuple(m, pl.offset, history ? p.logical : -1 - static_cast<int>(i));
       if (auto it = shared.find(key); it != shared.end()) {
-        (r.kind == ResourceKind::texture ? im.phys_image : im.phys_buffer)[i][static_cast<std::size_t>(parity)] = it->second;
+        (r.kind == ResourceKind::texture ? im.phys_image : im.phys_buffer)[i][static_cast<std::size_t>(parity)] =
+            it->second;
         continue;
       }
       if (r.kind == ResourceKind::texture) {
@@ -317,8 +330,9 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
           vi.viewType = ci.arrayLayers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
           vi.format = ci.format;
           // Views see the depth aspect only: sampling depth-stencil needs one aspect.
-          vi.subresourceRange = {is_depth(r.format) ? VkImageAspectFlags(VK_IMAGE_ASPECT_DEPTH_BIT) : aspect_of(r.format),
-                                 base, count, 0, ci.arrayLayers};
+          vi.subresourceRange = {
+              is_depth(r.format) ? VkImageAspectFlags(VK_IMAGE_ASPECT_DEPTH_BIT) : aspect_of(r.format), base, count, 0,
+              ci.arrayLayers};
           VkImageView v = VK_NULL_HANDLE;
           check(vkCreateImageView(dev, &vi, nullptr, &v), "vkCreateImageView");
           return Unique<VkImageView>(v, [dev](VkImageView x) { vkDestroyImageView(dev, x, nullptr); });
@@ -488,7 +502,8 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
     for (std::size_t i : clears) {
       const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
       if (r.kind == ResourceKind::texture) {
-        const auto& img = im.images[static_cast<std::size_t>(im.phys_image[i][static_cast<std::size_t>(parity)])]->bound;
+        const auto& img =
+            im.images[static_cast<std::size_t>(im.phys_image[i][static_cast<std::size_t>(parity)])]->bound;
         const VkImageSubresourceRange range{aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0,
                                             VK_REMAINING_ARRAY_LAYERS};
         if (is_depth(r.format)) {
@@ -508,7 +523,8 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
         b.dst_access = kAccessMemoryRead | kAccessMemoryWrite;
         add(b);
       } else {
-        const auto& buf = im.buffers[static_cast<std::size_t>(im.phys_buffer[i][static_cast<std::size_t>(parity)])]->bound;
+        const auto& buf =
+            im.buffers[static_cast<std::size_t>(im.phys_buffer[i][static_cast<std::size_t>(parity)])]->bound;
         vkCmdFillBuffer(cmd, buf.buffer, 0, VK_WHOLE_SIZE, 0);
         Barrier b;
         b.resource = static_cast<int>(i);
@@ -573,8 +589,8 @@ std::optional<std::vector<double>> GpuGraph::try_pass_milliseconds(std::uint64_t
   if (!im.timing) return ms;
   std::vector<std::uint64_t> ticks(2 * plan_.order.size());
   const VkResult r = vkGetQueryPoolResults(ctx_.device(), im.queries[frame_index & 1].get(), 0,
-                                           static_cast<std::uint32_t>(ticks.size()), ticks.size() * sizeof(std::uint64_t),
-                                           ticks.data(), sizeof(std::uint64_t),
+                                           static_cast<std::uint32_t>(ticks.size()),
+                                           ticks.size() * sizeof(std::uint64_t), ticks.data(), sizeof(std::uint64_t),
                                            VK_QUERY_RESULT_64_BIT | (wait ? VK_QUERY_RESULT_WAIT_BIT : 0));
   if (r == VK_NOT_READY) return std::nullopt;
   check(r, "vkGetQueryPoolResults");
@@ -593,70 +609,32 @@ const BoundImage* GpuGraph::image(const std::string& name, std::uint64_t frame_i
 std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t frame_index) {
   const int i = plan_.physical_index(name);
   if (i < 0) return std::nullopt;
-  const auto& r = plan_.graph.resources[static_cast<std::size_t>(plan_.lifetimes.phys[static_cast<std::size_t>(i)].logical)];
+  const auto& r =
+      plan_.graph.resources[static_cast<std::size_t>(plan_.lifetimes.phys[static_cast<std::size_t>(i)].logical)];
   const BoundImage* img = image(name, frame_index);
   if (!img || r.format == Format::d24s8 || r.format == Format::d32fs8) return std::nullopt;
-  VkDevice dev = ctx_.device();
   const VkDeviceSize bytes = VkDeviceSize{img->extent.width} * img->extent.height * texel_bytes(r.format);
-  VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-  bi.size = bytes;
-  bi.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  VkBuffer buf = VK_NULL_HANDLE;
-  check(vkCreateBuffer(dev, &bi, nullptr, &buf), "vkCreateBuffer (readback)");
-  Unique<VkBuffer> buf_owner(buf, [dev](VkBuffer b) { vkDestroyBuffer(dev, b, nullptr); });
-  VkMemoryRequirements req;
-  vkGetBufferMemoryRequirements(dev, buf, &req);
-  const int type = ctx_.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
-                                                                  VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-  if (type < 0) throw Error("no host-visible coherent memory for readback");
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
-  VkDeviceMemory m = VK_NULL_HANDLE;
-  check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory (readback)");
-  Unique<VkDeviceMemory> mem_owner(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
-  check(vkBindBufferMemory(dev, buf, m, 0), "vkBindBufferMemory (readback)");
-
+  HostBuffer staging(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   const VkImageLayout layout = to_vk(plan_.barriers.final_layout[static_cast<std::size_t>(i)]);
   const VkImageAspectFlags aspect = is_depth(r.format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
   ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
-    VkImageMemoryBarrier2 to{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-    to.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    to.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-    to.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    to.dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
-    to.oldLayout = layout;
-    to.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    to.srcQueueFamilyIndex = to.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    to.image = img->image;
-    to.subresourceRange = {aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
-    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    di.imageMemoryBarrierCount = 1;
-    di.pImageMemoryBarriers = &to;
-    vkCmdPipelineBarrier2(cmd, &di);
+    image_barrier(cmd, img->image, aspect_of(r.format), layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_READ_BIT);
     VkBufferImageCopy copy{};
     copy.imageSubresource = {aspect, 0, 0, 1};
     copy.imageExtent = {img->extent.width, img->extent.height, 1};
-    vkCmdCopyImageToBuffer(cmd, img->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf, 1, &copy);
+    vkCmdCopyImageToBuffer(cmd, img->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.get(), 1, &copy);
     // Back to where the plan left it, so the next frame's barriers still hold.
-    VkImageMemoryBarrier2 back = to;
-    back.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    back.srcAccessMask = VK_ACCESS_2_NONE;
-    back.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    back.dstAccessMask = VK_ACCESS_2_NONE;
-    back.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    back.newLayout = layout == VK_IMAGE_LAYOUT_UNDEFINED ? VK_IMAGE_LAYOUT_GENERAL : layout;
-    di.pImageMemoryBarriers = &back;
-    vkCmdPipelineBarrier2(cmd, &di);
+    image_barrier(cmd, img->image, aspect_of(r.format), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                  layout == VK_IMAGE_LAYOUT_UNDEFINED ? VK_IMAGE_LAYOUT_GENERAL : layout, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
   });
   Readback out;
   out.extent = img->extent;
   out.format = r.format;
   out.bytes.resize(bytes);
-  void* mapped = nullptr;
-  check(vkMapMemory(dev, m, 0, bytes, 0, &mapped), "vkMapMemory (readback)");
-  std::memcpy(out.bytes.data(), mapped, bytes);
-  vkUnmapMemory(dev, m);
+  std::memcpy(out.bytes.data(), staging.data(), bytes);
   return out;
 }
 

@@ -19,8 +19,8 @@ namespace fg::vk {
 /// One image as a pass sees it.
 struct BoundImage {
   VkImage image = VK_NULL_HANDLE;
-  VkImageView view = VK_NULL_HANDLE;       ///< every mip
-  std::vector<VkImageView> mip_views;      ///< one per mip, for storage writes
+  VkImageView view = VK_NULL_HANDLE;   ///< every mip
+  std::vector<VkImageView> mip_views;  ///< one per mip, for storage writes
   VkFormat format = VK_FORMAT_UNDEFINED;
   Format fg_format = Format::undefined;
   Extent2D extent{};
@@ -97,7 +97,8 @@ class PassLibrary {
 /// A param value by name with a fallback (params are complete after the registry, but a pass
 /// declared from C++ may skip them).
 double param_number(const std::map<std::string, ParamValue>& p, const std::string& name, double fallback);
-std::string param_string(const std::map<std::string, ParamValue>& p, const std::string& name, const std::string& fallback);
+std::string param_string(const std::map<std::string, ParamValue>& p, const std::string& name,
+                         const std::string& fallback);
 bool param_bool(const std::map<std::string, ParamValue>& p, const std::string& name, bool fallback);
 
 }  // namespace fg::vk

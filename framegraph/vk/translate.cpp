@@ -4,27 +4,48 @@ namespace fg::vk {
 
 VkFormat to_vk(Format f) {
   switch (f) {
-    case Format::undefined: return VK_FORMAT_UNDEFINED;
-    case Format::r8: return VK_FORMAT_R8_UNORM;
-    case Format::rg8: return VK_FORMAT_R8G8_UNORM;
-    case Format::rgba8: return VK_FORMAT_R8G8B8A8_UNORM;
-    case Format::rgba8_srgb: return VK_FORMAT_R8G8B8A8_SRGB;
-    case Format::bgra8: return VK_FORMAT_B8G8R8A8_UNORM;
-    case Format::bgra8_srgb: return VK_FORMAT_B8G8R8A8_SRGB;
-    case Format::r16f: return VK_FORMAT_R16_SFLOAT;
-    case Format::rg16f: return VK_FORMAT_R16G16_SFLOAT;
-    case Format::rgba16f: return VK_FORMAT_R16G16B16A16_SFLOAT;
-    case Format::r32f: return VK_FORMAT_R32_SFLOAT;
-    case Format::rg32f: return VK_FORMAT_R32G32_SFLOAT;
-    case Format::rgba32f: return VK_FORMAT_R32G32B32A32_SFLOAT;
-    case Format::r32ui: return VK_FORMAT_R32_UINT;
-    case Format::rg32ui: return VK_FORMAT_R32G32_UINT;
-    case Format::r11g11b10f: return VK_FORMAT_B10G11R11_UFLOAT_PACK32;
-    case Format::rgb10a2: return VK_FORMAT_A2B10G10R10_UNORM_PACK32;
-    case Format::d16: return VK_FORMAT_D16_UNORM;
-    case Format::d32f: return VK_FORMAT_D32_SFLOAT;
-    case Format::d24s8: return VK_FORMAT_D24_UNORM_S8_UINT;
-    case Format::d32fs8: return VK_FORMAT_D32_SFLOAT_S8_UINT;
+    case Format::undefined:
+      return VK_FORMAT_UNDEFINED;
+    case Format::r8:
+      return VK_FORMAT_R8_UNORM;
+    case Format::rg8:
+      return VK_FORMAT_R8G8_UNORM;
+    case Format::rgba8:
+      return VK_FORMAT_R8G8B8A8_UNORM;
+    case Format::rgba8_srgb:
+      return VK_FORMAT_R8G8B8A8_SRGB;
+    case Format::bgra8:
+      return VK_FORMAT_B8G8R8A8_UNORM;
+    case Format::bgra8_srgb:
+      return VK_FORMAT_B8G8R8A8_SRGB;
+    case Format::r16f:
+      return VK_FORMAT_R16_SFLOAT;
+    case Format::rg16f:
+      return VK_FORMAT_R16G16_SFLOAT;
+    case Format::rgba16f:
+      return VK_FORMAT_R16G16B16A16_SFLOAT;
+    case Format::r32f:
+      return VK_FORMAT_R32_SFLOAT;
+    case Format::rg32f:
+      return VK_FORMAT_R32G32_SFLOAT;
+    case Format::rgba32f:
+      return VK_FORMAT_R32G32B32A32_SFLOAT;
+    case Format::r32ui:
+      return VK_FORMAT_R32_UINT;
+    case Format::rg32ui:
+      return VK_FORMAT_R32G32_UINT;
+    case Format::r11g11b10f:
+      return VK_FORMAT_B10G11R11_UFLOAT_PACK32;
+    case Format::rgb10a2:
+      return VK_FORMAT_A2B10G10R10_UNORM_PACK32;
+    case Format::d16:
+      return VK_FORMAT_D16_UNORM;
+    case Format::d32f:
+      return VK_FORMAT_D32_SFLOAT;
+    case Format::d24s8:
+      return VK_FORMAT_D24_UNORM_S8_UINT;
+    case Format::d32fs8:
+      return VK_FORMAT_D32_SFLOAT_S8_UINT;
   }
   return VK_FORMAT_UNDEFINED;
 }
@@ -32,16 +53,25 @@ VkFormat to_vk(Format f) {
 VkImageLayout to_vk(Layout l) {
   switch (l) {
     case Layout::none:
-    case Layout::undefined: return VK_IMAGE_LAYOUT_UNDEFINED;
-    case Layout::general: return VK_IMAGE_LAYOUT_GENERAL;
-    case Layout::color_attachment: return VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    case Layout::undefined:
+      return VK_IMAGE_LAYOUT_UNDEFINED;
+    case Layout::general:
+      return VK_IMAGE_LAYOUT_GENERAL;
+    case Layout::color_attachment:
+      return VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     // The combined depth/stencil layouts need no separateDepthStencilLayouts feature.
-    case Layout::depth_attachment: return VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-    case Layout::depth_read_only: return VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL;
-    case Layout::shader_read_only: return VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    case Layout::transfer_src: return VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    case Layout::transfer_dst: return VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    case Layout::present_src: return VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+    case Layout::depth_attachment:
+      return VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+    case Layout::depth_read_only:
+      return VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL;
+    case Layout::shader_read_only:
+      return VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    case Layout::transfer_src:
+      return VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    case Layout::transfer_dst:
+      return VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    case Layout::present_src:
+      return VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
   }
   return VK_IMAGE_LAYOUT_UNDEFINED;
 }

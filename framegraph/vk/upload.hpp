@@ -10,6 +10,12 @@
 
 namespace fg::vk {
 
+/// Records one image barrier over every mip and layer of `aspect` (outside the planned frame:
+/// uploads, readbacks, engine-side transitions).
+void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
+                   VkPipelineStageFlags2 src, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst,
+                   VkAccessFlags2 dst_access);
+
 /// A buffer in host-visible, coherent memory, mapped for its whole life.
 class HostBuffer {
  public:
@@ -32,7 +38,8 @@ class HostBuffer {
 class Texture2D {
  public:
   Texture2D() = default;
-  Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format, std::span<const std::uint8_t> rgba8);
+  Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format,
+            std::span<const std::uint8_t> rgba8);
   VkImageView view() const { return view_.get(); }
 
  private:

@@ -72,24 +72,6 @@ EngineImage make_engine_image(vk::Context& ctx) {
   return e;
 }
 
-void image_barrier(VkCommandBuffer cmd, VkImage img, VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 src,
-                   VkAccessFlags2 src_access, VkPipelineStageFlags2 dst, VkAccessFlags2 dst_access) {
-  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-  b.srcStageMask = src;
-  b.srcAccessMask = src_access;
-  b.dstStageMask = dst;
-  b.dstAccessMask = dst_access;
-  b.oldLayout = from;
-  b.newLayout = to;
-  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.image = img;
-  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  di.imageMemoryBarrierCount = 1;
-  di.pImageMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &di);
-}
-
 TEST(VkEngineImport, RecordsIntoTheCallersCommandBufferWithImportedImages) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
@@ -126,7 +108,7 @@ TEST(VkEngineImport, RecordsIntoTheCallersCommandBufferWithImportedImages) {
   vk::HostBuffer readback(ctx, std::size_t{kW} * kH * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   for (std::uint64_t frame = 0; frame < 2; ++frame) {
     ctx.submit_and_wait([&](VkCommandBuffer cmd) {
-      image_barrier(cmd, src.image.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+      vk::image_barrier(cmd, src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                     VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, VK_PIPELINE_STAGE_2_CLEAR_BIT,
                     VK_ACCESS_2_TRANSFER_WRITE_BIT);
       const VkClearColorValue five{{5.0f + static_cast<float>(frame), 0, 0, 0}};
