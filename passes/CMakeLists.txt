@@ -19,6 +19,7 @@ add_library(fg::passes ALIAS fg_passes)
 add_library(fg_passes_vk
   vk_builtin.cpp
   scene/gbuffer_vk.cpp
+  taa/taa_vk.cpp
   tonemap/tonemap_vk.cpp
 )
 target_include_directories(fg_passes_vk PUBLIC ${PROJECT_SOURCE_DIR})
@@ -30,5 +31,6 @@ fg_add_shaders(TARGET fg_passes_vk SOURCES
   ${PROJECT_SOURCE_DIR}/shaders/scene/gbuffer.frag
   ${PROJECT_SOURCE_DIR}/shaders/scene/gbuffer_no_motion.frag
   ${PROJECT_SOURCE_DIR}/shaders/scene/lighting.comp
+  ${PROJECT_SOURCE_DIR}/shaders/taa/taa.comp
   ${PROJECT_SOURCE_DIR}/shaders/tonemap/tonemap.comp
 )

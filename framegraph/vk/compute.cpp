@@ -125,6 +125,7 @@ ComputePass::ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv
         w.pBufferInfo = &binfos[i];
       } else {
         const BoundImage* img = cc.res.image(b.slot, parity, side);
+        if (!img && !b.fallback.empty()) img = cc.res.image(b.fallback, parity, Side::input);
         if (!img) throw Error("pass '" + cc.pass.name + "' has no image bound to '" + b.slot + "'");
         if (b.kind == ComputeBinding::Kind::sampled) {
           infos[i] = {filterable(img->format) ? sampler_.get() : nearest_.get(), img->view,

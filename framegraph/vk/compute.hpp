@@ -19,6 +19,9 @@ struct ComputeBinding {
   /// storage_image_in / storage_buffer_in: an input bound for storage reads.
   enum class Kind { sampled, storage_image, storage_buffer, storage_image_in, storage_buffer_in } kind = Kind::sampled;
   std::uint32_t mip = 0;  ///< storage images: which mip the view shows
+  /// For an optional slot: the input bound in its place when the slot is not bound (the shader
+  /// is told through its push constants not to read it).
+  std::string fallback;
 };
 
 /// Base for compute passes; subclasses fill push constants.

@@ -55,9 +55,10 @@ void HostBuffer::write(const void* bytes, VkDeviceSize count, VkDeviceSize offse
 }
 
 Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format,
-                     std::span<const std::uint8_t> rgba8) {
+                     std::span<const std::uint8_t> texels) {
   VkDevice dev = ctx.device();
-  if (width == 0 || height == 0 || rgba8.size() != std::size_t{width} * height * 4)
+  const std::size_t count = std::size_t{width} * height;
+  if (width == 0 || height == 0 || texels.empty() || texels.size() % count != 0)
     throw Error("Texture2D: size does not match the pixel data");
   VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   ci.imageType = VK_IMAGE_TYPE_2D;
@@ -83,8 +84,8 @@ Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, Vk
   memory_ = Unique<VkDeviceMemory>(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
   check(vkBindImageMemory(dev, img, m, 0), "vkBindImageMemory (texture)");
 
-  HostBuffer staging(ctx, rgba8.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
-  staging.write(rgba8.data(), rgba8.size());
+  HostBuffer staging(ctx, texels.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  staging.write(texels.data(), texels.size());
   ctx.submit_and_wait([&](VkCommandBuffer cmd) {
     image_barrier(cmd, img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                   VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT,

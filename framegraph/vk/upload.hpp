@@ -34,12 +34,14 @@ class HostBuffer {
   VkDeviceSize size_ = 0;
 };
 
-/// A 2D RGBA8 texture, uploaded once and left in SHADER_READ_ONLY_OPTIMAL.
+/// A 2D texture, uploaded once and left in SHADER_READ_ONLY_OPTIMAL. `texels` holds
+/// width * height texels of `format`, tightly packed.
 class Texture2D {
  public:
   Texture2D() = default;
   Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format,
-            std::span<const std::uint8_t> rgba8);
+            std::span<const std::uint8_t> texels);
+  VkImage image() const { return image_.get(); }
   VkImageView view() const { return view_.get(); }
 
  private:

@@ -56,7 +56,8 @@ EngineImage make_engine_image(vk::Context& ctx) {
   vkGetImageMemoryRequirements(dev, img, &req);
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
-  ai.memoryTypeIndex = static_cast<std::uint32_t>(ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
+  ai.memoryTypeIndex =
+      static_cast<std::uint32_t>(ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
   VkDeviceMemory m = VK_NULL_HANDLE;
   vk::check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory");
   e.memory = vk::Unique<VkDeviceMemory>(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
@@ -88,12 +89,18 @@ TEST(VkEngineImport, RecordsIntoTheCallersCommandBufferWithImportedImages) {
   b.texture("mid", Format::r32f);
   b.texture("target", Format::r32f)
       .extent(kW, kH)
-      .imported({Layout::undefined, kStageNone, kAccessNone}, {Layout::transfer_src, kStageTransfer, kAccessTransferRead},
-                false);
-  b.pass("scale", "test.mad").param("scale", {2.0, {}}).param("offset", {1.0, {}})
-      .read("src", Access::sampled, "in").write("mid", Access::storage_write, "out");
-  b.pass("copy_out", "test.mad").param("scale", {1.0, {}}).param("offset", {0.0, {}})
-      .read("mid", Access::sampled, "in").write("target", Access::storage_write, "out");
+      .imported({Layout::undefined, kStageNone, kAccessNone},
+                {Layout::transfer_src, kStageTransfer, kAccessTransferRead}, false);
+  b.pass("scale", "test.mad")
+      .param("scale", {2.0, {}})
+      .param("offset", {1.0, {}})
+      .read("src", Access::sampled, "in")
+      .write("mid", Access::storage_write, "out");
+  b.pass("copy_out", "test.mad")
+      .param("scale", {1.0, {}})
+      .param("offset", {0.0, {}})
+      .read("mid", Access::sampled, "in")
+      .write("target", Access::storage_write, "out");
   vk::PassLibrary lib;
   lib.add("test.mad", [](vk::CreateContext& cc) { return std::make_unique<Mad>(cc); });
   vk::GpuGraphOptions o;
@@ -108,9 +115,9 @@ TEST(VkEngineImport, RecordsIntoTheCallersCommandBufferWithImportedImages) {
   vk::HostBuffer readback(ctx, std::size_t{kW} * kH * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   for (std::uint64_t frame = 0; frame < 2; ++frame) {
     ctx.submit_and_wait([&](VkCommandBuffer cmd) {
-      vk::image_barrier(cmd, src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                    VK_ACCESS_2_TRANSFER_WRITE_BIT);
+      vk::image_barrier(cmd, src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                        VK_ACCESS_2_MEMORY_READ_BIT, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
       const VkClearColorValue five{{5.0f + static_cast<float>(frame), 0, 0, 0}};
       const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
       vkCmdClearColorImage(cmd, src.image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &five, 1, &range);
@@ -135,7 +142,9 @@ TEST(VkEngineImport, MissingOrMismatchedImportsAreErrors) {
   auto img = make_engine_image(ctx);
   auto graph = [] {
     GraphBuilder b({kW, kH});
-    b.texture("target", Format::r32f).scale(0.5f).imported({}, {Layout::general, kStageComputeShader, kAccessNone}, false);
+    b.texture("target", Format::r32f)
+        .scale(0.5f)
+        .imported({}, {Layout::general, kStageComputeShader, kAccessNone}, false);
     b.texture("a", Format::r32f);
     b.pass("fill", "test.mad").read("a", Access::sampled, "in").write("target", Access::storage_write, "out");
     b.pass("make_a", "test.mad").write("a", Access::storage_write, "out");

@@ -4,11 +4,11 @@
 
 #include <glm/glm.hpp>
 
+#include <sys/wait.h>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/io/half.hpp"
@@ -57,7 +57,8 @@ std::vector<float> halves(const vk::Readback& r) {
 // jittered view-projection, met with the plane y = 0.
 std::optional<glm::vec3> plane_hit(const scene::FrameCamera& cam, std::uint32_t x, std::uint32_t y) {
   const glm::mat4 inv = glm::inverse(cam.view_proj_jittered);
-  const glm::vec2 ndc((static_cast<float>(x) + 0.5f) / kW * 2.0f - 1.0f, (static_cast<float>(y) + 0.5f) / kH * 2.0f - 1.0f);
+  const glm::vec2 ndc((static_cast<float>(x) + 0.5f) / kW * 2.0f - 1.0f,
+                      (static_cast<float>(y) + 0.5f) / kH * 2.0f - 1.0f);
   glm::vec4 a = inv * glm::vec4(ndc, 1.0f, 1.0f);  // near plane (reverse-Z)
   glm::vec4 b = inv * glm::vec4(ndc, 0.5f, 1.0f);
   const glm::dvec3 p0 = glm::dvec3(a) / static_cast<double>(a.w), p1 = glm::dvec3(b) / static_cast<double>(b.w);
@@ -116,7 +117,8 @@ TEST(VkGBuffer, DepthAndNormalOfAKnownPlaneAtKnownPixels) {
         const float got = depth[y * kW + x];
         EXPECT_NEAR(got, want, 2e-6f + 1e-4f * want) << "depth at " << x << "," << y;
         for (int c = 0; c < 3; ++c)
-          EXPECT_NEAR(normal[(y * kW + x) * 4 + static_cast<std::uint32_t>(c)], want_n[c], 2e-3f) << "normal at " << x << "," << y;
+          EXPECT_NEAR(normal[(y * kW + x) * 4 + static_cast<std::uint32_t>(c)], want_n[c], 2e-3f)
+              << "normal at " << x << "," << y;
         ++checked;
       }
     EXPECT_GT(checked, 40);
@@ -222,13 +224,15 @@ TEST(VkGBuffer, GltfFileRendersItsMaterials) {
 
 // `fg run` with a broken glTF file: a clear error and exit 1, never a crash.
 TEST(VkRun, BrokenGltfGivesAClearErrorAndExitOne) {
-  for (const char* f : {"broken_missing_buffer.gltf", "broken_index_out_of_range.gltf", "broken_non_finite_position.gltf",
-                        "broken_position_type.gltf", "broken_accessor_out_of_range.gltf"}) {
+  for (const char* f :
+       {"broken_missing_buffer.gltf", "broken_index_out_of_range.gltf", "broken_non_finite_position.gltf",
+        "broken_position_type.gltf", "broken_accessor_out_of_range.gltf"}) {
     SCOPED_TRACE(f);
     const std::string out = ::testing::TempDir() + "fg_run_broken";
     const std::string log = out + ".log";
-    const std::string cmd = std::string(FG_BINARY_DIR) + "/fg run " + FG_SOURCE_DIR + "/graphs/default.yaml --size 64x36 --scene " +
-                            FG_SOURCE_DIR + "/tests/data/gltf/" + f + " --out " + out + " > " + log + " 2>&1";
+    const std::string cmd = std::string(FG_BINARY_DIR) + "/fg run " + FG_SOURCE_DIR +
+                            "/graphs/default.yaml --size 64x36 --scene " + FG_SOURCE_DIR + "/tests/data/gltf/" + f +
+                            " --out " + out + " > " + log + " 2>&1";
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 1);
@@ -271,7 +275,8 @@ TEST(VkRun, SetAndDumpOverrideParamsAndWriteExr) {
   std::filesystem::remove_all(out);
   const std::string graph = std::string(FG_SOURCE_DIR) + "/graphs/taa_only.yaml --size 64x36 --out " + out;
   std::string text;
-  EXPECT_EQ(run_fg("run " + graph + " --set tonemap.exposure=1.5 --set gbuffer.jitter=false --dump hdr", &text), 0) << text;
+  EXPECT_EQ(run_fg("run " + graph + " --set tonemap.exposure=1.5 --set gbuffer.jitter=false --dump hdr", &text), 0)
+      << text;
   EXPECT_TRUE(std::filesystem::exists(out + "/ldr.png"));
   EXPECT_TRUE(std::filesystem::exists(out + "/hdr.exr"));
   EXPECT_EQ(run_fg("run " + graph + " --set taa.blend=5", &text), 1);

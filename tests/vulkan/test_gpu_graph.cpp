@@ -70,12 +70,21 @@ GraphDesc chain_graph() {
   GraphBuilder b({kW, kH});
   for (const char* n : {"a", "b", "c", "d"}) b.texture(n, Format::r32f);
   b.pass("fill", "test.fill").param("base", {1.0, {}}).write("a", Access::storage_write, "out");
-  b.pass("double", "test.mad").param("scale", {2.0, {}}).param("offset", {0.0, {}})
-      .read("a", Access::sampled, "in").write("b", Access::storage_write, "out");
-  b.pass("shift", "test.mad").param("scale", {1.0, {}}).param("offset", {3.0, {}})
-      .read("b", Access::sampled, "in").write("c", Access::storage_write, "out");
-  b.pass("halve", "test.mad").param("scale", {0.5, {}}).param("offset", {1.0, {}})
-      .read("c", Access::sampled, "in").write("d", Access::storage_write, "out");
+  b.pass("double", "test.mad")
+      .param("scale", {2.0, {}})
+      .param("offset", {0.0, {}})
+      .read("a", Access::sampled, "in")
+      .write("b", Access::storage_write, "out");
+  b.pass("shift", "test.mad")
+      .param("scale", {1.0, {}})
+      .param("offset", {3.0, {}})
+      .read("b", Access::sampled, "in")
+      .write("c", Access::storage_write, "out");
+  b.pass("halve", "test.mad")
+      .param("scale", {0.5, {}})
+      .param("offset", {1.0, {}})
+      .read("c", Access::sampled, "in")
+      .write("d", Access::storage_write, "out");
   b.output("d");
   return std::move(b).build();
 }

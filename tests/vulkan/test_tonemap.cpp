@@ -58,8 +58,11 @@ TEST(VkTonemap, MatchesTheCpuCurveForEveryOperator) {
     b.texture("hdr", Format::rgba16f);
     b.texture("ldr", Format::rgba8);
     b.pass("gradient", "test.gradient").param("range", {8.0, {}}).write("hdr", Access::storage_write, "out");
-    b.pass("tonemap", "tonemap").param("operator", {op, {}}).param("exposure", {-1.0, {}})
-        .read("hdr", Access::sampled, "color").write("ldr", Access::storage_write, "color");
+    b.pass("tonemap", "tonemap")
+        .param("operator", {op, {}})
+        .param("exposure", {-1.0, {}})
+        .read("hdr", Access::sampled, "color")
+        .write("ldr", Access::storage_write, "color");
     b.output("ldr");
     auto lib = passes::builtin_pass_library();
     lib.add("test.gradient", [](vk::CreateContext& cc) { return std::make_unique<Gradient>(cc); });

@@ -1,0 +1,58 @@
+// taa on Vulkan: one compute dispatch per frame over graph-owned history (taa_out@prev).
+#include <cstring>
+
+#include "fg_passes_vk_shaders.hpp"
+#include "framegraph/vk/compute.hpp"
+#include "passes/vk_builtin.hpp"
+
+namespace fg::passes {
+namespace {
+
+struct TaaPush {
+  std::int32_t history_filter;
+  std::int32_t rectification;
+  float gamma;
+  float blend;
+  std::int32_t flags;
+};
+
+class Taa : public vk::ComputePass {
+ public:
+  explicit Taa(vk::CreateContext& cc)
+      : ComputePass(cc, vk::shaders::fg_passes_vk("taa/taa.comp"),
+                    {{"color", vk::ComputeBinding::Kind::sampled},
+                     {"history", vk::ComputeBinding::Kind::sampled},
+                     {"depth", vk::ComputeBinding::Kind::sampled, 0, "color"},
+                     {"motion", vk::ComputeBinding::Kind::sampled, 0, "color"},
+                     {"color", vk::ComputeBinding::Kind::storage_image}},
+                    sizeof(TaaPush), "color") {
+    const auto filter = vk::param_string(cc.params, "history_filter", "catmull_rom");
+    const auto rect = vk::param_string(cc.params, "rectification", "variance_clip");
+    push_.history_filter = filter == "bilinear" ? 0 : 1;
+    push_.rectification = rect == "none" ? 0 : rect == "aabb_clamp" ? 1 : rect == "aabb_clip" ? 2 : 3;
+    push_.gamma = static_cast<float>(vk::param_number(cc.params, "variance_gamma", 1.25));
+    push_.blend = static_cast<float>(vk::param_number(cc.params, "blend", 0.1));
+    flags_ = (vk::param_bool(cc.params, "luma_weighting", true) ? 1 : 0) |
+             (vk::param_bool(cc.params, "dilate_motion", true) ? 2 : 0) |
+             (cc.res.image("depth", 0, vk::Side::input) ? 8 : 0) |
+             (cc.res.image("motion", 0, vk::Side::input) ? 16 : 0);
+  }
+  void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
+    TaaPush p = push_;
+    // First frame (policy `invalid`) or no history: the output is this frame's colour.
+    p.flags = flags_ | (rc.res.history_valid("history", rc.frame) ? 4 : 0);
+    std::memcpy(push.data(), &p, sizeof(p));
+  }
+
+ private:
+  TaaPush push_{};
+  std::int32_t flags_ = 0;
+};
+
+}  // namespace
+
+void register_taa_vk(vk::PassLibrary& lib) {
+  lib.add("taa", [](vk::CreateContext& cc) { return std::make_unique<Taa>(cc); });
+}
+
+}  // namespace fg::passes

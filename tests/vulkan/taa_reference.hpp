@@ -1,0 +1,143 @@
+#pragma once
+// A CPU implementation of shaders/taa/taa.comp for one pixel, written from the same definitions,
+// so the shader can be checked against it on random inputs.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace fg::test::taa {
+
+using Vec3 = std::array<float, 3>;
+
+struct Images {
+  int w = 0, h = 0;
+  std::vector<Vec3> color, history;
+  std::vector<float> depth;
+  std::vector<std::array<float, 2>> motion;
+};
+
+struct Settings {
+  int history_filter = 1;  // 0 bilinear, 1 Catmull-Rom
+  int rectification = 3;   // 0 none, 1 clamp, 2 clip, 3 variance clip
+  float gamma = 1.25f, blend = 0.1f;
+  bool luma = true, dilate = true, valid = true, has_depth = true, has_motion = true;
+};
+
+inline Vec3 add(Vec3 a, Vec3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+inline Vec3 sub(Vec3 a, Vec3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline Vec3 mul(Vec3 a, float s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+inline float lum(Vec3 c) { return 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]; }
+inline Vec3 ycocg(Vec3 c) {
+  return {0.25f * c[0] + 0.5f * c[1] + 0.25f * c[2], 0.5f * c[0] - 0.5f * c[2],
+          -0.25f * c[0] + 0.5f * c[1] - 0.25f * c[2]};
+}
+inline Vec3 rgb(Vec3 c) { return {c[0] + c[1] - c[2], c[0] + c[2], c[0] - c[1] - c[2]}; }
+inline Vec3 perceptual(Vec3 c, bool on) { return on ? mul(c, 1.0f / (1.0f + lum(c))) : c; }
+inline Vec3 linear(Vec3 c, bool on) { return on ? mul(c, 1.0f / std::max(1.0f - lum(c), 1e-4f)) : c; }
+inline Vec3 vmin(Vec3 a, Vec3 b) { return {std::min(a[0], b[0]), std::min(a[1], b[1]), std::min(a[2], b[2])}; }
+inline Vec3 vmax(Vec3 a, Vec3 b) { return {std::max(a[0], b[0]), std::max(a[1], b[1]), std::max(a[2], b[2])}; }
+inline Vec3 vclamp(Vec3 v, Vec3 lo, Vec3 hi) { return vmin(vmax(v, lo), hi); }
+
+inline Vec3 clip_to_box(Vec3 h, Vec3 centre, Vec3 lo, Vec3 hi) {
+  Vec3 d = sub(h, centre);
+  float m = 0;
+  for (int i = 0; i < 3; ++i) m = std::max(m, std::abs(d[i] / std::max((hi[i] - lo[i]) * 0.5f, 1e-6f)));
+  return m > 1.0f ? add(centre, mul(d, 1.0f / m)) : h;
+}
+
+inline Vec3 resolve(const Images& im, const Settings& s, int px, int py) {
+  auto clampi = [](int v, int n) { return std::clamp(v, 0, n - 1); };
+  auto color = [&](int x, int y) {
+    Vec3 c = im.color[static_cast<std::size_t>(clampi(y, im.h) * im.w + clampi(x, im.w))];
+    for (auto& v : c)
+      if (!std::isfinite(v)) v = 0;
+    return c;
+  };
+  bool bad = false;
+  auto hist = [&](int x, int y) {
+    Vec3 v = im.history[static_cast<std::size_t>(clampi(y, im.h) * im.w + clampi(x, im.w))];
+    for (float c : v)
+      if (!std::isfinite(c)) {
+        bad = true;
+        return Vec3{};
+      }
+    return v;
+  };
+  Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f}, m1{}, m2{}, centre{};
+  float closest = -1;
+  int cx = px, cy = py;
+  for (int y = -1; y <= 1; ++y)
+    for (int x = -1; x <= 1; ++x) {
+      Vec3 c = ycocg(perceptual(vmax(color(px + x, py + y), Vec3{}), s.luma));
+      if (x == 0 && y == 0) centre = c;
+      lo = vmin(lo, c);
+      hi = vmax(hi, c);
+      m1 = add(m1, c);
+      m2 = add(m2, Vec3{c[0] * c[0], c[1] * c[1], c[2] * c[2]});
+      if (s.dilate && s.has_depth) {
+        const int qx = clampi(px + x, im.w), qy = clampi(py + y, im.h);
+        const float d = im.depth[static_cast<std::size_t>(qy * im.w + qx)];
+        if (d > closest) {
+          closest = d;
+          cx = qx;
+          cy = qy;
+        }
+      }
+    }
+  std::array<float, 2> mv{0, 0};
+  if (s.has_motion) mv = im.motion[static_cast<std::size_t>(cy * im.w + cx)];
+  const float hx = static_cast<float>(px) + 0.5f + mv[0], hy = static_cast<float>(py) + 0.5f + mv[1];
+  const bool on_screen = hx >= 0 && hy >= 0 && hx <= static_cast<float>(im.w) && hy <= static_cast<float>(im.h);
+  const float tx = hx - 0.5f, ty = hy - 0.5f;
+  const int ix = static_cast<int>(std::floor(tx)), iy = static_cast<int>(std::floor(ty));
+  const float fx = tx - static_cast<float>(ix), fy = ty - static_cast<float>(iy);
+  Vec3 h{};
+  if (s.history_filter == 0) {
+    auto lerp = [](Vec3 a, Vec3 b, float t) { return add(a, mul(sub(b, a), t)); };
+    h = lerp(lerp(hist(ix, iy), hist(ix + 1, iy), fx), lerp(hist(ix, iy + 1), hist(ix + 1, iy + 1), fx), fy);
+  } else {
+    auto weights = [](float f) {
+      return std::array<float, 4>{f * (-0.5f + f * (1.0f - 0.5f * f)), 1.0f + f * f * (-2.5f + 1.5f * f),
+                                  f * (0.5f + f * (2.0f - 1.5f * f)), f * f * (-0.5f + 0.5f * f)};
+    };
+    const auto wx = weights(fx), wy = weights(fy);
+    Vec3 sum{};
+    float wsum = 0;
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 4; ++x) {
+        if ((x == 0 || x == 3) && (y == 0 || y == 3)) continue;
+        const float wt = wx[static_cast<std::size_t>(x)] * wy[static_cast<std::size_t>(y)];
+        sum = add(sum, mul(hist(ix + x - 1, iy + y - 1), wt));
+        wsum += wt;
+      }
+    h = mul(sum, 1.0f / (std::abs(wsum) > 1e-6f ? wsum : 1.0f));
+    Vec3 blo = hist(ix, iy), bhi = blo;
+    for (int k = 1; k < 4; ++k) {
+      blo = vmin(blo, hist(ix + (k & 1), iy + (k >> 1)));
+      bhi = vmax(bhi, hist(ix + (k & 1), iy + (k >> 1)));
+    }
+    h = vclamp(h, blo, bhi);
+  }
+  bool finite = true;
+  for (float v : h) finite = finite && std::isfinite(v);
+  Vec3 result = centre;
+  if (s.valid && on_screen && finite && !bad) {
+    Vec3 hc = ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma));
+    if (s.rectification == 1) hc = vclamp(hc, lo, hi);
+    if (s.rectification == 2) hc = clip_to_box(hc, mul(add(lo, hi), 0.5f), lo, hi);
+    if (s.rectification == 3) {
+      const Vec3 mu = mul(m1, 1.0f / 9.0f);
+      Vec3 sigma;
+      for (int i = 0; i < 3; ++i) sigma[i] = std::sqrt(std::max(m2[i] / 9.0f - mu[i] * mu[i], 0.0f));
+      hc = clip_to_box(hc, mu, sub(mu, mul(sigma, s.gamma)), add(mu, mul(sigma, s.gamma)));
+    }
+    result = add(hc, mul(sub(centre, hc), std::clamp(s.blend, 0.0f, 1.0f)));
+  }
+  Vec3 out = linear(vmax(rgb(result), Vec3{}), s.luma);
+  for (auto& v : out) v = std::isfinite(v) ? std::min(v, 65504.0f) : 0.0f;
+  return out;
+}
+
+}  // namespace fg::test::taa

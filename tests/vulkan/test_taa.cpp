@@ -1,0 +1,177 @@
+// taa against its CPU implementation on random inputs, for every history filter and
+// rectification, and its behaviour at the extremes.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "framegraph/core/builder.hpp"
+#include "framegraph/io/half.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "framegraph/vk/upload.hpp"
+#include "passes/vk_builtin.hpp"
+#include "taa_reference.hpp"
+#include "vk_test_util.hpp"
+
+namespace fg {
+namespace {
+
+constexpr int kW = 24, kH = 16;
+
+std::vector<std::uint8_t> halves_of(const std::vector<float>& v) {
+  std::vector<std::uint8_t> out(v.size() * 2);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::uint16_t h = io::float_to_half(v[i]);
+    std::memcpy(out.data() + 2 * i, &h, 2);
+  }
+  return out;
+}
+
+float rounded(float x) { return io::half_to_float(io::float_to_half(x)); }
+
+// Runs the taa pass once on the given images (imported, so their contents are exactly ours).
+std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::taa::Settings& s) {
+  auto& ctx = test::vk_context();
+  std::vector<float> color, history, motion;
+  for (int i = 0; i < kW * kH; ++i) {
+    for (int c = 0; c < 3; ++c) color.push_back(im.color[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)]);
+    color.push_back(1.0f);
+    for (int c = 0; c < 3; ++c) history.push_back(im.history[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)]);
+    history.push_back(1.0f);
+    motion.push_back(im.motion[static_cast<std::size_t>(i)][0]);
+    motion.push_back(im.motion[static_cast<std::size_t>(i)][1]);
+  }
+  std::vector<std::uint8_t> depth(im.depth.size() * 4);
+  std::memcpy(depth.data(), im.depth.data(), depth.size());
+  vk::Texture2D tc(ctx, kW, kH, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(color));
+  vk::Texture2D th(ctx, kW, kH, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(history));
+  vk::Texture2D tm(ctx, kW, kH, VK_FORMAT_R16G16_SFLOAT, halves_of(motion));
+  vk::Texture2D td(ctx, kW, kH, VK_FORMAT_R32_SFLOAT, depth);
+
+  const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
+  GraphBuilder b({kW, kH});
+  b.texture("cur", Format::rgba16f).extent(kW, kH).imported(ready, ready, true);
+  b.texture("hist", Format::rgba16f).extent(kW, kH).imported(ready, ready, true);
+  b.texture("mv", Format::rg16f).extent(kW, kH).imported(ready, ready, true);
+  b.texture("z", Format::r32f).extent(kW, kH).imported(ready, ready, true);
+  b.texture("out", Format::rgba16f);
+  auto p = b.pass("taa", "taa");
+  p.param("history_filter", {std::string(s.history_filter ? "catmull_rom" : "bilinear"), {}})
+      .param("rectification", {std::string(s.rectification == 0   ? "none"
+                                           : s.rectification == 1 ? "aabb_clamp"
+                                           : s.rectification == 2 ? "aabb_clip"
+                                                                  : "variance_clip"),
+                               {}})
+      .param("variance_gamma", {static_cast<double>(s.gamma), {}})
+      .param("blend", {static_cast<double>(s.blend), {}})
+      .param("luma_weighting", {s.luma, {}})
+      .param("dilate_motion", {s.dilate, {}})
+      .read("cur", Access::sampled, "color")
+      .read("hist", Access::sampled, "history");
+  if (s.has_depth) p.read("z", Access::sampled, "depth");
+  if (s.has_motion) p.read("mv", Access::sampled, "motion");
+  p.write("out", Access::storage_write, "color");
+  b.output("out");
+  vk::GpuGraphOptions o;
+  o.imports["cur"] = {tc.image(), tc.view(), {kW, kH}, 1};
+  o.imports["hist"] = {th.image(), th.view(), {kW, kH}, 1};
+  if (s.has_motion) o.imports["mv"] = {tm.image(), tm.view(), {kW, kH}, 1};
+  if (s.has_depth) o.imports["z"] = {td.image(), td.view(), {kW, kH}, 1};
+  Diagnostics d;
+  const auto lib = passes::builtin_pass_library();
+  vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
+  EXPECT_TRUE(g.ok()) << d.format();
+  if (!g.ok()) return {};
+  vk::Runner run(ctx);
+  run.run_frame(g, 0);
+  const auto r = g.read("out", 0);
+  std::vector<test::taa::Vec3> out;
+  for (int i = 0; i < kW * kH; ++i) {
+    test::taa::Vec3 v;
+    for (int c = 0; c < 3; ++c) {
+      std::uint16_t h;
+      std::memcpy(&h, r->bytes.data() + (static_cast<std::size_t>(i) * 4 + static_cast<std::size_t>(c)) * 2, 2);
+      v[static_cast<std::size_t>(c)] = io::half_to_float(h);
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+test::taa::Images random_images(std::uint32_t seed, float range) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> col(0.0f, range), mv(-3.0f, 3.0f), z(0.0f, 1.0f);
+  test::taa::Images im;
+  im.w = kW;
+  im.h = kH;
+  for (int i = 0; i < kW * kH; ++i) {
+    im.color.push_back({rounded(col(rng)), rounded(col(rng)), rounded(col(rng))});
+    im.history.push_back({rounded(col(rng)), rounded(col(rng)), rounded(col(rng))});
+    im.motion.push_back({rounded(mv(rng)), rounded(mv(rng))});
+    im.depth.push_back(z(rng));
+  }
+  return im;
+}
+
+void expect_matches_cpu(const test::taa::Images& im, const test::taa::Settings& s, const std::string& what) {
+  const auto gpu = run_taa(im, s);
+  ASSERT_EQ(gpu.size(), static_cast<std::size_t>(kW * kH)) << what;
+  double worst = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const auto want = test::taa::resolve(im, s, x, y);
+      const auto& got = gpu[static_cast<std::size_t>(y * kW + x)];
+      for (int c = 0; c < 3; ++c) {
+        const float w = want[static_cast<std::size_t>(c)], g = got[static_cast<std::size_t>(c)];
+        const double rel = std::abs(g - w) / std::max(std::abs(w), 1e-2f);
+        worst = std::max(worst, rel);
+      }
+    }
+  EXPECT_LT(worst, 1e-3) << what << ": largest relative difference from the CPU resolve";
+}
+
+TEST(VkTaa, ResolveMatchesTheCpuImplementationOnRandomInputs) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  std::uint32_t seed = 1;
+  for (int filter : {0, 1})
+    for (int rect : {0, 1, 2, 3})
+      for (bool luma : {false, true}) {
+        test::taa::Settings s;
+        s.history_filter = filter;
+        s.rectification = rect;
+        s.luma = luma;
+        expect_matches_cpu(
+            random_images(seed++, 4.0f), s,
+            "filter " + std::to_string(filter) + " rect " + std::to_string(rect) + " luma " + std::to_string(luma));
+      }
+  // Without depth (no dilation) and without motion (static camera).
+  test::taa::Settings s;
+  s.has_depth = false;
+  expect_matches_cpu(random_images(seed++, 4.0f), s, "no depth");
+  s.has_motion = false;
+  expect_matches_cpu(random_images(seed++, 4.0f), s, "no depth, no motion");
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+TEST(VkTaa, NonFiniteHistoryIsRejectedAndHdrStaysBounded) {
+  auto im = random_images(99, 4.0f);
+  const float nan = std::nanf("");
+  for (int i = 0; i < kW * kH; i += 3) im.history[static_cast<std::size_t>(i)] = {nan, 1.0f, INFINITY};
+  im.color[static_cast<std::size_t>(kW * 5 + 7)] = {1e4f, 1e4f, 1e4f};  // a firefly
+  test::taa::Settings s;
+  const auto gpu = run_taa(im, s);
+  int non_finite = 0;
+  float brightest = 0;
+  for (const auto& v : gpu)
+    for (float c : v) {
+      non_finite += !std::isfinite(c);
+      brightest = std::max(brightest, c);
+    }
+  EXPECT_EQ(non_finite, 0);
+  EXPECT_LE(brightest, 1e4f * 1.001f) << "no pixel brighter than the brightest input";
+  expect_matches_cpu(im, s, "non-finite history");
+}
+
+}  // namespace
+}  // namespace fg
