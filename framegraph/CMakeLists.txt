@@ -59,3 +59,4 @@ fg_add_shaders(TARGET fg_vk SOURCES
 )
 add_library(fg::vk ALIAS fg_vk)
 add_subdirectory(io)
+add_subdirectory(metrics)

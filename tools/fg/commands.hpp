@@ -35,6 +35,14 @@ struct RunArgs {
   std::string device;
 };
 
+struct CompareArgs {
+  std::string a;
+  std::string b;
+  bool json = false;
+  std::string heatmap;
+  double ppd = 67.0;
+};
+
 struct PassesArgs {
   std::string type;
   bool json = false;
@@ -46,6 +54,8 @@ int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only);
 int run_graph(const RunArgs& args, const Registry& reg);
 /// `fg passes [TYPE]`.
 int run_passes(const PassesArgs& args, const Registry& reg);
+/// `fg compare A B`: PSNR, SSIM, FLIP and non-finite pixel counts of two images.
+int run_compare(const CompareArgs& args);
 /// Parses `WxH`; false when malformed.
 bool parse_size(const std::string& s, Extent2D& out);
 

@@ -53,6 +53,14 @@ int main(int argc, char** argv) {
   passes_cmd->add_option("type", passes.type, "show one type only");
   passes_cmd->add_flag("--json", passes.json, "print as JSON");
 
+  fg::cli::CompareArgs compare;
+  auto* compare_cmd = app.add_subcommand("compare", "compare two images: PSNR, SSIM, FLIP and non-finite pixels");
+  compare_cmd->add_option("a", compare.a, "reference image (PNG or EXR)")->required();
+  compare_cmd->add_option("b", compare.b, "test image (PNG or EXR)")->required();
+  compare_cmd->add_flag("--json", compare.json, "print the numbers as a JSON object");
+  compare_cmd->add_option("--heatmap", compare.heatmap, "write the FLIP error map as a colour PNG here");
+  compare_cmd->add_option("--ppd", compare.ppd, "pixels per degree of visual angle for FLIP")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -70,5 +78,6 @@ int main(int argc, char** argv) {
   if (*validate_cmd) return fg::cli::run_plan(val, reg, true);
   if (*passes_cmd) return fg::cli::run_passes(passes, reg);
   if (*run_cmd) return fg::cli::run_graph(run, reg);
+  if (*compare_cmd) return fg::cli::run_compare(compare);
   return fg::cli::kExitUsage;
 }

@@ -1,0 +1,9 @@
+# metrics: image-quality numbers (PSNR, SSIM, FLIP, temporal instability) for captures and tests.
+add_library(fg_metrics
+  flip.cpp
+  metrics.cpp
+)
+target_include_directories(fg_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(fg_metrics PRIVATE ${FG_WARNINGS})
+target_link_libraries(fg_metrics PUBLIC fg_io fg_core)
+add_library(fg::metrics ALIAS fg_metrics)
