@@ -19,12 +19,13 @@ add_library(fg::passes ALIAS fg_passes)
 add_library(fg_passes_vk
   vk_builtin.cpp
   scene/gbuffer_vk.cpp
+  scene/reference.cpp
   taa/taa_vk.cpp
   tonemap/tonemap_vk.cpp
 )
 target_include_directories(fg_passes_vk PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(fg_passes_vk PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
-target_link_libraries(fg_passes_vk PUBLIC fg_vk fg_passes fg_scene)
+target_link_libraries(fg_passes_vk PUBLIC fg_vk fg_passes fg_scene fg_io)
 add_subdirectory(scene)
 fg_add_shaders(TARGET fg_passes_vk SOURCES
   ${PROJECT_SOURCE_DIR}/shaders/scene/gbuffer.vert

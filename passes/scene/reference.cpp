@@ -1,0 +1,65 @@
+#include "passes/scene/reference.hpp"
+
+#include <cmath>
+
+#include "framegraph/vk/runner.hpp"
+#include "passes/vk_builtin.hpp"
+
+namespace fg::passes {
+
+std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+                                          SceneRuntime& rt, std::uint64_t frame, int samples, Extent2D size,
+                                          Diagnostics& diags) {
+  GraphDesc g = graph;
+  if (!g.find_resource(resource)) {
+    diags.error({g.source, 0, 0}, "the reference asks for unknown resource '" + resource + "'",
+                "name a resource of the graph");
+    return std::nullopt;
+  }
+  // Only what produces the resource runs; no pass is a side effect of its own.
+  g.outputs = {resource};
+  g.output_locs.clear();
+  for (auto& p : g.passes) p.side_effect = false;
+  vk::GpuGraphOptions o;
+  o.compile.output_size = size;
+  o.user = &rt;
+  const auto lib = builtin_pass_library();
+  vk::GpuGraph gpu(ctx, g, lib, o, diags);
+  if (!gpu.ok()) return std::nullopt;
+  for (const auto& p : gpu.plan().order) {
+    const auto& rp = gpu.plan().graph.passes[static_cast<std::size_t>(p)];
+    for (const auto& a : rp.reads)
+      if (a.prev) {
+        diags.error({g.source, 0, 0},
+                    "the reference for '" + resource + "' depends on history (pass '" + rp.name + "')",
+                    "supersample a resource the scene passes produce, such as the lit colour");
+        return std::nullopt;
+      }
+  }
+  const int n = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(std::max(samples, 1))))));
+  vk::Runner run(ctx);
+  io::Image sum;
+  const auto saved = rt.jitter_override;
+  for (int sy = 0; sy < n; ++sy)
+    for (int sx = 0; sx < n; ++sx) {
+      // Offsets in (-0.5, 0.5): sample centres of an n x n grid over the pixel.
+      rt.jitter_override = glm::vec2((static_cast<float>(sx) + 0.5f) / static_cast<float>(n) - 0.5f,
+                                     (static_cast<float>(sy) + 0.5f) / static_cast<float>(n) - 0.5f);
+      run.run_frame(gpu, frame);
+      const auto r = gpu.read(resource, frame);
+      if (!r || r->format != Format::rgba16f) {
+        rt.jitter_override = saved;
+        diags.error({g.source, 0, 0}, "the reference resource '" + resource + "' must be an rgba16f texture", "");
+        return std::nullopt;
+      }
+      const io::Image img =
+          io::from_rgba16f(r->bytes.data(), r->extent.width, r->extent.height, std::size_t{r->extent.width} * 8, 4);
+      if (sum.pixels.empty()) sum = {img.width, img.height, img.channels, std::vector<float>(img.pixels.size(), 0.0f)};
+      for (std::size_t i = 0; i < img.pixels.size(); ++i) sum.pixels[i] += img.pixels[i];
+    }
+  rt.jitter_override = saved;
+  for (auto& v : sum.pixels) v /= static_cast<float>(n * n);
+  return sum;
+}
+
+}  // namespace fg::passes

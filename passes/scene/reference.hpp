@@ -1,0 +1,21 @@
+#pragma once
+// Ground truth by supersampling: the scene part of a graph rendered many times with the camera's
+// sub-pixel offset spread over the pixel, averaged in linear HDR.
+
+#include <string>
+
+#include "framegraph/io/image.hpp"
+#include "framegraph/vk/pass.hpp"
+#include "passes/scene/scene_runtime.hpp"
+
+namespace fg::passes {
+
+/// Renders `resource` of `graph` (culled down to what produces it) at `frame` for `samples`
+/// sub-pixel offsets on a stratified sqrt(samples) x sqrt(samples) grid over the pixel (a box
+/// filter one pixel wide; samples is rounded up to a square) and returns their mean. The camera
+/// path, time and scene are `rt`'s. Errors go to `diags`; returns nullopt then.
+std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+                                          SceneRuntime& rt, std::uint64_t frame, int samples, Extent2D size,
+                                          Diagnostics& diags);
+
+}  // namespace fg::passes

@@ -1,0 +1,199 @@
+// TAA against a supersampled ground truth (64 stratified sub-pixel renders of the scene passes,
+// box-filtered), on scripted cameras of the built-in room, at small sizes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "framegraph/io/image.hpp"
+#include "framegraph/metrics/metrics.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "framegraph/vk/translate.hpp"
+#include "framegraph/vk/upload.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/builtin.hpp"
+#include "passes/scene/builtin_scenes.hpp"
+#include "passes/scene/reference.hpp"
+#include "passes/vk_builtin.hpp"
+#include "vk_test_util.hpp"
+
+namespace fg {
+namespace {
+
+constexpr Extent2D kSize{160, 90};
+
+struct Setup {
+  GraphDesc graph;
+  passes::SceneRuntime rt;
+};
+
+Setup setup(const std::string& camera, const std::string& rectification) {
+  Setup s;
+  Diagnostics d;
+  const Registry reg = passes::builtin_registry();
+  auto g = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/taa_only.yaml", reg, d);
+  EXPECT_TRUE(g.has_value()) << d.format();
+  s.graph = *g;
+  s.graph.outputs.push_back("hdr");  // keep this frame's jittered colour readable
+  for (auto& p : s.graph.passes)
+    if (p.type == "taa") p.params["rectification"] = {rectification, {}};
+  s.rt.scene = *scene::make_builtin_scene("room", d);
+  s.rt.path = *scene::camera_path(camera, s.rt.scene, d);
+  return s;
+}
+
+io::Image hdr_of(vk::GpuGraph& g, const std::string& name, std::uint64_t frame) {
+  const auto r = g.read(name, frame);
+  EXPECT_TRUE(r.has_value()) << name;
+  return io::from_rgba16f(r->bytes.data(), r->extent.width, r->extent.height, std::size_t{r->extent.width} * 8, 4);
+}
+
+// Display-referred comparison: Reinhard per channel then sRGB, as a viewer would see it.
+io::Image display(const io::Image& hdr) {
+  io::Image out = hdr;
+  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const float x = std::max(out.pixels[i], 0.0f);
+    const float t = x / (1.0f + x);
+    out.pixels[i] = t <= 0.0031308f ? t * 12.92f : 1.055f * std::pow(t, 1.0f / 2.4f) - 0.055f;
+  }
+  return out;
+}
+
+struct Errors {
+  double psnr, flip;
+};
+Errors errors(const io::Image& test, const io::Image& reference) {
+  const auto a = display(test), b = display(reference);
+  return {metrics::psnr(a, b), metrics::flip(b, a)};
+}
+
+TEST(QualityTaa, StaticCameraConvergesTowardsTheSupersampledReference) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  auto s = setup("static", "variance_clip");
+  vk::GpuGraphOptions o;
+  o.compile.output_size = kSize;
+  o.user = &s.rt;
+  Diagnostics d;
+  const auto lib = passes::builtin_pass_library();
+  vk::GpuGraph g(ctx, s.graph, lib, o, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  vk::Runner run(ctx);
+  std::vector<io::Image> late;
+  const std::uint64_t last = 31;
+  for (std::uint64_t f = 0; f <= last; ++f) {
+    run.run_frame(g, f);
+    if (f >= last - 7) late.push_back(display(hdr_of(g, "taa_out", f)));
+  }
+  const auto reference = passes::render_reference(ctx, s.graph, "hdr", s.rt, last, 64, kSize, d);
+  ASSERT_TRUE(reference.has_value()) << d.format();
+  const auto taa = errors(hdr_of(g, "taa_out", last), *reference);
+  const auto single = errors(hdr_of(g, "hdr", last), *reference);
+  std::printf("static camera, 32 frames: TAA PSNR %.2f dB FLIP %.4f; single jittered frame PSNR %.2f dB FLIP %.4f\n",
+              taa.psnr, taa.flip, single.psnr, single.flip);
+  // Margins set from measurement on lavapipe (see the issue note), with room for small changes.
+  // Measured on lavapipe at 160x90: TAA 40.96 dB / FLIP 0.0081 against 31.04 dB / 0.0217 for
+  // the single jittered frame. The margins leave room for small changes, not for a broken TAA.
+  EXPECT_GT(taa.psnr, single.psnr + 5.0) << "TAA should be measurably closer to the reference";
+  EXPECT_LT(taa.flip, single.flip * 0.6);
+  const double instability = metrics::temporal_instability(late);
+  std::printf("temporal instability over the last 8 frames: %.5f\n", instability);
+  EXPECT_LT(instability, 0.01);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+TEST(QualityTaa, VarianceClipGhostsLessThanNoRectificationUnderMotion) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  for (const std::string camera : {"translating", "rotating"}) {
+    double psnr[2] = {0, 0};
+    int k = 0;
+    for (const std::string rect : {"none", "variance_clip"}) {
+      auto s = setup(camera, rect);
+      // Faster than the scripted defaults, so edges uncover background every frame: that is
+      // where history that is not rectified ghosts.
+      s.rt.path.amplitude *= 2.0f;
+      s.rt.path.angular_frequency *= 8.0f;
+      s.rt.path.angular_speed *= 6.0f;
+      vk::GpuGraphOptions o;
+      o.compile.output_size = kSize;
+      o.user = &s.rt;
+      Diagnostics d;
+      const auto lib = passes::builtin_pass_library();
+      vk::GpuGraph g(ctx, s.graph, lib, o, d);
+      ASSERT_TRUE(g.ok()) << d.format();
+      vk::Runner run(ctx);
+      const std::uint64_t last = 40;
+      for (std::uint64_t f = 0; f <= last; ++f) run.run_frame(g, f);
+      const auto reference = passes::render_reference(ctx, s.graph, "hdr", s.rt, last, 16, kSize, d);
+      ASSERT_TRUE(reference.has_value()) << d.format();
+      psnr[k++] = errors(hdr_of(g, "taa_out", last), *reference).psnr;
+    }
+    std::printf("%s camera: PSNR vs per-frame reference: none %.2f dB, variance_clip %.2f dB\n", camera.c_str(),
+                psnr[0], psnr[1]);
+    EXPECT_GT(psnr[1], psnr[0]) << camera;
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// NaN written into the history for one frame is gone two frames later (in fact at once: the
+// resolve treats non-finite history as invalid).
+TEST(QualityTaa, NanInHistoryLeavesNoNanTwoFramesLater) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  auto s = setup("static", "variance_clip");
+  vk::GpuGraphOptions o;
+  o.compile.output_size = kSize;
+  o.user = &s.rt;
+  Diagnostics d;
+  const auto lib = passes::builtin_pass_library();
+  vk::GpuGraph g(ctx, s.graph, lib, o, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  vk::Runner run(ctx);
+  for (std::uint64_t f = 0; f < 8; ++f) run.run_frame(g, f);
+  // Poison frame 7's output, which frame 8 reads as taa_out@prev.
+  const auto* img = g.image("taa_out", 7);
+  ASSERT_NE(img, nullptr);
+  const VkImageLayout layout =
+      vk::to_vk(g.plan().barriers.final_layout[static_cast<std::size_t>(g.plan().physical_index("taa_out"))]);
+  ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+    vk::image_barrier(cmd, img->image, VK_IMAGE_ASPECT_COLOR_BIT, layout, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                      VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                      VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    const VkClearColorValue nan{{std::nanf(""), std::nanf(""), std::nanf(""), 1.0f}};
+    const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdClearColorImage(cmd, img->image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &nan, 1, &range);
+    vk::image_barrier(cmd, img->image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, layout,
+                      VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+  });
+  EXPECT_GT(metrics::non_finite(hdr_of(g, "taa_out", 7)), 0u) << "the poison should be in place";
+  run.run_frame(g, 8);
+  run.run_frame(g, 9);
+  EXPECT_EQ(metrics::non_finite(hdr_of(g, "taa_out", 8)), 0u);
+  EXPECT_EQ(metrics::non_finite(hdr_of(g, "taa_out", 9)), 0u);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+TEST(QualityTaa, TinyTargetsStayFinite) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  for (const Extent2D size : {Extent2D{1, 1}, Extent2D{3, 3}}) {
+    auto s = setup("rotating", "variance_clip");
+    vk::GpuGraphOptions o;
+    o.compile.output_size = size;
+    o.user = &s.rt;
+    Diagnostics d;
+    const auto lib = passes::builtin_pass_library();
+    vk::GpuGraph g(ctx, s.graph, lib, o, d);
+    ASSERT_TRUE(g.ok()) << d.format();
+    vk::Runner run(ctx);
+    for (std::uint64_t f = 0; f < 4; ++f) run.run_frame(g, f);
+    EXPECT_EQ(metrics::non_finite(hdr_of(g, "taa_out", 3)), 0u) << size.width << "x" << size.height;
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+}  // namespace
+}  // namespace fg
