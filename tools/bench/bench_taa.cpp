@@ -1,0 +1,201 @@
+// The TAA speed/accuracy trade: for every (history filter, rectification) pair, the pass's time
+// against a same-bytes compute copy measured in the same run, and its error against a
+// supersampled reference on a static and a moving camera. Writes a table to stdout, taa.csv and a
+// time-versus-error scatter plot taa_tradeoff.png into the output directory.
+//
+//   ./build/tools/bench/fg_bench_taa [--size 1280x720] [--frames 24] [--out bench_out]
+#include <algorithm>
+#include <array>
+#include <map>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "framegraph/io/image.hpp"
+#include "framegraph/metrics/metrics.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/builtin.hpp"
+#include "passes/scene/builtin_scenes.hpp"
+#include "passes/scene/reference.hpp"
+#include "passes/vk_builtin.hpp"
+#include "tools/fg/commands.hpp"
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+fg::io::Image hdr(fg::vk::GpuGraph& g, const std::string& name, std::uint64_t f) {
+  const auto r = g.read(name, f);
+  return fg::io::from_rgba16f(r->bytes.data(), r->extent.width, r->extent.height, std::size_t{r->extent.width} * 8, 4);
+}
+
+fg::io::Image display(fg::io::Image im) {
+  for (std::size_t i = 0; i < im.pixels.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const float t = std::max(im.pixels[i], 0.0f) / (1.0f + std::max(im.pixels[i], 0.0f));
+    im.pixels[i] = t <= 0.0031308f ? t * 12.92f : 1.055f * std::pow(t, 1.0f / 2.4f) - 0.055f;
+  }
+  return im;
+}
+
+// Wall time of a frame, median after warm-up.
+double frame_ms(fg::vk::Context& ctx, fg::vk::GpuGraph& g, int frames) {
+  fg::vk::Runner run(ctx);
+  std::vector<double> ms;
+  for (int f = 0; f < frames + 3; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run.run_frame(g, static_cast<std::uint64_t>(f));
+    if (f >= 3) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return median(ms);
+}
+
+// A scatter plot: x = milliseconds, y = FLIP; one colour per point, axes with tick marks.
+void write_plot(const std::string& path, const std::vector<std::array<double, 2>>& pts,
+                const std::vector<std::array<std::uint8_t, 3>>& colours) {
+  const std::uint32_t w = 640, h = 400, m = 40;
+  fg::io::Image8 img{w, h, 3, std::vector<std::uint8_t>(std::size_t{w} * h * 3, 255)};
+  auto put = [&](int x, int y, std::array<std::uint8_t, 3> c) {
+    if (x < 0 || y < 0 || x >= static_cast<int>(w) || y >= static_cast<int>(h)) return;
+    for (int k = 0; k < 3; ++k) img.pixels[(static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * 3 + static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)];
+  };
+  double xmax = 0, ymax = 0;
+  for (const auto& p : pts) xmax = std::max(xmax, p[0]), ymax = std::max(ymax, p[1]);
+  xmax *= 1.15;
+  ymax *= 1.15;
+  for (std::uint32_t x = m; x < w - m / 2; ++x) put(static_cast<int>(x), static_cast<int>(h - m), {0, 0, 0});
+  for (std::uint32_t y = m / 2; y < h - m; ++y) put(static_cast<int>(m), static_cast<int>(y), {0, 0, 0});
+  for (int t = 1; t <= 4; ++t) {  // ticks at quarters of the range
+    const int x = static_cast<int>(m + (w - 1.5 * m) * t / 4), y = static_cast<int>((h - m) - (h - 1.5 * m) * t / 4);
+    for (int k = -4; k <= 4; ++k) put(x, static_cast<int>(h - m) + k, {0, 0, 0}), put(static_cast<int>(m) + k, y, {0, 0, 0});
+  }
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int cx = static_cast<int>(m + (w - 1.5 * m) * pts[i][0] / std::max(xmax, 1e-9));
+    const int cy = static_cast<int>((h - m) - (h - 1.5 * m) * pts[i][1] / std::max(ymax, 1e-9));
+    for (int dy = -5; dy <= 5; ++dy)
+      for (int dx = -5; dx <= 5; ++dx)
+        if (dx * dx + dy * dy <= 25) put(cx + dx, cy + dy, colours[i % colours.size()]);
+  }
+  fg::Diagnostics d;
+  if (!fg::io::write_png(path, img, d)) std::fprintf(stderr, "%s", d.format().c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string size = "1280x720", out = "bench_out";
+  int frames = 24;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--size") size = argv[i + 1];
+    else if (a == "--frames") frames = std::max(4, std::atoi(argv[i + 1]));
+    else if (a == "--out") out = argv[i + 1];
+  }
+  fg::Extent2D extent;
+  if (!fg::cli::parse_size(size, extent)) return 2;
+  std::filesystem::create_directories(out);
+  const fg::Registry reg = fg::passes::builtin_registry();
+  fg::Diagnostics d;
+  auto base = fg::yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/taa_only.yaml", reg, d);
+  if (!base) {
+    std::fprintf(stderr, "%s", d.format().c_str());
+    return 1;
+  }
+  base->outputs = {"taa_out", "hdr"};
+  fg::vk::Context ctx;
+  const auto lib = fg::passes::builtin_pass_library();
+  std::printf("device: %s, %ux%u, room scene, %d frames\n\n", ctx.device_name().c_str(), extent.width, extent.height, frames);
+
+  // The same-bytes copy: a frame that clears and copies an rgba16f image, minus one that clears.
+  auto copy_graph = [&](bool copy) {
+    fg::GraphBuilder b(extent);
+    b.texture("a", fg::Format::rgba16f);
+    b.texture("b", fg::Format::rgba16f);
+    b.pass("fill", "bench.source").write("a", fg::Access::storage_write, "out");
+    if (copy) b.pass("copy", "bench.copy").read("a", fg::Access::sampled, "color").write("b", fg::Access::storage_write, "color");
+    b.output(copy ? "b" : "a");
+    return std::move(b).build();
+  };
+  fg::vk::PassLibrary none;
+  fg::vk::GpuGraph with_copy(ctx, copy_graph(true), none, {}, d), without_copy(ctx, copy_graph(false), none, {}, d);
+  const double copy_ms = std::max(1e-3, frame_ms(ctx, with_copy, 30) - frame_ms(ctx, without_copy, 30));
+
+  struct Row {
+    std::string filter, rect;
+    double ms, psnr_static, flip_static, psnr_moving, flip_moving;
+  };
+  std::vector<Row> rows;
+  std::map<std::string, fg::io::Image> references;
+  for (const std::string camera : {"static", "translating"}) {
+    fg::passes::SceneRuntime rt;
+    rt.scene = *fg::scene::make_builtin_scene("room", d);
+    rt.path = *fg::scene::camera_path(camera, rt.scene, d);
+    if (camera == "translating") rt.path.angular_frequency *= 8.0f, rt.path.amplitude *= 2.0f;
+    references[camera] = *fg::passes::render_reference(ctx, *base, "hdr", rt, static_cast<std::uint64_t>(frames - 1), 64,
+                                                      extent, d);
+  }
+  for (const std::string filter : {"bilinear", "catmull_rom"})
+    for (const std::string rect : {"none", "aabb_clamp", "aabb_clip", "variance_clip"}) {
+      Row row{filter, rect, 0, 0, 0, 0, 0};
+      for (const std::string camera : {"static", "translating"}) {
+        fg::passes::SceneRuntime rt;
+        rt.scene = *fg::scene::make_builtin_scene("room", d);
+        rt.path = *fg::scene::camera_path(camera, rt.scene, d);
+        if (camera == "translating") rt.path.angular_frequency *= 8.0f, rt.path.amplitude *= 2.0f;
+        fg::GraphDesc g = *base;
+        for (auto& p : g.passes)
+          if (p.type == "taa") p.params["history_filter"] = {filter, {}}, p.params["rectification"] = {rect, {}};
+        fg::vk::GpuGraphOptions o;
+        o.compile.output_size = extent;
+        o.user = &rt;
+        fg::vk::GpuGraph gpu(ctx, g, lib, o, d);
+        fg::vk::Runner run(ctx);
+        for (int f = 0; f < frames; ++f) run.run_frame(gpu, static_cast<std::uint64_t>(f));
+        const auto test = display(hdr(gpu, "taa_out", static_cast<std::uint64_t>(frames - 1)));
+        const auto ref = display(references[camera]);
+        const double p = fg::metrics::psnr(test, ref), fl = fg::metrics::flip(ref, test);
+        if (camera == "static") {
+          row.psnr_static = p, row.flip_static = fl;
+          // The pass's cost: the frame with TAA minus the frame without it (taa culled).
+          fg::GraphDesc no_taa = g;
+          no_taa.outputs = {"hdr"};
+          fg::vk::GpuGraph without(ctx, no_taa, lib, o, d);
+          fg::GraphDesc only_taa = g;
+          only_taa.outputs = {"taa_out"};
+          fg::vk::GpuGraph with(ctx, only_taa, lib, o, d);
+          row.ms = std::max(0.0, frame_ms(ctx, with, 15) - frame_ms(ctx, without, 15));
+        } else {
+          row.psnr_moving = p, row.flip_moving = fl;
+        }
+      }
+      rows.push_back(row);
+    }
+  std::printf("same-bytes compute copy (rgba16f): %.3f ms\n\n", copy_ms);
+  std::printf("| history filter | rectification | TAA ms | / copy | static PSNR dB | static FLIP | moving PSNR dB | moving FLIP |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::ofstream csv(out + "/taa.csv");
+  csv << "history_filter,rectification,ms,ratio_to_copy,static_psnr,static_flip,moving_psnr,moving_flip\n";
+  std::vector<std::array<double, 2>> pts;
+  for (const auto& r : rows) {
+    std::printf("| %s | %s | %.3f | %.2f | %.2f | %.4f | %.2f | %.4f |\n", r.filter.c_str(), r.rect.c_str(), r.ms,
+                r.ms / copy_ms, r.psnr_static, r.flip_static, r.psnr_moving, r.flip_moving);
+    csv << r.filter << ',' << r.rect << ',' << r.ms << ',' << r.ms / copy_ms << ',' << r.psnr_static << ',' << r.flip_static
+        << ',' << r.psnr_moving << ',' << r.flip_moving << '\n';
+    pts.push_back({r.ms, r.flip_moving});
+  }
+  // Colours: bilinear in blues, Catmull-Rom in oranges, darker for stronger rectification.
+  write_plot(out + "/taa_tradeoff.png", pts,
+             {{{158, 202, 225}}, {{107, 174, 214}}, {{49, 130, 189}}, {{8, 81, 156}},
+              {{253, 174, 107}}, {{253, 141, 60}}, {{230, 85, 13}}, {{166, 54, 3}}});
+  std::printf("\nwrote %s/taa.csv and %s/taa_tradeoff.png (x: TAA ms, y: FLIP on the moving camera)\n", out.c_str(),
+              out.c_str());
+  return 0;
+}
