@@ -279,6 +279,10 @@ TEST(VkRun, SetAndDumpOverrideParamsAndWriteExr) {
       << text;
   EXPECT_TRUE(std::filesystem::exists(out + "/ldr.png"));
   EXPECT_TRUE(std::filesystem::exists(out + "/hdr.exr"));
+  EXPECT_EQ(run_fg("run " + graph + " --reference ssaa:4", &text), 0) << text;
+  EXPECT_TRUE(std::filesystem::exists(out + "/reference.exr"));
+  EXPECT_EQ(run_fg("run " + graph + " --reference ssaa:x", &text), 2) << text;
+  EXPECT_EQ(run_fg("run " + graph + " --reference ssaa:4:nope", &text), 1) << text;
   EXPECT_EQ(run_fg("run " + graph + " --set taa.blend=5", &text), 1);
   EXPECT_NE(text.find("outside [0.01, 1]"), std::string::npos) << text;
   EXPECT_EQ(run_fg("run " + graph + " --set tonemap.exposur=1", &text), 1);

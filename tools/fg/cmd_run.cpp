@@ -14,6 +14,7 @@
 #include "framegraph/yaml/loader.hpp"
 #include "passes/scene/builtin_scenes.hpp"
 #include "passes/scene/gltf_loader.hpp"
+#include "passes/scene/reference.hpp"
 #include "passes/scene/scene_runtime.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/fg/commands.hpp"
@@ -193,6 +194,29 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     }
   }
 
+  // --reference ssaa:N[:resource]
+  int ssaa = 0;
+  std::string ssaa_resource;
+  if (!args.reference.empty()) {
+    const auto& r = args.reference;
+    const auto colon = r.find(':', 5);
+    const std::string count = r.substr(5, colon == std::string::npos ? std::string::npos : colon - 5);
+    if (r.rfind("ssaa:", 0) != 0 || std::from_chars(count.data(), count.data() + count.size(), ssaa).ec != std::errc() ||
+        ssaa < 1 || ssaa > 4096) {
+      std::cerr << "fg: --reference takes ssaa:N (1..4096) or ssaa:N:RESOURCE, got '" << r << "'\n";
+      return kExitUsage;
+    }
+    if (colon != std::string::npos) ssaa_resource = r.substr(colon + 1);
+    if (ssaa_resource.empty())
+      for (const auto& p : graph->passes)
+        if (p.type == "scene.lighting" && !p.writes.empty() && ssaa_resource.empty()) ssaa_resource = p.writes.front().resource;
+    if (ssaa_resource.empty() || !graph->find_resource(ssaa_resource)) {
+      std::cerr << "fg: --reference needs a resource to supersample: the graph has no scene.lighting pass, or '"
+                << ssaa_resource << "' is not a resource; name one as ssaa:N:RESOURCE\n";
+      return kExitInvalid;
+    }
+  }
+
   passes::SceneRuntime rt;
   const bool is_file = args.scene.ends_with(".gltf") || args.scene.ends_with(".glb");
   auto sc = is_file ? scene::load_gltf(args.scene, diags) : scene::make_builtin_scene(args.scene, diags);
@@ -251,6 +275,11 @@ int run_graph(const RunArgs& args, const Registry& reg) {
       const bool dumped = std::find(args.dumps.begin(), args.dumps.end(), name) != args.dumps.end();
       ok = write_resource(*r, args.out, name, dumped, written, diags) && ok;
     }
+    if (ssaa > 0) {
+      auto ref = passes::render_reference(ctx, *graph, ssaa_resource, rt, last, ssaa, plan.graph.output_size, diags);
+      if (ref && io::write_exr(args.out + "/reference.exr", *ref, diags)) written.push_back(args.out + "/reference.exr");
+      else ok = false;
+    }
     const auto counts = ctx.validation_counts();
     nlohmann::ordered_json report;
     report["device"] = ctx.device_name();
@@ -267,6 +296,9 @@ int run_graph(const RunArgs& args, const Registry& reg) {
                         {"allocated_bytes", gpu.allocated_bytes()}};
     report["validation"] = {{"enabled", ctx.validation_enabled()}, {"errors", counts.errors}, {"warnings", counts.warnings}};
     report["images"] = written;
+    if (ssaa > 0)
+      report["reference"] = {{"method", "ssaa"}, {"samples", ssaa}, {"resource", ssaa_resource},
+                             {"filter", "box, stratified grid over the pixel"}};
     ok = write_text_atomically(args.out + "/report.json", report.dump(2) + "\n", diags) && ok;
     std::cerr << diags.format();
     if (!ok) return kExitInvalid;

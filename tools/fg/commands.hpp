@@ -33,6 +33,7 @@ struct RunArgs {
   std::vector<std::string> dumps;
   bool validate = false;
   std::string device;
+  std::string reference;  ///< `ssaa:N` or `ssaa:N:resource`: also write a supersampled reference
 };
 
 struct CompareArgs {

@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out, "directory for images and report.json")->capture_default_str();
   run_cmd->add_option("--set", run.sets, "override a param: pass.param=value (repeatable)");
   run_cmd->add_option("--dump", run.dumps, "also write this resource as EXR (repeatable)");
+  run_cmd->add_option("--reference", run.reference,
+                      "also write reference.exr: ssaa:N averages N jittered renders of the scene passes "
+                      "(ssaa:N:RESOURCE picks the resource; default: scene.lighting's output)");
   run_cmd->add_flag("--validate", run.validate, "enable the Vulkan validation layer (synchronization included)");
   run_cmd->add_option("--device", run.device, "pick the device whose name contains this (or set FG_DEVICE)");
 
