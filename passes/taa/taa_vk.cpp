@@ -14,6 +14,7 @@ struct TaaPush {
   float gamma;
   float blend;
   std::int32_t flags;
+  float disocclusion;
 };
 
 class Taa : public vk::ComputePass {
@@ -24,7 +25,8 @@ class Taa : public vk::ComputePass {
                      {"history", vk::ComputeBinding::Kind::sampled},
                      {"depth", vk::ComputeBinding::Kind::sampled, 0, "color"},
                      {"motion", vk::ComputeBinding::Kind::sampled, 0, "color"},
-                     {"color", vk::ComputeBinding::Kind::storage_image}},
+                     {"color", vk::ComputeBinding::Kind::storage_image},
+                     {"depth_history", vk::ComputeBinding::Kind::sampled, 0, "color"}},
                     sizeof(TaaPush), "color") {
     const auto filter = vk::param_string(cc.params, "history_filter", "catmull_rom");
     const auto rect = vk::param_string(cc.params, "rectification", "variance_clip");
@@ -32,10 +34,12 @@ class Taa : public vk::ComputePass {
     push_.rectification = rect == "none" ? 0 : rect == "aabb_clamp" ? 1 : rect == "aabb_clip" ? 2 : 3;
     push_.gamma = static_cast<float>(vk::param_number(cc.params, "variance_gamma", 1.25));
     push_.blend = static_cast<float>(vk::param_number(cc.params, "blend", 0.1));
+    push_.disocclusion = static_cast<float>(vk::param_number(cc.params, "disocclusion", 0.1));
     flags_ = (vk::param_bool(cc.params, "luma_weighting", true) ? 1 : 0) |
              (vk::param_bool(cc.params, "dilate_motion", true) ? 2 : 0) |
              (cc.res.image("depth", 0, vk::Side::input) ? 8 : 0) |
-             (cc.res.image("motion", 0, vk::Side::input) ? 16 : 0);
+             (cc.res.image("motion", 0, vk::Side::input) ? 16 : 0) |
+             (cc.res.image("depth_history", 0, vk::Side::input) ? 32 : 0);
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
     TaaPush p = push_;

@@ -11,13 +11,16 @@ layout(set = 0, binding = 1) uniform sampler2D history_tex;
 layout(set = 0, binding = 2) uniform sampler2D depth_tex;   // reverse-Z; unused without has_depth
 layout(set = 0, binding = 3) uniform sampler2D motion_tex;  // pixels; unused without has_motion
 layout(set = 0, binding = 4) writeonly uniform image2D dst;
+layout(set = 0, binding = 5) uniform sampler2D depth_history_tex;  // reverse-Z, last frame; unused without flag 32
 
 layout(push_constant) uniform Push {
   int history_filter;  // 0 bilinear, 1 Catmull-Rom (5 taps)
   int rectification;   // 0 none, 1 aabb_clamp, 2 aabb_clip, 3 variance_clip
   float gamma;         // variance box half-width in standard deviations
   float blend;         // weight of the current frame
-  int flags;           // 1 luma weighting, 2 dilate motion, 4 history valid, 8 has depth, 16 has motion
+  int flags;           // 1 luma weighting, 2 dilate motion, 4 history valid, 8 has depth, 16 has motion,
+                       // 32 has depth history
+  float disocclusion;  // relative reverse-Z difference that marks history as disoccluded
 } pc;
 
 ivec2 size_of() { return textureSize(color_tex, 0); }
@@ -106,7 +109,23 @@ void main() {
   const vec2 hist_pos = vec2(p) + 0.5 + motion;
   const bool on_screen = all(greaterThanEqual(hist_pos, vec2(0.0))) && all(lessThanEqual(hist_pos, vec2(size)));
   vec3 h = pc.history_filter == 1 ? history_catmull_rom(hist_pos) : history_bilinear(hist_pos);
-  const bool valid = (pc.flags & 4) != 0 && on_screen && !g_history_bad && all_finite(h);
+  // Disocclusion: the surface now at p was not where the history comes from. Reverse-Z depth is
+  // proportional to 1 / distance (far plane at infinity), so its relative difference is the
+  // relative difference of distances.
+  bool disoccluded = false;
+  if ((pc.flags & 40) == 40 && on_screen) {
+    // Jitter moves edges by sub-pixel amounts between frames, so any of the 2x2 texels around
+    // the history position may hold this surface: disoccluded only if none of them does.
+    const float z_now = texelFetch(depth_tex, p, 0).r;
+    const ivec2 base = ivec2(floor(hist_pos - 0.5));
+    disoccluded = true;
+    for (int k = 0; k < 4; ++k) {
+      const ivec2 hp = clamp(base + ivec2(k & 1, k >> 1), ivec2(0), size - 1);
+      const float z_then = texelFetch(depth_history_tex, hp, 0).r;
+      disoccluded = disoccluded && abs(z_now - z_then) > pc.disocclusion * max(max(z_now, z_then), 1e-6);
+    }
+  }
+  const bool valid = (pc.flags & 4) != 0 && on_screen && !g_history_bad && !disoccluded && all_finite(h);
 
   vec3 result = centre;
   if (valid) {

@@ -14,7 +14,7 @@ using Vec3 = std::array<float, 3>;
 struct Images {
   int w = 0, h = 0;
   std::vector<Vec3> color, history;
-  std::vector<float> depth;
+  std::vector<float> depth, depth_history;
   std::vector<std::array<float, 2>> motion;
 };
 
@@ -22,7 +22,8 @@ struct Settings {
   int history_filter = 1;  // 0 bilinear, 1 Catmull-Rom
   int rectification = 3;   // 0 none, 1 clamp, 2 clip, 3 variance clip
   float gamma = 1.25f, blend = 0.1f;
-  bool luma = true, dilate = true, valid = true, has_depth = true, has_motion = true;
+  bool luma = true, dilate = true, valid = true, has_depth = true, has_motion = true, has_depth_history = false;
+  float disocclusion = 0.1f;
 };
 
 inline Vec3 add(Vec3 a, Vec3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
@@ -123,7 +124,18 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py) {
   bool finite = true;
   for (float v : h) finite = finite && std::isfinite(v);
   Vec3 result = centre;
-  if (s.valid && on_screen && finite && !bad) {
+  bool disoccluded = false;
+  if (s.has_depth && s.has_depth_history && on_screen) {
+    const float z_now = im.depth[static_cast<std::size_t>(py * im.w + px)];
+    const int bx = static_cast<int>(std::floor(hx - 0.5f)), by = static_cast<int>(std::floor(hy - 0.5f));
+    disoccluded = true;
+    for (int k = 0; k < 4; ++k) {
+      const int hxi = std::clamp(bx + (k & 1), 0, im.w - 1), hyi = std::clamp(by + (k >> 1), 0, im.h - 1);
+      const float z_then = im.depth_history[static_cast<std::size_t>(hyi * im.w + hxi)];
+      disoccluded = disoccluded && std::abs(z_now - z_then) > s.disocclusion * std::max(std::max(z_now, z_then), 1e-6f);
+    }
+  }
+  if (s.valid && on_screen && finite && !bad && !disoccluded) {
     Vec3 hc = ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma));
     if (s.rectification == 1) hc = vclamp(hc, lo, hi);
     if (s.rectification == 2) hc = clip_to_box(hc, mul(add(lo, hi), 0.5f), lo, hi);

@@ -41,12 +41,14 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
     motion.push_back(im.motion[static_cast<std::size_t>(i)][0]);
     motion.push_back(im.motion[static_cast<std::size_t>(i)][1]);
   }
-  std::vector<std::uint8_t> depth(im.depth.size() * 4);
+  std::vector<std::uint8_t> depth(im.depth.size() * 4), depth_prev(im.depth.size() * 4);
   std::memcpy(depth.data(), im.depth.data(), depth.size());
+  if (!im.depth_history.empty()) std::memcpy(depth_prev.data(), im.depth_history.data(), depth_prev.size());
   vk::Texture2D tc(ctx, kW, kH, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(color));
   vk::Texture2D th(ctx, kW, kH, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(history));
   vk::Texture2D tm(ctx, kW, kH, VK_FORMAT_R16G16_SFLOAT, halves_of(motion));
   vk::Texture2D td(ctx, kW, kH, VK_FORMAT_R32_SFLOAT, depth);
+  vk::Texture2D tz(ctx, kW, kH, VK_FORMAT_R32_SFLOAT, depth_prev);
 
   const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
   GraphBuilder b({kW, kH});
@@ -54,6 +56,7 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
   b.texture("hist", Format::rgba16f).extent(kW, kH).imported(ready, ready, true);
   b.texture("mv", Format::rg16f).extent(kW, kH).imported(ready, ready, true);
   b.texture("z", Format::r32f).extent(kW, kH).imported(ready, ready, true);
+  b.texture("zh", Format::r32f).extent(kW, kH).imported(ready, ready, true);
   b.texture("out", Format::rgba16f);
   auto p = b.pass("taa", "taa");
   p.param("history_filter", {std::string(s.history_filter ? "catmull_rom" : "bilinear"), {}})
@@ -70,6 +73,8 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
       .read("hist", Access::sampled, "history");
   if (s.has_depth) p.read("z", Access::sampled, "depth");
   if (s.has_motion) p.read("mv", Access::sampled, "motion");
+  if (s.has_depth_history) p.read("zh", Access::sampled, "depth_history");
+  p.param("disocclusion", {static_cast<double>(s.disocclusion), {}});
   p.write("out", Access::storage_write, "color");
   b.output("out");
   vk::GpuGraphOptions o;
@@ -77,6 +82,7 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
   o.imports["hist"] = {th.image(), th.view(), {kW, kH}, 1};
   if (s.has_motion) o.imports["mv"] = {tm.image(), tm.view(), {kW, kH}, 1};
   if (s.has_depth) o.imports["z"] = {td.image(), td.view(), {kW, kH}, 1};
+  if (s.has_depth_history) o.imports["zh"] = {tz.image(), tz.view(), {kW, kH}, 1};
   Diagnostics d;
   const auto lib = passes::builtin_pass_library();
   vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
@@ -109,6 +115,9 @@ test::taa::Images random_images(std::uint32_t seed, float range) {
     im.history.push_back({rounded(col(rng)), rounded(col(rng)), rounded(col(rng))});
     im.motion.push_back({rounded(mv(rng)), rounded(mv(rng))});
     im.depth.push_back(z(rng));
+    // Last frame's depth: mostly the same surface (within 5%), sometimes another one.
+    const float now = im.depth.back();
+    im.depth_history.push_back(i % 4 == 0 ? z(rng) : now * (1.0f + 0.05f * (z(rng) - 0.5f)));
   }
   return im;
 }
@@ -145,6 +154,15 @@ TEST(VkTaa, ResolveMatchesTheCpuImplementationOnRandomInputs) {
             random_images(seed++, 4.0f), s,
             "filter " + std::to_string(filter) + " rect " + std::to_string(rect) + " luma " + std::to_string(luma));
       }
+  // With last frame's depth: disoccluded history is rejected.
+  {
+    test::taa::Settings d;
+    d.has_depth_history = true;
+    d.rectification = 0;
+    expect_matches_cpu(random_images(seed++, 4.0f), d, "depth history, no rectification");
+    d.rectification = 3;
+    expect_matches_cpu(random_images(seed++, 4.0f), d, "depth history, variance clip");
+  }
   // Without depth (no dilation) and without motion (static camera).
   test::taa::Settings s;
   s.has_depth = false;
