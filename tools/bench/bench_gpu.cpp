@@ -50,7 +50,9 @@ double copy_ms(fg::vk::Context& ctx, fg::Format format, fg::Extent2D extent, int
     b.texture("dst", format).extent(extent.width, extent.height);
     b.pass("fill", "bench.source").write("src", fg::Access::storage_write, "out");
     if (with_copy) {
-      b.pass("copy", "bench.copy").read("src", fg::Access::sampled, "color").write("dst", fg::Access::storage_write, "color");
+      b.pass("copy", "bench.copy")
+          .read("src", fg::Access::sampled, "color")
+          .write("dst", fg::Access::storage_write, "color");
       b.output("dst");
     } else {
       b.output("src");
@@ -73,10 +75,14 @@ int main(int argc, char** argv) {
   int frames = 20;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--size" && i + 1 < argc) size = argv[++i];
-    else if (a == "--frames" && i + 1 < argc) frames = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--scene" && i + 1 < argc) scene_name = argv[++i];
-    else graph_path = a;
+    if (a == "--size" && i + 1 < argc)
+      size = argv[++i];
+    else if (a == "--frames" && i + 1 < argc)
+      frames = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--scene" && i + 1 < argc)
+      scene_name = argv[++i];
+    else
+      graph_path = a;
   }
   fg::Extent2D extent;
   if (!fg::cli::parse_size(size, extent)) {
@@ -97,8 +103,8 @@ int main(int argc, char** argv) {
 
   fg::vk::Context ctx;
   const auto lib = fg::passes::builtin_pass_library();
-  std::printf("device: %s\ngraph: %s at %ux%u, scene %s, %d frames after 3 warm-up frames\n\n", ctx.device_name().c_str(),
-              graph_path.c_str(), extent.width, extent.height, scene_name.c_str(), frames);
+  std::printf("device: %s\ngraph: %s at %ux%u, scene %s, %d frames after 3 warm-up frames\n\n",
+              ctx.device_name().c_str(), graph_path.c_str(), extent.width, extent.height, scene_name.c_str(), frames);
 
   std::map<bool, std::uint64_t> allocated, planned, unaliased, peak;
   std::vector<std::vector<double>> per_pass;
@@ -164,8 +170,9 @@ int main(int argc, char** argv) {
     fg::vk::GpuGraph pg(ctx, g, lib, o, diags);
     prefix_ms.push_back(pg.ok() ? frame_wall_ms(ctx, pg, frames) : 0.0);
   }
-  std::printf("| pass | type | wall ms (prefix difference) | timestamp ms | same-bytes copy ms | ratio | note |\n"
-              "|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| pass | type | wall ms (prefix difference) | timestamp ms | same-bytes copy ms | ratio | note |\n"
+      "|---|---|---|---|---|---|---|\n");
   double total = 0;
   std::map<std::tuple<fg::Format, std::uint32_t, std::uint32_t>, double> copies;  // one baseline per format and size
   for (std::size_t i = 0; i < plan_copy.order.size(); ++i) {
@@ -190,9 +197,10 @@ int main(int argc, char** argv) {
               prefix_ms.empty() ? 0.0 : prefix_ms.back(), total);
   std::printf("CPU time to record a frame: median %.4f ms over %zu recordings\n", median(record_ms), record_ms.size());
   auto mib = [](std::uint64_t b) { return static_cast<double>(b) / (1024.0 * 1024.0); };
-  std::printf("\ntransient memory: unaliased %.2f MiB, aliased %.2f MiB (peak live %.2f MiB); allocated on the device: "
-              "%.2f MiB without aliasing, %.2f MiB with (ratio %.3f)\n",
-              mib(unaliased[true]), mib(planned[true]), mib(peak[true]), mib(allocated[false]), mib(allocated[true]),
-              static_cast<double>(allocated[true]) / static_cast<double>(std::max<std::uint64_t>(allocated[false], 1)));
+  std::printf(
+      "\ntransient memory: unaliased %.2f MiB, aliased %.2f MiB (peak live %.2f MiB); allocated on the device: "
+      "%.2f MiB without aliasing, %.2f MiB with (ratio %.3f)\n",
+      mib(unaliased[true]), mib(planned[true]), mib(peak[true]), mib(allocated[false]), mib(allocated[true]),
+      static_cast<double>(allocated[true]) / static_cast<double>(std::max<std::uint64_t>(allocated[false], 1)));
   return 0;
 }

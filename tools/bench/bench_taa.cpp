@@ -6,12 +6,12 @@
 //   ./build/tools/bench/fg_bench_taa [--size 1280x720] [--frames 24] [--out bench_out]
 #include <algorithm>
 #include <array>
-#include <map>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include "framegraph/io/image.hpp"
@@ -22,6 +22,7 @@
 #include "passes/scene/builtin_scenes.hpp"
 #include "passes/scene/reference.hpp"
 #include "passes/vk_builtin.hpp"
+#include "tools/bench/plot_font.hpp"
 #include "tools/fg/commands.hpp"
 
 namespace {
@@ -58,14 +59,27 @@ double frame_ms(fg::vk::Context& ctx, fg::vk::GpuGraph& g, int frames) {
   return median(ms);
 }
 
-// A scatter plot: x = milliseconds, y = FLIP; one colour per point, axes with tick marks.
+// A scatter plot: x = milliseconds, y = FLIP; one colour per point, labelled axes and a legend.
 void write_plot(const std::string& path, const std::vector<std::array<double, 2>>& pts,
-                const std::vector<std::array<std::uint8_t, 3>>& colours) {
+                const std::vector<std::array<std::uint8_t, 3>>& colours, const std::vector<std::string>& names) {
   const std::uint32_t w = 640, h = 400, m = 40;
   fg::io::Image8 img{w, h, 3, std::vector<std::uint8_t>(std::size_t{w} * h * 3, 255)};
   auto put = [&](int x, int y, std::array<std::uint8_t, 3> c) {
     if (x < 0 || y < 0 || x >= static_cast<int>(w) || y >= static_cast<int>(h)) return;
-    for (int k = 0; k < 3; ++k) img.pixels[(static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * 3 + static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)];
+    for (int k = 0; k < 3; ++k)
+      img.pixels[(static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * 3 + static_cast<std::size_t>(k)] =
+          c[static_cast<std::size_t>(k)];
+  };
+  auto text = [&](int x, int y, const std::string& s, int scale = 1) {
+    for (char ch : s) {
+      if (const auto* g = fg::bench::glyph(ch))
+        for (int r = 0; r < 7; ++r)
+          for (int c = 0; c < 5; ++c)
+            if ((*g)[static_cast<std::size_t>(r)] & (0x10 >> c))
+              for (int sy = 0; sy < scale; ++sy)
+                for (int sx = 0; sx < scale; ++sx) put(x + c * scale + sx, y + r * scale + sy, {40, 40, 40});
+      x += 6 * scale;
+    }
   };
   double xmax = 0, ymax = 0;
   for (const auto& p : pts) xmax = std::max(xmax, p[0]), ymax = std::max(ymax, p[1]);
@@ -73,9 +87,23 @@ void write_plot(const std::string& path, const std::vector<std::array<double, 2>
   ymax *= 1.15;
   for (std::uint32_t x = m; x < w - m / 2; ++x) put(static_cast<int>(x), static_cast<int>(h - m), {0, 0, 0});
   for (std::uint32_t y = m / 2; y < h - m; ++y) put(static_cast<int>(m), static_cast<int>(y), {0, 0, 0});
-  for (int t = 1; t <= 4; ++t) {  // ticks at quarters of the range
+  for (int t = 1; t <= 4; ++t) {  // ticks at quarters of the range, with their values
     const int x = static_cast<int>(m + (w - 1.5 * m) * t / 4), y = static_cast<int>((h - m) - (h - 1.5 * m) * t / 4);
-    for (int k = -4; k <= 4; ++k) put(x, static_cast<int>(h - m) + k, {0, 0, 0}), put(static_cast<int>(m) + k, y, {0, 0, 0});
+    for (int k = -4; k <= 4; ++k)
+      put(x, static_cast<int>(h - m) + k, {0, 0, 0}), put(static_cast<int>(m) + k, y, {0, 0, 0});
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", xmax * t / 4);
+    text(x - 10, static_cast<int>(h - m) + 8, buf);
+    std::snprintf(buf, sizeof buf, "%.3f", ymax * t / 4);
+    text(2, y - 3, buf);
+  }
+  text(static_cast<int>(w / 2) - 20, static_cast<int>(h) - 14, "taa ms");
+  text(static_cast<int>(m) + 6, 4, "flip (moving camera)");
+  for (std::size_t i = 0; i < names.size(); ++i) {  // legend
+    const int ly = 24 + static_cast<int>(i) * 12;
+    for (int dy = 0; dy < 7; ++dy)
+      for (int dx = 0; dx < 7; ++dx) put(static_cast<int>(w) - 200 + dx, ly + dy, colours[i % colours.size()]);
+    text(static_cast<int>(w) - 188, ly, names[i]);
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const int cx = static_cast<int>(m + (w - 1.5 * m) * pts[i][0] / std::max(xmax, 1e-9));
@@ -95,9 +123,12 @@ int main(int argc, char** argv) {
   int frames = 24;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--size") size = argv[i + 1];
-    else if (a == "--frames") frames = std::max(4, std::atoi(argv[i + 1]));
-    else if (a == "--out") out = argv[i + 1];
+    if (a == "--size")
+      size = argv[i + 1];
+    else if (a == "--frames")
+      frames = std::max(4, std::atoi(argv[i + 1]));
+    else if (a == "--out")
+      out = argv[i + 1];
   }
   fg::Extent2D extent;
   if (!fg::cli::parse_size(size, extent)) return 2;
@@ -112,7 +143,8 @@ int main(int argc, char** argv) {
   base->outputs = {"taa_out", "hdr"};
   fg::vk::Context ctx;
   const auto lib = fg::passes::builtin_pass_library();
-  std::printf("device: %s, %ux%u, room scene, %d frames\n\n", ctx.device_name().c_str(), extent.width, extent.height, frames);
+  std::printf("device: %s, %ux%u, room scene, %d frames\n\n", ctx.device_name().c_str(), extent.width, extent.height,
+              frames);
 
   // The same-bytes copy: a frame that clears and copies an rgba16f image, minus one that clears.
   auto copy_graph = [&](bool copy) {
@@ -120,7 +152,10 @@ int main(int argc, char** argv) {
     b.texture("a", fg::Format::rgba16f);
     b.texture("b", fg::Format::rgba16f);
     b.pass("fill", "bench.source").write("a", fg::Access::storage_write, "out");
-    if (copy) b.pass("copy", "bench.copy").read("a", fg::Access::sampled, "color").write("b", fg::Access::storage_write, "color");
+    if (copy)
+      b.pass("copy", "bench.copy")
+          .read("a", fg::Access::sampled, "color")
+          .write("b", fg::Access::storage_write, "color");
     b.output(copy ? "b" : "a");
     return std::move(b).build();
   };
@@ -139,8 +174,8 @@ int main(int argc, char** argv) {
     rt.scene = *fg::scene::make_builtin_scene("room", d);
     rt.path = *fg::scene::camera_path(camera, rt.scene, d);
     if (camera == "translating") rt.path.angular_frequency *= 8.0f, rt.path.amplitude *= 2.0f;
-    references[camera] = *fg::passes::render_reference(ctx, *base, "hdr", rt, static_cast<std::uint64_t>(frames - 1), 64,
-                                                      extent, d);
+    references[camera] =
+        *fg::passes::render_reference(ctx, *base, "hdr", rt, static_cast<std::uint64_t>(frames - 1), 64, extent, d);
   }
   for (const std::string filter : {"bilinear", "catmull_rom"})
     for (const std::string rect : {"none", "aabb_clamp", "aabb_clip", "variance_clip"}) {
@@ -179,22 +214,33 @@ int main(int argc, char** argv) {
       rows.push_back(row);
     }
   std::printf("same-bytes compute copy (rgba16f): %.3f ms\n\n", copy_ms);
-  std::printf("| history filter | rectification | TAA ms | / copy | static PSNR dB | static FLIP | moving PSNR dB | moving FLIP |\n");
+  std::printf(
+      "| history filter | rectification | TAA ms | / copy | static PSNR dB | static FLIP | moving PSNR dB | moving "
+      "FLIP |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   std::ofstream csv(out + "/taa.csv");
   csv << "history_filter,rectification,ms,ratio_to_copy,static_psnr,static_flip,moving_psnr,moving_flip\n";
   std::vector<std::array<double, 2>> pts;
+  std::vector<std::string> names;
   for (const auto& r : rows) {
     std::printf("| %s | %s | %.3f | %.2f | %.2f | %.4f | %.2f | %.4f |\n", r.filter.c_str(), r.rect.c_str(), r.ms,
                 r.ms / copy_ms, r.psnr_static, r.flip_static, r.psnr_moving, r.flip_moving);
-    csv << r.filter << ',' << r.rect << ',' << r.ms << ',' << r.ms / copy_ms << ',' << r.psnr_static << ',' << r.flip_static
-        << ',' << r.psnr_moving << ',' << r.flip_moving << '\n';
+    csv << r.filter << ',' << r.rect << ',' << r.ms << ',' << r.ms / copy_ms << ',' << r.psnr_static << ','
+        << r.flip_static << ',' << r.psnr_moving << ',' << r.flip_moving << '\n';
     pts.push_back({r.ms, r.flip_moving});
+    names.push_back(r.filter + " " + r.rect);
   }
   // Colours: bilinear in blues, Catmull-Rom in oranges, darker for stronger rectification.
   write_plot(out + "/taa_tradeoff.png", pts,
-             {{{158, 202, 225}}, {{107, 174, 214}}, {{49, 130, 189}}, {{8, 81, 156}},
-              {{253, 174, 107}}, {{253, 141, 60}}, {{230, 85, 13}}, {{166, 54, 3}}});
+             {{{158, 202, 225}},
+              {{107, 174, 214}},
+              {{49, 130, 189}},
+              {{8, 81, 156}},
+              {{253, 174, 107}},
+              {{253, 141, 60}},
+              {{230, 85, 13}},
+              {{166, 54, 3}}},
+             names);
   std::printf("\nwrote %s/taa.csv and %s/taa_tradeoff.png (x: TAA ms, y: FLIP on the moving camera)\n", out.c_str(),
               out.c_str());
   return 0;
