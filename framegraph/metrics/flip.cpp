@@ -26,19 +26,17 @@ namespace {
 
 using Vec3 = std::array<double, 3>;
 
-constexpr double kQc = 0.7;   // colour-error exponent
-constexpr double kPc = 0.4;   // compression breakpoint, as a fraction of the maximum error
-constexpr double kPt = 0.95;  // compressed value at the breakpoint
-constexpr double kQf = 0.5;   // feature-error exponent
-constexpr double kGw = 0.082; // feature detector width in degrees
+constexpr double kQc = 0.7;    // colour-error exponent
+constexpr double kPc = 0.4;    // compression breakpoint, as a fraction of the maximum error
+constexpr double kPt = 0.95;   // compressed value at the breakpoint
+constexpr double kQf = 0.5;    // feature-error exponent
+constexpr double kGw = 0.082;  // feature detector width in degrees
 
 // sRGB primaries, D65 white.
-constexpr double kRgbToXyz[3][3] = {{0.4124564, 0.3575761, 0.1804375},
-                                    {0.2126729, 0.7151522, 0.0721750},
-                                    {0.0193339, 0.1191920, 0.9503041}};
-constexpr double kXyzToRgb[3][3] = {{3.2404542, -1.5371385, -0.4985314},
-                                    {-0.9692660, 1.8760108, 0.0415560},
-                                    {0.0556434, -0.2040259, 1.0572252}};
+constexpr double kRgbToXyz[3][3] = {
+    {0.4124564, 0.3575761, 0.1804375}, {0.2126729, 0.7151522, 0.0721750}, {0.0193339, 0.1191920, 0.9503041}};
+constexpr double kXyzToRgb[3][3] = {
+    {3.2404542, -1.5371385, -0.4985314}, {-0.9692660, 1.8760108, 0.0415560}, {0.0556434, -0.2040259, 1.0572252}};
 
 Vec3 mul(const double m[3][3], const Vec3& v) {
   return {m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2], m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
@@ -75,16 +73,14 @@ Vec3 xyz_to_lab_hunt(const Vec3& xyz, const Vec3& wp) {
   return {l, 0.01 * l * 500.0 * (fx - fy), 0.01 * l * 200.0 * (fy - fz)};
 }
 
-double hyab(const Vec3& a, const Vec3& b) {
-  return std::abs(a[0] - b[0]) + std::hypot(a[1] - b[1], a[2] - b[2]);
-}
+double hyab(const Vec3& a, const Vec3& b) { return std::abs(a[0] - b[0]) + std::hypot(a[1] - b[1], a[2] - b[2]); }
 
 // Maps HyAB^qc into [0, 1]: linear up to pc * cmax (reaching pt), then linear to 1 at cmax, where
 // cmax is the Hunt-adjusted HyAB distance between linear green and blue raised to qc.
 double compress_colour_error(double distance) {
   const Vec3 wp = white();
-  const double cmax =
-      std::pow(hyab(xyz_to_lab_hunt(mul(kRgbToXyz, {0, 1, 0}), wp), xyz_to_lab_hunt(mul(kRgbToXyz, {0, 0, 1}), wp)), kQc);
+  const double cmax = std::pow(
+      hyab(xyz_to_lab_hunt(mul(kRgbToXyz, {0, 1, 0}), wp), xyz_to_lab_hunt(mul(kRgbToXyz, {0, 0, 1}), wp)), kQc);
   const double pccmax = kPc * cmax;
   const double e = std::pow(distance, kQc);
   return e < pccmax ? e * kPt / pccmax : kPt + (e - pccmax) / (cmax - pccmax) * (1.0 - kPt);
@@ -127,9 +123,9 @@ struct Csf {
   double a1, b1, a2, b2;
 };
 constexpr std::array<Csf, 3> kCsf{{
-    {1.0, 0.0047, 0.0, 1.0e-5},    // achromatic
-    {1.0, 0.0053, 0.0, 1.0e-5},    // red-green
-    {34.1, 0.04, 13.5, 0.025},     // blue-yellow
+    {1.0, 0.0047, 0.0, 1.0e-5},  // achromatic
+    {1.0, 0.0053, 0.0, 1.0e-5},  // red-green
+    {34.1, 0.04, 13.5, 0.025},   // blue-yellow
 }};
 
 // The paper's radius: three standard deviations of the widest spatial Gaussian (b = 0.04).
@@ -243,8 +239,7 @@ std::vector<Vec3> perceived_lab(const Opponent& o, double ppd, const Vec3& wp) {
 
 double flip(const io::Image& reference, const io::Image& test, double pixels_per_degree, io::Image* error_map) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (!detail::same_shape(reference, test) || !std::isfinite(pixels_per_degree) || pixels_per_degree <= 0.0)
-    return nan;
+  if (!detail::same_shape(reference, test) || !std::isfinite(pixels_per_degree) || pixels_per_degree <= 0.0) return nan;
   const double ppd = pixels_per_degree;
   const Vec3 wp = white();
   const Opponent ref = to_opponent(reference, wp);

@@ -15,8 +15,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string shape_text(const io::Image& image) {
-  return std::to_string(image.width) + "x" + std::to_string(image.height) + " with " +
-         std::to_string(image.channels) + " channel(s)";
+  return std::to_string(image.width) + "x" + std::to_string(image.height) + " with " + std::to_string(image.channels) +
+         " channel(s)";
 }
 
 // A normalised 1-D Gaussian of `size` taps (odd); SSIM's 2-D window is its outer product.
@@ -129,8 +129,8 @@ double ssim(const io::Image& a, const io::Image& b) {
     const double vx = exx[i] - mx[i] * mx[i];
     const double vy = eyy[i] - my[i] * my[i];
     const double cxy = exy[i] - mx[i] * my[i];
-    sum += ((2.0 * mx[i] * my[i] + kC1) * (2.0 * cxy + kC2)) /
-           ((mx[i] * mx[i] + my[i] * my[i] + kC1) * (vx + vy + kC2));
+    sum +=
+        ((2.0 * mx[i] * my[i] + kC1) * (2.0 * cxy + kC2)) / ((mx[i] * mx[i] + my[i] * my[i] + kC1) * (vx + vy + kC2));
   }
   return sum / static_cast<double>(mx.size());
 }
@@ -195,6 +195,18 @@ io::Image8 heat_map(const io::Image& error_map) {
       const double value = kRamp[lo][c] + t * (kRamp[lo + 1][c] - kRamp[lo][c]);
       out.pixels[i * 3 + c] = static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 1.0) * 255.0));
     }
+  }
+  return out;
+}
+
+io::Image display_encode(const io::Image& hdr) {
+  io::Image out = hdr;
+  const std::size_t ch = std::max<std::size_t>(out.channels, 1);
+  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
+    if (ch == 4 && i % 4 == 3) continue;
+    const float x = std::isfinite(out.pixels[i]) ? std::max(out.pixels[i], 0.0f) : 0.0f;
+    const float t = x / (1.0f + x);
+    out.pixels[i] = t <= 0.0031308f ? t * 12.92f : 1.055f * std::pow(t, 1.0f / 2.4f) - 0.055f;
   }
   return out;
 }

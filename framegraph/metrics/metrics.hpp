@@ -61,4 +61,9 @@ std::size_t non_finite(const io::Image& image);
 /// Returns 3-channel 8-bit sRGB ready for write_png; empty for a malformed map.
 io::Image8 heat_map(const io::Image& error_map);
 
+/// Linear HDR as a viewer would see it, for comparing HDR images with the LDR metrics: Reinhard
+/// x / (1 + x) per colour channel (negatives and NaN to 0), then the sRGB transfer curve. A
+/// fourth channel is kept as is.
+io::Image display_encode(const io::Image& hdr);
+
 }  // namespace fg::metrics

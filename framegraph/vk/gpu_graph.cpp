@@ -240,17 +240,12 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
   std::uint32_t all_bits = ~0u;
   for (const auto& p : phys)
     if (p.role != Role::imported) all_bits &= im.type_bits[static_cast<std::size_t>(p.logical)];
-  const int type = ctx.find_memory_type(all_bits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  if (type < 0) throw Error("no device-local memory type suits every resource of the graph");
   auto allocate = [&](VkDeviceSize bytes) {
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    ai.allocationSize = std::max<VkDeviceSize>(bytes, 1);
-    ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
-    VkDeviceMemory m = VK_NULL_HANDLE;
-    check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory");
-    im.memories.emplace_back(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
-    allocated_bytes_ += ai.allocationSize;
-    return m;
+    const VkMemoryRequirements req{std::max<VkDeviceSize>(bytes, 1), 1, all_bits};
+    im.memories.push_back(
+        allocate_memory(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "a graph heap (device-local, every resource)"));
+    allocated_bytes_ += req.size;
+    return im.memories.back().get();
   };
   im.heap_memory.assign(mem.heaps.size(), {VK_NULL_HANDLE, VK_NULL_HANDLE});
   for (const auto& h : mem.heaps) {

@@ -1,6 +1,7 @@
 #include "framegraph/vk/upload.hpp"
 
 #include <cstring>
+#include <string>
 
 #include "framegraph/vk/check.hpp"
 
@@ -25,6 +26,19 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect
   vkCmdPipelineBarrier2(cmd, &di);
 }
 
+Unique<VkDeviceMemory> allocate_memory(Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags props,
+                                       const char* what) {
+  const int type = ctx.find_memory_type(req.memoryTypeBits, props);
+  if (type < 0) throw Error(std::string("no suitable memory type for ") + what);
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = std::max<VkDeviceSize>(req.size, 1);
+  ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
+  VkDeviceMemory m = VK_NULL_HANDLE;
+  check(vkAllocateMemory(ctx.device(), &ai, nullptr, &m), (std::string("vkAllocateMemory (") + what + ")").c_str());
+  // Freeing mapped memory unmaps it implicitly.
+  return Unique<VkDeviceMemory>(m, [dev = ctx.device()](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
+}
+
 HostBuffer::HostBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage) : size_(size) {
   VkDevice dev = ctx.device();
   VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
@@ -35,16 +49,9 @@ HostBuffer::HostBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage
   buffer_ = Unique<VkBuffer>(buf, [dev](VkBuffer b) { vkDestroyBuffer(dev, b, nullptr); });
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(dev, buf, &req);
-  const int type = ctx.find_memory_type(req.memoryTypeBits,
-                                        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-  if (type < 0) throw Error("no host-visible coherent memory type for a buffer");
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
-  VkDeviceMemory m = VK_NULL_HANDLE;
-  check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory");
-  // Freeing mapped memory unmaps it implicitly.
-  memory_ = Unique<VkDeviceMemory>(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
+  memory_ = allocate_memory(ctx, req, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                            "a host-visible buffer");
+  VkDeviceMemory m = memory_.get();
   check(vkBindBufferMemory(dev, buf, m, 0), "vkBindBufferMemory");
   check(vkMapMemory(dev, m, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
 }
@@ -74,15 +81,8 @@ Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, Vk
   image_ = Unique<VkImage>(img, [dev](VkImage x) { vkDestroyImage(dev, x, nullptr); });
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(dev, img, &req);
-  const int type = ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  if (type < 0) throw Error("no device-local memory type for a texture");
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
-  VkDeviceMemory m = VK_NULL_HANDLE;
-  check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory (texture)");
-  memory_ = Unique<VkDeviceMemory>(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
-  check(vkBindImageMemory(dev, img, m, 0), "vkBindImageMemory (texture)");
+  memory_ = allocate_memory(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "a texture");
+  check(vkBindImageMemory(dev, img, memory_.get(), 0), "vkBindImageMemory (texture)");
 
   HostBuffer staging(ctx, texels.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
   staging.write(texels.data(), texels.size());

@@ -16,6 +16,11 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect
                    VkPipelineStageFlags2 src, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst,
                    VkAccessFlags2 dst_access);
 
+/// Device memory for `req` from a type with `props`; throws vk::Error naming `what` when no type
+/// fits or the allocation fails.
+Unique<VkDeviceMemory> allocate_memory(Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags props,
+                                       const char* what);
+
 /// A buffer in host-visible, coherent memory, mapped for its whole life.
 class HostBuffer {
  public:

@@ -7,6 +7,10 @@
 
 namespace fg::passes {
 
+io::Image hdr_image(const vk::Readback& r) {
+  return io::from_rgba16f(r.bytes.data(), r.extent.width, r.extent.height, std::size_t{r.extent.width} * 8, 4);
+}
+
 std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
                                           SceneRuntime& rt, std::uint64_t frame, int samples, Extent2D size,
                                           Diagnostics& diags) {
@@ -52,8 +56,7 @@ std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& gra
         diags.error({g.source, 0, 0}, "the reference resource '" + resource + "' must be an rgba16f texture", "");
         return std::nullopt;
       }
-      const io::Image img =
-          io::from_rgba16f(r->bytes.data(), r->extent.width, r->extent.height, std::size_t{r->extent.width} * 8, 4);
+      const io::Image img = hdr_image(*r);
       if (sum.pixels.empty()) sum = {img.width, img.height, img.channels, std::vector<float>(img.pixels.size(), 0.0f)};
       for (std::size_t i = 0; i < img.pixels.size(); ++i) sum.pixels[i] += img.pixels[i];
     }

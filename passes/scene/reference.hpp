@@ -5,10 +5,13 @@
 #include <string>
 
 #include "framegraph/io/image.hpp"
-#include "framegraph/vk/pass.hpp"
+#include "framegraph/vk/gpu_graph.hpp"
 #include "passes/scene/scene_runtime.hpp"
 
 namespace fg::passes {
+
+/// An rgba16f readback as a linear float image (4 channels).
+io::Image hdr_image(const vk::Readback& r);
 
 /// Renders `resource` of `graph` (culled down to what produces it) at `frame` for `samples`
 /// sub-pixel offsets on a stratified sqrt(samples) x sqrt(samples) grid over the pixel (a box

@@ -42,29 +42,25 @@ Setup setup(const std::string& camera, const std::string& rectification) {
   return s;
 }
 
+// The graph of `s` on the device at `size`, with the built-in pass implementations.
+std::unique_ptr<vk::GpuGraph> build(Setup& s, Extent2D size, Diagnostics& d) {
+  vk::GpuGraphOptions o;
+  o.compile.output_size = size;
+  o.user = &s.rt;
+  return std::make_unique<vk::GpuGraph>(test::vk_context(), s.graph, passes::builtin_pass_library(), o, d);
+}
+
 io::Image hdr_of(vk::GpuGraph& g, const std::string& name, std::uint64_t frame) {
   const auto r = g.read(name, frame);
   EXPECT_TRUE(r.has_value()) << name;
-  return io::from_rgba16f(r->bytes.data(), r->extent.width, r->extent.height, std::size_t{r->extent.width} * 8, 4);
-}
-
-// Display-referred comparison: Reinhard per channel then sRGB, as a viewer would see it.
-io::Image display(const io::Image& hdr) {
-  io::Image out = hdr;
-  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
-    if (i % 4 == 3) continue;
-    const float x = std::max(out.pixels[i], 0.0f);
-    const float t = x / (1.0f + x);
-    out.pixels[i] = t <= 0.0031308f ? t * 12.92f : 1.055f * std::pow(t, 1.0f / 2.4f) - 0.055f;
-  }
-  return out;
+  return r ? passes::hdr_image(*r) : io::Image{};
 }
 
 struct Errors {
   double psnr, flip;
 };
 Errors errors(const io::Image& test, const io::Image& reference) {
-  const auto a = display(test), b = display(reference);
+  const auto a = metrics::display_encode(test), b = metrics::display_encode(reference);
   return {metrics::psnr(a, b), metrics::flip(b, a)};
 }
 
@@ -72,19 +68,16 @@ TEST(QualityTaa, StaticCameraConvergesTowardsTheSupersampledReference) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   auto s = setup("static", "variance_clip");
-  vk::GpuGraphOptions o;
-  o.compile.output_size = kSize;
-  o.user = &s.rt;
   Diagnostics d;
-  const auto lib = passes::builtin_pass_library();
-  vk::GpuGraph g(ctx, s.graph, lib, o, d);
-  ASSERT_TRUE(g.ok()) << d.format();
+  const auto built = build(s, kSize, d);
+  ASSERT_TRUE(built->ok()) << d.format();
+  auto& g = *built;
   vk::Runner run(ctx);
   std::vector<io::Image> late;
   const std::uint64_t last = 31;
   for (std::uint64_t f = 0; f <= last; ++f) {
     run.run_frame(g, f);
-    if (f >= last - 7) late.push_back(display(hdr_of(g, "taa_out", f)));
+    if (f >= last - 7) late.push_back(metrics::display_encode(hdr_of(g, "taa_out", f)));
   }
   const auto reference = passes::render_reference(ctx, s.graph, "hdr", s.rt, last, 64, kSize, d);
   ASSERT_TRUE(reference.has_value()) << d.format();
@@ -116,13 +109,10 @@ TEST(QualityTaa, VarianceClipGhostsLessThanNoRectificationUnderMotion) {
       s.rt.path.amplitude *= 2.0f;
       s.rt.path.angular_frequency *= 8.0f;
       s.rt.path.angular_speed *= 6.0f;
-      vk::GpuGraphOptions o;
-      o.compile.output_size = kSize;
-      o.user = &s.rt;
       Diagnostics d;
-      const auto lib = passes::builtin_pass_library();
-      vk::GpuGraph g(ctx, s.graph, lib, o, d);
-      ASSERT_TRUE(g.ok()) << d.format();
+      const auto built = build(s, kSize, d);
+      ASSERT_TRUE(built->ok()) << d.format();
+      auto& g = *built;
       vk::Runner run(ctx);
       const std::uint64_t last = 40;
       for (std::uint64_t f = 0; f <= last; ++f) run.run_frame(g, f);
@@ -143,13 +133,10 @@ TEST(QualityTaa, NanInHistoryLeavesNoNanTwoFramesLater) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   auto s = setup("static", "variance_clip");
-  vk::GpuGraphOptions o;
-  o.compile.output_size = kSize;
-  o.user = &s.rt;
   Diagnostics d;
-  const auto lib = passes::builtin_pass_library();
-  vk::GpuGraph g(ctx, s.graph, lib, o, d);
-  ASSERT_TRUE(g.ok()) << d.format();
+  const auto built = build(s, kSize, d);
+  ASSERT_TRUE(built->ok()) << d.format();
+  auto& g = *built;
   vk::Runner run(ctx);
   for (std::uint64_t f = 0; f < 8; ++f) run.run_frame(g, f);
   // Poison frame 7's output, which frame 8 reads as taa_out@prev.
@@ -181,13 +168,10 @@ TEST(QualityTaa, TinyTargetsStayFinite) {
   ctx.reset_validation_counts();
   for (const Extent2D size : {Extent2D{1, 1}, Extent2D{3, 3}}) {
     auto s = setup("rotating", "variance_clip");
-    vk::GpuGraphOptions o;
-    o.compile.output_size = size;
-    o.user = &s.rt;
     Diagnostics d;
-    const auto lib = passes::builtin_pass_library();
-    vk::GpuGraph g(ctx, s.graph, lib, o, d);
-    ASSERT_TRUE(g.ok()) << d.format();
+    const auto built = build(s, size, d);
+    ASSERT_TRUE(built->ok()) << d.format();
+    auto& g = *built;
     vk::Runner run(ctx);
     for (std::uint64_t f = 0; f < 4; ++f) run.run_frame(g, f);
     EXPECT_EQ(metrics::non_finite(hdr_of(g, "taa_out", 3)), 0u) << size.width << "x" << size.height;

@@ -54,14 +54,8 @@ EngineImage make_engine_image(vk::Context& ctx) {
   e.image = vk::Unique<VkImage>(img, [dev](VkImage x) { vkDestroyImage(dev, x, nullptr); });
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(dev, img, &req);
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex =
-      static_cast<std::uint32_t>(ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT));
-  VkDeviceMemory m = VK_NULL_HANDLE;
-  vk::check(vkAllocateMemory(dev, &ai, nullptr, &m), "vkAllocateMemory");
-  e.memory = vk::Unique<VkDeviceMemory>(m, [dev](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
-  vk::check(vkBindImageMemory(dev, img, m, 0), "vkBindImageMemory");
+  e.memory = vk::allocate_memory(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "an engine image");
+  vk::check(vkBindImageMemory(dev, img, e.memory.get(), 0), "vkBindImageMemory");
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = img;
   vi.viewType = VK_IMAGE_VIEW_TYPE_2D;

@@ -18,56 +18,12 @@
 #include "passes/scene/builtin_scenes.hpp"
 #include "passes/scene/scene_runtime.hpp"
 #include "passes/vk_builtin.hpp"
+#include "tools/bench/bench_util.hpp"
 #include "tools/fg/commands.hpp"
 
-namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-// Median wall time of a submitted-and-waited frame of `g`, after warm-up (the first dispatch of
-// each pipeline pays its LLVM compile on lavapipe).
-double frame_wall_ms(fg::vk::Context& ctx, fg::vk::GpuGraph& g, int frames) {
-  fg::vk::Runner run(ctx);
-  std::vector<double> ms;
-  for (int f = 0; f < frames + 3; ++f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    run.run_frame(g, static_cast<std::uint64_t>(f));
-    if (f >= 3) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return median(ms);
-}
-
-// Wall time of one compute copy of a `format` texture of `extent`: a frame that clears and copies,
-// minus a frame that only clears. Both passes run the backend's own bypass shaders.
-double copy_ms(fg::vk::Context& ctx, fg::Format format, fg::Extent2D extent, int frames) {
-  auto build = [&](bool with_copy) {
-    fg::GraphBuilder b(extent);
-    b.texture("src", format).extent(extent.width, extent.height);
-    b.texture("dst", format).extent(extent.width, extent.height);
-    b.pass("fill", "bench.source").write("src", fg::Access::storage_write, "out");
-    if (with_copy) {
-      b.pass("copy", "bench.copy")
-          .read("src", fg::Access::sampled, "color")
-          .write("dst", fg::Access::storage_write, "color");
-      b.output("dst");
-    } else {
-      b.output("src");
-    }
-    return std::move(b).build();
-  };
-  fg::vk::PassLibrary none;
-  fg::Diagnostics d;
-  fg::vk::GpuGraph with(ctx, build(true), none, {}, d);
-  fg::vk::GpuGraph without(ctx, build(false), none, {}, d);
-  if (!with.ok() || !without.ok()) return 0;
-  return std::max(0.0, frame_wall_ms(ctx, with, frames) - frame_wall_ms(ctx, without, frames));
-}
-
-}  // namespace
+using fg::bench::copy_ms;
+using fg::bench::frame_wall_ms;
+using fg::bench::median;
 
 int main(int argc, char** argv) {
   std::string graph_path = std::string(FG_SOURCE_DIR) + "/graphs/default.yaml";

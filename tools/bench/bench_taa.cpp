@@ -22,42 +22,11 @@
 #include "passes/scene/builtin_scenes.hpp"
 #include "passes/scene/reference.hpp"
 #include "passes/vk_builtin.hpp"
+#include "tools/bench/bench_util.hpp"
 #include "tools/bench/plot_font.hpp"
 #include "tools/fg/commands.hpp"
 
 namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-fg::io::Image hdr(fg::vk::GpuGraph& g, const std::string& name, std::uint64_t f) {
-  const auto r = g.read(name, f);
-  return fg::io::from_rgba16f(r->bytes.data(), r->extent.width, r->extent.height, std::size_t{r->extent.width} * 8, 4);
-}
-
-fg::io::Image display(fg::io::Image im) {
-  for (std::size_t i = 0; i < im.pixels.size(); ++i) {
-    if (i % 4 == 3) continue;
-    const float t = std::max(im.pixels[i], 0.0f) / (1.0f + std::max(im.pixels[i], 0.0f));
-    im.pixels[i] = t <= 0.0031308f ? t * 12.92f : 1.055f * std::pow(t, 1.0f / 2.4f) - 0.055f;
-  }
-  return im;
-}
-
-// Wall time of a frame, median after warm-up.
-double frame_ms(fg::vk::Context& ctx, fg::vk::GpuGraph& g, int frames) {
-  fg::vk::Runner run(ctx);
-  std::vector<double> ms;
-  for (int f = 0; f < frames + 3; ++f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    run.run_frame(g, static_cast<std::uint64_t>(f));
-    if (f >= 3) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return median(ms);
-}
 
 // A scatter plot: x = milliseconds, y = FLIP; one colour per point, labelled axes and a legend.
 void write_plot(const std::string& path, const std::vector<std::array<double, 2>>& pts,
@@ -146,22 +115,7 @@ int main(int argc, char** argv) {
   std::printf("device: %s, %ux%u, room scene, %d frames\n\n", ctx.device_name().c_str(), extent.width, extent.height,
               frames);
 
-  // The same-bytes copy: a frame that clears and copies an rgba16f image, minus one that clears.
-  auto copy_graph = [&](bool copy) {
-    fg::GraphBuilder b(extent);
-    b.texture("a", fg::Format::rgba16f);
-    b.texture("b", fg::Format::rgba16f);
-    b.pass("fill", "bench.source").write("a", fg::Access::storage_write, "out");
-    if (copy)
-      b.pass("copy", "bench.copy")
-          .read("a", fg::Access::sampled, "color")
-          .write("b", fg::Access::storage_write, "color");
-    b.output(copy ? "b" : "a");
-    return std::move(b).build();
-  };
-  fg::vk::PassLibrary none;
-  fg::vk::GpuGraph with_copy(ctx, copy_graph(true), none, {}, d), without_copy(ctx, copy_graph(false), none, {}, d);
-  const double copy_ms = std::max(1e-3, frame_ms(ctx, with_copy, 30) - frame_ms(ctx, without_copy, 30));
+  const double copy_ms = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba16f, extent, 30));
 
   struct Row {
     std::string filter, rect;
@@ -194,8 +148,9 @@ int main(int argc, char** argv) {
         fg::vk::GpuGraph gpu(ctx, g, lib, o, d);
         fg::vk::Runner run(ctx);
         for (int f = 0; f < frames; ++f) run.run_frame(gpu, static_cast<std::uint64_t>(f));
-        const auto test = display(hdr(gpu, "taa_out", static_cast<std::uint64_t>(frames - 1)));
-        const auto ref = display(references[camera]);
+        const auto test = fg::metrics::display_encode(
+            fg::passes::hdr_image(*gpu.read("taa_out", static_cast<std::uint64_t>(frames - 1))));
+        const auto ref = fg::metrics::display_encode(references[camera]);
         const double p = fg::metrics::psnr(test, ref), fl = fg::metrics::flip(ref, test);
         if (camera == "static") {
           row.psnr_static = p, row.flip_static = fl;
@@ -206,7 +161,7 @@ int main(int argc, char** argv) {
           fg::GraphDesc only_taa = g;
           only_taa.outputs = {"taa_out"};
           fg::vk::GpuGraph with(ctx, only_taa, lib, o, d);
-          row.ms = std::max(0.0, frame_ms(ctx, with, 15) - frame_ms(ctx, without, 15));
+          row.ms = std::max(0.0, fg::bench::frame_wall_ms(ctx, with, 15) - fg::bench::frame_wall_ms(ctx, without, 15));
         } else {
           row.psnr_moving = p, row.flip_moving = fl;
         }

@@ -1,0 +1,57 @@
+#pragma once
+// Measurements shared by the GPU benchmarks: medians, wall time of whole frames, and the
+// same-bytes compute copy that per-pass times are compared against.
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "framegraph/core/builder.hpp"
+#include "framegraph/vk/runner.hpp"
+
+namespace fg::bench {
+
+inline double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// Median wall time of a submitted-and-waited frame of `g`, after 3 warm-up frames (the first
+/// dispatch of each pipeline pays its LLVM compile on lavapipe).
+inline double frame_wall_ms(vk::Context& ctx, vk::GpuGraph& g, int frames) {
+  vk::Runner run(ctx);
+  std::vector<double> ms;
+  for (int f = 0; f < frames + 3; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run.run_frame(g, static_cast<std::uint64_t>(f));
+    if (f >= 3) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return median(ms);
+}
+
+/// Wall time of one compute copy of a `format` texture of `extent`: a frame that clears and copies,
+/// minus a frame that only clears. Both passes run the backend's own bypass shaders.
+inline double copy_ms(vk::Context& ctx, Format format, Extent2D extent, int frames) {
+  auto build = [&](bool with_copy) {
+    GraphBuilder b(extent);
+    b.texture("src", format).extent(extent.width, extent.height);
+    b.texture("dst", format).extent(extent.width, extent.height);
+    b.pass("fill", "bench.source").write("src", Access::storage_write, "out");
+    if (with_copy) {
+      b.pass("copy", "bench.copy").read("src", Access::sampled, "color").write("dst", Access::storage_write, "color");
+      b.output("dst");
+    } else {
+      b.output("src");
+    }
+    return std::move(b).build();
+  };
+  vk::PassLibrary none;
+  Diagnostics d;
+  vk::GpuGraph with(ctx, build(true), none, {}, d);
+  vk::GpuGraph without(ctx, build(false), none, {}, d);
+  if (!with.ok() || !without.ok()) return 0;
+  return std::max(0.0, frame_wall_ms(ctx, with, frames) - frame_wall_ms(ctx, without, frames));
+}
+
+}  // namespace fg::bench
