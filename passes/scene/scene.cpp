@@ -15,7 +15,8 @@ void register_scene(Registry& reg) {
                   "view-space normal in xyz, perceptual roughness in w"),
       out_texture("albedo", Access::color, Format::rgba8, kAlbedoFormats, "base colour in rgb, metalness in a"),
       out_texture("motion", Access::color, Format::rg16f, kMotionFormats,
-                  "screen motion to last frame in pixels, camera and object motion"),
+                  "screen motion to last frame in pixels, camera and object motion; a third channel gets the "
+                  "surface's reverse-Z depth last frame"),
   };
   g.outputs.back().optional = true;  // motion: only temporal passes need it
   g.params = {

@@ -1,5 +1,7 @@
 // G-buffer fragment stage: view-space normal + roughness, base colour + metalness, and motion in
-// pixels = (pixel last frame) - (pixel this frame), both unjittered.
+// pixels = (pixel last frame) - (pixel this frame), both unjittered. A motion target with a third
+// channel also gets this surface point's reverse-Z depth last frame (two-channel targets drop it),
+// so temporal passes can tell a disocclusion from the depth change of a surface under motion.
 layout(location = 0) in vec3 v_normal_view;
 layout(location = 1) in vec2 v_uv;
 layout(location = 2) in vec4 v_clip;
@@ -28,7 +30,7 @@ layout(set = 1, binding = 1) uniform sampler2D metal_rough_tex;  // G roughness,
 layout(location = 0) out vec4 out_normal;
 layout(location = 1) out vec4 out_albedo;
 #ifndef FG_GBUFFER_NO_MOTION
-layout(location = 2) out vec2 out_motion;
+layout(location = 2) out vec4 out_motion;
 #endif
 
 vec2 to_pixels(vec4 clip) { return (clip.xy / max(abs(clip.w), 1e-8) * sign(clip.w) * 0.5 + 0.5) * frame.size.xy; }
@@ -41,6 +43,6 @@ void main() {
   out_normal = vec4(n, clamp(objects[pc.index].material.x * mr.g, 0.0, 1.0));
   out_albedo = vec4(base.rgb, clamp(objects[pc.index].material.y * mr.b, 0.0, 1.0));
 #ifndef FG_GBUFFER_NO_MOTION
-  out_motion = to_pixels(v_prev_clip) - to_pixels(v_clip);
+  out_motion = vec4(to_pixels(v_prev_clip) - to_pixels(v_clip), v_prev_clip.z / v_prev_clip.w, 0.0);
 #endif
 }

@@ -24,12 +24,12 @@ namespace {
 
 constexpr std::uint32_t kW = 160, kH = 96;
 
-GraphDesc gbuffer_graph(bool jitter) {
+GraphDesc gbuffer_graph(bool jitter, Format motion_format = Format::rg16f) {
   GraphBuilder b({kW, kH});
   b.texture("depth", Format::d32f);
   b.texture("normal", Format::rgba16f);
   b.texture("albedo", Format::rgba8);
-  b.texture("motion", Format::rg16f);
+  b.texture("motion", motion_format);
   b.pass("gbuffer", "scene.gbuffer")
       .queue(Queue::graphics)
       .param("jitter", {jitter, {}})
@@ -74,7 +74,8 @@ struct Run {
   std::unique_ptr<vk::GpuGraph> graph;
 };
 
-std::unique_ptr<Run> make_run(scene::CameraPath path, bool jitter, const std::string& scene_name = "plane") {
+std::unique_ptr<Run> make_run(scene::CameraPath path, bool jitter, const std::string& scene_name = "plane",
+                              Format motion_format = Format::rg16f) {
   auto run = std::make_unique<Run>();
   Diagnostics d;
   auto sc = scene_name.ends_with(".gltf") ? scene::load_gltf(scene_name, d) : scene::make_builtin_scene(scene_name, d);
@@ -86,7 +87,7 @@ std::unique_ptr<Run> make_run(scene::CameraPath path, bool jitter, const std::st
   vk::GpuGraphOptions o;
   o.user = &run->rt;
   const auto lib = passes::builtin_pass_library();
-  run->graph = std::make_unique<vk::GpuGraph>(test::vk_context(), gbuffer_graph(jitter), lib, o, d);
+  run->graph = std::make_unique<vk::GpuGraph>(test::vk_context(), gbuffer_graph(jitter, motion_format), lib, o, d);
   EXPECT_TRUE(run->graph->ok()) << d.format();
   return run;
 }
@@ -163,6 +164,50 @@ TEST(VkGBuffer, MotionOfAKnownCameraMoveMatchesTheCpuReprojection) {
       EXPECT_LT(worst, 0.01) << "largest motion error in pixels (jitter " << jitter << ")";
     }
   }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// A four-channel motion target also gets, in its third channel, the reverse-Z depth each surface
+// point had last frame: what a temporal pass compares last frame's depth buffer with.
+TEST(VkGBuffer, FourChannelMotionCarriesLastFramesDepth) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  scene::CameraPath path;
+  path.kind = scene::CameraPath::Kind::orbit;
+  path.name = "rotating";
+  path.angular_speed = 6.0f;
+  auto run = make_run(path, true, "plane", Format::rgba16f);
+  ASSERT_TRUE(run && run->graph->ok());
+  vk::Runner runner(ctx);
+  const std::uint64_t frame = 5;
+  for (std::uint64_t f = 0; f <= frame; ++f) runner.run_frame(*run->graph, f);
+  const auto cur = run->rt.camera(frame, {kW, kH}, true, 8);
+  const auto prev = run->rt.camera(frame - 1, {kW, kH}, true, 8);
+  const auto motion = halves(*run->graph->read("motion", frame));
+  double worst_motion = 0, worst_depth = 0, largest_change = 0;
+  int checked = 0;
+  for (std::uint32_t y = kH / 2 + 4; y < kH; y += 5)
+    for (std::uint32_t x = 2; x < kW; x += 9) {
+      const auto hit = plane_hit(cur, x, y);
+      ASSERT_TRUE(hit.has_value());
+      const glm::vec2 want_mv =
+          scene::motion_px(prev.view_proj, glm::mat4(1.0f), cur.view_proj, glm::mat4(1.0f), *hit, {kW, kH});
+      const float want_z = scene::project_to_pixel(prev.view_proj, *hit, {kW, kH}).z;
+      const float now_z = scene::project_to_pixel(cur.view_proj, *hit, {kW, kH}).z;
+      const float* m = &motion[(y * kW + x) * 4];
+      worst_motion = std::max(worst_motion, static_cast<double>(glm::length(glm::vec2(m[0], m[1]) - want_mv)));
+      worst_depth = std::max(worst_depth, static_cast<double>(std::abs(m[2] - want_z) / want_z));
+      largest_change = std::max(largest_change, static_cast<double>(std::abs(want_z - now_z) / now_z));
+      ++checked;
+    }
+  EXPECT_GT(checked, 40);
+  EXPECT_LT(worst_motion, 0.01) << "largest motion error in pixels";
+  // fp16 rounding alone is up to 2^-12 relative; the rest is the interpolation of clip z and w
+  // (measured 9.2e-4 on lavapipe). Treating this frame's depth as last frame's is off by 1e-1.
+  EXPECT_LT(worst_depth, 2e-3) << "largest relative error of last frame's depth";
+  EXPECT_GT(largest_change, 5e-3) << "the orbit should change the depth of points between frames";
+  std::printf("motion depth: worst relative error %.2e, largest frame-to-frame depth change %.2e\n", worst_depth,
+              largest_change);
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
