@@ -14,7 +14,8 @@ void register_taa(Registry& reg) {
       in_texture("depth", kDepthFormats, "reverse-Z depth, for closest-depth motion dilation", true),
       in_texture("motion", kMotionFormats, "motion in pixels; without it the camera is taken as static", true),
       in_history("depth_history", kDepthFormats,
-                 "last frame's depth (depth@prev): rejects history where the reprojected depth disagrees", true),
+                 "last frame's depth (depth@prev): rejects disoccluded history; exact when motion has a "
+                 "third channel holding last frame's depth", true),
   };
   t.outputs = {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "anti-aliased HDR colour")};
   t.params = {
@@ -25,8 +26,9 @@ void register_taa(Registry& reg) {
       param_float("blend", 0.1, 0.01, 1.0, "weight of the current frame"),
       param_bool("luma_weighting", true, "weight samples by 1/(1+luma) against HDR fireflies"),
       param_bool("dilate_motion", true, "take motion from the closest depth in 3x3"),
-      param_float("disocclusion", 0.1, 0.0, 1.0,
-                  "with depth_history: relative reverse-Z depth difference beyond which history is disoccluded"),
+      param_float("disocclusion", 0.01, 0.0, 1.0,
+                  "with depth_history: relative depth tolerance; history is disoccluded when the surface's "
+                  "depth last frame lies outside the range of last frame's 3x3 depths around it by more"),
   };
   reg.add(std::move(t));
 }

@@ -17,6 +17,13 @@ struct TaaPush {
   float disocclusion;
 };
 
+// A motion target with a third channel carries the surface's reverse-Z depth last frame.
+bool motion_has_depth(vk::CreateContext& cc) {
+  const auto* m = cc.res.image("motion", 0, vk::Side::input);
+
+  return m && (m->fg_format == Format::rgba16f || m->fg_format == Format::rgba32f);
+}
+
 class Taa : public vk::ComputePass {
  public:
   explicit Taa(vk::CreateContext& cc)
@@ -34,12 +41,12 @@ class Taa : public vk::ComputePass {
     push_.rectification = rect == "none" ? 0 : rect == "aabb_clamp" ? 1 : rect == "aabb_clip" ? 2 : 3;
     push_.gamma = static_cast<float>(vk::param_number(cc.params, "variance_gamma", 1.25));
     push_.blend = static_cast<float>(vk::param_number(cc.params, "blend", 0.1));
-    push_.disocclusion = static_cast<float>(vk::param_number(cc.params, "disocclusion", 0.1));
+    push_.disocclusion = static_cast<float>(vk::param_number(cc.params, "disocclusion", 0.01));
     flags_ = (vk::param_bool(cc.params, "luma_weighting", true) ? 1 : 0) |
              (vk::param_bool(cc.params, "dilate_motion", true) ? 2 : 0) |
              (cc.res.image("depth", 0, vk::Side::input) ? 8 : 0) |
              (cc.res.image("motion", 0, vk::Side::input) ? 16 : 0) |
-             (cc.res.image("depth_history", 0, vk::Side::input) ? 32 : 0);
+             (cc.res.image("depth_history", 0, vk::Side::input) ? 32 : 0) | (motion_has_depth(cc) ? 64 : 0);
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
     TaaPush p = push_;

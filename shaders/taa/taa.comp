@@ -19,8 +19,8 @@ layout(push_constant) uniform Push {
   float gamma;         // variance box half-width in standard deviations
   float blend;         // weight of the current frame
   int flags;           // 1 luma weighting, 2 dilate motion, 4 history valid, 8 has depth, 16 has motion,
-                       // 32 has depth history
-  float disocclusion;  // relative reverse-Z difference that marks history as disoccluded
+                       // 32 has depth history, 64 motion.b holds the surface's reverse-Z depth last frame
+  float disocclusion;  // relative reverse-Z tolerance of the disocclusion test
 } pc;
 
 ivec2 size_of() { return textureSize(color_tex, 0); }
@@ -86,6 +86,7 @@ void main() {
   // Neighbourhood statistics in perceptual YCoCg.
   vec3 lo = vec3(1e30), hi = vec3(-1e30), m1 = vec3(0.0), m2 = vec3(0.0);
   vec3 centre = vec3(0.0);
+  vec3 filtered = vec3(0.0);
   float closest = -1.0;
   ivec2 closest_at = p;
   for (int y = -1; y <= 1; ++y)
@@ -93,6 +94,7 @@ void main() {
       const ivec2 q = p + ivec2(x, y);
       const vec3 c = rgb_to_ycocg(to_perceptual(max(fetch_color(q), vec3(0.0)), luma));
       if (x == 0 && y == 0) centre = c;
+      filtered += c * float((2 - abs(x)) * (2 - abs(y)));
       lo = min(lo, c);
       hi = max(hi, c);
       m1 += c;
@@ -105,29 +107,42 @@ void main() {
         }
       }
     }
-  const vec2 motion = (pc.flags & 16) != 0 ? texelFetch(motion_tex, closest_at, 0).rg : vec2(0.0);
+  const vec4 motion_texel = (pc.flags & 16) != 0 ? texelFetch(motion_tex, closest_at, 0) : vec4(0.0);
+  const vec2 motion = motion_texel.xy;
   const vec2 hist_pos = vec2(p) + 0.5 + motion;
   const bool on_screen = all(greaterThanEqual(hist_pos, vec2(0.0))) && all(lessThanEqual(hist_pos, vec2(size)));
   vec3 h = pc.history_filter == 1 ? history_catmull_rom(hist_pos) : history_bilinear(hist_pos);
-  // Disocclusion: the surface now at p was not where the history comes from. Reverse-Z depth is
-  // proportional to 1 / distance (far plane at infinity), so its relative difference is the
-  // relative difference of distances.
+  // Disocclusion: last frame's depth around the history position is not the depth the surface
+  // followed here had last frame. That expected depth is motion.b when the motion target carries
+  // it (exact under any camera or object motion); otherwise this frame's depth stands in for it,
+  // which is right only while the surface's distance to the camera does not change. The surface
+  // followed is the one the motion came from (the closest in 3x3 with dilation), so a background
+  // pixel next to a moving silhouette is not rejected for taking the silhouette's motion.
+  // Reverse-Z depth is proportional to 1 / distance (far plane at infinity), so its relative
+  // difference is the relative difference of distances.
   bool disoccluded = false;
   if ((pc.flags & 40) == 40 && on_screen) {
-    // Jitter moves edges by sub-pixel amounts between frames, so any of the 2x2 texels around
-    // the history position may hold this surface: disoccluded only if none of them does.
-    const float z_now = texelFetch(depth_tex, p, 0).r;
-    const ivec2 base = ivec2(floor(hist_pos - 0.5));
-    disoccluded = true;
-    for (int k = 0; k < 4; ++k) {
-      const ivec2 hp = clamp(base + ivec2(k & 1, k >> 1), ivec2(0), size - 1);
-      const float z_then = texelFetch(depth_history_tex, hp, 0).r;
-      disoccluded = disoccluded && abs(z_now - z_then) > pc.disocclusion * max(max(z_now, z_then), 1e-6);
-    }
+    const float z_expected = (pc.flags & 80) == 80 ? motion_texel.z : texelFetch(depth_tex, closest_at, 0).r;
+    // Last frame's depth was rendered with last frame's jitter, up to a pixel away from this
+    // frame's, and it interpolates continuously within a surface; so a surface seen last frame
+    // has its expected depth within the range of the 3x3 texels around the history position
+    // (give or take the relative tolerance). Outside that range, none of them held this surface.
+    // The window is centred where the followed texel (closest_at) was, not where p was: at a
+    // one-pixel silhouette the surface may sit only in closest_at's row or column.
+    const ivec2 centre_texel = ivec2(floor(vec2(closest_at) + 0.5 + motion));
+    float z_lo = 1e30, z_hi = -1e30;
+    for (int y = -1; y <= 1; ++y)
+      for (int x = -1; x <= 1; ++x) {
+        const float z_then = texelFetch(depth_history_tex, clamp(centre_texel + ivec2(x, y), ivec2(0), size - 1), 0).r;
+        z_lo = min(z_lo, z_then);
+        z_hi = max(z_hi, z_then);
+      }
+    disoccluded = z_expected < z_lo * (1.0 - pc.disocclusion) || z_expected > z_hi * (1.0 + pc.disocclusion);
   }
   const bool valid = (pc.flags & 4) != 0 && on_screen && !g_history_bad && !disoccluded && all_finite(h);
 
   vec3 result = centre;
+  if (disoccluded) result = filtered / 16.0;
   if (valid) {
     vec3 hc = rgb_to_ycocg(to_perceptual(clamp(h, vec3(0.0), vec3(kHalfMax)), luma));
     if (pc.rectification == 1) {

@@ -127,6 +127,85 @@ TEST(QualityTaa, VarianceClipGhostsLessThanNoRectificationUnderMotion) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// Turns on the depth disocclusion test: depth kept as history and read as depth@prev, and
+// motion widened to rgba16f so it carries each surface's depth last frame.
+void enable_disocclusion(Setup& s) {
+  for (auto& r : s.graph.resources) {
+    if (r.name == "depth") r.history = true;
+    if (r.name == "motion") r.format = Format::rgba16f;
+  }
+  for (auto& p : s.graph.passes)
+    if (p.type == "taa") p.reads.push_back({"depth", Access::sampled, true, "depth_history", {}});
+}
+
+// Mean PSNR of taa_out against the per-frame reference over frames 32, 34, ..., 40.
+double mean_psnr_late(Setup& s) {
+  auto& ctx = test::vk_context();
+  Diagnostics d;
+  const auto built = build(s, kSize, d);
+  EXPECT_TRUE(built->ok()) << d.format();
+  if (!built->ok()) return 0;
+  vk::Runner run(ctx);
+  double sum = 0;
+  int n = 0;
+  for (std::uint64_t f = 0; f <= 40; ++f) {
+    run.run_frame(*built, f);
+    if (f < 32 || f % 2 != 0) continue;
+    const auto reference = passes::render_reference(ctx, s.graph, "hdr", s.rt, f, 16, kSize, d);
+    EXPECT_TRUE(reference.has_value()) << d.format();
+    if (!reference) return 0;
+    sum += errors(hdr_of(*built, "taa_out", f), *reference).psnr;
+    ++n;
+  }
+  return sum / n;
+}
+
+// A fast object in front of a static camera uncovers background every frame. Without
+// rectification its history ghosts there; the depth test (last frame's depth against the depth
+// the surface had last frame) rejects it. Measured on lavapipe at 160x90: 40.28 dB without the
+// test, 43.04 dB with it; with variance clip, 40.46 and 40.47 dB (the clip already removes most
+// of the ghost, and the test costs nothing where it has nothing to find).
+TEST(QualityTaa, DepthDisocclusionTestRemovesTheGhostOfAFastObject) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  double psnr[2][2] = {};
+  const std::string rects[2] = {"none", "variance_clip"};
+  for (int r = 0; r < 2; ++r)
+    for (int with = 0; with < 2; ++with) {
+      auto s = setup("static", rects[r]);
+      for (auto& o : s.rt.scene.objects) o.motion.angular_frequency *= 8.0f;
+      if (with) enable_disocclusion(s);
+      psnr[r][with] = mean_psnr_late(s);
+    }
+  std::printf("fast object, static camera: none %.2f -> %.2f dB with the depth test; variance_clip %.2f -> %.2f dB\n",
+              psnr[0][0], psnr[0][1], psnr[1][0], psnr[1][1]);
+  EXPECT_GT(psnr[0][1], psnr[0][0] + 1.0) << "the test should remove most of the ghost";
+  EXPECT_GT(psnr[1][1], psnr[1][0] - 0.2) << "the test should not cost accuracy where clipping already works";
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// Under camera motion the test must not reject history that is still good: the surfaces' depths
+// change from frame to frame, and the test compares them with last frame's depth the surface had.
+TEST(QualityTaa, DepthDisocclusionTestKeepsGoodHistoryUnderCameraMotion) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  for (const std::string camera : {"translating", "rotating"}) {
+    double psnr[2] = {};
+    for (int with = 0; with < 2; ++with) {
+      auto s = setup(camera, "variance_clip");
+      s.rt.path.amplitude *= 2.0f;
+      s.rt.path.angular_frequency *= 8.0f;
+      s.rt.path.angular_speed *= 6.0f;
+      if (with) enable_disocclusion(s);
+      psnr[with] = mean_psnr_late(s);
+    }
+    std::printf("%s camera, variance_clip: %.2f dB without the depth test, %.2f dB with it\n", camera.c_str(),
+                psnr[0], psnr[1]);
+    EXPECT_GT(psnr[1], psnr[0] - 0.2) << camera;
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 // NaN written into the history for one frame is gone two frames later (in fact at once: the
 // resolve treats non-finite history as invalid).
 TEST(QualityTaa, NanInHistoryLeavesNoNanTwoFramesLater) {

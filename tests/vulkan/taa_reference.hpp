@@ -16,6 +16,9 @@ struct Images {
   std::vector<Vec3> color, history;
   std::vector<float> depth, depth_history;
   std::vector<std::array<float, 2>> motion;
+  /// The third motion channel (the surface's reverse-Z depth last frame); empty for two-channel
+  /// motion, when this frame's depth stands in for it.
+  std::vector<float> motion_depth;
 };
 
 struct Settings {
@@ -23,7 +26,7 @@ struct Settings {
   int rectification = 3;   // 0 none, 1 clamp, 2 clip, 3 variance clip
   float gamma = 1.25f, blend = 0.1f;
   bool luma = true, dilate = true, valid = true, has_depth = true, has_motion = true, has_depth_history = false;
-  float disocclusion = 0.1f;
+  float disocclusion = 0.01f;
 };
 
 inline Vec3 add(Vec3 a, Vec3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
@@ -48,7 +51,33 @@ inline Vec3 clip_to_box(Vec3 h, Vec3 centre, Vec3 lo, Vec3 hi) {
   return m > 1.0f ? add(centre, mul(d, 1.0f / m)) : h;
 }
 
-inline Vec3 resolve(const Images& im, const Settings& s, int px, int py) {
+// Whether the surface followed at texel (cx, cy) (the one the motion `mv` came from) was hidden
+// last frame: its expected depth last frame lies outside the range of the 3x3 texels of last
+// frame's depth around where it was, widened by the relative tolerance.
+inline bool is_disoccluded(const Images& im, const Settings& s, int cx, int cy, std::array<float, 2> mv,
+                           bool* out = nullptr) {
+  const std::size_t at = static_cast<std::size_t>(cy * im.w + cx);
+  const bool motion_depth = s.has_motion && !im.motion_depth.empty();
+  const float expected = motion_depth ? im.motion_depth[at] : im.depth[at];
+  const int bx = static_cast<int>(std::floor(static_cast<float>(cx) + 0.5f + mv[0]));
+  const int by = static_cast<int>(std::floor(static_cast<float>(cy) + 0.5f + mv[1]));
+  float lo = 1e30f, hi = -1e30f;
+  for (int y = -1; y <= 1; ++y)
+    for (int x = -1; x <= 1; ++x) {
+      const int qx = std::clamp(bx + x, 0, im.w - 1), qy = std::clamp(by + y, 0, im.h - 1);
+      const float z = im.depth_history[static_cast<std::size_t>(qy * im.w + qx)];
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+  const bool r = expected < lo * (1.0f - s.disocclusion) || expected > hi * (1.0f + s.disocclusion);
+  if (out) *out = r;
+  return r;
+}
+
+/// The resolved colour of pixel (px, py); `disoccluded`, when given, says whether the depth test
+/// rejected its history.
+inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* disoccluded_out = nullptr) {
+  if (disoccluded_out) *disoccluded_out = false;
   auto clampi = [](int v, int n) { return std::clamp(v, 0, n - 1); };
   auto color = [&](int x, int y) {
     Vec3 c = im.color[static_cast<std::size_t>(clampi(y, im.h) * im.w + clampi(x, im.w))];
@@ -66,13 +95,14 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py) {
       }
     return v;
   };
-  Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f}, m1{}, m2{}, centre{};
+  Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f}, m1{}, m2{}, centre{}, filtered{};
   float closest = -1;
   int cx = px, cy = py;
   for (int y = -1; y <= 1; ++y)
     for (int x = -1; x <= 1; ++x) {
       Vec3 c = ycocg(perceptual(vmax(color(px + x, py + y), Vec3{}), s.luma));
       if (x == 0 && y == 0) centre = c;
+      filtered = add(filtered, mul(c, static_cast<float>((2 - std::abs(x)) * (2 - std::abs(y)))));
       lo = vmin(lo, c);
       hi = vmax(hi, c);
       m1 = add(m1, c);
@@ -124,17 +154,9 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py) {
   bool finite = true;
   for (float v : h) finite = finite && std::isfinite(v);
   Vec3 result = centre;
-  bool disoccluded = false;
-  if (s.has_depth && s.has_depth_history && on_screen) {
-    const float z_now = im.depth[static_cast<std::size_t>(py * im.w + px)];
-    const int bx = static_cast<int>(std::floor(hx - 0.5f)), by = static_cast<int>(std::floor(hy - 0.5f));
-    disoccluded = true;
-    for (int k = 0; k < 4; ++k) {
-      const int hxi = std::clamp(bx + (k & 1), 0, im.w - 1), hyi = std::clamp(by + (k >> 1), 0, im.h - 1);
-      const float z_then = im.depth_history[static_cast<std::size_t>(hyi * im.w + hxi)];
-      disoccluded = disoccluded && std::abs(z_now - z_then) > s.disocclusion * std::max(std::max(z_now, z_then), 1e-6f);
-    }
-  }
+  const bool disoccluded = s.has_depth && s.has_depth_history && on_screen &&
+                           is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
+  if (disoccluded) result = mul(filtered, 1.0f / 16.0f);
   if (s.valid && on_screen && finite && !bad && !disoccluded) {
     Vec3 hc = ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma));
     if (s.rectification == 1) hc = vclamp(hc, lo, hi);

@@ -40,13 +40,18 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
     history.push_back(1.0f);
     motion.push_back(im.motion[static_cast<std::size_t>(i)][0]);
     motion.push_back(im.motion[static_cast<std::size_t>(i)][1]);
+    if (!im.motion_depth.empty()) {
+      motion.push_back(im.motion_depth[static_cast<std::size_t>(i)]);
+      motion.push_back(0.0f);
+    }
   }
+  const bool motion4 = !im.motion_depth.empty();
   std::vector<std::uint8_t> depth(im.depth.size() * 4), depth_prev(im.depth.size() * 4);
   std::memcpy(depth.data(), im.depth.data(), depth.size());
   if (!im.depth_history.empty()) std::memcpy(depth_prev.data(), im.depth_history.data(), depth_prev.size());
   vk::Texture2D tc(ctx, kW, kH, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(color));
   vk::Texture2D th(ctx, kW, kH, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(history));
-  vk::Texture2D tm(ctx, kW, kH, VK_FORMAT_R16G16_SFLOAT, halves_of(motion));
+  vk::Texture2D tm(ctx, kW, kH, motion4 ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R16G16_SFLOAT, halves_of(motion));
   vk::Texture2D td(ctx, kW, kH, VK_FORMAT_R32_SFLOAT, depth);
   vk::Texture2D tz(ctx, kW, kH, VK_FORMAT_R32_SFLOAT, depth_prev);
 
@@ -54,7 +59,7 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
   GraphBuilder b({kW, kH});
   b.texture("cur", Format::rgba16f).extent(kW, kH).imported(ready, ready, true);
   b.texture("hist", Format::rgba16f).extent(kW, kH).imported(ready, ready, true);
-  b.texture("mv", Format::rg16f).extent(kW, kH).imported(ready, ready, true);
+  b.texture("mv", motion4 ? Format::rgba16f : Format::rg16f).extent(kW, kH).imported(ready, ready, true);
   b.texture("z", Format::r32f).extent(kW, kH).imported(ready, ready, true);
   b.texture("zh", Format::r32f).extent(kW, kH).imported(ready, ready, true);
   b.texture("out", Format::rgba16f);
@@ -122,6 +127,30 @@ test::taa::Images random_images(std::uint32_t seed, float range) {
   return im;
 }
 
+// Depth for the disocclusion test: a smooth surface (a plane seen at an angle) with occluders in
+// front of it, boxes that move between frames, so that some pixels are disoccluded and most are
+// not. Last frame's depth is the same scene with the occluders elsewhere, within 0.2% noise.
+// With `motion_depth`, the motion also carries each surface's depth last frame.
+test::taa::Images disocclusion_images(std::uint32_t seed, bool motion_depth) {
+  auto im = random_images(seed, 4.0f);
+  std::mt19937 rng(seed * 7919u);
+  std::uniform_real_distribution<float> noise(-0.002f, 0.002f);
+  auto plane = [](int x, int y) { return 0.05f + 0.002f * static_cast<float>(x) + 0.001f * static_cast<float>(y); };
+  auto occluder = [](int x, int y, int ox) { return x >= ox && x < ox + 6 && y >= 3 && y < 10; };
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y * kW + x);
+      const auto& mv = im.motion[i];
+      const int px = static_cast<int>(std::floor(static_cast<float>(x) + 0.5f + mv[0]));
+      const int py = static_cast<int>(std::floor(static_cast<float>(y) + 0.5f + mv[1]));
+      im.depth[i] = occluder(x, y, 4) ? 0.5f : plane(x, y);
+      im.depth_history[i] = (occluder(x, y, 9) ? 0.5f : plane(x, y)) * (1.0f + noise(rng));
+      if (motion_depth)  // the surface's depth last frame: where it came from, on the plane or an occluder
+        im.motion_depth.push_back(rounded(occluder(x, y, 4) ? 0.5f : plane(px, py)));
+    }
+  return im;
+}
+
 void expect_matches_cpu(const test::taa::Images& im, const test::taa::Settings& s, const std::string& what) {
   const auto gpu = run_taa(im, s);
   ASSERT_EQ(gpu.size(), static_cast<std::size_t>(kW * kH)) << what;
@@ -154,15 +183,26 @@ TEST(VkTaa, ResolveMatchesTheCpuImplementationOnRandomInputs) {
             random_images(seed++, 4.0f), s,
             "filter " + std::to_string(filter) + " rect " + std::to_string(rect) + " luma " + std::to_string(luma));
       }
-  // With last frame's depth: disoccluded history is rejected.
-  {
-    test::taa::Settings d;
-    d.has_depth_history = true;
-    d.rectification = 0;
-    expect_matches_cpu(random_images(seed++, 4.0f), d, "depth history, no rectification");
-    d.rectification = 3;
-    expect_matches_cpu(random_images(seed++, 4.0f), d, "depth history, variance clip");
-  }
+  // With last frame's depth: disoccluded history is rejected, and both outcomes occur.
+  for (bool motion_depth : {false, true})
+    for (int rect : {0, 3}) {
+      test::taa::Settings d;
+      d.has_depth_history = true;
+      d.rectification = rect;
+      const auto im = disocclusion_images(seed++, motion_depth);
+      int rejected = 0;
+      for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) {
+          bool r = false;
+          test::taa::resolve(im, d, x, y, &r);
+          rejected += r;
+        }
+      const std::string what = std::string("depth history, ") + (motion_depth ? "motion depth, " : "") + "rect " +
+                               std::to_string(rect);
+      EXPECT_GT(rejected, kW * kH / 50) << what << ": the inputs should exercise rejection";
+      EXPECT_LT(rejected, kW * kH / 2) << what << ": most history should be kept";
+      expect_matches_cpu(im, d, what);
+    }
   // Without depth (no dilation) and without motion (static camera).
   test::taa::Settings s;
   s.has_depth = false;
