@@ -1,6 +1,7 @@
-# metrics: image-quality numbers (PSNR, SSIM, FLIP, temporal instability) for captures and tests.
+# metrics: image-quality numbers (PSNR, SSIM, LDR and HDR FLIP, temporal instability) for captures and tests.
 add_library(fg_metrics
   flip.cpp
+  hdr_flip.cpp
   metrics.cpp
 )
 target_include_directories(fg_metrics PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,6 @@
 #pragma once
-// Image-quality metrics for comparing captures against references: PSNR, SSIM, FLIP, temporal
-// instability and a heat map for error maps.
+// Image-quality metrics for comparing captures against references: PSNR, SSIM, FLIP (LDR and
+// HDR), temporal instability and a heat map for error maps.
 //
 // Design for bad input: call `comparable` first; it is the one place that reports a size or
 // channel mismatch as a diagnostic. The metric functions themselves do not report: given images
@@ -47,6 +47,36 @@ double ssim(const io::Image& a, const io::Image& b);
 /// (a 0.7 m wide 4K monitor at 0.7 m).
 double flip(const io::Image& reference, const io::Image& test, double pixels_per_degree = 67.0,
             io::Image* error_map = nullptr);
+
+/// The exposures HDR-FLIP shows an image at: `count` stops evenly spaced from `start` to `stop`
+/// inclusive (in log2 units: a linear value v is seen as 2^c v).
+struct HdrFlipExposures {
+  double start = 0.0;
+  double stop = 0.0;
+  int count = 0;
+};
+
+/// HDR-FLIP's exposure range for `reference` (linear values), from Andersson et al. 2021: with Y
+/// the Rec. 709 luminance and x_max ~ 2.119 the value the tone curve (see hdr_flip) maps to 0.85,
+/// start = log2(x_max / max Y), stop = log2(x_max / median Y), count = max(2, ceil(stop - start)).
+/// Negative samples count as 0 and pixels with a non-finite colour channel are left out; the
+/// median of an even count is the mean of the two middle values; a zero median (more than half the
+/// pixels black) is replaced by the smallest positive luminance; max Y = 0 gives start = stop = 0.
+/// {NaN, NaN, 0} for a malformed image.
+HdrFlipExposures hdr_flip_exposures(const io::Image& reference);
+
+/// HDR-FLIP (Andersson, Nilsson, Shirley and Akenine-Möller, EG 2021) of `test` against
+/// `reference`, both linear HDR (as EXRs store them). At each exposure c of
+/// hdr_flip_exposures(reference) both images are tone mapped per colour channel with Narkowicz's
+/// ACES fit, pre-exposure 0.6 folded in, t(x) = (0.6^2 2.51 x^2 + 0.6 0.03 x) / (0.6^2 2.43 x^2 +
+/// 0.6 0.59 x + 0.14) of x = 2^c v, clamped to [0, 1], sRGB-encoded and compared with `flip`. The
+/// per-pixel error is the maximum over the exposures, in [0, 1]; the result is its mean, and
+/// `error_map` (when given) receives it (1 channel). Negatives and NaN count as 0, +infinity as
+/// the brightest value. `used` (when given) receives the exposures, even when the result is NaN:
+/// NaN when not comparable or `pixels_per_degree` is not positive and finite. One LDR FLIP per
+/// exposure, so it costs `count` times `flip`.
+double hdr_flip(const io::Image& reference, const io::Image& test, double pixels_per_degree = 67.0,
+                io::Image* error_map = nullptr, HdrFlipExposures* used = nullptr);
 
 /// Mean absolute difference of Rec. 709 luminance between consecutive frames, averaged over the
 /// pairs: a flicker measure. 0 for fewer than two frames; NaN when consecutive frames are not

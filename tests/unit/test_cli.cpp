@@ -1,17 +1,22 @@
 // The `fg` command line, run as a process: exit codes (0 ok, 1 invalid input, 2 usage error),
-// what goes to stdout and stderr, and the stable fields of `fg plan --json`.
+// what goes to stdout and stderr, the stable fields of `fg plan --json`, and which FLIP
+// `fg compare` reports.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
+
+#include "framegraph/io/image.hpp"
+#include "framegraph/metrics/metrics.hpp"
 
 namespace fg {
 namespace {
@@ -389,6 +394,113 @@ TEST_F(Cli, PassesOfAnUnknownTypeExits1) {
   const auto near = fg("passes ssr.hix");
   EXPECT_EQ(near.code, 1);
   EXPECT_THAT(near.err, HasSubstr("did you mean 'ssr.hiz'"));
+}
+
+// --- fg compare: HDR-FLIP for EXR input, LDR-FLIP for PNGs ---------------------------------------
+
+// A 12x10 linear image: a dim gradient, with a bright block whose level is `bright`.
+io::Image hdr_scene(float bright) {
+  io::Image img{12, 10, 3, {}};
+  for (std::uint32_t y = 0; y < img.height; ++y)
+    for (std::uint32_t x = 0; x < img.width; ++x) {
+      const float v = x >= 4 && x < 8 && y >= 3 && y < 7 ? bright : 0.05f + 0.1f * static_cast<float>(x + y);
+      img.pixels.insert(img.pixels.end(), {v, 0.9f * v, 0.8f * v});
+    }
+  return img;
+}
+
+class CliCompare : public Cli {
+ protected:
+  std::string exr(const std::string& name, const io::Image& image) {
+    const std::string path = dir_ + "/" + name;
+    Diagnostics diags;
+    EXPECT_TRUE(io::write_exr(path, image, diags, {io::ExrPixelType::float32, io::ExrCompression::zip}))
+        << diags.format();
+    return path;
+  }
+  std::string png(const std::string& name, const io::Image& image) {
+    const std::string path = dir_ + "/" + name;
+    Diagnostics diags;
+    EXPECT_TRUE(io::write_png(path, io::to_srgb8(image), diags)) << diags.format();
+    return path;
+  }
+};
+
+TEST_F(CliCompare, TwoExrFilesGetHdrFlipAndItsExposures) {
+  const io::Image ref = hdr_scene(40.0f), test = hdr_scene(55.0f);
+  const std::string a = exr("ref.exr", ref), b = exr("test.exr", test);
+  const std::string heat = dir_ + "/heat.png";
+
+  const auto r = fg("compare --json --heatmap " + quoted(heat) + " " + quoted(a) + " " + quoted(b));
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j;
+  ASSERT_NO_THROW(j = json::parse(r.out)) << r.out;
+  EXPECT_EQ(j["flip_kind"], "hdr");
+  ASSERT_TRUE(j["flip_exposures"].is_object()) << r.out;
+  metrics::HdrFlipExposures expected;
+  const double flip = metrics::hdr_flip(ref, test, 67.0, nullptr, &expected);
+  EXPECT_NEAR(j["flip_exposures"]["start"].get<double>(), expected.start, 1e-9);
+  EXPECT_NEAR(j["flip_exposures"]["stop"].get<double>(), expected.stop, 1e-9);
+  EXPECT_EQ(j["flip_exposures"]["count"].get<int>(), expected.count);
+  EXPECT_GE(expected.count, 2);
+  EXPECT_LT(expected.start, expected.stop);
+  EXPECT_NEAR(j["flip"].get<double>(), flip, 1e-9);
+  EXPECT_GT(flip, 0.0);
+  EXPECT_TRUE(std::filesystem::exists(heat));
+
+  const auto text = fg("compare " + quoted(a) + " " + quoted(b));
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("flip_kind: hdr\n"));
+  EXPECT_THAT(text.out, HasSubstr("flip_exposures: start "));
+  EXPECT_THAT(text.out, HasSubstr(" count " + std::to_string(expected.count) + "\n"));
+
+  // One EXR is enough for hdr; the PNG is sRGB-decoded to linear first.
+  const auto mixed = fg("compare --json " + quoted(a) + " " + quoted(png("test.png", test)));
+  ASSERT_EQ(mixed.code, 0) << mixed.err;
+  EXPECT_EQ(json::parse(mixed.out)["flip_kind"], "hdr");
+}
+
+TEST_F(CliCompare, TwoPngsGetLdrFlip) {
+  const io::Image ref = hdr_scene(0.9f), test = hdr_scene(0.6f);  // within [0, 1]
+  const std::string a = png("ref.png", ref), b = png("test.png", test);
+  const auto r = fg("compare --json " + quoted(a) + " " + quoted(b));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["flip_kind"], "ldr");
+  EXPECT_TRUE(j["flip_exposures"].is_null()) << r.out;
+  Diagnostics diags;
+  const auto ra = io::read_image(a, diags), rb = io::read_image(b, diags);
+  ASSERT_TRUE(ra && rb) << diags.format();
+  EXPECT_NEAR(j["flip"].get<double>(), metrics::flip(*ra, *rb), 1e-9);
+
+  const auto text = fg("compare " + quoted(a) + " " + quoted(b));
+  EXPECT_THAT(text.out, HasSubstr("flip_kind: ldr\n"));
+  EXPECT_THAT(text.out, ::testing::Not(HasSubstr("flip_exposures")));
+}
+
+TEST_F(CliCompare, FlipOptionForcesTheKind) {
+  const io::Image ref = hdr_scene(40.0f), test = hdr_scene(55.0f);
+  const std::string a = exr("ref.exr", ref), b = exr("test.exr", test);
+  const auto ldr = fg("compare --json --flip ldr " + quoted(a) + " " + quoted(b));
+  ASSERT_EQ(ldr.code, 0) << ldr.err;
+  const json jl = json::parse(ldr.out);
+  EXPECT_EQ(jl["flip_kind"], "ldr");
+  EXPECT_NEAR(jl["flip"].get<double>(), metrics::flip(metrics::display_encode(ref), metrics::display_encode(test)),
+              1e-9);
+
+  const std::string pa = png("ref.png", hdr_scene(0.9f)), pb = png("test.png", hdr_scene(0.6f));
+  const auto hdr = fg("compare --json --flip hdr " + quoted(pa) + " " + quoted(pb));
+  ASSERT_EQ(hdr.code, 0) << hdr.err;
+  const json jh = json::parse(hdr.out);
+  EXPECT_EQ(jh["flip_kind"], "hdr");
+  EXPECT_TRUE(jh["flip_exposures"].is_object());
+
+  const auto bad = fg("compare --flip medium " + quoted(a) + " " + quoted(b));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(bad.out.empty()) << bad.out;
+  const auto help = fg("compare --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_THAT(help.out, HasSubstr("--flip"));
 }
 
 }  // namespace

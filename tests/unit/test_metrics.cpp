@@ -1,7 +1,8 @@
-// fg::metrics: PSNR, SSIM, FLIP, temporal instability, and `fg compare`.
+// fg::metrics: PSNR, SSIM, FLIP, HDR-FLIP, temporal instability, and `fg compare`.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -238,6 +239,211 @@ TEST(MetricsHeatMap, DarkToBrightRamp) {
   const auto clamped = fg::metrics::heat_map(out_of_range);
   EXPECT_EQ(clamped.pixels[0], h.pixels[0]);
   EXPECT_EQ(clamped.pixels[3], h.pixels[0]);
+}
+
+// --- HDR-FLIP -----------------------------------------------------------------------------------
+// The definition re-derived here step by step (Andersson, Nilsson, Shirley, Akenine-Möller 2021).
+
+namespace {
+
+// Narkowicz's ACES fit with the 0.6 pre-exposure folded in, unclamped.
+double aces(double x) {
+  return (0.6 * 0.6 * 2.51 * x * x + 0.6 * 0.03 * x) / (0.6 * 0.6 * 2.43 * x * x + 0.6 * 0.59 * x + 0.14);
+}
+
+// The positive root of aces(x) = 0.85, from the quadratic (a x^2 + b x + c = 0).
+double aces_x_max() {
+  const double a = 0.6 * 0.6 * 2.51 - 0.85 * 0.6 * 0.6 * 2.43;
+  const double b = 0.6 * 0.03 - 0.85 * 0.6 * 0.59;
+  const double c = -0.85 * 0.14;
+  return (-b + std::sqrt(b * b - 4.0 * a * c)) / (2.0 * a);
+}
+
+double encode_srgb(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055; }
+
+// A linear image as HDR-FLIP shows it at exposure c: 2^c v, tone mapped, clamped, sRGB-encoded.
+Image exposed_by_hand(const Image& linear, double c) {
+  Image out = linear;
+  for (float& v : out.pixels)
+    v = static_cast<float>(encode_srgb(std::clamp(aces(std::exp2(c) * std::max(0.0, double{v})), 0.0, 1.0)));
+  return out;
+}
+
+double luminance(const Image& img, std::size_t i) {
+  return 0.2126 * img.pixels[i * 3] + 0.7152 * img.pixels[i * 3 + 1] + 0.0722 * img.pixels[i * 3 + 2];
+}
+
+// Linear values 2^u, u uniform in [lo, hi).
+Image hdr_noise(std::uint32_t w, std::uint32_t h, unsigned seed, float lo, float hi) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> dist(lo, hi);
+  Image img{w, h, 3, std::vector<float>(static_cast<std::size_t>(w) * h * 3)};
+  for (float& v : img.pixels) v = std::exp2(dist(rng));
+  return img;
+}
+
+}  // namespace
+
+TEST(MetricsHdrFlip, ExposureRangeOfGreysByHand) {
+  const double x_max = aces_x_max();
+  EXPECT_NEAR(aces(x_max), 0.85, 1e-12);
+  EXPECT_GT(x_max, 2.0);
+  EXPECT_LT(x_max, 2.2);
+
+  // Greys 0.25, 1, 4, 16: Y = grey, max 16, median (1 + 4) / 2 = 2.5.
+  const Image greys{2, 2, 3, {0.25f, 0.25f, 0.25f, 1, 1, 1, 4, 4, 4, 16, 16, 16}};
+  const double y_max = 16.0 * (0.2126 + 0.7152 + 0.0722), y_median = 2.5 * (0.2126 + 0.7152 + 0.0722);
+  const auto e = fg::metrics::hdr_flip_exposures(greys);
+  EXPECT_NEAR(e.start, std::log2(x_max / y_max), 1e-9);
+  EXPECT_NEAR(e.stop, std::log2(x_max / y_median), 1e-9);
+  EXPECT_NEAR(e.start, -2.9167, 1e-4);
+  EXPECT_NEAR(e.stop, -0.2386, 1e-4);
+  EXPECT_EQ(e.count, 3);  // ceil(2.678)
+
+  // A narrow range still gets two exposures; an all-black image gets 0 and 0.
+  const auto narrow = fg::metrics::hdr_flip_exposures(uniform(3, 3, 5.0f, 5.0f, 5.0f));
+  EXPECT_NEAR(narrow.start, std::log2(x_max / 5.0), 1e-6);
+  EXPECT_NEAR(narrow.stop, narrow.start, 1e-12);
+  EXPECT_EQ(narrow.count, 2);
+  const auto black = fg::metrics::hdr_flip_exposures(uniform(3, 3, 0, 0, 0));
+  EXPECT_EQ(black.start, 0.0);
+  EXPECT_EQ(black.stop, 0.0);
+  EXPECT_EQ(black.count, 2);
+
+  // A zero median falls back to the smallest positive luminance (0.5); a negative sample counts as
+  // 0 and a NaN pixel is left out. Grey 1-channel images use channel 0 as R = G = B.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const Image mostly_black{6, 1, 1, {0.0f, -3.0f, 0.0f, 0.5f, 7.0f, nan}};
+  const auto guarded = fg::metrics::hdr_flip_exposures(mostly_black);
+  EXPECT_NEAR(guarded.start, std::log2(x_max / 7.0), 1e-6);
+  EXPECT_NEAR(guarded.stop, std::log2(x_max / 0.5), 1e-6);
+  EXPECT_EQ(guarded.count, 4);  // ceil(log2(14))
+
+  const auto malformed = fg::metrics::hdr_flip_exposures(Image{2, 2, 3, {}});
+  EXPECT_TRUE(std::isnan(malformed.start));
+  EXPECT_EQ(malformed.count, 0);
+}
+
+TEST(MetricsHdrFlip, IdenticalImagesGiveZero) {
+  const Image a = hdr_noise(24, 20, 20, -6.0f, 8.0f);
+  Image map;
+  fg::metrics::HdrFlipExposures used;
+  EXPECT_EQ(fg::metrics::hdr_flip(a, a, 67.0, &map, &used), 0.0);
+  EXPECT_GT(used.count, 2);  // a wide range: several exposures
+  ASSERT_EQ(map.width, 24u);
+  ASSERT_EQ(map.height, 20u);
+  ASSERT_EQ(map.channels, 1u);
+  for (float v : map.pixels) EXPECT_EQ(v, 0.0f);
+}
+
+TEST(MetricsHdrFlip, IsTheMaximumOverExposuresOfLdrFlip) {
+  // Dim noise in [0.5, 1) with a bright block at 2.2: max Y / median Y < 4, so the range spans
+  // less than two stops and there are two exposures, computed here by hand. The test image is
+  // brighter in the block (which the lower exposure shows best) and darker in a dim stripe (which
+  // the higher one shows best), so the per-pixel maximum draws on both.
+  Image ref = hdr_noise(24, 24, 21, -1.0f, 0.0f);
+  Image test = ref;
+  for (std::uint32_t y = 0; y < 24; ++y)
+    for (std::uint32_t x = 0; x < 24; ++x)
+      for (std::uint32_t c = 0; c < 3; ++c) {
+        const std::size_t i = (y * 24 + x) * 3 + c;
+        if (x >= 4 && x < 10 && y >= 4 && y < 10) {
+          ref.pixels[i] = 2.2f;
+          test.pixels[i] = 2.6f;
+        } else if (x >= 14 && x < 20) {
+          test.pixels[i] = 0.8f * ref.pixels[i];
+        }
+      }
+
+  std::vector<double> y(static_cast<std::size_t>(ref.width) * ref.height);
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = luminance(ref, i);
+  std::sort(y.begin(), y.end());
+  const double median = 0.5 * (y[y.size() / 2 - 1] + y[y.size() / 2]);  // even count
+  const double start = std::log2(aces_x_max() / y.back()), stop = std::log2(aces_x_max() / median);
+  ASSERT_LT(stop - start, 2.0);
+
+  Image map0, map1;
+  const double mean0 = fg::metrics::flip(exposed_by_hand(ref, start), exposed_by_hand(test, start), 40.0, &map0);
+  const double mean1 = fg::metrics::flip(exposed_by_hand(ref, stop), exposed_by_hand(test, stop), 40.0, &map1);
+  double expected = 0.0;
+  std::vector<float> worst(map0.pixels.size());
+  for (std::size_t i = 0; i < worst.size(); ++i) {
+    worst[i] = std::max(map0.pixels[i], map1.pixels[i]);
+    expected += worst[i];
+  }
+  expected /= static_cast<double>(worst.size());
+
+  Image map;
+  fg::metrics::HdrFlipExposures used;
+  const double hdr = fg::metrics::hdr_flip(ref, test, 40.0, &map, &used);
+  EXPECT_EQ(used.count, 2);
+  EXPECT_NEAR(used.start, start, 1e-9);
+  EXPECT_NEAR(used.stop, stop, 1e-9);
+  EXPECT_NEAR(hdr, expected, 1e-6);
+  ASSERT_EQ(map.pixels.size(), worst.size());
+  for (std::size_t i = 0; i < worst.size(); ++i) ASSERT_NEAR(map.pixels[i], worst[i], 1e-5) << "pixel " << i;
+  // The maximum is taken per pixel, not over the means: each exposure wins somewhere.
+  std::size_t wins0 = 0, wins1 = 0;
+  for (std::size_t i = 0; i < worst.size(); ++i) {
+    wins0 += map0.pixels[i] > map1.pixels[i] + 1e-3f;
+    wins1 += map1.pixels[i] > map0.pixels[i] + 1e-3f;
+  }
+  EXPECT_GT(wins0, 0u);
+  EXPECT_GT(wins1, 0u);
+  EXPECT_GT(hdr, std::max(mean0, mean1) + 1e-4) << mean0 << " " << mean1;
+}
+
+TEST(MetricsHdrFlip, SeesErrorsInBrightRegionsThatReinhardHides) {
+  Image ref = uniform(32, 32, 0.5f, 0.5f, 0.5f);
+  Image test = ref;
+  for (std::uint32_t y = 12; y < 20; ++y)
+    for (std::uint32_t x = 12; x < 20; ++x)
+      for (std::uint32_t c = 0; c < 3; ++c) {
+        ref.pixels[(y * 32 + x) * 3 + c] = 50.0f;
+        test.pixels[(y * 32 + x) * 3 + c] = 60.0f;
+      }
+  Image hdr_map, ldr_map;
+  const double hdr = fg::metrics::hdr_flip(ref, test, 67.0, &hdr_map);
+  const double ldr =
+      fg::metrics::flip(fg::metrics::display_encode(ref), fg::metrics::display_encode(test), 67.0, &ldr_map);
+  EXPECT_GT(hdr, 0.0);
+  EXPECT_GT(hdr, 2.0 * ldr) << "hdr " << hdr << " ldr " << ldr;
+  const std::size_t centre = 16 * 32 + 16;
+  EXPECT_GT(hdr_map.pixels[centre], 2.0f * ldr_map.pixels[centre]);
+}
+
+TEST(MetricsHdrFlip, BadInputIsNaNOrSanitisedNeverACrash) {
+  const Image a = hdr_noise(8, 8, 22, -2.0f, 4.0f);
+  fg::metrics::HdrFlipExposures used;
+  EXPECT_TRUE(std::isnan(fg::metrics::hdr_flip(a, hdr_noise(8, 7, 22, -2.0f, 4.0f), 67.0, nullptr, &used)));
+  EXPECT_GE(used.count, 2);  // the reference alone is fine
+  EXPECT_TRUE(std::isnan(fg::metrics::hdr_flip(a, a, 0.0)));
+  EXPECT_TRUE(std::isnan(fg::metrics::hdr_flip(a, a, std::numeric_limits<double>::quiet_NaN())));
+  EXPECT_TRUE(std::isnan(fg::metrics::hdr_flip(Image{8, 8, 3, {}}, a, 67.0, nullptr, &used)));
+  EXPECT_EQ(used.count, 0);
+
+  // NaN counts as 0, +infinity as the brightest value, negatives as 0.
+  Image b = a;
+  b.pixels[0] = std::numeric_limits<float>::quiet_NaN();
+  b.pixels[4] = std::numeric_limits<float>::infinity();
+  b.pixels[8] = -std::numeric_limits<float>::infinity();
+  b.pixels[12] = -5.0f;
+  Image map;
+  const double e = fg::metrics::hdr_flip(a, b, 67.0, &map, &used);
+  EXPECT_TRUE(std::isfinite(e));
+  EXPECT_GT(e, 0.0);
+  EXPECT_LE(e, 1.0);
+  for (float v : map.pixels) ASSERT_TRUE(v >= 0.0f && v <= 1.0f) << v;
+  EXPECT_TRUE(std::isfinite(fg::metrics::hdr_flip(b, a)));  // non-finite reference pixels too
+  Image c = b;
+  for (float& v : c.pixels) v = std::max(v, 0.0f);  // -inf and -5 become 0 (NaN stays NaN)
+  EXPECT_NEAR(fg::metrics::hdr_flip(a, c), e, 1e-12);
+
+  const Image all_nan{2, 2, 1, std::vector<float>(4, std::numeric_limits<float>::quiet_NaN())};
+  const auto none = fg::metrics::hdr_flip_exposures(all_nan);
+  EXPECT_EQ(none.start, 0.0);
+  EXPECT_EQ(none.count, 2);
+  EXPECT_EQ(fg::metrics::hdr_flip(all_nan, Image{2, 2, 1, std::vector<float>(4, 0.0f)}), 0.0);
 }
 
 // --- fg compare --------------------------------------------------------------------------------

@@ -1,7 +1,15 @@
 // `fg compare A B`: image-quality numbers for a capture against a reference.
+//
+// FLIP comes in two kinds. LDR-FLIP compares display values (what a PNG stores); HDR-FLIP compares
+// linear HDR values (what an EXR stores) over a range of exposures. `--flip auto` picks hdr when
+// either file is an EXR (by its magic bytes, as io::read_image decides) and ldr for two PNGs. Each
+// input is brought to what the chosen kind takes: for hdr a PNG is sRGB-decoded to linear, for ldr
+// an EXR is display-encoded (metrics::display_encode: Reinhard, then sRGB). PSNR and SSIM always
+// see the values as read.
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -17,6 +25,26 @@ namespace {
 nlohmann::ordered_json number_or_null(double v) {
   if (std::isfinite(v)) return v;
   return nullptr;
+}
+
+// Whether `path` starts with the OpenEXR magic number, the test io::read_image applies.
+bool stored_as_exr(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char magic[4] = {};
+  in.read(reinterpret_cast<char*>(magic), sizeof magic);
+  return in.gcount() == 4 && magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
+}
+
+// sRGB-encoded values (a PNG's) to linear; alpha (channel 1 of 2, channel 3 of 4) is kept.
+io::Image srgb_decode(io::Image image) {
+  const std::size_t ch = image.channels;
+  const std::size_t colour = ch == 2 || ch == 4 ? ch - 1 : ch;
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    if (i % ch >= colour) continue;
+    const float c = image.pixels[i];
+    image.pixels[i] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+  }
+  return image;
 }
 
 }  // namespace
@@ -36,10 +64,21 @@ int run_compare(const CompareArgs& args) {
   }
   std::cerr << diags.format();  // warnings from the readers, if any
 
+  const bool a_exr = stored_as_exr(args.a), b_exr = stored_as_exr(args.b);
+  const bool hdr = args.flip == "hdr" || (args.flip == "auto" && (a_exr || b_exr));
+
   io::Image error_map;
+  metrics::HdrFlipExposures exposures;
   const double psnr = metrics::psnr(*a, *b);
   const double ssim = metrics::ssim(*a, *b);
-  const double flip = metrics::flip(*a, *b, args.ppd, &error_map);
+  double flip = 0.0;
+  if (hdr) {
+    flip =
+        metrics::hdr_flip(a_exr ? *a : srgb_decode(*a), b_exr ? *b : srgb_decode(*b), args.ppd, &error_map, &exposures);
+  } else {
+    flip = metrics::flip(a_exr ? metrics::display_encode(*a) : *a, b_exr ? metrics::display_encode(*b) : *b, args.ppd,
+                         &error_map);
+  }
   const std::size_t bad_a = metrics::non_finite(*a);
   const std::size_t bad_b = metrics::non_finite(*b);
 
@@ -56,6 +95,13 @@ int run_compare(const CompareArgs& args) {
     out["psnr"] = number_or_null(psnr);
     out["ssim"] = number_or_null(ssim);
     out["flip"] = number_or_null(flip);
+    out["flip_kind"] = hdr ? "hdr" : "ldr";
+    if (hdr)
+      out["flip_exposures"] = {{"start", number_or_null(exposures.start)},
+                               {"stop", number_or_null(exposures.stop)},
+                               {"count", exposures.count}};
+    else
+      out["flip_exposures"] = nullptr;
     out["non_finite_a"] = bad_a;
     out["non_finite_b"] = bad_b;
     std::cout << out.dump(2) << "\n";
@@ -63,7 +109,11 @@ int run_compare(const CompareArgs& args) {
     std::cout << "psnr: " << psnr << "\n"
               << "ssim: " << ssim << "\n"
               << "flip: " << flip << "\n"
-              << "non_finite_a: " << bad_a << "\n"
+              << "flip_kind: " << (hdr ? "hdr" : "ldr") << "\n";
+    if (hdr)
+      std::cout << "flip_exposures: start " << exposures.start << " stop " << exposures.stop << " count "
+                << exposures.count << "\n";
+    std::cout << "non_finite_a: " << bad_a << "\n"
               << "non_finite_b: " << bad_b << "\n";
   }
   return kExitOk;

@@ -42,6 +42,7 @@ struct CompareArgs {
   bool json = false;
   std::string heatmap;
   double ppd = 67.0;
+  std::string flip = "auto";  ///< auto (hdr when either input is an EXR file), ldr or hdr
 };
 
 struct PassesArgs {
@@ -55,7 +56,7 @@ int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only);
 int run_graph(const RunArgs& args, const Registry& reg);
 /// `fg passes [TYPE]`.
 int run_passes(const PassesArgs& args, const Registry& reg);
-/// `fg compare A B`: PSNR, SSIM, FLIP and non-finite pixel counts of two images.
+/// `fg compare A B`: PSNR, SSIM, FLIP (LDR or HDR) and non-finite pixel counts of two images.
 int run_compare(const CompareArgs& args);
 /// Parses `WxH`; false when malformed.
 bool parse_size(const std::string& s, Extent2D& out);

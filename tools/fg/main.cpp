@@ -57,12 +57,20 @@ int main(int argc, char** argv) {
   passes_cmd->add_flag("--json", passes.json, "print as JSON");
 
   fg::cli::CompareArgs compare;
-  auto* compare_cmd = app.add_subcommand("compare", "compare two images: PSNR, SSIM, FLIP and non-finite pixels");
+  auto* compare_cmd = app.add_subcommand(
+      "compare", "compare two images: PSNR, SSIM, FLIP (HDR-FLIP when an input is EXR) and non-finite pixels");
   compare_cmd->add_option("a", compare.a, "reference image (PNG or EXR)")->required();
   compare_cmd->add_option("b", compare.b, "test image (PNG or EXR)")->required();
   compare_cmd->add_flag("--json", compare.json, "print the numbers as a JSON object");
-  compare_cmd->add_option("--heatmap", compare.heatmap, "write the FLIP error map as a colour PNG here");
+  compare_cmd->add_option("--heatmap", compare.heatmap, "write the FLIP (or HDR-FLIP) error map as a colour PNG here");
   compare_cmd->add_option("--ppd", compare.ppd, "pixels per degree of visual angle for FLIP")->capture_default_str();
+  compare_cmd
+      ->add_option("--flip", compare.flip,
+                   "which FLIP: hdr (HDR-FLIP of linear values over the reference's exposure range; PNG inputs "
+                   "are sRGB-decoded first), ldr (LDR-FLIP of display values; EXR inputs are display-encoded "
+                   "with Reinhard + sRGB first) or auto (hdr when either input is an EXR file, else ldr)")
+      ->check(CLI::IsMember({"auto", "ldr", "hdr"}))
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
