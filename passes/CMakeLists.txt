@@ -33,5 +33,6 @@ fg_add_shaders(TARGET fg_passes_vk SOURCES
   ${PROJECT_SOURCE_DIR}/shaders/scene/gbuffer_no_motion.frag
   ${PROJECT_SOURCE_DIR}/shaders/scene/lighting.comp
   ${PROJECT_SOURCE_DIR}/shaders/taa/taa.comp
+  ${PROJECT_SOURCE_DIR}/shaders/taa/taa_fast.comp
   ${PROJECT_SOURCE_DIR}/shaders/tonemap/tonemap.comp
 )

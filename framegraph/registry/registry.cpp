@@ -289,4 +289,59 @@ void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& di
   }
 }
 
+namespace {
+
+// Formats `from` accepts that `to` does not ("any" is an empty list).
+std::vector<Format> formats_lost(const std::vector<Format>& from, const std::vector<Format>& to) {
+  if (to.empty()) return {};
+  if (from.empty()) return {Format::undefined};  // `from` takes any format, `to` does not
+  std::vector<Format> lost;
+  for (Format f : from)
+    if (std::find(to.begin(), to.end(), f) == to.end()) lost.push_back(f);
+  return lost;
+}
+
+void compare_slots(const char* what, const std::vector<SlotSchema>& from, const std::vector<SlotSchema>& to,
+                   std::vector<std::string>& problems) {
+  for (const auto& s : from) {
+    auto t = std::find_if(to.begin(), to.end(), [&](const SlotSchema& x) { return x.name == s.name; });
+    if (t == to.end()) {
+      problems.push_back(std::string("no ") + what + " slot '" + s.name + "'");
+      continue;
+    }
+    if (t->kind != s.kind) problems.push_back(std::string(what) + " '" + s.name + "' is of another kind");
+    if (t->expects_prev != s.expects_prev)
+      problems.push_back(std::string(what) + " '" + s.name + "' " +
+                         (s.expects_prev ? "does not take last frame's value" : "takes last frame's value"));
+    const auto lost = formats_lost(s.formats, t->formats);
+    if (!lost.empty()) {
+      std::string list;
+      for (Format f : lost)
+        list += (list.empty() ? "" : ", ") + std::string(f == Format::undefined ? "any" : to_string(f));
+      problems.push_back(std::string(what) + " '" + s.name + "' does not accept " + list);
+    }
+    if (!t->optional && s.optional) problems.push_back(std::string(what) + " '" + s.name + "' is required");
+  }
+  for (const auto& t : to) {
+    const bool known = std::any_of(from.begin(), from.end(), [&](const SlotSchema& x) { return x.name == t.name; });
+    if (!known && !t.optional) problems.push_back(std::string("requires ") + what + " slot '" + t.name + "'");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> replacement_problems(const PassType& from, const PassType& to) {
+  std::vector<std::string> problems;
+  compare_slots("input", from.inputs, to.inputs, problems);
+  compare_slots("output", from.outputs, to.outputs, problems);
+  return problems;
+}
+
+std::vector<std::string> replacements(const Registry& reg, const PassType& type) {
+  std::vector<std::string> out;
+  for (const auto& t : reg.types())
+    if (t.name != type.name && replacement_problems(type, t).empty()) out.push_back(t.name);
+  return out;
+}
+
 }  // namespace fg

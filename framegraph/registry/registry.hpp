@@ -23,6 +23,16 @@ class Registry {
   std::vector<PassType> types_;
 };
 
+/// Why `to` cannot stand in for `from` in every graph where `from`'s slots are validly bound, one
+/// line per problem; empty when it can. Slots only: params belong to each type, so a swap keeps
+/// the graph's resources and bindings and replaces the pass's params. `to` must have every slot of
+/// `from` with the same kind and history-ness, accept every format `from` accepts, and require
+/// nothing that `from` leaves optional or lacks.
+std::vector<std::string> replacement_problems(const PassType& from, const PassType& to);
+
+/// The other registered types that can replace `type` (replacement_problems is empty), by name.
+std::vector<std::string> replacements(const Registry& reg, const PassType& type);
+
 /// Checks a typed pass against its schema (type, params, slots), fills in default params, declares
 /// undeclared output resources from the slot defaults, and adds the pass to the builder. Reports
 /// every problem; returns false if any was an error (the pass is then not added).

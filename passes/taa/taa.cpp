@@ -3,21 +3,41 @@
 
 namespace fg::passes {
 
-void register_taa(Registry& reg) {
-  PassType t;
-  t.name = "taa";
-  t.family = "taa";
-  t.doc = "Temporal anti-aliasing: reprojected history, neighbourhood rectification in YCoCg";
-  t.inputs = {
+namespace {
+
+// Both TAA types take the same slots, so either can replace the other in a graph.
+std::vector<SlotSchema> taa_inputs() {
+  return {
       in_texture("color", kHdrFormats, "this frame's jittered HDR colour"),
       in_history("history", kHdrFormats, "last frame's TAA output (taa_out@prev)"),
       in_texture("depth", kDepthFormats, "reverse-Z depth, for closest-depth motion dilation", true),
       in_texture("motion", kMotionFormats, "motion in pixels; without it the camera is taken as static", true),
       in_history("depth_history", kDepthFormats,
                  "last frame's depth (depth@prev): rejects disoccluded history; exact when motion has a "
-                 "third channel holding last frame's depth", true),
+                 "third channel holding last frame's depth",
+                 true),
   };
-  t.outputs = {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "anti-aliased HDR colour")};
+}
+
+std::vector<SlotSchema> taa_outputs() {
+  return {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "anti-aliased HDR colour")};
+}
+
+ParamSchema disocclusion_param() {
+  return param_float("disocclusion", 0.01, 0.0, 1.0,
+                     "with depth_history: relative depth tolerance; history is disoccluded when the surface's "
+                     "depth last frame lies outside the range of last frame's 3x3 depths around it by more");
+}
+
+}  // namespace
+
+void register_taa(Registry& reg) {
+  PassType t;
+  t.name = "taa";
+  t.family = "taa";
+  t.doc = "Temporal anti-aliasing: reprojected history, neighbourhood rectification in YCoCg";
+  t.inputs = taa_inputs();
+  t.outputs = taa_outputs();
   t.params = {
       param_enum("history_filter", "catmull_rom", {"bilinear", "catmull_rom"}, "history sampling filter"),
       param_enum("rectification", "variance_clip", {"none", "aabb_clamp", "aabb_clip", "variance_clip"},
@@ -26,11 +46,24 @@ void register_taa(Registry& reg) {
       param_float("blend", 0.1, 0.01, 1.0, "weight of the current frame"),
       param_bool("luma_weighting", true, "weight samples by 1/(1+luma) against HDR fireflies"),
       param_bool("dilate_motion", true, "take motion from the closest depth in 3x3"),
-      param_float("disocclusion", 0.01, 0.0, 1.0,
-                  "with depth_history: relative depth tolerance; history is disoccluded when the surface's "
-                  "depth last frame lies outside the range of last frame's 3x3 depths around it by more"),
+      disocclusion_param(),
   };
   reg.add(std::move(t));
+
+  PassType f;
+  f.name = "taa.fast";
+  f.family = "taa";
+  f.doc = "Cheap temporal anti-aliasing: 5-texel cross, bilinear history, clamp, feedback by luminance difference";
+  f.inputs = taa_inputs();
+  f.outputs = taa_outputs();
+  f.params = {
+      param_float("feedback_min", 0.88, 0.0, 0.99, "history weight where history and this frame differ most"),
+      param_float("feedback_max", 0.97, 0.0, 0.99, "history weight where they agree"),
+      param_bool("luma_weighting", true, "weight samples by 1/(1+luma) against HDR fireflies"),
+      param_bool("dilate_motion", true, "take motion from the closest depth in the 5-texel cross"),
+      disocclusion_param(),
+  };
+  reg.add(std::move(f));
 }
 
 }  // namespace fg::passes

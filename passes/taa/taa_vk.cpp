@@ -1,4 +1,5 @@
-// taa on Vulkan: one compute dispatch per frame over graph-owned history (taa_out@prev).
+// taa and taa.fast on Vulkan: one compute dispatch per frame over graph-owned history
+// (taa_out@prev). Both shaders share bindings, flags and rejection (shaders/taa/taa_common.glsl).
 #include <cstring>
 
 #include "fg_passes_vk_shaders.hpp"
@@ -24,17 +25,31 @@ bool motion_has_depth(vk::CreateContext& cc) {
   return m && (m->fg_format == Format::rgba16f || m->fg_format == Format::rgba32f);
 }
 
+// The bindings both shaders declare, in binding order. Optional inputs fall back to `color`.
+std::vector<vk::ComputeBinding> taa_bindings() {
+  return {{"color", vk::ComputeBinding::Kind::sampled},
+          {"history", vk::ComputeBinding::Kind::sampled},
+          {"depth", vk::ComputeBinding::Kind::sampled, 0, "color"},
+          {"motion", vk::ComputeBinding::Kind::sampled, 0, "color"},
+          {"color", vk::ComputeBinding::Kind::storage_image},
+          {"depth_history", vk::ComputeBinding::Kind::sampled, 0, "color"}};
+}
+
+// The kTaa* flags of taa/taa_common.glsl known when the pass is created.
+std::int32_t static_flags(vk::CreateContext& cc) {
+  return (vk::param_bool(cc.params, "luma_weighting", true) ? 1 : 0) |
+         (vk::param_bool(cc.params, "dilate_motion", true) ? 2 : 0) |
+         (cc.res.image("depth", 0, vk::Side::input) ? 8 : 0) | (cc.res.image("motion", 0, vk::Side::input) ? 16 : 0) |
+         (cc.res.image("depth_history", 0, vk::Side::input) ? 32 : 0) | (motion_has_depth(cc) ? 64 : 0);
+}
+
+// First frame (policy `invalid`) or no history: the output is this frame's colour.
+std::int32_t frame_flags(vk::RecordContext& rc) { return rc.res.history_valid("history", rc.frame) ? 4 : 0; }
+
 class Taa : public vk::ComputePass {
  public:
   explicit Taa(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_passes_vk("taa/taa.comp"),
-                    {{"color", vk::ComputeBinding::Kind::sampled},
-                     {"history", vk::ComputeBinding::Kind::sampled},
-                     {"depth", vk::ComputeBinding::Kind::sampled, 0, "color"},
-                     {"motion", vk::ComputeBinding::Kind::sampled, 0, "color"},
-                     {"color", vk::ComputeBinding::Kind::storage_image},
-                     {"depth_history", vk::ComputeBinding::Kind::sampled, 0, "color"}},
-                    sizeof(TaaPush), "color") {
+      : ComputePass(cc, vk::shaders::fg_passes_vk("taa/taa.comp"), taa_bindings(), sizeof(TaaPush), "color") {
     const auto filter = vk::param_string(cc.params, "history_filter", "catmull_rom");
     const auto rect = vk::param_string(cc.params, "rectification", "variance_clip");
     push_.history_filter = filter == "bilinear" ? 0 : 1;
@@ -42,28 +57,49 @@ class Taa : public vk::ComputePass {
     push_.gamma = static_cast<float>(vk::param_number(cc.params, "variance_gamma", 1.25));
     push_.blend = static_cast<float>(vk::param_number(cc.params, "blend", 0.1));
     push_.disocclusion = static_cast<float>(vk::param_number(cc.params, "disocclusion", 0.01));
-    flags_ = (vk::param_bool(cc.params, "luma_weighting", true) ? 1 : 0) |
-             (vk::param_bool(cc.params, "dilate_motion", true) ? 2 : 0) |
-             (cc.res.image("depth", 0, vk::Side::input) ? 8 : 0) |
-             (cc.res.image("motion", 0, vk::Side::input) ? 16 : 0) |
-             (cc.res.image("depth_history", 0, vk::Side::input) ? 32 : 0) | (motion_has_depth(cc) ? 64 : 0);
+    push_.flags = static_flags(cc);
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
     TaaPush p = push_;
-    // First frame (policy `invalid`) or no history: the output is this frame's colour.
-    p.flags = flags_ | (rc.res.history_valid("history", rc.frame) ? 4 : 0);
+    p.flags |= frame_flags(rc);
     std::memcpy(push.data(), &p, sizeof(p));
   }
 
  private:
   TaaPush push_{};
-  std::int32_t flags_ = 0;
+};
+
+struct TaaFastPush {
+  float feedback_min;
+  float feedback_max;
+  std::int32_t flags;
+  float disocclusion;
+};
+
+class TaaFast : public vk::ComputePass {
+ public:
+  explicit TaaFast(vk::CreateContext& cc)
+      : ComputePass(cc, vk::shaders::fg_passes_vk("taa/taa_fast.comp"), taa_bindings(), sizeof(TaaFastPush), "color") {
+    push_.feedback_min = static_cast<float>(vk::param_number(cc.params, "feedback_min", 0.88));
+    push_.feedback_max = static_cast<float>(vk::param_number(cc.params, "feedback_max", 0.97));
+    push_.disocclusion = static_cast<float>(vk::param_number(cc.params, "disocclusion", 0.01));
+    push_.flags = static_flags(cc);
+  }
+  void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
+    TaaFastPush p = push_;
+    p.flags |= frame_flags(rc);
+    std::memcpy(push.data(), &p, sizeof(p));
+  }
+
+ private:
+  TaaFastPush push_{};
 };
 
 }  // namespace
 
 void register_taa_vk(vk::PassLibrary& lib) {
   lib.add("taa", [](vk::CreateContext& cc) { return std::make_unique<Taa>(cc); });
+  lib.add("taa.fast", [](vk::CreateContext& cc) { return std::make_unique<TaaFast>(cc); });
 }
 
 }  // namespace fg::passes

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "framegraph/io/image.hpp"
 #include "framegraph/metrics/metrics.hpp"
@@ -127,6 +129,15 @@ TEST(QualityTaa, VarianceClipGhostsLessThanNoRectificationUnderMotion) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// Swaps `taa` for taa.fast with its default params (the slots are the same).
+void use_taa_fast(Setup& s) {
+  for (auto& p : s.graph.passes)
+    if (p.type == "taa") {
+      p.type = "taa.fast";
+      p.params.clear();
+    }
+}
+
 // Turns on the depth disocclusion test: depth kept as history and read as depth@prev, and
 // motion widened to rgba16f so it carries each surface's depth last frame.
 void enable_disocclusion(Setup& s) {
@@ -199,19 +210,89 @@ TEST(QualityTaa, DepthDisocclusionTestKeepsGoodHistoryUnderCameraMotion) {
       if (with) enable_disocclusion(s);
       psnr[with] = mean_psnr_late(s);
     }
-    std::printf("%s camera, variance_clip: %.2f dB without the depth test, %.2f dB with it\n", camera.c_str(),
-                psnr[0], psnr[1]);
+    std::printf("%s camera, variance_clip: %.2f dB without the depth test, %.2f dB with it\n", camera.c_str(), psnr[0],
+                psnr[1]);
     EXPECT_GT(psnr[1], psnr[0] - 0.2) << camera;
   }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// taa.fast swapped in by editing the YAML alone: the pass's `type:` and `params:` lines change,
+// nothing else in the graph does. After 32 frames of a static camera it is measurably closer to
+// the reference than one jittered frame, and it ghosts less behind a fast object than `taa`
+// without rectification. Measured on lavapipe at 160x90: 44.25 dB / FLIP 0.0086 against
+// 31.04 dB / 0.0217 for the single frame; 43.52 dB against 40.28 dB behind the fast object.
+std::string taa_fast_yaml() {
+  std::ifstream in(std::string(FG_SOURCE_DIR) + "/graphs/taa_only.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string from =
+      "    type: taa\n    params: { history_filter: catmull_rom, rectification: variance_clip, blend: 0.1 }\n";
+  const std::string to = "    type: taa.fast\n    params: { feedback_min: 0.88, feedback_max: 0.97 }\n";
+  std::string yaml = text.str();
+  const auto at = yaml.find(from);
+  EXPECT_NE(at, std::string::npos) << "graphs/taa_only.yaml changed: update this test's edit";
+  if (at != std::string::npos) yaml.replace(at, from.size(), to);
+  return yaml;
+}
+
+TEST(QualityTaa, TaaFastSwappedInByYamlConvergesAndRectifies) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Diagnostics d;
+  const Registry reg = passes::builtin_registry();
+  const auto swapped = yaml::load_graph_string(taa_fast_yaml(), "taa_only.yaml", reg, d);
+  ASSERT_TRUE(swapped.has_value()) << d.format();
+  ASSERT_FALSE(d.has_errors()) << d.format();
+
+  auto s = setup("static", "variance_clip");
+  s.graph = *swapped;
+  s.graph.outputs.push_back("hdr");
+  const auto built = build(s, kSize, d);
+  ASSERT_TRUE(built->ok()) << d.format();
+  vk::Runner run(ctx);
+  const std::uint64_t last = 31;
+  for (std::uint64_t f = 0; f <= last; ++f) run.run_frame(*built, f);
+  const auto reference = passes::render_reference(ctx, s.graph, "hdr", s.rt, last, 64, kSize, d);
+  ASSERT_TRUE(reference.has_value()) << d.format();
+  const auto fast = errors(hdr_of(*built, "taa_out", last), *reference);
+  const auto single = errors(hdr_of(*built, "hdr", last), *reference);
+  std::printf("taa.fast, static camera, 32 frames: PSNR %.2f dB FLIP %.4f; single jittered frame %.2f dB FLIP %.4f\n",
+              fast.psnr, fast.flip, single.psnr, single.flip);
+  EXPECT_GT(fast.psnr, single.psnr + 8.0);
+  EXPECT_LT(fast.flip, single.flip * 0.6);
+
+  double psnr[2] = {};
+  for (int k = 0; k < 2; ++k) {
+    auto m = setup("static", "none");
+    if (k == 1) {
+      m.graph = *swapped;
+      m.graph.outputs.push_back("hdr");
+    }
+    for (auto& o : m.rt.scene.objects) o.motion.angular_frequency *= 8.0f;
+    psnr[k] = mean_psnr_late(m);
+  }
+  std::printf("fast object: taa without rectification %.2f dB, taa.fast %.2f dB\n", psnr[0], psnr[1]);
+  EXPECT_GT(psnr[1], psnr[0] + 1.5) << "taa.fast clamps history to the neighbourhood";
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 // NaN written into the history for one frame is gone two frames later (in fact at once: the
 // resolve treats non-finite history as invalid).
+void nan_in_history_is_gone(bool fast);
+
 TEST(QualityTaa, NanInHistoryLeavesNoNanTwoFramesLater) {
+  for (const bool fast : {false, true}) {
+    SCOPED_TRACE(fast ? "taa.fast" : "taa");
+    nan_in_history_is_gone(fast);
+  }
+}
+
+void nan_in_history_is_gone(bool fast) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   auto s = setup("static", "variance_clip");
+  if (fast) use_taa_fast(s);
   Diagnostics d;
   const auto built = build(s, kSize, d);
   ASSERT_TRUE(built->ok()) << d.format();
@@ -245,16 +326,19 @@ TEST(QualityTaa, NanInHistoryLeavesNoNanTwoFramesLater) {
 TEST(QualityTaa, TinyTargetsStayFinite) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
-  for (const Extent2D size : {Extent2D{1, 1}, Extent2D{3, 3}}) {
-    auto s = setup("rotating", "variance_clip");
-    Diagnostics d;
-    const auto built = build(s, size, d);
-    ASSERT_TRUE(built->ok()) << d.format();
-    auto& g = *built;
-    vk::Runner run(ctx);
-    for (std::uint64_t f = 0; f < 4; ++f) run.run_frame(g, f);
-    EXPECT_EQ(metrics::non_finite(hdr_of(g, "taa_out", 3)), 0u) << size.width << "x" << size.height;
-  }
+  for (const bool fast : {false, true})
+    for (const Extent2D size : {Extent2D{1, 1}, Extent2D{3, 3}}) {
+      auto s = setup("rotating", "variance_clip");
+      if (fast) use_taa_fast(s);
+      Diagnostics d;
+      const auto built = build(s, size, d);
+      ASSERT_TRUE(built->ok()) << d.format();
+      auto& g = *built;
+      vk::Runner run(ctx);
+      for (std::uint64_t f = 0; f < 4; ++f) run.run_frame(g, f);
+      EXPECT_EQ(metrics::non_finite(hdr_of(g, "taa_out", 3)), 0u)
+          << (fast ? "taa.fast " : "taa ") << size.width << "x" << size.height;
+    }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 

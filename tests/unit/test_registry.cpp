@@ -65,7 +65,7 @@ double as_double(const ParamValue& v) {
 TEST(Registry, EveryBuiltinTypeIsRegisteredOnce) {
   const std::vector<std::string> expected = {"scene.gbuffer", "scene.lighting",    "hiz.build", "ssr.linear",
                                              "ssr.hiz",       "reflect.reproject", "composite", "taa",
-                                             "dof.gather",    "dof.naive",         "tonemap"};
+                                             "taa.fast",      "dof.gather",        "dof.naive", "tonemap"};
   const auto names = registry().names();
   const std::set<std::string> unique(names.begin(), names.end());
   EXPECT_EQ(unique.size(), names.size()) << "duplicate type names";
@@ -334,6 +334,96 @@ TEST(Registry, DofGatherAndNaiveSwapWithNoOtherEdits) {
     EXPECT_EQ(c.plan.position_of("dof"), 0) << type;
     EXPECT_EQ(c.plan.position_of("tonemap"), 1) << type;
   }
+}
+
+constexpr const char* kTaaGraph = R"(framegraph: 1
+size: [320, 180]
+resources:
+  depth: { format: d32f, history: true }
+  motion: { format: rgba16f }
+  hdr: { format: rgba16f, imported: true }
+  taa_out: { format: rgba16f, history: true, first_frame: invalid }
+passes:
+  - name: gbuffer
+    type: scene.gbuffer
+    outputs: { depth: depth, normal: normal, albedo: albedo, motion: motion }
+  - name: taa
+    type: TYPE
+    PARAMS
+    inputs: { color: hdr, history: taa_out@prev, depth: depth, motion: motion, depth_history: depth@prev }
+    outputs: { color: taa_out }
+  - name: tonemap
+    type: tonemap
+    inputs: { color: taa_out }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)";
+
+std::string taa_variant(const std::string& type, const std::string& params) {
+  return replace_all(replace_all(kTaaGraph, "TYPE", type), "PARAMS", params);
+}
+
+TEST(Registry, TaaAndTaaFastSwapWithOnlyTheirParams) {
+  const auto taa = load_and_compile(taa_variant("taa", "params: { history_filter: bilinear, blend: 0.2 }"));
+  const auto fast = load_and_compile(taa_variant("taa.fast", "params: { feedback_min: 0.8 }"));
+  for (const auto* c : {&taa, &fast}) {
+    EXPECT_TRUE(c->loaded) << c->diags.format();
+    EXPECT_FALSE(c->diags.has_errors()) << c->diags.format();
+  }
+  // The same schedule, lifetimes, memory and barriers: the plans differ in the pass's type alone.
+  const std::string fast_as_taa = replace_all(to_json(fast.plan), "\"type\": \"taa.fast\"", "\"type\": \"taa\"");
+  EXPECT_NE(to_json(fast.plan), fast_as_taa);
+  EXPECT_TRUE(to_json(taa.plan) == fast_as_taa) << "the plans differ beyond the pass type";
+  EXPECT_EQ(taa.plan.memory.aliased_bytes, fast.plan.memory.aliased_bytes);
+  EXPECT_EQ(taa.plan.order.size(), fast.plan.order.size());
+
+  // Keeping the old type's params is an error that names the param and the new type's own.
+  const auto kept = load_and_compile(taa_variant("taa.fast", "params: { history_filter: bilinear }"));
+  EXPECT_TRUE(kept.diags.has_errors());
+  EXPECT_THAT(kept.diags.format(), HasSubstr("history_filter"));
+  EXPECT_THAT(kept.diags.format(), HasSubstr("feedback_min"));
+}
+
+TEST(Registry, ReplacementProblemsNameWhatASwapWouldBreak) {
+  const PassType* taa = registry().find("taa");
+  const PassType* fast = registry().find("taa.fast");
+  ASSERT_TRUE(taa && fast);
+  EXPECT_THAT(replacement_problems(*taa, *fast), ::testing::IsEmpty());
+  EXPECT_THAT(replacement_problems(*fast, *taa), ::testing::IsEmpty());
+  EXPECT_THAT(replacements(registry(), *taa), ::testing::ElementsAre("taa.fast"));
+
+  // tonemap has a colour input and output but no history slot.
+  const auto tonemap = replacement_problems(*taa, *registry().find("tonemap"));
+  EXPECT_THAT(tonemap, ::testing::Contains(HasSubstr("no input slot 'history'")));
+
+  // Hand-made types for each rule.
+  PassType a;
+  a.name = "a";
+  a.inputs = {in_texture("color", {Format::rgba16f, Format::rgba32f}, "in"), in_texture("aux", {}, "aux", true),
+              in_history("prev", {Format::rgba16f}, "prev")};
+  a.outputs = {out_texture("out", Access::storage_write, Format::rgba16f, {Format::rgba16f}, "out")};
+  auto problems_with = [&](auto edit) {
+    PassType b = a;
+    b.name = "b";
+    edit(b);
+    return replacement_problems(a, b);
+  };
+  EXPECT_THAT(problems_with([](PassType&) {}), ::testing::IsEmpty());
+  EXPECT_THAT(problems_with([](PassType& b) { b.inputs[0].formats = {Format::rgba16f}; }),
+              ::testing::ElementsAre("input 'color' does not accept rgba32f"));
+  EXPECT_THAT(problems_with([](PassType& b) { b.inputs[1].optional = false; }),
+              ::testing::ElementsAre("input 'aux' is required"));
+  EXPECT_THAT(problems_with([](PassType& b) { b.inputs[1].formats = {Format::r32f}; }),
+              ::testing::ElementsAre("input 'aux' does not accept any"));
+  EXPECT_THAT(problems_with([](PassType& b) { b.inputs[2].expects_prev = false; }),
+              ::testing::ElementsAre("input 'prev' does not take last frame's value"));
+  EXPECT_THAT(problems_with([](PassType& b) { b.inputs.pop_back(); }), ::testing::ElementsAre("no input slot 'prev'"));
+  EXPECT_THAT(problems_with([](PassType& b) { b.inputs.push_back(in_texture("extra", {}, "extra")); }),
+              ::testing::ElementsAre("requires input slot 'extra'"));
+  EXPECT_THAT(problems_with([](PassType& b) { b.inputs.push_back(in_texture("extra", {}, "extra", true)); }),
+              ::testing::IsEmpty());
+  EXPECT_THAT(problems_with([](PassType& b) { b.outputs[0].name = "result"; }),
+              ::testing::ElementsAre("no output slot 'out'", "requires output slot 'result'"));
 }
 
 TEST(Registry, SameFamilyTypesShareSlots) {

@@ -27,6 +27,8 @@ struct Settings {
   float gamma = 1.25f, blend = 0.1f;
   bool luma = true, dilate = true, valid = true, has_depth = true, has_motion = true, has_depth_history = false;
   float disocclusion = 0.01f;
+  bool fast = false;  // taa.fast instead of taa (resolve_fast)
+  float feedback_min = 0.88f, feedback_max = 0.97f;
 };
 
 inline Vec3 add(Vec3 a, Vec3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
@@ -74,27 +76,56 @@ inline bool is_disoccluded(const Images& im, const Settings& s, int cx, int cy, 
   return r;
 }
 
+inline int clamp_index(int v, int n) { return std::clamp(v, 0, n - 1); }
+
+// This frame's colour at (x, y), clamped to the edge, non-finite channels as 0.
+inline Vec3 color_at(const Images& im, int x, int y) {
+  Vec3 c = im.color[static_cast<std::size_t>(clamp_index(y, im.h) * im.w + clamp_index(x, im.w))];
+  for (auto& v : c)
+    if (!std::isfinite(v)) v = 0;
+  return c;
+}
+
+// History at (x, y), clamped to the edge; a non-finite texel sets `bad` and reads as 0.
+inline Vec3 history_at(const Images& im, int x, int y, bool& bad) {
+  Vec3 v = im.history[static_cast<std::size_t>(clamp_index(y, im.h) * im.w + clamp_index(x, im.w))];
+  for (float c : v)
+    if (!std::isfinite(c)) {
+      bad = true;
+      return Vec3{};
+    }
+  return v;
+}
+
+// Bilinear history at pixel position (hx, hy) from four texels (centres at integer + 0.5).
+inline Vec3 history_bilinear(const Images& im, float hx, float hy, bool& bad) {
+  const float tx = hx - 0.5f, ty = hy - 0.5f;
+  const int ix = static_cast<int>(std::floor(tx)), iy = static_cast<int>(std::floor(ty));
+  const float fx = tx - static_cast<float>(ix), fy = ty - static_cast<float>(iy);
+  auto lerp = [](Vec3 a, Vec3 b, float t) { return add(a, mul(sub(b, a), t)); };
+  return lerp(lerp(history_at(im, ix, iy, bad), history_at(im, ix + 1, iy, bad), fx),
+              lerp(history_at(im, ix, iy + 1, bad), history_at(im, ix + 1, iy + 1, bad), fx), fy);
+}
+
+inline bool on_screen(const Images& im, float hx, float hy) {
+  return hx >= 0 && hy >= 0 && hx <= static_cast<float>(im.w) && hy <= static_cast<float>(im.h);
+}
+
+// The colour written from a resolved perceptual YCoCg value.
+inline Vec3 output_of(Vec3 result, bool luma) {
+  Vec3 out = linear(vmax(rgb(result), Vec3{}), luma);
+  for (auto& v : out) v = std::isfinite(v) ? std::min(v, 65504.0f) : 0.0f;
+  return out;
+}
+
 /// The resolved colour of pixel (px, py); `disoccluded`, when given, says whether the depth test
 /// rejected its history.
 inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* disoccluded_out = nullptr) {
   if (disoccluded_out) *disoccluded_out = false;
-  auto clampi = [](int v, int n) { return std::clamp(v, 0, n - 1); };
-  auto color = [&](int x, int y) {
-    Vec3 c = im.color[static_cast<std::size_t>(clampi(y, im.h) * im.w + clampi(x, im.w))];
-    for (auto& v : c)
-      if (!std::isfinite(v)) v = 0;
-    return c;
-  };
+  auto clampi = clamp_index;
+  auto color = [&](int x, int y) { return color_at(im, x, y); };
   bool bad = false;
-  auto hist = [&](int x, int y) {
-    Vec3 v = im.history[static_cast<std::size_t>(clampi(y, im.h) * im.w + clampi(x, im.w))];
-    for (float c : v)
-      if (!std::isfinite(c)) {
-        bad = true;
-        return Vec3{};
-      }
-    return v;
-  };
+  auto hist = [&](int x, int y) { return history_at(im, x, y, bad); };
   Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f}, m1{}, m2{}, centre{}, filtered{};
   float closest = -1;
   int cx = px, cy = py;
@@ -120,14 +151,13 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* d
   std::array<float, 2> mv{0, 0};
   if (s.has_motion) mv = im.motion[static_cast<std::size_t>(cy * im.w + cx)];
   const float hx = static_cast<float>(px) + 0.5f + mv[0], hy = static_cast<float>(py) + 0.5f + mv[1];
-  const bool on_screen = hx >= 0 && hy >= 0 && hx <= static_cast<float>(im.w) && hy <= static_cast<float>(im.h);
+  const bool visible = on_screen(im, hx, hy);
   const float tx = hx - 0.5f, ty = hy - 0.5f;
   const int ix = static_cast<int>(std::floor(tx)), iy = static_cast<int>(std::floor(ty));
   const float fx = tx - static_cast<float>(ix), fy = ty - static_cast<float>(iy);
   Vec3 h{};
   if (s.history_filter == 0) {
-    auto lerp = [](Vec3 a, Vec3 b, float t) { return add(a, mul(sub(b, a), t)); };
-    h = lerp(lerp(hist(ix, iy), hist(ix + 1, iy), fx), lerp(hist(ix, iy + 1), hist(ix + 1, iy + 1), fx), fy);
+    h = history_bilinear(im, hx, hy, bad);
   } else {
     auto weights = [](float f) {
       return std::array<float, 4>{f * (-0.5f + f * (1.0f - 0.5f * f)), 1.0f + f * f * (-2.5f + 1.5f * f),
@@ -154,10 +184,10 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* d
   bool finite = true;
   for (float v : h) finite = finite && std::isfinite(v);
   Vec3 result = centre;
-  const bool disoccluded = s.has_depth && s.has_depth_history && on_screen &&
-                           is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
+  const bool disoccluded =
+      s.has_depth && s.has_depth_history && visible && is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
   if (disoccluded) result = mul(filtered, 1.0f / 16.0f);
-  if (s.valid && on_screen && finite && !bad && !disoccluded) {
+  if (s.valid && visible && finite && !bad && !disoccluded) {
     Vec3 hc = ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma));
     if (s.rectification == 1) hc = vclamp(hc, lo, hi);
     if (s.rectification == 2) hc = clip_to_box(hc, mul(add(lo, hi), 0.5f), lo, hi);
@@ -169,9 +199,61 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* d
     }
     result = add(hc, mul(sub(centre, hc), std::clamp(s.blend, 0.0f, 1.0f)));
   }
-  Vec3 out = linear(vmax(rgb(result), Vec3{}), s.luma);
-  for (auto& v : out) v = std::isfinite(v) ? std::min(v, 65504.0f) : 0.0f;
-  return out;
+  return output_of(result, s.luma);
 }
 
+/// taa.fast (shaders/taa/taa_fast.comp) for pixel (px, py): the 5-texel cross, bilinear history
+/// clamped to the cross's box, history weight from the luminance difference. Uses `s`'s luma,
+/// dilate, valid, has_*, disocclusion and feedback fields.
+inline Vec3 resolve_fast(const Images& im, const Settings& s, int px, int py, bool* disoccluded_out = nullptr) {
+  if (disoccluded_out) *disoccluded_out = false;
+  static constexpr int kCross[5][2] = {{0, 0}, {-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+  Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f}, centre{}, filtered{};
+  float closest = -1;
+  int cx = px, cy = py;
+  for (int k = 0; k < 5; ++k) {
+    const int qx = px + kCross[k][0], qy = py + kCross[k][1];
+    const Vec3 c = ycocg(perceptual(vmax(color_at(im, qx, qy), Vec3{}), s.luma));
+    if (k == 0) centre = c;
+    filtered = add(filtered, mul(c, k == 0 ? 4.0f : 2.0f));
+    lo = vmin(lo, c);
+    hi = vmax(hi, c);
+    if (s.dilate && s.has_depth) {
+      const int x = clamp_index(qx, im.w), y = clamp_index(qy, im.h);
+      const float d = im.depth[static_cast<std::size_t>(y * im.w + x)];
+      if (d > closest) {
+        closest = d;
+        cx = x;
+        cy = y;
+      }
+    }
+  }
+  std::array<float, 2> mv{0, 0};
+  if (s.has_motion) mv = im.motion[static_cast<std::size_t>(cy * im.w + cx)];
+  const float hx = static_cast<float>(px) + 0.5f + mv[0], hy = static_cast<float>(py) + 0.5f + mv[1];
+  const bool visible = on_screen(im, hx, hy);
+  bool bad = false;
+  const Vec3 h = history_bilinear(im, hx, hy, bad);
+  bool finite = true;
+  for (float v : h) finite = finite && std::isfinite(v);
+  const bool disoccluded =
+      s.has_depth && s.has_depth_history && visible && is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
+  Vec3 result = disoccluded ? mul(filtered, 1.0f / 12.0f) : centre;
+  if (s.valid && visible && finite && !bad && !disoccluded) {
+    const Vec3 hc = vclamp(ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma)), lo, hi);
+    const float diff = std::abs(centre[0] - hc[0]) / std::max(std::max(centre[0], hc[0]), 0.2f);
+    const float agree = (1.0f - diff) * (1.0f - diff);
+    const float feedback = std::clamp(s.feedback_min + (s.feedback_max - s.feedback_min) * agree, 0.0f, 1.0f);
+    result = add(centre, mul(sub(hc, centre), feedback));
+  }
+  return output_of(result, s.luma);
+}
+
+}  // namespace fg::test::taa
+
+namespace fg::test::taa {
+/// The resolve of whichever type `s` selects.
+inline Vec3 resolve_any(const Images& im, const Settings& s, int px, int py, bool* disoccluded_out = nullptr) {
+  return s.fast ? resolve_fast(im, s, px, py, disoccluded_out) : resolve(im, s, px, py, disoccluded_out);
+}
 }  // namespace fg::test::taa

@@ -63,16 +63,21 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
   b.texture("z", Format::r32f).extent(kW, kH).imported(ready, ready, true);
   b.texture("zh", Format::r32f).extent(kW, kH).imported(ready, ready, true);
   b.texture("out", Format::rgba16f);
-  auto p = b.pass("taa", "taa");
-  p.param("history_filter", {std::string(s.history_filter ? "catmull_rom" : "bilinear"), {}})
-      .param("rectification", {std::string(s.rectification == 0   ? "none"
-                                           : s.rectification == 1 ? "aabb_clamp"
-                                           : s.rectification == 2 ? "aabb_clip"
-                                                                  : "variance_clip"),
-                               {}})
-      .param("variance_gamma", {static_cast<double>(s.gamma), {}})
-      .param("blend", {static_cast<double>(s.blend), {}})
-      .param("luma_weighting", {s.luma, {}})
+  auto p = b.pass("taa", s.fast ? "taa.fast" : "taa");
+  if (s.fast) {
+    p.param("feedback_min", {static_cast<double>(s.feedback_min), {}})
+        .param("feedback_max", {static_cast<double>(s.feedback_max), {}});
+  } else {
+    p.param("history_filter", {std::string(s.history_filter ? "catmull_rom" : "bilinear"), {}})
+        .param("rectification", {std::string(s.rectification == 0   ? "none"
+                                             : s.rectification == 1 ? "aabb_clamp"
+                                             : s.rectification == 2 ? "aabb_clip"
+                                                                    : "variance_clip"),
+                                 {}})
+        .param("variance_gamma", {static_cast<double>(s.gamma), {}})
+        .param("blend", {static_cast<double>(s.blend), {}});
+  }
+  p.param("luma_weighting", {s.luma, {}})
       .param("dilate_motion", {s.dilate, {}})
       .read("cur", Access::sampled, "color")
       .read("hist", Access::sampled, "history");
@@ -157,7 +162,7 @@ void expect_matches_cpu(const test::taa::Images& im, const test::taa::Settings& 
   double worst = 0;
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) {
-      const auto want = test::taa::resolve(im, s, x, y);
+      const auto want = test::taa::resolve_any(im, s, x, y);
       const auto& got = gpu[static_cast<std::size_t>(y * kW + x)];
       for (int c = 0; c < 3; ++c) {
         const float w = want[static_cast<std::size_t>(c)], g = got[static_cast<std::size_t>(c)];
@@ -194,11 +199,11 @@ TEST(VkTaa, ResolveMatchesTheCpuImplementationOnRandomInputs) {
       for (int y = 0; y < kH; ++y)
         for (int x = 0; x < kW; ++x) {
           bool r = false;
-          test::taa::resolve(im, d, x, y, &r);
+          test::taa::resolve_any(im, d, x, y, &r);
           rejected += r;
         }
-      const std::string what = std::string("depth history, ") + (motion_depth ? "motion depth, " : "") + "rect " +
-                               std::to_string(rect);
+      const std::string what =
+          std::string("depth history, ") + (motion_depth ? "motion depth, " : "") + "rect " + std::to_string(rect);
       EXPECT_GT(rejected, kW * kH / 50) << what << ": the inputs should exercise rejection";
       EXPECT_LT(rejected, kW * kH / 2) << what << ": most history should be kept";
       expect_matches_cpu(im, d, what);
@@ -209,6 +214,37 @@ TEST(VkTaa, ResolveMatchesTheCpuImplementationOnRandomInputs) {
   expect_matches_cpu(random_images(seed++, 4.0f), s, "no depth");
   s.has_motion = false;
   expect_matches_cpu(random_images(seed++, 4.0f), s, "no depth, no motion");
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// taa.fast against its CPU resolve: with and without luma weighting, dilation, depth and
+// motion, with the depth disocclusion test, and at feedback extremes.
+TEST(VkTaa, FastResolveMatchesTheCpuImplementationOnRandomInputs) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  std::uint32_t seed = 100;
+  for (bool luma : {false, true})
+    for (bool dilate : {false, true}) {
+      test::taa::Settings s;
+      s.fast = true;
+      s.luma = luma;
+      s.dilate = dilate;
+      expect_matches_cpu(random_images(seed++, 4.0f), s,
+                         "fast, luma " + std::to_string(luma) + " dilate " + std::to_string(dilate));
+    }
+  test::taa::Settings s;
+  s.fast = true;
+  // Dark pixels, where the luminance difference is taken relative to its floor of 0.2.
+  expect_matches_cpu(random_images(seed++, 0.3f), s, "fast, dark");
+  s.has_depth_history = true;
+  expect_matches_cpu(disocclusion_images(seed++, true), s, "fast, depth history");
+  s.has_depth_history = false;
+  s.feedback_min = 0.0f;
+  s.feedback_max = 0.99f;
+  expect_matches_cpu(random_images(seed++, 4.0f), s, "fast, feedback 0..0.99");
+  s.has_depth = false;
+  s.has_motion = false;
+  expect_matches_cpu(random_images(seed++, 4.0f), s, "fast, no depth, no motion");
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 

@@ -103,8 +103,14 @@ nlohmann::json param_json(const ParamSchema& p) {
   return j;
 }
 
-void print_type(const PassType& t) {
+void print_type(const PassType& t, const Registry& reg) {
   std::cout << t.name << "  (" << t.family << ", " << to_string(t.queue) << ")\n  " << t.doc << "\n";
+  const auto swaps = replacements(reg, t);
+  if (!swaps.empty()) {
+    std::cout << "  replaceable by:";
+    for (const auto& n : swaps) std::cout << " " << n;
+    std::cout << "  (same slots; set the type and its params)\n";
+  }
   auto slots = [](const char* title, const std::vector<SlotSchema>& v) {
     if (v.empty()) return;
     std::cout << "  " << title << ":\n";
@@ -158,6 +164,7 @@ int run_passes(const PassesArgs& args, const Registry& reg) {
       for (const auto& s : t->outputs) j["outputs"].push_back(slot_json(s, true));
       j["params"] = nlohmann::json::array();
       for (const auto& p : t->params) j["params"].push_back(param_json(p));
+      j["replaceable_by"] = replacements(reg, *t);
       out.push_back(j);
     }
     std::cout << out.dump(2) << "\n";
@@ -165,7 +172,7 @@ int run_passes(const PassesArgs& args, const Registry& reg) {
   }
   for (std::size_t i = 0; i < shown.size(); ++i) {
     if (i) std::cout << "\n";
-    print_type(*shown[i]);
+    print_type(*shown[i], reg);
   }
   return kExitOk;
 }

@@ -1,0 +1,110 @@
+// What both TAA types share: their bindings, history fetches that reject non-finite texels,
+// bilinear and Catmull-Rom history filters, and the depth disocclusion test. The includer
+// declares its push constants first.
+#ifndef FG_TAA_COMMON_GLSL
+#define FG_TAA_COMMON_GLSL
+
+#include "taa/taa_resolve.glsl"
+
+// Flags both types' push constants carry.
+const int kTaaLuma = 1;            // weight by 1 / (1 + luma)
+const int kTaaDilate = 2;          // take motion from the closest depth in the neighbourhood
+const int kTaaHistoryValid = 4;    // history holds last frame's output (not the first frame)
+const int kTaaHasDepth = 8;
+const int kTaaHasMotion = 16;
+const int kTaaHasDepthHistory = 32;
+const int kTaaMotionDepth = 64;    // motion.b holds the surface's reverse-Z depth last frame
+
+layout(set = 0, binding = 0) uniform sampler2D color_tex;
+layout(set = 0, binding = 1) uniform sampler2D history_tex;
+layout(set = 0, binding = 2) uniform sampler2D depth_tex;   // reverse-Z; unused without has_depth
+layout(set = 0, binding = 3) uniform sampler2D motion_tex;  // pixels; unused without has_motion
+layout(set = 0, binding = 4) writeonly uniform image2D dst;
+layout(set = 0, binding = 5) uniform sampler2D depth_history_tex;  // reverse-Z, last frame; unused without flag 32
+
+ivec2 size_of() { return textureSize(color_tex, 0); }
+vec3 fetch_color(ivec2 p) { return finite_or_zero(texelFetch(color_tex, clamp(p, ivec2(0), size_of() - 1), 0).rgb); }
+// Any non-finite texel in the history footprint makes the history invalid for this pixel, so a
+// NaN written once is replaced by this frame's colour and gone by the next frame.
+bool g_history_bad = false;
+vec3 fetch_history(ivec2 p) {
+  const vec3 h = texelFetch(history_tex, clamp(p, ivec2(0), textureSize(history_tex, 0) - 1), 0).rgb;
+  if (!all_finite(h)) {
+    g_history_bad = true;
+    return vec3(0.0);
+  }
+  return h;
+}
+
+// Bilinear from four texelFetches (texel centres at integer + 0.5).
+vec3 history_bilinear(vec2 pos) {
+  const vec2 t = pos - 0.5;
+  const ivec2 i = ivec2(floor(t));
+  const vec2 f = t - vec2(i);
+  return mix(mix(fetch_history(i), fetch_history(i + ivec2(1, 0)), f.x),
+             mix(fetch_history(i + ivec2(0, 1)), fetch_history(i + ivec2(1, 1)), f.x), f.y);
+}
+
+// Catmull-Rom over the 4x4 footprint without its four corners: the texels the usual 5-tap
+// bilinear version covers, here fetched one by one so the weights are exact. Weights are
+// renormalised, then the result is clamped to the 2x2 texels around the sample (anti-ringing).
+vec3 history_catmull_rom(vec2 pos) {
+  const vec2 t = pos - 0.5;
+  const ivec2 i = ivec2(floor(t));
+  const vec2 f = t - vec2(i);
+  vec2 w[4];
+  w[0] = f * (-0.5 + f * (1.0 - 0.5 * f));
+  w[1] = 1.0 + f * f * (-2.5 + 1.5 * f);
+  w[2] = f * (0.5 + f * (2.0 - 1.5 * f));
+  w[3] = f * f * (-0.5 + 0.5 * f);
+  vec3 sum = vec3(0.0);
+  float wsum = 0.0;
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) {
+      if ((x == 0 || x == 3) && (y == 0 || y == 3)) continue;
+      const float wt = w[x].x * w[y].y;
+      sum += wt * fetch_history(i + ivec2(x - 1, y - 1));
+      wsum += wt;
+    }
+  const vec3 r = sum / (abs(wsum) > 1e-6 ? wsum : 1.0);
+  vec3 lo = fetch_history(i), hi = lo;
+  for (int k = 1; k < 4; ++k) {
+    const vec3 c = fetch_history(i + ivec2(k & 1, k >> 1));
+    lo = min(lo, c);
+    hi = max(hi, c);
+  }
+  return clamp(r, lo, hi);
+}
+
+
+// Disocclusion: last frame's depth around where the followed texel was is not the depth that
+// surface had last frame. The surface followed is the one the motion came from (`from`, the
+// closest texel with dilation), so a background pixel next to a moving silhouette is not rejected
+// for taking the silhouette's motion. Its expected depth last frame is motion.b when the motion
+// target carries it (exact under any camera or object motion); otherwise its depth now stands in,
+// which is right only while its distance to the camera does not change.
+//
+// Last frame's depth was rendered with last frame's jitter, up to a pixel away from this frame's,
+// and interpolates continuously within a surface; so a surface seen last frame has its expected
+// depth within the range of the 3x3 texels around where it was, give or take the relative
+// `tolerance` (reverse-Z depth is proportional to 1 / distance with the far plane at infinity, so
+// relative differences of depth are relative differences of distance). Outside that range, none
+// of them held this surface. The window is centred on where `from` was, not where the pixel was:
+// at a one-pixel silhouette the surface may sit only in from's row or column.
+bool disoccluded_at(ivec2 from, vec4 motion_texel, int flags, float tolerance) {
+  const ivec2 size = size_of();
+  const float z_expected = (flags & (kTaaHasMotion | kTaaMotionDepth)) == (kTaaHasMotion | kTaaMotionDepth)
+                               ? motion_texel.z
+                               : texelFetch(depth_tex, from, 0).r;
+  const ivec2 centre_texel = ivec2(floor(vec2(from) + 0.5 + motion_texel.xy));
+  float z_lo = 1e30, z_hi = -1e30;
+  for (int y = -1; y <= 1; ++y)
+    for (int x = -1; x <= 1; ++x) {
+      const float z = texelFetch(depth_history_tex, clamp(centre_texel + ivec2(x, y), ivec2(0), size - 1), 0).r;
+      z_lo = min(z_lo, z);
+      z_hi = max(z_hi, z);
+    }
+  return z_expected < z_lo * (1.0 - tolerance) || z_expected > z_hi * (1.0 + tolerance);
+}
+
+#endif

@@ -1,0 +1,66 @@
+#version 450
+// taa.fast: the cheap temporal anti-aliasing. Against `taa` it reads a 5-texel cross instead of
+// the 3x3 neighbourhood (colour and depth), filters history bilinearly (4 texels), always clamps
+// history to the cross's YCoCg box, and sets the history weight per pixel from the luminance
+// difference of the clamped history and this frame (high where they agree, low where they do
+// not), as Playdead's INSIDE TAA does. Same bindings, flags and rejection rules as `taa`.
+#extension GL_GOOGLE_include_directive : require
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(push_constant) uniform Push {
+  float feedback_min;  // history weight where history and this frame differ most
+  float feedback_max;  // history weight where they agree
+  int flags;           // kTaa* bits (taa/taa_common.glsl)
+  float disocclusion;  // relative reverse-Z tolerance of the disocclusion test
+} pc;
+
+#include "taa/taa_common.glsl"
+
+const ivec2 kCross[5] = ivec2[5](ivec2(0, 0), ivec2(-1, 0), ivec2(1, 0), ivec2(0, -1), ivec2(0, 1));
+
+void main() {
+  const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  const ivec2 size = imageSize(dst);
+  if (any(greaterThanEqual(p, size))) return;
+  const bool luma = (pc.flags & kTaaLuma) != 0;
+
+  vec3 lo = vec3(1e30), hi = vec3(-1e30), centre = vec3(0.0), filtered = vec3(0.0);
+  float closest = -1.0;
+  ivec2 closest_at = p;
+  for (int k = 0; k < 5; ++k) {
+    const ivec2 q = p + kCross[k];
+    const vec3 c = rgb_to_ycocg(to_perceptual(max(fetch_color(q), vec3(0.0)), luma));
+    if (k == 0) centre = c;
+    filtered += c * (k == 0 ? 4.0 : 2.0);  // the 3x3 tent restricted to the cross
+    lo = min(lo, c);
+    hi = max(hi, c);
+    if ((pc.flags & (kTaaDilate | kTaaHasDepth)) == (kTaaDilate | kTaaHasDepth)) {
+      const ivec2 qc = clamp(q, ivec2(0), size - 1);
+      const float d = texelFetch(depth_tex, qc, 0).r;
+      if (d > closest) {
+        closest = d;
+        closest_at = qc;
+      }
+    }
+  }
+  const vec4 motion_texel = (pc.flags & kTaaHasMotion) != 0 ? texelFetch(motion_tex, closest_at, 0) : vec4(0.0);
+  const vec2 hist_pos = vec2(p) + 0.5 + motion_texel.xy;
+  const bool on_screen = all(greaterThanEqual(hist_pos, vec2(0.0))) && all(lessThanEqual(hist_pos, vec2(size)));
+  const vec3 h = history_bilinear(hist_pos);
+  const bool disoccluded = (pc.flags & (kTaaHasDepth | kTaaHasDepthHistory)) == (kTaaHasDepth | kTaaHasDepthHistory) &&
+                           on_screen && disoccluded_at(closest_at, motion_texel, pc.flags, pc.disocclusion);
+  const bool valid = (pc.flags & kTaaHistoryValid) != 0 && on_screen && !g_history_bad && !disoccluded && all_finite(h);
+
+  vec3 result = disoccluded ? filtered / 12.0 : centre;
+  if (valid) {
+    const vec3 hc = clamp(rgb_to_ycocg(to_perceptual(clamp(h, vec3(0.0), vec3(kHalfMax)), luma)), lo, hi);
+    // Unbiased luminance difference: relative, with a floor so dark pixels do not flicker.
+    const float diff = abs(centre.x - hc.x) / max(max(centre.x, hc.x), 0.2);
+    const float agree = (1.0 - diff) * (1.0 - diff);
+    const float feedback = clamp(mix(pc.feedback_min, pc.feedback_max, agree), 0.0, 1.0);
+    result = mix(centre, hc, feedback);
+  }
+  const vec3 rgb = from_perceptual(max(ycocg_to_rgb(result), vec3(0.0)), luma);
+  imageStore(dst, p, vec4(min(finite_or_zero(rgb), vec3(kHalfMax)), 1.0));
+}
