@@ -40,11 +40,16 @@ std::int32_t static_flags(vk::CreateContext& cc) {
   return (vk::param_bool(cc.params, "luma_weighting", true) ? 1 : 0) |
          (vk::param_bool(cc.params, "dilate_motion", true) ? 2 : 0) |
          (cc.res.image("depth", 0, vk::Side::input) ? 8 : 0) | (cc.res.image("motion", 0, vk::Side::input) ? 16 : 0) |
-         (cc.res.image("depth_history", 0, vk::Side::input) ? 32 : 0) | (motion_has_depth(cc) ? 64 : 0);
+         (motion_has_depth(cc) ? 64 : 0);
 }
 
-// First frame (policy `invalid`) or no history: the output is this frame's colour.
-std::int32_t frame_flags(vk::RecordContext& rc) { return rc.res.history_valid("history", rc.frame) ? 4 : 0; }
+// First frame (policy `invalid`) or no history: the output is this frame's colour. Last frame's
+// depth is used only once it holds a frame (bound, and valid on this frame).
+std::int32_t frame_flags(vk::RecordContext& rc) {
+  const bool depth_history =
+      rc.res.image("depth_history", 0, vk::Side::input) && rc.res.history_valid("depth_history", rc.frame);
+  return (rc.res.history_valid("history", rc.frame) ? 4 : 0) | (depth_history ? 32 : 0);
+}
 
 class Taa : public vk::ComputePass {
  public:

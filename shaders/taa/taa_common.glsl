@@ -12,7 +12,7 @@ const int kTaaDilate = 2;          // take motion from the closest depth in the 
 const int kTaaHistoryValid = 4;    // history holds last frame's output (not the first frame)
 const int kTaaHasDepth = 8;
 const int kTaaHasMotion = 16;
-const int kTaaHasDepthHistory = 32;
+const int kTaaHasDepthHistory = 32;  // bound, and last frame's depth is valid
 const int kTaaMotionDepth = 64;    // motion.b holds the surface's reverse-Z depth last frame
 
 layout(set = 0, binding = 0) uniform sampler2D color_tex;

@@ -174,7 +174,7 @@ double mean_psnr_late(Setup& s) {
 // A fast object in front of a static camera uncovers background every frame. Without
 // rectification its history ghosts there; the depth test (last frame's depth against the depth
 // the surface had last frame) rejects it. Measured on lavapipe at 160x90: 40.28 dB without the
-// test, 43.04 dB with it; with variance clip, 40.46 and 40.47 dB (the clip already removes most
+// test, 42.90 dB with it; with variance clip, 40.46 and 40.47 dB (the clip already removes most
 // of the ghost, and the test costs nothing where it has nothing to find).
 TEST(QualityTaa, DepthDisocclusionTestRemovesTheGhostOfAFastObject) {
   auto& ctx = test::vk_context();
@@ -279,6 +279,33 @@ TEST(QualityTaa, TaaFastSwappedInByYamlConvergesAndRectifies) {
 
 // NaN written into the history for one frame is gone two frames later (in fact at once: the
 // resolve treats non-finite history as invalid).
+// On the first frame there is no history, so the output is this frame's colour, also with the
+// depth disocclusion test on: last frame's depth holds nothing yet and must not be consulted
+// (rejected pixels would otherwise take the filtered colour).
+TEST(QualityTaa, FirstFrameIsThisFramesColourWithTheDepthTestOn) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  for (const bool fast : {false, true}) {
+    auto s = setup("rotating", "variance_clip");
+    if (fast) use_taa_fast(s);
+    enable_disocclusion(s);
+    Diagnostics d;
+    const auto built = build(s, kSize, d);
+    ASSERT_TRUE(built->ok()) << d.format();
+    vk::Runner run(ctx);
+    run.run_frame(*built, 0);
+    const auto out = hdr_of(*built, "taa_out", 0), hdr = hdr_of(*built, "hdr", 0);
+    ASSERT_EQ(out.pixels.size(), hdr.pixels.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < out.pixels.size(); ++i)
+      if (i % 4 != 3)
+        worst = std::max(worst, std::abs(static_cast<double>(out.pixels[i]) - hdr.pixels[i]) /
+                                    std::max(std::abs(static_cast<double>(hdr.pixels[i])), 1e-2));
+    EXPECT_LT(worst, 2e-3) << (fast ? "taa.fast" : "taa") << ": largest relative difference from this frame's colour";
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 void nan_in_history_is_gone(bool fast);
 
 TEST(QualityTaa, NanInHistoryLeavesNoNanTwoFramesLater) {

@@ -185,7 +185,7 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* d
   for (float v : h) finite = finite && std::isfinite(v);
   Vec3 result = centre;
   const bool disoccluded =
-      s.has_depth && s.has_depth_history && visible && is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
+      s.valid && s.has_depth && s.has_depth_history && visible && is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
   if (disoccluded) result = mul(filtered, 1.0f / 16.0f);
   if (s.valid && visible && finite && !bad && !disoccluded) {
     Vec3 hc = ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma));
@@ -237,7 +237,7 @@ inline Vec3 resolve_fast(const Images& im, const Settings& s, int px, int py, bo
   bool finite = true;
   for (float v : h) finite = finite && std::isfinite(v);
   const bool disoccluded =
-      s.has_depth && s.has_depth_history && visible && is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
+      s.valid && s.has_depth && s.has_depth_history && visible && is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
   Vec3 result = disoccluded ? mul(filtered, 1.0f / 12.0f) : centre;
   if (s.valid && visible && finite && !bad && !disoccluded) {
     const Vec3 hc = vclamp(ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma)), lo, hi);
