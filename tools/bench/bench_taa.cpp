@@ -1,4 +1,5 @@
-// The TAA speed/accuracy trade: for every (history filter, rectification) pair, the pass's time
+// The TAA speed/accuracy trade: for every (history filter, rectification) pair of `taa`, for
+// taa.fast, and for both with the depth disocclusion test, the pass's time
 // against a same-bytes compute copy measured in the same run, and its error against a
 // supersampled reference on a static and a moving camera. Writes a table to stdout, taa.csv and a
 // time-versus-error scatter plot taa_tradeoff.png into the output directory.
@@ -31,7 +32,8 @@ namespace {
 // A scatter plot: x = milliseconds, y = FLIP; one colour per point, labelled axes and a legend.
 void write_plot(const std::string& path, const std::vector<std::array<double, 2>>& pts,
                 const std::vector<std::array<std::uint8_t, 3>>& colours, const std::vector<std::string>& names) {
-  const std::uint32_t w = 640, h = 400, m = 40;
+  // The plot takes the left `pw` pixels, the legend the panel to its right.
+  const std::uint32_t pw = 640, w = pw + 260, h = 400, m = 40;
   fg::io::Image8 img{w, h, 3, std::vector<std::uint8_t>(std::size_t{w} * h * 3, 255)};
   auto put = [&](int x, int y, std::array<std::uint8_t, 3> c) {
     if (x < 0 || y < 0 || x >= static_cast<int>(w) || y >= static_cast<int>(h)) return;
@@ -54,10 +56,10 @@ void write_plot(const std::string& path, const std::vector<std::array<double, 2>
   for (const auto& p : pts) xmax = std::max(xmax, p[0]), ymax = std::max(ymax, p[1]);
   xmax *= 1.15;
   ymax *= 1.15;
-  for (std::uint32_t x = m; x < w - m / 2; ++x) put(static_cast<int>(x), static_cast<int>(h - m), {0, 0, 0});
+  for (std::uint32_t x = m; x < pw - m / 2; ++x) put(static_cast<int>(x), static_cast<int>(h - m), {0, 0, 0});
   for (std::uint32_t y = m / 2; y < h - m; ++y) put(static_cast<int>(m), static_cast<int>(y), {0, 0, 0});
   for (int t = 1; t <= 4; ++t) {  // ticks at quarters of the range, with their values
-    const int x = static_cast<int>(m + (w - 1.5 * m) * t / 4), y = static_cast<int>((h - m) - (h - 1.5 * m) * t / 4);
+    const int x = static_cast<int>(m + (pw - 1.5 * m) * t / 4), y = static_cast<int>((h - m) - (h - 1.5 * m) * t / 4);
     for (int k = -4; k <= 4; ++k)
       put(x, static_cast<int>(h - m) + k, {0, 0, 0}), put(static_cast<int>(m) + k, y, {0, 0, 0});
     char buf[32];
@@ -66,16 +68,16 @@ void write_plot(const std::string& path, const std::vector<std::array<double, 2>
     std::snprintf(buf, sizeof buf, "%.3f", ymax * t / 4);
     text(2, y - 3, buf);
   }
-  text(static_cast<int>(w / 2) - 20, static_cast<int>(h) - 14, "taa ms");
+  text(static_cast<int>(pw / 2) - 20, static_cast<int>(h) - 14, "taa ms");
   text(static_cast<int>(m) + 6, 4, "flip (moving camera)");
   for (std::size_t i = 0; i < names.size(); ++i) {  // legend
     const int ly = 24 + static_cast<int>(i) * 12;
     for (int dy = 0; dy < 7; ++dy)
-      for (int dx = 0; dx < 7; ++dx) put(static_cast<int>(w) - 200 + dx, ly + dy, colours[i % colours.size()]);
-    text(static_cast<int>(w) - 188, ly, names[i]);
+      for (int dx = 0; dx < 7; ++dx) put(static_cast<int>(pw) + dx, ly + dy, colours[i % colours.size()]);
+    text(static_cast<int>(pw) + 12, ly, names[i]);
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const int cx = static_cast<int>(m + (w - 1.5 * m) * pts[i][0] / std::max(xmax, 1e-9));
+    const int cx = static_cast<int>(m + (pw - 1.5 * m) * pts[i][0] / std::max(xmax, 1e-9));
     const int cy = static_cast<int>((h - m) - (h - 1.5 * m) * pts[i][1] / std::max(ymax, 1e-9));
     for (int dy = -5; dy <= 5; ++dy)
       for (int dx = -5; dx <= 5; ++dx)
@@ -118,7 +120,7 @@ int main(int argc, char** argv) {
   const double copy_ms = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba16f, extent, 30));
 
   struct Row {
-    std::string filter, rect;
+    std::string type, filter, rect;
     double ms, psnr_static, flip_static, psnr_moving, flip_moving;
   };
   std::vector<Row> rows;
@@ -131,61 +133,93 @@ int main(int argc, char** argv) {
     references[camera] =
         *fg::passes::render_reference(ctx, *base, "hdr", rt, static_cast<std::uint64_t>(frames - 1), 64, extent, d);
   }
+  // Every (filter, rectification) pair of `taa`, then taa.fast, then the best `taa` setting and
+  // taa.fast with the depth disocclusion test (depth kept as history, motion carrying last
+  // frame's depth).
+  struct Variant {
+    std::string type, filter, rect;
+    bool depth_test = false;
+  };
+  std::vector<Variant> variants;
   for (const std::string filter : {"bilinear", "catmull_rom"})
-    for (const std::string rect : {"none", "aabb_clamp", "aabb_clip", "variance_clip"}) {
-      Row row{filter, rect, 0, 0, 0, 0, 0};
-      for (const std::string camera : {"static", "translating"}) {
-        fg::passes::SceneRuntime rt;
-        rt.scene = *fg::scene::make_builtin_scene("room", d);
-        rt.path = *fg::scene::camera_path(camera, rt.scene, d);
-        if (camera == "translating") rt.path.angular_frequency *= 8.0f, rt.path.amplitude *= 2.0f;
-        fg::GraphDesc g = *base;
-        for (auto& p : g.passes)
-          if (p.type == "taa") p.params["history_filter"] = {filter, {}}, p.params["rectification"] = {rect, {}};
-        fg::vk::GpuGraphOptions o;
-        o.compile.output_size = extent;
-        o.user = &rt;
-        fg::vk::GpuGraph gpu(ctx, g, lib, o, d);
-        fg::vk::Runner run(ctx);
-        for (int f = 0; f < frames; ++f) run.run_frame(gpu, static_cast<std::uint64_t>(f));
-        const auto test = fg::metrics::display_encode(
-            fg::passes::hdr_image(*gpu.read("taa_out", static_cast<std::uint64_t>(frames - 1))));
-        const auto ref = fg::metrics::display_encode(references[camera]);
-        const double p = fg::metrics::psnr(test, ref), fl = fg::metrics::flip(ref, test);
-        if (camera == "static") {
-          row.psnr_static = p, row.flip_static = fl;
-          // The pass's cost: the frame with TAA minus the frame without it (taa culled).
-          fg::GraphDesc no_taa = g;
-          no_taa.outputs = {"hdr"};
-          fg::vk::GpuGraph without(ctx, no_taa, lib, o, d);
-          fg::GraphDesc only_taa = g;
-          only_taa.outputs = {"taa_out"};
-          fg::vk::GpuGraph with(ctx, only_taa, lib, o, d);
-          row.ms = std::max(0.0, fg::bench::frame_wall_ms(ctx, with, 15) - fg::bench::frame_wall_ms(ctx, without, 15));
+    for (const std::string rect : {"none", "aabb_clamp", "aabb_clip", "variance_clip"})
+      variants.push_back({"taa", filter, rect});
+  variants.push_back({"taa.fast", "bilinear", "cross_clamp"});
+  variants.push_back({"taa", "catmull_rom", "variance_clip", true});
+  variants.push_back({"taa.fast", "bilinear", "cross_clamp", true});
+  for (const auto& v : variants) {
+    const std::string& filter = v.filter;
+    const std::string& rect = v.rect;
+    Row row{v.type + (v.depth_test ? " +depth test" : ""), filter, rect, 0, 0, 0, 0, 0};
+    for (const std::string camera : {"static", "translating"}) {
+      fg::passes::SceneRuntime rt;
+      rt.scene = *fg::scene::make_builtin_scene("room", d);
+      rt.path = *fg::scene::camera_path(camera, rt.scene, d);
+      if (camera == "translating") rt.path.angular_frequency *= 8.0f, rt.path.amplitude *= 2.0f;
+      fg::GraphDesc g = *base;
+      for (auto& p : g.passes) {
+        if (p.type != "taa") continue;
+        if (v.type == "taa") {
+          p.params["history_filter"] = {filter, {}}, p.params["rectification"] = {rect, {}};
         } else {
-          row.psnr_moving = p, row.flip_moving = fl;
+          p.type = v.type;  // the same slots: only the type and its params change
+          p.params.clear();
         }
+        if (v.depth_test) p.reads.push_back({"depth", fg::Access::sampled, true, "depth_history", {}});
       }
-      rows.push_back(row);
+      if (v.depth_test)
+        for (auto& r : g.resources) {
+          if (r.name == "depth") r.history = true;
+          if (r.name == "motion") r.format = fg::Format::rgba16f;
+        }
+      fg::vk::GpuGraphOptions o;
+      o.compile.output_size = extent;
+      o.user = &rt;
+      fg::vk::GpuGraph gpu(ctx, g, lib, o, d);
+      fg::vk::Runner run(ctx);
+      for (int f = 0; f < frames; ++f) run.run_frame(gpu, static_cast<std::uint64_t>(f));
+      const auto test = fg::metrics::display_encode(
+          fg::passes::hdr_image(*gpu.read("taa_out", static_cast<std::uint64_t>(frames - 1))));
+      const auto ref = fg::metrics::display_encode(references[camera]);
+      const double p = fg::metrics::psnr(test, ref), fl = fg::metrics::flip(ref, test);
+      if (camera == "static") {
+        row.psnr_static = p, row.flip_static = fl;
+        // The pass's cost: the frame with TAA minus the frame without it (taa culled).
+        fg::GraphDesc no_taa = g;
+        no_taa.outputs = {"hdr"};
+        fg::vk::GpuGraph without(ctx, no_taa, lib, o, d);
+        fg::GraphDesc only_taa = g;
+        only_taa.outputs = {"taa_out"};
+        fg::vk::GpuGraph with(ctx, only_taa, lib, o, d);
+        row.ms = std::max(0.0, fg::bench::frame_wall_ms(ctx, with, 15) - fg::bench::frame_wall_ms(ctx, without, 15));
+      } else {
+        row.psnr_moving = p, row.flip_moving = fl;
+      }
     }
+    rows.push_back(row);
+  }
   std::printf("same-bytes compute copy (rgba16f): %.3f ms\n\n", copy_ms);
   std::printf(
-      "| history filter | rectification | TAA ms | / copy | static PSNR dB | static FLIP | moving PSNR dB | moving "
-      "FLIP |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+      "| type | history filter | rectification | TAA ms | / copy | static PSNR dB | static FLIP | moving PSNR dB | "
+      "moving FLIP |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   std::ofstream csv(out + "/taa.csv");
-  csv << "history_filter,rectification,ms,ratio_to_copy,static_psnr,static_flip,moving_psnr,moving_flip\n";
+  csv << "type,history_filter,rectification,ms,ratio_to_copy,static_psnr,static_flip,moving_psnr,moving_flip\n";
   std::vector<std::array<double, 2>> pts;
   std::vector<std::string> names;
   for (const auto& r : rows) {
-    std::printf("| %s | %s | %.3f | %.2f | %.2f | %.4f | %.2f | %.4f |\n", r.filter.c_str(), r.rect.c_str(), r.ms,
-                r.ms / copy_ms, r.psnr_static, r.flip_static, r.psnr_moving, r.flip_moving);
-    csv << r.filter << ',' << r.rect << ',' << r.ms << ',' << r.ms / copy_ms << ',' << r.psnr_static << ','
-        << r.flip_static << ',' << r.psnr_moving << ',' << r.flip_moving << '\n';
+    std::printf("| %s | %s | %s | %.3f | %.2f | %.2f | %.4f | %.2f | %.4f |\n", r.type.c_str(), r.filter.c_str(),
+                r.rect.c_str(), r.ms, r.ms / copy_ms, r.psnr_static, r.flip_static, r.psnr_moving, r.flip_moving);
+    csv << r.type << ',' << r.filter << ',' << r.rect << ',' << r.ms << ',' << r.ms / copy_ms << ',' << r.psnr_static
+        << ',' << r.flip_static << ',' << r.psnr_moving << ',' << r.flip_moving << '\n';
     pts.push_back({r.ms, r.flip_moving});
-    names.push_back(r.filter + " " + r.rect);
+    // "bilinear none", ..., "catmull_rom variance_clip +depth test", "taa.fast", "taa.fast +depth test"
+    std::string label = r.type.rfind("taa.fast", 0) == 0 ? r.type : r.filter + " " + r.rect + r.type.substr(3);
+    if (const auto plus = label.find(" +"); plus != std::string::npos) label.replace(plus, 2, " with ");
+    names.push_back(label);
   }
-  // Colours: bilinear in blues, Catmull-Rom in oranges, darker for stronger rectification.
+  // Colours: bilinear in blues, Catmull-Rom in oranges, darker for stronger rectification;
+  // taa.fast in greens (darker with the depth test), taa with the depth test in purple.
   write_plot(out + "/taa_tradeoff.png", pts,
              {{{158, 202, 225}},
               {{107, 174, 214}},
@@ -194,7 +228,10 @@ int main(int argc, char** argv) {
               {{253, 174, 107}},
               {{253, 141, 60}},
               {{230, 85, 13}},
-              {{166, 54, 3}}},
+              {{166, 54, 3}},
+              {{49, 163, 84}},
+              {{117, 107, 177}},
+              {{0, 109, 44}}},
              names);
   std::printf("\nwrote %s/taa.csv and %s/taa_tradeoff.png (x: TAA ms, y: FLIP on the moving camera)\n", out.c_str(),
               out.c_str());
