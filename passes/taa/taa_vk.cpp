@@ -51,27 +51,36 @@ std::int32_t frame_flags(vk::RecordContext& rc) {
   return (rc.res.history_valid("history", rc.frame) ? 4 : 0) | (depth_history ? 32 : 0);
 }
 
-class Taa : public vk::ComputePass {
+// A TAA compute pass with push constants `Push` (which has `flags` and `disocclusion`): the
+// flags known at creation plus, each frame, whether history and last frame's depth hold a frame.
+template <typename Push>
+class TaaPass : public vk::ComputePass {
  public:
-  explicit Taa(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_passes_vk("taa/taa.comp"), taa_bindings(), sizeof(TaaPush), "color") {
+  TaaPass(vk::CreateContext& cc, const std::string& shader)
+      : ComputePass(cc, vk::shaders::fg_passes_vk(shader), taa_bindings(), sizeof(Push), "color") {
+    push_.disocclusion = static_cast<float>(vk::param_number(cc.params, "disocclusion", 0.01));
+    push_.flags = static_flags(cc);
+  }
+  void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
+    Push p = push_;
+    p.flags |= frame_flags(rc);
+    std::memcpy(push.data(), &p, sizeof(p));
+  }
+
+ protected:
+  Push push_{};
+};
+
+class Taa : public TaaPass<TaaPush> {
+ public:
+  explicit Taa(vk::CreateContext& cc) : TaaPass(cc, "taa/taa.comp") {
     const auto filter = vk::param_string(cc.params, "history_filter", "catmull_rom");
     const auto rect = vk::param_string(cc.params, "rectification", "variance_clip");
     push_.history_filter = filter == "bilinear" ? 0 : 1;
     push_.rectification = rect == "none" ? 0 : rect == "aabb_clamp" ? 1 : rect == "aabb_clip" ? 2 : 3;
     push_.gamma = static_cast<float>(vk::param_number(cc.params, "variance_gamma", 1.25));
     push_.blend = static_cast<float>(vk::param_number(cc.params, "blend", 0.1));
-    push_.disocclusion = static_cast<float>(vk::param_number(cc.params, "disocclusion", 0.01));
-    push_.flags = static_flags(cc);
   }
-  void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
-    TaaPush p = push_;
-    p.flags |= frame_flags(rc);
-    std::memcpy(push.data(), &p, sizeof(p));
-  }
-
- private:
-  TaaPush push_{};
 };
 
 struct TaaFastPush {
@@ -81,23 +90,12 @@ struct TaaFastPush {
   float disocclusion;
 };
 
-class TaaFast : public vk::ComputePass {
+class TaaFast : public TaaPass<TaaFastPush> {
  public:
-  explicit TaaFast(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_passes_vk("taa/taa_fast.comp"), taa_bindings(), sizeof(TaaFastPush), "color") {
+  explicit TaaFast(vk::CreateContext& cc) : TaaPass(cc, "taa/taa_fast.comp") {
     push_.feedback_min = static_cast<float>(vk::param_number(cc.params, "feedback_min", 0.88));
     push_.feedback_max = static_cast<float>(vk::param_number(cc.params, "feedback_max", 0.97));
-    push_.disocclusion = static_cast<float>(vk::param_number(cc.params, "disocclusion", 0.01));
-    push_.flags = static_flags(cc);
   }
-  void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
-    TaaFastPush p = push_;
-    p.flags |= frame_flags(rc);
-    std::memcpy(push.data(), &p, sizeof(p));
-  }
-
- private:
-  TaaFastPush push_{};
 };
 
 }  // namespace

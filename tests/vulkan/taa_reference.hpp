@@ -118,17 +118,46 @@ inline Vec3 output_of(Vec3 result, bool luma) {
   return out;
 }
 
+// Where pixel (px, py) follows motion from and where its history lies: with dilation and depth
+// the closest (largest reverse-Z) texel at `offsets` (x, y) around it, the first of equals
+// winning, else the pixel itself.
+struct Reprojection {
+  int cx = 0, cy = 0;  // the texel followed
+  std::array<float, 2> mv{0, 0};
+  float hx = 0, hy = 0;  // the history position, pixels
+  bool visible = false;  // inside the image
+};
+template <std::size_t N>
+inline Reprojection reproject(const Images& im, const Settings& s, int px, int py, const int (&offsets)[N][2]) {
+  Reprojection r;
+  r.cx = px;
+  r.cy = py;
+  float closest = -1;
+  if (s.dilate && s.has_depth)
+    for (const auto& o : offsets) {
+      const int x = clamp_index(px + o[0], im.w), y = clamp_index(py + o[1], im.h);
+      const float d = im.depth[static_cast<std::size_t>(y * im.w + x)];
+      if (d > closest) {
+        closest = d;
+        r.cx = x;
+        r.cy = y;
+      }
+    }
+  if (s.has_motion) r.mv = im.motion[static_cast<std::size_t>(r.cy * im.w + r.cx)];
+  r.hx = static_cast<float>(px) + 0.5f + r.mv[0];
+  r.hy = static_cast<float>(py) + 0.5f + r.mv[1];
+  r.visible = on_screen(im, r.hx, r.hy);
+  return r;
+}
+
 /// The resolved colour of pixel (px, py); `disoccluded`, when given, says whether the depth test
 /// rejected its history.
 inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* disoccluded_out = nullptr) {
   if (disoccluded_out) *disoccluded_out = false;
-  auto clampi = clamp_index;
   auto color = [&](int x, int y) { return color_at(im, x, y); };
   bool bad = false;
   auto hist = [&](int x, int y) { return history_at(im, x, y, bad); };
   Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f}, m1{}, m2{}, centre{}, filtered{};
-  float closest = -1;
-  int cx = px, cy = py;
   for (int y = -1; y <= 1; ++y)
     for (int x = -1; x <= 1; ++x) {
       Vec3 c = ycocg(perceptual(vmax(color(px + x, py + y), Vec3{}), s.luma));
@@ -138,20 +167,10 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* d
       hi = vmax(hi, c);
       m1 = add(m1, c);
       m2 = add(m2, Vec3{c[0] * c[0], c[1] * c[1], c[2] * c[2]});
-      if (s.dilate && s.has_depth) {
-        const int qx = clampi(px + x, im.w), qy = clampi(py + y, im.h);
-        const float d = im.depth[static_cast<std::size_t>(qy * im.w + qx)];
-        if (d > closest) {
-          closest = d;
-          cx = qx;
-          cy = qy;
-        }
-      }
     }
-  std::array<float, 2> mv{0, 0};
-  if (s.has_motion) mv = im.motion[static_cast<std::size_t>(cy * im.w + cx)];
-  const float hx = static_cast<float>(px) + 0.5f + mv[0], hy = static_cast<float>(py) + 0.5f + mv[1];
-  const bool visible = on_screen(im, hx, hy);
+  static constexpr int k3x3[9][2] = {{-1, -1}, {0, -1}, {1, -1}, {-1, 0}, {0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+  const Reprojection rp = reproject(im, s, px, py, k3x3);
+  const float hx = rp.hx, hy = rp.hy;
   const float tx = hx - 0.5f, ty = hy - 0.5f;
   const int ix = static_cast<int>(std::floor(tx)), iy = static_cast<int>(std::floor(ty));
   const float fx = tx - static_cast<float>(ix), fy = ty - static_cast<float>(iy);
@@ -184,10 +203,10 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* d
   bool finite = true;
   for (float v : h) finite = finite && std::isfinite(v);
   Vec3 result = centre;
-  const bool disoccluded =
-      s.valid && s.has_depth && s.has_depth_history && visible && is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
+  const bool disoccluded = s.valid && s.has_depth && s.has_depth_history && rp.visible &&
+                           is_disoccluded(im, s, rp.cx, rp.cy, rp.mv, disoccluded_out);
   if (disoccluded) result = mul(filtered, 1.0f / 16.0f);
-  if (s.valid && visible && finite && !bad && !disoccluded) {
+  if (s.valid && rp.visible && finite && !bad && !disoccluded) {
     Vec3 hc = ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma));
     if (s.rectification == 1) hc = vclamp(hc, lo, hi);
     if (s.rectification == 2) hc = clip_to_box(hc, mul(add(lo, hi), 0.5f), lo, hi);
@@ -209,37 +228,23 @@ inline Vec3 resolve_fast(const Images& im, const Settings& s, int px, int py, bo
   if (disoccluded_out) *disoccluded_out = false;
   static constexpr int kCross[5][2] = {{0, 0}, {-1, 0}, {1, 0}, {0, -1}, {0, 1}};
   Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f}, centre{}, filtered{};
-  float closest = -1;
-  int cx = px, cy = py;
   for (int k = 0; k < 5; ++k) {
-    const int qx = px + kCross[k][0], qy = py + kCross[k][1];
-    const Vec3 c = ycocg(perceptual(vmax(color_at(im, qx, qy), Vec3{}), s.luma));
+    const Vec3 c = ycocg(perceptual(vmax(color_at(im, px + kCross[k][0], py + kCross[k][1]), Vec3{}), s.luma));
     if (k == 0) centre = c;
     filtered = add(filtered, mul(c, k == 0 ? 4.0f : 2.0f));
     lo = vmin(lo, c);
     hi = vmax(hi, c);
-    if (s.dilate && s.has_depth) {
-      const int x = clamp_index(qx, im.w), y = clamp_index(qy, im.h);
-      const float d = im.depth[static_cast<std::size_t>(y * im.w + x)];
-      if (d > closest) {
-        closest = d;
-        cx = x;
-        cy = y;
-      }
-    }
   }
-  std::array<float, 2> mv{0, 0};
-  if (s.has_motion) mv = im.motion[static_cast<std::size_t>(cy * im.w + cx)];
-  const float hx = static_cast<float>(px) + 0.5f + mv[0], hy = static_cast<float>(py) + 0.5f + mv[1];
-  const bool visible = on_screen(im, hx, hy);
+  const Reprojection rp = reproject(im, s, px, py, kCross);
+  const float hx = rp.hx, hy = rp.hy;
   bool bad = false;
   const Vec3 h = history_bilinear(im, hx, hy, bad);
   bool finite = true;
   for (float v : h) finite = finite && std::isfinite(v);
-  const bool disoccluded =
-      s.valid && s.has_depth && s.has_depth_history && visible && is_disoccluded(im, s, cx, cy, mv, disoccluded_out);
+  const bool disoccluded = s.valid && s.has_depth && s.has_depth_history && rp.visible &&
+                           is_disoccluded(im, s, rp.cx, rp.cy, rp.mv, disoccluded_out);
   Vec3 result = disoccluded ? mul(filtered, 1.0f / 12.0f) : centre;
-  if (s.valid && visible && finite && !bad && !disoccluded) {
+  if (s.valid && rp.visible && finite && !bad && !disoccluded) {
     const Vec3 hc = vclamp(ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma)), lo, hi);
     const float diff = std::abs(centre[0] - hc[0]) / std::max(std::max(centre[0], hc[0]), 0.2f);
     const float agree = (1.0f - diff) * (1.0f - diff);
