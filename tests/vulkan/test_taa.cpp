@@ -248,6 +248,65 @@ TEST(VkTaa, FastResolveMatchesTheCpuImplementationOnRandomInputs) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// Flat images: this frame's colour `now`, history `then`, one depth, one motion everywhere.
+test::taa::Images flat_images(test::taa::Vec3 now, test::taa::Vec3 then, std::array<float, 2> motion) {
+  test::taa::Images im;
+  im.w = kW;
+  im.h = kH;
+  for (int i = 0; i < kW * kH; ++i) {
+    im.color.push_back(now);
+    im.history.push_back(then);
+    im.motion.push_back(motion);
+    im.depth.push_back(0.5f);
+    im.depth_history.push_back(0.5f);
+  }
+  return im;
+}
+
+float worst_relative(const std::vector<test::taa::Vec3>& got, test::taa::Vec3 want) {
+  float worst = got.empty() ? 1.0f : 0.0f;
+  for (const auto& v : got)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(v[static_cast<std::size_t>(c)] - want[static_cast<std::size_t>(c)]) /
+                                  std::max(std::abs(want[static_cast<std::size_t>(c)]), 1e-2f));
+  return worst;
+}
+
+// Known answers, independent of the CPU resolve. Zero motion over flat images: `taa` without
+// rectification or luma weighting blends exactly (1 - blend) * history + blend * colour with
+// either filter (Catmull-Rom at a texel centre is that texel); taa.fast clamps the history to
+// the flat neighbourhood, so it returns this frame's colour. Motion pointing off-screen, or not a
+// number, rejects the history: the output is this frame's colour.
+TEST(VkTaa, KnownAnswersForZeroAndOffScreenMotion) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  const test::taa::Vec3 now{rounded(0.8f), rounded(0.4f), rounded(0.2f)},
+      then{rounded(0.1f), rounded(0.3f), rounded(0.9f)};
+  for (int filter : {0, 1}) {
+    test::taa::Settings s;
+    s.history_filter = filter;
+    s.rectification = 0;
+    s.luma = false;
+    s.blend = 0.25f;
+    const test::taa::Vec3 want{0.75f * then[0] + 0.25f * now[0], 0.75f * then[1] + 0.25f * now[1],
+                               0.75f * then[2] + 0.25f * now[2]};
+    EXPECT_LT(worst_relative(run_taa(flat_images(now, then, {0, 0}), s), want), 2e-3f) << "filter " << filter;
+  }
+  test::taa::Settings fast;
+  fast.fast = true;
+  EXPECT_LT(worst_relative(run_taa(flat_images(now, then, {0, 0}), fast), now), 2e-3f) << "taa.fast";
+  for (const std::array<float, 2> away : {std::array<float, 2>{1000.0f, 0.0f}, std::array<float, 2>{0.0f, -1000.0f},
+                                          std::array<float, 2>{std::nanf(""), 0.0f}})
+    for (bool is_fast : {false, true}) {
+      test::taa::Settings s;
+      s.fast = is_fast;
+      s.rectification = 0;
+      EXPECT_LT(worst_relative(run_taa(flat_images(now, then, away), s), now), 2e-3f)
+          << (is_fast ? "taa.fast" : "taa") << " motion " << away[0] << "," << away[1];
+    }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 TEST(VkTaa, NonFiniteHistoryIsRejectedAndHdrStaysBounded) {
   auto im = random_images(99, 4.0f);
   const float nan = std::nanf("");
