@@ -312,18 +312,22 @@ TEST(VkTaa, NonFiniteHistoryIsRejectedAndHdrStaysBounded) {
   const float nan = std::nanf("");
   for (int i = 0; i < kW * kH; i += 3) im.history[static_cast<std::size_t>(i)] = {nan, 1.0f, INFINITY};
   im.color[static_cast<std::size_t>(kW * 5 + 7)] = {1e4f, 1e4f, 1e4f};  // a firefly
-  test::taa::Settings s;
-  const auto gpu = run_taa(im, s);
-  int non_finite = 0;
-  float brightest = 0;
-  for (const auto& v : gpu)
-    for (float c : v) {
-      non_finite += !std::isfinite(c);
-      brightest = std::max(brightest, c);
-    }
-  EXPECT_EQ(non_finite, 0);
-  EXPECT_LE(brightest, 1e4f * 1.001f) << "no pixel brighter than the brightest input";
-  expect_matches_cpu(im, s, "non-finite history");
+  for (bool fast : {false, true}) {
+    test::taa::Settings s;
+    s.fast = fast;
+    const auto gpu = run_taa(im, s);
+    int non_finite = 0;
+    float brightest = 0;
+    for (const auto& v : gpu)
+      for (float c : v) {
+        non_finite += !std::isfinite(c);
+        brightest = std::max(brightest, c);
+      }
+    const std::string what = fast ? "taa.fast" : "taa";
+    EXPECT_EQ(non_finite, 0) << what;
+    EXPECT_LE(brightest, 1e4f * 1.001f) << what << ": no pixel brighter than the brightest input";
+    expect_matches_cpu(im, s, what + ", non-finite history");
+  }
 }
 
 }  // namespace
