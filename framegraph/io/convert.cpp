@@ -52,14 +52,13 @@ float clamp01(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
 
 std::uint8_t to_unorm8(float v) { return static_cast<std::uint8_t>(clamp01(v) * 255.0f + 0.5f); }
 
-// The sRGB OETF (IEC 61966-2-1), piecewise: linear toe, then a 1/2.4 power.
-std::uint8_t to_srgb_unorm8(float v) {
-  const float c = clamp01(v);
-  const float encoded = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-  return to_unorm8(encoded);
-}
+std::uint8_t to_srgb_unorm8(float v) { return to_unorm8(static_cast<float>(srgb_encode(clamp01(v)))); }
 
 }  // namespace
+
+double srgb_encode(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055; }
+
+double srgb_decode(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 
 Image from_rgba16f(const void* data, std::uint32_t width, std::uint32_t height, std::size_t row_pitch_bytes,
                    std::uint32_t channels) {

@@ -52,14 +52,23 @@ bool write_png(const std::string& path, const Image8& image, Diagnostics& diags)
 /// order, so a 2-channel image (e.g. motion vectors) becomes R and G.
 bool write_exr(const std::string& path, const Image& image, Diagnostics& diags, const ExrWriteOptions& options = {});
 
+/// The sRGB transfer curves (IEC 61966-2-1) on one value, without clamping: encode takes linear
+/// to display values (linear toe below 0.0031308, then a 1/2.4 power), decode the inverse.
+double srgb_encode(double linear);
+double srgb_decode(double encoded);
+
+/// The container read_image found.
+enum class FileKind { png, exr };
+
 /// Reads a PNG or OpenEXR file, recognised by its magic bytes (the extension only shapes the
 /// error message). PNG samples become value / 255 (or / 65535 for 16-bit files) with NO sRGB
 /// decoding: the floats are the stored code values, so a PNG written by to_srgb8 reads back
 /// encoded. EXR (single-part scanline) channels R, G, B, A give 1 to 4 channels up to the last one
 /// present (a gap reads as 0); a Y file gives Y or Y, A; a lone channel of another name is taken
 /// as is; anything else stored is left out with a warning. Half samples widen exactly.
-/// nullopt on error, with the reason in `diags`.
-std::optional<Image> read_image(const std::string& path, Diagnostics& diags);
+/// nullopt on error, with the reason in `diags`. `kind`, when given, receives which container the
+/// file was (PNG code values versus EXR linear values).
+std::optional<Image> read_image(const std::string& path, Diagnostics& diags, FileKind* kind = nullptr);
 
 /// Copies a mapped readback of half-float texels (`channels` halves per pixel, rows
 /// `row_pitch_bytes` apart, no alignment needed) into an Image. An empty Image (0x0) when the

@@ -19,13 +19,19 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace
 
-std::optional<Image> read_image(const std::string& path, Diagnostics& diags) {
+std::optional<Image> read_image(const std::string& path, Diagnostics& diags, FileKind* kind) {
   const auto bytes = detail::read_file(path, diags);
   if (!bytes) return std::nullopt;
   // The magic bytes decide, so a misnamed file still reads; the extension only tells us what the
   // user expected when neither matches.
-  if (detail::is_png(*bytes)) return detail::decode_png(path, *bytes, diags);
-  if (detail::is_exr(*bytes)) return detail::decode_exr(path, *bytes, diags);
+  if (detail::is_png(*bytes)) {
+    if (kind) *kind = FileKind::png;
+    return detail::decode_png(path, *bytes, diags);
+  }
+  if (detail::is_exr(*bytes)) {
+    if (kind) *kind = FileKind::exr;
+    return detail::decode_exr(path, *bytes, diags);
+  }
   const std::string ext = lower_extension(path);
   if (bytes->empty()) {
     detail::report(diags, path, "cannot read: the file is empty", "a write that was interrupted, or the wrong file?");

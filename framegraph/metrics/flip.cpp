@@ -48,7 +48,7 @@ Vec3 white() { return mul(kRgbToXyz, {1.0, 1.0, 1.0}); }
 
 double srgb_to_linear(double c) {
   c = std::isnan(c) ? 0.0 : std::clamp(c, 0.0, 1.0);
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  return io::srgb_decode(c);
 }
 
 Vec3 xyz_to_ycxcz(const Vec3& xyz, const Vec3& wp) {

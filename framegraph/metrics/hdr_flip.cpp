@@ -53,8 +53,6 @@ double tone_map(double x) {
   return std::clamp(t, 0.0, 1.0);
 }
 
-double srgb_encode(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055; }
-
 // Positive root of t(x) = d: (k0 - d k3) x^2 + (k1 - d k4) x + (k2 - d k5) = 0.
 double x_max() {
   const double a = kK0 - kTargetDisplayValue * kK3;
@@ -72,7 +70,7 @@ io::Image exposed(const io::Image& image, double c) {
   for (std::size_t i = 0; i < n; ++i) {
     const auto rgb = detail::rgb_at(image, i);
     for (std::size_t k = 0; k < 3; ++k)
-      out.pixels[i * 3 + k] = static_cast<float>(srgb_encode(tone_map(scale * sanitize(rgb[k]))));
+      out.pixels[i * 3 + k] = static_cast<float>(io::srgb_encode(tone_map(scale * sanitize(rgb[k]))));
   }
   return out;
 }

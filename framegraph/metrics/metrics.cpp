@@ -206,7 +206,7 @@ io::Image display_encode(const io::Image& hdr) {
     if (ch == 4 && i % 4 == 3) continue;
     const float x = std::isfinite(out.pixels[i]) ? std::max(out.pixels[i], 0.0f) : 0.0f;
     const float t = x / (1.0f + x);
-    out.pixels[i] = t <= 0.0031308f ? t * 12.92f : 1.055f * std::pow(t, 1.0f / 2.4f) - 0.055f;
+    out.pixels[i] = static_cast<float>(io::srgb_encode(t));
   }
   return out;
 }

@@ -201,6 +201,13 @@ TEST(IoSrgb, EncodesKnownValuesClampsAndZeroesNan) {
   EXPECT_EQ(out.pixels, expected);
 }
 
+TEST(IoSrgb, TransferCurvesInvertEachOtherAndMeetAtTheToe) {
+  EXPECT_DOUBLE_EQ(srgb_encode(0.0031308), 12.92 * 0.0031308);
+  EXPECT_NEAR(srgb_encode(0.5), 0.7353569830524495, 1e-12);
+  EXPECT_DOUBLE_EQ(srgb_decode(0.04045), 0.04045 / 12.92);
+  for (double v : {0.0, 0.001, 0.0031308, 0.2, 0.5, 1.0}) EXPECT_NEAR(srgb_decode(srgb_encode(v)), v, 1e-12) << v;
+}
+
 TEST(IoSrgb, AlphaOfRgbaIsScaledLinearly) {
   const Image image{1, 1, 4, {0.5f, 0.5f, 0.5f, 0.5f}};
   EXPECT_EQ(to_srgb8(image).pixels, (std::vector<std::uint8_t>{188, 188, 188, 128}));
@@ -350,9 +357,15 @@ TEST(IoRead, RecognisesFormatByMagicNotExtension) {
   const std::string path = scratch.path() + "/actually_exr.png";
   Diagnostics diags;
   ASSERT_TRUE(write_exr(path, Image{2, 1, 1, {0.25f, 8.0f}}, diags)) << diags.format();
-  const auto back = read_image(path, diags);
+  FileKind kind = FileKind::png;
+  const auto back = read_image(path, diags, &kind);
   ASSERT_TRUE(back.has_value()) << diags.format();
   EXPECT_EQ(back->pixels, (std::vector<float>{0.25f, 8.0f}));
+  EXPECT_EQ(kind, FileKind::exr) << "the container found is reported, whatever the extension";
+  const std::string png = scratch.path() + "/actually_png.exr";
+  ASSERT_TRUE(write_png(png, Image8{1, 1, 1, {7}}, diags)) << diags.format();
+  ASSERT_TRUE(read_image(png, diags, &kind).has_value()) << diags.format();
+  EXPECT_EQ(kind, FileKind::png);
 }
 
 // ---------------------------------------------------------------------------------------------

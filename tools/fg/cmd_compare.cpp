@@ -2,14 +2,13 @@
 //
 // FLIP comes in two kinds. LDR-FLIP compares display values (what a PNG stores); HDR-FLIP compares
 // linear HDR values (what an EXR stores) over a range of exposures. `--flip auto` picks hdr when
-// either file is an EXR (by its magic bytes, as io::read_image decides) and ldr for two PNGs. Each
+// either file is an EXR (by its magic bytes: io::read_image reports the container) and ldr for two PNGs. Each
 // input is brought to what the chosen kind takes: for hdr a PNG is sRGB-decoded to linear, for ldr
 // an EXR is display-encoded (metrics::display_encode: Reinhard, then sRGB). PSNR and SSIM always
 // see the values as read.
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -27,14 +26,6 @@ nlohmann::ordered_json number_or_null(double v) {
   return nullptr;
 }
 
-// Whether `path` starts with the OpenEXR magic number, the test io::read_image applies.
-bool stored_as_exr(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  unsigned char magic[4] = {};
-  in.read(reinterpret_cast<char*>(magic), sizeof magic);
-  return in.gcount() == 4 && magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
-}
-
 // sRGB-encoded values (a PNG's) to linear; alpha (channel 1 of 2, channel 3 of 4) is kept.
 io::Image srgb_decode(io::Image image) {
   const std::size_t ch = image.channels;
@@ -42,7 +33,7 @@ io::Image srgb_decode(io::Image image) {
   for (std::size_t i = 0; i < image.pixels.size(); ++i) {
     if (i % ch >= colour) continue;
     const float c = image.pixels[i];
-    image.pixels[i] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+    image.pixels[i] = static_cast<float>(io::srgb_decode(c));
   }
   return image;
 }
@@ -55,8 +46,9 @@ int run_compare(const CompareArgs& args) {
     return kExitUsage;
   }
   Diagnostics diags;
-  const std::optional<io::Image> a = io::read_image(args.a, diags);
-  const std::optional<io::Image> b = io::read_image(args.b, diags);
+  io::FileKind a_kind = io::FileKind::png, b_kind = io::FileKind::png;
+  const std::optional<io::Image> a = io::read_image(args.a, diags, &a_kind);
+  const std::optional<io::Image> b = io::read_image(args.b, diags, &b_kind);
   if (!a || !b || !metrics::comparable(*a, *b, diags, args.a, args.b)) {
     std::cerr << diags.format();
     std::cerr << "fg: cannot compare '" << args.a << "' and '" << args.b << "'\n";
@@ -64,7 +56,7 @@ int run_compare(const CompareArgs& args) {
   }
   std::cerr << diags.format();  // warnings from the readers, if any
 
-  const bool a_exr = stored_as_exr(args.a), b_exr = stored_as_exr(args.b);
+  const bool a_exr = a_kind == io::FileKind::exr, b_exr = b_kind == io::FileKind::exr;
   const bool hdr = args.flip == "hdr" || (args.flip == "auto" && (a_exr || b_exr));
 
   io::Image error_map;
