@@ -18,10 +18,20 @@ struct TaaPush {
   float disocclusion;
 };
 
+// The kTaa* flags of shaders/taa/taa_common.glsl.
+enum TaaFlag : std::int32_t {
+  kLuma = 1,
+  kDilate = 2,
+  kHistoryValid = 4,
+  kHasDepth = 8,
+  kHasMotion = 16,
+  kHasDepthHistory = 32,
+  kMotionDepth = 64,
+};
+
 // A motion target with a third channel carries the surface's reverse-Z depth last frame.
 bool motion_has_depth(vk::CreateContext& cc) {
   const auto* m = cc.res.image("motion", 0, vk::Side::input);
-
   return m && (m->fg_format == Format::rgba16f || m->fg_format == Format::rgba32f);
 }
 
@@ -35,12 +45,12 @@ std::vector<vk::ComputeBinding> taa_bindings() {
           {"depth_history", vk::ComputeBinding::Kind::sampled, 0, "color"}};
 }
 
-// The kTaa* flags of taa/taa_common.glsl known when the pass is created.
+// The flags known when the pass is created.
 std::int32_t static_flags(vk::CreateContext& cc) {
-  return (vk::param_bool(cc.params, "luma_weighting", true) ? 1 : 0) |
-         (vk::param_bool(cc.params, "dilate_motion", true) ? 2 : 0) |
-         (cc.res.image("depth", 0, vk::Side::input) ? 8 : 0) | (cc.res.image("motion", 0, vk::Side::input) ? 16 : 0) |
-         (motion_has_depth(cc) ? 64 : 0);
+  return (vk::param_bool(cc.params, "luma_weighting", true) ? kLuma : 0) |
+         (vk::param_bool(cc.params, "dilate_motion", true) ? kDilate : 0) |
+         (cc.res.image("depth", 0, vk::Side::input) ? kHasDepth : 0) |
+         (cc.res.image("motion", 0, vk::Side::input) ? kHasMotion : 0) | (motion_has_depth(cc) ? kMotionDepth : 0);
 }
 
 // First frame (policy `invalid`) or no history: the output is this frame's colour. Last frame's
@@ -48,7 +58,7 @@ std::int32_t static_flags(vk::CreateContext& cc) {
 std::int32_t frame_flags(vk::RecordContext& rc) {
   const bool depth_history =
       rc.res.image("depth_history", 0, vk::Side::input) && rc.res.history_valid("depth_history", rc.frame);
-  return (rc.res.history_valid("history", rc.frame) ? 4 : 0) | (depth_history ? 32 : 0);
+  return (rc.res.history_valid("history", rc.frame) ? kHistoryValid : 0) | (depth_history ? kHasDepthHistory : 0);
 }
 
 // A TAA compute pass with push constants `Push` (which has `flags` and `disocclusion`): the

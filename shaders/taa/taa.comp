@@ -52,11 +52,7 @@ void main() {
   const vec2 hist_pos = vec2(p) + 0.5 + motion;
   const bool on_screen = all(greaterThanEqual(hist_pos, vec2(0.0))) && all(lessThanEqual(hist_pos, vec2(size)));
   vec3 h = pc.history_filter == 1 ? history_catmull_rom(hist_pos) : history_bilinear(hist_pos);
-  // Only history that would be used is tested: on the first frame the output is this frame's
-  // colour whatever last frame's depth holds.
-  const int kTested = kTaaHistoryValid | kTaaHasDepth | kTaaHasDepthHistory;
-  const bool disoccluded = (pc.flags & kTested) == kTested && on_screen &&
-                           disoccluded_at(closest_at, motion_texel, pc.flags, pc.disocclusion);
+  const bool disoccluded = on_screen && history_disoccluded(closest_at, motion_texel);
   const bool valid = (pc.flags & kTaaHistoryValid) != 0 && on_screen && !g_history_bad && !disoccluded && all_finite(h);
 
   vec3 result = centre;

@@ -1,6 +1,6 @@
 // What both TAA types share: their bindings, history fetches that reject non-finite texels,
 // bilinear and Catmull-Rom history filters, and the depth disocclusion test. The includer
-// declares its push constants first.
+// declares its push constants first, as `pc` with `flags` (kTaa* bits) and `disocclusion`.
 #ifndef FG_TAA_COMMON_GLSL
 #define FG_TAA_COMMON_GLSL
 
@@ -20,7 +20,7 @@ layout(set = 0, binding = 1) uniform sampler2D history_tex;
 layout(set = 0, binding = 2) uniform sampler2D depth_tex;   // reverse-Z; unused without has_depth
 layout(set = 0, binding = 3) uniform sampler2D motion_tex;  // pixels; unused without has_motion
 layout(set = 0, binding = 4) writeonly uniform image2D dst;
-layout(set = 0, binding = 5) uniform sampler2D depth_history_tex;  // reverse-Z, last frame; unused without flag 32
+layout(set = 0, binding = 5) uniform sampler2D depth_history_tex;  // reverse-Z, last frame; unused without kTaaHasDepthHistory
 
 ivec2 size_of() { return textureSize(color_tex, 0); }
 vec3 fetch_color(ivec2 p) { return finite_or_zero(texelFetch(color_tex, clamp(p, ivec2(0), size_of() - 1), 0).rgb); }
@@ -76,7 +76,6 @@ vec3 history_catmull_rom(vec2 pos) {
   return clamp(r, lo, hi);
 }
 
-
 // Disocclusion: last frame's depth around where the followed texel was is not the depth that
 // surface had last frame. The surface followed is the one the motion came from (`from`, the
 // closest texel with dilation), so a background pixel next to a moving silhouette is not rejected
@@ -91,9 +90,14 @@ vec3 history_catmull_rom(vec2 pos) {
 // relative differences of depth are relative differences of distance). Outside that range, none
 // of them held this surface. The window is centred on where `from` was, not where the pixel was:
 // at a one-pixel silhouette the surface may sit only in from's row or column.
-bool disoccluded_at(ivec2 from, vec4 motion_texel, int flags, float tolerance) {
+//
+// Only history that would be used is tested: without valid history (the first frame) the output
+// is this frame's colour whatever last frame's depth holds, and without depth there is no test.
+bool history_disoccluded(ivec2 from, vec4 motion_texel) {
+  const int tested = kTaaHistoryValid | kTaaHasDepth | kTaaHasDepthHistory;
+  if ((pc.flags & tested) != tested) return false;
   const ivec2 size = size_of();
-  const float z_expected = (flags & (kTaaHasMotion | kTaaMotionDepth)) == (kTaaHasMotion | kTaaMotionDepth)
+  const float z_expected = (pc.flags & (kTaaHasMotion | kTaaMotionDepth)) == (kTaaHasMotion | kTaaMotionDepth)
                                ? motion_texel.z
                                : texelFetch(depth_tex, from, 0).r;
   const ivec2 centre_texel = ivec2(floor(vec2(from) + 0.5 + motion_texel.xy));
@@ -104,7 +108,7 @@ bool disoccluded_at(ivec2 from, vec4 motion_texel, int flags, float tolerance) {
       z_lo = min(z_lo, z);
       z_hi = max(z_hi, z);
     }
-  return z_expected < z_lo * (1.0 - tolerance) || z_expected > z_hi * (1.0 + tolerance);
+  return z_expected < z_lo * (1.0 - pc.disocclusion) || z_expected > z_hi * (1.0 + pc.disocclusion);
 }
 
 #endif
