@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
 
   struct Row {
     std::string type, filter, rect;
+    bool depth_test;
     double ms, psnr_static, flip_static, psnr_moving, flip_moving;
   };
   std::vector<Row> rows;
@@ -148,9 +149,7 @@ int main(int argc, char** argv) {
   variants.push_back({"taa", "catmull_rom", "variance_clip", true});
   variants.push_back({"taa.fast", "bilinear", "cross_clamp", true});
   for (const auto& v : variants) {
-    const std::string& filter = v.filter;
-    const std::string& rect = v.rect;
-    Row row{v.type + (v.depth_test ? " +depth test" : ""), filter, rect, 0, 0, 0, 0, 0};
+    Row row{v.type, v.filter, v.rect, v.depth_test, 0, 0, 0, 0, 0};
     for (const std::string camera : {"static", "translating"}) {
       fg::passes::SceneRuntime rt;
       rt.scene = *fg::scene::make_builtin_scene("room", d);
@@ -160,7 +159,7 @@ int main(int argc, char** argv) {
       for (auto& p : g.passes) {
         if (p.type != "taa") continue;
         if (v.type == "taa") {
-          p.params["history_filter"] = {filter, {}}, p.params["rectification"] = {rect, {}};
+          p.params["history_filter"] = {v.filter, {}}, p.params["rectification"] = {v.rect, {}};
         } else {
           p.type = v.type;  // the same slots: only the type and its params change
           p.params.clear();
@@ -208,15 +207,14 @@ int main(int argc, char** argv) {
   std::vector<std::array<double, 2>> pts;
   std::vector<std::string> names;
   for (const auto& r : rows) {
-    std::printf("| %s | %s | %s | %.3f | %.2f | %.2f | %.4f | %.2f | %.4f |\n", r.type.c_str(), r.filter.c_str(),
+    const std::string type = r.type + (r.depth_test ? " +depth test" : "");
+    std::printf("| %s | %s | %s | %.3f | %.2f | %.2f | %.4f | %.2f | %.4f |\n", type.c_str(), r.filter.c_str(),
                 r.rect.c_str(), r.ms, r.ms / copy_ms, r.psnr_static, r.flip_static, r.psnr_moving, r.flip_moving);
-    csv << r.type << ',' << r.filter << ',' << r.rect << ',' << r.ms << ',' << r.ms / copy_ms << ',' << r.psnr_static
+    csv << type << ',' << r.filter << ',' << r.rect << ',' << r.ms << ',' << r.ms / copy_ms << ',' << r.psnr_static
         << ',' << r.flip_static << ',' << r.psnr_moving << ',' << r.flip_moving << '\n';
     pts.push_back({r.ms, r.flip_moving});
-    // "bilinear none", ..., "catmull_rom variance_clip +depth test", "taa.fast", "taa.fast +depth test"
-    std::string label = r.type.rfind("taa.fast", 0) == 0 ? r.type : r.filter + " " + r.rect + r.type.substr(3);
-    if (const auto plus = label.find(" +"); plus != std::string::npos) label.replace(plus, 2, " with ");
-    names.push_back(label);
+    // "bilinear none", ..., "catmull_rom variance_clip with depth test", "taa.fast", ...
+    names.push_back((r.type == "taa" ? r.filter + " " + r.rect : r.type) + (r.depth_test ? " with depth test" : ""));
   }
   // Colours: bilinear in blues, Catmull-Rom in oranges, darker for stronger rectification;
   // taa.fast in greens (darker with the depth test), taa with the depth test in purple.
