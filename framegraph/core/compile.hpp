@@ -18,22 +18,11 @@
 namespace fg {
 
 /// A resource with its extent and mip count resolved.
-struct ResolvedResource {
+struct ResolvedResource : ResourceProps {
   std::string name;
-  ResourceKind kind = ResourceKind::texture;
-  Format format = Format::undefined;
   Extent2D extent{};
   std::uint32_t mips = 1;
-  std::uint32_t layers = 1;
-  std::uint64_t buffer_bytes = 0;
-  bool history = false;
-  bool imported = false;
-  bool exported = false;
   bool output = false;  ///< named in the graph's outputs
-  FirstFrame first_frame = FirstFrame::invalid;
-  ExternalState entry;
-  ExternalState exit;
-  bool keep_contents = true;
 };
 
 /// An access with its resource and version resolved. Version k is the contents written by

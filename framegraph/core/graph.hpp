@@ -50,13 +50,12 @@ struct ExternalState {
   AccessMask access = kAccessNone;
 };
 
-/// One resource the graph knows.
-struct ResourceDesc {
-  std::string name;
+/// What a resource is, as declared and as resolved alike: everything but its name, extent and mip
+/// count, which the compiler resolves. ResolvedResource copies this part whole, so a new field
+/// is added here once.
+struct ResourceProps {
   ResourceKind kind = ResourceKind::texture;
   Format format = Format::undefined;
-  ExtentDesc extent;       ///< textures
-  std::uint32_t mips = 1;  ///< 0: the full chain
   std::uint32_t layers = 1;
   std::uint64_t buffer_bytes = 0;  ///< buffers
   bool history = false;            ///< readable as `name@prev`
@@ -66,6 +65,13 @@ struct ResourceDesc {
   ExternalState entry;        ///< imported: state on entry
   ExternalState exit;         ///< imported/exported: state wanted at frame end (undefined: leave as is)
   bool keep_contents = true;  ///< imported: contents on entry matter
+};
+
+/// One resource the graph knows.
+struct ResourceDesc : ResourceProps {
+  std::string name;
+  ExtentDesc extent;       ///< textures
+  std::uint32_t mips = 1;  ///< 0: the full chain
   /// A loader already reported a problem with this resource (an unknown format, say); validation
   /// skips its own checks of the same fields so one mistake gives one error.
   bool reported = false;

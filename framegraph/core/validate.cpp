@@ -155,19 +155,9 @@ void resolve_resources(Ctx& c) {
   for (std::size_t i = 0; i < g.resources.size(); ++i) {
     const auto& r = g.resources[i];
     auto& o = v.resources[i];
+    static_cast<ResourceProps&>(o) = r;
     o.name = r.name;
-    o.kind = r.kind;
-    o.format = r.format;
     o.mips = r.mips;
-    o.layers = r.layers;
-    o.buffer_bytes = r.buffer_bytes;
-    o.history = r.history;
-    o.imported = r.imported;
-    o.exported = r.exported;
-    o.first_frame = r.first_frame;
-    o.entry = r.entry;
-    o.exit = r.exit;
-    o.keep_contents = r.keep_contents;
     if (r.kind == ResourceKind::texture && r.format == Format::undefined && !r.reported) {
       c.d.error(c.loc(r.loc), "texture '" + r.name + "' has no format", "add `format:`, for example `format: rgba16f`");
     }
