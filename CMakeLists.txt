@@ -25,6 +25,8 @@ find_package(CLI11 CONFIG QUIET)
 
 set(FG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+include(cmake/passes.cmake)
+
 add_subdirectory(framegraph)
 add_subdirectory(passes)
 add_subdirectory(tools)

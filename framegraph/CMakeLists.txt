@@ -19,6 +19,7 @@ add_library(fg::core ALIAS fg_core)
 # registry: pass type schemas and the typed-pass binding step.
 add_library(fg_registry
   registry/pass_type.cpp
+  registry/params.cpp
   registry/registry.cpp
 )
 target_include_directories(fg_registry PUBLIC ${PROJECT_SOURCE_DIR})
@@ -36,15 +37,19 @@ target_compile_options(fg_yaml PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_yaml PUBLIC fg_registry PRIVATE yaml-cpp)
 add_library(fg::yaml ALIAS fg_yaml)
 
-# vk: the Vulkan backend that executes compiled plans.
+# vk: the Vulkan backend that executes compiled plans. It knows the registry because the pass
+# types' schemas give implementations their typed params and slots.
 find_package(Vulkan REQUIRED)
-include(${PROJECT_SOURCE_DIR}/cmake/shaders.cmake)
 add_library(fg_vk
   vk/bypass.cpp
   vk/check.cpp
   vk/compute.cpp
   vk/context.cpp
   vk/gpu_graph.cpp
+  vk/gpu_graph_record.cpp
+  vk/callback_pass.cpp
+  vk/detail/graph_resources.cpp
+  vk/pass.cpp
   vk/runner.cpp
   vk/translate.cpp
   vk/upload.cpp
@@ -52,11 +57,9 @@ add_library(fg_vk
 target_include_directories(fg_vk PUBLIC ${PROJECT_SOURCE_DIR})
 # `VkFoo x{VK_STRUCTURE_TYPE_FOO}` value-initialises the rest on purpose.
 target_compile_options(fg_vk PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
-target_link_libraries(fg_vk PUBLIC fg_core Vulkan::Vulkan PRIVATE spdlog::spdlog)
-fg_add_shaders(TARGET fg_vk SOURCES
-  ${PROJECT_SOURCE_DIR}/shaders/util/copy.comp
-  ${PROJECT_SOURCE_DIR}/shaders/util/clear.comp
-)
+target_link_libraries(fg_vk PUBLIC fg_core fg_registry Vulkan::Vulkan PRIVATE spdlog::spdlog)
+fg_add_shaders(TARGET fg_vk SOURCES util/copy.comp util/clear.comp)
 add_library(fg::vk ALIAS fg_vk)
 add_subdirectory(io)
 add_subdirectory(metrics)
+add_subdirectory(scene)

@@ -1,38 +1,17 @@
-# Built-in pass types: one folder per family, each registering its schema.
-add_library(fg_passes
-  builtin.cpp
-  composite/composite.cpp
-  dof/dof.cpp
-  hiz/hiz.cpp
-  reproject/reproject.cpp
-  scene/scene.cpp
-  ssr/ssr.cpp
-  taa/taa.cpp
-  tonemap/tonemap.cpp
-)
-target_include_directories(fg_passes PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_options(fg_passes PRIVATE ${FG_WARNINGS})
-target_link_libraries(fg_passes PUBLIC fg_registry)
+# The built-in pass types: one folder per family, each adding itself with fg_add_pass_family
+# (cmake/passes.cmake). fg_passes holds their schemas (no Vulkan), fg_passes_vk their Vulkan
+# implementations. Adding a family is one folder and one add_subdirectory line here.
+fg_pass_library(NAME fg_passes NAMESPACE fg::passes SCHEMAS register_builtins
+                IMPLEMENTATIONS register_builtin_implementations)
+target_sources(fg_passes PRIVATE builtin.cpp)
+target_sources(fg_passes_vk PRIVATE vk_builtin.cpp)
 add_library(fg::passes ALIAS fg_passes)
 
-# The Vulkan side of the built-in passes.
-add_library(fg_passes_vk
-  vk_builtin.cpp
-  scene/gbuffer_vk.cpp
-  scene/reference.cpp
-  taa/taa_vk.cpp
-  tonemap/tonemap_vk.cpp
-)
-target_include_directories(fg_passes_vk PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_options(fg_passes_vk PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
-target_link_libraries(fg_passes_vk PUBLIC fg_vk fg_passes fg_scene fg_io)
 add_subdirectory(scene)
-fg_add_shaders(TARGET fg_passes_vk SOURCES
-  ${PROJECT_SOURCE_DIR}/shaders/scene/gbuffer.vert
-  ${PROJECT_SOURCE_DIR}/shaders/scene/gbuffer.frag
-  ${PROJECT_SOURCE_DIR}/shaders/scene/gbuffer_no_motion.frag
-  ${PROJECT_SOURCE_DIR}/shaders/scene/lighting.comp
-  ${PROJECT_SOURCE_DIR}/shaders/taa/taa.comp
-  ${PROJECT_SOURCE_DIR}/shaders/taa/taa_fast.comp
-  ${PROJECT_SOURCE_DIR}/shaders/tonemap/tonemap.comp
-)
+add_subdirectory(hiz)
+add_subdirectory(ssr)
+add_subdirectory(reproject)
+add_subdirectory(composite)
+add_subdirectory(taa)
+add_subdirectory(dof)
+add_subdirectory(tonemap)

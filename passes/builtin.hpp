@@ -1,20 +1,13 @@
 #pragma once
-// Registration of the built-in pass types. Each family registers itself from its own folder.
+// The built-in pass types' schemas, and the slot formats many of them share. Each family
+// registers itself from its own folder (passes/<family>/CMakeLists.txt); register_builtins is
+// generated from that list.
 
 #include "framegraph/registry/registry.hpp"
 
 namespace fg::passes {
 
-void register_scene(Registry& reg);
-void register_hiz(Registry& reg);
-void register_ssr(Registry& reg);
-void register_reproject(Registry& reg);
-void register_composite(Registry& reg);
-void register_taa(Registry& reg);
-void register_dof(Registry& reg);
-void register_tonemap(Registry& reg);
-
-/// Every built-in type.
+/// Every built-in type's schema (generated: one call per family, in passes/CMakeLists.txt order).
 void register_builtins(Registry& reg);
 /// A registry holding every built-in type.
 Registry builtin_registry();

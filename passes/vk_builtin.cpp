@@ -1,16 +1,12 @@
 #include "passes/vk_builtin.hpp"
 
+#include "passes/builtin.hpp"
+
 namespace fg::passes {
 
-void register_tonemap_vk(vk::PassLibrary& lib);
-void register_scene_vk(vk::PassLibrary& lib);
-void register_taa_vk(vk::PassLibrary& lib);
-
 vk::PassLibrary builtin_pass_library() {
-  vk::PassLibrary lib;
-  register_scene_vk(lib);
-  register_taa_vk(lib);
-  register_tonemap_vk(lib);
+  vk::PassLibrary lib(builtin_registry());
+  register_builtin_implementations(lib);
   return lib;
 }
 

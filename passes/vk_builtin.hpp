@@ -1,11 +1,14 @@
 #pragma once
-// The Vulkan implementations of the built-in pass types. A type missing here runs as a bypass.
+// The built-in pass types with their Vulkan implementations.
 
 #include "framegraph/vk/pass.hpp"
 
 namespace fg::passes {
 
-/// Every implemented built-in pass type.
+/// Every built-in family's implementations (generated: one call per family that has any).
+void register_builtin_implementations(vk::PassLibrary& lib);
+/// The built-in schemas, and the implementations of those implemented. Throws
+/// vk::RegistrationError when an implementation and its schema disagree (a bug in the build).
 vk::PassLibrary builtin_pass_library();
 
 }  // namespace fg::passes

@@ -11,19 +11,18 @@ target_compile_definitions(fg_unit_tests PRIVATE
 target_link_libraries(fg_unit_tests PRIVATE fg_scene fg_metrics fg_io fg_passes fg_yaml fg_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main GTest::gmock)
 gtest_discover_tests(fg_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# The test pass families (tests/passes/), in a pass library of their own.
+fg_pass_library(NAME fg_test_passes NAMESPACE fg::test SCHEMAS register_test_families
+                IMPLEMENTATIONS register_test_family_implementations)
+add_subdirectory(passes/testkit)
+
 # Vulkan tests: lavapipe (or a real GPU), validation layer on; any validation error fails a test.
 file(GLOB FG_VULKAN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/test_*.cpp)
 add_executable(fg_vulkan_tests ${FG_VULKAN_TEST_SOURCES})
 target_compile_options(fg_vulkan_tests PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
 target_compile_definitions(fg_vulkan_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-target_include_directories(fg_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan)
-target_link_libraries(fg_vulkan_tests PRIVATE fg_passes_vk fg_io fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
-fg_add_shaders(TARGET fg_vulkan_tests BASE ${CMAKE_CURRENT_SOURCE_DIR}/shaders SOURCES
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/test/fill.comp
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/test/mad.comp
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/test/accumulate.comp
-  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/test/gradient.comp
-)
+target_include_directories(fg_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan ${CMAKE_CURRENT_SOURCE_DIR}/passes)
+target_link_libraries(fg_vulkan_tests PRIVATE fg_test_passes_vk fg_passes_vk fg_io fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
 add_dependencies(fg_vulkan_tests fg)  # the VkRun tests run the command line
 gtest_discover_tests(fg_vulkan_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 120)
 
@@ -35,3 +34,12 @@ target_compile_definitions(fg_quality_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOU
 target_include_directories(fg_quality_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan)
 target_link_libraries(fg_quality_tests PRIVATE fg_passes_vk fg_metrics fg_io fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(fg_quality_tests PROPERTIES LABELS quality DISCOVERY_TIMEOUT 120)
+
+# Build-time checks of the pass-family CMake functions: a family listing a shader that does not
+# exist stops the configure step, naming the family and the shader.
+add_test(NAME cmake.MissingShaderStopsTheConfigure
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/cmake/missing_shader
+                 -DBINARY=${CMAKE_CURRENT_BINARY_DIR}/cmake_missing_shader -DFG_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 "-DEXPECT=pass family 'broken' lists shader 'broken/no_such_shader.comp', which does not exist"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_configure_failure.cmake)
+set_tests_properties(cmake.MissingShaderStopsTheConfigure PROPERTIES LABELS unit)

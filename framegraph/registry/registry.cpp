@@ -1,5 +1,7 @@
 #include "framegraph/registry/registry.hpp"
 
+#include "framegraph/registry/params.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -166,22 +168,7 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
     return false;
   }
   // Params: known, well typed, in range; defaults for the rest.
-  std::map<std::string, ParamValue> params;
-  for (const auto& [name, value] : decl.params) {
-    const ParamSchema* s = type->param(name);
-    if (!s) {
-      std::vector<std::string> valid;
-      for (const auto& p : type->params) valid.push_back(p.name);
-      auto kl = decl.param_key_locs.find(name);
-      diags.error(kl != decl.param_key_locs.end() ? kl->second : value.loc,
-                  "pass '" + decl.name + "' (" + decl.type + ") has no param '" + name + "'",
-                  valid.empty() ? "this type takes no params" : suggest(name, valid, "params"));
-      continue;
-    }
-    if (auto v = coerce_param(*s, value, decl.name, diags)) params[name] = *v;
-  }
-  for (const auto& s : type->params)
-    if (!params.count(s.name)) params[s.name] = s.default_value;
+  const auto params = bind_params(*type, decl.name, decl.params, decl.loc, diags, &decl.param_key_locs);
 
   // Slots: known, required ones bound, history slots bound to @prev.
   auto check_bindings = [&](const std::vector<SlotBinding>& bound, const std::vector<SlotSchema>& slots,

@@ -10,9 +10,9 @@ namespace {
 // Clears a colour or depth attachment by an empty dynamic-rendering pass.
 class AttachmentClear : public PassImpl {
  public:
-  AttachmentClear(std::string slot, bool depth) : slot_(std::move(slot)), depth_(depth) {}
+  AttachmentClear(SlotRef slot, bool depth) : slot_(std::move(slot)), depth_(depth) {}
   void record(RecordContext& rc) override {
-    const BoundImage* img = rc.res.image(slot_, rc.frame.parity, Side::output);
+    const BoundImage* img = rc.res.image(slot_, rc.frame.parity);
     if (!img) return;
     VkRenderingAttachmentInfo att{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     att.imageView = img->view;
@@ -34,41 +34,38 @@ class AttachmentClear : public PassImpl {
   }
 
  private:
-  std::string slot_;
+  SlotRef slot_;
   bool depth_;
 };
 
 class Bypass : public PassImpl {
  public:
   explicit Bypass(CreateContext& cc) {
-    const auto& p = cc.pass;
-    auto key = [](const ResolvedAccess& a, const std::string& fallback) { return a.slot.empty() ? fallback : a.slot; };
-    std::vector<const ResolvedAccess*> inputs;
-    for (const auto& a : p.reads)
-      if (a.access == Access::sampled) inputs.push_back(&a);
-    for (const auto& w : p.writes) {
-      const std::string out = key(w, "");
-      const BoundImage* img = cc.res.image(out, 0, Side::output);
-      if (!img) continue;  // buffers keep their contents
-      if (w.access == Access::color || w.access == Access::depth_write) {
-        steps_.push_back(std::make_unique<AttachmentClear>(out, w.access == Access::depth_write));
+    std::vector<SlotRef> sampled;
+    for (const auto& s : cc.type.inputs)
+      if (s.access == Access::sampled && s.kind == ResourceKind::texture)
+        if (SlotRef r = cc.optional_input(s.name)) sampled.push_back(r);
+    for (const auto& s : cc.type.outputs) {
+      const SlotRef out = cc.optional_output(s.name);
+      if (!out || s.kind != ResourceKind::texture) continue;  // buffers keep their contents
+      if (s.access == Access::color || s.access == Access::depth_write) {
+        steps_.push_back(std::make_unique<AttachmentClear>(out, s.access == Access::depth_write));
         continue;
       }
-      if (w.access != Access::storage_write) continue;
-      const ResolvedAccess* from = nullptr;
-      for (const auto* a : inputs)
-        if (!a->slot.empty() && a->slot == w.slot) from = a;
-      if (!from && p.reads.size() == 1 && inputs.size() == 1) from = inputs.front();
+      if (s.access != Access::storage_write) continue;
+      const SlotRef* from = nullptr;
+      for (const auto& r : sampled)
+        if (r.name == s.name) from = &r;
+      if (!from && cc.pass.reads.size() == 1 && sampled.size() == 1) from = &sampled.front();
       if (from) {
-        steps_.push_back(
-            std::make_unique<ComputePass>(cc, shaders::fg_vk("util/copy.comp"),
-                                          std::vector<ComputeBinding>{{key(*from, ""), ComputeBinding::Kind::sampled},
-                                                                      {out, ComputeBinding::Kind::storage_image}},
-                                          0, out));
+        steps_.push_back(std::make_unique<ComputePass>(
+            cc, shaders::util::copy_comp(),
+            std::vector<ComputeBinding>{{*from, ComputeBinding::Kind::sampled}, {out, ComputeBinding::Kind::storage_image}},
+            0, out));
       } else {
         steps_.push_back(std::make_unique<ComputePass>(
-            cc, shaders::fg_vk("util/clear.comp"),
-            std::vector<ComputeBinding>{{out, ComputeBinding::Kind::storage_image}}, 0, out));
+            cc, shaders::util::clear_comp(), std::vector<ComputeBinding>{{out, ComputeBinding::Kind::storage_image}}, 0,
+            out));
       }
     }
   }

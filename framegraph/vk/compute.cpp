@@ -4,6 +4,33 @@
 
 namespace fg::vk {
 
+namespace {
+
+VkDescriptorType descriptor_type(ComputeBinding::Kind k) {
+  switch (k) {
+    case ComputeBinding::Kind::sampled:
+      return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    case ComputeBinding::Kind::storage_image:
+      return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+    case ComputeBinding::Kind::storage_buffer:
+      return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  }
+  return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+}
+
+Unique<VkSampler> make_sampler(Context& ctx, VkFilter filter) {
+  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  si.magFilter = si.minFilter = filter;
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  si.maxLod = VK_LOD_CLAMP_NONE;
+  VkSampler sampler = VK_NULL_HANDLE;
+  check(vkCreateSampler(ctx.device(), &si, nullptr, &sampler), "vkCreateSampler");
+  return Unique<VkSampler>(sampler, [d = ctx.device()](VkSampler s) { vkDestroySampler(d, s, nullptr); });
+}
+
+}  // namespace
+
 Unique<VkShaderModule> make_shader_module(Context& ctx, std::span<const std::uint32_t> spirv) {
   VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
   ci.codeSize = spirv.size() * sizeof(std::uint32_t);
@@ -26,51 +53,26 @@ Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint
   return Unique<VkPipeline>(p, [d = ctx.device()](VkPipeline x) { vkDestroyPipeline(d, x, nullptr); });
 }
 
-ComputePass::ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv, std::vector<ComputeBinding> bindings,
-                         std::uint32_t push_bytes, std::string extent_slot, std::uint32_t extent_mip)
-    : ctx_(cc.ctx),
-      bindings_(std::move(bindings)),
-      push_bytes_(push_bytes),
-      extent_slot_(std::move(extent_slot)),
-      extent_mip_(extent_mip) {
-  VkDevice dev = ctx_.device();
-  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  si.maxLod = VK_LOD_CLAMP_NONE;
-  VkSampler sampler = VK_NULL_HANDLE;
-  check(vkCreateSampler(dev, &si, nullptr, &sampler), "vkCreateSampler");
-  sampler_ = Unique<VkSampler>(sampler, [dev](VkSampler s) { vkDestroySampler(dev, s, nullptr); });
-  // Formats that cannot be filtered (depth on most devices, integers) get a nearest sampler.
-  si.magFilter = si.minFilter = VK_FILTER_NEAREST;
-  check(vkCreateSampler(dev, &si, nullptr, &sampler), "vkCreateSampler");
-  nearest_ = Unique<VkSampler>(sampler, [dev](VkSampler s) { vkDestroySampler(dev, s, nullptr); });
-  auto filterable = [&](VkFormat f) {
-    VkFormatProperties fp;
-    vkGetPhysicalDeviceFormatProperties(ctx_.physical(), f, &fp);
-    return (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) != 0;
-  };
+void compute_barrier(VkCommandBuffer cmd) {
+  VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  mb.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  mb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  mb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  mb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT |
+                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  di.memoryBarrierCount = 1;
+  di.pMemoryBarriers = &mb;
+  vkCmdPipelineBarrier2(cmd, &di);
+}
 
-  auto type_of = [](ComputeBinding::Kind k) {
-    switch (k) {
-      case ComputeBinding::Kind::sampled:
-        return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-      case ComputeBinding::Kind::storage_image:
-      case ComputeBinding::Kind::storage_image_in:
-        return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-      case ComputeBinding::Kind::storage_buffer:
-      case ComputeBinding::Kind::storage_buffer_in:
-        return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    }
-    return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-  };
+ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spirv,
+                               const std::vector<ComputeBinding::Kind>& kinds, std::uint32_t push_bytes)
+    : kinds_(kinds), push_bytes_(push_bytes) {
+  VkDevice dev = ctx.device();
   std::vector<VkDescriptorSetLayoutBinding> lb;
-  std::vector<VkDescriptorPoolSize> sizes;
-  for (std::uint32_t i = 0; i < bindings_.size(); ++i) {
-    lb.push_back({i, type_of(bindings_[i].kind), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-    sizes.push_back({type_of(bindings_[i].kind), 2});
-  }
+  for (std::uint32_t i = 0; i < kinds_.size(); ++i)
+    lb.push_back({i, descriptor_type(kinds_[i]), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
   VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   li.bindingCount = static_cast<std::uint32_t>(lb.size());
   li.pBindings = lb.data();
@@ -87,51 +89,78 @@ ComputePass::ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv
   VkPipelineLayout pl = VK_NULL_HANDLE;
   check(vkCreatePipelineLayout(dev, &pli, nullptr, &pl), "vkCreatePipelineLayout");
   layout_ = Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
-  pipeline_ = make_compute_pipeline(ctx_, spirv, pl);
+  pipeline_ = make_compute_pipeline(ctx, spirv, pl);
+}
 
+void ComputeProgram::bind(VkCommandBuffer cmd, VkDescriptorSet set, const void* push) const {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.get());
+  if (set) vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.get(), 0, 1, &set, 0, nullptr);
+  if (push_bytes_ > 0 && push)
+    vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_, push);
+}
+
+ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
+                         const std::vector<ComputeBinding>& bindings) {
+  Context& ctx = cc.ctx;
+  VkDevice dev = ctx.device();
+  const std::string who = "pass '" + cc.pass.name + "' (" + cc.type.name + ")";
+  if (bindings.size() != program.kinds().size())
+    throw SlotError(who + " binds " + std::to_string(bindings.size()) + " resources to a shader with " +
+                    std::to_string(program.kinds().size()) + " bindings");
+  if (bindings.empty()) return;
+  linear_ = make_sampler(ctx, VK_FILTER_LINEAR);
+  // Formats that cannot be filtered (depth on most devices, integers) get a nearest sampler.
+  nearest_ = make_sampler(ctx, VK_FILTER_NEAREST);
+  auto filterable = [&](VkFormat f) {
+    VkFormatProperties fp;
+    vkGetPhysicalDeviceFormatProperties(ctx.physical(), f, &fp);
+    return (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) != 0;
+  };
+  std::vector<VkDescriptorPoolSize> sizes;
+  for (const auto& b : bindings) sizes.push_back({descriptor_type(b.kind), 2});
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pi.maxSets = 2;
   pi.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
   pi.pPoolSizes = sizes.data();
   VkDescriptorPool pool = VK_NULL_HANDLE;
-  if (!sizes.empty()) {
-    check(vkCreateDescriptorPool(dev, &pi, nullptr, &pool), "vkCreateDescriptorPool");
-    pool_ = Unique<VkDescriptorPool>(pool, [dev](VkDescriptorPool x) { vkDestroyDescriptorPool(dev, x, nullptr); });
-  }
-  for (int parity = 0; parity < 2 && pool; ++parity) {
+  check(vkCreateDescriptorPool(dev, &pi, nullptr, &pool), "vkCreateDescriptorPool");
+  pool_ = Unique<VkDescriptorPool>(pool, [dev](VkDescriptorPool x) { vkDestroyDescriptorPool(dev, x, nullptr); });
+  const VkDescriptorSetLayout sl = program.set_layout();
+  for (int parity = 0; parity < 2; ++parity) {
     VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     ai.descriptorPool = pool;
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = &sl;
     check(vkAllocateDescriptorSets(dev, &ai, &sets_[parity]), "vkAllocateDescriptorSets");
-    std::vector<VkDescriptorImageInfo> infos(bindings_.size());
-    std::vector<VkDescriptorBufferInfo> binfos(bindings_.size());
+    std::vector<VkDescriptorImageInfo> infos(bindings.size());
+    std::vector<VkDescriptorBufferInfo> binfos(bindings.size());
     std::vector<VkWriteDescriptorSet> writes;
-    for (std::uint32_t i = 0; i < bindings_.size(); ++i) {
-      const auto& b = bindings_[i];
+    for (std::uint32_t i = 0; i < bindings.size(); ++i) {
+      const auto& b = bindings[i];
+      if (b.kind != program.kinds()[i])
+        throw SlotError(who + ": binding " + std::to_string(i) + " ('" + b.slot.name + "') is of another kind than the shader's");
+      const SlotRef& slot = b.slot.bound() || !b.fallback.bound() ? b.slot : b.fallback;
+      if (!slot.bound())
+        throw SlotError(who + " binds slot '" + b.slot.name + "' to its shader, but nothing is bound to it");
       VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
       w.dstSet = sets_[parity];
       w.dstBinding = i;
       w.descriptorCount = 1;
-      w.descriptorType = type_of(b.kind);
-      const Side side = b.kind == ComputeBinding::Kind::sampled || b.kind == ComputeBinding::Kind::storage_image_in ||
-                                b.kind == ComputeBinding::Kind::storage_buffer_in
-                            ? Side::input
-                            : Side::output;
-      if (b.kind == ComputeBinding::Kind::storage_buffer || b.kind == ComputeBinding::Kind::storage_buffer_in) {
-        const BoundBuffer* buf = cc.res.buffer(b.slot, parity, side);
-        if (!buf) throw Error("pass '" + cc.pass.name + "' has no buffer bound to '" + b.slot + "'");
+      w.descriptorType = descriptor_type(b.kind);
+      if (b.kind == ComputeBinding::Kind::storage_buffer) {
+        const BoundBuffer* buf = cc.res.buffer(slot, parity);
+        if (!buf) throw SlotError(who + ": slot '" + slot.name + "' is not a buffer");
         binfos[i] = {buf->buffer, 0, VK_WHOLE_SIZE};
         w.pBufferInfo = &binfos[i];
       } else {
-        const BoundImage* img = cc.res.image(b.slot, parity, side);
-        if (!img && !b.fallback.empty()) img = cc.res.image(b.fallback, parity, Side::input);
-        if (!img) throw Error("pass '" + cc.pass.name + "' has no image bound to '" + b.slot + "'");
+        const BoundImage* img = cc.res.image(slot, parity);
+        if (!img) throw SlotError(who + ": slot '" + slot.name + "' is not a texture");
         if (b.kind == ComputeBinding::Kind::sampled) {
-          infos[i] = {filterable(img->format) ? sampler_.get() : nearest_.get(), img->view,
+          infos[i] = {filterable(img->format) ? linear_.get() : nearest_.get(), img->view,
                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
         } else {
-          if (b.mip >= img->mip_views.size()) throw Error("pass '" + cc.pass.name + "': mip out of range");
+          if (b.mip >= img->mip_views.size())
+            throw SlotError(who + ": slot '" + slot.name + "' has no mip " + std::to_string(b.mip));
           infos[i] = {VK_NULL_HANDLE, img->mip_views[b.mip], VK_IMAGE_LAYOUT_GENERAL};
         }
         w.pImageInfo = &infos[i];
@@ -142,29 +171,30 @@ ComputePass::ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv
   }
 }
 
-ComputePass::~ComputePass() = default;
+namespace {
+
+std::vector<ComputeBinding::Kind> kinds_of(const std::vector<ComputeBinding>& bindings) {
+  std::vector<ComputeBinding::Kind> k;
+  for (const auto& b : bindings) k.push_back(b.kind);
+  return k;
+}
+
+}  // namespace
+
+ComputePass::ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv, std::vector<ComputeBinding> bindings,
+                         std::uint32_t push_bytes, SlotRef extent, std::uint32_t extent_mip)
+    : program_(cc.ctx, spirv, kinds_of(bindings), push_bytes), sets_(cc, program_, bindings) {
+  const BoundImage& img = cc.image(extent);
+  extent_ = {std::max(1u, img.extent.width >> extent_mip), std::max(1u, img.extent.height >> extent_mip)};
+}
 
 void ComputePass::fill_push(RecordContext&, std::vector<std::uint8_t>&) {}
 
-Extent2D ComputePass::dispatch_extent(const RecordContext& rc) const {
-  const BoundImage* img = rc.res.image(extent_slot_, rc.frame.parity, Side::output);
-  if (!img) img = rc.res.image(extent_slot_, rc.frame.parity, Side::input);
-  if (!img) return {1, 1};
-  return {std::max(1u, img->extent.width >> extent_mip_), std::max(1u, img->extent.height >> extent_mip_)};
-}
-
 void ComputePass::record(RecordContext& rc) {
-  vkCmdBindPipeline(rc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.get());
-  if (sets_[rc.frame.parity])
-    vkCmdBindDescriptorSets(rc.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.get(), 0, 1, &sets_[rc.frame.parity], 0,
-                            nullptr);
-  if (push_bytes_ > 0) {
-    std::vector<std::uint8_t> push(push_bytes_, 0);
-    fill_push(rc, push);
-    vkCmdPushConstants(rc.cmd, layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_, push.data());
-  }
-  const Extent2D e = dispatch_extent(rc);
-  vkCmdDispatch(rc.cmd, (e.width + 7) / 8, (e.height + 7) / 8, 1);
+  std::vector<std::uint8_t> push(program_.push_bytes(), 0);
+  if (!push.empty()) fill_push(rc, push);
+  program_.bind(rc.cmd, sets_.get(rc.frame.parity), push.data());
+  dispatch_8x8(rc.cmd, extent_);
 }
 
 }  // namespace fg::vk

@@ -1,6 +1,8 @@
 #pragma once
-// A compute pass from one shader: descriptor sets for both frame parities written once, a push
-// constant block filled per frame, one dispatch of 8x8 groups over an image's extent.
+// Compute passes from one shader. ComputeProgram is the pipeline and its layouts; ComputeSets
+// writes a pair of descriptor sets (one per frame parity) once, for a list of slot bindings;
+// ComputePass puts them together as one dispatch of 8x8 groups over an image's extent, with a
+// push-constant block filled per frame. Passes with several dispatches use the first two alone.
 
 #include <cstdint>
 #include <span>
@@ -12,50 +14,90 @@
 
 namespace fg::vk {
 
-/// One binding of the shader, in binding order: a slot (or resource name) and how it is bound.
+/// One binding of the shader, in binding order: a slot and how it is bound.
 struct ComputeBinding {
-  std::string slot;
-  /// sampled: an input through a sampler; storage_image / storage_buffer: an output;
-  /// storage_image_in / storage_buffer_in: an input bound for storage reads.
-  enum class Kind { sampled, storage_image, storage_buffer, storage_image_in, storage_buffer_in } kind = Kind::sampled;
+  enum class Kind {
+    sampled,        ///< an input through a sampler (linear where the format filters, else nearest)
+    storage_image,  ///< an image for imageLoad/imageStore, at `mip`
+    storage_buffer,
+  };
+  SlotRef slot;
+  Kind kind = Kind::sampled;
   std::uint32_t mip = 0;  ///< storage images: which mip the view shows
-  /// For an optional slot: the input bound in its place when the slot is not bound (the shader
-  /// is told through its push constants not to read it).
-  std::string fallback;
+  /// For an optional slot left unbound: the slot bound in its place (the shader is told through
+  /// its push constants not to read it).
+  SlotRef fallback;
 };
 
-/// Base for compute passes; subclasses fill push constants.
+/// A compute pipeline with one descriptor set of `kinds` (binding i of kinds[i]) and a push
+/// constant range of `push_bytes`.
+class ComputeProgram {
+ public:
+  ComputeProgram(Context& ctx, std::span<const std::uint32_t> spirv, const std::vector<ComputeBinding::Kind>& kinds,
+                 std::uint32_t push_bytes);
+  VkPipeline pipeline() const { return pipeline_.get(); }
+  VkPipelineLayout layout() const { return layout_.get(); }
+  VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
+  const std::vector<ComputeBinding::Kind>& kinds() const { return kinds_; }
+  std::uint32_t push_bytes() const { return push_bytes_; }
+  /// Binds the pipeline, `set` and, when the program has any, `push` (push_bytes long).
+  void bind(VkCommandBuffer cmd, VkDescriptorSet set, const void* push) const;
+
+ private:
+  std::vector<ComputeBinding::Kind> kinds_;
+  std::uint32_t push_bytes_;
+  Unique<VkDescriptorSetLayout> set_layout_;
+  Unique<VkPipelineLayout> layout_;
+  Unique<VkPipeline> pipeline_;
+};
+
+/// One descriptor set per frame parity for `program`, written once from `bindings` (whose kinds
+/// must be the program's). Throws SlotError naming the pass and slot when a binding has nothing
+/// bound and no fallback.
+class ComputeSets {
+ public:
+  ComputeSets(const CreateContext& cc, const ComputeProgram& program, const std::vector<ComputeBinding>& bindings);
+  VkDescriptorSet get(int parity) const { return sets_[parity & 1]; }
+
+ private:
+  Unique<VkSampler> linear_;
+  Unique<VkSampler> nearest_;
+  Unique<VkDescriptorPool> pool_;
+  VkDescriptorSet sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+};
+
+/// Base for single-dispatch compute passes; subclasses fill push constants.
 class ComputePass : public PassImpl {
  public:
-  /// `extent_slot` names the image whose extent (at `extent_mip`) sets the dispatch size.
+  /// `extent` names the image whose extent (at `extent_mip`) sets the dispatch size; it must be
+  /// bound.
   ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv, std::vector<ComputeBinding> bindings,
-              std::uint32_t push_bytes, std::string extent_slot, std::uint32_t extent_mip = 0);
-  ~ComputePass() override;
+              std::uint32_t push_bytes, SlotRef extent, std::uint32_t extent_mip = 0);
   void record(RecordContext& rc) override;
 
  protected:
   /// Fills `push` (sized to push_bytes) for this frame; the default leaves it zeroed.
   virtual void fill_push(RecordContext& rc, std::vector<std::uint8_t>& push);
-  Extent2D dispatch_extent(const RecordContext& rc) const;
+  /// The dispatch extent in texels (the extent image at extent_mip).
+  Extent2D dispatch_extent() const { return extent_; }
 
  private:
-  Context& ctx_;
-  std::vector<ComputeBinding> bindings_;
-  std::uint32_t push_bytes_;
-  std::string extent_slot_;
-  std::uint32_t extent_mip_;
-  Unique<VkSampler> sampler_;
-  Unique<VkSampler> nearest_;
-  Unique<VkDescriptorSetLayout> set_layout_;
-  Unique<VkPipelineLayout> layout_;
-  Unique<VkPipeline> pipeline_;
-  Unique<VkDescriptorPool> pool_;
-  VkDescriptorSet sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+  ComputeProgram program_;
+  ComputeSets sets_;
+  Extent2D extent_{};
 };
+
+/// Groups of 8x8 that cover `e`.
+inline void dispatch_8x8(VkCommandBuffer cmd, Extent2D e) {
+  vkCmdDispatch(cmd, (e.width + 7) / 8, (e.height + 7) / 8, 1);
+}
 
 /// A compute pipeline from SPIR-V (shared by passes that build their own layouts).
 Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout);
 /// A shader module; the caller destroys it.
 Unique<VkShaderModule> make_shader_module(Context& ctx, std::span<const std::uint32_t> spirv);
+/// A compute-to-compute memory dependency inside a pass (one dispatch's storage writes made
+/// visible to the next dispatch's reads).
+void compute_barrier(VkCommandBuffer cmd);
 
 }  // namespace fg::vk

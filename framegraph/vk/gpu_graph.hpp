@@ -43,9 +43,11 @@ struct GpuGraphOptions {
   std::map<std::string, ImportedImage> imports;
   CompileOptions compile;
   void* user = nullptr;  ///< handed to every pass factory (the scene, for scene passes)
-  /// Abstract passes and types without an implementation: forwarded by `bypass` when false,
-  /// an error when true.
-  bool require_implementations = false;
+  /// Pass types that have a schema but no implementation in the library: an error naming them
+  /// when false (the default); when true, each runs as a bypass that forwards its input of the
+  /// same slot name (or its only input) to its output, for authoring a graph before its passes
+  /// exist. Abstract passes (no type) never run.
+  bool allow_bypass = false;
   /// Waits for each pass to finish before its closing timestamp (a full barrier), so per-pass
   /// times do not leak into the next pass. Drivers that run work asynchronously behind the
   /// timestamps (lavapipe) need it for meaningful per-pass numbers; it costs some overlap.
@@ -54,8 +56,11 @@ struct GpuGraphOptions {
 
 class GpuGraph {
  public:
-  /// Compiles `g` with real memory requirements and creates everything. On a problem in the
-  /// graph, reports to `diags` and leaves the object invalid (ok() false); Vulkan failures throw.
+  /// Compiles `g` with real memory requirements and creates everything. Typed passes are checked
+  /// against the library's schemas (slots, params) whether or not `g` came through the YAML
+  /// loader. On a problem in the graph, or an implementation at odds with its schema (a param or
+  /// slot it names that the schema lacks), reports to `diags` naming the pass and leaves the
+  /// object invalid (ok() false); Vulkan failures throw.
   GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, const GpuGraphOptions& opts, Diagnostics& diags);
   ~GpuGraph();
   GpuGraph(const GpuGraph&) = delete;
@@ -63,7 +68,7 @@ class GpuGraph {
 
   bool ok() const { return ok_; }
   const CompiledGraph& plan() const { return plan_; }
-  /// Passes that ran as a bypass (no implementation yet), by name.
+  /// Passes that run as a bypass (allow_bypass, no implementation yet), by name.
   const std::vector<std::string>& bypassed() const { return bypassed_; }
 
   /// Records frame `frame_index` into `cmd`, which the caller begins, ends and submits: this never

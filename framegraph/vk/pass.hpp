@@ -1,17 +1,23 @@
 #pragma once
 // The interface between the executor and pass implementations. A pass type's implementation is
-// a factory registered under the type's name; it builds a PassImpl once the graph's images exist
-// and records it into the frame's command buffer.
+// a factory registered in a PassLibrary under the type's name, beside the type's schema. When a
+// graph is built on a device the factory makes one PassImpl per pass: it reads its params through
+// the schema, resolves its slots to handles once, builds its pipelines, and then records each
+// frame with the handles.
 
 #include <vulkan/vulkan.h>
 
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "framegraph/core/compile.hpp"
+#include "framegraph/registry/params.hpp"
+#include "framegraph/registry/registry.hpp"
 #include "framegraph/vk/context.hpp"
 
 namespace fg::vk {
@@ -43,16 +49,36 @@ struct FrameInfo {
 /// Inputs and outputs are looked up apart: a type may name an input and an output alike (`color`).
 enum class Side { input, output };
 
-/// Looks up the resources bound to a pass's accesses, by slot name (typed passes) or resource
-/// name (abstract ones), for a frame parity.
+/// A slot of one pass resolved to the physical resource bound to it, once, when the pass is
+/// created. Recording looks resources up by it, never by name. An optional slot left unbound
+/// gives a handle that is not bound().
+struct SlotRef {
+  std::string name;  ///< the slot, for messages
+  Side side = Side::input;
+  int physical = -1;  ///< index into the plan's physical resources; -1: unbound
+  bool bound() const { return physical >= 0; }
+  explicit operator bool() const { return bound(); }
+};
+
+/// An implementation asked for a slot its type does not declare, or a required slot is unbound.
+/// Like SchemaError, a problem found when the pass is created; the message names pass and slot.
+class SlotError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+/// The resources of the graph, by slot handle, for a frame parity.
 class PassResources {
  public:
   virtual ~PassResources() = default;
-  virtual const BoundImage* image(const std::string& slot_or_name, int parity, Side side) const = 0;
-  virtual const BoundBuffer* buffer(const std::string& slot_or_name, int parity, Side side) const = 0;
+  /// nullptr for an unbound handle or a buffer.
+  virtual const BoundImage* image(const SlotRef& slot, int parity) const = 0;
+  /// nullptr for an unbound handle or a texture.
+  virtual const BoundBuffer* buffer(const SlotRef& slot, int parity) const = 0;
   /// For a `@prev` input: whether last frame's contents are valid in this frame (false on the
-  /// first frame of a resource whose first-frame policy is `invalid`).
-  virtual bool history_valid(const std::string& slot_or_name, const FrameInfo& frame) const = 0;
+  /// first frame of a resource whose first-frame policy is `invalid`). True for this frame's
+  /// resources; false for an unbound handle.
+  virtual bool history_valid(const SlotRef& slot, const FrameInfo& frame) const = 0;
 };
 
 /// What a pass implementation records with.
@@ -70,35 +96,74 @@ class PassImpl {
   virtual void record(RecordContext& rc) = 0;
 };
 
-/// What a factory gets: the device, the pass as compiled, its params and its resources.
+/// A pass's bound slots: slot name -> physical resource, for inputs and for outputs.
+struct PassSlots {
+  std::map<std::string, int, std::less<>> inputs;
+  std::map<std::string, int, std::less<>> outputs;
+};
+
+/// What a factory gets: the device, the pass as compiled, its typed params, its slots and the
+/// graph's resources.
 struct CreateContext {
   Context& ctx;
   const ResolvedPass& pass;
-  const std::map<std::string, ParamValue>& params;
+  const PassType& type;
+  const Params& params;
+  const PassSlots& slots;
   const PassResources& res;
   void* user = nullptr;  ///< set by the runner (the scene, for scene passes)
+
+  /// The resource bound to input `slot`. Throws SlotError naming the pass and the slot when the
+  /// type declares no such input or nothing is bound to it.
+  SlotRef input(std::string_view slot) const;
+  /// The same for an optional input; unbound gives a handle that is not bound().
+  SlotRef optional_input(std::string_view slot) const;
+  SlotRef output(std::string_view slot) const;
+  SlotRef optional_output(std::string_view slot) const;
+  /// The image behind a bound handle on parity 0 (formats and extents are the same on both).
+  /// Throws SlotError when the handle is unbound or not a texture.
+  const BoundImage& image(const SlotRef& slot) const;
+
+ private:
+  SlotRef resolve(std::string_view slot, Side side, bool required) const;
 };
 
 using PassFactory = std::function<std::unique_ptr<PassImpl>(CreateContext&)>;
 
-/// Pass implementations by type name.
-class PassLibrary {
+/// The library is built wrongly: an implementation for a type with no schema, one registered
+/// twice, or an enum map that leaves a choice unmapped. Thrown when the implementation is added.
+class RegistrationError : public std::logic_error {
  public:
-  void add(const std::string& type, PassFactory f) { factories_[type] = std::move(f); }
-  const PassFactory* find(const std::string& type) const {
-    auto it = factories_.find(type);
-    return it == factories_.end() ? nullptr : &it->second;
-  }
-
- private:
-  std::map<std::string, PassFactory> factories_;
+  using std::logic_error::logic_error;
 };
 
-/// A param value by name with a fallback (params are complete after the registry, but a pass
-/// declared from C++ may skip them).
-double param_number(const std::map<std::string, ParamValue>& p, const std::string& name, double fallback);
-std::string param_string(const std::map<std::string, ParamValue>& p, const std::string& name,
-                         const std::string& fallback);
-bool param_bool(const std::map<std::string, ParamValue>& p, const std::string& name, bool fallback);
+/// Pass types' schemas and, for those implemented, their implementations.
+class PassLibrary {
+ public:
+  /// What an implementation declares beside its factory.
+  struct Implementation {
+    PassFactory create;
+    std::vector<EnumMap> enums;  ///< one per enum param: every choice to a shader constant
+  };
+
+  PassLibrary() = default;
+  explicit PassLibrary(Registry schemas) : schemas_(std::move(schemas)) {}
+
+  /// Implements `type`, which schemas() must hold. Throws RegistrationError when it does not,
+  /// when the type is implemented already, or when `enums` does not map every choice of every
+  /// enum param of the type (enum_map_problems).
+  void add(const std::string& type, PassFactory create, std::vector<EnumMap> enums = {});
+  /// Adds a schema (callback passes and plugins); false when the name is taken.
+  bool add_schema(PassType type) { return schemas_.add(std::move(type)); }
+
+  const Registry& schemas() const { return schemas_; }
+  const Implementation* find(const std::string& type) const;
+  /// Names of the implemented types.
+  std::vector<std::string> implemented() const;
+
+ private:
+  Registry schemas_;
+  std::map<std::string, Implementation> impls_;
+};
 
 }  // namespace fg::vk

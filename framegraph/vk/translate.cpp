@@ -111,4 +111,40 @@ VkImageAspectFlags aspect_of(Format f) {
   return VK_IMAGE_ASPECT_COLOR_BIT;
 }
 
+VkImageUsageFlags image_usage(Access a) {
+  switch (a) {
+    case Access::sampled:
+      return VK_IMAGE_USAGE_SAMPLED_BIT;
+    case Access::storage_read:
+    case Access::storage_write:
+      return VK_IMAGE_USAGE_STORAGE_BIT;
+    case Access::color:
+      return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    case Access::depth_read:
+    case Access::depth_write:
+      return VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    case Access::transfer_src:
+      return VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    case Access::transfer_dst:
+      return VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    case Access::present:
+      return 0;
+  }
+  return 0;
+}
+
+VkBufferUsageFlags buffer_usage(Access a) {
+  switch (a) {
+    case Access::storage_read:
+    case Access::storage_write:
+      return VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    case Access::transfer_src:
+      return VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    case Access::transfer_dst:
+      return VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    default:
+      return 0;
+  }
+}
+
 }  // namespace fg::vk

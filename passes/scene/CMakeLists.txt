@@ -1,29 +1,7 @@
-# fg_scene: the CPU side of the scene passes (no Vulkan): built-in scenes, scripted cameras,
-# reverse-Z projection and motion-vector reference helpers, and a glTF 2.0 loader.
-find_package(glm CONFIG REQUIRED)
-# Debian's libtinygltf-dev is header-only for us (we compile TINYGLTF_IMPLEMENTATION ourselves); it
-# includes <nlohmann/json.hpp> and <stb_image.h>, the latter living in /usr/include/stb.
-find_path(FG_TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
-find_path(FG_STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
-
-add_library(fg_scene STATIC
-  builtin_scenes.cpp
-  camera_path.cpp
-  gltf_loader.cpp
-  primitives.cpp
-  projection.cpp
-  scene_data.cpp
-  detail/gltf_accessor.cpp
-  detail/gltf_mesh.cpp
-  detail/image_decode.cpp
-  detail/tiny_gltf_impl.cpp
-)
-target_include_directories(fg_scene PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(fg_scene SYSTEM PRIVATE ${FG_TINYGLTF_INCLUDE_DIR} ${FG_STB_INCLUDE_DIR})
-# tinygltf's own image hooks stay off: the loader decodes images itself after bounds-checking them
-# (see detail/tiny_gltf_impl.cpp). These must be the same in every file that includes tiny_gltf.h,
-# which is why they are set for the whole target and tiny_gltf.h stays out of public headers.
-target_compile_definitions(fg_scene PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
-target_compile_options(fg_scene PRIVATE ${FG_WARNINGS})
-target_link_libraries(fg_scene PUBLIC fg_core glm::glm PRIVATE nlohmann_json::nlohmann_json)
-add_library(fg::scene ALIAS fg_scene)
+# scene.gbuffer and scene.lighting; also the supersampled reference renderer the quality tests
+# and `fg run --reference` use. The CPU scene library they draw is framegraph/scene.
+fg_add_pass_family(NAME scene
+  SCHEMA scene.cpp
+  VK gbuffer_vk.cpp reference.cpp
+  SHADERS scene/gbuffer.vert scene/gbuffer.frag scene/gbuffer_no_motion.frag scene/lighting.comp
+  LINK fg_scene fg_io)

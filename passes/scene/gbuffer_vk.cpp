@@ -4,41 +4,32 @@
 
 #include <cstring>
 
-#include "fg_passes_vk_shaders.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/upload.hpp"
-#include "passes/scene/scene_runtime.hpp"
 #include "passes/vk_builtin.hpp"
+#include "scene_shaders.hpp"
+#include "shaders/scene/scene_interface.h"
 
 namespace fg::passes {
 namespace {
 
-struct FrameUniforms {
-  glm::mat4 view;
-  glm::mat4 view_proj_jittered;
-  glm::mat4 view_proj;
-  glm::mat4 prev_view_proj;
-  glm::vec4 size;
-};
+using Kind = vk::ComputeBinding::Kind;
 
-struct ObjectPush {
-  glm::mat4 model;
-  glm::mat4 prev_model;
-  glm::vec4 base_color;
-  glm::vec4 material;
-};
-
-constexpr const char* kColorSlots[3] = {"normal", "albedo", "motion"};
+using FrameUniforms = gpu::GBufferFrame;
+using ObjectPush = gpu::GBufferObject;
 
 class GBuffer : public vk::PassImpl {
  public:
   explicit GBuffer(vk::CreateContext& cc) : ctx_(cc.ctx) {
-    rt_ = static_cast<const SceneRuntime*>(cc.user);
+    rt_ = static_cast<const scene::Runtime*>(cc.user);
     if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.gbuffer) needs a scene; run it through fg run");
-    jitter_ = vk::param_bool(cc.params, "jitter", true);
-    phases_ = static_cast<int>(vk::param_number(cc.params, "jitter_phases", 8));
-    object_motion_ = vk::param_bool(cc.params, "object_motion", true);
+    jitter_ = cc.params.boolean("jitter");
+    phases_ = static_cast<int>(cc.params.integer("jitter_phases"));
+    object_motion_ = cc.params.boolean("object_motion");
+    depth_ = cc.output("depth");
+    colors_ = {cc.output("normal"), cc.output("albedo"), cc.optional_output("motion")};
     VkDevice dev = ctx_.device();
     const auto& sc = rt_->scene;
 
@@ -138,8 +129,7 @@ class GBuffer : public vk::PassImpl {
   }
 
   void record(vk::RecordContext& rc) override {
-    const vk::BoundImage* depth = rc.res.image("depth", rc.frame.parity, vk::Side::output);
-    if (!depth) throw vk::Error("scene.gbuffer without a depth output");
+    const vk::BoundImage* depth = rc.res.image(depth_, rc.frame.parity);
     const Extent2D size = depth->extent;
     const auto cur = rt_->camera(rc.frame.index, size, jitter_, phases_);
     // Frame 0 has no previous frame: motion is measured against the same pose (zero for statics).
@@ -151,7 +141,7 @@ class GBuffer : public vk::PassImpl {
     VkRenderingAttachmentInfo colors[3];
     for (int i = 0; i < 3; ++i) {
       colors[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-      const vk::BoundImage* img = rc.res.image(kColorSlots[i], rc.frame.parity, vk::Side::output);
+      const vk::BoundImage* img = rc.res.image(colors_[static_cast<std::size_t>(i)], rc.frame.parity);
       colors[i].imageView = img ? img->view : VK_NULL_HANDLE;
       colors[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
       colors[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
@@ -243,10 +233,9 @@ class GBuffer : public vk::PassImpl {
     vk::check(vkCreatePipelineLayout(dev, &li, nullptr, &pl), "vkCreatePipelineLayout");
     layout_ = vk::Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
 
-    auto vs = vk::make_shader_module(ctx_, vk::shaders::fg_passes_vk("scene/gbuffer.vert"));
-    const bool motion = cc.res.image("motion", 0, vk::Side::output) != nullptr;
-    auto fs = vk::make_shader_module(
-        ctx_, vk::shaders::fg_passes_vk(motion ? "scene/gbuffer.frag" : "scene/gbuffer_no_motion.frag"));
+    auto vs = vk::make_shader_module(ctx_, shaders::scene::gbuffer_vert());
+    const bool motion = colors_[2].bound();
+    auto fs = vk::make_shader_module(ctx_, motion ? shaders::scene::gbuffer_frag() : shaders::scene::gbuffer_no_motion_frag());
     VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
                                                  {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -291,16 +280,11 @@ class GBuffer : public vk::PassImpl {
     dy.dynamicStateCount = 2;
     dy.pDynamicStates = dyn;
     VkFormat formats[3];
-    for (int i = 0; i < 3; ++i) {
-      const vk::BoundImage* img = cc.res.image(kColorSlots[i], 0, vk::Side::output);
-      formats[i] = img ? img->format : VK_FORMAT_UNDEFINED;
-    }
-    const vk::BoundImage* depth = cc.res.image("depth", 0, vk::Side::output);
-    if (!depth) throw vk::Error("pass '" + cc.pass.name + "' (scene.gbuffer) has no depth output");
+    for (std::size_t i = 0; i < 3; ++i) formats[i] = colors_[i] ? cc.image(colors_[i]).format : VK_FORMAT_UNDEFINED;
     VkPipelineRenderingCreateInfo pr{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
     pr.colorAttachmentCount = colors;
     pr.pColorAttachmentFormats = formats;
-    pr.depthAttachmentFormat = depth->format;
+    pr.depthAttachmentFormat = cc.image(depth_).format;
     VkGraphicsPipelineCreateInfo gi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
     gi.pNext = &pr;
     gi.stageCount = 2;
@@ -320,10 +304,12 @@ class GBuffer : public vk::PassImpl {
   }
 
   vk::Context& ctx_;
-  const SceneRuntime* rt_ = nullptr;
+  const scene::Runtime* rt_ = nullptr;
   bool jitter_ = true;
   int phases_ = 8;
   bool object_motion_ = true;
+  vk::SlotRef depth_;
+  std::array<vk::SlotRef, 3> colors_;  // normal, albedo, motion (optional)
   std::vector<Draw> draws_;
   vk::HostBuffer vbo_, ibo_;
   vk::HostBuffer ubo_[2];
@@ -342,28 +328,25 @@ class GBuffer : public vk::PassImpl {
 class Lighting : public vk::ComputePass {
  public:
   explicit Lighting(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_passes_vk("scene/lighting.comp"),
-                    {{"depth", vk::ComputeBinding::Kind::sampled},
-                     {"normal", vk::ComputeBinding::Kind::sampled},
-                     {"albedo", vk::ComputeBinding::Kind::sampled},
-                     {"color", vk::ComputeBinding::Kind::storage_image}},
-                    sizeof(Push), "color") {
-    rt_ = static_cast<const SceneRuntime*>(cc.user);
+      : ComputePass(cc, shaders::scene::lighting_comp(),
+                    {{cc.input("depth"), Kind::sampled},
+                     {cc.input("normal"), Kind::sampled},
+                     {cc.input("albedo"), Kind::sampled},
+                     {cc.output("color"), Kind::storage_image}},
+                    sizeof(gpu::LightingPush), cc.output("color")) {
+    rt_ = static_cast<const scene::Runtime*>(cc.user);
     if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.lighting) needs a scene; run it through fg run");
-    auto vec = [&](const char* name, glm::vec3 fallback) {
-      auto it = cc.params.find(name);
-      if (it == cc.params.end()) return fallback;
-      const auto* v = std::get_if<std::vector<double>>(&it->second.value);
-      return v && v->size() == 3 ? glm::vec3((*v)[0], (*v)[1], (*v)[2]) : fallback;
+    auto vec3 = [&](const char* name) {
+      const auto v = cc.params.vec<3>(name);
+      return glm::vec3(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));
     };
-    sun_dir_ = vec("sun_direction", rt_->scene.sun_direction);
-    sun_color_ = vec("sun_color", glm::vec3(1.0f)) * static_cast<float>(vk::param_number(cc.params, "sun_intensity", 3));
-    ambient_ = static_cast<float>(vk::param_number(cc.params, "ambient", 0.3));
+    sun_dir_ = vec3("sun_direction");
+    sun_color_ = vec3("sun_color") * cc.params.real("sun_intensity");
+    ambient_ = cc.params.real("ambient");
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
-    const Extent2D size = dispatch_extent(rc);
-    const auto cam = rt_->camera(rc.frame.index, size, false, 1);
-    Push p;
+    const auto cam = rt_->camera(rc.frame.index, dispatch_extent(), false, 1);
+    gpu::LightingPush p;
     p.inv_proj = glm::inverse(cam.proj);
     const glm::vec3 towards = glm::normalize(glm::mat3(cam.view) * -glm::normalize(sun_dir_));
     p.light_dir = glm::vec4(towards, 0);
@@ -373,13 +356,7 @@ class Lighting : public vk::ComputePass {
   }
 
  private:
-  struct Push {
-    glm::mat4 inv_proj;
-    glm::vec4 light_dir;
-    glm::vec4 light_color;
-    glm::vec4 ambient;
-  };
-  const SceneRuntime* rt_ = nullptr;
+  const scene::Runtime* rt_ = nullptr;
   glm::vec3 sun_dir_{0, -1, 0};
   glm::vec3 sun_color_{3.0f};
   float ambient_ = 0.3f;

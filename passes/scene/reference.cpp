@@ -12,7 +12,7 @@ io::Image hdr_image(const vk::Readback& r) {
 }
 
 std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
-                                          SceneRuntime& rt, std::uint64_t frame, int samples, Extent2D size,
+                                          scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
                                           Diagnostics& diags) {
   GraphDesc g = graph;
   if (!g.find_resource(resource)) {

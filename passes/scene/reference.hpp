@@ -6,7 +6,7 @@
 
 #include "framegraph/io/image.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
-#include "passes/scene/scene_runtime.hpp"
+#include "framegraph/scene/runtime.hpp"
 
 namespace fg::passes {
 
@@ -18,7 +18,7 @@ io::Image hdr_image(const vk::Readback& r);
 /// filter one pixel wide; samples is rounded up to a square) and returns their mean. The camera
 /// path, time and scene are `rt`'s. Errors go to `diags`; returns nullopt then.
 std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
-                                          SceneRuntime& rt, std::uint64_t frame, int samples, Extent2D size,
+                                          scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
                                           Diagnostics& diags);
 
 }  // namespace fg::passes

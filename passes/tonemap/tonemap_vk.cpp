@@ -1,38 +1,44 @@
-// tonemap on Vulkan: one compute dispatch over the output.
+// tonemap on Vulkan: one compute dispatch over the output. Push constants and operator values are
+// shaders/tonemap/tonemap_interface.h, included by both sides.
 #include <cmath>
 #include <cstring>
 
-#include "fg_passes_vk_shaders.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "passes/vk_builtin.hpp"
+#include "shaders/tonemap/tonemap_interface.h"
+#include "tonemap_shaders.hpp"
 
 namespace fg::passes {
 namespace {
 
+using Kind = vk::ComputeBinding::Kind;
+
 class Tonemap : public vk::ComputePass {
  public:
   explicit Tonemap(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_passes_vk("tonemap/tonemap.comp"),
-                    {{"color", vk::ComputeBinding::Kind::sampled}, {"color", vk::ComputeBinding::Kind::storage_image}},
-                    8, "color") {
-    scale_ = static_cast<float>(std::exp2(vk::param_number(cc.params, "exposure", 0.0)));
-    const std::string op = vk::param_string(cc.params, "operator", "aces");
-    op_ = op == "reinhard" ? 1 : op == "hable" ? 2 : op == "clamp" ? 3 : 0;
+      : ComputePass(cc, shaders::tonemap::tonemap_comp(),
+                    {{cc.input("color"), Kind::sampled}, {cc.output("color"), Kind::storage_image}},
+                    sizeof(gpu::TonemapPush), cc.output("color")) {
+    push_.exposure_scale = static_cast<float>(std::exp2(cc.params.number("exposure")));
+    push_.op = cc.params.enum_value("operator");
   }
   void fill_push(vk::RecordContext&, std::vector<std::uint8_t>& push) override {
-    std::memcpy(push.data(), &scale_, 4);
-    std::memcpy(push.data() + 4, &op_, 4);
+    std::memcpy(push.data(), &push_, sizeof(push_));
   }
 
  private:
-  float scale_ = 1;
-  std::int32_t op_ = 0;
+  gpu::TonemapPush push_{};
 };
 
 }  // namespace
 
 void register_tonemap_vk(vk::PassLibrary& lib) {
-  lib.add("tonemap", [](vk::CreateContext& cc) { return std::make_unique<Tonemap>(cc); });
+  lib.add("tonemap", [](vk::CreateContext& cc) { return std::make_unique<Tonemap>(cc); },
+          {{"operator",
+            {{"aces", gpu::kTonemapAces},
+             {"reinhard", gpu::kTonemapReinhard},
+             {"hable", gpu::kTonemapHable},
+             {"clamp", gpu::kTonemapClamp}}}});
 }
 
 }  // namespace fg::passes

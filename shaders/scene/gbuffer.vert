@@ -1,25 +1,14 @@
 #version 450
 // G-buffer vertex stage. Positions in object space (metres); the rasteriser uses the jittered
 // view-projection, motion uses the unjittered current and previous ones.
+#extension GL_GOOGLE_include_directive : require
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
 
-layout(set = 0, binding = 0) uniform Frame {
-  mat4 view;
-  mat4 view_proj_jittered;
-  mat4 view_proj;
-  mat4 prev_view_proj;
-  vec4 size;  // width, height, 1 / width, 1 / height in pixels
-} frame;
-
-struct ObjectData {
-  mat4 model;
-  mat4 prev_model;  // equal to model when object motion is off
-  vec4 base_color;
-  vec4 material;    // roughness, metalness
-};
-layout(std430, set = 0, binding = 1) readonly buffer Objects { ObjectData objects[]; };
+#include "scene/scene_interface.h"
+layout(set = 0, binding = 0) uniform FrameBlock { GBufferFrame frame; };
+layout(std430, set = 0, binding = 1) readonly buffer Objects { GBufferObject objects[]; };
 layout(push_constant) uniform Push { uint index; } pc;
 
 layout(location = 0) out vec3 v_normal_view;

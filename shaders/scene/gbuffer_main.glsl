@@ -7,21 +7,9 @@ layout(location = 1) in vec2 v_uv;
 layout(location = 2) in vec4 v_clip;
 layout(location = 3) in vec4 v_prev_clip;
 
-layout(set = 0, binding = 0) uniform Frame {
-  mat4 view;
-  mat4 view_proj_jittered;
-  mat4 view_proj;
-  mat4 prev_view_proj;
-  vec4 size;
-} frame;
-
-struct ObjectData {
-  mat4 model;
-  mat4 prev_model;  // equal to model when object motion is off
-  vec4 base_color;
-  vec4 material;    // roughness, metalness
-};
-layout(std430, set = 0, binding = 1) readonly buffer Objects { ObjectData objects[]; };
+#include "scene/scene_interface.h"
+layout(set = 0, binding = 0) uniform FrameBlock { GBufferFrame frame; };
+layout(std430, set = 0, binding = 1) readonly buffer Objects { GBufferObject objects[]; };
 layout(push_constant) uniform Push { uint index; } pc;
 
 layout(set = 1, binding = 0) uniform sampler2D base_color_tex;   // sRGB view: sampled as linear

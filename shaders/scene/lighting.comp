@@ -4,6 +4,7 @@
 // Directions in view space; the view vector is rebuilt from reverse-Z depth.
 #extension GL_GOOGLE_include_directive : require
 #include "common/color.glsl"
+#include "scene/scene_interface.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform sampler2D depth_tex;   // reverse-Z, 0 = far (sky)
@@ -11,12 +12,7 @@ layout(set = 0, binding = 1) uniform sampler2D normal_tex;  // view-space normal
 layout(set = 0, binding = 2) uniform sampler2D albedo_tex;  // base colour, metalness
 layout(set = 0, binding = 3, rgba16f) writeonly uniform image2D dst;
 
-layout(push_constant) uniform Push {
-  mat4 inv_proj;
-  vec4 light_dir;    // xyz: unit direction towards the light, view space
-  vec4 light_color;  // rgb: radiance scale times intensity
-  vec4 ambient;      // rgb: ambient term; w unused
-} pc;
+layout(push_constant) uniform PushBlock { LightingPush pc; };
 
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);

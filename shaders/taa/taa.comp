@@ -6,14 +6,8 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
-layout(push_constant) uniform Push {
-  int history_filter;  // 0 bilinear, 1 Catmull-Rom (5 taps)
-  int rectification;   // 0 none, 1 aabb_clamp, 2 aabb_clip, 3 variance_clip
-  float gamma;         // variance box half-width in standard deviations
-  float blend;         // weight of the current frame
-  int flags;           // kTaa* bits (taa/taa_common.glsl)
-  float disocclusion;  // relative reverse-Z tolerance of the disocclusion test
-} pc;
+#include "taa/taa_interface.h"
+layout(push_constant) uniform PushBlock { TaaPush pc; };
 
 #include "taa/taa_common.glsl"
 
@@ -51,7 +45,7 @@ void main() {
   const vec2 motion = motion_texel.xy;
   const vec2 hist_pos = vec2(p) + 0.5 + motion;
   const bool on_screen = all(greaterThanEqual(hist_pos, vec2(0.0))) && all(lessThanEqual(hist_pos, vec2(size)));
-  vec3 h = pc.history_filter == 1 ? history_catmull_rom(hist_pos) : history_bilinear(hist_pos);
+  vec3 h = pc.history_filter == kTaaFilterCatmullRom ? history_catmull_rom(hist_pos) : history_bilinear(hist_pos);
   const bool disoccluded = on_screen && history_disoccluded(closest_at, motion_texel);
   const bool valid = (pc.flags & kTaaHistoryValid) != 0 && on_screen && !g_history_bad && !disoccluded && all_finite(h);
 
@@ -59,11 +53,11 @@ void main() {
   if (disoccluded) result = filtered / 16.0;
   if (valid) {
     vec3 hc = rgb_to_ycocg(to_perceptual(clamp(h, vec3(0.0), vec3(kHalfMax)), luma));
-    if (pc.rectification == 1) {
+    if (pc.rectification == kTaaRectAabbClamp) {
       hc = clamp(hc, lo, hi);
-    } else if (pc.rectification == 2) {
+    } else if (pc.rectification == kTaaRectAabbClip) {
       hc = clip_to_box(hc, 0.5 * (lo + hi), lo, hi);
-    } else if (pc.rectification == 3) {
+    } else if (pc.rectification == kTaaRectVarianceClip) {
       const vec3 mu = m1 / 9.0;
       const vec3 sigma = sqrt(max(m2 / 9.0 - mu * mu, vec3(0.0)));
       hc = clip_to_box(hc, mu, mu - pc.gamma * sigma, mu + pc.gamma * sigma);

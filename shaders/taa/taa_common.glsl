@@ -1,19 +1,12 @@
 // What both TAA types share: their bindings, history fetches that reject non-finite texels,
 // bilinear and Catmull-Rom history filters, and the depth disocclusion test. The includer
-// declares its push constants first, as `pc` with `flags` (kTaa* bits) and `disocclusion`.
+// declares its push constants first, as `pc` with `flags` (kTaa* bits of taa/taa_interface.h)
+// and `disocclusion`.
 #ifndef FG_TAA_COMMON_GLSL
 #define FG_TAA_COMMON_GLSL
 
+#include "taa/taa_interface.h"
 #include "taa/taa_resolve.glsl"
-
-// Flags both types' push constants carry.
-const int kTaaLuma = 1;            // weight by 1 / (1 + luma)
-const int kTaaDilate = 2;          // take motion from the closest depth in the neighbourhood
-const int kTaaHistoryValid = 4;    // history holds last frame's output (not the first frame)
-const int kTaaHasDepth = 8;
-const int kTaaHasMotion = 16;
-const int kTaaHasDepthHistory = 32;  // bound, and last frame's depth is valid
-const int kTaaMotionDepth = 64;    // motion.b holds the surface's reverse-Z depth last frame
 
 layout(set = 0, binding = 0) uniform sampler2D color_tex;
 layout(set = 0, binding = 1) uniform sampler2D history_tex;

@@ -8,12 +8,8 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
-layout(push_constant) uniform Push {
-  float feedback_min;  // history weight where history and this frame differ most
-  float feedback_max;  // history weight where they agree
-  int flags;           // kTaa* bits (taa/taa_common.glsl)
-  float disocclusion;  // relative reverse-Z tolerance of the disocclusion test
-} pc;
+#include "taa/taa_interface.h"
+layout(push_constant) uniform PushBlock { TaaFastPush pc; };
 
 #include "taa/taa_common.glsl"
 

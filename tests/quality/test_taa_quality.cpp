@@ -14,7 +14,7 @@
 #include "framegraph/vk/upload.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
-#include "passes/scene/builtin_scenes.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
 #include "passes/scene/reference.hpp"
 #include "passes/vk_builtin.hpp"
 #include "vk_test_util.hpp"
@@ -26,7 +26,7 @@ constexpr Extent2D kSize{160, 90};
 
 struct Setup {
   GraphDesc graph;
-  passes::SceneRuntime rt;
+  scene::Runtime rt;
 };
 
 Setup setup(const std::string& camera, const std::string& rectification) {

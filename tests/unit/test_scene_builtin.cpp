@@ -4,8 +4,8 @@
 #include <cmath>
 #include <set>
 
-#include "passes/scene/builtin_scenes.hpp"
-#include "passes/scene/primitives.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/primitives.hpp"
 
 namespace fg::scene {
 namespace {

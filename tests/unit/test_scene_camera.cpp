@@ -3,9 +3,9 @@
 #include <cmath>
 #include <limits>
 
-#include "passes/scene/builtin_scenes.hpp"
-#include "passes/scene/camera_path.hpp"
-#include "passes/scene/projection.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/camera_path.hpp"
+#include "framegraph/scene/projection.hpp"
 
 namespace fg::scene {
 namespace {

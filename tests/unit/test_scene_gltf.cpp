@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "passes/scene/gltf_loader.hpp"
+#include "framegraph/scene/gltf_loader.hpp"
 
 namespace fg::scene {
 namespace {

@@ -4,31 +4,17 @@
 
 #include <cstring>
 
-#include "fg_vulkan_tests_shaders.hpp"
 #include "framegraph/core/builder.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/upload.hpp"
+#include "test_passes.hpp"
 #include "vk_test_util.hpp"
 
 namespace fg {
 namespace {
 
 constexpr std::uint32_t kW = 40, kH = 24;
-
-class Mad : public vk::ComputePass {
- public:
-  explicit Mad(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_vulkan_tests("test/mad.comp"),
-                    {{"in", vk::ComputeBinding::Kind::sampled}, {"out", vk::ComputeBinding::Kind::storage_image}}, 8,
-                    "out"),
-        k_{static_cast<float>(vk::param_number(cc.params, "scale", 1)),
-           static_cast<float>(vk::param_number(cc.params, "offset", 0))} {}
-  void fill_push(vk::RecordContext&, std::vector<std::uint8_t>& push) override { std::memcpy(push.data(), k_, 8); }
-
- private:
-  float k_[2];
-};
 
 // An image the "engine" owns.
 struct EngineImage {
@@ -95,8 +81,7 @@ TEST(VkEngineImport, RecordsIntoTheCallersCommandBufferWithImportedImages) {
       .param("offset", {0.0, {}})
       .read("mid", Access::sampled, "in")
       .write("target", Access::storage_write, "out");
-  vk::PassLibrary lib;
-  lib.add("test.mad", [](vk::CreateContext& cc) { return std::make_unique<Mad>(cc); });
+  const auto lib = test::test_pass_library();
   vk::GpuGraphOptions o;
   o.imports["src"] = {src.image.get(), src.view.get(), {kW, kH}, 1};
   o.imports["target"] = {target.image.get(), target.view.get(), {kW, kH}, 1};
@@ -144,8 +129,7 @@ TEST(VkEngineImport, MissingOrMismatchedImportsAreErrors) {
     b.pass("make_a", "test.mad").write("a", Access::storage_write, "out");
     return std::move(b).build();
   };
-  vk::PassLibrary lib;
-  lib.add("test.mad", [](vk::CreateContext& cc) { return std::make_unique<Mad>(cc); });
+  const auto lib = test::test_pass_library();
   {
     Diagnostics d;
     vk::GpuGraph g(ctx, graph(), lib, {}, d);

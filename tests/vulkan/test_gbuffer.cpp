@@ -13,9 +13,9 @@
 #include "framegraph/core/builder.hpp"
 #include "framegraph/io/half.hpp"
 #include "framegraph/vk/runner.hpp"
-#include "passes/scene/builtin_scenes.hpp"
-#include "passes/scene/gltf_loader.hpp"
-#include "passes/scene/scene_runtime.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/gltf_loader.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "passes/vk_builtin.hpp"
 #include "vk_test_util.hpp"
 
@@ -70,7 +70,7 @@ std::optional<glm::vec3> plane_hit(const scene::FrameCamera& cam, std::uint32_t 
 }
 
 struct Run {
-  passes::SceneRuntime rt;
+  scene::Runtime rt;
   std::unique_ptr<vk::GpuGraph> graph;
 };
 
@@ -293,7 +293,8 @@ TEST(VkRun, RendersTheDefaultGraphToPngAndReport) {
   const std::string out = ::testing::TempDir() + "fg_run_default";
   std::filesystem::remove_all(out);
   const std::string cmd = std::string(FG_BINARY_DIR) + "/fg run " + FG_SOURCE_DIR +
-                          "/graphs/default.yaml --size 96x54 --frames 3 --validate --out " + out + " > /dev/null 2>&1";
+                          "/graphs/default.yaml --size 96x54 --frames 3 --validate --allow-bypass --out " + out +
+                          " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);

@@ -4,60 +4,16 @@
 
 #include <cstring>
 
-#include "fg_vulkan_tests_shaders.hpp"
 #include "framegraph/core/builder.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/runner.hpp"
+#include "test_passes.hpp"
 #include "vk_test_util.hpp"
 
 namespace fg {
 namespace {
 
-using vk::ComputeBinding;
-using Kind = vk::ComputeBinding::Kind;
-
-class FillPass : public vk::ComputePass {
- public:
-  explicit FillPass(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_vulkan_tests("test/fill.comp"), {{"out", Kind::storage_image}}, 4, "out"),
-        base_(static_cast<float>(vk::param_number(cc.params, "base", 0))) {}
-  void fill_push(vk::RecordContext&, std::vector<std::uint8_t>& push) override { std::memcpy(push.data(), &base_, 4); }
-
- private:
-  float base_;
-};
-
-class MadPass : public vk::ComputePass {
- public:
-  explicit MadPass(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_vulkan_tests("test/mad.comp"),
-                    {{"in", Kind::sampled}, {"out", Kind::storage_image}}, 8, "out"),
-        k_{static_cast<float>(vk::param_number(cc.params, "scale", 1)),
-           static_cast<float>(vk::param_number(cc.params, "offset", 0))} {}
-  void fill_push(vk::RecordContext&, std::vector<std::uint8_t>& push) override { std::memcpy(push.data(), k_, 8); }
-
- private:
-  float k_[2];
-};
-
-class AccumulatePass : public vk::ComputePass {
- public:
-  explicit AccumulatePass(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_vulkan_tests("test/accumulate.comp"),
-                    {{"prev", Kind::sampled}, {"out", Kind::storage_image}}, 8, "out") {}
-  void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
-    const float k[2] = {rc.res.history_valid("prev", rc.frame) ? 1.0f : 0.0f, 100.0f};
-    std::memcpy(push.data(), k, 8);
-  }
-};
-
-vk::PassLibrary test_library() {
-  vk::PassLibrary lib;
-  lib.add("test.fill", [](vk::CreateContext& cc) { return std::make_unique<FillPass>(cc); });
-  lib.add("test.mad", [](vk::CreateContext& cc) { return std::make_unique<MadPass>(cc); });
-  lib.add("test.accumulate", [](vk::CreateContext& cc) { return std::make_unique<AccumulatePass>(cc); });
-  return lib;
-}
+vk::PassLibrary test_library() { return test::test_pass_library(); }
 
 constexpr std::uint32_t kW = 64, kH = 48;
 

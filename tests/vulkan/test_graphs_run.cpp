@@ -8,8 +8,8 @@
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
-#include "passes/scene/builtin_scenes.hpp"
-#include "passes/scene/scene_runtime.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "passes/vk_builtin.hpp"
 #include "vk_test_util.hpp"
 
@@ -19,7 +19,7 @@ namespace {
 TEST(VkGraphs, EveryGraphRunsFramesWithoutValidationErrors) {
   auto& ctx = test::vk_context();
   const Registry reg = passes::builtin_registry();
-  passes::SceneRuntime rt;
+  scene::Runtime rt;
   {
     Diagnostics sd;
     auto sc = scene::make_builtin_scene("room", sd);
@@ -40,6 +40,7 @@ TEST(VkGraphs, EveryGraphRunsFramesWithoutValidationErrors) {
     vk::GpuGraphOptions o;
     o.compile.output_size = Extent2D{320, 180};
     o.user = &rt;
+    o.allow_bypass = true;
     const auto lib = passes::builtin_pass_library();
     vk::GpuGraph gpu(ctx, *g, lib, o, d);
     bool abstract = false;

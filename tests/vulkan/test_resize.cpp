@@ -5,8 +5,8 @@
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
-#include "passes/scene/builtin_scenes.hpp"
-#include "passes/scene/scene_runtime.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "passes/vk_builtin.hpp"
 #include "vk_test_util.hpp"
 
@@ -20,7 +20,7 @@ TEST(VkResize, RecreatingAtAnotherSizeFollowsTheSizeAndStaysClean) {
   Diagnostics d;
   auto graph = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/taa_only.yaml", reg, d);
   ASSERT_TRUE(graph.has_value()) << d.format();
-  passes::SceneRuntime rt;
+  scene::Runtime rt;
   rt.scene = *scene::make_builtin_scene("room", d);
   rt.path = *scene::camera_path("static", rt.scene, d);
   const auto lib = passes::builtin_pass_library();

@@ -2,6 +2,7 @@
 // rectification, and its behaviour at the extremes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 
@@ -65,8 +66,9 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
   b.texture("out", Format::rgba16f);
   auto p = b.pass("taa", s.fast ? "taa.fast" : "taa");
   if (s.fast) {
-    p.param("feedback_min", {static_cast<double>(s.feedback_min), {}})
-        .param("feedback_max", {static_cast<double>(s.feedback_max), {}});
+    // The schema's range is [0, 0.99] in double; 0.99f widened is a hair above it.
+    auto exact = [](float x) { return std::round(static_cast<double>(x) * 1e6) / 1e6; };
+    p.param("feedback_min", {exact(s.feedback_min), {}}).param("feedback_max", {exact(s.feedback_max), {}});
   } else {
     p.param("history_filter", {std::string(s.history_filter ? "catmull_rom" : "bilinear"), {}})
         .param("rectification", {std::string(s.rectification == 0   ? "none"

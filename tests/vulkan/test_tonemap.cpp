@@ -4,27 +4,15 @@
 #include <cmath>
 #include <cstring>
 
-#include "fg_vulkan_tests_shaders.hpp"
 #include "framegraph/core/builder.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "passes/vk_builtin.hpp"
+#include "test_passes.hpp"
 #include "vk_test_util.hpp"
 
 namespace fg {
 namespace {
-
-class Gradient : public vk::ComputePass {
- public:
-  explicit Gradient(vk::CreateContext& cc)
-      : ComputePass(cc, vk::shaders::fg_vulkan_tests("test/gradient.comp"),
-                    {{"out", vk::ComputeBinding::Kind::storage_image}}, 4, "out"),
-        range_(static_cast<float>(vk::param_number(cc.params, "range", 1))) {}
-  void fill_push(vk::RecordContext&, std::vector<std::uint8_t>& push) override { std::memcpy(push.data(), &range_, 4); }
-
- private:
-  float range_;
-};
 
 float srgb(float c) {
   c = std::clamp(c, 0.0f, 1.0f);
@@ -64,8 +52,7 @@ TEST(VkTonemap, MatchesTheCpuCurveForEveryOperator) {
         .read("hdr", Access::sampled, "color")
         .write("ldr", Access::storage_write, "color");
     b.output("ldr");
-    auto lib = passes::builtin_pass_library();
-    lib.add("test.gradient", [](vk::CreateContext& cc) { return std::make_unique<Gradient>(cc); });
+    const auto lib = test::test_pass_library(true);
     Diagnostics d;
     vk::GpuGraph g(ctx, std::move(b).build(), lib, {}, d);
     ASSERT_TRUE(g.ok()) << d.format();

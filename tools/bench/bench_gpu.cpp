@@ -15,8 +15,8 @@
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
-#include "passes/scene/builtin_scenes.hpp"
-#include "passes/scene/scene_runtime.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/bench/bench_util.hpp"
 #include "tools/fg/commands.hpp"
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   const fg::Registry reg = fg::passes::builtin_registry();
   fg::Diagnostics diags;
   auto graph = fg::yaml::load_graph_file(graph_path, reg, diags);
-  fg::passes::SceneRuntime rt;
+  fg::scene::Runtime rt;
   auto sc = fg::scene::make_builtin_scene(scene_name, diags);
   if (!graph || !sc) {
     std::cerr << diags.format();
@@ -74,6 +74,7 @@ int main(int argc, char** argv) {
     o.compile.alias = alias;
     o.user = &rt;
     o.serialize_for_timing = true;
+    o.allow_bypass = true;  // graphs being authored are measured too; the table marks bypassed passes
     fg::vk::GpuGraph g(ctx, *graph, lib, o, diags);
     if (!g.ok()) {
       std::cerr << diags.format();
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = extent;
     o.user = &rt;
+    o.allow_bypass = true;
     fg::vk::GpuGraph pg(ctx, g, lib, o, diags);
     prefix_ms.push_back(pg.ok() ? frame_wall_ms(ctx, pg, frames) : 0.0);
   }

@@ -20,7 +20,7 @@
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
-#include "passes/scene/builtin_scenes.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
 #include "passes/scene/reference.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/bench/bench_util.hpp"
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   std::map<std::string, fg::io::Image> references;
   for (const std::string camera : {"static", "translating"}) {
-    fg::passes::SceneRuntime rt;
+    fg::scene::Runtime rt;
     rt.scene = *fg::scene::make_builtin_scene("room", d);
     rt.path = *fg::scene::camera_path(camera, rt.scene, d);
     if (camera == "translating") rt.path.angular_frequency *= 8.0f, rt.path.amplitude *= 2.0f;
@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
   for (const auto& v : variants) {
     Row row{v.type, v.filter, v.rect, v.depth_test, 0, 0, 0, 0, 0};
     for (const std::string camera : {"static", "translating"}) {
-      fg::passes::SceneRuntime rt;
+      fg::scene::Runtime rt;
       rt.scene = *fg::scene::make_builtin_scene("room", d);
       rt.path = *fg::scene::camera_path(camera, rt.scene, d);
       if (camera == "translating") rt.path.angular_frequency *= 8.0f, rt.path.amplitude *= 2.0f;

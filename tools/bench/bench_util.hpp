@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <vector>
 
+#include "fg_vk_shaders.hpp"
 #include "framegraph/core/builder.hpp"
+#include "framegraph/vk/callback_pass.hpp"
+#include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/runner.hpp"
 
 namespace fg::bench {
@@ -31,25 +35,40 @@ inline double frame_wall_ms(vk::Context& ctx, vk::GpuGraph& g, int frames) {
 }
 
 /// Wall time of one compute copy of a `format` texture of `extent`: a frame that clears and copies,
-/// minus a frame that only clears. Both passes run the backend's own bypass shaders.
+/// minus a frame that only clears. Both passes are callback passes running the backend's own
+/// bypass shaders (util/clear.comp, util/copy.comp).
 inline double copy_ms(vk::Context& ctx, Format format, Extent2D extent, int frames) {
-  auto build = [&](bool with_copy) {
+  using Kind = vk::ComputeBinding::Kind;
+  auto build = [&](bool with_copy, vk::PassLibrary& lib) {
     GraphBuilder b(extent);
     b.texture("src", format).extent(extent.width, extent.height);
     b.texture("dst", format).extent(extent.width, extent.height);
-    b.pass("fill", "bench.source").write("src", Access::storage_write, "out");
+    vk::add_callback_pass(b, lib, "fill", {}, {{"out", "src", Access::storage_write}}, [](vk::CreateContext& cc) {
+      auto pass = std::make_shared<vk::ComputePass>(
+          cc, shaders::util::clear_comp(), std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}}, 0,
+          cc.output("out"));
+      return vk::RecordFn([pass](vk::RecordContext& rc) { pass->record(rc); });
+    });
     if (with_copy) {
-      b.pass("copy", "bench.copy").read("src", Access::sampled, "color").write("dst", Access::storage_write, "color");
+      vk::add_callback_pass(
+          b, lib, "copy", {{"color", "src"}}, {{"color", "dst", Access::storage_write}}, [](vk::CreateContext& cc) {
+            auto pass = std::make_shared<vk::ComputePass>(
+                cc, shaders::util::copy_comp(),
+                std::vector<vk::ComputeBinding>{{cc.input("color"), Kind::sampled},
+                                                {cc.output("color"), Kind::storage_image}},
+                0, cc.output("color"));
+            return vk::RecordFn([pass](vk::RecordContext& rc) { pass->record(rc); });
+          });
       b.output("dst");
     } else {
       b.output("src");
     }
     return std::move(b).build();
   };
-  vk::PassLibrary none;
+  vk::PassLibrary with_lib, without_lib;
   Diagnostics d;
-  vk::GpuGraph with(ctx, build(true), none, {}, d);
-  vk::GpuGraph without(ctx, build(false), none, {}, d);
+  vk::GpuGraph with(ctx, build(true, with_lib), with_lib, {}, d);
+  vk::GpuGraph without(ctx, build(false, without_lib), without_lib, {}, d);
   if (!with.ok() || !without.ok()) return 0;
   return std::max(0.0, frame_wall_ms(ctx, with, frames) - frame_wall_ms(ctx, without, frames));
 }

@@ -12,10 +12,10 @@
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
-#include "passes/scene/builtin_scenes.hpp"
-#include "passes/scene/gltf_loader.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/gltf_loader.hpp"
 #include "passes/scene/reference.hpp"
-#include "passes/scene/scene_runtime.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/fg/commands.hpp"
 
@@ -217,7 +217,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     }
   }
 
-  passes::SceneRuntime rt;
+  scene::Runtime rt;
   const bool is_file = args.scene.ends_with(".gltf") || args.scene.ends_with(".glb");
   auto sc = is_file ? scene::load_gltf(args.scene, diags) : scene::make_builtin_scene(args.scene, diags);
   if (sc) {
@@ -246,6 +246,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     vk::GpuGraphOptions go;
     go.compile = copts;
     go.user = &rt;
+    go.allow_bypass = args.allow_bypass;
     vk::GpuGraph gpu(ctx, *graph, lib, go, diags);
     std::cerr << diags.format();
     if (!gpu.ok()) {
@@ -312,6 +313,9 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     return kExitOk;
   } catch (const vk::Error& e) {
     std::cerr << "fg: " << e.what() << "\n";
+    return kExitInvalid;
+  } catch (const vk::RegistrationError& e) {
+    std::cerr << "fg: the pass library is built wrongly: " << e.what() << "\n";
     return kExitInvalid;
   }
 }

@@ -34,6 +34,7 @@ struct RunArgs {
   bool validate = false;
   std::string device;
   std::string reference;  ///< `ssaa:N` or `ssaa:N:resource`: also write a supersampled reference
+  bool allow_bypass = false;  ///< run pass types without an implementation as bypasses
 };
 
 struct CompareArgs {

@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
                       "(ssaa:N:RESOURCE picks the resource; default: scene.lighting's output)");
   run_cmd->add_flag("--validate", run.validate, "enable the Vulkan validation layer (synchronization included)");
   run_cmd->add_option("--device", run.device, "pick the device whose name contains this (or set FG_DEVICE)");
+  run_cmd->add_flag("--allow-bypass", run.allow_bypass,
+                    "run pass types that have no implementation yet as bypasses (input forwarded to output) "
+                    "instead of refusing the graph");
 
   fg::cli::PassesArgs passes;
   auto* passes_cmd = app.add_subcommand("passes", "list pass types with their slots and params");

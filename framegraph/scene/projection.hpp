@@ -21,8 +21,8 @@
 #include <glm/glm.hpp>
 
 #include "framegraph/core/graph.hpp"
-#include "passes/scene/camera_path.hpp"
-#include "passes/scene/scene_data.hpp"
+#include "framegraph/scene/camera_path.hpp"
+#include "framegraph/scene/scene_data.hpp"
 
 namespace fg::scene {
 

@@ -1,11 +1,11 @@
-#include "passes/scene/detail/gltf_mesh.hpp"
+#include "framegraph/scene/detail/gltf_mesh.hpp"
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
 
-#include "passes/scene/detail/gltf_accessor.hpp"
+#include "framegraph/scene/detail/gltf_accessor.hpp"
 
 namespace fg::scene::detail {
 

@@ -1,4 +1,4 @@
-#include "passes/scene/scene_data.hpp"
+#include "framegraph/scene/scene_data.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
-#include "passes/scene/detail/gltf_accessor.hpp"
+#include "framegraph/scene/detail/gltf_accessor.hpp"
 
 #include <algorithm>
 #include <cstring>
 
-#include "passes/scene/detail/checked_math.hpp"
+#include "framegraph/scene/detail/checked_math.hpp"
 
 namespace fg::scene::detail {
 

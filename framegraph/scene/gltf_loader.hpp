@@ -18,7 +18,7 @@
 #include <string>
 
 #include "framegraph/core/diagnostics.hpp"
-#include "passes/scene/scene_data.hpp"
+#include "framegraph/scene/scene_data.hpp"
 
 namespace fg::scene {
 

@@ -1,4 +1,4 @@
-#include "passes/scene/camera_path.hpp"
+#include "framegraph/scene/camera_path.hpp"
 
 #include <cmath>
 

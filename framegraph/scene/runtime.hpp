@@ -4,15 +4,16 @@
 
 #include <optional>
 
-#include "passes/scene/camera_path.hpp"
-#include "passes/scene/projection.hpp"
-#include "passes/scene/scene_data.hpp"
+#include "framegraph/scene/camera_path.hpp"
+#include "framegraph/scene/projection.hpp"
+#include "framegraph/scene/scene_data.hpp"
 
-namespace fg::passes {
+namespace fg::scene {
 
-struct SceneRuntime {
-  scene::Scene scene;
-  scene::CameraPath path;
+/// A run's scene, scripted camera path and lens, handed to the passes that draw it.
+struct Runtime {
+  Scene scene;
+  CameraPath path;
   float fov_y_radians = 1.0471976f;  ///< 60 degrees
   float near = 0.1f;                 ///< metres (depth 1)
   float far = 200.0f;                ///< metres (depth 0)
@@ -21,15 +22,15 @@ struct SceneRuntime {
   std::optional<glm::vec2> jitter_override;
 
   /// The camera at `frame` for an image of `size`.
-  scene::FrameCamera camera(std::uint64_t frame, Extent2D size, bool jitter, int phases) const {
-    auto cam = scene::frame_camera(path, static_cast<int>(frame), size, fov_y_radians, near, far, jitter, phases);
+  FrameCamera camera(std::uint64_t frame, Extent2D size, bool jitter, int phases) const {
+    auto cam = frame_camera(path, static_cast<int>(frame), size, fov_y_radians, near, far, jitter, phases);
     if (jitter_override) {
       cam.jitter_px = *jitter_override;
-      cam.proj_jittered = scene::jitter_projection(cam.proj, cam.jitter_px, size);
+      cam.proj_jittered = jitter_projection(cam.proj, cam.jitter_px, size);
       cam.view_proj_jittered = cam.proj_jittered * cam.view;
     }
     return cam;
   }
 };
 
-}  // namespace fg::passes
+}  // namespace fg::scene

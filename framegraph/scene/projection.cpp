@@ -1,4 +1,4 @@
-#include "passes/scene/projection.hpp"
+#include "framegraph/scene/projection.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "passes/scene/primitives.hpp"
+#include "framegraph/scene/primitives.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "passes/scene/detail/image_decode.hpp"
+#include "framegraph/scene/detail/image_decode.hpp"
 
 #include <climits>
 #include <memory>

@@ -1,4 +1,4 @@
-#include "passes/scene/gltf_loader.hpp"
+#include "framegraph/scene/gltf_loader.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -12,9 +12,9 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "passes/scene/detail/checked_math.hpp"
-#include "passes/scene/detail/gltf_mesh.hpp"
-#include "passes/scene/detail/image_decode.hpp"
+#include "framegraph/scene/detail/checked_math.hpp"
+#include "framegraph/scene/detail/gltf_mesh.hpp"
+#include "framegraph/scene/detail/image_decode.hpp"
 
 namespace fg::scene {
 

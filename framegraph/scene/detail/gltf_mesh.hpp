@@ -6,7 +6,7 @@
 
 #include <tiny_gltf.h>
 
-#include "passes/scene/scene_data.hpp"
+#include "framegraph/scene/scene_data.hpp"
 
 namespace fg::scene::detail {
 

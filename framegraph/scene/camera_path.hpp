@@ -9,7 +9,7 @@
 #include <glm/glm.hpp>
 
 #include "framegraph/core/diagnostics.hpp"
-#include "passes/scene/scene_data.hpp"
+#include "framegraph/scene/scene_data.hpp"
 
 namespace fg::scene {
 

@@ -6,7 +6,7 @@
 
 #include <glm/glm.hpp>
 
-#include "passes/scene/scene_data.hpp"
+#include "framegraph/scene/scene_data.hpp"
 
 namespace fg::scene {
 

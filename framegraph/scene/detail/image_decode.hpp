@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "passes/scene/scene_data.hpp"
+#include "framegraph/scene/scene_data.hpp"
 
 namespace fg::scene::detail {
 

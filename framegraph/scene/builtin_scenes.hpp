@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "framegraph/core/diagnostics.hpp"
-#include "passes/scene/scene_data.hpp"
+#include "framegraph/scene/scene_data.hpp"
 
 namespace fg::scene {
 

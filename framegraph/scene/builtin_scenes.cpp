@@ -1,8 +1,8 @@
-#include "passes/scene/builtin_scenes.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "passes/scene/primitives.hpp"
+#include "framegraph/scene/primitives.hpp"
 
 namespace fg::scene {
 

@@ -1,0 +1,30 @@
+#pragma once
+// What a GpuGraph holds beside its plan, shared by the file that builds it (gpu_graph.cpp) and
+// the one that records it (gpu_graph_record.cpp).
+
+#include <memory>
+#include <vector>
+
+#include "framegraph/vk/detail/graph_resources.hpp"
+#include "framegraph/vk/gpu_graph.hpp"
+
+namespace fg::vk {
+
+struct GpuGraph::Impl {
+  explicit Impl(Context& c, const GraphDesc& g) : ctx(c), res(c, g) {}
+
+  Context& ctx;
+  detail::GraphResources res;
+  std::vector<PassSlots> pass_slots;             // per pass declaration index
+  std::vector<std::unique_ptr<Params>> params;   // per schedule position
+  std::vector<std::unique_ptr<PassImpl>> impls;  // per schedule position
+
+  Unique<VkQueryPool> queries[2];  // per frame parity: a frame in flight keeps its own results
+  std::uint64_t last_recorded = 0;
+  bool timing = false;
+  bool serialize = false;
+  PFN_vkCmdBeginDebugUtilsLabelEXT begin_label = nullptr;
+  PFN_vkCmdEndDebugUtilsLabelEXT end_label = nullptr;
+};
+
+}  // namespace fg::vk

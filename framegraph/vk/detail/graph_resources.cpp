@@ -1,0 +1,239 @@
+#include "framegraph/vk/detail/graph_resources.hpp"
+
+#include <tuple>
+
+#include "framegraph/vk/check.hpp"
+#include "framegraph/vk/translate.hpp"
+#include "framegraph/vk/upload.hpp"
+
+namespace fg::vk::detail {
+
+GraphResources::GraphResources(Context& ctx, const GraphDesc& g) : ctx_(ctx) {
+  for (std::size_t i = 0; i < g.resources.size(); ++i) index_[g.resources[i].name] = i;
+  img_usage_.assign(g.resources.size(), VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+  buf_usage_.assign(g.resources.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  for (const auto& p : g.passes)
+    for (const auto* list : {&p.reads, &p.writes})
+      for (const auto& a : *list) {
+        auto it = index_.find(a.resource);
+        if (it == index_.end()) continue;
+        img_usage_[it->second] |= image_usage(a.access);
+        buf_usage_[it->second] |= buffer_usage(a.access);
+      }
+  type_bits_.assign(g.resources.size(), ~0u);
+  bool has_buffers = false, has_images = false;
+  for (const auto& r : g.resources) (r.kind == ResourceKind::buffer ? has_buffers : has_images) = true;
+  granularity_ = has_buffers && has_images ? ctx.properties().limits.bufferImageGranularity : VkDeviceSize{1};
+}
+
+VkImageCreateInfo GraphResources::image_info(const ResolvedResource& r, std::size_t logical) const {
+  VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ci.imageType = VK_IMAGE_TYPE_2D;
+  ci.format = to_vk(r.format);
+  ci.extent = {std::max(r.extent.width, 1u), std::max(r.extent.height, 1u), 1};
+  ci.mipLevels = std::max(r.mips, 1u);
+  ci.arrayLayers = std::max(r.layers, 1u);
+  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+  ci.usage = img_usage_[logical];
+  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  return ci;
+}
+
+VkBufferCreateInfo GraphResources::buffer_info(const ResolvedResource& r, std::size_t logical) const {
+  VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  ci.size = r.buffer_bytes;
+  ci.usage = buf_usage_[logical];
+  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  return ci;
+}
+
+MemoryRequirements GraphResources::requirements(const ResolvedResource& r) {
+  VkDevice dev = ctx_.device();
+  const std::size_t li = index_.at(r.name);
+  VkMemoryRequirements req{};
+  if (r.kind == ResourceKind::texture) {
+    const auto ci = image_info(r, li);
+    VkImage img = VK_NULL_HANDLE;
+    check(vkCreateImage(dev, &ci, nullptr, &img), "vkCreateImage (requirements)");
+    vkGetImageMemoryRequirements(dev, img, &req);
+    vkDestroyImage(dev, img, nullptr);
+  } else {
+    const auto ci = buffer_info(r, li);
+    VkBuffer buf = VK_NULL_HANDLE;
+    check(vkCreateBuffer(dev, &ci, nullptr, &buf), "vkCreateBuffer (requirements)");
+    vkGetBufferMemoryRequirements(dev, buf, &req);
+    vkDestroyBuffer(dev, buf, nullptr);
+  }
+  type_bits_[li] = req.memoryTypeBits;
+  return MemoryRequirements{req.size, std::max<VkDeviceSize>(req.alignment, granularity_)};
+}
+
+// One allocation per general heap; two per history pair, which swap roles at each frame.
+void GraphResources::allocate_heaps(const MemoryPlan& mem) {
+  std::uint32_t all_bits = ~0u;
+  for (const auto& p : plan_->lifetimes.phys)
+    if (p.role != Role::imported) all_bits &= type_bits_[static_cast<std::size_t>(p.logical)];
+  auto allocate = [&](VkDeviceSize bytes) {
+    const VkMemoryRequirements req{std::max<VkDeviceSize>(bytes, 1), 1, all_bits};
+    memories_.push_back(
+        allocate_memory(ctx_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "a graph heap (device-local, every resource)"));
+    allocated_bytes_ += req.size;
+    return memories_.back().get();
+  };
+  heap_memory_.assign(mem.heaps.size(), {VK_NULL_HANDLE, VK_NULL_HANDLE});
+  for (const auto& h : mem.heaps) {
+    auto& slot = heap_memory_[static_cast<std::size_t>(h.index)];
+    if (h.role == HeapRole::general) {
+      slot[0] = slot[1] = allocate(h.bytes);
+    } else if (h.role == HeapRole::history_prev_slot) {
+      const auto& partner = mem.heaps[static_cast<std::size_t>(h.partner)];
+      const VkDeviceSize bytes = std::max(h.bytes, partner.bytes);
+      VkDeviceMemory a = allocate(bytes), b = allocate(bytes);
+      // Parity p: the prev slot is pair[p], the current slot pair[1 - p].
+      slot = {a, b};
+      heap_memory_[static_cast<std::size_t>(h.partner)] = {b, a};
+    }
+  }
+}
+
+void GraphResources::check_imports(const CompiledGraph& plan, const std::map<std::string, ImportedImage>& imports,
+                                   const std::string& source, Diagnostics& diags) const {
+  for (const auto& p : plan.lifetimes.phys) {
+    if (p.role != Role::imported) continue;
+    const auto& r = plan.graph.resources[static_cast<std::size_t>(p.logical)];
+    const auto it = imports.find(r.name);
+    const ImportedImage* given = it == imports.end() ? nullptr : &it->second;
+    if (r.kind != ResourceKind::texture) {
+      diags.error({source, 0, 0}, "imported buffer '" + r.name + "' is not supported by the Vulkan backend yet",
+                  "import images only, or let the graph own the buffer");
+    } else if (!given || !given->image || !given->view) {
+      diags.error({source, 0, 0}, "imported resource '" + r.name + "' was not given an image",
+                  "pass it in GpuGraphOptions::imports");
+    } else if (!(given->extent == r.extent)) {
+      diags.error({source, 0, 0},
+                  "imported image '" + r.name + "' is " + std::to_string(given->extent.width) + "x" +
+                      std::to_string(given->extent.height) + " but the graph resolves it to " +
+                      std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height),
+                  "give the resource an absolute extent or import an image of that size");
+    }
+  }
+}
+
+// The engine's image, owned by the engine: check_imports has vetted it.
+void GraphResources::import_image(std::size_t i, const ResolvedResource& r, const ImportedImage& given) {
+  auto o = std::make_unique<OwnedImage>();
+  o->bound.image = given.image;
+  o->bound.view = given.view;
+  o->bound.mip_views.push_back(given.view);
+  o->bound.format = to_vk(r.format);
+  o->bound.fg_format = r.format;
+  o->bound.extent = r.extent;
+  o->bound.mips = given.mips;
+  images_.push_back(std::move(o));
+  const int idx = static_cast<int>(images_.size()) - 1;
+  phys_image_[i] = {idx, idx};
+}
+
+int GraphResources::create_image(const ResolvedResource& r, std::size_t logical, VkDeviceMemory m,
+                                 VkDeviceSize offset) {
+  VkDevice dev = ctx_.device();
+  auto o = std::make_unique<OwnedImage>();
+  const auto ci = image_info(r, logical);
+  VkImage img = VK_NULL_HANDLE;
+  check(vkCreateImage(dev, &ci, nullptr, &img), "vkCreateImage");
+  o->image = Unique<VkImage>(img, [dev](VkImage x) { vkDestroyImage(dev, x, nullptr); });
+  check(vkBindImageMemory(dev, img, m, offset), "vkBindImageMemory");
+  auto make_view = [&](std::uint32_t base, std::uint32_t count) {
+    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vi.image = img;
+    vi.viewType = ci.arrayLayers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+    vi.format = ci.format;
+    // Views see the depth aspect only: sampling depth-stencil needs one aspect.
+    vi.subresourceRange = {is_depth(r.format) ? VkImageAspectFlags(VK_IMAGE_ASPECT_DEPTH_BIT) : aspect_of(r.format),
+                           base, count, 0, ci.arrayLayers};
+    VkImageView v = VK_NULL_HANDLE;
+    check(vkCreateImageView(dev, &vi, nullptr, &v), "vkCreateImageView");
+    return Unique<VkImageView>(v, [dev](VkImageView x) { vkDestroyImageView(dev, x, nullptr); });
+  };
+  o->view = make_view(0, ci.mipLevels);
+  for (std::uint32_t mip = 0; mip < ci.mipLevels; ++mip) o->mip_views.push_back(make_view(mip, 1));
+  o->bound.image = img;
+  o->bound.view = o->view.get();
+  for (const auto& v : o->mip_views) o->bound.mip_views.push_back(v.get());
+  o->bound.format = ci.format;
+  o->bound.fg_format = r.format;
+  o->bound.extent = r.extent;
+  o->bound.mips = ci.mipLevels;
+  images_.push_back(std::move(o));
+  return static_cast<int>(images_.size()) - 1;
+}
+
+int GraphResources::create_buffer(const ResolvedResource& r, std::size_t logical, VkDeviceMemory m,
+                                  VkDeviceSize offset) {
+  VkDevice dev = ctx_.device();
+  auto o = std::make_unique<OwnedBuffer>();
+  const auto ci = buffer_info(r, logical);
+  VkBuffer buf = VK_NULL_HANDLE;
+  check(vkCreateBuffer(dev, &ci, nullptr, &buf), "vkCreateBuffer");
+  o->buffer = Unique<VkBuffer>(buf, [dev](VkBuffer x) { vkDestroyBuffer(dev, x, nullptr); });
+  check(vkBindBufferMemory(dev, buf, m, offset), "vkBindBufferMemory");
+  o->bound = {buf, ci.size};
+  buffers_.push_back(std::move(o));
+  return static_cast<int>(buffers_.size()) - 1;
+}
+
+void GraphResources::create(const CompiledGraph& plan, const std::map<std::string, ImportedImage>& imports) {
+  plan_ = &plan;
+  const auto& phys = plan.lifetimes.phys;
+  allocate_heaps(plan.memory);
+  phys_image_.assign(phys.size(), {-1, -1});
+  phys_buffer_.assign(phys.size(), {-1, -1});
+  // Two history copies bound to the same memory are the same object.
+  std::map<std::tuple<VkDeviceMemory, VkDeviceSize, int>, int> shared;
+  for (std::size_t i = 0; i < phys.size(); ++i) {
+    const auto& p = phys[i];
+    const auto logical = static_cast<std::size_t>(p.logical);
+    const auto& r = plan.graph.resources[logical];
+    if (p.role == Role::imported) {
+      import_image(i, r, imports.at(r.name));
+      continue;
+    }
+    const auto& pl = plan.memory.placements[i];
+    const bool history = p.role == Role::history_current || p.role == Role::history_prev;
+    auto& table = r.kind == ResourceKind::texture ? phys_image_ : phys_buffer_;
+    for (std::size_t parity = 0; parity < 2; ++parity) {
+      VkDeviceMemory m = heap_memory_[static_cast<std::size_t>(pl.heap)][parity];
+      const auto key = std::make_tuple(m, pl.offset, history ? p.logical : -1 - static_cast<int>(i));
+      auto it = shared.find(key);
+      const int idx = it != shared.end()                ? it->second
+                      : r.kind == ResourceKind::texture ? create_image(r, logical, m, pl.offset)
+                                                        : create_buffer(r, logical, m, pl.offset);
+      table[i][parity] = idx;
+      shared[key] = idx;
+    }
+  }
+}
+
+const BoundImage* GraphResources::image(int physical, int parity) const {
+  if (physical < 0 || static_cast<std::size_t>(physical) >= phys_image_.size()) return nullptr;
+  const int i = phys_image_[static_cast<std::size_t>(physical)][static_cast<std::size_t>(parity & 1)];
+  return i < 0 ? nullptr : &images_[static_cast<std::size_t>(i)]->bound;
+}
+
+const BoundBuffer* GraphResources::buffer(int physical, int parity) const {
+  if (physical < 0 || static_cast<std::size_t>(physical) >= phys_buffer_.size()) return nullptr;
+  const int i = phys_buffer_[static_cast<std::size_t>(physical)][static_cast<std::size_t>(parity & 1)];
+  return i < 0 ? nullptr : &buffers_[static_cast<std::size_t>(i)]->bound;
+}
+
+bool GraphResources::history_valid(const SlotRef& s, const FrameInfo& frame) const {
+  if (!s.bound() || !plan_) return false;
+  const auto& ph = plan_->lifetimes.phys[static_cast<std::size_t>(s.physical)];
+  if (ph.role != Role::history_prev) return true;
+  const auto& r = plan_->graph.resources[static_cast<std::size_t>(ph.logical)];
+  return frame.index > 0 || r.first_frame == FirstFrame::clear;
+}
+
+}  // namespace fg::vk::detail

@@ -1,0 +1,81 @@
+#pragma once
+// The device side of a plan's resources: usage flags from every declared access, the memory
+// requirements the compiler places with, heaps allocated per the memory plan, and images and
+// buffers bound at their planned offsets. History copies that share memory are one image: this
+// frame's current copy is next frame's previous one.
+
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/plan.hpp"
+#include "framegraph/vk/gpu_graph.hpp"
+#include "framegraph/vk/handle.hpp"
+#include "framegraph/vk/pass.hpp"
+
+namespace fg::vk::detail {
+
+class GraphResources : public PassResources {
+ public:
+  /// Usage flags for every resource of `g` from its accesses, plus transfers (readback, clears).
+  GraphResources(Context& ctx, const GraphDesc& g);
+
+  /// Size and alignment of `r` on this device (an image or buffer is created and queried).
+  MemoryRequirements requirements(const ResolvedResource& r);
+
+  /// Reports every imported resource of `plan` that `imports` gives no usable image for (the
+  /// caller's problem, reported against `source`). Allocates nothing.
+  void check_imports(const CompiledGraph& plan, const std::map<std::string, ImportedImage>& imports,
+                     const std::string& source, Diagnostics& diags) const;
+  /// Allocates the plan's heaps and creates every physical resource in them; the imports must
+  /// have passed check_imports.
+  void create(const CompiledGraph& plan, const std::map<std::string, ImportedImage>& imports);
+
+  std::uint64_t allocated_bytes() const { return allocated_bytes_; }
+  /// The image or buffer a physical resource uses on a frame parity; nullptr when it has none.
+  const BoundImage* image(int physical, int parity) const;
+  const BoundBuffer* buffer(int physical, int parity) const;
+
+  const BoundImage* image(const SlotRef& s, int parity) const override { return image(s.physical, parity); }
+  const BoundBuffer* buffer(const SlotRef& s, int parity) const override { return buffer(s.physical, parity); }
+  bool history_valid(const SlotRef& s, const FrameInfo& frame) const override;
+
+ private:
+  struct OwnedImage {
+    Unique<VkImage> image;
+    Unique<VkImageView> view;
+    std::vector<Unique<VkImageView>> mip_views;
+    BoundImage bound;
+  };
+  struct OwnedBuffer {
+    Unique<VkBuffer> buffer;
+    BoundBuffer bound;
+  };
+
+  VkImageCreateInfo image_info(const ResolvedResource& r, std::size_t logical) const;
+  VkBufferCreateInfo buffer_info(const ResolvedResource& r, std::size_t logical) const;
+  void allocate_heaps(const MemoryPlan& mem);
+  void import_image(std::size_t physical, const ResolvedResource& r, const ImportedImage& given);
+  int create_image(const ResolvedResource& r, std::size_t logical, VkDeviceMemory m, VkDeviceSize offset);
+  int create_buffer(const ResolvedResource& r, std::size_t logical, VkDeviceMemory m, VkDeviceSize offset);
+
+  Context& ctx_;
+  const CompiledGraph* plan_ = nullptr;
+  std::map<std::string, std::size_t> index_;  // logical resource by name
+  std::vector<VkImageUsageFlags> img_usage_;   // per logical
+  std::vector<VkBufferUsageFlags> buf_usage_;  // per logical
+  std::vector<std::uint32_t> type_bits_;       // per logical, from the requirements query
+  VkDeviceSize granularity_ = 1;
+
+  std::vector<Unique<VkDeviceMemory>> memories_;
+  std::vector<std::array<VkDeviceMemory, 2>> heap_memory_;  // per heap, per parity
+  std::vector<std::unique_ptr<OwnedImage>> images_;
+  std::vector<std::unique_ptr<OwnedBuffer>> buffers_;
+  std::vector<std::array<int, 2>> phys_image_;   // per physical, per parity: index into images_ or -1
+  std::vector<std::array<int, 2>> phys_buffer_;  // per physical, per parity: index into buffers_ or -1
+  std::uint64_t allocated_bytes_ = 0;
+};
+
+}  // namespace fg::vk::detail

@@ -1,0 +1,219 @@
+// Recording a GpuGraph's frame (planned barriers, first-frame history clears, labels, timestamps,
+// the passes), reading its timestamps back, and reading resources back to the host.
+#include <cstring>
+
+#include "framegraph/vk/check.hpp"
+#include "framegraph/vk/detail/gpu_graph_impl.hpp"
+#include "framegraph/vk/translate.hpp"
+#include "framegraph/vk/upload.hpp"
+
+namespace fg::vk {
+
+namespace {
+
+struct BarrierBatch {
+  std::vector<VkImageMemoryBarrier2> images;
+  std::vector<VkBufferMemoryBarrier2> buffers;
+  void flush(VkCommandBuffer cmd) {
+    if (images.empty() && buffers.empty()) return;
+    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    di.imageMemoryBarrierCount = static_cast<std::uint32_t>(images.size());
+    di.pImageMemoryBarriers = images.data();
+    di.bufferMemoryBarrierCount = static_cast<std::uint32_t>(buffers.size());
+    di.pBufferMemoryBarriers = buffers.data();
+    vkCmdPipelineBarrier2(cmd, &di);
+    images.clear();
+    buffers.clear();
+  }
+};
+
+}  // namespace
+
+void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
+  if (!ok_) throw Error("GpuGraph::record on a graph that failed to build");
+  auto& im = *impl_;
+  const int parity = static_cast<int>(frame_index & 1);
+  const FrameInfo frame{frame_index, parity, static_cast<double>(frame_index) / 60.0};
+  const auto& phys = plan_.lifetimes.phys;
+  BarrierBatch batch;
+  auto add = [&](const Barrier& b) {
+    const auto i = static_cast<std::size_t>(b.resource);
+    const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
+    if (r.kind == ResourceKind::texture) {
+      const BoundImage* img = im.res.image(static_cast<int>(i), parity);
+      if (!img) return;
+      VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+      ib.srcStageMask = to_vk_stages(b.src_stages);
+      ib.srcAccessMask = to_vk_access(b.src_access);
+      ib.dstStageMask = to_vk_stages(b.dst_stages);
+      ib.dstAccessMask = to_vk_access(b.dst_access);
+      ib.oldLayout = to_vk(b.old_layout);
+      ib.newLayout = to_vk(b.new_layout);
+      ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+      ib.image = img->image;
+      ib.subresourceRange = {aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
+      batch.images.push_back(ib);
+    } else {
+      const BoundBuffer* buf = im.res.buffer(static_cast<int>(i), parity);
+      if (!buf) return;
+      VkBufferMemoryBarrier2 bb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+      bb.srcStageMask = to_vk_stages(b.src_stages);
+      bb.srcAccessMask = to_vk_access(b.src_access);
+      bb.dstStageMask = to_vk_stages(b.dst_stages);
+      bb.dstAccessMask = to_vk_access(b.dst_access);
+      bb.srcQueueFamilyIndex = bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+      bb.buffer = buf->buffer;
+      bb.offset = 0;
+      bb.size = VK_WHOLE_SIZE;
+      batch.buffers.push_back(bb);
+    }
+  };
+
+  // First frame: previous copies have never been written. Put them in the layout the plan
+  // expects at frame start, cleared when the resource asks for it.
+  if (frame_index == 0) {
+    std::vector<std::size_t> clears;
+    for (std::size_t i = 0; i < phys.size(); ++i) {
+      if (phys[i].role != Role::history_prev) continue;
+      const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
+      const bool clear = r.first_frame == FirstFrame::clear;
+      Barrier b;
+      b.resource = static_cast<int>(i);
+      b.old_layout = Layout::undefined;
+      b.new_layout = clear ? Layout::transfer_dst : plan_.barriers.initial_layout[i];
+      b.dst_stages = clear ? kStageTransfer : kStageAllCommands;
+      b.dst_access = clear ? kAccessTransferWrite : (kAccessMemoryRead | kAccessMemoryWrite);
+      if (r.kind == ResourceKind::buffer) b.new_layout = b.old_layout = Layout::none;
+      add(b);
+      if (clear) clears.push_back(i);
+    }
+    batch.flush(cmd);
+    for (std::size_t i : clears) {
+      const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
+      if (r.kind == ResourceKind::texture) {
+        const auto& img = *im.res.image(static_cast<int>(i), parity);
+        const VkImageSubresourceRange range{aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0,
+                                            VK_REMAINING_ARRAY_LAYERS};
+        if (is_depth(r.format)) {
+          const VkClearDepthStencilValue zero{0.0f, 0};
+          vkCmdClearDepthStencilImage(cmd, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+        } else {
+          const VkClearColorValue zero{};
+          vkCmdClearColorImage(cmd, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+        }
+        Barrier b;
+        b.resource = static_cast<int>(i);
+        b.old_layout = Layout::transfer_dst;
+        b.new_layout = plan_.barriers.initial_layout[i];
+        b.src_stages = kStageTransfer;
+        b.src_access = kAccessTransferWrite;
+        b.dst_stages = kStageAllCommands;
+        b.dst_access = kAccessMemoryRead | kAccessMemoryWrite;
+        add(b);
+      } else {
+        const auto& buf = *im.res.buffer(static_cast<int>(i), parity);
+        vkCmdFillBuffer(cmd, buf.buffer, 0, VK_WHOLE_SIZE, 0);
+        Barrier b;
+        b.resource = static_cast<int>(i);
+        b.old_layout = b.new_layout = Layout::none;
+        b.src_stages = kStageTransfer;
+        b.src_access = kAccessTransferWrite;
+        b.dst_stages = kStageAllCommands;
+        b.dst_access = kAccessMemoryRead | kAccessMemoryWrite;
+        add(b);
+      }
+    }
+    batch.flush(cmd);
+  }
+
+  im.last_recorded = frame_index;
+  VkQueryPool queries = im.timing ? im.queries[parity].get() : VK_NULL_HANDLE;
+  if (im.timing) vkCmdResetQueryPool(cmd, queries, 0, static_cast<std::uint32_t>(2 * plan_.order.size()));
+  for (std::size_t pos = 0; pos < plan_.order.size(); ++pos) {
+    const int p = plan_.order[pos];
+    const auto& rp = plan_.graph.passes[static_cast<std::size_t>(p)];
+    for (const auto& b : plan_.barriers.before_pass[pos]) add(b);
+    batch.flush(cmd);
+    if (im.begin_label) {
+      VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
+      label.pLabelName = rp.name.c_str();
+      im.begin_label(cmd, &label);
+    }
+    if (im.timing)
+      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, static_cast<std::uint32_t>(2 * pos));
+    RecordContext rc{ctx_, cmd, frame, im.res};
+    im.impls[pos]->record(rc);
+    if (im.timing && im.serialize) {
+      VkMemoryBarrier2 all{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+      all.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+      all.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+      all.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+      all.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+      VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+      di.memoryBarrierCount = 1;
+      di.pMemoryBarriers = &all;
+      vkCmdPipelineBarrier2(cmd, &di);
+    }
+    if (im.timing)
+      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries,
+                           static_cast<std::uint32_t>(2 * pos + 1));
+    if (im.end_label) im.end_label(cmd);
+  }
+  for (const auto& b : plan_.barriers.frame_end) add(b);
+  batch.flush(cmd);
+}
+
+std::vector<double> GpuGraph::pass_milliseconds() {
+  auto ms = try_pass_milliseconds(impl_->last_recorded, true);
+  return ms ? *ms : std::vector<double>(plan_.order.size(), 0.0);
+}
+
+std::optional<std::vector<double>> GpuGraph::try_pass_milliseconds(std::uint64_t frame_index, bool wait) {
+  auto& im = *impl_;
+  std::vector<double> ms(plan_.order.size(), 0.0);
+  if (!im.timing) return ms;
+  std::vector<std::uint64_t> ticks(2 * plan_.order.size());
+  const VkResult r = vkGetQueryPoolResults(ctx_.device(), im.queries[frame_index & 1].get(), 0,
+                                           static_cast<std::uint32_t>(ticks.size()),
+                                           ticks.size() * sizeof(std::uint64_t), ticks.data(), sizeof(std::uint64_t),
+                                           VK_QUERY_RESULT_64_BIT | (wait ? VK_QUERY_RESULT_WAIT_BIT : 0));
+  if (r == VK_NOT_READY) return std::nullopt;
+  check(r, "vkGetQueryPoolResults");
+  for (std::size_t i = 0; i < ms.size(); ++i)
+    ms[i] = static_cast<double>(ticks[2 * i + 1] - ticks[2 * i]) * ctx_.timestamp_period_ns() * 1e-6;
+  return ms;
+}
+
+std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t frame_index) {
+  const int i = plan_.physical_index(name);
+  if (i < 0) return std::nullopt;
+  const auto& r =
+      plan_.graph.resources[static_cast<std::size_t>(plan_.lifetimes.phys[static_cast<std::size_t>(i)].logical)];
+  const BoundImage* img = image(name, frame_index);
+  if (!img || r.format == Format::d24s8 || r.format == Format::d32fs8) return std::nullopt;
+  const VkDeviceSize bytes = VkDeviceSize{img->extent.width} * img->extent.height * texel_bytes(r.format);
+  HostBuffer staging(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  const VkImageLayout layout = to_vk(plan_.barriers.final_layout[static_cast<std::size_t>(i)]);
+  const VkImageAspectFlags aspect = is_depth(r.format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+  ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
+    image_barrier(cmd, img->image, aspect_of(r.format), layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {aspect, 0, 0, 1};
+    copy.imageExtent = {img->extent.width, img->extent.height, 1};
+    vkCmdCopyImageToBuffer(cmd, img->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.get(), 1, &copy);
+    // Back to where the plan left it, so the next frame's barriers still hold.
+    image_barrier(cmd, img->image, aspect_of(r.format), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                  layout == VK_IMAGE_LAYOUT_UNDEFINED ? VK_IMAGE_LAYOUT_GENERAL : layout, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
+  });
+  Readback out;
+  out.extent = img->extent;
+  out.format = r.format;
+  out.bytes.resize(bytes);
+  std::memcpy(out.bytes.data(), staging.data(), bytes);
+  return out;
+}
+
+}  // namespace fg::vk

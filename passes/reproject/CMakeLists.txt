@@ -1,0 +1,1 @@
+fg_add_pass_family(NAME reproject SCHEMA reproject.cpp)

@@ -1,0 +1,52 @@
+// What the TAA passes hand their shaders: push constants, flag bits and enum values, included by
+// passes/taa/taa_vk.cpp and by shaders/taa/*.comp.
+#ifndef FG_TAA_INTERFACE_H
+#define FG_TAA_INTERFACE_H
+
+#include "../common/interface.h"
+
+FG_GPU_BEGIN
+
+// Flags both types' push constants carry.
+FG_CONST(int, kTaaLuma, 1)            // weight by 1 / (1 + luma)
+FG_CONST(int, kTaaDilate, 2)          // take motion from the closest depth in the neighbourhood
+FG_CONST(int, kTaaHistoryValid, 4)    // history holds last frame's output (not the first frame)
+FG_CONST(int, kTaaHasDepth, 8)
+FG_CONST(int, kTaaHasMotion, 16)
+FG_CONST(int, kTaaHasDepthHistory, 32)  // bound, and last frame's depth is valid
+FG_CONST(int, kTaaMotionDepth, 64)      // motion.b holds the surface's reverse-Z depth last frame
+
+// taa's `history_filter`.
+FG_CONST(int, kTaaFilterBilinear, 0)
+FG_CONST(int, kTaaFilterCatmullRom, 1)  // 5 taps
+// taa's `rectification`.
+FG_CONST(int, kTaaRectNone, 0)
+FG_CONST(int, kTaaRectAabbClamp, 1)
+FG_CONST(int, kTaaRectAabbClip, 2)
+FG_CONST(int, kTaaRectVarianceClip, 3)
+
+struct TaaPush {
+  int history_filter;  // kTaaFilter*
+  int rectification;   // kTaaRect*
+  float gamma;         // variance box half-width in standard deviations
+  float blend;         // weight of the current frame
+  int flags;           // kTaa* bits
+  float disocclusion;  // relative reverse-Z tolerance of the disocclusion test
+};
+FG_CHECK_SIZE(TaaPush, 24)
+FG_CHECK_OFFSET(TaaPush, flags, 16)
+FG_CHECK_OFFSET(TaaPush, disocclusion, 20)
+
+struct TaaFastPush {
+  float feedback_min;  // history weight where history and this frame differ most
+  float feedback_max;  // history weight where they agree
+  int flags;           // kTaa* bits
+  float disocclusion;  // relative reverse-Z tolerance of the disocclusion test
+};
+FG_CHECK_SIZE(TaaFastPush, 16)
+FG_CHECK_OFFSET(TaaFastPush, flags, 8)
+FG_CHECK_OFFSET(TaaFastPush, disocclusion, 12)
+
+FG_GPU_END
+
+#endif
