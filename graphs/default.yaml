@@ -11,7 +11,7 @@ resources:
   motion:     { format: rg16f }
   hdr:        { format: rgba16f }
   hiz:        { format: r32f, mips: full }
-  ssr_hit:    { format: rgba16f }
+  ssr_hit:    { format: rgba32f }
   reflection: { format: rgba16f, history: true, first_frame: invalid }
   lit:        { format: rgba16f }
   taa_out:    { format: rgba16f, history: true, first_frame: invalid }

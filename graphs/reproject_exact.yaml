@@ -12,7 +12,7 @@ resources:
   motion:     { format: rg16f }
   hdr:        { format: rgba16f }
   hiz:        { format: r32f, mips: full }
-  ssr_hit:    { format: rgba16f }
+  ssr_hit:    { format: rgba32f }
   reflection: { format: rgba16f, history: true }
   lit:        { format: rgba16f }
   ldr:        { format: rgba8 }

@@ -9,7 +9,7 @@ resources:
   albedo:     { format: rgba8 }
   motion:     { format: rg16f }
   hdr:        { format: rgba16f }
-  ssr_hit:    { format: rgba16f }
+  ssr_hit:    { format: rgba32f }
   reflection: { format: rgba16f, history: true }
   lit:        { format: rgba16f }
   ldr:        { format: rgba8 }

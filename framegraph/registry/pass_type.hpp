@@ -40,10 +40,21 @@ struct SlotSchema {
   float default_scale = 1.0f;      ///< of the output size, or of `extent_from`'s resource
   std::string extent_from;         ///< an input slot whose resource sets the extent
   std::uint32_t default_mips = 1;  ///< 0: full chain
+  /// Outputs only: the resource has as many layers as this integer param of the pass (one layer
+  /// per ray, say). resolve_slot_layers sets it; empty: layers are the resource's own business.
+  std::string layers_param;
   std::string doc;
 };
 
 struct PassDecl;
+class Params;
+
+/// What the scene at hand offers, for deciding which passes a frame needs (model only what the
+/// scene requires). Unknown facts are empty; a pass that needs a fact it lacks is needed.
+struct SceneFacts {
+  /// The lowest perceptual roughness of any material the scene draws.
+  std::optional<double> smoothest_roughness;
+};
 
 /// A pass type: name, slots, params, and optional extra checks across params and slots.
 struct PassType {
@@ -56,6 +67,10 @@ struct PassType {
   std::vector<ParamSchema> params;
   /// Checks that need more than one field (a method that needs an optional input, say).
   std::function<void(const PassDecl&, const PassType&, Diagnostics&)> check;
+  /// Why a pass of this type is not needed with these params in this scene (it is then skipped,
+  /// and so is everything only it needed: see skip_unneeded_passes); nullopt or no function:
+  /// needed.
+  std::function<std::optional<std::string>(const Params&, const SceneFacts&)> needed;
 
   const SlotSchema* input(const std::string& slot) const;
   const SlotSchema* output(const std::string& slot) const;

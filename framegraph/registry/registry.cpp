@@ -276,6 +276,40 @@ void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& di
   }
 }
 
+std::uint32_t slot_layers(const PassDesc& p, const SlotSchema& s, const PassType& type) {
+  if (s.layers_param.empty()) return 0;
+  const ParamSchema* ps = type.param(s.layers_param);
+  if (!ps) return 0;
+  auto it = p.params.find(s.layers_param);
+  const ParamValue& v = it != p.params.end() ? it->second : ps->default_value;
+  if (const auto* i = std::get_if<std::int64_t>(&v.value)) return static_cast<std::uint32_t>(std::max<std::int64_t>(*i, 1));
+  return 0;
+}
+
+void resolve_slot_layers(GraphDesc& g, const Registry& reg, Diagnostics& diags, bool overwrite) {
+  for (const auto& p : g.passes) {
+    const PassType* type = p.type.empty() ? nullptr : reg.find(p.type);
+    if (!type) continue;
+    for (const auto& a : p.writes) {
+      const SlotSchema* s = type->output(a.slot);
+      const std::uint32_t want = s ? slot_layers(p, *s, *type) : 0;
+      ResourceDesc* r = want ? g.find_resource(a.resource) : nullptr;
+      if (!r || r->layers == want) continue;
+      if (r->layers == 1 || overwrite) {
+        r->layers = want;
+        continue;
+      }
+      SourceLoc l = a.loc.known() ? a.loc : p.loc;
+      if (l.file.empty()) l.file = g.source;
+      diags.error(l,
+                  "slot '" + s->name + "' of pass '" + p.name + "' writes " + std::to_string(want) + " layers (" +
+                      s->layers_param + "), but '" + r->name + "' is declared with " + std::to_string(r->layers),
+                  "remove `layers:` from '" + r->name + "' (it follows " + s->layers_param + ") or make it " +
+                      std::to_string(want));
+    }
+  }
+}
+
 namespace {
 
 // Formats `from` accepts that `to` does not ("any" is an empty list).

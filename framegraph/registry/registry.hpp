@@ -42,6 +42,16 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
 /// whole graph is declared (resources may be declared after the passes that use them).
 void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& diags);
 
+/// For every output slot with a `layers_param`: the bound resource gets as many layers as the
+/// pass's param says. A resource declared with one layer (the default) takes the param's value;
+/// one declared with another count is an error naming both, unless `overwrite` (after a param was
+/// changed on the command line).
+void resolve_slot_layers(GraphDesc& g, const Registry& reg, Diagnostics& diags, bool overwrite = false);
+
+/// The layer count a pass's output slot asks for (its layers_param's value), or 0 when the slot
+/// leaves layers to the resource.
+std::uint32_t slot_layers(const PassDesc& p, const SlotSchema& s, const PassType& type);
+
 /// Converts a param value to the schema's type (an integer is a valid float, for instance), or
 /// reports why it cannot. Returns nullopt on error.
 std::optional<ParamValue> coerce_param(const ParamSchema& schema, const ParamValue& v, const std::string& pass,

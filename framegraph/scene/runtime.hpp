@@ -10,6 +10,14 @@
 
 namespace fg::scene {
 
+/// The cameras one frame was drawn with: the G-buffer publishes them when it records, so later
+/// passes of the frame (the reflection passes) use exactly its matrices, jitter included.
+struct DrawnFrame {
+  std::uint64_t frame = ~std::uint64_t{0};  ///< the frame index; none drawn yet: all ones
+  FrameCamera cur;                          ///< this frame's camera
+  FrameCamera prev;                         ///< last frame's, as the G-buffer's motion vectors use it
+};
+
 /// A run's scene, scripted camera path and lens, handed to the passes that draw it.
 struct Runtime {
   Scene scene;
@@ -20,6 +28,11 @@ struct Runtime {
   /// Replaces the Halton jitter with this sub-pixel offset (pixels, same sign convention), for
   /// supersampled references that place their samples themselves.
   std::optional<glm::vec2> jitter_override;
+  /// Set by the G-buffer pass as it records each frame (see DrawnFrame).
+  DrawnFrame drawn;
+
+  /// The cameras of `frame` when the G-buffer has drawn it, else nullptr.
+  const DrawnFrame* drawn_for(std::uint64_t frame) const { return drawn.frame == frame ? &drawn : nullptr; }
 
   /// The camera at `frame` for an image of `size`.
   FrameCamera camera(std::uint64_t frame, Extent2D size, bool jitter, int phases) const {

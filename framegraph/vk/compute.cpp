@@ -14,6 +14,8 @@ VkDescriptorType descriptor_type(ComputeBinding::Kind k) {
       return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
     case ComputeBinding::Kind::storage_buffer:
       return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    case ComputeBinding::Kind::uniform_buffer:
+      return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
   }
   return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
 }
@@ -139,14 +141,22 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
       const auto& b = bindings[i];
       if (b.kind != program.kinds()[i])
         throw SlotError(who + ": binding " + std::to_string(i) + " ('" + b.slot.name + "') is of another kind than the shader's");
-      const SlotRef& slot = b.slot.bound() || !b.fallback.bound() ? b.slot : b.fallback;
-      if (!slot.bound())
-        throw SlotError(who + " binds slot '" + b.slot.name + "' to its shader, but nothing is bound to it");
       VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
       w.dstSet = sets_[parity];
       w.dstBinding = i;
       w.descriptorCount = 1;
       w.descriptorType = descriptor_type(b.kind);
+      if (b.owned[static_cast<std::size_t>(parity)]) {
+        binfos[i] = {b.owned[static_cast<std::size_t>(parity)], 0, VK_WHOLE_SIZE};
+        w.pBufferInfo = &binfos[i];
+        writes.push_back(w);
+        continue;
+      }
+      if (b.kind == ComputeBinding::Kind::uniform_buffer)
+        throw SlotError(who + ": binding " + std::to_string(i) + " is a uniform buffer without a buffer");
+      const SlotRef& slot = b.slot.bound() || !b.fallback.bound() ? b.slot : b.fallback;
+      if (!slot.bound())
+        throw SlotError(who + " binds slot '" + b.slot.name + "' to its shader, but nothing is bound to it");
       if (b.kind == ComputeBinding::Kind::storage_buffer) {
         const BoundBuffer* buf = cc.res.buffer(slot, parity);
         if (!buf) throw SlotError(who + ": slot '" + slot.name + "' is not a buffer");
@@ -155,13 +165,16 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
       } else {
         const BoundImage* img = cc.res.image(slot, parity);
         if (!img) throw SlotError(who + ": slot '" + slot.name + "' is not a texture");
+        if (b.array && !img->array_view)
+          throw SlotError(who + ": slot '" + slot.name + "' has no layered view (an imported image?)");
         if (b.kind == ComputeBinding::Kind::sampled) {
-          infos[i] = {filterable(img->format) ? linear_.get() : nearest_.get(), img->view,
+          infos[i] = {filterable(img->format) ? linear_.get() : nearest_.get(), b.array ? img->array_view : img->view,
                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
         } else {
-          if (b.mip >= img->mip_views.size())
+          const auto& views = b.array ? img->array_mip_views : img->mip_views;
+          if (b.mip >= views.size())
             throw SlotError(who + ": slot '" + slot.name + "' has no mip " + std::to_string(b.mip));
-          infos[i] = {VK_NULL_HANDLE, img->mip_views[b.mip], VK_IMAGE_LAYOUT_GENERAL};
+          infos[i] = {VK_NULL_HANDLE, views[b.mip], VK_IMAGE_LAYOUT_GENERAL};
         }
         w.pImageInfo = &infos[i];
       }

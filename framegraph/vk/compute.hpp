@@ -4,6 +4,7 @@
 // ComputePass puts them together as one dispatch of 8x8 groups over an image's extent, with a
 // push-constant block filled per frame. Passes with several dispatches use the first two alone.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -20,6 +21,7 @@ struct ComputeBinding {
     sampled,        ///< an input through a sampler (linear where the format filters, else nearest)
     storage_image,  ///< an image for imageLoad/imageStore, at `mip`
     storage_buffer,
+    uniform_buffer,  ///< a pass-owned buffer (`owned`), not a slot
   };
   SlotRef slot;
   Kind kind = Kind::sampled;
@@ -27,6 +29,11 @@ struct ComputeBinding {
   /// For an optional slot left unbound: the slot bound in its place (the shader is told through
   /// its push constants not to read it).
   SlotRef fallback;
+  /// Images: bind the 2D_ARRAY view (sampler2DArray, image2DArray) whatever the layer count.
+  bool array = false;
+  /// Instead of a slot: a buffer the pass owns, one per frame parity (uniforms it writes per
+  /// frame). Kind must be uniform_buffer or storage_buffer.
+  std::array<VkBuffer, 2> owned{VK_NULL_HANDLE, VK_NULL_HANDLE};
 };
 
 /// A compute pipeline with one descriptor set of `kinds` (binding i of kinds[i]) and a push

@@ -44,6 +44,13 @@ void check_bindings(const PassDesc& p, const PassType& type, const GraphDesc& g,
                     who + " accesses " + dir + " slot '" + a.slot + "' as " + access_name(a.access) +
                         ", but its type declares " + access_name(s->access),
                     "declare the access the schema gives (`fg passes " + p.type + "`)");
+      const ResourceDesc* r = g.find_resource(a.resource);
+      if (const std::uint32_t layers = slot_layers(p, *s, type); layers && r && r->layers != layers)
+        diags.error(loc,
+                    who + " writes " + std::to_string(layers) + " layers (" + s->layers_param + ") into '" +
+                        a.resource + "', which has " + std::to_string(r->layers),
+                    "give '" + a.resource + "' " + std::to_string(layers) +
+                        " layers (fg::resolve_slot_layers does, as the YAML loader does)");
     }
     for (const auto& s : slots) {
       if (s.optional) continue;

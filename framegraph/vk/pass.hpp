@@ -25,12 +25,17 @@ namespace fg::vk {
 /// One image as a pass sees it.
 struct BoundImage {
   VkImage image = VK_NULL_HANDLE;
-  VkImageView view = VK_NULL_HANDLE;   ///< every mip
+  VkImageView view = VK_NULL_HANDLE;   ///< every mip (2D, or 2D_ARRAY when layers > 1)
   std::vector<VkImageView> mip_views;  ///< one per mip, for storage writes
+  /// The same as 2D_ARRAY views whatever the layer count, for shaders that take a layered image
+  /// (sampler2DArray, image2DArray). VK_NULL_HANDLE for imported images.
+  VkImageView array_view = VK_NULL_HANDLE;
+  std::vector<VkImageView> array_mip_views;
   VkFormat format = VK_FORMAT_UNDEFINED;
   Format fg_format = Format::undefined;
   Extent2D extent{};
   std::uint32_t mips = 1;
+  std::uint32_t layers = 1;
 };
 
 /// One buffer as a pass sees it.

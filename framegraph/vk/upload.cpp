@@ -110,4 +110,8 @@ Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, Vk
   view_ = Unique<VkImageView>(v, [dev](VkImageView x) { vkDestroyImageView(dev, x, nullptr); });
 }
 
+ParityUniforms::ParityUniforms(Context& ctx, VkDeviceSize bytes)
+    : buffers_{HostBuffer(ctx, bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT),
+               HostBuffer(ctx, bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT)} {}
+
 }  // namespace fg::vk

@@ -2,6 +2,7 @@
 // Device objects that passes own outside the graph's heaps: host-visible buffers (vertex,
 // index, per-frame uniforms) and sampled textures uploaded once.
 
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -37,6 +38,19 @@ class HostBuffer {
   Unique<VkBuffer> buffer_;
   void* mapped_ = nullptr;
   VkDeviceSize size_ = 0;
+};
+
+/// A uniform buffer per frame parity, host-visible, that a pass rewrites each frame: the frame in
+/// flight keeps reading its own copy.
+class ParityUniforms {
+ public:
+  ParityUniforms(Context& ctx, VkDeviceSize bytes);
+  /// For ComputeBinding::owned.
+  std::array<VkBuffer, 2> buffers() const { return {buffers_[0].get(), buffers_[1].get()}; }
+  void write(int parity, const void* data, VkDeviceSize bytes) { buffers_[parity & 1].write(data, bytes); }
+
+ private:
+  HostBuffer buffers_[2];
 };
 
 /// A 2D texture, uploaded once and left in SHADER_READ_ONLY_OPTIMAL. `texels` holds

@@ -1,1 +1,2 @@
-fg_add_pass_family(NAME composite SCHEMA composite.cpp)
+fg_add_pass_family(NAME composite SCHEMA composite.cpp VK composite_vk.cpp SHADERS composite/composite.comp
+                   LINK fg_scene)

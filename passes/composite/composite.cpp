@@ -7,14 +7,16 @@ void register_composite(Registry& reg) {
   PassType t;
   t.name = "composite";
   t.family = "composite";
-  t.doc = "Adds reflections to lit colour, weighted by Fresnel and roughness";
+  t.doc = "Adds reflections to lit colour, weighted by Schlick Fresnel from the material and faded by roughness";
   t.inputs = {in_texture("color", kHdrFormats, "lit HDR colour"),
-              in_texture("reflection", kHdrFormats, "reflection colour, alpha = confidence"),
+              in_texture("reflection", kHdrFormats, "reflection, premultiplied by confidence (alpha)"),
               in_texture("normal", kNormalFormats, "view-space normal + roughness"),
               in_texture("albedo", kAlbedoFormats, "base colour + metalness")};
   t.outputs = {
       out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "HDR colour with reflections")};
-  t.params = {param_float("reflection_intensity", 1.0, 0.0, 4.0, "scale of the reflection term")};
+  t.params = {param_float("reflection_intensity", 1.0, 0.0, 4.0, "scale of the reflection term"),
+              param_vec("roughness_fade", {0.4, 0.6}, 0.0, 1.0,
+                        "roughness where the reflection starts to fade, and where it is gone")};
   reg.add(std::move(t));
 }
 

@@ -1,4 +1,4 @@
-// hiz.build: a depth pyramid for hierarchical SSR tracing.
+// hiz.build: the depth pyramid the hierarchical SSR tracer walks.
 #include "passes/builtin.hpp"
 
 namespace fg::passes {
@@ -7,15 +7,16 @@ void register_hiz(Registry& reg) {
   PassType t;
   t.name = "hiz.build";
   t.family = "hiz";
-  t.doc = "Builds a min/max depth pyramid (full mip chain) from the depth buffer";
-  t.inputs = {in_texture("depth", kDepthFormats, "reverse-Z depth")};
-  auto out = out_texture("hiz", Access::storage_write, Format::r32f, {Format::r32f, Format::rg32f, Format::r16f},
-                         "depth pyramid; mip 0 is a copy of depth (depth formats cannot be storage images)");
+  t.doc = "Builds the full mip chain of a reverse-Z depth pyramid: each texel keeps the closest depth of its "
+          "footprint (and the farthest in g for rg32f); odd sizes covered exactly";
+  std::vector<Format> depth_formats = kDepthFormats;
+  depth_formats.push_back(Format::r32f);
+  t.inputs = {in_texture("depth", depth_formats, "reverse-Z depth (a depth buffer, or an r32f copy of one)")};
+  auto out = out_texture("hiz", Access::storage_write, Format::r32f, {Format::r32f, Format::rg32f},
+                         "depth pyramid, full mip chain; mip 0 is the depth buffer itself");
   out.extent_from = "depth";
   out.default_mips = 0;
   t.outputs = {out};
-  t.params = {param_enum("reduction", "closest", {"closest", "farthest"},
-                         "which depth each texel keeps: the closest (max in reverse-Z) for conservative tracing")};
   reg.add(std::move(t));
 }
 

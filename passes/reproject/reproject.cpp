@@ -8,10 +8,10 @@ void register_reproject(Registry& reg) {
   PassType t;
   t.name = "reflect.reproject";
   t.family = "reproject";
-  t.doc = "Temporal accumulation of reflections with a choice of reprojection method";
+  t.doc = "Resolves SSR hits into reflected colour and accumulates it on history found by a reprojection method";
   t.inputs = {
-      in_texture("hit", {Format::rgba16f, Format::rgba32f}, "SSR hit UV + confidence"),
-      in_texture("color", kHdrFormats, "HDR colour the hits look up"),
+      in_texture("hit", {Format::rgba32f, Format::rgba16f}, "SSR hits, one layer per ray (ssr.linear, ssr.hiz)"),
+      in_texture("color", kHdrFormats, "HDR colour the hits look up (the lit frame)"),
       in_texture("depth", kDepthFormats, "reverse-Z depth"),
       in_texture("normal", kNormalFormats, "view-space normal + roughness"),
       in_texture("motion", kMotionFormats, "surface motion in pixels"),
@@ -19,17 +19,24 @@ void register_reproject(Registry& reg) {
       in_history("depth_history", kDepthFormats, "last frame's depth (depth@prev); needed by method depth_history",
                  true),
   };
+  SlotSchema vector = out_texture("vector", Access::storage_write, Format::rgba32f, {Format::rgba32f, Format::rgba16f},
+                                  "the reprojection vector in pixels (rg) and 1 where the method held (b), for "
+                                  "inspection and tests");
+  vector.optional = true;
   t.outputs = {out_texture("reflection", Access::storage_write, Format::rgba16f, kHdrFormats,
-                           "accumulated reflection colour, alpha = confidence")};
+                           "accumulated reflection, premultiplied: rgb = confidence * colour, a = confidence"),
+               vector};
   t.params = {
       param_enum("method", "candidates", {"surface", "depth_history", "candidates", "parallax_candidates"},
                  "surface: motion at the incidence point; depth_history: the exact 10-step reconstruction; "
                  "candidates: smallest of camera rotation / translation / object motion; parallax_candidates: the "
                  "published 4-vector variant"),
       param_enum("clamp", "variance", {"none", "aabb", "variance"}, "neighbourhood clamp of the history"),
+      param_enum("ray_vectors", "average", {"average", "first"},
+                 "with several rays: the mean of the successful rays' vectors, or the first one's"),
       param_float("blend", 0.9, 0.0, 1.0, "weight of the history when it is valid"),
       param_float("variance_gamma", 1.0, 0.1, 4.0, "width of the variance box in standard deviations"),
-      param_float("parallax_k", 0.5, 0.0, 10.0, "parallax_candidates: v * saturate(1 - ray_length * k)"),
+      param_float("parallax_k", 0.5, 0.0, 10.0, "parallax_candidates: v * saturate(1 - ray_length * k), 1 / metres"),
   };
   t.check = [](const PassDecl& d, const PassType&, Diagnostics& diags) {
     if (d.enum_param("method") == "depth_history" && !d.input("depth_history")) {

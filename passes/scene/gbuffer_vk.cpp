@@ -23,7 +23,7 @@ using ObjectPush = gpu::GBufferObject;
 class GBuffer : public vk::PassImpl {
  public:
   explicit GBuffer(vk::CreateContext& cc) : ctx_(cc.ctx) {
-    rt_ = static_cast<const scene::Runtime*>(cc.user);
+    rt_ = static_cast<scene::Runtime*>(cc.user);
     if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.gbuffer) needs a scene; run it through fg run");
     jitter_ = cc.params.boolean("jitter");
     phases_ = static_cast<int>(cc.params.integer("jitter_phases"));
@@ -134,6 +134,7 @@ class GBuffer : public vk::PassImpl {
     const auto cur = rt_->camera(rc.frame.index, size, jitter_, phases_);
     // Frame 0 has no previous frame: motion is measured against the same pose (zero for statics).
     const auto prev = rt_->camera(rc.frame.index > 0 ? rc.frame.index - 1 : 0, size, jitter_, phases_);
+    rt_->drawn = {rc.frame.index, cur, prev};
     FrameUniforms u{cur.view, cur.view_proj_jittered, cur.view_proj, prev.view_proj,
                     glm::vec4(static_cast<float>(size.width), static_cast<float>(size.height), 1.0f / static_cast<float>(size.width), 1.0f / static_cast<float>(size.height))};
     ubo_[rc.frame.parity].write(&u, sizeof(u));
@@ -304,7 +305,7 @@ class GBuffer : public vk::PassImpl {
   }
 
   vk::Context& ctx_;
-  const scene::Runtime* rt_ = nullptr;
+  scene::Runtime* rt_ = nullptr;
   bool jitter_ = true;
   int phases_ = 8;
   bool object_motion_ = true;

@@ -183,6 +183,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
   }
   bool usage = false;
   for (const auto& s : args.sets) apply_set(s, *graph, reg, diags, usage);
+  if (!args.sets.empty()) resolve_slot_layers(*graph, reg, diags, true);  // a layer count may follow a param set here
   // Dumped resources become outputs so their memory survives the frame.
   for (const auto& d : args.dumps) {
     if (!graph->find_resource(d)) {

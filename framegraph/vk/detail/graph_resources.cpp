@@ -145,10 +145,10 @@ int GraphResources::create_image(const ResolvedResource& r, std::size_t logical,
   check(vkCreateImage(dev, &ci, nullptr, &img), "vkCreateImage");
   o->image = Unique<VkImage>(img, [dev](VkImage x) { vkDestroyImage(dev, x, nullptr); });
   check(vkBindImageMemory(dev, img, m, offset), "vkBindImageMemory");
-  auto make_view = [&](std::uint32_t base, std::uint32_t count) {
+  auto make_view = [&](std::uint32_t base, std::uint32_t count, bool array = false) {
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = img;
-    vi.viewType = ci.arrayLayers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+    vi.viewType = array || ci.arrayLayers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
     vi.format = ci.format;
     // Views see the depth aspect only: sampling depth-stencil needs one aspect.
     vi.subresourceRange = {is_depth(r.format) ? VkImageAspectFlags(VK_IMAGE_ASPECT_DEPTH_BIT) : aspect_of(r.format),
@@ -159,9 +159,16 @@ int GraphResources::create_image(const ResolvedResource& r, std::size_t logical,
   };
   o->view = make_view(0, ci.mipLevels);
   for (std::uint32_t mip = 0; mip < ci.mipLevels; ++mip) o->mip_views.push_back(make_view(mip, 1));
+  if (!is_depth(r.format)) {  // depth is sampled and attached, never layered in a shader
+    o->array_view = make_view(0, ci.mipLevels, true);
+    for (std::uint32_t mip = 0; mip < ci.mipLevels; ++mip) o->array_mip_views.push_back(make_view(mip, 1, true));
+  }
   o->bound.image = img;
   o->bound.view = o->view.get();
   for (const auto& v : o->mip_views) o->bound.mip_views.push_back(v.get());
+  o->bound.array_view = o->array_view.get();
+  for (const auto& v : o->array_mip_views) o->bound.array_mip_views.push_back(v.get());
+  o->bound.layers = ci.arrayLayers;
   o->bound.format = ci.format;
   o->bound.fg_format = r.format;
   o->bound.extent = r.extent;

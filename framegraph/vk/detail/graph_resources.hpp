@@ -47,6 +47,8 @@ class GraphResources : public PassResources {
     Unique<VkImage> image;
     Unique<VkImageView> view;
     std::vector<Unique<VkImageView>> mip_views;
+    Unique<VkImageView> array_view;
+    std::vector<Unique<VkImageView>> array_mip_views;
     BoundImage bound;
   };
   struct OwnedBuffer {

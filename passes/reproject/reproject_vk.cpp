@@ -1,0 +1,98 @@
+// reflect.reproject on Vulkan: one dispatch per frame. The matrices come from the cameras the
+// G-buffer drew this frame and last frame with (scene::Runtime::drawn), in a uniform buffer per
+// frame parity; shaders/reproject/reproject_interface.h is the block both sides see.
+#include <glm/glm.hpp>
+
+#include "framegraph/scene/runtime.hpp"
+#include "framegraph/vk/check.hpp"
+#include "framegraph/vk/compute.hpp"
+#include "framegraph/vk/upload.hpp"
+#include "passes/vk_builtin.hpp"
+#include "reproject_shaders.hpp"
+#include "shaders/reproject/reproject_interface.h"
+
+namespace fg::passes {
+namespace {
+
+using Kind = vk::ComputeBinding::Kind;
+
+class Reproject : public vk::PassImpl {
+ public:
+  explicit Reproject(vk::CreateContext& cc)
+      : rt_(static_cast<const scene::Runtime*>(cc.user)),
+        name_(cc.pass.name),
+        history_(cc.input("history")),
+        depth_history_(cc.optional_input("depth_history")),
+        uniforms_(cc.ctx, sizeof(gpu::ReprojectUniforms)),
+        program_(cc.ctx, shaders::reproject::reproject_comp(),
+                 {Kind::sampled, Kind::sampled, Kind::sampled, Kind::sampled, Kind::sampled, Kind::sampled,
+                  Kind::sampled, Kind::storage_image, Kind::storage_image, Kind::uniform_buffer},
+                 0),
+        sets_(cc, program_,
+              {{cc.input("hit"), Kind::sampled, 0, {}, true},
+               {cc.input("color"), Kind::sampled},
+               {cc.input("depth"), Kind::sampled},
+               {cc.input("normal"), Kind::sampled},
+               {cc.input("motion"), Kind::sampled},
+               {history_, Kind::sampled},
+               {depth_history_, Kind::sampled, 0, cc.input("depth")},
+               {cc.output("reflection"), Kind::storage_image},
+               {cc.optional_output("vector"), Kind::storage_image, 0, cc.output("reflection")},
+               {{}, Kind::uniform_buffer, 0, {}, false, uniforms_.buffers()}}) {
+    if (!rt_) throw vk::Error("pass '" + name_ + "' (reflect.reproject) needs a scene's cameras; run it through fg run");
+    extent_ = cc.image(cc.output("reflection")).extent;
+    const Extent2D hit = cc.image(cc.input("hit")).extent;
+    if (!(hit == extent_))
+      throw vk::Error("pass '" + name_ + "': the hits are " + std::to_string(hit.width) + "x" +
+                      std::to_string(hit.height) + ", the reflection " + std::to_string(extent_.width) + "x" +
+                      std::to_string(extent_.height));
+    u_.size = glm::vec4(static_cast<float>(extent_.width), static_cast<float>(extent_.height),
+                        1.0f / static_cast<float>(extent_.width), 1.0f / static_cast<float>(extent_.height));
+    u_.params = glm::vec4(cc.params.real("blend"), cc.params.real("variance_gamma"), cc.params.real("parallax_k"), 0);
+    u_.modes = glm::ivec4(cc.params.enum_value("method"), cc.params.enum_value("clamp"),
+                          cc.params.enum_value("ray_vectors"),
+                          cc.optional_output("vector") ? gpu::kReprojectWriteVector : 0);
+  }
+
+  void record(vk::RecordContext& rc) override {
+    const scene::DrawnFrame* drawn = rt_->drawn_for(rc.frame.index);
+    if (!drawn) throw vk::Error("pass '" + name_ + "': no G-buffer drew frame " + std::to_string(rc.frame.index));
+    gpu::ReprojectUniforms u = u_;
+    u.inv_view_proj = glm::inverse(drawn->cur.view_proj_jittered);
+    u.prev_view_proj = drawn->prev.view_proj;
+    u.prev_inv_view_proj = glm::inverse(drawn->prev.view_proj_jittered);
+    u.view = drawn->cur.view;
+    u.eye = glm::vec4(drawn->cur.position, 1.0f);
+    u.prev_eye = glm::vec4(drawn->prev.position, 1.0f);
+    if (rc.res.history_valid(history_, rc.frame)) u.modes.w |= gpu::kReprojectHistoryValid;
+    if (rc.res.history_valid(depth_history_, rc.frame)) u.modes.w |= gpu::kReprojectDepthHistoryValid;
+    uniforms_.write(rc.frame.parity, &u, sizeof(u));
+    program_.bind(rc.cmd, sets_.get(rc.frame.parity), nullptr);
+    vk::dispatch_8x8(rc.cmd, extent_);
+  }
+
+ private:
+  const scene::Runtime* rt_;
+  std::string name_;
+  vk::SlotRef history_, depth_history_;
+  vk::ParityUniforms uniforms_;
+  vk::ComputeProgram program_;
+  vk::ComputeSets sets_;
+  gpu::ReprojectUniforms u_{};
+  Extent2D extent_{};
+};
+
+}  // namespace
+
+void register_reproject_vk(vk::PassLibrary& lib) {
+  lib.add("reflect.reproject", [](vk::CreateContext& cc) { return std::make_unique<Reproject>(cc); },
+          {{"method",
+            {{"surface", gpu::kReprojectSurface},
+             {"depth_history", gpu::kReprojectDepthHistory},
+             {"candidates", gpu::kReprojectCandidates},
+             {"parallax_candidates", gpu::kReprojectParallaxCandidates}}},
+           {"clamp", {{"none", gpu::kClampNone}, {"aabb", gpu::kClampAabb}, {"variance", gpu::kClampVariance}}},
+           {"ray_vectors", {{"average", gpu::kRayVectorsAverage}, {"first", gpu::kRayVectorsFirst}}}});
+}
+
+}  // namespace fg::passes

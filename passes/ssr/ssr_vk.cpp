@@ -1,0 +1,97 @@
+// ssr.linear and ssr.hiz on Vulkan: one dispatch per frame tracing every ray of every pixel.
+// The matrices come from the cameras the G-buffer drew this frame with (scene::Runtime::drawn),
+// in a uniform buffer per frame parity; shaders/ssr/ssr_interface.h is the block both sides see.
+#include <glm/glm.hpp>
+
+#include "framegraph/scene/runtime.hpp"
+#include "framegraph/vk/check.hpp"
+#include "framegraph/vk/compute.hpp"
+#include "framegraph/vk/upload.hpp"
+#include "passes/vk_builtin.hpp"
+#include "shaders/ssr/ssr_interface.h"
+#include "ssr_shaders.hpp"
+
+namespace fg::passes {
+namespace {
+
+using Kind = vk::ComputeBinding::Kind;
+
+class Ssr : public vk::PassImpl {
+ public:
+  Ssr(vk::CreateContext& cc, bool hiz)
+      : rt_(static_cast<const scene::Runtime*>(cc.user)),
+        name_(cc.pass.name),
+        uniforms_(cc.ctx, sizeof(gpu::SsrUniforms)),
+        program_(cc.ctx, hiz ? shaders::ssr::ssr_hiz_comp() : shaders::ssr::ssr_linear_comp(), kinds(hiz), 0),
+        sets_(cc, program_, bindings(cc, hiz)) {
+    if (!rt_) throw vk::Error("pass '" + name_ + "' (" + cc.type.name + ") needs a scene's cameras; run it through fg run");
+    const vk::BoundImage& hit = cc.image(cc.output("hit"));
+    extent_ = hit.extent;
+    u_.size = glm::vec4(static_cast<float>(extent_.width), static_cast<float>(extent_.height),
+                        1.0f / static_cast<float>(extent_.width), 1.0f / static_cast<float>(extent_.height));
+    u_.ray = glm::vec4(cc.params.real("thickness"), cc.params.real("max_distance"), cc.params.real("edge_fade"),
+                       cc.params.real("max_roughness"));
+    const int rays = static_cast<int>(cc.params.integer("rays_per_pixel"));
+    if (hit.layers != static_cast<std::uint32_t>(rays))
+      throw vk::Error("pass '" + name_ + "': 'hit' has " + std::to_string(hit.layers) + " layers for " +
+                      std::to_string(rays) + " rays per pixel");
+    u_.counts = glm::ivec4(static_cast<int>(cc.params.integer(hiz ? "max_iterations" : "max_steps")), rays, 0,
+                           cc.params.boolean("jitter") ? gpu::kSsrJitter : 0);
+    if (hiz) {
+      const vk::BoundImage& pyramid = cc.image(cc.input("hiz"));
+      const int levels = static_cast<int>(pyramid.mips);
+      u_.hiz = glm::ivec4(std::min(static_cast<int>(cc.params.integer("start_level")), levels - 1), levels, 0, 0);
+      if (!(pyramid.extent == extent_))
+        throw vk::Error("pass '" + name_ + "': the Hi-Z pyramid is " + std::to_string(pyramid.extent.width) + "x" +
+                        std::to_string(pyramid.extent.height) + ", the hits " + std::to_string(extent_.width) + "x" +
+                        std::to_string(extent_.height));
+    } else {
+      u_.march.x = cc.params.real("stride");
+    }
+  }
+
+  void record(vk::RecordContext& rc) override {
+    const scene::DrawnFrame* drawn = rt_->drawn_for(rc.frame.index);
+    if (!drawn) throw vk::Error("pass '" + name_ + "': no G-buffer drew frame " + std::to_string(rc.frame.index));
+    gpu::SsrUniforms u = u_;
+    u.proj = drawn->cur.proj_jittered;
+    u.inv_proj = glm::inverse(drawn->cur.proj_jittered);
+    u.march.y = drawn->cur.near;
+    u.counts.z = static_cast<int>(rc.frame.index & 0x7fffffff);
+    uniforms_.write(rc.frame.parity, &u, sizeof(u));
+    program_.bind(rc.cmd, sets_.get(rc.frame.parity), nullptr);
+    vk::dispatch_8x8(rc.cmd, extent_);
+  }
+
+ private:
+  static std::vector<Kind> kinds(bool hiz) {
+    std::vector<Kind> k{Kind::sampled, Kind::sampled, Kind::storage_image, Kind::uniform_buffer};
+    if (hiz) k.push_back(Kind::sampled);
+    return k;
+  }
+  std::vector<vk::ComputeBinding> bindings(vk::CreateContext& cc, bool hiz) const {
+    std::vector<vk::ComputeBinding> b{{cc.input("depth"), Kind::sampled},
+                                      {cc.input("normal"), Kind::sampled},
+                                      {cc.output("hit"), Kind::storage_image, 0, {}, true},
+                                      {{}, Kind::uniform_buffer, 0, {}, false, uniforms_.buffers()}};
+    if (hiz) b.push_back({cc.input("hiz"), Kind::sampled});
+    return b;
+  }
+
+  const scene::Runtime* rt_;
+  std::string name_;
+  vk::ParityUniforms uniforms_;
+  vk::ComputeProgram program_;
+  vk::ComputeSets sets_;
+  gpu::SsrUniforms u_{};
+  Extent2D extent_{};
+};
+
+}  // namespace
+
+void register_ssr_vk(vk::PassLibrary& lib) {
+  lib.add("ssr.linear", [](vk::CreateContext& cc) { return std::make_unique<Ssr>(cc, false); });
+  lib.add("ssr.hiz", [](vk::CreateContext& cc) { return std::make_unique<Ssr>(cc, true); });
+}
+
+}  // namespace fg::passes

@@ -1,0 +1,148 @@
+// The reprojection methods of reflect.reproject, on the bindings and uniforms reproject.comp
+// declares. Each returns the vector (pixels) from this pixel to where its reflection was last
+// frame, and whether the method held (false: it fell back to the surface motion vector).
+#ifndef FG_REPROJECT_METHODS_GLSL
+#define FG_REPROJECT_METHODS_GLSL
+
+const float kPlaneEpsilon = 1e-4;  // metres: d0 + d1 below this is a degenerate plane solve
+
+int rays() { return textureSize(hit_tex, 0).z; }
+
+// World position of texel `t` of a depth buffer drawn with the clip-to-world `inv_vp`.
+vec3 world_at(mat4 inv_vp, ivec2 t, float depth) {
+  const vec2 ndc = (vec2(t) + 0.5) * u.size.zw * 2.0 - 1.0;
+  const vec4 h = inv_vp * vec4(ndc, depth, 1.0);
+  return h.xyz / h.w;
+}
+
+// Last frame's pixel (unjittered) of a world point (w = 1) or direction (w = 0); false behind
+// the camera.
+bool prev_pixel(vec4 x, out vec2 px) {
+  const vec4 c = u.prev_view_proj * x;
+  px = vec2(0.0);
+  if (c.w <= 1e-6) return false;
+  px = (c.xy / c.w * 0.5 + 0.5) * u.size.xy;
+  return true;
+}
+
+bool inside(vec2 px) { return all(greaterThanEqual(px, vec2(0.0))) && all(lessThan(px, u.size.xy)); }
+
+vec2 motion_at(ivec2 t) { return texelFetch(motion_tex, clamp(t, ivec2(0), ivec2(u.size.xy) - 1), 0).xy; }
+
+// This frame's reflection of pixel q, premultiplied by confidence.
+vec4 resolve(ivec2 q) {
+  vec4 sum = vec4(0.0);
+  const int n = rays();
+  for (int r = 0; r < n; ++r) {
+    const vec4 h = texelFetch(hit_tex, ivec3(q, r), 0);
+    if (!(h.z > 0.0)) continue;
+    const ivec2 at = clamp(ivec2(floor(h.xy * u.size.xy)), ivec2(0), ivec2(u.size.xy) - 1);
+    vec3 c = texelFetch(color_tex, at, 0).rgb;
+    if (any(isnan(c)) || any(isinf(c))) c = vec3(0.0);
+    const float w = min(h.z, 1.0);
+    sum += vec4(c * w, w);
+  }
+  return sum / float(max(n, 1));
+}
+
+// The origin document's exact method, for one ray whose hit is at pixel `hp`:
+//  1-2. the incidence point moved by its own motion vector ms; 3. rebuilt as v1 from last frame's
+//  depth; 4-6. the reflected point moved by its motion mr and rebuilt as p1 the same way; 7. the
+//  surface normal n1 (this frame's, turned to world space); 8. last frame's eye and p1 projected
+//  onto the plane (n1, v1), at distances d0 and d1; 9. the mirror point r on the plane between the
+//  projections, at d1 / (d0 + d1) of the way from projected p1 to projected eye (similar
+//  triangles); 10. r through last frame's view-projection.
+bool depth_history_vector(ivec2 p, ivec2 hp, vec3 n_world, out vec2 v) {
+  v = vec2(0.0);
+  if ((u.modes.w & kReprojectDepthHistoryValid) == 0) return false;
+  const vec2 here = vec2(p) + 0.5;
+  const vec2 inc_prev = here + motion_at(p);
+  const vec2 hit_prev = vec2(hp) + 0.5 + motion_at(hp);
+  if (!inside(inc_prev) || !inside(hit_prev)) return false;
+  const ivec2 ti = ivec2(floor(inc_prev)), th = ivec2(floor(hit_prev));
+  const float di = texelFetch(depth_history_tex, ti, 0).r, dh = texelFetch(depth_history_tex, th, 0).r;
+  if (!(di > 0.0) || !(dh > 0.0)) return false;
+  const vec3 v1 = world_at(u.prev_inv_view_proj, ti, di);
+  const vec3 p1 = world_at(u.prev_inv_view_proj, th, dh);
+  const vec3 n1 = n_world;
+  const vec3 e = u.prev_eye.xyz;
+  const float d0 = dot(e - v1, n1), d1 = dot(p1 - v1, n1);
+  // Eye and reflected point must both be in front of the plane, and not both on it.
+  if (d0 < 0.0 || d1 < 0.0 || d0 + d1 < kPlaneEpsilon) return false;
+  const vec3 e_on = e - d0 * n1, p_on = p1 - d1 * n1;
+  const vec3 r = p_on + (e_on - p_on) * (d1 / (d0 + d1));
+  vec2 px;
+  if (!prev_pixel(vec4(r, 1.0), px)) return false;
+  v = px - here;
+  return true;
+}
+
+// The document's three candidates for one ray of length `len` hitting pixel `hp` from the
+// incidence point `v0` (world): camera rotation (the view direction through p, as a point at
+// infinity), camera translation (the reflection's virtual point, the view ray extended by the ray
+// length), and object motion (the motion vector at the hit). The smallest wins.
+bool candidates_vector(ivec2 p, ivec2 hp, vec3 v0, float len, out vec2 v) {
+  const vec2 here = vec2(p) + 0.5;
+  const vec3 to = v0 - u.eye.xyz;
+  const float dist = length(to);
+  v = motion_at(p);
+  if (!(dist > 0.0)) return false;
+  const vec3 dir = to / dist;
+  vec2 px;
+  vec2 best = motion_at(hp);  // object motion
+  if (prev_pixel(vec4(dir, 0.0), px) && dot(px - here, px - here) < dot(best, best)) best = px - here;
+  if (prev_pixel(vec4(u.eye.xyz + dir * (dist + len), 1.0), px) && dot(px - here, px - here) < dot(best, best))
+    best = px - here;
+  v = best;
+  return true;
+}
+
+// The published follow-up's four candidates: the motion at the incidence point and at the hit,
+// and each scaled by saturate(1 - len * k) (parallax correction). The smallest wins.
+bool parallax_candidates_vector(ivec2 p, ivec2 hp, float len, out vec2 v) {
+  const vec2 ms = motion_at(p), mr = motion_at(hp);
+  const float f = clamp(1.0 - len * u.params.z, 0.0, 1.0);
+  v = ms;
+  if (dot(mr, mr) < dot(v, v)) v = mr;
+  if (dot(ms * f, ms * f) < dot(v, v)) v = ms * f;
+  if (dot(mr * f, mr * f) < dot(v, v)) v = mr * f;
+  return true;
+}
+
+// The vector from pixel p to its reflection last frame: the chosen method per successful ray,
+// then averaged over those rays (or the first taken). `held` is false when no ray hit or the
+// method fell back to the surface motion for every ray.
+vec2 reprojection_vector(ivec2 p, out bool held) {
+  const vec2 surface = motion_at(p);
+  held = false;
+  if (u.modes.x == kReprojectSurface) {
+    held = true;
+    return surface;
+  }
+  const float depth = texelFetch(depth_tex, p, 0).r;
+  if (!(depth > 0.0)) return surface;
+  const vec3 v0 = world_at(u.inv_view_proj, p, depth);
+  const vec3 nv = texelFetch(normal_tex, p, 0).xyz;
+  const vec3 n_world = dot(nv, nv) > 0.0 ? normalize(transpose(mat3(u.view)) * nv) : vec3(0.0, 1.0, 0.0);
+  vec2 sum = vec2(0.0);
+  int count = 0;
+  const int n = rays();
+  for (int r = 0; r < n; ++r) {
+    const vec4 h = texelFetch(hit_tex, ivec3(p, r), 0);
+    if (!(h.z > 0.0)) continue;
+    const ivec2 hp = clamp(ivec2(floor(h.xy * u.size.xy)), ivec2(0), ivec2(u.size.xy) - 1);
+    vec2 v;
+    bool ok;
+    if (u.modes.x == kReprojectDepthHistory) ok = depth_history_vector(p, hp, n_world, v);
+    else if (u.modes.x == kReprojectCandidates) ok = candidates_vector(p, hp, v0, h.w, v);
+    else ok = parallax_candidates_vector(p, hp, h.w, v);
+    if (!ok) v = surface;
+    held = held || ok;
+    sum += v;
+    ++count;
+    if (u.modes.z == kRayVectorsFirst) break;
+  }
+  return count > 0 ? sum / float(count) : surface;
+}
+
+#endif
