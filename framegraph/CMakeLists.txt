@@ -20,6 +20,7 @@ add_library(fg::core ALIAS fg_core)
 add_library(fg_registry
   registry/pass_type.cpp
   registry/params.cpp
+  registry/skip.cpp
   registry/registry.cpp
 )
 target_include_directories(fg_registry PUBLIC ${PROJECT_SOURCE_DIR})

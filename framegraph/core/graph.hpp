@@ -103,6 +103,9 @@ struct PassDesc {
   std::vector<PassAccess> reads;
   std::vector<PassAccess> writes;
   bool side_effect = false;  ///< kept even when nothing reads its outputs
+  /// Runs as a bypass (each output gets the input of the same slot, else is cleared) even when its
+  /// type is implemented: a pass the scene does not need whose output must still be written.
+  bool bypass = false;
   /// A loader already reported this pass as invalid and kept it with neutral accesses, so that
   /// validation still sees its dependencies; format and layout checks skip it.
   bool reported = false;

@@ -12,6 +12,7 @@ add_library(fg_scene STATIC
   gltf_loader.cpp
   primitives.cpp
   projection.cpp
+  raycast.cpp
   scene_data.cpp
   detail/gltf_accessor.cpp
   detail/gltf_mesh.cpp

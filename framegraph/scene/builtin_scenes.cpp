@@ -2,6 +2,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
+#include <cstdlib>
+
 #include "framegraph/scene/primitives.hpp"
 
 namespace fg::scene {
@@ -79,6 +82,7 @@ Scene make_room() {
 
   s.camera_home = {{0.0f, 1.7f, 4.0f}, {0.0f, 0.8f, 0.0f}};
   s.default_camera_path = "static";
+  s.mirror_plane = glm::vec4(0.0f, 1.0f, 0.0f, 0.0f);
   finish(s);
   return s;
 }
@@ -108,6 +112,78 @@ std::optional<Scene> make_builtin_scene(const std::string& name, Diagnostics& di
   diags.error({}, "unknown built-in scene '" + name + "'; valid scenes: " + list,
               close ? suggest(name, builtin_scene_names(), "scenes") : std::string());
   return std::nullopt;
+}
+
+std::vector<std::string> scene_option_names() { return {"floor_roughness", "min_roughness", "moving_objects"}; }
+
+bool parse_scene_option(const std::string& text, SceneOptions& opts, Diagnostics& diags) {
+  const auto eq = text.find('=');
+  const std::string key = text.substr(0, eq), value = eq == std::string::npos ? "" : text.substr(eq + 1);
+  if (eq == std::string::npos || key.empty() || value.empty()) {
+    diags.error({}, "--scene-option takes KEY=VALUE, got '" + text + "'", "for example floor_roughness=0.3");
+    return false;
+  }
+  if (key == "moving_objects") {
+    if (value != "true" && value != "false") {
+      diags.error({}, "scene option moving_objects takes true or false, got '" + value + "'", "");
+      return false;
+    }
+    opts.moving_objects = value == "true";
+    return true;
+  }
+  if (key == "floor_roughness" || key == "min_roughness") {
+    char* end = nullptr;
+    const float x = std::strtof(value.c_str(), &end);
+    if (end != value.c_str() + value.size() || !(x >= 0.0f && x <= 1.0f)) {
+      diags.error({}, "scene option " + key + " takes a number in [0, 1], got '" + value + "'", "");
+      return false;
+    }
+    (key == "floor_roughness" ? opts.floor_roughness : opts.min_roughness) = x;
+    return true;
+  }
+  diags.error({}, "unknown scene option '" + key + "'", suggest(key, scene_option_names(), "options"));
+  return false;
+}
+
+bool apply_scene_options(Scene& scene, const SceneOptions& opts, Diagnostics& diags) {
+  if (opts.floor_roughness) {
+    bool found = false;
+    for (auto& m : scene.materials)
+      if (m.name.rfind("floor", 0) == 0) {
+        m.roughness = *opts.floor_roughness;
+        found = true;
+      }
+    if (!found) {
+      diags.error({}, "scene '" + scene.name + "' has no floor material for the option floor_roughness",
+                  "the room has one; for other scenes use min_roughness");
+      return false;
+    }
+  }
+  if (opts.min_roughness)
+    for (auto& m : scene.materials) m.roughness = std::max(m.roughness, *opts.min_roughness);
+  if (!opts.moving_objects)
+    for (auto& o : scene.objects) o.motion = Motion{};
+  return true;
+}
+
+std::optional<double> smoothest_roughness(const Scene& scene) {
+  std::optional<double> best;
+  for (const auto& o : scene.objects) {
+    if (o.mesh < 0 || o.mesh >= static_cast<int>(scene.meshes.size())) continue;
+    const int mi = scene.meshes[static_cast<std::size_t>(o.mesh)].material;
+    const Material m = mi >= 0 && mi < static_cast<int>(scene.materials.size())
+                           ? scene.materials[static_cast<std::size_t>(mi)]
+                           : Material{};
+    double r = m.roughness;
+    if (m.metal_rough_texture >= 0 && m.metal_rough_texture < static_cast<int>(scene.textures.size())) {
+      const auto& t = scene.textures[static_cast<std::size_t>(m.metal_rough_texture)];
+      std::uint8_t g = 255;
+      for (std::size_t i = 1; i < t.rgba8.size(); i += 4) g = std::min(g, t.rgba8[i]);
+      r *= g / 255.0;
+    }
+    if (!best || r < *best) best = r;
+  }
+  return best;
 }
 
 }  // namespace fg::scene

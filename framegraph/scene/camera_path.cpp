@@ -1,5 +1,6 @@
 #include "framegraph/scene/camera_path.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -51,12 +52,34 @@ CameraPose CameraPath::pose_at(double seconds) const {
       pose.target += offset;
       break;
     }
+    case Kind::pan: {
+      const float angle = static_cast<float>(static_cast<double>(angular_speed) * seconds);
+      const glm::mat4 r = glm::rotate(glm::mat4(1.0f), angle, glm::vec3(0.0f, 1.0f, 0.0f));
+      pose.target = home.eye + glm::vec3(r * glm::vec4(home.target - home.eye, 0.0f));
+      break;
+    }
+    case Kind::dolly:
+    case Kind::combined: {
+      if (kind == Kind::combined) {
+        const float angle = static_cast<float>(static_cast<double>(angular_speed) * seconds);
+        const glm::mat4 r = glm::rotate(glm::mat4(1.0f), angle, glm::vec3(0.0f, 1.0f, 0.0f));
+        pose.position = home.target + glm::vec3(r * glm::vec4(home.eye - home.target, 0.0f));
+      }
+      const float s = static_cast<float>(std::sin(static_cast<double>(angular_frequency) * seconds));
+      const glm::vec3 forward = glm::normalize(pose.target - pose.position);
+      const glm::vec3 offset = forward * (amplitude * s);
+      pose.position += offset;
+      pose.target += offset;
+      break;
+    }
   }
   pose.up = up_for(pose.position, pose.target);
   return pose;
 }
 
-std::vector<std::string> camera_path_names() { return {"static", "rotating", "translating"}; }
+std::vector<std::string> camera_path_names() {
+  return {"static", "rotating", "translating", "panning", "dolly", "combined", "grazing"};
+}
 
 std::optional<CameraPath> camera_path(const std::string& name, const Scene& scene, Diagnostics& diags) {
   CameraPath path;
@@ -67,10 +90,25 @@ std::optional<CameraPath> camera_path(const std::string& name, const Scene& scen
   } else if (name == "rotating") {
     path.kind = CameraPath::Kind::orbit;
     path.angular_speed = kOrbitSpeed;
-  } else if (name == "translating") {
-    path.kind = CameraPath::Kind::strafe;
+  } else if (name == "translating" || name == "dolly") {
+    path.kind = name == "dolly" ? CameraPath::Kind::dolly : CameraPath::Kind::strafe;
     path.amplitude = kStrafeFraction * glm::length(path.home.target - path.home.eye);
     path.angular_frequency = kStrafeFrequency;
+  } else if (name == "panning") {
+    path.kind = CameraPath::Kind::pan;
+    path.angular_speed = kOrbitSpeed;
+  } else if (name == "combined") {
+    path.kind = CameraPath::Kind::combined;
+    path.angular_speed = kOrbitSpeed;
+    path.amplitude = kStrafeFraction * glm::length(path.home.target - path.home.eye);
+    path.angular_frequency = kStrafeFrequency;
+  } else if (name == "grazing") {
+    path.kind = CameraPath::Kind::fixed;
+    const Aabb& b = scene.bounds;
+    const float floor = b.empty() ? path.home.eye.y - 1.0f : b.min.y;
+    const float height = std::max(0.02f * (b.empty() ? 0.0f : b.size().y), 0.05f);
+    path.home.eye.y = floor + height;
+    path.home.target.y = path.home.eye.y;
   } else {
     diags.error({}, "unknown camera path '" + name + "'", suggest(name, camera_path_names(), "camera paths"));
     return std::nullopt;

@@ -24,27 +24,34 @@ struct CameraPose {
 /// A named scripted path: the scene's camera home, moved by one of three motions.
 struct CameraPath {
   enum class Kind {
-    fixed,   ///< "static": the home pose at all times
-    orbit,   ///< "rotating": the eye circles the target about world +Y, counter-clockwise seen from above
-    strafe,  ///< "translating": eye and target slide together along the camera's right vector
+    fixed,     ///< "static": the home pose at all times
+    orbit,     ///< "rotating": the eye circles the target about world +Y, counter-clockwise seen from above
+    strafe,    ///< "translating": eye and target slide together along the camera's right vector
+    pan,       ///< "panning": the eye stays; the view turns about world +Y (camera rotation alone)
+    dolly,     ///< "dolly": eye and target slide together along the view direction
+    combined,  ///< "combined": the orbit and the dolly at once
   };
   std::string name;
   Kind kind = Kind::fixed;
   CameraHome home;
-  float angular_speed = 0.0f;      ///< orbit: radians per second
-  float amplitude = 0.0f;          ///< strafe: peak sideways offset, metres (positive = to the right)
-  float angular_frequency = 0.0f;  ///< strafe: offset = amplitude * sin(angular_frequency * t)
+  float angular_speed = 0.0f;      ///< orbit, pan: radians per second
+  float amplitude = 0.0f;          ///< strafe, dolly: peak offset, metres (positive = right, or forward)
+  float angular_frequency = 0.0f;  ///< strafe, dolly: offset = amplitude * sin(angular_frequency * t)
 
   /// The pose at `seconds` (any value, negative included; frame f is at f / 60 s).
   CameraPose pose_at(double seconds) const;
 };
 
-/// The path names camera_path() accepts: "static", "rotating", "translating".
+/// The path names camera_path() accepts: "static", "rotating", "translating", "panning", "dolly",
+/// "combined", "grazing".
 std::vector<std::string> camera_path_names();
 
-/// The path `name` fitted to `scene`'s camera home: orbit at 0.25 rad/s; strafe with an amplitude
-/// of a quarter of the eye-target distance at 0.5 rad/s. Unknown names and a home whose eye and
-/// target coincide are errors in `diags`.
+/// The path `name` fitted to `scene`'s camera home: orbit and pan at 0.25 rad/s; strafe and dolly
+/// with an amplitude of a quarter of the eye-target distance at 0.5 rad/s; combined is the orbit
+/// and the dolly at once; "grazing" is static, with the eye lowered to just above the scene's
+/// lowest point (2 % of its height, at least 5 cm) and looking level, so that reflection rays
+/// off the floor graze it. Unknown names and a home whose eye and target coincide are errors in
+/// `diags`.
 std::optional<CameraPath> camera_path(const std::string& name, const Scene& scene, Diagnostics& diags);
 
 }  // namespace fg::scene

@@ -103,6 +103,16 @@ glm::vec3 project_to_pixel(const glm::mat4& view_proj, glm::vec3 world, Extent2D
           (ndc.y + 1.0f) * 0.5f * static_cast<float>(size.height), ndc.z};
 }
 
+glm::mat4 reflection_matrix(glm::vec4 plane) {
+  const glm::vec3 n = glm::normalize(glm::vec3(plane));
+  const float d = plane.w / glm::length(glm::vec3(plane));
+  glm::mat4 r(1.0f);
+  for (int c = 0; c < 3; ++c)
+    for (int row = 0; row < 3; ++row) r[c][row] -= 2.0f * n[row] * n[c];
+  for (int row = 0; row < 3; ++row) r[3][row] = -2.0f * d * n[row];
+  return r;
+}
+
 float linearize_depth(float reverse_z, float near, float far) {
   sanitise_planes(near, far);
   if (std::isinf(far)) {

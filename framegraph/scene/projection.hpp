@@ -69,6 +69,9 @@ FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float
 /// A point on or behind the camera plane (clip w <= 0) gives NaN in all three components.
 glm::vec3 project_to_pixel(const glm::mat4& view_proj, glm::vec3 world, Extent2D size);
 
+/// The reflection about the plane (n, d) (dot(n, x) + d = 0, n unit): x - 2 (dot(n, x) + d) n.
+glm::mat4 reflection_matrix(glm::vec4 plane);
+
 /// View-space depth (distance along the view direction, -z_view, not along the ray) of a
 /// reverse-Z depth value; inverts reverse_z_perspective. Depth 0 gives `far` (infinity if far is).
 float linearize_depth(float reverse_z, float near, float far);

@@ -28,6 +28,11 @@ struct Runtime {
   /// Replaces the Halton jitter with this sub-pixel offset (pixels, same sign convention), for
   /// supersampled references that place their samples themselves.
   std::optional<glm::vec2> jitter_override;
+  /// Renders the scene reflected about this plane ((n, d), dot(n, x) + d = 0): the camera's view
+  /// becomes view * R with R the reflection, and the G-buffer drops what lies on or behind the
+  /// plane. What the camera then sees at a pixel is what a perfect mirror in that plane shows
+  /// there: the planar-reflection ground truth for SSR.
+  std::optional<glm::vec4> mirror;
   /// Set by the G-buffer pass as it records each frame (see DrawnFrame).
   DrawnFrame drawn;
 
@@ -40,8 +45,10 @@ struct Runtime {
     if (jitter_override) {
       cam.jitter_px = *jitter_override;
       cam.proj_jittered = jitter_projection(cam.proj, cam.jitter_px, size);
-      cam.view_proj_jittered = cam.proj_jittered * cam.view;
     }
+    if (mirror) cam.view = cam.view * reflection_matrix(*mirror);
+    cam.view_proj = cam.proj * cam.view;
+    cam.view_proj_jittered = cam.proj_jittered * cam.view;
     return cam;
   }
 };

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,9 @@ struct Scene {
   std::string default_camera_path = "static";    ///< one of camera_path_names()
   CameraHome camera_home;                        ///< where the scripted camera paths start
   Aabb bounds;                                   ///< world bounds of all objects at rest (t = 0)
+  /// The plane of the scene's flat reflective floor, if it has one: (n, d) with dot(n, x) + d = 0,
+  /// n pointing into the scene. The mirror ground truth renders the scene reflected about it.
+  std::optional<glm::vec4> mirror_plane;
 };
 
 /// World bounds of every object's vertices at its rest transform.

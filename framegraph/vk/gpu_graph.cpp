@@ -67,9 +67,18 @@ void check_bindings(const PassDesc& p, const PassType& type, const GraphDesc& g,
 
 }  // namespace
 
-GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, const GpuGraphOptions& opts,
+GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, const GpuGraphOptions& opts,
                    Diagnostics& diags)
-    : impl_(std::make_unique<Impl>(ctx, g)), ctx_(ctx) {
+    : ctx_(ctx) {
+  // Step 0: what the scene does not need is left out.
+  GraphDesc trimmed;
+  if (opts.scene_facts) {
+    SkipResult r = skip_unneeded_passes(desc, lib.schemas(), *opts.scene_facts);
+    trimmed = std::move(r.graph);
+    skipped_ = std::move(r.skipped);
+  }
+  const GraphDesc& g = opts.scene_facts ? trimmed : desc;
+  impl_ = std::make_unique<Impl>(ctx, g);
   auto& im = *impl_;
 
   // Step 1: the plan, with this device's memory requirements. Heaps split where the device's
@@ -85,25 +94,25 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
   // allocation, so a graph that cannot run costs nothing, and every problem is reported at once.
   std::vector<std::map<std::string, ParamValue>> bound_params(g.passes.size());
   for (int p : plan_.order) {
-    const auto& desc = g.passes[static_cast<std::size_t>(p)];
-    if (desc.type.empty()) {
-      diags.error(where(desc, g), "pass '" + desc.name + "' is abstract (no type), so it cannot run",
+    const auto& pd = g.passes[static_cast<std::size_t>(p)];
+    if (pd.type.empty()) {
+      diags.error(where(pd, g), "pass '" + pd.name + "' is abstract (no type), so it cannot run",
                   "abstract passes model a schedule for `fg plan`; give it a type to run it");
       continue;
     }
-    const PassType* type = lib.schemas().find(desc.type);
+    const PassType* type = lib.schemas().find(pd.type);
     if (!type) {
-      diags.error(where(desc, g), "pass '" + desc.name + "' has type '" + desc.type + "', which the library does not know",
-                  suggest(desc.type, lib.schemas().names(), "types"));
+      diags.error(where(pd, g), "pass '" + pd.name + "' has type '" + pd.type + "', which the library does not know",
+                  suggest(pd.type, lib.schemas().names(), "types"));
       continue;
     }
-    check_bindings(desc, *type, g, diags);
-    bound_params[static_cast<std::size_t>(p)] = bind_params(*type, desc.name, desc.params, where(desc, g), diags);
-    if (lib.find(desc.type)) continue;
+    check_bindings(pd, *type, g, diags);
+    bound_params[static_cast<std::size_t>(p)] = bind_params(*type, pd.name, pd.params, where(pd, g), diags);
+    if (pd.bypass || lib.find(pd.type)) continue;
     if (opts.allow_bypass) {
-      bypassed_.push_back(desc.name);
+      bypassed_.push_back(pd.name);
     } else {
-      diags.error(where(desc, g), "pass '" + desc.name + "' has type '" + desc.type + "', which has no implementation yet",
+      diags.error(where(pd, g), "pass '" + pd.name + "' has type '" + pd.type + "', which has no implementation yet",
                   "`fg run --allow-bypass` (GpuGraphOptions::allow_bypass) forwards its input to its output "
                   "while the graph is being authored");
     }
@@ -126,7 +135,7 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& g, const PassLibrary& lib, con
   for (int p : plan_.order) {
     const auto& rp = plan_.graph.passes[static_cast<std::size_t>(p)];
     const PassType& type = *lib.schemas().find(rp.type);
-    const auto* impl = lib.find(rp.type);
+    const auto* impl = g.passes[static_cast<std::size_t>(p)].bypass ? nullptr : lib.find(rp.type);
     im.params.push_back(std::make_unique<Params>(type, rp.name, std::move(bound_params[static_cast<std::size_t>(p)]),
                                                  impl ? &impl->enums : nullptr));
     CreateContext cc{ctx, rp, type, *im.params.back(), im.pass_slots[static_cast<std::size_t>(p)], im.res, opts.user};

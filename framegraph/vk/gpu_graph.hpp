@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "framegraph/core/plan.hpp"
+#include "framegraph/registry/skip.hpp"
 #include "framegraph/vk/context.hpp"
 #include "framegraph/vk/handle.hpp"
 #include "framegraph/vk/pass.hpp"
@@ -34,6 +35,9 @@ struct ImportedImage {
   VkImageView view = VK_NULL_HANDLE;  ///< a view of every mip the graph uses
   Extent2D extent{};                  ///< must match the resource's resolved extent
   std::uint32_t mips = 1;
+  /// For passes that read it layered (sampler2DArray): a 2D_ARRAY view of every layer.
+  VkImageView array_view = VK_NULL_HANDLE;
+  std::uint32_t layers = 1;
 };
 
 /// Options for building a GpuGraph.
@@ -48,6 +52,10 @@ struct GpuGraphOptions {
   /// same slot name (or its only input) to its output, for authoring a graph before its passes
   /// exist. Abstract passes (no type) never run.
   bool allow_bypass = false;
+  /// What the scene offers (the smoothest material, say). When set, passes the scene does not
+  /// need are left out before compiling, with everything only they needed (skip_unneeded_passes);
+  /// skipped() lists them with the reason. Unset: every pass runs.
+  std::optional<SceneFacts> scene_facts;
   /// Waits for each pass to finish before its closing timestamp (a full barrier), so per-pass
   /// times do not leak into the next pass. Drivers that run work asynchronously behind the
   /// timestamps (lavapipe) need it for meaningful per-pass numbers; it costs some overlap.
@@ -70,6 +78,9 @@ class GpuGraph {
   const CompiledGraph& plan() const { return plan_; }
   /// Passes that run as a bypass (allow_bypass, no implementation yet), by name.
   const std::vector<std::string>& bypassed() const { return bypassed_; }
+  /// Passes the scene does not need (GpuGraphOptions::scene_facts), with the reason; those that
+  /// still had to write an output run as bypasses and say so.
+  const std::vector<SkippedPass>& skipped() const { return skipped_; }
 
   /// Records frame `frame_index` into `cmd`, which the caller begins, ends and submits: this never
   /// submits. Frames must be submitted in order on one queue; the next frame may be recorded once
@@ -103,6 +114,7 @@ class GpuGraph {
   Context& ctx_;
   CompiledGraph plan_;
   std::vector<std::string> bypassed_;
+  std::vector<SkippedPass> skipped_;
   std::uint64_t allocated_bytes_ = 0;
   bool ok_ = false;
 };

@@ -62,9 +62,10 @@ void HostBuffer::write(const void* bytes, VkDeviceSize count, VkDeviceSize offse
 }
 
 Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format,
-                     std::span<const std::uint8_t> texels) {
+                     std::span<const std::uint8_t> texels, std::uint32_t layers) {
   VkDevice dev = ctx.device();
-  const std::size_t count = std::size_t{width} * height;
+  layers = std::max(layers, 1u);
+  const std::size_t count = std::size_t{width} * height * layers;
   if (width == 0 || height == 0 || texels.empty() || texels.size() % count != 0)
     throw Error("Texture2D: size does not match the pixel data");
   VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
@@ -72,7 +73,7 @@ Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, Vk
   ci.format = format;
   ci.extent = {width, height, 1};
   ci.mipLevels = 1;
-  ci.arrayLayers = 1;
+  ci.arrayLayers = layers;
   ci.samples = VK_SAMPLE_COUNT_1_BIT;
   ci.tiling = VK_IMAGE_TILING_OPTIMAL;
   ci.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
@@ -91,7 +92,7 @@ Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, Vk
                   VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT,
                   VK_ACCESS_2_TRANSFER_WRITE_BIT);
     VkBufferImageCopy copy{};
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
     copy.imageExtent = {width, height, 1};
     vkCmdCopyBufferToImage(cmd, staging.get(), img, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
     image_barrier(cmd, img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
@@ -100,14 +101,18 @@ Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, Vk
                   VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   });
-  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  vi.image = img;
-  vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  vi.format = format;
-  vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  VkImageView v = VK_NULL_HANDLE;
-  check(vkCreateImageView(dev, &vi, nullptr, &v), "vkCreateImageView (texture)");
-  view_ = Unique<VkImageView>(v, [dev](VkImageView x) { vkDestroyImageView(dev, x, nullptr); });
+  auto make_view = [&](VkImageViewType type) {
+    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vi.image = img;
+    vi.viewType = type;
+    vi.format = format;
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, layers};
+    VkImageView v = VK_NULL_HANDLE;
+    check(vkCreateImageView(dev, &vi, nullptr, &v), "vkCreateImageView (texture)");
+    return Unique<VkImageView>(v, [dev](VkImageView x) { vkDestroyImageView(dev, x, nullptr); });
+  };
+  view_ = make_view(layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D);
+  array_view_ = make_view(VK_IMAGE_VIEW_TYPE_2D_ARRAY);
 }
 
 ParityUniforms::ParityUniforms(Context& ctx, VkDeviceSize bytes)

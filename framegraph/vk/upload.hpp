@@ -53,20 +53,23 @@ class ParityUniforms {
   HostBuffer buffers_[2];
 };
 
-/// A 2D texture, uploaded once and left in SHADER_READ_ONLY_OPTIMAL. `texels` holds
-/// width * height texels of `format`, tightly packed.
+/// A 2D texture (of `layers` layers), uploaded once and left in SHADER_READ_ONLY_OPTIMAL. `texels`
+/// holds width * height * layers texels of `format`, tightly packed, layer after layer.
 class Texture2D {
  public:
   Texture2D() = default;
   Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format,
-            std::span<const std::uint8_t> texels);
+            std::span<const std::uint8_t> texels, std::uint32_t layers = 1);
   VkImage image() const { return image_.get(); }
   VkImageView view() const { return view_.get(); }
+  /// A 2D_ARRAY view of every layer (for sampler2DArray), also with one layer.
+  VkImageView array_view() const { return array_view_.get(); }
 
  private:
   Unique<VkDeviceMemory> memory_;
   Unique<VkImage> image_;
   Unique<VkImageView> view_;
+  Unique<VkImageView> array_view_;
 };
 
 }  // namespace fg::vk

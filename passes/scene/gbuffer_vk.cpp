@@ -135,8 +135,17 @@ class GBuffer : public vk::PassImpl {
     // Frame 0 has no previous frame: motion is measured against the same pose (zero for statics).
     const auto prev = rt_->camera(rc.frame.index > 0 ? rc.frame.index - 1 : 0, size, jitter_, phases_);
     rt_->drawn = {rc.frame.index, cur, prev};
-    FrameUniforms u{cur.view, cur.view_proj_jittered, cur.view_proj, prev.view_proj,
-                    glm::vec4(static_cast<float>(size.width), static_cast<float>(size.height), 1.0f / static_cast<float>(size.width), 1.0f / static_cast<float>(size.height))};
+    FrameUniforms u{};
+    u.view = cur.view;
+    u.view_proj_jittered = cur.view_proj_jittered;
+    u.view_proj = cur.view_proj;
+    u.prev_view_proj = prev.view_proj;
+    u.size = glm::vec4(static_cast<float>(size.width), static_cast<float>(size.height),
+                       1.0f / static_cast<float>(size.width), 1.0f / static_cast<float>(size.height));
+    if (rt_->mirror) {
+      u.clip_plane = *rt_->mirror;
+      u.flags.x = 1.0f;
+    }
     ubo_[rc.frame.parity].write(&u, sizeof(u));
 
     VkRenderingAttachmentInfo colors[3];

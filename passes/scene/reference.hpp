@@ -21,4 +21,19 @@ std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& gra
                                           scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
                                           Diagnostics& diags);
 
+/// The planar-reflection ground truth for SSR on a scene's mirror plane (Scene::mirror_plane).
+struct MirrorReference {
+  io::Image color;             ///< what a perfect mirror in the plane shows at each pixel (4 channels, linear HDR)
+  std::vector<float> depth;    ///< the mirrored render's reverse-Z depth (0: the mirror shows the sky)
+  scene::FrameCamera camera;   ///< the mirrored camera it was drawn with (view = view * R)
+};
+
+/// Renders `resource` (the lit colour) of `graph`, culled to what produces it, at `frame` with the
+/// camera reflected about the scene's mirror plane and the same jitter as the graph's G-buffer:
+/// the G-buffer drops what lies on or behind the plane, so each pixel shows the reflected scene
+/// with the same lighting. Errors (no mirror plane, no G-buffer, history) go to `diags`.
+std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const GraphDesc& graph,
+                                                       const std::string& resource, scene::Runtime& rt,
+                                                       std::uint64_t frame, Extent2D size, Diagnostics& diags);
+
 }  // namespace fg::passes

@@ -15,6 +15,7 @@ layout(location = 0) out vec3 v_normal_view;
 layout(location = 1) out vec2 v_uv;
 layout(location = 2) out vec4 v_clip;       // unjittered, this frame
 layout(location = 3) out vec4 v_prev_clip;  // unjittered, last frame
+layout(location = 4) out vec3 v_world;      // metres
 
 void main() {
   const vec4 world = objects[pc.index].model * vec4(in_position, 1.0);
@@ -23,4 +24,5 @@ void main() {
   v_prev_clip = frame.prev_view_proj * (objects[pc.index].prev_model * vec4(in_position, 1.0));
   v_normal_view = transpose(inverse(mat3(frame.view * objects[pc.index].model))) * in_normal;
   v_uv = in_uv;
+  v_world = world.xyz;
 }

@@ -6,6 +6,7 @@ layout(location = 0) in vec3 v_normal_view;
 layout(location = 1) in vec2 v_uv;
 layout(location = 2) in vec4 v_clip;
 layout(location = 3) in vec4 v_prev_clip;
+layout(location = 4) in vec3 v_world;
 
 #include "scene/scene_interface.h"
 layout(set = 0, binding = 0) uniform FrameBlock { GBufferFrame frame; };
@@ -24,8 +25,12 @@ layout(location = 2) out vec4 out_motion;
 vec2 to_pixels(vec4 clip) { return (clip.xy / max(abs(clip.w), 1e-8) * sign(clip.w) * 0.5 + 0.5) * frame.size.xy; }
 
 void main() {
+  // The mirror ground truth draws only what lies in front of the mirror plane.
+  if (dot(frame.clip_plane.xyz, frame.clip_plane.xyz) > 0.0 && dot(frame.clip_plane.xyz, v_world) + frame.clip_plane.w < 1e-3)
+    discard;
   vec3 n = normalize(v_normal_view);
-  if (!gl_FrontFacing) n = -n;
+  const bool front = gl_FrontFacing != (frame.flags.x > 0.5);  // a mirrored view flips the winding
+  if (!front) n = -n;
   const vec4 mr = texture(metal_rough_tex, v_uv);
   const vec4 base = objects[pc.index].base_color * texture(base_color_tex, v_uv);
   out_normal = vec4(n, clamp(objects[pc.index].material.x * mr.g, 0.0, 1.0));

@@ -15,9 +15,13 @@ struct GBufferFrame {
   mat4 view_proj;           // unjittered, this frame (motion)
   mat4 prev_view_proj;      // unjittered, last frame (motion)
   vec4 size;                // width, height, 1 / width, 1 / height in pixels
+  vec4 clip_plane;          // world (n, d): fragments with dot(n, x) + d below 1 mm are dropped; 0: none
+  vec4 flags;               // x: 1 when the view is mirrored (triangles' facing flips)
 };
-FG_CHECK_SIZE(GBufferFrame, 272)
+FG_CHECK_SIZE(GBufferFrame, 304)
 FG_CHECK_OFFSET(GBufferFrame, size, 256)
+FG_CHECK_OFFSET(GBufferFrame, clip_plane, 272)
+FG_CHECK_OFFSET(GBufferFrame, flags, 288)
 
 // One drawn object (set 0, binding 1: an array indexed by the push constant).
 struct GBufferObject {

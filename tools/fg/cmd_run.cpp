@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -14,6 +15,7 @@
 #include "framegraph/yaml/loader.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/gltf_loader.hpp"
+#include "framegraph/scene/raycast.hpp"
 #include "passes/scene/reference.hpp"
 #include "framegraph/scene/runtime.hpp"
 #include "passes/vk_builtin.hpp"
@@ -159,6 +161,47 @@ bool write_resource(const vk::Readback& r, const std::string& dir, const std::st
   return true;
 }
 
+// `--reference ssaa:N[:RESOURCE]` or `mirror[:RESOURCE]`; RESOURCE defaults to scene.lighting's output.
+struct Reference {
+  enum class Kind { none, ssaa, mirror } kind = Kind::none;
+  int samples = 0;
+  std::string resource;
+  std::string depth;  ///< mirror: the G-buffer's depth resource
+};
+
+int parse_reference(const std::string& r, const GraphDesc& g, Reference& out) {
+  std::string rest;
+  if (r.rfind("ssaa:", 0) == 0) {
+    out.kind = Reference::Kind::ssaa;
+    const auto colon = r.find(':', 5);
+    const std::string count = r.substr(5, colon == std::string::npos ? std::string::npos : colon - 5);
+    if (std::from_chars(count.data(), count.data() + count.size(), out.samples).ec != std::errc() ||
+        out.samples < 1 || out.samples > 4096) {
+      std::cerr << "fg: --reference ssaa:N takes N in 1..4096, got '" << r << "'\n";
+      return kExitUsage;
+    }
+    if (colon != std::string::npos) out.resource = r.substr(colon + 1);
+  } else if (r == "mirror" || r.rfind("mirror:", 0) == 0) {
+    out.kind = Reference::Kind::mirror;
+    if (r.size() > 7) out.resource = r.substr(7);
+  } else {
+    std::cerr << "fg: --reference takes ssaa:N[:RESOURCE] or mirror[:RESOURCE], got '" << r << "'\n";
+    return kExitUsage;
+  }
+  for (const auto& p : g.passes) {
+    if (p.type == "scene.lighting" && !p.writes.empty() && out.resource.empty()) out.resource = p.writes.front().resource;
+    if (p.type == "scene.gbuffer")
+      for (const auto& a : p.writes)
+        if (a.slot == "depth") out.depth = a.resource;
+  }
+  if (out.resource.empty() || !g.find_resource(out.resource)) {
+    std::cerr << "fg: --reference needs a resource to render: the graph has no scene.lighting pass, or '"
+              << out.resource << "' is not a resource; name one after a colon\n";
+    return kExitInvalid;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int run_graph(const RunArgs& args, const Registry& reg) {
@@ -195,27 +238,15 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     }
   }
 
-  // --reference ssaa:N[:resource]
-  int ssaa = 0;
-  std::string ssaa_resource;
-  if (!args.reference.empty()) {
-    const auto& r = args.reference;
-    const auto colon = r.find(':', 5);
-    const std::string count = r.substr(5, colon == std::string::npos ? std::string::npos : colon - 5);
-    if (r.rfind("ssaa:", 0) != 0 || std::from_chars(count.data(), count.data() + count.size(), ssaa).ec != std::errc() ||
-        ssaa < 1 || ssaa > 4096) {
-      std::cerr << "fg: --reference takes ssaa:N (1..4096) or ssaa:N:RESOURCE, got '" << r << "'\n";
-      return kExitUsage;
-    }
-    if (colon != std::string::npos) ssaa_resource = r.substr(colon + 1);
-    if (ssaa_resource.empty())
-      for (const auto& p : graph->passes)
-        if (p.type == "scene.lighting" && !p.writes.empty() && ssaa_resource.empty()) ssaa_resource = p.writes.front().resource;
-    if (ssaa_resource.empty() || !graph->find_resource(ssaa_resource)) {
-      std::cerr << "fg: --reference needs a resource to supersample: the graph has no scene.lighting pass, or '"
-                << ssaa_resource << "' is not a resource; name one as ssaa:N:RESOURCE\n";
-      return kExitInvalid;
-    }
+  Reference ref;
+  if (!args.reference.empty())
+    if (const int rc = parse_reference(args.reference, *graph, ref); rc != kExitOk) return rc;
+  // The mirror reference's mask compares with this frame's depth: keep it alive to the end.
+  std::vector<std::string> kept_only;  // outputs added for the reference, not written as images
+  if (ref.kind == Reference::Kind::mirror && !ref.depth.empty() &&
+      std::find(graph->outputs.begin(), graph->outputs.end(), ref.depth) == graph->outputs.end()) {
+    graph->outputs.push_back(ref.depth);
+    kept_only.push_back(ref.depth);
   }
 
   scene::Runtime rt;
@@ -223,6 +254,9 @@ int run_graph(const RunArgs& args, const Registry& reg) {
   auto sc = is_file ? scene::load_gltf(args.scene, diags) : scene::make_builtin_scene(args.scene, diags);
   if (sc) {
     rt.scene = std::move(*sc);
+    scene::SceneOptions so;
+    for (const auto& o : args.scene_options) usage = !scene::parse_scene_option(o, so, diags) || usage;
+    if (!diags.has_errors()) scene::apply_scene_options(rt.scene, so, diags);
     const std::string cam = args.camera.empty() ? rt.scene.default_camera_path : args.camera;
     if (auto path = scene::camera_path(cam, rt.scene, diags)) rt.path = *path;
   }
@@ -248,8 +282,10 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     go.compile = copts;
     go.user = &rt;
     go.allow_bypass = args.allow_bypass;
+    if (!args.no_skip) go.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
     vk::GpuGraph gpu(ctx, *graph, lib, go, diags);
     std::cerr << diags.format();
+    for (const auto& sp : gpu.skipped()) spdlog::info("skipped pass '{}': {}", sp.pass, sp.reason);
     if (!gpu.ok()) {
       std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
       return kExitInvalid;
@@ -272,15 +308,41 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     std::vector<std::string> written;
     bool ok = true;
     for (const auto& name : graph->outputs) {
+      if (std::find(kept_only.begin(), kept_only.end(), name) != kept_only.end()) continue;
       auto r = gpu.read(name, last);
       if (!r) continue;
       const bool dumped = std::find(args.dumps.begin(), args.dumps.end(), name) != args.dumps.end();
       ok = write_resource(*r, args.out, name, dumped, written, diags) && ok;
     }
-    if (ssaa > 0) {
-      auto ref = passes::render_reference(ctx, *graph, ssaa_resource, rt, last, ssaa, plan.graph.output_size, diags);
-      if (ref && io::write_exr(args.out + "/reference.exr", *ref, diags)) written.push_back(args.out + "/reference.exr");
-      else ok = false;
+    nlohmann::ordered_json ref_report;
+    if (ref.kind != Reference::Kind::none) {
+      const std::string path = args.out + "/reference.exr";
+      if (ref.kind == Reference::Kind::ssaa) {
+        auto img = passes::render_reference(ctx, *graph, ref.resource, rt, last, ref.samples, plan.graph.output_size, diags);
+        ok = img && io::write_exr(path, *img, diags) && ok;
+        ref_report = {{"method", "ssaa"}, {"samples", ref.samples}, {"resource", ref.resource},
+                      {"filter", "box, stratified grid over the pixel"}};
+      } else {
+        const scene::FrameCamera main = rt.drawn.cur;
+        auto m = passes::render_mirror_reference(ctx, *graph, ref.resource, rt, last, plan.graph.output_size, diags);
+        const auto depth = m ? gpu.read(ref.depth, last) : std::nullopt;
+        if (m && depth) {
+          std::vector<float> z(depth->bytes.size() / 4);
+          std::memcpy(z.data(), depth->bytes.data(), depth->bytes.size());
+          const auto mask = scene::mirror_mask(z, main, m->depth, m->camera, *rt.scene.mirror_plane, depth->extent);
+          io::Image8 mask_img{depth->extent.width, depth->extent.height, 1, std::vector<std::uint8_t>(mask.size())};
+          std::size_t count = 0;
+          for (std::size_t i = 0; i < mask.size(); ++i) count += mask[i], mask_img.pixels[i] = mask[i] ? 255 : 0;
+          const std::string mask_path = args.out + "/reference_mask.png";
+          ok = io::write_exr(path, m->color, diags) && io::write_png(mask_path, mask_img, diags) && ok;
+          if (ok) written.push_back(mask_path);
+          ref_report = {{"method", "mirror"}, {"resource", ref.resource}, {"masked_pixels", count},
+                        {"mask", "mirror-plane pixels whose reflected point is on screen and visible"}};
+        } else {
+          ok = false;
+        }
+      }
+      if (ok) written.push_back(path);
     }
     const auto counts = ctx.validation_counts();
     nlohmann::ordered_json report;
@@ -291,6 +353,9 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     report["size"] = {plan.graph.output_size.width, plan.graph.output_size.height};
     report["frames"] = args.frames;
     report["bypassed"] = gpu.bypassed();
+    nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
+    for (const auto& sp : gpu.skipped()) skipped.push_back({{"pass", sp.pass}, {"reason", sp.reason}});
+    report["skipped"] = skipped;
     report["gpu_ms"] = frames;
     report["memory"] = {{"unaliased_bytes", plan.memory.unaliased_bytes},
                         {"aliased_bytes", plan.memory.aliased_bytes},
@@ -298,9 +363,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
                         {"allocated_bytes", gpu.allocated_bytes()}};
     report["validation"] = {{"enabled", ctx.validation_enabled()}, {"errors", counts.errors}, {"warnings", counts.warnings}};
     report["images"] = written;
-    if (ssaa > 0)
-      report["reference"] = {{"method", "ssaa"}, {"samples", ssaa}, {"resource", ssaa_resource},
-                             {"filter", "box, stratified grid over the pixel"}};
+    if (!ref_report.empty()) report["reference"] = ref_report;
     ok = write_text_atomically(args.out + "/report.json", report.dump(2) + "\n", diags) && ok;
     std::cerr << diags.format();
     if (!ok) return kExitInvalid;

@@ -33,8 +33,10 @@ struct RunArgs {
   std::vector<std::string> dumps;
   bool validate = false;
   std::string device;
-  std::string reference;  ///< `ssaa:N` or `ssaa:N:resource`: also write a supersampled reference
+  std::string reference;  ///< `ssaa:N[:resource]` or `mirror[:resource]`: also write a reference
+  std::vector<std::string> scene_options;  ///< `key=value` changes to the scene (scene::SceneOptions)
   bool allow_bypass = false;  ///< run pass types without an implementation as bypasses
+  bool no_skip = false;       ///< run every pass, also those the scene does not need
 };
 
 struct CompareArgs {

@@ -39,17 +39,27 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "render frames of a graph on the GPU (or lavapipe), write images and a report");
   run_cmd->add_option("graph", run.graph, "pipeline YAML file")->required();
   run_cmd->add_option("--scene", run.scene, "built-in scene name (room, plane) or a .gltf/.glb file")->capture_default_str();
-  run_cmd->add_option("--camera", run.camera, "camera path: static, rotating, translating (default: the scene's)");
+  run_cmd->add_option("--camera", run.camera,
+                      "camera path: static, rotating, translating, panning, dolly, combined, grazing "
+                      "(default: the scene's)");
   run_cmd->add_option("--frames", run.frames, "frames to render")->capture_default_str();
   run_cmd->add_option("--size", run.size, "output size WxH, overriding the file's `size`");
   run_cmd->add_option("--out", run.out, "directory for images and report.json")->capture_default_str();
   run_cmd->add_option("--set", run.sets, "override a param: pass.param=value (repeatable)");
   run_cmd->add_option("--dump", run.dumps, "also write this resource as EXR (repeatable)");
   run_cmd->add_option("--reference", run.reference,
-                      "also write reference.exr: ssaa:N averages N jittered renders of the scene passes "
-                      "(ssaa:N:RESOURCE picks the resource; default: scene.lighting's output)");
+                      "also write reference.exr: ssaa:N averages N jittered renders of the scene passes; mirror "
+                      "renders them reflected about the scene's mirror plane (the planar-reflection ground truth "
+                      "for SSR) and writes reference_mask.png, the pixels it is ground truth for "
+                      "(ssaa:N:RESOURCE or mirror:RESOURCE picks the resource; default: scene.lighting's output)");
+  run_cmd->add_option("--scene-option", run.scene_options,
+                      "change the scene: floor_roughness=R, min_roughness=R (every material at least R), "
+                      "moving_objects=false (repeatable)");
   run_cmd->add_flag("--validate", run.validate, "enable the Vulkan validation layer (synchronization included)");
   run_cmd->add_option("--device", run.device, "pick the device whose name contains this (or set FG_DEVICE)");
+  run_cmd->add_flag("--no-skip", run.no_skip,
+                    "run every pass, also those the scene does not need (by default they are skipped, with "
+                    "everything only they need, and report.json says why)");
   run_cmd->add_flag("--allow-bypass", run.allow_bypass,
                     "run pass types that have no implementation yet as bypasses (input forwarded to output) "
                     "instead of refusing the graph");

@@ -131,6 +131,9 @@ void GraphResources::import_image(std::size_t i, const ResolvedResource& r, cons
   o->bound.fg_format = r.format;
   o->bound.extent = r.extent;
   o->bound.mips = given.mips;
+  o->bound.layers = given.layers;
+  o->bound.array_view = given.array_view;
+  if (given.array_view) o->bound.array_mip_views.push_back(given.array_view);
   images_.push_back(std::move(o));
   const int idx = static_cast<int>(images_.size()) - 1;
   phys_image_[i] = {idx, idx};
