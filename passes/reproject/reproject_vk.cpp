@@ -60,7 +60,7 @@ class Reproject : public vk::PassImpl {
     gpu::ReprojectUniforms u = u_;
     u.inv_view_proj = glm::inverse(drawn->cur.view_proj_jittered);
     u.prev_view_proj = drawn->prev.view_proj;
-    u.prev_inv_view_proj = glm::inverse(drawn->prev.view_proj_jittered);
+    u.prev_inv_view_proj = glm::inverse(drawn->prev.view_proj);
     u.view = drawn->cur.view;
     u.eye = glm::vec4(drawn->cur.position, 1.0f);
     u.prev_eye = glm::vec4(drawn->prev.position, 1.0f);

@@ -28,7 +28,8 @@ FG_CONST(int, kReprojectWriteVector, 4)        // the `vector` output is bound
 struct ReprojectUniforms {
   mat4 inv_view_proj;       // this frame's jittered clip to world (reconstructs from depth)
   mat4 prev_view_proj;      // last frame's unjittered world to clip (where history is)
-  mat4 prev_inv_view_proj;  // last frame's jittered clip to world (reconstructs from depth@prev)
+  mat4 prev_inv_view_proj;  // last frame's unjittered clip to world (rebuilds from depth@prev where
+                            // motion says a point was)
   mat4 view;                // this frame's world to view (its rotation turns normals to world)
   vec4 eye;                 // this frame's eye, world space (xyz)
   vec4 prev_eye;            // last frame's eye, world space (xyz)

@@ -8,9 +8,9 @@ const float kPlaneEpsilon = 1e-4;  // metres: d0 + d1 below this is a degenerate
 
 int rays() { return textureSize(hit_tex, 0).z; }
 
-// World position of texel `t` of a depth buffer drawn with the clip-to-world `inv_vp`.
-vec3 world_at(mat4 inv_vp, ivec2 t, float depth) {
-  const vec2 ndc = (vec2(t) + 0.5) * u.size.zw * 2.0 - 1.0;
+// The world point at `pixel` (continuous) and reverse-Z `depth` through the clip-to-world `inv_vp`.
+vec3 world_at(mat4 inv_vp, vec2 pixel, float depth) {
+  const vec2 ndc = pixel * u.size.zw * 2.0 - 1.0;
   const vec4 h = inv_vp * vec4(ndc, depth, 1.0);
   return h.xyz / h.w;
 }
@@ -45,25 +45,44 @@ vec4 resolve(ivec2 q) {
   return sum / float(max(n, 1));
 }
 
-// The origin document's exact method, for one ray whose hit is at pixel `hp`:
+// Last frame's depth at `pixel` (continuous): bilinear in reverse-Z over the 2x2 texels around it
+// (exact on any plane, as reverse-Z depth is affine in screen space), or the texel that holds
+// `pixel` where those four disagree by more than 5 % (a silhouette: do not blend two surfaces).
+// 0 where any of them is sky.
+float depth_history_at(vec2 pixel) {
+  const vec2 t = pixel - 0.5;
+  const ivec2 i = ivec2(floor(t));
+  const vec2 f = t - vec2(i);
+  const ivec2 last = ivec2(u.size.xy) - 1;
+  const float d00 = texelFetch(depth_history_tex, clamp(i, ivec2(0), last), 0).r;
+  const float d10 = texelFetch(depth_history_tex, clamp(i + ivec2(1, 0), ivec2(0), last), 0).r;
+  const float d01 = texelFetch(depth_history_tex, clamp(i + ivec2(0, 1), ivec2(0), last), 0).r;
+  const float d11 = texelFetch(depth_history_tex, clamp(i + ivec2(1, 1), ivec2(0), last), 0).r;
+  const float lo = min(min(d00, d10), min(d01, d11)), hi = max(max(d00, d10), max(d01, d11));
+  if (!(lo > 0.0)) return 0.0;
+  if (hi > lo * 1.05) return texelFetch(depth_history_tex, clamp(ivec2(floor(pixel)), ivec2(0), last), 0).r;
+  return mix(mix(d00, d10, f.x), mix(d01, d11, f.x), f.y);
+}
+
+// The origin document's exact method, for one ray whose hit is at `hit` (pixels, in texel `hp`):
 //  1-2. the incidence point moved by its own motion vector ms; 3. rebuilt as v1 from last frame's
 //  depth; 4-6. the reflected point moved by its motion mr and rebuilt as p1 the same way; 7. the
 //  surface normal n1 (this frame's, turned to world space); 8. last frame's eye and p1 projected
 //  onto the plane (n1, v1), at distances d0 and d1; 9. the mirror point r on the plane between the
 //  projections, at d1 / (d0 + d1) of the way from projected p1 to projected eye (similar
 //  triangles); 10. r through last frame's view-projection.
-bool depth_history_vector(ivec2 p, ivec2 hp, vec3 n_world, out vec2 v) {
+bool depth_history_vector(ivec2 p, vec2 hit, ivec2 hp, vec3 n_world, out vec2 v) {
   v = vec2(0.0);
   if ((u.modes.w & kReprojectDepthHistoryValid) == 0) return false;
   const vec2 here = vec2(p) + 0.5;
   const vec2 inc_prev = here + motion_at(p);
-  const vec2 hit_prev = vec2(hp) + 0.5 + motion_at(hp);
+  const vec2 hit_prev = hit + motion_at(hp);
   if (!inside(inc_prev) || !inside(hit_prev)) return false;
-  const ivec2 ti = ivec2(floor(inc_prev)), th = ivec2(floor(hit_prev));
-  const float di = texelFetch(depth_history_tex, ti, 0).r, dh = texelFetch(depth_history_tex, th, 0).r;
+  const float di = depth_history_at(inc_prev), dh = depth_history_at(hit_prev);
   if (!(di > 0.0) || !(dh > 0.0)) return false;
-  const vec3 v1 = world_at(u.prev_inv_view_proj, ti, di);
-  const vec3 p1 = world_at(u.prev_inv_view_proj, th, dh);
+  // Each rebuilt where it was last frame (sub-pixel), with last frame's depth there.
+  const vec3 v1 = world_at(u.prev_inv_view_proj, inc_prev, di);
+  const vec3 p1 = world_at(u.prev_inv_view_proj, hit_prev, dh);
   const vec3 n1 = n_world;
   const vec3 e = u.prev_eye.xyz;
   const float d0 = dot(e - v1, n1), d1 = dot(p1 - v1, n1);
@@ -121,7 +140,7 @@ vec2 reprojection_vector(ivec2 p, out bool held) {
   }
   const float depth = texelFetch(depth_tex, p, 0).r;
   if (!(depth > 0.0)) return surface;
-  const vec3 v0 = world_at(u.inv_view_proj, p, depth);
+  const vec3 v0 = world_at(u.inv_view_proj, vec2(p) + 0.5, depth);
   const vec3 nv = texelFetch(normal_tex, p, 0).xyz;
   const vec3 n_world = dot(nv, nv) > 0.0 ? normalize(transpose(mat3(u.view)) * nv) : vec3(0.0, 1.0, 0.0);
   vec2 sum = vec2(0.0);
@@ -133,7 +152,7 @@ vec2 reprojection_vector(ivec2 p, out bool held) {
     const ivec2 hp = clamp(ivec2(floor(h.xy * u.size.xy)), ivec2(0), ivec2(u.size.xy) - 1);
     vec2 v;
     bool ok;
-    if (u.modes.x == kReprojectDepthHistory) ok = depth_history_vector(p, hp, n_world, v);
+    if (u.modes.x == kReprojectDepthHistory) ok = depth_history_vector(p, h.xy * u.size.xy, hp, n_world, v);
     else if (u.modes.x == kReprojectCandidates) ok = candidates_vector(p, hp, v0, h.w, v);
     else ok = parallax_candidates_vector(p, hp, h.w, v);
     if (!ok) v = surface;

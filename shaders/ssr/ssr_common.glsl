@@ -5,8 +5,8 @@
 //
 // Units: view space in metres (right-handed, looking down -z); pixels with the origin at the top
 // left and centres at +0.5; depth reverse-Z (1 near, 0 far or sky). Output per ray, layer r of
-// `hit`: xy the hit's uv (its pixel centre / size), z confidence in [0, 1] (0: miss), w the ray's
-// length in view-space metres.
+// `hit`: xy the hit's uv (where along the ray it is, sub-pixel, / size), z confidence in [0, 1]
+// (0: miss), w the ray's length in view-space metres.
 #ifndef FG_SSR_COMMON_GLSL
 #define FG_SSR_COMMON_GLSL
 
@@ -91,7 +91,7 @@ void main() {
       vec3 hit_view;
       if (dot(dir, n) > 0.0 && trace(origin, dir, offset, hit_px, hit_view)) {
         const float c = hit_confidence(hit_px, dir);
-        if (c > 0.0) result = vec4((floor(hit_px) + 0.5) * u.size.zw, c, length(hit_view - origin));
+        if (c > 0.0) result = vec4(hit_px * u.size.zw, c, length(hit_view - origin));
       }
     }
     imageStore(hit_img, ivec3(p, r), result);

@@ -3,8 +3,8 @@
 // Mara 2014, "Efficient GPU Screen-Space Ray Tracing"): the ray's end points are projected, and
 // the march steps `stride` pixels along the major axis while interpolating view-space z / w and
 // 1 / w linearly in screen space. A sample hits where the ray's depth span over the step overlaps
-// [scene depth - thickness, scene depth]; with a stride above one pixel the hit is refined by
-// bisection on the last step.
+// [scene depth - thickness, scene depth]; the hit is then refined by bisection to the first point
+// behind the surface.
 #extension GL_GOOGLE_include_directive : require
 #include "ssr/ssr_common.glsl"
 
@@ -62,17 +62,17 @@ bool trace(vec3 origin, vec3 dir, float offset, out vec2 hit_px, out vec3 hit_vi
     }
     const float sz = scene_z(ivec2(px));
     if (z_lo <= sz && z_hi >= sz - u.ray.x) {
-      // Refine within the last step by bisection (only a stride above one pixel needs it).
-      vec2 lo_pos = pos - dp, hi_pos = pos;
-      vec3 lo_q = q - dq, hi_q = q;
-      float lo_k = k - dk, hi_k = k;
-      for (int j = 0; j < 4 && stride > 1.0; ++j) {
+      // The ray passes behind the surface somewhere between the last sample and the next one:
+      // find where by bisection, taking the first point behind it.
+      vec2 lo_pos = pos - dp, hi_pos = pos + dp;
+      vec3 lo_q = q - dq, hi_q = q + dq;
+      float lo_k = k - dk, hi_k = k + dk;
+      for (int j = 0; j < 5; ++j) {
         const vec2 mid_pos = 0.5 * (lo_pos + hi_pos);
         const vec3 mid_q = 0.5 * (lo_q + hi_q);
         const float mid_k = 0.5 * (lo_k + hi_k);
         const vec2 mpx = steep ? mid_pos.yx : mid_pos;
-        const float mz = mid_q.z / mid_k;
-        if (mz <= scene_z(ivec2(mpx))) {
+        if (mid_q.z / mid_k <= scene_z(ivec2(mpx))) {
           hi_pos = mid_pos;
           hi_q = mid_q;
           hi_k = mid_k;

@@ -53,8 +53,8 @@ class Reference {
     return true;
   }
 
-  glm::vec3 world_at(const glm::mat4& inv_vp, glm::ivec2 t, float depth) const {
-    const glm::vec2 ndc = (glm::vec2(t) + 0.5f) * glm::vec2(u_.size.z, u_.size.w) * 2.0f - 1.0f;
+  glm::vec3 world_at(const glm::mat4& inv_vp, glm::vec2 pixel, float depth) const {
+    const glm::vec2 ndc = pixel * glm::vec2(u_.size.z, u_.size.w) * 2.0f - 1.0f;
     const glm::vec4 h = inv_vp * glm::vec4(ndc, depth, 1.0f);
     return glm::vec3(h) / h.w;
   }
@@ -85,18 +85,30 @@ class Reference {
     return sum / static_cast<float>(std::max(im_.rays, 1));
   }
 
-  bool depth_history_vector(glm::ivec2 p, glm::ivec2 hp, glm::vec3 n1, glm::vec2& v) const {
+  float depth_history_at(glm::vec2 pixel) const {
+    const glm::vec2 t = pixel - 0.5f;
+    const glm::ivec2 i(glm::floor(t));
+    const glm::vec2 f = t - glm::vec2(i);
+    const float d00 = im_.depth_history[at(clamp_px(i))], d10 = im_.depth_history[at(clamp_px(i + glm::ivec2(1, 0)))];
+    const float d01 = im_.depth_history[at(clamp_px(i + glm::ivec2(0, 1)))];
+    const float d11 = im_.depth_history[at(clamp_px(i + glm::ivec2(1, 1)))];
+    const float lo = std::min(std::min(d00, d10), std::min(d01, d11)), hi = std::max(std::max(d00, d10), std::max(d01, d11));
+    if (!(lo > 0.0f)) return 0.0f;
+    if (hi > lo * 1.05f) return im_.depth_history[at(clamp_px(glm::ivec2(glm::floor(pixel))))];
+    return glm::mix(glm::mix(d00, d10, f.x), glm::mix(d01, d11, f.x), f.y);
+  }
+
+  bool depth_history_vector(glm::ivec2 p, glm::vec2 hit, glm::ivec2 hp, glm::vec3 n1, glm::vec2& v) const {
     v = glm::vec2(0.0f);
     if ((u_.modes.w & gpu::kReprojectDepthHistoryValid) == 0) return false;
     const glm::vec2 here = glm::vec2(p) + 0.5f;
     const glm::vec2 inc_prev = here + motion_at(p);
-    const glm::vec2 hit_prev = glm::vec2(hp) + 0.5f + motion_at(hp);
+    const glm::vec2 hit_prev = hit + motion_at(hp);
     if (!inside(inc_prev) || !inside(hit_prev)) return false;
-    const glm::ivec2 ti(glm::floor(inc_prev)), th(glm::floor(hit_prev));
-    const float di = im_.depth_history[at(ti)], dh = im_.depth_history[at(th)];
+    const float di = depth_history_at(inc_prev), dh = depth_history_at(hit_prev);
     if (!(di > 0.0f) || !(dh > 0.0f)) return false;
-    const glm::vec3 v1 = world_at(u_.prev_inv_view_proj, ti, di);
-    const glm::vec3 p1 = world_at(u_.prev_inv_view_proj, th, dh);
+    const glm::vec3 v1 = world_at(u_.prev_inv_view_proj, inc_prev, di);
+    const glm::vec3 p1 = world_at(u_.prev_inv_view_proj, hit_prev, dh);
     const glm::vec3 e(u_.prev_eye);
     const float d0 = glm::dot(e - v1, n1), d1 = glm::dot(p1 - v1, n1);
     if (d0 < 0.0f || d1 < 0.0f || d0 + d1 < 1e-4f) return false;
@@ -144,7 +156,7 @@ class Reference {
     }
     const float depth = im_.depth[at(p)];
     if (!(depth > 0.0f)) return surface;
-    const glm::vec3 v0 = world_at(u_.inv_view_proj, p, depth);
+    const glm::vec3 v0 = world_at(u_.inv_view_proj, glm::vec2(p) + 0.5f, depth);
     const glm::vec3 nv(im_.normal[at(p)]);
     const glm::vec3 n_world =
         glm::dot(nv, nv) > 0.0f ? glm::normalize(glm::transpose(glm::mat3(u_.view)) * nv) : glm::vec3(0, 1, 0);
@@ -157,7 +169,7 @@ class Reference {
       glm::vec2 v;
       bool ok;
       if (u_.modes.x == gpu::kReprojectDepthHistory)
-        ok = depth_history_vector(p, hp, n_world, v);
+        ok = depth_history_vector(p, glm::vec2(h) * glm::vec2(u_.size), hp, n_world, v);
       else if (u_.modes.x == gpu::kReprojectCandidates)
         ok = candidates_vector(p, hp, v0, h.w, v);
       else

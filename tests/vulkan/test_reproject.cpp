@@ -144,7 +144,7 @@ gpu::ReprojectUniforms uniforms(const Case& c, const scene::DrawnFrame& cams) {
   gpu::ReprojectUniforms u{};
   u.inv_view_proj = glm::inverse(cams.cur.view_proj_jittered);
   u.prev_view_proj = cams.prev.view_proj;
-  u.prev_inv_view_proj = glm::inverse(cams.prev.view_proj_jittered);
+  u.prev_inv_view_proj = glm::inverse(cams.prev.view_proj);
   u.view = cams.cur.view;
   u.eye = glm::vec4(cams.cur.position, 1.0f);
   u.prev_eye = glm::vec4(cams.prev.position, 1.0f);
