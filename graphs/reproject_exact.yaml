@@ -1,6 +1,6 @@
 # Reflection reprojection by the exact method of the origin document: the previous frame's depth
 # buffer is kept as history (depth@prev) so the previous incidence and reflected points can be
-# reconstructed. Swap `method` for surface, candidates or parallax_candidates to compare; with
+# reconstructed. reproject_surface, reproject_candidates and reproject_parallax.yaml swap `method`; with
 # those the depth history is no longer read, so its second copy disappears from the plan.
 framegraph: 1
 size: [1920, 1080]

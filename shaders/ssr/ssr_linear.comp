@@ -8,8 +8,9 @@
 #extension GL_GOOGLE_include_directive : require
 #include "ssr/ssr_common.glsl"
 
-// The scene's view-space z at `pixel`; -inf on the sky so that no ray hits it.
+// The scene's view-space z at `pixel`; -inf on the sky and off the screen, so no ray hits there.
 float scene_z(ivec2 pixel) {
+  if (any(lessThan(pixel, ivec2(0))) || any(greaterThanEqual(pixel, screen_size()))) return -1e30;
   const float d = texelFetch(depth_tex, pixel, 0).r;
   return d > 0.0 ? view_z(d) : -1e30;
 }
@@ -82,7 +83,7 @@ bool trace(vec3 origin, vec3 dir, float offset, out vec2 hit_px, out vec3 hit_vi
           lo_k = mid_k;
         }
       }
-      hit_px = steep ? hi_pos.yx : hi_pos;
+      hit_px = clamp(steep ? hi_pos.yx : hi_pos, vec2(0.0), vec2(size) - 1e-3);
       hit_view = hi_q / hi_k;
       return true;
     }

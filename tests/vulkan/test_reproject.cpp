@@ -212,5 +212,41 @@ TEST(VkReproject, SeveralRaysAverageOrPickTheirVectorsAsTheCpuDoes) {
     }
 }
 
+// d0 + d1 -> 0: last frame's eye and the reflected point both on the incidence plane (a ray that
+// grazes it). The plane solve has no answer there; the method falls back to the surface vector.
+TEST(VkReproject, ADegeneratePlaneSolveFallsBackToTheSurfaceVector) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Case c;
+  c.method = gpu::kReprojectDepthHistory;
+  auto cams = cameras("static", 5);
+  cams.prev = cams.cur;
+  auto im = random_images(7, 1);
+  for (auto& m : im.motion) m = glm::vec2(0.0f);  // static: last frame's points are this frame's
+  im.depth_history = im.depth;
+  const glm::ivec2 p(7, 5), hp(15, 3);
+  const std::size_t i = static_cast<std::size_t>(p.y) * kW + p.x, j = static_cast<std::size_t>(hp.y) * kW + hp.x;
+  im.depth[i] = im.depth_history[i] = 0.02f;
+  im.depth[j] = im.depth_history[j] = 0.01f;
+  im.hit[i] = {(hp.x + 0.5f) / kW, (hp.y + 0.5f) / kH, 1.0f, 2.0f};
+  // The plane through the incidence point that holds the eye and the reflected point.
+  const glm::mat4 inv = glm::inverse(cams.cur.view_proj);
+  auto world = [&](glm::ivec2 t, float d) {
+    const glm::vec4 h = inv * glm::vec4((glm::vec2(t) + 0.5f) / glm::vec2(kW, kH) * 2.0f - 1.0f, d, 1.0f);
+    return glm::vec3(h) / h.w;
+  };
+  const glm::vec3 v1 = world(p, 0.02f), p1 = world(hp, 0.01f);
+  const glm::vec3 n_world = glm::normalize(glm::cross(cams.cur.position - v1, p1 - v1));
+  im.normal[i] = glm::vec4(glm::mat3(cams.cur.view) * n_world, 0.0f);
+  const auto gpu = run_gpu(im, c, cams);
+  ASSERT_EQ(gpu.vector.size(), static_cast<std::size_t>(kW * kH));
+  EXPECT_EQ(gpu.vector[i].z, 0.0f) << "the method should not hold on a degenerate plane";
+  EXPECT_EQ(glm::vec2(gpu.vector[i]), glm::vec2(0.0f)) << "it falls back to the surface vector (zero here)";
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(std::isfinite(gpu.reflection[i][k]));
+  const auto cpu = test::reproject::Reference(im, uniforms(c, cams)).run();
+  EXPECT_EQ(cpu.vector[i].z, 0.0f);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 }  // namespace
 }  // namespace fg

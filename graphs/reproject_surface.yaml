@@ -1,0 +1,57 @@
+# Reflection reprojection by the surface motion vector: last frame's reflection is looked up where
+# the incidence point was (method surface). It ghosts under camera translation, since reflections
+# move with their virtual image, not with the surface. The other reproject_*.yaml graphs swap only
+# `method` (and depth_history for the exact method).
+framegraph: 1
+size: [1920, 1080]
+
+resources:
+  depth:      { format: d32f }
+  normal:     { format: rgba16f }
+  albedo:     { format: rgba8 }
+  motion:     { format: rg16f }
+  hdr:        { format: rgba16f }
+  hiz:        { format: r32f, mips: full }
+  ssr_hit:    { format: rgba32f }
+  reflection: { format: rgba16f, history: true }
+  lit:        { format: rgba16f }
+  ldr:        { format: rgba8 }
+
+passes:
+  - name: gbuffer
+    type: scene.gbuffer
+    outputs: { depth: depth, normal: normal, albedo: albedo, motion: motion }
+  - name: lighting
+    type: scene.lighting
+    inputs: { depth: depth, normal: normal, albedo: albedo }
+    outputs: { color: hdr }
+  - name: hiz
+    type: hiz.build
+    inputs: { depth: depth }
+    outputs: { hiz: hiz }
+  - name: ssr
+    type: ssr.hiz
+    params: { rays_per_pixel: 2 }
+    inputs: { depth: depth, normal: normal, hiz: hiz }
+    outputs: { hit: ssr_hit }
+  - name: reflections
+    type: reflect.reproject
+    params: { method: surface, clamp: none }
+    inputs:
+      hit: ssr_hit
+      color: hdr
+      depth: depth
+      normal: normal
+      motion: motion
+      history: reflection@prev
+    outputs: { reflection: reflection }
+  - name: composite
+    type: composite
+    inputs: { color: hdr, reflection: reflection, normal: normal, albedo: albedo }
+    outputs: { color: lit }
+  - name: tonemap
+    type: tonemap
+    inputs: { color: lit }
+    outputs: { color: ldr }
+
+outputs: [ ldr ]
