@@ -89,20 +89,37 @@ bool comparable(const io::Image& a, const io::Image& b, Diagnostics& diags, cons
   return true;
 }
 
-double psnr(const io::Image& a, const io::Image& b, double peak) {
+namespace {
+
+// PSNR over the pixels `keep` accepts (all when it is null).
+double psnr_where(const io::Image& a, const io::Image& b, double peak, const std::vector<std::uint8_t>* keep) {
   if (!detail::same_shape(a, b)) return kNaN;
   const std::size_t used = std::min<std::size_t>(a.channels, 3);
   const std::size_t count = static_cast<std::size_t>(a.width) * a.height;
+  if (keep && keep->size() != count) return kNaN;
   double sum = 0.0;
-  for (std::size_t i = 0; i < count; ++i)
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (keep && !(*keep)[i]) continue;
+    ++kept;
     for (std::size_t c = 0; c < used; ++c) {
       const double d = static_cast<double>(a.pixels[i * a.channels + c]) - b.pixels[i * b.channels + c];
       sum += d * d;
     }
-  const double mse = sum / static_cast<double>(count * used);
+  }
+  if (kept == 0) return kNaN;
+  const double mse = sum / static_cast<double>(kept * used);
   if (std::isnan(mse)) return kNaN;
   if (mse == 0.0) return std::numeric_limits<double>::infinity();
   return 10.0 * std::log10(peak * peak / mse);
+}
+
+}  // namespace
+
+double psnr(const io::Image& a, const io::Image& b, double peak) { return psnr_where(a, b, peak, nullptr); }
+
+double psnr_masked(const io::Image& a, const io::Image& b, const std::vector<std::uint8_t>& mask, double peak) {
+  return psnr_where(a, b, peak, &mask);
 }
 
 double ssim(const io::Image& a, const io::Image& b) {

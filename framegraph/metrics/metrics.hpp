@@ -12,6 +12,7 @@
 // which uses all channels.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ bool comparable(const io::Image& a, const io::Image& b, Diagnostics& diags, cons
 /// 10 log10(peak^2 / MSE). +infinity for identical images; NaN when not comparable or the
 /// images hold non-finite values.
 double psnr(const io::Image& a, const io::Image& b, double peak = 1.0);
+/// psnr over the pixels where `mask` (one byte per pixel) is not zero; NaN when no pixel is
+/// masked in or the mask's size is not the images'.
+double psnr_masked(const io::Image& a, const io::Image& b, const std::vector<std::uint8_t>& mask, double peak = 1.0);
 
 /// Mean SSIM (Wang et al. 2004: Gaussian window 11x11, sigma 1.5, K1 0.01, K2 0.03, L 1) of the
 /// Rec. 709 luminance of values clamped to [0, 1], over window positions fully inside the image.

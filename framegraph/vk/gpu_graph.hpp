@@ -83,7 +83,8 @@ class GpuGraph {
   const std::vector<SkippedPass>& skipped() const { return skipped_; }
 
   /// Records frame `frame_index` into `cmd`, which the caller begins, ends and submits: this never
-  /// submits. Frames must be submitted in order on one queue; the next frame may be recorded once
+  /// submits. The first frame recorded (whatever its number) starts history afresh: `@prev`
+  /// copies are cleared or marked invalid per their first-frame policy. Frames must be submitted in order on one queue; the next frame may be recorded once
   /// this one's timestamps are no longer needed. Imported images enter in their declared entry
   /// state and leave in their exit state.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index);
@@ -95,9 +96,9 @@ class GpuGraph {
   /// nullopt while its results are not ready yet.
   std::optional<std::vector<double>> try_pass_milliseconds(std::uint64_t frame_index, bool wait = false);
 
-  /// Copies a physical resource (`x` or `x@prev`) as it stands after frame `frame_index`
-  /// completed; submits and waits.
-  std::optional<Readback> read(const std::string& physical_name, std::uint64_t frame_index);
+  /// Copies mip 0 of `layer` of a physical resource (`x` or `x@prev`) as it stands after frame
+  /// `frame_index` completed; submits and waits. nullopt for an unknown name or layer.
+  std::optional<Readback> read(const std::string& physical_name, std::uint64_t frame_index, std::uint32_t layer = 0);
 
   /// The image a physical resource uses on a frame (tests poke at it).
   const BoundImage* image(const std::string& physical_name, std::uint64_t frame_index) const;

@@ -33,7 +33,7 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
   if (!ok_) throw Error("GpuGraph::record on a graph that failed to build");
   auto& im = *impl_;
   const int parity = static_cast<int>(frame_index & 1);
-  const FrameInfo frame{frame_index, parity, static_cast<double>(frame_index) / 60.0};
+  const FrameInfo frame{frame_index, parity, static_cast<double>(frame_index) / 60.0, !im.recorded};
   const auto& phys = plan_.lifetimes.phys;
   BarrierBatch batch;
   auto add = [&](const Barrier& b) {
@@ -71,7 +71,7 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
 
   // First frame: previous copies have never been written. Put them in the layout the plan
   // expects at frame start, cleared when the resource asks for it.
-  if (frame_index == 0) {
+  if (frame.first) {
     std::vector<std::size_t> clears;
     for (std::size_t i = 0; i < phys.size(); ++i) {
       if (phys[i].role != Role::history_prev) continue;
@@ -127,6 +127,7 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
   }
 
   im.last_recorded = frame_index;
+  im.recorded = true;
   VkQueryPool queries = im.timing ? im.queries[parity].get() : VK_NULL_HANDLE;
   if (im.timing) vkCmdResetQueryPool(cmd, queries, 0, static_cast<std::uint32_t>(2 * plan_.order.size()));
   for (std::size_t pos = 0; pos < plan_.order.size(); ++pos) {
@@ -184,13 +185,13 @@ std::optional<std::vector<double>> GpuGraph::try_pass_milliseconds(std::uint64_t
   return ms;
 }
 
-std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t frame_index) {
+std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t frame_index, std::uint32_t layer) {
   const int i = plan_.physical_index(name);
   if (i < 0) return std::nullopt;
   const auto& r =
       plan_.graph.resources[static_cast<std::size_t>(plan_.lifetimes.phys[static_cast<std::size_t>(i)].logical)];
   const BoundImage* img = image(name, frame_index);
-  if (!img || r.format == Format::d24s8 || r.format == Format::d32fs8) return std::nullopt;
+  if (!img || r.format == Format::d24s8 || r.format == Format::d32fs8 || layer >= img->layers) return std::nullopt;
   const VkDeviceSize bytes = VkDeviceSize{img->extent.width} * img->extent.height * texel_bytes(r.format);
   HostBuffer staging(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   const VkImageLayout layout = to_vk(plan_.barriers.final_layout[static_cast<std::size_t>(i)]);
@@ -200,7 +201,7 @@ std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t fr
                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
                   VK_ACCESS_2_TRANSFER_READ_BIT);
     VkBufferImageCopy copy{};
-    copy.imageSubresource = {aspect, 0, 0, 1};
+    copy.imageSubresource = {aspect, 0, layer, 1};
     copy.imageExtent = {img->extent.width, img->extent.height, 1};
     vkCmdCopyImageToBuffer(cmd, img->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.get(), 1, &copy);
     // Back to where the plan left it, so the next frame's barriers still hold.

@@ -46,9 +46,10 @@ struct BoundBuffer {
 
 /// Per frame: what passes need to know about time and history.
 struct FrameInfo {
-  std::uint64_t index = 0;  ///< frames since the graph was built
+  std::uint64_t index = 0;  ///< the frame's number, as the caller of GpuGraph::record gives it
   int parity = 0;           ///< which physical copy of each history resource is current
   double seconds = 0;       ///< scene time (index / 60)
+  bool first = false;       ///< the first frame this graph records: no history holds a frame yet
 };
 
 /// Inputs and outputs are looked up apart: a type may name an input and an output alike (`color`).

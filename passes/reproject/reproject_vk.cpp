@@ -64,6 +64,7 @@ class Reproject : public vk::PassImpl {
     u.view = drawn->cur.view;
     u.eye = glm::vec4(drawn->cur.position, 1.0f);
     u.prev_eye = glm::vec4(drawn->prev.position, 1.0f);
+    u.jitter = glm::vec4(drawn->cur.jitter_px, drawn->prev.jitter_px);
     if (rc.res.history_valid(history_, rc.frame)) u.modes.w |= gpu::kReprojectHistoryValid;
     if (rc.res.history_valid(depth_history_, rc.frame)) u.modes.w |= gpu::kReprojectDepthHistoryValid;
     uniforms_.write(rc.frame.parity, &u, sizeof(u));

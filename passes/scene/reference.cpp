@@ -66,61 +66,73 @@ std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& gra
   return sum;
 }
 
-std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const GraphDesc& graph,
-                                                       const std::string& resource, scene::Runtime& rt,
-                                                       std::uint64_t frame, Extent2D size, Diagnostics& diags) {
+MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const GraphDesc& graph,
+                                                 const std::string& resource, scene::Runtime& rt, Extent2D size,
+                                                 Diagnostics& diags)
+    : ctx_(ctx), rt_(rt), resource_(resource) {
   if (!rt.scene.mirror_plane) {
     diags.error({graph.source, 0, 0}, "scene '" + rt.scene.name + "' has no mirror plane for the mirror reference",
                 "the room has one (its floor)");
-    return std::nullopt;
+    return;
   }
-  std::string depth;
   for (const auto& p : graph.passes)
     if (p.type == "scene.gbuffer")
       for (const auto& a : p.writes)
-        if (a.slot == "depth") depth = a.resource;
-  if (depth.empty() || !graph.find_resource(resource)) {
+        if (a.slot == "depth") depth_ = a.resource;
+  if (depth_.empty() || !graph.find_resource(resource)) {
     diags.error({graph.source, 0, 0},
                 "the mirror reference needs a scene.gbuffer pass and the resource '" + resource + "'",
                 "name the lit colour (scene.lighting's output)");
-    return std::nullopt;
+    return;
   }
   GraphDesc g = graph;
-  g.outputs = {resource, depth};
+  g.outputs = {resource, depth_};
   g.output_locs.clear();
   for (auto& p : g.passes) p.side_effect = false;
   vk::GpuGraphOptions o;
   o.compile.output_size = size;
   o.user = &rt;
   const auto lib = builtin_pass_library();
-  const auto saved_mirror = rt.mirror;
-  const auto saved_drawn = rt.drawn;
-  rt.mirror = rt.scene.mirror_plane;
-  vk::GpuGraph gpu(ctx, g, lib, o, diags);
-  std::optional<MirrorReference> out;
-  if (gpu.ok()) {
-    bool history = false;
-    for (const auto& p : gpu.plan().order)
-      for (const auto& a : gpu.plan().graph.passes[static_cast<std::size_t>(p)].reads) history = history || a.prev;
-    if (history) {
-      diags.error({g.source, 0, 0}, "the mirror reference for '" + resource + "' depends on history",
-                  "name a resource the scene passes produce, such as the lit colour");
-    } else {
-      vk::Runner run(ctx);
-      run.run_frame(gpu, frame);
-      const auto c = gpu.read(resource, frame);
-      const auto z = gpu.read(depth, frame);
-      if (!c || c->format != Format::rgba16f || !z || z->format != Format::d32f) {
-        diags.error({g.source, 0, 0}, "the mirror reference needs an rgba16f colour and a d32f depth", "");
-      } else {
-        out = MirrorReference{hdr_image(*c), std::vector<float>(z->bytes.size() / 4), rt.drawn.cur};
-        std::memcpy(out->depth.data(), z->bytes.data(), z->bytes.size());
+  auto gpu = std::make_unique<vk::GpuGraph>(ctx, g, lib, o, diags);
+  if (!gpu->ok()) return;
+  for (const auto& p : gpu->plan().order)
+    for (const auto& a : gpu->plan().graph.passes[static_cast<std::size_t>(p)].reads)
+      if (a.prev) {
+        diags.error({g.source, 0, 0}, "the mirror reference for '" + resource + "' depends on history",
+                    "name a resource the scene passes produce, such as the lit colour");
+        return;
       }
-    }
+  gpu_ = std::move(gpu);
+}
+
+MirrorReferenceRenderer::~MirrorReferenceRenderer() = default;
+
+std::optional<MirrorReference> MirrorReferenceRenderer::render(std::uint64_t frame, Diagnostics& diags) {
+  if (!gpu_) return std::nullopt;
+  const auto saved_mirror = rt_.mirror;
+  const auto saved_drawn = rt_.drawn;
+  rt_.mirror = rt_.scene.mirror_plane;
+  vk::Runner run(ctx_);
+  run.run_frame(*gpu_, frame);
+  std::optional<MirrorReference> out;
+  const auto c = gpu_->read(resource_, frame);
+  const auto z = gpu_->read(depth_, frame);
+  if (!c || c->format != Format::rgba16f || !z || z->format != Format::d32f) {
+    diags.error({}, "the mirror reference needs an rgba16f colour and a d32f depth", "");
+  } else {
+    out = MirrorReference{hdr_image(*c), std::vector<float>(z->bytes.size() / 4), rt_.drawn.cur};
+    std::memcpy(out->depth.data(), z->bytes.data(), z->bytes.size());
   }
-  rt.mirror = saved_mirror;
-  rt.drawn = saved_drawn;
+  rt_.mirror = saved_mirror;
+  rt_.drawn = saved_drawn;
   return out;
+}
+
+std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const GraphDesc& graph,
+                                                       const std::string& resource, scene::Runtime& rt,
+                                                       std::uint64_t frame, Extent2D size, Diagnostics& diags) {
+  MirrorReferenceRenderer r(ctx, graph, resource, rt, size, diags);
+  return r.render(frame, diags);
 }
 
 }  // namespace fg::passes

@@ -2,6 +2,7 @@
 // Ground truth by supersampling: the scene part of a graph rendered many times with the camera's
 // sub-pixel offset spread over the pixel, averaged in linear HDR.
 
+#include <memory>
 #include <string>
 
 #include "framegraph/io/image.hpp"
@@ -28,10 +29,29 @@ struct MirrorReference {
   scene::FrameCamera camera;   ///< the mirrored camera it was drawn with (view = view * R)
 };
 
-/// Renders `resource` (the lit colour) of `graph`, culled to what produces it, at `frame` with the
-/// camera reflected about the scene's mirror plane and the same jitter as the graph's G-buffer:
-/// the G-buffer drops what lies on or behind the plane, so each pixel shows the reflected scene
-/// with the same lighting. Errors (no mirror plane, no G-buffer, history) go to `diags`.
+/// Renders `resource` (the lit colour) of `graph`, culled to what produces it, with the camera
+/// reflected about the scene's mirror plane and the same jitter as the graph's G-buffer: the
+/// G-buffer drops what lies on or behind the plane, so each pixel shows the reflected scene with
+/// the same lighting. Built once, rendered for any frame.
+class MirrorReferenceRenderer {
+ public:
+  /// Errors (no mirror plane, no G-buffer, history in what produces `resource`) go to `diags`
+  /// and leave ok() false.
+  MirrorReferenceRenderer(vk::Context& ctx, const GraphDesc& graph, const std::string& resource, scene::Runtime& rt,
+                          Extent2D size, Diagnostics& diags);
+  ~MirrorReferenceRenderer();
+  bool ok() const { return gpu_ != nullptr; }
+  /// The mirror reference of `frame`; rt.mirror and rt.drawn are as they were afterwards.
+  std::optional<MirrorReference> render(std::uint64_t frame, Diagnostics& diags);
+
+ private:
+  vk::Context& ctx_;
+  scene::Runtime& rt_;
+  std::string resource_, depth_;
+  std::unique_ptr<vk::GpuGraph> gpu_;
+};
+
+/// One mirror reference of `frame` (a MirrorReferenceRenderer used once).
 std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const GraphDesc& graph,
                                                        const std::string& resource, scene::Runtime& rt,
                                                        std::uint64_t frame, Extent2D size, Diagnostics& diags);

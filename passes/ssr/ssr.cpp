@@ -16,6 +16,9 @@ std::vector<ParamSchema> common_params() {
       param_float("max_roughness", 0.6, 0.0, 1.0, "surfaces rougher than this get no ray"),
       param_float("max_distance", 50.0, 0.1, 1000.0, "longest ray, view-space metres"),
       param_bool("jitter", true, "new ray directions and start offsets every frame (for temporal accumulation)"),
+      param_int("seed", 0, 0, 1 << 20,
+                "added to the frame number that draws the rays: a converged reference averages renders of one "
+                "frame with different seeds"),
       param_float("edge_fade", 0.1, 0.0, 0.5, "fraction of the screen over which hits near its border fade out"),
   };
 }

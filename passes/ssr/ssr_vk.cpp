@@ -37,6 +37,7 @@ class Ssr : public vk::PassImpl {
                       std::to_string(rays) + " rays per pixel");
     u_.counts = glm::ivec4(static_cast<int>(cc.params.integer(hiz ? "max_iterations" : "max_steps")), rays, 0,
                            cc.params.boolean("jitter") ? gpu::kSsrJitter : 0);
+    seed_ = static_cast<int>(cc.params.integer("seed"));
     if (hiz) {
       const vk::BoundImage& pyramid = cc.image(cc.input("hiz"));
       const int levels = static_cast<int>(pyramid.mips);
@@ -57,7 +58,8 @@ class Ssr : public vk::PassImpl {
     u.proj = drawn->cur.proj_jittered;
     u.inv_proj = glm::inverse(drawn->cur.proj_jittered);
     u.march.y = drawn->cur.near;
-    u.counts.z = static_cast<int>(rc.frame.index & 0x7fffffff);
+    const std::uint64_t frame = (u.counts.w & gpu::kSsrJitter) != 0 ? rc.frame.index : 0;
+    u.counts.z = static_cast<int>((frame + static_cast<std::uint64_t>(seed_)) & 0x7fffffff);
     uniforms_.write(rc.frame.parity, &u, sizeof(u));
     program_.bind(rc.cmd, sets_.get(rc.frame.parity), nullptr);
     vk::dispatch_8x8(rc.cmd, extent_);
@@ -85,6 +87,7 @@ class Ssr : public vk::PassImpl {
   vk::ComputeSets sets_;
   gpu::SsrUniforms u_{};
   Extent2D extent_{};
+  int seed_ = 0;
 };
 
 }  // namespace

@@ -11,7 +11,8 @@ FG_GPU_BEGIN
 // `method`: how last frame's reflection is found.
 FG_CONST(int, kReprojectSurface, 0)             // the incidence point's own motion vector
 FG_CONST(int, kReprojectDepthHistory, 1)        // the exact 10 steps with last frame's depth
-FG_CONST(int, kReprojectCandidates, 2)          // smallest of camera rotation, camera translation, object motion
+FG_CONST(int, kReprojectCandidates, 2)          // smallest of the vectors right under camera rotation,
+                                                // camera translation and object motion
 FG_CONST(int, kReprojectParallaxCandidates, 3)  // smallest of 4: incidence, hit, each parallax-corrected
 // `clamp`: how history is held to this frame's neighbourhood.
 FG_CONST(int, kClampNone, 0)
@@ -36,8 +37,10 @@ struct ReprojectUniforms {
   vec4 size;                // width, height, 1 / width, 1 / height (pixels)
   vec4 params;              // x: blend (history weight), y: variance_gamma, z: parallax_k (1 / m), w: unused
   ivec4 modes;              // x: kReproject* method, y: kClamp*, z: kRayVectors*, w: kReproject* flags
+  vec4 jitter;              // xy: this frame's sub-pixel jitter, zw: last frame's (pixels)
 };
-FG_CHECK_SIZE(ReprojectUniforms, 336)
+FG_CHECK_SIZE(ReprojectUniforms, 352)
+FG_CHECK_OFFSET(ReprojectUniforms, jitter, 336)
 FG_CHECK_OFFSET(ReprojectUniforms, eye, 256)
 FG_CHECK_OFFSET(ReprojectUniforms, params, 304)
 FG_CHECK_OFFSET(ReprojectUniforms, modes, 320)

@@ -5,6 +5,7 @@
 #define FG_REPROJECT_METHODS_GLSL
 
 const float kPlaneEpsilon = 1e-4;  // metres: d0 + d1 below this is a degenerate plane solve
+const float kConsistency = 0.05;   // last frame's point may be this far from this frame's, relative to its distance
 
 int rays() { return textureSize(hit_tex, 0).z; }
 
@@ -24,6 +25,10 @@ bool prev_pixel(vec4 x, out vec2 px) {
   px = (c.xy / c.w * 0.5 + 0.5) * u.size.xy;
   return true;
 }
+
+// Where the point pixel p sampled (its centre, drawn with this frame's jitter) is without jitter:
+// the position motion vectors and history are measured from. Vectors go from here.
+vec2 unjittered(ivec2 p) { return vec2(p) + 0.5 - u.jitter.xy; }
 
 bool inside(vec2 px) { return all(greaterThanEqual(px, vec2(0.0))) && all(lessThan(px, u.size.xy)); }
 
@@ -70,19 +75,29 @@ float depth_history_at(vec2 pixel) {
 //  surface normal n1 (this frame's, turned to world space); 8. last frame's eye and p1 projected
 //  onto the plane (n1, v1), at distances d0 and d1; 9. the mirror point r on the plane between the
 //  projections, at d1 / (d0 + d1) of the way from projected p1 to projected eye (similar
-//  triangles); 10. r through last frame's view-projection.
-bool depth_history_vector(ivec2 p, vec2 hit, ivec2 hp, vec3 n_world, out vec2 v) {
+//  triangles); 10. r through last frame's view-projection. Added to the document's steps: the
+//  points rebuilt from last frame's depth must lie near this frame's (else motion crossed a
+//  silhouette), and a degenerate plane falls back to the surface vector.
+bool depth_history_vector(ivec2 p, vec2 hit, ivec2 hp, vec3 v0, vec3 n_world, out vec2 v) {
   v = vec2(0.0);
   if ((u.modes.w & kReprojectDepthHistoryValid) == 0) return false;
-  const vec2 here = vec2(p) + 0.5;
+  const vec2 here = unjittered(p);
   const vec2 inc_prev = here + motion_at(p);
-  const vec2 hit_prev = hit + motion_at(hp);
+  const vec2 hit_prev = hit - u.jitter.xy + motion_at(hp);
   if (!inside(inc_prev) || !inside(hit_prev)) return false;
-  const float di = depth_history_at(inc_prev), dh = depth_history_at(hit_prev);
+  // Last frame's depth was drawn with last frame's jitter.
+  const float di = depth_history_at(inc_prev + u.jitter.zw), dh = depth_history_at(hit_prev + u.jitter.zw);
   if (!(di > 0.0) || !(dh > 0.0)) return false;
   // Each rebuilt where it was last frame (sub-pixel), with last frame's depth there.
   const vec3 v1 = world_at(u.prev_inv_view_proj, inc_prev, di);
   const vec3 p1 = world_at(u.prev_inv_view_proj, hit_prev, dh);
+  // Last frame's points must be this frame's, moved a little: where motion leads across a
+  // silhouette, last frame's depth there is another surface's, and the solve would be wild.
+  const float dp = texelFetch(depth_tex, hp, 0).r;
+  const vec3 p0 = world_at(u.inv_view_proj, vec2(hp) + 0.5, dp);
+  if (distance(p1, p0) > kConsistency * distance(p0, u.eye.xyz) ||
+      distance(v1, v0) > kConsistency * distance(v0, u.eye.xyz))
+    return false;
   const vec3 n1 = n_world;
   const vec3 e = u.prev_eye.xyz;
   const float d0 = dot(e - v1, n1), d1 = dot(p1 - v1, n1);
@@ -97,22 +112,22 @@ bool depth_history_vector(ivec2 p, vec2 hit, ivec2 hp, vec3 n_world, out vec2 v)
 }
 
 // The document's three candidates for one ray of length `len` hitting pixel `hp` from the
-// incidence point `v0` (world): camera rotation (the view direction through p, as a point at
-// infinity), camera translation (the reflection's virtual point, the view ray extended by the ray
-// length), and object motion (the motion vector at the hit). The smallest wins.
+// incidence point `v0` (world), each the vector that is right under one kind of motion: camera
+// rotation (the surface's own motion vector: under a pure rotation every point moves alike, its
+// reflection included), camera translation (the motion of the reflection's virtual point, the view
+// ray extended by the ray length: exact for a planar mirror under any camera motion), and object
+// motion (the motion vector at the hit). The smallest wins.
 bool candidates_vector(ivec2 p, ivec2 hp, vec3 v0, float len, out vec2 v) {
-  const vec2 here = vec2(p) + 0.5;
+  const vec2 here = unjittered(p);
   const vec3 to = v0 - u.eye.xyz;
   const float dist = length(to);
-  v = motion_at(p);
+  v = motion_at(p);  // camera rotation
   if (!(dist > 0.0)) return false;
-  const vec3 dir = to / dist;
+  const vec2 object = motion_at(hp);
+  if (dot(object, object) < dot(v, v)) v = object;
   vec2 px;
-  vec2 best = motion_at(hp);  // object motion
-  if (prev_pixel(vec4(dir, 0.0), px) && dot(px - here, px - here) < dot(best, best)) best = px - here;
-  if (prev_pixel(vec4(u.eye.xyz + dir * (dist + len), 1.0), px) && dot(px - here, px - here) < dot(best, best))
-    best = px - here;
-  v = best;
+  if (prev_pixel(vec4(u.eye.xyz + to / dist * (dist + len), 1.0), px) && dot(px - here, px - here) < dot(v, v))
+    v = px - here;  // camera translation
   return true;
 }
 
@@ -152,7 +167,7 @@ vec2 reprojection_vector(ivec2 p, out bool held) {
     const ivec2 hp = clamp(ivec2(floor(h.xy * u.size.xy)), ivec2(0), ivec2(u.size.xy) - 1);
     vec2 v;
     bool ok;
-    if (u.modes.x == kReprojectDepthHistory) ok = depth_history_vector(p, h.xy * u.size.xy, hp, n_world, v);
+    if (u.modes.x == kReprojectDepthHistory) ok = depth_history_vector(p, h.xy * u.size.xy, hp, v0, n_world, v);
     else if (u.modes.x == kReprojectCandidates) ok = candidates_vector(p, hp, v0, h.w, v);
     else ok = parallax_candidates_vector(p, hp, h.w, v);
     if (!ok) v = surface;

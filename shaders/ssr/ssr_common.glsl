@@ -83,7 +83,7 @@ void main() {
   for (int r = 0; r < rays; ++r) {
     vec4 result = vec4(0.0);
     if (traced) {
-      const uint frame = jitter ? uint(u.counts.z) : 0u;
+      const uint frame = uint(u.counts.z);  // the frame (0 without jitter) plus the seed
       const vec2 xi = random2(uvec2(p), frame, uint(r));
       const vec3 dir = sample_reflection(n, v, roughness * roughness, xi, kMirrorAlpha);
       const float offset = jitter ? random2(uvec2(p), frame, uint(r + 64)).x : 0.5;

@@ -17,7 +17,8 @@ struct SsrUniforms {
   vec4 ray;       // x: thickness (view-space metres), y: max_distance (m), z: edge_fade (fraction of
                   // the screen), w: max_roughness
   vec4 march;     // x: stride (pixels, ssr.linear), y: near plane distance (m), zw unused
-  ivec4 counts;   // x: max_steps (linear) or max_iterations (hiz), y: rays_per_pixel, z: frame, w: kSsr* flags
+  ivec4 counts;   // x: max_steps (linear) or max_iterations (hiz), y: rays_per_pixel, z: the frame that
+                  // draws the rays (0 without jitter) plus the seed, w: kSsr* flags
   ivec4 hiz;      // x: start level, y: number of levels, zw unused
 };
 FG_CHECK_SIZE(SsrUniforms, 208)

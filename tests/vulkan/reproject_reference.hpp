@@ -65,6 +65,7 @@ class Reference {
     px = (glm::vec2(c) / c.w * 0.5f + 0.5f) * glm::vec2(u_.size);
     return true;
   }
+  glm::vec2 unjittered(glm::ivec2 p) const { return glm::vec2(p) + 0.5f - glm::vec2(u_.jitter); }
   bool inside(glm::vec2 px) const { return px.x >= 0 && px.y >= 0 && px.x < u_.size.x && px.y < u_.size.y; }
   glm::vec2 motion_at(glm::ivec2 t) const { return im_.motion[at(clamp_px(t))]; }
   glm::vec4 hit(glm::ivec2 p, int r) const { return im_.hit[static_cast<std::size_t>(r) * im_.w * im_.h + at(p)]; }
@@ -98,17 +99,23 @@ class Reference {
     return glm::mix(glm::mix(d00, d10, f.x), glm::mix(d01, d11, f.x), f.y);
   }
 
-  bool depth_history_vector(glm::ivec2 p, glm::vec2 hit, glm::ivec2 hp, glm::vec3 n1, glm::vec2& v) const {
+  bool depth_history_vector(glm::ivec2 p, glm::vec2 hit, glm::ivec2 hp, glm::vec3 v0, glm::vec3 n1,
+                            glm::vec2& v) const {
     v = glm::vec2(0.0f);
     if ((u_.modes.w & gpu::kReprojectDepthHistoryValid) == 0) return false;
-    const glm::vec2 here = glm::vec2(p) + 0.5f;
+    const glm::vec2 here = unjittered(p);
     const glm::vec2 inc_prev = here + motion_at(p);
-    const glm::vec2 hit_prev = hit + motion_at(hp);
+    const glm::vec2 hit_prev = hit - glm::vec2(u_.jitter) + motion_at(hp);
     if (!inside(inc_prev) || !inside(hit_prev)) return false;
-    const float di = depth_history_at(inc_prev), dh = depth_history_at(hit_prev);
+    const glm::vec2 prev_jitter(u_.jitter.z, u_.jitter.w);
+    const float di = depth_history_at(inc_prev + prev_jitter), dh = depth_history_at(hit_prev + prev_jitter);
     if (!(di > 0.0f) || !(dh > 0.0f)) return false;
     const glm::vec3 v1 = world_at(u_.prev_inv_view_proj, inc_prev, di);
     const glm::vec3 p1 = world_at(u_.prev_inv_view_proj, hit_prev, dh);
+    const glm::vec3 p0 = world_at(u_.inv_view_proj, glm::vec2(hp) + 0.5f, im_.depth[at(hp)]);
+    const glm::vec3 eye(u_.eye);
+    if (glm::distance(p1, p0) > 0.05f * glm::distance(p0, eye) || glm::distance(v1, v0) > 0.05f * glm::distance(v0, eye))
+      return false;
     const glm::vec3 e(u_.prev_eye);
     const float d0 = glm::dot(e - v1, n1), d1 = glm::dot(p1 - v1, n1);
     if (d0 < 0.0f || d1 < 0.0f || d0 + d1 < 1e-4f) return false;
@@ -121,19 +128,17 @@ class Reference {
   }
 
   bool candidates_vector(glm::ivec2 p, glm::ivec2 hp, glm::vec3 v0, float len, glm::vec2& v) const {
-    const glm::vec2 here = glm::vec2(p) + 0.5f;
+    const glm::vec2 here = unjittered(p);
     const glm::vec3 to = v0 - glm::vec3(u_.eye);
     const float dist = glm::length(to);
     v = motion_at(p);
     if (!(dist > 0.0f)) return false;
-    const glm::vec3 dir = to / dist;
+    const glm::vec2 object = motion_at(hp);
+    if (glm::dot(object, object) < glm::dot(v, v)) v = object;
     glm::vec2 px;
-    glm::vec2 best = motion_at(hp);
-    if (prev_pixel(glm::vec4(dir, 0.0f), px) && glm::dot(px - here, px - here) < glm::dot(best, best)) best = px - here;
-    if (prev_pixel(glm::vec4(glm::vec3(u_.eye) + dir * (dist + len), 1.0f), px) &&
-        glm::dot(px - here, px - here) < glm::dot(best, best))
-      best = px - here;
-    v = best;
+    if (prev_pixel(glm::vec4(glm::vec3(u_.eye) + to / dist * (dist + len), 1.0f), px) &&
+        glm::dot(px - here, px - here) < glm::dot(v, v))
+      v = px - here;
     return true;
   }
 
@@ -169,7 +174,7 @@ class Reference {
       glm::vec2 v;
       bool ok;
       if (u_.modes.x == gpu::kReprojectDepthHistory)
-        ok = depth_history_vector(p, glm::vec2(h) * glm::vec2(u_.size), hp, n_world, v);
+        ok = depth_history_vector(p, glm::vec2(h) * glm::vec2(u_.size), hp, v0, n_world, v);
       else if (u_.modes.x == gpu::kReprojectCandidates)
         ok = candidates_vector(p, hp, v0, h.w, v);
       else

@@ -192,6 +192,26 @@ TEST(VkGpuGraph, InvalidFirstFrameHistoryMakesTheReaderReset) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// A graph whose first recorded frame is not frame 0 (an engine's frame counter, a reference
+// rendered at frame 40) starts its history there: invalid on that frame, valid after.
+TEST(VkGpuGraph, HistoryStartsAtTheFirstFrameRecordedWhateverItsNumber) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  for (const FirstFrame policy : {FirstFrame::invalid, FirstFrame::clear}) {
+    Diagnostics d;
+    const auto lib = test_library();
+    vk::GpuGraph g(ctx, history_graph(policy), lib, {}, d);
+    ASSERT_TRUE(g.ok()) << d.format();
+    vk::Runner run(ctx);
+    const float first = policy == FirstFrame::invalid ? 100.0f : 1.0f;  // reset, or 0 (cleared) + 1
+    for (std::uint64_t f = 41; f < 44; ++f) {
+      run.run_frame(g, f);
+      EXPECT_EQ(uniform_value(g, "x", f), first + static_cast<float>(f - 41)) << "frame " << f;
+    }
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 TEST(VkGpuGraph, AbstractPassesAreRefused) {
   auto& ctx = test::vk_context();
   GraphBuilder b({kW, kH});

@@ -48,7 +48,11 @@ scene::DrawnFrame cameras(const std::string& path_name, int frame) {
           scene::frame_camera(*path, frame - 1, size, 1.0471976f, 0.1f, 200.0f, true, 8)};
 }
 
-test::reproject::Images random_images(std::uint32_t seed, int rays) {
+// Random inputs over a coherent scene: most pixels see one tilted plane, with this frame's depth,
+// the motion the cameras give it and last frame's depth all consistent (so the exact method's
+// points rebuilt from last frame meet this frame's); a tenth are random (silhouettes, noise,
+// sky), which exercise the fallbacks. Hits, colours, normals and history are random.
+test::reproject::Images random_images(std::uint32_t seed, int rays, const scene::DrawnFrame& cams) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u01(0.0f, 1.0f), col(0.0f, 4.0f), mv(-4.0f, 4.0f), len(0.1f, 8.0f);
   std::uniform_int_distribution<int> px(0, kW - 1), py(0, kH - 1);
@@ -63,15 +67,40 @@ test::reproject::Images random_images(std::uint32_t seed, int rays) {
       im.hit.push_back({(static_cast<float>(px(rng)) + 0.5f) / kW, (static_cast<float>(py(rng)) + 0.5f) / kH,
                         miss ? 0.0f : 0.05f + 0.95f * u01(rng), len(rng)});
     }
+  // The plane n . x = d, in front of both cameras.
+  const glm::vec3 pn = glm::normalize(glm::vec3(0.3f, 0.2f, 1.0f));
+  const float pd = glm::dot(pn, cams.cur.position) - 6.0f;
+  auto on_plane = [&](const glm::mat4& view_proj, glm::vec2 pixel, glm::vec3 eye, float& depth) {
+    const glm::mat4 inv = glm::inverse(view_proj);
+    const glm::vec4 h = inv * glm::vec4(pixel / glm::vec2(kW, kH) * 2.0f - 1.0f, 0.5f, 1.0f);
+    const glm::vec3 dir = glm::normalize(glm::vec3(h) / h.w - eye);
+    const float t = (pd - glm::dot(pn, eye)) / glm::dot(pn, dir);
+    const glm::vec3 x = eye + dir * t;
+    const glm::vec4 c = view_proj * glm::vec4(x, 1.0f);
+    depth = c.z / c.w;
+    return x;
+  };
   for (int i = 0; i < n; ++i) {
+    const glm::vec2 centre(static_cast<float>(i % kW) + 0.5f, static_cast<float>(i / kW) + 0.5f);
+    const bool noise = u01(rng) < 0.1f;
+    float d = 0, dh = 0;
+    const glm::vec3 x = on_plane(cams.cur.view_proj_jittered, centre, cams.cur.position, d);
+    on_plane(cams.prev.view_proj, centre, cams.prev.position, dh);
+    const glm::vec4 c = cams.prev.view_proj * glm::vec4(x, 1.0f);
+    glm::vec2 motion = (glm::vec2(c) / c.w * 0.5f + 0.5f) * glm::vec2(kW, kH) - centre;
+    if (noise) {
+      d = u01(rng) < 0.3f ? 0.0f : 0.003f + 0.05f * u01(rng);
+      dh = u01(rng) < 0.3f ? 0.0f : 0.003f + 0.05f * u01(rng);
+      motion = glm::vec2(mv(rng), mv(rng));
+    }
     im.color.push_back({col(rng), col(rng), col(rng), 1.0f});
-    im.depth.push_back(u01(rng) < 0.05f ? 0.0f : 0.003f + 0.05f * u01(rng));  // 0.4 m to 30 m, some sky
+    im.depth.push_back(d);
     glm::vec3 nrm(u01(rng) * 2 - 1, u01(rng) * 2 - 1, 0.2f + u01(rng));
     im.normal.push_back(glm::vec4(glm::normalize(nrm), u01(rng)));
-    // Motion on a 1/64 grid, off the half-pixel, so floors of positions do not sit on a boundary.
-    im.motion.push_back(glm::round(glm::vec2(mv(rng), mv(rng)) * 64.0f) / 64.0f + 1.0f / 256.0f);
+    // Off the half-pixel grid, so floors of positions do not sit on a boundary.
+    im.motion.push_back(glm::round(motion * 64.0f) / 64.0f + 1.0f / 256.0f);
     im.history.push_back({col(rng), col(rng), col(rng), u01(rng)});
-    im.depth_history.push_back(u01(rng) < 0.05f ? 0.0f : 0.003f + 0.05f * u01(rng));
+    im.depth_history.push_back(dh);
   }
   return im;
 }
@@ -148,6 +177,7 @@ gpu::ReprojectUniforms uniforms(const Case& c, const scene::DrawnFrame& cams) {
   u.view = cams.cur.view;
   u.eye = glm::vec4(cams.cur.position, 1.0f);
   u.prev_eye = glm::vec4(cams.prev.position, 1.0f);
+  u.jitter = glm::vec4(cams.cur.jitter_px, cams.prev.jitter_px);
   u.size = glm::vec4(kW, kH, 1.0f / kW, 1.0f / kH);
   u.params = glm::vec4(c.blend, 1.0f, 0.25f, 0.0f);
   // The frame is frame 0 of a graph whose history is imported (always valid).
@@ -162,7 +192,7 @@ void expect_matches(const Case& c, std::uint32_t seed, const std::string& what) 
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   const auto cams = cameras("combined", 30);
-  const auto im = random_images(seed, c.rays);
+  const auto im = random_images(seed, c.rays, cams);
   const auto gpu = run_gpu(im, c, cams);
   ASSERT_EQ(gpu.reflection.size(), static_cast<std::size_t>(kW * kH));
   const auto u = uniforms(c, cams);
@@ -221,7 +251,7 @@ TEST(VkReproject, ADegeneratePlaneSolveFallsBackToTheSurfaceVector) {
   c.method = gpu::kReprojectDepthHistory;
   auto cams = cameras("static", 5);
   cams.prev = cams.cur;
-  auto im = random_images(7, 1);
+  auto im = random_images(7, 1, cams);
   for (auto& m : im.motion) m = glm::vec2(0.0f);  // static: last frame's points are this frame's
   im.depth_history = im.depth;
   const glm::ivec2 p(7, 5), hp(15, 3);

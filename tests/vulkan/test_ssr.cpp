@@ -39,7 +39,7 @@ Agreement compare_with_ray_cast(Pipeline& run) {
   const auto depth = run.depth();
   const auto hits = run.rgba("hit");
   const auto want = test::ssr::analytic_mirror_hits(run, depth);
-  const glm::vec2 size(static_cast<float>(run.settings.size.width), static_cast<float>(run.settings.size.height));
+  const glm::vec2 size(static_cast<float>(run.settings().size.width), static_cast<float>(run.settings().size.height));
   Agreement a;
   for (std::size_t i = 0; i < want.size(); ++i) {
     if (want[i].pixel.x < 0.0f) continue;
@@ -93,23 +93,24 @@ bool smooth_around(const std::vector<float>& depth, Extent2D size, glm::vec2 pix
 TEST(VkSsr, DepthHistoryFindsWhereThePlanarMirrorSaysTheHistoryIs) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
-  for (const std::string camera : {"translating", "dolly"}) {
+  for (const std::string camera : {"translating", "dolly", "translating jittered"}) {
     SCOPED_TRACE(camera);
     Settings s = mirror_settings("ssr.linear", {320, 180});
-    s.camera = camera;
+    s.camera = camera.substr(0, camera.find(' '));
+    s.gbuffer_jitter = camera.find("jittered") != std::string::npos;
     s.scene.moving_objects = false;
     s.method = "depth_history";
     s.reflection_vector = true;
     Pipeline run(s);
     ASSERT_TRUE(run.ok());
-    run.rt.path.amplitude *= 2.0f;  // a fast move: a few pixels a frame
-    run.rt.path.angular_frequency *= 8.0f;
+    run.rt().path.amplitude *= 2.0f;  // a fast move: a few pixels a frame
+    run.rt().path.angular_frequency *= 8.0f;
     for (int f = 0; f < 8; ++f) run.frame();
     const auto depth = run.depth();
     const auto vectors = run.rgba("vector");
     const auto hits = test::ssr::analytic_mirror_hits(run, depth);
-    const auto& cam = run.rt.drawn;
-    const glm::mat4 mirror = scene::reflection_matrix(*run.rt.scene.mirror_plane);
+    const auto& cam = run.rt().drawn;
+    const glm::mat4 mirror = scene::reflection_matrix(*run.rt().scene.mirror_plane);
     int masked = 0, held = 0, within = 0, smooth = 0, smooth_within = 0;
     double motion = 0;
     for (std::size_t i = 0; i < hits.size(); ++i) {
@@ -120,7 +121,9 @@ TEST(VkSsr, DepthHistoryFindsWhereThePlanarMirrorSaysTheHistoryIs) {
       // The reflected point, then its mirror image, seen from last frame's camera.
       const glm::vec3 image = glm::vec3(mirror * glm::vec4(hits[i].point, 1.0f));
       const glm::vec3 prev = scene::project_to_pixel(cam.prev.view_proj, image, s.size);
-      const glm::vec2 here(static_cast<float>(i % s.size.width) + 0.5f, static_cast<float>(i / s.size.width) + 0.5f);
+      // From where the point this pixel sampled is without this frame's jitter.
+      const glm::vec2 here = glm::vec2(static_cast<float>(i % s.size.width) + 0.5f,
+                                       static_cast<float>(i / s.size.width) + 0.5f) - cam.cur.jitter_px;
       const glm::vec2 truth = glm::vec2(prev) - here;
       const bool ok = glm::length(glm::vec2(vectors[i]) - truth) <= 0.5f;
       within += ok;
@@ -176,9 +179,9 @@ TEST(VkSsr, RaysToTheSkyOrOffTheScreenMissAndThinSurfacesStayPrecise) {
       const auto hits = run.rgba("hit");
       expect_sane_hits(hits);
       // Floor pixels whose mirror ray finds nothing on screen: the sky or off the screen.
-      const auto& cam = run.rt.drawn.cur;
+      const auto& cam = run.rt().drawn.cur;
       const glm::mat4 inv = glm::inverse(cam.view_proj_jittered);
-      const scene::SceneGeometry geometry(run.rt.scene, cam.seconds);
+      const scene::SceneGeometry geometry(run.rt().scene, cam.seconds);
       int escaping = 0, missed = 0;
       for (std::uint32_t y = 0; y < s.size.height; ++y)
         for (std::uint32_t x = 0; x < s.size.width; ++x) {
@@ -378,7 +381,7 @@ TEST(VkSsr, NanInReflectionHistoryIsGoneTheNextFrame) {
     Pipeline run(s);
     ASSERT_TRUE(run.ok());
     for (int f = 0; f < 6; ++f) run.frame();
-    auto& g = *run.gpu;
+    auto& g = run.gpu();
     const auto* img = g.image("reflection", run.last());
     ASSERT_NE(img, nullptr);
     const VkImageLayout layout =

@@ -24,68 +24,10 @@
 #include "passes/scene/reference.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/bench/bench_util.hpp"
-#include "tools/bench/plot_font.hpp"
+#include "tools/bench/plot.hpp"
 #include "tools/fg/commands.hpp"
 
 namespace {
-
-// A scatter plot: x = milliseconds, y = FLIP; one colour per point, labelled axes and a legend.
-void write_plot(const std::string& path, const std::vector<std::array<double, 2>>& pts,
-                const std::vector<std::array<std::uint8_t, 3>>& colours, const std::vector<std::string>& names) {
-  // The plot takes the left `pw` pixels, the legend the panel to its right.
-  const std::uint32_t pw = 640, w = pw + 260, h = 400, m = 40;
-  fg::io::Image8 img{w, h, 3, std::vector<std::uint8_t>(std::size_t{w} * h * 3, 255)};
-  auto put = [&](int x, int y, std::array<std::uint8_t, 3> c) {
-    if (x < 0 || y < 0 || x >= static_cast<int>(w) || y >= static_cast<int>(h)) return;
-    for (int k = 0; k < 3; ++k)
-      img.pixels[(static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * 3 + static_cast<std::size_t>(k)] =
-          c[static_cast<std::size_t>(k)];
-  };
-  auto text = [&](int x, int y, const std::string& s, int scale = 1) {
-    for (char ch : s) {
-      if (const auto* g = fg::bench::glyph(ch))
-        for (int r = 0; r < 7; ++r)
-          for (int c = 0; c < 5; ++c)
-            if ((*g)[static_cast<std::size_t>(r)] & (0x10 >> c))
-              for (int sy = 0; sy < scale; ++sy)
-                for (int sx = 0; sx < scale; ++sx) put(x + c * scale + sx, y + r * scale + sy, {40, 40, 40});
-      x += 6 * scale;
-    }
-  };
-  double xmax = 0, ymax = 0;
-  for (const auto& p : pts) xmax = std::max(xmax, p[0]), ymax = std::max(ymax, p[1]);
-  xmax *= 1.15;
-  ymax *= 1.15;
-  for (std::uint32_t x = m; x < pw - m / 2; ++x) put(static_cast<int>(x), static_cast<int>(h - m), {0, 0, 0});
-  for (std::uint32_t y = m / 2; y < h - m; ++y) put(static_cast<int>(m), static_cast<int>(y), {0, 0, 0});
-  for (int t = 1; t <= 4; ++t) {  // ticks at quarters of the range, with their values
-    const int x = static_cast<int>(m + (pw - 1.5 * m) * t / 4), y = static_cast<int>((h - m) - (h - 1.5 * m) * t / 4);
-    for (int k = -4; k <= 4; ++k)
-      put(x, static_cast<int>(h - m) + k, {0, 0, 0}), put(static_cast<int>(m) + k, y, {0, 0, 0});
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.1f", xmax * t / 4);
-    text(x - 10, static_cast<int>(h - m) + 8, buf);
-    std::snprintf(buf, sizeof buf, "%.3f", ymax * t / 4);
-    text(2, y - 3, buf);
-  }
-  text(static_cast<int>(pw / 2) - 20, static_cast<int>(h) - 14, "taa ms");
-  text(static_cast<int>(m) + 6, 4, "flip (moving camera)");
-  for (std::size_t i = 0; i < names.size(); ++i) {  // legend
-    const int ly = 24 + static_cast<int>(i) * 12;
-    for (int dy = 0; dy < 7; ++dy)
-      for (int dx = 0; dx < 7; ++dx) put(static_cast<int>(pw) + dx, ly + dy, colours[i % colours.size()]);
-    text(static_cast<int>(pw) + 12, ly, names[i]);
-  }
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const int cx = static_cast<int>(m + (pw - 1.5 * m) * pts[i][0] / std::max(xmax, 1e-9));
-    const int cy = static_cast<int>((h - m) - (h - 1.5 * m) * pts[i][1] / std::max(ymax, 1e-9));
-    for (int dy = -5; dy <= 5; ++dy)
-      for (int dx = -5; dx <= 5; ++dx)
-        if (dx * dx + dy * dy <= 25) put(cx + dx, cy + dy, colours[i % colours.size()]);
-  }
-  fg::Diagnostics d;
-  if (!fg::io::write_png(path, img, d)) std::fprintf(stderr, "%s", d.format().c_str());
-}
 
 }  // namespace
 
@@ -218,19 +160,12 @@ int main(int argc, char** argv) {
   }
   // Colours: bilinear in blues, Catmull-Rom in oranges, darker for stronger rectification;
   // taa.fast in greens (darker with the depth test), taa with the depth test in purple.
-  write_plot(out + "/taa_tradeoff.png", pts,
-             {{{158, 202, 225}},
-              {{107, 174, 214}},
-              {{49, 130, 189}},
-              {{8, 81, 156}},
-              {{253, 174, 107}},
-              {{253, 141, 60}},
-              {{230, 85, 13}},
-              {{166, 54, 3}},
-              {{49, 163, 84}},
-              {{117, 107, 177}},
-              {{0, 109, 44}}},
-             names);
+  const std::vector<std::array<std::uint8_t, 3>> colours{
+      {158, 202, 225}, {107, 174, 214}, {49, 130, 189}, {8, 81, 156},   {253, 174, 107}, {253, 141, 60},
+      {230, 85, 13},   {166, 54, 3},    {49, 163, 84},  {117, 107, 177}, {0, 109, 44}};
+  std::vector<fg::bench::PlotPoint> points;
+  for (std::size_t i = 0; i < pts.size(); ++i) points.push_back({pts[i][0], pts[i][1], names[i], colours[i % colours.size()]});
+  fg::bench::scatter_plot(out + "/taa_tradeoff.png", points, {"taa ms", "flip (moving camera)", true, true, 3});
   std::printf("\nwrote %s/taa.csv and %s/taa_tradeoff.png (x: TAA ms, y: FLIP on the moving camera)\n", out.c_str(),
               out.c_str());
   return 0;
