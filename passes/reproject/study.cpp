@@ -218,6 +218,18 @@ Error compare(const std::vector<glm::vec4>& reflection, const std::vector<glm::v
   return e;
 }
 
+double compare_all(const std::vector<glm::vec4>& reflection, const std::vector<glm::vec4>& truth,
+                   const std::vector<std::uint8_t>& mask, Extent2D size) {
+  const std::size_t n = std::size_t{size.width} * size.height;
+  io::Image a{size.width, size.height, 3, std::vector<float>(n * 3, 0.0f)}, b = a;
+  for (std::size_t i = 0; i < n && i < reflection.size() && i < truth.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      a.pixels[3 * i + static_cast<std::size_t>(k)] = reflection[i][k];
+      b.pixels[3 * i + static_cast<std::size_t>(k)] = truth[i][k];
+    }
+  return metrics::psnr_masked(metrics::display_encode(a), metrics::display_encode(b), mask);
+}
+
 std::vector<std::uint8_t> floor_mask(const Pipeline& p, const std::vector<float>& depth) {
   const Extent2D size = p.settings().size;
   const glm::mat4 inv = glm::inverse(p.rt().drawn.cur.view_proj_jittered);

@@ -115,6 +115,12 @@ struct Error {
 Error compare(const std::vector<glm::vec4>& reflection, const std::vector<glm::vec4>& truth,
               const std::vector<std::uint8_t>& mask, Extent2D size);
 
+/// The premultiplied reflection as the composite adds it (misses add nothing) against the truth
+/// at full confidence, over all of `mask`: PSNR of display-encoded colours. Counts coverage and
+/// accuracy together.
+double compare_all(const std::vector<glm::vec4>& reflection, const std::vector<glm::vec4>& truth,
+                   const std::vector<std::uint8_t>& mask, Extent2D size);
+
 /// Floor pixels: where the depth shows the scene's mirror plane.
 std::vector<std::uint8_t> floor_mask(const Pipeline& p, const std::vector<float>& depth);
 

@@ -57,6 +57,7 @@ class Ssr : public vk::PassImpl {
     gpu::SsrUniforms u = u_;
     u.proj = drawn->cur.proj_jittered;
     u.inv_proj = glm::inverse(drawn->cur.proj_jittered);
+    u.depth_to_z = glm::vec4(u.inv_proj[2][2], u.inv_proj[3][2], u.inv_proj[2][3], u.inv_proj[3][3]);
     u.march.y = drawn->cur.near;
     const std::uint64_t frame = (u.counts.w & gpu::kSsrJitter) != 0 ? rc.frame.index : 0;
     u.counts.z = static_cast<int>((frame + static_cast<std::uint64_t>(seed_)) & 0x7fffffff);

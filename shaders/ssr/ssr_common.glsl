@@ -32,10 +32,7 @@ vec3 view_position(vec2 pixel, float depth) {
 }
 
 // View-space z (negative in front) of reverse-Z depth `depth`; the jitter only shears x and y.
-float view_z(float depth) {
-  const vec4 h = u.inv_proj * vec4(0.0, 0.0, depth, 1.0);
-  return h.z / h.w;
-}
+float view_z(float depth) { return (u.depth_to_z.x * depth + u.depth_to_z.y) / (u.depth_to_z.z * depth + u.depth_to_z.w); }
 
 // (pixel x, pixel y, reverse-Z depth) of a view-space point in front of the camera.
 vec3 project(vec3 v) {

@@ -20,8 +20,11 @@ struct SsrUniforms {
   ivec4 counts;   // x: max_steps (linear) or max_iterations (hiz), y: rays_per_pixel, z: the frame that
                   // draws the rays (0 without jitter) plus the seed, w: kSsr* flags
   ivec4 hiz;      // x: start level, y: number of levels, zw unused
+  vec4 depth_to_z;  // view-space z of reverse-Z depth d is (x d + y) / (z d + w): inv_proj's third
+                    // and fourth rows on (0, 0, d, 1), one division instead of a matrix a sample
 };
-FG_CHECK_SIZE(SsrUniforms, 208)
+FG_CHECK_SIZE(SsrUniforms, 224)
+FG_CHECK_OFFSET(SsrUniforms, depth_to_z, 208)
 FG_CHECK_OFFSET(SsrUniforms, size, 128)
 FG_CHECK_OFFSET(SsrUniforms, counts, 176)
 FG_CHECK_OFFSET(SsrUniforms, hiz, 192)

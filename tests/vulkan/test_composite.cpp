@@ -99,7 +99,9 @@ TEST(VkComposite, MatchesTheCpuFresnelAndFade) {
       if (std::abs(got[i][k] - want[k]) > 1e-3f * std::max(1.0f, std::abs(want[k])) && wrong++ < 4)
         ADD_FAILURE() << "pixel " << p.x << "," << p.y << ": " << got[i][k] << ", CPU " << want[k];
     added += glm::length(glm::vec3(got[i]) - glm::vec3(lit[i])) > 1e-3f;
-    if (refl[i].w == 0.0f) EXPECT_EQ(glm::vec3(got[i]), glm::vec3(lit[i])) << "a miss adds nothing";
+    if (refl[i].w == 0.0f) {
+      EXPECT_EQ(glm::vec3(got[i]), glm::vec3(lit[i])) << "a miss adds nothing";
+    }
   }
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(added, static_cast<int>(n) / 3) << "reflections should show";

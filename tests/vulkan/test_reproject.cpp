@@ -258,7 +258,7 @@ TEST(VkReproject, ADegeneratePlaneSolveFallsBackToTheSurfaceVector) {
   const std::size_t i = static_cast<std::size_t>(p.y) * kW + p.x, j = static_cast<std::size_t>(hp.y) * kW + hp.x;
   im.depth[i] = im.depth_history[i] = 0.02f;
   im.depth[j] = im.depth_history[j] = 0.01f;
-  im.hit[i] = {(hp.x + 0.5f) / kW, (hp.y + 0.5f) / kH, 1.0f, 2.0f};
+  im.hit[i] = {(static_cast<float>(hp.x) + 0.5f) / static_cast<float>(kW), (static_cast<float>(hp.y) + 0.5f) / static_cast<float>(kH), 1.0f, 2.0f};
   // The plane through the incidence point that holds the eye and the reflected point.
   const glm::mat4 inv = glm::inverse(cams.cur.view_proj);
   auto world = [&](glm::ivec2 t, float d) {

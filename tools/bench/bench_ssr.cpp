@@ -46,25 +46,26 @@ struct Options {
 
 bool wants(const Options& o, const std::string& section) { return o.sections.find(section) != std::string::npos; }
 
-// Wall time of the passes `with` adds over `without`: the study graph kept to two sets of outputs.
+// Wall time of the passes `with` adds over `without`: the study graph kept to two sets of
+// outputs, their frames alternated (bench::paired_wall_ms).
 double pass_ms(fg::vk::Context& ctx, const study::Settings& s, const std::vector<std::string>& with,
                const std::vector<std::string>& without, const fg::vk::PassLibrary& lib) {
-  auto time = [&](const std::vector<std::string>& outputs) {
+  fg::Diagnostics d;
+  fg::scene::Runtime rt = study::runtime(s, d);
+  auto build = [&](const std::vector<std::string>& outputs) {
     fg::GraphDesc g = study::graph(s);
     g.outputs = outputs;
-    fg::Diagnostics d;
-    fg::scene::Runtime rt = study::runtime(s, d);
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = s.size;
     o.user = &rt;
-    fg::vk::GpuGraph gpu(ctx, g, lib, o, d);
-    if (!gpu.ok()) {
-      std::fprintf(stderr, "%s", d.format().c_str());
-      return 0.0;
-    }
-    return fg::bench::frame_wall_ms(ctx, gpu, 9);
+    return std::make_unique<fg::vk::GpuGraph>(ctx, g, lib, o, d);
   };
-  return std::max(0.0, time(with) - time(without));
+  auto a = build(with), b = build(without);
+  if (!a->ok() || !b->ok()) {
+    std::fprintf(stderr, "%s", d.format().c_str());
+    return 0.0;
+  }
+  return fg::bench::paired_wall_ms(ctx, *a, *b, 9);
 }
 
 // The fraction of masked pixels whose rays (every layer) hit within 1 px of the mirror's
@@ -91,7 +92,8 @@ Accuracy hit_accuracy(study::Pipeline& p, const study::MirrorTruth::Frame& truth
     }
   }
   (void)masked;
-  return {rays ? static_cast<double>(within) / rays : 0.0, rays ? static_cast<double>(found) / rays : 0.0};
+  const auto r = static_cast<double>(rays);
+  return {rays ? static_cast<double>(within) / r : 0.0, rays ? static_cast<double>(found) / r : 0.0};
 }
 
 std::string tracer_name(const study::Settings& s) {
@@ -133,9 +135,10 @@ void tracers(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& 
   std::printf("1. tracers, static camera, %ux%u\n\n", o.size.width, o.size.height);
   const double copy1 = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba32f, o.size, 30));
   std::printf("same-bytes compute copy (one rgba32f layer): %.3f ms\n\n", copy1);
-  std::printf("| tracer | ms | / copy | hits within 1 px | coverage | reflection PSNR dB |\n|---|---|---|---|---|---|\n");
+  std::printf("| tracer | ms | / copy | hits within 1 px | coverage | PSNR where found, dB | PSNR, misses black, dB |\n"
+              "|---|---|---|---|---|---|---|\n");
   std::ofstream csv(o.out + "/ssr_tracers.csv");
-  csv << "tracer,max_steps,stride,rays,ms,ms_per_copy,within_1px,coverage,psnr_db\n";
+  csv << "tracer,max_steps,stride,rays,ms,ms_per_copy,within_1px,coverage,psnr_found_db,psnr_all_db\n";
   std::vector<fg::bench::PlotPoint> pts;
   std::unique_ptr<study::MirrorTruth::Frame> truth;
   for (const auto& s : configs) {
@@ -162,13 +165,14 @@ void tracers(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& 
       for (std::size_t i = 0; i < one.size(); ++i) sum[i] += one[i] / static_cast<float>(s.rays);
     }
     const auto err = study::compare(sum, truth->color, truth->mask, s.size);
+    const double all = study::compare_all(sum, truth->color, truth->mask, s.size);
     const double ms = pass_ms(ctx, s, {"hit"}, {"depth", "normal"}, lib);
     const double copy = copy1 * s.rays;
-    std::printf("| %s | %.3f | %.2f | %.1f%% | %.1f%% | %.2f |\n", tracer_name(s).c_str(), ms, ms / copy,
-                100 * acc.within, 100 * acc.found, err.psnr);
+    std::printf("| %s | %.3f | %.2f | %.1f%% | %.1f%% | %.2f | %.2f |\n", tracer_name(s).c_str(), ms, ms / copy,
+                100 * acc.within, 100 * acc.found, err.psnr, all);
     std::fflush(stdout);
     csv << s.tracer << ',' << s.max_steps << ',' << (s.tracer == "ssr.hiz" ? 0.0 : s.stride) << ',' << s.rays << ','
-        << ms << ',' << ms / copy << ',' << acc.within << ',' << acc.found << ',' << err.psnr << '\n';
+        << ms << ',' << ms / copy << ',' << acc.within << ',' << acc.found << ',' << err.psnr << ',' << all << '\n';
     const std::uint8_t shade = static_cast<std::uint8_t>(40 + 40 * std::log2(std::max(1, s.max_steps / 16)));
     pts.push_back({ms, 100 * acc.within, tracer_name(s),
                    s.tracer == "ssr.hiz" ? std::array<std::uint8_t, 3>{shade, 60, 60}
@@ -195,9 +199,9 @@ study::Settings motion_settings(const Options& o, const Motion& m) {
   s.camera = m.camera;
   s.camera_speed = m.speed;
   s.scene.moving_objects = m.moving_objects;
-  s.tracer = "ssr.linear";
+  // Hi-Z at 128 iterations: 95 % of the mirror's hits within a pixel at 1280x720 (section 1).
+  s.tracer = "ssr.hiz";
   s.max_steps = 128;
-  s.stride = 2.0;
   return s;
 }
 
@@ -205,8 +209,8 @@ study::Settings motion_settings(const Options& o, const Motion& m) {
 void reprojection(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& lib) {
   const std::vector<std::string> methods{"surface", "depth_history", "candidates", "parallax_candidates"};
   const std::vector<std::string> clamps{"none", "aabb", "variance"};
-  std::printf("2. reprojection: the accumulated reflection against each frame's planar mirror, frames %d..%d "
-              "(PSNR, dB; higher ghosts less)\n\n",
+  std::printf("2. reprojection (ssr.hiz, 128 iterations): the accumulated reflection against each frame's planar "
+              "mirror, frames %d..%d (PSNR, dB; higher ghosts less)\n\n",
               o.warmup, o.frames - 1);
   // Each motion's truths, rendered once for every method and clamp.
   std::map<std::string, std::vector<study::MirrorTruth::Frame>> truths;
@@ -267,7 +271,7 @@ void reprojection(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibr
         }
         psnr /= std::max(n, 1);
         temporal /= std::max(n, 1);
-        mean += psnr / kMotions.size();
+        mean += psnr / static_cast<double>(kMotions.size());
         std::printf(" %.2f (%.2f) |", psnr, temporal);
         std::fflush(stdout);
         csv << ',' << psnr << ',' << temporal;
@@ -275,9 +279,9 @@ void reprojection(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibr
       std::printf("\n");
       csv << '\n';
       pts.push_back({ms, mean, methods[mi] + " " + clamps[ci],
-                     {static_cast<std::uint8_t>(colours[mi][0] * (0.5 + 0.25 * ci)),
-                      static_cast<std::uint8_t>(colours[mi][1] * (0.5 + 0.25 * ci)),
-                      static_cast<std::uint8_t>(colours[mi][2] * (0.5 + 0.25 * ci))}});
+                     {static_cast<std::uint8_t>(colours[mi][0] * (0.5 + 0.25 * static_cast<double>(ci))),
+                      static_cast<std::uint8_t>(colours[mi][1] * (0.5 + 0.25 * static_cast<double>(ci))),
+                      static_cast<std::uint8_t>(colours[mi][2] * (0.5 + 0.25 * static_cast<double>(ci)))}});
     }
   // The published method's hand-tuned k, without clamping.
   for (const double k : {0.02, 0.05, 0.1, 0.25}) {

@@ -34,6 +34,24 @@ inline double frame_wall_ms(vk::Context& ctx, vk::GpuGraph& g, int frames) {
   return median(ms);
 }
 
+/// Median wall time of what graph `with` adds over graph `without`: frames of the two alternate,
+/// after 3 warm-up frames each, and the median of the pairs' differences is taken, so a drift of
+/// the machine's speed (common here) cancels.
+inline double paired_wall_ms(vk::Context& ctx, vk::GpuGraph& with, vk::GpuGraph& without, int frames) {
+  vk::Runner run(ctx);
+  auto wall = [&](vk::GpuGraph& g, std::uint64_t f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run.run_frame(g, f);
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::vector<double> d;
+  for (int f = 0; f < frames + 3; ++f) {
+    const double a = wall(with, static_cast<std::uint64_t>(f)), b = wall(without, static_cast<std::uint64_t>(f));
+    if (f >= 3) d.push_back(a - b);
+  }
+  return std::max(0.0, median(d));
+}
+
 /// Wall time of one compute copy of a `format` texture of `extent`: a frame that clears and copies,
 /// minus a frame that only clears. Both passes are callback passes running the backend's own
 /// bypass shaders (util/clear.comp, util/copy.comp).
