@@ -64,7 +64,7 @@ passes:
 
   - name: dof
     type: dof.gather
-    params: { focus_distance: 4.0, aperture: 2.0 }
+    params: { focus_distance: 4.0, f_number: 2.0 }
     inputs: { color: taa_out, depth: depth }
     outputs: { color: dof_out }
 

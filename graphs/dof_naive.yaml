@@ -22,7 +22,7 @@ passes:
     outputs: { color: hdr }
   - name: dof
     type: dof.naive
-    params: { focus_distance: 3.0, aperture: 1.8, num_samples: 5, tile_size: 20 }
+    params: { focus_distance: 3.0, f_number: 1.8, num_samples: 5, coc_size_in_pixels: 10, tile_size: 20 }
     inputs: { color: hdr, depth: depth }
     outputs: { color: dof_out }
   - name: tonemap

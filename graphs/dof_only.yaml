@@ -22,7 +22,7 @@ passes:
     outputs: { color: hdr }
   - name: dof
     type: dof.gather
-    params: { focus_distance: 3.0, aperture: 1.8, tile_size: 16, separation: signed_coc, tile_sampling: point }
+    params: { focus_distance: 3.0, f_number: 1.8, rings: 3, separation: signed_coc, tile_sampling: point }
     inputs: { color: hdr, depth: depth }
     outputs: { color: dof_out }
   - name: tonemap

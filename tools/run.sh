@@ -6,7 +6,4 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FG_BUILD_DIR:-$root/build}"
 "$root/tools/build.sh" >&2
-# --allow-bypass: the default graph still names pass types whose implementation has not landed
-# (Hi-Z, SSR, reflection reprojection, composite, depth of field); they forward their input
-# until they land.
-exec "$build/fg" run "$root/graphs/default.yaml" --frames 8 --out out --allow-bypass "$@"
+exec "$build/fg" run "$root/graphs/default.yaml" --frames 8 --out out "$@"

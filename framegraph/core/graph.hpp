@@ -31,6 +31,9 @@ struct ExtentDesc {
   float scale_x = 1.0f;
   float scale_y = 1.0f;
   std::string relative_to;  ///< empty: the graph's output size
+  /// A relative extent that rounds down to 0 becomes 1 instead of an error (a pass's quarter-size
+  /// scratch image of a 1x1 target).
+  bool at_least_one = false;
 
   static ExtentDesc fixed(std::uint32_t w, std::uint32_t h) { return {false, {w, h}, 1, 1, {}}; }
   static ExtentDesc output_scale(float s) { return {true, {}, s, s, {}}; }

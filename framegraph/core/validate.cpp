@@ -120,8 +120,9 @@ void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
     if (ok) {
       const double w = std::floor(static_cast<double>(base.width) * e.scale_x);
       const double h = std::floor(static_cast<double>(base.height) * e.scale_y);
-      out.extent = {static_cast<std::uint32_t>(std::min(w, 4294967295.0)),
-                    static_cast<std::uint32_t>(std::min(h, 4294967295.0))};
+      const double least = e.at_least_one ? 1.0 : 0.0;
+      out.extent = {static_cast<std::uint32_t>(std::clamp(w, least, 4294967295.0)),
+                    static_cast<std::uint32_t>(std::clamp(h, least, 4294967295.0))};
     }
   }
   if (ok) {

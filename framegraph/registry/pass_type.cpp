@@ -102,4 +102,15 @@ SlotSchema out_texture(std::string name, Access access, Format def, std::vector<
   return s;
 }
 
+SlotSchema scratch_texture(std::string name, Format format, float scale, std::uint32_t layers, std::string doc,
+                           std::string extent_from) {
+  SlotSchema s = out_texture(std::move(name), Access::storage_write, format, {format}, std::move(doc));
+  s.scratch = true;
+  s.optional = true;
+  s.default_scale = scale;
+  s.default_layers = layers;
+  s.extent_from = std::move(extent_from);
+  return s;
+}
+
 }  // namespace fg

@@ -43,6 +43,14 @@ struct SlotSchema {
   /// Outputs only: the resource has as many layers as this integer param of the pass (one layer
   /// per ray, say). resolve_slot_layers sets it; empty: layers are the resource's own business.
   std::string layers_param;
+  std::uint32_t default_layers = 1;  ///< outputs: the layers an undeclared resource gets
+  /// Outputs only: a transient the pass works in (intermediate images between its dispatches).
+  /// A graph need not bind it: bind_scratch_slots gives each unbound one a resource of its own,
+  /// `<pass>.<slot>`, so its memory is planned, aliased and synchronised like any other.
+  bool scratch = false;
+  /// Scratch only: the bool param that says whether the pass uses this slot at all (a median's
+  /// output, say); when it is false no resource is bound, so no memory is planned for it.
+  std::string scratch_when;
   std::string doc;
 };
 
@@ -113,5 +121,9 @@ ParamSchema param_vec(std::string name, std::vector<double> def, double min, dou
 SlotSchema in_texture(std::string name, std::vector<Format> formats, std::string doc, bool optional = false);
 SlotSchema in_history(std::string name, std::vector<Format> formats, std::string doc, bool optional = false);
 SlotSchema out_texture(std::string name, Access access, Format def, std::vector<Format> formats, std::string doc);
+/// A scratch output (SlotSchema::scratch): a storage image of `format` at `scale` of the output
+/// size (or of input `extent_from`'s resource), with `layers` layers.
+SlotSchema scratch_texture(std::string name, Format format, float scale, std::uint32_t layers, std::string doc,
+                           std::string extent_from = {});
 
 }  // namespace fg

@@ -227,7 +227,7 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
     const SlotSchema* s = type->output(sb.slot);
     if (b.peek().find_resource(sb.resource)) continue;
     if (s->kind == ResourceKind::buffer) continue;  // buffers need an explicit size
-    auto r = b.texture(sb.resource, s->default_format).mips(s->default_mips).at(sb.loc);
+    auto r = b.texture(sb.resource, s->default_format).mips(s->default_mips).layers(s->default_layers).at(sb.loc);
     const SlotBinding* from = s->extent_from.empty() ? nullptr : decl.input(s->extent_from);
     if (from)
       r.scale_of(from->resource, s->default_scale);
@@ -273,6 +273,54 @@ void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& di
     };
     for (const auto& a : p.reads) check(a, type->input(a.slot));
     for (const auto& a : p.writes) check(a, type->output(a.slot));
+  }
+}
+
+PassDecl decl_of(const PassDesc& p) {
+  PassDecl d;
+  d.name = p.name;
+  d.type = p.type;
+  d.params = p.params;
+  d.loc = p.loc;
+  for (const auto& a : p.reads) d.inputs.push_back({a.slot, a.resource, a.prev, a.loc, a.loc});
+  for (const auto& a : p.writes) d.outputs.push_back({a.slot, a.resource, a.prev, a.loc, a.loc});
+  return d;
+}
+
+void bind_scratch_slots(GraphDesc& g, const Registry& reg) {
+  for (auto& p : g.passes) {
+    const PassType* type = p.type.empty() ? nullptr : reg.find(p.type);
+    if (!type) continue;
+    for (const auto& s : type->outputs) {
+      if (!s.scratch) continue;
+      if (!s.scratch_when.empty()) {
+        const ParamSchema* ps = type->param(s.scratch_when);
+        const auto it = p.params.find(s.scratch_when);
+        const ParamValue* v = it != p.params.end() ? &it->second : ps ? &ps->default_value : nullptr;
+        const bool* on = v ? std::get_if<bool>(&v->value) : nullptr;
+        if (on && !*on) continue;
+      }
+      bool bound = false;
+      for (const auto& a : p.writes) bound = bound || a.slot == s.name;
+      if (bound) continue;
+      ResourceDesc r;
+      r.name = p.name + "." + s.name;
+      if (g.find_resource(r.name)) {  // the graph declared it (to read it back, say): bind that one
+        p.writes.push_back({r.name, s.access, false, s.name, p.loc});
+        continue;
+      }
+      r.format = s.default_format;
+      r.mips = s.default_mips;
+      r.layers = s.default_layers;
+      r.loc = p.loc;
+      const PassAccess* from = nullptr;
+      for (const auto& a : p.reads)
+        if (!s.extent_from.empty() && a.slot == s.extent_from) from = &a;
+      r.extent = from ? ExtentDesc::scale_of(from->resource, s.default_scale) : ExtentDesc::output_scale(s.default_scale);
+      r.extent.at_least_one = true;
+      g.resources.push_back(r);
+      p.writes.push_back({r.name, s.access, false, s.name, p.loc});
+    }
   }
 }
 
@@ -325,6 +373,7 @@ std::vector<Format> formats_lost(const std::vector<Format>& from, const std::vec
 void compare_slots(const char* what, const std::vector<SlotSchema>& from, const std::vector<SlotSchema>& to,
                    std::vector<std::string>& problems) {
   for (const auto& s : from) {
+    if (s.scratch) continue;  // each type's own working space
     auto t = std::find_if(to.begin(), to.end(), [&](const SlotSchema& x) { return x.name == s.name; });
     if (t == to.end()) {
       problems.push_back(std::string("no ") + what + " slot '" + s.name + "'");
@@ -345,7 +394,7 @@ void compare_slots(const char* what, const std::vector<SlotSchema>& from, const 
   }
   for (const auto& t : to) {
     const bool known = std::any_of(from.begin(), from.end(), [&](const SlotSchema& x) { return x.name == t.name; });
-    if (!known && !t.optional) problems.push_back(std::string("requires ") + what + " slot '" + t.name + "'");
+    if (!known && !t.optional && !t.scratch) problems.push_back(std::string("requires ") + what + " slot '" + t.name + "'");
   }
 }
 

@@ -48,6 +48,14 @@ void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& di
 /// changed on the command line).
 void resolve_slot_layers(GraphDesc& g, const Registry& reg, Diagnostics& diags, bool overwrite = false);
 
+/// The declaration a typed core pass came from, as far as it can be rebuilt (name, type, params,
+/// slot bindings, location): for running a type's `check` on a graph built without the loader.
+PassDecl decl_of(const PassDesc& p);
+
+/// Gives every unbound scratch output slot of every typed pass a resource of its own, named
+/// `<pass>.<slot>`, with the slot's format, extent, mips and layers (SlotSchema::scratch).
+void bind_scratch_slots(GraphDesc& g, const Registry& reg);
+
 /// The layer count a pass's output slot asks for (its layers_param's value), or 0 when the slot
 /// leaves layers to the resource.
 std::uint32_t slot_layers(const PassDesc& p, const SlotSchema& s, const PassType& type);

@@ -81,6 +81,12 @@ Scene make_room() {
   moving.motion.angular_frequency = 1.0f;
 
   s.camera_home = {{0.0f, 1.7f, 4.0f}, {0.0f, 0.8f, 0.0f}};
+  // The depth-of-field cases. portrait: the gold sphere 3.4 m away (its silhouette; its front
+  // 2.9 m) before the back wall 9-10 m away, for an in-focus object over a blurred background. foreground: the glossy
+  // sphere 1.4 m away (its front) over the rough box 6 m away, for a blurred near object over an
+  // in-focus background. The focus pull sweeps the focus over the camera home's view.
+  s.views = {{"portrait", {{-1.0f, 0.9f, 4.6f}, {-1.6f, 0.6f, 1.2f}}},
+             {"foreground", {{2.0f, 0.75f, 2.7f}, {0.2f, 0.5f, -3.0f}}}};
   s.default_camera_path = "static";
   s.mirror_plane = glm::vec4(0.0f, 1.0f, 0.0f, 0.0f);
   finish(s);

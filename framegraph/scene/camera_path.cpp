@@ -109,8 +109,19 @@ std::optional<CameraPath> camera_path(const std::string& name, const Scene& scen
     const float height = std::max(0.02f * (b.empty() ? 0.0f : b.size().y), 0.05f);
     path.home.eye.y = floor + height;
     path.home.target.y = path.home.eye.y;
+  } else if (const auto view = std::find_if(scene.views.begin(), scene.views.end(),
+                                             [&](const auto& v) { return v.first == name; });
+             view != scene.views.end()) {
+    path.kind = CameraPath::Kind::fixed;
+    path.home = view->second;
   } else {
-    diags.error({}, "unknown camera path '" + name + "'", suggest(name, camera_path_names(), "camera paths"));
+    std::vector<std::string> names = camera_path_names();
+    for (const auto& v : scene.views) names.push_back(v.first);
+    std::string views;
+    for (const auto& v : scene.views) views += (views.empty() ? "" : ", ") + v.first;
+    diags.error({}, "unknown camera path '" + name + "'" +
+                        (views.empty() ? "" : " (scene '" + scene.name + "' also has the views " + views + ")"),
+                suggest(name, names, "camera paths"));
     return std::nullopt;
   }
   const glm::vec3 d = path.home.target - path.home.eye;

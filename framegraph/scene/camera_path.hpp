@@ -50,8 +50,8 @@ std::vector<std::string> camera_path_names();
 /// with an amplitude of a quarter of the eye-target distance at 0.5 rad/s; combined is the orbit
 /// and the dolly at once; "grazing" is static, with the eye lowered to just above the scene's
 /// lowest point (2 % of its height, at least 5 cm) and looking level, so that reflection rays
-/// off the floor graze it. Unknown names and a home whose eye and target coincide are errors in
-/// `diags`.
+/// off the floor graze it. A name of one of the scene's views (Scene::views) is that viewpoint,
+/// static. Unknown names and a home whose eye and target coincide are errors in `diags`.
 std::optional<CameraPath> camera_path(const std::string& name, const Scene& scene, Diagnostics& diags);
 
 }  // namespace fg::scene

@@ -95,6 +95,19 @@ FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float
   return cam;
 }
 
+void apply_lens_offset(FrameCamera& cam, glm::vec2 offset, float focus) {
+  const glm::mat4 view = glm::translate(glm::mat4(1.0f), glm::vec3(-offset, 0.0f)) * cam.view;
+  // A point of the focal plane must land where the unmoved camera puts it: the difference is a
+  // constant screen shift over that plane (it is parallel to the lens), applied after proj.
+  const glm::vec3 focal_point = glm::vec3(glm::inverse(cam.view) * glm::vec4(0.0f, 0.0f, -focus, 1.0f));
+  const glm::vec3 before = project_to_pixel(cam.proj * cam.view, focal_point, cam.size);
+  const glm::vec3 after = project_to_pixel(cam.proj * view, focal_point, cam.size);
+  cam.proj = jitter_projection(cam.proj, glm::vec2(before) - glm::vec2(after), cam.size);
+  cam.proj_jittered = jitter_projection(cam.proj, cam.jitter_px, cam.size);
+  cam.view = view;
+  cam.position = glm::vec3(glm::inverse(view)[3]);
+}
+
 glm::vec3 project_to_pixel(const glm::mat4& view_proj, glm::vec3 world, Extent2D size) {
   const glm::vec4 clip = view_proj * glm::vec4(world, 1.0f);
   if (!(clip.w > 0.0f)) return glm::vec3(nan_f());

@@ -65,6 +65,13 @@ struct FrameCamera {
 FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float fov_y_radians, float near, float far,
                          bool jitter, int jitter_phases);
 
+/// Moves `cam`'s centre of projection by `offset` (view-space metres in the lens plane: x right,
+/// y up) and shears its frustum so the plane at view depth `focus` images where it did: the
+/// pinhole of one lens sample in a depth-of-field reference. view, position, proj and
+/// proj_jittered change (the shear is in proj, the jitter stays on top of it); the caller
+/// recomputes view_proj and view_proj_jittered.
+void apply_lens_offset(FrameCamera& cam, glm::vec2 offset, float focus);
+
 /// Where `world` lands: (pixel x, pixel y, reverse-Z depth), pixel coordinates as documented above.
 /// A point on or behind the camera plane (clip w <= 0) gives NaN in all three components.
 glm::vec3 project_to_pixel(const glm::mat4& view_proj, glm::vec3 world, Extent2D size);

@@ -33,6 +33,14 @@ struct Runtime {
   /// plane. What the camera then sees at a pixel is what a perfect mirror in that plane shows
   /// there: the planar-reflection ground truth for SSR.
   std::optional<glm::vec4> mirror;
+  /// One sample of a thin lens for a depth-of-field reference: the centre of projection moved
+  /// by `offset` (view-space metres in the lens plane) with the frustum sheared so the plane at
+  /// `focus` metres stays put (apply_lens_offset).
+  struct LensSample {
+    glm::vec2 offset{0.0f};
+    float focus = 1.0f;
+  };
+  std::optional<LensSample> lens;
   /// Set by the G-buffer pass as it records each frame (see DrawnFrame).
   DrawnFrame drawn;
 
@@ -47,6 +55,7 @@ struct Runtime {
       cam.proj_jittered = jitter_projection(cam.proj, cam.jitter_px, size);
     }
     if (mirror) cam.view = cam.view * reflection_matrix(*mirror);
+    if (lens) apply_lens_offset(cam, lens->offset, lens->focus);
     cam.view_proj = cam.proj * cam.view;
     cam.view_proj_jittered = cam.proj_jittered * cam.view;
     return cam;

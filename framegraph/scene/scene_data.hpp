@@ -115,6 +115,9 @@ struct Scene {
   glm::vec3 sun_direction{-0.4f, -1.0f, -0.3f};  ///< unit vector the light travels along, world space
   std::string default_camera_path = "static";    ///< one of camera_path_names()
   CameraHome camera_home;                        ///< where the scripted camera paths start
+  /// Named static viewpoints a camera path may name instead of a motion (`--camera portrait`): the
+  /// set-ups a measurement needs, such as the room's depth-of-field cases.
+  std::vector<std::pair<std::string, CameraHome>> views;
   Aabb bounds;                                   ///< world bounds of all objects at rest (t = 0)
   /// The plane of the scene's flat reflective floor, if it has one: (n, d) with dot(n, x) + d = 0,
   /// n pointing into the scene. The mirror ground truth renders the scene reflected about it.

@@ -47,7 +47,8 @@ class Bypass : public PassImpl {
         if (SlotRef r = cc.optional_input(s.name)) sampled.push_back(r);
     for (const auto& s : cc.type.outputs) {
       const SlotRef out = cc.optional_output(s.name);
-      if (!out || s.kind != ResourceKind::texture) continue;  // buffers keep their contents
+      // Buffers keep their contents; a scratch image holds nothing anyone reads.
+      if (!out || s.kind != ResourceKind::texture || s.scratch) continue;
       if (s.access == Access::color || s.access == Access::depth_write) {
         steps_.push_back(std::make_unique<AttachmentClear>(out, s.access == Access::depth_write));
         continue;

@@ -6,6 +6,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "framegraph/registry/registry.hpp"
 #include "framegraph/vk/bypass.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/detail/gpu_graph_impl.hpp"
@@ -70,14 +71,15 @@ void check_bindings(const PassDesc& p, const PassType& type, const GraphDesc& g,
 GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, const GpuGraphOptions& opts,
                    Diagnostics& diags)
     : ctx_(ctx) {
-  // Step 0: what the scene does not need is left out.
-  GraphDesc trimmed;
+  // Step 0: scratch slots get their resources, and what the scene does not need is left out.
+  GraphDesc work = desc;
+  bind_scratch_slots(work, lib.schemas());
   if (opts.scene_facts) {
-    SkipResult r = skip_unneeded_passes(desc, lib.schemas(), *opts.scene_facts);
-    trimmed = std::move(r.graph);
+    SkipResult r = skip_unneeded_passes(work, lib.schemas(), *opts.scene_facts);
+    work = std::move(r.graph);
     skipped_ = std::move(r.skipped);
   }
-  const GraphDesc& g = opts.scene_facts ? trimmed : desc;
+  const GraphDesc& g = work;
   impl_ = std::make_unique<Impl>(ctx, g);
   auto& im = *impl_;
 
@@ -108,6 +110,12 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
     }
     check_bindings(pd, *type, g, diags);
     bound_params[static_cast<std::size_t>(p)] = bind_params(*type, pd.name, pd.params, where(pd, g), diags);
+    if (type->check) {  // the type's checks across params and slots, as the loader runs them
+      PassDecl decl = decl_of(pd);
+      decl.params = bound_params[static_cast<std::size_t>(p)];
+      if (!decl.loc.known()) decl.loc = where(pd, g);
+      type->check(decl, *type, diags);
+    }
     if (pd.bypass || lib.find(pd.type)) continue;
     if (opts.allow_bypass) {
       bypassed_.push_back(pd.name);

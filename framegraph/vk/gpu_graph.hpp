@@ -100,6 +100,9 @@ class GpuGraph {
   /// `frame_index` completed; submits and waits. nullopt for an unknown name or layer.
   std::optional<Readback> read(const std::string& physical_name, std::uint64_t frame_index, std::uint32_t layer = 0);
 
+  /// The bytes of a physical buffer resource as they stand after frame `frame_index` completed;
+  /// submits and waits. nullopt for an unknown name or a texture.
+  std::optional<std::vector<std::uint8_t>> read_buffer(const std::string& physical_name, std::uint64_t frame_index);
   /// The image a physical resource uses on a frame (tests poke at it).
   const BoundImage* image(const std::string& physical_name, std::uint64_t frame_index) const;
 

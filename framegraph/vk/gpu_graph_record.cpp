@@ -217,4 +217,28 @@ std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t fr
   return out;
 }
 
+std::optional<std::vector<std::uint8_t>> GpuGraph::read_buffer(const std::string& name, std::uint64_t frame_index) {
+  const int i = plan_.physical_index(name);
+  if (i < 0) return std::nullopt;
+  const BoundBuffer* buf = impl_->res.buffer(i, static_cast<int>(frame_index & 1));
+  if (!buf || buf->size == 0) return std::nullopt;
+  HostBuffer staging(ctx_, buf->size, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
+    VkMemoryBarrier2 mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    mb.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    mb.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+    mb.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    mb.dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &mb;
+    vkCmdPipelineBarrier2(cmd, &dep);
+    const VkBufferCopy copy{0, 0, buf->size};
+    vkCmdCopyBuffer(cmd, buf->buffer, staging.get(), 1, &copy);
+  });
+  std::vector<std::uint8_t> out(buf->size);
+  std::memcpy(out.data(), staging.data(), out.size());
+  return out;
+}
+
 }  // namespace fg::vk

@@ -488,6 +488,7 @@ struct Loader {
     } else {
       error(root, "the pipeline has no outputs, so every pass would be culled", "add `outputs: [ <resource> ]`");
     }
+    bind_scratch_slots(b.edit(), reg);
     resolve_slot_layers(b.edit(), reg, d);
     check_slot_formats(b.peek(), reg, d);
     GraphDesc g = std::move(b).build();

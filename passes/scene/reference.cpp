@@ -1,7 +1,10 @@
 #include "passes/scene/reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <random>
 
 #include "framegraph/vk/runner.hpp"
 #include "passes/vk_builtin.hpp"
@@ -12,9 +15,13 @@ io::Image hdr_image(const vk::Readback& r) {
   return io::from_rgba16f(r.bytes.data(), r.extent.width, r.extent.height, std::size_t{r.extent.width} * 8, 4);
 }
 
-std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
-                                          scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
-                                          Diagnostics& diags) {
+namespace {
+
+// Renders `resource` of `graph`, culled to what produces it, `count` times at `frame` with
+// `setup(i)` placing sample i (it sets rt's overrides), and returns the mean.
+std::optional<io::Image> accumulate(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+                                    scene::Runtime& rt, std::uint64_t frame, int count, Extent2D size,
+                                    Diagnostics& diags, const std::function<void(int)>& setup) {
   GraphDesc g = graph;
   if (!g.find_resource(resource)) {
     diags.error({g.source, 0, 0}, "the reference asks for unknown resource '" + resource + "'",
@@ -37,33 +44,82 @@ std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& gra
       if (a.prev) {
         diags.error({g.source, 0, 0},
                     "the reference for '" + resource + "' depends on history (pass '" + rp.name + "')",
-                    "supersample a resource the scene passes produce, such as the lit colour");
+                    "render a resource the scene passes produce, such as the lit colour");
         return std::nullopt;
       }
   }
-  const int n = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(std::max(samples, 1))))));
   vk::Runner run(ctx);
-  io::Image sum;
-  const auto saved = rt.jitter_override;
-  for (int sy = 0; sy < n; ++sy)
-    for (int sx = 0; sx < n; ++sx) {
-      // Offsets in (-0.5, 0.5): sample centres of an n x n grid over the pixel.
-      rt.jitter_override = glm::vec2((static_cast<float>(sx) + 0.5f) / static_cast<float>(n) - 0.5f,
-                                     (static_cast<float>(sy) + 0.5f) / static_cast<float>(n) - 0.5f);
-      run.run_frame(gpu, frame);
-      const auto r = gpu.read(resource, frame);
-      if (!r || r->format != Format::rgba16f) {
-        rt.jitter_override = saved;
-        diags.error({g.source, 0, 0}, "the reference resource '" + resource + "' must be an rgba16f texture", "");
-        return std::nullopt;
-      }
-      const io::Image img = hdr_image(*r);
-      if (sum.pixels.empty()) sum = {img.width, img.height, img.channels, std::vector<float>(img.pixels.size(), 0.0f)};
-      for (std::size_t i = 0; i < img.pixels.size(); ++i) sum.pixels[i] += img.pixels[i];
+  std::vector<double> sum;
+  io::Image out;
+  const auto saved_jitter = rt.jitter_override;
+  const auto saved_lens = rt.lens;
+  const auto restore = [&] {
+    rt.jitter_override = saved_jitter;
+    rt.lens = saved_lens;
+  };
+  for (int i = 0; i < count; ++i) {
+    setup(i);
+    run.run_frame(gpu, frame);
+    const auto r = gpu.read(resource, frame);
+    if (!r || r->format != Format::rgba16f) {
+      restore();
+      diags.error({g.source, 0, 0}, "the reference resource '" + resource + "' must be an rgba16f texture", "");
+      return std::nullopt;
     }
-  rt.jitter_override = saved;
-  for (auto& v : sum.pixels) v /= static_cast<float>(n * n);
-  return sum;
+    const io::Image img = hdr_image(*r);
+    if (sum.empty()) {
+      sum.assign(img.pixels.size(), 0.0);
+      out = {img.width, img.height, img.channels, {}};
+    }
+    for (std::size_t k = 0; k < img.pixels.size(); ++k) sum[k] += img.pixels[k];
+  }
+  restore();
+  out.pixels.resize(sum.size());
+  for (std::size_t k = 0; k < sum.size(); ++k) out.pixels[k] = static_cast<float>(sum[k] / count);
+  return out;
+}
+
+}  // namespace
+
+std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+                                          scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
+                                          Diagnostics& diags) {
+  const int n = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(std::max(samples, 1))))));
+  return accumulate(ctx, graph, resource, rt, frame, n * n, size, diags, [&](int i) {
+    // Offsets in (-0.5, 0.5): sample centres of an n x n grid over the pixel.
+    const int sx = i % n, sy = i / n;
+    rt.jitter_override = glm::vec2((static_cast<float>(sx) + 0.5f) / static_cast<float>(n) - 0.5f,
+                                   (static_cast<float>(sy) + 0.5f) / static_cast<float>(n) - 0.5f);
+  });
+}
+
+std::optional<io::Image> render_lens_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+                                               scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
+                                               const ThinLens& lens, Diagnostics& diags) {
+  if (!lens.valid()) {
+    diags.error({graph.source, 0, 0}, "the lens reference's lens cannot focus at " + std::to_string(lens.focus_m) + " m",
+                "focus beyond the focal length");
+    return std::nullopt;
+  }
+  const int n = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(std::max(samples, 1))))));
+  const double aspect = size.height > 0 ? static_cast<double>(size.width) / size.height : 1.0;
+  const double tan_half_x = std::tan(0.5 * static_cast<double>(rt.fov_y_radians)) * aspect;
+  const double radius = lens.aperture_radius_m(tan_half_x);
+  // The strata of the aperture in a fixed shuffled order, so the pixel jitter (a Halton
+  // sequence in sample order) is not correlated with the position on the lens.
+  std::vector<int> order(static_cast<std::size_t>(n * n));
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::mt19937 rng(0x1e45u);
+  std::shuffle(order.begin(), order.end(), rng);
+  return accumulate(ctx, graph, resource, rt, frame, n * n, size, diags, [&](int i) {
+    const int cell = order[static_cast<std::size_t>(i)];
+    const double u = (static_cast<double>(cell % n) + scene::halton(i + 1, 5)) / n;
+    const double v = (static_cast<double>(cell / n) + scene::halton(i + 1, 7)) / n;
+    const auto d = concentric_disc(u, v);
+    rt.lens = scene::Runtime::LensSample{glm::vec2(static_cast<float>(d[0] * radius), static_cast<float>(d[1] * radius)),
+                                         static_cast<float>(lens.focus_m)};
+    rt.jitter_override = glm::vec2(scene::halton(i + 1, 2) - 0.5f, scene::halton(i + 1, 3) - 0.5f);
+  });
 }
 
 MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const GraphDesc& graph,

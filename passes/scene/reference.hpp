@@ -1,6 +1,7 @@
 #pragma once
-// Ground truth by supersampling: the scene part of a graph rendered many times with the camera's
-// sub-pixel offset spread over the pixel, averaged in linear HDR.
+// Ground truths by accumulation: the scene part of a graph rendered many times, with the camera's
+// sub-pixel offset spread over the pixel (supersampling) or its centre of projection over a
+// lens's aperture (depth of field), averaged in linear HDR; and the planar mirror for SSR.
 
 #include <memory>
 #include <string>
@@ -8,6 +9,7 @@
 #include "framegraph/io/image.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
 #include "framegraph/scene/runtime.hpp"
+#include "passes/dof/dof_lens.hpp"
 
 namespace fg::passes {
 
@@ -21,6 +23,17 @@ io::Image hdr_image(const vk::Readback& r);
 std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
                                           scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
                                           Diagnostics& diags);
+
+/// The depth-of-field ground truth: `resource` (the lit colour) of `graph`, culled to what
+/// produces it, rendered `samples` times (rounded up to a square) through a pinhole placed on
+/// the aperture of `lens` (stratified over the disc by the concentric map, the strata in a fixed
+/// shuffled order) with the frustum sheared so the focal plane stays put, each with its own
+/// sub-pixel jitter (a Halton sequence), averaged in linear HDR. The aperture's radius is the one
+/// whose blur matches the lens's CoC on this image (ThinLens::aperture_radius_m); the CoC is not
+/// clamped to max_coc. Errors go to `diags`; returns nullopt then.
+std::optional<io::Image> render_lens_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+                                               scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
+                                               const ThinLens& lens, Diagnostics& diags);
 
 /// The planar-reflection ground truth for SSR on a scene's mirror plane (Scene::mirror_plane).
 struct MirrorReference {

@@ -316,7 +316,7 @@ resources:
 passes:
   - name: dof
     type: TYPE
-    params: { focus_distance: 3.0, aperture: 4.0, focal_length: 35, max_coc: 12, tile_size: 16, tile_sampling: point, background_range: 3 }
+    params: { focus_distance: 3.0, f_number: 4.0, focal_length: 35, max_coc: 12, tile_size: 16, tile_sampling: point, background_range: 3 }
     inputs: { color: hdr, depth: depth }
     outputs: { color: dof_out }
   - name: tonemap
@@ -334,6 +334,31 @@ TEST(Registry, DofGatherAndNaiveSwapWithNoOtherEdits) {
     EXPECT_EQ(c.plan.position_of("dof"), 0) << type;
     EXPECT_EQ(c.plan.position_of("tonemap"), 1) << type;
   }
+}
+
+TEST(Registry, ALensThatCannotFocusThereIsAnErrorAtItsParam) {
+  for (const char* type : {"dof.gather", "dof.naive"}) {
+    std::string text = replace_all(kDofGraph, "TYPE", type);
+    text = replace_all(text, "focus_distance: 3.0", "focus_distance: 0.03");
+    const auto c = load_and_compile(text);
+    EXPECT_TRUE(c.diags.has_errors()) << type;
+    EXPECT_THAT(c.diags.format(), HasSubstr("focuses at 0.03 m, inside its focal length of 35 mm")) << type;
+    EXPECT_THAT(c.diags.format(), HasSubstr("graph.yaml:9:15: error")) << "the error names the param\n" << c.diags.format();
+  }
+}
+
+TEST(Registry, DofScratchImagesAreBoundPerPassAndPlanned) {
+  const auto c = load_and_compile(replace_all(kDofGraph, "TYPE", "dof.gather"));
+  ASSERT_FALSE(c.diags.has_errors()) << c.diags.format();
+  // coc (full size, r16f), tiles (a quarter, rg32f, near and dilated layers), layers and the
+  // median's output: transients of the pass like any other, aliased with the rest.
+  for (const char* name : {"dof.coc", "dof.tiles", "dof.layers", "dof.filtered"})
+    EXPECT_GE(c.plan.physical_index(name), 0) << name;
+  const auto no_median = load_and_compile(
+      replace_all(replace_all(kDofGraph, "TYPE", "dof.gather"), "background_range: 3", "background_range: 3, median: false"));
+  ASSERT_FALSE(no_median.diags.has_errors()) << no_median.diags.format();
+  EXPECT_LT(no_median.plan.physical_index("dof.filtered"), 0) << "no median, no memory for its output";
+  EXPECT_LT(no_median.plan.memory.unaliased_bytes, c.plan.memory.unaliased_bytes);
 }
 
 constexpr const char* kTaaGraph = R"(framegraph: 1
@@ -433,6 +458,7 @@ TEST(Registry, SameFamilyTypesShareSlots) {
     for (const auto& b : registry().types()) {
       if (&a == &b || a.family != b.family) continue;
       for (const auto& s : a.outputs) {
+        if (s.scratch) continue;  // each type's own working space, bound by the library
         const SlotSchema* o = b.output(s.name);
         ASSERT_NE(o, nullptr) << a.name << " output " << s.name << " missing from " << b.name;
         EXPECT_EQ(o->formats, s.formats) << a.name << " vs " << b.name << " output " << s.name;

@@ -53,6 +53,27 @@ TEST(Skip, ARoughSceneDropsSsrAndEverythingOnlyItNeeded) {
   EXPECT_LT(plan.memory.aliased_bytes, full.memory.aliased_bytes);
 }
 
+TEST(Skip, APinholeLensDropsDepthOfFieldAndItsScratchImages) {
+  const Registry reg = passes::builtin_registry();
+  for (const auto& [param, value] : {std::pair{"f_number", 64.0}, std::pair{"max_coc", 0.0}}) {
+    GraphDesc g = default_graph(reg);
+    for (auto& p : g.passes)
+      if (p.name == "dof") p.params[param] = ParamValue{value, {}};
+    const auto r = skip_unneeded_passes(g, reg, SceneFacts{0.02});
+    ASSERT_EQ(names(r.skipped), (std::vector<std::string>{"dof"})) << param;
+    EXPECT_NE(r.skipped[0].reason.find("pinhole"), std::string::npos) << r.skipped[0].reason;
+    const PassDesc* tonemap = find_pass(r.graph, "tonemap");
+    ASSERT_NE(tonemap, nullptr);
+    EXPECT_EQ(tonemap->reads.front().resource, "taa_out") << "the tonemap reads what depth of field would have blurred";
+    for (const char* gone : {"dof_out", "dof.coc", "dof.tiles", "dof.layers", "dof.filtered"})
+      EXPECT_EQ(r.graph.find_resource(gone), nullptr) << gone;
+    Diagnostics d;
+    const auto plan = compile(r.graph, {}, d);
+    ASSERT_FALSE(d.has_errors()) << d.format();
+    EXPECT_LT(plan.memory.aliased_bytes, compile(g, {}, d).memory.aliased_bytes);
+  }
+}
+
 TEST(Skip, NothingIsSkippedWhenTheSceneIsSmoothOrUnknown) {
   const Registry reg = passes::builtin_registry();
   const GraphDesc g = default_graph(reg);

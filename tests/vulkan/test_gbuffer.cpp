@@ -293,7 +293,7 @@ TEST(VkRun, RendersTheDefaultGraphToPngAndReport) {
   const std::string out = ::testing::TempDir() + "fg_run_default";
   std::filesystem::remove_all(out);
   const std::string cmd = std::string(FG_BINARY_DIR) + "/fg run " + FG_SOURCE_DIR +
-                          "/graphs/default.yaml --size 96x54 --frames 3 --validate --allow-bypass --out " + out +
+                          "/graphs/default.yaml --size 96x54 --frames 3 --validate --out " + out +
                           " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
@@ -304,6 +304,7 @@ TEST(VkRun, RendersTheDefaultGraphToPngAndReport) {
   for (const char* key : {"\"device\"", "\"gpu_ms\"", "\"aliased_bytes\"", "\"validation\"", "\"bypassed\""})
     EXPECT_NE(text.find(key), std::string::npos) << key;
   EXPECT_NE(text.find("\"errors\": 0"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"bypassed\": []"), std::string::npos) << "every pass of the default graph is real\n" << text;
 }
 
 int run_fg(const std::string& args, std::string* output = nullptr) {
@@ -338,6 +339,29 @@ TEST(VkRun, SetAndDumpOverrideParamsAndWriteExr) {
   EXPECT_EQ(run_fg("run " + graph + " --frames 0", &text), 2) << text;
   EXPECT_EQ(run_fg("run " + graph + " --scene nowhere", &text), 1) << text;
   EXPECT_NE(text.find("room"), std::string::npos) << "the error should list the scenes: " << text;
+}
+
+TEST(VkRun, TheLensReferenceTakesTheDepthOfFieldPassesLens) {
+  const std::string out = ::testing::TempDir() + "fg_run_lens";
+  std::filesystem::remove_all(out);
+  const std::string dof = std::string(FG_SOURCE_DIR) + "/graphs/dof_only.yaml --size 64x36 --camera portrait --out " + out;
+  std::string text;
+  EXPECT_EQ(run_fg("run " + dof + " --set dof.focus_distance=3.4 --reference lens:16 --dump hdr", &text), 0) << text;
+  EXPECT_TRUE(std::filesystem::exists(out + "/reference.exr"));
+  std::ifstream in(out + "/report.json");
+  const std::string report((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"method\": \"lens\"", "\"lens_of_pass\": \"dof\"", "\"focus_distance_m\": 3.4",
+                          "\"bypassed\": []"})
+    EXPECT_NE(report.find(key), std::string::npos) << key << "\n" << report;
+  // No depth-of-field pass, no lens; a bad sample count is a usage error; an unknown view is named.
+  const std::string taa = std::string(FG_SOURCE_DIR) + "/graphs/taa_only.yaml --size 64x36 --out " + out;
+  EXPECT_EQ(run_fg("run " + taa + " --reference lens:16", &text), 1) << text;
+  EXPECT_NE(text.find("depth-of-field pass"), std::string::npos) << text;
+  EXPECT_EQ(run_fg("run " + dof + " --reference lens:0", &text), 2) << text;
+  EXPECT_EQ(run_fg("run " + taa + " --camera portrat", &text), 1) << text;
+  EXPECT_NE(text.find("portrait"), std::string::npos) << "the error should suggest the view: " << text;
+  EXPECT_EQ(run_fg("run " + dof + " --set dof.focus_distance=0.02", &text), 1) << text;
+  EXPECT_NE(text.find("inside its focal length"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -40,7 +40,6 @@ TEST(VkGraphs, EveryGraphRunsFramesWithoutValidationErrors) {
     vk::GpuGraphOptions o;
     o.compile.output_size = Extent2D{320, 180};
     o.user = &rt;
-    o.allow_bypass = true;
     const auto lib = passes::builtin_pass_library();
     vk::GpuGraph gpu(ctx, *g, lib, o, d);
     bool abstract = false;
@@ -51,6 +50,7 @@ TEST(VkGraphs, EveryGraphRunsFramesWithoutValidationErrors) {
       continue;
     }
     ASSERT_TRUE(gpu.ok()) << d.format();
+    EXPECT_TRUE(gpu.bypassed().empty()) << "every shipped graph runs real passes";
     vk::Runner run(ctx);
     for (std::uint64_t f = 0; f < 3; ++f) run.run_frame(gpu, f);
     const auto out = gpu.read(g->outputs.front(), 2);

@@ -221,7 +221,7 @@ TEST(VkSsr, GrazingCameraAndRoughnessExtremesStayFinite) {
     float floor_roughness;
     double max_roughness;
   };
-  for (const Case c : {Case{"grazing mirror", "grazing", 0.0f, 0.6}, Case{"grazing rough", "grazing", 1.0f, 1.0},
+  for (const Case& c : {Case{"grazing mirror", "grazing", 0.0f, 0.6}, Case{"grazing rough", "grazing", 1.0f, 1.0},
                        Case{"rough floor cut off", "static", 1.0f, 0.6}, Case{"rough floor traced", "static", 1.0f, 1.0}})
     for (const std::string tracer : {"ssr.linear", "ssr.hiz"}) {
       SCOPED_TRACE(c.name + " " + tracer);
@@ -432,7 +432,6 @@ TEST(VkSsr, ARoughRoomSkipsSsrAndRendersTheSameImage) {
     vk::GpuGraphOptions o;
     o.compile.output_size = Extent2D{160, 90};
     o.user = &rt;
-    o.allow_bypass = true;  // depth of field until it lands
     if (skip) o.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
     out = std::make_unique<vk::GpuGraph>(ctx, *g, lib, o, d);
     EXPECT_TRUE(out->ok()) << d.format();
@@ -464,8 +463,8 @@ TEST(VkSsr, ARoughRoomSkipsSsrAndRendersTheSameImage) {
   }
   EXPECT_NE(forced->plan().placement("reflection@prev"), nullptr) << "forced on, the history is kept";
   EXPECT_LT(a.bytes, b.bytes);
-  std::printf("rough room: device memory %.2f MiB with skipping, %.2f MiB forced on\n", a.bytes / 1048576.0,
-              b.bytes / 1048576.0);
+  std::printf("rough room: device memory %.2f MiB with skipping, %.2f MiB forced on\n", static_cast<double>(a.bytes) / 1048576.0,
+              static_cast<double>(b.bytes) / 1048576.0);
   ASSERT_EQ(a.image.size(), b.image.size());
   int worst = 0;
   for (std::size_t i = 0; i < a.image.size(); ++i) worst = std::max(worst, std::abs(int(a.image[i]) - int(b.image[i])));

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <iostream>
 
 #include "framegraph/io/image.hpp"
+#include "framegraph/registry/params.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
@@ -92,6 +94,12 @@ bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagn
   auto coerced = coerce_param(*schema, v, pass, diags);
   if (!coerced) return false;
   p->params[param] = *coerced;
+  if (type->check) {  // checks across params, as the loader runs them
+    const PassDecl decl = decl_of(*p);
+    const int before = diags.error_count();
+    type->check(decl, *type, diags);
+    if (diags.error_count() > before) return false;
+  }
   return true;
 }
 
@@ -161,23 +169,26 @@ bool write_resource(const vk::Readback& r, const std::string& dir, const std::st
   return true;
 }
 
-// `--reference ssaa:N[:RESOURCE]` or `mirror[:RESOURCE]`; RESOURCE defaults to scene.lighting's output.
+// `--reference ssaa:N[:RESOURCE]`, `lens:N[:RESOURCE]` or `mirror[:RESOURCE]`; RESOURCE defaults
+// to scene.lighting's output.
 struct Reference {
-  enum class Kind { none, ssaa, mirror } kind = Kind::none;
+  enum class Kind { none, ssaa, lens, mirror } kind = Kind::none;
   int samples = 0;
   std::string resource;
   std::string depth;  ///< mirror: the G-buffer's depth resource
+  passes::ThinLens lens;  ///< lens: the graph's depth-of-field pass's
+  std::string lens_pass;
 };
 
-int parse_reference(const std::string& r, const GraphDesc& g, Reference& out) {
-  std::string rest;
-  if (r.rfind("ssaa:", 0) == 0) {
-    out.kind = Reference::Kind::ssaa;
+int parse_reference(const std::string& r, const GraphDesc& g, const Registry& reg, Reference& out) {
+  const bool ssaa = r.rfind("ssaa:", 0) == 0, lens = r.rfind("lens:", 0) == 0;
+  if (ssaa || lens) {
+    out.kind = ssaa ? Reference::Kind::ssaa : Reference::Kind::lens;
     const auto colon = r.find(':', 5);
     const std::string count = r.substr(5, colon == std::string::npos ? std::string::npos : colon - 5);
     if (std::from_chars(count.data(), count.data() + count.size(), out.samples).ec != std::errc() ||
         out.samples < 1 || out.samples > 4096) {
-      std::cerr << "fg: --reference ssaa:N takes N in 1..4096, got '" << r << "'\n";
+      std::cerr << "fg: --reference " << r.substr(0, 4) << ":N takes N in 1..4096, got '" << r << "'\n";
       return kExitUsage;
     }
     if (colon != std::string::npos) out.resource = r.substr(colon + 1);
@@ -185,8 +196,29 @@ int parse_reference(const std::string& r, const GraphDesc& g, Reference& out) {
     out.kind = Reference::Kind::mirror;
     if (r.size() > 7) out.resource = r.substr(7);
   } else {
-    std::cerr << "fg: --reference takes ssaa:N[:RESOURCE] or mirror[:RESOURCE], got '" << r << "'\n";
+    std::cerr << "fg: --reference takes ssaa:N[:RESOURCE], lens:N[:RESOURCE] or mirror[:RESOURCE], got '" << r
+              << "'\n";
     return kExitUsage;
+  }
+  if (out.kind == Reference::Kind::lens) {
+    // The lens is the graph's depth-of-field pass's, so the reference and the pass agree.
+    for (const auto& p : g.passes) {
+      if (p.type.rfind("dof.", 0) != 0 || !out.lens_pass.empty()) continue;
+      const PassType* type = reg.find(p.type);
+      if (!type) continue;
+      try {
+        out.lens = passes::thin_lens(Params(*type, p.name, p.params));
+        out.lens_pass = p.name;
+      } catch (const SchemaError& e) {
+        std::cerr << "fg: --reference lens: " << e.what() << "\n";
+        return kExitInvalid;
+      }
+    }
+    if (out.lens_pass.empty()) {
+      std::cerr << "fg: --reference lens:N takes its lens from the graph's depth-of-field pass (dof.gather or "
+                   "dof.naive), and the graph has none\n";
+      return kExitInvalid;
+    }
   }
   for (const auto& p : g.passes) {
     if (p.type == "scene.lighting" && !p.writes.empty() && out.resource.empty()) out.resource = p.writes.front().resource;
@@ -240,7 +272,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
 
   Reference ref;
   if (!args.reference.empty())
-    if (const int rc = parse_reference(args.reference, *graph, ref); rc != kExitOk) return rc;
+    if (const int rc = parse_reference(args.reference, *graph, reg, ref); rc != kExitOk) return rc;
   // The mirror reference's mask compares with this frame's depth: keep it alive to the end.
   std::vector<std::string> kept_only;  // outputs added for the reference, not written as images
   if (ref.kind == Reference::Kind::mirror && !ref.depth.empty() &&
@@ -322,6 +354,21 @@ int run_graph(const RunArgs& args, const Registry& reg) {
         ok = img && io::write_exr(path, *img, diags) && ok;
         ref_report = {{"method", "ssaa"}, {"samples", ref.samples}, {"resource", ref.resource},
                       {"filter", "box, stratified grid over the pixel"}};
+      } else if (ref.kind == Reference::Kind::lens) {
+        auto img = passes::render_lens_reference(ctx, *graph, ref.resource, rt, last, ref.samples,
+                                                 plan.graph.output_size, ref.lens, diags);
+        ok = img && io::write_exr(path, *img, diags) && ok;
+        const int n = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(ref.samples))));
+        ref_report = {{"method", "lens"},
+                      {"samples", n * n},
+                      {"resource", ref.resource},
+                      {"lens_of_pass", ref.lens_pass},
+                      {"focus_distance_m", ref.lens.focus_m},
+                      {"f_number", ref.lens.f_number},
+                      {"focal_length_mm", ref.lens.focal_m * 1000.0},
+                      {"sensor_width_mm", ref.lens.sensor_m * 1000.0},
+                      {"coc_at_infinity_px", ref.lens.coc_scale_px(plan.graph.output_size.width)},
+                      {"sampling", "aperture disc stratified (concentric map), Halton pixel jitter; CoC not clamped"}};
       } else {
         const scene::FrameCamera main = rt.drawn.cur;
         auto m = passes::render_mirror_reference(ctx, *graph, ref.resource, rt, last, plan.graph.output_size, diags);

@@ -40,18 +40,21 @@ int main(int argc, char** argv) {
   run_cmd->add_option("graph", run.graph, "pipeline YAML file")->required();
   run_cmd->add_option("--scene", run.scene, "built-in scene name (room, plane) or a .gltf/.glb file")->capture_default_str();
   run_cmd->add_option("--camera", run.camera,
-                      "camera path: static, rotating, translating, panning, dolly, combined, grazing "
-                      "(default: the scene's)");
+                      "camera path: static, rotating, translating, panning, dolly, combined, grazing, or one "
+                      "of the scene's views (room: portrait, foreground) (default: the scene's)");
   run_cmd->add_option("--frames", run.frames, "frames to render")->capture_default_str();
   run_cmd->add_option("--size", run.size, "output size WxH, overriding the file's `size`");
   run_cmd->add_option("--out", run.out, "directory for images and report.json")->capture_default_str();
   run_cmd->add_option("--set", run.sets, "override a param: pass.param=value (repeatable)");
   run_cmd->add_option("--dump", run.dumps, "also write this resource as EXR (repeatable)");
   run_cmd->add_option("--reference", run.reference,
-                      "also write reference.exr: ssaa:N averages N jittered renders of the scene passes; mirror "
+                      "also write reference.exr: ssaa:N averages N jittered renders of the scene passes; lens:N "
+                      "averages N renders through points of the aperture of the graph's depth-of-field pass's lens "
+                      "(the depth-of-field ground truth); mirror "
                       "renders them reflected about the scene's mirror plane (the planar-reflection ground truth "
                       "for SSR) and writes reference_mask.png, the pixels it is ground truth for "
-                      "(ssaa:N:RESOURCE or mirror:RESOURCE picks the resource; default: scene.lighting's output)");
+                      "(ssaa:N:RESOURCE, lens:N:RESOURCE or mirror:RESOURCE picks the resource; default: scene.lighting's "
+                      "output)");
   run_cmd->add_option("--scene-option", run.scene_options,
                       "change the scene: floor_roughness=R, min_roughness=R (every material at least R), "
                       "moving_objects=false (repeatable)");
