@@ -26,7 +26,7 @@ ThinLens Case::lens(std::uint32_t width) const {
 std::vector<Case> cases() {
   return {
       // Focused on the gold sphere's silhouette, 3.4 m away; the back wall behind it 9-10 m: a
-      // CoC of about +7 px there at 1280 wide, -12 px on the floor nearest the camera.
+      // CoC of about +6 px there at 1280 wide, -12 px on the floor nearest the camera.
       {"portrait", "portrait", 3.4, 1.4, 50.0, 3.9},
       // The glossy sphere's front is 1.35 m away (CoC about -9 px), the rough box 6 m (in focus).
       {"foreground", "foreground", 6.0, 2.8, 50.0, 2.2},

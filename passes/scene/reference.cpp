@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <random>
 
 #include "framegraph/vk/runner.hpp"
@@ -17,37 +18,48 @@ io::Image hdr_image(const vk::Readback& r) {
 
 namespace {
 
-// Renders `resource` of `graph`, culled to what produces it, `count` times at `frame` with
-// `setup(i)` placing sample i (it sets rt's overrides), and returns the mean.
-std::optional<io::Image> accumulate(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
-                                    scene::Runtime& rt, std::uint64_t frame, int count, Extent2D size,
-                                    Diagnostics& diags, const std::function<void(int)>& setup) {
+// `graph` culled to `outputs` (no pass a side effect of its own) on the device, or nullptr with
+// an error when it does not build or what produces the outputs reads history: a reference renders
+// one frame afresh, many times.
+std::unique_ptr<vk::GpuGraph> history_free_graph(vk::Context& ctx, const GraphDesc& graph,
+                                                 const std::vector<std::string>& outputs, scene::Runtime& rt,
+                                                 Extent2D size, Diagnostics& diags) {
   GraphDesc g = graph;
-  if (!g.find_resource(resource)) {
-    diags.error({g.source, 0, 0}, "the reference asks for unknown resource '" + resource + "'",
-                "name a resource of the graph");
-    return std::nullopt;
-  }
-  // Only what produces the resource runs; no pass is a side effect of its own.
-  g.outputs = {resource};
+  g.outputs = outputs;
   g.output_locs.clear();
   for (auto& p : g.passes) p.side_effect = false;
   vk::GpuGraphOptions o;
   o.compile.output_size = size;
   o.user = &rt;
   const auto lib = builtin_pass_library();
-  vk::GpuGraph gpu(ctx, g, lib, o, diags);
-  if (!gpu.ok()) return std::nullopt;
-  for (const auto& p : gpu.plan().order) {
-    const auto& rp = gpu.plan().graph.passes[static_cast<std::size_t>(p)];
+  auto gpu = std::make_unique<vk::GpuGraph>(ctx, g, lib, o, diags);
+  if (!gpu->ok()) return nullptr;
+  for (const auto& p : gpu->plan().order) {
+    const auto& rp = gpu->plan().graph.passes[static_cast<std::size_t>(p)];
     for (const auto& a : rp.reads)
       if (a.prev) {
         diags.error({g.source, 0, 0},
-                    "the reference for '" + resource + "' depends on history (pass '" + rp.name + "')",
+                    "the reference for '" + outputs.front() + "' depends on history (pass '" + rp.name + "')",
                     "render a resource the scene passes produce, such as the lit colour");
-        return std::nullopt;
+        return nullptr;
       }
   }
+  return gpu;
+}
+
+// Renders `resource` of `graph`, culled to what produces it, `count` times at `frame` with
+// `setup(i)` placing sample i (it sets rt's overrides), and returns the mean.
+std::optional<io::Image> accumulate(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+                                    scene::Runtime& rt, std::uint64_t frame, int count, Extent2D size,
+                                    Diagnostics& diags, const std::function<void(int)>& setup) {
+  if (!graph.find_resource(resource)) {
+    diags.error({graph.source, 0, 0}, "the reference asks for unknown resource '" + resource + "'",
+                "name a resource of the graph");
+    return std::nullopt;
+  }
+  auto owned = history_free_graph(ctx, graph, {resource}, rt, size, diags);
+  if (!owned) return std::nullopt;
+  vk::GpuGraph& gpu = *owned;
   vk::Runner run(ctx);
   std::vector<double> sum;
   io::Image out;
@@ -63,7 +75,7 @@ std::optional<io::Image> accumulate(vk::Context& ctx, const GraphDesc& graph, co
     const auto r = gpu.read(resource, frame);
     if (!r || r->format != Format::rgba16f) {
       restore();
-      diags.error({g.source, 0, 0}, "the reference resource '" + resource + "' must be an rgba16f texture", "");
+      diags.error({graph.source, 0, 0}, "the reference resource '" + resource + "' must be an rgba16f texture", "");
       return std::nullopt;
     }
     const io::Image img = hdr_image(*r);
@@ -141,23 +153,8 @@ MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const GraphDe
                 "name the lit colour (scene.lighting's output)");
     return;
   }
-  GraphDesc g = graph;
-  g.outputs = {resource, depth_};
-  g.output_locs.clear();
-  for (auto& p : g.passes) p.side_effect = false;
-  vk::GpuGraphOptions o;
-  o.compile.output_size = size;
-  o.user = &rt;
-  const auto lib = builtin_pass_library();
-  auto gpu = std::make_unique<vk::GpuGraph>(ctx, g, lib, o, diags);
-  if (!gpu->ok()) return;
-  for (const auto& p : gpu->plan().order)
-    for (const auto& a : gpu->plan().graph.passes[static_cast<std::size_t>(p)].reads)
-      if (a.prev) {
-        diags.error({g.source, 0, 0}, "the mirror reference for '" + resource + "' depends on history",
-                    "name a resource the scene passes produce, such as the lit colour");
-        return;
-      }
+  auto gpu = history_free_graph(ctx, graph, {resource, depth_}, rt, size, diags);
+  if (!gpu) return;
   gpu_ = std::move(gpu);
 }
 
