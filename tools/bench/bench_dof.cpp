@@ -337,14 +337,18 @@ void crops(fg::vk::Context& ctx, Truths& truths, const Options& o, const fg::vk:
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--size" && !fg::cli::parse_size(v, o.size)) return 2;
-    if (a == "--samples") o.samples = std::clamp(std::atoi(v.c_str()), 1, 4096);
-    if (a == "--frames") o.frames = std::max(2, std::atoi(v.c_str()));
-    if (a == "--out") o.out = v;
-    if (a == "--sections") o.sections = v;
-  }
+  using fg::bench::parse_int;
+  fg::bench::Args("fg_bench_dof [options]")
+      .option("--size", "WxH, default 1280x720", [&](const std::string& v) { return fg::cli::parse_size(v, o.size); })
+      .option("--samples", "lens samples of the reference, 1..4096, default 256",
+              [&](const std::string& v) { return parse_int(v, 1, 4096, o.samples); })
+      .option("--frames", "timed frame pairs per variant, 2..1000, default 5",
+              [&](const std::string& v) { return parse_int(v, 2, 1000, o.frames); })
+      .option("--out", "output directory, default bench_dof",
+              [&](const std::string& v) { return !(o.out = v).empty(); })
+      .option("--sections", "comma-separated subset of trade,questions,crops",
+              [&](const std::string& v) { return !(o.sections = v).empty(); })
+      .parse(argc, argv);
   std::filesystem::create_directories(o.out);
   fg::vk::Context ctx;
   const auto lib = fg::passes::builtin_pass_library();

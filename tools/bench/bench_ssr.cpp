@@ -408,14 +408,18 @@ void crops(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& li
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--size" && !fg::cli::parse_size(v, o.size)) return 2;
-    if (a == "--frames") o.frames = std::max(4, std::atoi(v.c_str()));
-    if (a == "--warmup") o.warmup = std::max(1, std::atoi(v.c_str()));
-    if (a == "--out") o.out = v;
-    if (a == "--sections") o.sections = v;
-  }
+  using fg::bench::parse_int;
+  fg::bench::Args("fg_bench_ssr [options]")
+      .option("--size", "WxH, default 1280x720", [&](const std::string& v) { return fg::cli::parse_size(v, o.size); })
+      .option("--frames", "frames per run, 4..1000, default 20",
+              [&](const std::string& v) { return parse_int(v, 4, 1000, o.frames); })
+      .option("--warmup", "frames before the reprojection is measured, 1..1000, default 8",
+              [&](const std::string& v) { return parse_int(v, 1, 1000, o.warmup); })
+      .option("--out", "output directory, default bench_out",
+              [&](const std::string& v) { return !(o.out = v).empty(); })
+      .option("--sections", "comma-separated subset of tracers,reprojection,glossy,crops",
+              [&](const std::string& v) { return !(o.sections = v).empty(); })
+      .parse(argc, argv);
   o.warmup = std::min(o.warmup, o.frames - 1);
   std::filesystem::create_directories(o.out);
   fg::vk::Context ctx;

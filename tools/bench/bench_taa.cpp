@@ -32,19 +32,15 @@ namespace {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string size = "1280x720", out = "bench_out";
+  std::string out = "bench_out";
   int frames = 24;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--size")
-      size = argv[i + 1];
-    else if (a == "--frames")
-      frames = std::max(4, std::atoi(argv[i + 1]));
-    else if (a == "--out")
-      out = argv[i + 1];
-  }
-  fg::Extent2D extent;
-  if (!fg::cli::parse_size(size, extent)) return 2;
+  fg::Extent2D extent{1280, 720};
+  fg::bench::Args("fg_bench_taa [options]")
+      .option("--size", "WxH, default 1280x720", [&](const std::string& v) { return fg::cli::parse_size(v, extent); })
+      .option("--frames", "frames per camera path, 4..1000, default 24",
+              [&](const std::string& v) { return fg::bench::parse_int(v, 4, 1000, frames); })
+      .option("--out", "output directory, default bench_out", [&](const std::string& v) { return !(out = v).empty(); })
+      .parse(argc, argv);
   std::filesystem::create_directories(out);
   const fg::Registry reg = fg::passes::builtin_registry();
   fg::Diagnostics d;

@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "fg_vk_shaders.hpp"
@@ -14,6 +18,61 @@
 #include "framegraph/vk/runner.hpp"
 
 namespace fg::bench {
+
+/// Command-line options of a benchmark program: each takes one value. An unknown option, a
+/// missing value or a value its handler rejects prints the usage and exits non-zero, so a typo
+/// never starts a half-hour run with the defaults; --help prints the usage and exits 0.
+class Args {
+ public:
+  explicit Args(std::string usage) : usage_(std::move(usage)) {}
+  /// `apply` returns false when the value is invalid.
+  Args& option(std::string name, std::string help, std::function<bool(const std::string&)> apply) {
+    options_.push_back({std::move(name), std::move(help), std::move(apply)});
+    return *this;
+  }
+  void parse(int argc, char** argv) const {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--help" || a == "-h") {
+        print(stdout);
+        std::exit(0);
+      }
+      const Option* o = nullptr;
+      for (const auto& c : options_)
+        if (c.name == a) o = &c;
+      if (!o) fail("unknown option '" + a + "'");
+      if (i + 1 >= argc) fail("option " + a + " needs a value");
+      const std::string v = argv[++i];
+      if (!o->apply(v)) fail("invalid value '" + v + "' for " + a);
+    }
+  }
+
+ private:
+  struct Option {
+    std::string name, help;
+    std::function<bool(const std::string&)> apply;
+  };
+  [[noreturn]] void fail(const std::string& why) const {
+    std::fprintf(stderr, "error: %s\n", why.c_str());
+    print(stderr);
+    std::exit(2);
+  }
+  void print(std::FILE* f) const {
+    std::fprintf(f, "usage: %s\n", usage_.c_str());
+    for (const auto& o : options_) std::fprintf(f, "  %-12s %s\n", o.name.c_str(), o.help.c_str());
+  }
+  std::string usage_;
+  std::vector<Option> options_;
+};
+
+/// Parses a positive integer in [lo, hi] into `out`.
+inline bool parse_int(const std::string& v, int lo, int hi, int& out) {
+  char* end = nullptr;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || n < lo || n > hi) return false;
+  out = static_cast<int>(n);
+  return true;
+}
 
 inline double median(std::vector<double> v) {
   if (v.empty()) return 0;
