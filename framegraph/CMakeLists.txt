@@ -9,6 +9,7 @@ add_library(fg_core
   core/memory.cpp
   core/plan.cpp
   core/print.cpp
+  core/text.cpp
   core/validate.cpp
 )
 target_include_directories(fg_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -156,6 +156,12 @@ struct BarrierPlan {
   std::vector<Layout> final_layout;    ///< per physical: the layout it is left in (after frame_end)
 };
 
+/// The largest resource a graph may declare: a buffer's size, or a texture's bytes with every mip
+/// and layer (1 TiB). With it, the byte totals of any graph that fits in memory cannot overflow.
+inline constexpr std::uint64_t kMaxResourceBytes = 1ull << 40;
+/// The most array layers a texture may have (what Vulkan devices commonly offer).
+inline constexpr std::uint32_t kMaxLayers = 2048;
+
 struct CompileOptions {
   std::optional<Extent2D> output_size;        ///< overrides the graph's size
   std::uint32_t max_extent = 16384;           ///< largest texture dimension accepted

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include "framegraph/core/text.hpp"
+
 namespace fg {
 
 void Diagnostics::error(SourceLoc loc, std::string message, std::string hint) {
@@ -14,6 +16,13 @@ void Diagnostics::warning(SourceLoc loc, std::string message, std::string hint) 
 }
 
 void Diagnostics::add(Diagnostic d) {
+  // Messages quote input; whatever a call site quoted, what is kept is valid UTF-8 (every writer
+  // can print it) and of bounded length.
+  constexpr std::size_t kMaxText = 4096;
+  for (std::string* t : {&d.message, &d.hint, &d.loc.file}) {
+    if (t->size() > kMaxText) *t = t->substr(0, kMaxText) + "... (cut)";
+    if (!valid_utf8(*t)) *t = printable(*t);
+  }
   if (d.severity == Severity::error) ++error_count_;
   items_.push_back(std::move(d));
 }
@@ -76,6 +85,11 @@ std::vector<std::string> nearest_names(const std::string& word, const std::vecto
                                        std::size_t max_results) {
   std::vector<std::pair<std::size_t, std::string>> scored;
   const std::size_t limit = std::max<std::size_t>(2, word.size() / 2);
+  // A word much longer than every candidate is near none of them; the edit distance would cost
+  // its length times theirs.
+  std::size_t longest = 0;
+  for (const auto& c : candidates) longest = std::max(longest, c.size());
+  if (word.size() > 2 * longest + 8) return {};
   for (const auto& c : candidates) {
     std::size_t d = edit_distance(word, c);
     // A candidate that contains the word (or the reverse) is a strong match: `ssr` -> `ssr.hiz`.

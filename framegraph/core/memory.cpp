@@ -4,6 +4,7 @@
 // each frame boundary; transients fill the slots' dead windows (after the last @prev read, before
 // the first write of the new copy).
 #include <algorithm>
+#include <cstdint>
 
 #include "framegraph/core/compile.hpp"
 
@@ -11,6 +12,8 @@ namespace fg {
 namespace {
 
 std::uint64_t align_up(std::uint64_t x, std::uint64_t a) { return a <= 1 ? x : (x + a - 1) / a * a; }
+
+std::uint64_t add_saturating(std::uint64_t a, std::uint64_t b) { return b > UINT64_MAX - a ? UINT64_MAX : a + b; }
 
 // Lowest offset >= 0, aligned, where [offset, offset + size) misses every busy range.
 std::uint64_t lowest_fit(std::vector<std::pair<std::uint64_t, std::uint64_t>>& busy, std::uint64_t size,
@@ -149,14 +152,16 @@ struct Placer {
       int chosen = -1;
       std::uint64_t offset = 0;
       for (std::size_t h = 0; h < plan.heaps.size() && chosen < 0; ++h) {
-        const std::uint64_t cap = h < capacity.size() ? capacity[h] : opts.max_heap_bytes;
+        // A general heap holds up to the limit, or what its largest member needs when that is
+        // more: resources larger than the limit then alias among themselves like any other.
+        const std::uint64_t cap = h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, plan.heaps[h].bytes);
         const std::uint64_t off = lowest_fit(busy[h], pl.size, pl.alignment);
         if (off + pl.size <= cap) {
           chosen = static_cast<int>(h);
           offset = off;
         }
       }
-      if (chosen < 0) {  // no room anywhere (or larger than the heap limit): a heap of its own
+      if (chosen < 0) {  // no room anywhere: a new heap (sized to this resource if beyond the limit)
         chosen = new_heap(HeapRole::general, -1);
         offset = 0;
       }
@@ -167,7 +172,7 @@ struct Placer {
 
   std::uint64_t total() const {
     std::uint64_t t = 0;
-    for (const auto& h : plan.heaps) t += h.bytes;
+    for (const auto& h : plan.heaps) t = add_saturating(t, h.bytes);
     return t;
   }
 };
@@ -216,20 +221,23 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
       plan.unaliased_bytes = flat.total();
     }
   }
-  for (const auto& h : plan.heaps) plan.aliased_bytes += h.bytes;
+  for (const auto& h : plan.heaps) plan.aliased_bytes = add_saturating(plan.aliased_bytes, h.bytes);
 
   // Peak live bytes, the lower bound: a sweep over schedule positions.
-  std::vector<std::int64_t> delta(static_cast<std::size_t>(last_pos) + 2, 0);
+  // Unsigned and saturating: validate bounds every resource (kMaxResourceBytes), but a
+  // requirements callback may report anything.
+  std::vector<std::uint64_t> starts(static_cast<std::size_t>(last_pos) + 1, 0), ends(starts.size(), 0);
   for (int i : placeable) {
     const auto& p = phys[static_cast<std::size_t>(i)];
-    const auto size = static_cast<std::int64_t>(sized[static_cast<std::size_t>(i)].size);
-    delta[static_cast<std::size_t>(p.first_use)] += size;
-    delta[static_cast<std::size_t>(p.last_use) + 1] -= size;
+    const auto size = sized[static_cast<std::size_t>(i)].size;
+    starts[static_cast<std::size_t>(p.first_use)] = add_saturating(starts[static_cast<std::size_t>(p.first_use)], size);
+    ends[static_cast<std::size_t>(p.last_use)] = add_saturating(ends[static_cast<std::size_t>(p.last_use)], size);
   }
-  std::int64_t live = 0;
-  for (auto d : delta) {
-    live += d;
-    plan.peak_live_bytes = std::max<std::uint64_t>(plan.peak_live_bytes, static_cast<std::uint64_t>(live));
+  std::uint64_t live = 0;
+  for (std::size_t t = 0; t < starts.size(); ++t) {
+    live = add_saturating(live, starts[t]);
+    plan.peak_live_bytes = std::max(plan.peak_live_bytes, live);
+    live = live >= ends[t] ? live - ends[t] : 0;
   }
   return plan;
 }

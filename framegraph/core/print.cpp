@@ -148,7 +148,7 @@ std::string to_json(const CompiledGraph& plan, int indent) {
              {"peak_live_bytes", plan.memory.peak_live_bytes},
              {"heaps", heaps}}},
            {"frame_end_barriers", frame_end}};
-  return out.dump(indent) + "\n";
+  return out.dump(indent, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::string to_text(const CompiledGraph& plan) {

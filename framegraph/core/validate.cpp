@@ -5,6 +5,7 @@
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/detail/sync.hpp"
+#include "framegraph/core/text.hpp"
 
 namespace fg {
 namespace {
@@ -33,6 +34,38 @@ std::string where(const SourceLoc& l) {
   return " (first declared at line " + std::to_string(l.line) + ")";
 }
 
+// The characters a resource or pass name may hold (README.md, "Pipelines in YAML"): ASCII letters, digits
+// and `_ - . : /`, at most kMaxNameBytes. Everything that prints a plan (text, JSON, DOT) can
+// then quote a name without escaping.
+constexpr std::size_t kMaxNameBytes = 128;
+
+bool name_char(char ch) {
+  const auto u = static_cast<unsigned char>(ch);
+  return (u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z') || (u >= '0' && u <= '9') || ch == '_' || ch == '-' ||
+         ch == '.' || ch == ':' || ch == '/';
+}
+
+/// Reports a name that breaks the rule and returns false.
+bool check_name(Ctx& c, const SourceLoc& loc, const std::string& name, const char* what) {
+  if (name.size() > kMaxNameBytes) {
+    c.d.error(c.loc(loc), std::string(what) + " name " + quote(name) + " is longer than " +
+                              std::to_string(kMaxNameBytes) + " bytes",
+              "use a shorter name");
+    return false;
+  }
+  for (char ch : name) {
+    if (name_char(ch)) continue;
+    if (ch == '@')
+      c.d.error(c.loc(loc), std::string(what) + " name " + quote(name) + " contains '@'",
+                "'@' is reserved for '@prev'; rename the " + std::string(what));
+    else
+      c.d.error(c.loc(loc), std::string(what) + " name " + quote(name) + " contains " + quote(std::string(1, ch)),
+                "names are ASCII letters, digits and _ - . : / (at most 128)");
+    return false;
+  }
+  return true;
+}
+
 void check_names(Ctx& c) {
   for (std::size_t i = 0; i < c.g.resources.size(); ++i) {
     const auto& r = c.g.resources[i];
@@ -40,10 +73,7 @@ void check_names(Ctx& c) {
       c.d.error(c.loc(r.loc), "a resource has an empty name", "give every resource a unique name");
       continue;
     }
-    if (r.name.find('@') != std::string::npos) {
-      c.d.error(c.loc(r.loc), "resource name '" + r.name + "' contains '@'",
-                "'@' is reserved for '@prev'; rename the resource");
-    }
+    check_name(c, r.loc, r.name, "resource");
     auto [it, inserted] = c.res_index.emplace(r.name, static_cast<int>(i));
     if (!inserted) {
       c.d.error(c.loc(r.loc),
@@ -59,6 +89,7 @@ void check_names(Ctx& c) {
       c.d.error(c.loc(p.loc), "a pass has an empty name", "give every pass a unique name");
       continue;
     }
+    check_name(c, p.loc, p.name, "pass");
     auto [it, inserted] = pass_index.emplace(p.name, i);
     if (!inserted) {
       c.d.error(c.loc(p.loc), "pass '" + p.name + "' is declared twice" + where(c.loc(c.g.passes[it->second].loc)),
@@ -165,6 +196,17 @@ void resolve_resources(Ctx& c) {
     if (r.kind == ResourceKind::buffer && r.buffer_bytes == 0) {
       c.d.error(c.loc(r.loc), "buffer '" + r.name + "' has size 0", "add `size:` in bytes");
     }
+    if (r.kind == ResourceKind::buffer && r.buffer_bytes > kMaxResourceBytes) {
+      c.d.error(c.loc(r.loc),
+                "buffer '" + r.name + "' has " + std::to_string(r.buffer_bytes) + " bytes, beyond the limit of " +
+                    std::to_string(kMaxResourceBytes) + " (1 TiB)",
+                "split it or make it smaller");
+    }
+    if (r.layers > kMaxLayers) {
+      c.d.error(c.loc(r.loc), "'" + r.name + "' has " + std::to_string(r.layers) + " layers, beyond the limit of " +
+                                  std::to_string(kMaxLayers),
+                "use fewer layers");
+    }
     if (r.history && r.imported) {
       c.d.error(c.loc(r.loc), "'" + r.name + "' is both history and imported",
                 "the graph owns history resources; import the engine's copy as a separate resource");
@@ -185,6 +227,16 @@ void resolve_resources(Ctx& c) {
                     std::to_string(o.extent.width) + "x" + std::to_string(o.extent.height) + " has only " +
                     std::to_string(full),
                 "use `mips: full` for the whole chain, or fewer mips");
+    }
+    // Within the extent and layer limits the product cannot overflow (at most about 2^46 bytes).
+    if (o.extent.width <= c.opts.max_extent && o.extent.height <= c.opts.max_extent && o.layers <= kMaxLayers &&
+        o.mips <= 32) {
+      const std::uint64_t bytes = texel_size_model(o, 1).size;
+      if (bytes > kMaxResourceBytes)
+        c.d.error(c.loc(g.resources[i].loc),
+                  "'" + o.name + "' needs " + std::to_string(bytes) + " bytes, beyond the limit of " +
+                      std::to_string(kMaxResourceBytes) + " (1 TiB)",
+                  "use fewer layers, fewer mips or a smaller extent");
     }
   }
 }

@@ -1,5 +1,6 @@
 #include "framegraph/registry/registry.hpp"
 
+#include "framegraph/core/text.hpp"
 #include "framegraph/registry/params.hpp"
 
 #include <algorithm>
@@ -132,7 +133,7 @@ std::optional<ParamValue> coerce_param(const ParamSchema& s, const ParamValue& v
           out.value = *str;
           return out;
         }
-      return fail("has no value '" + *str + "'", suggest(*str, s.choices, "values"));
+      return fail("has no value " + quote(*str), suggest(*str, s.choices, "values"));
     }
     case ParamType::vec2:
     case ParamType::vec3:
@@ -163,7 +164,7 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
   const PassType* type = reg.find(decl.type);
   if (!type) {
     diags.error(decl.type_loc.known() ? decl.type_loc : decl.loc,
-                "pass '" + decl.name + "' has unknown type '" + decl.type + "'",
+                "pass '" + decl.name + "' has unknown type " + quote(decl.type),
                 suggest(decl.type, reg.names(), "types") + " (`fg passes` lists them)");
     return false;
   }
@@ -183,7 +184,7 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
         std::vector<std::string> valid;
         for (const auto& x : slots) valid.push_back(x.name);
         diags.error(sb.slot_loc.known() ? sb.slot_loc : sb.loc,
-                    "pass '" + decl.name + "' (" + decl.type + ") has no " + dir + " slot '" + sb.slot + "'",
+                    "pass '" + decl.name + "' (" + decl.type + ") has no " + dir + " slot " + quote(sb.slot),
                     valid.empty() ? std::string("this type has no ") + dir + " slots"
                                   : suggest(sb.slot, valid, std::string(dir) + " slots") + " (" + dir +
                                         " slots: " + names_of(slots) + ")");

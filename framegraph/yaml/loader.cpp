@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "framegraph/core/builder.hpp"
+#include "framegraph/core/compile.hpp"
+#include "framegraph/core/text.hpp"
 #include "framegraph/yaml/tree.hpp"
 
 namespace fg::yaml {
@@ -29,7 +31,7 @@ struct Loader {
         continue;
       }
       if (std::find(valid.begin(), valid.end(), k->value) == valid.end())
-        error(*k, "unknown key '" + k->value + "' in " + what, suggest(k->value, valid, "keys"));
+        error(*k, "unknown key " + quote(k->value) + " in " + what, suggest(k->value, valid, "keys"));
     }
   }
 
@@ -53,7 +55,7 @@ struct Loader {
       auto [p, ec] = std::from_chars(b, e, x);
       if (ec == std::errc() && p == e) return x;
     }
-    error(n, what + " must be an integer, got '" + (n.is_scalar() ? n.value : std::string("a collection")) + "'",
+    error(n, what + " must be an integer, got " + (n.is_scalar() ? quote(n.value) : std::string("a collection")),
           "write a whole number");
     return std::nullopt;
   }
@@ -66,7 +68,7 @@ struct Loader {
       auto [p, ec] = std::from_chars(b, e, x);
       if (ec == std::errc() && p == e && std::isfinite(x)) return x;
     }
-    error(n, what + " must be a number, got '" + (n.is_scalar() ? n.value : std::string("a collection")) + "'",
+    error(n, what + " must be a number, got " + (n.is_scalar() ? quote(n.value) : std::string("a collection")),
           "write a number such as 0.5");
     return std::nullopt;
   }
@@ -150,7 +152,7 @@ struct Loader {
     const std::string what = "resource '" + name + "'";
     if (val.is_scalar()) {  // `hdr: rgba16f` shorthand
       auto f = parse_format(val.value);
-      if (!f) error(val, "unknown format '" + val.value + "' for " + what, format_hint(val.value));
+      if (!f) error(val, "unknown format " + quote(val.value) + " for " + what, format_hint(val.value));
       auto r = b.texture(name, f.value_or(Format::undefined)).at(key.loc);
       if (!f) r.reported();
       return;
@@ -176,7 +178,7 @@ struct Loader {
           format = *pf;
           format_reported = false;
         } else {
-          error(*f, "unknown format '" + *s + "' for " + what, format_hint(*s));
+          error(*f, "unknown format " + quote(*s) + " for " + what, format_hint(*s));
         }
       }
     } else if (kind == ResourceKind::texture) {
@@ -190,6 +192,10 @@ struct Loader {
       else if (auto x = int_of(*s, "buffer size")) {
         if (*x <= 0)
           error(*s, "buffer size must be positive", "give the size in bytes");
+        else if (static_cast<std::uint64_t>(*x) > kMaxResourceBytes)
+          error(*s, "buffer size " + std::to_string(*x) + " is beyond the limit of " + std::to_string(kMaxResourceBytes) +
+                        " bytes (1 TiB)",
+                "split the buffer or make it smaller");
         else
           bytes = static_cast<std::uint64_t>(*x);
       }
@@ -283,7 +289,7 @@ struct Loader {
   std::optional<Layout> layout_of(const Node& n) {
     if (n.is_scalar())
       if (auto l = parse_layout(n.value); l && *l != Layout::none) return l;
-    error(n, "unknown layout '" + (n.is_scalar() ? n.value : std::string()) + "'",
+    error(n, "unknown layout " + quote(n.is_scalar() ? n.value : std::string()),
           "layouts: undefined, general, color_attachment, depth_attachment, depth_read_only, shader_read_only, "
           "transfer_src, transfer_dst, present_src");
     return std::nullopt;
@@ -326,7 +332,7 @@ struct Loader {
       auto access = parse_access(a);
       if (!access) {
         error(
-            *v, "unknown access '" + v->value + "'",
+            *v, "unknown access " + quote(v->value),
             writes
                 ? "writes take storage (storage_write), color, depth (depth_write) or transfer (transfer_dst)"
                 : "reads take sampled, storage (storage_read), depth (depth_read), transfer (transfer_src) or present");

@@ -5,9 +5,12 @@
 #include <yaml-cpp/exceptions.h>
 #include <yaml-cpp/parser.h>
 
+#include <cstdio>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include "framegraph/core/text.hpp"
 
 namespace fg::yaml::detail {
 
@@ -51,6 +54,15 @@ class Builder : public YAML::EventHandler {
   }
   void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                 const std::string& value) override {
+    std::size_t bad = 0;
+    if (!valid_utf8(value, &bad)) {
+      char byte[8];
+      std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(value[bad])));
+      throw LimitHit(loc(mark),
+                     "this value is not valid UTF-8 (byte " + std::string(byte) + " at offset " + std::to_string(bad) +
+                         " of the value)",
+                     "save the file as UTF-8");
+    }
     auto n = make(mark, Node::Kind::scalar);
     n->value = value;
     n->quoted = tag == "!";

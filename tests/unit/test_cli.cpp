@@ -277,6 +277,24 @@ TEST_F(Cli, InvalidGraphExits1WithLocatedErrorsOnStderrOnly) {
   }
 }
 
+TEST_F(Cli, InvalidUtf8InANameIsALocatedErrorForEveryWriter) {
+  // Before, `fg validate` accepted the name and `fg plan --json` aborted in the JSON writer.
+  const auto path = write("utf8.yaml", std::string("framegraph: 1\nresources:\n  hdr: { format: rgba16f, imported: true }\n"
+                                                   "passes:\n  - name: tone\xC3\x28map\n    type: tonemap\n"
+                                                   "    inputs: { color: hdr }\n    outputs: { color: ldr }\n"
+                                                   "outputs: [ ldr ]\n"));
+  for (const char* cmd : {"validate", "plan", "plan --json", "plan --dot"}) {
+    SCOPED_TRACE(cmd);
+    std::string c = cmd;
+    const auto sp = c.find(' ');
+    const auto r = fg(sp == std::string::npos ? c + " " + quoted(path)
+                                              : c.substr(0, sp) + " " + quoted(path) + c.substr(sp));
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_THAT(r.err, StartsWith(path + ":5:11: error: this value is not valid UTF-8"));
+  }
+}
+
 TEST_F(Cli, SyntaxErrorExits1) {
   const auto path = write("syntax.yaml", "framegraph: 1\nresources:\n  hdr: format: rgba16f\n");
   const auto r = fg("validate " + quoted(path));

@@ -535,3 +535,71 @@ TEST(MemoryProperty, GeneratorCoversWhatThePropertiesAreAbout) {
 
 }  // namespace
 }  // namespace fg
+
+// ---------------------------------------------------------------------------------------------
+// Sizes at the limits.
+
+namespace fg {
+namespace {
+
+TEST(Memory, TransientsLargerThanTheHeapLimitAliasAmongThemselves) {
+  // 33 buffers of 4 GiB, twice the default heap limit, at most 3 alive at a time: they share 3
+  // heaps sized to their largest member, as the peak-live bound says (before, each had its own
+  // heap: 132 GiB aliased for 12 GiB live).
+  constexpr std::uint64_t kFour = 4ull << 30;
+  GraphBuilder b({64, 64});
+  for (int i = 0; i < 33; ++i) b.buffer("b" + std::to_string(i), kFour);
+  b.texture("out", Format::rgba8);
+  for (int i = 0; i < 33; ++i) {
+    auto p = b.pass("p" + std::to_string(i));
+    if (i >= 1) p.read("b" + std::to_string(i - 1), Access::storage_read);
+    if (i >= 2) p.read("b" + std::to_string(i - 2), Access::storage_read);
+    p.write("b" + std::to_string(i), Access::storage_write);
+  }
+  b.pass("last").read("b32", Access::storage_read).read("b31", Access::storage_read).write("out");
+  b.output("out");
+  CompileOptions o;
+  const auto plan = compile_ok(b.build(), o, "oversized");
+  const auto bad = memory_violations(plan, o);
+  EXPECT_TRUE(bad.empty()) << (bad.empty() ? "" : bad.front());
+  EXPECT_EQ(plan.memory.unaliased_bytes, 33 * kFour + 65536);
+  EXPECT_EQ(plan.memory.peak_live_bytes, 3 * kFour + 65536);
+  EXPECT_EQ(plan.memory.aliased_bytes, plan.memory.peak_live_bytes);
+}
+
+TEST(Memory, ByteTotalsSaturateInsteadOfWrapping) {
+  // A requirements callback may report anything; four resources of 2^62 bytes alive together
+  // total 2^64. Before, the sweep overflowed signed arithmetic and release builds reported 0.
+  GraphBuilder b({64, 64});
+  for (const char* r : {"a", "b", "c", "d"}) b.buffer(r, 1024);
+  b.pass("p").write("a", Access::storage_write).write("b", Access::storage_write).write("c", Access::storage_write)
+      .write("d", Access::storage_write);
+  for (const char* r : {"a", "b", "c", "d"}) b.output(r);
+  CompileOptions o;
+  o.requirements = [](const ResolvedResource&) { return MemoryRequirements{1ull << 62, 256}; };
+  const auto plan = compile_ok(b.build(), o, "huge");
+  EXPECT_EQ(plan.memory.peak_live_bytes, UINT64_MAX);
+  EXPECT_EQ(plan.memory.aliased_bytes, UINT64_MAX);
+  EXPECT_EQ(plan.memory.unaliased_bytes, UINT64_MAX);
+}
+
+TEST(Memory, ResourcesBeyondTheDocumentedLimitAreErrors) {
+  GraphBuilder b({16384, 16384});
+  b.buffer("huge", 1ull << 62);
+  b.buffer("ok", kMaxResourceBytes);
+  b.texture("array", Format::rgba32f).layers(2048);  // 8 TiB
+  b.texture("many", Format::r8).extent(4, 4).layers(kMaxLayers + 1);
+  b.pass("p").write("huge", Access::storage_write).write("ok", Access::storage_write).write("array").write("many");
+  b.output("huge").output("ok").output("array").output("many");
+  Diagnostics d;
+  compile(b.build(), CompileOptions{}, d);
+  const std::string all = d.format();
+  EXPECT_NE(all.find("buffer 'huge' has 4611686018427387904 bytes, beyond the limit of 1099511627776"), std::string::npos)
+      << all;
+  EXPECT_EQ(all.find("'ok'"), std::string::npos) << all;
+  EXPECT_NE(all.find("'array' needs 8796093022208 bytes, beyond the limit"), std::string::npos) << all;
+  EXPECT_NE(all.find("'many' has 2049 layers, beyond the limit of 2048"), std::string::npos) << all;
+}
+
+}  // namespace
+}  // namespace fg

@@ -711,3 +711,74 @@ outputs: [ ldr, b, blurred ]
 
 }  // namespace
 }  // namespace fg
+
+// ---------------------------------------------------------------------------------------------
+// Text that no writer could print is stopped at the loader.
+
+namespace fg {
+namespace {
+
+TEST(YamlDiagnostics, InvalidUtf8InAValueIsAnErrorAtIt) {
+  const auto r = load_and_compile("framegraph: 1\nresources:\n  hdr: { format: rgba16f, imported: true }\n"
+                                  "passes:\n  - name: tone\xFFmap\n    type: tonemap\n"
+                                  "    inputs: { color: hdr }\n    outputs: { color: ldr }\noutputs: [ ldr ]\n");
+  EXPECT_TRUE(ErrorAt(r.diags, "not valid UTF-8 (byte 0xFF at offset 4", 5, 11));
+  EXPECT_THAT(hint_of(r.diags, "not valid UTF-8"), HasSubstr("UTF-8"));
+}
+
+TEST(YamlDiagnostics, NamesOutsideTheDocumentedCharactersAreErrors) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  "my hdr": { format: rgba16f, imported: true }
+  "r\u00e9sum\u00e9": { format: rgba16f }
+passes:
+  - name: "tone<map>"
+    type: tonemap
+    inputs: { color: "my hdr" }
+    outputs: { color: ldr }
+outputs: [ ldr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "resource name 'my hdr' contains ' '", 3, 3));
+  EXPECT_TRUE(ErrorAt(r.diags, "resource name 'r\xC3\xA9sum\xC3\xA9' contains", 4, 3));
+  EXPECT_TRUE(ErrorAt(r.diags, "pass name 'tone<map>' contains '<'", 6, 5));
+  EXPECT_THAT(hint_of(r.diags, "contains ' '"), HasSubstr("ASCII letters, digits and _ - . : /"));
+}
+
+TEST(YamlDiagnostics, ANameLongerThanTheLimitIsAnError) {
+  const std::string name(200, 'n');
+  const auto r = load_and_compile("framegraph: 1\nresources:\n  " + name +
+                                  ": { format: rgba16f }\npasses: []\noutputs: []\n");
+  EXPECT_TRUE(ErrorAt(r.diags, "is longer than 128 bytes", 3, 3));
+}
+
+TEST(YamlDiagnostics, AHugeUnknownValueIsQuotedShort) {
+  // A megabyte-long value: the error quotes a prefix and its length, and no suggestion is searched.
+  const std::string value(1 << 20, 'k');
+  const auto r = load_and_compile("framegraph: 1\nresources:\n  hdr: { format: " + value +
+                                  " }\npasses: []\noutputs: []\n");
+  const Diagnostic* e = find_error(r.diags, "unknown format");
+  ASSERT_NE(e, nullptr) << r.diags.format().substr(0, 400);
+  EXPECT_THAT(e->message, HasSubstr("(1048576 bytes)"));
+  EXPECT_LT(e->message.size() + e->hint.size(), 1000u);
+}
+
+}  // namespace
+}  // namespace fg
+
+namespace fg {
+namespace {
+
+TEST(YamlDiagnostics, ABufferSizeBeyondTheLimitIsAnErrorAtItsValue) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  counts: { kind: buffer, size: 9223372036854775807 }
+passes:
+  - name: fill
+    writes: { counts: storage }
+outputs: [ counts ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "buffer size 9223372036854775807 is beyond the limit of 1099511627776 bytes", 3, 33));
+}
+
+}  // namespace
+}  // namespace fg

@@ -96,7 +96,7 @@ int run_compare(const CompareArgs& args) {
       out["flip_exposures"] = nullptr;
     out["non_finite_a"] = bad_a;
     out["non_finite_b"] = bad_b;
-    std::cout << out.dump(2) << "\n";
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::cout << "psnr: " << psnr << "\n"
               << "ssim: " << ssim << "\n"

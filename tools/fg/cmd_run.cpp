@@ -411,7 +411,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     report["validation"] = {{"enabled", ctx.validation_enabled()}, {"errors", counts.errors}, {"warnings", counts.warnings}};
     report["images"] = written;
     if (!ref_report.empty()) report["reference"] = ref_report;
-    ok = write_text_atomically(args.out + "/report.json", report.dump(2) + "\n", diags) && ok;
+    ok = write_text_atomically(args.out + "/report.json", report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", diags) && ok;
     std::cerr << diags.format();
     if (!ok) return kExitInvalid;
     std::cout << "rendered " << args.frames << " frame(s) of " << args.graph << " on " << ctx.device_name() << "\n";

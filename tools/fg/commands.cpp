@@ -167,7 +167,7 @@ int run_passes(const PassesArgs& args, const Registry& reg) {
       j["replaceable_by"] = replacements(reg, *t);
       out.push_back(j);
     }
-    std::cout << out.dump(2) << "\n";
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return kExitOk;
   }
   for (std::size_t i = 0; i < shown.size(); ++i) {
