@@ -154,7 +154,8 @@ struct Placer {
       for (std::size_t h = 0; h < plan.heaps.size() && chosen < 0; ++h) {
         // A general heap holds up to the limit, or what its largest member needs when that is
         // more: resources larger than the limit then alias among themselves like any other.
-        const std::uint64_t cap = h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, plan.heaps[h].bytes);
+        const std::uint64_t cap =
+            h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, plan.heaps[h].bytes);
         const std::uint64_t off = lowest_fit(busy[h], pl.size, pl.alignment);
         if (off + pl.size <= cap) {
           chosen = static_cast<int>(h);

@@ -48,9 +48,10 @@ bool name_char(char ch) {
 /// Reports a name that breaks the rule and returns false.
 bool check_name(Ctx& c, const SourceLoc& loc, const std::string& name, const char* what) {
   if (name.size() > kMaxNameBytes) {
-    c.d.error(c.loc(loc), std::string(what) + " name " + quote(name) + " is longer than " +
-                              std::to_string(kMaxNameBytes) + " bytes",
-              "use a shorter name");
+    c.d.error(
+        c.loc(loc),
+        std::string(what) + " name " + quote(name) + " is longer than " + std::to_string(kMaxNameBytes) + " bytes",
+        "use a shorter name");
     return false;
   }
   for (char ch : name) {
@@ -203,8 +204,9 @@ void resolve_resources(Ctx& c) {
                 "split it or make it smaller");
     }
     if (r.layers > kMaxLayers) {
-      c.d.error(c.loc(r.loc), "'" + r.name + "' has " + std::to_string(r.layers) + " layers, beyond the limit of " +
-                                  std::to_string(kMaxLayers),
+      c.d.error(c.loc(r.loc),
+                "'" + r.name + "' has " + std::to_string(r.layers) + " layers, beyond the limit of " +
+                    std::to_string(kMaxLayers),
                 "use fewer layers");
     }
     if (r.history && r.imported) {
@@ -447,7 +449,8 @@ void build_edges(ValidatedGraph& v) {
     }
     for (const auto& w : rp.writes) {
       const auto r = static_cast<std::size_t>(w.resource);
-      if (w.version > 0) rp.producers.push_back(v.writers[r][static_cast<std::size_t>(w.version - 1)]);  // write after write
+      if (w.version > 0)
+        rp.producers.push_back(v.writers[r][static_cast<std::size_t>(w.version - 1)]);  // write after write
       for (int reader : readers[r][static_cast<std::size_t>(w.version)]) rp.deps.push_back(reader);  // write after read
     }
     auto tidy = [&](std::vector<int>& list) {

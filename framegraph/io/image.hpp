@@ -48,6 +48,10 @@ struct ExrWriteOptions {
 /// the reason (bad dimensions, missing directory, permission, disk full) in `diags`.
 bool write_png(const std::string& path, const Image8& image, Diagnostics& diags);
 
+/// Why write_png would refuse an image of this shape (too large for PNG output, or a side beyond
+/// the writers' limit), or empty when it would not: to decide before the work that makes it.
+std::string png_shape_problem(std::uint32_t width, std::uint32_t height, std::uint32_t channels);
+
 /// Writes a scanline OpenEXR file atomically, like write_png. Channels are named R, G, B, A in
 /// order, so a 2-channel image (e.g. motion vectors) becomes R and G.
 bool write_exr(const std::string& path, const Image& image, Diagnostics& diags, const ExrWriteOptions& options = {});

@@ -104,14 +104,19 @@ Image widen(const Sample* data, int width, int height, int channels, float full_
 
 }  // namespace
 
+std::string png_shape_problem(std::uint32_t width, std::uint32_t height, std::uint32_t channels) {
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  if (width > detail::kMaxSide || height > detail::kMaxSide)
+    return "image " + size + " is too large: each side must be at most " + std::to_string(detail::kMaxSide);
+  const std::uint64_t filtered = (std::uint64_t{width} * channels + 1) * height;
+  if (filtered > kMaxPngBytes) return "image " + size + " is too large for PNG output (over 1 GiB of pixel data)";
+  return {};
+}
+
 bool write_png(const std::string& path, const Image8& image, Diagnostics& diags) {
   if (!detail::check_shape(path, image.width, image.height, image.channels, image.pixels.size(), diags)) return false;
-  const std::uint64_t filtered = (std::uint64_t{image.width} * image.channels + 1) * image.height;
-  if (filtered > kMaxPngBytes) {
-    detail::report(diags, path,
-                   "image " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                       " is too large for PNG output (over 1 GiB of pixel data)",
-                   "write an EXR instead");
+  if (const auto why = png_shape_problem(image.width, image.height, image.channels); !why.empty()) {
+    detail::report(diags, path, why, "write an EXR instead");
     return false;
   }
   PngSink sink;

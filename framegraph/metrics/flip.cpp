@@ -239,7 +239,9 @@ std::vector<Vec3> perceived_lab(const Opponent& o, double ppd, const Vec3& wp) {
 
 double flip(const io::Image& reference, const io::Image& test, double pixels_per_degree, io::Image* error_map) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (!detail::same_shape(reference, test) || !std::isfinite(pixels_per_degree) || pixels_per_degree <= 0.0) return nan;
+  if (!detail::same_shape(reference, test) ||
+      !(pixels_per_degree >= kMinPixelsPerDegree && pixels_per_degree <= kMaxPixelsPerDegree))
+    return nan;
   const double ppd = pixels_per_degree;
   const Vec3 wp = white();
   const Opponent ref = to_opponent(reference, wp);

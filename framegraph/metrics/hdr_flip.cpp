@@ -115,7 +115,8 @@ double hdr_flip(const io::Image& reference, const io::Image& test, double pixels
                 HdrFlipExposures* used) {
   const HdrFlipExposures range = hdr_flip_exposures(reference);
   if (used != nullptr) *used = range;
-  if (!detail::same_shape(reference, test) || !std::isfinite(pixels_per_degree) || pixels_per_degree <= 0.0)
+  if (!detail::same_shape(reference, test) ||
+      !(pixels_per_degree >= kMinPixelsPerDegree && pixels_per_degree <= kMaxPixelsPerDegree))
     return kNaN;
 
   const std::size_t n = static_cast<std::size_t>(reference.width) * reference.height;

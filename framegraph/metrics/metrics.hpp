@@ -44,11 +44,16 @@ double psnr_masked(const io::Image& a, const io::Image& b, const std::vector<std
 /// dimensions (sigma stays 1.5, weights renormalised). NaN when not comparable.
 double ssim(const io::Image& a, const io::Image& b);
 
+/// The range of pixels per degree FLIP accepts: its filters grow with the square of it, and 250
+/// is beyond any display a person looks at (an 8K monitor 0.7 m wide at 1.5 m is about 210).
+inline constexpr double kMinPixelsPerDegree = 1.0;
+inline constexpr double kMaxPixelsPerDegree = 250.0;
+
 /// LDR FLIP (Andersson et al. 2020) of `test` against `reference`, both sRGB-encoded display
 /// values (as PNGs store them; values are clamped to [0, 1]). Returns the mean per-pixel error in
 /// [0, 1]; when `error_map` is given it receives the per-pixel error (1 channel). NaN when not
-/// comparable or `pixels_per_degree` is not positive and finite. 67 ppd is the paper's default
-/// (a 0.7 m wide 4K monitor at 0.7 m).
+/// comparable or `pixels_per_degree` is outside [kMinPixelsPerDegree, kMaxPixelsPerDegree]. 67 ppd
+/// is the paper's default (a 0.7 m wide 4K monitor at 0.7 m).
 double flip(const io::Image& reference, const io::Image& test, double pixels_per_degree = 67.0,
             io::Image* error_map = nullptr);
 

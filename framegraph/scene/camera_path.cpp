@@ -5,6 +5,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "framegraph/core/text.hpp"
+
 namespace fg::scene {
 
 namespace {
@@ -119,14 +121,15 @@ std::optional<CameraPath> camera_path(const std::string& name, const Scene& scen
     for (const auto& v : scene.views) names.push_back(v.first);
     std::string views;
     for (const auto& v : scene.views) views += (views.empty() ? "" : ", ") + v.first;
-    diags.error({}, "unknown camera path '" + name + "'" +
+    diags.error({}, "unknown camera path " + quote(name) +
                         (views.empty() ? "" : " (scene '" + scene.name + "' also has the views " + views + ")"),
                 suggest(name, names, "camera paths"));
     return std::nullopt;
   }
   const glm::vec3 d = path.home.target - path.home.eye;
   if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z) || glm::length(d) < 1e-6f) {
-    diags.error({}, "scene '" + scene.name + "' has a camera home whose eye and target coincide or are not finite",
+    diags.error({scene.source, 0, 0},
+                "scene '" + scene.name + "' has a camera home whose eye and target coincide or are not finite",
                 "place the camera home's eye away from its target");
     return std::nullopt;
   }

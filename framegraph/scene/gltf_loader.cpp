@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "framegraph/core/text.hpp"
 #include "framegraph/scene/detail/checked_math.hpp"
 #include "framegraph/scene/detail/gltf_mesh.hpp"
 #include "framegraph/scene/detail/image_decode.hpp"
@@ -343,11 +345,12 @@ std::optional<Scene> Converter::run() {
   scene_.sun_direction = glm::normalize(scene_.sun_direction);
   scene_.bounds = compute_bounds(scene_);
   scene_.camera_home = camera_home_for(scene_.bounds);
+  scene_.source = path_;
   return std::move(scene_);
 }
 
-// Checks that `path` is a readable file and reports whether it starts with the GLB magic.
-std::optional<bool> probe_file(const std::string& path, Diagnostics& diags) {
+// Reads `path` whole, with the errors a user can act on.
+std::optional<std::vector<unsigned char>> read_model(const std::string& path, Diagnostics& diags) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     diags.error({path, 0, 0}, "cannot open glTF file: it is a directory");
@@ -359,31 +362,167 @@ std::optional<bool> probe_file(const std::string& path, Diagnostics& diags) {
                 "check the path; relative paths are resolved against the working directory");
     return std::nullopt;
   }
-  char magic[4] = {};
-  const std::size_t got = std::fread(magic, 1, sizeof magic, f);
+  std::vector<unsigned char> bytes;
+  unsigned char buf[1 << 16];
+  for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) bytes.insert(bytes.end(), buf, buf + got);
+  const bool failed = std::ferror(f) != 0;
   std::fclose(f);
-  if (got == 0) {
+  if (failed) {
+    diags.error({path, 0, 0}, "cannot read glTF file");
+    return std::nullopt;
+  }
+  if (bytes.empty()) {
     diags.error({path, 0, 0}, "glTF file is empty");
     return std::nullopt;
   }
-  return got == 4 && std::memcmp(magic, "glTF", 4) == 0;
+  return bytes;
 }
 
-std::optional<Scene> load(const std::string& path, Diagnostics& diags) {
-  const auto binary = probe_file(path, diags);
-  if (!binary) return std::nullopt;
+// The JSON of a .glb: its first chunk, when the header says it is JSON and within the file.
+std::optional<std::pair<std::size_t, std::size_t>> glb_json(const std::vector<unsigned char>& b) {
+  auto u32 = [&](std::size_t at) {
+    return static_cast<std::uint32_t>(b[at]) | static_cast<std::uint32_t>(b[at + 1]) << 8 |
+           static_cast<std::uint32_t>(b[at + 2]) << 16 | static_cast<std::uint32_t>(b[at + 3]) << 24;
+  };
+  if (b.size() < 20 || u32(16) != 0x4E4F534Au) return std::nullopt;  // "JSON"
+  const std::size_t length = u32(12);
+  if (length > b.size() - 20) return std::nullopt;
+  return std::pair<std::size_t, std::size_t>{20, length};
+}
+
+// The deepest nesting of arrays and objects in JSON text (strings skipped), stopping early once
+// past `limit`.
+int json_depth(const unsigned char* text, std::size_t size, int limit) {
+  int depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < size; ++i) {
+    const unsigned char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > limit) return deepest;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+// Buffer and image URIs go through these: a path that leaves the root is refused before it is
+// opened, and the error names the URI as the file wrote it.
+struct Confinement {
+  std::filesystem::path root;  // canonical
+  std::string base;            // what tinygltf prefixes to a relative URI
+};
+
+bool inside(const std::filesystem::path& root, const std::filesystem::path& p) {
+  std::error_code ec;
+  const auto real = std::filesystem::weakly_canonical(p, ec);
+  if (ec) return false;
+  auto r = root.begin();
+  auto q = real.begin();
+  for (; r != root.end(); ++r, ++q)
+    if (q == real.end() || *q != *r) return false;
+  return true;
+}
+
+std::string uri_of(const Confinement& c, const std::string& path) {
+  return path.rfind(c.base, 0) == 0 ? path.substr(c.base.size()) : path;
+}
+
+bool confined_exists(const std::string& path, void* user) {
+  const auto& c = *static_cast<const Confinement*>(user);
+  // tinygltf also looks in the working directory ("./uri"): only the model's own base counts.
+  if (!c.base.empty() && path.rfind(c.base, 0) != 0) return false;
+  std::error_code ec;
+  // Outside the root, "exists" so that the read below reports why it is refused.
+  return !inside(c.root, path) || std::filesystem::is_regular_file(path, ec);
+}
+
+std::string no_expansion(const std::string& path, void*) { return path; }
+
+bool confined_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  const auto& c = *static_cast<const Confinement*>(user);
+  if (!inside(c.root, path)) {
+    if (err)
+      *err += "URI " + quote(uri_of(c, path)) + " leaves the folder the model may read (" + c.root.string() +
+              "); refused\n";
+    return false;
+  }
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    if (err) *err += "File not found : " + quote(uri_of(c, path)) + "\n";
+    return false;
+  }
+  unsigned char buf[1 << 16];
+  for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) out->insert(out->end(), buf, buf + got);
+  std::fclose(f);
+  return true;
+}
+
+bool no_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "writing is not allowed\n";
+  return false;
+}
+
+std::optional<Scene> load(const std::string& path, Diagnostics& diags, const GltfOptions& options) {
+  const auto bytes = read_model(path, diags);
+  if (!bytes) return std::nullopt;
+  if (bytes->size() > UINT32_MAX) {
+    diags.error({path, 0, 0}, "glTF file is larger than 4 GiB, which glTF cannot address");
+    return std::nullopt;
+  }
+  const bool binary = bytes->size() >= 4 && std::memcmp(bytes->data(), "glTF", 4) == 0;
+  // The parser recurses per level: bound the depth before it sees the text.
+  const auto json = binary ? glb_json(*bytes) : std::optional<std::pair<std::size_t, std::size_t>>{{0, bytes->size()}};
+  if (json && json_depth(bytes->data() + json->first, json->second, kMaxGltfJsonDepth) > kMaxGltfJsonDepth) {
+    diags.error({path, 0, 0}, "the glTF JSON is nested deeper than " + std::to_string(kMaxGltfJsonDepth) + " levels",
+                "glTF needs a few levels; flatten the file's `extras`");
+    return std::nullopt;
+  }
+  std::error_code ec;
+  const std::filesystem::path model_dir = std::filesystem::absolute(path, ec).parent_path();
+  Confinement confine;
+  confine.root =
+      std::filesystem::weakly_canonical(options.root.empty() ? model_dir : std::filesystem::path(options.root), ec);
+  if (ec || !std::filesystem::is_directory(confine.root, ec)) {
+    diags.error({path, 0, 0}, "the scene root " + quote(options.root) + " is not a folder");
+    return std::nullopt;
+  }
+  std::string base = std::filesystem::path(path).parent_path().string();
+  confine.base = base.empty() ? std::string() : base + "/";
   tinygltf::TinyGLTF gltf;
   gltf.SetImageLoader(&capture_image, nullptr);
+  tinygltf::FsCallbacks fs{};
+  fs.FileExists = &confined_exists;
+  fs.ExpandFilePath = &no_expansion;
+  fs.ReadWholeFile = &confined_read;
+  fs.WriteWholeFile = &no_write;
+  fs.user_data = &confine;
+  gltf.SetFsCallbacks(fs);
   tinygltf::Model model;
   std::string err, warn;
-  const bool ok =
-      *binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path) : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
+  const bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes->data(),
+                                                     static_cast<unsigned int>(bytes->size()), base)
+                         : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes->data()),
+                                                    static_cast<unsigned int>(bytes->size()), base);
   if (!warn.empty()) diags.warning({path, 0, 0}, one_line(warn));
   if (!ok || !err.empty()) {
     const std::string what = err.empty() ? std::string("unknown tinygltf error") : one_line(err);
     const bool missing = what.find("File not found") != std::string::npos;
+    const bool refused = what.find("leaves the folder") != std::string::npos;
     diags.error({path, 0, 0}, "cannot load glTF: " + what,
-                missing ? "buffers and images with relative URIs are looked up next to the glTF file" : "");
+                refused ? "keep buffers and images in the model's folder, or widen the root (`fg run --scene-root DIR`)"
+                : missing ? "buffers and images with relative URIs are looked up next to the glTF file"
+                          : "");
     return std::nullopt;
   }
   return Converter(path, model, diags).run();
@@ -391,11 +530,11 @@ std::optional<Scene> load(const std::string& path, Diagnostics& diags) {
 
 }  // namespace
 
-std::optional<Scene> load_gltf(const std::string& path, Diagnostics& diags) {
+std::optional<Scene> load_gltf(const std::string& path, Diagnostics& diags, const GltfOptions& options) {
   // Exceptions stay inside this module: tinygltf and the standard library may throw (bad_alloc on a
   // huge declared size, filesystem errors), and callers only ever see diagnostics.
   try {
-    return load(path, diags);
+    return load(path, diags, options);
   } catch (const std::bad_alloc&) {
     diags.error({path, 0, 0}, "out of memory while loading glTF file");
   } catch (const std::exception& e) {

@@ -11,8 +11,9 @@
 // Every broken input is an error in Diagnostics naming the file and what is wrong (missing or
 // unreadable file, parse errors, missing buffer files, out-of-range accessors, bufferViews and
 // indices, non-finite positions, wrong accessor types, non-triangle primitives, an empty scene,
-// unsupported required extensions); nothing throws out of load_gltf and nothing is read out of
-// bounds.
+// unsupported required extensions, JSON nested deeper than kMaxGltfJsonDepth, URIs that leave the
+// model's folder); nothing throws out of load_gltf, nothing is read out of bounds, and no message
+// quotes the bytes of a buffer or image file.
 
 #include <optional>
 #include <string>
@@ -22,8 +23,20 @@
 
 namespace fg::scene {
 
+/// The deepest JSON nesting a glTF file may have (arrays and objects, `extras` included); deeper
+/// files are refused before they are parsed, since the parser recurses.
+inline constexpr int kMaxGltfJsonDepth = 128;
+
+struct GltfOptions {
+  /// The folder every buffer and image URI must stay inside (after `..` and symbolic links are
+  /// resolved). Empty: the model's own folder.
+  std::string root;
+};
+
 /// Loads `path` (.gltf or .glb; the container is detected from the file's first bytes). On any
-/// error returns nullopt with the errors in `diags`; repairs that were made are warnings.
-std::optional<Scene> load_gltf(const std::string& path, Diagnostics& diags);
+/// error returns nullopt with the errors in `diags`, each naming the file; repairs that were made
+/// are warnings. A URI that leaves `options.root` is an error naming the URI, and the file it
+/// points at is not read.
+std::optional<Scene> load_gltf(const std::string& path, Diagnostics& diags, const GltfOptions& options = {});
 
 }  // namespace fg::scene

@@ -108,6 +108,7 @@ struct CameraHome {
 /// Everything the G-buffer and lighting passes need to draw one scene.
 struct Scene {
   std::string name;
+  std::string source;  ///< the file it was loaded from; empty for a built-in scene
   std::vector<Mesh> meshes;
   std::vector<Material> materials;
   std::vector<Texture> textures;

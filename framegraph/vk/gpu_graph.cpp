@@ -128,6 +128,20 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
   im.res.check_imports(plan_, opts.imports, g.source, diags);
   if (diags.has_errors()) return;
 
+  // Before any allocation: a plan larger than the device's largest local heap cannot run.
+  std::uint64_t device_local = 0;
+  const auto& mp = ctx.memory_properties();
+  for (std::uint32_t h = 0; h < mp.memoryHeapCount; ++h)
+    if (mp.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+      device_local = std::max<std::uint64_t>(device_local, mp.memoryHeaps[h].size);
+  if (device_local > 0 && plan_.memory.aliased_bytes > device_local) {
+    diags.error({g.source, 0, 0},
+                "the graph needs " + std::to_string(plan_.memory.aliased_bytes) + " bytes of device memory, but " +
+                    ctx.device_name() + " has " + std::to_string(device_local),
+                "render at a smaller size, or with fewer or smaller resources");
+    return;
+  }
+
   // Step 3: heaps, images and buffers where the plan put them.
   im.res.create(plan_, opts.imports);
   allocated_bytes_ = im.res.allocated_bytes();

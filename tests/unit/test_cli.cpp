@@ -279,16 +279,17 @@ TEST_F(Cli, InvalidGraphExits1WithLocatedErrorsOnStderrOnly) {
 
 TEST_F(Cli, InvalidUtf8InANameIsALocatedErrorForEveryWriter) {
   // Before, `fg validate` accepted the name and `fg plan --json` aborted in the JSON writer.
-  const auto path = write("utf8.yaml", std::string("framegraph: 1\nresources:\n  hdr: { format: rgba16f, imported: true }\n"
-                                                   "passes:\n  - name: tone\xC3\x28map\n    type: tonemap\n"
-                                                   "    inputs: { color: hdr }\n    outputs: { color: ldr }\n"
-                                                   "outputs: [ ldr ]\n"));
+  const auto path =
+      write("utf8.yaml", std::string("framegraph: 1\nresources:\n  hdr: { format: rgba16f, imported: true }\n"
+                                     "passes:\n  - name: tone\xC3\x28map\n    type: tonemap\n"
+                                     "    inputs: { color: hdr }\n    outputs: { color: ldr }\n"
+                                     "outputs: [ ldr ]\n"));
   for (const char* cmd : {"validate", "plan", "plan --json", "plan --dot"}) {
     SCOPED_TRACE(cmd);
     std::string c = cmd;
     const auto sp = c.find(' ');
-    const auto r = fg(sp == std::string::npos ? c + " " + quoted(path)
-                                              : c.substr(0, sp) + " " + quoted(path) + c.substr(sp));
+    const auto r =
+        fg(sp == std::string::npos ? c + " " + quoted(path) : c.substr(0, sp) + " " + quoted(path) + c.substr(sp));
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_THAT(r.err, StartsWith(path + ":5:11: error: this value is not valid UTF-8"));
@@ -335,6 +336,14 @@ TEST_F(Cli, UsageErrorsExit2) {
       "plan " + g + " --size -5x5",
       "validate " + g + " --size big",
       "plan " + g + " --max-heap-bytes lots",
+      "plan " + g + " --max-heap-bytes -1",  // was accepted (wrapped to 2^64 - 1)
+      "plan " + g + " --max-heap-bytes 100",
+      "plan " + g + " --max-heap-bytes 2199023255552",
+      "run " + g + " --frames 0",
+      "run " + g + " --frames 100001",
+      "compare a.png b.png --ppd 1e6",  // ran for minutes or aborted with std::length_error
+      "compare a.png b.png --ppd 0",
+      "compare a.png b.png --ppd nan",
       "passes taa --bogus",
   };
   for (const auto& args : cases) {
@@ -354,6 +363,17 @@ TEST_F(Cli, SizeBeyondTheExtentLimitIsOneUsageError) {
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_THAT(r.err, HasSubstr("16384"));
   EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;  // a message and perhaps a hint
+}
+
+TEST_F(Cli, RunRefusesAnOutputTooLargeForPngBeforeRendering) {
+  // Before, 16384x16384 rendered for minutes and then failed to write the PNG.
+  const std::string out = dir_ + "/big";
+  const auto r = fg("run " + quoted(kDefaultGraph) + " --size 16384x16384 --out " + quoted(out));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("output 'ldr': image 16384x16384 is too large for PNG output"));
+  EXPECT_THAT(r.err, HasSubstr("hint: render it smaller with --size"));
+  const bool empty = !std::filesystem::exists(out) || std::filesystem::is_empty(out);
+  EXPECT_TRUE(empty) << "the run wrote files";
 }
 
 TEST_F(Cli, HelpExits0) {

@@ -572,7 +572,10 @@ TEST(Memory, ByteTotalsSaturateInsteadOfWrapping) {
   // total 2^64. Before, the sweep overflowed signed arithmetic and release builds reported 0.
   GraphBuilder b({64, 64});
   for (const char* r : {"a", "b", "c", "d"}) b.buffer(r, 1024);
-  b.pass("p").write("a", Access::storage_write).write("b", Access::storage_write).write("c", Access::storage_write)
+  b.pass("p")
+      .write("a", Access::storage_write)
+      .write("b", Access::storage_write)
+      .write("c", Access::storage_write)
       .write("d", Access::storage_write);
   for (const char* r : {"a", "b", "c", "d"}) b.output(r);
   CompileOptions o;
@@ -594,7 +597,8 @@ TEST(Memory, ResourcesBeyondTheDocumentedLimitAreErrors) {
   Diagnostics d;
   compile(b.build(), CompileOptions{}, d);
   const std::string all = d.format();
-  EXPECT_NE(all.find("buffer 'huge' has 4611686018427387904 bytes, beyond the limit of 1099511627776"), std::string::npos)
+  EXPECT_NE(all.find("buffer 'huge' has 4611686018427387904 bytes, beyond the limit of 1099511627776"),
+            std::string::npos)
       << all;
   EXPECT_EQ(all.find("'ok'"), std::string::npos) << all;
   EXPECT_NE(all.find("'array' needs 8796093022208 bytes, beyond the limit"), std::string::npos) << all;

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "framegraph/scene/camera_path.hpp"
 #include "framegraph/scene/gltf_loader.hpp"
 
 namespace fg::scene {
@@ -222,6 +223,116 @@ TEST(SceneGltf, ExternalBufferNonIndexedPrimitiveU32IndicesAndNormalizedUvs) {
   EXPECT_EQ(s->meshes[0].vertices[2].uv, glm::vec2(0, 1));
   std::filesystem::remove(path);
   std::filesystem::remove(temp_path("fg_scene_tri.bin"));
+}
+
+// One triangle whose buffer is the file at `uri`, written by the caller.
+nlohmann::json triangle_doc(const std::string& uri, std::size_t buffer_bytes = 36) {
+  return {{"asset", {{"version", "2.0"}}},
+          {"scenes", {{{"nodes", {0}}}}},
+          {"nodes", {{{"mesh", 0}}}},
+          {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+          {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}},
+          {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}}}},
+          {"buffers", {{{"uri", uri}, {"byteLength", buffer_bytes}}}}};
+}
+
+bool has_error(const Diagnostics& d, const std::string& needle) {
+  for (const auto& item : d.items())
+    if (item.severity == Severity::error && item.message.find(needle) != std::string::npos) return true;
+  return false;
+}
+
+TEST(SceneGltf, UrisThatLeaveTheModelsFolderAreRefusedUnlessTheRootIsWidened) {
+  // model/escape.gltf names ../fg_scene_outside.bin. Before, it was read (any file the user can
+  // read), and tinygltf also searched the working directory.
+  const auto root = temp_path("fg_scene_confine");
+  std::filesystem::create_directories(root / "model");
+  std::vector<char> bin;
+  append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+  bin.insert(bin.end(), {'S', 'E', 'C', 'R', 'E', 'T'});
+  std::ofstream(root / "fg_scene_outside.bin", std::ios::binary)
+      .write(bin.data(), static_cast<std::streamsize>(bin.size()));
+  const auto model = root / "model" / "escape.gltf";
+  std::ofstream(model) << triangle_doc("../fg_scene_outside.bin", 42).dump();
+  Diagnostics d;
+  EXPECT_FALSE(load_gltf(model.string(), d).has_value());
+  EXPECT_TRUE(has_error(d, "URI '../fg_scene_outside.bin' leaves the folder the model may read")) << d.format();
+  EXPECT_EQ(d.format().find("SECRET"), std::string::npos) << d.format();
+  EXPECT_EQ(d.items().front().loc.file, model.string());
+  // A symbolic link inside the folder that points out of it is refused the same way.
+  std::filesystem::remove(root / "model" / "link.bin");
+  std::filesystem::create_symlink(root / "fg_scene_outside.bin", root / "model" / "link.bin");
+  std::ofstream(model) << triangle_doc("link.bin", 42).dump();
+  Diagnostics l;
+  EXPECT_FALSE(load_gltf(model.string(), l).has_value());
+  EXPECT_TRUE(has_error(l, "URI 'link.bin' leaves the folder")) << l.format();
+  // Widened to the parent, both load.
+  Diagnostics w;
+  EXPECT_TRUE(load_gltf(model.string(), w, {root.string()}).has_value()) << w.format();
+  std::ofstream(model) << triangle_doc("../fg_scene_outside.bin", 42).dump();
+  Diagnostics w2;
+  EXPECT_TRUE(load_gltf(model.string(), w2, {root.string()}).has_value()) << w2.format();
+  std::filesystem::remove_all(root);
+}
+
+TEST(SceneGltf, DeeplyNestedJsonIsRefusedBeforeParsing) {
+  // Before, 50 000 levels in `extras` overflowed the parser's stack (SIGSEGV).
+  std::string deep = R"({"asset":{"version":"2.0","extras":)";
+  for (int i = 0; i < 50000; ++i) deep += i % 2 ? "{\"a\":" : "[";
+  for (int i = 50000 - 1; i >= 0; --i) deep += i % 2 ? "}" : "]";
+  deep += "}}";
+  const auto path = temp_path("fg_scene_deep.gltf");
+  std::ofstream(path) << deep;
+  Diagnostics d;
+  EXPECT_FALSE(load_gltf(path.string(), d).has_value());
+  ASSERT_EQ(d.error_count(), 1) << d.format();
+  EXPECT_TRUE(has_error(d, "nested deeper than 128 levels")) << d.format();
+  EXPECT_EQ(d.items().front().loc.file, path.string());
+  // The same JSON as a .glb's chunk.
+  std::string json = deep;
+  while (json.size() % 4) json += ' ';
+  std::vector<char> glb;
+  glb.insert(glb.end(), {'g', 'l', 'T', 'F'});
+  append<std::uint32_t>(glb, {2, static_cast<std::uint32_t>(20 + json.size()), static_cast<std::uint32_t>(json.size()),
+                              0x4E4F534Au});
+  glb.insert(glb.end(), json.begin(), json.end());
+  const auto glb_path = temp_path("fg_scene_deep.glb");
+  std::ofstream(glb_path, std::ios::binary).write(glb.data(), static_cast<std::streamsize>(glb.size()));
+  Diagnostics g;
+  EXPECT_FALSE(load_gltf(glb_path.string(), g).has_value());
+  EXPECT_TRUE(has_error(g, "nested deeper than 128 levels")) << g.format();
+  // Brackets inside strings do not count.
+  auto doc = triangle_doc("fg_scene_shallow.bin");
+  doc["asset"]["extras"] = {{"text", std::string(1000, '[')}};
+  std::vector<char> bin;
+  append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+  std::ofstream(temp_path("fg_scene_shallow.bin"), std::ios::binary)
+      .write(bin.data(), static_cast<std::streamsize>(bin.size()));
+  const auto shallow = temp_path("fg_scene_shallow.gltf");
+  std::ofstream(shallow) << doc.dump();
+  Diagnostics s;
+  EXPECT_TRUE(load_gltf(shallow.string(), s).has_value()) << s.format();
+  for (const auto& p : {path, glb_path, shallow, temp_path("fg_scene_shallow.bin")}) std::filesystem::remove(p);
+}
+
+TEST(SceneGltf, ACameraThatCannotBePlacedIsAnErrorNamingTheFile) {
+  // Positions near the float limit: the bounds are finite, the camera home's distance is not.
+  std::vector<char> bin;
+  append<float>(bin, {-3e38f, -3e38f, 0, 3e38f, -3e38f, 0, 0, 3e38f, 0});
+  std::ofstream(temp_path("fg_scene_huge.bin"), std::ios::binary)
+      .write(bin.data(), static_cast<std::streamsize>(bin.size()));
+  const auto path = temp_path("fg_scene_huge.gltf");
+  std::ofstream(path) << triangle_doc("fg_scene_huge.bin").dump();
+  Diagnostics d;
+  const auto s = load_gltf(path.string(), d);
+  ASSERT_TRUE(s.has_value()) << d.format();
+  EXPECT_EQ(s->source, path.string());
+  Diagnostics c;
+  EXPECT_FALSE(camera_path("static", *s, c).has_value());
+  ASSERT_TRUE(c.has_errors());
+  EXPECT_EQ(c.items().front().loc.file, path.string()) << c.format();
+  std::filesystem::remove(path);
+  std::filesystem::remove(temp_path("fg_scene_huge.bin"));
 }
 
 TEST(SceneGltf, MissingImageFileIsOneError) {

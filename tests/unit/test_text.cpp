@@ -15,7 +15,7 @@ using ::testing::HasSubstr;
 TEST(Text, Utf8WellFormedAndNot) {
   EXPECT_TRUE(valid_utf8(""));
   EXPECT_TRUE(valid_utf8("taa_out"));
-  EXPECT_TRUE(valid_utf8("r\xC3\xA9sum\xC3\xA9"));          // é
+  EXPECT_TRUE(valid_utf8("r\xC3\xA9sum\xC3\xA9"));           // é
   EXPECT_TRUE(valid_utf8("\xE2\x82\xAC \xF0\x9F\x98\x80"));  // € and an emoji
   std::size_t at = 99;
   EXPECT_FALSE(valid_utf8("ab\xFF", &at));
@@ -29,7 +29,9 @@ TEST(Text, Utf8WellFormedAndNot) {
 }
 
 TEST(Text, PrintableEscapesWhatIsNotText) {
-  EXPECT_EQ(printable("ab\xFF" "c"), "ab\\xFFc");
+  EXPECT_EQ(printable("ab\xFF"
+                      "c"),
+            "ab\\xFFc");
   EXPECT_EQ(printable("a\x01z"), "a\\x01z");
   EXPECT_EQ(printable("r\xC3\xA9"), "r\xC3\xA9");
   EXPECT_TRUE(valid_utf8(printable("\xC0\xAF\xED\xA0\x80")));

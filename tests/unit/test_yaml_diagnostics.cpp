@@ -719,9 +719,10 @@ namespace fg {
 namespace {
 
 TEST(YamlDiagnostics, InvalidUtf8InAValueIsAnErrorAtIt) {
-  const auto r = load_and_compile("framegraph: 1\nresources:\n  hdr: { format: rgba16f, imported: true }\n"
-                                  "passes:\n  - name: tone\xFFmap\n    type: tonemap\n"
-                                  "    inputs: { color: hdr }\n    outputs: { color: ldr }\noutputs: [ ldr ]\n");
+  const auto r = load_and_compile(
+      "framegraph: 1\nresources:\n  hdr: { format: rgba16f, imported: true }\n"
+      "passes:\n  - name: tone\xFFmap\n    type: tonemap\n"
+      "    inputs: { color: hdr }\n    outputs: { color: ldr }\noutputs: [ ldr ]\n");
   EXPECT_TRUE(ErrorAt(r.diags, "not valid UTF-8 (byte 0xFF at offset 4", 5, 11));
   EXPECT_THAT(hint_of(r.diags, "not valid UTF-8"), HasSubstr("UTF-8"));
 }
@@ -746,16 +747,16 @@ outputs: [ ldr ]
 
 TEST(YamlDiagnostics, ANameLongerThanTheLimitIsAnError) {
   const std::string name(200, 'n');
-  const auto r = load_and_compile("framegraph: 1\nresources:\n  " + name +
-                                  ": { format: rgba16f }\npasses: []\noutputs: []\n");
+  const auto r =
+      load_and_compile("framegraph: 1\nresources:\n  " + name + ": { format: rgba16f }\npasses: []\noutputs: []\n");
   EXPECT_TRUE(ErrorAt(r.diags, "is longer than 128 bytes", 3, 3));
 }
 
 TEST(YamlDiagnostics, AHugeUnknownValueIsQuotedShort) {
   // A megabyte-long value: the error quotes a prefix and its length, and no suggestion is searched.
   const std::string value(1 << 20, 'k');
-  const auto r = load_and_compile("framegraph: 1\nresources:\n  hdr: { format: " + value +
-                                  " }\npasses: []\noutputs: []\n");
+  const auto r =
+      load_and_compile("framegraph: 1\nresources:\n  hdr: { format: " + value + " }\npasses: []\noutputs: []\n");
   const Diagnostic* e = find_error(r.diags, "unknown format");
   ASSERT_NE(e, nullptr) << r.diags.format().substr(0, 400);
   EXPECT_THAT(e->message, HasSubstr("(1048576 bytes)"));

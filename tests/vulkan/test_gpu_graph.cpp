@@ -227,3 +227,30 @@ TEST(VkGpuGraph, AbstractPassesAreRefused) {
 
 }  // namespace
 }  // namespace fg
+
+namespace fg {
+namespace {
+
+TEST(VkGpuGraph, APlanLargerThanDeviceMemoryIsRefusedBeforeAnyAllocation) {
+  // 256 outputs of 1 GiB each, all alive at the end of the frame: 256 GiB, more than any device
+  // local heap; the error names the need and the device's largest heap instead of failing inside
+  // an allocation.
+  auto& ctx = test::vk_context();
+  GraphBuilder b({16384, 16384});
+  for (int i = 0; i < 256; ++i) {
+    const std::string name = "t" + std::to_string(i);
+    b.texture(name, Format::r32f);
+    b.pass("fill" + std::to_string(i), "test.fill").param("base", {1.0, {}}).write(name, Access::storage_write, "out");
+    b.output(name);
+  }
+  Diagnostics d;
+  const auto lib = test_library();
+  vk::GpuGraph g(ctx, std::move(b).build(), lib, {}, d);
+  EXPECT_FALSE(g.ok());
+  EXPECT_NE(d.format().find("bytes of device memory, but " + ctx.device_name() + " has"), std::string::npos)
+      << d.format();
+  EXPECT_EQ(g.allocated_bytes(), 0u);
+}
+
+}  // namespace
+}  // namespace fg

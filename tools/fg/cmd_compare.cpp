@@ -41,8 +41,8 @@ io::Image srgb_decode(io::Image image) {
 }  // namespace
 
 int run_compare(const CompareArgs& args) {
-  if (!std::isfinite(args.ppd) || args.ppd <= 0.0) {
-    std::cerr << "fg: --ppd takes a positive number of pixels per degree (got " << args.ppd << ")\n";
+  if (!(args.ppd >= metrics::kMinPixelsPerDegree && args.ppd <= metrics::kMaxPixelsPerDegree)) {
+    std::cerr << "fg: --ppd takes 1..250 pixels per degree (got " << args.ppd << ")\n";
     return kExitUsage;
   }
   Diagnostics diags;

@@ -1,6 +1,6 @@
 // `fg run`: renders frames of a graph on the device and writes images and a JSON report.
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <charconv>
 #include <cmath>
@@ -12,14 +12,14 @@
 
 #include "framegraph/io/image.hpp"
 #include "framegraph/registry/params.hpp"
-#include "framegraph/vk/check.hpp"
-#include "framegraph/vk/runner.hpp"
-#include "framegraph/yaml/loader.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/gltf_loader.hpp"
 #include "framegraph/scene/raycast.hpp"
-#include "passes/scene/reference.hpp"
 #include "framegraph/scene/runtime.hpp"
+#include "framegraph/vk/check.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/scene/reference.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/fg/commands.hpp"
 
@@ -124,7 +124,9 @@ bool write_text_atomically(const std::string& path, const std::string& text, Dia
   return true;
 }
 
-bool is_ldr(Format f) { return f == Format::rgba8 || f == Format::rgba8_srgb || f == Format::bgra8 || f == Format::bgra8_srgb; }
+bool is_ldr(Format f) {
+  return f == Format::rgba8 || f == Format::rgba8_srgb || f == Format::bgra8 || f == Format::bgra8_srgb;
+}
 
 // A readback as an image file: LDR formats as PNG (already display-encoded), the rest as EXR.
 bool write_resource(const vk::Readback& r, const std::string& dir, const std::string& name, bool force_exr,
@@ -143,15 +145,21 @@ bool write_resource(const vk::Readback& r, const std::string& dir, const std::st
     return true;
   }
   io::Image img;
-  const std::uint32_t channels = std::max(1u, texel_bytes(r.format) / (r.format == Format::rgba16f || r.format == Format::rg16f || r.format == Format::r16f ? 2u : 4u));
+  const std::uint32_t channels = std::max(
+      1u, texel_bytes(r.format) /
+              (r.format == Format::rgba16f || r.format == Format::rg16f || r.format == Format::r16f ? 2u : 4u));
   switch (r.format) {
     case Format::rgba16f:
     case Format::rg16f:
-    case Format::r16f: img = io::from_rgba16f(r.bytes.data(), w, h, std::size_t{w} * texel_bytes(r.format), channels); break;
+    case Format::r16f:
+      img = io::from_rgba16f(r.bytes.data(), w, h, std::size_t{w} * texel_bytes(r.format), channels);
+      break;
     case Format::rgba32f:
     case Format::rg32f:
     case Format::r32f:
-    case Format::d32f: img = io::from_rgba32f(r.bytes.data(), w, h, std::size_t{w} * texel_bytes(r.format), channels); break;
+    case Format::d32f:
+      img = io::from_rgba32f(r.bytes.data(), w, h, std::size_t{w} * texel_bytes(r.format), channels);
+      break;
     case Format::rgba8:
     case Format::rgba8_srgb: {
       auto i8 = io::from_rgba8(r.bytes.data(), w, h, std::size_t{w} * 4, 4);
@@ -175,7 +183,7 @@ struct Reference {
   enum class Kind { none, ssaa, lens, mirror } kind = Kind::none;
   int samples = 0;
   std::string resource;
-  std::string depth;  ///< mirror: the G-buffer's depth resource
+  std::string depth;      ///< mirror: the G-buffer's depth resource
   passes::ThinLens lens;  ///< lens: the graph's depth-of-field pass's
   std::string lens_pass;
 };
@@ -186,8 +194,8 @@ int parse_reference(const std::string& r, const GraphDesc& g, const Registry& re
     out.kind = ssaa ? Reference::Kind::ssaa : Reference::Kind::lens;
     const auto colon = r.find(':', 5);
     const std::string count = r.substr(5, colon == std::string::npos ? std::string::npos : colon - 5);
-    if (std::from_chars(count.data(), count.data() + count.size(), out.samples).ec != std::errc() ||
-        out.samples < 1 || out.samples > 4096) {
+    if (std::from_chars(count.data(), count.data() + count.size(), out.samples).ec != std::errc() || out.samples < 1 ||
+        out.samples > 4096) {
       std::cerr << "fg: --reference " << r.substr(0, 4) << ":N takes N in 1..4096, got '" << r << "'\n";
       return kExitUsage;
     }
@@ -196,8 +204,7 @@ int parse_reference(const std::string& r, const GraphDesc& g, const Registry& re
     out.kind = Reference::Kind::mirror;
     if (r.size() > 7) out.resource = r.substr(7);
   } else {
-    std::cerr << "fg: --reference takes ssaa:N[:RESOURCE], lens:N[:RESOURCE] or mirror[:RESOURCE], got '" << r
-              << "'\n";
+    std::cerr << "fg: --reference takes ssaa:N[:RESOURCE], lens:N[:RESOURCE] or mirror[:RESOURCE], got '" << r << "'\n";
     return kExitUsage;
   }
   if (out.kind == Reference::Kind::lens) {
@@ -221,7 +228,8 @@ int parse_reference(const std::string& r, const GraphDesc& g, const Registry& re
     }
   }
   for (const auto& p : g.passes) {
-    if (p.type == "scene.lighting" && !p.writes.empty() && out.resource.empty()) out.resource = p.writes.front().resource;
+    if (p.type == "scene.lighting" && !p.writes.empty() && out.resource.empty())
+      out.resource = p.writes.front().resource;
     if (p.type == "scene.gbuffer")
       for (const auto& a : p.writes)
         if (a.slot == "depth") out.depth = a.resource;
@@ -283,7 +291,8 @@ int run_graph(const RunArgs& args, const Registry& reg) {
 
   scene::Runtime rt;
   const bool is_file = args.scene.ends_with(".gltf") || args.scene.ends_with(".glb");
-  auto sc = is_file ? scene::load_gltf(args.scene, diags) : scene::make_builtin_scene(args.scene, diags);
+  auto sc =
+      is_file ? scene::load_gltf(args.scene, diags, {args.scene_root}) : scene::make_builtin_scene(args.scene, diags);
   if (sc) {
     rt.scene = std::move(*sc);
     scene::SceneOptions so;
@@ -302,6 +311,24 @@ int run_graph(const RunArgs& args, const Registry& reg) {
   if (ec || !std::filesystem::is_directory(args.out)) {
     std::cerr << "fg: cannot create the output directory '" << args.out << "': " << ec.message() << "\n";
     return kExitInvalid;
+  }
+
+  // Refuse what could not be written before any device work, not after the frames: the CPU
+  // compile gives every output's extent (its errors, if any, GpuGraph reports below).
+  {
+    Diagnostics scratch, unwritable;
+    const CompiledGraph pre = compile(*graph, copts, scratch);
+    for (const auto& r : pre.graph.resources) {
+      if (scratch.has_errors() || !r.output || !is_ldr(r.format)) continue;
+      if (std::find(kept_only.begin(), kept_only.end(), r.name) != kept_only.end()) continue;
+      if (const auto why = io::png_shape_problem(r.extent.width, r.extent.height, 4); !why.empty())
+        unwritable.error({args.out + "/" + r.name + ".png", 0, 0}, "output '" + r.name + "': " + why,
+                         "render it smaller with --size, or make the output a floating-point format (written as EXR)");
+    }
+    if (unwritable.has_errors()) {
+      std::cerr << unwritable.format();
+      return kExitInvalid;
+    }
   }
 
   try {
@@ -350,9 +377,12 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     if (ref.kind != Reference::Kind::none) {
       const std::string path = args.out + "/reference.exr";
       if (ref.kind == Reference::Kind::ssaa) {
-        auto img = passes::render_reference(ctx, *graph, ref.resource, rt, last, ref.samples, plan.graph.output_size, diags);
+        auto img =
+            passes::render_reference(ctx, *graph, ref.resource, rt, last, ref.samples, plan.graph.output_size, diags);
         ok = img && io::write_exr(path, *img, diags) && ok;
-        ref_report = {{"method", "ssaa"}, {"samples", ref.samples}, {"resource", ref.resource},
+        ref_report = {{"method", "ssaa"},
+                      {"samples", ref.samples},
+                      {"resource", ref.resource},
                       {"filter", "box, stratified grid over the pixel"}};
       } else if (ref.kind == Reference::Kind::lens) {
         auto img = passes::render_lens_reference(ctx, *graph, ref.resource, rt, last, ref.samples,
@@ -383,7 +413,9 @@ int run_graph(const RunArgs& args, const Registry& reg) {
           const std::string mask_path = args.out + "/reference_mask.png";
           ok = io::write_exr(path, m->color, diags) && io::write_png(mask_path, mask_img, diags) && ok;
           if (ok) written.push_back(mask_path);
-          ref_report = {{"method", "mirror"}, {"resource", ref.resource}, {"masked_pixels", count},
+          ref_report = {{"method", "mirror"},
+                        {"resource", ref.resource},
+                        {"masked_pixels", count},
                         {"mask", "mirror-plane pixels whose reflected point is on screen and visible"}};
         } else {
           ok = false;
@@ -408,10 +440,13 @@ int run_graph(const RunArgs& args, const Registry& reg) {
                         {"aliased_bytes", plan.memory.aliased_bytes},
                         {"peak_live_bytes", plan.memory.peak_live_bytes},
                         {"allocated_bytes", gpu.allocated_bytes()}};
-    report["validation"] = {{"enabled", ctx.validation_enabled()}, {"errors", counts.errors}, {"warnings", counts.warnings}};
+    report["validation"] = {
+        {"enabled", ctx.validation_enabled()}, {"errors", counts.errors}, {"warnings", counts.warnings}};
     report["images"] = written;
     if (!ref_report.empty()) report["reference"] = ref_report;
-    ok = write_text_atomically(args.out + "/report.json", report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", diags) && ok;
+    ok = write_text_atomically(args.out + "/report.json",
+                               report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", diags) &&
+         ok;
     std::cerr << diags.format();
     if (!ok) return kExitInvalid;
     std::cout << "rendered " << args.frames << " frame(s) of " << args.graph << " on " << ctx.device_name() << "\n";

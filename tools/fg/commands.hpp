@@ -35,6 +35,7 @@ struct RunArgs {
   std::string device;
   std::string reference;  ///< `ssaa:N[:resource]` or `mirror[:resource]`: also write a reference
   std::vector<std::string> scene_options;  ///< `key=value` changes to the scene (scene::SceneOptions)
+  std::string scene_root;                  ///< where a glTF scene's URIs may lead (default: its folder)
   bool allow_bypass = false;  ///< run pass types without an implementation as bypasses
   bool no_skip = false;       ///< run every pass, also those the scene does not need
 };

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "framegraph/core/compile.hpp"
 #include "passes/builtin.hpp"
 #include "tools/fg/commands.hpp"
 
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
   json_flag->excludes(dot_flag);
   plan_cmd->add_option("--size", plan.size, "output size WxH, overriding the file's `size`");
   plan_cmd->add_flag("--no-alias", plan.no_alias, "give every transient its own memory (to compare)");
-  plan_cmd->add_option("--max-heap-bytes", plan.max_heap_bytes, "split heaps at this size (default 2 GiB)");
+  plan_cmd->add_option("--max-heap-bytes", plan.max_heap_bytes, "split heaps at this size, 65536..2^40 (default 2 GiB)")
+      ->check(CLI::Range(std::uint64_t{65536}, fg::kMaxResourceBytes));
 
   fg::cli::PlanArgs val;
   auto* validate_cmd = app.add_subcommand("validate", "check a graph and report every error");
@@ -36,25 +38,33 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("--size", val.size, "output size WxH");
 
   fg::cli::RunArgs run;
-  auto* run_cmd = app.add_subcommand("run", "render frames of a graph on the GPU (or lavapipe), write images and a report");
+  auto* run_cmd =
+      app.add_subcommand("run", "render frames of a graph on the GPU (or lavapipe), write images and a report");
   run_cmd->add_option("graph", run.graph, "pipeline YAML file")->required();
-  run_cmd->add_option("--scene", run.scene, "built-in scene name (room, plane) or a .gltf/.glb file")->capture_default_str();
+  run_cmd->add_option("--scene", run.scene, "built-in scene name (room, plane) or a .gltf/.glb file")
+      ->capture_default_str();
   run_cmd->add_option("--camera", run.camera,
                       "camera path: static, rotating, translating, panning, dolly, combined, grazing, or one "
                       "of the scene's views (room: portrait, foreground) (default: the scene's)");
-  run_cmd->add_option("--frames", run.frames, "frames to render")->capture_default_str();
+  run_cmd->add_option("--frames", run.frames, "frames to render, 1..100000")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   run_cmd->add_option("--size", run.size, "output size WxH, overriding the file's `size`");
   run_cmd->add_option("--out", run.out, "directory for images and report.json")->capture_default_str();
   run_cmd->add_option("--set", run.sets, "override a param: pass.param=value (repeatable)");
   run_cmd->add_option("--dump", run.dumps, "also write this resource as EXR (repeatable)");
-  run_cmd->add_option("--reference", run.reference,
-                      "also write reference.exr: ssaa:N averages N jittered renders of the scene passes; lens:N "
-                      "averages N renders through points of the aperture of the graph's depth-of-field pass's lens "
-                      "(the depth-of-field ground truth); mirror "
-                      "renders them reflected about the scene's mirror plane (the planar-reflection ground truth "
-                      "for SSR) and writes reference_mask.png, the pixels it is ground truth for "
-                      "(ssaa:N:RESOURCE, lens:N:RESOURCE or mirror:RESOURCE picks the resource; default: scene.lighting's "
-                      "output)");
+  run_cmd->add_option(
+      "--reference", run.reference,
+      "also write reference.exr: ssaa:N averages N jittered renders of the scene passes; lens:N "
+      "averages N renders through points of the aperture of the graph's depth-of-field pass's lens "
+      "(the depth-of-field ground truth); mirror "
+      "renders them reflected about the scene's mirror plane (the planar-reflection ground truth "
+      "for SSR) and writes reference_mask.png, the pixels it is ground truth for "
+      "(ssaa:N:RESOURCE, lens:N:RESOURCE or mirror:RESOURCE picks the resource; default: scene.lighting's "
+      "output)");
+  run_cmd->add_option("--scene-root", run.scene_root,
+                      "the folder a glTF scene's buffer and image URIs must stay inside (default: the model's "
+                      "folder)");
   run_cmd->add_option("--scene-option", run.scene_options,
                       "change the scene: floor_roughness=R, min_roughness=R (every material at least R), "
                       "moving_objects=false (repeatable)");
@@ -79,7 +89,9 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("b", compare.b, "test image (PNG or EXR)")->required();
   compare_cmd->add_flag("--json", compare.json, "print the numbers as a JSON object");
   compare_cmd->add_option("--heatmap", compare.heatmap, "write the FLIP (or HDR-FLIP) error map as a colour PNG here");
-  compare_cmd->add_option("--ppd", compare.ppd, "pixels per degree of visual angle for FLIP")->capture_default_str();
+  compare_cmd->add_option("--ppd", compare.ppd, "pixels per degree of visual angle for FLIP, 1..250")
+      ->check(CLI::Range(1.0, 250.0))
+      ->capture_default_str();
   compare_cmd
       ->add_option("--flip", compare.flip,
                    "which FLIP: hdr (HDR-FLIP of linear values over the reference's exposure range; PNG inputs "
