@@ -293,8 +293,8 @@ TEST(SceneGltf, DeeplyNestedJsonIsRefusedBeforeParsing) {
   while (json.size() % 4) json += ' ';
   std::vector<char> glb;
   glb.insert(glb.end(), {'g', 'l', 'T', 'F'});
-  append<std::uint32_t>(glb, {2, static_cast<std::uint32_t>(20 + json.size()), static_cast<std::uint32_t>(json.size()),
-                              0x4E4F534Au});
+  append<std::uint32_t>(
+      glb, {2, static_cast<std::uint32_t>(20 + json.size()), static_cast<std::uint32_t>(json.size()), 0x4E4F534Au});
   glb.insert(glb.end(), json.begin(), json.end());
   const auto glb_path = temp_path("fg_scene_deep.glb");
   std::ofstream(glb_path, std::ios::binary).write(glb.data(), static_cast<std::streamsize>(glb.size()));

@@ -12,10 +12,10 @@
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/io/half.hpp"
-#include "framegraph/vk/runner.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/gltf_loader.hpp"
 #include "framegraph/scene/runtime.hpp"
+#include "framegraph/vk/runner.hpp"
 #include "passes/vk_builtin.hpp"
 #include "vk_test_util.hpp"
 
@@ -293,8 +293,7 @@ TEST(VkRun, RendersTheDefaultGraphToPngAndReport) {
   const std::string out = ::testing::TempDir() + "fg_run_default";
   std::filesystem::remove_all(out);
   const std::string cmd = std::string(FG_BINARY_DIR) + "/fg run " + FG_SOURCE_DIR +
-                          "/graphs/default.yaml --size 96x54 --frames 3 --validate --out " + out +
-                          " > /dev/null 2>&1";
+                          "/graphs/default.yaml --size 96x54 --frames 3 --validate --out " + out + " > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
@@ -344,14 +343,15 @@ TEST(VkRun, SetAndDumpOverrideParamsAndWriteExr) {
 TEST(VkRun, TheLensReferenceTakesTheDepthOfFieldPassesLens) {
   const std::string out = ::testing::TempDir() + "fg_run_lens";
   std::filesystem::remove_all(out);
-  const std::string dof = std::string(FG_SOURCE_DIR) + "/graphs/dof_only.yaml --size 64x36 --camera portrait --out " + out;
+  const std::string dof =
+      std::string(FG_SOURCE_DIR) + "/graphs/dof_only.yaml --size 64x36 --camera portrait --out " + out;
   std::string text;
   EXPECT_EQ(run_fg("run " + dof + " --set dof.focus_distance=3.4 --reference lens:16 --dump hdr", &text), 0) << text;
   EXPECT_TRUE(std::filesystem::exists(out + "/reference.exr"));
   std::ifstream in(out + "/report.json");
   const std::string report((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"method\": \"lens\"", "\"lens_of_pass\": \"dof\"", "\"focus_distance_m\": 3.4",
-                          "\"bypassed\": []"})
+  for (const char* key :
+       {"\"method\": \"lens\"", "\"lens_of_pass\": \"dof\"", "\"focus_distance_m\": 3.4", "\"bypassed\": []"})
     EXPECT_NE(report.find(key), std::string::npos) << key << "\n" << report;
   // No depth-of-field pass, no lens; a bad sample count is a usage error; an unknown view is named.
   const std::string taa = std::string(FG_SOURCE_DIR) + "/graphs/taa_only.yaml --size 64x36 --out " + out;
@@ -362,6 +362,38 @@ TEST(VkRun, TheLensReferenceTakesTheDepthOfFieldPassesLens) {
   EXPECT_NE(text.find("portrait"), std::string::npos) << "the error should suggest the view: " << text;
   EXPECT_EQ(run_fg("run " + dof + " --set dof.focus_distance=0.02", &text), 1) << text;
   EXPECT_NE(text.find("inside its focal length"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace fg
+
+namespace fg {
+namespace {
+
+TEST(VkRun, AFailedRunLeavesThePreviousOutputsNotAMix) {
+  // The previous run's ldr.png stays when this run cannot write its report (report.json is a
+  // directory here): before, the new ldr.png replaced the old one and then the run failed.
+  const std::string out = ::testing::TempDir() + "fg_run_no_mix";
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out + "/report.json");
+  std::ofstream(out + "/ldr.png") << "previous";
+  std::string text;
+  EXPECT_EQ(run_fg("run " + std::string(FG_SOURCE_DIR) + "/graphs/default.yaml --size 64x36 --out " + out, &text), 1)
+      << text;
+  EXPECT_NE(text.find("report.json: error: cannot replace it: it is a directory"), std::string::npos) << text;
+  std::ifstream in(out + "/ldr.png");
+  const std::string ldr((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(ldr, "previous");
+  // Nothing else is left behind: no staging folder, no temporary files.
+  std::vector<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(out)) left.push_back(e.path().filename().string());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"ldr.png", "report.json"}));
+  std::filesystem::remove(out + "/report.json");
+  EXPECT_EQ(run_fg("run " + std::string(FG_SOURCE_DIR) + "/graphs/default.yaml --size 64x36 --out " + out, &text), 0)
+      << text;
+  EXPECT_NE(std::filesystem::file_size(out + "/ldr.png"), std::string("previous").size());
+  EXPECT_TRUE(std::filesystem::is_regular_file(out + "/report.json"));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // `fg run`: renders frames of a graph on the device and writes images and a JSON report.
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <charconv>
@@ -123,6 +124,55 @@ bool write_text_atomically(const std::string& path, const std::string& text, Dia
   }
   return true;
 }
+
+// A run's files are written into a staging folder inside the output directory and moved into
+// place together only once every one of them was written, so a run that fails leaves the previous
+// outputs (or nothing), never some new files beside old ones.
+class Staging {
+ public:
+  explicit Staging(std::string out) : out_(std::move(out)) {
+    dir_ = out_ + "/.fg-staging-" + std::to_string(::getpid());
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+    std::filesystem::create_directories(dir_, ec);
+  }
+  ~Staging() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  Staging(const Staging&) = delete;
+  Staging& operator=(const Staging&) = delete;
+  const std::string& dir() const { return dir_; }
+  /// Where a staged file ends up.
+  std::string final_path(const std::string& staged) const {
+    return out_ + "/" + std::filesystem::path(staged).filename().string();
+  }
+  /// Moves every staged file into the output directory (`last` after the others). Refuses before
+  /// moving anything when a target cannot be replaced.
+  bool commit(const std::vector<std::string>& staged, const std::string& last, Diagnostics& diags) {
+    std::vector<std::string> all = staged;
+    all.push_back(last);
+    for (const auto& f : all) {
+      std::error_code ec;
+      if (std::filesystem::is_directory(final_path(f), ec)) {
+        diags.error({final_path(f), 0, 0}, "cannot replace it: it is a directory", "remove it or pick another --out");
+        return false;
+      }
+    }
+    for (const auto& f : all) {
+      std::error_code ec;
+      std::filesystem::rename(f, final_path(f), ec);
+      if (ec) {
+        diags.error({final_path(f), 0, 0}, "cannot write the file: " + ec.message(), "check the directory is writable");
+        return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  std::string out_, dir_;
+};
 
 bool is_ldr(Format f) {
   return f == Format::rgba8 || f == Format::rgba8_srgb || f == Format::bgra8 || f == Format::bgra8_srgb;
@@ -364,18 +414,19 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     }
     if (args.frames >= 8) std::cerr << "\n";
     const auto last = static_cast<std::uint64_t>(args.frames - 1);
-    std::vector<std::string> written;
+    Staging stage(args.out);
+    std::vector<std::string> written;  // staged paths
     bool ok = true;
     for (const auto& name : graph->outputs) {
       if (std::find(kept_only.begin(), kept_only.end(), name) != kept_only.end()) continue;
       auto r = gpu.read(name, last);
       if (!r) continue;
       const bool dumped = std::find(args.dumps.begin(), args.dumps.end(), name) != args.dumps.end();
-      ok = write_resource(*r, args.out, name, dumped, written, diags) && ok;
+      ok = write_resource(*r, stage.dir(), name, dumped, written, diags) && ok;
     }
     nlohmann::ordered_json ref_report;
     if (ref.kind != Reference::Kind::none) {
-      const std::string path = args.out + "/reference.exr";
+      const std::string path = stage.dir() + "/reference.exr";
       if (ref.kind == Reference::Kind::ssaa) {
         auto img =
             passes::render_reference(ctx, *graph, ref.resource, rt, last, ref.samples, plan.graph.output_size, diags);
@@ -410,7 +461,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
           io::Image8 mask_img{depth->extent.width, depth->extent.height, 1, std::vector<std::uint8_t>(mask.size())};
           std::size_t count = 0;
           for (std::size_t i = 0; i < mask.size(); ++i) count += mask[i], mask_img.pixels[i] = mask[i] ? 255 : 0;
-          const std::string mask_path = args.out + "/reference_mask.png";
+          const std::string mask_path = stage.dir() + "/reference_mask.png";
           ok = io::write_exr(path, m->color, diags) && io::write_png(mask_path, mask_img, diags) && ok;
           if (ok) written.push_back(mask_path);
           ref_report = {{"method", "mirror"},
@@ -442,15 +493,22 @@ int run_graph(const RunArgs& args, const Registry& reg) {
                         {"allocated_bytes", gpu.allocated_bytes()}};
     report["validation"] = {
         {"enabled", ctx.validation_enabled()}, {"errors", counts.errors}, {"warnings", counts.warnings}};
-    report["images"] = written;
+    std::vector<std::string> images;
+    for (const auto& w : written) images.push_back(stage.final_path(w));
+    report["images"] = images;
     if (!ref_report.empty()) report["reference"] = ref_report;
-    ok = write_text_atomically(args.out + "/report.json",
+    const std::string staged_report = stage.dir() + "/report.json";
+    ok = ok &&
+         write_text_atomically(staged_report,
                                report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", diags) &&
-         ok;
+         stage.commit(written, staged_report, diags);
     std::cerr << diags.format();
-    if (!ok) return kExitInvalid;
+    if (!ok) {
+      std::cerr << "fg: nothing was written to " << args.out << "\n";
+      return kExitInvalid;
+    }
     std::cout << "rendered " << args.frames << " frame(s) of " << args.graph << " on " << ctx.device_name() << "\n";
-    for (const auto& w : written) std::cout << "  " << w << "\n";
+    for (const auto& w : images) std::cout << "  " << w << "\n";
     std::cout << "  " << args.out << "/report.json\n";
     if (counts.errors > 0) {
       std::cerr << "fg: " << counts.errors << " validation error(s)\n";
