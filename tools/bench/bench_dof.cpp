@@ -1,6 +1,8 @@
 // The depth-of-field trade, in the room at 1280x720 by default, against the lens-accumulation
 // ground truth (256 samples over the aperture) of each case:
 //
+//  0. timing (only when asked for): the trade's variants timed alone, with --frames pairs each;
+//     a later trade run into the same directory takes its times from there;
 //  1. trade: dof.gather at 2 to 6 rings, full and half resolution, median on and off, and
 //     dof.naive at num_samples 2 to 8; GPU ms, the ratio to a same-bytes copy measured in the
 //     same run, and PSNR / HDR-FLIP against the reference on the three cases (portrait,
@@ -15,7 +17,7 @@
 // directory, and the tables to stdout.
 //
 //   ./build/tools/bench/fg_bench_dof [--size 1280x720] [--samples 256] [--frames 5] [--out bench_dof]
-//                                     [--sections trade,questions,crops]
+//                                     [--sections timing,trade,questions,crops]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -124,14 +126,58 @@ study::Variant naive(int samples) {
 }
 
 // 1. The speed/accuracy trade.
-void trade(fg::vk::Context& ctx, Truths& truths, const Options& o, const fg::vk::PassLibrary& lib) {
+std::vector<study::Variant> trade_variants() {
   std::vector<study::Variant> variants;
   for (int rings = 2; rings <= 6; ++rings)
     for (bool half : {false, true})
       for (bool median : {true, false}) variants.push_back(gather(rings, half, median));
   for (int n = 2; n <= 8; ++n) variants.push_back(naive(n));
+  return variants;
+}
+
+// 0. Time only: every trade variant timed with --frames pairs (more than the trade's default
+// buys a steadier median where quality is not needed).
+void timing(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& lib) {
+  const auto portrait = *study::find_case("portrait");
+  const double copy = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba16f, o.size, o.frames));
+  std::printf("0. GPU time at %ux%u, portrait case, median of %d alternated frame pairs\n\n"
+              "same-bytes compute copy (one rgba16f image): %.3f ms\n\n| variant | ms | / copy |\n|---|---|---|\n",
+              o.size.width, o.size.height, o.frames, copy);
+  std::ofstream csv(o.out + "/dof_timing.csv");
+  csv << "variant,type,ms,ms_per_copy\n";
+  for (const auto& v : trade_variants()) {
+    const double ms = dof_ms(ctx, portrait, v, o, lib);
+    csv << v.label << ',' << v.type << ',' << ms << ',' << ms / copy << '\n';
+    std::printf("| %s | %.3f | %.2f |\n", v.label.c_str(), ms, ms / copy);
+    std::fflush(stdout);
+  }
+  std::printf("\n");
+}
+
+// The times of a timing run in the same output directory, by variant label; empty when there is
+// none, or when it does not cover every variant.
+std::map<std::string, std::pair<double, double>> timed(const Options& o, const std::vector<study::Variant>& variants) {
+  std::map<std::string, std::pair<double, double>> t;  // label -> (ms, ms per copy)
+  std::ifstream in(o.out + "/dof_timing.csv");
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    if (a == std::string::npos || b == std::string::npos || c == std::string::npos) return {};
+    t[line.substr(0, a)] = {std::atof(line.substr(b + 1, c - b - 1).c_str()), std::atof(line.substr(c + 1).c_str())};
+  }
+  for (const auto& v : variants)
+    if (!t.count(v.label)) return {};
+  return t;
+}
+
+void trade(fg::vk::Context& ctx, Truths& truths, const Options& o, const fg::vk::PassLibrary& lib) {
+  const auto variants = trade_variants();
   const auto all = study::cases();
-  const double copy = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba16f, o.size, 20));
+  const auto times = timed(o, variants);
+  const double copy = times.empty() ? std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba16f, o.size, 20))
+                                    : times.begin()->second.first / times.begin()->second.second;
+  if (!times.empty()) std::printf("(times from %s/dof_timing.csv)\n", o.out.c_str());
   std::printf("1. trade at %ux%u against the lens reference (%d samples); PSNR dB (silhouette band) and HDR-FLIP "
               "(band)\n\nsame-bytes compute copy (one rgba16f image): %.3f ms\n\n",
               o.size.width, o.size.height, o.samples, copy);
@@ -140,7 +186,7 @@ void trade(fg::vk::Context& ctx, Truths& truths, const Options& o, const fg::vk:
   csv << "variant,type,ms,ms_per_copy,case,psnr_db,psnr_band_db,flip,flip_band\n";
   std::vector<fg::bench::PlotPoint> pts;
   for (const auto& v : variants) {
-    const double ms = dof_ms(ctx, all.front(), v, o, lib);
+    const double ms = times.empty() ? dof_ms(ctx, all.front(), v, o, lib) : times.at(v.label).first;
     std::map<std::string, study::Error> e;
     study::Error pull{};
     int pulls = 0;
@@ -346,7 +392,7 @@ int main(int argc, char** argv) {
               [&](const std::string& v) { return parse_int(v, 2, 1000, o.frames); })
       .option("--out", "output directory, default bench_dof",
               [&](const std::string& v) { return !(o.out = v).empty(); })
-      .option("--sections", "comma-separated subset of trade,questions,crops",
+      .option("--sections", "comma-separated subset of timing,trade,questions,crops (default: all but timing)",
               [&](const std::string& v) { return !(o.sections = v).empty(); })
       .parse(argc, argv);
   std::filesystem::create_directories(o.out);
@@ -355,6 +401,7 @@ int main(int argc, char** argv) {
   std::printf("device: %s, %ux%u, room scene, lens reference of %d samples\n\n", ctx.device_name().c_str(),
               o.size.width, o.size.height, o.samples);
   Truths truths(ctx, o);
+  if (wants(o, "timing")) timing(ctx, o, lib);
   if (wants(o, "trade")) trade(ctx, truths, o, lib);
   if (wants(o, "questions")) answer(ctx, truths, o, lib);
   if (wants(o, "crops")) crops(ctx, truths, o, lib);
