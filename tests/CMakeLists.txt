@@ -43,3 +43,11 @@ add_test(NAME cmake.MissingShaderStopsTheConfigure
                  "-DEXPECT=pass family 'broken' lists shader 'broken/no_such_shader.comp', which does not exist"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_configure_failure.cmake)
 set_tests_properties(cmake.MissingShaderStopsTheConfigure PROPERTIES LABELS unit)
+
+# The soak (tests/soak): thousands of frames with rebuilds and reloads, validation on. Its own
+# label, so the sanitizer run (unit and vulkan) leaves it out.
+add_executable(fg_soak_tests soak/test_soak.cpp)
+target_compile_options(fg_soak_tests PRIVATE ${FG_WARNINGS})
+target_compile_definitions(fg_soak_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(fg_soak_tests PRIVATE fg_passes_vk fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(fg_soak_tests PROPERTIES LABELS soak TIMEOUT 1200 DISCOVERY_TIMEOUT 60)

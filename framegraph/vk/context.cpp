@@ -267,6 +267,19 @@ ValidationCounts Context::validation_counts() const {
   return counts_->counts;
 }
 
+ValidationCounts Context::close() {
+  if (device_) {
+    vkDeviceWaitIdle(device_);
+    if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);
+    pool_ = VK_NULL_HANDLE;
+    vkDestroyDevice(device_, nullptr);  // the layer reports objects left alive here
+    device_ = VK_NULL_HANDLE;
+  }
+  ValidationCounts counts = validation_counts();
+  destroy();
+  return counts;
+}
+
 void Context::reset_validation_counts() {
   std::lock_guard lock(counts_->mutex);
   counts_->counts = {};

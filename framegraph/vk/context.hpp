@@ -55,6 +55,10 @@ class Context {
   ValidationCounts validation_counts() const;
   /// Forgets the counts (tests call it between phases).
   void reset_validation_counts();
+  /// Destroys the device and the instance now (the context is unusable after) and returns what
+  /// validation reported, including what its object tracking finds still alive when the device
+  /// goes: every object a graph created must have been destroyed before.
+  ValidationCounts close();
 
   /// A memory type index among `type_bits` with `props`, preferring exactly those flags; -1 if none.
   int find_memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags props) const;
