@@ -14,8 +14,18 @@ option(FG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FG_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 if(FG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer targets (tests/fuzz); needs clang. Every library gets the fuzzer's coverage
+# instrumentation; only the fuzz programs link libFuzzer's main.
+option(FG_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(FG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FG_FUZZ needs clang (for example -DCMAKE_CXX_COMPILER=clang++-15)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(yaml-cpp REQUIRED)
@@ -34,4 +44,15 @@ add_subdirectory(tools)
 if(FG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# Under the sanitizers, the programs that open Vulkan keep its driver and layer loaded to the end
+# (tests/sanitize/keep_drivers_loaded.cpp says why).
+if(FG_SANITIZE)
+  foreach(t fg fg_unit_tests fg_vulkan_tests fg_quality_tests fg_soak_tests)
+    if(TARGET ${t})
+      target_sources(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/sanitize/keep_drivers_loaded.cpp)
+      target_link_libraries(${t} PRIVATE ${CMAKE_DL_LIBS})
+    endif()
+  endforeach()
 endif()

@@ -51,3 +51,6 @@ target_compile_options(fg_soak_tests PRIVATE ${FG_WARNINGS})
 target_compile_definitions(fg_soak_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fg_soak_tests PRIVATE fg_passes_vk fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(fg_soak_tests PROPERTIES LABELS soak TIMEOUT 1200 DISCOVERY_TIMEOUT 60)
+
+# Fuzz targets: their seeds and kept crash inputs replay as unit tests; FG_FUZZ builds libFuzzer.
+add_subdirectory(fuzz)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs every Debian package framegraph needs. Idempotent: a no-op when all are present.
+# `--sanitize` adds what tools/sanitize.sh needs (clang and libFuzzer, the glTF test models).
 set -euo pipefail
 
 packages=(
@@ -9,6 +10,9 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
   libglm-dev libstb-dev libtinygltf-dev libtinyexr-dev
 )
+if [ "${1:-}" = "--sanitize" ]; then
+  packages+=(clang-15 libfuzzer-15-dev assimp-testmodels)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <new>
+#include <span>
 
 #include <tiny_gltf.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -379,7 +380,7 @@ std::optional<std::vector<unsigned char>> read_model(const std::string& path, Di
 }
 
 // The JSON of a .glb: its first chunk, when the header says it is JSON and within the file.
-std::optional<std::pair<std::size_t, std::size_t>> glb_json(const std::vector<unsigned char>& b) {
+std::optional<std::pair<std::size_t, std::size_t>> glb_json(std::span<const unsigned char> b) {
   auto u32 = [&](std::size_t at) {
     return static_cast<std::uint32_t>(b[at]) | static_cast<std::uint32_t>(b[at + 1]) << 8 |
            static_cast<std::uint32_t>(b[at + 2]) << 16 | static_cast<std::uint32_t>(b[at + 3]) << 24;
@@ -421,6 +422,7 @@ int json_depth(const unsigned char* text, std::size_t size, int limit) {
 struct Confinement {
   std::filesystem::path root;  // canonical
   std::string base;            // what tinygltf prefixes to a relative URI
+  bool nothing = false;        // no folder at all: every external URI is refused
 };
 
 bool inside(const std::filesystem::path& root, const std::filesystem::path& p) {
@@ -444,13 +446,17 @@ bool confined_exists(const std::string& path, void* user) {
   if (!c.base.empty() && path.rfind(c.base, 0) != 0) return false;
   std::error_code ec;
   // Outside the root, "exists" so that the read below reports why it is refused.
-  return !inside(c.root, path) || std::filesystem::is_regular_file(path, ec);
+  return c.nothing || !inside(c.root, path) || std::filesystem::is_regular_file(path, ec);
 }
 
 std::string no_expansion(const std::string& path, void*) { return path; }
 
 bool confined_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
   const auto& c = *static_cast<const Confinement*>(user);
+  if (c.nothing) {
+    if (err) *err += "URI " + quote(uri_of(c, path)) + " names a file, and this model may read none; refused\n";
+    return false;
+  }
   if (!inside(c.root, path)) {
     if (err)
       *err += "URI " + quote(uri_of(c, path)) + " leaves the folder the model may read (" + c.root.string() +
@@ -473,31 +479,24 @@ bool no_write(std::string* err, const std::string&, const std::vector<unsigned c
   return false;
 }
 
-std::optional<Scene> load(const std::string& path, Diagnostics& diags, const GltfOptions& options) {
-  const auto bytes = read_model(path, diags);
-  if (!bytes) return std::nullopt;
-  if (bytes->size() > UINT32_MAX) {
+std::optional<Scene> parse(const std::string& path, std::span<const unsigned char> bytes, const std::string& base,
+                           Confinement& confine, Diagnostics& diags) {
+  if (bytes.empty()) {
+    diags.error({path, 0, 0}, "glTF file is empty");
+    return std::nullopt;
+  }
+  if (bytes.size() > UINT32_MAX) {
     diags.error({path, 0, 0}, "glTF file is larger than 4 GiB, which glTF cannot address");
     return std::nullopt;
   }
-  const bool binary = bytes->size() >= 4 && std::memcmp(bytes->data(), "glTF", 4) == 0;
+  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   // The parser recurses per level: bound the depth before it sees the text.
-  const auto json = binary ? glb_json(*bytes) : std::optional<std::pair<std::size_t, std::size_t>>{{0, bytes->size()}};
-  if (json && json_depth(bytes->data() + json->first, json->second, kMaxGltfJsonDepth) > kMaxGltfJsonDepth) {
+  const auto json = binary ? glb_json(bytes) : std::optional<std::pair<std::size_t, std::size_t>>{{0, bytes.size()}};
+  if (json && json_depth(bytes.data() + json->first, json->second, kMaxGltfJsonDepth) > kMaxGltfJsonDepth) {
     diags.error({path, 0, 0}, "the glTF JSON is nested deeper than " + std::to_string(kMaxGltfJsonDepth) + " levels",
                 "glTF needs a few levels; flatten the file's `extras`");
     return std::nullopt;
   }
-  std::error_code ec;
-  const std::filesystem::path model_dir = std::filesystem::absolute(path, ec).parent_path();
-  Confinement confine;
-  confine.root =
-      std::filesystem::weakly_canonical(options.root.empty() ? model_dir : std::filesystem::path(options.root), ec);
-  if (ec || !std::filesystem::is_directory(confine.root, ec)) {
-    diags.error({path, 0, 0}, "the scene root " + quote(options.root) + " is not a folder");
-    return std::nullopt;
-  }
-  std::string base = std::filesystem::path(path).parent_path().string();
   confine.base = base.empty() ? std::string() : base + "/";
   tinygltf::TinyGLTF gltf;
   gltf.SetImageLoader(&capture_image, nullptr);
@@ -510,10 +509,10 @@ std::optional<Scene> load(const std::string& path, Diagnostics& diags, const Glt
   gltf.SetFsCallbacks(fs);
   tinygltf::Model model;
   std::string err, warn;
-  const bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes->data(),
-                                                     static_cast<unsigned int>(bytes->size()), base)
-                         : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes->data()),
-                                                    static_cast<unsigned int>(bytes->size()), base);
+  const bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                                     static_cast<unsigned int>(bytes.size()), base)
+                         : gltf.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                                    static_cast<unsigned int>(bytes.size()), base);
   if (!warn.empty()) diags.warning({path, 0, 0}, one_line(warn));
   if (!ok || !err.empty()) {
     const std::string what = err.empty() ? std::string("unknown tinygltf error") : one_line(err);
@@ -528,7 +527,45 @@ std::optional<Scene> load(const std::string& path, Diagnostics& diags, const Glt
   return Converter(path, model, diags).run();
 }
 
+std::optional<Scene> load(const std::string& path, Diagnostics& diags, const GltfOptions& options) {
+  const auto bytes = read_model(path, diags);
+  if (!bytes) return std::nullopt;
+  std::error_code ec;
+  const std::filesystem::path model_dir = std::filesystem::absolute(path, ec).parent_path();
+  Confinement confine;
+  confine.root =
+      std::filesystem::weakly_canonical(options.root.empty() ? model_dir : std::filesystem::path(options.root), ec);
+  if (ec || !std::filesystem::is_directory(confine.root, ec)) {
+    diags.error({path, 0, 0}, "the scene root " + quote(options.root) + " is not a folder");
+    return std::nullopt;
+  }
+  return parse(path, *bytes, std::filesystem::path(path).parent_path().string(), confine, diags);
+}
+
 }  // namespace
+
+std::optional<Scene> load_gltf_memory(std::span<const unsigned char> bytes, const std::string& name, Diagnostics& diags,
+                                      const GltfOptions& options) {
+  try {
+    Confinement confine;
+    std::error_code ec;
+    if (options.root.empty()) {
+      confine.nothing = true;
+    } else {
+      confine.root = std::filesystem::weakly_canonical(options.root, ec);
+      if (ec || !std::filesystem::is_directory(confine.root, ec)) {
+        diags.error({name, 0, 0}, "the scene root " + quote(options.root) + " is not a folder");
+        return std::nullopt;
+      }
+    }
+    return parse(name, bytes, options.root, confine, diags);
+  } catch (const std::bad_alloc&) {
+    diags.error({name, 0, 0}, "out of memory while loading glTF");
+  } catch (const std::exception& e) {
+    diags.error({name, 0, 0}, std::string("failed to load glTF: ") + e.what());
+  }
+  return std::nullopt;
+}
 
 std::optional<Scene> load_gltf(const std::string& path, Diagnostics& diags, const GltfOptions& options) {
   // Exceptions stay inside this module: tinygltf and the standard library may throw (bad_alloc on a

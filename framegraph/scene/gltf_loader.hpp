@@ -16,6 +16,7 @@
 // quotes the bytes of a buffer or image file.
 
 #include <optional>
+#include <span>
 #include <string>
 
 #include "framegraph/core/diagnostics.hpp"
@@ -38,5 +39,11 @@ struct GltfOptions {
 /// are warnings. A URI that leaves `options.root` is an error naming the URI, and the file it
 /// points at is not read.
 std::optional<Scene> load_gltf(const std::string& path, Diagnostics& diags, const GltfOptions& options = {});
+
+/// As load_gltf, from bytes already in memory (a .gltf's text or a whole .glb); `name` is what
+/// messages call it. External URIs resolve against `options.root`; with no root, only data URIs
+/// and the GLB's own buffer can be read.
+std::optional<Scene> load_gltf_memory(std::span<const unsigned char> bytes, const std::string& name, Diagnostics& diags,
+                                      const GltfOptions& options = {});
 
 }  // namespace fg::scene

@@ -307,7 +307,9 @@ TEST(VkRun, RendersTheDefaultGraphToPngAndReport) {
 }
 
 int run_fg(const std::string& args, std::string* output = nullptr) {
-  const std::string log = ::testing::TempDir() + "fg_run_cli.log";
+  // One log per test: ctest runs the tests as parallel processes.
+  const std::string log =
+      ::testing::TempDir() + "fg_run_cli_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log";
   const int status = std::system((std::string(FG_BINARY_DIR) + "/fg " + args + " > " + log + " 2>&1").c_str());
   if (output) {
     std::ifstream in(log);

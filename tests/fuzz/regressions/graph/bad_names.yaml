@@ -1,0 +1,8 @@
+framegraph: 1
+resources:
+  "a b": { format: rgba16f }
+  "q\"uote": { format: rgba16f }
+passes:
+  - name: "<dot>"
+    writes: { "a b": storage }
+outputs: [ "a b" ]

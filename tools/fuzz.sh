@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target of BUILD (configured with FG_FUZZ=ON) for SECONDS each, starting
+# from its seeds (tests/fuzz/CMakeLists.txt lists them; the glTF target also gets Debian's
+# assimp-testmodels glTF files). A crash leaves its input in BUILD/fuzz-artifacts and fails the run: keep it
+# in tests/fuzz/regressions/TARGET/ with the fix, where every build replays it.
+#   tools/fuzz.sh [BUILD] [SECONDS]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$root/build-sanitize}"
+seconds="${2:-45}"
+artifacts="$build/fuzz-artifacts"
+mkdir -p "$artifacts"
+status=0
+for target in graph gltf image compare; do
+  bin="$build/tests/fuzz/fg_fuzz_$target"
+  work="$build/fuzz-corpus/$target"
+  mkdir -p "$work"
+  mapfile -t seeds < "$build/tests/fuzz/fg_fuzz_$target.seeds"
+  models=/usr/share/assimp/models  # Debian's assimp-testmodels
+  if [ "$target" = gltf ] && [ -d "$models" ]; then
+    extra="$build/fuzz-seeds-assimp"
+    mkdir -p "$extra"
+    n=0
+    while IFS= read -r f; do
+      n=$((n + 1))
+      cp -f "$f" "$extra/$n-$(basename "$f")"
+    done < <(find "$models" \( -name '*.gltf' -o -name '*.glb' \) -size -512k | sort)
+    seeds+=("$extra")
+  fi
+  log="$build/fuzz-$target.log"
+  if "$bin" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
+      -artifact_prefix="$artifacts/$target-" "$work" "${seeds[@]}" >"$log" 2>&1; then
+    execs=$(grep -m1 'stat::number_of_executed_units' "$log" | awk '{print $2}')
+    cov=$(grep -E '^#[0-9]+.*cov: ' "$log" | tail -1 | sed -E 's/.*cov: ([0-9]+).*/\1/')
+    echo "fuzz $target: ${execs:-?} executions in ${seconds}s, coverage ${cov:-?} edges, no crash"
+  else
+    echo "fuzz $target: FAILED (input kept in $artifacts); the last lines of $log:" >&2
+    tail -40 "$log" >&2
+    status=1
+  fi
+done
+exit $status

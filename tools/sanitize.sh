@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# CI, second half: the unit and Vulkan suites built with AddressSanitizer and UndefinedBehavior-
+# Sanitizer (clang), then every libFuzzer target for a bounded time (tools/fuzz.sh). Non-zero on
+# any test failure, sanitizer report or fuzzer crash.
+#   FG_SANITIZE_BUILD_DIR (default build-sanitize), FG_FUZZ_SECONDS (default 30 per target)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${FG_SANITIZE_BUILD_DIR:-$root/build-sanitize}"
+jobs="${FG_JOBS:-$(nproc)}"
+"$root/tools/setup.sh" --sanitize
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  # -O1 with line tables: symbolised reports at a fraction of a full debug build's compile time.
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" \
+    -DCMAKE_CXX_COMPILER=clang++-15 -DFG_SANITIZE=ON -DFG_FUZZ=ON -DFG_BUILD_BENCHMARKS=OFF >/dev/null
+fi
+cmake --build "$build" -j "$jobs" --target fg fg_unit_tests fg_vulkan_tests \
+  fg_fuzz_graph fg_fuzz_gltf fg_fuzz_image fg_fuzz_compare \
+  fg_fuzz_graph_replay fg_fuzz_gltf_replay fg_fuzz_image_replay fg_fuzz_compare_replay
+
+# Leaks inside the Vulkan driver, its LLVM and the validation layer are theirs, not ours: they are
+# suppressed by library (tests/sanitize/lsan.supp), never globally; the programs keep those
+# libraries loaded to the end so that the library can be named (tests/sanitize/keep_drivers_loaded.cpp).
+symbolizer="$(command -v llvm-symbolizer-15 || command -v llvm-symbolizer || true)"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1${symbolizer:+:external_symbolizer_path=$symbolizer}"
+export LSAN_OPTIONS="suppressions=$root/tests/sanitize/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+(cd "$build" && ctest --output-on-failure -j "$jobs" -L 'unit|vulkan')
+"$root/tools/fuzz.sh" "$build" "${FG_FUZZ_SECONDS:-30}"
