@@ -11,7 +11,7 @@ packages=(
   libglm-dev libstb-dev libtinygltf-dev libtinyexr-dev
 )
 if [ "${1:-}" = "--sanitize" ]; then
-  packages+=(clang-15 libfuzzer-15-dev assimp-testmodels)
+  packages+=(clang-15 libfuzzer-15-dev zlib1g-dev assimp-testmodels)
 fi
 
 missing=()
