@@ -241,6 +241,20 @@ std::optional<Image> decode_exr(const std::string& path, std::span<const std::ui
                std::to_string(h.num_channels) + " channels is too large (or the header is corrupt)");
     return std::nullopt;
   }
+  // What a file this size can hold: no EXR compression expands data more than deflate's ~1032:1,
+  // so a data window needing far more samples than that is a corrupt (or hostile) header, refused
+  // before the decoder allocates for it. Small files may still describe up to 2^24 samples.
+  constexpr std::int64_t kMaxExpansion = 2048, kSmallSamples = std::int64_t{1} << 24;
+  const std::int64_t samples = width * height * h.num_channels;
+  const std::int64_t holdable =
+      std::max<std::int64_t>(kSmallSamples, static_cast<std::int64_t>(bytes.size()) * kMaxExpansion / 2);
+  if (samples > holdable) {
+    report(diags, path,
+           "cannot read: EXR data window " + std::to_string(width) + "x" + std::to_string(height) + " with " +
+               std::to_string(h.num_channels) + " channels needs more pixel data than a file of " +
+               std::to_string(bytes.size()) + " bytes can hold (the header is corrupt or the file truncated)");
+    return std::nullopt;
+  }
   const std::vector<int> picked = pick_channels(h);
   if (picked.empty()) {
     report(diags, path, "cannot read: no R, G, B, A or Y channel in the EXR (found: " + channel_list(h) + ")",

@@ -648,3 +648,19 @@ TEST(IoRead, CorruptedBytesNeverCrash) {
 
 }  // namespace
 }  // namespace fg::io
+
+namespace fg::io {
+namespace {
+
+TEST(IoExr, AHeaderClaimingMoreThanTheFileCanHoldIsRefusedBeforeDecoding) {
+  // Found by the image fuzzer: 593 bytes whose header claims a data window the decoder then
+  // allocated and filled for 8 seconds. Refused now from the header alone.
+  const std::string path = std::string(FG_SOURCE_DIR) + "/tests/fuzz/regressions/image/exr_window_beyond_file.exr";
+  Diagnostics d;
+  EXPECT_FALSE(read_image(path, d).has_value());
+  EXPECT_NE(d.format().find("needs more pixel data than a file of 593 bytes can hold"), std::string::npos)
+      << d.format();
+}
+
+}  // namespace
+}  // namespace fg::io
