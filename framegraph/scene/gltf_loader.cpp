@@ -372,11 +372,7 @@ std::optional<std::vector<unsigned char>> read_model(const std::string& path, Di
     diags.error({path, 0, 0}, "cannot read glTF file");
     return std::nullopt;
   }
-  if (bytes.empty()) {
-    diags.error({path, 0, 0}, "glTF file is empty");
-    return std::nullopt;
-  }
-  return bytes;
+  return bytes;  // an empty file is parse()'s to report, as for bytes in memory
 }
 
 // The JSON of a .glb: its first chunk, when the header says it is JSON and within the file.

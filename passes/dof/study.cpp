@@ -52,17 +52,7 @@ GraphDesc graph(const Case& c, const Variant& v, Extent2D size) {
   b.texture("hdr", Format::rgba16f);
   b.texture("dof_out", Format::rgba16f);
   b.buffer("guards", 8);
-  b.pass("gbuffer", "scene.gbuffer")
-      .queue(Queue::graphics)
-      .param("jitter", {false, {}})
-      .write("depth", Access::depth_write, "depth")
-      .write("normal", Access::color, "normal")
-      .write("albedo", Access::color, "albedo");
-  b.pass("lighting", "scene.lighting")
-      .read("depth", Access::sampled, "depth")
-      .read("normal", Access::sampled, "normal")
-      .read("albedo", Access::sampled, "albedo")
-      .write("hdr", Access::storage_write, "color");
+  add_scene_passes(b, false, false);
   auto p = b.pass("dof", v.type);
   p.param("focus_distance", {lens.focus_m, {}})
       .param("f_number", {lens.f_number, {}})

@@ -20,18 +20,7 @@ GraphDesc graph(const Settings& s) {
   b.texture("reflection", Format::rgba32f).history();
   b.texture("vector", Format::rgba32f);
   b.texture("lit", Format::rgba16f);
-  b.pass("gbuffer", "scene.gbuffer")
-      .queue(Queue::graphics)
-      .param("jitter", {s.gbuffer_jitter, {}})
-      .write("depth", Access::depth_write, "depth")
-      .write("normal", Access::color, "normal")
-      .write("albedo", Access::color, "albedo")
-      .write("motion", Access::color, "motion");
-  b.pass("lighting", "scene.lighting")
-      .read("depth", Access::sampled, "depth")
-      .read("normal", Access::sampled, "normal")
-      .read("albedo", Access::sampled, "albedo")
-      .write("hdr", Access::storage_write, "color");
+  add_scene_passes(b, s.gbuffer_jitter, true);
   const bool hiz = s.tracer == "ssr.hiz";
   if (hiz) {
     b.texture("hiz", Format::r32f).mips(0);
@@ -180,6 +169,18 @@ std::vector<glm::vec4> converged_reflection(vk::Context& ctx, const Settings& s,
   }
   for (auto& v : sum) v /= static_cast<float>(std::max(renders, 1));
   return sum;
+}
+
+ConvergedTruth converged_truth(vk::Context& ctx, const Settings& s, std::uint64_t frame, int renders,
+                               Diagnostics& diags, const vk::PassLibrary& lib) {
+  ConvergedTruth t{converged_reflection(ctx, s, frame, renders, diags, lib), {}};
+  t.mask.assign(t.color.size(), 0);
+  for (std::size_t i = 0; i < t.color.size(); ++i)
+    if (t.color[i].w > 0.5f) {
+      t.mask[i] = 1;
+      t.color[i] /= t.color[i].w;
+    }
+  return t;
 }
 
 std::vector<glm::vec4> resolve(const std::vector<glm::vec4>& hits, const std::vector<glm::vec4>& color, Extent2D size) {

@@ -102,6 +102,15 @@ class MirrorTruth {
 std::vector<glm::vec4> converged_reflection(vk::Context& ctx, const Settings& s, std::uint64_t frame, int renders,
                                             Diagnostics& diags, const vk::PassLibrary& lib);
 
+/// converged_reflection as a truth: divided by its confidence where that exceeds 0.5, and the
+/// mask of those pixels (the rest are not truth for anything).
+struct ConvergedTruth {
+  std::vector<glm::vec4> color;
+  std::vector<std::uint8_t> mask;
+};
+ConvergedTruth converged_truth(vk::Context& ctx, const Settings& s, std::uint64_t frame, int renders,
+                               Diagnostics& diags, const vk::PassLibrary& lib);
+
 /// This frame's reflection without history, from its hits and lit colour (reflect.reproject's
 /// resolve): the mean over rays of confidence x colour at the hit. Layer 0 only (one ray).
 std::vector<glm::vec4> resolve(const std::vector<glm::vec4>& hits, const std::vector<glm::vec4>& color, Extent2D size);

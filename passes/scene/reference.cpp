@@ -12,6 +12,21 @@
 
 namespace fg::passes {
 
+void add_scene_passes(GraphBuilder& b, bool jitter, bool motion) {
+  auto g = b.pass("gbuffer", "scene.gbuffer");
+  g.queue(Queue::graphics)
+      .param("jitter", {jitter, {}})
+      .write("depth", Access::depth_write, "depth")
+      .write("normal", Access::color, "normal")
+      .write("albedo", Access::color, "albedo");
+  if (motion) g.write("motion", Access::color, "motion");
+  b.pass("lighting", "scene.lighting")
+      .read("depth", Access::sampled, "depth")
+      .read("normal", Access::sampled, "normal")
+      .read("albedo", Access::sampled, "albedo")
+      .write("hdr", Access::storage_write, "color");
+}
+
 io::Image hdr_image(const vk::Readback& r) {
   return io::from_rgba16f(r.bytes.data(), r.extent.width, r.extent.height, std::size_t{r.extent.width} * 8, 4);
 }
@@ -109,7 +124,8 @@ std::optional<io::Image> render_lens_reference(vk::Context& ctx, const GraphDesc
                                                scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
                                                const ThinLens& lens, Diagnostics& diags) {
   if (!lens.valid()) {
-    diags.error({graph.source, 0, 0}, "the lens reference's lens cannot focus at " + std::to_string(lens.focus_m) + " m",
+    diags.error({graph.source, 0, 0},
+                "the lens reference's lens cannot focus at " + std::to_string(lens.focus_m) + " m",
                 "focus beyond the focal length");
     return std::nullopt;
   }
@@ -128,15 +144,15 @@ std::optional<io::Image> render_lens_reference(vk::Context& ctx, const GraphDesc
     const double u = (static_cast<double>(cell % n) + scene::halton(i + 1, 5)) / n;
     const double v = (static_cast<double>(cell / n) + scene::halton(i + 1, 7)) / n;
     const auto d = concentric_disc(u, v);
-    rt.lens = scene::Runtime::LensSample{glm::vec2(static_cast<float>(d[0] * radius), static_cast<float>(d[1] * radius)),
-                                         static_cast<float>(lens.focus_m)};
+    rt.lens =
+        scene::Runtime::LensSample{glm::vec2(static_cast<float>(d[0] * radius), static_cast<float>(d[1] * radius)),
+                                   static_cast<float>(lens.focus_m)};
     rt.jitter_override = glm::vec2(scene::halton(i + 1, 2) - 0.5f, scene::halton(i + 1, 3) - 0.5f);
   });
 }
 
-MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const GraphDesc& graph,
-                                                 const std::string& resource, scene::Runtime& rt, Extent2D size,
-                                                 Diagnostics& diags)
+MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+                                                 scene::Runtime& rt, Extent2D size, Diagnostics& diags)
     : ctx_(ctx), rt_(rt), resource_(resource) {
   if (!rt.scene.mirror_plane) {
     diags.error({graph.source, 0, 0}, "scene '" + rt.scene.name + "' has no mirror plane for the mirror reference",

@@ -6,12 +6,17 @@
 #include <memory>
 #include <string>
 
+#include "framegraph/core/builder.hpp"
 #include "framegraph/io/image.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
 #include "framegraph/scene/runtime.hpp"
 #include "passes/dof/dof_lens.hpp"
 
 namespace fg::passes {
+
+/// The scene prefix of the study graphs: scene.gbuffer writing the declared `depth`, `normal`,
+/// `albedo` (and `motion` when asked), then scene.lighting writing `hdr`.
+void add_scene_passes(GraphBuilder& b, bool jitter, bool motion);
 
 /// An rgba16f readback as a linear float image (4 channels).
 io::Image hdr_image(const vk::Readback& r);

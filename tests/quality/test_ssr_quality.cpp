@@ -134,16 +134,10 @@ TEST(QualitySsr, OnAGlossyFloorAveragingTheRaysVectorsBeatsPickingOne) {
   std::vector<std::vector<std::uint8_t>> masks;
   const int measured = 3;
   for (int k = 0; k < measured; ++k) {
-    auto r = study::converged_reflection(ctx, s, static_cast<std::uint64_t>(kFrames - measured + k), 16, d, library());
-    ASSERT_FALSE(r.empty()) << d.format();
-    std::vector<std::uint8_t> mask(r.size(), 0);
-    for (std::size_t i = 0; i < r.size(); ++i)
-      if (r[i].w > 0.5f) {
-        mask[i] = 1;
-        r[i] /= r[i].w;
-      }
-    refs.push_back(std::move(r));
-    masks.push_back(std::move(mask));
+    auto t = study::converged_truth(ctx, s, static_cast<std::uint64_t>(kFrames - measured + k), 16, d, library());
+    ASSERT_FALSE(t.color.empty()) << d.format();
+    refs.push_back(std::move(t.color));
+    masks.push_back(std::move(t.mask));
   }
   for (const std::string method : {"candidates", "depth_history"}) {
     SCOPED_TRACE(method);
@@ -160,7 +154,8 @@ TEST(QualitySsr, OnAGlossyFloorAveragingTheRaysVectorsBeatsPickingOne) {
         const auto floor = study::floor_mask(p, p.depth());
         std::vector<std::uint8_t> mask = masks[static_cast<std::size_t>(k)];
         for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = mask[i] && floor[i];
-        psnr[rv] += study::compare(p.rgba("reflection"), refs[static_cast<std::size_t>(k)], mask, s.size).psnr / measured;
+        psnr[rv] +=
+            study::compare(p.rgba("reflection"), refs[static_cast<std::size_t>(k)], mask, s.size).psnr / measured;
       }
       std::printf("  glossy floor, 4 rays, %s, %s vectors: %.2f dB\n", method.c_str(), rv.c_str(), psnr[rv]);
     }

@@ -135,8 +135,9 @@ void tracers(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& 
   std::printf("1. tracers, static camera, %ux%u\n\n", o.size.width, o.size.height);
   const double copy1 = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba32f, o.size, 30));
   std::printf("same-bytes compute copy (one rgba32f layer): %.3f ms\n\n", copy1);
-  std::printf("| tracer | ms | / copy | hits within 1 px | coverage | PSNR where found, dB | PSNR, misses black, dB |\n"
-              "|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| tracer | ms | / copy | hits within 1 px | coverage | PSNR where found, dB | PSNR, misses black, dB |\n"
+      "|---|---|---|---|---|---|---|\n");
   std::ofstream csv(o.out + "/ssr_tracers.csv");
   csv << "tracer,max_steps,stride,rays,ms,ms_per_copy,within_1px,coverage,psnr_found_db,psnr_all_db\n";
   std::vector<fg::bench::PlotPoint> pts;
@@ -178,7 +179,8 @@ void tracers(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& 
                    s.tracer == "ssr.hiz" ? std::array<std::uint8_t, 3>{shade, 60, 60}
                                          : std::array<std::uint8_t, 3>{60, 60, static_cast<std::uint8_t>(shade)}});
   }
-  fg::bench::scatter_plot(o.out + "/ssr_tracers.png", pts, {"tracer ms", "% of mirror hits within 1 px", false, true, 1});
+  fg::bench::scatter_plot(o.out + "/ssr_tracers.png", pts,
+                          {"tracer ms", "% of mirror hits within 1 px", false, true, 1});
   std::printf("\n");
 }
 
@@ -209,9 +211,10 @@ study::Settings motion_settings(const Options& o, const Motion& m) {
 void reprojection(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& lib) {
   const std::vector<std::string> methods{"surface", "depth_history", "candidates", "parallax_candidates"};
   const std::vector<std::string> clamps{"none", "aabb", "variance"};
-  std::printf("2. reprojection (ssr.hiz, 128 iterations): the accumulated reflection against each frame's planar "
-              "mirror, frames %d..%d (PSNR, dB; higher ghosts less)\n\n",
-              o.warmup, o.frames - 1);
+  std::printf(
+      "2. reprojection (ssr.hiz, 128 iterations): the accumulated reflection against each frame's planar "
+      "mirror, frames %d..%d (PSNR, dB; higher ghosts less)\n\n",
+      o.warmup, o.frames - 1);
   // Each motion's truths, rendered once for every method and clamp.
   std::map<std::string, std::vector<study::MirrorTruth::Frame>> truths;
   for (const auto& m : kMotions) {
@@ -278,7 +281,9 @@ void reprojection(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibr
       }
       std::printf("\n");
       csv << '\n';
-      pts.push_back({ms, mean, methods[mi] + " " + clamps[ci],
+      pts.push_back({ms,
+                     mean,
+                     methods[mi] + " " + clamps[ci],
                      {static_cast<std::uint8_t>(colours[mi][0] * (0.5 + 0.25 * static_cast<double>(ci))),
                       static_cast<std::uint8_t>(colours[mi][1] * (0.5 + 0.25 * static_cast<double>(ci))),
                       static_cast<std::uint8_t>(colours[mi][2] * (0.5 + 0.25 * static_cast<double>(ci)))}});
@@ -316,9 +321,10 @@ void reprojection(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibr
 
 // 3. The glossy floor: rays per pixel, their vectors averaged or one taken.
 void glossy(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& lib) {
-  std::printf("3. glossy floor (roughness 0.3), camera translation, method candidates, no clamp: against a converged "
-              "256-ray render of each frame (PSNR, dB); ms: SSR and reflect.reproject together\n\n"
-              "| rays | ray vectors | ms | PSNR dB |\n|---|---|---|---|\n");
+  std::printf(
+      "3. glossy floor (roughness 0.3), camera translation, method candidates, no clamp: against a converged "
+      "256-ray render of each frame (PSNR, dB); ms: SSR and reflect.reproject together\n\n"
+      "| rays | ray vectors | ms | PSNR dB |\n|---|---|---|---|\n");
   const Motion m{"translation", "translating", false, 4.0f};
   std::ofstream csv(o.out + "/ssr_glossy.csv");
   csv << "rays,ray_vectors,ms,psnr_db\n";
@@ -337,15 +343,9 @@ void glossy(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& l
       if (refs.empty())
         for (int k = 0; k < measured; ++k) {
           const auto frame = static_cast<std::uint64_t>(o.frames - measured + k);
-          auto r = study::converged_reflection(ctx, s, frame, 16, d, lib);
-          std::vector<std::uint8_t> mask(r.size(), 0);
-          for (std::size_t i = 0; i < r.size(); ++i)
-            if (r[i].w > 0.5f) {
-              mask[i] = 1;
-              r[i] /= r[i].w;
-            }
-          refs.push_back(std::move(r));
-          masks.push_back(std::move(mask));
+          auto t = study::converged_truth(ctx, s, frame, 16, d, lib);
+          refs.push_back(std::move(t.color));
+          masks.push_back(std::move(t.mask));
         }
       study::Pipeline p(ctx, s, d, lib);
       double psnr = 0;
@@ -399,9 +399,10 @@ void crops(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& li
       write("mirror", mt.render(d).color, false);
     }
   }
-  std::printf("4. wrote crop_{mirror,surface,depth_history,candidates,parallax_candidates}.png (frame %d, camera "
-              "translation, no clamp; the lower middle of the frame)\n",
-              o.frames - 1);
+  std::printf(
+      "4. wrote crop_{mirror,surface,depth_history,candidates,parallax_candidates}.png (frame %d, camera "
+      "translation, no clamp; the lower middle of the frame)\n",
+      o.frames - 1);
 }
 
 }  // namespace
