@@ -167,6 +167,23 @@ double temporal_instability(const std::vector<io::Image>& frames) {
   return total / static_cast<double>(frames.size() - 1);
 }
 
+double temporal_error(const std::vector<io::Image>& test, const std::vector<io::Image>& reference) {
+  if (test.size() != reference.size()) return kNaN;
+  if (test.size() < 2) return 0.0;
+  double total = 0.0;
+  for (std::size_t f = 1; f < test.size(); ++f) {
+    const io::Image &p = test[f - 1], &q = test[f], &rp = reference[f - 1], &rq = reference[f];
+    if (!detail::same_shape(p, q) || !detail::same_shape(p, rp) || !detail::same_shape(p, rq)) return kNaN;
+    const std::size_t count = static_cast<std::size_t>(p.width) * p.height;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < count; ++i)
+      sum += std::abs((detail::luminance_at(q, i) - detail::luminance_at(p, i)) -
+                      (detail::luminance_at(rq, i) - detail::luminance_at(rp, i)));
+    total += sum / static_cast<double>(count);
+  }
+  return total / static_cast<double>(test.size() - 1);
+}
+
 std::size_t non_finite(const io::Image& image) {
   const std::size_t ch = image.channels;
   if (ch == 0) return 0;

@@ -92,6 +92,13 @@ double hdr_flip(const io::Image& reference, const io::Image& test, double pixels
 /// comparable.
 double temporal_instability(const std::vector<io::Image>& frames);
 
+/// Flicker against a reference sequence: for each pair of consecutive frames, the mean absolute
+/// difference between the test's change of Rec. 709 luminance and the reference's own change at
+/// the same pixel, averaged over the pairs. Motion the reference has is not counted against the
+/// test, only what the test adds or misses (aliasing crawl, ghosting, lag). 0 for fewer than two
+/// frames; NaN when the sequences differ in length or any frame is not comparable.
+double temporal_error(const std::vector<io::Image>& test, const std::vector<io::Image>& reference);
+
 /// How many pixels hold at least one NaN or infinity in any channel.
 std::size_t non_finite(const io::Image& image);
 

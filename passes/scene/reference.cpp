@@ -31,6 +31,14 @@ io::Image hdr_image(const vk::Readback& r) {
   return io::from_rgba16f(r.bytes.data(), r.extent.width, r.extent.height, std::size_t{r.extent.width} * 8, 4);
 }
 
+io::Image display_image(const vk::Readback& r) {
+  const io::Image8 bytes =
+      io::from_rgba8(r.bytes.data(), r.extent.width, r.extent.height, std::size_t{r.extent.width} * 4, 4);
+  io::Image out{bytes.width, bytes.height, 4, std::vector<float>(bytes.pixels.size())};
+  for (std::size_t i = 0; i < bytes.pixels.size(); ++i) out.pixels[i] = static_cast<float>(bytes.pixels[i]) / 255.0f;
+  return out;
+}
+
 namespace {
 
 // `graph` culled to `outputs` (no pass a side effect of its own) on the device, or nullptr with
@@ -88,12 +96,13 @@ std::optional<io::Image> accumulate(vk::Context& ctx, const GraphDesc& graph, co
     setup(i);
     run.run_frame(gpu, frame);
     const auto r = gpu.read(resource, frame);
-    if (!r || r->format != Format::rgba16f) {
+    if (!r || (r->format != Format::rgba16f && r->format != Format::rgba8)) {
       restore();
-      diags.error({graph.source, 0, 0}, "the reference resource '" + resource + "' must be an rgba16f texture", "");
+      diags.error({graph.source, 0, 0},
+                  "the reference resource '" + resource + "' must be an rgba16f or rgba8 texture", "");
       return std::nullopt;
     }
-    const io::Image img = hdr_image(*r);
+    const io::Image img = r->format == Format::rgba8 ? display_image(*r) : hdr_image(*r);
     if (sum.empty()) {
       sum.assign(img.pixels.size(), 0.0);
       out = {img.width, img.height, img.channels, {}};

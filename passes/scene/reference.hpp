@@ -21,10 +21,15 @@ void add_scene_passes(GraphBuilder& b, bool jitter, bool motion);
 /// An rgba16f readback as a linear float image (4 channels).
 io::Image hdr_image(const vk::Readback& r);
 
+/// An rgba8 readback (display-encoded, as a tonemap pass writes it) as floats in [0, 1], 4 channels.
+io::Image display_image(const vk::Readback& r);
+
 /// Renders `resource` of `graph` (culled down to what produces it) at `frame` for `samples`
 /// sub-pixel offsets on a stratified sqrt(samples) x sqrt(samples) grid over the pixel (a box
 /// filter one pixel wide; samples is rounded up to a square) and returns their mean. The camera
-/// path, time and scene are `rt`'s. Errors go to `diags`; returns nullopt then.
+/// path, time and scene are `rt`'s. An rgba16f resource is averaged in linear HDR; an rgba8 one
+/// (a tonemapped display image) in display space, as a reference rendered at sqrt(samples) times
+/// the size and box-filtered down after tonemapping is. Errors go to `diags`; returns nullopt then.
 std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
                                           scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
                                           Diagnostics& diags);

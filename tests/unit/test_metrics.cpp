@@ -202,6 +202,26 @@ TEST(MetricsTemporal, AlternatingImagesGiveTheirMeanDifference) {
   EXPECT_TRUE(std::isnan(fg::metrics::temporal_instability({a, uniform(4, 4, 0, 0, 0)})));
 }
 
+TEST(MetricsTemporal, ErrorCountsOnlyTheChangeTheReferenceDoesNotHave) {
+  const Image a = uniform(8, 8, 0.2f, 0.2f, 0.2f);
+  Image b = a;
+  for (std::size_t p = 0; p < 32; ++p)
+    for (std::size_t c = 0; c < 3; ++c) b.pixels[p * 3 + c] = 0.6f;
+  // Following the reference's own change exactly is no error, however large the change.
+  EXPECT_NEAR(fg::metrics::temporal_error({a, b, a}, {a, b, a}), 0.0, 1e-12);
+  // Standing still while the reference changes misses all of it; so does flickering while it
+  // stands still: both are half the pixels off by 0.4 in every pair.
+  const double expected = 0.5 * (static_cast<double>(0.6f) - static_cast<double>(0.2f));
+  EXPECT_NEAR(fg::metrics::temporal_error({a, a, a}, {a, b, a}), expected, 1e-6);
+  EXPECT_NEAR(fg::metrics::temporal_error({a, b, a}, {a, a, a}), expected, 1e-6);
+  // An offset that stays put (a steady error) is not flicker.
+  const Image brighter = uniform(8, 8, 0.3f, 0.3f, 0.3f);
+  EXPECT_NEAR(fg::metrics::temporal_error({brighter, brighter}, {a, a}), 0.0, 1e-12);
+  EXPECT_EQ(fg::metrics::temporal_error({a}, {b}), 0.0);
+  EXPECT_TRUE(std::isnan(fg::metrics::temporal_error({a, b}, {a})));
+  EXPECT_TRUE(std::isnan(fg::metrics::temporal_error({a, b}, {a, uniform(4, 4, 0, 0, 0)})));
+}
+
 TEST(MetricsNonFinite, CountsPixelsNotSamples) {
   Image a = uniform(4, 4, 0.5f, 0.5f, 0.5f);
   EXPECT_EQ(fg::metrics::non_finite(a), 0u);

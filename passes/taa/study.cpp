@@ -1,0 +1,105 @@
+#include "passes/taa/study.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "framegraph/metrics/metrics.hpp"
+#include "framegraph/vk/gpu_graph.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "passes/scene/reference.hpp"
+
+namespace fg::passes::taa_study {
+
+GraphDesc without_taa(const GraphDesc& graph, const std::string& taa_output, const std::string& scene_color) {
+  GraphDesc g = graph;
+  const auto writer = std::find_if(g.passes.begin(), g.passes.end(), [&](const PassDesc& p) {
+    return std::any_of(p.writes.begin(), p.writes.end(), [&](const PassAccess& a) { return a.resource == taa_output; });
+  });
+  if (writer == g.passes.end()) throw std::invalid_argument("no pass writes '" + taa_output + "'");
+  g.passes.erase(writer);
+  for (auto& p : g.passes)
+    for (auto& a : p.reads)
+      if (a.resource == taa_output) {
+        a.resource = scene_color;
+        a.prev = false;
+      }
+  std::erase(g.outputs, taa_output);
+  for (auto& r : g.resources)
+    if (r.name == taa_output) r.history = false;
+  return g;
+}
+
+Camera::Camera(vk::Context& ctx, const GraphDesc& graph, scene::Runtime& rt, const Options& o, Diagnostics& diags)
+    : ctx_(ctx), rt_(rt), o_(o) {
+  o_.frames = std::max<std::uint64_t>(o_.frames, 1);
+  o_.window = std::clamp(o_.window, 1, static_cast<int>(o_.frames));
+  const std::uint64_t last = o_.frames - 1;
+  GraphDesc plain_graph;
+  try {
+    plain_graph = without_taa(graph, o_.output, o_.scene_color);
+  } catch (const std::invalid_argument& e) {
+    diags.error({graph.source, 0, 0}, std::string("the TAA study: ") + e.what(), "score a graph with a TAA pass");
+    return;
+  }
+  std::vector<io::Image> aliased;
+  for (std::uint64_t f = last + 1 - static_cast<std::uint64_t>(o_.window); f <= last; ++f) {
+    auto ref = render_reference(ctx, plain_graph, o_.display, rt, f, o_.samples, o_.size, diags);
+    // One sample at the pixel's centre: the unjittered frame without TAA.
+    auto plain = render_reference(ctx, plain_graph, o_.display, rt, f, 1, o_.size, diags);
+    if (!ref || !plain) return;
+    display_.push_back(std::move(*ref));
+    aliased.push_back(std::move(*plain));
+  }
+  auto hdr = render_reference(ctx, graph, o_.scene_color, rt, last, o_.samples, o_.size, diags);
+  auto plain_hdr = render_reference(ctx, graph, o_.scene_color, rt, last, 1, o_.size, diags);
+  if (!hdr || !plain_hdr) return;
+  hdr_ = metrics::display_encode(*hdr);
+  aliased_ = scores(aliased, metrics::display_encode(*plain_hdr));
+  aliased_last_ = aliased.back();
+  ok_ = true;
+}
+
+Scores Camera::scores(const std::vector<io::Image>& window, const io::Image& hdr_last) const {
+  Scores s;
+  const io::Image& test = window.back();
+  s.psnr = metrics::psnr(test, display_.back());
+  s.flip = metrics::flip(display_.back(), test);
+  s.psnr_hdr = metrics::psnr(hdr_last, hdr_);
+  s.temporal_error = metrics::temporal_error(window, display_);
+  s.instability = metrics::temporal_instability(window);
+  return s;
+}
+
+std::optional<Scores> Camera::score(const GraphDesc& graph, const vk::PassLibrary& lib, Diagnostics& diags) {
+  if (!ok_) return std::nullopt;
+  GraphDesc g = graph;
+  g.outputs = {o_.display, o_.output};
+  g.output_locs.clear();
+  vk::GpuGraphOptions opt;
+  opt.compile.output_size = o_.size;
+  opt.user = &rt_;
+  vk::GpuGraph gpu(ctx_, g, lib, opt, diags);
+  if (!gpu.ok()) return std::nullopt;
+  vk::Runner run(ctx_);
+  std::vector<io::Image> window;
+  const std::uint64_t first_scored = o_.frames - static_cast<std::uint64_t>(o_.window);
+  const auto unreadable = [&] {
+    diags.error({graph.source, 0, 0}, "the TAA study reads '" + o_.display + "' (rgba8) and '" + o_.output + "' (rgba16f)",
+                "score a graph that tonemaps TAA's output");
+    return std::nullopt;
+  };
+  for (std::uint64_t f = 0; f < o_.frames; ++f) {
+    run.run_frame(gpu, f);
+    if (f < first_scored) continue;
+    const auto shown = gpu.read(o_.display, f);
+    if (!shown || shown->format != Format::rgba8) return unreadable();
+    window.push_back(display_image(*shown));
+  }
+  const auto hdr = gpu.read(o_.output, o_.frames - 1);
+  if (!hdr || hdr->format != Format::rgba16f) return unreadable();
+  const io::Image hdr_last = metrics::display_encode(hdr_image(*hdr));
+  last_ = window.back();
+  return scores(window, hdr_last);
+}
+
+}  // namespace fg::passes::taa_study
