@@ -516,6 +516,67 @@ TEST_F(CliCompare, TwoPngsGetLdrFlip) {
   EXPECT_THAT(text.out, ::testing::Not(HasSubstr("flip_exposures")));
 }
 
+// With `alpha` set, the same colours with an alpha channel of that value.
+io::Image with_alpha(const io::Image& rgb, float alpha) {
+  io::Image out{rgb.width, rgb.height, 4, {}};
+  for (std::size_t i = 0; i < std::size_t{rgb.width} * rgb.height; ++i)
+    out.pixels.insert(out.pixels.end(), {rgb.pixels[i * 3], rgb.pixels[i * 3 + 1], rgb.pixels[i * 3 + 2], alpha});
+  return out;
+}
+
+TEST_F(CliCompare, AnRgbReferenceAgainstAnRgbaCaptureComparesTheColourChannels) {
+  const io::Image scene = hdr_scene(0.9f);
+  const std::string rgb = png("ref.png", scene), rgba = png("capture.png", with_alpha(scene, 0.5f));
+  const auto r = fg("compare --json " + quoted(rgb) + " " + quoted(rgba));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_TRUE(j["psnr"].is_null()) << "the same colours: infinite PSNR\n" << r.out;
+  EXPECT_EQ(j["flip"].get<double>(), 0.0);
+  EXPECT_EQ(j["channels"], "rgb");
+  ASSERT_EQ(j["channel_notes"].size(), 1u) << r.out;
+  EXPECT_THAT(j["channel_notes"][0].get<std::string>(), HasSubstr("alpha of " + rgba));
+  EXPECT_FALSE(j.contains("alpha_psnr"));
+  const auto text = fg("compare " + quoted(rgba) + " " + quoted(rgb));
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("channels: rgb (alpha of " + rgba + ")\n"));
+
+  // A different colour is still seen through the alpha channel's presence.
+  const auto differs = fg("compare --json " + quoted(rgb) + " " + quoted(png("dim.png", with_alpha(hdr_scene(0.6f), 1.0f))));
+  ASSERT_EQ(differs.code, 0) << differs.err;
+  EXPECT_GT(json::parse(differs.out)["flip"].get<double>(), 0.0);
+
+  // --alpha compares alpha too, and needs it on both sides.
+  const auto missing = fg("compare --alpha " + quoted(rgb) + " " + quoted(rgba));
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_THAT(missing.err, HasSubstr(rgb));
+  EXPECT_THAT(missing.err, HasSubstr("has none"));
+  const std::string opaque = png("opaque.png", with_alpha(scene, 1.0f));
+  const auto both = fg("compare --json --alpha " + quoted(opaque) + " " + quoted(rgba));
+  ASSERT_EQ(both.code, 0) << both.err;
+  const json ja = json::parse(both.out);
+  EXPECT_EQ(ja["channels"], "rgb+alpha");
+  EXPECT_TRUE(ja["psnr"].is_null());
+  ASSERT_TRUE(ja["alpha_psnr"].is_number()) << both.out;
+  EXPECT_NEAR(ja["alpha_psnr"].get<double>(), 20.0 * std::log10(1.0 / (1.0 - 128.0 / 255.0)), 0.05);
+}
+
+TEST_F(CliCompare, AGreyImageAgainstAColourOneIsRepeatedIntoRgb) {
+  io::Image grey{8, 6, 1, {}}, colour{8, 6, 3, {}};
+  for (int i = 0; i < 48; ++i) {
+    const float v = 0.1f + 0.015f * static_cast<float>(i);
+    grey.pixels.push_back(v);
+    colour.pixels.insert(colour.pixels.end(), {v, v, v});
+  }
+  const std::string g = png("grey.png", grey), c = png("colour.png", colour);
+  const auto r = fg("compare --json " + quoted(g) + " " + quoted(c));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_TRUE(j["psnr"].is_null()) << r.out;
+  EXPECT_EQ(j["channels"], "rgb");
+  ASSERT_EQ(j["channel_notes"].size(), 1u) << r.out;
+  EXPECT_THAT(j["channel_notes"][0].get<std::string>(), HasSubstr("grey " + g + " repeated into rgb"));
+}
+
 TEST_F(CliCompare, FlipOptionForcesTheKind) {
   const io::Image ref = hdr_scene(40.0f), test = hdr_scene(55.0f);
   const std::string a = exr("ref.exr", ref), b = exr("test.exr", test);

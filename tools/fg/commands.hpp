@@ -47,6 +47,7 @@ struct CompareArgs {
   std::string heatmap;
   double ppd = 67.0;
   std::string flip = "auto";  ///< auto (hdr when either input is an EXR file), ldr or hdr
+  bool alpha = false;         ///< also compare alpha (both inputs must have it); else alpha is ignored
 };
 
 struct PassesArgs {
