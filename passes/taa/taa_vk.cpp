@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "framegraph/vk/compute.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "passes/vk_builtin.hpp"
 #include "shaders/taa/taa_interface.h"
 #include "taa_shaders.hpp"
@@ -50,12 +51,19 @@ template <typename Push>
 class TaaPass : public vk::ComputePass {
  public:
   TaaPass(vk::CreateContext& cc, const TaaSlots& s, std::span<const std::uint32_t> spirv)
-      : ComputePass(cc, spirv, s.bindings(), sizeof(Push), s.out), slots_(s) {
+      : ComputePass(cc, spirv, s.bindings(), sizeof(Push), s.out),
+        slots_(s),
+        rt_(static_cast<const scene::Runtime*>(cc.user)) {
     push_.disocclusion = cc.params.real("disocclusion");
     push_.flags = static_flags(cc, s);
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
     Push p = push_;
+    if constexpr (requires { p.jitter; }) {
+      // The G-buffer publishes the jitter it drew this frame with; without one, none is assumed.
+      const scene::DrawnFrame* drawn = rt_ ? rt_->drawn_for(rc.frame.index) : nullptr;
+      p.jitter = drawn ? drawn->cur.jitter_px : glm::vec2(0.0f);
+    }
     if (rc.res.history_valid(slots_.history, rc.frame)) p.flags |= gpu::kTaaHistoryValid;
     if (rc.res.history_valid(slots_.depth_history, rc.frame)) p.flags |= gpu::kTaaHasDepthHistory;
     std::memcpy(push.data(), &p, sizeof(p));
@@ -63,6 +71,7 @@ class TaaPass : public vk::ComputePass {
 
  protected:
   TaaSlots slots_;
+  const scene::Runtime* rt_;
   Push push_{};
 };
 
@@ -73,6 +82,9 @@ class Taa : public TaaPass<gpu::TaaPush> {
     push_.rectification = cc.params.enum_value("rectification");
     push_.gamma = cc.params.real("variance_gamma");
     push_.blend = cc.params.real("blend");
+    push_.reconstruction = cc.params.enum_value("reconstruction");
+    push_.motion_blend = cc.params.real("motion_blend");
+    push_.cubic_a = static_cast<float>(-0.5 - 0.5 * cc.params.real("history_sharpness"));
   }
 };
 
@@ -93,7 +105,8 @@ void register_taa_vk(vk::PassLibrary& lib) {
             {{"none", gpu::kTaaRectNone},
              {"aabb_clamp", gpu::kTaaRectAabbClamp},
              {"aabb_clip", gpu::kTaaRectAabbClip},
-             {"variance_clip", gpu::kTaaRectVarianceClip}}}});
+             {"variance_clip", gpu::kTaaRectVarianceClip}}},
+           {"reconstruction", {{"centre", gpu::kTaaReconCentre}, {"unjitter", gpu::kTaaReconUnjitter}}}});
   lib.add("taa.fast", [](vk::CreateContext& cc) { return std::make_unique<TaaFast>(cc); });
 }
 

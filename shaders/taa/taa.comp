@@ -45,10 +45,21 @@ void main() {
   const vec2 motion = motion_texel.xy;
   const vec2 hist_pos = vec2(p) + 0.5 + motion;
   const bool on_screen = all(greaterThanEqual(hist_pos, vec2(0.0))) && all(lessThanEqual(hist_pos, vec2(size)));
-  vec3 h = pc.history_filter == kTaaFilterCatmullRom ? history_catmull_rom(hist_pos) : history_bilinear(hist_pos);
+  vec3 h = pc.history_filter == kTaaFilterCatmullRom ? history_catmull_rom(hist_pos, pc.cubic_a) : history_bilinear(hist_pos);
   const bool disoccluded = on_screen && history_disoccluded(closest_at, motion_texel);
   const bool valid = (pc.flags & kTaaHistoryValid) != 0 && on_screen && !g_history_bad && !disoccluded && all_finite(h);
 
+  // How much resampling blurs history here: 0 where it lands on texel centres (at rest), 1 at
+  // half-texel offsets on both axes.
+  const vec2 frac_pos = fract(hist_pos - 0.5);
+  const vec2 blur = frac_pos * (1.0 - frac_pos);
+  const float moving = clamp(4.0 * (blur.x + blur.y), 0.0, 1.0);
+
+  // At rest the jittered texels accumulate to the pixel's box filter; moving, history keeps less of
+  // them, and this frame's sample is taken registered to the pixel's centre instead (only where
+  // history is used: without it, the output is this frame's colour as drawn).
+  if (pc.reconstruction == kTaaReconUnjitter && valid)
+    centre = mix(centre, clamp(current_unjittered(p, pc.jitter, -0.5, luma), lo, hi), moving);
   vec3 result = centre;
   if (disoccluded) result = filtered / 16.0;
   if (valid) {
@@ -62,7 +73,9 @@ void main() {
       const vec3 sigma = sqrt(max(m2 / 9.0 - mu * mu, vec3(0.0)));
       hc = clip_to_box(hc, mu, mu - pc.gamma * sigma, mu + pc.gamma * sigma);
     }
-    result = mix(hc, centre, clamp(pc.blend, 0.0, 1.0));
+    // Resampled history is blurred: give this frame more weight where it is.
+    const float alpha = mix(pc.blend, max(pc.blend, pc.motion_blend), moving);
+    result = mix(hc, centre, clamp(alpha, 0.0, 1.0));
   }
   const vec3 rgb = from_perceptual(max(ycocg_to_rgb(result), vec3(0.0)), luma);
   imageStore(dst, p, vec4(min(finite_or_zero(rgb), vec3(kHalfMax)), 1.0));

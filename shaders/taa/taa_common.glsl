@@ -38,18 +38,26 @@ vec3 history_bilinear(vec2 pos) {
              mix(fetch_history(i + ivec2(0, 1)), fetch_history(i + ivec2(1, 1)), f.x), f.y);
 }
 
-// Catmull-Rom over the 4x4 footprint without its four corners: the texels the usual 5-tap
+// A cubic (Catmull-Rom at a = -0.5) over the 4x4 footprint without its four corners: the texels the usual 5-tap
 // bilinear version covers, here fetched one by one so the weights are exact. Weights are
 // renormalised, then the result is clamped to the 2x2 texels around the sample (anti-ringing).
-vec3 history_catmull_rom(vec2 pos) {
+// The cubic convolution kernel of Keys with parameter a (a = -0.5: Catmull-Rom; more negative:
+// sharper), at distance x >= 0 from the sample.
+vec2 keys_cubic(vec2 x, float a) {
+  const vec2 near = ((a + 2.0) * x - (a + 3.0)) * x * x + 1.0;
+  const vec2 far = ((a * x - 5.0 * a) * x + 8.0 * a) * x - 4.0 * a;
+  return mix(near, far, step(1.0, x));
+}
+
+vec3 history_catmull_rom(vec2 pos, float a) {
   const vec2 t = pos - 0.5;
   const ivec2 i = ivec2(floor(t));
   const vec2 f = t - vec2(i);
   vec2 w[4];
-  w[0] = f * (-0.5 + f * (1.0 - 0.5 * f));
-  w[1] = 1.0 + f * f * (-2.5 + 1.5 * f);
-  w[2] = f * (0.5 + f * (2.0 - 1.5 * f));
-  w[3] = f * f * (-0.5 + 0.5 * f);
+  w[0] = keys_cubic(1.0 + f, a);
+  w[1] = keys_cubic(f, a);
+  w[2] = keys_cubic(1.0 - f, a);
+  w[3] = keys_cubic(2.0 - f, a);
   vec3 sum = vec3(0.0);
   float wsum = 0.0;
   for (int y = 0; y < 4; ++y)
@@ -67,6 +75,30 @@ vec3 history_catmull_rom(vec2 pos) {
     hi = max(hi, c);
   }
   return clamp(r, lo, hi);
+}
+
+// This frame's colour resampled at the scene point of the pixel's centre (p + 0.5 + jitter in
+// this frame's texels) by the same cubic over 4x4 texels without corners, in the caller's space
+// (`to_space` applied to each texel): the jittered frame registered to the unjittered pixel grid.
+vec3 current_unjittered(ivec2 p, vec2 jitter, float a, bool luma) {
+  const vec2 t = vec2(p) + jitter;
+  const ivec2 i = ivec2(floor(t));
+  const vec2 f = t - vec2(i);
+  vec2 w[4];
+  w[0] = keys_cubic(1.0 + f, a);
+  w[1] = keys_cubic(f, a);
+  w[2] = keys_cubic(1.0 - f, a);
+  w[3] = keys_cubic(2.0 - f, a);
+  vec3 sum = vec3(0.0);
+  float wsum = 0.0;
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) {
+      if ((x == 0 || x == 3) && (y == 0 || y == 3)) continue;
+      const float wt = w[x].x * w[y].y;
+      sum += wt * rgb_to_ycocg(to_perceptual(max(fetch_color(i + ivec2(x - 1, y - 1)), vec3(0.0)), luma));
+      wsum += wt;
+    }
+  return sum / (abs(wsum) > 1e-6 ? wsum : 1.0);
 }
 
 // Disocclusion: last frame's depth around where the followed texel was is not the depth that

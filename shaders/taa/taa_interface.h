@@ -19,6 +19,9 @@ FG_CONST(int, kTaaMotionDepth, 64)      // motion.b holds the surface's reverse-
 // taa's `history_filter`.
 FG_CONST(int, kTaaFilterBilinear, 0)
 FG_CONST(int, kTaaFilterCatmullRom, 1)  // 5 taps
+// taa's `reconstruction`.
+FG_CONST(int, kTaaReconCentre, 0)    // this frame's texel as it is
+FG_CONST(int, kTaaReconUnjitter, 1)  // moving: this frame resampled (Catmull-Rom) at the pixel's unjittered centre
 // taa's `rectification`.
 FG_CONST(int, kTaaRectNone, 0)
 FG_CONST(int, kTaaRectAabbClamp, 1)
@@ -32,10 +35,18 @@ struct TaaPush {
   float blend;         // weight of the current frame
   int flags;           // kTaa* bits
   float disocclusion;  // relative reverse-Z tolerance of the disocclusion test
+  vec2 jitter;         // this frame's sub-pixel offset in pixels: a scene point at x is drawn at x + jitter
+  int reconstruction;  // kTaaRecon*
+  float motion_blend;  // the current frame's weight where resampled history is most blurred
+  float cubic_a;       // the history cubic's parameter (-0.5: Catmull-Rom)
+  float pad0;
 };
-FG_CHECK_SIZE(TaaPush, 24)
+FG_CHECK_SIZE(TaaPush, 48)
 FG_CHECK_OFFSET(TaaPush, flags, 16)
 FG_CHECK_OFFSET(TaaPush, disocclusion, 20)
+FG_CHECK_OFFSET(TaaPush, jitter, 24)
+FG_CHECK_OFFSET(TaaPush, motion_blend, 36)
+FG_CHECK_OFFSET(TaaPush, cubic_a, 40)
 
 struct TaaFastPush {
   float feedback_min;  // history weight where history and this frame differ most

@@ -44,6 +44,19 @@ Setup setup(const std::string& camera, const std::string& rectification) {
   return s;
 }
 
+// The motion-adaptive knobs off and the usual tighter variance box: the TAA this project had
+// before them, which the rectification and ghosting tests below compare against each other
+// (motion-adaptive feedback would hide the ghosts they look for).
+void classic(GraphDesc& g) {
+  for (auto& p : g.passes)
+    if (p.type == "taa") {
+      p.params["reconstruction"] = {std::string("centre"), {}};
+      p.params["history_sharpness"] = {0.0, {}};
+      p.params["motion_blend"] = {0.0, {}};
+      p.params["variance_gamma"] = {1.25, {}};
+    }
+}
+
 // The graph of `s` on the device at `size`, with the built-in pass implementations.
 std::unique_ptr<vk::GpuGraph> build(Setup& s, Extent2D size, Diagnostics& d) {
   vk::GpuGraphOptions o;
@@ -87,9 +100,9 @@ TEST(QualityTaa, StaticCameraConvergesTowardsTheSupersampledReference) {
   const auto single = errors(hdr_of(g, "hdr", last), *reference);
   std::printf("static camera, 32 frames: TAA PSNR %.2f dB FLIP %.4f; single jittered frame PSNR %.2f dB FLIP %.4f\n",
               taa.psnr, taa.flip, single.psnr, single.flip);
-  // Margins set from measurement on lavapipe (see the issue note), with room for small changes.
-  // Measured on lavapipe at 160x90: TAA 40.96 dB / FLIP 0.0081 against 31.04 dB / 0.0217 for
-  // the single jittered frame. The margins leave room for small changes, not for a broken TAA.
+  // Measured on lavapipe at 160x90: TAA 44.52 dB / FLIP 0.0077 against 31.04 dB / 0.0217 for
+  // the single jittered frame (40.96 dB / 0.0081 with the classic setting). The margins leave room
+  // for small changes, not for a broken TAA.
   EXPECT_GT(taa.psnr, single.psnr + 5.0) << "TAA should be measurably closer to the reference";
   EXPECT_LT(taa.flip, single.flip * 0.6);
   const double instability = metrics::temporal_instability(late);
@@ -106,6 +119,7 @@ TEST(QualityTaa, VarianceClipGhostsLessThanNoRectificationUnderMotion) {
     int k = 0;
     for (const std::string rect : {"none", "variance_clip"}) {
       auto s = setup(camera, rect);
+      classic(s.graph);
       // Faster than the scripted defaults, so edges uncover background every frame: that is
       // where history that is not rectified ghosts.
       s.rt.path.amplitude *= 2.0f;
@@ -173,9 +187,9 @@ double mean_psnr_late(Setup& s) {
 
 // A fast object in front of a static camera uncovers background every frame. Without
 // rectification its history ghosts there; the depth test (last frame's depth against the depth
-// the surface had last frame) rejects it. Measured on lavapipe at 160x90: 40.28 dB without the
-// test, 42.90 dB with it; with variance clip, 40.46 and 40.47 dB (the clip already removes most
-// of the ghost, and the test costs nothing where it has nothing to find).
+// the surface had last frame) rejects it. Measured on lavapipe at 160x90 with the default knobs:
+// 42.07 dB without the test, 44.32 dB with it; with variance clip, 43.59 and 43.74 dB (the clip
+// already removes most of the ghost, and the test costs nothing where it has nothing to find).
 TEST(QualityTaa, DepthDisocclusionTestRemovesTheGhostOfAFastObject) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
@@ -219,7 +233,7 @@ TEST(QualityTaa, DepthDisocclusionTestKeepsGoodHistoryUnderCameraMotion) {
 
 // taa.fast swapped in by editing the YAML alone: the pass's `type:` and `params:` lines change,
 // nothing else in the graph does. After 32 frames of a static camera it is measurably closer to
-// the reference than one jittered frame, and it ghosts less behind a fast object than `taa`
+// the reference than one jittered frame, and it ghosts less behind a fast object than classic `taa`
 // without rectification. Measured on lavapipe at 160x90: 44.25 dB / FLIP 0.0086 against
 // 31.04 dB / 0.0217 for the single frame; 43.52 dB against 40.28 dB behind the fast object.
 std::string taa_fast_yaml() {
@@ -265,6 +279,7 @@ TEST(QualityTaa, TaaFastSwappedInByYamlConvergesAndRectifies) {
   double psnr[2] = {};
   for (int k = 0; k < 2; ++k) {
     auto m = setup("static", "none");
+    classic(m.graph);
     if (k == 1) {
       m.graph = *swapped;
       m.graph.outputs.push_back("hdr");

@@ -25,6 +25,10 @@ struct Settings {
   int history_filter = 1;  // 0 bilinear, 1 Catmull-Rom
   int rectification = 3;   // 0 none, 1 clamp, 2 clip, 3 variance clip
   float gamma = 1.25f, blend = 0.1f;
+  float history_sharpness = 0.0f;  // the cubic's a = -0.5 - 0.5 sharpness
+  int reconstruction = 0;          // 0 centre, 1 unjitter
+  float motion_blend = 0.0f;
+  std::array<float, 2> jitter{0, 0};  // this frame's, pixels
   bool luma = true, dilate = true, valid = true, has_depth = true, has_motion = true, has_depth_history = false;
   float disocclusion = 0.01f;
   bool fast = false;  // taa.fast instead of taa (resolve_fast)
@@ -107,6 +111,33 @@ inline Vec3 history_bilinear(const Images& im, float hx, float hy, bool& bad) {
               lerp(history_at(im, ix, iy + 1, bad), history_at(im, ix + 1, iy + 1, bad), fx), fy);
 }
 
+// Keys' cubic convolution weights of the four taps around fraction f (a = -0.5: Catmull-Rom).
+inline std::array<float, 4> cubic_weights(float f, float a) {
+  auto k = [a](float x) {
+    return x < 1.0f ? ((a + 2.0f) * x - (a + 3.0f)) * x * x + 1.0f
+                    : ((a * x - 5.0f * a) * x + 8.0f * a) * x - 4.0f * a;
+  };
+  return {k(1.0f + f), k(f), k(1.0f - f), k(2.0f - f)};
+}
+
+// This frame's colour resampled at pixel (px, py)'s unjittered centre (texel position
+// p + 0.5 + jitter) by the cubic over 4x4 texels without corners, in perceptual YCoCg.
+inline Vec3 current_unjittered(const Images& im, const Settings& s, int px, int py, float a) {
+  const float tx = static_cast<float>(px) + s.jitter[0], ty = static_cast<float>(py) + s.jitter[1];
+  const int ix = static_cast<int>(std::floor(tx)), iy = static_cast<int>(std::floor(ty));
+  const auto wx = cubic_weights(tx - static_cast<float>(ix), a), wy = cubic_weights(ty - static_cast<float>(iy), a);
+  Vec3 sum{};
+  float wsum = 0;
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) {
+      if ((x == 0 || x == 3) && (y == 0 || y == 3)) continue;
+      const float wt = wx[static_cast<std::size_t>(x)] * wy[static_cast<std::size_t>(y)];
+      sum = add(sum, mul(ycocg(perceptual(vmax(color_at(im, ix + x - 1, iy + y - 1), Vec3{}), s.luma)), wt));
+      wsum += wt;
+    }
+  return mul(sum, 1.0f / (std::abs(wsum) > 1e-6f ? wsum : 1.0f));
+}
+
 inline bool on_screen(const Images& im, float hx, float hy) {
   return hx >= 0 && hy >= 0 && hx <= static_cast<float>(im.w) && hy <= static_cast<float>(im.h);
 }
@@ -175,14 +206,11 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* d
   const int ix = static_cast<int>(std::floor(tx)), iy = static_cast<int>(std::floor(ty));
   const float fx = tx - static_cast<float>(ix), fy = ty - static_cast<float>(iy);
   Vec3 h{};
+  const float a = -0.5f - 0.5f * s.history_sharpness;
   if (s.history_filter == 0) {
     h = history_bilinear(im, hx, hy, bad);
   } else {
-    auto weights = [](float f) {
-      return std::array<float, 4>{f * (-0.5f + f * (1.0f - 0.5f * f)), 1.0f + f * f * (-2.5f + 1.5f * f),
-                                  f * (0.5f + f * (2.0f - 1.5f * f)), f * f * (-0.5f + 0.5f * f)};
-    };
-    const auto wx = weights(fx), wy = weights(fy);
+    const auto wx = cubic_weights(fx, a), wy = cubic_weights(fy, a);
     Vec3 sum{};
     float wsum = 0;
     for (int y = 0; y < 4; ++y)
@@ -202,11 +230,18 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* d
   }
   bool finite = true;
   for (float v : h) finite = finite && std::isfinite(v);
-  Vec3 result = centre;
+  // How far history's resampling blurs: 0 on texel centres, 1 at half-texel offsets on both axes.
+  const float moving = std::clamp(4.0f * (fx * (1.0f - fx) + fy * (1.0f - fy)), 0.0f, 1.0f);
   const bool disoccluded = s.valid && s.has_depth && s.has_depth_history && rp.visible &&
                            is_disoccluded(im, s, rp.cx, rp.cy, rp.mv, disoccluded_out);
+  const bool use_history = s.valid && rp.visible && finite && !bad && !disoccluded;
+  if (s.reconstruction == 1 && use_history) {
+    const Vec3 registered = vclamp(current_unjittered(im, s, px, py, -0.5f), lo, hi);
+    centre = add(centre, mul(sub(registered, centre), moving));
+  }
+  Vec3 result = centre;
   if (disoccluded) result = mul(filtered, 1.0f / 16.0f);
-  if (s.valid && rp.visible && finite && !bad && !disoccluded) {
+  if (use_history) {
     Vec3 hc = ycocg(perceptual(vclamp(h, Vec3{}, Vec3{65504.0f, 65504.0f, 65504.0f}), s.luma));
     if (s.rectification == 1) hc = vclamp(hc, lo, hi);
     if (s.rectification == 2) hc = clip_to_box(hc, mul(add(lo, hi), 0.5f), lo, hi);
@@ -216,7 +251,8 @@ inline Vec3 resolve(const Images& im, const Settings& s, int px, int py, bool* d
       for (int i = 0; i < 3; ++i) sigma[i] = std::sqrt(std::max(m2[i] / 9.0f - mu[i] * mu[i], 0.0f));
       hc = clip_to_box(hc, mu, sub(mu, mul(sigma, s.gamma)), add(mu, mul(sigma, s.gamma)));
     }
-    result = add(hc, mul(sub(centre, hc), std::clamp(s.blend, 0.0f, 1.0f)));
+    const float alpha = s.blend + (std::max(s.blend, s.motion_blend) - s.blend) * moving;
+    result = add(hc, mul(sub(centre, hc), std::clamp(alpha, 0.0f, 1.0f)));
   }
   return output_of(result, s.luma);
 }

@@ -8,6 +8,7 @@
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/io/half.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/vk/upload.hpp"
 #include "passes/vk_builtin.hpp"
@@ -77,7 +78,10 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
                                                                     : "variance_clip"),
                                  {}})
         .param("variance_gamma", {static_cast<double>(s.gamma), {}})
-        .param("blend", {static_cast<double>(s.blend), {}});
+        .param("blend", {static_cast<double>(s.blend), {}})
+        .param("history_sharpness", {static_cast<double>(s.history_sharpness), {}})
+        .param("reconstruction", {std::string(s.reconstruction == 1 ? "unjitter" : "centre"), {}})
+        .param("motion_blend", {static_cast<double>(s.motion_blend), {}});
   }
   p.param("luma_weighting", {s.luma, {}})
       .param("dilate_motion", {s.dilate, {}})
@@ -90,6 +94,11 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
   p.write("out", Access::storage_write, "color");
   b.output("out");
   vk::GpuGraphOptions o;
+  // The jitter reaches the pass as a G-buffer publishes it: the cameras frame 0 was drawn with.
+  scene::Runtime rt;
+  rt.drawn.frame = 0;
+  rt.drawn.cur.jitter_px = glm::vec2(s.jitter[0], s.jitter[1]);
+  o.user = &rt;
   o.imports["cur"] = {tc.image(), tc.view(), {kW, kH}, 1};
   o.imports["hist"] = {th.image(), th.view(), {kW, kH}, 1};
   if (s.has_motion) o.imports["mv"] = {tm.image(), tm.view(), {kW, kH}, 1};
@@ -210,6 +219,21 @@ TEST(VkTaa, ResolveMatchesTheCpuImplementationOnRandomInputs) {
       EXPECT_LT(rejected, kW * kH / 2) << what << ": most history should be kept";
       expect_matches_cpu(im, d, what);
     }
+  // The motion-adaptive knobs: a sharper history cubic, this frame registered to the pixel's
+  // unjittered centre, and more of this frame where resampled history is blurred, with jitter.
+  for (float sharpness : {0.0f, 1.0f})
+    for (int recon : {0, 1})
+      for (float motion_blend : {0.0f, 0.6f}) {
+        test::taa::Settings m;
+        m.gamma = 3.0f;
+        m.history_sharpness = sharpness;
+        m.reconstruction = recon;
+        m.motion_blend = motion_blend;
+        m.jitter = {0.31f, -0.27f};
+        expect_matches_cpu(random_images(seed++, 4.0f), m,
+                           "sharpness " + std::to_string(sharpness) + " reconstruction " + std::to_string(recon) +
+                               " motion_blend " + std::to_string(motion_blend));
+      }
   // Without depth (no dilation) and without motion (static camera).
   test::taa::Settings s;
   s.has_depth = false;

@@ -1,27 +1,32 @@
-// The TAA speed/accuracy trade: for every (history filter, rectification) pair of `taa`, for
-// taa.fast, and for both with the depth disocclusion test, the pass's time
-// against a same-bytes compute copy measured in the same run, and its error against a
-// supersampled reference on a static and a moving camera. Writes a table to stdout, taa.csv and a
-// time-versus-error scatter plot taa_tradeoff.png into the output directory.
+// The TAA speed/accuracy trade, against the plain aliased frame (one unjittered sample per pixel,
+// no TAA) on three camera paths of the room. For each variant (a pass type and params over
+// graphs/taa_only.yaml) it reports, per camera path: PSNR and FLIP of the last frame against a
+// display-space supersampled reference (each of 64 samples tonemapped before the box filter),
+// PSNR against the HDR-averaged one, the flicker against the reference's own frame-to-frame
+// change over the last frames, and the pass's time against a same-bytes compute copy measured in
+// the same run. Writes a table per camera to stdout, taa.csv, and a time-versus-error plot
+// taa_tradeoff.png (moving camera) into the output directory.
 //
-//   ./build/tools/bench/fg_bench_taa [--size 1280x720] [--frames 24] [--out bench_out]
+//   ./build/tools/bench/fg_bench_taa [--size 1280x720] [--frames 32] [--only NAME,...] [--out bench_out]
 #include <algorithm>
 #include <array>
-#include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "framegraph/io/image.hpp"
 #include "framegraph/metrics/metrics.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
-#include "framegraph/scene/builtin_scenes.hpp"
 #include "passes/scene/reference.hpp"
+#include "passes/taa/study.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/bench/bench_util.hpp"
 #include "tools/bench/plot.hpp"
@@ -29,17 +34,101 @@
 
 namespace {
 
+// A TAA setting: the pass type and the params that differ from graphs/taa_only.yaml's, with the
+// depth disocclusion test (depth kept as history, motion carrying last frame's depth) or not.
+struct Variant {
+  std::string name;
+  std::string type = "taa";
+  std::map<std::string, fg::ParamValue> params;
+  bool depth_test = false;
+  bool replace_params = false;  // the type's defaults plus `params` (a different type)
+};
+
+fg::ParamValue v(const char* s) { return {std::string(s), {}}; }
+fg::ParamValue v(double d) { return {d, {}}; }
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+std::vector<Variant> variants() {
+  std::vector<Variant> out;
+  for (const char* filter : {"bilinear", "catmull_rom"})
+    for (const char* rect : {"none", "aabb_clamp", "aabb_clip", "variance_clip"})
+      out.push_back({std::string(filter) + " " + rect, "taa",
+                     {{"history_filter", v(filter)}, {"rectification", v(rect)}}});
+  for (const double blend : {0.05, 0.2, 0.3, 0.5})
+    out.push_back({"blend " + fmt(blend), "taa", {{"blend", v(blend)}}});
+  for (const double gamma : {1.0, 1.5, 2.0, 3.0})
+    out.push_back({"variance_gamma " + fmt(gamma), "taa", {{"variance_gamma", v(gamma)}}});
+  for (const double mb : {0.3, 0.5})
+    out.push_back({"motion_blend " + fmt(mb), "taa", {{"motion_blend", v(mb)}}});
+  for (const double sh : {0.5, 1.0})
+    out.push_back({"history_sharpness " + fmt(sh), "taa", {{"history_sharpness", v(sh)}}});
+  out.push_back({"reconstruction unjitter", "taa", {{"reconstruction", v("unjitter")}}});
+  const std::map<std::string, fg::ParamValue> best{{"reconstruction", v("unjitter")},
+                                                   {"history_sharpness", v(1.0)},
+                                                   {"variance_gamma", v(3.0)},
+                                                   {"motion_blend", v(0.5)}};
+  out.push_back({"all four", "taa", best});
+  out.push_back({"taa.fast", "taa.fast", {}, false, true});
+  out.push_back({"catmull_rom variance_clip +depth test", "taa", {}, true});
+  out.push_back({"taa.fast +depth test", "taa.fast", {}, true, true});
+  return out;
+}
+
+// A display image (floats in [0, 1], already encoded) as 8-bit RGB.
+fg::io::Image8 to_png(const fg::io::Image& shown) {
+  fg::io::Image8 out{shown.width, shown.height, 3, {}};
+  out.pixels.resize(std::size_t{shown.width} * shown.height * 3);
+  for (std::size_t i = 0; i < std::size_t{shown.width} * shown.height; ++i)
+    for (std::size_t c = 0; c < 3; ++c)
+      out.pixels[i * 3 + c] = static_cast<std::uint8_t>(
+          std::lround(std::clamp(shown.pixels[i * shown.channels + c], 0.0f, 1.0f) * 255.0f));
+  return out;
+}
+
+std::string file_name(std::string s) {
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
+
+fg::GraphDesc apply(const fg::GraphDesc& base, const Variant& var) {
+  fg::GraphDesc g = base;
+  for (auto& p : g.passes) {
+    if (p.type != "taa") continue;
+    p.type = var.type;  // the same slots: only the type and its params change
+    if (var.replace_params) p.params.clear();
+    for (const auto& [k, val] : var.params) p.params[k] = val;
+    if (var.depth_test) p.reads.push_back({"depth", fg::Access::sampled, true, "depth_history", {}});
+  }
+  if (var.depth_test)
+    for (auto& r : g.resources) {
+      if (r.name == "depth") r.history = true;
+      if (r.name == "motion") r.format = fg::Format::rgba16f;
+    }
+  return g;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out = "bench_out";
-  int frames = 24;
+  std::string out = "bench_out", only;
+  bool images = false;
+  int frames = 32;
   fg::Extent2D extent{1280, 720};
   fg::bench::Args("fg_bench_taa [options]")
-      .option("--size", "WxH, default 1280x720", [&](const std::string& v) { return fg::cli::parse_size(v, extent); })
-      .option("--frames", "frames per camera path, 4..1000, default 24",
-              [&](const std::string& v) { return fg::bench::parse_int(v, 4, 1000, frames); })
-      .option("--out", "output directory, default bench_out", [&](const std::string& v) { return !(out = v).empty(); })
+      .option("--size", "WxH, default 1280x720", [&](const std::string& s) { return fg::cli::parse_size(s, extent); })
+      .option("--frames", "frames per camera path, 9..1000, default 32",
+              [&](const std::string& s) { return fg::bench::parse_int(s, 9, 1000, frames); })
+      .option("--only", "comma-separated variant names (see the table) to run, default all",
+              [&](const std::string& s) { return !(only = s).empty(); })
+      .option("--images", "on: write each variant's last displayed frame and the reference as PNGs",
+              [&](const std::string& s) { return (images = s == "on") || s == "off"; })
+      .option("--out", "output directory, default bench_out", [&](const std::string& s) { return !(out = s).empty(); })
       .parse(argc, argv);
   std::filesystem::create_directories(out);
   const fg::Registry reg = fg::passes::builtin_registry();
@@ -49,120 +138,108 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s", d.format().c_str());
     return 1;
   }
-  base->outputs = {"taa_out", "hdr"};
+  base->outputs = {"ldr", "taa_out"};
+  std::vector<Variant> chosen;
+  for (const auto& var : variants())
+    if (only.empty() || ("," + only + ",").find("," + var.name + ",") != std::string::npos) chosen.push_back(var);
+  if (chosen.empty()) {
+    std::fprintf(stderr, "fg_bench_taa: --only matches no variant\n");
+    return 2;
+  }
   fg::vk::Context ctx;
   const auto lib = fg::passes::builtin_pass_library();
-  std::printf("device: %s, %ux%u, room scene, %d frames\n\n", ctx.device_name().c_str(), extent.width, extent.height,
-              frames);
-
+  std::printf("device: %s, %ux%u, room scene, %d frames, references of 64 samples per pixel\n\n",
+              ctx.device_name().c_str(), extent.width, extent.height, frames);
   const double copy_ms = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba16f, extent, 30));
 
+  fg::passes::taa_study::Options o;
+  o.size = extent;
+  o.frames = static_cast<std::uint64_t>(frames);
+  const std::vector<std::string> cameras{"static", "translating", "rotating"};
+  std::map<std::string, fg::scene::Runtime> runtimes;
+  std::map<std::string, std::unique_ptr<fg::passes::taa_study::Camera>> studies;
+  for (const auto& cam : cameras) {
+    auto& rt = runtimes[cam];
+    rt.scene = *fg::scene::make_builtin_scene("room", d);
+    rt.path = *fg::scene::camera_path(cam, rt.scene, d);
+    studies[cam] = std::make_unique<fg::passes::taa_study::Camera>(ctx, *base, rt, o, d);
+    if (!studies[cam]->ok()) {
+      std::fprintf(stderr, "%s", d.format().c_str());
+      return 1;
+    }
+  }
+
   struct Row {
-    std::string type, filter, rect;
-    bool depth_test;
-    double ms, psnr_static, flip_static, psnr_moving, flip_moving;
+    std::string name;
+    double ms = 0;
+    std::map<std::string, fg::passes::taa_study::Scores> at;
   };
   std::vector<Row> rows;
-  std::map<std::string, fg::io::Image> references;
-  for (const std::string camera : {"static", "translating"}) {
-    fg::scene::Runtime rt;
-    rt.scene = *fg::scene::make_builtin_scene("room", d);
-    rt.path = *fg::scene::camera_path(camera, rt.scene, d);
-    if (camera == "translating") rt.path.angular_frequency *= 8.0f, rt.path.amplitude *= 2.0f;
-    references[camera] =
-        *fg::passes::render_reference(ctx, *base, "hdr", rt, static_cast<std::uint64_t>(frames - 1), 64, extent, d);
-  }
-  // Every (filter, rectification) pair of `taa`, then taa.fast, then the best `taa` setting and
-  // taa.fast with the depth disocclusion test (depth kept as history, motion carrying last
-  // frame's depth).
-  struct Variant {
-    std::string type, filter, rect;
-    bool depth_test = false;
-  };
-  std::vector<Variant> variants;
-  for (const std::string filter : {"bilinear", "catmull_rom"})
-    for (const std::string rect : {"none", "aabb_clamp", "aabb_clip", "variance_clip"})
-      variants.push_back({"taa", filter, rect});
-  variants.push_back({"taa.fast", "bilinear", "cross_clamp"});
-  variants.push_back({"taa", "catmull_rom", "variance_clip", true});
-  variants.push_back({"taa.fast", "bilinear", "cross_clamp", true});
-  for (const auto& v : variants) {
-    Row row{v.type, v.filter, v.rect, v.depth_test, 0, 0, 0, 0, 0};
-    for (const std::string camera : {"static", "translating"}) {
-      fg::scene::Runtime rt;
-      rt.scene = *fg::scene::make_builtin_scene("room", d);
-      rt.path = *fg::scene::camera_path(camera, rt.scene, d);
-      if (camera == "translating") rt.path.angular_frequency *= 8.0f, rt.path.amplitude *= 2.0f;
-      fg::GraphDesc g = *base;
-      for (auto& p : g.passes) {
-        if (p.type != "taa") continue;
-        if (v.type == "taa") {
-          p.params["history_filter"] = {v.filter, {}}, p.params["rectification"] = {v.rect, {}};
-        } else {
-          p.type = v.type;  // the same slots: only the type and its params change
-          p.params.clear();
-        }
-        if (v.depth_test) p.reads.push_back({"depth", fg::Access::sampled, true, "depth_history", {}});
+  Row aliased{"aliased frame (no jitter, no TAA)", 0, {}};
+  for (const auto& cam : cameras) aliased.at[cam] = studies[cam]->aliased();
+  rows.push_back(aliased);
+  for (const auto& var : chosen) {
+    Row row{var.name, 0, {}};
+    const fg::GraphDesc g = apply(*base, var);
+    for (const auto& cam : cameras) {
+      const auto s = studies[cam]->score(g, lib, d);
+      if (!s) {
+        std::fprintf(stderr, "%s", d.format().c_str());
+        return 1;
       }
-      if (v.depth_test)
-        for (auto& r : g.resources) {
-          if (r.name == "depth") r.history = true;
-          if (r.name == "motion") r.format = fg::Format::rgba16f;
-        }
-      fg::vk::GpuGraphOptions o;
-      o.compile.output_size = extent;
-      o.user = &rt;
-      fg::vk::GpuGraph gpu(ctx, g, lib, o, d);
-      fg::vk::Runner run(ctx);
-      for (int f = 0; f < frames; ++f) run.run_frame(gpu, static_cast<std::uint64_t>(f));
-      const auto test = fg::metrics::display_encode(
-          fg::passes::hdr_image(*gpu.read("taa_out", static_cast<std::uint64_t>(frames - 1))));
-      const auto ref = fg::metrics::display_encode(references[camera]);
-      const double p = fg::metrics::psnr(test, ref), fl = fg::metrics::flip(ref, test);
-      if (camera == "static") {
-        row.psnr_static = p, row.flip_static = fl;
-        // The pass's cost: the frame with TAA minus the frame without it (taa culled).
-        fg::GraphDesc no_taa = g;
-        no_taa.outputs = {"hdr"};
-        fg::vk::GpuGraph without(ctx, no_taa, lib, o, d);
-        fg::GraphDesc only_taa = g;
-        only_taa.outputs = {"taa_out"};
-        fg::vk::GpuGraph with(ctx, only_taa, lib, o, d);
-        row.ms = std::max(0.0, fg::bench::frame_wall_ms(ctx, with, 15) - fg::bench::frame_wall_ms(ctx, without, 15));
-      } else {
-        row.psnr_moving = p, row.flip_moving = fl;
+      row.at[cam] = *s;
+      if (images) {
+        fg::io::write_png(out + "/taa_" + cam + "_" + file_name(var.name) + ".png", to_png(studies[cam]->last_scored()), d);
+        fg::io::write_png(out + "/taa_" + cam + "_reference.png", to_png(studies[cam]->reference()), d);
+        fg::io::write_png(out + "/taa_" + cam + "_aliased.png", to_png(studies[cam]->aliased_image()), d);
+        fg::io::Image map;
+        fg::metrics::flip(studies[cam]->reference(), studies[cam]->last_scored(), 67.0, &map);
+        fg::io::write_png(out + "/taa_" + cam + "_" + file_name(var.name) + "_flip.png", fg::metrics::heat_map(map), d);
       }
     }
+    // The pass's cost: the frame with TAA minus the frame without it (TAA culled), alternated.
+    fg::vk::GpuGraphOptions opt;
+    opt.compile.output_size = extent;
+    opt.user = &runtimes["static"];
+    fg::GraphDesc no_taa = g, only_taa = g;
+    no_taa.outputs = {"hdr"};
+    only_taa.outputs = {"taa_out"};  // the tonemap culled from both
+    fg::vk::GpuGraph without(ctx, no_taa, lib, opt, d), with(ctx, only_taa, lib, opt, d);
+    row.ms = fg::bench::paired_wall_ms(ctx, with, without, 15);
     rows.push_back(row);
+    std::fprintf(stderr, "  %s done\n", var.name.c_str());
   }
-  std::printf("same-bytes compute copy (rgba16f): %.3f ms\n\n", copy_ms);
-  std::printf(
-      "| type | history filter | rectification | TAA ms | / copy | static PSNR dB | static FLIP | moving PSNR dB | "
-      "moving FLIP |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+
+  std::printf("same-bytes compute copy (rgba16f): %.3f ms\n", copy_ms);
   std::ofstream csv(out + "/taa.csv");
-  csv << "type,history_filter,rectification,ms,ratio_to_copy,static_psnr,static_flip,moving_psnr,moving_flip\n";
-  std::vector<std::array<double, 2>> pts;
-  std::vector<std::string> names;
-  for (const auto& r : rows) {
-    const std::string type = r.type + (r.depth_test ? " +depth test" : "");
-    std::printf("| %s | %s | %s | %.3f | %.2f | %.2f | %.4f | %.2f | %.4f |\n", type.c_str(), r.filter.c_str(),
-                r.rect.c_str(), r.ms, r.ms / copy_ms, r.psnr_static, r.flip_static, r.psnr_moving, r.flip_moving);
-    csv << type << ',' << r.filter << ',' << r.rect << ',' << r.ms << ',' << r.ms / copy_ms << ',' << r.psnr_static
-        << ',' << r.flip_static << ',' << r.psnr_moving << ',' << r.flip_moving << '\n';
-    pts.push_back({r.ms, r.flip_moving});
-    // "bilinear none", ..., "catmull_rom variance_clip with depth test", "taa.fast", ...
-    names.push_back((r.type == "taa" ? r.filter + " " + r.rect : r.type) + (r.depth_test ? " with depth test" : ""));
+  csv << "variant,ms,ratio_to_copy,camera,psnr_display,flip_display,psnr_hdr,temporal_error,instability\n";
+  for (const auto& cam : cameras) {
+    std::printf("\n%s camera, frame %d (PSNR/FLIP against the display-space reference; HDR PSNR against the "
+                "HDR-averaged one; temporal error over the last 8 frames)\n\n",
+                cam.c_str(), frames - 1);
+    std::printf("| variant | ms | / copy | PSNR dB | vs aliased dB | FLIP | HDR-ref PSNR dB | temporal error | "
+                "instability |\n|---|---|---|---|---|---|---|---|---|\n");
+    const auto& base_row = rows.front().at[cam];
+    for (const auto& r : rows) {
+      const auto& s = r.at.at(cam);
+      std::printf("| %s | %.2f | %.2f | %.2f | %+.2f | %.4f | %.2f | %.5f | %.5f |\n", r.name.c_str(), r.ms,
+                  r.ms / copy_ms, s.psnr, s.psnr - base_row.psnr, s.flip, s.psnr_hdr, s.temporal_error,
+                  s.instability);
+      csv << '"' << r.name << "\"," << r.ms << ',' << r.ms / copy_ms << ',' << cam << ',' << s.psnr << ','
+          << s.flip << ',' << s.psnr_hdr << ',' << s.temporal_error << ',' << s.instability << '\n';
+    }
   }
-  // Colours: bilinear in blues, Catmull-Rom in oranges, darker for stronger rectification;
-  // taa.fast in greens (darker with the depth test), taa with the depth test in purple.
+  // Time against FLIP on the translating camera, the aliased frame at 0 ms.
   const std::vector<std::array<std::uint8_t, 3>> colours{
-      {158, 202, 225}, {107, 174, 214}, {49, 130, 189}, {8, 81, 156},   {253, 174, 107}, {253, 141, 60},
-      {230, 85, 13},   {166, 54, 3},    {49, 163, 84},  {117, 107, 177}, {0, 109, 44}};
+      {0, 0, 0},       {158, 202, 225}, {107, 174, 214}, {49, 130, 189}, {8, 81, 156},  {253, 174, 107},
+      {253, 141, 60},  {230, 85, 13},   {166, 54, 3},    {49, 163, 84},  {117, 107, 177}, {0, 109, 44},
+      {203, 24, 29},   {251, 106, 74},  {122, 1, 119},   {247, 104, 161}};
   std::vector<fg::bench::PlotPoint> points;
-  for (std::size_t i = 0; i < pts.size(); ++i) points.push_back({pts[i][0], pts[i][1], names[i], colours[i % colours.size()]});
-  fg::bench::scatter_plot(out + "/taa_tradeoff.png", points, {"taa ms", "flip (moving camera)", true, true, 3});
-  std::printf("\nwrote %s/taa.csv and %s/taa_tradeoff.png (x: TAA ms, y: FLIP on the moving camera)\n", out.c_str(),
-              out.c_str());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    points.push_back({std::max(rows[i].ms, 1e-3), rows[i].at["translating"].flip, rows[i].name,
+                      colours[i % colours.size()]});
+  fg::bench::scatter_plot(out + "/taa_tradeoff.png", points, {"taa ms", "flip (translating camera)", true, true, 3});
+  std::printf("\nwrote %s/taa.csv and %s/taa_tradeoff.png (x: TAA ms, y: FLIP on the translating camera)\n",
+              out.c_str(), out.c_str());
   return 0;
 }
