@@ -53,28 +53,48 @@ std::string fmt(double x) {
   return s.str();
 }
 
+// The motion-adaptive knobs off and the usual 1.25-sigma variance box: `taa` as it was before them.
+const std::map<std::string, fg::ParamValue>& classic() {
+  static const std::map<std::string, fg::ParamValue> c{{"reconstruction", v("centre")},
+                                                       {"history_sharpness", v(0.0)},
+                                                       {"motion_blend", v(0.0)},
+                                                       {"variance_gamma", v(1.25)}};
+  return c;
+}
+
+std::map<std::string, fg::ParamValue> classic_with(std::map<std::string, fg::ParamValue> changes) {
+  auto p = classic();
+  for (auto& [k, val] : changes) p[k] = val;
+  return p;
+}
+
+// First the default `taa`, the classic setting, each knob alone on top of the classic setting and
+// each left out of the default (what each pays, alone and together), then sweeps of the default's knobs, the classic (filter, rectification) pairs, taa.fast, and both
+// types with the depth disocclusion test.
 std::vector<Variant> variants() {
   std::vector<Variant> out;
+  out.push_back({"taa (defaults)", "taa", {}});
+  out.push_back({"classic", "taa", classic()});
+  out.push_back({"classic + variance_gamma 3", "taa", classic_with({{"variance_gamma", v(3.0)}})});
+  out.push_back({"classic + history_sharpness 1", "taa", classic_with({{"history_sharpness", v(1.0)}})});
+  out.push_back({"classic + reconstruction unjitter", "taa", classic_with({{"reconstruction", v("unjitter")}})});
+  out.push_back({"classic + motion_blend 0.5", "taa", classic_with({{"motion_blend", v(0.5)}})});
+  out.push_back({"taa without variance_gamma 3", "taa", {{"variance_gamma", v(1.25)}}});
+  out.push_back({"taa without history_sharpness", "taa", {{"history_sharpness", v(0.0)}}});
+  out.push_back({"taa without reconstruction unjitter", "taa", {{"reconstruction", v("centre")}}});
+  out.push_back({"taa without motion_blend", "taa", {{"motion_blend", v(0.0)}}});
+  for (const double mb : {0.3, 0.7})
+    out.push_back({"taa, motion_blend " + fmt(mb), "taa", {{"motion_blend", v(mb)}}});
+  for (const double gamma : {2.0})
+    out.push_back({"taa, variance_gamma " + fmt(gamma), "taa", {{"variance_gamma", v(gamma)}}});
+  for (const double blend : {0.05, 0.2})
+    out.push_back({"taa, blend " + fmt(blend), "taa", {{"blend", v(blend)}}});
   for (const char* filter : {"bilinear", "catmull_rom"})
     for (const char* rect : {"none", "aabb_clamp", "aabb_clip", "variance_clip"})
-      out.push_back({std::string(filter) + " " + rect, "taa",
-                     {{"history_filter", v(filter)}, {"rectification", v(rect)}}});
-  for (const double blend : {0.05, 0.2, 0.3, 0.5})
-    out.push_back({"blend " + fmt(blend), "taa", {{"blend", v(blend)}}});
-  for (const double gamma : {1.0, 1.5, 2.0, 3.0})
-    out.push_back({"variance_gamma " + fmt(gamma), "taa", {{"variance_gamma", v(gamma)}}});
-  for (const double mb : {0.3, 0.5})
-    out.push_back({"motion_blend " + fmt(mb), "taa", {{"motion_blend", v(mb)}}});
-  for (const double sh : {0.5, 1.0})
-    out.push_back({"history_sharpness " + fmt(sh), "taa", {{"history_sharpness", v(sh)}}});
-  out.push_back({"reconstruction unjitter", "taa", {{"reconstruction", v("unjitter")}}});
-  const std::map<std::string, fg::ParamValue> best{{"reconstruction", v("unjitter")},
-                                                   {"history_sharpness", v(1.0)},
-                                                   {"variance_gamma", v(3.0)},
-                                                   {"motion_blend", v(0.5)}};
-  out.push_back({"all four", "taa", best});
+      out.push_back({std::string("classic ") + filter + " " + rect, "taa",
+                     classic_with({{"history_filter", v(filter)}, {"rectification", v(rect)}})});
   out.push_back({"taa.fast", "taa.fast", {}, false, true});
-  out.push_back({"catmull_rom variance_clip +depth test", "taa", {}, true});
+  out.push_back({"taa +depth test", "taa", {}, true});
   out.push_back({"taa.fast +depth test", "taa.fast", {}, true, true});
   return out;
 }
