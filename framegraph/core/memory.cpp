@@ -4,6 +4,7 @@
 // each frame boundary; transients fill the slots' dead windows (after the last @prev read, before
 // the first write of the new copy).
 #include <algorithm>
+#include <climits>
 #include <cstdint>
 
 #include "framegraph/core/compile.hpp"
@@ -114,13 +115,76 @@ struct Placer {
 
   // Greedy by decreasing size: the lowest offset, in the first heap (slots first), that misses
   // every placed resource alive at the same time.
+  //
+  // Without walking every position of every lifetime: the placed resources whose lifetimes meet
+  // [first, last] are those alive at `first` (a stabbing query on a segment tree over schedule
+  // positions) and those that start after it, up to `last` (bucketed by first position); the two
+  // sets are disjoint. In each heap the lowest fit then comes from those ranges sorted, or, when
+  // they are most of the heap, from one walk over the heap's ranges kept in offset order. Both
+  // give the offset the plain scan gives. Cost: O(log n + k) to find the k resources overlapping
+  // a lifetime, plus min(k log k, heap size) per heap: O(n log n) when lifetimes are short, O(n^2)
+  // when every lifetime spans the frame.
   void aliased(const std::vector<int>& placeable, int last_pos) {
     place_history(placeable);
-    // Placed resources by schedule position, so overlap queries touch only what is alive then.
-    std::vector<std::vector<int>> alive_at(static_cast<std::size_t>(last_pos) + 1);
+    const std::size_t positions = static_cast<std::size_t>(last_pos) + 1;
+    std::size_t leaves = 1;
+    while (leaves < positions) leaves *= 2;
+    std::vector<std::vector<int>> tree(2 * leaves);       // segment tree: canonical cover of each lifetime
+    std::vector<std::vector<int>> starting(positions);    // placed resources by first position
+    struct Range {
+      std::uint64_t begin, end;
+      int resource;
+    };
+    // Per heap: its placed ranges in (begin, end) order; the union of them all as disjoint
+    // intervals (ranges that touch are one); and the latest first and earliest last position of
+    // its residents, which say in O(1) when every one of them overlaps a lifetime.
+    struct HeapState {
+      std::vector<Range> by_offset;
+      std::vector<std::pair<std::uint64_t, std::uint64_t>> merged;
+      int max_first = -1, min_last = INT32_MAX;
+      bool all_live = true;  // every resident has a lifetime
+    };
+    std::vector<HeapState> heaps;
+    // A resource no pass uses has no lifetime: it overlaps nothing.
+    const auto lives = [&](const PhysicalResource& p) { return p.first_use >= 0 && p.first_use <= p.last_use; };
     auto record = [&](int i) {
       const auto& p = phys[static_cast<std::size_t>(i)];
-      for (int t = p.first_use; t <= p.last_use; ++t) alive_at[static_cast<std::size_t>(t)].push_back(i);
+      if (lives(p)) {
+        starting[static_cast<std::size_t>(p.first_use)].push_back(i);
+        for (std::size_t lo = static_cast<std::size_t>(p.first_use) + leaves,
+                         hi = static_cast<std::size_t>(p.last_use) + leaves + 1;
+             lo < hi; lo /= 2, hi /= 2) {
+          if (lo & 1) tree[lo++].push_back(i);
+          if (hi & 1) tree[--hi].push_back(i);
+        }
+      }
+      const auto& pl = plan.placements[static_cast<std::size_t>(i)];
+      if (heaps.size() < plan.heaps.size()) heaps.resize(plan.heaps.size());
+      auto& hs = heaps[static_cast<std::size_t>(pl.heap)];
+      const Range r{pl.offset, pl.offset + pl.size, i};
+      hs.by_offset.insert(std::upper_bound(hs.by_offset.begin(), hs.by_offset.end(), r,
+                                           [](const Range& x, const Range& y) {
+                                             return x.begin != y.begin ? x.begin < y.begin : x.end < y.end;
+                                           }),
+                          r);
+      // Into the union: merge with every interval it touches.
+      auto& m = hs.merged;
+      auto at = std::lower_bound(m.begin(), m.end(), r.begin,
+                                 [](const std::pair<std::uint64_t, std::uint64_t>& x, std::uint64_t b) {
+                                   return x.second < b;
+                                 });
+      std::uint64_t begin = r.begin, end = r.end;
+      auto last = at;
+      while (last != m.end() && last->first <= end) {
+        begin = std::min(begin, last->first);
+        end = std::max(end, last->second);
+        ++last;
+      }
+      at = m.erase(at, last);
+      m.insert(at, {begin, end});
+      hs.all_live = hs.all_live && lives(p);
+      hs.max_first = std::max(hs.max_first, p.first_use);
+      hs.min_last = std::min(hs.min_last, p.last_use);
     };
     std::vector<int> order;
     for (int i : placeable) {
@@ -140,15 +204,23 @@ struct Placer {
     for (int i : order) {
       const auto& p = phys[static_cast<std::size_t>(i)];
       const auto& pl = plan.placements[static_cast<std::size_t>(i)];
-      busy.assign(plan.heaps.size(), {});
-      for (int t = p.first_use; t <= p.last_use; ++t) {
-        for (int j : alive_at[static_cast<std::size_t>(t)]) {
-          if (stamp[static_cast<std::size_t>(j)] == i) continue;
+      // The placed resources whose lifetimes overlap this one's, by heap: found only for a heap
+      // that needs them, once.
+      bool enumerated = false;
+      const auto enumerate = [&] {
+        enumerated = true;
+        busy.assign(plan.heaps.size(), {});
+        if (!lives(p)) return;
+        const auto overlapping = [&](int j) {
           stamp[static_cast<std::size_t>(j)] = i;
           const auto& q = plan.placements[static_cast<std::size_t>(j)];
           busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
-        }
-      }
+        };
+        for (std::size_t node = static_cast<std::size_t>(p.first_use) + leaves; node >= 1; node /= 2)
+          for (int j : tree[node]) overlapping(j);
+        for (int t = p.first_use + 1; t <= p.last_use; ++t)
+          for (int j : starting[static_cast<std::size_t>(t)]) overlapping(j);
+      };
       int chosen = -1;
       std::uint64_t offset = 0;
       for (std::size_t h = 0; h < plan.heaps.size() && chosen < 0; ++h) {
@@ -156,7 +228,30 @@ struct Placer {
         // more: resources larger than the limit then alias among themselves like any other.
         const std::uint64_t cap =
             h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, plan.heaps[h].bytes);
-        const std::uint64_t off = lowest_fit(busy[h], pl.size, pl.alignment);
+        std::uint64_t off = 0;
+        const HeapState* hs = h < heaps.size() ? &heaps[h] : nullptr;
+        if (!hs || hs->by_offset.empty()) {
+          off = 0;  // nothing placed here yet
+        } else if (lives(p) && hs->all_live && hs->max_first <= p.last_use && hs->min_last >= p.first_use) {
+          // Every resident overlaps: the lowest fit is the lowest gap of their union.
+          for (const auto& [begin, end] : hs->merged) {
+            if (off + pl.size <= begin) break;
+            off = std::max(off, align_up(end, pl.alignment));
+          }
+        } else {
+          if (!enumerated) enumerate();
+          const std::size_t k = busy[h].size();
+          if (k > 16 && k * 4 > hs->by_offset.size()) {
+            // Most of the heap overlaps: walk its ranges in order, skipping those that do not.
+            for (const Range& r : hs->by_offset) {
+              if (stamp[static_cast<std::size_t>(r.resource)] != i) continue;
+              if (off + pl.size <= r.begin) break;
+              off = std::max(off, align_up(r.end, pl.alignment));
+            }
+          } else {
+            off = lowest_fit(busy[h], pl.size, pl.alignment);
+          }
+        }
         if (off + pl.size <= cap) {
           chosen = static_cast<int>(h);
           offset = off;

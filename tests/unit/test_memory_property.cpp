@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/plan.hpp"
 #include "random_graph.hpp"
+#include "tools/bench/synthetic.hpp"
 
 namespace fg {
 namespace {
@@ -603,6 +605,55 @@ TEST(Memory, ResourcesBeyondTheDocumentedLimitAreErrors) {
   EXPECT_EQ(all.find("'ok'"), std::string::npos) << all;
   EXPECT_NE(all.find("'array' needs 8796093022208 bytes, beyond the limit"), std::string::npos) << all;
   EXPECT_NE(all.find("'many' has 2049 layers, beyond the limit of 2048"), std::string::npos) << all;
+}
+
+}  // namespace
+}  // namespace fg
+
+namespace fg {
+namespace {
+
+// Every placement (heap, offset) and heap size of `plan`, folded into `h` (FNV-1a over 64-bit words).
+void fold(std::uint64_t& h, const CompiledGraph& plan) {
+  auto word = [&](std::uint64_t v) {
+    for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xff)) * 1099511628211ull;
+  };
+  for (const auto& pl : plan.memory.placements) {
+    word(static_cast<std::uint64_t>(static_cast<std::int64_t>(pl.heap)));
+    word(pl.offset);
+  }
+  for (const auto& heap : plan.memory.heaps) word(heap.bytes);
+  word(plan.memory.aliased_bytes);
+}
+
+// The greedy placement's result, not only its properties, is the contract: the placer may get
+// faster, never worse, and a better one must say so here. The fingerprints are of the plans the
+// first implementation (a scan of every position of every lifetime) made, on random DAGs with and
+// without heap limits and odd alignments, and on the gather, long-lifetime and chain shapes of the
+// compile benchmark.
+TEST(MemoryProperty, PlacementsAreExactlyTheGreedyScansOnRandomDagsAndBenchmarkShapes) {
+  std::uint64_t random = 1469598103934665603ull, limited = random, odd = random, shapes = random;
+  for (std::uint32_t seed = 1; seed <= 300; ++seed)
+    fold(random, compile_ok(test::random_graph(seed, test::random_pass_count(seed)), {}, describe(seed, 0)));
+  CompileOptions small_heaps;
+  small_heaps.max_heap_bytes = 8u << 20;
+  for (std::uint32_t seed = 2000; seed < 2040; ++seed)
+    fold(limited, compile_ok(test::random_graph(seed, test::random_pass_count(seed)), small_heaps, describe(seed, 0)));
+  CompileOptions aligned;
+  aligned.requirements = odd_requirements;
+  for (std::uint32_t seed = 3000; seed < 3150; ++seed)
+    fold(odd, compile_ok(test::random_graph(seed, test::random_pass_count(seed)), aligned, describe(seed, 0)));
+  fold(shapes, compile_ok(bench::synthetic_gather(300), {}, "gather"));
+  fold(shapes, compile_ok(bench::synthetic_long_lifetimes(400), {}, "long lifetimes"));
+  fold(shapes, compile_ok(bench::synthetic_chain(1000), {}, "chain"));
+  fold(shapes, compile_ok(bench::synthetic_gather(200), small_heaps, "gather, 8 MiB heaps"));
+  std::printf("fingerprints: random %016llx limited %016llx odd %016llx shapes %016llx\n",
+              static_cast<unsigned long long>(random), static_cast<unsigned long long>(limited),
+              static_cast<unsigned long long>(odd), static_cast<unsigned long long>(shapes));
+  EXPECT_EQ(random, 0xddad804b1eb589b3ull);
+  EXPECT_EQ(limited, 0xf36f0e10c8dbca24ull);
+  EXPECT_EQ(odd, 0xc8b87f0744a6c885ull);
+  EXPECT_EQ(shapes, 0x963fb00494cf8a1aull);
 }
 
 }  // namespace

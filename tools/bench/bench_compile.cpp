@@ -52,6 +52,38 @@ void BM_CompileOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_CompileOnly)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Complexity();
 
+// The placement's worst case: N textures all alive until one pass reads them all.
+void BM_GatherCompile(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const fg::GraphDesc g = fg::bench::synthetic_gather(n);
+  fg::CompiledGraph plan;
+  for (auto _ : state) {
+    fg::Diagnostics diags;
+    plan = fg::compile(g, {}, diags);
+    benchmark::DoNotOptimize(plan.order.data());
+    if (diags.has_errors()) state.SkipWithError("gather graph failed to compile");
+  }
+  state.SetComplexityN(n);
+  report_memory(state, plan);
+}
+BENCHMARK(BM_GatherCompile)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMicrosecond)->Complexity();
+
+// Many long lifetimes: a quarter of the textures alive at once, each for a quarter of the frame.
+void BM_LongLifetimesCompile(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const fg::GraphDesc g = fg::bench::synthetic_long_lifetimes(n);
+  fg::CompiledGraph plan;
+  for (auto _ : state) {
+    fg::Diagnostics diags;
+    plan = fg::compile(g, {}, diags);
+    benchmark::DoNotOptimize(plan.order.data());
+    if (diags.has_errors()) state.SkipWithError("long-lifetime graph failed to compile");
+  }
+  state.SetComplexityN(n);
+  report_memory(state, plan);
+}
+BENCHMARK(BM_LongLifetimesCompile)->Arg(250)->Arg(1000)->Arg(4000)->Unit(benchmark::kMicrosecond)->Complexity();
+
 // The default pipeline at 1920x1080: load + compile, and its memory totals.
 void BM_DefaultGraph(benchmark::State& state) {
   const fg::Registry reg = fg::passes::builtin_registry();

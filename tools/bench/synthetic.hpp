@@ -2,6 +2,7 @@
 // The synthetic graphs the benchmarks compile: pass i creates texture i, reads texture i-1 and
 // one of the eight textures before it (chosen by a fixed hash, so every run builds the same graph).
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -26,6 +27,52 @@ inline GraphDesc synthetic_chain(int passes, Extent2D size = {1920, 1080}) {
     p.write(tex);
   }
   b.output("t" + std::to_string(passes - 1));
+  return std::move(b).build();
+}
+
+}  // namespace fg::bench
+
+namespace fg::bench {
+
+/// `sources` passes each create a texture, and one last pass reads them all: every lifetime spans
+/// the frame, so nothing can alias (the placement's worst case).
+inline GraphDesc synthetic_gather(int sources, Extent2D size = {1920, 1080}) {
+  GraphBuilder b(size);
+  const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
+  {
+    for (int i = 0; i < sources; ++i) {
+      const std::string tex = "s" + std::to_string(i);
+      b.texture(tex, formats[i % 4]).scale(i % 3 == 0 ? 0.5f : 1.0f);
+      b.pass("make" + std::to_string(i)).write(tex);
+    }
+    b.texture("out", Format::rgba16f);
+    auto g = b.pass("gather");
+    for (int i = 0; i < sources; ++i) g.read("s" + std::to_string(i));
+    g.write("out");
+    b.output("out");
+  }
+  return std::move(b).build();
+}
+
+/// Many long lifetimes: pass i creates texture i, which pass i + span reads (span = passes / 4),
+/// so about a quarter of all textures are alive at once and each lives a quarter of the frame.
+inline GraphDesc synthetic_long_lifetimes(int passes, Extent2D size = {1920, 1080}) {
+  GraphBuilder b(size);
+  const int span = std::max(1, passes / 4);
+  const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
+  for (int i = 0; i < passes; ++i) {
+    const std::string tex = "t" + std::to_string(i);
+    b.texture(tex, formats[i % 4]).scale(i % 2 ? 0.5f : 1.0f);
+    auto p = b.pass("p" + std::to_string(i));
+    if (i >= span) p.read("t" + std::to_string(i - span));
+    if (i >= 1) p.read("t" + std::to_string(i - 1));
+    p.write(tex);
+  }
+  b.texture("out", Format::rgba16f);
+  auto last = b.pass("last");
+  for (int i = std::max(0, passes - span); i < passes; ++i) last.read("t" + std::to_string(i));
+  last.write("out");
+  b.output("out");
   return std::move(b).build();
 }
 
