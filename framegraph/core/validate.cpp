@@ -267,21 +267,22 @@ void check_access(Ctx& c, const PassDesc& p, const PassAccess& a, int ri) {
   if (p.reported) return;
   const auto& r = c.v.resources[static_cast<std::size_t>(ri)];
   const SourceLoc l = c.loc(a.loc, p.loc);
-  const std::string what = "pass '" + p.name + "' uses '" + a.resource + "' as " + std::string(to_string(a.access));
+  // The message's subject, built only when there is an error to report.
+  const auto what = [&] { return "pass '" + p.name + "' uses '" + a.resource + "' as " + std::string(to_string(a.access)); };
   if (r.kind == ResourceKind::buffer) {
     if (a.access == Access::sampled || a.access == Access::color || needs_depth_format(a.access) ||
         a.access == Access::present) {
-      c.d.error(l, what + ", but it is a buffer",
+      c.d.error(l, what() + ", but it is a buffer",
                 "buffers take storage_read, storage_write, transfer_src or transfer_dst");
     }
     return;
   }
   if (r.format == Format::undefined) return;
   if (needs_depth_format(a.access) && !is_depth(r.format)) {
-    c.d.error(l, what + ", which needs a depth format, but it is " + std::string(to_string(r.format)),
+    c.d.error(l, what() + ", which needs a depth format, but it is " + std::string(to_string(r.format)),
               "give it a depth format (d32f) or use another access");
   } else if (forbids_depth_format(a.access) && is_depth(r.format)) {
-    c.d.error(l, what + ", which a depth format (" + std::string(to_string(r.format)) + ") cannot take",
+    c.d.error(l, what() + ", which a depth format (" + std::string(to_string(r.format)) + ") cannot take",
               "depth is written as depth_write and read as sampled or depth_read");
   }
 }
@@ -332,8 +333,28 @@ void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
   std::vector<Use> uses;
   for (const auto& a : rp.reads) uses.push_back({a.resource, a.prev, a.access, false});
   for (const auto& a : rp.writes) uses.push_back({a.resource, a.prev, a.access, true});
-  for (std::size_t i = 0; i < uses.size(); ++i) {
-    for (std::size_t j = i + 1; j < uses.size(); ++j) {
+  // Only uses of the same copy can disagree: the pairs within each (resource, prev) group, in the
+  // order a scan of every pair meets them, so the diagnostics come out as that scan's would.
+  std::vector<std::size_t> by_copy(uses.size());
+  for (std::size_t i = 0; i < uses.size(); ++i) by_copy[i] = i;
+  std::sort(by_copy.begin(), by_copy.end(), [&](std::size_t a, std::size_t b) {
+    if (uses[a].resource != uses[b].resource) return uses[a].resource < uses[b].resource;
+    if (uses[a].prev != uses[b].prev) return uses[a].prev < uses[b].prev;
+    return a < b;
+  });
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t g = 0; g < by_copy.size();) {
+    std::size_t end = g + 1;
+    while (end < by_copy.size() && uses[by_copy[end]].resource == uses[by_copy[g]].resource &&
+           uses[by_copy[end]].prev == uses[by_copy[g]].prev)
+      ++end;
+    for (std::size_t a = g; a < end; ++a)
+      for (std::size_t b = a + 1; b < end; ++b) pairs.emplace_back(by_copy[a], by_copy[b]);
+    g = end;
+  }
+  std::sort(pairs.begin(), pairs.end());
+  for (const auto& [i, j] : pairs) {
+    {
       const auto& x = uses[i];
       const auto& y = uses[j];
       if (x.resource != y.resource || x.prev != y.prev || x.resource < 0) continue;
@@ -401,12 +422,16 @@ void resolve_versions(Ctx& c) {
       auto& a = rp.reads[k];
       const auto& r = v.resources[static_cast<std::size_t>(a.resource)];
       const auto& ws = v.writers[static_cast<std::size_t>(a.resource)];
-      SourceLoc l = c.loc({}, p.loc);
-      for (const auto& pa : p.reads)
-        if (pa.resource == r.name && pa.prev == a.prev && pa.slot == a.slot) l = c.loc(pa.loc, p.loc);
+      // Where the read was written, looked up only for a diagnostic (the last matching access).
+      const auto where = [&] {
+        SourceLoc l = c.loc({}, p.loc);
+        for (const auto& pa : p.reads)
+          if (pa.resource == r.name && pa.prev == a.prev && pa.slot == a.slot) l = c.loc(pa.loc, p.loc);
+        return l;
+      };
       if (a.prev) {
         if (ws.empty()) {
-          c.d.error(l, "pass '" + p.name + "' reads '" + r.name + "@prev', but no pass writes '" + r.name + "'",
+          c.d.error(where(), "pass '" + p.name + "' reads '" + r.name + "@prev', but no pass writes '" + r.name + "'",
                     "a previous frame's copy exists only if some pass writes the resource each frame");
         }
         continue;
@@ -417,10 +442,10 @@ void resolve_versions(Ctx& c) {
       } else if (r.imported) {
         a.version = -1;
       } else if (ws.empty()) {
-        c.d.error(l, "pass '" + p.name + "' reads '" + r.name + "', but no pass writes it",
+        c.d.error(where(), "pass '" + p.name + "' reads '" + r.name + "', but no pass writes it",
                   "add a pass that writes it, mark it `imported: true` if the engine provides it, or remove the read");
       } else if (ws.back() == static_cast<int>(i)) {
-        c.d.error(l, "pass '" + p.name + "' reads '" + r.name + "' before any pass writes it",
+        c.d.error(where(), "pass '" + p.name + "' reads '" + r.name + "' before any pass writes it",
                   "declare the pass that produces it first, or read last frame's value as '" + r.name + "@prev'");
       } else {
         a.version = static_cast<int>(ws.size()) - 1;
