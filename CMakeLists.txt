@@ -35,11 +35,18 @@ find_package(CLI11 CONFIG QUIET)
 
 set(FG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+include(GNUInstallDirs)
+# Headers are included as "framegraph/...", "passes/..." and "shaders/..." from the source tree,
+# and from <prefix>/include once installed (cmake/install.cmake).
+set(FG_PUBLIC_INCLUDES $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
 include(cmake/passes.cmake)
 
 add_subdirectory(framegraph)
 add_subdirectory(passes)
 add_subdirectory(tools)
+
+include(cmake/install.cmake)
 
 if(FG_BUILD_TESTS)
   enable_testing()

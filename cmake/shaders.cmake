@@ -78,5 +78,6 @@ ${declarations}")
 ${includes}
 ${definitions}")
   target_sources(${ARG_TARGET} PRIVATE ${headers} ${table})
-  target_include_directories(${ARG_TARGET} PUBLIC ${out_dir})
+  # The generated header is for the build tree (the SPIR-V itself is compiled into the library).
+  target_include_directories(${ARG_TARGET} PUBLIC $<BUILD_INTERFACE:${out_dir}>)
 endfunction()

@@ -12,7 +12,7 @@ add_library(fg_core
   core/text.cpp
   core/validate.cpp
 )
-target_include_directories(fg_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fg_core PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_core PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_core PRIVATE nlohmann_json::nlohmann_json)
 add_library(fg::core ALIAS fg_core)
@@ -24,7 +24,7 @@ add_library(fg_registry
   registry/skip.cpp
   registry/registry.cpp
 )
-target_include_directories(fg_registry PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fg_registry PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_registry PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_registry PUBLIC fg_core)
 add_library(fg::registry ALIAS fg_registry)
@@ -34,7 +34,7 @@ add_library(fg_yaml
   yaml/loader.cpp
   yaml/tree.cpp
 )
-target_include_directories(fg_yaml PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fg_yaml PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_yaml PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_yaml PUBLIC fg_registry PRIVATE yaml-cpp)
 add_library(fg::yaml ALIAS fg_yaml)
@@ -56,7 +56,7 @@ add_library(fg_vk
   vk/translate.cpp
   vk/upload.cpp
 )
-target_include_directories(fg_vk PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fg_vk PUBLIC ${FG_PUBLIC_INCLUDES})
 # `VkFoo x{VK_STRUCTURE_TYPE_FOO}` value-initialises the rest on purpose.
 target_compile_options(fg_vk PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
 target_link_libraries(fg_vk PUBLIC fg_core fg_registry Vulkan::Vulkan PRIVATE spdlog::spdlog)

@@ -54,3 +54,10 @@ gtest_discover_tests(fg_soak_tests PROPERTIES LABELS soak TIMEOUT 1200 DISCOVERY
 
 # Fuzz targets: their seeds and kept crash inputs replay as unit tests; FG_FUZZ builds libFuzzer.
 add_subdirectory(fuzz)
+
+# The installed package: `cmake --install` into a temporary prefix, then tools/examples/find_package
+# built out of tree against it with find_package(framegraph) and run. Label `install`.
+add_test(NAME install.FindPackageBuildsAndRunsTheExample
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
+set_tests_properties(install.FindPackageBuildsAndRunsTheExample PROPERTIES LABELS install TIMEOUT 600)

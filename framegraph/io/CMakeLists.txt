@@ -19,7 +19,7 @@ add_library(fg_io
   png.cpp
   read.cpp
 )
-target_include_directories(fg_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fg_io PUBLIC ${FG_PUBLIC_INCLUDES})
 target_include_directories(fg_io SYSTEM PRIVATE ${FG_STB_INCLUDE_DIR})
 target_compile_options(fg_io PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_io PUBLIC fg_core PRIVATE tinyexr::tinyexr ${FG_STB_LIBRARY})

@@ -4,7 +4,7 @@ add_library(fg_metrics
   hdr_flip.cpp
   metrics.cpp
 )
-target_include_directories(fg_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fg_metrics PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_metrics PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_metrics PUBLIC fg_io fg_core)
 add_library(fg::metrics ALIAS fg_metrics)

@@ -19,7 +19,7 @@ add_library(fg_scene STATIC
   detail/image_decode.cpp
   detail/tiny_gltf_impl.cpp
 )
-target_include_directories(fg_scene PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fg_scene PUBLIC ${FG_PUBLIC_INCLUDES})
 target_include_directories(fg_scene SYSTEM PRIVATE ${FG_TINYGLTF_INCLUDE_DIR} ${FG_STB_INCLUDE_DIR})
 # tinygltf's own image hooks stay off: the loader decodes images itself after bounds-checking them
 # (see detail/tiny_gltf_impl.cpp). These must be the same in every file that includes tiny_gltf.h,

@@ -1,0 +1,39 @@
+# `cmake --install`: headers, the libraries, the `fg` tool, the graphs and a CMake package, so an
+# engine's build does
+#
+#   find_package(framegraph 0.1 CONFIG REQUIRED)
+#   target_link_libraries(my_tests PRIVATE framegraph::core)        # schedules, no Vulkan
+#   target_link_libraries(my_engine PRIVATE framegraph::passes_vk)  # the backend and built-in passes
+#
+# Targets (namespace framegraph::): core, registry, yaml, io, metrics, scene, vk, passes (the
+# built-in pass types' schemas, CPU only) and passes_vk (their Vulkan implementations, SPIR-V
+# compiled in). The graphs go to <prefix>/share/framegraph/graphs; FRAMEGRAPH_GRAPHS_DIR names it.
+include(CMakePackageConfigHelpers)
+
+set(FG_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/framegraph)
+set(FG_INSTALLED_LIBRARIES fg_core fg_registry fg_yaml fg_io fg_metrics fg_scene fg_vk fg_passes fg_passes_vk)
+foreach(t ${FG_INSTALLED_LIBRARIES})
+  string(REGEX REPLACE "^fg_" "" name ${t})
+  set_target_properties(${t} PROPERTIES EXPORT_NAME ${name})
+endforeach()
+
+install(TARGETS ${FG_INSTALLED_LIBRARIES} EXPORT framegraphTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS fg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY framegraph passes DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
+install(DIRECTORY shaders DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/framegraph/graphs FILES_MATCHING PATTERN "*.yaml")
+
+install(EXPORT framegraphTargets NAMESPACE framegraph:: DESTINATION ${FG_INSTALL_CMAKEDIR})
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/framegraphConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/framegraphConfig.cmake
+                              INSTALL_DESTINATION ${FG_INSTALL_CMAKEDIR}
+                              PATH_VARS CMAKE_INSTALL_DATADIR)
+# 0.x: a minor version may break the API, so only the same minor version is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/framegraphConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/framegraphConfig.cmake ${PROJECT_BINARY_DIR}/framegraphConfigVersion.cmake
+        DESTINATION ${FG_INSTALL_CMAKEDIR})
