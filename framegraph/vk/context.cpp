@@ -175,13 +175,7 @@ Context::Context(const ContextOptions& opts) : counts_(std::make_unique<Counts>(
       throw Error(want.empty() ? "no Vulkan 1.3 device found (devices: " + (names.empty() ? "none" : names) + ")"
                                : "no Vulkan 1.3 device matches '" + want + "' (devices: " + names + ")");
     }
-    VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
-    VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
-    p2.pNext = &m3;
-    vkGetPhysicalDeviceProperties2(physical_, &p2);
-    props_ = p2.properties;
-    max_allocation_ = m3.maxMemoryAllocationSize;
-    vkGetPhysicalDeviceMemoryProperties(physical_, &mem_props_);
+    read_device_properties(false);
 
     vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);
     std::vector<VkQueueFamilyProperties> families(n);
@@ -240,9 +234,95 @@ Context::Context(const ContextOptions& opts) : counts_(std::make_unique<Counts>(
   }
 }
 
+void Context::read_device_properties(bool enable_gpu_timing) {
+  VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+  VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  p2.pNext = &m3;
+  vkGetPhysicalDeviceProperties2(physical_, &p2);
+  props_ = p2.properties;
+  max_allocation_ = m3.maxMemoryAllocationSize;
+  vkGetPhysicalDeviceMemoryProperties(physical_, &mem_props_);
+  if (enable_gpu_timing) {
+    std::uint32_t n = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);
+    std::vector<VkQueueFamilyProperties> families(n);
+    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, families.data());
+    if (queue_family_ < n && families[queue_family_].timestampValidBits > 0)
+      timestamp_period_ns_ = static_cast<double>(props_.limits.timestampPeriod);
+  }
+}
+
+Context::Context(const ExternalDevice& ext) : counts_(std::make_unique<Counts>()) {
+  owns_ = false;
+  if (!ext.instance || !ext.physical || !ext.device || !ext.queue)
+    throw Error("the external device needs its VkInstance, VkPhysicalDevice, VkDevice and VkQueue (one is null)");
+  instance_ = ext.instance;
+  physical_ = ext.physical;
+  device_ = ext.device;
+  queue_ = ext.queue;
+  queue_family_ = ext.queue_family;
+  read_device_properties(ext.enable_gpu_timing);
+  const std::string name = props_.deviceName;
+  if (props_.apiVersion < VK_API_VERSION_1_3)
+    throw Error(name + " is below Vulkan 1.3, which the backend needs");
+  std::uint32_t n = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);
+  std::vector<VkQueueFamilyProperties> families(n);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, families.data());
+  const VkQueueFlags both = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
+  if (queue_family_ >= n || (families[queue_family_].queueFlags & both) != both)
+    throw Error("queue family " + std::to_string(queue_family_) + " of " + name +
+                " does not support both graphics and compute, which the passes record on one queue");
+  // What was enabled, from the creation chain and pEnabledFeatures.
+  bool sync2 = false, dynamic_rendering = false, write_without_format = false;
+  if (ext.enabled_features) write_without_format = ext.enabled_features->shaderStorageImageWriteWithoutFormat;
+  for (auto* at = static_cast<const VkBaseInStructure*>(ext.enabled_features_chain); at; at = at->pNext) {
+    switch (at->sType) {
+      case VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2:
+        write_without_format = write_without_format ||
+                               reinterpret_cast<const VkPhysicalDeviceFeatures2*>(at)->features.shaderStorageImageWriteWithoutFormat;
+        break;
+      case VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES: {
+        const auto* f = reinterpret_cast<const VkPhysicalDeviceVulkan13Features*>(at);
+        sync2 = sync2 || f->synchronization2;
+        dynamic_rendering = dynamic_rendering || f->dynamicRendering;
+        break;
+      }
+      case VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SYNCHRONIZATION_2_FEATURES:
+        sync2 = sync2 || reinterpret_cast<const VkPhysicalDeviceSynchronization2Features*>(at)->synchronization2;
+        break;
+      case VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DYNAMIC_RENDERING_FEATURES:
+        dynamic_rendering = dynamic_rendering ||
+                            reinterpret_cast<const VkPhysicalDeviceDynamicRenderingFeatures*>(at)->dynamicRendering;
+        break;
+      default:
+        break;
+    }
+  }
+  std::string missing;
+  if (!sync2) missing += " synchronization2";
+  if (!dynamic_rendering) missing += " dynamicRendering";
+  if (!write_without_format) missing += " shaderStorageImageWriteWithoutFormat";
+  if (!missing.empty())
+    throw Error("the external device was created without features the passes need:" + missing +
+                " (enable them in vkCreateDevice and list them in ExternalDevice::enabled_features_chain)");
+  VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  pi.queueFamilyIndex = queue_family_;
+  check(vkCreateCommandPool(device_, &pi, nullptr, &pool_), "vkCreateCommandPool");
+  spdlog::info("vulkan device: {} (the caller's)", props_.deviceName);
+}
+
 Context::~Context() { destroy(); }
 
 void Context::destroy() {
+  if (!owns_) {  // the caller's device: only the pool is ours
+    if (device_ && pool_) vkDestroyCommandPool(device_, pool_, nullptr);
+    pool_ = VK_NULL_HANDLE;
+    device_ = VK_NULL_HANDLE;
+    instance_ = VK_NULL_HANDLE;
+    return;
+  }
   if (device_) {
     vkDeviceWaitIdle(device_);
     if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);
@@ -268,7 +348,7 @@ ValidationCounts Context::validation_counts() const {
 }
 
 ValidationCounts Context::close() {
-  if (device_) {
+  if (device_ && owns_) {
     vkDeviceWaitIdle(device_);
     if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);
     pool_ = VK_NULL_HANDLE;

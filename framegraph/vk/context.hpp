@@ -19,6 +19,25 @@ struct ContextOptions {
   bool enable_gpu_timing = true;
 };
 
+/// A device the caller created and keeps (an engine's): the context records and submits on it and
+/// destroys only what it made itself (its command pool). The caller creates it with Vulkan 1.3
+/// and keeps it alive, and idle on the context's work, until the context is gone.
+struct ExternalDevice {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkPhysicalDevice physical = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;  ///< of `queue_family`, which must support graphics and compute
+  std::uint32_t queue_family = 0;
+  /// What the device was created with: the pNext chain of its VkDeviceCreateInfo (a
+  /// VkPhysicalDeviceFeatures2, VkPhysicalDeviceVulkan13Features, VkPhysicalDeviceSynchronization2Features
+  /// and VkPhysicalDeviceDynamicRenderingFeatures are read; other structures are skipped) and its
+  /// pEnabledFeatures, either may be null. The passes need synchronization2, dynamicRendering and
+  /// shaderStorageImageWriteWithoutFormat; a device without them is refused, naming what is missing.
+  const void* enabled_features_chain = nullptr;
+  const VkPhysicalDeviceFeatures* enabled_features = nullptr;
+  bool enable_gpu_timing = true;
+};
+
 /// What the debug messenger saw.
 struct ValidationCounts {
   int errors = 0;
@@ -32,6 +51,13 @@ class Context {
  public:
   /// Throws vk::Error with a message saying what is missing (no device, no validation layer...).
   explicit Context(const ContextOptions& opts = {});
+  /// Uses the caller's device (see ExternalDevice). Throws vk::Error naming what is missing or
+  /// wrong: a null handle, a device below Vulkan 1.3, a queue family without graphics and compute,
+  /// a feature the passes need that was not enabled. Validation is the caller's (its layer and
+  /// messenger): validation_counts() stays empty.
+  explicit Context(const ExternalDevice& device);
+  /// False for a context made from an ExternalDevice.
+  bool owns_device() const { return owns_; }
   ~Context();
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
@@ -72,6 +98,8 @@ class Context {
 
  private:
   void destroy();
+  /// Properties, memory properties, the largest allocation and the timestamp period of physical_.
+  void read_device_properties(bool enable_gpu_timing);
   VkCommandBuffer begin_one_time();
   void end_and_wait(VkCommandBuffer cmd);
   static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
@@ -90,6 +118,7 @@ class Context {
   bool validation_ = false;
   double timestamp_period_ns_ = 0;
   VkDeviceSize max_allocation_ = VkDeviceSize{1} << 30;
+  bool owns_ = true;
   struct Counts;
   std::unique_ptr<Counts> counts_;
 };
