@@ -5,6 +5,7 @@ add_library(fg_core
   core/builder.cpp
   core/cull.cpp
   core/diagnostics.cpp
+  core/expect.cpp
   core/format.cpp
   core/memory.cpp
   core/plan.cpp
@@ -31,6 +32,7 @@ add_library(fg::registry ALIAS fg_registry)
 
 # yaml: YAML files -> GraphDesc with file:line:column diagnostics.
 add_library(fg_yaml
+  yaml/expect_rules.cpp
   yaml/loader.cpp
   yaml/tree.cpp
 )

@@ -24,3 +24,5 @@ fi
 "$prefix/example-build/run_installed_graph"
 # The installed fg finds nothing of the build tree either.
 "$prefix/root/bin/fg" validate "$prefix/root/share/framegraph/graphs/default.yaml"
+"$prefix/root/bin/fg" plan "$prefix/root/share/framegraph/graphs/default.yaml" --size 1280x720 \
+  --expect "$source/tools/examples/plan_expectations/default.expect.yaml"

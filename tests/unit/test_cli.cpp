@@ -604,3 +604,38 @@ TEST_F(CliCompare, FlipOptionForcesTheKind) {
 
 }  // namespace
 }  // namespace fg
+
+namespace fg {
+namespace {
+
+class CliExpect : public Cli {};
+
+TEST_F(CliExpect, TheDefaultGraphsExpectationsHoldAndABrokenOneIsNamedWithItsLine) {
+  const std::string graph = quoted(std::string(FG_SOURCE_DIR) + "/graphs/default.yaml");
+  const std::string rules = std::string(FG_SOURCE_DIR) + "/tools/examples/plan_expectations/default.expect.yaml";
+  const auto ok = fg("plan " + graph + " --size 1280x720 --expect " + quoted(rules));
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_THAT(ok.out, HasSubstr("10 of 10 expectation(s)"));
+  EXPECT_TRUE(ok.err.empty()) << ok.err;
+
+  const std::string bad = write("bad.yaml", "expect:\n  - runs_before: [gbuffer, lighting]\n  - culled: taa\n"
+                                            "  - memory_at_most: 1 MiB\n");
+  const auto fails = fg("plan " + graph + " --expect " + quoted(bad));
+  EXPECT_EQ(fails.code, 1);
+  EXPECT_THAT(fails.out, HasSubstr("1 of 3 expectation(s)"));
+  EXPECT_THAT(fails.err, HasSubstr(bad + ":3:5: error: expected culled: taa: pass 'taa' is live"));
+  EXPECT_THAT(fails.err, HasSubstr(bad + ":4:5: error: expected memory_at_most: 1 MiB: the plan allocates"));
+  EXPECT_THAT(fails.err, ::testing::Not(HasSubstr(":2:5")));
+
+  const std::string malformed = write("malformed.yaml", "expect:\n  - before: [a, b]\n");
+  const auto broken = fg("plan " + graph + " --expect " + quoted(malformed));
+  EXPECT_EQ(broken.code, 1);
+  EXPECT_THAT(broken.err, HasSubstr(malformed + ":2:5: error: unknown expectation 'before'"));
+  EXPECT_TRUE(broken.out.empty()) << broken.out;
+  const auto missing = fg("plan " + graph + " --expect " + quoted(dir_ + "/none.yaml"));
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("none.yaml"));
+}
+
+}  // namespace
+}  // namespace fg

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "framegraph/core/plan.hpp"
+#include "framegraph/yaml/expect_rules.hpp"
 #include "framegraph/yaml/loader.hpp"
 
 namespace fg::cli {
@@ -52,6 +53,23 @@ int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {
   }
   spdlog::info("{}: {} passes, {} live, {} physical resources", args.graph, plan.graph.passes.size(), plan.order.size(),
                plan.lifetimes.phys.size());
+  if (!args.expect.empty()) {
+    Diagnostics rule_diags;
+    const auto rules = yaml::load_expect_rules_file(args.expect, rule_diags);
+    if (!rules) {
+      std::cerr << rule_diags.format() << args.expect << ": " << rule_diags.error_count() << " error(s)\n";
+      return kExitInvalid;
+    }
+    Diagnostics failed;
+    for (const auto& rule : *rules)
+      if (const auto r = yaml::check_rule(plan, rule); !r)
+        failed.error(rule.loc, "expected " + rule.text + ": " + r.message);
+    std::cerr << failed.format();
+    const std::size_t held = rules->size() - static_cast<std::size_t>(failed.error_count());
+    std::cout << args.graph << ": " << held << " of " << rules->size() << " expectation(s) of " << args.expect
+              << " hold\n";
+    return failed.has_errors() ? kExitInvalid : kExitOk;
+  }
   if (validate_only) {
     std::cout << args.graph << ": ok (" << plan.order.size() << " of " << plan.graph.passes.size() << " passes live, "
               << plan.lifetimes.phys.size() << " resources)\n";

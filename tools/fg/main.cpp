@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
   json_flag->excludes(dot_flag);
   plan_cmd->add_option("--size", plan.size, "output size WxH, overriding the file's `size`");
   plan_cmd->add_flag("--no-alias", plan.no_alias, "give every transient its own memory (to compare)");
+  plan_cmd->add_option("--expect", plan.expect,
+                       "check the plan against an expectations file (runs_before, culled, share_memory, ...) "
+                       "instead of printing it; exit 1 naming each that fails");
   plan_cmd->add_option("--max-heap-bytes", plan.max_heap_bytes, "split heaps at this size, 65536..2^40 (default 2 GiB)")
       ->check(CLI::Range(std::uint64_t{65536}, fg::kMaxResourceBytes));
 

@@ -1,8 +1,13 @@
 // A schedule test as a user writes one against the installed core: declare a graph, compile it
-// on the CPU, and check what the compiler decided. Exit status 0 when every check holds.
+// on the CPU, and check what the compiler decided with the assertions of
+// framegraph/core/expect.hpp, whose messages name the graph's passes and resources. It needs no
+// test framework; with GoogleTest each check is `EXPECT_TRUE(r) << r;`. Exit status 0 when every
+// check holds.
 #include <cstdio>
+#include <iostream>
 
 #include "framegraph/core/builder.hpp"
+#include "framegraph/core/expect.hpp"
 #include "framegraph/core/plan.hpp"
 
 int main() {
@@ -11,28 +16,34 @@ int main() {
   b.texture("lit", fg::Format::rgba16f);
   b.texture("debug", fg::Format::rgba8);
   b.texture("bloom", fg::Format::rgba16f);
+  b.texture("taa", fg::Format::rgba16f).history();
   b.texture("ldr", fg::Format::rgba8);
   b.pass("gbuffer").write("gbuffer");
   b.pass("lighting").read("gbuffer").write("lit");
   b.pass("debug_view").read("gbuffer").write("debug");  // nothing reads it: culled
   b.pass("bloom").read("lit").write("bloom");
-  b.pass("tonemap").read("bloom").write("ldr");
+  b.pass("temporal").read("bloom").read_prev("taa").write("taa");
+  b.pass("tonemap").read("taa").write("ldr");
   b.output("ldr");
   fg::Diagnostics diags;
   const fg::CompiledGraph plan = fg::compile(std::move(b).build(), {}, diags);
+  if (diags.has_errors()) {
+    std::cerr << diags.format();
+    return 1;
+  }
+  namespace expect = fg::expect;
   int failures = 0;
-  auto check = [&](bool ok, const char* what) {
-    std::printf("%s %s\n", ok ? "ok  " : "FAIL", what);
-    failures += ok ? 0 : 1;
+  auto check = [&](const expect::Result& r, const char* what) {
+    std::cout << (r ? "ok   " : "FAIL ") << what << (r ? "" : ": ") << (r ? "" : r.message) << "\n";
+    failures += r ? 0 : 1;
   };
-  check(!diags.has_errors(), "the graph compiles");
-  check(plan.is_culled("debug_view"), "an unread pass is culled");
-  check(plan.position_of("gbuffer") < plan.position_of("lighting") &&
-            plan.position_of("lighting") < plan.position_of("tonemap"),
-        "passes run after what they read");
-  // The G-buffer is dead once lighting has read it: bloom may take its memory.
-  check(plan.memory.aliased_bytes < plan.memory.unaliased_bytes, "transients whose lifetimes do not overlap alias");
-  check(!plan.barriers_before("lighting").empty(), "lighting waits for the G-buffer's write");
-  if (diags.has_errors()) std::fputs(diags.format().c_str(), stderr);
+  check(expect::culled(plan, "debug_view"), "an unread pass is culled");
+  check(expect::runs_before(plan, "lighting", "bloom"), "passes run after what they read");
+  check(expect::runs_before(plan, "temporal", "tonemap"), "the tonemap reads TAA's output");
+  // The G-buffer is dead before TAA writes this frame's output: it borrows that memory.
+  check(expect::share_memory(plan, "gbuffer", "taa"), "the G-buffer lives in TAA's memory until TAA writes it");
+  check(expect::never_share_memory(plan, "taa", "taa@prev"), "this frame's TAA output never overwrites last frame's");
+  check(expect::two_copies(plan, "taa"), "last frame's TAA output is kept beside this frame's");
+  check(expect::memory_at_most(plan, 40u << 20), "the frame fits in 40 MiB");
   return failures == 0 ? 0 : 1;
 }

@@ -1,0 +1,152 @@
+#include "framegraph/core/expect.hpp"
+
+#include <cstdio>
+#include <string>
+
+#include "framegraph/core/text.hpp"
+
+namespace fg::expect {
+namespace {
+
+Result fail(std::string message) { return {false, std::move(message)}; }
+
+std::string q(std::string_view s) { return quote(std::string(s)); }
+
+// The pass's declaration index, or a failure naming the passes there are.
+int pass_or(const CompiledGraph& plan, std::string_view name, Result& why) {
+  const int i = plan.pass_index(std::string(name));
+  if (i >= 0) return i;
+  std::string names;
+  for (std::size_t k = 0; k < plan.graph.passes.size() && k < 12; ++k)
+    names += (k ? ", " : "") + plan.graph.passes[k].name;
+  if (plan.graph.passes.size() > 12) names += ", ...";
+  why = fail("the graph has no pass " + q(name) + " (its passes: " + names + ")");
+  return -1;
+}
+
+int physical_or(const CompiledGraph& plan, std::string_view name, Result& why) {
+  const int i = plan.physical_index(std::string(name));
+  if (i >= 0) return i;
+  why = fail("the plan has no resource " + q(name) +
+             " (it is not declared, or culled with every pass that uses it; a previous-frame copy is 'x@prev')");
+  return -1;
+}
+
+std::string bytes_text(std::uint64_t b) {
+  const double mib = static_cast<double>(b) / (1024.0 * 1024.0);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%llu bytes (%.2f MiB)", static_cast<unsigned long long>(b), mib);
+  return buf;
+}
+
+std::string where(const CompiledGraph& plan, int phys) {
+  const auto& p = plan.memory.placements[static_cast<std::size_t>(phys)];
+  if (p.heap < 0) return "not placed (imported)";
+  return "heap " + std::to_string(p.heap) + ", bytes " + std::to_string(p.offset) + ".." +
+         std::to_string(p.offset + p.size);
+}
+
+bool overlap(const Placement& a, const Placement& b) {
+  return a.heap >= 0 && a.heap == b.heap && a.offset < b.offset + b.size && b.offset < a.offset + a.size;
+}
+
+}  // namespace
+
+Result runs_before(const CompiledGraph& plan, std::string_view first, std::string_view second) {
+  Result why;
+  if (pass_or(plan, first, why) < 0 || pass_or(plan, second, why) < 0) return why;
+  const int a = plan.position_of(std::string(first)), b = plan.position_of(std::string(second));
+  if (a < 0) return fail("pass " + q(first) + " is culled, so it does not run before " + q(second));
+  if (b < 0) return fail("pass " + q(second) + " is culled, so " + q(first) + " does not run before it");
+  if (a >= b)
+    return fail("pass " + q(first) + " runs at position " + std::to_string(a) + ", after " + q(second) +
+                " at position " + std::to_string(b));
+  return {};
+}
+
+Result culled(const CompiledGraph& plan, std::string_view pass) {
+  Result why;
+  if (pass_or(plan, pass, why) < 0) return why;
+  const int pos = plan.position_of(std::string(pass));
+  if (pos >= 0) return fail("pass " + q(pass) + " is live: it runs at position " + std::to_string(pos));
+  return {};
+}
+
+Result live(const CompiledGraph& plan, std::string_view pass) {
+  Result why;
+  if (pass_or(plan, pass, why) < 0) return why;
+  if (plan.position_of(std::string(pass)) < 0)
+    return fail("pass " + q(pass) + " is culled: no output, exported resource or side effect needs what it writes");
+  return {};
+}
+
+Result share_memory(const CompiledGraph& plan, std::string_view a, std::string_view b) {
+  Result why;
+  const int i = physical_or(plan, a, why), j = i < 0 ? -1 : physical_or(plan, b, why);
+  if (i < 0 || j < 0) return why;
+  const auto& pa = plan.memory.placements[static_cast<std::size_t>(i)];
+  const auto& pb = plan.memory.placements[static_cast<std::size_t>(j)];
+  if (!overlap(pa, pb))
+    return fail(q(a) + " (" + where(plan, i) + ") and " + q(b) + " (" + where(plan, j) + ") do not share memory");
+  return {};
+}
+
+Result never_share_memory(const CompiledGraph& plan, std::string_view a, std::string_view b) {
+  Result why;
+  const int i = physical_or(plan, a, why), j = i < 0 ? -1 : physical_or(plan, b, why);
+  if (i < 0 || j < 0) return {};  // what is not placed shares nothing
+  const auto& pa = plan.memory.placements[static_cast<std::size_t>(i)];
+  const auto& pb = plan.memory.placements[static_cast<std::size_t>(j)];
+  if (overlap(pa, pb))
+    return fail(q(a) + " (" + where(plan, i) + ") and " + q(b) + " (" + where(plan, j) +
+                ") share memory: their lifetimes do not overlap, so the placer aliased them");
+  return {};
+}
+
+Result memory_at_most(const CompiledGraph& plan, std::uint64_t bytes) {
+  if (plan.memory.aliased_bytes > bytes)
+    return fail("the plan allocates " + bytes_text(plan.memory.aliased_bytes) + ", over " + bytes_text(bytes) +
+                " (peak live " + bytes_text(plan.memory.peak_live_bytes) + ", unaliased " +
+                bytes_text(plan.memory.unaliased_bytes) + ")");
+  return {};
+}
+
+Result no_barrier_between(const CompiledGraph& plan, std::string_view first, std::string_view second,
+                          std::string_view resource) {
+  Result why = runs_before(plan, first, second);
+  if (!why) return why;
+  const int r = physical_or(plan, resource, why);
+  if (r < 0) return why;
+  const int a = plan.position_of(std::string(first)), b = plan.position_of(std::string(second));
+  for (int pos = a + 1; pos <= b; ++pos)
+    for (const auto& barrier : plan.barriers.before_pass[static_cast<std::size_t>(pos)])
+      if (barrier.resource == r) {
+        const auto& pass = plan.graph.passes[static_cast<std::size_t>(plan.order[static_cast<std::size_t>(pos)])];
+        return fail("a barrier on " + q(resource) + " is recorded before pass " + quote(pass.name) + " (" +
+                    std::string(to_string(barrier.old_layout)) + " -> " + std::string(to_string(barrier.new_layout)) +
+                    (barrier.aliasing ? ", taking over aliased memory" : "") + "), between " + q(first) + " and " +
+                    q(second));
+      }
+  return {};
+}
+
+Result two_copies(const CompiledGraph& plan, std::string_view history_resource) {
+  const std::string name(history_resource);
+  Result why;
+  const int cur = physical_or(plan, name, why);
+  if (cur < 0) return why;
+  const int prev = plan.physical_index(name + "@prev");
+  if (prev < 0) {
+    for (const auto& res : plan.graph.resources)
+      if (res.name == name && !res.history)
+        return fail(q(name) + " is not a history resource (add `history: true`)");
+    return fail(q(name) + " has one copy: no live pass reads " + q(name + "@prev"));
+  }
+  const auto& pc = plan.memory.placements[static_cast<std::size_t>(cur)];
+  const auto& pp = plan.memory.placements[static_cast<std::size_t>(prev)];
+  if (overlap(pc, pp))
+    return fail(q(name) + " and " + q(name + "@prev") + " share memory (" + where(plan, cur) + ")");
+  return {};
+}
+
+}  // namespace fg::expect

@@ -1,0 +1,164 @@
+#include "framegraph/yaml/expect_rules.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "framegraph/core/text.hpp"
+#include "framegraph/yaml/tree.hpp"
+
+namespace fg::yaml {
+namespace {
+
+constexpr std::size_t kMaxRulesFileBytes = 1u << 20;
+
+struct RuleShape {
+  const char* name;
+  int names;  ///< pass/resource names it takes (0: a size)
+  const char* usage;
+};
+constexpr RuleShape kRules[] = {
+    {"runs_before", 2, "runs_before: [FIRST_PASS, SECOND_PASS]"},
+    {"culled", 1, "culled: PASS"},
+    {"live", 1, "live: PASS"},
+    {"share_memory", 2, "share_memory: [RESOURCE, RESOURCE]"},
+    {"never_share_memory", 2, "never_share_memory: [RESOURCE, RESOURCE]"},
+    {"memory_at_most", 0, "memory_at_most: 256 MiB"},
+    {"no_barrier_between", 3, "no_barrier_between: [FIRST_PASS, SECOND_PASS, RESOURCE]"},
+    {"two_copies", 1, "two_copies: HISTORY_RESOURCE"},
+};
+
+// "123", "64 MiB", "1.5 GiB" -> bytes; false when malformed or beyond 2^63.
+bool parse_bytes(const std::string& text, std::uint64_t& out) {
+  std::string s = text;
+  double scale = 1;
+  for (const auto& [suffix, mult] : {std::pair{"GiB", 1024.0 * 1024 * 1024}, std::pair{"MiB", 1024.0 * 1024},
+                                     std::pair{"KiB", 1024.0}, std::pair{"B", 1.0}})
+    if (s.size() > std::strlen(suffix) && s.ends_with(suffix)) {
+      s.resize(s.size() - std::strlen(suffix));
+      scale = mult;
+      break;
+    }
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || ptr != s.data() + s.size() || !(v >= 0) || v * scale > 9.2e18) return false;
+  out = static_cast<std::uint64_t>(std::llround(v * scale));
+  return true;
+}
+
+std::optional<std::vector<ExpectRule>> load(const detail::Node& root, const std::string& file, Diagnostics& diags) {
+  const int before = diags.error_count();
+  const detail::Node* list = root.is_map() ? root.get("expect") : nullptr;
+  if (!list || !list->is_sequence()) {
+    diags.error(root.loc.known() ? root.loc : SourceLoc{file, 1, 1}, "an expectations file is a map with an `expect:` list",
+                "write `expect:` and under it one `- rule: ...` per line");
+    return std::nullopt;
+  }
+  for (const auto& [key, value] : root.entries)
+    if (key->value != "expect")
+      diags.error(key->loc, "unknown key " + quote(key->value) + " in an expectations file", "only `expect:` is read");
+  std::vector<std::string> names;
+  for (const auto& r : kRules) names.emplace_back(r.name);
+  std::vector<ExpectRule> rules;
+  for (const auto& item : list->items) {
+    if (!item->is_map() || item->entries.size() != 1) {
+      diags.error(item->loc, "each expectation is one `rule: arguments` entry", "for example `- runs_before: [a, b]`");
+      continue;
+    }
+    const auto& [key, value] = item->entries.front();
+    const RuleShape* shape = nullptr;
+    for (const auto& r : kRules)
+      if (key->value == r.name) shape = &r;
+    if (!shape) {
+      diags.error(key->loc, "unknown expectation " + quote(key->value), suggest(key->value, names, "expectations"));
+      continue;
+    }
+    ExpectRule rule;
+    rule.kind = shape->name;
+    rule.loc = key->loc;
+    if (shape->names == 0) {
+      if (!value->is_scalar() || !parse_bytes(value->value, rule.bytes)) {
+        diags.error(value->loc, std::string(shape->name) + " takes a size in bytes, or with KiB, MiB or GiB",
+                    std::string("write `") + shape->usage + "`");
+        continue;
+      }
+      rule.text = std::string(shape->name) + ": " + value->value;
+    } else {
+      std::vector<std::string> args;
+      bool scalars = true;
+      if (value->is_scalar()) {
+        args.push_back(value->value);
+      } else if (value->is_sequence()) {
+        for (const auto& a : value->items) {
+          scalars = scalars && a->is_scalar() && !a->value.empty();
+          if (a->is_scalar()) args.push_back(a->value);
+        }
+      } else {
+        scalars = false;
+      }
+      if (!scalars || static_cast<int>(args.size()) != shape->names) {
+        diags.error(value->loc,
+                    std::string(shape->name) + " takes " + std::to_string(shape->names) + " name(s), got " +
+                        std::to_string(args.size()),
+                    std::string("write `") + shape->usage + "`");
+        continue;
+      }
+      std::string joined;
+      for (const auto& a : args) joined += (joined.empty() ? "" : ", ") + a;
+      rule.text = std::string(shape->name) + ": " + (args.size() == 1 ? joined : "[" + joined + "]");
+      rule.args = std::move(args);
+    }
+    rules.push_back(std::move(rule));
+  }
+  if (diags.error_count() > before) return std::nullopt;
+  return rules;
+}
+
+}  // namespace
+
+std::optional<std::vector<ExpectRule>> load_expect_rules_string(const std::string& text, const std::string& filename,
+                                                                Diagnostics& diags) {
+  if (text.size() > kMaxRulesFileBytes) {
+    diags.error({filename, 0, 0}, "the file is over " + std::to_string(kMaxRulesFileBytes) + " bytes",
+                "an expectations file is a few hundred lines at most");
+    return std::nullopt;
+  }
+  auto root = detail::parse(text, filename, {32, 100000}, diags);
+  if (!root) return std::nullopt;
+  return load(*root, filename, diags);
+}
+
+std::optional<std::vector<ExpectRule>> load_expect_rules_file(const std::string& path, Diagnostics& diags) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    diags.error({path, 0, 0}, "is a directory, not an expectations file", "give the path of a .yaml file");
+    return std::nullopt;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    diags.error({path, 0, 0}, "cannot open the file", "check the path");
+    return std::nullopt;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_expect_rules_string(ss.str(), path, diags);
+}
+
+expect::Result check_rule(const CompiledGraph& plan, const ExpectRule& rule) {
+  const auto& a = rule.args;
+  if (rule.kind == "runs_before") return expect::runs_before(plan, a[0], a[1]);
+  if (rule.kind == "culled") return expect::culled(plan, a[0]);
+  if (rule.kind == "live") return expect::live(plan, a[0]);
+  if (rule.kind == "share_memory") return expect::share_memory(plan, a[0], a[1]);
+  if (rule.kind == "never_share_memory") return expect::never_share_memory(plan, a[0], a[1]);
+  if (rule.kind == "memory_at_most") return expect::memory_at_most(plan, rule.bytes);
+  if (rule.kind == "no_barrier_between") return expect::no_barrier_between(plan, a[0], a[1], a[2]);
+  if (rule.kind == "two_copies") return expect::two_copies(plan, a[0]);
+  return {false, "unknown expectation " + quote(rule.kind)};
+}
+
+}  // namespace fg::yaml

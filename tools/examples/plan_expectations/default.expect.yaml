@@ -1,0 +1,17 @@
+# What graphs/default.yaml's plan must keep doing, checked in CI by
+#   fg plan graphs/default.yaml --size 1280x720 --expect tools/examples/plan_expectations/default.expect.yaml
+# A pipeline repository keeps such a file beside each graph; framegraph/yaml/expect_rules.hpp lists the rules.
+expect:
+  - runs_before: [gbuffer, lighting]
+  - runs_before: [ssr, reflections]
+  - runs_before: [taa, dof]
+  - live: dof
+  # Last frame's TAA output and reflections stay in their own memory while this frame writes its own.
+  - two_copies: taa_out
+  - two_copies: reflection
+  - never_share_memory: [taa_out, taa_out@prev]
+  # Once the reflection pass has read last frame's reflections, that memory serves the lit colour.
+  - share_memory: [lit, reflection@prev]
+  # The G-buffer normal is only sampled after lighting: no barrier between its readers.
+  - no_barrier_between: [ssr, composite, normal]
+  - memory_at_most: 80 MiB
