@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "framegraph/core/builder.hpp"
+#include "framegraph/core/plan.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
@@ -112,6 +113,25 @@ int main(int argc, char** argv) {
     for (const auto& n : g.bypassed()) names.push_back(n);
   }
 
+  // A resize: the whole GpuGraph built again at another size (compile, images, memory, pipelines,
+  // descriptor sets), as an engine does when its window changes; and the CPU compile alone.
+  std::vector<double> rebuild_ms, compile_ms;
+  const fg::Extent2D resized{extent.width + 16, extent.height + 8};
+  for (int r = 0; r < 5; ++r) {
+    fg::vk::GpuGraphOptions o;
+    o.compile.output_size = r % 2 ? extent : resized;
+    o.user = &rt;
+    o.allow_bypass = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    fg::vk::GpuGraph rebuilt(ctx, *graph, lib, o, diags);
+    rebuild_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    fg::Diagnostics scratch;
+    const auto t1 = std::chrono::steady_clock::now();
+    const auto compiled = fg::compile(*graph, o.compile, scratch);
+    compile_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
+    (void)compiled;
+  }
+
   // Per-pass wall time: frames of growing prefixes of the schedule (passes up to i kept as side
   // effects, everything after culled), each minus the one before. Timestamps are reported too, but
   // lavapipe runs work behind them, so on it the prefix differences are the numbers to trust.
@@ -154,6 +174,10 @@ int main(int argc, char** argv) {
   std::printf("\nwhole frame, submitted and waited: median %.3f ms (sum of the prefix differences %.3f ms)\n",
               prefix_ms.empty() ? 0.0 : prefix_ms.back(), total);
   std::printf("CPU time to record a frame: median %.4f ms over %zu recordings\n", median(record_ms), record_ms.size());
+  std::printf(
+      "GpuGraph rebuilt after a resize (%ux%u and back): median %.1f ms over %zu builds, of which the CPU compile "
+      "%.3f ms\n",
+      resized.width, resized.height, median(rebuild_ms), rebuild_ms.size(), median(compile_ms));
   auto mib = [](std::uint64_t b) { return static_cast<double>(b) / (1024.0 * 1024.0); };
   std::printf(
       "\ntransient memory: unaliased %.2f MiB, aliased %.2f MiB (peak live %.2f MiB); allocated on the device: "
