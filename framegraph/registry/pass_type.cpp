@@ -1,5 +1,7 @@
 #include "framegraph/registry/pass_type.hpp"
 
+#include <cmath>
+
 namespace fg {
 
 std::string_view to_string(ParamType t) {
@@ -54,26 +56,46 @@ std::string PassDecl::enum_param(const std::string& n) const {
 }
 
 ParamSchema param_bool(std::string name, bool def, std::string doc) {
-  return {std::move(name), ParamType::boolean, {def, {}}, std::nullopt, std::nullopt, {}, std::move(doc)};
+  return {std::move(name), ParamType::boolean, {def, {}}, std::nullopt, std::nullopt, {}, std::move(doc), {}};
 }
 
 ParamSchema param_int(std::string name, std::int64_t def, std::int64_t min, std::int64_t max, std::string doc) {
   return {std::move(name), ParamType::integer, {def, {}}, static_cast<double>(min), static_cast<double>(max), {},
-          std::move(doc)};
+          std::move(doc), {}};
 }
 
 ParamSchema param_float(std::string name, double def, double min, double max, std::string doc) {
-  return {std::move(name), ParamType::number, {def, {}}, min, max, {}, std::move(doc)};
+  return {std::move(name), ParamType::number, {def, {}}, min, max, {}, std::move(doc), {}};
 }
 
 ParamSchema param_enum(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
   return {std::move(name), ParamType::enumeration, {std::move(def), {}}, std::nullopt,
-          std::nullopt,    std::move(choices),     std::move(doc)};
+          std::nullopt,    std::move(choices),     std::move(doc), {}};
+}
+
+ParamSchema quality_knob(ParamSchema p, std::vector<double> values) {
+  p.sweep.clear();
+  switch (p.type) {
+    case ParamType::boolean:
+      if (values.empty()) values = {0, 1};
+      for (double v : values) p.sweep.push_back({v != 0, {}});
+      break;
+    case ParamType::enumeration:
+      for (const auto& c : p.choices) p.sweep.push_back({c, {}});
+      break;
+    case ParamType::integer:
+      for (double v : values) p.sweep.push_back({static_cast<std::int64_t>(std::llround(v)), {}});
+      break;
+    default:
+      for (double v : values) p.sweep.push_back({v, {}});
+      break;
+  }
+  return p;
 }
 
 ParamSchema param_vec(std::string name, std::vector<double> def, double min, double max, std::string doc) {
   const ParamType t = def.size() == 2 ? ParamType::vec2 : def.size() == 3 ? ParamType::vec3 : ParamType::vec4;
-  return {std::move(name), t, {std::move(def), {}}, min, max, {}, std::move(doc)};
+  return {std::move(name), t, {std::move(def), {}}, min, max, {}, std::move(doc), {}};
 }
 
 SlotSchema in_texture(std::string name, std::vector<Format> formats, std::string doc, bool optional) {

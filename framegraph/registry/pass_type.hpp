@@ -25,6 +25,9 @@ struct ParamSchema {
   std::optional<double> max;
   std::vector<std::string> choices;  ///< enumerations
   std::string doc;                   ///< one line, with units
+  /// A quality knob: the values a speed/accuracy sweep of this param tries, the cheap end first
+  /// where there is one (quality_knob below). Empty: not a knob. `fg passes TYPE` lists them.
+  std::vector<ParamValue> sweep;
 };
 
 /// One input or output slot.
@@ -117,6 +120,10 @@ ParamSchema param_int(std::string name, std::int64_t def, std::int64_t min, std:
 ParamSchema param_float(std::string name, double def, double min, double max, std::string doc);
 ParamSchema param_enum(std::string name, std::string def, std::vector<std::string> choices, std::string doc);
 ParamSchema param_vec(std::string name, std::vector<double> def, double min, double max, std::string doc);
+/// `p` marked as a quality knob swept over `values`, each converted to p's type (integers for an
+/// int param). A bool knob sweeps false and true and an enumeration its choices in order, when
+/// `values` is empty.
+ParamSchema quality_knob(ParamSchema p, std::vector<double> values = {});
 
 SlotSchema in_texture(std::string name, std::vector<Format> formats, std::string doc, bool optional = false);
 SlotSchema in_history(std::string name, std::vector<Format> formats, std::string doc, bool optional = false);

@@ -96,7 +96,7 @@ void register_dof(Registry& reg) {
   g.outputs.back().scratch_when = "median";
   g.params = lens_params();
   g.params.push_back(param_int("tile_size", 16, 4, 64, "tile edge in pixels for max-CoC / closest depth"));
-  g.params.push_back(param_int("rings", 3, 1, 8, "sample rings of the gather kernel (8 r samples on ring r)"));
+  g.params.push_back(quality_knob(param_int("rings", 3, 1, 8, "sample rings of the gather kernel (8 r samples on ring r)"), {2, 3, 4, 5, 6}));
   g.params.push_back(param_enum("separation", "signed_coc", {"signed_coc", "tile_depth"},
                                 "near/far split: by the CoC's sign, or by depth against the tile's closest depth"));
   g.params.push_back(param_enum("tile_sampling", "point", {"point", "linear"},
@@ -107,8 +107,8 @@ void register_dof(Registry& reg) {
   g.params.push_back(param_bool("background_fill", true,
                                 "behind a blurred near pixel, background samples count whatever their CoC "
                                 "(stand-ins for the background it hides)"));
-  g.params.push_back(param_bool("median", true, "3x3 median of the gathered layers"));
-  g.params.push_back(param_bool("half_resolution", false, "gather at half resolution, upsample in the composite"));
+  g.params.push_back(quality_knob(param_bool("median", true, "3x3 median of the gathered layers")));
+  g.params.push_back(quality_knob(param_bool("half_resolution", false, "gather at half resolution, upsample in the composite"), {1, 0}));
   g.needed = dof_needed;
   g.check = check_lens;
   reg.add(std::move(g));
@@ -122,7 +122,7 @@ void register_dof(Registry& reg) {
                scratch_texture("coc", Format::r16f, 1.0f, 1, "signed CoC, pixels", "color"),
                scratch_texture("tiles", Format::rg32f, 0.25f, 2, "per tile: max |CoC|, closest depth; dilated", "color")};
   n.params = lens_params();
-  n.params.push_back(param_int("num_samples", 5, 1, 16, "the document's NUM_SAMPLES: (2 n + 1)^2 samples"));
+  n.params.push_back(quality_knob(param_int("num_samples", 5, 1, 16, "the document's NUM_SAMPLES: (2 n + 1)^2 samples"), {2, 3, 5, 8}));
   n.params.push_back(param_float("coc_size_in_pixels", 10.0, 1.0, 64.0, "the document's COC_SIZE_IN_PIXELS"));
   n.params.push_back(param_int("tile_size", 20, 4, 64, "tile edge in pixels (the document's 20)"));
   n.params.push_back(param_enum("tile_sampling", "linear", {"linear", "point"}, "how the tile map is read"));

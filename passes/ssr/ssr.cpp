@@ -10,9 +10,9 @@ namespace {
 
 std::vector<ParamSchema> common_params() {
   return {
-      param_int("rays_per_pixel", 1, 1, 16,
-                "rays traced per pixel, one layer of `hit` each; rough surfaces draw them from GGX visible normals"),
-      param_float("thickness", 0.1, 0.001, 10.0, "depth a surface is assumed to have behind it, view-space metres"),
+      quality_knob(param_int("rays_per_pixel", 1, 1, 16,
+                "rays traced per pixel, one layer of `hit` each; rough surfaces draw them from GGX visible normals"), {1, 2, 4}),
+      quality_knob(param_float("thickness", 0.1, 0.001, 10.0, "depth a surface is assumed to have behind it, view-space metres"), {0.05, 0.1, 0.2}),
       param_float("max_roughness", 0.6, 0.0, 1.0, "surfaces rougher than this get no ray"),
       param_float("max_distance", 50.0, 0.1, 1000.0, "longest ray, view-space metres"),
       param_bool("jitter", true, "new ray directions and start offsets every frame (for temporal accumulation)"),
@@ -53,8 +53,8 @@ void register_ssr(Registry& reg) {
                 in_texture("normal", kNormalFormats, "view-space normal + roughness")};
   lin.outputs = {hit_output()};
   lin.params = common_params();
-  lin.params.push_back(param_int("max_steps", 64, 1, 1024, "march steps per ray"));
-  lin.params.push_back(param_float("stride", 1.0, 1.0, 64.0, "pixels advanced per step (hits refined by bisection)"));
+  lin.params.push_back(quality_knob(param_int("max_steps", 64, 1, 1024, "march steps per ray"), {32, 64, 128, 256}));
+  lin.params.push_back(quality_knob(param_float("stride", 1.0, 1.0, 64.0, "pixels advanced per step (hits refined by bisection)"), {4, 2, 1}));
   lin.needed = ssr_needed;
   reg.add(std::move(lin));
 
@@ -67,7 +67,7 @@ void register_ssr(Registry& reg) {
                 in_texture("hiz", {Format::r32f, Format::rg32f}, "depth pyramid from hiz.build")};
   hiz.outputs = {hit_output()};
   hiz.params = common_params();
-  hiz.params.push_back(param_int("max_iterations", 64, 1, 1024, "traversal steps per ray"));
+  hiz.params.push_back(quality_knob(param_int("max_iterations", 64, 1, 1024, "traversal steps per ray"), {32, 64, 128, 256}));
   hiz.params.push_back(param_int("start_level", 0, 0, 15, "pyramid level the traversal starts at"));
   hiz.needed = ssr_needed;
   reg.add(std::move(hiz));

@@ -408,6 +408,17 @@ TEST_F(Cli, PassesTaaListsItsSlotsAndParams) {
   std::set<std::string> params;
   for (const auto& p : parsed[0]["params"]) params.insert(p["name"].get<std::string>());
   EXPECT_TRUE(params.count("rectification") && params.count("history_filter") && params.count("blend"));
+  // Quality knobs say so, with the values a sweep tries.
+  EXPECT_THAT(r.out, HasSubstr("quality knob, swept over: 0, 0.3, 0.5, 0.7"));
+  for (const auto& p : parsed[0]["params"]) {
+    if (p["name"] == "motion_blend") {
+      EXPECT_EQ(p["quality_knob"], true);
+      EXPECT_EQ(p["sweep"], json::array({"0", "0.3", "0.5", "0.7"}));
+    }
+    if (p["name"] == "luma_weighting") {
+      EXPECT_FALSE(p.contains("sweep"));
+    }
+  }
 }
 
 TEST_F(Cli, PassesWithoutATypeListsEveryType) {

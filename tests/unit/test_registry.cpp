@@ -147,6 +147,35 @@ TEST(Registry, EveryParamDefaultLiesInItsOwnRangeOrChoices) {
   }
 }
 
+// Quality knobs: every value a sweep tries is one a user could write (it passes the same check),
+// a sweep has at least two distinct values, and the families that trade speed for accuracy
+// declare their knobs, so a sweep needs no per-pass code.
+TEST(Registry, EveryQualityKnobSweepsValidDistinctValues) {
+  std::set<std::string> families_with_knobs;
+  for (const auto& t : registry().types())
+    for (const auto& p : t.params) {
+      if (p.sweep.empty()) continue;
+      families_with_knobs.insert(t.family);
+      const std::string what = t.name + "." + p.name;
+      std::set<std::string> distinct;
+      for (const auto& v : p.sweep) {
+        Diagnostics d;
+        const auto c = coerce_param(p, v, "sweep", d);
+        EXPECT_TRUE(c.has_value()) << what << " sweeps " << param_to_string(v) << ": " << d.format();
+        EXPECT_EQ(v.value.index(), p.default_value.value.index()) << what << ": a sweep value of another type";
+        distinct.insert(param_to_string(v));
+      }
+      EXPECT_GE(distinct.size(), 2u) << what;
+      EXPECT_EQ(distinct.size(), p.sweep.size()) << what << " repeats a value";
+    }
+  for (const char* f : {"taa", "ssr", "reproject", "dof"}) EXPECT_TRUE(families_with_knobs.count(f)) << f;
+  const PassType* taa = registry().find("taa");
+  ASSERT_NE(taa, nullptr);
+  ASSERT_NE(taa->param("motion_blend"), nullptr);
+  EXPECT_FALSE(taa->param("motion_blend")->sweep.empty());
+  EXPECT_TRUE(taa->param("luma_weighting")->sweep.empty()) << "not every param is a knob";
+}
+
 TEST(Registry, EveryOutputDefaultFormatIsAnAllowedFormat) {
   for (const auto& t : registry().types()) {
     for (const auto& s : t.outputs) {

@@ -118,6 +118,11 @@ nlohmann::json param_json(const ParamSchema& p) {
   if (p.min) j["min"] = *p.min;
   if (p.max) j["max"] = *p.max;
   if (!p.choices.empty()) j["choices"] = p.choices;
+  if (!p.sweep.empty()) {
+    j["quality_knob"] = true;
+    j["sweep"] = nlohmann::json::array();
+    for (const auto& v : p.sweep) j["sweep"].push_back(param_to_string(v));
+  }
   return j;
 }
 
@@ -153,6 +158,11 @@ void print_type(const PassType& t, const Registry& reg) {
         std::cout << "  [" << (p.min ? *p.min : 0) << ", " << (p.max ? *p.max : 0) << "]";
       }
       std::cout << "\n      " << p.doc << "\n";
+      if (!p.sweep.empty()) {
+        std::cout << "      quality knob, swept over:";
+        for (std::size_t i = 0; i < p.sweep.size(); ++i) std::cout << (i ? ", " : " ") << param_to_string(p.sweep[i]);
+        std::cout << "\n";
+      }
     }
   }
 }
