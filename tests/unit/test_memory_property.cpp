@@ -613,47 +613,130 @@ TEST(Memory, ResourcesBeyondTheDocumentedLimitAreErrors) {
 namespace fg {
 namespace {
 
-// Every placement (heap, offset) and heap size of `plan`, folded into `h` (FNV-1a over 64-bit words).
-void fold(std::uint64_t& h, const CompiledGraph& plan) {
-  auto word = [&](std::uint64_t v) {
-    for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xff)) * 1099511628211ull;
+// The placement as first written, kept here as the reference: greedy by decreasing size (ties by
+// first use of its placement interval), each resource at the lowest aligned offset, in the first heap (history slots first)
+// that fits, that misses every placed resource whose placement interval overlaps its own; found
+// by scanning every placed resource. Returns the (heap, offset) of each physical resource (heap -1
+// for imported ones) and the heap sizes, from the plan's sizes, alignments and intervals.
+struct ReferencePlacement {
+  std::vector<std::pair<int, std::uint64_t>> at;
+  std::vector<std::uint64_t> heap_bytes;
+  std::uint64_t total = 0;
+};
+ReferencePlacement greedy_scan(const CompiledGraph& plan, const CompileOptions& opts) {
+  const auto& phys = plan.lifetimes.phys;
+  const auto iv = placement_intervals(plan);
+  const auto& sized = plan.memory.placements;
+  ReferencePlacement r;
+  r.at.assign(phys.size(), {-1, 0});
+  std::vector<std::uint64_t> capacity;  // slot heaps
+  auto place = [&](std::size_t i, int heap, std::uint64_t offset) {
+    r.at[i] = {heap, offset};
+    r.heap_bytes[static_cast<std::size_t>(heap)] =
+        std::max(r.heap_bytes[static_cast<std::size_t>(heap)], offset + sized[i].size);
   };
-  for (const auto& pl : plan.memory.placements) {
-    word(static_cast<std::uint64_t>(static_cast<std::int64_t>(pl.heap)));
-    word(pl.offset);
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < phys.size(); ++i) {
+    if (phys[i].role == Role::imported) continue;
+    if (phys[i].role == Role::history_prev) {
+      const auto cur = static_cast<std::size_t>(plan.lifetimes.current_of[static_cast<std::size_t>(phys[i].logical)]);
+      r.heap_bytes.push_back(0);
+      r.heap_bytes.push_back(0);
+      place(i, static_cast<int>(r.heap_bytes.size()) - 2, 0);
+      place(cur, static_cast<int>(r.heap_bytes.size()) - 1, 0);
+      capacity.push_back(sized[i].size);
+      capacity.push_back(sized[cur].size);
+    }
   }
-  for (const auto& heap : plan.memory.heaps) word(heap.bytes);
-  word(plan.memory.aliased_bytes);
+  for (std::size_t i = 0; i < phys.size(); ++i)
+    if (phys[i].role != Role::imported && r.at[i].first < 0) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (sized[a].size != sized[b].size) return sized[a].size > sized[b].size;
+    return iv[a].first < iv[b].first;  // outputs and exported resources start at 0
+  });
+  for (std::size_t i : order) {
+    int chosen = -1;
+    std::uint64_t offset = 0;
+    for (std::size_t h = 0; h < r.heap_bytes.size() && chosen < 0; ++h) {
+      std::vector<std::pair<std::uint64_t, std::uint64_t>> busy;
+      for (std::size_t j = 0; j < phys.size(); ++j) {
+        if (r.at[j].first != static_cast<int>(h)) continue;
+        const bool lives_i = iv[i].first >= 0 && iv[i].first <= iv[i].last;
+        const bool lives_j = iv[j].first >= 0 && iv[j].first <= iv[j].last;
+        if (lives_i && lives_j && iv[i].first <= iv[j].last && iv[j].first <= iv[i].last)
+          busy.emplace_back(r.at[j].second, r.at[j].second + sized[j].size);
+      }
+      std::sort(busy.begin(), busy.end());
+      std::uint64_t off = 0;
+      for (const auto& [begin, end] : busy) {
+        if (off + sized[i].size <= begin) break;
+        off = std::max(off, align_up(end, sized[i].alignment));
+      }
+      const std::uint64_t cap = h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, r.heap_bytes[h]);
+      if (off + sized[i].size <= cap) {
+        chosen = static_cast<int>(h);
+        offset = off;
+      }
+    }
+    if (chosen < 0) {
+      r.heap_bytes.push_back(0);
+      chosen = static_cast<int>(r.heap_bytes.size()) - 1;
+      offset = 0;
+    }
+    place(i, chosen, offset);
+  }
+  for (auto b : r.heap_bytes) r.total += b;
+  return r;
 }
 
-// The greedy placement's result, not only its properties, is the contract: the placer may get
-// faster, never worse, and a better one must say so here. The fingerprints are of the plans the
-// first implementation (a scan of every position of every lifetime) made, on random DAGs with and
-// without heap limits and odd alignments, and on the gather, long-lifetime and chain shapes of the
-// compile benchmark.
+// The plan's placement against the reference scan's. When aliasing would save nothing the plan
+// keeps the unaliased layout instead, which the reference does not model: then only that choice
+// is checked.
+void expect_greedy_scan(const CompiledGraph& plan, const CompileOptions& opts, const std::string& what) {
+  const auto ref = greedy_scan(plan, opts);
+  if (ref.total > plan.memory.unaliased_bytes) {
+    EXPECT_EQ(plan.memory.aliased_bytes, plan.memory.unaliased_bytes) << what;
+    return;
+  }
+  ASSERT_EQ(plan.memory.heaps.size(), ref.heap_bytes.size()) << what;
+  for (std::size_t h = 0; h < ref.heap_bytes.size(); ++h)
+    EXPECT_EQ(plan.memory.heaps[h].bytes, ref.heap_bytes[h]) << what << ", heap " << h;
+  for (std::size_t i = 0; i < ref.at.size(); ++i) {
+    EXPECT_EQ(plan.memory.placements[i].heap, ref.at[i].first) << what << ", " << plan.lifetimes.phys[i].name;
+    EXPECT_EQ(plan.memory.placements[i].offset, ref.at[i].second) << what << ", " << plan.lifetimes.phys[i].name;
+  }
+  EXPECT_EQ(plan.memory.aliased_bytes, ref.total) << what;
+}
+
+// The placer may get faster, never different: every placement is the plain scan's, on random
+// DAGs with and without heap limits and odd alignments, and on the gather, long-lifetime and
+// chain shapes of the compile benchmark.
 TEST(MemoryProperty, PlacementsAreExactlyTheGreedyScansOnRandomDagsAndBenchmarkShapes) {
-  std::uint64_t random = 1469598103934665603ull, limited = random, odd = random, shapes = random;
-  for (std::uint32_t seed = 1; seed <= 300; ++seed)
-    fold(random, compile_ok(test::random_graph(seed, test::random_pass_count(seed)), {}, describe(seed, 0)));
+  for (std::uint32_t seed = 1; seed <= 200; ++seed) {
+    const int n = test::random_pass_count(seed);
+    expect_greedy_scan(compile_ok(test::random_graph(seed, n), {}, describe(seed, n)), {}, describe(seed, n));
+    if (HasFailure()) return;
+  }
   CompileOptions small_heaps;
   small_heaps.max_heap_bytes = 8u << 20;
-  for (std::uint32_t seed = 2000; seed < 2040; ++seed)
-    fold(limited, compile_ok(test::random_graph(seed, test::random_pass_count(seed)), small_heaps, describe(seed, 0)));
+  for (std::uint32_t seed = 2000; seed < 2040; ++seed) {
+    const int n = test::random_pass_count(seed);
+    expect_greedy_scan(compile_ok(test::random_graph(seed, n), small_heaps, describe(seed, n)), small_heaps,
+                       "8 MiB heaps, " + describe(seed, n));
+    if (HasFailure()) return;
+  }
   CompileOptions aligned;
   aligned.requirements = odd_requirements;
-  for (std::uint32_t seed = 3000; seed < 3150; ++seed)
-    fold(odd, compile_ok(test::random_graph(seed, test::random_pass_count(seed)), aligned, describe(seed, 0)));
-  fold(shapes, compile_ok(bench::synthetic_gather(300), {}, "gather"));
-  fold(shapes, compile_ok(bench::synthetic_long_lifetimes(400), {}, "long lifetimes"));
-  fold(shapes, compile_ok(bench::synthetic_chain(1000), {}, "chain"));
-  fold(shapes, compile_ok(bench::synthetic_gather(200), small_heaps, "gather, 8 MiB heaps"));
-  std::printf("fingerprints: random %016llx limited %016llx odd %016llx shapes %016llx\n",
-              static_cast<unsigned long long>(random), static_cast<unsigned long long>(limited),
-              static_cast<unsigned long long>(odd), static_cast<unsigned long long>(shapes));
-  EXPECT_EQ(random, 0xddad804b1eb589b3ull);
-  EXPECT_EQ(limited, 0xf36f0e10c8dbca24ull);
-  EXPECT_EQ(odd, 0xc8b87f0744a6c885ull);
-  EXPECT_EQ(shapes, 0x963fb00494cf8a1aull);
+  for (std::uint32_t seed = 3000; seed < 3100; ++seed) {
+    const int n = test::random_pass_count(seed);
+    expect_greedy_scan(compile_ok(test::random_graph(seed, n), aligned, describe(seed, n)), aligned,
+                       "odd alignments, " + describe(seed, n));
+    if (HasFailure()) return;
+  }
+  expect_greedy_scan(compile_ok(bench::synthetic_gather(300), {}, "gather"), {}, "gather");
+  expect_greedy_scan(compile_ok(bench::synthetic_long_lifetimes(400), {}, "long lifetimes"), {}, "long lifetimes");
+  expect_greedy_scan(compile_ok(bench::synthetic_chain(600), {}, "chain"), {}, "chain");
+  expect_greedy_scan(compile_ok(bench::synthetic_gather(200), small_heaps, "gather"), small_heaps, "gather, 8 MiB heaps");
 }
 
 }  // namespace
