@@ -10,6 +10,20 @@
 
 namespace fg::passes::taa_study {
 
+std::map<std::string, ParamValue> classic_params() {
+  return {{"reconstruction", {std::string("centre"), {}}},
+          {"history_sharpness", {0.0, {}}},
+          {"motion_blend", {0.0, {}}},
+          {"variance_gamma", {1.25, {}}}};
+}
+
+GraphDesc with_classic_taa(GraphDesc graph) {
+  for (auto& p : graph.passes)
+    if (p.type == "taa")
+      for (const auto& [name, value] : classic_params()) p.params[name] = value;
+  return graph;
+}
+
 GraphDesc without_taa(const GraphDesc& graph, const std::string& taa_output, const std::string& scene_color) {
   GraphDesc g = graph;
   const auto writer = std::find_if(g.passes.begin(), g.passes.end(), [&](const PassDesc& p) {

@@ -14,6 +14,7 @@
 //   metrics::display_encode (the project's earlier measure, kept beside it).
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,13 @@ struct Scores {
   double temporal_error = 0;  ///< metrics::temporal_error over the window, against the display-space references
   double instability = 0;     ///< metrics::temporal_instability over the window (the test alone)
 };
+
+/// `taa`'s params with its motion-adaptive knobs off (reconstruction centre, history_sharpness 0,
+/// motion_blend 0) and the usual 1.25-sigma variance box: the TAA this project had before them,
+/// which the quality tests and the benchmark compare against.
+std::map<std::string, ParamValue> classic_params();
+/// `graph` with every `taa` pass given classic_params().
+GraphDesc with_classic_taa(GraphDesc graph);
 
 /// `graph` with the pass that writes `taa_output` taken out and its readers reading `scene_color`
 /// instead: what the display shows without TAA. Throws std::invalid_argument when no pass writes

@@ -38,9 +38,6 @@ vec3 history_bilinear(vec2 pos) {
              mix(fetch_history(i + ivec2(0, 1)), fetch_history(i + ivec2(1, 1)), f.x), f.y);
 }
 
-// A cubic (Catmull-Rom at a = -0.5) over the 4x4 footprint without its four corners: the texels the usual 5-tap
-// bilinear version covers, here fetched one by one so the weights are exact. Weights are
-// renormalised, then the result is clamped to the 2x2 texels around the sample (anti-ringing).
 // The cubic convolution kernel of Keys with parameter a (a = -0.5: Catmull-Rom; more negative:
 // sharper), at distance x >= 0 from the sample.
 vec2 keys_cubic(vec2 x, float a) {
@@ -49,15 +46,25 @@ vec2 keys_cubic(vec2 x, float a) {
   return mix(near, far, step(1.0, x));
 }
 
-vec3 history_catmull_rom(vec2 pos, float a) {
-  const vec2 t = pos - 0.5;
-  const ivec2 i = ivec2(floor(t));
-  const vec2 f = t - vec2(i);
-  vec2 w[4];
+// The cubic's footprint around texel-space position t (texel centres at integers): the texel
+// `base` at or left/above t, and the weights of the four taps from base - 1 to base + 2 per axis.
+void cubic_footprint(vec2 t, float a, out ivec2 base, out vec2 w[4]) {
+  base = ivec2(floor(t));
+  const vec2 f = t - vec2(base);
   w[0] = keys_cubic(1.0 + f, a);
   w[1] = keys_cubic(f, a);
   w[2] = keys_cubic(1.0 - f, a);
   w[3] = keys_cubic(2.0 - f, a);
+}
+
+// A cubic (Catmull-Rom at a = -0.5) over the 4x4 footprint without its four corners: the texels
+// the usual 5-tap bilinear version covers, here fetched one by one so the weights are exact.
+// Weights are renormalised, then the result is clamped to the 2x2 texels around the sample
+// (anti-ringing).
+vec3 history_catmull_rom(vec2 pos, float a) {
+  ivec2 i;
+  vec2 w[4];
+  cubic_footprint(pos - 0.5, a, i, w);
   vec3 sum = vec3(0.0);
   float wsum = 0.0;
   for (int y = 0; y < 4; ++y)
@@ -78,17 +85,12 @@ vec3 history_catmull_rom(vec2 pos, float a) {
 }
 
 // This frame's colour resampled at the scene point of the pixel's centre (p + 0.5 + jitter in
-// this frame's texels) by the same cubic over 4x4 texels without corners, in the caller's space
-// (`to_space` applied to each texel): the jittered frame registered to the unjittered pixel grid.
+// this frame's texels) by the same cubic over 4x4 texels without corners, in perceptual YCoCg:
+// the jittered frame registered to the unjittered pixel grid.
 vec3 current_unjittered(ivec2 p, vec2 jitter, float a, bool luma) {
-  const vec2 t = vec2(p) + jitter;
-  const ivec2 i = ivec2(floor(t));
-  const vec2 f = t - vec2(i);
+  ivec2 i;
   vec2 w[4];
-  w[0] = keys_cubic(1.0 + f, a);
-  w[1] = keys_cubic(f, a);
-  w[2] = keys_cubic(1.0 - f, a);
-  w[3] = keys_cubic(2.0 - f, a);
+  cubic_footprint(vec2(p) + jitter, a, i, w);
   vec3 sum = vec3(0.0);
   float wsum = 0.0;
   for (int y = 0; y < 4; ++y)

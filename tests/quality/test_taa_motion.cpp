@@ -30,16 +30,6 @@ GraphDesc taa_only() {
   return g ? *g : GraphDesc{};
 }
 
-GraphDesc classic(GraphDesc g) {
-  for (auto& p : g.passes)
-    if (p.type == "taa") {
-      p.params["reconstruction"] = {std::string("centre"), {}};
-      p.params["history_sharpness"] = {0.0, {}};
-      p.params["motion_blend"] = {0.0, {}};
-      p.params["variance_gamma"] = {1.25, {}};
-    }
-  return g;
-}
 
 struct Measured {
   passes::taa_study::Scores aliased, taa, classic;
@@ -59,7 +49,7 @@ Measured measure(const std::string& camera) {
   Measured m;
   if (!study.ok()) return m;
   const auto lib = passes::builtin_pass_library();
-  const auto taa = study.score(graph, lib, d), old = study.score(classic(graph), lib, d);
+  const auto taa = study.score(graph, lib, d), old = study.score(passes::taa_study::with_classic_taa(graph), lib, d);
   EXPECT_TRUE(taa && old) << d.format();
   if (!taa || !old) return m;
   m.aliased = study.aliased();

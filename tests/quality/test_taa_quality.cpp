@@ -16,6 +16,7 @@
 #include "passes/builtin.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "passes/scene/reference.hpp"
+#include "passes/taa/study.hpp"
 #include "passes/vk_builtin.hpp"
 #include "vk_test_util.hpp"
 
@@ -44,18 +45,8 @@ Setup setup(const std::string& camera, const std::string& rectification) {
   return s;
 }
 
-// The motion-adaptive knobs off and the usual tighter variance box: the TAA this project had
-// before them, which the rectification and ghosting tests below compare against each other
-// (motion-adaptive feedback would hide the ghosts they look for).
-void classic(GraphDesc& g) {
-  for (auto& p : g.passes)
-    if (p.type == "taa") {
-      p.params["reconstruction"] = {std::string("centre"), {}};
-      p.params["history_sharpness"] = {0.0, {}};
-      p.params["motion_blend"] = {0.0, {}};
-      p.params["variance_gamma"] = {1.25, {}};
-    }
-}
+// The rectification and ghosting tests below compare classic `taa` settings with each other
+// (passes::taa_study::with_classic_taa): motion-adaptive feedback would hide the ghosts they look for.
 
 // The graph of `s` on the device at `size`, with the built-in pass implementations.
 std::unique_ptr<vk::GpuGraph> build(Setup& s, Extent2D size, Diagnostics& d) {
@@ -119,7 +110,7 @@ TEST(QualityTaa, VarianceClipGhostsLessThanNoRectificationUnderMotion) {
     int k = 0;
     for (const std::string rect : {"none", "variance_clip"}) {
       auto s = setup(camera, rect);
-      classic(s.graph);
+      s.graph = passes::taa_study::with_classic_taa(s.graph);
       // Faster than the scripted defaults, so edges uncover background every frame: that is
       // where history that is not rectified ghosts.
       s.rt.path.amplitude *= 2.0f;
@@ -279,7 +270,7 @@ TEST(QualityTaa, TaaFastSwappedInByYamlConvergesAndRectifies) {
   double psnr[2] = {};
   for (int k = 0; k < 2; ++k) {
     auto m = setup("static", "none");
-    classic(m.graph);
+    m.graph = passes::taa_study::with_classic_taa(m.graph);
     if (k == 1) {
       m.graph = *swapped;
       m.graph.outputs.push_back("hdr");

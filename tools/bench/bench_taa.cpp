@@ -53,28 +53,20 @@ std::string fmt(double x) {
   return s.str();
 }
 
-// The motion-adaptive knobs off and the usual 1.25-sigma variance box: `taa` as it was before them.
-const std::map<std::string, fg::ParamValue>& classic() {
-  static const std::map<std::string, fg::ParamValue> c{{"reconstruction", v("centre")},
-                                                       {"history_sharpness", v(0.0)},
-                                                       {"motion_blend", v(0.0)},
-                                                       {"variance_gamma", v(1.25)}};
-  return c;
-}
-
 std::map<std::string, fg::ParamValue> classic_with(std::map<std::string, fg::ParamValue> changes) {
-  auto p = classic();
+  auto p = fg::passes::taa_study::classic_params();
   for (auto& [k, val] : changes) p[k] = val;
   return p;
 }
 
-// First the default `taa`, the classic setting, each knob alone on top of the classic setting and
-// each left out of the default (what each pays, alone and together), then sweeps of the default's knobs, the classic (filter, rectification) pairs, taa.fast, and both
+// First the default `taa`, the classic setting (taa_study::classic_params), each knob alone on
+// top of it and each left out of the default (what each pays, alone and together), then sweeps of
+// the default's knobs, the classic (filter, rectification) pairs, taa.fast, and both
 // types with the depth disocclusion test.
 std::vector<Variant> variants() {
   std::vector<Variant> out;
   out.push_back({"taa (defaults)", "taa", {}});
-  out.push_back({"classic", "taa", classic()});
+  out.push_back({"classic", "taa", fg::passes::taa_study::classic_params()});
   out.push_back({"classic + variance_gamma 3", "taa", classic_with({{"variance_gamma", v(3.0)}})});
   out.push_back({"classic + history_sharpness 1", "taa", classic_with({{"history_sharpness", v(1.0)}})});
   out.push_back({"classic + reconstruction unjitter", "taa", classic_with({{"reconstruction", v("unjitter")}})});
