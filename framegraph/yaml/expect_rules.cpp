@@ -50,6 +50,11 @@ bool parse_bytes(const std::string& text, std::uint64_t& out) {
   return true;
 }
 
+void too_large(const std::string& file, Diagnostics& diags) {
+  diags.error({file, 0, 0}, "the file is over " + std::to_string(kMaxRulesFileBytes) + " bytes",
+              "an expectations file is a few hundred lines at most");
+}
+
 std::optional<std::vector<ExpectRule>> load(const detail::Node& root, const std::string& file, Diagnostics& diags) {
   const int before = diags.error_count();
   const detail::Node* list = root.is_map() ? root.get("expect") : nullptr;
@@ -123,8 +128,7 @@ std::optional<std::vector<ExpectRule>> load(const detail::Node& root, const std:
 std::optional<std::vector<ExpectRule>> load_expect_rules_string(const std::string& text, const std::string& filename,
                                                                 Diagnostics& diags) {
   if (text.size() > kMaxRulesFileBytes) {
-    diags.error({filename, 0, 0}, "the file is over " + std::to_string(kMaxRulesFileBytes) + " bytes",
-                "an expectations file is a few hundred lines at most");
+    too_large(filename, diags);
     return std::nullopt;
   }
   auto root = detail::parse(text, filename, {32, 100000}, diags);
@@ -141,6 +145,11 @@ std::optional<std::vector<ExpectRule>> load_expect_rules_file(const std::string&
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     diags.error({path, 0, 0}, "cannot open the file", "check the path");
+    return std::nullopt;
+  }
+  // Refused before it is read when it is too large.
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxRulesFileBytes) {
+    too_large(path, diags);
     return std::nullopt;
   }
   std::ostringstream ss;
