@@ -3,6 +3,10 @@ add_executable(fg
   fg/commands.cpp
   fg/cmd_run.cpp
   fg/cmd_compare.cpp
+  fg/cmd_bench.cpp
+  fg/bench_session.cpp
+  fg/bench_report.cpp
+  fg/set_param.cpp
 )
 target_compile_options(fg PRIVATE ${FG_WARNINGS})
 target_compile_options(fg PRIVATE -Wno-missing-field-initializers)

@@ -28,7 +28,11 @@ struct PlotAxes {
   std::string y_title = "error";
   bool lower_is_better = true;  ///< for y: error (true) or a score such as PSNR (false)
   bool pareto = true;           ///< draw the Pareto front
+  /// Numbers the legend and writes each front point's number beside it, the front's entries
+  /// marked in the legend; the y axis then spans the points' range instead of starting at 0.
+  bool label_front = false;
   int y_decimals = 3;
+  int x_decimals = 1;
 };
 
 /// The points no other point beats on both axes, by increasing x.
@@ -51,7 +55,10 @@ inline std::vector<std::size_t> pareto_front(const std::vector<PlotPoint>& pts, 
 
 /// Writes the plot to `path` (PNG); errors go to stderr (a benchmark does not stop for a plot).
 inline void scatter_plot(const std::string& path, const std::vector<PlotPoint>& pts, const PlotAxes& axes) {
-  const std::uint32_t pw = 640, w = pw + 300, h = 400, m = 40;
+  std::size_t longest = 0;
+  for (const auto& p : pts) longest = std::max(longest, p.name.size() + (axes.label_front ? 6 : 0));
+  const std::uint32_t pw = 640, w = pw + std::max<std::uint32_t>(300, 6 * static_cast<std::uint32_t>(longest) + 24),
+                      h = 400, m = 40;
   io::Image8 img{w, std::max<std::uint32_t>(h, 24 + 12 * static_cast<std::uint32_t>(pts.size()) + 12), 3, {}};
   img.pixels.assign(std::size_t{img.width} * img.height * 3, 255);
   auto put = [&](int x, int y, std::array<std::uint8_t, 3> c) {
@@ -78,7 +85,8 @@ inline void scatter_plot(const std::string& path, const std::vector<PlotPoint>& 
   }
   if (!(ymax >= ymin)) ymin = 0, ymax = 1;
   // Errors start at 0; scores (PSNR) at a little below the worst.
-  double y0 = axes.lower_is_better ? 0.0 : ymin - 0.1 * std::max(ymax - ymin, 1e-3);
+  double y0 = axes.lower_is_better && !axes.label_front ? 0.0 : ymin - 0.1 * std::max(ymax - ymin, 1e-3);
+  if (axes.lower_is_better && y0 < 0) y0 = 0;
   double y1 = ymax + 0.15 * std::max(ymax - y0, 1e-6);
   xmax = std::max(xmax * 1.15, 1e-6);
   const double plot_w = pw - 1.5 * m, plot_h = h - 1.5 * m;
@@ -91,15 +99,15 @@ inline void scatter_plot(const std::string& path, const std::vector<PlotPoint>& 
     const double xv = xmax * t / 4, yv = y0 + (y1 - y0) * t / 4;
     const int x = sx(xv), y = sy(yv);
     for (int k = -4; k <= 4; ++k) put(x, static_cast<int>(h - m) + k, {0, 0, 0}), put(static_cast<int>(m) + k, y, {0, 0, 0});
-    std::snprintf(buf, sizeof buf, "%.1f", xv);
+    std::snprintf(buf, sizeof buf, "%.*f", axes.x_decimals, xv);
     text(x - 10, static_cast<int>(h - m) + 8, buf);
     std::snprintf(buf, sizeof buf, "%.*f", axes.y_decimals, yv);
     text(2, y - 3, buf);
   }
   text(static_cast<int>(pw / 2) - 20, static_cast<int>(h) - 14, axes.x_title);
   text(static_cast<int>(m) + 6, 4, axes.y_title + (axes.lower_is_better ? " (lower is better)" : " (higher is better)"));
+  const auto front = axes.pareto ? pareto_front(pts, axes.lower_is_better) : std::vector<std::size_t>{};
   if (axes.pareto) {
-    const auto front = pareto_front(pts, axes.lower_is_better);
     for (std::size_t k = 1; k < front.size(); ++k) {
       const auto& a = pts[front[k - 1]];
       const auto& b = pts[front[k]];
@@ -114,12 +122,21 @@ inline void scatter_plot(const std::string& path, const std::vector<PlotPoint>& 
     const int ly = 24 + static_cast<int>(i) * 12;
     for (int dy = 0; dy < 7; ++dy)
       for (int dx = 0; dx < 7; ++dx) put(static_cast<int>(pw) + dx, ly + dy, pts[i].colour);
-    text(static_cast<int>(pw) + 12, ly, pts[i].name);
+    const bool on_front = axes.label_front && std::find(front.begin(), front.end(), i) != front.end();
+    text(static_cast<int>(pw) + 12, ly,
+         axes.label_front ? (on_front ? "* " : "  ") + std::to_string(i + 1) + " " + pts[i].name : pts[i].name);
     if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y)) continue;
     const int cx = sx(pts[i].x), cy = sy(pts[i].y);
     for (int dy = -5; dy <= 5; ++dy)
       for (int dx = -5; dx <= 5; ++dx)
         if (dx * dx + dy * dy <= 25) put(cx + dx, cy + dy, pts[i].colour);
+  }
+  if (axes.label_front) {
+    text(static_cast<int>(pw), 8, "* on the pareto front");
+    for (std::size_t k = 0; k < front.size(); ++k) {
+      const auto& p = pts[front[k]];
+      text(sx(p.x) + 7, sy(p.y) - 11, std::to_string(front[k] + 1));
+    }
   }
   Diagnostics d;
   if (!io::write_png(path, img, d)) std::fprintf(stderr, "%s", d.format().c_str());

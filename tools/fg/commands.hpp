@@ -51,6 +51,31 @@ struct CompareArgs {
   bool alpha = false;         ///< also compare alpha (both inputs must have it); else alpha is ignored
 };
 
+/// `fg bench`: the options `fg tune` shares.
+struct BenchArgs {
+  std::string graph;
+  std::vector<std::string> sweeps;  ///< PASS.PARAM=V1,V2,... or PASS.PARAM (its declared sweep)
+  bool one_at_a_time = false;       ///< each swept param alone instead of every combination
+  std::string scene = "room";
+  std::vector<std::string> scene_options;
+  std::vector<std::string> cameras;
+  std::string size = "320x180";
+  int frames = 16;
+  std::vector<std::string> references;  ///< auto (default), ssaa:N, lens:N, mirror
+  std::string output;                   ///< the resource scored (default: the graph's first output)
+  std::string out = "bench";
+  bool fresh = false;  ///< discard the results in `out` instead of resuming them
+  std::string device;
+  bool validate = false;
+};
+
+/// `fg tune`.
+struct TuneArgs : BenchArgs {
+  double budget_ms = 0;
+  std::vector<std::string> knobs;  ///< PASS.PARAM: tune only these (default: every knob)
+  int rounds = 3;                  ///< coordinate-descent rounds at most
+};
+
 struct PassesArgs {
   std::string type;
   bool json = false;
@@ -60,10 +85,19 @@ struct PassesArgs {
 int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only);
 /// `fg run`: renders frames on the device, writes images and report.json.
 int run_graph(const RunArgs& args, const Registry& reg);
+/// `fg bench`: results.csv, results.json, plots and report.html in args.out (resumable).
+int run_bench(const BenchArgs& args, const Registry& reg, int argc, char** argv);
+/// `fg tune`: tuned.yaml and the report in args.out. Exit 3 when the budget is not met.
+int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv);
 /// `fg passes [TYPE]`.
 int run_passes(const PassesArgs& args, const Registry& reg);
 /// `fg compare A B`: PSNR, SSIM, FLIP (LDR or HDR) and non-finite pixel counts of two images.
 int run_compare(const CompareArgs& args);
+/// Applies `pass.param=value` (the value typed like YAML: bool, int, float, [x, y], else a string)
+/// to `g`, checked against the param's schema and the type's checks across params. False with an
+/// error in `diags` naming `flag`; `usage` set when the text is not of that shape.
+bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagnostics& diags, bool& usage,
+               const std::string& flag = "--set");
 /// Parses `WxH`; false when malformed.
 bool parse_size(const std::string& s, Extent2D& out);
 

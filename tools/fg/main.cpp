@@ -80,6 +80,54 @@ int main(int argc, char** argv) {
                     "run pass types that have no implementation yet as bypasses (input forwarded to output) "
                     "instead of refusing the graph");
 
+  // The options fg bench and fg tune share.
+  auto bench_options = [](CLI::App* c, fg::cli::BenchArgs& b) {
+    c->add_option("graph", b.graph, "pipeline YAML file")->required();
+    c->add_option("--scene", b.scene, "built-in scene name (room, plane) or a .gltf/.glb file")->capture_default_str();
+    c->add_option("--scene-option", b.scene_options, "change the scene, as fg run takes it (repeatable)");
+    c->add_option("--camera", b.cameras,
+                  "camera path (repeatable; default the scene's): static, rotating, translating, panning, dolly, "
+                  "combined, grazing or a view of the scene");
+    c->add_option("--size", b.size, "render size WxH")->capture_default_str();
+    c->add_option("--frames", b.frames, "frames per measurement, the first quarter (at most 3) not timed, 4..10000")
+        ->check(CLI::Range(4, 10000))
+        ->capture_default_str();
+    c->add_option("--reference", b.references,
+                  "ground truth (repeatable): auto (default: lens:64 with depth of field, else ssaa:64, plus mirror "
+                  "with screen-space reflections on a scene with a mirror plane), ssaa:N, lens:N or mirror");
+    c->add_option("--output", b.output, "the resource scored (default: the graph's first output)");
+    c->add_option("--out", b.out, "directory for the results, plots, report and cached references")
+        ->capture_default_str();
+    c->add_flag("--fresh", b.fresh, "discard the results already in --out instead of resuming them");
+    c->add_option("--device", b.device, "pick the device whose name contains this");
+    c->add_flag("--validate", b.validate, "enable the Vulkan validation layer");
+  };
+  fg::cli::BenchArgs bench;
+  auto* bench_cmd = app.add_subcommand(
+      "bench", "measure what each setting of a graph costs (GPU ms per pass, against a copy) and what it gets right "
+               "(PSNR, SSIM, FLIP, temporal error against a ground truth); writes report.html");
+  bench_options(bench_cmd, bench);
+  bench_cmd->add_option("--sweep", bench.sweeps,
+                        "PASS.PARAM=V1,V2,... (repeatable), or PASS.PARAM for the values the param's schema sweeps");
+  bool grid = false;
+  auto* grid_flag = bench_cmd->add_flag("--grid", grid, "every combination of the swept values (the default)");
+  auto* oat_flag =
+      bench_cmd->add_flag("--one-at-a-time", bench.one_at_a_time, "each swept param alone, the others as written");
+  grid_flag->excludes(oat_flag);
+
+  fg::cli::TuneArgs tune;
+  auto* tune_cmd = app.add_subcommand(
+      "tune", "pick the least-error settings of the graph's quality knobs whose frame fits a GPU time budget; "
+              "writes tuned.yaml and report.html (exit 3 when the budget is not met)");
+  bench_options(tune_cmd, tune);
+  tune_cmd->add_option("--budget-ms", tune.budget_ms, "frame time budget, GPU milliseconds on this device")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  tune_cmd->add_option("--knob", tune.knobs, "tune only this PASS.PARAM (repeatable; default every quality knob)");
+  tune_cmd->add_option("--rounds", tune.rounds, "coordinate-descent rounds at most, 1..10")
+      ->check(CLI::Range(1, 10))
+      ->capture_default_str();
+
   fg::cli::PassesArgs passes;
   auto* passes_cmd = app.add_subcommand("passes", "list pass types with their slots and params");
   passes_cmd->add_option("type", passes.type, "show one type only");
@@ -124,5 +172,7 @@ int main(int argc, char** argv) {
   if (*passes_cmd) return fg::cli::run_passes(passes, reg);
   if (*run_cmd) return fg::cli::run_graph(run, reg);
   if (*compare_cmd) return fg::cli::run_compare(compare);
+  if (*bench_cmd) return fg::cli::run_bench(bench, reg, argc, argv);
+  if (*tune_cmd) return fg::cli::run_tune(tune, reg, argc, argv);
   return fg::cli::kExitUsage;
 }
