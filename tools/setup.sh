@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs every Debian package framegraph needs. Idempotent: a no-op when all are present.
+# (chromium: a test opens fg bench's report.html in it, headless.)
 # `--sanitize` adds what tools/sanitize.sh needs (clang and libFuzzer, the glTF test models).
 set -euo pipefail
 
@@ -9,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
   libglm-dev libstb-dev libtinygltf-dev libtinyexr-dev
+  chromium
 )
 if [ "${1:-}" = "--sanitize" ]; then
   packages+=(clang-15 libfuzzer-15-dev zlib1g-dev assimp-testmodels)

@@ -28,11 +28,11 @@ struct PlotAxes {
   std::string y_title = "error";
   bool lower_is_better = true;  ///< for y: error (true) or a score such as PSNR (false)
   bool pareto = true;           ///< draw the Pareto front
+  int y_decimals = 3;
+  int x_decimals = 1;
   /// Numbers the legend and writes each front point's number beside it, the front's entries
   /// marked in the legend; the y axis then spans the points' range instead of starting at 0.
   bool label_front = false;
-  int y_decimals = 3;
-  int x_decimals = 1;
 };
 
 /// The points no other point beats on both axes, by increasing x.

@@ -304,7 +304,7 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
   identity_graph_ = id.str();  // what a reference depends on, besides its kind, camera and frame
   id << "\ncameras";
   for (const auto& c : camera_names_) id << " " << c;
-  id << "\nframes " << o_.frames << " warmup " << o_.warmup << "\nreferences";
+  id << "\nframes " << o_.frames << " warmup " << o_.warmup << " instances " << o_.instances << "\nreferences";
   for (const auto& r : refs_) id << " " << r.name();
   identity_ = id.str();
 
@@ -315,24 +315,15 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
     ctx_ = std::make_unique<vk::Context>(vo);
     // The same-bytes copy: an rgba16f image of the output's size, as the GPU benchmark times it.
     copy_ms_ = fg::bench::copy_ms(*ctx_, Format::rgba16f, size_, std::max(30, o_.frames));
-    // The first graph run on a fresh device is slower for a while (shader compiles, caches,
-    // allocations): run the graph as written once untimed, so the first measurement is not
-    // penalised against the others.
-    vk::GpuGraphOptions go;
-    go.compile.output_size = size_;
-    go.user = &cams_.front()->rt;
-    go.serialize_for_timing = true;
-    go.scene_facts = SceneFacts{scene::smoothest_roughness(cams_.front()->rt.scene)};
-    const auto lib = passes::builtin_pass_library();
-    vk::GpuGraph warm(*ctx_, base_, lib, go, diags);
-    if (!warm.ok()) return;
-    vk::Runner run(*ctx_);
-    for (int f = 0; f < std::max(8, o_.frames); ++f) run.run_frame(warm, static_cast<std::uint64_t>(f));
   } catch (const vk::Error& e) {
     diags.error({}, std::string("the device: ") + e.what(), "check `vulkaninfo --summary`");
     return;
   }
   ok_ = true;
+  // The first graph measured on a fresh device is slower (shader compiles, first touches of
+  // memory, caches): measure the graph as written once and drop it, so the first measurement is
+  // not penalised against the others. Its references are rendered and cached on the way.
+  if (!measure(Combination{}, 0, "", diags)) ok_ = false;
 }
 
 Session::~Session() {
@@ -517,56 +508,81 @@ std::optional<Measurement> Session::measure(const Combination& combo, std::size_
   go.serialize_for_timing = true;
   go.scene_facts = SceneFacts{scene::smoothest_roughness(cam.rt.scene)};
   const auto lib = passes::builtin_pass_library();
-  vk::GpuGraph gpu(*ctx_, g, lib, go, diags);
-  if (!gpu.ok()) return std::nullopt;
-  const auto& plan = gpu.plan();
-  vk::Runner run(*ctx_);
   const int frames = o_.frames;
   const int window = cam.moving ? std::min(8, frames) : 1;
-  std::vector<std::vector<double>> per_pass(plan.order.size());
-  std::vector<double> frame_ms;
   std::vector<io::Image> tests;
   std::optional<vk::Readback> reflection, depth, normal;
-  for (int f = 0; f < frames; ++f) {
-    if (o_.stop && o_.stop->load()) {
-      diags.error({}, "interrupted", "");
-      return std::nullopt;
-    }
-    run.run_frame(gpu, static_cast<std::uint64_t>(f));
-    if (f >= o_.warmup) {
-      const auto ms = gpu.pass_milliseconds();
-      double sum = 0;
-      for (std::size_t i = 0; i < ms.size() && i < per_pass.size(); ++i) per_pass[i].push_back(ms[i]), sum += ms[i];
-      frame_ms.push_back(sum);
-    }
-    if (f >= frames - window) {
-      auto r = gpu.read(output_, static_cast<std::uint64_t>(f));
-      if (!r) {
-        diags.error({}, "cannot read back '" + output_ + "'", "");
+  // The graph is built and run `instances` times: on lavapipe one instance of a graph can run a
+  // pass several times slower than the next one for its whole life (rasteriser threads, memory
+  // placement), so each pass keeps the lowest of the instances' medians. The last instance's
+  // frames are the ones scored (the output does not depend on the instance).
+  std::vector<double> best;  // per pass, in schedule order
+  std::vector<double> frame_sums;
+  std::vector<std::string> names, types, bypassed;
+  const int instances = std::max(1, o_.instances);
+  for (int inst = 0; inst < instances; ++inst) {
+    const bool scored = inst == instances - 1;
+    vk::GpuGraph gpu(*ctx_, g, lib, go, diags);
+    if (!gpu.ok()) return std::nullopt;
+    const auto& plan = gpu.plan();
+    vk::Runner run(*ctx_);
+    std::vector<std::vector<double>> per_pass(plan.order.size());
+    std::vector<double> sums;
+    for (int f = 0; f < frames; ++f) {
+      if (o_.stop && o_.stop->load()) {
+        diags.error({}, "interrupted", "");
         return std::nullopt;
       }
-      tests.push_back(readback_image(*r));
-    }
-    if (f == frames - 1) {
-      if (mirror) {
-        reflection = gpu.read(reflection_, static_cast<std::uint64_t>(f));
-        depth = gpu.read(depth_, static_cast<std::uint64_t>(f));
+      run.run_frame(gpu, static_cast<std::uint64_t>(f));
+      if (f >= o_.warmup) {
+        const auto ms = gpu.pass_milliseconds();
+        double sum = 0;
+        for (std::size_t i = 0; i < ms.size() && i < per_pass.size(); ++i) per_pass[i].push_back(ms[i]), sum += ms[i];
+        sums.push_back(sum);
       }
-      if (masked) normal = gpu.read(normal_, static_cast<std::uint64_t>(f));
+      if (!scored) continue;
+      if (f >= frames - window) {
+        auto r = gpu.read(output_, static_cast<std::uint64_t>(f));
+        if (!r) {
+          diags.error({}, "cannot read back '" + output_ + "'", "");
+          return std::nullopt;
+        }
+        tests.push_back(readback_image(*r));
+      }
+      if (f == frames - 1) {
+        if (mirror) {
+          reflection = gpu.read(reflection_, static_cast<std::uint64_t>(f));
+          depth = gpu.read(depth_, static_cast<std::uint64_t>(f));
+        }
+        if (masked) normal = gpu.read(normal_, static_cast<std::uint64_t>(f));
+      }
     }
+    if (inst == 0) {
+      for (const int p : plan.order) {
+        names.push_back(plan.graph.passes[static_cast<std::size_t>(p)].name);
+        types.push_back(plan.graph.passes[static_cast<std::size_t>(p)].type);
+      }
+      best.assign(per_pass.size(), INFINITY);
+    }
+    for (std::size_t i = 0; i < per_pass.size() && i < best.size(); ++i)
+      best[i] = std::min(best[i], fg::bench::median(per_pass[i]));
+    // The noise of the instance whose frames were fastest.
+    if (frame_sums.empty() || fg::bench::median(sums) < fg::bench::median(frame_sums)) frame_sums = sums;
+    if (scored) bypassed = gpu.bypassed();
   }
   const std::uint64_t last = static_cast<std::uint64_t>(frames - 1);
-  m.frame_ms = fg::bench::median(frame_ms);
+  // The frame: the sum of the passes' times (a spike in one pass of one frame does not move it,
+  // as it moves the median of the frames' sums); its noise: a robust sigma of those sums.
   {
+    const double sums = fg::bench::median(frame_sums);
     std::vector<double> dev;
-    for (double x : frame_ms) dev.push_back(std::abs(x - m.frame_ms));
+    for (double x : frame_sums) dev.push_back(std::abs(x - sums));
     m.frame_noise_ms = 1.4826 * fg::bench::median(dev);
   }
-  const auto bypassed = gpu.bypassed();
-  for (std::size_t i = 0; i < plan.order.size(); ++i) {
-    const auto& p = plan.graph.passes[static_cast<std::size_t>(plan.order[i])];
-    PassTime t{p.name, p.type, fg::bench::median(per_pass[i]), 0};
+  for (std::size_t i = 0; i < best.size(); ++i) {
+    PassTime t{names[i], types[i], best[i], 0};
     t.copy_ratio = copy_ms_ > 0 ? t.ms / copy_ms_ : NAN;
+    m.frame_ms += t.ms;
     m.passes.push_back(t);
   }
 

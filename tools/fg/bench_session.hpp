@@ -73,6 +73,7 @@ struct Options {
   std::string size;                  ///< WxH; empty: 320x180
   int frames = 16;                   ///< per measurement, warm-up included
   int warmup = 3;                    ///< frames not timed
+  int instances = 2;                 ///< times each graph is built and run; each pass keeps the lowest median
   std::vector<std::string> references{"auto"};
   std::string output;                ///< the resource scored; empty: the graph's first output
   std::string device;
@@ -85,7 +86,7 @@ struct Options {
 /// One pass's time in one measurement.
 struct PassTime {
   std::string pass, type;
-  double ms = 0;          ///< median GPU time (timestamps, work serialised) over the timed frames
+  double ms = 0;          ///< median GPU time (timestamps, work serialised) over the timed frames, lowest of the instances
   double copy_ratio = 0;  ///< ms over the same-bytes copy's
 };
 
@@ -103,8 +104,8 @@ struct Score {
 /// What one combination gave on one camera path.
 struct Measurement {
   std::string camera;
-  double frame_ms = 0;  ///< median of the timed frames' summed pass times
-  double frame_noise_ms = 0;  ///< 1.4826 x the median absolute deviation of those frames (a robust sigma)
+  double frame_ms = 0;        ///< the sum of the passes' medians
+  double frame_noise_ms = 0;  ///< 1.4826 x the median absolute deviation of the timed frames' sums (a robust sigma)
   std::vector<PassTime> passes;
   std::uint64_t memory_bytes = 0;  ///< device memory the graph allocated (images, history copies)
   std::vector<Score> scores;

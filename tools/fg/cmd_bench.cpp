@@ -114,11 +114,17 @@ bool parse_sweep(const std::string& text, const GraphDesc& g, const Registry& re
   Axis axis{pass->name, head.substr(dot + 1), {}};
   if (eq != std::string::npos) {
     axis.values = split_values(text.substr(eq + 1));
-    for (const auto& v : axis.values)
+    std::set<std::string> distinct;
+    for (const auto& v : axis.values) {
       if (v.empty()) {
         diags.error({}, "--sweep " + text + " has an empty value", "separate values with single commas");
         return false;
       }
+      if (!distinct.insert(v).second) {
+        diags.error({}, "--sweep " + text + " lists " + v + " twice", "list each value once");
+        return false;
+      }
+    }
     out.push_back(std::move(axis));
     return true;
   }
@@ -186,6 +192,7 @@ class Driver {
     o.size = a_.size;
     o.frames = a_.frames;
     o.warmup = std::min(3, a_.frames / 4);
+    o.instances = a_.repeat;
     o.references = a_.references.empty() ? std::vector<std::string>{"auto"} : a_.references;
     o.output = a_.output;
     o.device = a_.device;

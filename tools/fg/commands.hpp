@@ -65,6 +65,7 @@ struct BenchArgs {
   std::string output;                   ///< the resource scored (default: the graph's first output)
   std::string out = "bench";
   bool fresh = false;  ///< discard the results in `out` instead of resuming them
+  int repeat = 2;      ///< times each graph is built and run; each pass keeps its lowest median
   std::string device;
   bool validate = false;
 };

@@ -99,6 +99,11 @@ int main(int argc, char** argv) {
     c->add_option("--out", b.out, "directory for the results, plots, report and cached references")
         ->capture_default_str();
     c->add_flag("--fresh", b.fresh, "discard the results already in --out instead of resuming them");
+    c->add_option("--repeat", b.repeat,
+                  "build and run each graph this many times, 1..10; each pass keeps the lowest of its medians (one "
+                  "instance of a graph can run a pass several times slower for its whole life on lavapipe)")
+        ->check(CLI::Range(1, 10))
+        ->capture_default_str();
     c->add_option("--device", b.device, "pick the device whose name contains this");
     c->add_flag("--validate", b.validate, "enable the Vulkan validation layer");
   };
