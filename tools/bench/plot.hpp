@@ -76,10 +76,11 @@ inline void scatter_plot(const std::string& path, const std::vector<PlotPoint>& 
       x += 6;
     }
   };
-  double xmax = 0, ymin = INFINITY, ymax = -INFINITY;
+  double xmax = 0, xmin = INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (const auto& p : pts) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
     xmax = std::max(xmax, p.x);
+    xmin = std::min(xmin, p.x);
     ymin = std::min(ymin, p.y);
     ymax = std::max(ymax, p.y);
   }
@@ -88,15 +89,17 @@ inline void scatter_plot(const std::string& path, const std::vector<PlotPoint>& 
   double y0 = axes.lower_is_better && !axes.label_front ? 0.0 : ymin - 0.1 * std::max(ymax - ymin, 1e-3);
   if (axes.lower_is_better && y0 < 0) y0 = 0;
   double y1 = ymax + 0.15 * std::max(ymax - y0, 1e-6);
-  xmax = std::max(xmax * 1.15, 1e-6);
+  // Times start at 0, or (label_front) a little below the fastest.
+  const double x0 = axes.label_front && std::isfinite(xmin) ? std::max(0.0, xmin - 0.15 * std::max(xmax - xmin, 1e-6)) : 0.0;
+  xmax = std::max(x0 + (xmax - x0) * 1.15, x0 + 1e-6);
   const double plot_w = pw - 1.5 * m, plot_h = h - 1.5 * m;
-  auto sx = [&](double x) { return static_cast<int>(m + plot_w * x / xmax); };
+  auto sx = [&](double x) { return static_cast<int>(m + plot_w * (x - x0) / (xmax - x0)); };
   auto sy = [&](double y) { return static_cast<int>((h - m) - plot_h * (y - y0) / (y1 - y0)); };
   for (std::uint32_t x = m; x < pw - m / 2; ++x) put(static_cast<int>(x), static_cast<int>(h - m), {0, 0, 0});
   for (std::uint32_t y = m / 2; y < h - m; ++y) put(static_cast<int>(m), static_cast<int>(y), {0, 0, 0});
   char buf[32];
   for (int t = 1; t <= 4; ++t) {
-    const double xv = xmax * t / 4, yv = y0 + (y1 - y0) * t / 4;
+    const double xv = x0 + (xmax - x0) * t / 4, yv = y0 + (y1 - y0) * t / 4;
     const int x = sx(xv), y = sy(yv);
     for (int k = -4; k <= 4; ++k) put(x, static_cast<int>(h - m) + k, {0, 0, 0}), put(static_cast<int>(m) + k, y, {0, 0, 0});
     std::snprintf(buf, sizeof buf, "%.*f", axes.x_decimals, xv);
