@@ -269,8 +269,13 @@ class Driver {
       if (interrupted()) return std::nullopt;
       progress(c.label() + " (" + session_->cameras()[cam] + ")");
       const auto t0 = std::chrono::steady_clock::now();
-      auto m = session_->measure(c, cam, fresh ? "" : "c" + std::to_string(crop_id_++), diags);
-      if (!m) return std::nullopt;
+      Diagnostics md;  // the measurement's own: its warnings repeat for every combination
+      auto m = session_->measure(c, cam, fresh ? "" : "c" + std::to_string(crop_id_++), md);
+      if (!m) {
+        for (const auto& item : md.items())
+          if (item.severity == Severity::error) diags.add(item);
+        return std::nullopt;
+      }
       seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ++measured_;
       if (!fresh) {
@@ -576,6 +581,24 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
     std::cerr << diags.format();
     return kExitUsage;
   }
+  // Values the pass's checks refuse in this graph (a method that needs an input the graph does
+  // not bind, say) are left out, and said so.
+  std::vector<std::string> left_out;
+  for (auto& a : axes) {
+    std::vector<std::string> kept;
+    for (const auto& v : a.values) {
+      Diagnostics vd;
+      if (bench::check_setting(g, reg, {a.pass, a.param, v}, vd)) {
+        kept.push_back(v);
+        continue;
+      }
+      std::string why;
+      for (const auto& item : vd.items())
+        if (item.severity == Severity::error && why.empty()) why = item.message;
+      left_out.push_back(a.name() + "=" + v + " (" + why + ")");
+    }
+    a.values = std::move(kept);
+  }
   Driver d(args, reg, "fg tune");
   if (auto rc = d.open(diags)) return *rc;
   auto& s = d.session();
@@ -599,11 +622,23 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
   std::vector<Row> rows;
   std::map<std::string, std::size_t> index;  // label -> rows
   std::vector<Config> configs;
+  std::set<std::string> failed;  // combinations that do not build together
   auto measured = [&](const Config& c) -> const Row* {
     const Combination combo = combo_of(c);
     if (auto it = index.find(combo.label()); it != index.end()) return &rows[it->second];
-    auto r = d.row(combo, diags);
-    if (!r) return nullptr;
+    if (failed.count(combo.label())) return nullptr;
+    Diagnostics md;
+    auto r = d.row(combo, md);
+    if (!r) {
+      if (!d.interrupted()) {
+        failed.insert(combo.label());
+        std::string why;
+        for (const auto& item : md.items())
+          if (why.empty()) why = item.message;
+        left_out.push_back(combo.label() + " (" + why + ")");
+      }
+      return nullptr;
+    }
     index[combo.label()] = rows.size();
     rows.push_back(std::move(*r));
     configs.push_back(c);
@@ -630,21 +665,27 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
   std::size_t per_round = 1;
   for (const auto& a : axes) per_round += a.values.size() - 1;
   d.set_planned(per_round * s.cameras().size());
-  if (!measured(current)) return fail();
+  if (!measured(current)) {
+    if (d.interrupted()) return fail();
+    d.end_progress();
+    std::cerr << diags.format() << "fg: the graph as written does not build: " << left_out.back() << "\n";
+    return kExitInvalid;
+  }
   // Coordinate descent: each knob in turn moves to its best value with the others held, until a
   // round moves none.
   for (int round = 0; round < args.rounds; ++round) {
     bool moved = false;
     for (std::size_t i = 0; i < axes.size(); ++i) {
       Config best = current;
-      const Row* best_row = measured(current);
-      if (!best_row) return fail();
       for (const auto& v : axes[i].values) {
         Config c = current;
         c[i] = v;
         const Row* r = measured(c);
-        if (!r) return fail();
-        best_row = &rows[index[combo_of(best).label()]];
+        if (!r) {
+          if (d.interrupted()) return fail();
+          continue;  // does not build with the other knobs as they are
+        }
+        const Row* best_row = &rows[index[combo_of(best).label()]];
         if (better(*r, *best_row)) best = c;
       }
       if (best != current) current = best, moved = true;
@@ -694,6 +735,7 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
   summary.push_back(buf);
   std::snprintf(buf, sizeof buf, "Chosen: %s (%zu graphs measured).", chosen.combo.label().c_str(), rows.size());
   summary.push_back(buf);
+  for (const auto& l : left_out) summary.push_back("Left out: " + l + ".");
 
   // The tuned graph, each changed param with its measured cost and error.
   std::map<std::string, std::map<std::string, std::pair<std::string, std::string>>> changes;
