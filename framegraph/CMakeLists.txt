@@ -54,6 +54,7 @@ add_library(fg_vk
   vk/callback_pass.cpp
   vk/detail/graph_resources.cpp
   vk/pass.cpp
+  vk/plugin_host.cpp
   vk/runner.cpp
   vk/translate.cpp
   vk/upload.cpp
@@ -61,7 +62,7 @@ add_library(fg_vk
 target_include_directories(fg_vk PUBLIC ${FG_PUBLIC_INCLUDES})
 # `VkFoo x{VK_STRUCTURE_TYPE_FOO}` value-initialises the rest on purpose.
 target_compile_options(fg_vk PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
-target_link_libraries(fg_vk PUBLIC fg_core fg_registry Vulkan::Vulkan PRIVATE spdlog::spdlog)
+target_link_libraries(fg_vk PUBLIC fg_core fg_registry Vulkan::Vulkan PRIVATE spdlog::spdlog ${CMAKE_DL_LIBS})
 fg_add_shaders(TARGET fg_vk SOURCES util/copy.comp util/clear.comp)
 add_library(fg::vk ALIAS fg_vk)
 add_subdirectory(io)

@@ -61,3 +61,15 @@ add_test(NAME install.FindPackageBuildsAndRunsTheExample
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
 set_tests_properties(install.FindPackageBuildsAndRunsTheExample PROPERTIES LABELS install TIMEOUT 600)
+
+# Broken builds of the example plugin, and a library with no entry point, for the plugin host's
+# error paths (tests/vulkan/test_plugins.cpp).
+fg_example_plugin(fg_test_plugin_newer_abi 1)
+fg_example_plugin(fg_test_plugin_malformed 2)
+fg_example_plugin(fg_test_plugin_create_fails 3)
+fg_example_plugin(fg_test_plugin_taken_name 4)
+fg_example_plugin(fg_test_plugin_older_abi 5)
+add_library(fg_test_plugin_no_entry MODULE plugins/no_entry.c)
+set_target_properties(fg_test_plugin_no_entry PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+add_dependencies(fg_vulkan_tests fg_example_tonemap_reinhard fg_test_plugin_newer_abi fg_test_plugin_malformed
+                 fg_test_plugin_create_fails fg_test_plugin_taken_name fg_test_plugin_older_abi fg_test_plugin_no_entry)

@@ -16,6 +16,8 @@ if(TARGET CLI11::CLI11)
 endif()
 set_target_properties(fg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+add_subdirectory(examples/plugins)
+
 if(FG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

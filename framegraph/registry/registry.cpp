@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cctype>
+#include <set>
 #include <sstream>
 
 namespace fg {
@@ -25,6 +27,89 @@ std::vector<std::string> Registry::names() const {
   std::vector<std::string> n;
   for (const auto& t : types_) n.push_back(t.name);
   return n;
+}
+
+std::vector<std::string> schema_problems(const PassType& t) {
+  std::vector<std::string> out;
+  const std::string who = "type '" + t.name + "'";
+  if (t.name.empty()) out.push_back("a type has no name");
+  for (char c : t.name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') {
+      out.push_back(who + ": its name may hold letters, digits, '.', '_' and '-' only");
+      break;
+    }
+  if (t.family.empty()) out.push_back(who + " has no family");
+  if (t.doc.empty()) out.push_back(who + " has no doc");
+  std::set<std::string> ins, outs, params;
+  for (const auto& sl : t.inputs) {
+    if (sl.name.empty()) out.push_back(who + " has an input with no name");
+    if (!ins.insert(sl.name).second) out.push_back(who + " declares input '" + sl.name + "' twice");
+    for (Format f : sl.formats)
+      if (f == Format::undefined) out.push_back(who + ", input '" + sl.name + "': an undefined format");
+  }
+  for (const auto& sl : t.outputs) {
+    if (sl.name.empty()) out.push_back(who + " has an output with no name");
+    if (!outs.insert(sl.name).second) out.push_back(who + " declares output '" + sl.name + "' twice");
+    if (sl.kind == ResourceKind::texture && sl.default_format == Format::undefined)
+      out.push_back(who + ", output '" + sl.name + "' has no default format");
+    else if (!sl.formats.empty() &&
+             std::find(sl.formats.begin(), sl.formats.end(), sl.default_format) == sl.formats.end())
+      out.push_back(who + ", output '" + sl.name + "': its default format " +
+                    std::string(to_string(sl.default_format)) + " is not one it accepts");
+    if (sl.expects_prev) out.push_back(who + ", output '" + sl.name + "' cannot be a history input");
+  }
+  auto valid_value = [&](const ParamSchema& p, const ParamValue& v) -> std::string {
+    switch (p.type) {
+      case ParamType::boolean:
+        return std::holds_alternative<bool>(v.value) ? "" : "is not a bool";
+      case ParamType::integer:
+      case ParamType::number: {
+        double x = 0;
+        if (const auto* i = std::get_if<std::int64_t>(&v.value))
+          x = static_cast<double>(*i);
+        else if (const auto* d = std::get_if<double>(&v.value); d && p.type == ParamType::number)
+          x = *d;
+        else
+          return p.type == ParamType::integer ? "is not an integer" : "is not a number";
+        if (!std::isfinite(x)) return "is not finite";
+        if ((p.min && x < *p.min) || (p.max && x > *p.max)) return param_to_string(v) + " is outside the range";
+        return "";
+      }
+      case ParamType::enumeration: {
+        const auto* c = std::get_if<std::string>(&v.value);
+        if (!c) return "is not one of the choices";
+        return std::find(p.choices.begin(), p.choices.end(), *c) == p.choices.end() ? "'" + *c + "' is not a choice" : "";
+      }
+      case ParamType::vec2:
+      case ParamType::vec3:
+      case ParamType::vec4: {
+        const auto* xs = std::get_if<std::vector<double>>(&v.value);
+        const std::size_t n = p.type == ParamType::vec2 ? 2 : p.type == ParamType::vec3 ? 3 : 4;
+        if (!xs || xs->size() != n) return "is not a vector of " + std::to_string(n);
+        for (double x : *xs)
+          if (!std::isfinite(x) || (p.min && x < *p.min) || (p.max && x > *p.max)) return "has a component outside the range";
+        return "";
+      }
+    }
+    return "";
+  };
+  for (const auto& p : t.params) {
+    const std::string what = who + ", param '" + p.name + "'";
+    if (p.name.empty()) out.push_back(who + " has a param with no name");
+    if (!params.insert(p.name).second) out.push_back(who + " declares param '" + p.name + "' twice");
+    if (p.doc.empty()) out.push_back(what + " has no doc");
+    if (p.min && p.max && !(*p.min <= *p.max)) out.push_back(what + ": min is above max");
+    if (p.type == ParamType::enumeration) {
+      const std::set<std::string> unique(p.choices.begin(), p.choices.end());
+      if (p.choices.empty()) out.push_back(what + " has no choices");
+      if (unique.size() != p.choices.size()) out.push_back(what + " repeats a choice");
+      if (unique.count("")) out.push_back(what + " has an empty choice");
+    }
+    if (const auto why = valid_value(p, p.default_value); !why.empty()) out.push_back(what + ": the default " + why);
+    for (const auto& v : p.sweep)
+      if (const auto why = valid_value(p, v); !why.empty()) out.push_back(what + ": a sweep value " + why);
+  }
+  return out;
 }
 
 std::string param_to_string(const ParamValue& v) {

@@ -23,6 +23,14 @@ class Registry {
   std::vector<PassType> types_;
 };
 
+/// What is wrong with a pass type's schema, one line each; empty when it is well formed. The
+/// rules every registered type follows, built-in or from a plugin: a name of letters, digits,
+/// '.', '_' and '-'; a family and a doc; slot and param names unique and non-empty; an output
+/// texture with a default format it accepts; params documented, with min <= max, a default of the
+/// param's type inside its range or among its choices (unique, non-empty), and sweep values that
+/// are valid values of the param.
+std::vector<std::string> schema_problems(const PassType& type);
+
 /// Why `to` cannot stand in for `from` in every graph where `from`'s slots are validly bound, one
 /// line per problem; empty when it can. Slots only: params belong to each type, so a swap keeps
 /// the graph's resources and bindings and replaces the pass's params. `to` must have every slot of

@@ -167,6 +167,9 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
       diags.error(where(g.passes[static_cast<std::size_t>(p)], g), e.what(),
                   "the implementation of '" + rp.type + "' and its schema disagree; fix the implementation");
       im.impls.push_back(nullptr);
+    } catch (const PassCreateError& e) {
+      diags.error(where(g.passes[static_cast<std::size_t>(p)], g), e.what(), e.hint());
+      im.impls.push_back(nullptr);
     }
   }
   if (diags.has_errors()) return;

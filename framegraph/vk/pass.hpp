@@ -73,6 +73,17 @@ class SlotError : public std::logic_error {
   using std::logic_error::logic_error;
 };
 
+/// A pass implementation could not be created for reasons of its own (a plugin's create refused):
+/// reported as an error at the pass, with `hint`, and the graph does not build.
+class PassCreateError : public std::runtime_error {
+ public:
+  PassCreateError(const std::string& what, std::string hint) : std::runtime_error(what), hint_(std::move(hint)) {}
+  const std::string& hint() const { return hint_; }
+
+ private:
+  std::string hint_;
+};
+
 /// The resources of the graph, by slot handle, for a frame parity.
 class PassResources {
  public:

@@ -443,7 +443,17 @@ struct Loader {
       error(root, "a pipeline file must be a map at the top level", "start it with `framegraph: 1`");
       return std::nullopt;
     }
-    check_keys(root, {"framegraph", "size", "resources", "passes", "outputs"}, "the pipeline");
+    check_keys(root, {"framegraph", "size", "resources", "passes", "outputs", "plugins"}, "the pipeline");
+    // `plugins:` is read apart (plugin_requests), before the types it adds are needed; here only
+    // its shape is checked.
+    if (const Node* pl = root.get("plugins")) {
+      if (pl->kind != Node::Kind::null && !pl->is_sequence())
+        error(*pl, "plugins must be a list", "write `plugins: [ path/to/plugin.so ]`");
+      else if (pl->is_sequence())
+        for (const auto& item : pl->items)
+          if (!item->is_scalar() || item->value.empty())
+            error(*item, "a plugin is the path of a shared library", "write `plugins: [ path/to/plugin.so ]`");
+    }
     if (const Node* v = root.get("framegraph")) {
       std::optional<std::int64_t> x;
       if (v->is_scalar() && !v->quoted)
@@ -521,6 +531,34 @@ std::optional<GraphDesc> load_graph_string(const std::string& text, const std::s
   auto g = l.load(*root, partial);
   if (diags.error_count() > errors_before) return std::nullopt;
   return g;
+}
+
+std::vector<PluginRequest> plugin_requests(const std::string& text, const std::string& filename, Diagnostics& diags,
+                                           const LoadLimits& limits) {
+  std::vector<PluginRequest> out;
+  if (text.size() > limits.max_file_bytes) return out;  // load_graph_string reports it
+  Diagnostics scratch;  // syntax errors: load_graph_string reports them
+  auto root = detail::parse(text, filename, {limits.max_depth, limits.max_nodes}, scratch);
+  if (!root || !root->is_map()) return out;
+  const detail::Node* pl = root->get("plugins");
+  if (!pl || !pl->is_sequence()) return out;
+  const std::filesystem::path dir = std::filesystem::path(filename).parent_path();
+  for (const auto& item : pl->items) {
+    if (!item->is_scalar() || item->value.empty()) continue;
+    std::filesystem::path p = item->value;
+    if (p.is_relative()) p = dir / p;
+    out.push_back({p.lexically_normal().string(), item->loc});
+  }
+  (void)diags;
+  return out;
+}
+
+std::vector<PluginRequest> plugin_requests_file(const std::string& path, Diagnostics& diags, const LoadLimits& limits) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};  // load_graph_file reports it
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return plugin_requests(ss.str(), path, diags, limits);
 }
 
 std::optional<GraphDesc> load_graph_file(const std::string& path, const Registry& reg, Diagnostics& diags,

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "framegraph/core/graph.hpp"
 #include "framegraph/registry/registry.hpp"
@@ -30,5 +31,20 @@ std::optional<GraphDesc> load_graph_string(const std::string& text, const std::s
 /// Reads and parses a file; an unreadable file is an error naming it.
 std::optional<GraphDesc> load_graph_file(const std::string& path, const Registry& reg, Diagnostics& diags,
                                          const LoadLimits& limits = {}, GraphDesc* partial = nullptr);
+
+/// A plugin a pipeline file asks for in its `plugins:` list, the path resolved against the file's
+/// folder, with where the file names it.
+struct PluginRequest {
+  std::string path;
+  SourceLoc loc;
+};
+
+/// The `plugins:` list of a pipeline (empty when it has none, or the file does not parse: loading
+/// it reports that). Loading a plugin runs its code, so a caller loads these only when the user
+/// allowed it (`fg run --allow-plugins`).
+std::vector<PluginRequest> plugin_requests(const std::string& text, const std::string& filename, Diagnostics& diags,
+                                           const LoadLimits& limits = {});
+std::vector<PluginRequest> plugin_requests_file(const std::string& path, Diagnostics& diags,
+                                                const LoadLimits& limits = {});
 
 }  // namespace fg::yaml

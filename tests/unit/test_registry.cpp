@@ -77,6 +77,53 @@ TEST(Registry, EveryBuiltinTypeIsRegisteredOnce) {
   }
 }
 
+// The same checks a plugin's schemas get (schema_problems).
+TEST(Registry, EveryBuiltinSchemaPassesTheChecksPluginsGet) {
+  for (const auto& t : registry().types()) {
+    const auto problems = schema_problems(t);
+    EXPECT_TRUE(problems.empty()) << t.name << ": " << (problems.empty() ? "" : problems.front());
+  }
+}
+
+TEST(Registry, SchemaProblemsNameWhatIsWrong) {
+  PassType t = *registry().find("tonemap");
+  EXPECT_TRUE(schema_problems(t).empty());
+  auto expect = [](PassType bad, const std::string& fragment) {
+    const auto p = schema_problems(bad);
+    ASSERT_FALSE(p.empty()) << fragment;
+    EXPECT_NE(p.front().find(fragment), std::string::npos) << p.front();
+  };
+  PassType bad = t;
+  bad.name = "bad name!";
+  expect(bad, "letters, digits");
+  bad = t;
+  bad.family.clear();
+  expect(bad, "no family");
+  bad = t;
+  bad.inputs.push_back(bad.inputs.front());
+  expect(bad, "declares input 'color' twice");
+  bad = t;
+  bad.outputs.front().default_format = Format::undefined;
+  expect(bad, "no default format");
+  bad = t;
+  bad.outputs.front().formats = {Format::rgba16f};
+  bad.outputs.front().default_format = Format::rgba8;
+  expect(bad, "is not one it accepts");
+  bad = t;
+  bad.params.push_back(param_float("gain", 5.0, 0.0, 1.0, "a gain"));
+  expect(bad, "the default 5 is outside the range");
+  bad = t;
+  bad.params.push_back(param_enum("mode", "c", {"a", "b"}, "a mode"));
+  expect(bad, "'c' is not a choice");
+  bad = t;
+  bad.params.push_back(param_float("gain", 0.5, 1.0, 0.0, "a gain"));
+  expect(bad, "min is above max");
+  bad = t;
+  auto knob = quality_knob(param_float("gain", 0.5, 0.0, 1.0, "a gain"), {0.5, 2.0});
+  bad.params.push_back(knob);
+  expect(bad, "a sweep value 2 is outside the range");
+}
+
 TEST(Registry, AddingATakenNameChangesNothing) {
   Registry reg = passes::builtin_registry();
   const auto before = reg.names().size();

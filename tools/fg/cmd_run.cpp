@@ -18,6 +18,7 @@
 #include "framegraph/scene/raycast.hpp"
 #include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/check.hpp"
+#include "framegraph/vk/plugin_host.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/scene/reference.hpp"
@@ -217,6 +218,37 @@ int parse_reference(const std::string& r, const GraphDesc& g, const Registry& re
 
 }  // namespace
 
+bool load_plugins(vk::PluginHost& host, Registry& reg, const std::vector<std::string>& paths, const std::string& graph,
+                  bool allow_yaml) {
+  Diagnostics diags;
+  std::vector<std::string> all = paths;
+  if (!graph.empty()) {
+    const auto asked = yaml::plugin_requests_file(graph, diags);
+    if (!asked.empty() && !allow_yaml) {
+      diags.error(asked.front().loc,
+                  "the pipeline asks to load " + std::to_string(asked.size()) +
+                      " plugin(s), and loading a plugin runs its code",
+                  "pass --allow-plugins to load the ones it lists, or name each with --plugin PATH");
+      std::cerr << diags.format();
+      return false;
+    }
+    for (const auto& r : asked) all.push_back(r.path);
+  }
+  std::vector<std::string> loaded;
+  for (const auto& p : all) {
+    std::error_code ec;
+    const std::string key = std::filesystem::weakly_canonical(p, ec).string();
+    if (std::find(loaded.begin(), loaded.end(), key) != loaded.end()) continue;  // named twice
+    if (!host.load(p, reg, diags)) {
+      std::cerr << diags.format();
+      return false;
+    }
+    loaded.push_back(key);
+    for (const auto& t : host.type_names()) spdlog::info("plugin {}: type {}", p, t);
+  }
+  return true;
+}
+
 int run_graph(const RunArgs& args, const Registry& reg) {
   Diagnostics diags;
   CompileOptions copts;
@@ -309,7 +341,8 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     vo.validation = args.validate;
     vo.device = args.device;
     vk::Context ctx(vo);
-    const auto lib = passes::builtin_pass_library();
+    auto lib = passes::builtin_pass_library();
+    if (args.plugins) args.plugins->add_to(lib);
     vk::GpuGraphOptions go;
     go.compile = copts;
     go.user = &rt;

@@ -7,6 +7,10 @@
 
 #include "framegraph/registry/registry.hpp"
 
+namespace fg::vk {
+class PluginHost;
+}
+
 namespace fg::cli {
 
 inline constexpr int kExitOk = 0;
@@ -39,6 +43,7 @@ struct RunArgs {
   std::string scene_root;                  ///< where a glTF scene's URIs may lead (default: its folder)
   bool allow_bypass = false;  ///< run pass types without an implementation as bypasses
   bool no_skip = false;       ///< run every pass, also those the scene does not need
+  const vk::PluginHost* plugins = nullptr;  ///< loaded plugins, whose implementations join the pass library
 };
 
 struct CompareArgs {
@@ -99,6 +104,12 @@ int run_compare(const CompareArgs& args);
 /// error in `diags` naming `flag`; `usage` set when the text is not of that shape.
 bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagnostics& diags, bool& usage,
                const std::string& flag = "--set");
+/// Loads the plugins named by `--plugin` (`paths`) and, when `allow_yaml`, those `graph`'s
+/// `plugins:` list names, into `host`, adding their types to `reg`. A graph asking for plugins
+/// without `allow_yaml` is refused (loading a plugin runs its code). False with the errors on
+/// stderr.
+bool load_plugins(vk::PluginHost& host, Registry& reg, const std::vector<std::string>& paths, const std::string& graph,
+                  bool allow_yaml);
 /// Parses `WxH`; false when malformed.
 bool parse_size(const std::string& s, Extent2D& out);
 

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "framegraph/core/compile.hpp"
+#include "framegraph/vk/plugin_host.hpp"
 #include "passes/builtin.hpp"
 #include "tools/fg/commands.hpp"
 
@@ -21,6 +22,14 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "log what happens to stderr");
 
+  // Plugins, on the subcommands that load graphs: code runs when one loads, so only on request.
+  std::vector<std::string> plugin_paths;
+  bool allow_plugins = false;
+  auto plugin_options = [&](CLI::App* c) {
+    c->add_option("--plugin", plugin_paths, "load a pass plugin (a shared library; repeatable). Loading runs its code")
+        ->allow_extra_args(false);
+    c->add_flag("--allow-plugins", allow_plugins, "also load the plugins the graph's `plugins:` list names");
+  };
   fg::cli::PlanArgs plan;
   auto* plan_cmd = app.add_subcommand("plan", "compile a graph and print its plan (text, JSON or DOT)");
   plan_cmd->add_option("graph", plan.graph, "pipeline YAML file")->required();
@@ -35,8 +44,10 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--max-heap-bytes", plan.max_heap_bytes, "split heaps at this size, 65536..2^40 (default 2 GiB)")
       ->check(CLI::Range(std::uint64_t{65536}, fg::kMaxResourceBytes));
 
+  plugin_options(plan_cmd);
   fg::cli::PlanArgs val;
   auto* validate_cmd = app.add_subcommand("validate", "check a graph and report every error");
+  plugin_options(validate_cmd);
   validate_cmd->add_option("graph", val.graph, "pipeline YAML file")->required();
   validate_cmd->add_option("--size", val.size, "output size WxH");
 
@@ -44,6 +55,7 @@ int main(int argc, char** argv) {
   auto* run_cmd =
       app.add_subcommand("run", "render frames of a graph on the GPU (or lavapipe), write images and a report");
   run_cmd->add_option("graph", run.graph, "pipeline YAML file")->required();
+  plugin_options(run_cmd);
   run_cmd->add_option("--scene", run.scene, "built-in scene name (room, plane) or a .gltf/.glb file")
       ->capture_default_str();
   run_cmd->add_option("--camera", run.camera,
@@ -137,6 +149,8 @@ int main(int argc, char** argv) {
   auto* passes_cmd = app.add_subcommand("passes", "list pass types with their slots and params");
   passes_cmd->add_option("type", passes.type, "show one type only");
   passes_cmd->add_flag("--json", passes.json, "print as JSON");
+  passes_cmd->add_option("--plugin", plugin_paths, "also list the types of this plugin (repeatable). Loading runs its code")
+      ->allow_extra_args(false);
 
   fg::cli::CompareArgs compare;
   auto* compare_cmd = app.add_subcommand(
@@ -171,7 +185,11 @@ int main(int argc, char** argv) {
   }
   if (verbose) spdlog::set_level(spdlog::level::info);
 
-  const fg::Registry reg = fg::passes::builtin_registry();
+  fg::Registry reg = fg::passes::builtin_registry();
+  fg::vk::PluginHost plugins;  // outlives every graph built below
+  const std::string graph = *plan_cmd ? plan.graph : *validate_cmd ? val.graph : *run_cmd ? run.graph : "";
+  if (!fg::cli::load_plugins(plugins, reg, plugin_paths, graph, allow_plugins)) return fg::cli::kExitInvalid;
+  run.plugins = &plugins;
   if (*plan_cmd) return fg::cli::run_plan(plan, reg, false);
   if (*validate_cmd) return fg::cli::run_plan(val, reg, true);
   if (*passes_cmd) return fg::cli::run_passes(passes, reg);

@@ -1,0 +1,165 @@
+/* framegraph pass plugins: the C interface between a host (the `fg` tool, or an engine linking
+ * framegraph) and a shared library that adds pass types.
+ *
+ * Plain C, no C++ types across the boundary. A plugin exports one function, FG_PLUGIN_ENTRY
+ * (`fg_plugin_entry`). The host calls it with the ABI version it speaks; the plugin either fills
+ * the table with its pass types and returns 1, or returns 0 with a reason (for instance "built for
+ * ABI 2, the host offers 1"). The host then checks the version the table states, and every
+ * declared schema exactly as it checks its built-in types: a malformed schema or a type name that
+ * is taken refuses the plugin, naming the file.
+ *
+ * Everything the table points to (names, slot and param arrays, strings) must stay valid while
+ * the library is loaded: static storage is the usual choice. The host never frees it.
+ *
+ * A pass type's functions:
+ * - create: once per pass of a graph being built on a device. It gets the device, the images
+ *   bound to its slots (formats and extents; the views are the ones of the first frame) and its
+ *   params, and builds its pipelines from the SPIR-V it ships. It returns an instance pointer, or
+ *   NULL with a message in `error` (the host reports it, naming the pass and the plugin, and the
+ *   graph does not build).
+ * - record: every frame, into the host's command buffer, between the host's barriers. Inputs are
+ *   in VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL (sampled) or VK_IMAGE_LAYOUT_GENERAL (storage),
+ *   outputs in VK_IMAGE_LAYOUT_GENERAL (storage writes), as `layout` says. The views of history
+ *   resources alternate between two images from frame to frame: a plugin that caches descriptor
+ *   sets keys them by view. It must not submit, wait, or record barriers for other passes'
+ *   resources.
+ * - destroy: when the graph goes (the device is idle then).
+ */
+#ifndef FG_PLUGIN_H
+#define FG_PLUGIN_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <vulkan/vulkan.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The version of this header. A host and a plugin work together only when they agree on it. */
+#define FG_PLUGIN_ABI_VERSION 1u
+
+#if defined(_WIN32)
+#define FG_PLUGIN_EXPORT __declspec(dllexport)
+#else
+#define FG_PLUGIN_EXPORT __attribute__((visibility("default")))
+#endif
+
+/* How a slot touches its image. */
+typedef enum FgAccess {
+  FG_ACCESS_SAMPLED = 0,       /* input: read through a sampler (SHADER_READ_ONLY_OPTIMAL) */
+  FG_ACCESS_STORAGE_READ = 1,  /* input: imageLoad (GENERAL) */
+  FG_ACCESS_STORAGE_WRITE = 2  /* output: imageStore (GENERAL) */
+} FgAccess;
+
+typedef enum FgParamType {
+  FG_PARAM_BOOL = 0,
+  FG_PARAM_INT = 1,
+  FG_PARAM_FLOAT = 2,
+  FG_PARAM_ENUM = 3
+} FgParamType;
+
+/* One input or output of a pass type. Formats are the host's format names: "rgba8",
+ * "rgba8_srgb", "bgra8", "bgra8_srgb", "rgba16f", "rgba32f", "rg16f", "rg32f", "r16f", "r32f",
+ * "d32f". */
+typedef struct FgSlotDecl {
+  const char* name;
+  int is_output;                /* 0: input, 1: output */
+  FgAccess access;
+  const char* const* formats;   /* accepted formats; format_count 0: any */
+  uint32_t format_count;
+  const char* default_format;   /* outputs: what an undeclared resource bound here is created as */
+  int history;                  /* inputs: bound to last frame's value (`name@prev`) */
+  int optional;                 /* inputs: may be left unbound */
+  const char* doc;
+} FgSlotDecl;
+
+/* One typed param. Numbers (bool: 0 or 1) in default_number; enums name their default among
+ * `choices`. A quality knob lists the values a speed/accuracy sweep tries (`fg bench`, `fg tune`). */
+typedef struct FgParamDecl {
+  const char* name;
+  FgParamType type;
+  double default_number;
+  const char* default_choice;
+  int has_range;  /* int, float: min and max hold */
+  double min, max;
+  const char* const* choices; /* enum */
+  uint32_t choice_count;
+  const char* doc;            /* one line, with units */
+  const double* sweep;        /* numbers (bool 0/1; enum: indices into choices); NULL: not a knob */
+  uint32_t sweep_count;
+} FgParamDecl;
+
+/* A param's value as the host bound it (the graph's value or the default). */
+typedef struct FgParamValue {
+  const char* name;
+  FgParamType type;
+  double number;       /* bool, int, float */
+  const char* choice;  /* enum */
+} FgParamValue;
+
+/* An image bound to a slot, as this frame sees it. */
+typedef struct FgImage {
+  const char* slot;
+  int is_output;
+  int bound;           /* 0: an optional input left unbound (the rest is zero) */
+  VkImage image;
+  VkImageView view;    /* every mip, 2D */
+  VkFormat format;
+  uint32_t width, height;
+  VkImageLayout layout;
+  int history_valid;   /* history inputs: whether last frame's contents are valid this frame */
+} FgImage;
+
+typedef struct FgCreateInfo {
+  uint32_t abi_version;
+  VkInstance instance;
+  VkPhysicalDevice physical_device;
+  VkDevice device;
+  PFN_vkGetInstanceProcAddr get_instance_proc_addr;
+  PFN_vkGetDeviceProcAddr get_device_proc_addr;
+  const char* pass_name;
+  const FgImage* images; /* one per declared slot, in declaration order */
+  uint32_t image_count;
+  const FgParamValue* params; /* one per declared param, in declaration order */
+  uint32_t param_count;
+} FgCreateInfo;
+
+typedef struct FgRecordInfo {
+  VkCommandBuffer cmd;
+  uint64_t frame_index;
+  const FgImage* images; /* as in FgCreateInfo, this frame's views */
+  uint32_t image_count;
+  const FgParamValue* params;
+  uint32_t param_count;
+} FgRecordInfo;
+
+typedef struct FgPassTypeDecl {
+  const char* name;    /* registry key, for example "example.aces": letters, digits, '.', '_' */
+  const char* family;  /* swappable group, for example "tonemap" */
+  const char* doc;
+  const FgSlotDecl* slots;
+  uint32_t slot_count;
+  const FgParamDecl* params;
+  uint32_t param_count;
+  void* (*create)(const FgCreateInfo* info, char* error, size_t error_size);
+  void (*record)(void* instance, const FgRecordInfo* info);
+  void (*destroy)(void* instance);
+} FgPassTypeDecl;
+
+typedef struct FgPluginTable {
+  uint32_t abi_version;  /* the version the plugin was built for: FG_PLUGIN_ABI_VERSION */
+  const char* name;      /* for messages */
+  const FgPassTypeDecl* types;
+  uint32_t type_count;
+} FgPluginTable;
+
+/* The entry point's name and type. Returns 1 with `table` filled, or 0 with a reason. */
+#define FG_PLUGIN_ENTRY_NAME "fg_plugin_entry"
+typedef int (*FgPluginEntry)(uint32_t host_abi_version, FgPluginTable* table, char* reason, size_t reason_size);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FG_PLUGIN_H */

@@ -1,0 +1,202 @@
+// Pass plugins through the C ABI (framegraph/plugin/fg_plugin.h): the example plugin's type is
+// registered like a built-in, swaps in by YAML, and renders what a CPU model of its curve gives;
+// every broken plugin (missing file or symbol, ABI mismatch either way, malformed schema, taken
+// name, failing create) is a clear error naming the file, never a crash; a graph's own
+// `plugins:` list loads only with --allow-plugins.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "framegraph/io/image.hpp"
+#include "framegraph/vk/plugin_host.hpp"
+#include "passes/builtin.hpp"
+
+namespace {
+
+const std::string kFg = std::string(FG_BINARY_DIR) + "/fg";
+const std::string kPlugins = std::string(FG_BINARY_DIR) + "/plugins/";
+const std::string kExample = kPlugins + "fg_example_tonemap_reinhard.so";
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+int run_fg(const std::string& args, std::string* out) {
+  const std::string log =
+      ::testing::TempDir() + "fg_plugin_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log";
+  const int status = std::system((kFg + " " + args + " > " + log + " 2>&1").c_str());
+  *out = read_text(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// gbuffer (no jitter) -> lighting -> a tone mapper of `type` with `params`, writing ldr.
+std::string write_graph(const std::string& name, const std::string& type, const std::string& params,
+                        const std::string& extra = "") {
+  const std::string path = ::testing::TempDir() + name + ".yaml";
+  std::ofstream f(path);
+  f << "framegraph: 1\n" << extra
+    << "resources:\n  depth: { format: d32f }\n  normal: { format: rgba16f }\n  albedo: { format: rgba8 }\n"
+       "  hdr: { format: rgba16f }\n  ldr: { format: rgba8 }\npasses:\n"
+       "  - { name: gbuffer, type: scene.gbuffer, params: { jitter: false },\n"
+       "      outputs: { depth: depth, normal: normal, albedo: albedo } }\n"
+       "  - { name: lighting, type: scene.lighting, inputs: { depth: depth, normal: normal, albedo: albedo },\n"
+       "      outputs: { color: hdr } }\n"
+       "  - name: tonemap\n    type: "
+    << type << "\n    params: { " << params
+    << " }\n    inputs: { color: hdr }\n    outputs: { color: ldr }\noutputs: [ ldr ]\n";
+  return path;
+}
+
+TEST(Plugins, TheExampleRegistersLikeABuiltinAndCanReplaceTonemap) {
+  fg::Registry reg = fg::passes::builtin_registry();
+  fg::vk::PluginHost host;
+  fg::Diagnostics d;
+  ASSERT_TRUE(host.load(kExample, reg, d)) << d.format();
+  const fg::PassType* t = reg.find("example.tonemap_reinhard");
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->family, "tonemap");
+  EXPECT_TRUE(fg::schema_problems(*t).empty());
+  EXPECT_EQ(host.source_of("example.tonemap_reinhard"), kExample);
+  ASSERT_EQ(t->params.size(), 3u);
+  EXPECT_EQ(t->params[2].choices, (std::vector<std::string>{"per_channel", "luminance"}));
+  EXPECT_EQ(*t->params[1].max, 64.0);
+  // Checked for replaceability the way built-ins are: each can stand in for the other.
+  const fg::PassType* builtin = reg.find("tonemap");
+  EXPECT_TRUE(fg::replacement_problems(*builtin, *t).empty());
+  EXPECT_TRUE(fg::replacement_problems(*t, *builtin).empty());
+  // Its implementation joins a pass library.
+  fg::vk::PassLibrary lib(reg);
+  host.add_to(lib);
+  EXPECT_NE(lib.find("example.tonemap_reinhard"), nullptr);
+}
+
+// The CPU model of the plugin's curve, from the same HDR input.
+float reinhard(float c, float white) { return c * (1.0f + c / (white * white)) / (1.0f + c); }
+
+TEST(Plugins, SwappedInByYamlItRendersWhatItsCpuModelGives) {
+  for (const std::string curve : {"per_channel", "luminance"}) {
+    SCOPED_TRACE(curve);
+    const double exposure = 0.5, white = 3.0;
+    const std::string graph = write_graph("plugin_swap_" + curve, "example.tonemap_reinhard",
+                                          "exposure: 0.5, white: 3.0, curve: " + curve);
+    const std::string out = ::testing::TempDir() + "plugin_swap_out_" + curve;
+    std::filesystem::remove_all(out);
+    std::string log;
+    ASSERT_EQ(run_fg("run " + graph + " --plugin " + kExample + " --size 96x54 --validate --dump hdr --out " + out, &log),
+              0)
+        << log;
+    fg::Diagnostics d;
+    auto hdr = fg::io::read_image(out + "/hdr.exr", d);
+    auto ldr = fg::io::read_image(out + "/ldr.png", d);
+    ASSERT_TRUE(hdr && ldr) << d.format();
+    ASSERT_EQ(hdr->width, ldr->width);
+    const float scale = static_cast<float>(std::pow(2.0, exposure));
+    double worst = 0;
+    std::size_t lit = 0;
+    for (std::size_t i = 0; i < std::size_t{hdr->width} * hdr->height; ++i) {
+      float c[3];
+      for (int k = 0; k < 3; ++k) c[k] = std::max(0.0f, hdr->pixels[i * hdr->channels + k]) * scale;
+      if (curve == "luminance") {
+        const float y = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+        const float s = y > 0 ? reinhard(y, static_cast<float>(white)) / y : 0.0f;
+        for (float& x : c) x *= s;
+      } else {
+        for (float& x : c) x = reinhard(x, static_cast<float>(white));
+      }
+      for (int k = 0; k < 3; ++k) {
+        const double expect = fg::io::srgb_encode(std::clamp(static_cast<double>(c[k]), 0.0, 1.0));
+        const double got = ldr->pixels[i * ldr->channels + k];  // PNG read back as [0, 1]
+        worst = std::max(worst, std::abs(expect - got));
+        lit += expect > 0.05;
+      }
+    }
+    EXPECT_GT(lit, std::size_t{1000}) << "the frame is not black";
+    EXPECT_LE(worst, 1.5 / 255.0) << "the 8-bit output is the curve within rounding";
+
+    // And it is not the built-in operator.
+    const std::string builtin = write_graph("plugin_swap_builtin", "tonemap", "exposure: 0.5");
+    const std::string out2 = ::testing::TempDir() + "plugin_swap_builtin_out";
+    ASSERT_EQ(run_fg("run " + builtin + " --size 96x54 --out " + out2, &log), 0) << log;
+    auto other = fg::io::read_image(out2 + "/ldr.png", d);
+    ASSERT_TRUE(other);
+    double diff = 0;
+    for (std::size_t i = 0; i < other->pixels.size(); ++i) diff = std::max(diff, static_cast<double>(std::abs(other->pixels[i] - ldr->pixels[i])));
+    EXPECT_GT(diff, 10.0 / 255.0);
+  }
+}
+
+TEST(Plugins, BrokenPluginsAreClearErrorsNamingTheFile) {
+  const std::string graph = write_graph("plugin_broken", "example.tonemap_reinhard", "");
+  struct Case {
+    std::string plugin, message;
+  };
+  const std::vector<Case> cases = {
+      {kPlugins + "no_such_plugin.so", "cannot load the plugin"},
+      {kPlugins + "fg_test_plugin_no_entry.so", "has no 'fg_plugin_entry' entry point"},
+      {kPlugins + "fg_test_plugin_newer_abi.so", "built for plugin ABI version 2, the host offers 1"},
+      {kPlugins + "fg_test_plugin_older_abi.so", "built for plugin ABI version 0, and this host speaks version 1"},
+      {kPlugins + "fg_test_plugin_malformed.so", "unknown format 'rgba16ff'"},
+      {kPlugins + "fg_test_plugin_taken_name.so", "type name 'tonemap' is taken (by a built-in type)"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.plugin);
+    for (const std::string cmd : {"run " + graph + " --size 64x36 --out " + ::testing::TempDir() + "plugin_broken_out",
+                                  std::string("passes"), "validate " + graph}) {
+      std::string log;
+      EXPECT_EQ(run_fg(cmd + " --plugin " + c.plugin, &log), 1) << log;
+      EXPECT_NE(log.find(c.plugin + ": error:"), std::string::npos) << "the error names the file:\n" << log;
+      EXPECT_NE(log.find(c.message), std::string::npos) << log;
+    }
+  }
+  // Loaded twice, under two names: the type is taken by the first.
+  const std::string copy = ::testing::TempDir() + "fg_example_copy.so";
+  std::filesystem::copy_file(kExample, copy, std::filesystem::copy_options::overwrite_existing);
+  std::string log;
+  EXPECT_EQ(run_fg("passes --plugin " + kExample + " --plugin " + copy, &log), 1) << log;
+  EXPECT_NE(log.find("'example.tonemap_reinhard' is taken (by " + kExample + ")"), std::string::npos) << log;
+  // A create that fails: an error at the pass, naming the plugin and its reason.
+  EXPECT_EQ(run_fg("run " + graph + " --size 64x36 --out " + ::testing::TempDir() + "plugin_broken_out --plugin " +
+                       kPlugins + "fg_test_plugin_create_fails.so",
+                   &log),
+            1)
+      << log;
+  EXPECT_NE(log.find(graph + ":"), std::string::npos) << log;
+  EXPECT_NE(log.find("could not be created: this build of the plugin refuses every pass"), std::string::npos) << log;
+  EXPECT_NE(log.find("fg_test_plugin_create_fails.so"), std::string::npos) << log;
+}
+
+TEST(Plugins, AGraphsOwnPluginListLoadsOnlyWhenAllowed) {
+  const std::string graph = write_graph("plugin_listed", "example.tonemap_reinhard", "white: 2.0",
+                                        "plugins: [ " + kExample + " ]\n");
+  const std::string out = ::testing::TempDir() + "plugin_listed_out";
+  std::filesystem::remove_all(out);
+  std::string log;
+  EXPECT_EQ(run_fg("run " + graph + " --size 64x36 --out " + out, &log), 1) << log;
+  EXPECT_NE(log.find(graph + ":2:"), std::string::npos) << "file:line:column of the list:\n" << log;
+  EXPECT_NE(log.find("--allow-plugins"), std::string::npos) << log;
+  EXPECT_FALSE(std::filesystem::exists(out + "/ldr.png")) << "nothing ran";
+  EXPECT_EQ(run_fg("run " + graph + " --size 64x36 --validate --allow-plugins --out " + out, &log), 0) << log;
+  EXPECT_TRUE(std::filesystem::exists(out + "/ldr.png"));
+  // Named on the command line as well: loaded once.
+  EXPECT_EQ(run_fg("run " + graph + " --size 64x36 --allow-plugins --plugin " + kExample + " --out " + out, &log), 0)
+      << log;
+  // A relative path is the graph file's folder's.
+  const std::string dir = ::testing::TempDir() + "plugin_relative";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(kExample, dir + "/tm.so", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(write_graph("plugin_relative_graph", "example.tonemap_reinhard", "", "plugins: [ tm.so ]\n"),
+                             dir + "/graph.yaml", std::filesystem::copy_options::overwrite_existing);
+  EXPECT_EQ(run_fg("validate " + dir + "/graph.yaml --allow-plugins", &log), 0) << log;
+  // The list's shape is checked like the rest of the file.
+  const std::string bad = write_graph("plugin_bad_list", "tonemap", "", "plugins: { a: b }\n");
+  EXPECT_EQ(run_fg("validate " + bad, &log), 1) << log;
+  EXPECT_NE(log.find("plugins must be a list"), std::string::npos) << log;
+}
+
+}  // namespace
