@@ -5,13 +5,13 @@
 #   target_link_libraries(my_tests PRIVATE framegraph::core)        # schedules, no Vulkan
 #   target_link_libraries(my_engine PRIVATE framegraph::passes_vk)  # the backend and built-in passes
 #
-# Targets (namespace framegraph::): core, registry, yaml, io, metrics, scene, vk, passes (the
+# Targets (namespace framegraph::): core, registry, yaml, io, metrics, scene, vk, reload (hot reload), passes (the
 # built-in pass types' schemas, CPU only) and passes_vk (their Vulkan implementations, SPIR-V
 # compiled in). The graphs go to <prefix>/share/framegraph/graphs; FRAMEGRAPH_GRAPHS_DIR names it.
 include(CMakePackageConfigHelpers)
 
 set(FG_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/framegraph)
-set(FG_INSTALLED_LIBRARIES fg_core fg_registry fg_yaml fg_io fg_metrics fg_scene fg_vk fg_passes fg_passes_vk)
+set(FG_INSTALLED_LIBRARIES fg_core fg_registry fg_yaml fg_io fg_metrics fg_scene fg_vk fg_reload fg_passes fg_passes_vk)
 foreach(t ${FG_INSTALLED_LIBRARIES})
   string(REGEX REPLACE "^fg_" "" name ${t})
   set_target_properties(${t} PROPERTIES EXPORT_NAME ${name})

@@ -65,6 +65,13 @@ target_compile_options(fg_vk PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializ
 target_link_libraries(fg_vk PUBLIC fg_core fg_registry Vulkan::Vulkan PRIVATE spdlog::spdlog ${CMAKE_DL_LIBS})
 fg_add_shaders(TARGET fg_vk SOURCES util/copy.comp util/clear.comp)
 add_library(fg::vk ALIAS fg_vk)
+
+# reload: a pipeline file kept live on the device (hot reload between frames).
+add_library(fg_reload reload/live_graph.cpp)
+target_include_directories(fg_reload PUBLIC ${FG_PUBLIC_INCLUDES})
+target_compile_options(fg_reload PRIVATE ${FG_WARNINGS})
+target_link_libraries(fg_reload PUBLIC fg_vk fg_yaml)
+add_library(fg::reload ALIAS fg_reload)
 add_subdirectory(io)
 add_subdirectory(metrics)
 add_subdirectory(scene)

@@ -10,6 +10,7 @@
 #include "framegraph/vk/bypass.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/detail/gpu_graph_impl.hpp"
+#include "framegraph/vk/translate.hpp"
 
 namespace fg::vk {
 namespace {
@@ -203,6 +204,45 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
 GpuGraph::~GpuGraph() {
   if (ctx_.device()) vkDeviceWaitIdle(ctx_.device());
   impl_->impls.clear();  // pass objects before the images they reference
+}
+
+std::vector<std::string> GpuGraph::carry_history_from(const GpuGraph& old) {
+  std::vector<std::string> carried;
+  if (!ok_ || !old.ok_ || !old.impl_->recorded || impl_->recorded) return carried;
+  auto& im = *impl_;
+  const auto& ours = plan_.lifetimes;
+  const auto& theirs = old.plan_.lifetimes;
+  for (std::size_t l = 0; l < plan_.graph.resources.size(); ++l) {
+    const auto& r = plan_.graph.resources[l];
+    const int prev = l < ours.prev_of.size() ? ours.prev_of[l] : -1;
+    if (prev < 0 || r.kind != ResourceKind::texture) continue;
+    for (std::size_t k = 0; k < old.plan_.graph.resources.size(); ++k) {
+      const auto& o = old.plan_.graph.resources[k];
+      if (o.name != r.name) continue;
+      const int cur = k < theirs.current_of.size() ? theirs.current_of[k] : -1;
+      const int old_prev = k < theirs.prev_of.size() ? theirs.prev_of[k] : -1;
+      if (cur < 0 || old_prev < 0 || o.kind != r.kind || o.format != r.format || o.extent.width != r.extent.width ||
+          o.extent.height != r.extent.height || o.mips != r.mips || o.layers != r.layers)
+        break;
+      // What `old` wrote in its last frame is its current copy then; it is in the layout the
+      // next frame would have found it in as `@prev`.
+      const BoundImage* src = old.impl_->res.image(cur, static_cast<int>(old.impl_->last_recorded & 1));
+      if (!src) break;
+      GpuGraph::Impl::Carry c;
+      c.prev_phys = prev;
+      c.src = src->image;
+      c.src_layout = to_vk(old.plan_.barriers.initial_layout[static_cast<std::size_t>(old_prev)]);
+      c.aspect = aspect_of(r.format);
+      c.extent = r.extent;
+      c.mips = r.mips;
+      c.layers = r.layers;
+      im.carries.push_back(c);
+      im.res.set_carried(prev);
+      carried.push_back(r.name);
+      break;
+    }
+  }
+  return carried;
 }
 
 const BoundImage* GpuGraph::image(const std::string& name, std::uint64_t frame_index) const {

@@ -89,6 +89,15 @@ class GpuGraph {
   /// state and leave in their exit state.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index);
 
+  /// Hot reload: before this graph records its first frame, takes over `old`'s history. Each
+  /// history resource of this graph read as `@prev` whose name, format, extent, mips and layers
+  /// match one of `old`'s gets the contents `old` wrote in the last frame it recorded, copied in
+  /// by this graph's first frame, and counts as valid on it; the others start afresh (their
+  /// first-frame policy). `old`'s last frame must have completed and `old` must live until this
+  /// graph's first frame has been recorded. Returns the names carried. Call it once, before the
+  /// first record().
+  std::vector<std::string> carry_history_from(const GpuGraph& old);
+
   /// GPU milliseconds per scheduled pass of the frame last recorded (waits for it to complete).
   std::vector<double> pass_milliseconds();
   /// The same for `frame_index`, one of the last two frames recorded (each parity has its own

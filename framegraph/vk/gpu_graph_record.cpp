@@ -73,8 +73,10 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
   // expects at frame start, cleared when the resource asks for it.
   if (frame.first) {
     std::vector<std::size_t> clears;
+    std::vector<bool> carried(phys.size(), false);
+    for (const auto& c : im.carries) carried[static_cast<std::size_t>(c.prev_phys)] = true;
     for (std::size_t i = 0; i < phys.size(); ++i) {
-      if (phys[i].role != Role::history_prev) continue;
+      if (phys[i].role != Role::history_prev || carried[i]) continue;
       const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
       const bool clear = r.first_frame == FirstFrame::clear;
       Barrier b;
@@ -124,6 +126,55 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
       }
     }
     batch.flush(cmd);
+    // History carried over from the graph this one replaces: copied in, every mip and layer.
+    for (const auto& c : im.carries) {
+      const BoundImage* dst = im.res.image(c.prev_phys, parity);
+      if (!dst) continue;
+      const VkImageSubresourceRange range{c.aspect, 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
+      VkImageMemoryBarrier2 in[2] = {{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2}, {VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2}};
+      in[0].srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+      in[0].srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+      in[0].dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+      in[0].dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
+      in[0].oldLayout = c.src_layout;
+      in[0].newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+      in[0].srcQueueFamilyIndex = in[0].dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+      in[0].image = c.src;
+      in[0].subresourceRange = range;
+      in[1] = in[0];
+      in[1].srcAccessMask = 0;
+      in[1].dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+      in[1].oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+      in[1].newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+      in[1].image = dst->image;
+      VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+      di.imageMemoryBarrierCount = 2;
+      di.pImageMemoryBarriers = in;
+      vkCmdPipelineBarrier2(cmd, &di);
+      std::vector<VkImageCopy> regions;
+      for (std::uint32_t m = 0; m < c.mips; ++m) {
+        VkImageCopy rg{};
+        rg.srcSubresource = {c.aspect, m, 0, c.layers};
+        rg.dstSubresource = rg.srcSubresource;
+        rg.extent = {std::max(1u, c.extent.width >> m), std::max(1u, c.extent.height >> m), 1};
+        regions.push_back(rg);
+      }
+      vkCmdCopyImage(cmd, c.src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst->image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                     static_cast<std::uint32_t>(regions.size()), regions.data());
+      VkImageMemoryBarrier2 out[2] = {in[0], in[1]};
+      out[0].srcStageMask = out[1].srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+      out[0].srcAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
+      out[1].srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+      out[0].dstStageMask = out[1].dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+      out[0].dstAccessMask = out[1].dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+      out[0].oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+      out[0].newLayout = c.src_layout;
+      out[1].oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+      out[1].newLayout = to_vk(plan_.barriers.initial_layout[static_cast<std::size_t>(c.prev_phys)]);
+      di.pImageMemoryBarriers = out;
+      vkCmdPipelineBarrier2(cmd, &di);
+    }
+    im.carries.clear();
   }
 
   im.last_recorded = frame_index;

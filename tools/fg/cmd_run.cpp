@@ -3,7 +3,9 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <charconv>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -12,6 +14,7 @@
 #include <iostream>
 
 #include "framegraph/io/image.hpp"
+#include "framegraph/reload/live_graph.hpp"
 #include "framegraph/registry/params.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/gltf_loader.hpp"
@@ -348,28 +351,77 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     go.user = &rt;
     go.allow_bypass = args.allow_bypass;
     if (!args.no_skip) go.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
-    vk::GpuGraph gpu(ctx, *graph, lib, go, diags);
+    // --watch keeps the file live: between frames an edit is loaded and swapped in (history
+    // carried over), a bad one reported while the last good graph keeps rendering.
+    std::unique_ptr<reload::LiveGraph> live;
+    std::unique_ptr<vk::GpuGraph> fixed;
+    if (args.watch) {
+      auto edit = [&](GraphDesc& g, Diagnostics& d) {
+        bool u = false;
+        for (const auto& s : args.sets)
+          if (!apply_set(s, g, reg, d, u)) return false;
+        if (!args.sets.empty()) resolve_slot_layers(g, reg, d, true);
+        for (const auto& extra : args.dumps)
+          if (g.find_resource(extra) && std::find(g.outputs.begin(), g.outputs.end(), extra) == g.outputs.end())
+            g.outputs.push_back(extra);
+        for (const auto& extra : kept_only)
+          if (g.find_resource(extra) && std::find(g.outputs.begin(), g.outputs.end(), extra) == g.outputs.end())
+            g.outputs.push_back(extra);
+        return !d.has_errors();
+      };
+      live = std::make_unique<reload::LiveGraph>(ctx, args.graph, reg, lib, go, diags, edit);
+    } else {
+      fixed = std::make_unique<vk::GpuGraph>(ctx, *graph, lib, go, diags);
+    }
+    auto current = [&]() -> vk::GpuGraph& { return live ? live->graph() : *fixed; };
     std::cerr << diags.format();
-    for (const auto& sp : gpu.skipped()) spdlog::info("skipped pass '{}': {}", sp.pass, sp.reason);
-    if (!gpu.ok()) {
+    if (live ? !live->ok() : !fixed->ok()) {
       std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
       return kExitInvalid;
     }
+    for (const auto& sp : current().skipped()) spdlog::info("skipped pass '{}': {}", sp.pass, sp.reason);
     vk::Runner runner(ctx);
     nlohmann::ordered_json frames = nlohmann::ordered_json::array();
-    const auto& plan = gpu.plan();
-    for (int f = 0; f < args.frames; ++f) {
+    static std::atomic<bool> stop{false};
+    if (args.watch) {
+      std::signal(SIGINT, [](int) { stop.store(true); });
+      std::cerr << "watching " << args.graph << " for changes; Ctrl-C stops and writes the last frame\n";
+    }
+    int rendered = 0;
+    for (int f = 0; f < args.frames && !stop.load(); ++f) {
+      if (live && f > 0) {
+        Diagnostics rd;
+        std::vector<std::string> carried;
+        const auto r = live->poll(rd, &carried);
+        if (r == reload::LiveGraph::Result::reloaded) {
+          std::string names;
+          for (const auto& c : carried) names += (names.empty() ? "" : ", ") + c;
+          std::cerr << "\nreloaded " << args.graph << " at frame " << f << " (history carried: "
+                    << (names.empty() ? std::string("none") : names) << ")\n"
+                    << std::flush;
+        } else if (r == reload::LiveGraph::Result::failed) {
+          std::cerr << "\n" << rd.format() << "fg: " << args.graph
+                    << " does not load; keeping the last good graph (fix the file to reload)\n"
+                    << std::flush;
+        }
+      }
+      vk::GpuGraph& gpu = current();
+      const auto& plan = gpu.plan();
       runner.run_frame(gpu, static_cast<std::uint64_t>(f));
+      ++rendered;
       const auto ms = gpu.pass_milliseconds();
       nlohmann::ordered_json per;
       for (std::size_t i = 0; i < ms.size(); ++i)
         per[plan.graph.passes[static_cast<std::size_t>(plan.order[i])].name] = ms[i];
       frames.push_back(per);
-      if (args.frames >= 8 && ((f + 1) % std::max(1, args.frames / 8) == 0 || f + 1 == args.frames))
+      if (!args.watch && args.frames >= 8 && ((f + 1) % std::max(1, args.frames / 8) == 0 || f + 1 == args.frames))
         std::cerr << "\rframe " << (f + 1) << "/" << args.frames << std::flush;
     }
-    if (args.frames >= 8) std::cerr << "\n";
-    const auto last = static_cast<std::uint64_t>(args.frames - 1);
+    if (!args.watch && args.frames >= 8) std::cerr << "\n";
+    if (live) *graph = live->desc();
+    vk::GpuGraph& gpu = current();
+    const auto& plan = gpu.plan();
+    const auto last = static_cast<std::uint64_t>(rendered - 1);
     Staging stage(args.out);
     std::vector<std::string> written;  // staged paths
     bool ok = true;
@@ -437,7 +489,8 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     report["scene"] = args.scene;
     report["camera"] = rt.path.name;
     report["size"] = {plan.graph.output_size.width, plan.graph.output_size.height};
-    report["frames"] = args.frames;
+    report["frames"] = rendered;
+    if (live) report["reloads"] = live->reloads();
     report["bypassed"] = gpu.bypassed();
     nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
     for (const auto& sp : gpu.skipped()) skipped.push_back({{"pass", sp.pass}, {"reason", sp.reason}});
@@ -463,7 +516,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
       std::cerr << "fg: nothing was written to " << args.out << "\n";
       return kExitInvalid;
     }
-    std::cout << "rendered " << args.frames << " frame(s) of " << args.graph << " on " << ctx.device_name() << "\n";
+    std::cout << "rendered " << rendered << " frame(s) of " << args.graph << " on " << ctx.device_name() << "\n";
     for (const auto& w : images) std::cout << "  " << w << "\n";
     std::cout << "  " << args.out << "/report.json\n";
     if (counts.errors > 0) {

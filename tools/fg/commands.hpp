@@ -44,6 +44,7 @@ struct RunArgs {
   bool allow_bypass = false;  ///< run pass types without an implementation as bypasses
   bool no_skip = false;       ///< run every pass, also those the scene does not need
   const vk::PluginHost* plugins = nullptr;  ///< loaded plugins, whose implementations join the pass library
+  bool watch = false;  ///< re-read the graph between frames and swap edits in (reload::LiveGraph)
 };
 
 struct CompareArgs {

@@ -83,6 +83,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--scene-option", run.scene_options,
                       "change the scene: floor_roughness=R, min_roughness=R (every material at least R), "
                       "moving_objects=false (repeatable)");
+  run_cmd->add_flag("--watch", run.watch,
+                    "re-read the graph file between frames and swap an edit in, history carried over where a "
+                    "resource keeps its name, format and extent; a bad edit is reported and the last good graph "
+                    "keeps rendering. Renders up to --frames frames; Ctrl-C stops and writes the last one");
   run_cmd->add_flag("--validate", run.validate, "enable the Vulkan validation layer (synchronization included)");
   run_cmd->add_option("--device", run.device, "pick the device whose name contains this (or set FG_DEVICE)");
   run_cmd->add_flag("--no-skip", run.no_skip,

@@ -26,6 +26,17 @@ struct GpuGraph::Impl {
   bool serialize = false;
   PFN_vkCmdBeginDebugUtilsLabelEXT begin_label = nullptr;
   PFN_vkCmdEndDebugUtilsLabelEXT end_label = nullptr;
+
+  // History carried over from another graph (carry_history_from), copied in by the first frame.
+  struct Carry {
+    int prev_phys = -1;  // this graph's `@prev` copy
+    VkImage src = VK_NULL_HANDLE;
+    VkImageLayout src_layout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VkImageAspectFlags aspect = 0;
+    Extent2D extent{};
+    std::uint32_t mips = 1, layers = 1;
+  };
+  std::vector<Carry> carries;
 };
 
 }  // namespace fg::vk

@@ -243,7 +243,7 @@ bool GraphResources::history_valid(const SlotRef& s, const FrameInfo& frame) con
   const auto& ph = plan_->lifetimes.phys[static_cast<std::size_t>(s.physical)];
   if (ph.role != Role::history_prev) return true;
   const auto& r = plan_->graph.resources[static_cast<std::size_t>(ph.logical)];
-  return !frame.first || r.first_frame == FirstFrame::clear;
+  return !frame.first || r.first_frame == FirstFrame::clear || carried_.count(s.physical) > 0;
 }
 
 }  // namespace fg::vk::detail

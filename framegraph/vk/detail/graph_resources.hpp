@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <set>
 #include <vector>
 
 #include "framegraph/core/plan.hpp"
@@ -41,8 +42,14 @@ class GraphResources : public PassResources {
   const BoundImage* image(const SlotRef& s, int parity) const override { return image(s.physical, parity); }
   const BoundBuffer* buffer(const SlotRef& s, int parity) const override { return buffer(s.physical, parity); }
   bool history_valid(const SlotRef& s, const FrameInfo& frame) const override;
+  /// Marks a `@prev` physical copy as holding a valid frame from the first frame on (its contents
+  /// were carried over from another graph).
+  void set_carried(int physical) {
+    if (physical >= 0) carried_.insert(physical);
+  }
 
  private:
+  std::set<int> carried_;
   struct OwnedImage {
     Unique<VkImage> image;
     Unique<VkImageView> view;

@@ -1,0 +1,68 @@
+#pragma once
+// Hot reload: a pipeline file kept live on the device. Between frames, poll() re-reads the file;
+// when its text changed it loads and builds the new graph, and swaps it in with the old graph's
+// history carried over where a resource keeps its name, format and extent. A bad edit (YAML,
+// schema, a graph that does not build) keeps the last good graph running and reports why, with
+// file:line:column.
+//
+// Shaders are compiled into the program (SPIR-V built with it), so an edited shader takes a
+// rebuild; plugin libraries are not re-read either.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/diagnostics.hpp"
+#include "framegraph/registry/registry.hpp"
+#include "framegraph/vk/gpu_graph.hpp"
+
+namespace fg::reload {
+
+class LiveGraph {
+ public:
+  /// Changes applied to each loaded graph before it is built (the command line's --set, say);
+  /// false with an error in `diags` rejects the graph.
+  using Edit = std::function<bool(GraphDesc&, Diagnostics&)>;
+
+  /// Loads and builds `path`. Errors go to `diags` and leave ok() false.
+  LiveGraph(vk::Context& ctx, std::string path, const Registry& reg, const vk::PassLibrary& lib,
+            vk::GpuGraphOptions options, Diagnostics& diags, Edit edit = {});
+  ~LiveGraph();
+  LiveGraph(const LiveGraph&) = delete;
+  LiveGraph& operator=(const LiveGraph&) = delete;
+
+  bool ok() const { return current_ != nullptr; }
+  /// The graph to record this frame.
+  vk::GpuGraph& graph() { return *current_; }
+  const GraphDesc& desc() const { return desc_; }
+
+  enum class Result {
+    unchanged,  ///< the file's text is what was loaded last (or what failed last)
+    reloaded,   ///< the new graph is graph() now
+    failed,     ///< the edit does not load or build: graph() is still the last good one
+  };
+  /// Call between frames, once the last frame recorded has completed. On `reloaded`, `carried`
+  /// (when given) receives the history resources the new graph took over.
+  Result poll(Diagnostics& diags, std::vector<std::string>* carried = nullptr);
+  /// How many times a new graph was swapped in.
+  int reloads() const { return reloads_; }
+
+ private:
+  std::unique_ptr<vk::GpuGraph> build(const std::string& text, GraphDesc& desc, Diagnostics& diags);
+
+  vk::Context& ctx_;
+  std::string path_;
+  const Registry& reg_;
+  const vk::PassLibrary& lib_;
+  vk::GpuGraphOptions options_;
+  Edit edit_;
+  std::string text_;  // the text last seen (loaded, or failed)
+  GraphDesc desc_;
+  std::unique_ptr<vk::GpuGraph> current_;
+  std::unique_ptr<vk::GpuGraph> retired_;  // kept until the new graph's first frame has completed
+  int reloads_ = 0;
+};
+
+}  // namespace fg::reload

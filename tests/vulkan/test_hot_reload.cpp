@@ -1,0 +1,172 @@
+// Hot reload (reload::LiveGraph, GpuGraph::carry_history_from): a graph edited between frames is
+// swapped in with its history carried over exactly; a bad edit keeps the last good graph
+// rendering and says where the file is wrong; fixing it swaps the fix in. Validation on.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "framegraph/reload/live_graph.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/camera_path.hpp"
+#include "framegraph/scene/runtime.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "passes/builtin.hpp"
+#include "passes/vk_builtin.hpp"
+
+namespace {
+
+std::string taa_graph(const std::string& comment, double exposure) {
+  return "# " + comment +
+         "\nframegraph: 1\nresources:\n  depth: { format: d32f }\n  normal: { format: rgba16f }\n"
+         "  albedo: { format: rgba8 }\n  motion: { format: rg16f }\n  hdr: { format: rgba16f }\n"
+         "  taa_out: { format: rgba16f, history: true, first_frame: invalid }\n  ldr: { format: rgba8 }\n"
+         "passes:\n"
+         "  - { name: gbuffer, type: scene.gbuffer, outputs: { depth: depth, normal: normal, albedo: albedo, motion: motion } }\n"
+         "  - { name: lighting, type: scene.lighting, inputs: { depth: depth, normal: normal, albedo: albedo }, outputs: { color: hdr } }\n"
+         "  - { name: taa, type: taa, inputs: { color: hdr, history: taa_out@prev, depth: depth, motion: motion }, outputs: { color: taa_out } }\n"
+         "  - { name: tonemap, type: tonemap, params: { exposure: " +
+         std::to_string(exposure) + " }, inputs: { color: taa_out }, outputs: { color: ldr } }\n"
+         "outputs: [ ldr, taa_out ]\n";
+}
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << text;
+}
+
+double mean_byte(const fg::vk::Readback& r) {
+  double s = 0;
+  for (std::size_t i = 0; i < r.bytes.size(); i += 4) s += r.bytes[i] + r.bytes[i + 1] + r.bytes[i + 2];
+  return s / static_cast<double>(r.bytes.size());
+}
+
+TEST(HotReload, EditsSwapInWithHistoryCarriedAndABadEditKeepsTheLastGoodGraph) {
+  fg::vk::ContextOptions co;
+  co.validation = true;
+  fg::vk::Context ctx(co);
+  const fg::Registry reg = fg::passes::builtin_registry();
+  const auto lib = fg::passes::builtin_pass_library();
+  fg::Diagnostics d;
+  fg::scene::Runtime rt;
+  rt.scene = *fg::scene::make_builtin_scene("room", d);
+  rt.path = *fg::scene::camera_path("rotating", rt.scene, d);
+  fg::vk::GpuGraphOptions opts;
+  opts.compile.output_size = {96, 54};
+  opts.user = &rt;
+  const std::string path = ::testing::TempDir() + "hot_reload_graph.yaml";
+  write(path, taa_graph("first", 0.0));
+
+  // The reference: one graph for frames 0..9.
+  std::vector<std::uint8_t> continuous;
+  fg::GraphDesc desc;
+  {
+    fg::reload::LiveGraph ref(ctx, path, reg, lib, opts, d);
+    ASSERT_TRUE(ref.ok()) << d.format();
+    desc = ref.desc();
+    fg::vk::Runner run(ctx);
+    for (std::uint64_t f = 0; f < 10; ++f) run.run_frame(ref.graph(), f);
+    continuous = ref.graph().read("taa_out", 9)->bytes;
+  }
+  // A fresh graph from frame 5 on (no history carried) ends elsewhere, so the check below can fail.
+  {
+    fg::vk::GpuGraph fresh(ctx, desc, lib, opts, d);
+    ASSERT_TRUE(fresh.ok()) << d.format();
+    fg::vk::Runner run(ctx);
+    for (std::uint64_t f = 5; f < 10; ++f) run.run_frame(fresh, f);
+    EXPECT_NE(fresh.read("taa_out", 9)->bytes, continuous);
+  }
+
+  fg::reload::LiveGraph live(ctx, path, reg, lib, opts, d);
+  ASSERT_TRUE(live.ok()) << d.format();
+  fg::vk::Runner run(ctx);
+  for (std::uint64_t f = 0; f < 5; ++f) run.run_frame(live.graph(), f);
+  EXPECT_EQ(live.poll(d), fg::reload::LiveGraph::Result::unchanged);
+
+  // An edit that leaves the graph as it was: swapped in, TAA's history carried, and frame 9 is
+  // bit for bit the one graph's.
+  write(path, taa_graph("second", 0.0));
+  std::vector<std::string> carried;
+  ASSERT_EQ(live.poll(d, &carried), fg::reload::LiveGraph::Result::reloaded) << d.format();
+  EXPECT_EQ(carried, std::vector<std::string>{"taa_out"});
+  for (std::uint64_t f = 5; f < 10; ++f) run.run_frame(live.graph(), f);
+  EXPECT_EQ(live.graph().read("taa_out", 9)->bytes, continuous) << "history carried over exactly";
+  const double before = mean_byte(*live.graph().read("ldr", 9));
+
+  // A bad edit: the last good graph keeps rendering, and the error says where.
+  write(path, taa_graph("third", 0.0) + "passes: [ broken\n");
+  fg::Diagnostics bad;
+  EXPECT_EQ(live.poll(bad), fg::reload::LiveGraph::Result::failed);
+  EXPECT_TRUE(bad.has_errors());
+  EXPECT_NE(bad.format().find(path + ":"), std::string::npos) << bad.format();
+  run.run_frame(live.graph(), 10);
+  EXPECT_EQ(live.poll(bad), fg::reload::LiveGraph::Result::unchanged) << "the same bad text is reported once";
+  // A graph that loads but does not build is refused the same way.
+  write(path, taa_graph("fourth", 0.0).replace(taa_graph("fourth", 0.0).find("type: taa,"), 10, "type: taax,"));
+  fg::Diagnostics unknown;
+  EXPECT_EQ(live.poll(unknown), fg::reload::LiveGraph::Result::failed);
+  EXPECT_NE(unknown.format().find("unknown type 'taax'"), std::string::npos) << unknown.format();
+  run.run_frame(live.graph(), 11);
+
+  // Fixed, one stop brighter: swapped in, history carried, and the picture is brighter.
+  write(path, taa_graph("fixed", 1.0));
+  ASSERT_EQ(live.poll(d, &carried), fg::reload::LiveGraph::Result::reloaded) << d.format();
+  EXPECT_EQ(carried, std::vector<std::string>{"taa_out"});
+  run.run_frame(live.graph(), 12);
+  EXPECT_GT(mean_byte(*live.graph().read("ldr", 12)), before * 1.15);
+  EXPECT_EQ(live.reloads(), 2);
+
+  // A history resource that changes format starts afresh instead.
+  std::string other = taa_graph("format", 1.0);
+  other.replace(other.find("taa_out: { format: rgba16f"), 26, "taa_out: { format: rgba32f");
+  write(path, other);
+  ASSERT_EQ(live.poll(d, &carried), fg::reload::LiveGraph::Result::reloaded) << d.format();
+  EXPECT_TRUE(carried.empty());
+  run.run_frame(live.graph(), 13);
+  EXPECT_EQ(ctx.validation_counts().errors, 0u);
+}
+
+// The command line: `fg run --watch` picks up an edit, reports a broken one and keeps rendering,
+// picks up the fix, and on Ctrl-C writes its last frame; validation on throughout.
+TEST(HotReload, FgRunWatchFollowsEditsWhileFramesKeepComing) {
+  const std::string dir = ::testing::TempDir() + "fg_watch";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string graph = dir + "/graph.yaml", log = dir + "/log";
+  write(graph, taa_graph("watched", 0.0));
+  // wait_for TEXT COUNT: until the log holds TEXT COUNT times (60 s at most).
+  const std::string script =
+      "wait_for() { for i in $(seq 1200); do [ \"$(grep -c \"$1\" " + log +
+      ")\" -ge \"$2\" ] && return 0; kill -0 $pid 2>/dev/null || return 1; sleep 0.05; done; return 1; }\n" +
+      std::string(FG_BINARY_DIR) + "/fg run " + graph + " --watch --frames 100000 --size 64x36 --validate --out " +
+      dir + "/out > " + log + " 2>&1 &\npid=$!\n"
+      "wait_for watching 1 || exit 91\n"
+      "sed -i 's/exposure: 0.000000/exposure: 1.000000/' " + graph + "\n"
+      "wait_for 'reloaded' 1 || exit 92\n"
+      "echo 'passes: [ broken' >> " + graph + "\n"
+      "wait_for 'does not load' 1 || exit 93\n"
+      "sed -i '$d' " + graph + "\n"
+      "wait_for 'reloaded' 2 || exit 94\n"
+      "kill -INT $pid\nwait $pid\n";
+  const std::string script_path = dir + "/run.sh";
+  write(script_path, script);
+  const int status = std::system(("bash " + script_path).c_str());
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0) << text;
+  EXPECT_NE(text.find("history carried: taa_out"), std::string::npos) << text;
+  EXPECT_NE(text.find(graph + ":"), std::string::npos) << "the bad edit's error names the file:\n" << text;
+  EXPECT_NE(text.find("keeping the last good graph"), std::string::npos) << text;
+  std::ifstream rep(dir + "/out/report.json");
+  const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("\"reloads\": 2"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"errors\": 0"), std::string::npos) << report;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/ldr.png"));
+}
+
+}  // namespace
