@@ -17,6 +17,7 @@ endif()
 set_target_properties(fg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_subdirectory(examples/plugins)
+add_subdirectory(examples/engine_host)
 
 if(FG_BUILD_BENCHMARKS)
   add_subdirectory(bench)

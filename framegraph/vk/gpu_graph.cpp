@@ -15,6 +15,11 @@
 namespace fg::vk {
 namespace {
 
+SourceLoc where_resource(const GraphDesc& g, const std::string& name) {
+  const auto* r = g.find_resource(name);
+  return r && r->loc.known() ? r->loc : SourceLoc{g.source, 0, 0};
+}
+
 SourceLoc where(const PassDesc& p, const GraphDesc& g) {
   if (p.loc.known()) return p.loc;
   return {g.source, 0, 0};
@@ -126,6 +131,13 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
                   "while the graph is being authored");
     }
   }
+  for (const auto& name : opts.per_frame_imports) {
+    const auto* r = g.find_resource(name);
+    if (!r || !r->imported)
+      diags.error(where_resource(g, name), "per-frame import '" + name + "' is not an imported resource of the graph",
+                  "declare it imported, or drop it from per_frame_imports");
+  }
+  im.res.set_per_frame(opts.per_frame_imports);
   im.res.check_imports(plan_, opts.imports, g.source, diags);
   if (diags.has_errors()) return;
 

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,13 @@ struct GpuGraphOptions {
   /// times do not leak into the next pass. Drivers that run work asynchronously behind the
   /// timestamps (lavapipe) need it for meaningful per-pass numbers; it costs some overlap.
   bool serialize_for_timing = false;
+  /// Imported textures whose engine image changes from frame to frame (a ring of presentable
+  /// images, a G-buffer per frame in flight): not given in `imports`, but to each record(). The
+  /// graph keeps a stand-in image of its own for each (its passes' descriptors never change) and
+  /// copies the frame's image into it first when the resource keeps its contents on entry, and
+  /// out of it last when the graph writes it, leaving the frame's image in the declared exit
+  /// state. Costs one copy per direction per frame.
+  std::set<std::string> per_frame_imports;
 };
 
 class GpuGraph {
@@ -88,6 +96,9 @@ class GpuGraph {
   /// this one's timestamps are no longer needed. Imported images enter in their declared entry
   /// state and leave in their exit state.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index);
+  /// The same, binding this frame's engine image for each of GpuGraphOptions::per_frame_imports
+  /// (all of them; each must match the resource's extent). Throws Error naming a missing one.
+  void record(VkCommandBuffer cmd, std::uint64_t frame_index, const std::map<std::string, ImportedImage>& frame_imports);
 
   /// Hot reload: before this graph records its first frame, takes over `old`'s history. Each
   /// history resource of this graph read as `@prev` whose name, format, extent, mips and layers
@@ -122,6 +133,7 @@ class GpuGraph {
   std::uint64_t allocated_bytes() const { return allocated_bytes_; }
 
  private:
+  void record_frame(VkCommandBuffer cmd, std::uint64_t frame_index);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Context& ctx_;

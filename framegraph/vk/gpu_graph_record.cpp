@@ -31,6 +31,150 @@ struct BarrierBatch {
 
 void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
   if (!ok_) throw Error("GpuGraph::record on a graph that failed to build");
+  if (impl_->res.per_frame_count() > 0)
+    throw Error("GpuGraph::record: the graph binds images per frame; pass them to record(cmd, frame, imports)");
+  record_frame(cmd, frame_index);
+}
+
+namespace {
+
+VkImageMemoryBarrier2 image_barrier(VkImage image, VkImageAspectFlags aspect, VkPipelineStageFlags2 src_stages,
+                                    VkAccessFlags2 src_access, VkImageLayout old_layout, VkPipelineStageFlags2 dst_stages,
+                                    VkAccessFlags2 dst_access, VkImageLayout new_layout) {
+  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+  b.srcStageMask = src_stages;
+  b.srcAccessMask = src_access;
+  b.dstStageMask = dst_stages;
+  b.dstAccessMask = dst_access;
+  b.oldLayout = old_layout;
+  b.newLayout = new_layout;
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {aspect, 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
+  return b;
+}
+
+void barriers(VkCommandBuffer cmd, const std::vector<VkImageMemoryBarrier2>& bs) {
+  if (bs.empty()) return;
+  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  di.imageMemoryBarrierCount = static_cast<std::uint32_t>(bs.size());
+  di.pImageMemoryBarriers = bs.data();
+  vkCmdPipelineBarrier2(cmd, &di);
+}
+
+void copy_image(VkCommandBuffer cmd, VkImage src, VkImage dst, VkImageAspectFlags aspect, Extent2D e,
+                std::uint32_t mips, std::uint32_t layers) {
+  std::vector<VkImageCopy> regions;
+  for (std::uint32_t m = 0; m < mips; ++m) {
+    VkImageCopy rg{};
+    rg.srcSubresource = {aspect, m, 0, layers};
+    rg.dstSubresource = rg.srcSubresource;
+    rg.extent = {std::max(1u, e.width >> m), std::max(1u, e.height >> m), 1};
+    regions.push_back(rg);
+  }
+  vkCmdCopyImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                 static_cast<std::uint32_t>(regions.size()), regions.data());
+}
+
+}  // namespace
+
+void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index,
+                      const std::map<std::string, ImportedImage>& frame_imports) {
+  if (!ok_) throw Error("GpuGraph::record on a graph that failed to build");
+  auto& im = *impl_;
+  struct Bound {
+    const ResolvedResource* r;
+    const ImportedImage* given;
+    const BoundImage* stand_in;
+    bool copy_in, copy_out;
+  };
+  std::vector<Bound> bound;
+  const auto& phys = plan_.lifetimes.phys;
+  for (std::size_t i = 0; i < phys.size(); ++i) {
+    if (phys[i].role != Role::imported) continue;
+    const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
+    if (!im.res.per_frame(r.name)) continue;
+    const auto it = frame_imports.find(r.name);
+    if (it == frame_imports.end() || !it->second.image)
+      throw Error("GpuGraph::record: per-frame import '" + r.name + "' was not given an image for this frame");
+    if (!(it->second.extent == r.extent))
+      throw Error("GpuGraph::record: per-frame import '" + r.name + "' is " + std::to_string(it->second.extent.width) +
+                  "x" + std::to_string(it->second.extent.height) + ", the graph's is " +
+                  std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height));
+    bool written = false;
+    for (const auto& p : plan_.graph.passes)
+      for (const auto& a : p.writes)
+        if (plan_.lifetimes.physical_of(a) == static_cast<int>(i)) written = true;
+    bound.push_back({&r, &it->second, im.res.image(static_cast<int>(i), 0), r.keep_contents,
+                     written && r.exit.layout != Layout::undefined});
+  }
+  // In: the frame's image copied into the stand-in (or the stand-in made ready to be written),
+  // which then stands in the entry state the plan starts from.
+  std::vector<VkImageMemoryBarrier2> pre, mid;
+  for (const auto& b : bound) {
+    const VkImageAspectFlags aspect = aspect_of(b.r->format);
+    const VkImageLayout entry = to_vk(b.r->entry.layout);
+    if (b.copy_in) {
+      pre.push_back(image_barrier(b.given->image, aspect, to_vk_stages(b.r->entry.stages) | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                  to_vk_access(b.r->entry.access) | VK_ACCESS_2_MEMORY_WRITE_BIT, entry,
+                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+      pre.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+      mid.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
+                                  entry == VK_IMAGE_LAYOUT_UNDEFINED ? VK_IMAGE_LAYOUT_GENERAL : entry));
+    } else if (entry != VK_IMAGE_LAYOUT_UNDEFINED) {
+      pre.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, entry));
+    }
+  }
+  barriers(cmd, pre);
+  for (const auto& b : bound)
+    if (b.copy_in)
+      copy_image(cmd, b.given->image, b.stand_in->image, aspect_of(b.r->format), b.r->extent, b.r->mips, b.r->layers);
+  barriers(cmd, mid);
+  record_frame(cmd, frame_index);
+  // Out: the stand-in (in the exit state the plan ends in) copied into the frame's image, which is
+  // left in the exit state; an image only read goes from where the copy left it to its exit state.
+  std::vector<VkImageMemoryBarrier2> post, last;
+  for (const auto& b : bound) {
+    const VkImageAspectFlags aspect = aspect_of(b.r->format);
+    const VkImageLayout exit = to_vk(b.r->exit.layout);
+    const VkImageLayout given_now = b.copy_in ? VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL : to_vk(b.r->entry.layout);
+    const VkPipelineStageFlags2 exit_stages = to_vk_stages(b.r->exit.stages) | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    const VkAccessFlags2 exit_access = to_vk_access(b.r->exit.access);
+    if (b.copy_out) {
+      post.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                   VK_ACCESS_2_MEMORY_WRITE_BIT, exit, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                   VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+      post.push_back(image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
+                                   b.copy_in ? given_now : VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                   VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+      last.push_back(image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, exit_stages, exit_access, exit));
+      last.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, exit));
+    } else if (exit != VK_IMAGE_LAYOUT_UNDEFINED && given_now != exit) {
+      last.push_back(image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, given_now, exit_stages,
+                                   exit_access, exit));
+    }
+  }
+  barriers(cmd, post);
+  for (const auto& b : bound)
+    if (b.copy_out)
+      copy_image(cmd, b.stand_in->image, b.given->image, aspect_of(b.r->format), b.r->extent, b.r->mips, b.r->layers);
+  barriers(cmd, last);
+}
+
+void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   auto& im = *impl_;
   const int parity = static_cast<int>(frame_index & 1);
   const FrameInfo frame{frame_index, parity, static_cast<double>(frame_index) / 60.0, !im.recorded};

@@ -26,3 +26,11 @@ fi
 "$prefix/root/bin/fg" validate "$prefix/root/share/framegraph/graphs/default.yaml"
 "$prefix/root/bin/fg" plan "$prefix/root/share/framegraph/graphs/default.yaml" --size 1280x720 \
   --expect "$source/tools/examples/plan_expectations/default.expect.yaml"
+# The example host engine, out of tree against the prefix: its own device, 2 frames in flight, a
+# ring of 3 images, 100 frames with synchronization validation.
+cp -r "$source/tools/examples/engine_host" "$prefix/engine_host"
+cmake -S "$prefix/engine_host" -B "$prefix/engine_host-build" -G "$generator" -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix/root" > "$prefix/host-configure.log" ||
+  { cat "$prefix/host-configure.log"; exit 1; }
+cmake --build "$prefix/engine_host-build" > "$prefix/host-build.log" || { cat "$prefix/host-build.log"; exit 1; }
+"$prefix/engine_host-build/fg_example_engine_host" --frames 100

@@ -148,3 +148,86 @@ TEST(VkEngineImport, MissingOrMismatchedImportsAreErrors) {
 
 }  // namespace
 }  // namespace fg
+
+namespace fg {
+namespace {
+
+// Per-frame imports (GpuGraphOptions::per_frame_imports): the engine image changes every frame
+// (a ring) without rebuilding the graph; the graph's stand-in is copied in and out.
+TEST(VkEngineImport, PerFrameImportsTakeAnotherImageEachFrame) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  std::vector<EngineImage> srcs, targets;
+  for (int i = 0; i < 3; ++i) srcs.push_back(make_engine_image(ctx)), targets.push_back(make_engine_image(ctx));
+  GraphBuilder b({kW, kH});
+  b.texture("src", Format::r32f)
+      .extent(kW, kH)
+      .imported({Layout::transfer_dst, kStageTransfer, kAccessTransferWrite},
+                {Layout::transfer_src, kStageTransfer, kAccessTransferRead}, true);
+  b.texture("target", Format::r32f)
+      .extent(kW, kH)
+      .imported({Layout::undefined, kStageNone, kAccessNone},
+                {Layout::transfer_src, kStageTransfer, kAccessTransferRead}, false);
+  b.pass("scale", "test.mad")
+      .param("scale", {2.0, {}})
+      .param("offset", {1.0, {}})
+      .read("src", Access::sampled, "in")
+      .write("target", Access::storage_write, "out");
+  const auto lib = test::test_pass_library();
+  vk::GpuGraphOptions o;
+  o.per_frame_imports = {"src", "target"};
+  Diagnostics d;
+  vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  vk::HostBuffer readback(ctx, std::size_t{kW} * kH * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  for (std::uint64_t frame = 0; frame < 6; ++frame) {
+    const auto& src = srcs[frame % 3];
+    const auto& target = targets[(frame + 1) % 3];
+    ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+      vk::image_barrier(cmd, src.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                        VK_ACCESS_2_MEMORY_READ_BIT, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+      const VkClearColorValue value{{3.0f + static_cast<float>(frame), 0, 0, 0}};
+      const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+      vkCmdClearColorImage(cmd, src.image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &value, 1, &range);
+      std::map<std::string, vk::ImportedImage> bound;
+      bound["src"] = {src.image.get(), src.view.get(), {kW, kH}, 1};
+      bound["target"] = {target.image.get(), target.view.get(), {kW, kH}, 1};
+      g.record(cmd, frame, bound);
+      VkBufferImageCopy copy{};
+      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.imageExtent = {kW, kH, 1};
+      vkCmdCopyImageToBuffer(cmd, target.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &copy);
+    });
+    std::vector<float> v(std::size_t{kW} * kH);
+    std::memcpy(v.data(), readback.data(), v.size() * 4);
+    const float want = (3.0f + static_cast<float>(frame)) * 2.0f + 1.0f;
+    int wrong = 0;
+    for (float x : v) wrong += x != want;
+    EXPECT_EQ(wrong, 0) << "frame " << frame << ": " << v[0] << ", want " << want;
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+  // Each frame must bind every per-frame import; the plain record() refuses such a graph.
+  ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+    EXPECT_THROW(g.record(cmd, 6), vk::Error);
+    std::map<std::string, vk::ImportedImage> partial;
+    partial["src"] = {srcs[0].image.get(), srcs[0].view.get(), {kW, kH}, 1};
+    EXPECT_THROW(g.record(cmd, 6, partial), vk::Error);
+    partial["target"] = {targets[0].image.get(), targets[0].view.get(), {kW / 2, kH}, 1};
+    EXPECT_THROW(g.record(cmd, 6, partial), vk::Error);
+  });
+  // Only imported resources can be bound per frame.
+  GraphBuilder b2({kW, kH});
+  b2.texture("a", Format::r32f);
+  b2.pass("make_a", "test.mad").write("a", Access::storage_write, "out");
+  b2.output("a");
+  vk::GpuGraphOptions o2;
+  o2.per_frame_imports = {"a"};
+  Diagnostics d2;
+  vk::GpuGraph g2(ctx, std::move(b2).build(), lib, o2, d2);
+  EXPECT_FALSE(g2.ok());
+  EXPECT_NE(d2.format().find("per-frame import 'a' is not an imported resource"), std::string::npos) << d2.format();
+}
+
+}  // namespace
+}  // namespace fg

@@ -105,6 +105,12 @@ void GraphResources::check_imports(const CompiledGraph& plan, const std::map<std
     const auto& r = plan.graph.resources[static_cast<std::size_t>(p.logical)];
     const auto it = imports.find(r.name);
     const ImportedImage* given = it == imports.end() ? nullptr : &it->second;
+    if (per_frame(r.name)) {
+      if (r.kind != ResourceKind::texture)
+        diags.error({source, 0, 0}, "imported buffer '" + r.name + "' cannot be bound per frame",
+                    "bind images per frame only");
+      continue;
+    }
     if (r.kind != ResourceKind::texture) {
       diags.error({source, 0, 0}, "imported buffer '" + r.name + "' is not supported by the Vulkan backend yet",
                   "import images only, or let the graph own the buffer");
@@ -136,6 +142,28 @@ void GraphResources::import_image(std::size_t i, const ResolvedResource& r, cons
   if (given.array_view) o->bound.array_mip_views.push_back(given.array_view);
   images_.push_back(std::move(o));
   const int idx = static_cast<int>(images_.size()) - 1;
+  phys_image_[i] = {idx, idx};
+}
+
+// A per-frame import's stand-in: an image of the graph's own, in memory of its own, that the
+// frame's engine image is copied into and out of (GpuGraph::record).
+void GraphResources::stand_in_image(std::size_t i, const ResolvedResource& r, std::size_t logical) {
+  // The states it enters and leaves in need their usages too (a colour attachment, say).
+  for (const Layout l : {r.entry.layout, r.exit.layout}) {
+    if (l == Layout::color_attachment) img_usage_[logical] |= VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    if (l == Layout::depth_attachment || l == Layout::depth_read_only)
+      img_usage_[logical] |= VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    if (l == Layout::shader_read_only) img_usage_[logical] |= VK_IMAGE_USAGE_SAMPLED_BIT;
+  }
+  const auto ci = image_info(r, logical);
+  VkImage probe = VK_NULL_HANDLE;
+  check(vkCreateImage(ctx_.device(), &ci, nullptr, &probe), "vkCreateImage (stand-in)");
+  VkMemoryRequirements req{};
+  vkGetImageMemoryRequirements(ctx_.device(), probe, &req);
+  vkDestroyImage(ctx_.device(), probe, nullptr);
+  memories_.push_back(allocate_memory(ctx_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "a per-frame import's stand-in"));
+  allocated_bytes_ += req.size;
+  const int idx = create_image(r, logical, memories_.back().get(), 0);
   phys_image_[i] = {idx, idx};
 }
 
@@ -207,7 +235,10 @@ void GraphResources::create(const CompiledGraph& plan, const std::map<std::strin
     const auto logical = static_cast<std::size_t>(p.logical);
     const auto& r = plan.graph.resources[logical];
     if (p.role == Role::imported) {
-      import_image(i, r, imports.at(r.name));
+      if (per_frame(r.name))
+        stand_in_image(i, r, logical);
+      else
+        import_image(i, r, imports.at(r.name));
       continue;
     }
     const auto& pl = plan.memory.placements[i];

@@ -28,6 +28,11 @@ class GraphResources : public PassResources {
 
   /// Reports every imported resource of `plan` that `imports` gives no usable image for (the
   /// caller's problem, reported against `source`). Allocates nothing.
+  /// Imported textures bound per frame (GpuGraphOptions::per_frame_imports) get a stand-in of
+  /// their own here; check_imports and create skip them in `imports`.
+  void set_per_frame(std::set<std::string> names) { per_frame_ = std::move(names); }
+  bool per_frame(const std::string& name) const { return per_frame_.count(name) > 0; }
+  std::size_t per_frame_count() const { return per_frame_.size(); }
   void check_imports(const CompiledGraph& plan, const std::map<std::string, ImportedImage>& imports,
                      const std::string& source, Diagnostics& diags) const;
   /// Allocates the plan's heaps and creates every physical resource in them; the imports must
@@ -50,6 +55,7 @@ class GraphResources : public PassResources {
 
  private:
   std::set<int> carried_;
+  std::set<std::string> per_frame_;
   struct OwnedImage {
     Unique<VkImage> image;
     Unique<VkImageView> view;
@@ -67,6 +73,7 @@ class GraphResources : public PassResources {
   VkBufferCreateInfo buffer_info(const ResolvedResource& r, std::size_t logical) const;
   void allocate_heaps(const MemoryPlan& mem);
   void import_image(std::size_t physical, const ResolvedResource& r, const ImportedImage& given);
+  void stand_in_image(std::size_t physical, const ResolvedResource& r, std::size_t logical);
   int create_image(const ResolvedResource& r, std::size_t logical, VkDeviceMemory m, VkDeviceSize offset);
   int create_buffer(const ResolvedResource& r, std::size_t logical, VkDeviceMemory m, VkDeviceSize offset);
 
