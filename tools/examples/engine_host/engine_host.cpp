@@ -3,8 +3,9 @@
 // fences, semaphores, its render targets and a ring of 3 presentable-like images) and keeps 2
 // frames in flight. Each frame it
 //   1. draws its own scene colour (a clear pattern with a moving bar, dynamic rendering),
-//   2. records the graph (tone mapping its scene colour into this frame's ring image) into its
-//      own command buffer, both images bound for this frame only,
+//   2. records the graph (TAA over its scene colour, with history the graph keeps across frames,
+//      then tone mapping into this frame's ring image) into its own command buffer, both images
+//      bound for this frame only,
 //   3. draws its own overlay on the ring image (a white box),
 // and submits, the scene and the rest as two submissions joined by a semaphore. After 100 frames
 // it reads the last ring image back and checks it against a CPU expectation. The validation layer
@@ -238,8 +239,9 @@ constexpr VkClearColorValue kWhite{{1.0f, 1.0f, 1.0f, 1.0f}};
 VkRect2D bar_of(int f) { return {{static_cast<std::int32_t>((f * 3) % (kW - 20)), 10}, {20, 60}}; }
 constexpr VkRect2D kOverlay{{kW - 30, kH - 20}, {24, 14}};
 
-// What the ring image must hold after frame `f`: the scene through the graph's tone map (the
-// `clamp` operator: sRGB of the clamped value) with the overlay on top.
+// What the ring image must hold after frame `f` where TAA's history agrees with this frame: the
+// scene through the graph's tone map (the `clamp` operator: sRGB of the clamped value), with the
+// overlay on top. Next to the moving bar's edges TAA blends in last frames' bar (its history).
 std::array<std::uint8_t, 4> expected(int f, std::uint32_t x, std::uint32_t y) {
   auto inside = [&](const VkRect2D& r) {
     return x >= static_cast<std::uint32_t>(r.offset.x) && x < r.offset.x + r.extent.width &&
@@ -333,9 +335,14 @@ int main(int argc, char** argv) {
                   {fg::Layout::color_attachment, fg::kStageColorAttachmentOutput,
                    fg::kAccessColorAttachmentRead | fg::kAccessColorAttachmentWrite},
                   false);
+    b.texture("taa_out", fg::Format::rgba16f).history();
+    b.pass("taa", "taa")
+        .read("scene_color", fg::Access::sampled, "color")
+        .read_prev("taa_out", fg::Access::sampled, "history")
+        .write("taa_out", fg::Access::storage_write, "color");
     b.pass("tonemap", "tonemap")
         .param("operator", {std::string("clamp"), {}})
-        .read("scene_color", fg::Access::sampled, "color")
+        .read("taa_out", fg::Access::sampled, "color")
         .write("present", fg::Access::storage_write, "color");
     b.output("present");
     const auto lib = fg::passes::builtin_pass_library();
@@ -438,22 +445,40 @@ int main(int argc, char** argv) {
     void* mapped = nullptr;
     check(vkMapMemory(e.device, mem, 0, VK_WHOLE_SIZE, 0, &mapped), "vkMapMemory");
     const auto* px = static_cast<const std::uint8_t*>(mapped);
-    int wrong = 0;
+    // Exact away from the bar's edges; within 2 pixels of them TAA's history shows (a trail of
+    // last frames' bar), which it would not if history did not survive from frame to frame.
+    const VkRect2D bar = bar_of(last);
+    auto near_edge = [&](std::uint32_t x, std::uint32_t y) {
+      const int x0 = bar.offset.x, x1 = bar.offset.x + static_cast<int>(bar.extent.width) - 1;
+      const int y0 = bar.offset.y, y1 = bar.offset.y + static_cast<int>(bar.extent.height) - 1;
+      const int ix = static_cast<int>(x), iy = static_cast<int>(y);
+      const bool in_x = ix >= x0 - 2 && ix <= x1 + 2, in_y = iy >= y0 - 2 && iy <= y1 + 2;
+      return in_x && in_y && (std::abs(ix - x0) <= 2 || std::abs(ix - x1) <= 2 || std::abs(iy - y0) <= 2 ||
+                              std::abs(iy - y1) <= 2);
+    };
+    int wrong = 0, trail = 0;
     for (std::uint32_t y = 0; y < kH; ++y)
       for (std::uint32_t x = 0; x < kW; ++x) {
         const auto want = expected(last, x, y);
+        bool differs = false;
         for (int k = 0; k < 4; ++k)
-          if (std::abs(int(px[(y * kW + x) * 4 + static_cast<std::uint32_t>(k)]) - int(want[static_cast<std::size_t>(k)])) > 1)
-            ++wrong;
+          differs |= std::abs(int(px[(y * kW + x) * 4 + static_cast<std::uint32_t>(k)]) -
+                              int(want[static_cast<std::size_t>(k)])) > 1;
+        if (differs) (near_edge(x, y) ? trail : wrong) += 1;
       }
     vkUnmapMemory(e.device, mem);
     vkDestroyBuffer(e.device, buf, nullptr);
     vkFreeMemory(e.device, mem, nullptr);
     std::printf("engine_host: %d frames, %d in flight, a ring of %d images, on %s\n", frames, kFramesInFlight, kRing,
                 ctx.device_name().c_str());
-    std::printf("engine_host: the last ring image against the CPU expectation: %d wrong channel(s) of %u\n", wrong,
-                kW * kH * 4);
+    std::printf("engine_host: the last ring image against the CPU expectation: %d wrong pixel(s) of %u; %d pixel(s) "
+                "of TAA history trail next to the moving bar\n",
+                wrong, kW * kH, trail);
     if (wrong > 0) status = 1;
+    if (trail == 0) {
+      std::fprintf(stderr, "engine_host: no history trail: TAA's history did not survive from frame to frame\n");
+      status = 1;
+    }
   }
 
   for (int i = 0; i < kFramesInFlight; ++i) {
