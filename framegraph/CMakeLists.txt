@@ -56,6 +56,7 @@ add_library(fg_vk
   vk/pass.cpp
   vk/plugin_host.cpp
   vk/runner.cpp
+  vk/shader_overrides.cpp
   vk/translate.cpp
   vk/upload.cpp
 )
@@ -67,7 +68,9 @@ fg_add_shaders(TARGET fg_vk SOURCES util/copy.comp util/clear.comp)
 add_library(fg::vk ALIAS fg_vk)
 
 # reload: a pipeline file kept live on the device (hot reload between frames).
-add_library(fg_reload reload/live_graph.cpp)
+add_library(fg_reload reload/live_graph.cpp reload/shader_watcher.cpp)
+target_compile_definitions(fg_reload PRIVATE FG_GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}"
+                           FG_BUILT_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
 target_include_directories(fg_reload PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_reload PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_reload PUBLIC fg_vk fg_yaml)

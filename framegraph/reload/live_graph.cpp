@@ -45,11 +45,25 @@ std::unique_ptr<vk::GpuGraph> LiveGraph::build(const std::string& text, GraphDes
   return g;
 }
 
+void LiveGraph::watch_shaders(ShaderWatcher::Options o) {
+  shaders_ = std::make_unique<ShaderWatcher>(std::move(o));
+  Diagnostics scratch;
+  shaders_->poll(scratch);  // takes note of the files as they are
+}
+
 LiveGraph::Result LiveGraph::poll(Diagnostics& diags, std::vector<std::string>* carried) {
   retired_.reset();  // the caller waited for the frame that last used it
+  bool recompiled = false;
+  if (shaders_) {
+    const auto r = shaders_->poll(diags);
+    if (r == ShaderWatcher::Result::failed) return Result::failed;
+    recompiled = r == ShaderWatcher::Result::recompiled;
+  }
   std::string text;
-  if (!read_text(path_, text) || text == text_) return Result::unchanged;  // a file being replaced reads again next time
-  text_ = text;
+  const bool readable = read_text(path_, text);  // a file being replaced reads again next time
+  if (!recompiled && (!readable || text == text_)) return Result::unchanged;
+  if (readable) text_ = text;
+  text = text_;
   GraphDesc d;
   auto g = build(text, d, diags);
   if (!g) return Result::failed;

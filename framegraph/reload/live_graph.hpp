@@ -5,8 +5,8 @@
 // schema, a graph that does not build) keeps the last good graph running and reports why, with
 // file:line:column.
 //
-// Shaders are compiled into the program (SPIR-V built with it), so an edited shader takes a
-// rebuild; plugin libraries are not re-read either.
+// With watch_shaders(), an edited shader (or a file it includes) is compiled again and the graph
+// rebuilt with it the same way (ShaderWatcher). Plugin libraries are not re-read.
 
 #include <cstdint>
 #include <functional>
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "framegraph/core/diagnostics.hpp"
+#include "framegraph/reload/shader_watcher.hpp"
 #include "framegraph/registry/registry.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
 
@@ -46,6 +47,8 @@ class LiveGraph {
   /// Call between frames, once the last frame recorded has completed. On `reloaded`, `carried`
   /// (when given) receives the history resources the new graph took over.
   Result poll(Diagnostics& diags, std::vector<std::string>* carried = nullptr);
+  /// Also watch the shaders' sources: a change compiles them again and rebuilds the graph.
+  void watch_shaders(ShaderWatcher::Options o = {});
   /// How many times a new graph was swapped in.
   int reloads() const { return reloads_; }
 
@@ -62,6 +65,7 @@ class LiveGraph {
   GraphDesc desc_;
   std::unique_ptr<vk::GpuGraph> current_;
   std::unique_ptr<vk::GpuGraph> retired_;  // kept until the new graph's first frame has completed
+  std::unique_ptr<ShaderWatcher> shaders_;
   int reloads_ = 0;
 };
 

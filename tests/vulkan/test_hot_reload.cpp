@@ -6,11 +6,13 @@
 
 #include <cstdlib>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "framegraph/reload/live_graph.hpp"
+#include "framegraph/vk/shader_overrides.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/camera_path.hpp"
 #include "framegraph/scene/runtime.hpp"
@@ -130,27 +132,109 @@ TEST(HotReload, EditsSwapInWithHistoryCarriedAndABadEditKeepsTheLastGoodGraph) {
   EXPECT_EQ(ctx.validation_counts().errors, 0u);
 }
 
-// The command line: `fg run --watch` picks up an edit, reports a broken one and keeps rendering,
-// picks up the fix, and on Ctrl-C writes its last frame; validation on throughout.
+// An edited shader: compiled again and the graph rebuilt with it, history carried; a shader that
+// does not compile is reported at its file:line and the last good build keeps rendering. The
+// shaders are edited in a copy of shaders/, never in the source tree.
+TEST(HotReload, EditedShadersAreCompiledAgainAndABrokenOneKeepsTheLastGoodBuild) {
+  fg::vk::ContextOptions co;
+  co.validation = true;
+  fg::vk::Context ctx(co);
+  const fg::Registry reg = fg::passes::builtin_registry();
+  const auto lib = fg::passes::builtin_pass_library();
+  fg::Diagnostics d;
+  fg::scene::Runtime rt;
+  rt.scene = *fg::scene::make_builtin_scene("room", d);
+  rt.path = *fg::scene::camera_path("static", rt.scene, d);
+  fg::vk::GpuGraphOptions opts;
+  opts.compile.output_size = {96, 54};
+  opts.user = &rt;
+  const std::string dir = ::testing::TempDir() + "hot_reload_shaders";
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(std::string(FG_SOURCE_DIR) + "/shaders", dir, std::filesystem::copy_options::recursive);
+  const std::string path = ::testing::TempDir() + "hot_reload_shader_graph.yaml";
+  write(path, taa_graph("shaders", 0.0));
+  fg::reload::LiveGraph live(ctx, path, reg, lib, opts, d);
+  ASSERT_TRUE(live.ok()) << d.format();
+  fg::reload::ShaderWatcher::Options so;
+  so.to = dir;
+  live.watch_shaders(so);
+  fg::vk::Runner run(ctx);
+  for (std::uint64_t f = 0; f < 3; ++f) run.run_frame(live.graph(), f);
+  const double before = mean_byte(*live.graph().read("ldr", 2));
+  EXPECT_EQ(live.poll(d), fg::reload::LiveGraph::Result::unchanged);
+
+  const std::string shader = dir + "/tonemap/tonemap.comp";
+  std::string src;
+  {
+    std::ifstream in(shader);
+    src.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  const std::string store = "imageStore(dst, p, vec4(linear_to_srgb(c), 1.0));";
+  ASSERT_NE(src.find(store), std::string::npos);
+  auto edit = [&](const std::string& replacement) {
+    std::string s = src;
+    s.replace(s.find(store), store.size(), replacement);
+    write(shader, s);
+    // A new modification time even on a coarse clock.
+    std::filesystem::last_write_time(shader, std::filesystem::last_write_time(shader) + std::chrono::seconds(1));
+  };
+  // Darker by a factor the shader applies before the sRGB curve.
+  edit("imageStore(dst, p, vec4(linear_to_srgb(c * 0.25), 1.0));");
+  std::vector<std::string> carried;
+  ASSERT_EQ(live.poll(d, &carried), fg::reload::LiveGraph::Result::reloaded) << d.format();
+  EXPECT_EQ(carried, std::vector<std::string>{"taa_out"});
+  run.run_frame(live.graph(), 3);
+  const double darker = mean_byte(*live.graph().read("ldr", 3));
+  EXPECT_LT(darker, before * 0.8) << before << " -> " << darker;
+
+  // Broken: reported at the shader's line, and the darker build keeps rendering.
+  edit("imageStore(dst, p, vec4(linear_to_srgb(c * 0.25), 1.0)) this is not glsl;");
+  fg::Diagnostics bad;
+  EXPECT_EQ(live.poll(bad), fg::reload::LiveGraph::Result::failed);
+  EXPECT_NE(bad.format().find(shader + ":"), std::string::npos) << bad.format();
+  run.run_frame(live.graph(), 4);
+  EXPECT_NEAR(mean_byte(*live.graph().read("ldr", 4)), darker, 2.0);
+
+  // Fixed back to the original: as bright as before.
+  edit(store);
+  ASSERT_EQ(live.poll(d), fg::reload::LiveGraph::Result::reloaded) << d.format();
+  run.run_frame(live.graph(), 5);
+  EXPECT_NEAR(mean_byte(*live.graph().read("ldr", 5)), before, 2.0);
+  EXPECT_EQ(ctx.validation_counts().errors, 0u);
+  fg::vk::clear_shader_overrides();  // later tests in this process get the built-in shaders
+}
+
+// The command line: `fg run --watch` picks up an edit of the graph and of a shader, reports a
+// broken shader and a broken graph while the last good build keeps rendering, picks up each fix,
+// and on Ctrl-C writes its last frame; validation on throughout. The shaders are a copy.
 TEST(HotReload, FgRunWatchFollowsEditsWhileFramesKeepComing) {
   const std::string dir = ::testing::TempDir() + "fg_watch";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  const std::string graph = dir + "/graph.yaml", log = dir + "/log";
+  std::filesystem::copy(std::string(FG_SOURCE_DIR) + "/shaders", dir + "/shaders",
+                        std::filesystem::copy_options::recursive);
+  const std::string graph = dir + "/graph.yaml", log = dir + "/log", shader = dir + "/shaders/tonemap/tonemap.comp";
   write(graph, taa_graph("watched", 0.0));
-  // wait_for TEXT COUNT: until the log holds TEXT COUNT times (60 s at most).
+  // wait_for TEXT COUNT: until the log holds TEXT COUNT times (60 s at most); touch FILE: a newer time.
   const std::string script =
       "wait_for() { for i in $(seq 1200); do [ \"$(grep -c \"$1\" " + log +
-      ")\" -ge \"$2\" ] && return 0; kill -0 $pid 2>/dev/null || return 1; sleep 0.05; done; return 1; }\n" +
-      std::string(FG_BINARY_DIR) + "/fg run " + graph + " --watch --frames 100000 --size 64x36 --validate --out " +
-      dir + "/out > " + log + " 2>&1 &\npid=$!\n"
+      ")\" -ge \"$2\" ] && return 0; kill -0 $pid 2>/dev/null || return 1; sleep 0.05; done; return 1; }\n"
+      "bump() { touch -d \"+$1 seconds\" \"$2\"; }\n" +
+      std::string(FG_BINARY_DIR) + "/fg run " + graph + " --watch --shader-source " + dir +
+      "/shaders --frames 100000 --size 64x36 --validate --out " + dir + "/out > " + log + " 2>&1 &\npid=$!\n"
       "wait_for watching 1 || exit 91\n"
       "sed -i 's/exposure: 0.000000/exposure: 1.000000/' " + graph + "\n"
       "wait_for 'reloaded' 1 || exit 92\n"
+      "sed -i 's/linear_to_srgb(c), 1.0)/linear_to_srgb(c * 0.5), 1.0)/' " + shader + "; bump 2 " + shader + "\n"
+      "wait_for 'reloaded' 2 || exit 93\n"
+      "echo 'this is not glsl' >> " + shader + "; bump 4 " + shader + "\n"
+      "wait_for 'keeping the last good graph' 1 || exit 94\n"
+      "sed -i '$d' " + shader + "; bump 6 " + shader + "\n"
+      "wait_for 'reloaded' 3 || exit 95\n"
       "echo 'passes: [ broken' >> " + graph + "\n"
-      "wait_for 'does not load' 1 || exit 93\n"
+      "wait_for 'keeping the last good graph' 2 || exit 96\n"
       "sed -i '$d' " + graph + "\n"
-      "wait_for 'reloaded' 2 || exit 94\n"
+      "wait_for 'reloaded' 4 || exit 97\n"
       "kill -INT $pid\nwait $pid\n";
   const std::string script_path = dir + "/run.sh";
   write(script_path, script);
@@ -160,11 +244,11 @@ TEST(HotReload, FgRunWatchFollowsEditsWhileFramesKeepComing) {
   ASSERT_TRUE(WIFEXITED(status));
   ASSERT_EQ(WEXITSTATUS(status), 0) << text;
   EXPECT_NE(text.find("history carried: taa_out"), std::string::npos) << text;
-  EXPECT_NE(text.find(graph + ":"), std::string::npos) << "the bad edit's error names the file:\n" << text;
-  EXPECT_NE(text.find("keeping the last good graph"), std::string::npos) << text;
+  EXPECT_NE(text.find(shader + ":"), std::string::npos) << "the broken shader's error names its file:\n" << text;
+  EXPECT_NE(text.find(graph + ":"), std::string::npos) << "the broken graph's error names its file:\n" << text;
   std::ifstream rep(dir + "/out/report.json");
   const std::string report((std::istreambuf_iterator<char>(rep)), std::istreambuf_iterator<char>());
-  EXPECT_NE(report.find("\"reloads\": 2"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"reloads\": 4"), std::string::npos) << report;
   EXPECT_NE(report.find("\"errors\": 0"), std::string::npos) << report;
   EXPECT_TRUE(std::filesystem::exists(dir + "/out/ldr.png"));
 }

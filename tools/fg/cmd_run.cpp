@@ -370,6 +370,9 @@ int run_graph(const RunArgs& args, const Registry& reg) {
         return !d.has_errors();
       };
       live = std::make_unique<reload::LiveGraph>(ctx, args.graph, reg, lib, go, diags, edit);
+      reload::ShaderWatcher::Options so;
+      so.to = args.shader_source;
+      live->watch_shaders(so);
     } else {
       fixed = std::make_unique<vk::GpuGraph>(ctx, *graph, lib, go, diags);
     }
@@ -400,8 +403,8 @@ int run_graph(const RunArgs& args, const Registry& reg) {
                     << (names.empty() ? std::string("none") : names) << ")\n"
                     << std::flush;
         } else if (r == reload::LiveGraph::Result::failed) {
-          std::cerr << "\n" << rd.format() << "fg: " << args.graph
-                    << " does not load; keeping the last good graph (fix the file to reload)\n"
+          std::cerr << "\n" << rd.format()
+                    << "fg: the edit does not build; keeping the last good graph (fix the file to reload)\n"
                     << std::flush;
         }
       }

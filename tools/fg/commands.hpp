@@ -45,6 +45,7 @@ struct RunArgs {
   bool no_skip = false;       ///< run every pass, also those the scene does not need
   const vk::PluginHost* plugins = nullptr;  ///< loaded plugins, whose implementations join the pass library
   bool watch = false;  ///< re-read the graph between frames and swap edits in (reload::LiveGraph)
+  std::string shader_source;  ///< --watch: read the shaders from this copy of shaders/ (default: as built)
 };
 
 struct CompareArgs {

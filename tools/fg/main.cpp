@@ -86,7 +86,11 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--watch", run.watch,
                     "re-read the graph file between frames and swap an edit in, history carried over where a "
                     "resource keeps its name, format and extent; a bad edit is reported and the last good graph "
-                    "keeps rendering. Renders up to --frames frames; Ctrl-C stops and writes the last one");
+                    "keeps rendering; an edited shader is compiled again and the graph rebuilt with it. Renders up "
+                    "to --frames frames; Ctrl-C stops and writes the last one");
+  run_cmd->add_option("--shader-source", run.shader_source,
+                      "with --watch: read the shaders from this folder (a copy of shaders/) instead of the source "
+                      "tree the program was built from");
   run_cmd->add_flag("--validate", run.validate, "enable the Vulkan validation layer (synchronization included)");
   run_cmd->add_option("--device", run.device, "pick the device whose name contains this (or set FG_DEVICE)");
   run_cmd->add_flag("--no-skip", run.no_skip,

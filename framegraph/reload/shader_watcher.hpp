@@ -1,0 +1,44 @@
+#pragma once
+// Hot reload of shaders: watches the GLSL sources the program's shaders were built from (and the
+// .glsl/.h files of their include folders), and when one changes, compiles it again (every shader,
+// when an include changed) with glslangValidator and puts the new SPIR-V in place (vk::set_shader_override), so graphs
+// built afterwards use it. A compile error leaves the words in use alone and is reported with
+// the source's file:line.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/diagnostics.hpp"
+
+namespace fg::reload {
+
+class ShaderWatcher {
+ public:
+  struct Options {
+    std::string glslang;  ///< the compiler; empty: the one the build used, else `glslangValidator`
+    /// Read the sources from another tree: a path starting with `from` is read under `to` instead
+    /// (a copy of the shaders, or a tree that moved since the build). `from` empty with `to`
+    /// given: the shaders/ folder the program was built from. Both empty: as built.
+    std::string from, to;
+  };
+  explicit ShaderWatcher(Options o);
+  ShaderWatcher() : ShaderWatcher(Options{}) {}
+
+  enum class Result { unchanged, recompiled, failed };
+  /// Looks for changed files since the last call (the first call only takes note of them).
+  Result poll(Diagnostics& diags);
+  /// The files watched.
+  std::size_t watched() const { return stamps_.size(); }
+
+ private:
+  std::string mapped(const std::string& path) const;
+  std::map<std::string, std::int64_t> scan() const;
+
+  Options o_;
+  std::map<std::string, std::int64_t> stamps_;  // file -> modification time (ns)
+  bool primed_ = false;
+};
+
+}  // namespace fg::reload
