@@ -132,6 +132,7 @@ nlohmann::ordered_json to_json(const Combination& c, const Measurement& m) {
   j["frame_ms"] = num(m.frame_ms);
   j["frame_noise_ms"] = num(m.frame_noise_ms);
   j["memory_bytes"] = m.memory_bytes;
+  j["copy_ms"] = num(m.copy_ms);
   nlohmann::ordered_json passes = nlohmann::ordered_json::array();
   for (const auto& p : m.passes)
     passes.push_back({{"pass", p.pass}, {"type", p.type}, {"ms", num(p.ms)}, {"copy_ratio", num(p.copy_ratio)}});
@@ -161,6 +162,7 @@ bool from_json(const nlohmann::json& j, Combination& c, Measurement& m) {
     m.frame_ms = num_of(j.at("frame_ms"));
     m.frame_noise_ms = num_of(j.at("frame_noise_ms"));
     m.memory_bytes = j.at("memory_bytes").get<std::uint64_t>();
+    m.copy_ms = num_of(j.at("copy_ms"));
     for (const auto& p : j.at("passes"))
       m.passes.push_back({p.at("pass").get<std::string>(), p.at("type").get<std::string>(), num_of(p.at("ms")),
                           num_of(p.at("copy_ratio"))});
@@ -218,7 +220,7 @@ bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& di
   for (const auto* r : rows)
     for (const auto& m : r->per_camera) {
       csv << csv_field(r->combo.label()) << "," << csv_field(m.camera) << "," << fmt(m.frame_ms, 4) << ","
-          << fmt(in.copy_ms > 0 ? m.frame_ms / in.copy_ms : NAN, 3) << "," << m.memory_bytes;
+          << fmt(m.copy_ms > 0 ? m.frame_ms / m.copy_ms : NAN, 3) << "," << m.memory_bytes;
       for (const auto& p : pass_names) {
         const auto it = std::find_if(m.passes.begin(), m.passes.end(), [&](const PassTime& t) { return t.pass == p; });
         csv << "," << (it == m.passes.end() ? "" : fmt(it->ms, 4)) << ","
@@ -337,7 +339,9 @@ bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& di
       << html_escape(label)
       << (label == in.highlight ? " (chosen)" : "") << "</td>";
     const double frame = row_frame_ms(*r);
-    h << "<td>" << fmt(frame, 3) << "</td><td>" << fmt(in.copy_ms > 0 ? frame / in.copy_ms : NAN, 2) << "</td>";
+    std::vector<double> ratios;  // against the copy of the run that measured each
+    for (const auto& m : r->per_camera) ratios.push_back(m.copy_ms > 0 ? m.frame_ms / m.copy_ms : NAN);
+    h << "<td>" << fmt(frame, 3) << "</td><td>" << fmt(mean_finite(ratios), 2) << "</td>";
     for (const auto& p : in.swept_passes) h << "<td>" << fmt(row_pass_ms(*r, p), 3) << "</td>";
     std::vector<double> mem;
     for (const auto& m : r->per_camera) mem.push_back(static_cast<double>(m.memory_bytes) / (1024.0 * 1024.0));

@@ -486,6 +486,7 @@ std::optional<Measurement> Session::measure(const Combination& combo, std::size_
   if (diags.has_errors()) return std::nullopt;
   Measurement m;
   m.camera = camera_names_[camera];
+  m.copy_ms = copy_ms_;
   {
     CompileOptions co;
     co.output_size = size_;

@@ -107,7 +107,8 @@ struct Measurement {
   double frame_ms = 0;        ///< the sum of the passes' medians
   double frame_noise_ms = 0;  ///< 1.4826 x the median absolute deviation of the timed frames' sums (a robust sigma)
   std::vector<PassTime> passes;
-  std::uint64_t memory_bytes = 0;  ///< device memory the graph allocated (images, history copies)
+  std::uint64_t memory_bytes = 0;  ///< device memory the plan places (transients aliased, history copies)
+  double copy_ms = 0;              ///< the same-bytes copy of the run that measured it
   std::vector<Score> scores;
   std::vector<std::string> crops;  ///< files written under crops_dir: output, reference, error map
 };
