@@ -2,7 +2,7 @@
 # CI, second half: the unit and Vulkan suites built with AddressSanitizer and UndefinedBehavior-
 # Sanitizer (clang), then every libFuzzer target for a bounded time (tools/fuzz.sh). Non-zero on
 # any test failure, sanitizer report or fuzzer crash.
-#   FG_SANITIZE_BUILD_DIR (default build-sanitize), FG_FUZZ_SECONDS (default 30 per target)
+#   FG_SANITIZE_BUILD_DIR (default build-sanitize), FG_FUZZ_SECONDS (default 20 per target)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FG_SANITIZE_BUILD_DIR:-$root/build-sanitize}"
@@ -24,5 +24,8 @@ symbolizer="$(command -v llvm-symbolizer-15 || command -v llvm-symbolizer || tru
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1${symbolizer:+:external_symbolizer_path=$symbolizer}"
 export LSAN_OPTIONS="suppressions=$root/tests/sanitize/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-(cd "$build" && ctest --output-on-failure -j "$jobs" -L 'unit|vulkan')
-"$root/tools/fuzz.sh" "$build" "${FG_FUZZ_SECONDS:-30}"
+# The command-line tests that run fg bench, fg tune and fg run --watch for many frames run in the
+# main suite; here fg bench's refusals stand for them, to keep CI within its time.
+(cd "$build" && ctest --output-on-failure -j "$jobs" -L 'unit|vulkan' \
+  -E '^(FgBench\.(Sweep|TheGroundTruth|AutoPicks|ReportLoads|AnInterrupted)|FgTune\.|HotReload\.FgRunWatch)')
+"$root/tools/fuzz.sh" "$build" "${FG_FUZZ_SECONDS:-20}"

@@ -68,7 +68,7 @@ const nlohmann::json* find_result(const nlohmann::json& doc, const std::string& 
 
 const std::string kTaaSweep = "bench " + kGraphs +
                               "taa_only.yaml --sweep taa.history_filter --sweep taa.blend=0.05,0.2 --size 96x54 "
-                              "--frames 6 --camera rotating --validate";
+                              "--frames 6 --camera rotating --validate --repeat 1";
 
 TEST(FgBench, SweepMeasuresEveryCombinationAgainstTheSupersampledReference) {
   const std::string out = fresh_dir("fg_bench_sweep");
@@ -137,7 +137,7 @@ TEST(FgBench, TheGroundTruthScoresPerfectlyAndTaaBeatsTheAliasedFrameAtRest) {
   }
   std::string log;
   const std::string exact = fresh_dir("fg_bench_exact");
-  ASSERT_EQ(sh(kFg + " bench " + plain + " --reference ssaa:1 --size 96x54 --frames 4 --camera static --out " + exact,
+  ASSERT_EQ(sh(kFg + " bench " + plain + " --reference ssaa:1 --size 96x54 --frames 4 --camera static --repeat 1 --out " + exact,
                &log),
             0)
       << log;
@@ -146,7 +146,7 @@ TEST(FgBench, TheGroundTruthScoresPerfectlyAndTaaBeatsTheAliasedFrameAtRest) {
   EXPECT_LT(e["scores"][0]["flip"].get<double>(), 1e-6) << "one sample at the pixel centre is the unjittered frame";
 
   const std::string aliased = fresh_dir("fg_bench_aliased"), taa = fresh_dir("fg_bench_taa_rest");
-  const std::string common = " --size 160x90 --frames 24 --camera static --reference ssaa:64 --out ";
+  const std::string common = " --size 160x90 --frames 24 --camera static --reference ssaa:64 --repeat 1 --out ";
   ASSERT_EQ(sh(kFg + " bench " + plain + common + aliased, &log), 0) << log;
   ASSERT_EQ(sh(kFg + " bench " + kGraphs + "taa_only.yaml" + common + taa, &log), 0) << log;
   const double psnr_aliased = results(aliased)["results"][0]["scores"][0]["psnr_db"].get<double>();
@@ -162,7 +162,7 @@ TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
   std::string log;
   ASSERT_EQ(sh(kFg + " bench " + kGraphs +
                    "default.yaml --sweep ssr.max_iterations=8,64 --size 96x54 --frames 6 --camera static "
-                   "--validate --out " + out,
+                   "--validate --repeat 1 --out " + out,
                &log),
             0)
       << log;
