@@ -38,9 +38,12 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
 
 namespace {
 
-VkImageMemoryBarrier2 image_barrier(VkImage image, VkImageAspectFlags aspect, VkPipelineStageFlags2 src_stages,
-                                    VkAccessFlags2 src_access, VkImageLayout old_layout, VkPipelineStageFlags2 dst_stages,
-                                    VkAccessFlags2 dst_access, VkImageLayout new_layout) {
+// One image barrier over every mip and layer, to be recorded with others in one batch (vk::image_barrier
+// records one at once).
+VkImageMemoryBarrier2 make_image_barrier(VkImage image, VkImageAspectFlags aspect, VkPipelineStageFlags2 src_stages,
+                                         VkAccessFlags2 src_access, VkImageLayout old_layout,
+                                         VkPipelineStageFlags2 dst_stages, VkAccessFlags2 dst_access,
+                                         VkImageLayout new_layout) {
   VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
   b.srcStageMask = src_stages;
   b.srcAccessMask = src_access;
@@ -115,20 +118,20 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index,
     const VkImageAspectFlags aspect = aspect_of(b.r->format);
     const VkImageLayout entry = to_vk(b.r->entry.layout);
     if (b.copy_in) {
-      pre.push_back(image_barrier(b.given->image, aspect, to_vk_stages(b.r->entry.stages) | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+      pre.push_back(make_image_barrier(b.given->image, aspect, to_vk_stages(b.r->entry.stages) | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                   to_vk_access(b.r->entry.access) | VK_ACCESS_2_MEMORY_WRITE_BIT, entry,
                                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
                                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
-      pre.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+      pre.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                                   VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-      mid.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+      mid.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
                                   entry == VK_IMAGE_LAYOUT_UNDEFINED ? VK_IMAGE_LAYOUT_GENERAL : entry));
     } else if (entry != VK_IMAGE_LAYOUT_UNDEFINED) {
-      pre.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+      pre.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, entry));
@@ -150,19 +153,19 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index,
     const VkPipelineStageFlags2 exit_stages = to_vk_stages(b.r->exit.stages) | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
     const VkAccessFlags2 exit_access = to_vk_access(b.r->exit.access);
     if (b.copy_out) {
-      post.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+      post.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                    VK_ACCESS_2_MEMORY_WRITE_BIT, exit, VK_PIPELINE_STAGE_2_COPY_BIT,
                                    VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
-      post.push_back(image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+      post.push_back(make_image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                    VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
                                    b.copy_in ? given_now : VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
                                    VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-      last.push_back(image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+      last.push_back(make_image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, exit_stages, exit_access, exit));
-      last.push_back(image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+      last.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
                                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, exit));
     } else if (exit != VK_IMAGE_LAYOUT_UNDEFINED && given_now != exit) {
-      last.push_back(image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+      last.push_back(make_image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                    VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, given_now, exit_stages,
                                    exit_access, exit));
     }
@@ -274,49 +277,20 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
     for (const auto& c : im.carries) {
       const BoundImage* dst = im.res.image(c.prev_phys, parity);
       if (!dst) continue;
-      const VkImageSubresourceRange range{c.aspect, 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
-      VkImageMemoryBarrier2 in[2] = {{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2}, {VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2}};
-      in[0].srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-      in[0].srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-      in[0].dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-      in[0].dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
-      in[0].oldLayout = c.src_layout;
-      in[0].newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-      in[0].srcQueueFamilyIndex = in[0].dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-      in[0].image = c.src;
-      in[0].subresourceRange = range;
-      in[1] = in[0];
-      in[1].srcAccessMask = 0;
-      in[1].dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-      in[1].oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-      in[1].newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-      in[1].image = dst->image;
-      VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-      di.imageMemoryBarrierCount = 2;
-      di.pImageMemoryBarriers = in;
-      vkCmdPipelineBarrier2(cmd, &di);
-      std::vector<VkImageCopy> regions;
-      for (std::uint32_t m = 0; m < c.mips; ++m) {
-        VkImageCopy rg{};
-        rg.srcSubresource = {c.aspect, m, 0, c.layers};
-        rg.dstSubresource = rg.srcSubresource;
-        rg.extent = {std::max(1u, c.extent.width >> m), std::max(1u, c.extent.height >> m), 1};
-        regions.push_back(rg);
-      }
-      vkCmdCopyImage(cmd, c.src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst->image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                     static_cast<std::uint32_t>(regions.size()), regions.data());
-      VkImageMemoryBarrier2 out[2] = {in[0], in[1]};
-      out[0].srcStageMask = out[1].srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-      out[0].srcAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
-      out[1].srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-      out[0].dstStageMask = out[1].dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-      out[0].dstAccessMask = out[1].dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-      out[0].oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-      out[0].newLayout = c.src_layout;
-      out[1].oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-      out[1].newLayout = to_vk(plan_.barriers.initial_layout[static_cast<std::size_t>(c.prev_phys)]);
-      di.pImageMemoryBarriers = out;
-      vkCmdPipelineBarrier2(cmd, &di);
+      constexpr VkAccessFlags2 kAny = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+      barriers(cmd, {make_image_barrier(c.src, c.aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                                        c.src_layout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                        VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL),
+                     make_image_barrier(dst->image, c.aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
+                                        VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL)});
+      copy_image(cmd, c.src, dst->image, c.aspect, c.extent, c.mips, c.layers);
+      barriers(cmd, {make_image_barrier(c.src, c.aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                        VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, kAny,
+                                        c.src_layout),
+                     make_image_barrier(dst->image, c.aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, kAny,
+                                        to_vk(plan_.barriers.initial_layout[static_cast<std::size_t>(c.prev_phys)]))});
     }
     im.carries.clear();
   }

@@ -47,19 +47,31 @@ double mean_byte(const fg::vk::Readback& r) {
   return s / static_cast<double>(r.bytes.size());
 }
 
-TEST(HotReload, EditsSwapInWithHistoryCarriedAndABadEditKeepsTheLastGoodGraph) {
-  fg::vk::ContextOptions co;
-  co.validation = true;
-  fg::vk::Context ctx(co);
+// What both in-process tests build on: a validating device, the built-in passes, the room on one
+// camera path, and options for 96x54 graphs.
+struct RoomOnDevice {
+  explicit RoomOnDevice(const std::string& camera) : ctx(options()) {
+    rt.scene = *fg::scene::make_builtin_scene("room", d);
+    rt.path = *fg::scene::camera_path(camera, rt.scene, d);
+    opts.compile.output_size = {96, 54};
+    opts.user = &rt;
+  }
+  static fg::vk::ContextOptions options() {
+    fg::vk::ContextOptions co;
+    co.validation = true;
+    return co;
+  }
+  fg::vk::Context ctx;
   const fg::Registry reg = fg::passes::builtin_registry();
-  const auto lib = fg::passes::builtin_pass_library();
+  const fg::vk::PassLibrary lib = fg::passes::builtin_pass_library();
   fg::Diagnostics d;
   fg::scene::Runtime rt;
-  rt.scene = *fg::scene::make_builtin_scene("room", d);
-  rt.path = *fg::scene::camera_path("rotating", rt.scene, d);
   fg::vk::GpuGraphOptions opts;
-  opts.compile.output_size = {96, 54};
-  opts.user = &rt;
+};
+
+TEST(HotReload, EditsSwapInWithHistoryCarriedAndABadEditKeepsTheLastGoodGraph) {
+  RoomOnDevice setup("rotating");
+  auto& [ctx, reg, lib, d, rt, opts] = setup;
   const std::string path = ::testing::TempDir() + "hot_reload_graph.yaml";
   write(path, taa_graph("first", 0.0));
 
@@ -136,18 +148,8 @@ TEST(HotReload, EditsSwapInWithHistoryCarriedAndABadEditKeepsTheLastGoodGraph) {
 // does not compile is reported at its file:line and the last good build keeps rendering. The
 // shaders are edited in a copy of shaders/, never in the source tree.
 TEST(HotReload, EditedShadersAreCompiledAgainAndABrokenOneKeepsTheLastGoodBuild) {
-  fg::vk::ContextOptions co;
-  co.validation = true;
-  fg::vk::Context ctx(co);
-  const fg::Registry reg = fg::passes::builtin_registry();
-  const auto lib = fg::passes::builtin_pass_library();
-  fg::Diagnostics d;
-  fg::scene::Runtime rt;
-  rt.scene = *fg::scene::make_builtin_scene("room", d);
-  rt.path = *fg::scene::camera_path("static", rt.scene, d);
-  fg::vk::GpuGraphOptions opts;
-  opts.compile.output_size = {96, 54};
-  opts.user = &rt;
+  RoomOnDevice setup("static");
+  auto& [ctx, reg, lib, d, rt, opts] = setup;
   const std::string dir = ::testing::TempDir() + "hot_reload_shaders";
   std::filesystem::remove_all(dir);
   std::filesystem::copy(std::string(FG_SOURCE_DIR) + "/shaders", dir, std::filesystem::copy_options::recursive);

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "framegraph/io/file.hpp"
 #include "tools/bench/plot.hpp"
 
 namespace fg::cli::bench {
@@ -177,27 +178,6 @@ bool from_json(const nlohmann::json& j, Combination& c, Measurement& m) {
   }
 }
 
-bool write_file_atomically(const std::string& path, const std::string& text, Diagnostics& diags) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) {
-      diags.error({path, 0, 0}, "cannot write the file", "check the directory exists and is writable");
-      std::remove(tmp.c_str());
-      return false;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    diags.error({path, 0, 0}, "cannot write the file: " + ec.message(), "check the directory is writable");
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
-}
-
 bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& diags) {
   std::vector<const Row*> rows;
   for (const auto& r : in.rows)
@@ -258,8 +238,8 @@ bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& di
   if (!in.highlight.empty()) doc["chosen"] = in.highlight;
   if (!in.summary.empty()) doc["summary"] = in.summary;
   doc["results"] = results;
-  if (!write_file_atomically(dir + "/results.csv", csv.str(), diags) ||
-      !write_file_atomically(dir + "/results.json",
+  if (!io::write_text_file(dir + "/results.csv", csv.str(), diags) ||
+      !io::write_text_file(dir + "/results.json",
                              doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", diags))
     return false;
 
@@ -381,7 +361,7 @@ bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& di
        "  });\n"
        "});\n"
        "</script>\n</body></html>\n";
-  return write_file_atomically(dir + "/report.html", h.str(), diags);
+  return io::write_text_file(dir + "/report.html", h.str(), diags);
 }
 
 }  // namespace fg::cli::bench

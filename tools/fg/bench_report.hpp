@@ -54,7 +54,4 @@ struct ReportInput {
 /// with an error in `diags`.
 bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& diags);
 
-/// Writes `text` to `path` through a temporary file renamed over it.
-bool write_file_atomically(const std::string& path, const std::string& text, Diagnostics& diags);
-
 }  // namespace fg::cli::bench

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "framegraph/core/compile.hpp"
+#include "framegraph/io/file.hpp"
 #include "framegraph/core/plan.hpp"
 #include "framegraph/registry/params.hpp"
 #include "framegraph/yaml/loader.hpp"
@@ -231,7 +232,7 @@ class Driver {
       ec.clear();
       std::filesystem::remove(log, ec);
       std::filesystem::remove_all(a_.out + "/crops", ec);
-      if (!bench::write_file_atomically(id_path, identity, diags)) {
+      if (!io::write_text_file(id_path, identity, diags)) {
         std::cerr << diags.format();
         return kExitInvalid;
       }
@@ -760,7 +761,7 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
   {
     Diagnostics check;
     const std::string tmp = args.out + "/.tuned.check.yaml";
-    if (!bench::write_file_atomically(tmp, *yaml_text, check) || !yaml::load_graph_file(tmp, reg, check)) {
+    if (!io::write_text_file(tmp, *yaml_text, check) || !yaml::load_graph_file(tmp, reg, check)) {
       std::filesystem::remove(tmp);
       std::cerr << check.format() << "fg: the tuned graph does not load back; nothing was written\n";
       return kExitInvalid;

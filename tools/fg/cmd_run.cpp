@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <charconv>
+#include <chrono>
 #include <csignal>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "framegraph/io/file.hpp"
 #include "framegraph/io/image.hpp"
 #include "framegraph/reload/live_graph.hpp"
 #include "framegraph/registry/params.hpp"
@@ -30,27 +32,6 @@
 
 namespace fg::cli {
 namespace {
-
-bool write_text_atomically(const std::string& path, const std::string& text, Diagnostics& diags) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) {
-      diags.error({path, 0, 0}, "cannot write the file", "check the directory exists and is writable");
-      std::remove(tmp.c_str());
-      return false;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    diags.error({path, 0, 0}, "cannot write the file: " + ec.message(), "check the directory is writable");
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
-}
 
 // A run's files are written into a staging folder inside the output directory and moved into
 // place together only once every one of them was written, so a run that fails leaves the previous
@@ -391,8 +372,12 @@ int run_graph(const RunArgs& args, const Registry& reg) {
       std::cerr << "watching " << args.graph << " for changes; Ctrl-C stops and writes the last frame\n";
     }
     int rendered = 0;
+    // The files are looked at between frames, at most every 100 ms: not a stat of every shader
+    // per frame.
+    auto last_poll = std::chrono::steady_clock::now();
     for (int f = 0; f < args.frames && !stop.load(); ++f) {
-      if (live && f > 0) {
+      if (live && f > 0 && std::chrono::steady_clock::now() - last_poll >= std::chrono::milliseconds(100)) {
+        last_poll = std::chrono::steady_clock::now();
         Diagnostics rd;
         std::vector<std::string> carried;
         const auto r = live->poll(rd, &carried);
@@ -511,7 +496,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     if (!ref_report.empty()) report["reference"] = ref_report;
     const std::string staged_report = stage.dir() + "/report.json";
     ok = ok &&
-         write_text_atomically(staged_report,
+         io::write_text_file(staged_report,
                                report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", diags) &&
          stage.commit(written, staged_report, diags);
     std::cerr << diags.format();

@@ -1,4 +1,5 @@
 #include "framegraph/io/detail/file.hpp"
+#include "framegraph/io/file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -220,3 +221,12 @@ std::optional<std::vector<std::uint8_t>> read_file(const std::string& path, Diag
 }
 
 }  // namespace fg::io::detail
+
+namespace fg::io {
+
+bool write_text_file(const std::string& path, const std::string& text, Diagnostics& diags) {
+  return detail::write_file_atomically(
+      path, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}, diags);
+}
+
+}  // namespace fg::io
