@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <memory_resource>
 #include <optional>
+#include <span>
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/detail/sync.hpp"
@@ -45,7 +47,7 @@ struct SimState {
 
 // Runs one resource through its uses; emits barriers through `emit`. Returns the final state.
 template <typename Emit>
-SimState simulate(SimState st, const std::vector<Use>& uses, bool image, Emit&& emit) {
+SimState simulate(SimState st, std::span<const Use> uses, bool image, Emit&& emit) {
   for (const auto& u : uses) {
     const auto& need = u.state;
     Barrier b;
@@ -95,8 +97,10 @@ SimState simulate(SimState st, const std::vector<Use>& uses, bool image, Emit&& 
 // Memory ranges of one heap, painted with the resource that used them last.
 class Painter {
  public:
+  explicit Painter(std::pmr::memory_resource* pool) : spans_(pool) {}
   // Resources that last used any part of [begin, end); returns whether all of it was covered.
-  bool query(std::uint64_t begin, std::uint64_t end, std::vector<int>& out) const {
+  template <typename Out>
+  bool query(std::uint64_t begin, std::uint64_t end, Out& out) const {
     std::uint64_t covered = 0;
     auto it = spans_.upper_bound(begin);
     if (it != spans_.begin()) --it;
@@ -129,7 +133,7 @@ class Painter {
       spans_[at] = {e, id};
     }
   }
-  std::map<std::uint64_t, std::pair<std::uint64_t, int>> spans_;  // begin -> (end, resource)
+  std::pmr::map<std::uint64_t, std::pair<std::uint64_t, int>> spans_;  // begin -> (end, resource)
 };
 
 }  // namespace
@@ -143,8 +147,22 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   plan.initial_layout.assign(n, Layout::undefined);
   plan.final_layout.assign(n, Layout::undefined);
 
-  // Uses per physical resource, accesses of one pass merged into one state.
-  std::vector<std::vector<Use>> uses(n);
+  // Uses per physical resource, accesses of one pass merged into one state: resource i's are
+  // use_list[use_begin[i] .. use_begin[i] + use_count[i]).
+  std::vector<std::size_t> use_begin(n + 1, 0), use_count(n, 0);
+  for (std::size_t pos = 0; pos < order.size(); ++pos) {
+    const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
+    for (const auto* list : {&rp.reads, &rp.writes})
+      for (const auto& a : *list) {
+        const int pi = life.physical_of(a);
+        if (pi >= 0) ++use_begin[static_cast<std::size_t>(pi) + 1];
+      }
+  }
+  for (std::size_t i = 0; i < n; ++i) use_begin[i + 1] += use_begin[i];
+  std::vector<Use> use_list(use_begin[n]);
+  const auto uses = [&](std::size_t i) {
+    return std::span<const Use>(use_list.data() + use_begin[i], use_count[i]);
+  };
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
     auto add = [&](const ResolvedAccess& a, bool write) {
@@ -152,25 +170,29 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       if (pi < 0) return;
       const bool image = g.resources[static_cast<std::size_t>(a.resource)].kind == ResourceKind::texture;
       const AccessState s = access_state(a.access, rp.queue, image);
-      auto& list = uses[static_cast<std::size_t>(pi)];
-      if (!list.empty() && list.back().pos == static_cast<int>(pos)) {
-        auto& m = list.back();
+      const auto i = static_cast<std::size_t>(pi);
+      Use* list = use_list.data() + use_begin[i];
+      if (use_count[i] > 0 && list[use_count[i] - 1].pos == static_cast<int>(pos)) {
+        auto& m = list[use_count[i] - 1];
         m.state.layout = detail::merge_layouts(m.state.layout, s.layout).value_or(s.layout);
         m.state.stages |= s.stages;
         m.state.access |= s.access;
         m.write = m.write || write;
       } else {
-        list.push_back({static_cast<int>(pos), s, write});
+        list[use_count[i]++] = {static_cast<int>(pos), s, write};
       }
     };
     for (const auto& a : rp.reads) add(a, false);
     for (const auto& a : rp.writes) add(a, true);
   }
 
+  // Barriers as emitted, with their positions; handed out to the positions at the end.
+  std::vector<std::pair<int, Barrier>> emitted;
+  emitted.reserve(use_list.size());
   auto emit_for = [&](int pi) {
-    return [&plan, pi](int pos, Barrier b) {
+    return [&emitted, pi](int pos, Barrier b) {
       b.resource = pi;
-      plan.before_pass[static_cast<std::size_t>(pos)].push_back(b);
+      emitted.emplace_back(pos, b);
     };
   };
   auto is_image = [&](std::size_t pi) {
@@ -213,7 +235,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     return s;
   };
   auto simulate_frame = [&](std::size_t i, SimState start) {
-    SimState end = simulate(start, uses[i], is_image(i), no_emit);
+    SimState end = simulate(start, uses(i), is_image(i), no_emit);
     if (auto b = exit_barrier(i, end)) end = after_exit(end, *b);
     return end;
   };
@@ -233,8 +255,12 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   std::stable_sort(by_first.begin(), by_first.end(), [&](int a, int b) {
     return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use;
   });
-  std::vector<Painter> painters(mem.heaps.size());
-  std::vector<std::vector<int>> preds(n);
+  // The painters' map nodes and the predecessor lists live in one pool freed with it.
+  std::pmr::monotonic_buffer_resource pool;
+  std::vector<Painter> painters;
+  painters.reserve(mem.heaps.size());
+  for (std::size_t h = 0; h < mem.heaps.size(); ++h) painters.emplace_back(&pool);
+  std::pmr::vector<std::pmr::vector<int>> preds(n, &pool);
   std::vector<bool> gaps(n, false);
   for (int i : by_first) {
     const auto& pl = mem.placements[static_cast<std::size_t>(i)];
@@ -279,16 +305,18 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       }
     }
     plan.initial_layout[i] = st.layout;
-    const SimState end = simulate(st, uses[i], is_image(i), emit_for(static_cast<int>(i)));
+    const SimState end = simulate(st, uses(i), is_image(i), emit_for(static_cast<int>(i)));
     plan.final_layout[i] = end.layout;
     if (auto b = exit_barrier(i, end)) {
       plan.frame_end.push_back(*b);
       plan.final_layout[i] = b->new_layout;
     }
   }
-  for (auto& list : plan.before_pass)
-    std::stable_sort(list.begin(), list.end(),
-                     [](const Barrier& a, const Barrier& b) { return a.resource < b.resource; });
+  // Resources were simulated in index order, so each position's barriers come in resource order.
+  std::vector<std::size_t> per_pos(order.size(), 0);
+  for (const auto& e : emitted) ++per_pos[static_cast<std::size_t>(e.first)];
+  for (std::size_t pos = 0; pos < order.size(); ++pos) plan.before_pass[pos].reserve(per_pos[pos]);
+  for (const auto& [pos, b] : emitted) plan.before_pass[static_cast<std::size_t>(pos)].push_back(b);
   return plan;
 }
 

@@ -55,18 +55,31 @@ CullResult cull(const ValidatedGraph& g) {
 std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c) {
   const std::size_t n = g.passes.size();
   std::vector<int> indegree(n, 0);
-  std::vector<std::vector<int>> consumers(n);
+  // The live consumers of pass d, flattened: consumers[first[d] .. first[d + 1]), in increasing order.
+  std::vector<std::size_t> first(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!c.pass_alive[i]) continue;
     for (int d : g.passes[i].deps) {
       if (!c.pass_alive[static_cast<std::size_t>(d)]) continue;
       ++indegree[i];
-      consumers[static_cast<std::size_t>(d)].push_back(static_cast<int>(i));
+      ++first[static_cast<std::size_t>(d) + 1];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) first[i + 1] += first[i];
+  std::vector<int> consumers(first[n]);
+  {
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!c.pass_alive[i]) continue;
+      for (int d : g.passes[i].deps)
+        if (c.pass_alive[static_cast<std::size_t>(d)]) consumers[fill[static_cast<std::size_t>(d)]++] = static_cast<int>(i);
     }
   }
   // Kahn's algorithm with the lowest declaration index first: deterministic, and the declared
   // order whenever it is already valid.
-  std::priority_queue<int, std::vector<int>, std::greater<>> ready;
+  std::vector<int> heap;
+  heap.reserve(n);
+  std::priority_queue<int, std::vector<int>, std::greater<>> ready(std::greater<>{}, std::move(heap));
   for (std::size_t i = 0; i < n; ++i)
     if (c.pass_alive[i] && indegree[i] == 0) ready.push(static_cast<int>(i));
   std::vector<int> order;
@@ -75,8 +88,9 @@ std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c) {
     const int p = ready.top();
     ready.pop();
     order.push_back(p);
-    for (int q : consumers[static_cast<std::size_t>(p)])
-      if (--indegree[static_cast<std::size_t>(q)] == 0) ready.push(q);
+    const auto u = static_cast<std::size_t>(p);
+    for (std::size_t k = first[u]; k < first[u + 1]; ++k)
+      if (--indegree[static_cast<std::size_t>(consumers[k])] == 0) ready.push(consumers[k]);
   }
   return order;  // shorter than the live set only when validation already reported a cycle
 }

@@ -47,9 +47,40 @@ MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t ali
 
 namespace {
 
+// What placement needs of a physical resource: its role and lifetime, without its name.
+struct Span {
+  int logical = -1;
+  Role role = Role::transient;
+  int first_use = -1;
+  int last_use = -1;
+};
+
+// Lists of ints in one pool: prepend, walk. One allocation for many short lists.
+class ListPool {
+ public:
+  explicit ListPool(std::size_t lists) : head_(lists, -1) {}
+  void push(std::size_t list, int value) {
+    entries_.push_back({value, head_[list]});
+    head_[list] = static_cast<int>(entries_.size()) - 1;
+  }
+  template <typename F>
+  void for_each(std::size_t list, F&& f) const {
+    for (int e = head_[list]; e >= 0; e = entries_[static_cast<std::size_t>(e)].next)
+      f(entries_[static_cast<std::size_t>(e)].value);
+  }
+
+ private:
+  struct Entry {
+    int value;
+    int next;
+  };
+  std::vector<int> head_;
+  std::vector<Entry> entries_;
+};
+
 // Placement state shared by the two strategies.
 struct Placer {
-  const std::vector<PhysicalResource>& phys;
+  const std::vector<Span>& phys;
   const Lifetimes& life;
   const CompileOptions& opts;
   MemoryPlan plan;
@@ -129,8 +160,8 @@ struct Placer {
     const std::size_t positions = static_cast<std::size_t>(last_pos) + 1;
     std::size_t leaves = 1;
     while (leaves < positions) leaves *= 2;
-    std::vector<std::vector<int>> tree(2 * leaves);       // segment tree: canonical cover of each lifetime
-    std::vector<std::vector<int>> starting(positions);    // placed resources by first position
+    ListPool tree(2 * leaves);     // segment tree: canonical cover of each lifetime
+    ListPool starting(positions);  // placed resources by first position
     struct Range {
       std::uint64_t begin, end;
       int resource;
@@ -139,34 +170,44 @@ struct Placer {
     // intervals (ranges that touch are one); and the latest first and earliest last position of
     // its residents, which say in O(1) when every one of them overlaps a lifetime.
     struct HeapState {
-      std::vector<Range> by_offset;
+      std::vector<Range> by_offset;  // sorted up to `sorted`; later ones appended as placed
+      std::size_t sorted = 0;
       std::vector<std::pair<std::uint64_t, std::uint64_t>> merged;
       int max_first = -1, min_last = INT32_MAX;
       bool all_live = true;  // every resident has a lifetime
     };
     std::vector<HeapState> heaps;
+    // A heap's ranges in offset order: the ones placed since the last walk sorted and merged in.
+    const auto in_offset_order = [](HeapState& hs) -> const std::vector<Range>& {
+      if (hs.sorted < hs.by_offset.size()) {
+        const auto less = [](const Range& x, const Range& y) {
+          return x.begin != y.begin ? x.begin < y.begin : x.end < y.end;
+        };
+        const auto mid = hs.by_offset.begin() + static_cast<std::ptrdiff_t>(hs.sorted);
+        std::sort(mid, hs.by_offset.end(), less);
+        std::inplace_merge(hs.by_offset.begin(), mid, hs.by_offset.end(), less);
+        hs.sorted = hs.by_offset.size();
+      }
+      return hs.by_offset;
+    };
     // A resource no pass uses has no lifetime: it overlaps nothing.
-    const auto lives = [&](const PhysicalResource& p) { return p.first_use >= 0 && p.first_use <= p.last_use; };
+    const auto lives = [&](const Span& p) { return p.first_use >= 0 && p.first_use <= p.last_use; };
     auto record = [&](int i) {
       const auto& p = phys[static_cast<std::size_t>(i)];
       if (lives(p)) {
-        starting[static_cast<std::size_t>(p.first_use)].push_back(i);
+        starting.push(static_cast<std::size_t>(p.first_use), i);
         for (std::size_t lo = static_cast<std::size_t>(p.first_use) + leaves,
                          hi = static_cast<std::size_t>(p.last_use) + leaves + 1;
              lo < hi; lo /= 2, hi /= 2) {
-          if (lo & 1) tree[lo++].push_back(i);
-          if (hi & 1) tree[--hi].push_back(i);
+          if (lo & 1) tree.push(lo++, i);
+          if (hi & 1) tree.push(--hi, i);
         }
       }
       const auto& pl = plan.placements[static_cast<std::size_t>(i)];
       if (heaps.size() < plan.heaps.size()) heaps.resize(plan.heaps.size());
       auto& hs = heaps[static_cast<std::size_t>(pl.heap)];
       const Range r{pl.offset, pl.offset + pl.size, i};
-      hs.by_offset.insert(std::upper_bound(hs.by_offset.begin(), hs.by_offset.end(), r,
-                                           [](const Range& x, const Range& y) {
-                                             return x.begin != y.begin ? x.begin < y.begin : x.end < y.end;
-                                           }),
-                          r);
+      hs.by_offset.push_back(r);  // sorted when a walk needs it
       // Into the union: merge with every interval it touches.
       auto& m = hs.merged;
       auto at = std::lower_bound(m.begin(), m.end(), r.begin,
@@ -209,7 +250,8 @@ struct Placer {
       bool enumerated = false;
       const auto enumerate = [&] {
         enumerated = true;
-        busy.assign(plan.heaps.size(), {});
+        if (busy.size() < plan.heaps.size()) busy.resize(plan.heaps.size());
+        for (auto& b : busy) b.clear();
         if (!lives(p)) return;
         const auto overlapping = [&](int j) {
           stamp[static_cast<std::size_t>(j)] = i;
@@ -217,9 +259,8 @@ struct Placer {
           busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
         };
         for (std::size_t node = static_cast<std::size_t>(p.first_use) + leaves; node >= 1; node /= 2)
-          for (int j : tree[node]) overlapping(j);
-        for (int t = p.first_use + 1; t <= p.last_use; ++t)
-          for (int j : starting[static_cast<std::size_t>(t)]) overlapping(j);
+          tree.for_each(node, overlapping);
+        for (int t = p.first_use + 1; t <= p.last_use; ++t) starting.for_each(static_cast<std::size_t>(t), overlapping);
       };
       int chosen = -1;
       std::uint64_t offset = 0;
@@ -229,7 +270,7 @@ struct Placer {
         const std::uint64_t cap =
             h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, plan.heaps[h].bytes);
         std::uint64_t off = 0;
-        const HeapState* hs = h < heaps.size() ? &heaps[h] : nullptr;
+        HeapState* hs = h < heaps.size() ? &heaps[h] : nullptr;
         if (!hs || hs->by_offset.empty()) {
           off = 0;  // nothing placed here yet
         } else if (lives(p) && hs->all_live && hs->max_first <= p.last_use && hs->min_last >= p.first_use) {
@@ -243,7 +284,7 @@ struct Placer {
           const std::size_t k = busy[h].size();
           if (k > 16 && k * 4 > hs->by_offset.size()) {
             // Most of the heap overlaps: walk its ranges in order, skipping those that do not.
-            for (const Range& r : hs->by_offset) {
+            for (const Range& r : in_offset_order(*hs)) {
               if (stamp[static_cast<std::size_t>(r.resource)] != i) continue;
               if (off + pl.size <= r.begin) break;
               off = std::max(off, align_up(r.end, pl.alignment));
@@ -278,9 +319,13 @@ struct Placer {
 MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts) {
   // Outputs and exported resources are read after the frame, so for placement they occupy their
   // memory for the whole frame: nothing of this frame or the next can overwrite them early.
-  std::vector<PhysicalResource> phys = life.phys;
+  std::vector<Span> phys(life.phys.size());
   int last_pos = 0;
-  for (const auto& p : phys) last_pos = std::max(last_pos, p.last_use);
+  for (std::size_t i = 0; i < phys.size(); ++i) {
+    const auto& p = life.phys[i];
+    phys[i] = {p.logical, p.role, p.first_use, p.last_use};
+    last_pos = std::max(last_pos, p.last_use);
+  }
   for (auto& p : phys) {
     const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
     if (p.role == Role::transient && (res.output || res.exported)) {
@@ -291,6 +336,7 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
   const std::size_t n = phys.size();
   std::vector<Placement> sized(n);
   std::vector<int> placeable;
+  placeable.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (phys[i].role == Role::imported) continue;
     const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
@@ -305,16 +351,17 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
   Placer flat{phys, life, opts, {}, {}};
   flat.plan.placements = sized;
   flat.unaliased(placeable);
-  MemoryPlan plan = flat.plan;
-  plan.unaliased_bytes = flat.total();
+  const std::uint64_t unaliased = flat.total();
+  MemoryPlan plan = std::move(flat.plan);
+  plan.unaliased_bytes = unaliased;
   if (opts.alias) {
     Placer packed{phys, life, opts, {}, {}};
-    packed.plan.placements = sized;
+    packed.plan.placements = std::move(sized);
     packed.aliased(placeable, last_pos);
     // Aliasing that saves nothing (odd alignments can cost padding) is not worth its barriers.
-    if (packed.total() <= plan.unaliased_bytes) {
-      plan = packed.plan;
-      plan.unaliased_bytes = flat.total();
+    if (packed.total() <= unaliased) {
+      plan = std::move(packed.plan);
+      plan.unaliased_bytes = unaliased;
     }
   }
   for (const auto& h : plan.heaps) plan.aliased_bytes = add_saturating(plan.aliased_bytes, h.bytes);
@@ -325,7 +372,7 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
   std::vector<std::uint64_t> starts(static_cast<std::size_t>(last_pos) + 1, 0), ends(starts.size(), 0);
   for (int i : placeable) {
     const auto& p = phys[static_cast<std::size_t>(i)];
-    const auto size = sized[static_cast<std::size_t>(i)].size;
+    const auto size = plan.placements[static_cast<std::size_t>(i)].size;
     starts[static_cast<std::size_t>(p.first_use)] = add_saturating(starts[static_cast<std::size_t>(p.first_use)], size);
     ends[static_cast<std::size_t>(p.last_use)] = add_saturating(ends[static_cast<std::size_t>(p.last_use)], size);
   }

@@ -1,7 +1,10 @@
 // Phase 1: resolve names, extents and versions, build dependency edges, report every error.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <unordered_map>
+
+#include "framegraph/core/detail/name_index.hpp"
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/detail/sync.hpp"
@@ -15,7 +18,7 @@ struct Ctx {
   const CompileOptions& opts;
   Diagnostics& d;
   ValidatedGraph& v;
-  std::unordered_map<std::string, int> res_index;
+  detail::NameIndex res_index;
 
   SourceLoc loc(SourceLoc l, const SourceLoc& fallback = {}) const {
     if (!l.known() && fallback.known()) l = fallback;
@@ -75,15 +78,15 @@ void check_names(Ctx& c) {
       continue;
     }
     check_name(c, r.loc, r.name, "resource");
-    auto [it, inserted] = c.res_index.emplace(r.name, static_cast<int>(i));
-    if (!inserted) {
+    const int first = c.res_index.insert(r.name, static_cast<int>(i));
+    if (first != static_cast<int>(i)) {
       c.d.error(c.loc(r.loc),
                 "resource '" + r.name + "' is declared twice" +
-                    where(c.loc(c.g.resources[static_cast<std::size_t>(it->second)].loc)),
+                    where(c.loc(c.g.resources[static_cast<std::size_t>(first)].loc)),
                 "rename one of them or remove the duplicate");
     }
   }
-  std::unordered_map<std::string, std::size_t> pass_index;
+  detail::NameIndex pass_index(c.g.passes.size());
   for (std::size_t i = 0; i < c.g.passes.size(); ++i) {
     const auto& p = c.g.passes[i];
     if (p.name.empty()) {
@@ -91,9 +94,11 @@ void check_names(Ctx& c) {
       continue;
     }
     check_name(c, p.loc, p.name, "pass");
-    auto [it, inserted] = pass_index.emplace(p.name, i);
-    if (!inserted) {
-      c.d.error(c.loc(p.loc), "pass '" + p.name + "' is declared twice" + where(c.loc(c.g.passes[it->second].loc)),
+    const int first = pass_index.insert(p.name, static_cast<int>(i));
+    if (first != static_cast<int>(i)) {
+      c.d.error(c.loc(p.loc),
+                "pass '" + p.name + "' is declared twice" +
+                    where(c.loc(c.g.passes[static_cast<std::size_t>(first)].loc)),
                 "pass names must be unique; rename one of them");
     }
   }
@@ -128,20 +133,20 @@ void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
     out.extent = e.absolute;
   } else {
     if (!e.relative_to.empty()) {
-      auto it = c.res_index.find(e.relative_to);
-      if (it == c.res_index.end()) {
+      const int base_of = c.res_index.find(e.relative_to);
+      if (base_of < 0) {
         c.d.error(c.loc(r.loc),
                   "the extent of '" + r.name + "' is relative to unknown resource '" + e.relative_to + "'",
                   suggest(e.relative_to, c.resource_names(), "resources"));
         ok = false;
-      } else if (c.g.resources[static_cast<std::size_t>(it->second)].kind != ResourceKind::texture) {
+      } else if (c.g.resources[static_cast<std::size_t>(base_of)].kind != ResourceKind::texture) {
         c.d.error(c.loc(r.loc),
                   "the extent of '" + r.name + "' is relative to '" + e.relative_to + "', which is a buffer",
                   "scale relative to a texture or to the output");
         ok = false;
       } else {
-        resolve_extent(c, it->second, state);
-        base = c.v.resources[static_cast<std::size_t>(it->second)].extent;
+        resolve_extent(c, base_of, state);
+        base = c.v.resources[static_cast<std::size_t>(base_of)].extent;
       }
     }
     if (!(std::isfinite(e.scale_x) && std::isfinite(e.scale_y)) || e.scale_x <= 0 || e.scale_y <= 0) {
@@ -251,14 +256,13 @@ void resolve_outputs(Ctx& c) {
       c.d.error(l, "output '" + name + "' names a previous-frame copy", "outputs name resources; drop '@prev'");
       continue;
     }
-    auto it = c.res_index.find(name);
-    if (it == c.res_index.end()) {
+    const int ri = c.res_index.find(name);
+    if (ri < 0) {
       c.d.error(l, "output '" + name + "' is not a declared resource", suggest(name, c.resource_names(), "resources"));
       continue;
     }
-    c.v.resources[static_cast<std::size_t>(it->second)].output = true;
-    if (std::find(c.v.outputs.begin(), c.v.outputs.end(), it->second) == c.v.outputs.end())
-      c.v.outputs.push_back(it->second);
+    c.v.resources[static_cast<std::size_t>(ri)].output = true;
+    if (std::find(c.v.outputs.begin(), c.v.outputs.end(), ri) == c.v.outputs.end()) c.v.outputs.push_back(ri);
   }
 }
 
@@ -266,59 +270,59 @@ void resolve_outputs(Ctx& c) {
 void check_access(Ctx& c, const PassDesc& p, const PassAccess& a, int ri) {
   if (p.reported) return;
   const auto& r = c.v.resources[static_cast<std::size_t>(ri)];
-  const SourceLoc l = c.loc(a.loc, p.loc);
-  // The message's subject, built only when there is an error to report.
+  // The location and the message's subject, built only when there is an error to report.
+  const auto l = [&] { return c.loc(a.loc, p.loc); };
   const auto what = [&] { return "pass '" + p.name + "' uses '" + a.resource + "' as " + std::string(to_string(a.access)); };
   if (r.kind == ResourceKind::buffer) {
     if (a.access == Access::sampled || a.access == Access::color || needs_depth_format(a.access) ||
         a.access == Access::present) {
-      c.d.error(l, what() + ", but it is a buffer",
+      c.d.error(l(), what() + ", but it is a buffer",
                 "buffers take storage_read, storage_write, transfer_src or transfer_dst");
     }
     return;
   }
   if (r.format == Format::undefined) return;
   if (needs_depth_format(a.access) && !is_depth(r.format)) {
-    c.d.error(l, what() + ", which needs a depth format, but it is " + std::string(to_string(r.format)),
+    c.d.error(l(), what() + ", which needs a depth format, but it is " + std::string(to_string(r.format)),
               "give it a depth format (d32f) or use another access");
   } else if (forbids_depth_format(a.access) && is_depth(r.format)) {
-    c.d.error(l, what() + ", which a depth format (" + std::string(to_string(r.format)) + ") cannot take",
+    c.d.error(l(), what() + ", which a depth format (" + std::string(to_string(r.format)) + ") cannot take",
               "depth is written as depth_write and read as sampled or depth_read");
   }
 }
 
 int resolve_access(Ctx& c, const PassDesc& p, const PassAccess& a, bool is_write_access) {
-  const SourceLoc l = c.loc(a.loc, p.loc);
-  auto it = c.res_index.find(a.resource);
-  if (it == c.res_index.end()) {
+  const auto l = [&] { return c.loc(a.loc, p.loc); };  // looked up only for a diagnostic
+  const int ri = c.res_index.find(a.resource);
+  if (ri < 0) {
     c.d.error(
-        l,
+        l(),
         "pass '" + p.name + "' " + (is_write_access ? "writes" : "reads") + " undefined resource '" + a.resource + "'",
         suggest(a.resource, c.resource_names(), "resources"));
     return -1;
   }
-  const auto& r = c.v.resources[static_cast<std::size_t>(it->second)];
+  const auto& r = c.v.resources[static_cast<std::size_t>(ri)];
   if (a.prev && is_write_access) {
-    c.d.error(l, "pass '" + p.name + "' writes '" + a.resource + "@prev'",
+    c.d.error(l(), "pass '" + p.name + "' writes '" + a.resource + "@prev'",
               "last frame's copy is read-only; write '" + a.resource + "' and read it as '@prev' next frame");
     return -1;
   }
   if (a.prev && !r.history) {
     c.d.error(
-        l, "pass '" + p.name + "' reads '" + a.resource + "@prev', but '" + a.resource + "' is not a history resource",
+        l(), "pass '" + p.name + "' reads '" + a.resource + "@prev', but '" + a.resource + "' is not a history resource",
         "add `history: true` to '" + a.resource + "' so the graph keeps last frame's copy");
     return -1;
   }
   if (is_write(a.access) != is_write_access) {
-    c.d.error(l,
+    c.d.error(l(),
               "pass '" + p.name + "' lists '" + a.resource + "' under " + (is_write_access ? "writes" : "reads") +
                   " with access " + std::string(to_string(a.access)),
               is_write_access ? "writes take storage_write, color, depth_write or transfer_dst"
                               : "reads take sampled, storage_read, depth_read, transfer_src or present");
     return -1;
   }
-  check_access(c, p, a, it->second);
-  return it->second;
+  check_access(c, p, a, ri);
+  return ri;
 }
 
 // Accesses of one pass to the same physical copy must agree on a layout.
@@ -330,11 +334,44 @@ void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
     Access access;
     bool write;
   };
-  std::vector<Use> uses;
-  for (const auto& a : rp.reads) uses.push_back({a.resource, a.prev, a.access, false});
-  for (const auto& a : rp.writes) uses.push_back({a.resource, a.prev, a.access, true});
+  const auto check_pair = [&](const Use& x, const Use& y) {
+    if (x.resource != y.resource || x.prev != y.prev || x.resource < 0) return;
+    const auto& r = c.v.resources[static_cast<std::size_t>(x.resource)];
+    const bool image = r.kind == ResourceKind::texture;
+    if (x.write && y.write) {
+      c.d.error(c.loc(p.loc), "pass '" + p.name + "' writes '" + r.name + "' twice",
+                "write each resource through one slot; declare a second resource for a second output");
+      return;
+    }
+    const auto sx = access_state(x.access, rp.queue, image);
+    const auto sy = access_state(y.access, rp.queue, image);
+    if (!detail::merge_layouts(sx.layout, sy.layout)) {
+      c.d.error(c.loc(p.loc),
+                "pass '" + p.name + "' accesses '" + r.name + "' as " + std::string(to_string(x.access)) + " and " +
+                    std::string(to_string(y.access)) + " at once, which need different layouts (" +
+                    std::string(to_string(sx.layout)) + ", " + std::string(to_string(sy.layout)) + ")",
+                "read-modify-write needs storage_read with storage_write; otherwise write a new resource");
+    }
+  };
+  const std::size_t count = rp.reads.size() + rp.writes.size();
+  const auto use_of = [&](std::size_t i) {
+    const bool w = i >= rp.reads.size();
+    const auto& a = w ? rp.writes[i - rp.reads.size()] : rp.reads[i];
+    return Use{a.resource, a.prev, a.access, w};
+  };
+  // Every pair in order (i, j), i < j: directly when the pass has few accesses.
+  constexpr std::size_t kDirect = 16;
+  if (count <= kDirect) {
+    std::array<Use, kDirect> small{};
+    for (std::size_t i = 0; i < count; ++i) small[i] = use_of(i);
+    for (std::size_t i = 0; i < count; ++i)
+      for (std::size_t j = i + 1; j < count; ++j) check_pair(small[i], small[j]);
+    return;
+  }
+  std::vector<Use> uses(count);
+  for (std::size_t i = 0; i < count; ++i) uses[i] = use_of(i);
   // Only uses of the same copy can disagree: the pairs within each (resource, prev) group, in the
-  // order a scan of every pair meets them, so the diagnostics come out as that scan's would.
+  // same (i, j) order as the direct scan, so the diagnostics come out as that scan's would.
   std::vector<std::size_t> by_copy(uses.size());
   for (std::size_t i = 0; i < uses.size(); ++i) by_copy[i] = i;
   std::sort(by_copy.begin(), by_copy.end(), [&](std::size_t a, std::size_t b) {
@@ -353,29 +390,7 @@ void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
     g = end;
   }
   std::sort(pairs.begin(), pairs.end());
-  for (const auto& [i, j] : pairs) {
-    {
-      const auto& x = uses[i];
-      const auto& y = uses[j];
-      if (x.resource != y.resource || x.prev != y.prev || x.resource < 0) continue;
-      const auto& r = c.v.resources[static_cast<std::size_t>(x.resource)];
-      const bool image = r.kind == ResourceKind::texture;
-      if (x.write && y.write) {
-        c.d.error(c.loc(p.loc), "pass '" + p.name + "' writes '" + r.name + "' twice",
-                  "write each resource through one slot; declare a second resource for a second output");
-        continue;
-      }
-      const auto sx = access_state(x.access, rp.queue, image);
-      const auto sy = access_state(y.access, rp.queue, image);
-      if (!detail::merge_layouts(sx.layout, sy.layout)) {
-        c.d.error(c.loc(p.loc),
-                  "pass '" + p.name + "' accesses '" + r.name + "' as " + std::string(to_string(x.access)) + " and " +
-                      std::string(to_string(y.access)) + " at once, which need different layouts (" +
-                      std::string(to_string(sx.layout)) + ", " + std::string(to_string(sy.layout)) + ")",
-                  "read-modify-write needs storage_read with storage_write; otherwise write a new resource");
-      }
-    }
-  }
+  for (const auto& [i, j] : pairs) check_pair(uses[i], uses[j]);
 }
 
 void resolve_passes(Ctx& c) {
@@ -390,6 +405,8 @@ void resolve_passes(Ctx& c) {
     rp.type = p.type;
     rp.queue = p.queue;
     rp.side_effect = p.side_effect;
+    rp.reads.reserve(p.reads.size());
+    rp.writes.reserve(p.writes.size());
     for (const auto& a : p.reads) {
       const int ri = resolve_access(c, p, a, false);
       if (ri >= 0) rp.reads.push_back({ri, a.access, a.prev, -1, a.slot});
@@ -455,19 +472,29 @@ void resolve_versions(Ctx& c) {
 }
 
 void build_edges(ValidatedGraph& v) {
-  // readers[r][version + 1]: passes reading that version (version -1: imported contents).
-  std::vector<std::vector<std::vector<int>>> readers(v.resources.size());
-  for (std::size_t r = 0; r < v.resources.size(); ++r) readers[r].resize(v.writers[r].size() + 1);
-  for (std::size_t i = 0; i < v.passes.size(); ++i) {
-    for (const auto& a : v.passes[i].reads) {
-      if (a.prev || a.resource < 0) continue;
-      if (a.version < -1) continue;
-      readers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version + 1)].push_back(
-          static_cast<int>(i));
-    }
+  // Passes reading each version of each resource, flattened: slot base[r] + version + 1 (version
+  // -1: the imported contents) holds readers[offset[slot] .. offset[slot + 1]).
+  std::vector<std::size_t> base(v.resources.size() + 1, 0);
+  for (std::size_t r = 0; r < v.resources.size(); ++r) base[r + 1] = base[r] + v.writers[r].size() + 1;
+  const auto slot_of = [&](const ResolvedAccess& a) {
+    return base[static_cast<std::size_t>(a.resource)] + static_cast<std::size_t>(a.version + 1);
+  };
+  const auto counted = [](const ResolvedAccess& a) { return !a.prev && a.resource >= 0 && a.version >= -1; };
+  std::vector<std::size_t> offset(base.back() + 1, 0);
+  for (const auto& rp : v.passes)
+    for (const auto& a : rp.reads)
+      if (counted(a)) ++offset[slot_of(a) + 1];
+  for (std::size_t s = 1; s < offset.size(); ++s) offset[s] += offset[s - 1];
+  std::vector<int> readers(offset.back());
+  {
+    std::vector<std::size_t> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t i = 0; i < v.passes.size(); ++i)
+      for (const auto& a : v.passes[i].reads)
+        if (counted(a)) readers[fill[slot_of(a)]++] = static_cast<int>(i);
   }
   for (std::size_t i = 0; i < v.passes.size(); ++i) {
     auto& rp = v.passes[i];
+    rp.producers.reserve(rp.reads.size() + rp.writes.size());
     for (const auto& a : rp.reads) {
       if (!a.prev && a.version >= 0)
         rp.producers.push_back(v.writers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version)]);
@@ -476,7 +503,8 @@ void build_edges(ValidatedGraph& v) {
       const auto r = static_cast<std::size_t>(w.resource);
       if (w.version > 0)
         rp.producers.push_back(v.writers[r][static_cast<std::size_t>(w.version - 1)]);  // write after write
-      for (int reader : readers[r][static_cast<std::size_t>(w.version)]) rp.deps.push_back(reader);  // write after read
+      const std::size_t s = base[r] + static_cast<std::size_t>(w.version);  // readers of the version before
+      for (std::size_t k = offset[s]; k < offset[s + 1]; ++k) rp.deps.push_back(readers[k]);  // write after read
     }
     auto tidy = [&](std::vector<int>& list) {
       std::sort(list.begin(), list.end());
@@ -492,6 +520,15 @@ void build_edges(ValidatedGraph& v) {
 // Tarjan's strongly connected components, iterative so 10 000-pass graphs do not overflow the stack.
 std::vector<std::vector<int>> find_cycles(const ValidatedGraph& v) {
   const int n = static_cast<int>(v.passes.size());
+  // Every edge pointing to an earlier declaration: no cycle is possible.
+  bool backwards_only = true;
+  for (int i = 0; i < n && backwards_only; ++i)
+    for (int d : v.passes[static_cast<std::size_t>(i)].deps)
+      if (d >= i) {
+        backwards_only = false;
+        break;
+      }
+  if (backwards_only) return {};
   std::vector<int> index(static_cast<std::size_t>(n), -1), low(static_cast<std::size_t>(n), 0);
   std::vector<bool> on_stack(static_cast<std::size_t>(n), false);
   std::vector<int> stack;
@@ -501,9 +538,10 @@ std::vector<std::vector<int>> find_cycles(const ValidatedGraph& v) {
     int node;
     std::size_t next;
   };
+  std::vector<Frame> call;
   for (int s = 0; s < n; ++s) {
     if (index[static_cast<std::size_t>(s)] >= 0) continue;
-    std::vector<Frame> call{{s, 0}};
+    call.assign(1, Frame{s, 0});
     index[static_cast<std::size_t>(s)] = low[static_cast<std::size_t>(s)] = counter++;
     stack.push_back(s);
     on_stack[static_cast<std::size_t>(s)] = true;
@@ -592,9 +630,9 @@ void report_cycles(Ctx& c) {
 
 void check_outputs_written(Ctx& c) {
   for (std::size_t i = 0; i < c.g.outputs.size(); ++i) {
-    auto it = c.res_index.find(c.g.outputs[i]);
-    if (it == c.res_index.end()) continue;
-    const auto r = static_cast<std::size_t>(it->second);
+    const int ri = c.res_index.find(c.g.outputs[i]);
+    if (ri < 0) continue;
+    const auto r = static_cast<std::size_t>(ri);
     if (c.v.writers[r].empty() && !c.v.resources[r].imported) {
       const SourceLoc l = c.loc(i < c.g.output_locs.size() ? c.g.output_locs[i] : SourceLoc{});
       c.d.error(l, "output '" + c.g.outputs[i] + "' is never written",
@@ -608,7 +646,7 @@ void check_outputs_written(Ctx& c) {
 ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags) {
   ValidatedGraph v;
   v.output_size = opts.output_size.value_or(g.output_size);
-  Ctx c{g, opts, diags, v, {}};
+  Ctx c{g, opts, diags, v, detail::NameIndex(g.resources.size())};
   check_names(c);
   resolve_resources(c);
   resolve_outputs(c);

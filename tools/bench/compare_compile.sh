@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Declare + compile of this tree's compiler against a baseline revision's, side by side: the same
+# driver (tools/bench/compile_compare.cpp) and the same synthetic graphs built against each
+# compiler with the same flags, then run alternately, ROUNDS rounds of REPS repetitions each.
+# Prints per shape and size the median over rounds of each build's median, and their ratio; then
+# the peak heap and peak RSS of one declare + compile.
+#
+#   tools/bench/compare_compile.sh [BASELINE_REV] [ROUNDS] [REPS]
+#
+# The default baseline, 67ee735, is the compiler as it was before the work of the performance
+# issue (placement, validation and allocation changes).
+set -euo pipefail
+base_rev=${1:-67ee735}
+rounds=${2:-5}
+reps=${3:-72}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+work=${FG_COMPARE_DIR:-$root/build/compare_compile}
+rm -rf "$work"
+mkdir -p "$work/base" "$work/include/tools/bench"
+git -C "$root" archive "$base_rev" framegraph/core | tar -x -C "$work/base"
+cp "$root/tools/bench/synthetic.hpp" "$work/include/tools/bench/"
+flags=(-std=c++20 -O2 -DNDEBUG)
+echo "building the baseline ($base_rev) and this tree's compiler with: g++ ${flags[*]}" >&2
+g++ "${flags[@]}" -I"$work/base" -I"$work/include" "$root/tools/bench/compile_compare.cpp" \
+  "$work"/base/framegraph/core/*.cpp -o "$work/baseline" &
+g++ "${flags[@]}" -I"$root" -I"$work/include" "$root/tools/bench/compile_compare.cpp" \
+  "$root"/framegraph/core/*.cpp -o "$work/current"
+wait
+
+median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
+printf '%-8s %7s %14s %14s %8s\n' shape passes "baseline_us" "current_us" "speedup"
+for spec in chain:10 chain:100 chain:1000 chain:10000 gather:250 gather:1000 gather:2000 long:1000 long:4000; do
+  shape=${spec%%:*}
+  n=${spec##*:}
+  r=$reps
+  [ "$n" -ge 2000 ] && r=$(( reps / 4 > 5 ? reps / 4 : 5 ))
+  : > "$work/b.txt"
+  : > "$work/c.txt"
+  for ((i = 0; i < rounds; ++i)); do
+    "$work/baseline" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/b.txt"
+    "$work/current" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/c.txt"
+  done
+  b=$(median < "$work/b.txt")
+  c=$(median < "$work/c.txt")
+  printf '%-8s %7d %14.1f %14.1f %7.2fx\n' "$shape" "$n" "$b" "$c" "$(echo "$b / $c" | bc -l)"
+done
+echo
+printf '%-8s %7s %18s %18s %8s %14s %14s\n' shape passes "baseline_heap_B" "current_heap_B" "ratio" "baseline_rss_kb" "current_rss_kb"
+for spec in chain:100 chain:1000 chain:10000; do
+  shape=${spec%%:*}
+  n=${spec##*:}
+  read -r _ bh _ _ _ brss < <("$work/baseline" memory "$shape" "$n")
+  read -r _ ch _ _ _ crss < <("$work/current" memory "$shape" "$n")
+  printf '%-8s %7d %18d %18d %7.2fx %14d %14d\n' "$shape" "$n" "$bh" "$ch" "$(echo "$ch / $bh" | bc -l)" "$brss" "$crss"
+done
