@@ -82,6 +82,18 @@ ShaderWatcher::Result ShaderWatcher::poll(Diagnostics& diags) {
     changed.insert(file);
   }
   stamps_ = now;
+  return compile([&](const std::string& src) { return include_changed || changed.count(src) > 0; }, diags);
+}
+
+ShaderWatcher::Result ShaderWatcher::compile_all(Diagnostics& diags, const std::function<bool(const std::string&)>& which) {
+  std::set<std::string> picked;
+  for (const auto& s : vk::registered_shaders())
+    if (!which || which(s.path)) picked.insert(mapped(s.path));
+  return compile([&](const std::string& src) { return picked.count(src) > 0; }, diags);
+}
+
+ShaderWatcher::Result ShaderWatcher::compile(const std::function<bool(const std::string&)>& pick,
+                                             Diagnostics& diags) const {
   // Swapped in only when every one compiled.
   const std::string tmp = (std::filesystem::temp_directory_path() / ("fg-shaders-" + std::to_string(::getpid()))).string();
   std::error_code ec;
@@ -92,7 +104,7 @@ ShaderWatcher::Result ShaderWatcher::poll(Diagnostics& diags) {
   int n = 0;
   for (const auto& s : vk::registered_shaders()) {
     const std::string src = mapped(s.path), out = tmp + "/" + std::to_string(n++) + ".spv";
-    if (!include_changed && !changed.count(src)) continue;
+    if (!pick(src)) continue;
     std::string cmd = quote(o_.glslang) + " -V --target-env vulkan1.2";
     for (const auto& d : s.includes) cmd += " -I" + quote(mapped(d));
     cmd += " -o " + quote(out) + " " + quote(src) + " 2>&1";

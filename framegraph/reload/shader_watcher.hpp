@@ -6,6 +6,7 @@
 // the source's file:line.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -29,12 +30,19 @@ class ShaderWatcher {
   enum class Result { unchanged, recompiled, failed };
   /// Looks for changed files since the last call (the first call only takes note of them).
   Result poll(Diagnostics& diags);
+  /// Compiles now, from the mapped tree, every registered shader whose built-in source path
+  /// `which` accepts (all when empty) and puts them in place when all compile: graphs built
+  /// afterwards use them (a benchmark's baseline shaders from an older revision, say).
+  Result compile_all(Diagnostics& diags, const std::function<bool(const std::string&)>& which = {});
   /// The files watched.
   std::size_t watched() const { return stamps_.size(); }
 
  private:
   std::string mapped(const std::string& path) const;
   std::map<std::string, std::int64_t> scan() const;
+  /// Compiles the registered shaders `pick` accepts (given the mapped source path) and swaps them
+  /// in when all compile.
+  Result compile(const std::function<bool(const std::string&)>& pick, Diagnostics& diags) const;
 
   Options o_;
   std::map<std::string, std::int64_t> stamps_;  // file -> modification time (ns)

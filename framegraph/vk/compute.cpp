@@ -42,13 +42,35 @@ Unique<VkShaderModule> make_shader_module(Context& ctx, std::span<const std::uin
   return Unique<VkShaderModule>(m, [d = ctx.device()](VkShaderModule x) { vkDestroyShaderModule(d, x, nullptr); });
 }
 
-Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout) {
+Extent2D local_size(std::span<const std::uint32_t> spirv) {
+  constexpr std::uint32_t kOpExecutionMode = 16, kModeLocalSize = 17;
+  for (std::size_t i = 5; i < spirv.size();) {  // the header is 5 words
+    const std::uint32_t words = spirv[i] >> 16, op = spirv[i] & 0xffffu;
+    if (words == 0) break;
+    if (op == kOpExecutionMode && words >= 6 && i + 4 < spirv.size() && spirv[i + 2] == kModeLocalSize)
+      return {std::max(1u, spirv[i + 3]), std::max(1u, spirv[i + 4])};
+    i += words;
+  }
+  return {8, 8};
+}
+
+Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout,
+                                         const SpecConstants& spec) {
   auto module = make_shader_module(ctx, spirv);
+  std::vector<VkSpecializationMapEntry> entries;
+  for (std::uint32_t i = 0; i < spec.size(); ++i)
+    entries.push_back({i, static_cast<std::uint32_t>(i * sizeof(std::uint32_t)), sizeof(std::uint32_t)});
+  VkSpecializationInfo si{};
+  si.mapEntryCount = static_cast<std::uint32_t>(entries.size());
+  si.pMapEntries = entries.data();
+  si.dataSize = spec.size() * sizeof(std::uint32_t);
+  si.pData = spec.data();
   VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   ci.stage.module = module.get();
   ci.stage.pName = "main";
+  ci.stage.pSpecializationInfo = spec.empty() ? nullptr : &si;
   ci.layout = layout;
   VkPipeline p = VK_NULL_HANDLE;
   check(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p), "vkCreateComputePipelines");
@@ -69,7 +91,8 @@ void compute_barrier(VkCommandBuffer cmd) {
 }
 
 ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spirv,
-                               const std::vector<ComputeBinding::Kind>& kinds, std::uint32_t push_bytes)
+                               const std::vector<ComputeBinding::Kind>& kinds, std::uint32_t push_bytes,
+                               const SpecConstants& spec)
     : kinds_(kinds), push_bytes_(push_bytes) {
   VkDevice dev = ctx.device();
   std::vector<VkDescriptorSetLayoutBinding> lb;
@@ -91,7 +114,7 @@ ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spir
   VkPipelineLayout pl = VK_NULL_HANDLE;
   check(vkCreatePipelineLayout(dev, &pli, nullptr, &pl), "vkCreatePipelineLayout");
   layout_ = Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
-  pipeline_ = make_compute_pipeline(ctx, spirv, pl);
+  pipeline_ = make_compute_pipeline(ctx, spirv, pl, spec);
 }
 
 void ComputeProgram::bind(VkCommandBuffer cmd, VkDescriptorSet set, const void* push) const {
@@ -195,8 +218,10 @@ std::vector<ComputeBinding::Kind> kinds_of(const std::vector<ComputeBinding>& bi
 }  // namespace
 
 ComputePass::ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv, std::vector<ComputeBinding> bindings,
-                         std::uint32_t push_bytes, SlotRef extent, std::uint32_t extent_mip)
-    : program_(cc.ctx, spirv, kinds_of(bindings), push_bytes), sets_(cc, program_, bindings) {
+                         std::uint32_t push_bytes, SlotRef extent, std::uint32_t extent_mip, const SpecConstants& spec)
+    : program_(cc.ctx, spirv, kinds_of(bindings), push_bytes, spec),
+      sets_(cc, program_, bindings),
+      group_(local_size(spirv)) {
   const BoundImage& img = cc.image(extent);
   extent_ = {std::max(1u, img.extent.width >> extent_mip), std::max(1u, img.extent.height >> extent_mip)};
 }
@@ -207,7 +232,7 @@ void ComputePass::record(RecordContext& rc) {
   std::vector<std::uint8_t> push(program_.push_bytes(), 0);
   if (!push.empty()) fill_push(rc, push);
   program_.bind(rc.cmd, sets_.get(rc.frame.parity), push.data());
-  dispatch_8x8(rc.cmd, extent_);
+  dispatch_groups(rc.cmd, extent_, group_);
 }
 
 }  // namespace fg::vk

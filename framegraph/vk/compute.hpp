@@ -15,6 +15,11 @@
 
 namespace fg::vk {
 
+/// Specialization constants: constant_id i takes values[i] (32-bit ints, uints, floats or bools
+/// as their bit patterns). Passes fold what they know at creation into the shader this way, so
+/// the compiler removes the branches the pass's params rule out.
+using SpecConstants = std::vector<std::uint32_t>;
+
 /// One binding of the shader, in binding order: a slot and how it is bound.
 struct ComputeBinding {
   enum class Kind {
@@ -41,7 +46,7 @@ struct ComputeBinding {
 class ComputeProgram {
  public:
   ComputeProgram(Context& ctx, std::span<const std::uint32_t> spirv, const std::vector<ComputeBinding::Kind>& kinds,
-                 std::uint32_t push_bytes);
+                 std::uint32_t push_bytes, const SpecConstants& spec = {});
   VkPipeline pipeline() const { return pipeline_.get(); }
   VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
@@ -79,7 +84,7 @@ class ComputePass : public PassImpl {
   /// `extent` names the image whose extent (at `extent_mip`) sets the dispatch size; it must be
   /// bound.
   ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv, std::vector<ComputeBinding> bindings,
-              std::uint32_t push_bytes, SlotRef extent, std::uint32_t extent_mip = 0);
+              std::uint32_t push_bytes, SlotRef extent, std::uint32_t extent_mip = 0, const SpecConstants& spec = {});
   void record(RecordContext& rc) override;
 
  protected:
@@ -92,15 +97,26 @@ class ComputePass : public PassImpl {
   ComputeProgram program_;
   ComputeSets sets_;
   Extent2D extent_{};
+  Extent2D group_{8, 8};
 };
+
+/// Groups of `group` that cover `e`.
+inline void dispatch_groups(VkCommandBuffer cmd, Extent2D e, Extent2D group) {
+  vkCmdDispatch(cmd, (e.width + group.width - 1) / group.width, (e.height + group.height - 1) / group.height, 1);
+}
 
 /// Groups of 8x8 that cover `e`.
 inline void dispatch_8x8(VkCommandBuffer cmd, Extent2D e) {
   vkCmdDispatch(cmd, (e.width + 7) / 8, (e.height + 7) / 8, 1);
 }
 
+/// The workgroup size a compute shader declares (its LocalSize execution mode); 8x8 when the
+/// SPIR-V declares none. Dispatches use it, so a shader may change its group size alone.
+Extent2D local_size(std::span<const std::uint32_t> spirv);
+
 /// A compute pipeline from SPIR-V (shared by passes that build their own layouts).
-Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout);
+Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout,
+                                         const SpecConstants& spec = {});
 /// A shader module; the caller destroys it.
 Unique<VkShaderModule> make_shader_module(Context& ctx, std::span<const std::uint32_t> spirv);
 /// A compute-to-compute memory dependency inside a pass (one dispatch's storage writes made

@@ -43,6 +43,12 @@ std::int32_t static_flags(vk::CreateContext& cc, const TaaSlots& s) {
          (s.motion ? gpu::kTaaHasMotion : 0) | (motion_depth ? gpu::kTaaMotionDepth : 0);
 }
 
+// Specialization constant 0 of both shaders: the flags known at creation, with whether a last
+// frame's depth is bound.
+vk::SpecConstants static_spec(vk::CreateContext& cc, const TaaSlots& s) {
+  return {static_cast<std::uint32_t>(static_flags(cc, s) | (s.depth_history ? gpu::kTaaDepthHistoryBound : 0))};
+}
+
 // A TAA compute pass with push constants `Push` (which has `flags` and `disocclusion`): the
 // flags known at creation plus, each frame, whether history and last frame's depth hold a frame
 // (first frame with policy `invalid`: the output is this frame's colour; last frame's depth is
@@ -50,8 +56,8 @@ std::int32_t static_flags(vk::CreateContext& cc, const TaaSlots& s) {
 template <typename Push>
 class TaaPass : public vk::ComputePass {
  public:
-  TaaPass(vk::CreateContext& cc, const TaaSlots& s, std::span<const std::uint32_t> spirv)
-      : ComputePass(cc, spirv, s.bindings(), sizeof(Push), s.out),
+  TaaPass(vk::CreateContext& cc, const TaaSlots& s, std::span<const std::uint32_t> spirv, const vk::SpecConstants& spec)
+      : ComputePass(cc, spirv, s.bindings(), sizeof(Push), s.out, 0, spec),
         slots_(s),
         rt_(static_cast<const scene::Runtime*>(cc.user)) {
     push_.disocclusion = cc.params.real("disocclusion");
@@ -77,7 +83,10 @@ class TaaPass : public vk::ComputePass {
 
 class Taa : public TaaPass<gpu::TaaPush> {
  public:
-  explicit Taa(vk::CreateContext& cc) : TaaPass(cc, TaaSlots(cc), shaders::taa::taa_comp()) {
+  explicit Taa(vk::CreateContext& cc) : Taa(cc, TaaSlots(cc)) {}
+
+ private:
+  Taa(vk::CreateContext& cc, const TaaSlots& s) : TaaPass(cc, s, shaders::taa::taa_comp(), spec(cc, s)) {
     push_.history_filter = cc.params.enum_value("history_filter");
     push_.rectification = cc.params.enum_value("rectification");
     push_.gamma = cc.params.real("variance_gamma");
@@ -86,11 +95,21 @@ class Taa : public TaaPass<gpu::TaaPush> {
     push_.motion_blend = cc.params.real("motion_blend");
     push_.cubic_a = static_cast<float>(-0.5 - 0.5 * cc.params.real("history_sharpness"));
   }
+  // Constants 1 to 3: the filter, the rectification and the reconstruction.
+  static vk::SpecConstants spec(vk::CreateContext& cc, const TaaSlots& s) {
+    auto v = static_spec(cc, s);
+    for (const char* param : {"history_filter", "rectification", "reconstruction"})
+      v.push_back(static_cast<std::uint32_t>(cc.params.enum_value(param)));
+    return v;
+  }
 };
 
 class TaaFast : public TaaPass<gpu::TaaFastPush> {
  public:
-  explicit TaaFast(vk::CreateContext& cc) : TaaPass(cc, TaaSlots(cc), shaders::taa::taa_fast_comp()) {
+  explicit TaaFast(vk::CreateContext& cc) : TaaFast(cc, TaaSlots(cc)) {}
+
+ private:
+  TaaFast(vk::CreateContext& cc, const TaaSlots& s) : TaaPass(cc, s, shaders::taa::taa_fast_comp(), static_spec(cc, s)) {
     push_.feedback_min = cc.params.real("feedback_min");
     push_.feedback_max = cc.params.real("feedback_max");
   }

@@ -1,12 +1,23 @@
-// What both TAA types share: their bindings, history fetches that reject non-finite texels,
+// What both TAA types share: their bindings, the workgroup's tile of this frame's colour (in
+// perceptual YCoCg) and depth in shared memory, history fetches that reject non-finite texels,
 // bilinear and Catmull-Rom history filters, and the depth disocclusion test. The includer
 // declares its push constants first, as `pc` with `flags` (kTaa* bits of taa/taa_interface.h)
-// and `disocclusion`.
+// and `disocclusion`, and defines FG_TILE_GROUP_X, FG_TILE_GROUP_Y (its workgroup size) and
+// FG_TILE_APRON (how far around a pixel it reads this frame's colour and depth).
 #ifndef FG_TAA_COMMON_GLSL
 #define FG_TAA_COMMON_GLSL
 
 #include "taa/taa_interface.h"
 #include "taa/taa_resolve.glsl"
+
+// Specialization constant 0: the flags known when the pass is created (kTaaStaticFlags bits);
+// -1, unspecialised, reads every flag from the push constants.
+layout(constant_id = 0) const int kSpecStaticFlags = -1;
+int taa_flags() {
+  if (kSpecStaticFlags < 0) return pc.flags;
+  const int runtime = kTaaHistoryValid | ((kSpecStaticFlags & kTaaDepthHistoryBound) != 0 ? kTaaHasDepthHistory : 0);
+  return (kSpecStaticFlags & kTaaStaticFlags) | (pc.flags & runtime);
+}
 
 layout(set = 0, binding = 0) uniform sampler2D color_tex;
 layout(set = 0, binding = 1) uniform sampler2D history_tex;
@@ -17,6 +28,18 @@ layout(set = 0, binding = 5) uniform sampler2D depth_history_tex;  // reverse-Z,
 
 ivec2 size_of() { return textureSize(color_tex, 0); }
 vec3 fetch_color(ivec2 p) { return finite_or_zero(texelFetch(color_tex, clamp(p, ivec2(0), size_of() - 1), 0).rgb); }
+
+// This frame at pixel p (clamped to the image): its colour in perceptual YCoCg, and its depth
+// where motion is dilated to the closest depth (0 otherwise).
+bool dilating() { return (taa_flags() & (kTaaDilate | kTaaHasDepth)) == (kTaaDilate | kTaaHasDepth); }
+vec4 current_texel(ivec2 p) {
+  const vec3 c = rgb_to_ycocg(to_perceptual(max(fetch_color(p), vec3(0.0)), (taa_flags() & kTaaLuma) != 0));
+  const float d = dilating() ? texelFetch(depth_tex, clamp(p, ivec2(0), size_of() - 1), 0).r : 0.0;
+  return vec4(c, d);
+}
+#define FG_TILE_TYPE vec4
+vec4 fg_tile_fetch(ivec2 p) { return current_texel(p); }
+#include "common/tile.glsl"
 // Any non-finite texel in the history footprint makes the history invalid for this pixel, so a
 // NaN written once is replaced by this frame's colour and gone by the next frame.
 bool g_history_bad = false;
@@ -67,37 +90,40 @@ vec3 history_catmull_rom(vec2 pos, float a) {
   cubic_footprint(pos - 0.5, a, i, w);
   vec3 sum = vec3(0.0);
   float wsum = 0.0;
+  vec3 lo = vec3(1e30), hi = vec3(-1e30);  // the 2x2 texels around the sample: the inner taps
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 4; ++x) {
       if ((x == 0 || x == 3) && (y == 0 || y == 3)) continue;
       const float wt = w[x].x * w[y].y;
-      sum += wt * fetch_history(i + ivec2(x - 1, y - 1));
+      const vec3 c = fetch_history(i + ivec2(x - 1, y - 1));
+      sum += wt * c;
       wsum += wt;
+      if ((x == 1 || x == 2) && (y == 1 || y == 2)) {
+        lo = min(lo, c);
+        hi = max(hi, c);
+      }
     }
   const vec3 r = sum / (abs(wsum) > 1e-6 ? wsum : 1.0);
-  vec3 lo = fetch_history(i), hi = lo;
-  for (int k = 1; k < 4; ++k) {
-    const vec3 c = fetch_history(i + ivec2(k & 1, k >> 1));
-    lo = min(lo, c);
-    hi = max(hi, c);
-  }
   return clamp(r, lo, hi);
 }
 
 // This frame's colour resampled at the scene point of the pixel's centre (p + 0.5 + jitter in
 // this frame's texels) by the same cubic over 4x4 texels without corners, in perceptual YCoCg:
-// the jittered frame registered to the unjittered pixel grid.
-vec3 current_unjittered(ivec2 p, vec2 jitter, float a, bool luma) {
+// the jittered frame registered to the unjittered pixel grid. The jitter is a sub-pixel offset,
+// taken within [-0.5, 0.5]; its taps then lie within 2 texels of p, in the tile (apron 2). (On a
+// CPU-like driver both sides of a branch run, so a fallback fetch beyond the tile would cost as
+// much as not having the tile.)
+vec3 current_unjittered(ivec2 p, vec2 jitter) {
   ivec2 i;
   vec2 w[4];
-  cubic_footprint(vec2(p) + jitter, a, i, w);
+  cubic_footprint(vec2(p) + clamp(jitter, vec2(-0.5), vec2(0.5)), -0.5, i, w);
   vec3 sum = vec3(0.0);
   float wsum = 0.0;
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 4; ++x) {
       if ((x == 0 || x == 3) && (y == 0 || y == 3)) continue;
       const float wt = w[x].x * w[y].y;
-      sum += wt * rgb_to_ycocg(to_perceptual(max(fetch_color(i + ivec2(x - 1, y - 1)), vec3(0.0)), luma));
+      sum += wt * fg_tile_at(i + ivec2(x - 1, y - 1)).rgb;
       wsum += wt;
     }
   return sum / (abs(wsum) > 1e-6 ? wsum : 1.0);
@@ -122,9 +148,9 @@ vec3 current_unjittered(ivec2 p, vec2 jitter, float a, bool luma) {
 // is this frame's colour whatever last frame's depth holds, and without depth there is no test.
 bool history_disoccluded(ivec2 from, vec4 motion_texel) {
   const int tested = kTaaHistoryValid | kTaaHasDepth | kTaaHasDepthHistory;
-  if ((pc.flags & tested) != tested) return false;
+  if ((taa_flags() & tested) != tested) return false;
   const ivec2 size = size_of();
-  const float z_expected = (pc.flags & (kTaaHasMotion | kTaaMotionDepth)) == (kTaaHasMotion | kTaaMotionDepth)
+  const float z_expected = (taa_flags() & (kTaaHasMotion | kTaaMotionDepth)) == (kTaaHasMotion | kTaaMotionDepth)
                                ? motion_texel.z
                                : texelFetch(depth_tex, from, 0).r;
   const ivec2 centre_texel = ivec2(floor(vec2(from) + 0.5 + motion_texel.xy));

@@ -6,7 +6,12 @@
 // not), as Playdead's INSIDE TAA does. Same bindings, flags and rejection rules as `taa`.
 #extension GL_GOOGLE_include_directive : require
 
-layout(local_size_x = 8, local_size_y = 8) in;
+// The workgroup (the dispatch reads it from the SPIR-V), which the tile of this frame is made for:
+// 8x8 measured 3 to 7 % faster than 16x16 on lavapipe (fg_bench_taa --baseline-shaders).
+#define FG_TILE_GROUP_X 8
+#define FG_TILE_GROUP_Y 8
+#define FG_TILE_APRON 1  // the 5-texel cross
+layout(local_size_x = FG_TILE_GROUP_X, local_size_y = FG_TILE_GROUP_Y) in;
 
 #include "taa/taa_interface.h"
 layout(push_constant) uniform PushBlock { TaaFastPush pc; };
@@ -16,36 +21,36 @@ layout(push_constant) uniform PushBlock { TaaFastPush pc; };
 const ivec2 kCross[5] = ivec2[5](ivec2(0, 0), ivec2(-1, 0), ivec2(1, 0), ivec2(0, -1), ivec2(0, 1));
 
 void main() {
+  fg_tile_load();  // every invocation, before any returns
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   const ivec2 size = imageSize(dst);
   if (any(greaterThanEqual(p, size))) return;
-  const bool luma = (pc.flags & kTaaLuma) != 0;
+  const bool luma = (taa_flags() & kTaaLuma) != 0;
 
   vec3 lo = vec3(1e30), hi = vec3(-1e30), centre = vec3(0.0), filtered = vec3(0.0);
   float closest = -1.0;
   ivec2 closest_at = p;
   for (int k = 0; k < 5; ++k) {
     const ivec2 q = p + kCross[k];
-    const vec3 c = rgb_to_ycocg(to_perceptual(max(fetch_color(q), vec3(0.0)), luma));
+    const vec4 t = fg_tile_at(q);
+    const vec3 c = t.rgb;
     if (k == 0) centre = c;
     filtered += c * (k == 0 ? 4.0 : 2.0);  // the 3x3 tent restricted to the cross
     lo = min(lo, c);
     hi = max(hi, c);
-    if ((pc.flags & (kTaaDilate | kTaaHasDepth)) == (kTaaDilate | kTaaHasDepth)) {
-      const ivec2 qc = clamp(q, ivec2(0), size - 1);
-      const float d = texelFetch(depth_tex, qc, 0).r;
-      if (d > closest) {
-        closest = d;
-        closest_at = qc;
+    if (dilating()) {
+      if (t.w > closest) {
+        closest = t.w;
+        closest_at = clamp(q, ivec2(0), size - 1);
       }
     }
   }
-  const vec4 motion_texel = (pc.flags & kTaaHasMotion) != 0 ? texelFetch(motion_tex, closest_at, 0) : vec4(0.0);
+  const vec4 motion_texel = (taa_flags() & kTaaHasMotion) != 0 ? texelFetch(motion_tex, closest_at, 0) : vec4(0.0);
   const vec2 hist_pos = vec2(p) + 0.5 + motion_texel.xy;
   const bool on_screen = all(greaterThanEqual(hist_pos, vec2(0.0))) && all(lessThanEqual(hist_pos, vec2(size)));
   const vec3 h = history_bilinear(hist_pos);
   const bool disoccluded = on_screen && history_disoccluded(closest_at, motion_texel);
-  const bool valid = (pc.flags & kTaaHistoryValid) != 0 && on_screen && !g_history_bad && !disoccluded && all_finite(h);
+  const bool valid = (taa_flags() & kTaaHistoryValid) != 0 && on_screen && !g_history_bad && !disoccluded && all_finite(h);
 
   vec3 result = disoccluded ? filtered / 12.0 : centre;
   if (valid) {

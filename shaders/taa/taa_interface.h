@@ -15,6 +15,10 @@ FG_CONST(int, kTaaHasDepth, 8)
 FG_CONST(int, kTaaHasMotion, 16)
 FG_CONST(int, kTaaHasDepthHistory, 32)  // bound, and last frame's depth is valid
 FG_CONST(int, kTaaMotionDepth, 64)      // motion.b holds the surface's reverse-Z depth last frame
+FG_CONST(int, kTaaDepthHistoryBound, 128)  // a last-frame depth is bound (specialization only)
+// The bits known when the pass is created, which it folds into the shader as specialization
+// constant 0 (the others come with the push constants each frame).
+FG_CONST(int, kTaaStaticFlags, 1 | 2 | 8 | 16 | 64 | 128)
 
 // taa's `history_filter`.
 FG_CONST(int, kTaaFilterBilinear, 0)

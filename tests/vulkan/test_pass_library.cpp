@@ -45,6 +45,17 @@ std::vector<float> run_and_read(vk::GpuGraph& g, const std::string& name) {
   return r ? test::floats_of(*r) : std::vector<float>{};
 }
 
+// Compute dispatches take the workgroup size from the shader's SPIR-V.
+TEST(ComputeDispatch, TheGroupSizeIsReadFromTheShader) {
+  EXPECT_EQ(vk::local_size(shaders::util::copy_comp()), (Extent2D{8, 8}));
+  // A module of a header and one OpExecutionMode %1 LocalSize 16 4 1.
+  const std::vector<std::uint32_t> mode{0x07230203u, 0x00010500u, 0, 2, 0, (6u << 16) | 16u, 1, 17, 16, 4, 1};
+  EXPECT_EQ(vk::local_size(mode), (Extent2D{16, 4}));
+  // Without one (or truncated), the default 8x8.
+  EXPECT_EQ(vk::local_size(std::vector<std::uint32_t>(mode.begin(), mode.begin() + 5)), (Extent2D{8, 8}));
+  EXPECT_EQ(vk::local_size(std::vector<std::uint32_t>(mode.begin(), mode.begin() + 9)), (Extent2D{8, 8}));
+}
+
 TEST(PassLibrary, BuiltinsRegisterWithEveryEnumChoiceMapped) {
   vk::PassLibrary lib;
   ASSERT_NO_THROW(lib = passes::builtin_pass_library());

@@ -18,7 +18,9 @@
 namespace fg {
 namespace {
 
-constexpr int kW = 24, kH = 16;
+// Not a multiple of the shaders' workgroup size (8x8) in either direction: the groups at the right
+// and bottom edges are partly outside the image, and their tiles read texels beyond it.
+constexpr int kW = 27, kH = 19;
 
 std::vector<std::uint8_t> halves_of(const std::vector<float>& v) {
   std::vector<std::uint8_t> out(v.size() * 2);

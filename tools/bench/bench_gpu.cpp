@@ -148,16 +148,21 @@ int main(int argc, char** argv) {
     fg::vk::GpuGraph pg(ctx, g, lib, o, diags);
     prefix_ms.push_back(pg.ok() ? frame_wall_ms(ctx, pg, frames) : 0.0);
   }
-  std::printf(
-      "| pass | type | wall ms (prefix difference) | timestamp ms | same-bytes copy ms | ratio | note |\n"
-      "|---|---|---|---|---|---|---|\n");
-  double total = 0;
+  // The frame's split by pass: each pass's share of the whole frame, and the whole frame as the
+  // table's last row (its copy: the output's bytes), so a change shows where the time went.
+  struct Row {
+    std::string name, type, note;
+    double ms, stamp, copy;
+  };
+  std::vector<Row> rows;
+  double total = 0, stamps = 0, output_copy = 0;
   std::map<std::tuple<fg::Format, std::uint32_t, std::uint32_t>, double> copies;  // one baseline per format and size
   for (std::size_t i = 0; i < plan_copy.order.size(); ++i) {
     const auto& p = plan_copy.graph.passes[static_cast<std::size_t>(plan_copy.order[i])];
     const double stamp = median(per_pass[i]);
     const double ms = std::max(0.0, prefix_ms[i] - (i > 0 ? prefix_ms[i - 1] : 0.0));
     total += ms;
+    stamps += stamp;
     // The copy moves the bytes of the pass's first output.
     double copy = 0;
     if (!p.writes.empty()) {
@@ -166,13 +171,22 @@ int main(int argc, char** argv) {
       const auto key = std::make_tuple(f, r.extent.width, r.extent.height);
       if (!copies.count(key)) copies[key] = copy_ms(ctx, f, r.extent, std::max(frames, 30));
       copy = copies[key];
+      if (r.output) output_copy = copy;
     }
     const bool bypass = std::find(names.begin(), names.end(), p.name) != names.end();
-    std::printf("| %s | %s | %.3f | %.3f | %.3f | %.2f | %s |\n", p.name.c_str(), p.type.c_str(), ms, stamp, copy,
-                copy > 0 ? ms / copy : 0.0, bypass ? "bypass (not implemented yet)" : "");
+    rows.push_back({p.name, p.type, bypass ? "bypass (not implemented yet)" : "", ms, stamp, copy});
   }
+  const double frame_ms = prefix_ms.empty() ? 0.0 : prefix_ms.back();
+  rows.push_back({"**whole frame**", "", "", frame_ms, stamps, output_copy});
+  std::printf(
+      "| pass | type | wall ms (prefix difference) | share of the frame | timestamp ms | same-bytes copy ms | ratio | "
+      "note |\n|---|---|---|---|---|---|---|---|\n");
+  for (const auto& r : rows)
+    std::printf("| %s | %s | %.3f | %.1f %% | %.3f | %.3f | %.2f | %s |\n", r.name.c_str(), r.type.c_str(), r.ms,
+                frame_ms > 0 ? 100.0 * r.ms / frame_ms : 0.0, r.stamp, r.copy, r.copy > 0 ? r.ms / r.copy : 0.0,
+                r.note.c_str());
   std::printf("\nwhole frame, submitted and waited: median %.3f ms (sum of the prefix differences %.3f ms)\n",
-              prefix_ms.empty() ? 0.0 : prefix_ms.back(), total);
+              frame_ms, total);
   std::printf("CPU time to record a frame: median %.4f ms over %zu recordings\n", median(record_ms), record_ms.size());
   std::printf(
       "GpuGraph rebuilt after a resize (%ux%u and back): median %.1f ms over %zu builds, of which the CPU compile "

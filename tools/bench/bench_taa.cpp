@@ -21,8 +21,10 @@
 
 #include "framegraph/io/image.hpp"
 #include "framegraph/metrics/metrics.hpp"
+#include "framegraph/reload/shader_watcher.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/vk/runner.hpp"
+#include "framegraph/vk/shader_overrides.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
 #include "passes/scene/reference.hpp"
@@ -128,7 +130,7 @@ fg::GraphDesc apply(const fg::GraphDesc& base, const Variant& var) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out = "bench_out", only;
+  std::string out = "bench_out", only, baseline_shaders;
   bool images = false;
   int frames = 32;
   fg::Extent2D extent{1280, 720};
@@ -141,6 +143,10 @@ int main(int argc, char** argv) {
       .option("--images", "on: write each variant's last displayed frame and the reference as PNGs",
               [&](const std::string& s) { return (images = s == "on") || s == "off"; })
       .option("--out", "output directory, default bench_out", [&](const std::string& s) { return !(out = s).empty(); })
+      .option("--baseline-shaders",
+              "a shaders/ folder of another revision: each variant is also timed with its TAA shaders, "
+              "alternating with this build's",
+              [&](const std::string& s) { return std::filesystem::is_directory(s) && !(baseline_shaders = s).empty(); })
       .parse(argc, argv);
   std::filesystem::create_directories(out);
   const fg::Registry reg = fg::passes::builtin_registry();
@@ -162,7 +168,8 @@ int main(int argc, char** argv) {
   const auto lib = fg::passes::builtin_pass_library();
   std::printf("device: %s, %ux%u, room scene, %d frames, references of 64 samples per pixel\n\n",
               ctx.device_name().c_str(), extent.width, extent.height, frames);
-  const double copy_ms = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba16f, extent, 30));
+  // The copy is timed before and after the variants; their mean is the ratios' denominator.
+  const double copy_before = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba16f, extent, 30));
 
   fg::passes::taa_study::Options o;
   o.size = extent;
@@ -184,6 +191,7 @@ int main(int argc, char** argv) {
   struct Row {
     std::string name;
     double ms = 0;
+    double baseline_ms = -1;  // with the baseline shaders; -1: not measured
     std::map<std::string, fg::passes::taa_study::Scores> at;
   };
   std::vector<Row> rows;
@@ -217,12 +225,38 @@ int main(int argc, char** argv) {
     no_taa.outputs = {"hdr"};
     only_taa.outputs = {"taa_out"};  // the tonemap culled from both
     fg::vk::GpuGraph without(ctx, no_taa, lib, opt, d), with(ctx, only_taa, lib, opt, d);
-    row.ms = fg::bench::paired_wall_ms(ctx, with, without, 15);
+    if (baseline_shaders.empty()) {
+      row.ms = fg::bench::paired_wall_ms(ctx, with, without, 15);
+    } else {
+      // The same graph built with the baseline's TAA shaders, timed in turn with this build's.
+      fg::reload::ShaderWatcher old_shaders({{}, {}, baseline_shaders});
+      if (old_shaders.compile_all(d, [](const std::string& path) { return path.find("/taa/") != std::string::npos; }) !=
+          fg::reload::ShaderWatcher::Result::recompiled) {
+        std::fprintf(stderr, "%s", d.format().c_str());
+        return 1;
+      }
+      fg::vk::GpuGraph with_baseline(ctx, only_taa, lib, opt, d);
+      fg::vk::clear_shader_overrides();
+      const auto ms = fg::bench::paired_wall_ms(ctx, {&with, &with_baseline}, without, 15);
+      row.ms = ms[0];
+      row.baseline_ms = ms[1];
+    }
     rows.push_back(row);
     std::fprintf(stderr, "  %s done\n", var.name.c_str());
   }
 
-  std::printf("same-bytes compute copy (rgba16f): %.3f ms\n", copy_ms);
+  const double copy_after = std::max(1e-3, fg::bench::copy_ms(ctx, fg::Format::rgba16f, extent, 30));
+  const double copy_ms = 0.5 * (copy_before + copy_after);
+  std::printf("same-bytes compute copy (rgba16f): %.3f ms (%.3f before the variants, %.3f after)\n", copy_ms,
+              copy_before, copy_after);
+  if (!baseline_shaders.empty()) {
+    std::printf("\nTAA shaders of this build against those of %s, timed alternately\n\n", baseline_shaders.c_str());
+    std::printf("| variant | ms | / copy | baseline ms | baseline / copy | speed-up |\n|---|---|---|---|---|---|\n");
+    for (const auto& r : rows)
+      if (r.baseline_ms >= 0)
+        std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2fx |\n", r.name.c_str(), r.ms, r.ms / copy_ms, r.baseline_ms,
+                    r.baseline_ms / copy_ms, r.baseline_ms / std::max(r.ms, 1e-6));
+  }
   std::ofstream csv(out + "/taa.csv");
   csv << "variant,ms,ratio_to_copy,camera,psnr_display,flip_display,psnr_hdr,temporal_error,instability\n";
   for (const auto& cam : cameras) {

@@ -111,6 +111,29 @@ inline double paired_wall_ms(vk::Context& ctx, vk::GpuGraph& with, vk::GpuGraph&
   return std::max(0.0, median(d));
 }
 
+/// paired_wall_ms for several graphs against one `without`, every graph run once per round in
+/// turn, so that load changes on the machine touch all of them alike.
+inline std::vector<double> paired_wall_ms(vk::Context& ctx, const std::vector<vk::GpuGraph*>& with,
+                                          vk::GpuGraph& without, int frames) {
+  vk::Runner run(ctx);
+  auto wall = [&](vk::GpuGraph& g, std::uint64_t f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run.run_frame(g, f);
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::vector<std::vector<double>> d(with.size());
+  for (int f = 0; f < frames + 3; ++f) {
+    const double b = wall(without, static_cast<std::uint64_t>(f));
+    for (std::size_t k = 0; k < with.size(); ++k) {
+      const double a = wall(*with[k], static_cast<std::uint64_t>(f));
+      if (f >= 3) d[k].push_back(a - b);
+    }
+  }
+  std::vector<double> out;
+  for (auto& v : d) out.push_back(std::max(0.0, median(v)));
+  return out;
+}
+
 /// Wall time of one compute copy of a `format` texture of `extent`: a frame that clears and copies,
 /// minus a frame that only clears. Both passes are callback passes running the backend's own
 /// bypass shaders (util/clear.comp, util/copy.comp).
