@@ -74,13 +74,22 @@ PassBuilder& PassBuilder::reported() {
   return *this;
 }
 
+namespace {
+// Passes usually read a few resources: room for some at the first read, not a reallocation at
+// each of the first ones.
+void add_access(std::vector<PassAccess>& list, PassAccess a) {
+  if (list.capacity() == 0) list.reserve(2);
+  list.push_back(std::move(a));
+}
+}  // namespace
+
 PassBuilder& PassBuilder::read(const std::string& resource, Access a, const std::string& slot) {
-  p().reads.push_back({resource, a, false, slot, {}});
+  add_access(p().reads, {resource, a, false, slot, {}});
   last_ = &p().reads.back();
   return *this;
 }
 PassBuilder& PassBuilder::read_prev(const std::string& resource, Access a, const std::string& slot) {
-  p().reads.push_back({resource, a, true, slot, {}});
+  add_access(p().reads, {resource, a, true, slot, {}});
   last_ = &p().reads.back();
   return *this;
 }

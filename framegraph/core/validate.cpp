@@ -507,7 +507,12 @@ void build_edges(ValidatedGraph& v) {
       for (std::size_t k = offset[s]; k < offset[s + 1]; ++k) rp.deps.push_back(readers[k]);  // write after read
     }
     auto tidy = [&](std::vector<int>& list) {
-      std::sort(list.begin(), list.end());
+      if (list.size() <= 16) {  // the usual few edges: insertion sort, no std::sort set-up
+        for (std::size_t a = 1; a < list.size(); ++a)
+          for (std::size_t b = a; b > 0 && list[b - 1] > list[b]; --b) std::swap(list[b - 1], list[b]);
+      } else {
+        std::sort(list.begin(), list.end());
+      }
       list.erase(std::unique(list.begin(), list.end()), list.end());
       list.erase(std::remove(list.begin(), list.end(), static_cast<int>(i)), list.end());
     };

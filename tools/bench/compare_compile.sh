@@ -2,8 +2,10 @@
 # Declare + compile of this tree's compiler against a baseline revision's, side by side: the same
 # driver (tools/bench/compile_compare.cpp) and the same synthetic graphs built against each
 # compiler with the same flags, then run alternately, ROUNDS rounds of REPS repetitions each.
-# Prints per shape and size the median over rounds of each build's median, and their ratio; then
-# the peak heap and peak RSS of one declare + compile.
+# Prints per shape and size the median over rounds of each build's median, and their ratio; the
+# peak heap and peak RSS of one declare + compile; and, where valgrind is installed, the
+# instructions one declare + compile executes (callgrind's count: the same on every run, so it
+# shows a difference the wall-clock noise of a shared machine hides).
 #
 #   tools/bench/compare_compile.sh [BASELINE_REV] [ROUNDS] [REPS]
 #
@@ -53,3 +55,24 @@ for spec in chain:100 chain:1000 chain:10000; do
   read -r _ ch _ _ _ crss < <("$work/current" memory "$shape" "$n")
   printf '%-8s %7d %18d %18d %7.2fx %14d %14d\n' "$shape" "$n" "$bh" "$ch" "$(echo "$ch / $bh" | bc -l)" "$brss" "$crss"
 done
+if command -v valgrind > /dev/null; then
+  echo
+  printf '%-8s %7s %18s %18s %8s\n' shape passes "baseline_instr" "current_instr" "ratio"
+  # Instructions of K declare + compiles, less those of the program with one (its start-up and warm-up).
+  instructions() {
+    valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
+  }
+  for spec in chain:100 chain:1000 chain:10000 gather:1000; do
+    shape=${spec%%:*}
+    n=${spec##*:}
+    k=5
+    [ "$shape" = chain ] || k=2
+    per=()
+    for b in baseline current; do
+      one=$(instructions "$work/$b" time "$shape" "$n" 1)
+      many=$(instructions "$work/$b" time "$shape" "$n" $((k + 1)))
+      per+=($(( (many - one) / k )))
+    done
+    printf '%-8s %7d %18d %18d %7.2fx\n' "$shape" "$n" "${per[0]}" "${per[1]}" "$(echo "${per[0]} / ${per[1]}" | bc -l)"
+  done
+fi
