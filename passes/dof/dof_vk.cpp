@@ -141,7 +141,10 @@ class DofGather : public DofBase {
         gather_(cc.ctx, shaders::dof::dof_gather_comp(),
                 {Kind::uniform_buffer, Kind::sampled, Kind::sampled, Kind::storage_image, Kind::storage_image,
                  Kind::storage_image, Kind::storage_buffer},
-                0),
+                0,
+                // Its specialization constants: separation, tile sampling, flags (all fixed at creation).
+                {static_cast<std::uint32_t>(u_.modes.x), static_cast<std::uint32_t>(u_.modes.y),
+                 static_cast<std::uint32_t>(u_.modes.z)}),
         median_(cc.ctx, shaders::dof::dof_median_comp(), {Kind::uniform_buffer, Kind::storage_image, Kind::storage_image},
                 0),
         composite_(cc.ctx, shaders::dof::dof_composite_comp(),

@@ -27,7 +27,7 @@ class Reproject : public vk::PassImpl {
         program_(cc.ctx, shaders::reproject::reproject_comp(),
                  {Kind::sampled, Kind::sampled, Kind::sampled, Kind::sampled, Kind::sampled, Kind::sampled,
                   Kind::sampled, Kind::storage_image, Kind::storage_image, Kind::uniform_buffer},
-                 0),
+                 0, spec(cc)),
         sets_(cc, program_,
               {{cc.input("hit"), Kind::sampled, 0, {}, true},
                {cc.input("color"), Kind::sampled},
@@ -54,6 +54,14 @@ class Reproject : public vk::PassImpl {
                           cc.optional_output("vector") ? gpu::kReprojectWriteVector : 0);
   }
 
+  // The shader's specialization constants: method, clamp, ray_vectors, whether the vector
+  // output is bound.
+  static vk::SpecConstants spec(vk::CreateContext& cc) {
+    return {static_cast<std::uint32_t>(cc.params.enum_value("method")),
+            static_cast<std::uint32_t>(cc.params.enum_value("clamp")),
+            static_cast<std::uint32_t>(cc.params.enum_value("ray_vectors")), cc.optional_output("vector") ? 1u : 0u};
+  }
+
   void record(vk::RecordContext& rc) override {
     const scene::DrawnFrame* drawn = rt_->drawn_for(rc.frame.index);
     if (!drawn) throw vk::Error("pass '" + name_ + "': no G-buffer drew frame " + std::to_string(rc.frame.index));
@@ -69,7 +77,7 @@ class Reproject : public vk::PassImpl {
     if (rc.res.history_valid(depth_history_, rc.frame)) u.modes.w |= gpu::kReprojectDepthHistoryValid;
     uniforms_.write(rc.frame.parity, &u, sizeof(u));
     program_.bind(rc.cmd, sets_.get(rc.frame.parity), nullptr);
-    vk::dispatch_8x8(rc.cmd, extent_);
+    vk::dispatch_groups(rc.cmd, extent_, vk::local_size(shaders::reproject::reproject_comp()));
   }
 
  private:

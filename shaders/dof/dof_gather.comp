@@ -20,6 +20,15 @@ layout(std430, set = 0, binding = 6) buffer Guards { uint background_guards; uin
 
 #include "dof/dof_tiles_read.glsl"
 
+// Specialization constants, set from the pass's params when it is created (-1, unspecialised:
+// read from the uniforms), so each sample runs only the separation the pass uses.
+layout(constant_id = 0) const int kSpecSeparation = -1;   // kDofSignedCoc or kDofTileDepth
+layout(constant_id = 1) const int kSpecTileSampling = -1;  // kDofTile*
+layout(constant_id = 2) const int kSpecFlags = -1;         // kDof* flags
+int separation() { return kSpecSeparation >= 0 ? kSpecSeparation : u.modes.x; }
+int tile_sampling() { return kSpecTileSampling >= 0 ? kSpecTileSampling : u.modes.y; }
+int dof_flags() { return kSpecFlags >= 0 ? kSpecFlags : u.modes.z; }
+
 vec3 color_at(ivec2 q) { return min(finite_or_zero(texelFetch(color_tex, q, 0).rgb), vec3(65504.0)); }
 
 vec4 g_near = vec4(0.0), g_far = vec4(0.0);
@@ -32,10 +41,10 @@ float g_count = 0.0;
 void accumulate(ivec2 q, float dist, float closest, float fill) {
   const float c = imageLoad(coc_img, q).r;
   const float a = abs(c);
-  const float spread = (u.modes.z & kDofSpread) != 0 ? clamp(a - dist + 1.0, 0.0, 1.0) : 1.0;
+  const float spread = (dof_flags() & kDofSpread) != 0 ? clamp(a - dist + 1.0, 0.0, 1.0) : 1.0;
   const float sa = sample_alpha(a);
   float near;
-  if (u.modes.x == kDofSignedCoc) {
+  if (separation() == kDofSignedCoc) {
     near = clamp(-c, 0.0, 1.0);  // a CoC of a pixel or more in front of the focal plane: near
   } else {
     const float d = clamp((view_depth(texelFetch(depth_tex, q, 0).r) - closest) / u.params.x, 0.0, 1.0);
@@ -49,19 +58,19 @@ void accumulate(ivec2 q, float dist, float closest, float fill) {
 
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  const bool half_res = (u.modes.z & kDofHalfRes) != 0;
+  const bool half_res = (dof_flags() & kDofHalfRes) != 0;
   const ivec2 out_size = half_res ? max(full_size() / 2, ivec2(1)) : full_size();
   if (any(greaterThanEqual(p, out_size))) return;
   const vec2 centre = half_res ? vec2(p) * 2.0 + 1.0 : vec2(p) + 0.5;
   const ivec2 cp = clamp(ivec2(centre), ivec2(0), full_size() - 1);
-  const vec2 tile = tile_at(centre, 1, u.modes.y);
+  const vec2 tile = tile_at(centre, 1, tile_sampling());
   const float radius = tile.r;
   if (radius < 0.5) {  // nothing around here blurs
     imageStore(layers_img, ivec3(p, 0), vec4(0.0));
     imageStore(layers_img, ivec3(p, 1), vec4(color_at(cp), 1.0));
     return;
   }
-  const float fill = (u.modes.z & kDofBackgroundFill) != 0 ? clamp(-imageLoad(coc_img, cp).r, 0.0, 1.0) : 0.0;
+  const float fill = (dof_flags() & kDofBackgroundFill) != 0 ? clamp(-imageLoad(coc_img, cp).r, 0.0, 1.0) : 0.0;
   // The kernel (u.kernel, the centre first) scaled to the radius. `precise`: no fused
   // multiply-add, so the texel each sample lands on is the one the CPU reference computes.
   const int samples = int(u.params.w);
@@ -77,7 +86,7 @@ void main() {
   // empty, the far layer the pixel's own colour. Counted when asked.
   const vec4 near = g_near.a > 0.0 ? vec4(g_near.rgb / g_near.a, alpha) : vec4(0.0);
   const vec4 far = g_far.a > 0.0 ? vec4(g_far.rgb / g_far.a, 1.0) : vec4(color_at(cp), 1.0);
-  if ((u.modes.z & kDofCountGuards) != 0) {
+  if ((dof_flags() & kDofCountGuards) != 0) {
     if (!(g_far.a > 0.0)) atomicAdd(guards.background_guards, 1u);
     if (!(g_near.a > 0.0)) atomicAdd(guards.foreground_guards, 1u);
   }

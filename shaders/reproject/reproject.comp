@@ -10,7 +10,10 @@
 #extension GL_GOOGLE_include_directive : require
 #include "reproject/reproject_interface.h"
 
-layout(local_size_x = 8, local_size_y = 8) in;
+#define FG_TILE_GROUP_X 8
+#define FG_TILE_GROUP_Y 8
+#define FG_TILE_APRON 1  // the 3x3 neighbourhood the clamps read
+layout(local_size_x = FG_TILE_GROUP_X, local_size_y = FG_TILE_GROUP_Y) in;
 layout(set = 0, binding = 0) uniform sampler2DArray hit_tex;  // per ray: uv, confidence, length
 layout(set = 0, binding = 1) uniform sampler2D color_tex;     // HDR colour the hits look up
 layout(set = 0, binding = 2) uniform sampler2D depth_tex;     // reverse-Z, this frame
@@ -22,7 +25,24 @@ layout(set = 0, binding = 7) writeonly uniform image2D dst;
 layout(set = 0, binding = 8) writeonly uniform image2D vector_img;  // rg: vector, b: 1 when the method held
 layout(set = 0, binding = 9) uniform UBlock { ReprojectUniforms u; };
 
+// Specialization constants, set from the pass's params when it is created (-1, unspecialised:
+// read from the uniforms), so the shader holds only the method and clamp it runs.
+layout(constant_id = 0) const int kSpecMethod = -1;      // kReproject*
+layout(constant_id = 1) const int kSpecClamp = -1;       // kClamp*
+layout(constant_id = 2) const int kSpecRayVectors = -1;  // kRayVectors*
+layout(constant_id = 3) const int kSpecWriteVector = -1;  // 1: the vector output is bound
+int method() { return kSpecMethod >= 0 ? kSpecMethod : u.modes.x; }
+int clamp_mode() { return kSpecClamp >= 0 ? kSpecClamp : u.modes.y; }
+int ray_vectors() { return kSpecRayVectors >= 0 ? kSpecRayVectors : u.modes.z; }
+bool write_vector() { return kSpecWriteVector >= 0 ? kSpecWriteVector != 0 : (u.modes.w & kReprojectWriteVector) != 0; }
+
 #include "reproject/reproject_methods.glsl"
+
+// This frame's resolved reflection over the workgroup and its 3x3 apron, in shared memory: each
+// pixel resolved once, where the clamps would resolve each neighbour again (9 resolves per pixel).
+#define FG_TILE_TYPE vec4
+vec4 fg_tile_fetch(ivec2 q) { return resolve(clamp(q, ivec2(0), ivec2(u.size.xy) - 1)); }
+#include "common/tile.glsl"
 
 bool finite4(vec4 v) { return !any(isnan(v)) && !any(isinf(v)); }
 
@@ -43,10 +63,12 @@ vec4 history_at(vec2 pos, out bool ok) {
 }
 
 void main() {
+  const bool clamped = clamp_mode() != kClampNone;
+  if (clamped) fg_tile_load();  // uniform: every invocation, before any returns
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   const ivec2 size = ivec2(u.size.xy);
   if (any(greaterThanEqual(p, size))) return;
-  const vec4 current = resolve(p);
+  const vec4 current = clamped ? fg_tile_at(p) : resolve(p);
 
   // Where last frame's reflection of this pixel is.
   bool held;
@@ -59,17 +81,17 @@ void main() {
 
   vec4 result = current;
   if (valid) {
-    if (u.modes.y != kClampNone) {
+    if (clamped) {
       vec4 lo = current, hi = current, m1 = vec4(0.0), m2 = vec4(0.0);
       for (int y = -1; y <= 1; ++y)
         for (int x = -1; x <= 1; ++x) {
-          const vec4 c = (x == 0 && y == 0) ? current : resolve(clamp(p + ivec2(x, y), ivec2(0), size - 1));
+          const vec4 c = fg_tile_at(p + ivec2(x, y));  // the centre is `current`
           lo = min(lo, c);
           hi = max(hi, c);
           m1 += c;
           m2 += c * c;
         }
-      if (u.modes.y == kClampVariance) {
+      if (clamp_mode() == kClampVariance) {
         const vec4 mu = m1 / 9.0;
         const vec4 sigma = sqrt(max(m2 / 9.0 - mu * mu, vec4(0.0)));
         lo = mu - u.params.y * sigma;
@@ -80,5 +102,5 @@ void main() {
     result = mix(current, h, clamp(u.params.x, 0.0, 1.0));
   }
   imageStore(dst, p, finite4(result) ? min(result, vec4(65504.0)) : current);
-  if ((u.modes.w & kReprojectWriteVector) != 0) imageStore(vector_img, p, vec4(v, held ? 1.0 : 0.0, 0.0));
+  if (write_vector()) imageStore(vector_img, p, vec4(v, held ? 1.0 : 0.0, 0.0));
 }

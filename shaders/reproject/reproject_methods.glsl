@@ -1,5 +1,5 @@
-// The reprojection methods of reflect.reproject, on the bindings and uniforms reproject.comp
-// declares. Each returns the vector (pixels) from this pixel to where its reflection was last
+// The reprojection methods of reflect.reproject, on the bindings, uniforms and method() /
+// ray_vectors() reproject.comp declares. Each returns the vector (pixels) from this pixel to where its reflection was last
 // frame, and whether the method held (false: it fell back to the surface motion vector).
 #ifndef FG_REPROJECT_METHODS_GLSL
 #define FG_REPROJECT_METHODS_GLSL
@@ -149,7 +149,7 @@ bool parallax_candidates_vector(ivec2 p, ivec2 hp, float len, out vec2 v) {
 vec2 reprojection_vector(ivec2 p, out bool held) {
   const vec2 surface = motion_at(p);
   held = false;
-  if (u.modes.x == kReprojectSurface) {
+  if (method() == kReprojectSurface) {
     held = true;
     return surface;
   }
@@ -167,14 +167,14 @@ vec2 reprojection_vector(ivec2 p, out bool held) {
     const ivec2 hp = clamp(ivec2(floor(h.xy * u.size.xy)), ivec2(0), ivec2(u.size.xy) - 1);
     vec2 v;
     bool ok;
-    if (u.modes.x == kReprojectDepthHistory) ok = depth_history_vector(p, h.xy * u.size.xy, hp, v0, n_world, v);
-    else if (u.modes.x == kReprojectCandidates) ok = candidates_vector(p, hp, v0, h.w, v);
+    if (method() == kReprojectDepthHistory) ok = depth_history_vector(p, h.xy * u.size.xy, hp, v0, n_world, v);
+    else if (method() == kReprojectCandidates) ok = candidates_vector(p, hp, v0, h.w, v);
     else ok = parallax_candidates_vector(p, hp, h.w, v);
     if (!ok) v = surface;
     held = held || ok;
     sum += v;
     ++count;
-    if (u.modes.z == kRayVectorsFirst) break;
+    if (ray_vectors() == kRayVectorsFirst) break;
   }
   return count > 0 ? sum / float(count) : surface;
 }

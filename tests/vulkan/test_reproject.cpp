@@ -18,7 +18,8 @@
 namespace fg {
 namespace {
 
-constexpr int kW = 24, kH = 16;
+// Not a multiple of the shader's 8x8 workgroup: the edge groups' tiles reach beyond the image.
+constexpr int kW = 27, kH = 19;
 
 struct Case {
   int method = gpu::kReprojectSurface;
