@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <map>
-#include <memory_resource>
 #include <optional>
 #include <span>
 
@@ -97,7 +96,6 @@ SimState simulate(SimState st, std::span<const Use> uses, bool image, Emit&& emi
 // Memory ranges of one heap, painted with the resource that used them last.
 class Painter {
  public:
-  explicit Painter(std::pmr::memory_resource* pool) : spans_(pool) {}
   // Resources that last used any part of [begin, end); returns whether all of it was covered.
   template <typename Out>
   bool query(std::uint64_t begin, std::uint64_t end, Out& out) const {
@@ -133,7 +131,7 @@ class Painter {
       spans_[at] = {e, id};
     }
   }
-  std::pmr::map<std::uint64_t, std::pair<std::uint64_t, int>> spans_;  // begin -> (end, resource)
+  std::map<std::uint64_t, std::pair<std::uint64_t, int>> spans_;  // begin -> (end, resource)
 };
 
 }  // namespace
@@ -255,12 +253,8 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   std::stable_sort(by_first.begin(), by_first.end(), [&](int a, int b) {
     return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use;
   });
-  // The painters' map nodes and the predecessor lists live in one pool freed with it.
-  std::pmr::monotonic_buffer_resource pool;
-  std::vector<Painter> painters;
-  painters.reserve(mem.heaps.size());
-  for (std::size_t h = 0; h < mem.heaps.size(); ++h) painters.emplace_back(&pool);
-  std::pmr::vector<std::pmr::vector<int>> preds(n, &pool);
+  std::vector<Painter> painters(mem.heaps.size());
+  std::vector<std::vector<int>> preds(n);
   std::vector<bool> gaps(n, false);
   for (int i : by_first) {
     const auto& pl = mem.placements[static_cast<std::size_t>(i)];
