@@ -4,6 +4,12 @@ target_compile_options(fg_bench_compile PRIVATE ${FG_WARNINGS})
 target_compile_definitions(fg_bench_compile PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fg_bench_compile PRIVATE fg_passes fg_yaml fg_core benchmark::benchmark)
 
+# The driver tools/bench/compare_compile.sh builds against this tree and a baseline revision;
+# built here too so that it keeps compiling against the current compiler.
+add_executable(fg_compile_compare compile_compare.cpp)
+target_compile_options(fg_compile_compare PRIVATE ${FG_WARNINGS})
+target_link_libraries(fg_compile_compare PRIVATE fg_core)
+
 add_executable(fg_bench_gpu bench_gpu.cpp ${PROJECT_SOURCE_DIR}/tools/fg/commands.cpp)
 target_compile_options(fg_bench_gpu PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
 target_compile_definitions(fg_bench_gpu PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
