@@ -38,23 +38,13 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index) {
 
 namespace {
 
-// One image barrier over every mip and layer, to be recorded with others in one batch (vk::image_barrier
-// records one at once).
+// vk::image_barrier_info with each side's stages, access and layout together, as the copies below
+// read best.
 VkImageMemoryBarrier2 make_image_barrier(VkImage image, VkImageAspectFlags aspect, VkPipelineStageFlags2 src_stages,
                                          VkAccessFlags2 src_access, VkImageLayout old_layout,
                                          VkPipelineStageFlags2 dst_stages, VkAccessFlags2 dst_access,
                                          VkImageLayout new_layout) {
-  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-  b.srcStageMask = src_stages;
-  b.srcAccessMask = src_access;
-  b.dstStageMask = dst_stages;
-  b.dstAccessMask = dst_access;
-  b.oldLayout = old_layout;
-  b.newLayout = new_layout;
-  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.image = image;
-  b.subresourceRange = {aspect, 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
-  return b;
+  return image_barrier_info(image, aspect, old_layout, new_layout, src_stages, src_access, dst_stages, dst_access);
 }
 
 void barriers(VkCommandBuffer cmd, const std::vector<VkImageMemoryBarrier2>& bs) {

@@ -7,9 +7,9 @@
 
 namespace fg::vk {
 
-void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
-                   VkPipelineStageFlags2 src, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst,
-                   VkAccessFlags2 dst_access) {
+VkImageMemoryBarrier2 image_barrier_info(VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
+                                         VkImageLayout to, VkPipelineStageFlags2 src, VkAccessFlags2 src_access,
+                                         VkPipelineStageFlags2 dst, VkAccessFlags2 dst_access) {
   VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
   b.srcStageMask = src;
   b.srcAccessMask = src_access;
@@ -20,6 +20,13 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect
   b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   b.image = image;
   b.subresourceRange = {aspect, 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
+  return b;
+}
+
+void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
+                   VkPipelineStageFlags2 src, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst,
+                   VkAccessFlags2 dst_access) {
+  const VkImageMemoryBarrier2 b = image_barrier_info(image, aspect, from, to, src, src_access, dst, dst_access);
   VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
   di.imageMemoryBarrierCount = 1;
   di.pImageMemoryBarriers = &b;

@@ -11,6 +11,11 @@
 
 namespace fg::vk {
 
+/// One image barrier over every mip and layer of `aspect`, to record alone or in a batch.
+VkImageMemoryBarrier2 image_barrier_info(VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
+                                         VkImageLayout to, VkPipelineStageFlags2 src, VkAccessFlags2 src_access,
+                                         VkPipelineStageFlags2 dst, VkAccessFlags2 dst_access);
+
 /// Records one image barrier over every mip and layer of `aspect` (outside the planned frame:
 /// uploads, readbacks, engine-side transitions).
 void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,

@@ -41,6 +41,7 @@ class Reproject : public vk::PassImpl {
                {{}, Kind::uniform_buffer, 0, {}, false, uniforms_.buffers()}}) {
     if (!rt_) throw vk::Error("pass '" + name_ + "' (reflect.reproject) needs a scene's cameras; run it through fg run");
     extent_ = cc.image(cc.output("reflection")).extent;
+    group_ = vk::local_size(shaders::reproject::reproject_comp());
     const Extent2D hit = cc.image(cc.input("hit")).extent;
     if (!(hit == extent_))
       throw vk::Error("pass '" + name_ + "': the hits are " + std::to_string(hit.width) + "x" +
@@ -77,7 +78,7 @@ class Reproject : public vk::PassImpl {
     if (rc.res.history_valid(depth_history_, rc.frame)) u.modes.w |= gpu::kReprojectDepthHistoryValid;
     uniforms_.write(rc.frame.parity, &u, sizeof(u));
     program_.bind(rc.cmd, sets_.get(rc.frame.parity), nullptr);
-    vk::dispatch_groups(rc.cmd, extent_, vk::local_size(shaders::reproject::reproject_comp()));
+    vk::dispatch_groups(rc.cmd, extent_, group_);
   }
 
  private:
@@ -89,6 +90,7 @@ class Reproject : public vk::PassImpl {
   vk::ComputeSets sets_;
   gpu::ReprojectUniforms u_{};
   Extent2D extent_{};
+  Extent2D group_{};  // the shader's workgroup size
 };
 
 }  // namespace

@@ -11,7 +11,8 @@
 //   FG_TILE_TYPE fg_tile_fetch(ivec2 p)  the value for pixel p, which may lie outside the image
 //                                     (clamp there, or return a border value)
 // and calls fg_tile_load() from every invocation of the group before any of them returns (it
-// holds a barrier). fg_tile_contains(p) says whether pixel p is in the tile; fg_tile_at(p) reads it.
+// holds a barrier). fg_tile_at(p) then reads pixel p, which must lie within the apron of the
+// invocation's workgroup.
 #ifndef FG_COMMON_TILE_GLSL
 #define FG_COMMON_TILE_GLSL
 
@@ -30,11 +31,6 @@ void fg_tile_load() {
     fg_tile[i] = fg_tile_fetch(origin + ivec2(i % kFgTileW, i / kFgTileW));
   memoryBarrierShared();
   barrier();
-}
-
-bool fg_tile_contains(ivec2 p) {
-  const ivec2 t = p - fg_tile_origin();
-  return all(greaterThanEqual(t, ivec2(0))) && all(lessThan(t, ivec2(kFgTileW, kFgTileH)));
 }
 
 FG_TILE_TYPE fg_tile_at(ivec2 p) {

@@ -16,6 +16,23 @@ namespace {
 
 constexpr std::uint32_t kW = 40, kH = 24;
 
+// Copies the r32f image `target` (left in TRANSFER_SRC) into `readback`, in `cmd`.
+void copy_to_readback(VkCommandBuffer cmd, VkImage target, const vk::HostBuffer& readback) {
+  VkBufferImageCopy copy{};
+  copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  copy.imageExtent = {kW, kH, 1};
+  vkCmdCopyImageToBuffer(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &copy);
+}
+
+// The read-back texels that are not `want`, and the first texel.
+std::pair<int, float> texels_not(const vk::HostBuffer& readback, float want) {
+  std::vector<float> v(std::size_t{kW} * kH);
+  std::memcpy(v.data(), readback.data(), v.size() * 4);
+  int wrong = 0;
+  for (float x : v) wrong += x != want;
+  return {wrong, v[0]};
+}
+
 // An image the "engine" owns.
 struct EngineImage {
   vk::Unique<VkImage> image;
@@ -101,17 +118,11 @@ TEST(VkEngineImport, RecordsIntoTheCallersCommandBufferWithImportedImages) {
       const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
       vkCmdClearColorImage(cmd, src.image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &five, 1, &range);
       g.record(cmd, frame);  // the graph's commands, in the engine's command buffer
-      VkBufferImageCopy copy{};
-      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      copy.imageExtent = {kW, kH, 1};
-      vkCmdCopyImageToBuffer(cmd, target.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &copy);
+      copy_to_readback(cmd, target.image.get(), readback);
     });
-    std::vector<float> v(std::size_t{kW} * kH);
-    std::memcpy(v.data(), readback.data(), v.size() * 4);
     const float want = (5.0f + static_cast<float>(frame)) * 2.0f + 1.0f;
-    int wrong = 0;
-    for (float x : v) wrong += x != want;
-    EXPECT_EQ(wrong, 0) << "frame " << frame << ": target[0] = " << v[0] << ", want " << want;
+    const auto [wrong, first] = texels_not(readback, want);
+    EXPECT_EQ(wrong, 0) << "frame " << frame << ": target[0] = " << first << ", want " << want;
   }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
@@ -194,17 +205,11 @@ TEST(VkEngineImport, PerFrameImportsTakeAnotherImageEachFrame) {
       bound["src"] = {src.image.get(), src.view.get(), {kW, kH}, 1};
       bound["target"] = {target.image.get(), target.view.get(), {kW, kH}, 1};
       g.record(cmd, frame, bound);
-      VkBufferImageCopy copy{};
-      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      copy.imageExtent = {kW, kH, 1};
-      vkCmdCopyImageToBuffer(cmd, target.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &copy);
+      copy_to_readback(cmd, target.image.get(), readback);
     });
-    std::vector<float> v(std::size_t{kW} * kH);
-    std::memcpy(v.data(), readback.data(), v.size() * 4);
     const float want = (3.0f + static_cast<float>(frame)) * 2.0f + 1.0f;
-    int wrong = 0;
-    for (float x : v) wrong += x != want;
-    EXPECT_EQ(wrong, 0) << "frame " << frame << ": " << v[0] << ", want " << want;
+    const auto [wrong, first] = texels_not(readback, want);
+    EXPECT_EQ(wrong, 0) << "frame " << frame << ": " << first << ", want " << want;
   }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
   // Each frame must bind every per-frame import; the plain record() refuses such a graph.

@@ -93,26 +93,10 @@ inline double frame_wall_ms(vk::Context& ctx, vk::GpuGraph& g, int frames) {
   return median(ms);
 }
 
-/// Median wall time of what graph `with` adds over graph `without`: frames of the two alternate,
-/// after 3 warm-up frames each, and the median of the pairs' differences is taken, so a drift of
-/// the machine's speed (common here) cancels.
-inline double paired_wall_ms(vk::Context& ctx, vk::GpuGraph& with, vk::GpuGraph& without, int frames) {
-  vk::Runner run(ctx);
-  auto wall = [&](vk::GpuGraph& g, std::uint64_t f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    run.run_frame(g, f);
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  };
-  std::vector<double> d;
-  for (int f = 0; f < frames + 3; ++f) {
-    const double a = wall(with, static_cast<std::uint64_t>(f)), b = wall(without, static_cast<std::uint64_t>(f));
-    if (f >= 3) d.push_back(a - b);
-  }
-  return std::max(0.0, median(d));
-}
-
-/// paired_wall_ms for several graphs against one `without`, every graph run once per round in
-/// turn, so that load changes on the machine touch all of them alike.
+/// Median wall time of what each graph of `with` adds over graph `without`: frames of them all
+/// alternate (`without`, then each of `with` in turn), after 3 warm-up rounds, and the median of
+/// each one's differences from `without` is taken, so a drift of the machine's speed (common
+/// here) cancels and touches all of them alike.
 inline std::vector<double> paired_wall_ms(vk::Context& ctx, const std::vector<vk::GpuGraph*>& with,
                                           vk::GpuGraph& without, int frames) {
   vk::Runner run(ctx);
@@ -132,6 +116,11 @@ inline std::vector<double> paired_wall_ms(vk::Context& ctx, const std::vector<vk
   std::vector<double> out;
   for (auto& v : d) out.push_back(std::max(0.0, median(v)));
   return out;
+}
+
+/// The same for one graph.
+inline double paired_wall_ms(vk::Context& ctx, vk::GpuGraph& with, vk::GpuGraph& without, int frames) {
+  return paired_wall_ms(ctx, std::vector<vk::GpuGraph*>{&with}, without, frames).front();
 }
 
 /// Wall time of one compute copy of a `format` texture of `extent`: a frame that clears and copies,
