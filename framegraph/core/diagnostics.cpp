@@ -1,11 +1,34 @@
 #include "framegraph/core/diagnostics.hpp"
 
 #include <algorithm>
+#include <mutex>
+#include <ostream>
 #include <sstream>
+#include <type_traits>
+#include <unordered_set>
 
 #include "framegraph/core/text.hpp"
 
 namespace fg {
+
+// A graph holds several locations per pass; they are copied into every diagnostic.
+static_assert(std::is_trivially_copyable_v<SourceLoc> && sizeof(SourceLoc) <= 16);
+
+SourceFile::SourceFile(std::string_view name) {
+  if (name.empty()) return;
+  // Node-based, so a name's address stays put as the set grows; never shrinks.
+  static std::mutex mutex;
+  static auto* names = new std::unordered_set<std::string>();  // outlives every static SourceLoc
+  const std::lock_guard<std::mutex> lock(mutex);
+  name_ = &*names->emplace(name).first;
+}
+
+const std::string& SourceFile::str() const {
+  static const std::string kNone;
+  return name_ ? *name_ : kNone;
+}
+
+std::ostream& operator<<(std::ostream& os, const SourceFile& f) { return os << f.str(); }
 
 void Diagnostics::error(SourceLoc loc, std::string message, std::string hint) {
   add({Severity::error, std::move(loc), std::move(message), std::move(hint)});
@@ -19,9 +42,16 @@ void Diagnostics::add(Diagnostic d) {
   // Messages quote input; whatever a call site quoted, what is kept is valid UTF-8 (every writer
   // can print it) and of bounded length.
   constexpr std::size_t kMaxText = 4096;
-  for (std::string* t : {&d.message, &d.hint, &d.loc.file}) {
-    if (t->size() > kMaxText) *t = t->substr(0, kMaxText) + "... (cut)";
-    if (!valid_utf8(*t)) *t = printable(*t);
+  auto bounded = [](std::string& t) {
+    if (t.size() > kMaxText) t = t.substr(0, kMaxText) + "... (cut)";
+    if (!valid_utf8(t)) t = printable(t);
+  };
+  bounded(d.message);
+  bounded(d.hint);
+  if (const std::string& file = d.loc.file; file.size() > kMaxText || !valid_utf8(file)) {
+    std::string t = file;
+    bounded(t);
+    d.loc.file = t;
   }
   if (d.severity == Severity::error) ++error_count_;
   items_.push_back(std::move(d));

@@ -54,9 +54,26 @@ TEST(Text, DiagnosticsKeepValidUtf8OfBoundedLength) {
   const auto& e = d.items().front();
   EXPECT_TRUE(valid_utf8(e.message));
   EXPECT_TRUE(valid_utf8(e.hint));
-  EXPECT_TRUE(valid_utf8(e.loc.file));
+  EXPECT_TRUE(valid_utf8(e.loc.file.str()));
   EXPECT_LT(e.message.size(), 5000u);
   EXPECT_THAT(e.message, HasSubstr("\\xFF"));
+}
+
+TEST(Text, SourceFilesAreInternedNames) {
+  const SourceFile a = std::string("graphs/") + "default.yaml";
+  const SourceFile b = "graphs/default.yaml";
+  const SourceFile c = "graphs/taa_only.yaml";
+  EXPECT_EQ(&a.str(), &b.str());  // one copy of each name, shared by every location in the file
+  EXPECT_EQ(a, b);
+  EXPECT_FALSE(a == c);
+  EXPECT_EQ(a, "graphs/default.yaml");
+  EXPECT_EQ(c.str(), "graphs/taa_only.yaml");
+  EXPECT_TRUE(SourceFile().empty());
+  EXPECT_TRUE(SourceFile("").empty());
+  EXPECT_EQ(SourceFile().str(), "");
+  const SourceLoc loc{"graphs/default.yaml", 3, 5};
+  Diagnostic d{Severity::error, loc, "m", ""};
+  EXPECT_EQ(format_diagnostic(d), "graphs/default.yaml:3:5: error: m");
 }
 
 TEST(Text, NoSuggestionForAWordFarLongerThanEveryCandidate) {
