@@ -184,15 +184,6 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     for (const auto& a : rp.writes) add(a, true);
   }
 
-  // Barriers as emitted, with their positions; handed out to the positions at the end.
-  std::vector<std::pair<int, Barrier>> emitted;
-  emitted.reserve(use_list.size());
-  auto emit_for = [&](int pi) {
-    return [&emitted, pi](int pos, Barrier b) {
-      b.resource = pi;
-      emitted.emplace_back(pos, b);
-    };
-  };
   auto is_image = [&](std::size_t pi) {
     return g.resources[static_cast<std::size_t>(phys[pi].logical)].kind == ResourceKind::texture;
   };
@@ -254,14 +245,32 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use;
   });
   std::vector<Painter> painters(mem.heaps.size());
-  std::vector<std::vector<int>> preds(n);
+  // What each resource waits for from those before it in its memory: their end-of-frame states,
+  // folded as they are found.
+  struct Incoming {
+    StageMask stages = kStageNone;
+    AccessMask access = kAccessNone;
+    bool aliased = false;
+  };
+  std::vector<Incoming> incoming(n);
+  std::vector<int> found;  // one query's resources, reused
+  auto fold = [&](std::size_t i) {
+    auto& in = incoming[i];
+    for (int q : found) {
+      const auto& fq = final_state[static_cast<std::size_t>(q)];
+      in.stages |= fq.dep_stages | fq.read_stages;
+      in.access |= fq.dep_access;
+      in.aliased = in.aliased || q != static_cast<int>(i);
+    }
+  };
   std::vector<bool> gaps(n, false);
   for (int i : by_first) {
     const auto& pl = mem.placements[static_cast<std::size_t>(i)];
     if (pl.heap < 0) continue;
     auto& painter = painters[static_cast<std::size_t>(pl.heap)];
-    gaps[static_cast<std::size_t>(i)] =
-        !painter.query(pl.offset, pl.offset + pl.size, preds[static_cast<std::size_t>(i)]);
+    found.clear();
+    gaps[static_cast<std::size_t>(i)] = !painter.query(pl.offset, pl.offset + pl.size, found);
+    fold(static_cast<std::size_t>(i));
     painter.paint(pl.offset, pl.offset + pl.size, i);
   }
   // Parts of a range nobody used earlier this frame were last used at the end of the previous
@@ -271,13 +280,14 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     if (pl.heap < 0 || !gaps[i] || phys[i].role == Role::history_prev) continue;
     const auto& heap = mem.heaps[static_cast<std::size_t>(pl.heap)];
     const int last_frame_heap = heap.partner >= 0 ? heap.partner : heap.index;
-    std::vector<int> prior;
-    painters[static_cast<std::size_t>(last_frame_heap)].query(pl.offset, pl.offset + pl.size, prior);
+    found.clear();
+    painters[static_cast<std::size_t>(last_frame_heap)].query(pl.offset, pl.offset + pl.size, found);
     // The resource itself counts: last frame's accesses to it must finish before this frame's.
-    for (int q : prior) preds[i].push_back(q);
+    fold(i);
   }
 
-  for (std::size_t i = 0; i < n; ++i) {
+  // Where each resource's emitting simulation starts.
+  auto start_state = [&](std::size_t i) {
     const auto& p = phys[i];
     const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
     SimState st = fresh(i);
@@ -291,26 +301,34 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       st = final_state[static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(p.logical)])];
       st.aliased = false;
     } else {
-      for (int q : preds[i]) {
-        const auto& fq = final_state[static_cast<std::size_t>(q)];
-        st.dep_stages |= fq.dep_stages | fq.read_stages;
-        st.dep_access |= fq.dep_access;
-        st.aliased = st.aliased || q != static_cast<int>(i);
-      }
+      st.dep_stages |= incoming[i].stages;
+      st.dep_access |= incoming[i].access;
+      st.aliased = incoming[i].aliased;
     }
+    return st;
+  };
+  // The simulation is cheap against an allocation: it runs once to count each position's
+  // barriers, so that every position's list is allocated once at its size, and once to emit.
+  std::vector<std::size_t> per_pos(order.size(), 0);
+  for (std::size_t i = 0; i < n; ++i)
+    simulate(start_state(i), uses(i), is_image(i), [&per_pos](int pos, const Barrier&) {
+      ++per_pos[static_cast<std::size_t>(pos)];
+    });
+  for (std::size_t pos = 0; pos < order.size(); ++pos) plan.before_pass[pos].reserve(per_pos[pos]);
+  // Resources are simulated in index order, so each position's barriers come in resource order.
+  for (std::size_t i = 0; i < n; ++i) {
+    const SimState st = start_state(i);
     plan.initial_layout[i] = st.layout;
-    const SimState end = simulate(st, uses(i), is_image(i), emit_for(static_cast<int>(i)));
+    const SimState end = simulate(st, uses(i), is_image(i), [&plan, i](int pos, Barrier b) {
+      b.resource = static_cast<int>(i);
+      plan.before_pass[static_cast<std::size_t>(pos)].push_back(b);
+    });
     plan.final_layout[i] = end.layout;
     if (auto b = exit_barrier(i, end)) {
       plan.frame_end.push_back(*b);
       plan.final_layout[i] = b->new_layout;
     }
   }
-  // Resources were simulated in index order, so each position's barriers come in resource order.
-  std::vector<std::size_t> per_pos(order.size(), 0);
-  for (const auto& e : emitted) ++per_pos[static_cast<std::size_t>(e.first)];
-  for (std::size_t pos = 0; pos < order.size(); ++pos) plan.before_pass[pos].reserve(per_pos[pos]);
-  for (const auto& [pos, b] : emitted) plan.before_pass[static_cast<std::size_t>(pos)].push_back(b);
   return plan;
 }
 

@@ -156,6 +156,12 @@ GraphBuilder& GraphBuilder::output(const std::string& resource, SourceLoc loc) {
   return *this;
 }
 
+GraphDesc GraphBuilder::build() && {
+  g_.resources.shrink_to_fit();
+  g_.passes.shrink_to_fit();
+  return std::move(g_);
+}
+
 GraphBuilder& GraphBuilder::output_size(Extent2D size) {
   g_.output_size = size;
   return *this;

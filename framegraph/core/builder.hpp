@@ -83,7 +83,9 @@ class GraphBuilder {
 
   const GraphDesc& peek() const { return g_; }
   GraphDesc& edit() { return g_; }
-  GraphDesc build() && { return std::move(g_); }
+  /// Hands the description over with its lists trimmed to their length: their capacity, grown by
+  /// doubling while declaring, would otherwise stay allocated for as long as the graph lives.
+  GraphDesc build() &&;
   GraphDesc build() const& { return g_; }
 
  private:

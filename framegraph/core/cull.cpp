@@ -1,5 +1,6 @@
 // Phase 2 (cull) and phase 3 (schedule).
 #include <queue>
+#include <utility>
 
 #include "framegraph/core/compile.hpp"
 
@@ -101,6 +102,9 @@ Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const 
   life.current_of.assign(nr, -1);
   life.prev_of.assign(nr, -1);
   const int last = static_cast<int>(order.size()) - 1;
+  std::size_t count = 0;
+  for (std::size_t r = 0; r < nr; ++r) count += c.resource_alive[r] ? (c.history_kept[r] ? 2 : 1) : 0;
+  life.phys.reserve(count);
   for (std::size_t r = 0; r < nr; ++r) {
     if (!c.resource_alive[r]) continue;
     const auto& res = g.resources[r];
@@ -109,7 +113,7 @@ Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const 
     p.logical = static_cast<int>(r);
     p.role = res.imported ? Role::imported : (c.history_kept[r] ? Role::history_current : Role::transient);
     life.current_of[r] = static_cast<int>(life.phys.size());
-    life.phys.push_back(p);
+    life.phys.push_back(std::move(p));
     if (c.history_kept[r]) {
       PhysicalResource q;
       q.name = res.name + "@prev";
@@ -117,7 +121,7 @@ Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const 
       q.role = Role::history_prev;
       q.first_use = 0;  // alive from frame start
       life.prev_of[r] = static_cast<int>(life.phys.size());
-      life.phys.push_back(q);
+      life.phys.push_back(std::move(q));
     }
   }
   auto touch = [&](int phys, int pos) {

@@ -48,6 +48,23 @@ using Names = std::vector<std::string>;
 // ---------------------------------------------------------------------------------------------
 // Culling
 
+TEST(Builder, TheBuiltDescriptionHoldsNoSpareCapacity) {
+  GraphBuilder b({64, 64});
+  for (int i = 0; i < 37; ++i) {
+    b.texture("t" + std::to_string(i), Format::rgba8);
+    auto p = b.pass("p" + std::to_string(i));
+    if (i > 0) p.read("t" + std::to_string(i - 1));
+    p.write("t" + std::to_string(i));
+  }
+  b.output("t36");
+  const GraphDesc g = std::move(b).build();
+  EXPECT_EQ(g.passes.size(), 37u);
+  EXPECT_EQ(g.passes.capacity(), g.passes.size());
+  EXPECT_EQ(g.resources.capacity(), g.resources.size());
+  EXPECT_EQ(g.passes[5].reads.front().resource, "t4");
+  compile_ok(g);
+}
+
 TEST(Cull, DeadChainIsCulledAndTheOutputChainSurvives) {
   GraphBuilder b;
   b.texture("a", Format::rgba8);
