@@ -10,6 +10,7 @@ add_library(fg_core
   core/memory.cpp
   core/plan.cpp
   core/print.cpp
+  core/symbol.cpp
   core/text.cpp
   core/validate.cpp
 )

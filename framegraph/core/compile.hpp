@@ -32,7 +32,7 @@ struct ResolvedAccess {
   Access access = Access::sampled;
   bool prev = false;
   int version = -1;
-  std::string slot;
+  Symbol slot;  ///< as declared
 };
 
 /// A pass with resolved accesses and the passes it must run after (its dependencies).

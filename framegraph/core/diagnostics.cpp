@@ -1,11 +1,8 @@
 #include "framegraph/core/diagnostics.hpp"
 
 #include <algorithm>
-#include <mutex>
-#include <ostream>
 #include <sstream>
 #include <type_traits>
-#include <unordered_set>
 
 #include "framegraph/core/text.hpp"
 
@@ -14,21 +11,6 @@ namespace fg {
 // A graph holds several locations per pass; they are copied into every diagnostic.
 static_assert(std::is_trivially_copyable_v<SourceLoc> && sizeof(SourceLoc) <= 16);
 
-SourceFile::SourceFile(std::string_view name) {
-  if (name.empty()) return;
-  // Node-based, so a name's address stays put as the set grows; never shrinks.
-  static std::mutex mutex;
-  static auto* names = new std::unordered_set<std::string>();  // outlives every static SourceLoc
-  const std::lock_guard<std::mutex> lock(mutex);
-  name_ = &*names->emplace(name).first;
-}
-
-const std::string& SourceFile::str() const {
-  static const std::string kNone;
-  return name_ ? *name_ : kNone;
-}
-
-std::ostream& operator<<(std::ostream& os, const SourceFile& f) { return os << f.str(); }
 
 void Diagnostics::error(SourceLoc loc, std::string message, std::string hint) {
   add({Severity::error, std::move(loc), std::move(message), std::move(hint)});

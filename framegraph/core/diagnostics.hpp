@@ -2,43 +2,16 @@
 // Diagnostics: every phase that can reject input reports here instead of throwing, so one run
 // lists every error, each with where it came from and what to do about it.
 
-#include <iosfwd>
 #include <string>
-#include <string_view>
 #include <vector>
+
+#include "framegraph/core/symbol.hpp"
 
 namespace fg {
 
-/// The name of a source file, interned: every location in one file holds the same pointer to one
-/// process-wide copy of its name, so a location is 16 bytes, trivially copied, where it held a
-/// string of its own (a graph of 10 000 passes has about 50 000 of them). The names live for the
-/// rest of the process: a process keeps one copy per distinct file name it has seen.
-class SourceFile {
- public:
-  SourceFile() = default;
-  SourceFile(std::string_view name);  // NOLINT(google-explicit-constructor): a name is a file
-  SourceFile(const std::string& name) : SourceFile(std::string_view(name)) {}  // NOLINT
-  SourceFile(const char* name) : SourceFile(std::string_view(name ? name : "")) {}  // NOLINT
-
-  const std::string& str() const;
-  operator const std::string&() const { return str(); }  // NOLINT(google-explicit-constructor)
-  bool empty() const { return name_ == nullptr; }
-  std::size_t size() const { return str().size(); }
-
-  friend bool operator==(const SourceFile& a, const SourceFile& b) { return a.name_ == b.name_; }
-  friend bool operator==(const SourceFile& a, std::string_view b) { return a.str() == b; }
-  friend bool operator==(const SourceFile& a, const std::string& b) { return a.str() == b; }
-  friend bool operator==(const SourceFile& a, const char* b) { return a.str() == std::string_view(b ? b : ""); }
-
- private:
-  const std::string* name_ = nullptr;  ///< null: no file
-};
-
-std::ostream& operator<<(std::ostream& os, const SourceFile& f);
-
 /// Where a piece of graph description came from. Line and column are 1-based; 0 means unknown.
 struct SourceLoc {
-  SourceFile file;
+  Symbol file;  ///< empty: unknown
   int line = 0;
   int column = 0;
   bool known() const { return line > 0; }

@@ -93,7 +93,7 @@ struct PassAccess {
   std::string resource;
   Access access = Access::sampled;
   bool prev = false;
-  std::string slot;  ///< the slot name for typed passes; empty for abstract ones
+  Symbol slot;  ///< the slot name for typed passes; empty for abstract ones
   SourceLoc loc;
 };
 

@@ -92,7 +92,7 @@ std::string to_json(const CompiledGraph& plan, int indent) {
       json a = json::array();
       for (const auto& x : v) {
         json e{{"resource", access_resource_name(plan, x)}, {"access", to_string(x.access)}};
-        if (!x.slot.empty()) e["slot"] = x.slot;
+        if (!x.slot.empty()) e["slot"] = x.slot.str();
         a.push_back(e);
       }
       return a;

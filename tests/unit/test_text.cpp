@@ -59,18 +59,18 @@ TEST(Text, DiagnosticsKeepValidUtf8OfBoundedLength) {
   EXPECT_THAT(e.message, HasSubstr("\\xFF"));
 }
 
-TEST(Text, SourceFilesAreInternedNames) {
-  const SourceFile a = std::string("graphs/") + "default.yaml";
-  const SourceFile b = "graphs/default.yaml";
-  const SourceFile c = "graphs/taa_only.yaml";
+TEST(Text, SymbolsAreInternedNames) {
+  const Symbol a = std::string("graphs/") + "default.yaml";
+  const Symbol b = "graphs/default.yaml";
+  const Symbol c = "graphs/taa_only.yaml";
   EXPECT_EQ(&a.str(), &b.str());  // one copy of each name, shared by every location in the file
   EXPECT_EQ(a, b);
   EXPECT_FALSE(a == c);
   EXPECT_EQ(a, "graphs/default.yaml");
   EXPECT_EQ(c.str(), "graphs/taa_only.yaml");
-  EXPECT_TRUE(SourceFile().empty());
-  EXPECT_TRUE(SourceFile("").empty());
-  EXPECT_EQ(SourceFile().str(), "");
+  EXPECT_TRUE(Symbol().empty());
+  EXPECT_TRUE(Symbol("").empty());
+  EXPECT_EQ(Symbol().str(), "");
   const SourceLoc loc{"graphs/default.yaml", 3, 5};
   Diagnostic d{Severity::error, loc, "m", ""};
   EXPECT_EQ(format_diagnostic(d), "graphs/default.yaml:3:5: error: m");
