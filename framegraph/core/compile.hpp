@@ -38,7 +38,7 @@ struct ResolvedAccess {
 /// A pass with resolved accesses and the passes it must run after (its dependencies).
 struct ResolvedPass {
   std::string name;
-  std::string type;
+  Symbol type;
   Queue queue = Queue::compute;
   bool side_effect = false;  ///< declared, or writes an imported or exported resource
   std::vector<ResolvedAccess> reads;

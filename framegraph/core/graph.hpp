@@ -100,7 +100,7 @@ struct PassAccess {
 /// One pass: a name, a type (a registry key; empty for an abstract pass), params and accesses.
 struct PassDesc {
   std::string name;
-  std::string type;
+  Symbol type;  ///< a registry key: one pointer, shared by every pass of the type
   Queue queue = Queue::compute;
   std::map<std::string, ParamValue> params;
   std::vector<PassAccess> reads;

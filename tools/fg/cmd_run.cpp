@@ -168,7 +168,7 @@ int parse_reference(const std::string& r, const GraphDesc& g, const Registry& re
   if (out.kind == Reference::Kind::lens) {
     // The lens is the graph's depth-of-field pass's, so the reference and the pass agree.
     for (const auto& p : g.passes) {
-      if (p.type.rfind("dof.", 0) != 0 || !out.lens_pass.empty()) continue;
+      if (p.type.str().rfind("dof.", 0) != 0 || !out.lens_pass.empty()) continue;
       const PassType* type = reg.find(p.type);
       if (!type) continue;
       try {
