@@ -1,8 +1,9 @@
 #pragma once
 // Symbol: an interned name. Every Symbol of one name points at the same process-wide copy of it,
 // so a Symbol is one pointer, copied and compared as one. For names from a bounded vocabulary:
-// source files, and slot names (which pass types declare). The names live for the rest of the
-// process: it keeps one copy of each distinct name it has interned.
+// source files, pass types (registry keys) and slot names (which pass types declare); not for
+// resource or pass names, which a program may generate without bound. The names live for the
+// rest of the process: it keeps one copy of each distinct name it has interned.
 
 #include <cstddef>
 #include <iosfwd>
