@@ -11,7 +11,6 @@ namespace fg {
 // A graph holds several locations per pass; they are copied into every diagnostic.
 static_assert(std::is_trivially_copyable_v<SourceLoc> && sizeof(SourceLoc) <= 16);
 
-
 void Diagnostics::error(SourceLoc loc, std::string message, std::string hint) {
   add({Severity::error, std::move(loc), std::move(message), std::move(hint)});
 }
@@ -30,11 +29,9 @@ void Diagnostics::add(Diagnostic d) {
   };
   bounded(d.message);
   bounded(d.hint);
-  if (const std::string& file = d.loc.file; file.size() > kMaxText || !valid_utf8(file)) {
-    std::string t = file;
-    bounded(t);
-    d.loc.file = t;
-  }
+  std::string file = d.loc.file;
+  bounded(file);
+  if (file != d.loc.file.str()) d.loc.file = file;  // interned again only when cut or escaped
   if (d.severity == Severity::error) ++error_count_;
   items_.push_back(std::move(d));
 }

@@ -5,7 +5,6 @@
 // resource or pass names, which a program may generate without bound. The names live for the
 // rest of the process: it keeps one copy of each distinct name it has interned.
 
-#include <cstddef>
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -23,8 +22,6 @@ class Symbol {
   const std::string& str() const;
   operator const std::string&() const { return str(); }  // NOLINT(google-explicit-constructor)
   bool empty() const { return name_ == nullptr; }
-  std::size_t size() const { return str().size(); }
-  const char* c_str() const { return str().c_str(); }
 
   friend bool operator==(const Symbol& a, const Symbol& b) { return a.name_ == b.name_; }
   friend bool operator==(const Symbol& a, const std::string& b) { return a.str() == b; }

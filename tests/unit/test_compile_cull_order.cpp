@@ -46,7 +46,7 @@ std::vector<std::string> order_names(const CompiledGraph& plan) {
 using Names = std::vector<std::string>;
 
 // ---------------------------------------------------------------------------------------------
-// Culling
+// Building
 
 TEST(Builder, TheBuiltDescriptionHoldsNoSpareCapacity) {
   GraphBuilder b({64, 64});
@@ -64,6 +64,9 @@ TEST(Builder, TheBuiltDescriptionHoldsNoSpareCapacity) {
   EXPECT_EQ(g.passes[5].reads.front().resource, "t4");
   compile_ok(g);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Culling
 
 TEST(Cull, DeadChainIsCulledAndTheOutputChainSurvives) {
   GraphBuilder b;
