@@ -123,43 +123,73 @@ inline double paired_wall_ms(vk::Context& ctx, vk::GpuGraph& with, vk::GpuGraph&
   return paired_wall_ms(ctx, std::vector<vk::GpuGraph*>{&with}, without, frames).front();
 }
 
-/// Wall time of one compute copy of a `format` texture of `extent`: a frame that clears and copies,
-/// minus a frame that only clears. Both passes are callback passes running the backend's own
-/// bypass shaders (util/clear.comp, util/copy.comp).
-inline double copy_ms(vk::Context& ctx, Format format, Extent2D extent, int frames) {
+/// The two graphs a copy is measured with: `fill` clears `src`; with `with_copy`, `copy` then
+/// copies it into `dst`. Both passes are callback passes running the backend's own bypass shaders
+/// (util/clear.comp, util/copy.comp).
+inline GraphDesc copy_graph(bool with_copy, Format format, Extent2D extent, vk::PassLibrary& lib) {
   using Kind = vk::ComputeBinding::Kind;
-  auto build = [&](bool with_copy, vk::PassLibrary& lib) {
-    GraphBuilder b(extent);
-    b.texture("src", format).extent(extent.width, extent.height);
-    b.texture("dst", format).extent(extent.width, extent.height);
-    vk::add_callback_pass(b, lib, "fill", {}, {{"out", "src", Access::storage_write}}, [](vk::CreateContext& cc) {
-      auto pass = std::make_shared<vk::ComputePass>(
-          cc, shaders::util::clear_comp(), std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}}, 0,
-          cc.output("out"));
-      return vk::RecordFn([pass](vk::RecordContext& rc) { pass->record(rc); });
-    });
-    if (with_copy) {
-      vk::add_callback_pass(
-          b, lib, "copy", {{"color", "src"}}, {{"color", "dst", Access::storage_write}}, [](vk::CreateContext& cc) {
-            auto pass = std::make_shared<vk::ComputePass>(
-                cc, shaders::util::copy_comp(),
-                std::vector<vk::ComputeBinding>{{cc.input("color"), Kind::sampled},
-                                                {cc.output("color"), Kind::storage_image}},
-                0, cc.output("color"));
-            return vk::RecordFn([pass](vk::RecordContext& rc) { pass->record(rc); });
-          });
-      b.output("dst");
-    } else {
-      b.output("src");
-    }
-    return std::move(b).build();
-  };
+  GraphBuilder b(extent);
+  b.texture("src", format).extent(extent.width, extent.height);
+  b.texture("dst", format).extent(extent.width, extent.height);
+  vk::add_callback_pass(b, lib, "fill", {}, {{"out", "src", Access::storage_write}}, [](vk::CreateContext& cc) {
+    auto pass = std::make_shared<vk::ComputePass>(
+        cc, shaders::util::clear_comp(), std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}}, 0,
+        cc.output("out"));
+    return vk::RecordFn([pass](vk::RecordContext& rc) { pass->record(rc); });
+  });
+  if (with_copy) {
+    vk::add_callback_pass(
+        b, lib, "copy", {{"color", "src"}}, {{"color", "dst", Access::storage_write}}, [](vk::CreateContext& cc) {
+          auto pass = std::make_shared<vk::ComputePass>(
+              cc, shaders::util::copy_comp(),
+              std::vector<vk::ComputeBinding>{{cc.input("color"), Kind::sampled},
+                                              {cc.output("color"), Kind::storage_image}},
+              0, cc.output("color"));
+          return vk::RecordFn([pass](vk::RecordContext& rc) { pass->record(rc); });
+        });
+    b.output("dst");
+  } else {
+    b.output("src");
+  }
+  return std::move(b).build();
+}
+
+/// Wall time of one compute copy of a `format` texture of `extent`: a frame that clears and copies,
+/// minus a frame that only clears. For benchmarks whose passes are timed by wall clock the same
+/// way; 0 when the difference drowns in the noise.
+inline double copy_ms(vk::Context& ctx, Format format, Extent2D extent, int frames) {
   vk::PassLibrary with_lib, without_lib;
   Diagnostics d;
-  vk::GpuGraph with(ctx, build(true, with_lib), with_lib, {}, d);
-  vk::GpuGraph without(ctx, build(false, without_lib), without_lib, {}, d);
+  vk::GpuGraph with(ctx, copy_graph(true, format, extent, with_lib), with_lib, {}, d);
+  vk::GpuGraph without(ctx, copy_graph(false, format, extent, without_lib), without_lib, {}, d);
   if (!with.ok() || !without.ok()) return 0;
   return std::max(0.0, frame_wall_ms(ctx, with, frames) - frame_wall_ms(ctx, without, frames));
+}
+
+/// GPU time of the same copy as its pass's timestamps give it, passes serialised: the median over
+/// `frames` frames after 3 warm-up frames. The instrument per-pass times are taken with
+/// (GpuGraph::pass_milliseconds), so the ratio of a pass to it compares like with like: at small
+/// sizes the wall-clock difference of copy_ms() is within the noise of a frame's submission and
+/// can come out as 0. 0 when the queue has no timestamps.
+inline double copy_timestamp_ms(vk::Context& ctx, Format format, Extent2D extent, int frames) {
+  vk::PassLibrary lib;
+  Diagnostics d;
+  vk::GpuGraphOptions go;
+  go.serialize_for_timing = true;
+  vk::GpuGraph g(ctx, copy_graph(true, format, extent, lib), lib, go, d);
+  if (!g.ok()) return 0;
+  const auto& order = g.plan().order;
+  std::size_t at = order.size();
+  for (std::size_t i = 0; i < order.size(); ++i)
+    if (g.plan().graph.passes[static_cast<std::size_t>(order[i])].name == "copy") at = i;
+  if (at == order.size()) return 0;
+  vk::Runner run(ctx);
+  std::vector<double> ms;
+  for (int f = 0; f < frames + 3; ++f) {
+    run.run_frame(g, static_cast<std::uint64_t>(f));
+    if (f >= 3) ms.push_back(g.pass_milliseconds()[at]);
+  }
+  return median(ms);
 }
 
 }  // namespace fg::bench

@@ -313,8 +313,9 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
     vo.validation = o_.validate;
     vo.device = o_.device;
     ctx_ = std::make_unique<vk::Context>(vo);
-    // The same-bytes copy: an rgba16f image of the output's size, as the GPU benchmark times it.
-    copy_ms_ = fg::bench::copy_ms(*ctx_, Format::rgba16f, size_, std::max(30, o_.frames));
+    // The same-bytes copy: an rgba16f image of the output's size, timed by its pass's timestamps
+    // like the passes it is compared with.
+    copy_ms_ = fg::bench::copy_timestamp_ms(*ctx_, Format::rgba16f, size_, std::max(30, o_.frames));
   } catch (const vk::Error& e) {
     diags.error({}, std::string("the device: ") + e.what(), "check `vulkaninfo --summary`");
     return;
