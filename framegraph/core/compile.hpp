@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "framegraph/core/graph.hpp"
+#include "framegraph/core/slice.hpp"
 
 namespace fg {
 
@@ -35,28 +36,45 @@ struct ResolvedAccess {
   Symbol slot;  ///< as declared
 };
 
-/// A pass with resolved accesses and the passes it must run after (its dependencies).
+/// A pass with resolved accesses and the passes it must run after (its dependencies). Its lists
+/// are slices of arrays its ValidatedGraph holds (fg::Slice): they read like vectors.
 struct ResolvedPass {
   std::string name;
   Symbol type;
   Queue queue = Queue::compute;
   bool side_effect = false;  ///< declared, or writes an imported or exported resource
-  std::vector<ResolvedAccess> reads;
-  std::vector<ResolvedAccess> writes;
-  std::vector<int> deps;       ///< every ordering constraint (RAW, WAW, WAR): declaration indices, sorted, unique
+  Slice<ResolvedAccess> reads;
+  Slice<ResolvedAccess> writes;
+  Slice<int> deps;  ///< every ordering constraint (RAW, WAW, WAR): declaration indices, sorted, unique
   /// The passes whose results this one builds on: the writers of what it reads, and the previous
   /// writer of what it writes (a write may update part of a resource). Sorted, unique. Culling
   /// follows these; write-after-read edges only order passes and keep nothing alive.
-  std::vector<int> producers;
+  Slice<int> producers;
 };
 
 /// Phase 1 output: names resolved, extents resolved, dependency edges built.
+///
+/// The passes' lists and the resources' writers are slices of three arrays held here (one
+/// allocation each, not several per pass). Moving a ValidatedGraph keeps them valid; a copy's
+/// slices point into the copy's arrays.
 struct ValidatedGraph {
   Extent2D output_size{};
   std::vector<ResolvedResource> resources;
   std::vector<ResolvedPass> passes;
-  std::vector<int> outputs;               ///< resource indices
-  std::vector<std::vector<int>> writers;  ///< per resource: writing passes in version order
+  std::vector<int> outputs;         ///< resource indices
+  std::vector<Slice<int>> writers;  ///< per resource: writing passes in version order
+
+  /// What the slices view: every pass's reads then writes, pass after pass; every pass's
+  /// producers then deps; every resource's writers.
+  std::vector<ResolvedAccess> access_pool;
+  std::vector<int> edge_pool;
+  std::vector<int> writer_pool;
+
+  ValidatedGraph() = default;
+  ValidatedGraph(const ValidatedGraph& other);
+  ValidatedGraph(ValidatedGraph&&) noexcept = default;
+  ValidatedGraph& operator=(const ValidatedGraph& other);
+  ValidatedGraph& operator=(ValidatedGraph&&) noexcept = default;
 };
 
 /// Phase 2 output: what survives.

@@ -88,7 +88,7 @@ std::string to_json(const CompiledGraph& plan, int indent) {
     const bool alive = position[i] >= 0;
     j["order"] = alive ? json(position[i]) : json(nullptr);
     j["culled"] = !alive;
-    auto list = [&](const std::vector<ResolvedAccess>& v) {
+    auto list = [&](const Slice<ResolvedAccess>& v) {
       json a = json::array();
       for (const auto& x : v) {
         json e{{"resource", access_resource_name(plan, x)}, {"access", to_string(x.access)}};

@@ -397,7 +397,12 @@ void resolve_passes(Ctx& c) {
   const auto& g = c.g;
   auto& v = c.v;
   v.passes.resize(g.passes.size());
-  v.writers.assign(v.resources.size(), {});
+  // Every pass's accesses go into one array, reserved at its largest size so the slices taken
+  // from it stay where they point.
+  std::size_t accesses = 0;
+  for (const auto& p : g.passes) accesses += p.reads.size() + p.writes.size();
+  v.access_pool.reserve(accesses);
+  const auto next = [&v] { return v.access_pool.data() + v.access_pool.size(); };
   for (std::size_t i = 0; i < g.passes.size(); ++i) {
     const auto& p = g.passes[i];
     auto& rp = v.passes[i];
@@ -405,26 +410,46 @@ void resolve_passes(Ctx& c) {
     rp.type = p.type;
     rp.queue = p.queue;
     rp.side_effect = p.side_effect;
-    rp.reads.reserve(p.reads.size());
-    rp.writes.reserve(p.writes.size());
+    ResolvedAccess* reads = next();
     for (const auto& a : p.reads) {
       const int ri = resolve_access(c, p, a, false);
-      if (ri >= 0) rp.reads.push_back({ri, a.access, a.prev, -1, a.slot});
+      if (ri >= 0) v.access_pool.push_back({ri, a.access, a.prev, -1, a.slot});
     }
+    rp.reads = {reads, static_cast<std::size_t>(next() - reads)};
+    ResolvedAccess* writes = next();
     for (const auto& a : p.writes) {
       const int ri = resolve_access(c, p, a, true);
       if (ri < 0) continue;
-      rp.writes.push_back({ri, a.access, false, -1, a.slot});
+      v.access_pool.push_back({ri, a.access, false, -1, a.slot});
       const auto& r = v.resources[static_cast<std::size_t>(ri)];
       if (r.imported || r.exported) rp.side_effect = true;
     }
+    rp.writes = {writes, static_cast<std::size_t>(next() - writes)};
     check_layouts(c, p, rp);
-    for (auto& w : rp.writes) {
-      auto& ws = v.writers[static_cast<std::size_t>(w.resource)];
-      if (ws.empty() || ws.back() != static_cast<int>(i)) ws.push_back(static_cast<int>(i));
-      w.version = static_cast<int>(ws.size()) - 1;
-    }
   }
+  // Each resource's writers in declaration order, a pass once however often it writes the
+  // resource (writing it twice is an error reported above): counted, then filled, into one array.
+  // A write's version is its pass's place among them.
+  const std::size_t n = v.resources.size();
+  std::vector<std::size_t> begin(n + 1, 0);
+  std::vector<int> last(n, -1);
+  for (std::size_t i = 0; i < v.passes.size(); ++i)
+    for (const auto& w : v.passes[i].writes) {
+      const auto r = static_cast<std::size_t>(w.resource);
+      if (last[r] != static_cast<int>(i)) ++begin[r + 1], last[r] = static_cast<int>(i);
+    }
+  for (std::size_t r = 0; r < n; ++r) begin[r + 1] += begin[r];
+  v.writer_pool.assign(begin[n], -1);
+  std::vector<std::size_t> fill(begin.begin(), begin.end() - 1);
+  std::fill(last.begin(), last.end(), -1);
+  for (std::size_t i = 0; i < v.passes.size(); ++i)
+    for (auto& w : v.passes[i].writes) {
+      const auto r = static_cast<std::size_t>(w.resource);
+      if (last[r] != static_cast<int>(i)) v.writer_pool[fill[r]++] = static_cast<int>(i), last[r] = static_cast<int>(i);
+      w.version = static_cast<int>(fill[r] - begin[r]) - 1;
+    }
+  v.writers.resize(n);
+  for (std::size_t r = 0; r < n; ++r) v.writers[r] = {v.writer_pool.data() + begin[r], begin[r + 1] - begin[r]};
 }
 
 // A read sees the newest version written by a pass declared before it; with none before, the
@@ -492,33 +517,61 @@ void build_edges(ValidatedGraph& v) {
       for (const auto& a : v.passes[i].reads)
         if (counted(a)) readers[fill[slot_of(a)]++] = static_cast<int>(i);
   }
+  // Every pass's producers, then its deps, into one array: reserved at a bound first (a
+  // producer per access, the readers each write waits for, the producers again), so the slices
+  // stay where they point; trimmed to its length at the end.
+  auto& pool = v.edge_pool;
+  {
+    std::size_t bound = 0;
+    for (const auto& rp : v.passes) {
+      bound += 2 * (rp.reads.size() + rp.writes.size());
+      for (const auto& w : rp.writes) {
+        const std::size_t s = base[static_cast<std::size_t>(w.resource)] + static_cast<std::size_t>(w.version);
+        bound += offset[s + 1] - offset[s];
+      }
+    }
+    pool.reserve(bound);
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> at(v.passes.size());  // producers' start, deps' start
   for (std::size_t i = 0; i < v.passes.size(); ++i) {
-    auto& rp = v.passes[i];
-    rp.producers.reserve(rp.reads.size() + rp.writes.size());
+    const auto& rp = v.passes[i];
+    // The list from `first` to the end of the pool, sorted, without repeats or the pass itself.
+    auto tidy = [&](std::size_t first) {
+      const auto b = pool.begin() + static_cast<std::ptrdiff_t>(first);
+      if (pool.size() - first <= 16) {  // the usual few edges: insertion sort, no std::sort set-up
+        for (auto x = b; x != pool.end(); ++x)
+          for (auto y = x; y != b && *(y - 1) > *y; --y) std::iter_swap(y - 1, y);
+      } else {
+        std::sort(b, pool.end());
+      }
+      auto e = std::unique(b, pool.end());
+      e = std::remove(b, e, static_cast<int>(i));
+      pool.erase(e, pool.end());
+    };
+    const std::size_t producers = pool.size();
     for (const auto& a : rp.reads) {
       if (!a.prev && a.version >= 0)
-        rp.producers.push_back(v.writers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version)]);
+        pool.push_back(v.writers[static_cast<std::size_t>(a.resource)][static_cast<std::size_t>(a.version)]);
     }
-    for (const auto& w : rp.writes) {
-      const auto r = static_cast<std::size_t>(w.resource);
+    for (const auto& w : rp.writes)
       if (w.version > 0)
-        rp.producers.push_back(v.writers[r][static_cast<std::size_t>(w.version - 1)]);  // write after write
-      const std::size_t s = base[r] + static_cast<std::size_t>(w.version);  // readers of the version before
-      for (std::size_t k = offset[s]; k < offset[s + 1]; ++k) rp.deps.push_back(readers[k]);  // write after read
+        pool.push_back(v.writers[static_cast<std::size_t>(w.resource)][static_cast<std::size_t>(w.version - 1)]);
+    tidy(producers);
+    const std::size_t deps = pool.size();
+    for (const auto& w : rp.writes) {
+      const std::size_t s = base[static_cast<std::size_t>(w.resource)] + static_cast<std::size_t>(w.version);
+      for (std::size_t k = offset[s]; k < offset[s + 1]; ++k) pool.push_back(readers[k]);  // write after read
     }
-    auto tidy = [&](std::vector<int>& list) {
-      if (list.size() <= 16) {  // the usual few edges: insertion sort, no std::sort set-up
-        for (std::size_t a = 1; a < list.size(); ++a)
-          for (std::size_t b = a; b > 0 && list[b - 1] > list[b]; --b) std::swap(list[b - 1], list[b]);
-      } else {
-        std::sort(list.begin(), list.end());
-      }
-      list.erase(std::unique(list.begin(), list.end()), list.end());
-      list.erase(std::remove(list.begin(), list.end(), static_cast<int>(i)), list.end());
-    };
-    tidy(rp.producers);
-    rp.deps.insert(rp.deps.end(), rp.producers.begin(), rp.producers.end());
-    tidy(rp.deps);
+    for (std::size_t k = producers; k < deps; ++k) pool.push_back(pool[k]);
+    tidy(deps);
+    at[i] = {producers, deps};
+  }
+  pool.shrink_to_fit();  // the bound's spare room goes; the slices are taken from where it ends up
+  for (std::size_t i = 0; i < v.passes.size(); ++i) {
+    const auto [producers, deps] = at[i];
+    const std::size_t end = i + 1 < v.passes.size() ? at[i + 1].first : pool.size();
+    v.passes[i].producers = {pool.data() + producers, deps - producers};
+    v.passes[i].deps = {pool.data() + deps, end - deps};
   }
 }
 
@@ -647,6 +700,29 @@ void check_outputs_written(Ctx& c) {
 }
 
 }  // namespace
+
+ValidatedGraph::ValidatedGraph(const ValidatedGraph& o)
+    : output_size(o.output_size),
+      resources(o.resources),
+      passes(o.passes),
+      outputs(o.outputs),
+      writers(o.writers),
+      access_pool(o.access_pool),
+      edge_pool(o.edge_pool),
+      writer_pool(o.writer_pool) {
+  for (auto& p : passes) {
+    p.reads = p.reads.rebased(o.access_pool.data(), access_pool.data());
+    p.writes = p.writes.rebased(o.access_pool.data(), access_pool.data());
+    p.deps = p.deps.rebased(o.edge_pool.data(), edge_pool.data());
+    p.producers = p.producers.rebased(o.edge_pool.data(), edge_pool.data());
+  }
+  for (auto& w : writers) w = w.rebased(o.writer_pool.data(), writer_pool.data());
+}
+
+ValidatedGraph& ValidatedGraph::operator=(const ValidatedGraph& o) {
+  if (this != &o) *this = ValidatedGraph(o);
+  return *this;
+}
 
 ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags) {
   ValidatedGraph v;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,70 @@ TEST(Builder, TheBuiltDescriptionHoldsNoSpareCapacity) {
   EXPECT_EQ(g.resources.capacity(), g.resources.size());
   EXPECT_EQ(g.passes[5].reads.front().resource, "t4");
   compile_ok(g);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The validated graph's lists
+
+// A pass's reads, writes, deps and producers, and a resource's writers, are slices of arrays the
+// validated graph holds. A copy (or a copy-assigned graph) points into arrays of its own, equal
+// to the original's and whole after the original is gone; a move keeps them.
+TEST(Validated, ACopyHoldsListsOfItsOwnAndAMoveKeepsThem) {
+  GraphBuilder b;
+  b.texture("x", Format::rgba16f).history();
+  b.texture("y", Format::rgba8);
+  b.pass("w0").write("x");
+  b.pass("mix").read("x").read_prev("x").write("y");
+  b.pass("w1").read("y").write("x", Access::color);
+  b.output("x");
+  auto original = std::make_unique<ValidatedGraph>(compile_ok(b.build()).graph);
+  struct Lists {
+    std::vector<int> reads, writes, deps, producers;
+  };
+  const auto lists_of = [](const ValidatedGraph& g) {
+    std::vector<Lists> out;
+    for (const auto& p : g.passes) {
+      Lists l;
+      for (const auto& a : p.reads) l.reads.push_back(a.resource * 100 + a.version + (a.prev ? 50 : 0));
+      for (const auto& a : p.writes) l.writes.push_back(a.resource * 100 + a.version);
+      l.deps.assign(p.deps.begin(), p.deps.end());
+      l.producers.assign(p.producers.begin(), p.producers.end());
+      out.push_back(l);
+    }
+    return out;
+  };
+  const auto within = [](const auto* p, const auto& pool) {
+    return p >= pool.data() && p <= pool.data() + pool.size();
+  };
+  const auto expect_own = [&](const ValidatedGraph& g, const std::vector<Lists>& want, const char* what) {
+    SCOPED_TRACE(what);
+    ASSERT_EQ(g.passes.size(), want.size());
+    const auto got = lists_of(g);
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      const auto& p = g.passes[i];
+      EXPECT_EQ(got[i].reads, want[i].reads) << p.name;
+      EXPECT_EQ(got[i].writes, want[i].writes) << p.name;
+      EXPECT_EQ(got[i].deps, want[i].deps) << p.name;
+      EXPECT_EQ(got[i].producers, want[i].producers) << p.name;
+      EXPECT_TRUE(within(p.reads.data(), g.access_pool) && within(p.writes.data(), g.access_pool)) << p.name;
+      EXPECT_TRUE(within(p.deps.data(), g.edge_pool) && within(p.producers.data(), g.edge_pool)) << p.name;
+    }
+    EXPECT_EQ(g.writers[0], std::vector<int>({0, 2}));
+    EXPECT_TRUE(within(g.writers[0].data(), g.writer_pool));
+  };
+  const auto want = lists_of(*original);
+  // w0 writes x (version 0); mix reads it and last frame's copy; w1 rewrites x after mix read it.
+  EXPECT_EQ(want[1].reads, std::vector<int>({0, 50 - 1}));
+  EXPECT_EQ(want[2].deps, std::vector<int>({0, 1}));
+  EXPECT_EQ(want[2].producers, std::vector<int>({0, 1}));
+  ValidatedGraph copy = *original;
+  ValidatedGraph assigned;
+  assigned = *original;
+  original.reset();
+  expect_own(copy, want, "copy");
+  expect_own(assigned, want, "copy-assigned");
+  const ValidatedGraph moved = std::move(copy);
+  expect_own(moved, want, "moved");
 }
 
 // ---------------------------------------------------------------------------------------------
