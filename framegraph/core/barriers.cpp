@@ -96,6 +96,7 @@ SimState simulate(SimState st, std::span<const Use> uses, bool image, Emit&& emi
 // Memory ranges of one heap, painted with the resource that used them last.
 class Painter {
  public:
+
   // Resources that last used any part of [begin, end); returns whether all of it was covered.
   template <typename Out>
   bool query(std::uint64_t begin, std::uint64_t end, Out& out) const {
@@ -112,6 +113,11 @@ class Painter {
     return covered >= end - begin;
   }
   void paint(std::uint64_t begin, std::uint64_t end, int id) {
+    // The same range as the last user's (resources of one size taking turns): only the name changes.
+    if (const auto it = spans_.find(begin); it != spans_.end() && it->second.first == end) {
+      it->second.second = id;
+      return;
+    }
     // Split spans straddling the edges, then replace everything inside.
     split(begin);
     split(end);
@@ -147,7 +153,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
 
   // Uses per physical resource, accesses of one pass merged into one state: resource i's are
   // use_list[use_begin[i] .. use_begin[i] + use_count[i]).
-  std::vector<std::size_t> use_begin(n + 1, 0), use_count(n, 0);
+  std::vector<std::uint32_t> use_begin(n + 1, 0), use_count(n, 0);
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
     for (const auto* list : {&rp.reads, &rp.writes})
@@ -194,9 +200,23 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   };
   auto no_emit = [](int, const Barrier&) {};
 
-  // End-of-frame state of every resource: what later resources in the same memory wait for, and
-  // what a history copy carries into the next frame.
-  std::vector<SimState> final_state(n);
+  // End-of-frame state of every resource: what later resources in the same memory wait for (all
+  // that is kept of most), and, whole, what a history resource's current copy carries into the
+  // next frame as its previous copy (kept for those alone, in index order).
+  struct Pending {
+    StageMask stages = kStageNone;
+    AccessMask access = kAccessNone;
+  };
+  std::vector<Pending> final_pending(n);
+  std::vector<std::pair<std::size_t, SimState>> carried;
+  const auto carried_into_prev = [&](std::size_t prev) -> SimState {
+    const auto cur = static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(phys[prev].logical)]);
+    const auto it = std::lower_bound(carried.begin(), carried.end(), cur,
+                                     [](const std::pair<std::size_t, SimState>& c, std::size_t i) { return c.first < i; });
+    SimState st = it != carried.end() && it->first == cur ? it->second : fresh(prev);
+    st.aliased = false;
+    return st;
+  };
   // The barrier that hands an imported or exported resource back to the engine at frame end.
   auto exit_barrier = [&](std::size_t i, const SimState& end) -> std::optional<Barrier> {
     const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
@@ -228,15 +248,18 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     if (auto b = exit_barrier(i, end)) end = after_exit(end, *b);
     return end;
   };
+  const auto store_end = [&](std::size_t i, const SimState& end) {
+    final_pending[i] = {end.dep_stages | end.read_stages, end.dep_access};
+  };
   // Current copies first: a previous copy starts each frame as its current copy ended the last.
-  for (std::size_t i = 0; i < n; ++i)
-    if (phys[i].role != Role::history_prev) final_state[i] = simulate_frame(i, fresh(i));
   for (std::size_t i = 0; i < n; ++i) {
-    if (phys[i].role != Role::history_prev) continue;
-    SimState start = final_state[static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(phys[i].logical)])];
-    start.aliased = false;
-    final_state[i] = simulate_frame(i, start);
+    if (phys[i].role == Role::history_prev) continue;
+    const SimState end = simulate_frame(i, fresh(i));
+    store_end(i, end);
+    if (life.prev_of[static_cast<std::size_t>(phys[i].logical)] >= 0) carried.emplace_back(i, end);
   }
+  for (std::size_t i = 0; i < n; ++i)
+    if (phys[i].role == Role::history_prev) store_end(i, simulate_frame(i, carried_into_prev(i)));
 
   // Who used each memory range before: painted in first-use order per heap.
   std::vector<int> by_first(n);
@@ -257,9 +280,9 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   auto fold = [&](std::size_t i) {
     auto& in = incoming[i];
     for (int q : found) {
-      const auto& fq = final_state[static_cast<std::size_t>(q)];
-      in.stages |= fq.dep_stages | fq.read_stages;
-      in.access |= fq.dep_access;
+      const auto& fq = final_pending[static_cast<std::size_t>(q)];
+      in.stages |= fq.stages;
+      in.access |= fq.access;
       in.aliased = in.aliased || q != static_cast<int>(i);
     }
   };
@@ -298,8 +321,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       st.dep_stages = res.entry.stages;
       st.dep_access = res.entry.access & kWriteBits;
     } else if (p.role == Role::history_prev) {
-      st = final_state[static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(p.logical)])];
-      st.aliased = false;
+      st = carried_into_prev(i);
     } else {
       st.dep_stages |= incoming[i].stages;
       st.dep_access |= incoming[i].access;
@@ -309,7 +331,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   };
   // The simulation is cheap against an allocation: it runs once to count each position's
   // barriers, so that every position's list is allocated once at its size, and once to emit.
-  std::vector<std::size_t> per_pos(order.size(), 0);
+  std::vector<std::uint32_t> per_pos(order.size(), 0);
   for (std::size_t i = 0; i < n; ++i)
     simulate(start_state(i), uses(i), is_image(i), [&per_pos](int pos, const Barrier&) {
       ++per_pos[static_cast<std::size_t>(pos)];

@@ -158,11 +158,11 @@ struct Barrier {
   int resource = -1;  ///< physical index
   Layout old_layout = Layout::undefined;
   Layout new_layout = Layout::undefined;
+  bool aliasing = false;  ///< the resource takes over memory another resource used
   StageMask src_stages = kStageNone;
   StageMask dst_stages = kStageNone;
   AccessMask src_access = kAccessNone;
   AccessMask dst_access = kAccessNone;
-  bool aliasing = false;  ///< the resource takes over memory another resource used
 };
 
 /// Phase 6 output: per scheduled pass, the barriers recorded right before it; and the barriers
