@@ -12,7 +12,11 @@
 namespace fg {
 namespace {
 
-std::uint64_t align_up(std::uint64_t x, std::uint64_t a) { return a <= 1 ? x : (x + a - 1) / a * a; }
+std::uint64_t align_up(std::uint64_t x, std::uint64_t a) {
+  if (a <= 1) return x;
+  if ((a & (a - 1)) == 0) return (x + a - 1) & ~(a - 1);  // the usual power of two: no division
+  return (x + a - 1) / a * a;
+}
 
 std::uint64_t add_saturating(std::uint64_t a, std::uint64_t b) { return b > UINT64_MAX - a ? UINT64_MAX : a + b; }
 
@@ -348,13 +352,20 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
   }
 
   // Without aliasing: the reference the aliased plan is measured against (padding included).
-  Placer flat{phys, life, opts, {}, {}};
-  flat.plan.placements = sized;
-  flat.unaliased(placeable);
-  const std::uint64_t unaliased = flat.total();
-  MemoryPlan plan = std::move(flat.plan);
-  plan.unaliased_bytes = unaliased;
-  if (opts.alias) {
+  const auto unaliased_plan = [&](std::vector<Placement> placements) {
+    Placer flat{phys, life, opts, {}, {}};
+    flat.plan.placements = std::move(placements);
+    flat.unaliased(placeable);
+    flat.plan.unaliased_bytes = flat.total();
+    return std::move(flat.plan);
+  };
+  MemoryPlan plan;
+  if (!opts.alias) {
+    plan = unaliased_plan(std::move(sized));
+  } else {
+    // Only the unaliased total is kept while the aliased plan is made: its placements are made
+    // again in the rare case that they win.
+    const std::uint64_t unaliased = unaliased_plan(sized).unaliased_bytes;
     Placer packed{phys, life, opts, {}, {}};
     packed.plan.placements = std::move(sized);
     packed.aliased(placeable, last_pos);
@@ -362,6 +373,9 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
     if (packed.total() <= unaliased) {
       plan = std::move(packed.plan);
       plan.unaliased_bytes = unaliased;
+    } else {
+      for (auto& pl : packed.plan.placements) pl.heap = -1, pl.offset = 0;
+      plan = unaliased_plan(std::move(packed.plan.placements));
     }
   }
   for (const auto& h : plan.heaps) plan.aliased_bytes = add_saturating(plan.aliased_bytes, h.bytes);
