@@ -80,7 +80,7 @@ scene::Runtime runtime(const Settings& s, Diagnostics& diags) {
 }
 
 Pipeline::Pipeline(vk::Context& ctx, const Settings& s, Diagnostics& diags, const vk::PassLibrary& lib)
-    : ctx_(ctx), settings_(s), graph_(study::graph(s)), rt_(std::make_unique<scene::Runtime>(runtime(s, diags))) {
+    : settings_(s), graph_(study::graph(s)), rt_(std::make_unique<scene::Runtime>(runtime(s, diags))) {
   if (diags.has_errors()) return;
   vk::GpuGraphOptions o;
   o.compile.output_size = s.size;

@@ -69,7 +69,6 @@ class Pipeline {
   vk::GpuGraph& gpu() { return *gpu_; }
 
  private:
-  vk::Context& ctx_;
   Settings settings_;
   GraphDesc graph_;
   std::unique_ptr<scene::Runtime> rt_;  // passes hold its address

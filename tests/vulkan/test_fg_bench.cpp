@@ -324,9 +324,10 @@ TEST(FgTune, GenerousTightAndImpossibleBudgets) {
   for (const auto& r : doc["results"]) least = std::min(least, error_of(r));
   EXPECT_EQ(error_of(*find_result(doc, generous)), least) << "a generous budget takes the least error";
   EXPECT_EQ(label_of(tuned_params()), generous) << read_text(out + "/tuned.yaml");
-  if (generous != "as written")
+  if (generous != "as written") {
     EXPECT_NE(read_text(out + "/tuned.yaml").find("# fg tune: was"), std::string::npos)
         << "each changed param says what it was and what it measured";
+  }
 
   // Tight: between the fastest graph's time and the generous choice's.
   double fastest = INFINITY;
@@ -346,10 +347,12 @@ TEST(FgTune, GenerousTightAndImpossibleBudgets) {
   EXPECT_NE(tight, generous);
   EXPECT_LE((*t)["frame_ms"].get<double>(), budget) << "the choice fits the budget as measured";
   EXPECT_GE(error_of(*t), least);
-  for (const auto& r : doc["results"])
-    if (r["frame_ms"].get<double>() <= budget)
+  for (const auto& r : doc["results"]) {
+    if (r["frame_ms"].get<double>() <= budget) {
       EXPECT_LE(error_of(*t), error_of(r)) << "no graph measured within the budget has less error: "
                                            << r["combination"];
+    }
+  }
   EXPECT_EQ(label_of(tuned_params()), tight);
 
   // Impossible.
