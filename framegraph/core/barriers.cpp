@@ -96,7 +96,6 @@ SimState simulate(SimState st, std::span<const Use> uses, bool image, Emit&& emi
 // Memory ranges of one heap, painted with the resource that used them last.
 class Painter {
  public:
-
   // Resources that last used any part of [begin, end); returns whether all of it was covered.
   template <typename Out>
   bool query(std::uint64_t begin, std::uint64_t end, Out& out) const {
@@ -211,8 +210,9 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   std::vector<std::pair<std::size_t, SimState>> carried;
   const auto carried_into_prev = [&](std::size_t prev) -> SimState {
     const auto cur = static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(phys[prev].logical)]);
-    const auto it = std::lower_bound(carried.begin(), carried.end(), cur,
-                                     [](const std::pair<std::size_t, SimState>& c, std::size_t i) { return c.first < i; });
+    const auto it =
+        std::lower_bound(carried.begin(), carried.end(), cur,
+                         [](const std::pair<std::size_t, SimState>& c, std::size_t i) { return c.first < i; });
     SimState st = it != carried.end() && it->first == cur ? it->second : fresh(prev);
     st.aliased = false;
     return st;

@@ -39,9 +39,7 @@ class Slice {
   T& back() const { return data_[size_ - 1]; }
 
   /// The same run in a copy of its array: `to` is the copy's first element, `from` the original's.
-  Slice rebased(const value_type* from, T* to) const {
-    return data_ ? Slice(to + (data_ - from), size_) : Slice();
-  }
+  Slice rebased(const value_type* from, T* to) const { return data_ ? Slice(to + (data_ - from), size_) : Slice(); }
 
   friend bool operator==(const Slice& a, const Slice& b) { return std::equal(a.begin(), a.end(), b.begin(), b.end()); }
   friend bool operator==(const Slice& a, const std::vector<value_type>& b) {

@@ -1,7 +1,7 @@
 #include "framegraph/core/symbol.hpp"
 
-#include <mutex>
 #include <functional>
+#include <mutex>
 #include <ostream>
 #include <string_view>
 #include <unordered_set>
@@ -20,7 +20,8 @@ Symbol::Symbol(std::string_view name) {
   if (name.empty()) return;
   // Node-based, so a name's address stays put as the set grows; never shrinks.
   static std::mutex mutex;
-  static auto* names = new std::unordered_set<std::string, NameHash, std::equal_to<>>();  // outlives every static Symbol
+  static auto* names =
+      new std::unordered_set<std::string, NameHash, std::equal_to<>>();  // outlives every static Symbol
   const std::lock_guard<std::mutex> lock(mutex);
   // Found first: emplace would make a node (an allocation) only to drop it for a known name.
   auto it = names->find(name);

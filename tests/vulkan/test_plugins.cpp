@@ -147,7 +147,7 @@ TEST(Plugins, BrokenPluginsAreClearErrorsNamingTheFile) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.plugin);
     for (const std::string& cmd : {"run " + graph + " --size 64x36 --out " + ::testing::TempDir() + "plugin_broken_out",
-                                  std::string("passes"), "validate " + graph}) {
+                                   std::string("passes"), "validate " + graph}) {
       std::string log;
       EXPECT_EQ(run_fg(cmd + " --plugin " + c.plugin, &log), 1) << log;
       EXPECT_NE(log.find(c.plugin + ": error:"), std::string::npos) << "the error names the file:\n" << log;
