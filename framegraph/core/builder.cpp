@@ -75,27 +75,30 @@ PassBuilder& PassBuilder::reported() {
 }
 
 namespace {
-// Passes usually read a few resources: room for some at the first read, not a reallocation at
-// each of the first ones.
-void add_access(std::vector<PassAccess>& list, PassAccess a) {
-  if (list.capacity() == 0) list.reserve(2);
-  list.push_back(std::move(a));
+// Passes usually read a few resources and write one: room for `room` at the first access, not a
+// reallocation at each of the first ones. Made in place: no temporary to move in and destroy.
+PassAccess* add_access(std::vector<PassAccess>& list, std::size_t room, const std::string& resource, Access a, bool prev,
+                       const std::string& slot) {
+  if (list.capacity() == 0) list.reserve(room);
+  PassAccess& x = list.emplace_back();
+  x.resource = resource;
+  x.access = a;
+  x.prev = prev;
+  x.slot = slot;
+  return &x;
 }
 }  // namespace
 
 PassBuilder& PassBuilder::read(const std::string& resource, Access a, const std::string& slot) {
-  add_access(p().reads, {resource, a, false, slot, {}});
-  last_ = &p().reads.back();
+  last_ = add_access(p().reads, 2, resource, a, false, slot);
   return *this;
 }
 PassBuilder& PassBuilder::read_prev(const std::string& resource, Access a, const std::string& slot) {
-  add_access(p().reads, {resource, a, true, slot, {}});
-  last_ = &p().reads.back();
+  last_ = add_access(p().reads, 2, resource, a, true, slot);
   return *this;
 }
 PassBuilder& PassBuilder::write(const std::string& resource, Access a, const std::string& slot) {
-  p().writes.push_back({resource, a, false, slot, {}});
-  last_ = &p().writes.back();
+  last_ = add_access(p().writes, 1, resource, a, false, slot);
   return *this;
 }
 PassBuilder& PassBuilder::queue(Queue q) {
@@ -125,28 +128,25 @@ GraphBuilder::GraphBuilder(Extent2D output_size, std::string source) {
 }
 
 ResourceBuilder GraphBuilder::texture(const std::string& name, Format format) {
-  ResourceDesc r;
+  ResourceDesc& r = g_.resources.emplace_back();
   r.name = name;
   r.kind = ResourceKind::texture;
   r.format = format;
-  g_.resources.push_back(std::move(r));
   return ResourceBuilder(&g_, g_.resources.size() - 1);
 }
 
 ResourceBuilder GraphBuilder::buffer(const std::string& name, std::uint64_t bytes) {
-  ResourceDesc r;
+  ResourceDesc& r = g_.resources.emplace_back();
   r.name = name;
   r.kind = ResourceKind::buffer;
   r.buffer_bytes = bytes;
-  g_.resources.push_back(std::move(r));
   return ResourceBuilder(&g_, g_.resources.size() - 1);
 }
 
 PassBuilder GraphBuilder::pass(const std::string& name, const std::string& type) {
-  PassDesc p;
+  PassDesc& p = g_.passes.emplace_back();
   p.name = name;
   p.type = type;
-  g_.passes.push_back(std::move(p));
   return PassBuilder(&g_, g_.passes.size() - 1);
 }
 
