@@ -42,11 +42,15 @@ std::string where(const SourceLoc& l) {
 // then quote a name without escaping.
 constexpr std::size_t kMaxNameBytes = 128;
 
-bool name_char(char ch) {
-  const auto u = static_cast<unsigned char>(ch);
-  return (u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z') || (u >= '0' && u <= '9') || ch == '_' || ch == '-' ||
-         ch == '.' || ch == ':' || ch == '/';
-}
+constexpr std::array<bool, 256> kNameChars = [] {
+  std::array<bool, 256> t{};
+  for (int u = 0; u < 256; ++u)
+    t[static_cast<std::size_t>(u)] = (u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z') || (u >= '0' && u <= '9') ||
+                                     u == '_' || u == '-' || u == '.' || u == ':' || u == '/';
+  return t;
+}();
+
+bool name_char(char ch) { return kNameChars[static_cast<unsigned char>(ch)]; }
 
 /// Reports a name that breaks the rule and returns false.
 bool check_name(Ctx& c, const SourceLoc& loc, const std::string& name, const char* what) {

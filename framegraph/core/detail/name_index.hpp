@@ -4,11 +4,37 @@
 // allocation for the whole table instead of one node per name.
 
 #include <cstddef>
-#include <functional>
+#include <cstdint>
+#include <cstring>
 #include <string_view>
 #include <vector>
 
 namespace fg::detail {
+
+/// A hash for short names, inline: eight bytes at a time, each word mixed by a multiply and a
+/// shift. Names are mostly under 16 bytes, where std::hash's out-of-line general-purpose hash
+/// costs several times as much; the table's quality needs only well-spread low bits.
+inline std::size_t hash_name(std::string_view s) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull ^ s.size();
+  const char* p = s.data();
+  std::size_t n = s.size();
+  const auto mix = [&h](std::uint64_t k) {
+    h = (h ^ k) * 0xbf58476d1ce4e5b9ull;
+    h ^= h >> 29;
+  };
+  for (; n >= 8; p += 8, n -= 8) {
+    std::uint64_t k;
+    std::memcpy(&k, p, 8);
+    mix(k);
+  }
+  if (n > 0) {
+    std::uint64_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) k |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[i])) << (8 * i);
+    mix(k);
+  }
+  h *= 0x94d049bb133111ebull;
+  return static_cast<std::size_t>(h ^ (h >> 32));
+}
 
 class NameIndex {
  public:
@@ -24,7 +50,7 @@ class NameIndex {
   /// Inserts `name` -> `value` unless the name is present; returns the value stored for it.
   int insert(std::string_view name, int value) {
     if ((size_ + 1) * 2 > slots_.size()) rehash(slots_.size() * 2);
-    const std::size_t h = std::hash<std::string_view>{}(name);
+    const std::size_t h = hash_name(name);
     for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
       Slot& s = slots_[i];
       if (s.value < 0) {
@@ -39,7 +65,7 @@ class NameIndex {
   /// The value stored for `name`, or -1.
   int find(std::string_view name) const {
     if (size_ == 0) return -1;
-    const std::size_t h = std::hash<std::string_view>{}(name);
+    const std::size_t h = hash_name(name);
     for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
       const Slot& s = slots_[i];
       if (s.value < 0) return -1;
