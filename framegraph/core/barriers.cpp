@@ -4,6 +4,7 @@
 // takes over aliased memory starts from UNDEFINED and waits for the previous occupants.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <map>
 #include <optional>
 #include <span>
@@ -17,6 +18,7 @@ namespace {
 constexpr AccessMask kWriteBits = kAccessShaderStorageWrite | kAccessColorAttachmentWrite | kAccessDepthStencilWrite |
                                   kAccessTransferWrite | kAccessMemoryWrite;
 constexpr int kStageBits = 8;
+constexpr std::uint32_t kStageBitMask = (1u << kStageBits) - 1;
 
 struct Use {
   int pos;
@@ -33,13 +35,14 @@ struct SimState {
   bool aliased = false;                          // the first barrier takes memory over from other resources
 
   void reset_visible() { visible.fill(kAccessNone); }
+  // Both visit the set stage bits only (a use has one or two).
   void make_visible(StageMask stages, AccessMask access) {
-    for (int s = 0; s < kStageBits; ++s)
-      if (stages & (1u << s)) visible[static_cast<std::size_t>(s)] |= access;
+    for (auto m = static_cast<std::uint32_t>(stages) & kStageBitMask; m != 0; m &= m - 1)
+      visible[static_cast<std::size_t>(std::countr_zero(m))] |= access;
   }
   bool sees(StageMask stages, AccessMask access) const {
-    for (int s = 0; s < kStageBits; ++s)
-      if ((stages & (1u << s)) && (access & ~visible[static_cast<std::size_t>(s)])) return false;
+    for (auto m = static_cast<std::uint32_t>(stages) & kStageBitMask; m != 0; m &= m - 1)
+      if (access & ~visible[static_cast<std::size_t>(std::countr_zero(m))]) return false;
     return true;
   }
 };
@@ -264,9 +267,12 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   // Who used each memory range before: painted in first-use order per heap.
   std::vector<int> by_first(n);
   for (std::size_t i = 0; i < n; ++i) by_first[i] = static_cast<int>(i);
-  std::stable_sort(by_first.begin(), by_first.end(), [&](int a, int b) {
+  const auto earlier = [&](int a, int b) {
     return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use;
-  });
+  };
+  // Often in order already (resources declared as they are first used); a stable sort would keep it.
+  if (!std::is_sorted(by_first.begin(), by_first.end(), earlier))
+    std::stable_sort(by_first.begin(), by_first.end(), earlier);
   std::vector<Painter> painters(mem.heaps.size());
   // What each resource waits for from those before it in its memory: their end-of-frame states,
   // folded as they are found.

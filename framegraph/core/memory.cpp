@@ -129,10 +129,13 @@ struct Placer {
   void unaliased(const std::vector<int>& placeable) {
     place_history(placeable);
     std::vector<int> order = placeable;
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const auto more_aligned = [&](int a, int b) {
       return plan.placements[static_cast<std::size_t>(a)].alignment >
              plan.placements[static_cast<std::size_t>(b)].alignment;
-    });
+    };
+    // Usually one alignment throughout: already in order, and a stable sort would leave it so.
+    if (!std::is_sorted(order.begin(), order.end(), more_aligned))
+      std::stable_sort(order.begin(), order.end(), more_aligned);
     int heap = -1;
     std::uint64_t cursor = 0;
     for (int i : order) {
