@@ -96,50 +96,98 @@ SimState simulate(SimState st, std::span<const Use> uses, bool image, Emit&& emi
   return st;
 }
 
-// Memory ranges of one heap, painted with the resource that used them last.
+// Memory ranges of one heap, painted with the resource that used them last, as disjoint spans
+// sorted by offset. Most heaps hold few distinct ranges (resources of a few sizes take turns in
+// the same places): those spans live in a short vector, with no allocation per span. A heap
+// that grows past kFlatSpans (many resources alive at once, each in its own range) moves them
+// into a map, where a paint in the middle costs O(log n) instead of moving the spans after it.
 class Painter {
  public:
   // Resources that last used any part of [begin, end); returns whether all of it was covered.
   template <typename Out>
   bool query(std::uint64_t begin, std::uint64_t end, Out& out) const {
     std::uint64_t covered = 0;
-    auto it = spans_.upper_bound(begin);
-    if (it != spans_.begin()) --it;
-    for (; it != spans_.end() && it->first < end; ++it) {
-      const auto [s, e_id] = *it;
-      const auto [e, id] = e_id;
-      if (e <= begin) continue;
-      covered += std::min(e, end) - std::max(s, begin);
+    const auto visit = [&](std::uint64_t b, std::uint64_t e, int id) {
+      covered += std::min(e, end) - std::max(b, begin);
       if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
+    };
+    if (tree_.empty()) {
+      for (auto it = first_reaching(begin); it != flat_.end() && it->begin < end; ++it) visit(it->begin, it->end, it->id);
+    } else {
+      auto it = tree_.upper_bound(begin);
+      if (it != tree_.begin()) --it;
+      for (; it != tree_.end() && it->first < end; ++it)
+        if (it->second.first > begin) visit(it->first, it->second.first, it->second.second);
     }
     return covered >= end - begin;
   }
   void paint(std::uint64_t begin, std::uint64_t end, int id) {
-    // The same range as the last user's (resources of one size taking turns): only the name changes.
-    if (const auto it = spans_.find(begin); it != spans_.end() && it->second.first == end) {
+    if (tree_.empty() && flat_.size() < kFlatSpans) {
+      paint_flat(begin, end, id);
+      return;
+    }
+    if (tree_.empty())
+      for (const auto& sp : flat_) tree_.emplace_hint(tree_.end(), sp.begin, std::pair{sp.end, sp.id});
+    flat_ = {};
+    // The same range as the last user's: only the name changes.
+    if (const auto it = tree_.find(begin); it != tree_.end() && it->second.first == end) {
       it->second.second = id;
       return;
     }
     // Split spans straddling the edges, then replace everything inside.
     split(begin);
     split(end);
-    spans_.erase(spans_.lower_bound(begin), spans_.lower_bound(end));
-    spans_[begin] = {end, id};
+    tree_.erase(tree_.lower_bound(begin), tree_.lower_bound(end));
+    tree_[begin] = {end, id};
   }
 
  private:
+  static constexpr std::size_t kFlatSpans = 64;
+  struct Span {
+    std::uint64_t begin = 0, end = 0;  // [begin, end)
+    int id = -1;
+  };
+  // The first span that ends after `at` (spans are disjoint, so their ends are sorted too).
+  std::vector<Span>::const_iterator first_reaching(std::uint64_t at) const {
+    return std::upper_bound(flat_.begin(), flat_.end(), at, [](std::uint64_t x, const Span& sp) { return x < sp.end; });
+  }
+  void paint_flat(std::uint64_t begin, std::uint64_t end, int id) {
+    const auto at = static_cast<std::size_t>(first_reaching(begin) - flat_.begin());
+    auto it = flat_.begin() + static_cast<std::ptrdiff_t>(at);
+    if (it != flat_.end() && it->begin == begin && it->end == end) {
+      it->id = id;
+      return;
+    }
+    // The spans [it, last) overlap [begin, end); the parts of the first and last outside it stay.
+    auto last = it;
+    while (last != flat_.end() && last->begin < end) ++last;
+    std::optional<Span> head, tail;
+    if (it != last && it->begin < begin) head = Span{it->begin, begin, it->id};
+    if (it != last && (last - 1)->end > end) tail = Span{end, (last - 1)->end, (last - 1)->id};
+    const std::size_t want = 1 + (head ? 1 : 0) + (tail ? 1 : 0);
+    const auto have = static_cast<std::size_t>(last - it);
+    if (have < want)
+      flat_.insert(it, want - have, Span{});
+    else if (have > want)
+      flat_.erase(it + static_cast<std::ptrdiff_t>(want), last);
+    auto out = flat_.begin() + static_cast<std::ptrdiff_t>(at);
+    if (head) *out++ = *head;
+    *out++ = Span{begin, end, id};
+    if (tail) *out = *tail;
+  }
   void split(std::uint64_t at) {
-    auto it = spans_.upper_bound(at);
-    if (it == spans_.begin()) return;
+    auto it = tree_.upper_bound(at);
+    if (it == tree_.begin()) return;
     --it;
     const auto s = it->first;
     const auto [e, id] = it->second;
     if (s < at && at < e) {
       it->second.first = at;
-      spans_[at] = {e, id};
+      tree_[at] = {e, id};
     }
   }
-  std::map<std::uint64_t, std::pair<std::uint64_t, int>> spans_;  // begin -> (end, resource)
+  std::vector<Span> flat_;                                        // while the heap has few spans
+  std::map<std::uint64_t, std::pair<std::uint64_t, int>> tree_;  // begin -> (end, resource), past kFlatSpans
 };
 
 }  // namespace
