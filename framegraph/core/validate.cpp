@@ -1,6 +1,7 @@
 // Phase 1: resolve names, extents and versions, build dependency edges, report every error.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <unordered_map>
 
@@ -108,10 +109,9 @@ void check_names(Ctx& c) {
   }
 }
 
+// 1 + floor(log2(the larger side)); 1 for an empty extent.
 std::uint32_t full_mip_chain(Extent2D e) {
-  std::uint32_t m = 1;
-  for (std::uint32_t s = std::max(e.width, e.height); s > 1; s >>= 1) ++m;
-  return m;
+  return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::bit_width(std::max(e.width, e.height))));
 }
 
 // Resolves extents depth-first so `scale_of` chains work in any declaration order.

@@ -12,25 +12,29 @@
 namespace fg::detail {
 
 /// A hash for short names, inline: eight bytes at a time, each word mixed by a multiply and a
-/// shift. Names are mostly under 16 bytes, where std::hash's out-of-line general-purpose hash
-/// costs several times as much; the table's quality needs only well-spread low bits.
+/// shift, the last word read overlapping the one before it. Names are mostly under 16 bytes,
+/// where std::hash's out-of-line general-purpose hash costs several times as much; the table's
+/// quality needs only well-spread low bits.
 inline std::size_t hash_name(std::string_view s) {
   std::uint64_t h = 0x9e3779b97f4a7c15ull ^ s.size();
-  const char* p = s.data();
-  std::size_t n = s.size();
   const auto mix = [&h](std::uint64_t k) {
     h = (h ^ k) * 0xbf58476d1ce4e5b9ull;
     h ^= h >> 29;
   };
-  for (; n >= 8; p += 8, n -= 8) {
-    std::uint64_t k;
-    std::memcpy(&k, p, 8);
-    mix(k);
-  }
-  if (n > 0) {
-    std::uint64_t k = 0;
-    for (std::size_t i = 0; i < n; ++i) k |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[i])) << (8 * i);
-    mix(k);
+  const auto load = [](const char* at, auto word) {
+    std::memcpy(&word, at, sizeof word);
+    return static_cast<std::uint64_t>(word);
+  };
+  const char* p = s.data();
+  std::size_t n = s.size();
+  if (n >= 8) {
+    for (; n > 8; p += 8, n -= 8) mix(load(p, std::uint64_t{}));
+    mix(load(p + n - 8, std::uint64_t{}));  // the last eight bytes, overlapping the word before
+  } else if (n >= 4) {
+    mix(load(p, std::uint32_t{}) | load(p + n - 4, std::uint32_t{}) << 32);
+  } else if (n > 0) {
+    const auto byte = [p](std::size_t i) { return static_cast<std::uint64_t>(static_cast<unsigned char>(p[i])); };
+    mix(byte(0) | byte(n / 2) << 8 | byte(n - 1) << 16);
   }
   h *= 0x94d049bb133111ebull;
   return static_cast<std::size_t>(h ^ (h >> 32));
