@@ -55,6 +55,27 @@ CullResult cull(const ValidatedGraph& g) {
 
 std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c) {
   const std::size_t n = g.passes.size();
+  // When every live pass depends only on passes declared before it (the usual graph), the order
+  // below is the declaration order of the live passes: each is ready once those before it ran,
+  // and it is the lowest ready one. Taken directly, without the queue.
+  bool backwards = true;
+  std::size_t live = 0;
+  for (std::size_t i = 0; i < n && backwards; ++i) {
+    if (!c.pass_alive[i]) continue;
+    ++live;
+    for (int d : g.passes[i].deps)
+      if (static_cast<std::size_t>(d) >= i && c.pass_alive[static_cast<std::size_t>(d)]) {
+        backwards = false;
+        break;
+      }
+  }
+  if (backwards) {
+    std::vector<int> order;
+    order.reserve(live);
+    for (std::size_t i = 0; i < n; ++i)
+      if (c.pass_alive[i]) order.push_back(static_cast<int>(i));
+    return order;
+  }
   std::vector<int> indegree(n, 0);
   // The live consumers of pass d, flattened: consumers[first[d] .. first[d + 1]), in increasing order.
   std::vector<std::size_t> first(n + 1, 0);
