@@ -20,10 +20,16 @@ constexpr AccessMask kWriteBits = kAccessShaderStorageWrite | kAccessColorAttach
 constexpr int kStageBits = 8;
 constexpr std::uint32_t kStageBitMask = (1u << kStageBits) - 1;
 
+// One pass's accesses to one resource, merged, packed into 12 bytes (there is one per access,
+// alive while the plan is made): the stage bits fit in 8 bits and the access bits in 16.
+static_assert(kStageAllCommands < (1u << 8) && kAccessMemoryWrite < (1u << 16));
 struct Use {
-  int pos;
-  AccessState state;
+  std::uint32_t pos;
+  std::uint16_t access;
+  std::uint8_t stages;
+  Layout layout;
   bool write;
+  AccessState state() const { return {layout, stages, access}; }
 };
 
 struct SimState {
@@ -51,7 +57,7 @@ struct SimState {
 template <typename Emit>
 SimState simulate(SimState st, std::span<const Use> uses, bool image, Emit&& emit) {
   for (const auto& u : uses) {
-    const auto& need = u.state;
+    const AccessState need = u.state();
     Barrier b;
     b.old_layout = st.layout;
     b.new_layout = need.layout;
@@ -72,7 +78,7 @@ SimState simulate(SimState st, std::span<const Use> uses, bool image, Emit&& emi
       b.src_stages = st.dep_stages;
       b.src_access = st.dep_access;
     }
-    if (needed) emit(u.pos, b);
+    if (needed) emit(static_cast<int>(u.pos), b);
     const bool transition = needed && b.old_layout != b.new_layout;
     st.layout = need.layout;
     st.aliased = false;
@@ -226,14 +232,15 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       const AccessState s = access_state(a.access, rp.queue, image);
       const auto i = static_cast<std::size_t>(pi);
       Use* list = use_list.data() + use_begin[i];
-      if (use_count[i] > 0 && list[use_count[i] - 1].pos == static_cast<int>(pos)) {
+      if (use_count[i] > 0 && list[use_count[i] - 1].pos == pos) {
         auto& m = list[use_count[i] - 1];
-        m.state.layout = detail::merge_layouts(m.state.layout, s.layout).value_or(s.layout);
-        m.state.stages |= s.stages;
-        m.state.access |= s.access;
+        m.layout = detail::merge_layouts(m.layout, s.layout).value_or(s.layout);
+        m.stages = static_cast<std::uint8_t>(m.stages | s.stages);
+        m.access = static_cast<std::uint16_t>(m.access | s.access);
         m.write = m.write || write;
       } else {
-        list[use_count[i]++] = {static_cast<int>(pos), s, write};
+        list[use_count[i]++] = {static_cast<std::uint32_t>(pos), static_cast<std::uint16_t>(s.access),
+                                static_cast<std::uint8_t>(s.stages), s.layout, write};
       }
     };
     for (const auto& a : rp.reads) add(a, false);
@@ -362,6 +369,13 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     // The resource itself counts: last frame's accesses to it must finish before this frame's.
     fold(i);
   }
+
+  // What only the painting needed goes before the lists are made, which is when this phase holds
+  // the most memory.
+  std::vector<Pending>().swap(final_pending);
+  std::vector<Painter>().swap(painters);
+  std::vector<int>().swap(by_first);
+  std::vector<bool>().swap(gaps);
 
   // Where each resource's emitting simulation starts.
   auto start_state = [&](std::size_t i) {
