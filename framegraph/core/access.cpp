@@ -36,46 +36,6 @@ std::string join_bits(std::uint32_t m, const std::array<std::pair<std::uint32_t,
 
 }  // namespace
 
-AccessState access_state(Access a, Queue queue, bool is_image) {
-  const StageMask shader = queue == Queue::compute    ? kStageComputeShader
-                           : queue == Queue::graphics ? (kStageVertexShader | kStageFragmentShader)
-                                                      : kStageComputeShader;
-  const Layout none = Layout::none;
-  switch (a) {
-    case Access::sampled:
-      return {is_image ? Layout::shader_read_only : none, shader, kAccessShaderSampledRead};
-    case Access::storage_read:
-      return {is_image ? Layout::general : none, shader, kAccessShaderStorageRead};
-    case Access::storage_write:
-      return {is_image ? Layout::general : none, shader, kAccessShaderStorageWrite};
-    case Access::color:
-      return {Layout::color_attachment, kStageColorAttachmentOutput,
-              kAccessColorAttachmentRead | kAccessColorAttachmentWrite};
-    case Access::depth_read:
-      return {Layout::depth_read_only, kStageEarlyFragmentTests | kStageLateFragmentTests, kAccessDepthStencilRead};
-    case Access::depth_write:
-      return {Layout::depth_attachment, kStageEarlyFragmentTests | kStageLateFragmentTests,
-              kAccessDepthStencilRead | kAccessDepthStencilWrite};
-    case Access::transfer_src:
-      return {is_image ? Layout::transfer_src : none, kStageTransfer, kAccessTransferRead};
-    case Access::transfer_dst:
-      return {is_image ? Layout::transfer_dst : none, kStageTransfer, kAccessTransferWrite};
-    case Access::present:
-      // Presentation engine reads happen outside the pipeline; the semaphore orders them.
-      return {Layout::present_src, kStageNone, kAccessNone};
-  }
-  return {};
-}
-
-bool is_write(Access a) {
-  return a == Access::storage_write || a == Access::color || a == Access::depth_write || a == Access::transfer_dst;
-}
-
-bool needs_depth_format(Access a) { return a == Access::depth_read || a == Access::depth_write; }
-bool forbids_depth_format(Access a) {
-  return a == Access::storage_read || a == Access::storage_write || a == Access::color;
-}
-
 std::string_view to_string(Access a) { return kAccessNames[static_cast<std::size_t>(a)]; }
 std::string_view to_string(Queue q) { return kQueueNames[static_cast<std::size_t>(q)]; }
 std::string_view to_string(Layout l) { return kLayoutNames[static_cast<std::size_t>(l)]; }

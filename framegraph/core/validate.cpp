@@ -366,7 +366,7 @@ void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
   // Every pair in order (i, j), i < j: directly when the pass has few accesses.
   constexpr std::size_t kDirect = 16;
   if (count <= kDirect) {
-    std::array<Use, kDirect> small{};
+    std::array<Use, kDirect> small;  // the first `count` are set; no need to clear the rest
     for (std::size_t i = 0; i < count; ++i) small[i] = use_of(i);
     for (std::size_t i = 0; i < count; ++i)
       for (std::size_t j = i + 1; j < count; ++j) check_pair(small[i], small[j]);
