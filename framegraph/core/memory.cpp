@@ -234,19 +234,29 @@ struct Placer {
       hs.max_first = std::max(hs.max_first, p.first_use);
       hs.min_last = std::min(hs.min_last, p.last_use);
     };
-    std::vector<int> order;
+    // Largest first, then earliest first use, then index (`placeable` is in index order): the
+    // keys copied beside each index, so the sort compares them without looking them up.
+    struct Key {
+      std::uint64_t size;
+      int first_use;
+      int index;
+    };
+    std::vector<Key> keys;
+    keys.reserve(placeable.size());
     for (int i : placeable) {
       if (placed(i))
         record(i);
       else
-        order.push_back(i);
+        keys.push_back({plan.placements[static_cast<std::size_t>(i)].size, phys[static_cast<std::size_t>(i)].first_use, i});
     }
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      const auto sa = plan.placements[static_cast<std::size_t>(a)].size;
-      const auto sb = plan.placements[static_cast<std::size_t>(b)].size;
-      if (sa != sb) return sa > sb;
-      return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use;
+    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+      if (a.size != b.size) return a.size > b.size;
+      if (a.first_use != b.first_use) return a.first_use < b.first_use;
+      return a.index < b.index;
     });
+    std::vector<int> order(keys.size());
+    for (std::size_t k = 0; k < keys.size(); ++k) order[k] = keys[k].index;
+    std::vector<Key>().swap(keys);
     std::vector<int> stamp(phys.size(), -1);
     std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> busy;
     for (int i : order) {
