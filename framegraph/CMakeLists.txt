@@ -56,6 +56,7 @@ add_library(fg_vk
   vk/detail/graph_resources.cpp
   vk/pass.cpp
   vk/plugin_host.cpp
+  vk/program_cache.cpp
   vk/runner.cpp
   vk/shader_overrides.cpp
   vk/translate.cpp

@@ -1,6 +1,7 @@
 #include "framegraph/vk/compute.hpp"
 
 #include "framegraph/vk/check.hpp"
+#include "framegraph/vk/context.hpp"
 
 namespace fg::vk {
 
@@ -94,34 +95,39 @@ ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spir
                                const std::vector<ComputeBinding::Kind>& kinds, std::uint32_t push_bytes,
                                const SpecConstants& spec)
     : kinds_(kinds), push_bytes_(push_bytes) {
-  VkDevice dev = ctx.device();
-  std::vector<VkDescriptorSetLayoutBinding> lb;
-  for (std::uint32_t i = 0; i < kinds_.size(); ++i)
-    lb.push_back({i, descriptor_type(kinds_[i]), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-  VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  li.bindingCount = static_cast<std::uint32_t>(lb.size());
-  li.pBindings = lb.data();
-  VkDescriptorSetLayout sl = VK_NULL_HANDLE;
-  check(vkCreateDescriptorSetLayout(dev, &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
-  set_layout_ = Unique<VkDescriptorSetLayout>(
-      sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
-  VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_};
-  VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  pli.setLayoutCount = 1;
-  pli.pSetLayouts = &sl;
-  pli.pushConstantRangeCount = push_bytes_ > 0 ? 1 : 0;
-  pli.pPushConstantRanges = &range;
-  VkPipelineLayout pl = VK_NULL_HANDLE;
-  check(vkCreatePipelineLayout(dev, &pli, nullptr, &pl), "vkCreatePipelineLayout");
-  layout_ = Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
-  pipeline_ = make_compute_pipeline(ctx, spirv, pl, spec);
+  ProgramKey key{{spirv.begin(), spirv.end()}, spec, {}, push_bytes};
+  for (auto k : kinds) key.kinds.push_back(static_cast<std::uint32_t>(k));
+  objects_ = ctx.programs().get(std::move(key), [&] {
+    VkDevice dev = ctx.device();
+    ProgramObjects o;
+    std::vector<VkDescriptorSetLayoutBinding> lb;
+    for (std::uint32_t i = 0; i < kinds_.size(); ++i)
+      lb.push_back({i, descriptor_type(kinds_[i]), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    li.bindingCount = static_cast<std::uint32_t>(lb.size());
+    li.pBindings = lb.data();
+    VkDescriptorSetLayout sl = VK_NULL_HANDLE;
+    check(vkCreateDescriptorSetLayout(dev, &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
+    o.set_layout = Unique<VkDescriptorSetLayout>(
+        sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
+    VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_};
+    VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    pli.setLayoutCount = 1;
+    pli.pSetLayouts = &sl;
+    pli.pushConstantRangeCount = push_bytes_ > 0 ? 1 : 0;
+    pli.pPushConstantRanges = &range;
+    VkPipelineLayout pl = VK_NULL_HANDLE;
+    check(vkCreatePipelineLayout(dev, &pli, nullptr, &pl), "vkCreatePipelineLayout");
+    o.layout = Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
+    o.pipeline = make_compute_pipeline(ctx, spirv, pl, spec);
+    return o;
+  });
 }
 
 void ComputeProgram::bind(VkCommandBuffer cmd, VkDescriptorSet set, const void* push) const {
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.get());
-  if (set) vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_.get(), 0, 1, &set, 0, nullptr);
-  if (push_bytes_ > 0 && push)
-    vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_, push);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline());
+  if (set) vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout(), 0, 1, &set, 0, nullptr);
+  if (push_bytes_ > 0 && push) vkCmdPushConstants(cmd, layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_, push);
 }
 
 ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,

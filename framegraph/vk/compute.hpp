@@ -6,11 +6,13 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "framegraph/vk/handle.hpp"
+#include "framegraph/vk/program_cache.hpp"
 #include "framegraph/vk/pass.hpp"
 
 namespace fg::vk {
@@ -42,14 +44,15 @@ struct ComputeBinding {
 };
 
 /// A compute pipeline with one descriptor set of `kinds` (binding i of kinds[i]) and a push
-/// constant range of `push_bytes`.
+/// constant range of `push_bytes`. Its device objects come from the Context's ProgramCache: a
+/// program made from the same SPIR-V, constants, kinds and push size before is not compiled again.
 class ComputeProgram {
  public:
   ComputeProgram(Context& ctx, std::span<const std::uint32_t> spirv, const std::vector<ComputeBinding::Kind>& kinds,
                  std::uint32_t push_bytes, const SpecConstants& spec = {});
-  VkPipeline pipeline() const { return pipeline_.get(); }
-  VkPipelineLayout layout() const { return layout_.get(); }
-  VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
+  VkPipeline pipeline() const { return objects_->pipeline.get(); }
+  VkPipelineLayout layout() const { return objects_->layout.get(); }
+  VkDescriptorSetLayout set_layout() const { return objects_->set_layout.get(); }
   const std::vector<ComputeBinding::Kind>& kinds() const { return kinds_; }
   std::uint32_t push_bytes() const { return push_bytes_; }
   /// Binds the pipeline, `set` and, when the program has any, `push` (push_bytes long).
@@ -58,9 +61,7 @@ class ComputeProgram {
  private:
   std::vector<ComputeBinding::Kind> kinds_;
   std::uint32_t push_bytes_;
-  Unique<VkDescriptorSetLayout> set_layout_;
-  Unique<VkPipelineLayout> layout_;
-  Unique<VkPipeline> pipeline_;
+  std::shared_ptr<const ProgramObjects> objects_;
 };
 
 /// One descriptor set per frame parity for `program`, written once from `bindings` (whose kinds

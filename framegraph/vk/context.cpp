@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "framegraph/vk/check.hpp"
+#include "framegraph/vk/program_cache.hpp"
 
 namespace fg::vk {
 
@@ -132,7 +133,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::on_message(VkDebugUtilsMessageSeverityFl
   return VK_FALSE;
 }
 
-Context::Context(const ContextOptions& opts) : counts_(std::make_unique<Counts>()) {
+Context::Context(const ContextOptions& opts)
+    : counts_(std::make_unique<Counts>()), programs_(std::make_unique<ProgramCache>()) {
   validation_ = opts.validation;
   bool messenger_ok = false;
   instance_ = create_instance(opts.validation, messenger_ok);
@@ -252,7 +254,8 @@ void Context::read_device_properties(bool enable_gpu_timing) {
   }
 }
 
-Context::Context(const ExternalDevice& ext) : counts_(std::make_unique<Counts>()) {
+Context::Context(const ExternalDevice& ext)
+    : counts_(std::make_unique<Counts>()), programs_(std::make_unique<ProgramCache>()) {
   owns_ = false;
   if (!ext.instance || !ext.physical || !ext.device || !ext.queue)
     throw Error("the external device needs its VkInstance, VkPhysicalDevice, VkDevice and VkQueue (one is null)");
@@ -316,6 +319,7 @@ Context::Context(const ExternalDevice& ext) : counts_(std::make_unique<Counts>()
 Context::~Context() { destroy(); }
 
 void Context::destroy() {
+  if (device_) programs_->clear();  // the programs no graph holds go before the device
   if (!owns_) {  // the caller's device: only the pool is ours
     if (device_ && pool_) vkDestroyCommandPool(device_, pool_, nullptr);
     pool_ = VK_NULL_HANDLE;
@@ -348,6 +352,7 @@ ValidationCounts Context::validation_counts() const {
 }
 
 ValidationCounts Context::close() {
+  if (device_) programs_->clear();
   if (device_ && owns_) {
     vkDeviceWaitIdle(device_);
     if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);

@@ -13,6 +13,8 @@
 
 namespace fg::vk {
 
+class ProgramCache;
+
 struct ContextOptions {
   bool validation = false;  ///< Khronos validation layer, synchronization validation included
   std::string device;       ///< substring of the device name to pick; empty: FG_DEVICE, else the best
@@ -89,6 +91,10 @@ class Context {
   /// A memory type index among `type_bits` with `props`, preferring exactly those flags; -1 if none.
   int find_memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags props) const;
 
+  /// The compute programs made on this device, reused by every graph built on it after
+  /// (program_cache.hpp).
+  ProgramCache& programs() const { return *programs_; }
+
   /// Records commands into a one-time command buffer, submits it and waits.
   template <typename F>
   void submit_and_wait(F&& record);
@@ -121,6 +127,7 @@ class Context {
   bool owns_ = true;
   struct Counts;
   std::unique_ptr<Counts> counts_;
+  std::unique_ptr<ProgramCache> programs_;
 };
 
 template <typename F>
