@@ -13,6 +13,7 @@
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/plan.hpp"
+#include "framegraph/vk/program_cache.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
@@ -113,18 +114,30 @@ int main(int argc, char** argv) {
     for (const auto& n : g.bypassed()) names.push_back(n);
   }
 
-  // A resize: the whole GpuGraph built again at another size (compile, images, memory, pipelines,
-  // descriptor sets), as an engine does when its window changes; and the CPU compile alone.
+  // A resize: the whole GpuGraph built again at another size (compile, images, memory, descriptor
+  // sets; its pipelines from the context's program cache), as an engine does when its window
+  // changes; and the CPU compile alone. Build -1 starts from an empty cache, compiling every
+  // pipeline, as the first build of a program does.
   std::vector<double> rebuild_ms, compile_ms;
+  double cold_ms = 0;
+  std::size_t cold_programs = 0;
   const fg::Extent2D resized{extent.width + 16, extent.height + 8};
-  for (int r = 0; r < 5; ++r) {
+  for (int r = -1; r < 5; ++r) {
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = r % 2 ? extent : resized;
     o.user = &rt;
     o.allow_bypass = true;
+    const std::size_t made = ctx.programs().stats().made;
+    if (r < 0) ctx.programs().clear();  // no graph holds a program now: every one goes
     const auto t0 = std::chrono::steady_clock::now();
     fg::vk::GpuGraph rebuilt(ctx, *graph, lib, o, diags);
-    rebuild_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (r < 0) {
+      cold_ms = ms;
+      cold_programs = ctx.programs().stats().made - made;
+      continue;
+    }
+    rebuild_ms.push_back(ms);
     fg::Diagnostics scratch;
     const auto t1 = std::chrono::steady_clock::now();
     const auto compiled = fg::compile(*graph, o.compile, scratch);
@@ -190,8 +203,9 @@ int main(int argc, char** argv) {
   std::printf("CPU time to record a frame: median %.4f ms over %zu recordings\n", median(record_ms), record_ms.size());
   std::printf(
       "GpuGraph rebuilt after a resize (%ux%u and back): median %.1f ms over %zu builds, of which the CPU compile "
-      "%.3f ms\n",
-      resized.width, resized.height, median(rebuild_ms), rebuild_ms.size(), median(compile_ms));
+      "%.3f ms; its pipelines from the context's cache (built with an empty cache, compiling %zu programs: %.1f ms)\n",
+      resized.width, resized.height, median(rebuild_ms), rebuild_ms.size(), median(compile_ms), cold_programs,
+      cold_ms);
   auto mib = [](std::uint64_t b) { return static_cast<double>(b) / (1024.0 * 1024.0); };
   std::printf(
       "\ntransient memory: unaliased %.2f MiB, aliased %.2f MiB (peak live %.2f MiB); allocated on the device: "
