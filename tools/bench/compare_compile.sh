@@ -30,22 +30,30 @@ g++ "${flags[@]}" -I"$root" -I"$work/include" "$root/tools/bench/compile_compare
 wait
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
-printf '%-8s %7s %14s %14s %8s\n' shape passes "baseline_us" "current_us" "speedup"
-for spec in chain:10 chain:100 chain:1000 chain:10000 gather:250 gather:1000 gather:2000 long:1000 long:4000; do
-  shape=${spec%%:*}
-  n=${spec##*:}
-  r=$reps
-  [ "$n" -ge 2000 ] && r=$(( reps / 4 > 5 ? reps / 4 : 5 ))
-  : > "$work/b.txt"
-  : > "$work/c.txt"
-  for ((i = 0; i < rounds; ++i)); do
-    "$work/baseline" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/b.txt"
-    "$work/current" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/c.txt"
+# The time table: with malloc's thresholds fixed (compile_compare.cpp says why), then the chain
+# again with glibc's defaults.
+time_table() {
+  printf '%-8s %7s %14s %14s %8s\n' shape passes "baseline_us" "current_us" "speedup"
+  for spec in "$@"; do
+    shape=${spec%%:*}
+    n=${spec##*:}
+    r=$reps
+    [ "$n" -ge 2000 ] && r=$(( reps / 4 > 5 ? reps / 4 : 5 ))
+    : > "$work/b.txt"
+    : > "$work/c.txt"
+    for ((i = 0; i < rounds; ++i)); do
+      "$work/baseline" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/b.txt"
+      "$work/current" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/c.txt"
+    done
+    b=$(median < "$work/b.txt")
+    c=$(median < "$work/c.txt")
+    printf '%-8s %7d %14.1f %14.1f %7.2fx\n' "$shape" "$n" "$b" "$c" "$(echo "$b / $c" | bc -l)"
   done
-  b=$(median < "$work/b.txt")
-  c=$(median < "$work/c.txt")
-  printf '%-8s %7d %14.1f %14.1f %7.2fx\n' "$shape" "$n" "$b" "$c" "$(echo "$b / $c" | bc -l)"
-done
+}
+time_table chain:10 chain:100 chain:1000 chain:10000 gather:250 gather:1000 gather:2000 long:1000 long:4000
+echo
+echo "glibc's default malloc thresholds (FG_COMPARE_DEFAULT_MALLOC=1):"
+FG_COMPARE_DEFAULT_MALLOC=1 time_table chain:100 chain:1000 chain:10000
 echo
 printf '%-8s %7s %18s %18s %8s %14s %14s\n' shape passes "baseline_heap_B" "current_heap_B" "ratio" "baseline_rss_kb" "current_rss_kb"
 for spec in chain:100 chain:1000 chain:10000; do

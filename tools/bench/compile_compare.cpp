@@ -7,6 +7,16 @@
 //   compile_compare memory SHAPE PASSES             -> "peak_heap_bytes X allocations Y max_rss_kb Z"
 //
 // SHAPE is chain (the README's shape), gather or long (tools/bench/synthetic.hpp).
+//
+// glibc's malloc returns the top of the heap to the system when a free leaves more than its trim
+// threshold there, and raises that threshold to twice the largest mmap'd block a program has
+// freed. So whether each repetition faults its memory in afresh depends on the largest block
+// each build happened to allocate, not on the compiler: at 1000 passes this tree paid a page
+// fault per 4 KiB touched on every repetition (declare + compile 1.1 ms, against 0.6 ms
+// without) while the baseline paid none. Both builds therefore run with the thresholds fixed
+// (mallopt below), as an engine that rebuilds its graph every frame would set them or use an
+// allocator of its own; FG_COMPARE_DEFAULT_MALLOC=1 keeps glibc's defaults.
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -69,6 +79,10 @@ void operator delete(void* p) noexcept {
 void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
 
 int main(int argc, char** argv) {
+  if (!std::getenv("FG_COMPARE_DEFAULT_MALLOC")) {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks up to 32 MiB come from the heap
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  }
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.size() >= 3 && args[0] == "time") {
     const int n = std::atoi(args[2].c_str());
