@@ -118,7 +118,8 @@ class Painter {
       if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
     };
     if (tree_.empty()) {
-      for (auto it = first_reaching(begin); it != flat_.end() && it->begin < end; ++it) visit(it->begin, it->end, it->id);
+      for (auto it = first_reaching(begin); it != flat_.end() && it->begin < end; ++it)
+        visit(it->begin, it->end, it->id);
     } else {
       auto it = tree_.upper_bound(begin);
       if (it != tree_.begin()) --it;
@@ -192,7 +193,7 @@ class Painter {
       tree_[at] = {e, id};
     }
   }
-  std::vector<Span> flat_;                                        // while the heap has few spans
+  std::vector<Span> flat_;                                       // while the heap has few spans
   std::map<std::uint64_t, std::pair<std::uint64_t, int>> tree_;  // begin -> (end, resource), past kFlatSpans
 };
 

@@ -77,8 +77,8 @@ PassBuilder& PassBuilder::reported() {
 namespace {
 // Passes usually read a few resources and write one: room for `room` at the first access, not a
 // reallocation at each of the first ones. Made in place: no temporary to move in and destroy.
-PassAccess* add_access(std::vector<PassAccess>& list, std::size_t room, const std::string& resource, Access a, bool prev,
-                       const std::string& slot) {
+PassAccess* add_access(std::vector<PassAccess>& list, std::size_t room, const std::string& resource, Access a,
+                       bool prev, const std::string& slot) {
   if (list.capacity() == 0) list.reserve(room);
   PassAccess& x = list.emplace_back();
   x.resource = resource;

@@ -247,7 +247,8 @@ struct Placer {
       if (placed(i))
         record(i);
       else
-        keys.push_back({plan.placements[static_cast<std::size_t>(i)].size, phys[static_cast<std::size_t>(i)].first_use, i});
+        keys.push_back(
+            {plan.placements[static_cast<std::size_t>(i)].size, phys[static_cast<std::size_t>(i)].first_use, i});
     }
     std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
       if (a.size != b.size) return a.size > b.size;

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "framegraph/vk/handle.hpp"
-#include "framegraph/vk/program_cache.hpp"
 #include "framegraph/vk/pass.hpp"
+#include "framegraph/vk/program_cache.hpp"
 
 namespace fg::vk {
 

@@ -13,12 +13,12 @@
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/plan.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/program_cache.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
-#include "framegraph/scene/builtin_scenes.hpp"
-#include "framegraph/scene/runtime.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/bench/bench_util.hpp"
 #include "tools/fg/commands.hpp"
@@ -204,8 +204,7 @@ int main(int argc, char** argv) {
   std::printf(
       "GpuGraph rebuilt after a resize (%ux%u and back): median %.1f ms over %zu builds, of which the CPU compile "
       "%.3f ms; its pipelines from the context's cache (built with an empty cache, compiling %zu programs: %.1f ms)\n",
-      resized.width, resized.height, median(rebuild_ms), rebuild_ms.size(), median(compile_ms), cold_programs,
-      cold_ms);
+      resized.width, resized.height, median(rebuild_ms), rebuild_ms.size(), median(compile_ms), cold_programs, cold_ms);
   auto mib = [](std::uint64_t b) { return static_cast<double>(b) / (1024.0 * 1024.0); };
   std::printf(
       "\ntransient memory: unaliased %.2f MiB, aliased %.2f MiB (peak live %.2f MiB); allocated on the device: "
