@@ -1,17 +1,13 @@
 // The Context's cache of compute programs: what it reuses, what it keeps and what it lets go.
-// The first tests need no device (their programs hold no handles); the last builds graphs.
+// These programs hold no handles, so no device is needed; test_resize.cpp checks a graph built
+// again on a device.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <stdexcept>
+#include <vector>
 
-#include "framegraph/scene/builtin_scenes.hpp"
-#include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/program_cache.hpp"
-#include "framegraph/vk/runner.hpp"
-#include "framegraph/yaml/loader.hpp"
-#include "passes/builtin.hpp"
-#include "passes/vk_builtin.hpp"
-#include "vk_test_util.hpp"
 
 namespace fg {
 namespace {
@@ -99,46 +95,6 @@ TEST(ProgramCache, ClearLetsGoOfIdleProgramsAndLeavesThoseInUseToTheirHolders) {
   EXPECT_TRUE(idle.expired());
   EXPECT_EQ(in_use.use_count(), 1);
   EXPECT_EQ(cache.stats().held, 0u);
-}
-
-// A graph built again at another size takes every pipeline from the cache, and renders what a
-// graph on a device of its own, which compiled everything, renders.
-TEST(ProgramCache, AGraphBuiltAgainAtAnotherSizeCompilesNothingAndRendersTheSame) {
-  auto& ctx = test::vk_context();
-  ctx.reset_validation_counts();
-  const Registry reg = passes::builtin_registry();
-  Diagnostics d;
-  auto graph = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/taa_only.yaml", reg, d);
-  ASSERT_TRUE(graph.has_value()) << d.format();
-  scene::Runtime rt;
-  rt.scene = *scene::make_builtin_scene("room", d);
-  rt.path = *scene::camera_path("rotating", rt.scene, d);
-  const auto lib = passes::builtin_pass_library();
-  const auto frame = [&](vk::Context& on, Extent2D size) {
-    vk::GpuGraphOptions o;
-    o.compile.output_size = size;
-    o.user = &rt;
-    vk::GpuGraph g(on, *graph, lib, o, d);
-    EXPECT_TRUE(g.ok()) << d.format();
-    vk::Runner run(on);
-    for (std::uint64_t f = 0; f < 3; ++f) run.run_frame(g, f);
-    const auto out = g.read("ldr", 2);
-    EXPECT_TRUE(out.has_value());
-    return out ? out->bytes : std::vector<std::uint8_t>{};
-  };
-  frame(ctx, {96, 54});
-  const auto before = ctx.programs().stats();
-  const auto rebuilt = frame(ctx, {128, 72});
-  const auto after = ctx.programs().stats();
-  EXPECT_EQ(after.made, before.made) << "a resize compiled a pipeline again";
-  EXPECT_GT(after.reused, before.reused);
-  {
-    vk::Context fresh({.validation = true});
-    EXPECT_EQ(frame(fresh, {128, 72}), rebuilt);
-    EXPECT_GT(fresh.programs().stats().made, 0u);
-    EXPECT_EQ(fresh.close().errors, 0);
-  }
-  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
 }  // namespace
