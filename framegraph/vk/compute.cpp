@@ -108,8 +108,7 @@ ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spir
     li.pBindings = lb.data();
     VkDescriptorSetLayout sl = VK_NULL_HANDLE;
     check(vkCreateDescriptorSetLayout(dev, &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
-    o.set_layout = Unique<VkDescriptorSetLayout>(
-        sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
+    o.set_layouts.emplace_back(sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
     VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_};
     VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     pli.setLayoutCount = 1;

@@ -52,7 +52,7 @@ class ComputeProgram {
                  std::uint32_t push_bytes, const SpecConstants& spec = {});
   VkPipeline pipeline() const { return objects_->pipeline.get(); }
   VkPipelineLayout layout() const { return objects_->layout.get(); }
-  VkDescriptorSetLayout set_layout() const { return objects_->set_layout.get(); }
+  VkDescriptorSetLayout set_layout() const { return objects_->set_layouts.front().get(); }
   const std::vector<ComputeBinding::Kind>& kinds() const { return kinds_; }
   std::uint32_t push_bytes() const { return push_bytes_; }
   /// Binds the pipeline, `set` and, when the program has any, `push` (push_bytes long).

@@ -1,13 +1,16 @@
 #pragma once
-// Compute programs a Context has made, kept for the graphs built on it after: a GpuGraph built
-// again (after a resize, a param change or a hot reload) takes the pipelines it had instead of
-// compiling them again. Pipelines do not depend on image sizes, and compiling them is most of a
-// rebuild (on lavapipe about 2.5 ms each, a dozen per default graph).
+// Pipelines a Context has made, with their layouts, kept for the graphs built on it after: a
+// GpuGraph built again (after a resize, a param change or a hot reload) takes the pipelines it
+// had instead of compiling them again. Pipelines do not depend on image sizes, and compiling them
+// is most of a rebuild (on lavapipe about 2.5 ms for a compute pipeline, 1.5 ms for the
+// G-buffer's graphics pipeline). ComputeProgram takes its objects from here; a pass that makes a
+// pipeline of its own can too.
 //
 // A program is found by what it is made from, compared whole: the SPIR-V words, the
-// specialization constants, the descriptor kinds and the push-constant size. Graphs share a
-// program's objects (std::shared_ptr); the cache keeps up to `max_idle` programs no graph uses,
-// the most recently used, and destroys the others. Thread-safe.
+// specialization constants (and whatever else its maker folds in: attachment formats, say), the
+// descriptor bindings and the push-constant size. Graphs share a program's objects
+// (std::shared_ptr); the cache keeps up to `max_idle` programs no graph uses, the most recently
+// used, and destroys the others. Thread-safe.
 
 #include <vulkan/vulkan.h>
 
@@ -24,19 +27,19 @@
 
 namespace fg::vk {
 
-/// The device objects of one compute program: its descriptor set layout, pipeline layout and
-/// pipeline.
+/// The device objects of one program: its descriptor set layouts (set 0 first), pipeline layout
+/// and pipeline.
 struct ProgramObjects {
-  Unique<VkDescriptorSetLayout> set_layout;
+  std::vector<Unique<VkDescriptorSetLayout>> set_layouts;
   Unique<VkPipelineLayout> layout;
   Unique<VkPipeline> pipeline;
 };
 
-/// What a compute program is made from.
+/// What a program is made from. Two programs are the same only if every word is.
 struct ProgramKey {
-  std::vector<std::uint32_t> spirv;
-  std::vector<std::uint32_t> spec;   ///< specialization constants, as their bit patterns
-  std::vector<std::uint32_t> kinds;  ///< descriptor kinds, binding by binding
+  std::vector<std::uint32_t> spirv;  ///< the shaders' words, stage after stage
+  std::vector<std::uint32_t> spec;   ///< specialization constants as bit patterns, then any fixed state
+  std::vector<std::uint32_t> kinds;  ///< the descriptor bindings, as the maker encodes them
   std::uint32_t push_bytes = 0;
   bool operator==(const ProgramKey&) const = default;
 };

@@ -3,10 +3,14 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <cstring>
+#include <memory>
+#include <span>
 
 #include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
+#include "framegraph/vk/context.hpp"
+#include "framegraph/vk/program_cache.hpp"
 #include "framegraph/vk/upload.hpp"
 #include "passes/vk_builtin.hpp"
 #include "scene_shaders.hpp"
@@ -82,8 +86,7 @@ class GBuffer : public vk::PassImpl {
     const VkDescriptorSetLayoutBinding mat_bindings[2] = {
         {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
         {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
-    frame_layout_ = make_set_layout(frame_bindings, 2);
-    material_layout_ = make_set_layout(mat_bindings, 2);
+    build_program(cc, frame_bindings, mat_bindings);
     const std::size_t materials = std::max<std::size_t>(sc.materials.size(), 1);
     const VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2},
                                            {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
@@ -96,7 +99,7 @@ class GBuffer : public vk::PassImpl {
     vk::check(vkCreateDescriptorPool(dev, &pi, nullptr, &pool), "vkCreateDescriptorPool");
     pool_ = vk::Unique<VkDescriptorPool>(pool, [dev](VkDescriptorPool x) { vkDestroyDescriptorPool(dev, x, nullptr); });
     for (int parity = 0; parity < 2; ++parity) {
-      frame_sets_[parity] = allocate(frame_layout_.get());
+      frame_sets_[parity] = allocate(program_->set_layouts[0].get());
       const VkDescriptorBufferInfo bi[2] = {{ubo_[parity].get(), 0, sizeof(FrameUniforms)},
                                             {objects_[parity].get(), 0, VK_WHOLE_SIZE}};
       VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
@@ -111,7 +114,7 @@ class GBuffer : public vk::PassImpl {
     }
     for (std::size_t m = 0; m < materials; ++m) {
       const scene::Material mat = m < sc.materials.size() ? sc.materials[m] : scene::Material{};
-      material_sets_.push_back(allocate(material_layout_.get()));
+      material_sets_.push_back(allocate(program_->set_layouts[1].get()));
       VkDescriptorImageInfo ii[2] = {
           {sampler_.get(), texture_for(mat.base_color_texture, true), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
           {sampler_.get(), texture_for(mat.metal_rough_texture, false), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
@@ -125,7 +128,6 @@ class GBuffer : public vk::PassImpl {
       }
       vkUpdateDescriptorSets(dev, 2, w, 0, nullptr);
     }
-    build_pipeline(cc);
   }
 
   void record(vk::RecordContext& rc) override {
@@ -174,9 +176,9 @@ class GBuffer : public vk::PassImpl {
     const VkRect2D scissor{{0, 0}, {size.width, size.height}};
     vkCmdSetViewport(rc.cmd, 0, 1, &vp);
     vkCmdSetScissor(rc.cmd, 0, 1, &scissor);
-    vkCmdBindPipeline(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.get());
-    vkCmdBindDescriptorSets(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &frame_sets_[rc.frame.parity],
-                            0, nullptr);
+    vkCmdBindPipeline(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program_->pipeline.get());
+    vkCmdBindDescriptorSets(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program_->layout.get(), 0, 1,
+                            &frame_sets_[rc.frame.parity], 0, nullptr);
     const VkDeviceSize zero = 0;
     VkBuffer vb = vbo_.get();
     vkCmdBindVertexBuffers(rc.cmd, 0, 1, &vb, &zero);
@@ -192,10 +194,10 @@ class GBuffer : public vk::PassImpl {
                                                                             : scene::Material{};
       ObjectPush push{obj.model_at(cur.seconds), obj.model_at(object_motion_ ? prev.seconds : cur.seconds),
                       mat.base_color, glm::vec4(mat.roughness, mat.metalness, 0, 0)};
-      vkCmdBindDescriptorSets(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 1, 1,
+      vkCmdBindDescriptorSets(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program_->layout.get(), 1, 1,
                               &material_sets_[static_cast<std::size_t>(mi)], 0, nullptr);
       objects_[rc.frame.parity].write(&push, sizeof(push), oi * sizeof(ObjectPush));
-      vkCmdPushConstants(rc.cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+      vkCmdPushConstants(rc.cmd, program_->layout.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                          sizeof(oi), &oi);
       vkCmdDrawIndexed(rc.cmd, d.count, 1, d.first, d.vertex_offset, 0);
     }
@@ -210,8 +212,8 @@ class GBuffer : public vk::PassImpl {
     int material;
   };
 
-  vk::Unique<VkDescriptorSetLayout> make_set_layout(const VkDescriptorSetLayoutBinding* b, std::uint32_t n) {
-    VkDevice dev = ctx_.device();
+  static vk::Unique<VkDescriptorSetLayout> make_set_layout(VkDevice dev, const VkDescriptorSetLayoutBinding* b,
+                                                           std::uint32_t n) {
     VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     ci.bindingCount = n;
     ci.pBindings = b;
@@ -230,9 +232,40 @@ class GBuffer : public vk::PassImpl {
     return set;
   }
 
-  void build_pipeline(vk::CreateContext& cc) {
-    VkDevice dev = ctx_.device();
-    const VkDescriptorSetLayout sets[2] = {frame_layout_.get(), material_layout_.get()};
+  // The set layouts, pipeline layout and pipeline, from the context's program cache: made again
+  // only when the shaders, the attachment formats or the bindings differ from a program made before.
+  void build_program(vk::CreateContext& cc, const VkDescriptorSetLayoutBinding (&frame_bindings)[2],
+                     const VkDescriptorSetLayoutBinding (&mat_bindings)[2]) {
+    const bool motion = colors_[2].bound();
+    const std::span<const std::uint32_t> vs_words = shaders::scene::gbuffer_vert();
+    const std::span<const std::uint32_t> fs_words =
+        motion ? shaders::scene::gbuffer_frag() : shaders::scene::gbuffer_no_motion_frag();
+    const std::uint32_t colors = motion ? 3 : 2;
+    VkFormat formats[3];
+    for (std::size_t i = 0; i < 3; ++i) formats[i] = colors_[i] ? cc.image(colors_[i]).format : VK_FORMAT_UNDEFINED;
+    const VkFormat depth_format = cc.image(depth_).format;
+    vk::ProgramKey key;
+    key.spirv.assign(vs_words.begin(), vs_words.end());
+    key.spirv.insert(key.spirv.end(), fs_words.begin(), fs_words.end());
+    key.spec = {static_cast<std::uint32_t>(vs_words.size()), colors, static_cast<std::uint32_t>(depth_format)};
+    for (const VkFormat f : formats) key.spec.push_back(static_cast<std::uint32_t>(f));
+    for (const auto* set : {&frame_bindings, &mat_bindings})
+      for (const auto& b : *set)
+        key.kinds.insert(key.kinds.end(), {b.binding, static_cast<std::uint32_t>(b.descriptorType), b.stageFlags});
+    key.push_bytes = sizeof(std::uint32_t);
+    program_ = ctx_.programs().get(std::move(key), [&] {
+      VkDevice dev = ctx_.device();
+      vk::ProgramObjects o;
+      o.set_layouts.push_back(make_set_layout(dev, frame_bindings, 2));
+      o.set_layouts.push_back(make_set_layout(dev, mat_bindings, 2));
+      const VkDescriptorSetLayout sets[2] = {o.set_layouts[0].get(), o.set_layouts[1].get()};
+      o.layout = make_pipeline_layout(dev, sets);
+      o.pipeline = make_pipeline(dev, o.layout.get(), vs_words, fs_words, colors, formats, depth_format);
+      return o;
+    });
+  }
+
+  static vk::Unique<VkPipelineLayout> make_pipeline_layout(VkDevice dev, const VkDescriptorSetLayout (&sets)[2]) {
     const VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(std::uint32_t)};
     VkPipelineLayoutCreateInfo li{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     li.setLayoutCount = 2;
@@ -241,11 +274,14 @@ class GBuffer : public vk::PassImpl {
     li.pPushConstantRanges = &range;
     VkPipelineLayout pl = VK_NULL_HANDLE;
     vk::check(vkCreatePipelineLayout(dev, &li, nullptr, &pl), "vkCreatePipelineLayout");
-    layout_ = vk::Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
+    return vk::Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
+  }
 
-    auto vs = vk::make_shader_module(ctx_, shaders::scene::gbuffer_vert());
-    const bool motion = colors_[2].bound();
-    auto fs = vk::make_shader_module(ctx_, motion ? shaders::scene::gbuffer_frag() : shaders::scene::gbuffer_no_motion_frag());
+  vk::Unique<VkPipeline> make_pipeline(VkDevice dev, VkPipelineLayout pl, std::span<const std::uint32_t> vs_words,
+                                       std::span<const std::uint32_t> fs_words, std::uint32_t colors,
+                                       const VkFormat (&formats)[3], VkFormat depth_format) {
+    auto vs = vk::make_shader_module(ctx_, vs_words);
+    auto fs = vk::make_shader_module(ctx_, fs_words);
     VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
                                                  {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -281,7 +317,6 @@ class GBuffer : public vk::PassImpl {
     ds.depthCompareOp = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reverse-Z
     VkPipelineColorBlendAttachmentState blend[3]{};
     for (auto& b : blend) b.colorWriteMask = 0xF;
-    const std::uint32_t colors = motion ? 3 : 2;
     VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     cb.attachmentCount = colors;
     cb.pAttachments = blend;
@@ -289,12 +324,10 @@ class GBuffer : public vk::PassImpl {
     VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dy.dynamicStateCount = 2;
     dy.pDynamicStates = dyn;
-    VkFormat formats[3];
-    for (std::size_t i = 0; i < 3; ++i) formats[i] = colors_[i] ? cc.image(colors_[i]).format : VK_FORMAT_UNDEFINED;
     VkPipelineRenderingCreateInfo pr{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
     pr.colorAttachmentCount = colors;
     pr.pColorAttachmentFormats = formats;
-    pr.depthAttachmentFormat = cc.image(depth_).format;
+    pr.depthAttachmentFormat = depth_format;
     VkGraphicsPipelineCreateInfo gi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
     gi.pNext = &pr;
     gi.stageCount = 2;
@@ -310,7 +343,7 @@ class GBuffer : public vk::PassImpl {
     gi.layout = pl;
     VkPipeline p = VK_NULL_HANDLE;
     vk::check(vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &gi, nullptr, &p), "vkCreateGraphicsPipelines");
-    pipeline_ = vk::Unique<VkPipeline>(p, [dev](VkPipeline x) { vkDestroyPipeline(dev, x, nullptr); });
+    return vk::Unique<VkPipeline>(p, [dev](VkPipeline x) { vkDestroyPipeline(dev, x, nullptr); });
   }
 
   vk::Context& ctx_;
@@ -326,12 +359,10 @@ class GBuffer : public vk::PassImpl {
   vk::HostBuffer objects_[2];
   std::vector<vk::Texture2D> textures_;
   vk::Unique<VkSampler> sampler_;
-  vk::Unique<VkDescriptorSetLayout> frame_layout_, material_layout_;
+  std::shared_ptr<const vk::ProgramObjects> program_;  // set layouts (frame, material), layout, pipeline
   vk::Unique<VkDescriptorPool> pool_;
   VkDescriptorSet frame_sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   std::vector<VkDescriptorSet> material_sets_;
-  vk::Unique<VkPipelineLayout> layout_;
-  vk::Unique<VkPipeline> pipeline_;
 };
 
 // scene.lighting: one compute dispatch; the light direction goes to view space on the CPU.
