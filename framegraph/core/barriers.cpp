@@ -129,13 +129,15 @@ class Painter {
     return covered >= end - begin;
   }
   void paint(std::uint64_t begin, std::uint64_t end, int id) {
-    if (tree_.empty() && flat_.size() < kFlatSpans) {
-      paint_flat(begin, end, id);
-      return;
-    }
-    if (tree_.empty())
+    if (tree_.empty()) {
+      if (flat_.size() < kFlatSpans) {
+        paint_flat(begin, end, id);
+        return;
+      }
+      // Past kFlatSpans: into the map, for good (a paint never leaves it empty).
       for (const auto& sp : flat_) tree_.emplace_hint(tree_.end(), sp.begin, std::pair{sp.end, sp.id});
-    flat_ = {};
+      flat_ = {};
+    }
     // The same range as the last user's: only the name changes.
     if (const auto it = tree_.find(begin); it != tree_.end() && it->second.first == end) {
       it->second.second = id;

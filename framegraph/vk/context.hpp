@@ -91,8 +91,8 @@ class Context {
   /// A memory type index among `type_bits` with `props`, preferring exactly those flags; -1 if none.
   int find_memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags props) const;
 
-  /// The compute programs made on this device, reused by every graph built on it after
-  /// (program_cache.hpp).
+  /// The pipelines made on this device, with their layouts, reused by every graph built on it
+  /// after (program_cache.hpp).
   ProgramCache& programs() const { return *programs_; }
 
   /// Records commands into a one-time command buffer, submits it and waits.
