@@ -10,6 +10,7 @@
 #include <span>
 
 #include "framegraph/core/compile.hpp"
+#include "framegraph/core/detail/recycle.hpp"
 #include "framegraph/core/detail/sync.hpp"
 
 namespace fg {
@@ -202,10 +203,16 @@ class Painter {
 }  // namespace
 
 BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
-                          const MemoryPlan& mem) {
+                          const MemoryPlan& mem, BarrierPlan storage) {
   const auto& phys = life.phys;
   const std::size_t n = phys.size();
   BarrierPlan plan;
+  // A recycled plan's lists keep their buffers, each position's list too.
+  const bool recycled = !storage.before_pass.empty();
+  detail::reuse_nested(plan.before_pass, std::move(storage.before_pass));
+  detail::reuse(plan.frame_end, std::move(storage.frame_end));
+  detail::reuse(plan.initial_layout, std::move(storage.initial_layout));
+  detail::reuse(plan.final_layout, std::move(storage.final_layout));
   plan.before_pass.resize(order.size());
   plan.initial_layout.assign(n, Layout::undefined);
   plan.final_layout.assign(n, Layout::undefined);
@@ -402,12 +409,14 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   };
   // The simulation is cheap against an allocation: it runs once to count each position's
   // barriers, so that every position's list is allocated once at its size, and once to emit.
-  std::vector<std::uint32_t> per_pos(order.size(), 0);
-  for (std::size_t i = 0; i < n; ++i)
-    simulate(start_state(i), uses(i), is_image(i), [&per_pos](int pos, const Barrier&) {
-      ++per_pos[static_cast<std::size_t>(pos)];
-    });
-  for (std::size_t pos = 0; pos < order.size(); ++pos) plan.before_pass[pos].reserve(per_pos[pos]);
+  // Recycled lists already have the room the last plan needed, and skip the count.
+  if (!recycled) {
+    std::vector<std::uint32_t> per_pos(order.size(), 0);
+    for (std::size_t i = 0; i < n; ++i)
+      simulate(start_state(i), uses(i), is_image(i),
+               [&per_pos](int pos, const Barrier&) { ++per_pos[static_cast<std::size_t>(pos)]; });
+    for (std::size_t pos = 0; pos < order.size(); ++pos) plan.before_pass[pos].reserve(per_pos[pos]);
+  }
   // Resources are simulated in index order, so each position's barriers come in resource order.
   for (std::size_t i = 0; i < n; ++i) {
     const SimState st = start_state(i);

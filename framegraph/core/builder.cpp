@@ -110,7 +110,19 @@ PassBuilder& PassBuilder::side_effect(bool on) {
   return *this;
 }
 PassBuilder& PassBuilder::param(const std::string& name, ParamValue v) {
-  p().params[name] = std::move(v);
+  auto& params = p().params;
+  if (auto it = params.find(name); it != params.end()) {
+    it->second = std::move(v);
+    return *this;
+  }
+  // A recycled pass's node of the same name, with its name's and value's buffers, if it had one.
+  auto node = spare_params_ && !spare_params_->empty() ? spare_params_->extract(name) : Params::node_type{};
+  if (node) {
+    node.mapped() = std::move(v);
+    params.insert(std::move(node));
+  } else {
+    params.emplace(name, std::move(v));
+  }
   return *this;
 }
 PassBuilder& PassBuilder::at(SourceLoc loc) {
@@ -127,27 +139,78 @@ GraphBuilder::GraphBuilder(Extent2D output_size, std::string source) {
   g_.source = std::move(source);
 }
 
+GraphBuilder::GraphBuilder(GraphDesc recycled, Extent2D output_size, std::string source)
+    : g_(std::move(recycled)), recycling_(true) {
+  g_.output_size = output_size;
+  g_.source = std::move(source);
+  // The short lists keep their buffers: emptied here, refilled as outputs are declared.
+  g_.outputs.clear();
+  g_.output_locs.clear();
+}
+
+void GraphBuilder::settle() const {
+  if (!recycling_) return;
+  g_.resources.erase(g_.resources.begin() + static_cast<std::ptrdiff_t>(resources_), g_.resources.end());
+  g_.passes.erase(g_.passes.begin() + static_cast<std::ptrdiff_t>(passes_), g_.passes.end());
+  recycling_ = false;
+}
+
+// A recycled element is declared over as a default-constructed one, so that none of its fields
+// survives (whatever fields the structs gain later); only the buffers of its name and lists are
+// carried over, emptied.
+ResourceDesc& GraphBuilder::next_resource() {
+  if (!recycling_ || resources_ == g_.resources.size()) {
+    resources_ = g_.resources.size() + 1;
+    return g_.resources.emplace_back();
+  }
+  ResourceDesc& r = g_.resources[resources_++];
+  ResourceDesc fresh;
+  fresh.name = std::move(r.name);
+  fresh.name.clear();
+  r = std::move(fresh);
+  return r;
+}
+
+PassDesc& GraphBuilder::next_pass() {
+  if (!recycling_ || passes_ == g_.passes.size()) {
+    passes_ = g_.passes.size() + 1;
+    spare_params_.clear();
+    return g_.passes.emplace_back();
+  }
+  PassDesc& p = g_.passes[passes_++];
+  PassDesc fresh;
+  fresh.name = std::move(p.name);
+  fresh.name.clear();
+  fresh.reads = std::move(p.reads);
+  fresh.reads.clear();
+  fresh.writes = std::move(p.writes);
+  fresh.writes.clear();
+  spare_params_ = std::move(p.params);
+  p = std::move(fresh);
+  return p;
+}
+
 ResourceBuilder GraphBuilder::texture(const std::string& name, Format format) {
-  ResourceDesc& r = g_.resources.emplace_back();
+  ResourceDesc& r = next_resource();
   r.name = name;
   r.kind = ResourceKind::texture;
   r.format = format;
-  return ResourceBuilder(&g_, g_.resources.size() - 1);
+  return ResourceBuilder(&g_, resources_ - 1);
 }
 
 ResourceBuilder GraphBuilder::buffer(const std::string& name, std::uint64_t bytes) {
-  ResourceDesc& r = g_.resources.emplace_back();
+  ResourceDesc& r = next_resource();
   r.name = name;
   r.kind = ResourceKind::buffer;
   r.buffer_bytes = bytes;
-  return ResourceBuilder(&g_, g_.resources.size() - 1);
+  return ResourceBuilder(&g_, resources_ - 1);
 }
 
 PassBuilder GraphBuilder::pass(const std::string& name, const std::string& type) {
-  PassDesc& p = g_.passes.emplace_back();
+  PassDesc& p = next_pass();
   p.name = name;
   p.type = type;
-  return PassBuilder(&g_, g_.passes.size() - 1);
+  return PassBuilder(&g_, passes_ - 1, &spare_params_);
 }
 
 GraphBuilder& GraphBuilder::output(const std::string& resource, SourceLoc loc) {
@@ -157,7 +220,9 @@ GraphBuilder& GraphBuilder::output(const std::string& resource, SourceLoc loc) {
 }
 
 GraphDesc GraphBuilder::build() && {
-  g_.resources.shrink_to_fit();
+  settle();
+  spare_params_.clear();
+  g_.resources.shrink_to_fit();  // no move when the length is the capacity already
   g_.passes.shrink_to_fit();
   return std::move(g_);
 }

@@ -61,11 +61,13 @@ class PassBuilder {
 
  private:
   friend class GraphBuilder;
-  PassBuilder(GraphDesc* g, std::size_t i) : g_(g), index_(i) {}
+  using Params = std::map<std::string, ParamValue>;
+  PassBuilder(GraphDesc* g, std::size_t i, Params* spare_params) : g_(g), index_(i), spare_params_(spare_params) {}
   PassDesc& p();
   GraphDesc* g_;
   std::size_t index_;
   PassAccess* last_ = nullptr;
+  Params* spare_params_;  // a recycled pass's params: their map nodes are taken over by name
 };
 
 /// Declares resources, passes and outputs, in order. Validation happens at compile time, so the
@@ -73,6 +75,14 @@ class PassBuilder {
 class GraphBuilder {
  public:
   explicit GraphBuilder(Extent2D output_size = {1920, 1080}, std::string source = {});
+  /// Declares into the storage of a description that is no longer needed, such as last frame's:
+  /// each resource and pass declared takes over one of `recycled`'s, in order, with its name's
+  /// buffer, its access lists' capacity and its params' map nodes, so declaring a graph of the
+  /// same shape again allocates nothing. What is declared is exactly what a fresh builder would
+  /// hold; nothing of `recycled`'s contents survives. An engine that rebuilds its graph every
+  /// frame hands each frame's description to the next frame's builder. peek() and edit() give up
+  /// the recycled elements not yet declared over.
+  GraphBuilder(GraphDesc recycled, Extent2D output_size, std::string source = {});
 
   ResourceBuilder texture(const std::string& name, Format format);
   ResourceBuilder buffer(const std::string& name, std::uint64_t bytes);
@@ -81,15 +91,38 @@ class GraphBuilder {
   GraphBuilder& output(const std::string& resource, SourceLoc loc = {});
   GraphBuilder& output_size(Extent2D size);
 
-  const GraphDesc& peek() const { return g_; }
-  GraphDesc& edit() { return g_; }
+  const GraphDesc& peek() const {
+    settle();
+    return g_;
+  }
+  GraphDesc& edit() {
+    settle();
+    return g_;
+  }
   /// Hands the description over with its lists trimmed to their length: their capacity, grown by
   /// doubling while declaring, would otherwise stay allocated for as long as the graph lives.
+  /// Recycled elements not declared over are freed; a graph recycled at the same shape already
+  /// has lists of its length, and keeps them where they are.
   GraphDesc build() &&;
-  GraphDesc build() const& { return g_; }
+  GraphDesc build() const& {
+    settle();
+    return g_;
+  }
 
  private:
-  GraphDesc g_;
+  ResourceDesc& next_resource();
+  PassDesc& next_pass();
+  // Drops the recycled elements not declared over, so that g_ is what was declared.
+  void settle() const;
+
+  // While recycling, g_'s lists hold what was declared, the first resources_ and passes_ of
+  // them, then the recycled elements still to be declared over; settle() ends that. Mutable so
+  // that peek() can settle: what it shows does not change.
+  mutable GraphDesc g_;
+  mutable bool recycling_ = false;
+  std::size_t resources_ = 0;
+  std::size_t passes_ = 0;
+  PassBuilder::Params spare_params_;  // the params of the recycled pass the last pass took over
 };
 
 }  // namespace fg

@@ -188,18 +188,26 @@ struct CompileOptions {
   RequirementsFn requirements;                ///< empty: texel_size_model
 };
 
+// Every phase takes an optional `storage`: a result of the same phase that is no longer needed
+// (the previous frame's, when a graph is compiled every frame). Its arrays' buffers are reused
+// for the new result, so a graph of the same shape compiled again allocates little; its contents
+// are ignored, and the result is exactly what the phase gives without it.
+
 /// Phase 1. Resolves names, versions and extents; reports every error it finds into `diags`.
-ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags);
+ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags,
+                        ValidatedGraph storage = {});
 /// Phase 2. Keeps passes that reach an output or have side effects, and history read as @prev.
-CullResult cull(const ValidatedGraph& g);
+CullResult cull(const ValidatedGraph& g, CullResult storage = {});
 /// Phase 3. Topological order of the live passes, ties broken by declaration order.
-std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c);
+std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c, std::vector<int> storage = {});
 /// Phase 4. Physical resources and their first and last schedule positions.
-Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const std::vector<int>& order);
+Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const std::vector<int>& order,
+                            Lifetimes storage = {});
 /// Phase 5. Places every non-imported physical resource in a heap.
-MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts);
+MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts,
+                       MemoryPlan storage = {});
 /// Phase 6. Barriers before each pass and at frame end.
 BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
-                          const MemoryPlan& mem);
+                          const MemoryPlan& mem, BarrierPlan storage = {});
 
 }  // namespace fg

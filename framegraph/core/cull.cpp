@@ -3,12 +3,16 @@
 #include <utility>
 
 #include "framegraph/core/compile.hpp"
+#include "framegraph/core/detail/recycle.hpp"
 
 namespace fg {
 
-CullResult cull(const ValidatedGraph& g) {
+CullResult cull(const ValidatedGraph& g, CullResult storage) {
   const std::size_t n = g.passes.size();
   CullResult c;
+  detail::reuse(c.pass_alive, std::move(storage.pass_alive));
+  detail::reuse(c.resource_alive, std::move(storage.resource_alive));
+  detail::reuse(c.history_kept, std::move(storage.history_kept));
   c.pass_alive.assign(n, false);
   c.resource_alive.assign(g.resources.size(), false);
   c.history_kept.assign(g.resources.size(), false);
@@ -53,8 +57,10 @@ CullResult cull(const ValidatedGraph& g) {
   return c;
 }
 
-std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c) {
+std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c, std::vector<int> storage) {
   const std::size_t n = g.passes.size();
+  std::vector<int> order;
+  detail::reuse(order, std::move(storage));
   // When every live pass depends only on passes declared before it (the usual graph), the order
   // below is the declaration order of the live passes: each is ready once those before it ran,
   // and it is the lowest ready one. Taken directly, without the queue.
@@ -70,7 +76,6 @@ std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c) {
       }
   }
   if (backwards) {
-    std::vector<int> order;
     order.reserve(live);
     for (std::size_t i = 0; i < n; ++i)
       if (c.pass_alive[i]) order.push_back(static_cast<int>(i));
@@ -104,7 +109,6 @@ std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c) {
   std::priority_queue<int, std::vector<int>, std::greater<>> ready(std::greater<>{}, std::move(heap));
   for (std::size_t i = 0; i < n; ++i)
     if (c.pass_alive[i] && indegree[i] == 0) ready.push(static_cast<int>(i));
-  std::vector<int> order;
   order.reserve(n);
   while (!ready.empty()) {
     const int p = ready.top();
@@ -117,8 +121,12 @@ std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c) {
   return order;  // shorter than the live set only when validation already reported a cycle
 }
 
-Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const std::vector<int>& order) {
+Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const std::vector<int>& order,
+                            Lifetimes storage) {
   Lifetimes life;
+  detail::reuse(life.phys, std::move(storage.phys));
+  detail::reuse(life.current_of, std::move(storage.current_of));
+  detail::reuse(life.prev_of, std::move(storage.prev_of));
   const std::size_t nr = g.resources.size();
   life.current_of.assign(nr, -1);
   life.prev_of.assign(nr, -1);

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "framegraph/core/compile.hpp"
+#include "framegraph/core/detail/recycle.hpp"
 
 namespace fg {
 namespace {
@@ -334,7 +335,7 @@ struct Placer {
 
 }  // namespace
 
-MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts) {
+MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts, MemoryPlan storage) {
   // Outputs and exported resources are read after the frame, so for placement they occupy their
   // memory for the whole frame: nothing of this frame or the next can overwrite them early.
   std::vector<Span> phys(life.phys.size());
@@ -352,7 +353,9 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
     }
   }
   const std::size_t n = phys.size();
-  std::vector<Placement> sized(n);
+  std::vector<Placement> sized;
+  detail::reuse(sized, std::move(storage.placements));
+  sized.resize(n);
   std::vector<int> placeable;
   placeable.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -382,6 +385,7 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
     const std::uint64_t unaliased = unaliased_plan(sized).unaliased_bytes;
     Placer packed{phys, life, opts, {}, {}};
     packed.plan.placements = std::move(sized);
+    detail::reuse(packed.plan.heaps, std::move(storage.heaps));
     packed.aliased(placeable, last_pos);
     // Aliasing that saves nothing (odd alignments can cost padding) is not worth its barriers.
     if (packed.total() <= unaliased) {

@@ -43,18 +43,18 @@ const std::vector<Barrier>& CompiledGraph::barriers_before(const std::string& pa
   return pos < 0 ? kNone : barriers.before_pass[static_cast<std::size_t>(pos)];
 }
 
-CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags) {
+CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags, CompiledGraph storage) {
   CompiledGraph plan;
   Diagnostics local;
-  plan.graph = validate(g, opts, local);
+  plan.graph = validate(g, opts, local, std::move(storage.graph));
   const bool ok = !local.has_errors();
   diags.append(local);
   if (!ok) return plan;
-  plan.culled = cull(plan.graph);
-  plan.order = schedule(plan.graph, plan.culled);
-  plan.lifetimes = compute_lifetimes(plan.graph, plan.culled, plan.order);
-  plan.memory = plan_memory(plan.graph, plan.lifetimes, opts);
-  plan.barriers = plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory);
+  plan.culled = cull(plan.graph, std::move(storage.culled));
+  plan.order = schedule(plan.graph, plan.culled, std::move(storage.order));
+  plan.lifetimes = compute_lifetimes(plan.graph, plan.culled, plan.order, std::move(storage.lifetimes));
+  plan.memory = plan_memory(plan.graph, plan.lifetimes, opts, std::move(storage.memory));
+  plan.barriers = plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory, std::move(storage.barriers));
   if (plan.order.empty() && !g.passes.empty()) {
     diags.warning({g.source, 0, 0}, "every pass was culled: nothing reaches an output or has a side effect",
                   "list the resources you want under `outputs:`");

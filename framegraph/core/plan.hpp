@@ -35,7 +35,11 @@ struct CompiledGraph {
 
 /// Runs every phase. On errors `diags` lists them all and the returned plan is incomplete: check
 /// `diags.has_errors()` before using it.
-CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags);
+///
+/// `storage`, when given, is a plan no longer needed, such as last frame's: its arrays' buffers
+/// are reused (compile.hpp), so a graph rebuilt every frame at the same shape allocates little.
+/// The plan is exactly the one compiled without it.
+CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags, CompiledGraph storage = {});
 
 /// Human-readable plan: order, resources with lifetimes and placements, barriers, memory totals.
 std::string to_text(const CompiledGraph& plan);

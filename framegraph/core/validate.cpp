@@ -8,6 +8,7 @@
 #include "framegraph/core/detail/name_index.hpp"
 
 #include "framegraph/core/compile.hpp"
+#include "framegraph/core/detail/recycle.hpp"
 #include "framegraph/core/detail/sync.hpp"
 #include "framegraph/core/text.hpp"
 
@@ -500,7 +501,7 @@ void resolve_versions(Ctx& c) {
   }
 }
 
-void build_edges(ValidatedGraph& v) {
+void build_edges(ValidatedGraph& v, bool fresh_pool) {
   // Passes reading each version of each resource, flattened: slot base[r] + version + 1 (version
   // -1: the imported contents) holds readers[offset[slot] .. offset[slot + 1]).
   std::vector<std::size_t> base(v.resources.size() + 1, 0);
@@ -522,10 +523,12 @@ void build_edges(ValidatedGraph& v) {
         if (counted(a)) readers[fill[slot_of(a)]++] = static_cast<int>(i);
   }
   // Every pass's producers, then its deps, into one array: reserved at a bound first (a
-  // producer per access, the readers each write waits for, the producers again), so the slices
-  // stay where they point; trimmed to its length at the end.
+  // producer per access, the readers each write waits for, the producers again), so that it
+  // grows once; trimmed to its length at the end, and the slices taken from where it ends up. A
+  // recycled pool is neither reserved nor trimmed: the room it has is what the last compile
+  // needed, usually what this one needs.
   auto& pool = v.edge_pool;
-  {
+  if (fresh_pool) {
     std::size_t bound = 0;
     for (const auto& rp : v.passes) {
       bound += 2 * (rp.reads.size() + rp.writes.size());
@@ -570,7 +573,7 @@ void build_edges(ValidatedGraph& v) {
     tidy(deps);
     at[i] = {producers, deps};
   }
-  pool.shrink_to_fit();  // the bound's spare room goes; the slices are taken from where it ends up
+  if (fresh_pool) pool.shrink_to_fit();
   for (std::size_t i = 0; i < v.passes.size(); ++i) {
     const auto [producers, deps] = at[i];
     const std::size_t end = i + 1 < v.passes.size() ? at[i + 1].first : pool.size();
@@ -728,8 +731,18 @@ ValidatedGraph& ValidatedGraph::operator=(const ValidatedGraph& o) {
   return *this;
 }
 
-ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags) {
+ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags, ValidatedGraph storage) {
   ValidatedGraph v;
+  // Recycled arrays keep their room: the edge pool is not trimmed to its length then, since the
+  // next compile will want about as much again.
+  const bool fresh_edges = storage.edge_pool.capacity() == 0;
+  detail::reuse(v.resources, std::move(storage.resources));
+  detail::reuse(v.passes, std::move(storage.passes));
+  detail::reuse(v.outputs, std::move(storage.outputs));
+  detail::reuse(v.writers, std::move(storage.writers));
+  detail::reuse(v.access_pool, std::move(storage.access_pool));
+  detail::reuse(v.edge_pool, std::move(storage.edge_pool));
+  detail::reuse(v.writer_pool, std::move(storage.writer_pool));
   v.output_size = opts.output_size.value_or(g.output_size);
   Ctx c{g, opts, diags, v, detail::NameIndex(g.resources.size())};
   check_names(c);
@@ -738,7 +751,7 @@ ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnost
   resolve_passes(c);
   resolve_versions(c);
   check_outputs_written(c);
-  build_edges(v);
+  build_edges(v, fresh_edges);
   report_cycles(c);
   return v;
 }

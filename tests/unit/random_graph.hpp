@@ -20,8 +20,10 @@ struct RandomGraphOptions {
 };
 
 /// A valid graph of `passes` passes drawn from `seed`: mixed formats, extents and buffers, dead
-/// chains, read-modify-write chains, re-writes, side effects and a few outputs.
-inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions opt = {}) {
+/// chains, read-modify-write chains, re-writes, side effects and a few outputs. Declared into
+/// `recycled`'s storage when given (GraphBuilder's recycling constructor); the same graph either way.
+inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions opt = {},
+                              GraphDesc* recycled = nullptr) {
   std::mt19937 rng(seed);
   auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
   auto chance = [&](int percent) { return pick(0, 99) < percent; };
@@ -39,7 +41,8 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
   static const float kScales[] = {0.125f, 0.25f, 0.5f, 1.0f};
 
   const Extent2D sizes[] = {{640, 360}, {1280, 720}, {1920, 1080}, {333, 217}};
-  GraphBuilder b(sizes[pick(0, 3)]);
+  const Extent2D size = sizes[pick(0, 3)];
+  GraphBuilder b = recycled ? GraphBuilder(std::move(*recycled), size) : GraphBuilder(size);
   std::vector<Res> res;
   std::vector<int> readable;  // resources with contents this frame (written, or imported)
   std::vector<int> textures;
