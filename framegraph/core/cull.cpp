@@ -137,20 +137,19 @@ Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const 
   for (std::size_t r = 0; r < nr; ++r) {
     if (!c.resource_alive[r]) continue;
     const auto& res = g.resources[r];
-    PhysicalResource p;
+    life.current_of[r] = static_cast<int>(life.phys.size());
+    PhysicalResource& p = life.phys.emplace_back();  // made in place: no temporary to move and destroy
     p.name = res.name;
     p.logical = static_cast<int>(r);
     p.role = res.imported ? Role::imported : (c.history_kept[r] ? Role::history_current : Role::transient);
-    life.current_of[r] = static_cast<int>(life.phys.size());
-    life.phys.push_back(std::move(p));
     if (c.history_kept[r]) {
-      PhysicalResource q;
-      q.name = res.name + "@prev";
+      life.prev_of[r] = static_cast<int>(life.phys.size());
+      PhysicalResource& q = life.phys.emplace_back();
+      q.name.reserve(res.name.size() + 5);
+      q.name.append(res.name).append("@prev");
       q.logical = static_cast<int>(r);
       q.role = Role::history_prev;
       q.first_use = 0;  // alive from frame start
-      life.prev_of[r] = static_cast<int>(life.phys.size());
-      life.phys.push_back(std::move(q));
     }
   }
   auto touch = [&](int phys, int pos) {

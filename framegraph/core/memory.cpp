@@ -68,11 +68,11 @@ class ListPool {
     entries_.push_back({value, head_[list]});
     head_[list] = static_cast<int>(entries_.size()) - 1;
   }
-  template <typename F>
-  void for_each(std::size_t list, F&& f) const {
-    for (int e = head_[list]; e >= 0; e = entries_[static_cast<std::size_t>(e)].next)
-      f(entries_[static_cast<std::size_t>(e)].value);
-  }
+  // One list, walked in place (the walk is inlined where it is written, which a callback is
+  // not always): for (int e = first(list); e >= 0; e = next(e)) use(value(e)).
+  int first(std::size_t list) const { return head_[list]; }
+  int next(int e) const { return entries_[static_cast<std::size_t>(e)].next; }
+  int value(int e) const { return entries_[static_cast<std::size_t>(e)].value; }
 
  private:
   struct Entry {
@@ -278,8 +278,10 @@ struct Placer {
           busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
         };
         for (std::size_t node = static_cast<std::size_t>(p.first_use) + leaves; node >= 1; node /= 2)
-          tree.for_each(node, overlapping);
-        for (int t = p.first_use + 1; t <= p.last_use; ++t) starting.for_each(static_cast<std::size_t>(t), overlapping);
+          for (int e = tree.first(node); e >= 0; e = tree.next(e)) overlapping(tree.value(e));
+        for (int t = p.first_use + 1; t <= p.last_use; ++t)
+          for (int e = starting.first(static_cast<std::size_t>(t)); e >= 0; e = starting.next(e))
+            overlapping(starting.value(e));
       };
       int chosen = -1;
       std::uint64_t offset = 0;
