@@ -37,6 +37,33 @@ void BM_DeclareAndCompile(benchmark::State& state) {
 }
 BENCHMARK(BM_DeclareAndCompile)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Complexity();
 
+// The same, as an engine that rebuilds its graph every frame into last frame's storage: the
+// description declared into the last one (GraphBuilder's recycling constructor), and compiled
+// with the last plan as storage.
+void BM_DeclareAndCompileRecycled(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  fg::GraphDesc g;
+  fg::CompiledGraph plan;
+  for (auto _ : state) {
+    g = fg::bench::synthetic_chain(n, {1920, 1080}, &g);
+    fg::Diagnostics diags;
+    plan = fg::compile(g, {}, diags, std::move(plan));
+    benchmark::DoNotOptimize(plan.order.data());
+    if (diags.has_errors()) state.SkipWithError("synthetic graph failed to compile");
+  }
+  state.counters["per_pass"] = benchmark::Counter(
+      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetComplexityN(n);
+  report_memory(state, plan);
+}
+BENCHMARK(BM_DeclareAndCompileRecycled)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMicrosecond)
+    ->Complexity();
+
 // Compile only, the graph declared once.
 void BM_CompileOnly(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

@@ -11,6 +11,10 @@
 #
 # The default baseline, 67ee735, is the compiler as it was before the work of the performance
 # issue (placement, validation and allocation changes).
+#
+# Rows marked "recycled" time this tree as an engine that rebuilds its graph every frame into
+# last frame's storage (compile_compare's time-recycled) against the baseline's fresh declare +
+# compile, since the baseline cannot recycle.
 set -euo pipefail
 base_rev=${1:-67ee735}
 rounds=${2:-5}
@@ -31,56 +35,70 @@ wait
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 # The time table: with malloc's thresholds fixed (compile_compare.cpp says why), then the chain
-# again with glibc's defaults.
+# again with glibc's defaults. A spec is SHAPE:PASSES, or SHAPE:PASSES:recycled.
 time_table() {
-  printf '%-8s %7s %14s %14s %8s\n' shape passes "baseline_us" "current_us" "speedup"
+  printf '%-8s %7s %9s %14s %14s %8s\n' shape passes mode "baseline_us" "current_us" "speedup"
   for spec in "$@"; do
-    shape=${spec%%:*}
-    n=${spec##*:}
+    IFS=: read -r shape n mode <<< "$spec"
+    mode=${mode:-fresh}
+    cur_cmd=time
+    [ "$mode" = recycled ] && cur_cmd=time-recycled
     r=$reps
     [ "$n" -ge 2000 ] && r=$(( reps / 4 > 5 ? reps / 4 : 5 ))
     : > "$work/b.txt"
     : > "$work/c.txt"
     for ((i = 0; i < rounds; ++i)); do
       "$work/baseline" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/b.txt"
-      "$work/current" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/c.txt"
+      "$work/current" "$cur_cmd" "$shape" "$n" "$r" | awk '{print $2}' >> "$work/c.txt"
     done
     b=$(median < "$work/b.txt")
     c=$(median < "$work/c.txt")
-    printf '%-8s %7d %14.1f %14.1f %7.2fx\n' "$shape" "$n" "$b" "$c" "$(echo "$b / $c" | bc -l)"
+    printf '%-8s %7d %9s %14.1f %14.1f %7.2fx\n' "$shape" "$n" "$mode" "$b" "$c" "$(echo "$b / $c" | bc -l)"
   done
 }
-time_table chain:10 chain:100 chain:1000 chain:10000 gather:250 gather:1000 gather:2000 long:1000 long:4000
+time_table chain:10 chain:100 chain:1000 chain:10000 gather:250 gather:1000 gather:2000 long:1000 long:4000 \
+  chain:100:recycled chain:1000:recycled chain:10000:recycled
 echo
 echo "glibc's default malloc thresholds (FG_COMPARE_DEFAULT_MALLOC=1):"
-FG_COMPARE_DEFAULT_MALLOC=1 time_table chain:100 chain:1000 chain:10000
+FG_COMPARE_DEFAULT_MALLOC=1 time_table chain:100 chain:1000 chain:10000 chain:100:recycled chain:1000:recycled \
+  chain:10000:recycled
 echo
-printf '%-8s %7s %18s %18s %8s %14s %14s\n' shape passes "baseline_heap_B" "current_heap_B" "ratio" "baseline_rss_kb" "current_rss_kb"
-for spec in chain:100 chain:1000 chain:10000; do
-  shape=${spec%%:*}
-  n=${spec##*:}
-  read -r _ bh _ _ _ brss < <("$work/baseline" memory "$shape" "$n")
-  read -r _ ch _ _ _ crss < <("$work/current" memory "$shape" "$n")
-  printf '%-8s %7d %18d %18d %7.2fx %14d %14d\n' "$shape" "$n" "$bh" "$ch" "$(echo "$ch / $bh" | bc -l)" "$brss" "$crss"
+# Recycled: the peak of one frame counts the storage it took over (last frame's description and
+# plan), which a fresh declare + compile has freed; and the allocations that frame makes.
+printf '%-8s %7s %9s %16s %16s %8s %12s %12s %12s\n' shape passes mode "baseline_heap_B" "current_heap_B" "ratio" \
+  "base_allocs" "cur_allocs" "cur_rss_kb"
+for spec in chain:100 chain:1000 chain:10000 chain:100:recycled chain:1000:recycled chain:10000:recycled; do
+  IFS=: read -r shape n mode <<< "$spec"
+  mode=${mode:-fresh}
+  cur_cmd=memory
+  [ "$mode" = recycled ] && cur_cmd=memory-recycled
+  read -r _ bh _ ba _ _ < <("$work/baseline" memory "$shape" "$n")
+  read -r _ ch _ ca _ crss < <("$work/current" "$cur_cmd" "$shape" "$n")
+  printf '%-8s %7d %9s %16d %16d %7.2fx %12d %12d %12d\n' "$shape" "$n" "$mode" "$bh" "$ch" "$(echo "$ch / $bh" | bc -l)" \
+    "$ba" "$ca" "$crss"
 done
 if command -v valgrind > /dev/null; then
   echo
-  printf '%-8s %7s %18s %18s %8s\n' shape passes "baseline_instr" "current_instr" "ratio"
+  printf '%-8s %7s %9s %18s %18s %8s\n' shape passes mode "baseline_instr" "current_instr" "ratio"
   # Instructions of K declare + compiles, less those of the program with one (its start-up and warm-up).
   instructions() {
     valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
   }
-  for spec in chain:100 chain:1000 chain:10000 gather:1000; do
-    shape=${spec%%:*}
-    n=${spec##*:}
+  for spec in chain:100 chain:1000 chain:10000 gather:1000 chain:100:recycled chain:1000:recycled \
+    chain:10000:recycled; do
+    IFS=: read -r shape n mode <<< "$spec"
+    mode=${mode:-fresh}
     k=5
     [ "$shape" = chain ] || k=2
     per=()
     for b in baseline current; do
-      one=$(instructions "$work/$b" time "$shape" "$n" 1)
-      many=$(instructions "$work/$b" time "$shape" "$n" $((k + 1)))
+      cmd=time
+      [ "$b" = current ] && [ "$mode" = recycled ] && cmd=time-recycled
+      one=$(instructions "$work/$b" "$cmd" "$shape" "$n" 1)
+      many=$(instructions "$work/$b" "$cmd" "$shape" "$n" $((k + 1)))
       per+=($(( (many - one) / k )))
     done
-    printf '%-8s %7d %18d %18d %7.2fx\n' "$shape" "$n" "${per[0]}" "${per[1]}" "$(echo "${per[0]} / ${per[1]}" | bc -l)"
+    printf '%-8s %7d %9s %18d %18d %7.2fx\n' "$shape" "$n" "$mode" "${per[0]}" "${per[1]}" \
+      "$(echo "${per[0]} / ${per[1]}" | bc -l)"
   done
 fi

@@ -5,13 +5,30 @@
 #include <algorithm>
 #include <cstdint>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "framegraph/core/builder.hpp"
 
 namespace fg::bench {
 
-inline GraphDesc synthetic_chain(int passes, Extent2D size = {1920, 1080}) {
-  GraphBuilder b(size);
+/// Whether GraphBuilder can declare into a recycled description. The compare driver builds these
+/// graphs against older compilers too, which cannot.
+template <typename B = GraphBuilder>
+inline constexpr bool kBuilderRecycles = std::is_constructible_v<B, GraphDesc&&, Extent2D>;
+
+/// A builder for `size`, declaring into `recycled`'s storage where given and possible.
+template <typename B = GraphBuilder>
+B builder_for(Extent2D size, GraphDesc* recycled) {
+  if constexpr (kBuilderRecycles<B>) {
+    if (recycled) return B(std::move(*recycled), size);
+  }
+  return B(size);
+}
+
+/// `recycled`: last frame's description, whose storage the new one takes over (GraphBuilder).
+inline GraphDesc synthetic_chain(int passes, Extent2D size = {1920, 1080}, GraphDesc* recycled = nullptr) {
+  GraphBuilder b = builder_for(size, recycled);
   const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
   const float scales[] = {1.0f, 0.5f, 1.0f, 0.25f};
   for (int i = 0; i < passes; ++i) {
@@ -36,8 +53,8 @@ namespace fg::bench {
 
 /// `sources` passes each create a texture, and one last pass reads them all: every lifetime spans
 /// the frame, so nothing can alias (the placement's worst case).
-inline GraphDesc synthetic_gather(int sources, Extent2D size = {1920, 1080}) {
-  GraphBuilder b(size);
+inline GraphDesc synthetic_gather(int sources, Extent2D size = {1920, 1080}, GraphDesc* recycled = nullptr) {
+  GraphBuilder b = builder_for(size, recycled);
   const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
   {
     for (int i = 0; i < sources; ++i) {
@@ -56,8 +73,8 @@ inline GraphDesc synthetic_gather(int sources, Extent2D size = {1920, 1080}) {
 
 /// Many long lifetimes: pass i creates texture i, which pass i + span reads (span = passes / 4),
 /// so about a quarter of all textures are alive at once and each lives a quarter of the frame.
-inline GraphDesc synthetic_long_lifetimes(int passes, Extent2D size = {1920, 1080}) {
-  GraphBuilder b(size);
+inline GraphDesc synthetic_long_lifetimes(int passes, Extent2D size = {1920, 1080}, GraphDesc* recycled = nullptr) {
+  GraphBuilder b = builder_for(size, recycled);
   const int span = std::max(1, passes / 4);
   const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
   for (int i = 0; i < passes; ++i) {
