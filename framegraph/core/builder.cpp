@@ -155,19 +155,25 @@ void GraphBuilder::settle() const {
   recycling_ = false;
 }
 
-// A recycled element is declared over as a default-constructed one, so that none of its fields
-// survives (whatever fields the structs gain later); only the buffers of its name and lists are
-// carried over, emptied.
+// A recycled element is declared over field by field: each is set to its default, its strings
+// and lists emptied in place so that their buffers stay. What ResourceProps holds is assigned
+// whole. A field added to ResourceDesc or PassDesc must be reset here (the size checks in
+// graph.hpp stop the build until it is) and compared in tests/unit/test_recycle.cpp.
 ResourceDesc& GraphBuilder::next_resource() {
   if (!recycling_ || resources_ == g_.resources.size()) {
     resources_ = g_.resources.size() + 1;
     return g_.resources.emplace_back();
   }
   ResourceDesc& r = g_.resources[resources_++];
-  ResourceDesc fresh;
-  fresh.name = std::move(r.name);
-  fresh.name.clear();
-  r = std::move(fresh);
+  static_cast<ResourceProps&>(r) = ResourceProps{};
+  r.name.clear();
+  std::string relative_to = std::move(r.extent.relative_to);
+  relative_to.clear();
+  r.extent = ExtentDesc{};
+  r.extent.relative_to = std::move(relative_to);
+  r.mips = 1;
+  r.reported = false;
+  r.loc = {};
   return r;
 }
 
@@ -178,15 +184,19 @@ PassDesc& GraphBuilder::next_pass() {
     return g_.passes.emplace_back();
   }
   PassDesc& p = g_.passes[passes_++];
-  PassDesc fresh;
-  fresh.name = std::move(p.name);
-  fresh.name.clear();
-  fresh.reads = std::move(p.reads);
-  fresh.reads.clear();
-  fresh.writes = std::move(p.writes);
-  fresh.writes.clear();
-  spare_params_ = std::move(p.params);
-  p = std::move(fresh);
+  p.name.clear();
+  p.type = {};
+  p.queue = Queue::compute;
+  // The params' nodes wait in spare_params_ for param() to take them by name; the last pass's
+  // unclaimed ones go.
+  spare_params_.clear();
+  spare_params_.swap(p.params);
+  p.reads.clear();
+  p.writes.clear();
+  p.side_effect = false;
+  p.bypass = false;
+  p.reported = false;
+  p.loc = {};
   return p;
 }
 

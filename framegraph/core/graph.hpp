@@ -115,6 +115,15 @@ struct PassDesc {
   SourceLoc loc;
 };
 
+// GraphBuilder's recycling constructor resets a recycled resource or pass field by field
+// (builder.cpp). These checks, on the usual 64-bit ABI, stop the build when a field is added, so
+// that it is reset there too.
+#if defined(__x86_64__) && defined(__GLIBCXX__)
+static_assert(sizeof(ResourceDesc) == 168,
+              "a field was added to ResourceDesc: reset it in GraphBuilder::next_resource");
+static_assert(sizeof(PassDesc) == 168, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
+#endif
+
 /// A whole graph: resources, passes in declaration order, and the outputs that keep passes alive.
 struct GraphDesc {
   Extent2D output_size{1920, 1080};
