@@ -18,15 +18,17 @@ void report_memory(benchmark::State& state, const fg::CompiledGraph& plan) {
                                         static_cast<double>(std::max<std::uint64_t>(plan.memory.peak_live_bytes, 1));
 }
 
-// Declaring the graph is part of the measured work: that is what an engine pays each time it
-// rebuilds its graph.
-void BM_DeclareAndCompile(benchmark::State& state) {
+// Declare + compile of an n-pass chain per iteration: `recycle` declares into the last
+// iteration's description and compiles into its plan.
+void declare_and_compile(benchmark::State& state, bool recycle) {
   const int n = static_cast<int>(state.range(0));
+  fg::GraphDesc g;
   fg::CompiledGraph plan;
   for (auto _ : state) {
-    fg::GraphDesc g = fg::bench::synthetic_chain(n);
+    if (!recycle) g = {};  // fresh: last iteration's description goes before this one is declared
+    g = fg::bench::synthetic_chain(n, {1920, 1080}, recycle ? &g : nullptr);
     fg::Diagnostics diags;
-    plan = fg::compile(g, {}, diags);
+    plan = recycle ? fg::compile(g, {}, diags, std::move(plan)) : fg::compile(g, {}, diags);
     benchmark::DoNotOptimize(plan.order.data());
     if (diags.has_errors()) state.SkipWithError("synthetic graph failed to compile");
   }
@@ -35,27 +37,16 @@ void BM_DeclareAndCompile(benchmark::State& state) {
   state.SetComplexityN(n);
   report_memory(state, plan);
 }
+
+// Declaring the graph is part of the measured work: that is what an engine pays each time it
+// rebuilds its graph.
+void BM_DeclareAndCompile(benchmark::State& state) { declare_and_compile(state, false); }
 BENCHMARK(BM_DeclareAndCompile)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Complexity();
 
 // The same, as an engine that rebuilds its graph every frame into last frame's storage: the
 // description declared into the last one (GraphBuilder's recycling constructor), and compiled
 // with the last plan as storage.
-void BM_DeclareAndCompileRecycled(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  fg::GraphDesc g;
-  fg::CompiledGraph plan;
-  for (auto _ : state) {
-    g = fg::bench::synthetic_chain(n, {1920, 1080}, &g);
-    fg::Diagnostics diags;
-    plan = fg::compile(g, {}, diags, std::move(plan));
-    benchmark::DoNotOptimize(plan.order.data());
-    if (diags.has_errors()) state.SkipWithError("synthetic graph failed to compile");
-  }
-  state.counters["per_pass"] = benchmark::Counter(
-      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.SetComplexityN(n);
-  report_memory(state, plan);
-}
+void BM_DeclareAndCompileRecycled(benchmark::State& state) { declare_and_compile(state, true); }
 BENCHMARK(BM_DeclareAndCompileRecycled)
     ->Arg(10)
     ->Arg(100)
