@@ -81,7 +81,8 @@ class GraphBuilder {
   /// same shape again allocates nothing. What is declared is exactly what a fresh builder would
   /// hold; nothing of `recycled`'s contents survives. An engine that rebuilds its graph every
   /// frame hands each frame's description to the next frame's builder. peek() and edit() give up
-  /// the recycled elements not yet declared over.
+  /// the recycled elements not yet declared over. The recycled description is overwritten in
+  /// place: pointers and references into it do not survive (a CompiledGraph keeps none).
   GraphBuilder(GraphDesc recycled, Extent2D output_size, std::string source = {});
 
   ResourceBuilder texture(const std::string& name, Format format);
