@@ -116,8 +116,7 @@ PassBuilder& PassBuilder::param(const std::string& name, ParamValue v) {
     return *this;
   }
   // A recycled pass's node of the same name, with its name's and value's buffers, if it had one.
-  auto node = spare_params_ && !spare_params_->empty() ? spare_params_->extract(name) : Params::node_type{};
-  if (node) {
+  if (auto node = spare_params_->extract(name)) {
     node.mapped() = std::move(v);
     params.insert(std::move(node));
   } else {

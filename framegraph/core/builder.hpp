@@ -67,7 +67,7 @@ class PassBuilder {
   GraphDesc* g_;
   std::size_t index_;
   PassAccess* last_ = nullptr;
-  Params* spare_params_;  // a recycled pass's params: their map nodes are taken over by name
+  Params* spare_params_;  // the builder's: a recycled pass's params, their map nodes taken over by name
 };
 
 /// Declares resources, passes and outputs, in order. Validation happens at compile time, so the

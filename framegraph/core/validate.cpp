@@ -733,8 +733,6 @@ ValidatedGraph& ValidatedGraph::operator=(const ValidatedGraph& o) {
 
 ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags, ValidatedGraph storage) {
   ValidatedGraph v;
-  // Recycled arrays keep their room: the edge pool is not trimmed to its length then, since the
-  // next compile will want about as much again.
   const bool fresh_edges = storage.edge_pool.capacity() == 0;
   detail::reuse(v.resources, std::move(storage.resources));
   detail::reuse(v.passes, std::move(storage.passes));
