@@ -21,10 +21,19 @@ std::uint64_t align_up(std::uint64_t x, std::uint64_t a) {
 
 std::uint64_t add_saturating(std::uint64_t a, std::uint64_t b) { return b > UINT64_MAX - a ? UINT64_MAX : a + b; }
 
-// Lowest offset >= 0, aligned, where [offset, offset + size) misses every busy range.
+// Lowest offset >= 0, aligned, where [offset, offset + size) misses every busy range. The walk
+// needs the ranges in order of their starts only: ranges that start together are passed or
+// stopped at together.
 std::uint64_t lowest_fit(std::vector<std::pair<std::uint64_t, std::uint64_t>>& busy, std::uint64_t size,
                          std::uint64_t alignment) {
-  std::sort(busy.begin(), busy.end());
+  const auto starts_before = [](const std::pair<std::uint64_t, std::uint64_t>& a,
+                                const std::pair<std::uint64_t, std::uint64_t>& b) { return a.first < b.first; };
+  if (busy.size() <= 16) {  // the usual few: insertion sort, no std::sort set-up
+    for (auto x = busy.begin(); x != busy.end(); ++x)
+      for (auto y = x; y != busy.begin() && starts_before(*y, *(y - 1)); --y) std::iter_swap(y - 1, y);
+  } else {
+    std::sort(busy.begin(), busy.end(), starts_before);
+  }
   std::uint64_t offset = 0;
   for (const auto& [begin, end] : busy) {
     if (offset + size <= begin) break;
@@ -40,10 +49,11 @@ MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t ali
   if (r.kind == ResourceKind::buffer) {
     bytes = r.buffer_bytes;
   } else {
+    const std::uint64_t texel = texel_bytes(r.format);
     for (std::uint32_t m = 0; m < std::max(r.mips, 1u); ++m) {
       const std::uint64_t w = std::max<std::uint64_t>(1, r.extent.width >> m);
       const std::uint64_t h = std::max<std::uint64_t>(1, r.extent.height >> m);
-      bytes += w * h * texel_bytes(r.format);
+      bytes += w * h * texel;
     }
     bytes *= std::max(r.layers, 1u);
   }
@@ -82,6 +92,63 @@ class ListPool {
   std::vector<int> head_;
   std::vector<Entry> entries_;
 };
+
+// Whether a resource sits in a history slot heap (Placer::place_history puts it there): a previous
+// copy, or the current copy of a resource that has one.
+bool in_slot(const std::vector<Span>& phys, const Lifetimes& life, int i) {
+  const auto& p = phys[static_cast<std::size_t>(i)];
+  return p.role == Role::history_prev ||
+         (p.role == Role::history_current && life.prev_of[static_cast<std::size_t>(p.logical)] >= 0);
+}
+
+// The general heaps of the unaliased layout: every resource not in a slot in its own range, the
+// most aligned first so that padding is rare, packed into heaps no larger than the limit.
+// `at(i, heap, offset)` gets each one's place, `heap` counting these heaps from 0.
+template <typename At>
+void pack_flat(const std::vector<Span>& phys, const Lifetimes& life, const std::vector<Placement>& sized,
+               const CompileOptions& opts, const std::vector<int>& placeable, At&& at) {
+  const auto more_aligned = [&](int a, int b) {
+    return sized[static_cast<std::size_t>(a)].alignment > sized[static_cast<std::size_t>(b)].alignment;
+  };
+  // Usually one alignment throughout: already in order, and a stable sort would leave it so.
+  std::vector<int> sorted;
+  if (!std::is_sorted(placeable.begin(), placeable.end(), more_aligned)) {
+    sorted = placeable;
+    std::stable_sort(sorted.begin(), sorted.end(), more_aligned);
+  }
+  int heap = -1;
+  std::uint64_t cursor = 0;
+  for (int i : sorted.empty() ? placeable : sorted) {
+    if (in_slot(phys, life, i)) continue;
+    const auto& pl = sized[static_cast<std::size_t>(i)];
+    std::uint64_t offset = align_up(cursor, pl.alignment);
+    if (heap < 0 || (offset > 0 && offset + pl.size > opts.max_heap_bytes)) {
+      ++heap;
+      offset = 0;
+    }
+    at(i, heap, offset);
+    cursor = offset + pl.size;
+  }
+}
+
+// What the unaliased layout's heaps add up to, without making it.
+std::uint64_t unaliased_total(const std::vector<Span>& phys, const Lifetimes& life, const std::vector<Placement>& sized,
+                              const CompileOptions& opts, const std::vector<int>& placeable) {
+  std::uint64_t total = 0;
+  for (int i : placeable) {
+    const auto& p = phys[static_cast<std::size_t>(i)];
+    if (p.role != Role::history_prev) continue;  // a slot heap each for the two copies
+    const auto cur = static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(p.logical)]);
+    total = add_saturating(add_saturating(total, sized[static_cast<std::size_t>(i)].size), sized[cur].size);
+  }
+  int heap = -1;
+  std::uint64_t heap_bytes = 0;
+  pack_flat(phys, life, sized, opts, placeable, [&](int i, int h, std::uint64_t offset) {
+    if (h != heap) total = add_saturating(total, heap_bytes), heap = h, heap_bytes = 0;
+    heap_bytes = std::max(heap_bytes, offset + sized[static_cast<std::size_t>(i)].size);
+  });
+  return add_saturating(total, heap_bytes);
+}
 
 // Placement state shared by the two strategies.
 struct Placer {
@@ -125,31 +192,14 @@ struct Placer {
   }
   bool placed(int i) const { return plan.placements[static_cast<std::size_t>(i)].heap >= 0; }
 
-  // Every resource in its own range, packed into general heaps no larger than the limit; the
-  // most aligned first, so padding is rare.
+  // Every resource in its own range: history pairs in their slots, the rest packed by pack_flat.
   void unaliased(const std::vector<int>& placeable) {
     place_history(placeable);
-    std::vector<int> order = placeable;
-    const auto more_aligned = [&](int a, int b) {
-      return plan.placements[static_cast<std::size_t>(a)].alignment >
-             plan.placements[static_cast<std::size_t>(b)].alignment;
-    };
-    // Usually one alignment throughout: already in order, and a stable sort would leave it so.
-    if (!std::is_sorted(order.begin(), order.end(), more_aligned))
-      std::stable_sort(order.begin(), order.end(), more_aligned);
-    int heap = -1;
-    std::uint64_t cursor = 0;
-    for (int i : order) {
-      if (placed(i)) continue;
-      const auto& pl = plan.placements[static_cast<std::size_t>(i)];
-      std::uint64_t offset = align_up(cursor, pl.alignment);
-      if (heap < 0 || (offset > 0 && offset + pl.size > opts.max_heap_bytes)) {
-        heap = new_heap(HeapRole::general, -1);
-        offset = 0;
-      }
+    int flat_heap = -1, heap = -1;
+    pack_flat(phys, life, plan.placements, opts, placeable, [&](int i, int h, std::uint64_t offset) {
+      if (h != flat_heap) flat_heap = h, heap = new_heap(HeapRole::general, -1);
       place(i, heap, offset);
-      cursor = offset + pl.size;
-    }
+    });
   }
 
   // Greedy by decreasing size: the lowest offset, in the first heap (slots first), that misses
@@ -382,9 +432,9 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
   if (!opts.alias) {
     plan = unaliased_plan(std::move(sized));
   } else {
-    // Only the unaliased total is kept while the aliased plan is made: its placements are made
-    // again in the rare case that they win.
-    const std::uint64_t unaliased = unaliased_plan(sized).unaliased_bytes;
+    // Only the unaliased total is needed while the aliased plan is made: its placements are made
+    // in the rare case that they win.
+    const std::uint64_t unaliased = unaliased_total(phys, life, sized, opts, placeable);
     Placer packed{phys, life, opts, {}, {}};
     packed.plan.placements = std::move(sized);
     detail::reuse(packed.plan.heaps, std::move(storage.heaps));

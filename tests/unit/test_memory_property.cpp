@@ -492,6 +492,35 @@ TEST(MemoryProperty, RandomDagsWithCustomAlignmentsKeepTheTotalsOrdered) {
   run_property(3500, 50, o);
 }
 
+// The aliased plan adds up the unaliased layout without making it; the plan compiled without
+// aliasing makes it and adds up its heaps. Both totals must agree: with history slots, odd
+// alignments (padding) and heaps split at small limits.
+TEST(MemoryProperty, UnaliasedTotalMatchesTheUnaliasedPlan) {
+  int compared = 0;
+  for (std::uint64_t limit : {std::uint64_t{1} << 20, std::uint64_t{2} << 30}) {
+    for (bool odd : {false, true}) {
+      CompileOptions aliased;
+      aliased.max_heap_bytes = limit;
+      if (odd) aliased.requirements = odd_requirements;
+      CompileOptions flat = aliased;
+      flat.alias = false;
+      for (std::uint32_t seed = 4100; seed < 4160; ++seed) {
+        const int n = test::random_pass_count(seed);
+        const GraphDesc g = test::random_graph(seed, n);
+        const std::string what = describe(seed, n) + ", limit " + std::to_string(limit) + (odd ? ", odd" : "");
+        const auto a = compile_ok(g, aliased, what);
+        const auto f = compile_ok(g, flat, what);
+        std::uint64_t heaps = 0;
+        for (const auto& h : f.memory.heaps) heaps += h.bytes;
+        ASSERT_EQ(f.memory.unaliased_bytes, heaps) << what;
+        EXPECT_EQ(a.memory.unaliased_bytes, f.memory.unaliased_bytes) << what;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 240);
+}
+
 TEST(MemoryProperty, CompilingTwiceGivesIdenticalPlacements) {
   for (std::uint32_t seed = 4000; seed < 4060; ++seed) {
     const int n = test::random_pass_count(seed);
