@@ -8,6 +8,7 @@ add_library(fg_core
   core/expect.cpp
   core/format.cpp
   core/memory.cpp
+  core/name.cpp
   core/plan.cpp
   core/print.cpp
   core/symbol.cpp

@@ -20,7 +20,7 @@ namespace fg {
 
 /// A resource with its extent and mip count resolved.
 struct ResolvedResource : ResourceProps {
-  std::string name;
+  Name name;
   Extent2D extent{};
   std::uint32_t mips = 1;
   bool output = false;  ///< named in the graph's outputs
@@ -39,7 +39,7 @@ struct ResolvedAccess {
 /// A pass with resolved accesses and the passes it must run after (its dependencies). Its lists
 /// are slices of arrays its ValidatedGraph holds (fg::Slice): they read like vectors.
 struct ResolvedPass {
-  std::string name;
+  Name name;
   Symbol type;
   Queue queue = Queue::compute;
   bool side_effect = false;  ///< declared, or writes an imported or exported resource
@@ -94,7 +94,7 @@ enum class Role : std::uint8_t {
 
 /// Phase 4 output: one physical resource with its lifetime in schedule positions.
 struct PhysicalResource {
-  std::string name;  ///< `x`, or `x@prev` for a history resource's previous copy
+  Name name;  ///< `x`, or `x@prev` for a history resource's previous copy
   int logical = -1;  ///< index into ValidatedGraph::resources
   Role role = Role::transient;
   int first_use = -1;

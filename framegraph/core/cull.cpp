@@ -145,8 +145,7 @@ Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const 
     if (c.history_kept[r]) {
       life.prev_of[r] = static_cast<int>(life.phys.size());
       PhysicalResource& q = life.phys.emplace_back();
-      q.name.reserve(res.name.size() + 5);
-      q.name.append(res.name).append("@prev");
+      q.name = Name::joined(res.name, "@prev");
       q.logical = static_cast<int>(r);
       q.role = Role::history_prev;
       q.first_use = 0;  // alive from frame start

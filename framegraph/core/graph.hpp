@@ -11,6 +11,7 @@
 #include "framegraph/core/access.hpp"
 #include "framegraph/core/diagnostics.hpp"
 #include "framegraph/core/format.hpp"
+#include "framegraph/core/name.hpp"
 
 namespace fg {
 
@@ -30,7 +31,7 @@ struct ExtentDesc {
   Extent2D absolute{};
   float scale_x = 1.0f;
   float scale_y = 1.0f;
-  std::string relative_to;  ///< empty: the graph's output size
+  Name relative_to;  ///< empty: the graph's output size
   /// A relative extent that rounds down to 0 becomes 1 instead of an error (a pass's quarter-size
   /// scratch image of a 1x1 target).
   bool at_least_one = false;
@@ -72,7 +73,7 @@ struct ResourceProps {
 
 /// One resource the graph knows.
 struct ResourceDesc : ResourceProps {
-  std::string name;
+  Name name;
   ExtentDesc extent;       ///< textures
   std::uint32_t mips = 1;  ///< 0: the full chain
   /// A loader already reported a problem with this resource (an unknown format, say); validation
@@ -90,7 +91,7 @@ struct ParamValue {
 
 /// One access of a pass to a resource. `prev` reads last frame's contents of a history resource.
 struct PassAccess {
-  std::string resource;
+  Name resource;
   Access access = Access::sampled;
   bool prev = false;
   Symbol slot;  ///< the slot name for typed passes; empty for abstract ones
@@ -99,13 +100,13 @@ struct PassAccess {
 
 /// One pass: a name, a type (a registry key; empty for an abstract pass), params and accesses.
 struct PassDesc {
-  std::string name;
+  Name name;
   Symbol type;  ///< a registry key: one pointer, shared by every pass of the type
-  Queue queue = Queue::compute;
   std::map<std::string, ParamValue> params;
   std::vector<PassAccess> reads;
   std::vector<PassAccess> writes;
-  bool side_effect = false;  ///< kept even when nothing reads its outputs
+  Queue queue = Queue::compute;  // beside the flags, where it takes no room of its own
+  bool side_effect = false;      ///< kept even when nothing reads its outputs
   /// Runs as a bypass (each output gets the input of the same slot, else is cleared) even when its
   /// type is implemented: a pass the scene does not need whose output must still be written.
   bool bypass = false;
@@ -119,9 +120,9 @@ struct PassDesc {
 // (builder.cpp). These checks, on the usual 64-bit ABI, stop the build when a field is added, so
 // that it is reset there too.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(ResourceDesc) == 168,
+static_assert(sizeof(ResourceDesc) == 128,
               "a field was added to ResourceDesc: reset it in GraphBuilder::next_resource");
-static_assert(sizeof(PassDesc) == 168, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
+static_assert(sizeof(PassDesc) == 144, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
 #endif
 
 /// A whole graph: resources, passes in declaration order, and the outputs that keep passes alive.

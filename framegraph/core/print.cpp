@@ -37,7 +37,7 @@ std::string access_resource_name(const CompiledGraph& plan, const ResolvedAccess
   const int pi = plan.culled.pass_alive.empty() ? -1 : plan.lifetimes.physical_of(a);
   if (pi >= 0) return plan.lifetimes.phys[static_cast<std::size_t>(pi)].name;
   const auto& name = plan.graph.resources[static_cast<std::size_t>(a.resource)].name;
-  return a.prev ? name + "@prev" : name;
+  return a.prev ? name + "@prev" : name.str();
 }
 
 nlohmann::ordered_json barrier_json(const CompiledGraph& plan, const Barrier& b) {

@@ -55,7 +55,7 @@ constexpr std::array<bool, 256> kNameChars = [] {
 bool name_char(char ch) { return kNameChars[static_cast<unsigned char>(ch)]; }
 
 /// Reports a name that breaks the rule and returns false.
-bool check_name(Ctx& c, const SourceLoc& loc, const std::string& name, const char* what) {
+bool check_name(Ctx& c, const SourceLoc& loc, const Name& name, const char* what) {
   if (name.size() > kMaxNameBytes) {
     c.d.error(
         c.loc(loc),

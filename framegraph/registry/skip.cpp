@@ -113,7 +113,7 @@ SkipResult skip_unneeded_passes(const GraphDesc& g, const Registry& reg, const S
         }
         skipped[j] = true;
         bypass[j] = false;
-        reason[j] = "its input '" + (a.slot.empty() ? a.resource : a.slot.str()) + "' comes from skipped pass '" +
+        reason[j] = "its input '" + (a.slot.empty() ? a.resource.str() : a.slot.str()) + "' comes from skipped pass '" +
                     it->second + "'";
         changed = true;
         break;

@@ -2,9 +2,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "framegraph/core/diagnostics.hpp"
+#include "framegraph/core/name.hpp"
 #include "framegraph/core/text.hpp"
 
 namespace fg {
@@ -74,6 +77,65 @@ TEST(Text, SymbolsAreInternedNames) {
   const SourceLoc loc{"graphs/default.yaml", 3, 5};
   Diagnostic d{Severity::error, loc, "m", ""};
   EXPECT_EQ(format_diagnostic(d), "graphs/default.yaml:3:5: error: m");
+}
+
+// Names of every length around the inline limit (15 bytes) behave like std::string.
+TEST(Text, NamesHoldEveryLengthAndCompareLikeStrings) {
+  std::vector<std::string> texts;
+  for (std::size_t n = 0; n <= 40; ++n) {
+    std::string t(n, 'x');
+    for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<char>('a' + (i * 7 + n) % 26);
+    texts.push_back(t);
+  }
+  for (const auto& t : texts) {
+    const Name n = t;
+    EXPECT_EQ(n.size(), t.size());
+    EXPECT_EQ(n.empty(), t.empty());
+    EXPECT_EQ(n.view(), t);
+    EXPECT_EQ(std::string(n.c_str()), t);  // NUL terminated, inline at 15 bytes too
+    EXPECT_EQ(n.str(), t);
+    EXPECT_EQ(std::hash<Name>{}(n), std::hash<std::string_view>{}(t));
+    for (const auto& u : texts) {
+      const Name m = u;
+      EXPECT_EQ(n == m, t == u) << t << " / " << u;
+      EXPECT_EQ(n < m, t < u) << t << " / " << u;
+      EXPECT_EQ(n == u, t == u);
+      EXPECT_EQ(n == u.c_str(), t == u);
+      // Assigning over every other length, inline or on the heap, in both directions.
+      Name a = u;
+      a = n;
+      EXPECT_EQ(a, t);
+      Name b = u;
+      b = t;
+      EXPECT_EQ(b.view(), t);
+      Name c = u;
+      c = Name(t);  // moved in
+      EXPECT_EQ(c.view(), t);
+    }
+  }
+  EXPECT_EQ(std::string("x:") + Name("abc") + ":" + Name(texts[20]), "x:abc:" + texts[20]);
+  EXPECT_EQ(Name::joined("t12", "@prev"), "t12@prev");
+  EXPECT_EQ(Name::joined(texts[12], "@prev"), texts[12] + "@prev");  // 17 bytes: on the heap
+}
+
+TEST(Text, NamesAssignFromThemselvesAndKeepALongBuffer) {
+  Name n = "a_name_longer_than_fifteen";
+  const char* buffer = n.data();
+  n = "another_long_name";  // shorter: fits in the buffer it has
+  EXPECT_EQ(n, "another_long_name");
+  EXPECT_EQ(n.data(), buffer);
+  n.assign(n.view().substr(8));  // a view of itself, on the heap
+  EXPECT_EQ(n, "long_name");
+  n.assign(n.view().substr(5));  // a view of itself, inline
+  EXPECT_EQ(n, "name");
+  const Name& same = n;
+  n = same;
+  EXPECT_EQ(n, "name");
+  Name moved = std::move(n);
+  EXPECT_EQ(moved, "name");
+  EXPECT_TRUE(n.empty());  // NOLINT(bugprone-use-after-move): a moved-from name is empty
+  n.clear();
+  EXPECT_EQ(n, "");
 }
 
 TEST(Text, NoSuggestionForAWordFarLongerThanEveryCandidate) {
