@@ -21,17 +21,27 @@ constexpr AccessMask kWriteBits = kAccessShaderStorageWrite | kAccessColorAttach
 constexpr int kStageBits = 8;
 constexpr std::uint32_t kStageBitMask = (1u << kStageBits) - 1;
 
-// One pass's accesses to one resource, merged, packed into 12 bytes (there is one per access,
-// alive while the plan is made): the stage bits fit in 8 bits and the access bits in 16.
+// One pass's accesses to one resource, merged, packed into 8 bytes (there is one per access,
+// alive while the plan is made): the stage bits fit in 8 bits, the access bits in 16, and the
+// layout and whether the pass writes in one byte.
 static_assert(kStageAllCommands < (1u << 8) && kAccessMemoryWrite < (1u << 16));
+static_assert(static_cast<unsigned>(Layout::present_src) < 0x80, "a layout fits in 7 bits");
 struct Use {
-  std::uint32_t pos;
-  std::uint16_t access;
-  std::uint8_t stages;
-  Layout layout;
-  bool write;
-  AccessState state() const { return {layout, stages, access}; }
+  std::uint32_t pos = 0;
+  std::uint16_t access = 0;
+  std::uint8_t stages = 0;
+  std::uint8_t layout_write = 0;  // the layout in the low 7 bits; the top bit: the pass writes
+
+  Use() = default;
+  Use(std::uint32_t p, std::uint16_t a, std::uint8_t s, Layout l, bool w) : pos(p), access(a), stages(s) {
+    set(l, w);
+  }
+  Layout layout() const { return static_cast<Layout>(layout_write & 0x7f); }
+  bool write() const { return (layout_write & 0x80) != 0; }
+  void set(Layout l, bool w) { layout_write = static_cast<std::uint8_t>(static_cast<unsigned>(l) | (w ? 0x80u : 0u)); }
+  AccessState state() const { return {layout(), stages, access}; }
 };
+static_assert(sizeof(Use) == 8);
 
 struct SimState {
   Layout layout = Layout::undefined;
@@ -70,7 +80,7 @@ SimState simulate(SimState st, std::span<const Use> uses, bool image, Emit&& emi
       needed = true;
       b.src_stages = st.dep_stages | st.read_stages;
       b.src_access = st.dep_access;
-    } else if (u.write) {
+    } else if (u.write()) {
       needed = (st.dep_stages | st.read_stages) != 0;
       b.src_stages = st.dep_stages | st.read_stages;
       b.src_access = st.dep_access;  // write after read needs only the execution dependency
@@ -83,7 +93,7 @@ SimState simulate(SimState st, std::span<const Use> uses, bool image, Emit&& emi
     const bool transition = needed && b.old_layout != b.new_layout;
     st.layout = need.layout;
     st.aliased = false;
-    if (u.write) {
+    if (u.write()) {
       st.dep_stages = need.stages;
       st.dep_access = need.access & kWriteBits;
       st.read_stages = kStageNone;
@@ -244,10 +254,9 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       Use* list = use_list.data() + use_begin[i];
       if (use_count[i] > 0 && list[use_count[i] - 1].pos == pos) {
         auto& m = list[use_count[i] - 1];
-        m.layout = detail::merge_layouts(m.layout, s.layout).value_or(s.layout);
+        m.set(detail::merge_layouts(m.layout(), s.layout).value_or(s.layout), m.write() || write);
         m.stages = static_cast<std::uint8_t>(m.stages | s.stages);
         m.access = static_cast<std::uint16_t>(m.access | s.access);
-        m.write = m.write || write;
       } else {
         list[use_count[i]++] = {static_cast<std::uint32_t>(pos), static_cast<std::uint16_t>(s.access),
                                 static_cast<std::uint8_t>(s.stages), s.layout, write};

@@ -74,6 +74,7 @@ struct Span {
 class ListPool {
  public:
   explicit ListPool(std::size_t lists) : head_(lists, -1) {}
+  void reserve(std::size_t entries) { entries_.reserve(entries); }
   void push(std::size_t list, int value) {
     entries_.push_back({value, head_[list]});
     head_[list] = static_cast<int>(entries_.size()) - 1;
@@ -220,15 +221,11 @@ struct Placer {
     while (leaves < positions) leaves *= 2;
     ListPool tree(2 * leaves);     // segment tree: canonical cover of each lifetime
     ListPool starting(positions);  // placed resources by first position
-    struct Range {
-      std::uint64_t begin, end;
-      int resource;
-    };
-    // Per heap: its placed ranges in (begin, end) order; the union of them all as disjoint
+    // Per heap: its residents in (offset, end) order; the union of their ranges as disjoint
     // intervals (ranges that touch are one); and the latest first and earliest last position of
     // its residents, which say in O(1) when every one of them overlaps a lifetime.
     struct HeapState {
-      std::vector<Range> by_offset;  // sorted up to `sorted`; later ones appended as placed
+      std::vector<int> by_offset;  // sorted up to `sorted`; later ones appended as placed
       std::size_t sorted = 0;
       std::vector<std::pair<std::uint64_t, std::uint64_t>> merged;
       int max_first = -1, min_last = INT32_MAX;
@@ -236,10 +233,12 @@ struct Placer {
     };
     std::vector<HeapState> heaps;
     // A heap's ranges in offset order: the ones placed since the last walk sorted and merged in.
-    const auto in_offset_order = [](HeapState& hs) -> const std::vector<Range>& {
+    const auto in_offset_order = [this](HeapState& hs) -> const std::vector<int>& {
       if (hs.sorted < hs.by_offset.size()) {
-        const auto less = [](const Range& x, const Range& y) {
-          return x.begin != y.begin ? x.begin < y.begin : x.end < y.end;
+        const auto less = [this](int a, int b) {
+          const auto& x = plan.placements[static_cast<std::size_t>(a)];
+          const auto& y = plan.placements[static_cast<std::size_t>(b)];
+          return x.offset != y.offset ? x.offset < y.offset : x.size < y.size;
         };
         const auto mid = hs.by_offset.begin() + static_cast<std::ptrdiff_t>(hs.sorted);
         std::sort(mid, hs.by_offset.end(), less);
@@ -250,29 +249,44 @@ struct Placer {
     };
     // A resource no pass uses has no lifetime: it overlaps nothing.
     const auto lives = [&](const Span& p) { return p.first_use >= 0 && p.first_use <= p.last_use; };
+    // The segment tree's nodes that cover a lifetime exactly.
+    const auto for_cover = [leaves](const Span& p, auto&& node) {
+      for (std::size_t lo = static_cast<std::size_t>(p.first_use) + leaves,
+                       hi = static_cast<std::size_t>(p.last_use) + leaves + 1;
+           lo < hi; lo /= 2, hi /= 2) {
+        if (lo & 1) node(lo++);
+        if (hi & 1) node(--hi);
+      }
+    };
+    // Both pools at the size they end at: growing them would hold the old and new arrays at once.
+    {
+      std::size_t lists = 0, covers = 0;
+      for (int i : placeable) {
+        const auto& p = phys[static_cast<std::size_t>(i)];
+        if (!lives(p)) continue;
+        ++lists;
+        for_cover(p, [&covers](std::size_t) { ++covers; });
+      }
+      starting.reserve(lists);
+      tree.reserve(covers);
+    }
     auto record = [&](int i) {
       const auto& p = phys[static_cast<std::size_t>(i)];
       if (lives(p)) {
         starting.push(static_cast<std::size_t>(p.first_use), i);
-        for (std::size_t lo = static_cast<std::size_t>(p.first_use) + leaves,
-                         hi = static_cast<std::size_t>(p.last_use) + leaves + 1;
-             lo < hi; lo /= 2, hi /= 2) {
-          if (lo & 1) tree.push(lo++, i);
-          if (hi & 1) tree.push(--hi, i);
-        }
+        for_cover(p, [&](std::size_t node) { tree.push(node, i); });
       }
       const auto& pl = plan.placements[static_cast<std::size_t>(i)];
       if (heaps.size() < plan.heaps.size()) heaps.resize(plan.heaps.size());
       auto& hs = heaps[static_cast<std::size_t>(pl.heap)];
-      const Range r{pl.offset, pl.offset + pl.size, i};
-      hs.by_offset.push_back(r);  // sorted when a walk needs it
+      hs.by_offset.push_back(i);  // sorted when a walk needs it
       // Into the union: merge with every interval it touches.
       auto& m = hs.merged;
-      auto at = std::lower_bound(m.begin(), m.end(), r.begin,
+      std::uint64_t begin = pl.offset, end = pl.offset + pl.size;
+      auto at = std::lower_bound(m.begin(), m.end(), begin,
                                  [](const std::pair<std::uint64_t, std::uint64_t>& x, std::uint64_t b) {
                                    return x.second < b;
                                  });
-      std::uint64_t begin = r.begin, end = r.end;
       auto last = at;
       while (last != m.end() && last->first <= end) {
         begin = std::min(begin, last->first);
@@ -355,10 +369,11 @@ struct Placer {
           const std::size_t k = busy[h].size();
           if (k > 16 && k * 4 > hs->by_offset.size()) {
             // Most of the heap overlaps: walk its ranges in order, skipping those that do not.
-            for (const Range& r : in_offset_order(*hs)) {
-              if (stamp[static_cast<std::size_t>(r.resource)] != i) continue;
-              if (off + pl.size <= r.begin) break;
-              off = std::max(off, align_up(r.end, pl.alignment));
+            for (int j : in_offset_order(*hs)) {
+              if (stamp[static_cast<std::size_t>(j)] != i) continue;
+              const auto& q = plan.placements[static_cast<std::size_t>(j)];
+              if (off + pl.size <= q.offset) break;
+              off = std::max(off, align_up(q.offset + q.size, pl.alignment));
             }
           } else {
             off = lowest_fit(busy[h], pl.size, pl.alignment);
