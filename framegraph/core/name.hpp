@@ -94,6 +94,16 @@ class Name {
   operator std::string_view() const noexcept { return view(); }  // NOLINT(google-explicit-constructor)
   operator std::string() const { return str(); }                 // NOLINT(google-explicit-constructor)
 
+  /// Equal names hash alike. An inline name hashes its two words, with no branch on its length.
+  std::size_t hash() const noexcept {
+    if (!inline_name()) return std::hash<std::string_view>{}(view());
+    std::uint64_t w[2];
+    std::memcpy(w, bytes_, sizeof w);
+    std::uint64_t h = (w[0] ^ 0x9e3779b97f4a7c15ull) * 0xbf58476d1ce4e5b9ull;
+    h = (h ^ (h >> 29) ^ w[1]) * 0x94d049bb133111ebull;
+    return static_cast<std::size_t>(h ^ (h >> 32));
+  }
+
   bool ends_with(std::string_view s) const noexcept { return view().ends_with(s); }
   bool starts_with(std::string_view s) const noexcept { return view().starts_with(s); }
 
@@ -186,5 +196,5 @@ std::ostream& operator<<(std::ostream& os, const Name& n);
 
 template <>
 struct std::hash<fg::Name> {
-  std::size_t operator()(const fg::Name& n) const noexcept { return std::hash<std::string_view>{}(n.view()); }
+  std::size_t operator()(const fg::Name& n) const noexcept { return n.hash(); }
 };

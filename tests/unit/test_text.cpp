@@ -94,10 +94,14 @@ TEST(Text, NamesHoldEveryLengthAndCompareLikeStrings) {
     EXPECT_EQ(n.view(), t);
     EXPECT_EQ(std::string(n.c_str()), t);  // NUL terminated, inline at 15 bytes too
     EXPECT_EQ(n.str(), t);
-    EXPECT_EQ(std::hash<Name>{}(n), std::hash<std::string_view>{}(t));
     for (const auto& u : texts) {
       const Name m = u;
       EXPECT_EQ(n == m, t == u) << t << " / " << u;
+      if (t == u) {
+        EXPECT_EQ(std::hash<Name>{}(n), std::hash<Name>{}(m));
+      } else {
+        EXPECT_NE(n.hash(), m.hash()) << t << " / " << u;  // no collision among these
+      }
       EXPECT_EQ(n < m, t < u) << t << " / " << u;
       EXPECT_EQ(n == u, t == u);
       EXPECT_EQ(n == u.c_str(), t == u);

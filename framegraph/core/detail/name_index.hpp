@@ -1,44 +1,15 @@
 #pragma once
 // A flat open-addressing map from names to dense indices, for the compiler's lookups. Keys are
-// views of strings owned elsewhere (the graph description), which must outlive the index; one
-// allocation for the whole table instead of one node per name.
+// the names of the graph description, which must outlive the index; one allocation for the whole
+// table instead of one node per name, 16 bytes a slot.
 
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
-#include <string_view>
 #include <vector>
 
-namespace fg::detail {
+#include "framegraph/core/name.hpp"
 
-/// A hash for short names, inline: eight bytes at a time, each word mixed by a multiply and a
-/// shift, the last word read overlapping the one before it. Names are mostly under 16 bytes,
-/// where std::hash's out-of-line general-purpose hash costs several times as much; the table's
-/// quality needs only well-spread low bits.
-inline std::size_t hash_name(std::string_view s) {
-  std::uint64_t h = 0x9e3779b97f4a7c15ull ^ s.size();
-  const auto mix = [&h](std::uint64_t k) {
-    h = (h ^ k) * 0xbf58476d1ce4e5b9ull;
-    h ^= h >> 29;
-  };
-  const auto load = [](const char* at, auto word) {
-    std::memcpy(&word, at, sizeof word);
-    return static_cast<std::uint64_t>(word);
-  };
-  const char* p = s.data();
-  std::size_t n = s.size();
-  if (n >= 8) {
-    for (; n > 8; p += 8, n -= 8) mix(load(p, std::uint64_t{}));
-    mix(load(p + n - 8, std::uint64_t{}));  // the last eight bytes, overlapping the word before
-  } else if (n >= 4) {
-    mix(load(p, std::uint32_t{}) | load(p + n - 4, std::uint32_t{}) << 32);
-  } else if (n > 0) {
-    const auto byte = [p](std::size_t i) { return static_cast<std::uint64_t>(static_cast<unsigned char>(p[i])); };
-    mix(byte(0) | byte(n / 2) << 8 | byte(n - 1) << 16);
-  }
-  h *= 0x94d049bb133111ebull;
-  return static_cast<std::size_t>(h ^ (h >> 32));
-}
+namespace fg::detail {
 
 class NameIndex {
  public:
@@ -52,36 +23,37 @@ class NameIndex {
   }
 
   /// Inserts `name` -> `value` unless the name is present; returns the value stored for it.
-  int insert(std::string_view name, int value) {
+  /// `name` is kept by address.
+  int insert(const Name& name, int value) {
     if ((size_ + 1) * 2 > slots_.size()) rehash(slots_.size() * 2);
-    const std::size_t h = hash_name(name);
+    const auto h = static_cast<std::uint32_t>(name.hash());
     for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
       Slot& s = slots_[i];
       if (s.value < 0) {
-        s = {name, h, value};
+        s = {&name, h, value};
         ++size_;
         return value;
       }
-      if (s.hash == h && s.name == name) return s.value;
+      if (s.hash == h && *s.name == name) return s.value;
     }
   }
 
   /// The value stored for `name`, or -1.
-  int find(std::string_view name) const {
+  int find(const Name& name) const {
     if (size_ == 0) return -1;
-    const std::size_t h = hash_name(name);
+    const auto h = static_cast<std::uint32_t>(name.hash());
     for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
       const Slot& s = slots_[i];
       if (s.value < 0) return -1;
-      if (s.hash == h && s.name == name) return s.value;
+      if (s.hash == h && *s.name == name) return s.value;
     }
   }
 
  private:
   struct Slot {
-    std::string_view name;
-    std::size_t hash = 0;
-    int value = -1;  // -1: empty
+    const Name* name = nullptr;
+    std::uint32_t hash = 0;  // the low bits of the name's hash
+    int value = -1;          // -1: empty
   };
   void rehash(std::size_t cap) {
     std::vector<Slot> old;
