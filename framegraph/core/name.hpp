@@ -8,6 +8,7 @@
 // Reads like a const std::string: converts to std::string_view and to std::string, compares with
 // both and with C strings, concatenates with std::string and C strings.
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -33,18 +34,18 @@ class Name {
   Name(const char* s) : Name(s ? std::string_view(s) : std::string_view()) {}  // NOLINT(google-explicit-constructor)
   Name(const Name& o) {
     if (o.inline_name())
-      std::memcpy(bytes_, o.bytes_, sizeof bytes_);
+      copy_words(o);
     else
       init_heap(o.view());
   }
   Name(Name&& o) noexcept {
-    std::memcpy(bytes_, o.bytes_, sizeof bytes_);
+    copy_words(o);
     o.set_inline(0);
   }
   Name& operator=(const Name& o) {
     if (this != &o) {
       if (o.inline_name() && inline_name())
-        std::memcpy(bytes_, o.bytes_, sizeof bytes_);
+        copy_words(o);
       else
         assign(o.view());
     }
@@ -53,7 +54,7 @@ class Name {
   Name& operator=(Name&& o) noexcept {
     if (this != &o) {
       release();
-      std::memcpy(bytes_, o.bytes_, sizeof bytes_);
+      copy_words(o);
       o.set_inline(0);
     }
     return *this;
@@ -109,7 +110,7 @@ class Name {
 
   /// Inline names are canonical (zero after the last byte), so two compare as their 16 bytes.
   friend bool operator==(const Name& a, const Name& b) noexcept {
-    if (a.inline_name() && b.inline_name()) return std::memcmp(a.bytes_, b.bytes_, sizeof a.bytes_) == 0;
+    if (a.inline_name() && b.inline_name()) return a.word(0) == b.word(0) && a.word(1) == b.word(1);
     return a.view() == b.view();
   }
   friend bool operator==(const Name& a, std::string_view b) noexcept { return a.view() == b; }
@@ -138,29 +139,46 @@ class Name {
   static constexpr unsigned char kHeapTag = 0xff;
   unsigned char tag() const noexcept { return static_cast<unsigned char>(bytes_[kInline]); }
   bool inline_name() const noexcept { return tag() != kHeapTag; }
-  void set_inline(std::size_t n) noexcept {
-    std::memset(bytes_, 0, sizeof bytes_);
-    bytes_[kInline] = static_cast<char>(kInline - n);
+  // A name is read and written as two 8-byte words, never as bytes and then as a whole: a load
+  // that spans several recent smaller stores waits for them to retire instead of forwarding.
+  std::uint64_t word(int i) const noexcept {
+    std::uint64_t w;
+    std::memcpy(&w, bytes_ + 8 * i, sizeof w);
+    return w;
   }
+  void set_words(std::uint64_t w0, std::uint64_t w1) noexcept {
+    std::memcpy(bytes_, &w0, sizeof w0);
+    std::memcpy(bytes_ + 8, &w1, sizeof w1);
+  }
+  void copy_words(const Name& o) noexcept { set_words(o.word(0), o.word(1)); }
+  static std::uint64_t load(const char* p, std::size_t bytes) noexcept {  // 1 to 8 bytes
+    std::uint64_t w = 0;
+    std::memcpy(&w, p, bytes);
+    return w;
+  }
+  void set_inline(std::size_t n) noexcept { set_inline(std::string_view("\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0", n)); }
   // Up to kInline bytes, zero after them, without a call to memcpy: the bytes are read as words
   // that overlap (the first and last eight, four, or single bytes) and never past `s`.
   void set_inline(std::string_view s) noexcept {
     const char* p = s.data();
     const std::size_t n = s.size();
-    char b[sizeof bytes_] = {};
-    if (n >= 8) {
-      std::memcpy(b, p, 8);
-      std::memcpy(b + n - 8, p + n - 8, 8);
-    } else if (n >= 4) {
-      std::memcpy(b, p, 4);
-      std::memcpy(b + n - 4, p + n - 4, 4);
-    } else if (n > 0) {
-      b[0] = p[0];
-      b[n / 2] = p[n / 2];
-      b[n - 1] = p[n - 1];
+    if constexpr (std::endian::native == std::endian::little) {
+      std::uint64_t w0 = 0, w1 = 0;
+      if (n >= 8) {
+        w0 = load(p, 8);
+        if (n > 8) w1 = load(p + n - 8, 8) >> (8 * (16 - n));  // bytes 8 .. n-1
+      } else if (n >= 4) {
+        w0 = load(p, 4) | load(p + n - 4, 4) << (8 * (n - 4));
+      } else if (n > 0) {
+        w0 = load(p, 1) | load(p + n / 2, 1) << (8 * (n / 2)) | load(p + n - 1, 1) << (8 * (n - 1));
+      }
+      set_words(w0, w1 | static_cast<std::uint64_t>(kInline - n) << 56);
+    } else {
+      char b[sizeof bytes_] = {};
+      std::memcpy(b, p, n);
+      b[kInline] = static_cast<char>(kInline - n);
+      std::memcpy(bytes_, b, sizeof bytes_);
     }
-    b[kInline] = static_cast<char>(kInline - n);
-    std::memcpy(bytes_, b, sizeof bytes_);
   }
   char* heap_data() const noexcept {
     char* p;

@@ -59,11 +59,9 @@ CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostic
     diags.warning({g.source, 0, 0}, "every pass was culled: nothing reaches an output or has a side effect",
                   "list the resources you want under `outputs:`");
   }
-  std::vector<bool> used(g.resources.size(), false);
-  for (const auto& p : plan.graph.passes) {
-    for (const auto& a : p.reads) used[static_cast<std::size_t>(a.resource)] = true;
-    for (const auto& a : p.writes) used[static_cast<std::size_t>(a.resource)] = true;
-  }
+  // Bytes, not std::vector<bool>'s bits: a store each instead of a read-modify-write.
+  std::vector<unsigned char> used(g.resources.size(), 0);
+  for (const auto& a : plan.graph.access_pool) used[static_cast<std::size_t>(a.resource)] = 1;
   for (std::size_t r = 0; r < g.resources.size(); ++r) {
     if (used[r] || plan.graph.resources[r].output) continue;
     SourceLoc l = g.resources[r].loc;
