@@ -25,7 +25,7 @@ void Name::init_heap(std::string_view s) {
 }
 
 void Name::assign_slow(std::string_view s) {
-  if (!inline_name() && s.size() > kInline && s.size() <= heap_capacity()) {
+  if (!inline_name() && s.size() <= heap_capacity()) {
     // The buffer stays: std::memmove, since `s` may be a view of this very name.
     char* p = heap_data();
     std::memmove(p, s.data(), s.size());

@@ -1,7 +1,8 @@
 #pragma once
 // Name: the string type of resource and pass names in a graph's description and plan. 16 bytes
 // against std::string's 32: a name of up to 15 bytes, which is most of them, sits inline, NUL
-// terminated, and a longer one on the heap. A graph holds a name for every resource, pass and
+// terminated, and a longer one on the heap (whose buffer then serves any shorter name assigned
+// to it, as std::string keeps its capacity). A graph holds a name for every resource, pass and
 // access, and its plan holds them again, so the size is most of what a large graph weighs. Inline
 // names copy, compare and hash as two words.
 //
@@ -35,6 +36,8 @@ class Name {
   Name(const Name& o) {
     if (o.inline_name())
       copy_words(o);
+    else if (o.size() <= kInline)
+      set_inline(o.view());
     else
       init_heap(o.view());
   }
@@ -77,9 +80,14 @@ class Name {
     else
       assign_slow(s);
   }
+  /// Empties the name; one on the heap keeps its buffer, as std::string keeps its capacity.
   void clear() noexcept {
-    release();
-    set_inline(0);
+    if (inline_name()) {
+      set_inline(0);
+    } else {
+      heap_data()[0] = '\0';
+      set_heap(heap_data(), 0, heap_capacity());
+    }
   }
 
   const char* data() const noexcept { return inline_name() ? bytes_ : heap_data(); }
@@ -95,20 +103,21 @@ class Name {
   operator std::string_view() const noexcept { return view(); }  // NOLINT(google-explicit-constructor)
   operator std::string() const { return str(); }                 // NOLINT(google-explicit-constructor)
 
-  /// Equal names hash alike. An inline name hashes its two words, with no branch on its length.
+  /// Equal names hash alike, wherever they are stored. An inline name hashes its two words, with
+  /// no branch on its length.
   std::size_t hash() const noexcept {
-    if (!inline_name()) return std::hash<std::string_view>{}(view());
-    std::uint64_t w[2];
-    std::memcpy(w, bytes_, sizeof w);
-    std::uint64_t h = (w[0] ^ 0x9e3779b97f4a7c15ull) * 0xbf58476d1ce4e5b9ull;
-    h = (h ^ (h >> 29) ^ w[1]) * 0x94d049bb133111ebull;
-    return static_cast<std::size_t>(h ^ (h >> 32));
+    if (inline_name()) return hash_words(word(0), word(1));
+    const std::string_view v = view();
+    if (v.size() > kInline) return std::hash<std::string_view>{}(v);
+    std::uint64_t w0, w1;  // a short name kept on the heap: the words it would have inline
+    pack(v, w0, w1);
+    return hash_words(w0, w1);
   }
 
   bool ends_with(std::string_view s) const noexcept { return view().ends_with(s); }
   bool starts_with(std::string_view s) const noexcept { return view().starts_with(s); }
 
-  /// Inline names are canonical (zero after the last byte), so two compare as their 16 bytes.
+  /// Inline names are canonical (zero after the last byte), so two compare as their two words.
   friend bool operator==(const Name& a, const Name& b) noexcept {
     if (a.inline_name() && b.inline_name()) return a.word(0) == b.word(0) && a.word(1) == b.word(1);
     return a.view() == b.view();
@@ -157,13 +166,20 @@ class Name {
     return w;
   }
   void set_inline(std::size_t n) noexcept { set_inline(std::string_view("\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0", n)); }
-  // Up to kInline bytes, zero after them, without a call to memcpy: the bytes are read as words
-  // that overlap (the first and last eight, four, or single bytes) and never past `s`.
-  void set_inline(std::string_view s) noexcept {
+  void set_inline(std::string_view s) noexcept {  // reads `s` whole before it writes
+    std::uint64_t w0, w1;
+    pack(s, w0, w1);
+    set_words(w0, w1);
+  }
+  // The two words of `s` inline (at most kInline bytes, zero after them, then the tag), made
+  // without a call to memcpy: the bytes are read as words that overlap (the first and last eight,
+  // four, or single bytes) and never past `s`.
+  static void pack(std::string_view s, std::uint64_t& w0, std::uint64_t& w1) noexcept {
     const char* p = s.data();
     const std::size_t n = s.size();
     if constexpr (std::endian::native == std::endian::little) {
-      std::uint64_t w0 = 0, w1 = 0;
+      w0 = 0;
+      w1 = 0;
       if (n >= 8) {
         w0 = load(p, 8);
         if (n > 8) w1 = load(p + n - 8, 8) >> (8 * (16 - n));  // bytes 8 .. n-1
@@ -172,13 +188,19 @@ class Name {
       } else if (n > 0) {
         w0 = load(p, 1) | load(p + n / 2, 1) << (8 * (n / 2)) | load(p + n - 1, 1) << (8 * (n - 1));
       }
-      set_words(w0, w1 | static_cast<std::uint64_t>(kInline - n) << 56);
+      w1 |= static_cast<std::uint64_t>(kInline - n) << 56;
     } else {
-      char b[sizeof bytes_] = {};
+      char b[16] = {};
       std::memcpy(b, p, n);
       b[kInline] = static_cast<char>(kInline - n);
-      std::memcpy(bytes_, b, sizeof bytes_);
+      std::memcpy(&w0, b, 8);
+      std::memcpy(&w1, b + 8, 8);
     }
+  }
+  static std::size_t hash_words(std::uint64_t w0, std::uint64_t w1) noexcept {
+    std::uint64_t h = (w0 ^ 0x9e3779b97f4a7c15ull) * 0xbf58476d1ce4e5b9ull;
+    h = (h ^ (h >> 29) ^ w1) * 0x94d049bb133111ebull;
+    return static_cast<std::size_t>(h ^ (h >> 32));
   }
   char* heap_data() const noexcept {
     char* p;

@@ -128,9 +128,22 @@ TEST(Text, NamesAssignFromThemselvesAndKeepALongBuffer) {
   n = "another_long_name";  // shorter: fits in the buffer it has
   EXPECT_EQ(n, "another_long_name");
   EXPECT_EQ(n.data(), buffer);
-  n.assign(n.view().substr(8));  // a view of itself, on the heap
+  n.assign(n.view().substr(8));  // a view of itself, kept in its buffer
   EXPECT_EQ(n, "long_name");
-  n.assign(n.view().substr(5));  // a view of itself, inline
+  EXPECT_EQ(n.data(), buffer);
+  n.clear();  // keeps the buffer, as a recycled description's names do
+  EXPECT_TRUE(n.empty());
+  EXPECT_EQ(n.data(), buffer);
+  n = "short";
+  EXPECT_EQ(n.data(), buffer);
+  const Name inline_copy = n;  // a copy of a short name is inline
+  EXPECT_NE(inline_copy.data(), buffer);
+  EXPECT_EQ(inline_copy, n);
+  EXPECT_EQ(n, inline_copy);
+  EXPECT_EQ(std::hash<Name>{}(n), std::hash<Name>{}(inline_copy));  // equal names hash alike
+  EXPECT_EQ(std::string(n.c_str()), "short");
+  n = Name("x_name");
+  n.assign(n.view().substr(2));  // a view of itself, inline
   EXPECT_EQ(n, "name");
   const Name& same = n;
   n = same;
