@@ -16,9 +16,13 @@ void Name::set_heap(char* p, std::size_t size, std::size_t capacity) noexcept {
   bytes_[kInline] = static_cast<char>(kHeapTag);
 }
 
+char* Name::new_buffer(std::size_t n) {
+  if (n > std::numeric_limits<std::uint32_t>::max()) throw std::length_error("fg::Name: name too long");
+  return new char[n + 1];
+}
+
 void Name::init_heap(std::string_view s) {
-  if (s.size() > std::numeric_limits<std::uint32_t>::max()) throw std::length_error("fg::Name: name too long");
-  char* p = new char[s.size() + 1];
+  char* p = new_buffer(s.size());
   std::memcpy(p, s.data(), s.size());
   p[s.size()] = '\0';
   set_heap(p, s.size(), s.size());
@@ -45,10 +49,13 @@ Name Name::joined(std::string_view a, std::string_view b) {
     std::memcpy(both + a.size(), b.data(), b.size());
     return Name(std::string_view(both, n));
   }
-  std::string s;
-  s.reserve(n);
-  s.append(a).append(b);
-  return Name(s);
+  char* p = new_buffer(n);  // filled in place: no std::string in between
+  std::memcpy(p, a.data(), a.size());
+  std::memcpy(p + a.size(), b.data(), b.size());
+  p[n] = '\0';
+  Name out;
+  out.set_heap(p, n, n);
+  return out;
 }
 
 std::ostream& operator<<(std::ostream& os, const Name& n) { return os << n.view(); }

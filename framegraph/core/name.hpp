@@ -219,6 +219,7 @@ class Name {
     return b(12) | b(13) << 8 | b(14) << 16;
   }
   void set_heap(char* p, std::size_t size, std::size_t capacity) noexcept;
+  static char* new_buffer(std::size_t n);  // room for n bytes and a NUL
   void init_heap(std::string_view s);
   void assign_slow(std::string_view s);
   void release() noexcept {
