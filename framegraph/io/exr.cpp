@@ -255,6 +255,15 @@ std::optional<Image> decode_exr(const std::string& path, std::span<const std::ui
                std::to_string(bytes.size()) + " bytes can hold (the header is corrupt or the file truncated)");
     return std::nullopt;
   }
+  // tinyexr sizes a scanline file's offset table from its `chunkCount` attribute as it stands. A
+  // chunk holds at least one line and takes an 8-byte entry in the table, so a count beyond either
+  // bound is a corrupt header, refused before the table is allocated.
+  if (h.chunk_count > 0 && (h.chunk_count > height || static_cast<std::uint64_t>(h.chunk_count) > bytes.size() / 8)) {
+    report(diags, path,
+           "cannot read: EXR header claims " + std::to_string(h.chunk_count) + " chunks for " + std::to_string(height) +
+               " lines in a file of " + std::to_string(bytes.size()) + " bytes (the header is corrupt)");
+    return std::nullopt;
+  }
   const std::vector<int> picked = pick_channels(h);
   if (picked.empty()) {
     report(diags, path, "cannot read: no R, G, B, A or Y channel in the EXR (found: " + channel_list(h) + ")",

@@ -590,6 +590,23 @@ TEST(IoRead, ImplausibleExrDataWindowIsRejectedBeforeAllocating) {
       << diags.format();
 }
 
+// tinyexr would allocate the offset table a `chunkCount` attribute asks for: 2^31 chunks, 16 GiB.
+TEST(IoRead, ImplausibleExrChunkCountIsRejectedBeforeAllocating) {
+  const ScratchDir scratch;
+  const std::string& dir = scratch.path();
+  Diagnostics diags;
+  ASSERT_TRUE(write_exr(dir + "/a.exr", Image{4, 4, 1, std::vector<float>(16, 1.0f)}, diags));
+  auto bytes = read_bytes(dir + "/a.exr");
+  // A first attribute, after the magic number and the version: chunkCount, an int.
+  const std::string attribute("chunkCount\0int\0\x04\0\0\0\xff\xff\xff\x7f", 23);
+  bytes.insert(bytes.begin() + 8, attribute.begin(), attribute.end());
+  write_bytes(dir + "/chunks.exr", bytes, bytes.size());
+  const auto image = read_image(dir + "/chunks.exr", diags);
+  EXPECT_FALSE(image.has_value());
+  EXPECT_NE(diags.format().find("EXR header claims 2147483647 chunks for 4 lines"), std::string::npos)
+      << diags.format();
+}
+
 TEST(IoRead, ExrChannelsArePickedByName) {
   const ScratchDir scratch;
   const std::string& dir = scratch.path();
