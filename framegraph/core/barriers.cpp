@@ -217,13 +217,15 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   const auto& phys = life.phys;
   const std::size_t n = phys.size();
   BarrierPlan plan;
-  // A recycled plan's lists keep their buffers, each position's list too.
-  const bool recycled = !storage.before_pass.empty();
-  detail::reuse_nested(plan.before_pass, std::move(storage.before_pass));
+  // A recycled plan's lists keep their buffers. Its per-position lists keep their lengths for now:
+  // they are this plan's first guess at its own (below).
+  const bool guess = storage.before_pass.size() == order.size() && !order.empty();
+  plan.before_pass = std::move(storage.before_pass);
+  if (!guess) plan.before_pass.assign(order.size(), {});
+  detail::reuse(plan.pool, std::move(storage.pool));
   detail::reuse(plan.frame_end, std::move(storage.frame_end));
   detail::reuse(plan.initial_layout, std::move(storage.initial_layout));
   detail::reuse(plan.final_layout, std::move(storage.final_layout));
-  plan.before_pass.resize(order.size());
   plan.initial_layout.assign(n, Layout::undefined);
   plan.final_layout.assign(n, Layout::undefined);
 
@@ -416,31 +418,90 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     }
     return st;
   };
-  // The simulation is cheap against an allocation: it runs once to count each position's
-  // barriers, so that every position's list is allocated once at its size, and once to emit.
-  // Recycled lists already have the room the last plan needed, and skip the count.
-  if (!recycled) {
-    std::vector<std::uint32_t> per_pos(order.size(), 0);
-    for (std::size_t i = 0; i < n; ++i)
-      simulate(start_state(i), uses(i), is_image(i),
-               [&per_pos](int pos, const Barrier&) { ++per_pos[static_cast<std::size_t>(pos)]; });
-    for (std::size_t pos = 0; pos < order.size(); ++pos) plan.before_pass[pos].reserve(per_pos[pos]);
-  }
-  // Resources are simulated in index order, so each position's barriers come in resource order.
-  for (std::size_t i = 0; i < n; ++i) {
-    const SimState st = start_state(i);
-    plan.initial_layout[i] = st.layout;
-    const SimState end = simulate(st, uses(i), is_image(i), [&plan, i](int pos, Barrier b) {
-      b.resource = static_cast<int>(i);
-      plan.before_pass[static_cast<std::size_t>(pos)].push_back(b);
-    });
-    plan.final_layout[i] = end.layout;
-    if (auto b = exit_barrier(i, end)) {
-      plan.frame_end.push_back(*b);
-      plan.final_layout[i] = b->new_layout;
+  // Every position's barriers go into one pool, position after position, so each position's run
+  // must be laid out before the resources, simulated one after another, fill them. A recycled
+  // plan lays them out as the last plan's were: a graph rebuilt at the same shape gets the same
+  // barriers, and then nothing needs counting. A position that outgrows its run sends the
+  // emission back to count them all first, which is what a fresh plan does.
+  const auto lay_out = [&plan] {
+    std::size_t total = 0;
+    for (const auto& list : plan.before_pass) total += list.size();
+    plan.pool.resize(total);
+    Barrier* at = plan.pool.data();
+    for (auto& list : plan.before_pass) {
+      const std::size_t room = list.size();
+      list = Slice<Barrier>(at, 0);
+      at += room;
     }
+  };
+  // Fills the runs; false when a position had more barriers than its run holds.
+  const auto emit_all = [&]() -> bool {
+    const std::size_t positions = plan.before_pass.size();
+    Barrier* const pool_end = plan.pool.data() + plan.pool.size();
+    bool fits = true;
+    plan.frame_end.clear();
+    for (std::size_t i = 0; i < n && fits; ++i) {
+      const SimState st = start_state(i);
+      plan.initial_layout[i] = st.layout;
+      // Resources are simulated in index order, so each position's barriers come in resource order.
+      const SimState end = simulate(st, uses(i), is_image(i), [&](int pos, Barrier b) {
+        const auto p = static_cast<std::size_t>(pos);
+        auto& list = plan.before_pass[p];
+        Barrier* const limit = p + 1 < positions ? plan.before_pass[p + 1].data() : pool_end;
+        if (list.end() == limit) {
+          fits = false;
+          return;
+        }
+        b.resource = static_cast<int>(i);
+        *list.end() = b;
+        list = Slice<Barrier>(list.data(), list.size() + 1);
+      });
+      plan.final_layout[i] = end.layout;
+      if (auto b = exit_barrier(i, end)) {
+        plan.frame_end.push_back(*b);
+        plan.final_layout[i] = b->new_layout;
+      }
+    }
+    return fits;
+  };
+  const auto count = [&] {
+    for (auto& list : plan.before_pass) list = {};
+    for (std::size_t i = 0; i < n; ++i)
+      simulate(start_state(i), uses(i), is_image(i), [&plan](int pos, const Barrier&) {
+        auto& list = plan.before_pass[static_cast<std::size_t>(pos)];
+        list = Slice<Barrier>(nullptr, list.size() + 1);
+      });
+  };
+  if (!guess) count();
+  lay_out();
+  if (!emit_all()) {
+    count();
+    lay_out();
+    emit_all();
   }
+  // A guess that was too generous leaves gaps: close them, in place, front to back.
+  Barrier* at = plan.pool.data();
+  for (auto& list : plan.before_pass) {
+    if (list.data() != at) std::copy(list.begin(), list.end(), at);
+    list = Slice<Barrier>(at, list.size());
+    at += list.size();
+  }
+  plan.pool.resize(static_cast<std::size_t>(at - plan.pool.data()));
   return plan;
+}
+
+BarrierPlan::BarrierPlan(const BarrierPlan& o)
+    : before_pass(o.before_pass),
+      frame_end(o.frame_end),
+      initial_layout(o.initial_layout),
+      final_layout(o.final_layout),
+      pool(o.pool) {
+  for (auto& list : before_pass) list = list.rebased(o.pool.data(), pool.data());
+}
+
+BarrierPlan& BarrierPlan::operator=(const BarrierPlan& o) {
+  if (this != &o) *this = BarrierPlan(o);
+  return *this;
 }
 
 }  // namespace fg

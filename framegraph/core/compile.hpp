@@ -167,11 +167,22 @@ struct Barrier {
 
 /// Phase 6 output: per scheduled pass, the barriers recorded right before it; and the barriers
 /// at frame end that return imported and exported resources to their exit state.
+///
+/// Each position's list is a slice of `pool`, which holds them all, position after position: one
+/// allocation for the plan's barriers, not one per pass. Moving a BarrierPlan keeps the slices
+/// valid; a copy's slices point into the copy's pool.
 struct BarrierPlan {
-  std::vector<std::vector<Barrier>> before_pass;  ///< indexed by schedule position
+  std::vector<Slice<Barrier>> before_pass;  ///< indexed by schedule position
   std::vector<Barrier> frame_end;
   std::vector<Layout> initial_layout;  ///< per physical: the layout it is in when the frame starts
   std::vector<Layout> final_layout;    ///< per physical: the layout it is left in (after frame_end)
+  std::vector<Barrier> pool;           ///< what before_pass views
+
+  BarrierPlan() = default;
+  BarrierPlan(const BarrierPlan& other);
+  BarrierPlan(BarrierPlan&&) noexcept = default;
+  BarrierPlan& operator=(const BarrierPlan& other);
+  BarrierPlan& operator=(BarrierPlan&&) noexcept = default;
 };
 
 /// The largest resource a graph may declare: a buffer's size, or a texture's bytes with every mip

@@ -37,10 +37,11 @@ const Placement* CompiledGraph::placement(const std::string& name) const {
   return i < 0 ? nullptr : &memory.placements[static_cast<std::size_t>(i)];
 }
 
-const std::vector<Barrier>& CompiledGraph::barriers_before(const std::string& pass) const {
-  static const std::vector<Barrier> kNone;
+Slice<const Barrier> CompiledGraph::barriers_before(const std::string& pass) const {
   const int pos = position_of(pass);
-  return pos < 0 ? kNone : barriers.before_pass[static_cast<std::size_t>(pos)];
+  if (pos < 0) return {};
+  const auto& list = barriers.before_pass[static_cast<std::size_t>(pos)];
+  return {list.data(), list.size()};
 }
 
 CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags, CompiledGraph storage) {

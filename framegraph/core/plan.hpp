@@ -30,7 +30,7 @@ struct CompiledGraph {
   /// Placement of a physical resource by name; nullptr when absent.
   const Placement* placement(const std::string& name) const;
   /// Barriers recorded before the named pass (empty when culled).
-  const std::vector<Barrier>& barriers_before(const std::string& pass) const;
+  Slice<const Barrier> barriers_before(const std::string& pass) const;
 };
 
 /// Runs every phase. On errors `diags` lists them all and the returned plan is incomplete: check

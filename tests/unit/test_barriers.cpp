@@ -419,6 +419,21 @@ GraphDesc small_chain() {
   return b.build();
 }
 
+// Adds a barrier at the end of one position's list. The lists are slices of one pool, so the
+// pool is made again with room for it.
+void append_barrier(BarrierPlan& plan, std::size_t pos, const Barrier& extra) {
+  std::vector<std::vector<Barrier>> lists;
+  for (const auto& list : plan.before_pass) lists.emplace_back(list.begin(), list.end());
+  lists.at(pos).push_back(extra);
+  plan.pool.clear();
+  for (const auto& list : lists) plan.pool.insert(plan.pool.end(), list.begin(), list.end());
+  Barrier* at = plan.pool.data();
+  for (std::size_t p = 0; p < lists.size(); ++p) {
+    plan.before_pass[p] = Slice<Barrier>(at, lists[p].size());
+    at += lists[p].size();
+  }
+}
+
 TEST(BarrierChecker, AcceptsTheRealPlan) {
   const auto plan = compile_ok(small_chain());
   EXPECT_TRUE(BarrierChecker(plan).run().empty()) << joined(BarrierChecker(plan).run());
@@ -428,7 +443,9 @@ TEST(BarrierChecker, RejectsAMissingReadBarrier) {
   auto plan = compile_ok(small_chain());
   auto& list = plan.barriers.before_pass[static_cast<std::size_t>(plan.position_of("pb"))];
   const int a = plan.physical_index("a");
-  list.erase(std::remove_if(list.begin(), list.end(), [&](const Barrier& x) { return x.resource == a; }), list.end());
+  const auto kept = std::remove_if(list.begin(), list.end(), [&](const Barrier& x) { return x.resource == a; });
+  ASSERT_NE(kept, list.end());
+  list = Slice<Barrier>(list.data(), static_cast<std::size_t>(kept - list.begin()));
   EXPECT_FALSE(BarrierChecker(plan).run().empty());
 }
 
@@ -450,7 +467,7 @@ TEST(BarrierChecker, RejectsARedundantSecondReadBarrier) {
   extra.old_layout = extra.new_layout = Layout::shader_read_only;
   extra.src_stages = extra.dst_stages = kStageComputeShader;
   extra.dst_access = kAccessShaderSampledRead;
-  plan.barriers.before_pass[static_cast<std::size_t>(plan.position_of("pb2"))].push_back(extra);
+  append_barrier(plan.barriers, static_cast<std::size_t>(plan.position_of("pb2")), extra);
   EXPECT_FALSE(BarrierChecker(plan).run().empty());
 }
 

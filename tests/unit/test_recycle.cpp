@@ -4,6 +4,7 @@
 // reused (the same buffers), or the feature does nothing.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -263,10 +264,8 @@ TEST(RecycleCompile, AGraphOfTheSameShapeCompiledAgainReusesThePlansArrays) {
   const auto* phys = first.lifetimes.phys.data();
   const auto* placements = first.memory.placements.data();
   const auto* lists = first.barriers.before_pass.data();
-  std::size_t k = 0;
-  while (k < first.barriers.before_pass.size() && first.barriers.before_pass[k].empty()) ++k;
-  ASSERT_LT(k, first.barriers.before_pass.size());
-  const auto* list = first.barriers.before_pass[k].data();
+  ASSERT_FALSE(first.barriers.pool.empty());
+  const auto* barriers = first.barriers.pool.data();
 
   const CompiledGraph fresh = compile_ok(g);
   const CompiledGraph again = compile_ok(g, std::move(first));
@@ -277,7 +276,70 @@ TEST(RecycleCompile, AGraphOfTheSameShapeCompiledAgainReusesThePlansArrays) {
   EXPECT_EQ(again.lifetimes.phys.data(), phys);
   EXPECT_EQ(again.memory.placements.data(), placements);
   EXPECT_EQ(again.barriers.before_pass.data(), lists);
-  EXPECT_EQ(again.barriers.before_pass[k].data(), list);
+  EXPECT_EQ(again.barriers.pool.data(), barriers);
+}
+
+// Four passes, each writing `writes[i]` textures that the next pass reads, so that the barriers
+// before each pass follow those counts.
+GraphDesc four_passes(const std::array<int, 4>& writes) {
+  GraphBuilder b({64, 64});
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < writes[static_cast<std::size_t>(i)]; ++k)
+      b.texture("t" + std::to_string(i) + "_" + std::to_string(k), Format::rgba8);
+  for (int i = 0; i < 4; ++i) {
+    auto p = b.pass("p" + std::to_string(i));
+    if (i > 0)
+      for (int k = 0; k < writes[static_cast<std::size_t>(i - 1)]; ++k)
+        p.read("t" + std::to_string(i - 1) + "_" + std::to_string(k));
+    for (int k = 0; k < writes[static_cast<std::size_t>(i)]; ++k)
+      p.write("t" + std::to_string(i) + "_" + std::to_string(k));
+  }
+  b.output("t3_0");
+  return std::move(b).build();
+}
+
+TEST(RecycleCompile, BarrierListsOfOtherLengthsAtTheSameNumberOfPassesAreThoseCompiledFresh) {
+  // A recycled plan lays its barrier lists out as the last plan's were. Here the new graph has
+  // as many passes as the last one and fewer barriers before some: with more before none, the
+  // lists close up; with more before another, that list outgrows its room.
+  const GraphDesc a = four_passes({1, 3, 1, 1});
+  const GraphDesc b = four_passes({3, 1, 2, 1});
+  const GraphDesc c = four_passes({3, 3, 2, 1});
+  struct Case {
+    const GraphDesc* from;
+    const GraphDesc* to;
+    bool longer;  // a list of the new plan is longer than the last plan's at the same position
+  };
+  for (const auto& [from, to, want_longer] : {Case{&a, &b, true}, Case{&b, &a, true}, Case{&c, &a, false}}) {
+    CompiledGraph last = compile_ok(*from);
+    const CompiledGraph fresh = compile_ok(*to);
+    ASSERT_EQ(last.barriers.before_pass.size(), fresh.barriers.before_pass.size());
+    bool longer = false, shorter = false;
+    for (std::size_t pos = 0; pos < fresh.barriers.before_pass.size(); ++pos) {
+      longer = longer || fresh.barriers.before_pass[pos].size() > last.barriers.before_pass[pos].size();
+      shorter = shorter || fresh.barriers.before_pass[pos].size() < last.barriers.before_pass[pos].size();
+    }
+    ASSERT_TRUE(shorter) << "the new graph should need fewer barriers before some pass";
+    ASSERT_EQ(longer, want_longer) << "the new graph should need more barriers before some pass, or before none";
+    const CompiledGraph recycled = compile_ok(*to, std::move(last));
+    expect_same_plan(recycled, fresh, "recycled into the other graph's plan");
+    ASSERT_EQ(recycled.barriers.before_pass.size(), fresh.barriers.before_pass.size());
+    std::size_t total = 0;
+    for (std::size_t pos = 0; pos < fresh.barriers.before_pass.size(); ++pos) {
+      const auto& x = recycled.barriers.before_pass[pos];
+      const auto& y = fresh.barriers.before_pass[pos];
+      ASSERT_EQ(x.size(), y.size()) << "position " << pos;
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        EXPECT_EQ(x[k].resource, y[k].resource);
+        EXPECT_EQ(x[k].new_layout, y[k].new_layout);
+        EXPECT_EQ(x[k].src_stages, y[k].src_stages);
+      }
+      // The lists lie one after another in the pool, with nothing between them.
+      EXPECT_EQ(x.data(), recycled.barriers.pool.data() + total) << "position " << pos;
+      total += x.size();
+    }
+    EXPECT_EQ(recycled.barriers.pool.size(), total);
+  }
 }
 
 TEST(RecycleCompile, AFrameLoopOfBuilderAndPlanRecyclingCompilesLikeFreshOnes) {

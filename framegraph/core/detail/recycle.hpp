@@ -15,12 +15,4 @@ void reuse(std::vector<T>& to, std::vector<T>&& from) {
   to.clear();
 }
 
-/// For a list of lists: `to` gets `from` with every inner list emptied, so each keeps its buffer
-/// too. `to` keeps `from`'s length; the caller resizes it.
-template <typename T>
-void reuse_nested(std::vector<std::vector<T>>& to, std::vector<std::vector<T>>&& from) {
-  to = std::move(from);
-  for (auto& inner : to) inner.clear();
-}
-
 }  // namespace fg::detail
