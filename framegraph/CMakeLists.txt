@@ -1,6 +1,7 @@
 # core: pure C++, no Vulkan. Everything else builds on it.
 add_library(fg_core
   core/access.cpp
+  core/arena.cpp
   core/barriers.cpp
   core/builder.cpp
   core/cull.cpp

@@ -77,9 +77,16 @@ PassBuilder& PassBuilder::reported() {
 namespace {
 // Passes usually read a few resources and write one: room for `room` at the first access, not a
 // reallocation at each of the first ones. Made in place: no temporary to move in and destroy.
-PassAccess* add_access(std::vector<PassAccess>& list, std::size_t room, const std::string& resource, Access a,
-                       bool prev, const std::string& slot) {
-  if (list.capacity() == 0) list.reserve(room);
+PassAccess* add_access(AccessList& list, ArenaAllocator<PassAccess>& arena, std::size_t room,
+                       const std::string& resource, Access a, bool prev, const std::string& slot) {
+  if (list.capacity() == 0) {
+    // Into the builder's arena, unless the list is on one already (a recycled list).
+    if (!list.get_allocator().arena()) {
+      if (!arena.arena()) arena = ArenaAllocator<PassAccess>(ListArena::Ref::make());
+      list = AccessList(arena);
+    }
+    list.reserve(room);
+  }
   PassAccess& x = list.emplace_back();
   x.resource = resource;
   x.access = a;
@@ -90,15 +97,15 @@ PassAccess* add_access(std::vector<PassAccess>& list, std::size_t room, const st
 }  // namespace
 
 PassBuilder& PassBuilder::read(const std::string& resource, Access a, const std::string& slot) {
-  last_ = add_access(p().reads, 2, resource, a, false, slot);
+  last_ = add_access(p().reads, *arena_, 2, resource, a, false, slot);
   return *this;
 }
 PassBuilder& PassBuilder::read_prev(const std::string& resource, Access a, const std::string& slot) {
-  last_ = add_access(p().reads, 2, resource, a, true, slot);
+  last_ = add_access(p().reads, *arena_, 2, resource, a, true, slot);
   return *this;
 }
 PassBuilder& PassBuilder::write(const std::string& resource, Access a, const std::string& slot) {
-  last_ = add_access(p().writes, 1, resource, a, false, slot);
+  last_ = add_access(p().writes, *arena_, 1, resource, a, false, slot);
   return *this;
 }
 PassBuilder& PassBuilder::queue(Queue q) {
@@ -219,7 +226,7 @@ PassBuilder GraphBuilder::pass(const std::string& name, const std::string& type)
   PassDesc& p = next_pass();
   p.name = name;
   p.type = type;
-  return PassBuilder(&g_, passes_ - 1, &spare_params_);
+  return PassBuilder(&g_, passes_ - 1, &spare_params_, &arena_);
 }
 
 GraphBuilder& GraphBuilder::output(const std::string& resource, SourceLoc loc) {
@@ -231,6 +238,8 @@ GraphBuilder& GraphBuilder::output(const std::string& resource, SourceLoc loc) {
 GraphDesc GraphBuilder::build() && {
   settle();
   spare_params_.clear();
+  // The lists hold the arena now: nothing of this builder touches it again.
+  arena_ = {};
   g_.resources.shrink_to_fit();  // no move when the length is the capacity already
   g_.passes.shrink_to_fit();
   return std::move(g_);

@@ -62,16 +62,22 @@ class PassBuilder {
  private:
   friend class GraphBuilder;
   using Params = std::map<std::string, ParamValue>;
-  PassBuilder(GraphDesc* g, std::size_t i, Params* spare_params) : g_(g), index_(i), spare_params_(spare_params) {}
+  PassBuilder(GraphDesc* g, std::size_t i, Params* spare_params, ArenaAllocator<PassAccess>* arena)
+      : g_(g), index_(i), spare_params_(spare_params), arena_(arena) {}
   PassDesc& p();
   GraphDesc* g_;
   std::size_t index_;
   PassAccess* last_ = nullptr;
   Params* spare_params_;  // the builder's: a recycled pass's params, their map nodes taken over by name
+  ArenaAllocator<PassAccess>* arena_;  // the builder's: where new access lists go
 };
 
 /// Declares resources, passes and outputs, in order. Validation happens at compile time, so the
 /// builder accepts anything and never throws.
+///
+/// The passes' access lists it makes come from an arena of its own (fg::ListArena), in chunks
+/// rather than one allocation per list. Each list holds the arena, so the lists stay valid
+/// wherever they are moved; a copy of the description has its lists on the heap.
 class GraphBuilder {
  public:
   explicit GraphBuilder(Extent2D output_size = {1920, 1080}, std::string source = {});
@@ -124,6 +130,9 @@ class GraphBuilder {
   std::size_t resources_ = 0;
   std::size_t passes_ = 0;
   PassBuilder::Params spare_params_;  // the params of the recycled pass the last pass took over
+  // The access lists this builder makes (arena.hpp): the arena is made at the first and shared by
+  // those lists.
+  ArenaAllocator<PassAccess> arena_;
 };
 
 }  // namespace fg

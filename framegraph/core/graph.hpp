@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "framegraph/core/access.hpp"
+#include "framegraph/core/arena.hpp"
 #include "framegraph/core/diagnostics.hpp"
 #include "framegraph/core/format.hpp"
 #include "framegraph/core/name.hpp"
@@ -98,13 +99,18 @@ struct PassAccess {
   SourceLoc loc;
 };
 
+/// A pass's reads or writes: a std::vector on an ArenaAllocator. A GraphBuilder makes them in
+/// its arena (arena.hpp), one heap allocation for many lists; made otherwise, or copied, a list
+/// uses the heap.
+using AccessList = std::vector<PassAccess, ArenaAllocator<PassAccess>>;
+
 /// One pass: a name, a type (a registry key; empty for an abstract pass), params and accesses.
 struct PassDesc {
   Name name;
   Symbol type;  ///< a registry key: one pointer, shared by every pass of the type
   std::map<std::string, ParamValue> params;
-  std::vector<PassAccess> reads;
-  std::vector<PassAccess> writes;
+  AccessList reads;
+  AccessList writes;
   Queue queue = Queue::compute;  // beside the flags, where it takes no room of its own
   bool side_effect = false;      ///< kept even when nothing reads its outputs
   /// Runs as a bypass (each output gets the input of the same slot, else is cleared) even when its
@@ -122,7 +128,7 @@ struct PassDesc {
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(ResourceDesc) == 128,
               "a field was added to ResourceDesc: reset it in GraphBuilder::next_resource");
-static_assert(sizeof(PassDesc) == 144, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
+static_assert(sizeof(PassDesc) == 160, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
 #endif
 
 /// A whole graph: resources, passes in declaration order, and the outputs that keep passes alive.

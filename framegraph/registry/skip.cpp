@@ -137,7 +137,7 @@ SkipResult skip_unneeded_passes(const GraphDesc& g, const Registry& reg, const S
       p.bypass = true;
       out.skipped.push_back({p.name, reason[i]});
     }
-    std::vector<PassAccess> reads;
+    AccessList reads;
     for (std::size_t k = 0; k < p.reads.size(); ++k) {
       if (dropped.count({i, k})) continue;
       PassAccess a = p.reads[k];

@@ -32,8 +32,7 @@ std::string access_name(Access a) { return std::string(to_string(a)); }
 // (add_typed_pass); a graph declared from C++ meets it here first.
 void check_bindings(const PassDesc& p, const PassType& type, const GraphDesc& g, Diagnostics& diags) {
   const std::string who = "pass '" + p.name + "' (" + p.type + ")";
-  auto check_side = [&](const std::vector<PassAccess>& accesses, const std::vector<SlotSchema>& slots,
-                        const char* dir) {
+  auto check_side = [&](const AccessList& accesses, const std::vector<SlotSchema>& slots, const char* dir) {
     std::vector<std::string> names;
     for (const auto& s : slots) names.push_back(s.name);
     for (const auto& a : accesses) {

@@ -1,0 +1,123 @@
+#pragma once
+// fg::ListArena and fg::ArenaAllocator: memory for the many short lists of a graph description
+// (each pass's reads and writes), taken from the heap in chunks instead of one allocation per
+// list.
+//
+// A GraphBuilder makes its lists with an allocator on its arena. Each list holds a reference to
+// the arena, which frees its chunks when the last list made in it is gone, so a list may be moved
+// anywhere and outlive its builder and its graph. A list copied, or made without the builder,
+// uses the heap as a std::vector does.
+//
+// A list that grows makes a new block in the arena; the old block is reclaimed only when it was
+// the arena's latest one (a list growing while it is still the one being declared), and otherwise
+// when the arena goes. Lists that share an arena (those of one builder's graph) share its
+// state: grow them from one thread at a time, as the builder does.
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
+
+namespace fg {
+
+class ListArena {
+ public:
+  /// Blocks larger than this get their own heap allocation, freed with their list.
+  static constexpr std::size_t kDirectBytes = 1024;
+
+  /// A counted reference; empty means the heap.
+  class Ref {
+   public:
+    Ref() noexcept = default;
+    /// A new arena.
+    static Ref make() { return Ref(new ListArena); }
+    Ref(const Ref& o) noexcept : a_(o.a_) {
+      if (a_) a_->refs_.fetch_add(1, std::memory_order_relaxed);
+    }
+    Ref(Ref&& o) noexcept : a_(std::exchange(o.a_, nullptr)) {}
+    Ref& operator=(Ref o) noexcept {
+      std::swap(a_, o.a_);
+      return *this;
+    }
+    ~Ref() {
+      if (a_ && a_->refs_.fetch_sub(1, std::memory_order_acq_rel) == 1) delete a_;
+    }
+    ListArena* get() const noexcept { return a_; }
+    explicit operator bool() const noexcept { return a_ != nullptr; }
+    friend bool operator==(const Ref& a, const Ref& b) noexcept { return a.a_ == b.a_; }
+
+   private:
+    explicit Ref(ListArena* a) noexcept : a_(a) {}
+    ListArena* a_ = nullptr;
+  };
+
+  ListArena(const ListArena&) = delete;
+  ListArena& operator=(const ListArena&) = delete;
+
+  void* allocate(std::size_t bytes, std::size_t align);
+  void deallocate(void* p, std::size_t bytes, std::size_t align) noexcept;
+  /// Bytes taken from the heap in chunks (direct blocks not counted).
+  std::size_t chunk_bytes() const noexcept { return chunk_bytes_; }
+
+ private:
+  ListArena() = default;
+  ~ListArena();
+  struct Chunk {
+    Chunk* next;
+  };
+  static constexpr std::size_t kFirstChunk = 1024;
+  static constexpr std::size_t kLargestChunk = 16384;
+
+  std::atomic<std::uint32_t> refs_{1};
+  Chunk* chunks_ = nullptr;  // newest first
+  char* top_ = nullptr;      // the next free byte of the newest chunk
+  char* end_ = nullptr;      // its end
+  std::size_t chunk_bytes_ = 0;
+};
+
+/// A standard allocator on a ListArena, or on the heap when it has none. Copying a container
+/// gives the copy the heap (select_on_container_copy_construction); moving one moves its arena
+/// along.
+template <typename T>
+class ArenaAllocator {
+ public:
+  using value_type = T;
+  using propagate_on_container_copy_assignment = std::false_type;
+  using propagate_on_container_move_assignment = std::true_type;
+  using propagate_on_container_swap = std::true_type;
+  using is_always_equal = std::false_type;
+
+  ArenaAllocator() noexcept = default;
+  explicit ArenaAllocator(ListArena::Ref arena) noexcept : arena_(std::move(arena)) {}
+  template <typename U>
+  ArenaAllocator(const ArenaAllocator<U>& o) noexcept : arena_(o.arena()) {}
+
+  T* allocate(std::size_t n) {
+    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+    const std::size_t bytes = n * sizeof(T);
+    if (!arena_ || bytes > ListArena::kDirectBytes) return static_cast<T*>(std::allocator<T>().allocate(n));
+    return static_cast<T*>(arena_.get()->allocate(bytes, alignof(T)));
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    const std::size_t bytes = n * sizeof(T);
+    if (!arena_ || bytes > ListArena::kDirectBytes)
+      std::allocator<T>().deallocate(p, n);
+    else
+      arena_.get()->deallocate(p, bytes, alignof(T));
+  }
+  ArenaAllocator select_on_container_copy_construction() const noexcept { return {}; }
+
+  const ListArena::Ref& arena() const noexcept { return arena_; }
+  template <typename U>
+  friend bool operator==(const ArenaAllocator& a, const ArenaAllocator<U>& b) noexcept {
+    return a.arena() == b.arena();
+  }
+
+ private:
+  ListArena::Ref arena_;
+};
+
+}  // namespace fg
