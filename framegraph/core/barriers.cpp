@@ -230,7 +230,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   plan.final_layout.assign(n, Layout::undefined);
 
   // Uses per physical resource, accesses of one pass merged into one state: resource i's are
-  // use_list[use_begin[i] .. use_begin[i] + use_count[i]).
+  // use_list[use_begin[i] .. use_begin[i] + use_count[i]) while they are made.
   std::vector<std::uint32_t> use_begin(n + 1, 0), use_count(n, 0);
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
@@ -243,7 +243,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   for (std::size_t i = 0; i < n; ++i) use_begin[i + 1] += use_begin[i];
   std::vector<Use> use_list(use_begin[n]);
   const auto uses = [&](std::size_t i) {
-    return std::span<const Use>(use_list.data() + use_begin[i], use_count[i]);
+    return std::span<const Use>(use_list.data() + use_begin[i], use_begin[i + 1] - use_begin[i]);
   };
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
@@ -266,6 +266,19 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     };
     for (const auto& a : rp.reads) add(a, false);
     for (const auto& a : rp.writes) add(a, true);
+  }
+  // Accesses merged into one use leave a list short of its room: the lists closed up, resource
+  // i's are use_list[use_begin[i] .. use_begin[i + 1]), and the counts go.
+  {
+    std::uint32_t at = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t from = use_begin[i];
+      if (from != at) std::copy_n(use_list.begin() + from, use_count[i], use_list.begin() + at);
+      use_begin[i] = at;
+      at += use_count[i];
+    }
+    use_begin[n] = at;
+    std::vector<std::uint32_t>().swap(use_count);
   }
 
   auto is_image = [&](std::size_t pi) {
@@ -351,13 +364,11 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     std::stable_sort(by_first.begin(), by_first.end(), earlier);
   std::vector<Painter> painters(mem.heaps.size());
   // What each resource waits for from those before it in its memory: their end-of-frame states,
-  // folded as they are found.
-  struct Incoming {
-    StageMask stages = kStageNone;
-    AccessMask access = kAccessNone;
-    bool aliased = false;
-  };
-  std::vector<Incoming> incoming(n);
+  // folded as they are found, and whether any of them is another resource (then its memory is
+  // taken over). Both stay until the lists are made: the flag in a byte of its own rather than
+  // in a padded struct. The masks stay whole: an imported resource's exit state is the engine's.
+  std::vector<Pending> incoming(n);
+  std::vector<unsigned char> incoming_aliased(n, 0);
   std::vector<int> found;  // one query's resources, reused
   auto fold = [&](std::size_t i) {
     auto& in = incoming[i];
@@ -365,7 +376,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       const auto& fq = final_pending[static_cast<std::size_t>(q)];
       in.stages |= fq.stages;
       in.access |= fq.access;
-      in.aliased = in.aliased || q != static_cast<int>(i);
+      if (q != static_cast<int>(i)) incoming_aliased[i] = 1;
     }
   };
   std::vector<bool> gaps(n, false);
@@ -414,7 +425,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     } else {
       st.dep_stages |= incoming[i].stages;
       st.dep_access |= incoming[i].access;
-      st.aliased = incoming[i].aliased;
+      st.aliased = incoming_aliased[i] != 0;
     }
     return st;
   };
