@@ -91,13 +91,40 @@ PassAccess* add_access(AccessList& list, ArenaAllocator<PassAccess>& arena, std:
   x.resource = resource;
   x.access = a;
   x.prev = prev;
+  x.declared_index = -1;
   x.slot = slot;
   return &x;
+}
+
+// An access by handle: the resource's name as declared, and its index as the hint.
+// `declared`: the resources declared so far (a recycling builder's list holds recycled ones after them).
+PassAccess* add_access(AccessList& list, ArenaAllocator<PassAccess>& arena, std::size_t room, const GraphDesc& g,
+                       std::size_t declared, ResourceHandle resource, Access a, bool prev, const std::string& slot) {
+  PassAccess* x = add_access(list, arena, room, std::string(), a, prev, slot);
+  if (resource.index >= 0 && static_cast<std::size_t>(resource.index) < declared) {
+    x->resource = g.resources[static_cast<std::size_t>(resource.index)].name;
+    x->declared_index = resource.index;
+  } else {
+    x->resource = "#" + std::to_string(resource.index);  // no resource's name: '#' is not a name character
+  }
+  return x;
 }
 }  // namespace
 
 PassBuilder& PassBuilder::read(const std::string& resource, Access a, const std::string& slot) {
   last_ = add_access(p().reads, *arena_, 2, resource, a, false, slot);
+  return *this;
+}
+PassBuilder& PassBuilder::read(ResourceHandle resource, Access a, const std::string& slot) {
+  last_ = add_access(p().reads, *arena_, 2, *g_, *resources_, resource, a, false, slot);
+  return *this;
+}
+PassBuilder& PassBuilder::read_prev(ResourceHandle resource, Access a, const std::string& slot) {
+  last_ = add_access(p().reads, *arena_, 2, *g_, *resources_, resource, a, true, slot);
+  return *this;
+}
+PassBuilder& PassBuilder::write(ResourceHandle resource, Access a, const std::string& slot) {
+  last_ = add_access(p().writes, *arena_, 1, *g_, *resources_, resource, a, false, slot);
   return *this;
 }
 PassBuilder& PassBuilder::read_prev(const std::string& resource, Access a, const std::string& slot) {
@@ -226,7 +253,7 @@ PassBuilder GraphBuilder::pass(const std::string& name, const std::string& type)
   PassDesc& p = next_pass();
   p.name = name;
   p.type = type;
-  return PassBuilder(&g_, passes_ - 1, &spare_params_, &arena_);
+  return PassBuilder(&g_, passes_ - 1, &spare_params_, &arena_, &resources_);
 }
 
 GraphBuilder& GraphBuilder::output(const std::string& resource, SourceLoc loc) {

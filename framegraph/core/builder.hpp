@@ -8,6 +8,12 @@
 //   b.pass("taa", "taa").read("hdr").read_prev("taa_out").write("taa_out", fg::Access::storage_write);
 //   b.output("taa_out");
 //   fg::GraphDesc g = b.build();
+//
+// Reads and writes also take the handle texture() and buffer() give (`.handle()`), which spares
+// validation a name lookup per access:
+//
+//   const fg::ResourceHandle hdr = b.texture("hdr", fg::Format::rgba16f).handle();
+//   b.pass("tonemap").read(hdr).write(ldr);
 
 #include <string>
 
@@ -32,6 +38,8 @@ class ResourceBuilder {
   ResourceBuilder& at(SourceLoc loc);
   /// Marks the resource as already diagnosed (see ResourceDesc::reported).
   ResourceBuilder& reported();
+  /// The resource, for PassBuilder's reads and writes by handle.
+  ResourceHandle handle() const { return {static_cast<int>(index_)}; }
 
  private:
   friend class GraphBuilder;
@@ -50,6 +58,12 @@ class PassBuilder {
   PassBuilder& read_prev(const std::string& resource, Access a = Access::sampled, const std::string& slot = {});
   /// Writes `resource`, making a new version of it.
   PassBuilder& write(const std::string& resource, Access a = Access::storage_write, const std::string& slot = {});
+  /// The same by handle, from this builder's texture() or buffer(): the access names the resource
+  /// as declared, and validation need not look the name up. A handle that is none of this
+  /// builder's resources reads as the undefined resource `#N` (N its index).
+  PassBuilder& read(ResourceHandle resource, Access a = Access::sampled, const std::string& slot = {});
+  PassBuilder& read_prev(ResourceHandle resource, Access a = Access::sampled, const std::string& slot = {});
+  PassBuilder& write(ResourceHandle resource, Access a = Access::storage_write, const std::string& slot = {});
   PassBuilder& queue(Queue q);
   PassBuilder& side_effect(bool on = true);
   PassBuilder& param(const std::string& name, ParamValue v);
@@ -62,14 +76,16 @@ class PassBuilder {
  private:
   friend class GraphBuilder;
   using Params = std::map<std::string, ParamValue>;
-  PassBuilder(GraphDesc* g, std::size_t i, Params* spare_params, ArenaAllocator<PassAccess>* arena)
-      : g_(g), index_(i), spare_params_(spare_params), arena_(arena) {}
+  PassBuilder(GraphDesc* g, std::size_t i, Params* spare_params, ArenaAllocator<PassAccess>* arena,
+              const std::size_t* resources)
+      : g_(g), index_(i), spare_params_(spare_params), arena_(arena), resources_(resources) {}
   PassDesc& p();
   GraphDesc* g_;
   std::size_t index_;
   PassAccess* last_ = nullptr;
   Params* spare_params_;  // the builder's: a recycled pass's params, their map nodes taken over by name
   ArenaAllocator<PassAccess>* arena_;  // the builder's: where new access lists go
+  const std::size_t* resources_;       // the builder's: how many resources are declared so far
 };
 
 /// Declares resources, passes and outputs, in order. Validation happens at compile time, so the

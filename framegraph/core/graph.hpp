@@ -95,8 +95,19 @@ struct PassAccess {
   Name resource;
   Access access = Access::sampled;
   bool prev = false;
+  /// Where `resource` was in GraphDesc::resources when the access was declared by handle
+  /// (GraphBuilder, ResourceHandle); -1 otherwise. Only a hint: validation takes it when that
+  /// resource still has this name, and looks the name up otherwise, so editing a description
+  /// never needs to keep it right.
+  std::int32_t declared_index = -1;
   Symbol slot;  ///< the slot name for typed passes; empty for abstract ones
   SourceLoc loc;
+};
+
+/// A resource as GraphBuilder declared it: its index in the description. Accesses declared
+/// through one skip validation's name lookup (PassAccess::declared_index).
+struct ResourceHandle {
+  int index = -1;
 };
 
 /// A pass's reads or writes: a std::vector on an ArenaAllocator. A GraphBuilder makes them in
@@ -129,6 +140,7 @@ struct PassDesc {
 static_assert(sizeof(ResourceDesc) == 128,
               "a field was added to ResourceDesc: reset it in GraphBuilder::next_resource");
 static_assert(sizeof(PassDesc) == 160, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
+static_assert(sizeof(PassAccess) == 48, "a field was added to PassAccess: set it in the builder's add_access");
 #endif
 
 /// A whole graph: resources, passes in declaration order, and the outputs that keep passes alive.

@@ -21,6 +21,9 @@ struct Ctx {
   Diagnostics& d;
   ValidatedGraph& v;
   detail::NameIndex res_index;
+  // Every resource is the one res_index finds by its name (no empty or repeated names), so an
+  // access's declared_index that names it is what the lookup would give.
+  bool index_exact = true;
 
   SourceLoc loc(SourceLoc l, const SourceLoc& fallback = {}) const {
     if (!l.known() && fallback.known()) l = fallback;
@@ -81,11 +84,13 @@ void check_names(Ctx& c) {
     const auto& r = c.g.resources[i];
     if (r.name.empty()) {
       c.d.error(c.loc(r.loc), "a resource has an empty name", "give every resource a unique name");
+      c.index_exact = false;
       continue;
     }
     check_name(c, r.loc, r.name, "resource");
     const int first = c.res_index.insert(r.name, static_cast<int>(i));
     if (first != static_cast<int>(i)) {
+      c.index_exact = false;
       c.d.error(c.loc(r.loc),
                 "resource '" + r.name + "' is declared twice" +
                     where(c.loc(c.g.resources[static_cast<std::size_t>(first)].loc)),
@@ -298,7 +303,12 @@ void check_access(Ctx& c, const PassDesc& p, const PassAccess& a, int ri) {
 
 int resolve_access(Ctx& c, const PassDesc& p, const PassAccess& a, bool is_write_access) {
   const auto l = [&] { return c.loc(a.loc, p.loc); };  // looked up only for a diagnostic
-  const int ri = c.res_index.find(a.resource);
+  // Declared by handle, and that resource still has the name: no lookup.
+  const auto hint = static_cast<std::size_t>(a.declared_index);
+  const int ri =
+      c.index_exact && a.declared_index >= 0 && hint < c.g.resources.size() && c.g.resources[hint].name == a.resource
+          ? a.declared_index
+          : c.res_index.find(a.resource);
   if (ri < 0) {
     c.d.error(
         l(),

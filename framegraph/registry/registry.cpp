@@ -392,7 +392,7 @@ void bind_scratch_slots(GraphDesc& g, const Registry& reg) {
       ResourceDesc r;
       r.name = p.name + "." + s.name;
       if (g.find_resource(r.name)) {  // the graph declared it (to read it back, say): bind that one
-        p.writes.push_back({r.name, s.access, false, s.name, p.loc});
+        p.writes.push_back({r.name, s.access, false, -1, s.name, p.loc});
         continue;
       }
       r.format = s.default_format;
@@ -405,7 +405,7 @@ void bind_scratch_slots(GraphDesc& g, const Registry& reg) {
       r.extent = from ? ExtentDesc::scale_of(from->resource, s.default_scale) : ExtentDesc::output_scale(s.default_scale);
       r.extent.at_least_one = true;
       g.resources.push_back(r);
-      p.writes.push_back({r.name, s.access, false, s.name, p.loc});
+      p.writes.push_back({r.name, s.access, false, -1, s.name, p.loc});
     }
   }
 }

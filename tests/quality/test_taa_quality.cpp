@@ -151,7 +151,7 @@ void enable_disocclusion(Setup& s) {
     if (r.name == "motion") r.format = Format::rgba16f;
   }
   for (auto& p : s.graph.passes)
-    if (p.type == "taa") p.reads.push_back({"depth", Access::sampled, true, "depth_history", {}});
+    if (p.type == "taa") p.reads.push_back({"depth", Access::sampled, true, -1, "depth_history", {}});
 }
 
 // Mean PSNR of taa_out against the per-frame reference over frames 32, 34, ..., 40.

@@ -71,7 +71,7 @@ bool same_state(const ExternalState& a, const ExternalState& b) {
         const auto& p = (*lists)[k];
         const auto& q = other[k];
         if (p.resource != q.resource || p.access != q.access || p.prev != q.prev || p.slot != q.slot ||
-            !same_loc(p.loc, q.loc))
+            p.declared_index != q.declared_index || !same_loc(p.loc, q.loc))
           return fail(at + "access " + std::to_string(k));
       }
     }

@@ -117,7 +117,7 @@ fg::GraphDesc apply(const fg::GraphDesc& base, const Variant& var) {
     p.type = var.type;  // the same slots: only the type and its params change
     if (var.replace_params) p.params.clear();
     for (const auto& [k, val] : var.params) p.params[k] = val;
-    if (var.depth_test) p.reads.push_back({"depth", fg::Access::sampled, true, "depth_history", {}});
+    if (var.depth_test) p.reads.push_back({"depth", fg::Access::sampled, true, -1, "depth_history", {}});
   }
   if (var.depth_test)
     for (auto& r : g.resources) {

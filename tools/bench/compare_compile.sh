@@ -14,7 +14,9 @@
 #
 # Rows marked "recycled" time this tree as an engine that rebuilds its graph every frame into
 # last frame's storage (compile_compare's time-recycled) against the baseline's fresh declare +
-# compile, since the baseline cannot recycle.
+# compile, since the baseline cannot recycle. Rows of the shape "handles" declare the chain's
+# accesses by handle in this tree and by name in the baseline, which has no handles: the same
+# graph, declared each way the builder allows.
 set -euo pipefail
 base_rev=${1:-67ee735}
 rounds=${2:-5}
@@ -57,7 +59,8 @@ time_table() {
   done
 }
 time_table chain:10 chain:100 chain:1000 chain:10000 gather:250 gather:1000 gather:2000 long:1000 long:4000 \
-  chain:100:recycled chain:1000:recycled chain:10000:recycled
+  chain:100:recycled chain:1000:recycled chain:10000:recycled handles:100 handles:1000 handles:10000 \
+  handles:100:recycled handles:1000:recycled
 echo
 echo "glibc's default malloc thresholds (FG_COMPARE_DEFAULT_MALLOC=1):"
 FG_COMPARE_DEFAULT_MALLOC=1 time_table chain:100 chain:1000 chain:10000 chain:100:recycled chain:1000:recycled \
@@ -67,7 +70,8 @@ echo
 # plan), which a fresh declare + compile has freed; and the allocations that frame makes.
 printf '%-8s %7s %9s %16s %16s %8s %12s %12s %12s\n' shape passes mode "baseline_heap_B" "current_heap_B" "ratio" \
   "base_allocs" "cur_allocs" "cur_rss_kb"
-for spec in chain:100 chain:1000 chain:10000 chain:100:recycled chain:1000:recycled chain:10000:recycled; do
+for spec in chain:100 chain:1000 chain:10000 chain:100:recycled chain:1000:recycled chain:10000:recycled \
+  handles:100 handles:1000; do
   IFS=: read -r shape n mode <<< "$spec"
   mode=${mode:-fresh}
   cur_cmd=memory
@@ -85,11 +89,11 @@ if command -v valgrind > /dev/null; then
     valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
   }
   for spec in chain:100 chain:1000 chain:10000 gather:1000 chain:100:recycled chain:1000:recycled \
-    chain:10000:recycled; do
+    chain:10000:recycled handles:100 handles:1000 handles:100:recycled handles:1000:recycled; do
     IFS=: read -r shape n mode <<< "$spec"
     mode=${mode:-fresh}
     k=5
-    [ "$shape" = chain ] || k=2
+    [ "$shape" = gather ] && k=2
     per=()
     for b in baseline current; do
       cmd=time

@@ -13,7 +13,9 @@
 // figures are then those of one frame after a warm-up frame: the heap's peak while it runs,
 // counting the storage it took over, and the allocations it makes.
 //
-// SHAPE is chain (the README's shape), gather or long (tools/bench/synthetic.hpp).
+// SHAPE is chain (the README's shape), gather or long (tools/bench/synthetic.hpp); handles is
+// the chain with its accesses declared by handle, by a compiler that offers handles (a baseline
+// without them declares the same graph by name).
 //
 // glibc's malloc returns the top of the heap to the system when a free leaves more than its trim
 // threshold there, and raises that threshold to twice the largest mmap'd block a program has
@@ -49,9 +51,10 @@ constexpr std::size_t kHeader = alignof(std::max_align_t);
 fg::GraphDesc declare(const std::string& shape, int n, fg::GraphDesc* recycled = nullptr) {
   const fg::Extent2D size{1920, 1080};
   if (shape == "chain") return fg::bench::synthetic_chain(n, size, recycled);
+  if (shape == "handles") return fg::bench::synthetic_chain_by_handle(n, size, recycled);
   if (shape == "gather") return fg::bench::synthetic_gather(n, size, recycled);
   if (shape == "long") return fg::bench::synthetic_long_lifetimes(n, size, recycled);
-  std::fprintf(stderr, "unknown shape '%s' (chain, gather or long)\n", shape.c_str());
+  std::fprintf(stderr, "unknown shape '%s' (chain, handles, gather or long)\n", shape.c_str());
   std::exit(2);
 }
 

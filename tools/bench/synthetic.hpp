@@ -47,6 +47,44 @@ inline GraphDesc synthetic_chain(int passes, Extent2D size = {1920, 1080}, Graph
   return std::move(b).build();
 }
 
+/// Whether GraphBuilder declares accesses by handle (ResourceBuilder::handle).
+template <typename B = GraphBuilder>
+inline constexpr bool kBuilderHandles = requires(B b) {
+  b.texture(std::string(), Format::rgba8).handle();
+};
+
+/// synthetic_chain's graph, its accesses declared by handle where the builder offers handles (as
+/// an engine declaring from C++ would), and by name otherwise: the same description either way
+/// but for PassAccess::declared_index.
+template <typename B = GraphBuilder>
+GraphDesc synthetic_chain_by_handle(int passes, Extent2D size = {1920, 1080}, GraphDesc* recycled = nullptr) {
+  if constexpr (!kBuilderHandles<B>) {
+    return synthetic_chain(passes, size, recycled);
+  } else {
+    B b = builder_for<B>(size, recycled);
+    const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
+    const float scales[] = {1.0f, 0.5f, 1.0f, 0.25f};
+    for (int i = 0; i < passes; ++i) {
+      auto tex = b.texture("t" + std::to_string(i), formats[i % 4]).scale(scales[(i / 4) % 4]).handle();
+      auto earlier = [tex](int back) {
+        auto h = tex;
+        h.index -= back;  // texture i is the i-th resource declared
+        return h;
+      };
+      auto p = b.pass("p" + std::to_string(i));
+      if (i >= 1) p.read(earlier(1));
+      if (i >= 2) {
+        const auto h = static_cast<std::uint32_t>(i) * 2654435761u;
+        const int back = 2 + static_cast<int>((h >> 16) % 8);
+        if (i - back >= 0) p.read(earlier(back));
+      }
+      p.write(tex);
+    }
+    b.output("t" + std::to_string(passes - 1));
+    return std::move(b).build();
+  }
+}
+
 }  // namespace fg::bench
 
 namespace fg::bench {
