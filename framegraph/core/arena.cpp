@@ -5,9 +5,8 @@
 namespace fg {
 
 namespace {
-char* align_ptr(char* p, std::size_t align) {
-  const auto v = reinterpret_cast<std::uintptr_t>(p);
-  return reinterpret_cast<char*>((v + align - 1) & ~(static_cast<std::uintptr_t>(align) - 1));
+std::uintptr_t align_up(const char* p, std::size_t align) {
+  return (reinterpret_cast<std::uintptr_t>(p) + align - 1) & ~(static_cast<std::uintptr_t>(align) - 1);
 }
 }  // namespace
 
@@ -21,7 +20,7 @@ ListArena::~ListArena() {
 
 void* ListArena::allocate(std::size_t bytes, std::size_t align) {
   if (top_) {
-    const auto at = (reinterpret_cast<std::uintptr_t>(top_) + align - 1) & ~(static_cast<std::uintptr_t>(align) - 1);
+    const std::uintptr_t at = align_up(top_, align);
     if (at <= reinterpret_cast<std::uintptr_t>(end_) && bytes <= reinterpret_cast<std::uintptr_t>(end_) - at) {
       top_ = reinterpret_cast<char*>(at) + bytes;
       return reinterpret_cast<char*>(at);
@@ -36,7 +35,7 @@ void* ListArena::allocate(std::size_t bytes, std::size_t align) {
   chunks_ = c;
   chunk_bytes_ += size;
   end_ = reinterpret_cast<char*>(c) + size;
-  char* p = align_ptr(reinterpret_cast<char*>(c) + sizeof(Chunk), align);
+  auto* p = reinterpret_cast<char*>(align_up(reinterpret_cast<char*>(c) + sizeof(Chunk), align));
   top_ = p + bytes;
   return p;
 }

@@ -98,7 +98,7 @@ class ArenaAllocator {
   T* allocate(std::size_t n) {
     if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
-    if (!arena_ || bytes > ListArena::kDirectBytes) return static_cast<T*>(std::allocator<T>().allocate(n));
+    if (!arena_ || bytes > ListArena::kDirectBytes) return std::allocator<T>().allocate(n);
     return static_cast<T*>(arena_.get()->allocate(bytes, alignof(T)));
   }
   void deallocate(T* p, std::size_t n) noexcept {

@@ -433,7 +433,9 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   // must be laid out before the resources, simulated one after another, fill them. A recycled
   // plan lays them out as the last plan's were: a graph rebuilt at the same shape gets the same
   // barriers, and then nothing needs counting. A position that outgrows its run sends the
-  // emission back to count them all first, which is what a fresh plan does.
+  // emission back to count them all first, which is what a fresh plan does. Until lay_out runs,
+  // a list's length is the room its position gets (the last plan's, or the count) and its
+  // pointer means nothing; lay_out points each at its run, empty.
   const auto lay_out = [&plan] {
     std::size_t total = 0;
     for (const auto& list : plan.before_pass) total += list.size();

@@ -571,40 +571,44 @@ std::size_t after(const std::vector<std::uint8_t>& bytes, const std::string& mar
   return at == bytes.end() ? 0 : static_cast<std::size_t>(at - bytes.begin()) + marker.size();
 }
 
-TEST(IoRead, ImplausibleExrDataWindowIsRejectedBeforeAllocating) {
+// A 4x4 one-channel EXR, its bytes changed by `edit`, read back: no image, and a diagnostic that
+// contains `message`.
+template <typename Edit>
+void expect_edited_exr_rejected(Edit&& edit, const std::string& message) {
   const ScratchDir scratch;
   const std::string& dir = scratch.path();
   Diagnostics diags;
   ASSERT_TRUE(write_exr(dir + "/a.exr", Image{4, 4, 1, std::vector<float>(16, 1.0f)}, diags));
   auto bytes = read_bytes(dir + "/a.exr");
-  const std::size_t window = after(bytes, std::string("dataWindow\0box2i\0", 17)) + 4;
-  ASSERT_GT(window, 4u);
-  // max_x and max_y become 65539: 2^32 samples, past our limit yet within what tinyexr itself
-  // would try to allocate.
-  bytes[window + 10] = 0x01;
-  bytes[window + 14] = 0x01;
-  write_bytes(dir + "/huge.exr", bytes, bytes.size());
-  const auto image = read_image(dir + "/huge.exr", diags);
+  edit(bytes);
+  write_bytes(dir + "/edited.exr", bytes, bytes.size());
+  const auto image = read_image(dir + "/edited.exr", diags);
   EXPECT_FALSE(image.has_value());
-  EXPECT_NE(diags.format().find("data window 65540x65540 with 1 channels is too large"), std::string::npos)
-      << diags.format();
+  EXPECT_NE(diags.format().find(message), std::string::npos) << diags.format();
+}
+
+TEST(IoRead, ImplausibleExrDataWindowIsRejectedBeforeAllocating) {
+  expect_edited_exr_rejected(
+      [](std::vector<std::uint8_t>& bytes) {
+        const std::size_t window = after(bytes, std::string("dataWindow\0box2i\0", 17)) + 4;
+        ASSERT_GT(window, 4u);
+        // max_x and max_y become 65539: 2^32 samples, past our limit yet within what tinyexr
+        // itself would try to allocate.
+        bytes[window + 10] = 0x01;
+        bytes[window + 14] = 0x01;
+      },
+      "data window 65540x65540 with 1 channels is too large");
 }
 
 // tinyexr would allocate the offset table a `chunkCount` attribute asks for: 2^31 chunks, 16 GiB.
 TEST(IoRead, ImplausibleExrChunkCountIsRejectedBeforeAllocating) {
-  const ScratchDir scratch;
-  const std::string& dir = scratch.path();
-  Diagnostics diags;
-  ASSERT_TRUE(write_exr(dir + "/a.exr", Image{4, 4, 1, std::vector<float>(16, 1.0f)}, diags));
-  auto bytes = read_bytes(dir + "/a.exr");
-  // A first attribute, after the magic number and the version: chunkCount, an int.
-  const std::string attribute("chunkCount\0int\0\x04\0\0\0\xff\xff\xff\x7f", 23);
-  bytes.insert(bytes.begin() + 8, attribute.begin(), attribute.end());
-  write_bytes(dir + "/chunks.exr", bytes, bytes.size());
-  const auto image = read_image(dir + "/chunks.exr", diags);
-  EXPECT_FALSE(image.has_value());
-  EXPECT_NE(diags.format().find("EXR header claims 2147483647 chunks for 4 lines"), std::string::npos)
-      << diags.format();
+  expect_edited_exr_rejected(
+      [](std::vector<std::uint8_t>& bytes) {
+        // A first attribute, after the magic number and the version: chunkCount, an int.
+        const std::string attribute("chunkCount\0int\0\x04\0\0\0\xff\xff\xff\x7f", 23);
+        bytes.insert(bytes.begin() + 8, attribute.begin(), attribute.end());
+      },
+      "EXR header claims 2147483647 chunks for 4 lines");
 }
 
 TEST(IoRead, ExrChannelsArePickedByName) {
