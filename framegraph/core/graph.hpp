@@ -118,7 +118,7 @@ using AccessList = std::vector<PassAccess, ArenaAllocator<PassAccess>>;
 /// One pass: a name, a type (a registry key; empty for an abstract pass), params and accesses.
 struct PassDesc {
   Name name;
-  Symbol type;  ///< a registry key: one pointer, shared by every pass of the type
+  Symbol type;  ///< a registry key: one interned id, shared by every pass of the type
   std::map<std::string, ParamValue> params;
   AccessList reads;
   AccessList writes;
@@ -139,8 +139,8 @@ struct PassDesc {
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(ResourceDesc) == 128,
               "a field was added to ResourceDesc: reset it in GraphBuilder::next_resource");
-static_assert(sizeof(PassDesc) == 160, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
-static_assert(sizeof(PassAccess) == 48, "a field was added to PassAccess: set it in the builder's add_access");
+static_assert(sizeof(PassDesc) == 152, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
+static_assert(sizeof(PassAccess) == 40, "a field was added to PassAccess: set it in the builder's add_access");
 #endif
 
 /// A whole graph: resources, passes in declaration order, and the outputs that keep passes alive.

@@ -1,10 +1,12 @@
 #pragma once
-// Symbol: an interned name. Every Symbol of one name points at the same process-wide copy of it,
-// so a Symbol is one pointer, copied and compared as one. For names from a bounded vocabulary:
+// Symbol: an interned name. Every Symbol of one name holds the same 32-bit id, the index of the
+// process-wide copy of that name, so a Symbol is copied and compared as one 4-byte integer and a
+// source location or slot that holds one packs with the 4-byte fields beside it. For names from a bounded vocabulary:
 // source files, pass types (registry keys) and slot names (which pass types declare); not for
 // resource or pass names, which a program may generate without bound. The names live for the
 // rest of the process: it keeps one copy of each distinct name it has interned.
 
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -19,11 +21,12 @@ class Symbol {
   Symbol(const std::string& name) : Symbol(std::string_view(name)) {}      // NOLINT(google-explicit-constructor)
   Symbol(const char* name) : Symbol(std::string_view(name ? name : "")) {}  // NOLINT(google-explicit-constructor)
 
+  /// The name. Reads the table without a lock: a Symbol's id is published after its name is.
   const std::string& str() const;
   operator const std::string&() const { return str(); }  // NOLINT(google-explicit-constructor)
-  bool empty() const { return name_ == nullptr; }
+  bool empty() const { return id_ == 0; }
 
-  friend bool operator==(const Symbol& a, const Symbol& b) { return a.name_ == b.name_; }
+  friend bool operator==(const Symbol& a, const Symbol& b) { return a.id_ == b.id_; }
   friend bool operator==(const Symbol& a, const std::string& b) { return a.str() == b; }
   friend bool operator==(const Symbol& a, std::string_view b) { return a.str() == b; }
   friend bool operator==(const Symbol& a, const char* b) { return a.str() == std::string_view(b ? b : ""); }
@@ -34,7 +37,7 @@ class Symbol {
   friend std::string operator+(const Symbol& a, const char* b) { return a.str() + b; }
 
  private:
-  const std::string* name_ = nullptr;  ///< null: the empty name
+  std::uint32_t id_ = 0;  ///< 0: the empty name; else 1 + the name's index in the table (symbol.cpp)
 };
 
 std::ostream& operator<<(std::ostream& os, const Symbol& s);

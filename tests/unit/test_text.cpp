@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "framegraph/core/diagnostics.hpp"
@@ -77,6 +78,49 @@ TEST(Text, SymbolsAreInternedNames) {
   const SourceLoc loc{"graphs/default.yaml", 3, 5};
   Diagnostic d{Severity::error, loc, "m", ""};
   EXPECT_EQ(format_diagnostic(d), "graphs/default.yaml:3:5: error: m");
+}
+
+// Ids are handed out across the table's chunks (64, 128, 256, ... names each), from several
+// threads at once while other threads read names already interned: every name reads back as
+// itself, and one name gets one id wherever it was interned.
+TEST(Text, SymbolsFromManyThreadsReadBackAcrossTheTablesChunks) {
+  const Symbol known = "symbol-test-known";
+  constexpr int kThreads = 4;
+  constexpr int kNames = 700;  // about 2800 new names: past the first five chunks
+  std::vector<std::vector<Symbol>> made(kThreads);
+  std::vector<int> misread(kThreads, 0);
+  {
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t)
+      threads.emplace_back([&, t] {
+        for (int i = 0; i < kNames; ++i) {
+          // Half the names are shared by every thread, half are the thread's own.
+          const std::string name = i % 2 ? "symbol-test-" + std::to_string(t) + "-" + std::to_string(i)
+                                         : "symbol-test-shared-" + std::to_string(i);
+          made[static_cast<std::size_t>(t)].emplace_back(name);
+          if (known.str() != "symbol-test-known" || made[static_cast<std::size_t>(t)].back().str() != name)
+            ++misread[static_cast<std::size_t>(t)];
+        }
+      });
+    for (auto& th : threads) th.join();
+  }
+  for (int t = 0; t < kThreads; ++t) {
+    EXPECT_EQ(misread[static_cast<std::size_t>(t)], 0) << "thread " << t;
+    for (int i = 0; i < kNames; ++i) {
+      const Symbol& s = made[static_cast<std::size_t>(t)][static_cast<std::size_t>(i)];
+      const std::string name = i % 2 ? "symbol-test-" + std::to_string(t) + "-" + std::to_string(i)
+                                     : "symbol-test-shared-" + std::to_string(i);
+      ASSERT_EQ(s.str(), name);
+      ASSERT_EQ(s, Symbol(name));
+      if (i % 2 == 0) {
+        ASSERT_EQ(s, made[0][static_cast<std::size_t>(i)]);
+      }
+      if (i > 0) {
+        ASSERT_FALSE(s == made[static_cast<std::size_t>(t)][static_cast<std::size_t>(i - 1)]);
+      }
+    }
+  }
+  EXPECT_EQ(&known.str(), &Symbol("symbol-test-known").str());
 }
 
 // Names of every length around the inline limit (15 bytes) behave like std::string.
