@@ -221,9 +221,9 @@ PassDesc& GraphBuilder::next_pass() {
   p.type = {};
   p.queue = Queue::compute;
   // The params' nodes wait in spare_params_ for param() to take them by name; the last pass's
-  // unclaimed ones go.
+  // unclaimed ones go. A pass without params has no map to give.
   spare_params_.clear();
-  spare_params_.swap(p.params);
+  if (!p.params.empty()) spare_params_.swap(p.params.map());
   p.reads.clear();
   p.writes.clear();
   p.side_effect = false;

@@ -3,8 +3,11 @@
 // loader fills it through GraphBuilder, and compile() turns it into a plan.
 
 #include <cstdint>
+#include <initializer_list>
 #include <map>
+#include <memory>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -90,6 +93,101 @@ struct ParamValue {
   SourceLoc loc;
 };
 
+/// A pass's params: a std::map from name to value, held behind one pointer. A pass without params,
+/// as most passes of a graph generated in C++ are, costs 8 bytes instead of a map's 48; a graph
+/// holds one per pass. Reads and writes as the map does (find, at, operator[], insert, erase,
+/// iteration in name order), converts to `const std::map&` for functions that take one, and
+/// copies deeply. An empty ParamMap's iterators are value-initialized ones, which compare equal.
+class ParamMap {
+ public:
+  using Map = std::map<std::string, ParamValue>;
+  using key_type = Map::key_type;
+  using mapped_type = Map::mapped_type;
+  using value_type = Map::value_type;
+  using size_type = Map::size_type;
+  using iterator = Map::iterator;
+  using const_iterator = Map::const_iterator;
+  using node_type = Map::node_type;
+
+  ParamMap() = default;
+  ParamMap(Map m) { *this = std::move(m); }  // NOLINT(google-explicit-constructor)
+  ParamMap(std::initializer_list<value_type> values) : ParamMap(Map(values)) {}
+  ParamMap(const ParamMap& o) : map_(o.empty() ? nullptr : std::make_unique<Map>(*o.map_)) {}
+  ParamMap(ParamMap&&) noexcept = default;
+  ParamMap& operator=(const ParamMap& o) {
+    if (this != &o) *this = static_cast<const Map&>(o);
+    return *this;
+  }
+  ParamMap& operator=(ParamMap&&) noexcept = default;
+  ParamMap& operator=(const Map& m) {
+    if (m.empty())
+      clear();
+    else
+      map() = m;
+    return *this;
+  }
+  ParamMap& operator=(Map&& m) {
+    if (m.empty())
+      clear();
+    else
+      map() = std::move(m);
+    return *this;
+  }
+  ~ParamMap() = default;
+
+  /// The map itself; the mutable one is made on first use.
+  const Map& map() const { return map_ ? *map_ : empty_map(); }
+  Map& map() {
+    if (!map_) map_ = std::make_unique<Map>();
+    return *map_;
+  }
+  operator const Map&() const { return map(); }  // NOLINT(google-explicit-constructor)
+
+  bool empty() const { return !map_ || map_->empty(); }
+  size_type size() const { return map_ ? map_->size() : 0; }
+  /// Empties it; the map's own allocation stays for the next params (a recycled pass).
+  void clear() noexcept {
+    if (map_) map_->clear();
+  }
+
+  iterator begin() { return map_ ? map_->begin() : iterator(); }
+  iterator end() { return map_ ? map_->end() : iterator(); }
+  const_iterator begin() const { return map_ ? map_->cbegin() : const_iterator(); }
+  const_iterator end() const { return map_ ? map_->cend() : const_iterator(); }
+  const_iterator cbegin() const { return begin(); }
+  const_iterator cend() const { return end(); }
+
+  iterator find(const std::string& key) { return map_ ? map_->find(key) : iterator(); }
+  const_iterator find(const std::string& key) const { return map_ ? map_->find(key) : const_iterator(); }
+  size_type count(const std::string& key) const { return map_ ? map_->count(key) : 0; }
+  bool contains(const std::string& key) const { return map_ && map_->contains(key); }
+  ParamValue& at(const std::string& key) { return map().at(key); }
+  const ParamValue& at(const std::string& key) const { return map().at(key); }
+  ParamValue& operator[](const std::string& key) { return map()[key]; }
+  ParamValue& operator[](std::string&& key) { return map()[std::move(key)]; }
+
+  std::pair<iterator, bool> insert(const value_type& v) { return map().insert(v); }
+  std::pair<iterator, bool> insert(value_type&& v) { return map().insert(std::move(v)); }
+  Map::insert_return_type insert(node_type&& node) { return map().insert(std::move(node)); }
+  template <typename... Args>
+  std::pair<iterator, bool> emplace(Args&&... args) {
+    return map().emplace(std::forward<Args>(args)...);
+  }
+  template <typename V>
+  std::pair<iterator, bool> insert_or_assign(const std::string& key, V&& v) {
+    return map().insert_or_assign(key, std::forward<V>(v));
+  }
+  size_type erase(const std::string& key) { return map_ ? map_->erase(key) : 0; }
+  iterator erase(const_iterator it) { return map_->erase(it); }
+
+ private:
+  static const Map& empty_map() {
+    static const Map kEmpty;
+    return kEmpty;
+  }
+  std::unique_ptr<Map> map_;  ///< null: no params
+};
+
 /// One access of a pass to a resource. `prev` reads last frame's contents of a history resource.
 struct PassAccess {
   Name resource;
@@ -119,7 +217,7 @@ using AccessList = std::vector<PassAccess, ArenaAllocator<PassAccess>>;
 struct PassDesc {
   Name name;
   Symbol type;  ///< a registry key: one interned id, shared by every pass of the type
-  std::map<std::string, ParamValue> params;
+  ParamMap params;
   AccessList reads;
   AccessList writes;
   Queue queue = Queue::compute;  // beside the flags, where it takes no room of its own
@@ -139,7 +237,7 @@ struct PassDesc {
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(ResourceDesc) == 128,
               "a field was added to ResourceDesc: reset it in GraphBuilder::next_resource");
-static_assert(sizeof(PassDesc) == 152, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
+static_assert(sizeof(PassDesc) == 112, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
 static_assert(sizeof(PassAccess) == 40, "a field was added to PassAccess: set it in the builder's add_access");
 #endif
 
