@@ -78,11 +78,12 @@ struct ResourceProps {
 /// One resource the graph knows.
 struct ResourceDesc : ResourceProps {
   Name name;
+  /// A loader already reported a problem with this resource (an unknown format, say); validation
+  /// skips its own checks of the same fields so one mistake gives one error. Beside the name, in
+  /// the bytes before the extent's 4-byte alignment, where it takes no room of its own.
+  bool reported = false;
   ExtentDesc extent;       ///< textures
   std::uint32_t mips = 1;  ///< 0: the full chain
-  /// A loader already reported a problem with this resource (an unknown format, say); validation
-  /// skips its own checks of the same fields so one mistake gives one error.
-  bool reported = false;
   SourceLoc loc;
 };
 
@@ -235,7 +236,7 @@ struct PassDesc {
 // (builder.cpp). These checks, on the usual 64-bit ABI, stop the build when a field is added, so
 // that it is reset there too.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(ResourceDesc) == 128,
+static_assert(sizeof(ResourceDesc) == 120,
               "a field was added to ResourceDesc: reset it in GraphBuilder::next_resource");
 static_assert(sizeof(PassDesc) == 112, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
 static_assert(sizeof(PassAccess) == 40, "a field was added to PassAccess: set it in the builder's add_access");
