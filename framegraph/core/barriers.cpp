@@ -217,11 +217,13 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   const auto& phys = life.phys;
   const std::size_t n = phys.size();
   BarrierPlan plan;
-  // A recycled plan's lists keep their buffers. Its per-position lists keep their lengths for now:
-  // they are this plan's first guess at its own (below).
-  const bool guess = storage.before_pass.size() == order.size() && !order.empty();
-  plan.before_pass = std::move(storage.before_pass);
-  if (!guess) plan.before_pass.assign(order.size(), {});
+  const std::size_t positions = order.size();
+  // Where each position's run of barriers starts in the pool, and at the end where the last one
+  // ends. A recycled plan's starts are this plan's first guess at its own (below): the last
+  // plan's lengths.
+  const bool guess = storage.before_pass.size() == positions && positions > 0;
+  std::vector<std::uint32_t> starts = storage.before_pass.take_starts();
+  if (!guess) starts.assign(positions + 1, 0);
   detail::reuse(plan.pool, std::move(storage.pool));
   detail::reuse(plan.frame_end, std::move(storage.frame_end));
   detail::reuse(plan.initial_layout, std::move(storage.initial_layout));
@@ -433,24 +435,15 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   // must be laid out before the resources, simulated one after another, fill them. A recycled
   // plan lays them out as the last plan's were: a graph rebuilt at the same shape gets the same
   // barriers, and then nothing needs counting. A position that outgrows its run sends the
-  // emission back to count them all first, which is what a fresh plan does. Until lay_out runs,
-  // a list's length is the room its position gets (the last plan's, or the count) and its
-  // pointer means nothing; lay_out points each at its run, empty.
-  const auto lay_out = [&plan] {
-    std::size_t total = 0;
-    for (const auto& list : plan.before_pass) total += list.size();
-    plan.pool.resize(total);
-    Barrier* at = plan.pool.data();
-    for (auto& list : plan.before_pass) {
-      const std::size_t room = list.size();
-      list = Slice<Barrier>(at, 0);
-      at += room;
-    }
+  // emission back to count them all first, which is what a fresh plan does. `filled` is how
+  // many barriers each run holds so far.
+  std::vector<std::uint32_t> filled(positions, 0);
+  const auto lay_out = [&] {
+    plan.pool.resize(starts[positions]);
+    std::fill(filled.begin(), filled.end(), 0);
   };
   // Fills the runs; false when a position had more barriers than its run holds.
   const auto emit_all = [&]() -> bool {
-    const std::size_t positions = plan.before_pass.size();
-    Barrier* const pool_end = plan.pool.data() + plan.pool.size();
     bool fits = true;
     plan.frame_end.clear();
     for (std::size_t i = 0; i < n && fits; ++i) {
@@ -459,15 +452,14 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       // Resources are simulated in index order, so each position's barriers come in resource order.
       const SimState end = simulate(st, uses(i), is_image(i), [&](int pos, Barrier b) {
         const auto p = static_cast<std::size_t>(pos);
-        auto& list = plan.before_pass[p];
-        Barrier* const limit = p + 1 < positions ? plan.before_pass[p + 1].data() : pool_end;
-        if (list.end() == limit) {
+        const std::uint32_t at = starts[p] + filled[p];
+        if (at == starts[p + 1]) {
           fits = false;
           return;
         }
         b.resource = static_cast<int>(i);
-        *list.end() = b;
-        list = Slice<Barrier>(list.data(), list.size() + 1);
+        plan.pool[at] = b;
+        ++filled[p];
       });
       plan.final_layout[i] = end.layout;
       if (auto b = exit_barrier(i, end)) {
@@ -477,13 +469,14 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     }
     return fits;
   };
+  // Each position's barriers counted, and the runs laid out to hold them exactly.
   const auto count = [&] {
-    for (auto& list : plan.before_pass) list = {};
+    std::fill(filled.begin(), filled.end(), 0);
     for (std::size_t i = 0; i < n; ++i)
-      simulate(start_state(i), uses(i), is_image(i), [&plan](int pos, const Barrier&) {
-        auto& list = plan.before_pass[static_cast<std::size_t>(pos)];
-        list = Slice<Barrier>(nullptr, list.size() + 1);
-      });
+      simulate(start_state(i), uses(i), is_image(i),
+               [&](int pos, const Barrier&) { ++filled[static_cast<std::size_t>(pos)]; });
+    starts.assign(positions + 1, 0);
+    for (std::size_t p = 0; p < positions; ++p) starts[p + 1] = starts[p] + filled[p];
   };
   if (!guess) count();
   lay_out();
@@ -493,13 +486,15 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     emit_all();
   }
   // A guess that was too generous leaves gaps: close them, in place, front to back.
-  Barrier* at = plan.pool.data();
-  for (auto& list : plan.before_pass) {
-    if (list.data() != at) std::copy(list.begin(), list.end(), at);
-    list = Slice<Barrier>(at, list.size());
-    at += list.size();
+  std::uint32_t at = 0;
+  for (std::size_t p = 0; p < positions; ++p) {
+    if (starts[p] != at) std::copy_n(plan.pool.begin() + starts[p], filled[p], plan.pool.begin() + at);
+    starts[p] = at;
+    at += filled[p];
   }
-  plan.pool.resize(static_cast<std::size_t>(at - plan.pool.data()));
+  starts[positions] = at;
+  plan.pool.resize(at);
+  plan.before_pass.assign(plan.pool.data(), std::move(starts));
   return plan;
 }
 
@@ -509,7 +504,7 @@ BarrierPlan::BarrierPlan(const BarrierPlan& o)
       initial_layout(o.initial_layout),
       final_layout(o.final_layout),
       pool(o.pool) {
-  for (auto& list : before_pass) list = list.rebased(o.pool.data(), pool.data());
+  before_pass.rebase(pool.data());
 }
 
 BarrierPlan& BarrierPlan::operator=(const BarrierPlan& o) {

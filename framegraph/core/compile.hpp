@@ -62,7 +62,7 @@ struct ValidatedGraph {
   std::vector<ResolvedResource> resources;
   std::vector<ResolvedPass> passes;
   std::vector<int> outputs;         ///< resource indices
-  std::vector<Slice<int>> writers;  ///< per resource: writing passes in version order
+  SliceTable<int> writers;          ///< per resource: writing passes in version order
 
   /// What the slices view: every pass's reads then writes, pass after pass; every pass's
   /// producers then deps; every resource's writers.
@@ -169,10 +169,11 @@ struct Barrier {
 /// at frame end that return imported and exported resources to their exit state.
 ///
 /// Each position's list is a slice of `pool`, which holds them all, position after position: one
-/// allocation for the plan's barriers, not one per pass. Moving a BarrierPlan keeps the slices
-/// valid; a copy's slices point into the copy's pool.
+/// allocation for the plan's barriers, not one per pass, and 4 bytes a position for where its
+/// list starts (fg::SliceTable). Moving a BarrierPlan keeps the slices valid; a copy's slices
+/// point into the copy's pool.
 struct BarrierPlan {
-  std::vector<Slice<Barrier>> before_pass;  ///< indexed by schedule position
+  SliceTable<Barrier> before_pass;  ///< indexed by schedule position
   std::vector<Barrier> frame_end;
   std::vector<Layout> initial_layout;  ///< per physical: the layout it is in when the frame starts
   std::vector<Layout> final_layout;    ///< per physical: the layout it is left in (after frame_end)

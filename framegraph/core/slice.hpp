@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <iterator>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace fg {
@@ -49,6 +52,86 @@ class Slice {
  private:
   T* data_ = nullptr;
   std::size_t size_ = 0;
+};
+
+/// Consecutive slices of one array, each stored as where it starts: 4 bytes a slice, against a
+/// Slice's 16. Slice i is pool[start(i) .. start(i + 1)). Reads like a std::vector<Slice<T>>:
+/// size(), operator[] and iteration give Slice<T> values. Moving the table keeps it valid while
+/// its owner keeps the array where it is; an owner that copies the array points the copy's table
+/// at it (rebased).
+template <typename T>
+class SliceTable {
+ public:
+  class const_iterator {
+   public:
+    using iterator_category = std::forward_iterator_tag;
+    using value_type = Slice<T>;
+    using difference_type = std::ptrdiff_t;
+    using pointer = void;
+    using reference = Slice<T>;
+    const_iterator() = default;
+    const_iterator(const SliceTable* table, std::size_t i) : table_(table), i_(i) {}
+    Slice<T> operator*() const { return (*table_)[i_]; }
+    const_iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    const_iterator operator++(int) {
+      const_iterator old = *this;
+      ++i_;
+      return old;
+    }
+    friend bool operator==(const const_iterator& a, const const_iterator& b) { return a.i_ == b.i_; }
+
+   private:
+    const SliceTable* table_ = nullptr;
+    std::size_t i_ = 0;
+  };
+
+  std::size_t size() const { return starts_.empty() ? 0 : starts_.size() - 1; }
+  bool empty() const { return size() == 0; }
+  Slice<T> operator[](std::size_t i) const { return {pool_ + starts_[i], starts_[i + 1] - starts_[i]}; }
+  const_iterator begin() const { return {this, 0}; }
+  const_iterator end() const { return {this, size()}; }
+
+  /// Slices of `pool` that start at starts[0], starts[1], ... and end where the next starts:
+  /// starts has one entry more than there are slices, the last the end of the last slice. Takes
+  /// the room this table already has.
+  /// Offsets are 32-bit: an array of 2^32 elements would not fit in memory beside the graph that
+  /// makes it.
+  template <typename Starts>
+  void assign(T* pool, const Starts& starts) {
+    pool_ = pool;
+    starts_.resize(std::size(starts));
+    std::transform(std::begin(starts), std::end(starts), starts_.begin(),
+                   [](auto at) { return static_cast<std::uint32_t>(at); });
+  }
+  /// The same, taking `starts` as the table's own (no copy).
+  void assign(T* pool, std::vector<std::uint32_t>&& starts) {
+    pool_ = pool;
+    starts_ = std::move(starts);
+  }
+  /// Where each slice starts, and at the end where the last one ends.
+  const std::vector<std::uint32_t>& starts() const { return starts_; }
+  /// Hands the starts' buffer over (to be filled and assigned again: a recycled table) and leaves
+  /// the table empty.
+  std::vector<std::uint32_t> take_starts() noexcept {
+    pool_ = nullptr;
+    std::vector<std::uint32_t> out;
+    out.swap(starts_);
+    return out;
+  }
+  /// No slices; the room stays (a recycled table).
+  void clear() noexcept {
+    pool_ = nullptr;
+    starts_.clear();
+  }
+  /// The same slices in a copy of the array: `to` is the copy's first element.
+  void rebase(T* to) { pool_ = to; }
+
+ private:
+  T* pool_ = nullptr;
+  std::vector<std::uint32_t> starts_;
 };
 
 }  // namespace fg

@@ -463,8 +463,7 @@ void resolve_passes(Ctx& c) {
       if (last[r] != static_cast<int>(i)) v.writer_pool[fill[r]++] = static_cast<int>(i), last[r] = static_cast<int>(i);
       w.version = static_cast<int>(fill[r] - begin[r]) - 1;
     }
-  v.writers.resize(n);
-  for (std::size_t r = 0; r < n; ++r) v.writers[r] = {v.writer_pool.data() + begin[r], begin[r + 1] - begin[r]};
+  v.writers.assign(v.writer_pool.data(), begin);
 }
 
 // A read sees the newest version written by a pass declared before it; with none before, the
@@ -733,7 +732,7 @@ ValidatedGraph::ValidatedGraph(const ValidatedGraph& o)
     p.deps = p.deps.rebased(o.edge_pool.data(), edge_pool.data());
     p.producers = p.producers.rebased(o.edge_pool.data(), edge_pool.data());
   }
-  for (auto& w : writers) w = w.rebased(o.writer_pool.data(), writer_pool.data());
+  writers.rebase(writer_pool.data());
 }
 
 ValidatedGraph& ValidatedGraph::operator=(const ValidatedGraph& o) {
@@ -747,7 +746,8 @@ ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnost
   detail::reuse(v.resources, std::move(storage.resources));
   detail::reuse(v.passes, std::move(storage.passes));
   detail::reuse(v.outputs, std::move(storage.outputs));
-  detail::reuse(v.writers, std::move(storage.writers));
+  v.writers = std::move(storage.writers);  // its room only
+  v.writers.clear();
   detail::reuse(v.access_pool, std::move(storage.access_pool));
   detail::reuse(v.edge_pool, std::move(storage.edge_pool));
   detail::reuse(v.writer_pool, std::move(storage.writer_pool));

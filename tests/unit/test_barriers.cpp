@@ -419,19 +419,25 @@ GraphDesc small_chain() {
   return b.build();
 }
 
-// Adds a barrier at the end of one position's list. The lists are slices of one pool, so the
-// pool is made again with room for it.
-void append_barrier(BarrierPlan& plan, std::size_t pos, const Barrier& extra) {
+// Edits one position's list. The lists are slices of one pool, back to back, so the pool and
+// the lists' starts are made again around the edited list.
+template <typename Edit>
+void edit_barriers(BarrierPlan& plan, std::size_t pos, Edit&& edit) {
   std::vector<std::vector<Barrier>> lists;
   for (const auto& list : plan.before_pass) lists.emplace_back(list.begin(), list.end());
-  lists.at(pos).push_back(extra);
+  edit(lists.at(pos));
   plan.pool.clear();
-  for (const auto& list : lists) plan.pool.insert(plan.pool.end(), list.begin(), list.end());
-  Barrier* at = plan.pool.data();
-  for (std::size_t p = 0; p < lists.size(); ++p) {
-    plan.before_pass[p] = Slice<Barrier>(at, lists[p].size());
-    at += lists[p].size();
+  std::vector<std::uint32_t> starts{0};
+  for (const auto& list : lists) {
+    plan.pool.insert(plan.pool.end(), list.begin(), list.end());
+    starts.push_back(static_cast<std::uint32_t>(plan.pool.size()));
   }
+  plan.before_pass.assign(plan.pool.data(), std::move(starts));
+}
+
+// Adds a barrier at the end of one position's list.
+void append_barrier(BarrierPlan& plan, std::size_t pos, const Barrier& extra) {
+  edit_barriers(plan, pos, [&](std::vector<Barrier>& list) { list.push_back(extra); });
 }
 
 TEST(BarrierChecker, AcceptsTheRealPlan) {
@@ -441,11 +447,14 @@ TEST(BarrierChecker, AcceptsTheRealPlan) {
 
 TEST(BarrierChecker, RejectsAMissingReadBarrier) {
   auto plan = compile_ok(small_chain());
-  auto& list = plan.barriers.before_pass[static_cast<std::size_t>(plan.position_of("pb"))];
   const int a = plan.physical_index("a");
-  const auto kept = std::remove_if(list.begin(), list.end(), [&](const Barrier& x) { return x.resource == a; });
-  ASSERT_NE(kept, list.end());
-  list = Slice<Barrier>(list.data(), static_cast<std::size_t>(kept - list.begin()));
+  bool removed = false;
+  edit_barriers(plan.barriers, static_cast<std::size_t>(plan.position_of("pb")), [&](std::vector<Barrier>& list) {
+    const auto kept = std::remove_if(list.begin(), list.end(), [&](const Barrier& x) { return x.resource == a; });
+    removed = kept != list.end();
+    list.erase(kept, list.end());
+  });
+  ASSERT_TRUE(removed);
   EXPECT_FALSE(BarrierChecker(plan).run().empty());
 }
 
@@ -481,7 +490,7 @@ TEST(BarrierChecker, RejectsAWrongLayoutAndAMissingAliasingFlag) {
   {
     auto plan = compile_ok(small_chain());
     bool flipped = false;
-    for (auto& list : plan.barriers.before_pass)
+    for (const Slice<Barrier> list : plan.barriers.before_pass)
       for (auto& bar : list)
         if (bar.aliasing) {
           bar.aliasing = false;

@@ -263,7 +263,7 @@ TEST(RecycleCompile, AGraphOfTheSameShapeCompiledAgainReusesThePlansArrays) {
   const auto* edges = first.graph.edge_pool.data();
   const auto* phys = first.lifetimes.phys.data();
   const auto* placements = first.memory.placements.data();
-  const auto* lists = first.barriers.before_pass.data();
+  const auto* lists = first.barriers.before_pass.starts().data();
   ASSERT_FALSE(first.barriers.pool.empty());
   const auto* barriers = first.barriers.pool.data();
 
@@ -275,7 +275,7 @@ TEST(RecycleCompile, AGraphOfTheSameShapeCompiledAgainReusesThePlansArrays) {
   EXPECT_EQ(again.graph.edge_pool.data(), edges);
   EXPECT_EQ(again.lifetimes.phys.data(), phys);
   EXPECT_EQ(again.memory.placements.data(), placements);
-  EXPECT_EQ(again.barriers.before_pass.data(), lists);
+  EXPECT_EQ(again.barriers.before_pass.starts().data(), lists);
   EXPECT_EQ(again.barriers.pool.data(), barriers);
 }
 
