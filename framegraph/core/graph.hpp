@@ -162,7 +162,7 @@ class ParamMap {
   const_iterator find(const std::string& key) const { return map_ ? map_->find(key) : const_iterator(); }
   size_type count(const std::string& key) const { return map_ ? map_->count(key) : 0; }
   bool contains(const std::string& key) const { return map_ && map_->contains(key); }
-  ParamValue& at(const std::string& key) { return map().at(key); }
+  ParamValue& at(const std::string& key) { return const_cast<ParamValue&>(std::as_const(*this).at(key)); }
   const ParamValue& at(const std::string& key) const { return map().at(key); }
   ParamValue& operator[](const std::string& key) { return map()[key]; }
   ParamValue& operator[](std::string&& key) { return map()[std::move(key)]; }

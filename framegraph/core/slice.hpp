@@ -55,10 +55,12 @@ class Slice {
 };
 
 /// Consecutive slices of one array, each stored as where it starts: 4 bytes a slice, against a
-/// Slice's 16. Slice i is pool[start(i) .. start(i + 1)). Reads like a std::vector<Slice<T>>:
-/// size(), operator[] and iteration give Slice<T> values. Moving the table keeps it valid while
-/// its owner keeps the array where it is; an owner that copies the array points the copy's table
-/// at it (rebased).
+/// Slice's 16. Slice i is pool[starts()[i] .. starts()[i + 1]). Reads like a
+/// std::vector<Slice<T>>: size(), operator[] and iteration give Slice<T> values (by value, so a
+/// loop over them takes `auto` or `const auto&`, not `auto&`). Moving the table keeps it valid
+/// while its owner keeps the array where it is; an owner that copies the array points the copy's
+/// table at it (rebase). The offsets are 32-bit: an array of 2^32 elements would not fit in
+/// memory beside the graph that makes it.
 template <typename T>
 class SliceTable {
  public:
@@ -97,8 +99,6 @@ class SliceTable {
   /// Slices of `pool` that start at starts[0], starts[1], ... and end where the next starts:
   /// starts has one entry more than there are slices, the last the end of the last slice. Takes
   /// the room this table already has.
-  /// Offsets are 32-bit: an array of 2^32 elements would not fit in memory beside the graph that
-  /// makes it.
   template <typename Starts>
   void assign(T* pool, const Starts& starts) {
     pool_ = pool;

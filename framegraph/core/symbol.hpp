@@ -1,10 +1,11 @@
 #pragma once
 // Symbol: an interned name. Every Symbol of one name holds the same 32-bit id, the index of the
-// process-wide copy of that name, so a Symbol is copied and compared as one 4-byte integer and a
-// source location or slot that holds one packs with the 4-byte fields beside it. For names from a bounded vocabulary:
-// source files, pass types (registry keys) and slot names (which pass types declare); not for
-// resource or pass names, which a program may generate without bound. The names live for the
-// rest of the process: it keeps one copy of each distinct name it has interned.
+// process-wide copy of that name, so a Symbol is copied and compared as one 4-byte integer, and a
+// source location or slot that holds one packs with the 4-byte fields beside it. For names from
+// a bounded vocabulary: source files, pass types (registry keys) and slot names (which pass types
+// declare); not for resource or pass names, which a program may generate without bound. The
+// names live for the rest of the process: it keeps one copy of each distinct name it has
+// interned.
 
 #include <cstdint>
 #include <iosfwd>

@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framegraph/core/builder.hpp"
@@ -39,6 +40,7 @@ TEST(ParamMap, AnEmptyOneHoldsNoMapAndReadsAsAnEmptyMap) {
   EXPECT_FALSE(m.contains("blend"));
   EXPECT_EQ(m.erase("blend"), 0u);
   EXPECT_THROW((void)c.at("blend"), std::out_of_range);
+  EXPECT_THROW((void)m.at("blend"), std::out_of_range);
   EXPECT_EQ(size_through_map(m), 0u);
   EXPECT_TRUE(keys(m).empty());
   m.clear();
@@ -60,6 +62,10 @@ TEST(ParamMap, WritesAndReadsAsTheMapInNameOrder) {
   EXPECT_EQ(m.size(), 3u);
   EXPECT_EQ(size_through_map(m), 3u);
   EXPECT_DOUBLE_EQ(real_of(m.at("blend")), 0.2);
+  EXPECT_THROW((void)m.at("missing"), std::out_of_range);
+  m.at("blend") = real(0.3);
+  EXPECT_DOUBLE_EQ(real_of(std::as_const(m).at("blend")), 0.3);
+  m.insert_or_assign("blend", real(0.2));
   EXPECT_DOUBLE_EQ(real_of(m.find("gamma")->second), 3.0);
   EXPECT_TRUE(m.contains("sharpness"));
   EXPECT_EQ(m.count("sharpness"), 1u);
