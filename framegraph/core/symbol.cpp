@@ -16,12 +16,13 @@ namespace fg {
 
 namespace {
 
-// The names, by index, in chunks that never move: chunk c holds kFirstChunk << c names, so 26
+// The names, by index, in chunks that never move: chunk c holds kFirstChunk << c names, so 27
 // chunks hold every index a 32-bit id can name. A reader finds its chunk from the index alone
 // and loads the chunk's pointer, which was published (release) before any id in it was handed
 // out; so str() takes no lock. Only interning locks.
 constexpr std::size_t kFirstChunk = 64;
-constexpr std::size_t kChunks = 26;
+constexpr std::size_t kChunks = 27;
+static_assert(kFirstChunk * ((std::size_t{1} << kChunks) - 1) >= std::size_t{0xffffffff});
 constinit std::array<std::atomic<std::string*>, kChunks> g_chunks{};
 
 struct Place {
