@@ -86,7 +86,7 @@ TEST(Text, SymbolsAreInternedNames) {
 TEST(Text, SymbolsFromManyThreadsReadBackAcrossTheTablesChunks) {
   const Symbol known = "symbol-test-known";
   constexpr int kThreads = 4;
-  constexpr int kNames = 700;  // about 2800 new names: past the first five chunks
+  constexpr int kNames = 700;  // 2100 new names (350 shared, 350 per thread): past the first five chunks
   std::vector<std::vector<Symbol>> made(kThreads);
   std::vector<int> misread(kThreads, 0);
   {
