@@ -116,18 +116,11 @@ class ParamMap {
   ParamMap(const ParamMap& o) : map_(o.empty() ? nullptr : std::make_unique<Map>(*o.map_)) {}
   ParamMap(ParamMap&&) noexcept = default;
   ParamMap& operator=(const ParamMap& o) {
-    if (this != &o) *this = static_cast<const Map&>(o);
+    if (this != &o) *this = Map(o.map());
     return *this;
   }
   ParamMap& operator=(ParamMap&&) noexcept = default;
-  ParamMap& operator=(const Map& m) {
-    if (m.empty())
-      clear();
-    else
-      map() = m;
-    return *this;
-  }
-  ParamMap& operator=(Map&& m) {
+  ParamMap& operator=(Map m) {
     if (m.empty())
       clear();
     else

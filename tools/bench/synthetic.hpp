@@ -26,21 +26,35 @@ B builder_for(Extent2D size, GraphDesc* recycled) {
   return B(size);
 }
 
+/// The chain's pass i: its texture's format and scale, and how far back its second read is (2..9,
+/// one of the eight before i-1; 0 for none). Both ways of declaring the chain take it from here.
+struct ChainStep {
+  Format format;
+  float scale;
+  int second_back;
+};
+inline ChainStep chain_step(int i) {
+  const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
+  const float scales[] = {1.0f, 0.5f, 1.0f, 0.25f};
+  int back = 0;
+  if (i >= 2) {
+    const auto h = static_cast<std::uint32_t>(i) * 2654435761u;
+    back = 2 + static_cast<int>((h >> 16) % 8);
+    if (i - back < 0) back = 0;
+  }
+  return {formats[i % 4], scales[(i / 4) % 4], back};
+}
+
 /// `recycled`: last frame's description, whose storage the new one takes over (GraphBuilder).
 inline GraphDesc synthetic_chain(int passes, Extent2D size = {1920, 1080}, GraphDesc* recycled = nullptr) {
   GraphBuilder b = builder_for(size, recycled);
-  const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
-  const float scales[] = {1.0f, 0.5f, 1.0f, 0.25f};
   for (int i = 0; i < passes; ++i) {
+    const ChainStep step = chain_step(i);
     const std::string tex = "t" + std::to_string(i);
-    b.texture(tex, formats[i % 4]).scale(scales[(i / 4) % 4]);
+    b.texture(tex, step.format).scale(step.scale);
     auto p = b.pass("p" + std::to_string(i));
     if (i >= 1) p.read("t" + std::to_string(i - 1));
-    if (i >= 2) {
-      const auto h = static_cast<std::uint32_t>(i) * 2654435761u;
-      const int back = 2 + static_cast<int>((h >> 16) % 8);  // 2..9 back: one of the eight before i-1
-      if (i - back >= 0) p.read("t" + std::to_string(i - back));
-    }
+    if (step.second_back > 0) p.read("t" + std::to_string(i - step.second_back));
     p.write(tex);
   }
   b.output("t" + std::to_string(passes - 1));
@@ -62,10 +76,9 @@ GraphDesc synthetic_chain_by_handle(int passes, Extent2D size = {1920, 1080}, Gr
     return synthetic_chain(passes, size, recycled);
   } else {
     B b = builder_for<B>(size, recycled);
-    const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
-    const float scales[] = {1.0f, 0.5f, 1.0f, 0.25f};
     for (int i = 0; i < passes; ++i) {
-      auto tex = b.texture("t" + std::to_string(i), formats[i % 4]).scale(scales[(i / 4) % 4]).handle();
+      const ChainStep step = chain_step(i);
+      auto tex = b.texture("t" + std::to_string(i), step.format).scale(step.scale).handle();
       auto earlier = [tex](int back) {
         auto h = tex;
         h.index -= back;  // texture i is the i-th resource declared
@@ -73,11 +86,7 @@ GraphDesc synthetic_chain_by_handle(int passes, Extent2D size = {1920, 1080}, Gr
       };
       auto p = b.pass("p" + std::to_string(i));
       if (i >= 1) p.read(earlier(1));
-      if (i >= 2) {
-        const auto h = static_cast<std::uint32_t>(i) * 2654435761u;
-        const int back = 2 + static_cast<int>((h >> 16) % 8);
-        if (i - back >= 0) p.read(earlier(back));
-      }
+      if (step.second_back > 0) p.read(earlier(step.second_back));
       p.write(tex);
     }
     b.output("t" + std::to_string(passes - 1));
