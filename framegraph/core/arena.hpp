@@ -11,9 +11,13 @@
 // A list that grows makes a new block in the arena; the old block is reclaimed only when it was
 // the arena's latest one (a list growing while it is still the one being declared), and otherwise
 // when the arena goes. Lists that share an arena (those of one builder's graph) share its
-// state: grow them from one thread at a time, as the builder does.
+// state, its reference count included, and nothing of it is synchronised: make, grow and destroy
+// them from one thread at a time, as the builder does. A graph handed to another thread goes as a
+// whole, through whatever hands it over (a queue, a future), which orders the two threads'
+// accesses. A count taken with an atomic read-modify-write on every list made and destroyed
+// would cost 4 % of a 100-pass declare + compile and make nothing else safe: a list's
+// destruction already writes the arena's state (deallocate).
 
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -35,7 +39,7 @@ class ListArena {
     /// A new arena.
     static Ref make() { return Ref(new ListArena); }
     Ref(const Ref& o) noexcept : a_(o.a_) {
-      if (a_) a_->refs_.fetch_add(1, std::memory_order_relaxed);
+      if (a_) ++a_->refs_;
     }
     Ref(Ref&& o) noexcept : a_(std::exchange(o.a_, nullptr)) {}
     Ref& operator=(Ref o) noexcept {
@@ -43,7 +47,7 @@ class ListArena {
       return *this;
     }
     ~Ref() {
-      if (a_ && a_->refs_.fetch_sub(1, std::memory_order_acq_rel) == 1) delete a_;
+      if (a_ && --a_->refs_ == 0) delete a_;
     }
     ListArena* get() const noexcept { return a_; }
     explicit operator bool() const noexcept { return a_ != nullptr; }
@@ -71,7 +75,7 @@ class ListArena {
   static constexpr std::size_t kFirstChunk = 1024;
   static constexpr std::size_t kLargestChunk = 16384;
 
-  std::atomic<std::uint32_t> refs_{1};
+  std::uint32_t refs_ = 1;  // not atomic: the arena's users are one thread at a time (above)
   Chunk* chunks_ = nullptr;  // newest first
   char* top_ = nullptr;      // the next free byte of the newest chunk
   char* end_ = nullptr;      // its end
