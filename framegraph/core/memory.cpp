@@ -9,6 +9,7 @@
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/detail/recycle.hpp"
+#include "framegraph/core/detail/small_sort.hpp"
 
 namespace fg {
 namespace {
@@ -29,8 +30,7 @@ std::uint64_t lowest_fit(std::vector<std::pair<std::uint64_t, std::uint64_t>>& b
   const auto starts_before = [](const std::pair<std::uint64_t, std::uint64_t>& a,
                                 const std::pair<std::uint64_t, std::uint64_t>& b) { return a.first < b.first; };
   if (busy.size() <= 16) {  // the usual few: insertion sort, no std::sort set-up
-    for (auto x = busy.begin(); x != busy.end(); ++x)
-      for (auto y = x; y != busy.begin() && starts_before(*y, *(y - 1)); --y) std::iter_swap(y - 1, y);
+    detail::insertion_sort(busy.begin(), busy.end(), starts_before);
   } else {
     std::sort(busy.begin(), busy.end(), starts_before);
   }

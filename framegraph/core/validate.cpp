@@ -3,12 +3,14 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <functional>
 #include <unordered_map>
 
 #include "framegraph/core/detail/name_index.hpp"
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/detail/recycle.hpp"
+#include "framegraph/core/detail/small_sort.hpp"
 #include "framegraph/core/detail/sync.hpp"
 #include "framegraph/core/text.hpp"
 
@@ -555,8 +557,7 @@ void build_edges(ValidatedGraph& v, bool fresh_pool) {
     auto tidy = [&](std::size_t first) {
       const auto b = pool.begin() + static_cast<std::ptrdiff_t>(first);
       if (pool.size() - first <= 16) {  // the usual few edges: insertion sort, no std::sort set-up
-        for (auto x = b; x != pool.end(); ++x)
-          for (auto y = x; y != b && *(y - 1) > *y; --y) std::iter_swap(y - 1, y);
+        detail::insertion_sort(b, pool.end(), std::less<>());
       } else {
         std::sort(b, pool.end());
       }
