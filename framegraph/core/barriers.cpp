@@ -291,7 +291,6 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     s.layout = is_image(pi) ? Layout::undefined : Layout::none;
     return s;
   };
-  auto no_emit = [](int, const Barrier&) {};
 
   // End-of-frame state of every resource: what later resources in the same memory wait for (all
   // that is kept of most), and, whole, what a history resource's current copy carries into the
@@ -337,8 +336,39 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     s.reset_visible();
     return s;
   };
+  // An imported resource starts in the state the engine hands it over in. Contents that do not
+  // matter on entry are discarded by starting from UNDEFINED.
+  auto imported_start = [&](std::size_t i) {
+    const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
+    SimState st = fresh(i);
+    const bool keep = res.keep_contents && res.entry.layout != Layout::none;
+    if (is_image(i)) st.layout = keep ? res.entry.layout : Layout::undefined;
+    st.dep_stages = res.entry.stages;
+    st.dep_access = res.entry.access & kWriteBits;
+    return st;
+  };
+  // Each position's barriers as this first simulation finds them: a fresh plan's lengths of its
+  // runs (below). It simulates every resource from the state its emission starts in, but for
+  // what the memory's earlier users leave (found later, by painting). That can add one barrier,
+  // at the resource's first use, which is always a write: an image's is there anyway (a layout
+  // change from UNDEFINED), a buffer's only when something used its memory before. So a buffer's
+  // first use counts one whether or not it needs it here, and the runs are never too short. One
+  // too long leaves a gap, closed when the lists are made.
+  std::vector<std::uint32_t> filled(positions, 0);
   auto simulate_frame = [&](std::size_t i, SimState start) {
-    SimState end = simulate(start, uses(i), is_image(i), no_emit);
+    const auto u = uses(i);
+    SimState end;
+    if (guess) {
+      end = simulate(start, u, is_image(i), [](int, const Barrier&) {});
+    } else {
+      bool first_counted = false;
+      end = simulate(start, u, is_image(i), [&](int pos, const Barrier&) {
+        ++filled[static_cast<std::size_t>(pos)];
+        first_counted = first_counted || static_cast<std::uint32_t>(pos) == u.front().pos;
+      });
+      const bool may_wait = phys[i].role == Role::transient || phys[i].role == Role::history_current;
+      if (!u.empty() && !first_counted && may_wait && !is_image(i)) ++filled[u.front().pos];
+    }
     if (auto b = exit_barrier(i, end)) end = after_exit(end, *b);
     return end;
   };
@@ -348,7 +378,9 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   // Current copies first: a previous copy starts each frame as its current copy ended the last.
   for (std::size_t i = 0; i < n; ++i) {
     if (phys[i].role == Role::history_prev) continue;
-    const SimState end = simulate_frame(i, fresh(i));
+    // An imported resource's end state waits for nothing (nothing else uses its memory), so it
+    // may as well come from its real start, which makes its count exact.
+    const SimState end = simulate_frame(i, phys[i].role == Role::imported ? imported_start(i) : fresh(i));
     store_end(i, end);
     if (life.prev_of[static_cast<std::size_t>(phys[i].logical)] >= 0) carried.emplace_back(i, end);
   }
@@ -413,31 +445,22 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
 
   // Where each resource's emitting simulation starts.
   auto start_state = [&](std::size_t i) {
-    const auto& p = phys[i];
-    const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
+    const auto role = phys[i].role;
+    if (role == Role::imported) return imported_start(i);
+    if (role == Role::history_prev) return carried_into_prev(i);
     SimState st = fresh(i);
-    if (p.role == Role::imported) {
-      // Contents that do not matter on entry are discarded by starting from UNDEFINED.
-      const bool keep = res.keep_contents && res.entry.layout != Layout::none;
-      if (is_image(i)) st.layout = keep ? res.entry.layout : Layout::undefined;
-      st.dep_stages = res.entry.stages;
-      st.dep_access = res.entry.access & kWriteBits;
-    } else if (p.role == Role::history_prev) {
-      st = carried_into_prev(i);
-    } else {
-      st.dep_stages |= incoming[i].stages;
-      st.dep_access |= incoming[i].access;
-      st.aliased = incoming_aliased[i] != 0;
-    }
+    st.dep_stages |= incoming[i].stages;
+    st.dep_access |= incoming[i].access;
+    st.aliased = incoming_aliased[i] != 0;
     return st;
   };
   // Every position's barriers go into one pool, position after position, so each position's run
   // must be laid out before the resources, simulated one after another, fill them. A recycled
   // plan lays them out as the last plan's were: a graph rebuilt at the same shape gets the same
-  // barriers, and then nothing needs counting. A position that outgrows its run sends the
-  // emission back to count them all first, which is what a fresh plan does. `filled` is how
-  // many barriers each run holds so far.
-  std::vector<std::uint32_t> filled(positions, 0);
+  // barriers, and then nothing needs counting. A fresh plan lays them out as the first
+  // simulation found them, which is exact unless a resource starts otherwise than it was
+  // simulated there. A position that outgrows its run sends the emission back to count them all
+  // first. `filled` is how many barriers each run holds so far.
   const auto lay_out = [&] {
     plan.pool.resize(starts[positions]);
     std::fill(filled.begin(), filled.end(), 0);
@@ -478,7 +501,10 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     starts.assign(positions + 1, 0);
     for (std::size_t p = 0; p < positions; ++p) starts[p + 1] = starts[p] + filled[p];
   };
-  if (!guess) count();
+  if (!guess) {
+    starts.assign(positions + 1, 0);
+    for (std::size_t p = 0; p < positions; ++p) starts[p + 1] = starts[p] + filled[p];
+  }
   lay_out();
   if (!emit_all()) {
     count();
