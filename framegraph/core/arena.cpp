@@ -10,6 +10,8 @@ std::uintptr_t align_up(const char* p, std::size_t align) {
 }
 }  // namespace
 
+void ListArena::Ref::destroy(ListArena* a) noexcept { delete a; }
+
 ListArena::~ListArena() {
   for (Chunk* c = chunks_; c;) {
     Chunk* next = c->next;

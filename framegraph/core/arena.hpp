@@ -47,7 +47,7 @@ class ListArena {
       return *this;
     }
     ~Ref() {
-      if (a_ && --a_->refs_ == 0) delete a_;
+      if (a_ && --a_->refs_ == 0) destroy(a_);
     }
     ListArena* get() const noexcept { return a_; }
     explicit operator bool() const noexcept { return a_ != nullptr; }
@@ -55,6 +55,9 @@ class ListArena {
 
    private:
     explicit Ref(ListArena* a) noexcept : a_(a) {}
+    // Out of line: inlined, the delete let GCC's use-after-free analysis follow one Ref's
+    // release into another's decrement of the same count, which it cannot tell is still held.
+    static void destroy(ListArena* a) noexcept;
     ListArena* a_ = nullptr;
   };
 
