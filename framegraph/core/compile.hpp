@@ -77,11 +77,13 @@ struct ValidatedGraph {
   ValidatedGraph& operator=(ValidatedGraph&&) noexcept = default;
 };
 
-/// Phase 2 output: what survives.
+/// Phase 2 output: what survives, one flag (0 or 1) per pass or resource. Bytes rather than
+/// std::vector<bool>'s bits: the later phases test these flags for every pass and access, and a
+/// byte is one load or store where a bit is a shift and a mask (and a read-modify-write to set).
 struct CullResult {
-  std::vector<bool> pass_alive;
-  std::vector<bool> resource_alive;
-  std::vector<bool> history_kept;  ///< per resource: two copies are needed (a live pass reads @prev)
+  std::vector<unsigned char> pass_alive;
+  std::vector<unsigned char> resource_alive;
+  std::vector<unsigned char> history_kept;  ///< per resource: two copies are needed (a live pass reads @prev)
 };
 
 /// The role a physical resource plays in a frame.

@@ -13,14 +13,14 @@ CullResult cull(const ValidatedGraph& g, CullResult storage) {
   detail::reuse(c.pass_alive, std::move(storage.pass_alive));
   detail::reuse(c.resource_alive, std::move(storage.resource_alive));
   detail::reuse(c.history_kept, std::move(storage.history_kept));
-  c.pass_alive.assign(n, false);
-  c.resource_alive.assign(g.resources.size(), false);
-  c.history_kept.assign(g.resources.size(), false);
+  c.pass_alive.assign(n, 0);
+  c.resource_alive.assign(g.resources.size(), 0);
+  c.history_kept.assign(g.resources.size(), 0);
 
   std::vector<int> work;
   auto keep = [&](int p) {
     if (p >= 0 && !c.pass_alive[static_cast<std::size_t>(p)]) {
-      c.pass_alive[static_cast<std::size_t>(p)] = true;
+      c.pass_alive[static_cast<std::size_t>(p)] = 1;
       work.push_back(p);
     }
   };
@@ -44,16 +44,16 @@ CullResult cull(const ValidatedGraph& g, CullResult storage) {
     // Reading x@prev needs this frame's final x, which is next frame's previous one.
     for (const auto& a : rp.reads) {
       if (!a.prev) continue;
-      c.history_kept[static_cast<std::size_t>(a.resource)] = true;
+      c.history_kept[static_cast<std::size_t>(a.resource)] = 1;
       keep_final(a.resource);
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (!c.pass_alive[i]) continue;
-    for (const auto& a : g.passes[i].reads) c.resource_alive[static_cast<std::size_t>(a.resource)] = true;
-    for (const auto& a : g.passes[i].writes) c.resource_alive[static_cast<std::size_t>(a.resource)] = true;
+    for (const auto& a : g.passes[i].reads) c.resource_alive[static_cast<std::size_t>(a.resource)] = 1;
+    for (const auto& a : g.passes[i].writes) c.resource_alive[static_cast<std::size_t>(a.resource)] = 1;
   }
-  for (int r : g.outputs) c.resource_alive[static_cast<std::size_t>(r)] = true;
+  for (int r : g.outputs) c.resource_alive[static_cast<std::size_t>(r)] = 1;
   return c;
 }
 
