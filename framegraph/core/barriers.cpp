@@ -355,7 +355,15 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   // first use counts one whether or not it needs it here, and the runs are never too short. One
   // too long leaves a gap, closed when the lists are made.
   std::vector<std::uint32_t> filled(positions, 0);
-  auto simulate_frame = [&](std::size_t i, SimState start) {
+  // A previous copy starts as its current copy ended (carried, so those go first); an imported
+  // resource's end state waits for nothing (nothing else uses its memory), so it may as well come
+  // from its real start, which makes its count exact. The start is made here rather than passed
+  // in: a state built in memory and copied at once into a call's argument stalls on the copy.
+  auto simulate_frame = [&](std::size_t i) {
+    const auto role = phys[i].role;
+    const SimState start = role == Role::history_prev ? carried_into_prev(i)
+                           : role == Role::imported   ? imported_start(i)
+                                                      : fresh(i);
     const auto u = uses(i);
     SimState end;
     if (guess) {
@@ -366,7 +374,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
         ++filled[static_cast<std::size_t>(pos)];
         first_counted = first_counted || static_cast<std::uint32_t>(pos) == u.front().pos;
       });
-      const bool may_wait = phys[i].role == Role::transient || phys[i].role == Role::history_current;
+      const bool may_wait = role == Role::transient || role == Role::history_current;
       if (!u.empty() && !first_counted && may_wait && !is_image(i)) ++filled[u.front().pos];
     }
     if (auto b = exit_barrier(i, end)) end = after_exit(end, *b);
@@ -378,14 +386,12 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   // Current copies first: a previous copy starts each frame as its current copy ended the last.
   for (std::size_t i = 0; i < n; ++i) {
     if (phys[i].role == Role::history_prev) continue;
-    // An imported resource's end state waits for nothing (nothing else uses its memory), so it
-    // may as well come from its real start, which makes its count exact.
-    const SimState end = simulate_frame(i, phys[i].role == Role::imported ? imported_start(i) : fresh(i));
+    const SimState end = simulate_frame(i);
     store_end(i, end);
     if (life.prev_of[static_cast<std::size_t>(phys[i].logical)] >= 0) carried.emplace_back(i, end);
   }
   for (std::size_t i = 0; i < n; ++i)
-    if (phys[i].role == Role::history_prev) store_end(i, simulate_frame(i, carried_into_prev(i)));
+    if (phys[i].role == Role::history_prev) store_end(i, simulate_frame(i));
 
   // Who used each memory range before: painted in first-use order per heap.
   std::vector<int> by_first(n);
