@@ -192,8 +192,16 @@ void GraphBuilder::settle() const {
 // and lists emptied in place so that their buffers stay. What ResourceProps holds is assigned
 // whole. A field added to ResourceDesc or PassDesc must be reset here (the size checks in
 // graph.hpp stop the build until it is) and compared in tests/unit/test_recycle.cpp.
+namespace {
+// Room for the first resources and passes of a fresh description, taken at the first of each:
+// a frame graph has tens of them, which then take one block each instead of growing through
+// seven and moving each element about once more. build() trims what a smaller graph leaves.
+constexpr std::size_t kFirstRoom = 64;
+}  // namespace
+
 ResourceDesc& GraphBuilder::next_resource() {
   if (!recycling_ || resources_ == g_.resources.size()) {
+    if (g_.resources.capacity() == 0) g_.resources.reserve(kFirstRoom);
     resources_ = g_.resources.size() + 1;
     return g_.resources.emplace_back();
   }
@@ -212,6 +220,7 @@ ResourceDesc& GraphBuilder::next_resource() {
 
 PassDesc& GraphBuilder::next_pass() {
   if (!recycling_ || passes_ == g_.passes.size()) {
+    if (g_.passes.capacity() == 0) g_.passes.reserve(kFirstRoom);
     passes_ = g_.passes.size() + 1;
     spare_params_.clear();
     return g_.passes.emplace_back();
