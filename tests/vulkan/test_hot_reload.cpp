@@ -224,6 +224,8 @@ TEST(HotReload, FgRunWatchFollowsEditsWhileFramesKeepComing) {
       "bump() { touch -d \"+$1 seconds\" \"$2\"; }\n" +
       std::string(FG_BINARY_DIR) + "/fg run " + graph + " --watch --shader-source " + dir +
       "/shaders --frames 100000 --size 64x36 --validate --out " + dir + "/out > " + log + " 2>&1 &\npid=$!\n"
+      // A step that fails exits the script: the program must not outlive it, rendering on.
+      "trap 'kill $pid 2>/dev/null' EXIT\n"
       "wait_for watching 1 || exit 91\n"
       "sed -i 's/exposure: 0.000000/exposure: 1.000000/' " + graph + "\n"
       "wait_for 'reloaded' 1 || exit 92\n"
