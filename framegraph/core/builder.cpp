@@ -194,9 +194,12 @@ void GraphBuilder::settle() const {
 // graph.hpp stop the build until it is) and compared in tests/unit/test_recycle.cpp.
 namespace {
 // Room for the first resources and passes of a fresh description, taken at the first of each:
-// a frame graph has tens of them, which then take one block each instead of growing through
-// seven and moving each element about once more. build() trims what a smaller graph leaves.
-constexpr std::size_t kFirstRoom = 64;
+// a pipeline of up to 32 passes then takes one block for each list instead of growing through
+// six, and a larger one skips the first five of its reallocations. build() trims what a smaller
+// graph leaves. (64 measured faster at 100 passes, but with glibc's default thresholds it made
+// every fresh 1000-pass declare + compile give the heap back and fault it in again: 1.05 ms
+// against 0.43 ms. See the README's paragraph on the trim threshold.)
+constexpr std::size_t kFirstRoom = 32;
 }  // namespace
 
 ResourceDesc& GraphBuilder::next_resource() {
