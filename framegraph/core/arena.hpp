@@ -78,7 +78,7 @@ class ListArena {
   static constexpr std::size_t kFirstChunk = 1024;
   static constexpr std::size_t kLargestChunk = 16384;
 
-  std::uint32_t refs_ = 1;  // not atomic: the arena's users are one thread at a time (above)
+  std::uint32_t refs_ = 1;   // not atomic: the arena's users are one thread at a time (above)
   Chunk* chunks_ = nullptr;  // newest first
   char* top_ = nullptr;      // the next free byte of the newest chunk
   char* end_ = nullptr;      // its end

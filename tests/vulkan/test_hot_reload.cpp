@@ -217,29 +217,42 @@ TEST(HotReload, FgRunWatchFollowsEditsWhileFramesKeepComing) {
                         std::filesystem::copy_options::recursive);
   const std::string graph = dir + "/graph.yaml", log = dir + "/log", shader = dir + "/shaders/tonemap/tonemap.comp";
   write(graph, taa_graph("watched", 0.0));
-  // wait_for TEXT COUNT: until the log holds TEXT COUNT times (60 s at most); touch FILE: a newer time.
-  const std::string script =
-      "wait_for() { for i in $(seq 1200); do [ \"$(grep -c \"$1\" " + log +
-      ")\" -ge \"$2\" ] && return 0; kill -0 $pid 2>/dev/null || return 1; sleep 0.05; done; return 1; }\n"
-      "bump() { touch -d \"+$1 seconds\" \"$2\"; }\n" +
-      std::string(FG_BINARY_DIR) + "/fg run " + graph + " --watch --shader-source " + dir +
-      "/shaders --frames 100000 --size 64x36 --validate --out " + dir + "/out > " + log + " 2>&1 &\npid=$!\n"
-      // A step that fails exits the script: the program must not outlive it, rendering on.
-      "trap 'kill $pid 2>/dev/null' EXIT\n"
-      "wait_for watching 1 || exit 91\n"
-      "sed -i 's/exposure: 0.000000/exposure: 1.000000/' " + graph + "\n"
-      "wait_for 'reloaded' 1 || exit 92\n"
-      "sed -i 's/linear_to_srgb(c), 1.0)/linear_to_srgb(c * 0.5), 1.0)/' " + shader + "; bump 2 " + shader + "\n"
-      "wait_for 'reloaded' 2 || exit 93\n"
-      "echo 'this is not glsl' >> " + shader + "; bump 4 " + shader + "\n"
-      "wait_for 'keeping the last good graph' 1 || exit 94\n"
-      "sed -i '$d' " + shader + "; bump 6 " + shader + "\n"
-      "wait_for 'reloaded' 3 || exit 95\n"
-      "echo 'passes: [ broken' >> " + graph + "\n"
-      "wait_for 'keeping the last good graph' 2 || exit 96\n"
-      "sed -i '$d' " + graph + "\n"
-      "wait_for 'reloaded' 4 || exit 97\n"
-      "kill -INT $pid\nwait $pid\n";
+  // The steps, with the paths as shell variables. wait_for TEXT COUNT: until the log holds TEXT
+  // COUNT times (60 s at most). put SECONDS FILE: FILE.new, dated SECONDS ahead, renamed over FILE,
+  // so that the watcher sees the edit and its new time as one change: an edit and a touch after
+  // it can be polled in between and reported twice, and a report counted twice let a later step
+  // go on too early. A step that fails exits the script, and the trap then stops the program,
+  // which would otherwise render its 100 000 frames on.
+  const std::string script = "log='" + log + "'; graph='" + graph + "'; shader='" + shader + "'; dir='" + dir +
+                             "'; fg='" + FG_BINARY_DIR + "/fg'\n" + R"sh(trap 'kill $pid 2>/dev/null' EXIT
+wait_for() {
+  for i in $(seq 1200); do
+    [ "$(grep -c "$1" "$log")" -ge "$2" ] && return 0
+    kill -0 $pid 2>/dev/null || return 1
+    sleep 0.05
+  done
+  return 1
+}
+put() { touch -d "+$1 seconds" "$2.new" && mv "$2.new" "$2"; }
+"$fg" run "$graph" --watch --shader-source "$dir/shaders" --frames 100000 --size 64x36 --validate \
+  --out "$dir/out" > "$log" 2>&1 &
+pid=$!
+wait_for watching 1 || exit 91
+sed -i 's/exposure: 0.000000/exposure: 1.000000/' "$graph"
+wait_for 'reloaded' 1 || exit 92
+sed 's/linear_to_srgb(c), 1.0)/linear_to_srgb(c * 0.5), 1.0)/' "$shader" > "$shader.new"; put 2 "$shader"
+wait_for 'reloaded' 2 || exit 93
+{ cat "$shader"; echo 'this is not glsl'; } > "$shader.new"; put 4 "$shader"
+wait_for 'keeping the last good graph' 1 || exit 94
+sed '$d' "$shader" > "$shader.new"; put 6 "$shader"
+wait_for 'reloaded' 3 || exit 95
+echo 'passes: [ broken' >> "$graph"
+wait_for 'keeping the last good graph' 2 || exit 96
+sed -i '$d' "$graph"
+wait_for 'reloaded' 4 || exit 97
+kill -INT $pid
+wait $pid
+)sh";
   const std::string script_path = dir + "/run.sh";
   write(script_path, script);
   const int status = std::system(("bash " + script_path).c_str());
