@@ -498,19 +498,20 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     }
     return fits;
   };
+  // The runs' starts from each position's count in `filled`.
+  const auto starts_from_counts = [&] {
+    starts.assign(positions + 1, 0);
+    for (std::size_t p = 0; p < positions; ++p) starts[p + 1] = starts[p] + filled[p];
+  };
   // Each position's barriers counted, and the runs laid out to hold them exactly.
   const auto count = [&] {
     std::fill(filled.begin(), filled.end(), 0);
     for (std::size_t i = 0; i < n; ++i)
       simulate(start_state(i), uses(i), is_image(i),
                [&](int pos, const Barrier&) { ++filled[static_cast<std::size_t>(pos)]; });
-    starts.assign(positions + 1, 0);
-    for (std::size_t p = 0; p < positions; ++p) starts[p + 1] = starts[p] + filled[p];
+    starts_from_counts();
   };
-  if (!guess) {
-    starts.assign(positions + 1, 0);
-    for (std::size_t p = 0; p < positions; ++p) starts[p + 1] = starts[p] + filled[p];
-  }
+  if (!guess) starts_from_counts();  // the first simulation's counts
   lay_out();
   if (!emit_all()) {
     count();

@@ -188,10 +188,6 @@ void GraphBuilder::settle() const {
   recycling_ = false;
 }
 
-// A recycled element is declared over field by field: each is set to its default, its strings
-// and lists emptied in place so that their buffers stay. What ResourceProps holds is assigned
-// whole. A field added to ResourceDesc or PassDesc must be reset here (the size checks in
-// graph.hpp stop the build until it is) and compared in tests/unit/test_recycle.cpp.
 namespace {
 // Room for the first resources and passes of a fresh description, taken at the first of each:
 // a pipeline of up to 32 passes then takes one block for each list instead of growing through
@@ -202,6 +198,10 @@ namespace {
 constexpr std::size_t kFirstRoom = 32;
 }  // namespace
 
+// A recycled element is declared over field by field: each is set to its default, its strings
+// and lists emptied in place so that their buffers stay. What ResourceProps holds is assigned
+// whole. A field added to ResourceDesc or PassDesc must be reset here (the size checks in
+// graph.hpp stop the build until it is) and compared in tests/unit/test_recycle.cpp.
 ResourceDesc& GraphBuilder::next_resource() {
   if (!recycling_ || resources_ == g_.resources.size()) {
     if (g_.resources.capacity() == 0) g_.resources.reserve(kFirstRoom);
