@@ -141,6 +141,7 @@ class Painter {
   }
   void paint(std::uint64_t begin, std::uint64_t end, int id) {
     if (tree_.empty()) {
+      if (flat_.capacity() == 0) flat_.reserve(kFirstSpans);
       if (flat_.size() < kFlatSpans) {
         paint_flat(begin, end, id);
         return;
@@ -163,6 +164,7 @@ class Painter {
 
  private:
   static constexpr std::size_t kFlatSpans = 64;
+  static constexpr std::size_t kFirstSpans = 16;  // the flat spans' first room, at the first paint
   struct Span {
     std::uint64_t begin = 0, end = 0;  // [begin, end)
     int id = -1;
@@ -410,6 +412,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   std::vector<Pending> incoming(n);
   std::vector<unsigned char> incoming_aliased(n, 0);
   std::vector<int> found;  // one query's resources, reused
+  found.reserve(16);       // room for the usual few at once rather than by doubling
   auto fold = [&](std::size_t i) {
     auto& in = incoming[i];
     for (int q : found) {

@@ -18,6 +18,7 @@ CullResult cull(const ValidatedGraph& g, CullResult storage) {
   c.history_kept.assign(g.resources.size(), 0);
 
   std::vector<int> work;
+  work.reserve(n);  // a pass goes in once, when it is kept: one allocation, not one per doubling
   auto keep = [&](int p) {
     if (p >= 0 && !c.pass_alive[static_cast<std::size_t>(p)]) {
       c.pass_alive[static_cast<std::size_t>(p)] = 1;

@@ -232,6 +232,8 @@ struct Placer {
       bool all_live = true;  // every resident has a lifetime
     };
     std::vector<HeapState> heaps;
+    // The first room of a heap's lists: the usual few residents and overlaps, without doubling up to them.
+    constexpr std::size_t kFirstRoom = 16;
     // A heap's ranges in offset order: the ones placed since the last walk sorted and merged in.
     const auto in_offset_order = [this](HeapState& hs) -> const std::vector<int>& {
       if (hs.sorted < hs.by_offset.size()) {
@@ -279,6 +281,7 @@ struct Placer {
       const auto& pl = plan.placements[static_cast<std::size_t>(i)];
       if (heaps.size() < plan.heaps.size()) heaps.resize(plan.heaps.size());
       auto& hs = heaps[static_cast<std::size_t>(pl.heap)];
+      if (hs.by_offset.empty()) hs.by_offset.reserve(kFirstRoom);
       hs.by_offset.push_back(i);  // sorted when a walk needs it
       // Into the union: merge with every interval it touches.
       auto& m = hs.merged;
@@ -333,7 +336,11 @@ struct Placer {
       bool enumerated = false;
       const auto enumerate = [&] {
         enumerated = true;
-        if (busy.size() < plan.heaps.size()) busy.resize(plan.heaps.size());
+        if (busy.size() < plan.heaps.size()) {
+          const std::size_t from = busy.size();
+          busy.resize(plan.heaps.size());
+          for (std::size_t h = from; h < busy.size(); ++h) busy[h].reserve(kFirstRoom);
+        }
         for (auto& b : busy) b.clear();
         if (!lives(p)) return;
         const auto overlapping = [&](int j) {
