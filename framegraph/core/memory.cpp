@@ -50,10 +50,15 @@ MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t ali
     bytes = r.buffer_bytes;
   } else {
     const std::uint64_t texel = texel_bytes(r.format);
-    for (std::uint32_t m = 0; m < std::max(r.mips, 1u); ++m) {
+    const auto level = [&](std::uint32_t m) {
       const std::uint64_t w = std::max<std::uint64_t>(1, r.extent.width >> m);
       const std::uint64_t h = std::max<std::uint64_t>(1, r.extent.height >> m);
-      bytes += w * h * texel;
+      return w * h * texel;
+    };
+    if (r.mips <= 1) {
+      bytes = level(0);  // the usual single level, without the loop
+    } else {
+      for (std::uint32_t m = 0; m < r.mips; ++m) bytes += level(m);
     }
     bytes *= std::max(r.layers, 1u);
   }
