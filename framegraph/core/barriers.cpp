@@ -422,7 +422,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       if (q != static_cast<int>(i)) incoming_aliased[i] = 1;
     }
   };
-  std::vector<bool> gaps(n, false);
+  std::vector<unsigned char> gaps(n, 0);  // bytes, not bits: set and tested once per resource
   for (int i : by_first) {
     const auto& pl = mem.placements[static_cast<std::size_t>(i)];
     if (pl.heap < 0) continue;
@@ -450,7 +450,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   std::vector<Pending>().swap(final_pending);
   std::vector<Painter>().swap(painters);
   std::vector<int>().swap(by_first);
-  std::vector<bool>().swap(gaps);
+  std::vector<unsigned char>().swap(gaps);
 
   // Where each resource's emitting simulation starts.
   auto start_state = [&](std::size_t i) {
