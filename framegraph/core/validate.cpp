@@ -167,11 +167,15 @@ void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
       ok = false;
     }
     if (ok) {
-      const double w = std::floor(static_cast<double>(base.width) * e.scale_x);
-      const double h = std::floor(static_cast<double>(base.height) * e.scale_y);
-      const double least = e.at_least_one ? 1.0 : 0.0;
-      out.extent = {static_cast<std::uint32_t>(std::clamp(w, least, 4294967295.0)),
-                    static_cast<std::uint32_t>(std::clamp(h, least, 4294967295.0))};
+      // Each side rounded down, then kept within [least, 2^32 - 1]. The products are finite and
+      // not negative (the scales were checked above), so converting to an integer is the floor,
+      // without std::floor's software rounding on CPUs before SSE4.1.
+      const std::uint32_t least = e.at_least_one ? 1 : 0;
+      const auto side = [least](double x) {
+        return x >= 4294967295.0 ? std::uint32_t{4294967295u} : std::max(least, static_cast<std::uint32_t>(x));
+      };
+      out.extent = {side(static_cast<double>(base.width) * e.scale_x),
+                    side(static_cast<double>(base.height) * e.scale_y)};
     }
   }
   if (ok) {

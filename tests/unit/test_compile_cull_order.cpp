@@ -671,6 +671,18 @@ TEST(Extents, OutputScaleAndOverride) {
   EXPECT_EQ(p2.graph.resources[0].extent, (Extent2D{400, 300}));
 }
 
+TEST(Extents, ScaledSidesAreClampedToTheirRangeBeforeTheLimitIsChecked) {
+  // A side beyond 2^32 - 1 texels is reported at that value, not wrapped around.
+  const std::string e = compile_errors(one_texture([](ResourceBuilder& r) { r.scale(1e30f); }));
+  EXPECT_NE(e.find("resolves to 4294967295x4294967295, beyond the limit of 16384"), std::string::npos) << e;
+  // A side between whole numbers rounds down (998.5 to 998); with at_least_one, a side that
+  // rounds down to 0 is 1.
+  GraphDesc g = one_texture([](ResourceBuilder& r) { r.scale(0.9985f, 0.0001f); }, {1000, 1000});
+  g.resources[0].extent.at_least_one = true;
+  const auto plan = compile_ok(g);
+  EXPECT_EQ(plan.graph.resources[0].extent, (Extent2D{998, 1}));
+}
+
 TEST(Extents, ScaleOfChainResolvesInAnyDeclarationOrder) {
   GraphBuilder b({1920, 1080});
   b.texture("quarter", Format::rgba8).scale_of("half", 0.5f);  // declared before what it depends on
