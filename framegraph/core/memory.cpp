@@ -224,8 +224,11 @@ struct Placer {
     const std::size_t positions = static_cast<std::size_t>(last_pos) + 1;
     std::size_t leaves = 1;
     while (leaves < positions) leaves *= 2;
-    ListPool tree(2 * leaves);     // segment tree: canonical cover of each lifetime
-    ListPool starting(positions);  // placed resources by first position
+    // Both indexes of the placed resources in one pool: lists [1, 2 * leaves) are the nodes of
+    // a segment tree over positions, each listing the lifetimes it is part of the canonical cover
+    // of; list start_lists + t lists the lifetimes that start at position t.
+    const std::size_t start_lists = 2 * leaves;
+    ListPool lists(start_lists + positions);
     // Per heap: its residents in (offset, end) order; the union of their ranges as disjoint
     // intervals (ranges that touch are one); and the latest first and earliest last position of
     // its residents, which say in O(1) when every one of them overlaps a lifetime.
@@ -233,15 +236,40 @@ struct Placer {
       std::vector<int> by_offset;  // sorted up to `sorted`; later ones appended as placed
       std::size_t sorted = 0;
       std::vector<std::pair<std::uint64_t, std::uint64_t>> merged;
+      // by_offset[unioned ..) are not in `merged` yet: the union is brought up to date only where
+      // it is read, so a heap whose residents never all overlap one lifetime (most heaps of
+      // most graphs) never makes it.
+      std::size_t unioned = 0;
       int max_first = -1, min_last = INT32_MAX;
       bool all_live = true;  // every resident has a lifetime
+    };
+    // Into the union: each resident not in it yet, merged with every interval it touches.
+    const auto bring_union_up_to_date = [this](HeapState& hs) {
+      auto& m = hs.merged;
+      for (; hs.unioned < hs.by_offset.size(); ++hs.unioned) {
+        const auto& pl = plan.placements[static_cast<std::size_t>(hs.by_offset[hs.unioned])];
+        std::uint64_t begin = pl.offset, end = pl.offset + pl.size;
+        auto at = std::lower_bound(m.begin(), m.end(), begin,
+                                   [](const std::pair<std::uint64_t, std::uint64_t>& x, std::uint64_t b) {
+                                     return x.second < b;
+                                   });
+        auto last = at;
+        while (last != m.end() && last->first <= end) {
+          begin = std::min(begin, last->first);
+          end = std::max(end, last->second);
+          ++last;
+        }
+        at = m.erase(at, last);
+        m.insert(at, {begin, end});
+      }
     };
     std::vector<HeapState> heaps;
     // The first room of a heap's lists: the usual few residents and overlaps, without doubling up to them.
     constexpr std::size_t kFirstRoom = 16;
     // A heap's ranges in offset order: the ones placed since the last walk sorted and merged in.
-    const auto in_offset_order = [this](HeapState& hs) -> const std::vector<int>& {
+    const auto in_offset_order = [&](HeapState& hs) -> const std::vector<int>& {
       if (hs.sorted < hs.by_offset.size()) {
+        bring_union_up_to_date(hs);  // before the sort moves the residents not in the union yet
         const auto less = [this](int a, int b) {
           const auto& x = plan.placements[static_cast<std::size_t>(a)];
           const auto& y = plan.placements[static_cast<std::size_t>(b)];
@@ -265,44 +293,28 @@ struct Placer {
         if (hi & 1) node(--hi);
       }
     };
-    // Both pools at the size they end at: growing them would hold the old and new arrays at once.
+    // The pool at the size it ends at: growing it would hold the old and new arrays at once.
     {
-      std::size_t lists = 0, covers = 0;
+      std::size_t entries = 0;
       for (int i : placeable) {
         const auto& p = phys[static_cast<std::size_t>(i)];
         if (!lives(p)) continue;
-        ++lists;
-        for_cover(p, [&covers](std::size_t) { ++covers; });
+        ++entries;
+        for_cover(p, [&entries](std::size_t) { ++entries; });
       }
-      starting.reserve(lists);
-      tree.reserve(covers);
+      lists.reserve(entries);
     }
     auto record = [&](int i) {
       const auto& p = phys[static_cast<std::size_t>(i)];
       if (lives(p)) {
-        starting.push(static_cast<std::size_t>(p.first_use), i);
-        for_cover(p, [&](std::size_t node) { tree.push(node, i); });
+        lists.push(start_lists + static_cast<std::size_t>(p.first_use), i);
+        for_cover(p, [&](std::size_t node) { lists.push(node, i); });
       }
       const auto& pl = plan.placements[static_cast<std::size_t>(i)];
       if (heaps.size() < plan.heaps.size()) heaps.resize(plan.heaps.size());
       auto& hs = heaps[static_cast<std::size_t>(pl.heap)];
       if (hs.by_offset.empty()) hs.by_offset.reserve(kFirstRoom);
-      hs.by_offset.push_back(i);  // sorted when a walk needs it
-      // Into the union: merge with every interval it touches.
-      auto& m = hs.merged;
-      std::uint64_t begin = pl.offset, end = pl.offset + pl.size;
-      auto at = std::lower_bound(m.begin(), m.end(), begin,
-                                 [](const std::pair<std::uint64_t, std::uint64_t>& x, std::uint64_t b) {
-                                   return x.second < b;
-                                 });
-      auto last = at;
-      while (last != m.end() && last->first <= end) {
-        begin = std::min(begin, last->first);
-        end = std::max(end, last->second);
-        ++last;
-      }
-      at = m.erase(at, last);
-      m.insert(at, {begin, end});
+      hs.by_offset.push_back(i);  // sorted when a walk needs it, in the union when that is read
       hs.all_live = hs.all_live && lives(p);
       hs.max_first = std::max(hs.max_first, p.first_use);
       hs.min_last = std::min(hs.min_last, p.last_use);
@@ -348,16 +360,25 @@ struct Placer {
         }
         for (auto& b : busy) b.clear();
         if (!lives(p)) return;
-        const auto overlapping = [&](int j) {
-          stamp[static_cast<std::size_t>(j)] = i;
-          const auto& q = plan.placements[static_cast<std::size_t>(j)];
-          busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
-        };
-        for (std::size_t node = static_cast<std::size_t>(p.first_use) + leaves; node >= 1; node /= 2)
-          for (int e = tree.first(node); e >= 0; e = tree.next(e)) overlapping(tree.value(e));
-        for (int t = p.first_use + 1; t <= p.last_use; ++t)
-          for (int e = starting.first(static_cast<std::size_t>(t)); e >= 0; e = starting.next(e))
-            overlapping(starting.value(e));
+        // The tree's nodes from the leaf of the first position up to the root, then the starts
+        // at each later position of the lifetime. The body is written out in both loops: a
+        // lambda called from the two was not inlined, which cost 1.4 % of a 100-pass compile.
+        for (std::size_t node = static_cast<std::size_t>(p.first_use) + leaves; node >= 1; node /= 2) {
+          for (int e = lists.first(node); e >= 0; e = lists.next(e)) {
+            const int j = lists.value(e);
+            stamp[static_cast<std::size_t>(j)] = i;
+            const auto& q = plan.placements[static_cast<std::size_t>(j)];
+            busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
+          }
+        }
+        for (int t = p.first_use + 1; t <= p.last_use; ++t) {
+          for (int e = lists.first(start_lists + static_cast<std::size_t>(t)); e >= 0; e = lists.next(e)) {
+            const int j = lists.value(e);
+            stamp[static_cast<std::size_t>(j)] = i;
+            const auto& q = plan.placements[static_cast<std::size_t>(j)];
+            busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
+          }
+        }
       };
       int chosen = -1;
       std::uint64_t offset = 0;
@@ -372,6 +393,7 @@ struct Placer {
           off = 0;  // nothing placed here yet
         } else if (lives(p) && hs->all_live && hs->max_first <= p.last_use && hs->min_last >= p.first_use) {
           // Every resident overlaps: the lowest fit is the lowest gap of their union.
+          bring_union_up_to_date(*hs);
           for (const auto& [begin, end] : hs->merged) {
             if (off + pl.size <= begin) break;
             off = std::max(off, align_up(end, pl.alignment));
