@@ -78,11 +78,12 @@ struct Span {
 // Lists of ints in one pool: prepend, walk. One allocation for many short lists.
 class ListPool {
  public:
-  explicit ListPool(std::size_t lists) : head_(lists, -1) {}
-  void reserve(std::size_t entries) { entries_.reserve(entries); }
+  // `entries`: how many pushes the lists will take in all, counted beforehand; a push only
+  // stores, with no growth to check for.
+  ListPool(std::size_t lists, std::size_t entries) : head_(lists, -1), entries_(entries) {}
   void push(std::size_t list, int value) {
-    entries_.push_back({value, head_[list]});
-    head_[list] = static_cast<int>(entries_.size()) - 1;
+    entries_[used_] = {value, head_[list]};
+    head_[list] = static_cast<int>(used_++);
   }
   // One list, walked in place (the walk is inlined where it is written, which a callback is
   // not always): for (int e = first(list); e >= 0; e = next(e)) use(value(e)).
@@ -97,6 +98,7 @@ class ListPool {
   };
   std::vector<int> head_;
   std::vector<Entry> entries_;
+  std::size_t used_ = 0;
 };
 
 // Whether a resource sits in a history slot heap (Placer::place_history puts it there): a previous
@@ -228,7 +230,6 @@ struct Placer {
     // a segment tree over positions, each listing the lifetimes it is part of the canonical cover
     // of; list start_lists + t lists the lifetimes that start at position t.
     const std::size_t start_lists = 2 * leaves;
-    ListPool lists(start_lists + positions);
     // Per heap: its residents in (offset, end) order; the union of their ranges as disjoint
     // intervals (ranges that touch are one); and the latest first and earliest last position of
     // its residents, which say in O(1) when every one of them overlaps a lifetime.
@@ -293,8 +294,9 @@ struct Placer {
         if (hi & 1) node(--hi);
       }
     };
-    // The pool at the size it ends at: growing it would hold the old and new arrays at once.
-    {
+    // The pool at the size it ends at, counted first: record() below pushes each placeable
+    // resource with a lifetime once, into its start list and its covering nodes.
+    ListPool lists = [&] {
       std::size_t entries = 0;
       for (int i : placeable) {
         const auto& p = phys[static_cast<std::size_t>(i)];
@@ -302,8 +304,8 @@ struct Placer {
         ++entries;
         for_cover(p, [&entries](std::size_t) { ++entries; });
       }
-      lists.reserve(entries);
-    }
+      return ListPool(start_lists + positions, entries);
+    }();
     auto record = [&](int i) {
       const auto& p = phys[static_cast<std::size_t>(i)];
       if (lives(p)) {
