@@ -205,11 +205,13 @@ void resolve_resources(Ctx& c) {
                   " is outside 1.." + std::to_string(c.opts.max_extent),
               "set `size: [width, height]` or pass --size WxH");
   }
-  v.resources.reserve(g.resources.size());
+  v.resources.resize(g.resources.size());
   for (std::size_t i = 0; i < g.resources.size(); ++i) {
     const auto& r = g.resources[i];
-    // Made from the description's fields in place, not made empty and then assigned.
-    v.resources.emplace_back(static_cast<const ResourceProps&>(r), r.name, Extent2D{}, r.mips);
+    auto& o = v.resources[i];
+    static_cast<ResourceProps&>(o) = r;
+    o.name = r.name;
+    o.mips = r.mips;
     if (r.kind == ResourceKind::texture && r.format == Format::undefined && !r.reported) {
       c.d.error(c.loc(r.loc), "texture '" + r.name + "' has no format", "add `format:`, for example `format: rgba16f`");
     }
@@ -415,7 +417,7 @@ void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
 void resolve_passes(Ctx& c) {
   const auto& g = c.g;
   auto& v = c.v;
-  v.passes.reserve(g.passes.size());
+  v.passes.resize(g.passes.size());
   // Every pass's accesses go into one array, reserved at its largest size so the slices taken
   // from it stay where they point.
   std::size_t accesses = 0;
@@ -424,7 +426,11 @@ void resolve_passes(Ctx& c) {
   const auto next = [&v] { return v.access_pool.data() + v.access_pool.size(); };
   for (std::size_t i = 0; i < g.passes.size(); ++i) {
     const auto& p = g.passes[i];
-    auto& rp = v.passes.emplace_back(p.name, p.type, p.queue, p.side_effect);  // in place, as the resources
+    auto& rp = v.passes[i];
+    rp.name = p.name;
+    rp.type = p.type;
+    rp.queue = p.queue;
+    rp.side_effect = p.side_effect;
     ResolvedAccess* reads = next();
     for (const auto& a : p.reads) {
       const int ri = resolve_access(c, p, a, false);
