@@ -20,14 +20,7 @@ ListArena::~ListArena() {
   }
 }
 
-void* ListArena::allocate(std::size_t bytes, std::size_t align) {
-  if (top_) {
-    const std::uintptr_t at = align_up(top_, align);
-    if (at <= reinterpret_cast<std::uintptr_t>(end_) && bytes <= reinterpret_cast<std::uintptr_t>(end_) - at) {
-      top_ = reinterpret_cast<char*>(at) + bytes;
-      return reinterpret_cast<char*>(at);
-    }
-  }
+void* ListArena::allocate_in_new_chunk(std::size_t bytes, std::size_t align) {
   // A new chunk, as large as those before it together, within bounds: a small graph wastes little
   // of its last chunk and a large one takes few chunks. Its first bytes link it to the others.
   const std::size_t before = sizeof(Chunk) + std::max(align, alignof(std::max_align_t));

@@ -64,7 +64,19 @@ class ListArena {
   ListArena(const ListArena&) = delete;
   ListArena& operator=(const ListArena&) = delete;
 
-  void* allocate(std::size_t bytes, std::size_t align);
+  /// `align` a power of two.
+  void* allocate(std::size_t bytes, std::size_t align) {
+    // Inline, the usual case: the block fits in the newest chunk.
+    if (top_) {
+      const std::uintptr_t at = (reinterpret_cast<std::uintptr_t>(top_) + align - 1) & ~(std::uintptr_t{align} - 1);
+      const auto end = reinterpret_cast<std::uintptr_t>(end_);
+      if (at <= end && bytes <= end - at) {
+        top_ = reinterpret_cast<char*>(at) + bytes;
+        return reinterpret_cast<char*>(at);
+      }
+    }
+    return allocate_in_new_chunk(bytes, align);
+  }
   void deallocate(void* p, std::size_t bytes, std::size_t align) noexcept;
   /// Bytes taken from the heap in chunks (direct blocks not counted).
   std::size_t chunk_bytes() const noexcept { return chunk_bytes_; }
@@ -72,6 +84,7 @@ class ListArena {
  private:
   ListArena() = default;
   ~ListArena();
+  void* allocate_in_new_chunk(std::size_t bytes, std::size_t align);
   struct Chunk {
     Chunk* next;
   };
