@@ -129,8 +129,11 @@ class Painter {
       if (std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
     };
     if (tree_.empty()) {
-      for (auto it = first_reaching(begin); it != flat_.end() && it->begin < end; ++it)
-        visit(it->begin, it->end, it->id);
+      // The usual layout, its visit written out: called from both loops, it was not inlined.
+      for (auto it = first_reaching(begin); it != flat_.end() && it->begin < end; ++it) {
+        covered += std::min(it->end, end) - std::max(it->begin, begin);
+        if (std::find(out.begin(), out.end(), it->id) == out.end()) out.push_back(it->id);
+      }
     } else {
       auto it = tree_.upper_bound(begin);
       if (it != tree_.begin()) --it;
