@@ -74,9 +74,7 @@ Interner& interner() {
 
 }  // namespace
 
-Symbol::Symbol(std::string_view name) {
-  if (!name.empty()) id_ = interner().intern(name);
-}
+std::uint32_t Symbol::intern(std::string_view name) { return interner().intern(name); }
 
 const std::string& Symbol::str() const {
   static const std::string kEmpty;

@@ -17,8 +17,9 @@ namespace fg {
 class Symbol {
  public:
   Symbol() = default;
-  // Implicit: a name is a Symbol wherever one is wanted.
-  Symbol(std::string_view name);                                           // NOLINT(google-explicit-constructor)
+  // Implicit: a name is a Symbol wherever one is wanted. The empty name (an abstract pass's
+  // slot and type) is made inline, without a call into the table.
+  Symbol(std::string_view name) : id_(name.empty() ? 0 : intern(name)) {}  // NOLINT(google-explicit-constructor)
   Symbol(const std::string& name) : Symbol(std::string_view(name)) {}      // NOLINT(google-explicit-constructor)
   Symbol(const char* name) : Symbol(std::string_view(name ? name : "")) {}  // NOLINT(google-explicit-constructor)
 
@@ -38,6 +39,7 @@ class Symbol {
   friend std::string operator+(const Symbol& a, const char* b) { return a.str() + b; }
 
  private:
+  static std::uint32_t intern(std::string_view name);  // `name` not empty
   std::uint32_t id_ = 0;  ///< 0: the empty name; else 1 + the name's index in the table (symbol.cpp)
 };
 
