@@ -1,5 +1,7 @@
 #include "framegraph/core/builder.hpp"
 
+#include <memory>
+
 namespace fg {
 
 const ResourceDesc* GraphDesc::find_resource(const std::string& name) const {
@@ -83,7 +85,10 @@ PassAccess* add_access(AccessList& list, ArenaAllocator<PassAccess>& arena, std:
     // Into the builder's arena, unless the list is on one already (a recycled list).
     if (!list.get_allocator().arena()) {
       if (!arena.arena()) arena = ArenaAllocator<PassAccess>(ListArena::Ref::make());
-      list = AccessList(arena);
+      // The empty heap list remade on the arena in place: a move assignment would swap the
+      // allocators through two temporaries (45 instructions, at every pass's first read and write).
+      std::destroy_at(&list);
+      std::construct_at(&list, arena);
     }
     list.reserve(room);
   }
