@@ -592,6 +592,42 @@ TEST(Errors, UndefinedResourceReadAndWrittenWithSuggestion) {
   EXPECT_TRUE(write_err) << d.format();
 }
 
+TEST(Errors, AccessesTheirResourcesKindOrFormatCannotTakeAreReportedOnceEach) {
+  GraphBuilder b;
+  b.buffer("buf", 256);
+  b.texture("depth", Format::d32f);
+  b.texture("color", Format::rgba8);
+  b.texture("out", Format::rgba8);
+  b.pass("init").write("buf", Access::storage_write).write("depth", Access::depth_write).write("color");
+  b.pass("sample_buffer").read("buf", Access::sampled).write("out");
+  b.pass("depth_as_storage").read("depth", Access::storage_read).write("out");
+  b.pass("color_as_depth").read("color", Access::depth_read).write("out");
+  b.pass("fine").read("buf", Access::storage_read).read("depth").read("color").write("out");
+  b.output("out");
+  Diagnostics d;
+  compile(b.build(), {}, d);
+  const std::string e = d.format();
+  EXPECT_EQ(d.error_count(), 3) << e;
+  EXPECT_NE(e.find("pass 'sample_buffer' uses 'buf' as sampled, but it is a buffer"), std::string::npos) << e;
+  EXPECT_NE(e.find("pass 'depth_as_storage' uses 'depth' as storage_read, which a depth format (d32f) cannot take"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("pass 'color_as_depth' uses 'color' as depth_read, which needs a depth format, but it is rgba8"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(e.find("'fine'"), std::string::npos) << e;
+}
+
+TEST(Errors, ALoaderReportedPassSkipsTheKindAndFormatChecks) {
+  GraphBuilder b;
+  b.buffer("buf", 256);
+  b.texture("out", Format::rgba8);
+  b.pass("init").write("buf", Access::storage_write);
+  b.pass("p").read("buf", Access::sampled).write("out").reported();
+  b.output("out");
+  compile_ok(b.build());
+}
+
 TEST(Errors, ReadOfAResourceNothingWrites) {
   GraphBuilder b;
   b.texture("never", Format::rgba8);
