@@ -17,6 +17,11 @@
 # compile, since the baseline cannot recycle. Rows of the shape "handles" declare the chain's
 # accesses by handle in this tree and by name in the baseline, which has no handles: the same
 # graph, declared each way the builder allows.
+#
+# FG_COMPARE_CPU=N runs every timed program on CPU N alone (taskset), both builds on the same one:
+# on a shared machine one core can be much slower than another for minutes at a time (here, at
+# times, 65 us against 40 us for the same 100-pass run), and a run that moves between them mixes
+# the two into both builds' figures.
 set -euo pipefail
 base_rev=${1:-67ee735}
 rounds=${2:-5}
@@ -35,6 +40,8 @@ g++ "${flags[@]}" -I"$root" -I"$work/include" "$root/tools/bench/compile_compare
   "$root"/framegraph/core/*.cpp -o "$work/current"
 wait
 
+pin=()
+if [ -n "${FG_COMPARE_CPU:-}" ]; then pin=(taskset -c "$FG_COMPARE_CPU"); fi
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
 # The time table: with malloc's thresholds fixed (compile_compare.cpp says why), then the chain
 # again with glibc's defaults. A spec is SHAPE:PASSES, or SHAPE:PASSES:recycled.
@@ -50,8 +57,8 @@ time_table() {
     : > "$work/b.txt"
     : > "$work/c.txt"
     for ((i = 0; i < rounds; ++i)); do
-      "$work/baseline" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/b.txt"
-      "$work/current" "$cur_cmd" "$shape" "$n" "$r" | awk '{print $2}' >> "$work/c.txt"
+      "${pin[@]}" "$work/baseline" time "$shape" "$n" "$r" | awk '{print $2}' >> "$work/b.txt"
+      "${pin[@]}" "$work/current" "$cur_cmd" "$shape" "$n" "$r" | awk '{print $2}' >> "$work/c.txt"
     done
     b=$(median < "$work/b.txt")
     c=$(median < "$work/c.txt")
