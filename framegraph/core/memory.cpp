@@ -250,10 +250,9 @@ struct Placer {
       for (; hs.unioned < hs.by_offset.size(); ++hs.unioned) {
         const auto& pl = plan.placements[static_cast<std::size_t>(hs.by_offset[hs.unioned])];
         std::uint64_t begin = pl.offset, end = pl.offset + pl.size;
-        auto at = std::lower_bound(m.begin(), m.end(), begin,
-                                   [](const std::pair<std::uint64_t, std::uint64_t>& x, std::uint64_t b) {
-                                     return x.second < b;
-                                   });
+        auto at = std::lower_bound(
+            m.begin(), m.end(), begin,
+            [](const std::pair<std::uint64_t, std::uint64_t>& x, std::uint64_t b) { return x.second < b; });
         auto last = at;
         while (last != m.end() && last->first <= end) {
           begin = std::min(begin, last->first);

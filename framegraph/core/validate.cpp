@@ -312,7 +312,8 @@ void check_access(Ctx& c, const PassDesc& p, const PassAccess& a, int ri) {
   const auto l = c.loc(a.loc, p.loc);
   const std::string what = "pass '" + p.name + "' uses '" + a.resource + "' as " + std::string(to_string(a.access));
   if (r.kind == ResourceKind::buffer) {
-    c.d.error(l, what + ", but it is a buffer", "buffers take storage_read, storage_write, transfer_src or transfer_dst");
+    c.d.error(l, what + ", but it is a buffer",
+              "buffers take storage_read, storage_write, transfer_src or transfer_dst");
   } else if (needs_depth_format(a.access) && !is_depth(r.format)) {
     c.d.error(l, what + ", which needs a depth format, but it is " + std::string(to_string(r.format)),
               "give it a depth format (d32f) or use another access");
