@@ -142,11 +142,28 @@ class Painter {
     }
     return covered >= end - begin;
   }
+  // query(begin, end, out), then paint(begin, end, id): in the flat layout, in one search and
+  // one walk over the spans the range overlaps.
+  template <typename Out>
+  bool take_over(std::uint64_t begin, std::uint64_t end, int id, Out& out) {
+    if (!tree_.empty() || flat_.size() >= kFlatSpans) {
+      const bool covered = query(begin, end, out);
+      paint(begin, end, id);
+      return covered;
+    }
+    if (flat_.capacity() == 0) flat_.reserve(kFirstSpans);
+    std::uint64_t covered = 0;
+    paint_flat(begin, end, id, [&](const Span& sp) {
+      covered += std::min(sp.end, end) - std::max(sp.begin, begin);
+      if (std::find(out.begin(), out.end(), sp.id) == out.end()) out.push_back(sp.id);
+    });
+    return covered >= end - begin;
+  }
   void paint(std::uint64_t begin, std::uint64_t end, int id) {
     if (tree_.empty()) {
       if (flat_.capacity() == 0) flat_.reserve(kFirstSpans);
       if (flat_.size() < kFlatSpans) {
-        paint_flat(begin, end, id);
+        paint_flat(begin, end, id, [](const Span&) {});
         return;
       }
       // Past kFlatSpans: into the map, for good (a paint never leaves it empty).
@@ -176,16 +193,19 @@ class Painter {
   std::vector<Span>::const_iterator first_reaching(std::uint64_t at) const {
     return std::upper_bound(flat_.begin(), flat_.end(), at, [](std::uint64_t x, const Span& sp) { return x < sp.end; });
   }
-  void paint_flat(std::uint64_t begin, std::uint64_t end, int id) {
+  // Paints [begin, end) with `id`, showing `seen` each span it paints over (any part of) first.
+  template <typename Seen>
+  void paint_flat(std::uint64_t begin, std::uint64_t end, int id, Seen&& seen) {
     const auto at = static_cast<std::size_t>(first_reaching(begin) - flat_.begin());
     auto it = flat_.begin() + static_cast<std::ptrdiff_t>(at);
     if (it != flat_.end() && it->begin == begin && it->end == end) {
+      seen(*it);  // the only span the range meets: the spans are disjoint
       it->id = id;
       return;
     }
     // The spans [it, last) overlap [begin, end); the parts of the first and last outside it stay.
     auto last = it;
-    while (last != flat_.end() && last->begin < end) ++last;
+    while (last != flat_.end() && last->begin < end) seen(*last++);
     std::optional<Span> head, tail;
     if (it != last && it->begin < begin) head = Span{it->begin, begin, it->id};
     if (it != last && (last - 1)->end > end) tail = Span{end, (last - 1)->end, (last - 1)->id};
@@ -431,9 +451,8 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     if (pl.heap < 0) continue;
     auto& painter = painters[static_cast<std::size_t>(pl.heap)];
     found.clear();
-    gaps[static_cast<std::size_t>(i)] = !painter.query(pl.offset, pl.offset + pl.size, found);
+    gaps[static_cast<std::size_t>(i)] = !painter.take_over(pl.offset, pl.offset + pl.size, i, found);
     fold(static_cast<std::size_t>(i));
-    painter.paint(pl.offset, pl.offset + pl.size, i);
   }
   // Parts of a range nobody used earlier this frame were last used at the end of the previous
   // frame: by the same heap, or for a history slot by its partner (the memory swapped roles).
