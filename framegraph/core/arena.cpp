@@ -4,12 +4,6 @@
 
 namespace fg {
 
-namespace {
-std::uintptr_t align_up(const char* p, std::size_t align) {
-  return (reinterpret_cast<std::uintptr_t>(p) + align - 1) & ~(static_cast<std::uintptr_t>(align) - 1);
-}
-}  // namespace
-
 void ListArena::Ref::destroy(ListArena* a) noexcept { delete a; }
 
 ListArena::~ListArena() {

@@ -68,7 +68,7 @@ class ListArena {
   void* allocate(std::size_t bytes, std::size_t align) {
     // Inline, the usual case: the block fits in the newest chunk.
     if (top_) {
-      const std::uintptr_t at = (reinterpret_cast<std::uintptr_t>(top_) + align - 1) & ~(std::uintptr_t{align} - 1);
+      const std::uintptr_t at = align_up(top_, align);
       const auto end = reinterpret_cast<std::uintptr_t>(end_);
       if (at <= end && bytes <= end - at) {
         top_ = reinterpret_cast<char*>(at) + bytes;
@@ -85,6 +85,9 @@ class ListArena {
   ListArena() = default;
   ~ListArena();
   void* allocate_in_new_chunk(std::size_t bytes, std::size_t align);
+  static std::uintptr_t align_up(const char* p, std::size_t align) {
+    return (reinterpret_cast<std::uintptr_t>(p) + align - 1) & ~(static_cast<std::uintptr_t>(align) - 1);
+  }
   struct Chunk {
     Chunk* next;
   };

@@ -151,7 +151,6 @@ class Painter {
       paint(begin, end, id);
       return covered;
     }
-    if (flat_.capacity() == 0) flat_.reserve(kFirstSpans);
     std::uint64_t covered = 0;
     paint_flat(begin, end, id, [&](const Span& sp) {
       covered += std::min(sp.end, end) - std::max(sp.begin, begin);
@@ -161,7 +160,6 @@ class Painter {
   }
   void paint(std::uint64_t begin, std::uint64_t end, int id) {
     if (tree_.empty()) {
-      if (flat_.capacity() == 0) flat_.reserve(kFirstSpans);
       if (flat_.size() < kFlatSpans) {
         paint_flat(begin, end, id, [](const Span&) {});
         return;
@@ -196,6 +194,7 @@ class Painter {
   // Paints [begin, end) with `id`, showing `seen` each span it paints over (any part of) first.
   template <typename Seen>
   void paint_flat(std::uint64_t begin, std::uint64_t end, int id, Seen&& seen) {
+    if (flat_.capacity() == 0) flat_.reserve(kFirstSpans);
     const auto at = static_cast<std::size_t>(first_reaching(begin) - flat_.begin());
     auto it = flat_.begin() + static_cast<std::ptrdiff_t>(at);
     if (it != flat_.end() && it->begin == begin && it->end == end) {
