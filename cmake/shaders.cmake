@@ -54,6 +54,25 @@ function(fg_add_shaders)
       VERBATIM)
     list(APPEND headers ${hdr})
     string(APPEND includes "#include \"${var}.h\"\n")
+    # Compute shaders also as the cost model's counting variant (shaders/common/cost.glsl).
+    get_filename_component(ext ${file} EXT)
+    set(counting "")
+    if(ext STREQUAL ".comp")
+      set(count_hdr ${out_dir}/${var}_count.h)
+      add_custom_command(
+        OUTPUT ${count_hdr}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
+        COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -DFG_COUNT_LOOPS -I${PROJECT_SOURCE_DIR}/shaders
+                -I${ARG_BASE} --vn fg_spirv_${var}_count -o ${count_hdr} ${abs}
+        DEPENDS ${abs} ${common}
+        COMMENT "glslang ${rel} (counting variant)"
+        VERBATIM)
+      list(APPEND headers ${count_hdr})
+      string(APPEND includes "#include \"${var}_count.h\"\n")
+      set(counting "{fg_spirv_${var}_count, std::size(fg_spirv_${var}_count)}")
+    else()
+      set(counting "{}")
+    endif()
     if(ns)
       set(qual "fg::shaders::${ns}")
     else()
@@ -64,7 +83,8 @@ function(fg_add_shaders)
     # (framegraph/vk/shader_overrides.hpp), else the words built in.
     string(APPEND definitions
            "std::span<const std::uint32_t> ${qual}::${fn}() {\n  return ::fg::vk::shader_words(\"${abs}\", {fg_spirv_${var}, std::size(fg_spirv_${var})});\n}\n"
-           "[[maybe_unused]] static const bool fg_registered_${var} = ::fg::vk::register_shader(\"${abs}\", \"${PROJECT_SOURCE_DIR}/shaders;${ARG_BASE}\");\n")
+           "[[maybe_unused]] static const bool fg_registered_${var} = ::fg::vk::register_shader(\"${abs}\", \"${PROJECT_SOURCE_DIR}/shaders;${ARG_BASE}\");\n"
+           "[[maybe_unused]] static const bool fg_built_${var} = ::fg::vk::register_built_shader(\"${rel}\", {fg_spirv_${var}, std::size(fg_spirv_${var})}, ${counting});\n")
   endforeach()
   file(WRITE ${out_dir}/${ARG_HEADER}.hpp.in
 "#pragma once
@@ -79,6 +99,7 @@ ${declarations}")
 #include \"${ARG_HEADER}.hpp\"
 #include <iterator>
 #include \"framegraph/vk/shader_overrides.hpp\"
+#include \"framegraph/vk/shader_variants.hpp\"
 ${includes}
 ${definitions}")
   target_sources(${ARG_TARGET} PRIVATE ${headers} ${table})

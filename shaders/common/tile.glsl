@@ -15,6 +15,8 @@
 // invocation's workgroup.
 #ifndef FG_COMMON_TILE_GLSL
 #define FG_COMMON_TILE_GLSL
+#include "common/cost.glsl"
+FG_LOOP(7, -1)  // the tile load, one or two trips by the invocation's index
 
 const int kFgTileW = FG_TILE_GROUP_X + 2 * FG_TILE_APRON;
 const int kFgTileH = FG_TILE_GROUP_Y + 2 * FG_TILE_APRON;
@@ -27,8 +29,11 @@ ivec2 fg_tile_origin() {
 
 void fg_tile_load() {
   const ivec2 origin = fg_tile_origin();
-  for (int i = int(gl_LocalInvocationIndex); i < kFgTileW * kFgTileH; i += FG_TILE_GROUP_X * FG_TILE_GROUP_Y)
+  for (int i = int(gl_LocalInvocationIndex); FG_LOOP_ON(7) && i < kFgTileW * kFgTileH;
+       i += FG_TILE_GROUP_X * FG_TILE_GROUP_Y) {
+    FG_TRIP(7);
     fg_tile[i] = fg_tile_fetch(origin + ivec2(i % kFgTileW, i / kFgTileW));
+  }
   memoryBarrierShared();
   barrier();
 }

@@ -5,6 +5,7 @@
 #ifndef FG_DOF_COMMON_GLSL
 #define FG_DOF_COMMON_GLSL
 
+#include "common/cost.glsl"
 #include "dof/dof_interface.h"
 
 layout(set = 0, binding = 0) uniform UBlock { DofUniforms u; };

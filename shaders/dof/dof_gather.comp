@@ -56,6 +56,8 @@ void accumulate(ivec2 q, float dist, float closest, float fill) {
   g_count += 1.0;
 }
 
+FG_LOOP(0, -1)  // the kernel's samples (the rings)
+
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   const bool half_res = (dof_flags() & kDofHalfRes) != 0;
@@ -74,7 +76,8 @@ void main() {
   // The kernel (u.kernel, the centre first) scaled to the radius. `precise`: no fused
   // multiply-add, so the texel each sample lands on is the one the CPU reference computes.
   const int samples = int(u.params.w);
-  for (int i = 0; i < samples; ++i) {
+  for (int i = 0; FG_LOOP_ON(0) && i < samples; ++i) {
+    FG_TRIP(0);
     const vec4 k = u.kernel[i];
     precise const vec2 pos = centre + radius * k.xy;
     precise const float dist = radius * k.z;

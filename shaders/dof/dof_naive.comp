@@ -51,6 +51,9 @@ float bilinear_depth(vec2 pos) {
   return mix(mix(c[0], c[1], f.x), mix(c[2], c[3], f.x), f.y);
 }
 
+FG_LOOP(0, -1)  // the grid's columns
+FG_LOOP(1, 0)   // its rows
+
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (any(greaterThanEqual(p, full_size()))) return;
@@ -62,8 +65,10 @@ void main() {
   const int n = max(u.tiles.w, 1);
   vec4 background = vec4(0.0), foreground = vec4(0.0);
   float sample_count = 0.0;
-  for (int x = -n; x <= n; ++x)
-    for (int y = -n; y <= n; ++y) {
+  for (int x = -n; FG_LOOP_ON(0) && x <= n; ++x) {
+    FG_TRIP(0);
+    for (int y = -n; FG_LOOP_ON(1) && y <= n; ++y) {
+      FG_TRIP(1);
       precise const vec2 offset = vec2(x, y) * (tile_max_coc * u.params.z);  // z: 1 / NUM_SAMPLES
       precise const vec2 pos = centre + offset;
       const vec4 col = bilinear_color(pos);
@@ -82,6 +87,7 @@ void main() {
       foreground += w * (1.0 - back) * col;
       sample_count += 1.0;
     }
+  }
   const float alpha = clamp(u.params.y * (1.0 / sample_count) * (1.0 / sample_alpha(tile_max_coc)) * foreground.a, 0.0, 1.0);
   vec3 bg, fg;
   if (u.modes.w == kDofBySampleCount) {

@@ -3,11 +3,15 @@
 // frame, and whether the method held (false: it fell back to the surface motion vector).
 #ifndef FG_REPROJECT_METHODS_GLSL
 #define FG_REPROJECT_METHODS_GLSL
+#include "common/cost.glsl"
 
 const float kPlaneEpsilon = 1e-4;  // metres: d0 + d1 below this is a degenerate plane solve
 const float kConsistency = 0.05;   // last frame's point may be this far from this frame's, relative to its distance
 
 int rays() { return textureSize(hit_tex, 0).z; }
+
+FG_LOOP(0, 7)   // resolve()'s rays; clamped, in the tile load (common/tile.glsl's loop 7)
+FG_LOOP(1, -1)  // reprojection_vector()'s rays
 
 // The world point at `pixel` (continuous) and reverse-Z `depth` through the clip-to-world `inv_vp`.
 vec3 world_at(mat4 inv_vp, vec2 pixel, float depth) {
@@ -38,7 +42,8 @@ vec2 motion_at(ivec2 t) { return texelFetch(motion_tex, clamp(t, ivec2(0), ivec2
 vec4 resolve(ivec2 q) {
   vec4 sum = vec4(0.0);
   const int n = rays();
-  for (int r = 0; r < n; ++r) {
+  for (int r = 0; FG_LOOP_ON(0) && r < n; ++r) {
+    FG_TRIP(0);
     const vec4 h = texelFetch(hit_tex, ivec3(q, r), 0);
     if (!(h.z > 0.0)) continue;
     const ivec2 at = clamp(ivec2(floor(h.xy * u.size.xy)), ivec2(0), ivec2(u.size.xy) - 1);
@@ -161,7 +166,8 @@ vec2 reprojection_vector(ivec2 p, out bool held) {
   vec2 sum = vec2(0.0);
   int count = 0;
   const int n = rays();
-  for (int r = 0; r < n; ++r) {
+  for (int r = 0; FG_LOOP_ON(1) && r < n; ++r) {
+    FG_TRIP(1);
     const vec4 h = texelFetch(hit_tex, ivec3(p, r), 0);
     if (!(h.z > 0.0)) continue;
     const ivec2 hp = clamp(ivec2(floor(h.xy * u.size.xy)), ivec2(0), ivec2(u.size.xy) - 1);

@@ -10,9 +10,12 @@
 #ifndef FG_SSR_COMMON_GLSL
 #define FG_SSR_COMMON_GLSL
 
+#include "common/cost.glsl"
 #include "common/ggx.glsl"
 #include "common/random.glsl"
 #include "ssr/ssr_interface.h"
+
+FG_LOOP(0, -1)  // a pixel's rays; the tracers' march is loop 1, in it
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform sampler2D depth_tex;   // reverse-Z
@@ -77,7 +80,8 @@ void main() {
   // No ray from the sky, from surfaces rougher than the cutoff, or from a normal facing away.
   const bool traced = depth > 0.0 && roughness <= u.ray.w && dot(n, v) > 0.0 && !any(isnan(origin));
   const bool jitter = (u.counts.w & kSsrJitter) != 0;
-  for (int r = 0; r < rays; ++r) {
+  for (int r = 0; FG_LOOP_ON(0) && r < rays; ++r) {
+    FG_TRIP(0);
     vec4 result = vec4(0.0);
     if (traced) {
       const uint frame = uint(u.counts.z);  // the frame (0 without jitter) plus the seed

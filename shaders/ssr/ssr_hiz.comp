@@ -40,6 +40,8 @@ ivec2 cell_of(vec2 px, int level) {
   return min(ivec2(floor(px)) >> level, level_size(level) - 1);
 }
 
+FG_LOOP(1, 0)  // the walk, in the rays' loop
+
 bool trace(vec3 origin, vec3 dir, float offset, out vec2 hit_px, out vec3 hit_view) {
   hit_px = vec2(0.0);
   hit_view = vec3(0.0);
@@ -56,7 +58,8 @@ bool trace(vec3 origin, vec3 dir, float offset, out vec2 hit_px, out vec3 hit_vi
   const float per_pixel = 1.0 / max(abs(d.x), abs(d.y));
   float t = cell_exit(s, d, ivec2(floor(s.xy)), 0, size).y + offset * per_pixel;
   int level = clamp(u.hiz.x, 0, top);
-  for (int i = 0; i < u.counts.x; ++i) {
+  for (int i = 0; FG_LOOP_ON(1) && i < u.counts.x; ++i) {
+    FG_TRIP(1);
     if (t > 1.0) return false;
     const vec3 pos = s + d * t;
     if (any(lessThan(pos.xy, vec2(0.0))) || any(greaterThanEqual(pos.xy, vec2(size)))) return false;

@@ -15,6 +15,8 @@ float scene_z(ivec2 pixel) {
   return d > 0.0 ? view_z(d) : -1e30;
 }
 
+FG_LOOP(1, 0)  // the march, in the rays' loop
+
 bool trace(vec3 origin, vec3 dir, float offset, out vec2 hit_px, out vec3 hit_view) {
   hit_px = vec2(0.0);
   hit_view = vec3(0.0);
@@ -49,7 +51,8 @@ bool trace(vec3 origin, vec3 dir, float offset, out vec2 hit_px, out vec3 hit_vi
   float k = k0 + dk * t0;
   float prev_z = origin.z;
   const ivec2 size = screen_size();
-  for (int i = 0; i < u.counts.x && float(i) + t0 <= steps_to_end + 1.0; ++i) {
+  for (int i = 0; FG_LOOP_ON(1) && i < u.counts.x && float(i) + t0 <= steps_to_end + 1.0; ++i) {
+    FG_TRIP(1);
     const vec2 px = steep ? pos.yx : pos;
     if (any(lessThan(px, vec2(0.0))) || any(greaterThanEqual(px, vec2(size)))) return false;
     // The ray's z over this step: from where the last step ended to half a step further.
