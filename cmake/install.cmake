@@ -11,7 +11,7 @@
 include(CMakePackageConfigHelpers)
 
 set(FG_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/framegraph)
-set(FG_INSTALLED_LIBRARIES fg_core fg_registry fg_yaml fg_io fg_metrics fg_scene fg_vk fg_reload fg_passes fg_passes_vk)
+set(FG_INSTALLED_LIBRARIES fg_core fg_cost fg_registry fg_yaml fg_io fg_metrics fg_scene fg_vk fg_reload fg_passes fg_passes_vk)
 foreach(t ${FG_INSTALLED_LIBRARIES})
   string(REGEX REPLACE "^fg_" "" name ${t})
   set_target_properties(${t} PROPERTIES EXPORT_NAME ${name})

@@ -33,6 +33,12 @@ target_compile_options(fg_registry PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_registry PUBLIC fg_core)
 add_library(fg::registry ALIAS fg_registry)
 
+# cost: the GPU cost model's arithmetic and its GPU table. Pure C++, no Vulkan.
+add_library(fg_cost cost/gpu_model.cpp cost/model.cpp)
+target_include_directories(fg_cost PUBLIC ${FG_PUBLIC_INCLUDES})
+target_compile_options(fg_cost PRIVATE ${FG_WARNINGS})
+add_library(fg::cost ALIAS fg_cost)
+
 # yaml: YAML files -> GraphDesc with file:line:column diagnostics.
 add_library(fg_yaml
   yaml/expect_rules.cpp
@@ -52,23 +58,29 @@ add_library(fg_vk
   vk/check.cpp
   vk/compute.cpp
   vk/context.cpp
+  vk/cost.cpp
+  vk/cost_capture.cpp
   vk/gpu_graph.cpp
   vk/gpu_graph_record.cpp
   vk/callback_pass.cpp
   vk/detail/graph_resources.cpp
+  vk/null_device.cpp
+  vk/observer.cpp
   vk/pass.cpp
   vk/plugin_host.cpp
   vk/program_cache.cpp
   vk/runner.cpp
   vk/shader_overrides.cpp
+  vk/shader_variants.cpp
+  vk/spirv.cpp
   vk/translate.cpp
   vk/upload.cpp
 )
 target_include_directories(fg_vk PUBLIC ${FG_PUBLIC_INCLUDES})
 # `VkFoo x{VK_STRUCTURE_TYPE_FOO}` value-initialises the rest on purpose.
 target_compile_options(fg_vk PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
-target_link_libraries(fg_vk PUBLIC fg_core fg_registry Vulkan::Vulkan PRIVATE spdlog::spdlog ${CMAKE_DL_LIBS})
-fg_add_shaders(TARGET fg_vk SOURCES util/copy.comp util/clear.comp)
+target_link_libraries(fg_vk PUBLIC fg_core fg_cost fg_registry Vulkan::Vulkan PRIVATE spdlog::spdlog ${CMAKE_DL_LIBS})
+fg_add_shaders(TARGET fg_vk SOURCES util/copy.comp util/clear.comp util/cost_probe.comp)
 add_library(fg::vk ALIAS fg_vk)
 
 # reload: a pipeline file kept live on the device (hot reload between frames).

@@ -8,7 +8,7 @@ target_compile_options(fg_unit_tests PRIVATE ${FG_WARNINGS})
 target_compile_definitions(fg_unit_tests PRIVATE
   FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-target_link_libraries(fg_unit_tests PRIVATE fg_scene fg_metrics fg_io fg_passes fg_yaml fg_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main GTest::gmock)
+target_link_libraries(fg_unit_tests PRIVATE fg_scene fg_metrics fg_io fg_passes fg_yaml fg_cost fg_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main GTest::gmock)
 gtest_discover_tests(fg_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The test pass families (tests/passes/), in a pass library of their own.

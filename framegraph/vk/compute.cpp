@@ -1,7 +1,10 @@
 #include "framegraph/vk/compute.hpp"
 
+#include "framegraph/core/format.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/context.hpp"
+#include "framegraph/vk/shader_variants.hpp"
+#include "framegraph/vk/spirv.hpp"
 
 namespace fg::vk {
 
@@ -34,44 +37,48 @@ Unique<VkSampler> make_sampler(Context& ctx, VkFilter filter) {
 
 }  // namespace
 
-Unique<VkShaderModule> make_shader_module(Context& ctx, std::span<const std::uint32_t> spirv) {
+Unique<VkShaderModule> make_shader_module(VkDevice device, std::span<const std::uint32_t> spirv) {
   VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
   ci.codeSize = spirv.size() * sizeof(std::uint32_t);
   ci.pCode = spirv.data();
   VkShaderModule m = VK_NULL_HANDLE;
-  check(vkCreateShaderModule(ctx.device(), &ci, nullptr, &m), "vkCreateShaderModule");
-  return Unique<VkShaderModule>(m, [d = ctx.device()](VkShaderModule x) { vkDestroyShaderModule(d, x, nullptr); });
+  check(vkCreateShaderModule(device, &ci, nullptr, &m), "vkCreateShaderModule");
+  return Unique<VkShaderModule>(m, [device](VkShaderModule x) { vkDestroyShaderModule(device, x, nullptr); });
+}
+
+Unique<VkShaderModule> make_shader_module(Context& ctx, std::span<const std::uint32_t> spirv) {
+  return make_shader_module(ctx.device(), spirv);
 }
 
 Extent2D local_size(std::span<const std::uint32_t> spirv) {
-  constexpr std::uint32_t kOpExecutionMode = 16, kModeLocalSize = 17;
-  for (std::size_t i = 5; i < spirv.size();) {  // the header is 5 words
-    const std::uint32_t words = spirv[i] >> 16, op = spirv[i] & 0xffffu;
-    if (words == 0) break;
-    if (op == kOpExecutionMode && words >= 6 && i + 4 < spirv.size() && spirv[i + 2] == kModeLocalSize)
-      return {std::max(1u, spirv[i + 3]), std::max(1u, spirv[i + 4])};
-    i += words;
-  }
-  return {8, 8};
+  const auto info = reflect_spirv(spirv);
+  if (!info || !info->has_local_size) return {8, 8};
+  return {info->local_size[0], info->local_size[1]};
 }
 
 Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout,
-                                         const SpecConstants& spec) {
+                                         const SpecConstants& spec,
+                                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra) {
   auto module = make_shader_module(ctx, spirv);
   std::vector<VkSpecializationMapEntry> entries;
+  std::vector<std::uint32_t> data = spec;
   for (std::uint32_t i = 0; i < spec.size(); ++i)
     entries.push_back({i, static_cast<std::uint32_t>(i * sizeof(std::uint32_t)), sizeof(std::uint32_t)});
+  for (const auto& [id, bits] : extra) {
+    entries.push_back({id, static_cast<std::uint32_t>(data.size() * sizeof(std::uint32_t)), sizeof(std::uint32_t)});
+    data.push_back(bits);
+  }
   VkSpecializationInfo si{};
   si.mapEntryCount = static_cast<std::uint32_t>(entries.size());
   si.pMapEntries = entries.data();
-  si.dataSize = spec.size() * sizeof(std::uint32_t);
-  si.pData = spec.data();
+  si.dataSize = data.size() * sizeof(std::uint32_t);
+  si.pData = data.data();
   VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   ci.stage.module = module.get();
   ci.stage.pName = "main";
-  ci.stage.pSpecializationInfo = spec.empty() ? nullptr : &si;
+  ci.stage.pSpecializationInfo = entries.empty() ? nullptr : &si;
   ci.layout = layout;
   VkPipeline p = VK_NULL_HANDLE;
   check(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p), "vkCreateComputePipelines");
@@ -95,35 +102,59 @@ ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spir
                                const std::vector<ComputeBinding::Kind>& kinds, std::uint32_t push_bytes,
                                const SpecConstants& spec)
     : kinds_(kinds), push_bytes_(push_bytes) {
-  ProgramKey key{{spirv.begin(), spirv.end()}, spec, {}, push_bytes};
+  // While the cost model counts loop trips, programs come from their counting variants, which
+  // take the counting buffer as set 1.
+  Observer* observer = ctx.observer();
+  std::span<const std::uint32_t> words = spirv;
+  bool counting = false;
+  if (observer && observer->counting())
+    if (const auto variant = counting_variant(spirv); !variant.empty()) words = variant, counting = true;
+  ProgramKey key{{words.begin(), words.end()}, spec, {}, push_bytes};
   for (auto k : kinds) key.kinds.push_back(static_cast<std::uint32_t>(k));
+  if (counting) key.kinds.push_back(~0u);  // and a second set
   objects_ = ctx.programs().get(std::move(key), [&] {
     VkDevice dev = ctx.device();
     ProgramObjects o;
     std::vector<VkDescriptorSetLayoutBinding> lb;
     for (std::uint32_t i = 0; i < kinds_.size(); ++i)
       lb.push_back({i, descriptor_type(kinds_[i]), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    li.bindingCount = static_cast<std::uint32_t>(lb.size());
-    li.pBindings = lb.data();
-    VkDescriptorSetLayout sl = VK_NULL_HANDLE;
-    check(vkCreateDescriptorSetLayout(dev, &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
-    o.set_layouts.emplace_back(sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
+    auto make_set_layout = [&](const std::vector<VkDescriptorSetLayoutBinding>& bindings) {
+      VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+      li.bindingCount = static_cast<std::uint32_t>(bindings.size());
+      li.pBindings = bindings.data();
+      VkDescriptorSetLayout sl = VK_NULL_HANDLE;
+      check(vkCreateDescriptorSetLayout(dev, &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
+      o.set_layouts.emplace_back(sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
+    };
+    make_set_layout(lb);
+    if (counting) make_set_layout({{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}});
+    std::vector<VkDescriptorSetLayout> sets;
+    for (const auto& l : o.set_layouts) sets.push_back(l.get());
     VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_};
     VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    pli.setLayoutCount = 1;
-    pli.pSetLayouts = &sl;
+    pli.setLayoutCount = static_cast<std::uint32_t>(sets.size());
+    pli.pSetLayouts = sets.data();
     pli.pushConstantRangeCount = push_bytes_ > 0 ? 1 : 0;
     pli.pPushConstantRanges = &range;
     VkPipelineLayout pl = VK_NULL_HANDLE;
     check(vkCreatePipelineLayout(dev, &pli, nullptr, &pl), "vkCreatePipelineLayout");
     o.layout = Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
-    o.pipeline = make_compute_pipeline(ctx, spirv, pl, spec);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
+    if (counting)
+      if (const auto info = reflect_spirv(spirv))
+        extra.push_back({kSpecLocalSize, info->local_size[0] * info->local_size[1] * info->local_size[2]});
+    o.pipeline = make_compute_pipeline(ctx, words, pl, spec, extra);
     return o;
   });
+  if (observer) {
+    ComputeRecipe r{{spirv.begin(), spirv.end()}, spec, {}, push_bytes, counting};
+    for (auto k : kinds) r.kinds.push_back(static_cast<int>(k));
+    observer->compute_program(pipeline(), layout(), r);
+  }
 }
 
 void ComputeProgram::bind(VkCommandBuffer cmd, VkDescriptorSet set, const void* push) const {
+  if (Observer* o = detail::recording_observer()) o->bound(cmd, pipeline(), set);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline());
   if (set) vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout(), 0, 1, &set, 0, nullptr);
   if (push_bytes_ > 0 && push) vkCmdPushConstants(cmd, layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_, push);
@@ -165,6 +196,7 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
     std::vector<VkDescriptorImageInfo> infos(bindings.size());
     std::vector<VkDescriptorBufferInfo> binfos(bindings.size());
     std::vector<VkWriteDescriptorSet> writes;
+    std::vector<BoundBytes> shown;  // for the observer: the bytes each binding's view covers
     for (std::uint32_t i = 0; i < bindings.size(); ++i) {
       const auto& b = bindings[i];
       if (b.kind != program.kinds()[i])
@@ -190,6 +222,7 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
         if (!buf) throw SlotError(who + ": slot '" + slot.name + "' is not a buffer");
         binfos[i] = {buf->buffer, 0, VK_WHOLE_SIZE};
         w.pBufferInfo = &binfos[i];
+        shown.push_back({i, buf->size});
       } else {
         const BoundImage* img = cc.res.image(slot, parity);
         if (!img) throw SlotError(who + ": slot '" + slot.name + "' is not a texture");
@@ -198,17 +231,25 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
         if (b.kind == ComputeBinding::Kind::sampled) {
           infos[i] = {filterable(img->format) ? linear_.get() : nearest_.get(), b.array ? img->array_view : img->view,
                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+          std::uint64_t texels = 0;
+          for (std::uint32_t m = 0; m < img->mips; ++m)
+            texels += std::uint64_t{std::max(1u, img->extent.width >> m)} * std::max(1u, img->extent.height >> m);
+          shown.push_back({i, texels * img->layers * texel_bytes(img->fg_format)});
         } else {
           const auto& views = b.array ? img->array_mip_views : img->mip_views;
           if (b.mip >= views.size())
             throw SlotError(who + ": slot '" + slot.name + "' has no mip " + std::to_string(b.mip));
           infos[i] = {VK_NULL_HANDLE, views[b.mip], VK_IMAGE_LAYOUT_GENERAL};
+          shown.push_back({i, std::uint64_t{std::max(1u, img->extent.width >> b.mip)} *
+                                  std::max(1u, img->extent.height >> b.mip) * img->layers *
+                                  texel_bytes(img->fg_format)});
         }
         w.pImageInfo = &infos[i];
       }
       writes.push_back(w);
     }
     vkUpdateDescriptorSets(dev, static_cast<std::uint32_t>(writes.size()), writes.data(), 0, nullptr);
+    if (Observer* o = ctx.observer()) o->descriptor_set(sets_[parity], std::move(shown));
   }
 }
 

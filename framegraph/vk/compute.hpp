@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "framegraph/vk/handle.hpp"
+#include "framegraph/vk/observer.hpp"
 #include "framegraph/vk/pass.hpp"
 #include "framegraph/vk/program_cache.hpp"
 
@@ -103,23 +104,25 @@ class ComputePass : public PassImpl {
 
 /// Groups of `group` that cover `e`.
 inline void dispatch_groups(VkCommandBuffer cmd, Extent2D e, Extent2D group) {
-  vkCmdDispatch(cmd, (e.width + group.width - 1) / group.width, (e.height + group.height - 1) / group.height, 1);
+  dispatch(cmd, (e.width + group.width - 1) / group.width, (e.height + group.height - 1) / group.height, 1);
 }
 
 /// Groups of 8x8 that cover `e`.
-inline void dispatch_8x8(VkCommandBuffer cmd, Extent2D e) {
-  vkCmdDispatch(cmd, (e.width + 7) / 8, (e.height + 7) / 8, 1);
-}
+inline void dispatch_8x8(VkCommandBuffer cmd, Extent2D e) { dispatch(cmd, (e.width + 7) / 8, (e.height + 7) / 8, 1); }
 
 /// The workgroup size a compute shader declares (its LocalSize execution mode); 8x8 when the
 /// SPIR-V declares none. Dispatches use it, so a shader may change its group size alone.
 Extent2D local_size(std::span<const std::uint32_t> spirv);
 
-/// A compute pipeline from SPIR-V (shared by passes that build their own layouts).
+/// A compute pipeline from SPIR-V (shared by passes that build their own layouts). `extra` sets
+/// specialization constants by id beyond those `spec` sets by position.
 Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout,
-                                         const SpecConstants& spec = {});
+                                         const SpecConstants& spec = {},
+                                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra = {});
 /// A shader module; the caller destroys it.
 Unique<VkShaderModule> make_shader_module(Context& ctx, std::span<const std::uint32_t> spirv);
+/// The same on any device (the cost model makes programs again on a compiler-only device).
+Unique<VkShaderModule> make_shader_module(VkDevice device, std::span<const std::uint32_t> spirv);
 /// A compute-to-compute memory dependency inside a pass (one dispatch's storage writes made
 /// visible to the next dispatch's reads).
 void compute_barrier(VkCommandBuffer cmd);

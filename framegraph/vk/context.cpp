@@ -166,6 +166,11 @@ Context::Context(const ContextOptions& opts)
       vkGetPhysicalDeviceProperties(d, &p);
       names += std::string(names.empty() ? "" : ", ") + p.deviceName;
       if (p.apiVersion < VK_API_VERSION_1_3) continue;
+      // A device without memory is a compiler alone (RADV's null device under RADV_FORCE_FAMILY,
+      // which the cost model uses): nothing can run on it.
+      VkPhysicalDeviceMemoryProperties mp;
+      vkGetPhysicalDeviceMemoryProperties(d, &mp);
+      if (mp.memoryHeapCount == 0) continue;
       if (!want.empty() && lower(p.deviceName).find(lower(want)) == std::string::npos) continue;
       const int rank = device_rank(p);
       if (rank < best_rank) {
@@ -214,6 +219,8 @@ Context::Context(const ContextOptions& opts)
     e2.pNext = &e12;
     e2.features.shaderStorageImageWriteWithoutFormat = f2.features.shaderStorageImageWriteWithoutFormat;
     e2.features.fragmentStoresAndAtomics = f2.features.fragmentStoresAndAtomics;
+    e2.features.pipelineStatisticsQuery = f2.features.pipelineStatisticsQuery;
+    pipeline_statistics_ = f2.features.pipelineStatisticsQuery == VK_TRUE;
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
     qi.queueFamilyIndex = queue_family_;

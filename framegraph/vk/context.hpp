@@ -13,6 +13,7 @@
 
 namespace fg::vk {
 
+class Observer;
 class ProgramCache;
 
 struct ContextOptions {
@@ -95,6 +96,13 @@ class Context {
   /// after (program_cache.hpp).
   ProgramCache& programs() const { return *programs_; }
 
+  /// Whether pipeline statistics queries (shader invocations per pass) can be used.
+  bool pipeline_statistics() const { return pipeline_statistics_; }
+  /// The observer told of every program, descriptor set and recorded dispatch (observer.hpp):
+  /// the cost model's capture while it runs, else none. Not owned.
+  Observer* observer() const { return observer_; }
+  void set_observer(Observer* o) { observer_ = o; }
+
   /// Records commands into a one-time command buffer, submits it and waits.
   template <typename F>
   void submit_and_wait(F&& record);
@@ -125,6 +133,8 @@ class Context {
   double timestamp_period_ns_ = 0;
   VkDeviceSize max_allocation_ = VkDeviceSize{1} << 30;
   bool owns_ = true;
+  bool pipeline_statistics_ = false;
+  Observer* observer_ = nullptr;
   struct Counts;
   std::unique_ptr<Counts> counts_;
   std::unique_ptr<ProgramCache> programs_;

@@ -4,6 +4,7 @@
 
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/detail/gpu_graph_impl.hpp"
+#include "framegraph/vk/observer.hpp"
 #include "framegraph/vk/translate.hpp"
 #include "framegraph/vk/upload.hpp"
 
@@ -172,6 +173,9 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   const int parity = static_cast<int>(frame_index & 1);
   const FrameInfo frame{frame_index, parity, static_cast<double>(frame_index) / 60.0, !im.recorded};
   const auto& phys = plan_.lifetimes.phys;
+  Observer* observer = ctx_.observer();
+  RecordingScope observing(observer);
+  if (observer) observer->frame_begin(cmd, frame_index);
   BarrierBatch batch;
   auto add = [&](const Barrier& b) {
     const auto i = static_cast<std::size_t>(b.resource);
@@ -302,7 +306,18 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
     if (im.timing)
       vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, static_cast<std::uint32_t>(2 * pos));
     RecordContext rc{ctx_, cmd, frame, im.res};
+    if (observer) {
+      PassInfo info{rp.name.str(), rp.type.str()};
+      for (const auto& a : rp.reads)
+        info.bytes_read += texel_size_model(plan_.graph.resources[static_cast<std::size_t>(a.resource)], 1).size;
+      for (const auto& a : rp.writes) {
+        info.bytes_written += texel_size_model(plan_.graph.resources[static_cast<std::size_t>(a.resource)], 1).size;
+        info.color_targets += a.access == Access::color;
+      }
+      observer->pass_begin(cmd, info);
+    }
     im.impls[pos]->record(rc);
+    if (observer) observer->pass_end(cmd);
     if (im.timing && im.serialize) {
       VkMemoryBarrier2 all{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
       all.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
@@ -321,6 +336,7 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   }
   for (const auto& b : plan_.barriers.frame_end) add(b);
   batch.flush(cmd);
+  if (observer) observer->frame_end(cmd);
 }
 
 std::vector<double> GpuGraph::pass_milliseconds() {

@@ -108,7 +108,7 @@ class DofBase : public vk::PassImpl {
     uniforms_.write(rc.frame.parity, &u_, sizeof(u_));
     if (guards_) {
       clear_.bind(rc.cmd, clear_sets_->get(rc.frame.parity), nullptr);
-      vkCmdDispatch(rc.cmd, 1, 1, 1);
+      vk::dispatch(rc.cmd, 1, 1, 1);
     }
     coc_.bind(rc.cmd, coc_sets_->get(rc.frame.parity), nullptr);
     vk::dispatch_8x8(rc.cmd, full_);

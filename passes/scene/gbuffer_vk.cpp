@@ -2,7 +2,9 @@
 // view-space normal + roughness, base colour + metalness and motion vectors.
 #include <glm/gtc/type_ptr.hpp>
 
+#include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <memory>
 #include <span>
 
@@ -176,6 +178,7 @@ class GBuffer : public vk::PassImpl {
     const VkRect2D scissor{{0, 0}, {size.width, size.height}};
     vkCmdSetViewport(rc.cmd, 0, 1, &vp);
     vkCmdSetScissor(rc.cmd, 0, 1, &scissor);
+    if (vk::Observer* o = vk::detail::recording_observer()) o->bound_graphics(rc.cmd, program_->pipeline.get());
     vkCmdBindPipeline(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program_->pipeline.get());
     vkCmdBindDescriptorSets(rc.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program_->layout.get(), 0, 1,
                             &frame_sets_[rc.frame.parity], 0, nullptr);
@@ -232,6 +235,15 @@ class GBuffer : public vk::PassImpl {
     return set;
   }
 
+  // What the program is made from, kept whole so the cost model can make it again elsewhere.
+  struct Shape {
+    std::vector<std::uint32_t> vs, fs;
+    std::uint32_t colors = 2;
+    VkFormat formats[3] = {VK_FORMAT_UNDEFINED, VK_FORMAT_UNDEFINED, VK_FORMAT_UNDEFINED};
+    VkFormat depth_format = VK_FORMAT_UNDEFINED;
+    VkDescriptorSetLayoutBinding frame_bindings[2], mat_bindings[2];
+  };
+
   // The set layouts, pipeline layout and pipeline, from the context's program cache: made again
   // only when the shaders, the attachment formats or the bindings differ from a program made before.
   void build_program(vk::CreateContext& cc, const VkDescriptorSetLayoutBinding (&frame_bindings)[2],
@@ -240,29 +252,41 @@ class GBuffer : public vk::PassImpl {
     const std::span<const std::uint32_t> vs_words = shaders::scene::gbuffer_vert();
     const std::span<const std::uint32_t> fs_words =
         motion ? shaders::scene::gbuffer_frag() : shaders::scene::gbuffer_no_motion_frag();
-    const std::uint32_t colors = motion ? 3 : 2;
-    VkFormat formats[3];
-    for (std::size_t i = 0; i < 3; ++i) formats[i] = colors_[i] ? cc.image(colors_[i]).format : VK_FORMAT_UNDEFINED;
-    const VkFormat depth_format = cc.image(depth_).format;
+    Shape shape;
+    shape.vs.assign(vs_words.begin(), vs_words.end());
+    shape.fs.assign(fs_words.begin(), fs_words.end());
+    shape.colors = motion ? 3 : 2;
+    for (std::size_t i = 0; i < 3; ++i)
+      shape.formats[i] = colors_[i] ? cc.image(colors_[i]).format : VK_FORMAT_UNDEFINED;
+    shape.depth_format = cc.image(depth_).format;
+    std::copy(std::begin(frame_bindings), std::end(frame_bindings), shape.frame_bindings);
+    std::copy(std::begin(mat_bindings), std::end(mat_bindings), shape.mat_bindings);
     vk::ProgramKey key;
-    key.spirv.assign(vs_words.begin(), vs_words.end());
-    key.spirv.insert(key.spirv.end(), fs_words.begin(), fs_words.end());
-    key.spec = {static_cast<std::uint32_t>(vs_words.size()), colors, static_cast<std::uint32_t>(depth_format)};
-    for (const VkFormat f : formats) key.spec.push_back(static_cast<std::uint32_t>(f));
+    key.spirv = shape.vs;
+    key.spirv.insert(key.spirv.end(), shape.fs.begin(), shape.fs.end());
+    key.spec = {static_cast<std::uint32_t>(shape.vs.size()), shape.colors,
+                static_cast<std::uint32_t>(shape.depth_format)};
+    for (const VkFormat f : shape.formats) key.spec.push_back(static_cast<std::uint32_t>(f));
     for (const auto* set : {&frame_bindings, &mat_bindings})
       for (const auto& b : *set)
         key.kinds.insert(key.kinds.end(), {b.binding, static_cast<std::uint32_t>(b.descriptorType), b.stageFlags});
     key.push_bytes = sizeof(std::uint32_t);
-    program_ = ctx_.programs().get(std::move(key), [&] {
-      VkDevice dev = ctx_.device();
-      vk::ProgramObjects o;
-      o.set_layouts.push_back(make_set_layout(dev, frame_bindings, 2));
-      o.set_layouts.push_back(make_set_layout(dev, mat_bindings, 2));
-      const VkDescriptorSetLayout sets[2] = {o.set_layouts[0].get(), o.set_layouts[1].get()};
-      o.layout = make_pipeline_layout(dev, sets);
-      o.pipeline = make_pipeline(dev, o.layout.get(), vs_words, fs_words, colors, formats, depth_format);
-      return o;
-    });
+    program_ = ctx_.programs().get(std::move(key), [&] { return make_program(ctx_.device(), shape, 0); });
+    if (vk::Observer* o = ctx_.observer())
+      o->graphics_program(program_->pipeline.get(),
+                          {{shape.vs, shape.fs}, [shape](VkDevice dev, VkPipelineCreateFlags flags) {
+                             return make_program(dev, shape, flags);
+                           }});
+  }
+
+  static vk::ProgramObjects make_program(VkDevice dev, const Shape& s, VkPipelineCreateFlags flags) {
+    vk::ProgramObjects o;
+    o.set_layouts.push_back(make_set_layout(dev, s.frame_bindings, 2));
+    o.set_layouts.push_back(make_set_layout(dev, s.mat_bindings, 2));
+    const VkDescriptorSetLayout sets[2] = {o.set_layouts[0].get(), o.set_layouts[1].get()};
+    o.layout = make_pipeline_layout(dev, sets);
+    o.pipeline = make_pipeline(dev, o.layout.get(), s, flags);
+    return o;
   }
 
   static vk::Unique<VkPipelineLayout> make_pipeline_layout(VkDevice dev, const VkDescriptorSetLayout (&sets)[2]) {
@@ -277,11 +301,10 @@ class GBuffer : public vk::PassImpl {
     return vk::Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
   }
 
-  vk::Unique<VkPipeline> make_pipeline(VkDevice dev, VkPipelineLayout pl, std::span<const std::uint32_t> vs_words,
-                                       std::span<const std::uint32_t> fs_words, std::uint32_t colors,
-                                       const VkFormat (&formats)[3], VkFormat depth_format) {
-    auto vs = vk::make_shader_module(ctx_, vs_words);
-    auto fs = vk::make_shader_module(ctx_, fs_words);
+  static vk::Unique<VkPipeline> make_pipeline(VkDevice dev, VkPipelineLayout pl, const Shape& s,
+                                              VkPipelineCreateFlags flags) {
+    auto vs = vk::make_shader_module(dev, s.vs);
+    auto fs = vk::make_shader_module(dev, s.fs);
     VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
                                                  {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -318,16 +341,16 @@ class GBuffer : public vk::PassImpl {
     VkPipelineColorBlendAttachmentState blend[3]{};
     for (auto& b : blend) b.colorWriteMask = 0xF;
     VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    cb.attachmentCount = colors;
+    cb.attachmentCount = s.colors;
     cb.pAttachments = blend;
     const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
     VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dy.dynamicStateCount = 2;
     dy.pDynamicStates = dyn;
     VkPipelineRenderingCreateInfo pr{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    pr.colorAttachmentCount = colors;
-    pr.pColorAttachmentFormats = formats;
-    pr.depthAttachmentFormat = depth_format;
+    pr.colorAttachmentCount = s.colors;
+    pr.pColorAttachmentFormats = s.formats;
+    pr.depthAttachmentFormat = s.depth_format;
     VkGraphicsPipelineCreateInfo gi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
     gi.pNext = &pr;
     gi.stageCount = 2;
@@ -341,6 +364,7 @@ class GBuffer : public vk::PassImpl {
     gi.pColorBlendState = &cb;
     gi.pDynamicState = &dy;
     gi.layout = pl;
+    gi.flags = flags;
     VkPipeline p = VK_NULL_HANDLE;
     vk::check(vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &gi, nullptr, &p), "vkCreateGraphicsPipelines");
     return vk::Unique<VkPipeline>(p, [dev](VkPipeline x) { vkDestroyPipeline(dev, x, nullptr); });

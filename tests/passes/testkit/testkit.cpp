@@ -47,6 +47,15 @@ void register_testkit(Registry& reg) {
   scale.params = {param_enum("factor", "one", {"one", "two", "three"}, "what to multiply by")};
   reg.add(std::move(scale));
 
+  PassType loop;
+  loop.name = "test.loop";
+  loop.family = "testkit";
+  loop.doc = "a loop of `trips` trips per invocation (by_lane: the invocation's index in its group + 1)";
+  loop.outputs = {out_texture("out", Access::storage_write, Format::r32f, r32f, "what the loop made")};
+  loop.params = {param_int("trips", 8, 0, 4096, "trips per invocation"),
+                 param_bool("by_lane", false, "one more trip than the invocation's index in its workgroup")};
+  reg.add(std::move(loop));
+
   // A schema whose implementation has not been written: graphs using it are refused unless
   // bypass is allowed.
   PassType todo;

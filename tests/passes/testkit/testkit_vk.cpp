@@ -59,6 +59,11 @@ void register_testkit_vk(vk::PassLibrary& lib) {
                                        std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}},
                                        std::vector<float>{cc.params.real("range")});
   });
+  lib.add("test.loop", [](vk::CreateContext& cc) -> std::unique_ptr<vk::PassImpl> {
+    return std::make_unique<FixedPush>(
+        cc, shaders::test::loop_comp(), std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}},
+        std::vector<float>{static_cast<float>(cc.params.integer("trips")), cc.params.boolean("by_lane") ? 1.0f : 0.0f});
+  });
   // test.select runs the mad shader with scale = the factor's value and no offset.
   lib.add(
       "test.select",
