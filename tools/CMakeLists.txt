@@ -3,6 +3,7 @@ add_executable(fg
   fg/commands.cpp
   fg/cmd_run.cpp
   fg/cmd_compare.cpp
+  fg/cmd_cost.cpp
   fg/cmd_bench.cpp
   fg/bench_session.cpp
   fg/bench_report.cpp

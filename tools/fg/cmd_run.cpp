@@ -279,17 +279,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
   }
 
   scene::Runtime rt;
-  const bool is_file = args.scene.ends_with(".gltf") || args.scene.ends_with(".glb");
-  auto sc =
-      is_file ? scene::load_gltf(args.scene, diags, {args.scene_root}) : scene::make_builtin_scene(args.scene, diags);
-  if (sc) {
-    rt.scene = std::move(*sc);
-    scene::SceneOptions so;
-    for (const auto& o : args.scene_options) usage = !scene::parse_scene_option(o, so, diags) || usage;
-    if (!diags.has_errors()) scene::apply_scene_options(rt.scene, so, diags);
-    const std::string cam = args.camera.empty() ? rt.scene.default_camera_path : args.camera;
-    if (auto path = scene::camera_path(cam, rt.scene, diags)) rt.path = *path;
-  }
+  load_runtime(args.scene, args.scene_root, args.scene_options, args.camera, rt, diags, usage);
   if (diags.has_errors()) {
     std::cerr << diags.format();
     return usage ? kExitUsage : kExitInvalid;

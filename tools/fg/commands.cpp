@@ -8,6 +8,9 @@
 #include <iostream>
 
 #include "framegraph/core/plan.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/gltf_loader.hpp"
+#include "framegraph/scene/runtime.hpp"
 #include "framegraph/yaml/expect_rules.hpp"
 #include "framegraph/yaml/loader.hpp"
 
@@ -23,6 +26,20 @@ bool parse_size(const std::string& s, Extent2D& out) {
   if (w == 0 || h == 0 || w > CompileOptions{}.max_extent || h > CompileOptions{}.max_extent) return false;
   out = {w, h};
   return true;
+}
+
+bool load_runtime(const std::string& scene, const std::string& scene_root, const std::vector<std::string>& options,
+                  const std::string& camera, scene::Runtime& rt, Diagnostics& diags, bool& usage) {
+  const bool is_file = scene.ends_with(".gltf") || scene.ends_with(".glb");
+  auto sc = is_file ? scene::load_gltf(scene, diags, {scene_root}) : scene::make_builtin_scene(scene, diags);
+  if (!sc) return false;
+  rt.scene = std::move(*sc);
+  scene::SceneOptions so;
+  for (const auto& o : options) usage = !scene::parse_scene_option(o, so, diags) || usage;
+  if (!diags.has_errors()) scene::apply_scene_options(rt.scene, so, diags);
+  const std::string cam = camera.empty() ? rt.scene.default_camera_path : camera;
+  if (auto path = scene::camera_path(cam, rt.scene, diags)) rt.path = *path;
+  return !diags.has_errors();
 }
 
 int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {

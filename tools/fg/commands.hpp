@@ -10,6 +10,9 @@
 namespace fg::vk {
 class PluginHost;
 }
+namespace fg::scene {
+struct Runtime;
+}
 
 namespace fg::cli {
 
@@ -84,6 +87,23 @@ struct TuneArgs : BenchArgs {
   int rounds = 3;                  ///< coordinate-descent rounds at most
 };
 
+/// `fg cost`.
+struct CostArgs {
+  std::string graph;
+  std::vector<std::string> gpus;  ///< GPU model ids (framegraph/cost/gpu_model.hpp); empty: navi21 and vega10
+  std::string size;
+  bool json = false;
+  std::string scene = "room";
+  std::vector<std::string> scene_options;
+  std::string camera;
+  int frames = 3;  ///< frames run; the last one is costed
+  std::vector<std::string> sets;
+  std::string device;  ///< the device the frame runs on to count loop trips (default: the best, lavapipe here)
+  bool validate = false;
+  bool no_skip = false;
+  const vk::PluginHost* plugins = nullptr;
+};
+
 struct PassesArgs {
   std::string type;
   bool json = false;
@@ -97,6 +117,8 @@ int run_graph(const RunArgs& args, const Registry& reg);
 int run_bench(const BenchArgs& args, const Registry& reg, int argc, char** argv);
 /// `fg tune`: tuned.yaml and the report in args.out. Exit 3 when the budget is not met.
 int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv);
+/// `fg cost`: every pass's modelled GPU time on GPUs that are not here (framegraph/vk/cost.hpp).
+int run_cost(const CostArgs& args, const Registry& reg);
 /// `fg passes [TYPE]`.
 int run_passes(const PassesArgs& args, const Registry& reg);
 /// `fg compare A B`: PSNR, SSIM, FLIP (LDR or HDR) and non-finite pixel counts of two images.
@@ -112,6 +134,12 @@ bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagn
 /// stderr.
 bool load_plugins(vk::PluginHost& host, Registry& reg, const std::vector<std::string>& paths, const std::string& graph,
                   bool allow_yaml);
+/// The scene and camera path a command renders: a built-in scene by name or a glTF file (its URIs
+/// kept inside `scene_root`, default its folder), changed by `options` (`key=value`), on `camera`
+/// (empty: the scene's default path). False with errors in `diags`; `usage` set when an option
+/// was not of the form `key=value`.
+bool load_runtime(const std::string& scene, const std::string& scene_root, const std::vector<std::string>& options,
+                  const std::string& camera, scene::Runtime& rt, Diagnostics& diags, bool& usage);
 /// Parses `WxH`; false when malformed.
 bool parse_size(const std::string& s, Extent2D& out);
 

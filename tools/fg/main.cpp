@@ -153,6 +153,30 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 10))
       ->capture_default_str();
 
+  fg::cli::CostArgs cost;
+  auto* cost_cmd = app.add_subcommand(
+      "cost",
+      "model each pass's GPU time on GPUs that are not here: one frame runs here to count its work and loop "
+      "trips, then each GPU's own compiler (Mesa RADV, no hardware) reports its shaders' statistics");
+  cost_cmd->add_option("graph", cost.graph, "pipeline YAML file")->required();
+  plugin_options(cost_cmd);
+  cost_cmd->add_option("--gpu", cost.gpus,
+                       "GPU model (repeatable): navi21, navi10, navi23, gfx1100, vega10, polaris10 or all "
+                       "(default navi21 and vega10)");
+  cost_cmd->add_option("--size", cost.size, "output size WxH, overriding the file's `size`");
+  cost_cmd->add_flag("--json", cost.json, "print the statistics and the model as JSON");
+  cost_cmd->add_option("--scene", cost.scene, "built-in scene name (room, plane) or a .gltf/.glb file")
+      ->capture_default_str();
+  cost_cmd->add_option("--scene-option", cost.scene_options, "change the scene, as fg run takes it (repeatable)");
+  cost_cmd->add_option("--camera", cost.camera, "camera path or view, as fg run takes it (default: the scene's)");
+  cost_cmd->add_option("--frames", cost.frames, "frames to run, 1..1000; the last is costed")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cost_cmd->add_option("--set", cost.sets, "override a param: pass.param=value (repeatable)");
+  cost_cmd->add_option("--device", cost.device, "the device the frame runs on to count its work (default: the best)");
+  cost_cmd->add_flag("--validate", cost.validate, "enable the Vulkan validation layer on that device");
+  cost_cmd->add_flag("--no-skip", cost.no_skip, "cost every pass, also those the scene does not need");
+
   fg::cli::PassesArgs passes;
   auto* passes_cmd = app.add_subcommand("passes", "list pass types with their slots and params");
   passes_cmd->add_option("type", passes.type, "show one type only");
@@ -195,13 +219,19 @@ int main(int argc, char** argv) {
 
   fg::Registry reg = fg::passes::builtin_registry();
   fg::vk::PluginHost plugins;  // outlives every graph built below
-  const std::string graph = *plan_cmd ? plan.graph : *validate_cmd ? val.graph : *run_cmd ? run.graph : "";
+  const std::string graph = *plan_cmd       ? plan.graph
+                            : *validate_cmd ? val.graph
+                            : *run_cmd      ? run.graph
+                            : *cost_cmd     ? cost.graph
+                                            : "";
   if (!fg::cli::load_plugins(plugins, reg, plugin_paths, graph, allow_plugins)) return fg::cli::kExitInvalid;
   run.plugins = &plugins;
+  cost.plugins = &plugins;
   if (*plan_cmd) return fg::cli::run_plan(plan, reg, false);
   if (*validate_cmd) return fg::cli::run_plan(val, reg, true);
   if (*passes_cmd) return fg::cli::run_passes(passes, reg);
   if (*run_cmd) return fg::cli::run_graph(run, reg);
+  if (*cost_cmd) return fg::cli::run_cost(cost, reg);
   if (*compare_cmd) return fg::cli::run_compare(compare);
   if (*bench_cmd) return fg::cli::run_bench(bench, reg, argc, argv);
   if (*tune_cmd) return fg::cli::run_tune(tune, reg, argc, argv);

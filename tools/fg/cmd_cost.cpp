@@ -1,0 +1,325 @@
+// `fg cost`: what each pass of a graph would cost on GPUs that are not here. One frame of the
+// graph runs on the device at hand (lavapipe here) with the counting variants of its shaders, so
+// its dispatches, bytes and loop trips are the scene's; each program is then compiled by each
+// GPU's own compiler (RADV without the hardware) and costed by the model (framegraph/cost).
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "framegraph/cost/gpu_model.hpp"
+#include "framegraph/cost/model.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/scene/runtime.hpp"
+#include "framegraph/vk/check.hpp"
+#include "framegraph/vk/cost.hpp"
+#include "framegraph/vk/plugin_host.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/vk_builtin.hpp"
+#include "tools/fg/commands.hpp"
+
+namespace fg::cli {
+namespace {
+
+std::string num(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::isfinite(v) ? v : 0.0);
+  return buf;
+}
+
+// Columns padded to their widest cell, the first `left` of them left-aligned.
+std::string table(const std::vector<std::vector<std::string>>& rows, std::size_t left) {
+  std::vector<std::size_t> width;
+  for (const auto& r : rows)
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (width.size() <= i) width.push_back(0);
+      width[i] = std::max(width[i], r[i].size());
+    }
+  std::ostringstream o;
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const std::string pad(width[i] - r[i].size(), ' ');
+      line += (i ? "  " : "") + (i < left ? r[i] + pad : pad + r[i]);
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    o << "  " << line << "\n";
+  }
+  return o.str();
+}
+
+std::string loops_text(const cost::StageWork& s) {
+  std::string t;
+  for (const auto& l : s.loops) {
+    t += (t.empty() ? "" : " ") + std::to_string(l.id) + ":";
+    t += l.measured() ? num(l.trips, 1) + "/" + num(l.assumed, 1) : "?/" + num(l.assumed, 1);
+  }
+  return t.empty() ? "-" : t;
+}
+
+nlohmann::ordered_json stats_json(const cost::ShaderStats& s) {
+  return {{"stage", s.stage},
+          {"wave_size", s.wave_size},
+          {"vgprs", s.vgprs},
+          {"sgprs", s.sgprs},
+          {"spilled_vgprs", s.spilled_vgprs},
+          {"spilled_sgprs", s.spilled_sgprs},
+          {"lds_bytes", s.lds_bytes},
+          {"scratch_bytes", s.scratch_bytes},
+          {"code_bytes", s.code_bytes},
+          {"instructions", s.instructions},
+          {"waves_per_simd", s.waves_per_simd},
+          {"latency_cycles", s.latency},
+          {"inverse_throughput_cycles", s.inv_throughput},
+          {"loops_left", s.loops_left}};
+}
+
+nlohmann::ordered_json frame_json(const vk::FrameCost& f, const cost::GpuModel& gpu) {
+  nlohmann::ordered_json j;
+  j["gpu"] = {{"id", gpu.id},
+              {"product", gpu.product},
+              {"architecture", gpu.architecture},
+              {"compute_units", gpu.compute_units},
+              {"simds", gpu.simds()},
+              {"clock_mhz", gpu.clock_mhz},
+              {"bandwidth_gb_s", gpu.bandwidth_gbs},
+              {"rops", gpu.rops},
+              {"source", gpu.source},
+              {"compiler", f.device}};
+  j["copy_ms"] = f.copy_ms;
+  j["frame_ms"] = f.ms;
+  nlohmann::ordered_json passes = nlohmann::ordered_json::array();
+  for (const auto& p : f.passes) {
+    nlohmann::ordered_json pj;
+    pj["pass"] = p.name;
+    pj["type"] = p.type;
+    pj["modelled"] = p.modelled;
+    if (!p.note.empty()) pj["note"] = p.note;
+    pj["ms"] = p.ms;
+    pj["copy_ratio"] = p.copy_ratio;
+    pj["alu_ms"] = p.alu_ms;
+    pj["memory_ms"] = p.memory_ms;
+    pj["export_ms"] = p.export_ms;
+    pj["waves"] = p.waves;
+    pj["bytes_read"] = p.bytes_read;
+    pj["bytes_written"] = p.bytes_written;
+    nlohmann::ordered_json ds = nlohmann::ordered_json::array();
+    for (const auto& d : p.dispatches) {
+      nlohmann::ordered_json dj;
+      dj["shader"] = d.shader;
+      dj["groups"] = {d.groups[0], d.groups[1], d.groups[2]};
+      nlohmann::ordered_json stages = nlohmann::ordered_json::array();
+      for (const auto& s : d.work.stages) {
+        auto sj = stats_json(s.stats);
+        sj["invocations"] = s.invocations;
+        const auto scaled = cost::scale_loops(s);
+        sj["modelled_latency_cycles"] = scaled.latency;
+        sj["modelled_cycles_per_wave"] = scaled.inv_throughput;
+        nlohmann::ordered_json loops = nlohmann::ordered_json::array();
+        for (const auto& l : s.loops)
+          loops.push_back(
+              {{"loop", l.id},
+               {"parent", l.parent},
+               {"trips_per_wave", l.measured() ? nlohmann::ordered_json(l.trips) : nlohmann::ordered_json()},
+               {"assumed_per_wave", l.assumed},
+               {"own_latency_cycles", l.own_latency},
+               {"own_throughput_cycles", l.own_throughput}});
+        sj["loops"] = loops;
+        stages.push_back(sj);
+      }
+      dj["stages"] = stages;
+      dj["bytes_read"] = d.work.bytes_read;
+      dj["bytes_written"] = d.work.bytes_written;
+      dj["waves"] = d.model.waves;
+      dj["alu_ms"] = d.model.alu_ms;
+      dj["memory_ms"] = d.model.memory_ms;
+      dj["export_ms"] = d.model.export_ms;
+      dj["ms"] = d.model.ms;
+      dj["bound"] = d.model.bound;
+      ds.push_back(dj);
+    }
+    pj["dispatches"] = ds;
+    passes.push_back(pj);
+  }
+  j["passes"] = passes;
+  j["notes"] = f.notes;
+  return j;
+}
+
+std::string frame_text(const vk::FrameCost& f, const cost::GpuModel& gpu) {
+  std::ostringstream o;
+  o << gpu.product << " (" << gpu.id << ", " << gpu.architecture << "): " << gpu.compute_units << " CUs, "
+    << gpu.simds() << " SIMDs at " << num(gpu.clock_mhz, 0) << " MHz, " << num(gpu.bandwidth_gbs, 1) << " GB/s, "
+    << gpu.rops << " ROPs (" << gpu.source << "); compiled by " << f.device << "\n";
+  o << "  frame " << num(f.ms, 4) << " ms; copy of one rgba16f image of " << f.size.width << "x" << f.size.height
+    << " (util/copy.comp) " << num(f.copy_ms, 4) << " ms\n\n";
+  std::vector<std::vector<std::string>> rows{
+      {"pass", "type", "ms", "x copy", "alu ms", "memory ms", "waves", "MB read", "MB written", "bound"}};
+  for (const auto& p : f.passes) {
+    std::string bound = "-";
+    double top = 0;
+    for (const auto& d : p.dispatches)
+      if (d.model.ms > top) top = d.model.ms, bound = d.model.bound;
+    if (!p.modelled) {
+      rows.push_back({p.name, p.type, "-", "-", "-", "-", "-", "-", "-", "not modelled"});
+      continue;
+    }
+    rows.push_back({p.name, p.type, num(p.ms, 4), num(p.copy_ratio, 2), num(p.alu_ms, 4), num(p.memory_ms, 4),
+                    num(p.waves, 0), num(p.bytes_read / 1e6, 2), num(p.bytes_written / 1e6, 2), bound});
+  }
+  rows.push_back({"frame", "", num(f.ms, 4), num(f.copy_ms > 0 ? f.ms / f.copy_ms : 0, 2), "", "", "", "", "", ""});
+  o << table(rows, 2) << "\n";
+  std::vector<std::vector<std::string>> drows{{"pass", "shader", "stage", "groups", "VGPRs", "SGPRs", "spills", "LDS",
+                                               "scratch", "waves/SIMD", "instr", "latency", "cycles/wave",
+                                               "loops trips/assumed", "ms", "bound"}};
+  for (const auto& p : f.passes)
+    for (const auto& d : p.dispatches)
+      for (std::size_t s = 0; s < d.work.stages.size(); ++s) {
+        const auto& st = d.work.stages[s];
+        const auto scaled = cost::scale_loops(st);
+        drows.push_back(
+            {s == 0 ? p.name : "", s == 0 ? d.shader : "", st.stats.stage,
+             d.groups[0]
+                 ? std::to_string(d.groups[0]) + "x" + std::to_string(d.groups[1]) + "x" + std::to_string(d.groups[2])
+                 : num(st.invocations, 0) + " inv",
+             std::to_string(st.stats.vgprs), std::to_string(st.stats.sgprs),
+             std::to_string(st.stats.spilled_vgprs + st.stats.spilled_sgprs), std::to_string(st.stats.lds_bytes),
+             std::to_string(st.stats.scratch_bytes), std::to_string(st.stats.waves_per_simd),
+             std::to_string(st.stats.instructions), num(scaled.latency, 0), num(scaled.inv_throughput, 0),
+             loops_text(st), s == 0 ? num(d.model.ms, 4) : "", s == 0 ? d.model.bound : ""});
+      }
+  o << table(drows, 3);
+  for (const auto& p : f.passes)
+    if (!p.note.empty()) o << "  note: " << p.name << ": " << p.note << "\n";
+  for (const auto& n : f.notes) o << "  note: " << n << "\n";
+  return o.str();
+}
+
+}  // namespace
+
+int run_cost(const CostArgs& args, const Registry& reg) {
+  std::vector<const cost::GpuModel*> gpus;
+  for (const auto& id : args.gpus) {
+    if (id == "all") {
+      for (const auto& m : cost::gpu_models()) gpus.push_back(&m);
+      continue;
+    }
+    const cost::GpuModel* m = cost::find_gpu_model(id);
+    if (!m) {
+      std::cerr << "fg: --gpu " << id << " is not a GPU the cost model knows (" << cost::gpu_model_ids() << ", all)\n";
+      return kExitUsage;
+    }
+    if (std::find(gpus.begin(), gpus.end(), m) == gpus.end()) gpus.push_back(m);
+  }
+  if (gpus.empty()) gpus = {cost::find_gpu_model("navi21"), cost::find_gpu_model("vega10")};
+  CompileOptions copts;
+  if (!args.size.empty()) {
+    Extent2D e;
+    if (!parse_size(args.size, e)) {
+      std::cerr << "fg: --size takes WIDTHxHEIGHT, for example 1920x1080 (got '" << args.size << "')\n";
+      return kExitUsage;
+    }
+    copts.output_size = e;
+  }
+  if (args.frames < 1 || args.frames > 1000) {
+    std::cerr << "fg: --frames takes 1..1000 (got " << args.frames << ")\n";
+    return kExitUsage;
+  }
+  Diagnostics diags;
+  auto graph = yaml::load_graph_file(args.graph, reg, diags);
+  if (!graph) {
+    std::cerr << diags.format() << args.graph << ": " << diags.error_count() << " error(s)\n";
+    return kExitInvalid;
+  }
+  bool usage = false;
+  for (const auto& s : args.sets) apply_set(s, *graph, reg, diags, usage);
+  if (!args.sets.empty()) resolve_slot_layers(*graph, reg, diags, true);
+  scene::Runtime rt;
+  load_runtime(args.scene, "", args.scene_options, args.camera, rt, diags, usage);
+  if (diags.has_errors()) {
+    std::cerr << diags.format();
+    return usage ? kExitUsage : kExitInvalid;
+  }
+  try {
+    vk::ContextOptions vo;
+    vo.validation = args.validate;
+    vo.device = args.device;
+    vk::Context ctx(vo);
+    auto lib = passes::builtin_pass_library();
+    if (args.plugins) args.plugins->add_to(lib);
+    vk::GpuGraphOptions go;
+    go.compile = copts;
+    go.user = &rt;
+    if (!args.no_skip) go.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
+    vk::CapturedFrame frame;
+    Extent2D size;
+    std::vector<SkippedPass> skipped;
+    {
+      vk::CostCapture capture(ctx, true);
+      vk::GpuGraph gpu(ctx, *graph, lib, go, diags);
+      std::cerr << diags.format();
+      if (!gpu.ok()) {
+        std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
+        return kExitInvalid;
+      }
+      size = gpu.plan().graph.output_size;
+      skipped = gpu.skipped();
+      vk::Runner run(ctx);
+      int f = 0;
+      for (; f < args.frames; ++f) run.run_frame(gpu, static_cast<std::uint64_t>(f));
+      // A frame that counted more than the capture had room for is counted again, with more.
+      bool read = capture.read_frame(frame);
+      for (int again = 0; !read && again < 3; ++again, ++f) {
+        run.run_frame(gpu, static_cast<std::uint64_t>(f));
+        read = capture.read_frame(frame);
+      }
+      if (!read) {
+        std::cerr << "fg: the loop counts did not fit in the room the capture could make\n";
+        return kExitInvalid;
+      }
+    }
+    if (const auto v = ctx.validation_counts().errors; v > 0) {
+      std::cerr << "fg: " << v << " validation error(s)\n";
+      return kExitInvalid;
+    }
+    nlohmann::ordered_json doc;
+    std::ostringstream text;
+    const std::string camera = rt.path.name;
+    doc["graph"] = args.graph;
+    doc["size"] = {size.width, size.height};
+    doc["scene"] = args.scene;
+    doc["camera"] = camera;
+    doc["frame"] = frame.frame;
+    doc["counted_on"] = ctx.device_name();
+    doc["model"] = cost::model_statement();
+    nlohmann::ordered_json skip = nlohmann::ordered_json::array();
+    for (const auto& s : skipped) skip.push_back({{"pass", s.pass}, {"reason", s.reason}});
+    doc["skipped"] = skip;
+    text << "fg cost: " << args.graph << " at " << size.width << "x" << size.height << ", scene " << args.scene
+         << ", camera " << camera << ", frame " << frame.frame << "; loop trips counted on " << ctx.device_name()
+         << "\n";
+    for (const auto& s : skipped) text << "skipped: " << s.pass << " (" << s.reason << ")\n";
+    text << "model: " << cost::model_statement() << "\n\n";
+    nlohmann::ordered_json models = nlohmann::ordered_json::array();
+    for (const cost::GpuModel* gpu : gpus) {
+      vk::CostModeller modeller(*gpu);
+      const vk::FrameCost fc = modeller.model(frame, size);
+      models.push_back(frame_json(fc, *gpu));
+      text << frame_text(fc, *gpu) << "\n";
+    }
+    doc["gpus"] = models;
+    if (args.json)
+      std::cout << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    else
+      std::cout << text.str();
+    return kExitOk;
+  } catch (const vk::Error& e) {
+    std::cerr << "fg: " << e.what() << "\n";
+    return kExitInvalid;
+  }
+}
+
+}  // namespace fg::cli
