@@ -40,6 +40,14 @@ struct CameraPath {
 
   /// The pose at `seconds` (any value, negative included; frame f is at f / 60 s).
   CameraPose pose_at(double seconds) const;
+  /// The same path `factor` times as fast: its rates (angular speed, angular frequency) scaled,
+  /// the amplitudes kept.
+  CameraPath at_speed(float factor) const {
+    CameraPath p = *this;
+    p.angular_speed *= factor;
+    p.angular_frequency *= factor;
+    return p;
+  }
 };
 
 /// The path names camera_path() accepts: "static", "rotating", "translating", "panning", "dolly",

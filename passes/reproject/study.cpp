@@ -73,9 +73,7 @@ scene::Runtime runtime(const Settings& s, Diagnostics& diags) {
   if (!sc) return rt;
   rt.scene = std::move(*sc);
   scene::apply_scene_options(rt.scene, s.scene, diags);
-  if (auto path = scene::camera_path(s.camera, rt.scene, diags)) rt.path = *path;
-  rt.path.angular_speed *= s.camera_speed;
-  rt.path.angular_frequency *= s.camera_speed;
+  if (auto path = scene::camera_path(s.camera, rt.scene, diags)) rt.path = path->at_speed(s.camera_speed);
   return rt;
 }
 

@@ -24,7 +24,7 @@ namespace fg::passes::study {
 struct Settings {
   Extent2D size{160, 90};
   std::string camera = "static";  ///< a camera path name
-  float camera_speed = 1.0f;      ///< multiplies the path's rates (and strafe/dolly amplitudes by its square root)
+  float camera_speed = 1.0f;      ///< multiplies the path's rates (scene::CameraPath::at_speed)
   scene::SceneOptions scene;
   bool gbuffer_jitter = true;
   std::string tracer = "ssr.linear";  ///< or ssr.hiz
