@@ -5,8 +5,12 @@ add_executable(fg
   fg/cmd_compare.cpp
   fg/cmd_cost.cpp
   fg/cmd_bench.cpp
+  fg/cmd_tune.cpp
+  fg/bench_driver.cpp
+  fg/bench_measure.cpp
   fg/bench_session.cpp
   fg/bench_report.cpp
+  fg/sweep.cpp
   fg/set_param.cpp
 )
 target_compile_options(fg PRIVATE ${FG_WARNINGS})

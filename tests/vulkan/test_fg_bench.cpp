@@ -1,7 +1,9 @@
 // `fg bench` and `fg tune` through the command line, on small sizes and few frames, with the
 // validation layer on: what they measure, what they write (the report opened in headless
 // Chromium), how an interrupted run resumes, and what tuning picks under generous, tight and
-// impossible budgets.
+// impossible budgets. No test here compares measured times: those that look at times use the
+// cost model (--time model), the same on every run; the measured ones check what the rounds
+// are, never what they took.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -68,7 +70,7 @@ const nlohmann::json* find_result(const nlohmann::json& doc, const std::string& 
 
 const std::string kTaaSweep = "bench " + kGraphs +
                               "taa_only.yaml --sweep taa.history_filter --sweep taa.blend=0.05,0.2 --size 96x54 "
-                              "--frames 6 --camera rotating --validate --repeat 1";
+                              "--frames 6 --camera rotating --validate --time model";
 
 TEST(FgBench, SweepMeasuresEveryCombinationAgainstTheSupersampledReference) {
   const std::string out = fresh_dir("fg_bench_sweep");
@@ -81,7 +83,8 @@ TEST(FgBench, SweepMeasuresEveryCombinationAgainstTheSupersampledReference) {
   ASSERT_NE(find_result(doc, "taa.history_filter=bilinear taa.blend=0.05"), nullptr);
   ASSERT_NE(find_result(doc, "taa.history_filter=catmull_rom taa.blend=0.2"), nullptr);
   EXPECT_EQ(doc["references"], nlohmann::json::array({"ssaa:64"})) << "auto picks supersampling for TAA";
-  EXPECT_GT(doc["copy_ms"].get<double>(), 0.0);
+  EXPECT_EQ(doc["time"], "model navi21");
+  EXPECT_GT(doc["copy_ms"].get<double>(), 0.0) << "the modelled copy";
   for (const auto& r : doc["results"]) {
     SCOPED_TRACE(r["combination"].get<std::string>());
     EXPECT_GT(r["frame_ms"].get<double>(), 0.0);
@@ -95,7 +98,10 @@ TEST(FgBench, SweepMeasuresEveryCombinationAgainstTheSupersampledReference) {
       }
     }
     EXPECT_TRUE(taa);
-    EXPECT_NEAR(r["frame_ms"].get<double>(), sum, 1e-3 * sum) << "the frame is the sum of the passes' medians";
+    EXPECT_NEAR(r["frame_ms"].get<double>(), sum, 1e-9 * sum) << "the frame is the sum of the passes' times";
+    EXPECT_EQ(r["frame_ms_interval"][0], r["frame_ms"]) << "a modelled time has no spread";
+    EXPECT_EQ(r["frame_ms_interval"][1], r["frame_ms"]);
+    EXPECT_EQ(r["rounds"].size(), 1u);
     EXPECT_GT(r["memory_bytes"].get<double>(), 0.0);
     const auto* s = score(r, "ssaa:64");
     ASSERT_NE(s, nullptr);
@@ -115,7 +121,15 @@ TEST(FgBench, SweepMeasuresEveryCombinationAgainstTheSupersampledReference) {
   // One CSV line per combination and camera, under a header.
   const std::string csv = read_text(out + "/results.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
-  EXPECT_EQ(csv.rfind("combination,camera,frame_ms,", 0), 0u);
+  EXPECT_EQ(csv.rfind("combination,camera,time,rounds,frame_ms,frame_ms_lo,frame_ms_hi,", 0), 0u);
+  // The modelled trade: the bilinear history filter costs less than Catmull-Rom at the same blend.
+  auto taa_ms = [&](const std::string& combination) {
+    for (const auto& p : (*find_result(doc, combination))["passes"])
+      if (p["pass"] == "taa") return p["ms"].get<double>();
+    return std::nan("");
+  };
+  EXPECT_LT(taa_ms("taa.history_filter=bilinear taa.blend=0.05"),
+            taa_ms("taa.history_filter=catmull_rom taa.blend=0.05"));
   EXPECT_TRUE(std::filesystem::exists(out + "/plots/frame.png"));
   EXPECT_TRUE(std::filesystem::exists(out + "/plots/pass_taa.png"));
 }
@@ -156,19 +170,24 @@ TEST(FgBench, TheGroundTruthScoresPerfectlyAndTaaBeatsTheAliasedFrameAtRest) {
 }
 
 // The default graph: the lens reference (it has depth of field) for the output, scored away from
-// the reflections the reference lacks, and the mirror for the reflection term.
+// the reflections the reference lacks, and the mirror for the reflection term, split into
+// coverage and accuracy where the reflection is confident. The sweep's 64 is the graph's own
+// value: that combination and the graph as written are one row, measured once.
 TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
   const std::string out = fresh_dir("fg_bench_default");
   std::string log;
   ASSERT_EQ(sh(kFg + " bench " + kGraphs +
                    "default.yaml --sweep ssr.max_iterations=8,64 --size 96x54 --frames 6 --camera static "
-                   "--validate --repeat 1 --out " + out,
+                   "--validate --time model --out " +
+                   out,
                &log),
             0)
       << log;
   const auto doc = results(out);
   EXPECT_EQ(doc["references"], nlohmann::json::array({"lens:64", "mirror"}));
-  ASSERT_EQ(doc["results"].size(), 3u);
+  ASSERT_EQ(doc["results"].size(), 2u) << "the graph as written and max_iterations=64 are the same graph";
+  EXPECT_EQ(doc["results"][0]["combination"], "as written");
+  EXPECT_EQ(doc["results"][0]["same_graph_as"], nlohmann::json::array({"ssr.max_iterations=64"}));
   for (const auto& r : doc["results"]) {
     const auto* lens = score(r, "lens:64");
     const auto* mirror = score(r, "mirror");
@@ -178,11 +197,67 @@ TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
     EXPECT_EQ((*mirror)["resource"], "reflection");
     EXPECT_GT((*mirror)["pixel_share"].get<double>(), 0.02) << "the mirror floor is in view";
     EXPECT_TRUE((*lens)["temporal_error"].is_null()) << "a still camera has no temporal score";
+    const double coverage = (*mirror)["coverage"].get<double>();
+    EXPECT_GT(coverage, 0.0);
+    EXPECT_LE(coverage, 1.0);
+    // Where the reflection is confident, its colour over its confidence is closer to the mirror
+    // than the whole mask is with the misses black.
+    EXPECT_GT((*mirror)["covered_psnr_db"].get<double>(), (*mirror)["psnr_db"].get<double>());
   }
-  // Eight Hi-Z iterations find fewer of the mirror's hits than 64.
-  const double few = (*score(*find_result(doc, "ssr.max_iterations=8"), "mirror"))["psnr_db"].get<double>();
-  const double many = (*score(*find_result(doc, "ssr.max_iterations=64"), "mirror"))["psnr_db"].get<double>();
-  EXPECT_GT(many, few + 1.0) << many << " against " << few;
+  // Eight Hi-Z iterations find fewer of the mirror's hits than 64: less coverage, a worse score.
+  const auto& few = *score(*find_result(doc, "ssr.max_iterations=8"), "mirror");
+  const auto& many = *score(*find_result(doc, "as written"), "mirror");
+  EXPECT_GT(many["psnr_db"].get<double>(), few["psnr_db"].get<double>() + 1.0) << many << " against " << few;
+  EXPECT_GT(many["coverage"].get<double>(), few["coverage"].get<double>());
+  // And cost less under the model: the walk's trips are counted.
+  auto ssr_ms = [&](const std::string& combination) {
+    for (const auto& p : (*find_result(doc, combination))["passes"])
+      if (p["pass"] == "ssr") return p["ms"].get<double>();
+    return std::nan("");
+  };
+  EXPECT_LT(ssr_ms("ssr.max_iterations=8"), ssr_ms("as written"));
+  const std::string csv = read_text(out + "/results.csv");
+  EXPECT_NE(csv.find("mirror_coverage,mirror_covered_psnr_db,mirror_covered_flip"), std::string::npos);
+}
+
+// Measured time: each combination is timed in every round, the rounds interleaved (A B C, A B
+// C), a copy timed before each round; a pass's time is the median over the rounds with its
+// interval around it. Only the rounds' structure is checked, never what they took.
+TEST(FgBench, MeasuredRoundsAreInterleavedAndCarryAnInterval) {
+  const std::string out = fresh_dir("fg_bench_rounds");
+  std::string log;
+  ASSERT_EQ(sh(kFg + " bench " + kGraphs +
+                   "taa_only.yaml --sweep taa.blend=0.05,0.2 --size 64x36 --frames 4 --camera static --repeat 3 "
+                   "--out " +
+                   out,
+               &log),
+            0)
+      << log;
+  const auto doc = results(out);
+  EXPECT_EQ(doc["time"], "measured");
+  EXPECT_EQ(doc["rounds"], 3);
+  ASSERT_EQ(doc["results"].size(), 3u);
+  for (const auto& r : doc["results"]) {
+    SCOPED_TRACE(r["combination"].get<std::string>());
+    ASSERT_EQ(r["rounds"].size(), 3u);
+    const double ms = r["frame_ms"].get<double>(), lo = r["frame_ms_interval"][0].get<double>(),
+                 hi = r["frame_ms_interval"][1].get<double>();
+    EXPECT_LE(lo, ms);
+    EXPECT_LE(ms, hi);
+    for (const auto& round : r["rounds"]) EXPECT_EQ(round["passes_ms"].size(), r["passes"].size());
+  }
+  // The log: every combination's first round, then the second rounds in the same order, then the third.
+  std::vector<std::string> order;
+  std::ifstream in(out + "/results.jsonl");
+  for (std::string line; std::getline(in, line);) {
+    const auto j = nlohmann::json::parse(line);
+    order.push_back(j["combination"].get<std::string>() + "/" +
+                    (j["record"] == "measurement" ? std::string("1") : std::to_string(j["round"].get<int>() + 1)));
+  }
+  const std::vector<std::string> want = {"as written/1", "taa.blend=0.05/1", "taa.blend=0.2/1",
+                                         "as written/2", "taa.blend=0.05/2", "taa.blend=0.2/2",
+                                         "as written/3", "taa.blend=0.05/3", "taa.blend=0.2/3"};
+  EXPECT_EQ(order, want);
 }
 
 // The report in a real browser: every image (plots and crops) decodes with a non-zero size, and
@@ -282,15 +357,19 @@ TEST(FgBench, BadSweepsAreRefusedBeforeAnythingIsWritten) {
   }
 }
 
-// Tuning the depth-of-field pass's two cost knobs: a generous budget takes the least error, a
-// tight one a cheaper graph within it, an impossible one is said to be so and the fastest graph
-// is offered. The second and third runs reuse the first one's measurements (same directory).
+// Tuning TAA's two cost knobs under the cost model on a moving camera: a generous budget takes
+// the least error, a tight one a cheaper graph within it, an impossible one is said to be so and
+// the fastest graph is offered. The model's times are the same on every run, so the same command
+// twice writes the same tuned.yaml. The later runs reuse the first one's measurements.
 TEST(FgTune, GenerousTightAndImpossibleBudgets) {
-  const std::string out = fresh_dir("fg_tune_dof");
+  const std::string out = fresh_dir("fg_tune_taa");
   const std::string cmd = kFg + " tune " + kGraphs +
-                          "dof_only.yaml --knob dof.rings --knob dof.half_resolution --size 160x90 --frames 6 "
-                          "--validate --out " + out + " --budget-ms ";
+                          "taa_only.yaml --knob taa.history_filter --knob taa.rectification --size 160x90 --frames 8 "
+                          "--camera rotating --validate --time model --out " +
+                          out + " --budget-ms ";
   const fg::Registry reg = fg::passes::builtin_registry();
+  const std::map<std::string, std::string> written = {{"history_filter", "catmull_rom"},
+                                                      {"rectification", "variance_clip"}};
   auto tuned_params = [&]() {
     fg::Diagnostics d;
     auto g = fg::yaml::load_graph_file(out + "/tuned.yaml", reg, d);
@@ -298,17 +377,16 @@ TEST(FgTune, GenerousTightAndImpossibleBudgets) {
     std::map<std::string, std::string> params;
     if (g)
       for (const auto& p : g->passes)
-        if (p.name == "dof")
+        if (p.name == "taa")
           for (const auto& [k, v] : p.params) params[k] = fg::param_to_string(v);
     return params;
   };
-  auto label_of = [](const std::map<std::string, std::string>& params) {
+  auto label_of = [&](const std::map<std::string, std::string>& params) {
     std::string s;
-    for (const char* k : {"rings", "half_resolution"}) {
+    for (const auto& [k, was] : written) {
       const auto it = params.find(k);
-      const std::string v = it == params.end() ? (std::string(k) == "rings" ? "3" : "false") : it->second;
-      if ((std::string(k) == "rings" && v != "3") || (std::string(k) == "half_resolution" && v != "false"))
-        s += (s.empty() ? "" : " ") + std::string("dof.") + k + "=" + v;
+      if (it != params.end() && it->second != was)
+        s += (s.empty() ? "" : " ") + std::string("taa.") + k + "=" + it->second;
     }
     return s.empty() ? std::string("as written") : s;
   };
@@ -317,46 +395,49 @@ TEST(FgTune, GenerousTightAndImpossibleBudgets) {
   int rc = sh(cmd + "100000", &log);
   ASSERT_EQ(rc, 0) << log;
   EXPECT_NE(log.find("Meets the budget"), std::string::npos) << log;
+  const std::string first = read_text(out + "/tuned.yaml");
   auto doc = results(out);
-  ASSERT_GE(doc["results"].size(), 6u) << "the graph as written and every knob value" << doc.dump(1);
+  ASSERT_GE(doc["results"].size(), 5u) << "the graph as written and every knob value" << doc.dump(1);
   const std::string generous = doc["chosen"];
   double least = INFINITY;
   for (const auto& r : doc["results"]) least = std::min(least, error_of(r));
   EXPECT_EQ(error_of(*find_result(doc, generous)), least) << "a generous budget takes the least error";
   EXPECT_EQ(label_of(tuned_params()), generous) << read_text(out + "/tuned.yaml");
   if (generous != "as written") {
-    EXPECT_NE(read_text(out + "/tuned.yaml").find("# fg tune: was"), std::string::npos)
+    EXPECT_NE(first.find("# fg tune: was"), std::string::npos)
         << "each changed param says what it was and what it measured";
   }
+  // The same command again: the same choice, the same file, byte for byte.
+  ASSERT_EQ(sh(cmd + "100000 --fresh", &log), 0) << log;
+  EXPECT_EQ(read_text(out + "/tuned.yaml"), first);
 
   // Tight: between the fastest graph's time and the generous choice's.
   double fastest = INFINITY;
   for (const auto& r : doc["results"]) fastest = std::min(fastest, r["frame_ms"].get<double>());
   const double generous_ms = (*find_result(doc, generous))["frame_ms"].get<double>();
-  ASSERT_LT(fastest, generous_ms) << "half resolution is cheaper than any full-resolution gather";
+  ASSERT_LT(fastest, generous_ms) << "a cheaper setting than the least-error one exists";
   const double budget = 0.5 * (fastest + generous_ms);
-  rc = sh(cmd + std::to_string(budget), &log);
-  EXPECT_TRUE(rc == 0 || rc == 3) << log;  // 3 when the re-measurement exceeds the budget beyond the noise
-  EXPECT_TRUE(log.find("Meets the budget") != std::string::npos || log.find("Within the measured noise") != std::string::npos ||
-              log.find("Does not meet the budget when measured again") != std::string::npos)
-      << log;
+  char budget_text[64];
+  std::snprintf(budget_text, sizeof budget_text, "%.9g", budget);
+  rc = sh(cmd + budget_text, &log);
+  EXPECT_EQ(rc, 0) << log;
+  EXPECT_NE(log.find("Meets the budget"), std::string::npos) << log;
   doc = results(out);
   const std::string tight = doc["chosen"];
   const auto* t = find_result(doc, tight);
   ASSERT_NE(t, nullptr);
   EXPECT_NE(tight, generous);
-  EXPECT_LE((*t)["frame_ms"].get<double>(), budget) << "the choice fits the budget as measured";
-  EXPECT_GE(error_of(*t), least);
+  EXPECT_LE((*t)["frame_ms"].get<double>(), budget) << "the choice fits the budget";
   for (const auto& r : doc["results"]) {
     if (r["frame_ms"].get<double>() <= budget) {
-      EXPECT_LE(error_of(*t), error_of(r)) << "no graph measured within the budget has less error: "
-                                           << r["combination"];
+      EXPECT_LE(error_of(*t), error_of(r)) << "no graph within the budget has less error: " << r["combination"];
     }
   }
   EXPECT_EQ(label_of(tuned_params()), tight);
+  EXPECT_NEAR(doc["budget_ms"].get<double>(), budget, 1e-6 * budget);
 
   // Impossible.
-  rc = sh(cmd + "0.001", &log);
+  rc = sh(cmd + "0.0001", &log);
   EXPECT_EQ(rc, 3) << log;
   EXPECT_NE(log.find("cannot be met"), std::string::npos) << log;
   doc = results(out);
@@ -366,6 +447,63 @@ TEST(FgTune, GenerousTightAndImpossibleBudgets) {
     if (r["frame_ms"].get<double>() < best) best = r["frame_ms"].get<double>(), fastest_label = r["combination"];
   EXPECT_EQ(doc["chosen"], fastest_label);
   EXPECT_EQ(label_of(tuned_params()), fastest_label) << "the fastest graph is offered";
+}
+
+// With measured time the verdict is the re-measured interval's: it says the budget is met only
+// when the whole interval is under it. A budget far above any time is met; one far below is not.
+TEST(FgTune, AMeasuredVerdictFollowsTheInterval) {
+  const std::string out = fresh_dir("fg_tune_measured");
+  const std::string cmd =
+      kFg + " tune " + kGraphs +
+      "dof_only.yaml --knob dof.half_resolution --size 64x36 --frames 4 --repeat 2 --rounds 1 --out " + out +
+      " --budget-ms ";
+  std::string log;
+  ASSERT_EQ(sh(cmd + "1000000", &log), 0) << log;
+  EXPECT_NE(log.find("Meets the budget: re-measured"), std::string::npos) << log;
+  EXPECT_NE(log.find("95 % interval"), std::string::npos) << log;
+  EXPECT_EQ(sh(cmd + "0.000001", &log), 3) << log;
+  EXPECT_NE(log.find("cannot be met"), std::string::npos) << log;
+}
+
+// Settings and plugins reach bench and tune as they reach fg run.
+TEST(FgBench, TakesSetAndPlugins) {
+  const std::string out = fresh_dir("fg_bench_set");
+  std::string log;
+  ASSERT_EQ(sh(kFg + " bench " + kGraphs +
+                   "taa_only.yaml --set taa.blend=0.3 --sweep taa.blend=0.3,0.05 --size 64x36 "
+                   "--frames 4 --camera static --time model --out " +
+                   out,
+               &log),
+            0)
+      << log;
+  const auto doc = results(out);
+  ASSERT_EQ(doc["results"].size(), 2u) << "--set makes 0.3 the graph's own: the sweep's 0.3 is the graph as written";
+  EXPECT_EQ(doc["results"][0]["same_graph_as"], nlohmann::json::array({"taa.blend=0.3"}));
+  EXPECT_EQ(sh(kFg + " bench " + kGraphs + "taa_only.yaml --set taa.nope=1 --out " + out + "_bad", &log), 1) << log;
+  EXPECT_NE(log.find("nope"), std::string::npos) << log;
+  const std::string plugin = std::string(FG_BINARY_DIR) + "/plugins/fg_example_tonemap_reinhard.so";
+  EXPECT_EQ(sh(kFg + " bench " + kGraphs + "taa_only.yaml --plugin " + plugin +
+                   " --size 64x36 --frames 4 --camera static --time model --out " + out + "_plugin",
+               &log),
+            0)
+      << log;
+}
+
+// Ctrl-C while the references are rendered stops there: exit 130, nothing half-written.
+TEST(FgBench, AnInterruptDuringTheReferencesExits130) {
+  const std::string out = fresh_dir("fg_bench_refs_interrupt");
+  const std::string cmd = kFg + " bench " + kGraphs +
+                          "taa_only.yaml --size 96x54 --frames 16 --camera rotating "
+                          "--reference ssaa:256 --time model --out " +
+                          out;
+  std::string log;
+  const int rc = sh(cmd + " & pid=$!; for i in $(seq 600); do grep -q references " + ::testing::TempDir() +
+                        "fg_bench_AnInterruptDuringTheReferencesExits130.log 2>/dev/null && break; sleep 0.05; done; "
+                        "kill -INT $pid; wait $pid",
+                    &log);
+  EXPECT_EQ(rc, 130) << log;
+  EXPECT_NE(log.find("interrupted"), std::string::npos) << log;
+  EXPECT_FALSE(std::filesystem::exists(out + "/results.json")) << "no measurement was made";
 }
 
 }  // namespace

@@ -25,6 +25,7 @@ double mean_finite(const std::vector<double>& v) {
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 double num_of(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
+double num_or(const nlohmann::json& j, const char* key) { return j.contains(key) ? num_of(j.at(key)) : NAN; }
 
 std::string fmt(double v, int decimals) {
   if (!std::isfinite(v)) return "";
@@ -97,7 +98,19 @@ std::string file_stem(const std::string& s) {
   return o;
 }
 
+std::string interval_text(const Interval& i, int decimals) {
+  if (!std::isfinite(i.lo) || !std::isfinite(i.hi)) return "";
+  if (i.lo == i.hi) return fmt(i.lo, decimals);
+  return fmt(i.lo, decimals) + "-" + fmt(i.hi, decimals);
+}
+
 }  // namespace
+
+std::string Row::title() const {
+  std::string t = combo.label();
+  for (const auto& a : aliases) t += " (= " + a + ")";
+  return t;
+}
 
 double row_error(const Row& r) {
   std::vector<double> per;
@@ -115,6 +128,12 @@ double row_frame_ms(const Row& r) {
   return mean_finite(v);
 }
 
+Interval row_frame_interval(const Row& r) {
+  std::vector<double> lo, hi;
+  for (const auto& m : r.per_camera) lo.push_back(m.frame_lo), hi.push_back(m.frame_hi);
+  return {mean_finite(lo), mean_finite(hi)};
+}
+
 double row_pass_ms(const Row& r, const std::string& pass) {
   std::vector<double> v;
   for (const auto& m : r.per_camera)
@@ -123,33 +142,116 @@ double row_pass_ms(const Row& r, const std::string& pass) {
   return mean_finite(v);
 }
 
+Interval row_pass_interval(const Row& r, const std::string& pass) {
+  std::vector<double> lo, hi;
+  for (const auto& m : r.per_camera)
+    for (const auto& p : m.passes)
+      if (p.pass == pass) lo.push_back(p.lo), hi.push_back(p.hi);
+  return {mean_finite(lo), mean_finite(hi)};
+}
+
+std::vector<std::size_t> robust_front(const std::vector<const Row*>& rows, const std::function<double(const Row&)>& ms,
+                                      const std::function<Interval(const Row&)>& interval) {
+  std::vector<std::size_t> front;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double e = row_error(*rows[i]);
+    if (!std::isfinite(e) || !std::isfinite(ms(*rows[i]))) continue;
+    const Interval a = interval(*rows[i]);
+    bool beaten = false;
+    for (std::size_t j = 0; j < rows.size() && !beaten; ++j) {
+      if (j == i) continue;
+      const double ej = row_error(*rows[j]);
+      if (!std::isfinite(ej) || ej > e || !std::isfinite(ms(*rows[j]))) continue;
+      // Row j is at least as accurate: i stays only if it is faster beyond both intervals (an
+      // exact tie in error goes to the first of the two).
+      const Interval b = interval(*rows[j]);
+      const bool faster = a.lo == a.hi && b.lo == b.hi ? ms(*rows[i]) < ms(*rows[j]) : a.hi < b.lo;
+      if (!faster && !(ej == e && j > i && !(ms(*rows[j]) < ms(*rows[i])))) beaten = true;
+    }
+    if (!beaten) front.push_back(i);
+  }
+  std::sort(front.begin(), front.end(), [&](std::size_t a, std::size_t b) { return ms(*rows[a]) < ms(*rows[b]); });
+  return front;
+}
+
+double copy_spread(const std::vector<Row>& rows) {
+  std::vector<double> copies;
+  for (const auto& r : rows)
+    for (const auto& m : r.per_camera)
+      for (const auto& round : m.rounds)
+        if (round.copy_ms > 0) copies.push_back(round.copy_ms);
+  std::sort(copies.begin(), copies.end());
+  copies.erase(std::unique(copies.begin(), copies.end()), copies.end());
+  if (copies.size() < 2) return 0;
+  const double med = median_of(copies);
+  return med > 0 ? (copies.back() - copies.front()) / med : 0;
+}
+
+std::pair<std::size_t, std::size_t> differences_within(const std::vector<Row>& rows, double spread) {
+  std::vector<double> t;
+  for (const auto& r : rows)
+    if (!r.per_camera.empty() && std::isfinite(row_frame_ms(r))) t.push_back(row_frame_ms(r));
+  std::sort(t.begin(), t.end());
+  std::size_t within = 0;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i - 1] > 0 && (t[i] - t[i - 1]) / t[i - 1] < spread) ++within;
+  return {within, t.size() > 1 ? t.size() - 1 : 0};
+}
+
 nlohmann::ordered_json to_json(const Combination& c, const Measurement& m) {
   nlohmann::ordered_json j;
+  j["record"] = "measurement";
   j["combination"] = c.label();
   nlohmann::ordered_json settings = nlohmann::ordered_json::array();
   for (const auto& s : c.settings) settings.push_back({{"pass", s.pass}, {"param", s.param}, {"value", s.value}});
   j["settings"] = settings;
   j["camera"] = m.camera;
+  j["time"] = m.time;
   j["frame_ms"] = num(m.frame_ms);
-  j["frame_noise_ms"] = num(m.frame_noise_ms);
+  j["frame_ms_interval"] = {num(m.frame_lo), num(m.frame_hi)};
   j["memory_bytes"] = m.memory_bytes;
   j["copy_ms"] = num(m.copy_ms);
   nlohmann::ordered_json passes = nlohmann::ordered_json::array();
   for (const auto& p : m.passes)
-    passes.push_back({{"pass", p.pass}, {"type", p.type}, {"ms", num(p.ms)}, {"copy_ratio", num(p.copy_ratio)}});
+    passes.push_back({{"pass", p.pass},
+                      {"type", p.type},
+                      {"ms", num(p.ms)},
+                      {"ms_interval", {num(p.lo), num(p.hi)}},
+                      {"copy_ratio", num(p.copy_ratio)}});
   j["passes"] = passes;
+  nlohmann::ordered_json rounds = nlohmann::ordered_json::array();
+  for (const auto& r : m.rounds) {
+    nlohmann::ordered_json ms = nlohmann::ordered_json::array();
+    for (double x : r.pass_ms) ms.push_back(nlohmann::ordered_json(num(x)));
+    rounds.push_back({{"passes_ms", ms}, {"copy_ms", num(r.copy_ms)}});
+  }
+  j["rounds"] = rounds;
   nlohmann::ordered_json scores = nlohmann::ordered_json::array();
-  for (const auto& s : m.scores)
-    scores.push_back({{"reference", s.reference},
-                      {"resource", s.resource},
-                      {"psnr_db", num(s.psnr)},
-                      {"ssim", num(s.ssim)},
-                      {"flip", num(s.flip)},
-                      {"temporal_error", num(s.temporal)},
-                      {"pixel_share", num(s.pixel_share)}});
+  for (const auto& s : m.scores) {
+    nlohmann::ordered_json sj{{"reference", s.reference},
+                              {"resource", s.resource},
+                              {"psnr_db", num(s.psnr)},
+                              {"ssim", num(s.ssim)},
+                              {"flip", num(s.flip)},
+                              {"temporal_error", num(s.temporal)},
+                              {"pixel_share", num(s.pixel_share)}};
+    if (s.reference == "mirror") {
+      sj["coverage"] = num(s.coverage);
+      sj["covered_psnr_db"] = num(s.covered_psnr);
+      sj["covered_flip"] = num(s.covered_flip);
+    }
+    scores.push_back(sj);
+  }
   j["scores"] = scores;
   j["crops"] = m.crops;
   return j;
+}
+
+nlohmann::ordered_json round_json(const Combination& c, const std::string& camera, std::size_t index, const Round& r) {
+  nlohmann::ordered_json ms = nlohmann::ordered_json::array();
+  for (double x : r.pass_ms) ms.push_back(nlohmann::ordered_json(num(x)));
+  return {{"record", "round"}, {"combination", c.label()}, {"camera", camera},
+          {"round", index},    {"passes_ms", ms},          {"copy_ms", num(r.copy_ms)}};
 }
 
 bool from_json(const nlohmann::json& j, Combination& c, Measurement& m) {
@@ -160,48 +262,59 @@ bool from_json(const nlohmann::json& j, Combination& c, Measurement& m) {
       c.settings.push_back({s.at("pass").get<std::string>(), s.at("param").get<std::string>(),
                             s.at("value").get<std::string>()});
     m.camera = j.at("camera").get<std::string>();
-    m.frame_ms = num_of(j.at("frame_ms"));
-    m.frame_noise_ms = num_of(j.at("frame_noise_ms"));
+    m.time = j.at("time").get<std::string>();
     m.memory_bytes = j.at("memory_bytes").get<std::uint64_t>();
-    m.copy_ms = num_of(j.at("copy_ms"));
     for (const auto& p : j.at("passes"))
-      m.passes.push_back({p.at("pass").get<std::string>(), p.at("type").get<std::string>(), num_of(p.at("ms")),
-                          num_of(p.at("copy_ratio"))});
+      m.passes.push_back({p.at("pass").get<std::string>(), p.at("type").get<std::string>()});
+    for (const auto& r : j.at("rounds")) {
+      Round round;
+      for (const auto& x : r.at("passes_ms")) round.pass_ms.push_back(num_of(x));
+      round.copy_ms = num_of(r.at("copy_ms"));
+      if (round.pass_ms.size() != m.passes.size()) return false;
+      m.rounds.push_back(std::move(round));
+    }
     for (const auto& s : j.at("scores"))
       m.scores.push_back({s.at("reference").get<std::string>(), s.at("resource").get<std::string>(),
                           num_of(s.at("psnr_db")), num_of(s.at("ssim")), num_of(s.at("flip")),
-                          num_of(s.at("temporal_error")), num_of(s.at("pixel_share"))});
+                          num_of(s.at("temporal_error")), num_of(s.at("pixel_share")), num_or(s, "coverage"),
+                          num_or(s, "covered_psnr_db"), num_or(s, "covered_flip")});
     m.crops = j.at("crops").get<std::vector<std::string>>();
+    if (m.rounds.empty()) return false;
+    m.summarise();
     return true;
   } catch (const nlohmann::json::exception&) {
     return false;
   }
 }
 
-bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& diags) {
-  std::vector<const Row*> rows;
-  for (const auto& r : in.rows)
-    if (!r.per_camera.empty()) rows.push_back(&r);
+namespace {
 
-  // The passes that ran, in schedule order of the first measurement.
-  std::vector<std::string> pass_names;
+// The passes that ran, in schedule order of the first measurement.
+std::vector<std::string> pass_names(const std::vector<const Row*>& rows) {
+  std::vector<std::string> names;
   for (const auto* r : rows)
     for (const auto& p : r->per_camera.front().passes)
-      if (std::find(pass_names.begin(), pass_names.end(), p.pass) == pass_names.end()) pass_names.push_back(p.pass);
+      if (std::find(names.begin(), names.end(), p.pass) == names.end()) names.push_back(p.pass);
+  return names;
+}
 
-  // results.csv: one line per combination and camera path.
+std::string results_csv(const ReportInput& in, const std::vector<const Row*>& rows) {
+  const auto names = pass_names(rows);
   std::ostringstream csv;
-  csv << "combination,camera,frame_ms,frame_copy_ratio,memory_bytes";
-  for (const auto& p : pass_names) csv << "," << csv_field(p + "_ms") << "," << csv_field(p + "_copy_ratio");
-  for (const auto& ref : in.references)
+  csv << "combination,camera,time,rounds,frame_ms,frame_ms_lo,frame_ms_hi,frame_copy_ratio,memory_bytes";
+  for (const auto& p : names) csv << "," << csv_field(p + "_ms") << "," << csv_field(p + "_copy_ratio");
+  for (const auto& ref : in.references) {
     for (const char* k : {"psnr_db", "ssim", "flip", "temporal_error", "pixel_share"}) csv << "," << csv_field(ref + "_" + k);
+    if (ref == "mirror")
+      for (const char* k : {"coverage", "covered_psnr_db", "covered_flip"}) csv << "," << csv_field(ref + "_" + k);
+  }
   csv << "\n";
-  nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (const auto* r : rows)
     for (const auto& m : r->per_camera) {
-      csv << csv_field(r->combo.label()) << "," << csv_field(m.camera) << "," << fmt(m.frame_ms, 4) << ","
+      csv << csv_field(r->title()) << "," << csv_field(m.camera) << "," << csv_field(m.time) << "," << m.rounds.size()
+          << "," << fmt(m.frame_ms, 4) << "," << fmt(m.frame_lo, 4) << "," << fmt(m.frame_hi, 4) << ","
           << fmt(m.copy_ms > 0 ? m.frame_ms / m.copy_ms : NAN, 3) << "," << m.memory_bytes;
-      for (const auto& p : pass_names) {
+      for (const auto& p : names) {
         const auto it = std::find_if(m.passes.begin(), m.passes.end(), [&](const PassTime& t) { return t.pass == p; });
         csv << "," << (it == m.passes.end() ? "" : fmt(it->ms, 4)) << ","
             << (it == m.passes.end() ? "" : fmt(it->copy_ratio, 3));
@@ -209,72 +322,101 @@ bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& di
       for (const auto& ref : in.references) {
         const auto it =
             std::find_if(m.scores.begin(), m.scores.end(), [&](const Score& s) { return s.reference == ref; });
+        const bool mirror = ref == "mirror";
         if (it == m.scores.end()) {
-          csv << ",,,,,";
+          csv << (mirror ? ",,,,,,,," : ",,,,,");
           continue;
         }
         csv << "," << fmt(it->psnr, 3) << "," << fmt(it->ssim, 5) << "," << fmt(it->flip, 6) << ","
             << fmt(it->temporal, 6) << "," << fmt(it->pixel_share, 4);
+        if (mirror)
+          csv << "," << fmt(it->coverage, 4) << "," << fmt(it->covered_psnr, 3) << "," << fmt(it->covered_flip, 6);
       }
       csv << "\n";
-      results.push_back(to_json(r->combo, m));
     }
+  return csv.str();
+}
+
+std::string results_json(const ReportInput& in, const std::vector<const Row*>& rows,
+                         const std::vector<std::size_t>& front) {
   nlohmann::ordered_json doc;
   doc["tool"] = in.title;
   doc["command"] = in.command;
   doc["device"] = in.device;
+  doc["time"] = in.time;
   doc["graph"] = in.graph;
   doc["scene"] = in.scene;
   doc["cameras"] = in.cameras;
   doc["size"] = {in.size.width, in.size.height};
   doc["frames"] = in.frames;
+  doc["rounds"] = in.rounds;
   doc["copy_ms"] = num(in.copy_ms);
-  doc["copy"] = "a compute copy of an rgba16f image of the output's size, timed as the passes are";
+  doc["copy"] = in.time == "measured"
+                    ? "a compute copy of an rgba16f image of the output's size, timed as the passes are"
+                    : "the copy shader moving an rgba16f image of the output's size, modelled";
+  doc["interval"] = "95 %: percentile bootstrap of the median over the rounds (2000 resamples, fixed seed)";
   doc["references"] = in.references;
   doc["notes"] = in.notes;
   doc["combinations_planned"] = in.planned;
-  doc["combinations_done"] = std::count_if(in.rows.begin(), in.rows.end(),
-                                           [&](const Row& r) { return r.complete(in.cameras.size()); });
+  doc["combinations_done"] =
+      std::count_if(in.rows.begin(), in.rows.end(), [&](const Row& r) { return r.complete(in.cameras.size()); });
   if (!in.highlight.empty()) doc["chosen"] = in.highlight;
+  if (in.budget_ms) doc["budget_ms"] = *in.budget_ms;
   if (!in.summary.empty()) doc["summary"] = in.summary;
+  nlohmann::ordered_json f = nlohmann::ordered_json::array();
+  for (std::size_t i : front) f.push_back(rows[i]->combo.label());
+  doc["pareto_front"] = f;
+  nlohmann::ordered_json results = nlohmann::ordered_json::array();
+  for (const auto* r : rows)
+    for (const auto& m : r->per_camera) {
+      auto j = to_json(r->combo, m);
+      j.erase("record");
+      if (!r->aliases.empty()) j["same_graph_as"] = r->aliases;
+      results.push_back(j);
+    }
   doc["results"] = results;
-  if (!io::write_text_file(dir + "/results.csv", csv.str(), diags) ||
-      !io::write_text_file(dir + "/results.json",
-                             doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", diags))
-    return false;
+  return doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
 
-  // Plots: the whole frame, then each swept pass; x its GPU ms, y the error fg tune minimises.
+struct PlotFile {
+  std::string file, title;
+};
+
+// The whole frame, then each swept pass; x its GPU ms (with its interval), y the error fg tune minimises.
+std::vector<PlotFile> write_plots(const std::string& dir, const ReportInput& in, const std::vector<const Row*>& rows) {
   std::error_code ec;
   std::filesystem::create_directories(dir + "/plots", ec);
-  struct PlotFile {
-    std::string file, title;
-  };
   std::vector<PlotFile> plots;
   std::vector<std::string> subjects{""};
   for (const auto& p : in.swept_passes) subjects.push_back(p);
   for (const auto& subject : subjects) {
+    auto ms = [&](const Row& r) { return subject.empty() ? row_frame_ms(r) : row_pass_ms(r, subject); };
+    auto iv = [&](const Row& r) { return subject.empty() ? row_frame_interval(r) : row_pass_interval(r, subject); };
     std::vector<fg::bench::PlotPoint> pts;
+    int chosen = -1;
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      const double x = subject.empty() ? row_frame_ms(*rows[i]) : row_pass_ms(*rows[i], subject);
-      pts.push_back({x, row_error(*rows[i]), rows[i]->combo.label(), colour(i)});
+      const Interval v = iv(*rows[i]);
+      pts.push_back({ms(*rows[i]), row_error(*rows[i]), rows[i]->title(), colour(i), v.lo, v.hi});
+      if (!in.highlight.empty() && rows[i]->combo.label() == in.highlight) chosen = static_cast<int>(i);
     }
     if (pts.empty()) continue;
     fg::bench::PlotAxes axes;
-    axes.x_title = subject.empty() ? "whole frame, gpu ms" : "pass " + subject + ", gpu ms";
+    axes.x_title = (subject.empty() ? std::string("whole frame") : "pass " + subject) + ", gpu ms (" + in.time + ")";
     axes.y_title = "flip, mean over ground truths";
     axes.lower_is_better = true;
     axes.label_front = true;
-    axes.y_decimals = 4;
-    double xmax = 0;
-    for (const auto& p : pts)
-      if (std::isfinite(p.x)) xmax = std::max(xmax, p.x);
-    axes.x_decimals = xmax < 1 ? 3 : xmax < 10 ? 2 : 1;
+    axes.front = robust_front(rows, ms, iv);
+    axes.chosen = chosen;
+    if (subject.empty() && in.budget_ms) axes.budget = *in.budget_ms;
     const std::string file = "plots/" + (subject.empty() ? std::string("frame") : "pass_" + file_stem(subject)) + ".png";
     fg::bench::scatter_plot(dir + "/" + file, pts, axes);
     plots.push_back({file, subject.empty() ? "Whole frame" : "Pass " + subject});
   }
+  return plots;
+}
 
-  // report.html
+std::string report_html(const ReportInput& in, const std::vector<const Row*>& rows, const std::vector<PlotFile>& plots,
+                        const std::vector<std::size_t>& front, const std::string& dir) {
   std::ostringstream h;
   h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" << html_escape(in.title) << ": "
     << html_escape(in.graph) << "</title>\n<style>\n"
@@ -285,10 +427,11 @@ bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& di
        "padding:1px 4px}.meta{color:#555}\n</style></head><body>\n";
   h << "<h1>" << html_escape(in.title) << ": " << html_escape(in.graph) << "</h1>\n";
   h << "<p class=\"meta\"><code>" << html_escape(in.command) << "</code></p>\n";
-  h << "<p class=\"meta\">device " << html_escape(in.device) << "; scene " << html_escape(in.scene) << "; camera";
+  h << "<p class=\"meta\">device " << html_escape(in.device) << "; time " << html_escape(in.time) << "; scene "
+    << html_escape(in.scene) << "; camera";
   for (const auto& c : in.cameras) h << " " << html_escape(c);
-  h << "; " << in.size.width << "x" << in.size.height << "; " << in.frames
-    << " frames per measurement; same-bytes copy " << fmt(in.copy_ms, 3) << " ms; ground truth";
+  h << "; " << in.size.width << "x" << in.size.height << "; " << in.frames << " frames per run, " << in.rounds
+    << " round(s); same-bytes copy " << fmt(in.copy_ms, 4) << " ms; ground truth";
   for (const auto& r : in.references) h << " " << html_escape(r);
   h << "; " << rows.size() << " of " << in.planned << " combinations measured.</p>\n";
   for (const auto& s : in.summary) h << "<p><b>" << html_escape(s) << "</b></p>\n";
@@ -297,43 +440,53 @@ bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& di
     for (const auto& n : in.notes) h << "<li>" << html_escape(n) << "</li>\n";
     h << "</ul>\n";
   }
-  h << "<h2>Time against error</h2>\n<p>GPU time is the median over the timed frames (timestamps, passes "
-       "serialised); error is the mean FLIP against the ground truths, averaged over the camera paths. The grey "
-       "line joins the Pareto front: the settings no other beats on both; their numbers are the table's.</p>\n<div class=\"plots\">\n";
+  h << "<h2>Time against error</h2>\n<p>GPU time is the median over the rounds of each round's median over its timed "
+       "frames (measured: timestamps, passes serialised, rounds interleaved across the combinations; model: the cost "
+       "model's), with a 95 % interval (percentile bootstrap of the median over the rounds) as a bar; error is the "
+       "mean FLIP against the ground truths, averaged over the camera paths. The grey line joins the Pareto front: a "
+       "setting is on it only when it is faster, beyond both intervals, than every setting at least as accurate. "
+       "Numbers are the table's.</p>\n<div class=\"plots\">\n";
   for (const auto& p : plots) h << inline_png(dir + "/" + p.file, p.title + " (" + p.file + ")", "plot") << "\n";
   h << "</div>\n<h2>Results</h2>\n<p>Click a heading to sort. Crops (first camera path, last frame): output, "
        "ground truth, FLIP error map.</p>\n";
   h << "<table id=\"results\"><thead><tr><th data-type=\"number\">#</th>"
        "<th class=\"l\" data-type=\"text\">combination</th>"
-       "<th>frame ms</th><th>frame / copy</th>";
+       "<th>frame ms</th><th class=\"l\" data-type=\"text\">95 % interval</th><th>frame / copy</th><th>front</th>";
   for (const auto& p : in.swept_passes) h << "<th>" << html_escape(p) << " ms</th>";
   h << "<th>memory MiB</th>";
-  for (const auto& r : in.references)
+  for (const auto& r : in.references) {
     h << "<th>" << html_escape(r) << " PSNR dB</th><th>" << html_escape(r) << " SSIM</th><th>" << html_escape(r)
       << " FLIP</th><th>" << html_escape(r) << " temporal</th>";
+    if (r == "mirror") h << "<th>mirror coverage</th><th>covered PSNR dB</th><th>covered FLIP</th>";
+  }
   h << "<th class=\"l\" data-type=\"none\">crops</th></tr></thead>\n<tbody>\n";
   for (std::size_t ri = 0; ri < rows.size(); ++ri) {
     const Row* r = rows[ri];
     const std::string label = r->combo.label();
     h << "<tr class=\"row" << (label == in.highlight ? " chosen" : "") << "\"><td>" << ri + 1 << "</td><td class=\"l\">"
-      << html_escape(label)
-      << (label == in.highlight ? " (chosen)" : "") << "</td>";
-    const double frame = row_frame_ms(*r);
+      << html_escape(r->title()) << (label == in.highlight ? " (chosen)" : "") << "</td>";
     std::vector<double> ratios;  // against the copy of the run that measured each
     for (const auto& m : r->per_camera) ratios.push_back(m.copy_ms > 0 ? m.frame_ms / m.copy_ms : NAN);
-    h << "<td>" << fmt(frame, 3) << "</td><td>" << fmt(mean_finite(ratios), 2) << "</td>";
+    h << "<td>" << fmt(row_frame_ms(*r), 3) << "</td><td class=\"l\">" << interval_text(row_frame_interval(*r), 3)
+      << "</td><td>" << fmt(mean_finite(ratios), 2) << "</td><td>"
+      << (std::find(front.begin(), front.end(), ri) != front.end() ? "*" : "") << "</td>";
     for (const auto& p : in.swept_passes) h << "<td>" << fmt(row_pass_ms(*r, p), 3) << "</td>";
     std::vector<double> mem;
     for (const auto& m : r->per_camera) mem.push_back(static_cast<double>(m.memory_bytes) / (1024.0 * 1024.0));
     h << "<td>" << fmt(mean_finite(mem), 2) << "</td>";
     for (const auto& ref : in.references) {
-      std::vector<double> psnr, ssim, flip, temporal;
+      std::vector<double> psnr, ssim, flip, temporal, cov, cpsnr, cflip;
       for (const auto& m : r->per_camera)
         for (const auto& s : m.scores)
-          if (s.reference == ref)
+          if (s.reference == ref) {
             psnr.push_back(s.psnr), ssim.push_back(s.ssim), flip.push_back(s.flip), temporal.push_back(s.temporal);
+            cov.push_back(s.coverage), cpsnr.push_back(s.covered_psnr), cflip.push_back(s.covered_flip);
+          }
       h << "<td>" << fmt(mean_finite(psnr), 2) << "</td><td>" << fmt(mean_finite(ssim), 4) << "</td><td>"
         << fmt(mean_finite(flip), 5) << "</td><td>" << fmt(mean_finite(temporal), 5) << "</td>";
+      if (ref == "mirror")
+        h << "<td>" << fmt(mean_finite(cov), 3) << "</td><td>" << fmt(mean_finite(cpsnr), 2) << "</td><td>"
+          << fmt(mean_finite(cflip), 5) << "</td>";
     }
     h << "<td class=\"l crops\">";
     const auto& crops = r->per_camera.front().crops;
@@ -361,7 +514,21 @@ bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& di
        "  });\n"
        "});\n"
        "</script>\n</body></html>\n";
-  return io::write_text_file(dir + "/report.html", h.str(), diags);
+  return h.str();
+}
+
+}  // namespace
+
+bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& diags) {
+  std::vector<const Row*> rows;
+  for (const auto& r : in.rows)
+    if (!r.per_camera.empty()) rows.push_back(&r);
+  const auto front = robust_front(rows, row_frame_ms, row_frame_interval);
+  if (!io::write_text_file(dir + "/results.csv", results_csv(in, rows), diags) ||
+      !io::write_text_file(dir + "/results.json", results_json(in, rows, front), diags))
+    return false;
+  const auto plots = write_plots(dir, in, rows);
+  return io::write_text_file(dir + "/report.html", report_html(in, rows, plots, front, dir), diags);
 }
 
 }  // namespace fg::cli::bench

@@ -1,3 +1,6 @@
+// The bench session's setup: the graph and its roles, the references it is scored against and
+// their cache, the scene's camera paths, the device, the copy and the cost model; and what a
+// measurement's rounds summarise to. The runs themselves are in bench_measure.cpp.
 #include "tools/fg/bench_session.hpp"
 
 #include <algorithm>
@@ -10,21 +13,24 @@
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/plan.hpp"
-#include "framegraph/metrics/metrics.hpp"
+#include "framegraph/cost/gpu_model.hpp"
 #include "framegraph/registry/params.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/camera_path.hpp"
 #include "framegraph/scene/gltf_loader.hpp"
 #include "framegraph/scene/raycast.hpp"
 #include "framegraph/vk/check.hpp"
+#include "framegraph/vk/cost.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
+#include "framegraph/vk/plugin_host.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/dof/dof_lens.hpp"
-#include "passes/scene/reference.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/bench/bench_util.hpp"
+#include "tools/fg/bench_stats.hpp"
 #include "tools/fg/commands.hpp"
+#include "tools/fg/detail/bench_camera.hpp"
 
 namespace fg::cli::bench {
 
@@ -73,14 +79,32 @@ bool parse_reference_arg(const std::string& text, std::vector<ReferenceSpec>& ou
   return false;
 }
 
-struct Session::Camera {
-  scene::Runtime rt;
-  bool moving = false;
-  std::optional<std::vector<std::uint8_t>> output_mask;  // pixels the output is scored over
-  std::optional<std::vector<std::uint8_t>> mirror_mask;  // mirror pixels whose reflection is visible
-  int crop_x = -1, crop_y = -1, crop_w = 0, crop_h = 0;
-  bool ref_crop_written = false;
-};
+void Measurement::summarise() {
+  const std::size_t n = passes.size();
+  std::vector<double> frames, copies;
+  for (const auto& r : rounds) {
+    double sum = 0;
+    for (std::size_t i = 0; i < n && i < r.pass_ms.size(); ++i) sum += r.pass_ms[i];
+    frames.push_back(sum);
+    copies.push_back(r.copy_ms);
+  }
+  copy_ms = median_of(copies);
+  frame_ms = median_of(frames);
+  const Interval fi = median_interval(frames);
+  frame_lo = fi.lo;
+  frame_hi = fi.hi;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<double> v;
+    for (const auto& r : rounds)
+      if (i < r.pass_ms.size()) v.push_back(r.pass_ms[i]);
+    auto& p = passes[i];
+    p.ms = median_of(v);
+    const Interval pi = median_interval(v);
+    p.lo = pi.lo;
+    p.hi = pi.hi;
+    p.copy_ratio = copy_ms > 0 ? p.ms / copy_ms : NAN;
+  }
+}
 
 namespace {
 
@@ -127,23 +151,11 @@ bool take_out(GraphDesc& g, const std::string& pass) {
   return true;
 }
 
-// An image's channels as display values for the LDR metrics: rgba8 outputs are display values
-// already; linear ones are display-encoded.
-io::Image display(const io::Image& img, bool linear) { return linear ? metrics::display_encode(img) : img; }
-
-// The mean of `map`'s channel 0 over the pixels `mask` keeps (all when empty).
-double masked_mean(const io::Image& map, const std::vector<std::uint8_t>* mask) {
-  double sum = 0;
-  std::size_t n = 0;
-  const std::size_t px = std::size_t{map.width} * map.height;
-  for (std::size_t i = 0; i < px; ++i) {
-    if (mask && !(*mask)[i]) continue;
-    const double v = map.pixels[i * map.channels];
-    if (!std::isfinite(v)) continue;
-    sum += v;
-    ++n;
-  }
-  return n ? sum / static_cast<double>(n) : NAN;
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace
@@ -166,9 +178,23 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
     usage = true;
     return;
   }
+  if (!(o_.camera_speed > 0) || o_.camera_speed > 100) {
+    diags.error({}, "--camera-speed takes a factor in (0, 100]", "for example --camera-speed 4");
+    usage = true;
+    return;
+  }
+  if (o_.time == TimeSource::model && !cost::find_gpu_model(o_.gpu)) {
+    diags.error({}, "--gpu " + o_.gpu + " is not a GPU the cost model knows", "one of " + cost::gpu_model_ids());
+    usage = true;
+    return;
+  }
   auto g = yaml::load_graph_file(o_.graph_path, reg, diags);
   if (!g) return;
   base_ = std::move(*g);
+  for (const auto& s : o_.sets)
+    if (!apply_set(s, base_, reg_, diags, usage)) return;
+  if (!o_.sets.empty()) resolve_slot_layers(base_, reg_, diags, true);
+  if (diags.has_errors()) return;
   output_ = o_.output.empty() ? (base_.outputs.empty() ? "" : base_.outputs.front()) : o_.output;
   if (output_.empty() || !base_.find_resource(output_)) {
     diags.error({o_.graph_path, 0, 0}, "the resource to score ('" + output_ + "') is not in the graph",
@@ -269,6 +295,11 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
     if (r.kind == ReferenceSpec::Kind::ssaa && has_dof)
       notes_.push_back("ssaa on a graph with depth of field: the reference is a pinhole, so the blur counts as "
                        "error; lens:N is the ground truth of both");
+    if (r.kind == ReferenceSpec::Kind::mirror)
+      notes_.push_back(
+          "mirror coverage: the share of the mirror's pixels where the reflection's confidence is at least " +
+          std::to_string(kCoveredConfidence).substr(0, 3) +
+          "; covered PSNR and FLIP: the reflection divided by its confidence on those pixels");
   }
   std::vector<std::string> cams = o_.cameras;
   if (cams.empty()) cams.push_back(sc->default_camera_path);
@@ -280,31 +311,28 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
     }
     auto c = std::make_unique<Camera>();
     c->rt.scene = *sc;
-    c->rt.path = *path;
+    c->rt.path = path->at_speed(static_cast<float>(o_.camera_speed));
     c->moving = path->kind != scene::CameraPath::Kind::fixed;
     cams_.push_back(std::move(c));
     camera_names_.push_back(name);
   }
+  if (o_.camera_speed != 1.0)
+    notes_.push_back("the camera paths run at " + std::to_string(o_.camera_speed).substr(0, 4) + "x their speed");
   if (has_composite && !normal_.empty())
     notes_.push_back("the output is scored where the composite adds no reflection (roughness >= " +
                      std::to_string(fade_end_).substr(0, 4) + "): the references have no screen-space reflections");
   if (!build_reference_graph(diags)) return;
 
-  std::string graph_text;
-  {
-    std::ifstream in(o_.graph_path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    graph_text = ss.str();
-  }
   std::ostringstream id;
-  id << "graph " << hex(fnv1a(graph_text)) << "\nscene " << o_.scene;
+  id << "graph " << hex(fnv1a(file_text(o_.graph_path))) << "\nscene " << o_.scene;
   for (const auto& x : o_.scene_options) id << " " << x;
+  for (const auto& x : o_.sets) id << "\nset " << x;
   id << "\nsize " << size_.width << "x" << size_.height << "\noutput " << output_;
   identity_graph_ = id.str();  // what a reference depends on, besides its kind, camera and frame
   id << "\ncameras";
   for (const auto& c : camera_names_) id << " " << c;
-  id << "\nframes " << o_.frames << " warmup " << o_.warmup << " instances " << o_.instances << "\nreferences";
+  id << " speed " << o_.camera_speed;
+  id << "\nframes " << o_.frames << " warmup " << o_.warmup << "\ntime " << time_name() << "\nreferences";
   for (const auto& r : refs_) id << " " << r.name();
   identity_ = id.str();
 
@@ -313,28 +341,68 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
     vo.validation = o_.validate;
     vo.device = o_.device;
     ctx_ = std::make_unique<vk::Context>(vo);
-    // The same-bytes copy: an rgba16f image of the output's size, timed by its pass's timestamps
-    // like the passes it is compared with.
-    copy_ms_ = fg::bench::copy_timestamp_ms(*ctx_, Format::rgba16f, size_, std::max(30, o_.frames));
+    lib_ = std::make_unique<vk::PassLibrary>(passes::builtin_pass_library());
+    if (o_.plugins) o_.plugins->add_to(*lib_);
+    if (model()) {
+      modeller_ = std::make_unique<vk::CostModeller>(*cost::find_gpu_model(o_.gpu));
+    } else {
+      // The same-bytes copy: an rgba16f image of the output's size, timed by its pass's
+      // timestamps like the passes it is compared with, again in every round.
+      copy_lib_ = std::make_unique<vk::PassLibrary>();
+      Diagnostics cd;
+      vk::GpuGraphOptions go;
+      go.serialize_for_timing = true;
+      copy_graph_ = std::make_unique<vk::GpuGraph>(
+          *ctx_, fg::bench::copy_graph(true, Format::rgba16f, size_, *copy_lib_), *copy_lib_, go, cd);
+      if (!copy_graph_->ok()) {
+        diags.error({}, "the copy does not build: " + cd.format(), "");
+        return;
+      }
+    }
   } catch (const vk::Error& e) {
     diags.error({}, std::string("the device: ") + e.what(), "check `vulkaninfo --summary`");
     return;
   }
   ok_ = true;
-  // The first graph measured on a fresh device is slower (shader compiles, first touches of
-  // memory, caches): measure the graph as written once and drop it, so the first measurement is
-  // not penalised against the others. Its references are rendered and cached on the way.
-  if (!measure(Combination{}, 0, "", diags)) ok_ = false;
 }
 
 Session::~Session() {
   cache_.clear();
+  copy_graph_.reset();
   cams_.clear();
 }
 
-std::string Session::device_name() const { return ctx_ ? ctx_->device_name() : std::string(); }
+std::string Session::device_name() const {
+  if (!ctx_) return {};
+  if (!model()) return ctx_->device_name();
+  const cost::GpuModel* g = cost::find_gpu_model(o_.gpu);
+  return g->product + " (" + g->id + ", modelled; work counted on " + ctx_->device_name() + ")";
+}
+
+std::string Session::time_name() const { return model() ? "model " + o_.gpu : "measured"; }
 
 std::uint64_t Session::validation_errors() const { return ctx_ ? ctx_->validation_counts().errors : 0; }
+
+int Session::window(const Camera& cam) const { return cam.moving ? std::min(8, o_.frames) : 1; }
+
+double Session::time_copy() {
+  if (model()) {
+    if (copy_ms_ <= 0) copy_ms_ = modeller_->model({}, size_).copy_ms;
+    return copy_ms_;
+  }
+  vk::Runner run(*ctx_);
+  const auto& order = copy_graph_->plan().order;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < order.size(); ++i)
+    if (copy_graph_->plan().graph.passes[static_cast<std::size_t>(order[i])].name == "copy") at = i;
+  std::vector<double> ms;
+  const int frames = std::max(12, o_.frames);
+  for (int f = 0; f < frames + 3; ++f) {
+    run.run_frame(*copy_graph_, static_cast<std::uint64_t>(f));
+    if (f >= 3) ms.push_back(copy_graph_->pass_milliseconds()[at]);
+  }
+  return copy_ms_ = median_of(ms);
+}
 
 bool Session::build_reference_graph(Diagnostics& diags) {
   ref_graph_ = base_;
@@ -371,8 +439,45 @@ bool check_setting(const GraphDesc& graph, const Registry& reg, const Setting& s
   return apply_set(s.text(), g, reg, diags, usage, "--sweep");
 }
 
+std::optional<GraphDesc> Session::graph_for(const Combination& c, bool keep_scored, Diagnostics& diags) const {
+  GraphDesc g = base_;
+  bool usage = false;
+  for (const auto& s : c.settings)
+    if (!apply_set(s.text(), g, reg_, diags, usage)) return std::nullopt;
+  if (!c.settings.empty()) resolve_slot_layers(g, reg_, diags, true);
+  if (diags.has_errors()) return std::nullopt;
+  if (keep_scored) {
+    // What the scores read must survive the frame.
+    const bool mirror = std::any_of(refs_.begin(), refs_.end(),
+                                    [](const ReferenceSpec& r) { return r.kind == ReferenceSpec::Kind::mirror; });
+    const bool masked = has_composite_ && !normal_.empty();
+    for (const std::string& r :
+         {mirror ? reflection_ : std::string(), mirror ? depth_ : std::string(), masked ? normal_ : std::string()})
+      if (!r.empty() && std::find(g.outputs.begin(), g.outputs.end(), r) == g.outputs.end()) g.outputs.push_back(r);
+  }
+  return g;
+}
+
+std::optional<std::string> Session::signature(const Combination& c, Diagnostics& diags) const {
+  auto g = graph_for(c, false, diags);
+  if (!g) return std::nullopt;
+  std::ostringstream s;
+  Diagnostics scratch;
+  for (const auto& p : g->passes) {
+    s << p.name << " " << p.type.str() << ":";
+    if (const PassType* t = reg_.find(p.type))
+      for (const auto& [k, v] : bind_params(*t, p.name, p.params, p.loc, scratch))
+        s << " " << k << "=" << param_to_string(v);
+    s << "\n";
+  }
+  for (const auto& r : g->resources)
+    s << r.name.str() << " " << to_string(r.format) << " " << r.layers << " " << r.mips << "\n";
+  return s.str();
+}
+
 std::string Session::ref_key(const ReferenceSpec& spec, std::size_t camera, std::uint64_t frame) const {
-  return identity_graph_ + "\n" + spec.name() + "\n" + camera_names_[camera] + "\nframe " + std::to_string(frame);
+  return identity_graph_ + "\n" + spec.name() + "\n" + camera_names_[camera] + " speed " +
+         std::to_string(o_.camera_speed) + "\nframe " + std::to_string(frame);
 }
 
 const io::Image* Session::reference(const ReferenceSpec& spec, std::size_t camera, std::uint64_t frame,
@@ -388,6 +493,7 @@ const io::Image* Session::reference(const ReferenceSpec& spec, std::size_t camer
       return &(cache_[key] = std::move(*img));
     }
   }
+  if (stopped()) return nullptr;
   auto& rt = cams_[camera]->rt;
   std::optional<io::Image> img;
   if (spec.kind == ReferenceSpec::Kind::ssaa) {
@@ -419,285 +525,57 @@ const io::Image* Session::reference(const ReferenceSpec& spec, std::size_t camer
   return &(cache_[key] = std::move(*img));
 }
 
-void Session::choose_crop(const io::Image& err, std::size_t camera) {
-  Camera& c = *cams_[camera];
-  c.crop_w = static_cast<int>(std::min<std::uint32_t>(size_.width, std::max<std::uint32_t>(64, size_.width / 3)));
-  c.crop_h = static_cast<int>(std::min<std::uint32_t>(size_.height, std::max<std::uint32_t>(48, size_.height / 3)));
-  // The window with the most error, on a grid of quarter-crop steps.
-  double best = -1;
-  const int sw = std::max(1, c.crop_w / 4), sh = std::max(1, c.crop_h / 4);
-  for (int y = 0; y + c.crop_h <= static_cast<int>(err.height); y += sh)
-    for (int x = 0; x + c.crop_w <= static_cast<int>(err.width); x += sw) {
-      double sum = 0;
-      for (int j = y; j < y + c.crop_h; j += 2)
-        for (int i = x; i < x + c.crop_w; i += 2) {
-          const double v = err.pixels[(static_cast<std::size_t>(j) * err.width + static_cast<std::size_t>(i)) *
-                                      err.channels];
-          if (std::isfinite(v)) sum += v;
-        }
-      if (sum > best) best = sum, c.crop_x = x, c.crop_y = y;
-    }
-  if (c.crop_x < 0) c.crop_x = c.crop_y = 0;
-}
-
-namespace {
-
-io::Image8 crop8(const io::Image& img, int x0, int y0, int w, int h, bool linear) {
-  const io::Image d = display(img, linear);
-  io::Image8 out{static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h), 3,
-                 std::vector<std::uint8_t>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3)};
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int k = 0; k < 3; ++k) {
-        const std::size_t src = (static_cast<std::size_t>(y0 + y) * d.width + static_cast<std::size_t>(x0 + x)) *
-                                    d.channels +
-                                static_cast<std::size_t>(std::min<std::uint32_t>(static_cast<std::uint32_t>(k),
-                                                                                 d.channels - 1));
-        const float v = d.pixels[src];
-        out.pixels[(static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 3 +
-                   static_cast<std::size_t>(k)] =
-            static_cast<std::uint8_t>(std::lround(std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f) * 255.0f));
-      }
-  return out;
-}
-
-io::Image8 crop_heat(const io::Image& map, int x0, int y0, int w, int h) {
-  io::Image sub{static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h), 1,
-                std::vector<float>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h))};
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      sub.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
-          map.pixels[(static_cast<std::size_t>(y0 + y) * map.width + static_cast<std::size_t>(x0 + x)) * map.channels];
-  return metrics::heat_map(sub);
-}
-
-io::Image readback_image(const vk::Readback& r) {
-  return r.format == Format::rgba8 ? passes::display_image(r) : passes::hdr_image(r);
-}
-
-}  // namespace
-
-std::optional<Measurement> Session::measure(const Combination& combo, std::size_t camera, const std::string& crop_stem,
-                                            Diagnostics& diags) {
-  GraphDesc g = base_;
-  bool usage = false;
-  for (const auto& s : combo.settings)
-    if (!apply_set(s.text(), g, reg_, diags, usage)) return std::nullopt;
-  if (!combo.settings.empty()) resolve_slot_layers(g, reg_, diags, true);
-  if (diags.has_errors()) return std::nullopt;
-  Measurement m;
-  m.camera = camera_names_[camera];
-  m.copy_ms = copy_ms_;
-  {
-    CompileOptions co;
-    co.output_size = size_;
-    Diagnostics scratch;
-    const CompiledGraph plan = compile(g, co, scratch);
-    m.memory_bytes = plan.memory.aliased_bytes;
-  }
-  // What the scores read must survive the frame.
-  const bool mirror = std::any_of(refs_.begin(), refs_.end(),
-                                  [](const ReferenceSpec& r) { return r.kind == ReferenceSpec::Kind::mirror; });
-  const bool masked = has_composite_ && !normal_.empty();
-  for (const std::string& r : {mirror ? reflection_ : std::string(), mirror ? depth_ : std::string(),
-                               masked ? normal_ : std::string()})
-    if (!r.empty() && std::find(g.outputs.begin(), g.outputs.end(), r) == g.outputs.end()) g.outputs.push_back(r);
-
+const std::pair<io::Image, std::vector<std::uint8_t>>* Session::mirror(std::size_t camera, std::uint64_t frame,
+                                                                       const std::vector<float>& depth,
+                                                                       Diagnostics& diags) {
+  const std::string key = ref_key({ReferenceSpec::Kind::mirror, 1}, camera, frame);
+  if (const auto it = mirror_cache_.find(key); it != mirror_cache_.end()) return &it->second;
   Camera& cam = *cams_[camera];
-  vk::GpuGraphOptions go;
-  go.compile.output_size = size_;
-  go.user = &cam.rt;
-  go.serialize_for_timing = true;
-  go.scene_facts = SceneFacts{scene::smoothest_roughness(cam.rt.scene)};
-  const auto lib = passes::builtin_pass_library();
-  const int frames = o_.frames;
-  const int window = cam.moving ? std::min(8, frames) : 1;
-  std::vector<io::Image> tests;
-  std::optional<vk::Readback> reflection, depth, normal;
-  // The graph is built and run `instances` times: on lavapipe one instance of a graph can run a
-  // pass several times slower than the next one for its whole life (rasteriser threads, memory
-  // placement), so each pass keeps the lowest of the instances' medians. The last instance's
-  // frames are the ones scored (the output does not depend on the instance).
-  std::vector<double> best;  // per pass, in schedule order
-  std::vector<double> frame_sums;
-  std::vector<std::string> names, types, bypassed;
-  const int instances = std::max(1, o_.instances);
-  for (int inst = 0; inst < instances; ++inst) {
-    const bool scored = inst == instances - 1;
-    vk::GpuGraph gpu(*ctx_, g, lib, go, diags);
-    if (!gpu.ok()) return std::nullopt;
-    const auto& plan = gpu.plan();
-    vk::Runner run(*ctx_);
-    std::vector<std::vector<double>> per_pass(plan.order.size());
-    std::vector<double> sums;
-    for (int f = 0; f < frames; ++f) {
-      if (o_.stop && o_.stop->load()) {
-        diags.error({}, "interrupted", "");
-        return std::nullopt;
-      }
-      run.run_frame(gpu, static_cast<std::uint64_t>(f));
-      if (f >= o_.warmup) {
-        const auto ms = gpu.pass_milliseconds();
-        double sum = 0;
-        for (std::size_t i = 0; i < ms.size() && i < per_pass.size(); ++i) per_pass[i].push_back(ms[i]), sum += ms[i];
-        sums.push_back(sum);
-      }
-      if (!scored) continue;
-      if (f >= frames - window) {
-        auto r = gpu.read(output_, static_cast<std::uint64_t>(f));
-        if (!r) {
-          diags.error({}, "cannot read back '" + output_ + "'", "");
-          return std::nullopt;
-        }
-        tests.push_back(readback_image(*r));
-      }
-      if (f == frames - 1) {
-        if (mirror) {
-          reflection = gpu.read(reflection_, static_cast<std::uint64_t>(f));
-          depth = gpu.read(depth_, static_cast<std::uint64_t>(f));
-        }
-        if (masked) normal = gpu.read(normal_, static_cast<std::uint64_t>(f));
-      }
-    }
-    if (inst == 0) {
-      for (const int p : plan.order) {
-        names.push_back(plan.graph.passes[static_cast<std::size_t>(p)].name);
-        types.push_back(plan.graph.passes[static_cast<std::size_t>(p)].type);
-      }
-      best.assign(per_pass.size(), INFINITY);
-    }
-    for (std::size_t i = 0; i < per_pass.size() && i < best.size(); ++i)
-      best[i] = std::min(best[i], fg::bench::median(per_pass[i]));
-    // The noise of the instance whose frames were fastest.
-    if (frame_sums.empty() || fg::bench::median(sums) < fg::bench::median(frame_sums)) frame_sums = sums;
-    if (scored) bypassed = gpu.bypassed();
+  const scene::FrameCamera main = cam.rt.drawn.cur;  // the frame just measured
+  auto it = mirror_refs_.find(key);
+  if (it == mirror_refs_.end()) {
+    if (stopped()) return nullptr;
+    auto mr = passes::render_mirror_reference(*ctx_, base_, lit_, cam.rt, frame, size_, diags);
+    if (!mr) return nullptr;
+    ++rendered_;
+    it = mirror_refs_.emplace(key, std::move(*mr)).first;
   }
-  const std::uint64_t last = static_cast<std::uint64_t>(frames - 1);
-  // The frame: the sum of the passes' times (a spike in one pass of one frame does not move it,
-  // as it moves the median of the frames' sums); its noise: a robust sigma of those sums.
-  {
-    const double sums = fg::bench::median(frame_sums);
-    std::vector<double> dev;
-    for (double x : frame_sums) dev.push_back(std::abs(x - sums));
-    m.frame_noise_ms = 1.4826 * fg::bench::median(dev);
-  }
-  for (std::size_t i = 0; i < best.size(); ++i) {
-    PassTime t{names[i], types[i], best[i], 0};
-    t.copy_ratio = copy_ms_ > 0 ? t.ms / copy_ms_ : NAN;
-    m.frame_ms += t.ms;
-    m.passes.push_back(t);
-  }
+  auto mask = scene::mirror_mask(depth, main, it->second.depth, it->second.camera, *cam.rt.scene.mirror_plane, size_);
+  auto& entry = mirror_cache_[key];
+  entry = {std::move(it->second.color), std::move(mask)};
+  mirror_refs_.erase(it);
+  return &entry;
+}
 
-  // Where the output is scored: away from the reflections the references lack.
-  if (masked && !cam.output_mask && normal && normal->format == Format::rgba16f) {
-    const io::Image n = passes::hdr_image(*normal);
-    std::vector<std::uint8_t> keep(std::size_t{n.width} * n.height);
-    for (std::size_t i = 0; i < keep.size(); ++i) {
-      const float* px = &n.pixels[i * 4];
-      const bool surface = px[0] * px[0] + px[1] * px[1] + px[2] * px[2] > 0.0f;
-      keep[i] = !surface || px[3] >= static_cast<float>(fade_end_);
-    }
-    cam.output_mask = std::move(keep);
-  }
-  const std::vector<std::uint8_t>* mask = cam.output_mask ? &*cam.output_mask : nullptr;
-  const bool linear = output_format_ == Format::rgba16f;
-  io::Image last_map;
-  const io::Image* last_ref = nullptr;
-  for (const auto& spec : refs_) {
-    Score s;
-    s.reference = spec.name();
-    if (spec.kind == ReferenceSpec::Kind::mirror) {
-      s.resource = reflection_;
-      s.ssim = s.temporal = NAN;
-      if (!reflection || !depth || reflection->format != Format::rgba16f || depth->format != Format::d32f) {
-        diags.error({}, "cannot read back '" + reflection_ + "' (rgba16f) and '" + depth_ + "' (d32f)", "");
-        return std::nullopt;
-      }
-      const std::string key = ref_key(spec, camera, last);
-      if (!mirror_cache_.count(key)) {
-        const scene::FrameCamera main = cam.rt.drawn.cur;
-        auto mr = passes::render_mirror_reference(*ctx_, base_, lit_, cam.rt, last, size_, diags);
-        if (!mr) return std::nullopt;
-        std::vector<float> z(depth->bytes.size() / 4);
-        std::memcpy(z.data(), depth->bytes.data(), depth->bytes.size());
-        auto mm = scene::mirror_mask(z, main, mr->depth, mr->camera, *cam.rt.scene.mirror_plane, depth->extent);
-        mirror_cache_[key] = {std::move(mr->color), std::move(mm)};
-        ++rendered_;
-      }
-      const auto& [truth, mm] = mirror_cache_[key];
-      const io::Image test = passes::hdr_image(*reflection);
-      std::size_t count = 0;
-      for (auto v : mm) count += v != 0;
-      s.pixel_share = static_cast<double>(count) / static_cast<double>(std::max<std::size_t>(mm.size(), 1));
-      s.psnr = metrics::psnr_masked(metrics::display_encode(truth), metrics::display_encode(test), mm);
-      io::Image map;
-      metrics::hdr_flip(truth, test, 67.0, &map);
-      s.flip = masked_mean(map, &mm);
-      m.scores.push_back(s);
-      continue;
-    }
-    s.resource = output_;
-    std::vector<io::Image> refs, scored;
-    for (int k = 0; k < window; ++k) {
-      const std::uint64_t f = last + 1 - static_cast<std::uint64_t>(window) + static_cast<std::uint64_t>(k);
-      const io::Image* r = reference(spec, camera, f, diags);
-      if (!r) return std::nullopt;
-      if (r->width != tests[static_cast<std::size_t>(k)].width || r->height != tests[static_cast<std::size_t>(k)].height) {
-        diags.error({}, "the reference and the output differ in size", "");
-        return std::nullopt;
-      }
-      io::Image t = tests[static_cast<std::size_t>(k)];
-      if (mask)  // pixels not scored take the reference's values
-        for (std::size_t i = 0; i < mask->size(); ++i)
-          if (!(*mask)[i])
-            for (std::uint32_t ch = 0; ch < t.channels && ch < r->channels; ++ch)
-              t.pixels[i * t.channels + ch] = r->pixels[i * r->channels + ch];
-      refs.push_back(display(*r, linear));
-      scored.push_back(display(t, linear));
-      if (k == window - 1) {
-        io::Image map;
-        if (linear)
-          metrics::hdr_flip(*r, t, 67.0, &map);
-        else
-          metrics::flip(*r, t, 67.0, &map);
-        s.flip = masked_mean(map, mask);
-        last_map = std::move(map);
-        last_ref = r;
+bool Session::prepare_references(Diagnostics& diags) {
+  int total = 0, done = 0;
+  for (std::size_t c = 0; c < cams_.size(); ++c)
+    for (const auto& spec : refs_) total += spec.kind == ReferenceSpec::Kind::mirror ? 1 : window(*cams_[c]);
+  const std::uint64_t last = static_cast<std::uint64_t>(o_.frames - 1);
+  for (std::size_t c = 0; c < cams_.size(); ++c)
+    for (const auto& spec : refs_) {
+      const int n = spec.kind == ReferenceSpec::Kind::mirror ? 1 : window(*cams_[c]);
+      for (int k = 0; k < n; ++k) {
+        const std::uint64_t f = last + 1 - static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(k);
+        if (stopped()) return false;
+        if (o_.on_reference)
+          o_.on_reference(spec.name() + " " + camera_names_[c] + " frame " + std::to_string(f), done, total);
+        if (spec.kind == ReferenceSpec::Kind::mirror) {
+          const std::string key = ref_key(spec, c, f);
+          if (!mirror_refs_.count(key) && !mirror_cache_.count(key)) {
+            auto mr = passes::render_mirror_reference(*ctx_, base_, lit_, cams_[c]->rt, f, size_, diags);
+            if (!mr) return false;
+            ++rendered_;
+            mirror_refs_.emplace(key, std::move(*mr));
+          }
+        } else if (!reference(spec, c, f, diags)) {
+          return false;
+        }
+        ++done;
       }
     }
-    if (mask) {
-      std::size_t count = 0;
-      for (auto v : *mask) count += v != 0;
-      s.pixel_share = static_cast<double>(count) / static_cast<double>(std::max<std::size_t>(mask->size(), 1));
-      s.psnr = metrics::psnr_masked(refs.back(), scored.back(), *mask);
-    } else {
-      s.psnr = metrics::psnr(refs.back(), scored.back());
-    }
-    s.ssim = metrics::ssim(refs.back(), scored.back());
-    s.temporal = cam.moving && window >= 2 ? metrics::temporal_error(scored, refs) : NAN;
-    m.scores.push_back(s);
-  }
-
-  // Crops of the last frame: output, the first reference, the error map, from the same window.
-  if (!crop_stem.empty() && !o_.crops_dir.empty() && last_ref) {
-    if (cam.crop_x < 0) choose_crop(last_map, camera);
-    std::error_code ec;
-    std::filesystem::create_directories(o_.crops_dir, ec);
-    Diagnostics scratch;
-    const std::string out = crop_stem + "_out.png", err = crop_stem + "_err.png";
-    const std::string ref = "ref_" + std::to_string(camera) + ".png";
-    io::write_png(o_.crops_dir + "/" + out, crop8(tests.back(), cam.crop_x, cam.crop_y, cam.crop_w, cam.crop_h, linear),
-                  scratch);
-    io::write_png(o_.crops_dir + "/" + err, crop_heat(last_map, cam.crop_x, cam.crop_y, cam.crop_w, cam.crop_h),
-                  scratch);
-    if (!std::filesystem::exists(o_.crops_dir + "/" + ref, ec) || !cam.ref_crop_written)
-      io::write_png(o_.crops_dir + "/" + ref, crop8(*last_ref, cam.crop_x, cam.crop_y, cam.crop_w, cam.crop_h, linear),
-                    scratch);
-    cam.ref_crop_written = true;
-    if (!scratch.has_errors()) m.crops = {out, ref, err};
-  }
-  for (const auto& b : bypassed) diags.warning({}, "pass '" + b + "' ran as a bypass", "");
-  return m;
+  if (o_.on_reference && total > 0) o_.on_reference("", done, total);
+  return true;
 }
 
 }  // namespace fg::cli::bench

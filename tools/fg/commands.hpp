@@ -69,15 +69,20 @@ struct BenchArgs {
   std::string scene = "room";
   std::vector<std::string> scene_options;
   std::vector<std::string> cameras;
+  double camera_speed = 1.0;  ///< multiplies the camera paths' rates
   std::string size = "320x180";
   int frames = 16;
   std::vector<std::string> references;  ///< auto (default), ssaa:N, lens:N, mirror
   std::string output;                   ///< the resource scored (default: the graph's first output)
+  std::vector<std::string> sets;        ///< `pass.param=value` applied to the graph as written
   std::string out = "bench";
   bool fresh = false;  ///< discard the results in `out` instead of resuming them
-  int repeat = 2;      ///< times each graph is built and run; each pass keeps its lowest median
+  int repeat = 3;      ///< measured time: rounds, each graph built and timed once per round, interleaved
+  std::string time = "measured";  ///< measured (timestamps on this device) or model (the cost model)
+  std::string gpu = "navi21";     ///< the GPU model for --time model
   std::string device;
   bool validate = false;
+  const vk::PluginHost* plugins = nullptr;  ///< loaded plugins, whose implementations join the pass library
 };
 
 /// `fg tune`.

@@ -120,9 +120,20 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     c->add_flag("--fresh", b.fresh, "discard the results already in --out instead of resuming them");
     c->add_option("--repeat", b.repeat,
-                  "build and run each graph this many times, 1..10; each pass keeps the lowest of its medians (one "
-                  "instance of a graph can run a pass several times slower for its whole life on lavapipe)")
-        ->check(CLI::Range(1, 10))
+                  "measured time: rounds, 1..20; each graph is built and timed once per round, the rounds "
+                  "interleaved across the combinations (A B C A B C ...), and a pass's time is the median over the "
+                  "rounds with a 95 % interval")
+        ->check(CLI::Range(1, 20))
+        ->capture_default_str();
+    c->add_option("--time", b.time,
+                  "measured (GPU timestamps on this device, noisy on a CPU driver) or model (each pass's modelled time "
+                  "on --gpu, the same on every run; see fg cost)")
+        ->check(CLI::IsMember({"measured", "model"}))
+        ->capture_default_str();
+    c->add_option("--gpu", b.gpu, "with --time model: navi21, navi10, navi23, gfx1100, vega10 or polaris10")
+        ->capture_default_str();
+    c->add_option("--set", b.sets, "override a param of the graph as written: pass.param=value (repeatable)");
+    c->add_option("--camera-speed", b.camera_speed, "run the camera paths this many times as fast, (0, 100]")
         ->capture_default_str();
     c->add_option("--device", b.device, "pick the device whose name contains this");
     c->add_flag("--validate", b.validate, "enable the Vulkan validation layer");
@@ -132,6 +143,7 @@ int main(int argc, char** argv) {
       "bench", "measure what each setting of a graph costs (GPU ms per pass, against a copy) and what it gets right "
                "(PSNR, SSIM, FLIP, temporal error against a ground truth); writes report.html");
   bench_options(bench_cmd, bench);
+  plugin_options(bench_cmd);
   bench_cmd->add_option("--sweep", bench.sweeps,
                         "PASS.PARAM=V1,V2,... (repeatable), or PASS.PARAM for the values the param's schema sweeps");
   bool grid = false;
@@ -145,6 +157,7 @@ int main(int argc, char** argv) {
       "tune", "pick the least-error settings of the graph's quality knobs whose frame fits a GPU time budget; "
               "writes tuned.yaml and report.html (exit 3 when the budget is not met)");
   bench_options(tune_cmd, tune);
+  plugin_options(tune_cmd);
   tune_cmd->add_option("--budget-ms", tune.budget_ms, "frame time budget, GPU milliseconds on this device")
       ->required()
       ->check(CLI::PositiveNumber);
@@ -223,10 +236,14 @@ int main(int argc, char** argv) {
                             : *validate_cmd ? val.graph
                             : *run_cmd      ? run.graph
                             : *cost_cmd     ? cost.graph
+                            : *bench_cmd    ? bench.graph
+                            : *tune_cmd     ? tune.graph
                                             : "";
   if (!fg::cli::load_plugins(plugins, reg, plugin_paths, graph, allow_plugins)) return fg::cli::kExitInvalid;
   run.plugins = &plugins;
   cost.plugins = &plugins;
+  bench.plugins = &plugins;
+  tune.plugins = &plugins;
   if (*plan_cmd) return fg::cli::run_plan(plan, reg, false);
   if (*validate_cmd) return fg::cli::run_plan(val, reg, true);
   if (*passes_cmd) return fg::cli::run_passes(passes, reg);

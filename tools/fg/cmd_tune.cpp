@@ -1,0 +1,394 @@
+// `fg tune`: the least-error settings of the graph's quality knobs whose frame fits a GPU time
+// budget, by coordinate descent over the knobs, each knob's values measured together in
+// interleaved rounds; writes tuned.yaml and the report. Exit 3 when the budget is not met.
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "framegraph/core/compile.hpp"
+#include "framegraph/core/plan.hpp"
+#include "framegraph/io/file.hpp"
+#include "framegraph/registry/params.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "tools/fg/bench_driver.hpp"
+#include "tools/fg/commands.hpp"
+#include "tools/fg/sweep.hpp"
+
+namespace fg::cli {
+namespace {
+
+using bench::Axis;
+using bench::Combination;
+using bench::Row;
+
+std::string fmt_ms(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", ms);
+  return buf;
+}
+
+// The tuned graph: the source file's YAML with the chosen params set, a comment on each.
+std::optional<std::string> tuned_yaml(
+    const std::string& path,
+    const std::map<std::string, std::map<std::string, std::pair<std::string, std::string>>>& changes,
+    const std::vector<std::string>& header, Diagnostics& diags) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    diags.error({path, 0, 0}, std::string("cannot re-read the graph: ") + e.what(), "");
+    return std::nullopt;
+  }
+  YAML::Emitter e;
+  for (const auto& h : header) e << YAML::Comment(h) << YAML::Newline;
+  e << YAML::BeginMap;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    e << YAML::Key << key << YAML::Value;
+    if (key != "passes" || !kv.second.IsSequence()) {
+      e << kv.second;
+      continue;
+    }
+    e << YAML::BeginSeq;
+    for (const auto& pass : kv.second) {
+      const std::string name = pass["name"] ? pass["name"].as<std::string>() : "";
+      const auto ch = changes.find(name);
+      if (ch == changes.end()) {
+        e << pass;
+        continue;
+      }
+      e << YAML::Block << YAML::BeginMap;
+      bool wrote_params = false;
+      auto emit_params = [&](const YAML::Node* params) {
+        e << YAML::Key << "params" << YAML::Value << YAML::Block << YAML::BeginMap;
+        std::set<std::string> done;
+        if (params)
+          for (const auto& pk : *params) {
+            const std::string pname = pk.first.as<std::string>();
+            e << YAML::Key << pname << YAML::Value;
+            if (const auto it = ch->second.find(pname); it != ch->second.end()) {
+              e << YAML::Load(it->second.first) << YAML::Comment(it->second.second);
+              done.insert(pname);
+            } else {
+              e << pk.second;
+            }
+          }
+        for (const auto& [pname, v] : ch->second)
+          if (!done.count(pname))
+            e << YAML::Key << pname << YAML::Value << YAML::Load(v.first) << YAML::Comment(v.second);
+        e << YAML::EndMap;
+        wrote_params = true;
+      };
+      for (const auto& pk : pass) {
+        const std::string k = pk.first.as<std::string>();
+        if (k == "params") {
+          emit_params(&pk.second);
+          continue;
+        }
+        e << YAML::Key << k << YAML::Value << pk.second;
+        if (k == "type" && !pass["params"]) emit_params(nullptr);
+      }
+      if (!wrote_params) emit_params(nullptr);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  if (!e.good()) {
+    diags.error({path, 0, 0}, std::string("cannot write the tuned graph: ") + e.GetLastError(), "");
+    return std::nullopt;
+  }
+  return std::string(e.c_str()) + "\n";
+}
+
+// The knobs to tune: every quality knob of every pass the compiled graph runs, or those --knob
+// names; values the pass's checks refuse in this graph are left out, and said so.
+std::vector<Axis> tune_axes(const TuneArgs& args, const GraphDesc& g, const Registry& reg, Extent2D size,
+                            std::vector<std::string>& left_out, Diagnostics& diags) {
+  std::vector<std::string> running;
+  {
+    CompileOptions co;
+    co.output_size = size;
+    Diagnostics scratch;
+    const CompiledGraph plan = compile(g, co, scratch);
+    for (int p : plan.order) running.push_back(plan.graph.passes[static_cast<std::size_t>(p)].name);
+  }
+  std::vector<Axis> axes;
+  for (const auto& p : g.passes) {
+    if (std::find(running.begin(), running.end(), p.name) == running.end()) continue;
+    const PassType* t = reg.find(p.type);
+    if (!t) continue;
+    for (const auto& ps : t->params) {
+      if (ps.sweep.empty()) continue;
+      Axis a{p.name, ps.name, {}};
+      for (const auto& v : ps.sweep) a.values.push_back(param_to_string(v));
+      if (!args.knobs.empty() && std::find(args.knobs.begin(), args.knobs.end(), a.name()) == args.knobs.end())
+        continue;
+      axes.push_back(std::move(a));
+    }
+  }
+  for (const auto& k : args.knobs)
+    if (std::none_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.name() == k; }))
+      diags.error({}, "--knob " + k + " is not a quality knob of a pass this graph runs",
+                  "fg passes TYPE lists a type's knobs");
+  if (axes.empty() && !diags.has_errors())
+    diags.error({}, "the graph has no quality knobs to tune", "fg passes lists the knobs of each pass type");
+  for (auto& a : axes) {
+    std::vector<std::string> kept;
+    for (const auto& v : a.values) {
+      Diagnostics vd;
+      if (bench::check_setting(g, reg, {a.pass, a.param, v}, vd)) {
+        kept.push_back(v);
+        continue;
+      }
+      std::string why;
+      for (const auto& item : vd.items())
+        if (item.severity == Severity::error && why.empty()) why = item.message;
+      left_out.push_back(a.name() + "=" + v + " (" + why + ")");
+    }
+    a.values = std::move(kept);
+    const std::string cur = bench::current_value(g, reg, a.pass, a.param);
+    if (std::find(a.values.begin(), a.values.end(), cur) == a.values.end()) a.values.insert(a.values.begin(), cur);
+  }
+  return axes;
+}
+
+// How a measured configuration stands against the budget: 0 its whole interval is within it, 1
+// only its median is (within the noise), 2 it is over.
+int standing(const Row& r, double budget) {
+  const bench::Interval i = bench::row_frame_interval(r);
+  if (std::isfinite(i.hi) && i.hi <= budget) return 0;
+  return bench::row_frame_ms(r) <= budget ? 1 : 2;
+}
+
+// The better of two configurations: the one that stands better against the budget; among those
+// within it the one with less error, then the faster; among those over it the faster.
+bool better(const Row& a, const Row& b, double budget) {
+  const int sa = standing(a, budget), sb = standing(b, budget);
+  if (sa != sb) return sa < sb;
+  if (sa == 2) return bench::row_frame_ms(a) < bench::row_frame_ms(b);
+  const double ea = bench::row_error(a), eb = bench::row_error(b);
+  if (ea != eb) return ea < eb;
+  return bench::row_frame_ms(a) < bench::row_frame_ms(b);
+}
+
+std::string interval_ms(const Row& r) {
+  const bench::Interval i = bench::row_frame_interval(r);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.4g ms (95 %% interval %.4g to %.4g)", bench::row_frame_ms(r), i.lo, i.hi);
+  return buf;
+}
+
+}  // namespace
+
+int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
+  if (!(args.budget_ms > 0) || !std::isfinite(args.budget_ms)) {
+    std::cerr << "fg: --budget-ms takes a positive number of milliseconds\n";
+    return kExitUsage;
+  }
+  Diagnostics diags;
+  // The knobs are checked against the graph before any device work or any file is written.
+  auto loaded = yaml::load_graph_file(args.graph, reg, diags);
+  if (!loaded) {
+    std::cerr << diags.format() << args.graph << ": " << diags.error_count() << " error(s)\n";
+    return kExitInvalid;
+  }
+  GraphDesc g = *loaded;
+  bool usage = false;
+  for (const auto& s : args.sets) apply_set(s, g, reg, diags, usage);
+  if (diags.has_errors()) {
+    std::cerr << diags.format();
+    return usage ? kExitUsage : kExitInvalid;
+  }
+  Extent2D size{320, 180};
+  if (!parse_size(args.size, size)) {
+    std::cerr << "fg: --size takes WIDTHxHEIGHT, for example 320x180 (got '" << args.size << "')\n";
+    return kExitUsage;
+  }
+  std::vector<std::string> left_out;
+  auto axes = tune_axes(args, g, reg, size, left_out, diags);
+  if (diags.has_errors()) {
+    std::cerr << diags.format();
+    return kExitUsage;
+  }
+  std::string knobs;
+  for (const auto& a : axes) knobs += (knobs.empty() ? "" : " ") + a.name();
+  bench::Driver d(args, reg, "fg tune", knobs);
+  if (auto rc = d.open(diags)) return *rc;
+  auto& s = d.session();
+
+  // A configuration: one value per axis; its combination sets only what differs from the graph.
+  using Config = std::vector<std::string>;
+  Config current;
+  for (const auto& a : axes) current.push_back(bench::current_value(g, reg, a.pass, a.param));
+  const Config written = current;
+  auto combo_of = [&](const Config& c) {
+    Combination out;
+    for (std::size_t i = 0; i < axes.size(); ++i)
+      if (c[i] != written[i]) out.settings.push_back({axes[i].pass, axes[i].param, c[i]});
+    return out;
+  };
+  const std::string command = bench::join_command(argc, argv);
+  const auto swept = bench::swept_passes(axes);
+  const double budget = args.budget_ms;
+  std::map<std::string, int> row_of;  // label -> row
+  d.on_result([&] {
+    Diagnostics wd;
+    d.write(swept, d.rows().size(), command, wd, "", {}, budget);
+  });
+  // Measures the configurations together; false when interrupted.
+  auto measure = [&](const std::vector<Config>& configs) {
+    std::vector<Combination> combos;
+    for (const auto& c : configs)
+      if (!row_of.count(combo_of(c).label())) combos.push_back(combo_of(c));
+    if (combos.empty()) return true;
+    d.plan(combos.size());
+    const auto idx = d.measure(combos, diags);
+    if (!idx) return false;
+    for (std::size_t i = 0; i < combos.size(); ++i) {
+      row_of[combos[i].label()] = (*idx)[i];
+      if ((*idx)[i] < 0) {
+        const auto it = d.failures().find(combos[i].label());
+        left_out.push_back(combos[i].label() + " (" + (it == d.failures().end() ? "" : it->second) + ")");
+      }
+    }
+    return true;
+  };
+  auto row = [&](const Config& c) -> const Row* {
+    const auto it = row_of.find(combo_of(c).label());
+    return it == row_of.end() || it->second < 0 ? nullptr : &d.rows()[static_cast<std::size_t>(it->second)];
+  };
+  if (!measure({current})) return bench::finish_interrupted(d, args.out);
+  if (!row(current)) {
+    d.end_progress();
+    std::cerr << diags.format() << "fg: the graph as written does not build: " << left_out.back() << "\n";
+    return kExitInvalid;
+  }
+  // Coordinate descent: each knob in turn moves to its best value with the others held (its
+  // values measured together), until a round moves none.
+  for (int round = 0; round < args.rounds; ++round) {
+    bool moved = false;
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      std::vector<Config> candidates;
+      for (const auto& v : axes[i].values) {
+        Config c = current;
+        c[i] = v;
+        candidates.push_back(c);
+      }
+      if (!measure(candidates)) return bench::finish_interrupted(d, args.out);
+      Config best = current;
+      for (const auto& c : candidates)
+        if (const Row* r = row(c); r && better(*r, *row(best), budget)) best = c;
+      if (best != current) current = best, moved = true;
+    }
+    if (!moved) break;
+  }
+  // The choice: the best of everything measured.
+  std::size_t choice = 0;
+  for (std::size_t i = 1; i < d.rows().size(); ++i)
+    if (better(d.rows()[i], d.rows()[choice], budget)) choice = i;
+  const Row chosen = d.rows()[choice];
+  const int stands = standing(chosen, budget);
+
+  std::vector<std::string> summary;
+  char buf[640];
+  int rc = kExitOk;
+  if (stands == 2) {
+    std::snprintf(
+        buf, sizeof buf,
+        "The budget of %.4g ms cannot be met: the fastest graph measured takes %s. It is offered as tuned.yaml.",
+        budget, interval_ms(chosen).c_str());
+    rc = 3;
+  } else if (s.model()) {
+    // The model gives the same time every run: no need to measure again.
+    std::snprintf(buf, sizeof buf, "Meets the budget: %.4g ms modelled on %s against %.4g ms, FLIP %.5f.",
+                  bench::row_frame_ms(chosen), s.device_name().c_str(), budget, bench::row_error(chosen));
+  } else {
+    // Measured again, afresh, to say whether the budget holds.
+    const auto again = d.measure({chosen.combo}, diags, true);
+    if (!again) return bench::finish_interrupted(d, args.out);
+    if (d.fresh_rows().empty() || (*again)[0] < 0) {
+      d.end_progress();
+      std::cerr << diags.format() << "fg: the chosen graph failed when measured again\n";
+      return kExitInvalid;
+    }
+    const Row& re = d.fresh_rows().front();
+    const bench::Interval i = bench::row_frame_interval(re);
+    if (i.hi <= budget) {
+      std::snprintf(buf, sizeof buf, "Meets the budget: re-measured %s, all under %.4g ms; FLIP %.5f.",
+                    interval_ms(re).c_str(), budget, bench::row_error(chosen));
+    } else if (i.lo <= budget) {
+      std::snprintf(buf, sizeof buf,
+                    "Within the measured noise of the budget: re-measured %s straddles %.4g ms (first measured %s).",
+                    interval_ms(re).c_str(), budget, interval_ms(chosen).c_str());
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "Does not meet the budget when measured again: %s against %.4g ms (first measured %s).",
+                    interval_ms(re).c_str(), budget, interval_ms(chosen).c_str());
+      rc = 3;
+    }
+  }
+  d.end_progress();
+  summary.push_back(buf);
+  std::snprintf(buf, sizeof buf, "Chosen: %s (%zu graphs measured, %d round(s) each, time %s).", chosen.title().c_str(),
+                d.rows().size(), d.rounds(), s.time_name().c_str());
+  summary.push_back(buf);
+  if (const std::string n = d.noise_note(); !n.empty()) summary.push_back(n);
+  for (const auto& l : left_out) summary.push_back("Left out: " + l + ".");
+
+  // The tuned graph, each changed param with its cost and error.
+  std::map<std::string, std::map<std::string, std::pair<std::string, std::string>>> changes;
+  const Row& base = d.rows().front();
+  for (const auto& st : chosen.combo.settings) {
+    const double pass_ms = bench::row_pass_ms(chosen, st.pass), was_ms = bench::row_pass_ms(base, st.pass);
+    std::snprintf(buf, sizeof buf, "fg tune: was %s; pass %.4f ms (was %.4f), frame %.4f ms, FLIP %.5f (was %.5f)",
+                  bench::current_value(g, reg, st.pass, st.param).c_str(), pass_ms, was_ms, bench::row_frame_ms(chosen),
+                  bench::row_error(chosen), bench::row_error(base));
+    changes[st.pass][st.param] = {st.value, buf};
+  }
+  std::vector<std::string> header = {
+      "Tuned by fg tune for a budget of " + fmt_ms(budget) + " ms per frame on " + s.device_name() + ",",
+      "scene " + args.scene + ", " + std::to_string(s.size().width) + "x" + std::to_string(s.size().height) +
+          ", from " + args.graph + ". " + summary.front()};
+  auto yaml_text = tuned_yaml(args.graph, changes, header, diags);
+  if (!yaml_text) {
+    std::cerr << diags.format();
+    return kExitInvalid;
+  }
+  const std::string tuned_path = args.out + "/tuned.yaml";
+  {
+    Diagnostics check;
+    const std::string tmp = args.out + "/.tuned.check.yaml";
+    if (!io::write_text_file(tmp, *yaml_text, check) || !yaml::load_graph_file(tmp, reg, check)) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      std::cerr << check.format() << "fg: the tuned graph does not load back; nothing was written\n";
+      return kExitInvalid;
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, tuned_path, ec);
+    if (ec) {
+      std::filesystem::remove(tmp, ec);
+      std::cerr << "fg: cannot write " << tuned_path << ": " << ec.message() << "\n";
+      return kExitInvalid;
+    }
+  }
+  Diagnostics wd;
+  if (!d.write(swept, d.rows().size(), command, wd, chosen.combo.label(), summary, budget)) {
+    std::cerr << wd.format();
+    return kExitInvalid;
+  }
+  for (const auto& l : summary) std::cout << l << "\n";
+  std::cout << "  " << tuned_path << "\n  " << args.out << "/report.html\n";
+  if (const auto v = s.validation_errors(); v > 0) {
+    std::cerr << "fg: " << v << " validation error(s)\n";
+    return kExitInvalid;
+  }
+  return rc;
+}
+
+}  // namespace fg::cli
