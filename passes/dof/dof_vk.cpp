@@ -114,7 +114,7 @@ class DofBase : public vk::PassImpl {
     vk::dispatch_8x8(rc.cmd, full_);
     vk::compute_barrier(rc.cmd);
     tiles_.bind(rc.cmd, tiles_sets_->get(rc.frame.parity), nullptr);
-    vk::dispatch_8x8(rc.cmd, tiles_n_);
+    vk::dispatch(rc.cmd, tiles_n_.width, tiles_n_.height, 1);  // a workgroup per tile
     vk::compute_barrier(rc.cmd);
     dilate_.bind(rc.cmd, dilate_sets_->get(rc.frame.parity), nullptr);
     vk::dispatch_8x8(rc.cmd, tiles_n_);
