@@ -240,9 +240,11 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
           if (b.mip >= views.size())
             throw SlotError(who + ": slot '" + slot.name + "' has no mip " + std::to_string(b.mip));
           infos[i] = {VK_NULL_HANDLE, views[b.mip], VK_IMAGE_LAYOUT_GENERAL};
-          shown.push_back({i, std::uint64_t{std::max(1u, img->extent.width >> b.mip)} *
-                                  std::max(1u, img->extent.height >> b.mip) * img->layers *
-                                  texel_bytes(img->fg_format)});
+          const std::uint64_t column = std::uint64_t{img->layers} * texel_bytes(img->fg_format);
+          shown.push_back({i,
+                           std::uint64_t{std::max(1u, img->extent.width >> b.mip)} *
+                               std::max(1u, img->extent.height >> b.mip) * column,
+                           column});
         }
         w.pImageInfo = &infos[i];
       }

@@ -209,6 +209,8 @@ void CostCapture::dispatch(VkCommandBuffer cmd, std::uint32_t x, std::uint32_t y
   CapturedDispatch d;
   d.program = it->second;
   d.groups[0] = x, d.groups[1] = y, d.groups[2] = z;
+  const std::uint64_t invocations =
+      std::uint64_t{x} * y * z * prog.info.local_size[0] * prog.info.local_size[1] * prog.info.local_size[2];
   if (const auto s = sets_.find(set_); s != sets_.end())
     for (const auto& b : s->second) {
       const auto decl = std::find_if(prog.info.bindings.begin(), prog.info.bindings.end(),
@@ -216,7 +218,8 @@ void CostCapture::dispatch(VkCommandBuffer cmd, std::uint32_t x, std::uint32_t y
       const bool reads = decl == prog.info.bindings.end() || decl->reads;
       const bool writes = decl != prog.info.bindings.end() && decl->writes;
       if (reads) d.bytes_read += b.bytes;
-      if (writes) d.bytes_written += b.bytes;
+      // An invocation writes its own texels: no more than the dispatch covers.
+      if (writes) d.bytes_written += b.texel_column ? std::min(b.bytes, invocations * b.texel_column) : b.bytes;
     }
   auto& pass = frame_.passes.back();
   if (count_ && prog.compute.counting && !prog.info.loops.empty()) {

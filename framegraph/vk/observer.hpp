@@ -45,6 +45,10 @@ struct GraphicsRecipe {
 struct BoundBytes {
   std::uint32_t binding = 0;
   std::uint64_t bytes = 0;
+  /// Storage images: the bytes of one texel through every layer of the view. A dispatch writes
+  /// at most this much per invocation (a half-resolution pass writes a quarter of a full-size
+  /// image); 0 for other bindings.
+  std::uint64_t texel_column = 0;
 };
 
 /// A pass as the executor starts it: its name and type, and what its plan touches, whole
