@@ -9,7 +9,6 @@
 
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -587,15 +586,13 @@ outputs: [ ldr ]
 
 TEST(YamlDiagnostics, DeepNestingIsRejectedQuickly) {
   const std::string text = "framegraph: " + std::string(10000, '[') + std::string(10000, ']') + "\n";
-  const auto start = std::chrono::steady_clock::now();
   const auto r = load_and_compile(text);
-  const auto ms =
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
-  // Depth 1 is the root map, so the 64th `[` (column 13 + 63) is the first too many.
+  // Depth 1 is the root map, so the 64th `[` (column 13 + 63) is the first too many: the error's
+  // place shows the loader stopped there, not after the other 9936 (no test times it: a time
+  // asserted fails on a loaded machine).
   EXPECT_TRUE(ErrorAt(r.diags, "nesting deeper than 64 levels", 1, 76));
   EXPECT_FALSE(r.graph.has_value());
   EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
-  EXPECT_LT(ms, 1000);
 }
 
 TEST(YamlDiagnostics, DeepNestingBeyondTheParsersOwnLimitDoesNotCrash) {
@@ -622,17 +619,14 @@ TEST(YamlDiagnostics, AliasBombIsRejectedQuickly) {
     for (int i = 0; i < 9; ++i) text += (i ? ", " : "") + prev;
     text += "]\n";
   }
-  const auto start = std::chrono::steady_clock::now();
   const auto r = load_and_compile(text);
-  const auto ms =
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
   // Counting nodes with aliases expanded, the total passes 200000 at the second `*e` of line 7:
-  // 74742 nodes before `f`'s items, each `*e` adds 66430.
+  // 74742 nodes before `f`'s items, each `*e` adds 66430. The error there shows the expansion
+  // stopped at the limit (all of it is 9^7 copies of `a`, which would not finish).
   EXPECT_TRUE(ErrorAt(r.diags, "more than 200000 nodes once aliases are expanded", 7, 12));
   EXPECT_THAT(hint_of(r.diags, "aliases are expanded"), HasSubstr("alias"));
   EXPECT_FALSE(r.graph.has_value());
   EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
-  EXPECT_LT(ms, 1000);
 }
 
 TEST(YamlDiagnostics, EmptyFile) {

@@ -4,9 +4,12 @@
 // GPU's own compiler (RADV without the hardware) and costed by the model (framegraph/cost).
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "framegraph/cost/gpu_model.hpp"
@@ -198,6 +201,79 @@ std::string frame_text(const vk::FrameCost& f, const cost::GpuModel& gpu) {
   return o.str();
 }
 
+// Each pass's measured GPU ms from an `fg bench` results.json (the first result's medians) or
+// an `fg run` report.json (the median of each pass over its frames after the third), and where
+// they came from. Empty with a message in `why` when the file is neither.
+std::vector<std::pair<std::string, double>> read_measured(const std::string& path, std::string& from,
+                                                          std::string& why) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    why = "cannot read " + path;
+    return {};
+  }
+  const auto j = nlohmann::json::parse(in, nullptr, false);
+  std::vector<std::pair<std::string, double>> out;
+  if (j.is_discarded() || !j.is_object()) {
+    why = path + " is not JSON";
+    return {};
+  }
+  if (j.contains("results") && j["results"].is_array() && !j["results"].empty()) {
+    const auto& r = j["results"][0];
+    for (const auto& p : r.value("passes", nlohmann::json::array()))
+      if (p.contains("pass") && p.contains("ms") && p["ms"].is_number())
+        out.push_back({p["pass"].get<std::string>(), p["ms"].get<double>()});
+    from = "fg bench, " + j.value("device", std::string("?")) + ", " + j.value("time", std::string("?")) + ", '" +
+           r.value("combination", std::string("?")) + "' on " + r.value("camera", std::string("?"));
+  } else if (j.contains("gpu_ms") && j["gpu_ms"].is_array()) {
+    std::map<std::string, std::vector<double>> per;
+    std::vector<std::string> order;
+    const auto& frames = j["gpu_ms"];
+    for (std::size_t f = frames.size() > 3 ? 3 : 0; f < frames.size(); ++f)
+      for (const auto& [name, ms] : frames[f].items()) {
+        if (!ms.is_number()) continue;
+        if (!per.count(name)) order.push_back(name);
+        per[name].push_back(ms.get<double>());
+      }
+    for (const auto& name : order) {
+      auto v = per[name];
+      std::sort(v.begin(), v.end());
+      out.push_back({name, v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2])});
+    }
+    from = "fg run, " + j.value("device", std::string("?"));
+  }
+  if (out.empty()) why = path + " holds no per-pass times (an fg bench results.json or an fg run report.json)";
+  return out;
+}
+
+// Ranks from 1, ties sharing their mean rank.
+std::vector<double> ranks(const std::vector<double>& v) {
+  std::vector<std::size_t> order(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    for (std::size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * static_cast<double>(i + j) + 1.0;
+    i = j + 1;
+  }
+  return r;
+}
+
+// Spearman's rank correlation: Pearson's correlation of the ranks. NaN below two values.
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() < 2 || a.size() != b.size()) return NAN;
+  const auto ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(a.size()), mean = (n + 1) / 2;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    sab += (ra[i] - mean) * (rb[i] - mean);
+    saa += (ra[i] - mean) * (ra[i] - mean);
+    sbb += (rb[i] - mean) * (rb[i] - mean);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : NAN;
+}
+
 }  // namespace
 
 int run_cost(const CostArgs& args, const Registry& reg) {
@@ -227,6 +303,16 @@ int run_cost(const CostArgs& args, const Registry& reg) {
   if (args.frames < 1 || args.frames > 1000) {
     std::cerr << "fg: --frames takes 1..1000 (got " << args.frames << ")\n";
     return kExitUsage;
+  }
+  std::vector<std::pair<std::string, double>> measured;
+  std::string measured_from;
+  if (!args.measured.empty()) {
+    std::string why;
+    measured = read_measured(args.measured, measured_from, why);
+    if (measured.empty()) {
+      std::cerr << "fg: --measured: " << why << "\n";
+      return kExitInvalid;
+    }
   }
   Diagnostics diags;
   auto graph = yaml::load_graph_file(args.graph, reg, diags);
@@ -304,13 +390,62 @@ int run_cost(const CostArgs& args, const Registry& reg) {
     for (const auto& s : skipped) text << "skipped: " << s.pass << " (" << s.reason << ")\n";
     text << "model: " << cost::model_statement() << "\n\n";
     nlohmann::ordered_json models = nlohmann::ordered_json::array();
+    std::vector<vk::FrameCost> costs;
     for (const cost::GpuModel* gpu : gpus) {
       vk::CostModeller modeller(*gpu);
-      const vk::FrameCost fc = modeller.model(frame, size);
-      models.push_back(frame_json(fc, *gpu));
-      text << frame_text(fc, *gpu) << "\n";
+      costs.push_back(modeller.model(frame, size));
+      models.push_back(frame_json(costs.back(), *gpu));
+      text << frame_text(costs.back(), *gpu) << "\n";
     }
     doc["gpus"] = models;
+    if (!measured.empty()) {
+      // The passes both have, in the measurement's order.
+      std::vector<std::vector<std::string>> rows{{"pass", "measured ms", "rank"}};
+      for (const auto* g : gpus) rows[0].insert(rows[0].end(), {g->id + " ms", "rank"});
+      std::vector<double> m;
+      std::vector<std::vector<double>> modelled(gpus.size());
+      std::vector<std::string> names;
+      for (const auto& [name, ms] : measured) {
+        std::vector<double> per;
+        for (const auto& fc : costs) {
+          const auto it = std::find_if(fc.passes.begin(), fc.passes.end(),
+                                       [&](const vk::PassCost& p) { return p.name == name && p.modelled; });
+          if (it == fc.passes.end()) break;
+          per.push_back(it->ms);
+        }
+        if (per.size() != gpus.size()) continue;
+        names.push_back(name);
+        m.push_back(ms);
+        for (std::size_t g = 0; g < gpus.size(); ++g) modelled[g].push_back(per[g]);
+      }
+      const auto mr = ranks(m);
+      std::vector<std::vector<double>> gr;
+      for (const auto& v : modelled) gr.push_back(ranks(v));
+      nlohmann::ordered_json cmp, passes_j = nlohmann::ordered_json::array(), rho_j;
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        std::vector<std::string> r{names[i], num(m[i], 4), num(mr[i], 1)};
+        nlohmann::ordered_json pj{{"pass", names[i]}, {"measured_ms", m[i]}};
+        for (std::size_t g = 0; g < gpus.size(); ++g) {
+          r.push_back(num(modelled[g][i], 4));
+          r.push_back(num(gr[g][i], 1));
+          pj[gpus[g]->id + "_ms"] = modelled[g][i];
+        }
+        rows.push_back(r);
+        passes_j.push_back(pj);
+      }
+      text << "measured (" << measured_from << ") against modelled:\n"
+           << table(rows, 1) << "  Spearman's rank correlation:";
+      for (std::size_t g = 0; g < gpus.size(); ++g) {
+        const double rho = spearman(m, modelled[g]);
+        rho_j[gpus[g]->id] = std::isfinite(rho) ? nlohmann::ordered_json(rho) : nlohmann::ordered_json();
+        text << " " << gpus[g]->id << " " << num(rho, 3);
+      }
+      text << " (" << names.size() << " passes)\n";
+      cmp["measured_from"] = measured_from;
+      cmp["passes"] = passes_j;
+      cmp["spearman"] = rho_j;
+      doc["comparison"] = cmp;
+    }
     if (args.json)
       std::cout << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     else

@@ -106,6 +106,9 @@ struct CostArgs {
   std::string device;  ///< the device the frame runs on to count loop trips (default: the best, lavapipe here)
   bool validate = false;
   bool no_skip = false;
+  /// Measured times to compare the model with: an `fg bench` results.json (its first result) or an
+  /// `fg run` report.json (the median of its frames after the third).
+  std::string measured;
   const vk::PluginHost* plugins = nullptr;
 };
 

@@ -189,6 +189,9 @@ int main(int argc, char** argv) {
   cost_cmd->add_option("--device", cost.device, "the device the frame runs on to count its work (default: the best)");
   cost_cmd->add_flag("--validate", cost.validate, "enable the Vulkan validation layer on that device");
   cost_cmd->add_flag("--no-skip", cost.no_skip, "cost every pass, also those the scene does not need");
+  cost_cmd->add_option("--measured", cost.measured,
+                       "compare with measured times: an fg bench results.json or an fg run report.json; prints "
+                       "each pass's measured and modelled ms and their rank correlation");
 
   fg::cli::PassesArgs passes;
   auto* passes_cmd = app.add_subcommand("passes", "list pass types with their slots and params");
