@@ -56,15 +56,12 @@ Extent2D local_size(std::span<const std::uint32_t> spirv) {
   return {info->local_size[0], info->local_size[1]};
 }
 
-Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout,
-                                         const SpecConstants& spec,
-                                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra) {
-  auto module = make_shader_module(ctx, spirv);
+Unique<VkPipeline> make_compute_pipeline(VkDevice device, std::span<const std::uint32_t> spirv, VkPipelineLayout layout,
+                                         const SpecById& spec, VkPipelineCreateFlags flags) {
+  auto module = make_shader_module(device, spirv);
   std::vector<VkSpecializationMapEntry> entries;
-  std::vector<std::uint32_t> data = spec;
-  for (std::uint32_t i = 0; i < spec.size(); ++i)
-    entries.push_back({i, static_cast<std::uint32_t>(i * sizeof(std::uint32_t)), sizeof(std::uint32_t)});
-  for (const auto& [id, bits] : extra) {
+  std::vector<std::uint32_t> data;
+  for (const auto& [id, bits] : spec) {
     entries.push_back({id, static_cast<std::uint32_t>(data.size() * sizeof(std::uint32_t)), sizeof(std::uint32_t)});
     data.push_back(bits);
   }
@@ -74,6 +71,7 @@ Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint
   si.dataSize = data.size() * sizeof(std::uint32_t);
   si.pData = data.data();
   VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  ci.flags = flags;
   ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   ci.stage.module = module.get();
@@ -81,8 +79,46 @@ Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint
   ci.stage.pSpecializationInfo = entries.empty() ? nullptr : &si;
   ci.layout = layout;
   VkPipeline p = VK_NULL_HANDLE;
-  check(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p), "vkCreateComputePipelines");
-  return Unique<VkPipeline>(p, [d = ctx.device()](VkPipeline x) { vkDestroyPipeline(d, x, nullptr); });
+  check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &ci, nullptr, &p), "vkCreateComputePipelines");
+  return Unique<VkPipeline>(p, [device](VkPipeline x) { vkDestroyPipeline(device, x, nullptr); });
+}
+
+Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout,
+                                         const SpecConstants& spec, const SpecById& extra) {
+  SpecById all;
+  for (std::uint32_t i = 0; i < spec.size(); ++i) all.push_back({i, spec[i]});
+  all.insert(all.end(), extra.begin(), extra.end());
+  return make_compute_pipeline(ctx.device(), spirv, layout, all);
+}
+
+ProgramObjects make_compute_layouts(VkDevice dev, const std::vector<ComputeBinding::Kind>& kinds, bool counting_set,
+                                    std::uint32_t push_bytes) {
+  ProgramObjects o;
+  auto set_layout = [&](const std::vector<VkDescriptorSetLayoutBinding>& bindings) {
+    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    li.bindingCount = static_cast<std::uint32_t>(bindings.size());
+    li.pBindings = bindings.data();
+    VkDescriptorSetLayout sl = VK_NULL_HANDLE;
+    check(vkCreateDescriptorSetLayout(dev, &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
+    o.set_layouts.emplace_back(sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
+  };
+  std::vector<VkDescriptorSetLayoutBinding> lb;
+  for (std::uint32_t i = 0; i < kinds.size(); ++i)
+    lb.push_back({i, descriptor_type(kinds[i]), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+  set_layout(lb);
+  if (counting_set) set_layout({{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}});
+  std::vector<VkDescriptorSetLayout> sets;
+  for (const auto& l : o.set_layouts) sets.push_back(l.get());
+  const VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
+  VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  pli.setLayoutCount = static_cast<std::uint32_t>(sets.size());
+  pli.pSetLayouts = sets.data();
+  pli.pushConstantRangeCount = push_bytes > 0 ? 1 : 0;
+  pli.pPushConstantRanges = &range;
+  VkPipelineLayout pl = VK_NULL_HANDLE;
+  check(vkCreatePipelineLayout(dev, &pli, nullptr, &pl), "vkCreatePipelineLayout");
+  o.layout = Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
+  return o;
 }
 
 void compute_barrier(VkCommandBuffer cmd) {
@@ -113,37 +149,12 @@ ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spir
   for (auto k : kinds) key.kinds.push_back(static_cast<std::uint32_t>(k));
   if (counting) key.kinds.push_back(~0u);  // and a second set
   objects_ = ctx.programs().get(std::move(key), [&] {
-    VkDevice dev = ctx.device();
-    ProgramObjects o;
-    std::vector<VkDescriptorSetLayoutBinding> lb;
-    for (std::uint32_t i = 0; i < kinds_.size(); ++i)
-      lb.push_back({i, descriptor_type(kinds_[i]), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-    auto make_set_layout = [&](const std::vector<VkDescriptorSetLayoutBinding>& bindings) {
-      VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-      li.bindingCount = static_cast<std::uint32_t>(bindings.size());
-      li.pBindings = bindings.data();
-      VkDescriptorSetLayout sl = VK_NULL_HANDLE;
-      check(vkCreateDescriptorSetLayout(dev, &li, nullptr, &sl), "vkCreateDescriptorSetLayout");
-      o.set_layouts.emplace_back(sl, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
-    };
-    make_set_layout(lb);
-    if (counting) make_set_layout({{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}});
-    std::vector<VkDescriptorSetLayout> sets;
-    for (const auto& l : o.set_layouts) sets.push_back(l.get());
-    VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_};
-    VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    pli.setLayoutCount = static_cast<std::uint32_t>(sets.size());
-    pli.pSetLayouts = sets.data();
-    pli.pushConstantRangeCount = push_bytes_ > 0 ? 1 : 0;
-    pli.pPushConstantRanges = &range;
-    VkPipelineLayout pl = VK_NULL_HANDLE;
-    check(vkCreatePipelineLayout(dev, &pli, nullptr, &pl), "vkCreatePipelineLayout");
-    o.layout = Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
+    ProgramObjects o = make_compute_layouts(ctx.device(), kinds_, counting, push_bytes_);
+    SpecById extra;
     if (counting)
       if (const auto info = reflect_spirv(spirv))
         extra.push_back({kSpecLocalSize, info->local_size[0] * info->local_size[1] * info->local_size[2]});
-    o.pipeline = make_compute_pipeline(ctx, words, pl, spec, extra);
+    o.pipeline = make_compute_pipeline(ctx, words, o.layout.get(), spec, extra);
     return o;
   });
   if (observer) {

@@ -114,11 +114,21 @@ inline void dispatch_8x8(VkCommandBuffer cmd, Extent2D e) { dispatch(cmd, (e.wid
 /// SPIR-V declares none. Dispatches use it, so a shader may change its group size alone.
 Extent2D local_size(std::span<const std::uint32_t> spirv);
 
+/// Specialization constants by id, as bit patterns.
+using SpecById = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
 /// A compute pipeline from SPIR-V (shared by passes that build their own layouts). `extra` sets
 /// specialization constants by id beyond those `spec` sets by position.
 Unique<VkPipeline> make_compute_pipeline(Context& ctx, std::span<const std::uint32_t> spirv, VkPipelineLayout layout,
-                                         const SpecConstants& spec = {},
-                                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra = {});
+                                         const SpecConstants& spec = {}, const SpecById& extra = {});
+/// The same on any device, the constants by id, with `flags` (the cost model asks for statistics).
+Unique<VkPipeline> make_compute_pipeline(VkDevice device, std::span<const std::uint32_t> spirv, VkPipelineLayout layout,
+                                         const SpecById& spec, VkPipelineCreateFlags flags = 0);
+/// A compute program's layouts on `device`: set 0 of `kinds` (binding i of kinds[i]), a set 1 of
+/// one storage buffer when `counting_set` (the cost model's loop counts), and a push constant
+/// range of `push_bytes`. The pipeline is left for the caller.
+ProgramObjects make_compute_layouts(VkDevice device, const std::vector<ComputeBinding::Kind>& kinds, bool counting_set,
+                                    std::uint32_t push_bytes);
 /// A shader module; the caller destroys it.
 Unique<VkShaderModule> make_shader_module(Context& ctx, std::span<const std::uint32_t> spirv);
 /// The same on any device (the cost model makes programs again on a compiler-only device).

@@ -32,20 +32,6 @@ class ScopedEnv {
   std::optional<std::string> old_;
 };
 
-VkDescriptorType descriptor_type(int kind) {
-  switch (static_cast<ComputeBinding::Kind>(kind)) {
-    case ComputeBinding::Kind::sampled:
-      return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    case ComputeBinding::Kind::storage_image:
-      return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-    case ComputeBinding::Kind::storage_buffer:
-      return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    case ComputeBinding::Kind::uniform_buffer:
-      return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-  }
-  return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-}
-
 std::uint64_t stat_u64(const VkPipelineExecutableStatisticKHR& s) {
   switch (s.format) {
     case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_BOOL32_KHR:
@@ -228,56 +214,13 @@ std::vector<cost::ShaderStats> NullDevice::read_stats(VkPipeline pipeline) {
 
 cost::ShaderStats NullDevice::compute(std::span<const std::uint32_t> spirv, const std::vector<int>& kinds,
                                       bool counting_set, std::uint32_t push_bytes, const Spec& spec) {
-  std::vector<Unique<VkDescriptorSetLayout>> layouts;
-  auto set_layout = [&](const std::vector<VkDescriptorSetLayoutBinding>& b) {
-    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    li.bindingCount = static_cast<std::uint32_t>(b.size());
-    li.pBindings = b.data();
-    VkDescriptorSetLayout l = VK_NULL_HANDLE;
-    check(vkCreateDescriptorSetLayout(device_, &li, nullptr, &l), "vkCreateDescriptorSetLayout");
-    layouts.emplace_back(l, [d = device_](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(d, x, nullptr); });
-  };
-  std::vector<VkDescriptorSetLayoutBinding> set0;
-  for (std::uint32_t i = 0; i < kinds.size(); ++i)
-    set0.push_back({i, descriptor_type(kinds[i]), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
-  set_layout(set0);
-  if (counting_set) set_layout({{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}});
-  std::vector<VkDescriptorSetLayout> sets;
-  for (const auto& l : layouts) sets.push_back(l.get());
-  const VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
-  VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  pli.setLayoutCount = static_cast<std::uint32_t>(sets.size());
-  pli.pSetLayouts = sets.data();
-  pli.pushConstantRangeCount = push_bytes ? 1 : 0;
-  pli.pPushConstantRanges = &range;
-  VkPipelineLayout pl = VK_NULL_HANDLE;
-  check(vkCreatePipelineLayout(device_, &pli, nullptr, &pl), "vkCreatePipelineLayout");
-  Unique<VkPipelineLayout> layout(pl, [d = device_](VkPipelineLayout x) { vkDestroyPipelineLayout(d, x, nullptr); });
-  auto module = make_shader_module(device_, spirv);
-  std::vector<VkSpecializationMapEntry> entries;
-  std::vector<std::uint32_t> data;
-  for (const auto& [id, bits] : spec) {
-    entries.push_back({id, static_cast<std::uint32_t>(data.size() * sizeof(std::uint32_t)), sizeof(std::uint32_t)});
-    data.push_back(bits);
-  }
-  VkSpecializationInfo si{};
-  si.mapEntryCount = static_cast<std::uint32_t>(entries.size());
-  si.pMapEntries = entries.data();
-  si.dataSize = data.size() * sizeof(std::uint32_t);
-  si.pData = data.data();
-  VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  ci.flags =
-      VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR | VK_PIPELINE_CREATE_CAPTURE_INTERNAL_REPRESENTATIONS_BIT_KHR;
-  ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-  ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  ci.stage.module = module.get();
-  ci.stage.pName = "main";
-  ci.stage.pSpecializationInfo = entries.empty() ? nullptr : &si;
-  ci.layout = pl;
-  VkPipeline p = VK_NULL_HANDLE;
-  check(vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &ci, nullptr, &p), "vkCreateComputePipelines");
-  Unique<VkPipeline> pipeline(p, [d = device_](VkPipeline x) { vkDestroyPipeline(d, x, nullptr); });
-  auto stats = read_stats(p);
+  std::vector<ComputeBinding::Kind> k;
+  for (int x : kinds) k.push_back(static_cast<ComputeBinding::Kind>(x));
+  const ProgramObjects o = make_compute_layouts(device_, k, counting_set, push_bytes);
+  const auto pipeline = make_compute_pipeline(
+      device_, spirv, o.layout.get(), spec,
+      VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR | VK_PIPELINE_CREATE_CAPTURE_INTERNAL_REPRESENTATIONS_BIT_KHR);
+  auto stats = read_stats(pipeline.get());
   if (stats.empty()) throw Error(name_ + " reported no statistics for a compute pipeline");
   return stats.front();
 }

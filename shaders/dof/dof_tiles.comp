@@ -16,6 +16,7 @@ const uint kGroup = 64u;
 shared vec2 g_partial[kGroup];  // per invocation: max |CoC|, closest depth
 
 FG_LOOP(0, -1)  // the tile's pixels, a group's worth at a time
+FG_LOOP(1, -1)  // the reduction's halvings (the compiler keeps it a loop: it has a barrier)
 
 void main() {
   const ivec2 t = ivec2(gl_WorkGroupID.xy);
@@ -35,7 +36,8 @@ void main() {
   g_partial[me] = vec2(max_coc, closest);
   memoryBarrierShared();
   barrier();
-  for (uint s = kGroup / 2u; s > 0u; s >>= 1u) {
+  for (uint s = kGroup / 2u; FG_LOOP_ON(1) && s > 0u; s >>= 1u) {
+    FG_TRIP(1);
     if (me < s) {
       const vec2 a = g_partial[me], b = g_partial[me + s];
       g_partial[me] = vec2(max(a.x, b.x), min(a.y, b.y));

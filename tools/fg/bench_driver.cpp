@@ -222,6 +222,9 @@ std::optional<std::vector<int>> Driver::measure(const std::vector<Combination>& 
     std::size_t r = rows.size();
     if (const auto it = by_signature_.find(*sig); !fresh && it != by_signature_.end()) {
       r = it->second;
+      // Planned as a combination of its own: it is measured as the row it shares.
+      const std::size_t runs = s.cameras().size() * static_cast<std::size_t>(rounds_);
+      planned_runs_ = planned_runs_ > runs ? planned_runs_ - runs : 0;
       auto& aliases = rows[r].aliases;
       if (rows[r].combo.label() != label && std::find(aliases.begin(), aliases.end(), label) == aliases.end())
         aliases.push_back(label);
