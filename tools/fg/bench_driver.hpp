@@ -49,6 +49,10 @@ class Driver {
   void on_result(std::function<void()> f) { on_result_ = std::move(f); }
   /// Runs still to come (for the progress line and its ETA); grows as tune plans more.
   void plan(std::size_t combinations) { planned_runs_ += combinations * session_->cameras().size() * rounds_; }
+  /// What is left to run is `combinations` more (fg tune's next round, planned whole).
+  void replan(std::size_t combinations) {
+    planned_runs_ = runs_done_ + combinations * session_->cameras().size() * rounds_;
+  }
   void end_progress();
   /// Writes the report of rows() (or of `extra`), the given fields on top of the session's.
   bool write(const std::vector<std::string>& swept, std::size_t planned, const std::string& command, Diagnostics& diags,

@@ -246,7 +246,6 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
     for (const auto& c : configs)
       if (!row_of.count(combo_of(c).label())) combos.push_back(combo_of(c));
     if (combos.empty()) return true;
-    d.plan(combos.size());
     const auto idx = d.measure(combos, diags);
     if (!idx) return false;
     for (std::size_t i = 0; i < combos.size(); ++i) {
@@ -262,6 +261,7 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
     const auto it = row_of.find(combo_of(c).label());
     return it == row_of.end() || it->second < 0 ? nullptr : &d.rows()[static_cast<std::size_t>(it->second)];
   };
+  d.plan(1);
   if (!measure({current})) return bench::finish_interrupted(d, args.out);
   if (!row(current)) {
     d.end_progress();
@@ -270,7 +270,10 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
   }
   // Coordinate descent: each knob in turn moves to its best value with the others held (its
   // values measured together), until a round moves none.
+  std::size_t per_round = 0;  // configurations a round can add at most: each knob's other values
+  for (const auto& a : axes) per_round += a.values.size() - 1;
   for (int round = 0; round < args.rounds; ++round) {
+    d.replan(per_round);  // the progress line's total and ETA: this round, planned whole
     bool moved = false;
     for (std::size_t i = 0; i < axes.size(); ++i) {
       std::vector<Config> candidates;
