@@ -405,7 +405,8 @@ int run_cost(const CostArgs& args, const Registry& reg) {
       std::vector<double> m;
       std::vector<std::vector<double>> modelled(gpus.size());
       std::vector<std::string> names;
-      for (const auto& [name, ms] : measured) {
+      for (const auto& entry : measured) {
+        const std::string& name = entry.first;
         std::vector<double> per;
         for (const auto& fc : costs) {
           const auto it = std::find_if(fc.passes.begin(), fc.passes.end(),
@@ -415,7 +416,7 @@ int run_cost(const CostArgs& args, const Registry& reg) {
         }
         if (per.size() != gpus.size()) continue;
         names.push_back(name);
-        m.push_back(ms);
+        m.push_back(entry.second);
         for (std::size_t g = 0; g < gpus.size(); ++g) modelled[g].push_back(per[g]);
       }
       const auto mr = ranks(m);
