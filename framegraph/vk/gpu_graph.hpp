@@ -58,8 +58,11 @@ struct GpuGraphOptions {
   /// skipped() lists them with the reason. Unset: every pass runs.
   std::optional<SceneFacts> scene_facts;
   /// Waits for each pass to finish before its closing timestamp (a full barrier), so per-pass
-  /// times do not leak into the next pass. Drivers that run work asynchronously behind the
-  /// timestamps (lavapipe) need it for meaningful per-pass numbers; it costs some overlap.
+  /// times do not leak into the next pass, and puts a full barrier after every timestamp, so a
+  /// driver that defers timestamps to its next flush writes each where it stands. Lavapipe needs
+  /// both: it runs work asynchronously behind the timestamps, and once any framebuffer has been
+  /// bound on its device it records a timestamp only when its rasterizer next runs, after the
+  /// compute passes recorded behind it. It costs some overlap, so only for timing.
   bool serialize_for_timing = false;
   /// Imported textures whose engine image changes from frame to frame (a ring of presentable
   /// images, a G-buffer per frame in flight): not given in `imports`, but to each record(). The

@@ -293,6 +293,22 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   im.recorded = true;
   VkQueryPool queries = im.timing ? im.queries[parity].get() : VK_NULL_HANDLE;
   if (im.timing) vkCmdResetQueryPool(cmd, queries, 0, static_cast<std::uint32_t>(2 * plan_.order.size()));
+  // Timing serialised: a full barrier after each pass and after each timestamp. The first keeps a
+  // pass's time from leaking into the next; the second makes the timestamp happen where it is
+  // written on drivers that defer it. Lavapipe bins a timestamp into the rasterizer's scene once a
+  // framebuffer has ever been bound, and writes it when that scene next runs: at the next flush,
+  // which a barrier is. Without it a compute pass's opening timestamp lands after the pass.
+  auto full_barrier = [&] {
+    VkMemoryBarrier2 all{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    all.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    all.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+    all.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    all.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    di.memoryBarrierCount = 1;
+    di.pMemoryBarriers = &all;
+    vkCmdPipelineBarrier2(cmd, &di);
+  };
   for (std::size_t pos = 0; pos < plan_.order.size(); ++pos) {
     const int p = plan_.order[pos];
     const auto& rp = plan_.graph.passes[static_cast<std::size_t>(p)];
@@ -303,8 +319,10 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
       label.pLabelName = rp.name.c_str();
       im.begin_label(cmd, &label);
     }
-    if (im.timing)
+    if (im.timing) {
       vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, static_cast<std::uint32_t>(2 * pos));
+      if (im.serialize) full_barrier();
+    }
     RecordContext rc{ctx_, cmd, frame, im.res};
     if (observer) {
       PassInfo info{rp.name.str(), rp.type.str()};
@@ -318,20 +336,12 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
     }
     im.impls[pos]->record(rc);
     if (observer) observer->pass_end(cmd);
-    if (im.timing && im.serialize) {
-      VkMemoryBarrier2 all{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-      all.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-      all.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-      all.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-      all.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-      VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-      di.memoryBarrierCount = 1;
-      di.pMemoryBarriers = &all;
-      vkCmdPipelineBarrier2(cmd, &di);
-    }
-    if (im.timing)
+    if (im.timing && im.serialize) full_barrier();
+    if (im.timing) {
       vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries,
                            static_cast<std::uint32_t>(2 * pos + 1));
+      if (im.serialize) full_barrier();
+    }
     if (im.end_label) im.end_label(cmd);
   }
   for (const auto& b : plan_.barriers.frame_end) add(b);
