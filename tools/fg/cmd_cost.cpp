@@ -294,10 +294,7 @@ int run_cost(const CostArgs& args, const Registry& reg) {
   CompileOptions copts;
   if (!args.size.empty()) {
     Extent2D e;
-    if (!parse_size(args.size, e)) {
-      std::cerr << "fg: --size takes WIDTHxHEIGHT, for example 1920x1080 (got '" << args.size << "')\n";
-      return kExitUsage;
-    }
+    if (!size_option(args.size, e, "1920x1080")) return kExitUsage;
     copts.output_size = e;
   }
   if (args.frames < 1 || args.frames > 1000) {

@@ -238,10 +238,7 @@ int run_graph(const RunArgs& args, const Registry& reg) {
   CompileOptions copts;
   if (!args.size.empty()) {
     Extent2D e;
-    if (!parse_size(args.size, e)) {
-      std::cerr << "fg: --size takes WIDTHxHEIGHT, for example 1280x720 (got '" << args.size << "')\n";
-      return kExitUsage;
-    }
+    if (!size_option(args.size, e, "1280x720")) return kExitUsage;
     copts.output_size = e;
   }
   if (args.frames < 1 || args.frames > 100000) {

@@ -205,10 +205,7 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
     return usage ? kExitUsage : kExitInvalid;
   }
   Extent2D size{320, 180};
-  if (!parse_size(args.size, size)) {
-    std::cerr << "fg: --size takes WIDTHxHEIGHT, for example 320x180 (got '" << args.size << "')\n";
-    return kExitUsage;
-  }
+  if (!size_option(args.size, size, "320x180")) return kExitUsage;
   std::vector<std::string> left_out;
   auto axes = tune_axes(args, g, reg, size, left_out, diags);
   if (diags.has_errors()) {

@@ -16,6 +16,13 @@
 
 namespace fg::cli {
 
+bool size_option(const std::string& text, Extent2D& out, const char* example) {
+  if (parse_size(text, out)) return true;
+  std::cerr << "fg: --size takes WIDTHxHEIGHT, each 1.." << CompileOptions{}.max_extent << ", for example " << example
+            << " (got '" << text << "')\n";
+  return false;
+}
+
 bool parse_size(const std::string& s, Extent2D& out) {
   const auto x = s.find_first_of("xX");
   if (x == std::string::npos) return false;
@@ -46,11 +53,7 @@ int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {
   CompileOptions opts;
   if (!args.size.empty()) {
     Extent2D e;
-    if (!parse_size(args.size, e)) {
-      std::cerr << "fg: --size takes WIDTHxHEIGHT, each 1.." << CompileOptions{}.max_extent
-                << ", for example 1280x720 (got '" << args.size << "')\n";
-      return kExitUsage;
-    }
+    if (!size_option(args.size, e, "1280x720")) return kExitUsage;
     opts.output_size = e;
   }
   opts.alias = !args.no_alias;

@@ -150,5 +150,8 @@ bool load_runtime(const std::string& scene, const std::string& scene_root, const
                   const std::string& camera, scene::Runtime& rt, Diagnostics& diags, bool& usage);
 /// Parses `WxH`; false when malformed.
 bool parse_size(const std::string& s, Extent2D& out);
+/// A command's --size: parses `text` into `out`, or says on stderr what it takes (with `example`,
+/// say "1280x720") and returns false.
+bool size_option(const std::string& text, Extent2D& out, const char* example);
 
 }  // namespace fg::cli
