@@ -21,7 +21,8 @@ file(GLOB FG_VULKAN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/v
 add_executable(fg_vulkan_tests ${FG_VULKAN_TEST_SOURCES})
 target_compile_options(fg_vulkan_tests PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
 target_compile_definitions(fg_vulkan_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-target_include_directories(fg_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan ${CMAKE_CURRENT_SOURCE_DIR}/passes)
+target_include_directories(fg_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan ${CMAKE_CURRENT_SOURCE_DIR}/passes
+                           ${CMAKE_CURRENT_BINARY_DIR}/passes/testkit/spirv_testkit_shaders)  # testkit_shaders.hpp
 target_link_libraries(fg_vulkan_tests PRIVATE fg_test_passes_vk fg_passes_vk fg_reload fg_io fg_vk fg_passes fg_yaml fg_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 add_dependencies(fg_vulkan_tests fg)  # the VkRun tests run the command line
 gtest_discover_tests(fg_vulkan_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 120)

@@ -3,6 +3,7 @@
 #include "framegraph/core/format.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/context.hpp"
+#include "framegraph/vk/shader_overrides.hpp"
 #include "framegraph/vk/shader_variants.hpp"
 #include "framegraph/vk/spirv.hpp"
 
@@ -35,7 +36,95 @@ Unique<VkSampler> make_sampler(Context& ctx, VkFilter filter) {
   return Unique<VkSampler>(sampler, [d = ctx.device()](VkSampler s) { vkDestroySampler(d, s, nullptr); });
 }
 
+const char* kind_name(ComputeBinding::Kind k) {
+  switch (k) {
+    case ComputeBinding::Kind::sampled:
+      return "a sampled image";
+    case ComputeBinding::Kind::storage_image:
+      return "a storage image";
+    case ComputeBinding::Kind::storage_buffer:
+      return "a storage buffer";
+    case ComputeBinding::Kind::uniform_buffer:
+      return "a uniform buffer";
+  }
+  return "?";
+}
+
+const char* kind_name(SpirvBinding::Kind k) {
+  switch (k) {
+    case SpirvBinding::Kind::sampled_image:
+      return "a sampled image";
+    case SpirvBinding::Kind::storage_image:
+      return "a storage image";
+    case SpirvBinding::Kind::storage_buffer:
+      return "a storage buffer";
+    case SpirvBinding::Kind::uniform_buffer:
+      return "a uniform buffer";
+    case SpirvBinding::Kind::sampler:
+      return "a sampler";
+    case SpirvBinding::Kind::other:
+      break;
+  }
+  return "a descriptor of a kind the passes do not bind";
+}
+
+bool same_kind(ComputeBinding::Kind ours, SpirvBinding::Kind theirs) {
+  switch (ours) {
+    case ComputeBinding::Kind::sampled:
+      return theirs == SpirvBinding::Kind::sampled_image;
+    case ComputeBinding::Kind::storage_image:
+      return theirs == SpirvBinding::Kind::storage_image;
+    case ComputeBinding::Kind::storage_buffer:
+      return theirs == SpirvBinding::Kind::storage_buffer;
+    case ComputeBinding::Kind::uniform_buffer:
+      return theirs == SpirvBinding::Kind::uniform_buffer;
+  }
+  return false;
+}
+
 }  // namespace
+
+std::vector<std::string> interface_problems(const SpirvInfo& shader, const std::vector<ComputeBinding::Kind>& kinds,
+                                            std::uint32_t push_bytes) {
+  std::vector<std::string> out;
+  std::vector<bool> declared(kinds.size(), false);
+  for (const auto& b : shader.bindings) {
+    const std::string what = "binding " + std::to_string(b.binding) + (b.name.empty() ? "" : " ('" + b.name + "')");
+    if (b.set != 0) {
+      out.push_back("the shader declares " + what + " in set " + std::to_string(b.set) +
+                    "; a compute pass binds set 0 alone");
+      continue;
+    }
+    if (b.count != 1)
+      out.push_back("the shader declares " + what + " as an array of " +
+                    (b.count == 0 ? std::string("unsized length") : std::to_string(b.count)) +
+                    " descriptors; a compute pass binds one descriptor a binding");
+    if (b.binding >= kinds.size()) {
+      out.push_back("the shader declares " + what + " (" + kind_name(b.kind) + "), but the pass binds " +
+                    std::to_string(kinds.size()) + " resource(s), bindings 0.." +
+                    (kinds.empty() ? std::string("none") : std::to_string(kinds.size() - 1)));
+      continue;
+    }
+    declared[b.binding] = true;
+    if (!same_kind(kinds[b.binding], b.kind))
+      out.push_back(what + ": the pass binds " + kind_name(kinds[b.binding]) + ", the shader declares " +
+                    kind_name(b.kind));
+  }
+  for (std::size_t i = 0; i < kinds.size(); ++i)
+    if (!declared[i])
+      out.push_back("binding " + std::to_string(i) + ": the pass binds " + kind_name(kinds[i]) +
+                    ", which the shader does not declare");
+  if (shader.push_constant_bytes > push_bytes)
+    out.push_back("the shader's push-constant block is " + std::to_string(shader.push_constant_bytes) +
+                  " bytes, the pass pushes " + std::to_string(push_bytes));
+  return out;
+}
+
+std::string shader_label(std::span<const std::uint32_t> spirv) {
+  if (std::string name = built_shader_name(spirv); !name.empty()) return "shader " + name;
+  if (std::string path = override_path(spirv); !path.empty()) return "shader " + path + " (reloaded)";
+  return "the shader";
+}
 
 Unique<VkShaderModule> make_shader_module(VkDevice device, std::span<const std::uint32_t> spirv) {
   VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
@@ -138,6 +227,19 @@ ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spir
                                const std::vector<ComputeBinding::Kind>& kinds, std::uint32_t push_bytes,
                                const SpecConstants& spec)
     : kinds_(kinds), push_bytes_(push_bytes) {
+  // The layout is checked against the shader before Vulkan sees either: a binding list out of
+  // the shader's order would otherwise write descriptors of one kind into another's binding.
+  const auto info = reflect_spirv(spirv);
+  shader_ = shader_label(spirv);
+  if (!info) throw ShaderInterfaceError(shader_ + " is not SPIR-V");
+  if (const auto problems = interface_problems(*info, kinds, push_bytes); !problems.empty()) {
+    std::string text = shader_ + " and the pass's layout disagree:";
+    for (const auto& p : problems) text += "\n    " + p;
+    throw ShaderInterfaceError(text);
+  }
+  arrayed_.assign(kinds.size(), false);
+  for (const auto& b : info->bindings)
+    if (b.set == 0 && b.binding < kinds.size()) arrayed_[b.binding] = b.arrayed;
   // While the cost model counts loop trips, programs come from their counting variants, which
   // take the counting buffer as set 1.
   Observer* observer = ctx.observer();
@@ -151,9 +253,7 @@ ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spir
   objects_ = ctx.programs().get(std::move(key), [&] {
     ProgramObjects o = make_compute_layouts(ctx.device(), kinds_, counting, push_bytes_);
     SpecById extra;
-    if (counting)
-      if (const auto info = reflect_spirv(spirv))
-        extra.push_back({kSpecLocalSize, info->local_size[0] * info->local_size[1] * info->local_size[2]});
+    if (counting) extra.push_back({kSpecLocalSize, info->local_size[0] * info->local_size[1] * info->local_size[2]});
     o.pipeline = make_compute_pipeline(ctx, words, o.layout.get(), spec, extra);
     return o;
   });
@@ -239,6 +339,12 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
         if (!img) throw SlotError(who + ": slot '" + slot.name + "' is not a texture");
         if (b.array && !img->array_view)
           throw SlotError(who + ": slot '" + slot.name + "' has no layered view (an imported image?)");
+        if (const bool layered = b.array || img->layers > 1; layered != program.arrayed(i))
+          throw ShaderInterfaceError(program.shader() + ": binding " + std::to_string(i) + " ('" + slot.name +
+                                     "'): the pass binds a " + (layered ? "layered" : "2D") +
+                                     " view, the shader declares a " +
+                                     (program.arrayed(i) ? "layered image (an array type)" : "2D image") +
+                                     (layered ? "" : "; set ComputeBinding::array"));
         if (b.kind == ComputeBinding::Kind::sampled) {
           infos[i] = {filterable(img->format) ? linear_.get() : nearest_.get(), b.array ? img->array_view : img->view,
                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};

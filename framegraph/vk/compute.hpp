@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "framegraph/vk/observer.hpp"
 #include "framegraph/vk/pass.hpp"
 #include "framegraph/vk/program_cache.hpp"
+#include "framegraph/vk/spirv.hpp"
 
 namespace fg::vk {
 
@@ -44,9 +46,31 @@ struct ComputeBinding {
   std::array<VkBuffer, 2> owned{VK_NULL_HANDLE, VK_NULL_HANDLE};
 };
 
+/// A pass's layout disagrees with its shader's own declarations (a binding of another kind or
+/// missing, a push-constant block larger than the pass pushes): found from the SPIR-V before any
+/// Vulkan object is made, so the mistake is an error naming the shader, never a crash. The
+/// message names the shader and the binding with both kinds; GpuGraph adds the pass.
+class ShaderInterfaceError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+/// Where `kinds` (binding i of kinds[i], set 0) and `push_bytes` disagree with what `shader`
+/// declares, one line each; empty when they agree. A shader binding the layout lacks, a kind
+/// other than the shader's, an array of descriptors, a set other than 0, a layout binding the
+/// shader does not declare, and a push-constant block the pushed bytes do not cover are problems.
+std::vector<std::string> interface_problems(const SpirvInfo& shader, const std::vector<ComputeBinding::Kind>& kinds,
+                                            std::uint32_t push_bytes);
+
+/// The shader's name for messages: its path under shaders/, or its source when it is a
+/// hot-reloaded override; "the shader" when neither is known.
+std::string shader_label(std::span<const std::uint32_t> spirv);
+
 /// A compute pipeline with one descriptor set of `kinds` (binding i of kinds[i]) and a push
 /// constant range of `push_bytes`. Its device objects come from the Context's ProgramCache: a
 /// program made from the same SPIR-V, constants, kinds and push size before is not compiled again.
+/// The constructor throws ShaderInterfaceError when `kinds` or `push_bytes` disagree with the
+/// shader (interface_problems).
 class ComputeProgram {
  public:
   ComputeProgram(Context& ctx, std::span<const std::uint32_t> spirv, const std::vector<ComputeBinding::Kind>& kinds,
@@ -55,12 +79,18 @@ class ComputeProgram {
   VkPipelineLayout layout() const { return objects_->layout.get(); }
   VkDescriptorSetLayout set_layout() const { return objects_->set_layouts.front().get(); }
   const std::vector<ComputeBinding::Kind>& kinds() const { return kinds_; }
+  /// Whether the shader takes binding i as a layered image (sampler2DArray, image2DArray).
+  bool arrayed(std::size_t i) const { return i < arrayed_.size() && arrayed_[i]; }
+  /// The shader's name for messages (shader_label).
+  const std::string& shader() const { return shader_; }
   std::uint32_t push_bytes() const { return push_bytes_; }
   /// Binds the pipeline, `set` and, when the program has any, `push` (push_bytes long).
   void bind(VkCommandBuffer cmd, VkDescriptorSet set, const void* push) const;
 
  private:
   std::vector<ComputeBinding::Kind> kinds_;
+  std::vector<bool> arrayed_;
+  std::string shader_;
   std::uint32_t push_bytes_;
   std::shared_ptr<const ProgramObjects> objects_;
 };

@@ -9,6 +9,7 @@
 #include "framegraph/registry/registry.hpp"
 #include "framegraph/vk/bypass.hpp"
 #include "framegraph/vk/check.hpp"
+#include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/detail/gpu_graph_impl.hpp"
 #include "framegraph/vk/translate.hpp"
 
@@ -175,6 +176,13 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
     CreateContext cc{ctx, rp, type, *im.params.back(), im.pass_slots[static_cast<std::size_t>(p)], im.res, opts.user};
     try {
       im.impls.push_back(impl ? impl->create(cc) : make_bypass(cc));
+    } catch (const ShaderInterfaceError& e) {
+      diags.error(where(g.passes[static_cast<std::size_t>(p)], g),
+                  "pass '" + rp.name + "' (" + rp.type + "): " + e.what(),
+                  "the implementation of '" + rp.type +
+                      "' must list its bindings in the order of the shader's layout(binding = N), with the kinds "
+                      "the shader declares, and push at least its push-constant block");
+      im.impls.push_back(nullptr);
     } catch (const std::logic_error& e) {  // SchemaError, SlotError: the implementation and its schema disagree
       diags.error(where(g.passes[static_cast<std::size_t>(p)], g), e.what(),
                   "the implementation of '" + rp.type + "' and its schema disagree; fix the implementation");

@@ -65,6 +65,14 @@ void set_shader_override(const std::string& path, std::vector<std::uint32_t> wor
   slot = std::make_shared<const std::vector<std::uint32_t>>(std::move(words));
 }
 
+std::string override_path(std::span<const std::uint32_t> words) {
+  auto& t = table();
+  std::lock_guard lock(t.mutex);
+  for (const auto& [path, w] : t.overrides)
+    if (w->data() == words.data()) return path;
+  return {};
+}
+
 void clear_shader_overrides() {
   auto& t = table();
   std::lock_guard lock(t.mutex);

@@ -24,6 +24,9 @@ std::vector<ShaderSource> registered_shaders();
 std::span<const std::uint32_t> shader_words(const char* path, std::span<const std::uint32_t> built_in);
 /// Replaces the words a shader's accessor returns from now on (graphs built later use them).
 void set_shader_override(const std::string& path, std::vector<std::uint32_t> words);
+/// The source path whose override `words` are (the span shader_words returned); empty when they
+/// are no override's.
+std::string override_path(std::span<const std::uint32_t> words);
 /// Drops every override: the built-in words again.
 void clear_shader_overrides();
 

@@ -1,8 +1,9 @@
 #pragma once
 // What a SPIR-V module says about itself, read from its words without a driver: the stage, the
-// workgroup size, the specialization constants and their defaults, and the descriptors it
-// declares with whether it reads and writes them. The compute helpers take the workgroup size
-// from here, and the cost model its loop marks (shaders/common/cost.glsl) and the bytes a
+// workgroup size, the specialization constants and their defaults, the descriptors it declares
+// with whether it reads and writes them, and the size of its push-constant block. The compute
+// helpers take the workgroup size from here and check a program's layout against it
+// (compute.hpp); the cost model takes its loop marks (shaders/common/cost.glsl) and the bytes a
 // dispatch moves.
 
 #include <cstdint>
@@ -19,6 +20,8 @@ struct SpirvBinding {
   std::uint32_t set = 0;
   std::uint32_t binding = 0;
   Kind kind = Kind::other;
+  std::uint32_t count = 1;  ///< descriptors: an array's length, 0 for a runtime-sized array
+  bool arrayed = false;     ///< images: a layered type (sampler2DArray, image2DArray)
   bool reads = true;   ///< false when declared writeonly (NonReadable)
   bool writes = true;  ///< false when declared readonly (NonWritable), and for sampled images and uniforms
   std::string name;    ///< the variable's (or its block's) name, when the module keeps names
@@ -44,6 +47,8 @@ struct SpirvInfo {
   bool has_local_size = false;                    ///< the module declares LocalSize
   std::vector<SpirvSpecConstant> spec_constants;  ///< by increasing id
   std::vector<SpirvBinding> bindings;             ///< by set, then binding
+  /// The push-constant block's size in bytes, up to the end of its last member (0: none).
+  std::uint32_t push_constant_bytes = 0;
   std::vector<SpirvLoopMark> loops;               ///< by id
 };
 

@@ -12,6 +12,8 @@
 #include "framegraph/vk/callback_pass.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/runner.hpp"
+#include "framegraph/vk/spirv.hpp"
+#include "testkit_shaders.hpp"
 #include "passes/vk_builtin.hpp"
 #include "test_passes.hpp"
 #include "vk_test_util.hpp"
@@ -155,6 +157,61 @@ TEST(PassLibrary, AMissingSlotInAnImplementationFailsNamingPassAndSlot) {
   EXPECT_NE(e.find("pass 'work' (test.mad)"), std::string::npos) << e;
   EXPECT_NE(e.find("input slot 'inn'"), std::string::npos) << e;
   EXPECT_NE(e.find("inputs: in"), std::string::npos) << e;
+}
+
+// The implementation's binding list in another order than the shader's layout(binding = N):
+// an error naming the pass, the shader, the binding and both kinds, before any Vulkan object is
+// made from the disagreeing pair (unchecked, it wrote a storage-image descriptor into a sampler's
+// binding and the run crashed).
+TEST(PassLibrary, BindingsOutOfTheShadersOrderFailNamingPassShaderAndKinds) {
+  const vk::PassLibrary lib = test::test_pass_library();
+  auto swapped = [](vk::CreateContext& cc) -> std::unique_ptr<vk::PassImpl> {
+    return std::make_unique<vk::ComputePass>(
+        cc, shaders::util::copy_comp(),
+        std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}, {cc.input("in"), Kind::sampled}}, 0,
+        cc.output("out"));
+  };
+  Registry reg;
+  test::register_test_families(reg);
+  vk::PassLibrary mine(std::move(reg));
+  for (const auto& name : lib.implemented())
+    if (name != "test.mad") mine.add(name, lib.find(name)->create, lib.find(name)->enums);
+  mine.add("test.mad", swapped);
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  const std::string e = build_error(mine, two_pass_graph("test.mad"));
+  EXPECT_NE(e.find("pass 'work' (test.mad)"), std::string::npos) << e;
+  EXPECT_NE(e.find("util/copy.comp"), std::string::npos) << e;
+  EXPECT_NE(e.find("binding 0 ('src'): the pass binds a storage image, the shader declares a sampled image"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("binding 1 ('dst'): the pass binds a sampled image, the shader declares a storage image"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << "the check comes before Vulkan sees the layout: "
+                                                 << test::validation_text(ctx);
+}
+
+// A binding the shader declares and the pass leaves out, and a push-constant block larger than
+// what the pass pushes, are found the same way.
+TEST(PassLibrary, AMissingBindingOrAShortPushFailNamingTheShader) {
+  const auto info = vk::reflect_spirv(shaders::test::mad_comp());
+  ASSERT_TRUE(info);
+  EXPECT_EQ(info->push_constant_bytes, 8u) << "mad pushes scale and offset";
+  EXPECT_TRUE(vk::interface_problems(*info, {Kind::sampled, Kind::storage_image}, 8).empty());
+  const auto short_push = vk::interface_problems(*info, {Kind::sampled, Kind::storage_image}, 4);
+  ASSERT_EQ(short_push.size(), 1u);
+  EXPECT_NE(short_push[0].find("push-constant block is 8 bytes, the pass pushes 4"), std::string::npos)
+      << short_push[0];
+  const auto missing = vk::interface_problems(*info, {Kind::sampled}, 8);
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_NE(missing[0].find("binding 1"), std::string::npos) << missing[0];
+  EXPECT_NE(missing[0].find("the pass binds 1 resource(s)"), std::string::npos) << missing[0];
+  const auto extra = vk::interface_problems(*info, {Kind::sampled, Kind::storage_image, Kind::storage_buffer}, 8);
+  ASSERT_EQ(extra.size(), 1u);
+  EXPECT_NE(extra[0].find("binding 2: the pass binds a storage buffer, which the shader does not declare"),
+            std::string::npos)
+      << extra[0];
 }
 
 TEST(PassLibrary, AnUnboundRequiredSlotInACppGraphIsAnError) {
