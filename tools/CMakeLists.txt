@@ -2,6 +2,7 @@ add_executable(fg
   fg/main.cpp
   fg/commands.cpp
   fg/cmd_run.cpp
+  fg/cmd_validate.cpp
   fg/cmd_compare.cpp
   fg/cmd_cost.cpp
   fg/cmd_bench.cpp

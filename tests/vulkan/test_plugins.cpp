@@ -169,6 +169,12 @@ TEST(Plugins, BrokenPluginsAreClearErrorsNamingTheFile) {
   EXPECT_NE(log.find(graph + ":"), std::string::npos) << log;
   EXPECT_NE(log.find("could not be created: this build of the plugin refuses every pass"), std::string::npos) << log;
   EXPECT_NE(log.find("fg_test_plugin_create_fails.so"), std::string::npos) << log;
+  // fg validate creates every pass as fg run does, so it reports the same; --cpu-only does not.
+  const std::string broken = " --plugin " + kPlugins + "fg_test_plugin_create_fails.so";
+  EXPECT_EQ(run_fg("validate " + graph + broken, &log), 1) << log;
+  EXPECT_NE(log.find("could not be created: this build of the plugin refuses every pass"), std::string::npos) << log;
+  EXPECT_EQ(run_fg("validate " + graph + " --cpu-only" + broken, &log), 0) << log;
+  EXPECT_NE(log.find("implementations not created (--cpu-only)"), std::string::npos) << log;
 }
 
 TEST(Plugins, AGraphsOwnPluginListLoadsOnlyWhenAllowed) {

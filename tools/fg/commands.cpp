@@ -49,7 +49,19 @@ bool load_runtime(const std::string& scene, const std::string& scene_root, const
   return !diags.has_errors();
 }
 
-int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {
+CompiledGraph load_and_compile(const std::string& path, const Registry& reg, const CompileOptions& opts,
+                               Diagnostics& diags, std::optional<GraphDesc>* loaded) {
+  GraphDesc partial;
+  auto graph = yaml::load_graph_file(path, reg, diags, {}, &partial);
+  CompiledGraph plan;
+  // Compile even a graph with load errors, so one run reports cycles and undefined resources too.
+  if (graph || !partial.passes.empty() || !partial.resources.empty())
+    plan = compile(graph ? *graph : partial, opts, diags);
+  if (loaded) *loaded = std::move(graph);
+  return plan;
+}
+
+int run_plan(const PlanArgs& args, const Registry& reg) {
   CompileOptions opts;
   if (!args.size.empty()) {
     Extent2D e;
@@ -60,12 +72,7 @@ int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {
   if (args.max_heap_bytes > 0) opts.max_heap_bytes = args.max_heap_bytes;
 
   Diagnostics diags;
-  GraphDesc partial;
-  auto graph = yaml::load_graph_file(args.graph, reg, diags, {}, &partial);
-  CompiledGraph plan;
-  // Compile even a graph with load errors, so one run reports cycles and undefined resources too.
-  if (graph || !partial.passes.empty() || !partial.resources.empty())
-    plan = compile(graph ? *graph : partial, opts, diags);
+  const CompiledGraph plan = load_and_compile(args.graph, reg, opts, diags);
   std::cerr << diags.format();
   if (diags.has_errors()) {
     std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
@@ -89,11 +96,6 @@ int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only) {
     std::cout << args.graph << ": " << held << " of " << rules->size() << " expectation(s) of " << args.expect
               << " hold\n";
     return failed.has_errors() ? kExitInvalid : kExitOk;
-  }
-  if (validate_only) {
-    std::cout << args.graph << ": ok (" << plan.order.size() << " of " << plan.graph.passes.size() << " passes live, "
-              << plan.lifetimes.phys.size() << " resources)\n";
-    return kExitOk;
   }
   if (args.json)
     std::cout << to_json(plan);

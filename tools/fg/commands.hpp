@@ -2,9 +2,11 @@
 // The `fg` subcommands, one function each.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "framegraph/core/plan.hpp"
 #include "framegraph/registry/registry.hpp"
 
 namespace fg::vk {
@@ -28,6 +30,15 @@ struct PlanArgs {
   bool no_alias = false;
   std::uint64_t max_heap_bytes = 0;
   std::string expect;  ///< an expectations file (framegraph/yaml/expect_rules.hpp): check it instead of printing
+};
+
+struct ValidateArgs {
+  std::string graph;
+  std::string size;
+  std::string device;
+  bool cpu_only = false;      ///< the graph and its plan alone: no pass implementation is created
+  bool allow_bypass = false;  ///< types without an implementation are accepted, as `fg run --allow-bypass` does
+  const vk::PluginHost* plugins = nullptr;
 };
 
 struct RunArgs {
@@ -117,8 +128,13 @@ struct PassesArgs {
   bool json = false;
 };
 
-/// `fg plan` (validate_only false) and `fg validate` (true).
-int run_plan(const PlanArgs& args, const Registry& reg, bool validate_only);
+/// `fg plan`.
+int run_plan(const PlanArgs& args, const Registry& reg);
+/// Loads the graph at `path` and compiles it with `opts`; a graph with load errors is compiled
+/// too, so one run reports its cycles and undefined resources as well. `loaded` gets the graph
+/// when it loaded without errors.
+CompiledGraph load_and_compile(const std::string& path, const Registry& reg, const CompileOptions& opts,
+                               Diagnostics& diags, std::optional<GraphDesc>* loaded = nullptr);
 /// `fg run`: renders frames on the device, writes images and report.json.
 int run_graph(const RunArgs& args, const Registry& reg);
 /// `fg bench`: results.csv, results.json, plots and report.html in args.out (resumable).
@@ -142,6 +158,10 @@ bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagn
 /// stderr.
 bool load_plugins(vk::PluginHost& host, Registry& reg, const std::vector<std::string>& paths, const std::string& graph,
                   bool allow_yaml);
+/// `fg validate`: the checks `fg plan` makes, then every pass's implementation created on the
+/// device as `fg run` creates it (params read, slots resolved, shaders checked against their
+/// layouts), without recording a frame. Exit 0 when nothing is wrong.
+int run_validate(const ValidateArgs& args, const Registry& reg);
 /// The scene and camera path a command renders: a built-in scene by name or a glTF file (its URIs
 /// kept inside `scene_root`, default its folder), changed by `options` (`key=value`), on `camera`
 /// (empty: the scene's default path). False with errors in `diags`; `usage` set when an option

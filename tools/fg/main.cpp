@@ -45,11 +45,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::uint64_t{65536}, fg::kMaxResourceBytes));
 
   plugin_options(plan_cmd);
-  fg::cli::PlanArgs val;
-  auto* validate_cmd = app.add_subcommand("validate", "check a graph and report every error");
+  fg::cli::ValidateArgs val;
+  auto* validate_cmd = app.add_subcommand(
+      "validate", "check a graph and report every error: its plan, then every pass created on the device");
   plugin_options(validate_cmd);
   validate_cmd->add_option("graph", val.graph, "pipeline YAML file")->required();
   validate_cmd->add_option("--size", val.size, "output size WxH");
+  validate_cmd->add_option("--device", val.device, "create the passes on this device (default: the first)");
+  validate_cmd->add_flag("--cpu-only", val.cpu_only, "check the graph and its plan alone, creating no pass");
+  validate_cmd->add_flag("--allow-bypass", val.allow_bypass, "accept types without an implementation, as fg run does");
 
   fg::cli::RunArgs run;
   auto* run_cmd =
@@ -244,11 +248,12 @@ int main(int argc, char** argv) {
                                             : "";
   if (!fg::cli::load_plugins(plugins, reg, plugin_paths, graph, allow_plugins)) return fg::cli::kExitInvalid;
   run.plugins = &plugins;
+  val.plugins = &plugins;
   cost.plugins = &plugins;
   bench.plugins = &plugins;
   tune.plugins = &plugins;
-  if (*plan_cmd) return fg::cli::run_plan(plan, reg, false);
-  if (*validate_cmd) return fg::cli::run_plan(val, reg, true);
+  if (*plan_cmd) return fg::cli::run_plan(plan, reg);
+  if (*validate_cmd) return fg::cli::run_validate(val, reg);
   if (*passes_cmd) return fg::cli::run_passes(passes, reg);
   if (*run_cmd) return fg::cli::run_graph(run, reg);
   if (*cost_cmd) return fg::cli::run_cost(cost, reg);
