@@ -35,7 +35,7 @@ passes:
 
   - name: ssr
     type: ssr.hiz
-    params: { rays_per_pixel: 1, max_iterations: 64 }
+    params: { rays_per_pixel: 1, max_steps: 64 }
     inputs: { depth: depth, normal: normal, hiz: hiz }
     outputs: { hit: ssr_hit }
 

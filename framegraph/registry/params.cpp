@@ -80,17 +80,17 @@ const ParamSchema& Params::schema(std::string_view name, ParamType want) const {
   return *s;
 }
 
-bool Params::boolean(std::string_view name) const {
+bool Params::as_bool(std::string_view name) const {
   const auto& s = schema(name, ParamType::boolean);
   return std::get<bool>(values_.at(s.name).value);
 }
 
-std::int64_t Params::integer(std::string_view name) const {
+std::int64_t Params::as_int(std::string_view name) const {
   const auto& s = schema(name, ParamType::integer);
   return std::get<std::int64_t>(values_.at(s.name).value);
 }
 
-double Params::number(std::string_view name) const {
+double Params::as_double(std::string_view name) const {
   const auto& s = schema(name, ParamType::number);
   return std::get<double>(values_.at(s.name).value);
 }
@@ -129,12 +129,10 @@ std::map<std::string, ParamValue> bind_params(const PassType& type, const std::s
   for (const auto& [name, value] : given) {
     const ParamSchema* s = type.param(name);
     if (!s) {
-      std::vector<std::string> valid;
-      for (const auto& p : type.params) valid.push_back(p.name);
       const auto kl = key_locs ? key_locs->find(name) : std::map<std::string, SourceLoc>::const_iterator{};
       diags.error(key_locs && kl != key_locs->end() ? kl->second : value.loc.known() ? value.loc : loc,
                   "pass '" + pass + "' (" + type.name + ") has no param '" + name + "'",
-                  valid.empty() ? "this type takes no params" : suggest(name, valid, "params"));
+                  unknown_param_hint(type, name));
       continue;
     }
     ParamValue v = value;

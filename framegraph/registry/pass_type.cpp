@@ -42,6 +42,14 @@ const ParamSchema* PassType::param(const std::string& n) const {
   return nullptr;
 }
 
+std::string unknown_param_hint(const PassType& type, const std::string& name) {
+  for (const auto& [old_name, new_name] : type.renamed_params)
+    if (old_name == name) return "'" + name + "' was renamed '" + new_name + "': write " + new_name + " instead";
+  std::vector<std::string> valid;
+  for (const auto& p : type.params) valid.push_back(p.name);
+  return valid.empty() ? "this type takes no params" : suggest(name, valid, "params");
+}
+
 const SlotBinding* PassDecl::input(const std::string& slot) const {
   for (const auto& b : inputs)
     if (b.slot == slot) return &b;
@@ -96,6 +104,22 @@ ParamSchema quality_knob(ParamSchema p, std::vector<double> values) {
 ParamSchema param_vec(std::string name, std::vector<double> def, double min, double max, std::string doc) {
   const ParamType t = def.size() == 2 ? ParamType::vec2 : def.size() == 3 ? ParamType::vec3 : ParamType::vec4;
   return {std::move(name), t, {std::move(def), {}}, min, max, {}, std::move(doc), {}};
+}
+
+ParamSchema param_bool(Param<bool> key, bool def, std::string doc) {
+  return param_bool(std::string(key.name), def, std::move(doc));
+}
+ParamSchema param_int(Param<int> key, std::int64_t def, std::int64_t min, std::int64_t max, std::string doc) {
+  return param_int(std::string(key.name), def, min, max, std::move(doc));
+}
+ParamSchema param_float(Param<float> key, double def, double min, double max, std::string doc) {
+  return param_float(std::string(key.name), def, min, max, std::move(doc));
+}
+ParamSchema param_float(Param<double> key, double def, double min, double max, std::string doc) {
+  return param_float(std::string(key.name), def, min, max, std::move(doc));
+}
+ParamSchema param_enum(Param<Choice> key, std::string def, std::vector<std::string> choices, std::string doc) {
+  return param_enum(std::string(key.name), std::move(def), std::move(choices), std::move(doc));
 }
 
 SlotSchema in_texture(std::string name, std::vector<Format> formats, std::string doc, bool optional) {

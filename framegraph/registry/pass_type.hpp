@@ -2,9 +2,11 @@
 // A pass type's schema: its slots and typed params. The schema is the single source for
 // validation, `fg passes` and the docs.
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "framegraph/core/graph.hpp"
@@ -15,6 +17,23 @@ enum class ParamType : std::uint8_t { boolean, integer, number, enumeration, vec
 
 /// "bool", "int", "float", "enum", "vec2", "vec3", "vec4".
 std::string_view to_string(ParamType t);
+
+/// What an enum param's key reads as: the value its implementation's EnumMap gives the choice
+/// (the constant its shader tests for). Params::choice and Params::enum_index read the others.
+struct Choice {};
+/// What a vec2, vec3 or vec4 param's key reads as: std::array<double, N>.
+template <std::size_t N>
+struct Vec {};
+
+/// A param's key: its name and, in its type, the C++ type it reads as: bool, int, float (a
+/// "float" param read as a float, what shaders take), double (the same param at full precision),
+/// Choice or Vec<N>. A family declares its keys once, in passes/<family>/<family>_params.hpp; its
+/// schema is made from them (param_float(kBlend, ...)) and its implementation reads through them
+/// (cc.params[kBlend]), so a misspelt param or one read as another type does not compile.
+template <class T>
+struct Param {
+  std::string_view name;
+};
 
 /// One typed parameter with its default, range and doc.
 struct ParamSchema {
@@ -76,6 +95,9 @@ struct PassType {
   std::vector<SlotSchema> inputs;
   std::vector<SlotSchema> outputs;
   std::vector<ParamSchema> params;
+  /// Params this type once called otherwise, old name -> new: a graph naming the old one is
+  /// refused with a hint naming the new (unknown_param_hint).
+  std::vector<std::pair<std::string, std::string>> renamed_params;
   /// Checks that need more than one field (a method that needs an optional input, say).
   std::function<void(const PassDecl&, const PassType&, Diagnostics&)> check;
   /// Why a pass of this type is not needed with these params in this scene (it is then skipped,
@@ -87,6 +109,10 @@ struct PassType {
   const SlotSchema* output(const std::string& slot) const;
   const ParamSchema* param(const std::string& name) const;
 };
+
+/// What to tell a user who named param `name`, which `type` lacks: its new name when it was
+/// renamed, else the declared params nearest to it.
+std::string unknown_param_hint(const PassType& type, const std::string& name);
 
 /// A slot bound to a resource (`depth`, or `depth@prev`).
 struct SlotBinding {
@@ -112,6 +138,7 @@ struct PassDecl {
   const SlotBinding* input(const std::string& slot) const;
   /// A param's value as a string (enumerations); empty when absent or not a string.
   std::string enum_param(const std::string& name) const;
+  std::string enum_param(Param<Choice> key) const { return enum_param(std::string(key.name)); }
 };
 
 /// Builders for schemas, to keep pass registrations short and readable.
@@ -120,6 +147,17 @@ ParamSchema param_int(std::string name, std::int64_t def, std::int64_t min, std:
 ParamSchema param_float(std::string name, double def, double min, double max, std::string doc);
 ParamSchema param_enum(std::string name, std::string def, std::vector<std::string> choices, std::string doc);
 ParamSchema param_vec(std::string name, std::vector<double> def, double min, double max, std::string doc);
+/// The same from a key, whose type must be the param's: a float param from a Param<float> or
+/// Param<double>, an int from a Param<int>, and so on.
+ParamSchema param_bool(Param<bool> key, bool def, std::string doc);
+ParamSchema param_int(Param<int> key, std::int64_t def, std::int64_t min, std::int64_t max, std::string doc);
+ParamSchema param_float(Param<float> key, double def, double min, double max, std::string doc);
+ParamSchema param_float(Param<double> key, double def, double min, double max, std::string doc);
+ParamSchema param_enum(Param<Choice> key, std::string def, std::vector<std::string> choices, std::string doc);
+template <std::size_t N>
+ParamSchema param_vec(Param<Vec<N>> key, const std::array<double, N>& def, double min, double max, std::string doc) {
+  return param_vec(std::string(key.name), std::vector<double>(def.begin(), def.end()), min, max, std::move(doc));
+}
 /// `p` marked as a quality knob swept over `values`, each converted to p's type (integers for an
 /// int param). A bool knob sweeps false and true and an enumeration its choices in order, when
 /// `values` is empty.

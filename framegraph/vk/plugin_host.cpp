@@ -296,13 +296,13 @@ void PluginHost::add_to(PassLibrary& lib) const {
               v.type = pd.type;
               switch (pd.type) {
                 case FG_PARAM_BOOL:
-                  v.number = cc.params.boolean(pd.name) ? 1.0 : 0.0;
+                  v.number = cc.params.as_bool(pd.name) ? 1.0 : 0.0;
                   break;
                 case FG_PARAM_INT:
-                  v.number = static_cast<double>(cc.params.integer(pd.name));
+                  v.number = static_cast<double>(cc.params.as_int(pd.name));
                   break;
                 case FG_PARAM_FLOAT:
-                  v.number = cc.params.number(pd.name);
+                  v.number = cc.params.as_double(pd.name);
                   break;
                 case FG_PARAM_ENUM: {
                   // The plugin's own choice string (static storage), found by index.

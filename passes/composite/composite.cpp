@@ -1,9 +1,11 @@
 // composite: adds the resolved reflection onto the lit colour.
 #include "passes/builtin.hpp"
+#include "passes/composite/composite_params.hpp"
 
 namespace fg::passes {
 
 void register_composite(Registry& reg) {
+  using namespace composite_params;
   PassType t;
   t.name = "composite";
   t.family = "composite";
@@ -14,8 +16,8 @@ void register_composite(Registry& reg) {
               in_texture("albedo", kAlbedoFormats, "base colour + metalness")};
   t.outputs = {
       out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "HDR colour with reflections")};
-  t.params = {param_float("reflection_intensity", 1.0, 0.0, 4.0, "scale of the reflection term"),
-              param_vec("roughness_fade", {0.4, 0.6}, 0.0, 1.0,
+  t.params = {param_float(kReflectionIntensity, 1.0, 0.0, 4.0, "scale of the reflection term"),
+              param_vec(kRoughnessFade, {0.4, 0.6}, 0.0, 1.0,
                         "roughness where the reflection starts to fade, and where it is gone")};
   reg.add(std::move(t));
 }

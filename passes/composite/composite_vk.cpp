@@ -5,6 +5,7 @@
 #include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
+#include "passes/composite/composite_params.hpp"
 #include "passes/vk_builtin.hpp"
 #include "shaders/composite/composite_interface.h"
 
@@ -12,6 +13,7 @@ namespace fg::passes {
 namespace {
 
 using Kind = vk::ComputeBinding::Kind;
+using namespace composite_params;
 
 class Composite : public vk::ComputePass {
  public:
@@ -26,8 +28,8 @@ class Composite : public vk::ComputePass {
         rt_(static_cast<const scene::Runtime*>(cc.user)),
         name_(cc.pass.name) {
     if (!rt_) throw vk::Error("pass '" + name_ + "' (composite) needs a scene's cameras; run it through fg run");
-    const auto fade = cc.params.vec<2>("roughness_fade");
-    push_.params = glm::vec4(cc.params.real("reflection_intensity"), static_cast<float>(fade[0]),
+    const auto fade = cc.params[kRoughnessFade];
+    push_.params = glm::vec4(cc.params[kReflectionIntensity], static_cast<float>(fade[0]),
                              static_cast<float>(fade[1]), 0.0f);
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {

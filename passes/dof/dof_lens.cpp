@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "passes/dof/dof_params.hpp"
+
 namespace fg::passes {
 
 double ThinLens::coc_scale_px(std::uint32_t width) const {
@@ -24,11 +26,11 @@ double ThinLens::aperture_radius_m(double tan_half_fov_x) const {
 
 ThinLens thin_lens(const Params& p) {
   ThinLens l;
-  l.focal_m = p.number("focal_length") / 1000.0;
-  l.f_number = p.number("f_number");
-  l.focus_m = p.number("focus_distance");
-  l.sensor_m = p.number("sensor_width") / 1000.0;
-  l.max_coc_px = p.number("max_coc");
+  l.focal_m = p[dof_params::kFocalLength] / 1000.0;
+  l.f_number = p[dof_params::kFNumber];
+  l.focus_m = p[dof_params::kFocusDistance];
+  l.sensor_m = p[dof_params::kSensorWidth] / 1000.0;
+  l.max_coc_px = p[dof_params::kMaxCoc];
   return l;
 }
 

@@ -15,6 +15,7 @@
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/upload.hpp"
+#include "passes/dof/dof_params.hpp"
 #include "passes/dof/dof_uniforms.hpp"
 #include "passes/vk_builtin.hpp"
 #include "shaders/dof/dof_interface.h"
@@ -26,8 +27,8 @@ using Kind = vk::ComputeBinding::Kind;
 
 // The camera planes: the pass's near and far params, or the scene camera's when near is 0.
 DepthPlanes depth_planes(const vk::CreateContext& cc) {
-  const double near = cc.params.number("near");
-  if (near > 0.0) return {near, cc.params.number("far")};
+  const double near = cc.params[dof_params::kNear];
+  if (near > 0.0) return {near, cc.params[dof_params::kFar]};
   const auto* rt = static_cast<const scene::Runtime*>(cc.user);
   if (!rt)
     throw vk::Error("pass '" + cc.pass.name + "' (" + cc.pass.type +
@@ -66,7 +67,7 @@ class DofBase : public vk::PassImpl {
     check_extent(cc, color_, full_, 1, "the colour input");
     check_extent(cc, depth_, full_, 1, "the depth input");
     check_extent(cc, coc_slot_, full_, 1, "scratch 'coc'");
-    tiles_n_ = dof_tile_count(full_, static_cast<std::uint32_t>(cc.params.integer("tile_size")));
+    tiles_n_ = dof_tile_count(full_, static_cast<std::uint32_t>(cc.params[dof_params::kTileSize]));
     check_extent(cc, tiles_slot_, tiles_n_, 2, "scratch 'tiles'", true);
     u_ = make_uniforms(cc, full_, naive);
     if (!guards_) {
@@ -137,7 +138,7 @@ class DofGather : public DofBase {
       : DofBase(cc, false),
         layers_(cc.output("layers")),
         filtered_(cc.optional_output("filtered")),
-        median_on_(cc.params.boolean("median")),
+        median_on_(cc.params[dof_params::kMedian]),
         gather_(cc.ctx, shaders::dof::dof_gather_comp(),
                 {Kind::uniform_buffer, Kind::sampled, Kind::sampled, Kind::storage_image, Kind::storage_image,
                  Kind::storage_image, Kind::storage_buffer},
@@ -150,7 +151,7 @@ class DofGather : public DofBase {
         composite_(cc.ctx, shaders::dof::dof_composite_comp(),
                    {Kind::uniform_buffer, Kind::sampled, Kind::storage_image, Kind::storage_image, Kind::storage_image},
                    0) {
-    gathered_ = cc.params.boolean("half_resolution")
+    gathered_ = cc.params[dof_params::kHalfResolution]
                     ? Extent2D{std::max(1u, full_.width / 2), std::max(1u, full_.height / 2)}
                     : full_;
     check_extent(cc, layers_, gathered_, 2, "scratch 'layers'", true);
@@ -228,19 +229,18 @@ class DofNaive : public DofBase {
   vk::ComputeSets sets_;
 };
 
-const std::vector<std::pair<std::string, std::int32_t>> kTileSampling = {{"point", gpu::kDofTilePoint},
-                                                                          {"linear", gpu::kDofTileLinear}};
+const EnumMap::Values kTileSamplingValues = {{"point", gpu::kDofTilePoint}, {"linear", gpu::kDofTileLinear}};
 
 }  // namespace
 
 void register_dof_vk(vk::PassLibrary& lib) {
   lib.add("dof.gather", [](vk::CreateContext& cc) { return std::make_unique<DofGather>(cc); },
-          {{"separation", {{"signed_coc", gpu::kDofSignedCoc}, {"tile_depth", gpu::kDofTileDepth}}},
-           {"tile_sampling", kTileSampling}});
+          {{dof_params::kSeparation, {{"signed_coc", gpu::kDofSignedCoc}, {"tile_depth", gpu::kDofTileDepth}}},
+           {dof_params::kTileSampling, kTileSamplingValues}});
   lib.add("dof.naive", [](vk::CreateContext& cc) { return std::make_unique<DofNaive>(cc); },
-          {{"tile_sampling", kTileSampling},
-           {"normalization", {{"weight", gpu::kDofByWeight}, {"sample_count", gpu::kDofBySampleCount}}},
-           {"coc_sign", {{"abs", gpu::kDofAbsCoc}, {"signed", gpu::kDofSigned}}}});
+          {{dof_params::kTileSampling, kTileSamplingValues},
+           {dof_params::kNormalization, {{"weight", gpu::kDofByWeight}, {"sample_count", gpu::kDofBySampleCount}}},
+           {dof_params::kCocSign, {{"abs", gpu::kDofAbsCoc}, {"signed", gpu::kDofSigned}}}});
 }
 
 }  // namespace fg::passes

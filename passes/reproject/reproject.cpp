@@ -1,10 +1,12 @@
 // reflect.reproject: resolves SSR hits into reflection colour and accumulates it over frames,
 // reprojecting last frame's reflection by one of the origin document's methods.
 #include "passes/builtin.hpp"
+#include "passes/reproject/reproject_params.hpp"
 
 namespace fg::passes {
 
 void register_reproject(Registry& reg) {
+  using namespace reproject_params;
   PassType t;
   t.name = "reflect.reproject";
   t.family = "reproject";
@@ -27,21 +29,21 @@ void register_reproject(Registry& reg) {
                            "accumulated reflection, premultiplied: rgb = confidence * colour, a = confidence"),
                vector};
   t.params = {
-      quality_knob(param_enum("method", "candidates", {"surface", "depth_history", "candidates", "parallax_candidates"},
+      quality_knob(param_enum(kMethod, "candidates", {"surface", "depth_history", "candidates", "parallax_candidates"},
                  "surface: motion at the incidence point; depth_history: the exact 10-step reconstruction; "
                  "candidates: the smallest of the vectors right under camera rotation (the surface's), camera "
                  "translation (the reflection's virtual point's) and object motion (the hit's); parallax_candidates: "
                  "the published 4-vector variant")),
-      quality_knob(param_enum("clamp", "variance", {"none", "aabb", "variance"}, "neighbourhood clamp of the history")),
-      param_enum("ray_vectors", "average", {"average", "first"},
+      quality_knob(param_enum(kClamp, "variance", {"none", "aabb", "variance"}, "neighbourhood clamp of the history")),
+      param_enum(kRayVectors, "average", {"average", "first"},
                  "with several rays: the mean of the successful rays' vectors, or the first one's"),
-      quality_knob(param_float("blend", 0.9, 0.0, 1.0, "weight of the history when it is valid"), {0.8, 0.9, 0.95}),
-      param_float("variance_gamma", 1.0, 0.1, 4.0, "width of the variance box in standard deviations"),
-      param_float("parallax_k", 0.02, 0.0, 10.0,
+      quality_knob(param_float(kBlend, 0.9, 0.0, 1.0, "weight of the history when it is valid"), {0.8, 0.9, 0.95}),
+      param_float(kVarianceGamma, 1.0, 0.1, 4.0, "width of the variance box in standard deviations"),
+      param_float(kParallaxK, 0.02, 0.0, 10.0,
                   "parallax_candidates: v * saturate(1 - ray_length * k), 1 / metres (hand-tuned in the method)"),
   };
   t.check = [](const PassDecl& d, const PassType&, Diagnostics& diags) {
-    if (d.enum_param("method") == "depth_history" && !d.input("depth_history")) {
+    if (d.enum_param(kMethod) == "depth_history" && !d.input("depth_history")) {
       diags.error(d.loc, "pass '" + d.name + "' uses method depth_history but binds no 'depth_history' input",
                   "bind `depth_history: depth@prev` and mark depth `history: true`, or choose another method");
     }

@@ -7,6 +7,7 @@
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/upload.hpp"
+#include "passes/reproject/reproject_params.hpp"
 #include "passes/vk_builtin.hpp"
 #include "reproject_shaders.hpp"
 #include "shaders/reproject/reproject_interface.h"
@@ -15,6 +16,7 @@ namespace fg::passes {
 namespace {
 
 using Kind = vk::ComputeBinding::Kind;
+using namespace reproject_params;
 
 class Reproject : public vk::PassImpl {
  public:
@@ -49,18 +51,16 @@ class Reproject : public vk::PassImpl {
                       std::to_string(extent_.height));
     u_.size = glm::vec4(static_cast<float>(extent_.width), static_cast<float>(extent_.height),
                         1.0f / static_cast<float>(extent_.width), 1.0f / static_cast<float>(extent_.height));
-    u_.params = glm::vec4(cc.params.real("blend"), cc.params.real("variance_gamma"), cc.params.real("parallax_k"), 0);
-    u_.modes = glm::ivec4(cc.params.enum_value("method"), cc.params.enum_value("clamp"),
-                          cc.params.enum_value("ray_vectors"),
+    u_.params = glm::vec4(cc.params[kBlend], cc.params[kVarianceGamma], cc.params[kParallaxK], 0);
+    u_.modes = glm::ivec4(cc.params[kMethod], cc.params[kClamp], cc.params[kRayVectors],
                           cc.optional_output("vector") ? gpu::kReprojectWriteVector : 0);
   }
 
   // The shader's specialization constants: method, clamp, ray_vectors, whether the vector
   // output is bound.
   static vk::SpecConstants spec(vk::CreateContext& cc) {
-    return {static_cast<std::uint32_t>(cc.params.enum_value("method")),
-            static_cast<std::uint32_t>(cc.params.enum_value("clamp")),
-            static_cast<std::uint32_t>(cc.params.enum_value("ray_vectors")), cc.optional_output("vector") ? 1u : 0u};
+    return {static_cast<std::uint32_t>(cc.params[kMethod]), static_cast<std::uint32_t>(cc.params[kClamp]),
+            static_cast<std::uint32_t>(cc.params[kRayVectors]), cc.optional_output("vector") ? 1u : 0u};
   }
 
   void record(vk::RecordContext& rc) override {
@@ -97,13 +97,13 @@ class Reproject : public vk::PassImpl {
 
 void register_reproject_vk(vk::PassLibrary& lib) {
   lib.add("reflect.reproject", [](vk::CreateContext& cc) { return std::make_unique<Reproject>(cc); },
-          {{"method",
+          {{kMethod,
             {{"surface", gpu::kReprojectSurface},
              {"depth_history", gpu::kReprojectDepthHistory},
              {"candidates", gpu::kReprojectCandidates},
              {"parallax_candidates", gpu::kReprojectParallaxCandidates}}},
-           {"clamp", {{"none", gpu::kClampNone}, {"aabb", gpu::kClampAabb}, {"variance", gpu::kClampVariance}}},
-           {"ray_vectors", {{"average", gpu::kRayVectorsAverage}, {"first", gpu::kRayVectorsFirst}}}});
+           {kClamp, {{"none", gpu::kClampNone}, {"aabb", gpu::kClampAabb}, {"variance", gpu::kClampVariance}}},
+           {kRayVectors, {{"average", gpu::kRayVectorsAverage}, {"first", gpu::kRayVectorsFirst}}}});
 }
 
 }  // namespace fg::passes

@@ -30,7 +30,7 @@ GraphDesc graph(const Settings& s) {
                .param("rays_per_pixel", {std::int64_t{s.rays}, {}})
                .param("jitter", {s.ssr_jitter, {}})
                .param("seed", {std::int64_t{s.seed}, {}})
-               .param(hiz ? "max_iterations" : "max_steps", {std::int64_t{s.max_steps}, {}})
+               .param("max_steps", {std::int64_t{s.max_steps}, {}})
                .param("thickness", {s.thickness, {}})
                .param("edge_fade", {s.edge_fade, {}})
                .param("max_roughness", {s.max_roughness, {}})

@@ -31,7 +31,7 @@ struct Settings {
   int rays = 1;
   bool ssr_jitter = true;
   int seed = 0;
-  int max_steps = 256;  ///< max_steps (linear) or max_iterations (hiz)
+  int max_steps = 256;  ///< max_steps
   double stride = 1.0;
   double thickness = 0.1;
   double edge_fade = 0.1;

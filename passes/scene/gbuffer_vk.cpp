@@ -14,6 +14,7 @@
 #include "framegraph/vk/context.hpp"
 #include "framegraph/vk/program_cache.hpp"
 #include "framegraph/vk/upload.hpp"
+#include "passes/scene/scene_params.hpp"
 #include "passes/vk_builtin.hpp"
 #include "scene_shaders.hpp"
 #include "shaders/scene/scene_interface.h"
@@ -31,9 +32,9 @@ class GBuffer : public vk::PassImpl {
   explicit GBuffer(vk::CreateContext& cc) : ctx_(cc.ctx) {
     rt_ = static_cast<scene::Runtime*>(cc.user);
     if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.gbuffer) needs a scene; run it through fg run");
-    jitter_ = cc.params.boolean("jitter");
-    phases_ = static_cast<int>(cc.params.integer("jitter_phases"));
-    object_motion_ = cc.params.boolean("object_motion");
+    jitter_ = cc.params[scene_params::kJitter];
+    phases_ = cc.params[scene_params::kJitterPhases];
+    object_motion_ = cc.params[scene_params::kObjectMotion];
     depth_ = cc.output("depth");
     colors_ = {cc.output("normal"), cc.output("albedo"), cc.optional_output("motion")};
     VkDevice dev = ctx_.device();
@@ -401,13 +402,13 @@ class Lighting : public vk::ComputePass {
                     sizeof(gpu::LightingPush), cc.output("color")) {
     rt_ = static_cast<const scene::Runtime*>(cc.user);
     if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.lighting) needs a scene; run it through fg run");
-    auto vec3 = [&](const char* name) {
-      const auto v = cc.params.vec<3>(name);
+    auto vec3 = [&](Param<Vec<3>> key) {
+      const auto v = cc.params[key];
       return glm::vec3(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));
     };
-    sun_dir_ = vec3("sun_direction");
-    sun_color_ = vec3("sun_color") * cc.params.real("sun_intensity");
-    ambient_ = cc.params.real("ambient");
+    sun_dir_ = vec3(scene_params::kSunDirection);
+    sun_color_ = vec3(scene_params::kSunColor) * cc.params[scene_params::kSunIntensity];
+    ambient_ = cc.params[scene_params::kAmbient];
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
     const auto cam = rt_->camera(rc.frame.index, dispatch_extent(), false, 1);

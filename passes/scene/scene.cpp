@@ -1,9 +1,11 @@
 // scene.gbuffer and scene.lighting: the passes that turn a scene into lit HDR colour.
 #include "passes/builtin.hpp"
+#include "passes/scene/scene_params.hpp"
 
 namespace fg::passes {
 
 void register_scene(Registry& reg) {
+  using namespace scene_params;
   PassType g;
   g.name = "scene.gbuffer";
   g.family = "scene";
@@ -20,9 +22,9 @@ void register_scene(Registry& reg) {
   };
   g.outputs.back().optional = true;  // motion: only temporal passes need it
   g.params = {
-      param_bool("jitter", true, "apply the camera's sub-pixel Halton(2,3) jitter (for TAA)"),
-      param_int("jitter_phases", 8, 1, 1024, "length of the Halton jitter sequence before it repeats"),
-      param_bool("object_motion", true, "include object motion in the motion vectors (else camera only)"),
+      param_bool(kJitter, true, "apply the camera's sub-pixel Halton(2,3) jitter (for TAA)"),
+      param_int(kJitterPhases, 8, 1, 1024, "length of the Halton jitter sequence before it repeats"),
+      param_bool(kObjectMotion, true, "include object motion in the motion vectors (else camera only)"),
   };
   reg.add(std::move(g));
 
@@ -37,10 +39,10 @@ void register_scene(Registry& reg) {
   };
   l.outputs = {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "lit HDR colour, linear")};
   l.params = {
-      param_vec("sun_direction", {-0.4, -1.0, -0.3}, -1.0, 1.0, "direction the light travels, world space"),
-      param_vec("sun_color", {1.0, 0.95, 0.9}, 0.0, 1e4, "linear RGB radiance scale of the light"),
-      param_float("sun_intensity", 3.0, 0.0, 1e5, "light intensity multiplier"),
-      param_float("ambient", 0.3, 0.0, 1e4, "uniform ambient term"),
+      param_vec(kSunDirection, {-0.4, -1.0, -0.3}, -1.0, 1.0, "direction the light travels, world space"),
+      param_vec(kSunColor, {1.0, 0.95, 0.9}, 0.0, 1e4, "linear RGB radiance scale of the light"),
+      param_float(kSunIntensity, 3.0, 0.0, 1e5, "light intensity multiplier"),
+      param_float(kAmbient, 0.3, 0.0, 1e4, "uniform ambient term"),
   };
   reg.add(std::move(l));
 }

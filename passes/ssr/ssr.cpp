@@ -4,22 +4,25 @@
 
 #include "framegraph/registry/params.hpp"
 #include "passes/builtin.hpp"
+#include "passes/ssr/ssr_params.hpp"
 
 namespace fg::passes {
 namespace {
 
+using namespace ssr_params;
+
 std::vector<ParamSchema> common_params() {
   return {
-      quality_knob(param_int("rays_per_pixel", 1, 1, 16,
+      quality_knob(param_int(kRaysPerPixel, 1, 1, 16,
                 "rays traced per pixel, one layer of `hit` each; rough surfaces draw them from GGX visible normals"), {1, 2, 4}),
-      quality_knob(param_float("thickness", 0.1, 0.001, 10.0, "depth a surface is assumed to have behind it, view-space metres"), {0.05, 0.1, 0.2}),
-      param_float("max_roughness", 0.6, 0.0, 1.0, "surfaces rougher than this get no ray"),
-      param_float("max_distance", 50.0, 0.1, 1000.0, "longest ray, view-space metres"),
-      param_bool("jitter", true, "new ray directions and start offsets every frame (for temporal accumulation)"),
-      param_int("seed", 0, 0, 1 << 20,
+      quality_knob(param_float(kThickness, 0.1, 0.001, 10.0, "depth a surface is assumed to have behind it, view-space metres"), {0.05, 0.1, 0.2}),
+      param_float(kMaxRoughness, 0.6, 0.0, 1.0, "surfaces rougher than this get no ray"),
+      param_float(kMaxDistance, 50.0, 0.1, 1000.0, "longest ray, view-space metres"),
+      param_bool(kJitter, true, "new ray directions and start offsets every frame (for temporal accumulation)"),
+      param_int(kSeed, 0, 0, 1 << 20,
                 "added to the frame number that draws the rays: a converged reference averages renders of one "
                 "frame with different seeds"),
-      param_float("edge_fade", 0.1, 0.0, 0.5, "fraction of the screen over which hits near its border fade out"),
+      param_float(kEdgeFade, 0.1, 0.0, 0.5, "fraction of the screen over which hits near its border fade out"),
   };
 }
 
@@ -27,14 +30,14 @@ SlotSchema hit_output() {
   SlotSchema s = out_texture("hit", Access::storage_write, Format::rgba32f, {Format::rgba32f, Format::rgba16f},
                              "per ray (one layer each): hit uv in xy, confidence in z (0 = miss), ray length in "
                              "view-space metres in w; rgba16f rounds uv to about half a pixel at 1280 wide");
-  s.layers_param = "rays_per_pixel";
+  s.layers_param = kRaysPerPixel.name;
   return s;
 }
 
 // SSR is not needed when no material of the scene is smoother than the cutoff.
 std::optional<std::string> ssr_needed(const Params& p, const SceneFacts& facts) {
   if (!facts.smoothest_roughness) return std::nullopt;
-  const double cutoff = p.number("max_roughness");
+  const double cutoff = p[kMaxRoughness];
   if (*facts.smoothest_roughness <= cutoff) return std::nullopt;
   std::ostringstream o;
   o << "no material is smoother than max_roughness " << cutoff << " (the smoothest has roughness "
@@ -53,8 +56,8 @@ void register_ssr(Registry& reg) {
                 in_texture("normal", kNormalFormats, "view-space normal + roughness")};
   lin.outputs = {hit_output()};
   lin.params = common_params();
-  lin.params.push_back(quality_knob(param_int("max_steps", 64, 1, 1024, "march steps per ray"), {32, 64, 128, 256}));
-  lin.params.push_back(quality_knob(param_float("stride", 1.0, 1.0, 64.0, "pixels advanced per step (hits refined by bisection)"), {4, 2, 1}));
+  lin.params.push_back(quality_knob(param_int(kMaxSteps, 64, 1, 1024, "march steps per ray"), {32, 64, 128, 256}));
+  lin.params.push_back(quality_knob(param_float(kStride, 1.0, 1.0, 64.0, "pixels advanced per step (hits refined by bisection)"), {4, 2, 1}));
   lin.needed = ssr_needed;
   reg.add(std::move(lin));
 
@@ -67,8 +70,9 @@ void register_ssr(Registry& reg) {
                 in_texture("hiz", {Format::r32f, Format::rg32f}, "depth pyramid from hiz.build")};
   hiz.outputs = {hit_output()};
   hiz.params = common_params();
-  hiz.params.push_back(quality_knob(param_int("max_iterations", 64, 1, 1024, "traversal steps per ray"), {32, 64, 128, 256}));
-  hiz.params.push_back(param_int("start_level", 0, 0, 15, "pyramid level the traversal starts at"));
+  hiz.params.push_back(quality_knob(param_int(kMaxSteps, 64, 1, 1024, "traversal steps per ray"), {32, 64, 128, 256}));
+  hiz.params.push_back(param_int(kStartLevel, 0, 0, 15, "pyramid level the traversal starts at"));
+  hiz.renamed_params = {{"max_iterations", std::string(kMaxSteps.name)}};
   hiz.needed = ssr_needed;
   reg.add(std::move(hiz));
 }

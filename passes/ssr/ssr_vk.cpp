@@ -7,6 +7,7 @@
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/upload.hpp"
+#include "passes/ssr/ssr_params.hpp"
 #include "passes/vk_builtin.hpp"
 #include "shaders/ssr/ssr_interface.h"
 #include "ssr_shaders.hpp"
@@ -15,6 +16,7 @@ namespace fg::passes {
 namespace {
 
 using Kind = vk::ComputeBinding::Kind;
+using namespace ssr_params;
 
 class Ssr : public vk::PassImpl {
  public:
@@ -29,25 +31,24 @@ class Ssr : public vk::PassImpl {
     extent_ = hit.extent;
     u_.size = glm::vec4(static_cast<float>(extent_.width), static_cast<float>(extent_.height),
                         1.0f / static_cast<float>(extent_.width), 1.0f / static_cast<float>(extent_.height));
-    u_.ray = glm::vec4(cc.params.real("thickness"), cc.params.real("max_distance"), cc.params.real("edge_fade"),
-                       cc.params.real("max_roughness"));
-    const int rays = static_cast<int>(cc.params.integer("rays_per_pixel"));
+    u_.ray = glm::vec4(cc.params[kThickness], cc.params[kMaxDistance], cc.params[kEdgeFade],
+                       static_cast<float>(cc.params[kMaxRoughness]));
+    const int rays = cc.params[kRaysPerPixel];
     if (hit.layers != static_cast<std::uint32_t>(rays))
       throw vk::Error("pass '" + name_ + "': 'hit' has " + std::to_string(hit.layers) + " layers for " +
                       std::to_string(rays) + " rays per pixel");
-    u_.counts = glm::ivec4(static_cast<int>(cc.params.integer(hiz ? "max_iterations" : "max_steps")), rays, 0,
-                           cc.params.boolean("jitter") ? gpu::kSsrJitter : 0);
-    seed_ = static_cast<int>(cc.params.integer("seed"));
+    u_.counts = glm::ivec4(cc.params[kMaxSteps], rays, 0, cc.params[kJitter] ? gpu::kSsrJitter : 0);
+    seed_ = cc.params[kSeed];
     if (hiz) {
       const vk::BoundImage& pyramid = cc.image(cc.input("hiz"));
       const int levels = static_cast<int>(pyramid.mips);
-      u_.hiz = glm::ivec4(std::min(static_cast<int>(cc.params.integer("start_level")), levels - 1), levels, 0, 0);
+      u_.hiz = glm::ivec4(std::min(cc.params[kStartLevel], levels - 1), levels, 0, 0);
       if (!(pyramid.extent == extent_))
         throw vk::Error("pass '" + name_ + "': the Hi-Z pyramid is " + std::to_string(pyramid.extent.width) + "x" +
                         std::to_string(pyramid.extent.height) + ", the hits " + std::to_string(extent_.width) + "x" +
                         std::to_string(extent_.height));
     } else {
-      u_.march.x = cc.params.real("stride");
+      u_.march.x = cc.params[kStride];
     }
   }
 

@@ -1,5 +1,6 @@
 // taa: temporal anti-aliasing on graph-owned history.
 #include "passes/builtin.hpp"
+#include "passes/taa/taa_params.hpp"
 
 namespace fg::passes {
 
@@ -24,7 +25,7 @@ std::vector<SlotSchema> taa_outputs() {
 }
 
 ParamSchema disocclusion_param() {
-  return param_float("disocclusion", 0.01, 0.0, 1.0,
+  return param_float(taa_params::kDisocclusion, 0.01, 0.0, 1.0,
                      "with depth_history: relative depth tolerance; history is disoccluded when the surface's "
                      "depth last frame lies outside the range of last frame's 3x3 depths around it by more");
 }
@@ -32,6 +33,7 @@ ParamSchema disocclusion_param() {
 }  // namespace
 
 void register_taa(Registry& reg) {
+  using namespace taa_params;
   PassType t;
   t.name = "taa";
   t.family = "taa";
@@ -39,24 +41,24 @@ void register_taa(Registry& reg) {
   t.inputs = taa_inputs();
   t.outputs = taa_outputs();
   t.params = {
-      quality_knob(param_enum("history_filter", "catmull_rom", {"bilinear", "catmull_rom"}, "history sampling filter")),
-      quality_knob(param_enum("rectification", "variance_clip", {"none", "aabb_clamp", "aabb_clip", "variance_clip"},
+      quality_knob(param_enum(kHistoryFilter, "catmull_rom", {"bilinear", "catmull_rom"}, "history sampling filter")),
+      quality_knob(param_enum(kRectification, "variance_clip", {"none", "aabb_clamp", "aabb_clip", "variance_clip"},
                  "how history is constrained to the current neighbourhood")),
-      quality_knob(param_float("variance_gamma", 3.0, 0.25, 4.0,
+      quality_knob(param_float(kVarianceGamma, 3.0, 0.25, 4.0,
                   "variance box half-width in standard deviations (wide: at rest the converged history is kept; "
                   "1.25 is the usual tighter box)"), {1.25, 2.0, 3.0}),
-      quality_knob(param_float("blend", 0.1, 0.01, 1.0, "weight of the current frame"), {0.05, 0.1, 0.2}),
-      quality_knob(param_float("history_sharpness", 1.0, 0.0, 1.0,
+      quality_knob(param_float(kBlend, 0.1, 0.01, 1.0, "weight of the current frame"), {0.05, 0.1, 0.2}),
+      quality_knob(param_float(kHistorySharpness, 1.0, 0.0, 1.0,
                   "with catmull_rom: 0 is Catmull-Rom; up to 1, a sharper cubic (Keys' a from -0.5 to -1) "
                   "against the blur that resampling history every frame accumulates under motion"), {0.0, 0.5, 1.0}),
-      quality_knob(param_enum("reconstruction", "unjitter", {"centre", "unjitter"},
+      quality_knob(param_enum(kReconstruction, "unjitter", {"centre", "unjitter"},
                  "this frame's sample: its texel as drawn (jittered), or, as far as history moved, this frame "
                  "resampled by Catmull-Rom at the pixel's unjittered centre")),
-      quality_knob(param_float("motion_blend", 0.5, 0.0, 1.0,
+      quality_knob(param_float(kMotionBlend, 0.5, 0.0, 1.0,
                   "the current frame's weight where resampling blurs history most (half-texel offsets), rising "
                   "from `blend` where history lands on texel centres (at rest); at or below `blend`: off"), {0.0, 0.3, 0.5, 0.7}),
-      param_bool("luma_weighting", true, "weight samples by 1/(1+luma) against HDR fireflies"),
-      param_bool("dilate_motion", true, "take motion from the closest depth in 3x3"),
+      param_bool(kLumaWeighting, true, "weight samples by 1/(1+luma) against HDR fireflies"),
+      param_bool(kDilateMotion, true, "take motion from the closest depth in 3x3"),
       disocclusion_param(),
   };
   reg.add(std::move(t));
@@ -68,10 +70,10 @@ void register_taa(Registry& reg) {
   f.inputs = taa_inputs();
   f.outputs = taa_outputs();
   f.params = {
-      quality_knob(param_float("feedback_min", 0.88, 0.0, 0.99, "history weight where history and this frame differ most"), {0.8, 0.88, 0.94}),
-      quality_knob(param_float("feedback_max", 0.97, 0.0, 0.99, "history weight where they agree"), {0.94, 0.97, 0.99}),
-      param_bool("luma_weighting", true, "weight samples by 1/(1+luma) against HDR fireflies"),
-      param_bool("dilate_motion", true, "take motion from the closest depth in the 5-texel cross"),
+      quality_knob(param_float(kFeedbackMin, 0.88, 0.0, 0.99, "history weight where history and this frame differ most"), {0.8, 0.88, 0.94}),
+      quality_knob(param_float(kFeedbackMax, 0.97, 0.0, 0.99, "history weight where they agree"), {0.94, 0.97, 0.99}),
+      param_bool(kLumaWeighting, true, "weight samples by 1/(1+luma) against HDR fireflies"),
+      param_bool(kDilateMotion, true, "take motion from the closest depth in the 5-texel cross"),
       disocclusion_param(),
   };
   reg.add(std::move(f));

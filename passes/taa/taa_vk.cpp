@@ -5,12 +5,15 @@
 
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/scene/runtime.hpp"
+#include "passes/taa/taa_params.hpp"
 #include "passes/vk_builtin.hpp"
 #include "shaders/taa/taa_interface.h"
 #include "taa_shaders.hpp"
 
 namespace fg::passes {
 namespace {
+
+using namespace taa_params;
 
 using vk::ComputeBinding;
 using Kind = vk::ComputeBinding::Kind;
@@ -38,8 +41,8 @@ struct TaaSlots {
 std::int32_t static_flags(vk::CreateContext& cc, const TaaSlots& s) {
   const bool motion_depth = s.motion && (cc.image(s.motion).fg_format == Format::rgba16f ||
                                          cc.image(s.motion).fg_format == Format::rgba32f);
-  return (cc.params.boolean("luma_weighting") ? gpu::kTaaLuma : 0) |
-         (cc.params.boolean("dilate_motion") ? gpu::kTaaDilate : 0) | (s.depth ? gpu::kTaaHasDepth : 0) |
+  return (cc.params[kLumaWeighting] ? gpu::kTaaLuma : 0) |
+         (cc.params[kDilateMotion] ? gpu::kTaaDilate : 0) | (s.depth ? gpu::kTaaHasDepth : 0) |
          (s.motion ? gpu::kTaaHasMotion : 0) | (motion_depth ? gpu::kTaaMotionDepth : 0);
 }
 
@@ -60,7 +63,7 @@ class TaaPass : public vk::ComputePass {
       : ComputePass(cc, spirv, s.bindings(), sizeof(Push), s.out, 0, spec),
         slots_(s),
         rt_(static_cast<const scene::Runtime*>(cc.user)) {
-    push_.disocclusion = cc.params.real("disocclusion");
+    push_.disocclusion = cc.params[kDisocclusion];
     push_.flags = static_flags(cc, s);
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
@@ -87,19 +90,19 @@ class Taa : public TaaPass<gpu::TaaPush> {
 
  private:
   Taa(vk::CreateContext& cc, const TaaSlots& s) : TaaPass(cc, s, shaders::taa::taa_comp(), spec(cc, s)) {
-    push_.history_filter = cc.params.enum_value("history_filter");
-    push_.rectification = cc.params.enum_value("rectification");
-    push_.gamma = cc.params.real("variance_gamma");
-    push_.blend = cc.params.real("blend");
-    push_.reconstruction = cc.params.enum_value("reconstruction");
-    push_.motion_blend = cc.params.real("motion_blend");
-    push_.cubic_a = static_cast<float>(-0.5 - 0.5 * cc.params.real("history_sharpness"));
+    push_.history_filter = cc.params[kHistoryFilter];
+    push_.rectification = cc.params[kRectification];
+    push_.gamma = cc.params[kVarianceGamma];
+    push_.blend = cc.params[kBlend];
+    push_.reconstruction = cc.params[kReconstruction];
+    push_.motion_blend = cc.params[kMotionBlend];
+    push_.cubic_a = static_cast<float>(-0.5 - 0.5 * cc.params[kHistorySharpness]);
   }
   // Constants 1 to 3: the filter, the rectification and the reconstruction.
   static vk::SpecConstants spec(vk::CreateContext& cc, const TaaSlots& s) {
     auto v = static_spec(cc, s);
-    for (const char* param : {"history_filter", "rectification", "reconstruction"})
-      v.push_back(static_cast<std::uint32_t>(cc.params.enum_value(param)));
+    for (const auto key : {kHistoryFilter, kRectification, kReconstruction})
+      v.push_back(static_cast<std::uint32_t>(cc.params[key]));
     return v;
   }
 };
@@ -110,8 +113,8 @@ class TaaFast : public TaaPass<gpu::TaaFastPush> {
 
  private:
   TaaFast(vk::CreateContext& cc, const TaaSlots& s) : TaaPass(cc, s, shaders::taa::taa_fast_comp(), static_spec(cc, s)) {
-    push_.feedback_min = cc.params.real("feedback_min");
-    push_.feedback_max = cc.params.real("feedback_max");
+    push_.feedback_min = cc.params[kFeedbackMin];
+    push_.feedback_max = cc.params[kFeedbackMax];
   }
 };
 
@@ -119,13 +122,13 @@ class TaaFast : public TaaPass<gpu::TaaFastPush> {
 
 void register_taa_vk(vk::PassLibrary& lib) {
   lib.add("taa", [](vk::CreateContext& cc) { return std::make_unique<Taa>(cc); },
-          {{"history_filter", {{"bilinear", gpu::kTaaFilterBilinear}, {"catmull_rom", gpu::kTaaFilterCatmullRom}}},
-           {"rectification",
+          {{kHistoryFilter, {{"bilinear", gpu::kTaaFilterBilinear}, {"catmull_rom", gpu::kTaaFilterCatmullRom}}},
+           {kRectification,
             {{"none", gpu::kTaaRectNone},
              {"aabb_clamp", gpu::kTaaRectAabbClamp},
              {"aabb_clip", gpu::kTaaRectAabbClip},
              {"variance_clip", gpu::kTaaRectVarianceClip}}},
-           {"reconstruction", {{"centre", gpu::kTaaReconCentre}, {"unjitter", gpu::kTaaReconUnjitter}}}});
+           {kReconstruction, {{"centre", gpu::kTaaReconCentre}, {"unjitter", gpu::kTaaReconUnjitter}}}});
   lib.add("taa.fast", [](vk::CreateContext& cc) { return std::make_unique<TaaFast>(cc); });
 }
 

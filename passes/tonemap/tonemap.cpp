@@ -1,9 +1,11 @@
 // tonemap: HDR to display-referred sRGB.
 #include "passes/builtin.hpp"
+#include "passes/tonemap/tonemap_params.hpp"
 
 namespace fg::passes {
 
 void register_tonemap(Registry& reg) {
+  using namespace tonemap_params;
   PassType t;
   t.name = "tonemap";
   t.family = "tonemap";
@@ -12,8 +14,8 @@ void register_tonemap(Registry& reg) {
   t.outputs = {out_texture("color", Access::storage_write, Format::rgba8, {Format::rgba8, Format::rgba16f},
                            "display colour, sRGB-encoded by the shader")};
   t.params = {
-      param_enum("operator", "aces", {"aces", "reinhard", "hable", "clamp"}, "tone curve"),
-      param_float("exposure", 0.0, -16.0, 16.0, "exposure adjustment in EV stops"),
+      param_enum(kOperator, "aces", {"aces", "reinhard", "hable", "clamp"}, "tone curve"),
+      param_float(kExposure, 0.0, -16.0, 16.0, "exposure adjustment in EV stops"),
   };
   reg.add(std::move(t));
 }

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "framegraph/vk/compute.hpp"
+#include "passes/tonemap/tonemap_params.hpp"
 #include "passes/vk_builtin.hpp"
 #include "shaders/tonemap/tonemap_interface.h"
 #include "tonemap_shaders.hpp"
@@ -12,6 +13,7 @@ namespace fg::passes {
 namespace {
 
 using Kind = vk::ComputeBinding::Kind;
+using namespace tonemap_params;
 
 class Tonemap : public vk::ComputePass {
  public:
@@ -19,8 +21,8 @@ class Tonemap : public vk::ComputePass {
       : ComputePass(cc, shaders::tonemap::tonemap_comp(),
                     {{cc.input("color"), Kind::sampled}, {cc.output("color"), Kind::storage_image}},
                     sizeof(gpu::TonemapPush), cc.output("color")) {
-    push_.exposure_scale = static_cast<float>(std::exp2(cc.params.number("exposure")));
-    push_.op = cc.params.enum_value("operator");
+    push_.exposure_scale = static_cast<float>(std::exp2(cc.params[kExposure]));
+    push_.op = cc.params[kOperator];
   }
   void fill_push(vk::RecordContext&, std::vector<std::uint8_t>& push) override {
     std::memcpy(push.data(), &push_, sizeof(push_));
@@ -34,7 +36,7 @@ class Tonemap : public vk::ComputePass {
 
 void register_tonemap_vk(vk::PassLibrary& lib) {
   lib.add("tonemap", [](vk::CreateContext& cc) { return std::make_unique<Tonemap>(cc); },
-          {{"operator",
+          {{kOperator,
             {{"aces", gpu::kTonemapAces},
              {"reinhard", gpu::kTonemapReinhard},
              {"hable", gpu::kTonemapHable},

@@ -17,7 +17,7 @@ struct SsrUniforms {
   vec4 ray;       // x: thickness (view-space metres), y: max_distance (m), z: edge_fade (fraction of
                   // the screen), w: max_roughness
   vec4 march;     // x: stride (pixels, ssr.linear), y: near plane distance (m), zw unused
-  ivec4 counts;   // x: max_steps (linear) or max_iterations (hiz), y: rays_per_pixel, z: the frame that
+  ivec4 counts;   // x: max_steps, y: rays_per_pixel, z: the frame that
                   // draws the rays (0 without jitter) plus the seed, w: kSsr* flags
   ivec4 hiz;      // x: start level, y: number of levels, zw unused
   vec4 depth_to_z;  // view-space z of reverse-Z depth d is (x d + y) / (z d + w): inv_proj's third

@@ -35,10 +35,10 @@ TEST(Params, TypedGettersReadDefaultsAndGivenValues) {
   EXPECT_EQ(p.choice("mode"), "exact");
   EXPECT_EQ(p.enum_index("mode"), 1u);
   EXPECT_EQ(p.enum_value("mode"), 20);
-  EXPECT_DOUBLE_EQ(p.number("blend"), 0.25);
-  EXPECT_FLOAT_EQ(p.real("blend"), 0.25f);
-  EXPECT_EQ(p.integer("steps"), 3);
-  EXPECT_TRUE(p.boolean("on"));
+  EXPECT_DOUBLE_EQ(p.as_double("blend"), 0.25);
+  EXPECT_FLOAT_EQ(p.as_float("blend"), 0.25f);
+  EXPECT_EQ(p.as_int("steps"), 3);
+  EXPECT_TRUE(p.as_bool("on"));
   EXPECT_EQ((p.vec<3>("dir")), (std::array<double, 3>{0.0, 1.0, 0.0}));
 }
 
@@ -46,7 +46,7 @@ TEST(Params, AnUndeclaredNameOrTheWrongTypeThrowsNamingPassTypeAndParam) {
   const PassType t = sample_type();
   const Params p = complete(t);
   try {
-    (void)p.number("blnd");
+    (void)p.as_double("blnd");
     FAIL();
   } catch (const SchemaError& e) {
     const std::string m = e.what();
@@ -54,10 +54,10 @@ TEST(Params, AnUndeclaredNameOrTheWrongTypeThrowsNamingPassTypeAndParam) {
     EXPECT_NE(m.find("'blnd'"), std::string::npos) << m;
     EXPECT_NE(m.find("mode, blend, steps, on, dir"), std::string::npos) << m;
   }
-  EXPECT_THROW((void)p.integer("blend"), SchemaError);
-  EXPECT_THROW((void)p.number("steps"), SchemaError) << "an int param is not read as a float";
+  EXPECT_THROW((void)p.as_int("blend"), SchemaError);
+  EXPECT_THROW((void)p.as_double("steps"), SchemaError) << "an int param is not read as a float";
   EXPECT_THROW((void)p.vec<2>("dir"), SchemaError);
-  EXPECT_THROW((void)p.boolean("mode"), SchemaError);
+  EXPECT_THROW((void)p.as_bool("mode"), SchemaError);
 }
 
 TEST(Params, EnumValueNeedsTheImplementationsMap) {

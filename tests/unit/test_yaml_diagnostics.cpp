@@ -137,6 +137,31 @@ outputs: [ ldr ]
   EXPECT_EQ(far.diags.error_count(), 1) << far.diags.format();
 }
 
+// One name per idea: ssr.hiz's max_iterations is max_steps, as ssr.linear's is; the old name is
+// refused at its key, with a hint naming the new.
+TEST(YamlDiagnostics, ARenamedParamIsRefusedNamingItsNewName) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  depth: { format: d32f, imported: true }
+  normal: { format: rgba16f, imported: true }
+  hiz: { format: r32f, mips: full }
+passes:
+  - name: pyramid
+    type: hiz.build
+    inputs: { depth: depth }
+    outputs: { hiz: hiz }
+  - name: ssr
+    type: ssr.hiz
+    params: { max_iterations: 32 }
+    inputs: { depth: depth, normal: normal, hiz: hiz }
+    outputs: { hit: hit }
+outputs: [ hit ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "has no param 'max_iterations'", 13, 15)) << r.diags.format();
+  EXPECT_THAT(hint_of(r.diags, "has no param"), HasSubstr("'max_iterations' was renamed 'max_steps'"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
 TEST(YamlDiagnostics, WrongParamTypeNamesExpectedAndActualKinds) {
   const auto r = load_and_compile(R"(framegraph: 1
 resources:

@@ -77,7 +77,7 @@ GpuDof run_dof(const std::string& type, const ref::Frame& in, Values given) {
   const PassType& schema = *lib.schemas().find(type);
   Diagnostics d;
   const Params params(schema, "dof", bind_params(schema, "dof", given, {}, d), &lib.find(type)->enums);
-  const bool median = gather && params.boolean("median");
+  const bool median = gather && params.as_bool("median");
   b.output("out");
   b.output("guards");
   for (const char* s : {"dof.coc", "dof.tiles"}) b.output(s);

@@ -177,7 +177,7 @@ TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
   const std::string out = fresh_dir("fg_bench_default");
   std::string log;
   ASSERT_EQ(sh(kFg + " bench " + kGraphs +
-                   "default.yaml --sweep ssr.max_iterations=8,64 --size 96x54 --frames 6 --camera static "
+                   "default.yaml --sweep ssr.max_steps=8,64 --size 96x54 --frames 6 --camera static "
                    "--validate --time model --out " +
                    out,
                &log),
@@ -185,9 +185,9 @@ TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
       << log;
   const auto doc = results(out);
   EXPECT_EQ(doc["references"], nlohmann::json::array({"lens:64", "mirror"}));
-  ASSERT_EQ(doc["results"].size(), 2u) << "the graph as written and max_iterations=64 are the same graph";
+  ASSERT_EQ(doc["results"].size(), 2u) << "the graph as written and max_steps=64 are the same graph";
   EXPECT_EQ(doc["results"][0]["combination"], "as written");
-  EXPECT_EQ(doc["results"][0]["same_graph_as"], nlohmann::json::array({"ssr.max_iterations=64"}));
+  EXPECT_EQ(doc["results"][0]["same_graph_as"], nlohmann::json::array({"ssr.max_steps=64"}));
   for (const auto& r : doc["results"]) {
     const auto* lens = score(r, "lens:64");
     const auto* mirror = score(r, "mirror");
@@ -205,7 +205,7 @@ TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
     EXPECT_GT((*mirror)["covered_psnr_db"].get<double>(), (*mirror)["psnr_db"].get<double>());
   }
   // Eight Hi-Z iterations find fewer of the mirror's hits than 64: less coverage, a worse score.
-  const auto& few = *score(*find_result(doc, "ssr.max_iterations=8"), "mirror");
+  const auto& few = *score(*find_result(doc, "ssr.max_steps=8"), "mirror");
   const auto& many = *score(*find_result(doc, "as written"), "mirror");
   EXPECT_GT(many["psnr_db"].get<double>(), few["psnr_db"].get<double>() + 1.0) << many << " against " << few;
   EXPECT_GT(many["coverage"].get<double>(), few["coverage"].get<double>());
@@ -215,7 +215,7 @@ TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
       if (p["pass"] == "ssr") return p["ms"].get<double>();
     return std::nan("");
   };
-  EXPECT_LT(ssr_ms("ssr.max_iterations=8"), ssr_ms("as written"));
+  EXPECT_LT(ssr_ms("ssr.max_steps=8"), ssr_ms("as written"));
   const std::string csv = read_text(out + "/results.csv");
   EXPECT_NE(csv.find("mirror_coverage,mirror_covered_psnr_db,mirror_covered_flip"), std::string::npos);
 }

@@ -137,7 +137,7 @@ std::string build_error(const vk::PassLibrary& lib, const GraphDesc& g) {
 }
 
 TEST(PassLibrary, AMisspeltParamInAnImplementationFailsNamingPassAndParam) {
-  const auto lib = library_with_mad([](vk::CreateContext& cc) { (void)cc.params.number("scael"); });
+  const auto lib = library_with_mad([](vk::CreateContext& cc) { (void)cc.params.as_double("scael"); });
   const std::string e = build_error(lib, two_pass_graph("test.mad"));
   EXPECT_NE(e.find("pass 'work' (test.mad)"), std::string::npos) << e;
   EXPECT_NE(e.find("'scael'"), std::string::npos) << e;
@@ -145,7 +145,7 @@ TEST(PassLibrary, AMisspeltParamInAnImplementationFailsNamingPassAndParam) {
 }
 
 TEST(PassLibrary, AParamReadAsTheWrongTypeFailsNamingIt) {
-  const auto lib = library_with_mad([](vk::CreateContext& cc) { (void)cc.params.boolean("scale"); });
+  const auto lib = library_with_mad([](vk::CreateContext& cc) { (void)cc.params.as_bool("scale"); });
   const std::string e = build_error(lib, two_pass_graph("test.mad"));
   EXPECT_NE(e.find("'scale' as a bool"), std::string::npos) << e;
   EXPECT_NE(e.find("declares a float"), std::string::npos) << e;

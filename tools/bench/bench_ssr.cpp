@@ -1,6 +1,6 @@
 // The screen-space reflection trade, on the room's mirror floor at 1280x720 by default:
 //
-//  1. tracers: ssr.linear at several max_steps and strides, ssr.hiz at several max_iterations,
+//  1. tracers: ssr.linear at several max_steps and strides, ssr.hiz at several max_steps,
 //     1, 2 and 4 rays per pixel; GPU ms, the ratio to a same-bytes copy measured in the same run,
 //     hit accuracy and coverage against the planar mirror, and the reflection's PSNR against it;
 //  2. reprojection: every method x clamp x motion (camera rotation, translation, dolly, object

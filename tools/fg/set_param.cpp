@@ -31,10 +31,8 @@ bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagn
   const PassType* type = reg.find(p->type);
   const ParamSchema* schema = type ? type->param(param) : nullptr;
   if (!schema) {
-    std::vector<std::string> valid;
-    if (type)
-      for (const auto& s : type->params) valid.push_back(s.name);
-    diags.error({}, "pass '" + pass + "' has no param '" + param + "'", suggest(param, valid, "params"));
+    diags.error({}, "pass '" + pass + "' has no param '" + param + "'",
+                type ? unknown_param_hint(*type, param) : "its type is unknown");
     return false;
   }
   ParamValue v;

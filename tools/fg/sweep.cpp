@@ -97,11 +97,8 @@ bool parse_sweep(const std::string& text, const GraphDesc& g, const Registry& re
   }
   const ParamSchema* schema = type ? type->param(axis.param) : nullptr;
   if (!schema) {
-    std::vector<std::string> valid;
-    if (type)
-      for (const auto& ps : type->params) valid.push_back(ps.name);
     diags.error({}, "pass '" + pass->name + "' has no param '" + axis.param + "'",
-                suggest(axis.param, valid, "params"));
+                type ? unknown_param_hint(*type, axis.param) : "its type is unknown");
     return false;
   }
   for (const auto& v : schema->sweep) axis.values.push_back(param_to_string(v));

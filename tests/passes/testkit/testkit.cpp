@@ -1,16 +1,18 @@
 // testkit: the schemas of the backend tests' pass types.
 #include "framegraph/registry/registry.hpp"
+#include "testkit_params.hpp"
 
 namespace fg::test {
 
 void register_testkit(Registry& reg) {
+  using namespace testkit_params;
   const std::vector<Format> r32f{Format::r32f};
   PassType fill;
   fill.name = "test.fill";
   fill.family = "testkit";
   fill.doc = "out = base + x / 2 + y / 4";
   fill.outputs = {out_texture("out", Access::storage_write, Format::r32f, r32f, "the pattern")};
-  fill.params = {param_float("base", 0.0, -1e6, 1e6, "pattern offset")};
+  fill.params = {param_float(kBase, 0.0, -1e6, 1e6, "pattern offset")};
   reg.add(std::move(fill));
 
   PassType mad;
@@ -19,7 +21,7 @@ void register_testkit(Registry& reg) {
   mad.doc = "out = in * scale + offset";
   mad.inputs = {in_texture("in", r32f, "input")};
   mad.outputs = {out_texture("out", Access::storage_write, Format::r32f, r32f, "result")};
-  mad.params = {param_float("scale", 1.0, -1e6, 1e6, "multiplier"), param_float("offset", 0.0, -1e6, 1e6, "addend")};
+  mad.params = {param_float(kScale, 1.0, -1e6, 1e6, "multiplier"), param_float(kOffset, 0.0, -1e6, 1e6, "addend")};
   reg.add(std::move(mad));
 
   PassType acc;
@@ -35,7 +37,7 @@ void register_testkit(Registry& reg) {
   grad.family = "testkit";
   grad.doc = "HDR test input: r = x / (w - 1) * range, g = y / (h - 1) * range, b = range / 2";
   grad.outputs = {out_texture("out", Access::storage_write, Format::rgba16f, {Format::rgba16f}, "gradient")};
-  grad.params = {param_float("range", 1.0, 0.0, 1e4, "largest value")};
+  grad.params = {param_float(kRange, 1.0, 0.0, 1e4, "largest value")};
   reg.add(std::move(grad));
 
   PassType scale;
@@ -44,7 +46,7 @@ void register_testkit(Registry& reg) {
   scale.doc = "out = in * (1, 2 or 3 by `factor`)";
   scale.inputs = {in_texture("in", r32f, "input")};
   scale.outputs = {out_texture("out", Access::storage_write, Format::r32f, r32f, "result")};
-  scale.params = {param_enum("factor", "one", {"one", "two", "three"}, "what to multiply by")};
+  scale.params = {param_enum(kFactor, "one", {"one", "two", "three"}, "what to multiply by")};
   reg.add(std::move(scale));
 
   PassType loop;
@@ -52,8 +54,8 @@ void register_testkit(Registry& reg) {
   loop.family = "testkit";
   loop.doc = "a loop of `trips` trips per invocation (by_lane: the invocation's index in its group + 1)";
   loop.outputs = {out_texture("out", Access::storage_write, Format::r32f, r32f, "what the loop made")};
-  loop.params = {param_int("trips", 8, 0, 4096, "trips per invocation"),
-                 param_bool("by_lane", false, "one more trip than the invocation's index in its workgroup")};
+  loop.params = {param_int(kTrips, 8, 0, 4096, "trips per invocation"),
+                 param_bool(kByLane, false, "one more trip than the invocation's index in its workgroup")};
   reg.add(std::move(loop));
 
   // A schema whose implementation has not been written: graphs using it are refused unless

@@ -2,12 +2,14 @@
 #include <cstring>
 
 #include "framegraph/vk/compute.hpp"
+#include "testkit_params.hpp"
 #include "testkit_shaders.hpp"
 
 namespace fg::test {
 namespace {
 
 using Kind = vk::ComputeBinding::Kind;
+using namespace testkit_params;
 
 // A pass whose push constants are `floats`, fixed at creation.
 class FixedPush : public vk::ComputePass {
@@ -45,24 +47,24 @@ void register_testkit_vk(vk::PassLibrary& lib) {
   lib.add("test.fill", [](vk::CreateContext& cc) -> std::unique_ptr<vk::PassImpl> {
     return std::make_unique<FixedPush>(cc, shaders::test::fill_comp(),
                                        std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}},
-                                       std::vector<float>{cc.params.real("base")});
+                                       std::vector<float>{cc.params[kBase]});
   });
   lib.add("test.mad", [](vk::CreateContext& cc) -> std::unique_ptr<vk::PassImpl> {
     return std::make_unique<FixedPush>(
         cc, shaders::test::mad_comp(),
         std::vector<vk::ComputeBinding>{{cc.input("in"), Kind::sampled}, {cc.output("out"), Kind::storage_image}},
-        std::vector<float>{cc.params.real("scale"), cc.params.real("offset")});
+        std::vector<float>{cc.params[kScale], cc.params[kOffset]});
   });
   lib.add("test.accumulate", [](vk::CreateContext& cc) { return std::make_unique<Accumulate>(cc); });
   lib.add("test.gradient", [](vk::CreateContext& cc) -> std::unique_ptr<vk::PassImpl> {
     return std::make_unique<FixedPush>(cc, shaders::test::gradient_comp(),
                                        std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}},
-                                       std::vector<float>{cc.params.real("range")});
+                                       std::vector<float>{cc.params[kRange]});
   });
   lib.add("test.loop", [](vk::CreateContext& cc) -> std::unique_ptr<vk::PassImpl> {
     return std::make_unique<FixedPush>(
         cc, shaders::test::loop_comp(), std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}},
-        std::vector<float>{static_cast<float>(cc.params.integer("trips")), cc.params.boolean("by_lane") ? 1.0f : 0.0f});
+        std::vector<float>{static_cast<float>(cc.params[kTrips]), cc.params[kByLane] ? 1.0f : 0.0f});
   });
   // test.select runs the mad shader with scale = the factor's value and no offset.
   lib.add(
@@ -71,9 +73,9 @@ void register_testkit_vk(vk::PassLibrary& lib) {
         return std::make_unique<FixedPush>(
             cc, shaders::test::mad_comp(),
             std::vector<vk::ComputeBinding>{{cc.input("in"), Kind::sampled}, {cc.output("out"), Kind::storage_image}},
-            std::vector<float>{static_cast<float>(cc.params.enum_value("factor")), 0.0f});
+            std::vector<float>{static_cast<float>(cc.params[kFactor]), 0.0f});
       },
-      {{"factor", {{"one", 1}, {"two", 2}, {"three", 3}}}});
+      {{kFactor, {{"one", 1}, {"two", 2}, {"three", 3}}}});
 }
 
 }  // namespace fg::test
