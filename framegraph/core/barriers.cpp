@@ -234,29 +234,20 @@ class Painter {
   std::map<std::uint64_t, std::pair<std::uint64_t, int>> tree_;  // begin -> (end, resource), past kFlatSpans
 };
 
-}  // namespace
+// Uses per physical resource, accesses of one pass merged into one state, in schedule order:
+// resource i's are list[begin[i] .. begin[i + 1]).
+struct UseLists {
+  std::vector<std::uint32_t> begin;
+  std::vector<Use> list;
 
-BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
-                          const MemoryPlan& mem, BarrierPlan storage) {
-  const auto& phys = life.phys;
-  const std::size_t n = phys.size();
-  BarrierPlan plan;
-  const std::size_t positions = order.size();
-  // Where each position's run of barriers starts in the pool, and at the end where the last one
-  // ends. A recycled plan's starts are this plan's first guess at its own (below): the last
-  // plan's lengths.
-  const bool guess = storage.before_pass.size() == positions && positions > 0;
-  std::vector<std::uint32_t> starts = storage.before_pass.take_starts();
-  if (!guess) starts.assign(positions + 1, 0);
-  detail::reuse(plan.pool, std::move(storage.pool));
-  detail::reuse(plan.frame_end, std::move(storage.frame_end));
-  detail::reuse(plan.initial_layout, std::move(storage.initial_layout));
-  detail::reuse(plan.final_layout, std::move(storage.final_layout));
-  plan.initial_layout.assign(n, Layout::undefined);
-  plan.final_layout.assign(n, Layout::undefined);
+  std::span<const Use> of(std::size_t i) const {
+    return std::span<const Use>(list.data() + begin[i], begin[i + 1] - begin[i]);
+  }
+};
 
-  // Uses per physical resource, accesses of one pass merged into one state: resource i's are
-  // use_list[use_begin[i] .. use_begin[i] + use_count[i]) while they are made.
+UseLists collect_uses(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life) {
+  const std::size_t n = life.phys.size();
+  // While they are made, resource i's are use_list[use_begin[i] .. use_begin[i] + use_count[i]).
   std::vector<std::uint32_t> use_begin(n + 1, 0), use_count(n, 0);
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
@@ -268,9 +259,6 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   }
   for (std::size_t i = 0; i < n; ++i) use_begin[i + 1] += use_begin[i];
   std::vector<Use> use_list(use_begin[n]);
-  const auto uses = [&](std::size_t i) {
-    return std::span<const Use>(use_list.data() + use_begin[i], use_begin[i + 1] - use_begin[i]);
-  };
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
     auto add = [&](const ResolvedAccess& a, bool write) {
@@ -293,39 +281,43 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     for (const auto& a : rp.reads) add(a, false);
     for (const auto& a : rp.writes) add(a, true);
   }
-  // Accesses merged into one use leave a list short of its room: the lists closed up, resource
-  // i's are use_list[use_begin[i] .. use_begin[i + 1]), and the counts go.
-  {
-    std::uint32_t at = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t from = use_begin[i];
-      if (from != at) std::copy_n(use_list.begin() + from, use_count[i], use_list.begin() + at);
-      use_begin[i] = at;
-      at += use_count[i];
-    }
-    use_begin[n] = at;
-    std::vector<std::uint32_t>().swap(use_count);
+  // Accesses merged into one use leave a list short of its room: the lists closed up.
+  std::uint32_t at = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t from = use_begin[i];
+    if (from != at) std::copy_n(use_list.begin() + from, use_count[i], use_list.begin() + at);
+    use_begin[i] = at;
+    at += use_count[i];
   }
+  use_begin[n] = at;
+  return {std::move(use_begin), std::move(use_list)};
+}
 
-  auto is_image = [&](std::size_t pi) {
-    return g.resources[static_cast<std::size_t>(phys[pi].logical)].kind == ResourceKind::texture;
-  };
-  auto fresh = [&](std::size_t pi) {
+// What a resource leaves for the next user of its memory: the stages and writes to wait for.
+struct Pending {
+  StageMask stages = kStageNone;
+  AccessMask access = kAccessNone;
+};
+
+// How each physical resource enters and leaves the frame, as the engine and the history swap
+// decide it.
+struct Boundaries {
+  const ValidatedGraph& g;
+  const Lifetimes& life;
+  // The end-of-frame state of each history resource's current copy, kept in index order: what
+  // its previous copy starts the next frame from.
+  std::vector<std::pair<std::size_t, SimState>> carried;
+
+  bool is_image(std::size_t pi) const {
+    return g.resources[static_cast<std::size_t>(life.phys[pi].logical)].kind == ResourceKind::texture;
+  }
+  SimState fresh(std::size_t pi) const {
     SimState s;
     s.layout = is_image(pi) ? Layout::undefined : Layout::none;
     return s;
-  };
-
-  // End-of-frame state of every resource: what later resources in the same memory wait for (all
-  // that is kept of most), and, whole, what a history resource's current copy carries into the
-  // next frame as its previous copy (kept for those alone, in index order).
-  struct Pending {
-    StageMask stages = kStageNone;
-    AccessMask access = kAccessNone;
-  };
-  std::vector<Pending> final_pending(n);
-  std::vector<std::pair<std::size_t, SimState>> carried;
-  const auto carried_into_prev = [&](std::size_t prev) -> SimState {
+  }
+  SimState carried_into_prev(std::size_t prev) const {
+    const auto& phys = life.phys;
     const auto cur = static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(phys[prev].logical)]);
     const auto it =
         std::lower_bound(carried.begin(), carried.end(), cur,
@@ -333,9 +325,10 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     SimState st = it != carried.end() && it->first == cur ? it->second : fresh(prev);
     st.aliased = false;
     return st;
-  };
+  }
   // The barrier that hands an imported or exported resource back to the engine at frame end.
-  auto exit_barrier = [&](std::size_t i, const SimState& end) -> std::optional<Barrier> {
+  std::optional<Barrier> exit_barrier(std::size_t i, const SimState& end) const {
+    const auto& phys = life.phys;
     const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
     const bool leaves = phys[i].role == Role::imported || (res.exported && phys[i].role != Role::history_prev);
     const bool wants_exit = res.exit.layout != Layout::undefined || res.exit.stages != kStageNone;
@@ -350,58 +343,66 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     b.dst_access = res.exit.access;
     if (b.old_layout == b.new_layout && b.src_stages == 0) return std::nullopt;
     return b;
-  };
+  }
   // After the exit barrier the engine owns the resource until next frame's first use waits for it.
-  auto after_exit = [&](SimState s, const Barrier& b) {
+  static SimState after_exit(SimState s, const Barrier& b) {
     s.layout = b.new_layout;
     s.dep_stages = b.dst_stages;
     s.dep_access = b.dst_access & kWriteBits;
     s.read_stages = kStageNone;
     s.reset_visible();
     return s;
-  };
+  }
   // An imported resource starts in the state the engine hands it over in. Contents that do not
   // matter on entry are discarded by starting from UNDEFINED.
-  auto imported_start = [&](std::size_t i) {
-    const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
+  SimState imported_start(std::size_t i) const {
+    const auto& res = g.resources[static_cast<std::size_t>(life.phys[i].logical)];
     SimState st = fresh(i);
     const bool keep = res.keep_contents && res.entry.layout != Layout::none;
     if (is_image(i)) st.layout = keep ? res.entry.layout : Layout::undefined;
     st.dep_stages = res.entry.stages;
     st.dep_access = res.entry.access & kWriteBits;
     return st;
-  };
-  // Each position's barriers as this first simulation finds them: a fresh plan's lengths of its
-  // runs (below). It simulates every resource from the state its emission starts in, but for
-  // what the memory's earlier users leave (found later, by painting). That can add one barrier,
-  // at the resource's first use, which is always a write: an image's is there anyway (a layout
-  // change from UNDEFINED), a buffer's only when something used its memory before. So a buffer's
-  // first use counts one whether or not it needs it here, and the runs are never too short. One
-  // too long leaves a gap, closed when the lists are made.
-  std::vector<std::uint32_t> filled(positions, 0);
+  }
+};
+
+// The first simulation: every resource's end-of-frame state, all that is kept of most, as what
+// later resources in the same memory wait for; history current copies' whole states go into
+// `bounds.carried`. Without a guess it also counts each position's barriers into `filled`: a
+// fresh plan's lengths of its runs. It simulates every resource from the state its emission
+// starts in, but for what the memory's earlier users leave (found later, by painting). That can
+// add one barrier, at the resource's first use, which is always a write: an image's is there
+// anyway (a layout change from UNDEFINED), a buffer's only when something used its memory
+// before. So a buffer's first use counts one whether or not it needs it here, and the runs are
+// never too short. One too long leaves a gap, closed when the lists are made.
+std::vector<Pending> simulate_frame_ends(Boundaries& bounds, const UseLists& uses, bool guess,
+                                         std::vector<std::uint32_t>& filled) {
+  const auto& phys = bounds.life.phys;
+  const std::size_t n = phys.size();
+  std::vector<Pending> final_pending(n);
   // A previous copy starts as its current copy ended (carried, so those go first); an imported
   // resource's end state waits for nothing (nothing else uses its memory), so it may as well come
   // from its real start, which makes its count exact. The start is made here rather than passed
   // in: a state built in memory and copied at once into a call's argument stalls on the copy.
   auto simulate_frame = [&](std::size_t i) {
     const auto role = phys[i].role;
-    const SimState start = role == Role::history_prev ? carried_into_prev(i)
-                           : role == Role::imported   ? imported_start(i)
-                                                      : fresh(i);
-    const auto u = uses(i);
+    const SimState start = role == Role::history_prev ? bounds.carried_into_prev(i)
+                           : role == Role::imported   ? bounds.imported_start(i)
+                                                      : bounds.fresh(i);
+    const auto u = uses.of(i);
     SimState end;
     if (guess) {
-      end = simulate(start, u, is_image(i), [](int, const Barrier&) {});
+      end = simulate(start, u, bounds.is_image(i), [](int, const Barrier&) {});
     } else {
       bool first_counted = false;
-      end = simulate(start, u, is_image(i), [&](int pos, const Barrier&) {
+      end = simulate(start, u, bounds.is_image(i), [&](int pos, const Barrier&) {
         ++filled[static_cast<std::size_t>(pos)];
         first_counted = first_counted || static_cast<std::uint32_t>(pos) == u.front().pos;
       });
       const bool may_wait = role == Role::transient || role == Role::history_current;
-      if (!u.empty() && !first_counted && may_wait && !is_image(i)) ++filled[u.front().pos];
+      if (!u.empty() && !first_counted && may_wait && !bounds.is_image(i)) ++filled[u.front().pos];
     }
-    if (auto b = exit_barrier(i, end)) end = after_exit(end, *b);
+    if (auto b = bounds.exit_barrier(i, end)) end = Boundaries::after_exit(end, *b);
     return end;
   };
   const auto store_end = [&](std::size_t i, const SimState& end) {
@@ -412,12 +413,28 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     if (phys[i].role == Role::history_prev) continue;
     const SimState end = simulate_frame(i);
     store_end(i, end);
-    if (life.prev_of[static_cast<std::size_t>(phys[i].logical)] >= 0) carried.emplace_back(i, end);
+    if (bounds.life.prev_of[static_cast<std::size_t>(phys[i].logical)] >= 0) bounds.carried.emplace_back(i, end);
   }
   for (std::size_t i = 0; i < n; ++i)
     if (phys[i].role == Role::history_prev) store_end(i, simulate_frame(i));
+  return final_pending;
+}
 
-  // Who used each memory range before: painted in first-use order per heap.
+// What each resource waits for from those before it in its memory: their end-of-frame states,
+// folded as they are found, and whether any of them is another resource (then its memory is
+// taken over). The flag in a byte of its own rather than in a padded struct. The masks stay
+// whole: an imported resource's exit state is the engine's.
+struct Incoming {
+  std::vector<Pending> pending;
+  std::vector<unsigned char> aliased;
+};
+
+// Who used each memory range before each resource, painted in first-use order per heap. Takes
+// `final_pending` by value: it, and all the painting needs, goes before the lists are made,
+// which is when this phase holds the most memory.
+Incoming find_incoming(const std::vector<PhysicalResource>& phys, const MemoryPlan& mem,
+                       std::vector<Pending> final_pending) {
+  const std::size_t n = phys.size();
   std::vector<int> by_first(n);
   for (std::size_t i = 0; i < n; ++i) by_first[i] = static_cast<int>(i);
   const auto earlier = [&](int a, int b) {
@@ -427,21 +444,16 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   if (!std::is_sorted(by_first.begin(), by_first.end(), earlier))
     std::stable_sort(by_first.begin(), by_first.end(), earlier);
   std::vector<Painter> painters(mem.heaps.size());
-  // What each resource waits for from those before it in its memory: their end-of-frame states,
-  // folded as they are found, and whether any of them is another resource (then its memory is
-  // taken over). Both stay until the lists are made: the flag in a byte of its own rather than
-  // in a padded struct. The masks stay whole: an imported resource's exit state is the engine's.
-  std::vector<Pending> incoming(n);
-  std::vector<unsigned char> incoming_aliased(n, 0);
+  Incoming incoming{std::vector<Pending>(n), std::vector<unsigned char>(n, 0)};
   std::vector<int> found;  // one query's resources, reused
   found.reserve(16);       // room for the usual few at once rather than by doubling
   auto fold = [&](std::size_t i) {
-    auto& in = incoming[i];
+    auto& in = incoming.pending[i];
     for (int q : found) {
       const auto& fq = final_pending[static_cast<std::size_t>(q)];
       in.stages |= fq.stages;
       in.access |= fq.access;
-      if (q != static_cast<int>(i)) incoming_aliased[i] = 1;
+      if (q != static_cast<int>(i)) incoming.aliased[i] = 1;
     }
   };
   std::vector<unsigned char> gaps(n, 0);  // bytes, not bits: set and tested once per resource
@@ -465,32 +477,32 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     // The resource itself counts: last frame's accesses to it must finish before this frame's.
     fold(i);
   }
+  return incoming;
+}
 
-  // What only the painting needed goes before the lists are made, which is when this phase holds
-  // the most memory.
-  std::vector<Pending>().swap(final_pending);
-  std::vector<Painter>().swap(painters);
-  std::vector<int>().swap(by_first);
-  std::vector<unsigned char>().swap(gaps);
-
+// Every position's barriers go into one pool, position after position, so each position's run
+// must be laid out before the resources, simulated one after another, fill them. A recycled
+// plan lays them out as the last plan's were: a graph rebuilt at the same shape gets the same
+// barriers, and then nothing needs counting. A fresh plan lays them out as the first
+// simulation found them, which is exact unless a resource starts otherwise than it was
+// simulated there. A position that outgrows its run sends the emission back to count them all
+// first. `filled` is how many barriers each run holds so far; `starts` is where each run
+// starts in the pool, and at the end where the last one ends.
+void emit_runs(BarrierPlan& plan, std::vector<std::uint32_t>& starts, std::vector<std::uint32_t>& filled, bool guess,
+               const Boundaries& bounds, const UseLists& uses, const Incoming& incoming) {
+  const std::size_t n = bounds.life.phys.size();
+  const std::size_t positions = filled.size();
   // Where each resource's emitting simulation starts.
   auto start_state = [&](std::size_t i) {
-    const auto role = phys[i].role;
-    if (role == Role::imported) return imported_start(i);
-    if (role == Role::history_prev) return carried_into_prev(i);
-    SimState st = fresh(i);
-    st.dep_stages |= incoming[i].stages;
-    st.dep_access |= incoming[i].access;
-    st.aliased = incoming_aliased[i] != 0;
+    const auto role = bounds.life.phys[i].role;
+    if (role == Role::imported) return bounds.imported_start(i);
+    if (role == Role::history_prev) return bounds.carried_into_prev(i);
+    SimState st = bounds.fresh(i);
+    st.dep_stages |= incoming.pending[i].stages;
+    st.dep_access |= incoming.pending[i].access;
+    st.aliased = incoming.aliased[i] != 0;
     return st;
   };
-  // Every position's barriers go into one pool, position after position, so each position's run
-  // must be laid out before the resources, simulated one after another, fill them. A recycled
-  // plan lays them out as the last plan's were: a graph rebuilt at the same shape gets the same
-  // barriers, and then nothing needs counting. A fresh plan lays them out as the first
-  // simulation found them, which is exact unless a resource starts otherwise than it was
-  // simulated there. A position that outgrows its run sends the emission back to count them all
-  // first. `filled` is how many barriers each run holds so far.
   const auto lay_out = [&] {
     plan.pool.resize(starts[positions]);
     std::fill(filled.begin(), filled.end(), 0);
@@ -503,7 +515,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
       const SimState st = start_state(i);
       plan.initial_layout[i] = st.layout;
       // Resources are simulated in index order, so each position's barriers come in resource order.
-      const SimState end = simulate(st, uses(i), is_image(i), [&](int pos, Barrier b) {
+      const SimState end = simulate(st, uses.of(i), bounds.is_image(i), [&](int pos, Barrier b) {
         const auto p = static_cast<std::size_t>(pos);
         const std::uint32_t at = starts[p] + filled[p];
         if (at == starts[p + 1]) {
@@ -515,7 +527,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
         ++filled[p];
       });
       plan.final_layout[i] = end.layout;
-      if (auto b = exit_barrier(i, end)) {
+      if (auto b = bounds.exit_barrier(i, end)) {
         plan.frame_end.push_back(*b);
         plan.final_layout[i] = b->new_layout;
       }
@@ -531,7 +543,7 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   const auto count = [&] {
     std::fill(filled.begin(), filled.end(), 0);
     for (std::size_t i = 0; i < n; ++i)
-      simulate(start_state(i), uses(i), is_image(i),
+      simulate(start_state(i), uses.of(i), bounds.is_image(i),
                [&](int pos, const Barrier&) { ++filled[static_cast<std::size_t>(pos)]; });
     starts_from_counts();
   };
@@ -542,15 +554,49 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
     lay_out();
     emit_all();
   }
-  // A guess that was too generous leaves gaps: close them, in place, front to back.
+}
+
+// A guess that was too generous leaves gaps between the runs: closed, in place, front to back.
+void close_gaps(std::vector<Barrier>& pool, std::vector<std::uint32_t>& starts,
+                const std::vector<std::uint32_t>& filled) {
+  const std::size_t positions = filled.size();
   std::uint32_t at = 0;
   for (std::size_t p = 0; p < positions; ++p) {
-    if (starts[p] != at) std::copy_n(plan.pool.begin() + starts[p], filled[p], plan.pool.begin() + at);
+    if (starts[p] != at) std::copy_n(pool.begin() + starts[p], filled[p], pool.begin() + at);
     starts[p] = at;
     at += filled[p];
   }
   starts[positions] = at;
-  plan.pool.resize(at);
+  pool.resize(at);
+}
+
+}  // namespace
+
+BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
+                          const MemoryPlan& mem, BarrierPlan storage) {
+  const std::size_t n = life.phys.size();
+  BarrierPlan plan;
+  const std::size_t positions = order.size();
+  // Where each position's run of barriers starts in the pool, and at the end where the last one
+  // ends. A recycled plan's starts are this plan's first guess at its own (emit_runs): the last
+  // plan's lengths.
+  const bool guess = storage.before_pass.size() == positions && positions > 0;
+  std::vector<std::uint32_t> starts = storage.before_pass.take_starts();
+  if (!guess) starts.assign(positions + 1, 0);
+  detail::reuse(plan.pool, std::move(storage.pool));
+  detail::reuse(plan.frame_end, std::move(storage.frame_end));
+  detail::reuse(plan.initial_layout, std::move(storage.initial_layout));
+  detail::reuse(plan.final_layout, std::move(storage.final_layout));
+  plan.initial_layout.assign(n, Layout::undefined);
+  plan.final_layout.assign(n, Layout::undefined);
+
+  const UseLists uses = collect_uses(g, order, life);
+  Boundaries bounds{g, life, {}};
+  // Each position's barriers as the first simulation finds them, then as the emission fills them.
+  std::vector<std::uint32_t> filled(positions, 0);
+  const Incoming incoming = find_incoming(life.phys, mem, simulate_frame_ends(bounds, uses, guess, filled));
+  emit_runs(plan, starts, filled, guess, bounds, uses, incoming);
+  close_gaps(plan.pool, starts, filled);
   plan.before_pass.assign(plan.pool.data(), std::move(starts));
   return plan;
 }
