@@ -158,6 +158,197 @@ std::uint64_t unaliased_total(const std::vector<Span>& phys, const Lifetimes& li
   return add_saturating(total, heap_bytes);
 }
 
+// A resource no pass uses has no lifetime: it overlaps nothing.
+bool lives(const Span& p) { return p.first_use >= 0 && p.first_use <= p.last_use; }
+
+// The first room of a heap's lists: the usual few residents and overlaps, without doubling up to them.
+constexpr std::size_t kFirstRoom = 16;
+
+// One heap of the aliased layout: its residents in (offset, end) order; the union of their ranges
+// as disjoint intervals (ranges that touch are one); and the latest first and earliest last
+// position of its residents, which say in O(1) when every one of them overlaps a lifetime.
+struct HeapResidents {
+  std::vector<int> by_offset;  // sorted up to `sorted`; later ones appended as placed
+  std::size_t sorted = 0;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> merged;
+  // by_offset[unioned ..) are not in `merged` yet: the union is brought up to date only where
+  // it is read, so a heap whose residents never all overlap one lifetime (most heaps of
+  // most graphs) never makes it.
+  std::size_t unioned = 0;
+  int max_first = -1, min_last = INT32_MAX;
+  bool all_live = true;  // every resident has a lifetime
+
+  void add(int i, const Span& p) {
+    if (by_offset.empty()) by_offset.reserve(kFirstRoom);
+    by_offset.push_back(i);  // sorted when a walk needs it, in the union when that is read
+    all_live = all_live && lives(p);
+    max_first = std::max(max_first, p.first_use);
+    min_last = std::min(min_last, p.last_use);
+  }
+  // Whether every resident's lifetime overlaps `p`'s.
+  bool all_overlap(const Span& p) const {
+    return lives(p) && all_live && max_first <= p.last_use && min_last >= p.first_use;
+  }
+  // Into the union: each resident not in it yet, merged with every interval it touches.
+  void bring_union_up_to_date(const std::vector<Placement>& placements) {
+    auto& m = merged;
+    for (; unioned < by_offset.size(); ++unioned) {
+      const auto& pl = placements[static_cast<std::size_t>(by_offset[unioned])];
+      std::uint64_t begin = pl.offset, end = pl.offset + pl.size;
+      auto at = std::lower_bound(
+          m.begin(), m.end(), begin,
+          [](const std::pair<std::uint64_t, std::uint64_t>& x, std::uint64_t b) { return x.second < b; });
+      auto last = at;
+      while (last != m.end() && last->first <= end) {
+        begin = std::min(begin, last->first);
+        end = std::max(end, last->second);
+        ++last;
+      }
+      at = m.erase(at, last);
+      m.insert(at, {begin, end});
+    }
+  }
+  // The ranges in offset order: the ones placed since the last walk sorted and merged in.
+  const std::vector<int>& in_offset_order(const std::vector<Placement>& placements) {
+    if (sorted < by_offset.size()) {
+      bring_union_up_to_date(placements);  // before the sort moves the residents not in the union yet
+      const auto less = [&placements](int a, int b) {
+        const auto& x = placements[static_cast<std::size_t>(a)];
+        const auto& y = placements[static_cast<std::size_t>(b)];
+        return x.offset != y.offset ? x.offset < y.offset : x.size < y.size;
+      };
+      const auto mid = by_offset.begin() + static_cast<std::ptrdiff_t>(sorted);
+      std::sort(mid, by_offset.end(), less);
+      std::inplace_merge(by_offset.begin(), mid, by_offset.end(), less);
+      sorted = by_offset.size();
+    }
+    return by_offset;
+  }
+};
+
+// The placed resources indexed by lifetime (Placer::aliased says how it is searched).
+class LifetimeIndex {
+ public:
+  // The pool at the size it ends at, counted first: add() pushes each placeable resource with a
+  // lifetime once, into its start list and its covering nodes.
+  LifetimeIndex(const std::vector<Span>& phys, const std::vector<int>& placeable, int last_pos)
+      : positions_(static_cast<std::size_t>(last_pos) + 1),
+        leaves_(leaves_for(positions_)),
+        start_lists_(2 * leaves_),
+        lists_(start_lists_ + positions_, entries_for(phys, placeable, leaves_)) {}
+
+  void add(int i, const Span& p) {
+    if (!lives(p)) return;
+    lists_.push(start_lists_ + static_cast<std::size_t>(p.first_use), i);
+    for_cover(leaves_, p, [&](std::size_t node) { lists_.push(node, i); });
+  }
+
+  // `busy[h]`: the ranges in heap h of the placed resources whose lifetimes overlap `p`'s, each
+  // of them stamped with `i`.
+  void find_overlapping(int i, const Span& p, const std::vector<Placement>& placements, std::vector<int>& stamp,
+                        std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>>& busy) const {
+    // The tree's nodes from the leaf of the first position up to the root, then the starts
+    // at each later position of the lifetime. The body is written out in both loops: a
+    // lambda called from the two was not inlined, which cost 1.4 % of a 100-pass compile.
+    for (std::size_t node = static_cast<std::size_t>(p.first_use) + leaves_; node >= 1; node /= 2) {
+      for (int e = lists_.first(node); e >= 0; e = lists_.next(e)) {
+        const int j = lists_.value(e);
+        stamp[static_cast<std::size_t>(j)] = i;
+        const auto& q = placements[static_cast<std::size_t>(j)];
+        busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
+      }
+    }
+    for (int t = p.first_use + 1; t <= p.last_use; ++t) {
+      for (int e = lists_.first(start_lists_ + static_cast<std::size_t>(t)); e >= 0; e = lists_.next(e)) {
+        const int j = lists_.value(e);
+        stamp[static_cast<std::size_t>(j)] = i;
+        const auto& q = placements[static_cast<std::size_t>(j)];
+        busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
+      }
+    }
+  }
+
+ private:
+  static std::size_t leaves_for(std::size_t positions) {
+    std::size_t leaves = 1;
+    while (leaves < positions) leaves *= 2;
+    return leaves;
+  }
+  // The segment tree's nodes that cover a lifetime exactly.
+  template <typename Node>
+  static void for_cover(std::size_t leaves, const Span& p, Node&& node) {
+    for (std::size_t lo = static_cast<std::size_t>(p.first_use) + leaves,
+                     hi = static_cast<std::size_t>(p.last_use) + leaves + 1;
+         lo < hi; lo /= 2, hi /= 2) {
+      if (lo & 1) node(lo++);
+      if (hi & 1) node(--hi);
+    }
+  }
+  static std::size_t entries_for(const std::vector<Span>& phys, const std::vector<int>& placeable, std::size_t leaves) {
+    std::size_t entries = 0;
+    for (int i : placeable) {
+      const auto& p = phys[static_cast<std::size_t>(i)];
+      if (!lives(p)) continue;
+      ++entries;
+      for_cover(leaves, p, [&entries](std::size_t) { ++entries; });
+    }
+    return entries;
+  }
+
+  std::size_t positions_;
+  std::size_t leaves_;
+  // Both indexes in one pool: lists [1, 2 * leaves) are the nodes of a segment tree over
+  // positions, each listing the lifetimes it is part of the canonical cover of; list
+  // start_lists + t lists the lifetimes that start at position t.
+  std::size_t start_lists_;
+  ListPool lists_;
+};
+
+// The order the aliased layout places what `placeable` has not placed yet: largest first, then
+// earliest first use, then index (`placeable` is in index order). The keys are copied beside
+// each index, so the sort compares them without looking them up.
+std::vector<int> largest_first(const std::vector<Span>& phys, const std::vector<Placement>& placements,
+                               const std::vector<int>& placeable) {
+  struct Key {
+    std::uint64_t size;
+    int first_use;
+    int index;
+  };
+  std::vector<Key> keys;
+  keys.reserve(placeable.size());
+  for (int i : placeable)
+    if (placements[static_cast<std::size_t>(i)].heap < 0)
+      keys.push_back({placements[static_cast<std::size_t>(i)].size, phys[static_cast<std::size_t>(i)].first_use, i});
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    if (a.size != b.size) return a.size > b.size;
+    if (a.first_use != b.first_use) return a.first_use < b.first_use;
+    return a.index < b.index;
+  });
+  std::vector<int> order(keys.size());
+  for (std::size_t k = 0; k < keys.size(); ++k) order[k] = keys[k].index;
+  return order;
+}
+
+// The placed resources whose lifetimes overlap the one being placed, by heap: found only for a
+// heap that needs them, once.
+struct Overlaps {
+  std::vector<int> stamp;  // per resource: the last resource it was found to overlap
+  std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> busy;  // per heap: the ranges
+  bool found = false;
+
+  void find(const LifetimeIndex& index, int i, const Span& p, const MemoryPlan& plan) {
+    found = true;
+    if (busy.size() < plan.heaps.size()) {
+      const std::size_t from = busy.size();
+      busy.resize(plan.heaps.size());
+      for (std::size_t h = from; h < busy.size(); ++h) busy[h].reserve(kFirstRoom);
+    }
+    for (auto& b : busy) b.clear();
+    if (!lives(p)) return;
+    index.find_overlapping(i, p, plan.placements, stamp, busy);
+  }
+};
+
 // Placement state shared by the two strategies.
 struct Placer {
   const std::vector<Span>& phys;
@@ -223,164 +414,21 @@ struct Placer {
   // when every lifetime spans the frame.
   void aliased(const std::vector<int>& placeable, int last_pos) {
     place_history(placeable);
-    const std::size_t positions = static_cast<std::size_t>(last_pos) + 1;
-    std::size_t leaves = 1;
-    while (leaves < positions) leaves *= 2;
-    // Both indexes of the placed resources in one pool: lists [1, 2 * leaves) are the nodes of
-    // a segment tree over positions, each listing the lifetimes it is part of the canonical cover
-    // of; list start_lists + t lists the lifetimes that start at position t.
-    const std::size_t start_lists = 2 * leaves;
-    // Per heap: its residents in (offset, end) order; the union of their ranges as disjoint
-    // intervals (ranges that touch are one); and the latest first and earliest last position of
-    // its residents, which say in O(1) when every one of them overlaps a lifetime.
-    struct HeapState {
-      std::vector<int> by_offset;  // sorted up to `sorted`; later ones appended as placed
-      std::size_t sorted = 0;
-      std::vector<std::pair<std::uint64_t, std::uint64_t>> merged;
-      // by_offset[unioned ..) are not in `merged` yet: the union is brought up to date only where
-      // it is read, so a heap whose residents never all overlap one lifetime (most heaps of
-      // most graphs) never makes it.
-      std::size_t unioned = 0;
-      int max_first = -1, min_last = INT32_MAX;
-      bool all_live = true;  // every resident has a lifetime
-    };
-    // Into the union: each resident not in it yet, merged with every interval it touches.
-    const auto bring_union_up_to_date = [this](HeapState& hs) {
-      auto& m = hs.merged;
-      for (; hs.unioned < hs.by_offset.size(); ++hs.unioned) {
-        const auto& pl = plan.placements[static_cast<std::size_t>(hs.by_offset[hs.unioned])];
-        std::uint64_t begin = pl.offset, end = pl.offset + pl.size;
-        auto at = std::lower_bound(
-            m.begin(), m.end(), begin,
-            [](const std::pair<std::uint64_t, std::uint64_t>& x, std::uint64_t b) { return x.second < b; });
-        auto last = at;
-        while (last != m.end() && last->first <= end) {
-          begin = std::min(begin, last->first);
-          end = std::max(end, last->second);
-          ++last;
-        }
-        at = m.erase(at, last);
-        m.insert(at, {begin, end});
-      }
-    };
-    std::vector<HeapState> heaps;
-    // The first room of a heap's lists: the usual few residents and overlaps, without doubling up to them.
-    constexpr std::size_t kFirstRoom = 16;
-    // A heap's ranges in offset order: the ones placed since the last walk sorted and merged in.
-    const auto in_offset_order = [&](HeapState& hs) -> const std::vector<int>& {
-      if (hs.sorted < hs.by_offset.size()) {
-        bring_union_up_to_date(hs);  // before the sort moves the residents not in the union yet
-        const auto less = [this](int a, int b) {
-          const auto& x = plan.placements[static_cast<std::size_t>(a)];
-          const auto& y = plan.placements[static_cast<std::size_t>(b)];
-          return x.offset != y.offset ? x.offset < y.offset : x.size < y.size;
-        };
-        const auto mid = hs.by_offset.begin() + static_cast<std::ptrdiff_t>(hs.sorted);
-        std::sort(mid, hs.by_offset.end(), less);
-        std::inplace_merge(hs.by_offset.begin(), mid, hs.by_offset.end(), less);
-        hs.sorted = hs.by_offset.size();
-      }
-      return hs.by_offset;
-    };
-    // A resource no pass uses has no lifetime: it overlaps nothing.
-    const auto lives = [&](const Span& p) { return p.first_use >= 0 && p.first_use <= p.last_use; };
-    // The segment tree's nodes that cover a lifetime exactly.
-    const auto for_cover = [leaves](const Span& p, auto&& node) {
-      for (std::size_t lo = static_cast<std::size_t>(p.first_use) + leaves,
-                       hi = static_cast<std::size_t>(p.last_use) + leaves + 1;
-           lo < hi; lo /= 2, hi /= 2) {
-        if (lo & 1) node(lo++);
-        if (hi & 1) node(--hi);
-      }
-    };
-    // The pool at the size it ends at, counted first: record() below pushes each placeable
-    // resource with a lifetime once, into its start list and its covering nodes.
-    ListPool lists = [&] {
-      std::size_t entries = 0;
-      for (int i : placeable) {
-        const auto& p = phys[static_cast<std::size_t>(i)];
-        if (!lives(p)) continue;
-        ++entries;
-        for_cover(p, [&entries](std::size_t) { ++entries; });
-      }
-      return ListPool(start_lists + positions, entries);
-    }();
-    auto record = [&](int i) {
+    LifetimeIndex index(phys, placeable, last_pos);
+    std::vector<HeapResidents> heaps;
+    const auto record = [&](int i) {
       const auto& p = phys[static_cast<std::size_t>(i)];
-      if (lives(p)) {
-        lists.push(start_lists + static_cast<std::size_t>(p.first_use), i);
-        for_cover(p, [&](std::size_t node) { lists.push(node, i); });
-      }
-      const auto& pl = plan.placements[static_cast<std::size_t>(i)];
+      index.add(i, p);
       if (heaps.size() < plan.heaps.size()) heaps.resize(plan.heaps.size());
-      auto& hs = heaps[static_cast<std::size_t>(pl.heap)];
-      if (hs.by_offset.empty()) hs.by_offset.reserve(kFirstRoom);
-      hs.by_offset.push_back(i);  // sorted when a walk needs it, in the union when that is read
-      hs.all_live = hs.all_live && lives(p);
-      hs.max_first = std::max(hs.max_first, p.first_use);
-      hs.min_last = std::min(hs.min_last, p.last_use);
+      heaps[static_cast<std::size_t>(plan.placements[static_cast<std::size_t>(i)].heap)].add(i, p);
     };
-    // Largest first, then earliest first use, then index (`placeable` is in index order): the
-    // keys copied beside each index, so the sort compares them without looking them up.
-    struct Key {
-      std::uint64_t size;
-      int first_use;
-      int index;
-    };
-    std::vector<Key> keys;
-    keys.reserve(placeable.size());
-    for (int i : placeable) {
-      if (placed(i))
-        record(i);
-      else
-        keys.push_back(
-            {plan.placements[static_cast<std::size_t>(i)].size, phys[static_cast<std::size_t>(i)].first_use, i});
-    }
-    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
-      if (a.size != b.size) return a.size > b.size;
-      if (a.first_use != b.first_use) return a.first_use < b.first_use;
-      return a.index < b.index;
-    });
-    std::vector<int> order(keys.size());
-    for (std::size_t k = 0; k < keys.size(); ++k) order[k] = keys[k].index;
-    std::vector<Key>().swap(keys);
-    std::vector<int> stamp(phys.size(), -1);
-    std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> busy;
+    for (int i : placeable)
+      if (placed(i)) record(i);
+    const std::vector<int> order = largest_first(phys, plan.placements, placeable);
+    Overlaps overlaps{std::vector<int>(phys.size(), -1), {}, false};
     for (int i : order) {
-      const auto& p = phys[static_cast<std::size_t>(i)];
+      overlaps.found = false;
       const auto& pl = plan.placements[static_cast<std::size_t>(i)];
-      // The placed resources whose lifetimes overlap this one's, by heap: found only for a heap
-      // that needs them, once.
-      bool enumerated = false;
-      const auto enumerate = [&] {
-        enumerated = true;
-        if (busy.size() < plan.heaps.size()) {
-          const std::size_t from = busy.size();
-          busy.resize(plan.heaps.size());
-          for (std::size_t h = from; h < busy.size(); ++h) busy[h].reserve(kFirstRoom);
-        }
-        for (auto& b : busy) b.clear();
-        if (!lives(p)) return;
-        // The tree's nodes from the leaf of the first position up to the root, then the starts
-        // at each later position of the lifetime. The body is written out in both loops: a
-        // lambda called from the two was not inlined, which cost 1.4 % of a 100-pass compile.
-        for (std::size_t node = static_cast<std::size_t>(p.first_use) + leaves; node >= 1; node /= 2) {
-          for (int e = lists.first(node); e >= 0; e = lists.next(e)) {
-            const int j = lists.value(e);
-            stamp[static_cast<std::size_t>(j)] = i;
-            const auto& q = plan.placements[static_cast<std::size_t>(j)];
-            busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
-          }
-        }
-        for (int t = p.first_use + 1; t <= p.last_use; ++t) {
-          for (int e = lists.first(start_lists + static_cast<std::size_t>(t)); e >= 0; e = lists.next(e)) {
-            const int j = lists.value(e);
-            stamp[static_cast<std::size_t>(j)] = i;
-            const auto& q = plan.placements[static_cast<std::size_t>(j)];
-            busy[static_cast<std::size_t>(q.heap)].emplace_back(q.offset, q.offset + q.size);
-          }
-        }
-      };
       int chosen = -1;
       std::uint64_t offset = 0;
       for (std::size_t h = 0; h < plan.heaps.size() && chosen < 0; ++h) {
@@ -388,32 +436,8 @@ struct Placer {
         // more: resources larger than the limit then alias among themselves like any other.
         const std::uint64_t cap =
             h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, plan.heaps[h].bytes);
-        std::uint64_t off = 0;
-        HeapState* hs = h < heaps.size() ? &heaps[h] : nullptr;
-        if (!hs || hs->by_offset.empty()) {
-          off = 0;  // nothing placed here yet
-        } else if (lives(p) && hs->all_live && hs->max_first <= p.last_use && hs->min_last >= p.first_use) {
-          // Every resident overlaps: the lowest fit is the lowest gap of their union.
-          bring_union_up_to_date(*hs);
-          for (const auto& [begin, end] : hs->merged) {
-            if (off + pl.size <= begin) break;
-            off = std::max(off, align_up(end, pl.alignment));
-          }
-        } else {
-          if (!enumerated) enumerate();
-          const std::size_t k = busy[h].size();
-          if (k > 16 && k * 4 > hs->by_offset.size()) {
-            // Most of the heap overlaps: walk its ranges in order, skipping those that do not.
-            for (int j : in_offset_order(*hs)) {
-              if (stamp[static_cast<std::size_t>(j)] != i) continue;
-              const auto& q = plan.placements[static_cast<std::size_t>(j)];
-              if (off + pl.size <= q.offset) break;
-              off = std::max(off, align_up(q.offset + q.size, pl.alignment));
-            }
-          } else {
-            off = lowest_fit(busy[h], pl.size, pl.alignment);
-          }
-        }
+        HeapResidents* hs = h < heaps.size() ? &heaps[h] : nullptr;
+        const std::uint64_t off = lowest_offset_in(h, hs, i, index, overlaps);
         if (off + pl.size <= cap) {
           chosen = static_cast<int>(h);
           offset = off;
@@ -426,6 +450,39 @@ struct Placer {
       place(i, chosen, offset);
       record(i);
     }
+  }
+
+  // The lowest offset in heap h (its residents: `hs`) where resource i misses every resident
+  // alive at the same time.
+  std::uint64_t lowest_offset_in(std::size_t h, HeapResidents* hs, int i, const LifetimeIndex& index,
+                                 Overlaps& overlaps) {
+    if (!hs || hs->by_offset.empty()) return 0;  // nothing placed here yet
+    const auto& p = phys[static_cast<std::size_t>(i)];
+    const auto& pl = plan.placements[static_cast<std::size_t>(i)];
+    std::uint64_t off = 0;
+    if (hs->all_overlap(p)) {
+      // Every resident overlaps: the lowest fit is the lowest gap of their union.
+      hs->bring_union_up_to_date(plan.placements);
+      for (const auto& [begin, end] : hs->merged) {
+        if (off + pl.size <= begin) break;
+        off = std::max(off, align_up(end, pl.alignment));
+      }
+      return off;
+    }
+    if (!overlaps.found) overlaps.find(index, i, p, plan);
+    auto& busy = overlaps.busy[h];
+    const std::size_t k = busy.size();
+    if (k > 16 && k * 4 > hs->by_offset.size()) {
+      // Most of the heap overlaps: walk its ranges in order, skipping those that do not.
+      for (int j : hs->in_offset_order(plan.placements)) {
+        if (overlaps.stamp[static_cast<std::size_t>(j)] != i) continue;
+        const auto& q = plan.placements[static_cast<std::size_t>(j)];
+        if (off + pl.size <= q.offset) break;
+        off = std::max(off, align_up(q.offset + q.size, pl.alignment));
+      }
+      return off;
+    }
+    return lowest_fit(busy, pl.size, pl.alignment);
   }
 
   std::uint64_t total() const {
