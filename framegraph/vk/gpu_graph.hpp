@@ -137,6 +137,8 @@ class GpuGraph {
 
  private:
   void record_frame(VkCommandBuffer cmd, std::uint64_t frame_index);
+  // The first frame's setup of the `@prev` copies: cleared, made ready, or carried over.
+  void start_history(VkCommandBuffer cmd, int parity);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Context& ctx_;

@@ -12,21 +12,136 @@ namespace fg::vk {
 
 namespace {
 
-struct BarrierBatch {
-  std::vector<VkImageMemoryBarrier2> images;
-  std::vector<VkBufferMemoryBarrier2> buffers;
-  void flush(VkCommandBuffer cmd) {
-    if (images.empty() && buffers.empty()) return;
-    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    di.imageMemoryBarrierCount = static_cast<std::uint32_t>(images.size());
-    di.pImageMemoryBarriers = images.data();
-    di.bufferMemoryBarrierCount = static_cast<std::uint32_t>(buffers.size());
-    di.pBufferMemoryBarriers = buffers.data();
-    vkCmdPipelineBarrier2(cmd, &di);
-    images.clear();
-    buffers.clear();
+// The plan's barriers as Vulkan's, gathered and recorded as one vkCmdPipelineBarrier2 at each
+// flush. A barrier on a resource with no image or buffer bound on this frame's parity is dropped.
+class BarrierBatch {
+ public:
+  BarrierBatch(const CompiledGraph& plan, const detail::GraphResources& res, int parity)
+      : plan_(plan), res_(res), parity_(parity) {}
+
+  void add(const Barrier& b) {
+    const auto i = static_cast<std::size_t>(b.resource);
+    const auto& r = plan_.graph.resources[static_cast<std::size_t>(plan_.lifetimes.phys[i].logical)];
+    if (r.kind == ResourceKind::texture) {
+      const BoundImage* img = res_.image(static_cast<int>(i), parity_);
+      if (!img) return;
+      VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+      ib.srcStageMask = to_vk_stages(b.src_stages);
+      ib.srcAccessMask = to_vk_access(b.src_access);
+      ib.dstStageMask = to_vk_stages(b.dst_stages);
+      ib.dstAccessMask = to_vk_access(b.dst_access);
+      ib.oldLayout = to_vk(b.old_layout);
+      ib.newLayout = to_vk(b.new_layout);
+      ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+      ib.image = img->image;
+      ib.subresourceRange = {aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
+      images_.push_back(ib);
+    } else {
+      const BoundBuffer* buf = res_.buffer(static_cast<int>(i), parity_);
+      if (!buf) return;
+      VkBufferMemoryBarrier2 bb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+      bb.srcStageMask = to_vk_stages(b.src_stages);
+      bb.srcAccessMask = to_vk_access(b.src_access);
+      bb.dstStageMask = to_vk_stages(b.dst_stages);
+      bb.dstAccessMask = to_vk_access(b.dst_access);
+      bb.srcQueueFamilyIndex = bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+      bb.buffer = buf->buffer;
+      bb.offset = 0;
+      bb.size = VK_WHOLE_SIZE;
+      buffers_.push_back(bb);
+    }
   }
+
+  void flush(VkCommandBuffer cmd) {
+    if (images_.empty() && buffers_.empty()) return;
+    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    di.imageMemoryBarrierCount = static_cast<std::uint32_t>(images_.size());
+    di.pImageMemoryBarriers = images_.data();
+    di.bufferMemoryBarrierCount = static_cast<std::uint32_t>(buffers_.size());
+    di.pBufferMemoryBarriers = buffers_.data();
+    vkCmdPipelineBarrier2(cmd, &di);
+    images_.clear();
+    buffers_.clear();
+  }
+
+ private:
+  const CompiledGraph& plan_;
+  const detail::GraphResources& res_;
+  int parity_;
+  std::vector<VkImageMemoryBarrier2> images_;
+  std::vector<VkBufferMemoryBarrier2> buffers_;
 };
+
+// Each resource of `clears` (in TRANSFER_DST) filled with zeros, then moved to the layout the
+// plan starts it in, the barriers into `batch`.
+void clear_to_zero(VkCommandBuffer cmd, const CompiledGraph& plan, const detail::GraphResources& res, int parity,
+                   const std::vector<std::size_t>& clears, BarrierBatch& batch) {
+  const auto& phys = plan.lifetimes.phys;
+  for (std::size_t i : clears) {
+    const auto& r = plan.graph.resources[static_cast<std::size_t>(phys[i].logical)];
+    if (r.kind == ResourceKind::texture) {
+      const auto& img = *res.image(static_cast<int>(i), parity);
+      const VkImageSubresourceRange range{aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0,
+                                          VK_REMAINING_ARRAY_LAYERS};
+      if (is_depth(r.format)) {
+        const VkClearDepthStencilValue zero{0.0f, 0};
+        vkCmdClearDepthStencilImage(cmd, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+      } else {
+        const VkClearColorValue zero{};
+        vkCmdClearColorImage(cmd, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
+      }
+      Barrier b;
+      b.resource = static_cast<int>(i);
+      b.old_layout = Layout::transfer_dst;
+      b.new_layout = plan.barriers.initial_layout[i];
+      b.src_stages = kStageTransfer;
+      b.src_access = kAccessTransferWrite;
+      b.dst_stages = kStageAllCommands;
+      b.dst_access = kAccessMemoryRead | kAccessMemoryWrite;
+      batch.add(b);
+    } else {
+      const auto& buf = *res.buffer(static_cast<int>(i), parity);
+      vkCmdFillBuffer(cmd, buf.buffer, 0, VK_WHOLE_SIZE, 0);
+      Barrier b;
+      b.resource = static_cast<int>(i);
+      b.old_layout = b.new_layout = Layout::none;
+      b.src_stages = kStageTransfer;
+      b.src_access = kAccessTransferWrite;
+      b.dst_stages = kStageAllCommands;
+      b.dst_access = kAccessMemoryRead | kAccessMemoryWrite;
+      batch.add(b);
+    }
+  }
+}
+
+// Timing serialised: a full barrier after each pass and after each timestamp. The first keeps a
+// pass's time from leaking into the next; the second makes the timestamp happen where it is
+// written on drivers that defer it. Lavapipe bins a timestamp into the rasterizer's scene once a
+// framebuffer has ever been bound, and writes it when that scene next runs: at the next flush,
+// which a barrier is. Without it a compute pass's opening timestamp lands after the pass.
+void full_barrier(VkCommandBuffer cmd) {
+  VkMemoryBarrier2 all{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  all.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  all.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+  all.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  all.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+  VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  di.memoryBarrierCount = 1;
+  di.pMemoryBarriers = &all;
+  vkCmdPipelineBarrier2(cmd, &di);
+}
+
+// What an observer is told of a pass: its bytes by the texel size model, and its colour targets.
+PassInfo pass_info(const CompiledGraph& plan, const ResolvedPass& rp) {
+  PassInfo info{rp.name.str(), rp.type.str()};
+  for (const auto& a : rp.reads)
+    info.bytes_read += texel_size_model(plan.graph.resources[static_cast<std::size_t>(a.resource)], 1).size;
+  for (const auto& a : rp.writes) {
+    info.bytes_written += texel_size_model(plan.graph.resources[static_cast<std::size_t>(a.resource)], 1).size;
+    info.color_targets += a.access == Access::color;
+  }
+  return info;
+}
 
 }  // namespace
 
@@ -168,151 +283,72 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index,
   barriers(cmd, last);
 }
 
+// First frame: previous copies have never been written. Put them in the layout the plan
+// expects at frame start, cleared when the resource asks for it.
+void GpuGraph::start_history(VkCommandBuffer cmd, int parity) {
+  auto& im = *impl_;
+  const auto& phys = plan_.lifetimes.phys;
+  BarrierBatch batch(plan_, im.res, parity);
+  std::vector<std::size_t> clears;
+  std::vector<bool> carried(phys.size(), false);
+  for (const auto& c : im.carries) carried[static_cast<std::size_t>(c.prev_phys)] = true;
+  for (std::size_t i = 0; i < phys.size(); ++i) {
+    if (phys[i].role != Role::history_prev || carried[i]) continue;
+    const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
+    const bool clear = r.first_frame == FirstFrame::clear;
+    Barrier b;
+    b.resource = static_cast<int>(i);
+    b.old_layout = Layout::undefined;
+    b.new_layout = clear ? Layout::transfer_dst : plan_.barriers.initial_layout[i];
+    b.dst_stages = clear ? kStageTransfer : kStageAllCommands;
+    b.dst_access = clear ? kAccessTransferWrite : (kAccessMemoryRead | kAccessMemoryWrite);
+    if (r.kind == ResourceKind::buffer) b.new_layout = b.old_layout = Layout::none;
+    batch.add(b);
+    if (clear) clears.push_back(i);
+  }
+  batch.flush(cmd);
+  clear_to_zero(cmd, plan_, im.res, parity, clears, batch);
+  batch.flush(cmd);
+  // History carried over from the graph this one replaces: copied in, every mip and layer.
+  for (const auto& c : im.carries) {
+    const BoundImage* dst = im.res.image(c.prev_phys, parity);
+    if (!dst) continue;
+    constexpr VkAccessFlags2 kAny = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
+    barriers(cmd, {make_image_barrier(c.src, c.aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                                      c.src_layout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL),
+                   make_image_barrier(dst->image, c.aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
+                                      VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                      VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL)});
+    copy_image(cmd, c.src, dst->image, c.aspect, c.extent, c.mips, c.layers);
+    barriers(cmd, {make_image_barrier(c.src, c.aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                      VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, kAny,
+                                      c.src_layout),
+                   make_image_barrier(dst->image, c.aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, kAny,
+                                      to_vk(plan_.barriers.initial_layout[static_cast<std::size_t>(c.prev_phys)]))});
+  }
+  im.carries.clear();
+}
+
 void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   auto& im = *impl_;
   const int parity = static_cast<int>(frame_index & 1);
   const FrameInfo frame{frame_index, parity, static_cast<double>(frame_index) / 60.0, !im.recorded};
-  const auto& phys = plan_.lifetimes.phys;
   Observer* observer = ctx_.observer();
   RecordingScope observing(observer);
   if (observer) observer->frame_begin(cmd, frame_index);
-  BarrierBatch batch;
-  auto add = [&](const Barrier& b) {
-    const auto i = static_cast<std::size_t>(b.resource);
-    const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
-    if (r.kind == ResourceKind::texture) {
-      const BoundImage* img = im.res.image(static_cast<int>(i), parity);
-      if (!img) return;
-      VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-      ib.srcStageMask = to_vk_stages(b.src_stages);
-      ib.srcAccessMask = to_vk_access(b.src_access);
-      ib.dstStageMask = to_vk_stages(b.dst_stages);
-      ib.dstAccessMask = to_vk_access(b.dst_access);
-      ib.oldLayout = to_vk(b.old_layout);
-      ib.newLayout = to_vk(b.new_layout);
-      ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-      ib.image = img->image;
-      ib.subresourceRange = {aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
-      batch.images.push_back(ib);
-    } else {
-      const BoundBuffer* buf = im.res.buffer(static_cast<int>(i), parity);
-      if (!buf) return;
-      VkBufferMemoryBarrier2 bb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
-      bb.srcStageMask = to_vk_stages(b.src_stages);
-      bb.srcAccessMask = to_vk_access(b.src_access);
-      bb.dstStageMask = to_vk_stages(b.dst_stages);
-      bb.dstAccessMask = to_vk_access(b.dst_access);
-      bb.srcQueueFamilyIndex = bb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-      bb.buffer = buf->buffer;
-      bb.offset = 0;
-      bb.size = VK_WHOLE_SIZE;
-      batch.buffers.push_back(bb);
-    }
-  };
-
-  // First frame: previous copies have never been written. Put them in the layout the plan
-  // expects at frame start, cleared when the resource asks for it.
-  if (frame.first) {
-    std::vector<std::size_t> clears;
-    std::vector<bool> carried(phys.size(), false);
-    for (const auto& c : im.carries) carried[static_cast<std::size_t>(c.prev_phys)] = true;
-    for (std::size_t i = 0; i < phys.size(); ++i) {
-      if (phys[i].role != Role::history_prev || carried[i]) continue;
-      const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
-      const bool clear = r.first_frame == FirstFrame::clear;
-      Barrier b;
-      b.resource = static_cast<int>(i);
-      b.old_layout = Layout::undefined;
-      b.new_layout = clear ? Layout::transfer_dst : plan_.barriers.initial_layout[i];
-      b.dst_stages = clear ? kStageTransfer : kStageAllCommands;
-      b.dst_access = clear ? kAccessTransferWrite : (kAccessMemoryRead | kAccessMemoryWrite);
-      if (r.kind == ResourceKind::buffer) b.new_layout = b.old_layout = Layout::none;
-      add(b);
-      if (clear) clears.push_back(i);
-    }
-    batch.flush(cmd);
-    for (std::size_t i : clears) {
-      const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
-      if (r.kind == ResourceKind::texture) {
-        const auto& img = *im.res.image(static_cast<int>(i), parity);
-        const VkImageSubresourceRange range{aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0,
-                                            VK_REMAINING_ARRAY_LAYERS};
-        if (is_depth(r.format)) {
-          const VkClearDepthStencilValue zero{0.0f, 0};
-          vkCmdClearDepthStencilImage(cmd, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
-        } else {
-          const VkClearColorValue zero{};
-          vkCmdClearColorImage(cmd, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
-        }
-        Barrier b;
-        b.resource = static_cast<int>(i);
-        b.old_layout = Layout::transfer_dst;
-        b.new_layout = plan_.barriers.initial_layout[i];
-        b.src_stages = kStageTransfer;
-        b.src_access = kAccessTransferWrite;
-        b.dst_stages = kStageAllCommands;
-        b.dst_access = kAccessMemoryRead | kAccessMemoryWrite;
-        add(b);
-      } else {
-        const auto& buf = *im.res.buffer(static_cast<int>(i), parity);
-        vkCmdFillBuffer(cmd, buf.buffer, 0, VK_WHOLE_SIZE, 0);
-        Barrier b;
-        b.resource = static_cast<int>(i);
-        b.old_layout = b.new_layout = Layout::none;
-        b.src_stages = kStageTransfer;
-        b.src_access = kAccessTransferWrite;
-        b.dst_stages = kStageAllCommands;
-        b.dst_access = kAccessMemoryRead | kAccessMemoryWrite;
-        add(b);
-      }
-    }
-    batch.flush(cmd);
-    // History carried over from the graph this one replaces: copied in, every mip and layer.
-    for (const auto& c : im.carries) {
-      const BoundImage* dst = im.res.image(c.prev_phys, parity);
-      if (!dst) continue;
-      constexpr VkAccessFlags2 kAny = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-      barriers(cmd, {make_image_barrier(c.src, c.aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                                        c.src_layout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                                        VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL),
-                     make_image_barrier(dst->image, c.aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-                                        VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL)});
-      copy_image(cmd, c.src, dst->image, c.aspect, c.extent, c.mips, c.layers);
-      barriers(cmd, {make_image_barrier(c.src, c.aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                                        VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, kAny,
-                                        c.src_layout),
-                     make_image_barrier(dst->image, c.aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, kAny,
-                                        to_vk(plan_.barriers.initial_layout[static_cast<std::size_t>(c.prev_phys)]))});
-    }
-    im.carries.clear();
-  }
+  if (frame.first) start_history(cmd, parity);
 
   im.last_recorded = frame_index;
   im.recorded = true;
   VkQueryPool queries = im.timing ? im.queries[parity].get() : VK_NULL_HANDLE;
   if (im.timing) vkCmdResetQueryPool(cmd, queries, 0, static_cast<std::uint32_t>(2 * plan_.order.size()));
-  // Timing serialised: a full barrier after each pass and after each timestamp. The first keeps a
-  // pass's time from leaking into the next; the second makes the timestamp happen where it is
-  // written on drivers that defer it. Lavapipe bins a timestamp into the rasterizer's scene once a
-  // framebuffer has ever been bound, and writes it when that scene next runs: at the next flush,
-  // which a barrier is. Without it a compute pass's opening timestamp lands after the pass.
-  auto full_barrier = [&] {
-    VkMemoryBarrier2 all{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    all.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    all.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
-    all.dstStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    all.dstAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
-    VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    di.memoryBarrierCount = 1;
-    di.pMemoryBarriers = &all;
-    vkCmdPipelineBarrier2(cmd, &di);
-  };
+  BarrierBatch batch(plan_, im.res, parity);
   for (std::size_t pos = 0; pos < plan_.order.size(); ++pos) {
     const int p = plan_.order[pos];
     const auto& rp = plan_.graph.passes[static_cast<std::size_t>(p)];
-    for (const auto& b : plan_.barriers.before_pass[pos]) add(b);
+    for (const auto& b : plan_.barriers.before_pass[pos]) batch.add(b);
     batch.flush(cmd);
     if (im.begin_label) {
       VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
@@ -321,30 +357,21 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
     }
     if (im.timing) {
       vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, static_cast<std::uint32_t>(2 * pos));
-      if (im.serialize) full_barrier();
+      if (im.serialize) full_barrier(cmd);
     }
     RecordContext rc{ctx_, cmd, frame, im.res};
-    if (observer) {
-      PassInfo info{rp.name.str(), rp.type.str()};
-      for (const auto& a : rp.reads)
-        info.bytes_read += texel_size_model(plan_.graph.resources[static_cast<std::size_t>(a.resource)], 1).size;
-      for (const auto& a : rp.writes) {
-        info.bytes_written += texel_size_model(plan_.graph.resources[static_cast<std::size_t>(a.resource)], 1).size;
-        info.color_targets += a.access == Access::color;
-      }
-      observer->pass_begin(cmd, info);
-    }
+    if (observer) observer->pass_begin(cmd, pass_info(plan_, rp));
     im.impls[pos]->record(rc);
     if (observer) observer->pass_end(cmd);
-    if (im.timing && im.serialize) full_barrier();
+    if (im.timing && im.serialize) full_barrier(cmd);
     if (im.timing) {
       vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries,
                            static_cast<std::uint32_t>(2 * pos + 1));
-      if (im.serialize) full_barrier();
+      if (im.serialize) full_barrier(cmd);
     }
     if (im.end_label) im.end_label(cmd);
   }
-  for (const auto& b : plan_.barriers.frame_end) add(b);
+  for (const auto& b : plan_.barriers.frame_end) batch.add(b);
   batch.flush(cmd);
   if (observer) observer->frame_end(cmd);
 }
