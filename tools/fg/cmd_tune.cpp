@@ -183,6 +183,172 @@ std::string interval_ms(const Row& r) {
   return buf;
 }
 
+// A configuration: one value per axis.
+using Config = std::vector<std::string>;
+
+// The configurations measured so far, each under its combination's label; a combination sets
+// only what differs from the graph as written.
+class Measurements {
+ public:
+  Measurements(bench::Driver& d, const std::vector<Axis>& axes, Config written, std::vector<std::string>& left_out,
+               Diagnostics& diags)
+      : d_(d), axes_(axes), written_(std::move(written)), left_out_(left_out), diags_(diags) {}
+
+  // Measures the configurations together; false when interrupted. Those that fail go to
+  // `left_out`, with why.
+  bool measure(const std::vector<Config>& configs) {
+    std::vector<Combination> combos;
+    for (const auto& c : configs)
+      if (!row_of_.count(combo_of(c).label())) combos.push_back(combo_of(c));
+    if (combos.empty()) return true;
+    const auto idx = d_.measure(combos, diags_);
+    if (!idx) return false;
+    for (std::size_t i = 0; i < combos.size(); ++i) {
+      row_of_[combos[i].label()] = (*idx)[i];
+      if ((*idx)[i] < 0) {
+        const auto it = d_.failures().find(combos[i].label());
+        left_out_.push_back(combos[i].label() + " (" + (it == d_.failures().end() ? "" : it->second) + ")");
+      }
+    }
+    return true;
+  }
+  // A measured configuration's row; null when it is not measured or did not build.
+  const Row* row(const Config& c) const {
+    const auto it = row_of_.find(combo_of(c).label());
+    return it == row_of_.end() || it->second < 0 ? nullptr : &d_.rows()[static_cast<std::size_t>(it->second)];
+  }
+
+ private:
+  Combination combo_of(const Config& c) const {
+    Combination out;
+    for (std::size_t i = 0; i < axes_.size(); ++i)
+      if (c[i] != written_[i]) out.settings.push_back({axes_[i].pass, axes_[i].param, c[i]});
+    return out;
+  }
+
+  bench::Driver& d_;
+  const std::vector<Axis>& axes_;
+  const Config written_;
+  std::vector<std::string>& left_out_;
+  Diagnostics& diags_;
+  std::map<std::string, int> row_of_;  // label -> row
+};
+
+// Coordinate descent from `current`: each knob in turn moves to its best value with the others
+// held (its values measured together), until a round moves none. False when interrupted.
+bool descend(Measurements& m, const std::vector<Axis>& axes, Config& current, bench::Driver& d, int rounds,
+             double budget) {
+  std::size_t per_round = 0;  // configurations a round can add at most: each knob's other values
+  for (const auto& a : axes) per_round += a.values.size() - 1;
+  for (int round = 0; round < rounds; ++round) {
+    d.replan(per_round);  // the progress line's total and ETA: this round, planned whole
+    bool moved = false;
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      std::vector<Config> candidates;
+      for (const auto& v : axes[i].values) {
+        Config c = current;
+        c[i] = v;
+        candidates.push_back(c);
+      }
+      if (!m.measure(candidates)) return false;
+      Config best = current;
+      for (const auto& c : candidates)
+        if (const Row* r = m.row(c); r && better(*r, *m.row(best), budget)) best = c;
+      if (best != current) current = best, moved = true;
+    }
+    if (!moved) break;
+  }
+  return true;
+}
+
+// What the choice comes to against the budget: the summary's first line, and the exit code
+// (3: the budget is not met).
+struct Verdict {
+  std::string line;
+  int rc = kExitOk;
+};
+
+// The verdict on `chosen`; measured again, afresh, on a device that is not modelled. An exit code
+// when the command ends here instead (interrupted, or the choice failing when measured again).
+std::optional<int> judge(const Row& chosen, double budget, bench::Driver& d, Diagnostics& diags, const std::string& out,
+                         Verdict& v) {
+  auto& s = d.session();
+  char buf[640];
+  if (standing(chosen, budget) == 2) {
+    std::snprintf(
+        buf, sizeof buf,
+        "The budget of %.4g ms cannot be met: the fastest graph measured takes %s. It is offered as tuned.yaml.",
+        budget, interval_ms(chosen).c_str());
+    v.rc = 3;
+  } else if (s.model()) {
+    // The model gives the same time every run: no need to measure again.
+    std::snprintf(buf, sizeof buf, "Meets the budget: %.4g ms modelled on %s against %.4g ms, FLIP %.5f.",
+                  bench::row_frame_ms(chosen), s.device_name().c_str(), budget, bench::row_error(chosen));
+  } else {
+    const auto again = d.measure({chosen.combo}, diags, true);
+    if (!again) return bench::finish_interrupted(d, out);
+    if (d.fresh_rows().empty() || (*again)[0] < 0) {
+      d.end_progress();
+      std::cerr << diags.format() << "fg: the chosen graph failed when measured again\n";
+      return kExitInvalid;
+    }
+    const Row& re = d.fresh_rows().front();
+    const bench::Interval i = bench::row_frame_interval(re);
+    if (i.hi <= budget) {
+      std::snprintf(buf, sizeof buf, "Meets the budget: re-measured %s, all under %.4g ms; FLIP %.5f.",
+                    interval_ms(re).c_str(), budget, bench::row_error(chosen));
+    } else if (i.lo <= budget) {
+      std::snprintf(buf, sizeof buf,
+                    "Within the measured noise of the budget: re-measured %s straddles %.4g ms (first measured %s).",
+                    interval_ms(re).c_str(), budget, interval_ms(chosen).c_str());
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "Does not meet the budget when measured again: %s against %.4g ms (first measured %s).",
+                    interval_ms(re).c_str(), budget, interval_ms(chosen).c_str());
+      v.rc = 3;
+    }
+  }
+  v.line = buf;
+  return std::nullopt;
+}
+
+// Per pass, per param: the chosen value and the comment tuned.yaml gives it (its cost and error).
+using ParamChanges = std::map<std::string, std::map<std::string, std::pair<std::string, std::string>>>;
+
+ParamChanges tuned_changes(const Row& chosen, const Row& base, const GraphDesc& g, const Registry& reg) {
+  ParamChanges changes;
+  char buf[640];
+  for (const auto& st : chosen.combo.settings) {
+    const double pass_ms = bench::row_pass_ms(chosen, st.pass), was_ms = bench::row_pass_ms(base, st.pass);
+    std::snprintf(buf, sizeof buf, "fg tune: was %s; pass %.4f ms (was %.4f), frame %.4f ms, FLIP %.5f (was %.5f)",
+                  bench::current_value(g, reg, st.pass, st.param).c_str(), pass_ms, was_ms, bench::row_frame_ms(chosen),
+                  bench::row_error(chosen), bench::row_error(base));
+    changes[st.pass][st.param] = {st.value, buf};
+  }
+  return changes;
+}
+
+// Writes tuned.yaml only once it loads back: written beside it first, checked, then renamed.
+bool write_tuned(const std::string& yaml_text, const std::string& out, const std::string& tuned_path,
+                 const Registry& reg) {
+  Diagnostics check;
+  const std::string tmp = out + "/.tuned.check.yaml";
+  if (!io::write_text_file(tmp, yaml_text, check) || !yaml::load_graph_file(tmp, reg, check)) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    std::cerr << check.format() << "fg: the tuned graph does not load back; nothing was written\n";
+    return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, tuned_path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    std::cerr << "fg: cannot write " << tuned_path << ": " << ec.message() << "\n";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
@@ -218,122 +384,35 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
   if (auto rc = d.open(diags)) return *rc;
   auto& s = d.session();
 
-  // A configuration: one value per axis; its combination sets only what differs from the graph.
-  using Config = std::vector<std::string>;
   Config current;
   for (const auto& a : axes) current.push_back(bench::current_value(g, reg, a.pass, a.param));
-  const Config written = current;
-  auto combo_of = [&](const Config& c) {
-    Combination out;
-    for (std::size_t i = 0; i < axes.size(); ++i)
-      if (c[i] != written[i]) out.settings.push_back({axes[i].pass, axes[i].param, c[i]});
-    return out;
-  };
+  Measurements measured(d, axes, current, left_out, diags);
   const std::string command = bench::join_command(argc, argv);
   const auto swept = bench::swept_passes(axes);
   const double budget = args.budget_ms;
-  std::map<std::string, int> row_of;  // label -> row
   d.on_result([&] {
     Diagnostics wd;
     d.write(swept, d.rows().size(), command, wd, "", {}, budget);
   });
-  // Measures the configurations together; false when interrupted.
-  auto measure = [&](const std::vector<Config>& configs) {
-    std::vector<Combination> combos;
-    for (const auto& c : configs)
-      if (!row_of.count(combo_of(c).label())) combos.push_back(combo_of(c));
-    if (combos.empty()) return true;
-    const auto idx = d.measure(combos, diags);
-    if (!idx) return false;
-    for (std::size_t i = 0; i < combos.size(); ++i) {
-      row_of[combos[i].label()] = (*idx)[i];
-      if ((*idx)[i] < 0) {
-        const auto it = d.failures().find(combos[i].label());
-        left_out.push_back(combos[i].label() + " (" + (it == d.failures().end() ? "" : it->second) + ")");
-      }
-    }
-    return true;
-  };
-  auto row = [&](const Config& c) -> const Row* {
-    const auto it = row_of.find(combo_of(c).label());
-    return it == row_of.end() || it->second < 0 ? nullptr : &d.rows()[static_cast<std::size_t>(it->second)];
-  };
   d.plan(1);
-  if (!measure({current})) return bench::finish_interrupted(d, args.out);
-  if (!row(current)) {
+  if (!measured.measure({current})) return bench::finish_interrupted(d, args.out);
+  if (!measured.row(current)) {
     d.end_progress();
     std::cerr << diags.format() << "fg: the graph as written does not build: " << left_out.back() << "\n";
     return kExitInvalid;
   }
-  // Coordinate descent: each knob in turn moves to its best value with the others held (its
-  // values measured together), until a round moves none.
-  std::size_t per_round = 0;  // configurations a round can add at most: each knob's other values
-  for (const auto& a : axes) per_round += a.values.size() - 1;
-  for (int round = 0; round < args.rounds; ++round) {
-    d.replan(per_round);  // the progress line's total and ETA: this round, planned whole
-    bool moved = false;
-    for (std::size_t i = 0; i < axes.size(); ++i) {
-      std::vector<Config> candidates;
-      for (const auto& v : axes[i].values) {
-        Config c = current;
-        c[i] = v;
-        candidates.push_back(c);
-      }
-      if (!measure(candidates)) return bench::finish_interrupted(d, args.out);
-      Config best = current;
-      for (const auto& c : candidates)
-        if (const Row* r = row(c); r && better(*r, *row(best), budget)) best = c;
-      if (best != current) current = best, moved = true;
-    }
-    if (!moved) break;
-  }
+  if (!descend(measured, axes, current, d, args.rounds, budget)) return bench::finish_interrupted(d, args.out);
   // The choice: the best of everything measured.
   std::size_t choice = 0;
   for (std::size_t i = 1; i < d.rows().size(); ++i)
     if (better(d.rows()[i], d.rows()[choice], budget)) choice = i;
   const Row chosen = d.rows()[choice];
-  const int stands = standing(chosen, budget);
 
-  std::vector<std::string> summary;
-  char buf[640];
-  int rc = kExitOk;
-  if (stands == 2) {
-    std::snprintf(
-        buf, sizeof buf,
-        "The budget of %.4g ms cannot be met: the fastest graph measured takes %s. It is offered as tuned.yaml.",
-        budget, interval_ms(chosen).c_str());
-    rc = 3;
-  } else if (s.model()) {
-    // The model gives the same time every run: no need to measure again.
-    std::snprintf(buf, sizeof buf, "Meets the budget: %.4g ms modelled on %s against %.4g ms, FLIP %.5f.",
-                  bench::row_frame_ms(chosen), s.device_name().c_str(), budget, bench::row_error(chosen));
-  } else {
-    // Measured again, afresh, to say whether the budget holds.
-    const auto again = d.measure({chosen.combo}, diags, true);
-    if (!again) return bench::finish_interrupted(d, args.out);
-    if (d.fresh_rows().empty() || (*again)[0] < 0) {
-      d.end_progress();
-      std::cerr << diags.format() << "fg: the chosen graph failed when measured again\n";
-      return kExitInvalid;
-    }
-    const Row& re = d.fresh_rows().front();
-    const bench::Interval i = bench::row_frame_interval(re);
-    if (i.hi <= budget) {
-      std::snprintf(buf, sizeof buf, "Meets the budget: re-measured %s, all under %.4g ms; FLIP %.5f.",
-                    interval_ms(re).c_str(), budget, bench::row_error(chosen));
-    } else if (i.lo <= budget) {
-      std::snprintf(buf, sizeof buf,
-                    "Within the measured noise of the budget: re-measured %s straddles %.4g ms (first measured %s).",
-                    interval_ms(re).c_str(), budget, interval_ms(chosen).c_str());
-    } else {
-      std::snprintf(buf, sizeof buf,
-                    "Does not meet the budget when measured again: %s against %.4g ms (first measured %s).",
-                    interval_ms(re).c_str(), budget, interval_ms(chosen).c_str());
-      rc = 3;
-    }
-  }
+  Verdict verdict;
+  if (const auto stop = judge(chosen, budget, d, diags, args.out, verdict)) return *stop;
   d.end_progress();
-  summary.push_back(buf);
+  std::vector<std::string> summary{verdict.line};
+  char buf[640];
   std::snprintf(buf, sizeof buf, "Chosen: %s (%zu graphs measured, %d round(s) each, time %s).", chosen.title().c_str(),
                 d.rows().size(), d.rounds(), s.time_name().c_str());
   summary.push_back(buf);
@@ -341,15 +420,7 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
   for (const auto& l : left_out) summary.push_back("Left out: " + l + ".");
 
   // The tuned graph, each changed param with its cost and error.
-  std::map<std::string, std::map<std::string, std::pair<std::string, std::string>>> changes;
-  const Row& base = d.rows().front();
-  for (const auto& st : chosen.combo.settings) {
-    const double pass_ms = bench::row_pass_ms(chosen, st.pass), was_ms = bench::row_pass_ms(base, st.pass);
-    std::snprintf(buf, sizeof buf, "fg tune: was %s; pass %.4f ms (was %.4f), frame %.4f ms, FLIP %.5f (was %.5f)",
-                  bench::current_value(g, reg, st.pass, st.param).c_str(), pass_ms, was_ms, bench::row_frame_ms(chosen),
-                  bench::row_error(chosen), bench::row_error(base));
-    changes[st.pass][st.param] = {st.value, buf};
-  }
+  const ParamChanges changes = tuned_changes(chosen, d.rows().front(), g, reg);
   std::vector<std::string> header = {
       "Tuned by fg tune for a budget of " + fmt_ms(budget) + " ms per frame on " + s.device_name() + ",",
       "scene " + args.scene + ", " + std::to_string(s.size().width) + "x" + std::to_string(s.size().height) +
@@ -360,23 +431,7 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
     return kExitInvalid;
   }
   const std::string tuned_path = args.out + "/tuned.yaml";
-  {
-    Diagnostics check;
-    const std::string tmp = args.out + "/.tuned.check.yaml";
-    if (!io::write_text_file(tmp, *yaml_text, check) || !yaml::load_graph_file(tmp, reg, check)) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      std::cerr << check.format() << "fg: the tuned graph does not load back; nothing was written\n";
-      return kExitInvalid;
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, tuned_path, ec);
-    if (ec) {
-      std::filesystem::remove(tmp, ec);
-      std::cerr << "fg: cannot write " << tuned_path << ": " << ec.message() << "\n";
-      return kExitInvalid;
-    }
-  }
+  if (!write_tuned(*yaml_text, args.out, tuned_path, reg)) return kExitInvalid;
   Diagnostics wd;
   if (!d.write(swept, d.rows().size(), command, wd, chosen.combo.label(), summary, budget)) {
     std::cerr << wd.format();
@@ -388,7 +443,7 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
     std::cerr << "fg: " << v << " validation error(s)\n";
     return kExitInvalid;
   }
-  return rc;
+  return verdict.rc;
 }
 
 }  // namespace fg::cli
