@@ -274,11 +274,10 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : NAN;
 }
 
-}  // namespace
-
-int run_cost(const CostArgs& args, const Registry& reg) {
-  std::vector<const cost::GpuModel*> gpus;
-  for (const auto& id : args.gpus) {
+// The GPUs --gpu names ("all": every one the model knows), each once; by default two. False,
+// having said why, for a GPU the model does not know.
+bool gpus_option(const std::vector<std::string>& ids, std::vector<const cost::GpuModel*>& gpus) {
+  for (const auto& id : ids) {
     if (id == "all") {
       for (const auto& m : cost::gpu_models()) gpus.push_back(&m);
       continue;
@@ -286,11 +285,109 @@ int run_cost(const CostArgs& args, const Registry& reg) {
     const cost::GpuModel* m = cost::find_gpu_model(id);
     if (!m) {
       std::cerr << "fg: --gpu " << id << " is not a GPU the cost model knows (" << cost::gpu_model_ids() << ", all)\n";
-      return kExitUsage;
+      return false;
     }
     if (std::find(gpus.begin(), gpus.end(), m) == gpus.end()) gpus.push_back(m);
   }
   if (gpus.empty()) gpus = {cost::find_gpu_model("navi21"), cost::find_gpu_model("vega10")};
+  return true;
+}
+
+// One frame of the graph as the counting shaders saw it, and what the frame was made of.
+struct Capture {
+  vk::CapturedFrame frame;
+  Extent2D size;
+  std::vector<SkippedPass> skipped;
+};
+
+// Runs `frames` frames of the graph with the counting shaders and reads the last one back. An
+// exit code when the graph does not build or its counts do not fit.
+std::optional<int> capture_frame(vk::Context& ctx, const GraphDesc& graph, const vk::PassLibrary& lib,
+                                 const vk::GpuGraphOptions& go, const CostArgs& args, Diagnostics& diags,
+                                 Capture& out) {
+  vk::CostCapture capture(ctx, true);
+  vk::GpuGraph gpu(ctx, graph, lib, go, diags);
+  std::cerr << diags.format();
+  if (!gpu.ok()) {
+    std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
+    return kExitInvalid;
+  }
+  out.size = gpu.plan().graph.output_size;
+  out.skipped = gpu.skipped();
+  vk::Runner run(ctx);
+  int f = 0;
+  for (; f < args.frames; ++f) run.run_frame(gpu, static_cast<std::uint64_t>(f));
+  // A frame that counted more than the capture had room for is counted again, with more.
+  bool read = capture.read_frame(out.frame);
+  for (int again = 0; !read && again < 3; ++again, ++f) {
+    run.run_frame(gpu, static_cast<std::uint64_t>(f));
+    read = capture.read_frame(out.frame);
+  }
+  if (!read) {
+    std::cerr << "fg: the loop counts did not fit in the room the capture could make\n";
+    return kExitInvalid;
+  }
+  return std::nullopt;
+}
+
+// The measured times against each GPU's modelled ones, for the passes both have (in the
+// measurement's order): a table in `text`, and `doc`'s "comparison".
+void compare_measured(const std::vector<std::pair<std::string, double>>& measured, const std::string& measured_from,
+                      const std::vector<const cost::GpuModel*>& gpus, const std::vector<vk::FrameCost>& costs,
+                      nlohmann::ordered_json& doc, std::ostringstream& text) {
+  std::vector<std::vector<std::string>> rows{{"pass", "measured ms", "rank"}};
+  for (const auto* g : gpus) rows[0].insert(rows[0].end(), {g->id + " ms", "rank"});
+  std::vector<double> m;
+  std::vector<std::vector<double>> modelled(gpus.size());
+  std::vector<std::string> names;
+  for (const auto& entry : measured) {
+    const std::string& name = entry.first;
+    std::vector<double> per;
+    for (const auto& fc : costs) {
+      const auto it = std::find_if(fc.passes.begin(), fc.passes.end(),
+                                   [&](const vk::PassCost& p) { return p.name == name && p.modelled; });
+      if (it == fc.passes.end()) break;
+      per.push_back(it->ms);
+    }
+    if (per.size() != gpus.size()) continue;
+    names.push_back(name);
+    m.push_back(entry.second);
+    for (std::size_t g = 0; g < gpus.size(); ++g) modelled[g].push_back(per[g]);
+  }
+  const auto mr = ranks(m);
+  std::vector<std::vector<double>> gr;
+  for (const auto& v : modelled) gr.push_back(ranks(v));
+  nlohmann::ordered_json cmp, passes_j = nlohmann::ordered_json::array(), rho_j;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::vector<std::string> r{names[i], num(m[i], 4), num(mr[i], 1)};
+    nlohmann::ordered_json pj{{"pass", names[i]}, {"measured_ms", m[i]}};
+    for (std::size_t g = 0; g < gpus.size(); ++g) {
+      r.push_back(num(modelled[g][i], 4));
+      r.push_back(num(gr[g][i], 1));
+      pj[gpus[g]->id + "_ms"] = modelled[g][i];
+    }
+    rows.push_back(r);
+    passes_j.push_back(pj);
+  }
+  text << "measured (" << measured_from << ") against modelled:\n"
+       << table(rows, 1) << "  Spearman's rank correlation:";
+  for (std::size_t g = 0; g < gpus.size(); ++g) {
+    const double rho = spearman(m, modelled[g]);
+    rho_j[gpus[g]->id] = std::isfinite(rho) ? nlohmann::ordered_json(rho) : nlohmann::ordered_json();
+    text << " " << gpus[g]->id << " " << num(rho, 3);
+  }
+  text << " (" << names.size() << " passes)\n";
+  cmp["measured_from"] = measured_from;
+  cmp["passes"] = passes_j;
+  cmp["spearman"] = rho_j;
+  doc["comparison"] = cmp;
+}
+
+}  // namespace
+
+int run_cost(const CostArgs& args, const Registry& reg) {
+  std::vector<const cost::GpuModel*> gpus;
+  if (!gpus_option(args.gpus, gpus)) return kExitUsage;
   CompileOptions copts;
   if (!args.size.empty()) {
     Extent2D e;
@@ -337,33 +434,10 @@ int run_cost(const CostArgs& args, const Registry& reg) {
     go.compile = copts;
     go.user = &rt;
     if (!args.no_skip) go.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
-    vk::CapturedFrame frame;
-    Extent2D size;
-    std::vector<SkippedPass> skipped;
-    {
-      vk::CostCapture capture(ctx, true);
-      vk::GpuGraph gpu(ctx, *graph, lib, go, diags);
-      std::cerr << diags.format();
-      if (!gpu.ok()) {
-        std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
-        return kExitInvalid;
-      }
-      size = gpu.plan().graph.output_size;
-      skipped = gpu.skipped();
-      vk::Runner run(ctx);
-      int f = 0;
-      for (; f < args.frames; ++f) run.run_frame(gpu, static_cast<std::uint64_t>(f));
-      // A frame that counted more than the capture had room for is counted again, with more.
-      bool read = capture.read_frame(frame);
-      for (int again = 0; !read && again < 3; ++again, ++f) {
-        run.run_frame(gpu, static_cast<std::uint64_t>(f));
-        read = capture.read_frame(frame);
-      }
-      if (!read) {
-        std::cerr << "fg: the loop counts did not fit in the room the capture could make\n";
-        return kExitInvalid;
-      }
-    }
+    Capture captured;
+    if (const auto rc = capture_frame(ctx, *graph, lib, go, args, diags, captured)) return *rc;
+    const vk::CapturedFrame& frame = captured.frame;
+    const Extent2D size = captured.size;
     if (const auto v = ctx.validation_counts().errors; v > 0) {
       std::cerr << "fg: " << v << " validation error(s)\n";
       return kExitInvalid;
@@ -379,12 +453,12 @@ int run_cost(const CostArgs& args, const Registry& reg) {
     doc["counted_on"] = ctx.device_name();
     doc["model"] = cost::model_statement();
     nlohmann::ordered_json skip = nlohmann::ordered_json::array();
-    for (const auto& s : skipped) skip.push_back({{"pass", s.pass}, {"reason", s.reason}});
+    for (const auto& s : captured.skipped) skip.push_back({{"pass", s.pass}, {"reason", s.reason}});
     doc["skipped"] = skip;
     text << "fg cost: " << args.graph << " at " << size.width << "x" << size.height << ", scene " << args.scene
          << ", camera " << camera << ", frame " << frame.frame << "; loop trips counted on " << ctx.device_name()
          << "\n";
-    for (const auto& s : skipped) text << "skipped: " << s.pass << " (" << s.reason << ")\n";
+    for (const auto& s : captured.skipped) text << "skipped: " << s.pass << " (" << s.reason << ")\n";
     text << "model: " << cost::model_statement() << "\n\n";
     nlohmann::ordered_json models = nlohmann::ordered_json::array();
     std::vector<vk::FrameCost> costs;
@@ -395,55 +469,7 @@ int run_cost(const CostArgs& args, const Registry& reg) {
       text << frame_text(costs.back(), *gpu) << "\n";
     }
     doc["gpus"] = models;
-    if (!measured.empty()) {
-      // The passes both have, in the measurement's order.
-      std::vector<std::vector<std::string>> rows{{"pass", "measured ms", "rank"}};
-      for (const auto* g : gpus) rows[0].insert(rows[0].end(), {g->id + " ms", "rank"});
-      std::vector<double> m;
-      std::vector<std::vector<double>> modelled(gpus.size());
-      std::vector<std::string> names;
-      for (const auto& entry : measured) {
-        const std::string& name = entry.first;
-        std::vector<double> per;
-        for (const auto& fc : costs) {
-          const auto it = std::find_if(fc.passes.begin(), fc.passes.end(),
-                                       [&](const vk::PassCost& p) { return p.name == name && p.modelled; });
-          if (it == fc.passes.end()) break;
-          per.push_back(it->ms);
-        }
-        if (per.size() != gpus.size()) continue;
-        names.push_back(name);
-        m.push_back(entry.second);
-        for (std::size_t g = 0; g < gpus.size(); ++g) modelled[g].push_back(per[g]);
-      }
-      const auto mr = ranks(m);
-      std::vector<std::vector<double>> gr;
-      for (const auto& v : modelled) gr.push_back(ranks(v));
-      nlohmann::ordered_json cmp, passes_j = nlohmann::ordered_json::array(), rho_j;
-      for (std::size_t i = 0; i < names.size(); ++i) {
-        std::vector<std::string> r{names[i], num(m[i], 4), num(mr[i], 1)};
-        nlohmann::ordered_json pj{{"pass", names[i]}, {"measured_ms", m[i]}};
-        for (std::size_t g = 0; g < gpus.size(); ++g) {
-          r.push_back(num(modelled[g][i], 4));
-          r.push_back(num(gr[g][i], 1));
-          pj[gpus[g]->id + "_ms"] = modelled[g][i];
-        }
-        rows.push_back(r);
-        passes_j.push_back(pj);
-      }
-      text << "measured (" << measured_from << ") against modelled:\n"
-           << table(rows, 1) << "  Spearman's rank correlation:";
-      for (std::size_t g = 0; g < gpus.size(); ++g) {
-        const double rho = spearman(m, modelled[g]);
-        rho_j[gpus[g]->id] = std::isfinite(rho) ? nlohmann::ordered_json(rho) : nlohmann::ordered_json();
-        text << " " << gpus[g]->id << " " << num(rho, 3);
-      }
-      text << " (" << names.size() << " passes)\n";
-      cmp["measured_from"] = measured_from;
-      cmp["passes"] = passes_j;
-      cmp["spearman"] = rho_j;
-      doc["comparison"] = cmp;
-    }
+    if (!measured.empty()) compare_measured(measured, measured_from, gpus, costs, doc, text);
     if (args.json)
       std::cout << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     else
