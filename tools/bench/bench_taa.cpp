@@ -127,27 +127,143 @@ fg::GraphDesc apply(const fg::GraphDesc& base, const Variant& var) {
   return g;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string out = "bench_out", only, baseline_shaders;
   bool images = false;
   int frames = 32;
   fg::Extent2D extent{1280, 720};
+};
+
+Options parse_options(int argc, char** argv) {
+  Options o;
   fg::bench::Args("fg_bench_taa [options]")
-      .option("--size", "WxH, default 1280x720", [&](const std::string& s) { return fg::cli::parse_size(s, extent); })
+      .option("--size", "WxH, default 1280x720", [&](const std::string& s) { return fg::cli::parse_size(s, o.extent); })
       .option("--frames", "frames per camera path, 9..1000, default 32",
-              [&](const std::string& s) { return fg::bench::parse_int(s, 9, 1000, frames); })
+              [&](const std::string& s) { return fg::bench::parse_int(s, 9, 1000, o.frames); })
       .option("--only", "comma-separated variant names (see the table) to run, default all",
-              [&](const std::string& s) { return !(only = s).empty(); })
+              [&](const std::string& s) { return !(o.only = s).empty(); })
       .option("--images", "on: write each variant's last displayed frame and the reference as PNGs",
-              [&](const std::string& s) { return (images = s == "on") || s == "off"; })
-      .option("--out", "output directory, default bench_out", [&](const std::string& s) { return !(out = s).empty(); })
-      .option("--baseline-shaders",
-              "a shaders/ folder of another revision: each variant is also timed with its TAA shaders, "
-              "alternating with this build's",
-              [&](const std::string& s) { return std::filesystem::is_directory(s) && !(baseline_shaders = s).empty(); })
+              [&](const std::string& s) { return (o.images = s == "on") || s == "off"; })
+      .option("--out", "output directory, default bench_out",
+              [&](const std::string& s) { return !(o.out = s).empty(); })
+      .option(
+          "--baseline-shaders",
+          "a shaders/ folder of another revision: each variant is also timed with its TAA shaders, "
+          "alternating with this build's",
+          [&](const std::string& s) { return std::filesystem::is_directory(s) && !(o.baseline_shaders = s).empty(); })
       .parse(argc, argv);
+  return o;
+}
+
+// The variants --only names (comma-separated), or all of them.
+std::vector<Variant> chosen_variants(const std::string& only) {
+  std::vector<Variant> chosen;
+  for (const auto& var : variants())
+    if (only.empty() || ("," + only + ",").find("," + var.name + ",") != std::string::npos) chosen.push_back(var);
+  return chosen;
+}
+
+struct Row {
+  std::string name;
+  double ms = 0;
+  double baseline_ms = -1;  // with the baseline shaders; -1: not measured
+  std::map<std::string, fg::passes::taa_study::Scores> at;
+};
+
+// The variant's last displayed frame on one camera, the reference, the aliased frame and the
+// FLIP heat map between the first two, as PNGs.
+void write_images(const std::string& out, const std::string& cam, const std::string& variant,
+                  const fg::passes::taa_study::Camera& study, fg::Diagnostics& d) {
+  fg::io::write_png(out + "/taa_" + cam + "_" + file_name(variant) + ".png", to_png(study.last_scored()), d);
+  fg::io::write_png(out + "/taa_" + cam + "_reference.png", to_png(study.reference()), d);
+  fg::io::write_png(out + "/taa_" + cam + "_aliased.png", to_png(study.aliased_image()), d);
+  fg::io::Image map;
+  fg::metrics::flip(study.reference(), study.last_scored(), 67.0, &map);
+  fg::io::write_png(out + "/taa_" + cam + "_" + file_name(variant) + "_flip.png", fg::metrics::heat_map(map), d);
+}
+
+// The pass's cost: the frame with TAA minus the frame without it (TAA culled), alternated; with
+// baseline shaders, also with theirs. False when those do not compile.
+bool time_taa(fg::vk::Context& ctx, const fg::GraphDesc& g, const fg::vk::PassLibrary& lib, fg::scene::Runtime& rt,
+              fg::Extent2D extent, const std::string& baseline_shaders, fg::Diagnostics& d, Row& row) {
+  fg::vk::GpuGraphOptions opt;
+  opt.compile.output_size = extent;
+  opt.user = &rt;
+  fg::GraphDesc no_taa = g, only_taa = g;
+  no_taa.outputs = {"hdr"};
+  only_taa.outputs = {"taa_out"};  // the tonemap culled from both
+  fg::vk::GpuGraph without(ctx, no_taa, lib, opt, d), with(ctx, only_taa, lib, opt, d);
+  if (baseline_shaders.empty()) {
+    row.ms = fg::bench::paired_wall_ms(ctx, with, without, 15);
+    return true;
+  }
+  // The same graph built with the baseline's TAA shaders, timed in turn with this build's.
+  fg::reload::ShaderWatcher old_shaders({{}, {}, baseline_shaders});
+  if (old_shaders.compile_all(d, [](const std::string& path) { return path.find("/taa/") != std::string::npos; }) !=
+      fg::reload::ShaderWatcher::Result::recompiled) {
+    std::fprintf(stderr, "%s", d.format().c_str());
+    return false;
+  }
+  fg::vk::GpuGraph with_baseline(ctx, only_taa, lib, opt, d);
+  fg::vk::clear_shader_overrides();
+  const auto ms = fg::bench::paired_wall_ms(ctx, {&with, &with_baseline}, without, 15);
+  row.ms = ms[0];
+  row.baseline_ms = ms[1];
+  return true;
+}
+
+void print_baseline_table(const std::vector<Row>& rows, double copy_ms, const std::string& baseline_shaders) {
+  std::printf("\nTAA shaders of this build against those of %s, timed alternately\n\n", baseline_shaders.c_str());
+  std::printf("| variant | ms | / copy | baseline ms | baseline / copy | speed-up |\n|---|---|---|---|---|---|\n");
+  for (const auto& r : rows)
+    if (r.baseline_ms >= 0)
+      std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2fx |\n", r.name.c_str(), r.ms, r.ms / copy_ms, r.baseline_ms,
+                  r.baseline_ms / copy_ms, r.baseline_ms / std::max(r.ms, 1e-6));
+}
+
+// A table per camera to stdout, and all of them in taa.csv.
+void write_score_tables(std::vector<Row>& rows, const std::vector<std::string>& cameras, double copy_ms, int frames,
+                        const std::string& out) {
+  std::ofstream csv(out + "/taa.csv");
+  csv << "variant,ms,ratio_to_copy,camera,psnr_display,flip_display,psnr_hdr,temporal_error,instability\n";
+  for (const auto& cam : cameras) {
+    std::printf("\n%s camera, frame %d (PSNR/FLIP against the display-space reference; HDR PSNR against the "
+                "HDR-averaged one; temporal error over the last 8 frames)\n\n",
+                cam.c_str(), frames - 1);
+    std::printf("| variant | ms | / copy | PSNR dB | vs aliased dB | FLIP | HDR-ref PSNR dB | temporal error | "
+                "instability |\n|---|---|---|---|---|---|---|---|---|\n");
+    const auto& base_row = rows.front().at[cam];
+    for (const auto& r : rows) {
+      const auto& s = r.at.at(cam);
+      std::printf("| %s | %.2f | %.2f | %.2f | %+.2f | %.4f | %.2f | %.5f | %.5f |\n", r.name.c_str(), r.ms,
+                  r.ms / copy_ms, s.psnr, s.psnr - base_row.psnr, s.flip, s.psnr_hdr, s.temporal_error,
+                  s.instability);
+      csv << '"' << r.name << "\"," << r.ms << ',' << r.ms / copy_ms << ',' << cam << ',' << s.psnr << ','
+          << s.flip << ',' << s.psnr_hdr << ',' << s.temporal_error << ',' << s.instability << '\n';
+    }
+  }
+}
+
+// Time against FLIP on the translating camera, the aliased frame at 0 ms.
+void plot_tradeoff(std::vector<Row>& rows, const std::string& out) {
+  const std::vector<std::array<std::uint8_t, 3>> colours{
+      {0, 0, 0},       {158, 202, 225}, {107, 174, 214}, {49, 130, 189}, {8, 81, 156},  {253, 174, 107},
+      {253, 141, 60},  {230, 85, 13},   {166, 54, 3},    {49, 163, 84},  {117, 107, 177}, {0, 109, 44},
+      {203, 24, 29},   {251, 106, 74},  {122, 1, 119},   {247, 104, 161}};
+  std::vector<fg::bench::PlotPoint> points;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    points.push_back({std::max(rows[i].ms, 1e-3), rows[i].at["translating"].flip, rows[i].name,
+                      colours[i % colours.size()]});
+  fg::bench::scatter_plot(out + "/taa_tradeoff.png", points, {"taa ms", "flip (translating camera)", true, true, 3});
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opts = parse_options(argc, argv);
+  const std::string& out = opts.out;
+  const fg::Extent2D extent = opts.extent;
+  const int frames = opts.frames;
   std::filesystem::create_directories(out);
   const fg::Registry reg = fg::passes::builtin_registry();
   fg::Diagnostics d;
@@ -157,9 +273,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   base->outputs = {"ldr", "taa_out"};
-  std::vector<Variant> chosen;
-  for (const auto& var : variants())
-    if (only.empty() || ("," + only + ",").find("," + var.name + ",") != std::string::npos) chosen.push_back(var);
+  const std::vector<Variant> chosen = chosen_variants(opts.only);
   if (chosen.empty()) {
     std::fprintf(stderr, "fg_bench_taa: --only matches no variant\n");
     return 2;
@@ -188,12 +302,6 @@ int main(int argc, char** argv) {
     }
   }
 
-  struct Row {
-    std::string name;
-    double ms = 0;
-    double baseline_ms = -1;  // with the baseline shaders; -1: not measured
-    std::map<std::string, fg::passes::taa_study::Scores> at;
-  };
   std::vector<Row> rows;
   Row aliased{"aliased frame (no jitter, no TAA)", 0, {}};
   for (const auto& cam : cameras) aliased.at[cam] = studies[cam]->aliased();
@@ -208,39 +316,9 @@ int main(int argc, char** argv) {
         return 1;
       }
       row.at[cam] = *s;
-      if (images) {
-        fg::io::write_png(out + "/taa_" + cam + "_" + file_name(var.name) + ".png", to_png(studies[cam]->last_scored()), d);
-        fg::io::write_png(out + "/taa_" + cam + "_reference.png", to_png(studies[cam]->reference()), d);
-        fg::io::write_png(out + "/taa_" + cam + "_aliased.png", to_png(studies[cam]->aliased_image()), d);
-        fg::io::Image map;
-        fg::metrics::flip(studies[cam]->reference(), studies[cam]->last_scored(), 67.0, &map);
-        fg::io::write_png(out + "/taa_" + cam + "_" + file_name(var.name) + "_flip.png", fg::metrics::heat_map(map), d);
-      }
+      if (opts.images) write_images(out, cam, var.name, *studies[cam], d);
     }
-    // The pass's cost: the frame with TAA minus the frame without it (TAA culled), alternated.
-    fg::vk::GpuGraphOptions opt;
-    opt.compile.output_size = extent;
-    opt.user = &runtimes["static"];
-    fg::GraphDesc no_taa = g, only_taa = g;
-    no_taa.outputs = {"hdr"};
-    only_taa.outputs = {"taa_out"};  // the tonemap culled from both
-    fg::vk::GpuGraph without(ctx, no_taa, lib, opt, d), with(ctx, only_taa, lib, opt, d);
-    if (baseline_shaders.empty()) {
-      row.ms = fg::bench::paired_wall_ms(ctx, with, without, 15);
-    } else {
-      // The same graph built with the baseline's TAA shaders, timed in turn with this build's.
-      fg::reload::ShaderWatcher old_shaders({{}, {}, baseline_shaders});
-      if (old_shaders.compile_all(d, [](const std::string& path) { return path.find("/taa/") != std::string::npos; }) !=
-          fg::reload::ShaderWatcher::Result::recompiled) {
-        std::fprintf(stderr, "%s", d.format().c_str());
-        return 1;
-      }
-      fg::vk::GpuGraph with_baseline(ctx, only_taa, lib, opt, d);
-      fg::vk::clear_shader_overrides();
-      const auto ms = fg::bench::paired_wall_ms(ctx, {&with, &with_baseline}, without, 15);
-      row.ms = ms[0];
-      row.baseline_ms = ms[1];
-    }
+    if (!time_taa(ctx, g, lib, runtimes["static"], extent, opts.baseline_shaders, d, row)) return 1;
     rows.push_back(row);
     std::fprintf(stderr, "  %s done\n", var.name.c_str());
   }
@@ -249,42 +327,9 @@ int main(int argc, char** argv) {
   const double copy_ms = 0.5 * (copy_before + copy_after);
   std::printf("same-bytes compute copy (rgba16f): %.3f ms (%.3f before the variants, %.3f after)\n", copy_ms,
               copy_before, copy_after);
-  if (!baseline_shaders.empty()) {
-    std::printf("\nTAA shaders of this build against those of %s, timed alternately\n\n", baseline_shaders.c_str());
-    std::printf("| variant | ms | / copy | baseline ms | baseline / copy | speed-up |\n|---|---|---|---|---|---|\n");
-    for (const auto& r : rows)
-      if (r.baseline_ms >= 0)
-        std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2fx |\n", r.name.c_str(), r.ms, r.ms / copy_ms, r.baseline_ms,
-                    r.baseline_ms / copy_ms, r.baseline_ms / std::max(r.ms, 1e-6));
-  }
-  std::ofstream csv(out + "/taa.csv");
-  csv << "variant,ms,ratio_to_copy,camera,psnr_display,flip_display,psnr_hdr,temporal_error,instability\n";
-  for (const auto& cam : cameras) {
-    std::printf("\n%s camera, frame %d (PSNR/FLIP against the display-space reference; HDR PSNR against the "
-                "HDR-averaged one; temporal error over the last 8 frames)\n\n",
-                cam.c_str(), frames - 1);
-    std::printf("| variant | ms | / copy | PSNR dB | vs aliased dB | FLIP | HDR-ref PSNR dB | temporal error | "
-                "instability |\n|---|---|---|---|---|---|---|---|---|\n");
-    const auto& base_row = rows.front().at[cam];
-    for (const auto& r : rows) {
-      const auto& s = r.at.at(cam);
-      std::printf("| %s | %.2f | %.2f | %.2f | %+.2f | %.4f | %.2f | %.5f | %.5f |\n", r.name.c_str(), r.ms,
-                  r.ms / copy_ms, s.psnr, s.psnr - base_row.psnr, s.flip, s.psnr_hdr, s.temporal_error,
-                  s.instability);
-      csv << '"' << r.name << "\"," << r.ms << ',' << r.ms / copy_ms << ',' << cam << ',' << s.psnr << ','
-          << s.flip << ',' << s.psnr_hdr << ',' << s.temporal_error << ',' << s.instability << '\n';
-    }
-  }
-  // Time against FLIP on the translating camera, the aliased frame at 0 ms.
-  const std::vector<std::array<std::uint8_t, 3>> colours{
-      {0, 0, 0},       {158, 202, 225}, {107, 174, 214}, {49, 130, 189}, {8, 81, 156},  {253, 174, 107},
-      {253, 141, 60},  {230, 85, 13},   {166, 54, 3},    {49, 163, 84},  {117, 107, 177}, {0, 109, 44},
-      {203, 24, 29},   {251, 106, 74},  {122, 1, 119},   {247, 104, 161}};
-  std::vector<fg::bench::PlotPoint> points;
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    points.push_back({std::max(rows[i].ms, 1e-3), rows[i].at["translating"].flip, rows[i].name,
-                      colours[i % colours.size()]});
-  fg::bench::scatter_plot(out + "/taa_tradeoff.png", points, {"taa ms", "flip (translating camera)", true, true, 3});
+  if (!opts.baseline_shaders.empty()) print_baseline_table(rows, copy_ms, opts.baseline_shaders);
+  write_score_tables(rows, cameras, copy_ms, frames, out);
+  plot_tradeoff(rows, out);
   std::printf("\nwrote %s/taa.csv and %s/taa_tradeoff.png (x: TAA ms, y: FLIP on the translating camera)\n",
               out.c_str(), out.c_str());
   return 0;
