@@ -259,55 +259,256 @@ std::array<std::uint8_t, 4> expected(int f, std::uint32_t x, std::uint32_t y) {
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  int frames = 100;
-  bool validation = true;
+// --frames N and --no-validation; false on anything else.
+bool parse_args(int argc, char** argv, int& frames, bool& validation) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--frames" && i + 1 < argc)
       frames = std::max(kRing + 1, std::atoi(argv[++i]));
     else if (a == "--no-validation")
       validation = false;
-    else {
-      std::fprintf(stderr, "usage: %s [--frames N] [--no-validation]\n", argv[0]);
-      return 2;
-    }
+    else
+      return false;
   }
-  Engine e;
-  create_device(e, validation);
+  return true;
+}
 
-  // The engine's own resources: a scene colour per frame in flight, a ring of 3 presentable
-  // images, command pools and buffers, fences and semaphores.
+// The engine's own resources: a scene colour per frame in flight, a ring of 3 presentable
+// images, command pools and buffers (a scene and a frame one per frame in flight), fences and
+// semaphores.
+struct FrameResources {
   std::array<Image, kFramesInFlight> scene;
   std::array<Image, kRing> ring;
-  for (auto& s : scene)
+  VkCommandPool pool = VK_NULL_HANDLE;
+  std::array<VkCommandBuffer, 2 * kFramesInFlight> cmds{};
+  std::array<VkFence, kFramesInFlight> fences{};
+  std::array<VkSemaphore, kFramesInFlight> scene_done{};
+};
+
+FrameResources create_frame_resources(const Engine& e) {
+  FrameResources fr;
+  for (auto& s : fr.scene)
     s = e.make_image(kSceneFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                                        VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-  for (auto& r : ring)
+  for (auto& r : fr.ring)
     r = e.make_image(kPresentFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
                                          VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-  VkCommandPool pool = VK_NULL_HANDLE;
   VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   pci.queueFamilyIndex = e.family;
-  check(vkCreateCommandPool(e.device, &pci, nullptr, &pool), "vkCreateCommandPool");
-  std::array<VkCommandBuffer, 2 * kFramesInFlight> cmds{};
+  check(vkCreateCommandPool(e.device, &pci, nullptr, &fr.pool), "vkCreateCommandPool");
   VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  cai.commandPool = pool;
+  cai.commandPool = fr.pool;
   cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  cai.commandBufferCount = static_cast<std::uint32_t>(cmds.size());
-  check(vkAllocateCommandBuffers(e.device, &cai, cmds.data()), "vkAllocateCommandBuffers");
-  std::array<VkFence, kFramesInFlight> fences{};
-  std::array<VkSemaphore, kFramesInFlight> scene_done{};
+  cai.commandBufferCount = static_cast<std::uint32_t>(fr.cmds.size());
+  check(vkAllocateCommandBuffers(e.device, &cai, fr.cmds.data()), "vkAllocateCommandBuffers");
   for (int i = 0; i < kFramesInFlight; ++i) {
     VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-    check(vkCreateFence(e.device, &fi, nullptr, &fences[static_cast<std::size_t>(i)]), "vkCreateFence");
+    check(vkCreateFence(e.device, &fi, nullptr, &fr.fences[static_cast<std::size_t>(i)]), "vkCreateFence");
     VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    check(vkCreateSemaphore(e.device, &si, nullptr, &scene_done[static_cast<std::size_t>(i)]), "vkCreateSemaphore");
+    check(vkCreateSemaphore(e.device, &si, nullptr, &fr.scene_done[static_cast<std::size_t>(i)]), "vkCreateSemaphore");
   }
+  return fr;
+}
+
+void destroy_frame_resources(const Engine& e, FrameResources& fr) {
+  for (int i = 0; i < kFramesInFlight; ++i) {
+    vkDestroyFence(e.device, fr.fences[static_cast<std::size_t>(i)], nullptr);
+    vkDestroySemaphore(e.device, fr.scene_done[static_cast<std::size_t>(i)], nullptr);
+  }
+  vkDestroyCommandPool(e.device, fr.pool, nullptr);
+  for (auto& s : fr.scene) e.destroy(s);
+  for (auto& r : fr.ring) e.destroy(r);
+}
+
+// The graph the engine records: TAA over its scene colour, then the tone map into the ring image.
+// scene_color arrives as the engine's colour attachment, just written; present leaves ready
+// for the engine's overlay to draw on. Both are bound per frame.
+fg::GraphDesc host_graph() {
+  fg::GraphBuilder b({kW, kH});
+  b.texture("scene_color", fg::Format::rgba16f)
+      .extent(kW, kH)
+      .imported({fg::Layout::color_attachment, fg::kStageColorAttachmentOutput, fg::kAccessColorAttachmentWrite},
+                {fg::Layout::color_attachment, fg::kStageColorAttachmentOutput, fg::kAccessColorAttachmentWrite},
+                true);
+  b.texture("present", fg::Format::rgba8)
+      .extent(kW, kH)
+      .imported({fg::Layout::undefined, fg::kStageNone, fg::kAccessNone},
+                {fg::Layout::color_attachment, fg::kStageColorAttachmentOutput,
+                 fg::kAccessColorAttachmentRead | fg::kAccessColorAttachmentWrite},
+                false);
+  b.texture("taa_out", fg::Format::rgba16f).history();
+  b.pass("taa", "taa")
+      .read("scene_color", fg::Access::sampled, "color")
+      .read_prev("taa_out", fg::Access::sampled, "history")
+      .write("taa_out", fg::Access::storage_write, "color");
+  b.pass("tonemap", "tonemap")
+      .param("operator", {std::string("clamp"), {}})
+      .read("taa_out", fg::Access::sampled, "color")
+      .write("present", fg::Access::storage_write, "color");
+  b.output("present");
+  return std::move(b).build();
+}
+
+// Frame `f`: the engine's scene pass submitted alone, signalling a semaphore; the graph and the
+// overlay submitted after it, waiting on it, signalling the slot's fence.
+void submit_frame(const Engine& e, FrameResources& fr, fg::vk::GpuGraph& graph, int f) {
+  const std::size_t slot = static_cast<std::size_t>(f % kFramesInFlight);
+  const Image& colour = fr.scene[slot];
+  const Image& target = fr.ring[static_cast<std::size_t>(f % kRing)];
+  check(vkWaitForFences(e.device, 1, &fr.fences[slot], VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  check(vkResetFences(e.device, 1, &fr.fences[slot]), "vkResetFences");
+  VkCommandBuffer scene_cmd = fr.cmds[2 * slot], frame_cmd = fr.cmds[2 * slot + 1];
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+
+  // 1. The engine's own scene pass.
+  vkResetCommandBuffer(scene_cmd, 0);
+  vkBeginCommandBuffer(scene_cmd, &bi);
+  pipeline_barrier(scene_cmd, barrier(colour.image, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT,
+                                      VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                                      VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
+  clear_rects(scene_cmd, colour.view, &kBackground, {{bar_of(f), kBar}});
+  vkEndCommandBuffer(scene_cmd);
+  VkCommandBufferSubmitInfo csi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  csi.commandBuffer = scene_cmd;
+  VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+  signal.semaphore = fr.scene_done[slot];
+  signal.stageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+  VkSubmitInfo2 s1{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  s1.commandBufferInfoCount = 1;
+  s1.pCommandBufferInfos = &csi;
+  s1.signalSemaphoreInfoCount = 1;
+  s1.pSignalSemaphoreInfos = &signal;
+  check(vkQueueSubmit2(e.queue, 1, &s1, VK_NULL_HANDLE), "vkQueueSubmit2 (scene)");
+
+  // 2. The graph, between the engine's passes, with this frame's images; 3. the overlay.
+  vkResetCommandBuffer(frame_cmd, 0);
+  vkBeginCommandBuffer(frame_cmd, &bi);
+  std::map<std::string, fg::vk::ImportedImage> bound;
+  bound["scene_color"] = {colour.image, colour.view, {kW, kH}};
+  bound["present"] = {target.image, target.view, {kW, kH}};
+  graph.record(frame_cmd, static_cast<std::uint64_t>(f), bound);
+  clear_rects(frame_cmd, target.view, nullptr, {{kOverlay, kWhite}});
+  vkEndCommandBuffer(frame_cmd);
+  csi.commandBuffer = frame_cmd;
+  VkSemaphoreSubmitInfo wait = signal;
+  wait.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  VkSubmitInfo2 s2{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  s2.waitSemaphoreInfoCount = 1;
+  s2.pWaitSemaphoreInfos = &wait;
+  s2.commandBufferInfoCount = 1;
+  s2.pCommandBufferInfos = &csi;
+  check(vkQueueSubmit2(e.queue, 1, &s2, fr.fences[slot]), "vkQueueSubmit2 (frame)");
+}
+
+// The pixels of `shown` (a ring image the last frame left in COLOR_ATTACHMENT_OPTIMAL), copied
+// to the host with `cmd`; waits for the queue.
+std::vector<std::uint8_t> read_back(const Engine& e, const Image& shown, VkCommandBuffer cmd) {
+  VkBuffer buf = VK_NULL_HANDLE;
+  VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  bci.size = VkDeviceSize{kW} * kH * 4;
+  bci.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  check(vkCreateBuffer(e.device, &bci, nullptr, &buf), "vkCreateBuffer");
+  VkMemoryRequirements req;
+  vkGetBufferMemoryRequirements(e.device, buf, &req);
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex =
+      e.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  VkDeviceMemory mem = VK_NULL_HANDLE;
+  check(vkAllocateMemory(e.device, &ai, nullptr, &mem), "vkAllocateMemory");
+  check(vkBindBufferMemory(e.device, buf, mem, 0), "vkBindBufferMemory");
+  vkResetCommandBuffer(cmd, 0);
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  vkBeginCommandBuffer(cmd, &bi);
+  pipeline_barrier(cmd, barrier(shown.image, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageExtent = {kW, kH, 1};
+  vkCmdCopyImageToBuffer(cmd, shown.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf, 1, &region);
+  vkEndCommandBuffer(cmd);
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.commandBufferCount = 1;
+  si.pCommandBuffers = &cmd;
+  check(vkQueueSubmit(e.queue, 1, &si, VK_NULL_HANDLE), "vkQueueSubmit (readback)");
+  check(vkQueueWaitIdle(e.queue), "vkQueueWaitIdle");
+  void* mapped = nullptr;
+  check(vkMapMemory(e.device, mem, 0, VK_WHOLE_SIZE, 0, &mapped), "vkMapMemory");
+  const auto* px = static_cast<const std::uint8_t*>(mapped);
+  std::vector<std::uint8_t> pixels(px, px + std::size_t{kW} * kH * 4);
+  vkUnmapMemory(e.device, mem);
+  vkDestroyBuffer(e.device, buf, nullptr);
+  vkFreeMemory(e.device, mem, nullptr);
+  return pixels;
+}
+
+// How frame `f`'s ring image differs from the expectation: pixels wrong, and pixels of TAA's
+// history trail. Exact away from the bar's edges; within 2 pixels of them TAA's history shows (a
+// trail of last frames' bar), which it would not if history did not survive from frame to frame.
+struct Differences {
+  int wrong = 0, trail = 0;
+};
+
+Differences compare_with_expected(const std::vector<std::uint8_t>& px, int f) {
+  const VkRect2D bar = bar_of(f);
+  auto near_edge = [&](std::uint32_t x, std::uint32_t y) {
+    const int x0 = bar.offset.x, x1 = bar.offset.x + static_cast<int>(bar.extent.width) - 1;
+    const int y0 = bar.offset.y, y1 = bar.offset.y + static_cast<int>(bar.extent.height) - 1;
+    const int ix = static_cast<int>(x), iy = static_cast<int>(y);
+    const bool in_x = ix >= x0 - 2 && ix <= x1 + 2, in_y = iy >= y0 - 2 && iy <= y1 + 2;
+    return in_x && in_y && (std::abs(ix - x0) <= 2 || std::abs(ix - x1) <= 2 || std::abs(iy - y0) <= 2 ||
+                            std::abs(iy - y1) <= 2);
+  };
+  Differences d;
+  for (std::uint32_t y = 0; y < kH; ++y)
+    for (std::uint32_t x = 0; x < kW; ++x) {
+      const auto want = expected(f, x, y);
+      bool differs = false;
+      for (int k = 0; k < 4; ++k)
+        differs |= std::abs(int(px[(y * kW + x) * 4 + static_cast<std::uint32_t>(k)]) -
+                            int(want[static_cast<std::size_t>(k)])) > 1;
+      if (differs) (near_edge(x, y) ? d.trail : d.wrong) += 1;
+    }
+  return d;
+}
+
+// Reports what the validation layer said (the first 5 errors on stderr); false when it said any.
+bool report_validation(Engine& e, bool validation) {
+  std::lock_guard lock(e.messages.mutex);
+  std::printf("engine_host: validation (synchronization included): %s, %zu error(s)\n", validation ? "on" : "off",
+              e.messages.errors.size());
+  for (std::size_t i = 0; i < e.messages.errors.size() && i < 5; ++i)
+    std::fprintf(stderr, "  %s\n", e.messages.errors[i].c_str());
+  return e.messages.errors.empty();
+}
+
+void destroy_instance(Engine& e) {
+  if (e.messenger) {
+    auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(e.instance, "vkDestroyDebugUtilsMessengerEXT"));
+    destroy(e.instance, e.messenger, nullptr);
+  }
+  vkDestroyInstance(e.instance, nullptr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 100;
+  bool validation = true;
+  if (!parse_args(argc, argv, frames, validation)) {
+    std::fprintf(stderr, "usage: %s [--frames N] [--no-validation]\n", argv[0]);
+    return 2;
+  }
+  Engine e;
+  create_device(e, validation);
+  FrameResources fr = create_frame_resources(e);
 
   int status = 0;
   {
@@ -320,188 +521,37 @@ int main(int argc, char** argv) {
     ext.queue_family = e.family;
     ext.enabled_features_chain = &e.f2;
     fg::vk::Context ctx(ext);
-
-    // scene_color arrives as the engine's colour attachment, just written; present leaves ready
-    // for the engine's overlay to draw on. Both are bound per frame.
-    fg::GraphBuilder b({kW, kH});
-    b.texture("scene_color", fg::Format::rgba16f)
-        .extent(kW, kH)
-        .imported({fg::Layout::color_attachment, fg::kStageColorAttachmentOutput, fg::kAccessColorAttachmentWrite},
-                  {fg::Layout::color_attachment, fg::kStageColorAttachmentOutput, fg::kAccessColorAttachmentWrite},
-                  true);
-    b.texture("present", fg::Format::rgba8)
-        .extent(kW, kH)
-        .imported({fg::Layout::undefined, fg::kStageNone, fg::kAccessNone},
-                  {fg::Layout::color_attachment, fg::kStageColorAttachmentOutput,
-                   fg::kAccessColorAttachmentRead | fg::kAccessColorAttachmentWrite},
-                  false);
-    b.texture("taa_out", fg::Format::rgba16f).history();
-    b.pass("taa", "taa")
-        .read("scene_color", fg::Access::sampled, "color")
-        .read_prev("taa_out", fg::Access::sampled, "history")
-        .write("taa_out", fg::Access::storage_write, "color");
-    b.pass("tonemap", "tonemap")
-        .param("operator", {std::string("clamp"), {}})
-        .read("taa_out", fg::Access::sampled, "color")
-        .write("present", fg::Access::storage_write, "color");
-    b.output("present");
     const auto lib = fg::passes::builtin_pass_library();
     fg::vk::GpuGraphOptions go;
     go.per_frame_imports = {"scene_color", "present"};
     fg::Diagnostics diags;
-    fg::vk::GpuGraph graph(ctx, std::move(b).build(), lib, go, diags);
+    fg::vk::GpuGraph graph(ctx, host_graph(), lib, go, diags);
     if (!graph.ok()) {
       std::fprintf(stderr, "%s", diags.format().c_str());
       return 1;
     }
-
-    for (int f = 0; f < frames; ++f) {
-      const std::size_t slot = static_cast<std::size_t>(f % kFramesInFlight);
-      const Image& colour = scene[slot];
-      const Image& target = ring[static_cast<std::size_t>(f % kRing)];
-      check(vkWaitForFences(e.device, 1, &fences[slot], VK_TRUE, UINT64_MAX), "vkWaitForFences");
-      check(vkResetFences(e.device, 1, &fences[slot]), "vkResetFences");
-      VkCommandBuffer scene_cmd = cmds[2 * slot], frame_cmd = cmds[2 * slot + 1];
-      VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-      bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-
-      // 1. The engine's own scene pass.
-      vkResetCommandBuffer(scene_cmd, 0);
-      vkBeginCommandBuffer(scene_cmd, &bi);
-      pipeline_barrier(scene_cmd, barrier(colour.image, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT,
-                                          VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
-      clear_rects(scene_cmd, colour.view, &kBackground, {{bar_of(f), kBar}});
-      vkEndCommandBuffer(scene_cmd);
-      VkCommandBufferSubmitInfo csi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-      csi.commandBuffer = scene_cmd;
-      VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-      signal.semaphore = scene_done[slot];
-      signal.stageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
-      VkSubmitInfo2 s1{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-      s1.commandBufferInfoCount = 1;
-      s1.pCommandBufferInfos = &csi;
-      s1.signalSemaphoreInfoCount = 1;
-      s1.pSignalSemaphoreInfos = &signal;
-      check(vkQueueSubmit2(e.queue, 1, &s1, VK_NULL_HANDLE), "vkQueueSubmit2 (scene)");
-
-      // 2. The graph, between the engine's passes, with this frame's images; 3. the overlay.
-      vkResetCommandBuffer(frame_cmd, 0);
-      vkBeginCommandBuffer(frame_cmd, &bi);
-      std::map<std::string, fg::vk::ImportedImage> bound;
-      bound["scene_color"] = {colour.image, colour.view, {kW, kH}};
-      bound["present"] = {target.image, target.view, {kW, kH}};
-      graph.record(frame_cmd, static_cast<std::uint64_t>(f), bound);
-      clear_rects(frame_cmd, target.view, nullptr, {{kOverlay, kWhite}});
-      vkEndCommandBuffer(frame_cmd);
-      csi.commandBuffer = frame_cmd;
-      VkSemaphoreSubmitInfo wait = signal;
-      wait.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-      VkSubmitInfo2 s2{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-      s2.waitSemaphoreInfoCount = 1;
-      s2.pWaitSemaphoreInfos = &wait;
-      s2.commandBufferInfoCount = 1;
-      s2.pCommandBufferInfos = &csi;
-      check(vkQueueSubmit2(e.queue, 1, &s2, fences[slot]), "vkQueueSubmit2 (frame)");
-    }
+    for (int f = 0; f < frames; ++f) submit_frame(e, fr, graph, f);
     check(vkDeviceWaitIdle(e.device), "vkDeviceWaitIdle");
 
     // Read the last frame's ring image back and compare it with what the engine expects.
     const int last = frames - 1;
-    const Image& shown = ring[static_cast<std::size_t>(last % kRing)];
-    VkBuffer buf = VK_NULL_HANDLE;
-    VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-    bci.size = VkDeviceSize{kW} * kH * 4;
-    bci.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-    check(vkCreateBuffer(e.device, &bci, nullptr, &buf), "vkCreateBuffer");
-    VkMemoryRequirements req;
-    vkGetBufferMemoryRequirements(e.device, buf, &req);
-    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex =
-        e.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
-    VkDeviceMemory mem = VK_NULL_HANDLE;
-    check(vkAllocateMemory(e.device, &ai, nullptr, &mem), "vkAllocateMemory");
-    check(vkBindBufferMemory(e.device, buf, mem, 0), "vkBindBufferMemory");
-    VkCommandBuffer cmd = cmds[0];
-    vkResetCommandBuffer(cmd, 0);
-    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    vkBeginCommandBuffer(cmd, &bi);
-    pipeline_barrier(cmd, barrier(shown.image, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
-    VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {kW, kH, 1};
-    vkCmdCopyImageToBuffer(cmd, shown.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf, 1, &region);
-    vkEndCommandBuffer(cmd);
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &cmd;
-    check(vkQueueSubmit(e.queue, 1, &si, VK_NULL_HANDLE), "vkQueueSubmit (readback)");
-    check(vkQueueWaitIdle(e.queue), "vkQueueWaitIdle");
-    void* mapped = nullptr;
-    check(vkMapMemory(e.device, mem, 0, VK_WHOLE_SIZE, 0, &mapped), "vkMapMemory");
-    const auto* px = static_cast<const std::uint8_t*>(mapped);
-    // Exact away from the bar's edges; within 2 pixels of them TAA's history shows (a trail of
-    // last frames' bar), which it would not if history did not survive from frame to frame.
-    const VkRect2D bar = bar_of(last);
-    auto near_edge = [&](std::uint32_t x, std::uint32_t y) {
-      const int x0 = bar.offset.x, x1 = bar.offset.x + static_cast<int>(bar.extent.width) - 1;
-      const int y0 = bar.offset.y, y1 = bar.offset.y + static_cast<int>(bar.extent.height) - 1;
-      const int ix = static_cast<int>(x), iy = static_cast<int>(y);
-      const bool in_x = ix >= x0 - 2 && ix <= x1 + 2, in_y = iy >= y0 - 2 && iy <= y1 + 2;
-      return in_x && in_y && (std::abs(ix - x0) <= 2 || std::abs(ix - x1) <= 2 || std::abs(iy - y0) <= 2 ||
-                              std::abs(iy - y1) <= 2);
-    };
-    int wrong = 0, trail = 0;
-    for (std::uint32_t y = 0; y < kH; ++y)
-      for (std::uint32_t x = 0; x < kW; ++x) {
-        const auto want = expected(last, x, y);
-        bool differs = false;
-        for (int k = 0; k < 4; ++k)
-          differs |= std::abs(int(px[(y * kW + x) * 4 + static_cast<std::uint32_t>(k)]) -
-                              int(want[static_cast<std::size_t>(k)])) > 1;
-        if (differs) (near_edge(x, y) ? trail : wrong) += 1;
-      }
-    vkUnmapMemory(e.device, mem);
-    vkDestroyBuffer(e.device, buf, nullptr);
-    vkFreeMemory(e.device, mem, nullptr);
+    const std::vector<std::uint8_t> px = read_back(e, fr.ring[static_cast<std::size_t>(last % kRing)], fr.cmds[0]);
+    const Differences diff = compare_with_expected(px, last);
     std::printf("engine_host: %d frames, %d in flight, a ring of %d images, on %s\n", frames, kFramesInFlight, kRing,
                 ctx.device_name().c_str());
     std::printf("engine_host: the last ring image against the CPU expectation: %d wrong pixel(s) of %u; %d pixel(s) "
                 "of TAA history trail next to the moving bar\n",
-                wrong, kW * kH, trail);
-    if (wrong > 0) status = 1;
-    if (trail == 0) {
+                diff.wrong, kW * kH, diff.trail);
+    if (diff.wrong > 0) status = 1;
+    if (diff.trail == 0) {
       std::fprintf(stderr, "engine_host: no history trail: TAA's history did not survive from frame to frame\n");
       status = 1;
     }
   }
 
-  for (int i = 0; i < kFramesInFlight; ++i) {
-    vkDestroyFence(e.device, fences[static_cast<std::size_t>(i)], nullptr);
-    vkDestroySemaphore(e.device, scene_done[static_cast<std::size_t>(i)], nullptr);
-  }
-  vkDestroyCommandPool(e.device, pool, nullptr);
-  for (auto& s : scene) e.destroy(s);
-  for (auto& r : ring) e.destroy(r);
+  destroy_frame_resources(e, fr);
   vkDestroyDevice(e.device, nullptr);
-  {
-    std::lock_guard lock(e.messages.mutex);
-    std::printf("engine_host: validation (synchronization included): %s, %zu error(s)\n", validation ? "on" : "off",
-                e.messages.errors.size());
-    for (std::size_t i = 0; i < e.messages.errors.size() && i < 5; ++i)
-      std::fprintf(stderr, "  %s\n", e.messages.errors[i].c_str());
-    if (!e.messages.errors.empty()) status = 1;
-  }
-  if (e.messenger) {
-    auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
-        vkGetInstanceProcAddr(e.instance, "vkDestroyDebugUtilsMessengerEXT"));
-    destroy(e.instance, e.messenger, nullptr);
-  }
-  vkDestroyInstance(e.instance, nullptr);
+  if (!report_validation(e, validation)) status = 1;
+  destroy_instance(e);
   return status;
 }
