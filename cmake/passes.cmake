@@ -105,3 +105,18 @@ function(fg_add_pass_family)
     message(FATAL_ERROR "pass family '${ARG_NAME}' lists SHADERS but no VK sources to use them")
   endif()
 endfunction()
+
+# fg_add_pass_bench(<target> <src>...)
+#   A family's benchmark program, built beside the others in tools/bench when FG_BUILD_BENCHMARKS
+#   is on: it measures the family's study (fg_studies) with the bench helpers of framegraph/truth.
+function(fg_add_pass_bench target)
+  if(NOT FG_BUILD_BENCHMARKS)
+    return()
+  endif()
+  add_executable(${target} ${ARGN})
+  target_compile_options(${target} PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
+  target_compile_definitions(${target} PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${target} PRIVATE fg_studies fg_reload fg_passes_vk fg_metrics fg_io fg_yaml fg_passes fg_core
+                                          spdlog::spdlog nlohmann_json::nlohmann_json)
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools/bench)
+endfunction()

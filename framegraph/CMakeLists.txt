@@ -27,6 +27,7 @@ add_library(fg_registry
   registry/params.cpp
   registry/skip.cpp
   registry/registry.cpp
+  registry/roles.cpp
 )
 target_include_directories(fg_registry PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_registry PRIVATE ${FG_WARNINGS})
@@ -91,6 +92,13 @@ target_include_directories(fg_reload PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_reload PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_reload PUBLIC fg_vk fg_yaml)
 add_library(fg::reload ALIAS fg_reload)
+# The ground truths (supersampling, the lens, the planar mirror): the bench-and-test library's,
+# for fg run --reference, fg bench and the quality tests; the shipped passes do not link it.
+add_library(fg_truth STATIC truth/reference.cpp)
+target_include_directories(fg_truth PUBLIC ${FG_PUBLIC_INCLUDES})
+target_compile_options(fg_truth PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
+target_link_libraries(fg_truth PUBLIC fg_vk fg_scene fg_io fg_registry)
+
 add_subdirectory(io)
 add_subdirectory(metrics)
 add_subdirectory(scene)

@@ -7,6 +7,13 @@ target_sources(fg_passes PRIVATE builtin.cpp)
 target_sources(fg_passes_vk PRIVATE vk_builtin.cpp)
 add_library(fg::passes ALIAS fg_passes)
 
+# The bench-and-test library: each family's study (its passes measured against the ground
+# truths of framegraph/truth), for the quality tests and the families' benchmark programs
+# (fg_add_pass_bench). Families add their sources; nothing shipped links it.
+add_library(fg_studies STATIC)
+target_compile_options(fg_studies PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
+target_link_libraries(fg_studies PUBLIC fg_truth fg_passes_vk fg_passes fg_metrics fg_scene fg_io)
+
 add_subdirectory(scene)
 add_subdirectory(hiz)
 add_subdirectory(ssr)

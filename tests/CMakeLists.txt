@@ -23,7 +23,7 @@ target_compile_options(fg_vulkan_tests PRIVATE ${FG_WARNINGS} -Wno-missing-field
 target_compile_definitions(fg_vulkan_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FG_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_include_directories(fg_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan ${CMAKE_CURRENT_SOURCE_DIR}/passes
                            ${CMAKE_CURRENT_BINARY_DIR}/passes/testkit/spirv_testkit_shaders)  # testkit_shaders.hpp
-target_link_libraries(fg_vulkan_tests PRIVATE fg_test_passes_vk fg_passes_vk fg_reload fg_io fg_vk fg_passes fg_yaml fg_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_link_libraries(fg_vulkan_tests PRIVATE fg_studies fg_test_passes_vk fg_passes_vk fg_reload fg_io fg_vk fg_passes fg_yaml fg_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 add_dependencies(fg_vulkan_tests fg)  # the VkRun tests run the command line
 gtest_discover_tests(fg_vulkan_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 120)
 
@@ -33,7 +33,7 @@ add_executable(fg_quality_tests ${FG_QUALITY_TEST_SOURCES})
 target_compile_options(fg_quality_tests PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
 target_compile_definitions(fg_quality_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(fg_quality_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan)
-target_link_libraries(fg_quality_tests PRIVATE fg_passes_vk fg_metrics fg_io fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
+target_link_libraries(fg_quality_tests PRIVATE fg_studies fg_passes_vk fg_metrics fg_io fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(fg_quality_tests PROPERTIES LABELS quality DISCOVERY_TIMEOUT 120)
 
 # Build-time checks of the pass-family CMake functions: a family listing a shader that does not

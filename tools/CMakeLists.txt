@@ -16,7 +16,7 @@ add_executable(fg
 )
 target_compile_options(fg PRIVATE ${FG_WARNINGS})
 target_compile_options(fg PRIVATE -Wno-missing-field-initializers)
-target_link_libraries(fg PRIVATE fg_reload fg_passes_vk fg_metrics fg_io fg_passes fg_yaml fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(fg PRIVATE fg_truth fg_reload fg_passes_vk fg_metrics fg_io fg_passes fg_yaml fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(fg PRIVATE CLI11::CLI11)
 endif()

@@ -202,6 +202,9 @@ struct CompileOptions {
   RequirementsFn requirements;                ///< empty: texel_size_model
 };
 
+/// Parses an output size `WxH` (each side 1..CompileOptions::max_extent); false when malformed.
+bool parse_size(const std::string& s, Extent2D& out);
+
 // Every phase takes an optional `storage`: a result of the same phase that is no longer needed
 // (the previous frame's, when a graph is compiled every frame). Its arrays' buffers are reused
 // for the new result, so a graph of the same shape compiled again allocates little; its contents

@@ -1,7 +1,21 @@
 // compile() and the CompiledGraph queries.
 #include "framegraph/core/plan.hpp"
 
+#include <charconv>
+
 namespace fg {
+
+bool parse_size(const std::string& s, Extent2D& out) {
+  const auto x = s.find_first_of("xX");
+  if (x == std::string::npos) return false;
+  std::uint32_t w = 0, h = 0;
+  auto [p1, e1] = std::from_chars(s.data(), s.data() + x, w);
+  auto [p2, e2] = std::from_chars(s.data() + x + 1, s.data() + s.size(), h);
+  if (e1 != std::errc() || e2 != std::errc() || p1 != s.data() + x || p2 != s.data() + s.size()) return false;
+  if (w == 0 || h == 0 || w > CompileOptions{}.max_extent || h > CompileOptions{}.max_extent) return false;
+  out = {w, h};
+  return true;
+}
 
 int CompiledGraph::pass_index(const std::string& pass) const {
   for (std::size_t i = 0; i < graph.passes.size(); ++i)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "framegraph/core/graph.hpp"
+#include "framegraph/scene/thin_lens.hpp"
 
 namespace fg {
 
@@ -86,6 +87,31 @@ struct SceneFacts {
   std::optional<double> smoothest_roughness;
 };
 
+/// What a type is to the code that renders ground truths and scores passes against them (fg run
+/// --reference, fg bench, fg tune, framegraph/truth): it finds passes by role, never by type or
+/// family name, so a plugin's type plays a role by declaring it. Slots are the type's own names;
+/// empty: not that role.
+struct PassRoles {
+  /// Outputs: the scene's lit colour (what the references render), its depth and its normals.
+  std::string scene_color;
+  std::string scene_depth;
+  std::string scene_normal;
+  /// An estimator of what a reference computes exactly (temporal anti-aliasing: supersampling;
+  /// depth of field: the lens; the reflection composite: the mirror). A reference's graph takes
+  /// the pass out: what read output `estimate_to` reads input `estimate_from` instead.
+  std::string estimate_from;
+  std::string estimate_to;
+  /// Accumulates over frames (temporal anti-aliasing).
+  bool temporal = false;
+  /// A lens, from the pass's params: the lens reference renders through it.
+  std::function<scene::ThinLens(const Params&)> lens;
+  /// The reflection composite: the input of the reflection term, the input of the normals whose
+  /// roughness fades it, and the vec2 param (roughness where the fade starts, where it ends).
+  std::string reflection;
+  std::string reflection_normal;
+  std::string reflection_fade;
+};
+
 /// A pass type: name, slots, params, and optional extra checks across params and slots.
 struct PassType {
   std::string name;    ///< registry key, e.g. `ssr.hiz`
@@ -104,6 +130,7 @@ struct PassType {
   /// and so is everything only it needed: see skip_unneeded_passes); nullopt or no function:
   /// needed.
   std::function<std::optional<std::string>(const Params&, const SceneFacts&)> needed;
+  PassRoles roles;
 
   const SlotSchema* input(const std::string& slot) const;
   const SlotSchema* output(const std::string& slot) const;

@@ -14,6 +14,7 @@ add_library(fg_scene STATIC
   projection.cpp
   raycast.cpp
   scene_data.cpp
+  thin_lens.cpp
   detail/gltf_accessor.cpp
   detail/gltf_mesh.cpp
   detail/image_decode.cpp

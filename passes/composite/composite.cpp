@@ -19,6 +19,11 @@ void register_composite(Registry& reg) {
   t.params = {param_float(kReflectionIntensity, 1.0, 0.0, 4.0, "scale of the reflection term"),
               param_vec(kRoughnessFade, {0.4, 0.6}, 0.0, 1.0,
                         "roughness where the reflection starts to fade, and where it is gone")};
+  // The mirror reference is the ground truth of the reflection term: its graph leaves this out.
+  t.roles.estimate_from = t.roles.estimate_to = "color";
+  t.roles.reflection = "reflection";
+  t.roles.reflection_normal = "normal";
+  t.roles.reflection_fade = kRoughnessFade.name;
   reg.add(std::move(t));
 }
 

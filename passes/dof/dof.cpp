@@ -82,6 +82,15 @@ std::optional<std::string> dof_needed(const Params& p, const SceneFacts&) {
   return o.str();
 }
 
+// The lens reference is the ground truth of the blur: a reference's graph leaves the pass out and
+// renders through its lens.
+PassRoles dof_roles() {
+  PassRoles r;
+  r.estimate_from = r.estimate_to = "color";
+  r.lens = thin_lens;
+  return r;
+}
+
 }  // namespace
 
 void register_dof(Registry& reg) {
@@ -114,6 +123,7 @@ void register_dof(Registry& reg) {
   g.params.push_back(quality_knob(param_bool(kHalfResolution, false, "gather at half resolution, upsample in the composite"), {1, 0}));
   g.needed = dof_needed;
   g.check = check_lens;
+  g.roles = dof_roles();
   reg.add(std::move(g));
 
   PassType n;
@@ -139,6 +149,7 @@ void register_dof(Registry& reg) {
   n.params.push_back(param_bool(kDilateTiles, false, "read the 3x3-dilated tile map (not written)"));
   n.needed = dof_needed;
   n.check = check_lens;
+  n.roles = dof_roles();
   reg.add(std::move(n));
 }
 

@@ -9,7 +9,9 @@
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/projection.hpp"
 #include "framegraph/vk/runner.hpp"
-#include "passes/scene/reference.hpp"
+#include "framegraph/truth/reference.hpp"
+#include "passes/scene/scene_graph.hpp"
+#include "passes/vk_builtin.hpp"
 
 namespace fg::passes::dof_study {
 
@@ -95,8 +97,8 @@ std::optional<Render> render(vk::Context& ctx, const Case& c, const Variant& v, 
     return std::nullopt;
   }
   Render r;
-  r.dof = hdr_image(*d);
-  r.sharp = hdr_image(*h);
+  r.dof = truth::hdr_image(*d);
+  r.sharp = truth::hdr_image(*h);
   r.depth.resize(z->bytes.size() / 4);
   std::memcpy(r.depth.data(), z->bytes.data(), z->bytes.size());
   std::memcpy(&r.background_guards, g->data(), 4);
@@ -107,7 +109,7 @@ std::optional<Render> render(vk::Context& ctx, const Case& c, const Variant& v, 
 std::optional<io::Image> reference(vk::Context& ctx, const Case& c, Extent2D size, int samples, Diagnostics& diags) {
   auto rt = runtime(c, diags);
   if (diags.has_errors()) return std::nullopt;
-  return render_lens_reference(ctx, graph(c, Variant{}, size), "hdr", *rt, 0, samples, size, c.lens(size.width), diags);
+  return truth::render_lens_reference(ctx, builtin_pass_library(), graph(c, Variant{}, size), "hdr", *rt, 0, samples, size, c.lens(size.width), diags);
 }
 
 std::vector<std::uint8_t> silhouette_band(const Case& c, const std::vector<float>& depth, Extent2D size, int radius) {

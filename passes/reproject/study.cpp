@@ -6,6 +6,8 @@
 #include "framegraph/core/builder.hpp"
 #include "framegraph/metrics/metrics.hpp"
 #include "framegraph/scene/raycast.hpp"
+#include "passes/scene/scene_graph.hpp"
+#include "passes/vk_builtin.hpp"
 
 namespace fg::passes::study {
 
@@ -98,7 +100,7 @@ std::vector<glm::vec4> Pipeline::rgba(const std::string& name) const {
   if (r->format == Format::rgba32f) {
     std::memcpy(out.data(), r->bytes.data(), n * sizeof(glm::vec4));
   } else {
-    const auto img = hdr_image(*r);
+    const auto img = truth::hdr_image(*r);
     for (std::size_t i = 0; i < n; ++i)
       out[i] = {img.pixels[4 * i], img.pixels[4 * i + 1], img.pixels[4 * i + 2], img.pixels[4 * i + 3]};
   }
@@ -113,7 +115,7 @@ std::vector<float> Pipeline::depth() const {
 }
 
 MirrorTruth::MirrorTruth(vk::Context& ctx, Pipeline& p, Diagnostics& diags)
-    : p_(p), renderer_(ctx, p.graph(), "hdr", p.rt(), p.settings().size, diags) {}
+    : p_(p), renderer_(ctx, builtin_pass_library(), p.graph(), "hdr", p.rt(), p.settings().size, diags) {}
 
 MirrorTruth::Frame MirrorTruth::render(Diagnostics& diags) {
   Frame f;

@@ -16,7 +16,7 @@
 #include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
 #include "framegraph/vk/runner.hpp"
-#include "passes/scene/reference.hpp"
+#include "framegraph/truth/reference.hpp"
 
 namespace fg::passes::study {
 
@@ -92,7 +92,7 @@ class MirrorTruth {
 
  private:
   Pipeline& p_;
-  MirrorReferenceRenderer renderer_;
+  truth::MirrorReferenceRenderer renderer_;
 };
 
 /// A converged reflection of frame `frame`: `renders` renders of it with the settings' pipeline at

@@ -1,7 +1,8 @@
-# scene.gbuffer and scene.lighting; also the supersampled reference renderer the quality tests
-# and `fg run --reference` use. The CPU scene library they draw is framegraph/scene.
+# scene.gbuffer and scene.lighting. The CPU scene library they draw is framegraph/scene; the
+# studies' graphs begin with scene_graph.cpp (bench-and-test library, not shipped).
 fg_add_pass_family(NAME scene
   SCHEMA scene.cpp
-  VK gbuffer_vk.cpp reference.cpp
+  VK gbuffer_vk.cpp
   SHADERS scene/gbuffer.vert scene/gbuffer.frag scene/gbuffer_no_motion.frag scene/lighting.comp
   LINK fg_scene fg_io)
+target_sources(fg_studies PRIVATE scene_graph.cpp)

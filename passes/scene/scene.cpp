@@ -21,6 +21,8 @@ void register_scene(Registry& reg) {
                   "surface's reverse-Z depth last frame"),
   };
   g.outputs.back().optional = true;  // motion: only temporal passes need it
+  g.roles.scene_depth = "depth";
+  g.roles.scene_normal = "normal";
   g.params = {
       param_bool(kJitter, true, "apply the camera's sub-pixel Halton(2,3) jitter (for TAA)"),
       param_int(kJitterPhases, 8, 1, 1024, "length of the Halton jitter sequence before it repeats"),
@@ -38,6 +40,7 @@ void register_scene(Registry& reg) {
       in_texture("albedo", kAlbedoFormats, "base colour + metalness"),
   };
   l.outputs = {out_texture("color", Access::storage_write, Format::rgba16f, kHdrFormats, "lit HDR colour, linear")};
+  l.roles.scene_color = "color";
   l.params = {
       param_vec(kSunDirection, {-0.4, -1.0, -0.3}, -1.0, 1.0, "direction the light travels, world space"),
       param_vec(kSunColor, {1.0, 0.95, 0.9}, 0.0, 1e4, "linear RGB radiance scale of the light"),

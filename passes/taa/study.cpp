@@ -6,7 +6,9 @@
 #include "framegraph/metrics/metrics.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
 #include "framegraph/vk/runner.hpp"
-#include "passes/scene/reference.hpp"
+#include "framegraph/truth/reference.hpp"
+#include "passes/scene/scene_graph.hpp"
+#include "passes/vk_builtin.hpp"
 
 namespace fg::passes::taa_study {
 
@@ -55,17 +57,18 @@ Camera::Camera(vk::Context& ctx, const GraphDesc& graph, scene::Runtime& rt, con
     diags.error({graph.source, 0, 0}, std::string("the TAA study: ") + e.what(), "score a graph with a TAA pass");
     return;
   }
+  const vk::PassLibrary lib = builtin_pass_library();
   std::vector<io::Image> aliased;
   for (std::uint64_t f = last + 1 - static_cast<std::uint64_t>(o_.window); f <= last; ++f) {
-    auto ref = render_reference(ctx, plain_graph, o_.display, rt, f, o_.samples, o_.size, diags);
+    auto ref = truth::render_reference(ctx, lib, plain_graph, o_.display, rt, f, o_.samples, o_.size, diags);
     // One sample at the pixel's centre: the unjittered frame without TAA.
-    auto plain = render_reference(ctx, plain_graph, o_.display, rt, f, 1, o_.size, diags);
+    auto plain = truth::render_reference(ctx, lib, plain_graph, o_.display, rt, f, 1, o_.size, diags);
     if (!ref || !plain) return;
     display_.push_back(std::move(*ref));
     aliased.push_back(std::move(*plain));
   }
-  auto hdr = render_reference(ctx, graph, o_.scene_color, rt, last, o_.samples, o_.size, diags);
-  auto plain_hdr = render_reference(ctx, graph, o_.scene_color, rt, last, 1, o_.size, diags);
+  auto hdr = truth::render_reference(ctx, lib, graph, o_.scene_color, rt, last, o_.samples, o_.size, diags);
+  auto plain_hdr = truth::render_reference(ctx, lib, graph, o_.scene_color, rt, last, 1, o_.size, diags);
   if (!hdr || !plain_hdr) return;
   hdr_ = metrics::display_encode(*hdr);
   aliased_ = scores(aliased, metrics::display_encode(*plain_hdr));
@@ -107,11 +110,11 @@ std::optional<Scores> Camera::score(const GraphDesc& graph, const vk::PassLibrar
     if (f < first_scored) continue;
     const auto shown = gpu.read(o_.display, f);
     if (!shown || shown->format != Format::rgba8) return unreadable();
-    window.push_back(display_image(*shown));
+    window.push_back(truth::display_image(*shown));
   }
   const auto hdr = gpu.read(o_.output, o_.frames - 1);
   if (!hdr || hdr->format != Format::rgba16f) return unreadable();
-  const io::Image hdr_last = metrics::display_encode(hdr_image(*hdr));
+  const io::Image hdr_last = metrics::display_encode(truth::hdr_image(*hdr));
   last_ = window.back();
   return scores(window, hdr_last);
 }

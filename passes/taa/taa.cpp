@@ -30,6 +30,14 @@ ParamSchema disocclusion_param() {
                      "depth last frame lies outside the range of last frame's 3x3 depths around it by more");
 }
 
+// Supersampling is the ground truth of what TAA accumulates: a reference's graph leaves it out.
+PassRoles taa_roles() {
+  PassRoles r;
+  r.estimate_from = r.estimate_to = "color";
+  r.temporal = true;
+  return r;
+}
+
 }  // namespace
 
 void register_taa(Registry& reg) {
@@ -61,6 +69,7 @@ void register_taa(Registry& reg) {
       param_bool(kDilateMotion, true, "take motion from the closest depth in 3x3"),
       disocclusion_param(),
   };
+  t.roles = taa_roles();
   reg.add(std::move(t));
 
   PassType f;
@@ -76,6 +85,7 @@ void register_taa(Registry& reg) {
       param_bool(kDilateMotion, true, "take motion from the closest depth in the 5-texel cross"),
       disocclusion_param(),
   };
+  f.roles = taa_roles();
   reg.add(std::move(f));
 }
 

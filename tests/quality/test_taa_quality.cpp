@@ -15,7 +15,7 @@
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
-#include "passes/scene/reference.hpp"
+#include "framegraph/truth/reference.hpp"
 #include "passes/taa/study.hpp"
 #include "passes/vk_builtin.hpp"
 #include "vk_test_util.hpp"
@@ -59,7 +59,7 @@ std::unique_ptr<vk::GpuGraph> build(Setup& s, Extent2D size, Diagnostics& d) {
 io::Image hdr_of(vk::GpuGraph& g, const std::string& name, std::uint64_t frame) {
   const auto r = g.read(name, frame);
   EXPECT_TRUE(r.has_value()) << name;
-  return r ? passes::hdr_image(*r) : io::Image{};
+  return r ? truth::hdr_image(*r) : io::Image{};
 }
 
 struct Errors {
@@ -85,7 +85,7 @@ TEST(QualityTaa, StaticCameraConvergesTowardsTheSupersampledReference) {
     run.run_frame(g, f);
     if (f >= last - 7) late.push_back(metrics::display_encode(hdr_of(g, "taa_out", f)));
   }
-  const auto reference = passes::render_reference(ctx, s.graph, "hdr", s.rt, last, 64, kSize, d);
+  const auto reference = truth::render_reference(ctx, passes::builtin_pass_library(), s.graph, "hdr", s.rt, last, 64, kSize, d);
   ASSERT_TRUE(reference.has_value()) << d.format();
   const auto taa = errors(hdr_of(g, "taa_out", last), *reference);
   const auto single = errors(hdr_of(g, "hdr", last), *reference);
@@ -123,7 +123,7 @@ TEST(QualityTaa, VarianceClipGhostsLessThanNoRectificationUnderMotion) {
       vk::Runner run(ctx);
       const std::uint64_t last = 40;
       for (std::uint64_t f = 0; f <= last; ++f) run.run_frame(g, f);
-      const auto reference = passes::render_reference(ctx, s.graph, "hdr", s.rt, last, 16, kSize, d);
+      const auto reference = truth::render_reference(ctx, passes::builtin_pass_library(), s.graph, "hdr", s.rt, last, 16, kSize, d);
       ASSERT_TRUE(reference.has_value()) << d.format();
       psnr[k++] = errors(hdr_of(g, "taa_out", last), *reference).psnr;
     }
@@ -167,7 +167,7 @@ double mean_psnr_late(Setup& s) {
   for (std::uint64_t f = 0; f <= 40; ++f) {
     run.run_frame(*built, f);
     if (f < 32 || f % 2 != 0) continue;
-    const auto reference = passes::render_reference(ctx, s.graph, "hdr", s.rt, f, 16, kSize, d);
+    const auto reference = truth::render_reference(ctx, passes::builtin_pass_library(), s.graph, "hdr", s.rt, f, 16, kSize, d);
     EXPECT_TRUE(reference.has_value()) << d.format();
     if (!reference) return 0;
     sum += errors(hdr_of(*built, "taa_out", f), *reference).psnr;
@@ -258,7 +258,7 @@ TEST(QualityTaa, TaaFastSwappedInByYamlConvergesAndRectifies) {
   vk::Runner run(ctx);
   const std::uint64_t last = 31;
   for (std::uint64_t f = 0; f <= last; ++f) run.run_frame(*built, f);
-  const auto reference = passes::render_reference(ctx, s.graph, "hdr", s.rt, last, 64, kSize, d);
+  const auto reference = truth::render_reference(ctx, passes::builtin_pass_library(), s.graph, "hdr", s.rt, last, 64, kSize, d);
   ASSERT_TRUE(reference.has_value()) << d.format();
   const auto fast = errors(hdr_of(*built, "taa_out", last), *reference);
   const auto single = errors(hdr_of(*built, "hdr", last), *reference);

@@ -16,7 +16,7 @@
 #include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "passes/reproject/study.hpp"
-#include "passes/scene/reference.hpp"
+#include "framegraph/truth/reference.hpp"
 #include "passes/vk_builtin.hpp"
 #include "vk_test_util.hpp"
 

@@ -15,17 +15,3 @@ target_compile_options(fg_bench_gpu PRIVATE ${FG_WARNINGS} -Wno-missing-field-in
 target_compile_definitions(fg_bench_gpu PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fg_bench_gpu PRIVATE fg_passes_vk fg_yaml fg_passes fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
 
-add_executable(fg_bench_taa bench_taa.cpp ${PROJECT_SOURCE_DIR}/tools/fg/commands.cpp)
-target_compile_options(fg_bench_taa PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
-target_compile_definitions(fg_bench_taa PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(fg_bench_taa PRIVATE fg_reload fg_passes_vk fg_metrics fg_io fg_yaml fg_passes fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
-
-add_executable(fg_bench_ssr bench_ssr.cpp ${PROJECT_SOURCE_DIR}/tools/fg/commands.cpp)
-target_compile_options(fg_bench_ssr PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
-target_compile_definitions(fg_bench_ssr PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(fg_bench_ssr PRIVATE fg_passes_vk fg_metrics fg_io fg_yaml fg_passes fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
-
-add_executable(fg_bench_dof bench_dof.cpp ${PROJECT_SOURCE_DIR}/tools/fg/commands.cpp)
-target_compile_options(fg_bench_dof PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
-target_compile_definitions(fg_bench_dof PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(fg_bench_dof PRIVATE fg_passes_vk fg_metrics fg_io fg_yaml fg_passes fg_core spdlog::spdlog nlohmann_json::nlohmann_json)

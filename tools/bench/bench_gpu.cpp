@@ -20,7 +20,7 @@
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
 #include "passes/vk_builtin.hpp"
-#include "tools/bench/bench_util.hpp"
+#include "framegraph/truth/bench_util.hpp"
 #include "tools/fg/commands.hpp"
 
 using fg::bench::copy_ms;
@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
   const Options opt = parse_options(argc, argv);
   const int frames = opt.frames;
   fg::Extent2D extent;
-  if (!fg::cli::parse_size(opt.size, extent)) {
+  if (!fg::parse_size(opt.size, extent)) {
     std::cerr << "bad --size\n";
     return 2;
   }

@@ -83,7 +83,7 @@ io::Image8 crop_heat(const io::Image& map, int x0, int y0, int w, int h) {
 }
 
 io::Image readback_image(const vk::Readback& r) {
-  return r.format == Format::rgba8 ? passes::display_image(r) : passes::hdr_image(r);
+  return r.format == Format::rgba8 ? truth::display_image(r) : truth::hdr_image(r);
 }
 
 // The reflection against the planar mirror over `mask`: as it is (a miss is black), and split
@@ -228,7 +228,7 @@ std::optional<Measurement> Session::measure(const Combination& combo, std::size_
 
   // Where the output is scored: away from the reflections the references lack.
   if (has_composite_ && !normal_.empty() && !cam.output_mask && out.normal && out.normal->format == Format::rgba16f) {
-    const io::Image n = passes::hdr_image(*out.normal);
+    const io::Image n = truth::hdr_image(*out.normal);
     std::vector<std::uint8_t> keep(std::size_t{n.width} * n.height);
     for (std::size_t i = 0; i < keep.size(); ++i) {
       const float* px = &n.pixels[i * 4];
@@ -252,7 +252,7 @@ std::optional<Measurement> Session::measure(const Combination& combo, std::size_
       std::memcpy(z.data(), out.depth->bytes.data(), out.depth->bytes.size());
       const auto* truth = mirror(camera, last, z, diags);
       if (!truth) return std::nullopt;
-      Score s = mirror_score(truth->first, passes::hdr_image(*out.reflection), truth->second);
+      Score s = mirror_score(truth->first, truth::hdr_image(*out.reflection), truth->second);
       s.reference = spec.name();
       s.resource = reflection_;
       m.scores.push_back(s);

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "framegraph/io/file.hpp"
-#include "tools/bench/plot.hpp"
+#include "framegraph/truth/plot.hpp"
 
 namespace fg::cli::bench {
 namespace {

@@ -25,9 +25,9 @@
 #include "framegraph/vk/plugin_host.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
-#include "passes/dof/dof_lens.hpp"
+#include "framegraph/registry/roles.hpp"
 #include "passes/vk_builtin.hpp"
-#include "tools/bench/bench_util.hpp"
+#include "framegraph/truth/bench_util.hpp"
 #include "tools/fg/bench_stats.hpp"
 #include "tools/fg/commands.hpp"
 #include "tools/fg/detail/bench_camera.hpp"
@@ -120,37 +120,6 @@ std::string hex(std::uint64_t v) {
   return buf;
 }
 
-const PassAccess* read_slot(const PassDesc& p, const std::string& slot) {
-  for (const auto& a : p.reads)
-    if (a.slot == slot) return &a;
-  return nullptr;
-}
-
-const PassAccess* write_slot(const PassDesc& p, const std::string& slot) {
-  for (const auto& a : p.writes)
-    if (a.slot == slot) return &a;
-  return nullptr;
-}
-
-// Takes `pass` out of `g`: what read its output reads its colour input instead. False when it
-// has no colour input or output.
-bool take_out(GraphDesc& g, const std::string& pass) {
-  const auto it = std::find_if(g.passes.begin(), g.passes.end(), [&](const PassDesc& p) { return p.name == pass; });
-  if (it == g.passes.end()) return false;
-  const PassAccess* in = read_slot(*it, "color");
-  const PassAccess* out = write_slot(*it, "color");
-  if (!in || !out || in->prev) return false;
-  const std::string from = out->resource, to = in->resource;
-  g.passes.erase(it);
-  for (auto& p : g.passes)
-    for (auto& a : p.reads)
-      if (a.resource == from) a.resource = to, a.prev = false;
-  for (auto& o : g.outputs)
-    if (o == from) o = to;
-  if (auto* r = g.find_resource(from)) r->history = false;
-  return true;
-}
-
 std::string file_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
@@ -162,92 +131,8 @@ std::string file_text(const std::string& path) {
 
 Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool& usage) : reg_(reg), o_(o) {
   usage = false;
-  if (!o_.size.empty() && !parse_size(o_.size, size_)) {
-    diags.error({}, "--size takes WIDTHxHEIGHT, got '" + o_.size + "'", "for example --size 320x180");
-    usage = true;
-    return;
-  }
-  if (size_.width < 16 || size_.height < 16 || size_.width > 8192 || size_.height > 8192) {
-    diags.error({}, "--size must be 16x16 .. 8192x8192", "for example --size 320x180");
-    usage = true;
-    return;
-  }
-  if (o_.frames < 1 || o_.frames > 10000 || o_.warmup < 0 || o_.warmup >= o_.frames) {
-    diags.error({}, "--frames takes 2..10000 and must exceed the warm-up (" + std::to_string(o_.warmup) + ")",
-                "for example --frames 16");
-    usage = true;
-    return;
-  }
-  if (!(o_.camera_speed > 0) || o_.camera_speed > 100) {
-    diags.error({}, "--camera-speed takes a factor in (0, 100]", "for example --camera-speed 4");
-    usage = true;
-    return;
-  }
-  if (o_.time == TimeSource::model && !cost::find_gpu_model(o_.gpu)) {
-    diags.error({}, "--gpu " + o_.gpu + " is not a GPU the cost model knows", "one of " + cost::gpu_model_ids());
-    usage = true;
-    return;
-  }
-  auto g = yaml::load_graph_file(o_.graph_path, reg, diags);
-  if (!g) return;
-  base_ = std::move(*g);
-  for (const auto& s : o_.sets)
-    if (!apply_set(s, base_, reg_, diags, usage)) return;
-  if (!o_.sets.empty()) resolve_slot_layers(base_, reg_, diags, true);
-  if (diags.has_errors()) return;
-  output_ = o_.output.empty() ? (base_.outputs.empty() ? "" : base_.outputs.front()) : o_.output;
-  if (output_.empty() || !base_.find_resource(output_)) {
-    diags.error({o_.graph_path, 0, 0}, "the resource to score ('" + output_ + "') is not in the graph",
-                "name one with --output, or give the graph an output");
-    return;
-  }
-  if (std::find(base_.outputs.begin(), base_.outputs.end(), output_) == base_.outputs.end())
-    base_.outputs.push_back(output_);
-  {
-    CompileOptions co;
-    co.output_size = size_;
-    Diagnostics scratch;
-    const CompiledGraph pre = compile(base_, co, scratch);
-    if (scratch.has_errors()) {
-      diags.error({o_.graph_path, 0, 0}, "the graph does not compile:\n" + scratch.format(), "fix it with fg validate");
-      return;
-    }
-    for (const auto& r : pre.graph.resources)
-      if (r.name == output_) output_format_ = r.format;
-  }
-  if (output_format_ != Format::rgba8 && output_format_ != Format::rgba16f) {
-    diags.error({o_.graph_path, 0, 0},
-                "the scored resource '" + output_ + "' is " + std::string(to_string(output_format_)),
-                "score an rgba8 (display) or rgba16f (linear) resource with --output");
-    return;
-  }
-
-  // What the references need from the graph.
-  bool has_dof = false, has_taa = false, has_composite = false;
-  for (const auto& p : base_.passes) {
-    const PassType* t = reg.find(p.type);
-    const std::string family = t ? t->family : "";
-    if (p.type == "scene.lighting" && lit_.empty())
-      if (const auto* a = write_slot(p, "color")) lit_ = a->resource;
-    if (p.type == "scene.gbuffer") {
-      if (const auto* a = write_slot(p, "depth")) depth_ = a->resource;
-      if (const auto* a = write_slot(p, "normal")) normal_ = a->resource;
-    }
-    if (family == "dof" && lens_pass_.empty()) {
-      has_dof = true;
-      lens_pass_ = p.name;
-    }
-    if (family == "taa") has_taa = true;
-    if (family == "composite") {
-      has_composite = has_composite_ = true;
-      if (const auto* a = read_slot(p, "reflection")) reflection_ = a->resource;
-      if (const auto* a = read_slot(p, "normal")) normal_ = a->resource;
-      if (t)
-        if (const auto it = p.params.find("roughness_fade"); it != p.params.end())
-          if (const auto* v = std::get_if<ParamValue::Vec>(&it->second.value); v && v->size() == 2)
-            fade_end_ = (*v)[1];
-    }
-  }
+  if (!check_options(diags, usage) || !load_graph(diags, usage)) return;
+  find_roles();
   bool is_auto = false;
   for (const auto& r : o_.references) {
     std::string why;
@@ -258,11 +143,10 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
     }
   }
   if (is_auto) {
-    refs_.insert(refs_.begin(), ReferenceSpec{has_dof ? ReferenceSpec::Kind::lens : ReferenceSpec::Kind::ssaa, 64});
-    notes_.push_back(std::string("auto picked ") + (has_dof ? "lens:64 (the graph has depth of field)" : "ssaa:64") +
-                     (has_taa ? "; TAA is taken out of it" : ""));
+    refs_.insert(refs_.begin(), ReferenceSpec{has_lens_ ? ReferenceSpec::Kind::lens : ReferenceSpec::Kind::ssaa, 64});
+    notes_.push_back(std::string("auto picked ") + (has_lens_ ? "lens:64 (the graph has depth of field)" : "ssaa:64") +
+                     (has_temporal_ ? "; TAA is taken out of it" : ""));
   }
-
   // The scene and its camera paths.
   const bool is_file = o_.scene.ends_with(".gltf") || o_.scene.ends_with(".glb");
   auto sc = is_file ? scene::load_gltf(o_.scene, diags, {}) : scene::make_builtin_scene(o_.scene, diags);
@@ -274,25 +158,117 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
   for (const auto& x : o_.scene_options)
     if (!scene::parse_scene_option(x, so, diags)) usage = true;
   if (diags.has_errors() || !scene::apply_scene_options(*sc, so, diags)) return;
-  if (is_auto && has_composite && sc->mirror_plane && !reflection_.empty() && !depth_.empty() && !lit_.empty()) {
+  if (!check_references(*sc, is_auto, diags) || !load_cameras(*sc, diags, usage)) return;
+  if (o_.camera_speed != 1.0)
+    notes_.push_back("the camera paths run at " + std::to_string(o_.camera_speed).substr(0, 4) + "x their speed");
+  if (has_composite_ && !normal_.empty())
+    notes_.push_back("the output is scored where the composite adds no reflection (roughness >= " +
+                     std::to_string(fade_end_).substr(0, 4) + "): the references have no screen-space reflections");
+  if (!build_reference_graph(diags)) return;
+  make_identity();
+  ok_ = open_device(diags);
+}
+
+bool Session::check_options(Diagnostics& diags, bool& usage) {
+  if (!o_.size.empty() && !parse_size(o_.size, size_)) {
+    diags.error({}, "--size takes WIDTHxHEIGHT, got '" + o_.size + "'", "for example --size 320x180");
+    usage = true;
+    return false;
+  }
+  if (size_.width < 16 || size_.height < 16 || size_.width > 8192 || size_.height > 8192) {
+    diags.error({}, "--size must be 16x16 .. 8192x8192", "for example --size 320x180");
+    usage = true;
+    return false;
+  }
+  if (o_.frames < 1 || o_.frames > 10000 || o_.warmup < 0 || o_.warmup >= o_.frames) {
+    diags.error({}, "--frames takes 2..10000 and must exceed the warm-up (" + std::to_string(o_.warmup) + ")",
+                "for example --frames 16");
+    usage = true;
+    return false;
+  }
+  if (!(o_.camera_speed > 0) || o_.camera_speed > 100) {
+    diags.error({}, "--camera-speed takes a factor in (0, 100]", "for example --camera-speed 4");
+    usage = true;
+    return false;
+  }
+  if (o_.time == TimeSource::model && !cost::find_gpu_model(o_.gpu)) {
+    diags.error({}, "--gpu " + o_.gpu + " is not a GPU the cost model knows", "one of " + cost::gpu_model_ids());
+    usage = true;
+    return false;
+  }
+  return true;
+}
+
+bool Session::load_graph(Diagnostics& diags, bool& usage) {
+  auto g = yaml::load_graph_file(o_.graph_path, reg_, diags);
+  if (!g) return false;
+  base_ = std::move(*g);
+  for (const auto& s : o_.sets)
+    if (!apply_set(s, base_, reg_, diags, usage)) return false;
+  if (!o_.sets.empty()) resolve_slot_layers(base_, reg_, diags, true);
+  if (diags.has_errors()) return false;
+  output_ = o_.output.empty() ? (base_.outputs.empty() ? "" : base_.outputs.front()) : o_.output;
+  if (output_.empty() || !base_.find_resource(output_)) {
+    diags.error({o_.graph_path, 0, 0}, "the resource to score ('" + output_ + "') is not in the graph",
+                "name one with --output, or give the graph an output");
+    return false;
+  }
+  if (std::find(base_.outputs.begin(), base_.outputs.end(), output_) == base_.outputs.end())
+    base_.outputs.push_back(output_);
+  {
+    CompileOptions co;
+    co.output_size = size_;
+    Diagnostics scratch;
+    const CompiledGraph pre = compile(base_, co, scratch);
+    if (scratch.has_errors()) {
+      diags.error({o_.graph_path, 0, 0}, "the graph does not compile:\n" + scratch.format(), "fix it with fg validate");
+      return false;
+    }
+    for (const auto& r : pre.graph.resources)
+      if (r.name == output_) output_format_ = r.format;
+  }
+  if (output_format_ != Format::rgba8 && output_format_ != Format::rgba16f) {
+    diags.error({o_.graph_path, 0, 0},
+                "the scored resource '" + output_ + "' is " + std::string(to_string(output_format_)),
+                "score an rgba8 (display) or rgba16f (linear) resource with --output");
+    return false;
+  }
+  return true;
+}
+
+void Session::find_roles() {
+  const GraphRoles roles = graph_roles(base_, reg_);
+  lit_ = roles.scene_color;
+  depth_ = roles.scene_depth;
+  normal_ = roles.reflection_normal.empty() ? roles.scene_normal : roles.reflection_normal;
+  has_lens_ = roles.lens_pass != nullptr;
+  if (roles.lens_pass) lens_pass_ = roles.lens_pass->name;
+  has_temporal_ = roles.temporal;
+  has_composite_ = roles.reflection_pass != nullptr;
+  reflection_ = roles.reflection;
+  if (roles.fade_end) fade_end_ = *roles.fade_end;
+}
+
+bool Session::check_references(const scene::Scene& sc, bool is_auto, Diagnostics& diags) {
+  if (is_auto && has_composite_ && sc.mirror_plane && !reflection_.empty() && !depth_.empty() && !lit_.empty()) {
     refs_.push_back({ReferenceSpec::Kind::mirror, 1});
     notes_.push_back("auto added mirror: the reflection term '" + reflection_ + "' against the planar mirror");
   }
   for (const auto& r : refs_) {
-    if (r.kind == ReferenceSpec::Kind::lens && !has_dof) {
+    if (r.kind == ReferenceSpec::Kind::lens && !has_lens_) {
       diags.error({o_.graph_path, 0, 0}, "--reference lens:N takes its lens from a depth-of-field pass, and the graph "
                                          "has none", "use ssaa:N");
-      return;
+      return false;
     }
     if (r.kind == ReferenceSpec::Kind::mirror &&
-        (reflection_.empty() || depth_.empty() || lit_.empty() || !sc->mirror_plane)) {
+        (reflection_.empty() || depth_.empty() || lit_.empty() || !sc.mirror_plane)) {
       diags.error({o_.graph_path, 0, 0},
-                  "--reference mirror needs a composite pass with a reflection input, a scene.gbuffer pass and a "
-                  "scene with a mirror plane",
+                  "--reference mirror needs a reflection composite with a reflection input, a pass making the "
+                  "scene's depth and lit colour, and a scene with a mirror plane",
                   "the room has one (its floor)");
-      return;
+      return false;
     }
-    if (r.kind == ReferenceSpec::Kind::ssaa && has_dof)
+    if (r.kind == ReferenceSpec::Kind::ssaa && has_lens_)
       notes_.push_back("ssaa on a graph with depth of field: the reference is a pinhole, so the blur counts as "
                        "error; lens:N is the ground truth of both");
     if (r.kind == ReferenceSpec::Kind::mirror)
@@ -301,28 +277,29 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
           std::to_string(kCoveredConfidence).substr(0, 3) +
           "; covered PSNR and FLIP: the reflection divided by its confidence on those pixels");
   }
+  return true;
+}
+
+bool Session::load_cameras(const scene::Scene& sc, Diagnostics& diags, bool& usage) {
   std::vector<std::string> cams = o_.cameras;
-  if (cams.empty()) cams.push_back(sc->default_camera_path);
+  if (cams.empty()) cams.push_back(sc.default_camera_path);
   for (const auto& name : cams) {
-    auto path = scene::camera_path(name, *sc, diags);
+    auto path = scene::camera_path(name, sc, diags);
     if (!path) {
       usage = true;
-      return;
+      return false;
     }
     auto c = std::make_unique<Camera>();
-    c->rt.scene = *sc;
+    c->rt.scene = sc;
     c->rt.path = path->at_speed(static_cast<float>(o_.camera_speed));
     c->moving = path->kind != scene::CameraPath::Kind::fixed;
     cams_.push_back(std::move(c));
     camera_names_.push_back(name);
   }
-  if (o_.camera_speed != 1.0)
-    notes_.push_back("the camera paths run at " + std::to_string(o_.camera_speed).substr(0, 4) + "x their speed");
-  if (has_composite && !normal_.empty())
-    notes_.push_back("the output is scored where the composite adds no reflection (roughness >= " +
-                     std::to_string(fade_end_).substr(0, 4) + "): the references have no screen-space reflections");
-  if (!build_reference_graph(diags)) return;
+  return true;
+}
 
+void Session::make_identity() {
   std::ostringstream id;
   id << "graph " << hex(fnv1a(file_text(o_.graph_path))) << "\nscene " << o_.scene;
   for (const auto& x : o_.scene_options) id << " " << x;
@@ -336,6 +313,9 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
   for (const auto& r : refs_) id << " " << r.name();
   identity_ = id.str();
 
+}
+
+bool Session::open_device(Diagnostics& diags) {
   try {
     vk::ContextOptions vo;
     vo.validation = o_.validate;
@@ -356,14 +336,14 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
           *ctx_, fg::bench::copy_graph(true, Format::rgba16f, size_, *copy_lib_), *copy_lib_, go, cd);
       if (!copy_graph_->ok()) {
         diags.error({}, "the copy does not build: " + cd.format(), "");
-        return;
+        return false;
       }
     }
   } catch (const vk::Error& e) {
     diags.error({}, std::string("the device: ") + e.what(), "check `vulkaninfo --summary`");
-    return;
+    return false;
   }
-  ok_ = true;
+  return true;
 }
 
 Session::~Session() {
@@ -405,32 +385,11 @@ double Session::time_copy() {
 }
 
 bool Session::build_reference_graph(Diagnostics& diags) {
+  // Estimators out (their types' roles say what replaces them): TAA (supersampling), depth of
+  // field (the lens) and the reflection composite (its reflection chain is culled with it).
   ref_graph_ = base_;
   ref_output_ = output_;
-  // Estimators out: TAA (supersampling replaces it), depth of field (the lens), and the composite
-  // of reflections (its reflection chain is culled with it).
-  for (bool again = true; again;) {
-    again = false;
-    for (const auto& p : ref_graph_.passes) {
-      const PassType* t = reg_.find(p.type);
-      const std::string family = t ? t->family : "";
-      if (family != "taa" && family != "dof" && family != "composite") continue;
-      const PassAccess* out = write_slot(p, "color");
-      const PassAccess* in = read_slot(p, "color");
-      const std::string from = out ? out->resource : "", to = in ? in->resource : "";
-      const std::string name = p.name;
-      const SourceLoc loc = p.loc;
-      if (!take_out(ref_graph_, name)) {
-        diags.error(loc, "the reference cannot take pass '" + name + "' out: it has no colour input to forward",
-                    "score a resource before it with --output");
-        return false;
-      }
-      if (ref_output_ == from) ref_output_ = to;
-      again = true;
-      break;
-    }
-  }
-  return true;
+  return take_out_estimators(ref_graph_, reg_, ref_output_, diags);
 }
 
 bool check_setting(const GraphDesc& graph, const Registry& reg, const Setting& s, Diagnostics& diags) {
@@ -497,21 +456,12 @@ const io::Image* Session::reference(const ReferenceSpec& spec, std::size_t camer
   auto& rt = cams_[camera]->rt;
   std::optional<io::Image> img;
   if (spec.kind == ReferenceSpec::Kind::ssaa) {
-    img = passes::render_reference(*ctx_, ref_graph_, ref_output_, rt, frame, spec.samples, size_, diags);
+    img = truth::render_reference(*ctx_, *lib_, ref_graph_, ref_output_, rt, frame, spec.samples, size_, diags);
   } else if (spec.kind == ReferenceSpec::Kind::lens) {
-    const PassDesc* dof = nullptr;
-    for (const auto& p : base_.passes)
-      if (p.name == lens_pass_) dof = &p;
-    const PassType* t = dof ? reg_.find(dof->type) : nullptr;
-    if (!t) return nullptr;
-    passes::ThinLens lens;
-    try {
-      lens = passes::thin_lens(Params(*t, dof->name, dof->params));
-    } catch (const SchemaError& e) {
-      diags.error(dof->loc, std::string("the lens reference: ") + e.what(), "");
-      return nullptr;
-    }
-    img = passes::render_lens_reference(*ctx_, ref_graph_, ref_output_, rt, frame, spec.samples, size_, lens, diags);
+    const auto lens = graph_lens(graph_roles(base_, reg_), diags);
+    if (!lens) return nullptr;
+    img = truth::render_lens_reference(*ctx_, *lib_, ref_graph_, ref_output_, rt, frame, spec.samples, size_, *lens,
+                                       diags);
   }
   if (!img) return nullptr;
   ++rendered_;
@@ -535,7 +485,7 @@ const std::pair<io::Image, std::vector<std::uint8_t>>* Session::mirror(std::size
   auto it = mirror_refs_.find(key);
   if (it == mirror_refs_.end()) {
     if (stopped()) return nullptr;
-    auto mr = passes::render_mirror_reference(*ctx_, base_, lit_, cam.rt, frame, size_, diags);
+    auto mr = truth::render_mirror_reference(*ctx_, *lib_, base_, lit_, cam.rt, frame, size_, diags);
     if (!mr) return nullptr;
     ++rendered_;
     it = mirror_refs_.emplace(key, std::move(*mr)).first;
@@ -563,7 +513,7 @@ bool Session::prepare_references(Diagnostics& diags) {
         if (spec.kind == ReferenceSpec::Kind::mirror) {
           const std::string key = ref_key(spec, c, f);
           if (!mirror_refs_.count(key) && !mirror_cache_.count(key)) {
-            auto mr = passes::render_mirror_reference(*ctx_, base_, lit_, cams_[c]->rt, f, size_, diags);
+            auto mr = truth::render_mirror_reference(*ctx_, *lib_, base_, lit_, cams_[c]->rt, f, size_, diags);
             if (!mr) return false;
             ++rendered_;
             mirror_refs_.emplace(key, std::move(*mr));

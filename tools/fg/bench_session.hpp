@@ -43,7 +43,7 @@
 #include "framegraph/io/image.hpp"
 #include "framegraph/registry/registry.hpp"
 #include "framegraph/scene/runtime.hpp"
-#include "passes/scene/reference.hpp"
+#include "framegraph/truth/reference.hpp"
 
 namespace fg::vk {
 class Context;
@@ -216,6 +216,14 @@ class Session {
   const io::Image* reference(const ReferenceSpec& spec, std::size_t camera, std::uint64_t frame, Diagnostics& diags);
   const std::pair<io::Image, std::vector<std::uint8_t>>* mirror(std::size_t camera, std::uint64_t frame,
                                                                 const std::vector<float>& depth, Diagnostics& diags);
+  // The constructor's steps.
+  bool check_options(Diagnostics& diags, bool& usage);
+  bool load_graph(Diagnostics& diags, bool& usage);
+  void find_roles();
+  bool check_references(const scene::Scene& sc, bool is_auto, Diagnostics& diags);
+  bool load_cameras(const scene::Scene& sc, Diagnostics& diags, bool& usage);
+  void make_identity();
+  bool open_device(Diagnostics& diags);
   bool build_reference_graph(Diagnostics& diags);
   void choose_crop(const io::Image& err, std::size_t camera);
   bool stopped() const { return o_.stop && o_.stop->load(); }
@@ -227,9 +235,11 @@ class Session {
   GraphDesc base_;      ///< the graph as written, --set applied
   GraphDesc ref_graph_; ///< estimators taken out
   std::string output_, ref_output_, reflection_, normal_, depth_, lit_, lens_pass_;
-  bool has_composite_ = false;
+  bool has_composite_ = false;  ///< a reflection composite (PassRoles::reflection)
+  bool has_lens_ = false;       ///< a pass with a lens
+  bool has_temporal_ = false;   ///< a pass that accumulates over frames
   Format output_format_ = Format::rgba8;
-  double fade_end_ = 0.6;  ///< the composite's roughness_fade end
+  double fade_end_ = 0.6;  ///< where the composite's roughness fade ends
   Extent2D size_{320, 180};
   double copy_ms_ = 0;
   std::vector<ReferenceSpec> refs_;
@@ -243,7 +253,7 @@ class Session {
   std::string identity_, identity_graph_;
   std::vector<std::string> notes_;
   std::map<std::string, io::Image> cache_;
-  std::map<std::string, passes::MirrorReference> mirror_refs_;                           // rendered, mask not yet made
+  std::map<std::string, truth::MirrorReference> mirror_refs_;                           // rendered, mask not yet made
   std::map<std::string, std::pair<io::Image, std::vector<std::uint8_t>>> mirror_cache_;  // truth and mask
   int rendered_ = 0, cached_hits_ = 0;
 };

@@ -18,15 +18,16 @@
 #include "framegraph/io/image.hpp"
 #include "framegraph/reload/live_graph.hpp"
 #include "framegraph/registry/params.hpp"
+#include "framegraph/registry/roles.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/gltf_loader.hpp"
 #include "framegraph/scene/raycast.hpp"
 #include "framegraph/scene/runtime.hpp"
+#include "framegraph/truth/reference.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/plugin_host.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
-#include "passes/scene/reference.hpp"
 #include "passes/vk_builtin.hpp"
 #include "tools/fg/commands.hpp"
 
@@ -136,13 +137,13 @@ bool write_resource(const vk::Readback& r, const std::string& dir, const std::st
 }
 
 // `--reference ssaa:N[:RESOURCE]`, `lens:N[:RESOURCE]` or `mirror[:RESOURCE]`; RESOURCE defaults
-// to scene.lighting's output.
+// to the scene's lit colour (the pass whose type's roles.scene_color it is).
 struct Reference {
   enum class Kind { none, ssaa, lens, mirror } kind = Kind::none;
   int samples = 0;
   std::string resource;
-  std::string depth;      ///< mirror: the G-buffer's depth resource
-  passes::ThinLens lens;  ///< lens: the graph's depth-of-field pass's
+  std::string depth;     ///< mirror: the scene's depth resource
+  scene::ThinLens lens;  ///< lens: the lens of the graph's pass with a lens role
   std::string lens_pass;
 };
 
@@ -165,35 +166,27 @@ int parse_reference(const std::string& r, const GraphDesc& g, const Registry& re
     std::cerr << "fg: --reference takes ssaa:N[:RESOURCE], lens:N[:RESOURCE] or mirror[:RESOURCE], got '" << r << "'\n";
     return kExitUsage;
   }
+  const GraphRoles roles = graph_roles(g, reg);
   if (out.kind == Reference::Kind::lens) {
     // The lens is the graph's depth-of-field pass's, so the reference and the pass agree.
-    for (const auto& p : g.passes) {
-      if (p.type.str().rfind("dof.", 0) != 0 || !out.lens_pass.empty()) continue;
-      const PassType* type = reg.find(p.type);
-      if (!type) continue;
-      try {
-        out.lens = passes::thin_lens(Params(*type, p.name, p.params));
-        out.lens_pass = p.name;
-      } catch (const SchemaError& e) {
-        std::cerr << "fg: --reference lens: " << e.what() << "\n";
-        return kExitInvalid;
-      }
-    }
-    if (out.lens_pass.empty()) {
-      std::cerr << "fg: --reference lens:N takes its lens from the graph's depth-of-field pass (dof.gather or "
-                   "dof.naive), and the graph has none\n";
+    if (!roles.lens_pass) {
+      std::cerr << "fg: --reference lens:N takes its lens from the graph's depth-of-field pass (a type with a lens "
+                   "role), and the graph has none\n";
       return kExitInvalid;
     }
+    Diagnostics d;
+    const auto l = graph_lens(roles, d);
+    if (!l) {
+      std::cerr << "fg: --reference lens:\n" << d.format();
+      return kExitInvalid;
+    }
+    out.lens = *l;
+    out.lens_pass = roles.lens_pass->name;
   }
-  for (const auto& p : g.passes) {
-    if (p.type == "scene.lighting" && !p.writes.empty() && out.resource.empty())
-      out.resource = p.writes.front().resource;
-    if (p.type == "scene.gbuffer")
-      for (const auto& a : p.writes)
-        if (a.slot == "depth") out.depth = a.resource;
-  }
+  if (out.resource.empty()) out.resource = roles.scene_color;
+  out.depth = roles.scene_depth;
   if (out.resource.empty() || !g.find_resource(out.resource)) {
-    std::cerr << "fg: --reference needs a resource to render: the graph has no scene.lighting pass, or '"
+    std::cerr << "fg: --reference needs a resource to render: no pass of the graph makes the scene's lit colour, or '"
               << out.resource << "' is not a resource; name one after a colon\n";
     return kExitInvalid;
   }
@@ -233,13 +226,24 @@ bool load_plugins(vk::PluginHost& host, Registry& reg, const std::vector<std::st
   return true;
 }
 
-int run_graph(const RunArgs& args, const Registry& reg) {
-  Diagnostics diags;
+namespace {
+
+// The graph as the run renders it: loaded, `--set` applied, `--dump`ed resources and what the
+// reference compares with made outputs, so their memory survives the frame.
+struct RunGraph {
   CompileOptions copts;
+  GraphDesc graph;
+  Reference ref;
+  std::vector<std::string> kept_only;  ///< outputs added for the reference, not written as images
+  bool usage = false;                  ///< an error in the options' form (exit 2), not in the graph
+};
+
+// Reads the options and the graph into `out`; kExitOk, or the exit code with the errors on stderr.
+int prepare_graph(const RunArgs& args, const Registry& reg, RunGraph& out, Diagnostics& diags) {
   if (!args.size.empty()) {
     Extent2D e;
     if (!size_option(args.size, e, "1280x720")) return kExitUsage;
-    copts.output_size = e;
+    out.copts.output_size = e;
   }
   if (args.frames < 1 || args.frames > 100000) {
     std::cerr << "fg: --frames takes 1..100000 (got " << args.frames << ")\n";
@@ -250,255 +254,303 @@ int run_graph(const RunArgs& args, const Registry& reg) {
     std::cerr << diags.format() << args.graph << ": " << diags.error_count() << " error(s)\n";
     return kExitInvalid;
   }
-  bool usage = false;
-  for (const auto& s : args.sets) apply_set(s, *graph, reg, diags, usage);
-  if (!args.sets.empty()) resolve_slot_layers(*graph, reg, diags, true);  // a layer count may follow a param set here
-  // Dumped resources become outputs so their memory survives the frame.
+  out.graph = std::move(*graph);
+  GraphDesc& g = out.graph;
+  for (const auto& s : args.sets) apply_set(s, g, reg, diags, out.usage);
+  if (!args.sets.empty()) resolve_slot_layers(g, reg, diags, true);  // a layer count may follow a param set here
   for (const auto& d : args.dumps) {
-    if (!graph->find_resource(d)) {
+    if (!g.find_resource(d)) {
       std::vector<std::string> names;
-      for (const auto& r : graph->resources) names.push_back(r.name);
+      for (const auto& r : g.resources) names.push_back(r.name);
       diags.error({}, "--dump names unknown resource '" + d + "'", suggest(d, names, "resources"));
-    } else if (std::find(graph->outputs.begin(), graph->outputs.end(), d) == graph->outputs.end()) {
-      graph->outputs.push_back(d);
+    } else if (std::find(g.outputs.begin(), g.outputs.end(), d) == g.outputs.end()) {
+      g.outputs.push_back(d);
     }
   }
-
-  Reference ref;
   if (!args.reference.empty())
-    if (const int rc = parse_reference(args.reference, *graph, reg, ref); rc != kExitOk) return rc;
+    if (const int rc = parse_reference(args.reference, g, reg, out.ref); rc != kExitOk) return rc;
   // The mirror reference's mask compares with this frame's depth: keep it alive to the end.
-  std::vector<std::string> kept_only;  // outputs added for the reference, not written as images
-  if (ref.kind == Reference::Kind::mirror && !ref.depth.empty() &&
-      std::find(graph->outputs.begin(), graph->outputs.end(), ref.depth) == graph->outputs.end()) {
-    graph->outputs.push_back(ref.depth);
-    kept_only.push_back(ref.depth);
+  if (out.ref.kind == Reference::Kind::mirror && !out.ref.depth.empty() &&
+      std::find(g.outputs.begin(), g.outputs.end(), out.ref.depth) == g.outputs.end()) {
+    g.outputs.push_back(out.ref.depth);
+    out.kept_only.push_back(out.ref.depth);
   }
+  return kExitOk;
+}
 
-  scene::Runtime rt;
-  load_runtime(args.scene, args.scene_root, args.scene_options, args.camera, rt, diags, usage);
-  if (diags.has_errors()) {
-    std::cerr << diags.format();
-    return usage ? kExitUsage : kExitInvalid;
-  }
-
+// Refuses what could not be written before any device work, not after the frames: the CPU
+// compile gives every output's extent (its errors, if any, GpuGraph reports later).
+bool outputs_writable(const RunArgs& args, const RunGraph& rg) {
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
   if (ec || !std::filesystem::is_directory(args.out)) {
     std::cerr << "fg: cannot create the output directory '" << args.out << "': " << ec.message() << "\n";
+    return false;
+  }
+  Diagnostics scratch, unwritable;
+  const CompiledGraph pre = compile(rg.graph, rg.copts, scratch);
+  for (const auto& r : pre.graph.resources) {
+    if (scratch.has_errors() || !r.output || !is_ldr(r.format)) continue;
+    if (std::find(rg.kept_only.begin(), rg.kept_only.end(), r.name) != rg.kept_only.end()) continue;
+    if (const auto why = io::png_shape_problem(r.extent.width, r.extent.height, 4); !why.empty())
+      unwritable.error({args.out + "/" + r.name + ".png", 0, 0}, "output '" + r.name + "': " + why,
+                       "render it smaller with --size, or make the output a floating-point format (written as EXR)");
+  }
+  std::cerr << unwritable.format();
+  return !unwritable.has_errors();
+}
+
+// The graph on the device: fixed, or live under --watch (between frames an edit is loaded and
+// swapped in, history carried over; a bad one is reported while the last good graph renders).
+struct DeviceGraph {
+  std::unique_ptr<reload::LiveGraph> live;
+  std::unique_ptr<vk::GpuGraph> fixed;
+  vk::GpuGraph& get() { return live ? live->graph() : *fixed; }
+  bool ok() const { return live ? live->ok() : fixed->ok(); }
+};
+
+DeviceGraph build_device_graph(vk::Context& ctx, const RunArgs& args, const Registry& reg, const vk::PassLibrary& lib,
+                               const vk::GpuGraphOptions& go, const RunGraph& rg, Diagnostics& diags) {
+  DeviceGraph dg;
+  if (!args.watch) {
+    dg.fixed = std::make_unique<vk::GpuGraph>(ctx, rg.graph, lib, go, diags);
+    return dg;
+  }
+  auto edit = [&args, &reg, kept = rg.kept_only](GraphDesc& g, Diagnostics& d) {
+    bool u = false;
+    for (const auto& s : args.sets)
+      if (!apply_set(s, g, reg, d, u)) return false;
+    if (!args.sets.empty()) resolve_slot_layers(g, reg, d, true);
+    for (const auto* extras : {&args.dumps, &kept})
+      for (const auto& extra : *extras)
+        if (g.find_resource(extra) && std::find(g.outputs.begin(), g.outputs.end(), extra) == g.outputs.end())
+          g.outputs.push_back(extra);
+    return !d.has_errors();
+  };
+  dg.live = std::make_unique<reload::LiveGraph>(ctx, args.graph, reg, lib, go, diags, edit);
+  reload::ShaderWatcher::Options so;
+  so.to = args.shader_source;
+  dg.live->watch_shaders(so);
+  return dg;
+}
+
+// Between frames under --watch: an edit of the graph or a shader is swapped in, at most every
+// 100 ms (not a stat of every shader per frame).
+void poll_edits(const RunArgs& args, reload::LiveGraph& live, int frame,
+                std::chrono::steady_clock::time_point& last_poll) {
+  if (frame == 0 || std::chrono::steady_clock::now() - last_poll < std::chrono::milliseconds(100)) return;
+  last_poll = std::chrono::steady_clock::now();
+  Diagnostics rd;
+  std::vector<std::string> carried;
+  const auto r = live.poll(rd, &carried);
+  if (r == reload::LiveGraph::Result::reloaded) {
+    std::string names;
+    for (const auto& c : carried) names += (names.empty() ? "" : ", ") + c;
+    std::cerr << "\nreloaded " << args.graph << " at frame " << frame
+              << " (history carried: " << (names.empty() ? std::string("none") : names) << ")\n"
+              << std::flush;
+  } else if (r == reload::LiveGraph::Result::failed) {
+    std::cerr << "\n" << rd.format() << "fg: the edit does not build; keeping the last good graph (fix the file to reload)\n"
+              << std::flush;
+  }
+}
+
+// Renders the frames (until Ctrl-C under --watch); each frame's per-pass GPU milliseconds.
+nlohmann::ordered_json render_frames(vk::Runner& runner, const RunArgs& args, DeviceGraph& dg, int& rendered) {
+  nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+  static std::atomic<bool> stop{false};
+  if (args.watch) {
+    std::signal(SIGINT, [](int) { stop.store(true); });
+    std::cerr << "watching " << args.graph << " for changes; Ctrl-C stops and writes the last frame\n";
+  }
+  rendered = 0;
+  auto last_poll = std::chrono::steady_clock::now();
+  for (int f = 0; f < args.frames && !stop.load(); ++f) {
+    if (dg.live) poll_edits(args, *dg.live, f, last_poll);
+    vk::GpuGraph& gpu = dg.get();
+    const auto& plan = gpu.plan();
+    runner.run_frame(gpu, static_cast<std::uint64_t>(f));
+    ++rendered;
+    const auto ms = gpu.pass_milliseconds();
+    nlohmann::ordered_json per;
+    for (std::size_t i = 0; i < ms.size(); ++i) per[plan.graph.passes[static_cast<std::size_t>(plan.order[i])].name] = ms[i];
+    frames.push_back(per);
+    if (!args.watch && args.frames >= 8 && ((f + 1) % std::max(1, args.frames / 8) == 0 || f + 1 == args.frames))
+      std::cerr << "\rframe " << (f + 1) << "/" << args.frames << std::flush;
+  }
+  if (!args.watch && args.frames >= 8) std::cerr << "\n";
+  return frames;
+}
+
+// The mirror reference and its mask (the plane's pixels whose reflected point is on screen and
+// visible) into the staging folder.
+bool write_mirror_reference(vk::Context& ctx, const vk::PassLibrary& lib, const RunGraph& rg, scene::Runtime& rt,
+                            vk::GpuGraph& gpu, std::uint64_t last, const std::string& path, const Staging& stage,
+                            std::vector<std::string>& written, nlohmann::ordered_json& report, Diagnostics& diags) {
+  const scene::FrameCamera main = rt.drawn.cur;
+  const Extent2D size = gpu.plan().graph.output_size;
+  auto m = truth::render_mirror_reference(ctx, lib, rg.graph, rg.ref.resource, rt, last, size, diags);
+  const auto depth = m ? gpu.read(rg.ref.depth, last) : std::nullopt;
+  if (!m || !depth) return false;
+  std::vector<float> z(depth->bytes.size() / 4);
+  std::memcpy(z.data(), depth->bytes.data(), depth->bytes.size());
+  const auto mask = scene::mirror_mask(z, main, m->depth, m->camera, *rt.scene.mirror_plane, depth->extent);
+  io::Image8 mask_img{depth->extent.width, depth->extent.height, 1, std::vector<std::uint8_t>(mask.size())};
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) count += mask[i], mask_img.pixels[i] = mask[i] ? 255 : 0;
+  const std::string mask_path = stage.dir() + "/reference_mask.png";
+  if (!io::write_exr(path, m->color, diags) || !io::write_png(mask_path, mask_img, diags)) return false;
+  written.push_back(mask_path);
+  report = {{"method", "mirror"},
+            {"resource", rg.ref.resource},
+            {"masked_pixels", count},
+            {"mask", "mirror-plane pixels whose reflected point is on screen and visible"}};
+  return true;
+}
+
+// `--reference`'s image into the staging folder, and its entry of the report.
+bool write_reference(vk::Context& ctx, const vk::PassLibrary& lib, const RunGraph& rg, scene::Runtime& rt,
+                     vk::GpuGraph& gpu, std::uint64_t last, const Staging& stage, std::vector<std::string>& written,
+                     nlohmann::ordered_json& report, Diagnostics& diags) {
+  const Reference& ref = rg.ref;
+  const std::string path = stage.dir() + "/reference.exr";
+  const Extent2D size = gpu.plan().graph.output_size;
+  bool ok = true;
+  if (ref.kind == Reference::Kind::ssaa) {
+    auto img = truth::render_reference(ctx, lib, rg.graph, ref.resource, rt, last, ref.samples, size, diags);
+    ok = img && io::write_exr(path, *img, diags);
+    report = {{"method", "ssaa"},
+              {"samples", ref.samples},
+              {"resource", ref.resource},
+              {"filter", "box, stratified grid over the pixel"}};
+  } else if (ref.kind == Reference::Kind::lens) {
+    auto img = truth::render_lens_reference(ctx, lib, rg.graph, ref.resource, rt, last, ref.samples, size, ref.lens, diags);
+    ok = img && io::write_exr(path, *img, diags);
+    const int n = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(ref.samples))));
+    report = {{"method", "lens"},
+              {"samples", n * n},
+              {"resource", ref.resource},
+              {"lens_of_pass", ref.lens_pass},
+              {"focus_distance_m", ref.lens.focus_m},
+              {"f_number", ref.lens.f_number},
+              {"focal_length_mm", ref.lens.focal_m * 1000.0},
+              {"sensor_width_mm", ref.lens.sensor_m * 1000.0},
+              {"coc_at_infinity_px", ref.lens.coc_scale_px(size.width)},
+              {"sampling", "aperture disc stratified (concentric map), Halton pixel jitter; CoC not clamped"}};
+  } else {
+    ok = write_mirror_reference(ctx, lib, rg, rt, gpu, last, path, stage, written, report, diags);
+  }
+  if (ok) written.push_back(path);
+  return ok;
+}
+
+nlohmann::ordered_json run_report(const RunArgs& args, vk::Context& ctx, const scene::Runtime& rt, DeviceGraph& dg,
+                                  int rendered, nlohmann::ordered_json frames, const std::vector<std::string>& images,
+                                  const nlohmann::ordered_json& ref_report) {
+  vk::GpuGraph& gpu = dg.get();
+  const auto& plan = gpu.plan();
+  const auto counts = ctx.validation_counts();
+  nlohmann::ordered_json report;
+  report["device"] = ctx.device_name();
+  report["graph"] = args.graph;
+  report["scene"] = args.scene;
+  report["camera"] = rt.path.name;
+  report["size"] = {plan.graph.output_size.width, plan.graph.output_size.height};
+  report["frames"] = rendered;
+  if (dg.live) report["reloads"] = dg.live->reloads();
+  report["bypassed"] = gpu.bypassed();
+  nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
+  for (const auto& sp : gpu.skipped()) skipped.push_back({{"pass", sp.pass}, {"reason", sp.reason}});
+  report["skipped"] = skipped;
+  report["gpu_ms"] = std::move(frames);
+  report["memory"] = {{"unaliased_bytes", plan.memory.unaliased_bytes},
+                      {"aliased_bytes", plan.memory.aliased_bytes},
+                      {"peak_live_bytes", plan.memory.peak_live_bytes},
+                      {"allocated_bytes", gpu.allocated_bytes()}};
+  report["validation"] = {
+      {"enabled", ctx.validation_enabled()}, {"errors", counts.errors}, {"warnings", counts.warnings}};
+  report["images"] = images;
+  if (!ref_report.empty()) report["reference"] = ref_report;
+  return report;
+}
+
+// Renders on the device and writes every output, the reference and the report together.
+int render_and_write(const RunArgs& args, const Registry& reg, RunGraph& rg, scene::Runtime& rt, Diagnostics& diags) {
+  vk::ContextOptions vo;
+  vo.validation = args.validate;
+  vo.device = args.device;
+  vk::Context ctx(vo);
+  auto lib = passes::builtin_pass_library();
+  if (args.plugins) args.plugins->add_to(lib);
+  vk::GpuGraphOptions go;
+  go.compile = rg.copts;
+  go.user = &rt;
+  go.allow_bypass = args.allow_bypass;
+  if (!args.no_skip) go.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
+  DeviceGraph dg = build_device_graph(ctx, args, reg, lib, go, rg, diags);
+  std::cerr << diags.format();
+  if (!dg.ok()) {
+    std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
     return kExitInvalid;
   }
-
-  // Refuse what could not be written before any device work, not after the frames: the CPU
-  // compile gives every output's extent (its errors, if any, GpuGraph reports below).
-  {
-    Diagnostics scratch, unwritable;
-    const CompiledGraph pre = compile(*graph, copts, scratch);
-    for (const auto& r : pre.graph.resources) {
-      if (scratch.has_errors() || !r.output || !is_ldr(r.format)) continue;
-      if (std::find(kept_only.begin(), kept_only.end(), r.name) != kept_only.end()) continue;
-      if (const auto why = io::png_shape_problem(r.extent.width, r.extent.height, 4); !why.empty())
-        unwritable.error({args.out + "/" + r.name + ".png", 0, 0}, "output '" + r.name + "': " + why,
-                         "render it smaller with --size, or make the output a floating-point format (written as EXR)");
-    }
-    if (unwritable.has_errors()) {
-      std::cerr << unwritable.format();
-      return kExitInvalid;
-    }
+  for (const auto& sp : dg.get().skipped()) spdlog::info("skipped pass '{}': {}", sp.pass, sp.reason);
+  vk::Runner runner(ctx);
+  int rendered = 0;
+  nlohmann::ordered_json frames = render_frames(runner, args, dg, rendered);
+  if (dg.live) rg.graph = dg.live->desc();
+  vk::GpuGraph& gpu = dg.get();
+  const auto last = static_cast<std::uint64_t>(rendered - 1);
+  Staging stage(args.out);
+  std::vector<std::string> written;  // staged paths
+  bool ok = true;
+  for (const auto& name : rg.graph.outputs) {
+    if (std::find(rg.kept_only.begin(), rg.kept_only.end(), name) != rg.kept_only.end()) continue;
+    auto r = gpu.read(name, last);
+    if (!r) continue;
+    const bool dumped = std::find(args.dumps.begin(), args.dumps.end(), name) != args.dumps.end();
+    ok = write_resource(*r, stage.dir(), name, dumped, written, diags) && ok;
   }
+  nlohmann::ordered_json ref_report;
+  if (rg.ref.kind != Reference::Kind::none)
+    ok = write_reference(ctx, lib, rg, rt, gpu, last, stage, written, ref_report, diags) && ok;
+  std::vector<std::string> images;
+  for (const auto& w : written) images.push_back(stage.final_path(w));
+  const auto report = run_report(args, ctx, rt, dg, rendered, std::move(frames), images, ref_report);
+  const std::string staged_report = stage.dir() + "/report.json";
+  ok = ok &&
+       io::write_text_file(staged_report, report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
+                           diags) &&
+       stage.commit(written, staged_report, diags);
+  std::cerr << diags.format();
+  if (!ok) {
+    std::cerr << "fg: nothing was written to " << args.out << "\n";
+    return kExitInvalid;
+  }
+  std::cout << "rendered " << rendered << " frame(s) of " << args.graph << " on " << ctx.device_name() << "\n";
+  for (const auto& w : images) std::cout << "  " << w << "\n";
+  std::cout << "  " << args.out << "/report.json\n";
+  if (const auto errors = ctx.validation_counts().errors; errors > 0) {
+    std::cerr << "fg: " << errors << " validation error(s)\n";
+    return kExitInvalid;
+  }
+  return kExitOk;
+}
 
+}  // namespace
+
+int run_graph(const RunArgs& args, const Registry& reg) {
+  Diagnostics diags;
+  RunGraph rg;
+  if (const int rc = prepare_graph(args, reg, rg, diags); rc != kExitOk) return rc;
+  scene::Runtime rt;
+  load_runtime(args.scene, args.scene_root, args.scene_options, args.camera, rt, diags, rg.usage);
+  if (diags.has_errors()) {
+    std::cerr << diags.format();
+    return rg.usage ? kExitUsage : kExitInvalid;
+  }
+  if (!outputs_writable(args, rg)) return kExitInvalid;
   try {
-    vk::ContextOptions vo;
-    vo.validation = args.validate;
-    vo.device = args.device;
-    vk::Context ctx(vo);
-    auto lib = passes::builtin_pass_library();
-    if (args.plugins) args.plugins->add_to(lib);
-    vk::GpuGraphOptions go;
-    go.compile = copts;
-    go.user = &rt;
-    go.allow_bypass = args.allow_bypass;
-    if (!args.no_skip) go.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
-    // --watch keeps the file live: between frames an edit is loaded and swapped in (history
-    // carried over), a bad one reported while the last good graph keeps rendering.
-    std::unique_ptr<reload::LiveGraph> live;
-    std::unique_ptr<vk::GpuGraph> fixed;
-    if (args.watch) {
-      auto edit = [&](GraphDesc& g, Diagnostics& d) {
-        bool u = false;
-        for (const auto& s : args.sets)
-          if (!apply_set(s, g, reg, d, u)) return false;
-        if (!args.sets.empty()) resolve_slot_layers(g, reg, d, true);
-        for (const auto& extra : args.dumps)
-          if (g.find_resource(extra) && std::find(g.outputs.begin(), g.outputs.end(), extra) == g.outputs.end())
-            g.outputs.push_back(extra);
-        for (const auto& extra : kept_only)
-          if (g.find_resource(extra) && std::find(g.outputs.begin(), g.outputs.end(), extra) == g.outputs.end())
-            g.outputs.push_back(extra);
-        return !d.has_errors();
-      };
-      live = std::make_unique<reload::LiveGraph>(ctx, args.graph, reg, lib, go, diags, edit);
-      reload::ShaderWatcher::Options so;
-      so.to = args.shader_source;
-      live->watch_shaders(so);
-    } else {
-      fixed = std::make_unique<vk::GpuGraph>(ctx, *graph, lib, go, diags);
-    }
-    auto current = [&]() -> vk::GpuGraph& { return live ? live->graph() : *fixed; };
-    std::cerr << diags.format();
-    if (live ? !live->ok() : !fixed->ok()) {
-      std::cerr << args.graph << ": " << diags.error_count() << " error(s)\n";
-      return kExitInvalid;
-    }
-    for (const auto& sp : current().skipped()) spdlog::info("skipped pass '{}': {}", sp.pass, sp.reason);
-    vk::Runner runner(ctx);
-    nlohmann::ordered_json frames = nlohmann::ordered_json::array();
-    static std::atomic<bool> stop{false};
-    if (args.watch) {
-      std::signal(SIGINT, [](int) { stop.store(true); });
-      std::cerr << "watching " << args.graph << " for changes; Ctrl-C stops and writes the last frame\n";
-    }
-    int rendered = 0;
-    // The files are looked at between frames, at most every 100 ms: not a stat of every shader
-    // per frame.
-    auto last_poll = std::chrono::steady_clock::now();
-    for (int f = 0; f < args.frames && !stop.load(); ++f) {
-      if (live && f > 0 && std::chrono::steady_clock::now() - last_poll >= std::chrono::milliseconds(100)) {
-        last_poll = std::chrono::steady_clock::now();
-        Diagnostics rd;
-        std::vector<std::string> carried;
-        const auto r = live->poll(rd, &carried);
-        if (r == reload::LiveGraph::Result::reloaded) {
-          std::string names;
-          for (const auto& c : carried) names += (names.empty() ? "" : ", ") + c;
-          std::cerr << "\nreloaded " << args.graph << " at frame " << f << " (history carried: "
-                    << (names.empty() ? std::string("none") : names) << ")\n"
-                    << std::flush;
-        } else if (r == reload::LiveGraph::Result::failed) {
-          std::cerr << "\n" << rd.format()
-                    << "fg: the edit does not build; keeping the last good graph (fix the file to reload)\n"
-                    << std::flush;
-        }
-      }
-      vk::GpuGraph& gpu = current();
-      const auto& plan = gpu.plan();
-      runner.run_frame(gpu, static_cast<std::uint64_t>(f));
-      ++rendered;
-      const auto ms = gpu.pass_milliseconds();
-      nlohmann::ordered_json per;
-      for (std::size_t i = 0; i < ms.size(); ++i)
-        per[plan.graph.passes[static_cast<std::size_t>(plan.order[i])].name] = ms[i];
-      frames.push_back(per);
-      if (!args.watch && args.frames >= 8 && ((f + 1) % std::max(1, args.frames / 8) == 0 || f + 1 == args.frames))
-        std::cerr << "\rframe " << (f + 1) << "/" << args.frames << std::flush;
-    }
-    if (!args.watch && args.frames >= 8) std::cerr << "\n";
-    if (live) *graph = live->desc();
-    vk::GpuGraph& gpu = current();
-    const auto& plan = gpu.plan();
-    const auto last = static_cast<std::uint64_t>(rendered - 1);
-    Staging stage(args.out);
-    std::vector<std::string> written;  // staged paths
-    bool ok = true;
-    for (const auto& name : graph->outputs) {
-      if (std::find(kept_only.begin(), kept_only.end(), name) != kept_only.end()) continue;
-      auto r = gpu.read(name, last);
-      if (!r) continue;
-      const bool dumped = std::find(args.dumps.begin(), args.dumps.end(), name) != args.dumps.end();
-      ok = write_resource(*r, stage.dir(), name, dumped, written, diags) && ok;
-    }
-    nlohmann::ordered_json ref_report;
-    if (ref.kind != Reference::Kind::none) {
-      const std::string path = stage.dir() + "/reference.exr";
-      if (ref.kind == Reference::Kind::ssaa) {
-        auto img =
-            passes::render_reference(ctx, *graph, ref.resource, rt, last, ref.samples, plan.graph.output_size, diags);
-        ok = img && io::write_exr(path, *img, diags) && ok;
-        ref_report = {{"method", "ssaa"},
-                      {"samples", ref.samples},
-                      {"resource", ref.resource},
-                      {"filter", "box, stratified grid over the pixel"}};
-      } else if (ref.kind == Reference::Kind::lens) {
-        auto img = passes::render_lens_reference(ctx, *graph, ref.resource, rt, last, ref.samples,
-                                                 plan.graph.output_size, ref.lens, diags);
-        ok = img && io::write_exr(path, *img, diags) && ok;
-        const int n = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(ref.samples))));
-        ref_report = {{"method", "lens"},
-                      {"samples", n * n},
-                      {"resource", ref.resource},
-                      {"lens_of_pass", ref.lens_pass},
-                      {"focus_distance_m", ref.lens.focus_m},
-                      {"f_number", ref.lens.f_number},
-                      {"focal_length_mm", ref.lens.focal_m * 1000.0},
-                      {"sensor_width_mm", ref.lens.sensor_m * 1000.0},
-                      {"coc_at_infinity_px", ref.lens.coc_scale_px(plan.graph.output_size.width)},
-                      {"sampling", "aperture disc stratified (concentric map), Halton pixel jitter; CoC not clamped"}};
-      } else {
-        const scene::FrameCamera main = rt.drawn.cur;
-        auto m = passes::render_mirror_reference(ctx, *graph, ref.resource, rt, last, plan.graph.output_size, diags);
-        const auto depth = m ? gpu.read(ref.depth, last) : std::nullopt;
-        if (m && depth) {
-          std::vector<float> z(depth->bytes.size() / 4);
-          std::memcpy(z.data(), depth->bytes.data(), depth->bytes.size());
-          const auto mask = scene::mirror_mask(z, main, m->depth, m->camera, *rt.scene.mirror_plane, depth->extent);
-          io::Image8 mask_img{depth->extent.width, depth->extent.height, 1, std::vector<std::uint8_t>(mask.size())};
-          std::size_t count = 0;
-          for (std::size_t i = 0; i < mask.size(); ++i) count += mask[i], mask_img.pixels[i] = mask[i] ? 255 : 0;
-          const std::string mask_path = stage.dir() + "/reference_mask.png";
-          ok = io::write_exr(path, m->color, diags) && io::write_png(mask_path, mask_img, diags) && ok;
-          if (ok) written.push_back(mask_path);
-          ref_report = {{"method", "mirror"},
-                        {"resource", ref.resource},
-                        {"masked_pixels", count},
-                        {"mask", "mirror-plane pixels whose reflected point is on screen and visible"}};
-        } else {
-          ok = false;
-        }
-      }
-      if (ok) written.push_back(path);
-    }
-    const auto counts = ctx.validation_counts();
-    nlohmann::ordered_json report;
-    report["device"] = ctx.device_name();
-    report["graph"] = args.graph;
-    report["scene"] = args.scene;
-    report["camera"] = rt.path.name;
-    report["size"] = {plan.graph.output_size.width, plan.graph.output_size.height};
-    report["frames"] = rendered;
-    if (live) report["reloads"] = live->reloads();
-    report["bypassed"] = gpu.bypassed();
-    nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
-    for (const auto& sp : gpu.skipped()) skipped.push_back({{"pass", sp.pass}, {"reason", sp.reason}});
-    report["skipped"] = skipped;
-    report["gpu_ms"] = frames;
-    report["memory"] = {{"unaliased_bytes", plan.memory.unaliased_bytes},
-                        {"aliased_bytes", plan.memory.aliased_bytes},
-                        {"peak_live_bytes", plan.memory.peak_live_bytes},
-                        {"allocated_bytes", gpu.allocated_bytes()}};
-    report["validation"] = {
-        {"enabled", ctx.validation_enabled()}, {"errors", counts.errors}, {"warnings", counts.warnings}};
-    std::vector<std::string> images;
-    for (const auto& w : written) images.push_back(stage.final_path(w));
-    report["images"] = images;
-    if (!ref_report.empty()) report["reference"] = ref_report;
-    const std::string staged_report = stage.dir() + "/report.json";
-    ok = ok &&
-         io::write_text_file(staged_report,
-                               report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", diags) &&
-         stage.commit(written, staged_report, diags);
-    std::cerr << diags.format();
-    if (!ok) {
-      std::cerr << "fg: nothing was written to " << args.out << "\n";
-      return kExitInvalid;
-    }
-    std::cout << "rendered " << rendered << " frame(s) of " << args.graph << " on " << ctx.device_name() << "\n";
-    for (const auto& w : images) std::cout << "  " << w << "\n";
-    std::cout << "  " << args.out << "/report.json\n";
-    if (counts.errors > 0) {
-      std::cerr << "fg: " << counts.errors << " validation error(s)\n";
-      return kExitInvalid;
-    }
-    return kExitOk;
+    return render_and_write(args, reg, rg, rt, diags);
   } catch (const vk::Error& e) {
     std::cerr << "fg: " << e.what() << "\n";
     return kExitInvalid;

@@ -23,18 +23,6 @@ bool size_option(const std::string& text, Extent2D& out, const char* example) {
   return false;
 }
 
-bool parse_size(const std::string& s, Extent2D& out) {
-  const auto x = s.find_first_of("xX");
-  if (x == std::string::npos) return false;
-  std::uint32_t w = 0, h = 0;
-  auto [p1, e1] = std::from_chars(s.data(), s.data() + x, w);
-  auto [p2, e2] = std::from_chars(s.data() + x + 1, s.data() + s.size(), h);
-  if (e1 != std::errc() || e2 != std::errc() || p1 != s.data() + x || p2 != s.data() + s.size()) return false;
-  if (w == 0 || h == 0 || w > CompileOptions{}.max_extent || h > CompileOptions{}.max_extent) return false;
-  out = {w, h};
-  return true;
-}
-
 bool load_runtime(const std::string& scene, const std::string& scene_root, const std::vector<std::string>& options,
                   const std::string& camera, scene::Runtime& rt, Diagnostics& diags, bool& usage) {
   const bool is_file = scene.ends_with(".gltf") || scene.ends_with(".glb");

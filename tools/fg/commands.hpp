@@ -168,8 +168,6 @@ int run_validate(const ValidateArgs& args, const Registry& reg);
 /// was not of the form `key=value`.
 bool load_runtime(const std::string& scene, const std::string& scene_root, const std::vector<std::string>& options,
                   const std::string& camera, scene::Runtime& rt, Diagnostics& diags, bool& usage);
-/// Parses `WxH`; false when malformed.
-bool parse_size(const std::string& s, Extent2D& out);
 /// A command's --size: parses `text` into `out`, or says on stderr what it takes (with `example`,
 /// say "1280x720") and returns false.
 bool size_option(const std::string& text, Extent2D& out, const char* example);

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "framegraph/scene/runtime.hpp"
-#include "passes/scene/reference.hpp"
+#include "framegraph/truth/reference.hpp"
 #include "tools/fg/bench_session.hpp"
 
 namespace fg::cli::bench {

@@ -1,4 +1,4 @@
-#include "passes/scene/reference.hpp"
+#include "framegraph/truth/reference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,25 +7,10 @@
 #include <memory>
 #include <random>
 
+#include "framegraph/registry/roles.hpp"
 #include "framegraph/vk/runner.hpp"
-#include "passes/vk_builtin.hpp"
 
-namespace fg::passes {
-
-void add_scene_passes(GraphBuilder& b, bool jitter, bool motion) {
-  auto g = b.pass("gbuffer", "scene.gbuffer");
-  g.queue(Queue::graphics)
-      .param("jitter", {jitter, {}})
-      .write("depth", Access::depth_write, "depth")
-      .write("normal", Access::color, "normal")
-      .write("albedo", Access::color, "albedo");
-  if (motion) g.write("motion", Access::color, "motion");
-  b.pass("lighting", "scene.lighting")
-      .read("depth", Access::sampled, "depth")
-      .read("normal", Access::sampled, "normal")
-      .read("albedo", Access::sampled, "albedo")
-      .write("hdr", Access::storage_write, "color");
-}
+namespace fg::truth {
 
 io::Image hdr_image(const vk::Readback& r) {
   return io::from_rgba16f(r.bytes.data(), r.extent.width, r.extent.height, std::size_t{r.extent.width} * 8, 4);
@@ -44,7 +29,7 @@ namespace {
 // `graph` culled to `outputs` (no pass a side effect of its own) on the device, or nullptr with
 // an error when it does not build or what produces the outputs reads history: a reference renders
 // one frame afresh, many times.
-std::unique_ptr<vk::GpuGraph> history_free_graph(vk::Context& ctx, const GraphDesc& graph,
+std::unique_ptr<vk::GpuGraph> history_free_graph(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
                                                  const std::vector<std::string>& outputs, scene::Runtime& rt,
                                                  Extent2D size, Diagnostics& diags) {
   GraphDesc g = graph;
@@ -54,7 +39,6 @@ std::unique_ptr<vk::GpuGraph> history_free_graph(vk::Context& ctx, const GraphDe
   vk::GpuGraphOptions o;
   o.compile.output_size = size;
   o.user = &rt;
-  const auto lib = builtin_pass_library();
   auto gpu = std::make_unique<vk::GpuGraph>(ctx, g, lib, o, diags);
   if (!gpu->ok()) return nullptr;
   for (const auto& p : gpu->plan().order) {
@@ -72,7 +56,7 @@ std::unique_ptr<vk::GpuGraph> history_free_graph(vk::Context& ctx, const GraphDe
 
 // Renders `resource` of `graph`, culled to what produces it, `count` times at `frame` with
 // `setup(i)` placing sample i (it sets rt's overrides), and returns the mean.
-std::optional<io::Image> accumulate(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+std::optional<io::Image> accumulate(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
                                     scene::Runtime& rt, std::uint64_t frame, int count, Extent2D size,
                                     Diagnostics& diags, const std::function<void(int)>& setup) {
   if (!graph.find_resource(resource)) {
@@ -80,7 +64,7 @@ std::optional<io::Image> accumulate(vk::Context& ctx, const GraphDesc& graph, co
                 "name a resource of the graph");
     return std::nullopt;
   }
-  auto owned = history_free_graph(ctx, graph, {resource}, rt, size, diags);
+  auto owned = history_free_graph(ctx, lib, graph, {resource}, rt, size, diags);
   if (!owned) return std::nullopt;
   vk::GpuGraph& gpu = *owned;
   vk::Runner run(ctx);
@@ -117,11 +101,11 @@ std::optional<io::Image> accumulate(vk::Context& ctx, const GraphDesc& graph, co
 
 }  // namespace
 
-std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
                                           scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
                                           Diagnostics& diags) {
   const int n = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(std::max(samples, 1))))));
-  return accumulate(ctx, graph, resource, rt, frame, n * n, size, diags, [&](int i) {
+  return accumulate(ctx, lib, graph, resource, rt, frame, n * n, size, diags, [&](int i) {
     // Offsets in (-0.5, 0.5): sample centres of an n x n grid over the pixel.
     const int sx = i % n, sy = i / n;
     rt.jitter_override = glm::vec2((static_cast<float>(sx) + 0.5f) / static_cast<float>(n) - 0.5f,
@@ -129,9 +113,9 @@ std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& gra
   });
 }
 
-std::optional<io::Image> render_lens_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+std::optional<io::Image> render_lens_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
                                                scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
-                                               const ThinLens& lens, Diagnostics& diags) {
+                                               const scene::ThinLens& lens, Diagnostics& diags) {
   if (!lens.valid()) {
     diags.error({graph.source, 0, 0},
                 "the lens reference's lens cannot focus at " + std::to_string(lens.focus_m) + " m",
@@ -148,11 +132,11 @@ std::optional<io::Image> render_lens_reference(vk::Context& ctx, const GraphDesc
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::mt19937 rng(0x1e45u);
   std::shuffle(order.begin(), order.end(), rng);
-  return accumulate(ctx, graph, resource, rt, frame, n * n, size, diags, [&](int i) {
+  return accumulate(ctx, lib, graph, resource, rt, frame, n * n, size, diags, [&](int i) {
     const int cell = order[static_cast<std::size_t>(i)];
     const double u = (static_cast<double>(cell % n) + scene::halton(i + 1, 5)) / n;
     const double v = (static_cast<double>(cell / n) + scene::halton(i + 1, 7)) / n;
-    const auto d = concentric_disc(u, v);
+    const auto d = scene::concentric_disc(u, v);
     rt.lens =
         scene::Runtime::LensSample{glm::vec2(static_cast<float>(d[0] * radius), static_cast<float>(d[1] * radius)),
                                    static_cast<float>(lens.focus_m)};
@@ -160,7 +144,7 @@ std::optional<io::Image> render_lens_reference(vk::Context& ctx, const GraphDesc
   });
 }
 
-MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
                                                  scene::Runtime& rt, Extent2D size, Diagnostics& diags)
     : ctx_(ctx), rt_(rt), resource_(resource) {
   if (!rt.scene.mirror_plane) {
@@ -168,17 +152,15 @@ MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const GraphDe
                 "the room has one (its floor)");
     return;
   }
-  for (const auto& p : graph.passes)
-    if (p.type == "scene.gbuffer")
-      for (const auto& a : p.writes)
-        if (a.slot == "depth") depth_ = a.resource;
+  depth_ = graph_roles(graph, lib.schemas()).scene_depth;
   if (depth_.empty() || !graph.find_resource(resource)) {
     diags.error({graph.source, 0, 0},
-                "the mirror reference needs a scene.gbuffer pass and the resource '" + resource + "'",
-                "name the lit colour (scene.lighting's output)");
+                "the mirror reference needs a pass making the scene's depth (its type's roles.scene_depth) and "
+                "the resource '" + resource + "'",
+                "name the lit colour (the output of the pass whose roles.scene_color it is)");
     return;
   }
-  auto gpu = history_free_graph(ctx, graph, {resource, depth_}, rt, size, diags);
+  auto gpu = history_free_graph(ctx, lib, graph, {resource, depth_}, rt, size, diags);
   if (!gpu) return;
   gpu_ = std::move(gpu);
 }
@@ -206,11 +188,12 @@ std::optional<MirrorReference> MirrorReferenceRenderer::render(std::uint64_t fra
   return out;
 }
 
-std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const GraphDesc& graph,
+std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const vk::PassLibrary& lib,
+                                                       const GraphDesc& graph,
                                                        const std::string& resource, scene::Runtime& rt,
                                                        std::uint64_t frame, Extent2D size, Diagnostics& diags) {
-  MirrorReferenceRenderer r(ctx, graph, resource, rt, size, diags);
+  MirrorReferenceRenderer r(ctx, lib, graph, resource, rt, size, diags);
   return r.render(frame, diags);
 }
 
-}  // namespace fg::passes
+}  // namespace fg::truth

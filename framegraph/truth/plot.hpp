@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "framegraph/io/image.hpp"
-#include "tools/bench/plot_font.hpp"
+#include "framegraph/truth/plot_font.hpp"
 
 namespace fg::bench {
 

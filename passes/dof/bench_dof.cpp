@@ -29,9 +29,8 @@
 #include "framegraph/metrics/metrics.hpp"
 #include "passes/dof/study.hpp"
 #include "passes/vk_builtin.hpp"
-#include "tools/bench/bench_util.hpp"
-#include "tools/bench/plot.hpp"
-#include "tools/fg/commands.hpp"
+#include "framegraph/truth/bench_util.hpp"
+#include "framegraph/truth/plot.hpp"
 
 namespace {
 
@@ -385,7 +384,7 @@ int main(int argc, char** argv) {
   Options o;
   using fg::bench::parse_int;
   fg::bench::Args("fg_bench_dof [options]")
-      .option("--size", "WxH, default 1280x720", [&](const std::string& v) { return fg::cli::parse_size(v, o.size); })
+      .option("--size", "WxH, default 1280x720", [&](const std::string& v) { return fg::parse_size(v, o.size); })
       .option("--samples", "lens samples of the reference, 1..4096, default 256",
               [&](const std::string& v) { return parse_int(v, 1, 4096, o.samples); })
       .option("--frames", "timed frame pairs per variant, 2..1000, default 5",

@@ -27,12 +27,11 @@
 #include "framegraph/vk/shader_overrides.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
-#include "passes/scene/reference.hpp"
+#include "framegraph/truth/reference.hpp"
 #include "passes/taa/study.hpp"
 #include "passes/vk_builtin.hpp"
-#include "tools/bench/bench_util.hpp"
-#include "tools/bench/plot.hpp"
-#include "tools/fg/commands.hpp"
+#include "framegraph/truth/bench_util.hpp"
+#include "framegraph/truth/plot.hpp"
 
 namespace {
 
@@ -137,7 +136,7 @@ struct Options {
 Options parse_options(int argc, char** argv) {
   Options o;
   fg::bench::Args("fg_bench_taa [options]")
-      .option("--size", "WxH, default 1280x720", [&](const std::string& s) { return fg::cli::parse_size(s, o.extent); })
+      .option("--size", "WxH, default 1280x720", [&](const std::string& s) { return fg::parse_size(s, o.extent); })
       .option("--frames", "frames per camera path, 9..1000, default 32",
               [&](const std::string& s) { return fg::bench::parse_int(s, 9, 1000, o.frames); })
       .option("--only", "comma-separated variant names (see the table) to run, default all",

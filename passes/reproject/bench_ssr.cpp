@@ -28,9 +28,8 @@
 #include "framegraph/vk/runner.hpp"
 #include "passes/reproject/study.hpp"
 #include "passes/vk_builtin.hpp"
-#include "tools/bench/bench_util.hpp"
-#include "tools/bench/plot.hpp"
-#include "tools/fg/commands.hpp"
+#include "framegraph/truth/bench_util.hpp"
+#include "framegraph/truth/plot.hpp"
 
 namespace {
 
@@ -411,7 +410,7 @@ int main(int argc, char** argv) {
   Options o;
   using fg::bench::parse_int;
   fg::bench::Args("fg_bench_ssr [options]")
-      .option("--size", "WxH, default 1280x720", [&](const std::string& v) { return fg::cli::parse_size(v, o.size); })
+      .option("--size", "WxH, default 1280x720", [&](const std::string& v) { return fg::parse_size(v, o.size); })
       .option("--frames", "frames per run, 4..1000, default 20",
               [&](const std::string& v) { return parse_int(v, 4, 1000, o.frames); })
       .option("--warmup", "frames before the reprojection is measured, 1..1000, default 8",

@@ -1,7 +1,10 @@
 #pragma once
 // Ground truths by accumulation: the scene part of a graph rendered many times, with the camera's
 // sub-pixel offset spread over the pixel (supersampling) or its centre of projection over a
-// lens's aperture (depth of field), averaged in linear HDR; and the planar mirror for SSR.
+// lens's aperture (depth of field), averaged in linear HDR; and the planar mirror for SSR. The
+// bench-and-test library's (fg_truth): fg run --reference, fg bench and the quality tests use it;
+// the shipped passes do not. It finds the scene's passes by their roles (PassRoles) and builds
+// them from the library the caller runs the graph with, plugins included.
 
 #include <memory>
 #include <string>
@@ -10,13 +13,9 @@
 #include "framegraph/io/image.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
 #include "framegraph/scene/runtime.hpp"
-#include "passes/dof/dof_lens.hpp"
+#include "framegraph/scene/thin_lens.hpp"
 
-namespace fg::passes {
-
-/// The scene prefix of the study graphs: scene.gbuffer writing the declared `depth`, `normal`,
-/// `albedo` (and `motion` when asked), then scene.lighting writing `hdr`.
-void add_scene_passes(GraphBuilder& b, bool jitter, bool motion);
+namespace fg::truth {
 
 /// An rgba16f readback as a linear float image (4 channels).
 io::Image hdr_image(const vk::Readback& r);
@@ -30,7 +29,7 @@ io::Image display_image(const vk::Readback& r);
 /// path, time and scene are `rt`'s. An rgba16f resource is averaged in linear HDR; an rgba8 one
 /// (a tonemapped display image) in display space, as a reference rendered at sqrt(samples) times
 /// the size and box-filtered down after tonemapping is. Errors go to `diags`; returns nullopt then.
-std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
                                           scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
                                           Diagnostics& diags);
 
@@ -39,11 +38,11 @@ std::optional<io::Image> render_reference(vk::Context& ctx, const GraphDesc& gra
 /// the aperture of `lens` (stratified over the disc by the concentric map, the strata in a fixed
 /// shuffled order) with the frustum sheared so the focal plane stays put, each with its own
 /// sub-pixel jitter (a Halton sequence), averaged in linear HDR. The aperture's radius is the one
-/// whose blur matches the lens's CoC on this image (ThinLens::aperture_radius_m); the CoC is not
+/// whose blur matches the lens's CoC on this image (scene::ThinLens::aperture_radius_m); the CoC is not
 /// clamped to max_coc. Errors go to `diags`; returns nullopt then.
-std::optional<io::Image> render_lens_reference(vk::Context& ctx, const GraphDesc& graph, const std::string& resource,
+std::optional<io::Image> render_lens_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
                                                scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
-                                               const ThinLens& lens, Diagnostics& diags);
+                                               const scene::ThinLens& lens, Diagnostics& diags);
 
 /// The planar-reflection ground truth for SSR on a scene's mirror plane (Scene::mirror_plane).
 struct MirrorReference {
@@ -58,9 +57,9 @@ struct MirrorReference {
 /// the same lighting. Built once, rendered for any frame.
 class MirrorReferenceRenderer {
  public:
-  /// Errors (no mirror plane, no G-buffer, history in what produces `resource`) go to `diags`
+  /// Errors (no mirror plane, no pass making the scene's depth, history in what produces `resource`) go to `diags`
   /// and leave ok() false.
-  MirrorReferenceRenderer(vk::Context& ctx, const GraphDesc& graph, const std::string& resource, scene::Runtime& rt,
+  MirrorReferenceRenderer(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource, scene::Runtime& rt,
                           Extent2D size, Diagnostics& diags);
   ~MirrorReferenceRenderer();
   bool ok() const { return gpu_ != nullptr; }
@@ -75,8 +74,9 @@ class MirrorReferenceRenderer {
 };
 
 /// One mirror reference of `frame` (a MirrorReferenceRenderer used once).
-std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const GraphDesc& graph,
+std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const vk::PassLibrary& lib,
+                                                       const GraphDesc& graph,
                                                        const std::string& resource, scene::Runtime& rt,
                                                        std::uint64_t frame, Extent2D size, Diagnostics& diags);
 
-}  // namespace fg::passes
+}  // namespace fg::truth
