@@ -24,6 +24,8 @@ function(fg_add_shaders)
   file(GLOB_RECURSE common CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl ${PROJECT_SOURCE_DIR}/shaders/*.h
        ${ARG_BASE}/*.glsl ${ARG_BASE}/*.h)
   set(out_dir ${CMAKE_CURRENT_BINARY_DIR}/spirv_${ARG_HEADER})
+  # --quiet: glslangValidator prints each file's name when it compiles; errors (file:line) still show.
+  set(glslang_flags -V --quiet --target-env vulkan1.2)
   set(headers)
   set(includes)
   set(declarations)
@@ -47,7 +49,7 @@ function(fg_add_shaders)
     add_custom_command(
       OUTPUT ${hdr}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-      COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -I${PROJECT_SOURCE_DIR}/shaders -I${ARG_BASE}
+      COMMAND ${GLSLANG_VALIDATOR} ${glslang_flags} -I${PROJECT_SOURCE_DIR}/shaders -I${ARG_BASE}
               --vn fg_spirv_${var} -o ${hdr} ${abs}
       DEPENDS ${abs} ${common}
       COMMENT "glslang ${rel}"
@@ -62,7 +64,7 @@ function(fg_add_shaders)
       add_custom_command(
         OUTPUT ${count_hdr}
         COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-        COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -DFG_COUNT_LOOPS -I${PROJECT_SOURCE_DIR}/shaders
+        COMMAND ${GLSLANG_VALIDATOR} ${glslang_flags} -DFG_COUNT_LOOPS -I${PROJECT_SOURCE_DIR}/shaders
                 -I${ARG_BASE} --vn fg_spirv_${var}_count -o ${count_hdr} ${abs}
         DEPENDS ${abs} ${common}
         COMMENT "glslang ${rel} (counting variant)"

@@ -110,7 +110,7 @@ PassAccess* add_access(AccessList& list, ArenaAllocator<PassAccess>& arena, std:
     x->resource = g.resources[static_cast<std::size_t>(resource.index)].name;
     x->declared_index = resource.index;
   } else {
-    x->resource = "#" + std::to_string(resource.index);  // no resource's name: '#' is not a name character
+    x->resource = '#' + std::to_string(resource.index);  // no resource's name: '#' is not a name character
   }
   return x;
 }

@@ -206,9 +206,9 @@ std::string to_dot(const CompiledGraph& plan) {
     }
     return r;
   };
-  auto q = [&](const std::string& s) { return "\"" + esc(s) + "\""; };
+  auto q = [&](const std::string& s) { return '"' + esc(s) + '"'; };
   // Two-line labels: each line escaped, joined by DOT's own line break.
-  auto label2 = [&](const std::string& a, const std::string& b) { return "\"" + esc(a) + "\\n" + esc(b) + "\""; };
+  auto label2 = [&](const std::string& a, const std::string& b) { return '"' + esc(a) + "\\n" + esc(b) + '"'; };
   std::ostringstream o;
   o << "digraph framegraph {\n  rankdir=LR;\n  node [fontname=\"Helvetica\"];\n";
   std::vector<int> position(g.passes.size(), -1);

@@ -71,10 +71,10 @@ std::string printable(std::string_view s) {
 }
 
 std::string quote(std::string_view s) {
-  if (s.size() <= kMaxQuotedBytes) return "'" + printable(s) + "'";
+  if (s.size() <= kMaxQuotedBytes) return '\'' + printable(s) + '\'';
   std::size_t cut = kMaxQuotedBytes;
   while (cut > 0 && (static_cast<std::uint8_t>(s[cut]) & 0xC0) == 0x80) --cut;  // a character boundary
-  return "'" + printable(s.substr(0, cut)) + "...' (" + std::to_string(s.size()) + " bytes)";
+  return '\'' + printable(s.substr(0, cut)) + "...' (" + std::to_string(s.size()) + " bytes)";
 }
 
 }  // namespace fg

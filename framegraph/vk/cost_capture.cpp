@@ -103,10 +103,10 @@ void CostCapture::graphics_program(VkPipeline pipeline, const GraphicsRecipe& re
     p.shader += (p.shader.empty() ? "" : "+") + (name.empty() ? std::string("?") : name);
     std::uint64_t h = 1469598103934665603ull;
     for (std::uint32_t x : stage) h = (h ^ x) * 1099511628211ull;
-    key += ":" + std::to_string(h);
+    key += ':' + std::to_string(h);
   }
   // The same shaders with other attachment formats are other programs: the pipeline tells them apart.
-  key += ":" + std::to_string(reinterpret_cast<std::uintptr_t>(pipeline));
+  key += ':' + std::to_string(reinterpret_cast<std::uintptr_t>(pipeline));
   by_pipeline_[pipeline] = add_program(std::move(p), key);
 }
 

@@ -48,7 +48,7 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
   std::vector<int> textures;
 
   auto new_texture = [&](bool depth) {
-    Res r{"t" + std::to_string(res.size()), depth ? Kind::depth : Kind::color};
+    Res r{'t' + std::to_string(res.size()), depth ? Kind::depth : Kind::color};
     auto rb = b.texture(r.name, depth ? kDepth[pick(0, 2)] : kColor[pick(0, 7)]);
     const int e = pick(0, 9);
     bool base = true;
@@ -71,7 +71,7 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
     return rb;
   };
   auto new_buffer = [&]() {
-    Res r{"b" + std::to_string(res.size()), Kind::buffer};
+    Res r{'b' + std::to_string(res.size()), Kind::buffer};
     auto rb = b.buffer(r.name, static_cast<std::uint64_t>(pick(1, 1 << 22)));
     res.push_back(r);
     return rb;
@@ -137,7 +137,7 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
   };
 
   for (int i = 0; i < passes; ++i) {
-    auto pb = b.pass("p" + std::to_string(i));
+    auto pb = b.pass('p' + std::to_string(i));
     const int q = pick(0, 19);
     pb.queue(q < 9 ? Queue::graphics : q < 18 ? Queue::compute : Queue::transfer);
     std::vector<int> reads, writes;

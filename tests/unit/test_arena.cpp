@@ -76,12 +76,12 @@ TEST(ListArena, AGraphOfLongListsCompilesAsItsCopyOnTheHeapDoes) {
   // Lists past the arena's direct size (a pass reading 300 resources) take their own blocks.
   GraphBuilder b({64, 64});
   for (int i = 0; i < 300; ++i) {
-    b.texture("s" + std::to_string(i), Format::r32f);
-    b.pass("make" + std::to_string(i)).write("s" + std::to_string(i));
+    b.texture('s' + std::to_string(i), Format::r32f);
+    b.pass("make" + std::to_string(i)).write('s' + std::to_string(i));
   }
   b.texture("out", Format::rgba8);
   auto gather = b.pass("gather");
-  for (int i = 0; i < 300; ++i) gather.read("s" + std::to_string(i));
+  for (int i = 0; i < 300; ++i) gather.read('s' + std::to_string(i));
   gather.write("out");
   b.output("out");
   const GraphDesc g = std::move(b).build();

@@ -514,17 +514,17 @@ TEST(Barriers, AHeapOfManyRangesHandsMemoryOverAsExactlyAsOneOfFew) {
   const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f, Format::r8};
   const float scales[] = {1.0f, 0.75f, 0.5f, 0.3f, 0.9f, 0.6f};
   for (int i = 0; i < 100; ++i) {
-    const std::string t = "s" + std::to_string(i);
+    const std::string t = 's' + std::to_string(i);
     b.texture(t, formats[i % 5]).scale(scales[i % 6]);
     b.pass("make" + std::to_string(i)).write(t);
   }
   b.texture("g", Format::rgba16f);
   auto gather = b.pass("gather");
-  for (int i = 0; i < 100; ++i) gather.read("s" + std::to_string(i));
+  for (int i = 0; i < 100; ++i) gather.read('s' + std::to_string(i));
   gather.write("g");
   std::string prev = "g";
   for (int i = 0; i < 60; ++i) {
-    const std::string t = "c" + std::to_string(i);
+    const std::string t = 'c' + std::to_string(i);
     b.texture(t, formats[(i + 2) % 5]).scale(scales[(i * 5 + 1) % 6]);
     b.pass("chain" + std::to_string(i)).read(prev).write(t);
     prev = t;
@@ -534,7 +534,7 @@ TEST(Barriers, AHeapOfManyRangesHandsMemoryOverAsExactlyAsOneOfFew) {
   // What the test is about: the gathered textures sit in one heap, each in a range of its own.
   std::vector<std::pair<int, std::uint64_t>> ranges;
   for (int i = 0; i < 100; ++i) {
-    const auto& pl = plan.memory.placements[static_cast<std::size_t>(plan.physical_index("s" + std::to_string(i)))];
+    const auto& pl = plan.memory.placements[static_cast<std::size_t>(plan.physical_index('s' + std::to_string(i)))];
     ranges.emplace_back(pl.heap, pl.offset);
   }
   std::sort(ranges.begin(), ranges.end());
@@ -542,7 +542,7 @@ TEST(Barriers, AHeapOfManyRangesHandsMemoryOverAsExactlyAsOneOfFew) {
   EXPECT_EQ(ranges.front().first, ranges.back().first) << "one heap";
   int handovers = 0;
   for (int i = 0; i < 60; ++i)
-    for (const auto* bar : barriers_for(plan, "chain" + std::to_string(i), "c" + std::to_string(i)))
+    for (const auto* bar : barriers_for(plan, "chain" + std::to_string(i), 'c' + std::to_string(i)))
       if (bar->aliasing) ++handovers;
   EXPECT_GT(handovers, 30) << "the chain should take over the gathered textures' memory";
 }

@@ -52,10 +52,10 @@ using Names = std::vector<std::string>;
 TEST(Builder, TheBuiltDescriptionHoldsNoSpareCapacity) {
   GraphBuilder b({64, 64});
   for (int i = 0; i < 37; ++i) {
-    b.texture("t" + std::to_string(i), Format::rgba8);
-    auto p = b.pass("p" + std::to_string(i));
-    if (i > 0) p.read("t" + std::to_string(i - 1));
-    p.write("t" + std::to_string(i));
+    b.texture('t' + std::to_string(i), Format::rgba8);
+    auto p = b.pass('p' + std::to_string(i));
+    if (i > 0) p.read('t' + std::to_string(i - 1));
+    p.write('t' + std::to_string(i));
   }
   b.output("t36");
   const GraphDesc g = std::move(b).build();
@@ -321,11 +321,11 @@ TEST(Schedule, IndependentPassesKeepDeclarationOrder) {
   GraphBuilder b;
   std::vector<std::string> expect;
   for (int i = 0; i < 8; ++i) {
-    const std::string r = "r" + std::to_string(i);
+    const std::string r = 'r' + std::to_string(i);
     b.texture(r, Format::rgba8);
-    b.pass("p" + std::to_string(i)).write(r);
+    b.pass('p' + std::to_string(i)).write(r);
     b.output(r);
-    expect.push_back("p" + std::to_string(i));
+    expect.push_back('p' + std::to_string(i));
   }
   const auto plan = compile_ok(b.build());
   EXPECT_EQ(order_names(plan), expect);
@@ -376,12 +376,12 @@ TEST(Schedule, TiesAreBrokenByLowestDeclarationIndexNotDepth) {
 
 TEST(Schedule, CompilingTwiceGivesTheSameOrder) {
   GraphBuilder b;
-  for (int i = 0; i < 20; ++i) b.texture("r" + std::to_string(i), Format::rgba8);
+  for (int i = 0; i < 20; ++i) b.texture('r' + std::to_string(i), Format::rgba8);
   for (int i = 19; i >= 0; --i) {
-    auto p = b.pass("p" + std::to_string(i));
-    if (i > 0) p.read("r" + std::to_string(i - 1));
-    if (i > 3) p.read("r" + std::to_string(i - 4));
-    p.write("r" + std::to_string(i));
+    auto p = b.pass('p' + std::to_string(i));
+    if (i > 0) p.read('r' + std::to_string(i - 1));
+    if (i > 3) p.read('r' + std::to_string(i - 4));
+    p.write('r' + std::to_string(i));
   }
   b.output("r19");
   const GraphDesc g = b.build();
@@ -391,7 +391,7 @@ TEST(Schedule, CompilingTwiceGivesTheSameOrder) {
   EXPECT_EQ(p1.order.size(), 20u);
   // Each pass after its producers.
   for (int i = 1; i < 20; ++i)
-    EXPECT_LT(p1.position_of("p" + std::to_string(i - 1)), p1.position_of("p" + std::to_string(i)));
+    EXPECT_LT(p1.position_of('p' + std::to_string(i - 1)), p1.position_of('p' + std::to_string(i)));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -579,13 +579,13 @@ TEST(Memory, TransientsLargerThanTheHeapLimitAliasAmongThemselves) {
   // heap: 132 GiB aliased for 12 GiB live).
   constexpr std::uint64_t kFour = 4ull << 30;
   GraphBuilder b({64, 64});
-  for (int i = 0; i < 33; ++i) b.buffer("b" + std::to_string(i), kFour);
+  for (int i = 0; i < 33; ++i) b.buffer('b' + std::to_string(i), kFour);
   b.texture("out", Format::rgba8);
   for (int i = 0; i < 33; ++i) {
-    auto p = b.pass("p" + std::to_string(i));
-    if (i >= 1) p.read("b" + std::to_string(i - 1), Access::storage_read);
-    if (i >= 2) p.read("b" + std::to_string(i - 2), Access::storage_read);
-    p.write("b" + std::to_string(i), Access::storage_write);
+    auto p = b.pass('p' + std::to_string(i));
+    if (i >= 1) p.read('b' + std::to_string(i - 1), Access::storage_read);
+    if (i >= 2) p.read('b' + std::to_string(i - 2), Access::storage_read);
+    p.write('b' + std::to_string(i), Access::storage_write);
   }
   b.pass("last").read("b32", Access::storage_read).read("b31", Access::storage_read).write("out");
   b.output("out");

@@ -285,14 +285,14 @@ GraphDesc four_passes(const std::array<int, 4>& writes) {
   GraphBuilder b({64, 64});
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < writes[static_cast<std::size_t>(i)]; ++k)
-      b.texture("t" + std::to_string(i) + "_" + std::to_string(k), Format::rgba8);
+      b.texture('t' + std::to_string(i) + "_" + std::to_string(k), Format::rgba8);
   for (int i = 0; i < 4; ++i) {
-    auto p = b.pass("p" + std::to_string(i));
+    auto p = b.pass('p' + std::to_string(i));
     if (i > 0)
       for (int k = 0; k < writes[static_cast<std::size_t>(i - 1)]; ++k)
-        p.read("t" + std::to_string(i - 1) + "_" + std::to_string(k));
+        p.read('t' + std::to_string(i - 1) + "_" + std::to_string(k));
     for (int k = 0; k < writes[static_cast<std::size_t>(i)]; ++k)
-      p.write("t" + std::to_string(i) + "_" + std::to_string(k));
+      p.write('t' + std::to_string(i) + "_" + std::to_string(k));
   }
   b.output("t3_0");
   return std::move(b).build();

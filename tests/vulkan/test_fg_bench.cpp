@@ -385,8 +385,9 @@ TEST(FgTune, GenerousTightAndImpossibleBudgets) {
     std::string s;
     for (const auto& [k, was] : written) {
       const auto it = params.find(k);
-      if (it != params.end() && it->second != was)
-        s += (s.empty() ? "" : " ") + std::string("taa.") + k + "=" + it->second;
+      if (it == params.end() || it->second == was) continue;
+      if (!s.empty()) s += ' ';
+      s += "taa." + k + "=" + it->second;
     }
     return s.empty() ? std::string("as written") : s;
   };

@@ -238,7 +238,7 @@ TEST(VkGpuGraph, APlanLargerThanDeviceMemoryIsRefusedBeforeAnyAllocation) {
   auto& ctx = test::vk_context();
   GraphBuilder b({16384, 16384});
   for (int i = 0; i < 256; ++i) {
-    const std::string name = "t" + std::to_string(i);
+    const std::string name = 't' + std::to_string(i);
     b.texture(name, Format::r32f);
     b.pass("fill" + std::to_string(i), "test.fill").param("base", {1.0, {}}).write(name, Access::storage_write, "out");
     b.output(name);

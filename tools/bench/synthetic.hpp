@@ -50,14 +50,14 @@ inline GraphDesc synthetic_chain(int passes, Extent2D size = {1920, 1080}, Graph
   GraphBuilder b = builder_for(size, recycled);
   for (int i = 0; i < passes; ++i) {
     const ChainStep step = chain_step(i);
-    const std::string tex = "t" + std::to_string(i);
+    const std::string tex = 't' + std::to_string(i);
     b.texture(tex, step.format).scale(step.scale);
-    auto p = b.pass("p" + std::to_string(i));
-    if (i >= 1) p.read("t" + std::to_string(i - 1));
-    if (step.second_back > 0) p.read("t" + std::to_string(i - step.second_back));
+    auto p = b.pass('p' + std::to_string(i));
+    if (i >= 1) p.read('t' + std::to_string(i - 1));
+    if (step.second_back > 0) p.read('t' + std::to_string(i - step.second_back));
     p.write(tex);
   }
-  b.output("t" + std::to_string(passes - 1));
+  b.output('t' + std::to_string(passes - 1));
   return std::move(b).build();
 }
 
@@ -78,18 +78,18 @@ GraphDesc synthetic_chain_by_handle(int passes, Extent2D size = {1920, 1080}, Gr
     B b = builder_for<B>(size, recycled);
     for (int i = 0; i < passes; ++i) {
       const ChainStep step = chain_step(i);
-      auto tex = b.texture("t" + std::to_string(i), step.format).scale(step.scale).handle();
+      auto tex = b.texture('t' + std::to_string(i), step.format).scale(step.scale).handle();
       auto earlier = [tex](int back) {
         auto h = tex;
         h.index -= back;  // texture i is the i-th resource declared
         return h;
       };
-      auto p = b.pass("p" + std::to_string(i));
+      auto p = b.pass('p' + std::to_string(i));
       if (i >= 1) p.read(earlier(1));
       if (step.second_back > 0) p.read(earlier(step.second_back));
       p.write(tex);
     }
-    b.output("t" + std::to_string(passes - 1));
+    b.output('t' + std::to_string(passes - 1));
     return std::move(b).build();
   }
 }
@@ -105,13 +105,13 @@ inline GraphDesc synthetic_gather(int sources, Extent2D size = {1920, 1080}, Gra
   const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
   {
     for (int i = 0; i < sources; ++i) {
-      const std::string tex = "s" + std::to_string(i);
+      const std::string tex = 's' + std::to_string(i);
       b.texture(tex, formats[i % 4]).scale(i % 3 == 0 ? 0.5f : 1.0f);
       b.pass("make" + std::to_string(i)).write(tex);
     }
     b.texture("out", Format::rgba16f);
     auto g = b.pass("gather");
-    for (int i = 0; i < sources; ++i) g.read("s" + std::to_string(i));
+    for (int i = 0; i < sources; ++i) g.read('s' + std::to_string(i));
     g.write("out");
     b.output("out");
   }
@@ -125,16 +125,16 @@ inline GraphDesc synthetic_long_lifetimes(int passes, Extent2D size = {1920, 108
   const int span = std::max(1, passes / 4);
   const Format formats[] = {Format::rgba16f, Format::rgba8, Format::r32f, Format::rg16f};
   for (int i = 0; i < passes; ++i) {
-    const std::string tex = "t" + std::to_string(i);
+    const std::string tex = 't' + std::to_string(i);
     b.texture(tex, formats[i % 4]).scale(i % 2 ? 0.5f : 1.0f);
-    auto p = b.pass("p" + std::to_string(i));
-    if (i >= span) p.read("t" + std::to_string(i - span));
-    if (i >= 1) p.read("t" + std::to_string(i - 1));
+    auto p = b.pass('p' + std::to_string(i));
+    if (i >= span) p.read('t' + std::to_string(i - span));
+    if (i >= 1) p.read('t' + std::to_string(i - 1));
     p.write(tex);
   }
   b.texture("out", Format::rgba16f);
   auto last = b.pass("last");
-  for (int i = std::max(0, passes - span); i < passes; ++i) last.read("t" + std::to_string(i));
+  for (int i = std::max(0, passes - span); i < passes; ++i) last.read('t' + std::to_string(i));
   last.write("out");
   b.output("out");
   return std::move(b).build();

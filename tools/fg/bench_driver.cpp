@@ -37,7 +37,7 @@ std::string bar(std::size_t done, std::size_t total) {
   const int filled = total ? static_cast<int>(static_cast<double>(width) * static_cast<double>(std::min(done, total)) /
                                               static_cast<double>(total))
                            : 0;
-  return "[" + std::string(static_cast<std::size_t>(filled), '#') +
+  return '[' + std::string(static_cast<std::size_t>(filled), '#') +
          std::string(static_cast<std::size_t>(width - filled), '.') + "]";
 }
 
@@ -253,7 +253,7 @@ std::optional<std::vector<int>> Driver::measure(const std::vector<Combination>& 
       progress(row.combo.label() + " (" + cams[cam] + ") round 1/" + std::to_string(rounds_));
       const auto t0 = std::chrono::steady_clock::now();
       Diagnostics md;  // the measurement's own: its warnings repeat for every combination
-      auto m = s.measure(row.combo, cam, fresh ? "" : "c" + std::to_string(crop_id_++), md);
+      auto m = s.measure(row.combo, cam, fresh ? "" : 'c' + std::to_string(crop_id_++), md);
       if (!m) {
         if (interrupted()) return std::nullopt;
         failures_[row.combo.label()] = first_error(md);

@@ -37,7 +37,10 @@ namespace fg::cli::bench {
 std::string Combination::label() const {
   if (settings.empty()) return "as written";
   std::string s;
-  for (const auto& x : settings) s += (s.empty() ? "" : " ") + x.text();
+  for (const auto& x : settings) {
+    if (!s.empty()) s += ' ';
+    s += x.text();
+  }
   return s;
 }
 

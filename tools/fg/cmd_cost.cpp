@@ -57,7 +57,8 @@ std::string table(const std::vector<std::vector<std::string>>& rows, std::size_t
 std::string loops_text(const cost::StageWork& s) {
   std::string t;
   for (const auto& l : s.loops) {
-    t += (t.empty() ? "" : " ") + std::to_string(l.id) + ":";
+    if (!t.empty()) t += ' ';
+    t += std::to_string(l.id) + ":";
     t += l.measured() ? num(l.trips, 1) + "/" + num(l.assumed, 1) : "?/" + num(l.assumed, 1);
   }
   return t.empty() ? "-" : t;

@@ -112,7 +112,10 @@ namespace {
 std::string formats_text(const std::vector<Format>& fs) {
   if (fs.empty()) return "any";
   std::string s;
-  for (auto f : fs) s += (s.empty() ? "" : "|") + std::string(to_string(f));
+  for (auto f : fs) {
+    if (!s.empty()) s += '|';
+    s += to_string(f);
+  }
   return s;
 }
 

@@ -49,7 +49,7 @@ class TempFile {
   int create(const std::filesystem::path& target) {
     static std::atomic<unsigned> counter{0};
     const auto dir = target.parent_path();
-    const std::string base = "." + target.filename().string() + ".tmp.";
+    const std::string base = '.' + target.filename().string() + ".tmp.";
     for (int attempt = 0; attempt < 64; ++attempt) {
       const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
       const std::string unique = std::to_string(::getpid()) + "." + std::to_string(counter++) + "." +

@@ -4,7 +4,7 @@
 add_custom_command(
   OUTPUT ${PROJECT_BINARY_DIR}/tools/examples/plugins/tonemap_reinhard/tonemap_reinhard_spirv.h
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/tools/examples/plugins/tonemap_reinhard
-  COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 --vn tonemap_reinhard_spirv
+  COMMAND ${GLSLANG_VALIDATOR} -V --quiet --target-env vulkan1.2 --vn tonemap_reinhard_spirv
           -o ${PROJECT_BINARY_DIR}/tools/examples/plugins/tonemap_reinhard/tonemap_reinhard_spirv.h
           ${PROJECT_SOURCE_DIR}/tools/examples/plugins/tonemap_reinhard/tonemap_reinhard.comp
   DEPENDS ${PROJECT_SOURCE_DIR}/tools/examples/plugins/tonemap_reinhard/tonemap_reinhard.comp
