@@ -15,6 +15,8 @@
 #   paths under SHADER_DIR (default the top-level shaders/, whose <family>/ folder holds them);
 #   the VK sources name them through the generated header <family>_shaders.hpp
 #   (`fg::shaders::<family>::<name>_comp()`). LINK adds libraries the VK sources use.
+#   The configure step stops, naming the family and the function, when no SCHEMA source
+#   defines register_<family> or no VK source register_<family>_vk.
 include(${CMAKE_CURRENT_LIST_DIR}/shaders.cmake)
 
 function(fg_pass_library)
@@ -52,6 +54,8 @@ void ${ARG_IMPLEMENTATIONS}(::fg::vk::PassLibrary& lib) {
 }  // namespace ${ARG_NAMESPACE}
 ")
   add_library(${lib} STATIC ${out}/${lib}_schemas.cpp)
+  # For fg_add_pass_family's check of the register functions the code above calls.
+  set_target_properties(${lib} PROPERTIES FG_PASS_NAMESPACE ${ARG_NAMESPACE})
   target_include_directories(${lib} PUBLIC ${FG_PUBLIC_INCLUDES})
   target_compile_options(${lib} PRIVATE ${FG_WARNINGS})
   target_link_libraries(${lib} PUBLIC fg_registry)
@@ -60,6 +64,34 @@ void ${ARG_IMPLEMENTATIONS}(::fg::vk::PassLibrary& lib) {
   # `VkFoo x{VK_STRUCTURE_TYPE_FOO}` value-initialises the rest on purpose.
   target_compile_options(${lib}_vk PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
   target_link_libraries(${lib}_vk PUBLIC fg_vk ${lib})
+endfunction()
+
+# Stops the configure step unless one of SOURCES defines FUNCTION, which the generated
+# registration calls: a misnamed one would otherwise fail only at link time, in a generated file
+# that names neither the family nor the source. A text search outside comments, not a parse: a
+# source that only calls or declares the function passes, and the link still catches that. The
+# sources are read again whenever they change.
+function(fg_check_register_function)
+  cmake_parse_arguments(ARG "" "FAMILY;KIND;FUNCTION;PARAMS;NAMESPACE" "SOURCES" ${ARGN})
+  set(searched)
+  foreach(src ${ARG_SOURCES})
+    get_filename_component(abs ${src} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    list(APPEND searched ${abs})
+    if(EXISTS ${abs})
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${abs})
+      file(READ ${abs} text)
+      # Comments may name the function without defining it.
+      string(REGEX REPLACE "//[^\n]*" "" text "${text}")
+      string(REGEX REPLACE "/\\*([^*]|\\*+[^*/])*\\*+/" "" text "${text}")
+      if(text MATCHES "(^|[^A-Za-z0-9_])${ARG_FUNCTION}[ \t\r\n]*\\(")
+        return()
+      endif()
+    endif()
+  endforeach()
+  list(JOIN searched ", " searched)
+  message(FATAL_ERROR "pass family '${ARG_FAMILY}': none of its ${ARG_KIND} sources defines "
+                      "`void ${ARG_FUNCTION}(${ARG_PARAMS})` in namespace ${ARG_NAMESPACE}, which the generated "
+                      "registration calls (searched ${searched})")
 endfunction()
 
 function(fg_add_pass_family)
@@ -103,5 +135,12 @@ function(fg_add_pass_family)
     endif()
   elseif(ARG_SHADERS)
     message(FATAL_ERROR "pass family '${ARG_NAME}' lists SHADERS but no VK sources to use them")
+  endif()
+  get_target_property(ns ${ARG_LIBRARY} FG_PASS_NAMESPACE)
+  fg_check_register_function(FAMILY ${ARG_NAME} KIND SCHEMA FUNCTION register_${ARG_NAME} PARAMS "fg::Registry& reg"
+                             NAMESPACE ${ns} SOURCES ${ARG_SCHEMA})
+  if(ARG_VK)
+    fg_check_register_function(FAMILY ${ARG_NAME} KIND VK FUNCTION register_${ARG_NAME}_vk
+                               PARAMS "fg::vk::PassLibrary& lib" NAMESPACE ${ns} SOURCES ${ARG_VK})
   endif()
 endfunction()

@@ -44,6 +44,22 @@ add_test(NAME cmake.MissingShaderStopsTheConfigure
                  "-DEXPECT=pass family 'broken' lists shader 'broken/no_such_shader.comp', which does not exist"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_configure_failure.cmake)
 set_tests_properties(cmake.MissingShaderStopsTheConfigure PROPERTIES LABELS unit)
+# A family whose register function is misnamed stops the configure step too, naming the function
+# the generated registration calls, rather than failing the link in a generated file.
+add_test(NAME cmake.MisnamedRegisterStopsTheConfigure
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/cmake/misnamed_register
+                 -DBINARY=${CMAKE_CURRENT_BINARY_DIR}/cmake_misnamed_register -DFG_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DCASE=schema
+                 "-DEXPECT=pass family 'broken': none of its SCHEMA sources defines `void register_broken(fg::Registry& reg)` in namespace broken, which the generated registration calls (searched ${CMAKE_CURRENT_SOURCE_DIR}/cmake/misnamed_register/schema_misnamed.cpp)"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_configure_failure.cmake)
+add_test(NAME cmake.MisnamedVkRegisterStopsTheConfigure
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/cmake/misnamed_register
+                 -DBINARY=${CMAKE_CURRENT_BINARY_DIR}/cmake_misnamed_register_vk -DFG_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DCASE=vk
+                 "-DEXPECT=pass family 'broken': none of its VK sources defines `void register_broken_vk(fg::vk::PassLibrary& lib)` in namespace broken, which the generated registration calls (searched ${CMAKE_CURRENT_SOURCE_DIR}/cmake/misnamed_register/vk_misnamed.cpp)"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_configure_failure.cmake)
+set_tests_properties(cmake.MisnamedRegisterStopsTheConfigure cmake.MisnamedVkRegisterStopsTheConfigure
+                     PROPERTIES LABELS unit)
 
 # The soak (tests/soak): thousands of frames with rebuilds and reloads, validation on. Its own
 # label, so the sanitizer run (unit and vulkan) leaves it out.
