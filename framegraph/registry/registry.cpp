@@ -4,6 +4,7 @@
 #include "framegraph/registry/params.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cctype>
 #include <set>
@@ -244,17 +245,10 @@ std::optional<ParamValue> coerce_param(const ParamSchema& s, const ParamValue& v
   return std::nullopt;
 }
 
-bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, Diagnostics& diags) {
-  const int errors_before = diags.error_count();
-  const PassType* type = reg.find(decl.type);
-  if (!type) {
-    diags.error(decl.type_loc.known() ? decl.type_loc : decl.loc,
-                "pass '" + decl.name + "' has unknown type " + quote(decl.type),
-                suggest(decl.type, reg.names(), "types") + " (`fg passes` lists them)");
-    return false;
-  }
+std::map<std::string, ParamValue> bind_pass(const PassDecl& decl, const PassType& type, Diagnostics& diags,
+                                            bool any_history) {
   // Params: known, well typed, in range; defaults for the rest.
-  const auto params = bind_params(*type, decl.name, decl.params, decl.loc, diags, &decl.param_key_locs);
+  auto params = bind_params(type, decl.name, decl.params, decl.loc, diags, &decl.param_key_locs);
 
   // Slots: known, required ones bound, history slots bound to @prev.
   auto check_bindings = [&](const std::vector<SlotBinding>& bound, const std::vector<SlotSchema>& slots,
@@ -281,7 +275,7 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
         if (bound[j].slot == sb.slot)
           diags.error(sb.slot_loc.known() ? sb.slot_loc : sb.loc,
                       "slot '" + sb.slot + "' of pass '" + decl.name + "' is bound twice", "bind each slot once");
-      if (s->expects_prev && !sb.prev) {
+      if (s->expects_prev && !sb.prev && !any_history) {
         diags.error(sb.loc,
                     "slot '" + sb.slot + "' of pass '" + decl.name + "' reads last frame's value, but '" + sb.resource +
                         "' is this frame's",
@@ -299,13 +293,26 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
       }
     }
   };
-  check_bindings(decl.inputs, type->inputs, "input");
-  check_bindings(decl.outputs, type->outputs, "output");
-  if (type->check) {
+  check_bindings(decl.inputs, type.inputs, "input");
+  check_bindings(decl.outputs, type.outputs, "output");
+  if (type.check) {
     PassDecl resolved = decl;
     resolved.params = params;
-    type->check(resolved, *type, diags);
+    type.check(resolved, type, diags);
   }
+  return params;
+}
+
+bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, Diagnostics& diags) {
+  const int errors_before = diags.error_count();
+  const PassType* type = reg.find(decl.type);
+  if (!type) {
+    diags.error(decl.type_loc.known() ? decl.type_loc : decl.loc,
+                "pass '" + decl.name + "' has unknown type " + quote(decl.type),
+                suggest(decl.type, reg.names(), "types") + " (`fg passes` lists them)");
+    return false;
+  }
+  const auto params = bind_pass(decl, *type, diags);
   if (diags.error_count() > errors_before) return false;
 
   // Undeclared outputs take the slot's defaults.
@@ -360,6 +367,30 @@ void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& di
     for (const auto& a : p.reads) check(a, type->input(a.slot));
     for (const auto& a : p.writes) check(a, type->output(a.slot));
   }
+}
+
+ParamValue param_from_text(std::string_view text, bool quoted) {
+  ParamValue v;
+  if (!quoted) {
+    if (text == "true" || text == "false") {
+      v.value = text == "true";
+      return v;
+    }
+    const char* b = text.data();
+    const char* e = b + text.size();
+    std::int64_t i = 0;
+    if (auto [p, ec] = std::from_chars(b, e, i); ec == std::errc() && p == e && b != e) {
+      v.value = i;
+      return v;
+    }
+    double x = 0;
+    if (auto [p, ec] = std::from_chars(b, e, x); ec == std::errc() && p == e && b != e) {
+      v.value = x;
+      return v;
+    }
+  }
+  v.value = std::string(text);
+  return v;
 }
 
 PassDecl decl_of(const PassDesc& p) {

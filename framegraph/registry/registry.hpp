@@ -41,6 +41,16 @@ std::vector<std::string> replacement_problems(const PassType& from, const PassTy
 /// The other registered types that can replace `type` (replacement_problems is empty), by name.
 std::vector<std::string> replacements(const Registry& reg, const PassType& type);
 
+/// A pass checked against its type, one way for every way a pass arrives (the YAML loader, a
+/// graph built in C++ when a GpuGraph is made from it, a `--set` on the command line): its params
+/// bound (bind_params: each known, converted to the param's type, in range; defaults for the
+/// rest), its slots (each known and bound once, the required ones bound, history ones to
+/// `@prev` unless `any_history`) and the type's own check across them. Returns the complete
+/// params; every problem goes to `diags`. A graph built in C++ may hand a history slot an image
+/// of its own (an engine's history, a test's input): GpuGraph binds with `any_history`.
+std::map<std::string, ParamValue> bind_pass(const PassDecl& decl, const PassType& type, Diagnostics& diags,
+                                            bool any_history = false);
+
 /// Checks a typed pass against its schema (type, params, slots), fills in default params, declares
 /// undeclared output resources from the slot defaults, and adds the pass to the builder. Reports
 /// every problem; returns false if any was an error (the pass is then not added).
@@ -72,6 +82,11 @@ std::uint32_t slot_layers(const PassDesc& p, const SlotSchema& s, const PassType
 /// reports why it cannot. Returns nullopt on error.
 std::optional<ParamValue> coerce_param(const ParamSchema& schema, const ParamValue& v, const std::string& pass,
                                        Diagnostics& diags);
+
+/// A param value as written in text (a YAML scalar, a `--set` value): `true` or `false`, an
+/// integer, a number, else the text itself (an enum's choice); `quoted` text is always the text.
+/// coerce_param then makes it the param's type.
+ParamValue param_from_text(std::string_view text, bool quoted = false);
 
 /// A param value as text (`0.5`, `true`, `[1, 0, 0]`).
 std::string param_to_string(const ParamValue& v);

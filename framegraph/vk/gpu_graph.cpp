@@ -28,24 +28,18 @@ SourceLoc where(const PassDesc& p, const GraphDesc& g) {
 
 std::string access_name(Access a) { return std::string(to_string(a)); }
 
-// The slots a typed pass binds against its type's schema: every slot it names exists with the
-// access the schema gives it, and every required slot is bound. The YAML loader checks the same
-// (add_typed_pass); a graph declared from C++ meets it here first.
-void check_bindings(const PassDesc& p, const PassType& type, const GraphDesc& g, Diagnostics& diags) {
+// What bind_pass cannot see in a declaration, a graph built in C++ can get wrong: each slot is
+// accessed as its schema says, and a layered output's resource has the layers its param asks
+// for (the YAML loader derives both from the schema).
+void check_accesses(const PassDesc& p, const PassType& type, const GraphDesc& g, Diagnostics& diags) {
   const std::string who = "pass '" + p.name + "' (" + p.type + ")";
   auto check_side = [&](const AccessList& accesses, const std::vector<SlotSchema>& slots, const char* dir) {
-    std::vector<std::string> names;
-    for (const auto& s : slots) names.push_back(s.name);
     for (const auto& a : accesses) {
       const SourceLoc loc = a.loc.known() ? a.loc : where(p, g);
       const SlotSchema* s = nullptr;
       for (const auto& x : slots)
         if (x.name == a.slot) s = &x;
-      if (!s) {
-        diags.error(loc, who + " binds '" + a.resource + "' to " + dir + " slot '" + a.slot + "', which its type lacks",
-                    names.empty() ? std::string("the type has no ") + dir + " slots" : suggest(a.slot, names, "slots"));
-        continue;
-      }
+      if (!s) continue;  // bind_pass reports it
       if (s->access != a.access)
         diags.error(loc,
                     who + " accesses " + dir + " slot '" + a.slot + "' as " + access_name(a.access) +
@@ -58,14 +52,6 @@ void check_bindings(const PassDesc& p, const PassType& type, const GraphDesc& g,
                         a.resource + "', which has " + std::to_string(r->layers),
                     "give '" + a.resource + "' " + std::to_string(layers) +
                         " layers (fg::resolve_slot_layers does, as the YAML loader does)");
-    }
-    for (const auto& s : slots) {
-      if (s.optional) continue;
-      bool bound = false;
-      for (const auto& a : accesses) bound = bound || a.slot == s.name;
-      if (!bound)
-        diags.error(where(p, g), who + " needs " + dir + " slot '" + s.name + "'",
-                    "bind it" + (s.doc.empty() ? std::string() : " (" + s.doc + ")"));
     }
   };
   check_side(p.reads, type.inputs, "input");
@@ -114,14 +100,11 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
                   suggest(pd.type, lib.schemas().names(), "types"));
       continue;
     }
-    check_bindings(pd, *type, g, diags);
-    bound_params[static_cast<std::size_t>(p)] = bind_params(*type, pd.name, pd.params, where(pd, g), diags);
-    if (type->check) {  // the type's checks across params and slots, as the loader runs them
-      PassDecl decl = decl_of(pd);
-      decl.params = bound_params[static_cast<std::size_t>(p)];
-      if (!decl.loc.known()) decl.loc = where(pd, g);
-      type->check(decl, *type, diags);
-    }
+    // The checks the loader made, for a graph that did not come through it.
+    PassDecl decl = decl_of(pd);
+    if (!decl.loc.known()) decl.loc = where(pd, g);
+    bound_params[static_cast<std::size_t>(p)] = bind_pass(decl, *type, diags, true);
+    check_accesses(pd, *type, g, diags);
     if (pd.bypass || lib.find(pd.type)) continue;
     if (opts.allow_bypass) {
       bypassed_.push_back(pd.name);

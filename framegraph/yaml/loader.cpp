@@ -118,25 +118,7 @@ struct Loader {
       error(n, "a param value must be a scalar or a list of numbers", "write `name: value`");
       return std::nullopt;
     }
-    if (!n.quoted) {
-      if (n.value == "true" || n.value == "false") {
-        v.value = n.value == "true";
-        return v;
-      }
-      std::int64_t i = 0;
-      const char* b = n.value.data();
-      const char* e = b + n.value.size();
-      if (auto [p, ec] = std::from_chars(b, e, i); ec == std::errc() && p == e) {
-        v.value = i;
-        return v;
-      }
-      double x = 0;
-      if (auto [p, ec] = std::from_chars(b, e, x); ec == std::errc() && p == e) {
-        v.value = x;
-        return v;
-      }
-    }
-    v.value = n.value;
+    v.value = param_from_text(n.value, n.quoted).value;
     return v;
   }
 

@@ -76,7 +76,9 @@ TEST(Roles, EstimatorsAreTakenOutAndTheirReadersRewired) {
   EXPECT_EQ(left, (std::vector<std::string>{"gbuffer", "lighting", "hiz", "ssr", "reflections", "tonemap"}));
   EXPECT_EQ(output, "ldr");
   for (const auto& p : g.passes)
-    if (p.name == "tonemap") EXPECT_EQ(read_slot(p, "color")->resource, "hdr") << "taa, dof and composite forwarded";
+    if (p.name == "tonemap") {
+      EXPECT_EQ(read_slot(p, "color")->resource, "hdr") << "taa, dof and composite forwarded";
+    }
   std::string scored = "dof_out";
   GraphDesc again = default_graph(reg);
   ASSERT_TRUE(take_out_estimators(again, reg, scored, d));

@@ -1,6 +1,5 @@
 // `--set pass.param=value`: one param of one pass of a loaded graph, typed like YAML and checked
 // against the param's schema and the type's checks across params.
-#include <charconv>
 
 #include "framegraph/registry/params.hpp"
 #include "framegraph/yaml/loader.hpp"
@@ -36,50 +35,38 @@ bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagn
     return false;
   }
   ParamValue v;
-  auto number = [](const std::string& s, double& out) {
-    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    return ec == std::errc() && ptr == s.data() + s.size();
-  };
-  std::int64_t i = 0;
-  double d = 0;
-  if (value == "true" || value == "false") {
-    v.value = value == "true";
-  } else if (auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), i);
-             ec == std::errc() && ptr == value.data() + value.size()) {
-    v.value = i;
-  } else if (number(value, d)) {
-    v.value = d;
-  } else if (value.size() >= 2 && value.front() == '[' && value.back() == ']') {
+  if (value.size() >= 2 && value.front() == '[' && value.back() == ']') {
     std::vector<double> xs;
-    std::string inner = value.substr(1, value.size() - 2);
-    std::size_t start = 0;
-    while (start <= inner.size()) {
-      auto comma = inner.find(',', start);
+    const std::string inner = value.substr(1, value.size() - 2);
+    for (std::size_t start = 0; start <= inner.size();) {
+      const auto comma = inner.find(',', start);
       std::string part = inner.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
       part.erase(0, part.find_first_not_of(' '));
       part.erase(part.find_last_not_of(' ') + 1);
-      double x = 0;
-      if (!number(part, x)) {
+      const ParamValue x = param_from_text(part);
+      if (const auto* i = std::get_if<std::int64_t>(&x.value))
+        xs.push_back(static_cast<double>(*i));
+      else if (const auto* d = std::get_if<double>(&x.value))
+        xs.push_back(*d);
+      else {
         diags.error({}, flag + " " + text + ": '" + part + "' is not a number", "write vectors as [x, y, z]");
         return false;
       }
-      xs.push_back(x);
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
     v.value = xs;
   } else {
-    v.value = value;
+    v = param_from_text(value);
   }
-  auto coerced = coerce_param(*schema, v, pass, diags);
-  if (!coerced) return false;
-  p->params[param] = *coerced;
-  if (type->check) {  // checks across params, as the loader runs them
-    const PassDecl decl = decl_of(*p);
-    const int before = diags.error_count();
-    type->check(decl, *type, diags);
-    if (diags.error_count() > before) return false;
-  }
+  // The pass with the new value is checked as the loader checks one: the value coerced to the
+  // param's type and in range, and the type's checks across its params.
+  PassDecl decl = decl_of(*p);
+  decl.params[param] = v;
+  const int before = diags.error_count();
+  auto params = bind_pass(decl, *type, diags);
+  if (diags.error_count() > before) return false;
+  p->params = std::move(params);
   return true;
 }
 
