@@ -1,5 +1,7 @@
 #include "framegraph/vk/pass.hpp"
 
+#include <algorithm>
+
 namespace fg::vk {
 
 namespace {
@@ -10,30 +12,49 @@ std::string slot_names(const std::vector<SlotSchema>& slots) {
   return s.empty() ? "none" : s;
 }
 
+// Where in an implementation a slot was asked for, from the source tree's top folder on
+// (passes/..., tests/...) when the path has one.
+std::string code_location(const std::source_location& at) {
+  const std::string file = at.file_name();
+  std::size_t from = std::string::npos;
+  for (const char* top : {"/passes/", "/tests/", "/tools/", "/framegraph/"})
+    from = std::min(from, file.find(top));
+  return (from == std::string::npos ? file : file.substr(from + 1)) + ":" + std::to_string(at.line());
+}
+
 }  // namespace
 
-SlotRef CreateContext::resolve(std::string_view slot, Side side, bool required) const {
+SlotRef CreateContext::resolve(std::string_view slot, Side side, bool required, const std::source_location& at) const {
   const bool in = side == Side::input;
   const auto& declared = in ? type.inputs : type.outputs;
   const char* dir = in ? "input" : "output";
   const std::string who = "pass '" + pass.name + "' (" + type.name + ")";
   const SlotSchema* s = in ? type.input(std::string(slot)) : type.output(std::string(slot));
   if (!s)
-    throw SlotError(who + " asks for " + dir + " slot '" + std::string(slot) + "', which its type does not declare (" +
-                    dir + "s: " + slot_names(declared) + ")");
+    throw SlotError(who + " asks for " + dir + " slot '" + std::string(slot) + "' at " + code_location(at) +
+                    ", which its type does not declare (" + dir + "s: " + slot_names(declared) + ")");
   const auto& bound = in ? slots.inputs : slots.outputs;
   const auto it = bound.find(slot);
   SlotRef ref{std::string(slot), side, it == bound.end() ? -1 : it->second};
   if (!ref.bound() && required)
-    throw SlotError(who + " needs " + dir + " slot '" + std::string(slot) + "', but nothing is bound to it" +
+    throw SlotError(who + " needs " + dir + " slot '" + std::string(slot) + "' (at " + code_location(at) +
+                    "), but nothing is bound to it" +
                     (s->optional ? " (the slot is optional: read it with optional_" + std::string(dir) + ")" : ""));
   return ref;
 }
 
-SlotRef CreateContext::input(std::string_view slot) const { return resolve(slot, Side::input, true); }
-SlotRef CreateContext::optional_input(std::string_view slot) const { return resolve(slot, Side::input, false); }
-SlotRef CreateContext::output(std::string_view slot) const { return resolve(slot, Side::output, true); }
-SlotRef CreateContext::optional_output(std::string_view slot) const { return resolve(slot, Side::output, false); }
+SlotRef CreateContext::input(std::string_view slot, std::source_location at) const {
+  return resolve(slot, Side::input, true, at);
+}
+SlotRef CreateContext::optional_input(std::string_view slot, std::source_location at) const {
+  return resolve(slot, Side::input, false, at);
+}
+SlotRef CreateContext::output(std::string_view slot, std::source_location at) const {
+  return resolve(slot, Side::output, true, at);
+}
+SlotRef CreateContext::optional_output(std::string_view slot, std::source_location at) const {
+  return resolve(slot, Side::output, false, at);
+}
 
 const BoundImage& CreateContext::image(const SlotRef& slot) const {
   const BoundImage* img = res.image(slot, 0);

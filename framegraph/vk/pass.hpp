@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <map>
+#include <source_location>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -130,19 +131,20 @@ struct CreateContext {
   const PassResources& res;
   void* user = nullptr;  ///< set by the runner (the scene, for scene passes)
 
-  /// The resource bound to input `slot`. Throws SlotError naming the pass and the slot when the
-  /// type declares no such input or nothing is bound to it.
-  SlotRef input(std::string_view slot) const;
+  /// The resource bound to input `slot`. Throws SlotError naming the pass, the slot and the
+  /// line of the implementation that asked (`at`) when the type declares no such input or
+  /// nothing is bound to it.
+  SlotRef input(std::string_view slot, std::source_location at = std::source_location::current()) const;
   /// The same for an optional input; unbound gives a handle that is not bound().
-  SlotRef optional_input(std::string_view slot) const;
-  SlotRef output(std::string_view slot) const;
-  SlotRef optional_output(std::string_view slot) const;
+  SlotRef optional_input(std::string_view slot, std::source_location at = std::source_location::current()) const;
+  SlotRef output(std::string_view slot, std::source_location at = std::source_location::current()) const;
+  SlotRef optional_output(std::string_view slot, std::source_location at = std::source_location::current()) const;
   /// The image behind a bound handle on parity 0 (formats and extents are the same on both).
   /// Throws SlotError when the handle is unbound or not a texture.
   const BoundImage& image(const SlotRef& slot) const;
 
  private:
-  SlotRef resolve(std::string_view slot, Side side, bool required) const;
+  SlotRef resolve(std::string_view slot, Side side, bool required, const std::source_location& at) const;
 };
 
 using PassFactory = std::function<std::unique_ptr<PassImpl>(CreateContext&)>;

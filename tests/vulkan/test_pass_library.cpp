@@ -157,6 +157,7 @@ TEST(PassLibrary, AMissingSlotInAnImplementationFailsNamingPassAndSlot) {
   EXPECT_NE(e.find("pass 'work' (test.mad)"), std::string::npos) << e;
   EXPECT_NE(e.find("input slot 'inn'"), std::string::npos) << e;
   EXPECT_NE(e.find("inputs: in"), std::string::npos) << e;
+  EXPECT_NE(e.find("at tests/vulkan/test_pass_library.cpp:"), std::string::npos) << "the line that asked: " << e;
 }
 
 // The implementation's binding list in another order than the shader's layout(binding = N):
