@@ -2,6 +2,8 @@
 // runs when an implementation is registered. No GPU.
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include "framegraph/registry/params.hpp"
 #include "framegraph/registry/registry.hpp"
 
@@ -27,6 +29,45 @@ Params complete(const PassType& t, std::map<std::string, ParamValue> given = {})
   auto values = bind_params(t, "p", given, {}, d);
   EXPECT_FALSE(d.has_errors()) << d.format();
   return Params(t, "p", std::move(values), &kMaps);
+}
+
+// Keys: a family declares each param once; its schema is made from the keys and its
+// implementation reads through them, each as the key's type.
+namespace keys {
+constexpr Param<Choice> kMode{"mode"};
+constexpr Param<float> kBlend{"blend"};
+constexpr Param<double> kBlendExact{"blend"};
+constexpr Param<int> kSteps{"steps"};
+constexpr Param<bool> kOn{"on"};
+constexpr Param<Vec<3>> kDir{"dir"};
+}  // namespace keys
+
+TEST(Params, KeysDeclareTheSchemaAndReadEachParamAsTheirType) {
+  using namespace keys;
+  PassType t;
+  t.name = "demo.keyed";
+  t.params = {param_enum(kMode, "fast", {"fast", "exact", "off"}, "how"), param_float(kBlend, 0.1, 0.0, 1.0, "w"),
+              param_int(kSteps, 8, 1, 64, "count"), param_bool(kOn, true, "switch"),
+              param_vec(kDir, {0.0, 1.0, 0.0}, -1.0, 1.0, "direction")};
+  EXPECT_EQ(t.params[0].type, ParamType::enumeration);
+  EXPECT_EQ(t.params[2].name, "steps");
+  EXPECT_EQ(t.params[4].type, ParamType::vec3);
+  const Params p = complete(t, {{"mode", {std::string("exact"), {}}}, {"steps", {std::int64_t{3}, {}}}});
+  static_assert(std::is_same_v<decltype(p[kBlend]), float>);
+  static_assert(std::is_same_v<decltype(p[kBlendExact]), double>);
+  static_assert(std::is_same_v<decltype(p[kSteps]), int>);
+  static_assert(std::is_same_v<decltype(p[kMode]), std::int32_t>);
+  static_assert(std::is_same_v<decltype(p[kDir]), std::array<double, 3>>);
+  EXPECT_EQ(p[kMode], 20) << "an enum key reads the implementation's value for the choice";
+  EXPECT_EQ(p.choice(kMode), "exact");
+  EXPECT_EQ(p.enum_index(kMode), 1u);
+  EXPECT_FLOAT_EQ(p[kBlend], 0.1f);
+  EXPECT_DOUBLE_EQ(p[kBlendExact], 0.1);
+  EXPECT_EQ(p[kSteps], 3);
+  EXPECT_TRUE(p[kOn]);
+  EXPECT_EQ(p[kDir], (std::array<double, 3>{0.0, 1.0, 0.0}));
+  // A key the schema does not declare (left out of it, say) fails as a by-name read does.
+  EXPECT_THROW((void)p[Param<float>{"gain"}], SchemaError);
 }
 
 TEST(Params, TypedGettersReadDefaultsAndGivenValues) {
