@@ -86,10 +86,12 @@ fg_example_plugin(fg_test_plugin_malformed 2)
 fg_example_plugin(fg_test_plugin_create_fails 3)
 fg_example_plugin(fg_test_plugin_taken_name 4)
 fg_example_plugin(fg_test_plugin_older_abi 5)
+fg_example_plugin(fg_test_plugin_bad_role 6)
 add_library(fg_test_plugin_no_entry MODULE plugins/no_entry.c)
 set_target_properties(fg_test_plugin_no_entry PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
 add_dependencies(fg_vulkan_tests fg_example_tonemap_reinhard fg_test_plugin_newer_abi fg_test_plugin_malformed
-                 fg_test_plugin_create_fails fg_test_plugin_taken_name fg_test_plugin_older_abi fg_test_plugin_no_entry)
+                 fg_test_plugin_create_fails fg_test_plugin_taken_name fg_test_plugin_older_abi fg_test_plugin_no_entry
+                 fg_test_plugin_bad_role)
 
 # The example host engine in the tree: 100 frames, 2 in flight, synchronization validation on.
 add_test(NAME example.EngineHostRecordsTheGraphIntoItsOwnFrames COMMAND fg_example_engine_host --frames 100)

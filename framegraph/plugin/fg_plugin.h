@@ -154,6 +154,27 @@ typedef struct FgPluginTable {
   uint32_t type_count;
 } FgPluginTable;
 
+/* The roles a type plays for the ground truths and `fg bench` (PassRoles in
+ * framegraph/registry/pass_type.hpp), by the type's own slot and param names; NULL or "": not
+ * that role. Optional: a plugin that exports `fg_plugin_roles` is asked once for each of its
+ * types after its table is read, and returns 1 with `roles` filled (the host zeroes it first) or
+ * 0 when the type plays none. The strings must outlive the plugin's loading. */
+typedef struct FgPassRoles {
+  const char* scene_color;   /* output: the scene's lit colour, what the references render */
+  const char* scene_depth;   /* output: the scene's depth */
+  const char* scene_normal;  /* output: the scene's normals */
+  const char* display;       /* output: the display-referred image a viewer shows */
+  const char* estimate_from; /* an estimator a reference replaces: its input forwarded ... */
+  const char* estimate_to;   /* ... to whatever read this output */
+  int temporal;              /* 1: accumulates over frames */
+  const char* reflection;        /* the reflection composite: its reflection input, */
+  const char* reflection_normal; /* the normals input its fade reads, */
+  const char* reflection_fade;   /* and the vec2 param of that fade */
+} FgPassRoles;
+
+#define FG_PLUGIN_ROLES_NAME "fg_plugin_roles"
+typedef int (*FgPluginRoles)(const char* type_name, FgPassRoles* roles);
+
 /* The entry point's name and type. Returns 1 with `table` filled, or 0 with a reason. */
 #define FG_PLUGIN_ENTRY_NAME "fg_plugin_entry"
 typedef int (*FgPluginEntry)(uint32_t host_abi_version, FgPluginTable* table, char* reason, size_t reason_size);

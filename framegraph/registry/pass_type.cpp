@@ -42,6 +42,24 @@ const ParamSchema* PassType::param(const std::string& n) const {
   return nullptr;
 }
 
+std::vector<std::string> role_names(const PassRoles& r) {
+  std::vector<std::string> out;
+  auto add = [&](const std::string& slot, const char* what) {
+    if (!slot.empty()) out.push_back(std::string(what) + " (" + slot + ")");
+  };
+  add(r.scene_color, "scene colour");
+  add(r.scene_depth, "scene depth");
+  add(r.scene_normal, "scene normals");
+  add(r.display, "display");
+  if (!r.estimate_from.empty()) out.push_back("estimator (" + r.estimate_from + " -> " + r.estimate_to + ")");
+  if (r.temporal) out.push_back("temporal");
+  if (r.lens) out.push_back("lens");
+  if (!r.reflection.empty())
+    out.push_back("reflection composite (" + r.reflection + ", fade by " + r.reflection_normal + " over " +
+                  r.reflection_fade + ")");
+  return out;
+}
+
 std::string unknown_param_hint(const PassType& type, const std::string& name) {
   for (const auto& [old_name, new_name] : type.renamed_params)
     if (old_name == name) return "'" + name + "' was renamed '" + new_name + "': write " + new_name + " instead";

@@ -96,6 +96,8 @@ struct PassRoles {
   std::string scene_color;
   std::string scene_depth;
   std::string scene_normal;
+  /// Output: the display-referred image a viewer shows (a tonemapper's).
+  std::string display;
   /// An estimator of what a reference computes exactly (temporal anti-aliasing: supersampling;
   /// depth of field: the lens; the reflection composite: the mirror). A reference's graph takes
   /// the pass out: what read output `estimate_to` reads input `estimate_from` instead.
@@ -111,6 +113,10 @@ struct PassRoles {
   std::string reflection_normal;
   std::string reflection_fade;
 };
+
+/// The roles in words, one each, with the slots they name (`display (color)`,
+/// `estimator (color -> color)`); empty when the type plays none. `fg passes` prints them.
+std::vector<std::string> role_names(const PassRoles& roles);
 
 /// A pass type: name, slots, params, and optional extra checks across params and slots.
 struct PassType {

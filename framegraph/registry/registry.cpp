@@ -110,6 +110,27 @@ std::vector<std::string> schema_problems(const PassType& t) {
     for (const auto& v : p.sweep)
       if (const auto why = valid_value(p, v); !why.empty()) out.push_back(what + ": a sweep value " + why);
   }
+  // Roles name the type's own slots and params.
+  const PassRoles& r = t.roles;
+  auto role_slot = [&](const std::string& slot, const std::set<std::string>& side, const char* role, const char* dir) {
+    if (!slot.empty() && !side.count(slot))
+      out.push_back(who + ": role " + role + " names " + dir + " '" + slot + "', which the type does not declare");
+  };
+  role_slot(r.scene_color, outs, "scene_color", "output");
+  role_slot(r.scene_depth, outs, "scene_depth", "output");
+  role_slot(r.scene_normal, outs, "scene_normal", "output");
+  role_slot(r.display, outs, "display", "output");
+  role_slot(r.estimate_from, ins, "estimate_from", "input");
+  role_slot(r.estimate_to, outs, "estimate_to", "output");
+  role_slot(r.reflection, ins, "reflection", "input");
+  role_slot(r.reflection_normal, ins, "reflection_normal", "input");
+  if (r.estimate_from.empty() != r.estimate_to.empty())
+    out.push_back(who + ": an estimator names both the input it forwards and the output it replaces");
+  if (!r.reflection_fade.empty()) {
+    const ParamSchema* fade = t.param(r.reflection_fade);
+    if (!fade || fade->type != ParamType::vec2)
+      out.push_back(who + ": role reflection_fade names '" + r.reflection_fade + "', which is not a vec2 param of it");
+  }
   return out;
 }
 

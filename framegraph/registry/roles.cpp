@@ -30,6 +30,8 @@ GraphRoles graph_roles(const GraphDesc& g, const Registry& reg) {
     if (!r.scene_color.empty()) take(out.scene_color, write_slot(p, r.scene_color));
     if (!r.scene_depth.empty()) take(out.scene_depth, write_slot(p, r.scene_depth));
     if (!r.scene_normal.empty()) take(out.scene_normal, write_slot(p, r.scene_normal));
+    if (!r.display.empty())  // the last: what a viewer sees comes at the end of the chain
+      if (const PassAccess* a = write_slot(p, r.display)) out.display = a->resource;
     if (r.lens && !out.lens_pass) out.lens_pass = &p, out.lens_type = t;
     out.temporal = out.temporal || r.temporal;
     if (!r.reflection.empty() && !out.reflection_pass) {

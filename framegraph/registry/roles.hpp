@@ -23,6 +23,7 @@ struct GraphRoles {
   std::string scene_color;  ///< resources; empty: no pass plays the role
   std::string scene_depth;
   std::string scene_normal;
+  std::string display;                  ///< the display-referred image (the last such pass's)
   const PassDesc* lens_pass = nullptr;  ///< the pass whose lens the lens reference takes
   const PassType* lens_type = nullptr;
   bool temporal = false;  ///< some pass accumulates over frames

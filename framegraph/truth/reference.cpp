@@ -38,7 +38,7 @@ std::unique_ptr<vk::GpuGraph> history_free_graph(vk::Context& ctx, const vk::Pas
   for (auto& p : g.passes) p.side_effect = false;
   vk::GpuGraphOptions o;
   o.compile.output_size = size;
-  o.user = &rt;
+  o.runtime = &rt;
   auto gpu = std::make_unique<vk::GpuGraph>(ctx, g, lib, o, diags);
   if (!gpu->ok()) return nullptr;
   for (const auto& p : gpu->plan().order) {

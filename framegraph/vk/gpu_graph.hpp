@@ -47,7 +47,9 @@ struct GpuGraphOptions {
   /// are bound when the graph is built and stay bound for its life.
   std::map<std::string, ImportedImage> imports;
   CompileOptions compile;
-  void* user = nullptr;  ///< handed to every pass factory (the scene, for scene passes)
+  /// The scene the passes draw and take their cameras from, handed to every pass factory
+  /// (CreateContext::runtime); null for graphs whose passes need none.
+  scene::Runtime* runtime = nullptr;
   /// Pass types that have a schema but no implementation in the library: an error naming them
   /// when false (the default); when true, each runs as a bypass that forwards its input of the
   /// same slot name (or its only input) to its output, for authoring a graph before its passes

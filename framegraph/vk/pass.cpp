@@ -12,14 +12,16 @@ std::string slot_names(const std::vector<SlotSchema>& slots) {
   return s.empty() ? "none" : s;
 }
 
-// Where in an implementation a slot was asked for, from the source tree's top folder on
-// (passes/..., tests/...) when the path has one.
+// " at FILE:LINE": where in an implementation a slot was asked for, from the source tree's top
+// folder on (passes/..., tests/...) when the path has one. Empty when the compiler gave the
+// default argument's own place (clang before 16 does), which would mislead.
 std::string code_location(const std::source_location& at) {
   const std::string file = at.file_name();
+  if (file.ends_with("framegraph/vk/pass.hpp")) return {};
   std::size_t from = std::string::npos;
   for (const char* top : {"/passes/", "/tests/", "/tools/", "/framegraph/"})
     from = std::min(from, file.find(top));
-  return (from == std::string::npos ? file : file.substr(from + 1)) + ":" + std::to_string(at.line());
+  return " at " + (from == std::string::npos ? file : file.substr(from + 1)) + ":" + std::to_string(at.line());
 }
 
 }  // namespace
@@ -31,14 +33,14 @@ SlotRef CreateContext::resolve(std::string_view slot, Side side, bool required, 
   const std::string who = "pass '" + pass.name + "' (" + type.name + ")";
   const SlotSchema* s = in ? type.input(std::string(slot)) : type.output(std::string(slot));
   if (!s)
-    throw SlotError(who + " asks for " + dir + " slot '" + std::string(slot) + "' at " + code_location(at) +
+    throw SlotError(who + " asks for " + dir + " slot '" + std::string(slot) + "'" + code_location(at) +
                     ", which its type does not declare (" + dir + "s: " + slot_names(declared) + ")");
   const auto& bound = in ? slots.inputs : slots.outputs;
   const auto it = bound.find(slot);
   SlotRef ref{std::string(slot), side, it == bound.end() ? -1 : it->second};
   if (!ref.bound() && required)
-    throw SlotError(who + " needs " + dir + " slot '" + std::string(slot) + "' (at " + code_location(at) +
-                    "), but nothing is bound to it" +
+    throw SlotError(who + " needs " + dir + " slot '" + std::string(slot) + "'" + code_location(at) +
+                    ", but nothing is bound to it" +
                     (s->optional ? " (the slot is optional: read it with optional_" + std::string(dir) + ")" : ""));
   return ref;
 }

@@ -21,6 +21,10 @@
 #include "framegraph/registry/registry.hpp"
 #include "framegraph/vk/context.hpp"
 
+namespace fg::scene {
+struct Runtime;
+}
+
 namespace fg::vk {
 
 /// One image as a pass sees it.
@@ -129,7 +133,9 @@ struct CreateContext {
   const Params& params;
   const PassSlots& slots;
   const PassResources& res;
-  void* user = nullptr;  ///< set by the runner (the scene, for scene passes)
+  /// The scene (GpuGraphOptions::runtime): what the scene passes draw, the cameras every pass
+  /// reads this frame's matrices from. Null when the graph was built without one.
+  scene::Runtime* runtime = nullptr;
 
   /// The resource bound to input `slot`. Throws SlotError naming the pass, the slot and the
   /// line of the implementation that asked (`at`) when the type declares no such input or

@@ -181,6 +181,29 @@ class PluginPass final : public PassImpl {
 PluginHost::PluginHost() = default;
 PluginHost::~PluginHost() = default;
 
+namespace {
+
+// A type's roles as the plugin's fg_plugin_roles gives them (schema_problems checks the names).
+PassRoles roles(FgPluginRoles roles_of, const std::string& type) {
+  FgPassRoles r{};
+  PassRoles out;
+  if (!roles_of(type.c_str(), &r)) return out;
+  const auto text = [](const char* s) { return s ? bounded(s, 256) : std::string(); };
+  out.scene_color = text(r.scene_color);
+  out.scene_depth = text(r.scene_depth);
+  out.scene_normal = text(r.scene_normal);
+  out.display = text(r.display);
+  out.estimate_from = text(r.estimate_from);
+  out.estimate_to = text(r.estimate_to);
+  out.temporal = r.temporal != 0;
+  out.reflection = text(r.reflection);
+  out.reflection_normal = text(r.reflection_normal);
+  out.reflection_fade = text(r.reflection_fade);
+  return out;
+}
+
+}  // namespace
+
 bool PluginHost::load(const std::string& path, Registry& reg, Diagnostics& diags) {
   const SourceLoc at{path, 0, 0};
   auto p = std::make_unique<Plugin>();
@@ -223,10 +246,16 @@ bool PluginHost::load(const std::string& path, Registry& reg, Diagnostics& diags
   }
   std::vector<std::string> problems;
   std::set<std::string> names;
+  FgPluginRoles roles_of = nullptr;  // optional
+  if (void* r = dlsym(p->handle, FG_PLUGIN_ROLES_NAME)) {
+    static_assert(sizeof(roles_of) == sizeof(r));
+    std::memcpy(&roles_of, &r, sizeof(roles_of));
+  }
   for (std::uint32_t i = 0; i < p->table.type_count; ++i) {
     const FgPassTypeDecl& d = p->table.types[i];
     std::vector<std::string> own;
     PassType t = convert(d, own);
+    if (roles_of && own.empty()) t.roles = roles(roles_of, t.name);
     if (own.empty())
       for (auto& s : schema_problems(t)) own.push_back(std::move(s));
     if (own.empty() && (reg.find(t.name) || !names.insert(t.name).second))

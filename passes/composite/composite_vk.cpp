@@ -25,7 +25,7 @@ class Composite : public vk::ComputePass {
                      {cc.input("albedo"), Kind::sampled},
                      {cc.output("color"), Kind::storage_image}},
                     sizeof(gpu::CompositePush), cc.output("color")),
-        rt_(static_cast<const scene::Runtime*>(cc.user)),
+        rt_(cc.runtime),
         name_(cc.pass.name) {
     if (!rt_) throw vk::Error("pass '" + name_ + "' (composite) needs a scene's cameras; run it through fg run");
     const auto fade = cc.params[kRoughnessFade];

@@ -84,7 +84,7 @@ double dof_ms(fg::vk::Context& ctx, const study::Case& c, const study::Variant& 
     g.outputs = {output};
     fg::vk::GpuGraphOptions go;
     go.compile.output_size = o.size;
-    go.user = rt.get();
+    go.runtime = rt.get();
     return std::make_unique<fg::vk::GpuGraph>(ctx, g, lib, go, d);
   };
   auto with = build("dof_out"), without = build("hdr");

@@ -29,7 +29,7 @@ using Kind = vk::ComputeBinding::Kind;
 DepthPlanes depth_planes(const vk::CreateContext& cc) {
   const double near = cc.params[dof_params::kNear];
   if (near > 0.0) return {near, cc.params[dof_params::kFar]};
-  const auto* rt = static_cast<const scene::Runtime*>(cc.user);
+  const auto* rt = cc.runtime;
   if (!rt)
     throw vk::Error("pass '" + cc.pass.name + "' (" + cc.pass.type +
                     ") has near 0 (the scene camera's planes) but runs without a scene; set its near and far params "

@@ -85,7 +85,7 @@ std::optional<Render> render(vk::Context& ctx, const Case& c, const Variant& v, 
   if (diags.has_errors()) return std::nullopt;
   vk::GpuGraphOptions o;
   o.compile.output_size = size;
-  o.user = rt.get();
+  o.runtime = rt.get();
   vk::GpuGraph gpu(ctx, graph(c, v, size), lib, o, diags);
   if (!gpu.ok()) return std::nullopt;
   vk::Runner run(ctx);

@@ -56,7 +56,7 @@ double pass_ms(fg::vk::Context& ctx, const study::Settings& s, const std::vector
     g.outputs = outputs;
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = s.size;
-    o.user = &rt;
+    o.runtime = &rt;
     return std::make_unique<fg::vk::GpuGraph>(ctx, g, lib, o, d);
   };
   auto a = build(with), b = build(without);

@@ -21,7 +21,7 @@ using namespace reproject_params;
 class Reproject : public vk::PassImpl {
  public:
   explicit Reproject(vk::CreateContext& cc)
-      : rt_(static_cast<const scene::Runtime*>(cc.user)),
+      : rt_(cc.runtime),
         name_(cc.pass.name),
         history_(cc.input("history")),
         depth_history_(cc.optional_input("depth_history")),

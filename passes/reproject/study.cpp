@@ -84,7 +84,7 @@ Pipeline::Pipeline(vk::Context& ctx, const Settings& s, Diagnostics& diags, cons
   if (diags.has_errors()) return;
   vk::GpuGraphOptions o;
   o.compile.output_size = s.size;
-  o.user = rt_.get();
+  o.runtime = rt_.get();
   gpu_ = std::make_unique<vk::GpuGraph>(ctx, graph_, lib, o, diags);
   runner_ = std::make_unique<vk::Runner>(ctx);
 }
@@ -156,7 +156,7 @@ std::vector<glm::vec4> converged_reflection(vk::Context& ctx, const Settings& s,
     g.outputs = {"reflection"};
     vk::GpuGraphOptions o;
     o.compile.output_size = c.size;
-    o.user = &rt;
+    o.runtime = &rt;
     vk::GpuGraph gpu(ctx, g, lib, o, diags);
     if (!gpu.ok()) return {};
     vk::Runner run(ctx);

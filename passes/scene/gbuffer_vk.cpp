@@ -30,7 +30,7 @@ using ObjectPush = gpu::GBufferObject;
 class GBuffer : public vk::PassImpl {
  public:
   explicit GBuffer(vk::CreateContext& cc) : ctx_(cc.ctx) {
-    rt_ = static_cast<scene::Runtime*>(cc.user);
+    rt_ = cc.runtime;
     if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.gbuffer) needs a scene; run it through fg run");
     jitter_ = cc.params[scene_params::kJitter];
     phases_ = cc.params[scene_params::kJitterPhases];
@@ -400,7 +400,7 @@ class Lighting : public vk::ComputePass {
                      {cc.input("albedo"), Kind::sampled},
                      {cc.output("color"), Kind::storage_image}},
                     sizeof(gpu::LightingPush), cc.output("color")) {
-    rt_ = static_cast<const scene::Runtime*>(cc.user);
+    rt_ = cc.runtime;
     if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.lighting) needs a scene; run it through fg run");
     auto vec3 = [&](Param<Vec<3>> key) {
       const auto v = cc.params[key];

@@ -21,7 +21,7 @@ using namespace ssr_params;
 class Ssr : public vk::PassImpl {
  public:
   Ssr(vk::CreateContext& cc, bool hiz)
-      : rt_(static_cast<const scene::Runtime*>(cc.user)),
+      : rt_(cc.runtime),
         name_(cc.pass.name),
         uniforms_(cc.ctx, sizeof(gpu::SsrUniforms)),
         program_(cc.ctx, hiz ? shaders::ssr::ssr_hiz_comp() : shaders::ssr::ssr_linear_comp(), kinds(hiz), 0),

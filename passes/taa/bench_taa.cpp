@@ -187,7 +187,7 @@ bool time_taa(fg::vk::Context& ctx, const fg::GraphDesc& g, const fg::vk::PassLi
               fg::Extent2D extent, const std::string& baseline_shaders, fg::Diagnostics& d, Row& row) {
   fg::vk::GpuGraphOptions opt;
   opt.compile.output_size = extent;
-  opt.user = &rt;
+  opt.runtime = &rt;
   fg::GraphDesc no_taa = g, only_taa = g;
   no_taa.outputs = {"hdr"};
   only_taa.outputs = {"taa_out"};  // the tonemap culled from both

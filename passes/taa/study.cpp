@@ -94,7 +94,7 @@ std::optional<Scores> Camera::score(const GraphDesc& graph, const vk::PassLibrar
   g.output_locs.clear();
   vk::GpuGraphOptions opt;
   opt.compile.output_size = o_.size;
-  opt.user = &rt_;
+  opt.runtime = &rt_;
   vk::GpuGraph gpu(ctx_, g, lib, opt, diags);
   if (!gpu.ok()) return std::nullopt;
   vk::Runner run(ctx_);

@@ -62,7 +62,7 @@ class TaaPass : public vk::ComputePass {
   TaaPass(vk::CreateContext& cc, const TaaSlots& s, std::span<const std::uint32_t> spirv, const vk::SpecConstants& spec)
       : ComputePass(cc, spirv, s.bindings(), sizeof(Push), s.out, 0, spec),
         slots_(s),
-        rt_(static_cast<const scene::Runtime*>(cc.user)) {
+        rt_(cc.runtime) {
     push_.disocclusion = cc.params[kDisocclusion];
     push_.flags = static_flags(cc, s);
   }

@@ -17,6 +17,7 @@ void register_tonemap(Registry& reg) {
       param_enum(kOperator, "aces", {"aces", "reinhard", "hable", "clamp"}, "tone curve"),
       param_float(kExposure, 0.0, -16.0, 16.0, "exposure adjustment in EV stops"),
   };
+  t.roles.display = "color";
   reg.add(std::move(t));
 }
 

@@ -52,7 +52,7 @@ Setup setup(const std::string& camera, const std::string& rectification) {
 std::unique_ptr<vk::GpuGraph> build(Setup& s, Extent2D size, Diagnostics& d) {
   vk::GpuGraphOptions o;
   o.compile.output_size = size;
-  o.user = &s.rt;
+  o.runtime = &s.rt;
   return std::make_unique<vk::GpuGraph>(test::vk_context(), s.graph, passes::builtin_pass_library(), o, d);
 }
 

@@ -70,7 +70,7 @@ TEST(Soak, ResizingAndReloadingKeepsMemoryFlatAndLeavesNothingAlive) {
         g.reset();
         vk::GpuGraphOptions o;
         o.compile.output_size = sizes[(f / 100) % 2];
-        o.user = &rt;
+        o.runtime = &rt;
         g = std::make_unique<vk::GpuGraph>(*ctx, *graph, lib, o, d);
         ASSERT_TRUE(g->ok()) << d.format();
         auto [it, first] = device_bytes.emplace(o.compile.output_size->width, g->allocated_bytes());

@@ -82,7 +82,7 @@ TEST(VkComposite, MatchesTheCpuFresnelAndFade) {
   const auto path = scene::camera_path("static", *sc, d);
   rt.drawn.frame = 0;
   rt.drawn.cur = rt.drawn.prev = scene::frame_camera(*path, 0, {kW, kH}, 1.0471976f, 0.1f, 200.0f, true, 8);
-  o.user = &rt;
+  o.runtime = &rt;
   vk::GpuGraph g(ctx, std::move(b).build(), passes::builtin_pass_library(), o, d);
   ASSERT_TRUE(g.ok()) << d.format();
   vk::Runner run(ctx);

@@ -140,7 +140,7 @@ TEST(VkExternalDevice, RendersTheBuiltInPassesOnTheCallersDeviceAndLeavesItToThe
     rt.path = *scene::camera_path("rotating", rt.scene, d);
     vk::GpuGraphOptions o;
     o.compile.output_size = {48, 32};
-    o.user = &rt;
+    o.runtime = &rt;
     vk::GpuGraph gpu(ctx, *graph, passes::builtin_pass_library(), o, d);
     ASSERT_TRUE(gpu.ok()) << d.format();
     vk::Runner run(ctx);

@@ -85,7 +85,7 @@ std::unique_ptr<Run> make_run(scene::CameraPath path, bool jitter, const std::st
   path.home = run->rt.scene.camera_home;
   run->rt.path = path;
   vk::GpuGraphOptions o;
-  o.user = &run->rt;
+  o.runtime = &run->rt;
   const auto lib = passes::builtin_pass_library();
   run->graph = std::make_unique<vk::GpuGraph>(test::vk_context(), gbuffer_graph(jitter, motion_format), lib, o, d);
   EXPECT_TRUE(run->graph->ok()) << d.format();

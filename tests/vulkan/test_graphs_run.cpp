@@ -39,7 +39,7 @@ TEST(VkGraphs, EveryGraphRunsFramesWithoutValidationErrors) {
     ASSERT_TRUE(g.has_value()) << d.format();
     vk::GpuGraphOptions o;
     o.compile.output_size = Extent2D{320, 180};
-    o.user = &rt;
+    o.runtime = &rt;
     const auto lib = passes::builtin_pass_library();
     vk::GpuGraph gpu(ctx, *g, lib, o, d);
     bool abstract = false;

@@ -54,7 +54,7 @@ struct RoomOnDevice {
     rt.scene = *fg::scene::make_builtin_scene("room", d);
     rt.path = *fg::scene::camera_path(camera, rt.scene, d);
     opts.compile.output_size = {96, 54};
-    opts.user = &rt;
+    opts.runtime = &rt;
   }
   static fg::vk::ContextOptions options() {
     fg::vk::ContextOptions co;

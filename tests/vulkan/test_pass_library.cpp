@@ -157,7 +157,14 @@ TEST(PassLibrary, AMissingSlotInAnImplementationFailsNamingPassAndSlot) {
   EXPECT_NE(e.find("pass 'work' (test.mad)"), std::string::npos) << e;
   EXPECT_NE(e.find("input slot 'inn'"), std::string::npos) << e;
   EXPECT_NE(e.find("inputs: in"), std::string::npos) << e;
+  // The line that asked, where the compiler gives default arguments the caller's place (GCC;
+  // clang from 16), and never the declaration's own.
+#if defined(__clang__) && __clang_major__ < 16
+  EXPECT_EQ(e.find(" at "), std::string::npos) << e;
+#else
   EXPECT_NE(e.find("at tests/vulkan/test_pass_library.cpp:"), std::string::npos) << "the line that asked: " << e;
+#endif
+  EXPECT_EQ(e.find("framegraph/vk/pass.hpp"), std::string::npos) << e;
 }
 
 // The implementation's binding list in another order than the shader's layout(binding = N):

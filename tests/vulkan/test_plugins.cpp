@@ -66,6 +66,9 @@ TEST(Plugins, TheExampleRegistersLikeABuiltinAndCanReplaceTonemap) {
   ASSERT_EQ(t->params.size(), 3u);
   EXPECT_EQ(t->params[2].choices, (std::vector<std::string>{"per_channel", "luminance"}));
   EXPECT_EQ(*t->params[1].max, 64.0);
+  // It declares its role through fg_plugin_roles, as a built-in type does in its schema.
+  EXPECT_EQ(t->roles.display, "color");
+  EXPECT_EQ(fg::role_names(t->roles), (std::vector<std::string>{"display (color)"}));
   // Checked for replaceability the way built-ins are: each can stand in for the other.
   const fg::PassType* builtin = reg.find("tonemap");
   EXPECT_TRUE(fg::replacement_problems(*builtin, *t).empty());
@@ -143,6 +146,7 @@ TEST(Plugins, BrokenPluginsAreClearErrorsNamingTheFile) {
       {kPlugins + "fg_test_plugin_older_abi.so", "built for plugin ABI version 0, and this host speaks version 1"},
       {kPlugins + "fg_test_plugin_malformed.so", "unknown format 'rgba16ff'"},
       {kPlugins + "fg_test_plugin_taken_name.so", "type name 'tonemap' is taken (by a built-in type)"},
+      {kPlugins + "fg_test_plugin_bad_role.so", "role display names output 'colour', which the type does not declare"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.plugin);

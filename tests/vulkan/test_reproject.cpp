@@ -153,7 +153,7 @@ GpuResult run_gpu(const test::reproject::Images& im, const Case& c, const scene:
                                   textures[i]->array_view(), i == 0 ? static_cast<std::uint32_t>(im.rays) : 1u};
   scene::Runtime rt;
   rt.drawn = cams;
-  o.user = &rt;
+  o.runtime = &rt;
   Diagnostics d;
   vk::GpuGraph g(ctx, std::move(b).build(), passes::builtin_pass_library(), o, d);
   EXPECT_TRUE(g.ok()) << d.format();

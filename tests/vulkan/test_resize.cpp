@@ -47,7 +47,7 @@ TEST(VkResize, RecreatingAtAnotherSizeFollowsTheSizeAndStaysClean) {
   for (const Extent2D size : {Extent2D{320, 180}, Extent2D{160, 90}, Extent2D{320, 180}}) {
     vk::GpuGraphOptions o;
     o.compile.output_size = size;
-    o.user = &rt;
+    o.runtime = &rt;
     auto g = std::make_unique<vk::GpuGraph>(ctx, *graph, lib, o, d);
     ASSERT_TRUE(g->ok()) << d.format();
     if (previous_bytes > 0) {
@@ -76,7 +76,7 @@ TEST(VkResize, ABuildAtAnotherSizeCompilesNoPipelineAndRendersTheSame) {
   const auto frame = [&t](vk::Context& on, Extent2D size) {
     vk::GpuGraphOptions o;
     o.compile.output_size = size;
-    o.user = &t.rt;
+    o.runtime = &t.rt;
     vk::GpuGraph g(on, *t.graph, t.lib, o, t.d);
     EXPECT_TRUE(g.ok()) << t.d.format();
     vk::Runner run(on);

@@ -301,7 +301,7 @@ TEST(VkSsr, NormalsFacingAwayFromTheCameraGetNoRay) {
     o.imports["normal"] = {nt.image(), nt.view(), {w, h}, 1};
     scene::Runtime rt;
     rt.drawn = cams;
-    o.user = &rt;
+    o.runtime = &rt;
     Diagnostics d;
     vk::GpuGraph g(ctx, std::move(b).build(), passes::builtin_pass_library(), o, d);
     ASSERT_TRUE(g.ok()) << d.format();
@@ -431,7 +431,7 @@ TEST(VkSsr, ARoughRoomSkipsSsrAndRendersTheSameImage) {
   auto render = [&](bool skip, std::unique_ptr<vk::GpuGraph>& out) {
     vk::GpuGraphOptions o;
     o.compile.output_size = Extent2D{160, 90};
-    o.user = &rt;
+    o.runtime = &rt;
     if (skip) o.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
     out = std::make_unique<vk::GpuGraph>(ctx, *g, lib, o, d);
     EXPECT_TRUE(out->ok()) << d.format();

@@ -100,7 +100,7 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
   scene::Runtime rt;
   rt.drawn.frame = 0;
   rt.drawn.cur.jitter_px = glm::vec2(s.jitter[0], s.jitter[1]);
-  o.user = &rt;
+  o.runtime = &rt;
   o.imports["cur"] = {tc.image(), tc.view(), {kW, kH}, 1};
   o.imports["hist"] = {th.image(), th.view(), {kW, kH}, 1};
   if (s.has_motion) o.imports["mv"] = {tm.image(), tm.view(), {kW, kH}, 1};

@@ -89,7 +89,7 @@ bool run_with_and_without_aliasing(fg::vk::Context& ctx, const fg::GraphDesc& gr
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = extent;
     o.compile.alias = alias;
-    o.user = &rt;
+    o.runtime = &rt;
     o.serialize_for_timing = true;
     o.allow_bypass = true;  // graphs being authored are measured too; the table marks bypassed passes
     fg::vk::GpuGraph g(ctx, graph, lib, o, diags);
@@ -133,7 +133,7 @@ Rebuilds time_rebuilds(fg::vk::Context& ctx, const fg::GraphDesc& graph, const f
   for (int r = -1; r < 5; ++r) {
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = r % 2 ? extent : resized;
-    o.user = &rt;
+    o.runtime = &rt;
     o.allow_bypass = true;
     const std::size_t made = ctx.programs().stats().made;
     if (r < 0) ctx.programs().clear();  // no graph holds a program now: every one goes
@@ -169,7 +169,7 @@ std::vector<double> prefix_wall_ms(fg::vk::Context& ctx, const fg::GraphDesc& gr
     for (std::size_t j = 0; j <= i; ++j) g.passes[static_cast<std::size_t>(plan.order[j])].side_effect = true;
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = extent;
-    o.user = &rt;
+    o.runtime = &rt;
     o.allow_bypass = true;
     fg::vk::GpuGraph pg(ctx, g, lib, o, diags);
     prefix_ms.push_back(pg.ok() ? frame_wall_ms(ctx, pg, frames) : 0.0);

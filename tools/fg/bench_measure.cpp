@@ -122,7 +122,7 @@ Score mirror_score(const io::Image& truth, const io::Image& test, const std::vec
 std::optional<Round> Session::run(const GraphDesc& g, Camera& cam, bool score, Run* out, Diagnostics& diags) {
   vk::GpuGraphOptions go;
   go.compile.output_size = size_;
-  go.user = &cam.rt;
+  go.runtime = &cam.rt;
   go.serialize_for_timing = !model();
   go.scene_facts = SceneFacts{scene::smoothest_roughness(cam.rt.scene)};
   std::unique_ptr<vk::CostCapture> capture;

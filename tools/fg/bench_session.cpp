@@ -210,7 +210,12 @@ bool Session::load_graph(Diagnostics& diags, bool& usage) {
     if (!apply_set(s, base_, reg_, diags, usage)) return false;
   if (!o_.sets.empty()) resolve_slot_layers(base_, reg_, diags, true);
   if (diags.has_errors()) return false;
-  output_ = o_.output.empty() ? (base_.outputs.empty() ? "" : base_.outputs.front()) : o_.output;
+  output_ = o_.output;
+  if (output_.empty()) {
+    const std::string shown = graph_roles(base_, reg_).display;
+    const bool output = std::find(base_.outputs.begin(), base_.outputs.end(), shown) != base_.outputs.end();
+    output_ = !shown.empty() && output ? shown : base_.outputs.empty() ? "" : base_.outputs.front();
+  }
   if (output_.empty() || !base_.find_resource(output_)) {
     diags.error({o_.graph_path, 0, 0}, "the resource to score ('" + output_ + "') is not in the graph",
                 "name one with --output, or give the graph an output");

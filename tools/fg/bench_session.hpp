@@ -100,7 +100,9 @@ struct Options {
   TimeSource time = TimeSource::measured;
   std::string gpu = "navi21";  ///< model: the GPU model
   std::vector<std::string> references{"auto"};
-  std::string output;                ///< the resource scored; empty: the graph's first output
+  /// The resource scored; empty: the displayed image (PassRoles::display) when the graph outputs
+  /// it, else the graph's first output.
+  std::string output;
   std::vector<std::string> sets;     ///< `pass.param=value` applied to the graph as written
   std::string device;
   bool validate = false;

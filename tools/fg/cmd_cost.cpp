@@ -433,7 +433,7 @@ int run_cost(const CostArgs& args, const Registry& reg) {
     if (args.plugins) args.plugins->add_to(lib);
     vk::GpuGraphOptions go;
     go.compile = copts;
-    go.user = &rt;
+    go.runtime = &rt;
     if (!args.no_skip) go.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
     Capture captured;
     if (const auto rc = capture_frame(ctx, *graph, lib, go, args, diags, captured)) return *rc;

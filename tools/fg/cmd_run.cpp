@@ -484,7 +484,7 @@ int render_and_write(const RunArgs& args, const Registry& reg, RunGraph& rg, sce
   if (args.plugins) args.plugins->add_to(lib);
   vk::GpuGraphOptions go;
   go.compile = rg.copts;
-  go.user = &rt;
+  go.runtime = &rt;
   go.allow_bypass = args.allow_bypass;
   if (!args.no_skip) go.scene_facts = SceneFacts{scene::smoothest_roughness(rt.scene)};
   DeviceGraph dg = build_device_graph(ctx, args, reg, lib, go, rg, diags);

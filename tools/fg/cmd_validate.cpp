@@ -39,7 +39,7 @@ std::string create_implementations(const ValidateArgs& args, const GraphDesc& gr
     if (args.plugins) args.plugins->add_to(lib);
     vk::GpuGraphOptions go;
     go.compile = opts;
-    go.user = &rt;
+    go.runtime = &rt;
     go.allow_bypass = args.allow_bypass;
     vk::GpuGraph gpu(ctx, without_imports(graph), lib, go, diags);
     if (!gpu.ok()) return {};

@@ -157,6 +157,11 @@ void print_type(const PassType& t, const Registry& reg) {
       std::cout << "\n      " << s.doc << "\n";
     }
   };
+  if (const auto roles = role_names(t.roles); !roles.empty()) {
+    std::cout << "  roles:";
+    for (std::size_t i = 0; i < roles.size(); ++i) std::cout << (i ? ", " : " ") << roles[i];
+    std::cout << "\n";
+  }
   slots("inputs", t.inputs);
   slots("outputs", t.outputs);
   if (!t.params.empty()) {
@@ -206,6 +211,7 @@ int run_passes(const PassesArgs& args, const Registry& reg) {
       j["params"] = nlohmann::json::array();
       for (const auto& p : t->params) j["params"].push_back(param_json(p));
       j["replaceable_by"] = replacements(reg, *t);
+      j["roles"] = role_names(t->roles);
       out.push_back(j);
     }
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";

@@ -84,7 +84,7 @@ struct BenchArgs {
   std::string size = "320x180";
   int frames = 16;
   std::vector<std::string> references;  ///< auto (default), ssaa:N, lens:N, mirror
-  std::string output;                   ///< the resource scored (default: the graph's first output)
+  std::string output;                   ///< the resource scored (default: as bench::Options::output)
   std::vector<std::string> sets;        ///< `pass.param=value` applied to the graph as written
   std::string out = "bench";
   bool fresh = false;  ///< discard the results in `out` instead of resuming them

@@ -154,7 +154,7 @@ void add_bench_options(CLI::App* c, fg::cli::BenchArgs& b) {
   c->add_option("--reference", b.references,
                 "ground truth (repeatable): auto (default: lens:64 with depth of field, else ssaa:64, plus mirror "
                 "with screen-space reflections on a scene with a mirror plane), ssaa:N, lens:N or mirror");
-  c->add_option("--output", b.output, "the resource scored (default: the graph's first output)");
+  c->add_option("--output", b.output, "the resource scored (default: the displayed image when the graph outputs it, else its first output)");
   c->add_option("--out", b.out, "directory for the results, plots, report and cached references")
       ->capture_default_str();
   c->add_flag("--fresh", b.fresh, "discard the results already in --out instead of resuming them");

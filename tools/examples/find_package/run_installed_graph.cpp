@@ -27,7 +27,7 @@ int main() {
     fg::vk::Context ctx;
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = {64, 36};
-    o.user = &rt;
+    o.runtime = &rt;
     fg::vk::GpuGraph gpu(ctx, *graph, fg::passes::builtin_pass_library(), o, diags);
     if (!gpu.ok()) {
       std::fputs(diags.format().c_str(), stderr);

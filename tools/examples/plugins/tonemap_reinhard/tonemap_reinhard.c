@@ -8,7 +8,8 @@
  *
  * The build defines FG_EXAMPLE_VARIANT to make the broken plugins the host's tests feed it:
  * 1 is built for a newer ABI and refuses the host, 5 answers as built for an older one, 2 declares
- * a malformed schema, 3 refuses every create, 4 declares a type name the host already has. */
+ * a malformed schema, 3 refuses every create, 4 declares a type name the host already has, 6 gives
+ * a role a slot the type lacks. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -271,6 +272,18 @@ static const FgPassTypeDecl kTypes[] = {{
     "tonemap",
     "Extended Reinhard tone mapping with a white point, from HDR to 8-bit sRGB (an example plugin)",
     kSlots, 2, kParams, 3, create, record, destroy}};
+
+/* What the type is to the ground truths and fg bench: the image a viewer sees (its output).
+ * Variant 6 names a slot the type lacks. */
+FG_PLUGIN_EXPORT int fg_plugin_roles(const char* type_name, FgPassRoles* roles) {
+  if (strcmp(type_name, kTypes[0].name) != 0) return 0;
+#if FG_EXAMPLE_VARIANT == 6
+  roles->display = "colour";
+#else
+  roles->display = "color";
+#endif
+  return 1;
+}
 
 FG_PLUGIN_EXPORT int fg_plugin_entry(uint32_t host_abi_version, FgPluginTable* table, char* reason, size_t reason_size) {
 #if FG_EXAMPLE_VARIANT == 1
