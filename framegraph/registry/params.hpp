@@ -123,8 +123,8 @@ class Params {
 /// the values are the graph's, reported to `diags` (at each value's location, else its key's in
 /// `key_locs`, else `loc`); a value with a problem is left at its default.
 std::map<std::string, ParamValue> bind_params(const PassType& type, const std::string& pass,
-                                                            const std::map<std::string, ParamValue>& given,
-                                                            const SourceLoc& loc, Diagnostics& diags,
-                                                            const std::map<std::string, SourceLoc>* key_locs = nullptr);
+                                              const std::map<std::string, ParamValue>& given, const SourceLoc& loc,
+                                              Diagnostics& diags,
+                                              const std::map<std::string, SourceLoc>* key_locs = nullptr);
 
 }  // namespace fg

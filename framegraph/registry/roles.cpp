@@ -39,7 +39,8 @@ GraphRoles graph_roles(const GraphDesc& g, const Registry& reg) {
       take(out.reflection, read_slot(p, r.reflection));
       if (!r.reflection_normal.empty()) take(out.reflection_normal, read_slot(p, r.reflection_normal));
       if (const auto it = p.params.find(r.reflection_fade); it != p.params.end())
-        if (const auto* v = std::get_if<ParamValue::Vec>(&it->second.value); v && v->size() == 2) out.fade_end = (*v)[1];
+        if (const auto* v = std::get_if<ParamValue::Vec>(&it->second.value); v && v->size() == 2)
+          out.fade_end = (*v)[1];
     }
   }
   return out;
@@ -72,9 +73,10 @@ bool take_out_estimators(GraphDesc& g, const Registry& reg, std::string& output,
     const PassAccess* in = read_slot(*it, t->roles.estimate_from);
     const PassAccess* out = write_slot(*it, t->roles.estimate_to);
     if (!in || !out || in->prev) {
-      diags.error(it->loc, "the reference cannot take pass '" + std::string(it->name) + "' out: it has no input '" +
-                               t->roles.estimate_from + "' of this frame to forward to its output '" +
-                               t->roles.estimate_to + "'",
+      diags.error(it->loc,
+                  "the reference cannot take pass '" + std::string(it->name) + "' out: it has no input '" +
+                      t->roles.estimate_from + "' of this frame to forward to its output '" + t->roles.estimate_to +
+                      "'",
                   "score a resource before it with --output");
       return false;
     }

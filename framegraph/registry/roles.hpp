@@ -26,7 +26,7 @@ struct GraphRoles {
   std::string display;                  ///< the display-referred image (the last such pass's)
   const PassDesc* lens_pass = nullptr;  ///< the pass whose lens the lens reference takes
   const PassType* lens_type = nullptr;
-  bool temporal = false;  ///< some pass accumulates over frames
+  bool temporal = false;                      ///< some pass accumulates over frames
   const PassDesc* reflection_pass = nullptr;  ///< the reflection composite
   std::string reflection;                     ///< the resource of its reflection term
   std::string reflection_normal;              ///< the normals it fades by

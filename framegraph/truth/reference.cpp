@@ -56,9 +56,9 @@ std::unique_ptr<vk::GpuGraph> history_free_graph(vk::Context& ctx, const vk::Pas
 
 // Renders `resource` of `graph`, culled to what produces it, `count` times at `frame` with
 // `setup(i)` placing sample i (it sets rt's overrides), and returns the mean.
-std::optional<io::Image> accumulate(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
-                                    scene::Runtime& rt, std::uint64_t frame, int count, Extent2D size,
-                                    Diagnostics& diags, const std::function<void(int)>& setup) {
+std::optional<io::Image> accumulate(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
+                                    const std::string& resource, scene::Runtime& rt, std::uint64_t frame, int count,
+                                    Extent2D size, Diagnostics& diags, const std::function<void(int)>& setup) {
   if (!graph.find_resource(resource)) {
     diags.error({graph.source, 0, 0}, "the reference asks for unknown resource '" + resource + "'",
                 "name a resource of the graph");
@@ -82,8 +82,8 @@ std::optional<io::Image> accumulate(vk::Context& ctx, const vk::PassLibrary& lib
     const auto r = gpu.read(resource, frame);
     if (!r || (r->format != Format::rgba16f && r->format != Format::rgba8)) {
       restore();
-      diags.error({graph.source, 0, 0},
-                  "the reference resource '" + resource + "' must be an rgba16f or rgba8 texture", "");
+      diags.error({graph.source, 0, 0}, "the reference resource '" + resource + "' must be an rgba16f or rgba8 texture",
+                  "");
       return std::nullopt;
     }
     const io::Image img = r->format == Format::rgba8 ? display_image(*r) : hdr_image(*r);
@@ -101,9 +101,9 @@ std::optional<io::Image> accumulate(vk::Context& ctx, const vk::PassLibrary& lib
 
 }  // namespace
 
-std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
-                                          scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
-                                          Diagnostics& diags) {
+std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
+                                          const std::string& resource, scene::Runtime& rt, std::uint64_t frame,
+                                          int samples, Extent2D size, Diagnostics& diags) {
   const int n = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(std::max(samples, 1))))));
   return accumulate(ctx, lib, graph, resource, rt, frame, n * n, size, diags, [&](int i) {
     // Offsets in (-0.5, 0.5): sample centres of an n x n grid over the pixel.
@@ -113,9 +113,10 @@ std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrar
   });
 }
 
-std::optional<io::Image> render_lens_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
-                                               scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
-                                               const scene::ThinLens& lens, Diagnostics& diags) {
+std::optional<io::Image> render_lens_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
+                                               const std::string& resource, scene::Runtime& rt, std::uint64_t frame,
+                                               int samples, Extent2D size, const scene::ThinLens& lens,
+                                               Diagnostics& diags) {
   if (!lens.valid()) {
     diags.error({graph.source, 0, 0},
                 "the lens reference's lens cannot focus at " + std::to_string(lens.focus_m) + " m",
@@ -144,8 +145,9 @@ std::optional<io::Image> render_lens_reference(vk::Context& ctx, const vk::PassL
   });
 }
 
-MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
-                                                 scene::Runtime& rt, Extent2D size, Diagnostics& diags)
+MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
+                                                 const std::string& resource, scene::Runtime& rt, Extent2D size,
+                                                 Diagnostics& diags)
     : ctx_(ctx), rt_(rt), resource_(resource) {
   if (!rt.scene.mirror_plane) {
     diags.error({graph.source, 0, 0}, "scene '" + rt.scene.name + "' has no mirror plane for the mirror reference",
@@ -156,7 +158,8 @@ MirrorReferenceRenderer::MirrorReferenceRenderer(vk::Context& ctx, const vk::Pas
   if (depth_.empty() || !graph.find_resource(resource)) {
     diags.error({graph.source, 0, 0},
                 "the mirror reference needs a pass making the scene's depth (its type's roles.scene_depth) and "
-                "the resource '" + resource + "'",
+                "the resource '" +
+                    resource + "'",
                 "name the lit colour (the output of the pass whose roles.scene_color it is)");
     return;
   }
@@ -189,9 +192,9 @@ std::optional<MirrorReference> MirrorReferenceRenderer::render(std::uint64_t fra
 }
 
 std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const vk::PassLibrary& lib,
-                                                       const GraphDesc& graph,
-                                                       const std::string& resource, scene::Runtime& rt,
-                                                       std::uint64_t frame, Extent2D size, Diagnostics& diags) {
+                                                       const GraphDesc& graph, const std::string& resource,
+                                                       scene::Runtime& rt, std::uint64_t frame, Extent2D size,
+                                                       Diagnostics& diags) {
   MirrorReferenceRenderer r(ctx, lib, graph, resource, rt, size, diags);
   return r.render(frame, diags);
 }

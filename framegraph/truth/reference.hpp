@@ -11,9 +11,9 @@
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/io/image.hpp"
-#include "framegraph/vk/gpu_graph.hpp"
 #include "framegraph/scene/runtime.hpp"
 #include "framegraph/scene/thin_lens.hpp"
+#include "framegraph/vk/gpu_graph.hpp"
 
 namespace fg::truth {
 
@@ -29,9 +29,9 @@ io::Image display_image(const vk::Readback& r);
 /// path, time and scene are `rt`'s. An rgba16f resource is averaged in linear HDR; an rgba8 one
 /// (a tonemapped display image) in display space, as a reference rendered at sqrt(samples) times
 /// the size and box-filtered down after tonemapping is. Errors go to `diags`; returns nullopt then.
-std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
-                                          scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
-                                          Diagnostics& diags);
+std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
+                                          const std::string& resource, scene::Runtime& rt, std::uint64_t frame,
+                                          int samples, Extent2D size, Diagnostics& diags);
 
 /// The depth-of-field ground truth: `resource` (the lit colour) of `graph`, culled to what
 /// produces it, rendered `samples` times (rounded up to a square) through a pinhole placed on
@@ -40,15 +40,16 @@ std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrar
 /// sub-pixel jitter (a Halton sequence), averaged in linear HDR. The aperture's radius is the one
 /// whose blur matches the lens's CoC on this image (scene::ThinLens::aperture_radius_m); the CoC is not
 /// clamped to max_coc. Errors go to `diags`; returns nullopt then.
-std::optional<io::Image> render_lens_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource,
-                                               scene::Runtime& rt, std::uint64_t frame, int samples, Extent2D size,
-                                               const scene::ThinLens& lens, Diagnostics& diags);
+std::optional<io::Image> render_lens_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
+                                               const std::string& resource, scene::Runtime& rt, std::uint64_t frame,
+                                               int samples, Extent2D size, const scene::ThinLens& lens,
+                                               Diagnostics& diags);
 
 /// The planar-reflection ground truth for SSR on a scene's mirror plane (Scene::mirror_plane).
 struct MirrorReference {
-  io::Image color;             ///< what a perfect mirror in the plane shows at each pixel (4 channels, linear HDR)
-  std::vector<float> depth;    ///< the mirrored render's reverse-Z depth (0: the mirror shows the sky)
-  scene::FrameCamera camera;   ///< the mirrored camera it was drawn with (view = view * R)
+  io::Image color;            ///< what a perfect mirror in the plane shows at each pixel (4 channels, linear HDR)
+  std::vector<float> depth;   ///< the mirrored render's reverse-Z depth (0: the mirror shows the sky)
+  scene::FrameCamera camera;  ///< the mirrored camera it was drawn with (view = view * R)
 };
 
 /// Renders `resource` (the lit colour) of `graph`, culled to what produces it, with the camera
@@ -59,8 +60,8 @@ class MirrorReferenceRenderer {
  public:
   /// Errors (no mirror plane, no pass making the scene's depth, history in what produces `resource`) go to `diags`
   /// and leave ok() false.
-  MirrorReferenceRenderer(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph, const std::string& resource, scene::Runtime& rt,
-                          Extent2D size, Diagnostics& diags);
+  MirrorReferenceRenderer(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
+                          const std::string& resource, scene::Runtime& rt, Extent2D size, Diagnostics& diags);
   ~MirrorReferenceRenderer();
   bool ok() const { return gpu_ != nullptr; }
   /// The mirror reference of `frame`; rt.mirror and rt.drawn are as they were afterwards.
@@ -75,8 +76,8 @@ class MirrorReferenceRenderer {
 
 /// One mirror reference of `frame` (a MirrorReferenceRenderer used once).
 std::optional<MirrorReference> render_mirror_reference(vk::Context& ctx, const vk::PassLibrary& lib,
-                                                       const GraphDesc& graph,
-                                                       const std::string& resource, scene::Runtime& rt,
-                                                       std::uint64_t frame, Extent2D size, Diagnostics& diags);
+                                                       const GraphDesc& graph, const std::string& resource,
+                                                       scene::Runtime& rt, std::uint64_t frame, Extent2D size,
+                                                       Diagnostics& diags);
 
 }  // namespace fg::truth

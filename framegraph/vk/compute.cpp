@@ -215,8 +215,8 @@ void compute_barrier(VkCommandBuffer cmd) {
   mb.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
   mb.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   mb.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  mb.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT |
-                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  mb.dstAccessMask =
+      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
   di.memoryBarrierCount = 1;
   di.pMemoryBarriers = &mb;
@@ -311,7 +311,8 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
     for (std::uint32_t i = 0; i < bindings.size(); ++i) {
       const auto& b = bindings[i];
       if (b.kind != program.kinds()[i])
-        throw SlotError(who + ": binding " + std::to_string(i) + " ('" + b.slot.name + "') is of another kind than the shader's");
+        throw SlotError(who + ": binding " + std::to_string(i) + " ('" + b.slot.name +
+                        "') is of another kind than the shader's");
       VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
       w.dstSet = sets_[parity];
       w.dstBinding = i;

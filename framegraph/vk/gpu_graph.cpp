@@ -156,7 +156,8 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
     const auto* impl = g.passes[static_cast<std::size_t>(p)].bypass ? nullptr : lib.find(rp.type);
     im.params.push_back(std::make_unique<Params>(type, rp.name, std::move(bound_params[static_cast<std::size_t>(p)]),
                                                  impl ? &impl->enums : nullptr));
-    CreateContext cc{ctx, rp, type, *im.params.back(), im.pass_slots[static_cast<std::size_t>(p)], im.res, opts.runtime};
+    CreateContext cc{ctx,    rp,          type, *im.params.back(), im.pass_slots[static_cast<std::size_t>(p)],
+                     im.res, opts.runtime};
     try {
       im.impls.push_back(impl ? impl->create(cc) : make_bypass(cc));
     } catch (const ShaderInterfaceError& e) {

@@ -19,8 +19,7 @@ std::string code_location(const std::source_location& at) {
   const std::string file = at.file_name();
   if (file.ends_with("framegraph/vk/pass.hpp")) return {};
   std::size_t from = std::string::npos;
-  for (const char* top : {"/passes/", "/tests/", "/tools/", "/framegraph/"})
-    from = std::min(from, file.find(top));
+  for (const char* top : {"/passes/", "/tests/", "/tools/", "/framegraph/"}) from = std::min(from, file.find(top));
   return " at " + (from == std::string::npos ? file : file.substr(from + 1)) + ":" + std::to_string(at.line());
 }
 

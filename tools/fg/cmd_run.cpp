@@ -6,8 +6,8 @@
 #include <atomic>
 #include <charconv>
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -16,9 +16,9 @@
 
 #include "framegraph/io/file.hpp"
 #include "framegraph/io/image.hpp"
-#include "framegraph/reload/live_graph.hpp"
 #include "framegraph/registry/params.hpp"
 #include "framegraph/registry/roles.hpp"
+#include "framegraph/reload/live_graph.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/gltf_loader.hpp"
 #include "framegraph/scene/raycast.hpp"
@@ -350,7 +350,8 @@ void poll_edits(const RunArgs& args, reload::LiveGraph& live, int frame,
               << " (history carried: " << (names.empty() ? std::string("none") : names) << ")\n"
               << std::flush;
   } else if (r == reload::LiveGraph::Result::failed) {
-    std::cerr << "\n" << rd.format() << "fg: the edit does not build; keeping the last good graph (fix the file to reload)\n"
+    std::cerr << "\n"
+              << rd.format() << "fg: the edit does not build; keeping the last good graph (fix the file to reload)\n"
               << std::flush;
   }
 }
@@ -373,7 +374,8 @@ nlohmann::ordered_json render_frames(vk::Runner& runner, const RunArgs& args, De
     ++rendered;
     const auto ms = gpu.pass_milliseconds();
     nlohmann::ordered_json per;
-    for (std::size_t i = 0; i < ms.size(); ++i) per[plan.graph.passes[static_cast<std::size_t>(plan.order[i])].name] = ms[i];
+    for (std::size_t i = 0; i < ms.size(); ++i)
+      per[plan.graph.passes[static_cast<std::size_t>(plan.order[i])].name] = ms[i];
     frames.push_back(per);
     if (!args.watch && args.frames >= 8 && ((f + 1) % std::max(1, args.frames / 8) == 0 || f + 1 == args.frames))
       std::cerr << "\rframe " << (f + 1) << "/" << args.frames << std::flush;
@@ -424,7 +426,8 @@ bool write_reference(vk::Context& ctx, const vk::PassLibrary& lib, const RunGrap
               {"resource", ref.resource},
               {"filter", "box, stratified grid over the pixel"}};
   } else if (ref.kind == Reference::Kind::lens) {
-    auto img = truth::render_lens_reference(ctx, lib, rg.graph, ref.resource, rt, last, ref.samples, size, ref.lens, diags);
+    auto img =
+        truth::render_lens_reference(ctx, lib, rg.graph, ref.resource, rt, last, ref.samples, size, ref.lens, diags);
     ok = img && io::write_exr(path, *img, diags);
     const int n = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(ref.samples))));
     report = {{"method", "lens"},
