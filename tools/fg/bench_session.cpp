@@ -26,7 +26,6 @@
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "framegraph/registry/roles.hpp"
-#include "passes/vk_builtin.hpp"
 #include "framegraph/truth/bench_util.hpp"
 #include "tools/fg/bench_stats.hpp"
 #include "tools/fg/commands.hpp"
@@ -329,8 +328,7 @@ bool Session::open_device(Diagnostics& diags) {
     vo.validation = o_.validate;
     vo.device = o_.device;
     ctx_ = std::make_unique<vk::Context>(vo);
-    lib_ = std::make_unique<vk::PassLibrary>(passes::builtin_pass_library());
-    if (o_.plugins) o_.plugins->add_to(*lib_);
+    lib_ = std::make_unique<vk::PassLibrary>(pass_library(o_.plugins));
     if (model()) {
       modeller_ = std::make_unique<vk::CostModeller>(*cost::find_gpu_model(o_.gpu));
     } else {

@@ -21,7 +21,6 @@
 #include "framegraph/vk/plugin_host.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/yaml/loader.hpp"
-#include "passes/vk_builtin.hpp"
 #include "tools/fg/commands.hpp"
 
 namespace fg::cli {
@@ -429,8 +428,7 @@ int run_cost(const CostArgs& args, const Registry& reg) {
     vo.validation = args.validate;
     vo.device = args.device;
     vk::Context ctx(vo);
-    auto lib = passes::builtin_pass_library();
-    if (args.plugins) args.plugins->add_to(lib);
+    const auto lib = pass_library(args.plugins);
     vk::GpuGraphOptions go;
     go.compile = copts;
     go.runtime = &rt;

@@ -195,6 +195,12 @@ int parse_reference(const std::string& r, const GraphDesc& g, const Registry& re
 
 }  // namespace
 
+vk::PassLibrary pass_library(const vk::PluginHost* plugins) {
+  auto lib = passes::builtin_pass_library();
+  if (plugins) plugins->add_to(lib);
+  return lib;
+}
+
 bool load_plugins(vk::PluginHost& host, Registry& reg, const std::vector<std::string>& paths, const std::string& graph,
                   bool allow_yaml) {
   Diagnostics diags;
@@ -483,8 +489,7 @@ int render_and_write(const RunArgs& args, const Registry& reg, RunGraph& rg, sce
   vo.validation = args.validate;
   vo.device = args.device;
   vk::Context ctx(vo);
-  auto lib = passes::builtin_pass_library();
-  if (args.plugins) args.plugins->add_to(lib);
+  const auto lib = pass_library(args.plugins);
   vk::GpuGraphOptions go;
   go.compile = rg.copts;
   go.runtime = &rt;

@@ -9,7 +9,6 @@
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
 #include "framegraph/vk/plugin_host.hpp"
-#include "passes/vk_builtin.hpp"
 #include "tools/fg/commands.hpp"
 
 namespace fg::cli {
@@ -35,8 +34,7 @@ std::string create_implementations(const ValidateArgs& args, const GraphDesc& gr
     vk::ContextOptions vo;
     vo.device = args.device;
     vk::Context ctx(vo);
-    auto lib = passes::builtin_pass_library();
-    if (args.plugins) args.plugins->add_to(lib);
+    const auto lib = pass_library(args.plugins);
     vk::GpuGraphOptions go;
     go.compile = opts;
     go.runtime = &rt;

@@ -10,6 +10,7 @@
 #include "framegraph/registry/registry.hpp"
 
 namespace fg::vk {
+class PassLibrary;
 class PluginHost;
 }
 namespace fg::scene {
@@ -162,6 +163,9 @@ bool load_plugins(vk::PluginHost& host, Registry& reg, const std::vector<std::st
 /// device as `fg run` creates it (params read, slots resolved, shaders checked against their
 /// layouts), without recording a frame. Exit 0 when nothing is wrong.
 int run_validate(const ValidateArgs& args, const Registry& reg);
+/// The pass library a command builds its graphs from: the built-in types' implementations and
+/// those of the loaded `plugins` (none when null).
+vk::PassLibrary pass_library(const vk::PluginHost* plugins);
 /// The scene and camera path a command renders: a built-in scene by name or a glTF file (its URIs
 /// kept inside `scene_root`, default its folder), changed by `options` (`key=value`), on `camera`
 /// (empty: the scene's default path). False with errors in `diags`; `usage` set when an option
