@@ -10,9 +10,11 @@ add_library(fg::passes ALIAS fg_passes)
 # The bench-and-test library: each family's study (its passes measured against the ground
 # truths of framegraph/truth), for the quality tests and the families' benchmark programs
 # (fg_add_pass_bench). Families add their sources; nothing shipped links it.
-add_library(fg_studies STATIC)
+# Their graphs are YAML files in graphs/studies/ (study_graph.hpp), read from the source tree.
+add_library(fg_studies STATIC study_graph.cpp)
 target_compile_options(fg_studies PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
-target_link_libraries(fg_studies PUBLIC fg_truth fg_passes_vk fg_passes fg_metrics fg_scene fg_io)
+target_compile_definitions(fg_studies PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(fg_studies PUBLIC fg_truth fg_passes_vk fg_passes fg_metrics fg_scene fg_io fg_yaml)
 
 add_subdirectory(scene)
 add_subdirectory(hiz)

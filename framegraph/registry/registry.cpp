@@ -545,6 +545,38 @@ std::vector<std::string> replacement_problems(const PassType& from, const PassTy
   return problems;
 }
 
+bool swap_pass_type(GraphDesc& g, std::string_view pass, const Registry& reg, const std::string& to,
+                    Diagnostics& diags) {
+  const auto it = std::find_if(g.passes.begin(), g.passes.end(), [&](const PassDesc& p) { return p.name == pass; });
+  if (it == g.passes.end()) {
+    std::vector<std::string> names;
+    for (const auto& p : g.passes) names.emplace_back(p.name.view());
+    diags.error({g.source, 0, 0}, "the graph has no pass " + quote(pass) + " to make a " + quote(to),
+                suggest(std::string(pass), names, "pass"));
+    return false;
+  }
+  const PassType* type = reg.find(to);
+  if (!type) {
+    diags.error(it->loc, "pass " + quote(pass) + " cannot become unknown type " + quote(to),
+                suggest(to, reg.names(), "type"));
+    return false;
+  }
+  const PassType* from = reg.find(it->type);
+  auto declares = [](const std::vector<SlotSchema>& slots, const Symbol& slot) {
+    return std::any_of(slots.begin(), slots.end(), [&](const SlotSchema& s) { return slot == s.name; });
+  };
+  std::erase_if(it->reads, [&](const PassAccess& a) { return !declares(type->inputs, a.slot); });
+  std::erase_if(it->writes, [&](const PassAccess& a) { return !declares(type->outputs, a.slot); });
+  auto kept = [&](const std::pair<const std::string, ParamValue>& p) {
+    if (!type->param(p.first)) return false;
+    const ParamSchema* old = from ? from->param(p.first) : nullptr;
+    return !old || old->default_value.value != p.second.value;
+  };
+  for (auto p = it->params.begin(); p != it->params.end();) p = kept(*p) ? std::next(p) : it->params.erase(p);
+  it->type = type->name;
+  return true;
+}
+
 std::vector<std::string> replacements(const Registry& reg, const PassType& type) {
   std::vector<std::string> out;
   for (const auto& t : reg.types())

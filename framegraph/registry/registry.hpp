@@ -41,6 +41,16 @@ std::vector<std::string> replacement_problems(const PassType& from, const PassTy
 /// The other registered types that can replace `type` (replacement_problems is empty), by name.
 std::vector<std::string> replacements(const Registry& reg, const PassType& type);
 
+/// Makes the pass named `pass` in `g` a pass of type `to`, as editing its `type:` in YAML would
+/// when the types' slots differ: its accesses on slots `to` declares are kept and the rest are
+/// dropped (a resource that only they used may then be culled). So are the params `to` declares,
+/// except those left at the old type's default, which take `to`'s default instead (GpuGraph and
+/// the loader fill it in). Whatever `to` requires and the pass does not bind is reported when the
+/// graph is bound (bind_pass). False, naming what is missing, when `g` has no pass of that name
+/// or `to` is not a type of `reg`.
+bool swap_pass_type(GraphDesc& g, std::string_view pass, const Registry& reg, const std::string& to,
+                    Diagnostics& diags);
+
 /// A pass checked against its type, one way for every way a pass arrives (the YAML loader, a
 /// graph built in C++ when a GpuGraph is made from it, a `--set` on the command line): its params
 /// bound (bind_params: each known, converted to the param's type, in range; defaults for the

@@ -77,7 +77,7 @@ double dof_ms(fg::vk::Context& ctx, const study::Case& c, const study::Variant& 
   fg::Diagnostics d;
   auto rt = study::runtime(c, d);
   auto build = [&](const char* output) {
-    fg::GraphDesc g = study::graph(c, v, o.size);
+    fg::GraphDesc g = study::graph(c, v, o.size, d);
     for (auto& p : g.passes)
       std::erase_if(p.writes, [](const fg::PassAccess& a) { return a.resource == "guards"; });
     std::erase_if(g.resources, [](const fg::ResourceDesc& r) { return r.name == "guards"; });

@@ -97,8 +97,8 @@ void register_dof(Registry& reg) {
   PassType g;
   g.name = "dof.gather";
   g.family = "dof";
-  g.doc = "Scatter-as-gather depth of field: signed CoC, dilated tiles, presort with spread, ring gather, median, "
-          "composite";
+  g.doc = "Scatter-as-gather depth of field: signed CoC, dilated tiles, presort with spread, ring gather, "
+          "median, composite";
   g.inputs = inputs();
   g.outputs = {output(), guards(),
                scratch_texture("coc", Format::r16f, 1.0f, 1, "signed CoC, pixels", "color"),

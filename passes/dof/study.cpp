@@ -4,13 +4,14 @@
 #include <cmath>
 #include <cstring>
 
-#include "framegraph/core/builder.hpp"
+#include "framegraph/core/text.hpp"
 #include "framegraph/metrics/metrics.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/projection.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/truth/reference.hpp"
-#include "passes/scene/scene_graph.hpp"
+#include "passes/builtin.hpp"
+#include "passes/study_graph.hpp"
 #include "passes/vk_builtin.hpp"
 
 namespace fg::passes::dof_study {
@@ -45,29 +46,20 @@ std::optional<Case> find_case(const std::string& name) {
   return std::nullopt;
 }
 
-GraphDesc graph(const Case& c, const Variant& v, Extent2D size) {
+GraphDesc graph(const Case& c, const Variant& v, Extent2D size, Diagnostics& diags) {
+  GraphDesc g = load_study_graph("dof.yaml", size, diags);
+  if (g.passes.empty()) return g;
+  static const Registry reg = builtin_registry();
+  if (!swap_pass_type(g, "dof", reg, v.type, diags)) return {};
+  PassDesc& p = study_pass(g, "dof");
   const ThinLens lens = c.lens(size.width);
-  GraphBuilder b(size);
-  b.texture("depth", Format::d32f);
-  b.texture("normal", Format::rgba16f);
-  b.texture("albedo", Format::rgba8);
-  b.texture("hdr", Format::rgba16f);
-  b.texture("dof_out", Format::rgba16f);
-  b.buffer("guards", 8);
-  add_scene_passes(b, false, false);
-  auto p = b.pass("dof", v.type);
-  p.param("focus_distance", {lens.focus_m, {}})
-      .param("f_number", {lens.f_number, {}})
-      .param("focal_length", {lens.focal_m * 1000.0, {}})
-      .param("sensor_width", {lens.sensor_m * 1000.0, {}})
-      .param("max_coc", {lens.max_coc_px, {}});
-  for (const auto& [k, val] : v.params) p.param(k, val);
-  p.read("hdr", Access::sampled, "color")
-      .read("depth", Access::sampled, "depth")
-      .write("dof_out", Access::storage_write, "color")
-      .write("guards", Access::storage_write, "guards");
-  for (const char* o : {"depth", "hdr", "dof_out", "guards"}) b.output(o);
-  return std::move(b).build();
+  p.params["focus_distance"] = {lens.focus_m, {}};
+  p.params["f_number"] = {lens.f_number, {}};
+  p.params["focal_length"] = {lens.focal_m * 1000.0, {}};
+  p.params["sensor_width"] = {lens.sensor_m * 1000.0, {}};
+  p.params["max_coc"] = {lens.max_coc_px, {}};
+  for (const auto& [k, val] : v.params) p.params[k] = val;
+  return g;
 }
 
 std::unique_ptr<scene::Runtime> runtime(const Case& c, Diagnostics& diags) {
@@ -86,7 +78,9 @@ std::optional<Render> render(vk::Context& ctx, const Case& c, const Variant& v, 
   vk::GpuGraphOptions o;
   o.compile.output_size = size;
   o.runtime = rt.get();
-  vk::GpuGraph gpu(ctx, graph(c, v, size), lib, o, diags);
+  const GraphDesc desc = graph(c, v, size, diags);
+  if (desc.passes.empty()) return std::nullopt;
+  vk::GpuGraph gpu(ctx, desc, lib, o, diags);
   if (!gpu.ok()) return std::nullopt;
   vk::Runner run(ctx);
   run.run_frame(gpu, 0);
@@ -109,7 +103,7 @@ std::optional<Render> render(vk::Context& ctx, const Case& c, const Variant& v, 
 std::optional<io::Image> reference(vk::Context& ctx, const Case& c, Extent2D size, int samples, Diagnostics& diags) {
   auto rt = runtime(c, diags);
   if (diags.has_errors()) return std::nullopt;
-  return truth::render_lens_reference(ctx, builtin_pass_library(), graph(c, Variant{}, size), "hdr", *rt, 0, samples, size, c.lens(size.width), diags);
+  return truth::render_lens_reference(ctx, builtin_pass_library(), graph(c, Variant{}, size, diags), "hdr", *rt, 0, samples, size, c.lens(size.width), diags);
 }
 
 std::vector<std::uint8_t> silhouette_band(const Case& c, const std::vector<float>& depth, Extent2D size, int radius) {

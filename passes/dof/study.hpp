@@ -49,9 +49,9 @@ struct Variant {
   std::map<std::string, ParamValue> params;
 };
 
-/// gbuffer (no jitter) -> lighting -> dof; every resource an output. The lens params come from
+/// graphs/studies/dof.yaml: gbuffer (no jitter) -> lighting -> dof; every resource an output. The lens params come from
 /// `c` at `size`; max_coc is 64 unless the variant sets it (the reference does not clamp).
-GraphDesc graph(const Case& c, const Variant& v, Extent2D size);
+GraphDesc graph(const Case& c, const Variant& v, Extent2D size, Diagnostics& diags);
 
 /// The room with the case's camera.
 std::unique_ptr<scene::Runtime> runtime(const Case& c, Diagnostics& diags);

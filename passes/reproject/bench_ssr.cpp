@@ -1,7 +1,7 @@
 // The screen-space reflection trade, on the room's mirror floor at 1280x720 by default:
 //
-//  1. tracers: ssr.linear at several max_steps and strides, ssr.hiz at several max_steps,
-//     1, 2 and 4 rays per pixel; GPU ms, the ratio to a same-bytes copy measured in the same run,
+//  1. tracers: each tracer of graphs/studies/reflections*.yaml (linear, Hi-Z) at several max_steps
+//     and, where it has one, strides; 1, 2 and 4 rays per pixel; GPU ms, the ratio to a same-bytes copy measured in the same run,
 //     hit accuracy and coverage against the planar mirror, and the reflection's PSNR against it;
 //  2. reprojection: every method x clamp x motion (camera rotation, translation, dolly, object
 //     motion, all at once): the accumulated reflection against each frame's planar mirror
@@ -27,6 +27,7 @@
 #include "framegraph/metrics/metrics.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "passes/reproject/study.hpp"
+#include "passes/study_graph.hpp"
 #include "passes/vk_builtin.hpp"
 #include "framegraph/truth/bench_util.hpp"
 #include "framegraph/truth/plot.hpp"
@@ -52,7 +53,7 @@ double pass_ms(fg::vk::Context& ctx, const study::Settings& s, const std::vector
   fg::Diagnostics d;
   fg::scene::Runtime rt = study::runtime(s, d);
   auto build = [&](const std::vector<std::string>& outputs) {
-    fg::GraphDesc g = study::graph(s);
+    fg::GraphDesc g = study::graph(s, d);
     g.outputs = outputs;
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = s.size;
@@ -96,37 +97,45 @@ Accuracy hit_accuracy(study::Pipeline& p, const study::MirrorTruth::Frame& truth
 }
 
 std::string tracer_name(const study::Settings& s) {
-  char buf[96];
-  if (s.tracer == "ssr.hiz")
-    std::snprintf(buf, sizeof buf, "hiz %d it", s.max_steps);
+  char buf[128];
+  if (study::declares(s.tracer, "stride"))
+    std::snprintf(buf, sizeof buf, "%s %d steps x%g", s.tracer.c_str(), s.max_steps, s.stride);
   else
-    std::snprintf(buf, sizeof buf, "linear %d st x%g", s.max_steps, s.stride);
+    std::snprintf(buf, sizeof buf, "%s %d steps", s.tracer.c_str(), s.max_steps);
   return std::string(buf) + (s.rays > 1 ? " " + std::to_string(s.rays) + " rays" : "");
 }
 
-// 1. The tracers on a static camera.
+// 1. The tracers on a static camera: every tracer the study graphs have (graphs/studies/
+// reflections*.yaml) at several max_steps, and strides where the tracer has one; then 2 and 4 rays.
 void tracers(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& lib) {
+  fg::Diagnostics td;
+  const std::vector<std::string> names = study::tracers(td);
+  if (names.empty()) {
+    std::fprintf(stderr, "%s", td.format().c_str());
+    return;
+  }
   std::vector<study::Settings> configs;
   study::Settings base;
   base.size = o.size;
-  for (int steps : {16, 32, 64, 128, 256})
-    for (double stride : {1.0, 2.0, 4.0}) {
+  for (const auto& tracer : names)
+    for (int steps : {16, 32, 64, 128, 256}) {
       study::Settings s = base;
+      s.tracer = tracer;
       s.max_steps = steps;
-      s.stride = stride;
-      configs.push_back(s);
+      if (!study::declares(tracer, "stride")) {
+        configs.push_back(s);
+        continue;
+      }
+      for (double stride : {1.0, 2.0, 4.0}) {
+        s.stride = stride;
+        configs.push_back(s);
+      }
     }
-  for (int it : {16, 32, 64, 128, 256}) {
-    study::Settings s = base;
-    s.tracer = "ssr.hiz";
-    s.max_steps = it;
-    configs.push_back(s);
-  }
-  for (const std::string tracer : {"ssr.linear", "ssr.hiz"})
+  for (const auto& tracer : names)
     for (int rays : {2, 4}) {
       study::Settings s = base;
       s.tracer = tracer;
-      s.max_steps = tracer == "ssr.hiz" ? 64 : 64;
+      s.max_steps = 64;
       s.stride = 2.0;
       s.rays = rays;
       configs.push_back(s);
@@ -171,12 +180,12 @@ void tracers(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibrary& 
     std::printf("| %s | %.3f | %.2f | %.1f%% | %.1f%% | %.2f | %.2f |\n", tracer_name(s).c_str(), ms, ms / copy,
                 100 * acc.within, 100 * acc.found, err.psnr, all);
     std::fflush(stdout);
-    csv << s.tracer << ',' << s.max_steps << ',' << (s.tracer == "ssr.hiz" ? 0.0 : s.stride) << ',' << s.rays << ','
+    csv << s.tracer << ',' << s.max_steps << ',' << (study::declares(s.tracer, "stride") ? s.stride : 0.0) << ',' << s.rays << ','
         << ms << ',' << ms / copy << ',' << acc.within << ',' << acc.found << ',' << err.psnr << ',' << all << '\n';
     const std::uint8_t shade = static_cast<std::uint8_t>(40 + 40 * std::log2(std::max(1, s.max_steps / 16)));
     pts.push_back({ms, 100 * acc.within, tracer_name(s),
-                   s.tracer == "ssr.hiz" ? std::array<std::uint8_t, 3>{shade, 60, 60}
-                                         : std::array<std::uint8_t, 3>{60, 60, static_cast<std::uint8_t>(shade)}});
+                   s.tracer == names.front() ? std::array<std::uint8_t, 3>{60, 60, shade}
+                                             : std::array<std::uint8_t, 3>{shade, 60, 60}});
   }
   fg::bench::scatter_plot(o.out + "/ssr_tracers.png", pts,
                           {"tracer ms", "% of mirror hits within 1 px", false, true, 1});
@@ -194,14 +203,28 @@ const std::vector<Motion> kMotions{{"rotation", "panning", false, 4.0f},
                                    {"object", "static", true, 1.0f},
                                    {"all", "combined", true, 4.0f}};
 
+// The tracer of graphs/default.yaml's `ssr` pass, which the motion sections measure.
+std::string default_tracer() {
+  static const std::string tracer = [] {
+    fg::Diagnostics d;
+    fg::GraphDesc g = fg::passes::load_source_graph("graphs/default.yaml", {16, 16}, d);
+    if (g.passes.empty()) std::fprintf(stderr, "%s", d.format().c_str());
+    for (const auto& p : g.passes)
+      if (p.name == "ssr") return std::string(p.type.str());
+    return std::string();
+  }();
+  return tracer;
+}
+
 study::Settings motion_settings(const Options& o, const Motion& m) {
   study::Settings s;
   s.size = o.size;
   s.camera = m.camera;
   s.camera_speed = m.speed;
   s.scene.moving_objects = m.moving_objects;
-  // Hi-Z at 128 iterations: 95 % of the mirror's hits within a pixel at 1280x720 (section 1).
-  s.tracer = "ssr.hiz";
+  // The default pipeline's tracer (Hi-Z) at 128 steps: 95 % of the mirror's hits within a pixel
+  // at 1280x720 (section 1).
+  s.tracer = default_tracer();
   s.max_steps = 128;
   return s;
 }
@@ -211,9 +234,9 @@ void reprojection(fg::vk::Context& ctx, const Options& o, const fg::vk::PassLibr
   const std::vector<std::string> methods{"surface", "depth_history", "candidates", "parallax_candidates"};
   const std::vector<std::string> clamps{"none", "aabb", "variance"};
   std::printf(
-      "2. reprojection (ssr.hiz, 128 iterations): the accumulated reflection against each frame's planar "
+      "2. reprojection (%s, 128 steps): the accumulated reflection against each frame's planar "
       "mirror, frames %d..%d (PSNR, dB; higher ghosts less)\n\n",
-      o.warmup, o.frames - 1);
+      default_tracer().c_str(), o.warmup, o.frames - 1);
   // Each motion's truths, rendered once for every method and clamp.
   std::map<std::string, std::vector<study::MirrorTruth::Frame>> truths;
   for (const auto& m : kMotions) {

@@ -1,72 +1,86 @@
 #include "passes/reproject/study.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include "framegraph/core/builder.hpp"
+#include "framegraph/core/text.hpp"
 #include "framegraph/metrics/metrics.hpp"
 #include "framegraph/scene/raycast.hpp"
-#include "passes/scene/scene_graph.hpp"
+#include "passes/builtin.hpp"
+#include "passes/study_graph.hpp"
 #include "passes/vk_builtin.hpp"
 
 namespace fg::passes::study {
 
-GraphDesc graph(const Settings& s) {
-  GraphBuilder b(s.size);
-  b.texture("depth", Format::d32f).history();
-  b.texture("normal", Format::rgba16f);
-  b.texture("albedo", Format::rgba8);
-  b.texture("motion", Format::rgba16f);
-  b.texture("hdr", Format::rgba16f);
-  b.texture("hit", Format::rgba32f).layers(static_cast<std::uint32_t>(s.rays));
-  b.texture("reflection", Format::rgba32f).history();
-  b.texture("vector", Format::rgba32f);
-  b.texture("lit", Format::rgba16f);
-  add_scene_passes(b, s.gbuffer_jitter, true);
-  const bool hiz = s.tracer == "ssr.hiz";
-  if (hiz) {
-    b.texture("hiz", Format::r32f).mips(0);
-    b.pass("hiz", "hiz.build").read("depth", Access::sampled, "depth").write("hiz", Access::storage_write, "hiz");
+namespace {
+
+const Registry& registry() {
+  static const Registry reg = builtin_registry();
+  return reg;
+}
+
+// graphs/studies/reflections*.yaml in name order: the pipeline once per tracer.
+std::vector<GraphDesc> study_graphs(Extent2D size, Diagnostics& diags) {
+  std::vector<GraphDesc> out;
+  for (const auto& file : study_graph_files("reflections")) {
+    GraphDesc g = load_study_graph(file, size, diags);
+    if (g.passes.empty()) return {};
+    out.push_back(std::move(g));
   }
-  auto t = b.pass("ssr", s.tracer)
-               .param("rays_per_pixel", {std::int64_t{s.rays}, {}})
-               .param("jitter", {s.ssr_jitter, {}})
-               .param("seed", {std::int64_t{s.seed}, {}})
-               .param("max_steps", {std::int64_t{s.max_steps}, {}})
-               .param("thickness", {s.thickness, {}})
-               .param("edge_fade", {s.edge_fade, {}})
-               .param("max_roughness", {s.max_roughness, {}})
-               .read("depth", Access::sampled, "depth")
-               .read("normal", Access::sampled, "normal");
-  if (hiz)
-    t.read("hiz", Access::sampled, "hiz");
-  else
-    t.param("stride", {s.stride, {}});
-  t.write("hit", Access::storage_write, "hit");
-  auto r = b.pass("reflections", "reflect.reproject")
-               .param("method", {s.method, {}})
-               .param("clamp", {s.clamp, {}})
-               .param("ray_vectors", {s.ray_vectors, {}})
-               .param("blend", {s.blend, {}})
-               .param("parallax_k", {s.parallax_k, {}})
-               .read("hit", Access::sampled, "hit")
-               .read("hdr", Access::sampled, "color")
-               .read("depth", Access::sampled, "depth")
-               .read("normal", Access::sampled, "normal")
-               .read("motion", Access::sampled, "motion")
-               .read_prev("reflection", Access::sampled, "history");
-  if (s.method == "depth_history") r.read_prev("depth", Access::sampled, "depth_history");
-  r.write("reflection", Access::storage_write, "reflection");
-  if (s.reflection_vector) r.write("vector", Access::storage_write, "vector");
-  b.pass("composite", "composite")
-      .read("hdr", Access::sampled, "color")
-      .read("reflection", Access::sampled, "reflection")
-      .read("normal", Access::sampled, "normal")
-      .read("albedo", Access::sampled, "albedo")
-      .write("lit", Access::storage_write, "color");
-  for (const char* o : {"depth", "normal", "hdr", "hit", "reflection", "lit"}) b.output(o);
-  if (s.reflection_vector) b.output("vector");
-  return std::move(b).build();
+  if (out.empty()) diags.error({}, "the reflection study found no graphs/studies/reflections*.yaml");
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> tracers(Diagnostics& diags) {
+  std::vector<std::string> out;
+  for (auto& g : study_graphs({16, 16}, diags)) out.push_back(study_pass(g, "ssr").type);
+  return out;
+}
+
+GraphDesc graph(const Settings& s, Diagnostics& diags) {
+  auto graphs = study_graphs(s.size, diags);
+  const auto it = std::find_if(graphs.begin(), graphs.end(), [&](GraphDesc& g) {
+    return s.tracer.empty() || study_pass(g, "ssr").type == s.tracer;
+  });
+  if (it == graphs.end()) {
+    if (!graphs.empty())
+      diags.error({}, "no reflection study graph traces with " + quote(s.tracer),
+                  suggest(s.tracer, tracers(diags), "tracer"));
+    return {};
+  }
+  GraphDesc g = std::move(*it);
+  const Registry& reg = registry();
+  study_pass(g, "gbuffer").params["jitter"] = {s.gbuffer_jitter, {}};
+  PassDesc& ssr = study_pass(g, "ssr");
+  const std::pair<const char*, ParamValue> tracing[] = {
+      {"rays_per_pixel", {std::int64_t{s.rays}, {}}}, {"jitter", {s.ssr_jitter, {}}},
+      {"seed", {std::int64_t{s.seed}, {}}},           {"max_steps", {std::int64_t{s.max_steps}, {}}},
+      {"thickness", {s.thickness, {}}},               {"edge_fade", {s.edge_fade, {}}},
+      {"max_roughness", {s.max_roughness, {}}},       {"stride", {s.stride, {}}},
+  };
+  for (const auto& [name, value] : tracing) set_declared_param(ssr, reg, name, value);
+  PassDesc& r = study_pass(g, "reflections");
+  r.params["method"] = {s.method, {}};
+  r.params["clamp"] = {s.clamp, {}};
+  r.params["ray_vectors"] = {s.ray_vectors, {}};
+  r.params["blend"] = {s.blend, {}};
+  r.params["parallax_k"] = {s.parallax_k, {}};
+  if (s.method != "depth_history") unbind_slot(r, "depth_history");
+  if (!s.reflection_vector) {
+    unbind_slot(r, "vector");
+    drop_output(g, "vector");
+  }
+  // `hit` gets a layer per ray (rays_per_pixel), as the loader would give it.
+  resolve_slot_layers(g, reg, diags, true);
+  return g;
+}
+
+bool declares(const std::string& tracer, const std::string& param) {
+  const PassType* t = registry().find(tracer);
+  return t && t->param(param);
 }
 
 scene::Runtime runtime(const Settings& s, Diagnostics& diags) {
@@ -80,7 +94,7 @@ scene::Runtime runtime(const Settings& s, Diagnostics& diags) {
 }
 
 Pipeline::Pipeline(vk::Context& ctx, const Settings& s, Diagnostics& diags, const vk::PassLibrary& lib)
-    : settings_(s), graph_(study::graph(s)), rt_(std::make_unique<scene::Runtime>(runtime(s, diags))) {
+    : settings_(s), graph_(study::graph(s, diags)), rt_(std::make_unique<scene::Runtime>(runtime(s, diags))) {
   if (diags.has_errors()) return;
   vk::GpuGraphOptions o;
   o.compile.output_size = s.size;
@@ -152,7 +166,8 @@ std::vector<glm::vec4> converged_reflection(vk::Context& ctx, const Settings& s,
   std::vector<glm::vec4> sum;
   for (int k = 0; k < renders; ++k) {
     c.seed = 7919 * (k + 1);
-    GraphDesc g = graph(c);
+    GraphDesc g = graph(c, diags);
+    if (g.passes.empty()) return {};
     g.outputs = {"reflection"};
     vk::GpuGraphOptions o;
     o.compile.output_size = c.size;

@@ -27,7 +27,9 @@ struct Settings {
   float camera_speed = 1.0f;      ///< multiplies the path's rates (scene::CameraPath::at_speed)
   scene::SceneOptions scene;
   bool gbuffer_jitter = true;
-  std::string tracer = "ssr.linear";  ///< or ssr.hiz
+  /// The `ssr` pass's type: that of one of graphs/studies/reflections*.yaml (tracers()); empty
+  /// for reflections.yaml's, the linear tracer.
+  std::string tracer;
   int rays = 1;
   bool ssr_jitter = true;
   int seed = 0;
@@ -44,9 +46,17 @@ struct Settings {
   bool reflection_vector = false;  ///< also write reflect.reproject's `vector` output
 };
 
-/// gbuffer -> lighting -> [hiz] -> ssr -> reflections -> composite. Every resource is an output,
-/// so any can be read after a frame (this costs aliasing, which a study does not measure).
-GraphDesc graph(const Settings& s);
+/// The study graph of the settings' tracer (graphs/studies/reflections*.yaml) with the settings'
+/// knobs: gbuffer -> lighting -> [hiz] -> ssr -> reflections -> composite. Every resource is an
+/// output, so any can be read after a frame (this costs aliasing, which a study does not
+/// measure). Empty, with errors in `diags`, when no study graph has that tracer.
+GraphDesc graph(const Settings& s, Diagnostics& diags);
+
+/// The tracers the study can measure: the `ssr` pass's type in each study graph, in file order.
+std::vector<std::string> tracers(Diagnostics& diags);
+
+/// Whether the tracer type has the param (a linear tracer's `stride`).
+bool declares(const std::string& tracer, const std::string& param);
 
 /// The room with the settings' scene options and camera path (faster or slower by camera_speed).
 scene::Runtime runtime(const Settings& s, Diagnostics& diags);

@@ -1,8 +1,6 @@
-# scene.gbuffer and scene.lighting. The CPU scene library they draw is framegraph/scene; the
-# studies' graphs begin with scene_graph.cpp (bench-and-test library, not shipped).
+# scene.gbuffer and scene.lighting. The CPU scene library they draw is framegraph/scene.
 fg_add_pass_family(NAME scene
   SCHEMA scene.cpp
   VK gbuffer_vk.cpp
   SHADERS scene/gbuffer.vert scene/gbuffer.frag scene/gbuffer_no_motion.frag scene/lighting.comp
   LINK fg_scene fg_io)
-target_sources(fg_studies PRIVATE scene_graph.cpp)

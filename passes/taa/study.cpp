@@ -7,7 +7,6 @@
 #include "framegraph/vk/gpu_graph.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/truth/reference.hpp"
-#include "passes/scene/scene_graph.hpp"
 #include "passes/vk_builtin.hpp"
 
 namespace fg::passes::taa_study {
