@@ -631,5 +631,61 @@ TEST(Registry, DocumentedExamplePlansWithHdrWrittenByAPass) {
   EXPECT_TRUE(c.plan.is_culled("shadow"));
 }
 
+// Two types of one family, the second lacking an input and a param of the first and giving a
+// shared param another default: swap_pass_type keeps what the new type has, drops the rest, and
+// lets a param left at the old default take the new one.
+TEST(Registry, SwapPassTypeKeepsWhatTheNewTypeHasAndTakesItsDefaults) {
+  Registry reg;
+  PassType a;
+  a.name = "swap.wide";
+  a.family = "swap";
+  a.doc = "two inputs";
+  a.inputs = {in_texture("src", {}, "source"), in_texture("aux", {}, "extra")};
+  a.outputs = {out_texture("dst", Access::storage_write, Format::rgba16f, {}, "result")};
+  a.params = {param_int("steps", 8, 1, 64, "steps"), param_float("gain", 1.0, 0.0, 4.0, "gain"),
+              param_bool("wide_only", true, "only the wide type has it")};
+  PassType b = a;
+  b.name = "swap.narrow";
+  b.doc = "one input";
+  b.inputs = {in_texture("src", {}, "source")};
+  b.params = {param_int("steps", 16, 1, 64, "steps"), param_float("gain", 2.0, 0.0, 4.0, "gain")};
+  ASSERT_TRUE(reg.add(a));
+  ASSERT_TRUE(reg.add(b));
+  Diagnostics d;
+  auto g = yaml::load_graph_string(R"(framegraph: 1
+resources:
+  x: { format: rgba16f }
+  y: { format: rgba16f }
+  z: { format: rgba16f }
+passes:
+  - { name: p, type: swap.wide, params: { gain: 3.0 }, inputs: { src: x, aux: y }, outputs: { dst: z } }
+outputs: [ z ]
+)",
+                                   "swap.yaml", reg, d);
+  ASSERT_TRUE(g) << d.format();
+  ASSERT_EQ(g->passes.back().params.count("steps"), 1u);  // the loader filled in the wide default
+  ASSERT_TRUE(swap_pass_type(*g, "p", reg, "swap.narrow", d)) << d.format();
+  const PassDesc& p = g->passes.back();
+  EXPECT_EQ(p.type, "swap.narrow");
+  ASSERT_EQ(p.reads.size(), 1u);
+  EXPECT_EQ(p.reads[0].slot, "src");
+  ASSERT_EQ(p.writes.size(), 1u);
+  EXPECT_EQ(p.params.count("wide_only"), 0u);
+  EXPECT_EQ(p.params.count("steps"), 0u) << "left at the wide default, it takes the narrow one";
+  ASSERT_EQ(p.params.count("gain"), 1u);
+  EXPECT_EQ(std::get<double>(p.params.at("gain").value), 3.0) << "given by the graph, it stays";
+  const auto bound = bind_pass(decl_of(p), *reg.find("swap.narrow"), d);
+  EXPECT_EQ(std::get<std::int64_t>(bound.at("steps").value), 16);
+  EXPECT_FALSE(d.has_errors()) << d.format();
+
+  Diagnostics bad;
+  EXPECT_FALSE(swap_pass_type(*g, "p", reg, "swap.narow", bad));
+  ASSERT_EQ(bad.error_count(), 1);
+  EXPECT_NE(bad.items()[0].hint.find("swap.narrow"), std::string::npos) << bad.format();
+  Diagnostics none;
+  EXPECT_FALSE(swap_pass_type(*g, "q", reg, "swap.narrow", none));
+  EXPECT_NE(none.format().find("no pass 'q'"), std::string::npos) << none.format();
+}
+
 }  // namespace
 }  // namespace fg
