@@ -1,10 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The test programs' own code is built for build speed: in RelWithDebInfo, -O1 with line tables
+# compiles in about half the time of -O2 -g (a third of the build is test code) and runs the suite
+# as fast, since the work is in the libraries under test, which keep the build type's flags.
+set(FG_TEST_FLAGS "$<$<CONFIG:RelWithDebInfo>:-O1;-g1>")
+
 # Unit tests: no GPU, run in seconds. Every tests/unit/test_*.cpp joins one binary.
 file(GLOB FG_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
 add_executable(fg_unit_tests ${FG_UNIT_TEST_SOURCES})
-target_compile_options(fg_unit_tests PRIVATE ${FG_WARNINGS})
+target_compile_options(fg_unit_tests PRIVATE ${FG_WARNINGS} ${FG_TEST_FLAGS})
 target_compile_definitions(fg_unit_tests PRIVATE
   FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FG_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -19,7 +24,7 @@ add_subdirectory(passes/testkit)
 # Vulkan tests: lavapipe (or a real GPU), validation layer on; any validation error fails a test.
 file(GLOB FG_VULKAN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/test_*.cpp)
 add_executable(fg_vulkan_tests ${FG_VULKAN_TEST_SOURCES})
-target_compile_options(fg_vulkan_tests PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
+target_compile_options(fg_vulkan_tests PRIVATE ${FG_WARNINGS} ${FG_TEST_FLAGS} -Wno-missing-field-initializers)
 target_compile_definitions(fg_vulkan_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FG_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_include_directories(fg_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan ${CMAKE_CURRENT_SOURCE_DIR}/passes
                            ${CMAKE_CURRENT_BINARY_DIR}/passes/testkit/spirv_testkit_shaders)  # testkit_shaders.hpp
@@ -30,7 +35,7 @@ gtest_discover_tests(fg_vulkan_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 
 # Quality tests: passes against ground truth (supersampled references, CPU models), small sizes.
 file(GLOB FG_QUALITY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/quality/test_*.cpp)
 add_executable(fg_quality_tests ${FG_QUALITY_TEST_SOURCES})
-target_compile_options(fg_quality_tests PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
+target_compile_options(fg_quality_tests PRIVATE ${FG_WARNINGS} ${FG_TEST_FLAGS} -Wno-missing-field-initializers)
 target_compile_definitions(fg_quality_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(fg_quality_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan)
 target_link_libraries(fg_quality_tests PRIVATE fg_studies fg_passes_vk fg_metrics fg_io fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
@@ -64,7 +69,7 @@ set_tests_properties(cmake.MisnamedRegisterStopsTheConfigure cmake.MisnamedVkReg
 # The soak (tests/soak): thousands of frames with rebuilds and reloads, validation on. Its own
 # label, so the sanitizer run (unit and vulkan) leaves it out.
 add_executable(fg_soak_tests soak/test_soak.cpp)
-target_compile_options(fg_soak_tests PRIVATE ${FG_WARNINGS})
+target_compile_options(fg_soak_tests PRIVATE ${FG_WARNINGS} ${FG_TEST_FLAGS})
 target_compile_definitions(fg_soak_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fg_soak_tests PRIVATE fg_passes_vk fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(fg_soak_tests PROPERTIES LABELS soak TIMEOUT 1200 DISCOVERY_TIMEOUT 60)
