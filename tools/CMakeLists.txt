@@ -1,6 +1,12 @@
+# The commands' shared helpers (loading a graph and its scene, printing plans), compiled once for
+# fg and the GPU benchmark.
+add_library(fg_commands STATIC fg/commands.cpp)
+target_compile_options(fg_commands PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
+target_link_libraries(fg_commands PUBLIC fg_passes_vk fg_scene fg_yaml fg_passes fg_core
+                      PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
+
 add_executable(fg
   fg/main.cpp
-  fg/commands.cpp
   fg/cmd_run.cpp
   fg/cmd_validate.cpp
   fg/cmd_compare.cpp
@@ -16,7 +22,7 @@ add_executable(fg
 )
 target_compile_options(fg PRIVATE ${FG_WARNINGS})
 target_compile_options(fg PRIVATE -Wno-missing-field-initializers)
-target_link_libraries(fg PRIVATE fg_truth fg_reload fg_passes_vk fg_metrics fg_io fg_passes fg_yaml fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(fg PRIVATE fg_commands fg_truth fg_reload fg_passes_vk fg_metrics fg_io fg_passes fg_yaml fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(fg PRIVATE CLI11::CLI11)
 endif()

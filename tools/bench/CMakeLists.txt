@@ -10,8 +10,8 @@ add_executable(fg_compile_compare compile_compare.cpp)
 target_compile_options(fg_compile_compare PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_compile_compare PRIVATE fg_core)
 
-add_executable(fg_bench_gpu bench_gpu.cpp ${PROJECT_SOURCE_DIR}/tools/fg/commands.cpp)
+add_executable(fg_bench_gpu bench_gpu.cpp)
 target_compile_options(fg_bench_gpu PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
 target_compile_definitions(fg_bench_gpu PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(fg_bench_gpu PRIVATE fg_passes_vk fg_yaml fg_passes fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(fg_bench_gpu PRIVATE fg_commands fg_passes_vk fg_yaml fg_passes fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
 
