@@ -15,8 +15,8 @@ struct PluginHost::Plugin {
   std::string path;
   void* handle = nullptr;
   FgPluginTable table{};
-  std::vector<PassType> types;                   // converted schemas, in table order
-  std::vector<const FgPassTypeDecl*> decls;      // the plugin's own, in the same order
+  std::vector<PassType> types;               // converted schemas, in table order
+  std::vector<const FgPassTypeDecl*> decls;  // the plugin's own, in the same order
   ~Plugin() {
     if (handle) dlclose(handle);
   }
@@ -110,7 +110,8 @@ PassType convert(const FgPassTypeDecl& d, std::vector<std::string>& problems) {
       case FG_PARAM_ENUM: {
         std::vector<std::string> choices;
         if (pd.choice_count > 0 && !pd.choices) problems.push_back(what + " declares choices but gives no array");
-        for (std::uint32_t k = 0; pd.choices && k < pd.choice_count && k < 64; ++k) choices.push_back(str(pd.choices[k]));
+        for (std::uint32_t k = 0; pd.choices && k < pd.choice_count && k < 64; ++k)
+          choices.push_back(str(pd.choices[k]));
         p = param_enum(name, str(pd.default_choice), choices, doc);
         break;
       }
@@ -145,7 +146,11 @@ class PluginPass final : public PassImpl {
  public:
   PluginPass(const FgPassTypeDecl& decl, void* instance, std::vector<SlotRef> refs, std::vector<FgImage> images,
              std::vector<FgParamValue> params)
-      : decl_(decl), instance_(instance), refs_(std::move(refs)), images_(std::move(images)), params_(std::move(params)) {}
+      : decl_(decl),
+        instance_(instance),
+        refs_(std::move(refs)),
+        images_(std::move(images)),
+        params_(std::move(params)) {}
   ~PluginPass() override {
     if (instance_) decl_.destroy(instance_);
   }
@@ -228,8 +233,9 @@ bool PluginHost::load(const std::string& path, Registry& reg, Diagnostics& diags
   char reason[512] = {0};
   if (!entry(FG_PLUGIN_ABI_VERSION, &p->table, reason, sizeof reason)) {
     const std::string why = bounded(reason, sizeof reason);
-    diags.error(at, "the plugin refused this host (plugin ABI version " + std::to_string(FG_PLUGIN_ABI_VERSION) +
-                        "): " + (why.empty() ? std::string("it gave no reason") : why),
+    diags.error(at,
+                "the plugin refused this host (plugin ABI version " + std::to_string(FG_PLUGIN_ABI_VERSION) +
+                    "): " + (why.empty() ? std::string("it gave no reason") : why),
                 "rebuild the plugin against this framegraph's fg_plugin.h");
     return false;
   }
@@ -259,8 +265,11 @@ bool PluginHost::load(const std::string& path, Registry& reg, Diagnostics& diags
     if (own.empty())
       for (auto& s : schema_problems(t)) own.push_back(std::move(s));
     if (own.empty() && (reg.find(t.name) || !names.insert(t.name).second))
-      own.push_back("type name '" + t.name + "' is taken" +
-                    (reg.find(t.name) ? " (by " + (source_of(t.name).empty() ? std::string("a built-in type") : source_of(t.name)) + ")" : ""));
+      own.push_back(
+          "type name '" + t.name + "' is taken" +
+          (reg.find(t.name)
+               ? " (by " + (source_of(t.name).empty() ? std::string("a built-in type") : source_of(t.name)) + ")"
+               : ""));
     for (auto& s : own) problems.push_back(std::move(s));
     p->types.push_back(std::move(t));
     p->decls.push_back(&d);
@@ -285,7 +294,8 @@ void PluginHost::add_to(PassLibrary& lib) const {
       for (const auto& ps : type.params)
         if (ps.type == ParamType::enumeration) {
           EnumMap m{ps.name, {}};
-          for (std::size_t k = 0; k < ps.choices.size(); ++k) m.values.push_back({ps.choices[k], static_cast<std::int32_t>(k)});
+          for (std::size_t k = 0; k < ps.choices.size(); ++k)
+            m.values.push_back({ps.choices[k], static_cast<std::int32_t>(k)});
           enums.push_back(std::move(m));
         }
       const std::string path = p->path;
@@ -296,8 +306,8 @@ void PluginHost::add_to(PassLibrary& lib) const {
             std::vector<FgImage> images;
             for (std::uint32_t k = 0; k < decl->slot_count; ++k) {
               const FgSlotDecl& sd = decl->slots[k];
-              SlotRef ref = sd.is_output ? cc.output(sd.name)
-                                         : (sd.optional ? cc.optional_input(sd.name) : cc.input(sd.name));
+              SlotRef ref =
+                  sd.is_output ? cc.output(sd.name) : (sd.optional ? cc.optional_input(sd.name) : cc.input(sd.name));
               FgImage img{};
               img.slot = sd.name;
               img.is_output = sd.is_output;
@@ -309,7 +319,7 @@ void PluginHost::add_to(PassLibrary& lib) const {
                 img.format = b.format;
                 img.width = b.extent.width;
                 img.height = b.extent.height;
-                img.layout = layout_of(sd.access == FG_ACCESS_SAMPLED       ? Access::sampled
+                img.layout = layout_of(sd.access == FG_ACCESS_SAMPLED        ? Access::sampled
                                        : sd.access == FG_ACCESS_STORAGE_READ ? Access::storage_read
                                                                              : Access::storage_write);
                 img.history_valid = 1;
@@ -359,9 +369,10 @@ void PluginHost::add_to(PassLibrary& lib) const {
             void* instance = decl->create(&info, error, sizeof error);
             if (!instance) {
               const std::string why = bounded(error, sizeof error);
-              throw PassCreateError("pass '" + cc.pass.name + "' (type '" + cc.pass.type + "' from the plugin " + path +
-                                        ") could not be created: " + (why.empty() ? std::string("no reason given") : why),
-                                    "check the pass's params and the formats bound to its slots");
+              throw PassCreateError(
+                  "pass '" + cc.pass.name + "' (type '" + cc.pass.type + "' from the plugin " + path +
+                      ") could not be created: " + (why.empty() ? std::string("no reason given") : why),
+                  "check the pass's params and the formats bound to its slots");
             }
             return std::make_unique<PluginPass>(*decl, instance, std::move(refs), std::move(images), std::move(params));
           },
