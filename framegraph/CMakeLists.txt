@@ -69,6 +69,7 @@ add_library(fg_vk
   vk/null_device.cpp
   vk/observer.cpp
   vk/pass.cpp
+  vk/plugin_file.cpp
   vk/plugin_host.cpp
   vk/program_cache.cpp
   vk/runner.cpp

@@ -89,9 +89,21 @@ fg_example_plugin(fg_test_plugin_older_abi 5)
 fg_example_plugin(fg_test_plugin_bad_role 6)
 add_library(fg_test_plugin_no_entry MODULE plugins/no_entry.c)
 set_target_properties(fg_test_plugin_no_entry PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+# A library whose constructor leaves a mark, and plugins with hostile strings and counts.
+add_library(fg_test_plugin_marker MODULE plugins/marker.c)
+set_target_properties(fg_test_plugin_marker PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+foreach(variant 1 2 3)
+  add_library(fg_test_plugin_hostile_${variant} MODULE plugins/hostile.c)
+  target_include_directories(fg_test_plugin_hostile_${variant} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(fg_test_plugin_hostile_${variant} SYSTEM PRIVATE ${Vulkan_INCLUDE_DIRS})
+  target_compile_definitions(fg_test_plugin_hostile_${variant} PRIVATE FG_HOSTILE_VARIANT=${variant})
+  set_target_properties(fg_test_plugin_hostile_${variant} PROPERTIES PREFIX "" C_STANDARD 11 C_VISIBILITY_PRESET hidden
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+endforeach()
 add_dependencies(fg_vulkan_tests fg_example_tonemap_reinhard fg_test_plugin_newer_abi fg_test_plugin_malformed
                  fg_test_plugin_create_fails fg_test_plugin_taken_name fg_test_plugin_older_abi fg_test_plugin_no_entry
-                 fg_test_plugin_bad_role)
+                 fg_test_plugin_bad_role fg_test_plugin_marker fg_test_plugin_hostile_1 fg_test_plugin_hostile_2
+                 fg_test_plugin_hostile_3)
 
 # The example host engine in the tree: 100 frames, 2 in flight, synchronization validation on.
 add_test(NAME example.EngineHostRecordsTheGraphIntoItsOwnFrames COMMAND fg_example_engine_host --frames 100)

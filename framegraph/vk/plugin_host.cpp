@@ -4,10 +4,13 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <set>
 
 #include "framegraph/core/format.hpp"
+#include "framegraph/core/text.hpp"
 #include "framegraph/plugin/fg_plugin.h"
+#include "framegraph/vk/plugin_file.hpp"
 
 namespace fg::vk {
 
@@ -24,116 +27,169 @@ struct PluginHost::Plugin {
 
 namespace {
 
-std::string str(const char* s) { return s ? std::string(s) : std::string(); }
-
 // A C string a plugin wrote into a buffer of `n`, cut at the first NUL or at n.
 std::string bounded(const char* buf, std::size_t n) { return std::string(buf, strnlen(buf, n)); }
 
+// What a plugin may declare. More is refused, never cut: the host cannot see past the count a
+// plugin gives, so a count larger than its array would be read past the array's end.
+constexpr std::uint32_t kMaxSlots = 64, kMaxParams = 256, kMaxFormats = 32, kMaxChoices = 64, kMaxSweep = 64;
+constexpr std::size_t kMaxNameBytes = 128, kMaxDocBytes = 4096;
+
+// Text a plugin wrote (its reasons and errors, its docs) made safe for a terminal and for JSON:
+// control characters and bytes that are not UTF-8 become `\xNN`, and a line break a space.
+std::string plugin_text(const char* s, std::size_t max_bytes) {
+  if (!s) return {};
+  std::string out = printable(bounded(s, max_bytes));
+  for (char& c : out)
+    if (c == '\n' || c == '\t') c = ' ';
+  return out;
+}
+
+// A name a plugin gives (a type, family, slot, param, choice or format): graphs and messages use
+// it as it is, so it must be printable text of a sane length; anything else refuses the plugin,
+// quoted safely. The name returned is printable either way.
+std::string name_of(const char* s, const std::string& what, std::vector<std::string>& problems) {
+  if (!s) return {};
+  const std::size_t n = strnlen(s, kMaxNameBytes + 1);
+  std::string name(s, n);
+  if (n > kMaxNameBytes) {
+    problems.push_back(what + " " + quote(name) + " is longer than " + std::to_string(kMaxNameBytes) + " bytes");
+    return printable(name.substr(0, kMaxNameBytes));
+  }
+  if (printable(name) != name || name.find_first_of("\n\t") != std::string::npos) {
+    problems.push_back(what + " " + quote(name) + " holds control characters or bytes that are not UTF-8");
+    return printable(name);
+  }
+  return name;
+}
+
+// One slot of a plugin's declaration, added to `t`.
+void convert_slot(const FgSlotDecl& sd, const std::string& who, PassType& t, std::vector<std::string>& problems) {
+  SlotSchema s;
+  s.name = name_of(sd.name, who + ": the slot name", problems);
+  s.doc = plugin_text(sd.doc, kMaxDocBytes);
+  const std::string what = who + ", slot " + quote(s.name);
+  switch (sd.access) {
+    case FG_ACCESS_SAMPLED:
+      s.access = Access::sampled;
+      break;
+    case FG_ACCESS_STORAGE_READ:
+      s.access = Access::storage_read;
+      break;
+    case FG_ACCESS_STORAGE_WRITE:
+      s.access = Access::storage_write;
+      break;
+    default:
+      problems.push_back(what + ": unknown access " + std::to_string(static_cast<int>(sd.access)));
+  }
+  if (sd.is_output && s.access != Access::storage_write)
+    problems.push_back(what + ": an output must be a storage write");
+  if (!sd.is_output && s.access == Access::storage_write)
+    problems.push_back(what + ": an input cannot be a storage write");
+  if (sd.format_count > 0 && !sd.formats) problems.push_back(what + " declares formats but gives no array");
+  if (sd.format_count > kMaxFormats)
+    problems.push_back(what + " declares " + std::to_string(sd.format_count) + " formats, more than the " +
+                       std::to_string(kMaxFormats) + " a slot may");
+  for (std::uint32_t k = 0; sd.formats && k < sd.format_count && k < kMaxFormats; ++k) {
+    const std::string name = name_of(sd.formats[k], what + ": the format", problems);
+    const auto f = parse_format(name);
+    if (!f || *f == Format::undefined)
+      problems.push_back(what + ": unknown format " + quote(name));
+    else
+      s.formats.push_back(*f);
+  }
+  if (sd.is_output) {
+    const std::string name = name_of(sd.default_format, what + ": the default format", problems);
+    const auto f = parse_format(name);
+    if (!f) problems.push_back(what + ": unknown default format " + quote(name));
+    s.default_format = f.value_or(Format::undefined);
+    if (sd.history || sd.optional) problems.push_back(what + ": an output cannot be history or optional");
+    t.outputs.push_back(std::move(s));
+  } else {
+    s.expects_prev = sd.history != 0;
+    s.optional = sd.optional != 0;
+    t.inputs.push_back(std::move(s));
+  }
+}
+
+// One param of a plugin's declaration, added to `t`.
+void convert_param(const FgParamDecl& pd, const std::string& who, PassType& t, std::vector<std::string>& problems) {
+  const std::string name = name_of(pd.name, who + ": the param name", problems);
+  const std::string doc = plugin_text(pd.doc, kMaxDocBytes);
+  const std::string what = who + ", param " + quote(name);
+  ParamSchema p;
+  const double def = pd.default_number;
+  switch (pd.type) {
+    case FG_PARAM_BOOL:
+      p = param_bool(name, def != 0, doc);
+      break;
+    case FG_PARAM_INT:
+      if (def != std::floor(def) || !std::isfinite(def)) problems.push_back(what + ": the default is not an integer");
+      p = param_int(name, static_cast<std::int64_t>(std::isfinite(def) ? def : 0), 0, 0, doc);
+      p.min.reset();
+      p.max.reset();
+      break;
+    case FG_PARAM_FLOAT:
+      p = param_float(name, def, 0, 0, doc);
+      p.min.reset();
+      p.max.reset();
+      break;
+    case FG_PARAM_ENUM: {
+      std::vector<std::string> choices;
+      if (pd.choice_count > 0 && !pd.choices) problems.push_back(what + " declares choices but gives no array");
+      if (pd.choice_count > kMaxChoices)
+        problems.push_back(what + " declares " + std::to_string(pd.choice_count) + " choices, more than the " +
+                           std::to_string(kMaxChoices) + " an enum may");
+      for (std::uint32_t k = 0; pd.choices && k < pd.choice_count && k < kMaxChoices; ++k)
+        choices.push_back(name_of(pd.choices[k], what + ": the choice", problems));
+      p = param_enum(name, name_of(pd.default_choice, what + ": the default choice", problems), choices, doc);
+      break;
+    }
+    default:
+      problems.push_back(what + ": unknown type " + std::to_string(static_cast<int>(pd.type)));
+      return;
+  }
+  if (pd.has_range && (pd.type == FG_PARAM_INT || pd.type == FG_PARAM_FLOAT)) {
+    p.min = pd.min;
+    p.max = pd.max;
+  }
+  if (pd.sweep_count > 0 && !pd.sweep) problems.push_back(what + " declares a sweep but gives no array");
+  if (pd.sweep_count > kMaxSweep)
+    problems.push_back(what + " declares " + std::to_string(pd.sweep_count) + " sweep values, more than the " +
+                       std::to_string(kMaxSweep) + " a quality knob may");
+  if (pd.sweep && pd.sweep_count > 0 && pd.sweep_count <= kMaxSweep) {
+    std::vector<double> values(pd.sweep, pd.sweep + pd.sweep_count);
+    if (pd.type == FG_PARAM_ENUM)
+      for (double v : values)
+        if (v < 0 || v >= static_cast<double>(p.choices.size()) || v != std::floor(v))
+          problems.push_back(what + ": sweep index " + std::to_string(v) + " is not a choice");
+    if (problems.empty()) p = quality_knob(p, values);
+  }
+  t.params.push_back(std::move(p));
+}
+
 // The plugin's declaration as a schema; problems that conversion itself meets (an unknown
-// format, a bad enum default) go to `problems`.
+// format, a bad enum default, a name that is not printable, a count over its limit) go to
+// `problems`.
 PassType convert(const FgPassTypeDecl& d, std::vector<std::string>& problems) {
   PassType t;
-  t.name = str(d.name);
-  t.family = str(d.family);
-  t.doc = str(d.doc);
+  t.name = name_of(d.name, "a type's name", problems);
+  const std::string who = "type " + quote(t.name);
+  t.family = name_of(d.family, who + ": the family", problems);
+  t.doc = plugin_text(d.doc, kMaxDocBytes);
   t.queue = Queue::compute;
-  const std::string who = "type '" + t.name + "'";
   if (!d.create || !d.record || !d.destroy) problems.push_back(who + " lacks its create, record or destroy function");
   if (d.slot_count > 0 && !d.slots) problems.push_back(who + " declares slots but gives no array");
   if (d.param_count > 0 && !d.params) problems.push_back(who + " declares params but gives no array");
-  if (d.slot_count > 64 || d.param_count > 256) problems.push_back(who + " declares too many slots or params");
+  if (d.slot_count > kMaxSlots)
+    problems.push_back(who + " declares " + std::to_string(d.slot_count) + " slots, more than the " +
+                       std::to_string(kMaxSlots) + " a type may");
+  if (d.param_count > kMaxParams)
+    problems.push_back(who + " declares " + std::to_string(d.param_count) + " params, more than the " +
+                       std::to_string(kMaxParams) + " a type may");
   if (!problems.empty()) return t;
-  for (std::uint32_t i = 0; i < d.slot_count; ++i) {
-    const FgSlotDecl& sd = d.slots[i];
-    SlotSchema s;
-    s.name = str(sd.name);
-    s.doc = str(sd.doc);
-    const std::string what = who + ", slot '" + s.name + "'";
-    switch (sd.access) {
-      case FG_ACCESS_SAMPLED:
-        s.access = Access::sampled;
-        break;
-      case FG_ACCESS_STORAGE_READ:
-        s.access = Access::storage_read;
-        break;
-      case FG_ACCESS_STORAGE_WRITE:
-        s.access = Access::storage_write;
-        break;
-      default:
-        problems.push_back(what + ": unknown access " + std::to_string(static_cast<int>(sd.access)));
-    }
-    if (sd.is_output && s.access != Access::storage_write)
-      problems.push_back(what + ": an output must be a storage write");
-    if (!sd.is_output && s.access == Access::storage_write)
-      problems.push_back(what + ": an input cannot be a storage write");
-    if (sd.format_count > 0 && !sd.formats) problems.push_back(what + " declares formats but gives no array");
-    for (std::uint32_t k = 0; sd.formats && k < sd.format_count && k < 32; ++k) {
-      const auto f = parse_format(str(sd.formats[k]));
-      if (!f || *f == Format::undefined)
-        problems.push_back(what + ": unknown format '" + str(sd.formats[k]) + "'");
-      else
-        s.formats.push_back(*f);
-    }
-    if (sd.is_output) {
-      const auto f = parse_format(str(sd.default_format));
-      if (!f) problems.push_back(what + ": unknown default format '" + str(sd.default_format) + "'");
-      s.default_format = f.value_or(Format::undefined);
-      if (sd.history || sd.optional) problems.push_back(what + ": an output cannot be history or optional");
-      t.outputs.push_back(std::move(s));
-    } else {
-      s.expects_prev = sd.history != 0;
-      s.optional = sd.optional != 0;
-      t.inputs.push_back(std::move(s));
-    }
-  }
-  for (std::uint32_t i = 0; i < d.param_count; ++i) {
-    const FgParamDecl& pd = d.params[i];
-    const std::string name = str(pd.name), doc = str(pd.doc);
-    const std::string what = who + ", param '" + name + "'";
-    ParamSchema p;
-    const double def = pd.default_number;
-    switch (pd.type) {
-      case FG_PARAM_BOOL:
-        p = param_bool(name, def != 0, doc);
-        break;
-      case FG_PARAM_INT:
-        if (def != std::floor(def) || !std::isfinite(def)) problems.push_back(what + ": the default is not an integer");
-        p = param_int(name, static_cast<std::int64_t>(std::isfinite(def) ? def : 0), 0, 0, doc);
-        p.min.reset();
-        p.max.reset();
-        break;
-      case FG_PARAM_FLOAT:
-        p = param_float(name, def, 0, 0, doc);
-        p.min.reset();
-        p.max.reset();
-        break;
-      case FG_PARAM_ENUM: {
-        std::vector<std::string> choices;
-        if (pd.choice_count > 0 && !pd.choices) problems.push_back(what + " declares choices but gives no array");
-        for (std::uint32_t k = 0; pd.choices && k < pd.choice_count && k < 64; ++k)
-          choices.push_back(str(pd.choices[k]));
-        p = param_enum(name, str(pd.default_choice), choices, doc);
-        break;
-      }
-      default:
-        problems.push_back(what + ": unknown type " + std::to_string(static_cast<int>(pd.type)));
-        continue;
-    }
-    if (pd.has_range && (pd.type == FG_PARAM_INT || pd.type == FG_PARAM_FLOAT)) {
-      p.min = pd.min;
-      p.max = pd.max;
-    }
-    if (pd.sweep_count > 0 && !pd.sweep) problems.push_back(what + " declares a sweep but gives no array");
-    if (pd.sweep && pd.sweep_count > 0) {
-      std::vector<double> values(pd.sweep, pd.sweep + std::min<std::uint32_t>(pd.sweep_count, 64));
-      if (pd.type == FG_PARAM_ENUM)
-        for (double v : values)
-          if (v < 0 || v >= static_cast<double>(p.choices.size()) || v != std::floor(v))
-            problems.push_back(what + ": sweep index " + std::to_string(v) + " is not a choice");
-      if (problems.empty()) p = quality_knob(p, values);
-    }
-    t.params.push_back(std::move(p));
-  }
+  for (std::uint32_t i = 0; i < d.slot_count; ++i) convert_slot(d.slots[i], who, t, problems);
+  for (std::uint32_t i = 0; i < d.param_count; ++i) convert_param(d.params[i], who, t, problems);
   return t;
 }
 
@@ -193,7 +249,7 @@ PassRoles roles(FgPluginRoles roles_of, const std::string& type) {
   FgPassRoles r{};
   PassRoles out;
   if (!roles_of(type.c_str(), &r)) return out;
-  const auto text = [](const char* s) { return s ? bounded(s, 256) : std::string(); };
+  const auto text = [](const char* s) { return plugin_text(s, kMaxNameBytes); };
   out.scene_color = text(r.scene_color);
   out.scene_depth = text(r.scene_depth);
   out.scene_normal = text(r.scene_normal);
@@ -211,13 +267,28 @@ PassRoles roles(FgPluginRoles roles_of, const std::string& type) {
 
 bool PluginHost::load(const std::string& path, Registry& reg, Diagnostics& diags) {
   const SourceLoc at{path, 0, 0};
+  const std::string kind = "a plugin is a shared library built against framegraph/plugin/fg_plugin.h";
+  if (const std::string why = plugin_file_problem(path); !why.empty()) {
+    const bool missing = why.rfind("file not found", 0) == 0;
+    diags.error(at, "cannot load the plugin: " + why,
+                missing ? "check the path (a relative one is the working directory's); " + kind
+                        : "give the path of a whole shared library for this machine (built with -shared), built "
+                          "against framegraph/plugin/fg_plugin.h; build or copy it again");
+    return false;
+  }
+  // dlopen searches LD_LIBRARY_PATH and the system's folders for a name without a slash: an
+  // absolute path makes it open the file that was checked, and only that.
+  std::error_code ec;
+  const std::string open_path = std::filesystem::absolute(path, ec).string();
+  if (ec || open_path.find('/') == std::string::npos) {
+    diags.error(at, "cannot load the plugin: its absolute path is unknown (" + ec.message() + ")", kind);
+    return false;
+  }
   auto p = std::make_unique<Plugin>();
   p->path = path;
-  p->handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  p->handle = dlopen(open_path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!p->handle) {
-    const char* why = dlerror();
-    diags.error(at, "cannot load the plugin: " + str(why),
-                "check the path; a plugin is a shared library built against framegraph/plugin/fg_plugin.h");
+    diags.error(at, "cannot load the plugin: " + plugin_text(dlerror(), 1024), "check the path; " + kind);
     return false;
   }
   dlerror();
@@ -232,7 +303,7 @@ bool PluginHost::load(const std::string& path, Registry& reg, Diagnostics& diags
   std::memcpy(&entry, &sym, sizeof(entry));
   char reason[512] = {0};
   if (!entry(FG_PLUGIN_ABI_VERSION, &p->table, reason, sizeof reason)) {
-    const std::string why = bounded(reason, sizeof reason);
+    const std::string why = plugin_text(reason, sizeof reason);
     diags.error(at,
                 "the plugin refused this host (plugin ABI version " + std::to_string(FG_PLUGIN_ABI_VERSION) +
                     "): " + (why.empty() ? std::string("it gave no reason") : why),
@@ -266,7 +337,7 @@ bool PluginHost::load(const std::string& path, Registry& reg, Diagnostics& diags
       for (auto& s : schema_problems(t)) own.push_back(std::move(s));
     if (own.empty() && (reg.find(t.name) || !names.insert(t.name).second))
       own.push_back(
-          "type name '" + t.name + "' is taken" +
+          "type name " + quote(t.name) + " is taken" +
           (reg.find(t.name)
                ? " (by " + (source_of(t.name).empty() ? std::string("a built-in type") : source_of(t.name)) + ")"
                : ""));
@@ -368,7 +439,7 @@ void PluginHost::add_to(PassLibrary& lib) const {
             char error[512] = {0};
             void* instance = decl->create(&info, error, sizeof error);
             if (!instance) {
-              const std::string why = bounded(error, sizeof error);
+              const std::string why = plugin_text(error, sizeof error);
               throw PassCreateError(
                   "pass '" + cc.pass.name + "' (type '" + cc.pass.type + "' from the plugin " + path +
                       ") could not be created: " + (why.empty() ? std::string("no reason given") : why),

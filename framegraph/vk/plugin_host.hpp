@@ -27,6 +27,13 @@ class PluginHost {
   /// answers with and every type it declares (schema_problems, and names `reg` already has), and
   /// adds the types to `reg`. On any problem: an error naming the file in `diags`, false, and
   /// nothing added (the library is unloaded again).
+  ///
+  /// `path` is a file, never a name to search for: a relative path is the working directory's
+  /// (`x.so` is `./x.so`), and LD_LIBRARY_PATH and the system's folders are never looked in. The
+  /// file is checked before dlopen sees it (plugin_file_problem: a regular file, an ELF shared
+  /// object for this machine, not truncated). Every string the plugin gives is checked or made
+  /// printable: a name with control characters or bytes that are not UTF-8 refuses the plugin,
+  /// and its docs and messages reach terminals and JSON with such bytes escaped.
   bool load(const std::string& path, Registry& reg, Diagnostics& diags);
 
   /// Adds the schemas (where `lib` lacks them) and implementations of every loaded type to `lib`.

@@ -8,6 +8,7 @@
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/compile.hpp"
+#include "framegraph/core/read.hpp"
 #include "framegraph/core/text.hpp"
 #include "framegraph/yaml/tree.hpp"
 
@@ -524,23 +525,26 @@ std::vector<PluginRequest> plugin_requests(const std::string& text, const std::s
   if (!root || !root->is_map()) return out;
   const detail::Node* pl = root->get("plugins");
   if (!pl || !pl->is_sequence()) return out;
-  const std::filesystem::path dir = std::filesystem::path(filename).parent_path();
+  // Absolute, so the path keeps a slash: dlopen would search LD_LIBRARY_PATH and the system's
+  // folders for `x.so` (what `./x.so` of a graph in the working directory normalises to).
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::absolute(filename, ec).parent_path();
+  if (ec) return out;
   for (const auto& item : pl->items) {
     if (!item->is_scalar() || item->value.empty()) continue;
     std::filesystem::path p = item->value;
     if (p.is_relative()) p = dir / p;
-    out.push_back({p.lexically_normal().string(), item->loc});
+    out.push_back({p.lexically_normal().string(), item->value, item->loc});
   }
   (void)diags;
   return out;
 }
 
 std::vector<PluginRequest> plugin_requests_file(const std::string& path, Diagnostics& diags, const LoadLimits& limits) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};  // load_graph_file reports it
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return plugin_requests(ss.str(), path, diags, limits);
+  Diagnostics scratch;  // load_graph_file reports a file that cannot be read
+  const auto text = read_bounded(path, {limits.max_file_bytes, "pipeline file", {}}, scratch);
+  if (!text) return {};
+  return plugin_requests(*text, path, diags, limits);
 }
 
 std::optional<GraphDesc> load_graph_file(const std::string& path, const Registry& reg, Diagnostics& diags,

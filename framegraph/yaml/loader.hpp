@@ -35,13 +35,15 @@ std::optional<GraphDesc> load_graph_file(const std::string& path, const Registry
 /// A plugin a pipeline file asks for in its `plugins:` list, the path resolved against the file's
 /// folder, with where the file names it.
 struct PluginRequest {
-  std::string path;
+  std::string path;     ///< absolute: a relative entry is the pipeline file's folder's
+  std::string written;  ///< the entry as the file writes it
   SourceLoc loc;
 };
 
 /// The `plugins:` list of a pipeline (empty when it has none, or the file does not parse: loading
 /// it reports that). Loading a plugin runs its code, so a caller loads these only when the user
-/// allowed it (`fg run --allow-plugins`).
+/// allowed it (`fg run --allow-plugins`). Each path is absolute, relative ones resolved against
+/// the folder of `filename`: never a bare name for dlopen to search for.
 std::vector<PluginRequest> plugin_requests(const std::string& text, const std::string& filename, Diagnostics& diags,
                                            const LoadLimits& limits = {});
 std::vector<PluginRequest> plugin_requests_file(const std::string& path, Diagnostics& diags,

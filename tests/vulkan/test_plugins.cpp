@@ -2,9 +2,14 @@
 // registered like a built-in, swaps in by YAML, and renders what a CPU model of its curve gives;
 // every broken plugin (missing file or symbol, ABI mismatch either way, malformed schema, taken
 // name, failing create) is a clear error naming the file, never a crash; a graph's own
-// `plugins:` list loads only with --allow-plugins.
+// `plugins:` list loads only with --allow-plugins. A plugin is a path, never a name searched for;
+// its file is checked before dlopen (truncated, a FIFO, another machine's); its strings reach the
+// terminal and JSON escaped, and counts over their limits refuse it.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -12,6 +17,7 @@
 #include <fstream>
 #include <string>
 
+#include "framegraph/core/text.hpp"
 #include "framegraph/io/image.hpp"
 #include "framegraph/vk/plugin_host.hpp"
 #include "passes/builtin.hpp"
@@ -27,13 +33,19 @@ std::string read_text(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-int run_fg(const std::string& args, std::string* out) {
+// `fg ARGS` run by the shell after `prefix` (a `cd DIR &&`, variables to set); its exit code, or
+// -1 when it died of a signal.
+int run_fg_after(const std::string& prefix, const std::string& args, std::string* out) {
   const std::string log =
       ::testing::TempDir() + "fg_plugin_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log";
-  const int status = std::system((kFg + " " + args + " > " + log + " 2>&1").c_str());
+  const int status = std::system((prefix + " " + kFg + " " + args + " > " + log + " 2>&1").c_str());
   *out = read_text(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (!WIFEXITED(status)) return -1;
+  const int rc = WEXITSTATUS(status);
+  return rc > 128 ? -1 : rc;  // the shell's 128 + signal
 }
+
+int run_fg(const std::string& args, std::string* out) { return run_fg_after("", args, out); }
 
 // gbuffer (no jitter) -> lighting -> a tone mapper of `type` with `params`, writing ldr.
 std::string write_graph(const std::string& name, const std::string& type, const std::string& params,
@@ -207,6 +219,177 @@ TEST(Plugins, AGraphsOwnPluginListLoadsOnlyWhenAllowed) {
   const std::string bad = write_graph("plugin_bad_list", "tonemap", "", "plugins: { a: b }\n");
   EXPECT_EQ(run_fg("validate " + bad, &log), 1) << log;
   EXPECT_NE(log.find("plugins must be a list"), std::string::npos) << log;
+}
+
+// A fresh folder under the test's temporary directory.
+std::string fresh_dir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// A graph's `plugins:` entry is a path from the graph's folder, handed to dlopen with a slash:
+// never a name dlopen searches LD_LIBRARY_PATH and the system's folders for. Before, `./tm.so` of
+// a graph in the working directory became `tm.so`: the one beside it was not found, one in
+// LD_LIBRARY_PATH ran its constructor, and `libz.so.1` loaded the system's libz.
+TEST(Plugins, AGraphsPluginPathIsFromItsFolderNeverASearch) {
+  const std::string dir = fresh_dir("plugin_beside"), elsewhere = fresh_dir("plugin_elsewhere");
+  std::filesystem::copy_file(kExample, dir + "/tm.so");
+  // Under the same name in LD_LIBRARY_PATH: a library whose constructor leaves a mark.
+  std::filesystem::copy_file(kPlugins + "fg_test_plugin_marker.so", elsewhere + "/tm.so");
+  const std::string mark = elsewhere + "/mark";
+  const std::string search = "cd " + dir + " && FG_TEST_MARK=" + mark + " LD_LIBRARY_PATH=" + elsewhere;
+  for (const std::string entry : {"./tm.so", "tm.so"}) {
+    SCOPED_TRACE(entry);
+    std::filesystem::copy_file(
+        write_graph("plugin_beside_graph", "example.tonemap_reinhard", "", "plugins: [ " + entry + " ]\n"),
+        dir + "/graph.yaml", std::filesystem::copy_options::overwrite_existing);
+    std::string log;
+    // From the graph's own folder, by a relative path: the plugin beside it.
+    EXPECT_EQ(run_fg_after("cd " + dir + " &&", "validate graph.yaml --allow-plugins --cpu-only", &log), 0) << log;
+    // With LD_LIBRARY_PATH naming a folder with a library of the same name: still the one beside it.
+    std::filesystem::remove(mark);
+    EXPECT_EQ(run_fg_after(search, "validate graph.yaml --allow-plugins --cpu-only", &log), 0) << log;
+    EXPECT_FALSE(std::filesystem::exists(mark)) << "the library in LD_LIBRARY_PATH ran its code:\n" << log;
+    EXPECT_EQ(run_fg_after(search, "validate " + dir + "/graph.yaml --allow-plugins --cpu-only", &log), 0) << log;
+    EXPECT_FALSE(std::filesystem::exists(mark)) << log;
+  }
+  // A name found nowhere beside the graph is not looked for elsewhere: not the system's libz.
+  std::filesystem::copy_file(
+      write_graph("plugin_libz_graph", "example.tonemap_reinhard", "", "plugins: [ libz.so.1 ]\n"), dir + "/z.yaml");
+  std::string log;
+  EXPECT_EQ(run_fg_after("cd " + dir + " &&", "validate z.yaml --allow-plugins --cpu-only", &log), 1) << log;
+  EXPECT_NE(log.find("z.yaml:2:"), std::string::npos) << "the entry's line:\n" << log;
+  EXPECT_NE(log.find("plugin 'libz.so.1' is not found beside the graph: there is no " + dir + "/libz.so.1"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("entry point"), std::string::npos) << "a library was loaded:\n" << log;
+}
+
+// `--plugin NAME` is the file ./NAME, never a search either; `--plugin ''` (which dlopen takes
+// for the program itself) is a usage error.
+TEST(Plugins, APluginOnTheCommandLineIsAPathNeverASearch) {
+  const std::string dir = fresh_dir("plugin_cli"), elsewhere = fresh_dir("plugin_cli_elsewhere");
+  std::filesystem::copy_file(kExample, dir + "/tm.so");
+  std::filesystem::copy_file(kPlugins + "fg_test_plugin_marker.so", elsewhere + "/tm.so");
+  const std::string mark = elsewhere + "/mark";
+  std::string log;
+  EXPECT_EQ(run_fg_after("cd " + dir + " && FG_TEST_MARK=" + mark + " LD_LIBRARY_PATH=" + elsewhere,
+                         "passes example.tonemap_reinhard --plugin tm.so", &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("Extended Reinhard"), std::string::npos) << log;
+  EXPECT_FALSE(std::filesystem::exists(mark)) << "the library in LD_LIBRARY_PATH ran its code:\n" << log;
+  EXPECT_EQ(run_fg_after("cd " + dir + " &&", "passes --plugin libz.so.1", &log), 1) << log;
+  EXPECT_NE(log.find("libz.so.1: error: cannot load the plugin: file not found"), std::string::npos) << log;
+  EXPECT_EQ(run_fg("passes --plugin ''", &log), 2) << log;
+  EXPECT_NE(log.find("an empty path names no plugin"), std::string::npos) << log;
+  const std::string graph = write_graph("plugin_cli_empty", "tonemap", "");
+  EXPECT_EQ(run_fg("validate " + graph + " --cpu-only --plugin ''", &log), 2) << log;
+}
+
+// A plugin file is checked before dlopen maps it. Before, a truncated copy died of SIGBUS printing
+// nothing, a FIFO blocked forever, and another machine's library was "No such file or directory".
+TEST(Plugins, APluginFileIsCheckedBeforeDlopenSeesIt) {
+  const std::string dir = fresh_dir("plugin_files");
+  const std::string elf = read_text(kExample);
+  ASSERT_GT(elf.size(), 9000u);
+  ASSERT_EQ(elf.substr(0, 4),
+            "\x7f"
+            "ELF");
+  auto put = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir + "/" + name, std::ios::binary) << bytes;
+    return dir + "/" + name;
+  };
+  auto patched = [&](std::size_t offset, unsigned char value) {
+    std::string b = elf;
+    b[offset] = static_cast<char>(value);
+    return b;
+  };
+  const unsigned char machine = static_cast<unsigned char>(elf[18]);  // e_machine, little-endian
+  const unsigned char other = machine == 62 ? 183 : 62;               // AArch64 on x86-64, else x86-64
+  ASSERT_EQ(mkfifo((dir + "/fifo.so").c_str(), 0600), 0);
+  std::filesystem::create_directories(dir + "/folder.so");
+  struct Case {
+    std::string plugin, message;
+  };
+  const std::vector<Case> cases = {
+      {put("cut2000.so", elf.substr(0, 2000)), "it is truncated: program header"},
+      {put("cut9000.so", elf.substr(0, 9000)), "it is truncated: program header"},
+      {put("cut40.so", elf.substr(0, 40)), "it is 40 bytes, too short for an ELF header"},
+      {dir + "/fifo.so", "it is a FIFO (named pipe), not a regular file"},
+      {dir + "/folder.so", "it is a directory, not a regular file"},
+      {put("text.so", std::string(200, 'x')), "it is not an ELF file"},
+      {put("machine.so", patched(18, other)), "it is built for " + std::string(other == 183 ? "AArch64" : "x86-64")},
+      {put("exec.so", patched(16, 2)), "it is an executable, not a shared object"},             // e_type ET_EXEC
+      {put("class.so", patched(4, 1)), "it is a 32-bit ELF file, and this program is 64-bit"},  // EI_CLASS
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.plugin);
+    std::string log;
+    // `timeout`: a FIFO that blocked the open would otherwise hang the suite.
+    EXPECT_EQ(run_fg_after("timeout 60", "passes --plugin " + c.plugin, &log), 1) << log;
+    EXPECT_NE(log.find(c.plugin + ": error: cannot load the plugin: " + c.message), std::string::npos) << log;
+  }
+  // The untouched copy loads: the checks refuse only what is wrong.
+  std::string log;
+  EXPECT_EQ(run_fg("passes example.tonemap_reinhard --plugin " + put("whole.so", elf), &log), 0) << log;
+}
+
+// Whether `s` would reach a terminal as it is: valid UTF-8 with no control character but the
+// line breaks between lines.
+bool terminal_safe(const std::string& s) {
+  if (!fg::valid_utf8(s)) return false;
+  for (unsigned char c : s)
+    if ((c < 0x20 && c != '\n') || c == 0x7f) return false;
+  return true;
+}
+
+// A plugin's docs with ANSI escapes, a bell, a line break and bytes that are not UTF-8 reach the
+// terminal and JSON escaped (before, raw: colours, a retitled terminal, a forged "error:" line);
+// a name holding them refuses the plugin, quoted safely.
+TEST(Plugins, APluginsStringsReachTheTerminalAndJsonEscaped) {
+  const std::string plugin = kPlugins + "fg_test_plugin_hostile_1.so";
+  std::string log;
+  ASSERT_EQ(run_fg("passes test.hostile --plugin " + plugin, &log), 0) << log;
+  EXPECT_TRUE(terminal_safe(log)) << log;
+  EXPECT_NE(log.find("Red \\x1B[31mALERT\\x1B[0m, a bell \\x07, and bytes \\xFF\\xFE that are not UTF-8"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("line one fg: error: a line the plugin forged"), std::string::npos) << "one line:\n" << log;
+  EXPECT_NE(log.find("\\x1B]0;pwned\\x07 sets the terminal's title"), std::string::npos) << log;
+
+  ASSERT_EQ(run_fg("passes test.hostile --json --plugin " + plugin, &log), 0) << log;
+  const auto j = nlohmann::json::parse(log);
+  ASSERT_EQ(j.size(), 1u);
+  for (const std::string& doc : {j[0]["doc"].get<std::string>(), j[0]["inputs"][0]["doc"].get<std::string>(),
+                                 j[0]["params"][0]["doc"].get<std::string>()}) {
+    SCOPED_TRACE(doc);
+    EXPECT_TRUE(terminal_safe(doc)) << "the string JSON holds is safe too, not only its encoding";
+  }
+  EXPECT_EQ(j[0]["doc"], "Red \\x1B[31mALERT\\x1B[0m, a bell \\x07, and bytes \\xFF\\xFE that are not UTF-8");
+
+  const std::string named = kPlugins + "fg_test_plugin_hostile_2.so";
+  EXPECT_EQ(run_fg("passes --plugin " + named, &log), 1) << log;
+  EXPECT_TRUE(terminal_safe(log)) << log;
+  EXPECT_NE(log.find(named + ": error: the plugin's schema is malformed: type 'test.hostile': the slot name "
+                             "'col\\x1B[2Jor' holds control characters or bytes that are not UTF-8"),
+            std::string::npos)
+      << log;
+}
+
+// An enum's sweep_count over the 64 a quality knob may is refused, naming the param, without
+// reading the sweep array (of 2) past its end; before, 64 values were read from it.
+TEST(Plugins, ASweepLongerThanAKnobMayIsRefusedNamingTheParam) {
+  const std::string plugin = kPlugins + "fg_test_plugin_hostile_3.so";
+  std::string log;
+  EXPECT_EQ(run_fg("passes --plugin " + plugin, &log), 1) << log;
+  EXPECT_NE(log.find(plugin + ": error: the plugin's schema is malformed: type 'test.hostile', param 'mode' declares "
+                              "100 sweep values, more than the 64 a quality knob may"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("sweep index"), std::string::npos) << "nothing read past the array:\n" << log;
 }
 
 }  // namespace

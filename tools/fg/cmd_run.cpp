@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "framegraph/core/text.hpp"
 #include "framegraph/io/file.hpp"
 #include "framegraph/io/image.hpp"
 #include "framegraph/registry/params.hpp"
@@ -215,7 +216,18 @@ bool load_plugins(vk::PluginHost& host, Registry& reg, const std::vector<std::st
       std::cerr << diags.format();
       return false;
     }
-    for (const auto& r : asked) all.push_back(r.path);
+    for (const auto& r : asked) {
+      // The graph's folder, never a search: say so where the file names one that is not there.
+      std::error_code ec;
+      if (std::filesystem::symlink_status(r.path, ec).type() == std::filesystem::file_type::not_found) {
+        diags.error(r.loc, "plugin " + quote(r.written) + " is not found beside the graph: there is no " + r.path,
+                    "a plugin path in a graph is relative to the graph file's folder, and is never looked for in "
+                    "LD_LIBRARY_PATH or the system's folders; give its path from there, or an absolute one");
+        std::cerr << diags.format();
+        return false;
+      }
+      all.push_back(r.path);
+    }
   }
   std::vector<std::string> loaded;
   for (const auto& p : all) {

@@ -48,10 +48,17 @@ void set_up_logging() {
   spdlog::set_level(spdlog::level::warn);
 }
 
+// `--plugin ''` would have dlopen hand back the program itself.
+std::string plugin_path_problem(const std::string& path) {
+  return path.empty() ? "an empty path names no plugin; give a shared library's path (./NAME for one here)" : "";
+}
+
 // Plugins, on the subcommands that load graphs: code runs when one loads, so only on request.
 void add_plugin_options(CLI::App* c, CommandLine& args) {
   c->add_option("--plugin", args.plugin_paths,
-                "load a pass plugin (a shared library; repeatable). Loading runs its code")
+                "load a pass plugin (a shared library's path, never searched for: NAME is ./NAME; repeatable). "
+                "Loading runs its code")
+      ->check(plugin_path_problem, "PATH")
       ->allow_extra_args(false);
   c->add_flag("--allow-plugins", args.allow_plugins, "also load the plugins the graph's `plugins:` list names");
 }
@@ -250,7 +257,9 @@ CLI::App* add_passes_command(CLI::App& app, CommandLine& args) {
   passes_cmd->add_flag("--json", passes.json, "print as JSON");
   passes_cmd
       ->add_option("--plugin", args.plugin_paths,
-                   "also list the types of this plugin (repeatable). Loading runs its code")
+                   "also list the types of this plugin (a path, never searched for: NAME is ./NAME; repeatable). "
+                   "Loading runs its code")
+      ->check(plugin_path_problem, "PATH")
       ->allow_extra_args(false);
   return passes_cmd;
 }
