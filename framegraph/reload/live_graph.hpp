@@ -1,6 +1,8 @@
 #pragma once
-// Hot reload: a pipeline file kept live on the device. Between frames, poll() re-reads the file;
-// when its text changed it loads and builds the new graph, and swaps it in with the old graph's
+// Hot reload: a pipeline file kept live on the device. Between frames, poll() looks at the file
+// (stat, not a read: a file is read again only when its size, times or inode changed, or its last
+// change is too recent for the clock to tell two edits apart), reads it within the loader's size
+// limit, and when its text changed loads and builds the new graph, and swaps it in with the old graph's
 // history carried over where a resource keeps its name, format and extent. A bad edit (YAML,
 // schema, a graph that does not build) keeps the last good graph running and reports why, with
 // file:line:column.
@@ -11,12 +13,13 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "framegraph/core/diagnostics.hpp"
-#include "framegraph/reload/shader_watcher.hpp"
 #include "framegraph/registry/registry.hpp"
+#include "framegraph/reload/shader_watcher.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
 
 namespace fg::reload {
@@ -54,6 +57,17 @@ class LiveGraph {
 
  private:
   std::unique_ptr<vk::GpuGraph> build(const std::string& text, GraphDesc& desc, Diagnostics& diags);
+  /// The file's text when it may have changed since the last look (nullopt: it did not, or it
+  /// cannot be read now; a new reason it cannot be read is reported in `diags` and sets `failed`).
+  std::optional<std::string> read_if_changed(Diagnostics& diags, bool& failed);
+
+  /// What stat says of the file: any change in it is an edit to read.
+  struct Stamp {
+    std::uint64_t dev = 0, ino = 0, size = 0;
+    std::int64_t mtime_ns = 0, ctime_ns = 0;
+    unsigned mode = 0;
+    bool operator==(const Stamp&) const = default;
+  };
 
   vk::Context& ctx_;
   std::string path_;
@@ -61,7 +75,10 @@ class LiveGraph {
   const vk::PassLibrary& lib_;
   vk::GpuGraphOptions options_;
   Edit edit_;
-  std::string text_;  // the text last seen (loaded, or failed)
+  std::string text_;        // the text last seen (loaded, or failed)
+  Stamp seen_;              // the file as last read
+  bool settled_ = false;    // seen_ is old enough that an edit since would show in it
+  std::string read_error_;  // why the file could not be read at the last look; empty: it could
   GraphDesc desc_;
   std::unique_ptr<vk::GpuGraph> current_;
   std::unique_ptr<vk::GpuGraph> retired_;  // kept until the new graph's first frame has completed

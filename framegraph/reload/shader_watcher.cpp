@@ -40,6 +40,20 @@ std::string ShaderWatcher::mapped(const std::string& path) const {
   return path;
 }
 
+std::string ShaderWatcher::source_problem() const {
+  if (o_.to.empty()) return {};
+  std::error_code ec;
+  const auto type = std::filesystem::status(o_.to, ec).type();
+  if (type == std::filesystem::file_type::not_found) return "there is no such folder";
+  if (type != std::filesystem::file_type::directory) return "it is not a folder";
+  for (const auto& s : vk::registered_shaders()) {
+    if (o_.from.empty() || s.path.rfind(o_.from, 0) != 0) continue;
+    if (!std::filesystem::is_regular_file(mapped(s.path), ec))
+      return "it holds no " + s.path.substr(o_.from.size()) + " (the folder is a copy of shaders/, each shader in it)";
+  }
+  return {};
+}
+
 std::map<std::string, std::int64_t> ShaderWatcher::scan() const {
   std::map<std::string, std::int64_t> out;
   auto stamp = [&](const std::filesystem::path& p) {

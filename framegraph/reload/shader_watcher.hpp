@@ -34,6 +34,9 @@ class ShaderWatcher {
   /// `which` accepts (all when empty) and puts them in place when all compile: graphs built
   /// afterwards use them (a benchmark's baseline shaders from an older revision, say).
   Result compile_all(Diagnostics& diags, const std::function<bool(const std::string&)>& which = {});
+  /// Why the tree the sources are read from (Options::to) cannot be one, as a sentence; empty
+  /// when it can (or none was given): it must be a folder holding every shader the program has.
+  std::string source_problem() const;
   /// The files watched.
   std::size_t watched() const { return stamps_.size(); }
 

@@ -1,7 +1,10 @@
 // Hot reload (reload::LiveGraph, GpuGraph::carry_history_from): a graph edited between frames is
 // swapped in with its history carried over exactly; a bad edit keeps the last good graph
-// rendering and says where the file is wrong; fixing it swaps the fix in. Validation on.
+// rendering and says where the file is wrong; fixing it swaps the fix in. The file is read within
+// its limit, only when it changed, and a --shader-source that is no copy of the shaders is refused.
+// Validation on.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -144,6 +147,64 @@ TEST(HotReload, EditsSwapInWithHistoryCarriedAndABadEditKeepsTheLastGoodGraph) {
   EXPECT_EQ(ctx.validation_counts().errors, 0u);
 }
 
+// The peak resident memory of this process, in bytes.
+std::uint64_t peak_rss() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<std::uint64_t>(u.ru_maxrss) * 1024;  // kilobytes on Linux
+}
+
+// A watched graph is looked at (stat) before it is read, and read within the loader's limit: a
+// 600 MiB file is refused without being read (before, each poll read it whole, the process
+// growing by more than a gigabyte, and only then found it too large); a graph replaced by a
+// directory says so (before: "the file is empty"). Each is reported once, the last good graph
+// renders on, and a good file again is swapped in.
+TEST(HotReload, AWatchedGraphIsLookedAtBeforeItIsReadAndReadWithinTheLimit) {
+  RoomOnDevice setup("static");
+  auto& [ctx, reg, lib, d, rt, opts] = setup;
+  const std::string path = ::testing::TempDir() + "hot_reload_bounded.yaml";
+  std::filesystem::remove_all(path);
+  write(path, taa_graph("bounded", 0.0));
+  fg::reload::LiveGraph live(ctx, path, reg, lib, opts, d);
+  ASSERT_TRUE(live.ok()) << d.format();
+  fg::vk::Runner run(ctx);
+  run.run_frame(live.graph(), 0);
+
+  std::filesystem::resize_file(path, std::uint64_t{600} << 20);  // sparse: no disk used
+  const std::uint64_t before = peak_rss();
+  fg::Diagnostics big;
+  EXPECT_EQ(live.poll(big), fg::reload::LiveGraph::Result::failed);
+  EXPECT_NE(big.format().find(path + ": error: the pipeline file is larger than the limit of 8388608 bytes"),
+            std::string::npos)
+      << big.format();
+  EXPECT_LT(peak_rss() - before, std::uint64_t{64} << 20) << "the file was read";
+  fg::Diagnostics again;
+  EXPECT_EQ(live.poll(again), fg::reload::LiveGraph::Result::unchanged) << again.format();
+  EXPECT_FALSE(again.has_errors()) << "reported once";
+  run.run_frame(live.graph(), 1);
+
+  std::filesystem::remove(path);
+  std::filesystem::create_directory(path);
+  fg::Diagnostics dir;
+  EXPECT_EQ(live.poll(dir), fg::reload::LiveGraph::Result::failed);
+  EXPECT_NE(dir.format().find(path + ": error: cannot read: it is a directory, not a regular file"), std::string::npos)
+      << dir.format();
+  EXPECT_EQ(dir.format().find("empty"), std::string::npos) << dir.format();
+  EXPECT_EQ(live.poll(dir), fg::reload::LiveGraph::Result::unchanged);
+  run.run_frame(live.graph(), 2);
+  // A live graph made from a directory says so as well.
+  fg::Diagnostics made;
+  fg::reload::LiveGraph from_dir(ctx, path, reg, lib, opts, made);
+  EXPECT_FALSE(from_dir.ok());
+  EXPECT_NE(made.format().find("it is a directory, not a regular file"), std::string::npos) << made.format();
+
+  std::filesystem::remove(path);
+  write(path, taa_graph("bounded again", 1.0));
+  ASSERT_EQ(live.poll(d), fg::reload::LiveGraph::Result::reloaded) << d.format();
+  run.run_frame(live.graph(), 3);
+  EXPECT_EQ(ctx.validation_counts().errors, 0u);
+}
+
 // An edited shader: compiled again and the graph rebuilt with it, history carried; a shader that
 // does not compile is reported at its file:line and the last good build keeps rendering. The
 // shaders are edited in a copy of shaders/, never in the source tree.
@@ -268,6 +329,34 @@ wait $pid
   EXPECT_NE(report.find("\"reloads\": 4"), std::string::npos) << report;
   EXPECT_NE(report.find("\"errors\": 0"), std::string::npos) << report;
   EXPECT_TRUE(std::filesystem::exists(dir + "/out/ldr.png"));
+}
+
+// `--shader-source` names the folder a watched build reads its shaders from: one that is not
+// there, or holds no copy of the shaders, is refused naming it before anything renders (before,
+// it was taken, and no shader edit was ever seen).
+TEST(HotReload, FgRunRefusesAShaderSourceThatIsNoCopyOfTheShaders) {
+  const std::string dir = ::testing::TempDir() + "fg_watch_source";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/empty");
+  const std::string graph = dir + "/graph.yaml", log = dir + "/log";
+  write(graph, taa_graph("source", 0.0));
+  struct Case {
+    std::string folder, message;
+  };
+  for (const Case& c :
+       {Case{dir + "/missing", "--shader-source: there is no such folder"},
+        Case{graph, "--shader-source: it is not a folder"}, Case{dir + "/empty", "--shader-source: it holds no "}}) {
+    SCOPED_TRACE(c.folder);
+    const int status = std::system((std::string(FG_BINARY_DIR) + "/fg run " + graph + " --watch --shader-source " +
+                                    c.folder + " --frames 3 --size 64x36 --out " + dir + "/out > " + log + " 2>&1")
+                                       .c_str());
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_TRUE(WIFEXITED(status)) << text;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << text;
+    EXPECT_NE(text.find(c.folder + ": error: " + c.message), std::string::npos) << text;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out/ldr.png")) << "nothing rendered";
+  }
 }
 
 }  // namespace

@@ -267,6 +267,17 @@ int prepare_graph(const RunArgs& args, const Registry& reg, RunGraph& out, Diagn
     std::cerr << "fg: --frames takes 1..100000 (got " << args.frames << ")\n";
     return kExitUsage;
   }
+  if (!args.shader_source.empty()) {  // before the device, and before a watch renders on without it
+    reload::ShaderWatcher::Options so;
+    so.to = args.shader_source;
+    if (const auto why = reload::ShaderWatcher(so).source_problem(); !why.empty()) {
+      diags.error({args.shader_source, 0, 0}, "--shader-source: " + why,
+                  "give a copy of the shaders/ folder (cp -r shaders my_shaders), or leave the option out to read "
+                  "the shaders the program was built from");
+      std::cerr << diags.format();
+      return kExitInvalid;
+    }
+  }
   auto graph = yaml::load_graph_file(args.graph, reg, diags);
   if (!graph) {
     std::cerr << diags.format() << args.graph << ": " << diags.error_count() << " error(s)\n";
