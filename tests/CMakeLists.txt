@@ -105,10 +105,19 @@ foreach(variant 1 2 3)
   set_target_properties(fg_test_plugin_hostile_${variant} PROPERTIES PREFIX "" C_STANDARD 11 C_VISIBILITY_PRESET hidden
                         LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
 endforeach()
+# A plugin type declaring a lens, and two that declare it wrongly.
+foreach(variant 1 2 3)
+  add_library(fg_test_plugin_lens_${variant} MODULE plugins/lens.c)
+  target_include_directories(fg_test_plugin_lens_${variant} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(fg_test_plugin_lens_${variant} SYSTEM PRIVATE ${Vulkan_INCLUDE_DIRS})
+  target_compile_definitions(fg_test_plugin_lens_${variant} PRIVATE FG_LENS_VARIANT=${variant})
+  set_target_properties(fg_test_plugin_lens_${variant} PROPERTIES PREFIX "" C_STANDARD 11 C_VISIBILITY_PRESET hidden
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+endforeach()
 add_dependencies(fg_vulkan_tests fg_example_tonemap_reinhard fg_test_plugin_newer_abi fg_test_plugin_malformed
                  fg_test_plugin_create_fails fg_test_plugin_taken_name fg_test_plugin_older_abi fg_test_plugin_no_entry
                  fg_test_plugin_bad_role fg_test_plugin_marker fg_test_plugin_hostile_1 fg_test_plugin_hostile_2
-                 fg_test_plugin_hostile_3)
+                 fg_test_plugin_hostile_3 fg_test_plugin_lens_1 fg_test_plugin_lens_2 fg_test_plugin_lens_3)
 
 # The example host engine in the tree: 100 frames, 2 in flight, synchronization validation on.
 add_test(NAME example.EngineHostRecordsTheGraphIntoItsOwnFrames COMMAND fg_example_engine_host --frames 100)

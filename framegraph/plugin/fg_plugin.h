@@ -170,6 +170,15 @@ typedef struct FgPassRoles {
   const char* reflection;        /* the reflection composite: its reflection input, */
   const char* reflection_normal; /* the normals input its fade reads, */
   const char* reflection_fade;   /* and the vec2 param of that fade */
+  /* A lens (depth of field), which the lens reference renders through: the float params that
+   * hold it. focus distance and f-number make the role; NULL or "" for one of the others takes
+   * the value after it. Added after the fields above: a plugin built against a header without
+   * them leaves them zero, and declares no lens. */
+  const char* lens_focus_distance; /* metres */
+  const char* lens_f_number;
+  const char* lens_focal_length; /* millimetres; NULL: 50 */
+  const char* lens_sensor_width; /* millimetres; NULL: 36 */
+  const char* lens_max_coc;      /* the largest circle of confusion, pixels; NULL: 16 */
 } FgPassRoles;
 
 #define FG_PLUGIN_ROLES_NAME "fg_plugin_roles"

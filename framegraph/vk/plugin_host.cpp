@@ -9,6 +9,7 @@
 
 #include "framegraph/core/format.hpp"
 #include "framegraph/core/text.hpp"
+#include "framegraph/registry/params.hpp"
 #include "framegraph/plugin/fg_plugin.h"
 #include "framegraph/vk/plugin_file.hpp"
 
@@ -245,10 +246,48 @@ PluginHost::~PluginHost() = default;
 namespace {
 
 // A type's roles as the plugin's fg_plugin_roles gives them (schema_problems checks the names).
-PassRoles roles(FgPluginRoles roles_of, const std::string& type) {
+// The lens role from the float params the plugin names (FgPassRoles::lens_*): empty when it names
+// no focus distance and f-number; a problem in `problems` when a name is not a float param.
+std::function<scene::ThinLens(const Params&)> lens_role(const FgPassRoles& r, const PassType& type,
+                                                        std::vector<std::string>& problems) {
+  const auto text = [](const char* s) { return plugin_text(s, kMaxNameBytes); };
+  const std::string focus = text(r.lens_focus_distance), f_number = text(r.lens_f_number);
+  const std::string focal = text(r.lens_focal_length), sensor = text(r.lens_sensor_width),
+                    coc = text(r.lens_max_coc);
+  if (focus.empty() && f_number.empty() && focal.empty() && sensor.empty() && coc.empty()) return {};
+  if (focus.empty() || f_number.empty()) {
+    problems.push_back("role lens: it needs both lens_focus_distance and lens_f_number");
+    return {};
+  }
+  for (const auto& [field, name] : {std::pair<const char*, const std::string&>{"lens_focus_distance", focus},
+                                    {"lens_f_number", f_number},
+                                    {"lens_focal_length", focal},
+                                    {"lens_sensor_width", sensor},
+                                    {"lens_max_coc", coc}}) {
+    if (name.empty()) continue;
+    const ParamSchema* p = type.param(name);
+    if (!p || p->type != ParamType::number)
+      problems.push_back("role lens: " + std::string(field) + " names " + quote(name) + ", which is not a float param of " +
+                         quote(type.name));
+  }
+  if (!problems.empty()) return {};
+  return [focus, f_number, focal, sensor, coc](const Params& p) {
+    const scene::ThinLens plain;
+    scene::ThinLens l;
+    l.focus_m = p.as_double(focus);
+    l.f_number = p.as_double(f_number);
+    l.focal_m = focal.empty() ? plain.focal_m : p.as_double(focal) / 1000.0;
+    l.sensor_m = sensor.empty() ? plain.sensor_m : p.as_double(sensor) / 1000.0;
+    l.max_coc_px = coc.empty() ? plain.max_coc_px : p.as_double(coc);
+    return l;
+  };
+}
+
+PassRoles roles(FgPluginRoles roles_of, const PassType& type, std::vector<std::string>& problems) {
   FgPassRoles r{};
   PassRoles out;
-  if (!roles_of(type.c_str(), &r)) return out;
+  if (!roles_of(type.name.c_str(), &r)) return out;
+  out.lens = lens_role(r, type, problems);
   const auto text = [](const char* s) { return plugin_text(s, kMaxNameBytes); };
   out.scene_color = text(r.scene_color);
   out.scene_depth = text(r.scene_depth);
@@ -332,7 +371,7 @@ bool PluginHost::load(const std::string& path, Registry& reg, Diagnostics& diags
     const FgPassTypeDecl& d = p->table.types[i];
     std::vector<std::string> own;
     PassType t = convert(d, own);
-    if (roles_of && own.empty()) t.roles = roles(roles_of, t.name);
+    if (roles_of && own.empty()) t.roles = roles(roles_of, t, own);
     if (own.empty())
       for (auto& s : schema_problems(t)) own.push_back(std::move(s));
     if (own.empty() && (reg.find(t.name) || !names.insert(t.name).second))

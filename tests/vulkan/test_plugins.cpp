@@ -17,7 +17,9 @@
 #include <fstream>
 #include <string>
 
+#include "framegraph/core/builder.hpp"
 #include "framegraph/core/text.hpp"
+#include "framegraph/registry/roles.hpp"
 #include "framegraph/io/image.hpp"
 #include "framegraph/vk/plugin_host.hpp"
 #include "passes/builtin.hpp"
@@ -390,6 +392,51 @@ TEST(Plugins, ASweepLongerThanAKnobMayIsRefusedNamingTheParam) {
             std::string::npos)
       << log;
   EXPECT_EQ(log.find("sweep index"), std::string::npos) << "nothing read past the array:\n" << log;
+}
+
+// A plugin declares a lens by naming the float params that hold it (FgPassRoles::lens_*): the
+// host reads it from a pass's params as the lens reference does for a built-in DoF.
+TEST(Plugins, APluginDeclaresItsLensByTheParamsThatHoldIt) {
+  fg::Registry reg = fg::passes::builtin_registry();
+  fg::vk::PluginHost host;
+  fg::Diagnostics d;
+  ASSERT_TRUE(host.load(kPlugins + "fg_test_plugin_lens_1.so", reg, d)) << d.format();
+  const fg::PassType* t = reg.find("test.lens_blur");
+  ASSERT_NE(t, nullptr);
+  ASSERT_TRUE(t->roles.lens);
+  EXPECT_EQ(fg::role_names(t->roles), (std::vector<std::string>{"estimator (color -> out)", "lens"}));
+  fg::GraphBuilder b({64, 36});
+  b.texture("hdr", fg::Format::rgba16f);
+  b.texture("depth", fg::Format::d32f);
+  b.texture("blurred", fg::Format::rgba16f);
+  b.pass("blur", "test.lens_blur")
+      .param("focus_m", {7.25, {}})
+      .param("aperture", {1.4, {}})
+      .read("hdr", fg::Access::sampled, "color")
+      .read("depth", fg::Access::sampled, "depth")
+      .write("blurred", fg::Access::storage_write, "out");
+  b.output("blurred");
+  const fg::GraphDesc g = std::move(b).build();
+  const auto lens = fg::graph_lens(fg::graph_roles(g, reg), d);
+  ASSERT_TRUE(lens) << d.format();
+  EXPECT_DOUBLE_EQ(lens->focus_m, 7.25);
+  EXPECT_DOUBLE_EQ(lens->f_number, 1.4);
+  EXPECT_DOUBLE_EQ(lens->focal_m, 0.035);   // the param's default, in millimetres
+  EXPECT_DOUBLE_EQ(lens->max_coc_px, 24.0);  // likewise
+  EXPECT_DOUBLE_EQ(lens->sensor_m, fg::scene::ThinLens{}.sensor_m);  // not named: the default lens's
+
+  for (const auto& [variant, expected] :
+       {std::pair<const char*, const char*>{"2", "role lens: lens_f_number names 'rings', which is not a float param"},
+        {"3", "role lens: it needs both lens_focus_distance and lens_f_number"}}) {
+    fg::Registry r2 = fg::passes::builtin_registry();
+    fg::vk::PluginHost h2;
+    fg::Diagnostics bad;
+    const std::string path = kPlugins + "fg_test_plugin_lens_" + variant + ".so";
+    EXPECT_FALSE(h2.load(path, r2, bad)) << variant;
+    EXPECT_NE(bad.format().find(expected), std::string::npos) << bad.format();
+    EXPECT_NE(bad.format().find(path), std::string::npos) << bad.format();
+    EXPECT_EQ(r2.find("test.lens_blur"), nullptr) << "a refused plugin registers nothing";
+  }
 }
 
 }  // namespace
