@@ -5,6 +5,12 @@ include(GoogleTest)
 # compiles in about half the time of -O2 -g (a third of the build is test code) and runs the suite
 # as fast, since the work is in the libraries under test, which keep the build type's flags.
 set(FG_TEST_FLAGS "$<$<CONFIG:RelWithDebInfo>:-O1;-g1>")
+# Each build's tests keep their temporary files in its own folder (TMPDIR for the programs and
+# the fg runs they start, TEST_TMPDIR for GoogleTest's TempDir()), so two builds' suites, or two
+# checkouts', never meet in /tmp.
+set(FG_TEST_TMP ${PROJECT_BINARY_DIR}/test-tmp)
+file(MAKE_DIRECTORY ${FG_TEST_TMP})
+set(FG_TEST_ENV ENVIRONMENT "TEST_TMPDIR=${FG_TEST_TMP}/" ENVIRONMENT_MODIFICATION "TMPDIR=set:${FG_TEST_TMP}")
 
 # Unit tests: no GPU, run in seconds. Every tests/unit/test_*.cpp joins one binary.
 file(GLOB FG_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
@@ -14,7 +20,7 @@ target_compile_definitions(fg_unit_tests PRIVATE
   FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FG_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(fg_unit_tests PRIVATE fg_scene fg_metrics fg_io fg_passes fg_yaml fg_cost fg_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main GTest::gmock)
-gtest_discover_tests(fg_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(fg_unit_tests PROPERTIES LABELS unit ${FG_TEST_ENV} DISCOVERY_TIMEOUT 60)
 
 # The test pass families (tests/passes/), in a pass library of their own.
 fg_pass_library(NAME fg_test_passes NAMESPACE fg::test SCHEMAS register_test_families
@@ -30,7 +36,7 @@ target_include_directories(fg_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/v
                            ${CMAKE_CURRENT_BINARY_DIR}/passes/testkit/spirv_testkit_shaders)  # testkit_shaders.hpp
 target_link_libraries(fg_vulkan_tests PRIVATE fg_studies fg_test_passes_vk fg_passes_vk fg_reload fg_io fg_vk fg_passes fg_yaml fg_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 add_dependencies(fg_vulkan_tests fg)  # the VkRun tests run the command line
-gtest_discover_tests(fg_vulkan_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 120)
+gtest_discover_tests(fg_vulkan_tests PROPERTIES LABELS vulkan ${FG_TEST_ENV} DISCOVERY_TIMEOUT 120)
 
 # Quality tests: passes against ground truth (supersampled references, CPU models), small sizes.
 file(GLOB FG_QUALITY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/quality/test_*.cpp)
@@ -39,7 +45,7 @@ target_compile_options(fg_quality_tests PRIVATE ${FG_WARNINGS} ${FG_TEST_FLAGS} 
 target_compile_definitions(fg_quality_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(fg_quality_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan)
 target_link_libraries(fg_quality_tests PRIVATE fg_studies fg_passes_vk fg_metrics fg_io fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
-gtest_discover_tests(fg_quality_tests PROPERTIES LABELS quality DISCOVERY_TIMEOUT 120)
+gtest_discover_tests(fg_quality_tests PROPERTIES LABELS quality ${FG_TEST_ENV} DISCOVERY_TIMEOUT 120)
 
 # Build-time checks of the pass-family CMake functions: a family listing a shader that does not
 # exist stops the configure step, naming the family and the shader.
@@ -72,7 +78,7 @@ add_executable(fg_soak_tests soak/test_soak.cpp)
 target_compile_options(fg_soak_tests PRIVATE ${FG_WARNINGS} ${FG_TEST_FLAGS})
 target_compile_definitions(fg_soak_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fg_soak_tests PRIVATE fg_passes_vk fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
-gtest_discover_tests(fg_soak_tests PROPERTIES LABELS soak TIMEOUT 1200 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(fg_soak_tests PROPERTIES LABELS soak ${FG_TEST_ENV} TIMEOUT 1200 DISCOVERY_TIMEOUT 60)
 
 # Fuzz targets: their seeds and kept crash inputs replay as unit tests; FG_FUZZ builds libFuzzer.
 add_subdirectory(fuzz)
