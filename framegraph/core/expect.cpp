@@ -24,12 +24,39 @@ int pass_or(const CompiledGraph& plan, std::string_view name, Result& why) {
   return -1;
 }
 
+constexpr std::string_view kPrev = "@prev";
+
+// Why the plan has no physical copy `name`: never declared, not a history resource, or culled.
+std::string missing_resource(const CompiledGraph& plan, std::string_view name) {
+  const bool prev = name.size() > kPrev.size() && name.ends_with(kPrev);
+  const std::string base(prev ? name.substr(0, name.size() - kPrev.size()) : name);
+  const ResolvedResource* res = nullptr;
+  for (const auto& r : plan.graph.resources)
+    if (r.name == base) res = &r;
+  if (!res) {
+    std::string names;
+    for (std::size_t k = 0; k < plan.graph.resources.size() && k < 12; ++k)
+      names += (k ? ", " : "") + std::string(plan.graph.resources[k].name);
+    if (plan.graph.resources.size() > 12) names += ", ...";
+    return "the graph declares no resource " + q(base) + " (its resources: " + (names.empty() ? "none" : names) + ")";
+  }
+  if (prev && !res->history) return q(base) + " is not a history resource, so it has no copy " + q(name);
+  if (prev) return "no live pass reads " + q(name) + ", so the plan keeps no previous-frame copy of " + q(base);
+  return "resource " + q(name) + " is culled with every pass that uses it, so the plan gives it no memory";
+}
+
 int physical_or(const CompiledGraph& plan, std::string_view name, Result& why) {
   const int i = plan.physical_index(std::string(name));
   if (i >= 0) return i;
-  why = fail("the plan has no resource " + q(name) +
-             " (it is not declared, or culled with every pass that uses it; a previous-frame copy is 'x@prev')");
+  why = fail(missing_resource(plan, name));
   return -1;
+}
+
+// Two names of one rule that must differ: the same resource compared with itself says nothing.
+bool distinct_or(std::string_view a, std::string_view b, Result& why) {
+  if (a != b) return true;
+  why = fail("it names " + q(a) + " twice: a resource always shares memory with itself; name two different resources");
+  return false;
 }
 
 std::string bytes_text(std::uint64_t b) {
@@ -55,6 +82,7 @@ bool overlap(const Placement& a, const Placement& b) {
 Result runs_before(const CompiledGraph& plan, std::string_view first, std::string_view second) {
   Result why;
   if (pass_or(plan, first, why) < 0 || pass_or(plan, second, why) < 0) return why;
+  if (first == second) return fail("it names pass " + q(first) + " twice: a pass does not run before itself");
   const int a = plan.position_of(std::string(first)), b = plan.position_of(std::string(second));
   if (a < 0) return fail("pass " + q(first) + " is culled, so it does not run before " + q(second));
   if (b < 0) return fail("pass " + q(second) + " is culled, so " + q(first) + " does not run before it");
@@ -82,6 +110,7 @@ Result live(const CompiledGraph& plan, std::string_view pass) {
 
 Result share_memory(const CompiledGraph& plan, std::string_view a, std::string_view b) {
   Result why;
+  if (!distinct_or(a, b, why)) return why;
   const int i = physical_or(plan, a, why), j = i < 0 ? -1 : physical_or(plan, b, why);
   if (i < 0 || j < 0) return why;
   const auto& pa = plan.memory.placements[static_cast<std::size_t>(i)];
@@ -93,8 +122,10 @@ Result share_memory(const CompiledGraph& plan, std::string_view a, std::string_v
 
 Result never_share_memory(const CompiledGraph& plan, std::string_view a, std::string_view b) {
   Result why;
+  if (!distinct_or(a, b, why)) return why;
+  // A name the plan lacks is a failure, never a vacuous pass: the rule would check nothing.
   const int i = physical_or(plan, a, why), j = i < 0 ? -1 : physical_or(plan, b, why);
-  if (i < 0 || j < 0) return {};  // what is not placed shares nothing
+  if (i < 0 || j < 0) return why;
   const auto& pa = plan.memory.placements[static_cast<std::size_t>(i)];
   const auto& pb = plan.memory.placements[static_cast<std::size_t>(j)];
   if (overlap(pa, pb))
@@ -133,6 +164,9 @@ Result no_barrier_between(const CompiledGraph& plan, std::string_view first, std
 Result two_copies(const CompiledGraph& plan, std::string_view history_resource) {
   const std::string name(history_resource);
   Result why;
+  if (name.size() > kPrev.size() && name.ends_with(kPrev))
+    return fail("name the history resource itself, " + q(name.substr(0, name.size() - kPrev.size())) + ": " + q(name) +
+                " is its previous-frame copy");
   const int cur = physical_or(plan, name, why);
   if (cur < 0) return why;
   const int prev = plan.physical_index(name + "@prev");

@@ -8,7 +8,9 @@
 //   if (!r) { std::cerr << r << "\n"; }  // anything else
 //
 // Resources are named as the plan names its physical copies: `x`, or `x@prev` for a history
-// resource's previous-frame copy. `fg plan GRAPH --expect RULES.yaml` checks the same rules.
+// resource's previous-frame copy. An assertion never holds vacuously: one that names a pass or
+// resource the plan lacks, or the same one twice where it compares two, does not hold, and says
+// so. `fg plan GRAPH --expect RULES.yaml` checks the same rules.
 
 #include <cstdint>
 #include <ostream>
@@ -26,16 +28,17 @@ struct Result {
 };
 inline std::ostream& operator<<(std::ostream& out, const Result& r) { return out << (r.ok ? "holds" : r.message); }
 
-/// Both passes are live and `first` runs before `second`.
+/// Both passes are live, they differ, and `first` runs before `second`.
 Result runs_before(const CompiledGraph& plan, std::string_view first, std::string_view second);
 /// The pass exists and was culled (nothing needed what it writes).
 Result culled(const CompiledGraph& plan, std::string_view pass);
 /// The pass exists and runs.
 Result live(const CompiledGraph& plan, std::string_view pass);
-/// Both resources are placed in the same heap with overlapping bytes (they alias).
+/// Two different resources are placed in the same heap with overlapping bytes (they alias).
 Result share_memory(const CompiledGraph& plan, std::string_view a, std::string_view b);
-/// The two resources never share a byte (different heaps, or disjoint ranges), or one is not
-/// placed at all (imported or culled).
+/// Two different resources of the plan never share a byte (different heaps, or disjoint ranges,
+/// or one is imported and so not placed). A resource the plan lacks (undeclared, or culled with
+/// every pass that uses it) fails: there is nothing to check.
 Result never_share_memory(const CompiledGraph& plan, std::string_view a, std::string_view b);
 /// The device memory the plan allocates (MemoryPlan::aliased_bytes) is at most `bytes`.
 Result memory_at_most(const CompiledGraph& plan, std::uint64_t bytes);
@@ -44,7 +47,7 @@ Result memory_at_most(const CompiledGraph& plan, std::uint64_t bytes);
 Result no_barrier_between(const CompiledGraph& plan, std::string_view first, std::string_view second,
                           std::string_view resource);
 /// The history resource is kept as two physical copies (`name` and `name@prev`, in different
-/// memory), because a live pass reads `name@prev`.
+/// memory), because a live pass reads `name@prev`. `name` is the resource's own name, not `x@prev`.
 Result two_copies(const CompiledGraph& plan, std::string_view history_resource);
 
 }  // namespace fg::expect

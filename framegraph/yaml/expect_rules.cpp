@@ -3,10 +3,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "framegraph/core/read.hpp"
 #include "framegraph/core/text.hpp"
 #include "framegraph/yaml/tree.hpp"
 
@@ -14,6 +12,7 @@ namespace fg::yaml {
 namespace {
 
 constexpr std::size_t kMaxRulesFileBytes = 1u << 20;
+constexpr const char* kTooLargeHint = "an expectations file is a few hundred lines at most; is this the right file?";
 
 struct RuleShape {
   const char* name;
@@ -50,13 +49,68 @@ bool parse_bytes(const std::string& text, std::uint64_t& out) {
   return true;
 }
 
-void too_large(const std::string& file, Diagnostics& diags) {
-  diags.error({file, 0, 0}, "the file is over " + std::to_string(kMaxRulesFileBytes) + " bytes",
-              "an expectations file is a few hundred lines at most");
+std::string names_text(int n) { return std::to_string(n) + (n == 1 ? " name" : " names"); }
+
+// What a node that should be a name is instead, for messages.
+std::string not_a_name(const detail::Node& n) {
+  if (n.is_sequence()) return "a list";
+  if (n.is_map()) return "a map";
+  return "empty";
 }
 
-std::optional<std::vector<ExpectRule>> load(const detail::Node& root, const std::string& file, Diagnostics& diags) {
-  const int before = diags.error_count();
+// The pass and resource names a rule takes, into `rule.args` and `rule.text`; false with one
+// error saying what is wrong (how many names, which one is not a name, a name given twice).
+bool names_of(const RuleShape& shape, const detail::Node& value, ExpectRule& rule, Diagnostics& diags) {
+  const std::string usage = std::string("write `") + shape.usage + "`";
+  std::vector<const detail::Node*> items;
+  if (value.is_sequence()) {
+    for (const auto& a : value.items) items.push_back(a.get());
+  } else if (!value.is_map()) {
+    items.push_back(&value);
+  }
+  if (value.is_map() || static_cast<int>(items.size()) != shape.names) {
+    diags.error(value.loc,
+                std::string(shape.name) + " takes " + names_text(shape.names) + ", got " +
+                    (value.is_map() ? std::string("a map") : std::to_string(items.size())),
+                usage);
+    return false;
+  }
+  std::vector<std::string> args;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const detail::Node& a = *items[i];
+    if (!a.is_scalar() || a.value.empty()) {
+      const std::string which =
+          items.size() == 1 ? "its name" : "name " + std::to_string(i + 1) + " of " + std::to_string(items.size());
+      diags.error(a.loc,
+                  std::string(shape.name) + ": " + which + " is " + not_a_name(a) + ", not a pass or resource name",
+                  usage);
+      return false;
+    }
+    args.push_back(a.value);
+  }
+  // The first two names of every rule that takes two or more are of one kind (passes, or resources).
+  if (args.size() >= 2 && args[0] == args[1]) {
+    diags.error(items[1]->loc, std::string(shape.name) + " names " + quote(args[0]) + " twice",
+                "it compares two different ones: " + usage);
+    return false;
+  }
+  std::string joined;
+  for (const auto& a : args) joined += (joined.empty() ? "" : ", ") + a;
+  rule.text = std::string(shape.name) + ": " + (args.size() == 1 ? joined : "[" + joined + "]");
+  rule.args = std::move(args);
+  return true;
+}
+
+void too_large(const std::string& file, Diagnostics& diags) {
+  diags.error({file, 0, 0},
+              "the expectations file is larger than the limit of " + std::to_string(kMaxRulesFileBytes) + " bytes",
+              kTooLargeHint);
+}
+
+// `before`: the error count before the text was parsed, so a duplicate key the parser reported
+// fails the file too.
+std::optional<std::vector<ExpectRule>> load(const detail::Node& root, const std::string& file, int before,
+                                            Diagnostics& diags) {
   const detail::Node* list = root.is_map() ? root.get("expect") : nullptr;
   if (!list || !list->is_sequence()) {
     diags.error(root.loc.known() ? root.loc : SourceLoc{file, 1, 1}, "an expectations file is a map with an `expect:` list",
@@ -66,6 +120,9 @@ std::optional<std::vector<ExpectRule>> load(const detail::Node& root, const std:
   for (const auto& [key, value] : root.entries)
     if (key->value != "expect")
       diags.error(key->loc, "unknown key " + quote(key->value) + " in an expectations file", "only `expect:` is read");
+  if (list->items.empty())
+    diags.error(list->loc, "the `expect:` list is empty, so it checks nothing",
+                "write one `- rule: ...` per line under `expect:`");
   std::vector<std::string> names;
   for (const auto& r : kRules) names.emplace_back(r.name);
   std::vector<ExpectRule> rules;
@@ -92,30 +149,8 @@ std::optional<std::vector<ExpectRule>> load(const detail::Node& root, const std:
         continue;
       }
       rule.text = std::string(shape->name) + ": " + value->value;
-    } else {
-      std::vector<std::string> args;
-      bool scalars = true;
-      if (value->is_scalar()) {
-        args.push_back(value->value);
-      } else if (value->is_sequence()) {
-        for (const auto& a : value->items) {
-          scalars = scalars && a->is_scalar() && !a->value.empty();
-          if (a->is_scalar()) args.push_back(a->value);
-        }
-      } else {
-        scalars = false;
-      }
-      if (!scalars || static_cast<int>(args.size()) != shape->names) {
-        diags.error(value->loc,
-                    std::string(shape->name) + " takes " + std::to_string(shape->names) + " name(s), got " +
-                        std::to_string(args.size()),
-                    std::string("write `") + shape->usage + "`");
-        continue;
-      }
-      std::string joined;
-      for (const auto& a : args) joined += (joined.empty() ? "" : ", ") + a;
-      rule.text = std::string(shape->name) + ": " + (args.size() == 1 ? joined : "[" + joined + "]");
-      rule.args = std::move(args);
+    } else if (!names_of(*shape, *value, rule, diags)) {
+      continue;
     }
     rules.push_back(std::move(rule));
   }
@@ -131,30 +166,16 @@ std::optional<std::vector<ExpectRule>> load_expect_rules_string(const std::strin
     too_large(filename, diags);
     return std::nullopt;
   }
+  const int before = diags.error_count();
   auto root = detail::parse(text, filename, {32, 100000}, diags);
   if (!root) return std::nullopt;
-  return load(*root, filename, diags);
+  return load(*root, filename, before, diags);
 }
 
 std::optional<std::vector<ExpectRule>> load_expect_rules_file(const std::string& path, Diagnostics& diags) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    diags.error({path, 0, 0}, "is a directory, not an expectations file", "give the path of a .yaml file");
-    return std::nullopt;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    diags.error({path, 0, 0}, "cannot open the file", "check the path");
-    return std::nullopt;
-  }
-  // Refused before it is read when it is too large.
-  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxRulesFileBytes) {
-    too_large(path, diags);
-    return std::nullopt;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_expect_rules_string(ss.str(), path, diags);
+  const auto text = read_bounded(path, {kMaxRulesFileBytes, "expectations file", kTooLargeHint}, diags);
+  if (!text) return std::nullopt;
+  return load_expect_rules_string(*text, path, diags);
 }
 
 expect::Result check_rule(const CompiledGraph& plan, const ExpectRule& rule) {

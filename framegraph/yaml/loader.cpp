@@ -3,11 +3,11 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <limits>
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/compile.hpp"
+#include "framegraph/core/read.hpp"
 #include "framegraph/core/text.hpp"
 #include "framegraph/yaml/tree.hpp"
 
@@ -15,6 +15,10 @@ namespace fg::yaml {
 namespace {
 
 using detail::Node;
+
+ReadLimit graph_read_limit(const LoadLimits& limits) {
+  return {limits.max_file_bytes, "pipeline file", "a pipeline is a few kilobytes; is this the right file?"};
+}
 
 struct Loader {
   const Registry& reg;
@@ -47,13 +51,23 @@ struct Loader {
     return std::nullopt;
   }
 
-  std::optional<std::int64_t> int_of(const Node& n, const std::string& what) {
+  // `max`: the largest value the caller takes, named when the number is beyond what an int64 holds.
+  std::optional<std::int64_t> int_of(const Node& n, const std::string& what,
+                                     std::int64_t max = std::numeric_limits<std::int64_t>::max()) {
     if (n.is_scalar() && !n.quoted) {
       std::int64_t x = 0;
       const char* b = n.value.data();
       const char* e = b + n.value.size();
       auto [p, ec] = std::from_chars(b, e, x);
       if (ec == std::errc() && p == e) return x;
+      if (ec == std::errc::result_out_of_range && p == e) {
+        if (n.value.front() == '-')
+          error(n, what + " " + quote(n.value) + " is out of range: it is far below zero", "write a positive number");
+        else
+          error(n, what + " " + quote(n.value) + " is out of range: the limit is " + std::to_string(max),
+                "write a whole number of at most " + std::to_string(max));
+        return std::nullopt;
+      }
     }
     error(n, what + " must be an integer, got " + (n.is_scalar() ? quote(n.value) : std::string("a collection")),
           "write a whole number");
@@ -88,8 +102,8 @@ struct Loader {
       error(n, what + " must be [width, height]", "for example [1920, 1080]");
       return std::nullopt;
     }
-    auto w = int_of(*n.items[0], what + " width");
-    auto h = int_of(*n.items[1], what + " height");
+    auto w = int_of(*n.items[0], what + " width", 65535);
+    auto h = int_of(*n.items[1], what + " height", 65535);
     if (!w || !h) return std::nullopt;
     if (*w <= 0 || *h <= 0 || *w > 65535 || *h > 65535) {
       error(n,
@@ -171,7 +185,7 @@ struct Loader {
     if (const Node* s = val.get("size")) {
       if (kind != ResourceKind::buffer)
         error(*s, "`size` is for buffers; " + what + " is a texture", "use `extent: [w, h]` or `scale:` for textures");
-      else if (auto x = int_of(*s, "buffer size")) {
+      else if (auto x = int_of(*s, "buffer size", static_cast<std::int64_t>(kMaxResourceBytes))) {
         if (*x <= 0)
           error(*s, "buffer size must be positive", "give the size in bytes");
         else if (static_cast<std::uint64_t>(*x) > kMaxResourceBytes)
@@ -216,7 +230,7 @@ struct Loader {
     if (const Node* m = val.get("mips")) {
       if (m->is_scalar() && m->value == "full")
         r.mips(0);
-      else if (auto x = int_of(*m, "mips")) {
+      else if (auto x = int_of(*m, "mips", 16)) {
         if (*x < 1 || *x > 16)
           error(*m, "mips must be 1..16 or `full`", "use `mips: full` for the whole chain");
         else
@@ -224,7 +238,7 @@ struct Loader {
       }
     }
     if (const Node* l = val.get("layers")) {
-      if (auto x = int_of(*l, "layers")) {
+      if (auto x = int_of(*l, "layers", 2048)) {
         if (*x < 1 || *x > 2048)
           error(*l, "layers must be 1..2048", "use `layers: 1` for a plain 2D texture");
         else
@@ -536,42 +550,17 @@ std::vector<PluginRequest> plugin_requests(const std::string& text, const std::s
 }
 
 std::vector<PluginRequest> plugin_requests_file(const std::string& path, Diagnostics& diags, const LoadLimits& limits) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};  // load_graph_file reports it
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return plugin_requests(ss.str(), path, diags, limits);
+  Diagnostics scratch;  // an unreadable file: load_graph_file reports it
+  const auto text = read_bounded(path, graph_read_limit(limits), scratch);
+  if (!text) return {};
+  return plugin_requests(*text, path, diags, limits);
 }
 
 std::optional<GraphDesc> load_graph_file(const std::string& path, const Registry& reg, Diagnostics& diags,
                                          const LoadLimits& limits, GraphDesc* partial) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    diags.error({path, 0, 0}, "is a directory, not a pipeline file", "give the path of a .yaml file");
-    return std::nullopt;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    diags.error({path, 0, 0}, "cannot open the file", "check the path");
-    return std::nullopt;
-  }
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0) {
-    diags.error({path, 0, 0}, "cannot read the file", "is it a directory?");
-    return std::nullopt;
-  }
-  if (static_cast<std::size_t>(size) > limits.max_file_bytes) {
-    diags.error({path, 0, 0},
-                "the file is " + std::to_string(static_cast<long long>(size)) + " bytes, over the limit of " +
-                    std::to_string(limits.max_file_bytes),
-                "a pipeline is a few kilobytes; is this the right file?");
-    return std::nullopt;
-  }
-  in.seekg(0);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_graph_string(ss.str(), path, reg, diags, limits, partial);
+  const auto text = read_bounded(path, graph_read_limit(limits), diags);
+  if (!text) return std::nullopt;
+  return load_graph_string(*text, path, reg, diags, limits, partial);
 }
 
 }  // namespace fg::yaml

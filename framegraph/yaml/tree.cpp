@@ -199,10 +199,44 @@ class Builder : public YAML::EventHandler {
   bool done_ = false;
 };
 
+// Where the first NUL byte is, as a 1-based line and column (any of LF, CRLF and CR ends a
+// line); false when there is none. yaml-cpp reads a NUL as the start of an escape, which says
+// nothing useful, so the file is refused before it is parsed.
+bool find_nul(const std::string& text, SourceLoc& at) {
+  const std::size_t nul = text.find('\0');
+  if (nul == std::string::npos) return false;
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < nul; ++i)
+    if (text[i] == '\n' || (text[i] == '\r' && text[i + 1] != '\n')) {
+      ++line;
+      line_start = i + 1;
+    }
+  at.line = line;
+  at.column = static_cast<int>(nul - line_start) + 1;
+  return true;
+}
+
+// YAML ends a line at LF, CRLF or a lone CR (old Mac files); yaml-cpp knows only the first two,
+// so a lone CR becomes LF. One byte for one byte: every offset, line and column stays put.
+std::string with_lf_line_breaks(const std::string& text) {
+  std::string out = text;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (out[i] == '\r' && (i + 1 == out.size() || out[i + 1] != '\n')) out[i] = '\n';
+  return out;
+}
+
 }  // namespace
 
-std::shared_ptr<Node> parse(const std::string& text, const std::string& filename, const Limits& limits,
+std::shared_ptr<Node> parse(const std::string& raw, const std::string& filename, const Limits& limits,
                             Diagnostics& diags) {
+  if (SourceLoc at{filename, 0, 0}; find_nul(raw, at)) {
+    diags.error(
+        at, "the file contains a NUL byte at line " + std::to_string(at.line) + ", column " + std::to_string(at.column),
+        "YAML is text with no NUL bytes: is this a binary file, or one saved as UTF-16? save it as UTF-8");
+    return nullptr;
+  }
+  const std::string text = with_lf_line_breaks(raw);
   std::istringstream in(text);
   Builder b(filename, text, limits, diags);
   try {

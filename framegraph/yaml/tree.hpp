@@ -34,7 +34,8 @@ struct Limits {
 };
 
 /// Parses one document. Syntax errors and limit violations go to `diags`; returns nullptr then.
-/// Duplicate keys are reported but do not stop parsing (the first value is kept).
+/// Duplicate keys are reported but do not stop parsing (the first value is kept). A file with a
+/// NUL byte is refused, naming its line and column; a lone CR ends a line as LF and CRLF do.
 std::shared_ptr<Node> parse(const std::string& text, const std::string& filename, const Limits& limits,
                             Diagnostics& diags);
 

@@ -3,6 +3,7 @@
 // `fg compare` reports.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <nlohmann/json.hpp>
 
@@ -309,7 +310,7 @@ TEST_F(Cli, MissingGraphFileExits1) {
   const auto r = fg("plan " + quoted(path));
   EXPECT_EQ(r.code, 1);
   EXPECT_TRUE(r.out.empty()) << r.out;
-  EXPECT_THAT(r.err, StartsWith(path + ": error: cannot open the file"));
+  EXPECT_THAT(r.err, StartsWith(path + ": error: cannot read: file not found"));
 }
 
 TEST_F(Cli, ValidatePrintsOkForAValidGraph) {
@@ -646,6 +647,59 @@ TEST_F(CliExpect, TheDefaultGraphsExpectationsHoldAndABrokenOneIsNamedWithItsLin
   const auto missing = fg("plan " + graph + " --expect " + quoted(dir_ + "/none.yaml"));
   EXPECT_EQ(missing.code, 1);
   EXPECT_THAT(missing.err, HasSubstr("none.yaml"));
+}
+
+// Each of these turned a CI gate green without checking anything, with the fg before this fix:
+// `--expect ''` printed the plan and exited 0; `never_share_memory: [zzz, yyy]` "held"; a second
+// `expect:` key dropped a block without a word.
+TEST_F(CliExpect, AGateThatChecksNothingIsAnError) {
+  const std::string graph = quoted(kDefaultGraph);
+  const auto empty = fg("plan " + graph + " --expect ''");
+  EXPECT_EQ(empty.code, 2);
+  EXPECT_TRUE(empty.out.empty()) << empty.out;
+  EXPECT_THAT(empty.err, HasSubstr("--expect: takes the path of an expectations file, not ''"));
+
+  const std::string vacuous = write("vacuous.yaml", "expect:\n  - never_share_memory: [zzz, yyy]\n");
+  const auto none = fg("plan " + graph + " --expect " + quoted(vacuous));
+  EXPECT_EQ(none.code, 1);
+  EXPECT_THAT(none.out, HasSubstr("0 of 1 expectation(s)"));
+  EXPECT_THAT(none.err, HasSubstr(vacuous + ":2:5: error: expected never_share_memory: [zzz, yyy]: the graph "
+                                            "declares no resource 'zzz' (its resources: depth, normal,"));
+
+  const std::string dup = write("dup.yaml", "expect:\n  - live: taa\nexpect:\n  - culled: taa\n");
+  const auto twice = fg("plan " + graph + " --expect " + quoted(dup));
+  EXPECT_EQ(twice.code, 1);
+  EXPECT_TRUE(twice.out.empty()) << twice.out;
+  EXPECT_THAT(twice.err, HasSubstr(dup + ":3:1: error: duplicate key 'expect' (first at line 1)"));
+
+  const std::string prev = write("prev.yaml", "expect:\n  - two_copies: taa_out@prev\n");
+  const auto copy = fg("plan " + graph + " --expect " + quoted(prev));
+  EXPECT_EQ(copy.code, 1);
+  EXPECT_THAT(copy.err, HasSubstr("name the history resource itself, 'taa_out'"));
+  EXPECT_THAT(copy.err, ::testing::Not(HasSubstr("@prev@prev")));
+}
+
+// Graphs, rules files and `fg cost --measured` files are read as regular files with a limit. The
+// fg before this fix blocked forever on a FIFO as the graph or the measurements file, and read a
+// link to /dev/zero as a graph or rules file until std::bad_alloc aborted it (exit 134).
+TEST_F(CliExpect, InputsThatAreNotRegularFilesAreRefusedNamingThem) {
+  const std::string fifo = dir_ + "/pipe.yaml", zero = dir_ + "/zero.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::filesystem::create_symlink("/dev/zero", zero);
+  const auto graph = fg("plan " + quoted(fifo));
+  EXPECT_EQ(graph.code, 1);
+  EXPECT_THAT(graph.err, StartsWith(fifo + ": error: cannot read: it is a FIFO (named pipe), not a regular file"));
+  const auto zero_graph = fg("validate " + quoted(zero));
+  EXPECT_EQ(zero_graph.code, 1);
+  EXPECT_THAT(zero_graph.err, StartsWith(zero + ": error: cannot read: it is a character device"));
+  const auto rules = fg("plan " + quoted(kDefaultGraph) + " --expect " + quoted(zero));
+  EXPECT_EQ(rules.code, 1);
+  EXPECT_THAT(rules.err, HasSubstr(zero + ": error: cannot read: it is a character device, not a regular file"));
+  EXPECT_THAT(rules.err, HasSubstr("give the path of the expectations file"));
+  const auto measured = fg("cost " + quoted(kDefaultGraph) + " --measured " + quoted(fifo));
+  EXPECT_EQ(measured.code, 1);
+  EXPECT_THAT(measured.err,
+              HasSubstr("--measured: " + fifo + ": cannot read: it is a FIFO (named pipe), not a regular file"));
 }
 
 }  // namespace

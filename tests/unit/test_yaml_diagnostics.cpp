@@ -7,9 +7,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -671,9 +674,9 @@ TEST(YamlDiagnostics, MissingFileIsNamed) {
   auto g = yaml::load_graph_file(path, registry(), diags, {}, &partial);
   EXPECT_FALSE(g.has_value());
   // The line is unknown (0), so it renders as `path: error: ...`.
-  EXPECT_TRUE(ErrorAt(diags, "cannot open the file", 0, 0, path));
+  EXPECT_TRUE(ErrorAt(diags, "cannot read: file not found", 0, 0, path));
   EXPECT_EQ(diags.error_count(), 1) << diags.format();
-  EXPECT_THAT(diags.format(), HasSubstr(path + ": error: cannot open the file"));
+  EXPECT_THAT(diags.format(), HasSubstr(path + ": error: cannot read: file not found"));
   EXPECT_TRUE(partial.passes.empty());
 }
 
@@ -798,6 +801,100 @@ passes:
 outputs: [ counts ]
 )");
   EXPECT_TRUE(ErrorAt(r.diags, "buffer size 9223372036854775807 is beyond the limit of 1099511627776 bytes", 3, 33));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Line endings, NUL bytes, numbers beyond an int64, and files that are not regular files.
+
+std::string with_line_ends(std::string text, const std::string& end) {
+  std::string out;
+  for (char c : text) out += c == '\n' ? end : std::string(1, c);
+  return out;
+}
+
+// The fg before this fix read a graph with CR-only line endings (old Mac files) as one line and
+// said "the file is empty". A lone CR ends a line, as YAML says, and positions stay right.
+TEST(YamlDiagnostics, CrOnlyAndCrLfLineEndingsAreLineBreaks) {
+  for (const std::string end : {"\r", "\r\n"}) {
+    const auto ok = load_and_compile(with_line_ends(std::string("framegraph: 1\n") + kValidBody, end));
+    EXPECT_TRUE(ok.graph.has_value()) << ok.diags.format();
+    EXPECT_EQ(ok.diags.error_count(), 0) << ok.diags.format();
+    EXPECT_EQ(ok.graph ? ok.graph->passes.size() : 0u, 1u);
+    // An error keeps its line and column.
+    const auto bad = load_and_compile(with_line_ends(std::string("framegraph: 2\n") + kValidBody, end));
+    EXPECT_TRUE(ErrorAt(bad.diags, "schema version 2 is not supported", 1, 13));
+    const auto late = load_and_compile(with_line_ends("framegraph: 1\nresources:\n  hdr: { format: rgba16g }\n", end));
+    EXPECT_TRUE(ErrorAt(late.diags, "unknown format 'rgba16g'", 3, 18));
+  }
+}
+
+// yaml-cpp reads a NUL as the start of an escape: the fg before this fix turned `gbu<NUL>ffer`
+// into the name 'gbu\x0Cfer', and said "unknown escape character" for one at a line's start.
+TEST(YamlDiagnostics, ANulByteIsNamedWithItsLineAndColumn) {
+  std::string text = std::string("framegraph: 1\n") + kValidBody;
+  text.insert(text.find("tonemap") + 3, 1, '\0');
+  const auto r = load_and_compile(text);
+  const int line = 5;  // `  - name: ton<NUL>emap`
+  EXPECT_TRUE(ErrorAt(r.diags, "the file contains a NUL byte at line 5, column 14", line, 14));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+  EXPECT_FALSE(r.graph.has_value());
+}
+
+// A number with more digits than an int64 holds was "must be an integer, got '...'", which it
+// is: it is out of range, and the message says the largest value the key takes.
+TEST(YamlDiagnostics, ANumberBeyondAnInt64IsOutOfRangeNamingTheLimit) {
+  const auto r = load_and_compile(R"(framegraph: 1
+size: [1280, 123456789012345678901]
+resources:
+  counts: { kind: buffer, size: 12345678901234567890 }
+  hdr: { format: rgba16f, layers: 99999999999999999999, mips: -99999999999999999999 }
+passes:
+  - name: fill
+    writes: { counts: storage, hdr: storage }
+outputs: [ counts, hdr ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "size height '123456789012345678901' is out of range: the limit is 65535", 2, 14));
+  EXPECT_TRUE(
+      ErrorAt(r.diags, "buffer size '12345678901234567890' is out of range: the limit is 1099511627776", 4, 33));
+  EXPECT_TRUE(ErrorAt(r.diags, "layers '99999999999999999999' is out of range: the limit is 2048", 5, 35));
+  EXPECT_TRUE(ErrorAt(r.diags, "mips '-99999999999999999999' is out of range: it is far below zero", 5, 63));
+  EXPECT_EQ(find_error(r.diags, "must be an integer"), nullptr) << r.diags.format();
+}
+
+struct TempFolder {
+  std::string dir = ::testing::TempDir() + "fg_yaml_files_XXXXXX";
+  TempFolder() { EXPECT_NE(mkdtemp(dir.data()), nullptr); }
+  ~TempFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+};
+
+// A graph is read as a regular file with its limit. The fg before this fix blocked forever on a
+// FIFO (plugin_requests_file read it first, then load_graph_file waited for a second writer)
+// and read a link to /dev/zero until std::bad_alloc aborted it.
+TEST(YamlDiagnostics, AGraphThatIsNotARegularFileIsRefusedNamingWhatItIs) {
+  TempFolder t;
+  const std::string fifo = t.dir + "/pipe.yaml", zero = t.dir + "/zero.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::filesystem::create_symlink("/dev/zero", zero);
+  for (const auto& [path, kind] : {std::pair{fifo, "a FIFO (named pipe)"}, std::pair{zero, "a character device"}}) {
+    Diagnostics d;
+    EXPECT_TRUE(yaml::plugin_requests_file(path, d).empty());
+    EXPECT_TRUE(d.empty()) << "load_graph_file reports it: " << d.format();
+    EXPECT_FALSE(yaml::load_graph_file(path, registry(), d));
+    ASSERT_EQ(d.error_count(), 1) << d.format();
+    EXPECT_TRUE(ErrorAt(d, std::string("cannot read: it is ") + kind + ", not a regular file", 0, 0, path));
+    EXPECT_THAT(hint_of(d, "cannot read"), HasSubstr("pipeline file"));
+  }
+  // Over the limit: refused before it is read, naming the limit.
+  const std::string big = t.dir + "/big.yaml";
+  std::ofstream(big, std::ios::binary) << "framegraph: 1\n" << std::string(100, '#');
+  Diagnostics d;
+  yaml::LoadLimits limits;
+  limits.max_file_bytes = 64;
+  EXPECT_FALSE(yaml::load_graph_file(big, registry(), d, limits));
+  EXPECT_TRUE(ErrorAt(d, "the pipeline file is larger than the limit of 64 bytes", 0, 0, big));
 }
 
 }  // namespace

@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
 
+#include "framegraph/core/read.hpp"
 #include "framegraph/cost/gpu_model.hpp"
 #include "framegraph/cost/model.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
@@ -206,12 +206,16 @@ std::string frame_text(const vk::FrameCost& f, const cost::GpuModel& gpu) {
 // they came from. Empty with a message in `why` when the file is neither.
 std::vector<std::pair<std::string, double>> read_measured(const std::string& path, std::string& from,
                                                           std::string& why) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    why = "cannot read " + path;
+  // A bench results.json of the most measurements fg bench takes is a few megabytes.
+  Diagnostics d;
+  const auto text =
+      read_bounded(path, {64u << 20, "measurements file", "give an fg bench results.json or an fg run report.json"}, d);
+  if (!text) {
+    const Diagnostic& e = d.items().front();
+    why = path + ": " + e.message + (e.hint.empty() ? "" : "; " + e.hint);
     return {};
   }
-  const auto j = nlohmann::json::parse(in, nullptr, false);
+  const auto j = nlohmann::json::parse(*text, nullptr, false);
   std::vector<std::pair<std::string, double>> out;
   if (j.is_discarded() || !j.is_object()) {
     why = path + " is not JSON";

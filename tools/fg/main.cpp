@@ -65,9 +65,13 @@ CLI::App* add_plan_command(CLI::App& app, CommandLine& args) {
   json_flag->excludes(dot_flag);
   plan_cmd->add_option("--size", plan.size, "output size WxH, overriding the file's `size`");
   plan_cmd->add_flag("--no-alias", plan.no_alias, "give every transient its own memory (to compare)");
-  plan_cmd->add_option("--expect", plan.expect,
-                       "check the plan against an expectations file (runs_before, culled, share_memory, ...) "
-                       "instead of printing it; exit 1 naming each that fails");
+  plan_cmd
+      ->add_option("--expect", plan.expect,
+                   "check the plan against an expectations file (runs_before, culled, share_memory, ...) "
+                   "instead of printing it; exit 1 naming each that fails")
+      ->check(CLI::Validator(
+          [](std::string& s) { return s.empty() ? std::string("takes the path of an expectations file, not ''") : ""; },
+          "FILE"));
   plan_cmd->add_option("--max-heap-bytes", plan.max_heap_bytes, "split heaps at this size, 65536..2^40 (default 2 GiB)")
       ->check(CLI::Range(std::uint64_t{65536}, fg::kMaxResourceBytes));
   add_plugin_options(plan_cmd, args);
