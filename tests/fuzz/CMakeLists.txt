@@ -1,16 +1,18 @@
 # Fuzz targets (tests/fuzz/fuzz_*.cpp). Each builds as a replay program that runs its seed corpus
 # and kept crash inputs once (a unit test in every build), and, with FG_FUZZ (clang), as a
 # libFuzzer binary that tools/fuzz.sh runs for a bounded time under the sanitizers.
-set(FG_FUZZ_TARGETS graph gltf image compare)
+set(FG_FUZZ_TARGETS graph gltf image compare expect)
 set(FG_FUZZ_LIBS_graph fg_passes fg_yaml fg_core)
 set(FG_FUZZ_LIBS_gltf fg_scene)
 set(FG_FUZZ_LIBS_image fg_io)
 set(FG_FUZZ_LIBS_compare fg_metrics fg_io)
+set(FG_FUZZ_LIBS_expect fg_yaml fg_core)
 # Seeds: inputs from the tree that exercise each target (tools/fuzz.sh adds installed test models).
 set(FG_FUZZ_SEEDS_graph ${PROJECT_SOURCE_DIR}/graphs ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/graph)
 set(FG_FUZZ_SEEDS_gltf ${PROJECT_SOURCE_DIR}/tests/data/gltf)
 set(FG_FUZZ_SEEDS_image ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/image)
 set(FG_FUZZ_SEEDS_compare ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/compare)
+set(FG_FUZZ_SEEDS_expect ${PROJECT_SOURCE_DIR}/tools/examples/plan_expectations ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/expect)
 
 foreach(t ${FG_FUZZ_TARGETS})
   add_executable(fg_fuzz_${t}_replay fuzz_${t}.cpp replay_main.cpp)

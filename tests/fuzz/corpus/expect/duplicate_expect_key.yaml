@@ -1,0 +1,4 @@
+expect:
+  - culled: debug_view
+expect:
+  - live: tonemap

@@ -1,0 +1,2 @@
+expect:
+  - { culled: a, culled: b }

@@ -1,0 +1,2 @@
+expect:
+  - two_copies: taa@prev

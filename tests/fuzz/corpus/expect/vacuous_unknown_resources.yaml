@@ -1,0 +1,2 @@
+expect:
+  - never_share_memory: [zzz, yyy]

@@ -1,0 +1,1 @@
+expect:  - live: tonemap  - runs_before: [gbuffer, tonemap]

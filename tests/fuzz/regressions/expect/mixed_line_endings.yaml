@@ -1,0 +1,2 @@
+expect:
+  - live: tonemap  - culled: debug_view
