@@ -167,7 +167,7 @@ std::optional<std::vector<ExpectRule>> load_expect_rules_string(const std::strin
     return std::nullopt;
   }
   const int before = diags.error_count();
-  auto root = detail::parse(text, filename, {32, 100000}, diags);
+  auto root = detail::parse(text, filename, {32, 100000, "an expectations file starts with `expect:`"}, diags);
   if (!root) return std::nullopt;
   return load(*root, filename, before, diags);
 }

@@ -242,7 +242,7 @@ std::shared_ptr<Node> parse(const std::string& raw, const std::string& filename,
   try {
     YAML::Parser parser(in);
     if (!parser.HandleNextDocument(b)) {
-      diags.error({filename, 1, 1}, "the file is empty", "a pipeline starts with `framegraph: 1`");
+      diags.error({filename, 1, 1}, "the file is empty", limits.empty_hint);
       return nullptr;
     }
     // Duplicate-free single document: a second document is almost certainly a mistake.

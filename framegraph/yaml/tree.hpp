@@ -31,6 +31,7 @@ struct Node {
 struct Limits {
   int max_depth;
   std::size_t max_nodes;
+  const char* empty_hint = "a pipeline starts with `framegraph: 1`";  ///< for a file with no document
 };
 
 /// Parses one document. Syntax errors and limit violations go to `diags`; returns nullptr then.

@@ -236,6 +236,12 @@ TEST(ExpectRules, DuplicateKeysAndAnEmptyListAreErrors) {
   EXPECT_FALSE(yaml::load_expect_rules_string("expect:\n  - { culled: a, culled: b }\n", "inner.yaml", inner));
   EXPECT_THAT(inner.format(), HasSubstr("inner.yaml:2:18: error: duplicate key 'culled'"));
 
+  Diagnostics blank;  // the hint is for a rules file, not a pipeline
+  EXPECT_FALSE(yaml::load_expect_rules_string("# nothing\n", "blank.yaml", blank));
+  EXPECT_THAT(
+      blank.format(),
+      HasSubstr("blank.yaml:1:1: error: the file is empty\n  hint: an expectations file starts with `expect:`"));
+
   Diagnostics empty;
   EXPECT_FALSE(yaml::load_expect_rules_string("expect: []\n", "empty.yaml", empty));
   EXPECT_THAT(empty.format(), HasSubstr("empty.yaml:1:9: error: the `expect:` list is empty, so it checks nothing"));
