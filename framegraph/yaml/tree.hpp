@@ -31,10 +31,12 @@ struct Node {
 struct Limits {
   int max_depth;
   std::size_t max_nodes;
+  const char* empty_hint = "a pipeline starts with `framegraph: 1`";  ///< for a file with no document
 };
 
 /// Parses one document. Syntax errors and limit violations go to `diags`; returns nullptr then.
-/// Duplicate keys are reported but do not stop parsing (the first value is kept).
+/// Duplicate keys are reported but do not stop parsing (the first value is kept). A file with a
+/// NUL byte is refused, naming its line and column; a lone CR ends a line as LF and CRLF do.
 std::shared_ptr<Node> parse(const std::string& text, const std::string& filename, const Limits& limits,
                             Diagnostics& diags);
 
