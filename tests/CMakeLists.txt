@@ -103,23 +103,22 @@ set_target_properties(fg_test_plugin_no_entry PROPERTIES PREFIX "" LIBRARY_OUTPU
 # A library whose constructor leaves a mark, and plugins with hostile strings and counts.
 add_library(fg_test_plugin_marker MODULE plugins/marker.c)
 set_target_properties(fg_test_plugin_marker PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
-foreach(variant 1 2 3)
-  add_library(fg_test_plugin_hostile_${variant} MODULE plugins/hostile.c)
-  target_include_directories(fg_test_plugin_hostile_${variant} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_include_directories(fg_test_plugin_hostile_${variant} SYSTEM PRIVATE ${Vulkan_INCLUDE_DIRS})
-  target_compile_definitions(fg_test_plugin_hostile_${variant} PRIVATE FG_HOSTILE_VARIANT=${variant})
-  set_target_properties(fg_test_plugin_hostile_${variant} PROPERTIES PREFIX "" C_STANDARD 11 C_VISIBILITY_PRESET hidden
-                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
-endforeach()
+# A test plugin from tests/plugins/SOURCE.c built once per variant (fg_test_plugin_SOURCE_<n>,
+# with DEFINE=<n>), each beside the example in build/plugins.
+function(fg_test_plugin_variants source define)
+  foreach(variant ${ARGN})
+    set(t fg_test_plugin_${source}_${variant})
+    add_library(${t} MODULE plugins/${source}.c)
+    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_include_directories(${t} SYSTEM PRIVATE ${Vulkan_INCLUDE_DIRS})
+    target_compile_definitions(${t} PRIVATE ${define}=${variant})
+    set_target_properties(${t} PROPERTIES PREFIX "" C_STANDARD 11 C_VISIBILITY_PRESET hidden
+                          LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+  endforeach()
+endfunction()
+fg_test_plugin_variants(hostile FG_HOSTILE_VARIANT 1 2 3)
 # A plugin type declaring a lens, and two that declare it wrongly.
-foreach(variant 1 2 3)
-  add_library(fg_test_plugin_lens_${variant} MODULE plugins/lens.c)
-  target_include_directories(fg_test_plugin_lens_${variant} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_include_directories(fg_test_plugin_lens_${variant} SYSTEM PRIVATE ${Vulkan_INCLUDE_DIRS})
-  target_compile_definitions(fg_test_plugin_lens_${variant} PRIVATE FG_LENS_VARIANT=${variant})
-  set_target_properties(fg_test_plugin_lens_${variant} PROPERTIES PREFIX "" C_STANDARD 11 C_VISIBILITY_PRESET hidden
-                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
-endforeach()
+fg_test_plugin_variants(lens FG_LENS_VARIANT 1 2 3)
 add_dependencies(fg_vulkan_tests fg_example_tonemap_reinhard fg_test_plugin_newer_abi fg_test_plugin_malformed
                  fg_test_plugin_create_fails fg_test_plugin_taken_name fg_test_plugin_older_abi fg_test_plugin_no_entry
                  fg_test_plugin_bad_role fg_test_plugin_marker fg_test_plugin_hostile_1 fg_test_plugin_hostile_2
