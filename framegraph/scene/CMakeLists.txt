@@ -16,7 +16,9 @@ add_library(fg_scene STATIC
   scene_data.cpp
   thin_lens.cpp
   detail/gltf_accessor.cpp
+  detail/gltf_files.cpp
   detail/gltf_mesh.cpp
+  detail/gltf_schema.cpp
   detail/image_decode.cpp
   detail/tiny_gltf_impl.cpp
 )

@@ -13,10 +13,13 @@
 #include <tiny_gltf.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
 
 #include "framegraph/core/text.hpp"
 #include "framegraph/scene/detail/checked_math.hpp"
+#include "framegraph/scene/detail/gltf_files.hpp"
 #include "framegraph/scene/detail/gltf_mesh.hpp"
+#include "framegraph/scene/detail/gltf_schema.hpp"
 #include "framegraph/scene/detail/image_decode.hpp"
 
 namespace fg::scene {
@@ -24,6 +27,7 @@ namespace fg::scene {
 namespace {
 
 using detail::checked_add;
+using detail::GltfFiles;
 
 // tinygltf reports several problems as newline-separated text, and quotes whole data URIs (which
 // can be megabytes) in some; one line with the URIs shortened reads better.
@@ -109,8 +113,9 @@ glm::mat4 local_transform(const tinygltf::Node& n, std::string& error) {
 // Converts one parsed model; every problem is reported against the file at `path`.
 class Converter {
  public:
-  Converter(const std::string& path, const tinygltf::Model& model, Diagnostics& diags)
-      : path_(path), model_(model), diags_(diags) {
+  Converter(const std::string& path, const tinygltf::Model& model, const GltfFiles& files, const GltfOptions& options,
+            Diagnostics& diags)
+      : path_(path), model_(model), files_(files), options_(options), diags_(diags) {
     images_.assign(model.images.size(), kNotDecoded);
     meshes_.resize(model.meshes.size());
   }
@@ -131,6 +136,8 @@ class Converter {
   void warning(std::string message) { diags_.warning({path_, 0, 0}, std::move(message)); }
   bool check_extensions();
   int texture(const tinygltf::TextureInfo& info, const std::string& what);
+  std::span<const std::uint8_t> image_bytes(std::size_t index, const std::string& what);
+  std::optional<Texture> decode(std::size_t index);
   void convert_materials();
   int default_material();
   const std::vector<int>& meshes_of(int mesh_index);
@@ -138,7 +145,10 @@ class Converter {
 
   const std::string& path_;
   const tinygltf::Model& model_;
+  const GltfFiles& files_;
+  const GltfOptions& options_;
   Diagnostics& diags_;
+  std::uint64_t texture_bytes_ = 0;  // RGBA8 bytes of the images decoded so far
   Scene scene_;
   std::vector<int> images_;  // glTF image -> Scene::textures index, or kNotDecoded / kFailed
   std::vector<MeshEntry> meshes_;
@@ -172,39 +182,72 @@ int Converter::texture(const tinygltf::TextureInfo& info, const std::string& wha
   int& slot = images_[static_cast<std::size_t>(source)];
   if (slot != kNotDecoded) return slot == kFailed ? -1 : slot;
   slot = kFailed;
-  const tinygltf::Image& img = model_.images[static_cast<std::size_t>(source)];
-  const std::string img_what = label("image", static_cast<std::size_t>(source), img.name.empty() ? img.uri : img.name);
-  const std::uint8_t* bytes = img.image.data();
-  std::size_t size = img.image.size();
-  if (img.bufferView >= 0) {
-    const auto bv_index = static_cast<std::size_t>(img.bufferView);
-    if (bv_index >= model_.bufferViews.size()) {
-      error(img_what + " refers to bufferView " + std::to_string(img.bufferView) + ", which does not exist");
-      return -1;
-    }
-    const tinygltf::BufferView& bv = model_.bufferViews[bv_index];
-    const auto end = checked_add(bv.byteOffset, bv.byteLength);
-    if (bv.buffer < 0 || static_cast<std::size_t>(bv.buffer) >= model_.buffers.size() || !end ||
-        *end > model_.buffers[static_cast<std::size_t>(bv.buffer)].data.size()) {
-      error(img_what + ": bufferView " + std::to_string(img.bufferView) + " lies outside its buffer");
-      return -1;
-    }
-    bytes = model_.buffers[static_cast<std::size_t>(bv.buffer)].data.data() + bv.byteOffset;
-    size = bv.byteLength;
-  } else if (img.image.empty()) {
-    error(img_what + " could not be read", "check that the image file exists next to the glTF file");
-    return -1;
-  }
-  std::string why;
-  auto tex = detail::decode_image_rgba8(bytes, size, why);
-  if (!tex) {
-    error(img_what + ": " + why);
-    return -1;
-  }
-  tex->name = img.name.empty() ? img.uri : img.name;
+  auto tex = decode(static_cast<std::size_t>(source));
+  if (!tex) return -1;
   scene_.textures.push_back(std::move(*tex));
   slot = static_cast<int>(scene_.textures.size()) - 1;
   return slot;
+}
+
+// The encoded bytes of image `index`, or an empty span (with the error reported).
+std::span<const std::uint8_t> Converter::image_bytes(std::size_t index, const std::string& what) {
+  const tinygltf::Image& img = model_.images[index];
+  if (img.bufferView < 0) {
+    if (!img.image.empty()) return {img.image.data(), img.image.size()};
+    const std::string why = files_.failure_for(img.uri);
+    if (!why.empty()) {
+      error(what + " could not be read: " + why);
+    } else {
+      error(what + " could not be read: " + quote(img.uri) + " was not found in " + quote(files_.root.string()),
+            "check that the image file exists next to the glTF file");
+    }
+    return {};
+  }
+  const auto bv_index = static_cast<std::size_t>(img.bufferView);
+  if (bv_index >= model_.bufferViews.size()) {
+    error(what + " refers to bufferView " + std::to_string(img.bufferView) + ", which does not exist");
+    return {};
+  }
+  const tinygltf::BufferView& bv = model_.bufferViews[bv_index];
+  const auto end = checked_add(bv.byteOffset, bv.byteLength);
+  if (bv.buffer < 0 || static_cast<std::size_t>(bv.buffer) >= model_.buffers.size() || !end ||
+      *end > model_.buffers[static_cast<std::size_t>(bv.buffer)].data.size()) {
+    error(what + ": bufferView " + std::to_string(img.bufferView) + " lies outside its buffer");
+    return {};
+  }
+  return {model_.buffers[static_cast<std::size_t>(bv.buffer)].data.data() + bv.byteOffset, bv.byteLength};
+}
+
+// Image `index` decoded to RGBA8, once its header shows it fits the texture budget.
+std::optional<Texture> Converter::decode(std::size_t index) {
+  const tinygltf::Image& img = model_.images[index];
+  const std::string what = label("image", index, img.name.empty() ? img.uri : img.name);
+  const auto bytes = image_bytes(index, what);
+  if (bytes.empty()) return std::nullopt;
+  std::string why;
+  const auto extent = detail::image_extent(bytes.data(), bytes.size(), why);
+  if (!extent) {
+    error(what + ": " + why);
+    return std::nullopt;
+  }
+  const std::uint64_t need = std::uint64_t{extent->first} * extent->second * 4;
+  if (need > options_.max_texture_bytes || texture_bytes_ > options_.max_texture_bytes - need) {
+    constexpr std::uint64_t kMiB = 1 << 20;
+    error(what + " is " + std::to_string(extent->first) + " x " + std::to_string(extent->second) + " (" +
+              std::to_string(need / kMiB) + " MiB as RGBA8), which takes the scene's textures past their limit of " +
+              std::to_string(options_.max_texture_bytes / kMiB) + " MiB (" + std::to_string(texture_bytes_ / kMiB) +
+              " MiB taken by the images before it)",
+          "use fewer or smaller textures; every texture is kept decoded as RGBA8 on the CPU and the GPU");
+    return std::nullopt;
+  }
+  texture_bytes_ += need;
+  auto tex = detail::decode_image_rgba8(bytes.data(), bytes.size(), why);
+  if (!tex) {
+    error(what + ": " + why);
+    return std::nullopt;
+  }
+  tex->name = img.name.empty() ? img.uri : img.name;
+  return tex;
 }
 
 void Converter::convert_materials() {
@@ -350,31 +393,6 @@ std::optional<Scene> Converter::run() {
   return std::move(scene_);
 }
 
-// Reads `path` whole, with the errors a user can act on.
-std::optional<std::vector<unsigned char>> read_model(const std::string& path, Diagnostics& diags) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    diags.error({path, 0, 0}, "cannot open glTF file: it is a directory");
-    return std::nullopt;
-  }
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) {
-    diags.error({path, 0, 0}, std::string("cannot open glTF file: ") + std::strerror(errno),
-                "check the path; relative paths are resolved against the working directory");
-    return std::nullopt;
-  }
-  std::vector<unsigned char> bytes;
-  unsigned char buf[1 << 16];
-  for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) bytes.insert(bytes.end(), buf, buf + got);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) {
-    diags.error({path, 0, 0}, "cannot read glTF file");
-    return std::nullopt;
-  }
-  return bytes;  // an empty file is parse()'s to report, as for bytes in memory
-}
-
 // The JSON of a .glb: its first chunk, when the header says it is JSON and within the file.
 std::optional<std::pair<std::size_t, std::size_t>> glb_json(std::span<const unsigned char> b) {
   auto u32 = [&](std::size_t at) {
@@ -413,70 +431,32 @@ int json_depth(const unsigned char* text, std::size_t size, int limit) {
   return deepest;
 }
 
-// Buffer and image URIs go through these: a path that leaves the root is refused before it is
-// opened, and the error names the URI as the file wrote it.
-struct Confinement {
-  std::filesystem::path root;  // canonical
-  std::string base;            // what tinygltf prefixes to a relative URI
-  bool nothing = false;        // no folder at all: every external URI is refused
-};
+// The JSON text of the model (a .gltf's whole text, a .glb's JSON chunk), parsed; null when it is
+// not JSON at all, which tinygltf then reports with its parser's position.
+nlohmann::json parse_json(std::span<const unsigned char> bytes,
+                          const std::optional<std::pair<std::size_t, std::size_t>>& json) {
+  if (!json) return nullptr;
+  const auto* first = bytes.data() + json->first;
+  nlohmann::json doc = nlohmann::json::parse(first, first + json->second, nullptr, /*allow_exceptions=*/false);
+  return doc.is_discarded() ? nlohmann::json(nullptr) : doc;
+}
 
-bool inside(const std::filesystem::path& root, const std::filesystem::path& p) {
-  std::error_code ec;
-  const auto real = std::filesystem::weakly_canonical(p, ec);
-  if (ec) return false;
-  auto r = root.begin();
-  auto q = real.begin();
-  for (; r != root.end(); ++r, ++q)
-    if (q == real.end() || *q != *r) return false;
+// Checks what tinygltf would misread (schema violations, glTF 1.0) and tells the file callbacks
+// each external buffer's byteLength, so no more than that is read of its file.
+bool check_json(const std::string& path, const nlohmann::json& doc, GltfFiles& files, Diagnostics& diags) {
+  if (doc.is_null()) return true;
+  if (!detail::check_gltf_schema(doc, path, diags)) return false;
+  const auto buffers = doc.find("buffers");
+  if (buffers == doc.end()) return true;
+  for (const auto& b : *buffers) {
+    const auto uri = b.find("uri");
+    if (uri != b.end()) files.expect_buffer(uri->get<std::string>(), b.at("byteLength").get<std::uint64_t>());
+  }
   return true;
 }
 
-std::string uri_of(const Confinement& c, const std::string& path) {
-  return path.rfind(c.base, 0) == 0 ? path.substr(c.base.size()) : path;
-}
-
-bool confined_exists(const std::string& path, void* user) {
-  const auto& c = *static_cast<const Confinement*>(user);
-  // tinygltf also looks in the working directory ("./uri"): only the model's own base counts.
-  if (!c.base.empty() && path.rfind(c.base, 0) != 0) return false;
-  std::error_code ec;
-  // Outside the root, "exists" so that the read below reports why it is refused.
-  return c.nothing || !inside(c.root, path) || std::filesystem::is_regular_file(path, ec);
-}
-
-std::string no_expansion(const std::string& path, void*) { return path; }
-
-bool confined_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-  const auto& c = *static_cast<const Confinement*>(user);
-  if (c.nothing) {
-    if (err) *err += "URI " + quote(uri_of(c, path)) + " names a file, and this model may read none; refused\n";
-    return false;
-  }
-  if (!inside(c.root, path)) {
-    if (err)
-      *err += "URI " + quote(uri_of(c, path)) + " leaves the folder the model may read (" + c.root.string() +
-              "); refused\n";
-    return false;
-  }
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) {
-    if (err) *err += "File not found : " + quote(uri_of(c, path)) + "\n";
-    return false;
-  }
-  unsigned char buf[1 << 16];
-  for (std::size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) out->insert(out->end(), buf, buf + got);
-  std::fclose(f);
-  return true;
-}
-
-bool no_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
-  if (err) *err += "writing is not allowed\n";
-  return false;
-}
-
-std::optional<Scene> parse(const std::string& path, std::span<const unsigned char> bytes, const std::string& base,
-                           Confinement& confine, Diagnostics& diags) {
+std::optional<Scene> parse(const std::string& path, std::span<const unsigned char> bytes, GltfFiles& files,
+                           const GltfOptions& options, Diagnostics& diags) {
   if (bytes.empty()) {
     diags.error({path, 0, 0}, "glTF file is empty");
     return std::nullopt;
@@ -493,16 +473,12 @@ std::optional<Scene> parse(const std::string& path, std::span<const unsigned cha
                 "glTF needs a few levels; flatten the file's `extras`");
     return std::nullopt;
   }
-  confine.base = base.empty() ? std::string() : base + "/";
+  if (!check_json(path, parse_json(bytes, json), files, diags)) return std::nullopt;
+  // tinygltf joins a relative URI to this base with a '/'; files.base is that prefix.
+  const std::string base = files.base.empty() ? std::string() : files.base.substr(0, files.base.size() - 1);
   tinygltf::TinyGLTF gltf;
   gltf.SetImageLoader(&capture_image, nullptr);
-  tinygltf::FsCallbacks fs{};
-  fs.FileExists = &confined_exists;
-  fs.ExpandFilePath = &no_expansion;
-  fs.ReadWholeFile = &confined_read;
-  fs.WriteWholeFile = &no_write;
-  fs.user_data = &confine;
-  gltf.SetFsCallbacks(fs);
+  gltf.SetFsCallbacks(detail::file_callbacks(files));
   tinygltf::Model model;
   std::string err, warn;
   const bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
@@ -520,22 +496,30 @@ std::optional<Scene> parse(const std::string& path, std::span<const unsigned cha
                           : "");
     return std::nullopt;
   }
-  return Converter(path, model, diags).run();
+  return Converter(path, model, files, options, diags).run();
+}
+
+// The prefix tinygltf puts before a relative URI: the folder as given, "./" for a bare name.
+std::string uri_base(const std::string& folder) {
+  if (folder.empty()) return "./";
+  return folder.back() == '/' ? folder : folder + "/";
 }
 
 std::optional<Scene> load(const std::string& path, Diagnostics& diags, const GltfOptions& options) {
-  const auto bytes = read_model(path, diags);
-  if (!bytes) return std::nullopt;
+  const auto text = detail::read_model(path, diags);
+  if (!text) return std::nullopt;
   std::error_code ec;
   const std::filesystem::path model_dir = std::filesystem::absolute(path, ec).parent_path();
-  Confinement confine;
-  confine.root =
+  GltfFiles files;
+  files.root =
       std::filesystem::weakly_canonical(options.root.empty() ? model_dir : std::filesystem::path(options.root), ec);
-  if (ec || !std::filesystem::is_directory(confine.root, ec)) {
+  if (ec || !std::filesystem::is_directory(files.root, ec)) {
     diags.error({path, 0, 0}, "the scene root " + quote(options.root) + " is not a folder");
     return std::nullopt;
   }
-  return parse(path, *bytes, std::filesystem::path(path).parent_path().string(), confine, diags);
+  files.base = uri_base(std::filesystem::path(path).parent_path().string());
+  const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(text->data()), text->size());
+  return parse(path, bytes, files, options, diags);
 }
 
 }  // namespace
@@ -543,18 +527,19 @@ std::optional<Scene> load(const std::string& path, Diagnostics& diags, const Glt
 std::optional<Scene> load_gltf_memory(std::span<const unsigned char> bytes, const std::string& name, Diagnostics& diags,
                                       const GltfOptions& options) {
   try {
-    Confinement confine;
+    GltfFiles files;
     std::error_code ec;
     if (options.root.empty()) {
-      confine.nothing = true;
+      files.nothing = true;
     } else {
-      confine.root = std::filesystem::weakly_canonical(options.root, ec);
-      if (ec || !std::filesystem::is_directory(confine.root, ec)) {
+      files.root = std::filesystem::weakly_canonical(options.root, ec);
+      if (ec || !std::filesystem::is_directory(files.root, ec)) {
         diags.error({name, 0, 0}, "the scene root " + quote(options.root) + " is not a folder");
         return std::nullopt;
       }
+      files.base = uri_base(options.root);
     }
-    return parse(name, bytes, options.root, confine, diags);
+    return parse(name, bytes, files, options, diags);
   } catch (const std::bad_alloc&) {
     diags.error({name, 0, 0}, "out of memory while loading glTF");
   } catch (const std::exception& e) {

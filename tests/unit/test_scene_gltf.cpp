@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <random>
 #include <vector>
@@ -154,7 +157,7 @@ TEST(SceneGltf, MissingFileIsOneError) {
   EXPECT_FALSE(load_gltf(path, d).has_value());
   ASSERT_EQ(d.error_count(), 1);
   EXPECT_EQ(d.items()[0].loc.file, path);
-  EXPECT_NE(d.items()[0].message.find("cannot open glTF file"), std::string::npos) << d.items()[0].message;
+  EXPECT_NE(d.items()[0].message.find("cannot read: file not found"), std::string::npos) << d.items()[0].message;
 }
 
 TEST(SceneGltf, DirectoryAndEmptyFileAreErrors) {
@@ -375,6 +378,267 @@ TEST(SceneGltf, CorruptedBinaryFilesNeverCrash) {
   }
   std::filesystem::remove(tmp);
 }
+
+// --- Issue 32: bounded reads, the folder of a bare name, schema violations, texture budget ---
+
+namespace fs = std::filesystem;
+
+// A folder of its own under the test temp dir, emptied first.
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = temp_path(name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write_triangle_bin(const fs::path& path) {
+  std::vector<char> bin;
+  append<float>(bin, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+  std::ofstream(path, std::ios::binary).write(bin.data(), static_cast<std::streamsize>(bin.size()));
+}
+
+// The triangle with one material whose base colour texture is image 0 at `uri`.
+nlohmann::json textured_triangle_doc(const std::string& bin_uri, const std::string& image_uri) {
+  auto doc = triangle_doc(bin_uri);
+  doc["meshes"][0]["primitives"][0]["material"] = 0;
+  doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  doc["textures"] = {{{"source", 0}}};
+  doc["images"] = {{{"uri", image_uri}}};
+  return doc;
+}
+
+// A PNG of `width` x `height` whose chunks are whole but whose pixel data is not (CRCs are not
+// checked by the decoder, so they are left zero); `tail` follows the IHDR chunk.
+std::string png_header(std::uint32_t width, std::uint32_t height, const std::string& tail) {
+  auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
+                       static_cast<char>(v)};
+  };
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += be32(13) + "IHDR" + be32(width) + be32(height) + std::string{8, 2, 0, 0, 0} + be32(0);
+  return png + tail;
+}
+
+std::string png_chunk(const std::string& type, const std::string& data) {
+  const auto n = static_cast<std::uint32_t>(data.size());
+  std::string s{static_cast<char>(n >> 24), static_cast<char>(n >> 16), static_cast<char>(n >> 8),
+                static_cast<char>(n)};
+  return s + type + data + std::string(4, '\0');
+}
+
+TEST(SceneGltf, AFifoOrADeviceIsRefusedWithoutBlockingAsSceneBufferOrImage) {
+  // Before: a FIFO as --scene blocked forever, and a link to /dev/zero read until bad_alloc.
+  const fs::path dir = fresh_dir("fg_scene_special");
+  ASSERT_EQ(::mkfifo((dir / "fifo.gltf").c_str(), 0600), 0);
+  fs::create_symlink("/dev/zero", dir / "zero.gltf");
+  for (const char* name : {"fifo.gltf", "zero.gltf"}) {
+    Diagnostics d;
+    EXPECT_FALSE(load_gltf((dir / name).string(), d).has_value());
+    ASSERT_EQ(d.error_count(), 1) << d.format();
+    EXPECT_EQ(d.items().front().loc.file, (dir / name).string());
+    EXPECT_TRUE(has_error(d, "not a regular file")) << d.format();
+  }
+  // The same as a buffer (a FIFO) and as an image (a link to /dev/zero).
+  ASSERT_EQ(::mkfifo((dir / "fifo.bin").c_str(), 0600), 0);
+  std::ofstream(dir / "buffer.gltf") << triangle_doc("fifo.bin").dump();
+  Diagnostics b;
+  EXPECT_FALSE(load_gltf((dir / "buffer.gltf").string(), b).has_value());
+  EXPECT_TRUE(has_error(b, "URI 'fifo.bin': it is a FIFO (named pipe), not a regular file")) << b.format();
+  write_triangle_bin(dir / "tri.bin");
+  fs::create_symlink("/dev/zero", dir / "zero.png");
+  std::ofstream(dir / "image.gltf") << textured_triangle_doc("tri.bin", "zero.png").dump();
+  // The link leaves the model's folder, which is refused on its own; with the whole file system as
+  // the root, what it points at is refused for being a device.
+  Diagnostics l;
+  EXPECT_FALSE(load_gltf((dir / "image.gltf").string(), l).has_value());
+  EXPECT_TRUE(has_error(l, "URI 'zero.png' leaves the folder")) << l.format();
+  GltfOptions everywhere;
+  everywhere.root = "/";
+  Diagnostics i;
+  EXPECT_FALSE(load_gltf((dir / "image.gltf").string(), i, everywhere).has_value());
+  EXPECT_TRUE(
+      has_error(i, "image 0 'zero.png' could not be read: URI 'zero.png': cannot read: it is a character device"))
+      << i.format();
+  fs::remove_all(dir);
+}
+
+TEST(SceneGltf, ABufferIsReadOnlyAsFarAsItsByteLength) {
+  // Before: a 36-byte buffer whose file is 6 GiB (sparse) was read whole (8 GB, 40 s), then refused.
+  const fs::path dir = fresh_dir("fg_scene_sparse");
+  write_triangle_bin(dir / "big.bin");
+  fs::resize_file(dir / "big.bin", std::uintmax_t{6} << 30);
+  std::ofstream(dir / "big.gltf") << triangle_doc("big.bin").dump();
+  Diagnostics d;
+  const auto s = load_gltf((dir / "big.gltf").string(), d);
+  ASSERT_TRUE(s.has_value()) << d.format();
+  ASSERT_EQ(s->meshes.size(), 1u);
+  expect_near(s->meshes[0].vertices[1].position, {1, 0, 0});
+  // A file shorter than byteLength is an error saying so.
+  std::ofstream(dir / "short.gltf") << triangle_doc("tri.bin", 44).dump();
+  write_triangle_bin(dir / "tri.bin");
+  Diagnostics e;
+  EXPECT_FALSE(load_gltf((dir / "short.gltf").string(), e).has_value());
+  EXPECT_TRUE(has_error(e, "URI 'tri.bin': the file is 36 bytes, shorter than the buffer's byteLength of 44"))
+      << e.format();
+  fs::remove_all(dir);
+}
+
+// Runs `body` with the working directory set to `dir`, restoring it after.
+template <typename F>
+void in_folder(const fs::path& dir, F body) {
+  const fs::path before = fs::current_path();
+  fs::current_path(dir);
+  body();
+  fs::current_path(before);
+}
+
+TEST(SceneGltf, ABareSceneNameLooksForItsFilesInTheWorkingFolder) {
+  // Before: given as "scene.gltf" (no folder), a missing image and an unsupported data URI were
+  // both said to leave the folder the model may read.
+  const fs::path dir = fresh_dir("fg_scene_bare");
+  write_triangle_bin(dir / "tri.bin");
+  std::ofstream(dir / "missing.gltf") << textured_triangle_doc("tri.bin", "nowhere.png").dump();
+  std::ofstream(dir / "webp.gltf") << textured_triangle_doc("tri.bin", "data:image/webp;base64,AAAA").dump();
+  in_folder(dir, [&] {
+    Diagnostics m;
+    EXPECT_FALSE(load_gltf("missing.gltf", m).has_value());
+    EXPECT_TRUE(has_error(m, "image 0 'nowhere.png' could not be read: 'nowhere.png' was not found in")) << m.format();
+    EXPECT_EQ(m.format().find("leaves the folder"), std::string::npos) << m.format();
+    Diagnostics w;
+    EXPECT_FALSE(load_gltf("webp.gltf", w).has_value());
+    EXPECT_TRUE(has_error(w, "is a data URI this loader cannot decode")) << w.format();
+    EXPECT_EQ(w.format().find("leaves the folder"), std::string::npos) << w.format();
+    // The buffer next to it is found from the bare name.
+    std::ofstream("plain.gltf") << triangle_doc("tri.bin").dump();
+    Diagnostics p;
+    EXPECT_TRUE(load_gltf("plain.gltf", p).has_value()) << p.format();
+  });
+  fs::remove_all(dir);
+}
+
+TEST(SceneGltf, AnUndecodableImageSaysWhy) {
+  // Before: a 16384^2 header followed by zero bytes gave "cannot decode image: " and nothing more
+  // (stb names an unknown chunk by its raw type bytes, here NULs).
+  const fs::path dir = fresh_dir("fg_scene_garbage");
+  write_triangle_bin(dir / "tri.bin");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {png_header(16384, 16384, std::string(100, '\0')), "the chunk at byte 33 has an invalid type"},
+      {png_header(16384, 16384, png_chunk("IDAT", std::string(64, '\x55'))), "the data ends before its IEND chunk"},
+      {png_header(16384, 16384, png_chunk("IDAT", std::string(64, '\x55')) + png_chunk("IEND", "")), "bad zlib header"},
+  };
+  for (const auto& [bytes, reason] : cases) {
+    std::ofstream(dir / "bad.png", std::ios::binary) << bytes;
+    std::ofstream(dir / "bad.gltf") << textured_triangle_doc("tri.bin", "bad.png").dump();
+    Diagnostics d;
+    EXPECT_FALSE(load_gltf((dir / "bad.gltf").string(), d).has_value());
+    ASSERT_EQ(d.error_count(), 1) << d.format();
+    EXPECT_TRUE(has_error(d, "image 0 'bad.png': cannot decode image: ")) << d.format();
+    EXPECT_TRUE(has_error(d, reason)) << d.format();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(SceneGltf, TexturesPastTheBudgetAreRefusedFromTheirHeadersNamingTheImage) {
+  // Before: six 16384^2 PNGs were decoded (6 GiB) and the GPU upload failed with
+  // VK_ERROR_OUT_OF_DEVICE_MEMORY, naming no file. Headers alone decide now: the third 1 GiB
+  // image passes the 2 GiB budget and is refused before it is decoded.
+  const fs::path dir = fresh_dir("fg_scene_budget");
+  write_triangle_bin(dir / "tri.bin");
+  auto doc = triangle_doc("tri.bin");
+  doc["meshes"][0]["primitives"][0]["material"] = 0;
+  doc["materials"] = nlohmann::json::array();
+  doc["textures"] = nlohmann::json::array();
+  doc["images"] = nlohmann::json::array();
+  for (int i = 0; i < 6; ++i) {
+    const std::string name = "big" + std::to_string(i) + ".png";
+    std::ofstream(dir / name, std::ios::binary)
+        << png_header(16384, 16384, png_chunk("IDAT", std::string(64, '\x55')) + png_chunk("IEND", ""));
+    doc["materials"].push_back({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", i}}}}}});
+    doc["textures"].push_back({{"source", i}});
+    doc["images"].push_back({{"uri", name}});
+  }
+  std::ofstream(dir / "six.gltf") << doc.dump();
+  Diagnostics d;
+  EXPECT_FALSE(load_gltf((dir / "six.gltf").string(), d).has_value());
+  EXPECT_TRUE(has_error(d,
+                        "image 2 'big2.png' is 16384 x 16384 (1024 MiB as RGBA8), which takes the scene's "
+                        "textures past their limit of 2048 MiB (2048 MiB taken by the images before it)"))
+      << d.format();
+  // A budget given in the options applies the same way to real images: two_boxes has two 2x2 ones.
+  Diagnostics small;
+  GltfOptions options;
+  options.max_texture_bytes = 20;
+  EXPECT_FALSE(load_gltf(asset("two_boxes.gltf"), small, options).has_value());
+  EXPECT_TRUE(has_error(small, "is 2 x 2 (0 MiB as RGBA8), which takes the scene's textures past their limit"))
+      << small.format();
+  fs::remove_all(dir);
+}
+
+struct SchemaCase {
+  const char* name;
+  std::function<void(nlohmann::json&)> edit;
+  const char* message;  // the one error must contain it
+};
+
+class SceneGltfSchema : public testing::TestWithParam<SchemaCase> {};
+
+TEST_P(SceneGltfSchema, AViolationIsOneErrorNamingTheFieldAndItsJsonLocation) {
+  // Before, each of these loaded (and rendered): tinygltf reads a mistyped property as absent and
+  // a negative index as "none". The first two are the kinds of assimp's badObject.gltf and
+  // badUint.gltf (a material's pbrMetallicRoughness an array; a texture index of -1).
+  // two_boxes.gltf keeps its buffer and images in data URIs, so the copy reads no other file.
+  const fs::path dir = fresh_dir("fg_scene_schema");
+  std::ifstream in(asset("two_boxes.gltf"));
+  nlohmann::json doc = nlohmann::json::parse(in);
+  GetParam().edit(doc);
+  std::ofstream(dir / "bad.gltf") << doc.dump();
+  Diagnostics d;
+  EXPECT_FALSE(load_gltf((dir / "bad.gltf").string(), d).has_value());
+  ASSERT_EQ(d.error_count(), 1) << d.format();
+  EXPECT_TRUE(has_error(d, GetParam().message)) << d.format();
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SceneGltf, SceneGltfSchema,
+    testing::Values(
+        SchemaCase{"PbrNotAnObject",
+                   [](nlohmann::json& j) { j["materials"][1]["pbrMetallicRoughness"] = {"not an object"}; },
+                   "glTF property 'pbrMetallicRoughness' at /materials/1/pbrMetallicRoughness must be an object, "
+                   "got an array"},
+        SchemaCase{
+            "TextureIndexNegative",
+            [](nlohmann::json& j) { j["materials"][1]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = -1; },
+            "glTF property 'index' at /materials/1/pbrMetallicRoughness/baseColorTexture/index must be an "
+            "index into textures (an integer of at least 0), got -1"},
+        SchemaCase{"BufferViewMinusTwo", [](nlohmann::json& j) { j["accessors"][0]["bufferView"] = -2; },
+                   "glTF property 'bufferView' at /accessors/0/bufferView must be an index into bufferViews (an "
+                   "integer of at least 0), got -2"},
+        SchemaCase{"BufferViewPastTheEnd", [](nlohmann::json& j) { j["accessors"][0]["bufferView"] = 99; },
+                   "glTF property 'bufferView' at /accessors/0/bufferView is 99, but the file has"},
+        SchemaCase{"AssetANumber", [](nlohmann::json& j) { j["asset"] = 1; },
+                   "glTF property 'asset' at /asset must be an object, got 1"},
+        SchemaCase{"AccessorAString", [](nlohmann::json& j) { j["accessors"][0] = "accessor"; },
+                   "glTF property 'accessors' at /accessors/0 must be an object, got the string 'accessor'"},
+        SchemaCase{"CountAFloat", [](nlohmann::json& j) { j["accessors"][0]["count"] = 1.5; },
+                   "glTF property 'count' at /accessors/0/count must be an integer of at least 1, got 1.5"},
+        SchemaCase{"ByteOffsetNegative", [](nlohmann::json& j) { j["bufferViews"][0]["byteOffset"] = -4; },
+                   "glTF property 'byteOffset' at /bufferViews/0/byteOffset must be an integer of at least 0, got -4"},
+        SchemaCase{"AttributeNegative",
+                   [](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = -1; },
+                   "glTF property 'attributes' at /meshes/0/primitives/0/attributes/POSITION must be an index into "
+                   "accessors"},
+        SchemaCase{"NameANumber", [](nlohmann::json& j) { j["nodes"][0]["name"] = 42; },
+                   "glTF property 'name' at /nodes/0/name must be a string, got 42"},
+        SchemaCase{"Gltf1Version", [](nlohmann::json& j) { j["asset"]["version"] = "1.0"; },
+                   "the file is glTF '1.0' (asset.version), not glTF 2.0"},
+        SchemaCase{"Gltf1Objects",
+                   [](nlohmann::json& j) {
+                     j.erase("asset");
+                     j["scenes"] = {{"defaultScene", {{"nodes", nlohmann::json::array()}}}};
+                   },
+                   "the file looks like glTF 1.0 (its top-level collections are objects keyed by id)"}),
+    [](const testing::TestParamInfo<SchemaCase>& param) { return std::string(param.param.name); });
 
 }  // namespace
 }  // namespace fg::scene
