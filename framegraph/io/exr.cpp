@@ -211,7 +211,8 @@ bool is_exr(std::span<const std::uint8_t> bytes) {
   return bytes.size() >= sizeof kExrMagic && std::equal(std::begin(kExrMagic), std::end(kExrMagic), bytes.begin());
 }
 
-std::optional<Image> decode_exr(const std::string& path, std::span<const std::uint8_t> bytes, Diagnostics& diags) {
+std::optional<Image> decode_exr(const std::string& path, std::span<const std::uint8_t> bytes, Diagnostics& diags,
+                                std::uint64_t max_pixels, bool* alpha_only) {
   EXRVersion version;
   if (ParseEXRVersionFromMemory(&version, bytes.data(), bytes.size()) != TINYEXR_SUCCESS) {
     report(diags, path, "cannot read: corrupt or truncated EXR (bad version field)");
@@ -233,6 +234,11 @@ std::optional<Image> decode_exr(const std::string& path, std::span<const std::ui
   const std::int64_t height = std::int64_t{h.data_window.max_y} - h.data_window.min_y + 1;
   if (width <= 0 || height <= 0 || h.num_channels <= 0) {
     report(diags, path, "cannot read: corrupt EXR header (empty data window or no channels)");
+    return std::nullopt;
+  }
+  if (max_pixels != 0 && static_cast<std::uint64_t>(width) > max_pixels / static_cast<std::uint64_t>(height)) {
+    report_too_many_pixels(diags, path, static_cast<std::uint64_t>(width), static_cast<std::uint64_t>(height),
+                           max_pixels);
     return std::nullopt;
   }
   if (width > kMaxReadSamples / height || width * height > kMaxReadSamples / h.num_channels) {
@@ -297,6 +303,8 @@ std::optional<Image> decode_exr(const std::string& path, std::span<const std::ui
     return std::nullopt;
   }
   warn_ignored(path, h, picked, diags);
+  if (alpha_only)
+    *alpha_only = picked.size() == 1 && picked[0] >= 0 && std::strcmp(h.channels[picked[0]].name, "A") == 0;
   return interleave(exr.image, h, picked);
 }
 

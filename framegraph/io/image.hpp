@@ -64,6 +64,25 @@ double srgb_decode(double encoded);
 /// The container read_image found.
 enum class FileKind { png, exr };
 
+/// The largest image file read_image reads (2^30 float samples uncompressed); a file is also
+/// refused when it is not a regular file (a FIFO, a device, a directory), checked on the open
+/// descriptor.
+inline constexpr std::uint64_t kMaxImageFileBytes = std::uint64_t{4} << 30;
+
+/// Limits read_image checks before decoding.
+struct ReadImageOptions {
+  /// The most pixels (width x height) the file may hold, read from its header before any pixel is
+  /// decoded; 0 for no limit beyond the decoders' own. A larger image is an error naming the file.
+  std::uint64_t max_pixels = 0;
+};
+
+/// What read_image learnt about the file beyond its pixels.
+struct ImageFileInfo {
+  FileKind kind = FileKind::png;
+  /// An EXR whose only channel read is A: its one channel is alpha, not grey.
+  bool alpha_only = false;
+};
+
 /// Reads a PNG or OpenEXR file, recognised by its magic bytes (the extension only shapes the
 /// error message). PNG samples become value / 255 (or / 65535 for 16-bit files) with NO sRGB
 /// decoding: the floats are the stored code values, so a PNG written by to_srgb8 reads back
@@ -73,6 +92,11 @@ enum class FileKind { png, exr };
 /// nullopt on error, with the reason in `diags`. `kind`, when given, receives which container the
 /// file was (PNG code values versus EXR linear values).
 std::optional<Image> read_image(const std::string& path, Diagnostics& diags, FileKind* kind = nullptr);
+
+/// As read_image, with a pixel limit checked from the header before decoding; `info`, when
+/// given, receives the container and whether the only channel read is an EXR's alpha.
+std::optional<Image> read_image(const std::string& path, Diagnostics& diags, const ReadImageOptions& options,
+                                ImageFileInfo* info);
 
 /// Copies a mapped readback of half-float texels (`channels` halves per pixel, rows
 /// `row_pitch_bytes` apart, no alignment needed) into an Image. An empty Image (0x0) when the

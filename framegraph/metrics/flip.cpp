@@ -237,27 +237,63 @@ std::vector<Vec3> perceived_lab(const Opponent& o, double ppd, const Vec3& wp) {
 
 }  // namespace
 
+namespace detail {
+
+int flip_halo(double ppd) { return std::max(csf_radius(ppd), static_cast<int>(std::ceil(3.0 * 0.5 * kGw * ppd))); }
+
+std::uint32_t band_rows(std::uint32_t width, int halo) {
+  const std::uint64_t rows = kBandPixels / std::max<std::uint32_t>(width, 1);
+  return static_cast<std::uint32_t>(
+      std::clamp<std::uint64_t>(rows, 4 * static_cast<std::uint64_t>(halo) + 1, 1u << 30));
+}
+
+io::Image rows_of(const io::Image& image, std::uint32_t first, std::uint32_t last) {
+  const std::size_t row = static_cast<std::size_t>(image.width) * image.channels;
+  io::Image out{image.width, last - first, image.channels, {}};
+  out.pixels.assign(image.pixels.begin() + static_cast<std::ptrdiff_t>(first * row),
+                    image.pixels.begin() + static_cast<std::ptrdiff_t>(last * row));
+  return out;
+}
+
+std::vector<double> flip_errors(const io::Image& reference, const io::Image& test, double ppd) {
+  const Vec3 wp = white();
+  std::vector<Vec3> ref_lab, tst_lab;
+  Plane ref_edges, tst_edges, ref_points, tst_points;
+  {
+    const Opponent ref = to_opponent(reference, wp);
+    const Detector edge = make_detector(ppd, false);
+    const Detector point = make_detector(ppd, true);
+    ref_lab = perceived_lab(ref, ppd, wp);
+    ref_edges = feature_magnitude(ref.achromatic, edge);
+    ref_points = feature_magnitude(ref.achromatic, point);
+  }
+  {
+    const Opponent tst = to_opponent(test, wp);
+    const Detector edge = make_detector(ppd, false);
+    const Detector point = make_detector(ppd, true);
+    tst_lab = perceived_lab(tst, ppd, wp);
+    tst_edges = feature_magnitude(tst.achromatic, edge);
+    tst_points = feature_magnitude(tst.achromatic, point);
+  }
+  std::vector<double> out(ref_lab.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const double colour = compress_colour_error(hyab(ref_lab[i], tst_lab[i]));
+    const double edge_diff = std::abs(ref_edges.v[i] - tst_edges.v[i]);
+    const double point_diff = std::abs(ref_points.v[i] - tst_points.v[i]);
+    const double feature = std::clamp(std::pow(std::max(edge_diff, point_diff) / std::numbers::sqrt2, kQf), 0.0, 1.0);
+    out[i] = std::pow(colour, 1.0 - feature);
+  }
+  return out;
+}
+
+}  // namespace detail
+
 double flip(const io::Image& reference, const io::Image& test, double pixels_per_degree, io::Image* error_map) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!detail::same_shape(reference, test) ||
       !(pixels_per_degree >= kMinPixelsPerDegree && pixels_per_degree <= kMaxPixelsPerDegree))
     return nan;
-  const double ppd = pixels_per_degree;
-  const Vec3 wp = white();
-  const Opponent ref = to_opponent(reference, wp);
-  const Opponent tst = to_opponent(test, wp);
-
-  const auto ref_lab = perceived_lab(ref, ppd, wp);
-  const auto tst_lab = perceived_lab(tst, ppd, wp);
-
-  const Detector edge = make_detector(ppd, false);
-  const Detector point = make_detector(ppd, true);
-  const Plane ref_edges = feature_magnitude(ref.achromatic, edge);
-  const Plane tst_edges = feature_magnitude(tst.achromatic, edge);
-  const Plane ref_points = feature_magnitude(ref.achromatic, point);
-  const Plane tst_points = feature_magnitude(tst.achromatic, point);
-
-  const std::size_t n = ref_lab.size();
+  const std::size_t w = reference.width, n = w * reference.height;
   if (error_map != nullptr) {
     error_map->width = reference.width;
     error_map->height = reference.height;
@@ -265,15 +301,17 @@ double flip(const io::Image& reference, const io::Image& test, double pixels_per
     error_map->pixels.assign(n, 0.0f);
   }
   double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double colour = compress_colour_error(hyab(ref_lab[i], tst_lab[i]));
-    const double edge_diff = std::abs(ref_edges.v[i] - tst_edges.v[i]);
-    const double point_diff = std::abs(ref_points.v[i] - tst_points.v[i]);
-    const double feature = std::clamp(std::pow(std::max(edge_diff, point_diff) / std::numbers::sqrt2, kQf), 0.0, 1.0);
-    const double e = std::pow(colour, 1.0 - feature);
-    sum += e;
-    if (error_map != nullptr) error_map->pixels[i] = static_cast<float>(e);
-  }
+  detail::for_each_band(
+      reference.width, reference.height, detail::flip_halo(pixels_per_degree), [&](const detail::Band& band) {
+        const auto e = band.whole(reference.height)
+                           ? detail::flip_errors(reference, test, pixels_per_degree)
+                           : detail::flip_errors(detail::rows_of(reference, band.first, band.last),
+                                                 detail::rows_of(test, band.first, band.last), pixels_per_degree);
+        for (std::size_t i = band.core_offset() * w; i < band.core_end() * w; ++i) {
+          sum += e[i];
+          if (error_map != nullptr) error_map->pixels[band.first * w + i] = static_cast<float>(e[i]);
+        }
+      });
   return sum / static_cast<double>(n);
 }
 

@@ -119,18 +119,24 @@ double hdr_flip(const io::Image& reference, const io::Image& test, double pixels
       !(pixels_per_degree >= kMinPixelsPerDegree && pixels_per_degree <= kMaxPixelsPerDegree))
     return kNaN;
 
-  const std::size_t n = static_cast<std::size_t>(reference.width) * reference.height;
+  const std::size_t w = reference.width, n = w * reference.height;
   std::vector<float> worst(n, 0.0f);
-  io::Image map;
   // When start == stop every exposure is the same image pair: one LDR FLIP gives the maximum.
   const int evaluated = range.start == range.stop ? 1 : range.count;
-  for (int i = 0; i < evaluated; ++i) {
-    const double c = i == range.count - 1
-                         ? range.stop
-                         : range.start + (range.stop - range.start) * static_cast<double>(i) / (range.count - 1);
-    flip(exposed(reference, c), exposed(test, c), pixels_per_degree, &map);
-    for (std::size_t p = 0; p < n; ++p) worst[p] = std::max(worst[p], map.pixels[p]);
-  }
+  // Band by band, so only a band's exposed copies and FLIP planes are held at once.
+  detail::for_each_band(
+      reference.width, reference.height, detail::flip_halo(pixels_per_degree), [&](const detail::Band& band) {
+        const io::Image ref = detail::rows_of(reference, band.first, band.last);
+        const io::Image tst = detail::rows_of(test, band.first, band.last);
+        for (int i = 0; i < evaluated; ++i) {
+          const double c = i == range.count - 1
+                               ? range.stop
+                               : range.start + (range.stop - range.start) * static_cast<double>(i) / (range.count - 1);
+          const auto e = detail::flip_errors(exposed(ref, c), exposed(tst, c), pixels_per_degree);
+          for (std::size_t p = band.core_offset() * w; p < band.core_end() * w; ++p)
+            worst[band.first * w + p] = std::max(worst[band.first * w + p], static_cast<float>(e[p]));
+        }
+      });
 
   double sum = 0.0;
   for (float v : worst) sum += v;

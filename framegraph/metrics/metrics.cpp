@@ -54,16 +54,39 @@ std::vector<double> filter_valid(const std::vector<double>& src, int w, int h, c
   return out;
 }
 
-std::vector<double> clamped_luminance(const io::Image& image) {
-  const std::size_t n = static_cast<std::size_t>(image.width) * image.height;
-  std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    auto c = detail::rgb_at(image, i);
+// Rows [first, last) of the image's luminance.
+std::vector<double> clamped_luminance(const io::Image& image, std::uint32_t first, std::uint32_t last) {
+  const std::size_t begin = static_cast<std::size_t>(image.width) * first;
+  std::vector<double> out(static_cast<std::size_t>(image.width) * (last - first));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    auto c = detail::rgb_at(image, begin + i);
     // NaN clamps to 0, like to_srgb8, so one bad pixel does not poison the whole mean.
     for (double& v : c) v = std::isnan(v) ? 0.0 : std::clamp(v, 0.0, 1.0);
     out[i] = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
   }
   return out;
+}
+
+// Adds SSIM over every window inside the w x h luminance planes `x` and `y` to `sum`.
+void add_ssim(const std::vector<double>& x, const std::vector<double>& y, int w, int h, const std::vector<double>& k,
+              double& sum) {
+  constexpr double kC1 = (0.01 * 1.0) * (0.01 * 1.0);
+  constexpr double kC2 = (0.03 * 1.0) * (0.03 * 1.0);
+  std::vector<double> xx(x.size()), yy(x.size()), xy(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    xx[i] = x[i] * x[i];
+    yy[i] = y[i] * y[i];
+    xy[i] = x[i] * y[i];
+  }
+  const auto mx = filter_valid(x, w, h, k), my = filter_valid(y, w, h, k);
+  const auto exx = filter_valid(xx, w, h, k), eyy = filter_valid(yy, w, h, k), exy = filter_valid(xy, w, h, k);
+  for (std::size_t i = 0; i < mx.size(); ++i) {
+    const double vx = exx[i] - mx[i] * mx[i];
+    const double vy = eyy[i] - my[i] * my[i];
+    const double cxy = exy[i] - mx[i] * my[i];
+    sum +=
+        ((2.0 * mx[i] * my[i] + kC1) * (2.0 * cxy + kC2)) / ((mx[i] * mx[i] + my[i] * my[i] + kC1) * (vx + vy + kC2));
+  }
 }
 
 }  // namespace
@@ -127,29 +150,20 @@ double ssim(const io::Image& a, const io::Image& b) {
   const int w = static_cast<int>(a.width), h = static_cast<int>(a.height);
   int n = std::min({11, w, h});
   if (n % 2 == 0) --n;  // largest odd window that fits
-  constexpr double kC1 = (0.01 * 1.0) * (0.01 * 1.0);
-  constexpr double kC2 = (0.03 * 1.0) * (0.03 * 1.0);
   const auto k = gaussian_window(n, 1.5);
 
-  const auto x = clamped_luminance(a);
-  const auto y = clamped_luminance(b);
-  std::vector<double> xx(x.size()), yy(x.size()), xy(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    xx[i] = x[i] * x[i];
-    yy[i] = y[i] * y[i];
-    xy[i] = x[i] * y[i];
-  }
-  const auto mx = filter_valid(x, w, h, k), my = filter_valid(y, w, h, k);
-  const auto exx = filter_valid(xx, w, h, k), eyy = filter_valid(yy, w, h, k), exy = filter_valid(xy, w, h, k);
+  // Band by band of output rows, each from the n - 1 input rows below it as well: the same
+  // windows, in the same order, as over the whole image, with a bounded working set.
+  const auto rows = static_cast<int>(detail::band_rows(a.width, n));
+  const int out_h = h - n + 1;
   double sum = 0.0;
-  for (std::size_t i = 0; i < mx.size(); ++i) {
-    const double vx = exx[i] - mx[i] * mx[i];
-    const double vy = eyy[i] - my[i] * my[i];
-    const double cxy = exy[i] - mx[i] * my[i];
-    sum +=
-        ((2.0 * mx[i] * my[i] + kC1) * (2.0 * cxy + kC2)) / ((mx[i] * mx[i] + my[i] * my[i] + kC1) * (vx + vy + kC2));
+  for (int o0 = 0; o0 < out_h; o0 += rows) {
+    const int o1 = std::min(out_h, o0 + rows);
+    const auto first = static_cast<std::uint32_t>(o0), last = static_cast<std::uint32_t>(o1 + n - 1);
+    add_ssim(clamped_luminance(a, first, last), clamped_luminance(b, first, last), w, static_cast<int>(last - first), k,
+             sum);
   }
-  return sum / static_cast<double>(mx.size());
+  return sum / (static_cast<double>(w - n + 1) * out_h);
 }
 
 double temporal_instability(const std::vector<io::Image>& frames) {
@@ -235,6 +249,11 @@ io::Image8 heat_map(const io::Image& error_map) {
 
 io::Image display_encode(const io::Image& hdr) {
   io::Image out = hdr;
+  display_encode_in_place(out);
+  return out;
+}
+
+void display_encode_in_place(io::Image& out) {
   const std::size_t ch = std::max<std::size_t>(out.channels, 1);
   for (std::size_t i = 0; i < out.pixels.size(); ++i) {
     if (ch == 4 && i % 4 == 3) continue;
@@ -242,7 +261,6 @@ io::Image display_encode(const io::Image& hdr) {
     const float t = x / (1.0f + x);
     out.pixels[i] = static_cast<float>(io::srgb_encode(t));
   }
-  return out;
 }
 
 }  // namespace fg::metrics

@@ -112,4 +112,7 @@ io::Image8 heat_map(const io::Image& error_map);
 /// fourth channel is kept as is.
 io::Image display_encode(const io::Image& hdr);
 
+/// display_encode applied to `image` itself, so no second copy is held.
+void display_encode_in_place(io::Image& image);
+
 }  // namespace fg::metrics

@@ -3,6 +3,7 @@
 // `fg compare` reports.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <nlohmann/json.hpp>
 
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string>
@@ -612,6 +614,124 @@ TEST_F(CliCompare, FlipOptionForcesTheKind) {
   EXPECT_EQ(help.code, 0);
   EXPECT_THAT(help.out, HasSubstr("--flip"));
 }
+
+// --- fg compare, issue 32: limits, bounded reads, non-finite pixels, alpha-only EXRs, heat maps ---
+
+TEST_F(CliCompare, AnImageOverThePixelLimitIsRefusedFromItsHeader) {
+  // Before: two 16384^2 grey PNGs took 50 s and 12.6 GB, then an uncaught bad_alloc. The limit
+  // (8192 x 8192) is read from the IHDR chunk, before any pixel is decoded; this file has no
+  // pixel data worth the name.
+  auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
+                       static_cast<char>(v)};
+  };
+  const std::string big = write("big.png", "\x89PNG\r\n\x1a\n" + be32(13) + "IHDR" + be32(16384) + be32(16384) +
+                                               std::string{8, 0, 0, 0, 0} + be32(0) + be32(0) + "IEND" + be32(0));
+  const std::string small = png("small.png", hdr_scene(0.5f));
+  const auto r = fg("compare " + quoted(small) + " " + quoted(big));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(big + ": error: the image is 16384x16384 (268435456 pixels), over the limit of "
+                                     "67108864 pixels"));
+}
+
+TEST_F(CliCompare, AFifoOrADeviceAsAnInputIsRefusedWithoutBlocking) {
+  // Before: a FIFO blocked forever and a link to /dev/zero read until bad_alloc.
+  const std::string a = png("a.png", hdr_scene(0.5f));
+  const std::string fifo = dir_ + "/fifo.png";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string zero = dir_ + "/zero.png";
+  std::filesystem::create_symlink("/dev/zero", zero);
+  const auto f = fg("compare " + quoted(a) + " " + quoted(fifo));
+  EXPECT_EQ(f.code, 1);
+  EXPECT_THAT(f.err, HasSubstr(fifo + ": error: cannot read: it is a FIFO (named pipe), not a regular file"));
+  const auto z = fg("compare " + quoted(zero) + " " + quoted(a));
+  EXPECT_EQ(z.code, 1);
+  EXPECT_THAT(z.err, HasSubstr(zero + ": error: cannot read: it is a character device, not a regular file"));
+}
+
+TEST_F(CliCompare, NonFinitePixelsAreCountedAndNeverAPass) {
+  // Before: two all-NaN images gave SSIM 1 and FLIP 0 with exit 0.
+  io::Image nan = hdr_scene(1.0f);
+  for (float& v : nan.pixels) v = std::nanf("");
+  const std::string a = exr("a.exr", nan), b = exr("b.exr", nan);
+  const auto r = fg("compare --json " + quoted(a) + " " + quoted(b));
+  EXPECT_EQ(r.code, 1) << r.err;
+  json j;
+  ASSERT_NO_THROW(j = json::parse(r.out)) << r.out;
+  EXPECT_EQ(j["non_finite_a"], 120);
+  EXPECT_EQ(j["non_finite_b"], 120);
+  EXPECT_THAT(r.err, HasSubstr("fg: '" + a + "' has 120 pixel(s) holding NaN or infinity"));
+  EXPECT_THAT(r.err, HasSubstr("fg: '" + b + "' has 120 pixel(s) holding NaN or infinity"));
+  // One infinite pixel in the test image alone fails too; finite images still pass.
+  io::Image one = hdr_scene(1.0f);
+  one.pixels[0] = std::numeric_limits<float>::infinity();
+  const std::string c = exr("c.exr", hdr_scene(1.0f)), d = exr("d.exr", one);
+  const auto inf = fg("compare " + quoted(c) + " " + quoted(d));
+  EXPECT_EQ(inf.code, 1);
+  EXPECT_THAT(inf.out, HasSubstr("non_finite_b: 1"));
+  EXPECT_THAT(inf.err, HasSubstr("'" + d + "' has 1 pixel(s) holding NaN or infinity"));
+  EXPECT_EQ(fg("compare " + quoted(c) + " " + quoted(c)).code, 0);
+}
+
+TEST_F(CliCompare, AnAlphaOnlyExrIsRefused) {
+  // Before: an EXR with only an A channel was read as grey and scored. io::write_exr names one
+  // channel R; renaming it in the header (same length) makes the alpha-only file.
+  const std::string a = exr("alpha.exr", io::Image{4, 4, 1, std::vector<float>(16, 0.5f)});
+  std::string bytes = read_file(a);
+  const std::size_t at = bytes.find(std::string("chlist\0", 7));
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t name = bytes.find(std::string("R\0", 2), at + 7);
+  ASSERT_NE(name, std::string::npos);
+  bytes[name] = 'A';
+  write("alpha.exr", bytes);
+  const std::string grey = exr("grey.exr", io::Image{4, 4, 1, std::vector<float>(16, 0.5f)});
+  const auto r = fg("compare " + quoted(grey) + " " + quoted(a));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_THAT(r.err, HasSubstr(a + ": error: the EXR holds only an alpha channel (A): there is no colour to compare"));
+}
+
+TEST_F(CliCompare, AnExrHeatMapIsAnExrOfTheErrorValues) {
+  // Before: --heatmap h.exr wrote PNG bytes under the .exr name.
+  const io::Image ref = hdr_scene(40.0f), test = hdr_scene(55.0f);
+  const std::string a = exr("ref.exr", ref), b = exr("test.exr", test), heat = dir_ + "/h.exr";
+  const auto r = fg("compare --json --heatmap " + quoted(heat) + " " + quoted(a) + " " + quoted(b));
+  ASSERT_EQ(r.code, 0) << r.err;
+  Diagnostics diags;
+  io::FileKind kind = io::FileKind::png;
+  const auto map = io::read_image(heat, diags, &kind);
+  ASSERT_TRUE(map.has_value()) << diags.format();
+  EXPECT_EQ(kind, io::FileKind::exr);
+  ASSERT_EQ(map->channels, 1u);
+  ASSERT_EQ(map->width, 12u);
+  ASSERT_EQ(map->height, 10u);
+  io::Image want;
+  const double flip = metrics::hdr_flip(ref, test, 67.0, &want);
+  for (std::size_t i = 0; i < want.pixels.size(); ++i) EXPECT_EQ(map->pixels[i], want.pixels[i]) << i;
+  EXPECT_NEAR(json::parse(r.out)["flip"].get<double>(), flip, 1e-12);
+  // An extension neither writer has is a usage error, and nothing is written.
+  const auto jpg = fg("compare --heatmap " + quoted(dir_ + "/h.jpg") + " " + quoted(a) + " " + quoted(b));
+  EXPECT_EQ(jpg.code, 2);
+  EXPECT_THAT(jpg.err, HasSubstr("--heatmap writes a PNG (.png) or an OpenEXR file (.exr)"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/h.jpg"));
+}
+
+TEST_F(CliCompare, AHeatMapThatIsAnInputIsRefusedHoweverItIsSpelt) {
+  // Before: --heatmap B.png overwrote the test image.
+  const std::string a = png("a.png", hdr_scene(0.5f)), b = png("b.png", hdr_scene(0.6f));
+  const std::string before = read_file(b);
+  std::filesystem::create_directories(dir_ + "/sub");
+  std::filesystem::create_symlink(b, dir_ + "/link.png");
+  for (const std::string& heat : {b, dir_ + "/sub/../b.png", dir_ + "/link.png"}) {
+    SCOPED_TRACE(heat);
+    const auto r = fg("compare --heatmap " + quoted(heat) + " " + quoted(a) + " " + quoted(b));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_THAT(r.err, HasSubstr("--heatmap '" + heat + "' is the input '" + b + "'; refusing to overwrite it"));
+    EXPECT_EQ(read_file(b), before);
+  }
+  const auto ok = fg("compare --heatmap " + quoted(dir_ + "/heat.png") + " " + quoted(a) + " " + quoted(b));
+  EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
 
 }  // namespace
 }  // namespace fg

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -366,6 +367,45 @@ TEST(IoRead, RecognisesFormatByMagicNotExtension) {
   ASSERT_TRUE(write_png(png, Image8{1, 1, 1, {7}}, diags)) << diags.format();
   ASSERT_TRUE(read_image(png, diags, &kind).has_value()) << diags.format();
   EXPECT_EQ(kind, FileKind::png);
+}
+
+TEST(IoRead, APixelLimitIsCheckedFromTheHeaderOfBothFormats) {
+  // fg compare's limit (issue 32): a 20x10 image passes a limit of 200 pixels and fails one of 199,
+  // naming the file, for a PNG and an EXR alike.
+  const ScratchDir scratch;
+  const std::string png = scratch.path() + "/a.png", exr = scratch.path() + "/a.exr";
+  Diagnostics w;
+  ASSERT_TRUE(write_png(png, Image8{20, 10, 1, std::vector<std::uint8_t>(200, 9)}, w)) << w.format();
+  ASSERT_TRUE(write_exr(exr, Image{20, 10, 1, std::vector<float>(200, 0.5f)}, w)) << w.format();
+  for (const std::string& path : {png, exr}) {
+    SCOPED_TRACE(path);
+    Diagnostics ok;
+    ImageFileInfo info;
+    EXPECT_TRUE(read_image(path, ok, ReadImageOptions{200}, &info).has_value()) << ok.format();
+    EXPECT_EQ(info.kind, path == exr ? FileKind::exr : FileKind::png);
+    EXPECT_FALSE(info.alpha_only);
+    Diagnostics over;
+    EXPECT_FALSE(read_image(path, over, ReadImageOptions{199}, nullptr).has_value());
+    ASSERT_EQ(over.error_count(), 1) << over.format();
+    EXPECT_EQ(over.items().front().loc.file, path);
+    EXPECT_NE(over.items().front().message.find("the image is 20x10 (200 pixels), over the limit of 199 pixels"),
+              std::string::npos)
+        << over.format();
+  }
+}
+
+TEST(IoRead, AFifoOrADeviceIsRefusedWithoutBlocking) {
+  // Before: read_image read a FIFO (blocking until a writer came) and /dev/zero without bound.
+  const ScratchDir scratch;
+  const std::string fifo = scratch.path() + "/fifo.png", zero = scratch.path() + "/zero.exr";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_symlink("/dev/zero", zero);
+  for (const std::string& path : {fifo, zero}) {
+    Diagnostics d;
+    EXPECT_FALSE(read_image(path, d).has_value());
+    ASSERT_EQ(d.error_count(), 1) << d.format();
+    EXPECT_NE(d.items().front().message.find("not a regular file"), std::string::npos) << d.format();
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

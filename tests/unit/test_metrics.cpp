@@ -186,6 +186,71 @@ TEST(MetricsFlip, StructuredDifferenceStaysInRange) {
   EXPECT_TRUE(std::isnan(fg::metrics::flip(a, b, 0.0)));
 }
 
+// --- banded evaluation (issue 32: fg compare's memory per pixel) ----------------------------------
+// FLIP and SSIM run band by band of rows so their working set stays bounded. A band's halo covers
+// every filter's reach, so the result must equal what one pass over the image gives: checked on an
+// image of three bands against crops small enough for one.
+
+Image rows(const Image& image, std::uint32_t first, std::uint32_t last) {
+  const std::size_t row = static_cast<std::size_t>(image.width) * image.channels;
+  return Image{image.width, last - first, image.channels,
+               std::vector<float>(image.pixels.begin() + static_cast<std::ptrdiff_t>(first * row),
+                                  image.pixels.begin() + static_cast<std::ptrdiff_t>(last * row))};
+}
+
+TEST(MetricsBanded, FlipAcrossBandEdgesEqualsOnePass) {
+  // 2048 wide: 256 rows a band, so rows 255 and 256 lie in different bands. The crop of rows
+  // 200..300 is one band; its rows 240..300 are further than any filter reaches (10 rows at 67
+  // ppd) from its one cut edge, so they must come out bit for bit as in the whole image.
+  const Image a = noise(2048, 300, 21), b = noise(2048, 300, 22);
+  Image whole, crop;
+  fg::metrics::flip(a, b, 67.0, &whole);
+  fg::metrics::flip(rows(a, 200, 300), rows(b, 200, 300), 67.0, &crop);
+  for (std::uint32_t y = 240; y < 300; ++y)
+    for (std::uint32_t x = 0; x < 2048; x += 3)
+      ASSERT_EQ(whole.pixels[y * 2048 + x], crop.pixels[(y - 200) * 2048 + x]) << "x " << x << " y " << y;
+}
+
+// SSIM by its definition, window by window, with nothing shared between windows.
+double direct_ssim(const Image& a, const Image& b) {
+  const int n = 11, w = static_cast<int>(a.width), h = static_cast<int>(a.height);
+  std::vector<double> g(n);
+  double gs = 0.0;
+  for (int i = 0; i < n; ++i) gs += g[i] = std::exp(-(i - 5) * (i - 5) / (2.0 * 1.5 * 1.5));
+  auto lum = [](const Image& im, int x, int y) {
+    const float* p = im.pixels.data() + (static_cast<std::size_t>(y) * im.width + x) * 3;
+    double c[3];
+    for (int k = 0; k < 3; ++k) c[k] = std::clamp(static_cast<double>(p[k]), 0.0, 1.0);
+    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+  };
+  double total = 0.0;
+  for (int y = 0; y + n <= h; ++y)
+    for (int x = 0; x + n <= w; ++x) {
+      double mx = 0, my = 0, xx = 0, yy = 0, xy = 0;
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const double k = g[i] * g[j] / (gs * gs), p = lum(a, x + i, y + j), q = lum(b, x + i, y + j);
+          mx += k * p, my += k * q, xx += k * p * p, yy += k * q * q, xy += k * p * q;
+        }
+      const double c1 = 1e-4, c2 = 9e-4;
+      total += ((2 * mx * my + c1) * (2 * (xy - mx * my) + c2)) /
+               ((mx * mx + my * my + c1) * ((xx - mx * mx) + (yy - my * my) + c2));
+    }
+  return total / ((w - n + 1.0) * (h - n + 1.0));
+}
+
+TEST(MetricsBanded, SsimOverSeveralBandsEqualsTheDefinition) {
+  // 1024 wide: 512 output rows a band, so 1100 rows take three.
+  const Image a = noise(1024, 1100, 25);
+  Image b = a;
+  std::mt19937 rng(26);
+  std::normal_distribution<float> jitter(0.0f, 0.1f);
+  for (float& v : b.pixels) v += jitter(rng);
+  const double want = direct_ssim(a, b);
+  EXPECT_NEAR(fg::metrics::ssim(a, b), want, 1e-9);
+  EXPECT_LT(want, 0.99);
+}
+
 TEST(MetricsTemporal, ConstantSequenceIsZero) {
   const Image a = noise(8, 8, 9);
   EXPECT_EQ(fg::metrics::temporal_instability({a, a, a, a}), 0.0);

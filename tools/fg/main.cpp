@@ -259,13 +259,15 @@ CLI::App* add_compare_command(CLI::App& app, CommandLine& args) {
   fg::cli::CompareArgs& compare = args.compare;
   auto* compare_cmd = app.add_subcommand(
       "compare", "compare two images: PSNR, SSIM, FLIP (HDR-FLIP when an input is EXR) and non-finite pixels");
-  compare_cmd->add_option("a", compare.a, "reference image (PNG or EXR)")->required();
+  compare_cmd->add_option("a", compare.a, "reference image (PNG or EXR, at most 8192x8192 pixels)")->required();
   compare_cmd->add_option("b", compare.b, "test image (PNG or EXR)")->required();
   compare_cmd->add_flag("--json", compare.json, "print the numbers as a JSON object");
   compare_cmd->add_flag("--alpha", compare.alpha,
                         "also compare alpha (both images need it; its PSNR is reported apart); by default only the "
                         "colour channels are compared and alpha is ignored");
-  compare_cmd->add_option("--heatmap", compare.heatmap, "write the FLIP (or HDR-FLIP) error map as a colour PNG here");
+  compare_cmd->add_option("--heatmap", compare.heatmap,
+                          "write the FLIP (or HDR-FLIP) error map here: .png a colour ramp, .exr the error values "
+                          "(one float channel); never one of the inputs");
   compare_cmd->add_option("--ppd", compare.ppd, "pixels per degree of visual angle for FLIP, 1..250")
       ->check(CLI::Range(1.0, 250.0))
       ->capture_default_str();

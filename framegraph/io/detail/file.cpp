@@ -17,20 +17,6 @@ namespace {
 
 std::string errno_text(int err) { return std::generic_category().message(err); }
 
-// Closes a descriptor on every path out of a function.
-class FdGuard {
- public:
-  explicit FdGuard(int fd) : fd_(fd) {}
-  ~FdGuard() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  FdGuard(const FdGuard&) = delete;
-  FdGuard& operator=(const FdGuard&) = delete;
-
- private:
-  int fd_;
-};
-
 // A temporary file beside the target. Until released it is unlinked on destruction, so no
 // failure path can leave debris next to the user's files.
 class TempFile {
@@ -182,42 +168,6 @@ bool write_file_atomically(const std::string& path, std::span<const std::uint8_t
     ::close(dir_fd);
   }
   return true;
-}
-
-std::optional<std::vector<std::uint8_t>> read_file(const std::string& path, Diagnostics& diags) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    const int err = errno;
-    if (err == ENOENT) {
-      report(diags, path, "cannot read: file not found", "check the path and the working directory");
-    } else if (err == EACCES) {
-      report(diags, path, "cannot read: permission denied");
-    } else {
-      report(diags, path, "cannot read: " + errno_text(err));
-    }
-    return std::nullopt;
-  }
-  FdGuard guard(fd);
-  struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
-    report(diags, path, "cannot read: the path is a directory, not an image file");
-    return std::nullopt;
-  }
-  std::vector<std::uint8_t> bytes;
-  if (S_ISREG(st.st_mode) && st.st_size > 0) bytes.reserve(static_cast<std::size_t>(st.st_size));
-  std::uint8_t chunk[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, chunk, sizeof chunk);
-    if (n == 0) break;
-    if (n < 0) {
-      const int err = errno;
-      if (err == EINTR) continue;
-      report(diags, path, "cannot read: " + errno_text(err));
-      return std::nullopt;
-    }
-    bytes.insert(bytes.end(), chunk, chunk + n);
-  }
-  return bytes;
 }
 
 }  // namespace fg::io::detail

@@ -1,5 +1,5 @@
 #pragma once
-// File plumbing shared by the PNG and EXR code: whole-file reads and atomic writes, each turning
+// File plumbing shared by the PNG and EXR code: atomic writes (reads go through fg::read_bounded), each turning
 // errno into a diagnostic that names the file and says what to do.
 
 #include <cstdint>
@@ -15,9 +15,6 @@ namespace fg::io::detail {
 /// Writes `bytes` to a fresh temporary file in the directory of `path`, flushes it to disk and
 /// renames it over `path`. On any failure the temporary is removed and `path` is left as it was.
 bool write_file_atomically(const std::string& path, std::span<const std::uint8_t> bytes, Diagnostics& diags);
-
-/// The whole contents of `path`; nullopt (with a diagnostic) when it cannot be opened or read.
-std::optional<std::vector<std::uint8_t>> read_file(const std::string& path, Diagnostics& diags);
 
 /// Records an error about `path` (the file goes in the diagnostic's location).
 void report(Diagnostics& diags, const std::string& path, std::string message, std::string hint = {});
