@@ -9,21 +9,12 @@
 #include <stdio.h>
 
 #include "framegraph/plugin/fg_plugin.h"
+#include "never_created.h"
 
 #ifndef FG_HOSTILE_VARIANT
 #define FG_HOSTILE_VARIANT 1
 #endif
 
-static void* create(const FgCreateInfo* info, char* error, size_t error_size) {
-  (void)info;
-  snprintf(error, error_size, "a test of the host's checks; its passes are never created");
-  return NULL;
-}
-static void record(void* instance, const FgRecordInfo* info) {
-  (void)instance;
-  (void)info;
-}
-static void destroy(void* instance) { (void)instance; }
 
 static const char* const kIn[] = {"rgba16f"};
 static const char* const kOut[] = {"rgba8"};

@@ -9,21 +9,12 @@
 #include <string.h>
 
 #include "framegraph/plugin/fg_plugin.h"
+#include "never_created.h"
 
 #ifndef FG_LENS_VARIANT
 #define FG_LENS_VARIANT 1
 #endif
 
-static void* create(const FgCreateInfo* info, char* error, size_t error_size) {
-  (void)info;
-  snprintf(error, error_size, "a test of the lens role; its passes are never created");
-  return NULL;
-}
-static void record(void* instance, const FgRecordInfo* info) {
-  (void)instance;
-  (void)info;
-}
-static void destroy(void* instance) { (void)instance; }
 
 static const char* const kColor[] = {"rgba16f"};
 static const char* const kDepth[] = {"d32f"};
