@@ -8,6 +8,9 @@ add_executable(fg
   fg/cmd_bench.cpp
   fg/cmd_tune.cpp
   fg/bench_driver.cpp
+  fg/bench_files.cpp
+  fg/bench_log.cpp
+  fg/bench_tuned_yaml.cpp
   fg/bench_measure.cpp
   fg/bench_session.cpp
   fg/bench_report.cpp

@@ -7,7 +7,12 @@
 #include <iostream>
 #include <sstream>
 
+#include <spdlog/spdlog.h>
+
+#include "framegraph/core/read.hpp"
 #include "framegraph/io/file.hpp"
+#include "tools/fg/bench_files.hpp"
+#include "tools/fg/bench_log.hpp"
 
 namespace fg::cli::bench {
 namespace {
@@ -45,13 +50,6 @@ std::string first_error(const Diagnostics& d) {
   for (const auto& item : d.items())
     if (item.severity == Severity::error) return item.message;
   return "it failed";
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace
@@ -114,47 +112,18 @@ std::optional<int> Driver::open(Diagnostics& diags) {
     progress_shown_ = true;
   };
   rounds_ = o.time == TimeSource::model ? 1 : std::max(1, a_.repeat);
+  // The folder is checked before the device is opened or anything is written.
   bool usage = false;
+  if (!check_out_dir(a_.out, out_files(title_ == kTuneTitle), out_dirs(), a_.force, diags, usage)) {
+    std::cerr << diags.format();
+    return usage ? kExitUsage : kExitInvalid;
+  }
   session_ = std::make_unique<Session>(o, reg_, diags, usage);
   if (!session_->ok()) {
     std::cerr << diags.format();
     return usage ? kExitUsage : kExitInvalid;
   }
-  std::error_code ec;
-  std::filesystem::create_directories(a_.out, ec);
-  if (ec || !std::filesystem::is_directory(a_.out)) {
-    std::cerr << "fg: cannot create the output directory '" << a_.out << "': " << ec.message() << "\n";
-    return kExitInvalid;
-  }
-  // Resume only a run of the same configuration; a run of another sweep over it reuses what they share, and says so.
-  const std::string id_path = a_.out + "/run.txt", log_path = a_.out + "/results.jsonl";
-  const std::string identity = title_ + "\n" + session_->identity() + "\nrounds " + std::to_string(rounds_) + "\n";
-  const std::string old = read_text(id_path);
-  const std::string old_identity = old.substr(0, old.find("sweep "));
-  const std::string old_sweep = old.size() > old_identity.size() ? old.substr(old_identity.size() + 6) : "";
-  if (!old.empty() && old_identity != identity && !a_.fresh) {
-    std::cerr << "fg: " << a_.out << " holds results of another configuration (" << id_path
-              << " differs); pass --fresh to discard them, or pick another --out\n";
-    return kExitUsage;
-  }
-  if (a_.fresh || old_identity != identity) {
-    ec.clear();
-    std::filesystem::remove(log_path, ec);
-    std::filesystem::remove_all(a_.out + "/crops", ec);
-  }
-  if (!io::write_text_file(id_path, identity + "sweep " + sweep_ + "\n", diags)) {
-    std::cerr << diags.format();
-    return kExitInvalid;
-  }
-  load_log(log_path);
-  if (!done_.empty()) {
-    std::cerr << "resuming: " << done_.size() << " measurement(s) already in " << log_path;
-    if (!old_sweep.empty() && old_sweep != sweep_ + "\n")
-      std::cerr << " (from a run with another sweep: " << old_sweep.substr(0, old_sweep.size() - 1)
-                << "; the combinations this sweep shares with it are not measured again)";
-    std::cerr << "\n";
-  }
-  log_.open(log_path, std::ios::app);
+  if (const auto rc = open_out(diags)) return rc;
   if (!session_->prepare_references(diags)) {
     if (interrupted()) return finish_interrupted(*this, a_.out);
     end_progress();
@@ -172,36 +141,85 @@ std::optional<int> Driver::open(Diagnostics& diags) {
   return std::nullopt;
 }
 
-bool Driver::load_log(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const auto j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) continue;  // a line cut by a kill
-    const std::string record = j.value("record", "");
-    if (record == "measurement") {
-      Combination c;
-      Measurement m;
-      if (from_json(j, c, m)) done_[key(c.label(), m.camera)] = std::move(m);
-    } else if (record == "round") {
-      const auto it = done_.find(key(j.value("combination", ""), j.value("camera", "")));
-      if (it == done_.end() || !j.contains("passes_ms") || !j["passes_ms"].is_array()) continue;
-      if (j.value("round", std::size_t{0}) != it->second.rounds.size()) continue;
-      Round r;
-      for (const auto& x : j["passes_ms"]) r.pass_ms.push_back(x.is_number() ? x.get<double>() : NAN);
-      r.copy_ms = j.contains("copy_ms") && j["copy_ms"].is_number() ? j["copy_ms"].get<double>() : NAN;
-      if (r.pass_ms.size() != it->second.passes.size()) continue;
-      it->second.rounds.push_back(std::move(r));
-      it->second.summarise();
+std::optional<int> Driver::open_out(Diagnostics& diags) {
+  std::error_code ec;
+  std::filesystem::create_directories(a_.out, ec);
+  if (ec || !std::filesystem::is_directory(a_.out)) {
+    std::cerr << "fg: cannot create the output directory '" << a_.out << "': " << ec.message() << "\n";
+    return kExitInvalid;
+  }
+  // Resume only a run of the same configuration; a run of another sweep over it reuses what they
+  // share, and says so.
+  const std::string id_path = a_.out + "/run.txt";
+  log_path_ = a_.out + "/results.jsonl";
+  const std::string identity = title_ + "\n" + session_->identity() + "\nrounds " + std::to_string(rounds_) + "\n";
+  run_ = digest(identity);
+  std::string old;
+  if (regular_file_problem(id_path).empty()) {
+    Diagnostics rd;
+    old = read_bounded(id_path, {1u << 20, "run.txt of fg bench", ""}, rd).value_or("");
+  }
+  const std::string old_identity = old.substr(0, old.find("sweep "));
+  const std::string old_sweep = old.size() > old_identity.size() ? old.substr(old_identity.size() + 6) : "";
+  if (!old.empty() && old_identity != identity && !a_.fresh) {
+    std::cerr << "fg: " << a_.out << " holds results of another configuration (" << id_path
+              << " differs); pass --fresh to discard them, or pick another --out\n";
+    return kExitUsage;
+  }
+  if (a_.fresh || old_identity != identity) {  // only fg's own files go
+    ec.clear();
+    if (std::filesystem::is_regular_file(log_path_, ec) && !std::filesystem::remove(log_path_, ec) && ec) {
+      std::cerr << "fg: cannot remove " << log_path_ << ": " << ec.message() << "\n";
+      return kExitInvalid;
+    }
+    if (!remove_crops(a_.out + "/crops", diags)) {
+      std::cerr << diags.format();
+      return kExitInvalid;
     }
   }
+  if (!io::write_text_file(id_path, identity + "sweep " + sweep_ + "\n", diags) || !load_log(diags)) {
+    std::cerr << diags.format();
+    return kExitInvalid;
+  }
+  if (!done_.empty()) {
+    std::cerr << "resuming: " << done_.size() << " measurement(s) already in " << log_path_;
+    if (!old_sweep.empty() && old_sweep != sweep_ + "\n")
+      std::cerr << " (from a run with another sweep: " << old_sweep.substr(0, old_sweep.size() - 1)
+                << "; the combinations this sweep shares with it are not measured again)";
+    std::cerr << "\n";
+  }
+  log_.open(log_path_, std::ios::app | std::ios::binary);
+  if (!log_) {
+    std::cerr << "fg: cannot append to " << log_path_ << "\n";
+    return kExitInvalid;
+  }
+  return std::nullopt;
+}
+
+bool Driver::load_log(Diagnostics& diags) {
+  std::error_code ec;
+  if (!std::filesystem::exists(log_path_, ec)) return true;
+  const auto text = read_bounded(log_path_, {kMaxLogBytes, "results log", "start afresh with --fresh"}, diags);
+  if (!text) return false;
+  ResultsLog log = parse_results_log(*text, run_);
+  if (log.changed(*text)) {
+    // Cut back to the records accepted, so nothing is appended onto a half-written line.
+    if (!io::write_text_file(log_path_, log.kept, diags)) return false;
+    std::cerr << "fg: " << log_path_ << ": kept " << log.done.size() << " measurement(s); dropped";
+    if (log.cut) std::cerr << " a last line cut short,";
+    if (log.foreign) std::cerr << " " << log.foreign << " record(s) of another configuration,";
+    if (log.malformed) std::cerr << " " << log.malformed << " malformed line(s),";
+    std::cerr << " none of it measured by this configuration\n";
+  }
+  done_ = std::move(log.done);
   return true;
 }
 
-void Driver::log(const nlohmann::ordered_json& j) {
+void Driver::log(nlohmann::ordered_json j) {
+  j["run"] = run_;
   log_ << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   log_.flush();
+  if (!log_ && io_error_.empty()) io_error_ = "cannot append to " + log_path_;
 }
 
 std::optional<std::vector<int>> Driver::measure(const std::vector<Combination>& combos, Diagnostics& diags,
@@ -212,6 +230,7 @@ std::optional<std::vector<int>> Driver::measure(const std::vector<Combination>& 
   std::vector<int> index(combos.size(), -1);
   std::vector<std::size_t> targets;
   for (std::size_t i = 0; i < combos.size(); ++i) {
+    if (interrupted()) return std::nullopt;
     const std::string label = combos[i].label();
     Diagnostics sd;
     const auto sig = s.signature(combos[i], sd);
@@ -242,18 +261,19 @@ std::optional<std::vector<int>> Driver::measure(const std::vector<Combination>& 
   for (std::size_t r : targets)
     for (std::size_t cam = rows[r].per_camera.size(); cam < cams.size() && !failed[r]; ++cam) {
       Row& row = rows[r];
+      if (interrupted()) return std::nullopt;
       if (!fresh)
-        if (const auto it = done_.find(key(row.combo.label(), cams[cam])); it != done_.end()) {
+        if (const auto it = done_.find(log_key(row.combo.label(), cams[cam])); it != done_.end()) {
           row.per_camera.push_back(it->second);
+          row.per_camera.back().crops = crops_of(row.combo.label(), cam);
           runs_done_ += it->second.rounds.size();
           continue;
         }
-      if (interrupted()) return std::nullopt;
       if (!copied && !s.model()) s.time_copy(), copied = true;
       progress(row.combo.label() + " (" + cams[cam] + ") round 1/" + std::to_string(rounds_));
       const auto t0 = std::chrono::steady_clock::now();
       Diagnostics md;  // the measurement's own: its warnings repeat for every combination
-      auto m = s.measure(row.combo, cam, fresh ? "" : 'c' + std::to_string(crop_id_++), md);
+      auto m = s.measure(row.combo, cam, fresh ? "" : crop_stem(row.combo.label(), cams[cam]), md);
       if (!m) {
         if (interrupted()) return std::nullopt;
         failures_[row.combo.label()] = first_error(md);
@@ -271,6 +291,7 @@ std::optional<std::vector<int>> Driver::measure(const std::vector<Combination>& 
   // The later rounds: the same combinations timed again in the same order, a copy before each.
   for (int k = 1; k < rounds_; ++k) {
     copied = false;
+    const int measured_before = measured_;
     for (std::size_t r : targets)
       for (std::size_t cam = 0; cam < rows[r].per_camera.size() && !failed[r]; ++cam) {
         Measurement& m = rows[r].per_camera[cam];
@@ -294,11 +315,20 @@ std::optional<std::vector<int>> Driver::measure(const std::vector<Combination>& 
         m.rounds.push_back(std::move(*round));
         m.summarise();
       }
-    if (!fresh && on_result_) on_result_();
+    if (!fresh && on_result_ && measured_ > measured_before) on_result_();
   }
   for (std::size_t i = 0; i < combos.size(); ++i)
     if (index[i] >= 0 && failed[static_cast<std::size_t>(index[i])]) index[i] = -1;
   return index;
+}
+
+std::vector<std::string> Driver::crops_of(const std::string& label, std::size_t camera) const {
+  const std::string stem = crop_stem(label, session_->cameras()[camera]);
+  const std::string dir = a_.out + "/crops/";
+  std::vector<std::string> names = {stem + "_out.png", "ref_" + std::to_string(camera) + ".png", stem + "_err.png"};
+  for (const auto& n : names)
+    if (!regular_file_problem(dir + n).empty()) return {};
+  return names;
 }
 
 void Driver::progress(const std::string& what) {
@@ -355,6 +385,7 @@ bool Driver::write(const std::vector<std::string>& swept, std::size_t planned, c
   in.highlight = highlight;
   in.summary = summary;
   in.budget_ms = budget;
+  spdlog::info("writing the report: {} row(s)", in.rows.size());
   return write_report(a_.out, in, diags);
 }
 

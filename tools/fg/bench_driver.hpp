@@ -21,6 +21,9 @@
 
 namespace fg::cli::bench {
 
+/// results.jsonl larger than this is refused on resuming (10000 measurements take some 40 MiB).
+inline constexpr std::uint64_t kMaxLogBytes = std::uint64_t{1} << 30;
+
 class Driver {
  public:
   Driver(const BenchArgs& a, const Registry& reg, std::string title, std::string sweep_text);
@@ -44,6 +47,8 @@ class Driver {
   const std::vector<Row>& rows() const { return rows_; }
   const std::vector<Row>& fresh_rows() const { return fresh_rows_; }
   const std::map<std::string, std::string>& failures() const { return failures_; }
+  /// Why results.jsonl could not be appended to; empty when every record was written.
+  const std::string& io_error() const { return io_error_; }
 
   /// Called after each run this process makes (not after those read back): to rewrite the report.
   void on_result(std::function<void()> f) { on_result_ = std::move(f); }
@@ -62,10 +67,14 @@ class Driver {
   std::string noise_note() const;
 
  private:
-  static std::string key(const std::string& label, const std::string& camera) { return label + "\n" + camera; }
   void progress(const std::string& what);
-  void log(const nlohmann::ordered_json& j);
-  bool load_log(const std::string& path);
+  /// The output folder: made, its run.txt compared and written, results.jsonl read back.
+  std::optional<int> open_out(Diagnostics& diags);
+  void log(nlohmann::ordered_json j);
+  bool load_log(Diagnostics& diags);
+  /// The crop files of a measurement read back (derived from its configuration, never from the
+  /// log); empty when they are not all there.
+  std::vector<std::string> crops_of(const std::string& label, std::size_t camera) const;
 
   const BenchArgs& a_;
   const Registry& reg_;
@@ -77,10 +86,11 @@ class Driver {
   std::map<std::string, std::string> failures_;
   std::vector<Row> rows_, fresh_rows_;
   std::ofstream log_;
+  std::string log_path_, run_;  // results.jsonl, and the digest of the run's identity its records carry
+  std::string io_error_;        // the first failure to append to the log
   std::size_t planned_runs_ = 0, runs_done_ = 0;
   int measured_ = 0;
   double seconds_ = 0;
-  int crop_id_ = 0;
   bool progress_shown_ = false;
   std::function<void()> on_result_;
 };

@@ -24,8 +24,6 @@ double mean_finite(const std::vector<double>& v) {
 }
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-double num_of(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
-double num_or(const nlohmann::json& j, const char* key) { return j.contains(key) ? num_of(j.at(key)) : NAN; }
 
 std::string fmt(double v, int decimals) {
   if (!std::isfinite(v)) return "";
@@ -252,39 +250,6 @@ nlohmann::ordered_json round_json(const Combination& c, const std::string& camer
   for (double x : r.pass_ms) ms.push_back(nlohmann::ordered_json(num(x)));
   return {{"record", "round"}, {"combination", c.label()}, {"camera", camera},
           {"round", index},    {"passes_ms", ms},          {"copy_ms", num(r.copy_ms)}};
-}
-
-bool from_json(const nlohmann::json& j, Combination& c, Measurement& m) {
-  try {
-    c = {};
-    m = {};
-    for (const auto& s : j.at("settings"))
-      c.settings.push_back({s.at("pass").get<std::string>(), s.at("param").get<std::string>(),
-                            s.at("value").get<std::string>()});
-    m.camera = j.at("camera").get<std::string>();
-    m.time = j.at("time").get<std::string>();
-    m.memory_bytes = j.at("memory_bytes").get<std::uint64_t>();
-    for (const auto& p : j.at("passes"))
-      m.passes.push_back({p.at("pass").get<std::string>(), p.at("type").get<std::string>()});
-    for (const auto& r : j.at("rounds")) {
-      Round round;
-      for (const auto& x : r.at("passes_ms")) round.pass_ms.push_back(num_of(x));
-      round.copy_ms = num_of(r.at("copy_ms"));
-      if (round.pass_ms.size() != m.passes.size()) return false;
-      m.rounds.push_back(std::move(round));
-    }
-    for (const auto& s : j.at("scores"))
-      m.scores.push_back({s.at("reference").get<std::string>(), s.at("resource").get<std::string>(),
-                          num_of(s.at("psnr_db")), num_of(s.at("ssim")), num_of(s.at("flip")),
-                          num_of(s.at("temporal_error")), num_of(s.at("pixel_share")), num_or(s, "coverage"),
-                          num_or(s, "covered_psnr_db"), num_or(s, "covered_flip")});
-    m.crops = j.at("crops").get<std::vector<std::string>>();
-    if (m.rounds.empty()) return false;
-    m.summarise();
-    return true;
-  } catch (const nlohmann::json::exception&) {
-    return false;
-  }
 }
 
 namespace {

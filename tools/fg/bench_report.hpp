@@ -55,8 +55,6 @@ std::pair<std::size_t, std::size_t> differences_within(const std::vector<Row>& r
 nlohmann::ordered_json to_json(const Combination& c, const Measurement& m);
 /// One more round of a measurement, as results.jsonl holds it.
 nlohmann::ordered_json round_json(const Combination& c, const std::string& camera, std::size_t index, const Round& r);
-/// Reads back what to_json wrote; false when malformed.
-bool from_json(const nlohmann::json& j, Combination& c, Measurement& m);
 
 struct ReportInput {
   std::string title;    ///< "fg bench" or "fg tune"

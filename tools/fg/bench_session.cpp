@@ -13,6 +13,7 @@
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/plan.hpp"
+#include "framegraph/core/read.hpp"
 #include "framegraph/cost/gpu_model.hpp"
 #include "framegraph/registry/params.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
@@ -27,6 +28,7 @@
 #include "framegraph/yaml/loader.hpp"
 #include "framegraph/registry/roles.hpp"
 #include "framegraph/truth/bench_util.hpp"
+#include "tools/fg/bench_log.hpp"
 #include "tools/fg/bench_stats.hpp"
 #include "tools/fg/commands.hpp"
 #include "tools/fg/detail/bench_camera.hpp"
@@ -81,56 +83,6 @@ bool parse_reference_arg(const std::string& text, std::vector<ReferenceSpec>& ou
   return false;
 }
 
-void Measurement::summarise() {
-  const std::size_t n = passes.size();
-  std::vector<double> frames, copies;
-  for (const auto& r : rounds) {
-    double sum = 0;
-    for (std::size_t i = 0; i < n && i < r.pass_ms.size(); ++i) sum += r.pass_ms[i];
-    frames.push_back(sum);
-    copies.push_back(r.copy_ms);
-  }
-  copy_ms = median_of(copies);
-  frame_ms = median_of(frames);
-  const Interval fi = median_interval(frames);
-  frame_lo = fi.lo;
-  frame_hi = fi.hi;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<double> v;
-    for (const auto& r : rounds)
-      if (i < r.pass_ms.size()) v.push_back(r.pass_ms[i]);
-    auto& p = passes[i];
-    p.ms = median_of(v);
-    const Interval pi = median_interval(v);
-    p.lo = pi.lo;
-    p.hi = pi.hi;
-    p.copy_ratio = copy_ms > 0 ? p.ms / copy_ms : NAN;
-  }
-}
-
-namespace {
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
-std::string hex(std::uint64_t v) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
-
-std::string file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-}  // namespace
-
 Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool& usage) : reg_(reg), o_(o) {
   usage = false;
   if (!check_options(diags, usage) || !load_graph(diags, usage)) return;
@@ -166,8 +118,7 @@ Session::Session(const Options& o, const Registry& reg, Diagnostics& diags, bool
   if (has_composite_ && !normal_.empty())
     notes_.push_back("the output is scored where the composite adds no reflection (roughness >= " +
                      std::to_string(fade_end_).substr(0, 4) + "): the references have no screen-space reflections");
-  if (!build_reference_graph(diags)) return;
-  make_identity();
+  if (!build_reference_graph(diags) || !make_identity(*sc, diags)) return;
   ok_ = open_device(diags);
 }
 
@@ -306,9 +257,55 @@ bool Session::load_cameras(const scene::Scene& sc, Diagnostics& diags, bool& usa
   return true;
 }
 
-void Session::make_identity() {
+namespace {
+
+// The scene as loaded (after its options): what the glTF file, its buffers and its images come
+// to, so an edit to any of them is another scene, whatever its path.
+std::string scene_digest(const scene::Scene& sc) {
+  Digest d;
+  auto add_f = [&](const float* f, std::size_t n) { d.add(f, n * sizeof(float)); };
+  auto add_n = [&](std::uint64_t n) { d.add(&n, sizeof n); };
+  add_n(sc.meshes.size());
+  for (const auto& m : sc.meshes) {
+    add_n(m.vertices.size());
+    for (const auto& v : m.vertices) add_f(&v.position.x, 3), add_f(&v.normal.x, 3), add_f(&v.uv.x, 2);
+    add_n(m.indices.size());
+    d.add(m.indices.data(), m.indices.size() * sizeof(std::uint32_t));
+    add_n(static_cast<std::uint64_t>(m.material));
+  }
+  add_n(sc.materials.size());
+  for (const auto& m : sc.materials) {
+    add_f(&m.base_color.x, 4), add_f(&m.roughness, 1), add_f(&m.metalness, 1);
+    add_n(static_cast<std::uint64_t>(m.base_color_texture)), add_n(static_cast<std::uint64_t>(m.metal_rough_texture));
+  }
+  add_n(sc.textures.size());
+  for (const auto& t : sc.textures) {
+    add_n(t.width), add_n(t.height);
+    d.add(t.rgba8.data(), t.rgba8.size());
+  }
+  add_n(sc.objects.size());
+  for (const auto& o : sc.objects) {
+    add_n(static_cast<std::uint64_t>(o.mesh));
+    add_f(&o.transform[0][0], 16);
+    add_n(static_cast<std::uint64_t>(o.motion.kind));
+    add_f(&o.motion.axis.x, 3), add_f(&o.motion.angular_speed, 1), add_f(&o.motion.amplitude.x, 3);
+    add_f(&o.motion.angular_frequency, 1), add_f(&o.motion.phase, 1);
+  }
+  add_f(&sc.sun_direction.x, 3);
+  add_f(&sc.camera_home.eye.x, 3), add_f(&sc.camera_home.target.x, 3);
+  for (const auto& [name, home] : sc.views) d.add(name), add_f(&home.eye.x, 3), add_f(&home.target.x, 3);
+  if (sc.mirror_plane) add_f(&sc.mirror_plane->x, 4);
+  return d.hex();
+}
+
+}  // namespace
+
+bool Session::make_identity(const scene::Scene& sc, Diagnostics& diags) {
+  const yaml::LoadLimits lo;
+  const auto graph_text = read_bounded(o_.graph_path, {lo.max_file_bytes, "pipeline file", ""}, diags);
+  if (!graph_text) return false;
   std::ostringstream id;
-  id << "graph " << hex(fnv1a(file_text(o_.graph_path))) << "\nscene " << o_.scene;
+  id << "graph " << digest(*graph_text) << "\nscene " << o_.scene << " content " << scene_digest(sc);
   for (const auto& x : o_.scene_options) id << " " << x;
   for (const auto& x : o_.sets) id << "\nset " << x;
   id << "\nsize " << size_.width << "x" << size_.height << "\noutput " << output_;
@@ -319,7 +316,7 @@ void Session::make_identity() {
   id << "\nframes " << o_.frames << " warmup " << o_.warmup << "\ntime " << time_name() << "\nreferences";
   for (const auto& r : refs_) id << " " << r.name();
   identity_ = id.str();
-
+  return true;
 }
 
 bool Session::open_device(Diagnostics& diags) {
@@ -449,7 +446,7 @@ const io::Image* Session::reference(const ReferenceSpec& spec, std::size_t camer
                                     Diagnostics& diags) {
   const std::string key = ref_key(spec, camera, frame);
   if (auto it = cache_.find(key); it != cache_.end()) return &it->second;
-  const std::string file = o_.cache_dir.empty() ? "" : o_.cache_dir + "/" + hex(fnv1a(key)) + ".exr";
+  const std::string file = o_.cache_dir.empty() ? "" : o_.cache_dir + "/" + digest(key) + ".exr";
   std::error_code ec;
   if (!file.empty() && std::filesystem::is_regular_file(file, ec)) {
     Diagnostics scratch;

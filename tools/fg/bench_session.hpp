@@ -224,7 +224,7 @@ class Session {
   void find_roles();
   bool check_references(const scene::Scene& sc, bool is_auto, Diagnostics& diags);
   bool load_cameras(const scene::Scene& sc, Diagnostics& diags, bool& usage);
-  void make_identity();
+  bool make_identity(const scene::Scene& sc, Diagnostics& diags);
   bool open_device(Diagnostics& diags);
   bool build_reference_graph(Diagnostics& diags);
   void choose_crop(const io::Image& err, std::size_t camera);

@@ -1,6 +1,7 @@
 // `fg bench`: the speed/accuracy trade of swept params on the user's graph and scene, each
 // combination timed (measured in interleaved rounds, or modelled) and scored against the ground
 // truths; resumable.
+#include <algorithm>
 #include <iostream>
 #include <set>
 
@@ -46,21 +47,21 @@ int run_bench(const BenchArgs& args, const Registry& reg, int argc, char** argv)
     std::cerr << diags.format();
     return kExitUsage;
   }
+  // Counted, not built, and refused before any folder or device is touched.
   const std::size_t count = bench::count_combinations(axes, args.one_at_a_time);
-  if (count > 10000) {
+  const std::size_t cameras = std::max<std::size_t>(1, args.cameras.size());
+  if (count > bench::kMaxMeasurements / cameras) {
     std::cerr << "fg: the sweep makes " << (count == SIZE_MAX ? std::string("more than 2^64") : std::to_string(count))
-              << " combinations, more than 10000; sweep fewer values or use --one-at-a-time\n";
+              << " combinations";
+    if (cameras > 1) std::cerr << " x " << cameras << " camera paths";
+    std::cerr << ", more than " << bench::kMaxMeasurements
+              << " measurements; sweep fewer values or use --one-at-a-time\n";
     return kExitUsage;
   }
   bench::Driver d(args, reg, "fg bench", sweep_text);
   if (auto rc = d.open(diags)) return *rc;
   auto& s = d.session();
   const auto combos = bench::combinations(axes, args.one_at_a_time);
-  if (combos.size() * s.cameras().size() > 10000) {
-    std::cerr << "fg: " << combos.size() << " combinations x " << s.cameras().size()
-              << " camera path(s) is more than 10000 measurements; sweep fewer values or use --one-at-a-time\n";
-    return kExitUsage;
-  }
   d.plan(combos.size());
   const std::string command = bench::join_command(argc, argv);
   const auto swept = bench::swept_passes(axes);
@@ -69,6 +70,11 @@ int run_bench(const BenchArgs& args, const Registry& reg, int argc, char** argv)
     d.write(swept, combos.size(), command, wd);
   });
   const auto result = d.measure(combos, diags);
+  if (!d.io_error().empty()) {
+    d.end_progress();
+    std::cerr << "fg: " << d.io_error() << "\n";
+    return kExitInvalid;
+  }
   Diagnostics wd;
   if (!d.write(swept, combos.size(), command, wd)) {
     d.end_progress();

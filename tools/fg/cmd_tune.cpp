@@ -1,6 +1,7 @@
 // `fg tune`: the least-error settings of the graph's quality knobs whose frame fits a GPU time
 // budget, by coordinate descent over the knobs, each knob's values measured together in
 // interleaved rounds; writes tuned.yaml and the report. Exit 3 when the budget is not met.
+#include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -11,10 +12,12 @@
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/plan.hpp"
+#include "framegraph/core/read.hpp"
 #include "framegraph/io/file.hpp"
 #include "framegraph/registry/params.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "tools/fg/bench_driver.hpp"
+#include "tools/fg/bench_tuned_yaml.hpp"
 #include "tools/fg/commands.hpp"
 #include "tools/fg/sweep.hpp"
 
@@ -31,14 +34,15 @@ std::string fmt_ms(double ms) {
   return buf;
 }
 
-// The tuned graph: the source file's YAML with the chosen params set, a comment on each.
-std::optional<std::string> tuned_yaml(
-    const std::string& path,
-    const std::map<std::string, std::map<std::string, std::pair<std::string, std::string>>>& changes,
-    const std::vector<std::string>& header, Diagnostics& diags) {
+// The tuned graph re-emitted from the source's YAML tree, the chosen params set with a comment
+// on each: for layouts bench::tuned_yaml cannot edit in place (the source's comments are lost).
+std::optional<std::string> emitted_yaml(const std::string& path, const bench::ParamChanges& changes,
+                                        const std::vector<std::string>& header, Diagnostics& diags) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    const auto text = read_bounded(path, {yaml::LoadLimits{}.max_file_bytes, "pipeline file", ""}, diags);
+    if (!text) return std::nullopt;
+    root = YAML::Load(*text);
   } catch (const YAML::Exception& e) {
     diags.error({path, 0, 0}, std::string("cannot re-read the graph: ") + e.what(), "");
     return std::nullopt;
@@ -312,9 +316,9 @@ std::optional<int> judge(const Row& chosen, double budget, bench::Driver& d, Dia
   return std::nullopt;
 }
 
-// Per pass, per param: the chosen value and the comment tuned.yaml gives it (its cost and error).
-using ParamChanges = std::map<std::string, std::map<std::string, std::pair<std::string, std::string>>>;
+using bench::ParamChanges;
 
+// Per pass, per param: the chosen value and the comment tuned.yaml gives it (its cost and error).
 ParamChanges tuned_changes(const Row& chosen, const Row& base, const GraphDesc& g, const Registry& reg) {
   ParamChanges changes;
   char buf[640];
@@ -328,22 +332,15 @@ ParamChanges tuned_changes(const Row& chosen, const Row& base, const GraphDesc& 
   return changes;
 }
 
-// Writes tuned.yaml only once it loads back: written beside it first, checked, then renamed.
-bool write_tuned(const std::string& yaml_text, const std::string& out, const std::string& tuned_path,
-                 const Registry& reg) {
+// Writes tuned.yaml only once it loads back: checked in memory, then written atomically.
+bool write_tuned(const std::string& yaml_text, const std::string& tuned_path, const Registry& reg) {
   Diagnostics check;
-  const std::string tmp = out + "/.tuned.check.yaml";
-  if (!io::write_text_file(tmp, yaml_text, check) || !yaml::load_graph_file(tmp, reg, check)) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
+  if (!yaml::load_graph_string(yaml_text, tuned_path, reg, check)) {
     std::cerr << check.format() << "fg: the tuned graph does not load back; nothing was written\n";
     return false;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, tuned_path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    std::cerr << "fg: cannot write " << tuned_path << ": " << ec.message() << "\n";
+  if (!io::write_text_file(tuned_path, yaml_text, check)) {
+    std::cerr << check.format();
     return false;
   }
   return true;
@@ -353,7 +350,7 @@ bool write_tuned(const std::string& yaml_text, const std::string& out, const std
 
 int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
   if (!(args.budget_ms > 0) || !std::isfinite(args.budget_ms)) {
-    std::cerr << "fg: --budget-ms takes a positive number of milliseconds\n";
+    std::cerr << "fg: --budget-ms takes a positive, finite number of milliseconds, got " << args.budget_ms << "\n";
     return kExitUsage;
   }
   Diagnostics diags;
@@ -402,6 +399,11 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
     return kExitInvalid;
   }
   if (!descend(measured, axes, current, d, args.rounds, budget)) return bench::finish_interrupted(d, args.out);
+  if (!d.io_error().empty()) {
+    d.end_progress();
+    std::cerr << "fg: " << d.io_error() << "\n";
+    return kExitInvalid;
+  }
   // The choice: the best of everything measured.
   std::size_t choice = 0;
   for (std::size_t i = 1; i < d.rows().size(); ++i)
@@ -425,13 +427,18 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
       "Tuned by fg tune for a budget of " + fmt_ms(budget) + " ms per frame on " + s.device_name() + ",",
       "scene " + args.scene + ", " + std::to_string(s.size().width) + "x" + std::to_string(s.size().height) +
           ", from " + args.graph + ". " + summary.front()};
-  auto yaml_text = tuned_yaml(args.graph, changes, header, diags);
+  Diagnostics td;
+  auto yaml_text = bench::tuned_yaml(args.graph, changes, header, reg, td);
+  if (!yaml_text) {
+    spdlog::warn("{}the tuned graph is re-emitted without the source's comments", td.format());
+    yaml_text = emitted_yaml(args.graph, changes, header, diags);
+  }
   if (!yaml_text) {
     std::cerr << diags.format();
     return kExitInvalid;
   }
   const std::string tuned_path = args.out + "/tuned.yaml";
-  if (!write_tuned(*yaml_text, args.out, tuned_path, reg)) return kExitInvalid;
+  if (!write_tuned(*yaml_text, tuned_path, reg)) return kExitInvalid;
   Diagnostics wd;
   if (!d.write(swept, d.rows().size(), command, wd, chosen.combo.label(), summary, budget)) {
     std::cerr << wd.format();

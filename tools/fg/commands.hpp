@@ -89,6 +89,7 @@ struct BenchArgs {
   std::vector<std::string> sets;        ///< `pass.param=value` applied to the graph as written
   std::string out = "bench";
   bool fresh = false;  ///< discard the results in `out` instead of resuming them
+  bool force = false;  ///< write into an `out` that holds files fg did not write (only fg's are replaced)
   int repeat = 3;      ///< measured time: rounds, each graph built and timed once per round, interleaved
   std::string time = "measured";  ///< measured (timestamps on this device) or model (the cost model)
   std::string gpu = "navi21";     ///< the GPU model for --time model

@@ -158,6 +158,8 @@ void add_bench_options(CLI::App* c, fg::cli::BenchArgs& b) {
   c->add_option("--out", b.out, "directory for the results, plots, report and cached references")
       ->capture_default_str();
   c->add_flag("--fresh", b.fresh, "discard the results already in --out instead of resuming them");
+  c->add_flag("--force", b.force,
+              "write into an --out that is not empty and was not made by fg (only the files fg writes are replaced)");
   c->add_option("--repeat", b.repeat,
                 "measured time: rounds, 1..20; each graph is built and timed once per round, the rounds "
                 "interleaved across the combinations (A B C A B C ...), and a pass's time is the median over the "
@@ -203,9 +205,8 @@ CLI::App* add_tune_command(CLI::App& app, CommandLine& args) {
       "writes tuned.yaml and report.html (exit 3 when the budget is not met)");
   add_bench_options(tune_cmd, tune);
   add_plugin_options(tune_cmd, args);
-  tune_cmd->add_option("--budget-ms", tune.budget_ms, "frame time budget, GPU milliseconds on this device")
-      ->required()
-      ->check(CLI::PositiveNumber);
+  tune_cmd->add_option("--budget-ms", tune.budget_ms, "frame time budget, GPU milliseconds on this device, > 0")
+      ->required();  // fg tune says what it takes (CLI::PositiveNumber's message prints a 309-digit range)
   tune_cmd->add_option("--knob", tune.knobs, "tune only this PASS.PARAM (repeatable; default every quality knob)");
   tune_cmd->add_option("--rounds", tune.rounds, "coordinate-descent rounds at most, 1..10")
       ->check(CLI::Range(1, 10))

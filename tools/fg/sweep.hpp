@@ -29,6 +29,9 @@ std::string current_value(const GraphDesc& g, const Registry& reg, const std::st
 /// quality knobs over its own sweep), appended to `out`. False with an error in `diags`.
 bool parse_sweep(const std::string& text, const GraphDesc& g, const Registry& reg, std::vector<Axis>& out,
                  Diagnostics& diags);
+/// The most measurements (combinations x camera paths) one run makes.
+inline constexpr std::size_t kMaxMeasurements = 10000;
+
 /// How many combinations `combinations` would make, counted without making them (saturating at
 /// SIZE_MAX).
 std::size_t count_combinations(const std::vector<Axis>& axes, bool one_at_a_time);
