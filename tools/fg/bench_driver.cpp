@@ -56,6 +56,14 @@ std::string first_error(const Diagnostics& d) {
 
 int stop_signal() { return g_signal.load(); }
 
+std::string unknown_type_hint(const Diagnostics& d) {
+  for (const auto& item : d.items())
+    if (item.severity == Severity::error && item.message.find("has unknown type") != std::string::npos)
+      return "fg: a type the graph names is not built in: if a plugin provides it, load it with --plugin LIB.so "
+             "(or --allow-plugins to load the graph's own plugins: list)\n";
+  return "";
+}
+
 std::string join_command(int argc, char** argv) {
   std::string s;
   for (int i = 0; i < argc; ++i) {

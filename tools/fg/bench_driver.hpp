@@ -99,6 +99,8 @@ class Driver {
 int stop_signal();
 /// Exit status and message for an interrupted run: 130 (SIGINT) or 143 (SIGTERM).
 int finish_interrupted(Driver& d, const std::string& out);
+/// A line saying to pass --plugin when `d` has a graph's unknown type; empty otherwise.
+std::string unknown_type_hint(const Diagnostics& d);
 /// The command line as one string, arguments with spaces quoted.
 std::string join_command(int argc, char** argv);
 

@@ -17,7 +17,8 @@ int run_bench(const BenchArgs& args, const Registry& reg, int argc, char** argv)
   // The sweeps are checked against the graph before any device work or any file is written.
   auto graph = yaml::load_graph_file(args.graph, reg, diags);
   if (!graph) {
-    std::cerr << diags.format() << args.graph << ": " << diags.error_count() << " error(s)\n";
+    std::cerr << diags.format() << args.graph << ": " << diags.error_count() << " error(s)\n"
+              << bench::unknown_type_hint(diags);
     return kExitInvalid;
   }
   bool usage = false;

@@ -357,7 +357,8 @@ int run_tune(const TuneArgs& args, const Registry& reg, int argc, char** argv) {
   // The knobs are checked against the graph before any device work or any file is written.
   auto loaded = yaml::load_graph_file(args.graph, reg, diags);
   if (!loaded) {
-    std::cerr << diags.format() << args.graph << ": " << diags.error_count() << " error(s)\n";
+    std::cerr << diags.format() << args.graph << ": " << diags.error_count() << " error(s)\n"
+              << bench::unknown_type_hint(diags);
     return kExitInvalid;
   }
   GraphDesc g = *loaded;

@@ -1,12 +1,30 @@
 #include "tools/fg/sweep.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <regex>
 #include <limits>
 #include <set>
 
 #include "framegraph/registry/params.hpp"
 
 namespace fg::cli::bench {
+namespace {
+
+// Why `v`, written as a number, is not one a param can take (it overflows a double, as 1e999
+// does, which YAML would then read as a string); empty when it is no number or a finite one.
+std::string number_problem(const std::string& v) {
+  static const std::regex kNumber(R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)");
+  if (!std::regex_match(v, kNumber)) return "";
+  errno = 0;
+  const double x = std::strtod(v.c_str(), nullptr);
+  if (errno == ERANGE && std::isinf(x)) return v + " is beyond the range of a double (about 1.8e308)";
+  return "";
+}
+
+}  // namespace
 
 std::vector<std::string> split_values(const std::string& s) {
   std::vector<std::string> out;
@@ -85,6 +103,10 @@ bool parse_sweep(const std::string& text, const GraphDesc& g, const Registry& re
     for (const auto& v : axis.values) {
       if (v.empty()) {
         diags.error({}, "--sweep " + text + " has an empty value", "separate values with single commas");
+        return false;
+      }
+      if (const std::string why = number_problem(v); !why.empty()) {
+        diags.error({}, "--sweep " + text + ": " + why, "use a finite number within the param's range");
         return false;
       }
       if (!distinct.insert(v).second) {
