@@ -398,6 +398,7 @@ TEST(FgTune, GenerousTightAndImpossibleBudgets) {
   EXPECT_NE(log.find("Meets the budget"), std::string::npos) << log;
   const std::string first = read_text(out + "/tuned.yaml");
   auto doc = results(out);
+  ASSERT_EQ(doc["time"], "model navi21") << "the choices below compare times: only modelled ones, never measured";
   ASSERT_GE(doc["results"].size(), 5u) << "the graph as written and every knob value" << doc.dump(1);
   const std::string generous = doc["chosen"];
   double least = INFINITY;
@@ -482,6 +483,8 @@ TEST(FgBench, TakesSetAndPlugins) {
   EXPECT_EQ(doc["results"][0]["same_graph_as"], nlohmann::json::array({"taa.blend=0.3"}));
   EXPECT_EQ(sh(kFg + " bench " + kGraphs + "taa_only.yaml --set taa.nope=1 --out " + out + "_bad", &log), 1) << log;
   EXPECT_NE(log.find("nope"), std::string::npos) << log;
+  fresh_dir("fg_bench_set_bad");
+  fresh_dir("fg_bench_set_plugin");  // a folder an earlier build left is another configuration
   const std::string plugin = std::string(FG_BINARY_DIR) + "/plugins/fg_example_tonemap_reinhard.so";
   EXPECT_EQ(sh(kFg + " bench " + kGraphs + "taa_only.yaml --plugin " + plugin +
                    " --size 64x36 --frames 4 --camera static --time model --out " + out + "_plugin",

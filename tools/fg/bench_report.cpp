@@ -9,11 +9,15 @@
 #include <set>
 #include <sstream>
 
+#include "framegraph/core/read.hpp"
 #include "framegraph/io/file.hpp"
 #include "framegraph/truth/plot.hpp"
 
 namespace fg::cli::bench {
 namespace {
+
+// A plot or crop larger than this is not inlined (fg's own are a few KiB).
+constexpr std::uint64_t kMaxInlinedBytes = std::uint64_t{64} << 20;
 
 double mean_finite(const std::vector<double>& v) {
   double s = 0;
@@ -75,10 +79,10 @@ std::string base64(const std::string& bytes) {
 
 // An <img> with the PNG at `path` inlined; empty when the file cannot be read.
 std::string inline_png(const std::string& path, const std::string& alt, const std::string& cls = "") {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "";
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.empty()) return "";
+  Diagnostics scratch;  // a missing crop or plot is left out of the report, not an error
+  const auto read = read_bounded(path, {kMaxInlinedBytes, "PNG to inline", ""}, scratch);
+  if (!read || read->empty()) return "";
+  const std::string& bytes = *read;
   return "<img" + (cls.empty() ? std::string() : " class=\"" + cls + "\"") + " alt=\"" + html_escape(alt) +
          "\" title=\"" + html_escape(alt) + "\" src=\"data:image/png;base64," + base64(bytes) + "\">";
 }
@@ -348,9 +352,15 @@ struct PlotFile {
 };
 
 // The whole frame, then each swept pass; x its GPU ms (with its interval), y the error fg tune minimises.
-std::vector<PlotFile> write_plots(const std::string& dir, const ReportInput& in, const std::vector<const Row*>& rows) {
+std::optional<std::vector<PlotFile>> write_plots(const std::string& dir, const ReportInput& in,
+                                                const std::vector<const Row*>& rows, Diagnostics& diags) {
   std::error_code ec;
   std::filesystem::create_directories(dir + "/plots", ec);
+  if (ec || !std::filesystem::is_directory(dir + "/plots")) {
+    diags.error({dir + "/plots", 0, 0}, "cannot make the plots folder" + (ec ? ": " + ec.message() : std::string()),
+                "move what is there away, or pick another --out");
+    return std::nullopt;
+  }
   std::vector<PlotFile> plots;
   std::vector<std::string> subjects{""};
   for (const auto& p : in.swept_passes) subjects.push_back(p);
@@ -375,6 +385,10 @@ std::vector<PlotFile> write_plots(const std::string& dir, const ReportInput& in,
     if (subject.empty() && in.budget_ms) axes.budget = *in.budget_ms;
     const std::string file = "plots/" + (subject.empty() ? std::string("frame") : "pass_" + file_stem(subject)) + ".png";
     fg::bench::scatter_plot(dir + "/" + file, pts, axes);
+    if (const std::string why = regular_file_problem(dir + "/" + file); !why.empty()) {
+      diags.error({dir + "/" + file, 0, 0}, "cannot write the plot: " + why, "move what is there away");
+      return std::nullopt;
+    }
     plots.push_back({file, subject.empty() ? "Whole frame" : "Pass " + subject});
   }
   return plots;
@@ -492,8 +506,8 @@ bool write_report(const std::string& dir, const ReportInput& in, Diagnostics& di
   if (!io::write_text_file(dir + "/results.csv", results_csv(in, rows), diags) ||
       !io::write_text_file(dir + "/results.json", results_json(in, rows, front), diags))
     return false;
-  const auto plots = write_plots(dir, in, rows);
-  return io::write_text_file(dir + "/report.html", report_html(in, rows, plots, front, dir), diags);
+  const auto plots = write_plots(dir, in, rows, diags);
+  return plots && io::write_text_file(dir + "/report.html", report_html(in, rows, *plots, front, dir), diags);
 }
 
 }  // namespace fg::cli::bench
