@@ -11,7 +11,7 @@ seconds="${2:-45}"
 artifacts="$build/fuzz-artifacts"
 mkdir -p "$artifacts"
 status=0
-for target in graph gltf image compare; do
+for target in graph gltf image compare bench_log; do
   bin="$build/tests/fuzz/fg_fuzz_$target"
   work="$build/fuzz-corpus/$target"
   mkdir -p "$work"

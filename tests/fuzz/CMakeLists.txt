@@ -1,19 +1,23 @@
 # Fuzz targets (tests/fuzz/fuzz_*.cpp). Each builds as a replay program that runs its seed corpus
 # and kept crash inputs once (a unit test in every build), and, with FG_FUZZ (clang), as a
 # libFuzzer binary that tools/fuzz.sh runs for a bounded time under the sanitizers.
-set(FG_FUZZ_TARGETS graph gltf image compare)
+set(FG_FUZZ_TARGETS graph gltf image compare bench_log)
 set(FG_FUZZ_LIBS_graph fg_passes fg_yaml fg_core)
 set(FG_FUZZ_LIBS_gltf fg_scene)
 set(FG_FUZZ_LIBS_image fg_io)
 set(FG_FUZZ_LIBS_compare fg_metrics fg_io)
+# fg bench's results.jsonl reader: its one source, and the headers it includes.
+set(FG_FUZZ_LIBS_bench_log fg_truth fg_scene fg_io fg_registry nlohmann_json::nlohmann_json)
+set(FG_FUZZ_SOURCES_bench_log ${PROJECT_SOURCE_DIR}/tools/fg/bench_log.cpp)
 # Seeds: inputs from the tree that exercise each target (tools/fuzz.sh adds installed test models).
 set(FG_FUZZ_SEEDS_graph ${PROJECT_SOURCE_DIR}/graphs ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/graph)
 set(FG_FUZZ_SEEDS_gltf ${PROJECT_SOURCE_DIR}/tests/data/gltf)
 set(FG_FUZZ_SEEDS_image ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/image)
 set(FG_FUZZ_SEEDS_compare ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/compare)
+set(FG_FUZZ_SEEDS_bench_log ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/bench_log)
 
 foreach(t ${FG_FUZZ_TARGETS})
-  add_executable(fg_fuzz_${t}_replay fuzz_${t}.cpp replay_main.cpp)
+  add_executable(fg_fuzz_${t}_replay fuzz_${t}.cpp replay_main.cpp ${FG_FUZZ_SOURCES_${t}})
   target_include_directories(fg_fuzz_${t}_replay PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fg_fuzz_${t}_replay PRIVATE ${FG_FUZZ_LIBS_${t}})
   target_compile_options(fg_fuzz_${t}_replay PRIVATE ${FG_WARNINGS})
@@ -21,7 +25,7 @@ foreach(t ${FG_FUZZ_TARGETS})
            COMMAND fg_fuzz_${t}_replay ${FG_FUZZ_SEEDS_${t}} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
   set_tests_properties(fuzz.${t}.SeedsAndKeptCrashesReplayClean PROPERTIES LABELS unit)
   if(FG_FUZZ)
-    add_executable(fg_fuzz_${t} fuzz_${t}.cpp)
+    add_executable(fg_fuzz_${t} fuzz_${t}.cpp ${FG_FUZZ_SOURCES_${t}})
     target_include_directories(fg_fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(fg_fuzz_${t} PRIVATE ${FG_FUZZ_LIBS_${t}})
     target_link_options(fg_fuzz_${t} PRIVATE -fsanitize=fuzzer)

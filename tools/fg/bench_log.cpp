@@ -78,6 +78,16 @@ bool accept(const std::string_view line, const std::string& run, ResultsLog& log
 
 }  // namespace
 
+std::string Combination::label() const {
+  if (settings.empty()) return "as written";
+  std::string s;
+  for (const auto& x : settings) {
+    if (!s.empty()) s += ' ';
+    s += x.text();
+  }
+  return s;
+}
+
 void Digest::add(const void* bytes, std::size_t n) {
   const auto* p = static_cast<const unsigned char*>(bytes);
   for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ p[i]) * 1099511628211ull;

@@ -35,16 +35,6 @@
 
 namespace fg::cli::bench {
 
-std::string Combination::label() const {
-  if (settings.empty()) return "as written";
-  std::string s;
-  for (const auto& x : settings) {
-    if (!s.empty()) s += ' ';
-    s += x.text();
-  }
-  return s;
-}
-
 std::string ReferenceSpec::name() const {
   switch (kind) {
     case Kind::ssaa:
