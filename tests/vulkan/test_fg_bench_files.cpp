@@ -262,6 +262,36 @@ TEST(FgBenchFiles, AResumeReplaysOnceAndWritesTheReportOnce) {
   EXPECT_EQ(log_lines(out).size(), 301u) << "nothing measured again";
 }
 
+// SIGTERM once the replay has begun: exit 143, the log and the report still whole.
+TEST(FgBenchFiles, ASignalDuringTheReplayExitsWithValidFiles) {
+  const std::string out = fresh_dir("replay_signal");
+  std::string log;
+  ASSERT_EQ(sh(bench() + "--out " + out, &log), 0) << log;
+  const auto seed = log_lines(out);
+  ASSERT_EQ(seed.size(), 1u);
+  std::string values, text = seed[0].dump() + "\n";
+  for (int i = 0; i < 900; ++i) {
+    const std::string v = std::to_string(0.0105 + 0.001 * i).substr(0, 6);
+    values += (i ? "," : "") + v;
+    auto j = seed[0];
+    j["combination"] = "taa.blend=" + v;
+    j["settings"] = {{{"pass", "taa"}, {"param", "blend"}, {"value", v}}};
+    text += j.dump() + "\n";
+  }
+  write_text(out + "/results.jsonl", text);
+  // One more value than the log holds: the run cannot end before it is measured.
+  const std::string cmd = bench() + "--sweep taa.blend=" + values + ",0.95 --out " + out;
+  const std::string progress = ::testing::TempDir() + "fg_bench_files_replay_signal.err";
+  const int rc = sh(cmd + " 2> " + progress + " & pid=$!; for i in $(seq 600); do grep -q resuming " + progress +
+                        " 2>/dev/null && break; sleep 0.01; done; kill -TERM $pid; wait $pid",
+                    &log);
+  EXPECT_EQ(rc, 143) << read_text(progress).substr(0, 2000);
+  EXPECT_NE(read_text(progress).find("interrupted"), std::string::npos) << read_text(progress).substr(0, 2000);
+  EXPECT_EQ(read_text(out + "/results.jsonl"), text) << "the log is left as it was";
+  const auto doc = nlohmann::json::parse(read_text(out + "/results.json"), nullptr, false);
+  EXPECT_FALSE(doc.is_discarded()) << "the report is whole";
+}
+
 TEST(FgBenchFiles, BadValuesGetClearMessages) {
   const std::string out = fresh_dir("messages");
   std::string log;

@@ -82,7 +82,7 @@ int run_bench(const BenchArgs& args, const Registry& reg, int argc, char** argv)
     std::cerr << wd.format();
     return kExitInvalid;
   }
-  if (!result) return bench::finish_interrupted(d, args.out);
+  if (!result || d.interrupted()) return bench::finish_interrupted(d, args.out);
   d.end_progress();
   for (std::size_t i = 0; i < combos.size(); ++i)
     if ((*result)[i] < 0) {
