@@ -3,8 +3,8 @@
 // wrong kind, a results.jsonl cut short, crafted or another configuration's, a scene edited
 // between runs, grids too large to run, a long resume, and the messages for bad values.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdlib>
@@ -214,8 +214,8 @@ TEST(FgBenchFiles, GridsAreCountedAndRefusedBeforeAnythingIsTouched) {
   std::string log;
   // Four sweeps of 60 values: 13 million combinations.
   EXPECT_EQ(sh(kFg + " bench " + kGraphs + "taa_only.yaml --sweep taa.blend=" + values(0.01, 0.01) +
-                   " --sweep taa.history_sharpness=" + values(0, 0.01) + " --sweep taa.motion_blend=" + values(0, 0.01) +
-                   " --sweep taa.variance_gamma=" + values(0.25, 0.05) + " --out " + out,
+                   " --sweep taa.history_sharpness=" + values(0, 0.01) + " --sweep taa.motion_blend=" +
+                   values(0, 0.01) + " --sweep taa.variance_gamma=" + values(0.25, 0.05) + " --out " + out,
                &log),
             2)
       << log;
@@ -248,9 +248,10 @@ TEST(FgBenchFiles, AResumeReplaysOnceAndWritesTheReportOnce) {
     text += j.dump() + "\n";
   }
   write_text(out + "/results.jsonl", text);
-  ASSERT_EQ(sh(kFg + " -v bench " + kGraphs + "taa_only.yaml" + kSmall + "--sweep taa.blend=" + values + " --out " + out,
-               &log),
-            0)
+  ASSERT_EQ(
+      sh(kFg + " -v bench " + kGraphs + "taa_only.yaml" + kSmall + "--sweep taa.blend=" + values + " --out " + out,
+         &log),
+      0)
       << log.substr(0, 4000);
   EXPECT_NE(log.find("resuming: 301 measurement(s)"), std::string::npos) << log.substr(0, 4000);
   std::size_t writes = 0;

@@ -14,7 +14,8 @@ namespace {
 namespace fs = std::filesystem;
 
 bool all_of_chars(std::string_view s, int (*pred)(int)) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [&](char c) { return pred(static_cast<unsigned char>(c)) != 0; });
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [&](char c) { return pred(static_cast<unsigned char>(c)) != 0; });
 }
 
 int is_lower_hex(int c) { return std::isdigit(c) || (c >= 'a' && c <= 'f'); }
@@ -51,8 +52,8 @@ bool is_run_file(std::string_view text) {
 }
 
 std::vector<std::string> out_files(bool tune) {
-  std::vector<std::string> f = {"run.txt", "results.jsonl", "results.csv", "results.json", "report.html",
-                                "plots/frame.png"};
+  std::vector<std::string> f = {"run.txt",      "results.jsonl", "results.csv",
+                                "results.json", "report.html",   "plots/frame.png"};
   if (tune) f.push_back("tuned.yaml");
   return f;
 }
@@ -83,11 +84,11 @@ bool check_out_dir(const std::string& out, const std::vector<std::string>& files
     return text && is_run_file(*text);
   }();
   if (!first.empty() && !ours && !force) {
-    diags.error({out, 0, 0},
-                "--out is not empty and was not made by fg bench or fg tune (it holds '" + first +
-                    "' and no run.txt of fg's)",
-                "pick a new or empty folder, or pass --force to write fg's files beside what is there (only the "
-                "files fg writes are replaced)");
+    diags.error(
+        {out, 0, 0},
+        "--out is not empty and was not made by fg bench or fg tune (it holds '" + first + "' and no run.txt of fg's)",
+        "pick a new or empty folder, or pass --force to write fg's files beside what is there (only the "
+        "files fg writes are replaced)");
     usage = true;
     return false;
   }

@@ -40,9 +40,12 @@ class TextEditor {
     const char open = text_[pos];
     if (open == '"' || open == '\'') {
       for (std::size_t i = pos + 1; i < text_.size() && text_[i] != '\n'; ++i) {
-        if (open == '"' && text_[i] == '\\') ++i;
-        else if (text_[i] == open && !(open == '\'' && i + 1 < text_.size() && text_[i + 1] == '\'')) return i + 1;
-        else if (open == '\'' && text_[i] == '\'') ++i;
+        if (open == '"' && text_[i] == '\\')
+          ++i;
+        else if (text_[i] == open && !(open == '\'' && i + 1 < text_.size() && text_[i + 1] == '\''))
+          return i + 1;
+        else if (open == '\'' && text_[i] == '\'')
+          ++i;
       }
       return std::string::npos;
     }
@@ -111,7 +114,8 @@ bool edit_pass(TextEditor& ed, const YAML::Node& pass,
       return true;
     }
     std::string lines;
-    for (const auto& [k, v] : missing) lines += ed.indent_at(at) + "# " + v.second + "\n" + ed.indent_at(at) + k + ": " + v.first + "\n";
+    for (const auto& [k, v] : missing)
+      lines += ed.indent_at(at) + "# " + v.second + "\n" + ed.indent_at(at) + k + ": " + v.first + "\n";
     if (ed.line_start(at) + ed.indent_at(at).size() != at) return false;  // the first key is not first on its line
     ed.add(ed.line_start(at), 0, lines);
     return true;

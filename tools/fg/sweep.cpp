@@ -4,8 +4,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <regex>
 #include <limits>
+#include <regex>
 #include <set>
 
 #include "framegraph/registry/params.hpp"
