@@ -152,7 +152,7 @@ std::optional<int> Driver::open(Diagnostics& diags) {
 std::optional<int> Driver::open_out(Diagnostics& diags) {
   std::error_code ec;
   std::filesystem::create_directories(a_.out, ec);
-  if (ec || !std::filesystem::is_directory(a_.out)) {
+  if (ec || !std::filesystem::is_directory(a_.out, ec)) {
     std::cerr << "fg: cannot create the output directory '" << a_.out << "': " << ec.message() << "\n";
     return kExitInvalid;
   }

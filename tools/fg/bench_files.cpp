@@ -114,9 +114,11 @@ bool remove_crops(const std::string& dir, Diagnostics& diags) {
   std::error_code ec;
   if (fs::symlink_status(dir, ec).type() != fs::file_type::directory) return true;
   std::vector<fs::path> ours;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->symlink_status().type() == fs::file_type::regular && is_crop_name(it->path().filename().string()))
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code kind;
+    if (it->symlink_status(kind).type() == fs::file_type::regular && is_crop_name(it->path().filename().string()))
       ours.push_back(it->path());
+  }
   if (ec) {
     diags.error({dir, 0, 0}, "cannot list the crops folder: " + ec.message(), "check its permissions");
     return false;

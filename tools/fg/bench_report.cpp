@@ -356,7 +356,7 @@ std::optional<std::vector<PlotFile>> write_plots(const std::string& dir, const R
                                                 const std::vector<const Row*>& rows, Diagnostics& diags) {
   std::error_code ec;
   std::filesystem::create_directories(dir + "/plots", ec);
-  if (ec || !std::filesystem::is_directory(dir + "/plots")) {
+  if (ec || !std::filesystem::is_directory(dir + "/plots", ec)) {
     diags.error({dir + "/plots", 0, 0}, "cannot make the plots folder" + (ec ? ": " + ec.message() : std::string()),
                 "move what is there away, or pick another --out");
     return std::nullopt;
