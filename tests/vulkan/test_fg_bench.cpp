@@ -406,7 +406,7 @@ TEST(FgTune, GenerousTightAndImpossibleBudgets) {
   EXPECT_EQ(error_of(*find_result(doc, generous)), least) << "a generous budget takes the least error";
   EXPECT_EQ(label_of(tuned_params()), generous) << read_text(out + "/tuned.yaml");
   if (generous != "as written") {
-    EXPECT_NE(first.find("# fg tune: was"), std::string::npos)
+    EXPECT_TRUE(std::regex_search(first, std::regex("# fg tune: \\w+ was ")))
         << "each changed param says what it was and what it measured";
   }
   // The same command again: the same choice, the same file, byte for byte.

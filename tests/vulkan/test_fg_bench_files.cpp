@@ -331,11 +331,32 @@ TEST(FgBenchFiles, TunedYamlKeepsTheGraphsComments) {
       << log;
   const std::string tuned = read_text(out + "/tuned.yaml"), source = read_text(kGraphs + "taa_only.yaml");
   EXPECT_NE(tuned.find("# Temporal anti-aliasing alone on graph-owned history"), std::string::npos) << tuned;
-  EXPECT_NE(tuned.find("# fg tune: was"), std::string::npos) << tuned;
+  EXPECT_NE(tuned.find("# fg tune: history_filter was catmull_rom;"), std::string::npos) << tuned;
   EXPECT_NE(tuned.find("    outputs: { depth: depth, normal: normal, albedo: albedo, motion: motion }\n"),
             std::string::npos)
       << "the rest of the file as written: " << tuned;
   EXPECT_FALSE(fs::exists(out + "/.tuned.check.yaml"));
+
+  // Block-style params with comments of their own: a value edited in place, a param added.
+  std::string block = source;
+  const std::string flow = "    params: { history_filter: catmull_rom, rectification: variance_clip, blend: 0.1 }\n";
+  ASSERT_NE(block.find(flow), std::string::npos);
+  block.replace(block.find(flow), flow.size(),
+                "    params:\n      # the filter\n      history_filter: catmull_rom  # as shipped\n");
+  const std::string graph = fresh_dir("tuned_block") + ".yaml", out2 = fresh_dir("tuned_block");
+  write_text(graph, block);
+  ASSERT_EQ(sh(kFg + " tune " + graph + kSmall +
+                   "--knob taa.history_filter --knob taa.rectification --budget-ms 0.000001 "
+                   "--out " +
+                   out2,
+               &log),
+            3)
+      << log;
+  const std::string tuned2 = read_text(out2 + "/tuned.yaml");
+  EXPECT_EQ(log.find("re-emitted"), std::string::npos) << log;
+  EXPECT_NE(tuned2.find("      # the filter\n"), std::string::npos) << tuned2;
+  EXPECT_NE(tuned2.find("      history_filter: bilinear  # as shipped\n"), std::string::npos) << tuned2;
+  EXPECT_NE(tuned2.find("      # fg tune: rectification was variance_clip;"), std::string::npos) << tuned2;
 }
 
 }  // namespace

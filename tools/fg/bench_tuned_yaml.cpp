@@ -110,7 +110,7 @@ bool edit_pass(TextEditor& ed, const YAML::Node& pass,
       if (ed.text()[at] != '{') return false;
       const bool empty = params.size() == 0;
       ed.add(at + 1, 0, " " + flow_entries(missing) + (empty ? " " : ","));
-      ed.comment_above(at, missing.begin()->second.second);
+      for (const auto& m : missing) ed.comment_above(at, m.second.second);
       return true;
     }
     std::string lines;
@@ -126,7 +126,7 @@ bool edit_pass(TextEditor& ed, const YAML::Node& pass,
   if (pass.Style() == YAML::EmitterStyle::Flow) {
     if (ed.text()[at] != '{') return false;
     ed.add(at + 1, 0, " params: { " + flow_entries(change) + " },");
-    ed.comment_above(at, change.begin()->second.second);
+    for (const auto& c : change) ed.comment_above(at, c.second.second);
     return true;
   }
   for (const auto& kv : pass) {
