@@ -213,11 +213,12 @@ bool Driver::load_log(Diagnostics& diags) {
   if (log.changed(*text)) {
     // Cut back to the records accepted, so nothing is appended onto a half-written line.
     if (!io::write_text_file(log_path_, log.kept, diags)) return false;
-    std::cerr << "fg: " << log_path_ << ": kept " << log.done.size() << " measurement(s); dropped";
-    if (log.cut) std::cerr << " a last line cut short,";
-    if (log.foreign) std::cerr << " " << log.foreign << " record(s) of another configuration,";
-    if (log.malformed) std::cerr << " " << log.malformed << " malformed line(s),";
-    std::cerr << " none of it measured by this configuration\n";
+    std::string dropped;
+    if (log.cut) dropped += ", a last line cut short";
+    if (log.foreign) dropped += ", " + std::to_string(log.foreign) + " record(s) of another configuration";
+    if (log.malformed) dropped += ", " + std::to_string(log.malformed) + " malformed line(s)";
+    std::cerr << "fg: " << log_path_ << ": dropped" << dropped.substr(1) << "; kept " << log.done.size()
+              << " measurement(s)\n";
   }
   done_ = std::move(log.done);
   return true;
