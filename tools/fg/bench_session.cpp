@@ -438,7 +438,11 @@ const io::Image* Session::reference(const ReferenceSpec& spec, std::size_t camer
   if (auto it = cache_.find(key); it != cache_.end()) return &it->second;
   const std::string file = o_.cache_dir.empty() ? "" : o_.cache_dir + "/" + digest(key) + ".exr";
   std::error_code ec;
-  if (!file.empty() && std::filesystem::is_regular_file(file, ec)) {
+  // A cached reference is an uncompressed float EXR of this size: a file much larger, or one that
+  // is no regular file, is no reference of ours and is rendered again instead of read.
+  std::uint64_t bytes = 0;
+  const std::uint64_t most = std::uint64_t{size_.width} * size_.height * 4 * 4 + (std::uint64_t{1} << 20);
+  if (!file.empty() && regular_file_problem(file, &bytes).empty() && bytes <= most) {
     Diagnostics scratch;
     if (auto img = io::read_image(file, scratch); img && img->width == size_.width && img->height == size_.height) {
       ++cached_hits_;
