@@ -12,7 +12,7 @@ seconds="${2:-45}"
 artifacts="$build/fuzz-artifacts"
 mkdir -p "$artifacts"
 jobs="${FG_JOBS:-$(nproc)}"
-targets=(graph gltf image compare expect)
+targets=(graph gltf image compare expect bench_log)
 
 # One target's run; its verdict goes to BUILD/fuzz-TARGET.verdict (0: no crash).
 fuzz_one() {
