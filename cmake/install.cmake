@@ -1,21 +1,35 @@
 # `cmake --install`: headers, the libraries, the `fg` tool, the graphs and a CMake package, so an
 # engine's build does
 #
-#   find_package(framegraph 0.1 CONFIG REQUIRED)
-#   target_link_libraries(my_tests PRIVATE framegraph::core)        # schedules, no Vulkan
+#   find_package(framegraph 0.1 CONFIG REQUIRED COMPONENTS core)  # schedules: needs no other package
+#   target_link_libraries(my_tests PRIVATE framegraph::core)
+#
+#   find_package(framegraph 0.1 CONFIG REQUIRED)                  # everything
 #   target_link_libraries(my_engine PRIVATE framegraph::passes_vk)  # the backend and built-in passes
 #
-# Targets (namespace framegraph::): core, registry, yaml, io, metrics, scene, vk, reload (hot reload), passes (the
-# built-in pass types' schemas, CPU only) and passes_vk (their Vulkan implementations, SPIR-V
-# compiled in). The graphs go to <prefix>/share/framegraph/graphs; FRAMEGRAPH_GRAPHS_DIR names it.
+# Targets (namespace framegraph::): core, registry, yaml, io, metrics, scene, vk, reload (hot
+# reload), passes (the built-in pass types' schemas, CPU only), passes_vk (their Vulkan
+# implementations, SPIR-V compiled in) and plugin (the plugin C ABI's header, for a plugin
+# library). framegraph::core is exported on its own (framegraphCoreTargets.cmake), so that asking
+# for the core component looks for none of the packages the rest link (Vulkan, glm, yaml-cpp,
+# spdlog, nlohmann-json, tinyexr). The graphs go to <prefix>/share/framegraph/graphs;
+# FRAMEGRAPH_GRAPHS_DIR names it.
 include(CMakePackageConfigHelpers)
 
 set(FG_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/framegraph)
-set(FG_INSTALLED_LIBRARIES fg_core fg_cost fg_registry fg_yaml fg_io fg_metrics fg_scene fg_vk fg_reload fg_passes fg_passes_vk)
-foreach(t ${FG_INSTALLED_LIBRARIES})
+set(FG_INSTALLED_LIBRARIES fg_cost fg_registry fg_yaml fg_io fg_metrics fg_scene fg_vk fg_reload fg_passes fg_passes_vk
+                           fg_plugin_api)
+set_target_properties(fg_plugin_api PROPERTIES EXPORT_NAME plugin)
+foreach(t fg_core ${FG_INSTALLED_LIBRARIES})
   string(REGEX REPLACE "^fg_" "" name ${t})
-  set_target_properties(${t} PROPERTIES EXPORT_NAME ${name})
+  if(NOT t STREQUAL fg_plugin_api)
+    set_target_properties(${t} PROPERTIES EXPORT_NAME ${name})
+  endif()
 endforeach()
+
+install(TARGETS fg_core EXPORT framegraphCoreTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 install(TARGETS ${FG_INSTALLED_LIBRARIES} EXPORT framegraphTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -27,6 +41,7 @@ install(DIRECTORY framegraph passes DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
 install(DIRECTORY shaders DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/framegraph/graphs FILES_MATCHING PATTERN "*.yaml")
 
+install(EXPORT framegraphCoreTargets NAMESPACE framegraph:: DESTINATION ${FG_INSTALL_CMAKEDIR})
 install(EXPORT framegraphTargets NAMESPACE framegraph:: DESTINATION ${FG_INSTALL_CMAKEDIR})
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/framegraphConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/framegraphConfig.cmake

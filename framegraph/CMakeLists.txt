@@ -19,7 +19,9 @@ add_library(fg_core
 )
 target_include_directories(fg_core PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_core PRIVATE ${FG_WARNINGS})
-target_link_libraries(fg_core PRIVATE nlohmann_json::nlohmann_json)
+# Header-only and private: an installed core needs no JSON package (framegraph::core alone needs
+# nothing but a C++20 compiler).
+target_link_libraries(fg_core PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 add_library(fg::core ALIAS fg_core)
 
 # registry: pass type schemas and the typed-pass binding step.
@@ -55,6 +57,12 @@ add_library(fg::yaml ALIAS fg_yaml)
 # vk: the Vulkan backend that executes compiled plans. It knows the registry because the pass
 # types' schemas give implementations their typed params and slots.
 find_package(Vulkan REQUIRED)
+
+# The plugin C ABI (framegraph/plugin/fg_plugin.h): what a plugin library builds against.
+add_library(fg_plugin_api INTERFACE)
+target_include_directories(fg_plugin_api INTERFACE ${FG_PUBLIC_INCLUDES})
+target_link_libraries(fg_plugin_api INTERFACE Vulkan::Headers)
+add_library(framegraph::plugin ALIAS fg_plugin_api)
 add_library(fg_vk
   vk/bypass.cpp
   vk/check.cpp

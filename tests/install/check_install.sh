@@ -16,12 +16,36 @@ cmake -S "$prefix/example" -B "$prefix/example-build" -G "$generator" -DCMAKE_CX
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix/root" > "$prefix/configure.log" ||
   { cat "$prefix/configure.log"; exit 1; }
 cmake --build "$prefix/example-build" > "$prefix/build.log" || { cat "$prefix/build.log"; exit 1; }
+# A find_package(framegraph) must not print FindVulkan's "missing components: glslc".
+if grep -n "missing components" "$prefix/configure.log"; then
+  echo "find_package(framegraph) printed a missing component (above)"; exit 1
+fi
+# The core component alone, with every package the other components link made unfindable: a
+# schedule test builds on a machine without Vulkan, glm, yaml-cpp, spdlog, nlohmann-json or
+# tinyexr development packages.
+cmake -S "$prefix/example" -B "$prefix/core-build" -G "$generator" -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix/root" -DFG_EXAMPLE_CORE_ONLY=ON \
+  -DCMAKE_DISABLE_FIND_PACKAGE_Vulkan=ON -DCMAKE_DISABLE_FIND_PACKAGE_glm=ON -DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=ON \
+  -DCMAKE_DISABLE_FIND_PACKAGE_spdlog=ON -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON \
+  -DCMAKE_DISABLE_FIND_PACKAGE_tinyexr=ON > "$prefix/core-configure.log" 2>&1 ||
+  { cat "$prefix/core-configure.log"; exit 1; }
+cmake --build "$prefix/core-build" > "$prefix/core-build.log" || { cat "$prefix/core-build.log"; exit 1; }
+"$prefix/core-build/schedule_check" > /dev/null
 # Nothing installed may point back at the source or build tree.
 if grep -rl -e "$source" -e "$build" "$prefix/root/lib/cmake/framegraph"; then
   echo "the installed package refers to the source or build tree (files above)"; exit 1
 fi
 "$prefix/example-build/schedule_check"
 "$prefix/example-build/run_installed_graph"
+# The example plugin, out of tree against the prefix (its header comes from the package), loads
+# into the installed fg.
+cp -r "$source/tools/examples/plugins" "$prefix/plugin"
+cmake -S "$prefix/plugin" -B "$prefix/plugin-build" -G "$generator" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$prefix/root" > "$prefix/plugin-configure.log" 2>&1 ||
+  { cat "$prefix/plugin-configure.log"; exit 1; }
+cmake --build "$prefix/plugin-build" > "$prefix/plugin-build.log" || { cat "$prefix/plugin-build.log"; exit 1; }
+"$prefix/root/bin/fg" passes --plugin "$prefix/plugin-build/plugins/fg_example_tonemap_reinhard.so" \
+  example.tonemap_reinhard | grep -q "display (color)"
 # The installed fg finds nothing of the build tree either.
 "$prefix/root/bin/fg" validate "$prefix/root/share/framegraph/graphs/default.yaml"
 "$prefix/root/bin/fg" plan "$prefix/root/share/framegraph/graphs/default.yaml" --size 1280x720 \
