@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/stat.h>
 
@@ -384,8 +385,9 @@ TEST(SceneGltf, CorruptedBinaryFilesNeverCrash) {
 namespace fs = std::filesystem;
 
 // A folder of its own under the test temp dir, emptied first.
+// A folder of this process's own: ctest runs the instances of a parameterised test side by side.
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = temp_path(name);
+  const fs::path dir = temp_path(name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
