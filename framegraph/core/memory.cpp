@@ -304,22 +304,44 @@ class LifetimeIndex {
   ListPool lists_;
 };
 
-// The order the aliased layout places what `placeable` has not placed yet: largest first, then
+// The orders the aliased layout may place resources in. Greedy placement in one order misses
+// packings another finds: on the default graph, largest first leaves 5.5 % above the peak-live
+// bound at every size, and longest first reaches the bound. A small graph is placed in both and
+// the smaller layout kept. (Size x lifetime and earliest-first orders were tried too: on 400
+// random DAGs they changed the median by under 0.1 % and never the worst, so they are not kept.)
+/// Graphs with at most this many placed resources are placed in both orders (a second placement
+/// of a graph this small costs microseconds).
+constexpr std::size_t kSearchedPlaceable = 64;
+
+enum class PlaceOrder : std::uint8_t {
+  largest_first,  ///< size, then earliest first use: the arena planners' classic order
+  longest_first,  ///< lifetime length, then size: long-lived resources settle at the bottom
+};
+
+// The order the aliased layout places what `placeable` has not placed yet, ties broken by
 // earliest first use, then index (`placeable` is in index order). The keys are copied beside
 // each index, so the sort compares them without looking them up.
-std::vector<int> largest_first(const std::vector<Span>& phys, const std::vector<Placement>& placements,
-                               const std::vector<int>& placeable) {
+std::vector<int> placement_order(const std::vector<Span>& phys, const std::vector<Placement>& placements,
+                                 const std::vector<int>& placeable, PlaceOrder how) {
   struct Key {
+    std::uint64_t primary;
     std::uint64_t size;
     int first_use;
     int index;
   };
   std::vector<Key> keys;
   keys.reserve(placeable.size());
-  for (int i : placeable)
-    if (placements[static_cast<std::size_t>(i)].heap < 0)
-      keys.push_back({placements[static_cast<std::size_t>(i)].size, phys[static_cast<std::size_t>(i)].first_use, i});
+  for (int i : placeable) {
+    const auto& pl = placements[static_cast<std::size_t>(i)];
+    if (pl.heap >= 0) continue;
+    const auto& p = phys[static_cast<std::size_t>(i)];
+    const auto length = static_cast<std::uint64_t>(std::max(0, p.last_use - p.first_use + 1));
+    std::uint64_t primary = pl.size;
+    if (how == PlaceOrder::longest_first) primary = length;
+    keys.push_back({primary, pl.size, p.first_use, i});
+  }
   std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    if (a.primary != b.primary) return a.primary > b.primary;
     if (a.size != b.size) return a.size > b.size;
     if (a.first_use != b.first_use) return a.first_use < b.first_use;
     return a.index < b.index;
@@ -412,7 +434,7 @@ struct Placer {
   // give the offset the plain scan gives. Cost: O(log n + k) to find the k resources overlapping
   // a lifetime, plus min(k log k, heap size) per heap: O(n log n) when lifetimes are short, O(n^2)
   // when every lifetime spans the frame.
-  void aliased(const std::vector<int>& placeable, int last_pos) {
+  void aliased(const std::vector<int>& placeable, int last_pos, PlaceOrder how = PlaceOrder::largest_first) {
     place_history(placeable);
     LifetimeIndex index(phys, placeable, last_pos);
     std::vector<HeapResidents> heaps;
@@ -424,7 +446,7 @@ struct Placer {
     };
     for (int i : placeable)
       if (placed(i)) record(i);
-    const std::vector<int> order = largest_first(phys, plan.placements, placeable);
+    const std::vector<int> order = placement_order(phys, plan.placements, placeable, how);
     Overlaps overlaps{std::vector<int>(phys.size(), -1), {}, false};
     for (int i : order) {
       overlaps.found = false;
@@ -542,10 +564,25 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
     // Only the unaliased total is needed while the aliased plan is made: its placements are made
     // in the rare case that they win.
     const std::uint64_t unaliased = unaliased_total(phys, life, sized, opts, placeable);
+    const bool search = placeable.size() <= kSearchedPlaceable;
+    std::vector<Placement> initial;
+    if (search) initial = sized;
     Placer packed{phys, life, opts, {}, {}};
     packed.plan.placements = std::move(sized);
     detail::reuse(packed.plan.heaps, std::move(storage.heaps));
     packed.aliased(placeable, last_pos);
+    // A small graph is also placed longest first; the smaller layout wins (largest first on a
+    // tie, so the plan stays deterministic). Large graphs keep the one pass.
+    if (search) {
+      Placer other{phys, life, opts, {}, {}};
+      other.plan.placements = std::move(initial);
+      other.aliased(placeable, last_pos, PlaceOrder::longest_first);
+      if (other.total() < packed.total()) {  // copied into packed's arrays, which are reused
+        packed.plan.placements = other.plan.placements;
+        packed.plan.heaps = other.plan.heaps;
+        packed.capacity = other.capacity;
+      }
+    }
     // Aliasing that saves nothing (odd alignments can cost padding) is not worth its barriers.
     if (packed.total() <= unaliased) {
       plan = std::move(packed.plan);

@@ -642,8 +642,8 @@ TEST(Memory, ResourcesBeyondTheDocumentedLimitAreErrors) {
 namespace fg {
 namespace {
 
-// The placement as first written, kept here as the reference: greedy by decreasing size (ties by
-// first use of its placement interval), each resource at the lowest aligned offset, in the first heap (history slots first)
+// The placement as first written, kept here as the reference: greedy in one order (by decreasing
+// size, ties by first use of its placement interval, or another key first), each resource at the lowest aligned offset, in the first heap (history slots first)
 // that fits, that misses every placed resource whose placement interval overlaps its own; found
 // by scanning every placed resource. Returns the (heap, offset) of each physical resource (heap -1
 // for imported ones) and the heap sizes, from the plan's sizes, alignments and intervals.
@@ -652,7 +652,11 @@ struct ReferencePlacement {
   std::vector<std::uint64_t> heap_bytes;
   std::uint64_t total = 0;
 };
-ReferencePlacement greedy_scan(const CompiledGraph& plan, const CompileOptions& opts) {
+// The orders the placer tries (memory.cpp's PlaceOrder): size or lifetime length sorted first,
+// largest first; then size, first use and index.
+enum class Order { largest, longest };
+
+ReferencePlacement greedy_scan(const CompiledGraph& plan, const CompileOptions& opts, Order how) {
   const auto& phys = plan.lifetimes.phys;
   const auto iv = placement_intervals(plan);
   const auto& sized = plan.memory.placements;
@@ -679,7 +683,12 @@ ReferencePlacement greedy_scan(const CompiledGraph& plan, const CompileOptions& 
   }
   for (std::size_t i = 0; i < phys.size(); ++i)
     if (phys[i].role != Role::imported && r.at[i].first < 0) order.push_back(i);
+  const auto key = [&](std::size_t i) -> std::uint64_t {
+    const auto length = static_cast<std::uint64_t>(std::max(0, iv[i].last - iv[i].first + 1));
+    return how == Order::largest ? sized[i].size : length;
+  };
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (key(a) != key(b)) return key(a) > key(b);
     if (sized[a].size != sized[b].size) return sized[a].size > sized[b].size;
     return iv[a].first < iv[b].first;  // outputs and exported resources start at 0
   });
@@ -721,8 +730,20 @@ ReferencePlacement greedy_scan(const CompiledGraph& plan, const CompileOptions& 
 // The plan's placement against the reference scan's. When aliasing would save nothing the plan
 // keeps the unaliased layout instead, which the reference does not model: then only that choice
 // is checked.
+// The reference of the whole placer: a graph of up to 64 placed resources is scanned largest
+// first and longest first and the smaller layout kept (largest first on a tie); a larger one
+// largest first only.
+ReferencePlacement best_scan(const CompiledGraph& plan, const CompileOptions& opts) {
+  std::size_t placed = 0;
+  for (const auto& p : plan.lifetimes.phys) placed += p.role != Role::imported;
+  ReferencePlacement best = greedy_scan(plan, opts, Order::largest);
+  if (placed > 64) return best;
+  ReferencePlacement longest = greedy_scan(plan, opts, Order::longest);
+  return longest.total < best.total ? longest : best;
+}
+
 void expect_greedy_scan(const CompiledGraph& plan, const CompileOptions& opts, const std::string& what) {
-  const auto ref = greedy_scan(plan, opts);
+  const auto ref = best_scan(plan, opts);
   if (ref.total > plan.memory.unaliased_bytes) {
     EXPECT_EQ(plan.memory.aliased_bytes, plan.memory.unaliased_bytes) << what;
     return;
@@ -737,7 +758,7 @@ void expect_greedy_scan(const CompiledGraph& plan, const CompileOptions& opts, c
   EXPECT_EQ(plan.memory.aliased_bytes, ref.total) << what;
 }
 
-// The placer may get faster, never different: every placement is the plain scan's, on random
+// The placer may get faster, never different: every placement is the plain scans' best, on random
 // DAGs with and without heap limits and odd alignments, and on the gather, long-lifetime and
 // chain shapes of the compile benchmark.
 TEST(MemoryProperty, PlacementsAreExactlyTheGreedyScansOnRandomDagsAndBenchmarkShapes) {

@@ -70,7 +70,10 @@ TEST(Skip, APinholeLensDropsDepthOfFieldAndItsScratchImages) {
     Diagnostics d;
     const auto plan = compile(r.graph, {}, d);
     ASSERT_FALSE(d.has_errors()) << d.format();
-    EXPECT_LT(plan.memory.aliased_bytes, compile(g, {}, d).memory.aliased_bytes);
+    // Its images are gone from the plan; aliased, the peak may lie elsewhere in the frame.
+    const auto whole = compile(g, {}, d);
+    EXPECT_LT(plan.memory.unaliased_bytes, whole.memory.unaliased_bytes);
+    EXPECT_LE(plan.memory.aliased_bytes, whole.memory.aliased_bytes);
   }
 }
 
