@@ -10,7 +10,7 @@
 # Targets (namespace framegraph::): core, registry, yaml, io, metrics, scene, vk, reload (hot
 # reload), passes (the built-in pass types' schemas, CPU only), passes_vk (their Vulkan
 # implementations, SPIR-V compiled in) and plugin (the plugin C ABI's header, for a plugin
-# library). framegraph::core is exported on its own (framegraphCoreTargets.cmake), so that asking
+# library, with framegraph_add_plugin() of framegraphPlugin.cmake to build one and its shaders). framegraph::core is exported on its own (framegraphCoreTargets.cmake), so that asking
 # for the core component looks for none of the packages the rest link (Vulkan, glm, yaml-cpp,
 # spdlog, nlohmann-json, tinyexr). The graphs go to <prefix>/share/framegraph/graphs;
 # FRAMEGRAPH_GRAPHS_DIR names it.
@@ -51,4 +51,5 @@ configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/framegraphConfig.cmake.i
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/framegraphConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/framegraphConfig.cmake ${PROJECT_BINARY_DIR}/framegraphConfigVersion.cmake
+              ${CMAKE_CURRENT_LIST_DIR}/framegraphPlugin.cmake
         DESTINATION ${FG_INSTALL_CMAKEDIR})

@@ -30,6 +30,9 @@ cmake -S "$prefix/example" -B "$prefix/core-build" -G "$generator" -DCMAKE_CXX_C
   -DCMAKE_DISABLE_FIND_PACKAGE_tinyexr=ON > "$prefix/core-configure.log" 2>&1 ||
   { cat "$prefix/core-configure.log"; exit 1; }
 cmake --build "$prefix/core-build" > "$prefix/core-build.log" || { cat "$prefix/core-build.log"; exit 1; }
+if grep -n "Vulkan" "$prefix/root/lib/cmake/framegraph/framegraphCoreTargets.cmake"; then
+  echo "the core component's targets name Vulkan (above)"; exit 1
+fi
 "$prefix/core-build/schedule_check" > /dev/null
 # Nothing installed may point back at the source or build tree.
 if grep -rl -e "$source" -e "$build" "$prefix/root/lib/cmake/framegraph"; then
@@ -44,8 +47,15 @@ cmake -S "$prefix/plugin" -B "$prefix/plugin-build" -G "$generator" -DCMAKE_BUIL
   -DCMAKE_PREFIX_PATH="$prefix/root" > "$prefix/plugin-configure.log" 2>&1 ||
   { cat "$prefix/plugin-configure.log"; exit 1; }
 cmake --build "$prefix/plugin-build" > "$prefix/plugin-build.log" || { cat "$prefix/plugin-build.log"; exit 1; }
-"$prefix/root/bin/fg" passes --plugin "$prefix/plugin-build/plugins/fg_example_tonemap_reinhard.so" \
-  example.tonemap_reinhard | grep -q "display (color)"
+plugin="$prefix/plugin-build/plugins/fg_example_tonemap_reinhard.so"
+"$prefix/root/bin/fg" passes --plugin "$plugin" example.tonemap_reinhard | grep -q "display (color)"
+# ... and renders: the installed default graph with its tonemapper swapped for the plugin's.
+sed 's/^    type: tonemap$/    type: example.tonemap_reinhard/' "$prefix/root/share/framegraph/graphs/default.yaml" \
+  > "$prefix/plugin_graph.yaml"
+grep -q "type: example.tonemap_reinhard" "$prefix/plugin_graph.yaml"
+"$prefix/root/bin/fg" run "$prefix/plugin_graph.yaml" --plugin "$plugin" --size 64x36 --frames 2 \
+  --out "$prefix/plugin_run" > "$prefix/plugin_run.log" 2>&1 || { cat "$prefix/plugin_run.log"; exit 1; }
+test -s "$prefix/plugin_run/ldr.png"
 # The installed fg finds nothing of the build tree either.
 "$prefix/root/bin/fg" validate "$prefix/root/share/framegraph/graphs/default.yaml"
 "$prefix/root/bin/fg" plan "$prefix/root/share/framegraph/graphs/default.yaml" --size 1280x720 \
