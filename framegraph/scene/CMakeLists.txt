@@ -29,5 +29,5 @@ target_include_directories(fg_scene SYSTEM PRIVATE ${FG_TINYGLTF_INCLUDE_DIR} ${
 # which is why they are set for the whole target and tiny_gltf.h stays out of public headers.
 target_compile_definitions(fg_scene PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
 target_compile_options(fg_scene PRIVATE ${FG_WARNINGS})
-target_link_libraries(fg_scene PUBLIC fg_core glm::glm PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(fg_scene PUBLIC fg_core glm::glm PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 add_library(fg::scene ALIAS fg_scene)

@@ -30,9 +30,31 @@ cmake -S "$prefix/example" -B "$prefix/core-build" -G "$generator" -DCMAKE_CXX_C
   -DCMAKE_DISABLE_FIND_PACKAGE_tinyexr=ON > "$prefix/core-configure.log" 2>&1 ||
   { cat "$prefix/core-configure.log"; exit 1; }
 cmake --build "$prefix/core-build" > "$prefix/core-build.log" || { cat "$prefix/core-build.log"; exit 1; }
-if grep -n "Vulkan" "$prefix/root/lib/cmake/framegraph/framegraphCoreTargets.cmake"; then
+if grep -n "Vulkan" "$prefix/root/lib/cmake/framegraph/framegraph_core.cmake"; then
   echo "the core component's targets name Vulkan (above)"; exit 1
 fi
+# Each component brings what it builds on and the packages they link, and nothing else: yaml
+# loads with Vulkan, glm and tinyexr unfindable, and brings no Vulkan target.
+mkdir -p "$prefix/components"
+cat > "$prefix/components/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.20)
+project(framegraph_components LANGUAGES CXX)
+find_package(framegraph 0.1 CONFIG REQUIRED COMPONENTS yaml)
+foreach(t framegraph::yaml framegraph::registry framegraph::core)
+  if(NOT TARGET ${t})
+    message(FATAL_ERROR "COMPONENTS yaml did not bring ${t}")
+  endif()
+endforeach()
+foreach(t framegraph::vk framegraph::scene framegraph::io Vulkan::Vulkan)
+  if(TARGET ${t})
+    message(FATAL_ERROR "COMPONENTS yaml brought ${t}")
+  endif()
+endforeach()
+CMAKE
+cmake -S "$prefix/components" -B "$prefix/components-build" -G "$generator" -DCMAKE_PREFIX_PATH="$prefix/root" \
+  -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_DISABLE_FIND_PACKAGE_Vulkan=ON -DCMAKE_DISABLE_FIND_PACKAGE_glm=ON \
+  -DCMAKE_DISABLE_FIND_PACKAGE_tinyexr=ON \
+  > "$prefix/components.log" 2>&1 || { cat "$prefix/components.log"; exit 1; }
 "$prefix/core-build/schedule_check" > /dev/null
 # Nothing installed may point back at the source or build tree.
 if grep -rl -e "$source" -e "$build" "$prefix/root/lib/cmake/framegraph"; then
