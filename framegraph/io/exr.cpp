@@ -15,6 +15,10 @@ namespace fg::io {
 
 namespace {
 
+// How far past a chunk tinyexr's PIZ decoder may read before its own check: the bitmap (8192
+// bytes) and the 4-byte length after it, with room to spare.
+constexpr std::size_t kPizReadPast = 16 * 1024;
+
 constexpr const char* kChannelNames[4] = {"R", "G", "B", "A"};
 constexpr std::uint8_t kExrMagic[4] = {0x76, 0x2f, 0x31, 0x01};
 // tinyexr allocates whatever the header's data window asks for and does not check malloc, so a
@@ -287,12 +291,23 @@ std::optional<Image> decode_exr(const std::string& path, std::span<const std::ui
     // Ask for float so every channel comes back in one type; half widens exactly.
     if (h.pixel_types[c] == TINYEXR_PIXELTYPE_HALF) h.requested_pixel_types[c] = TINYEXR_PIXELTYPE_FLOAT;
   }
+  // tinyexr's PIZ decoder copies a chunk's bitmap (up to 8 KiB) and reads the Huffman length
+  // after it before it checks them against the chunk's size, so a corrupt chunk at the end of the
+  // file makes it read past the file. A PIZ file is decoded from a copy with zeros after it that
+  // those reads land in; its own check then refuses the chunk.
+  std::vector<std::uint8_t> padded;
+  if (h.compression_type == TINYEXR_COMPRESSIONTYPE_PIZ) {
+    padded.reserve(bytes.size() + kPizReadPast);
+    padded.assign(bytes.begin(), bytes.end());
+    padded.resize(bytes.size() + kPizReadPast, 0);
+  }
+  const std::uint8_t* data = padded.empty() ? bytes.data() : padded.data();
   ExrImageOwner exr;
   // tinyexr sets num_channels only on success, so its own cleanup after a failed decode frees the
   // plane array but not the planes; presetting it lets that cleanup free everything.
   exr.image.num_channels = h.num_channels;
   ExrError load_error;
-  if (LoadEXRImageFromMemory(&exr.image, &h, bytes.data(), bytes.size(), &load_error.text) != TINYEXR_SUCCESS) {
+  if (LoadEXRImageFromMemory(&exr.image, &h, data, bytes.size(), &load_error.text) != TINYEXR_SUCCESS) {
     report(diags, path, "cannot read: corrupt or truncated EXR pixel data: " + load_error.str());
     return std::nullopt;
   }
