@@ -3,7 +3,9 @@
 # from its seeds (tests/fuzz/CMakeLists.txt lists them; the glTF target also gets Debian's
 # assimp-testmodels glTF files). A crash leaves its input in BUILD/fuzz-artifacts and fails the run: keep it
 # in tests/fuzz/regressions/TARGET/ with the fix, where every build replays it.
-# The targets run side by side, FG_JOBS (default: the core count) at a time.
+# The targets run side by side, FG_JOBS (default: the core count) at a time. FG_FUZZ_SEED fixes
+# libFuzzer's seed (CI passes one, so that a run explores what the last one did and only new code
+# finds new inputs); unset, each run draws its own and explores further.
 #   tools/fuzz.sh [BUILD] [SECONDS]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -33,7 +35,7 @@ fuzz_one() {
     seeds+=("$extra")
   fi
   local log="$build/fuzz-$target.log" rc=0
-  "$bin" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
+  "$bin" ${FG_FUZZ_SEED:+-seed="$FG_FUZZ_SEED"} -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
     -artifact_prefix="$artifacts/$target-" "$work" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   echo "$rc" > "$build/fuzz-$target.verdict"
 }

@@ -2,7 +2,8 @@
 # CI, second half: the unit and Vulkan suites built with AddressSanitizer and UndefinedBehavior-
 # Sanitizer (clang), then every libFuzzer target for a bounded time (tools/fuzz.sh). Non-zero on
 # any test failure, sanitizer report or fuzzer crash.
-#   FG_SANITIZE_BUILD_DIR (default build-sanitize), FG_FUZZ_SECONDS (default 20 per target)
+#   FG_SANITIZE_BUILD_DIR (default build-sanitize), FG_FUZZ_SECONDS (default 20 per target),
+#   FG_FUZZ_SEED (default 1; empty for a seed of libFuzzer's own)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FG_SANITIZE_BUILD_DIR:-$root/build-sanitize}"
@@ -29,4 +30,5 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # main suite; here fg bench's refusals stand for them, to keep CI within its time.
 (cd "$build" && ctest --output-on-failure -j "$jobs" -L 'unit|vulkan' \
   -E '^(FgBench\.(Sweep|TheGroundTruth|AutoPicks|ReportLoads|AnInterrupted)|FgTune\.|HotReload\.FgRunWatch)')
-"$root/tools/fuzz.sh" "$build" "${FG_FUZZ_SECONDS:-20}"
+# A fixed seed: CI reproduces; tools/fuzz.sh alone (no FG_FUZZ_SEED) explores afresh each run.
+FG_FUZZ_SEED="${FG_FUZZ_SEED-1}" "$root/tools/fuzz.sh" "$build" "${FG_FUZZ_SECONDS:-20}"
