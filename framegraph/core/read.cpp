@@ -10,45 +10,11 @@
 namespace fg {
 namespace {
 
-struct Fd {
-  int fd = -1;
-  ~Fd() {
-    if (fd >= 0) ::close(fd);
-  }
-};
-
 std::string open_problem(int err) {
-  if (err == ENOENT) return "cannot read: file not found";
-  if (err == EACCES) return "cannot read: permission denied";
-  if (err == ELOOP) return "cannot read: too many levels of symbolic links";
-  return std::string("cannot read: ") + std::strerror(err);
-}
-
-std::string kind_problem(unsigned mode) {
-  return "cannot read: it is " + std::string(file_kind_name(mode)) + ", not a regular file";
-}
-
-// Opens without blocking, so a FIFO with no writer does not hang the open; the descriptor's own
-// fstat then refuses everything but a regular file.
-int open_regular(const std::string& path, std::string& problem, std::uint64_t& size) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
-  if (fd < 0) {
-    problem = open_problem(errno);
-    return -1;
-  }
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    problem = open_problem(errno);
-    ::close(fd);
-    return -1;
-  }
-  if (!S_ISREG(st.st_mode)) {
-    problem = kind_problem(st.st_mode);
-    ::close(fd);
-    return -1;
-  }
-  size = static_cast<std::uint64_t>(st.st_size);
-  return fd;
+  if (err == ENOENT) return "file not found";
+  if (err == EACCES) return "permission denied";
+  if (err == ELOOP) return "too many levels of symbolic links";
+  return std::strerror(err);
 }
 
 std::string hint_for(const ReadLimit& limit) {
@@ -75,38 +41,72 @@ std::string_view file_kind_name(unsigned mode) {
   return "not a regular file";
 }
 
+RegularFile::RegularFile(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+  if (fd < 0) {
+    problem_ = open_problem(errno);
+    return;
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    problem_ = open_problem(errno);
+    ::close(fd);
+    return;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    problem_ = "it is " + std::string(file_kind_name(st.st_mode)) + ", not a regular file";
+    ::close(fd);
+    return;
+  }
+  // A regular file never blocks; cleared anyway so that no read is ever cut short.
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  fd_ = fd;
+  size_ = static_cast<std::uint64_t>(st.st_size);
+}
+
+RegularFile::~RegularFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool RegularFile::read_at(void* out, std::size_t n, std::uint64_t offset) const {
+  auto* p = static_cast<char*>(out);
+  std::size_t done = 0;
+  while (done < n) {
+    const ssize_t got = ::pread(fd_, p + done, n - done, static_cast<off_t>(offset + done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    done += static_cast<std::size_t>(got);
+  }
+  return true;
+}
+
 std::string regular_file_problem(const std::string& path, std::uint64_t* size) {
-  std::string problem;
-  std::uint64_t bytes = 0;
-  Fd f{open_regular(path, problem, bytes)};
-  if (f.fd < 0) return problem;
-  if (size) *size = bytes;
+  const RegularFile f(path);
+  if (!f.ok()) return "cannot read: " + f.problem();
+  if (size) *size = f.size();
   return {};
 }
 
 std::optional<std::string> read_bounded(const std::string& path, const ReadLimit& limit, Diagnostics& diags) {
-  std::string problem;
-  std::uint64_t size = 0;
-  Fd f{open_regular(path, problem, size)};
-  if (f.fd < 0) {
-    const bool missing = problem == "cannot read: file not found";
-    diags.error({path, 0, 0}, problem,
-                missing ? "check the path and the working directory"
-                        : "give the path of " + std::string(limit.what.empty() ? "a file" : "the " + std::string(limit.what)));
+  const RegularFile f(path);
+  if (!f.ok()) {
+    const bool missing = f.problem() == "file not found";
+    diags.error(
+        {path, 0, 0}, "cannot read: " + f.problem(),
+        missing ? "check the path and the working directory"
+                : "give the path of " + std::string(limit.what.empty() ? "a file" : "the " + std::string(limit.what)));
     return std::nullopt;
   }
-  if (size > limit.max_bytes) {
+  if (f.size() > limit.max_bytes) {
     too_large(path, limit, diags);
     return std::nullopt;
   }
-  // A regular file never blocks, but clear O_NONBLOCK anyway so a read is never cut short.
-  const int flags = ::fcntl(f.fd, F_GETFL);
-  if (flags >= 0) ::fcntl(f.fd, F_SETFL, flags & ~O_NONBLOCK);
   std::string out;
-  out.reserve(static_cast<std::size_t>(size));
+  out.reserve(static_cast<std::size_t>(f.size()));
   char chunk[1 << 16];
   for (;;) {
-    const ssize_t n = ::read(f.fd, chunk, sizeof chunk);
+    const ssize_t n = ::read(f.fd(), chunk, sizeof chunk);
     if (n == 0) break;
     if (n < 0) {
       if (errno == EINTR) continue;

@@ -28,6 +28,31 @@ std::optional<std::string> read_bounded(const std::string& path, const ReadLimit
 /// Sets `size` to the file's size when it can be read.
 std::string regular_file_problem(const std::string& path, std::uint64_t* size = nullptr);
 
+/// A regular file opened for reading, as read_bounded opens it: without blocking (a FIFO's open
+/// returns at once), then checked on the descriptor. For readers that want part of a file (a glTF
+/// buffer's byteLength, an ELF header). Closed with the object.
+class RegularFile {
+ public:
+  explicit RegularFile(const std::string& path);
+  ~RegularFile();
+  RegularFile(const RegularFile&) = delete;
+  RegularFile& operator=(const RegularFile&) = delete;
+
+  bool ok() const { return fd_ >= 0; }
+  int fd() const { return fd_; }
+  std::uint64_t size() const { return size_; }
+  /// Why it could not be opened: "file not found", "it is a FIFO (named pipe), not a regular
+  /// file", ...; empty when ok().
+  const std::string& problem() const { return problem_; }
+  /// Reads `n` bytes at `offset` into `out`; false at a read error or when the file ends first.
+  bool read_at(void* out, std::size_t n, std::uint64_t offset) const;
+
+ private:
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+  std::string problem_;
+};
+
 /// "a directory", "a FIFO (named pipe)", "a character device", ... for an st_mode.
 std::string_view file_kind_name(unsigned mode);
 

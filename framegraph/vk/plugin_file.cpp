@@ -1,12 +1,8 @@
 #include "framegraph/vk/plugin_file.hpp"
 
 #include <elf.h>
-#include <fcntl.h>
 #include <link.h>  // ElfW: this program's own ELF class
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -71,26 +67,6 @@ std::string type_name(unsigned t) {
   }
 }
 
-struct Fd {
-  int fd = -1;
-  ~Fd() {
-    if (fd >= 0) ::close(fd);
-  }
-};
-
-bool read_at(int fd, void* out, std::size_t n, std::uint64_t offset) {
-  auto* p = static_cast<char*>(out);
-  while (n > 0) {
-    const ssize_t got = ::pread(fd, p, n, static_cast<off_t>(offset));
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return false;
-    p += got;
-    n -= static_cast<std::size_t>(got);
-    offset += static_cast<std::uint64_t>(got);
-  }
-  return true;
-}
-
 // The ELF header's own fields: class, byte order, type, machine.
 std::string header_problem(const ElfW(Ehdr) & h) {
   if (std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0) return "it is not an ELF file (a shared library for this system)";
@@ -111,7 +87,8 @@ std::string header_problem(const ElfW(Ehdr) & h) {
 
 // The program headers: where they are, and that every segment's bytes lie inside the file (a
 // segment past the end is what makes a truncated library fault with SIGBUS once mapped).
-std::string segments_problem(int fd, const ElfW(Ehdr) & h, std::uint64_t size) {
+std::string segments_problem(const RegularFile& f, const ElfW(Ehdr) & h) {
+  const std::uint64_t size = f.size();
   if (h.e_phnum == 0 || h.e_phnum == PN_XNUM) return "its program header table is empty or of an unsupported size";
   if (h.e_phentsize != sizeof(ElfW(Phdr))) return "its program headers are not of this ELF class's size";
   const std::uint64_t table_end = std::uint64_t{h.e_phoff} + std::uint64_t{h.e_phnum} * sizeof(ElfW(Phdr));
@@ -119,7 +96,7 @@ std::string segments_problem(int fd, const ElfW(Ehdr) & h, std::uint64_t size) {
     return "it is truncated: its program headers end at byte " + std::to_string(table_end) + ", and the file has " +
            std::to_string(size);
   std::vector<ElfW(Phdr)> ph(h.e_phnum);
-  if (!read_at(fd, ph.data(), ph.size() * sizeof(ElfW(Phdr)), h.e_phoff)) return "its program headers cannot be read";
+  if (!f.read_at(ph.data(), ph.size() * sizeof(ElfW(Phdr)), h.e_phoff)) return "its program headers cannot be read";
   for (std::size_t i = 0; i < ph.size(); ++i) {
     const std::uint64_t off = ph[i].p_offset, len = ph[i].p_filesz;
     if (off > size || len > size - off)
@@ -140,18 +117,15 @@ std::string plugin_file_problem(const std::string& path) {
   }
   // Opened without blocking and checked again on the descriptor, in case the name now leads
   // elsewhere.
-  Fd f{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY)};
-  struct stat st {};
-  if (f.fd < 0 || ::fstat(f.fd, &st) != 0) return std::string("it cannot be opened: ") + std::strerror(errno);
-  if (!S_ISREG(st.st_mode)) return "it is " + std::string(file_kind_name(st.st_mode)) + ", not a regular file";
-  const auto size = static_cast<std::uint64_t>(st.st_size);
+  const RegularFile f(path);
+  if (!f.ok()) return f.problem();
   ElfW(Ehdr) h{};
-  if (size < sizeof h)
-    return "it is " + std::to_string(size) + " bytes, too short for an ELF header (" + std::to_string(sizeof h) +
+  if (f.size() < sizeof h)
+    return "it is " + std::to_string(f.size()) + " bytes, too short for an ELF header (" + std::to_string(sizeof h) +
            " bytes): not a shared library, or truncated";
-  if (!read_at(f.fd, &h, sizeof h, 0)) return "its ELF header cannot be read";
+  if (!f.read_at(&h, sizeof h, 0)) return "its ELF header cannot be read";
   if (problem = header_problem(h); !problem.empty()) return problem;
-  return segments_problem(f.fd, h, size);
+  return segments_problem(f, h);
 }
 
 }  // namespace fg::vk

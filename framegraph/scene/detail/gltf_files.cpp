@@ -1,12 +1,5 @@
 #include "framegraph/scene/detail/gltf_files.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
-
 #include "framegraph/core/read.hpp"
 #include "framegraph/core/text.hpp"
 
@@ -60,33 +53,16 @@ std::string data_uri_problem(const std::string& uri) {
 
 // Reads the first `want` bytes of the regular file at `path`; empty on success, else why not.
 std::string read_prefix(const std::string& path, std::uint64_t want, std::vector<unsigned char>& out) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
-  if (fd < 0) return errno == ENOENT ? "file not found" : std::string("cannot open: ") + std::strerror(errno);
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) return std::string("cannot stat: ") + std::strerror(errno);
-  if (!S_ISREG(st.st_mode)) return "it is " + std::string(file_kind_name(st.st_mode)) + ", not a regular file";
-  const auto size = static_cast<std::uint64_t>(st.st_size);
+  const RegularFile f(path);
+  if (!f.ok()) return f.problem();
   if (want > kMaxGltfBufferBytes)
     return "the buffer's byteLength of " + std::to_string(want) + " is over the limit of " +
            std::to_string(kMaxGltfBufferBytes) + " bytes for one buffer";
-  if (size < want)
-    return "the file is " + std::to_string(size) + " bytes, shorter than the buffer's byteLength of " +
+  if (f.size() < want)
+    return "the file is " + std::to_string(f.size()) + " bytes, shorter than the buffer's byteLength of " +
            std::to_string(want);
-  const int flags = ::fcntl(fd, F_GETFL);
-  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
   out.resize(static_cast<std::size_t>(want));
-  std::size_t done = 0;
-  while (done < want) {
-    const ssize_t n = ::read(fd, out.data() + done, out.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return std::string("cannot read: ") + std::strerror(errno);
-    if (n == 0) return "the file shrank while being read: it ends after " + std::to_string(done) + " bytes";
-    done += static_cast<std::size_t>(n);
-  }
+  if (!f.read_at(out.data(), out.size(), 0)) return "the file shrank or could not be read while being read";
   return {};
 }
 
