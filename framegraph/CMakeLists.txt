@@ -12,6 +12,7 @@ add_library(fg_core
   core/name.cpp
   core/plan.cpp
   core/print.cpp
+  core/schedule_memory.cpp
   core/read.cpp
   core/symbol.cpp
   core/text.cpp

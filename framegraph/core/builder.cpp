@@ -180,6 +180,7 @@ GraphBuilder::GraphBuilder(Extent2D output_size, std::string source) {
 GraphBuilder::GraphBuilder(GraphDesc recycled, Extent2D output_size, std::string source)
     : g_(std::move(recycled)), recycling_(true) {
   g_.output_size = output_size;
+  g_.schedule = Schedule::declaration;
   g_.source = std::move(source);
   // The short lists keep their buffers: emptied here, refilled as outputs are declared.
   g_.outputs.clear();

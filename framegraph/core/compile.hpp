@@ -199,6 +199,7 @@ struct CompileOptions {
   std::uint32_t max_extent = 16384;           ///< largest texture dimension accepted
   std::uint64_t max_heap_bytes = 2ull << 30;  ///< heaps are split at this size (maxMemoryAllocationSize)
   bool alias = true;                          ///< place transients so that non-overlapping lifetimes share memory
+  std::optional<Schedule> schedule;           ///< overrides the graph's `schedule:` when set
   RequirementsFn requirements;                ///< empty: texel_size_model
 };
 
@@ -217,6 +218,15 @@ ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnost
 CullResult cull(const ValidatedGraph& g, CullResult storage = {});
 /// Phase 3. Topological order of the live passes, ties broken by declaration order.
 std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c, std::vector<int> storage = {});
+/// Phase 3, `schedule: memory`: a topological order of the live passes that lowers the peak of
+/// live bytes (MemoryPlan::peak_live_bytes, sizes from opts.requirements). A list scheduler runs
+/// next, among the ready passes, the one that leaves the fewest bytes alive (ties: fewer bytes
+/// allocated, then declaration order); the declaration order is kept when it is not worse. Side
+/// effects keep their relative order. Deterministic.
+std::vector<int> schedule_for_memory(const ValidatedGraph& g, const CullResult& c, const CompileOptions& opts,
+                                     std::vector<int> storage = {});
+/// The peak of live bytes of an order, as plan_memory reports it, without placing anything.
+std::uint64_t peak_live_bytes(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts);
 /// Phase 4. Physical resources and their first and last schedule positions.
 Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const std::vector<int>& order,
                             Lifetimes storage = {});

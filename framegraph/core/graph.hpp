@@ -236,8 +236,15 @@ static_assert(sizeof(PassAccess) == 40, "a field was added to PassAccess: set it
 #endif
 
 /// A whole graph: resources, passes in declaration order, and the outputs that keep passes alive.
+/// How the compiler orders passes that do not depend on each other (the pipeline's `schedule:`).
+enum class Schedule : std::uint8_t {
+  declaration,  ///< the declaration order, topologically sorted (the default)
+  memory,       ///< reordered to lower the peak of live bytes, never above the declaration order's
+};
+
 struct GraphDesc {
   Extent2D output_size{1920, 1080};
+  Schedule schedule = Schedule::declaration;  ///< CompileOptions::schedule overrides it
   std::vector<ResourceDesc> resources;
   std::vector<PassDesc> passes;
   std::vector<std::string> outputs;

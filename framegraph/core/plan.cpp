@@ -66,7 +66,9 @@ CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostic
   diags.append(local);
   if (!ok) return plan;
   plan.culled = cull(plan.graph, std::move(storage.culled));
-  plan.order = schedule(plan.graph, plan.culled, std::move(storage.order));
+  plan.order = opts.schedule.value_or(g.schedule) == Schedule::memory
+                   ? schedule_for_memory(plan.graph, plan.culled, opts, std::move(storage.order))
+                   : schedule(plan.graph, plan.culled, std::move(storage.order));
   plan.lifetimes = compute_lifetimes(plan.graph, plan.culled, plan.order, std::move(storage.lifetimes));
   plan.memory = plan_memory(plan.graph, plan.lifetimes, opts, std::move(storage.memory));
   plan.barriers = plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory, std::move(storage.barriers));

@@ -434,12 +434,24 @@ struct Loader {
     for (const auto& o : decl.outputs) p.write(o.resource, Access::transfer_dst, o.slot).access_at(o.loc);
   }
 
+  // `schedule: declaration | memory`: how independent passes are ordered.
+  Schedule schedule_of(const Node& root) {
+    const Node* v = root.get("schedule");
+    if (!v) return Schedule::declaration;
+    if (v->is_scalar() && v->value == "declaration") return Schedule::declaration;
+    if (v->is_scalar() && v->value == "memory") return Schedule::memory;
+    error(*v, "schedule must be `declaration` or `memory`" + (v->is_scalar() ? ", not " + quote(v->value) : std::string()),
+          "write `schedule: memory` to reorder independent passes for less memory, or leave it out for the declared "
+          "order");
+    return Schedule::declaration;
+  }
+
   std::optional<GraphDesc> load(const Node& root, GraphDesc* partial) {
     if (!root.is_map()) {
       error(root, "a pipeline file must be a map at the top level", "start it with `framegraph: 1`");
       return std::nullopt;
     }
-    check_keys(root, {"framegraph", "size", "resources", "passes", "outputs", "plugins"}, "the pipeline");
+    check_keys(root, {"framegraph", "size", "schedule", "resources", "passes", "outputs", "plugins"}, "the pipeline");
     // `plugins:` is read apart (plugin_requests), before the types it adds are needed; here only
     // its shape is checked.
     if (const Node* pl = root.get("plugins")) {
@@ -504,6 +516,7 @@ struct Loader {
     resolve_slot_layers(b.edit(), reg, d);
     check_slot_formats(b.peek(), reg, d);
     GraphDesc g = std::move(b).build();
+    g.schedule = schedule_of(root);
     if (partial) *partial = g;
     return g;
   }

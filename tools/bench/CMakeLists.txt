@@ -15,3 +15,9 @@ target_compile_options(fg_bench_gpu PRIVATE ${FG_WARNINGS} -Wno-missing-field-in
 target_compile_definitions(fg_bench_gpu PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fg_bench_gpu PRIVATE fg_commands fg_passes_vk fg_yaml fg_passes fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
 
+
+# `schedule: memory` against the declaration order: peak-live reduction and compile time.
+add_executable(fg_bench_schedule schedule_memory.cpp)
+target_compile_options(fg_bench_schedule PRIVATE ${FG_WARNINGS})
+target_include_directories(fg_bench_schedule PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fg_bench_schedule PRIVATE fg_core)

@@ -58,6 +58,8 @@ int run_plan(const PlanArgs& args, const Registry& reg) {
   }
   opts.alias = !args.no_alias;
   if (args.max_heap_bytes > 0) opts.max_heap_bytes = args.max_heap_bytes;
+  if (args.schedule == "memory") opts.schedule = Schedule::memory;
+  if (args.schedule == "declaration") opts.schedule = Schedule::declaration;
 
   Diagnostics diags;
   const CompiledGraph plan = load_and_compile(args.graph, reg, opts, diags);

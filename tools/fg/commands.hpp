@@ -30,6 +30,7 @@ struct PlanArgs {
   std::string size;
   bool no_alias = false;
   std::uint64_t max_heap_bytes = 0;
+  std::string schedule;  ///< `declaration` or `memory`, overriding the file's `schedule:`; empty: the file's
   std::string expect;  ///< an expectations file (framegraph/yaml/expect_rules.hpp): check it instead of printing
 };
 

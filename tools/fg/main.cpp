@@ -73,6 +73,10 @@ CLI::App* add_plan_command(CLI::App& app, CommandLine& args) {
   plan_cmd->add_option("--size", plan.size, "output size WxH, overriding the file's `size`");
   plan_cmd->add_flag("--no-alias", plan.no_alias, "give every transient its own memory (to compare)");
   plan_cmd
+      ->add_option("--schedule", plan.schedule,
+                   "order independent passes by declaration or to lower peak memory, overriding the file's `schedule:`")
+      ->check(CLI::IsMember({"declaration", "memory"}));
+  plan_cmd
       ->add_option("--expect", plan.expect,
                    "check the plan against an expectations file (runs_before, culled, share_memory, ...) "
                    "instead of printing it; exit 1 naming each that fails")
