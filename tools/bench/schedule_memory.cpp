@@ -1,6 +1,6 @@
 // `schedule: memory` against the declaration order on seeded random DAGs (tests/unit/random_graph.hpp):
 // the peak-live reduction (median and worst over `graphs` graphs), then the compile time of both
-// at 10, 100 and 1000 passes, alternating in one process, medians of 11 (pin it: taskset -c 0).
+// at 10, 100, 1000 and 10 000 passes, alternating in one process, medians of 11 (pin it: taskset -c 0).
 //
 //   fg_bench_schedule [graphs=300]
 #include <algorithm>
@@ -50,13 +50,15 @@ int main(int argc, char** argv) {
     improved += b < a;
   }
   std::sort(ratio.begin(), ratio.end());
+  std::vector<double> lowered(ratio.begin(), ratio.begin() + improved);
   std::printf(
       "random DAGs (10..500 passes): %d graphs, %d lower; peak-live memory/declaration: median %.4f, "
       "best %.4f, worst %.4f\n",
       graphs, improved, ratio[ratio.size() / 2], ratio.front(), ratio.back());
-  for (int n : {10, 100, 1000}) {
+  if (!lowered.empty()) std::printf("  of those lower: median %.4f\n", lowered[lowered.size() / 2]);
+  for (int n : {10, 100, 1000, 10000}) {
     const fg::GraphDesc g = fg::test::random_graph(7, n);
-    const int reps = n >= 1000 ? 5 : (n >= 100 ? 50 : 500);
+    const int reps = n >= 10000 ? 1 : (n >= 1000 ? 5 : (n >= 100 ? 50 : 500));
     std::vector<double> decl, mem;
     for (int i = 0; i < 11; ++i) {
       decl.push_back(seconds_to_compile(g, fg::Schedule::declaration, reps));
