@@ -259,18 +259,16 @@ std::vector<double> flip_errors(const io::Image& reference, const io::Image& tes
   const Vec3 wp = white();
   std::vector<Vec3> ref_lab, tst_lab;
   Plane ref_edges, tst_edges, ref_points, tst_points;
+  const Detector edge = make_detector(ppd, false);
+  const Detector point = make_detector(ppd, true);
   {
     const Opponent ref = to_opponent(reference, wp);
-    const Detector edge = make_detector(ppd, false);
-    const Detector point = make_detector(ppd, true);
     ref_lab = perceived_lab(ref, ppd, wp);
     ref_edges = feature_magnitude(ref.achromatic, edge);
     ref_points = feature_magnitude(ref.achromatic, point);
   }
   {
     const Opponent tst = to_opponent(test, wp);
-    const Detector edge = make_detector(ppd, false);
-    const Detector point = make_detector(ppd, true);
     tst_lab = perceived_lab(tst, ppd, wp);
     tst_edges = feature_magnitude(tst.achromatic, edge);
     tst_points = feature_magnitude(tst.achromatic, point);
