@@ -89,6 +89,14 @@ Scene make_room() {
              {"foreground", {{2.0f, 0.75f, 2.7f}, {0.2f, 0.5f, -3.0f}}}};
   s.default_camera_path = "static";
   s.mirror_plane = glm::vec4(0.0f, 1.0f, 0.0f, 0.0f);
+  // One probe in the middle of the room, at eye height; its box is the room's inside (the walls
+  // and the floor; the open top is the same plane at the walls' height).
+  Probe probe;
+  probe.name = "room";
+  probe.position = {0.0f, 1.2f, 0.0f};
+  probe.box.min = {-kHalf, 0.0f, -kHalf};
+  probe.box.max = {kHalf, 2.0f * kWallH, kHalf};
+  s.probes.push_back(probe);
   finish(s);
   return s;
 }

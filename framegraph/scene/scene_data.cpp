@@ -57,6 +57,15 @@ Aabb compute_bounds(const Scene& scene) {
   return box;
 }
 
+Probe default_probe(const Scene& scene) {
+  if (!scene.probes.empty()) return scene.probes.front();
+  Probe p;
+  p.name = "centre";
+  p.box = scene.bounds;
+  p.position = scene.bounds.empty() ? glm::vec3(0.0f) : scene.bounds.centre();
+  return p;
+}
+
 CameraHome camera_home_for(const Aabb& bounds) {
   CameraHome home;
   if (bounds.empty()) return home;

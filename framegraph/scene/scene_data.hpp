@@ -105,6 +105,15 @@ struct CameraHome {
   glm::vec3 target{0.0f};
 };
 
+/// A reflection probe: where a cube map of the lit scene is captured from, and the box its
+/// reflections are parallax-corrected against (box projection). An empty box: no correction, the
+/// cube map is treated as infinitely far away.
+struct Probe {
+  std::string name;
+  glm::vec3 position{0.0f};  ///< world space, metres; inside `box` when the box is not empty
+  Aabb box;                  ///< world space
+};
+
 /// Everything the G-buffer and lighting passes need to draw one scene.
 struct Scene {
   std::string name;
@@ -123,7 +132,12 @@ struct Scene {
   /// The plane of the scene's flat reflective floor, if it has one: (n, d) with dot(n, x) + d = 0,
   /// n pointing into the scene. The mirror ground truth renders the scene reflected about it.
   std::optional<glm::vec4> mirror_plane;
+  /// The scene's reflection probes. Empty: passes that need one use default_probe().
+  std::vector<Probe> probes;
 };
+
+/// The scene's first probe; for a scene without probes, one at the centre of its bounds, boxed by them.
+Probe default_probe(const Scene& scene);
 
 /// World bounds of every object's vertices at its rest transform.
 Aabb compute_bounds(const Scene& scene);

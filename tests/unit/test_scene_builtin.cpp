@@ -170,5 +170,31 @@ TEST(SceneBuiltin, SphereVerticesLieOnTheSphereWithRadialNormals) {
   }
 }
 
+TEST(SceneBuiltin, RoomProbeSitsInsideItsBoxWhichIsTheRoomsInside) {
+  const Scene s = must_build("room");
+  ASSERT_EQ(s.probes.size(), 1u);
+  const Probe& p = default_probe(s);
+  EXPECT_EQ(p.name, "room");
+  ASSERT_FALSE(p.box.empty());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(p.position[i], p.box.min[i]);
+    EXPECT_LT(p.position[i], p.box.max[i]);
+  }
+  // The box is the floor and the four walls: every wall's plane is one of its faces.
+  EXPECT_FLOAT_EQ(p.box.min.y, s.bounds.min.y);
+  EXPECT_FLOAT_EQ(p.box.max.y, s.bounds.max.y);
+  EXPECT_FLOAT_EQ(p.box.min.x, s.bounds.min.x);
+  EXPECT_FLOAT_EQ(p.box.max.z, s.bounds.max.z);
+}
+
+TEST(SceneBuiltin, SceneWithoutProbesGetsOneAtTheCentreOfItsBounds) {
+  const Scene s = must_build("plane");
+  EXPECT_TRUE(s.probes.empty());
+  const Probe p = default_probe(s);
+  EXPECT_EQ(p.position, s.bounds.centre());
+  EXPECT_EQ(p.box.min, s.bounds.min);
+  EXPECT_EQ(p.box.max, s.bounds.max);
+}
+
 }  // namespace
 }  // namespace fg::scene
