@@ -17,6 +17,7 @@ add_library(fg_core
   core/symbol.cpp
   core/text.cpp
   core/validate.cpp
+  core/view.cpp
 )
 target_include_directories(fg_core PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_core PRIVATE ${FG_WARNINGS})

@@ -125,6 +125,33 @@ typedef struct FgCreateInfo {
   uint32_t param_count;
 } FgCreateInfo;
 
+/* One frame's camera and the conventions of its G-buffer: fg::View (framegraph/core/view.hpp)
+ * in plain C, the same fields in the same order. Matrices are column-major (element [c * 4 + r]
+ * is column c, row r). `struct_size` is sizeof(FgView) as the host that filled it knows it:
+ * fields added later go at the end, and a plugin reads only those within struct_size. */
+typedef enum FgDepthDirection { FG_DEPTH_REVERSE = 0, FG_DEPTH_FORWARD = 1 } FgDepthDirection;
+typedef enum FgDepthRange { FG_DEPTH_ZERO_TO_ONE = 0, FG_DEPTH_MINUS_ONE_TO_ONE = 1 } FgDepthRange;
+typedef enum FgMotionUnits { FG_MOTION_PIXELS = 0, FG_MOTION_UV = 1 } FgMotionUnits;
+typedef enum FgMotionDirection {
+  FG_MOTION_CURRENT_TO_PREVIOUS = 0,
+  FG_MOTION_PREVIOUS_TO_CURRENT = 1
+} FgMotionDirection;
+
+typedef struct FgView {
+  uint32_t struct_size;
+  float view[16], proj[16];           /* this frame: world to view, view to clip (unjittered) */
+  float prev_view[16], prev_proj[16]; /* last frame's */
+  float jitter_px[2], prev_jitter_px[2]; /* pixels, x right, y down */
+  float eye[3], prev_eye[3];          /* world space, metres */
+  float near_plane, far_plane;        /* metres; far may be +infinity */
+  uint32_t width, height;             /* the image the jitter and pixel motion are measured on */
+  FgDepthDirection depth_direction;
+  FgDepthRange depth_range;
+  FgMotionUnits motion_units;
+  FgMotionDirection motion_direction;
+  float motion_scale[2]; /* the vector in motion_units and motion_direction is scale * stored */
+} FgView;
+
 typedef struct FgRecordInfo {
   VkCommandBuffer cmd;
   uint64_t frame_index;
@@ -132,6 +159,9 @@ typedef struct FgRecordInfo {
   uint32_t image_count;
   const FgParamValue* params;
   uint32_t param_count;
+  /* This frame's camera, or NULL when the graph has none. Added after the fields above: a plugin
+   * built against a header without it never reads it. */
+  const FgView* view;
 } FgRecordInfo;
 
 typedef struct FgPassTypeDecl {

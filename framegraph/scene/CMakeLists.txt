@@ -15,6 +15,7 @@ add_library(fg_scene STATIC
   raycast.cpp
   scene_data.cpp
   thin_lens.cpp
+  view_camera.cpp
   detail/gltf_accessor.cpp
   detail/gltf_files.cpp
   detail/gltf_mesh.cpp

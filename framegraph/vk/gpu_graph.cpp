@@ -204,6 +204,11 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
   ok_ = true;
 }
 
+void GpuGraph::set_view(const View& v) {
+  if (const std::string problem = view_problem(v); !problem.empty()) throw Error("GpuGraph::set_view: " + problem);
+  pending_view_ = v;
+}
+
 GpuGraph::~GpuGraph() {
   if (ctx_.device()) vkDeviceWaitIdle(ctx_.device());
   impl_->impls.clear();  // pass objects before the images they reference

@@ -105,6 +105,15 @@ class GpuGraph {
   /// (all of them; each must match the resource's extent). Throws Error naming a missing one.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index, const std::map<std::string, ImportedImage>& frame_imports);
 
+  /// The camera of the next frame recorded (only that one): its matrices, jitter, planes and the
+  /// conventions of the depth and motion images the engine hands in. Passes read it while they
+  /// record; a G-buffer pass of the graph that publishes its own replaces it from there on.
+  /// Throws Error saying what is wrong with `v` (view_problem).
+  void set_view(const View& v);
+  /// The view the last frame recorded ended with (the engine's or a G-buffer pass's), or
+  /// nullptr when it had none.
+  const View* last_view() const { return frame_view_ ? &*frame_view_ : nullptr; }
+
   /// Hot reload: before this graph records its first frame, takes over `old`'s history. Each
   /// history resource of this graph read as `@prev` whose name, format, extent, mips and layers
   /// match one of `old`'s gets the contents `old` wrote in the last frame it recorded, copied in
@@ -149,6 +158,8 @@ class GpuGraph {
   std::vector<SkippedPass> skipped_;
   std::uint64_t allocated_bytes_ = 0;
   bool ok_ = false;
+  std::optional<View> pending_view_;  // set_view's, for the next frame recorded
+  std::optional<View> frame_view_;    // the frame being (or last) recorded
 };
 
 }  // namespace fg::vk

@@ -1,6 +1,7 @@
 // Recording a GpuGraph's frame (planned barriers, first-frame history clears, labels, timestamps,
 // the passes), reading its timestamps back, and reading resources back to the host.
 #include <cstring>
+#include <utility>
 
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/detail/gpu_graph_impl.hpp"
@@ -339,6 +340,7 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   RecordingScope observing(observer);
   if (observer) observer->frame_begin(cmd, frame_index);
   if (frame.first) start_history(cmd, parity);
+  frame_view_ = std::exchange(pending_view_, std::nullopt);
 
   im.last_recorded = frame_index;
   im.recorded = true;
@@ -359,7 +361,7 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
       vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, static_cast<std::uint32_t>(2 * pos));
       if (im.serialize) full_barrier(cmd);
     }
-    RecordContext rc{ctx_, cmd, frame, im.res};
+    RecordContext rc{ctx_, cmd, frame, im.res, &frame_view_};
     if (observer) observer->pass_begin(cmd, pass_info(plan_, rp));
     im.impls[pos]->record(rc);
     if (observer) observer->pass_end(cmd);

@@ -11,12 +11,14 @@
 #include <map>
 #include <source_location>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "framegraph/core/compile.hpp"
+#include "framegraph/core/view.hpp"
 #include "framegraph/registry/params.hpp"
 #include "framegraph/registry/registry.hpp"
 #include "framegraph/vk/context.hpp"
@@ -109,6 +111,17 @@ struct RecordContext {
   VkCommandBuffer cmd;
   const FrameInfo& frame;
   const PassResources& res;
+  /// This frame's camera (View): the one the engine set (GpuGraph::set_view) or the one a pass
+  /// that draws the G-buffer published earlier in the frame; empty when neither. Passes read it
+  /// through view() and publish through publish_view().
+  std::optional<View>* frame_view = nullptr;
+
+  /// This frame's view, or nullptr when the frame has none.
+  const View* view() const { return frame_view && *frame_view ? &**frame_view : nullptr; }
+  /// Makes `v` this frame's view for the passes recorded after this one (a G-buffer pass).
+  void publish_view(const View& v) const {
+    if (frame_view) *frame_view = v;
+  }
 };
 
 /// A pass type's implementation for one pass of one graph.

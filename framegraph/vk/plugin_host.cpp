@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -198,6 +199,32 @@ VkImageLayout layout_of(Access a) {
   return a == Access::sampled ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_GENERAL;
 }
 
+// fg::View in the ABI's terms (fg_plugin.h): the same fields in the same order.
+FgView c_view(const View& v) {
+  FgView c{};
+  c.struct_size = sizeof(FgView);
+  std::copy(v.view.begin(), v.view.end(), c.view);
+  std::copy(v.proj.begin(), v.proj.end(), c.proj);
+  std::copy(v.prev_view.begin(), v.prev_view.end(), c.prev_view);
+  std::copy(v.prev_proj.begin(), v.prev_proj.end(), c.prev_proj);
+  std::copy(v.jitter_px.begin(), v.jitter_px.end(), c.jitter_px);
+  std::copy(v.prev_jitter_px.begin(), v.prev_jitter_px.end(), c.prev_jitter_px);
+  std::copy(v.eye.begin(), v.eye.end(), c.eye);
+  std::copy(v.prev_eye.begin(), v.prev_eye.end(), c.prev_eye);
+  c.near_plane = v.near;
+  c.far_plane = v.far;
+  c.width = v.size.width;
+  c.height = v.size.height;
+  c.depth_direction = v.depth.direction == DepthDirection::reverse ? FG_DEPTH_REVERSE : FG_DEPTH_FORWARD;
+  c.depth_range = v.depth.range == DepthRange::zero_to_one ? FG_DEPTH_ZERO_TO_ONE : FG_DEPTH_MINUS_ONE_TO_ONE;
+  c.motion_units = v.motion.units == MotionUnits::pixels ? FG_MOTION_PIXELS : FG_MOTION_UV;
+  c.motion_direction = v.motion.direction == MotionDirection::current_to_previous ? FG_MOTION_CURRENT_TO_PREVIOUS
+                                                                                   : FG_MOTION_PREVIOUS_TO_CURRENT;
+  c.motion_scale[0] = v.motion.scale[0];
+  c.motion_scale[1] = v.motion.scale[1];
+  return c;
+}
+
 // One pass of a plugin type: the plugin's instance, and what its record needs each frame.
 class PluginPass final : public PassImpl {
  public:
@@ -227,6 +254,11 @@ class PluginPass final : public PassImpl {
     info.image_count = static_cast<std::uint32_t>(images_.size());
     info.params = params_.data();
     info.param_count = static_cast<std::uint32_t>(params_.size());
+    FgView view{};
+    if (const View* v = rc.view()) {
+      view = c_view(*v);
+      info.view = &view;
+    }
     decl_.record(instance_, &info);
   }
 

@@ -2,7 +2,7 @@
 #include <cstring>
 
 #include "composite_shaders.hpp"
-#include "framegraph/scene/runtime.hpp"
+#include "framegraph/scene/view_camera.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "passes/composite/composite_params.hpp"
@@ -25,23 +25,22 @@ class Composite : public vk::ComputePass {
                      {cc.input("albedo"), Kind::sampled},
                      {cc.output("color"), Kind::storage_image}},
                     sizeof(gpu::CompositePush), cc.output("color")),
-        rt_(cc.runtime),
         name_(cc.pass.name) {
-    if (!rt_) throw vk::Error("pass '" + name_ + "' (composite) needs a scene's cameras; run it through fg run");
     const auto fade = cc.params[kRoughnessFade];
     push_.params = glm::vec4(cc.params[kReflectionIntensity], static_cast<float>(fade[0]),
                              static_cast<float>(fade[1]), 0.0f);
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
-    const scene::DrawnFrame* drawn = rt_->drawn_for(rc.frame.index);
-    if (!drawn) throw vk::Error("pass '" + name_ + "': no G-buffer drew frame " + std::to_string(rc.frame.index));
+    const View* view = rc.view();
+    if (!view)
+      throw vk::Error("pass '" + name_ + "': frame " + std::to_string(rc.frame.index) +
+                      " has no view: draw a G-buffer before it, or set the engine's (GpuGraph::set_view)");
     gpu::CompositePush p = push_;
-    p.inv_proj = glm::inverse(drawn->cur.proj_jittered);
+    p.inv_proj = glm::inverse(scene::view_camera(*view).proj_jittered);
     std::memcpy(push.data(), &p, sizeof(p));
   }
 
  private:
-  const scene::Runtime* rt_;
   std::string name_;
   gpu::CompositePush push_{};
 };

@@ -25,16 +25,19 @@ namespace {
 
 using Kind = vk::ComputeBinding::Kind;
 
-// The camera planes: the pass's near and far params, or the scene camera's when near is 0.
+// The camera planes: the pass's near and far params, or, when near is 0, the scene camera's (the
+// frame's view replaces them each frame; without a scene, the defaults stand until it does).
 DepthPlanes depth_planes(const vk::CreateContext& cc) {
   const double near = cc.params[dof_params::kNear];
   if (near > 0.0) return {near, cc.params[dof_params::kFar]};
-  const auto* rt = cc.runtime;
-  if (!rt)
-    throw vk::Error("pass '" + cc.pass.name + "' (" + cc.pass.type +
-                    ") has near 0 (the scene camera's planes) but runs without a scene; set its near and far params "
-                    "to the projection's");
-  return {rt->near, rt->far};
+  if (const auto* rt = cc.runtime) return {rt->near, rt->far};
+  return {};
+}
+
+// The depth linearisation of `planes` in the block's depth.xyz (depth.w is the tile size's inverse).
+void set_depth_planes(gpu::DofUniforms& u, DepthPlanes planes) {
+  const auto d = depth_coefficients(planes);
+  u.depth = glm::vec4(static_cast<float>(d[0]), static_cast<float>(d[1]), static_cast<float>(d[2]), u.depth.w);
 }
 
 gpu::DofUniforms make_uniforms(const vk::CreateContext& cc, Extent2D full, bool naive) {
@@ -70,6 +73,7 @@ class DofBase : public vk::PassImpl {
     tiles_n_ = dof_tile_count(full_, static_cast<std::uint32_t>(cc.params[dof_params::kTileSize]));
     check_extent(cc, tiles_slot_, tiles_n_, 2, "scratch 'tiles'", true);
     u_ = make_uniforms(cc, full_, naive);
+    planes_from_view_ = !(cc.params[dof_params::kNear] > 0.0);
     if (!guards_) {
       for (auto& b : own_guards_) b = vk::HostBuffer(cc.ctx, 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     } else if (const vk::BoundBuffer* b = cc.res.buffer(guards_, 0); !b || b->size < 8) {
@@ -106,6 +110,15 @@ class DofBase : public vk::PassImpl {
 
   // Clears the counters, then the CoC and its tiles, dilated.
   void record_tiles(vk::RecordContext& rc) {
+    if (planes_from_view_) {
+      const View* view = rc.view();
+      if (!view)
+        throw vk::Error("pass '" + name_ + "' has near 0 (the camera's planes) but frame " +
+                        std::to_string(rc.frame.index) +
+                        " has no view: draw a G-buffer before it, set the engine's (GpuGraph::set_view), or set its "
+                        "near and far params to the projection's");
+      set_depth_planes(u_, {view->near, view->far});
+    }
     uniforms_.write(rc.frame.parity, &u_, sizeof(u_));
     if (guards_) {
       clear_.bind(rc.cmd, clear_sets_->get(rc.frame.parity), nullptr);
@@ -130,6 +143,7 @@ class DofBase : public vk::PassImpl {
   std::unique_ptr<vk::ComputeSets> clear_sets_, coc_sets_, tiles_sets_, dilate_sets_;
   gpu::DofUniforms u_{};
   Extent2D full_{}, tiles_n_{};
+  bool planes_from_view_ = false;  // near param 0: the planes are the frame view's
 };
 
 class DofGather : public DofBase {

@@ -1,9 +1,8 @@
-// reflect.reproject on Vulkan: one dispatch per frame. The matrices come from the cameras the
-// G-buffer drew this frame and last frame with (scene::Runtime::drawn), in a uniform buffer per
-// frame parity; shaders/reproject/reproject_interface.h is the block both sides see.
+// reflect.reproject on Vulkan: one dispatch per frame. The matrices come from this frame's view
+// (its cameras this frame and last frame), in a uniform buffer per frame parity; shaders/reproject/reproject_interface.h is the block both sides see.
 #include <glm/glm.hpp>
 
-#include "framegraph/scene/runtime.hpp"
+#include "framegraph/scene/view_camera.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/upload.hpp"
@@ -21,8 +20,7 @@ using namespace reproject_params;
 class Reproject : public vk::PassImpl {
  public:
   explicit Reproject(vk::CreateContext& cc)
-      : rt_(cc.runtime),
-        name_(cc.pass.name),
+      : name_(cc.pass.name),
         history_(cc.input("history")),
         depth_history_(cc.optional_input("depth_history")),
         uniforms_(cc.ctx, sizeof(gpu::ReprojectUniforms)),
@@ -41,7 +39,6 @@ class Reproject : public vk::PassImpl {
                {cc.output("reflection"), Kind::storage_image},
                {cc.optional_output("vector"), Kind::storage_image, 0, cc.output("reflection")},
                {{}, Kind::uniform_buffer, 0, {}, false, uniforms_.buffers()}}) {
-    if (!rt_) throw vk::Error("pass '" + name_ + "' (reflect.reproject) needs a scene's cameras; run it through fg run");
     extent_ = cc.image(cc.output("reflection")).extent;
     group_ = vk::local_size(shaders::reproject::reproject_comp());
     const Extent2D hit = cc.image(cc.input("hit")).extent;
@@ -64,16 +61,19 @@ class Reproject : public vk::PassImpl {
   }
 
   void record(vk::RecordContext& rc) override {
-    const scene::DrawnFrame* drawn = rt_->drawn_for(rc.frame.index);
-    if (!drawn) throw vk::Error("pass '" + name_ + "': no G-buffer drew frame " + std::to_string(rc.frame.index));
+    const View* view = rc.view();
+    if (!view)
+      throw vk::Error("pass '" + name_ + "': frame " + std::to_string(rc.frame.index) +
+                      " has no view: draw a G-buffer before it, or set the engine's (GpuGraph::set_view)");
+    const scene::ViewCamera cur = scene::view_camera(*view), prev = scene::view_camera(*view, true);
     gpu::ReprojectUniforms u = u_;
-    u.inv_view_proj = glm::inverse(drawn->cur.view_proj_jittered);
-    u.prev_view_proj = drawn->prev.view_proj;
-    u.prev_inv_view_proj = glm::inverse(drawn->prev.view_proj);
-    u.view = drawn->cur.view;
-    u.eye = glm::vec4(drawn->cur.position, 1.0f);
-    u.prev_eye = glm::vec4(drawn->prev.position, 1.0f);
-    u.jitter = glm::vec4(drawn->cur.jitter_px, drawn->prev.jitter_px);
+    u.inv_view_proj = glm::inverse(cur.view_proj_jittered);
+    u.prev_view_proj = prev.view_proj;
+    u.prev_inv_view_proj = glm::inverse(prev.view_proj);
+    u.view = cur.view;
+    u.eye = glm::vec4(cur.eye, 1.0f);
+    u.prev_eye = glm::vec4(prev.eye, 1.0f);
+    u.jitter = glm::vec4(cur.jitter_px, prev.jitter_px);
     if (rc.res.history_valid(history_, rc.frame)) u.modes.w |= gpu::kReprojectHistoryValid;
     if (rc.res.history_valid(depth_history_, rc.frame)) u.modes.w |= gpu::kReprojectDepthHistoryValid;
     uniforms_.write(rc.frame.parity, &u, sizeof(u));
@@ -82,7 +82,6 @@ class Reproject : public vk::PassImpl {
   }
 
  private:
-  const scene::Runtime* rt_;
   std::string name_;
   vk::SlotRef history_, depth_history_;
   vk::ParityUniforms uniforms_;

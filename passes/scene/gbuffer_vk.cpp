@@ -9,6 +9,7 @@
 #include <span>
 
 #include "framegraph/scene/runtime.hpp"
+#include "framegraph/scene/view_camera.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/context.hpp"
@@ -140,6 +141,7 @@ class GBuffer : public vk::PassImpl {
     // Frame 0 has no previous frame: motion is measured against the same pose (zero for statics).
     const auto prev = rt_->camera(rc.frame.index > 0 ? rc.frame.index - 1 : 0, size, jitter_, phases_);
     rt_->drawn = {rc.frame.index, cur, prev};
+    rc.publish_view(scene::make_view(cur, prev));  // what the later passes of the frame read
     FrameUniforms u{};
     u.view = cur.view;
     u.view_proj_jittered = cur.view_proj_jittered;
@@ -400,8 +402,7 @@ class Lighting : public vk::ComputePass {
                      {cc.input("albedo"), Kind::sampled},
                      {cc.output("color"), Kind::storage_image}},
                     sizeof(gpu::LightingPush), cc.output("color")) {
-    rt_ = cc.runtime;
-    if (!rt_) throw vk::Error("pass '" + cc.pass.name + "' (scene.lighting) needs a scene; run it through fg run");
+    name_ = cc.pass.name;
     auto vec3 = [&](Param<Vec<3>> key) {
       const auto v = cc.params[key];
       return glm::vec3(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));
@@ -411,7 +412,10 @@ class Lighting : public vk::ComputePass {
     ambient_ = cc.params[scene_params::kAmbient];
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
-    const auto cam = rt_->camera(rc.frame.index, dispatch_extent(), false, 1);
+    const View* view = rc.view();
+    if (!view) throw vk::Error("pass '" + name_ + "' (scene.lighting): frame " + std::to_string(rc.frame.index) +
+                               " has no view: draw a G-buffer before it, or set the engine's (GpuGraph::set_view)");
+    const scene::ViewCamera cam = scene::view_camera(*view);
     gpu::LightingPush p;
     p.inv_proj = glm::inverse(cam.proj);
     const glm::vec3 towards = glm::normalize(glm::mat3(cam.view) * -glm::normalize(sun_dir_));
@@ -422,7 +426,7 @@ class Lighting : public vk::ComputePass {
   }
 
  private:
-  const scene::Runtime* rt_ = nullptr;
+  std::string name_;
   glm::vec3 sun_dir_{0, -1, 0};
   glm::vec3 sun_color_{3.0f};
   float ambient_ = 0.3f;

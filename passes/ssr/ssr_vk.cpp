@@ -1,9 +1,9 @@
 // ssr.linear and ssr.hiz on Vulkan: one dispatch per frame tracing every ray of every pixel.
-// The matrices come from the cameras the G-buffer drew this frame with (scene::Runtime::drawn),
+// The matrices come from this frame's view (the engine's, or the one the G-buffer published),
 // in a uniform buffer per frame parity; shaders/ssr/ssr_interface.h is the block both sides see.
 #include <glm/glm.hpp>
 
-#include "framegraph/scene/runtime.hpp"
+#include "framegraph/scene/view_camera.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/upload.hpp"
@@ -18,15 +18,15 @@ namespace {
 using Kind = vk::ComputeBinding::Kind;
 using namespace ssr_params;
 
+constexpr const char* kNoView = ": draw a G-buffer before it, or set the engine's (GpuGraph::set_view)";
+
 class Ssr : public vk::PassImpl {
  public:
   Ssr(vk::CreateContext& cc, bool hiz)
-      : rt_(cc.runtime),
-        name_(cc.pass.name),
+      : name_(cc.pass.name),
         uniforms_(cc.ctx, sizeof(gpu::SsrUniforms)),
         program_(cc.ctx, hiz ? shaders::ssr::ssr_hiz_comp() : shaders::ssr::ssr_linear_comp(), kinds(hiz), 0),
         sets_(cc, program_, bindings(cc, hiz)) {
-    if (!rt_) throw vk::Error("pass '" + name_ + "' (" + cc.type.name + ") needs a scene's cameras; run it through fg run");
     const vk::BoundImage& hit = cc.image(cc.output("hit"));
     extent_ = hit.extent;
     u_.size = glm::vec4(static_cast<float>(extent_.width), static_cast<float>(extent_.height),
@@ -53,13 +53,14 @@ class Ssr : public vk::PassImpl {
   }
 
   void record(vk::RecordContext& rc) override {
-    const scene::DrawnFrame* drawn = rt_->drawn_for(rc.frame.index);
-    if (!drawn) throw vk::Error("pass '" + name_ + "': no G-buffer drew frame " + std::to_string(rc.frame.index));
+    const View* view = rc.view();
+    if (!view) throw vk::Error("pass '" + name_ + "': frame " + std::to_string(rc.frame.index) + " has no view" + kNoView);
+    const scene::ViewCamera cam = scene::view_camera(*view);
     gpu::SsrUniforms u = u_;
-    u.proj = drawn->cur.proj_jittered;
-    u.inv_proj = glm::inverse(drawn->cur.proj_jittered);
+    u.proj = cam.proj_jittered;
+    u.inv_proj = glm::inverse(cam.proj_jittered);
     u.depth_to_z = glm::vec4(u.inv_proj[2][2], u.inv_proj[3][2], u.inv_proj[2][3], u.inv_proj[3][3]);
-    u.march.y = drawn->cur.near;
+    u.march.y = view->near;
     const std::uint64_t frame = (u.counts.w & gpu::kSsrJitter) != 0 ? rc.frame.index : 0;
     u.counts.z = static_cast<int>((frame + static_cast<std::uint64_t>(seed_)) & 0x7fffffff);
     uniforms_.write(rc.frame.parity, &u, sizeof(u));
@@ -82,7 +83,6 @@ class Ssr : public vk::PassImpl {
     return b;
   }
 
-  const scene::Runtime* rt_;
   std::string name_;
   vk::ParityUniforms uniforms_;
   vk::ComputeProgram program_;

@@ -4,7 +4,6 @@
 #include <cstring>
 
 #include "framegraph/vk/compute.hpp"
-#include "framegraph/scene/runtime.hpp"
 #include "passes/taa/taa_params.hpp"
 #include "passes/vk_builtin.hpp"
 #include "shaders/taa/taa_interface.h"
@@ -61,17 +60,17 @@ class TaaPass : public vk::ComputePass {
  public:
   TaaPass(vk::CreateContext& cc, const TaaSlots& s, std::span<const std::uint32_t> spirv, const vk::SpecConstants& spec)
       : ComputePass(cc, spirv, s.bindings(), sizeof(Push), s.out, 0, spec),
-        slots_(s),
-        rt_(cc.runtime) {
+        slots_(s) {
     push_.disocclusion = cc.params[kDisocclusion];
     push_.flags = static_flags(cc, s);
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
     Push p = push_;
     if constexpr (requires { p.jitter; }) {
-      // The G-buffer publishes the jitter it drew this frame with; without one, none is assumed.
-      const scene::DrawnFrame* drawn = rt_ ? rt_->drawn_for(rc.frame.index) : nullptr;
-      p.jitter = drawn ? drawn->cur.jitter_px : glm::vec2(0.0f);
+      // The jitter this frame was drawn with, from its view (the engine's, or the one our G-buffer
+      // published); a frame without a view is taken as unjittered.
+      const View* view = rc.view();
+      p.jitter = view ? glm::vec2(view->jitter_px[0], view->jitter_px[1]) : glm::vec2(0.0f);
     }
     if (rc.res.history_valid(slots_.history, rc.frame)) p.flags |= gpu::kTaaHistoryValid;
     if (rc.res.history_valid(slots_.depth_history, rc.frame)) p.flags |= gpu::kTaaHasDepthHistory;
@@ -80,7 +79,6 @@ class TaaPass : public vk::ComputePass {
 
  protected:
   TaaSlots slots_;
-  const scene::Runtime* rt_;
   Push push_{};
 };
 
