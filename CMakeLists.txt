@@ -56,7 +56,7 @@ endif()
 # Under the sanitizers, the programs that open Vulkan keep its driver and layer loaded to the end
 # (tests/sanitize/keep_drivers_loaded.cpp says why).
 if(FG_SANITIZE)
-  foreach(t fg fg_unit_tests fg_vulkan_tests fg_quality_tests fg_soak_tests fg_example_engine_host)
+  foreach(t fg fg_unit_tests fg_vulkan_tests fg_quality_tests fg_soak_tests fg_example_engine_host fg_example_engine_gbuffer)
     if(TARGET ${t})
       target_sources(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/sanitize/keep_drivers_loaded.cpp)
       target_link_libraries(${t} PRIVATE ${CMAKE_DL_LIBS})

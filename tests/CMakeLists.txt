@@ -127,3 +127,7 @@ add_dependencies(fg_vulkan_tests fg_example_tonemap_reinhard fg_test_plugin_newe
 # The example host engine in the tree: 100 frames, 2 in flight, synchronization validation on.
 add_test(NAME example.EngineHostRecordsTheGraphIntoItsOwnFrames COMMAND fg_example_engine_host --frames 100)
 set_tests_properties(example.EngineHostRecordsTheGraphIntoItsOwnFrames PROPERTIES LABELS vulkan TIMEOUT 300)
+# The engine drawing its own forward-Z, uv-motion G-buffer: TAA and the SSR chain on it match the
+# same scene through our G-buffer (PSNR >= 40 dB), synchronization validation on.
+add_test(NAME example.EngineGBufferInItsOwnConventionsMatchesOurs COMMAND fg_example_engine_gbuffer --frames 16)
+set_tests_properties(example.EngineGBufferInItsOwnConventionsMatchesOurs PROPERTIES LABELS vulkan TIMEOUT 300)

@@ -14,7 +14,7 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" \
     -DCMAKE_CXX_COMPILER=clang++-15 -DCMAKE_C_COMPILER=clang-15 -DCMAKE_C_FLAGS="-O1 -gline-tables-only" -DFG_SANITIZE=ON -DFG_FUZZ=ON -DFG_BUILD_BENCHMARKS=OFF >/dev/null
 fi
-cmake --build "$build" -j "$jobs" --target fg fg_unit_tests fg_vulkan_tests fg_example_engine_host \
+cmake --build "$build" -j "$jobs" --target fg fg_unit_tests fg_vulkan_tests fg_example_engine_host fg_example_engine_gbuffer \
   fg_fuzz_graph fg_fuzz_gltf fg_fuzz_image fg_fuzz_compare fg_fuzz_expect fg_fuzz_bench_log \
   fg_fuzz_graph_replay fg_fuzz_gltf_replay fg_fuzz_image_replay fg_fuzz_compare_replay fg_fuzz_expect_replay \
   fg_fuzz_bench_log_replay

@@ -9,9 +9,7 @@ void register_hiz(Registry& reg) {
   t.family = "hiz";
   t.doc = "Builds the full mip chain of a reverse-Z depth pyramid: each texel keeps the closest depth of its "
           "footprint (and the farthest in g for rg32f); odd sizes covered exactly";
-  std::vector<Format> depth_formats = kDepthFormats;
-  depth_formats.push_back(Format::r32f);
-  t.inputs = {in_texture("depth", depth_formats, "reverse-Z depth (a depth buffer, or an r32f copy of one)")};
+  t.inputs = {in_texture("depth", kDepthFormats, "reverse-Z depth (a depth buffer, or an r32f copy of one)")};
   auto out = out_texture("hiz", Access::storage_write, Format::r32f, {Format::r32f, Format::rg32f},
                          "depth pyramid, full mip chain; mip 0 is the depth buffer itself");
   out.extent_from = "depth";
