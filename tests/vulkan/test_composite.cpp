@@ -8,6 +8,7 @@
 #include "framegraph/core/builder.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/runtime.hpp"
+#include "framegraph/scene/view_camera.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/vk/upload.hpp"
 #include "passes/vk_builtin.hpp"
@@ -82,9 +83,9 @@ TEST(VkComposite, MatchesTheCpuFresnelAndFade) {
   const auto path = scene::camera_path("static", *sc, d);
   rt.drawn.frame = 0;
   rt.drawn.cur = rt.drawn.prev = scene::frame_camera(*path, 0, {kW, kH}, 1.0471976f, 0.1f, 200.0f, true, 8);
-  o.runtime = &rt;
   vk::GpuGraph g(ctx, std::move(b).build(), passes::builtin_pass_library(), o, d);
   ASSERT_TRUE(g.ok()) << d.format();
+  g.set_view(scene::make_view(rt.drawn.cur, rt.drawn.prev));  // the camera, as an engine hands it in
   vk::Runner run(ctx);
   run.run_frame(g, 0);
   const auto r = g.read("out", 0);

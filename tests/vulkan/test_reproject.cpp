@@ -9,6 +9,7 @@
 #include "framegraph/core/builder.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/runtime.hpp"
+#include "framegraph/scene/view_camera.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/vk/upload.hpp"
 #include "passes/vk_builtin.hpp"
@@ -151,13 +152,11 @@ GpuResult run_gpu(const test::reproject::Images& im, const Case& c, const scene:
   for (std::size_t i = 0; i < 7; ++i)
     o.imports[inputs[i].first] = {textures[i]->image(), textures[i]->view(), {kW, kH}, 1,
                                   textures[i]->array_view(), i == 0 ? static_cast<std::uint32_t>(im.rays) : 1u};
-  scene::Runtime rt;
-  rt.drawn = cams;
-  o.runtime = &rt;
   Diagnostics d;
   vk::GpuGraph g(ctx, std::move(b).build(), passes::builtin_pass_library(), o, d);
   EXPECT_TRUE(g.ok()) << d.format();
   if (!g.ok()) return {};
+  g.set_view(scene::make_view(cams.cur, cams.prev));  // the cameras, as an engine hands them in
   vk::Runner run(ctx);
   run.run_frame(g, 0);
   GpuResult out;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "framegraph/scene/view_camera.hpp"
 #include "framegraph/vk/translate.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
@@ -299,12 +300,10 @@ TEST(VkSsr, NormalsFacingAwayFromTheCameraGetNoRay) {
     vk::GpuGraphOptions o;
     o.imports["depth"] = {dt.image(), dt.view(), {w, h}, 1};
     o.imports["normal"] = {nt.image(), nt.view(), {w, h}, 1};
-    scene::Runtime rt;
-    rt.drawn = cams;
-    o.runtime = &rt;
     Diagnostics d;
     vk::GpuGraph g(ctx, std::move(b).build(), passes::builtin_pass_library(), o, d);
     ASSERT_TRUE(g.ok()) << d.format();
+    g.set_view(scene::make_view(cams.cur, cams.prev));  // the cameras, as an engine hands them in
     vk::Runner runner(ctx);
     runner.run_frame(g, 0);
     const auto r = g.read("hit", 0);

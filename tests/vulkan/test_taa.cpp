@@ -9,6 +9,7 @@
 #include "framegraph/core/builder.hpp"
 #include "framegraph/io/half.hpp"
 #include "framegraph/scene/runtime.hpp"
+#include "framegraph/scene/view_camera.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/vk/upload.hpp"
 #include "passes/vk_builtin.hpp"
@@ -96,11 +97,6 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
   p.write("out", Access::storage_write, "color");
   b.output("out");
   vk::GpuGraphOptions o;
-  // The jitter reaches the pass as a G-buffer publishes it: the cameras frame 0 was drawn with.
-  scene::Runtime rt;
-  rt.drawn.frame = 0;
-  rt.drawn.cur.jitter_px = glm::vec2(s.jitter[0], s.jitter[1]);
-  o.runtime = &rt;
   o.imports["cur"] = {tc.image(), tc.view(), {kW, kH}, 1};
   o.imports["hist"] = {th.image(), th.view(), {kW, kH}, 1};
   if (s.has_motion) o.imports["mv"] = {tm.image(), tm.view(), {kW, kH}, 1};
@@ -111,6 +107,11 @@ std::vector<test::taa::Vec3> run_taa(const test::taa::Images& im, const test::ta
   vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
   EXPECT_TRUE(g.ok()) << d.format();
   if (!g.ok()) return {};
+  // The jitter reaches the pass through the frame's view, as an engine hands it in.
+  View view;
+  view.size = {kW, kH};
+  view.jitter_px = {s.jitter[0], s.jitter[1]};
+  g.set_view(view);
   vk::Runner run(ctx);
   run.run_frame(g, 0);
   const auto r = g.read("out", 0);
