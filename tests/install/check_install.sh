@@ -82,7 +82,7 @@ test -s "$prefix/plugin_run/ldr.png"
 "$prefix/root/bin/fg" validate "$prefix/root/share/framegraph/graphs/default.yaml"
 "$prefix/root/bin/fg" plan "$prefix/root/share/framegraph/graphs/default.yaml" --size 1280x720 \
   --expect "$source/tools/examples/plan_expectations/default.expect.yaml"
-# The example host engine, out of tree against the prefix: its own device, 2 frames in flight, a
+# The example host engines, out of tree against the prefix: its own device, 2 frames in flight, a
 # ring of 3 images, 100 frames with synchronization validation.
 cp -r "$source/tools/examples/engine_host" "$prefix/engine_host"
 cmake -S "$prefix/engine_host" -B "$prefix/engine_host-build" -G "$generator" -DCMAKE_CXX_COMPILER="$cxx" \
@@ -90,3 +90,5 @@ cmake -S "$prefix/engine_host" -B "$prefix/engine_host-build" -G "$generator" -D
   { cat "$prefix/host-configure.log"; exit 1; }
 cmake --build "$prefix/engine_host-build" > "$prefix/host-build.log" || { cat "$prefix/host-build.log"; exit 1; }
 "$prefix/engine_host-build/fg_example_engine_host" --frames 100
+# ... and the engine drawing its own forward-Z, uv-motion G-buffer, matching ours (PSNR >= 40 dB).
+"$prefix/engine_host-build/fg_example_engine_gbuffer" --frames 16
