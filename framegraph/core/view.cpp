@@ -54,7 +54,8 @@ bool finite(const Mat4& m) {
 std::string view_problem(const View& v) {
   if (!(v.near > 0.0f) || !std::isfinite(v.near))
     return "near is " + std::to_string(v.near) + "; it must be a finite distance > 0 (metres)";
-  if (!(v.far > v.near)) return "far (" + std::to_string(v.far) + ") must be beyond near (" + std::to_string(v.near) + ")";
+  if (!(v.far > v.near))
+    return "far (" + std::to_string(v.far) + ") must be beyond near (" + std::to_string(v.near) + ")";
   if (v.size.width == 0 || v.size.height == 0) return "size is 0: give the image the jitter and motion are measured on";
   if (v.motion.scale[0] == 0.0f || v.motion.scale[1] == 0.0f) return "a motion scale is 0";
   if (!finite(v.view) || !finite(v.proj) || !finite(v.prev_view) || !finite(v.prev_proj))

@@ -73,17 +73,17 @@ struct MotionConvention {
 
 /// One frame's camera and the conventions its G-buffer is in.
 struct View {
-  Mat4 view = kIdentity4;       ///< world to view, this frame (right-handed, looking down -Z)
-  Mat4 proj = kIdentity4;       ///< view to clip, this frame, unjittered, in `depth`'s convention
-  Mat4 prev_view = kIdentity4;  ///< last frame's
-  Mat4 prev_proj = kIdentity4;  ///< last frame's, unjittered
+  Mat4 view = kIdentity4;                           ///< world to view, this frame (right-handed, looking down -Z)
+  Mat4 proj = kIdentity4;                           ///< view to clip, this frame, unjittered, in `depth`'s convention
+  Mat4 prev_view = kIdentity4;                      ///< last frame's
+  Mat4 prev_proj = kIdentity4;                      ///< last frame's, unjittered
   std::array<float, 2> jitter_px{0.0f, 0.0f};       ///< this frame's, pixels (x right, y down)
   std::array<float, 2> prev_jitter_px{0.0f, 0.0f};  ///< last frame's
   std::array<float, 3> eye{0.0f, 0.0f, 0.0f};       ///< the eye this frame, world space (metres)
   std::array<float, 3> prev_eye{0.0f, 0.0f, 0.0f};  ///< last frame's
   float near = 0.1f;                                ///< metres, > 0
   float far = std::numeric_limits<float>::infinity();  ///< metres, > near; +infinity allowed
-  Extent2D size{};  ///< the image the jitter and pixel motion are measured on
+  Extent2D size{};                                     ///< the image the jitter and pixel motion are measured on
   DepthConvention depth;
   MotionConvention motion;
 };
@@ -113,7 +113,9 @@ std::array<float, 2> motion_to_internal(const MotionConvention& from, Extent2D s
 float internal_depth_to_distance(float reverse_z, float near, float far);
 
 /// Whether `v` is in the internal conventions already (no conversion needed).
-inline bool internal_conventions(const View& v) { return v.depth == DepthConvention{} && v.motion == MotionConvention{}; }
+inline bool internal_conventions(const View& v) {
+  return v.depth == DepthConvention{} && v.motion == MotionConvention{};
+}
 
 /// What is wrong with `v` (planes out of order or not finite, a zero size or scale, a matrix
 /// with a non-finite entry), or empty when nothing is.

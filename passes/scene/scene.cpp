@@ -12,7 +12,8 @@ void register_scene(Registry& reg) {
   g.queue = Queue::graphics;
   g.doc = "Rasterises the scene: reverse-Z depth, view-space normal + roughness, base colour + metalness, motion";
   g.outputs = {
-      out_texture("depth", Access::depth_write, Format::d32f, kDepthAttachmentFormats, "reverse-Z depth (1 near, 0 far)"),
+      out_texture("depth", Access::depth_write, Format::d32f, kDepthAttachmentFormats,
+                  "reverse-Z depth (1 near, 0 far)"),
       out_texture("normal", Access::color, Format::rgba16f, kNormalFormats,
                   "view-space normal in xyz, perceptual roughness in w"),
       out_texture("albedo", Access::color, Format::rgba8, kAlbedoFormats, "base colour in rgb, metalness in a"),

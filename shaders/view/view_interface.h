@@ -8,10 +8,10 @@
 FG_GPU_BEGIN
 
 struct ViewConvertPush {
-  vec2 motion_scale;   // internal motion (pixels, current to previous) = motion_scale * stored
-  float depth_scale;   // internal depth (reverse-Z, [0, 1]) = depth_scale * stored + depth_offset
+  vec2 motion_scale;  // internal motion (pixels, current to previous) = motion_scale * stored
+  float depth_scale;  // internal depth (reverse-Z, [0, 1]) = depth_scale * stored + depth_offset
   float depth_offset;
-  int motion_depth;    // 1: the motion input's third channel is last frame's depth, converted too
+  int motion_depth;  // 1: the motion input's third channel is last frame's depth, converted too
   int pad0, pad1, pad2;
 };
 FG_CHECK_SIZE(ViewConvertPush, 32)

@@ -123,8 +123,9 @@ TEST(View, EveryMotionConventionMapsToPixelsCurrentToPrevious) {
         const auto s = motion_to_internal(c, size);
         for (int k = 0; k < 2; ++k)
           EXPECT_NEAR(s[static_cast<std::size_t>(k)] * stored[k], internal[k], 1e-5f)
-              << (units == MotionUnits::uv ? "uv " : "px ") << (dir == MotionDirection::current_to_previous ? "c2p" : "p2c")
-              << " scale " << scale[0] << "," << scale[1] << " axis " << k;
+              << (units == MotionUnits::uv ? "uv " : "px ")
+              << (dir == MotionDirection::current_to_previous ? "c2p" : "p2c") << " scale " << scale[0] << ","
+              << scale[1] << " axis " << k;
       }
   EXPECT_EQ(motion_to_internal({}, size), (std::array<float, 2>{1.0f, 1.0f}));
 }

@@ -108,8 +108,8 @@ Buffer make_buffer(const fg::vk::Context& ctx, VkDeviceSize size, VkBufferUsageF
   vkGetBufferMemoryRequirements(ctx.device(), b.buffer, &req);
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
-  ai.memoryTypeIndex = memory_type(ctx, req.memoryTypeBits,
-                                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  ai.memoryTypeIndex =
+      memory_type(ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
   check(vkAllocateMemory(ctx.device(), &ai, nullptr, &b.memory), "vkAllocateMemory");
   check(vkBindBufferMemory(ctx.device(), b.buffer, b.memory, 0), "vkBindBufferMemory");
   check(vkMapMemory(ctx.device(), b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
@@ -230,7 +230,8 @@ void create_descriptors(VkDevice dev, EngineGBuffer& g) {
   pli.pushConstantRangeCount = 1;
   pli.pPushConstantRanges = &push;
   check(vkCreatePipelineLayout(dev, &pli, nullptr, &g.layout), "vkCreatePipelineLayout");
-  const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
+  const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
+                                         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
   VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pci.maxSets = 1;
   pci.poolSizeCount = 2;
@@ -359,8 +360,8 @@ void write_frame_data(const fg::scene::Runtime& rt, int frame, EngineGBuffer& g)
   auto* objects = static_cast<ObjectBlock*>(g.objects.mapped);
   for (std::size_t i = 0; i < rt.scene.objects.size(); ++i) {
     const auto& o = rt.scene.objects[i];
-    const auto& m = rt.scene.materials[static_cast<std::size_t>(
-        rt.scene.meshes[static_cast<std::size_t>(o.mesh)].material)];
+    const auto& m =
+        rt.scene.materials[static_cast<std::size_t>(rt.scene.meshes[static_cast<std::size_t>(o.mesh)].material)];
     objects[i] = {o.model_at(t), o.model_at(t_prev), m.base_color, glm::vec4(m.roughness, m.metalness, 0, 0)};
   }
 }
@@ -371,14 +372,16 @@ VkImageMemoryBarrier2 to_attachment(VkImage image, bool depth) {
   b.srcAccessMask = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
   b.dstStageMask = depth ? VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT
                          : VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
-  b.dstAccessMask = depth ? VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT
-                          : VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+  b.dstAccessMask = depth
+                        ? VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT
+                        : VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
   b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;  // cleared: last frame's contents are not needed
   b.newLayout = depth ? VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
   b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   b.image = image;
-  b.subresourceRange = {depth ? VkImageAspectFlags(VK_IMAGE_ASPECT_DEPTH_BIT) : VkImageAspectFlags(VK_IMAGE_ASPECT_COLOR_BIT),
-                        0, 1, 0, 1};
+  b.subresourceRange = {
+      depth ? VkImageAspectFlags(VK_IMAGE_ASPECT_DEPTH_BIT) : VkImageAspectFlags(VK_IMAGE_ASPECT_COLOR_BIT), 0, 1, 0,
+      1};
   return b;
 }
 
@@ -386,7 +389,8 @@ VkImageMemoryBarrier2 to_attachment(VkImage image, bool depth) {
 // object. Leaves the images as the graph's imports declare them on entry.
 void draw_gbuffer(VkCommandBuffer cmd, const EngineGBuffer& g) {
   VkImageMemoryBarrier2 barriers[4] = {to_attachment(g.depth.image, true), to_attachment(g.colors[0].image, false),
-                                       to_attachment(g.colors[1].image, false), to_attachment(g.colors[2].image, false)};
+                                       to_attachment(g.colors[1].image, false),
+                                       to_attachment(g.colors[2].image, false)};
   VkDependencyInfo di{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
   di.imageMemoryBarrierCount = 4;
   di.pImageMemoryBarriers = barriers;
@@ -530,7 +534,8 @@ double psnr(const fg::vk::Readback& a, const fg::vk::Readback& b) {
       std::memcpy(&ha, &a.bytes[i * 8 + k * 2], 2);
       std::memcpy(&hb, &b.bytes[i * 8 + k * 2], 2);
       const float x = half_to_float(ha), y = half_to_float(hb);
-      const double d = std::isfinite(x) && std::isfinite(y) ? std::clamp(x, 0.0f, 1.0f) - std::clamp(y, 0.0f, 1.0f) : 1.0;
+      const double d =
+          std::isfinite(x) && std::isfinite(y) ? std::clamp(x, 0.0f, 1.0f) - std::clamp(y, 0.0f, 1.0f) : 1.0;
       sum += d * d;
     }
   const double mse = sum / static_cast<double>(n * 3);
@@ -636,9 +641,10 @@ int render_and_compare(fg::vk::Context& ctx, fg::scene::Runtime& rt, EngineGBuff
   }
   const auto em = engine.read("motion", last), om = ours.read("motion", last);
   const MotionAgreement m = em && om ? compare_motion(*em, *om) : MotionAgreement{int(kW * kH), 0, INFINITY};
-  std::printf("engine_gbuffer: motion converted from uv previous-to-current vs ours: %d pixel(s) moving, %d of %u "
-              "differ by more than 0.01 px (largest %.4f px)\n",
-              m.moving, m.differ, kW * kH, m.max_diff);
+  std::printf(
+      "engine_gbuffer: motion converted from uv previous-to-current vs ours: %d pixel(s) moving, %d of %u "
+      "differ by more than 0.01 px (largest %.4f px)\n",
+      m.moving, m.differ, kW * kH, m.max_diff);
   if (m.moving < 100 || m.differ > static_cast<int>(kW * kH / 500)) status = 1;
   return status;
 }
@@ -662,10 +668,12 @@ int main(int argc, char** argv) {
   check(vkDeviceWaitIdle(ctx.device()), "vkDeviceWaitIdle");
   destroy_gbuffer(ctx, g);
   const fg::vk::ValidationCounts counts = ctx.close();
-  std::printf("engine_gbuffer: %d frames of %ux%u on the same device; validation (synchronization included): %s, %d "
-              "error(s)\n",
-              frames, kW, kH, validation ? "on" : "off", counts.errors);
-  for (std::size_t i = 0; i < counts.messages.size() && i < 5; ++i) std::fprintf(stderr, "  %s\n", counts.messages[i].c_str());
+  std::printf(
+      "engine_gbuffer: %d frames of %ux%u on the same device; validation (synchronization included): %s, %d "
+      "error(s)\n",
+      frames, kW, kH, validation ? "on" : "off", counts.errors);
+  for (std::size_t i = 0; i < counts.messages.size() && i < 5; ++i)
+    std::fprintf(stderr, "  %s\n", counts.messages[i].c_str());
   if (counts.errors > 0) status = 1;
   return status;
 }
