@@ -119,10 +119,13 @@ endfunction()
 fg_test_plugin_variants(hostile FG_HOSTILE_VARIANT 1 2 3)
 # A plugin type declaring a lens, and two that declare it wrongly.
 fg_test_plugin_variants(lens FG_LENS_VARIANT 1 2 3)
+# A plugin type that keeps the view its record gets (tests/vulkan/test_view.cpp).
+fg_test_plugin_variants(view_probe FG_VIEW_PROBE 1)
 add_dependencies(fg_vulkan_tests fg_example_tonemap_reinhard fg_test_plugin_newer_abi fg_test_plugin_malformed
                  fg_test_plugin_create_fails fg_test_plugin_taken_name fg_test_plugin_older_abi fg_test_plugin_no_entry
                  fg_test_plugin_bad_role fg_test_plugin_marker fg_test_plugin_hostile_1 fg_test_plugin_hostile_2
-                 fg_test_plugin_hostile_3 fg_test_plugin_lens_1 fg_test_plugin_lens_2 fg_test_plugin_lens_3)
+                 fg_test_plugin_hostile_3 fg_test_plugin_lens_1 fg_test_plugin_lens_2 fg_test_plugin_lens_3
+                 fg_test_plugin_view_probe_1)
 
 # The example host engine in the tree: 100 frames, 2 in flight, synchronization validation on.
 add_test(NAME example.EngineHostRecordsTheGraphIntoItsOwnFrames COMMAND fg_example_engine_host --frames 100)

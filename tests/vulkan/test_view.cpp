@@ -2,16 +2,19 @@
 // internal ones exactly as the CPU maps do, the G-buffer publishes the view its images were drawn
 // with (the one path every pass reads), GpuGraph::set_view refuses a broken view, and a pass that
 // needs a view and finds none says so.
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <random>
 
 #include "framegraph/core/builder.hpp"
+#include "framegraph/plugin/fg_plugin.h"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/scene/runtime.hpp"
 #include "framegraph/scene/view_camera.hpp"
 #include "framegraph/vk/check.hpp"
+#include "framegraph/vk/plugin_host.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/vk/upload.hpp"
 #include "framegraph/yaml/loader.hpp"
@@ -189,6 +192,69 @@ TEST(VkView, TheGBufferPublishesTheViewItDrewWith) {
       EXPECT_NE(got.view, got.prev_view) << "the rotating camera moves";
     }
   }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// A plugin's record gets the frame's view as FgView, every field as the engine set it.
+TEST(VkView, PluginsGetTheFramesViewInTheirRecordInfo) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  const std::string path = std::string(FG_BINARY_DIR) + "/plugins/fg_test_plugin_view_probe_1.so";
+  Registry reg = passes::builtin_registry();
+  vk::PluginHost host;
+  Diagnostics d;
+  ASSERT_TRUE(host.load(path, reg, d)) << d.format();
+  vk::PassLibrary lib = passes::builtin_pass_library();
+  host.add_to(lib);
+  GraphBuilder b({kW, kH});
+  b.texture("out", Format::r32f);
+  b.pass("probe", "test.view_probe").write("out", Access::storage_write, "out");
+  b.output("out");
+  vk::GpuGraph g(ctx, std::move(b).build(), lib, {}, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  View v;
+  for (int i = 0; i < 16; ++i) {
+    v.view[static_cast<std::size_t>(i)] = static_cast<float>(i);
+    v.prev_proj[static_cast<std::size_t>(i)] = static_cast<float>(-i);
+  }
+  v.jitter_px = {0.3f, -0.2f};
+  v.prev_eye = {1.0f, 2.0f, 3.0f};
+  v.near = 0.5f;
+  v.size = {kW, kH};
+  v.depth = {DepthDirection::forward, DepthRange::minus_one_to_one};
+  v.motion = {MotionUnits::uv, MotionDirection::previous_to_current, {1.0f, -1.0f}};
+  g.set_view(v);
+  vk::Runner run(ctx);
+  run.run_frame(g, 0);
+  void* lib_handle = dlopen(path.c_str(), RTLD_NOW | RTLD_NOLOAD);
+  ASSERT_NE(lib_handle, nullptr) << "the plugin is loaded";
+  using Last = int (*)(FgView*);
+  const auto last = reinterpret_cast<Last>(dlsym(lib_handle, "fg_test_view_probe_last"));
+  ASSERT_NE(last, nullptr);
+  FgView got{};
+  ASSERT_EQ(last(&got), 1) << "the record got no view";
+  EXPECT_EQ(got.struct_size, sizeof(FgView));
+  for (std::size_t i = 0; i < 16; ++i) {
+    EXPECT_EQ(got.view[i], v.view[i]);
+    EXPECT_EQ(got.prev_proj[i], v.prev_proj[i]);
+    EXPECT_EQ(got.proj[i], v.proj[i]);
+  }
+  EXPECT_EQ(got.jitter_px[0], 0.3f);
+  EXPECT_EQ(got.jitter_px[1], -0.2f);
+  EXPECT_EQ(got.prev_eye[2], 3.0f);
+  EXPECT_EQ(got.near_plane, 0.5f);
+  EXPECT_TRUE(std::isinf(got.far_plane));
+  EXPECT_EQ(got.width, kW);
+  EXPECT_EQ(got.height, kH);
+  EXPECT_EQ(got.depth_direction, FG_DEPTH_FORWARD);
+  EXPECT_EQ(got.depth_range, FG_DEPTH_MINUS_ONE_TO_ONE);
+  EXPECT_EQ(got.motion_units, FG_MOTION_UV);
+  EXPECT_EQ(got.motion_direction, FG_MOTION_PREVIOUS_TO_CURRENT);
+  EXPECT_EQ(got.motion_scale[1], -1.0f);
+  dlclose(lib_handle);  // the RTLD_NOLOAD reference; the host keeps its own
+  // A frame without a view gives the plugin none.
+  run.run_frame(g, 1);
+  EXPECT_EQ(last(&got), 0);
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
