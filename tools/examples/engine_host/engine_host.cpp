@@ -11,13 +11,18 @@
 // it reads the last ring image back and checks it against a CPU expectation. The validation layer
 // (synchronization validation on) must report nothing.
 //
-//   ./build/fg_example_engine_host [--frames N] [--no-validation]
+//   ./build/fg_example_engine_host [--frames N] [--size WxH] [--time] [--checksums]
+//                                  [--no-validation]
+//
+// --time prints the frame time (median and spread); --checksums waits for every frame and prints
+// a hash of its ring image, to compare two builds frame by frame. The size is 160x90 unless asked.
 //
 // Exit 0 when the image matches and the layer reported no error, 1 otherwise.
 #include <vulkan/vulkan.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -34,7 +39,8 @@
 
 namespace {
 
-constexpr std::uint32_t kW = 160, kH = 90;
+// The size the engine renders at (--size); 160x90 unless asked.
+std::uint32_t g_width = 160, g_height = 90;
 constexpr int kFramesInFlight = 2, kRing = 3;
 constexpr VkFormat kSceneFormat = VK_FORMAT_R16G16B16A16_SFLOAT, kPresentFormat = VK_FORMAT_R8G8B8A8_UNORM;
 
@@ -91,7 +97,7 @@ struct Engine {
     VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ci.imageType = VK_IMAGE_TYPE_2D;
     ci.format = format;
-    ci.extent = {kW, kH, 1};
+    ci.extent = {g_width, g_height, 1};
     ci.mipLevels = 1;
     ci.arrayLayers = 1;
     ci.samples = VK_SAMPLE_COUNT_1_BIT;
@@ -218,7 +224,7 @@ void clear_rects(VkCommandBuffer cmd, VkImageView view, const VkClearColorValue*
   att.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   if (base) att.clearValue.color = *base;
   VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {kW, kH}};
+  ri.renderArea = {{0, 0}, {g_width, g_height}};
   ri.layerCount = 1;
   ri.colorAttachmentCount = 1;
   ri.pColorAttachments = &att;
@@ -236,8 +242,10 @@ void clear_rects(VkCommandBuffer cmd, VkImageView view, const VkClearColorValue*
 constexpr VkClearColorValue kBackground{{0.05f, 0.10f, 0.40f, 1.0f}};
 constexpr VkClearColorValue kBar{{4.0f, 0.5f, 0.25f, 1.0f}};  // HDR: the red channel clips
 constexpr VkClearColorValue kWhite{{1.0f, 1.0f, 1.0f, 1.0f}};
-VkRect2D bar_of(int f) { return {{static_cast<std::int32_t>((f * 3) % (kW - 20)), 10}, {20, 60}}; }
-constexpr VkRect2D kOverlay{{kW - 30, kH - 20}, {24, 14}};
+VkRect2D bar_of(int f) { return {{static_cast<std::int32_t>((f * 3) % (g_width - 20)), 10}, {20, 60}}; }
+VkRect2D overlay() {
+  return {{static_cast<std::int32_t>(g_width) - 30, static_cast<std::int32_t>(g_height) - 20}, {24, 14}};
+}
 
 // What the ring image must hold after frame `f` where TAA's history agrees with this frame: the
 // scene through the graph's tone map (the `clamp` operator: sRGB of the clamped value), with the
@@ -247,7 +255,7 @@ std::array<std::uint8_t, 4> expected(int f, std::uint32_t x, std::uint32_t y) {
     return x >= static_cast<std::uint32_t>(r.offset.x) && x < r.offset.x + r.extent.width &&
            y >= static_cast<std::uint32_t>(r.offset.y) && y < r.offset.y + r.extent.height;
   };
-  if (inside(kOverlay)) return {255, 255, 255, 255};
+  if (inside(overlay())) return {255, 255, 255, 255};
   const VkClearColorValue& c = inside(bar_of(f)) ? kBar : kBackground;
   std::array<std::uint8_t, 4> out{};
   for (int k = 0; k < 3; ++k) {
@@ -259,16 +267,33 @@ std::array<std::uint8_t, 4> expected(int f, std::uint32_t x, std::uint32_t y) {
   return out;
 }
 
-// --frames N and --no-validation; false on anything else.
-bool parse_args(int argc, char** argv, int& frames, bool& validation) {
+// What the command line asks for.
+struct Options {
+  int frames = 100;
+  bool validation = true;
+  bool time = false;       // --time: frame times, median and spread, on stdout
+  bool checksums = false;  // --checksums: each frame's ring image read back and hashed, on stdout
+};
+
+// --frames N, --size WxH, --time, --checksums and --no-validation; false on anything else.
+bool parse_args(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--frames" && i + 1 < argc)
-      frames = std::max(kRing + 1, std::atoi(argv[++i]));
-    else if (a == "--no-validation")
-      validation = false;
-    else
+    if (a == "--frames" && i + 1 < argc) {
+      o.frames = std::max(kRing + 1, std::atoi(argv[++i]));
+    } else if (a == "--size" && i + 1 < argc) {
+      unsigned w = 0, h = 0;
+      if (std::sscanf(argv[++i], "%ux%u", &w, &h) != 2 || w < 64 || h < 80 || w > 8192 || h > 8192) return false;
+      g_width = w, g_height = h;
+    } else if (a == "--no-validation") {
+      o.validation = false;
+    } else if (a == "--time") {
+      o.time = true;
+    } else if (a == "--checksums") {
+      o.checksums = true;
+    } else {
       return false;
+    }
   }
   return true;
 }
@@ -291,8 +316,8 @@ FrameResources create_frame_resources(const Engine& e) {
     s = e.make_image(kSceneFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                                        VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
   for (auto& r : fr.ring)
-    r = e.make_image(kPresentFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
-                                         VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    r = e.make_image(kPresentFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
+                                         VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
   VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   pci.queueFamilyIndex = e.family;
@@ -326,14 +351,13 @@ void destroy_frame_resources(const Engine& e, FrameResources& fr) {
 // scene_color arrives as the engine's colour attachment, just written; present leaves ready
 // for the engine's overlay to draw on. Both are bound per frame.
 fg::GraphDesc host_graph() {
-  fg::GraphBuilder b({kW, kH});
+  fg::GraphBuilder b({g_width, g_height});
   b.texture("scene_color", fg::Format::rgba16f)
-      .extent(kW, kH)
+      .extent(g_width, g_height)
       .imported({fg::Layout::color_attachment, fg::kStageColorAttachmentOutput, fg::kAccessColorAttachmentWrite},
-                {fg::Layout::color_attachment, fg::kStageColorAttachmentOutput, fg::kAccessColorAttachmentWrite},
-                true);
+                {fg::Layout::color_attachment, fg::kStageColorAttachmentOutput, fg::kAccessColorAttachmentWrite}, true);
   b.texture("present", fg::Format::rgba8)
-      .extent(kW, kH)
+      .extent(g_width, g_height)
       .imported({fg::Layout::undefined, fg::kStageNone, fg::kAccessNone},
                 {fg::Layout::color_attachment, fg::kStageColorAttachmentOutput,
                  fg::kAccessColorAttachmentRead | fg::kAccessColorAttachmentWrite},
@@ -388,10 +412,10 @@ void submit_frame(const Engine& e, FrameResources& fr, fg::vk::GpuGraph& graph, 
   vkResetCommandBuffer(frame_cmd, 0);
   vkBeginCommandBuffer(frame_cmd, &bi);
   std::map<std::string, fg::vk::ImportedImage> bound;
-  bound["scene_color"] = {colour.image, colour.view, {kW, kH}};
-  bound["present"] = {target.image, target.view, {kW, kH}};
+  bound["scene_color"] = {colour.image, colour.view, {g_width, g_height}};
+  bound["present"] = {target.image, target.view, {g_width, g_height}};
   graph.record(frame_cmd, static_cast<std::uint64_t>(f), bound);
-  clear_rects(frame_cmd, target.view, nullptr, {{kOverlay, kWhite}});
+  clear_rects(frame_cmd, target.view, nullptr, {{overlay(), kWhite}});
   vkEndCommandBuffer(frame_cmd);
   csi.commandBuffer = frame_cmd;
   VkSemaphoreSubmitInfo wait = signal;
@@ -404,12 +428,12 @@ void submit_frame(const Engine& e, FrameResources& fr, fg::vk::GpuGraph& graph, 
   check(vkQueueSubmit2(e.queue, 1, &s2, fr.fences[slot]), "vkQueueSubmit2 (frame)");
 }
 
-// The pixels of `shown` (a ring image the last frame left in COLOR_ATTACHMENT_OPTIMAL), copied
-// to the host with `cmd`; waits for the queue.
+// The pixels of `shown` (a ring image the last frame left in COLOR_ATTACHMENT_OPTIMAL, where it
+// is left again), copied to the host with `cmd`; waits for the queue.
 std::vector<std::uint8_t> read_back(const Engine& e, const Image& shown, VkCommandBuffer cmd) {
   VkBuffer buf = VK_NULL_HANDLE;
   VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-  bci.size = VkDeviceSize{kW} * kH * 4;
+  bci.size = VkDeviceSize{g_width} * g_height * 4;
   bci.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   check(vkCreateBuffer(e.device, &bci, nullptr, &buf), "vkCreateBuffer");
   VkMemoryRequirements req;
@@ -430,8 +454,12 @@ std::vector<std::uint8_t> read_back(const Engine& e, const Image& shown, VkComma
                                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
   VkBufferImageCopy region{};
   region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  region.imageExtent = {kW, kH, 1};
+  region.imageExtent = {g_width, g_height, 1};
   vkCmdCopyImageToBuffer(cmd, shown.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buf, 1, &region);
+  // Back as the frame left it, so that reading it again (--checksums, then the last frame) holds.
+  pipeline_barrier(cmd, barrier(shown.image, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
+                                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
   vkEndCommandBuffer(cmd);
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   si.commandBufferCount = 1;
@@ -441,7 +469,7 @@ std::vector<std::uint8_t> read_back(const Engine& e, const Image& shown, VkComma
   void* mapped = nullptr;
   check(vkMapMemory(e.device, mem, 0, VK_WHOLE_SIZE, 0, &mapped), "vkMapMemory");
   const auto* px = static_cast<const std::uint8_t*>(mapped);
-  std::vector<std::uint8_t> pixels(px, px + std::size_t{kW} * kH * 4);
+  std::vector<std::uint8_t> pixels(px, px + std::size_t{g_width} * g_height * 4);
   vkUnmapMemory(e.device, mem);
   vkDestroyBuffer(e.device, buf, nullptr);
   vkFreeMemory(e.device, mem, nullptr);
@@ -466,12 +494,12 @@ Differences compare_with_expected(const std::vector<std::uint8_t>& px, int f) {
                             std::abs(iy - y1) <= 2);
   };
   Differences d;
-  for (std::uint32_t y = 0; y < kH; ++y)
-    for (std::uint32_t x = 0; x < kW; ++x) {
+  for (std::uint32_t y = 0; y < g_height; ++y)
+    for (std::uint32_t x = 0; x < g_width; ++x) {
       const auto want = expected(f, x, y);
       bool differs = false;
       for (int k = 0; k < 4; ++k)
-        differs |= std::abs(int(px[(y * kW + x) * 4 + static_cast<std::uint32_t>(k)]) -
+        differs |= std::abs(int(px[(y * g_width + x) * 4 + static_cast<std::uint32_t>(k)]) -
                             int(want[static_cast<std::size_t>(k)])) > 1;
       if (differs) (near_edge(x, y) ? d.trail : d.wrong) += 1;
     }
@@ -488,6 +516,43 @@ bool report_validation(Engine& e, bool validation) {
   return e.messages.errors.empty();
 }
 
+// FNV-1a of `bytes`: the same on every run that renders the same pixels.
+std::uint64_t fnv1a(const std::vector<std::uint8_t>& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (std::uint8_t b : bytes) h = (h ^ b) * 1099511628211ull;
+  return h;
+}
+
+// Every frame, and what --time and --checksums ask for. A frame's time is from the start of its
+// recording to the start of the next one's: with 2 frames in flight that is how fast the engine
+// turns frames over, its waits on the GPU included. The first 10 frames warm up and are left out.
+// --checksums waits for each frame and reads its ring image back, so it is not timed with it.
+void run_frames(const Engine& e, FrameResources& fr, fg::vk::GpuGraph& graph, const Options& o) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> ms;
+  Clock::time_point last = Clock::now();
+  for (int f = 0; f < o.frames; ++f) {
+    const Clock::time_point now = Clock::now();
+    if (f > 10) ms.push_back(std::chrono::duration<double, std::milli>(now - last).count());
+    last = now;
+    submit_frame(e, fr, graph, f);
+    if (o.checksums) {
+      check(vkQueueWaitIdle(e.queue), "vkQueueWaitIdle");
+      const auto px = read_back(e, fr.ring[static_cast<std::size_t>(f % kRing)], fr.cmds[0]);
+      std::printf("engine_host: frame %d checksum %016llx\n", f, static_cast<unsigned long long>(fnv1a(px)));
+    }
+  }
+  check(vkDeviceWaitIdle(e.device), "vkDeviceWaitIdle");
+  if (o.time && !ms.empty()) {
+    std::sort(ms.begin(), ms.end());
+    auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1))]; };
+    std::printf(
+        "engine_host: frame time at %ux%u over %zu frames: median %.3f ms, p10 %.3f, p90 %.3f, min %.3f, "
+        "max %.3f\n",
+        g_width, g_height, ms.size(), at(0.5), at(0.1), at(0.9), ms.front(), ms.back());
+  }
+}
+
 void destroy_instance(Engine& e) {
   if (e.messenger) {
     auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
@@ -500,14 +565,14 @@ void destroy_instance(Engine& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int frames = 100;
-  bool validation = true;
-  if (!parse_args(argc, argv, frames, validation)) {
-    std::fprintf(stderr, "usage: %s [--frames N] [--no-validation]\n", argv[0]);
+  Options o;
+  if (!parse_args(argc, argv, o)) {
+    std::fprintf(stderr, "usage: %s [--frames N] [--size WxH] [--time] [--checksums] [--no-validation]\n", argv[0]);
     return 2;
   }
+  const int frames = o.frames;
   Engine e;
-  create_device(e, validation);
+  create_device(e, o.validation);
   FrameResources fr = create_frame_resources(e);
 
   int status = 0;
@@ -530,8 +595,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s", diags.format().c_str());
       return 1;
     }
-    for (int f = 0; f < frames; ++f) submit_frame(e, fr, graph, f);
-    check(vkDeviceWaitIdle(e.device), "vkDeviceWaitIdle");
+    run_frames(e, fr, graph, o);
 
     // Read the last frame's ring image back and compare it with what the engine expects.
     const int last = frames - 1;
@@ -539,9 +603,10 @@ int main(int argc, char** argv) {
     const Differences diff = compare_with_expected(px, last);
     std::printf("engine_host: %d frames, %d in flight, a ring of %d images, on %s\n", frames, kFramesInFlight, kRing,
                 ctx.device_name().c_str());
-    std::printf("engine_host: the last ring image against the CPU expectation: %d wrong pixel(s) of %u; %d pixel(s) "
-                "of TAA history trail next to the moving bar\n",
-                diff.wrong, kW * kH, diff.trail);
+    std::printf(
+        "engine_host: the last ring image against the CPU expectation: %d wrong pixel(s) of %u; %d pixel(s) "
+        "of TAA history trail next to the moving bar\n",
+        diff.wrong, g_width * g_height, diff.trail);
     if (diff.wrong > 0) status = 1;
     if (diff.trail == 0) {
       std::fprintf(stderr, "engine_host: no history trail: TAA's history did not survive from frame to frame\n");
@@ -551,7 +616,7 @@ int main(int argc, char** argv) {
 
   destroy_frame_resources(e, fr);
   vkDestroyDevice(e.device, nullptr);
-  if (!report_validation(e, validation)) status = 1;
+  if (!report_validation(e, o.validation)) status = 1;
   destroy_instance(e);
   return status;
 }
