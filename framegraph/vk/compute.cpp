@@ -1,5 +1,7 @@
 #include "framegraph/vk/compute.hpp"
 
+#include <functional>
+
 #include "framegraph/core/format.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/context.hpp"
@@ -271,8 +273,105 @@ void ComputeProgram::bind(VkCommandBuffer cmd, VkDescriptorSet set, const void* 
   if (push_bytes_ > 0 && push) vkCmdPushConstants(cmd, layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_, push);
 }
 
+namespace {
+
+// What writing one of a pass's sets needs besides the set: the pass's bindings and samplers, and
+// which image each slot is in the set (this parity's, or one image of a per-frame import's ring).
+struct SetWriter {
+  const CreateContext& cc;
+  const ComputeProgram& program;
+  const std::vector<ComputeBinding>& bindings;
+  std::string who;
+  VkSampler linear, nearest;
+  std::function<bool(VkFormat)> filterable;
+};
+
+// The descriptor of image binding `i` into `info`; the bytes it shows into `shown`.
+void image_descriptor(const SetWriter& sw, std::uint32_t i, const SlotRef& slot, const BoundImage* img,
+                      VkDescriptorImageInfo& info, std::vector<BoundBytes>& shown) {
+  const auto& b = sw.bindings[i];
+  if (!img) throw SlotError(sw.who + ": slot '" + slot.name + "' is not a texture");
+  if (b.array && !img->array_view)
+    throw SlotError(sw.who + ": slot '" + slot.name + "' has no layered view (an imported image?)");
+  if (const bool layered = b.array || img->layers > 1; layered != sw.program.arrayed(i))
+    throw ShaderInterfaceError(sw.program.shader() + ": binding " + std::to_string(i) + " ('" + slot.name +
+                               "'): the pass binds a " + (layered ? "layered" : "2D") +
+                               " view, the shader declares a " +
+                               (sw.program.arrayed(i) ? "layered image (an array type)" : "2D image") +
+                               (layered ? "" : "; set ComputeBinding::array"));
+  if (b.kind == ComputeBinding::Kind::sampled) {
+    info = {sw.filterable(img->format) ? sw.linear : sw.nearest, b.array ? img->array_view : img->view,
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    std::uint64_t texels = 0;
+    for (std::uint32_t m = 0; m < img->mips; ++m)
+      texels += std::uint64_t{std::max(1u, img->extent.width >> m)} * std::max(1u, img->extent.height >> m);
+    shown.push_back({i, texels * img->layers * texel_bytes(img->fg_format)});
+    return;
+  }
+  const auto& views = b.array ? img->array_mip_views : img->mip_views;
+  if (b.mip >= views.size()) throw SlotError(sw.who + ": slot '" + slot.name + "' has no mip " + std::to_string(b.mip));
+  info = {VK_NULL_HANDLE, views[b.mip], VK_IMAGE_LAYOUT_GENERAL};
+  const std::uint64_t column = std::uint64_t{img->layers} * texel_bytes(img->fg_format);
+  shown.push_back(
+      {i, std::uint64_t{std::max(1u, img->extent.width >> b.mip)} * std::max(1u, img->extent.height >> b.mip) * column,
+       column});
+}
+
+// The slot a binding shows: its own, or its fallback when it is unbound.
+const SlotRef& shown_slot(const ComputeBinding& b) {
+  return b.slot.bound() || !b.fallback.bound() ? b.slot : b.fallback;
+}
+
+// Writes every binding of `set`, images as `image_of` gives them, buffers of frame parity `parity`.
+void write_set(const SetWriter& sw, VkDescriptorSet set, int parity,
+               const std::function<const BoundImage*(const SlotRef&)>& image_of) {
+  const auto& bindings = sw.bindings;
+  std::vector<VkDescriptorImageInfo> infos(bindings.size());
+  std::vector<VkDescriptorBufferInfo> binfos(bindings.size());
+  std::vector<VkWriteDescriptorSet> writes;
+  std::vector<BoundBytes> shown;  // for the observer: the bytes each binding's view covers
+  for (std::uint32_t i = 0; i < bindings.size(); ++i) {
+    const auto& b = bindings[i];
+    if (b.kind != sw.program.kinds()[i])
+      throw SlotError(sw.who + ": binding " + std::to_string(i) + " ('" + b.slot.name +
+                      "') is of another kind than the shader's");
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = set;
+    w.dstBinding = i;
+    w.descriptorCount = 1;
+    w.descriptorType = descriptor_type(b.kind);
+    if (b.owned[static_cast<std::size_t>(parity)]) {
+      binfos[i] = {b.owned[static_cast<std::size_t>(parity)], 0, VK_WHOLE_SIZE};
+      w.pBufferInfo = &binfos[i];
+      writes.push_back(w);
+      continue;
+    }
+    if (b.kind == ComputeBinding::Kind::uniform_buffer)
+      throw SlotError(sw.who + ": binding " + std::to_string(i) + " is a uniform buffer without a buffer");
+    const SlotRef& slot = shown_slot(b);
+    if (!slot.bound())
+      throw SlotError(sw.who + " binds slot '" + b.slot.name + "' to its shader, but nothing is bound to it");
+    if (b.kind == ComputeBinding::Kind::storage_buffer) {
+      const BoundBuffer* buf = sw.cc.res.buffer(slot, parity);
+      if (!buf) throw SlotError(sw.who + ": slot '" + slot.name + "' is not a buffer");
+      binfos[i] = {buf->buffer, 0, VK_WHOLE_SIZE};
+      w.pBufferInfo = &binfos[i];
+      shown.push_back({i, buf->size});
+    } else {
+      image_descriptor(sw, i, slot, image_of(slot), infos[i], shown);
+      w.pImageInfo = &infos[i];
+    }
+    writes.push_back(w);
+  }
+  vkUpdateDescriptorSets(sw.cc.ctx.device(), static_cast<std::uint32_t>(writes.size()), writes.data(), 0, nullptr);
+  if (Observer* o = sw.cc.ctx.observer()) o->descriptor_set(set, std::move(shown));
+}
+
+}  // namespace
+
 ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
-                         const std::vector<ComputeBinding>& bindings) {
+                         const std::vector<ComputeBinding>& bindings)
+    : res_(&cc.res) {
   Context& ctx = cc.ctx;
   VkDevice dev = ctx.device();
   const std::string who = "pass '" + cc.pass.name + "' (" + cc.type.name + ")";
@@ -288,89 +387,53 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
     vkGetPhysicalDeviceFormatProperties(ctx.physical(), f, &fp);
     return (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) != 0;
   };
+  // The per-frame imports bound (each once, however many bindings show it): a set for every
+  // combination of their ring images, on each parity.
+  for (const auto& b : bindings) {
+    const SlotRef& slot = shown_slot(b);
+    if (b.kind == ComputeBinding::Kind::storage_buffer || b.kind == ComputeBinding::Kind::uniform_buffer ||
+        !slot.bound() || cc.res.ring_size(slot) < 2)
+      continue;
+    bool seen = false;
+    for (const auto& r : rings_) seen = seen || r.physical == slot.physical;
+    if (!seen) rings_.push_back(slot), sizes_.push_back(cc.res.ring_size(slot));
+  }
+  std::uint32_t count = 2;
+  for (std::uint32_t n : sizes_) count *= n;
   std::vector<VkDescriptorPoolSize> sizes;
-  for (const auto& b : bindings) sizes.push_back({descriptor_type(b.kind), 2});
+  for (const auto& b : bindings) sizes.push_back({descriptor_type(b.kind), count});
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pi.maxSets = 2;
+  pi.maxSets = count;
   pi.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
   pi.pPoolSizes = sizes.data();
   VkDescriptorPool pool = VK_NULL_HANDLE;
   check(vkCreateDescriptorPool(dev, &pi, nullptr, &pool), "vkCreateDescriptorPool");
   pool_ = Unique<VkDescriptorPool>(pool, [dev](VkDescriptorPool x) { vkDestroyDescriptorPool(dev, x, nullptr); });
+  const SetWriter sw{cc, program, bindings, who, linear_.get(), nearest_.get(), filterable};
   const VkDescriptorSetLayout sl = program.set_layout();
-  for (int parity = 0; parity < 2; ++parity) {
+  sets_.assign(count, VK_NULL_HANDLE);
+  for (std::uint32_t s = 0; s < count; ++s) {
     VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     ai.descriptorPool = pool;
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = &sl;
-    check(vkAllocateDescriptorSets(dev, &ai, &sets_[parity]), "vkAllocateDescriptorSets");
-    std::vector<VkDescriptorImageInfo> infos(bindings.size());
-    std::vector<VkDescriptorBufferInfo> binfos(bindings.size());
-    std::vector<VkWriteDescriptorSet> writes;
-    std::vector<BoundBytes> shown;  // for the observer: the bytes each binding's view covers
-    for (std::uint32_t i = 0; i < bindings.size(); ++i) {
-      const auto& b = bindings[i];
-      if (b.kind != program.kinds()[i])
-        throw SlotError(who + ": binding " + std::to_string(i) + " ('" + b.slot.name +
-                        "') is of another kind than the shader's");
-      VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      w.dstSet = sets_[parity];
-      w.dstBinding = i;
-      w.descriptorCount = 1;
-      w.descriptorType = descriptor_type(b.kind);
-      if (b.owned[static_cast<std::size_t>(parity)]) {
-        binfos[i] = {b.owned[static_cast<std::size_t>(parity)], 0, VK_WHOLE_SIZE};
-        w.pBufferInfo = &binfos[i];
-        writes.push_back(w);
-        continue;
-      }
-      if (b.kind == ComputeBinding::Kind::uniform_buffer)
-        throw SlotError(who + ": binding " + std::to_string(i) + " is a uniform buffer without a buffer");
-      const SlotRef& slot = b.slot.bound() || !b.fallback.bound() ? b.slot : b.fallback;
-      if (!slot.bound())
-        throw SlotError(who + " binds slot '" + b.slot.name + "' to its shader, but nothing is bound to it");
-      if (b.kind == ComputeBinding::Kind::storage_buffer) {
-        const BoundBuffer* buf = cc.res.buffer(slot, parity);
-        if (!buf) throw SlotError(who + ": slot '" + slot.name + "' is not a buffer");
-        binfos[i] = {buf->buffer, 0, VK_WHOLE_SIZE};
-        w.pBufferInfo = &binfos[i];
-        shown.push_back({i, buf->size});
-      } else {
-        const BoundImage* img = cc.res.image(slot, parity);
-        if (!img) throw SlotError(who + ": slot '" + slot.name + "' is not a texture");
-        if (b.array && !img->array_view)
-          throw SlotError(who + ": slot '" + slot.name + "' has no layered view (an imported image?)");
-        if (const bool layered = b.array || img->layers > 1; layered != program.arrayed(i))
-          throw ShaderInterfaceError(program.shader() + ": binding " + std::to_string(i) + " ('" + slot.name +
-                                     "'): the pass binds a " + (layered ? "layered" : "2D") +
-                                     " view, the shader declares a " +
-                                     (program.arrayed(i) ? "layered image (an array type)" : "2D image") +
-                                     (layered ? "" : "; set ComputeBinding::array"));
-        if (b.kind == ComputeBinding::Kind::sampled) {
-          infos[i] = {filterable(img->format) ? linear_.get() : nearest_.get(), b.array ? img->array_view : img->view,
-                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-          std::uint64_t texels = 0;
-          for (std::uint32_t m = 0; m < img->mips; ++m)
-            texels += std::uint64_t{std::max(1u, img->extent.width >> m)} * std::max(1u, img->extent.height >> m);
-          shown.push_back({i, texels * img->layers * texel_bytes(img->fg_format)});
-        } else {
-          const auto& views = b.array ? img->array_mip_views : img->mip_views;
-          if (b.mip >= views.size())
-            throw SlotError(who + ": slot '" + slot.name + "' has no mip " + std::to_string(b.mip));
-          infos[i] = {VK_NULL_HANDLE, views[b.mip], VK_IMAGE_LAYOUT_GENERAL};
-          const std::uint64_t column = std::uint64_t{img->layers} * texel_bytes(img->fg_format);
-          shown.push_back({i,
-                           std::uint64_t{std::max(1u, img->extent.width >> b.mip)} *
-                               std::max(1u, img->extent.height >> b.mip) * column,
-                           column});
-        }
-        w.pImageInfo = &infos[i];
-      }
-      writes.push_back(w);
-    }
-    vkUpdateDescriptorSets(dev, static_cast<std::uint32_t>(writes.size()), writes.data(), 0, nullptr);
-    if (Observer* o = ctx.observer()) o->descriptor_set(sets_[parity], std::move(shown));
+    check(vkAllocateDescriptorSets(dev, &ai, &sets_[s]), "vkAllocateDescriptorSets");
+    const int parity = static_cast<int>(s & 1);
+    std::vector<std::uint32_t> position(rings_.size());
+    for (std::uint32_t k = 0, rest = s / 2; k < rings_.size(); rest /= sizes_[k], ++k) position[k] = rest % sizes_[k];
+    write_set(sw, sets_[s], parity, [&](const SlotRef& slot) -> const BoundImage* {
+      for (std::size_t k = 0; k < rings_.size(); ++k)
+        if (rings_[k].physical == slot.physical) return cc.res.ring_image(slot, position[k]);
+      return cc.res.image(slot, parity);
+    });
   }
+}
+
+VkDescriptorSet ComputeSets::get(int parity) const {
+  if (sets_.empty()) return VK_NULL_HANDLE;
+  std::size_t v = 0;
+  for (std::size_t k = rings_.size(); k-- > 0;) v = v * sizes_[k] + res_->ring_position(rings_[k]);
+  return sets_[2 * v + static_cast<std::size_t>(parity & 1)];
 }
 
 namespace {

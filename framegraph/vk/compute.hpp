@@ -97,17 +97,23 @@ class ComputeProgram {
 
 /// One descriptor set per frame parity for `program`, written once from `bindings` (whose kinds
 /// must be the program's). Throws SlotError naming the pass and slot when a binding has nothing
-/// bound and no fallback.
+/// bound and no fallback. A binding to a per-frame import (GpuGraphOptions::per_frame_imports)
+/// gets a set for each image of its ring too, so a pass binding imports with rings of 3 and 2
+/// has 2 x 3 x 2 sets, and get() picks the one of this frame's images.
 class ComputeSets {
  public:
   ComputeSets(const CreateContext& cc, const ComputeProgram& program, const std::vector<ComputeBinding>& bindings);
-  VkDescriptorSet get(int parity) const { return sets_[parity & 1]; }
+  /// The set of frame parity `parity`, for the images the per-frame imports are this frame.
+  VkDescriptorSet get(int parity) const;
 
  private:
   Unique<VkSampler> linear_;
   Unique<VkSampler> nearest_;
   Unique<VkDescriptorPool> pool_;
-  VkDescriptorSet sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+  const PassResources* res_ = nullptr;
+  std::vector<SlotRef> rings_;         // the per-frame imports bound, one each
+  std::vector<std::uint32_t> sizes_;   // their ring sizes
+  std::vector<VkDescriptorSet> sets_;  // [parity + 2 * (position 0 + size 0 * (position 1 + ...))]
 };
 
 /// Base for single-dispatch compute passes; subclasses fill push constants.

@@ -114,7 +114,7 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
                   "while the graph is being authored");
     }
   }
-  for (const auto& name : opts.per_frame_imports) {
+  for (const auto& [name, ring] : opts.per_frame_imports) {
     const auto* r = g.find_resource(name);
     if (!r || !r->imported)
       diags.error(where_resource(g, name), "per-frame import '" + name + "' is not an imported resource of the graph",

@@ -9,7 +9,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -67,12 +66,14 @@ struct GpuGraphOptions {
   /// compute passes recorded behind it. It costs some overlap, so only for timing.
   bool serialize_for_timing = false;
   /// Imported textures whose engine image changes from frame to frame (a ring of presentable
-  /// images, a G-buffer per frame in flight): not given in `imports`, but to each record(). The
-  /// graph keeps a stand-in image of its own for each (its passes' descriptors never change) and
-  /// copies the frame's image into it first when the resource keeps its contents on entry, and
-  /// out of it last when the graph writes it, leaving the frame's image in the declared exit
-  /// state. Costs one copy per direction per frame.
-  std::set<std::string> per_frame_imports;
+  /// images, a G-buffer per frame in flight), each with every image it can be, its ring: not given
+  /// in `imports`, and each record(cmd, frame, images) says which of its ring each is this frame.
+  /// The graph binds the engine's image itself, no copy: every pass writes its descriptors for
+  /// each image of the ring (and frame parity) when it is created and picks this frame's when it
+  /// records, and the graph's barriers act on the engine's image, from the entry state declared on
+  /// the resource to its exit state. Each image needs the usages the graph's accesses need (a
+  /// storage image for a storage write, sampled for a sampled read) and the resource's extent.
+  std::map<std::string, std::vector<ImportedImage>> per_frame_imports;
 };
 
 class GpuGraph {
@@ -102,7 +103,8 @@ class GpuGraph {
   /// state and leave in their exit state.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index);
   /// The same, binding this frame's engine image for each of GpuGraphOptions::per_frame_imports
-  /// (all of them; each must match the resource's extent). Throws Error naming a missing one.
+  /// (all of them, each one of the images of its ring, found by its VkImage). Throws Error naming
+  /// a missing one, or one that is not in its ring.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index, const std::map<std::string, ImportedImage>& frame_imports);
 
   /// Hot reload: before this graph records its first frame, takes over `old`'s history. Each

@@ -191,14 +191,11 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index,
                       const std::map<std::string, ImportedImage>& frame_imports) {
   if (!ok_) throw Error("GpuGraph::record on a graph that failed to build");
   auto& im = *impl_;
-  struct Bound {
-    const ResolvedResource* r;
-    const ImportedImage* given;
-    const BoundImage* stand_in;
-    bool copy_in, copy_out;
-  };
-  std::vector<Bound> bound;
+  // Each per-frame import is bound to the engine's image of this frame, one of its ring: the
+  // passes' descriptors for it were written when they were made, and the plan's barriers take it
+  // from its entry state to its exit state. Nothing is copied.
   const auto& phys = plan_.lifetimes.phys;
+  std::vector<std::pair<int, std::uint32_t>> chosen;
   for (std::size_t i = 0; i < phys.size(); ++i) {
     if (phys[i].role != Role::imported) continue;
     const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
@@ -210,77 +207,14 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index,
       throw Error("GpuGraph::record: per-frame import '" + r.name + "' is " + std::to_string(it->second.extent.width) +
                   "x" + std::to_string(it->second.extent.height) + ", the graph's is " +
                   std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height));
-    bool written = false;
-    for (const auto& p : plan_.graph.passes)
-      for (const auto& a : p.writes)
-        if (plan_.lifetimes.physical_of(a) == static_cast<int>(i)) written = true;
-    bound.push_back({&r, &it->second, im.res.image(static_cast<int>(i), 0), r.keep_contents,
-                     written && r.exit.layout != Layout::undefined});
+    const int k = im.res.find_in_ring(static_cast<int>(i), it->second.image);
+    if (k < 0)
+      throw Error("GpuGraph::record: the image given for per-frame import '" + r.name +
+                  "' is not one of its ring (GpuGraphOptions::per_frame_imports); build the graph again with it");
+    chosen.emplace_back(static_cast<int>(i), static_cast<std::uint32_t>(k));
   }
-  // In: the frame's image copied into the stand-in (or the stand-in made ready to be written),
-  // which then stands in the entry state the plan starts from.
-  std::vector<VkImageMemoryBarrier2> pre, mid;
-  for (const auto& b : bound) {
-    const VkImageAspectFlags aspect = aspect_of(b.r->format);
-    const VkImageLayout entry = to_vk(b.r->entry.layout);
-    if (b.copy_in) {
-      pre.push_back(make_image_barrier(b.given->image, aspect, to_vk_stages(b.r->entry.stages) | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                  to_vk_access(b.r->entry.access) | VK_ACCESS_2_MEMORY_WRITE_BIT, entry,
-                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
-      pre.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-      mid.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
-                                  entry == VK_IMAGE_LAYOUT_UNDEFINED ? VK_IMAGE_LAYOUT_GENERAL : entry));
-    } else if (entry != VK_IMAGE_LAYOUT_UNDEFINED) {
-      pre.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, entry));
-    }
-  }
-  barriers(cmd, pre);
-  for (const auto& b : bound)
-    if (b.copy_in)
-      copy_image(cmd, b.given->image, b.stand_in->image, aspect_of(b.r->format), b.r->extent, b.r->mips, b.r->layers);
-  barriers(cmd, mid);
+  for (const auto& [physical, k] : chosen) im.res.select(physical, k);
   record_frame(cmd, frame_index);
-  // Out: the stand-in (in the exit state the plan ends in) copied into the frame's image, which is
-  // left in the exit state; an image only read goes from where the copy left it to its exit state.
-  std::vector<VkImageMemoryBarrier2> post, last;
-  for (const auto& b : bound) {
-    const VkImageAspectFlags aspect = aspect_of(b.r->format);
-    const VkImageLayout exit = to_vk(b.r->exit.layout);
-    const VkImageLayout given_now = b.copy_in ? VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL : to_vk(b.r->entry.layout);
-    const VkPipelineStageFlags2 exit_stages = to_vk_stages(b.r->exit.stages) | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    const VkAccessFlags2 exit_access = to_vk_access(b.r->exit.access);
-    if (b.copy_out) {
-      post.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                   VK_ACCESS_2_MEMORY_WRITE_BIT, exit, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                   VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
-      post.push_back(make_image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
-                                   b.copy_in ? given_now : VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                   VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-      last.push_back(make_image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, exit_stages, exit_access, exit));
-      last.push_back(make_image_barrier(b.stand_in->image, aspect, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, exit));
-    } else if (exit != VK_IMAGE_LAYOUT_UNDEFINED && given_now != exit) {
-      last.push_back(make_image_barrier(b.given->image, aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                   VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, given_now, exit_stages,
-                                   exit_access, exit));
-    }
-  }
-  barriers(cmd, post);
-  for (const auto& b : bound)
-    if (b.copy_out)
-      copy_image(cmd, b.stand_in->image, b.given->image, aspect_of(b.r->format), b.r->extent, b.r->mips, b.r->layers);
-  barriers(cmd, last);
 }
 
 // First frame: previous copies have never been written. Put them in the layout the plan

@@ -101,6 +101,17 @@ class PassResources {
   /// first frame of a resource whose first-frame policy is `invalid`). True for this frame's
   /// resources; false for an unbound handle.
   virtual bool history_valid(const SlotRef& slot, const FrameInfo& frame) const = 0;
+  /// How many images a slot's resource can be from frame to frame beside its frame parity: the
+  /// engine's ring for a per-frame import (GpuGraphOptions::per_frame_imports), 1 for the rest.
+  /// A pass that writes descriptors once writes one per ring image and parity and picks this
+  /// frame's with ring_position (ComputeSets does).
+  virtual std::uint32_t ring_size(const SlotRef&) const { return 1; }
+  /// Which image of its ring the slot's resource is this frame (image() gives it); 0 for the rest.
+  virtual std::uint32_t ring_position(const SlotRef&) const { return 0; }
+  /// Image `k` of the slot's ring (k < ring_size); for other resources image(slot, 0) at k 0.
+  virtual const BoundImage* ring_image(const SlotRef& slot, std::uint32_t k) const {
+    return k == 0 ? image(slot, 0) : nullptr;
+  }
 };
 
 /// What a pass implementation records with.

@@ -164,7 +164,7 @@ namespace fg {
 namespace {
 
 // Per-frame imports (GpuGraphOptions::per_frame_imports): the engine image changes every frame
-// (a ring) without rebuilding the graph; the graph's stand-in is copied in and out.
+// (one of a ring given at build) without rebuilding the graph, and is bound directly.
 TEST(VkEngineImport, PerFrameImportsTakeAnotherImageEachFrame) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
@@ -186,9 +186,11 @@ TEST(VkEngineImport, PerFrameImportsTakeAnotherImageEachFrame) {
       .write("target", Access::storage_write, "out");
   const auto lib = test::test_pass_library();
   vk::GpuGraphOptions o;
-  o.per_frame_imports = {"src", "target"};
+  for (const auto& s : srcs) o.per_frame_imports["src"].push_back({s.image.get(), s.view.get(), {kW, kH}, 1});
+  for (const auto& t : targets) o.per_frame_imports["target"].push_back({t.image.get(), t.view.get(), {kW, kH}, 1});
   Diagnostics d;
-  vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
+  const GraphDesc desc = std::move(b).build();
+  vk::GpuGraph g(ctx, desc, lib, o, d);
   ASSERT_TRUE(g.ok()) << d.format();
   vk::HostBuffer readback(ctx, std::size_t{kW} * kH * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   for (std::uint64_t frame = 0; frame < 6; ++frame) {
@@ -220,14 +222,34 @@ TEST(VkEngineImport, PerFrameImportsTakeAnotherImageEachFrame) {
     EXPECT_THROW(g.record(cmd, 6, partial), vk::Error);
     partial["target"] = {targets[0].image.get(), targets[0].view.get(), {kW / 2, kH}, 1};
     EXPECT_THROW(g.record(cmd, 6, partial), vk::Error);
+    // An image outside the ring the graph was built with cannot be bound: it has no descriptors.
+    partial["target"] = {srcs[0].image.get(), srcs[0].view.get(), {kW, kH}, 1};
+    try {
+      g.record(cmd, 6, partial);
+      ADD_FAILURE() << "an image outside the ring was accepted";
+    } catch (const vk::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("'target' is not one of its ring"), std::string::npos) << e.what();
+    }
   });
+  // A ring with no images, or one image twice, is refused when the graph is built.
+  for (const bool twice : {false, true}) {
+    vk::GpuGraphOptions bad = o;
+    bad.per_frame_imports["target"].clear();
+    if (twice) bad.per_frame_imports["target"] = {bad.per_frame_imports["src"][0], bad.per_frame_imports["src"][0]};
+    Diagnostics dd;
+    vk::GpuGraph g3(ctx, desc, lib, bad, dd);
+    EXPECT_FALSE(g3.ok());
+    EXPECT_NE(dd.format().find(twice ? "lists the same image twice" : "'target' was given no images"),
+              std::string::npos)
+        << dd.format();
+  }
   // Only imported resources can be bound per frame.
   GraphBuilder b2({kW, kH});
   b2.texture("a", Format::r32f);
   b2.pass("make_a", "test.mad").write("a", Access::storage_write, "out");
   b2.output("a");
   vk::GpuGraphOptions o2;
-  o2.per_frame_imports = {"a"};
+  o2.per_frame_imports["a"] = {{srcs[0].image.get(), srcs[0].view.get(), {kW, kH}, 1}};
   Diagnostics d2;
   vk::GpuGraph g2(ctx, std::move(b2).build(), lib, o2, d2);
   EXPECT_FALSE(g2.ok());

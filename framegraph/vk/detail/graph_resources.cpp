@@ -98,37 +98,63 @@ void GraphResources::allocate_heaps(const MemoryPlan& mem) {
   }
 }
 
+namespace {
+
+// What is wrong with `given` as the image of imported `r`; empty when nothing.
+std::string import_problem(const ResolvedResource& r, const ImportedImage* given) {
+  if (!given || !given->image || !given->view) return "was not given an image";
+  if (!(given->extent == r.extent))
+    return "is " + std::to_string(given->extent.width) + "x" + std::to_string(given->extent.height) +
+           " but the graph resolves it to " + std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height);
+  return {};
+}
+
+}  // namespace
+
 void GraphResources::check_imports(const CompiledGraph& plan, const std::map<std::string, ImportedImage>& imports,
                                    const std::string& source, Diagnostics& diags) const {
+  const std::string size_hint = "give the resource an absolute extent or import an image of that size";
   for (const auto& p : plan.lifetimes.phys) {
     if (p.role != Role::imported) continue;
     const auto& r = plan.graph.resources[static_cast<std::size_t>(p.logical)];
-    const auto it = imports.find(r.name);
-    const ImportedImage* given = it == imports.end() ? nullptr : &it->second;
-    if (per_frame(r.name)) {
-      if (r.kind != ResourceKind::texture)
-        diags.error({source, 0, 0}, "imported buffer '" + r.name + "' cannot be bound per frame",
-                    "bind images per frame only");
+    if (r.kind != ResourceKind::texture) {
+      diags.error({source, 0, 0},
+                  "imported buffer '" + r.name + "' is not supported by the Vulkan backend yet" +
+                      (per_frame(r.name) ? ", per frame or not" : ""),
+                  "import images only, or let the graph own the buffer");
       continue;
     }
-    if (r.kind != ResourceKind::texture) {
-      diags.error({source, 0, 0}, "imported buffer '" + r.name + "' is not supported by the Vulkan backend yet",
-                  "import images only, or let the graph own the buffer");
-    } else if (!given || !given->image || !given->view) {
-      diags.error({source, 0, 0}, "imported resource '" + r.name + "' was not given an image",
-                  "pass it in GpuGraphOptions::imports");
-    } else if (!(given->extent == r.extent)) {
-      diags.error({source, 0, 0},
-                  "imported image '" + r.name + "' is " + std::to_string(given->extent.width) + "x" +
-                      std::to_string(given->extent.height) + " but the graph resolves it to " +
-                      std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height),
-                  "give the resource an absolute extent or import an image of that size");
+    if (const auto ring = per_frame_.find(r.name); ring != per_frame_.end()) {
+      if (ring->second.empty())
+        diags.error({source, 0, 0}, "per-frame import '" + r.name + "' was given no images",
+                    "list every image it can be (its ring) in GpuGraphOptions::per_frame_imports");
+      for (std::size_t k = 0; k < ring->second.size(); ++k) {
+        const ImportedImage& given = ring->second[k];
+        const std::string problem = import_problem(r, &given);
+        if (!problem.empty())
+          diags.error({source, 0, 0}, "image " + std::to_string(k) + " of per-frame import '" + r.name + "' " + problem,
+                      given.image && given.view ? size_hint : "give each image of the ring its VkImage and view");
+        for (std::size_t j = 0; j < k; ++j)
+          if (given.image && ring->second[j].image == given.image)
+            diags.error({source, 0, 0},
+                        "per-frame import '" + r.name + "' lists the same image twice (" + std::to_string(j) + " and " +
+                            std::to_string(k) + ")",
+                        "list each image of the ring once");
+      }
+      continue;
     }
+    const auto it = imports.find(r.name);
+    const std::string problem = import_problem(r, it == imports.end() ? nullptr : &it->second);
+    if (problem == "was not given an image")
+      diags.error({source, 0, 0}, "imported resource '" + r.name + "' was not given an image",
+                  "pass it in GpuGraphOptions::imports, or its ring in per_frame_imports");
+    else if (!problem.empty())
+      diags.error({source, 0, 0}, "imported image '" + r.name + "' " + problem, size_hint);
   }
 }
 
 // The engine's image, owned by the engine: check_imports has vetted it.
-void GraphResources::import_image(std::size_t i, const ResolvedResource& r, const ImportedImage& given) {
+int GraphResources::import_image(const ResolvedResource& r, const ImportedImage& given) {
   auto o = std::make_unique<OwnedImage>();
   o->bound.image = given.image;
   o->bound.view = given.view;
@@ -141,30 +167,7 @@ void GraphResources::import_image(std::size_t i, const ResolvedResource& r, cons
   o->bound.array_view = given.array_view;
   if (given.array_view) o->bound.array_mip_views.push_back(given.array_view);
   images_.push_back(std::move(o));
-  const int idx = static_cast<int>(images_.size()) - 1;
-  phys_image_[i] = {idx, idx};
-}
-
-// A per-frame import's stand-in: an image of the graph's own, in memory of its own, that the
-// frame's engine image is copied into and out of (GpuGraph::record).
-void GraphResources::stand_in_image(std::size_t i, const ResolvedResource& r, std::size_t logical) {
-  // The states it enters and leaves in need their usages too (a colour attachment, say).
-  for (const Layout l : {r.entry.layout, r.exit.layout}) {
-    if (l == Layout::color_attachment) img_usage_[logical] |= VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
-    if (l == Layout::depth_attachment || l == Layout::depth_read_only)
-      img_usage_[logical] |= VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
-    if (l == Layout::shader_read_only) img_usage_[logical] |= VK_IMAGE_USAGE_SAMPLED_BIT;
-  }
-  const auto ci = image_info(r, logical);
-  VkImage probe = VK_NULL_HANDLE;
-  check(vkCreateImage(ctx_.device(), &ci, nullptr, &probe), "vkCreateImage (stand-in)");
-  VkMemoryRequirements req{};
-  vkGetImageMemoryRequirements(ctx_.device(), probe, &req);
-  vkDestroyImage(ctx_.device(), probe, nullptr);
-  memories_.push_back(allocate_memory(ctx_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "a per-frame import's stand-in"));
-  allocated_bytes_ += req.size;
-  const int idx = create_image(r, logical, memories_.back().get(), 0);
-  phys_image_[i] = {idx, idx};
+  return static_cast<int>(images_.size()) - 1;
 }
 
 int GraphResources::create_image(const ResolvedResource& r, std::size_t logical, VkDeviceMemory m,
@@ -228,6 +231,8 @@ void GraphResources::create(const CompiledGraph& plan, const std::map<std::strin
   allocate_heaps(plan.memory);
   phys_image_.assign(phys.size(), {-1, -1});
   phys_buffer_.assign(phys.size(), {-1, -1});
+  ring_.assign(phys.size(), {});
+  ring_position_.assign(phys.size(), 0);
   // Two history copies bound to the same memory are the same object.
   std::map<std::tuple<VkDeviceMemory, VkDeviceSize, int>, int> shared;
   for (std::size_t i = 0; i < phys.size(); ++i) {
@@ -235,10 +240,13 @@ void GraphResources::create(const CompiledGraph& plan, const std::map<std::strin
     const auto logical = static_cast<std::size_t>(p.logical);
     const auto& r = plan.graph.resources[logical];
     if (p.role == Role::imported) {
-      if (per_frame(r.name))
-        stand_in_image(i, r, logical);
+      // A per-frame import is bound to the first image of its ring until a frame selects another.
+      if (const auto ring = per_frame_.find(r.name); ring != per_frame_.end())
+        for (const auto& given : ring->second) ring_[i].push_back(import_image(r, given));
       else
-        import_image(i, r, imports.at(r.name));
+        ring_[i].push_back(import_image(r, imports.at(r.name)));
+      phys_image_[i] = {ring_[i].front(), ring_[i].front()};
+      if (!per_frame(r.name)) ring_[i].clear();
       continue;
     }
     const auto& pl = plan.memory.placements[i];
@@ -267,6 +275,38 @@ const BoundBuffer* GraphResources::buffer(int physical, int parity) const {
   if (physical < 0 || static_cast<std::size_t>(physical) >= phys_buffer_.size()) return nullptr;
   const int i = phys_buffer_[static_cast<std::size_t>(physical)][static_cast<std::size_t>(parity & 1)];
   return i < 0 ? nullptr : &buffers_[static_cast<std::size_t>(i)]->bound;
+}
+
+std::uint32_t GraphResources::ring_size(const SlotRef& s) const {
+  if (!s.bound() || static_cast<std::size_t>(s.physical) >= ring_.size()) return 1;
+  return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(ring_[static_cast<std::size_t>(s.physical)].size()));
+}
+
+std::uint32_t GraphResources::ring_position(const SlotRef& s) const {
+  if (!s.bound() || static_cast<std::size_t>(s.physical) >= ring_position_.size()) return 0;
+  return ring_position_[static_cast<std::size_t>(s.physical)];
+}
+
+const BoundImage* GraphResources::ring_image(const SlotRef& s, std::uint32_t k) const {
+  if (!s.bound() || static_cast<std::size_t>(s.physical) >= ring_.size()) return nullptr;
+  const auto& ring = ring_[static_cast<std::size_t>(s.physical)];
+  if (ring.empty()) return k == 0 ? image(s.physical, 0) : nullptr;
+  return k < ring.size() ? &images_[static_cast<std::size_t>(ring[k])]->bound : nullptr;
+}
+
+int GraphResources::find_in_ring(int physical, VkImage image) const {
+  if (physical < 0 || static_cast<std::size_t>(physical) >= ring_.size()) return -1;
+  const auto& ring = ring_[static_cast<std::size_t>(physical)];
+  for (std::size_t k = 0; k < ring.size(); ++k)
+    if (images_[static_cast<std::size_t>(ring[k])]->bound.image == image) return static_cast<int>(k);
+  return -1;
+}
+
+void GraphResources::select(int physical, std::uint32_t k) {
+  const auto i = static_cast<std::size_t>(physical);
+  const int idx = ring_.at(i).at(k);
+  phys_image_[i] = {idx, idx};
+  ring_position_[i] = k;
 }
 
 bool GraphResources::history_valid(const SlotRef& s, const FrameInfo& frame) const {

@@ -2,7 +2,8 @@
 // The device side of a plan's resources: usage flags from every declared access, the memory
 // requirements the compiler places with, heaps allocated per the memory plan, and images and
 // buffers bound at their planned offsets. History copies that share memory are one image: this
-// frame's current copy is next frame's previous one.
+// frame's current copy is next frame's previous one. A per-frame import is its ring of engine
+// images, one of which is bound at a time (select).
 
 #include <array>
 #include <map>
@@ -26,13 +27,13 @@ class GraphResources : public PassResources {
   /// Size and alignment of `r` on this device (an image or buffer is created and queried).
   MemoryRequirements requirements(const ResolvedResource& r);
 
-  /// Reports every imported resource of `plan` that `imports` gives no usable image for (the
-  /// caller's problem, reported against `source`). Allocates nothing.
-  /// Imported textures bound per frame (GpuGraphOptions::per_frame_imports) get a stand-in of
-  /// their own here; check_imports and create skip them in `imports`.
-  void set_per_frame(std::set<std::string> names) { per_frame_ = std::move(names); }
+  /// Imported textures bound per frame (GpuGraphOptions::per_frame_imports), each with its ring
+  /// of engine images; check_imports and create take them from here, not from `imports`.
+  void set_per_frame(std::map<std::string, std::vector<ImportedImage>> rings) { per_frame_ = std::move(rings); }
   bool per_frame(const std::string& name) const { return per_frame_.count(name) > 0; }
   std::size_t per_frame_count() const { return per_frame_.size(); }
+  /// Reports every imported resource of `plan` that `imports` (or its ring) gives no usable
+  /// image for (the caller's problem, reported against `source`). Allocates nothing.
   void check_imports(const CompiledGraph& plan, const std::map<std::string, ImportedImage>& imports,
                      const std::string& source, Diagnostics& diags) const;
   /// Allocates the plan's heaps and creates every physical resource in them; the imports must
@@ -47,6 +48,14 @@ class GraphResources : public PassResources {
   const BoundImage* image(const SlotRef& s, int parity) const override { return image(s.physical, parity); }
   const BoundBuffer* buffer(const SlotRef& s, int parity) const override { return buffer(s.physical, parity); }
   bool history_valid(const SlotRef& s, const FrameInfo& frame) const override;
+  std::uint32_t ring_size(const SlotRef& s) const override;
+  std::uint32_t ring_position(const SlotRef& s) const override;
+  const BoundImage* ring_image(const SlotRef& s, std::uint32_t k) const override;
+  /// Where `image` is in a per-frame import's ring; -1 when it is not in it (or `physical` is
+  /// not a per-frame import).
+  int find_in_ring(int physical, VkImage image) const;
+  /// Makes ring image `k` the one a per-frame import is, from now on, on both parities.
+  void select(int physical, std::uint32_t k);
   /// Marks a `@prev` physical copy as holding a valid frame from the first frame on (its contents
   /// were carried over from another graph).
   void set_carried(int physical) {
@@ -55,7 +64,7 @@ class GraphResources : public PassResources {
 
  private:
   std::set<int> carried_;
-  std::set<std::string> per_frame_;
+  std::map<std::string, std::vector<ImportedImage>> per_frame_;
   struct OwnedImage {
     Unique<VkImage> image;
     Unique<VkImageView> view;
@@ -72,8 +81,8 @@ class GraphResources : public PassResources {
   VkImageCreateInfo image_info(const ResolvedResource& r, std::size_t logical) const;
   VkBufferCreateInfo buffer_info(const ResolvedResource& r, std::size_t logical) const;
   void allocate_heaps(const MemoryPlan& mem);
-  void import_image(std::size_t physical, const ResolvedResource& r, const ImportedImage& given);
-  void stand_in_image(std::size_t physical, const ResolvedResource& r, std::size_t logical);
+  // The engine's image as a pass sees it; its index into images_.
+  int import_image(const ResolvedResource& r, const ImportedImage& given);
   int create_image(const ResolvedResource& r, std::size_t logical, VkDeviceMemory m, VkDeviceSize offset);
   int create_buffer(const ResolvedResource& r, std::size_t logical, VkDeviceMemory m, VkDeviceSize offset);
 
@@ -91,6 +100,8 @@ class GraphResources : public PassResources {
   std::vector<std::unique_ptr<OwnedBuffer>> buffers_;
   std::vector<std::array<int, 2>> phys_image_;   // per physical, per parity: index into images_ or -1
   std::vector<std::array<int, 2>> phys_buffer_;  // per physical, per parity: index into buffers_ or -1
+  std::vector<std::vector<int>> ring_;           // per physical: a per-frame import's images_, else empty
+  std::vector<std::uint32_t> ring_position_;     // per physical: which of ring_ is bound now
   std::uint64_t allocated_bytes_ = 0;
 };
 

@@ -588,7 +588,10 @@ int main(int argc, char** argv) {
     fg::vk::Context ctx(ext);
     const auto lib = fg::passes::builtin_pass_library();
     fg::vk::GpuGraphOptions go;
-    go.per_frame_imports = {"scene_color", "present"};
+    // Every image each per-frame import can be, its ring: the graph binds them directly (a
+    // descriptor set per ring image in each pass that uses one), so nothing is copied per frame.
+    for (const auto& s : fr.scene) go.per_frame_imports["scene_color"].push_back({s.image, s.view, {g_width, g_height}});
+    for (const auto& r : fr.ring) go.per_frame_imports["present"].push_back({r.image, r.view, {g_width, g_height}});
     fg::Diagnostics diags;
     fg::vk::GpuGraph graph(ctx, host_graph(), lib, go, diags);
     if (!graph.ok()) {
