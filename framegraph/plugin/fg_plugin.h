@@ -13,15 +13,17 @@
  *
  * A pass type's functions:
  * - create: once per pass of a graph being built on a device. It gets the device, the images
- *   bound to its slots (formats and extents; the views are the ones of the first frame) and its
+ *   bound to its slots (formats and extents; the views are one frame's, not every frame's) and its
  *   params, and builds its pipelines from the SPIR-V it ships. It returns an instance pointer, or
  *   NULL with a message in `error` (the host reports it, naming the pass and the plugin, and the
  *   graph does not build).
  * - record: every frame, into the host's command buffer, between the host's barriers. Inputs are
  *   in VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL (sampled) or VK_IMAGE_LAYOUT_GENERAL (storage),
  *   outputs in VK_IMAGE_LAYOUT_GENERAL (storage writes), as `layout` says. The views of history
- *   resources alternate between two images from frame to frame: a plugin that caches descriptor
- *   sets keys them by view. It must not submit, wait, or record barriers for other passes'
+ *   resources alternate between two images from frame to frame, and those of an engine's
+ *   per-frame imports are this frame's image of the engine's ring (the graph copies nothing into
+ *   an image of its own): a plugin that caches descriptor sets keys them by view, and may meet as
+ *   many views a slot as the ring has images, times two for history. It must not submit, wait, or record barriers for other passes'
  *   resources.
  * - destroy: when the graph goes (the device is idle then).
  */

@@ -3,15 +3,18 @@
 // commands. The per-frame images are bound directly: the graph records no image copy or blit
 // for them (counted at the Vulkan entry points, below), the validation layer with
 // synchronization validation reports nothing, and every frame's output is bit for bit the output
-// of the same graph run on fixed imported images.
+// of the same graph run on fixed imported images. A plugin's pass (the C ABI) reads and writes
+// per-frame imports as well: it is handed this frame's views.
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstring>
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/vk/check.hpp"
+#include "framegraph/vk/plugin_host.hpp"
 #include "framegraph/vk/upload.hpp"
 #include "passes/vk_builtin.hpp"
 #include "vk_test_util.hpp"
@@ -286,6 +289,74 @@ TEST(VkEngineRing, PerFrameImportsAreBoundWithoutCopiesAndRenderAsFixedImportsDo
   EXPECT_NEAR(last[texel + 0], 63, 1);
   EXPECT_NEAR(last[texel + 1], 89, 1);
   EXPECT_NEAR(last[texel + 2], 170, 1);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// The example plugin's curve (tools/examples/plugins), per channel, exposure 0, then sRGB.
+std::uint8_t reinhard_srgb(float c, float white) {
+  const double v = std::clamp(c * (1.0 + c / (white * white)) / (1.0 + c), 0.0, 1.0);
+  const double e = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+  return static_cast<std::uint8_t>(std::lround(e * 255.0));
+}
+
+TEST(VkEngineRing, APluginsPassSeesThisFramesImageOfEachRing) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Registry reg;
+  vk::PluginHost host;
+  Diagnostics d;
+  ASSERT_TRUE(host.load(std::string(FG_BINARY_DIR) + "/plugins/fg_example_tonemap_reinhard.so", reg, d)) << d.format();
+  vk::PassLibrary lib(reg);
+  host.add_to(lib);
+  std::vector<EngineImage> hdr, ldr;
+  for (int i = 0; i < kInFlight; ++i) hdr.push_back(make_scene(ctx));
+  for (int i = 0; i < kRing; ++i) ldr.push_back(make_output(ctx));
+  GraphBuilder b({kW, kH});
+  b.texture("hdr", Format::rgba16f)
+      .extent(kW, kH)
+      .imported({Layout::transfer_dst, kStageTransfer, kAccessTransferWrite},
+                {Layout::shader_read_only, kStageComputeShader, kAccessNone}, true);
+  b.texture("ldr", Format::rgba8)
+      .extent(kW, kH)
+      .imported({Layout::undefined, kStageTransfer, kAccessNone},
+                {Layout::transfer_src, kStageTransfer, kAccessTransferRead}, false);
+  b.pass("tonemap", "example.tonemap_reinhard")
+      .param("white", {3.0, {}})
+      .read("hdr", Access::sampled, "color")
+      .write("ldr", Access::storage_write, "color");
+  b.output("ldr");
+  vk::GpuGraphOptions o;
+  for (const auto& h : hdr) o.per_frame_imports["hdr"].push_back(h.imported());
+  for (const auto& l : ldr) o.per_frame_imports["ldr"].push_back(l.imported());
+  vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  vk::HostBuffer readback(ctx, kFrameBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  for (int f = 0; f < 12; ++f) {
+    const EngineImage& in = hdr[static_cast<std::size_t>(f % kInFlight)];
+    const EngineImage& out = ldr[static_cast<std::size_t>(f % kRing)];
+    const float v = 0.1f + 0.125f * static_cast<float>(f);  // a value of its own each frame
+    const std::uint64_t before = g_image_copies;
+    ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+      vk::image_barrier(cmd, in.image.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                        VK_ACCESS_2_MEMORY_READ_BIT, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+      const VkClearColorValue value{{v, 2.0f * v, 0.5f * v, 1.0f}};
+      const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+      vkCmdClearColorImage(cmd, in.image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &value, 1, &range);
+      g.record(cmd, static_cast<std::uint64_t>(f), {{"hdr", in.imported()}, {"ldr", out.imported()}});
+      VkBufferImageCopy region{};
+      region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      region.imageExtent = {kW, kH, 1};
+      vkCmdCopyImageToBuffer(cmd, out.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(), 1, &region);
+    });
+    EXPECT_EQ(g_image_copies - before, 0u) << "frame " << f;
+    const auto* px = static_cast<const std::uint8_t*>(readback.data());
+    const std::uint8_t want[3] = {reinhard_srgb(v, 3.0f), reinhard_srgb(2.0f * v, 3.0f), reinhard_srgb(0.5f * v, 3.0f)};
+    int wrong = 0;
+    for (std::size_t t = 0; t < std::size_t{kW} * kH; ++t)
+      for (int k = 0; k < 3; ++k) wrong += std::abs(int(px[t * 4 + static_cast<std::size_t>(k)]) - int(want[k])) > 1;
+    EXPECT_EQ(wrong, 0) << "frame " << f << ": the first texel is " << int(px[0]) << ", want " << int(want[0]);
+  }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
