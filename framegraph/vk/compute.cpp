@@ -275,6 +275,9 @@ void ComputeProgram::bind(VkCommandBuffer cmd, VkDescriptorSet set, const void* 
 
 namespace {
 
+// The most descriptor sets one pass's per-frame imports may need (rings of 3 and 2 need 12).
+constexpr std::uint64_t kMaxSets = 1024;
+
 // What writing one of a pass's sets needs besides the set: the pass's bindings and samplers, and
 // which image each slot is in the set (this parity's, or one image of a per-frame import's ring).
 struct SetWriter {
@@ -398,12 +401,16 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
     for (const auto& r : rings_) seen = seen || r.physical == slot.physical;
     if (!seen) rings_.push_back(slot), sizes_.push_back(cc.res.ring_size(slot));
   }
-  std::uint32_t count = 2;
-  for (std::uint32_t n : sizes_) count *= n;
+  std::uint64_t count = 2;
+  for (std::uint32_t n : sizes_) count = std::min<std::uint64_t>(count * n, kMaxSets + 1);
+  if (count > kMaxSets)
+    throw PassCreateError(who + " binds per-frame imports whose rings need more than " + std::to_string(kMaxSets) +
+                              " descriptor sets (one per combination of their images, per frame parity)",
+                          "give the pass fewer per-frame imports, or rings of fewer images");
   std::vector<VkDescriptorPoolSize> sizes;
-  for (const auto& b : bindings) sizes.push_back({descriptor_type(b.kind), count});
+  for (const auto& b : bindings) sizes.push_back({descriptor_type(b.kind), static_cast<std::uint32_t>(count)});
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pi.maxSets = count;
+  pi.maxSets = static_cast<std::uint32_t>(count);
   pi.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
   pi.pPoolSizes = sizes.data();
   VkDescriptorPool pool = VK_NULL_HANDLE;

@@ -42,8 +42,8 @@ struct ImportedImage {
 
 /// Options for building a GpuGraph.
 struct GpuGraphOptions {
-  /// Engine images by resource name, one for every imported texture that survives culling. They
-  /// are bound when the graph is built and stay bound for its life.
+  /// Engine images by resource name, one for every imported texture that survives culling (but
+  /// those in per_frame_imports). They are bound when the graph is built and stay bound for its life.
   std::map<std::string, ImportedImage> imports;
   CompileOptions compile;
   /// The scene the passes draw and take their cameras from, handed to every pass factory

@@ -256,5 +256,32 @@ TEST(VkEngineImport, PerFrameImportsTakeAnotherImageEachFrame) {
   EXPECT_NE(d2.format().find("per-frame import 'a' is not an imported resource"), std::string::npos) << d2.format();
 }
 
+// Every combination of a pass's per-frame images gets a descriptor set; rings too large for that
+// are an error naming the pass, not a pool the driver refuses.
+TEST(VkEngineImport, RingsThatNeedTooManyDescriptorSetsAreRefused) {
+  auto& ctx = test::vk_context();
+  std::vector<EngineImage> images;
+  for (int i = 0; i < 46; ++i) images.push_back(make_engine_image(ctx));
+  GraphBuilder b({kW, kH});
+  b.texture("src", Format::r32f).extent(kW, kH).imported({Layout::general, kStageComputeShader, kAccessNone}, {}, true);
+  b.texture("target", Format::r32f)
+      .extent(kW, kH)
+      .imported({}, {Layout::general, kStageComputeShader, kAccessNone}, false);
+  b.pass("scale", "test.mad").read("src", Access::sampled, "in").write("target", Access::storage_write, "out");
+  vk::GpuGraphOptions o;
+  for (int i = 0; i < 23; ++i) {  // 2 parities x 23 x 23 sets
+    const auto& s = images[static_cast<std::size_t>(i)];
+    const auto& t = images[static_cast<std::size_t>(23 + i)];
+    o.per_frame_imports["src"].push_back({s.image.get(), s.view.get(), {kW, kH}, 1});
+    o.per_frame_imports["target"].push_back({t.image.get(), t.view.get(), {kW, kH}, 1});
+  }
+  Diagnostics d;
+  vk::GpuGraph g(ctx, std::move(b).build(), test::test_pass_library(), o, d);
+  EXPECT_FALSE(g.ok());
+  EXPECT_NE(d.format().find("pass 'scale' (test.mad) binds per-frame imports whose rings need more than 1024"),
+            std::string::npos)
+      << d.format();
+}
+
 }  // namespace
 }  // namespace fg

@@ -5,7 +5,8 @@
 //   1. draws its own scene colour (a clear pattern with a moving bar, dynamic rendering),
 //   2. records the graph (TAA over its scene colour, with history the graph keeps across frames,
 //      then tone mapping into this frame's ring image) into its own command buffer, both images
-//      bound for this frame only,
+//      bound directly (the graph was given every image of each ring when it was built, and
+//      copies nothing),
 //   3. draws its own overlay on the ring image (a white box),
 // and submits, the scene and the rest as two submissions joined by a semaphore. After 100 frames
 // it reads the last ring image back and checks it against a CPU expectation. The validation layer
