@@ -3,6 +3,7 @@ add_library(fg_metrics
   flip.cpp
   hdr_flip.cpp
   metrics.cpp
+  reflection_score.cpp
 )
 target_include_directories(fg_metrics PUBLIC ${FG_PUBLIC_INCLUDES})
 target_compile_options(fg_metrics PRIVATE ${FG_WARNINGS})

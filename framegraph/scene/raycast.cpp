@@ -74,26 +74,42 @@ glm::vec3 unproject(const glm::mat4& inv_view_proj, glm::ivec2 pixel, float dept
   return glm::vec3(h) / h.w;
 }
 
+std::vector<std::uint8_t> mirror_floor_mask(const std::vector<float>& main_depth, const FrameCamera& main,
+                                            glm::vec4 plane, Extent2D size) {
+  const std::size_t n = std::size_t{size.width} * size.height;
+  std::vector<std::uint8_t> mask(n, 0);
+  if (main_depth.size() < n) return mask;
+  const glm::vec3 pn = glm::normalize(glm::vec3(plane));
+  const float pd = plane.w / glm::length(glm::vec3(plane));
+  const glm::mat4 inv_main = glm::inverse(main.view_proj_jittered);
+  for (std::uint32_t y = 0; y < size.height; ++y)
+    for (std::uint32_t x = 0; x < size.width; ++x) {
+      const std::size_t i = std::size_t{y} * size.width + x;
+      const float d = main_depth[i];
+      if (!(d > 0.0f)) continue;
+      const glm::vec3 surface = unproject(inv_main, glm::ivec2(static_cast<int>(x), static_cast<int>(y)), d, size);
+      // On the plane: within 1 cm (depth precision at 10 m is far finer).
+      mask[i] = std::abs(glm::dot(pn, surface) + pd) <= 0.01f;
+    }
+  return mask;
+}
+
 std::vector<std::uint8_t> mirror_mask(const std::vector<float>& main_depth, const FrameCamera& main,
                                       const std::vector<float>& mirror_depth, const FrameCamera& mirrored,
                                       glm::vec4 plane, Extent2D size) {
   const std::size_t n = std::size_t{size.width} * size.height;
-  std::vector<std::uint8_t> mask(n, 0);
-  if (main_depth.size() < n || mirror_depth.size() < n) return mask;
-  const glm::vec3 pn = glm::normalize(glm::vec3(plane));
-  const float pd = plane.w / glm::length(glm::vec3(plane));
-  const glm::mat4 inv_main = glm::inverse(main.view_proj_jittered);
+  std::vector<std::uint8_t> mask = mirror_floor_mask(main_depth, main, plane, size);
+  if (main_depth.size() < n || mirror_depth.size() < n) return std::vector<std::uint8_t>(n, 0);
   const glm::mat4 inv_mirror = glm::inverse(mirrored.view_proj_jittered);
   for (std::uint32_t y = 0; y < size.height; ++y)
     for (std::uint32_t x = 0; x < size.width; ++x) {
       const std::size_t i = std::size_t{y} * size.width + x;
-      const float d = main_depth[i], dm = mirror_depth[i];
-      if (!(d > 0.0f) || !(dm > 0.0f)) continue;
-      const glm::ivec2 p(static_cast<int>(x), static_cast<int>(y));
-      const glm::vec3 surface = unproject(inv_main, p, d, size);
-      // On the plane: within 1 cm (depth precision at 10 m is far finer).
-      if (std::abs(glm::dot(pn, surface) + pd) > 0.01f) continue;
+      if (!mask[i]) continue;
+      mask[i] = 0;
+      const float dm = mirror_depth[i];
+      if (!(dm > 0.0f)) continue;
       // The mirrored render's inverse maps straight back to the reflected point in the world.
+      const glm::ivec2 p(static_cast<int>(x), static_cast<int>(y));
       const glm::vec3 reflected = unproject(inv_mirror, p, dm, size);
       const glm::vec3 px = project_to_pixel(main.view_proj_jittered, reflected, size);
       if (!(px.x >= 0.0f && px.y >= 0.0f && px.x < static_cast<float>(size.width) &&

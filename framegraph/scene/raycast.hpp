@@ -38,10 +38,16 @@ class SceneGeometry {
 /// through the inverse of the view-projection it was drawn with.
 glm::vec3 unproject(const glm::mat4& inv_view_proj, glm::ivec2 pixel, float depth, Extent2D size);
 
-/// The pixels a planar-mirror reference is ground truth for: those of the main view (depth
-/// `main_depth`, drawn with `main`) that lie on the mirror `plane`, whose reflected point (the
-/// mirrored render's depth `mirror_depth`, drawn with `mirrored`) is not sky, is on screen in the
-/// main view, and is visible there (not hidden behind something nearer): what SSR can find.
+/// Every pixel a planar-mirror reference is ground truth for: those of the main view (depth
+/// `main_depth`, drawn with `main`) that lie on the mirror `plane` (within 1 cm), whatever their
+/// reflection shows: a point on screen or off it (behind the camera, above the view), or the sky.
+/// The whole floor in view; mirror_mask is the part of it SSR can find.
+std::vector<std::uint8_t> mirror_floor_mask(const std::vector<float>& main_depth, const FrameCamera& main,
+                                            glm::vec4 plane, Extent2D size);
+
+/// The present mask: the pixels of mirror_floor_mask whose reflected point (the mirrored render's
+/// depth `mirror_depth`, drawn with `mirrored`) is not sky, is on screen in the main view, and is
+/// visible there (not hidden behind something nearer): what SSR can find.
 std::vector<std::uint8_t> mirror_mask(const std::vector<float>& main_depth, const FrameCamera& main,
                                       const std::vector<float>& mirror_depth, const FrameCamera& mirrored,
                                       glm::vec4 plane, Extent2D size);

@@ -203,6 +203,12 @@ TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
     // Where the reflection is confident, its colour over its confidence is closer to the mirror
     // than the whole mask is with the misses black.
     EXPECT_GT((*mirror)["covered_psnr_db"].get<double>(), (*mirror)["psnr_db"].get<double>());
+    // The whole floor holds the present mask and the reflections of what is off screen, which
+    // SSR misses: more pixels, a lower score with the misses black, less coverage.
+    EXPECT_GT((*mirror)["whole_floor_pixel_share"].get<double>(), (*mirror)["pixel_share"].get<double>());
+    EXPECT_LT((*mirror)["whole_floor_psnr_db"].get<double>(), (*mirror)["psnr_db"].get<double>());
+    EXPECT_LT((*mirror)["whole_floor_coverage"].get<double>(), coverage);
+    EXPECT_GT((*mirror)["whole_floor_flip"].get<double>(), (*mirror)["flip"].get<double>());
   }
   // Eight Hi-Z iterations find fewer of the mirror's hits than 64: less coverage, a worse score.
   const auto& few = *score(*find_result(doc, "ssr.max_steps=8"), "mirror");
@@ -217,7 +223,9 @@ TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
   };
   EXPECT_LT(ssr_ms("ssr.max_steps=8"), ssr_ms("as written"));
   const std::string csv = read_text(out + "/results.csv");
-  EXPECT_NE(csv.find("mirror_coverage,mirror_covered_psnr_db,mirror_covered_flip"), std::string::npos);
+  EXPECT_NE(csv.find("mirror_coverage,mirror_covered_psnr_db,mirror_covered_flip,mirror_whole_floor_pixel_share,"
+                     "mirror_whole_floor_psnr_db"),
+            std::string::npos);
 }
 
 // Measured time: each combination is timed in every round, the rounds interleaved (A B C, A B

@@ -150,11 +150,13 @@ bool from_json(const nlohmann::json& j, Combination& c, Measurement& m) {
       if (round.pass_ms.size() != m.passes.size()) return false;
       m.rounds.push_back(std::move(round));
     }
-    for (const auto& s : j.at("scores"))
+    for (const auto& s : j.at("scores")) {
       m.scores.push_back({s.at("reference").get<std::string>(), s.at("resource").get<std::string>(),
                           num_of(s.at("psnr_db")), num_of(s.at("ssim")), num_of(s.at("flip")),
                           num_of(s.at("temporal_error")), num_of(s.at("pixel_share")), num_or(s, "coverage"),
                           num_or(s, "covered_psnr_db"), num_or(s, "covered_flip")});
+      for (const auto& [key, member] : kWholeFloorFields) m.scores.back().*member = num_or(s, key);
+    }
     return !m.rounds.empty();
   } catch (const nlohmann::json::exception&) {
     return false;

@@ -9,6 +9,7 @@
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/plan.hpp"
 #include "framegraph/metrics/metrics.hpp"
+#include "framegraph/metrics/reflection_score.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/vk/cost.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
@@ -86,34 +87,26 @@ io::Image readback_image(const vk::Readback& r) {
   return r.format == Format::rgba8 ? truth::display_image(r) : truth::hdr_image(r);
 }
 
-// The reflection against the planar mirror over `mask`: as it is (a miss is black), and split
-// into coverage and accuracy where it is confident (the premultiplied colour over its confidence).
-Score mirror_score(const io::Image& truth, const io::Image& test, const std::vector<std::uint8_t>& mask) {
+// The reflection against the planar mirror over the present mask (psnr ... covered_flip) and
+// over the whole floor (floor_*): as it is (a miss is black), and split into coverage and accuracy
+// where it is confident (the premultiplied colour over its confidence).
+Score mirror_score(const io::Image& truth, const io::Image& test, const std::vector<std::uint8_t>& present,
+                   const std::vector<std::uint8_t>& floor) {
+  const auto r = metrics::reflection_scores(truth, test, {present, floor}, kCoveredConfidence);
   Score s;
   s.ssim = s.temporal = NAN;
-  s.pixel_share = share(mask);
-  s.psnr = metrics::psnr_masked(metrics::display_encode(truth), metrics::display_encode(test), mask);
-  io::Image map;
-  metrics::hdr_flip(truth, test, 67.0, &map);
-  s.flip = masked_mean(map, &mask);
-  std::vector<std::uint8_t> covered(mask.size());
-  io::Image resolved = test;
-  std::size_t in_mask = 0, confident = 0;
-  for (std::size_t i = 0; i < mask.size(); ++i) {
-    const float a = test.channels >= 4 ? test.pixels[i * test.channels + 3] : 1.0f;
-    covered[i] = mask[i] && a >= kCoveredConfidence;
-    in_mask += mask[i] != 0;
-    confident += covered[i];
-    if (a > 0.0f)
-      for (std::uint32_t c = 0; c < 3 && c < test.channels; ++c) resolved.pixels[i * test.channels + c] /= a;
-  }
-  s.coverage = in_mask ? static_cast<double>(confident) / static_cast<double>(in_mask) : NAN;
-  if (confident > 0) {
-    s.covered_psnr = metrics::psnr_masked(metrics::display_encode(truth), metrics::display_encode(resolved), covered);
-    io::Image cmap;
-    metrics::hdr_flip(truth, resolved, 67.0, &cmap);
-    s.covered_flip = masked_mean(cmap, &covered);
-  }
+  s.pixel_share = r[0].pixel_share;
+  s.psnr = r[0].psnr;
+  s.flip = r[0].flip;
+  s.coverage = r[0].coverage;
+  s.covered_psnr = r[0].covered_psnr;
+  s.covered_flip = r[0].covered_flip;
+  s.floor_share = r[1].pixel_share;
+  s.floor_psnr = r[1].psnr;
+  s.floor_flip = r[1].flip;
+  s.floor_coverage = r[1].coverage;
+  s.floor_covered_psnr = r[1].covered_psnr;
+  s.floor_covered_flip = r[1].covered_flip;
   return s;
 }
 
@@ -252,7 +245,7 @@ std::optional<Measurement> Session::measure(const Combination& combo, std::size_
       std::memcpy(z.data(), out.depth->bytes.data(), out.depth->bytes.size());
       const auto* truth = mirror(camera, last, z, diags);
       if (!truth) return std::nullopt;
-      Score s = mirror_score(truth->first, truth::hdr_image(*out.reflection), truth->second);
+      Score s = mirror_score(truth->color, truth::hdr_image(*out.reflection), truth->present, truth->floor);
       s.reference = spec.name();
       s.resource = reflection_;
       m.scores.push_back(s);

@@ -241,6 +241,7 @@ nlohmann::ordered_json to_json(const Combination& c, const Measurement& m) {
       sj["coverage"] = num(s.coverage);
       sj["covered_psnr_db"] = num(s.covered_psnr);
       sj["covered_flip"] = num(s.covered_flip);
+      for (const auto& [key, member] : kWholeFloorFields) sj[key] = num(s.*member);
     }
     scores.push_back(sj);
   }
@@ -274,8 +275,10 @@ std::string results_csv(const ReportInput& in, const std::vector<const Row*>& ro
   for (const auto& p : names) csv << "," << csv_field(p + "_ms") << "," << csv_field(p + "_copy_ratio");
   for (const auto& ref : in.references) {
     for (const char* k : {"psnr_db", "ssim", "flip", "temporal_error", "pixel_share"}) csv << "," << csv_field(ref + "_" + k);
-    if (ref == "mirror")
+    if (ref == "mirror") {
       for (const char* k : {"coverage", "covered_psnr_db", "covered_flip"}) csv << "," << csv_field(ref + "_" + k);
+      for (const auto& f : kWholeFloorFields) csv << "," << csv_field(ref + "_" + f.first);
+    }
   }
   csv << "\n";
   for (const auto* r : rows)
@@ -293,13 +296,15 @@ std::string results_csv(const ReportInput& in, const std::vector<const Row*>& ro
             std::find_if(m.scores.begin(), m.scores.end(), [&](const Score& s) { return s.reference == ref; });
         const bool mirror = ref == "mirror";
         if (it == m.scores.end()) {
-          csv << (mirror ? ",,,,,,,," : ",,,,,");
+          csv << (mirror ? ",,,,,,,,,,,,,," : ",,,,,");
           continue;
         }
         csv << "," << fmt(it->psnr, 3) << "," << fmt(it->ssim, 5) << "," << fmt(it->flip, 6) << ","
             << fmt(it->temporal, 6) << "," << fmt(it->pixel_share, 4);
-        if (mirror)
+        if (mirror) {
           csv << "," << fmt(it->coverage, 4) << "," << fmt(it->covered_psnr, 3) << "," << fmt(it->covered_flip, 6);
+          for (const auto& f : kWholeFloorFields) csv << "," << fmt((*it).*f.second, 6);
+        }
       }
       csv << "\n";
     }
@@ -436,7 +441,9 @@ std::string report_html(const ReportInput& in, const std::vector<const Row*>& ro
   for (const auto& r : in.references) {
     h << "<th>" << html_escape(r) << " PSNR dB</th><th>" << html_escape(r) << " SSIM</th><th>" << html_escape(r)
       << " FLIP</th><th>" << html_escape(r) << " temporal</th>";
-    if (r == "mirror") h << "<th>mirror coverage</th><th>covered PSNR dB</th><th>covered FLIP</th>";
+    if (r == "mirror")
+      h << "<th>mirror coverage</th><th>covered PSNR dB</th><th>covered FLIP</th><th>whole floor PSNR dB</th>"
+           "<th>whole floor FLIP</th><th>whole floor coverage</th>";
   }
   h << "<th class=\"l\" data-type=\"none\">crops</th></tr></thead>\n<tbody>\n";
   for (std::size_t ri = 0; ri < rows.size(); ++ri) {
@@ -454,18 +461,20 @@ std::string report_html(const ReportInput& in, const std::vector<const Row*>& ro
     for (const auto& m : r->per_camera) mem.push_back(static_cast<double>(m.memory_bytes) / (1024.0 * 1024.0));
     h << "<td>" << fmt(mean_finite(mem), 2) << "</td>";
     for (const auto& ref : in.references) {
-      std::vector<double> psnr, ssim, flip, temporal, cov, cpsnr, cflip;
+      std::vector<double> psnr, ssim, flip, temporal, cov, cpsnr, cflip, fpsnr, fflip, fcov;
       for (const auto& m : r->per_camera)
         for (const auto& s : m.scores)
           if (s.reference == ref) {
             psnr.push_back(s.psnr), ssim.push_back(s.ssim), flip.push_back(s.flip), temporal.push_back(s.temporal);
             cov.push_back(s.coverage), cpsnr.push_back(s.covered_psnr), cflip.push_back(s.covered_flip);
+            fpsnr.push_back(s.floor_psnr), fflip.push_back(s.floor_flip), fcov.push_back(s.floor_coverage);
           }
       h << "<td>" << fmt(mean_finite(psnr), 2) << "</td><td>" << fmt(mean_finite(ssim), 4) << "</td><td>"
         << fmt(mean_finite(flip), 5) << "</td><td>" << fmt(mean_finite(temporal), 5) << "</td>";
       if (ref == "mirror")
         h << "<td>" << fmt(mean_finite(cov), 3) << "</td><td>" << fmt(mean_finite(cpsnr), 2) << "</td><td>"
-          << fmt(mean_finite(cflip), 5) << "</td>";
+          << fmt(mean_finite(cflip), 5) << "</td><td>" << fmt(mean_finite(fpsnr), 2) << "</td><td>"
+          << fmt(mean_finite(fflip), 5) << "</td><td>" << fmt(mean_finite(fcov), 3) << "</td>";
     }
     h << "<td class=\"l crops\">";
     const auto& crops = r->per_camera.front().crops;

@@ -221,7 +221,9 @@ bool Session::check_references(const scene::Scene& sc, bool is_auto, Diagnostics
                        "error; lens:N is the ground truth of both");
     if (r.kind == ReferenceSpec::Kind::mirror)
       notes_.push_back(
-          "mirror coverage: the share of the mirror's pixels where the reflection's confidence is at least " +
+          "mirror: scored over the present mask (the mirror's pixels whose reflected point is on screen and "
+          "visible) and over the whole floor (every mirror pixel in view); coverage: the share of a mask's "
+          "pixels where the reflection's confidence is at least " +
           std::to_string(kCoveredConfidence).substr(0, 3) +
           "; covered PSNR and FLIP: the reflection divided by its confidence on those pixels");
   }
@@ -472,9 +474,8 @@ const io::Image* Session::reference(const ReferenceSpec& spec, std::size_t camer
   return &(cache_[key] = std::move(*img));
 }
 
-const std::pair<io::Image, std::vector<std::uint8_t>>* Session::mirror(std::size_t camera, std::uint64_t frame,
-                                                                       const std::vector<float>& depth,
-                                                                       Diagnostics& diags) {
+const Session::MirrorTruth* Session::mirror(std::size_t camera, std::uint64_t frame, const std::vector<float>& depth,
+                                            Diagnostics& diags) {
   const std::string key = ref_key({ReferenceSpec::Kind::mirror, 1}, camera, frame);
   if (const auto it = mirror_cache_.find(key); it != mirror_cache_.end()) return &it->second;
   Camera& cam = *cams_[camera];
@@ -487,9 +488,11 @@ const std::pair<io::Image, std::vector<std::uint8_t>>* Session::mirror(std::size
     ++rendered_;
     it = mirror_refs_.emplace(key, std::move(*mr)).first;
   }
-  auto mask = scene::mirror_mask(depth, main, it->second.depth, it->second.camera, *cam.rt.scene.mirror_plane, size_);
+  const glm::vec4 plane = *cam.rt.scene.mirror_plane;
   auto& entry = mirror_cache_[key];
-  entry = {std::move(it->second.color), std::move(mask)};
+  entry.present = scene::mirror_mask(depth, main, it->second.depth, it->second.camera, plane, size_);
+  entry.floor = scene::mirror_floor_mask(depth, main, plane, size_);
+  entry.color = std::move(it->second.color);
   mirror_refs_.erase(it);
   return &entry;
 }

@@ -20,15 +20,18 @@
 //           pass's lens with pixel jitter: the ground truth of depth of field and of anti-aliasing
 //           at once.
 // - mirror  the reflection term (the composite's reflection input) against the planar mirror on
-//           the scene's mirror plane, over the mirror pixels whose reflected point is visible;
-//           also split into coverage (the share of those pixels the reflection is confident on)
-//           and accuracy there (the reflection divided by its confidence).
+//           the scene's mirror plane, over two masks: the present mask (the mirror pixels whose
+//           reflected point is on screen and visible: what SSR can find) and the whole floor
+//           (every mirror pixel in view, its reflection on screen, off it or the sky); each also
+//           split into coverage (the share of its pixels the reflection is confident on) and
+//           accuracy there (the reflection divided by its confidence).
 // `auto` takes lens:64 when the graph has a depth-of-field pass, else ssaa:64, plus mirror when
 // it has a composite of screen-space reflections and the scene a mirror plane. Screen-space
 // reflections have no ground truth at the output (the references have no reflections), so on a
 // graph with a reflection chain the output is scored over the pixels the composite adds no
 // reflection to (roughness at or above its fade's end), and reflections by the mirror group.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -36,6 +39,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framegraph/core/diagnostics.hpp"
@@ -141,7 +145,22 @@ struct Score {
   /// mirror: the share of the scored pixels whose confidence is at least kCoveredConfidence, and
   /// PSNR and FLIP on those of the reflection divided by its confidence. NaN otherwise.
   double coverage = NAN, covered_psnr = NAN, covered_flip = NAN;
+  /// mirror: the scores above over the whole floor (every mirror pixel in view, whether its
+  /// reflected point is on screen or not), where psnr ... covered_flip are over the present mask
+  /// (the pixels whose reflected point is on screen and visible). NaN otherwise.
+  double floor_share = NAN, floor_psnr = NAN, floor_flip = NAN, floor_coverage = NAN, floor_covered_psnr = NAN,
+         floor_covered_flip = NAN;
 };
+
+/// The mirror's whole-floor scores under the names results.json gives them (results.csv with
+/// `mirror_` before each).
+inline constexpr std::array<std::pair<const char*, double Score::*>, 6> kWholeFloorFields{
+    {{"whole_floor_pixel_share", &Score::floor_share},
+     {"whole_floor_psnr_db", &Score::floor_psnr},
+     {"whole_floor_flip", &Score::floor_flip},
+     {"whole_floor_coverage", &Score::floor_coverage},
+     {"whole_floor_covered_psnr_db", &Score::floor_covered_psnr},
+     {"whole_floor_covered_flip", &Score::floor_covered_flip}}};
 
 /// What one combination gave on one camera path.
 struct Measurement {
@@ -216,8 +235,13 @@ class Session {
   std::optional<Round> run(const GraphDesc& g, Camera& cam, bool score, Run* out, Diagnostics& diags);
   std::string ref_key(const ReferenceSpec& spec, std::size_t camera, std::uint64_t frame) const;
   const io::Image* reference(const ReferenceSpec& spec, std::size_t camera, std::uint64_t frame, Diagnostics& diags);
-  const std::pair<io::Image, std::vector<std::uint8_t>>* mirror(std::size_t camera, std::uint64_t frame,
-                                                                const std::vector<float>& depth, Diagnostics& diags);
+  /// The mirror's colour and its two masks: the present mask and the whole floor.
+  struct MirrorTruth {
+    io::Image color;
+    std::vector<std::uint8_t> present, floor;
+  };
+  const MirrorTruth* mirror(std::size_t camera, std::uint64_t frame, const std::vector<float>& depth,
+                            Diagnostics& diags);
   // The constructor's steps.
   bool check_options(Diagnostics& diags, bool& usage);
   bool load_graph(Diagnostics& diags, bool& usage);
@@ -256,7 +280,7 @@ class Session {
   std::vector<std::string> notes_;
   std::map<std::string, io::Image> cache_;
   std::map<std::string, truth::MirrorReference> mirror_refs_;                           // rendered, mask not yet made
-  std::map<std::string, std::pair<io::Image, std::vector<std::uint8_t>>> mirror_cache_;  // truth and mask
+  std::map<std::string, MirrorTruth> mirror_cache_;                                     // truth and masks
   int rendered_ = 0, cached_hits_ = 0;
 };
 

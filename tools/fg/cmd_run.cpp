@@ -413,8 +413,19 @@ nlohmann::ordered_json render_frames(vk::Runner& runner, const RunArgs& args, De
   return frames;
 }
 
-// The mirror reference and its mask (the plane's pixels whose reflected point is on screen and
-// visible) into the staging folder.
+// A mask as a greyscale PNG (255 where it keeps a pixel) into the staging folder; its pixel count.
+std::optional<std::size_t> write_mask(const std::vector<std::uint8_t>& mask, Extent2D size, const std::string& path,
+                                      std::vector<std::string>& written, Diagnostics& diags) {
+  io::Image8 img{size.width, size.height, 1, std::vector<std::uint8_t>(mask.size())};
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) count += mask[i], img.pixels[i] = mask[i] ? 255 : 0;
+  if (!io::write_png(path, img, diags)) return std::nullopt;
+  written.push_back(path);
+  return count;
+}
+
+// The mirror reference and its masks (the present mask: the plane's pixels whose reflected point
+// is on screen and visible; the whole floor: every plane pixel in view) into the staging folder.
 bool write_mirror_reference(vk::Context& ctx, const vk::PassLibrary& lib, const RunGraph& rg, scene::Runtime& rt,
                             vk::GpuGraph& gpu, std::uint64_t last, const std::string& path, const Staging& stage,
                             std::vector<std::string>& written, nlohmann::ordered_json& report, Diagnostics& diags) {
@@ -425,17 +436,21 @@ bool write_mirror_reference(vk::Context& ctx, const vk::PassLibrary& lib, const 
   if (!m || !depth) return false;
   std::vector<float> z(depth->bytes.size() / 4);
   std::memcpy(z.data(), depth->bytes.data(), depth->bytes.size());
-  const auto mask = scene::mirror_mask(z, main, m->depth, m->camera, *rt.scene.mirror_plane, depth->extent);
-  io::Image8 mask_img{depth->extent.width, depth->extent.height, 1, std::vector<std::uint8_t>(mask.size())};
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < mask.size(); ++i) count += mask[i], mask_img.pixels[i] = mask[i] ? 255 : 0;
-  const std::string mask_path = stage.dir() + "/reference_mask.png";
-  if (!io::write_exr(path, m->color, diags) || !io::write_png(mask_path, mask_img, diags)) return false;
-  written.push_back(mask_path);
+  const glm::vec4 plane = *rt.scene.mirror_plane;
+  const auto present = scene::mirror_mask(z, main, m->depth, m->camera, plane, depth->extent);
+  const auto floor = scene::mirror_floor_mask(z, main, plane, depth->extent);
+  if (!io::write_exr(path, m->color, diags)) return false;
+  const auto count = write_mask(present, depth->extent, stage.dir() + "/reference_mask.png", written, diags);
+  const auto floor_count =
+      count ? write_mask(floor, depth->extent, stage.dir() + "/reference_floor_mask.png", written, diags)
+            : std::nullopt;
+  if (!floor_count) return false;
   report = {{"method", "mirror"},
             {"resource", rg.ref.resource},
-            {"masked_pixels", count},
-            {"mask", "mirror-plane pixels whose reflected point is on screen and visible"}};
+            {"masked_pixels", *count},
+            {"mask", "mirror-plane pixels whose reflected point is on screen and visible"},
+            {"floor_pixels", *floor_count},
+            {"floor_mask", "every mirror-plane pixel in view (reference_floor_mask.png)"}};
   return true;
 }
 

@@ -126,7 +126,8 @@ CLI::App* add_run_command(CLI::App& app, CommandLine& args) {
       "averages N renders through points of the aperture of the graph's depth-of-field pass's lens "
       "(the depth-of-field ground truth); mirror "
       "renders them reflected about the scene's mirror plane (the planar-reflection ground truth "
-      "for SSR) and writes reference_mask.png, the pixels it is ground truth for "
+      "for SSR) and writes reference_mask.png, the pixels whose reflected point is on screen and visible, "
+      "and reference_floor_mask.png, every mirror pixel in view: the pixels it is ground truth for "
       "(ssaa:N:RESOURCE, lens:N:RESOURCE or mirror:RESOURCE picks the resource; default: scene.lighting's "
       "output)");
   run_cmd->add_option("--scene-root", run.scene_root,
