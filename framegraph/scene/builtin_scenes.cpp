@@ -3,6 +3,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "framegraph/scene/primitives.hpp"
@@ -128,7 +129,9 @@ std::optional<Scene> make_builtin_scene(const std::string& name, Diagnostics& di
   return std::nullopt;
 }
 
-std::vector<std::string> scene_option_names() { return {"floor_roughness", "min_roughness", "moving_objects"}; }
+std::vector<std::string> scene_option_names() {
+  return {"floor_roughness", "min_roughness", "moving_objects", "mirror_floor", "scale"};
+}
 
 bool parse_scene_option(const std::string& text, SceneOptions& opts, Diagnostics& diags) {
   const auto eq = text.find('=');
@@ -137,12 +140,12 @@ bool parse_scene_option(const std::string& text, SceneOptions& opts, Diagnostics
     diags.error({}, "--scene-option takes KEY=VALUE, got '" + text + "'", "for example floor_roughness=0.3");
     return false;
   }
-  if (key == "moving_objects") {
+  if (key == "moving_objects" || key == "mirror_floor") {
     if (value != "true" && value != "false") {
-      diags.error({}, "scene option moving_objects takes true or false, got '" + value + "'", "");
+      diags.error({}, "scene option " + key + " takes true or false, got '" + value + "'", "");
       return false;
     }
-    opts.moving_objects = value == "true";
+    (key == "moving_objects" ? opts.moving_objects : opts.mirror_floor) = value == "true";
     return true;
   }
   if (key == "floor_roughness" || key == "min_roughness") {
@@ -155,11 +158,81 @@ bool parse_scene_option(const std::string& text, SceneOptions& opts, Diagnostics
     (key == "floor_roughness" ? opts.floor_roughness : opts.min_roughness) = x;
     return true;
   }
+  if (key == "scale") {
+    char* end = nullptr;
+    const float x = std::strtof(value.c_str(), &end);
+    if (end != value.c_str() + value.size() || !(x > 0.0f) || !std::isfinite(x)) {
+      diags.error({}, "scene option scale takes a positive number, got '" + value + "'",
+                  "0.001 for a model in millimetres");
+      return false;
+    }
+    opts.scale = x;
+    return true;
+  }
   diags.error({}, "unknown scene option '" + key + "'", suggest(key, scene_option_names(), "options"));
   return false;
 }
 
+void scale_scene(Scene& scene, float factor) {
+  const glm::mat4 m = glm::scale(glm::mat4(1.0f), glm::vec3(factor));
+  for (auto& o : scene.objects) {
+    o.transform = m * o.transform;
+    o.motion.amplitude *= factor;  // world-space offsets; a rotation spins in place at any size
+  }
+  auto scale_box = [&](Aabb& b) {
+    if (!b.empty()) b.min *= factor, b.max *= factor;
+  };
+  scale_box(scene.bounds);
+  scene.camera_home.eye *= factor;
+  scene.camera_home.target *= factor;
+  for (auto& [name, home] : scene.views) home.eye *= factor, home.target *= factor;
+  for (auto& p : scene.probes) {
+    p.position *= factor;
+    scale_box(p.box);
+  }
+  if (scene.mirror_plane) scene.mirror_plane->w *= factor;  // dot(n, s x) + s d = s (dot(n, x) + d)
+}
+
+bool add_mirror_floor(Scene& scene, Diagnostics& diags) {
+  if (scene.mirror_plane) {
+    diags.error({}, "scene '" + scene.name + "' has a mirror floor already; the option mirror_floor adds one",
+                "leave mirror_floor out for this scene");
+    return false;
+  }
+  if (scene.bounds.empty()) {
+    diags.error({}, "scene '" + scene.name + "' has no bounds to put a mirror floor under", "");
+    return false;
+  }
+  const Aabb model = scene.bounds;
+  const glm::vec3 c = model.centre(), half = model.size() * 0.5f;
+  const float reach = kMirrorFloorScale * std::max({half.x, half.z, 2.0f * half.y, 1e-3f});
+  const int mat = add_material(scene, "floor_mirror", {0.90f, 0.90f, 0.92f}, 0.02f, 1.0f);
+  const glm::vec3 centre(c.x, model.min.y, c.z);
+  add_object(scene, "floor", make_quad(centre, {reach, 0, 0}, {0, 0, -reach}, glm::vec2(1.0f), mat), glm::mat4(1.0f));
+  scene.mirror_plane = glm::vec4(0.0f, 1.0f, 0.0f, -model.min.y);
+  scene.bounds = compute_bounds(scene);
+  Probe probe;
+  probe.name = "mirror_floor";
+  probe.box = scene.bounds;
+  // Where the line from the model's centre to the eye leaves the model's box (the slab exit).
+  glm::vec3 out = c;
+  const glm::vec3 dir = scene.camera_home.eye - c;
+  if (glm::length(dir) > 1e-6f) {
+    const glm::vec3 u = glm::normalize(dir);
+    float t = 1e30f;
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(u[a]) > 1e-6f) t = std::min(t, half[a] / std::abs(u[a]));
+    out = c + u * (t + 0.1f * glm::length(half));
+  }
+  const glm::vec3 margin = 0.01f * scene.bounds.size();
+  probe.position = glm::clamp(out, scene.bounds.min + margin, scene.bounds.max - margin);
+  scene.probes = {probe};
+  return true;
+}
+
 bool apply_scene_options(Scene& scene, const SceneOptions& opts, Diagnostics& diags) {
+  if (opts.scale) scale_scene(scene, *opts.scale);
+  if (opts.mirror_floor && !add_mirror_floor(scene, diags)) return false;
   if (opts.floor_roughness) {
     bool found = false;
     for (auto& m : scene.materials)

@@ -30,14 +30,39 @@ struct SceneOptions {
   std::optional<float> floor_roughness;  ///< the roughness of every material named floor*
   std::optional<float> min_roughness;    ///< every material at least this rough
   bool moving_objects = true;            ///< false: every object holds its rest pose
+  /// true: add_mirror_floor, before the options above (floor_roughness then applies to it).
+  bool mirror_floor = false;
+  /// scale_scene by this, first of all: a model drawn in millimetres is 0.001 from metres.
+  std::optional<float> scale;
 };
 
 /// The keys parse_scene_option accepts.
 std::vector<std::string> scene_option_names();
 
 /// Parses one `KEY=VALUE` into `opts` (floor_roughness and min_roughness in [0, 1],
-/// moving_objects true or false); false with an error in `diags` otherwise.
+/// moving_objects and mirror_floor true or false, scale a positive number); false with an error
+/// in `diags` otherwise.
 bool parse_scene_option(const std::string& text, SceneOptions& opts, Diagnostics& diags);
+
+/// Scales `scene` about the origin by `factor` (> 0): every object, its motion's offsets, the
+/// bounds, the camera home and views, the probes and the mirror plane, so it looks the same from
+/// the scaled viewpoints. For a model whose units are not metres (glTF's): the camera's near and
+/// far planes (0.1 and 200 m) and the passes' lengths (SSR's thickness) are in metres.
+void scale_scene(Scene& scene, float factor);
+
+/// Puts `scene` (a glTF model, say) on a mirror floor: a square quad "floor" of material
+/// "floor_mirror" (the room's: roughness 0.02, metal) in the plane of the bottom of its bounds,
+/// centred under them, kMirrorFloorScale times their larger horizontal half-size wide each way
+/// (at least their height); the quad's plane becomes the mirror plane, the bounds grow to hold
+/// it, and the camera home stays the one that frames the model. The scene's probes become one:
+/// boxed by the new bounds (the floor and the model's height), placed outside the model's own
+/// bounds (a capture from inside a model sees its inside): where the line from their centre to
+/// the camera home's eye leaves them, a tenth of their half-diagonal further. An error in
+/// `diags` for a scene that has a mirror plane already or whose bounds are empty.
+bool add_mirror_floor(Scene& scene, Diagnostics& diags);
+
+/// How far the mirror floor reaches: this many of the model's horizontal half-sizes from its centre.
+inline constexpr float kMirrorFloorScale = 6.0f;
 
 /// Applies `opts` to `scene`. A floor roughness for a scene with no floor material is an error.
 bool apply_scene_options(Scene& scene, const SceneOptions& opts, Diagnostics& diags);

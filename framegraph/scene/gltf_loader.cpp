@@ -389,6 +389,7 @@ std::optional<Scene> Converter::run() {
   scene_.sun_direction = glm::normalize(scene_.sun_direction);
   scene_.bounds = compute_bounds(scene_);
   scene_.camera_home = camera_home_for(scene_.bounds);
+  scene_.probes = {default_probe(scene_)};  // glTF has no probes: one at the centre of the bounds
   scene_.source = path_;
   return std::move(scene_);
 }

@@ -6,7 +6,9 @@
 // TEXCOORD_0 and u8/u16/u32 indices (or none), and each material's base colour and
 // metallic/roughness factors and textures (decoded to RGBA8; samplers and texCoord sets other
 // than 0 are ignored). Each glTF primitive becomes one Mesh, and each (node, primitive) pair one
-// Object with no motion. Cameras, lights, skins, morph targets and animations are ignored.
+// Object with no motion. The scene gets its bounds, a camera home framing them and one reflection
+// probe (default_probe: at the centre of the bounds, boxed by them). Cameras, lights, skins, morph
+// targets and animations are ignored.
 //
 // Every broken input is an error in Diagnostics naming the file and what is wrong (missing or
 // unreadable file, parse errors, missing buffer files, out-of-range accessors, bufferViews and

@@ -4,8 +4,13 @@
 // finds it; the part of the floor outside the present mask holds the reflections of what is off
 // screen, which the mirrored render has and SSR cannot.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "ssr_harness.hpp"
 
@@ -99,6 +104,32 @@ TEST(MirrorMasks, ThePresentMaskStaysInsideTheFloorOnAMovingCamera) {
   EXPECT_EQ(c.present_outside_floor, 0);
   EXPECT_LE(c.floor_disagrees, c.ray_cast_floor / 100 + 2);
   EXPECT_GE(c.floor, c.present);
+}
+
+// A glTF model on a mirror floor (`--scene-option mirror_floor=true`) runs the default graph's
+// reflection chain (the floor is smooth, so SSR is not skipped) with no validation error, and
+// has a mirror reference whose whole floor holds its present mask.
+TEST(MirrorMasks, AGltfModelOnAMirrorFloorHasAMirrorReference) {
+  const std::string out = ::testing::TempDir() + "mirror_floor_gltf";
+  std::filesystem::remove_all(out);
+  const std::string log = out + ".log";
+  const std::string cmd = std::string(FG_BINARY_DIR) + "/fg run " + FG_SOURCE_DIR + "/graphs/default.yaml --scene " +
+                          FG_SOURCE_DIR +
+                          "/tests/data/gltf/two_boxes.gltf --scene-option mirror_floor=true --size 96x54 --frames 3 "
+                          "--validate --reference mirror --out " +
+                          out + " > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream log_in(log);
+  const std::string text((std::istreambuf_iterator<char>(log_in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+  std::ifstream in(out + "/report.json");
+  const auto report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["validation"]["errors"], 0);
+  EXPECT_TRUE(report["skipped"].empty()) << report["skipped"];
+  const auto& ref = report["reference"];
+  EXPECT_GT(ref["masked_pixels"].get<int>(), 0) << "some of the floor reflects the boxes on screen";
+  EXPECT_GT(ref["floor_pixels"].get<int>(), ref["masked_pixels"].get<int>()) << "the rest reflects the sky";
+  EXPECT_TRUE(std::filesystem::exists(out + "/reference_floor_mask.png"));
 }
 
 }  // namespace

@@ -287,6 +287,7 @@ std::string scene_digest(const scene::Scene& sc) {
   add_f(&sc.camera_home.eye.x, 3), add_f(&sc.camera_home.target.x, 3);
   for (const auto& [name, home] : sc.views) d.add(name), add_f(&home.eye.x, 3), add_f(&home.target.x, 3);
   if (sc.mirror_plane) add_f(&sc.mirror_plane->x, 4);
+  for (const auto& p : sc.probes) d.add(p.name), add_f(&p.position.x, 3), add_f(&p.box.min.x, 3), add_f(&p.box.max.x, 3);
   return d.hex();
 }
 

@@ -135,7 +135,8 @@ CLI::App* add_run_command(CLI::App& app, CommandLine& args) {
                       "folder)");
   run_cmd->add_option("--scene-option", run.scene_options,
                       "change the scene: floor_roughness=R, min_roughness=R (every material at least R), "
-                      "moving_objects=false (repeatable)");
+                      "moving_objects=false, scale=S (every length times S), mirror_floor=true (a glTF model on a "
+                      "mirror floor) (repeatable)");
   run_cmd->add_flag("--watch", run.watch,
                     "re-read the graph file between frames and swap an edit in, history carried over where a "
                     "resource keeps its name, format and extent; a bad edit is reported and the last good graph "
