@@ -439,11 +439,13 @@ std::string report_html(const ReportInput& in, const std::vector<const Row*>& ro
   for (const auto& p : in.swept_passes) h << "<th>" << html_escape(p) << " ms</th>";
   h << "<th>memory MiB</th>";
   for (const auto& r : in.references) {
-    h << "<th>" << html_escape(r) << " PSNR dB</th><th>" << html_escape(r) << " SSIM</th><th>" << html_escape(r)
-      << " FLIP</th><th>" << html_escape(r) << " temporal</th>";
+    // The mirror's first scores are over its present mask; the whole floor's follow them.
+    const std::string over = r == "mirror" ? " (present mask)" : "";
+    h << "<th>" << html_escape(r) << " PSNR dB" << over << "</th><th>" << html_escape(r) << " SSIM</th><th>"
+      << html_escape(r) << " FLIP" << over << "</th><th>" << html_escape(r) << " temporal</th>";
     if (r == "mirror")
-      h << "<th>mirror coverage</th><th>covered PSNR dB</th><th>covered FLIP</th><th>whole floor PSNR dB</th>"
-           "<th>whole floor FLIP</th><th>whole floor coverage</th>";
+      h << "<th>mirror coverage (present mask)</th><th>covered PSNR dB</th><th>covered FLIP</th>"
+           "<th>whole floor PSNR dB</th><th>whole floor FLIP</th><th>whole floor coverage</th>";
   }
   h << "<th class=\"l\" data-type=\"none\">crops</th></tr></thead>\n<tbody>\n";
   for (std::size_t ri = 0; ri < rows.size(); ++ri) {
