@@ -126,7 +126,8 @@ CLI::App* add_run_command(CLI::App& app, CommandLine& args) {
       "averages N renders through points of the aperture of the graph's depth-of-field pass's lens "
       "(the depth-of-field ground truth); mirror "
       "renders them reflected about the scene's mirror plane (the planar-reflection ground truth "
-      "for SSR) and writes reference_mask.png, the pixels it is ground truth for "
+      "for SSR) and writes reference_mask.png, the pixels whose reflected point is on screen and visible, "
+      "and reference_floor_mask.png, every mirror pixel in view: the pixels it is ground truth for "
       "(ssaa:N:RESOURCE, lens:N:RESOURCE or mirror:RESOURCE picks the resource; default: scene.lighting's "
       "output)");
   run_cmd->add_option("--scene-root", run.scene_root,
@@ -134,7 +135,8 @@ CLI::App* add_run_command(CLI::App& app, CommandLine& args) {
                       "folder)");
   run_cmd->add_option("--scene-option", run.scene_options,
                       "change the scene: floor_roughness=R, min_roughness=R (every material at least R), "
-                      "moving_objects=false (repeatable)");
+                      "moving_objects=false, scale=S (every length times S), mirror_floor=true (a glTF model on a "
+                      "mirror floor) (repeatable)");
   run_cmd->add_flag("--watch", run.watch,
                     "re-read the graph file between frames and swap an edit in, history carried over where a "
                     "resource keeps its name, format and extent; a bad edit is reported and the last good graph "
