@@ -38,6 +38,11 @@ ResourceBuilder& ResourceBuilder::mips(std::uint32_t n) {
   r().mips = n;
   return *this;
 }
+ResourceBuilder& ResourceBuilder::cube() {
+  r().cube = true;
+  r().layers = 6;
+  return *this;
+}
 ResourceBuilder& ResourceBuilder::layers(std::uint32_t n) {
   r().layers = n;
   return *this;

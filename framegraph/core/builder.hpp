@@ -32,6 +32,8 @@ class ResourceBuilder {
   ResourceBuilder& scale_of(const std::string& other, float s);
   ResourceBuilder& mips(std::uint32_t n);
   ResourceBuilder& layers(std::uint32_t n);
+  /// A cube map: six layers, sampled as samplerCube (ResourceProps::cube).
+  ResourceBuilder& cube();
   ResourceBuilder& history(FirstFrame first = FirstFrame::invalid);
   ResourceBuilder& imported(ExternalState entry = {}, ExternalState exit = {}, bool keep_contents = true);
   ResourceBuilder& exported(ExternalState exit = {});

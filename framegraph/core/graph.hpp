@@ -73,6 +73,9 @@ struct ResourceProps {
   ExternalState entry;        ///< imported: state on entry
   ExternalState exit;         ///< imported/exported: state wanted at frame end (undefined: leave as is)
   bool keep_contents = true;  ///< imported: contents on entry matter
+  /// Textures: a cube map, six square layers (+X, -X, +Y, -Y, +Z, -Z) that shaders sample as
+  /// samplerCube; validation checks the layers and the extent.
+  bool cube = false;
 };
 
 /// One resource the graph knows.

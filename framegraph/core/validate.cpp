@@ -248,12 +248,22 @@ void resolve_resources(Ctx& c) {
                 "the graph owns history resources; import the engine's copy as a separate resource");
     }
     if (r.layers == 0) c.d.error(c.loc(r.loc), "'" + r.name + "' has 0 layers", "use `layers: 1` or more");
+    if (r.cube && r.kind != ResourceKind::texture)
+      c.d.error(c.loc(r.loc), "buffer '" + r.name + "' is marked as a cube map", "only textures can be cube maps");
+    else if (r.cube && r.layers != 6)
+      c.d.error(c.loc(r.loc), "cube map '" + r.name + "' has " + std::to_string(r.layers) + " layers",
+                "a cube map has 6 layers, one per face: drop `layers:`");
   }
   std::vector<int> state(g.resources.size(), 0);
   for (std::size_t i = 0; i < g.resources.size(); ++i) {
     if (g.resources[i].kind != ResourceKind::texture) continue;
     resolve_extent(c, static_cast<int>(i), state);
     auto& o = v.resources[i];
+    if (o.cube && o.extent.width != o.extent.height)
+      c.d.error(c.loc(g.resources[i].loc),
+                "cube map '" + o.name + "' has faces of " + std::to_string(o.extent.width) + "x" +
+                    std::to_string(o.extent.height) + " texels",
+                "a cube map's faces are square: give it `extent: [N, N]`");
     const std::uint32_t full = full_mip_chain(o.extent);
     if (o.mips == 0) {
       o.mips = full;

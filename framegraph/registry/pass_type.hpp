@@ -110,6 +110,9 @@ struct PassRoles {
   /// The reflection composite: the input of the reflection term, the input of the normals whose
   /// roughness fades it, and the vec2 param (roughness where the fade starts, where it ends).
   std::string reflection;
+  /// Optional: an output slot that, when bound, holds the reflection term the pass used (its
+  /// input blended with a fallback), premultiplied by confidence: what is scored instead.
+  std::string reflection_out;
   std::string reflection_normal;
   std::string reflection_fade;
 };

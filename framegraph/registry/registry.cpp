@@ -123,6 +123,7 @@ std::vector<std::string> schema_problems(const PassType& t) {
   role_slot(r.estimate_from, ins, "estimate_from", "input");
   role_slot(r.estimate_to, outs, "estimate_to", "output");
   role_slot(r.reflection, ins, "reflection", "input");
+  role_slot(r.reflection_out, outs, "reflection_out", "output");
   role_slot(r.reflection_normal, ins, "reflection_normal", "input");
   if (r.estimate_from.empty() != r.estimate_to.empty())
     out.push_back(who + ": an estimator names both the input it forwards and the output it replaces");

@@ -36,6 +36,7 @@ GraphRoles graph_roles(const GraphDesc& g, const Registry& reg) {
     out.temporal = out.temporal || r.temporal;
     if (!r.reflection.empty() && !out.reflection_pass) {
       out.reflection_pass = &p;
+      if (!r.reflection_out.empty()) take(out.reflection, write_slot(p, r.reflection_out));
       take(out.reflection, read_slot(p, r.reflection));
       if (!r.reflection_normal.empty()) take(out.reflection_normal, read_slot(p, r.reflection_normal));
       if (const auto it = p.params.find(r.reflection_fade); it != p.params.end())

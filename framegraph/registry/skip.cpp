@@ -17,7 +17,7 @@ bool same_extent(const ExtentDesc& a, const ExtentDesc& b) {
 // Whether readers of `a` may read `b` instead without noticing.
 bool interchangeable(const ResourceDesc& a, const ResourceDesc& b) {
   return a.kind == b.kind && a.format == b.format && same_extent(a.extent, b.extent) && a.mips == b.mips &&
-         a.layers == b.layers;
+         a.layers == b.layers && a.cube == b.cube;
 }
 
 bool contains(const std::vector<std::string>& v, const std::string& x) {

@@ -238,8 +238,12 @@ ComputeProgram::ComputeProgram(Context& ctx, std::span<const std::uint32_t> spir
     throw ShaderInterfaceError(text);
   }
   arrayed_.assign(kinds.size(), false);
+  cube_.assign(kinds.size(), false);
   for (const auto& b : info->bindings)
-    if (b.set == 0 && b.binding < kinds.size()) arrayed_[b.binding] = b.arrayed;
+    if (b.set == 0 && b.binding < kinds.size()) {
+      arrayed_[b.binding] = b.arrayed;
+      cube_[b.binding] = b.cube;
+    }
   // While the cost model counts loop trips, programs come from their counting variants, which
   // take the counting buffer as set 1.
   Observer* observer = ctx.observer();
@@ -340,14 +344,22 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
         if (!img) throw SlotError(who + ": slot '" + slot.name + "' is not a texture");
         if (b.array && !img->array_view)
           throw SlotError(who + ": slot '" + slot.name + "' has no layered view (an imported image?)");
-        if (const bool layered = b.array || img->layers > 1; layered != program.arrayed(i))
+        if (program.cube(i) && !img->cube_view)
+          throw ShaderInterfaceError(program.shader() + ": binding " + std::to_string(i) + " ('" + slot.name +
+                                     "'): the shader declares a cube map, the resource bound is not one; "
+                                     "declare it with `cube: true`");
+        if (program.cube(i)) {
+          // Sampled through its CUBE view; a cube's layered views serve storage writes.
+        } else if (const bool layered = b.array || img->layers > 1; layered != program.arrayed(i))
           throw ShaderInterfaceError(program.shader() + ": binding " + std::to_string(i) + " ('" + slot.name +
                                      "'): the pass binds a " + (layered ? "layered" : "2D") +
                                      " view, the shader declares a " +
                                      (program.arrayed(i) ? "layered image (an array type)" : "2D image") +
                                      (layered ? "" : "; set ComputeBinding::array"));
         if (b.kind == ComputeBinding::Kind::sampled) {
-          infos[i] = {filterable(img->format) ? linear_.get() : nearest_.get(), b.array ? img->array_view : img->view,
+          infos[i] = {filterable(img->format) ? linear_.get() : nearest_.get(), program.cube(i) ? img->cube_view
+                      : b.array       ? img->array_view
+                                      : img->view,
                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
           std::uint64_t texels = 0;
           for (std::uint32_t m = 0; m < img->mips; ++m)

@@ -81,6 +81,8 @@ class ComputeProgram {
   const std::vector<ComputeBinding::Kind>& kinds() const { return kinds_; }
   /// Whether the shader takes binding i as a layered image (sampler2DArray, image2DArray).
   bool arrayed(std::size_t i) const { return i < arrayed_.size() && arrayed_[i]; }
+  /// Whether the shader takes binding i as a cube map (samplerCube).
+  bool cube(std::size_t i) const { return i < cube_.size() && cube_[i]; }
   /// The shader's name for messages (shader_label).
   const std::string& shader() const { return shader_; }
   std::uint32_t push_bytes() const { return push_bytes_; }
@@ -90,6 +92,7 @@ class ComputeProgram {
  private:
   std::vector<ComputeBinding::Kind> kinds_;
   std::vector<bool> arrayed_;
+  std::vector<bool> cube_;
   std::string shader_;
   std::uint32_t push_bytes_;
   std::shared_ptr<const ProgramObjects> objects_;

@@ -36,6 +36,8 @@ struct BoundImage {
   /// (sampler2DArray, image2DArray). VK_NULL_HANDLE for imported images.
   VkImageView array_view = VK_NULL_HANDLE;
   std::vector<VkImageView> array_mip_views;
+  /// Cube maps (ResourceProps::cube): a CUBE view of every mip, for samplerCube.
+  VkImageView cube_view = VK_NULL_HANDLE;
   VkFormat format = VK_FORMAT_UNDEFINED;
   Format fg_format = Format::undefined;
   Extent2D extent{};

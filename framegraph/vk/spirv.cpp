@@ -189,12 +189,16 @@ SpirvBinding binding_of(const Module& m, const Module::Var& v, const Decorations
     b.kind = SpirvBinding::Kind::sampled_image;
     b.writes = false;
     if (t->size() >= 3)
-      if (const auto* image = m.type((*t)[2]); image && image->size() >= 8) b.arrayed = (*image)[5] == 1;
+      if (const auto* image = m.type((*t)[2]); image && image->size() >= 8) {
+        b.arrayed = (*image)[5] == 1;
+        b.cube = (*image)[3] == 3;  // Dim Cube
+      }
   } else if (op == kOpTypeImage && t->size() >= 8) {
     b.kind = (*t)[7] == 2 ? SpirvBinding::Kind::storage_image : SpirvBinding::Kind::sampled_image;
     b.writes = b.kind == SpirvBinding::Kind::storage_image && !d.non_writable;
     b.reads = !d.non_readable;
     b.arrayed = (*t)[5] == 1;
+    b.cube = (*t)[3] == 3;
   } else if (op == kOpTypeSampler) {
     b.kind = SpirvBinding::Kind::sampler;
     b.writes = false;

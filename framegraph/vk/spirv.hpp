@@ -22,6 +22,7 @@ struct SpirvBinding {
   Kind kind = Kind::other;
   std::uint32_t count = 1;  ///< descriptors: an array's length, 0 for a runtime-sized array
   bool arrayed = false;     ///< images: a layered type (sampler2DArray, image2DArray)
+  bool cube = false;        ///< images: a cube map (samplerCube)
   bool reads = true;   ///< false when declared writeonly (NonReadable)
   bool writes = true;  ///< false when declared readonly (NonWritable), and for sampled images and uniforms
   std::string name;    ///< the variable's (or its block's) name, when the module keeps names

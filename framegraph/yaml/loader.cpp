@@ -155,7 +155,7 @@ struct Loader {
     }
     if (!expect_map(&val, what)) return;
     check_keys(val,
-               {"kind", "format", "scale", "extent", "relative_to", "mips", "layers", "size", "history", "first_frame",
+               {"kind", "format", "scale", "extent", "relative_to", "mips", "layers", "cube", "size", "history", "first_frame",
                 "imported", "exported", "entry_layout", "exit_layout", "keep_contents"},
                what);
     ResourceKind kind = ResourceKind::texture;
@@ -236,6 +236,9 @@ struct Loader {
         else
           r.mips(static_cast<std::uint32_t>(*x));
       }
+    }
+    if (const Node* cb = val.get("cube")) {  // before `layers`, so a contrary count is reported
+      if (auto x = bool_of(*cb, "cube"); x && *x) r.cube();
     }
     if (const Node* l = val.get("layers")) {
       if (auto x = int_of(*l, "layers", 2048)) {

@@ -38,6 +38,7 @@ VkImageCreateInfo GraphResources::image_info(const ResolvedResource& r, std::siz
   ci.usage = img_usage_[logical];
   ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  if (r.cube) ci.flags |= VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
   return ci;
 }
 
@@ -176,10 +177,12 @@ int GraphResources::create_image(const ResolvedResource& r, std::size_t logical,
   check(vkCreateImage(dev, &ci, nullptr, &img), "vkCreateImage");
   o->image = Unique<VkImage>(img, [dev](VkImage x) { vkDestroyImage(dev, x, nullptr); });
   check(vkBindImageMemory(dev, img, m, offset), "vkBindImageMemory");
-  auto make_view = [&](std::uint32_t base, std::uint32_t count, bool array = false) {
+  auto make_view = [&](std::uint32_t base, std::uint32_t count, bool array = false, bool cube = false) {
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = img;
-    vi.viewType = array || ci.arrayLayers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+    vi.viewType = cube                          ? VK_IMAGE_VIEW_TYPE_CUBE
+                  : array || ci.arrayLayers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
+                                                : VK_IMAGE_VIEW_TYPE_2D;
     vi.format = ci.format;
     // Views see the depth aspect only: sampling depth-stencil needs one aspect.
     vi.subresourceRange = {is_depth(r.format) ? VkImageAspectFlags(VK_IMAGE_ASPECT_DEPTH_BIT) : aspect_of(r.format),
@@ -194,8 +197,10 @@ int GraphResources::create_image(const ResolvedResource& r, std::size_t logical,
     o->array_view = make_view(0, ci.mipLevels, true);
     for (std::uint32_t mip = 0; mip < ci.mipLevels; ++mip) o->array_mip_views.push_back(make_view(mip, 1, true));
   }
+  if (r.cube) o->cube_view = make_view(0, ci.mipLevels, false, true);
   o->bound.image = img;
   o->bound.view = o->view.get();
+  o->bound.cube_view = o->cube_view.get();
   for (const auto& v : o->mip_views) o->bound.mip_views.push_back(v.get());
   o->bound.array_view = o->array_view.get();
   for (const auto& v : o->array_mip_views) o->bound.array_mip_views.push_back(v.get());

@@ -62,6 +62,7 @@ class GraphResources : public PassResources {
     std::vector<Unique<VkImageView>> mip_views;
     Unique<VkImageView> array_view;
     std::vector<Unique<VkImageView>> array_mip_views;
+    Unique<VkImageView> cube_view;
     BoundImage bound;
   };
   struct OwnedBuffer {
