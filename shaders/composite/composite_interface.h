@@ -14,6 +14,20 @@ struct CompositePush {
 FG_CHECK_SIZE(CompositePush, 80)
 FG_CHECK_OFFSET(CompositePush, params, 64)
 
+// composite_probe.comp: the probe fallback (uniform buffer, binding 8).
+FG_CONST(int, kCompositeProbeBox, 1)         // the probe has a box: parallax-correct its lookups
+FG_CONST(int, kCompositeReflectionOut, 2)    // write the blended reflection term
+struct CompositeProbeUniforms {
+  mat4 inv_view;   // this frame's view to world
+  vec4 position;   // xyz: the probe's position, world metres; w: the cube's mip count
+  vec4 box_min;    // xyz: the probe's box, world metres
+  vec4 box_max;
+  ivec4 flags;     // x: kCompositeProbe* bits
+};
+FG_CHECK_SIZE(CompositeProbeUniforms, 128)
+FG_CHECK_OFFSET(CompositeProbeUniforms, position, 64)
+FG_CHECK_OFFSET(CompositeProbeUniforms, flags, 112)
+
 FG_GPU_END
 
 #endif
