@@ -185,7 +185,8 @@ class Capture : public vk::PassImpl {
     pool_ = vk::Unique<VkDescriptorPool>(pool, [dev](VkDescriptorPool x) { vkDestroyDescriptorPool(dev, x, nullptr); });
     for (int parity = 0; parity < 2; ++parity) {
       frame_sets_[parity] = allocate(program_->set_layouts[0].get());
-      const VkDescriptorBufferInfo bi[2] = {{light_.get(), 0, VK_WHOLE_SIZE}, {objects_[parity].get(), 0, VK_WHOLE_SIZE}};
+      const VkDescriptorBufferInfo bi[2] = {{light_.get(), 0, VK_WHOLE_SIZE},
+                                            {objects_[parity].get(), 0, VK_WHOLE_SIZE}};
       VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
       for (std::uint32_t i = 0; i < 2; ++i) {
         w[i].dstSet = frame_sets_[parity];

@@ -28,7 +28,8 @@ class Prefilter : public vk::PassImpl {
     const vk::BoundImage& in = cc.image(src);
     const vk::BoundImage& out = cc.image(dst);
     if (!out.cube_view || out.extent.width != out.extent.height)
-      throw vk::Error("pass '" + cc.pass.name + "' (probe.prefilter) writes a cube map: declare its output with "
+      throw vk::Error("pass '" + cc.pass.name +
+                      "' (probe.prefilter) writes a cube map: declare its output with "
                       "`cube: true` and a square extent");
     size_ = out.extent.width;
     source_size_ = in.extent.width;

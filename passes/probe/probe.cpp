@@ -52,9 +52,9 @@ void register_probe(Registry& reg) {
                                "the prefiltered cube map: `cube: true`, the capture's extent, mips as wanted; mip 0 "
                                "is the mirror");
   f.outputs = {out};
-  f.params = {quality_knob(param_int(kSamples, 64, 1, 4096, "GGX samples per texel of the rough mips"),
-                           {16, 32, 64, 128, 256}),
-              max_roughness_param()};
+  f.params = {
+      quality_knob(param_int(kSamples, 64, 1, 4096, "GGX samples per texel of the rough mips"), {16, 32, 64, 128, 256}),
+      max_roughness_param()};
   f.needed = needed;
   reg.add(std::move(f));
 

@@ -16,7 +16,7 @@ struct FaceAxes {
 };
 constexpr FaceAxes kFaces[6] = {
     {{1, 0, 0}, {0, 0, -1}, {0, -1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, -1, 0}}, {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}},
-    {{0, -1, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, 0, 1}, {1, 0, 0}, {0, -1, 0}}, {{0, 0, -1}, {-1, 0, 0}, {0, -1, 0}},
+    {{0, -1, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, 0, 1}, {1, 0, 0}, {0, -1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, -1, 0}},
 };
 
 vk::Unique<VkDescriptorSetLayout> set_layout(VkDevice dev, const VkDescriptorSetLayoutBinding* b) {
@@ -25,7 +25,8 @@ vk::Unique<VkDescriptorSetLayout> set_layout(VkDevice dev, const VkDescriptorSet
   ci.pBindings = b;
   VkDescriptorSetLayout l = VK_NULL_HANDLE;
   vk::check(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &l), "vkCreateDescriptorSetLayout");
-  return vk::Unique<VkDescriptorSetLayout>(l, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
+  return vk::Unique<VkDescriptorSetLayout>(
+      l, [dev](VkDescriptorSetLayout x) { vkDestroyDescriptorSetLayout(dev, x, nullptr); });
 }
 
 constexpr VkShaderStageFlags kStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -36,7 +37,8 @@ constexpr VkDescriptorSetLayoutBinding kMaterialBindings[2] = {
     {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
     {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
 
-vk::Unique<VkPipeline> make_pipeline(VkDevice dev, VkPipelineLayout pl, const ProbeShape& s, VkPipelineCreateFlags flags) {
+vk::Unique<VkPipeline> make_pipeline(VkDevice dev, VkPipelineLayout pl, const ProbeShape& s,
+                                     VkPipelineCreateFlags flags) {
   auto vs = vk::make_shader_module(dev, s.vs);
   auto fs = vk::make_shader_module(dev, s.fs);
   VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},

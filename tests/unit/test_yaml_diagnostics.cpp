@@ -899,3 +899,40 @@ TEST(YamlDiagnostics, AGraphThatIsNotARegularFileIsRefusedNamingWhatItIs) {
 
 }  // namespace
 }  // namespace fg
+
+namespace fg {
+namespace {
+
+// A cube map is six square layers: `cube: true` gives them, a contrary layer count or a
+// non-square extent is refused at the resource's line, and a good one compiles with six layers.
+TEST(YamlDiagnostics, ACubeMapHasSixSquareLayers) {
+  const auto bad = load_and_compile(R"(framegraph: 1
+size: [64, 64]
+resources:
+  a: { format: rgba16f, extent: [32, 16], cube: true }
+  b: { format: rgba16f, extent: [32, 32], cube: true, layers: 4 }
+passes:
+  - name: fill
+    writes: { a: storage, b: storage }
+outputs: [ a, b ]
+)");
+  EXPECT_TRUE(ErrorAt(bad.diags, "cube map 'a' has faces of 32x16 texels", 4, 3));
+  EXPECT_THAT(hint_of(bad.diags, "cube map 'a'"), HasSubstr("square"));
+  EXPECT_TRUE(ErrorAt(bad.diags, "cube map 'b' has 4 layers", 5, 3));
+  const auto good = load_and_compile(R"(framegraph: 1
+size: [64, 64]
+resources:
+  c: { format: rgba16f, extent: [32, 32], cube: true, mips: full }
+passes:
+  - name: fill
+    writes: { c: storage }
+outputs: [ c ]
+)");
+  EXPECT_FALSE(good.diags.has_errors()) << good.diags.format();
+  ASSERT_TRUE(good.graph.has_value());
+  EXPECT_TRUE(good.graph->resources.at(0).cube);
+  EXPECT_EQ(good.graph->resources.at(0).layers, 6u);
+}
+
+}  // namespace
+}  // namespace fg

@@ -1,0 +1,187 @@
+// The probe passes against CPU references: probe.capture's cube of a box room against exact ray
+// casts from the probe shaded by the same model (moving objects left out), and probe.brdf_lut's
+// table against a CPU integration of the split sum's second factor.
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "framegraph/core/builder.hpp"
+#include "framegraph/scene/primitives.hpp"
+#include "framegraph/scene/raycast.hpp"
+#include "framegraph/scene/runtime.hpp"
+#include "framegraph/vk/runner.hpp"
+#include "passes/probe/probe_pipeline.hpp"
+#include "passes/vk_builtin.hpp"
+#include "vk_test_util.hpp"
+
+namespace fg {
+namespace {
+
+// shaders/common/lit_shading.glsl, on the CPU.
+glm::vec3 lit_shading(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness_in, glm::vec3 base, float metal,
+                      glm::vec3 light, glm::vec3 ambient) {
+  const float roughness = glm::clamp(roughness_in, 0.02f, 1.0f);
+  const float ndl = std::max(glm::dot(n, l), 0.0f);
+  const glm::vec3 h = glm::normalize(l + v);
+  const float shininess = 2.0f / std::max(std::pow(roughness, 4.0f), 1e-4f) - 2.0f;
+  const float spec = (shininess + 8.0f) / 25.1327f * std::pow(std::max(glm::dot(n, h), 0.0f), shininess);
+  const glm::vec3 f0 = glm::mix(glm::vec3(0.04f), base, metal);
+  const glm::vec3 diffuse = base * (1.0f - metal);
+  return (diffuse / 3.14159265f + f0 * spec) * light * ndl + ambient * (diffuse + f0 * 0.5f);
+}
+
+std::vector<glm::vec4> texels(const vk::Readback& r) {
+  std::vector<glm::vec4> out(r.bytes.size() / sizeof(glm::vec4));
+  std::memcpy(out.data(), r.bytes.data(), out.size() * sizeof(glm::vec4));
+  return out;
+}
+
+scene::Scene box_room(bool with_mover) {
+  scene::Scene s;
+  s.name = "box_room";
+  scene::Material m;
+  m.base_color = {0.6f, 0.5f, 0.4f, 1.0f};
+  m.roughness = 0.5f;
+  s.materials.push_back(m);
+  s.meshes.push_back(scene::make_box({2.0f, 1.5f, 2.5f}, 0));
+  scene::Object room;
+  room.mesh = 0;
+  s.objects.push_back(room);
+  if (with_mover) {  // a small box right above the probe, moving: not the probe's to draw
+    s.meshes.push_back(scene::make_box({0.3f, 0.05f, 0.3f}, 0));
+    scene::Object mover;
+    mover.mesh = 1;
+    mover.transform = glm::translate(glm::mat4(1.0f), {0.3f, 1.0f, -0.4f});
+    mover.motion.kind = scene::Motion::Kind::sine_translation;
+    mover.motion.amplitude = {0.1f, 0.0f, 0.0f};
+    mover.motion.angular_frequency = 1.0f;
+    s.objects.push_back(mover);
+  }
+  scene::Probe p;
+  p.position = {0.3f, 0.2f, -0.4f};
+  p.box.min = {-2.0f, -1.5f, -2.5f};
+  p.box.max = {2.0f, 1.5f, 2.5f};
+  s.probes.push_back(p);
+  s.bounds = scene::compute_bounds(s);
+  return s;
+}
+
+TEST(VkProbe, CaptureMatchesRayCastsFromTheProbeWithoutMovingObjects) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  constexpr std::uint32_t kFace = 32;
+  scene::Runtime rt;
+  rt.scene = box_room(true);
+  GraphBuilder b({64, 64});
+  b.texture("cube", Format::rgba32f).extent(kFace, kFace).cube();
+  b.pass("probe", "probe.capture").write("cube", Access::color, "cube");
+  b.output("cube");
+  vk::GpuGraphOptions o;
+  o.runtime = &rt;
+  Diagnostics d;
+  vk::GpuGraph g(ctx, std::move(b).build(), passes::builtin_pass_library(), o, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  vk::Runner run(ctx);
+  run.run_frame(g, 0);
+
+  const scene::SceneGeometry geometry(box_room(false), 0.0);  // the static scene alone
+  const glm::vec3 eye = rt.scene.probes[0].position;
+  const glm::vec3 l = glm::normalize(-glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f)));  // the params' defaults
+  const glm::vec3 light = glm::vec3(1.0f, 0.95f, 0.9f) * 3.0f, ambient(0.3f);
+  const glm::vec3 base = glm::round(glm::vec3(0.6f, 0.5f, 0.4f) * 255.0f) / 255.0f;
+  int wrong = 0, total = 0;
+  for (int face = 0; face < 6; ++face) {
+    const auto r = g.read("cube", 0, static_cast<std::uint32_t>(face));
+    ASSERT_TRUE(r.has_value());
+    const auto got = texels(*r);
+    ASSERT_EQ(got.size(), std::size_t{kFace} * kFace);
+    for (std::uint32_t y = 0; y < kFace; ++y)
+      for (std::uint32_t x = 0; x < kFace; ++x) {
+        const glm::vec3 dir = passes::cube_direction(face, (glm::vec2(x, y) + 0.5f) / float(kFace));
+        const auto hit = geometry.raycast(eye, dir, 0.0f, 100.0f);
+        ASSERT_TRUE(hit.has_value()) << "the room is closed";
+        // Where two walls meet the texel may show either: rasterisation and the ray cast break
+        // the tie apart.
+        const glm::vec3 to_wall = glm::vec3(2.0f, 1.5f, 2.5f) - glm::abs(hit->point);
+        const int near_walls = (to_wall.x < 0.05f) + (to_wall.y < 0.05f) + (to_wall.z < 0.05f);
+        if (near_walls > 1) continue;
+        const glm::vec3 want = lit_shading(hit->normal, -dir, l, 0.5f, base, 0.0f, light, ambient);
+        const glm::vec3 have(got[y * kFace + x]);
+        ++total;
+        if (glm::length(have - want) > 0.01f * std::max(1.0f, glm::length(want)) && wrong++ < 5)
+          ADD_FAILURE() << "face " << face << " texel " << x << "," << y << ": " << have.x << " " << have.y << " "
+                        << have.z << ", CPU " << want.x << " " << want.y << " " << want.z;
+      }
+  }
+  EXPECT_EQ(wrong, 0) << "of " << total;
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// The split sum's second factor by the steps of shaders/probe/brdf_lut.comp, in double, with
+// many more samples than the pass takes.
+glm::dvec2 cpu_brdf(double n_dot_v, double roughness, int samples) {
+  const double alpha = roughness * roughness, k = alpha / 2.0;
+  const glm::dvec3 v(std::sqrt(1.0 - n_dot_v * n_dot_v), 0.0, n_dot_v);
+  double a = 0, b = 0;
+  for (int i = 0; i < samples; ++i) {
+    const double u = (i + 0.5) / samples;
+    std::uint32_t bits = static_cast<std::uint32_t>(i);
+    bits = (bits << 16u) | (bits >> 16u);
+    bits = ((bits & 0x55555555u) << 1u) | ((bits & 0xAAAAAAAAu) >> 1u);
+    bits = ((bits & 0x33333333u) << 2u) | ((bits & 0xCCCCCCCCu) >> 2u);
+    bits = ((bits & 0x0F0F0F0Fu) << 4u) | ((bits & 0xF0F0F0F0u) >> 4u);
+    bits = ((bits & 0x00FF00FFu) << 8u) | ((bits & 0xFF00FF00u) >> 8u);
+    const double w = bits * 2.3283064365386963e-10;
+    const double cos_t = std::sqrt((1.0 - w) / (1.0 + (alpha * alpha - 1.0) * w));
+    const double sin_t = std::sqrt(std::max(1.0 - cos_t * cos_t, 0.0));
+    const glm::dvec3 h(sin_t * std::cos(6.283185307179586 * u), sin_t * std::sin(6.283185307179586 * u), cos_t);
+    const double v_dot_h = glm::dot(v, h);
+    const glm::dvec3 l = 2.0 * v_dot_h * h - v;
+    if (l.z <= 0.0 || v_dot_h <= 0.0) continue;
+    const double g = n_dot_v / (n_dot_v * (1 - k) + k) * l.z / (l.z * (1 - k) + k);
+    const double vis = g * v_dot_h / (h.z * n_dot_v);
+    const double fc = std::pow(1.0 - v_dot_h, 5.0);
+    a += (1.0 - fc) * vis;
+    b += fc * vis;
+  }
+  return {a / samples, b / samples};
+}
+
+TEST(VkProbe, BrdfLutMatchesACpuIntegration) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  constexpr std::uint32_t kSize = 16;
+  GraphBuilder b({64, 64});
+  b.texture("lut", Format::rgba32f).extent(kSize, kSize);
+  b.pass("lut", "probe.brdf_lut").param("samples", {std::int64_t{512}, {}}).write("lut", Access::storage_write, "lut");
+  b.output("lut");
+  Diagnostics d;
+  vk::GpuGraph g(ctx, std::move(b).build(), passes::builtin_pass_library(), {}, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  vk::Runner run(ctx);
+  run.run_frame(g, 0);
+  const auto r = g.read("lut", 0);
+  ASSERT_TRUE(r.has_value());
+  const auto got = texels(*r);
+  int wrong = 0;
+  for (std::uint32_t y = 0; y < kSize; ++y)
+    for (std::uint32_t x = 0; x < kSize; ++x) {
+      const double n_dot_v = (x + 0.5) / kSize, roughness = (y + 0.5) / kSize;
+      const glm::dvec2 want = cpu_brdf(n_dot_v, roughness, 65536);
+      const glm::vec4 have = got[y * kSize + x];
+      if ((std::abs(have.x - want.x) > 0.01 || std::abs(have.y - want.y) > 0.01) && wrong++ < 5)
+        ADD_FAILURE() << "cos " << n_dot_v << " roughness " << roughness << ": " << have.x << ", " << have.y << "; CPU "
+                      << want.x << ", " << want.y;
+      // A mirror seen head-on reflects F0 and nothing more; at grazing angles the bias grows.
+      if (y == 0 && x == kSize - 1) EXPECT_NEAR(have.x + have.y, 1.0, 0.02);
+    }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(got[kSize - 1].x, got[(kSize - 1) * kSize + kSize - 1].x) << "rough surfaces reflect less head-on";
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+}  // namespace
+}  // namespace fg
