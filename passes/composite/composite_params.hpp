@@ -8,5 +8,6 @@ namespace fg::passes::composite_params {
 
 inline constexpr Param<float> kReflectionIntensity{"reflection_intensity"};
 inline constexpr Param<Vec<2>> kRoughnessFade{"roughness_fade"};
+inline constexpr Param<int> kProbeSteps{"probe_steps"};
 
 }  // namespace fg::passes::composite_params

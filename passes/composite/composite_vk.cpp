@@ -34,7 +34,8 @@ Variant variant_of(vk::CreateContext& cc, const vk::ParityUniforms& probe_unifor
   const vk::SlotRef probe = cc.optional_input("probe"), out = cc.optional_output("reflection");
   if (!probe) {
     if (out)
-      throw vk::Error("pass '" + cc.pass.name + "' (composite): output 'reflection' is the reflection blended with "
+      throw vk::Error("pass '" + cc.pass.name +
+                      "' (composite): output 'reflection' is the reflection blended with "
                       "the probe; bind input 'probe' (with 'brdf_lut' and 'depth') or leave it unbound");
     return {shaders::composite::composite_comp(), std::move(b)};
   }
@@ -58,8 +59,8 @@ class Composite : public vk::ComputePass {
         uniforms_(std::move(uniforms)) {
     if (!rt_) throw vk::Error("pass '" + name_ + "' (composite) needs a scene's cameras; run it through fg run");
     const auto fade = cc.params[kRoughnessFade];
-    push_.params = glm::vec4(cc.params[kReflectionIntensity], static_cast<float>(fade[0]),
-                             static_cast<float>(fade[1]), 0.0f);
+    push_.params =
+        glm::vec4(cc.params[kReflectionIntensity], static_cast<float>(fade[0]), static_cast<float>(fade[1]), 0.0f);
     if (const vk::SlotRef probe = cc.optional_input("probe")) {
       has_probe_ = true;
       const scene::Probe pr = scene::default_probe(rt_->scene);
@@ -68,6 +69,7 @@ class Composite : public vk::ComputePass {
       probe_.box_max = glm::vec4(pr.box.max, 0.0f);
       probe_.flags.x = (pr.box.empty() ? 0 : gpu::kCompositeProbeBox) |
                        (cc.optional_output("reflection") ? gpu::kCompositeReflectionOut : 0);
+      probe_.flags.y = cc.params[kProbeSteps];
     }
   }
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {

@@ -26,6 +26,7 @@ namespace {
 using namespace probe_params;
 
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+constexpr float kSkyDistance = 60000.0f;  // metres; within rgba16f's range
 
 class Capture : public vk::PassImpl {
  public:
@@ -224,7 +225,7 @@ class Capture : public vk::PassImpl {
     ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    ca.clearValue.color = {{sky_.r, sky_.g, sky_.b, 1.0f}};  // where nothing is drawn: the sky
+    ca.clearValue.color = {{sky_.r, sky_.g, sky_.b, kSkyDistance}};  // where nothing is drawn: the sky, far away
     VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     da.imageView = depth_view_.get();
     da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;

@@ -22,7 +22,7 @@ struct CompositeProbeUniforms {
   vec4 position;   // xyz: the probe's position, world metres; w: the cube's mip count
   vec4 box_min;    // xyz: the probe's box, world metres
   vec4 box_max;
-  ivec4 flags;     // x: kCompositeProbe* bits
+  ivec4 flags;     // x: kCompositeProbe* bits, y: distance-march steps (probe_steps)
 };
 FG_CHECK_SIZE(CompositeProbeUniforms, 128)
 FG_CHECK_OFFSET(CompositeProbeUniforms, position, 64)

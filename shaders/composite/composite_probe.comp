@@ -6,6 +6,7 @@
 // point from the probe) when the probe has a box. In the colour the probe's term is weighted by
 // the split sum's F0 * A + B instead of Schlick's Fresnel, both faded by roughness alike.
 #extension GL_GOOGLE_include_directive : require
+#include "common/cost.glsl"
 #include "composite/composite_interface.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -21,17 +22,41 @@ layout(set = 0, binding = 8) uniform ProbeBlock { CompositeProbeUniforms probe; 
 layout(set = 0, binding = 9) writeonly uniform image2D reflection_dst;
 layout(push_constant) uniform PushBlock { CompositePush pc; };
 
+FG_LOOP(0, -1)
+
 // Where the probe's cube is read for a ray from `pos` along `dir` (world): towards where the ray
 // leaves the probe's box, from the probe; the direction itself where there is no box or the
-// surface lies outside it.
+// surface lies outside it. With march steps, the ray is first marched through the cube's
+// distances (alpha: metres from the probe to what it sees): the first step that passes behind
+// a surface the probe sees, by less than a step, found the surface the ray meets, and the
+// crossing is interpolated between the last two steps. A larger jump is the ray passing behind
+// an occluder, and the march goes on.
 vec3 probe_direction(vec3 pos, vec3 dir) {
   if ((probe.flags.x & kCompositeProbeBox) == 0) return dir;
   if (any(lessThan(pos, probe.box_min.xyz - 1e-3)) || any(greaterThan(pos, probe.box_max.xyz + 1e-3))) return dir;
   const vec3 safe = mix(vec3(1e-6), vec3(-1e-6), lessThan(dir, vec3(0.0)));
   const vec3 d = mix(dir, safe, lessThan(abs(dir), vec3(1e-6)));
   const vec3 t_far = max((probe.box_max.xyz - pos) / d, (probe.box_min.xyz - pos) / d);
-  const float t = max(min(min(t_far.x, t_far.y), t_far.z), 0.0);
-  const vec3 to = pos + t * dir - probe.position.xyz;
+  const float t_box = max(min(min(t_far.x, t_far.y), t_far.z), 0.0);
+  const vec3 from = pos - probe.position.xyz;
+  const int steps = probe.flags.y;
+  const float step_len = t_box / float(max(steps, 1));
+  float t_prev = 0.0, gap_prev = -1.0;
+  for (int i = 1; FG_LOOP_ON(0) && i <= steps; ++i) {
+    FG_TRIP(0);
+    const float t = step_len * float(i);
+    const vec3 q = from + t * dir;
+    const float len = length(q);
+    const float gap = len - textureLod(probe_tex, q, 0.0).a;  // > 0: behind what the probe sees
+    const float bias = 0.01 + 0.004 * len;                    // rgba16f distances
+    if (gap > bias && gap < step_len + bias && gap_prev <= bias) {
+      const float s = clamp(gap_prev / min(gap_prev - gap, -1e-6), 0.0, 1.0);
+      return from + mix(t_prev, t, s) * dir;
+    }
+    t_prev = t;
+    gap_prev = gap;
+  }
+  const vec3 to = from + t_box * dir;
   return dot(to, to) > 1e-12 ? to : dir;
 }
 

@@ -2,7 +2,8 @@
 // probe.capture's fragment stage: the scene's lit colour seen from the probe, by the shading of
 // scene.lighting (common/lit_shading.glsl) with the view direction towards the probe. The base
 // colour and metalness go through 8 bits and the roughness through 16-bit float as the
-// G-buffer stores them, so a surface shades here as it does on screen.
+// G-buffer stores them, so a surface shades here as it does on screen. Alpha holds the distance
+// from the probe, which composite's lookups march against.
 #extension GL_GOOGLE_include_directive : require
 #include "common/lit_shading.glsl"
 #include "probe/probe_interface.h"
@@ -34,5 +35,5 @@ void main() {
   const float roughness = unpackHalf2x16(packHalf2x16(vec2(clamp(objects[pc.index.x].material.x * mr.g, 0.0, 1.0), 0.0))).x;
   const vec3 color = lit_shading(n, v, normalize(light.light_dir.xyz), roughness, base8, metal8, light.light_color.rgb,
                                  light.ambient.rgb);
-  out_color = vec4(color, 1.0);
+  out_color = vec4(color, length(v_world - pc.eye.xyz));  // alpha: metres to the probe
 }

@@ -2,7 +2,7 @@
 // probe.prefilter: one mip of the prefiltered cube. Texel direction N is the mirror direction
 // of a surface seen along it (the split sum's N = V = R); the mip's perceptual roughness sets
 // the GGX lobe that importance-samples the captured cube about N, each sample weighted by N.L.
-// Mip 0 (roughness 0) copies the capture.
+// Mip 0 (roughness 0) copies the capture. Alpha (the distance from the probe) is filtered alike.
 #extension GL_GOOGLE_include_directive : require
 #include "common/cost.glsl"
 #include "common/ggx.glsl"
@@ -24,13 +24,13 @@ void main() {
   const vec3 n = cube_direction(p.z, (vec2(p.xy) + 0.5) / float(size));
   const float roughness = pc.params.x;
   if (roughness <= 0.0) {
-    imageStore(dst, p, vec4(textureLod(src, n, 0.0).rgb, 1.0));
+    imageStore(dst, p, textureLod(src, n, 0.0));
     return;
   }
   const float alpha = roughness * roughness;
   vec3 t, b;
   orthonormal_basis(n, t, b);
-  vec3 sum = vec3(0.0);
+  vec4 sum = vec4(0.0);
   float weight = 0.0;
   const uint count = uint(max(pc.counts.y, 1));
   for (uint i = 0u; FG_LOOP_ON(0) && i < count; ++i) {
@@ -40,9 +40,9 @@ void main() {
     const vec3 l = 2.0 * dot(n, h) * h - n;
     const float n_dot_l = dot(n, l);
     if (n_dot_l > 0.0) {
-      sum += textureLod(src, l, 0.0).rgb * n_dot_l;
+      sum += textureLod(src, l, 0.0) * n_dot_l;
       weight += n_dot_l;
     }
   }
-  imageStore(dst, p, vec4(sum / max(weight, 1e-6), 1.0));
+  imageStore(dst, p, sum / max(weight, 1e-6));
 }

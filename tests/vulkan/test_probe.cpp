@@ -1,5 +1,5 @@
 // The probe passes against CPU references: probe.capture's cube of a box room against exact ray
-// casts from the probe shaded by the same model (moving objects left out), and probe.brdf_lut's
+// casts from the probe shaded by the same model, distances too (moving objects left out), and probe.brdf_lut's
 // table against a CPU integration of the split sum's second factor.
 #include <gtest/gtest.h>
 
@@ -110,10 +110,14 @@ TEST(VkProbe, CaptureMatchesRayCastsFromTheProbeWithoutMovingObjects) {
         if (near_walls > 1) continue;
         const glm::vec3 want = lit_shading(hit->normal, -dir, l, 0.5f, base, 0.0f, light, ambient);
         const glm::vec3 have(got[y * kFace + x]);
+        const float distance = got[y * kFace + x].w;  // metres from the probe, for composite's march
         ++total;
-        if (glm::length(have - want) > 0.01f * std::max(1.0f, glm::length(want)) && wrong++ < 5)
+        if ((glm::length(have - want) > 0.01f * std::max(1.0f, glm::length(want)) ||
+             std::abs(distance - hit->t) > 1e-3f * hit->t) &&
+            wrong++ < 5)
           ADD_FAILURE() << "face " << face << " texel " << x << "," << y << ": " << have.x << " " << have.y << " "
-                        << have.z << ", CPU " << want.x << " " << want.y << " " << want.z;
+                        << have.z << " at " << distance << " m, CPU " << want.x << " " << want.y << " " << want.z
+                        << " at " << hit->t << " m";
       }
   }
   EXPECT_EQ(wrong, 0) << "of " << total;
