@@ -1,12 +1,14 @@
 // The probe passes against CPU references: probe.capture's cube of a box room against exact ray
 // casts from the probe shaded by the same model, distances too (moving objects left out), and probe.brdf_lut's
-// table against a CPU integration of the split sum's second factor.
+// table against a CPU integration of the split sum's second factor, and probe.prefilter's rough
+// mips against a CPU GGX prefilter of the capture it read.
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/scene/primitives.hpp"
@@ -15,6 +17,7 @@
 #include "framegraph/vk/runner.hpp"
 #include "passes/probe/probe_pipeline.hpp"
 #include "passes/vk_builtin.hpp"
+#include "test_passes.hpp"
 #include "vk_test_util.hpp"
 
 namespace fg {
@@ -121,6 +124,126 @@ TEST(VkProbe, CaptureMatchesRayCastsFromTheProbeWithoutMovingObjects) {
       }
   }
   EXPECT_EQ(wrong, 0) << "of " << total;
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// The face and bilinear lookup of a samplerCube, on the CPU, within the face (Vulkan filters
+// across the seams; texels at a face's edge differ by that alone).
+glm::vec4 cube_lookup(const std::vector<std::vector<glm::vec4>>& faces, std::uint32_t size, glm::vec3 d) {
+  const glm::vec3 a = glm::abs(d);
+  int face;
+  float sc, tc, ma;
+  if (a.x >= a.y && a.x >= a.z) {
+    face = d.x > 0 ? 0 : 1, sc = d.x > 0 ? -d.z : d.z, tc = -d.y, ma = a.x;
+  } else if (a.y >= a.z) {
+    face = d.y > 0 ? 2 : 3, sc = d.x, tc = d.y > 0 ? d.z : -d.z, ma = a.y;
+  } else {
+    face = d.z > 0 ? 4 : 5, sc = d.z > 0 ? d.x : -d.x, tc = -d.y, ma = a.z;
+  }
+  const float u = (sc / ma + 1.0f) * 0.5f * float(size) - 0.5f, v = (tc / ma + 1.0f) * 0.5f * float(size) - 0.5f;
+  const int x0 = static_cast<int>(std::floor(u)), y0 = static_cast<int>(std::floor(v));
+  const float fx = u - float(x0), fy = v - float(y0);
+  auto at = [&](int x, int y) {
+    x = std::clamp(x, 0, static_cast<int>(size) - 1);
+    y = std::clamp(y, 0, static_cast<int>(size) - 1);
+    return faces[static_cast<std::size_t>(face)][static_cast<std::size_t>(y) * size + static_cast<std::size_t>(x)];
+  };
+  return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), fx), glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx), fy);
+}
+
+float radical_inverse(std::uint32_t bits) {
+  bits = (bits << 16u) | (bits >> 16u);
+  bits = ((bits & 0x55555555u) << 1u) | ((bits & 0xAAAAAAAAu) >> 1u);
+  bits = ((bits & 0x33333333u) << 2u) | ((bits & 0xCCCCCCCCu) >> 2u);
+  bits = ((bits & 0x0F0F0F0Fu) << 4u) | ((bits & 0xF0F0F0F0u) >> 4u);
+  bits = ((bits & 0x00FF00FFu) << 8u) | ((bits & 0xFF00FF00u) >> 8u);
+  return static_cast<float>(bits * 2.3283064365386963e-10);
+}
+
+// shaders/probe/prefilter.comp on the CPU: the GGX lobe about n importance-sampled, weighted by N.L.
+glm::vec4 cpu_prefilter(const std::vector<std::vector<glm::vec4>>& faces, std::uint32_t size, glm::vec3 n,
+                        float roughness, int samples) {
+  const float alpha = roughness * roughness, a2 = alpha * alpha;
+  const float sign = n.z >= 0 ? 1.0f : -1.0f, a = -1.0f / (sign + n.z), c = n.x * n.y * a;
+  const glm::vec3 t(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x), b(c, sign + n.y * n.y * a, -n.y);
+  glm::vec4 sum(0.0f);
+  float weight = 0;
+  for (int i = 0; i < samples; ++i) {
+    const float u = (float(i) + 0.5f) / float(samples), w = radical_inverse(static_cast<std::uint32_t>(i));
+    const float cos_t = std::sqrt(std::max((1.0f - w) / (1.0f + (a2 - 1.0f) * w), 0.0f));
+    const float sin_t = std::sqrt(std::max(1.0f - cos_t * cos_t, 0.0f));
+    const glm::vec3 h = sin_t * std::cos(6.2831853f * u) * t + sin_t * std::sin(6.2831853f * u) * b + cos_t * n;
+    const glm::vec3 l = 2.0f * glm::dot(n, h) * h - n;
+    const float n_dot_l = glm::dot(n, l);
+    if (n_dot_l <= 0) continue;
+    sum += cube_lookup(faces, size, l) * n_dot_l;
+    weight += n_dot_l;
+  }
+  return sum / std::max(weight, 1e-6f);
+}
+
+TEST(VkProbe, PrefilterMatchesACpuGgxPrefilterOfTheCapture) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  constexpr std::uint32_t kFace = 16;
+  constexpr int kSamples = 128;
+  scene::Runtime rt;
+  rt.scene = box_room(false);
+  GraphBuilder b({64, 64});
+  b.texture("raw", Format::rgba32f).extent(kFace, kFace).cube();
+  b.texture("pre", Format::rgba32f).extent(kFace, kFace).cube().mips(3);
+  b.texture("mip1", Format::rgba32f).extent(kFace / 2, kFace / 2).layers(6);
+  b.texture("mip2", Format::rgba32f).extent(kFace / 4, kFace / 4).layers(6);
+  b.pass("probe", "probe.capture").write("raw", Access::color, "cube");
+  b.pass("filter", "probe.prefilter")
+      .param("samples", {std::int64_t{kSamples}, {}})
+      .read("raw", Access::sampled, "cube")
+      .write("pre", Access::storage_write, "prefiltered");
+  for (int m = 1; m <= 2; ++m)
+    b.pass("read" + std::to_string(m), "test.cube_mip")
+        .param("mip", {std::int64_t{m}, {}})
+        .read("pre", Access::sampled, "cube")
+        .write("mip" + std::to_string(m), Access::storage_write, "out");
+  b.output("raw");
+  b.output("mip1");
+  b.output("mip2");
+  vk::GpuGraphOptions o;
+  o.runtime = &rt;
+  Diagnostics d;
+  vk::GpuGraph g(ctx, std::move(b).build(), test::test_pass_library(true), o, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  vk::Runner run(ctx);
+  run.run_frame(g, 0);
+  std::vector<std::vector<glm::vec4>> raw;
+  for (std::uint32_t f = 0; f < 6; ++f) raw.push_back(texels(*g.read("raw", 0, f)));
+  int wrong = 0, total = 0;
+  std::ostringstream worst;
+  for (int m = 1; m <= 2; ++m) {
+    const std::uint32_t size = kFace >> m;
+    const float roughness = float(m) / 2.0f;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+      const auto got = texels(*g.read("mip" + std::to_string(m), 0, f));
+      ASSERT_EQ(got.size(), std::size_t{size} * size);
+      for (std::uint32_t y = 0; y < size; ++y)
+        for (std::uint32_t x = 0; x < size; ++x) {
+          const glm::vec3 n = passes::cube_direction(static_cast<int>(f), (glm::vec2(x, y) + 0.5f) / float(size));
+          const glm::vec4 want = cpu_prefilter(raw, kFace, n, roughness, kSamples);
+          const glm::vec4 have = got[y * size + x];
+          ++total;
+          // Vulkan filters across the faces' seams and the CPU lookup does not: a texel whose lobe
+          // reaches over a seam may differ by a little more, never by much.
+          const float error =
+              std::max(glm::length(glm::vec3(have) - glm::vec3(want)) / std::max(0.5f, glm::length(glm::vec3(want))),
+                       std::abs(have.w - want.w) / want.w);
+          EXPECT_LT(error, 0.1f) << "mip " << m << " face " << f << " texel " << x << "," << y;
+          if (error > 0.02f && wrong++ < 5)
+            worst << "\n  mip " << m << " face " << f << " texel " << x << "," << y << ": " << have.x << " " << have.y
+                  << " " << have.z << " " << have.w << ", CPU " << want.x << " " << want.y << " " << want.z << " "
+                  << want.w;
+        }
+    }
+  }
+  EXPECT_LE(wrong, total / 100) << "of " << total << worst.str();
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 

@@ -49,6 +49,16 @@ void register_testkit(Registry& reg) {
   scale.params = {param_enum(kFactor, "one", {"one", "two", "three"}, "what to multiply by")};
   reg.add(std::move(scale));
 
+  PassType cube;
+  cube.name = "test.cube_mip";
+  cube.family = "testkit";
+  cube.doc = "one mip of a cube map into six layers of a 2D array, for readback";
+  cube.inputs = {in_texture("cube", {}, "a cube map")};
+  cube.outputs = {
+      out_texture("out", Access::storage_write, Format::rgba32f, {Format::rgba32f}, "six layers at the mip's extent")};
+  cube.params = {param_int(kMip, 0, 0, 15, "the mip")};
+  reg.add(std::move(cube));
+
   PassType loop;
   loop.name = "test.loop";
   loop.family = "testkit";

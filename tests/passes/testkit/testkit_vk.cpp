@@ -66,6 +66,13 @@ void register_testkit_vk(vk::PassLibrary& lib) {
         cc, shaders::test::loop_comp(), std::vector<vk::ComputeBinding>{{cc.output("out"), Kind::storage_image}},
         std::vector<float>{static_cast<float>(cc.params[kTrips]), cc.params[kByLane] ? 1.0f : 0.0f});
   });
+  lib.add("test.cube_mip", [](vk::CreateContext& cc) -> std::unique_ptr<vk::PassImpl> {
+    return std::make_unique<FixedPush>(
+        cc, shaders::test::cube_mip_comp(),
+        std::vector<vk::ComputeBinding>{{cc.input("cube"), Kind::sampled},
+                                        {cc.output("out"), Kind::storage_image, 0, {}, true}},
+        std::vector<float>{static_cast<float>(cc.params[kMip])});
+  });
   // test.select runs the mad shader with scale = the factor's value and no offset.
   lib.add(
       "test.select",
