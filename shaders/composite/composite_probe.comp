@@ -85,8 +85,13 @@ void main() {
     const vec4 hp = pc.inv_proj * vec4(ndc, depth, 1.0);
     const vec3 pos = (probe.inv_view * vec4(hp.xyz / hp.w, 1.0)).xyz;
     const vec3 r = normalize(mat3(probe.inv_view) * reflect(-v, n));
-    const float lod = roughness * max(probe.position.w - 1.0, 0.0);
-    const vec3 env = max(textureLod(probe_tex, probe_direction(pos, r), lod).rgb, vec3(0.0));
+    // Between the two mips about the roughness's (the compute sampler picks the nearest mip).
+    const float top = max(probe.position.w - 1.0, 0.0);
+    const float lod = roughness * top, lod0 = floor(lod);
+    const vec3 dir = probe_direction(pos, r);
+    const vec3 env = max(mix(textureLod(probe_tex, dir, lod0).rgb, textureLod(probe_tex, dir, min(lod0 + 1.0, top)).rgb,
+                             lod - lod0),
+                         vec3(0.0));
     const vec2 ab = textureLod(lut_tex, vec2(cos_theta, roughness), 0.0).rg;
     const float miss = 1.0 - clamp(refl.a, 0.0, 1.0);
     const vec3 ssr = max(refl.rgb, vec3(0.0));

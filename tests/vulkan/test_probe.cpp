@@ -1,20 +1,24 @@
 // The probe passes against CPU references: probe.capture's cube of a box room against exact ray
 // casts from the probe shaded by the same model, distances too (moving objects left out), and probe.brdf_lut's
 // table against a CPU integration of the split sum's second factor, and probe.prefilter's rough
-// mips against a CPU GGX prefilter of the capture it read.
+// mips against a CPU GGX prefilter of the capture it read; composite's probe fallback against
+// the same steps on the CPU.
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <sstream>
 
 #include "framegraph/core/builder.hpp"
+#include "framegraph/scene/camera_path.hpp"
 #include "framegraph/scene/primitives.hpp"
 #include "framegraph/scene/raycast.hpp"
 #include "framegraph/scene/runtime.hpp"
 #include "framegraph/vk/runner.hpp"
+#include "framegraph/vk/upload.hpp"
 #include "passes/probe/probe_pipeline.hpp"
 #include "passes/vk_builtin.hpp"
 #include "test_passes.hpp"
@@ -244,6 +248,197 @@ TEST(VkProbe, PrefilterMatchesACpuGgxPrefilterOfTheCapture) {
     }
   }
   EXPECT_LE(wrong, total / 100) << "of " << total << worst.str();
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// Trilinear over a cube's mips on the CPU (each mip bilinear within its faces).
+struct CpuCube {
+  std::vector<std::vector<std::vector<glm::vec4>>> mips;  // mip, face, texels
+  std::uint32_t size = 0;
+  glm::vec4 at(glm::vec3 d, float lod) const {
+    const float l = glm::clamp(lod, 0.0f, float(mips.size() - 1));
+    const auto m0 = static_cast<std::size_t>(std::floor(l));
+    const std::size_t m1 = std::min(m0 + 1, mips.size() - 1);
+    return glm::mix(cube_lookup(mips[m0], std::max(1u, size >> m0), d),
+                    cube_lookup(mips[m1], std::max(1u, size >> m1), d), l - float(m0));
+  }
+};
+
+// shaders/composite/composite_probe.comp's probe_direction on the CPU.
+glm::vec3 cpu_probe_direction(const CpuCube& cube, const scene::Probe& probe, glm::vec3 pos, glm::vec3 dir, int steps) {
+  const glm::vec3 safe(dir.x < 0 ? -1e-6f : 1e-6f, dir.y < 0 ? -1e-6f : 1e-6f, dir.z < 0 ? -1e-6f : 1e-6f);
+  const glm::vec3 d(std::abs(dir.x) < 1e-6f ? safe.x : dir.x, std::abs(dir.y) < 1e-6f ? safe.y : dir.y,
+                    std::abs(dir.z) < 1e-6f ? safe.z : dir.z);
+  const glm::vec3 t_far = glm::max((probe.box.max - pos) / d, (probe.box.min - pos) / d);
+  const float t_box = std::max(std::min({t_far.x, t_far.y, t_far.z}), 0.0f);
+  const glm::vec3 from = pos - probe.position;
+  const float step_len = t_box / float(std::max(steps, 1));
+  float t_prev = 0, gap_prev = -1;
+  for (int i = 1; i <= steps; ++i) {
+    const float t = step_len * float(i);
+    const glm::vec3 q = from + t * dir;
+    const float len = glm::length(q), gap = len - cube.at(q, 0.0f).w, bias = 0.01f + 0.004f * len;
+    if (gap > bias && gap < step_len + bias && gap_prev <= bias) {
+      const float s = glm::clamp(gap_prev / std::min(gap_prev - gap, -1e-6f), 0.0f, 1.0f);
+      return from + glm::mix(t_prev, t, s) * dir;
+    }
+    t_prev = t;
+    gap_prev = gap;
+  }
+  return from + t_box * dir;
+}
+
+TEST(VkProbe, CompositeBlendsTheProbeWhereSsrMissed) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  constexpr std::uint32_t kW = 32, kH = 24, kFace = 32, kMips = 3;
+  scene::Runtime rt;
+  rt.scene = box_room(false);
+  rt.scene.camera_home = {{0.5f, 0.6f, 1.8f}, {-0.3f, -1.2f, -1.0f}};
+  Diagnostics d;
+  rt.path = *scene::camera_path("static", rt.scene, d);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  const std::size_t n = kW * kH;
+  std::vector<glm::vec4> lit(n), refl(n), normal(n), albedo(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    lit[i] = {2 * u01(rng), 2 * u01(rng), 2 * u01(rng), 1};
+    const float a = i % 3 == 0 ? 0.0f : i % 3 == 1 ? 1.0f : u01(rng);  // misses, hits and partial
+    refl[i] = glm::vec4(2 * u01(rng), 2 * u01(rng), 2 * u01(rng), 1) * a;
+    normal[i] = glm::vec4(glm::normalize(glm::vec3(u01(rng) * 2 - 1, u01(rng) * 2 - 1, 0.2f + u01(rng))), u01(rng));
+    albedo[i] = {u01(rng), u01(rng), u01(rng), u01(rng) < 0.5f ? 1.0f : 0.0f};
+  }
+  auto bytes_of = [](const std::vector<glm::vec4>& v) {
+    std::vector<std::uint8_t> b(v.size() * sizeof(glm::vec4));
+    std::memcpy(b.data(), v.data(), b.size());
+    return b;
+  };
+  vk::Texture2D tl(ctx, kW, kH, VK_FORMAT_R32G32B32A32_SFLOAT, bytes_of(lit)),
+      tr(ctx, kW, kH, VK_FORMAT_R32G32B32A32_SFLOAT, bytes_of(refl)),
+      tn(ctx, kW, kH, VK_FORMAT_R32G32B32A32_SFLOAT, bytes_of(normal)),
+      ta(ctx, kW, kH, VK_FORMAT_R32G32B32A32_SFLOAT, bytes_of(albedo));
+  const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
+  GraphBuilder b({kW, kH});
+  for (const char* name : {"lit", "refl", "normal", "albedo"})
+    b.texture(name, Format::rgba32f).extent(kW, kH).imported(ready, ready, true);
+  b.texture("depth", Format::d32f);
+  b.texture("gnormal", Format::rgba16f);
+  b.texture("galbedo", Format::rgba8);
+  b.texture("raw", Format::rgba32f).extent(kFace, kFace).cube();
+  b.texture("pre", Format::rgba32f).extent(kFace, kFace).cube().mips(kMips);
+  b.texture("lut", Format::rgba32f).extent(16, 16);
+  b.pass("gbuffer", "scene.gbuffer")
+      .write("depth", Access::depth_write, "depth")
+      .write("gnormal", Access::color, "normal")
+      .write("galbedo", Access::color, "albedo");
+  b.pass("probe", "probe.capture").write("raw", Access::color, "cube");
+  b.pass("filter", "probe.prefilter")
+      .param("samples", {std::int64_t{32}, {}})
+      .read("raw", Access::sampled, "cube")
+      .write("pre", Access::storage_write, "prefiltered");
+  b.pass("lutp", "probe.brdf_lut").param("samples", {std::int64_t{64}, {}}).write("lut", Access::storage_write, "lut");
+  for (const int steps : {0, 16}) {
+    const std::string k = std::to_string(steps);
+    b.texture("out" + k, Format::rgba32f);
+    b.texture("blend" + k, Format::rgba32f);
+    b.pass("composite" + k, "composite")
+        .param("probe_steps", {std::int64_t{steps}, {}})
+        .read("lit", Access::sampled, "color")
+        .read("refl", Access::sampled, "reflection")
+        .read("normal", Access::sampled, "normal")
+        .read("albedo", Access::sampled, "albedo")
+        .read("pre", Access::sampled, "probe")
+        .read("lut", Access::sampled, "brdf_lut")
+        .read("depth", Access::sampled, "depth")
+        .write("out" + k, Access::storage_write, "color")
+        .write("blend" + k, Access::storage_write, "reflection");
+    b.output("out" + k);
+    b.output("blend" + k);
+  }
+  for (std::uint32_t m = 0; m < kMips; ++m) {
+    b.texture("mip" + std::to_string(m), Format::rgba32f).extent(kFace >> m, kFace >> m).layers(6);
+    b.pass("read" + std::to_string(m), "test.cube_mip")
+        .param("mip", {std::int64_t{m}, {}})
+        .read("pre", Access::sampled, "cube")
+        .write("mip" + std::to_string(m), Access::storage_write, "out");
+    b.output("mip" + std::to_string(m));
+  }
+  b.output("depth");
+  b.output("lut");
+  vk::GpuGraphOptions o;
+  o.imports["lit"] = {tl.image(), tl.view(), {kW, kH}, 1};
+  o.imports["refl"] = {tr.image(), tr.view(), {kW, kH}, 1};
+  o.imports["normal"] = {tn.image(), tn.view(), {kW, kH}, 1};
+  o.imports["albedo"] = {ta.image(), ta.view(), {kW, kH}, 1};
+  o.runtime = &rt;
+  vk::GpuGraph g(ctx, std::move(b).build(), test::test_pass_library(true), o, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  vk::Runner run(ctx);
+  run.run_frame(g, 0);
+
+  CpuCube cube;
+  cube.size = kFace;
+  for (std::uint32_t m = 0; m < kMips; ++m) {
+    cube.mips.emplace_back();
+    for (std::uint32_t f = 0; f < 6; ++f) cube.mips.back().push_back(texels(*g.read("mip" + std::to_string(m), 0, f)));
+  }
+  const auto lut = texels(*g.read("lut", 0));
+  auto lut_at = [&](float x, float y) {  // bilinear, clamped to the edge
+    const float u = glm::clamp(x * 16.0f - 0.5f, 0.0f, 15.0f), v = glm::clamp(y * 16.0f - 0.5f, 0.0f, 15.0f);
+    const int x0 = std::min(static_cast<int>(u), 14), y0 = std::min(static_cast<int>(v), 14);
+    auto t = [&](int i, int j) { return lut[static_cast<std::size_t>(j * 16 + i)]; };
+    return glm::mix(glm::mix(t(x0, y0), t(x0 + 1, y0), u - float(x0)),
+                    glm::mix(t(x0, y0 + 1), t(x0 + 1, y0 + 1), u - float(x0)), v - float(y0));
+  };
+  const auto depth_rb = g.read("depth", 0);
+  ASSERT_EQ(depth_rb->bytes.size(), n * sizeof(float));
+  std::vector<float> depth(n);
+  std::memcpy(depth.data(), depth_rb->bytes.data(), depth_rb->bytes.size());
+  const glm::mat4 inv_proj = glm::inverse(rt.drawn.cur.proj_jittered), inv_view = glm::inverse(rt.drawn.cur.view);
+  const scene::Probe& probe = rt.scene.probes[0];
+  for (const int steps : {0, 16}) {
+    const auto out = texels(*g.read("out" + std::to_string(steps), 0));
+    const auto blend = texels(*g.read("blend" + std::to_string(steps), 0));
+    int wrong = 0, filled = 0;
+    std::ostringstream worst;
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_GT(depth[i], 0.0f) << "the camera is inside the room";
+      const glm::ivec2 p(static_cast<int>(i % kW), static_cast<int>(i / kW));
+      const glm::vec3 nv = glm::normalize(glm::vec3(normal[i]));
+      const glm::vec2 ndc = (glm::vec2(p) + 0.5f) / glm::vec2(kW, kH) * 2.0f - 1.0f;
+      const glm::vec4 h = inv_proj * glm::vec4(ndc, 1.0f, 1.0f);
+      const glm::vec3 v = -glm::normalize(glm::vec3(h) / h.w);
+      const float c = glm::clamp(glm::dot(nv, v), 0.0f, 1.0f);
+      const glm::vec3 f0 = glm::mix(glm::vec3(0.04f), glm::vec3(albedo[i]), albedo[i].w);
+      const glm::vec3 fresnel = f0 + (1.0f - f0) * std::pow(1.0f - c, 5.0f);
+      const float rough = glm::clamp(normal[i].w, 0.0f, 1.0f);
+      const float fade = 1.0f - glm::smoothstep(0.4f, 0.6f, rough);
+      const glm::vec4 hp = inv_proj * glm::vec4(ndc, depth[i], 1.0f);
+      const glm::vec3 pos = glm::vec3(inv_view * glm::vec4(glm::vec3(hp) / hp.w, 1.0f));
+      const glm::vec3 r = glm::normalize(glm::mat3(inv_view) * glm::reflect(-v, nv));
+      const glm::vec3 env =
+          glm::max(glm::vec3(cube.at(cpu_probe_direction(cube, probe, pos, r, steps), rough * float(kMips - 1))),
+                   glm::vec3(0.0f));
+      const glm::vec4 ab = lut_at(c, rough);
+      const float miss = 1.0f - glm::clamp(refl[i].w, 0.0f, 1.0f);
+      const glm::vec3 ssr = glm::max(glm::vec3(refl[i]), glm::vec3(0.0f));
+      const glm::vec3 want = glm::vec3(lit[i]) + fade * (fresnel * ssr + miss * (f0 * ab.x + ab.y) * env);
+      const glm::vec3 want_blend = ssr + miss * env;
+      filled += miss > 0.0f && glm::length(env) > 0.05f;
+      const float err =
+          std::max(glm::length(glm::vec3(out[i]) - want) / std::max(1.0f, glm::length(want)),
+                   glm::length(glm::vec3(blend[i]) - want_blend) / std::max(1.0f, glm::length(want_blend)));
+      if (err > 0.02f && wrong++ < 5)
+        worst << "\n  pixel " << p.x << "," << p.y << ": blend " << blend[i].x << " " << blend[i].y << " " << blend[i].z
+              << ", CPU " << want_blend.x << " " << want_blend.y << " " << want_blend.z;
+      if (refl[i].w == 1.0f) EXPECT_EQ(glm::vec3(blend[i]), glm::vec3(refl[i])) << "SSR's hits stay as they are";
+      EXPECT_EQ(blend[i].w, 1.0f) << "the blend is confident everywhere";
+    }
+    // Filtering across the faces' seams and a march step's decision near a surface may differ.
+    EXPECT_LE(wrong, static_cast<int>(n) / 50)
+        << "probe_steps " << steps << ": " << wrong << " of " << n << worst.str();
+    EXPECT_GT(filled, static_cast<int>(n) / 3) << "the probe should fill SSR's misses";
+  }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
