@@ -42,6 +42,21 @@ TEST(Roles, TheDefaultGraphsPassesAreFoundByRole) {
   EXPECT_DOUBLE_EQ(lens->sensor_m, 0.036);
 }
 
+// With a probe, composite's optional `reflection` output (role reflection_out) holds the
+// reflection it used, SSR blended with the probe: what the mirror reference scores instead of its
+// input.
+TEST(Roles, TheReflectionScoredIsTheBlendWhenTheCompositeWritesIt) {
+  const Registry reg = passes::builtin_registry();
+  Diagnostics d;
+  auto g = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/probe.yaml", reg, d);
+  ASSERT_TRUE(g.has_value()) << d.format();
+  const GraphRoles r = graph_roles(*g, reg);
+  ASSERT_NE(r.reflection_pass, nullptr);
+  EXPECT_EQ(r.reflection_pass->name, "composite");
+  EXPECT_EQ(r.reflection, "reflection_blend");
+  EXPECT_EQ(graph_roles(default_graph(reg), reg).reflection, "reflection") << "no blend written: the input";
+}
+
 // A type plays a role by declaring it, whatever it is called: a renamed copy of scene.lighting
 // is the scene's colour, and a graph without any pass of a role has it empty.
 TEST(Roles, ARoleFollowsTheDeclarationNotTheName) {
