@@ -4,6 +4,7 @@ add_library(fg_core
   core/arena.cpp
   core/barriers.cpp
   core/builder.cpp
+  core/conditional.cpp
   core/cull.cpp
   core/diagnostics.cpp
   core/expect.cpp

@@ -245,11 +245,15 @@ struct UseLists {
   }
 };
 
-UseLists collect_uses(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life) {
+// Positions where `skip` is 1 contribute none (a frame that skips conditional passes).
+UseLists collect_uses(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
+                      const std::vector<unsigned char>& skip = {}) {
   const std::size_t n = life.phys.size();
+  const auto skipped = [&](std::size_t pos) { return !skip.empty() && skip[pos] != 0; };
   // While they are made, resource i's are use_list[use_begin[i] .. use_begin[i] + use_count[i]).
   std::vector<std::uint32_t> use_begin(n + 1, 0), use_count(n, 0);
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
+    if (skipped(pos)) continue;
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
     for (const auto* list : {&rp.reads, &rp.writes})
       for (const auto& a : *list) {
@@ -260,6 +264,7 @@ UseLists collect_uses(const ValidatedGraph& g, const std::vector<int>& order, co
   for (std::size_t i = 0; i < n; ++i) use_begin[i + 1] += use_begin[i];
   std::vector<Use> use_list(use_begin[n]);
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
+    if (skipped(pos)) continue;
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
     auto add = [&](const ResolvedAccess& a, bool write) {
       const int pi = life.physical_of(a);
@@ -301,12 +306,55 @@ struct Pending {
 
 // How each physical resource enters and leaves the frame, as the engine and the history swap
 // decide it.
+// A cached resource's state at every frame boundary, whichever passes ran: in the layout of its
+// last every-frame reader, that reader's contents visible to every every-frame reader, and
+// anything any plan's uses may have left pending. `back` is the barrier that restores it at
+// frame end when a frame left it otherwise.
+struct CachedBoundary {
+  SimState start;
+  Layout layout = Layout::undefined;
+  StageMask dst_stages = kStageNone;
+  AccessMask dst_access = kAccessNone;
+  std::vector<Use> every_frame_reads;
+};
+
+CachedBoundary cached_boundary(std::span<const Use> full, const std::vector<unsigned char>& conditional, bool image) {
+  CachedBoundary cb;
+  const Use* last_every = nullptr;
+  StageMask all = kStageNone, reads = kStageNone;
+  AccessMask writes = kAccessNone, read_access = kAccessNone;
+  for (const auto& u : full) {
+    all |= u.stages;
+    if (u.write()) {
+      writes |= u.access & kWriteBits;
+    } else {
+      reads |= u.stages;
+      read_access |= u.access;
+    }
+    if (!conditional[u.pos]) {
+      last_every = &u;
+      if (!u.write()) cb.every_frame_reads.push_back(u);
+    }
+  }
+  cb.layout = !image ? Layout::none : last_every ? last_every->layout() : full.empty() ? Layout::undefined : full.back().layout();
+  cb.dst_stages = reads != kStageNone ? reads : all;
+  cb.dst_access = read_access;
+  cb.start.layout = cb.layout;
+  cb.start.dep_stages = all | cb.dst_stages;
+  cb.start.dep_access = writes;
+  cb.start.read_stages = reads;
+  for (const auto& u : cb.every_frame_reads) cb.start.make_visible(u.stages, u.access);
+  return cb;
+}
+
 struct Boundaries {
   const ValidatedGraph& g;
   const Lifetimes& life;
   // The end-of-frame state of each history resource's current copy, kept in index order: what
   // its previous copy starts the next frame from.
   std::vector<std::pair<std::size_t, SimState>> carried;
+  // Per physical resource; filled for cached ones only (graphs with conditional passes).
+  std::vector<CachedBoundary> cached;
 
   bool is_image(std::size_t pi) const {
     return g.resources[static_cast<std::size_t>(life.phys[pi].logical)].kind == ResourceKind::texture;
@@ -326,9 +374,28 @@ struct Boundaries {
     st.aliased = false;
     return st;
   }
+  // The barrier that brings a cached resource back to its boundary state, when the frame left it
+  // in another layout or with an every-frame reader that does not see its contents.
+  std::optional<Barrier> cached_exit(std::size_t i, const SimState& end) const {
+    const auto& cb = cached[i];
+    bool back = end.layout != cb.layout;
+    for (const auto& u : cb.every_frame_reads)
+      back = back || (end.dep_stages != 0 && !end.sees(u.stages, u.access));
+    if (!back) return std::nullopt;
+    Barrier b;
+    b.resource = static_cast<int>(i);
+    b.old_layout = end.layout;
+    b.new_layout = cb.layout;
+    b.src_stages = end.dep_stages | end.read_stages;
+    b.src_access = end.dep_access;
+    b.dst_stages = cb.dst_stages;
+    b.dst_access = cb.dst_access;
+    return b;
+  }
   // The barrier that hands an imported or exported resource back to the engine at frame end.
   std::optional<Barrier> exit_barrier(std::size_t i, const SimState& end) const {
     const auto& phys = life.phys;
+    if (phys[i].role == Role::cached) return cached_exit(i, end);
     const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
     const bool leaves = phys[i].role == Role::imported || (res.exported && phys[i].role != Role::history_prev);
     const bool wants_exit = res.exit.layout != Layout::undefined || res.exit.stages != kStageNone;
@@ -388,6 +455,7 @@ std::vector<Pending> simulate_frame_ends(Boundaries& bounds, const UseLists& use
     const auto role = phys[i].role;
     const SimState start = role == Role::history_prev ? bounds.carried_into_prev(i)
                            : role == Role::imported   ? bounds.imported_start(i)
+                           : role == Role::cached     ? bounds.cached[i].start
                                                       : bounds.fresh(i);
     const auto u = uses.of(i);
     SimState end;
@@ -432,14 +500,25 @@ struct Incoming {
 // Who used each memory range before each resource, painted in first-use order per heap. Takes
 // `final_pending` by value: it, and all the painting needs, goes before the lists are made,
 // which is when this phase holds the most memory.
+//
+// In a graph with conditional passes (`skipping` set) a frame may skip passes, and the frame
+// before it may have skipped others: the resources this frame's plan does not use are left out
+// of the painting, and the memory nobody used earlier this frame waits for whatever any resource
+// placed there may have left at the end of the previous frame, whichever plan it ran.
+struct Skipping {
+  std::vector<int> first;           // per physical resource: its first use this frame, -1: none
+  std::vector<Pending> any_plan;    // per physical resource: what any plan's uses may leave pending
+};
+
 Incoming find_incoming(const std::vector<PhysicalResource>& phys, const MemoryPlan& mem,
-                       std::vector<Pending> final_pending) {
+                       std::vector<Pending> final_pending, const Skipping* skipping = nullptr) {
   const std::size_t n = phys.size();
   std::vector<int> by_first(n);
   for (std::size_t i = 0; i < n; ++i) by_first[i] = static_cast<int>(i);
-  const auto earlier = [&](int a, int b) {
-    return phys[static_cast<std::size_t>(a)].first_use < phys[static_cast<std::size_t>(b)].first_use;
+  const auto first_of = [&](int a) {
+    return skipping ? skipping->first[static_cast<std::size_t>(a)] : phys[static_cast<std::size_t>(a)].first_use;
   };
+  const auto earlier = [&](int a, int b) { return first_of(a) < first_of(b); };
   // Often in order already (resources declared as they are first used); a stable sort would keep it.
   if (!std::is_sorted(by_first.begin(), by_first.end(), earlier))
     std::stable_sort(by_first.begin(), by_first.end(), earlier);
@@ -457,9 +536,12 @@ Incoming find_incoming(const std::vector<PhysicalResource>& phys, const MemoryPl
     }
   };
   std::vector<unsigned char> gaps(n, 0);  // bytes, not bits: set and tested once per resource
+  const auto left_out = [&](std::size_t i) {
+    return skipping && (phys[i].role == Role::cached || skipping->first[i] < 0);
+  };
   for (int i : by_first) {
     const auto& pl = mem.placements[static_cast<std::size_t>(i)];
-    if (pl.heap < 0) continue;
+    if (pl.heap < 0 || left_out(static_cast<std::size_t>(i))) continue;
     auto& painter = painters[static_cast<std::size_t>(pl.heap)];
     found.clear();
     gaps[static_cast<std::size_t>(i)] = !painter.take_over(pl.offset, pl.offset + pl.size, i, found);
@@ -469,9 +551,20 @@ Incoming find_incoming(const std::vector<PhysicalResource>& phys, const MemoryPl
   // frame: by the same heap, or for a history slot by its partner (the memory swapped roles).
   for (std::size_t i = 0; i < n; ++i) {
     const auto& pl = mem.placements[i];
-    if (pl.heap < 0 || !gaps[i] || phys[i].role == Role::history_prev) continue;
+    if (pl.heap < 0 || !gaps[i] || phys[i].role == Role::history_prev || left_out(i)) continue;
     const auto& heap = mem.heaps[static_cast<std::size_t>(pl.heap)];
     const int last_frame_heap = heap.partner >= 0 ? heap.partner : heap.index;
+    if (skipping) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const auto& pj = mem.placements[j];
+        if (pj.heap != last_frame_heap || pj.offset >= pl.offset + pl.size || pl.offset >= pj.offset + pj.size) continue;
+        if (phys[j].role == Role::cached) continue;
+        incoming.pending[i].stages |= skipping->any_plan[j].stages;
+        incoming.pending[i].access |= skipping->any_plan[j].access;
+        if (j != i) incoming.aliased[i] = 1;
+      }
+      continue;
+    }
     found.clear();
     painters[static_cast<std::size_t>(last_frame_heap)].query(pl.offset, pl.offset + pl.size, found);
     // The resource itself counts: last frame's accesses to it must finish before this frame's.
@@ -497,6 +590,7 @@ void emit_runs(BarrierPlan& plan, std::vector<std::uint32_t>& starts, std::vecto
     const auto role = bounds.life.phys[i].role;
     if (role == Role::imported) return bounds.imported_start(i);
     if (role == Role::history_prev) return bounds.carried_into_prev(i);
+    if (role == Role::cached) return bounds.cached[i].start;
     SimState st = bounds.fresh(i);
     st.dep_stages |= incoming.pending[i].stages;
     st.dep_access |= incoming.pending[i].access;
@@ -572,8 +666,56 @@ void close_gaps(std::vector<Barrier>& pool, std::vector<std::uint32_t>& starts,
 
 }  // namespace
 
+namespace {
+
+// What a graph with conditional passes adds to the plan of one frame: each cached resource's
+// boundary state, and what the painting needs (Skipping), from the uses of every pass.
+Skipping prepare_skipping(Boundaries& bounds, const ValidatedGraph& g, const std::vector<int>& order,
+                          const std::vector<unsigned char>& conditional, const UseLists& uses) {
+  const auto& phys = bounds.life.phys;
+  const std::size_t n = phys.size();
+  const UseLists full = collect_uses(g, order, bounds.life);
+  Skipping sk;
+  sk.first.assign(n, -1);
+  sk.any_plan.assign(n, {});
+  bounds.cached.assign(n, {});
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto mine = uses.of(i);
+    const auto all = full.of(i);
+    // Placed but used by no pass at all (an output nothing writes): painted where it always was.
+    sk.first[i] = !mine.empty() ? static_cast<int>(mine.front().pos) : all.empty() ? phys[i].first_use : -1;
+    auto& ap = sk.any_plan[i];
+    for (const auto& u : all) {
+      ap.stages |= u.stages;
+      ap.access |= u.access & kWriteBits;
+    }
+    const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
+    if (res.exported) {
+      ap.stages |= res.exit.stages;
+      ap.access |= res.exit.access & kWriteBits;
+    }
+    if (phys[i].role == Role::cached) bounds.cached[i] = cached_boundary(all, conditional, bounds.is_image(i));
+  }
+  // A previous copy starts as its current copy ended: what that left pending may still be.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (phys[i].role != Role::history_prev) continue;
+    const auto cur = static_cast<std::size_t>(bounds.life.current_of[static_cast<std::size_t>(phys[i].logical)]);
+    sk.any_plan[i].stages |= sk.any_plan[cur].stages;
+    sk.any_plan[i].access |= sk.any_plan[cur].access;
+  }
+  return sk;
+}
+
+}  // namespace
+
 BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
                           const MemoryPlan& mem, BarrierPlan storage) {
+  return plan_barriers(g, order, life, mem, {}, {}, std::move(storage));
+}
+
+BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
+                          const MemoryPlan& mem, const std::vector<unsigned char>& conditional,
+                          const std::vector<unsigned char>& skip, BarrierPlan storage) {
   const std::size_t n = life.phys.size();
   BarrierPlan plan;
   const std::size_t positions = order.size();
@@ -590,11 +732,21 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
   plan.initial_layout.assign(n, Layout::undefined);
   plan.final_layout.assign(n, Layout::undefined);
 
-  const UseLists uses = collect_uses(g, order, life);
-  Boundaries bounds{g, life, {}};
+  // A plan asked for without the conditional positions still gives cached resources their
+  // boundary states (every pass then counts as running every frame).
+  const bool has_cached =
+      std::any_of(life.phys.begin(), life.phys.end(), [](const PhysicalResource& p) { return p.role == Role::cached; });
+  const bool skipping = !conditional.empty() || has_cached;
+  const UseLists uses = collect_uses(g, order, life, skipping ? skip : std::vector<unsigned char>{});
+  Boundaries bounds{g, life, {}, {}};
+  Skipping sk;
+  if (skipping)
+    sk = prepare_skipping(bounds, g, order,
+                          conditional.empty() ? std::vector<unsigned char>(positions, 0) : conditional, uses);
   // Each position's barriers as the first simulation finds them, then as the emission fills them.
   std::vector<std::uint32_t> filled(positions, 0);
-  const Incoming incoming = find_incoming(life.phys, mem, simulate_frame_ends(bounds, uses, guess, filled));
+  const Incoming incoming =
+      find_incoming(life.phys, mem, simulate_frame_ends(bounds, uses, guess, filled), skipping ? &sk : nullptr);
   emit_runs(plan, starts, filled, guess, bounds, uses, incoming);
   close_gaps(plan.pool, starts, filled);
   plan.before_pass.assign(plan.pool.data(), std::move(starts));

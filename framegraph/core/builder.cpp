@@ -42,6 +42,13 @@ ResourceBuilder& ResourceBuilder::layers(std::uint32_t n) {
   r().layers = n;
   return *this;
 }
+ResourceBuilder& ResourceBuilder::cached(CacheUpdate update, std::uint32_t every) {
+  r().cached = true;
+  r().update = update;
+  r().every = every;
+  return *this;
+}
+
 ResourceBuilder& ResourceBuilder::history(FirstFrame first) {
   r().history = true;
   r().first_frame = first;

@@ -6,6 +6,7 @@
 //   b.texture("hdr", fg::Format::rgba16f);
 //   b.texture("taa_out", fg::Format::rgba16f).history();
 //   b.pass("taa", "taa").read("hdr").read_prev("taa_out").write("taa_out", fg::Access::storage_write);
+//   b.texture("probe", fg::Format::rgba16f).extent(64, 64).cached();  // written when stale only
 //   b.output("taa_out");
 //   fg::GraphDesc g = b.build();
 //
@@ -35,6 +36,10 @@ class ResourceBuilder {
   ResourceBuilder& history(FirstFrame first = FirstFrame::invalid);
   ResourceBuilder& imported(ExternalState entry = {}, ExternalState exit = {}, bool keep_contents = true);
   ResourceBuilder& exported(ExternalState exit = {});
+  /// Kept across frames and rewritten only when stale (ResourceProps::cached): `cached()` goes
+  /// stale on invalidation, `cached(CacheUpdate::once)` only on the first frame, and
+  /// `cached(CacheUpdate::every, 8)` also every 8 frames.
+  ResourceBuilder& cached(CacheUpdate update = CacheUpdate::on_change, std::uint32_t every = 0);
   ResourceBuilder& at(SourceLoc loc);
   /// Marks the resource as already diagnosed (see ResourceDesc::reported).
   ResourceBuilder& reported();

@@ -2,7 +2,7 @@
 // The graph compiler as separate phases, each a function with explicit inputs and outputs, so
 // each can be tested alone:
 //
-//   validate -> cull -> schedule -> compute_lifetimes -> plan_memory -> plan_barriers
+//   validate -> cull -> schedule -> find_conditional -> compute_lifetimes -> plan_memory -> plan_barriers
 //
 // compile() runs them all and returns a CompiledGraph (plan.hpp). Pure CPU code, deterministic:
 // the same description and options always give the same plan.
@@ -92,6 +92,30 @@ enum class Role : std::uint8_t {
   imported,         ///< owned by the engine; not placed
   history_current,  ///< this frame's copy of a history resource (alive from first write to frame end)
   history_prev,     ///< last frame's copy (alive from frame start to its last @prev read)
+  cached,           ///< kept across frames, one copy, alive the whole frame, never aliased
+};
+
+/// Phase 3b output: which live passes run only on frames where a cached resource is stale.
+///
+/// A pass is conditional when it writes a cached resource, or when every pass that builds on what
+/// it writes is conditional and it has no other reason to run (a side effect, an output, a history
+/// resource next frame reads); it is conditional on the cached resources of those passes, and runs
+/// when any of them is stale. The readers of a cached resource's final version run every frame.
+/// Empty lists when the graph has no cached resource.
+struct Conditional {
+  std::vector<int> cached;  ///< logical indices of the live cached resources, in declaration order
+  /// Per pass (declaration index): the indices into `cached` it runs for, sorted; empty: every frame.
+  std::vector<std::vector<int>> on;
+
+  bool any() const { return !cached.empty(); }
+  bool conditional(int pass) const {
+    return static_cast<std::size_t>(pass) < on.size() && !on[static_cast<std::size_t>(pass)].empty();
+  }
+  /// Per schedule position of `order`: 1 where the pass is skipped on a frame whose stale cached
+  /// resources are those with stale[k] != 0 (parallel to `cached`). Empty when none is conditional.
+  std::vector<unsigned char> skipped(const std::vector<int>& order, const std::vector<unsigned char>& stale) const;
+  /// Per schedule position: 1 where the pass is conditional. Empty when none is.
+  std::vector<unsigned char> positions(const std::vector<int>& order) const;
 };
 
 /// Phase 4 output: one physical resource with its lifetime in schedule positions.
@@ -128,7 +152,8 @@ using RequirementsFn = std::function<MemoryRequirements(const ResolvedResource&)
 MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t alignment = 65536);
 
 /// What a heap is for. History slot heaps swap their physical memory at each frame boundary.
-enum class HeapRole : std::uint8_t { general, history_prev_slot, history_current_slot };
+/// A cached heap holds one cached resource and nothing else, ever.
+enum class HeapRole : std::uint8_t { general, history_prev_slot, history_current_slot, cached };
 
 struct Heap {
   int index = 0;
@@ -227,6 +252,11 @@ std::vector<int> schedule_for_memory(const ValidatedGraph& g, const CullResult& 
                                      std::vector<int> storage = {});
 /// The peak of live bytes of an order, as plan_memory reports it, without placing anything.
 std::uint64_t peak_live_bytes(const ValidatedGraph& g, const Lifetimes& life, const CompileOptions& opts);
+/// Phase 3b. Finds the conditional passes (Conditional); reports a cached resource whose writer
+/// must run every frame, or that a pass reads between its writers, into `diags` (naming `desc`'s
+/// file, line and column). `order` is the schedule.
+Conditional find_conditional(const GraphDesc& desc, const ValidatedGraph& g, const CullResult& c,
+                             const std::vector<int>& order, Diagnostics& diags);
 /// Phase 4. Physical resources and their first and last schedule positions.
 Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const std::vector<int>& order,
                             Lifetimes storage = {});
@@ -236,5 +266,16 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
 /// Phase 6. Barriers before each pass and at frame end.
 BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
                           const MemoryPlan& mem, BarrierPlan storage = {});
+/// Phase 6 for a graph with conditional passes: the barriers of a frame that skips the positions
+/// where `skip` is 1 (Conditional::skipped; empty: none), with `conditional` the positions of every
+/// conditional pass (Conditional::positions). Indexed by the same positions as the full plan; a
+/// skipped position has no barriers. Plans for any two skip sets chain: a cached resource starts
+/// and ends every frame in one state (the layout of its last reader that runs every frame, its
+/// every-frame readers seeing its contents), a frame_end barrier bringing it back when the frame
+/// left it otherwise; and a transient's first user waits for whatever any plan of the previous
+/// frame left in its memory.
+BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
+                          const MemoryPlan& mem, const std::vector<unsigned char>& conditional,
+                          const std::vector<unsigned char>& skip, BarrierPlan storage = {});
 
 }  // namespace fg

@@ -142,7 +142,9 @@ Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const 
     PhysicalResource& p = life.phys.emplace_back();  // made in place: no temporary to move and destroy
     p.name = res.name;
     p.logical = static_cast<int>(r);
-    p.role = res.imported ? Role::imported : (c.history_kept[r] ? Role::history_current : Role::transient);
+    p.role = res.imported ? Role::imported
+             : res.cached ? Role::cached
+                          : (c.history_kept[r] ? Role::history_current : Role::transient);
     if (c.history_kept[r]) {
       life.prev_of[r] = static_cast<int>(life.phys.size());
       PhysicalResource& q = life.phys.emplace_back();
@@ -167,7 +169,9 @@ Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const 
     const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
     // What must survive the frame stays alive to its end: the current copy of a kept history
     // resource (next frame's @prev), outputs, exported and imported resources.
-    if (p.role == Role::history_current || res.output || res.exported || res.imported) p.last_use = last;
+    if (p.role == Role::history_current || p.role == Role::cached || res.output || res.exported || res.imported)
+      p.last_use = last;
+    if (p.role == Role::cached) p.first_use = 0;  // kept from earlier frames: alive from frame start
     if (p.role == Role::imported && p.first_use < 0) p.first_use = 0;
     if (p.first_use < 0) {  // an output nothing writes or reads (reported by validation)
       p.first_use = 0;

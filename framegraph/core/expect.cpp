@@ -183,4 +183,62 @@ Result two_copies(const CompiledGraph& plan, std::string_view history_resource) 
   return {};
 }
 
+// The cached resources a conditional pass runs for, by name.
+std::string conditional_on(const CompiledGraph& plan, int pass) {
+  std::string names;
+  for (int k : plan.conditional.on[static_cast<std::size_t>(pass)])
+    names += (names.empty() ? "" : ", ") +
+             q(plan.graph.resources[static_cast<std::size_t>(plan.conditional.cached[static_cast<std::size_t>(k)])].name.str());
+  return names;
+}
+
+Result conditional(const CompiledGraph& plan, std::string_view pass) {
+  Result why = live(plan, pass);
+  if (!why) return why;
+  const int i = plan.pass_index(std::string(pass));
+  if (plan.conditional.conditional(i)) return {};
+  if (!plan.conditional.any())
+    return fail("pass " + q(pass) + " runs every frame: the graph has no live cached resource");
+  return fail("pass " + q(pass) +
+              " runs every frame: it writes no cached resource, and something that runs every frame (or an output, "
+              "a side effect, a history resource) needs what it writes");
+}
+
+Result every_frame(const CompiledGraph& plan, std::string_view pass) {
+  Result why = live(plan, pass);
+  if (!why) return why;
+  const int i = plan.pass_index(std::string(pass));
+  if (!plan.conditional.conditional(i)) return {};
+  return fail("pass " + q(pass) + " is conditional: it runs only on frames where " + conditional_on(plan, i) +
+              (plan.conditional.on[static_cast<std::size_t>(i)].size() == 1 ? " is" : " are") + " stale");
+}
+
+Result cached_untouched_when_fresh(const CompiledGraph& plan, std::string_view resource) {
+  Result why;
+  const int r = physical_or(plan, resource, why);
+  if (r < 0) return why;
+  const auto& phys = plan.lifetimes.phys[static_cast<std::size_t>(r)];
+  if (phys.role != Role::cached) return fail(q(resource) + " is not cached (add `cached: true`)");
+  const auto& mine = plan.memory.placements[static_cast<std::size_t>(r)];
+  for (std::size_t j = 0; j < plan.memory.placements.size(); ++j)
+    if (static_cast<int>(j) != r && plan.memory.placements[j].heap == mine.heap)
+      return fail(q(resource) + " shares heap " + std::to_string(mine.heap) + " with " +
+                  quote(plan.lifetimes.phys[j].name.str()));
+  const auto& steady = plan.steady_barriers();
+  for (std::size_t pos = 0; pos < steady.before_pass.size(); ++pos)
+    for (const auto& b : steady.before_pass[pos])
+      if (b.resource == r) {
+        const auto& pass = plan.graph.passes[static_cast<std::size_t>(plan.order[pos])];
+        return fail("on frames where every cached resource is fresh, a barrier on " + q(resource) +
+                    " is recorded before pass " + quote(pass.name.str()) + " (" + std::string(to_string(b.old_layout)) +
+                    " -> " + std::string(to_string(b.new_layout)) + ")");
+      }
+  for (const auto& b : steady.frame_end)
+    if (b.resource == r)
+      return fail("on frames where every cached resource is fresh, a barrier on " + q(resource) +
+                  " is recorded at frame end (" + std::string(to_string(b.old_layout)) + " -> " +
+                  std::string(to_string(b.new_layout)) + ")");
+  return {};
+}
+
 }  // namespace fg::expect

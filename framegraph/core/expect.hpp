@@ -50,4 +50,14 @@ Result no_barrier_between(const CompiledGraph& plan, std::string_view first, std
 /// memory), because a live pass reads `name@prev`. `name` is the resource's own name, not `x@prev`.
 Result two_copies(const CompiledGraph& plan, std::string_view history_resource);
 
+/// The pass is live and conditional: it runs only on frames where a cached resource it serves is
+/// stale (CompiledGraph::conditional), and the steady plan skips it.
+Result conditional(const CompiledGraph& plan, std::string_view pass);
+/// The pass is live and runs every frame (it is not conditional).
+Result every_frame(const CompiledGraph& plan, std::string_view pass);
+/// The resource is cached, alone in memory of its own that nothing else of the plan uses, and on
+/// frames where every cached resource is fresh no barrier is recorded on it (before any pass or
+/// at frame end): nothing waits for it or moves it.
+Result cached_untouched_when_fresh(const CompiledGraph& plan, std::string_view resource);
+
 }  // namespace fg::expect

@@ -51,6 +51,13 @@ enum class FirstFrame : std::uint8_t {
   invalid,  ///< contents undefined; the reading pass is told to reset
 };
 
+/// When the writers of a cached resource run again after the frame that first wrote it.
+enum class CacheUpdate : std::uint8_t {
+  on_change,  ///< when invalidated: explicitly, by a resize, or by a param change of a pass it depends on
+  once,       ///< never again, unless invalidated explicitly or the graph is made anew
+  every,      ///< every `every` frames, and whenever invalidated as for on_change
+};
+
 /// How an imported resource enters and leaves the graph (engine-owned images).
 struct ExternalState {
   Layout layout = Layout::undefined;
@@ -73,6 +80,11 @@ struct ResourceProps {
   ExternalState entry;        ///< imported: state on entry
   ExternalState exit;         ///< imported/exported: state wanted at frame end (undefined: leave as is)
   bool keep_contents = true;  ///< imported: contents on entry matter
+  /// Kept across frames, one copy in memory of its own, and written only on frames where it is
+  /// stale: its writers, and the passes only they need, are then conditional (plan.hpp).
+  bool cached = false;
+  CacheUpdate update = CacheUpdate::on_change;  ///< cached: when it goes stale besides the first frame
+  std::uint32_t every = 0;                      ///< cached, CacheUpdate::every: the period in frames
 };
 
 /// One resource the graph knows.
@@ -229,7 +241,7 @@ struct PassDesc {
 // (builder.cpp). These checks, on the usual 64-bit ABI, stop the build when a field is added, so
 // that it is reset there too.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(ResourceDesc) == 120,
+static_assert(sizeof(ResourceDesc) == 128,
               "a field was added to ResourceDesc: reset it in GraphBuilder::next_resource");
 static_assert(sizeof(PassDesc) == 112, "a field was added to PassDesc: reset it in GraphBuilder::next_pass");
 static_assert(sizeof(PassAccess) == 40, "a field was added to PassAccess: set it in the builder's add_access");

@@ -101,11 +101,11 @@ class ListPool {
   std::size_t used_ = 0;
 };
 
-// Whether a resource sits in a history slot heap (Placer::place_history puts it there): a previous
-// copy, or the current copy of a resource that has one.
+// Whether a resource sits in a heap of its own (Placer::place_history puts it there): a previous
+// copy, the current copy of a resource that has one, or a cached resource.
 bool in_slot(const std::vector<Span>& phys, const Lifetimes& life, int i) {
   const auto& p = phys[static_cast<std::size_t>(i)];
-  return p.role == Role::history_prev ||
+  return p.role == Role::history_prev || p.role == Role::cached ||
          (p.role == Role::history_current && life.prev_of[static_cast<std::size_t>(p.logical)] >= 0);
 }
 
@@ -145,6 +145,7 @@ std::uint64_t unaliased_total(const std::vector<Span>& phys, const Lifetimes& li
   std::uint64_t total = 0;
   for (int i : placeable) {
     const auto& p = phys[static_cast<std::size_t>(i)];
+    if (p.role == Role::cached) total = add_saturating(total, sized[static_cast<std::size_t>(i)].size);
     if (p.role != Role::history_prev) continue;  // a slot heap each for the two copies
     const auto cur = static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(p.logical)]);
     total = add_saturating(add_saturating(total, sized[static_cast<std::size_t>(i)].size), sized[cur].size);
@@ -410,6 +411,13 @@ struct Placer {
       capacity.push_back(plan.placements[static_cast<std::size_t>(i)].size);
       capacity.push_back(plan.placements[static_cast<std::size_t>(cur)].size);
     }
+    // A cached resource alone in a heap that nothing else is ever placed in (aliased() skips it):
+    // its contents must outlive every frame.
+    for (int i : placeable) {
+      if (phys[static_cast<std::size_t>(i)].role != Role::cached) continue;
+      place(i, new_heap(HeapRole::cached, phys[static_cast<std::size_t>(i)].logical), 0);
+      capacity.push_back(plan.placements[static_cast<std::size_t>(i)].size);
+    }
   }
   bool placed(int i) const { return plan.placements[static_cast<std::size_t>(i)].heap >= 0; }
 
@@ -456,6 +464,7 @@ struct Placer {
       for (std::size_t h = 0; h < plan.heaps.size() && chosen < 0; ++h) {
         // A general heap holds up to the limit, or what its largest member needs when that is
         // more: resources larger than the limit then alias among themselves like any other.
+        if (plan.heaps[h].role == HeapRole::cached) continue;
         const std::uint64_t cap =
             h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, plan.heaps[h].bytes);
         HeapResidents* hs = h < heaps.size() ? &heaps[h] : nullptr;

@@ -58,6 +58,13 @@ Slice<const Barrier> CompiledGraph::barriers_before(const std::string& pass) con
   return {list.data(), list.size()};
 }
 
+BarrierPlan barriers_for(const CompiledGraph& plan, const std::vector<unsigned char>& stale, BarrierPlan storage) {
+  if (!plan.conditional.any())
+    return plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory, std::move(storage));
+  return plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory, plan.conditional.positions(plan.order),
+                       plan.conditional.skipped(plan.order, stale), std::move(storage));
+}
+
 CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostics& diags, CompiledGraph storage) {
   CompiledGraph plan;
   Diagnostics local;
@@ -69,9 +76,22 @@ CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostic
   plan.order = opts.schedule.value_or(g.schedule) == Schedule::memory
                    ? schedule_for_memory(plan.graph, plan.culled, opts, std::move(storage.order))
                    : schedule(plan.graph, plan.culled, std::move(storage.order));
+  Diagnostics cached_diags;
+  plan.conditional = find_conditional(g, plan.graph, plan.culled, plan.order, cached_diags);
+  diags.append(cached_diags);
+  if (cached_diags.has_errors()) return plan;
   plan.lifetimes = compute_lifetimes(plan.graph, plan.culled, plan.order, std::move(storage.lifetimes));
   plan.memory = plan_memory(plan.graph, plan.lifetimes, opts, std::move(storage.memory));
-  plan.barriers = plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory, std::move(storage.barriers));
+  if (plan.conditional.any()) {
+    const auto conditional = plan.conditional.positions(plan.order);
+    const std::vector<unsigned char> all_stale(plan.conditional.cached.size(), 1), none_stale(all_stale.size(), 0);
+    plan.barriers = plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory, conditional,
+                                  plan.conditional.skipped(plan.order, all_stale), std::move(storage.barriers));
+    plan.steady = plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory, conditional,
+                                plan.conditional.skipped(plan.order, none_stale), std::move(storage.steady));
+  } else {
+    plan.barriers = plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory, std::move(storage.barriers));
+  }
   if (plan.order.empty() && !g.passes.empty()) {
     diags.warning({g.source, 0, 0}, "every pass was culled: nothing reaches an output or has a side effect",
                   "list the resources you want under `outputs:`");

@@ -15,7 +15,14 @@ struct CompiledGraph {
   std::vector<int> order;  ///< declaration indices of live passes, in execution order
   Lifetimes lifetimes;
   MemoryPlan memory;
-  BarrierPlan barriers;
+  BarrierPlan barriers;  ///< every pass runs (the first frame, and frames where a cached resource is stale)
+  Conditional conditional;
+  /// Frames where every cached resource is fresh: the conditional passes skipped. Empty when the
+  /// graph has no conditional pass; steady_barriers() gives `barriers` then.
+  BarrierPlan steady;
+
+  /// The barriers of a frame on which every cached resource is fresh.
+  const BarrierPlan& steady_barriers() const { return conditional.any() ? steady : barriers; }
 
   /// Schedule position of a pass by name; -1 when culled or unknown.
   int position_of(const std::string& pass) const;
@@ -32,6 +39,11 @@ struct CompiledGraph {
   /// Barriers recorded before the named pass (empty when culled).
   Slice<const Barrier> barriers_before(const std::string& pass) const;
 };
+
+/// The barriers of a frame on which the cached resources with stale[k] != 0 (parallel to
+/// plan.conditional.cached) are stale and the others fresh: the passes conditional only on fresh
+/// ones are skipped (Conditional::skipped). All stale gives plan.barriers, none stale plan.steady.
+BarrierPlan barriers_for(const CompiledGraph& plan, const std::vector<unsigned char>& stale, BarrierPlan storage = {});
 
 /// Runs every phase. On errors `diags` lists them all and the returned plan is incomplete: check
 /// `diags.has_errors()` before using it.

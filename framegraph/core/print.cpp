@@ -1,4 +1,5 @@
 // Text, JSON and Graphviz DOT renderings of a compiled plan.
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -17,6 +18,8 @@ std::string_view role_name(Role r) {
       return "history_current";
     case Role::history_prev:
       return "history_prev";
+    case Role::cached:
+      return "cached";
   }
   return "transient";
 }
@@ -29,6 +32,8 @@ std::string_view heap_role_name(HeapRole r) {
       return "history_prev_slot";
     case HeapRole::history_current_slot:
       return "history_current_slot";
+    case HeapRole::cached:
+      return "cached";
   }
   return "general";
 }
@@ -62,6 +67,34 @@ std::string human_bytes(std::uint64_t b) {
   else
     o << b << " B";
   return o.str();
+}
+
+// The cached resources a conditional pass runs for, by name: "probe, lut".
+std::vector<std::string> conditional_names(const CompiledGraph& plan, std::size_t pass) {
+  std::vector<std::string> names;
+  if (pass >= plan.conditional.on.size()) return names;
+  for (int k : plan.conditional.on[pass])
+    names.emplace_back(
+        plan.graph.resources[static_cast<std::size_t>(plan.conditional.cached[static_cast<std::size_t>(k)])].name);
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+nlohmann::ordered_json update_json(const ResolvedResource& r) {
+  switch (r.update) {
+    case CacheUpdate::once:
+      return "once";
+    case CacheUpdate::every:
+      return {{"every", r.every}};
+    case CacheUpdate::on_change:
+      break;
+  }
+  return "on_change";
 }
 
 std::string extent_text(const ResolvedResource& r) {
@@ -104,6 +137,16 @@ std::string to_json(const CompiledGraph& plan, int indent) {
       for (const auto& b : plan.barriers.before_pass[static_cast<std::size_t>(position[i])])
         bs.push_back(barrier_json(plan, b));
     j["barriers"] = bs;
+    if (plan.conditional.any()) {
+      // Conditional passes run only when one of these is stale; steady_barriers are what a frame
+      // with every cached resource fresh records before the pass (none where the pass is skipped).
+      j["conditional_on"] = conditional_names(plan, i);
+      json steady = json::array();
+      if (alive)
+        for (const auto& b : plan.steady.before_pass[static_cast<std::size_t>(position[i])])
+          steady.push_back(barrier_json(plan, b));
+      j["steady_barriers"] = steady;
+    }
     passes.push_back(j);
   }
   json resources = json::array();
@@ -129,6 +172,10 @@ std::string to_json(const CompiledGraph& plan, int indent) {
            {"offset", pl.offset},
            {"initial_layout", to_string(plan.barriers.initial_layout[i])}};
     if (r.history) j["first_frame"] = r.first_frame == FirstFrame::clear ? "clear" : "invalid";
+    if (r.cached) {
+      j["cached"] = true;
+      j["update"] = update_json(r);
+    }
     resources.push_back(j);
   }
   json heaps = json::array();
@@ -148,6 +195,11 @@ std::string to_json(const CompiledGraph& plan, int indent) {
              {"peak_live_bytes", plan.memory.peak_live_bytes},
              {"heaps", heaps}}},
            {"frame_end_barriers", frame_end}};
+  if (plan.conditional.any()) {
+    json steady_end = json::array();
+    for (const auto& b : plan.steady.frame_end) steady_end.push_back(barrier_json(plan, b));
+    out["steady_frame_end_barriers"] = steady_end;
+  }
   return out.dump(indent, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
@@ -158,11 +210,38 @@ std::string to_text(const CompiledGraph& plan) {
     << g.passes.size() << " passes live\n\npasses (execution order):\n";
   for (std::size_t pos = 0; pos < plan.order.size(); ++pos) {
     const auto& p = g.passes[static_cast<std::size_t>(plan.order[pos])];
-    o << "  " << pos << ". " << p.name << (p.type.empty() ? " (abstract)" : " [" + p.type + "]") << "\n";
-    for (const auto& b : plan.barriers.before_pass[pos]) {
-      o << "       barrier " << plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name << ": "
+    const auto on = conditional_names(plan, static_cast<std::size_t>(plan.order[pos]));
+    o << "  " << pos << ". " << p.name << (p.type.empty() ? " (abstract)" : " [" + p.type + "]")
+      << (on.empty() ? "" : "  conditional: runs when " + joined(on) + (on.size() == 1 ? " is" : " are") + " stale")
+      << "\n";
+    const auto barrier_line = [&](const char* what, const Barrier& b) {
+      o << "       " << what << " " << plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name << ": "
         << to_string(b.old_layout) << " -> " << to_string(b.new_layout) << ", " << stage_names(b.src_stages) << " -> "
         << stage_names(b.dst_stages) << (b.aliasing ? " (aliasing)" : "") << "\n";
+    };
+    for (const auto& b : plan.barriers.before_pass[pos]) barrier_line("barrier", b);
+    // Frames with every cached resource fresh: a skipped pass records nothing; the others may
+    // record other barriers than on the frames the conditional passes run, shown where they do.
+    if (plan.conditional.any() && on.empty()) {
+      const auto full = plan.barriers.before_pass[pos];
+      const auto steady = plan.steady.before_pass[pos];
+      const bool same = full.size() == steady.size() &&
+                        std::equal(full.begin(), full.end(), steady.begin(), [](const Barrier& a, const Barrier& b) {
+                          return a.resource == b.resource && a.old_layout == b.old_layout &&
+                                 a.new_layout == b.new_layout && a.src_stages == b.src_stages &&
+                                 a.dst_stages == b.dst_stages && a.aliasing == b.aliasing;
+                        });
+      if (!same) {
+        std::string gone;
+        for (const auto& b : full) {
+          const bool kept =
+              std::any_of(steady.begin(), steady.end(), [&](const Barrier& s) { return s.resource == b.resource; });
+          if (!kept)
+            gone += (gone.empty() ? "" : ", ") + plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name.str();
+        }
+        o << "       on steady frames" << (gone.empty() ? "" : " (no barrier on " + gone + ")") << ":\n";
+        for (const auto& b : steady) barrier_line("  barrier", b);
+      }
     }
     for (const auto& a : p.reads)
       o << "       reads  " << access_resource_name(plan, a) << " as " << to_string(a.access) << "\n";
@@ -193,6 +272,14 @@ std::string to_text(const CompiledGraph& plan) {
     o << "frame end: " << plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name << " "
       << to_string(b.old_layout) << " -> " << to_string(b.new_layout) << "\n";
   }
+  if (plan.conditional.any()) {
+    std::size_t skipped = 0;
+    for (int p : plan.order) skipped += plan.conditional.conditional(p);
+    o << "steady frames (every cached resource fresh): " << skipped << " conditional pass(es) skipped\n";
+    for (const auto& b : plan.steady.frame_end)
+      o << "steady frame end: " << plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name << " "
+        << to_string(b.old_layout) << " -> " << to_string(b.new_layout) << "\n";
+  }
   return o.str();
 }
 
@@ -218,15 +305,19 @@ std::string to_dot(const CompiledGraph& plan) {
     const auto& p = g.passes[i];
     const bool alive = position[i] >= 0;
     const std::string title = (alive ? std::to_string(position[i]) + ". " : std::string()) + p.name;
-    o << "  " << q("pass:" + p.name)
-      << " [shape=box, label=" << (p.type.empty() ? q(title) : label2(title, "[" + p.type + "]"))
-      << (alive ? "" : ", style=dashed, color=gray") << "];\n";
+    const auto on = conditional_names(plan, i);
+    const std::string second =
+        (p.type.empty() ? "" : "[" + p.type + "]") + (on.empty() ? "" : " when " + joined(on) + " stale");
+    o << "  " << q("pass:" + p.name) << " [shape=box, label=" << (second.empty() ? q(title) : label2(title, second))
+      << (alive ? "" : ", style=dashed, color=gray") << (on.empty() ? "" : ", style=\"rounded,dashed\", color=blue")
+      << "];\n";
   }
   for (std::size_t r = 0; r < g.resources.size(); ++r) {
     const auto& res = g.resources[r];
     const bool alive = !plan.culled.resource_alive.empty() && plan.culled.resource_alive[r];
     o << "  " << q("res:" + res.name) << " [shape=ellipse, label=" << label2(res.name, extent_text(res))
-      << (alive ? "" : ", style=dashed, color=gray") << (res.output ? ", peripheries=2" : "") << "];\n";
+      << (alive ? "" : ", style=dashed, color=gray") << (res.output ? ", peripheries=2" : "")
+      << (res.cached ? ", shape=octagon, color=blue" : "") << "];\n";
     if (res.history) {
       o << "  " << q("res:" + res.name + "@prev") << " [shape=ellipse, style=dotted, label=" << q(res.name + "@prev")
         << "];\n";

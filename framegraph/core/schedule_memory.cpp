@@ -34,11 +34,11 @@ std::vector<std::uint64_t> sizes_of(const ValidatedGraph& g, const Lifetimes& li
   return size;
 }
 
-// Held for the whole frame whatever the order: outputs and exported transients (plan_memory
-// places them from the first position to the last).
+// Held for the whole frame whatever the order: cached resources, outputs and exported transients
+// (plan_memory places them from the first position to the last).
 bool whole_frame(const ValidatedGraph& g, const PhysicalResource& p) {
   const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
-  return p.role == Role::transient && (res.output || res.exported);
+  return p.role == Role::cached || (p.role == Role::transient && (res.output || res.exported));
 }
 
 // The same sweep as plan_memory's peak_live_bytes.

@@ -208,6 +208,34 @@ void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
   state[static_cast<std::size_t>(i)] = 2;
 }
 
+// A cached resource is one copy the graph keeps across frames and rewrites when stale: it cannot
+// also be a two-copy history resource or the engine's.
+void check_cached(Ctx& c, const ResourceDesc& r) {
+  const std::string who = "'" + r.name + "'";
+  if (!r.cached) {
+    if (r.update != CacheUpdate::on_change || r.every != 0)
+      c.d.error(c.loc(r.loc), who + " has an update policy but is not cached",
+                "add `cached: true`, or remove `update:`");
+    return;
+  }
+  if (r.history)
+    c.d.error(c.loc(r.loc), who + " is both cached and history",
+              "a cached resource is one copy kept across frames; read it directly, without `@prev`, and drop "
+              "`history: true`");
+  if (r.imported)
+    c.d.error(c.loc(r.loc), who + " is both cached and imported",
+              "the engine owns an imported resource; the graph owns a cached one: keep one of the two");
+  if (r.exported)
+    c.d.error(c.loc(r.loc), who + " is both cached and exported",
+              "an exported resource leaves the graph in an exit state each frame; copy the cached resource into an "
+              "exported one with a pass if the engine needs it");
+  if (r.update == CacheUpdate::every && r.every == 0)
+    c.d.error(c.loc(r.loc), who + " is updated every 0 frames", "write `update: { every: N }` with N of 1 or more");
+  if (r.update != CacheUpdate::every && r.every != 0)
+    c.d.error(c.loc(r.loc), who + " has a period of " + std::to_string(r.every) + " frames but its update is not `every`",
+              "write `update: { every: " + std::to_string(r.every) + " }`");
+}
+
 void resolve_resources(Ctx& c) {
   const auto& g = c.g;
   auto& v = c.v;
@@ -248,6 +276,7 @@ void resolve_resources(Ctx& c) {
                 "the graph owns history resources; import the engine's copy as a separate resource");
     }
     if (r.layers == 0) c.d.error(c.loc(r.loc), "'" + r.name + "' has 0 layers", "use `layers: 1` or more");
+    check_cached(c, r);
   }
   std::vector<int> state(g.resources.size(), 0);
   for (std::size_t i = 0; i < g.resources.size(); ++i) {

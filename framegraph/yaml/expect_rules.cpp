@@ -1,5 +1,6 @@
 #include "framegraph/yaml/expect_rules.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -28,6 +29,9 @@ constexpr RuleShape kRules[] = {
     {"memory_at_most", 0, "memory_at_most: 256 MiB"},
     {"no_barrier_between", 3, "no_barrier_between: [FIRST_PASS, SECOND_PASS, RESOURCE]"},
     {"two_copies", 1, "two_copies: HISTORY_RESOURCE"},
+    {"conditional", -1, "conditional: [PASS, ...]"},
+    {"every_frame", -1, "every_frame: [PASS, ...]"},
+    {"cached_untouched_when_fresh", 1, "cached_untouched_when_fresh: CACHED_RESOURCE"},
 };
 
 // "123", "64 MiB", "1.5 GiB" -> bytes; false when malformed or beyond 2^63.
@@ -68,10 +72,12 @@ bool names_of(const RuleShape& shape, const detail::Node& value, ExpectRule& rul
   } else if (!value.is_map()) {
     items.push_back(&value);
   }
-  if (value.is_map() || static_cast<int>(items.size()) != shape.names) {
+  // names < 0: one or more, each checked alone (a list of passes).
+  const bool wrong_count = shape.names < 0 ? items.empty() : static_cast<int>(items.size()) != shape.names;
+  if (value.is_map() || wrong_count) {
     diags.error(value.loc,
-                std::string(shape.name) + " takes " + names_text(shape.names) + ", got " +
-                    (value.is_map() ? std::string("a map") : std::to_string(items.size())),
+                std::string(shape.name) + " takes " + (shape.names < 0 ? "one or more names" : names_text(shape.names)) +
+                    ", got " + (value.is_map() ? std::string("a map") : std::to_string(items.size())),
                 usage);
     return false;
   }
@@ -89,7 +95,15 @@ bool names_of(const RuleShape& shape, const detail::Node& value, ExpectRule& rul
     args.push_back(a.value);
   }
   // The first two names of every rule that takes two or more are of one kind (passes, or resources).
-  if (args.size() >= 2 && args[0] == args[1]) {
+  if (shape.names < 0) {
+    for (std::size_t i = 1; i < args.size(); ++i)
+      if (std::find(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(i), args[i]) !=
+          args.begin() + static_cast<std::ptrdiff_t>(i)) {
+        diags.error(items[i]->loc, std::string(shape.name) + " names " + quote(args[i]) + " twice",
+                    "name each pass once: " + usage);
+        return false;
+      }
+  } else if (args.size() >= 2 && args[0] == args[1]) {
     diags.error(items[1]->loc, std::string(shape.name) + " names " + quote(args[0]) + " twice",
                 "it compares two different ones: " + usage);
     return false;
@@ -188,6 +202,13 @@ expect::Result check_rule(const CompiledGraph& plan, const ExpectRule& rule) {
   if (rule.kind == "memory_at_most") return expect::memory_at_most(plan, rule.bytes);
   if (rule.kind == "no_barrier_between") return expect::no_barrier_between(plan, a[0], a[1], a[2]);
   if (rule.kind == "two_copies") return expect::two_copies(plan, a[0]);
+  if (rule.kind == "conditional" || rule.kind == "every_frame") {
+    for (const auto& pass : a)
+      if (auto r = rule.kind == "conditional" ? expect::conditional(plan, pass) : expect::every_frame(plan, pass); !r)
+        return r;
+    return {};
+  }
+  if (rule.kind == "cached_untouched_when_fresh") return expect::cached_untouched_when_fresh(plan, a[0]);
   return {false, "unknown expectation " + quote(rule.kind)};
 }
 

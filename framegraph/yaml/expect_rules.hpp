@@ -11,6 +11,9 @@
 //     - memory_at_most: 256 MiB            # bytes, or a number with KiB, MiB or GiB
 //     - no_barrier_between: [ssr, composite, depth]
 //     - two_copies: taa_out
+//     - conditional: [probe_capture, probe_prefilter]   # run only when a cached resource is stale
+//     - every_frame: [composite]                         # not conditional
+//     - cached_untouched_when_fresh: probe               # alone in memory; no barrier on fresh frames
 //
 // each rule being the fg::expect assertion of the same name (framegraph/core/expect.hpp).
 

@@ -156,7 +156,7 @@ struct Loader {
     if (!expect_map(&val, what)) return;
     check_keys(val,
                {"kind", "format", "scale", "extent", "relative_to", "mips", "layers", "size", "history", "first_frame",
-                "imported", "exported", "entry_layout", "exit_layout", "keep_contents"},
+                "imported", "exported", "entry_layout", "exit_layout", "keep_contents", "cached", "update"},
                what);
     ResourceKind kind = ResourceKind::texture;
     if (const Node* k = val.get("kind")) {
@@ -280,6 +280,43 @@ struct Loader {
     if (const Node* e = val.get("exported")) {
       if (auto x = bool_of(*e, "exported"); x && *x) r.exported(exit);
     }
+    load_cached(r, val, what);
+  }
+
+  // `cached: true`, with `update: on_change` (the default), `update: once` or `update: { every: N }`.
+  void load_cached(ResourceBuilder& r, const Node& val, const std::string& what) {
+    const Node* c = val.get("cached");
+    const Node* u = val.get("update");
+    bool cached = false;
+    if (c)
+      if (auto x = bool_of(*c, "cached")) cached = *x;
+    if (u && !cached) {
+      error(*u, "`update` applies to cached resources only, and " + what + " is not cached", "add `cached: true`");
+      return;
+    }
+    if (!cached) return;
+    constexpr const char* kUpdateHint =
+        "write `update: on_change` (rewritten when invalidated), `update: once` or `update: { every: N }`";
+    CacheUpdate update = CacheUpdate::on_change;
+    std::uint32_t every = 0;
+    if (u && u->is_scalar() && u->value == "once") {
+      update = CacheUpdate::once;
+    } else if (u && u->is_map()) {
+      check_keys(*u, {"every"}, "the update of " + what);
+      if (const Node* n = u->get("every")) {
+        if (auto x = int_of(*n, "update period", 1000000)) {
+          if (*x < 1 || *x > 1000000)
+            error(*n, "the update period of " + what + " must be 1..1000000 frames", "for example `update: { every: 8 }`");
+          else
+            update = CacheUpdate::every, every = static_cast<std::uint32_t>(*x);
+        }
+      } else {
+        error(*u, "the update of " + what + " has no `every`", kUpdateHint);
+      }
+    } else if (u && !(u->is_scalar() && u->value == "on_change")) {
+      error(*u, "unknown update " + quote(u->is_scalar() ? u->value : std::string()) + " for " + what, kUpdateHint);
+    }
+    r.cached(update, every);
   }
 
   std::optional<Layout> layout_of(const Node& n) {

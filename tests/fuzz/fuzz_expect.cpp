@@ -11,7 +11,8 @@
 
 namespace {
 
-// gbuffer -> lighting -> temporal (on history) -> tonemap, and a culled debug view.
+// gbuffer -> lighting -> temporal (on history) -> tonemap, a culled debug view, and a cached
+// probe that tonemap reads, written by a conditional pass.
 fg::CompiledGraph small_plan() {
   fg::GraphBuilder b({64, 36});
   b.texture("gbuffer", fg::Format::rgba16f);
@@ -19,11 +20,13 @@ fg::CompiledGraph small_plan() {
   b.texture("debug", fg::Format::rgba8);
   b.texture("taa", fg::Format::rgba16f).history();
   b.texture("ldr", fg::Format::rgba8);
+  b.texture("probe", fg::Format::rgba16f).extent(8, 8).cached();
   b.pass("gbuffer").write("gbuffer");
   b.pass("lighting").read("gbuffer").write("lit");
   b.pass("debug_view").read("gbuffer").write("debug");
   b.pass("temporal").read("lit").read_prev("taa").write("taa");
-  b.pass("tonemap").read("taa").read("gbuffer").write("ldr");
+  b.pass("probe_capture").write("probe");
+  b.pass("tonemap").read("taa").read("gbuffer").read("probe").write("ldr");
   b.output("ldr");
   fg::Diagnostics d;
   auto plan = fg::compile(std::move(b).build(), {}, d);
@@ -33,7 +36,8 @@ fg::CompiledGraph small_plan() {
 
 // Which arguments of a rule name passes (the others name resources).
 bool names_a_pass(const std::string& kind, std::size_t arg) {
-  if (kind == "runs_before" || kind == "culled" || kind == "live") return true;
+  if (kind == "runs_before" || kind == "culled" || kind == "live" || kind == "conditional" || kind == "every_frame")
+    return true;
   return kind == "no_barrier_between" && arg < 2;
 }
 

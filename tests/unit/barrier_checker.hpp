@@ -10,6 +10,14 @@
 // accesses once available. A read needs the last write ordered before and visible to its stages; a
 // write or a layout transition needs every hazard ordered before it. Memory handed over from
 // another resource starts from that resource's hazards, in UNDEFINED, with aliasing=true.
+//
+// A plan with conditional passes (cached resources) is checked as frames of either kind chain:
+// the plan where every pass runs and the steady plan where the conditional ones are skipped, each
+// after a frame of either kind. A cached resource starts from the first frame (in the plans'
+// initial layout, its contents not mattering until written) and is replayed through the frames
+// before the checked one. A transient's memory nobody used earlier in the checked frame waits
+// for the previous frame's last user of it under that frame's plan; the planner, not knowing
+// which plan that was, marks it aliased when any other resource is placed there.
 
 #include <algorithm>
 #include <array>
@@ -70,21 +78,83 @@ class BarrierChecker {
   explicit BarrierChecker(const CompiledGraph& plan) : plan_(plan), n_(plan.lifetimes.phys.size()) {}
 
   std::vector<std::string> run() {
-    if (!collect_uses()) return errors_;
-    if (!collect_barriers()) return errors_;
-    find_predecessors();
-    // Steady-state end-of-frame states, frame_end barriers included: what later occupants of the
-    // same memory wait for, and what a history copy carries into the next frame. After a
-    // frame_end barrier the engine's use sits in its dst stages, so next frame chains through them.
-    std::vector<ResState> final_state(n_);
+    if (!plan_.conditional.any()) {
+      View full = make_view(plan_.barriers, {});
+      if (!errors_.empty()) return errors_;
+      find_predecessors(full, full);
+      keep_predecessors(full);
+      check_frame(full, full);
+      return errors_;
+    }
+    const std::vector<unsigned char> all(plan_.conditional.cached.size(), 1), none(all.size(), 0);
+    View full = make_view(plan_.barriers, plan_.conditional.skipped(plan_.order, all));
+    View steady = make_view(plan_.steady, plan_.conditional.skipped(plan_.order, none));
+    if (!errors_.empty()) return errors_;
+    for (View* q : {&full, &steady})
+      for (View* p : {&full, &steady}) {
+        prefix_ = std::string(q == &full ? "[every pass runs" : "[steady") + ", after a" +
+                  (p == &full ? " frame where every pass runs] " : " steady frame] ");
+        find_predecessors(*q, *p);
+        if (q == &full && p == &full) keep_predecessors(full);
+        check_frame(*q, *p, &full);
+      }
+    prefix_.clear();
+    return errors_;
+  }
+
+  const std::vector<std::vector<int>>& predecessors() const { return preds_; }
+
+ private:
+  // One plan's view of the frame: which positions it skips, its uses and barriers per resource,
+  // the lifetimes they give, and the end-of-frame states of its transients and history copies.
+  struct View {
+    const BarrierPlan* bp = nullptr;
+    std::vector<unsigned char> skip;
+    std::vector<std::vector<Use>> uses;
+    std::vector<std::vector<std::pair<int, Barrier>>> at;
+    std::vector<std::pair<int, int>> iv;
+    std::vector<std::vector<std::pair<int, bool>>> preds;  // (resource, used it last frame rather than this one)
+    std::vector<unsigned char> alias_expected;
+    std::vector<ResState> final_state;
+  };
+
+  View make_view(const BarrierPlan& bp, std::vector<unsigned char> skip) {
+    View v;
+    v.bp = &bp;
+    v.skip = std::move(skip);
+    view_ = &v;
+    if (!collect_uses() || !collect_barriers()) return v;
+    v.iv = intervals();
+    // End-of-frame states, frame_end barriers included: what later occupants of the same memory
+    // wait for, and what a history copy carries into the next frame. After a frame_end barrier
+    // the engine's use sits in its dst stages, so next frame chains through them.
+    v.final_state.assign(n_, {});
     for (std::size_t i = 0; i < n_; ++i) {
       const auto role = phys(i).role;
-      if (role == Role::imported || role == Role::history_prev) continue;
-      final_state[i] = with_frame_end(i, simulate(i, fresh(i), false));
+      if (role == Role::imported || role == Role::history_prev || role == Role::cached) continue;
+      v.final_state[i] = with_frame_end(i, simulate(i, fresh(i), false));
     }
     for (std::size_t i = 0; i < n_; ++i)
-      if (phys(i).role == Role::history_prev) final_state[i] = simulate(i, prev_start(i, final_state), false);
-    // The checked run.
+      if (phys(i).role == Role::history_prev) v.final_state[i] = simulate(i, prev_start(i, v.final_state), false);
+    view_ = nullptr;
+    return v;
+  }
+
+  // A cached resource as the first frame leaves it to the full plan: in its initial layout, with
+  // contents that do not matter until written.
+  ResState cached_first(std::size_t i) const {
+    ResState s = fresh(i);
+    if (image(i)) s.layout = plan_.barriers.initial_layout[i];
+    return s;
+  }
+
+  // Checks frame `q` after a frame of plan `p` (`full` the plan where every pass runs, which the
+  // first frame is).
+  void check_frame(View& q, View& p, View* full = nullptr) {
+    if (q.bp->initial_layout.size() != n_) {
+      error("initial_layout is not parallel to the physical resources");
+      return;
+    }
     for (std::size_t i = 0; i < n_; ++i) {
       ResState st;
       switch (phys(i).role) {
@@ -92,33 +162,36 @@ class BarrierChecker {
           st = imported_start(i);
           break;
         case Role::history_prev:
-          st = prev_start(i, final_state);
+          st = prev_start(i, p.final_state);
+          break;
+        case Role::cached:
+          st = cached_first(i);
+          view_ = full;
+          st = with_frame_end(i, simulate(i, st, false));
+          if (&p != full) {
+            view_ = &p;
+            st = with_frame_end(i, simulate(i, st, false));
+          }
           break;
         default:
           st = fresh(i);
-          for (int q : preds_[i])
-            for (const auto& h : final_state[static_cast<std::size_t>(q)].hazards) st.hazards.push_back(h);
+          for (const auto& [k, last_frame] : q.preds[i])
+            for (const auto& h : (last_frame ? p : q).final_state[static_cast<std::size_t>(k)].hazards)
+              st.hazards.push_back(h);
           break;
       }
-      if (plan_.barriers.initial_layout.size() != n_) {
-        error("initial_layout is not parallel to the physical resources");
-        return errors_;
-      }
-      if (plan_.barriers.initial_layout[i] != st.layout)
-        error(name(i) + ": initial layout " + std::string(to_string(plan_.barriers.initial_layout[i])) + ", expected " +
+      view_ = &q;
+      if (q.bp->initial_layout[i] != st.layout)
+        error(name(i) + ": initial layout " + std::string(to_string(q.bp->initial_layout[i])) + ", expected " +
               std::string(to_string(st.layout)));
       check_aliasing_flags(i);
       const ResState end = simulate(i, st, true);
       check_frame_end(i, end);
     }
-    for (const auto& b : plan_.barriers.frame_end)
+    for (const auto& b : q.bp->frame_end)
       if (b.resource < 0 || b.resource >= static_cast<int>(n_)) error("frame_end barrier for unknown resource");
-    return errors_;
+    view_ = nullptr;
   }
-
-  const std::vector<std::vector<int>>& predecessors() const { return preds_; }
-
- private:
   const PhysicalResource& phys(std::size_t i) const { return plan_.lifetimes.phys[i]; }
   const ResolvedResource& logical(std::size_t i) const {
     return plan_.graph.resources[static_cast<std::size_t>(phys(i).logical)];
@@ -130,12 +203,21 @@ class BarrierChecker {
            "' (position " + std::to_string(pos) + ")";
   }
   void error(std::string s) {
-    if (!quiet_ && errors_.size() < 30) errors_.push_back(std::move(s));
+    if (!quiet_ && errors_.size() < 30) errors_.push_back(prefix_ + std::move(s));
+  }
+
+  void keep_predecessors(const View& v) {
+    preds_.assign(n_, {});
+    for (std::size_t i = 0; i < n_; ++i)
+      for (const auto& [k, last_frame] : v.preds[i])
+        if (std::find(preds_[i].begin(), preds_[i].end(), k) == preds_[i].end()) preds_[i].push_back(k);
   }
 
   bool collect_uses() {
+    auto& uses_ = view_->uses;
     uses_.assign(n_, {});
     for (std::size_t pos = 0; pos < plan_.order.size(); ++pos) {
+      if (!view_->skip.empty() && view_->skip[pos]) continue;
       const auto& rp = plan_.graph.passes[static_cast<std::size_t>(plan_.order[pos])];
       auto add = [&](const ResolvedAccess& a, bool write) {
         const int pi = plan_.lifetimes.physical_of(a);
@@ -162,7 +244,9 @@ class BarrierChecker {
   }
 
   bool collect_barriers() {
-    const auto& before = plan_.barriers.before_pass;
+    const auto& before = view_->bp->before_pass;
+    const auto& uses_ = view_->uses;
+    auto& at_ = view_->at;
     if (before.size() != plan_.order.size()) {
       error("before_pass has " + std::to_string(before.size()) + " lists for " + std::to_string(plan_.order.size()) +
             " passes");
@@ -187,30 +271,48 @@ class BarrierChecker {
     return errors_.empty();
   }
 
-  // Placement intervals: outputs and exported transients hold their memory all frame.
+  // Placement intervals: outputs and exported transients hold their memory all frame. A plan
+  // that skips passes has the intervals of the uses it keeps; {-1, -1}: it uses the resource not
+  // at all (and a skip-free plan takes the lifetimes the compiler gave).
   std::vector<std::pair<int, int>> intervals() const {
     int end = 0;
     for (const auto& p : plan_.lifetimes.phys) end = std::max(end, p.last_use);
+    const bool skipping = plan_.conditional.any();
     std::vector<std::pair<int, int>> iv;
     for (std::size_t i = 0; i < n_; ++i) {
       const auto& r = logical(i);
+      const auto& u = view_->uses[i];
       if (phys(i).role == Role::transient && (r.output || r.exported))
         iv.emplace_back(0, end);
-      else
+      else if (!skipping)
         iv.emplace_back(phys(i).first_use, phys(i).last_use);
+      else if (u.empty())
+        iv.emplace_back(-1, -1);
+      else
+        iv.emplace_back(u.front().pos, phys(i).role == Role::history_current ? end : u.back().pos);
     }
     return iv;
   }
 
-  // For each byte of a resource's memory, the resource that used it last: earlier this frame in
-  // the same heap, or else at the end of the previous frame (the partner slot for history slots).
-  void find_predecessors() {
-    preds_.assign(n_, {});
+  // For each byte of a resource's memory in frame `q`, the resource that used it last: earlier
+  // this frame in the same heap, or else at the end of the previous frame, of plan `p` (the
+  // partner slot for history slots).
+  void find_predecessors(View& q, const View& p) {
+    auto& preds = q.preds;
+    preds.assign(n_, {});
+    q.alias_expected.assign(n_, 0);
     const auto& mem = plan_.memory;
-    const auto iv = intervals();
+    const auto& iv = q.iv;
+    const bool skipping = plan_.conditional.any();
+    const auto add = [&](std::size_t i, int j, bool last_frame) {
+      const std::pair<int, bool> e{j, last_frame};
+      if (std::find(preds[i].begin(), preds[i].end(), e) == preds[i].end()) preds[i].push_back(e);
+      if (j != static_cast<int>(i)) q.alias_expected[i] = 1;
+    };
     for (std::size_t i = 0; i < n_; ++i) {
       const auto& pi = mem.placements[i];
-      if (pi.heap < 0 || phys(i).role == Role::history_prev) continue;
+      if (pi.heap < 0 || phys(i).role == Role::history_prev || phys(i).role == Role::cached) continue;
+      if (skipping && iv[i].first < 0) continue;
       const int heap = pi.heap;
       const int partner = mem.heaps[static_cast<std::size_t>(heap)].partner;
       const int last_frame_heap = partner >= 0 ? partner : heap;
@@ -231,17 +333,28 @@ class BarrierChecker {
         };
         int best = -1;
         for (std::size_t j = 0; j < n_; ++j) {
-          if (j == i || mem.placements[j].heap != heap || !covers(j) || iv[j].second >= iv[i].first) continue;
+          if (j == i || mem.placements[j].heap != heap || !covers(j) || iv[j].first < 0 || iv[j].second >= iv[i].first)
+            continue;
           if (best < 0 || iv[j].first > iv[static_cast<std::size_t>(best)].first) best = static_cast<int>(j);
         }
-        if (best < 0) {
-          for (std::size_t j = 0; j < n_; ++j) {
-            if (mem.placements[j].heap != last_frame_heap || !covers(j)) continue;
-            if (best < 0 || iv[j].first > iv[static_cast<std::size_t>(best)].first) best = static_cast<int>(j);
-          }
+        if (best >= 0) {
+          add(i, best, false);
+          continue;
         }
-        if (best >= 0 && std::find(preds_[i].begin(), preds_[i].end(), best) == preds_[i].end())
-          preds_[i].push_back(best);
+        for (std::size_t j = 0; j < n_; ++j) {
+          if (mem.placements[j].heap != last_frame_heap || !covers(j) || (skipping && p.iv[j].first < 0)) continue;
+          if (best < 0 || p.iv[j].first > p.iv[static_cast<std::size_t>(best)].first) best = static_cast<int>(j);
+        }
+        if (best >= 0) add(i, best, true);
+        // Not knowing the previous frame's plan, the planner hands memory over from anything
+        // placed there.
+        if (skipping)
+          for (std::size_t j = 0; j < n_; ++j) {
+            const auto& pj = mem.placements[j];
+            if (j != i && pj.heap == last_frame_heap && phys(j).role != Role::cached &&
+                pj.offset < pi.offset + pi.size && pi.offset < pj.offset + pj.size)
+              q.alias_expected[i] = 1;
+          }
       }
     }
   }
@@ -272,7 +385,7 @@ class BarrierChecker {
   }
 
   ResState with_frame_end(std::size_t i, ResState st) {
-    for (const auto& b : plan_.barriers.frame_end)
+    for (const auto& b : view_->bp->frame_end)
       if (b.resource == static_cast<int>(i)) apply(i, st, b, false, "at frame end");
     return st;
   }
@@ -334,8 +447,8 @@ class BarrierChecker {
 
   ResState simulate(std::size_t i, ResState st, bool check) {
     quiet_ = !check;
-    const auto& bars = at_[i];
-    for (const auto& u : uses_[i]) {
+    const auto& bars = view_->at[i];
+    for (const auto& u : view_->uses[i]) {
       const std::string where = at(u.pos);
       const Layout need_layout = image(i) ? u.need.layout : Layout::none;
       const StageMask N = u.need.stages;
@@ -392,10 +505,10 @@ class BarrierChecker {
   }
 
   void check_aliasing_flags(std::size_t i) {
-    const bool expect =
-        std::any_of(preds_[i].begin(), preds_[i].end(), [&](int q) { return q != static_cast<int>(i); });
-    const auto& bars = at_[i];
-    const int first_pos = uses_[i].empty() ? -1 : uses_[i].front().pos;
+    const bool expect = view_->alias_expected[i] != 0;
+    const auto& bars = view_->at[i];
+    const auto& uses = view_->uses[i];
+    const int first_pos = uses.empty() ? -1 : uses.front().pos;
     bool seen_first = false;
     for (std::size_t k = 0; k < bars.size(); ++k) {
       const auto& [pos, b] = bars[k];
@@ -419,8 +532,21 @@ class BarrierChecker {
     const bool leaves = phys(i).role == Role::imported || r.exported;
     const bool wants = r.exit.layout != Layout::undefined || r.exit.stages != kStageNone;
     std::vector<const Barrier*> fe;
-    for (const auto& b : plan_.barriers.frame_end)
+    for (const auto& b : view_->bp->frame_end)
       if (b.resource == static_cast<int>(i)) fe.push_back(&b);
+    if (phys(i).role == Role::cached) {
+      // Brings it back to where every frame starts it; the next frame's initial layout is checked
+      // against where this leaves it.
+      if (fe.size() > 1) error(name(i) + ": several frame_end barriers");
+      if (!fe.empty()) {
+        if (fe.front()->aliasing) error(name(i) + ": frame_end barrier with aliasing=true");
+        const Link link = apply(i, st, *fe.front(), true, "at frame end");
+        if (!link.all_ordered)
+          error(name(i) + ": frame_end barrier not ordered after every access (src " +
+                stage_names(fe.front()->src_stages) + ")");
+      }
+      return;
+    }
     if (!(leaves && wants)) {
       if (!fe.empty())
         error(name(i) + ": frame_end barrier for a resource that does not leave the graph with an exit state");
@@ -451,8 +577,8 @@ class BarrierChecker {
 
   const CompiledGraph& plan_;
   std::size_t n_;
-  std::vector<std::vector<Use>> uses_;
-  std::vector<std::vector<std::pair<int, Barrier>>> at_;
+  View* view_ = nullptr;  // the plan being replayed
+  std::string prefix_;    // which frame the errors are about
   std::vector<std::vector<int>> preds_;
   std::vector<std::string> errors_;
   bool quiet_ = false;

@@ -17,6 +17,9 @@ namespace fg::test {
 struct RandomGraphOptions {
   bool history = true;   ///< history resources, some read as @prev
   bool external = true;  ///< imported and exported resources
+  /// Cached resources, each written by a pass of its own (sometimes fed by a pass only it reads)
+  /// and read by later passes: conditional passes, and plans that skip them.
+  bool cached = true;
 };
 
 /// A valid graph of `passes` passes drawn from `seed`: mixed formats, extents and buffers, dead
@@ -34,6 +37,7 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
     Kind kind;
     bool history = false;
     bool imported = false;
+    bool cached = false;
   };
   static const Format kColor[] = {Format::r8,    Format::rgba8,   Format::rgba16f,    Format::r32f,
                                   Format::rg16f, Format::rgba32f, Format::r11g11b10f, Format::rg32ui};
@@ -136,7 +140,51 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
     return Access::storage_write;
   };
 
+  // Reads for a conditional pass: no history resource (its copy's state next frame depends on
+  // every frame's uses), no read-modify-write.
+  auto conditional_reads = [&](PassBuilder& pb) {
+    std::vector<int> seen;
+    for (int k = pick(0, 2); k > 0 && !readable.empty(); --k) {
+      const int r = readable[static_cast<std::size_t>(pick(0, static_cast<int>(readable.size()) - 1))];
+      const Res& rr = res[static_cast<std::size_t>(r)];
+      if (rr.history || std::find(seen.begin(), seen.end(), r) != seen.end()) continue;
+      pb.read(rr.name, read_access(rr.kind));
+      seen.push_back(r);
+    }
+  };
+  // A cached resource's writer, sometimes fed by a pass whose output only it reads.
+  auto cached_chain = [&](int i) {
+    std::string fed;
+    if (chance(40)) {
+      auto fp = b.pass('p' + std::to_string(i) + "feed");
+      fp.queue(chance(50) ? Queue::graphics : Queue::compute);
+      conditional_reads(fp);
+      new_texture(false);
+      fed = res.back().name;
+      fp.write(fed, write_access(Kind::color));
+    }
+    auto wp = b.pass('p' + std::to_string(i));
+    wp.queue(chance(50) ? Queue::graphics : Queue::compute);
+    conditional_reads(wp);
+    if (!fed.empty()) wp.read(fed, Access::sampled);
+    const CacheUpdate update = chance(60)   ? CacheUpdate::on_change
+                               : chance(50) ? CacheUpdate::once
+                                            : CacheUpdate::every;
+    const auto every = update == CacheUpdate::every ? static_cast<std::uint32_t>(pick(1, 8)) : 0u;
+    if (chance(75))
+      new_texture(false).cached(update, every);
+    else
+      new_buffer().cached(update, every);
+    res.back().cached = true;
+    wp.write(res.back().name, write_access(res.back().kind));
+    readable.push_back(static_cast<int>(res.size()) - 1);
+  };
+
   for (int i = 0; i < passes; ++i) {
+    if (opt.cached && chance(4)) {
+      cached_chain(i);
+      continue;
+    }
     auto pb = b.pass('p' + std::to_string(i));
     const int q = pick(0, 19);
     pb.queue(q < 9 ? Queue::graphics : q < 18 ? Queue::compute : Queue::transfer);
@@ -150,6 +198,11 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
       const Res& rr = res[static_cast<std::size_t>(r)];
       Access a = read_access(rr.kind);
       // Read-modify-write: storage (or depth) read plus write of the same resource.
+      if (rr.cached) {  // read every frame, written by its own pass only
+        pb.read(rr.name, a);
+        reads.push_back(r);
+        continue;
+      }
       if (chance(12) && rr.kind != Kind::depth) {
         pb.read(rr.name, Access::storage_read).write(rr.name, Access::storage_write);
         writes.push_back(r);
@@ -175,7 +228,7 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
     // A new version of something already written, not touched otherwise by this pass.
     if (chance(10) && !readable.empty()) {
       const int r = readable[static_cast<std::size_t>(pick(0, static_cast<int>(readable.size()) - 1))];
-      if (std::find(reads.begin(), reads.end(), r) == reads.end() &&
+      if (!res[static_cast<std::size_t>(r)].cached && std::find(reads.begin(), reads.end(), r) == reads.end() &&
           std::find(writes.begin(), writes.end(), r) == writes.end()) {
         pb.write(res[static_cast<std::size_t>(r)].name, write_access(res[static_cast<std::size_t>(r)].kind));
         writes.push_back(r);

@@ -681,6 +681,15 @@ ReferencePlacement greedy_scan(const CompiledGraph& plan, const CompileOptions& 
       capacity.push_back(sized[cur].size);
     }
   }
+  // Each cached resource alone in a heap nothing else may use.
+  std::vector<bool> cached_heap(r.heap_bytes.size(), false);
+  for (std::size_t i = 0; i < phys.size(); ++i) {
+    if (phys[i].role != Role::cached) continue;
+    r.heap_bytes.push_back(0);
+    cached_heap.push_back(true);
+    place(i, static_cast<int>(r.heap_bytes.size()) - 1, 0);
+    capacity.push_back(sized[i].size);
+  }
   for (std::size_t i = 0; i < phys.size(); ++i)
     if (phys[i].role != Role::imported && r.at[i].first < 0) order.push_back(i);
   const auto key = [&](std::size_t i) -> std::uint64_t {
@@ -696,6 +705,7 @@ ReferencePlacement greedy_scan(const CompiledGraph& plan, const CompileOptions& 
     int chosen = -1;
     std::uint64_t offset = 0;
     for (std::size_t h = 0; h < r.heap_bytes.size() && chosen < 0; ++h) {
+      if (h < cached_heap.size() && cached_heap[h]) continue;
       std::vector<std::pair<std::uint64_t, std::uint64_t>> busy;
       for (std::size_t j = 0; j < phys.size(); ++j) {
         if (r.at[j].first != static_cast<int>(h)) continue;

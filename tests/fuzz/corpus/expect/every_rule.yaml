@@ -7,3 +7,6 @@ expect:
   - no_barrier_between: [lighting, tonemap, gbuffer]
   - two_copies: taa
   - share_memory: [lit, ldr]
+  - conditional: [probe_capture]
+  - every_frame: [tonemap]
+  - cached_untouched_when_fresh: probe
