@@ -73,8 +73,10 @@ add_library(fg_vk
   vk/cost.cpp
   vk/cost_capture.cpp
   vk/gpu_graph.cpp
+  vk/gpu_graph_cached.cpp
   vk/gpu_graph_record.cpp
   vk/callback_pass.cpp
+  vk/detail/cache_tracker.cpp
   vk/detail/graph_resources.cpp
   vk/null_device.cpp
   vk/observer.cpp

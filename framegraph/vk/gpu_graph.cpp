@@ -82,6 +82,7 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
   copts.requirements = [&](const ResolvedResource& r) { return im.res.requirements(r); };
   plan_ = compile(g, copts, diags);
   if (diags.has_errors()) return;
+  im.cache.init(plan_);
 
   // Step 2: every scheduled pass has a type the library knows, binds its slots as the schema
   // says, and has an implementation (or may be bypassed); every import has its image. Before any

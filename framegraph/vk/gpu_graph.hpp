@@ -75,6 +75,14 @@ struct GpuGraphOptions {
   std::set<std::string> per_frame_imports;
 };
 
+/// What a frame did with one scheduled pass: it ran or was skipped, and for conditional passes
+/// why (`cached: 'probe' up to date (on_change, written on frame 0)`); empty for passes that run
+/// every frame.
+struct PassRun {
+  bool ran = true;
+  std::string reason;
+};
+
 class GpuGraph {
  public:
   /// Compiles `g` with real memory requirements and creates everything. Typed passes are checked
@@ -114,7 +122,18 @@ class GpuGraph {
   /// first record().
   std::vector<std::string> carry_history_from(const GpuGraph& old);
 
+  /// Cached resources (ResourceProps::cached). Marks one stale, so that its writers and the
+  /// passes only they need run on the next frame recorded; `reason` is what the frame report says
+  /// (`scene changed`). False for a name that is not a live cached resource of the graph. Every
+  /// update policy honours it, `once` included.
+  bool invalidate_cached(const std::string& name, const std::string& reason);
+  /// The same for every cached resource.
+  void invalidate_all_cached(const std::string& reason);
+  /// Per scheduled pass of the frame last recorded: whether it ran, and why for conditional ones.
+  const std::vector<PassRun>& last_frame_runs() const;
+
   /// GPU milliseconds per scheduled pass of the frame last recorded (waits for it to complete).
+  /// A pass the frame skipped (a conditional pass with its cached resources fresh) reads 0.
   std::vector<double> pass_milliseconds();
   /// The same for `frame_index`, one of the last two frames recorded (each parity has its own
   /// queries, so reading last frame's times never waits on the frame in flight). Without `wait`,
@@ -141,6 +160,8 @@ class GpuGraph {
   void record_frame(VkCommandBuffer cmd, std::uint64_t frame_index);
   // The first frame's setup of the `@prev` copies: cleared, made ready, or carried over.
   void start_history(VkCommandBuffer cmd, int parity);
+  // The first frame's setup of cached resources: moved into the layout both plans start them in.
+  void start_cached(VkCommandBuffer cmd, int parity);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Context& ctx_;

@@ -339,16 +339,28 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   RecordingScope observing(observer);
   if (observer) observer->frame_begin(cmd, frame_index);
   if (frame.first) start_history(cmd, parity);
+  if (frame.first) start_cached(cmd, parity);
 
   im.last_recorded = frame_index;
   im.recorded = true;
   VkQueryPool queries = im.timing ? im.queries[parity].get() : VK_NULL_HANDLE;
   if (im.timing) vkCmdResetQueryPool(cmd, queries, 0, static_cast<std::uint32_t>(2 * plan_.order.size()));
+  // The barriers of the plan whose conditional passes this frame runs (all of them while a
+  // cached resource is stale); a skipped pass records only its timestamps, back to back.
+  const BarrierPlan& planned = im.cache.begin_frame(plan_, frame_index, im.runs);
+  const auto& skip = im.cache.skip();
+  im.skipped[parity] = skip;
   BarrierBatch batch(plan_, im.res, parity);
   for (std::size_t pos = 0; pos < plan_.order.size(); ++pos) {
     const int p = plan_.order[pos];
     const auto& rp = plan_.graph.passes[static_cast<std::size_t>(p)];
-    for (const auto& b : plan_.barriers.before_pass[pos]) batch.add(b);
+    if (!skip.empty() && skip[pos]) {
+      if (im.timing)
+        for (std::uint32_t q = 0; q < 2; ++q)
+          vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, static_cast<std::uint32_t>(2 * pos) + q);
+      continue;
+    }
+    for (const auto& b : planned.before_pass[pos]) batch.add(b);
     batch.flush(cmd);
     if (im.begin_label) {
       VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
@@ -371,8 +383,9 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
     }
     if (im.end_label) im.end_label(cmd);
   }
-  for (const auto& b : plan_.barriers.frame_end) batch.add(b);
+  for (const auto& b : planned.frame_end) batch.add(b);
   batch.flush(cmd);
+  im.cache.end_frame(frame_index);
   if (observer) observer->frame_end(cmd);
 }
 
@@ -392,8 +405,10 @@ std::optional<std::vector<double>> GpuGraph::try_pass_milliseconds(std::uint64_t
                                            VK_QUERY_RESULT_64_BIT | (wait ? VK_QUERY_RESULT_WAIT_BIT : 0));
   if (r == VK_NOT_READY) return std::nullopt;
   check(r, "vkGetQueryPoolResults");
+  const auto& skipped = im.skipped[frame_index & 1];
   for (std::size_t i = 0; i < ms.size(); ++i)
-    ms[i] = static_cast<double>(ticks[2 * i + 1] - ticks[2 * i]) * ctx_.timestamp_period_ns() * 1e-6;
+    if (skipped.empty() || !skipped[i])
+      ms[i] = static_cast<double>(ticks[2 * i + 1] - ticks[2 * i]) * ctx_.timestamp_period_ns() * 1e-6;
   return ms;
 }
 

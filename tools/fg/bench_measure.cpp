@@ -143,8 +143,11 @@ std::optional<Round> Session::run(const GraphDesc& g, Camera& cam, bool score, R
     }
     runner.run_frame(gpu, static_cast<std::uint64_t>(f));
     if (!model() && f >= o_.warmup) {
+      // A conditional pass counts on the frames it runs; a frame that skips it costs it nothing.
       const auto ms = gpu.pass_milliseconds();
-      for (std::size_t i = 0; i < ms.size() && i < per_pass.size(); ++i) per_pass[i].push_back(ms[i]);
+      const auto& runs = gpu.last_frame_runs();
+      for (std::size_t i = 0; i < ms.size() && i < per_pass.size(); ++i)
+        per_pass[i].push_back(i < runs.size() && !runs[i].ran ? 0.0 : ms[i]);
     }
     if (!score) continue;
     if (f >= frames - win) {

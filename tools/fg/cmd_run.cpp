@@ -386,8 +386,10 @@ void poll_edits(const RunArgs& args, reload::LiveGraph& live, int frame,
 }
 
 // Renders the frames (until Ctrl-C under --watch); each frame's per-pass GPU milliseconds.
-nlohmann::ordered_json render_frames(vk::Runner& runner, const RunArgs& args, DeviceGraph& dg, int& rendered) {
+nlohmann::ordered_json render_frames(vk::Runner& runner, const RunArgs& args, DeviceGraph& dg, int& rendered,
+                                     nlohmann::ordered_json& conditional) {
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+  conditional = nlohmann::ordered_json::array();
   static std::atomic<bool> stop{false};
   if (args.watch) {
     std::signal(SIGINT, [](int) { stop.store(true); });
@@ -402,9 +404,19 @@ nlohmann::ordered_json render_frames(vk::Runner& runner, const RunArgs& args, De
     runner.run_frame(gpu, static_cast<std::uint64_t>(f));
     ++rendered;
     const auto ms = gpu.pass_milliseconds();
+    const auto& runs = gpu.last_frame_runs();
     nlohmann::ordered_json per;
-    for (std::size_t i = 0; i < ms.size(); ++i)
-      per[plan.graph.passes[static_cast<std::size_t>(plan.order[i])].name] = ms[i];
+    // A conditional pass's time is reported on the frames it runs; on the others `cached` says
+    // it was skipped, and why, as it says why on the frames it runs.
+    nlohmann::ordered_json cached = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const auto& name = plan.graph.passes[static_cast<std::size_t>(plan.order[i])].name;
+      const bool ran = i >= runs.size() || runs[i].ran;
+      if (ran) per[name] = ms[i];
+      if (i < runs.size() && !runs[i].reason.empty())
+        cached.push_back({{"pass", name}, {"ran", ran}, {"reason", runs[i].reason}});
+    }
+    if (!cached.empty()) conditional.push_back({{"frame", f}, {"passes", cached}});
     frames.push_back(per);
     if (!args.watch && args.frames >= 8 && ((f + 1) % std::max(1, args.frames / 8) == 0 || f + 1 == args.frames))
       std::cerr << "\rframe " << (f + 1) << "/" << args.frames << std::flush;
@@ -527,7 +539,8 @@ int render_and_write(const RunArgs& args, const Registry& reg, RunGraph& rg, sce
   for (const auto& sp : dg.get().skipped()) spdlog::info("skipped pass '{}': {}", sp.pass, sp.reason);
   vk::Runner runner(ctx);
   int rendered = 0;
-  nlohmann::ordered_json frames = render_frames(runner, args, dg, rendered);
+  nlohmann::ordered_json conditional;
+  nlohmann::ordered_json frames = render_frames(runner, args, dg, rendered, conditional);
   if (dg.live) rg.graph = dg.live->desc();
   vk::GpuGraph& gpu = dg.get();
   const auto last = static_cast<std::uint64_t>(rendered - 1);
@@ -546,7 +559,9 @@ int render_and_write(const RunArgs& args, const Registry& reg, RunGraph& rg, sce
     ok = write_reference(ctx, lib, rg, rt, gpu, last, stage, written, ref_report, diags) && ok;
   std::vector<std::string> images;
   for (const auto& w : written) images.push_back(stage.final_path(w));
-  const auto report = run_report(args, ctx, rt, dg, rendered, std::move(frames), images, ref_report);
+  auto report = run_report(args, ctx, rt, dg, rendered, std::move(frames), images, ref_report);
+  // Per frame, the conditional passes (those writing cached resources): ran or skipped, and why.
+  if (!conditional.empty()) report["conditional"] = std::move(conditional);
   const std::string staged_report = stage.dir() + "/report.json";
   ok = ok &&
        io::write_text_file(staged_report, report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "framegraph/vk/detail/cache_tracker.hpp"
 #include "framegraph/vk/detail/graph_resources.hpp"
 #include "framegraph/vk/gpu_graph.hpp"
 
@@ -37,6 +38,9 @@ struct GpuGraph::Impl {
     std::uint32_t mips = 1, layers = 1;
   };
   std::vector<Carry> carries;
+  detail::CacheTracker cache;  // which cached resources are stale, and the frame's barrier plan
+  std::vector<PassRun> runs;   // per schedule position, the frame last recorded
+  std::vector<unsigned char> skipped[2];  // per frame parity: the positions that frame skipped
 };
 
 }  // namespace fg::vk
