@@ -4,6 +4,7 @@ add_library(fg_core
   core/arena.cpp
   core/barriers.cpp
   core/builder.cpp
+  core/conditional.cpp
   core/cull.cpp
   core/diagnostics.cpp
   core/expect.cpp
@@ -73,8 +74,10 @@ add_library(fg_vk
   vk/cost.cpp
   vk/cost_capture.cpp
   vk/gpu_graph.cpp
+  vk/gpu_graph_cached.cpp
   vk/gpu_graph_record.cpp
   vk/callback_pass.cpp
+  vk/detail/cache_tracker.cpp
   vk/detail/graph_resources.cpp
   vk/null_device.cpp
   vk/observer.cpp
