@@ -86,7 +86,8 @@ void GraphResources::allocate_heaps(const MemoryPlan& mem) {
   heap_memory_.assign(mem.heaps.size(), {VK_NULL_HANDLE, VK_NULL_HANDLE});
   for (const auto& h : mem.heaps) {
     auto& slot = heap_memory_[static_cast<std::size_t>(h.index)];
-    if (h.role == HeapRole::general) {
+    if (h.role == HeapRole::general || h.role == HeapRole::cached) {
+      // A cached heap is one allocation both parities see: its resource is one image, kept.
       slot[0] = slot[1] = allocate(h.bytes);
     } else if (h.role == HeapRole::history_prev_slot) {
       const auto& partner = mem.heaps[static_cast<std::size_t>(h.partner)];

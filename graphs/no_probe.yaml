@@ -1,5 +1,6 @@
-# The default pipeline with a reflection probe: SSR falls back to a cube map of the lit scene,
-# captured from the scene's probe and GGX-prefiltered, where its rays miss (passes/probe/README.md).
+# The whole post-processing pipeline: G-buffer, lighting, Hi-Z, SSR, reflection reprojection,
+# composite, TAA, depth of field and tonemapping. `fg plan graphs/default.yaml` shows its schedule,
+# memory plan and barriers.
 framegraph: 1
 size: [1920, 1080]
 
@@ -16,10 +17,6 @@ resources:
   taa_out:    { format: rgba16f, history: true, first_frame: invalid }
   dof_out:    { format: rgba16f }
   ldr:        { format: rgba8 }
-  probe_raw:  { format: rgba16f, extent: [128, 128], cube: true }
-  probe:      { format: rgba16f, extent: [128, 128], cube: true, mips: 6 }
-  brdf_lut:   { format: rgba16f, extent: [32, 32] }
-  reflection_blend: { format: rgba16f }
 
 passes:
   - name: gbuffer
@@ -54,30 +51,10 @@ passes:
       history: reflection@prev
     outputs: { reflection: reflection }
 
-  - name: probe
-    type: probe.capture
-    outputs: { cube: probe_raw }
-
-  - name: probe_filter
-    type: probe.prefilter
-    inputs: { cube: probe_raw }
-    outputs: { prefiltered: probe }
-
-  - name: brdf_lut
-    type: probe.brdf_lut
-    outputs: { lut: brdf_lut }
-
   - name: composite
     type: composite
-    inputs:
-      color: hdr
-      reflection: reflection
-      normal: normal
-      albedo: albedo
-      probe: probe
-      brdf_lut: brdf_lut
-      depth: depth
-    outputs: { color: lit, reflection: reflection_blend }
+    inputs: { color: hdr, reflection: reflection, normal: normal, albedo: albedo }
+    outputs: { color: lit }
 
   - name: taa
     type: taa
