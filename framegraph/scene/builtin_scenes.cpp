@@ -213,19 +213,15 @@ bool add_mirror_floor(Scene& scene, Diagnostics& diags) {
   scene.bounds = compute_bounds(scene);
   Probe probe;
   probe.name = "mirror_floor";
+  // An open scene: what the floor reflects around the model is the sky. The box is the floor's,
+  // open above as far as the floor reaches (a lid at the model's top would project the sky onto
+  // the horizon), and the probe hangs above the model, half its height over its top, where every
+  // upward direction sees the sky; what the floor reflects of the model itself is SSR's. (A probe
+  // beside the model sees it behind every ray that passes over it: 19 dB over the 2CylinderEngine's
+  // whole floor, against 29.7 dB from above.)
   probe.box = scene.bounds;
-  // Where the line from the model's centre to the eye leaves the model's box (the slab exit).
-  glm::vec3 out = c;
-  const glm::vec3 dir = scene.camera_home.eye - c;
-  if (glm::length(dir) > 1e-6f) {
-    const glm::vec3 u = glm::normalize(dir);
-    float t = 1e30f;
-    for (int a = 0; a < 3; ++a)
-      if (std::abs(u[a]) > 1e-6f) t = std::min(t, half[a] / std::abs(u[a]));
-    out = c + u * (t + 0.1f * glm::length(half));
-  }
-  const glm::vec3 margin = 0.01f * scene.bounds.size();
-  probe.position = glm::clamp(out, scene.bounds.min + margin, scene.bounds.max - margin);
+  probe.box.max.y = std::max(probe.box.max.y, model.min.y + reach);
+  probe.position = glm::vec3(c.x, model.max.y + half.y, c.z);
   scene.probes = {probe};
   return true;
 }

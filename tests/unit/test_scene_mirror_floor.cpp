@@ -75,18 +75,20 @@ TEST(SceneMirrorFloor, TheOptionStandsTheModelOnAMirrorWithAProbeBoxedByBoth) {
   expect_near(s.bounds.max, {23.0f, 2.0f, 24.0f});
   EXPECT_EQ(s.camera_home.eye, home.eye);
   EXPECT_EQ(s.camera_home.target, home.target);
-  // One probe, boxed by the floor and the model, outside the model and in sight of the eye.
+  // One probe, boxed by the floor and open above as high as the floor reaches (24 m over it),
+  // hanging above the model half its height over its top, where it sees the sky straight up and,
+  // straight down between the two boxes, the floor.
   ASSERT_EQ(s.probes.size(), 1u);
   const Probe& p = s.probes[0];
   expect_near(p.box.min, s.bounds.min);
-  expect_near(p.box.max, s.bounds.max);
+  expect_near(p.box.max, {23.0f, 22.0f, 24.0f});
+  expect_near(p.position, {-1.0f, 4.0f, 0.0f});
   EXPECT_TRUE(inside(p.position, p.box));
   EXPECT_FALSE(inside(p.position, model));
   const SceneGeometry geometry(s, 0.0);
-  const glm::vec3 to_eye = s.camera_home.eye - p.position;
-  EXPECT_FALSE(geometry.raycast(p.position, glm::normalize(to_eye), 0.0f, glm::length(to_eye)).has_value());
+  EXPECT_FALSE(geometry.raycast(p.position, {0.0f, 1.0f, 0.0f}, 0.0f, 100.0f).has_value()) << "the sky above";
   const auto down = geometry.raycast(p.position, {0.0f, -1.0f, 0.0f}, 0.0f, 100.0f);
-  ASSERT_TRUE(down.has_value()) << "the floor is under the probe";
+  ASSERT_TRUE(down.has_value()) << "the floor under the probe";
   EXPECT_NEAR(down->point.y, -2.0f, 1e-4f);
 }
 
