@@ -1,5 +1,7 @@
-# The default pipeline with a reflection probe: SSR falls back to a cube map of the lit scene,
-# captured from the scene's probe and GGX-prefiltered, where its rays miss (passes/probe/README.md).
+# The whole post-processing pipeline: G-buffer, lighting, Hi-Z, SSR, reflection reprojection, a
+# reflection probe that SSR falls back to where its rays miss (passes/probe/README.md), composite,
+# TAA, depth of field and tonemapping. `fg plan graphs/default.yaml` shows its schedule, memory plan
+# and barriers; graphs/no_probe.yaml is the same without the probe.
 framegraph: 1
 size: [1920, 1080]
 
@@ -16,9 +18,12 @@ resources:
   taa_out:    { format: rgba16f, history: true, first_frame: invalid }
   dof_out:    { format: rgba16f }
   ldr:        { format: rgba8 }
+  # The probe and its lookup table are kept across frames and rewritten only when stale: the
+  # probe on the first frame and when the scene changes, the table once. The raw capture is a
+  # transient that lives only on those frames.
   probe_raw:  { format: rgba16f, extent: [128, 128], cube: true }
-  probe:      { format: rgba16f, extent: [128, 128], cube: true, mips: 6 }
-  brdf_lut:   { format: rgba16f, extent: [32, 32] }
+  probe:      { format: rgba16f, extent: [128, 128], cube: true, mips: 6, cached: true }
+  brdf_lut:   { format: rgba16f, extent: [32, 32], cached: true, update: once }
   reflection_blend: { format: rgba16f }
 
 passes:

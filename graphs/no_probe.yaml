@@ -1,6 +1,6 @@
-# The whole post-processing pipeline: G-buffer, lighting, Hi-Z, SSR, reflection reprojection,
-# composite, TAA, depth of field and tonemapping. `fg plan graphs/default.yaml` shows its schedule,
-# memory plan and barriers.
+# The default pipeline without its reflection probe: where SSR's rays miss, the floor reflects
+# nothing. What graphs/default.yaml was before the probe joined it; the figures other READMEs quote
+# for `graphs/no_probe.yaml` were measured on it.
 framegraph: 1
 size: [1920, 1080]
 

@@ -746,7 +746,7 @@ TEST_F(CliExpect, TheDefaultGraphsExpectationsHoldAndABrokenOneIsNamedWithItsLin
   const std::string rules = std::string(FG_SOURCE_DIR) + "/tools/examples/plan_expectations/default.expect.yaml";
   const auto ok = fg("plan " + graph + " --size 1280x720 --expect " + quoted(rules));
   EXPECT_EQ(ok.code, 0) << ok.err;
-  EXPECT_THAT(ok.out, HasSubstr("10 of 10 expectation(s)"));
+  EXPECT_THAT(ok.out, HasSubstr("14 of 14 expectation(s)"));
   EXPECT_TRUE(ok.err.empty()) << ok.err;
 
   const std::string bad = write("bad.yaml", "expect:\n  - runs_before: [gbuffer, lighting]\n  - culled: taa\n"

@@ -9,16 +9,16 @@
 namespace fg {
 namespace {
 
-GraphDesc default_graph(const Registry& reg) {
+GraphDesc graph_file(const Registry& reg, const std::string& name) {
   Diagnostics d;
-  auto g = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/default.yaml", reg, d);
+  auto g = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/" + name, reg, d);
   EXPECT_TRUE(g.has_value()) << d.format();
   return g ? *g : GraphDesc{};
 }
 
 TEST(Roles, TheDefaultGraphsPassesAreFoundByRole) {
   const Registry reg = passes::builtin_registry();
-  const GraphDesc g = default_graph(reg);
+  const GraphDesc g = graph_file(reg, "default.yaml");
   const GraphRoles r = graph_roles(g, reg);
   EXPECT_EQ(r.scene_color, "hdr");
   EXPECT_EQ(r.scene_depth, "depth");
@@ -28,7 +28,7 @@ TEST(Roles, TheDefaultGraphsPassesAreFoundByRole) {
   EXPECT_TRUE(r.temporal);
   ASSERT_NE(r.reflection_pass, nullptr);
   EXPECT_EQ(r.reflection_pass->name, "composite");
-  EXPECT_EQ(r.reflection, "reflection");
+  EXPECT_EQ(r.reflection, "reflection_blend") << "the probe's blend, which composite writes";
   EXPECT_EQ(r.reflection_normal, "normal");
   ASSERT_TRUE(r.fade_end);
   EXPECT_DOUBLE_EQ(*r.fade_end, 0.6) << "roughness_fade's default end, as the loader fills it in";
@@ -47,14 +47,12 @@ TEST(Roles, TheDefaultGraphsPassesAreFoundByRole) {
 // input.
 TEST(Roles, TheReflectionScoredIsTheBlendWhenTheCompositeWritesIt) {
   const Registry reg = passes::builtin_registry();
-  Diagnostics d;
-  auto g = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/probe.yaml", reg, d);
-  ASSERT_TRUE(g.has_value()) << d.format();
-  const GraphRoles r = graph_roles(*g, reg);
+  const GraphRoles r = graph_roles(graph_file(reg, "default.yaml"), reg);
   ASSERT_NE(r.reflection_pass, nullptr);
   EXPECT_EQ(r.reflection_pass->name, "composite");
   EXPECT_EQ(r.reflection, "reflection_blend");
-  EXPECT_EQ(graph_roles(default_graph(reg), reg).reflection, "reflection") << "no blend written: the input";
+  EXPECT_EQ(graph_roles(graph_file(reg, "no_probe.yaml"), reg).reflection, "reflection")
+      << "no blend written: the input";
 }
 
 // A type plays a role by declaring it, whatever it is called: a renamed copy of scene.lighting
@@ -65,7 +63,7 @@ TEST(Roles, ARoleFollowsTheDeclarationNotTheName) {
   lit.name = "studio.lights";
   lit.family = "studio";
   ASSERT_TRUE(reg.add(lit));
-  GraphDesc g = default_graph(reg);
+  GraphDesc g = graph_file(reg, "default.yaml");
   for (auto& p : g.passes)
     if (p.name == "lighting") p.type = Symbol("studio.lights");
   EXPECT_EQ(graph_roles(g, reg).scene_color, "hdr");
@@ -82,20 +80,22 @@ TEST(Roles, ARoleFollowsTheDeclarationNotTheName) {
 // the scored resource.
 TEST(Roles, EstimatorsAreTakenOutAndTheirReadersRewired) {
   const Registry reg = passes::builtin_registry();
-  GraphDesc g = default_graph(reg);
+  GraphDesc g = graph_file(reg, "default.yaml");
   std::string output = "ldr";
   Diagnostics d;
   ASSERT_TRUE(take_out_estimators(g, reg, output, d)) << d.format();
   std::vector<std::string> left;
   for (const auto& p : g.passes) left.push_back(p.name);
-  EXPECT_EQ(left, (std::vector<std::string>{"gbuffer", "lighting", "hiz", "ssr", "reflections", "tonemap"}));
+  // The probe chain stays: nothing reads it any more, and compile culls it.
+  EXPECT_EQ(left, (std::vector<std::string>{"gbuffer", "lighting", "hiz", "ssr", "reflections", "probe",
+                                            "probe_filter", "brdf_lut", "tonemap"}));
   EXPECT_EQ(output, "ldr");
   for (const auto& p : g.passes)
     if (p.name == "tonemap") {
       EXPECT_EQ(read_slot(p, "color")->resource, "hdr") << "taa, dof and composite forwarded";
     }
   std::string scored = "dof_out";
-  GraphDesc again = default_graph(reg);
+  GraphDesc again = graph_file(reg, "default.yaml");
   ASSERT_TRUE(take_out_estimators(again, reg, scored, d));
   EXPECT_EQ(scored, "hdr");
 }

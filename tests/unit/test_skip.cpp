@@ -34,7 +34,9 @@ TEST(Skip, ARoughSceneDropsSsrAndEverythingOnlyItNeeded) {
   const Registry reg = passes::builtin_registry();
   const GraphDesc g = default_graph(reg);
   const auto r = skip_unneeded_passes(g, reg, SceneFacts{0.7});
-  EXPECT_EQ(names(r.skipped), (std::vector<std::string>{"ssr", "reflections", "composite"}));
+  // The probe chain, which only composite reads, goes with SSR: nothing is smooth enough to show it.
+  EXPECT_EQ(names(r.skipped),
+            (std::vector<std::string>{"ssr", "reflections", "probe", "probe_filter", "brdf_lut", "composite"}));
   EXPECT_NE(r.skipped[0].reason.find("smoother than max_roughness 0.6"), std::string::npos) << r.skipped[0].reason;
   EXPECT_NE(r.skipped[1].reason.find("input 'hit' comes from skipped pass 'ssr'"), std::string::npos)
       << r.skipped[1].reason;
@@ -42,7 +44,8 @@ TEST(Skip, ARoughSceneDropsSsrAndEverythingOnlyItNeeded) {
   const PassDesc* taa = find_pass(r.graph, "taa");
   ASSERT_NE(taa, nullptr);
   EXPECT_EQ(taa->reads.front().resource, "hdr");
-  for (const char* gone : {"ssr_hit", "reflection", "lit"}) EXPECT_EQ(r.graph.find_resource(gone), nullptr) << gone;
+  for (const char* gone : {"ssr_hit", "reflection", "lit", "probe_raw", "probe", "brdf_lut", "reflection_blend"})
+    EXPECT_EQ(r.graph.find_resource(gone), nullptr) << gone;
   // Compiled: Hi-Z feeds nothing and is culled; the reflection history is no longer kept.
   Diagnostics d;
   const auto plan = compile(r.graph, {}, d);

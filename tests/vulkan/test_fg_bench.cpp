@@ -169,15 +169,39 @@ TEST(FgBench, TheGroundTruthScoresPerfectlyAndTaaBeatsTheAliasedFrameAtRest) {
   EXPECT_GT(psnr_taa, psnr_aliased + 3.0) << psnr_taa << " against " << psnr_aliased;
 }
 
-// The default graph: the lens reference (it has depth of field) for the output, scored away from
-// the reflections the reference lacks, and the mirror for the reflection term, split into
-// coverage and accuracy where the reflection is confident. The sweep's 64 is the graph's own
-// value: that combination and the graph as written are one row, measured once.
+// The default graph with its probe: the mirror scores composite's blend of SSR and the probe,
+// which covers the whole floor, and raises both scores well above the same graph without it
+// (at 96x54: 26.6 against 19.3 dB over the present mask, 25.7 against 10.8 dB over the floor).
+TEST(FgBench, TheDefaultGraphsProbeFillsTheFloorWhereSsrMisses) {
+  const std::string with = fresh_dir("fg_bench_probe"), without = fresh_dir("fg_bench_no_probe");
+  const std::string common = " --size 96x54 --frames 6 --camera static --reference mirror --time model --out ";
+  std::string log;
+  ASSERT_EQ(sh(kFg + " bench " + kGraphs + "default.yaml" + common + with, &log), 0) << log;
+  ASSERT_EQ(sh(kFg + " bench " + kGraphs + "no_probe.yaml" + common + without, &log), 0) << log;
+  const auto a = results(with), b = results(without);
+  const auto* p = score(a["results"][0], "mirror");
+  const auto* n = score(b["results"][0], "mirror");
+  ASSERT_TRUE(p && n);
+  EXPECT_EQ((*p)["resource"], "reflection_blend");
+  EXPECT_EQ((*n)["resource"], "reflection");
+  EXPECT_DOUBLE_EQ((*p)["coverage"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ((*p)["whole_floor_coverage"].get<double>(), 1.0);
+  EXPECT_LT((*n)["whole_floor_coverage"].get<double>(), 0.6);
+  EXPECT_GT((*p)["psnr_db"].get<double>(), (*n)["psnr_db"].get<double>() + 4.0) << *p << " against " << *n;
+  EXPECT_GT((*p)["whole_floor_psnr_db"].get<double>(), (*n)["whole_floor_psnr_db"].get<double>() + 10.0)
+      << *p << " against " << *n;
+  EXPECT_LT((*p)["whole_floor_flip"].get<double>(), (*n)["whole_floor_flip"].get<double>() / 2.0);
+}
+
+// The default graph without its probe: the lens reference (it has depth of field) for the output,
+// scored away from the reflections the reference lacks, and the mirror for the reflection term,
+// split into coverage and accuracy where the reflection is confident. The sweep's 64 is the
+// graph's own value: that combination and the graph as written are one row, measured once.
 TEST(FgBench, AutoPicksLensAndMirrorForTheDefaultGraph) {
   const std::string out = fresh_dir("fg_bench_default");
   std::string log;
   ASSERT_EQ(sh(kFg + " bench " + kGraphs +
-                   "default.yaml --sweep ssr.max_steps=8,64 --size 96x54 --frames 6 --camera static "
+                   "no_probe.yaml --sweep ssr.max_steps=8,64 --size 96x54 --frames 6 --camera static "
                    "--validate --time model --out " +
                    out,
                &log),

@@ -447,16 +447,17 @@ TEST(VkSsr, ARoughRoomSkipsSsrAndRendersTheSameImage) {
   ASSERT_TRUE(skipped && forced && skipped->ok() && forced->ok());
   std::vector<std::string> names;
   for (const auto& sp : skipped->skipped()) names.push_back(sp.pass);
-  EXPECT_EQ(names, (std::vector<std::string>{"ssr", "reflections", "composite"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"ssr", "reflections", "probe", "probe_filter", "brdf_lut", "composite"}));
   const auto& plan = skipped->plan();
-  for (const char* pass : {"hiz", "ssr", "reflections", "composite"})
+  for (const char* pass : {"hiz", "ssr", "reflections", "probe", "probe_filter", "brdf_lut", "composite"})
     EXPECT_TRUE(plan.is_culled(pass) || plan.graph.passes.end() == std::find_if(plan.graph.passes.begin(),
                                                                                   plan.graph.passes.end(),
                                                                                   [&](const ResolvedPass& p) {
                                                                                     return p.name == pass;
                                                                                   }))
         << pass << " should not run";
-  for (const char* res : {"hiz", "reflection", "reflection@prev", "ssr_hit"}) {
+  for (const char* res : {"hiz", "reflection", "reflection@prev", "ssr_hit", "probe", "brdf_lut"}) {
     const Placement* pl = plan.placement(res);
     EXPECT_TRUE(pl == nullptr || pl->size == 0) << res << " should take no memory";
   }

@@ -15,3 +15,10 @@ expect:
   # The G-buffer normal is only sampled after lighting: no barrier between its readers.
   - no_barrier_between: [ssr, composite, normal]
   - memory_at_most: 80 MiB
+  # The probe, its filter and the lookup table run only on frames where what they write is stale
+  # (the first, an invalidation); the probe and the table sit in memory of their own, and frames
+  # that do not rewrite them have no barrier on them.
+  - conditional: [probe, probe_filter, brdf_lut]
+  - every_frame: [ssr, reflections, composite]
+  - cached_untouched_when_fresh: probe
+  - cached_untouched_when_fresh: brdf_lut
