@@ -156,7 +156,7 @@ Rebuilds time_rebuilds(fg::vk::Context& ctx, const fg::GraphDesc& graph, const f
 }
 
 // Per-pass wall time: frames of growing prefixes of the schedule (passes up to i kept as side
-// effects, everything after culled), each minus the one before. Timestamps are reported too, but
+// effects, everything after culled; conditional passes as they are), each minus the one before. Timestamps are reported too, but
 // lavapipe runs work behind them, so on it the prefix differences are the numbers to trust.
 std::vector<double> prefix_wall_ms(fg::vk::Context& ctx, const fg::GraphDesc& graph, const fg::vk::PassLibrary& lib,
                                    fg::scene::Runtime& rt, const fg::CompiledGraph& plan, fg::Extent2D extent,
@@ -166,7 +166,12 @@ std::vector<double> prefix_wall_ms(fg::vk::Context& ctx, const fg::GraphDesc& gr
     fg::GraphDesc g = graph;
     g.outputs.clear();
     g.output_locs.clear();
-    for (std::size_t j = 0; j <= i; ++j) g.passes[static_cast<std::size_t>(plan.order[j])].side_effect = true;
+    // A conditional pass (a cached resource's writer) stays conditional: kept alive by its readers
+    // in the prefix, it runs on the first frame only, in the warm-up, and costs the timed frames
+    // nothing, as in the whole graph. Made a side effect, it would have to run every frame.
+    for (std::size_t j = 0; j <= i; ++j)
+      if (!plan.conditional.conditional(plan.order[j]))
+        g.passes[static_cast<std::size_t>(plan.order[j])].side_effect = true;
     fg::vk::GpuGraphOptions o;
     o.compile.output_size = extent;
     o.runtime = &rt;
