@@ -350,8 +350,8 @@ CachedBoundary cached_boundary(std::span<const Use> full, const std::vector<unsi
 struct Boundaries {
   const ValidatedGraph& g;
   const Lifetimes& life;
-  // The end-of-frame state of each history resource's current copy, kept in index order: what
-  // its previous copy starts the next frame from.
+  // The end-of-frame state of each history copy that has an older one, kept in index order: what
+  // the copy one frame older starts the next frame from.
   std::vector<std::pair<std::size_t, SimState>> carried;
   // Per physical resource; filled for cached ones only (graphs with conditional passes).
   std::vector<CachedBoundary> cached;
@@ -364,9 +364,9 @@ struct Boundaries {
     s.layout = is_image(pi) ? Layout::undefined : Layout::none;
     return s;
   }
+  // A history copy starts as the copy one frame younger ended, the one just before it (Lifetimes).
   SimState carried_into_prev(std::size_t prev) const {
-    const auto& phys = life.phys;
-    const auto cur = static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(phys[prev].logical)]);
+    const auto cur = prev - 1;
     const auto it =
         std::lower_bound(carried.begin(), carried.end(), cur,
                          [](const std::pair<std::size_t, SimState>& c, std::size_t i) { return c.first < i; });
@@ -476,15 +476,35 @@ std::vector<Pending> simulate_frame_ends(Boundaries& bounds, const UseLists& use
   const auto store_end = [&](std::size_t i, const SimState& end) {
     final_pending[i] = {end.dep_stages | end.read_stages, end.dep_access};
   };
-  // Current copies first: a previous copy starts each frame as its current copy ended the last.
+  // Current copies first, then older copies by age: a copy starts each frame as the one a frame
+  // younger ended the last.
+  const auto has_older = [&](std::size_t i) { return i + 1 < n && phys[i + 1].role == Role::history_prev; };
+  int deepest = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (phys[i].role == Role::history_prev) continue;
+    if (phys[i].role == Role::history_prev) {
+      deepest = std::max(deepest, static_cast<int>(phys[i].age));
+      continue;
+    }
     const SimState end = simulate_frame(i);
     store_end(i, end);
-    if (bounds.life.prev_of[static_cast<std::size_t>(phys[i].logical)] >= 0) bounds.carried.emplace_back(i, end);
+    if (has_older(i)) bounds.carried.emplace_back(i, end);
   }
-  for (std::size_t i = 0; i < n; ++i)
-    if (phys[i].role == Role::history_prev) store_end(i, simulate_frame(i));
+  // Each age's end states join `carried` after the age is done: the lookups meanwhile search it.
+  std::vector<std::pair<std::size_t, SimState>> aged;
+  for (int age = 1; age <= deepest; ++age) {
+    aged.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (phys[i].role != Role::history_prev || phys[i].age != age) continue;
+      const SimState end = simulate_frame(i);
+      store_end(i, end);
+      if (has_older(i)) aged.emplace_back(i, end);
+    }
+    if (aged.empty()) continue;
+    const auto sorted = static_cast<std::ptrdiff_t>(bounds.carried.size());
+    bounds.carried.insert(bounds.carried.end(), aged.begin(), aged.end());
+    const auto by_index = [](const auto& a, const auto& b) { return a.first < b.first; };
+    std::inplace_merge(bounds.carried.begin(), bounds.carried.begin() + sorted, bounds.carried.end(), by_index);
+  }
   return final_pending;
 }
 
@@ -696,12 +716,12 @@ Skipping prepare_skipping(Boundaries& bounds, const ValidatedGraph& g, const std
     }
     if (phys[i].role == Role::cached) bounds.cached[i] = cached_boundary(all, conditional, bounds.is_image(i));
   }
-  // A previous copy starts as its current copy ended: what that left pending may still be.
+  // A history copy starts as the copy a frame younger (just before it) ended: what that left
+  // pending may still be. In index order, so an older copy takes what the younger ones took.
   for (std::size_t i = 0; i < n; ++i) {
     if (phys[i].role != Role::history_prev) continue;
-    const auto cur = static_cast<std::size_t>(bounds.life.current_of[static_cast<std::size_t>(phys[i].logical)]);
-    sk.any_plan[i].stages |= sk.any_plan[cur].stages;
-    sk.any_plan[i].access |= sk.any_plan[cur].access;
+    sk.any_plan[i].stages |= sk.any_plan[i - 1].stages;
+    sk.any_plan[i].access |= sk.any_plan[i - 1].access;
   }
   return sk;
 }

@@ -1,8 +1,29 @@
 #include "framegraph/core/builder.hpp"
 
+#include <algorithm>
 #include <memory>
+#include <string>
 
 namespace fg {
+
+HistoryRef split_history_ref(std::string_view ref) {
+  constexpr std::string_view kPrev = "@prev";
+  const std::size_t at = ref.rfind(kPrev);
+  if (at == std::string_view::npos || at == 0) return {ref, 0};
+  const std::string_view digits = ref.substr(at + kPrev.size());
+  if (digits.empty()) return {ref.substr(0, at), 1};
+  std::uint32_t k = 0;
+  for (char ch : digits) {
+    if (ch < '0' || ch > '9') return {ref, 0};
+    k = std::min<std::uint32_t>(k * 10 + static_cast<std::uint32_t>(ch - '0'), 255);
+  }
+  return k == 0 || digits.front() == '0' ? HistoryRef{ref, 0} : HistoryRef{ref.substr(0, at), k};
+}
+
+std::string history_suffix(std::uint32_t frames) {
+  if (frames == 0) return {};
+  return frames == 1 ? "@prev" : "@prev" + std::to_string(frames);
+}
 
 const ResourceDesc* GraphDesc::find_resource(const std::string& name) const {
   for (const auto& r : resources)
@@ -92,7 +113,7 @@ namespace {
 // Passes usually read a few resources and write one: room for `room` at the first access, not a
 // reallocation at each of the first ones. Made in place: no temporary to move in and destroy.
 PassAccess* add_access(AccessList& list, ArenaAllocator<PassAccess>& arena, std::size_t room,
-                       const std::string& resource, Access a, bool prev, const std::string& slot) {
+                       const std::string& resource, Access a, std::uint8_t prev, const std::string& slot) {
   if (list.capacity() == 0) {
     // Into the builder's arena, unless the list is on one already (a recycled list).
     if (!list.get_allocator().arena()) {
@@ -116,7 +137,8 @@ PassAccess* add_access(AccessList& list, ArenaAllocator<PassAccess>& arena, std:
 // An access by handle: the resource's name as declared, and its index as the hint.
 // `declared`: the resources declared so far (a recycling builder's list holds recycled ones after them).
 PassAccess* add_access(AccessList& list, ArenaAllocator<PassAccess>& arena, std::size_t room, const GraphDesc& g,
-                       std::size_t declared, ResourceHandle resource, Access a, bool prev, const std::string& slot) {
+                       std::size_t declared, ResourceHandle resource, Access a, std::uint8_t prev,
+                       const std::string& slot) {
   PassAccess* x = add_access(list, arena, room, std::string(), a, prev, slot);
   if (resource.index >= 0 && static_cast<std::size_t>(resource.index) < declared) {
     x->resource = g.resources[static_cast<std::size_t>(resource.index)].name;
@@ -129,27 +151,34 @@ PassAccess* add_access(AccessList& list, ArenaAllocator<PassAccess>& arena, std:
 }  // namespace
 
 PassBuilder& PassBuilder::read(const std::string& resource, Access a, const std::string& slot) {
-  last_ = add_access(p().reads, *arena_, 2, resource, a, false, slot);
+  last_ = add_access(p().reads, *arena_, 2, resource, a, 0, slot);
   return *this;
 }
 PassBuilder& PassBuilder::read(ResourceHandle resource, Access a, const std::string& slot) {
-  last_ = add_access(p().reads, *arena_, 2, *g_, *resources_, resource, a, false, slot);
+  last_ = add_access(p().reads, *arena_, 2, *g_, *resources_, resource, a, 0, slot);
   return *this;
 }
 PassBuilder& PassBuilder::read_prev(ResourceHandle resource, Access a, const std::string& slot) {
-  last_ = add_access(p().reads, *arena_, 2, *g_, *resources_, resource, a, true, slot);
+  last_ = add_access(p().reads, *arena_, 2, *g_, *resources_, resource, a, 1, slot);
   return *this;
 }
 PassBuilder& PassBuilder::write(ResourceHandle resource, Access a, const std::string& slot) {
-  last_ = add_access(p().writes, *arena_, 1, *g_, *resources_, resource, a, false, slot);
+  last_ = add_access(p().writes, *arena_, 1, *g_, *resources_, resource, a, 0, slot);
   return *this;
 }
 PassBuilder& PassBuilder::read_prev(const std::string& resource, Access a, const std::string& slot) {
-  last_ = add_access(p().reads, *arena_, 2, resource, a, true, slot);
+  last_ = add_access(p().reads, *arena_, 2, resource, a, 1, slot);
+  return *this;
+}
+PassBuilder& PassBuilder::read_prev(const std::string& resource, std::uint32_t frames, Access a,
+                                    const std::string& slot) {
+  // Past 255: 255, which validation refuses as it refuses anything past kMaxHistoryDepth.
+  last_ = add_access(p().reads, *arena_, 2, resource, a,
+                     static_cast<std::uint8_t>(std::min<std::uint32_t>(frames, 255)), slot);
   return *this;
 }
 PassBuilder& PassBuilder::write(const std::string& resource, Access a, const std::string& slot) {
-  last_ = add_access(p().writes, *arena_, 1, resource, a, false, slot);
+  last_ = add_access(p().writes, *arena_, 1, resource, a, 0, slot);
   return *this;
 }
 PassBuilder& PassBuilder::queue(Queue q) {

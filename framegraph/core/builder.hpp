@@ -63,6 +63,10 @@ class PassBuilder {
   PassBuilder& read(const std::string& resource, Access a = Access::sampled, const std::string& slot = {});
   /// Reads last frame's contents of a history resource (`resource@prev`).
   PassBuilder& read_prev(const std::string& resource, Access a = Access::sampled, const std::string& slot = {});
+  /// Reads the contents of `frames` frames ago (`resource@prevK`, K = frames; 1 is `@prev`).
+  /// 0 reads this frame's contents, as read() does; validation refuses more than kMaxHistoryDepth.
+  PassBuilder& read_prev(const std::string& resource, std::uint32_t frames, Access a = Access::sampled,
+                         const std::string& slot = {});
   /// Writes `resource`, making a new version of it.
   PassBuilder& write(const std::string& resource, Access a = Access::storage_write, const std::string& slot = {});
   /// The same by handle, from this builder's texture() or buffer(): the access names the resource

@@ -27,11 +27,12 @@ struct ResolvedResource : ResourceProps {
 };
 
 /// An access with its resource and version resolved. Version k is the contents written by
-/// writers[resource][k]; -1 is the imported (entry) contents. `@prev` reads have no version.
+/// writers[resource][k]; -1 is the imported (entry) contents. `@prev` reads have no version;
+/// `prev` is how many frames back they read (PassAccess::prev).
 struct ResolvedAccess {
   int resource = -1;
   Access access = Access::sampled;
-  bool prev = false;
+  std::uint8_t prev = 0;
   int version = -1;
   Symbol slot;  ///< as declared
 };
@@ -83,7 +84,9 @@ struct ValidatedGraph {
 struct CullResult {
   std::vector<unsigned char> pass_alive;
   std::vector<unsigned char> resource_alive;
-  std::vector<unsigned char> history_kept;  ///< per resource: two copies are needed (a live pass reads @prev)
+  /// Per resource: how many frames back the live passes read it (the largest K of their `@prevK`
+  /// reads, `@prev` being 1); 0: no previous copy is kept. The plan keeps history_kept + 1 copies.
+  std::vector<unsigned char> history_kept;
 };
 
 /// The role a physical resource plays in a frame.
@@ -91,8 +94,10 @@ enum class Role : std::uint8_t {
   transient,        ///< lives inside the frame only
   imported,         ///< owned by the engine; not placed
   history_current,  ///< this frame's copy of a history resource (alive from first write to frame end)
-  history_prev,     ///< last frame's copy (alive from frame start to its last @prev read)
-  cached,           ///< kept across frames, one copy, alive the whole frame, never aliased
+  /// An earlier frame's copy (PhysicalResource::age says which). The oldest one kept is alive from
+  /// frame start to its last read; a younger one all frame, as next frame's older copy.
+  history_prev,
+  cached,  ///< kept across frames, one copy, alive the whole frame, never aliased
 };
 
 /// Phase 3b output: which live passes run only on frames where a cached resource is stale.
@@ -120,22 +125,36 @@ struct Conditional {
 
 /// Phase 4 output: one physical resource with its lifetime in schedule positions.
 struct PhysicalResource {
-  Name name;  ///< `x`, or `x@prev` for a history resource's previous copy
+  Name name;         ///< `x`, or `x@prev` / `x@prevK` for a history resource's earlier copies
   int logical = -1;  ///< index into ValidatedGraph::resources
   Role role = Role::transient;
+  std::uint8_t age = 0;  ///< history copies: how many frames old (0: current, 1: `@prev`, K: `@prevK`)
   int first_use = -1;
   int last_use = -1;
 };
 
 /// Every physical resource, and for each logical resource which physical copy plays which role.
+///
+/// A history resource's copies are consecutive: the current copy at current_of, then the copies
+/// 1, 2 .. K frames old (`x@prev`, `x@prev2` .. `x@prevK`) from prev_of on, each the one before it
+/// was last frame.
 struct Lifetimes {
   std::vector<PhysicalResource> phys;
   std::vector<int> current_of;  ///< per logical resource: physical index of the current copy, or -1
   std::vector<int> prev_of;     ///< per logical resource: physical index of the @prev copy, or -1
 
-  /// The physical resource an access touches (current or previous copy); -1 when culled.
+  /// The physical resource an access touches (the current copy or an earlier one); -1 when culled.
   int physical_of(const ResolvedAccess& a) const {
-    return a.prev ? prev_of[static_cast<std::size_t>(a.resource)] : current_of[static_cast<std::size_t>(a.resource)];
+    const auto r = static_cast<std::size_t>(a.resource);
+    if (!a.prev) return current_of[r];
+    return a.prev == 1 ? prev_of[r] : older_of(r, a.prev);
+  }
+  /// The copy `age` frames old of logical resource r (age >= 1); -1 when the plan keeps none.
+  int older_of(std::size_t r, int age) const {
+    const int p = prev_of[r];
+    if (p < 0) return -1;
+    const auto i = static_cast<std::size_t>(p + age - 1);
+    return i < phys.size() && phys[i].logical == static_cast<int>(r) && phys[i].age == age ? static_cast<int>(i) : -1;
   }
 };
 
@@ -151,16 +170,24 @@ using RequirementsFn = std::function<MemoryRequirements(const ResolvedResource&)
 /// The CPU default: texels times texel size over the mip chain and layers, rounded to `alignment`.
 MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t alignment = 65536);
 
-/// What a heap is for. History slot heaps swap their physical memory at each frame boundary.
+/// What a heap is for. History slot heaps rotate their physical memory at each frame boundary.
 /// A cached heap holds one cached resource and nothing else, ever.
 enum class HeapRole : std::uint8_t { general, history_prev_slot, history_current_slot, cached };
 
+/// One heap. A history resource with N copies (Heap::copies) has N slot heaps, one per copy age:
+/// the memory that is the slot of age a on frame f is the slot of age a + 1 on frame f + 1, and
+/// the oldest slot's memory is the next frame's current slot. The backend holds N allocations and
+/// binds slot a on frame f to allocation (f - a) mod N: no copy is ever made.
 struct Heap {
   int index = 0;
   std::uint64_t bytes = 0;
   HeapRole role = HeapRole::general;
+  std::uint8_t age = 0;       ///< slot heaps: the age of the copy it holds (0: the current slot)
+  std::uint8_t copies = 0;    ///< slot heaps: how many copies rotate (2 for `@prev`)
   int history_resource = -1;  ///< logical resource for slot heaps
-  int partner = -1;           ///< the other slot heap of the same history resource
+  /// Slot heaps: the slot heap whose memory this one held last frame (of age - 1, or the oldest
+  /// for the current slot); with two copies, the other one.
+  int partner = -1;
 };
 
 /// Where one physical resource lives; heap -1 for imported resources.

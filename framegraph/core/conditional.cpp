@@ -29,6 +29,10 @@ std::string must_run(const ValidatedGraph& g, const CullResult& c, const Resolve
     const auto r = static_cast<std::size_t>(a.resource);
     if (!a.prev && c.history_kept[r])
       return "it reads '" + std::string(g.resources[r].name) + "', whose state next frame's @prev read depends on";
+    // A copy with an older one is next frame's older copy: its state carries over too.
+    if (a.prev && a.prev < c.history_kept[r])
+      return "it reads '" + std::string(g.resources[r].name) + history_suffix(a.prev) + "', whose state next frame's " +
+             history_suffix(a.prev + 1u) + " read depends on";
   }
   return {};
 }

@@ -1,4 +1,5 @@
 // Phase 2 (cull) and phase 3 (schedule).
+#include <algorithm>
 #include <queue>
 #include <utility>
 
@@ -42,10 +43,12 @@ CullResult cull(const ValidatedGraph& g, CullResult storage) {
     work.pop_back();
     const auto& rp = g.passes[static_cast<std::size_t>(p)];
     for (int d : rp.producers) keep(d);
-    // Reading x@prev needs this frame's final x, which is next frame's previous one.
+    // Reading x@prev needs this frame's final x, which is next frame's previous one; x@prevK, the
+    // copies of the K frames before.
     for (const auto& a : rp.reads) {
       if (!a.prev) continue;
-      c.history_kept[static_cast<std::size_t>(a.resource)] = 1;
+      auto& depth = c.history_kept[static_cast<std::size_t>(a.resource)];
+      depth = std::max(depth, a.prev);
       keep_final(a.resource);
     }
   }
@@ -122,6 +125,24 @@ std::vector<int> schedule(const ValidatedGraph& g, const CullResult& c, std::vec
   return order;  // shorter than the live set only when validation already reported a cycle
 }
 
+namespace {
+
+// The copies 1 .. depth frames old of history resource r, after its current copy. Each is alive
+// from frame start; all but the oldest to frame end too, as next frame's copy one frame older.
+void add_older_copies(Lifetimes& life, const ResolvedResource& res, int r, int depth, int last) {
+  for (int age = 1; age <= depth; ++age) {
+    PhysicalResource& q = life.phys.emplace_back();
+    q.name = Name::joined(res.name, history_suffix(static_cast<std::uint32_t>(age)));
+    q.logical = r;
+    q.role = Role::history_prev;
+    q.age = static_cast<std::uint8_t>(age);
+    q.first_use = 0;
+    if (age < depth) q.last_use = std::max(last, 0);
+  }
+}
+
+}  // namespace
+
 Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const std::vector<int>& order,
                             Lifetimes storage) {
   Lifetimes life;
@@ -133,7 +154,7 @@ Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const 
   life.prev_of.assign(nr, -1);
   const int last = static_cast<int>(order.size()) - 1;
   std::size_t count = 0;
-  for (std::size_t r = 0; r < nr; ++r) count += c.resource_alive[r] ? (c.history_kept[r] ? 2 : 1) : 0;
+  for (std::size_t r = 0; r < nr; ++r) count += c.resource_alive[r] ? 1u + c.history_kept[r] : 0;
   life.phys.reserve(count);
   for (std::size_t r = 0; r < nr; ++r) {
     if (!c.resource_alive[r]) continue;
@@ -145,14 +166,8 @@ Lifetimes compute_lifetimes(const ValidatedGraph& g, const CullResult& c, const 
     p.role = res.imported ? Role::imported
              : res.cached ? Role::cached
                           : (c.history_kept[r] ? Role::history_current : Role::transient);
-    if (c.history_kept[r]) {
-      life.prev_of[r] = static_cast<int>(life.phys.size());
-      PhysicalResource& q = life.phys.emplace_back();
-      q.name = Name::joined(res.name, "@prev");
-      q.logical = static_cast<int>(r);
-      q.role = Role::history_prev;
-      q.first_use = 0;  // alive from frame start
-    }
+    if (c.history_kept[r]) life.prev_of[r] = static_cast<int>(life.phys.size());
+    add_older_copies(life, res, static_cast<int>(r), c.history_kept[r], last);
   }
   auto touch = [&](int phys, int pos) {
     if (phys < 0) return;

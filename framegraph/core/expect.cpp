@@ -24,12 +24,11 @@ int pass_or(const CompiledGraph& plan, std::string_view name, Result& why) {
   return -1;
 }
 
-constexpr std::string_view kPrev = "@prev";
-
 // Why the plan has no physical copy `name`: never declared, not a history resource, or culled.
 std::string missing_resource(const CompiledGraph& plan, std::string_view name) {
-  const bool prev = name.size() > kPrev.size() && name.ends_with(kPrev);
-  const std::string base(prev ? name.substr(0, name.size() - kPrev.size()) : name);
+  const auto ref = split_history_ref(name);
+  const bool prev = ref.frames > 0;
+  const std::string base(ref.name);
   const ResolvedResource* res = nullptr;
   for (const auto& r : plan.graph.resources)
     if (r.name == base) res = &r;
@@ -164,8 +163,8 @@ Result no_barrier_between(const CompiledGraph& plan, std::string_view first, std
 Result two_copies(const CompiledGraph& plan, std::string_view history_resource) {
   const std::string name(history_resource);
   Result why;
-  if (name.size() > kPrev.size() && name.ends_with(kPrev))
-    return fail("name the history resource itself, " + q(name.substr(0, name.size() - kPrev.size())) + ": " + q(name) +
+  if (const auto ref = split_history_ref(name); ref.frames > 0)
+    return fail("name the history resource itself, " + q(std::string(ref.name)) + ": " + q(name) +
                 " is its previous-frame copy");
   const int cur = physical_or(plan, name, why);
   if (cur < 0) return why;

@@ -45,7 +45,15 @@ struct ExtentDesc {
   static ExtentDesc scale_of(std::string resource, float s) { return {true, {}, s, s, std::move(resource)}; }
 };
 
-/// What the first frame finds in a history resource's `@prev` copy.
+/// The deepest history a graph may read: `name@prev3`, the contents of three frames ago. Each
+/// frame deeper keeps one more full copy of the resource alive all frame, and the backend binds
+/// copies by the frame's phase, the frame index modulo the least common multiple of 2 and every
+/// resource's copy count (12 at most with 2, 3 and 4 copies): deeper would cost more memory and
+/// descriptor sets than the few temporal filters that look further back are worth.
+inline constexpr std::uint32_t kMaxHistoryDepth = 3;
+
+/// What the first frames find in a history resource's `@prev` (or `@prevK`) copy: on frame f,
+/// every copy older than f frames was never written.
 enum class FirstFrame : std::uint8_t {
   clear,    ///< cleared to zero before the first read
   invalid,  ///< contents undefined; the reading pass is told to reset
@@ -73,7 +81,7 @@ struct ResourceProps {
   Format format = Format::undefined;
   std::uint32_t layers = 1;
   std::uint64_t buffer_bytes = 0;  ///< buffers
-  bool history = false;            ///< readable as `name@prev`
+  bool history = false;            ///< readable as `name@prev` (and `name@prevK`, K <= kMaxHistoryDepth)
   bool imported = false;           ///< owned by the engine
   bool exported = false;           ///< kept for the engine after the frame
   FirstFrame first_frame = FirstFrame::invalid;
@@ -197,11 +205,13 @@ class ParamMap {
   std::unique_ptr<Map> map_;  ///< null: no params
 };
 
-/// One access of a pass to a resource. `prev` reads last frame's contents of a history resource.
+/// One access of a pass to a resource. `prev` reads an earlier frame's contents of a history
+/// resource: how many frames back (0: this frame's, 1: `@prev`, K: `@prevK`); validation refuses
+/// more than kMaxHistoryDepth.
 struct PassAccess {
   Name resource;
   Access access = Access::sampled;
-  bool prev = false;
+  std::uint8_t prev = 0;
   /// Where `resource` was in GraphDesc::resources when the access was declared by handle
   /// (GraphBuilder, ResourceHandle); -1 otherwise. Only a hint: validation takes it when that
   /// resource still has this name, and looks the name up otherwise, so editing a description
@@ -210,6 +220,16 @@ struct PassAccess {
   Symbol slot;  ///< the slot name for typed passes; empty for abstract ones
   SourceLoc loc;
 };
+
+/// A reference as graphs write it, split: `name` (frames 0), `name@prev` (1) or `name@prevK` (K,
+/// read as 255 past that). Anything else, `name@prev0` included, is all name.
+struct HistoryRef {
+  std::string_view name;
+  std::uint32_t frames = 0;
+};
+HistoryRef split_history_ref(std::string_view ref);
+/// The suffix that reads `frames` frames back: "" (0), "@prev" (1), "@prevK".
+std::string history_suffix(std::uint32_t frames);
 
 /// A resource as GraphBuilder declared it: its index in the description. Accesses declared
 /// through one skip validation's name lookup (PassAccess::declared_index).

@@ -1,8 +1,8 @@
 // Phase 5: the memory plan. Greedy placement by decreasing size: each resource goes to the lowest
 // offset, in the first heap, where it overlaps in memory no placed resource whose lifetime overlaps
-// its own. History copies sit alone at the start of two slot heaps whose physical memory swaps at
-// each frame boundary; transients fill the slots' dead windows (after the last @prev read, before
-// the first write of the new copy).
+// its own. History copies sit alone at the start of slot heaps (one per copy) whose physical memory
+// rotates at each frame boundary; transients fill the slots' dead windows (after the last read of
+// the oldest copy, before the first write of the new copy).
 #include <algorithm>
 #include <climits>
 #include <cstdint>
@@ -146,9 +146,8 @@ std::uint64_t unaliased_total(const std::vector<Span>& phys, const Lifetimes& li
   for (int i : placeable) {
     const auto& p = phys[static_cast<std::size_t>(i)];
     if (p.role == Role::cached) total = add_saturating(total, sized[static_cast<std::size_t>(i)].size);
-    if (p.role != Role::history_prev) continue;  // a slot heap each for the two copies
-    const auto cur = static_cast<std::size_t>(life.current_of[static_cast<std::size_t>(p.logical)]);
-    total = add_saturating(add_saturating(total, sized[static_cast<std::size_t>(i)].size), sized[cur].size);
+    if (!in_slot(phys, life, i) || p.role == Role::cached) continue;  // a slot heap each for the copies
+    total = add_saturating(total, sized[static_cast<std::size_t>(i)].size);
   }
   int heap = -1;
   std::uint64_t heap_bytes = 0;
@@ -395,21 +394,33 @@ struct Placer {
     auto& h = plan.heaps[static_cast<std::size_t>(heap)];
     h.bytes = std::max(h.bytes, offset + pl.size);
   }
-  // Each history pair sits alone at the start of two slot heaps, whatever the strategy: the
-  // backend swaps their memory at the frame boundary.
+  // Each history resource's copies sit alone at the start of a slot heap each, whatever the
+  // strategy: the backend rotates their memory at the frame boundary. The heaps go oldest copy
+  // first, then the current copy, then the younger ones (with two copies: prev slot, current slot,
+  // as ever).
   void place_history(const std::vector<int>& placeable) {
     for (int i : placeable) {
       const auto& p = phys[static_cast<std::size_t>(i)];
-      if (p.role != Role::history_prev) continue;
+      if (p.role != Role::history_prev || life.phys[static_cast<std::size_t>(i)].age != 1) continue;
       const int cur = life.current_of[static_cast<std::size_t>(p.logical)];
-      const int hp = new_heap(HeapRole::history_prev_slot, p.logical);
-      const int hc = new_heap(HeapRole::history_current_slot, p.logical);
-      plan.heaps[static_cast<std::size_t>(hp)].partner = hc;
-      plan.heaps[static_cast<std::size_t>(hc)].partner = hp;
-      place(i, hp, 0);
-      place(cur, hc, 0);
-      capacity.push_back(plan.placements[static_cast<std::size_t>(i)].size);
-      capacity.push_back(plan.placements[static_cast<std::size_t>(cur)].size);
+      int copies = 2;
+      while (life.older_of(static_cast<std::size_t>(p.logical), copies) >= 0) ++copies;
+      std::vector<int> by_age(static_cast<std::size_t>(copies), -1);  // the slot heap of each age
+      const auto slot = [&](int age, int res) {
+        by_age[static_cast<std::size_t>(age)] =
+            new_heap(age ? HeapRole::history_prev_slot : HeapRole::history_current_slot, p.logical);
+        auto& h = plan.heaps[static_cast<std::size_t>(by_age[static_cast<std::size_t>(age)])];
+        h.age = static_cast<std::uint8_t>(age);
+        h.copies = static_cast<std::uint8_t>(copies);
+        place(res, h.index, 0);
+        capacity.push_back(plan.placements[static_cast<std::size_t>(res)].size);
+      };
+      slot(copies - 1, cur + copies - 1);
+      slot(0, cur);
+      for (int age = 1; age + 1 < copies; ++age) slot(age, cur + age);
+      for (int age = 0; age < copies; ++age)  // last frame, this memory was one frame younger
+        plan.heaps[static_cast<std::size_t>(by_age[static_cast<std::size_t>(age)])].partner =
+            by_age[static_cast<std::size_t>((age + copies - 1) % copies)];
     }
     // A cached resource alone in a heap that nothing else is ever placed in (aliased() skips it):
     // its contents must outlive every frame.

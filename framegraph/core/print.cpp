@@ -42,7 +42,28 @@ std::string access_resource_name(const CompiledGraph& plan, const ResolvedAccess
   const int pi = plan.culled.pass_alive.empty() ? -1 : plan.lifetimes.physical_of(a);
   if (pi >= 0) return plan.lifetimes.phys[static_cast<std::size_t>(pi)].name;
   const auto& name = plan.graph.resources[static_cast<std::size_t>(a.resource)].name;
-  return a.prev ? name + "@prev" : name.str();
+  return name + history_suffix(a.prev);
+}
+
+// How many copies of a logical resource rotate across frames: 1 + its older copies.
+int copies_of(const CompiledGraph& plan, int logical) {
+  const auto& life = plan.lifetimes;
+  const auto l = static_cast<std::size_t>(logical);
+  if (l >= life.prev_of.size() || life.prev_of[l] < 0) return 1;
+  int copies = 2;
+  while (life.older_of(l, copies) >= 0) ++copies;
+  return copies;
+}
+
+// The deepest `@prevK` any pass reads of each resource, culled passes too (the DOT's nodes).
+std::vector<int> deepest_reads(const ValidatedGraph& g) {
+  std::vector<int> deepest(g.resources.size(), 0);
+  for (const auto& p : g.passes)
+    for (const auto& a : p.reads)
+      if (a.resource >= 0)
+        deepest[static_cast<std::size_t>(a.resource)] =
+            std::max<int>(deepest[static_cast<std::size_t>(a.resource)], a.prev);
+  return deepest;
 }
 
 nlohmann::ordered_json barrier_json(const CompiledGraph& plan, const Barrier& b) {
@@ -172,6 +193,10 @@ std::string to_json(const CompiledGraph& plan, int indent) {
            {"offset", pl.offset},
            {"initial_layout", to_string(plan.barriers.initial_layout[i])}};
     if (r.history) j["first_frame"] = r.first_frame == FirstFrame::clear ? "clear" : "invalid";
+    if (p.role == Role::history_current || p.role == Role::history_prev) {
+      j["age"] = p.age;
+      j["copies"] = copies_of(plan, p.logical);
+    }
     if (r.cached) {
       j["cached"] = true;
       j["update"] = update_json(r);
@@ -182,6 +207,11 @@ std::string to_json(const CompiledGraph& plan, int indent) {
   for (const auto& h : plan.memory.heaps) {
     json j{{"index", h.index}, {"bytes", h.bytes}, {"role", heap_role_name(h.role)}};
     if (h.history_resource >= 0) j["history"] = g.resources[static_cast<std::size_t>(h.history_resource)].name;
+    if (h.copies > 0) {
+      j["age"] = h.age;
+      j["copies"] = h.copies;
+      j["partner"] = h.partner;
+    }
     heaps.push_back(j);
   }
   json frame_end = json::array();
@@ -263,6 +293,12 @@ std::string to_text(const CompiledGraph& plan) {
     o << "  " << p.name << "  " << extent_text(r) << "  " << role_name(p.role) << "  uses " << p.first_use << ".."
       << p.last_use;
     if (pl.heap >= 0) o << "  heap " << pl.heap << " @ " << pl.offset << "  " << human_bytes(pl.size);
+    // History deeper than @prev: which of the rotating copies this is (two copies say nothing new).
+    if (const int copies = copies_of(plan, p.logical); copies > 2)
+      o << "  copy " << static_cast<int>(p.age) << " of " << copies << " ("
+        << (p.age == 0 ? std::string("this frame's")
+                       : std::to_string(p.age) + (p.age == 1 ? " frame old" : " frames old"))
+        << ")";
     o << "\n";
   }
   const auto& m = plan.memory;
@@ -312,6 +348,7 @@ std::string to_dot(const CompiledGraph& plan) {
       << (alive ? "" : ", style=dashed, color=gray") << (on.empty() ? "" : ", style=\"rounded,dashed\", color=blue")
       << "];\n";
   }
+  const auto deepest = deepest_reads(g);
   for (std::size_t r = 0; r < g.resources.size(); ++r) {
     const auto& res = g.resources[r];
     const bool alive = !plan.culled.resource_alive.empty() && plan.culled.resource_alive[r];
@@ -319,15 +356,17 @@ std::string to_dot(const CompiledGraph& plan) {
       << (alive ? "" : ", style=dashed, color=gray") << (res.output ? ", peripheries=2" : "")
       << (res.cached ? ", shape=octagon, color=blue" : "") << "];\n";
     if (res.history) {
-      o << "  " << q("res:" + res.name + "@prev") << " [shape=ellipse, style=dotted, label=" << q(res.name + "@prev")
-        << "];\n";
+      for (int k = 1; k <= std::max(1, deepest[r]); ++k) {
+        const std::string copy = res.name + history_suffix(static_cast<std::uint32_t>(k));
+        o << "  " << q("res:" + copy) << " [shape=ellipse, style=dotted, label=" << q(copy) << "];\n";
+      }
     }
   }
   for (std::size_t i = 0; i < g.passes.size(); ++i) {
     const auto& p = g.passes[i];
     for (const auto& a : p.reads) {
       const auto& name = g.resources[static_cast<std::size_t>(a.resource)].name;
-      o << "  " << q("res:" + name + (a.prev ? "@prev" : "")) << " -> " << q("pass:" + p.name) << " [label=\""
+      o << "  " << q("res:" + name + history_suffix(a.prev)) << " -> " << q("pass:" + p.name) << " [label=\""
         << to_string(a.access) << "\"" << (a.prev ? ", style=dotted" : "") << "];\n";
     }
     for (const auto& a : p.writes) {

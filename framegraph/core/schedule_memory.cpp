@@ -35,9 +35,11 @@ std::vector<std::uint64_t> sizes_of(const ValidatedGraph& g, const Lifetimes& li
 }
 
 // Held for the whole frame whatever the order: cached resources, outputs and exported transients
-// (plan_memory places them from the first position to the last).
-bool whole_frame(const ValidatedGraph& g, const PhysicalResource& p) {
+// (plan_memory places them from the first position to the last), and history copies that have an
+// older one (next frame's older copy).
+bool whole_frame(const ValidatedGraph& g, const Lifetimes& life, const PhysicalResource& p) {
   const auto& res = g.resources[static_cast<std::size_t>(p.logical)];
+  if (p.role == Role::history_prev) return life.older_of(static_cast<std::size_t>(p.logical), p.age + 1) >= 0;
   return p.role == Role::cached || (p.role == Role::transient && (res.output || res.exported));
 }
 
@@ -49,8 +51,8 @@ std::uint64_t peak_of(const ValidatedGraph& g, const Lifetimes& life, const std:
   for (std::size_t i = 0; i < life.phys.size(); ++i) {
     const auto& p = life.phys[i];
     if (p.role == Role::imported) continue;
-    const auto first = static_cast<std::size_t>(whole_frame(g, p) ? 0 : p.first_use);
-    const auto end = static_cast<std::size_t>(whole_frame(g, p) ? last : p.last_use);
+    const auto first = static_cast<std::size_t>(whole_frame(g, life, p) ? 0 : p.first_use);
+    const auto end = static_cast<std::size_t>(whole_frame(g, life, p) ? last : p.last_use);
     starts[first] = add_saturating(starts[first], size[i]);
     ends[end] = add_saturating(ends[end], size[i]);
   }
@@ -116,7 +118,7 @@ class MemoryScheduler {
     allocated_.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
       const auto& p = life.phys[i];
-      if (p.role == Role::imported || whole_frame(g_, p)) continue;
+      if (p.role == Role::imported || whole_frame(g_, life, p)) continue;
       const auto& res = g_.resources[static_cast<std::size_t>(p.logical)];
       const bool kept = p.role == Role::history_current || res.output || res.exported;
       kind_[i] = kept ? Kind::kept : Kind::freed;

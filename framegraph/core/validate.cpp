@@ -81,7 +81,7 @@ bool report_name(Ctx& c, const SourceLoc& loc, const Name& name, const char* wha
     if (name_char(ch)) continue;
     if (ch == '@')
       c.d.error(c.loc(loc), std::string(what) + " name " + quote(name) + " contains '@'",
-                "'@' is reserved for '@prev'; rename the " + std::string(what));
+                "'@' is reserved for '@prev' and '@prevK'; rename the " + std::string(what));
     else
       c.d.error(c.loc(loc), std::string(what) + " name " + quote(name) + " contains " + quote(std::string(1, ch)),
                 "names are ASCII letters, digits and _ - . : / (at most 128)");
@@ -320,8 +320,9 @@ void resolve_outputs(Ctx& c) {
   for (std::size_t i = 0; i < c.g.outputs.size(); ++i) {
     const std::string& name = c.g.outputs[i];
     const SourceLoc l = c.loc(i < c.g.output_locs.size() ? c.g.output_locs[i] : SourceLoc{});
-    if (name.size() > 5 && name.ends_with("@prev")) {
-      c.d.error(l, "output '" + name + "' names a previous-frame copy", "outputs name resources; drop '@prev'");
+    if (const auto ref = split_history_ref(name); ref.frames > 0) {
+      c.d.error(l, "output '" + name + "' names a previous-frame copy",
+                "outputs name resources; drop '" + history_suffix(ref.frames) + "'");
       continue;
     }
     const int ri = c.res_index.find(name);
@@ -383,15 +384,23 @@ int report_access(Ctx& c, const PassDesc& p, const PassAccess& a, bool is_write_
     return -1;
   }
   const auto& r = c.v.resources[static_cast<std::size_t>(ri)];
+  const std::string ref = a.resource + history_suffix(a.prev);
   if (a.prev && is_write_access) {
-    c.d.error(l(), "pass '" + p.name + "' writes '" + a.resource + "@prev'",
+    c.d.error(l(), "pass '" + p.name + "' writes '" + ref + "'",
               "last frame's copy is read-only; write '" + a.resource + "' and read it as '@prev' next frame");
     return -1;
   }
   if (a.prev && !r.history) {
-    c.d.error(
-        l(), "pass '" + p.name + "' reads '" + a.resource + "@prev', but '" + a.resource + "' is not a history resource",
-        "add `history: true` to '" + a.resource + "' so the graph keeps last frame's copy");
+    c.d.error(l(), "pass '" + p.name + "' reads '" + ref + "', but '" + a.resource + "' is not a history resource",
+              "add `history: true` to '" + a.resource + "' so the graph keeps last frame's copy");
+    return -1;
+  }
+  if (a.prev > kMaxHistoryDepth) {
+    c.d.error(l(),
+              "pass '" + p.name + "' reads '" + ref + "', " + std::to_string(a.prev) + " frames back; history keeps " +
+                  std::to_string(kMaxHistoryDepth) + " at most",
+              "read at most '" + a.resource + history_suffix(kMaxHistoryDepth) +
+                  "' (each frame deeper keeps another full copy of '" + a.resource + "')");
     return -1;
   }
   if (is_write(a.access) != is_write_access) {
@@ -414,7 +423,7 @@ inline int resolve_access(Ctx& c, const PassDesc& p, const PassAccess& a, bool i
   const int ri = named_resource(c, a);
   if (ri >= 0 && !(a.prev && is_write_access) && is_write(a.access) == is_write_access) {
     const auto& r = c.v.resources[static_cast<std::size_t>(ri)];
-    if ((!a.prev || r.history) && (p.reported || access_fits(r, a.access))) return ri;
+    if ((!a.prev || (r.history && a.prev <= kMaxHistoryDepth)) && (p.reported || access_fits(r, a.access))) return ri;
   }
   return report_access(c, p, a, is_write_access, ri);
 }
@@ -566,7 +575,9 @@ void resolve_versions(Ctx& c) {
       };
       if (a.prev) {
         if (ws.empty()) {
-          c.d.error(where(), "pass '" + p.name + "' reads '" + r.name + "@prev', but no pass writes '" + r.name + "'",
+          c.d.error(where(),
+                    "pass '" + p.name + "' reads '" + r.name + history_suffix(a.prev) + "', but no pass writes '" +
+                        r.name + "'",
                     "a previous frame's copy exists only if some pass writes the resource each frame");
         }
         continue;

@@ -150,11 +150,11 @@ struct PassType {
 /// renamed, else the declared params nearest to it.
 std::string unknown_param_hint(const PassType& type, const std::string& name);
 
-/// A slot bound to a resource (`depth`, or `depth@prev`).
+/// A slot bound to a resource (`depth`, or `depth@prev` / `depth@prevK`).
 struct SlotBinding {
   std::string slot;
   std::string resource;
-  bool prev = false;
+  std::uint8_t prev = 0;  ///< how many frames back (0: this frame's, 1: `@prev`, K: `@prevK`)
   SourceLoc loc;       ///< of the value
   SourceLoc slot_loc;  ///< of the key
 };

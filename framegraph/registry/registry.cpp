@@ -353,7 +353,7 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
   for (const auto& [k, v] : params) p.param(k, v);
   for (const auto& sb : decl.inputs) {
     const SlotSchema* s = type->input(sb.slot);
-    (sb.prev ? p.read_prev(sb.resource, s->access, sb.slot) : p.read(sb.resource, s->access, sb.slot))
+    (sb.prev ? p.read_prev(sb.resource, sb.prev, s->access, sb.slot) : p.read(sb.resource, s->access, sb.slot))
         .access_at(sb.loc);
   }
   for (const auto& sb : decl.outputs) p.write(sb.resource, type->output(sb.slot)->access, sb.slot).access_at(sb.loc);

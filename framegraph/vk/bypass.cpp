@@ -12,7 +12,7 @@ class AttachmentClear : public PassImpl {
  public:
   AttachmentClear(SlotRef slot, bool depth) : slot_(std::move(slot)), depth_(depth) {}
   void record(RecordContext& rc) override {
-    const BoundImage* img = rc.res.image(slot_, rc.frame.parity);
+    const BoundImage* img = rc.res.image(slot_, rc.frame.phase);
     if (!img) return;
     VkRenderingAttachmentInfo att{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     att.imageView = img->view;

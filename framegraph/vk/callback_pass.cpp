@@ -22,7 +22,7 @@ SlotSchema slot_schema(const CallbackSlot& c) {
   s.name = c.slot;
   s.kind = c.kind;
   s.access = c.access;
-  s.expects_prev = c.prev;
+  s.expects_prev = c.prev != 0;
   return s;
 }
 
@@ -48,7 +48,7 @@ PassBuilder add_callback_pass(GraphBuilder& b, PassLibrary& lib, const std::stri
   });
   auto p = b.pass(name, type).queue(graphics ? Queue::graphics : Queue::compute);
   for (const auto& c : inputs)
-    c.prev ? p.read_prev(c.resource, c.access, c.slot) : p.read(c.resource, c.access, c.slot);
+    c.prev ? p.read_prev(c.resource, c.prev, c.access, c.slot) : p.read(c.resource, c.access, c.slot);
   for (const auto& c : outputs) p.write(c.resource, c.access, c.slot);
   return p;
 }

@@ -26,7 +26,8 @@ struct CallbackSlot {
   std::string slot;
   std::string resource;
   Access access = Access::sampled;
-  bool prev = false;  ///< inputs: read last frame's contents (`resource@prev`)
+  /// Inputs: how many frames back it reads (0: this frame's, 1: `resource@prev`, K: `resource@prevK`).
+  std::uint8_t prev = 0;
   ResourceKind kind = ResourceKind::texture;
 };
 

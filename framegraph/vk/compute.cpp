@@ -283,7 +283,7 @@ namespace {
 constexpr std::uint64_t kMaxSets = 1024;
 
 // What writing one of a pass's sets needs besides the set: the pass's bindings and samplers, and
-// which image each slot is in the set (this parity's, or one image of a per-frame import's ring).
+// which image each slot is in the set (this phase's, or one image of a per-frame import's ring).
 struct SetWriter {
   const CreateContext& cc;
   const ComputeProgram& program;
@@ -338,8 +338,9 @@ const SlotRef& shown_slot(const ComputeBinding& b) {
   return b.slot.bound() || !b.fallback.bound() ? b.slot : b.fallback;
 }
 
-// Writes every binding of `set`, images as `image_of` gives them, buffers of frame parity `parity`.
-void write_set(const SetWriter& sw, VkDescriptorSet set, int parity,
+// Writes every binding of `set`, images as `image_of` gives them, buffers of frame phase `phase`
+// (a buffer the pass owns: the one of the phase's parity).
+void write_set(const SetWriter& sw, VkDescriptorSet set, int phase,
                const std::function<const BoundImage*(const SlotRef&)>& image_of) {
   const auto& bindings = sw.bindings;
   std::vector<VkDescriptorImageInfo> infos(bindings.size());
@@ -356,8 +357,8 @@ void write_set(const SetWriter& sw, VkDescriptorSet set, int parity,
     w.dstBinding = i;
     w.descriptorCount = 1;
     w.descriptorType = descriptor_type(b.kind);
-    if (b.owned[static_cast<std::size_t>(parity)]) {
-      binfos[i] = {b.owned[static_cast<std::size_t>(parity)], 0, VK_WHOLE_SIZE};
+    if (const VkBuffer owned = b.owned[static_cast<std::size_t>(phase & 1)]) {
+      binfos[i] = {owned, 0, VK_WHOLE_SIZE};
       w.pBufferInfo = &binfos[i];
       writes.push_back(w);
       continue;
@@ -368,7 +369,7 @@ void write_set(const SetWriter& sw, VkDescriptorSet set, int parity,
     if (!slot.bound())
       throw SlotError(sw.who + " binds slot '" + b.slot.name + "' to its shader, but nothing is bound to it");
     if (b.kind == ComputeBinding::Kind::storage_buffer) {
-      const BoundBuffer* buf = sw.cc.res.buffer(slot, parity);
+      const BoundBuffer* buf = sw.cc.res.buffer(slot, phase);
       if (!buf) throw SlotError(sw.who + ": slot '" + slot.name + "' is not a buffer");
       binfos[i] = {buf->buffer, 0, VK_WHOLE_SIZE};
       w.pBufferInfo = &binfos[i];
@@ -404,7 +405,7 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
     return (fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) != 0;
   };
   // The per-frame imports bound (each once, however many bindings show it): a set for every
-  // combination of their ring images, on each parity.
+  // combination of their ring images, on each phase.
   for (const auto& b : bindings) {
     const SlotRef& slot = shown_slot(b);
     if (b.kind == ComputeBinding::Kind::storage_buffer || b.kind == ComputeBinding::Kind::uniform_buffer ||
@@ -414,11 +415,12 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
     for (const auto& r : rings_) seen = seen || r.physical == slot.physical;
     if (!seen) rings_.push_back(slot), sizes_.push_back(cc.res.ring_size(slot));
   }
-  std::uint64_t count = 2;
+  phases_ = static_cast<std::uint32_t>(std::max(1, cc.res.phases()));
+  std::uint64_t count = phases_;
   for (std::uint32_t n : sizes_) count = std::min<std::uint64_t>(count * n, kMaxSets + 1);
   if (count > kMaxSets)
     throw PassCreateError(who + " binds per-frame imports whose rings need more than " + std::to_string(kMaxSets) +
-                              " descriptor sets (one per combination of their images, per frame parity)",
+                              " descriptor sets (one per combination of their images, per frame phase)",
                           "give the pass fewer per-frame imports, or rings of fewer images");
   std::vector<VkDescriptorPoolSize> sizes;
   for (const auto& b : bindings) sizes.push_back({descriptor_type(b.kind), static_cast<std::uint32_t>(count)});
@@ -438,22 +440,23 @@ ComputeSets::ComputeSets(const CreateContext& cc, const ComputeProgram& program,
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = &sl;
     check(vkAllocateDescriptorSets(dev, &ai, &sets_[s]), "vkAllocateDescriptorSets");
-    const int parity = static_cast<int>(s & 1);
+    const int phase = static_cast<int>(s % phases_);
     std::vector<std::uint32_t> position(rings_.size());
-    for (std::uint32_t k = 0, rest = s / 2; k < rings_.size(); rest /= sizes_[k], ++k) position[k] = rest % sizes_[k];
-    write_set(sw, sets_[s], parity, [&](const SlotRef& slot) -> const BoundImage* {
+    for (std::uint32_t k = 0, rest = s / phases_; k < rings_.size(); rest /= sizes_[k], ++k)
+      position[k] = rest % sizes_[k];
+    write_set(sw, sets_[s], phase, [&](const SlotRef& slot) -> const BoundImage* {
       for (std::size_t k = 0; k < rings_.size(); ++k)
         if (rings_[k].physical == slot.physical) return cc.res.ring_image(slot, position[k]);
-      return cc.res.image(slot, parity);
+      return cc.res.image(slot, phase);
     });
   }
 }
 
-VkDescriptorSet ComputeSets::get(int parity) const {
+VkDescriptorSet ComputeSets::get(int phase) const {
   if (sets_.empty()) return VK_NULL_HANDLE;
   std::size_t v = 0;
   for (std::size_t k = rings_.size(); k-- > 0;) v = v * sizes_[k] + res_->ring_position(rings_[k]);
-  return sets_[2 * v + static_cast<std::size_t>(parity & 1)];
+  return sets_[phases_ * v + static_cast<std::size_t>(phase) % phases_];
 }
 
 namespace {
@@ -480,7 +483,7 @@ void ComputePass::fill_push(RecordContext&, std::vector<std::uint8_t>&) {}
 void ComputePass::record(RecordContext& rc) {
   std::vector<std::uint8_t> push(program_.push_bytes(), 0);
   if (!push.empty()) fill_push(rc, push);
-  program_.bind(rc.cmd, sets_.get(rc.frame.parity), push.data());
+  program_.bind(rc.cmd, sets_.get(rc.frame.phase), push.data());
   dispatch_groups(rc.cmd, extent_, group_);
 }
 

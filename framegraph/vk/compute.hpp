@@ -98,16 +98,17 @@ class ComputeProgram {
   std::shared_ptr<const ProgramObjects> objects_;
 };
 
-/// One descriptor set per frame parity for `program`, written once from `bindings` (whose kinds
-/// must be the program's). Throws SlotError naming the pass and slot when a binding has nothing
-/// bound and no fallback. A binding to a per-frame import (GpuGraphOptions::per_frame_imports)
-/// gets a set for each image of its ring too, so a pass binding imports with rings of 3 and 2
-/// has 2 x 3 x 2 sets, and get() picks the one of this frame's images.
+/// One descriptor set per frame phase (PassResources::phases; 2 unless the graph reads `@prev2` or
+/// deeper) for `program`, written once from `bindings` (whose kinds must be the program's). Throws SlotError naming the
+/// pass and slot when a binding has nothing bound and no fallback. A binding to a per-frame import
+/// (GpuGraphOptions::per_frame_imports) gets a set for each image of its ring too, so a pass binding imports with rings
+/// of 3 and 2 has 2 x 3 x 2 sets, and get() picks the one of this frame's images.
 class ComputeSets {
  public:
   ComputeSets(const CreateContext& cc, const ComputeProgram& program, const std::vector<ComputeBinding>& bindings);
-  /// The set of frame parity `parity`, for the images the per-frame imports are this frame.
-  VkDescriptorSet get(int parity) const;
+  /// The set of frame phase `phase` (FrameInfo::phase), for the images the per-frame imports are
+  /// this frame.
+  VkDescriptorSet get(int phase) const;
 
  private:
   Unique<VkSampler> linear_;
@@ -116,7 +117,8 @@ class ComputeSets {
   const PassResources* res_ = nullptr;
   std::vector<SlotRef> rings_;         // the per-frame imports bound, one each
   std::vector<std::uint32_t> sizes_;   // their ring sizes
-  std::vector<VkDescriptorSet> sets_;  // [parity + 2 * (position 0 + size 0 * (position 1 + ...))]
+  std::uint32_t phases_ = 2;
+  std::vector<VkDescriptorSet> sets_;  // [phase + phases * (position 0 + size 0 * (position 1 + ...))]
 };
 
 /// Base for single-dispatch compute passes; subclasses fill push constants.

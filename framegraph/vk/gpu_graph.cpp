@@ -235,7 +235,7 @@ std::vector<std::string> GpuGraph::carry_history_from(const GpuGraph& old) {
         break;
       // What `old` wrote in its last frame is its current copy then; it is in the layout the
       // next frame would have found it in as `@prev`.
-      const BoundImage* src = old.impl_->res.image(cur, static_cast<int>(old.impl_->last_recorded & 1));
+      const BoundImage* src = old.impl_->res.image(cur, old.impl_->res.phase_of(old.impl_->last_recorded));
       if (!src) break;
       GpuGraph::Impl::Carry c;
       c.prev_phys = prev;
@@ -255,7 +255,7 @@ std::vector<std::string> GpuGraph::carry_history_from(const GpuGraph& old) {
 }
 
 const BoundImage* GpuGraph::image(const std::string& name, std::uint64_t frame_index) const {
-  return impl_->res.image(plan_.physical_index(name), static_cast<int>(frame_index & 1));
+  return impl_->res.image(plan_.physical_index(name), impl_->res.phase_of(frame_index));
 }
 
 }  // namespace fg::vk

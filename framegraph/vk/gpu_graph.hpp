@@ -170,9 +170,9 @@ class GpuGraph {
  private:
   void record_frame(VkCommandBuffer cmd, std::uint64_t frame_index);
   // The first frame's setup of the `@prev` copies: cleared, made ready, or carried over.
-  void start_history(VkCommandBuffer cmd, int parity);
+  void start_history(VkCommandBuffer cmd, int phase);
   // The first frame's setup of cached resources: moved into the layout both plans start them in.
-  void start_cached(VkCommandBuffer cmd, int parity);
+  void start_cached(VkCommandBuffer cmd, int phase);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Context& ctx_;

@@ -8,12 +8,12 @@ namespace fg::vk {
 
 // A cached image has never been written on the first frame: it is moved from UNDEFINED into the
 // layout both plans start it in, so the full plan's first barrier finds it where it expects.
-void GpuGraph::start_cached(VkCommandBuffer cmd, int parity) {
+void GpuGraph::start_cached(VkCommandBuffer cmd, int phase) {
   const auto& phys = plan_.lifetimes.phys;
   for (std::size_t i = 0; i < phys.size(); ++i) {
     if (phys[i].role != Role::cached) continue;
     const auto& r = plan_.graph.resources[static_cast<std::size_t>(phys[i].logical)];
-    const BoundImage* img = impl_->res.image(static_cast<int>(i), parity);
+    const BoundImage* img = impl_->res.image(static_cast<int>(i), phase);
     if (r.kind != ResourceKind::texture || !img) continue;
     image_barrier(cmd, img->image, aspect_of(r.format), VK_IMAGE_LAYOUT_UNDEFINED,
                   to_vk(plan_.barriers.initial_layout[i]), VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,

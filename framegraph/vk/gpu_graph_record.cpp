@@ -1,5 +1,6 @@
 // Recording a GpuGraph's frame (planned barriers, first-frame history clears, labels, timestamps,
 // the passes), reading its timestamps back, and reading resources back to the host.
+#include <algorithm>
 #include <cstring>
 #include <utility>
 
@@ -14,17 +15,17 @@ namespace fg::vk {
 namespace {
 
 // The plan's barriers as Vulkan's, gathered and recorded as one vkCmdPipelineBarrier2 at each
-// flush. A barrier on a resource with no image or buffer bound on this frame's parity is dropped.
+// flush. A barrier on a resource with no image or buffer bound on this frame's phase is dropped.
 class BarrierBatch {
  public:
-  BarrierBatch(const CompiledGraph& plan, const detail::GraphResources& res, int parity)
-      : plan_(plan), res_(res), parity_(parity) {}
+  BarrierBatch(const CompiledGraph& plan, const detail::GraphResources& res, int phase)
+      : plan_(plan), res_(res), phase_(phase) {}
 
   void add(const Barrier& b) {
     const auto i = static_cast<std::size_t>(b.resource);
     const auto& r = plan_.graph.resources[static_cast<std::size_t>(plan_.lifetimes.phys[i].logical)];
     if (r.kind == ResourceKind::texture) {
-      const BoundImage* img = res_.image(static_cast<int>(i), parity_);
+      const BoundImage* img = res_.image(static_cast<int>(i), phase_);
       if (!img) return;
       VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
       ib.srcStageMask = to_vk_stages(b.src_stages);
@@ -38,7 +39,7 @@ class BarrierBatch {
       ib.subresourceRange = {aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
       images_.push_back(ib);
     } else {
-      const BoundBuffer* buf = res_.buffer(static_cast<int>(i), parity_);
+      const BoundBuffer* buf = res_.buffer(static_cast<int>(i), phase_);
       if (!buf) return;
       VkBufferMemoryBarrier2 bb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
       bb.srcStageMask = to_vk_stages(b.src_stages);
@@ -68,20 +69,20 @@ class BarrierBatch {
  private:
   const CompiledGraph& plan_;
   const detail::GraphResources& res_;
-  int parity_;
+  int phase_;
   std::vector<VkImageMemoryBarrier2> images_;
   std::vector<VkBufferMemoryBarrier2> buffers_;
 };
 
 // Each resource of `clears` (in TRANSFER_DST) filled with zeros, then moved to the layout the
 // plan starts it in, the barriers into `batch`.
-void clear_to_zero(VkCommandBuffer cmd, const CompiledGraph& plan, const detail::GraphResources& res, int parity,
+void clear_to_zero(VkCommandBuffer cmd, const CompiledGraph& plan, const detail::GraphResources& res, int phase,
                    const std::vector<std::size_t>& clears, BarrierBatch& batch) {
   const auto& phys = plan.lifetimes.phys;
   for (std::size_t i : clears) {
     const auto& r = plan.graph.resources[static_cast<std::size_t>(phys[i].logical)];
     if (r.kind == ResourceKind::texture) {
-      const auto& img = *res.image(static_cast<int>(i), parity);
+      const auto& img = *res.image(static_cast<int>(i), phase);
       const VkImageSubresourceRange range{aspect_of(r.format), 0, VK_REMAINING_MIP_LEVELS, 0,
                                           VK_REMAINING_ARRAY_LAYERS};
       if (is_depth(r.format)) {
@@ -101,7 +102,7 @@ void clear_to_zero(VkCommandBuffer cmd, const CompiledGraph& plan, const detail:
       b.dst_access = kAccessMemoryRead | kAccessMemoryWrite;
       batch.add(b);
     } else {
-      const auto& buf = *res.buffer(static_cast<int>(i), parity);
+      const auto& buf = *res.buffer(static_cast<int>(i), phase);
       vkCmdFillBuffer(cmd, buf.buffer, 0, VK_WHOLE_SIZE, 0);
       Barrier b;
       b.resource = static_cast<int>(i);
@@ -219,11 +220,14 @@ void GpuGraph::record(VkCommandBuffer cmd, std::uint64_t frame_index,
 }
 
 // First frame: previous copies have never been written. Put them in the layout the plan
-// expects at frame start, cleared when the resource asks for it.
-void GpuGraph::start_history(VkCommandBuffer cmd, int parity) {
+// expects at frame start, cleared when the resource asks for it. With copies K frames old
+// (`@prevK`), each is set up here, so frames 1 .. K - 1 find what the first frame left in the
+// older ones: a copy no pass of this graph wrote yet keeps its clear (nothing aliases a copy that
+// is not the oldest), or its contents stay invalid (FrameInfo::history_frames says which).
+void GpuGraph::start_history(VkCommandBuffer cmd, int phase) {
   auto& im = *impl_;
   const auto& phys = plan_.lifetimes.phys;
-  BarrierBatch batch(plan_, im.res, parity);
+  BarrierBatch batch(plan_, im.res, phase);
   std::vector<std::size_t> clears;
   std::vector<bool> carried(phys.size(), false);
   for (const auto& c : im.carries) carried[static_cast<std::size_t>(c.prev_phys)] = true;
@@ -242,11 +246,11 @@ void GpuGraph::start_history(VkCommandBuffer cmd, int parity) {
     if (clear) clears.push_back(i);
   }
   batch.flush(cmd);
-  clear_to_zero(cmd, plan_, im.res, parity, clears, batch);
+  clear_to_zero(cmd, plan_, im.res, phase, clears, batch);
   batch.flush(cmd);
   // History carried over from the graph this one replaces: copied in, every mip and layer.
   for (const auto& c : im.carries) {
-    const BoundImage* dst = im.res.image(c.prev_phys, parity);
+    const BoundImage* dst = im.res.image(c.prev_phys, phase);
     if (!dst) continue;
     constexpr VkAccessFlags2 kAny = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
     barriers(cmd, {make_image_barrier(c.src, c.aspect, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
@@ -269,15 +273,18 @@ void GpuGraph::start_history(VkCommandBuffer cmd, int parity) {
 void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   auto& im = *impl_;
   const int parity = static_cast<int>(frame_index & 1);
-  const FrameInfo frame{frame_index, parity, static_cast<double>(frame_index) / 60.0, !im.recorded};
+  const int phase = im.res.phase_of(frame_index);
+  const FrameInfo frame{frame_index,  parity, static_cast<double>(frame_index) / 60.0,
+                        !im.recorded, phase,  im.recorded ? im.history_frames : 0u};
   Observer* observer = ctx_.observer();
   RecordingScope observing(observer);
   if (observer) observer->frame_begin(cmd, frame_index);
-  if (frame.first) start_history(cmd, parity);
-  if (frame.first) start_cached(cmd, parity);
+  if (frame.first) start_history(cmd, phase);
+  if (frame.first) start_cached(cmd, phase);
   frame_view_ = std::exchange(pending_view_, std::nullopt);
 
   im.last_recorded = frame_index;
+  im.history_frames = im.recorded ? std::min(im.history_frames + 1, kMaxHistoryDepth) : 1u;
   im.recorded = true;
   VkQueryPool queries = im.timing ? im.queries[parity].get() : VK_NULL_HANDLE;
   if (im.timing) vkCmdResetQueryPool(cmd, queries, 0, static_cast<std::uint32_t>(2 * plan_.order.size()));
@@ -286,7 +293,7 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   const BarrierPlan& planned = im.cache.begin_frame(plan_, frame_index, im.runs);
   const auto& skip = im.cache.skip();
   im.skipped[parity] = skip;
-  BarrierBatch batch(plan_, im.res, parity);
+  BarrierBatch batch(plan_, im.res, phase);
   for (std::size_t pos = 0; pos < plan_.order.size(); ++pos) {
     const int p = plan_.order[pos];
     const auto& rp = plan_.graph.passes[static_cast<std::size_t>(p)];
@@ -383,7 +390,7 @@ std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t fr
 std::optional<std::vector<std::uint8_t>> GpuGraph::read_buffer(const std::string& name, std::uint64_t frame_index) {
   const int i = plan_.physical_index(name);
   if (i < 0) return std::nullopt;
-  const BoundBuffer* buf = impl_->res.buffer(i, static_cast<int>(frame_index & 1));
+  const BoundBuffer* buf = impl_->res.buffer(i, impl_->res.phase_of(frame_index));
   if (!buf || buf->size == 0) return std::nullopt;
   HostBuffer staging(ctx_, buf->size, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   ctx_.submit_and_wait([&](VkCommandBuffer cmd) {

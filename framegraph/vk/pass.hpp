@@ -56,9 +56,16 @@ struct BoundBuffer {
 /// Per frame: what passes need to know about time and history.
 struct FrameInfo {
   std::uint64_t index = 0;  ///< the frame's number, as the caller of GpuGraph::record gives it
-  int parity = 0;           ///< which physical copy of each history resource is current
+  int parity = 0;           ///< index & 1: which of a pass's own per-frame buffers (two in flight) to use
   double seconds = 0;       ///< scene time (index / 60)
   bool first = false;       ///< the first frame this graph records: no history holds a frame yet
+  /// Which physical copy of each history resource is which: index modulo PassResources::phases().
+  /// Resources are looked up by it (image(slot, phase)); phase & 1 is parity, and with no history
+  /// deeper than `@prev` the two are equal.
+  int phase = 0;
+  /// How many frames this graph recorded before this one, up to kMaxHistoryDepth: a copy K frames
+  /// old (`@prevK`) holds a frame written by this graph when K <= history_frames.
+  std::uint32_t history_frames = 0;
 };
 
 /// Inputs and outputs are looked up apart: a type may name an input and an output alike (`color`).
@@ -93,21 +100,25 @@ class PassCreateError : public std::runtime_error {
   std::string hint_;
 };
 
-/// The resources of the graph, by slot handle, for a frame parity.
+/// The resources of the graph, by slot handle, for a frame phase (FrameInfo::phase).
 class PassResources {
  public:
   virtual ~PassResources() = default;
+  /// How many phases the resources go through before they repeat: 2, or the least common multiple
+  /// of 2 and each history resource's copy count when some graph reads `@prev2` or deeper. A pass
+  /// that writes descriptors once writes one per phase (ComputeSets does).
+  virtual int phases() const { return 2; }
   /// nullptr for an unbound handle or a buffer.
-  virtual const BoundImage* image(const SlotRef& slot, int parity) const = 0;
+  virtual const BoundImage* image(const SlotRef& slot, int phase) const = 0;
   /// nullptr for an unbound handle or a texture.
-  virtual const BoundBuffer* buffer(const SlotRef& slot, int parity) const = 0;
-  /// For a `@prev` input: whether last frame's contents are valid in this frame (false on the
-  /// first frame of a resource whose first-frame policy is `invalid`). True for this frame's
-  /// resources; false for an unbound handle.
+  virtual const BoundBuffer* buffer(const SlotRef& slot, int phase) const = 0;
+  /// For a `@prev` (`@prevK`) input: whether that frame's contents are valid in this frame (false
+  /// on the first frame (the first K frames) of a resource whose first-frame policy is `invalid`).
+  /// True for this frame's resources; false for an unbound handle.
   virtual bool history_valid(const SlotRef& slot, const FrameInfo& frame) const = 0;
   /// How many images a slot's resource can be from frame to frame beside its frame parity: the
   /// engine's ring for a per-frame import (GpuGraphOptions::per_frame_imports), 1 for the rest.
-  /// A pass that writes descriptors once writes one per ring image and parity and picks this
+  /// A pass that writes descriptors once writes one per ring image and phase and picks this
   /// frame's with ring_position (ComputeSets does).
   virtual std::uint32_t ring_size(const SlotRef&) const { return 1; }
   /// Which image of its ring the slot's resource is this frame (image() gives it); 0 for the rest.

@@ -241,7 +241,7 @@ class PluginPass final : public PassImpl {
   void record(RecordContext& rc) override {
     for (std::size_t i = 0; i < refs_.size(); ++i) {
       if (!refs_[i].bound()) continue;
-      const BoundImage* img = rc.res.image(refs_[i], rc.frame.parity);
+      const BoundImage* img = rc.res.image(refs_[i], rc.frame.phase);
       if (!img) continue;
       images_[i].image = img->image;
       images_[i].view = img->view;

@@ -136,11 +136,10 @@ struct Loader {
     return v;
   }
 
-  // `name` or `name@prev`.
-  static std::pair<std::string, bool> split_ref(const std::string& s) {
-    constexpr std::string_view kPrev = "@prev";
-    if (s.size() > kPrev.size() && s.ends_with(kPrev)) return {s.substr(0, s.size() - kPrev.size()), true};
-    return {s, false};
+  // `name`, `name@prev` or `name@prevK`: the name and how many frames back (0, 1, K).
+  static std::pair<std::string, std::uint8_t> split_ref(const std::string& s) {
+    const HistoryRef ref = split_history_ref(s);
+    return {std::string(ref.name), static_cast<std::uint8_t>(ref.frames)};
   }
 
   void load_resource(GraphBuilder& b, const Node& key, const Node& val) {
@@ -382,7 +381,7 @@ struct Loader {
       if (writes)
         p.write(res, *access).access_at(k->loc);
       else if (prev)
-        p.read_prev(res, *access).access_at(k->loc);
+        p.read_prev(res, prev, *access).access_at(k->loc);
       else
         p.read(res, *access).access_at(k->loc);
     }
@@ -467,7 +466,7 @@ struct Loader {
     for (const auto& i : decl.inputs) {
       const SlotSchema* s = type ? type->input(i.slot) : nullptr;
       if (s && s->expects_prev && !i.prev) continue;  // already reported; as a this-frame read it would mislead
-      (i.prev ? p.read_prev(i.resource, Access::transfer_src, i.slot)
+      (i.prev ? p.read_prev(i.resource, i.prev, Access::transfer_src, i.slot)
               : p.read(i.resource, Access::transfer_src, i.slot))
           .access_at(i.loc);
     }

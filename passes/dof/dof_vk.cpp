@@ -121,16 +121,16 @@ class DofBase : public vk::PassImpl {
     }
     uniforms_.write(rc.frame.parity, &u_, sizeof(u_));
     if (guards_) {
-      clear_.bind(rc.cmd, clear_sets_->get(rc.frame.parity), nullptr);
+      clear_.bind(rc.cmd, clear_sets_->get(rc.frame.phase), nullptr);
       vk::dispatch(rc.cmd, 1, 1, 1);
     }
-    coc_.bind(rc.cmd, coc_sets_->get(rc.frame.parity), nullptr);
+    coc_.bind(rc.cmd, coc_sets_->get(rc.frame.phase), nullptr);
     vk::dispatch_8x8(rc.cmd, full_);
     vk::compute_barrier(rc.cmd);
-    tiles_.bind(rc.cmd, tiles_sets_->get(rc.frame.parity), nullptr);
+    tiles_.bind(rc.cmd, tiles_sets_->get(rc.frame.phase), nullptr);
     vk::dispatch(rc.cmd, tiles_n_.width, tiles_n_.height, 1);  // a workgroup per tile
     vk::compute_barrier(rc.cmd);
-    dilate_.bind(rc.cmd, dilate_sets_->get(rc.frame.parity), nullptr);
+    dilate_.bind(rc.cmd, dilate_sets_->get(rc.frame.phase), nullptr);
     vk::dispatch_8x8(rc.cmd, tiles_n_);
     vk::compute_barrier(rc.cmd);
   }
@@ -195,15 +195,15 @@ class DofGather : public DofBase {
 
   void record(vk::RecordContext& rc) override {
     record_tiles(rc);
-    gather_.bind(rc.cmd, gather_sets_->get(rc.frame.parity), nullptr);
+    gather_.bind(rc.cmd, gather_sets_->get(rc.frame.phase), nullptr);
     vk::dispatch_8x8(rc.cmd, gathered_);
     vk::compute_barrier(rc.cmd);
     if (median_on_) {
-      median_.bind(rc.cmd, median_sets_->get(rc.frame.parity), nullptr);
+      median_.bind(rc.cmd, median_sets_->get(rc.frame.phase), nullptr);
       vk::dispatch_8x8(rc.cmd, gathered_);
       vk::compute_barrier(rc.cmd);
     }
-    composite_.bind(rc.cmd, composite_sets_->get(rc.frame.parity), nullptr);
+    composite_.bind(rc.cmd, composite_sets_->get(rc.frame.phase), nullptr);
     vk::dispatch_8x8(rc.cmd, full_);
   }
 
@@ -234,7 +234,7 @@ class DofNaive : public DofBase {
 
   void record(vk::RecordContext& rc) override {
     record_tiles(rc);
-    naive_.bind(rc.cmd, sets_.get(rc.frame.parity), nullptr);
+    naive_.bind(rc.cmd, sets_.get(rc.frame.phase), nullptr);
     vk::dispatch_8x8(rc.cmd, full_);
   }
 

@@ -42,7 +42,7 @@ class HizBuild : public vk::PassImpl {
       if (i > 0) vk::compute_barrier(rc.cmd);  // level i reads what level i - 1 wrote
       const auto& l = levels_[i];
       const gpu::HizPush push{{static_cast<int>(l.src.width), static_cast<int>(l.src.height), 0, 0}};
-      (i == 0 ? copy_ : reduce_).bind(rc.cmd, l.sets->get(rc.frame.parity), &push);
+      (i == 0 ? copy_ : reduce_).bind(rc.cmd, l.sets->get(rc.frame.phase), &push);
       vk::dispatch_8x8(rc.cmd, l.dst);
     }
   }

@@ -53,7 +53,7 @@ class Capture : public vk::PassImpl {
   }
 
   void record(vk::RecordContext& rc) override {
-    const vk::BoundImage* img = rc.res.image(cube_, rc.frame.parity);
+    const vk::BoundImage* img = rc.res.image(cube_, rc.frame.phase);
     const auto& sc = rt_->scene;
     std::vector<gpu::CaptureObject> objects(std::max<std::size_t>(sc.objects.size(), 1));
     for (std::size_t i = 0; i < sc.objects.size(); ++i) {

@@ -48,7 +48,7 @@ class Prefilter : public vk::PassImpl {
       p.counts = glm::ivec4(static_cast<int>(size), samples_, static_cast<int>(m), 0);
       p.params = glm::vec4(mips > 1 ? static_cast<float>(m) / static_cast<float>(mips - 1) : 0.0f,
                            static_cast<float>(source_size_), 0, 0);
-      program_.bind(rc.cmd, sets_[m]->get(rc.frame.parity), &p);
+      program_.bind(rc.cmd, sets_[m]->get(rc.frame.phase), &p);
       vk::dispatch(rc.cmd, (size + 7) / 8, (size + 7) / 8, 6);
     }
   }

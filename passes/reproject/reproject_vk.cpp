@@ -77,7 +77,7 @@ class Reproject : public vk::PassImpl {
     if (rc.res.history_valid(history_, rc.frame)) u.modes.w |= gpu::kReprojectHistoryValid;
     if (rc.res.history_valid(depth_history_, rc.frame)) u.modes.w |= gpu::kReprojectDepthHistoryValid;
     uniforms_.write(rc.frame.parity, &u, sizeof(u));
-    program_.bind(rc.cmd, sets_.get(rc.frame.parity), nullptr);
+    program_.bind(rc.cmd, sets_.get(rc.frame.phase), nullptr);
     vk::dispatch_groups(rc.cmd, extent_, group_);
   }
 

@@ -135,7 +135,7 @@ class GBuffer : public vk::PassImpl {
   }
 
   void record(vk::RecordContext& rc) override {
-    const vk::BoundImage* depth = rc.res.image(depth_, rc.frame.parity);
+    const vk::BoundImage* depth = rc.res.image(depth_, rc.frame.phase);
     const Extent2D size = depth->extent;
     const auto cur = rt_->camera(rc.frame.index, size, jitter_, phases_);
     // Frame 0 has no previous frame: motion is measured against the same pose (zero for statics).
@@ -158,7 +158,7 @@ class GBuffer : public vk::PassImpl {
     VkRenderingAttachmentInfo colors[3];
     for (int i = 0; i < 3; ++i) {
       colors[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-      const vk::BoundImage* img = rc.res.image(colors_[static_cast<std::size_t>(i)], rc.frame.parity);
+      const vk::BoundImage* img = rc.res.image(colors_[static_cast<std::size_t>(i)], rc.frame.phase);
       colors[i].imageView = img ? img->view : VK_NULL_HANDLE;
       colors[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
       colors[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;

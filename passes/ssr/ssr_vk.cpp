@@ -64,7 +64,7 @@ class Ssr : public vk::PassImpl {
     const std::uint64_t frame = (u.counts.w & gpu::kSsrJitter) != 0 ? rc.frame.index : 0;
     u.counts.z = static_cast<int>((frame + static_cast<std::uint64_t>(seed_)) & 0x7fffffff);
     uniforms_.write(rc.frame.parity, &u, sizeof(u));
-    program_.bind(rc.cmd, sets_.get(rc.frame.parity), nullptr);
+    program_.bind(rc.cmd, sets_.get(rc.frame.phase), nullptr);
     vk::dispatch_8x8(rc.cmd, extent_);
   }
 

@@ -134,8 +134,11 @@ class BarrierChecker {
       if (role == Role::imported || role == Role::history_prev || role == Role::cached) continue;
       v.final_state[i] = with_frame_end(i, simulate(i, fresh(i), false));
     }
-    for (std::size_t i = 0; i < n_; ++i)
-      if (phys(i).role == Role::history_prev) v.final_state[i] = simulate(i, prev_start(i, v.final_state), false);
+    // Older copies by age: each starts as the copy a frame younger ended.
+    for (int age = 1; age <= static_cast<int>(kMaxHistoryDepth); ++age)
+      for (std::size_t i = 0; i < n_; ++i)
+        if (phys(i).role == Role::history_prev && phys(i).age == age)
+          v.final_state[i] = simulate(i, prev_start(i, v.final_state), false);
     view_ = nullptr;
     return v;
   }
@@ -378,10 +381,16 @@ class BarrierChecker {
     return s;
   }
 
-  // Last frame's current copy as the frame left it (final states include the frame_end barrier).
+  // Last frame's copy one frame younger (the current copy for `@prev`) as the frame left it (final
+  // states include the frame_end barrier). Found by name and age, not by the plan's index order.
   ResState prev_start(std::size_t i, const std::vector<ResState>& final_state) {
-    const int cur = plan_.lifetimes.current_of[static_cast<std::size_t>(phys(i).logical)];
-    return final_state[static_cast<std::size_t>(cur)];
+    const int logical = phys(i).logical;
+    for (std::size_t j = 0; j < n_; ++j)
+      if (phys(j).logical == logical && phys(j).age + 1 == phys(i).age &&
+          (phys(j).role == Role::history_current || phys(j).role == Role::history_prev))
+        return final_state[j];
+    error("history copy " + std::string(phys(i).name) + " has no copy one frame younger");
+    return fresh(i);
   }
 
   ResState with_frame_end(std::size_t i, ResState st) {

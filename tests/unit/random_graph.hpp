@@ -20,6 +20,9 @@ struct RandomGraphOptions {
   /// Cached resources, each written by a pass of its own (sometimes fed by a pass only it reads)
   /// and read by later passes: conditional passes, and plans that skip them.
   bool cached = true;
+  /// History reads go up to this many frames back (`@prevK`, K drawn from 1..history_depth); at 1,
+  /// every one is `@prev` and the graph is the one drawn before deeper history existed.
+  int history_depth = 1;
 };
 
 /// A valid graph of `passes` passes drawn from `seed`: mixed formats, extents and buffers, dead
@@ -221,8 +224,10 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
       if (!hist.empty()) {
         const Res& rr =
             res[static_cast<std::size_t>(hist[static_cast<std::size_t>(pick(0, static_cast<int>(hist.size()) - 1))])];
-        pb.read_prev(rr.name, rr.kind == Kind::buffer ? Access::storage_read
-                                                      : (chance(50) ? Access::sampled : read_access(rr.kind)));
+        const Access a =
+            rr.kind == Kind::buffer ? Access::storage_read : (chance(50) ? Access::sampled : read_access(rr.kind));
+        const int frames = opt.history_depth > 1 ? pick(1, opt.history_depth) : 1;
+        pb.read_prev(rr.name, static_cast<std::uint32_t>(frames), a);
       }
     }
     // A new version of something already written, not touched otherwise by this pass.

@@ -569,6 +569,12 @@ TEST(BarrierProperty, RandomDagsWithoutHistoryAreSynchronisedCorrectly) { check_
 
 TEST(BarrierProperty, RandomDagsWithHistoryAreSynchronisedCorrectly) { check_random(1, 250, {}); }
 
+TEST(BarrierProperty, RandomDagsWithDeeperHistoryAreSynchronisedCorrectly) {
+  test::RandomGraphOptions gopt;
+  gopt.history_depth = static_cast<int>(kMaxHistoryDepth);
+  check_random(1, 150, {}, gopt);
+}
+
 TEST(BarrierProperty, RandomDagsWithoutAliasing) {
   CompileOptions o;
   o.alias = false;

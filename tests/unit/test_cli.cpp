@@ -262,6 +262,39 @@ TEST_F(Cli, CulledPassesHaveCulledTrueAndNullOrder) {
   EXPECT_THAT(text.out, HasSubstr("culled (nothing live reads their outputs):\n  unused\n"));
 }
 
+// `x@prev2`: fg plan lists the three copies, text and JSON, with the rotation of their slot heaps.
+TEST_F(Cli, PlanShowsTheCopiesOfHistoryDeeperThanOneFrame) {
+  const auto path = write("prev2.yaml", R"(framegraph: 1
+resources:
+  x: { format: rgba16f, history: true, first_frame: clear }
+  a: { format: rgba16f }
+passes:
+  - name: make
+    writes: { x: storage }
+  - name: look_back
+    reads: { x: sampled, x@prev2: sampled }
+    writes: { a: storage }
+outputs: [ a ]
+)");
+  const auto text = fg("plan " + quoted(path));
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("copy 1 of 3 (1 frame old)"));
+  EXPECT_THAT(text.out, HasSubstr("x@prev2"));
+  const auto r = fg("plan " + quoted(path) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  std::vector<std::string> copies;
+  for (const auto& res : j["resources"])
+    if (res.contains("copies")) {
+      EXPECT_EQ(res["copies"], 3);
+      copies.push_back(res["name"].get<std::string>() + "/" + std::to_string(res["age"].get<int>()));
+    }
+  EXPECT_EQ(copies, (std::vector<std::string>{"x/0", "x@prev/1", "x@prev2/2"}));
+  int slots = 0;
+  for (const auto& h : j["memory"]["heaps"]) slots += h.contains("copies") ? 1 : 0;
+  EXPECT_EQ(slots, 3);
+}
+
 TEST_F(Cli, InvalidGraphExits1WithLocatedErrorsOnStderrOnly) {
   const auto path = write("bad.yaml", kInvalidGraph);
   for (const char* cmd : {"plan", "plan --json", "plan --dot", "validate"}) {

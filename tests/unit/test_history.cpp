@@ -1,9 +1,11 @@
-// History resources: when the graph keeps last frame's copy, which physical copies exist, how
-// long each lives, where each is placed, and which layout the @prev copy starts the frame in.
+// History resources: when the graph keeps last frame's copy (or the copies of several frames,
+// `@prevK`), which physical copies exist, how long each lives, where each is placed, how the
+// copies rotate across frames, and which layout each older copy starts the frame in.
 #include <gtest/gtest.h>
 
 #include <string>
 
+#include "barrier_checker.hpp"
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/plan.hpp"
 
@@ -389,6 +391,195 @@ TEST(History, WithoutAliasingCopiesStillSitInSwappingSlotHeaps) {
   EXPECT_EQ(hp.partner, hc.index);
   EXPECT_EQ(cur->offset, 0u);
   EXPECT_EQ(prev->offset, 0u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// History deeper than one frame: `x@prev2` and `x@prev3`
+
+// x written each frame; `back2` reads the frame before last's, and a transient as large as x is
+// made after that read (in the oldest copy's dead window) and read by the output's writer.
+GraphDesc prev2_graph(bool read_prev_too) {
+  GraphBuilder b({640, 360});
+  b.texture("x", Format::rgba16f).history(FirstFrame::clear);
+  b.texture("a", Format::rgba16f);
+  b.texture("late", Format::rgba16f);
+  b.texture("b", Format::rgba16f);
+  b.texture("out", Format::rgba16f);
+  b.pass("make").write("x", Access::storage_write);              // pos 0
+  b.pass("back2").read("x").read_prev("x", 2).write("a");        // pos 1
+  if (read_prev_too) b.pass("back1").read_prev("x").write("b");  // pos 2
+  b.pass("later").read("a").write("late");
+  b.pass("final").read("late").read("x").write("out");
+  b.output("out");
+  if (read_prev_too) b.output("b");
+  return b.build();
+}
+
+// Which allocation each slot heap binds on each frame, from the plan alone: on frame 0 each heap
+// its own, and on frame f + 1 each heap the one its partner bound on frame f.
+std::vector<std::vector<int>> rotate(const CompiledGraph& plan, int frames) {
+  const auto& heaps = plan.memory.heaps;
+  std::vector<std::vector<int>> bound(static_cast<std::size_t>(frames), std::vector<int>(heaps.size(), -1));
+  for (std::size_t h = 0; h < heaps.size(); ++h) bound[0][h] = static_cast<int>(h);
+  for (int f = 1; f < frames; ++f)
+    for (std::size_t h = 0; h < heaps.size(); ++h)
+      bound[static_cast<std::size_t>(f)][h] =
+          heaps[h].partner >= 0 ? bound[static_cast<std::size_t>(f - 1)][static_cast<std::size_t>(heaps[h].partner)]
+                                : static_cast<int>(h);
+  return bound;
+}
+
+TEST(HistoryDepth, ReadingPrev2KeepsThreeCopies) {
+  const auto plan = compile_ok(prev2_graph(false));
+  const int x = logical_index(plan, "x");
+  EXPECT_EQ(plan.culled.history_kept[static_cast<std::size_t>(x)], 2);
+  const auto* cur = plan.physical("x");
+  const auto* p1 = plan.physical("x@prev");
+  const auto* p2 = plan.physical("x@prev2");
+  ASSERT_TRUE(cur && p1 && p2);
+  EXPECT_EQ(plan.physical("x@prev3"), nullptr);
+  EXPECT_EQ(cur->role, Role::history_current);
+  EXPECT_EQ(p1->role, Role::history_prev);
+  EXPECT_EQ(p2->role, Role::history_prev);
+  EXPECT_EQ(cur->age, 0);
+  EXPECT_EQ(p1->age, 1);
+  EXPECT_EQ(p2->age, 2);
+  // Nobody reads x@prev, but it is next frame's x@prev2: alive all frame. x@prev2 dies at its read.
+  const int last = static_cast<int>(plan.order.size()) - 1;
+  EXPECT_EQ(p1->first_use, 0);
+  EXPECT_EQ(p1->last_use, last);
+  EXPECT_EQ(p2->first_use, 0);
+  EXPECT_EQ(p2->last_use, plan.position_of("back2"));
+  // The read goes to the copy two frames old.
+  const auto& back2 = plan.graph.passes[static_cast<std::size_t>(plan.pass_index("back2"))];
+  for (const auto& a : back2.reads)
+    EXPECT_EQ(plan.lifetimes.physical_of(a), plan.physical_index(a.prev == 2 ? "x@prev2" : "x"));
+  // Three slot heaps, one per copy, each alone at offset 0.
+  int slots = 0;
+  for (const auto& h : plan.memory.heaps) {
+    if (h.history_resource != x) continue;
+    ++slots;
+    EXPECT_EQ(h.copies, 3);
+  }
+  EXPECT_EQ(slots, 3);
+  for (const char* name : {"x", "x@prev", "x@prev2"}) EXPECT_EQ(plan.placement(name)->offset, 0u) << name;
+}
+
+TEST(HistoryDepth, Prev2ReadsTheCopyWrittenTwoFramesAgo) {
+  for (bool with_prev : {false, true}) {
+    const auto plan = compile_ok(prev2_graph(with_prev));
+    const auto bound = rotate(plan, 9);
+    const auto heap = [&](const char* name) { return static_cast<std::size_t>(plan.placement(name)->heap); };
+    for (int f = 2; f < 9; ++f) {
+      const auto now = static_cast<std::size_t>(f);
+      EXPECT_EQ(bound[now][heap("x@prev2")], bound[now - 2][heap("x")]) << "frame " << f;
+      EXPECT_EQ(bound[now][heap("x@prev")], bound[now - 1][heap("x")]) << "frame " << f;
+    }
+    // As the backend binds them: the slot of age a on frame f is allocation (f - a) mod 3, the
+    // allocations numbered as frame 0 binds them (slot of age a: allocation -a mod 3).
+    const auto alloc_of_frame0_heap = [&](int h) {
+      return (3 - plan.memory.heaps[static_cast<std::size_t>(h)].age) % 3;
+    };
+    for (int f = 0; f < 9; ++f)
+      for (const char* name : {"x", "x@prev", "x@prev2"}) {
+        const int age = plan.memory.heaps[heap(name)].age;
+        EXPECT_EQ(alloc_of_frame0_heap(bound[static_cast<std::size_t>(f)][heap(name)]), (f - age + 9) % 3)
+            << name << " frame " << f;
+      }
+  }
+}
+
+TEST(HistoryDepth, OldestCopysDeadWindowServesTransients) {
+  const auto plan = compile_ok(prev2_graph(false));
+  // `late` is made after the last read of x@prev2, as large as x: it takes that copy's memory.
+  EXPECT_EQ(plan.placement("late")->heap, plan.placement("x@prev2")->heap);
+  // x@prev lives all frame: its slot holds nothing else.
+  const int h1 = plan.placement("x@prev")->heap;
+  for (std::size_t i = 0; i < plan.lifetimes.phys.size(); ++i)
+    if (plan.memory.placements[i].heap == h1) EXPECT_EQ(plan.lifetimes.phys[i].name, "x@prev");
+}
+
+TEST(HistoryDepth, EachCopyStartsInTheLayoutTheYoungerOneEnded) {
+  for (bool with_prev : {false, true}) {
+    const auto plan = compile_ok(prev2_graph(with_prev));
+    const auto& il = plan.barriers.initial_layout;
+    const auto& fl = plan.barriers.final_layout;
+    const auto at = [&](const char* n) { return static_cast<std::size_t>(plan.physical_index(n)); };
+    EXPECT_EQ(il[at("x@prev")], fl[at("x")]);
+    EXPECT_EQ(il[at("x@prev2")], fl[at("x@prev")]);
+    // x is last used sampled; x@prev keeps that layout when nobody reads it.
+    if (!with_prev) EXPECT_EQ(il[at("x@prev2")], fl[at("x")]);
+    const auto bad = test::BarrierChecker(plan).run();
+    EXPECT_TRUE(bad.empty()) << (bad.empty() ? "" : bad.front());
+  }
+}
+
+TEST(HistoryDepth, OnlyTheCopiesReadBackAreKept) {
+  // @prev alone: two copies, as ever, and heaps of two.
+  const auto two = compile_ok(taa_graph());
+  for (const auto& h : two.memory.heaps)
+    if (h.role != HeapRole::general) EXPECT_EQ(h.copies, 2);
+  EXPECT_EQ(two.physical("accum@prev2"), nullptr);
+  // @prev3 read by a culled pass keeps nothing beyond the live @prev2 read.
+  GraphBuilder b({64, 64});
+  b.texture("x", Format::rgba16f).history();
+  b.texture("a", Format::rgba16f);
+  b.texture("dbg", Format::rgba16f);
+  b.pass("make").write("x");
+  b.pass("use").read_prev("x", 2).write("a");
+  b.pass("debug").read_prev("x", 3).write("dbg");
+  b.output("a");
+  const auto plan = compile_ok(b.build());
+  EXPECT_TRUE(plan.is_culled("debug"));
+  EXPECT_NE(plan.physical("x@prev2"), nullptr);
+  EXPECT_EQ(plan.physical("x@prev3"), nullptr);
+  // The culled pass's deeper read finds no copy (and no other resource's).
+  const auto& debug = plan.graph.passes[static_cast<std::size_t>(plan.pass_index("debug"))];
+  EXPECT_EQ(plan.lifetimes.physical_of(debug.reads[0]), -1);
+}
+
+TEST(HistoryDepth, DeeperThanTheMaximumIsAnError) {
+  GraphBuilder b({64, 64});
+  b.texture("x", Format::rgba16f).history();
+  b.texture("a", Format::rgba16f);
+  b.pass("make").write("x");
+  b.pass("use").read_prev("x", kMaxHistoryDepth + 1).write("a");
+  b.output("a");
+  Diagnostics d;
+  compile(b.build(), {}, d);
+  ASSERT_TRUE(d.has_errors());
+  EXPECT_NE(d.format().find("reads 'x@prev4', 4 frames back; history keeps 3 at most"), std::string::npos)
+      << d.format();
+}
+
+TEST(HistoryDepth, PlanTextAndJsonShowTheCopies) {
+  const auto plan = compile_ok(prev2_graph(false));
+  const std::string text = to_text(plan);
+  EXPECT_NE(text.find("x@prev2"), std::string::npos) << text;
+  EXPECT_NE(text.find("copy 2 of 3 (2 frames old)"), std::string::npos) << text;
+  const std::string json = to_json(plan);
+  EXPECT_NE(json.find("\"name\": \"x@prev2\""), std::string::npos);
+  EXPECT_NE(json.find("\"copies\": 3"), std::string::npos);
+  EXPECT_NE(to_dot(plan).find("res:x@prev2"), std::string::npos);
+  // Two copies print as before: no copy numbers.
+  EXPECT_EQ(to_text(compile_ok(taa_graph())).find("copy "), std::string::npos);
+}
+
+TEST(HistoryDepth, SplitsReferences) {
+  EXPECT_EQ(split_history_ref("x").frames, 0u);
+  EXPECT_EQ(split_history_ref("x@prev").frames, 1u);
+  EXPECT_EQ(split_history_ref("x@prev").name, "x");
+  EXPECT_EQ(split_history_ref("x@prev2").frames, 2u);
+  EXPECT_EQ(split_history_ref("x@prev2").name, "x");
+  EXPECT_EQ(split_history_ref("x@prev12").frames, 12u);
+  EXPECT_EQ(split_history_ref("x@prev999").frames, 255u);
+  EXPECT_EQ(split_history_ref("x@prev0").frames, 0u);
+  EXPECT_EQ(split_history_ref("x@prev02").frames, 0u);
+  EXPECT_EQ(split_history_ref("x@prevy").frames, 0u);
+  EXPECT_EQ(split_history_ref("@prev").frames, 0u);
+  EXPECT_EQ(history_suffix(0), "");
+  EXPECT_EQ(history_suffix(1), "@prev");
+  EXPECT_EQ(history_suffix(3), "@prev3");
 }
 
 }  // namespace

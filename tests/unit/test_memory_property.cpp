@@ -151,25 +151,39 @@ std::vector<std::string> memory_violations(const CompiledGraph& plan, const Comp
     fail("aliased_bytes > unaliased_bytes: " + std::to_string(mem.aliased_bytes) + " > " +
          std::to_string(mem.unaliased_bytes));
 
-  // History copies: alone at offset 0 of two partnered slot heaps of the same size.
+  // History copies: each alone at offset 0 of a slot heap of its own, of its age, the heaps of one
+  // resource the same size; each heap's partner is the slot one frame younger (the current slot's
+  // the oldest), so the memory goes round all N slots in N frames.
   if (opts.alias) {
     for (std::size_t r = 0; r < plan.graph.resources.size(); ++r) {
-      const int prev = plan.lifetimes.prev_of[r];
-      const int cur = plan.lifetimes.current_of[r];
-      if (prev < 0) continue;
-      const auto& pp = mem.placements[static_cast<std::size_t>(prev)];
-      const auto& pc = mem.placements[static_cast<std::size_t>(cur)];
-      if (pp.heap < 0 || pc.heap < 0) continue;
-      const auto& hp = mem.heaps[static_cast<std::size_t>(pp.heap)];
-      const auto& hc = mem.heaps[static_cast<std::size_t>(pc.heap)];
+      if (plan.lifetimes.prev_of[r] < 0) continue;
       const std::string n = plan.graph.resources[r].name;
-      if (pp.offset != 0 || pc.offset != 0) fail(n + ": history copy not at offset 0");
-      if (hp.role != HeapRole::history_prev_slot || hc.role != HeapRole::history_current_slot)
-        fail(n + ": wrong slot heap roles");
-      if (hp.partner != hc.index || hc.partner != hp.index) fail(n + ": slot heaps not partners");
-      if (hp.history_resource != static_cast<int>(r) || hc.history_resource != static_cast<int>(r))
-        fail(n + ": slot heap names another resource");
-      if (hp.bytes != hc.bytes) fail(n + ": slot heaps differ in size");
+      std::vector<int> slot_of_age;  // heap per age
+      for (std::size_t i = 0; i < phys.size(); ++i) {
+        if (phys[i].logical != static_cast<int>(r)) continue;
+        const auto& pl = mem.placements[i];
+        if (pl.heap < 0) continue;
+        if (pl.offset != 0) fail(n + ": history copy not at offset 0");
+        if (slot_of_age.size() <= phys[i].age) slot_of_age.resize(phys[i].age + 1u, -1);
+        slot_of_age[phys[i].age] = pl.heap;
+      }
+      const int copies = static_cast<int>(slot_of_age.size());
+      for (int age = 0; age < copies; ++age) {
+        const int h = slot_of_age[static_cast<std::size_t>(age)];
+        if (h < 0) {
+          fail(n + ": no copy of age " + std::to_string(age));
+          continue;
+        }
+        const auto& heap = mem.heaps[static_cast<std::size_t>(h)];
+        const HeapRole want = age == 0 ? HeapRole::history_current_slot : HeapRole::history_prev_slot;
+        if (heap.role != want || heap.age != age || heap.copies != copies)
+          fail(n + ": wrong slot heap role, age or copies");
+        if (heap.partner != slot_of_age[static_cast<std::size_t>((age + copies - 1) % copies)])
+          fail(n + ": slot heap " + std::to_string(age) + "'s partner is not the slot a frame younger");
+        if (heap.history_resource != static_cast<int>(r)) fail(n + ": slot heap names another resource");
+        if (heap.bytes != mem.heaps[static_cast<std::size_t>(slot_of_age[0])].bytes)
+          fail(n + ": slot heaps differ in size");
+      }
     }
   }
   return bad;
@@ -441,6 +455,12 @@ TEST(Memory, AliasedNeverExceedsUnaliasedWithMixedAlignments) {
 // Random DAGs
 
 TEST(MemoryProperty, RandomDagsNeverOverlapAndTotalsAreOrdered) { run_property(1, 300, {}); }
+
+TEST(MemoryProperty, RandomDagsWithDeeperHistoryNeverOverlap) {
+  test::RandomGraphOptions gopt;
+  gopt.history_depth = static_cast<int>(kMaxHistoryDepth);
+  run_property(1, 150, {}, gopt);
+}
 
 TEST(MemoryProperty, RandomDagsWithoutHistoryOrExternals) { run_property(5000, 60, {}, {false, false}); }
 

@@ -339,6 +339,41 @@ outputs: [ taa_out ]
   EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
 }
 
+TEST(YamlDiagnostics, HistoryDeeperThanTheMaximumIsRefusedAtItsRead) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  x: { format: rgba16f, history: true }
+  out: { format: rgba16f }
+passes:
+  - name: make
+    writes: { x: storage }
+  - name: look_back
+    reads: { x: sampled, x@prev4: sampled }
+    writes: { out: storage }
+outputs: [ out ]
+)");
+  EXPECT_TRUE(ErrorAt(r.diags, "pass 'look_back' reads 'x@prev4', 4 frames back; history keeps 3 at most", 9, 26))
+      << r.diags.format();
+  EXPECT_THAT(hint_of(r.diags, "frames back"), HasSubstr("'x@prev3'"));
+  EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
+}
+
+TEST(YamlDiagnostics, HistoryAsDeepAsTheMaximumLoads) {
+  const auto r = load_and_compile(R"(framegraph: 1
+resources:
+  x: { format: rgba16f, history: true }
+  out: { format: rgba16f }
+passes:
+  - name: make
+    writes: { x: storage }
+  - name: look_back
+    reads: { x: sampled, x@prev2: sampled, x@prev3: sampled }
+    writes: { out: storage }
+outputs: [ out ]
+)");
+  EXPECT_FALSE(r.diags.has_errors()) << r.diags.format();
+}
+
 TEST(YamlDiagnostics, UnknownFormatSuggestsTheNearestFormat) {
   const auto r = load_and_compile(R"(framegraph: 1
 resources:

@@ -1,10 +1,12 @@
 // The Vulkan backend on lavapipe: aliasing that really shares memory, barriers that really
-// synchronise (and validation that fires when one is broken), history that really swaps.
+// synchronise (and validation that fires when one is broken), history that really swaps (and,
+// read as `@prev2`, rotates through three copies).
 #include <gtest/gtest.h>
 
 #include <cstring>
 
 #include "framegraph/core/builder.hpp"
+#include "framegraph/vk/callback_pass.hpp"
 #include "framegraph/vk/compute.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "test_passes.hpp"
@@ -209,6 +211,73 @@ TEST(VkGpuGraph, HistoryStartsAtTheFirstFrameRecordedWhateverItsNumber) {
       EXPECT_EQ(uniform_value(g, "x", f), first + static_cast<float>(f - 41)) << "frame " << f;
     }
   }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// x is cleared to frame + 1 each frame (a transfer); `back2` accumulates x@prev2 into `seen`:
+// seen = x@prev2 + 1 when that copy holds a frame, else 100. With `read_prev`, `back1` does the
+// same with x@prev into `seen1`, so x@prev is read (and leaves its layout to x@prev2) too.
+GraphDesc prev2_graph(vk::PassLibrary& lib, FirstFrame policy, bool read_prev) {
+  GraphBuilder b({kW, kH});
+  b.texture("x", Format::r32f).history(policy);
+  b.texture("seen", Format::r32f);
+  b.texture("seen1", Format::r32f);
+  vk::add_callback_pass(b, lib, "stamp", {}, {{"dst", "x", Access::transfer_dst}}, [](vk::CreateContext& cc) {
+    const vk::SlotRef dst = cc.output("dst");
+    return vk::RecordFn([dst](vk::RecordContext& rc) {
+      const VkClearColorValue value{{static_cast<float>(rc.frame.index + 1), 0, 0, 0}};
+      const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+      vkCmdClearColorImage(rc.cmd, rc.res.image(dst, rc.frame.phase)->image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           &value, 1, &range);
+    });
+  });
+  b.pass("back2", "test.accumulate")
+      .read_prev("x", 2, Access::sampled, "prev")
+      .write("seen", Access::storage_write, "out");
+  b.output("seen");
+  if (read_prev) {
+    b.pass("back1", "test.accumulate")
+        .read_prev("x", Access::sampled, "prev")
+        .write("seen1", Access::storage_write, "out");
+    b.output("seen1");
+  }
+  return std::move(b).build();
+}
+
+TEST(VkGpuGraph, Prev2ReadsExactlyTheFrameBeforeLastThroughThreeRotatingCopies) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  for (const bool read_prev : {false, true})
+    for (const FirstFrame policy : {FirstFrame::clear, FirstFrame::invalid}) {
+      const std::string what = std::string(read_prev ? "with" : "without") + " an @prev read, first frame " +
+                               (policy == FirstFrame::clear ? "clear" : "invalid");
+      Diagnostics d;
+      auto lib = test_library();
+      vk::GpuGraph g(ctx, prev2_graph(lib, policy, read_prev), lib, {}, d);
+      ASSERT_TRUE(g.ok()) << d.format();
+      ASSERT_NE(g.plan().physical("x@prev2"), nullptr) << what;
+      // Three images that take turns, none copied: this frame's x is next frame's x@prev and the
+      // frame after's x@prev2.
+      for (std::uint64_t f = 0; f < 6; ++f) {
+        EXPECT_EQ(g.image("x", f)->image, g.image("x@prev", f + 1)->image) << what;
+        EXPECT_EQ(g.image("x", f)->image, g.image("x@prev2", f + 2)->image) << what;
+        EXPECT_NE(g.image("x", f)->image, g.image("x", f + 1)->image) << what;
+        EXPECT_NE(g.image("x", f)->image, g.image("x", f + 2)->image) << what;
+        EXPECT_EQ(g.image("x", f)->image, g.image("x", f + 3)->image) << what;
+      }
+      vk::Runner run(ctx);
+      // The first frames find the first-frame policy in copies no frame wrote yet: cleared to 0,
+      // or invalid (the reader resets to 100).
+      const float unwritten = policy == FirstFrame::clear ? 1.0f : 100.0f;
+      for (std::uint64_t f = 0; f < 8; ++f) {
+        run.run_frame(g, f);
+        const float fv = static_cast<float>(f);
+        EXPECT_EQ(uniform_value(g, "x", f), fv + 1) << what << ", frame " << f;
+        EXPECT_EQ(uniform_value(g, "seen", f), f >= 2 ? fv : unwritten) << what << ", frame " << f;
+        if (f >= 2) EXPECT_EQ(uniform_value(g, "x@prev2", f), fv - 1) << what << ", frame " << f;
+        if (read_prev) EXPECT_EQ(uniform_value(g, "seen1", f), f >= 1 ? fv + 1 : unwritten) << what << ", frame " << f;
+      }
+    }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 

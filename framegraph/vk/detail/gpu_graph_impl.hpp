@@ -23,6 +23,7 @@ struct GpuGraph::Impl {
   Unique<VkQueryPool> queries[2];  // per frame parity: a frame in flight keeps its own results
   std::uint64_t last_recorded = 0;
   bool recorded = false;  // a frame has been recorded: history copies hold frames from now on
+  std::uint32_t history_frames = 0;  // frames recorded, up to kMaxHistoryDepth (FrameInfo::history_frames)
   bool timing = false;
   bool serialize = false;
   PFN_vkCmdBeginDebugUtilsLabelEXT begin_label = nullptr;

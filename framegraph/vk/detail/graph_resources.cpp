@@ -1,5 +1,6 @@
 #include "framegraph/vk/detail/graph_resources.hpp"
 
+#include <numeric>
 #include <tuple>
 
 #include "framegraph/vk/check.hpp"
@@ -71,7 +72,21 @@ MemoryRequirements GraphResources::requirements(const ResolvedResource& r) {
   return MemoryRequirements{req.size, std::max<VkDeviceSize>(req.alignment, granularity_)};
 }
 
-// One allocation per general heap; two per history pair, which swap roles at each frame.
+namespace {
+
+// The phases a plan's resources go through: the least common multiple of 2 and every history
+// resource's copy count (Heap::copies).
+int phases_of(const MemoryPlan& mem) {
+  int phases = 2;
+  for (const auto& h : mem.heaps)
+    if (h.copies > 0) phases = std::lcm(phases, static_cast<int>(h.copies));
+  return phases;
+}
+
+}  // namespace
+
+// One allocation per general or cached heap, the same on every phase; N per history resource of N
+// copies, the slot of age a bound on phase p to allocation (p - a) mod N.
 void GraphResources::allocate_heaps(const MemoryPlan& mem) {
   std::uint32_t all_bits = ~0u;
   for (const auto& p : plan_->lifetimes.phys)
@@ -83,19 +98,33 @@ void GraphResources::allocate_heaps(const MemoryPlan& mem) {
     allocated_bytes_ += req.size;
     return memories_.back().get();
   };
-  heap_memory_.assign(mem.heaps.size(), {VK_NULL_HANDLE, VK_NULL_HANDLE});
+  phases_ = phases_of(mem);
+  const auto phases = static_cast<std::size_t>(phases_);
+  heap_memory_.assign(mem.heaps.size(), std::vector<VkDeviceMemory>(phases, VK_NULL_HANDLE));
+  std::map<int, std::vector<VkDeviceMemory>> rotating;  // per history resource: its N allocations
   for (const auto& h : mem.heaps) {
-    auto& slot = heap_memory_[static_cast<std::size_t>(h.index)];
-    if (h.role == HeapRole::general || h.role == HeapRole::cached) {
-      // A cached heap is one allocation both parities see: its resource is one image, kept.
-      slot[0] = slot[1] = allocate(h.bytes);
-    } else if (h.role == HeapRole::history_prev_slot) {
-      const auto& partner = mem.heaps[static_cast<std::size_t>(h.partner)];
-      const VkDeviceSize bytes = std::max(h.bytes, partner.bytes);
-      VkDeviceMemory a = allocate(bytes), b = allocate(bytes);
-      // Parity p: the prev slot is pair[p], the current slot pair[1 - p].
-      slot = {a, b};
-      heap_memory_[static_cast<std::size_t>(h.partner)] = {b, a};
+    if (h.copies > 0) {
+      rotating[h.history_resource];  // made once its slots' largest size is known, below
+      continue;
+    }
+    const VkDeviceMemory m = allocate(h.bytes);  // a cached heap's resource is one image, kept
+    heap_memory_[static_cast<std::size_t>(h.index)].assign(phases, m);
+  }
+  for (auto& [logical, memories] : rotating) {
+    VkDeviceSize bytes = 0;
+    int copies = 0;
+    for (const auto& h : mem.heaps) {
+      if (h.copies == 0 || h.history_resource != logical) continue;
+      bytes = std::max<VkDeviceSize>(bytes, h.bytes);
+      copies = h.copies;
+    }
+    for (int k = 0; k < copies; ++k) memories.push_back(allocate(bytes));
+    for (const auto& h : mem.heaps) {
+      if (h.copies == 0 || h.history_resource != logical) continue;
+      for (std::size_t p = 0; p < phases; ++p) {
+        const int k = ((static_cast<int>(p) - h.age) % copies + copies) % copies;
+        heap_memory_[static_cast<std::size_t>(h.index)][p] = memories[static_cast<std::size_t>(k)];
+      }
     }
   }
 }
@@ -235,8 +264,9 @@ void GraphResources::create(const CompiledGraph& plan, const std::map<std::strin
   plan_ = &plan;
   const auto& phys = plan.lifetimes.phys;
   allocate_heaps(plan.memory);
-  phys_image_.assign(phys.size(), {-1, -1});
-  phys_buffer_.assign(phys.size(), {-1, -1});
+  const auto phases = static_cast<std::size_t>(phases_);
+  phys_image_.assign(phys.size(), std::vector<int>(phases, -1));
+  phys_buffer_.assign(phys.size(), std::vector<int>(phases, -1));
   ring_.assign(phys.size(), {});
   ring_position_.assign(phys.size(), 0);
   // Two history copies bound to the same memory are the same object.
@@ -251,35 +281,35 @@ void GraphResources::create(const CompiledGraph& plan, const std::map<std::strin
         for (const auto& given : ring->second) ring_[i].push_back(import_image(r, given));
       else
         ring_[i].push_back(import_image(r, imports.at(r.name)));
-      phys_image_[i] = {ring_[i].front(), ring_[i].front()};
+      phys_image_[i].assign(phases, ring_[i].front());
       if (!per_frame(r.name)) ring_[i].clear();
       continue;
     }
     const auto& pl = plan.memory.placements[i];
     const bool history = p.role == Role::history_current || p.role == Role::history_prev;
     auto& table = r.kind == ResourceKind::texture ? phys_image_ : phys_buffer_;
-    for (std::size_t parity = 0; parity < 2; ++parity) {
-      VkDeviceMemory m = heap_memory_[static_cast<std::size_t>(pl.heap)][parity];
+    for (std::size_t phase = 0; phase < phases; ++phase) {
+      VkDeviceMemory m = heap_memory_[static_cast<std::size_t>(pl.heap)][phase];
       const auto key = std::make_tuple(m, pl.offset, history ? p.logical : -1 - static_cast<int>(i));
       auto it = shared.find(key);
       const int idx = it != shared.end()                ? it->second
                       : r.kind == ResourceKind::texture ? create_image(r, logical, m, pl.offset)
                                                         : create_buffer(r, logical, m, pl.offset);
-      table[i][parity] = idx;
+      table[i][phase] = idx;
       shared[key] = idx;
     }
   }
 }
 
-const BoundImage* GraphResources::image(int physical, int parity) const {
+const BoundImage* GraphResources::image(int physical, int phase) const {
   if (physical < 0 || static_cast<std::size_t>(physical) >= phys_image_.size()) return nullptr;
-  const int i = phys_image_[static_cast<std::size_t>(physical)][static_cast<std::size_t>(parity & 1)];
+  const int i = phys_image_[static_cast<std::size_t>(physical)][static_cast<std::size_t>(phase % phases_)];
   return i < 0 ? nullptr : &images_[static_cast<std::size_t>(i)]->bound;
 }
 
-const BoundBuffer* GraphResources::buffer(int physical, int parity) const {
+const BoundBuffer* GraphResources::buffer(int physical, int phase) const {
   if (physical < 0 || static_cast<std::size_t>(physical) >= phys_buffer_.size()) return nullptr;
-  const int i = phys_buffer_[static_cast<std::size_t>(physical)][static_cast<std::size_t>(parity & 1)];
+  const int i = phys_buffer_[static_cast<std::size_t>(physical)][static_cast<std::size_t>(phase % phases_)];
   return i < 0 ? nullptr : &buffers_[static_cast<std::size_t>(i)]->bound;
 }
 
@@ -311,7 +341,7 @@ int GraphResources::find_in_ring(int physical, VkImage image) const {
 void GraphResources::select(int physical, std::uint32_t k) {
   const auto i = static_cast<std::size_t>(physical);
   const int idx = ring_.at(i).at(k);
-  phys_image_[i] = {idx, idx};
+  phys_image_[i].assign(phys_image_[i].size(), idx);
   ring_position_[i] = k;
 }
 
@@ -320,7 +350,12 @@ bool GraphResources::history_valid(const SlotRef& s, const FrameInfo& frame) con
   const auto& ph = plan_->lifetimes.phys[static_cast<std::size_t>(s.physical)];
   if (ph.role != Role::history_prev) return true;
   const auto& r = plan_->graph.resources[static_cast<std::size_t>(ph.logical)];
-  return !frame.first || r.first_frame == FirstFrame::clear || carried_.count(s.physical) > 0;
+  if (r.first_frame == FirstFrame::clear) return true;
+  // A carried `@prev` copy held a frame on the first frame already; the copies older than it
+  // hold it as it ages.
+  const int carried_prev = plan_->lifetimes.prev_of[static_cast<std::size_t>(ph.logical)];
+  const std::uint32_t held = (frame.first ? 0u : frame.history_frames) + (carried_.count(carried_prev) ? 1u : 0u);
+  return ph.age <= held;
 }
 
 }  // namespace fg::vk::detail

@@ -2,7 +2,8 @@
 // The device side of a plan's resources: usage flags from every declared access, the memory
 // requirements the compiler places with, heaps allocated per the memory plan, and images and
 // buffers bound at their planned offsets. History copies that share memory are one image: this
-// frame's current copy is next frame's previous one. A per-frame import is its ring of engine
+// frame's current copy is next frame's previous one, and with N copies (`@prev` .. `@prev{N-1}`)
+// the N allocations rotate through the N slots, one step a frame. A per-frame import is its ring of engine
 // images, one of which is bound at a time (select).
 
 #include <array>
@@ -41,12 +42,17 @@ class GraphResources : public PassResources {
   void create(const CompiledGraph& plan, const std::map<std::string, ImportedImage>& imports);
 
   std::uint64_t allocated_bytes() const { return allocated_bytes_; }
-  /// The image or buffer a physical resource uses on a frame parity; nullptr when it has none.
-  const BoundImage* image(int physical, int parity) const;
-  const BoundBuffer* buffer(int physical, int parity) const;
+  /// The image or buffer a physical resource uses on a frame phase; nullptr when it has none.
+  const BoundImage* image(int physical, int phase) const;
+  const BoundBuffer* buffer(int physical, int phase) const;
+  /// The phase of frame `frame_index` (FrameInfo::phase); set by create.
+  int phase_of(std::uint64_t frame_index) const {
+    return static_cast<int>(frame_index % static_cast<std::uint64_t>(phases_));
+  }
+  int phases() const override { return phases_; }
 
-  const BoundImage* image(const SlotRef& s, int parity) const override { return image(s.physical, parity); }
-  const BoundBuffer* buffer(const SlotRef& s, int parity) const override { return buffer(s.physical, parity); }
+  const BoundImage* image(const SlotRef& s, int phase) const override { return image(s.physical, phase); }
+  const BoundBuffer* buffer(const SlotRef& s, int phase) const override { return buffer(s.physical, phase); }
   bool history_valid(const SlotRef& s, const FrameInfo& frame) const override;
   std::uint32_t ring_size(const SlotRef& s) const override;
   std::uint32_t ring_position(const SlotRef& s) const override;
@@ -54,7 +60,7 @@ class GraphResources : public PassResources {
   /// Where `image` is in a per-frame import's ring; -1 when it is not in it (or `physical` is
   /// not a per-frame import).
   int find_in_ring(int physical, VkImage image) const;
-  /// Makes ring image `k` the one a per-frame import is, from now on, on both parities.
+  /// Makes ring image `k` the one a per-frame import is, from now on, on every phase.
   void select(int physical, std::uint32_t k);
   /// Marks a `@prev` physical copy as holding a valid frame from the first frame on (its contents
   /// were carried over from another graph).
@@ -96,11 +102,12 @@ class GraphResources : public PassResources {
   VkDeviceSize granularity_ = 1;
 
   std::vector<Unique<VkDeviceMemory>> memories_;
-  std::vector<std::array<VkDeviceMemory, 2>> heap_memory_;  // per heap, per parity
+  int phases_ = 2;                                        // FrameInfo::phase runs through 0 .. phases_ - 1
+  std::vector<std::vector<VkDeviceMemory>> heap_memory_;  // per heap, per phase
   std::vector<std::unique_ptr<OwnedImage>> images_;
   std::vector<std::unique_ptr<OwnedBuffer>> buffers_;
-  std::vector<std::array<int, 2>> phys_image_;   // per physical, per parity: index into images_ or -1
-  std::vector<std::array<int, 2>> phys_buffer_;  // per physical, per parity: index into buffers_ or -1
+  std::vector<std::vector<int>> phys_image_;     // per physical, per phase: index into images_ or -1
+  std::vector<std::vector<int>> phys_buffer_;    // per physical, per phase: index into buffers_ or -1
   std::vector<std::vector<int>> ring_;           // per physical: a per-frame import's images_, else empty
   std::vector<std::uint32_t> ring_position_;     // per physical: which of ring_ is bound now
   std::uint64_t allocated_bytes_ = 0;
