@@ -1,8 +1,9 @@
 #pragma once
 // A compiled graph made real on a device: heaps allocated per the memory plan (with the device's
 // own sizes and alignments fed back into it), images and buffers bound at their planned offsets,
-// history copies that swap roles at each frame boundary, pass instances, and a recorder that
-// emits the planned barriers, a debug label and a timestamp pair per pass.
+// history copies that swap roles at each frame boundary (rotate, with `@prev2` and deeper), pass
+// instances, and a recorder that emits the planned barriers, a debug label and a timestamp pair
+// per pass.
 
 #include <vulkan/vulkan.h>
 
@@ -106,9 +107,11 @@ class GpuGraph {
 
   /// Records frame `frame_index` into `cmd`, which the caller begins, ends and submits: this never
   /// submits. The first frame recorded (whatever its number) starts history afresh: `@prev`
-  /// copies are cleared or marked invalid per their first-frame policy. Frames must be submitted in order on one queue; the next frame may be recorded once
-  /// this one's timestamps are no longer needed. Imported images enter in their declared entry
-  /// state and leave in their exit state.
+  /// (and `@prevK`) copies are cleared or marked invalid per their first-frame policy, a copy K
+  /// frames old until K frames were recorded. Frame numbers must follow one another: copies are
+  /// bound by frame_index modulo the phases (FrameInfo::phase). Frames must be submitted in order
+  /// on one queue; the next frame may be recorded once this one's timestamps are no longer needed.
+  /// Imported images enter in their declared entry state and leave in their exit state.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index);
   /// The same, binding this frame's engine image for each of GpuGraphOptions::per_frame_imports
   /// (all of them, each one of the images of its ring, found by its VkImage). Throws Error naming
@@ -127,10 +130,10 @@ class GpuGraph {
   /// Hot reload: before this graph records its first frame, takes over `old`'s history. Each
   /// history resource of this graph read as `@prev` whose name, format, extent, mips and layers
   /// match one of `old`'s gets the contents `old` wrote in the last frame it recorded, copied in
-  /// by this graph's first frame, and counts as valid on it; the others start afresh (their
-  /// first-frame policy). `old`'s last frame must have completed and `old` must live until this
-  /// graph's first frame has been recorded. Returns the names carried. Call it once, before the
-  /// first record().
+  /// by this graph's first frame, and counts as valid on it (and in its `@prev2`.. copies as it
+  /// ages; those copies are not carried); the others start afresh (their first-frame policy). `old`'s last frame must
+  /// have completed and `old` must live until this graph's first frame has been recorded. Returns the names carried.
+  /// Call it once, before the first record().
   std::vector<std::string> carry_history_from(const GpuGraph& old);
 
   /// Cached resources (ResourceProps::cached). Marks one stale, so that its writers and the
@@ -151,7 +154,7 @@ class GpuGraph {
   /// nullopt while its results are not ready yet.
   std::optional<std::vector<double>> try_pass_milliseconds(std::uint64_t frame_index, bool wait = false);
 
-  /// Copies mip 0 of `layer` of a physical resource (`x` or `x@prev`) as it stands after frame
+  /// Copies mip 0 of `layer` of a physical resource (`x`, `x@prev`, `x@prevK`) as it stands after frame
   /// `frame_index` completed; submits and waits. nullopt for an unknown name or layer.
   std::optional<Readback> read(const std::string& physical_name, std::uint64_t frame_index, std::uint32_t layer = 0);
 

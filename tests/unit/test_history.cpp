@@ -496,7 +496,9 @@ TEST(HistoryDepth, OldestCopysDeadWindowServesTransients) {
   // x@prev lives all frame: its slot holds nothing else.
   const int h1 = plan.placement("x@prev")->heap;
   for (std::size_t i = 0; i < plan.lifetimes.phys.size(); ++i)
-    if (plan.memory.placements[i].heap == h1) EXPECT_EQ(plan.lifetimes.phys[i].name, "x@prev");
+    if (plan.memory.placements[i].heap == h1) {
+      EXPECT_EQ(plan.lifetimes.phys[i].name, "x@prev");
+    }
 }
 
 TEST(HistoryDepth, EachCopyStartsInTheLayoutTheYoungerOneEnded) {
@@ -508,7 +510,9 @@ TEST(HistoryDepth, EachCopyStartsInTheLayoutTheYoungerOneEnded) {
     EXPECT_EQ(il[at("x@prev")], fl[at("x")]);
     EXPECT_EQ(il[at("x@prev2")], fl[at("x@prev")]);
     // x is last used sampled; x@prev keeps that layout when nobody reads it.
-    if (!with_prev) EXPECT_EQ(il[at("x@prev2")], fl[at("x")]);
+    if (!with_prev) {
+      EXPECT_EQ(il[at("x@prev2")], fl[at("x")]);
+    }
     const auto bad = test::BarrierChecker(plan).run();
     EXPECT_TRUE(bad.empty()) << (bad.empty() ? "" : bad.front());
   }
@@ -518,7 +522,9 @@ TEST(HistoryDepth, OnlyTheCopiesReadBackAreKept) {
   // @prev alone: two copies, as ever, and heaps of two.
   const auto two = compile_ok(taa_graph());
   for (const auto& h : two.memory.heaps)
-    if (h.role != HeapRole::general) EXPECT_EQ(h.copies, 2);
+    if (h.role != HeapRole::general) {
+      EXPECT_EQ(h.copies, 2);
+    }
   EXPECT_EQ(two.physical("accum@prev2"), nullptr);
   // @prev3 read by a culled pass keeps nothing beyond the live @prev2 read.
   GraphBuilder b({64, 64});

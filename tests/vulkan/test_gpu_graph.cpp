@@ -216,7 +216,8 @@ TEST(VkGpuGraph, HistoryStartsAtTheFirstFrameRecordedWhateverItsNumber) {
 
 // x is cleared to frame + 1 each frame (a transfer); `back2` accumulates x@prev2 into `seen`:
 // seen = x@prev2 + 1 when that copy holds a frame, else 100. With `read_prev`, `back1` does the
-// same with x@prev into `seen1`, so x@prev is read (and leaves its layout to x@prev2) too.
+// same with x@prev into `seen1`, so x@prev is read (and leaves its layout to x@prev2) too, and
+// `count` accumulates y from y@prev: a two-copy history beside the three-copy one (six phases).
 GraphDesc prev2_graph(vk::PassLibrary& lib, FirstFrame policy, bool read_prev) {
   GraphBuilder b({kW, kH});
   b.texture("x", Format::r32f).history(policy);
@@ -240,6 +241,9 @@ GraphDesc prev2_graph(vk::PassLibrary& lib, FirstFrame policy, bool read_prev) {
         .read_prev("x", Access::sampled, "prev")
         .write("seen1", Access::storage_write, "out");
     b.output("seen1");
+    b.texture("y", Format::r32f).history(policy);
+    b.pass("count", "test.accumulate").read_prev("y", Access::sampled, "prev").write("y", Access::storage_write, "out");
+    b.output("y");
   }
   return std::move(b).build();
 }
@@ -274,8 +278,12 @@ TEST(VkGpuGraph, Prev2ReadsExactlyTheFrameBeforeLastThroughThreeRotatingCopies) 
         const float fv = static_cast<float>(f);
         EXPECT_EQ(uniform_value(g, "x", f), fv + 1) << what << ", frame " << f;
         EXPECT_EQ(uniform_value(g, "seen", f), f >= 2 ? fv : unwritten) << what << ", frame " << f;
-        if (f >= 2) EXPECT_EQ(uniform_value(g, "x@prev2", f), fv - 1) << what << ", frame " << f;
-        if (read_prev) EXPECT_EQ(uniform_value(g, "seen1", f), f >= 1 ? fv + 1 : unwritten) << what << ", frame " << f;
+        if (f >= 2) {
+          EXPECT_EQ(uniform_value(g, "x@prev2", f), fv - 1) << what << ", frame " << f;
+        }
+        if (!read_prev) continue;
+        EXPECT_EQ(uniform_value(g, "seen1", f), f >= 1 ? fv + 1 : unwritten) << what << ", frame " << f;
+        EXPECT_EQ(uniform_value(g, "y", f), unwritten + fv) << what << ", frame " << f;
       }
     }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
