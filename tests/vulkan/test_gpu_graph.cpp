@@ -214,11 +214,11 @@ TEST(VkGpuGraph, HistoryStartsAtTheFirstFrameRecordedWhateverItsNumber) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
-// x is cleared to frame + 1 each frame (a transfer); `back2` accumulates x@prev2 into `seen`:
-// seen = x@prev2 + 1 when that copy holds a frame, else 100. With `read_prev`, `back1` does the
+// x is cleared to frame + 1 each frame (a transfer); `back2` accumulates x@prev2 (x@prev`depth`)
+// into `seen`: seen = x@prev2 + 1 when that copy holds a frame, else 100. With `read_prev`, `back1` does the
 // same with x@prev into `seen1`, so x@prev is read (and leaves its layout to x@prev2) too, and
 // `count` accumulates y from y@prev: a two-copy history beside the three-copy one (six phases).
-GraphDesc prev2_graph(vk::PassLibrary& lib, FirstFrame policy, bool read_prev) {
+GraphDesc prev2_graph(vk::PassLibrary& lib, FirstFrame policy, bool read_prev, std::uint32_t depth = 2) {
   GraphBuilder b({kW, kH});
   b.texture("x", Format::r32f).history(policy);
   b.texture("seen", Format::r32f);
@@ -233,7 +233,7 @@ GraphDesc prev2_graph(vk::PassLibrary& lib, FirstFrame policy, bool read_prev) {
     });
   });
   b.pass("back2", "test.accumulate")
-      .read_prev("x", 2, Access::sampled, "prev")
+      .read_prev("x", depth, Access::sampled, "prev")
       .write("seen", Access::storage_write, "out");
   b.output("seen");
   if (read_prev) {
@@ -286,6 +286,32 @@ TEST(VkGpuGraph, Prev2ReadsExactlyTheFrameBeforeLastThroughThreeRotatingCopies) 
         EXPECT_EQ(uniform_value(g, "y", f), unwritten + fv) << what << ", frame " << f;
       }
     }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// The deepest history, x@prev3: four copies (two of them alive all frame, read by nobody), four
+// phases, and the frame three back on every frame from the fourth.
+TEST(VkGpuGraph, Prev3ReadsTheFrameThreeBackThroughFourRotatingCopies) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  for (const FirstFrame policy : {FirstFrame::clear, FirstFrame::invalid}) {
+    Diagnostics d;
+    auto lib = test_library();
+    vk::GpuGraph g(ctx, prev2_graph(lib, policy, false, 3), lib, {}, d);
+    ASSERT_TRUE(g.ok()) << d.format();
+    ASSERT_NE(g.plan().physical("x@prev3"), nullptr);
+    for (std::uint64_t f = 0; f < 4; ++f) {
+      EXPECT_EQ(g.image("x", f)->image, g.image("x@prev3", f + 3)->image);
+      EXPECT_EQ(g.image("x", f)->image, g.image("x", f + 4)->image);
+      for (std::uint64_t k = 1; k < 4; ++k) EXPECT_NE(g.image("x", f)->image, g.image("x", f + k)->image);
+    }
+    vk::Runner run(ctx);
+    const float unwritten = policy == FirstFrame::clear ? 1.0f : 100.0f;
+    for (std::uint64_t f = 0; f < 9; ++f) {
+      run.run_frame(g, f);
+      EXPECT_EQ(uniform_value(g, "seen", f), f >= 3 ? static_cast<float>(f) - 1 : unwritten) << "frame " << f;
+    }
+  }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
