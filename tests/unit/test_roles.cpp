@@ -47,12 +47,13 @@ TEST(Roles, TheDefaultGraphsPassesAreFoundByRole) {
 // input.
 TEST(Roles, TheReflectionScoredIsTheBlendWhenTheCompositeWritesIt) {
   const Registry reg = passes::builtin_registry();
-  const GraphRoles r = graph_roles(graph_file(reg, "default.yaml"), reg);
+  // The roles point into the graph: it outlives them.
+  const GraphDesc with = graph_file(reg, "default.yaml"), without = graph_file(reg, "no_probe.yaml");
+  const GraphRoles r = graph_roles(with, reg);
   ASSERT_NE(r.reflection_pass, nullptr);
   EXPECT_EQ(r.reflection_pass->name, "composite");
   EXPECT_EQ(r.reflection, "reflection_blend");
-  EXPECT_EQ(graph_roles(graph_file(reg, "no_probe.yaml"), reg).reflection, "reflection")
-      << "no blend written: the input";
+  EXPECT_EQ(graph_roles(without, reg).reflection, "reflection") << "no blend written: the input";
 }
 
 // A type plays a role by declaring it, whatever it is called: a renamed copy of scene.lighting
