@@ -15,6 +15,7 @@
 #include "framegraph/vk/context.hpp"
 #include "framegraph/vk/program_cache.hpp"
 #include "framegraph/vk/upload.hpp"
+#include "passes/mesh_pipeline.hpp"
 #include "passes/scene/scene_params.hpp"
 #include "passes/vk_builtin.hpp"
 #include "scene_shaders.hpp"
@@ -288,7 +289,8 @@ class GBuffer : public vk::PassImpl {
     o.set_layouts.push_back(make_set_layout(dev, s.mat_bindings, 2));
     const VkDescriptorSetLayout sets[2] = {o.set_layouts[0].get(), o.set_layouts[1].get()};
     o.layout = make_pipeline_layout(dev, sets);
-    o.pipeline = make_pipeline(dev, o.layout.get(), s, flags);
+    o.pipeline = make_mesh_pipeline(dev, o.layout.get(), s.vs, s.fs, std::span<const VkFormat>(s.formats, s.colors),
+                                    s.depth_format, flags);
     return o;
   }
 
@@ -302,75 +304,6 @@ class GBuffer : public vk::PassImpl {
     VkPipelineLayout pl = VK_NULL_HANDLE;
     vk::check(vkCreatePipelineLayout(dev, &li, nullptr, &pl), "vkCreatePipelineLayout");
     return vk::Unique<VkPipelineLayout>(pl, [dev](VkPipelineLayout x) { vkDestroyPipelineLayout(dev, x, nullptr); });
-  }
-
-  static vk::Unique<VkPipeline> make_pipeline(VkDevice dev, VkPipelineLayout pl, const Shape& s,
-                                              VkPipelineCreateFlags flags) {
-    auto vs = vk::make_shader_module(dev, s.vs);
-    auto fs = vk::make_shader_module(dev, s.fs);
-    VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
-                                                 {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
-    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stages[0].module = vs.get();
-    stages[0].pName = "main";
-    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = fs.get();
-    stages[1].pName = "main";
-    const VkVertexInputBindingDescription vb{0, sizeof(scene::Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    const VkVertexInputAttributeDescription attrs[3] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                                                        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
-                                                        {2, 0, VK_FORMAT_R32G32_SFLOAT, 24}};
-    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vi.vertexBindingDescriptionCount = 1;
-    vi.pVertexBindingDescriptions = &vb;
-    vi.vertexAttributeDescriptionCount = 3;
-    vi.pVertexAttributeDescriptions = attrs;
-    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo vps{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-    vps.viewportCount = 1;
-    vps.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    rs.polygonMode = VK_POLYGON_MODE_FILL;
-    rs.cullMode = VK_CULL_MODE_NONE;  // scenes and glTF files disagree on winding; both faces are shaded
-    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-    rs.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    ds.depthTestEnable = VK_TRUE;
-    ds.depthWriteEnable = VK_TRUE;
-    ds.depthCompareOp = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reverse-Z
-    VkPipelineColorBlendAttachmentState blend[3]{};
-    for (auto& b : blend) b.colorWriteMask = 0xF;
-    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    cb.attachmentCount = s.colors;
-    cb.pAttachments = blend;
-    const VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dy.dynamicStateCount = 2;
-    dy.pDynamicStates = dyn;
-    VkPipelineRenderingCreateInfo pr{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    pr.colorAttachmentCount = s.colors;
-    pr.pColorAttachmentFormats = s.formats;
-    pr.depthAttachmentFormat = s.depth_format;
-    VkGraphicsPipelineCreateInfo gi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-    gi.pNext = &pr;
-    gi.stageCount = 2;
-    gi.pStages = stages;
-    gi.pVertexInputState = &vi;
-    gi.pInputAssemblyState = &ia;
-    gi.pViewportState = &vps;
-    gi.pRasterizationState = &rs;
-    gi.pMultisampleState = &ms;
-    gi.pDepthStencilState = &ds;
-    gi.pColorBlendState = &cb;
-    gi.pDynamicState = &dy;
-    gi.layout = pl;
-    gi.flags = flags;
-    VkPipeline p = VK_NULL_HANDLE;
-    vk::check(vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &gi, nullptr, &p), "vkCreateGraphicsPipelines");
-    return vk::Unique<VkPipeline>(p, [dev](VkPipeline x) { vkDestroyPipeline(dev, x, nullptr); });
   }
 
   vk::Context& ctx_;
