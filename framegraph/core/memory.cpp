@@ -1,11 +1,14 @@
-// Phase 5: the memory plan. Greedy placement by decreasing size: each resource goes to the lowest
-// offset, in the first heap, where it overlaps in memory no placed resource whose lifetime overlaps
-// its own. History copies sit alone at the start of slot heaps (one per copy) whose physical memory
-// rotates at each frame boundary; transients fill the slots' dead windows (after the last read of
-// the oldest copy, before the first write of the new copy).
+// Phase 5: the memory plan. Greedy placement: each resource in turn goes where it overlaps in
+// memory no placed resource whose lifetime overlaps its own, in one of a few orders (largest,
+// longest or largest-area first) with first or best fit; the smallest layout is kept, and the
+// search stops at the peak-live lower bound. History copies sit alone at the start of slot heaps
+// (one per copy) whose physical memory rotates at each frame boundary; transients fill the slots'
+// dead windows (after the last read of the oldest copy, before the first write of the new copy).
 #include <algorithm>
 #include <climits>
 #include <cstdint>
+#include <iterator>
+#include <utility>
 
 #include "framegraph/core/compile.hpp"
 #include "framegraph/core/detail/recycle.hpp"
@@ -22,11 +25,34 @@ std::uint64_t align_up(std::uint64_t x, std::uint64_t a) {
 
 std::uint64_t add_saturating(std::uint64_t a, std::uint64_t b) { return b > UINT64_MAX - a ? UINT64_MAX : a + b; }
 
-// Lowest offset >= 0, aligned, where [offset, offset + size) misses every busy range. The walk
-// needs the ranges in order of their starts only: ranges that start together are passed or
-// stopped at together.
-std::uint64_t lowest_fit(std::vector<std::pair<std::uint64_t, std::uint64_t>>& busy, std::uint64_t size,
-                         std::uint64_t alignment) {
+// The free gaps of one heap for one resource, walked in offset order: the aligned start of each
+// gap between the busy ranges walked so far, and the first gap that fits (first fit) or the
+// smallest one (best fit). `off` ends as the aligned end of every range walked: the start of the
+// free space above them.
+struct GapSearch {
+  std::uint64_t size = 0;
+  std::uint64_t alignment = 1;
+  bool best = false;
+  std::uint64_t off = 0;
+  bool found = false;
+  std::uint64_t at = 0;   // the chosen gap's aligned start
+  std::uint64_t gap = 0;  // and its length from there
+
+  // One busy range, in order of starts; false once the search is over (a gap chosen for good).
+  bool range(std::uint64_t begin, std::uint64_t end) {
+    if (off + size <= begin) {
+      const std::uint64_t g = begin - off;
+      if (!found || g < gap) found = true, at = off, gap = g;
+      if (!best || g == size) return false;
+    }
+    off = std::max(off, align_up(end, alignment));
+    return true;
+  }
+};
+
+// Walks the busy ranges through `s` in order of their starts (ranges that start together are
+// passed or stopped at together, so only the starts need sorting).
+void walk_busy(std::vector<std::pair<std::uint64_t, std::uint64_t>>& busy, GapSearch& s) {
   const auto starts_before = [](const std::pair<std::uint64_t, std::uint64_t>& a,
                                 const std::pair<std::uint64_t, std::uint64_t>& b) { return a.first < b.first; };
   if (busy.size() <= 16) {  // the usual few: insertion sort, no std::sort set-up
@@ -34,12 +60,8 @@ std::uint64_t lowest_fit(std::vector<std::pair<std::uint64_t, std::uint64_t>>& b
   } else {
     std::sort(busy.begin(), busy.end(), starts_before);
   }
-  std::uint64_t offset = 0;
-  for (const auto& [begin, end] : busy) {
-    if (offset + size <= begin) break;
-    offset = std::max(offset, align_up(end, alignment));
-  }
-  return offset;
+  for (const auto& [begin, end] : busy)
+    if (!s.range(begin, end)) return;
 }
 
 }  // namespace
@@ -304,19 +326,40 @@ class LifetimeIndex {
   ListPool lists_;
 };
 
-// The orders the aliased layout may place resources in. Greedy placement in one order misses
-// packings another finds: on the default graph, largest first leaves 5.5 % above the peak-live
-// bound at every size, and longest first reaches the bound. A small graph is placed in both and
-// the smaller layout kept. (Size x lifetime and earliest-first orders were tried too: on 400
-// random DAGs they changed the median by under 0.1 % and never the worst, so they are not kept.)
-/// Graphs with at most this many placed resources are placed in both orders (a second placement
-/// of a graph this small costs microseconds).
-constexpr std::size_t kSearchedPlaceable = 64;
-
+// How the aliased layout places resources: an order to take them in, and which gap each one
+// takes. Greedy placement in one way misses packings another finds (on the default graph largest
+// first with first fit leaves 5.5 % above the peak-live bound, longest first reaches it), so the
+// placer tries a few ways in turn and keeps the smallest layout, stopping as soon as one reaches
+// the bound (nothing can be smaller).
 enum class PlaceOrder : std::uint8_t {
   largest_first,  ///< size, then earliest first use: the arena planners' classic order
   longest_first,  ///< lifetime length, then size: long-lived resources settle at the bottom
+  area_first,     ///< size times lifetime length: what a resource takes of the time-memory plane
 };
+enum class Fit : std::uint8_t {
+  first,  ///< the lowest gap that fits, in the first heap (slots first) where one does
+  best,   ///< the smallest gap that fits in any heap (TensorFlow Lite's arena planner), else the least growth
+};
+struct Strategy {
+  PlaceOrder order;
+  Fit fit;
+};
+/// The ways a graph of up to kSearchedPlaceable placed resources tries, in turn, until one
+/// reaches the bound. The first is the one placement of old; the second reaches the bound on the
+/// default graph.
+constexpr Strategy kSmallStrategies[] = {
+    {PlaceOrder::largest_first, Fit::first}, {PlaceOrder::longest_first, Fit::first},
+    {PlaceOrder::largest_first, Fit::best},  {PlaceOrder::longest_first, Fit::best},
+    {PlaceOrder::area_first, Fit::best},     {PlaceOrder::area_first, Fit::first},
+};
+constexpr std::size_t kSearchedPlaceable = 64;
+/// A larger graph tries these, the second only when the first is more than kLargeSlack above the
+/// bound: each try is a whole placement again, and the first is within it on the gather and
+/// long-lifetime benchmarks. (All six ways on large graphs too left one random DAG of 300 fewer
+/// above 1.01 than these two: 118 against 119.)
+constexpr Strategy kLargeStrategies[] = {{PlaceOrder::largest_first, Fit::first},
+                                         {PlaceOrder::largest_first, Fit::best}};
+constexpr double kLargeSlack = 0.01;
 
 // The order the aliased layout places what `placeable` has not placed yet, ties broken by
 // earliest first use, then index (`placeable` is in index order). The keys are copied beside
@@ -338,6 +381,8 @@ std::vector<int> placement_order(const std::vector<Span>& phys, const std::vecto
     const auto length = static_cast<std::uint64_t>(std::max(0, p.last_use - p.first_use + 1));
     std::uint64_t primary = pl.size;
     if (how == PlaceOrder::longest_first) primary = length;
+    if (how == PlaceOrder::area_first)
+      primary = length > 0 && pl.size > UINT64_MAX / length ? UINT64_MAX : pl.size * length;
     keys.push_back({primary, pl.size, p.first_use, i});
   }
   std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
@@ -442,18 +487,19 @@ struct Placer {
     });
   }
 
-  // Greedy by decreasing size: the lowest offset, in the first heap (slots first), that misses
-  // every placed resource alive at the same time.
+  // Greedy in `how.order`: each resource where `how.fit` puts it among the placed resources alive
+  // at the same time (first fit: the lowest offset in the first heap, slots first, that misses
+  // them; best fit: the smallest gap between them in any heap, else where its heap grows least).
   //
   // Without walking every position of every lifetime: the placed resources whose lifetimes meet
   // [first, last] are those alive at `first` (a stabbing query on a segment tree over schedule
   // positions) and those that start after it, up to `last` (bucketed by first position); the two
-  // sets are disjoint. In each heap the lowest fit then comes from those ranges sorted, or, when
-  // they are most of the heap, from one walk over the heap's ranges kept in offset order. Both
-  // give the offset the plain scan gives. Cost: O(log n + k) to find the k resources overlapping
-  // a lifetime, plus min(k log k, heap size) per heap: O(n log n) when lifetimes are short, O(n^2)
-  // when every lifetime spans the frame.
-  void aliased(const std::vector<int>& placeable, int last_pos, PlaceOrder how = PlaceOrder::largest_first) {
+  // sets are disjoint. In each heap the gaps then come from those ranges sorted, or, when they are
+  // most of the heap, from one walk over the heap's ranges kept in offset order. Both give the
+  // gaps the plain scan gives. Cost: O(log n + k) to find the k resources overlapping a lifetime,
+  // plus min(k log k, heap size) per heap: O(n log n) when lifetimes are short, O(n^2) when every
+  // lifetime spans the frame.
+  void aliased(const std::vector<int>& placeable, int last_pos, Strategy how) {
     place_history(placeable);
     LifetimeIndex index(phys, placeable, last_pos);
     std::vector<HeapResidents> heaps;
@@ -465,51 +511,62 @@ struct Placer {
     };
     for (int i : placeable)
       if (placed(i)) record(i);
-    const std::vector<int> order = placement_order(phys, plan.placements, placeable, how);
+    const std::vector<int> order = placement_order(phys, plan.placements, placeable, how.order);
     Overlaps overlaps{std::vector<int>(phys.size(), -1), {}, false};
     for (int i : order) {
       overlaps.found = false;
-      const auto& pl = plan.placements[static_cast<std::size_t>(i)];
-      int chosen = -1;
-      std::uint64_t offset = 0;
-      for (std::size_t h = 0; h < plan.heaps.size() && chosen < 0; ++h) {
-        // A general heap holds up to the limit, or what its largest member needs when that is
-        // more: resources larger than the limit then alias among themselves like any other.
-        if (plan.heaps[h].role == HeapRole::cached) continue;
-        const std::uint64_t cap =
-            h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, plan.heaps[h].bytes);
-        HeapResidents* hs = h < heaps.size() ? &heaps[h] : nullptr;
-        const std::uint64_t off = lowest_offset_in(h, hs, i, index, overlaps);
-        if (off + pl.size <= cap) {
-          chosen = static_cast<int>(h);
-          offset = off;
-        }
-      }
-      if (chosen < 0) {  // no room anywhere: a new heap (sized to this resource if beyond the limit)
-        chosen = new_heap(HeapRole::general, -1);
-        offset = 0;
-      }
-      place(i, chosen, offset);
+      const auto [chosen, offset] = choose(i, how.fit, heaps, index, overlaps);
+      // No room anywhere: a new heap (sized to this resource if beyond the limit).
+      place(i, chosen >= 0 ? chosen : new_heap(HeapRole::general, -1), chosen >= 0 ? offset : 0);
       record(i);
     }
   }
 
-  // The lowest offset in heap h (its residents: `hs`) where resource i misses every resident
-  // alive at the same time.
-  std::uint64_t lowest_offset_in(std::size_t h, HeapResidents* hs, int i, const LifetimeIndex& index,
-                                 Overlaps& overlaps) {
-    if (!hs || hs->by_offset.empty()) return 0;  // nothing placed here yet
-    const auto& p = phys[static_cast<std::size_t>(i)];
+  // Where resource i goes: a heap and offset, or heap -1 where no heap has room.
+  //
+  // A general heap holds up to the limit, or what its largest member needs when that is more:
+  // resources larger than the limit then alias among themselves like any other. Best fit ranks a
+  // place by (how much its heap grows, the length of its gap), a gap between residents before
+  // the free space above them, and keeps the first of equals.
+  static constexpr std::uint64_t kAbove = 1ull << 63;  // ranks the space above the residents after any gap
+  std::pair<int, std::uint64_t> choose(int i, Fit fit, std::vector<HeapResidents>& heaps, const LifetimeIndex& index,
+                                       Overlaps& overlaps) {
     const auto& pl = plan.placements[static_cast<std::size_t>(i)];
-    std::uint64_t off = 0;
-    if (hs->all_overlap(p)) {
-      // Every resident overlaps: the lowest fit is the lowest gap of their union.
-      hs->bring_union_up_to_date(plan.placements);
-      for (const auto& [begin, end] : hs->merged) {
-        if (off + pl.size <= begin) break;
-        off = std::max(off, align_up(end, pl.alignment));
+    int chosen = -1;
+    std::uint64_t offset = 0, best_growth = 0, best_gap = 0;
+    for (std::size_t h = 0; h < plan.heaps.size(); ++h) {
+      if (plan.heaps[h].role == HeapRole::cached) continue;
+      const std::uint64_t bytes = plan.heaps[h].bytes;
+      const std::uint64_t cap = h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, bytes);
+      GapSearch s{pl.size, pl.alignment, fit == Fit::best};
+      search_gaps(h, h < heaps.size() ? &heaps[h] : nullptr, i, index, overlaps, s);
+      if (!s.found) {  // the free space above every resident
+        if (s.off + pl.size > cap) continue;
+        s.at = s.off;
+        s.gap = add_saturating(kAbove, std::max(bytes, s.off + pl.size) - s.off);  // after any gap; the tighter first
       }
-      return off;
+      if (fit == Fit::first) return {static_cast<int>(h), s.at};
+      const std::uint64_t growth = s.at + pl.size > bytes ? s.at + pl.size - bytes : 0;
+      if (chosen < 0 || growth < best_growth || (growth == best_growth && s.gap < best_gap)) {
+        chosen = static_cast<int>(h), offset = s.at, best_growth = growth, best_gap = s.gap;
+        if (growth == 0 && s.gap == pl.size) break;  // an exact fit: nothing beats it
+      }
+    }
+    return {chosen, offset};
+  }
+
+  // The gaps of heap h (its residents: `hs`) for resource i among the residents alive at the same
+  // time, walked through `s`.
+  void search_gaps(std::size_t h, HeapResidents* hs, int i, const LifetimeIndex& index, Overlaps& overlaps,
+                   GapSearch& s) {
+    if (!hs || hs->by_offset.empty()) return;  // nothing placed here yet
+    const auto& p = phys[static_cast<std::size_t>(i)];
+    if (hs->all_overlap(p)) {
+      // Every resident overlaps: the gaps are those of their union.
+      hs->bring_union_up_to_date(plan.placements);
+      for (const auto& [begin, end] : hs->merged)
+        if (!s.range(begin, end)) return;
+      return;
     }
     if (!overlaps.found) overlaps.find(index, i, p, plan);
     auto& busy = overlaps.busy[h];
@@ -519,12 +576,11 @@ struct Placer {
       for (int j : hs->in_offset_order(plan.placements)) {
         if (overlaps.stamp[static_cast<std::size_t>(j)] != i) continue;
         const auto& q = plan.placements[static_cast<std::size_t>(j)];
-        if (off + pl.size <= q.offset) break;
-        off = std::max(off, align_up(q.offset + q.size, pl.alignment));
+        if (!s.range(q.offset, q.offset + q.size)) return;
       }
-      return off;
+      return;
     }
-    return lowest_fit(busy, pl.size, pl.alignment);
+    walk_busy(busy, s);
   }
 
   std::uint64_t total() const {
@@ -533,6 +589,27 @@ struct Placer {
     return t;
   }
 };
+
+// Peak live bytes, the lower bound of any placement: a sweep over schedule positions. Unsigned
+// and saturating: validate bounds every resource (kMaxResourceBytes), but a requirements callback
+// may report anything.
+std::uint64_t peak_live(const std::vector<Span>& phys, const std::vector<Placement>& sized,
+                        const std::vector<int>& placeable, int last_pos) {
+  std::vector<std::uint64_t> starts(static_cast<std::size_t>(last_pos) + 1, 0), ends(starts.size(), 0);
+  for (int i : placeable) {
+    const auto& p = phys[static_cast<std::size_t>(i)];
+    const auto size = sized[static_cast<std::size_t>(i)].size;
+    starts[static_cast<std::size_t>(p.first_use)] = add_saturating(starts[static_cast<std::size_t>(p.first_use)], size);
+    ends[static_cast<std::size_t>(p.last_use)] = add_saturating(ends[static_cast<std::size_t>(p.last_use)], size);
+  }
+  std::uint64_t live = 0, peak = 0;
+  for (std::size_t t = 0; t < starts.size(); ++t) {
+    live = add_saturating(live, starts[t]);
+    peak = std::max(peak, live);
+    live = live >= ends[t] ? live - ends[t] : 0;
+  }
+  return peak;
+}
 
 }  // namespace
 
@@ -584,19 +661,24 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
     // Only the unaliased total is needed while the aliased plan is made: its placements are made
     // in the rare case that they win.
     const std::uint64_t unaliased = unaliased_total(phys, life, sized, opts, placeable);
-    const bool search = placeable.size() <= kSearchedPlaceable;
-    std::vector<Placement> initial;
-    if (search) initial = sized;
+    const std::uint64_t bound = peak_live(phys, sized, placeable, last_pos);
     Placer packed{phys, life, opts, {}, {}};
     packed.plan.placements = std::move(sized);
     detail::reuse(packed.plan.heaps, std::move(storage.heaps));
-    packed.aliased(placeable, last_pos);
-    // A small graph is also placed longest first; the smaller layout wins (largest first on a
-    // tie, so the plan stays deterministic). Large graphs keep the one pass.
-    if (search) {
+    const bool small = placeable.size() <= kSearchedPlaceable;
+    const Strategy* ways = small ? kSmallStrategies : kLargeStrategies;
+    const std::size_t tries = small ? std::size(kSmallStrategies) : std::size(kLargeStrategies);
+    // What a larger graph accepts without a second try: the bound plus kLargeSlack.
+    const auto enough =
+        small ? bound : add_saturating(bound, static_cast<std::uint64_t>(static_cast<double>(bound) * kLargeSlack));
+    packed.aliased(placeable, last_pos, ways[0]);
+    // The other ways, in turn, until one is enough; the smallest layout wins (the earlier way on a
+    // tie, so the plan stays deterministic).
+    for (std::size_t k = 1; k < tries && packed.total() > enough; ++k) {
       Placer other{phys, life, opts, {}, {}};
-      other.plan.placements = std::move(initial);
-      other.aliased(placeable, last_pos, PlaceOrder::longest_first);
+      other.plan.placements = packed.plan.placements;
+      for (auto& pl : other.plan.placements) pl.heap = -1, pl.offset = 0;
+      other.aliased(placeable, last_pos, ways[k]);
       if (other.total() < packed.total()) {  // copied into packed's arrays, which are reused
         packed.plan.placements = other.plan.placements;
         packed.plan.heaps = other.plan.heaps;
@@ -614,22 +696,7 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
   }
   for (const auto& h : plan.heaps) plan.aliased_bytes = add_saturating(plan.aliased_bytes, h.bytes);
 
-  // Peak live bytes, the lower bound: a sweep over schedule positions.
-  // Unsigned and saturating: validate bounds every resource (kMaxResourceBytes), but a
-  // requirements callback may report anything.
-  std::vector<std::uint64_t> starts(static_cast<std::size_t>(last_pos) + 1, 0), ends(starts.size(), 0);
-  for (int i : placeable) {
-    const auto& p = phys[static_cast<std::size_t>(i)];
-    const auto size = plan.placements[static_cast<std::size_t>(i)].size;
-    starts[static_cast<std::size_t>(p.first_use)] = add_saturating(starts[static_cast<std::size_t>(p.first_use)], size);
-    ends[static_cast<std::size_t>(p.last_use)] = add_saturating(ends[static_cast<std::size_t>(p.last_use)], size);
-  }
-  std::uint64_t live = 0;
-  for (std::size_t t = 0; t < starts.size(); ++t) {
-    live = add_saturating(live, starts[t]);
-    plan.peak_live_bytes = std::max(plan.peak_live_bytes, live);
-    live = live >= ends[t] ? live - ends[t] : 0;
-  }
+  plan.peak_live_bytes = peak_live(phys, plan.placements, placeable, last_pos);
   return plan;
 }
 

@@ -10,6 +10,8 @@
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/plan.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/builtin.hpp"
 #include "random_graph.hpp"
 #include "tools/bench/synthetic.hpp"
 
@@ -663,10 +665,10 @@ namespace fg {
 namespace {
 
 // The placement as first written, kept here as the reference: greedy in one order (by decreasing
-// size, ties by first use of its placement interval, or another key first), each resource at the lowest aligned offset, in the first heap (history slots first)
-// that fits, that misses every placed resource whose placement interval overlaps its own; found
-// by scanning every placed resource. Returns the (heap, offset) of each physical resource (heap -1
-// for imported ones) and the heap sizes, from the plan's sizes, alignments and intervals.
+// size, ties by first use of its placement interval, or another key first), each resource at the lowest aligned offset,
+// in the first heap (history slots first) that fits, that misses every placed resource whose placement interval
+// overlaps its own; found by scanning every placed resource. Returns the (heap, offset) of each physical resource (heap
+// -1 for imported ones) and the heap sizes, from the plan's sizes, alignments and intervals.
 struct ReferencePlacement {
   std::vector<std::pair<int, std::uint64_t>> at;
   std::vector<std::uint64_t> heap_bytes;
@@ -757,12 +759,9 @@ ReferencePlacement greedy_scan(const CompiledGraph& plan, const CompileOptions& 
   return r;
 }
 
-// The plan's placement against the reference scan's. When aliasing would save nothing the plan
-// keeps the unaliased layout instead, which the reference does not model: then only that choice
-// is checked.
-// The reference of the whole placer: a graph of up to 64 placed resources is scanned largest
-// first and longest first and the smaller layout kept (largest first on a tie); a larger one
-// largest first only.
+// The reference of the old placer: a graph of up to 64 placed resources is scanned largest first
+// and longest first and the smaller layout kept (largest first on a tie); a larger one largest
+// first only.
 ReferencePlacement best_scan(const CompiledGraph& plan, const CompileOptions& opts) {
   std::size_t placed = 0;
   for (const auto& p : plan.lifetimes.phys) placed += p.role != Role::imported;
@@ -772,51 +771,76 @@ ReferencePlacement best_scan(const CompiledGraph& plan, const CompileOptions& op
   return longest.total < best.total ? longest : best;
 }
 
-void expect_greedy_scan(const CompiledGraph& plan, const CompileOptions& opts, const std::string& what) {
+// The placer tries more ways than the plain scans and keeps the smallest: it is never larger than
+// their best (or than the unaliased layout, which it keeps when aliasing saves nothing).
+void expect_no_worse_than_greedy_scan(const CompiledGraph& plan, const CompileOptions& opts, const std::string& what) {
   const auto ref = best_scan(plan, opts);
-  if (ref.total > plan.memory.unaliased_bytes) {
-    EXPECT_EQ(plan.memory.aliased_bytes, plan.memory.unaliased_bytes) << what;
-    return;
-  }
-  ASSERT_EQ(plan.memory.heaps.size(), ref.heap_bytes.size()) << what;
-  for (std::size_t h = 0; h < ref.heap_bytes.size(); ++h)
-    EXPECT_EQ(plan.memory.heaps[h].bytes, ref.heap_bytes[h]) << what << ", heap " << h;
-  for (std::size_t i = 0; i < ref.at.size(); ++i) {
-    EXPECT_EQ(plan.memory.placements[i].heap, ref.at[i].first) << what << ", " << plan.lifetimes.phys[i].name;
-    EXPECT_EQ(plan.memory.placements[i].offset, ref.at[i].second) << what << ", " << plan.lifetimes.phys[i].name;
-  }
-  EXPECT_EQ(plan.memory.aliased_bytes, ref.total) << what;
+  EXPECT_LE(plan.memory.aliased_bytes, std::min(ref.total, plan.memory.unaliased_bytes)) << what;
 }
 
-// The placer may get faster, never different: every placement is the plain scans' best, on random
-// DAGs with and without heap limits and odd alignments, and on the gather, long-lifetime and
-// chain shapes of the compile benchmark.
-TEST(MemoryProperty, PlacementsAreExactlyTheGreedyScansOnRandomDagsAndBenchmarkShapes) {
+// On random DAGs with and without heap limits and odd alignments, and on the gather,
+// long-lifetime and chain shapes of the compile benchmark.
+TEST(MemoryProperty, PlacementsAreNeverLargerThanTheGreedyScansOnRandomDagsAndBenchmarkShapes) {
   for (std::uint32_t seed = 1; seed <= 200; ++seed) {
     const int n = test::random_pass_count(seed);
-    expect_greedy_scan(compile_ok(test::random_graph(seed, n), {}, describe(seed, n)), {}, describe(seed, n));
+    expect_no_worse_than_greedy_scan(compile_ok(test::random_graph(seed, n), {}, describe(seed, n)), {},
+                                     describe(seed, n));
     if (HasFailure()) return;
   }
   CompileOptions small_heaps;
   small_heaps.max_heap_bytes = 8u << 20;
   for (std::uint32_t seed = 2000; seed < 2040; ++seed) {
     const int n = test::random_pass_count(seed);
-    expect_greedy_scan(compile_ok(test::random_graph(seed, n), small_heaps, describe(seed, n)), small_heaps,
-                       "8 MiB heaps, " + describe(seed, n));
+    expect_no_worse_than_greedy_scan(compile_ok(test::random_graph(seed, n), small_heaps, describe(seed, n)),
+                                     small_heaps, "8 MiB heaps, " + describe(seed, n));
     if (HasFailure()) return;
   }
   CompileOptions aligned;
   aligned.requirements = odd_requirements;
   for (std::uint32_t seed = 3000; seed < 3100; ++seed) {
     const int n = test::random_pass_count(seed);
-    expect_greedy_scan(compile_ok(test::random_graph(seed, n), aligned, describe(seed, n)), aligned,
-                       "odd alignments, " + describe(seed, n));
+    expect_no_worse_than_greedy_scan(compile_ok(test::random_graph(seed, n), aligned, describe(seed, n)), aligned,
+                                     "odd alignments, " + describe(seed, n));
     if (HasFailure()) return;
   }
-  expect_greedy_scan(compile_ok(bench::synthetic_gather(300), {}, "gather"), {}, "gather");
-  expect_greedy_scan(compile_ok(bench::synthetic_long_lifetimes(400), {}, "long lifetimes"), {}, "long lifetimes");
-  expect_greedy_scan(compile_ok(bench::synthetic_chain(600), {}, "chain"), {}, "chain");
-  expect_greedy_scan(compile_ok(bench::synthetic_gather(200), small_heaps, "gather"), small_heaps, "gather, 8 MiB heaps");
+  expect_no_worse_than_greedy_scan(compile_ok(bench::synthetic_gather(300), {}, "gather"), {}, "gather");
+  expect_no_worse_than_greedy_scan(compile_ok(bench::synthetic_long_lifetimes(400), {}, "long lifetimes"), {},
+                                   "long lifetimes");
+  expect_no_worse_than_greedy_scan(compile_ok(bench::synthetic_chain(600), {}, "chain"), {}, "chain");
+  expect_no_worse_than_greedy_scan(compile_ok(bench::synthetic_gather(200), small_heaps, "gather"), small_heaps,
+                                   "gather, 8 MiB heaps");
+}
+
+double bound_ratio(const MemoryPlan& m) {
+  return static_cast<double>(m.aliased_bytes) / static_cast<double>(std::max<std::uint64_t>(m.peak_live_bytes, 1));
+}
+
+// Placement at the bound: aliased_bytes at most 1.01x peak_live_bytes (both over every placed
+// resource, history slots and cached heaps included) on the default graph at three sizes. On the
+// 300 seeded random DAGs the plan is not at that bound yet: their median and worst ratios are
+// held where they stand (1.0029 and 1.3806) so that a placer that packs worse fails. A property
+// of the plan, deterministic; fg_bench_placement (tools/bench/placement.cpp) prints the same ratios.
+TEST(MemoryProperty, AliasedIsWithinOnePercentOfPeakLiveOnTheDefaultGraphAndHeldOnRandomDags) {
+  const Registry reg = passes::builtin_registry();
+  Diagnostics d;
+  const auto g = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/default.yaml", reg, d);
+  ASSERT_TRUE(g) << d.format();
+  for (const Extent2D size : {Extent2D{1280, 720}, Extent2D{1920, 1080}, Extent2D{3840, 2160}}) {
+    CompileOptions o;
+    o.output_size = size;
+    const auto plan = compile_ok(*g, o, "default.yaml");
+    EXPECT_LE(bound_ratio(plan.memory), 1.01) << "default.yaml at " << size.width << "x" << size.height << ": "
+                                              << plan.memory.aliased_bytes << " / " << plan.memory.peak_live_bytes;
+    EXPECT_TRUE(memory_violations(plan, o).empty());
+  }
+  std::vector<double> ratios;
+  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+    const int n = test::random_pass_count(seed);
+    ratios.push_back(bound_ratio(compile_ok(test::random_graph(seed, n), {}, describe(seed, n)).memory));
+  }
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_LE(ratios[ratios.size() / 2], 1.0030);
+  EXPECT_LE(ratios.back(), 1.3807);
 }
 
 }  // namespace

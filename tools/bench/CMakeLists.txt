@@ -21,3 +21,10 @@ add_executable(fg_bench_schedule schedule_memory.cpp)
 target_compile_options(fg_bench_schedule PRIVATE ${FG_WARNINGS})
 target_include_directories(fg_bench_schedule PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(fg_bench_schedule PRIVATE fg_core)
+
+# The memory plan against its peak-live bound: the default graph and seeded random DAGs.
+add_executable(fg_bench_placement placement.cpp)
+target_compile_options(fg_bench_placement PRIVATE ${FG_WARNINGS})
+target_compile_definitions(fg_bench_placement PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(fg_bench_placement PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fg_bench_placement PRIVATE fg_passes fg_yaml fg_core)

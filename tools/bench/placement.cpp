@@ -1,0 +1,59 @@
+// How close the memory plan comes to its lower bound: aliased_bytes / peak_live_bytes (both as
+// MemoryPlan reports them, over every placed resource, history slots and cached heaps included)
+// on graphs/default.yaml at 1280x720, 1920x1080 and 3840x2160, and its median and worst over
+// seeded random DAGs (tests/unit/random_graph.hpp, seeds 1..graphs, 10 to 500 passes). The
+// compile time of the placement's hard shapes is in fg_bench_compile (BM_GatherCompile,
+// BM_LongLifetimesCompile).
+//
+//   fg_bench_placement [graphs=300]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/plan.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/builtin.hpp"
+#include "tests/unit/random_graph.hpp"
+
+namespace {
+
+double ratio(const fg::MemoryPlan& m) {
+  return static_cast<double>(m.aliased_bytes) / static_cast<double>(std::max<std::uint64_t>(m.peak_live_bytes, 1));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int graphs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 300;
+  const fg::Registry reg = fg::passes::builtin_registry();
+  fg::Diagnostics diags;
+  const auto g = fg::yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/default.yaml", reg, diags);
+  if (!g) {
+    std::fprintf(stderr, "%s", diags.format().c_str());
+    return 1;
+  }
+  for (const fg::Extent2D size : {fg::Extent2D{1280, 720}, fg::Extent2D{1920, 1080}, fg::Extent2D{3840, 2160}}) {
+    fg::CompileOptions opts;
+    opts.output_size = size;
+    fg::Diagnostics d;
+    const auto m = fg::compile(*g, opts, d).memory;
+    std::printf("default.yaml %ux%u: aliased %llu, peak-live %llu, ratio %.4f\n", size.width, size.height,
+                static_cast<unsigned long long>(m.aliased_bytes), static_cast<unsigned long long>(m.peak_live_bytes),
+                ratio(m));
+  }
+  std::vector<double> r;
+  for (int k = 0; k < graphs; ++k) {
+    const auto seed = static_cast<std::uint32_t>(k + 1);
+    fg::Diagnostics d;
+    r.push_back(ratio(fg::compile(fg::test::random_graph(seed, fg::test::random_pass_count(seed)), {}, d).memory));
+  }
+  const auto at_bound = std::count_if(r.begin(), r.end(), [](double x) { return x <= 1.0; });
+  const auto worst = std::max_element(r.begin(), r.end());
+  std::vector<double> sorted = r;
+  std::sort(sorted.begin(), sorted.end());
+  std::printf("random DAGs: %d graphs, %d at the bound; aliased/peak-live median %.4f, worst %.4f (seed %d)\n", graphs,
+              static_cast<int>(at_bound), sorted[sorted.size() / 2], *worst, static_cast<int>(worst - r.begin()) + 1);
+  return 0;
+}
