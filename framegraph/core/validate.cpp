@@ -209,30 +209,32 @@ void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
 }
 
 // A cached resource is one copy the graph keeps across frames and rewrites when stale: it cannot
-// also be a two-copy history resource or the engine's.
+// also be a two-copy history resource or the engine's. Every resource comes through here, so the
+// quoted name is made for an error only, not for each resource.
 void check_cached(Ctx& c, const ResourceDesc& r) {
-  const std::string who = "'" + r.name + "'";
+  const auto who = [&r] { return "'" + r.name + "'"; };
   if (!r.cached) {
     if (r.update != CacheUpdate::on_change || r.every != 0)
-      c.d.error(c.loc(r.loc), who + " has an update policy but is not cached",
+      c.d.error(c.loc(r.loc), who() + " has an update policy but is not cached",
                 "add `cached: true`, or remove `update:`");
     return;
   }
   if (r.history)
-    c.d.error(c.loc(r.loc), who + " is both cached and history",
+    c.d.error(c.loc(r.loc), who() + " is both cached and history",
               "a cached resource is one copy kept across frames; read it directly, without `@prev`, and drop "
               "`history: true`");
   if (r.imported)
-    c.d.error(c.loc(r.loc), who + " is both cached and imported",
+    c.d.error(c.loc(r.loc), who() + " is both cached and imported",
               "the engine owns an imported resource; the graph owns a cached one: keep one of the two");
   if (r.exported)
-    c.d.error(c.loc(r.loc), who + " is both cached and exported",
+    c.d.error(c.loc(r.loc), who() + " is both cached and exported",
               "an exported resource leaves the graph in an exit state each frame; copy the cached resource into an "
               "exported one with a pass if the engine needs it");
   if (r.update == CacheUpdate::every && r.every == 0)
-    c.d.error(c.loc(r.loc), who + " is updated every 0 frames", "write `update: { every: N }` with N of 1 or more");
+    c.d.error(c.loc(r.loc), who() + " is updated every 0 frames", "write `update: { every: N }` with N of 1 or more");
   if (r.update != CacheUpdate::every && r.every != 0)
-    c.d.error(c.loc(r.loc), who + " has a period of " + std::to_string(r.every) + " frames but its update is not `every`",
+    c.d.error(c.loc(r.loc),
+              who() + " has a period of " + std::to_string(r.every) + " frames but its update is not `every`",
               "write `update: { every: " + std::to_string(r.every) + " }`");
 }
 
