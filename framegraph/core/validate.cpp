@@ -462,7 +462,7 @@ void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
   const auto use_of = [&](std::size_t i) {
     const bool w = i >= rp.reads.size();
     const auto& a = w ? rp.writes[i - rp.reads.size()] : rp.reads[i];
-    return Use{a.resource, a.prev, a.access, w};
+    return Use{a.resource, a.prev != 0, a.access, w};
   };
   // Every pair in order (i, j), i < j: directly when the pass has few accesses.
   constexpr std::size_t kDirect = 16;

@@ -90,7 +90,9 @@ TEST(Cached, NeverAliasedAndUntouchedOnSteadyFrames) {
   EXPECT_EQ(plan.memory.heaps[static_cast<std::size_t>(pl.heap)].role, HeapRole::cached);
   EXPECT_EQ(pl.offset, 0u);
   for (const auto& p : plan.lifetimes.phys)
-    if (p.name != "probe") EXPECT_TRUE(expect::never_share_memory(plan, "probe", p.name.str())) << p.name;
+    if (p.name != "probe") {
+      EXPECT_TRUE(expect::never_share_memory(plan, "probe", p.name.str())) << p.name;
+    }
   EXPECT_TRUE(expect::cached_untouched_when_fresh(plan, "probe"));
   const int r = plan.physical_index("probe");
   for (std::size_t pos = 0; pos < plan.steady.before_pass.size(); ++pos)
@@ -105,7 +107,9 @@ TEST(Cached, NeverAliasedAndUntouchedOnSteadyFrames) {
   const auto packed = compile_ok(probe_graph(), small);
   const int heap = packed.placement("probe")->heap;
   for (std::size_t i = 0; i < packed.memory.placements.size(); ++i)
-    if (static_cast<int>(i) != packed.physical_index("probe")) EXPECT_NE(packed.memory.placements[i].heap, heap);
+    if (static_cast<int>(i) != packed.physical_index("probe")) {
+      EXPECT_NE(packed.memory.placements[i].heap, heap);
+    }
 }
 
 // Where every pass runs, the writer waits for last frame's readers (write after read) and moves

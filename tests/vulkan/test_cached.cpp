@@ -108,8 +108,9 @@ Frames run(vk::GpuGraph& g, int frames, const std::vector<int>& invalidate_at = 
   Frames out;
   const int prefilter = g.plan().position_of("prefilter");
   for (int f = 0; f < frames; ++f) {
-    if (std::find(invalidate_at.begin(), invalidate_at.end(), f) != invalidate_at.end())
+    if (std::find(invalidate_at.begin(), invalidate_at.end(), f) != invalidate_at.end()) {
       EXPECT_TRUE(g.invalidate_cached("probe", "scene changed"));
+    }
     const int before_capture = counter.recorded["capture"], before_prefilter = counter.recorded["prefilter"];
     ctx.set_observer(&counter);
     runner.run_frame(g, static_cast<std::uint64_t>(f));

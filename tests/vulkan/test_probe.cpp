@@ -431,7 +431,9 @@ TEST(VkProbe, CompositeBlendsTheProbeWhereSsrMissed) {
       if (err > 0.02f && wrong++ < 5)
         worst << "\n  pixel " << p.x << "," << p.y << ": blend " << blend[i].x << " " << blend[i].y << " " << blend[i].z
               << ", CPU " << want_blend.x << " " << want_blend.y << " " << want_blend.z;
-      if (refl[i].w == 1.0f) EXPECT_EQ(glm::vec3(blend[i]), glm::vec3(refl[i])) << "SSR's hits stay as they are";
+      if (refl[i].w == 1.0f) {
+        EXPECT_EQ(glm::vec3(blend[i]), glm::vec3(refl[i])) << "SSR's hits stay as they are";
+      }
       EXPECT_EQ(blend[i].w, 1.0f) << "the blend is confident everywhere";
     }
     // Filtering across the faces' seams and a march step's decision near a surface may differ.
@@ -498,7 +500,9 @@ TEST(VkProbe, BrdfLutMatchesACpuIntegration) {
         ADD_FAILURE() << "cos " << n_dot_v << " roughness " << roughness << ": " << have.x << ", " << have.y << "; CPU "
                       << want.x << ", " << want.y;
       // A mirror seen head-on reflects F0 and nothing more; at grazing angles the bias grows.
-      if (y == 0 && x == kSize - 1) EXPECT_NEAR(have.x + have.y, 1.0, 0.02);
+      if (y == 0 && x == kSize - 1) {
+        EXPECT_NEAR(have.x + have.y, 1.0, 0.02);
+      }
     }
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(got[kSize - 1].x, got[(kSize - 1) * kSize + kSize - 1].x) << "rough surfaces reflect less head-on";
