@@ -37,6 +37,27 @@ ResourceDesc* GraphDesc::find_resource(const std::string& name) {
   return nullptr;
 }
 
+const char* to_string(Resolution r) {
+  switch (r) {
+    case Resolution::fixed: return "fixed";
+    case Resolution::display: return "display";
+    case Resolution::render: return "render";
+  }
+  return "fixed";
+}
+
+Resolution GraphDesc::resolution_of(const ResourceDesc& first) const {
+  const ResourceDesc* r = &first;
+  // A chain longer than the resources has a cycle, which validation reports.
+  for (std::size_t steps = 0; steps <= resources.size(); ++steps) {
+    if (r->kind != ResourceKind::texture || !r->extent.relative) return Resolution::fixed;
+    if (r->extent.relative_to.empty()) return r->extent.render ? Resolution::render : Resolution::display;
+    r = find_resource(r->extent.relative_to);
+    if (!r) return Resolution::fixed;
+  }
+  return Resolution::fixed;
+}
+
 ResourceDesc& ResourceBuilder::r() { return g_->resources[index_]; }
 
 ResourceBuilder& ResourceBuilder::extent(std::uint32_t w, std::uint32_t h) {
@@ -49,6 +70,12 @@ ResourceBuilder& ResourceBuilder::scale(float sx, float sy) {
   e.relative = true;
   e.scale_x = sx;
   e.scale_y = sy;
+  return *this;
+}
+ResourceBuilder& ResourceBuilder::render_scale(float s) {
+  scale(s, s);
+  r().extent.render = true;
+  r().extent.relative_to.clear();
   return *this;
 }
 ResourceBuilder& ResourceBuilder::scale_of(const std::string& other, float s) {
@@ -329,6 +356,13 @@ GraphDesc GraphBuilder::build() && {
   g_.resources.shrink_to_fit();  // no move when the length is the capacity already
   g_.passes.shrink_to_fit();
   return std::move(g_);
+}
+
+GraphBuilder& GraphBuilder::render_scale(float scale, float max_scale, SourceLoc loc) {
+  g_.render_scale = scale;
+  g_.max_render_scale = max_scale;
+  g_.render_scale_loc = std::move(loc);
+  return *this;
 }
 
 GraphBuilder& GraphBuilder::output_size(Extent2D size) {

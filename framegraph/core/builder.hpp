@@ -31,6 +31,8 @@ class ResourceBuilder {
   ResourceBuilder& scale(float s);
   ResourceBuilder& scale(float sx, float sy);
   ResourceBuilder& scale_of(const std::string& other, float s);
+  /// A scale of the graph's render size (GraphDesc::render_scale) rather than its display size.
+  ResourceBuilder& render_scale(float s = 1.0f);
   ResourceBuilder& mips(std::uint32_t n);
   ResourceBuilder& layers(std::uint32_t n);
   /// A cube map: six layers, sampled as samplerCube (ResourceProps::cube).
@@ -124,6 +126,9 @@ class GraphBuilder {
   PassBuilder pass(const std::string& name, const std::string& type = {});
   GraphBuilder& output(const std::string& resource, SourceLoc loc = {});
   GraphBuilder& output_size(Extent2D size);
+  /// The render size as a scale of the display size, and the largest scale it may be switched to
+  /// while the graph runs (0: `scale`).
+  GraphBuilder& render_scale(float scale, float max_scale = 0.0f, SourceLoc loc = {});
 
   const GraphDesc& peek() const {
     settle();

@@ -24,6 +24,11 @@ struct ResolvedResource : ResourceProps {
   Extent2D extent{};
   std::uint32_t mips = 1;
   bool output = false;  ///< named in the graph's outputs
+  Resolution resolution = Resolution::fixed;  ///< which of the graph's sizes its extent follows
+  /// A render-size texture's extent as a scale of the render size (the product of its chain's
+  /// scales): what it covers at another render scale (render_extent_at).
+  float render_fraction_x = 1.0f;
+  float render_fraction_y = 1.0f;
 };
 
 /// An access with its resource and version resolved. Version k is the contents written by
@@ -59,7 +64,11 @@ struct ResolvedPass {
 /// allocation each, not several per pass). Moving a ValidatedGraph keeps them valid; a copy's
 /// slices point into the copy's arrays.
 struct ValidatedGraph {
-  Extent2D output_size{};
+  Extent2D output_size{};  ///< the display size
+  /// The render size at the largest render scale, which render-size textures are allocated for.
+  Extent2D render_size{};
+  float render_scale = 1.0f;      ///< the graph's render scale (its initial one)
+  float max_render_scale = 1.0f;  ///< the largest, which `render_size` is for
   std::vector<ResolvedResource> resources;
   std::vector<ResolvedPass> passes;
   std::vector<int> outputs;         ///< resource indices
@@ -245,6 +254,8 @@ struct BarrierPlan {
 inline constexpr std::uint64_t kMaxResourceBytes = 1ull << 40;
 /// The most array layers a texture may have (what Vulkan devices commonly offer).
 inline constexpr std::uint32_t kMaxLayers = 2048;
+/// The largest render scale: 4 renders 16 samples per display pixel (supersampling).
+inline constexpr float kMaxRenderScale = 4.0f;
 
 struct CompileOptions {
   std::optional<Extent2D> output_size;        ///< overrides the graph's size
@@ -252,11 +263,20 @@ struct CompileOptions {
   std::uint64_t max_heap_bytes = 2ull << 30;  ///< heaps are split at this size (maxMemoryAllocationSize)
   bool alias = true;                          ///< place transients so that non-overlapping lifetimes share memory
   std::optional<Schedule> schedule;           ///< overrides the graph's `schedule:` when set
+  std::optional<float> render_scale;          ///< overrides the graph's `render_scale` (and its largest, if lower)
+  std::optional<float> max_render_scale;      ///< overrides the graph's largest render scale
   RequirementsFn requirements;                ///< empty: texel_size_model
 };
 
 /// Parses an output size `WxH` (each side 1..CompileOptions::max_extent); false when malformed.
 bool parse_size(const std::string& s, Extent2D& out);
+
+/// The render size of a display size at a render scale: each side rounded down, at least 1.
+Extent2D render_size_of(Extent2D display, float scale);
+/// The part of render-size texture `r` (of `g`) that a frame at render scale `scale` covers: its
+/// full extent at the graph's largest scale, else its fractions of that scale's render size, never
+/// beyond its extent. Other textures: their extent.
+Extent2D render_extent_at(const ValidatedGraph& g, const ResolvedResource& r, float scale);
 
 // Every phase takes an optional `storage`: a result of the same phase that is no longer needed
 // (the previous frame's, when a graph is compiled every frame). Its arrays' buffers are reused

@@ -28,8 +28,18 @@ struct Extent2D {
   bool operator==(const Extent2D&) const = default;
 };
 
-/// A texture's extent: absolute, or a scale of the output (`relative_to` empty) or of another
-/// resource's resolved extent.
+/// Which of a graph's two sizes a texture's extent follows. A graph has a display size (its
+/// `size`, the output's) and a render size, the display size times `render_scale`: the scene and
+/// what works on it render there, and an upscaler writes the display size from it.
+enum class Resolution : std::uint8_t {
+  fixed,    ///< an absolute extent (a probe's faces, a lookup table): either size's passes read it
+  display,  ///< a scale of the display size
+  render,   ///< a scale of the render size
+};
+const char* to_string(Resolution r);
+
+/// A texture's extent: absolute, or a scale of the display size (`relative_to` empty, `render`
+/// false), of the render size (`render`) or of another resource's resolved extent.
 struct ExtentDesc {
   bool relative = true;
   Extent2D absolute{};
@@ -39,6 +49,8 @@ struct ExtentDesc {
   /// A relative extent that rounds down to 0 becomes 1 instead of an error (a pass's quarter-size
   /// scratch image of a 1x1 target).
   bool at_least_one = false;
+  /// With `relative_to` empty: a scale of the render size instead of the display size.
+  bool render = false;
 
   static ExtentDesc fixed(std::uint32_t w, std::uint32_t h) { return {false, {w, h}, 1, 1, {}}; }
   static ExtentDesc output_scale(float s) { return {true, {}, s, s, {}}; }
@@ -278,7 +290,13 @@ enum class Schedule : std::uint8_t {
 };
 
 struct GraphDesc {
-  Extent2D output_size{1920, 1080};
+  Extent2D output_size{1920, 1080};  ///< the display size
+  /// The render size is the display size times this (each side rounded down, at least 1).
+  float render_scale = 1.0f;
+  /// The largest render scale the graph may be switched to while it runs (dynamic resolution):
+  /// render-size images are allocated at it. 0: `render_scale`.
+  float max_render_scale = 0.0f;
+  SourceLoc render_scale_loc;
   Schedule schedule = Schedule::declaration;  ///< CompileOptions::schedule overrides it
   std::vector<ResourceDesc> resources;
   std::vector<PassDesc> passes;
@@ -288,6 +306,10 @@ struct GraphDesc {
 
   const ResourceDesc* find_resource(const std::string& name) const;
   ResourceDesc* find_resource(const std::string& name);
+  /// Which size a resource's extent follows, through its `relative_to` chain (fixed for buffers
+  /// and for a chain that does not end: validation reports that).
+  Resolution resolution_of(const ResourceDesc& r) const;
+  float allocated_render_scale() const { return max_render_scale > 0 ? max_render_scale : render_scale; }
 };
 
 }  // namespace fg

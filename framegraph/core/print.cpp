@@ -121,7 +121,20 @@ nlohmann::ordered_json update_json(const ResolvedResource& r) {
 std::string extent_text(const ResolvedResource& r) {
   if (r.kind == ResourceKind::buffer) return std::to_string(r.buffer_bytes) + " B buffer";
   return std::to_string(r.extent.width) + "x" + std::to_string(r.extent.height) + " " +
-         std::string(to_string(r.format));
+         std::string(to_string(r.format)) + (r.resolution == Resolution::render ? " (render size)" : "");
+}
+
+// Whether the graph renders at another size than it displays: only then do plans name the two.
+bool two_sizes(const ValidatedGraph& g) {
+  return g.render_scale != 1.0f || g.max_render_scale != 1.0f ||
+         std::any_of(g.resources.begin(), g.resources.end(),
+                     [](const ResolvedResource& r) { return r.resolution == Resolution::render; });
+}
+
+std::string scale_text(float s) {
+  std::ostringstream o;
+  o << s;
+  return o.str();
 }
 
 }  // namespace
@@ -201,6 +214,7 @@ std::string to_json(const CompiledGraph& plan, int indent) {
       j["cached"] = true;
       j["update"] = update_json(r);
     }
+    if (two_sizes(g) && r.kind == ResourceKind::texture) j["resolution"] = to_string(r.resolution);
     resources.push_back(j);
   }
   json heaps = json::array();
@@ -225,6 +239,11 @@ std::string to_json(const CompiledGraph& plan, int indent) {
              {"peak_live_bytes", plan.memory.peak_live_bytes},
              {"heaps", heaps}}},
            {"frame_end_barriers", frame_end}};
+  if (two_sizes(g)) {
+    out["render_size"] = json::array({g.render_size.width, g.render_size.height});
+    out["render_scale"] = g.render_scale;
+    out["max_render_scale"] = g.max_render_scale;
+  }
   if (plan.conditional.any()) {
     json steady_end = json::array();
     for (const auto& b : plan.steady.frame_end) steady_end.push_back(barrier_json(plan, b));
@@ -236,8 +255,16 @@ std::string to_json(const CompiledGraph& plan, int indent) {
 std::string to_text(const CompiledGraph& plan) {
   const auto& g = plan.graph;
   std::ostringstream o;
-  o << "output " << g.output_size.width << "x" << g.output_size.height << ", " << plan.order.size() << " of "
-    << g.passes.size() << " passes live\n\npasses (execution order):\n";
+  o << "output " << g.output_size.width << "x" << g.output_size.height;
+  if (two_sizes(g)) {
+    const Extent2D now = render_size_of(g.output_size, g.render_scale);
+    o << " (display), render " << now.width << "x" << now.height << " (scale " << scale_text(g.render_scale);
+    if (g.max_render_scale != g.render_scale)
+      o << "; render-size images allocated for " << g.render_size.width << "x" << g.render_size.height << ", scale "
+        << scale_text(g.max_render_scale);
+    o << ")";
+  }
+  o << ", " << plan.order.size() << " of " << g.passes.size() << " passes live\n\npasses (execution order):\n";
   for (std::size_t pos = 0; pos < plan.order.size(); ++pos) {
     const auto& p = g.passes[static_cast<std::size_t>(plan.order[pos])];
     const auto on = conditional_names(plan, static_cast<std::size_t>(plan.order[pos]));

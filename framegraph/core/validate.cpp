@@ -152,7 +152,10 @@ void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
     return;
   }
   const auto& e = r.extent;
-  Extent2D base = c.v.output_size;
+  Extent2D base = e.render ? c.v.render_size : c.v.output_size;
+  out.resolution = !e.relative ? Resolution::fixed : e.render ? Resolution::render : Resolution::display;
+  out.render_fraction_x = e.scale_x;
+  out.render_fraction_y = e.scale_y;
   bool ok = true;
   if (!e.relative) {
     out.extent = e.absolute;
@@ -171,7 +174,11 @@ void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
         ok = false;
       } else {
         resolve_extent(c, base_of, state);
-        base = c.v.resources[static_cast<std::size_t>(base_of)].extent;
+        const auto& from = c.v.resources[static_cast<std::size_t>(base_of)];
+        base = from.extent;
+        out.resolution = from.resolution;
+        out.render_fraction_x = from.render_fraction_x * e.scale_x;
+        out.render_fraction_y = from.render_fraction_y * e.scale_y;
       }
     }
     if (!(std::isfinite(e.scale_x) && std::isfinite(e.scale_y)) || e.scale_x <= 0 || e.scale_y <= 0) {
@@ -236,6 +243,32 @@ void check_cached(Ctx& c, const ResourceDesc& r) {
     c.d.error(c.loc(r.loc),
               who() + " has a period of " + std::to_string(r.every) + " frames but its update is not `every`",
               "write `update: { every: " + std::to_string(r.every) + " }`");
+}
+
+// The render scale and the largest one: in (0, kMaxRenderScale], the largest at least the
+// scale; the render size at the largest.
+void resolve_render_scale(Ctx& c) {
+  auto& v = c.v;
+  v.render_scale = c.opts.render_scale.value_or(c.g.render_scale);
+  float largest = c.opts.max_render_scale.value_or(c.g.allocated_render_scale());
+  // An override of the scale alone lifts the largest with it.
+  if (c.opts.render_scale && !c.opts.max_render_scale) largest = std::max(largest, v.render_scale);
+  v.max_render_scale = largest;
+  const auto bad = [](float s) { return !(std::isfinite(s) && s > 0.0f && s <= kMaxRenderScale); };
+  if (bad(v.render_scale)) {
+    c.d.error(c.loc(c.g.render_scale_loc), "the render scale " + std::to_string(v.render_scale) + " is outside (0, " +
+                                               std::to_string(static_cast<int>(kMaxRenderScale)) + "]",
+              "use a scale such as 0.667 (FSR's quality mode) or 1 (render at the display size)");
+    v.render_scale = v.max_render_scale = 1.0f;
+  } else if (bad(v.max_render_scale) || v.max_render_scale < v.render_scale) {
+    c.d.error(c.loc(c.g.render_scale_loc),
+              "the largest render scale " + std::to_string(v.max_render_scale) + " is below the render scale " +
+                  std::to_string(v.render_scale) + " or outside (0, " + std::to_string(static_cast<int>(kMaxRenderScale)) +
+                  "]",
+              "make `max` at least the scale: render-size images are allocated for it");
+    v.max_render_scale = v.render_scale;
+  }
+  v.render_size = render_size_of(v.output_size, v.max_render_scale);
 }
 
 void resolve_resources(Ctx& c) {
@@ -808,8 +841,28 @@ void check_outputs_written(Ctx& c) {
 
 }  // namespace
 
+Extent2D render_size_of(Extent2D display, float scale) {
+  const auto side = [scale](std::uint32_t d) {
+    return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(static_cast<double>(d) * static_cast<double>(scale)));
+  };
+  return {side(display.width), side(display.height)};
+}
+
+Extent2D render_extent_at(const ValidatedGraph& g, const ResolvedResource& r, float scale) {
+  if (r.resolution != Resolution::render || scale >= g.max_render_scale) return r.extent;
+  const Extent2D base = render_size_of(g.output_size, scale);
+  const auto side = [](std::uint32_t b, float f, std::uint32_t most) {
+    return std::clamp<std::uint32_t>(static_cast<std::uint32_t>(static_cast<double>(b) * static_cast<double>(f)), 1,
+                                     std::max<std::uint32_t>(most, 1));
+  };
+  return {side(base.width, r.render_fraction_x, r.extent.width), side(base.height, r.render_fraction_y, r.extent.height)};
+}
+
 ValidatedGraph::ValidatedGraph(const ValidatedGraph& o)
     : output_size(o.output_size),
+      render_size(o.render_size),
+      render_scale(o.render_scale),
+      max_render_scale(o.max_render_scale),
       resources(o.resources),
       passes(o.passes),
       outputs(o.outputs),
@@ -844,6 +897,7 @@ ValidatedGraph validate(const GraphDesc& g, const CompileOptions& opts, Diagnost
   detail::reuse(v.writer_pool, std::move(storage.writer_pool));
   v.output_size = opts.output_size.value_or(g.output_size);
   Ctx c{g, opts, diags, v, detail::NameIndex(g.resources.size())};
+  resolve_render_scale(c);
   check_names(c);
   resolve_resources(c);
   resolve_outputs(c);

@@ -51,8 +51,18 @@ struct ParamSchema {
 };
 
 /// One input or output slot.
+/// Which of a graph's two sizes (Resolution) a slot's texture has. A fixed-extent texture (a
+/// probe, a lookup table) suits every slot.
+enum class SlotResolution : std::uint8_t {
+  same,     ///< that of the pass's other `same` slots: a pass works at one size
+  render,   ///< the render size (an upscaler's inputs)
+  display,  ///< the display size (an upscaler's output and its history)
+  any,      ///< either, independently of the others
+};
+
 struct SlotSchema {
   std::string name;
+  SlotResolution resolution = SlotResolution::same;
   ResourceKind kind = ResourceKind::texture;
   Access access = Access::sampled;
   std::vector<Format> formats;  ///< accepted formats; empty: any
@@ -127,6 +137,11 @@ struct PassType {
   std::string family;  ///< swappable group, e.g. `ssr`
   std::string doc;
   Queue queue = Queue::compute;
+  /// Its implementation renders a frame below the graph's largest render scale into the part of
+  /// its render-size images that frame covers (RecordContext::extent), dispatching, sizing and
+  /// sampling by it: a graph whose every pass on render-size images does can change its render
+  /// scale between frames (GpuGraph::set_render_scale) without a rebuild.
+  bool dynamic_resolution = false;
   std::vector<SlotSchema> inputs;
   std::vector<SlotSchema> outputs;
   std::vector<ParamSchema> params;

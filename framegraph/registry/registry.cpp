@@ -344,10 +344,16 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
     if (s->kind == ResourceKind::buffer) continue;  // buffers need an explicit size
     auto r = b.texture(sb.resource, s->default_format).mips(s->default_mips).layers(s->default_layers).at(sb.loc);
     const SlotBinding* from = s->extent_from.empty() ? nullptr : decl.input(s->extent_from);
-    if (from)
+    if (from) {
       r.scale_of(from->resource, s->default_scale);
-    else
-      r.scale(s->default_scale);
+    } else {
+      AccessList reads;
+      for (const auto& in : decl.inputs) reads.push_back({in.resource, Access::sampled, static_cast<std::uint8_t>(in.prev), -1, in.slot, in.loc});
+      if (slot_resolution(b.peek(), *type, reads, *s) == Resolution::render)
+        r.render_scale(s->default_scale);
+      else
+        r.scale(s->default_scale);
+    }
   }
   auto p = b.pass(decl.name, decl.type).queue(type->queue).at(decl.loc);
   for (const auto& [k, v] : params) p.param(k, v);
@@ -385,6 +391,66 @@ void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& di
                   "slot '" + s->name + "' of pass '" + p.name + "' (" + p.type + ") takes " + formats_of(s->formats) +
                       ", but '" + r->name + "' is " + std::string(to_string(r->format)),
                   "change the format of '" + r->name + "' or bind another resource");
+    };
+    for (const auto& a : p.reads) check(a, type->input(a.slot));
+    for (const auto& a : p.writes) check(a, type->output(a.slot));
+  }
+}
+
+namespace {
+
+const char* size_name(Resolution r) { return r == Resolution::render ? "the render size" : "the display size"; }
+
+}  // namespace
+
+Resolution slot_resolution(const GraphDesc& g, const PassType& type, const AccessList& reads, const SlotSchema& s) {
+  if (s.resolution == SlotResolution::render) return Resolution::render;
+  if (s.resolution == SlotResolution::display || s.resolution == SlotResolution::any) return Resolution::display;
+  for (const auto& a : reads) {
+    const SlotSchema* in = type.input(a.slot);
+    const ResourceDesc* r = g.find_resource(a.resource);
+    if (!in || !r || in->resolution != SlotResolution::same) continue;
+    if (const Resolution res = g.resolution_of(*r); res != Resolution::fixed) return res;
+  }
+  return Resolution::display;
+}
+
+void check_slot_resolutions(const GraphDesc& g, const Registry& reg, Diagnostics& diags) {
+  for (const auto& p : g.passes) {
+    const PassType* type = p.type.empty() ? nullptr : reg.find(p.type);
+    if (!type) continue;
+    const PassAccess* first_same = nullptr;
+    Resolution same = Resolution::fixed;
+    auto check = [&](const PassAccess& a, const SlotSchema* s) {
+      const ResourceDesc* r = s ? g.find_resource(a.resource) : nullptr;
+      if (!r || r->kind != ResourceKind::texture) return;
+      const Resolution res = g.resolution_of(*r);
+      if (res == Resolution::fixed || s->resolution == SlotResolution::any) return;
+      SourceLoc l = a.loc.known() ? a.loc : p.loc;
+      if (l.file.empty()) l.file = g.source;
+      const std::string who = "pass '" + p.name + "' (" + p.type + ")";
+      if (s->resolution != SlotResolution::same) {
+        const Resolution want = s->resolution == SlotResolution::render ? Resolution::render : Resolution::display;
+        if (res != want)
+          diags.error(l,
+                      "slot '" + s->name + "' of " + who + " takes a texture at " + size_name(want) + ", but '" +
+                          r->name + "' is at " + size_name(res),
+                      want == Resolution::render
+                          ? "give '" + r->name + "' `resolution: render`, or bind a texture the scene renders at the render size"
+                          : "bind a texture at the display size (without `resolution: render`)");
+        return;
+      }
+      if (!first_same) {
+        first_same = &a;
+        same = res;
+        return;
+      }
+      if (res != same)
+        diags.error(l,
+                    who + " works at one size, but '" + first_same->resource + "' is at " + size_name(same) + " and '" +
+                        r->name + "' at " + size_name(res),
+                    "give both the same `resolution:`, or put an upscaler (taa.upscale) between the render size and "
+                    "the display size");
     };
     for (const auto& a : p.reads) check(a, type->input(a.slot));
     for (const auto& a : p.writes) check(a, type->output(a.slot));
@@ -456,6 +522,7 @@ void bind_scratch_slots(GraphDesc& g, const Registry& reg) {
       for (const auto& a : p.reads)
         if (!s.extent_from.empty() && a.slot == s.extent_from) from = &a;
       r.extent = from ? ExtentDesc::scale_of(from->resource, s.default_scale) : ExtentDesc::output_scale(s.default_scale);
+      r.extent.render = !from && slot_resolution(g, *type, p.reads, s) == Resolution::render;
       r.extent.at_least_one = true;
       g.resources.push_back(r);
       p.writes.push_back({r.name, s.access, false, -1, s.name, p.loc});

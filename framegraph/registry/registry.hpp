@@ -70,6 +70,15 @@ bool add_typed_pass(GraphBuilder& b, const Registry& reg, const PassDecl& decl, 
 /// whole graph is declared (resources may be declared after the passes that use them).
 void check_slot_formats(const GraphDesc& g, const Registry& reg, Diagnostics& diags);
 
+/// Checks every typed pass's bound textures against its slots' sizes (SlotSchema::resolution): a
+/// pass's `same` slots all at the render size or all at the display size, `render` and `display`
+/// slots at theirs. Fixed-extent textures suit every slot.
+void check_slot_resolutions(const GraphDesc& g, const Registry& reg, Diagnostics& diags);
+
+/// The size an undeclared or scratch texture of pass `p` bound to slot `s` follows: the slot's own,
+/// or for a `same` slot the size of the first texture bound to another `same` slot of the pass.
+Resolution slot_resolution(const GraphDesc& g, const PassType& type, const AccessList& reads, const SlotSchema& s);
+
 /// For every output slot with a `layers_param`: the bound resource gets as many layers as the
 /// pass's param says. A resource declared with one layer (the default) takes the param's value;
 /// one declared with another count is an error naming both, unless `overwrite` (after a param was

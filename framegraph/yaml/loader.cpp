@@ -154,7 +154,8 @@ struct Loader {
     }
     if (!expect_map(&val, what)) return;
     check_keys(val,
-               {"kind", "format", "scale", "extent", "relative_to", "mips", "layers", "cube", "size", "history", "first_frame",
+               {"kind", "format", "scale", "extent", "relative_to", "resolution", "mips", "layers", "cube", "size", "history",
+                "first_frame",
                 "imported", "exported", "entry_layout", "exit_layout", "keep_contents", "cached", "update"},
                what);
     ResourceKind kind = ResourceKind::texture;
@@ -219,13 +220,30 @@ struct Loader {
         }
         if (!(sx > 0 && sy > 0)) error(*scale, "scale of " + what + " must be positive", "for example `scale: 0.5`");
       }
+      const Node* res = val.get("resolution");
+      bool render = false;
+      if (res) {
+        if (res->is_scalar() && (res->value == "render" || res->value == "display"))
+          render = res->value == "render";
+        else
+          error(*res, "resolution of " + what + " must be `render` or `display`",
+                "`resolution: render` sizes it from the render size (the display size times `render_scale`)");
+        if (rel)
+          error(*res, what + " has both `relative_to` and `resolution`",
+                "a resource relative to another has that one's resolution: keep one");
+      }
       if (rel) {
         if (auto s = string_of(*rel, "relative_to")) r.scale_of(*s, sx);
         r.scale(sx, sy);
+      } else if (render) {
+        r.render_scale(1.0f).scale(sx, sy);
       } else {
         r.scale(sx, sy);
       }
     }
+    if (extent && val.get("resolution"))
+      error(*val.get("resolution"), what + " has both `extent` and `resolution`",
+            "an absolute extent follows neither size: keep one");
     if (const Node* m = val.get("mips")) {
       if (m->is_scalar() && m->value == "full")
         r.mips(0);
@@ -473,6 +491,43 @@ struct Loader {
     for (const auto& o : decl.outputs) p.write(o.resource, Access::transfer_dst, o.slot).access_at(o.loc);
   }
 
+  // `render_scale: S` or `render_scale: { scale: S, max: M }`: the render size as a scale of the
+  // display size, and the largest it may be switched to while the graph runs.
+  void render_scale_of(const Node& root, GraphDesc& g) {
+    const Node* v = root.get("render_scale");
+    if (!v) return;
+    g.render_scale_loc = v->loc;
+    const auto in_range = [&](const Node& n, const char* what) -> std::optional<float> {
+      auto x = number_of(n, what);
+      if (!x) return std::nullopt;
+      if (!(*x > 0 && *x <= kMaxRenderScale)) {
+        error(n, std::string(what) + " must be in (0, " + std::to_string(static_cast<int>(kMaxRenderScale)) + "]",
+              "for example 0.667 (FSR's quality mode: render at 2/3 of the display per axis)");
+        return std::nullopt;
+      }
+      return static_cast<float>(*x);
+    };
+    if (v->is_map()) {
+      check_keys(*v, {"scale", "max"}, "render_scale");
+      const Node* sc = v->get("scale");
+      if (!sc) {
+        error(*v, "render_scale has no `scale`", "write `render_scale: { scale: 0.667, max: 1.0 }`");
+        return;
+      }
+      if (auto x = in_range(*sc, "render_scale's scale")) g.render_scale = *x;
+      if (const Node* m = v->get("max")) {
+        if (auto x = in_range(*m, "render_scale's max")) {
+          if (*x < g.render_scale)
+            error(*m, "render_scale's max is below its scale", "make `max` at least the scale: images are allocated for it");
+          else
+            g.max_render_scale = *x;
+        }
+      }
+      return;
+    }
+    if (auto x = in_range(*v, "render_scale")) g.render_scale = *x;
+  }
+
   // `schedule: declaration | memory`: how independent passes are ordered.
   Schedule schedule_of(const Node& root) {
     const Node* v = root.get("schedule");
@@ -490,7 +545,8 @@ struct Loader {
       error(root, "a pipeline file must be a map at the top level", "start it with `framegraph: 1`");
       return std::nullopt;
     }
-    check_keys(root, {"framegraph", "size", "schedule", "resources", "passes", "outputs", "plugins"}, "the pipeline");
+    check_keys(root, {"framegraph", "size", "render_scale", "schedule", "resources", "passes", "outputs", "plugins"},
+               "the pipeline");
     // `plugins:` is read apart (plugin_requests), before the types it adds are needed; here only
     // its shape is checked.
     if (const Node* pl = root.get("plugins")) {
@@ -554,8 +610,10 @@ struct Loader {
     bind_scratch_slots(b.edit(), reg);
     resolve_slot_layers(b.edit(), reg, d);
     check_slot_formats(b.peek(), reg, d);
+    check_slot_resolutions(b.peek(), reg, d);
     GraphDesc g = std::move(b).build();
     g.schedule = schedule_of(root);
+    render_scale_of(root, g);
     if (partial) *partial = g;
     return g;
   }
