@@ -75,7 +75,7 @@ glm::mat4 jitter_projection(const glm::mat4& proj, glm::vec2 jitter_px, Extent2D
 }
 
 FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float fov_y_radians, float near, float far,
-                         bool jitter, int jitter_phases) {
+                         bool jitter, int jitter_phases, float aspect_override) {
   sanitise_planes(near, far);
   FrameCamera cam;
   cam.frame = frame;
@@ -86,7 +86,9 @@ FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float
   const CameraPose pose = path.pose_at(cam.seconds);
   cam.position = pose.position;
   cam.view = glm::lookAtRH(pose.position, pose.target, pose.up);
-  const float aspect = size.height > 0 ? static_cast<float>(size.width) / static_cast<float>(size.height) : 1.0f;
+  const float aspect = aspect_override > 0 ? aspect_override
+                       : size.height > 0  ? static_cast<float>(size.width) / static_cast<float>(size.height)
+                                          : 1.0f;
   cam.proj = reverse_z_perspective(fov_y_radians, aspect, near, far);
   cam.view_proj = cam.proj * cam.view;
   cam.jitter_px = jitter ? halton_jitter(frame, jitter_phases) : glm::vec2(0.0f);

@@ -61,9 +61,11 @@ struct FrameCamera {
 
 /// The camera of `path` at `frame` (time frame / 60 s) for an image of `size`. `near` must be > 0
 /// and `far` > `near` (far may be +infinity); other values are clamped so the matrices stay finite.
-/// With `jitter`, jitter_px = halton_jitter(frame, jitter_phases).
+/// With `jitter`, jitter_px = halton_jitter(frame, jitter_phases). `aspect` > 0 replaces the
+/// image's own (an image at the render size frames what the display size does, whose aspect
+/// rounding does not change).
 FrameCamera frame_camera(const CameraPath& path, int frame, Extent2D size, float fov_y_radians, float near, float far,
-                         bool jitter, int jitter_phases);
+                         bool jitter, int jitter_phases, float aspect = 0.0f);
 
 /// Moves `cam`'s centre of projection by `offset` (view-space metres in the lens plane: x right,
 /// y up) and shears its frustum so the plane at view depth `focus` images where it did: the

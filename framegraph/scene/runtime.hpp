@@ -47,9 +47,9 @@ struct Runtime {
   /// The cameras of `frame` when the G-buffer has drawn it, else nullptr.
   const DrawnFrame* drawn_for(std::uint64_t frame) const { return drawn.frame == frame ? &drawn : nullptr; }
 
-  /// The camera at `frame` for an image of `size`.
-  FrameCamera camera(std::uint64_t frame, Extent2D size, bool jitter, int phases) const {
-    auto cam = frame_camera(path, static_cast<int>(frame), size, fov_y_radians, near, far, jitter, phases);
+  /// The camera at `frame` for an image of `size` (of aspect `aspect` when > 0: frame_camera).
+  FrameCamera camera(std::uint64_t frame, Extent2D size, bool jitter, int phases, float aspect = 0.0f) const {
+    auto cam = frame_camera(path, static_cast<int>(frame), size, fov_y_radians, near, far, jitter, phases, aspect);
     if (jitter_override) {
       cam.jitter_px = *jitter_override;
       cam.proj_jittered = jitter_projection(cam.proj, cam.jitter_px, size);

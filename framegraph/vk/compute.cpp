@@ -474,8 +474,14 @@ ComputePass::ComputePass(CreateContext& cc, std::span<const std::uint32_t> spirv
     : program_(cc.ctx, spirv, kinds_of(bindings), push_bytes, spec),
       sets_(cc, program_, bindings),
       group_(local_size(spirv)) {
-  const BoundImage& img = cc.image(extent);
-  extent_ = {std::max(1u, img.extent.width >> extent_mip), std::max(1u, img.extent.height >> extent_mip)};
+  cc.image(extent);  // bound, and a texture
+  extent_slot_ = extent;
+  extent_mip_ = extent_mip;
+}
+
+Extent2D ComputePass::dispatch_extent(const RecordContext& rc) const {
+  const Extent2D e = rc.extent(extent_slot_);
+  return {std::max(1u, e.width >> extent_mip_), std::max(1u, e.height >> extent_mip_)};
 }
 
 void ComputePass::fill_push(RecordContext&, std::vector<std::uint8_t>&) {}
@@ -484,7 +490,7 @@ void ComputePass::record(RecordContext& rc) {
   std::vector<std::uint8_t> push(program_.push_bytes(), 0);
   if (!push.empty()) fill_push(rc, push);
   program_.bind(rc.cmd, sets_.get(rc.frame.phase), push.data());
-  dispatch_groups(rc.cmd, extent_, group_);
+  dispatch_groups(rc.cmd, dispatch_extent(rc), group_);
 }
 
 }  // namespace fg::vk

@@ -133,13 +133,15 @@ class ComputePass : public PassImpl {
  protected:
   /// Fills `push` (sized to push_bytes) for this frame; the default leaves it zeroed.
   virtual void fill_push(RecordContext& rc, std::vector<std::uint8_t>& push);
-  /// The dispatch extent in texels (the extent image at extent_mip).
-  Extent2D dispatch_extent() const { return extent_; }
+  /// This frame's dispatch extent in texels: the part of the extent image the frame covers
+  /// (RecordContext::extent, below the largest render scale a part of it) at extent_mip.
+  Extent2D dispatch_extent(const RecordContext& rc) const;
 
  private:
   ComputeProgram program_;
   ComputeSets sets_;
-  Extent2D extent_{};
+  SlotRef extent_slot_;
+  std::uint32_t extent_mip_ = 0;
   Extent2D group_{8, 8};
 };
 

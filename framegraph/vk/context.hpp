@@ -75,6 +75,10 @@ class Context {
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return mem_props_; }
   std::string device_name() const { return props_.deviceName; }
   bool validation_enabled() const { return validation_; }
+  /// Device memory allocations made on this device so far (allocate_memory counts each one):
+  /// what a test reads to see that a frame allocates nothing.
+  std::uint64_t memory_allocations() const { return memory_allocations_; }
+  void count_memory_allocation() { ++memory_allocations_; }
   /// The largest single allocation the device allows (maxMemoryAllocationSize).
   VkDeviceSize max_allocation_bytes() const { return max_allocation_; }
   /// Nanoseconds per timestamp tick; 0 when the queue has no timestamps.
@@ -132,6 +136,7 @@ class Context {
   bool validation_ = false;
   double timestamp_period_ns_ = 0;
   VkDeviceSize max_allocation_ = VkDeviceSize{1} << 30;
+  std::uint64_t memory_allocations_ = 0;
   bool owns_ = true;
   bool pipeline_statistics_ = false;
   Observer* observer_ = nullptr;

@@ -6,6 +6,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "framegraph/registry/registry.hpp"
 #include "framegraph/vk/bypass.hpp"
 #include "framegraph/vk/check.hpp"
@@ -66,6 +69,7 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
   // Step 0: scratch slots get their resources, and what the scene does not need is left out.
   GraphDesc work = desc;
   bind_scratch_slots(work, lib.schemas());
+  check_slot_resolutions(work, lib.schemas(), diags);
   if (opts.scene_facts) {
     SkipResult r = skip_unneeded_passes(work, lib.schemas(), *opts.scene_facts);
     work = std::move(r.graph);
@@ -106,6 +110,15 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
     if (!decl.loc.known()) decl.loc = where(pd, g);
     bound_params[static_cast<std::size_t>(p)] = bind_pass(decl, *type, diags, true);
     check_accesses(pd, *type, g, diags);
+    if (!type->dynamic_resolution) {
+      const auto& rp = plan_.graph.passes[static_cast<std::size_t>(p)];
+      const auto on_render = [&](const ResolvedAccess& a) {
+        return plan_.graph.resources[static_cast<std::size_t>(a.resource)].resolution == Resolution::render;
+      };
+      if (std::any_of(rp.reads.begin(), rp.reads.end(), on_render) ||
+          std::any_of(rp.writes.begin(), rp.writes.end(), on_render))
+        im.fixed_scale_passes.push_back(pd.name + " (" + pd.type + ")");
+    }
     if (pd.bypass || lib.find(pd.type)) continue;
     if (opts.allow_bypass) {
       bypassed_.push_back(pd.name);
@@ -114,6 +127,15 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
                   "`fg run --allow-bypass` (GpuGraphOptions::allow_bypass) forwards its input to its output "
                   "while the graph is being authored");
     }
+  }
+  if (!im.fixed_scale_passes.empty() && plan_.graph.render_scale < plan_.graph.max_render_scale) {
+    std::string names;
+    for (const auto& n : im.fixed_scale_passes) names += (names.empty() ? "" : ", ") + n;
+    diags.error(g.render_scale_loc.known() ? g.render_scale_loc : SourceLoc{g.source, 0, 0},
+                "the graph renders below its largest render scale, but these passes render only at the largest: " +
+                    names,
+                "give render_scale no `max` (or one equal to its scale), or use pass types that render a part of "
+                "their images (PassType::dynamic_resolution)");
   }
   for (const auto& [name, ring] : opts.per_frame_imports) {
     const auto* r = g.find_resource(name);
@@ -256,6 +278,35 @@ std::vector<std::string> GpuGraph::carry_history_from(const GpuGraph& old) {
 
 const BoundImage* GpuGraph::image(const std::string& name, std::uint64_t frame_index) const {
   return impl_->res.image(plan_.physical_index(name), impl_->res.phase_of(frame_index));
+}
+
+}  // namespace fg::vk
+
+namespace fg::vk {
+
+bool GpuGraph::set_render_scale(float scale, std::string* why) {
+  const auto fail = [&](std::string reason) {
+    if (why) *why = std::move(reason);
+    return false;
+  };
+  if (!ok_) return fail("the graph did not build");
+  const float largest = plan_.graph.max_render_scale;
+  if (!(std::isfinite(scale) && scale > 0.0f && scale <= largest))
+    return fail("render scale " + std::to_string(scale) + " is outside (0, " + std::to_string(largest) +
+                "], the largest the graph's render-size images are allocated for (render_scale's `max`)");
+  auto& im = *impl_;
+  if (!im.fixed_scale_passes.empty() && scale != plan_.graph.max_render_scale) {
+    std::string names;
+    for (const auto& n : im.fixed_scale_passes) names += (names.empty() ? "" : ", ") + n;
+    return fail("these passes render only at the largest render scale: " + names);
+  }
+  im.render_scale = scale;
+  return true;
+}
+
+float GpuGraph::render_scale() const {
+  if (!impl_) return 1.0f;
+  return impl_->render_scale > 0 ? impl_->render_scale : plan_.graph.render_scale;
 }
 
 }  // namespace fg::vk

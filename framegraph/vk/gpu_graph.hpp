@@ -136,6 +136,17 @@ class GpuGraph {
   /// Call it once, before the first record().
   std::vector<std::string> carry_history_from(const GpuGraph& old);
 
+  /// Dynamic resolution: the render scale of the frames recorded from now on, in (0, the graph's
+  /// largest render scale]. Nothing is allocated: render-size images are allocated for the
+  /// largest, and a frame at a lower scale renders into the part of them it covers; display-size
+  /// history is kept. Render-size history (`x@prev` of a render-size x) written at another scale
+  /// reads as invalid on the frame after a change (its first-frame policy), as it was rendered
+  /// for another pixel grid. False, with the reason in `why`, when the scale is out of range or a
+  /// live pass on render-size images has a type without PassType::dynamic_resolution.
+  bool set_render_scale(float scale, std::string* why = nullptr);
+  /// The render scale of the next frame recorded.
+  float render_scale() const;
+
   /// Cached resources (ResourceProps::cached). Marks one stale, so that its writers and the
   /// passes only they need run on the next frame recorded; `reason` is what the frame report says
   /// (`scene changed`). False for a name that is not a live cached resource of the graph. Every

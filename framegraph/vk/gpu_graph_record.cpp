@@ -274,8 +274,19 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   auto& im = *impl_;
   const int parity = static_cast<int>(frame_index & 1);
   const int phase = im.res.phase_of(frame_index);
-  const FrameInfo frame{frame_index,  parity, static_cast<double>(frame_index) / 60.0,
-                        !im.recorded, phase,  im.recorded ? im.history_frames : 0u};
+  const float scale = im.render_scale > 0 ? im.render_scale : plan_.graph.render_scale;
+  const FrameInfo frame{frame_index,
+                        parity,
+                        static_cast<double>(frame_index) / 60.0,
+                        !im.recorded,
+                        phase,
+                        im.recorded ? im.history_frames : 0u,
+                        scale,
+                        im.recorded && im.prev_render_scale > 0 ? im.prev_render_scale : scale,
+                        plan_.graph.output_size,
+                        im.recorded && im.prev_render_scale == scale ? im.frames_at_scale : 0u};
+  im.frames_at_scale = frame.frames_at_scale + 1;
+  im.prev_render_scale = scale;
   Observer* observer = ctx_.observer();
   RecordingScope observing(observer);
   if (observer) observer->frame_begin(cmd, frame_index);

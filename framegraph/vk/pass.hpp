@@ -66,6 +66,17 @@ struct FrameInfo {
   /// How many frames this graph recorded before this one, up to kMaxHistoryDepth: a copy K frames
   /// old (`@prevK`) holds a frame written by this graph when K <= history_frames.
   std::uint32_t history_frames = 0;
+  /// The render scale this frame renders at (GpuGraph::set_render_scale): render-size images are
+  /// allocated for the graph's largest, and a frame at a lower scale writes and reads only their
+  /// first PassResources::extent texels.
+  float render_scale = 1.0f;
+  /// The render scale of the frame before (equal to render_scale on the first frame).
+  float prev_render_scale = 1.0f;
+  /// The graph's display size (its output size), which render sizes are scales of.
+  Extent2D display{};
+  /// How many frames this graph recorded at this render scale right before this one: a
+  /// render-size history copy K frames old holds this scale's pixel grid when K <= it.
+  std::uint32_t frames_at_scale = 0;
 };
 
 /// Inputs and outputs are looked up apart: a type may name an input and an output alike (`color`).
@@ -116,6 +127,13 @@ class PassResources {
   /// on the first frame (the first K frames) of a resource whose first-frame policy is `invalid`).
   /// True for this frame's resources; false for an unbound handle.
   virtual bool history_valid(const SlotRef& slot, const FrameInfo& frame) const = 0;
+  /// The part of a slot's image this frame covers: its extent, except for a render-size image on a
+  /// frame below the graph's largest render scale (FrameInfo::render_scale). Passes dispatch over
+  /// it and take sizes from it, never from the image.
+  virtual Extent2D extent(const SlotRef& slot, const FrameInfo& frame) const {
+    const BoundImage* b = image(slot, frame.phase);
+    return b ? b->extent : Extent2D{};
+  }
   /// How many images a slot's resource can be from frame to frame beside its frame parity: the
   /// engine's ring for a per-frame import (GpuGraphOptions::per_frame_imports), 1 for the rest.
   /// A pass that writes descriptors once writes one per ring image and phase and picks this
@@ -140,6 +158,8 @@ struct RecordContext {
   /// through view() and publish through publish_view().
   std::optional<View>* frame_view = nullptr;
 
+  /// The part of a slot's image this frame covers (PassResources::extent).
+  Extent2D extent(const SlotRef& slot) const { return res.extent(slot, frame); }
   /// This frame's view, or nullptr when the frame has none.
   const View* view() const { return frame_view && *frame_view ? &**frame_view : nullptr; }
   /// Makes `v` this frame's view for the passes recorded after this one (a G-buffer pass).

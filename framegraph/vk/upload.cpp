@@ -42,6 +42,7 @@ Unique<VkDeviceMemory> allocate_memory(Context& ctx, const VkMemoryRequirements&
   ai.memoryTypeIndex = static_cast<std::uint32_t>(type);
   VkDeviceMemory m = VK_NULL_HANDLE;
   check(vkAllocateMemory(ctx.device(), &ai, nullptr, &m), (std::string("vkAllocateMemory (") + what + ")").c_str());
+  ctx.count_memory_allocation();
   // Freeing mapped memory unmaps it implicitly.
   return Unique<VkDeviceMemory>(m, [dev = ctx.device()](VkDeviceMemory x) { vkFreeMemory(dev, x, nullptr); });
 }

@@ -137,10 +137,20 @@ class GBuffer : public vk::PassImpl {
 
   void record(vk::RecordContext& rc) override {
     const vk::BoundImage* depth = rc.res.image(depth_, rc.frame.phase);
-    const Extent2D size = depth->extent;
-    const auto cur = rt_->camera(rc.frame.index, size, jitter_, phases_);
+    // At a render scale below the graph's largest, the part of the images this frame covers.
+    const Extent2D size = rc.extent(depth_);
+    // Rendered below the display size, the image frames what the display does (its aspect), and
+    // the jitter sequence is long enough to cover each display pixel: 8 x (display / render)^2
+    // phases when the param leaves it to the graph (0), as FSR 2 does.
+    const Extent2D display = rc.frame.display.width > 0 ? rc.frame.display : size;
+    const float aspect = static_cast<float>(display.width) / static_cast<float>(std::max<std::uint32_t>(display.height, 1));
+    const double ratio = static_cast<double>(display.width) / static_cast<double>(std::max<std::uint32_t>(size.width, 1));
+    const int phases = phases_ > 0 ? phases_ : std::max(8, static_cast<int>(std::ceil(8.0 * ratio * ratio - 1e-6)));
+    const bool scaled = size != display;
+    const auto cur = rt_->camera(rc.frame.index, size, jitter_, phases, scaled ? aspect : 0.0f);
     // Frame 0 has no previous frame: motion is measured against the same pose (zero for statics).
-    const auto prev = rt_->camera(rc.frame.index > 0 ? rc.frame.index - 1 : 0, size, jitter_, phases_);
+    const auto prev =
+        rt_->camera(rc.frame.index > 0 ? rc.frame.index - 1 : 0, size, jitter_, phases, scaled ? aspect : 0.0f);
     rt_->drawn = {rc.frame.index, cur, prev};
     rc.publish_view(scene::make_view(cur, prev));  // what the later passes of the frame read
     FrameUniforms u{};
@@ -336,6 +346,7 @@ class Lighting : public vk::ComputePass {
                      {cc.output("color"), Kind::storage_image}},
                     sizeof(gpu::LightingPush), cc.output("color")) {
     name_ = cc.pass.name;
+    color_ = cc.output("color");
     auto vec3 = [&](Param<Vec<3>> key) {
       const auto v = cc.params[key];
       return glm::vec3(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));
@@ -355,11 +366,14 @@ class Lighting : public vk::ComputePass {
     p.light_dir = glm::vec4(towards, 0);
     p.light_color = glm::vec4(sun_color_, 0);
     p.ambient = glm::vec4(glm::vec3(ambient_), 0);
+    const Extent2D e = rc.extent(color_);
+    p.size = glm::vec4(static_cast<float>(e.width), static_cast<float>(e.height), 0, 0);
     std::memcpy(push.data(), &p, sizeof(p));
   }
 
  private:
   std::string name_;
+  vk::SlotRef color_;
   glm::vec3 sun_dir_{0, -1, 0};
   glm::vec3 sun_color_{3.0f};
   float ambient_ = 0.3f;

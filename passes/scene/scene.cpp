@@ -8,6 +8,7 @@ void register_scene(Registry& reg) {
   using namespace scene_params;
   PassType g;
   g.name = "scene.gbuffer";
+  g.dynamic_resolution = true;
   g.family = "scene";
   g.queue = Queue::graphics;
   g.doc = "Rasterises the scene: reverse-Z depth, view-space normal + roughness, base colour + metalness, motion";
@@ -26,13 +27,16 @@ void register_scene(Registry& reg) {
   g.roles.scene_normal = "normal";
   g.params = {
       param_bool(kJitter, true, "apply the camera's sub-pixel Halton(2,3) jitter (for TAA)"),
-      param_int(kJitterPhases, 8, 1, 1024, "length of the Halton jitter sequence before it repeats"),
+      param_int(kJitterPhases, 0, 0, 1024,
+                "length of the Halton jitter sequence before it repeats; 0: 8 x (display / render size)^2, as FSR 2 "
+                "does (8 at the display size)"),
       param_bool(kObjectMotion, true, "include object motion in the motion vectors (else camera only)"),
   };
   reg.add(std::move(g));
 
   PassType l;
   l.name = "scene.lighting";
+  l.dynamic_resolution = true;
   l.family = "lighting";
   l.doc = "A directional light and ambient over the G-buffer, into HDR colour";
   l.inputs = {

@@ -16,7 +16,7 @@ layout(push_constant) uniform PushBlock { LightingPush pc; };
 
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  const ivec2 size = imageSize(dst);
+  const ivec2 size = ivec2(pc.size.xy);
   if (any(greaterThanEqual(p, size))) return;
   const float depth = texelFetch(depth_tex, p, 0).r;
   if (depth <= 0.0) {  // nothing drawn: a dim sky

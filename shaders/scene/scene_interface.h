@@ -39,8 +39,9 @@ struct LightingPush {
   vec4 light_dir;    // xyz: unit direction towards the light, view space
   vec4 light_color;  // rgb: radiance scale times intensity
   vec4 ambient;      // rgb: ambient term; w unused
+  vec4 size;         // xy: the texels this frame covers (below the largest render scale, part of the images)
 };
-FG_CHECK_SIZE(LightingPush, 112)
+FG_CHECK_SIZE(LightingPush, 128)
 FG_CHECK_OFFSET(LightingPush, light_dir, 64)
 FG_CHECK_OFFSET(LightingPush, ambient, 96)
 

@@ -24,6 +24,12 @@ struct GpuGraph::Impl {
   std::uint64_t last_recorded = 0;
   bool recorded = false;  // a frame has been recorded: history copies hold frames from now on
   std::uint32_t history_frames = 0;  // frames recorded, up to kMaxHistoryDepth (FrameInfo::history_frames)
+  float render_scale = 0;       // set_render_scale's; 0: the graph's
+  float prev_render_scale = 0;  // the last recorded frame's
+  std::uint32_t frames_at_scale = 0;  // frames recorded at prev_render_scale in a row
+  // Live passes on render-size images whose types cannot render below the largest scale
+  // (PassType::dynamic_resolution): set_render_scale refuses while there is one.
+  std::vector<std::string> fixed_scale_passes;
   bool timing = false;
   bool serialize = false;
   PFN_vkCmdBeginDebugUtilsLabelEXT begin_label = nullptr;

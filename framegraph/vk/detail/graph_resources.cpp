@@ -345,11 +345,24 @@ void GraphResources::select(int physical, std::uint32_t k) {
   ring_position_[i] = k;
 }
 
+Extent2D GraphResources::extent(const SlotRef& s, const FrameInfo& frame) const {
+  if (!s.bound() || !plan_) return {};
+  const auto& ph = plan_->lifetimes.phys[static_cast<std::size_t>(s.physical)];
+  const auto& r = plan_->graph.resources[static_cast<std::size_t>(ph.logical)];
+  if (r.kind != ResourceKind::texture) return {};
+  // A `@prev` copy was written last frame, at last frame's scale.
+  const float scale = ph.role == Role::history_prev ? frame.prev_render_scale : frame.render_scale;
+  return render_extent_at(plan_->graph, r, scale);
+}
+
 bool GraphResources::history_valid(const SlotRef& s, const FrameInfo& frame) const {
   if (!s.bound() || !plan_) return false;
   const auto& ph = plan_->lifetimes.phys[static_cast<std::size_t>(s.physical)];
   if (ph.role != Role::history_prev) return true;
   const auto& r = plan_->graph.resources[static_cast<std::size_t>(ph.logical)];
+  // Rendered at another render scale, a render-size copy is another pixel grid: not a frame the
+  // readers can use (even with first_frame: clear, whose zeros the clear gave only once).
+  if (r.resolution == Resolution::render && ph.age > frame.frames_at_scale && !frame.first) return false;
   if (r.first_frame == FirstFrame::clear) return true;
   // A carried `@prev` copy held a frame on the first frame already; the copies older than it
   // hold it as it ages.

@@ -54,6 +54,7 @@ class GraphResources : public PassResources {
   const BoundImage* image(const SlotRef& s, int phase) const override { return image(s.physical, phase); }
   const BoundBuffer* buffer(const SlotRef& s, int phase) const override { return buffer(s.physical, phase); }
   bool history_valid(const SlotRef& s, const FrameInfo& frame) const override;
+  Extent2D extent(const SlotRef& s, const FrameInfo& frame) const override;
   std::uint32_t ring_size(const SlotRef& s) const override;
   std::uint32_t ring_position(const SlotRef& s) const override;
   const BoundImage* ring_image(const SlotRef& s, std::uint32_t k) const override;
