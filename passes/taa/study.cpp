@@ -86,13 +86,46 @@ Scores Camera::scores(const std::vector<io::Image>& window, const io::Image& hdr
   return s;
 }
 
+io::Image resize_bilinear(const io::Image& image, Extent2D size) {
+  io::Image out{size.width, size.height, image.channels, {}};
+  out.pixels.resize(std::size_t{size.width} * size.height * image.channels);
+  if (image.width == 0 || image.height == 0) return out;
+  const auto at = [&](std::uint32_t x, std::uint32_t y, std::uint32_t c) {
+    return image.pixels[(std::size_t{y} * image.width + x) * image.channels + c];
+  };
+  for (std::uint32_t y = 0; y < size.height; ++y) {
+    const double sy = std::clamp((y + 0.5) * image.height / size.height - 0.5, 0.0, image.height - 1.0);
+    const auto y0 = static_cast<std::uint32_t>(sy);
+    const std::uint32_t y1 = std::min(y0 + 1, image.height - 1);
+    const double fy = sy - y0;
+    for (std::uint32_t x = 0; x < size.width; ++x) {
+      const double sx = std::clamp((x + 0.5) * image.width / size.width - 0.5, 0.0, image.width - 1.0);
+      const auto x0 = static_cast<std::uint32_t>(sx);
+      const std::uint32_t x1 = std::min(x0 + 1, image.width - 1);
+      const double fx = sx - x0;
+      for (std::uint32_t c = 0; c < image.channels; ++c) {
+        const double top = at(x0, y0, c) * (1 - fx) + at(x1, y0, c) * fx;
+        const double bottom = at(x0, y1, c) * (1 - fx) + at(x1, y1, c) * fx;
+        out.pixels[(std::size_t{y} * size.width + x) * image.channels + c] = static_cast<float>(top * (1 - fy) + bottom * fy);
+      }
+    }
+  }
+  return out;
+}
+
 std::optional<Scores> Camera::score(const GraphDesc& graph, const vk::PassLibrary& lib, Diagnostics& diags) {
+  return score_resized(graph, o_.size, lib, diags);
+}
+
+std::optional<Scores> Camera::score_resized(const GraphDesc& graph, Extent2D size, const vk::PassLibrary& lib,
+                                            Diagnostics& diags) {
   if (!ok_) return std::nullopt;
+  const bool resized = !(size == o_.size);
   GraphDesc g = graph;
   g.outputs = {o_.display, o_.output};
   g.output_locs.clear();
   vk::GpuGraphOptions opt;
-  opt.compile.output_size = o_.size;
+  opt.compile.output_size = size;
   opt.runtime = &rt_;
   vk::GpuGraph gpu(ctx_, g, lib, opt, diags);
   if (!gpu.ok()) return std::nullopt;
@@ -109,11 +142,12 @@ std::optional<Scores> Camera::score(const GraphDesc& graph, const vk::PassLibrar
     if (f < first_scored) continue;
     const auto shown = gpu.read(o_.display, f);
     if (!shown || shown->format != Format::rgba8) return unreadable();
-    window.push_back(truth::display_image(*shown));
+    window.push_back(resized ? resize_bilinear(truth::display_image(*shown), o_.size) : truth::display_image(*shown));
   }
   const auto hdr = gpu.read(o_.output, o_.frames - 1);
   if (!hdr || hdr->format != Format::rgba16f) return unreadable();
-  const io::Image hdr_last = metrics::display_encode(truth::hdr_image(*hdr));
+  const io::Image hdr_last = metrics::display_encode(
+      resized ? resize_bilinear(truth::hdr_image(*hdr), o_.size) : truth::hdr_image(*hdr));
   last_ = window.back();
   return scores(window, hdr_last);
 }

@@ -50,6 +50,8 @@ struct Scores {
 /// motion_blend 0) and the usual 1.25-sigma variance box: the TAA this project had before them,
 /// which the quality tests and the benchmark compare against.
 std::map<std::string, ParamValue> classic_params();
+/// `image` resized to `size` by bilinear interpolation between texel centres (edges clamped).
+io::Image resize_bilinear(const io::Image& image, Extent2D size);
 /// `graph` with every `taa` pass given classic_params().
 GraphDesc with_classic_taa(GraphDesc graph);
 
@@ -71,6 +73,11 @@ class Camera {
   /// `graph` (the same resources, any TAA) run from frame 0 to the last with `lib`; nullopt with
   /// an error in `diags` when it does not build.
   std::optional<Scores> score(const GraphDesc& graph, const vk::PassLibrary& lib, Diagnostics& diags);
+  /// `graph` run at `size` instead (a render size below the display's), each displayed frame and
+  /// its HDR output resized bilinearly to the display size before they are scored: what a plain
+  /// upscale of a lower-resolution TAA gives.
+  std::optional<Scores> score_resized(const GraphDesc& graph, Extent2D size, const vk::PassLibrary& lib,
+                                      Diagnostics& diags);
   /// The last frame's display-space reference and the displayed image `score` saw last.
   const io::Image& reference() const { return display_.back(); }
   const io::Image& last_scored() const { return last_; }

@@ -87,6 +87,64 @@ void register_taa(Registry& reg) {
   };
   f.roles = taa_roles();
   reg.add(std::move(f));
+
+  // The upscaler reads this frame at the render size and writes the display size: its slots say
+  // so, and a graph that binds them otherwise is refused at the binding.
+  PassType u;
+  u.name = "taa.upscale";
+  u.dynamic_resolution = true;
+  u.family = "upscale";
+  u.doc = "Temporal upscaling: this frame's jittered render-size samples accumulated, weighted by their distance to "
+          "each display pixel, into display-size history (reprojected by depth-dilated motion, rectified in YCoCg)";
+  auto render = [](SlotSchema s) {
+    s.resolution = SlotResolution::render;
+    return s;
+  };
+  auto display = [](SlotSchema s) {
+    s.resolution = SlotResolution::display;
+    return s;
+  };
+  u.inputs = {
+      render(in_texture("color", kHdrFormats, "this frame's jittered HDR colour, render size")),
+      display(in_history("history", kHdrFormats, "last frame's output, display size (taa_out@prev); alpha holds its weight")),
+      render(in_texture("depth", kDepthFormats, "reverse-Z depth, render size: closest-depth motion dilation", true)),
+      render(in_texture("motion", kMotionFormats, "motion in render pixels; without it the camera is taken as static", true)),
+      render(in_history("depth_history", kDepthFormats, "last frame's depth (depth@prev), render size: rejects disoccluded history", true)),
+  };
+  SlotSchema depth_out = display(out_texture("depth", Access::storage_write, Format::r32f, {Format::r32f},
+                                             "the depth of the render sample nearest each display pixel, for passes "
+                                             "after the upscaler that need depth at the display size (depth of field)"));
+  depth_out.optional = true;
+  u.outputs = {display(out_texture("color", Access::storage_write, Format::rgba16f, {Format::rgba16f, Format::rgba32f},
+                                   "upscaled HDR colour, display size; alpha: the weight accumulated")),
+               depth_out};
+  u.params = {
+      quality_knob(param_enum(kKernel, "gaussian", {"gaussian", "lanczos2", "box"},
+                              "this frame's estimate at a display pixel: a Gaussian of the samples' distance in display "
+                              "pixels, or Lanczos 2 in render pixels")),
+      quality_knob(param_float(kSigma, 0.3, 0.2, 1.5,
+                               "the Gaussian's standard deviation in display pixels; it also weighs how much each "
+                               "frame's samples count against history"), {0.35, 0.45, 0.6}),
+      quality_knob(param_enum(kRectification, "aabb_clamp", {"none", "aabb_clamp", "aabb_clip", "variance_clip"},
+                              "how history is constrained to this frame's 3x3 render texels (a box of fewer, wider "
+                              "samples than at the display size: clamping keeps converged detail that clips lose)")),
+      quality_knob(param_float(kVarianceGamma, 3.0, 0.25, 4.0, "variance box half-width in standard deviations"),
+                   {1.5, 2.0, 3.0}),
+      quality_knob(param_float(kBlend, 0.1, 0.01, 1.0,
+                               "this frame's share at rest once history is full (history keeps at most 1 / blend - 1 "
+                               "samples' weight, as TAA at the display size does)"), {0.05, 0.1, 0.2}),
+      quality_knob(param_float(kHistorySharpness, 0.5, 0.0, 1.0,
+                               "history resampling: 0 is Catmull-Rom; up to 1, a sharper cubic"), {0.0, 0.5, 1.0}),
+      quality_knob(param_float(kMotionBlend, 0.5, 0.0, 1.0,
+                               "this frame's share where resampling blurs history most (half-pixel offsets), rising "
+                               "from `blend` where history lands on pixel centres; at or below `blend`: off"),
+                   {0.3, 0.5, 0.7}),
+      param_bool(kLumaWeighting, true, "weight samples by 1/(1+luma) against HDR fireflies"),
+      param_bool(kDilateMotion, true, "take motion from the closest depth in the 3x3 render texels"),
+      disocclusion_param(),
+  };
+  u.roles = taa_roles();
+  reg.add(std::move(u));
 }
 
 }  // namespace fg::passes

@@ -18,6 +18,9 @@ inline constexpr Param<float> kBlend{"blend"};
 inline constexpr Param<float> kHistorySharpness{"history_sharpness"};
 inline constexpr Param<Choice> kReconstruction{"reconstruction"};
 inline constexpr Param<float> kMotionBlend{"motion_blend"};
+// taa.upscale (with kRectification, kVarianceGamma, kBlend and kHistorySharpness).
+inline constexpr Param<Choice> kKernel{"kernel"};
+inline constexpr Param<float> kSigma{"sigma"};
 // taa.fast.
 inline constexpr Param<float> kFeedbackMin{"feedback_min"};
 inline constexpr Param<float> kFeedbackMax{"feedback_max"};

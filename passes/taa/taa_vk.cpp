@@ -1,6 +1,7 @@
 // taa and taa.fast on Vulkan: one compute dispatch per frame over graph-owned history
 // (taa_out@prev). Both shaders share bindings, flags and rejection (shaders/taa/taa_common.glsl);
 // push constants, flags and enum values are shaders/taa/taa_interface.h, included by both sides.
+#include <algorithm>
 #include <cstring>
 
 #include "framegraph/vk/compute.hpp"
@@ -116,6 +117,61 @@ class TaaFast : public TaaPass<gpu::TaaFastPush> {
   }
 };
 
+// The upscaler: TAA's slots (this frame at the render size) plus a display-size depth output.
+class TaaUpscale : public vk::ComputePass {
+ public:
+  explicit TaaUpscale(vk::CreateContext& cc) : TaaUpscale(cc, TaaSlots(cc), cc.optional_output("depth")) {}
+
+  void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
+    gpu::TaaUpscalePush p = push_;
+    const View* view = rc.view();
+    p.jitter = view ? glm::vec2(view->jitter_px[0], view->jitter_px[1]) : glm::vec2(0.0f);
+    const Extent2D render = rc.extent(slots_.color);
+    const Extent2D display = rc.extent(slots_.out);
+    p.render_size = glm::vec2(static_cast<float>(render.width), static_cast<float>(render.height));
+    p.display_size = glm::vec2(static_cast<float>(display.width), static_cast<float>(display.height));
+    // The weight of one sample per display pixel: the kernel's integral. History keeps at most
+    // (1 / blend - 1) of it, as many samples as TAA keeps at the display size; below it each frame
+    // brings fewer, so history spans more frames (measured better than as many frames: at rest
+    // the samples are what converges, and under motion motion_blend shortens it).
+    p.frame_weight = p.kernel == gpu::kTaaKernelBox ? 1.0f : 2.0f * 3.14159265f * p.sigma * p.sigma;
+    if (rc.res.history_valid(slots_.history, rc.frame)) p.flags |= gpu::kTaaHistoryValid;
+    if (rc.res.history_valid(slots_.depth_history, rc.frame)) p.flags |= gpu::kTaaHasDepthHistory;
+    std::memcpy(push.data(), &p, sizeof(p));
+  }
+
+ private:
+  TaaUpscale(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out)
+      : ComputePass(cc, shaders::taa::taa_upscale_comp(), bindings(s, depth_out), sizeof(gpu::TaaUpscalePush), s.out, 0,
+                    spec(cc, s, depth_out)),
+        slots_(s) {
+    push_.flags = static_flags(cc, s) | (depth_out ? gpu::kTaaWriteDepth : 0);
+    push_.disocclusion = cc.params[kDisocclusion];
+    push_.rectification = cc.params[kRectification];
+    push_.gamma = cc.params[kVarianceGamma];
+    push_.blend = cc.params[kBlend];
+    push_.cubic_a = static_cast<float>(-0.5 - 0.5 * cc.params[kHistorySharpness]);
+    push_.kernel = cc.params[kKernel];
+    push_.sigma = cc.params[kSigma];
+    push_.motion_blend = cc.params[kMotionBlend];
+  }
+  static std::vector<ComputeBinding> bindings(const TaaSlots& s, vk::SlotRef depth_out) {
+    auto b = s.bindings();
+    b.push_back({depth_out, Kind::storage_image, 0, s.out});
+    return b;
+  }
+  // Constant 0: the static flags; 1 and 2: the kernel and the rectification.
+  static vk::SpecConstants spec(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out) {
+    auto v = static_spec(cc, s);
+    v[0] |= depth_out ? static_cast<std::uint32_t>(gpu::kTaaWriteDepth) : 0u;
+    v.push_back(static_cast<std::uint32_t>(cc.params[kKernel]));
+    v.push_back(static_cast<std::uint32_t>(cc.params[kRectification]));
+    return v;
+  }
+  TaaSlots slots_;
+  gpu::TaaUpscalePush push_{};
+};
+
 }  // namespace
 
 void register_taa_vk(vk::PassLibrary& lib) {
@@ -128,6 +184,14 @@ void register_taa_vk(vk::PassLibrary& lib) {
              {"variance_clip", gpu::kTaaRectVarianceClip}}},
            {kReconstruction, {{"centre", gpu::kTaaReconCentre}, {"unjitter", gpu::kTaaReconUnjitter}}}});
   lib.add("taa.fast", [](vk::CreateContext& cc) { return std::make_unique<TaaFast>(cc); });
+  lib.add("taa.upscale", [](vk::CreateContext& cc) { return std::make_unique<TaaUpscale>(cc); },
+          {{kKernel,
+            {{"gaussian", gpu::kTaaKernelGaussian}, {"lanczos2", gpu::kTaaKernelLanczos2}, {"box", gpu::kTaaKernelBox}}},
+           {kRectification,
+            {{"none", gpu::kTaaRectNone},
+             {"aabb_clamp", gpu::kTaaRectAabbClamp},
+             {"aabb_clip", gpu::kTaaRectAabbClip},
+             {"variance_clip", gpu::kTaaRectVarianceClip}}}});
 }
 
 }  // namespace fg::passes

@@ -26,7 +26,13 @@ layout(set = 0, binding = 3) uniform sampler2D motion_tex;  // pixels; unused wi
 layout(set = 0, binding = 4) writeonly uniform image2D dst;
 layout(set = 0, binding = 5) uniform sampler2D depth_history_tex;  // reverse-Z, last frame; unused without kTaaHasDepthHistory
 
+// This frame's size: the colour's extent, or the includer's FG_TAA_SIZE (an upscaler's render
+// size, which may cover part of the images).
+#ifdef FG_TAA_SIZE
+ivec2 size_of() { return FG_TAA_SIZE; }
+#else
 ivec2 size_of() { return textureSize(color_tex, 0); }
+#endif
 vec3 fetch_color(ivec2 p) { return finite_or_zero(texelFetch(color_tex, clamp(p, ivec2(0), size_of() - 1), 0).rgb); }
 
 // This frame at pixel p (clamped to the image): its colour in perceptual YCoCg, and its depth
@@ -37,9 +43,11 @@ vec4 current_texel(ivec2 p) {
   const float d = dilating() ? texelFetch(depth_tex, clamp(p, ivec2(0), size_of() - 1), 0).r : 0.0;
   return vec4(c, d);
 }
+#ifndef FG_TAA_NO_TILE  // an includer whose workgroups do not map to this frame's texels
 #define FG_TILE_TYPE vec4
 vec4 fg_tile_fetch(ivec2 p) { return current_texel(p); }
 #include "common/tile.glsl"
+#endif
 // Any non-finite texel in the history footprint makes the history invalid for this pixel, so a
 // NaN written once is replaced by this frame's colour and gone by the next frame.
 bool g_history_bad = false;
@@ -107,6 +115,7 @@ vec3 history_catmull_rom(vec2 pos, float a) {
   return clamp(r, lo, hi);
 }
 
+#ifndef FG_TAA_NO_TILE
 // This frame's colour resampled at the scene point of the pixel's centre (p + 0.5 + jitter in
 // this frame's texels) by the same cubic over 4x4 texels without corners, in perceptual YCoCg:
 // the jittered frame registered to the unjittered pixel grid. The jitter is a sub-pixel offset,
@@ -128,6 +137,7 @@ vec3 current_unjittered(ivec2 p, vec2 jitter) {
     }
   return sum / (abs(wsum) > 1e-6 ? wsum : 1.0);
 }
+#endif
 
 // Disocclusion: last frame's depth around where the followed texel was is not the depth that
 // surface had last frame. The surface followed is the one the motion came from (`from`, the

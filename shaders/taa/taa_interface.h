@@ -18,7 +18,7 @@ FG_CONST(int, kTaaMotionDepth, 64)      // motion.b holds the surface's reverse-
 FG_CONST(int, kTaaDepthHistoryBound, 128)  // a last-frame depth is bound (specialization only)
 // The bits known when the pass is created, which it folds into the shader as specialization
 // constant 0 (the others come with the push constants each frame).
-FG_CONST(int, kTaaStaticFlags, 1 | 2 | 8 | 16 | 64 | 128)
+FG_CONST(int, kTaaStaticFlags, 1 | 2 | 8 | 16 | 64 | 128 | 256)
 
 // taa's `history_filter`.
 FG_CONST(int, kTaaFilterBilinear, 0)
@@ -61,6 +61,34 @@ struct TaaFastPush {
 FG_CHECK_SIZE(TaaFastPush, 16)
 FG_CHECK_OFFSET(TaaFastPush, flags, 8)
 FG_CHECK_OFFSET(TaaFastPush, disocclusion, 12)
+
+// taa.upscale's `kernel`: how this frame's render samples are weighted at a display pixel.
+FG_CONST(int, kTaaKernelGaussian, 0)
+FG_CONST(int, kTaaKernelLanczos2, 1)
+FG_CONST(int, kTaaKernelBox, 2)
+// taa.upscale's flags beyond the shared ones.
+FG_CONST(int, kTaaWriteDepth, 256)  // the display-size depth output is bound
+
+struct TaaUpscalePush {
+  vec2 jitter;        // render pixels: a scene point at x is drawn at x + jitter
+  vec2 render_size;   // the render size this frame (of the render-size images, the part written)
+  vec2 display_size;  // the output's size
+  int flags;          // kTaa* bits
+  float disocclusion; // relative reverse-Z tolerance of the disocclusion test
+  int rectification;  // kTaaRect*
+  float gamma;        // variance box half-width in standard deviations
+  float blend;        // the current frame's weight at rest, once history is full
+  float cubic_a;      // the history cubic's parameter (-0.5: Catmull-Rom)
+  int kernel;         // kTaaKernel*
+  float sigma;        // the Gaussian's standard deviation, display pixels
+  float frame_weight;  // the weight of one sample per display pixel: the kernel's integral
+  float motion_blend;  // this frame's share where resampled history is most blurred (half-pixel offsets)
+};
+FG_CHECK_SIZE(TaaUpscalePush, 64)
+FG_CHECK_OFFSET(TaaUpscalePush, flags, 24)
+FG_CHECK_OFFSET(TaaUpscalePush, sigma, 52)
+FG_CHECK_OFFSET(TaaUpscalePush, frame_weight, 56)
+FG_CHECK_OFFSET(TaaUpscalePush, motion_blend, 60)
 
 FG_GPU_END
 

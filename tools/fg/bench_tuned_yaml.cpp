@@ -149,6 +149,11 @@ bool loads_as_expected(const std::string& text, const std::string& path, const P
   const auto source = yaml::load_graph_file(path, reg, d);
   const auto edited = yaml::load_graph_string(text, path, reg, d);
   if (!source || !edited || source->passes.size() != edited->passes.size()) return false;
+  float want_scale = source->render_scale;
+  if (const auto it = changes.find(kGraphKnobs); it != changes.end())
+    if (const auto s = it->second.find(kRenderScaleKnob); s != it->second.end())
+      want_scale = std::strtof(s->second.first.c_str(), nullptr);
+  if (edited->render_scale != want_scale) return false;
   for (std::size_t i = 0; i < source->passes.size(); ++i) {
     const PassDesc& a = source->passes[i];
     const PassDesc& b = edited->passes[i];
@@ -174,6 +179,32 @@ std::optional<std::string> tuned_yaml(const std::string& path, const ParamChange
   try {
     const YAML::Node root = YAML::Load(*text);
     const YAML::Node passes = root["passes"];
+    // The graph's own knob: the top-level `render_scale:` (a scalar, edited in place, or added
+    // after `framegraph:`).
+    if (const auto it = changes.find(kGraphKnobs); it != changes.end()) {
+      for (const auto& [knob, v] : it->second) {
+        if (knob != kRenderScaleKnob) {
+          ok = false;
+          continue;
+        }
+        const YAML::Node value = root[kRenderScaleKnob];
+        if (value && value.IsScalar() && !value.Mark().is_null()) {
+          const auto at = static_cast<std::size_t>(value.Mark().pos);
+          const std::size_t end = ed.value_end(at, false);
+          if (end == std::string::npos) {
+            ok = false;
+            continue;
+          }
+          ed.comment_above(at, v.second);
+          ed.add(at, end - at, v.first);
+        } else if (!value && root["framegraph"] && !root["framegraph"].Mark().is_null()) {
+          const std::size_t after = ed.line_end(static_cast<std::size_t>(root["framegraph"].Mark().pos));
+          ed.add(after, 0, "\n# " + v.second + "\n" + std::string(kRenderScaleKnob) + ": " + v.first);
+        } else {
+          ok = false;  // a map (`{ scale: .., max: .. }`): set it by hand
+        }
+      }
+    }
     for (std::size_t i = 0; ok && passes && passes.IsSequence() && i < passes.size(); ++i) {
       const YAML::Node pass = passes[i];
       const YAML::Node name = pass.IsMap() ? pass["name"] : YAML::Node();

@@ -135,6 +135,14 @@ std::vector<Axis> tune_axes(const TuneArgs& args, const GraphDesc& g, const Regi
       axes.push_back(std::move(a));
     }
   }
+  // The render scale is a knob of a graph that renders below its display size (an upscaler's).
+  const std::string scale_knob = std::string(kGraphKnobs) + "." + kRenderScaleKnob;
+  const bool two_sizes = std::any_of(g.resources.begin(), g.resources.end(), [&](const ResourceDesc& r) {
+    return g.resolution_of(r) == Resolution::render;
+  });
+  if (two_sizes && is_graph_knob(g, kGraphKnobs) &&
+      (args.knobs.empty() || std::find(args.knobs.begin(), args.knobs.end(), scale_knob) != args.knobs.end()))
+    axes.push_back({kGraphKnobs, kRenderScaleKnob, kRenderScaleSweep});
   for (const auto& k : args.knobs)
     if (std::none_of(axes.begin(), axes.end(), [&](const Axis& a) { return a.name() == k; }))
       diags.error({}, "--knob " + k + " is not a quality knob of a pass this graph runs",

@@ -150,8 +150,16 @@ int run_cost(const CostArgs& args, const Registry& reg);
 int run_passes(const PassesArgs& args, const Registry& reg);
 /// `fg compare A B`: PSNR, SSIM, FLIP (LDR or HDR) and non-finite pixel counts of two images.
 int run_compare(const CompareArgs& args);
+/// The knobs of the graph itself go by this pass name (unless a pass has it): `graph.render_scale`.
+inline constexpr const char* kGraphKnobs = "graph";
+inline constexpr const char* kRenderScaleKnob = "render_scale";
+/// The render scales `fg bench --sweep graph.render_scale` and `fg tune` try.
+inline const std::vector<std::string> kRenderScaleSweep{"0.5", "0.667", "0.75", "1"};
+/// Whether `pass` names the graph's own knobs in `g` (`graph`, when no pass is called that).
+bool is_graph_knob(const GraphDesc& g, const std::string& pass);
 /// Applies `pass.param=value` (the value typed like YAML: bool, int, float, [x, y], else a string)
-/// to `g`, checked against the param's schema and the type's checks across params. False with an
+/// to `g`, checked against the param's schema and the type's checks across params; or
+/// `graph.render_scale=S`, the render scale (render-size images allocated for it). False with an
 /// error in `diags` naming `flag`; `usage` set when the text is not of that shape.
 bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagnostics& diags, bool& usage,
                const std::string& flag = "--set");

@@ -1,11 +1,20 @@
 // `--set pass.param=value`: one param of one pass of a loaded graph, typed like YAML and checked
 // against the param's schema and the type's checks across params.
 
+#include <cstdlib>
+
+#include "framegraph/core/compile.hpp"
 #include "framegraph/registry/params.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "tools/fg/commands.hpp"
 
 namespace fg::cli {
+
+bool is_graph_knob(const GraphDesc& g, const std::string& pass) {
+  return pass == kGraphKnobs && std::none_of(g.passes.begin(), g.passes.end(), [](const PassDesc& p) {
+           return p.name == kGraphKnobs;
+         });
+}
 
 bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagnostics& diags, bool& usage,
                const std::string& flag) {
@@ -17,6 +26,24 @@ bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagn
     return false;
   }
   const std::string pass = text.substr(0, dot), param = text.substr(dot + 1, eq - dot - 1), value = text.substr(eq + 1);
+  if (is_graph_knob(g, pass)) {
+    if (param != kRenderScaleKnob) {
+      diags.error({}, flag + " " + text + ": the graph's own knob is `graph." + std::string(kRenderScaleKnob) + "`",
+                  "set a pass's param as pass.param=value");
+      return false;
+    }
+    char* end = nullptr;
+    const double s = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !(s > 0 && s <= kMaxRenderScale)) {
+      diags.error({}, flag + " " + text + ": the render scale must be a number in (0, " +
+                          std::to_string(static_cast<int>(kMaxRenderScale)) + "]",
+                  "for example " + flag + " graph.render_scale=0.667");
+      return false;
+    }
+    g.render_scale = static_cast<float>(s);
+    g.max_render_scale = 0;  // allocated for the scale set
+    return true;
+  }
   PassDesc* p = nullptr;
   std::vector<std::string> names;
   for (auto& x : g.passes) {

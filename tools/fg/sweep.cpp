@@ -9,6 +9,7 @@
 #include <set>
 
 #include "framegraph/registry/params.hpp"
+#include "tools/fg/commands.hpp"
 
 namespace fg::cli::bench {
 namespace {
@@ -49,6 +50,7 @@ std::vector<std::string> split_values(const std::string& s) {
 }
 
 std::string current_value(const GraphDesc& g, const Registry& reg, const std::string& pass, const std::string& param) {
+  if (is_graph_knob(g, pass) && param == kRenderScaleKnob) return param_to_string({static_cast<double>(g.render_scale), {}});
   for (const auto& p : g.passes) {
     if (p.name != pass) continue;
     if (const auto it = p.params.find(param); it != p.params.end()) return param_to_string(it->second);
@@ -74,6 +76,28 @@ bool parse_sweep(const std::string& text, const GraphDesc& g, const Registry& re
     diags.error({}, "--sweep takes PASS.PARAM=V1,V2,..., PASS.PARAM or PASS, got '" + text + "'",
                 "for example --sweep taa.blend=0.05,0.1,0.2");
     return false;
+  }
+  if (!pass && dot != std::string::npos && is_graph_knob(g, head.substr(0, dot))) {
+    if (head.substr(dot + 1) != kRenderScaleKnob) {
+      diags.error({}, "--sweep " + text + ": the graph's own knob is `graph." + std::string(kRenderScaleKnob) + "`",
+                  "sweep a pass's param as PASS.PARAM=V1,V2");
+      return false;
+    }
+    Axis axis{kGraphKnobs, kRenderScaleKnob, {}};
+    axis.values = eq == std::string::npos ? kRenderScaleSweep : split_values(text.substr(eq + 1));
+    std::set<std::string> distinct;
+    for (const auto& v : axis.values) {
+      GraphDesc probe = g;
+      bool usage = false;
+      if (!apply_set(std::string(kGraphKnobs) + "." + kRenderScaleKnob + "=" + v, probe, reg, diags, usage, "--sweep"))
+        return false;
+      if (!distinct.insert(v).second) {
+        diags.error({}, "--sweep " + text + " lists " + v + " twice", "list each value once");
+        return false;
+      }
+    }
+    out.push_back(std::move(axis));
+    return true;
   }
   if (!pass) {
     diags.error({}, "--sweep names unknown pass '" + head.substr(0, dot) + "'",

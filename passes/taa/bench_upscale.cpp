@@ -1,0 +1,178 @@
+// Temporal upscaling against native TAA on three camera paths of the room. For each render scale,
+// per camera path: PSNR, FLIP and temporal error of the last frames against the display-space
+// 64-sample reference (the TAA study's), for
+// - native TAA at the display size (graphs/taa_only.yaml),
+// - taa.upscale at the scale (graphs/taa_upscale.yaml with its render_scale set),
+// - native TAA at the render size, its displayed frames resized bilinearly to the display size.
+// Writes the table to stdout and upscale.csv, and with --images the last frames as PNGs.
+//
+//   ./build/tools/bench/fg_bench_upscale [--size 1280x720] [--frames 32] [--scales 0.5,0.667,1]
+//       [--param NAME=VALUE ...] [--cameras static,translating,rotating] [--images on] [--out bench_out]
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "framegraph/core/compile.hpp"
+#include "framegraph/io/image.hpp"
+#include "framegraph/registry/registry.hpp"
+#include "framegraph/scene/builtin_scenes.hpp"
+#include "framegraph/truth/bench_util.hpp"
+#include "framegraph/truth/reference.hpp"
+#include "framegraph/yaml/loader.hpp"
+#include "passes/builtin.hpp"
+#include "passes/taa/study.hpp"
+#include "passes/vk_builtin.hpp"
+
+namespace {
+
+struct Options {
+  std::string out = "bench_out";
+  bool images = false;
+  int frames = 32;
+  fg::Extent2D extent{1280, 720};
+  std::vector<double> scales{0.5, 0.667, 1.0};
+  std::vector<std::string> cameras{"static", "translating", "rotating"};
+  std::map<std::string, fg::ParamValue> params;  // taa.upscale's, over the graph's
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+Options parse_options(int argc, char** argv) {
+  Options o;
+  fg::bench::Args("fg_bench_upscale [options]")
+      .option("--size", "WxH display size, default 1280x720", [&](const std::string& s) { return fg::parse_size(s, o.extent); })
+      .option("--frames", "frames per camera path, 9..1000, default 32",
+              [&](const std::string& s) { return fg::bench::parse_int(s, 9, 1000, o.frames); })
+      .option("--scales", "comma-separated render scales in (0, 1], default 0.5,0.667,1",
+              [&](const std::string& s) {
+                o.scales.clear();
+                for (const auto& x : split(s)) {
+                  char* end = nullptr;
+                  const double v = std::strtod(x.c_str(), &end);
+                  if (end == x.c_str() || *end != '\0' || !(v > 0 && v <= 1)) return false;
+                  o.scales.push_back(v);
+                }
+                return !o.scales.empty();
+              })
+      .option("--cameras", "comma-separated camera paths, default static,translating,rotating",
+              [&](const std::string& s) { return !(o.cameras = split(s)).empty(); })
+      .option("--param", "NAME=VALUE: a param of taa.upscale (repeatable)",
+              [&](const std::string& s) {
+                const auto eq = s.find('=');
+                if (eq == std::string::npos || eq == 0) return false;
+                o.params[s.substr(0, eq)] = fg::param_from_text(s.substr(eq + 1), false);
+                return true;
+              })
+      .option("--images", "on: write the last displayed frames and the reference as PNGs",
+              [&](const std::string& s) { return (o.images = s == "on") || s == "off"; })
+      .option("--out", "output directory, default bench_out", [&](const std::string& s) { return !(o.out = s).empty(); })
+      .parse(argc, argv);
+  return o;
+}
+
+std::optional<fg::GraphDesc> load(const std::string& name, const fg::Registry& reg, fg::Diagnostics& d) {
+  auto g = fg::yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/" + name, reg, d);
+  if (!g) std::fprintf(stderr, "%s", d.format().c_str());
+  return g;
+}
+
+fg::io::Image8 to_png(const fg::io::Image& shown) {
+  fg::io::Image8 out{shown.width, shown.height, 3, {}};
+  out.pixels.resize(std::size_t{shown.width} * shown.height * 3);
+  for (std::size_t i = 0; i < std::size_t{shown.width} * shown.height; ++i)
+    for (std::size_t c = 0; c < 3; ++c)
+      out.pixels[i * 3 + c] = static_cast<std::uint8_t>(
+          std::lround(std::clamp(shown.pixels[i * shown.channels + c], 0.0f, 1.0f) * 255.0f));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse_options(argc, argv);
+  std::filesystem::create_directories(o.out);
+  const fg::Registry reg = fg::passes::builtin_registry();
+  fg::Diagnostics d;
+  auto native = load("taa_only.yaml", reg, d);
+  auto upscale = load("taa_upscale.yaml", reg, d);
+  if (!native || !upscale) return 1;
+  for (auto& p : upscale->passes)
+    if (p.type == "taa.upscale")
+      for (const auto& [k, v] : o.params) p.params[k] = v;
+  fg::vk::Context ctx;
+  const auto lib = fg::passes::builtin_pass_library();
+  std::printf("device: %s, display %ux%u, room scene, %d frames, references of 64 samples per pixel\n",
+              ctx.device_name().c_str(), o.extent.width, o.extent.height, o.frames);
+
+  fg::passes::taa_study::Options so;
+  so.size = o.extent;
+  so.frames = static_cast<std::uint64_t>(o.frames);
+  std::ofstream csv(o.out + "/upscale.csv");
+  csv << "camera,scale,render_w,render_h,method,psnr,flip,temporal_error\n";
+  std::printf("\n| camera | scale | render | native PSNR / FLIP / temporal | upscaled PSNR / FLIP / temporal | "
+              "bilinear PSNR / FLIP / temporal | upscaled - native dB | upscaled - bilinear dB | temporal / native |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& cam : o.cameras) {
+    fg::scene::Runtime rt;
+    rt.scene = *fg::scene::make_builtin_scene("room", d);
+    const auto path = fg::scene::camera_path(cam, rt.scene, d);
+    if (!path) {
+      std::fprintf(stderr, "%s", d.format().c_str());
+      return 2;
+    }
+    rt.path = *path;
+    fg::passes::taa_study::Camera study(ctx, *native, rt, so, d);
+    const auto base = study.ok() ? study.score(*native, lib, d) : std::nullopt;
+    if (!base) {
+      std::fprintf(stderr, "%s", d.format().c_str());
+      return 1;
+    }
+    if (o.images) {
+      fg::io::write_png(o.out + "/upscale_" + cam + "_reference.png", to_png(study.reference()), d);
+      fg::io::write_png(o.out + "/upscale_" + cam + "_native.png", to_png(study.last_scored()), d);
+    }
+    csv << cam << ",1,," << ",native," << base->psnr << ',' << base->flip << ',' << base->temporal_error << '\n';
+    for (const double s : o.scales) {
+      fg::GraphDesc g = *upscale;
+      g.render_scale = static_cast<float>(s);
+      g.max_render_scale = 0;
+      const auto up = study.score(g, lib, d);
+      if (!up) {
+        std::fprintf(stderr, "%s", d.format().c_str());
+        return 1;
+      }
+      char tag[32];
+      std::snprintf(tag, sizeof tag, "%.3g", s);
+      if (o.images) fg::io::write_png(o.out + "/upscale_" + cam + "_" + tag + ".png", to_png(study.last_scored()), d);
+      const fg::Extent2D render = fg::render_size_of(o.extent, static_cast<float>(s));
+      const auto bil = study.score_resized(*native, render, lib, d);
+      if (!bil) {
+        std::fprintf(stderr, "%s", d.format().c_str());
+        return 1;
+      }
+      if (o.images)
+        fg::io::write_png(o.out + "/upscale_" + cam + "_" + tag + "_bilinear.png", to_png(study.last_scored()), d);
+      std::printf("| %s | %s | %ux%u | %.2f / %.4f / %.5f | %.2f / %.4f / %.5f | %.2f / %.4f / %.5f | %+.2f | %+.2f | %.2f |\n",
+                  cam.c_str(), tag, render.width, render.height, base->psnr, base->flip, base->temporal_error, up->psnr,
+                  up->flip, up->temporal_error, bil->psnr, bil->flip, bil->temporal_error, up->psnr - base->psnr,
+                  up->psnr - bil->psnr, up->temporal_error / std::max(base->temporal_error, 1e-9));
+      std::fflush(stdout);
+      csv << cam << ',' << tag << ',' << render.width << ',' << render.height << ",upscaled," << up->psnr << ','
+          << up->flip << ',' << up->temporal_error << '\n';
+      csv << cam << ',' << tag << ',' << render.width << ',' << render.height << ",bilinear," << bil->psnr << ','
+          << bil->flip << ',' << bil->temporal_error << '\n';
+    }
+  }
+  std::printf("\nwrote %s/upscale.csv\n", o.out.c_str());
+  return 0;
+}

@@ -1,0 +1,142 @@
+#version 450
+// taa.upscale: temporal upscaling. This frame's colour, depth and motion are at the render size
+// and jittered; the output and its history (taa_out@prev) are at the display size. Each display
+// pixel takes this frame's render samples around its centre, weighted by their distance to it
+// (the jitter moves them a little each frame, so over the jitter sequence every display pixel is
+// covered), and accumulates them into its reprojected, rectified history. History's alpha holds
+// the weight it has accumulated, capped so that at rest this frame counts for about `blend`.
+//
+// Units: motion in render pixels (history of a texel i is at i + motion); the jitter in render
+// pixels (a scene point at x is drawn at x + jitter, so texel i holds the point at i + 0.5 -
+// jitter). The render size comes with the push constants: at a lower render scale the render-size
+// images are written only in part.
+#extension GL_GOOGLE_include_directive : require
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+#include "taa/taa_interface.h"
+layout(push_constant) uniform PushBlock { TaaUpscalePush pc; };
+
+#define FG_TAA_NO_TILE
+#define FG_TAA_SIZE ivec2(pc.render_size)
+#include "taa/taa_common.glsl"
+
+layout(set = 0, binding = 6) writeonly uniform image2D depth_dst;  // display size; unused without kTaaWriteDepth
+
+// Specialization constants 1 and 2: kernel and rectification (kTaa* values); -1, unspecialised,
+// reads them from the push constants.
+layout(constant_id = 1) const int kSpecKernel = -1;
+layout(constant_id = 2) const int kSpecRectification = -1;
+int kernel() { return kSpecKernel >= 0 ? kSpecKernel : pc.kernel; }
+int rectification() { return kSpecRectification >= 0 ? kSpecRectification : pc.rectification; }
+
+const float kPi = 3.14159265358979;
+
+// Lanczos 2 at distance x (texels): sinc(x) sinc(x / 2) within 2, else 0.
+float lanczos2(float x) {
+  x = abs(x);
+  if (x < 1e-4) return 1.0;
+  if (x >= 2.0) return 0.0;
+  const float a = kPi * x;
+  return 2.0 * sin(a) * sin(0.5 * a) / (a * a);
+}
+
+void main() {
+  const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  const ivec2 display = ivec2(pc.display_size);
+  if (any(greaterThanEqual(p, display))) return;
+  const bool luma = (taa_flags() & kTaaLuma) != 0;
+  const ivec2 render = size_of();
+
+  // The display pixel's centre in render pixels, and the render texels whose samples lie within
+  // two render pixels of it on each axis (texel i's sample is at i + 0.5 - jitter).
+  const vec2 per_display = pc.render_size / pc.display_size;  // render pixels per display pixel
+  const vec2 q = (vec2(p) + 0.5) * per_display;
+  const vec2 jitter = clamp(pc.jitter, vec2(-0.5), vec2(0.5));
+  const ivec2 base = ivec2(floor(q + jitter - 0.5));
+  const ivec2 nearest = clamp(ivec2(floor(q + jitter)), ivec2(0), render - 1);
+  const float inv_two_sigma2 = 0.5 / max(pc.sigma * pc.sigma, 1e-6);
+
+  vec3 sum = vec3(0.0), lo = vec3(1e30), hi = vec3(-1e30), m1 = vec3(0.0), m2 = vec3(0.0);
+  float wsum = 0.0, confidence = 0.0, closest = -1.0, neighbours = 0.0, spatial_w = 0.0;
+  vec3 spatial = vec3(0.0);
+  ivec2 closest_at = nearest;
+  for (int y = -1; y <= 2; ++y)
+    for (int x = -1; x <= 2; ++x) {
+      const ivec2 i = base + ivec2(x, y);
+      if (any(lessThan(i, ivec2(0))) || any(greaterThanEqual(i, render))) continue;
+      const vec4 t = current_texel(i);  // perceptual YCoCg, reverse-Z depth
+      const vec2 d_render = vec2(i) + 0.5 - jitter - q;
+      const vec2 d_display = d_render / per_display;
+      const float g = exp(-dot(d_display, d_display) * inv_two_sigma2);
+      // The box: the samples inside the display pixel (edges softened by a tenth of a pixel), as
+      // the pixel's box filter at rest takes them.
+      const vec2 inside = clamp((0.55 - abs(d_display)) * 10.0, 0.0, 1.0);
+      const float b = inside.x * inside.y;
+      const float w = kernel() == kTaaKernelLanczos2 ? lanczos2(d_render.x) * lanczos2(d_render.y)
+                      : kernel() == kTaaKernelBox    ? b
+                                                     : g;
+      const float c = kernel() == kTaaKernelBox ? b : g;
+      sum += w * t.rgb;
+      wsum += w;
+      confidence += c;
+      // Where no sample falls inside the pixel, this frame's estimate is the Gaussian's.
+      spatial += g * t.rgb;
+      spatial_w += g;
+      // The 3x3 texels around the nearest: the neighbourhood history is rectified against, and
+      // where motion is taken from (the closest depth).
+      if (all(lessThanEqual(abs(i - nearest), ivec2(1)))) {
+        lo = min(lo, t.rgb);
+        hi = max(hi, t.rgb);
+        m1 += t.rgb;
+        m2 += t.rgb * t.rgb;
+        neighbours += 1.0;
+        if (dilating() && t.w > closest) {  // reverse-Z: closest is largest
+          closest = t.w;
+          closest_at = i;
+        }
+      }
+    }
+  const vec3 centre = current_texel(nearest).rgb;
+  // This frame's estimate at the pixel, kept within its neighbourhood (Lanczos rings).
+  const vec3 estimate = abs(wsum) > 1e-4     ? clamp(sum / wsum, lo, hi)
+                        : spatial_w > 1e-6 ? spatial / spatial_w
+                                           : centre;
+
+  const vec4 motion_texel = (taa_flags() & kTaaHasMotion) != 0 ? texelFetch(motion_tex, closest_at, 0) : vec4(0.0);
+  const vec2 hist_pos = vec2(p) + 0.5 + motion_texel.xy / per_display;
+  const bool on_screen = all(greaterThanEqual(hist_pos, vec2(0.0))) && all(lessThanEqual(hist_pos, vec2(display)));
+  const vec3 h = history_catmull_rom(hist_pos, pc.cubic_a);
+  const float h_weight = texelFetch(history_tex, clamp(ivec2(floor(hist_pos)), ivec2(0), display - 1), 0).a;
+  const bool disoccluded = on_screen && history_disoccluded(closest_at, motion_texel);
+  const bool valid = (taa_flags() & kTaaHistoryValid) != 0 && on_screen && !g_history_bad && !disoccluded &&
+                     all_finite(h) && !(isnan(h_weight) || isinf(h_weight));
+
+  vec3 result = estimate;
+  float weight = confidence;
+  if (valid) {
+    vec3 hc = rgb_to_ycocg(to_perceptual(clamp(h, vec3(0.0), vec3(kHalfMax)), luma));
+    if (rectification() == kTaaRectAabbClamp) {
+      hc = clamp(hc, lo, hi);
+    } else if (rectification() == kTaaRectAabbClip) {
+      hc = clip_to_box(hc, 0.5 * (lo + hi), lo, hi);
+    } else if (rectification() == kTaaRectVarianceClip) {
+      const vec3 mu = m1 / max(neighbours, 1.0);
+      const vec3 sigma = sqrt(max(m2 / max(neighbours, 1.0) - mu * mu, vec3(0.0)));
+      hc = clip_to_box(hc, mu, mu - pc.gamma * sigma, mu + pc.gamma * sigma);
+    }
+    // History keeps at most (1 / share - 1) frames' mean weight, so at rest this frame's share
+    // is `blend`; where history is resampled between pixels (moving), which blurs it, the share
+    // rises towards `motion_blend`.
+    const vec2 frac_pos = fract(hist_pos - 0.5);
+    const vec2 blur = frac_pos * (1.0 - frac_pos);
+    const float moving = clamp(4.0 * (blur.x + blur.y), 0.0, 1.0);
+    const float share = clamp(mix(pc.blend, max(pc.blend, pc.motion_blend), moving), 1e-3, 1.0);
+    const float kept = clamp(h_weight, 0.0, (1.0 / share - 1.0) * pc.frame_weight);
+    result = (hc * kept + estimate * confidence) / max(kept + confidence, 1e-6);
+    weight = kept + confidence;
+  }
+  const vec3 rgb = from_perceptual(max(ycocg_to_rgb(result), vec3(0.0)), luma);
+  imageStore(dst, p, vec4(min(finite_or_zero(rgb), vec3(kHalfMax)), min(weight, kHalfMax)));
+  if ((taa_flags() & kTaaWriteDepth) != 0) imageStore(depth_dst, p, vec4(texelFetch(depth_tex, nearest, 0).r));
+}
