@@ -10,6 +10,7 @@ add_library(fg_scene STATIC
   builtin_scenes.cpp
   camera_path.cpp
   gltf_loader.cpp
+  mip_chain.cpp
   primitives.cpp
   projection.cpp
   raycast.cpp

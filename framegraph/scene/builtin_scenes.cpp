@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "framegraph/scene/mip_chain.hpp"
 #include "framegraph/scene/primitives.hpp"
 
 namespace fg::scene {
@@ -42,6 +43,7 @@ glm::mat4 at(glm::vec3 p, float yaw_radians = 0.0f) {
 void finish(Scene& s) {
   s.sun_direction = glm::normalize(s.sun_direction);
   s.bounds = compute_bounds(s);
+  generate_mips(s);
 }
 
 Scene make_room() {

@@ -21,6 +21,7 @@
 #include "framegraph/scene/detail/gltf_mesh.hpp"
 #include "framegraph/scene/detail/gltf_schema.hpp"
 #include "framegraph/scene/detail/image_decode.hpp"
+#include "framegraph/scene/mip_chain.hpp"
 
 namespace fg::scene {
 
@@ -497,7 +498,9 @@ std::optional<Scene> parse(const std::string& path, std::span<const unsigned cha
                           : "");
     return std::nullopt;
   }
-  return Converter(path, model, files, options, diags).run();
+  auto scene = Converter(path, model, files, options, diags).run();
+  if (scene) generate_mips(*scene);  // once here, so every pass that uploads the textures shares them
+  return scene;
 }
 
 // The prefix tinygltf puts before a relative URI: the folder as given, "./" for a bare name.

@@ -45,12 +45,26 @@ struct Material {
   int metal_rough_texture = -1;  ///< linear RGBA8: G = roughness, B = metalness (glTF layout); -1 none
 };
 
-/// A decoded texture: RGBA8, rows top to bottom, width * height * 4 bytes.
+/// One level of a texture's mip chain: RGBA8, rows top to bottom, width * height * 4 bytes.
+struct MipLevel {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  std::vector<std::uint8_t> rgba8;
+};
+
+/// A decoded texture: RGBA8, rows top to bottom, width * height * 4 bytes, with its mip chains.
 struct Texture {
   std::string name;
   std::uint32_t width = 0;
   std::uint32_t height = 0;
   std::vector<std::uint8_t> rgba8;
+  /// Levels 1 to 1x1 of the full mip chain (level 0 is `rgba8`), sized by Vulkan's rule (each level
+  /// half the one above, rounded down, at least 1) and box filtered (mip_chain.hpp). One chain per
+  /// way a material samples the texture: `srgb_mips` filtered in linear light and re-encoded (base
+  /// colour), `linear_mips` filtered as stored (metal-roughness). Empty when no material samples it
+  /// that way or the scene was built by hand; the device upload makes a chain it finds missing.
+  std::vector<MipLevel> srgb_mips;
+  std::vector<MipLevel> linear_mips;
 };
 
 /// Triangle list geometry with one material.
