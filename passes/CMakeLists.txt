@@ -4,7 +4,7 @@
 fg_pass_library(NAME fg_passes NAMESPACE fg::passes SCHEMAS register_builtins
                 IMPLEMENTATIONS register_builtin_implementations)
 target_sources(fg_passes PRIVATE builtin.cpp)
-target_sources(fg_passes_vk PRIVATE vk_builtin.cpp mesh_pipeline.cpp)
+target_sources(fg_passes_vk PRIVATE vk_builtin.cpp mesh_pipeline.cpp scene_textures.cpp)
 add_library(fg::passes ALIAS fg_passes)
 
 # The bench-and-test library: each family's study (its passes measured against the ground

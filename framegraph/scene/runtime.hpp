@@ -41,6 +41,10 @@ struct Runtime {
     float focus = 1.0f;
   };
   std::optional<LensSample> lens;
+  /// Replaces scene.gbuffer's `lod_bias` param for the frames recorded while set (log2 texels,
+  /// negative sharpens): how a host drives the bias each frame, as an upscaler sets
+  /// log2(render width / display width) when its ratio changes.
+  std::optional<float> lod_bias_override;
   /// Set by the G-buffer pass as it records each frame (see DrawnFrame).
   DrawnFrame drawn;
 

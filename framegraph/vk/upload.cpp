@@ -1,7 +1,9 @@
 #include "framegraph/vk/upload.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "framegraph/vk/check.hpp"
 
@@ -70,16 +72,38 @@ void HostBuffer::write(const void* bytes, VkDeviceSize count, VkDeviceSize offse
 
 Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format,
                      std::span<const std::uint8_t> texels, std::uint32_t layers) {
-  VkDevice dev = ctx.device();
   layers = std::max(layers, 1u);
   const std::size_t count = std::size_t{width} * height * layers;
   if (width == 0 || height == 0 || texels.empty() || texels.size() % count != 0)
     throw Error("Texture2D: size does not match the pixel data");
+  const TextureLevel level{width, height, texels};
+  create(ctx, format, std::span<const TextureLevel>(&level, 1), layers);
+}
+
+Texture2D::Texture2D(Context& ctx, VkFormat format, std::span<const TextureLevel> levels) {
+  if (levels.empty() || levels[0].width == 0 || levels[0].height == 0 || levels[0].texels.empty() ||
+      levels[0].texels.size() % (std::size_t{levels[0].width} * levels[0].height) != 0)
+    throw Error("Texture2D: size does not match the pixel data");
+  const std::size_t texel = levels[0].texels.size() / (std::size_t{levels[0].width} * levels[0].height);
+  if (levels.size() > 32) throw Error("Texture2D: more than 32 mip levels");
+  for (std::size_t n = 0; n < levels.size(); ++n) {
+    const std::uint32_t w = std::max(levels[0].width >> n, 1u), h = std::max(levels[0].height >> n, 1u);
+    if (levels[n].width != w || levels[n].height != h || levels[n].texels.size() != std::size_t{w} * h * texel)
+      throw Error("Texture2D: mip level " + std::to_string(n) + " is not " + std::to_string(w) + " x " +
+                  std::to_string(h) + " texels of " + std::to_string(texel) + " bytes");
+  }
+  create(ctx, format, levels, 1);
+}
+
+void Texture2D::create(Context& ctx, VkFormat format, std::span<const TextureLevel> levels, std::uint32_t layers) {
+  VkDevice dev = ctx.device();
+  levels_ = static_cast<std::uint32_t>(levels.size());
+  const std::uint32_t width = levels[0].width, height = levels[0].height;
   VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   ci.imageType = VK_IMAGE_TYPE_2D;
   ci.format = format;
   ci.extent = {width, height, 1};
-  ci.mipLevels = 1;
+  ci.mipLevels = levels_;
   ci.arrayLayers = layers;
   ci.samples = VK_SAMPLE_COUNT_1_BIT;
   ci.tiling = VK_IMAGE_TILING_OPTIMAL;
@@ -89,19 +113,32 @@ Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, Vk
   image_ = Unique<VkImage>(img, [dev](VkImage x) { vkDestroyImage(dev, x, nullptr); });
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(dev, img, &req);
+  device_bytes_ = req.size;
   memory_ = allocate_memory(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "a texture");
   check(vkBindImageMemory(dev, img, memory_.get(), 0), "vkBindImageMemory (texture)");
 
-  HostBuffer staging(ctx, texels.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
-  staging.write(texels.data(), texels.size());
+  // Every level in one staging buffer, one copy each. A level is a whole number of texels, so each
+  // offset stays a multiple of the texel size, as vkCmdCopyBufferToImage needs.
+  std::size_t total = 0;
+  for (const TextureLevel& l : levels) total += l.texels.size();
+  HostBuffer staging(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  std::vector<VkBufferImageCopy> copies;
+  VkDeviceSize offset = 0;
+  for (std::uint32_t n = 0; n < levels_; ++n) {
+    staging.write(levels[n].texels.data(), levels[n].texels.size(), offset);
+    VkBufferImageCopy copy{};
+    copy.bufferOffset = offset;
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, n, 0, layers};
+    copy.imageExtent = {levels[n].width, levels[n].height, 1};
+    copies.push_back(copy);
+    offset += levels[n].texels.size();
+  }
   ctx.submit_and_wait([&](VkCommandBuffer cmd) {
     image_barrier(cmd, img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                   VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT,
                   VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    VkBufferImageCopy copy{};
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
-    copy.imageExtent = {width, height, 1};
-    vkCmdCopyBufferToImage(cmd, staging.get(), img, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+    vkCmdCopyBufferToImage(cmd, staging.get(), img, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           static_cast<std::uint32_t>(copies.size()), copies.data());
     image_barrier(cmd, img, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
                   VK_ACCESS_2_TRANSFER_WRITE_BIT,
@@ -113,7 +150,7 @@ Texture2D::Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, Vk
     vi.image = img;
     vi.viewType = type;
     vi.format = format;
-    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, layers};
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels_, 0, layers};
     VkImageView v = VK_NULL_HANDLE;
     check(vkCreateImageView(dev, &vi, nullptr, &v), "vkCreateImageView (texture)");
     return Unique<VkImageView>(v, [dev](VkImageView x) { vkDestroyImageView(dev, x, nullptr); });

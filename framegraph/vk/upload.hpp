@@ -58,23 +58,41 @@ class ParityUniforms {
   HostBuffer buffers_[2];
 };
 
-/// A 2D texture (of `layers` layers), uploaded once and left in SHADER_READ_ONLY_OPTIMAL. `texels`
-/// holds width * height * layers texels of `format`, tightly packed, layer after layer.
+/// One mip level's texels for Texture2D: width * height texels, tightly packed.
+struct TextureLevel {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  std::span<const std::uint8_t> texels;
+};
+
+/// A 2D texture (of `layers` layers, or of mip levels), uploaded once and left in
+/// SHADER_READ_ONLY_OPTIMAL; its views cover every layer and level.
 class Texture2D {
  public:
   Texture2D() = default;
+  /// One level: `texels` holds width * height * layers texels of `format`, tightly packed, layer
+  /// after layer.
   Texture2D(Context& ctx, std::uint32_t width, std::uint32_t height, VkFormat format,
             std::span<const std::uint8_t> texels, std::uint32_t layers = 1);
+  /// One layer with the mip levels given, level 0 first, each sized by Vulkan's rule from level 0
+  /// (max(1, size >> n)) and of the same bytes per texel; throws vk::Error when they are not.
+  Texture2D(Context& ctx, VkFormat format, std::span<const TextureLevel> levels);
   VkImage image() const { return image_.get(); }
   VkImageView view() const { return view_.get(); }
   /// A 2D_ARRAY view of every layer (for sampler2DArray), also with one layer.
   VkImageView array_view() const { return array_view_.get(); }
+  std::uint32_t levels() const { return levels_; }
+  /// The device memory the image takes (its memory requirements' size).
+  VkDeviceSize device_bytes() const { return device_bytes_; }
 
  private:
+  void create(Context& ctx, VkFormat format, std::span<const TextureLevel> levels, std::uint32_t layers);
   Unique<VkDeviceMemory> memory_;
   Unique<VkImage> image_;
   Unique<VkImageView> view_;
   Unique<VkImageView> array_view_;
+  std::uint32_t levels_ = 0;
+  VkDeviceSize device_bytes_ = 0;
 };
 
 }  // namespace fg::vk

@@ -16,6 +16,7 @@
 #include "framegraph/vk/upload.hpp"
 #include "passes/probe/probe_params.hpp"
 #include "passes/probe/probe_pipeline.hpp"
+#include "passes/scene_textures.hpp"
 #include "passes/vk_builtin.hpp"
 #include "probe_shaders.hpp"
 #include "shaders/probe/probe_interface.h"
@@ -47,7 +48,7 @@ class Capture : public vk::PassImpl {
     upload_geometry(sc);
     make_depth();
     for (int parity = 0; parity < 2; ++parity) face_views(cc.res.image(cube_, parity)->image, img.format);
-    textures_ = std::make_unique<ProbeMaterials>(ctx_, sc);
+    textures_ = std::make_unique<SceneTextures>(ctx_, sc);
     build_program(img.format);
     make_sets(sc);
   }
@@ -288,7 +289,7 @@ class Capture : public vk::PassImpl {
   vk::Unique<VkImageView> depth_view_;
   std::vector<vk::Unique<VkImageView>> owned_views_;
   std::map<VkImage, std::array<VkImageView, 6>> views_;
-  std::unique_ptr<ProbeMaterials> textures_;
+  std::unique_ptr<SceneTextures> textures_;
   std::shared_ptr<const vk::ProgramObjects> program_;
   vk::Unique<VkDescriptorPool> pool_;
   VkDescriptorSet frame_sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};

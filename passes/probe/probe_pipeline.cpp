@@ -1,4 +1,4 @@
-// probe.capture's program, face projections and material textures (probe_pipeline.hpp).
+// probe.capture's program and face projections (probe_pipeline.hpp).
 #include "passes/probe/probe_pipeline.hpp"
 
 #include <span>
@@ -93,52 +93,6 @@ std::shared_ptr<const vk::ProgramObjects> make_probe_program(vk::Context& ctx, c
                                                     return make_program(dev, shape, f);
                                                   }});
   return program;
-}
-
-ProbeMaterials::ProbeMaterials(vk::Context& ctx, const scene::Scene& scene)
-    : ctx_(ctx), scene_(scene), srgb_view_(scene.textures.size(), -1), linear_view_(scene.textures.size(), -1) {
-  const std::uint8_t white[4] = {255, 255, 255, 255};
-  textures_.reserve(1 + 2 * scene.textures.size());  // views stay put as textures are added
-  textures_.emplace_back(ctx_, 1, 1, VK_FORMAT_R8G8B8A8_UNORM, std::span<const std::uint8_t>(white, 4));
-  VkDevice dev = ctx_.device();
-  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
-  VkSampler s = VK_NULL_HANDLE;
-  vk::check(vkCreateSampler(dev, &si, nullptr, &s), "vkCreateSampler");
-  sampler_ = vk::Unique<VkSampler>(s, [dev](VkSampler x) { vkDestroySampler(dev, x, nullptr); });
-  const std::size_t materials = std::max<std::size_t>(scene.materials.size(), 1);
-  for (std::size_t m = 0; m < materials; ++m) {
-    const scene::Material mat = m < scene.materials.size() ? scene.materials[m] : scene::Material{};
-    material_views_.push_back({texture_for(mat.base_color_texture, true), texture_for(mat.metal_rough_texture, false)});
-  }
-}
-
-VkImageView ProbeMaterials::texture_for(int index, bool srgb) {
-  if (index < 0 || index >= static_cast<int>(scene_.textures.size())) return textures_.front().view();
-  auto& slot = (srgb ? srgb_view_ : linear_view_)[static_cast<std::size_t>(index)];
-  if (slot < 0) {
-    const auto& t = scene_.textures[static_cast<std::size_t>(index)];
-    textures_.emplace_back(ctx_, t.width, t.height, srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM,
-                           std::span<const std::uint8_t>(t.rgba8));
-    slot = static_cast<int>(textures_.size()) - 1;
-  }
-  return textures_[static_cast<std::size_t>(slot)].view();
-}
-
-void ProbeMaterials::write_set(VkDescriptorSet set, std::size_t m) const {
-  const auto& views = material_views_.at(m);
-  VkDescriptorImageInfo ii[2] = {{sampler_.get(), views[0], VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-                                 {sampler_.get(), views[1], VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
-  VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
-  for (std::uint32_t i = 0; i < 2; ++i) {
-    w[i].dstSet = set;
-    w[i].dstBinding = i;
-    w[i].descriptorCount = 1;
-    w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    w[i].pImageInfo = &ii[i];
-  }
-  vkUpdateDescriptorSets(ctx_.device(), 2, w, 0, nullptr);
 }
 
 }  // namespace fg::passes

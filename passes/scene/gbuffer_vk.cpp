@@ -17,6 +17,7 @@
 #include "framegraph/vk/upload.hpp"
 #include "passes/mesh_pipeline.hpp"
 #include "passes/scene/scene_params.hpp"
+#include "passes/scene_textures.hpp"
 #include "passes/vk_builtin.hpp"
 #include "scene_shaders.hpp"
 #include "shaders/scene/scene_interface.h"
@@ -37,6 +38,7 @@ class GBuffer : public vk::PassImpl {
     jitter_ = cc.params[scene_params::kJitter];
     phases_ = cc.params[scene_params::kJitterPhases];
     object_motion_ = cc.params[scene_params::kObjectMotion];
+    lod_bias_ = cc.params[scene_params::kLodBias];
     depth_ = cc.output("depth");
     colors_ = {cc.output("normal"), cc.output("albedo"), cc.optional_output("motion")};
     VkDevice dev = ctx_.device();
@@ -61,28 +63,7 @@ class GBuffer : public vk::PassImpl {
     const std::size_t objects = std::max<std::size_t>(sc.objects.size(), 1);
     for (auto& o : objects_) o = vk::HostBuffer(ctx_, objects * sizeof(ObjectPush), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 
-    // Textures: the scene's, plus white for materials without one.
-    const std::uint8_t white[4] = {255, 255, 255, 255};
-    textures_.emplace_back(ctx_, 1, 1, VK_FORMAT_R8G8B8A8_UNORM, std::span<const std::uint8_t>(white, 4));
-    std::vector<int> srgb_view(sc.textures.size(), -1), linear_view(sc.textures.size(), -1);
-    auto texture_for = [&](int index, bool srgb) -> VkImageView {
-      if (index < 0 || index >= static_cast<int>(sc.textures.size())) return textures_.front().view();
-      auto& slot = (srgb ? srgb_view : linear_view)[static_cast<std::size_t>(index)];
-      if (slot < 0) {
-        const auto& t = sc.textures[static_cast<std::size_t>(index)];
-        textures_.emplace_back(ctx_, t.width, t.height, srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM,
-                               std::span<const std::uint8_t>(t.rgba8));
-        slot = static_cast<int>(textures_.size()) - 1;
-      }
-      return textures_[static_cast<std::size_t>(slot)].view();
-    };
-
-    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
-    VkSampler s = VK_NULL_HANDLE;
-    vk::check(vkCreateSampler(dev, &si, nullptr, &s), "vkCreateSampler");
-    sampler_ = vk::Unique<VkSampler>(s, [dev](VkSampler x) { vkDestroySampler(dev, x, nullptr); });
+    textures_ = std::make_unique<SceneTextures>(ctx_, sc);
 
     // Set 0: per-frame uniforms (one set per parity). Set 1: one per material.
     const VkDescriptorSetLayoutBinding frame_bindings[2] = {
@@ -118,20 +99,8 @@ class GBuffer : public vk::PassImpl {
       vkUpdateDescriptorSets(dev, 2, w, 0, nullptr);
     }
     for (std::size_t m = 0; m < materials; ++m) {
-      const scene::Material mat = m < sc.materials.size() ? sc.materials[m] : scene::Material{};
       material_sets_.push_back(allocate(program_->set_layouts[1].get()));
-      VkDescriptorImageInfo ii[2] = {
-          {sampler_.get(), texture_for(mat.base_color_texture, true), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-          {sampler_.get(), texture_for(mat.metal_rough_texture, false), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
-      VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
-      for (std::uint32_t i = 0; i < 2; ++i) {
-        w[i].dstSet = material_sets_.back();
-        w[i].dstBinding = i;
-        w[i].descriptorCount = 1;
-        w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        w[i].pImageInfo = &ii[i];
-      }
-      vkUpdateDescriptorSets(dev, 2, w, 0, nullptr);
+      textures_->write_set(material_sets_.back(), m);
     }
   }
 
@@ -154,6 +123,7 @@ class GBuffer : public vk::PassImpl {
       u.clip_plane = *rt_->mirror;
       u.flags.x = 1.0f;
     }
+    u.sampling.x = frame_lod_bias();
     ubo_[rc.frame.parity].write(&u, sizeof(u));
 
     VkRenderingAttachmentInfo colors[3];
@@ -212,6 +182,10 @@ class GBuffer : public vk::PassImpl {
   }
 
  private:
+  // The LOD bias of this frame's material textures (log2 texels; negative sharpens): the runtime's
+  // override when a host sets one (an upscaler's log2(render / display) width), else the param.
+  float frame_lod_bias() const { return rt_->lod_bias_override.value_or(lod_bias_); }
+
   struct Draw {
     std::uint32_t first;
     std::int32_t vertex_offset;
@@ -317,8 +291,8 @@ class GBuffer : public vk::PassImpl {
   vk::HostBuffer vbo_, ibo_;
   vk::HostBuffer ubo_[2];
   vk::HostBuffer objects_[2];
-  std::vector<vk::Texture2D> textures_;
-  vk::Unique<VkSampler> sampler_;
+  float lod_bias_ = 0.0f;
+  std::unique_ptr<SceneTextures> textures_;
   std::shared_ptr<const vk::ProgramObjects> program_;  // set layouts (frame, material), layout, pipeline
   vk::Unique<VkDescriptorPool> pool_;
   VkDescriptorSet frame_sets_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};

@@ -28,6 +28,9 @@ void register_scene(Registry& reg) {
       param_bool(kJitter, true, "apply the camera's sub-pixel Halton(2,3) jitter (for TAA)"),
       param_int(kJitterPhases, 8, 1, 1024, "length of the Halton jitter sequence before it repeats"),
       param_bool(kObjectMotion, true, "include object motion in the motion vectors (else camera only)"),
+      param_float(kLodBias, 0.0, -4.0, 4.0,
+                  "added to the mip level of every material texture, log2 texels: negative sharpens; an upscaler "
+                  "sets log2(render width / display width)"),
   };
   reg.add(std::move(g));
 

@@ -10,6 +10,7 @@ namespace fg::passes::scene_params {
 inline constexpr Param<bool> kJitter{"jitter"};
 inline constexpr Param<int> kJitterPhases{"jitter_phases"};
 inline constexpr Param<bool> kObjectMotion{"object_motion"};
+inline constexpr Param<float> kLodBias{"lod_bias"};
 // scene.lighting.
 inline constexpr Param<Vec<3>> kSunDirection{"sun_direction"};
 inline constexpr Param<Vec<3>> kSunColor{"sun_color"};

@@ -31,8 +31,11 @@ void main() {
   vec3 n = normalize(v_normal_view);
   const bool front = gl_FrontFacing != (frame.flags.x > 0.5);  // a mirrored view flips the winding
   if (!front) n = -n;
-  const vec4 mr = texture(metal_rough_tex, v_uv);
-  const vec4 base = objects[pc.index].base_color * texture(base_color_tex, v_uv);
+  // Trilinear with the frame's bias added to the level the derivatives pick: an upscaler's negative
+  // bias keeps texture detail at the sharpness of the display rather than of the render.
+  const float lod_bias = frame.sampling.x;
+  const vec4 mr = texture(metal_rough_tex, v_uv, lod_bias);
+  const vec4 base = objects[pc.index].base_color * texture(base_color_tex, v_uv, lod_bias);
   out_normal = vec4(n, clamp(objects[pc.index].material.x * mr.g, 0.0, 1.0));
   out_albedo = vec4(base.rgb, clamp(objects[pc.index].material.y * mr.b, 0.0, 1.0));
 #ifndef FG_GBUFFER_NO_MOTION

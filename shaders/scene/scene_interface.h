@@ -17,11 +17,13 @@ struct GBufferFrame {
   vec4 size;                // width, height, 1 / width, 1 / height in pixels
   vec4 clip_plane;          // world (n, d): fragments with dot(n, x) + d below 1 mm are dropped; 0: none
   vec4 flags;               // x: 1 when the view is mirrored (triangles' facing flips)
+  vec4 sampling;            // x: LOD bias of the material textures, log2 texels (negative sharpens)
 };
-FG_CHECK_SIZE(GBufferFrame, 304)
+FG_CHECK_SIZE(GBufferFrame, 320)
 FG_CHECK_OFFSET(GBufferFrame, size, 256)
 FG_CHECK_OFFSET(GBufferFrame, clip_plane, 272)
 FG_CHECK_OFFSET(GBufferFrame, flags, 288)
+FG_CHECK_OFFSET(GBufferFrame, sampling, 304)
 
 // One drawn object (set 0, binding 1: an array indexed by the push constant).
 struct GBufferObject {

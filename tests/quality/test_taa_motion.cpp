@@ -62,22 +62,26 @@ Measured measure(const std::string& camera) {
   return m;
 }
 
-// Measured at 320x180: aliased 35.13 dB / FLIP 0.0130; taa 41.42 dB / 0.0102 (+6.29 dB); the
-// classic setting 39.38 dB / 0.0106. Temporal error: taa 0.00039, classic 0.00045.
-TEST(QualityTaaMotion, AtRestTaaGainsSixDecibelsOverTheAliasedFrame) {
+// Measured at 320x180: aliased 37.82 dB / FLIP 0.0117; taa 43.46 dB / 0.0092 (+5.64 dB); the
+// classic setting 40.72 dB / 0.0098. Temporal error: taa 0.00036, classic 0.00044. Before the
+// scene's textures had mips the aliased frame was 35.13 dB and taa 41.42 (+6.29): the mips took
+// the aliasing out of the minified checker in the aliased frame too, 2.7 dB of what taa removed.
+TEST(QualityTaaMotion, AtRestTaaGainsMoreThanFiveDecibelsOverTheAliasedFrame) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   const auto m = measure("static");
-  EXPECT_GT(m.taa.psnr, m.aliased.psnr + 5.9);
+  EXPECT_GT(m.taa.psnr, m.aliased.psnr + 5.3);
   EXPECT_LT(m.taa.flip, m.aliased.flip * 0.85);
   EXPECT_GT(m.taa.psnr, m.classic.psnr + 1.5) << "the wider variance box keeps converged history";
   EXPECT_LT(m.taa.temporal_error, m.classic.temporal_error * 1.05) << "no more flicker than before";
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
-// Measured at 320x180: aliased 36.04 dB / FLIP 0.0127; taa 37.19 dB / 0.0115 (+1.15 dB); the
-// classic setting 35.46 dB / 0.0129, below the aliased frame. Temporal error: taa 0.00113,
-// classic 0.00112, aliased 0.00138.
+// Measured at 320x180: aliased 38.11 dB / FLIP 0.0115; taa 40.29 dB / 0.0106 (+2.18 dB); the
+// classic setting 37.13 dB / 0.0123, below the aliased frame. Temporal error: taa 0.00087,
+// classic 0.00085, aliased 0.00086. Before the textures had mips the aliased frame's was 0.00138,
+// most of it the minified checker shimmering, and taa's 0.00113: now both are what is left on
+// silhouettes and highlights, and taa is held to no more flicker than the aliased frame within 5 %.
 TEST(QualityTaaMotion, TranslatingTaaBeatsTheAliasedFrame) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
@@ -86,13 +90,14 @@ TEST(QualityTaaMotion, TranslatingTaaBeatsTheAliasedFrame) {
   EXPECT_LT(m.taa.flip, m.aliased.flip * 0.95);
   EXPECT_GT(m.taa.psnr, m.classic.psnr + 1.3);
   EXPECT_LT(m.taa.temporal_error, m.classic.temporal_error * 1.05);
-  EXPECT_LT(m.taa.temporal_error, m.aliased.temporal_error);
+  EXPECT_LT(m.taa.temporal_error, m.aliased.temporal_error * 1.05);
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
-// Measured at 320x180: aliased 36.62 dB / FLIP 0.0106; taa 37.13 dB / 0.0132 (+0.52 dB, and a
+// Measured at 320x180: aliased 38.61 dB / FLIP 0.0096; taa 39.60 dB / 0.0123 (+0.99 dB, and a
 // FLIP still above the aliased frame's: the orbit's specular highlights and the checker lag);
-// the classic setting 34.36 dB / 0.0156. Temporal error: taa 0.00148, classic 0.00151.
+// the classic setting 35.95 dB / 0.0149. Temporal error: taa 0.00115, classic 0.00119. (Before
+// the textures had mips: aliased 36.62 dB, taa 37.13, classic 34.36.)
 TEST(QualityTaaMotion, RotatingTaaRecoversWhatTheClassicSettingLost) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
