@@ -72,10 +72,16 @@ std::optional<io::Image> accumulate(vk::Context& ctx, const vk::PassLibrary& lib
   io::Image out;
   const auto saved_jitter = rt.jitter_override;
   const auto saved_lens = rt.lens;
+  const auto saved_bias = rt.lod_bias_override;
   const auto restore = [&] {
     rt.jitter_override = saved_jitter;
     rt.lens = saved_lens;
+    rt.lod_bias_override = saved_bias;
   };
+  // Textures at the mip level of this image's pixels whatever the graph's lod_bias: the reference
+  // shows display-resolution texture detail, the target of the bias, so tuning the bias cannot
+  // move the reference it is scored against.
+  rt.lod_bias_override = 0.0f;
   for (int i = 0; i < count; ++i) {
     setup(i);
     run.run_frame(gpu, frame);

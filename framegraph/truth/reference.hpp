@@ -28,7 +28,11 @@ io::Image display_image(const vk::Readback& r);
 /// filter one pixel wide; samples is rounded up to a square) and returns their mean. The camera
 /// path, time and scene are `rt`'s. An rgba16f resource is averaged in linear HDR; an rgba8 one
 /// (a tonemapped display image) in display space, as a reference rendered at sqrt(samples) times
-/// the size and box-filtered down after tonemapping is. Errors go to `diags`; returns nullopt then.
+/// the size and box-filtered down after tonemapping is, but for the scene's textures: every sample
+/// takes them at the mip level of this image's pixels (a LOD bias of 0 through
+/// Runtime::lod_bias_override, whatever the graph's lod_bias), display-resolution texture detail,
+/// where a render sqrt(samples) times larger would pick finer levels. Errors go to `diags`;
+/// returns nullopt then.
 std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
                                           const std::string& resource, scene::Runtime& rt, std::uint64_t frame,
                                           int samples, Extent2D size, Diagnostics& diags);
@@ -39,7 +43,8 @@ std::optional<io::Image> render_reference(vk::Context& ctx, const vk::PassLibrar
 /// shuffled order) with the frustum sheared so the focal plane stays put, each with its own
 /// sub-pixel jitter (a Halton sequence), averaged in linear HDR. The aperture's radius is the one
 /// whose blur matches the lens's CoC on this image (scene::ThinLens::aperture_radius_m); the CoC is not
-/// clamped to max_coc. Errors go to `diags`; returns nullopt then.
+/// clamped to max_coc. The textures are sampled as render_reference samples them.
+/// Errors go to `diags`; returns nullopt then.
 std::optional<io::Image> render_lens_reference(vk::Context& ctx, const vk::PassLibrary& lib, const GraphDesc& graph,
                                                const std::string& resource, scene::Runtime& rt, std::uint64_t frame,
                                                int samples, Extent2D size, const scene::ThinLens& lens,
