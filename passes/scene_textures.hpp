@@ -39,7 +39,7 @@ class SceneTextures {
   VkImageView view_for(int index, bool srgb);
   vk::Context& ctx_;
   const scene::Scene& scene_;
-  std::vector<vk::Texture2D> textures_;  // [0]: white
+  std::vector<vk::Texture2D> textures_;       // [0]: white
   std::vector<int> srgb_slot_, linear_slot_;  // scene texture -> index in textures_, -1 until made
   vk::Unique<VkSampler> sampler_;
   std::vector<std::array<VkImageView, 2>> material_views_;

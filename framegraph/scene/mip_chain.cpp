@@ -73,7 +73,8 @@ Plane halve(const Plane& src) {
     for (std::uint32_t x = 0; x < w; ++x)
       for (const Tap& t : fx[x])
         for (std::size_t c = 0; c < 4; ++c)
-          rows[(std::size_t{y} * w + x) * 4 + c] += t.weight * src.texels[(std::size_t{y} * src.width + t.index) * 4 + c];
+          rows[(std::size_t{y} * w + x) * 4 + c] +=
+              t.weight * src.texels[(std::size_t{y} * src.width + t.index) * 4 + c];
   Plane out{w, h, std::vector<float>(std::size_t{w} * h * 4, 0.0f)};
   for (std::uint32_t y = 0; y < h; ++y)
     for (const Tap& t : fy[y])

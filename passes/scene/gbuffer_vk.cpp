@@ -183,7 +183,7 @@ class GBuffer : public vk::PassImpl {
 
  private:
   // The LOD bias of this frame's material textures (log2 texels; negative sharpens): the runtime's
-  // override when a host sets one (an upscaler's log2(render / display) width), else the param.
+  // override when a host sets one (an upscaler's log2(render width / display width)), else the param.
   float frame_lod_bias() const { return rt_->lod_bias_override.value_or(lod_bias_); }
 
   struct Draw {

@@ -45,8 +45,8 @@ TEST(SceneMips, OddSizesAverageEachTexelsFootprint) {
       std::uint8_t* p = &img[(y * 5 + x) * 4];
       p[0] = static_cast<std::uint8_t>(col[x] + row[y]);
       p[1] = static_cast<std::uint8_t>(green[y]);
-      p[2] = x == 0 && y == 0 ? 255 : 0;    // one bright texel, wholly in texel 0's footprint
-      p[3] = x == 2 && y == 1 ? 0 : 255;    // one dark texel, split between both footprints
+      p[2] = x == 0 && y == 0 ? 255 : 0;  // one bright texel, wholly in texel 0's footprint
+      p[3] = x == 2 && y == 1 ? 0 : 255;  // one dark texel, split between both footprints
     }
   const auto chain = make_mip_chain(5, 3, img, TextureEncoding::linear);
   ASSERT_EQ(chain.size(), 2u);
@@ -69,7 +69,7 @@ TEST(SceneMips, OddSizesAverageEachTexelsFootprint) {
   const MipLevel& l2 = chain[1];
   ASSERT_EQ(l2.width, 1u);
   ASSERT_EQ(l2.height, 1u);
-  EXPECT_EQ(at(l2, 0, 0, 0), 60);   // mean of columns 30, plus mean of rows 30
+  EXPECT_EQ(at(l2, 0, 0, 0), 60);  // mean of columns 30, plus mean of rows 30
   EXPECT_EQ(at(l2, 0, 0, 1), 115);
   EXPECT_EQ(at(l2, 0, 0, 2), 17);   // 255 / 15
   EXPECT_EQ(at(l2, 0, 0, 3), 238);  // 255 - 255 / 15

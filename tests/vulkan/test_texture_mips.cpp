@@ -1,6 +1,6 @@
 // The scene textures' mips and LOD bias on the device: a far, minified checker renders as its
 // average grey (it aliases when its mips are bypassed), a negative bias sharpens a minified
-// texture, and the runtime's override drives the bias as the param does.
+// texture, the runtime's override drives the bias as the param does, and references ignore it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +13,7 @@
 #include "framegraph/scene/mip_chain.hpp"
 #include "framegraph/scene/primitives.hpp"
 #include "framegraph/scene/runtime.hpp"
+#include "framegraph/truth/reference.hpp"
 #include "framegraph/vk/check.hpp"
 #include "framegraph/vk/runner.hpp"
 #include "framegraph/vk/upload.hpp"
@@ -65,7 +66,7 @@ scene::Scene wall_scene(scene::Texture texture, float repeat, bool make_mips) {
 }
 
 struct Stats {
-  double mean = 0;      // of the albedo's red channel, 0..255 (linear: the target is UNORM)
+  double mean = 0;  // of the albedo's red channel, 0..255 (linear: the target is UNORM)
   double stddev = 0;
   double contrast = 0;  // mean absolute difference of horizontal neighbours
 };
@@ -121,15 +122,15 @@ TEST(VkTextureMips, AFarCheckerRendersAsItsAverageGrey) {
   ctx.reset_validation_counts();
   for (const bool made_at_load : {true, false}) {
     SCOPED_TRACE(made_at_load ? "chain made at load" : "chain made at upload");
-    const auto wall = wall_scene(scene::make_checker_texture(64, 64, {255, 255, 255, 255}, {0, 0, 0, 255}), 62.0f,
-                                 made_at_load);
+    const auto wall =
+        wall_scene(scene::make_checker_texture(64, 64, {255, 255, 255, 255}, {0, 0, 0, 255}), 62.0f, made_at_load);
     const auto mipped = stats_of(render_albedo(wall, 0.0));
     EXPECT_NEAR(mipped.mean, 127.5, 1.5);
     EXPECT_LT(mipped.stddev, 1.0) << "a minified checker should be flat grey";
     const auto level0 = stats_of(render_albedo(wall, -4.0));
     EXPECT_GT(level0.stddev, 20.0) << "the control: sampled near level 0 the checker aliases";
-    std::printf("far checker: mean %.2f stddev %.2f with mips; stddev %.2f near level 0\n", mipped.mean,
-                mipped.stddev, level0.stddev);
+    std::printf("far checker: mean %.2f stddev %.2f with mips; stddev %.2f near level 0\n", mipped.mean, mipped.stddev,
+                level0.stddev);
   }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
@@ -160,6 +161,32 @@ TEST(VkTextureMips, ANegativeLodBiasSharpensAMinifiedTexture) {
   EXPECT_NEAR(at_minus1.mean, at0.mean, 3.0) << "a bias changes detail, not the average";
   // The runtime's override replaces the param: the same bias either way gives the same image.
   EXPECT_EQ(render_albedo(wall, 0.0, -1.0f), sharper);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// A reference takes the textures at a bias of 0 whatever the graph's lod_bias, so a bias tuned
+// against it cannot move it; the graph's own frame does move with the bias.
+TEST(VkTextureMips, ReferencesIgnoreTheGraphsLodBias) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  const auto lib = passes::builtin_pass_library();
+  const auto wall =
+      wall_scene(scene::make_checker_texture(64, 16, {230, 230, 230, 255}, {40, 40, 40, 255}), 40.0f, true);
+  EXPECT_NE(render_albedo(wall, -2.0), render_albedo(wall, 0.0)) << "the bias should show in the frame itself";
+  std::vector<std::vector<float>> refs;
+  for (const double bias : {0.0, -2.0}) {
+    scene::Runtime rt;
+    rt.scene = wall;
+    rt.path.kind = scene::CameraPath::Kind::fixed;
+    rt.path.home = wall.camera_home;
+    rt.lod_bias_override = 1.5f;  // a host's: the reference sets its own and puts this one back
+    Diagnostics d;
+    const auto ref = truth::render_reference(ctx, lib, albedo_graph(bias), "albedo", rt, 0, 4, {kW, kH}, d);
+    ASSERT_TRUE(ref.has_value()) << d.format();
+    EXPECT_EQ(rt.lod_bias_override, 1.5f);
+    refs.push_back(ref->pixels);
+  }
+  EXPECT_EQ(refs[0], refs[1]);
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
