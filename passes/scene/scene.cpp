@@ -31,6 +31,9 @@ void register_scene(Registry& reg) {
                 "length of the Halton jitter sequence before it repeats; 0: 8 x (display / render size)^2, as FSR 2 "
                 "does (8 at the display size)"),
       param_bool(kObjectMotion, true, "include object motion in the motion vectors (else camera only)"),
+      param_float(kLodBias, 0.0, -4.0, 4.0,
+                  "added to the mip level of every material texture, log2 texels: negative sharpens; an upscaler "
+                  "sets log2(render width / display width)"),
   };
   reg.add(std::move(g));
 
