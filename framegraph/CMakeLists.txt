@@ -12,6 +12,7 @@ add_library(fg_core
   core/memory.cpp
   core/name.cpp
   core/plan.cpp
+  core/queues.cpp
   core/print.cpp
   core/schedule_memory.cpp
   core/read.cpp

@@ -27,6 +27,24 @@ step "tests on the device (unit, vulkan, quality)"
   { grep -E "tests passed|FAILED|Failed" "$out/ctest.log" | tail -n 20; status=1; }
 grep -E "tests passed|tests failed" "$out/ctest.log" | tee -a "$out/summary.txt" || true
 
+step "async compute: graphs/async.yaml on two queues (synchronization validation) against graphs/default.yaml"
+for g in default async; do
+  "$build/fg" run "$root/graphs/$g.yaml" --frames 8 --size 1920x1080 --camera static --validate \
+    --out "$out/queues-$g" > "$out/queues-$g.log" 2>&1 || { tail -n 20 "$out/queues-$g.log"; status=1; }
+done
+python3 - "$out" <<'PY' | tee -a "$out/summary.txt" || status=1
+import json, sys, filecmp
+out = sys.argv[1]
+a = json.load(open(f"{out}/queues-async/report.json"))
+d = json.load(open(f"{out}/queues-default/report.json"))
+q = a.get("queues", {})
+same = filecmp.cmp(f"{out}/queues-async/ldr.png", f"{out}/queues-default/ldr.png", shallow=False)
+print(f"async: {q.get('batches')} batches, {q.get('semaphore_waits')} waits, two queues: {q.get('two_queues')}, "
+      f"compute family: {q.get('compute_family')}; validation errors {a['validation']['errors']}, "
+      f"warnings {a['validation']['warnings']}; ldr.png identical to the one-queue plan's: {same}")
+sys.exit(0 if a["validation"]["errors"] == 0 and d["validation"]["errors"] == 0 else 1)
+PY
+
 step "fg bench: the default graph at 1920x1080, measured"
 rm -rf "$out/bench"
 "$build/fg" bench "$root/graphs/default.yaml" --size 1920x1080 --frames 24 --repeat 5 --camera static \

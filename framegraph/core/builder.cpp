@@ -185,6 +185,10 @@ PassBuilder& PassBuilder::queue(Queue q) {
   p().queue = q;
   return *this;
 }
+PassBuilder& PassBuilder::async_compute(bool on) {
+  p().async_compute = on;
+  return *this;
+}
 PassBuilder& PassBuilder::side_effect(bool on) {
   p().side_effect = on;
   return *this;
@@ -288,6 +292,7 @@ PassDesc& GraphBuilder::next_pass() {
   p.side_effect = false;
   p.bypass = false;
   p.reported = false;
+  p.async_compute = false;
   p.loc = {};
   return p;
 }

@@ -76,6 +76,8 @@ class PassBuilder {
   PassBuilder& read_prev(ResourceHandle resource, Access a = Access::sampled, const std::string& slot = {});
   PassBuilder& write(ResourceHandle resource, Access a = Access::storage_write, const std::string& slot = {});
   PassBuilder& queue(Queue q);
+  /// Submits the pass on the compute queue (PassDesc::async_compute).
+  PassBuilder& async_compute(bool on = true);
   PassBuilder& side_effect(bool on = true);
   PassBuilder& param(const std::string& name, ParamValue v);
   PassBuilder& at(SourceLoc loc);

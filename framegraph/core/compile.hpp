@@ -43,7 +43,8 @@ struct ResolvedPass {
   Name name;
   Symbol type;
   Queue queue = Queue::compute;
-  bool side_effect = false;  ///< declared, or writes an imported or exported resource
+  bool side_effect = false;    ///< declared, or writes an imported or exported resource
+  bool async_compute = false;  ///< submitted on the compute queue (PassDesc::async_compute)
   Slice<ResolvedAccess> reads;
   Slice<ResolvedAccess> writes;
   Slice<int> deps;  ///< every ordering constraint (RAW, WAW, WAR): declaration indices, sorted, unique
@@ -240,6 +241,68 @@ struct BarrierPlan {
   BarrierPlan& operator=(BarrierPlan&&) noexcept = default;
 };
 
+/// The hardware queue a batch of passes is submitted to.
+enum class SubmitQueue : std::uint8_t {
+  main,     ///< graphics and compute: every pass that did not ask for the compute queue
+  compute,  ///< a compute-only queue (async compute); the main queue where the device has none
+};
+
+/// A semaphore wait at the start of a batch: its work in `stages` (and every later batch's on
+/// its queue) waits until batch `batch`, on the other queue, has finished.
+struct QueueWait {
+  int batch = -1;
+  StageMask stages = kStageNone;
+};
+
+/// Consecutive schedule positions [first, end) submitted together on one queue. A batch signals
+/// when it ends (its timeline value on its queue is its index + 1, see QueuePlan).
+struct SubmitBatch {
+  SubmitQueue queue = SubmitQueue::main;
+  int first = 0;
+  int end = 0;
+  std::vector<QueueWait> waits;
+  bool signals = false;  ///< some batch on the other queue waits for it
+};
+
+/// Phase 7 output, only for a graph with a pass on the compute queue (empty otherwise: one queue).
+///
+/// The schedule is cut into batches, each on one queue; the first and the last batch are on the
+/// main queue (empty where the schedule starts or ends on the compute queue): the first one does
+/// the frame's setup, the last one waits for the compute queue's last batch (the join) and records
+/// the frame-end barriers. Every pair of passes on different queues that touch the same memory
+/// with a write, a layout transition or different layouts (aliased memory included) is ordered
+/// by a semaphore wait covering the later pass's stages; the first compute batch waits for the
+/// first main batch, which follows the previous frame's join: frames never overlap across queues.
+///
+/// On a device with one queue family the batches run in plan order on one queue, the barriers as
+/// planned. With a second family, the logical resources in `shared` (touched by both queues) are
+/// created with concurrent sharing, and each barrier goes through for_queue().
+struct QueuePlan {
+  std::vector<SubmitQueue> queue_of;  ///< per schedule position
+  std::vector<SubmitBatch> batches;
+  std::vector<int> shared;  ///< logical resources touched on both queues, sorted
+  /// Per schedule position: the physical resources whose memory a pass on the other queue touched
+  /// earlier in the frame in a way that orders them (the semaphore carries that dependency), sorted.
+  std::vector<std::vector<int>> cross;
+
+  bool any() const { return !queue_of.empty(); }
+  /// The batch that holds a schedule position.
+  int batch_of(int pos) const;
+  /// How many semaphore waits the frame makes (the join included).
+  int wait_count() const;
+  /// Whether `physical` is in cross[pos].
+  bool crosses(int pos, int physical) const;
+};
+
+/// Stages a compute-only queue supports.
+inline constexpr StageMask kComputeQueueStages = kStageComputeShader | kStageTransfer | kStageAllCommands;
+
+/// A planned barrier as it is recorded on `queue` when the two queues run apart: on the compute
+/// queue its source is cut to the stages and accesses that queue has (what ran on the other queue
+/// is ordered by a semaphore); where `cross` (QueuePlan::crosses) its source also takes its own
+/// destination stages, so that a layout transition chains after the semaphore wait, which covers them.
+Barrier for_queue(Barrier b, SubmitQueue queue, bool cross);
+
 /// The largest resource a graph may declare: a buffer's size, or a texture's bytes with every mip
 /// and layer (1 TiB). With it, the byte totals of any graph that fits in memory cannot overflow.
 inline constexpr std::uint64_t kMaxResourceBytes = 1ull << 40;
@@ -253,6 +316,7 @@ struct CompileOptions {
   bool alias = true;                          ///< place transients so that non-overlapping lifetimes share memory
   std::optional<Schedule> schedule;           ///< overrides the graph's `schedule:` when set
   RequirementsFn requirements;                ///< empty: texel_size_model
+  bool one_queue = false;                     ///< every pass on the main queue, `queue: compute` ignored
 };
 
 /// Parses an output size `WxH` (each side 1..CompileOptions::max_extent); false when malformed.
@@ -304,5 +368,11 @@ BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order
 BarrierPlan plan_barriers(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
                           const MemoryPlan& mem, const std::vector<unsigned char>& conditional,
                           const std::vector<unsigned char>& skip, BarrierPlan storage = {});
+
+/// Phase 7. Batches per queue and the semaphores between them (QueuePlan); empty when no live
+/// pass is on the compute queue. `barriers` is the plan where every pass runs (the layouts it
+/// starts each resource in); `conditional` as for plan_barriers: a pass that may be skipped.
+QueuePlan plan_queues(const ValidatedGraph& g, const std::vector<int>& order, const Lifetimes& life,
+                      const MemoryPlan& mem, const BarrierPlan& barriers, const std::vector<unsigned char>& conditional);
 
 }  // namespace fg

@@ -246,6 +246,10 @@ using AccessList = std::vector<PassAccess, ArenaAllocator<PassAccess>>;
 struct PassDesc {
   Name name;
   Symbol type;  ///< a registry key: one interned id, shared by every pass of the type
+  /// Submitted on the compute queue (async compute) rather than the main queue. Only a compute
+  /// pass (no colour or depth attachment) may ask for it; the plan then carries the cross-queue
+  /// synchronisation (QueuePlan). Beside the type, in bytes the alignment leaves free.
+  bool async_compute = false;
   ParamMap params;
   AccessList reads;
   AccessList writes;

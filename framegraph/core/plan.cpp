@@ -92,6 +92,8 @@ CompiledGraph compile(const GraphDesc& g, const CompileOptions& opts, Diagnostic
   } else {
     plan.barriers = plan_barriers(plan.graph, plan.order, plan.lifetimes, plan.memory, std::move(storage.barriers));
   }
+  plan.queues = plan_queues(plan.graph, plan.order, plan.lifetimes, plan.memory, plan.barriers,
+                            plan.conditional.any() ? plan.conditional.positions(plan.order) : std::vector<unsigned char>{});
   if (plan.order.empty() && !g.passes.empty()) {
     diags.warning({g.source, 0, 0}, "every pass was culled: nothing reaches an output or has a side effect",
                   "list the resources you want under `outputs:`");

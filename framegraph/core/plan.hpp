@@ -20,6 +20,8 @@ struct CompiledGraph {
   /// Frames where every cached resource is fresh: the conditional passes skipped. Empty when the
   /// graph has no conditional pass; steady_barriers() gives `barriers` then.
   BarrierPlan steady;
+  /// Batches per queue and the semaphores between them; empty when every pass is on the main queue.
+  QueuePlan queues;
 
   /// The barriers of a frame on which every cached resource is fresh.
   const BarrierPlan& steady_barriers() const { return conditional.any() ? steady : barriers; }

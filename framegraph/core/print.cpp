@@ -124,6 +124,48 @@ std::string extent_text(const ResolvedResource& r) {
          std::string(to_string(r.format));
 }
 
+std::string_view queue_name(SubmitQueue q) { return q == SubmitQueue::compute ? "compute" : "main"; }
+
+// The queue a live pass is submitted to; "main" for a plan on one queue.
+std::string_view submit_queue_of(const CompiledGraph& plan, int pos) {
+  return plan.queues.any() ? queue_name(plan.queues.queue_of[static_cast<std::size_t>(pos)]) : "main";
+}
+
+// Names of the passes of one batch, for the text and DOT.
+std::string batch_passes(const CompiledGraph& plan, const SubmitBatch& b) {
+  std::string s;
+  for (int pos = b.first; pos < b.end; ++pos)
+    s += (s.empty() ? "" : ", ") + plan.graph.passes[static_cast<std::size_t>(plan.order[static_cast<std::size_t>(pos)])].name.str();
+  return s.empty() ? "(none)" : s;
+}
+
+nlohmann::ordered_json queues_json(const CompiledGraph& plan) {
+  using json = nlohmann::ordered_json;
+  const auto& q = plan.queues;
+  json batches = json::array();
+  for (std::size_t i = 0; i < q.batches.size(); ++i) {
+    const auto& b = q.batches[i];
+    json waits = json::array();
+    for (const auto& w : b.waits) waits.push_back({{"batch", w.batch}, {"stages", stage_names(w.stages)}});
+    json passes = json::array();
+    for (int pos = b.first; pos < b.end; ++pos)
+      passes.push_back(plan.graph.passes[static_cast<std::size_t>(plan.order[static_cast<std::size_t>(pos)])].name);
+    batches.push_back({{"index", i},
+                       {"queue", queue_name(b.queue)},
+                       {"first", b.first},
+                       {"end", b.end},
+                       {"passes", passes},
+                       {"waits", waits},
+                       {"signals", b.signals}});
+  }
+  json shared = json::array();
+  for (int l : q.shared) shared.push_back(plan.graph.resources[static_cast<std::size_t>(l)].name);
+  return {{"batches", batches},
+          {"semaphore_waits", q.wait_count()},
+          {"sharing", "concurrent"},
+          {"shared_resources", shared}};
+}
+
 }  // namespace
 
 std::string to_json(const CompiledGraph& plan, int indent) {
@@ -142,6 +184,7 @@ std::string to_json(const CompiledGraph& plan, int indent) {
     const bool alive = position[i] >= 0;
     j["order"] = alive ? json(position[i]) : json(nullptr);
     j["culled"] = !alive;
+    if (plan.queues.any()) j["submit_queue"] = alive ? json(submit_queue_of(plan, position[i])) : json(nullptr);
     auto list = [&](const Slice<ResolvedAccess>& v) {
       json a = json::array();
       for (const auto& x : v) {
@@ -230,6 +273,7 @@ std::string to_json(const CompiledGraph& plan, int indent) {
     for (const auto& b : plan.steady.frame_end) steady_end.push_back(barrier_json(plan, b));
     out["steady_frame_end_barriers"] = steady_end;
   }
+  if (plan.queues.any()) out["queues"] = queues_json(plan);
   return out.dump(indent, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
@@ -243,6 +287,7 @@ std::string to_text(const CompiledGraph& plan) {
     const auto on = conditional_names(plan, static_cast<std::size_t>(plan.order[pos]));
     o << "  " << pos << ". " << p.name << (p.type.empty() ? " (abstract)" : " [" + p.type + "]")
       << (on.empty() ? "" : "  conditional: runs when " + joined(on) + (on.size() == 1 ? " is" : " are") + " stale")
+      << (plan.queues.any() && plan.queues.queue_of[pos] == SubmitQueue::compute ? "  on the compute queue" : "")
       << "\n";
     const auto barrier_line = [&](const char* what, const Barrier& b) {
       o << "       " << what << " " << plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name << ": "
@@ -316,6 +361,21 @@ std::string to_text(const CompiledGraph& plan) {
       o << "steady frame end: " << plan.lifetimes.phys[static_cast<std::size_t>(b.resource)].name << " "
         << to_string(b.old_layout) << " -> " << to_string(b.new_layout) << "\n";
   }
+  if (plan.queues.any()) {
+    const auto& q = plan.queues;
+    o << "\nqueues: " << q.batches.size() << " batches, " << q.wait_count() << " semaphore wait(s)";
+    std::string shared;
+    for (int l : q.shared) shared += (shared.empty() ? "" : ", ") + g.resources[static_cast<std::size_t>(l)].name.str();
+    o << (shared.empty() ? std::string() : "; concurrent sharing for " + shared) << "\n";
+    for (std::size_t i = 0; i < q.batches.size(); ++i) {
+      const auto& b = q.batches[i];
+      o << "  batch " << i << " (" << queue_name(b.queue) << "): " << batch_passes(plan, b)
+        << (b.signals ? "  signals" : "") << "\n";
+      for (const auto& w : b.waits)
+        o << "       waits for batch " << w.batch << " (" << queue_name(q.batches[static_cast<std::size_t>(w.batch)].queue)
+          << ") at " << stage_names(w.stages) << "\n";
+    }
+  }
   return o.str();
 }
 
@@ -342,11 +402,33 @@ std::string to_dot(const CompiledGraph& plan) {
     const bool alive = position[i] >= 0;
     const std::string title = (alive ? std::to_string(position[i]) + ". " : std::string()) + p.name;
     const auto on = conditional_names(plan, i);
-    const std::string second =
-        (p.type.empty() ? "" : "[" + p.type + "]") + (on.empty() ? "" : " when " + joined(on) + " stale");
+    const bool compute = alive && plan.queues.any() &&
+                         plan.queues.queue_of[static_cast<std::size_t>(position[i])] == SubmitQueue::compute;
+    const std::string second = (p.type.empty() ? "" : "[" + p.type + "]") +
+                               (on.empty() ? "" : " when " + joined(on) + " stale") +
+                               (compute ? (p.type.empty() && on.empty() ? "" : " ") + std::string("compute queue") : "");
     o << "  " << q("pass:" + p.name) << " [shape=box, label=" << (second.empty() ? q(title) : label2(title, second))
       << (alive ? "" : ", style=dashed, color=gray") << (on.empty() ? "" : ", style=\"rounded,dashed\", color=blue")
-      << "];\n";
+      << (compute ? ", style=filled, fillcolor=lightgoldenrod1" : "") << "];\n";
+  }
+  // The semaphores: each wait as an edge from the last pass of the batch waited for to the first
+  // pass of the waiting one (the frame's framing batches, when empty, as small points).
+  if (plan.queues.any()) {
+    const auto& bs = plan.queues.batches;
+    const auto node_of = [&](std::size_t bi, bool last) {
+      const auto& b = bs[bi];
+      if (b.first == b.end) return q("batch:" + std::to_string(bi));
+      const int pos = last ? b.end - 1 : b.first;
+      return q("pass:" + g.passes[static_cast<std::size_t>(plan.order[static_cast<std::size_t>(pos)])].name.str());
+    };
+    for (std::size_t bi = 0; bi < bs.size(); ++bi)
+      if (bs[bi].first == bs[bi].end)
+        o << "  " << q("batch:" + std::to_string(bi)) << " [shape=point, xlabel="
+          << q(bi == 0 ? "frame start" : "join") << "];\n";
+    for (std::size_t bi = 0; bi < bs.size(); ++bi)
+      for (const auto& w : bs[bi].waits)
+        o << "  " << node_of(static_cast<std::size_t>(w.batch), true) << " -> " << node_of(bi, false)
+          << " [style=bold, color=red, label=" << q("semaphore: " + stage_names(w.stages)) << "];\n";
   }
   const auto deepest = deepest_reads(g);
   for (std::size_t r = 0; r < g.resources.size(); ++r) {

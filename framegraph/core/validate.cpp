@@ -498,6 +498,8 @@ void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
   for (const auto& [i, j] : pairs) check_pair(uses[i], uses[j]);
 }
 
+void check_compute_queue(Ctx& c, const PassDesc& p, const ResolvedPass& rp);
+
 void resolve_passes(Ctx& c) {
   const auto& g = c.g;
   auto& v = c.v;
@@ -531,6 +533,8 @@ void resolve_passes(Ctx& c) {
     }
     rp.writes = {writes, static_cast<std::size_t>(next() - writes)};
     check_layouts(c, p, rp);
+    rp.async_compute = p.async_compute && !c.opts.one_queue;
+    if (rp.async_compute) check_compute_queue(c, p, rp);
   }
   // Each resource's writers in declaration order, a pass once however often it writes the
   // resource (writing it twice is an error reported above): counted, then filled, into one array.
@@ -554,6 +558,24 @@ void resolve_passes(Ctx& c) {
       w.version = static_cast<int>(fill[r] - begin[r]) - 1;
     }
   v.writers.assign(v.writer_pool.data(), begin);
+}
+
+// A pass on the compute queue must need nothing a compute-only queue lacks: no colour or depth
+// attachment, no presentation, shaders in the compute stage.
+void check_compute_queue(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
+  bool raster = rp.queue == Queue::graphics;
+  std::string what = raster ? "runs in the graphics pipeline" : "";
+  for (const auto* list : {&rp.reads, &rp.writes})
+    for (const auto& a : *list)
+      if (a.access == Access::color || a.access == Access::depth_read || a.access == Access::depth_write ||
+          a.access == Access::present) {
+        if (!raster) what = "accesses '" + c.v.resources[static_cast<std::size_t>(a.resource)].name + "' as " +
+                            std::string(to_string(a.access));
+        raster = true;
+      }
+  if (raster)
+    c.d.error(c.loc(p.loc), "pass '" + p.name + "' asks for the compute queue but " + what,
+              "only compute passes (storage, sampled and transfer accesses) run on the compute queue; remove `queue: compute`");
 }
 
 // A read sees the newest version written by a pass declared before it; with none before, the

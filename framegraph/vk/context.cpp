@@ -199,6 +199,13 @@ Context::Context(const ContextOptions& opts)
       }
     }
     if (!found) throw Error(std::string(props_.deviceName) + " has no queue with graphics and compute");
+    // A compute-only family, for the passes a graph puts on the compute queue.
+    int compute_family = -1;
+    for (std::uint32_t i = 0; i < n && opts.async_compute; ++i)
+      if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) && !(families[i].queueFlags & VK_QUEUE_GRAPHICS_BIT)) {
+        compute_family = static_cast<int>(i);
+        break;
+      }
 
     VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
@@ -214,6 +221,8 @@ Context::Context(const ContextOptions& opts)
     e13.maintenance4 = f13.maintenance4;
     VkPhysicalDeviceVulkan12Features e12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     e12.hostQueryReset = f12.hostQueryReset;
+    e12.timelineSemaphore = f12.timelineSemaphore;
+    timeline_ = f12.timelineSemaphore == VK_TRUE;
     e12.pNext = &e13;
     VkPhysicalDeviceFeatures2 e2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     e2.pNext = &e12;
@@ -226,16 +235,25 @@ Context::Context(const ContextOptions& opts)
     qi.queueFamilyIndex = queue_family_;
     qi.queueCount = 1;
     qi.pQueuePriorities = &priority;
+    VkDeviceQueueCreateInfo queues[2] = {qi, qi};
+    if (compute_family >= 0) queues[1].queueFamilyIndex = static_cast<std::uint32_t>(compute_family);
     VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     di.pNext = &e2;
-    di.queueCreateInfoCount = 1;
-    di.pQueueCreateInfos = &qi;
+    di.queueCreateInfoCount = compute_family >= 0 ? 2u : 1u;
+    di.pQueueCreateInfos = queues;
     check(vkCreateDevice(physical_, &di, nullptr, &device_), "vkCreateDevice");
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
     VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     pi.queueFamilyIndex = queue_family_;
     check(vkCreateCommandPool(device_, &pi, nullptr, &pool_), "vkCreateCommandPool");
+    if (compute_family >= 0) {
+      compute_family_ = static_cast<std::uint32_t>(compute_family);
+      vkGetDeviceQueue(device_, compute_family_, 0, &compute_queue_);
+      pi.queueFamilyIndex = compute_family_;
+      check(vkCreateCommandPool(device_, &pi, nullptr, &compute_pool_), "vkCreateCommandPool (compute)");
+      spdlog::info("compute queue: family {} of {}", compute_family_, n);
+    }
     spdlog::info("vulkan device: {} (validation {})", props_.deviceName, validation_ ? "on" : "off");
   } catch (...) {
     destroy();
@@ -337,6 +355,9 @@ void Context::destroy() {
   if (device_) {
     vkDeviceWaitIdle(device_);
     if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);
+    if (compute_pool_) vkDestroyCommandPool(device_, compute_pool_, nullptr);
+    compute_pool_ = VK_NULL_HANDLE;
+    compute_queue_ = VK_NULL_HANDLE;
     vkDestroyDevice(device_, nullptr);
     device_ = VK_NULL_HANDLE;
     pool_ = VK_NULL_HANDLE;

@@ -20,6 +20,9 @@ struct ContextOptions {
   bool validation = false;  ///< Khronos validation layer, synchronization validation included
   std::string device;       ///< substring of the device name to pick; empty: FG_DEVICE, else the best
   bool enable_gpu_timing = true;
+  /// Opens a second queue on a compute-only queue family when the device has one, for graphs
+  /// with passes on the compute queue (async compute). Without one, those run on the main queue.
+  bool async_compute = true;
 };
 
 /// A device the caller created and keeps (an engine's): the context records and submits on it and
@@ -71,6 +74,14 @@ class Context {
   VkQueue queue() const { return queue_; }
   std::uint32_t queue_family() const { return queue_family_; }
   VkCommandPool command_pool() const { return pool_; }
+  /// A queue of a compute-only family (ContextOptions::async_compute), its family and a command
+  /// pool of it; without one, the main queue, its family and pool.
+  bool has_compute_family() const { return compute_queue_ != VK_NULL_HANDLE; }
+  VkQueue compute_queue() const { return has_compute_family() ? compute_queue_ : queue_; }
+  std::uint32_t compute_queue_family() const { return has_compute_family() ? compute_family_ : queue_family_; }
+  VkCommandPool compute_command_pool() const { return has_compute_family() ? compute_pool_ : pool_; }
+  /// Timeline semaphores were enabled (the batches of an async compute plan signal them).
+  bool timeline_semaphores() const { return timeline_; }
   const VkPhysicalDeviceProperties& properties() const { return props_; }
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return mem_props_; }
   std::string device_name() const { return props_.deviceName; }
@@ -127,6 +138,10 @@ class Context {
   VkQueue queue_ = VK_NULL_HANDLE;
   std::uint32_t queue_family_ = 0;
   VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkQueue compute_queue_ = VK_NULL_HANDLE;
+  std::uint32_t compute_family_ = 0;
+  VkCommandPool compute_pool_ = VK_NULL_HANDLE;
+  bool timeline_ = false;
   VkPhysicalDeviceProperties props_{};
   VkPhysicalDeviceMemoryProperties mem_props_{};
   bool validation_ = false;

@@ -74,6 +74,7 @@ GpuGraph::GpuGraph(Context& ctx, const GraphDesc& desc, const PassLibrary& lib, 
   const GraphDesc& g = work;
   impl_ = std::make_unique<Impl>(ctx, g);
   auto& im = *impl_;
+  if (opts.compile.one_queue) im.res.share_nothing();
 
   // Step 1: the plan, with this device's memory requirements. Heaps split where the device's
   // largest allocation ends (2 GiB on lavapipe).

@@ -118,6 +118,15 @@ class GpuGraph {
   /// a missing one, or one that is not in its ring.
   void record(VkCommandBuffer cmd, std::uint64_t frame_index, const std::map<std::string, ImportedImage>& frame_imports);
 
+  /// Async compute (CompiledGraph::queues): records batch `batch` of frame `frame_index` into
+  /// `cmd`, which the caller begins, ends and submits on the batch's queue with the plan's waits
+  /// and signals. A frame's batches are recorded in plan order, each once, the whole frame before
+  /// the next; batch 0 sets the frame up and the last one ends it. With `split` the batches run on
+  /// two queue families and each barrier is recorded as for_queue() gives it; without, as planned
+  /// (one queue, the batches in plan order: the commands of record() exactly). Not for graphs
+  /// with per-frame imports; the observer is not told of batched frames.
+  void record_batch(VkCommandBuffer cmd, std::uint64_t frame_index, int batch, bool split);
+
   /// The camera of the next frame recorded (only that one): its matrices, jitter, planes and the
   /// conventions of the depth and motion images the engine hands in. Passes read it while they
   /// record; a G-buffer pass of the graph that publishes its own replaces it from there on.
@@ -172,6 +181,11 @@ class GpuGraph {
 
  private:
   void record_frame(VkCommandBuffer cmd, std::uint64_t frame_index);
+  // record_frame in three parts: the frame's setup, positions [first, end) (their barriers as
+  // recorded on `queue` when split), and the frame-end barriers.
+  void begin_frame(VkCommandBuffer cmd, std::uint64_t frame_index);
+  void record_positions(VkCommandBuffer cmd, int first, int end, std::optional<SubmitQueue> split_queue);
+  void finish_frame(VkCommandBuffer cmd, bool split);
   // The first frame's setup of the `@prev` copies: cleared, made ready, or carried over.
   void start_history(VkCommandBuffer cmd, int phase);
   // The first frame's setup of cached resources: moved into the layout both plans start them in.

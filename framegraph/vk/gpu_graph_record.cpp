@@ -271,14 +271,41 @@ void GpuGraph::start_history(VkCommandBuffer cmd, int phase) {
 }
 
 void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
+  Observer* observer = ctx_.observer();
+  RecordingScope observing(observer);
+  if (observer) observer->frame_begin(cmd, frame_index);
+  begin_frame(cmd, frame_index);
+  record_positions(cmd, 0, static_cast<int>(plan_.order.size()), std::nullopt);
+  finish_frame(cmd, false);
+  if (observer) observer->frame_end(cmd);
+}
+
+void GpuGraph::record_batch(VkCommandBuffer cmd, std::uint64_t frame_index, int batch, bool split) {
+  if (!ok_) throw Error("GpuGraph::record_batch on a graph that failed to build");
+  auto& im = *impl_;
+  const auto& bs = plan_.queues.batches;
+  if (!plan_.queues.any()) throw Error("GpuGraph::record_batch: the plan has one queue; use record()");
+  if (im.res.per_frame_count() > 0) throw Error("GpuGraph::record_batch: the graph binds images per frame");
+  if (batch < 0 || static_cast<std::size_t>(batch) >= bs.size())
+    throw Error("GpuGraph::record_batch: no batch " + std::to_string(batch));
+  if (batch != (batch == 0 ? 0 : im.rec.next_batch) || (batch > 0 && im.rec.frame_index != frame_index))
+    throw Error("GpuGraph::record_batch: batch " + std::to_string(batch) + " of frame " + std::to_string(frame_index) +
+                " out of order (batch " + std::to_string(im.rec.next_batch) + " of frame " +
+                std::to_string(im.rec.frame_index) + " expected)");
+  RecordingScope observing(nullptr);
+  const auto& b = bs[static_cast<std::size_t>(batch)];
+  if (batch == 0) begin_frame(cmd, frame_index);
+  record_positions(cmd, b.first, b.end, split ? std::optional<SubmitQueue>(b.queue) : std::nullopt);
+  if (static_cast<std::size_t>(batch) + 1 == bs.size()) finish_frame(cmd, split);
+  im.rec.next_batch = static_cast<std::size_t>(batch) + 1 == bs.size() ? 0 : batch + 1;
+}
+
+void GpuGraph::begin_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   auto& im = *impl_;
   const int parity = static_cast<int>(frame_index & 1);
   const int phase = im.res.phase_of(frame_index);
   const FrameInfo frame{frame_index,  parity, static_cast<double>(frame_index) / 60.0,
                         !im.recorded, phase,  im.recorded ? im.history_frames : 0u};
-  Observer* observer = ctx_.observer();
-  RecordingScope observing(observer);
-  if (observer) observer->frame_begin(cmd, frame_index);
   if (frame.first) start_history(cmd, phase);
   if (frame.first) start_cached(cmd, phase);
   frame_view_ = std::exchange(pending_view_, std::nullopt);
@@ -291,19 +318,28 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
   // The barriers of the plan whose conditional passes this frame runs (all of them while a
   // cached resource is stale); a skipped pass records only its timestamps, back to back.
   const BarrierPlan& planned = im.cache.begin_frame(plan_, frame_index, im.runs);
+  im.skipped[parity] = im.cache.skip();
+  im.rec = {frame, phase, queries, &planned, frame_index, 0};
+}
+
+void GpuGraph::record_positions(VkCommandBuffer cmd, int first, int end, std::optional<SubmitQueue> split_queue) {
+  auto& im = *impl_;
+  const auto& rec = im.rec;
   const auto& skip = im.cache.skip();
-  im.skipped[parity] = skip;
-  BarrierBatch batch(plan_, im.res, phase);
-  for (std::size_t pos = 0; pos < plan_.order.size(); ++pos) {
+  BarrierBatch batch(plan_, im.res, rec.phase);
+  Observer* observer = ctx_.observer();
+  for (auto pos = static_cast<std::size_t>(first); pos < static_cast<std::size_t>(end); ++pos) {
     const int p = plan_.order[pos];
     const auto& rp = plan_.graph.passes[static_cast<std::size_t>(p)];
     if (!skip.empty() && skip[pos]) {
       if (im.timing)
         for (std::uint32_t q = 0; q < 2; ++q)
-          vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, static_cast<std::uint32_t>(2 * pos) + q);
+          vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, rec.queries,
+                               static_cast<std::uint32_t>(2 * pos) + q);
       continue;
     }
-    for (const auto& b : planned.before_pass[pos]) batch.add(b);
+    for (const auto& b : rec.planned->before_pass[pos])
+      batch.add(split_queue ? for_queue(b, *split_queue, plan_.queues.crosses(static_cast<int>(pos), b.resource)) : b);
     batch.flush(cmd);
     if (im.begin_label) {
       VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
@@ -311,25 +347,30 @@ void GpuGraph::record_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
       im.begin_label(cmd, &label);
     }
     if (im.timing) {
-      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, queries, static_cast<std::uint32_t>(2 * pos));
+      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, rec.queries, static_cast<std::uint32_t>(2 * pos));
       if (im.serialize) full_barrier(cmd);
     }
-    RecordContext rc{ctx_, cmd, frame, im.res, &frame_view_};
+    RecordContext rc{ctx_, cmd, rec.frame, im.res, &frame_view_};
     if (observer) observer->pass_begin(cmd, pass_info(plan_, rp));
     im.impls[pos]->record(rc);
     if (observer) observer->pass_end(cmd);
     if (im.timing && im.serialize) full_barrier(cmd);
     if (im.timing) {
-      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, queries,
+      vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, rec.queries,
                            static_cast<std::uint32_t>(2 * pos + 1));
       if (im.serialize) full_barrier(cmd);
     }
     if (im.end_label) im.end_label(cmd);
   }
-  for (const auto& b : planned.frame_end) batch.add(b);
+}
+
+void GpuGraph::finish_frame(VkCommandBuffer cmd, bool split) {
+  auto& im = *impl_;
+  BarrierBatch batch(plan_, im.res, im.rec.phase);
+  // After the join: on the main queue, each chained after the wait for the compute queue.
+  for (const auto& b : im.rec.planned->frame_end) batch.add(split ? for_queue(b, SubmitQueue::main, true) : b);
   batch.flush(cmd);
-  im.cache.end_frame(frame_index);
-  if (observer) observer->frame_end(cmd);
+  im.cache.end_frame(im.rec.frame_index);
 }
 
 std::vector<double> GpuGraph::pass_milliseconds() {

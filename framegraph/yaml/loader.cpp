@@ -432,7 +432,15 @@ struct Loader {
       if (x)
         error(*x, "pass '" + name + "' has a type, so it binds slots with `inputs:` and `outputs:`",
               "`reads:` and `writes:` are for abstract passes (no type)");
-    if (const Node* q = n.get("queue")) error(*q, "the queue of a typed pass comes from its type", "remove `queue:`");
+    // A typed pass's pipeline comes from its type; `queue:` picks the hardware queue it is
+    // submitted to: `compute` for the compute queue (async compute), `graphics` for the main one.
+    bool async_compute = false;
+    if (const Node* q = n.get("queue")) {
+      if (queue && *queue == Queue::transfer)
+        error(*q, "the queue of a typed pass must be graphics (the main queue) or compute (the compute queue)",
+              "write `queue: compute` to run it on the compute queue, or remove `queue:`");
+      async_compute = queue == Queue::compute;
+    }
     PassDecl decl;
     decl.name = name;
     decl.loc = n.loc;
@@ -449,7 +457,9 @@ struct Loader {
     }
     if (inputs && expect_map(inputs, "inputs")) decl.inputs = bindings_of(*inputs, "inputs");
     if (outputs && expect_map(outputs, "outputs")) decl.outputs = bindings_of(*outputs, "outputs");
+    const std::size_t before = b.peek().passes.size();
     if (!add_typed_pass(b, reg, decl, d)) add_placeholder(b, decl);
+    if (async_compute && b.peek().passes.size() > before) b.edit().passes.back().async_compute = true;
   }
 
   // A pass that failed its schema check still takes part in validation with format-neutral

@@ -285,6 +285,20 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
 
 /// Graph sizes for a property run: `count` seeds, pass counts spread over [10, 500] with more
 /// small graphs than large ones so the suite stays fast.
+/// Moves about `percent` in 100 of the compute passes of `g` (no colour or depth attachment, no
+/// presentation) to the compute queue, drawn from `seed` apart from the graph's own draws.
+inline void assign_compute_queue(GraphDesc& g, std::uint32_t seed, int percent) {
+  std::mt19937 rng(seed ^ 0x9e3779b9u);
+  for (auto& p : g.passes) {
+    bool compute = p.queue == Queue::compute;
+    for (const auto* list : {&p.reads, &p.writes})
+      for (const auto& a : *list)
+        compute = compute && a.access != Access::color && a.access != Access::depth_read &&
+                  a.access != Access::depth_write && a.access != Access::present;
+    p.async_compute = compute && std::uniform_int_distribution<int>(0, 99)(rng) < percent;
+  }
+}
+
 inline int random_pass_count(std::uint32_t seed) {
   std::mt19937 rng(seed * 2654435761u + 1);
   const double t = std::uniform_real_distribution<double>(0.0, 1.0)(rng);

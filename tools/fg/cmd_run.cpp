@@ -577,6 +577,15 @@ int render_and_write(const RunArgs& args, const Registry& reg, RunGraph& rg, sce
   auto report = run_report(args, ctx, rt, dg, rendered, std::move(frames), images, ref_report);
   // Per frame, the conditional passes (those writing cached resources): ran or skipped, and why.
   if (!conditional.empty()) report["conditional"] = std::move(conditional);
+  // Async compute: how the batches were submitted (on two queues where the device has a
+  // compute-only queue family, else in plan order on one).
+  if (dg.get().plan().queues.any())
+    report["queues"] = {{"batches", dg.get().plan().queues.batches.size()},
+                        {"semaphore_waits", dg.get().plan().queues.wait_count()},
+                        {"batched", runner.last_frame_batched()},
+                        {"two_queues", runner.last_frame_split()},
+                        {"compute_family", ctx.has_compute_family() ? nlohmann::ordered_json(ctx.compute_queue_family())
+                                                                    : nlohmann::ordered_json(nullptr)}};
   const std::string staged_report = stage.dir() + "/report.json";
   ok = ok &&
        io::write_text_file(staged_report, report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",

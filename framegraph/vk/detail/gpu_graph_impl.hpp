@@ -42,6 +42,18 @@ struct GpuGraph::Impl {
   detail::CacheTracker cache;  // which cached resources are stale, and the frame's barrier plan
   std::vector<PassRun> runs;   // per schedule position, the frame last recorded
   std::vector<unsigned char> skipped[2];  // per frame parity: the positions that frame skipped
+
+  // The frame being recorded, between begin_frame and finish_frame (one command buffer, or the
+  // batches of an async compute plan one after another).
+  struct Recording {
+    FrameInfo frame{};
+    int phase = 0;
+    VkQueryPool queries = VK_NULL_HANDLE;
+    const BarrierPlan* planned = nullptr;
+    std::uint64_t frame_index = 0;
+    int next_batch = 0;  // record_batch: the batch expected next
+  };
+  Recording rec;
 };
 
 }  // namespace fg::vk

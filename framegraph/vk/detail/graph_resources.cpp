@@ -21,6 +21,18 @@ GraphResources::GraphResources(Context& ctx, const GraphDesc& g) : ctx_(ctx) {
         img_usage_[it->second] |= image_usage(a.access);
         buf_usage_[it->second] |= buffer_usage(a.access);
       }
+  // With a compute-only queue family, what passes on both queues touch is shared concurrently
+  // (QueuePlan::shared, known here before compiling: requirements are queried with it).
+  shared_.assign(g.resources.size(), 0);
+  families_[0] = ctx.queue_family();
+  families_[1] = ctx.compute_queue_family();
+  if (ctx.has_compute_family() && ctx.timeline_semaphores())
+    for (const auto& p : g.passes)
+      for (const auto* list : {&p.reads, &p.writes})
+        for (const auto& a : *list)
+          if (auto it = index_.find(a.resource); it != index_.end())
+            shared_[it->second] |= static_cast<unsigned char>(p.async_compute ? 2u : 1u);
+  for (auto& s : shared_) s = s == 3;
   type_bits_.assign(g.resources.size(), ~0u);
   bool has_buffers = false, has_images = false;
   for (const auto& r : g.resources) (r.kind == ResourceKind::buffer ? has_buffers : has_images) = true;
@@ -37,7 +49,7 @@ VkImageCreateInfo GraphResources::image_info(const ResolvedResource& r, std::siz
   ci.samples = VK_SAMPLE_COUNT_1_BIT;
   ci.tiling = VK_IMAGE_TILING_OPTIMAL;
   ci.usage = img_usage_[logical];
-  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  share(ci, logical);
   ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
   if (r.cube) ci.flags |= VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
   return ci;
@@ -47,7 +59,7 @@ VkBufferCreateInfo GraphResources::buffer_info(const ResolvedResource& r, std::s
   VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   ci.size = r.buffer_bytes;
   ci.usage = buf_usage_[logical];
-  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  share(ci, logical);
   return ci;
 }
 

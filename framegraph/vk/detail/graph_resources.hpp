@@ -30,6 +30,8 @@ class GraphResources : public PassResources {
 
   /// Imported textures bound per frame (GpuGraphOptions::per_frame_imports), each with its ring
   /// of engine images; check_imports and create take them from here, not from `imports`.
+  /// Every resource exclusive to one queue family (a graph compiled with one queue).
+  void share_nothing() { shared_.assign(shared_.size(), 0); }
   void set_per_frame(std::map<std::string, std::vector<ImportedImage>> rings) { per_frame_ = std::move(rings); }
   bool per_frame(const std::string& name) const { return per_frame_.count(name) > 0; }
   std::size_t per_frame_count() const { return per_frame_.size(); }
@@ -96,6 +98,18 @@ class GraphResources : public PassResources {
   Context& ctx_;
   const CompiledGraph* plan_ = nullptr;
   std::map<std::string, std::size_t> index_;  // logical resource by name
+  // Concurrent sharing between the main and the compute queue family for shared_[logical].
+  template <typename Info>
+  void share(Info& ci, std::size_t logical) const {
+    ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    if (logical < shared_.size() && shared_[logical]) {
+      ci.sharingMode = VK_SHARING_MODE_CONCURRENT;
+      ci.queueFamilyIndexCount = 2;
+      ci.pQueueFamilyIndices = families_;
+    }
+  }
+  std::vector<unsigned char> shared_;  // per logical: used by passes on both queues
+  std::uint32_t families_[2] = {0, 0};
   std::vector<VkImageUsageFlags> img_usage_;   // per logical
   std::vector<VkBufferUsageFlags> buf_usage_;  // per logical
   std::vector<std::uint32_t> type_bits_;       // per logical, from the requirements query
