@@ -45,7 +45,8 @@ VkCommandBuffer Runner::command_buffer(std::size_t i, bool compute) {
 // timeline. The last batch (the join, on the main queue) carries the fence.
 void Runner::run_batches(GpuGraph& graph, std::uint64_t frame_index) {
   const auto& bs = graph.plan().queues.batches;
-  split_ = ctx_.has_compute_family();
+  const bool two_queues = ctx_.has_compute_family();
+  split_ = two_queues || force_split_;
   for (auto& t : timeline_)
     if (!t) {
       VkSemaphoreTypeCreateInfo ti{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
@@ -61,7 +62,7 @@ void Runner::run_batches(GpuGraph& graph, std::uint64_t frame_index) {
   VkFence f = fence_.get();
   check(vkResetFences(ctx_.device(), 1, &f), "vkResetFences");
   for (std::size_t b = 0; b < bs.size(); ++b) {
-    const int q = bs[b].queue == SubmitQueue::compute && split_ ? 1 : 0;
+    const int q = bs[b].queue == SubmitQueue::compute && two_queues ? 1 : 0;
     VkCommandBuffer cmd = command_buffer(used[q]++, q == 1);
     check(vkResetCommandBuffer(cmd, 0), "vkResetCommandBuffer");
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};

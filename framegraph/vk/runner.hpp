@@ -21,6 +21,10 @@ class Runner {
   /// Whether the last frame run was submitted batch by batch, and on two queues.
   bool last_frame_batched() const { return batched_; }
   bool last_frame_split() const { return split_; }
+  /// Tests: records an async plan's barriers as for two queues (fg::for_queue) even where the
+  /// device has one queue family, and submits them in plan order on the main queue, where the
+  /// semaphores between batches carry what the barriers leave out.
+  void split_barriers_for_testing(bool on) { force_split_ = on; }
 
  private:
   void run_batches(GpuGraph& graph, std::uint64_t frame_index);
@@ -36,6 +40,7 @@ class Runner {
   std::uint64_t value_[2] = {0, 0};
   bool batched_ = false;
   bool split_ = false;
+  bool force_split_ = false;
 };
 
 }  // namespace fg::vk

@@ -43,7 +43,7 @@ struct Rendered {
   bool batched = false, split = false;
 };
 
-Rendered render(vk::Context& ctx, const GraphDesc& g, int frames) {
+Rendered render(vk::Context& ctx, const GraphDesc& g, int frames, bool split_barriers = false) {
   auto rt = room_runtime();
   vk::GpuGraphOptions o;
   o.compile.output_size = Extent2D{320, 180};
@@ -55,6 +55,7 @@ Rendered render(vk::Context& ctx, const GraphDesc& g, int frames) {
   EXPECT_TRUE(gpu.ok()) << d.format();
   if (!gpu.ok()) return out;
   vk::Runner run(ctx);
+  run.split_barriers_for_testing(split_barriers);
   for (int f = 0; f < frames; ++f) run.run_frame(gpu, static_cast<std::uint64_t>(f));
   out.batched = run.last_frame_batched();
   out.split = run.last_frame_split();
@@ -80,6 +81,27 @@ TEST(VkAsyncCompute, AsyncGraphRendersTheSameImagesAsTheOneQueuePlan) {
   EXPECT_TRUE(one.ldr == async.ldr) << "ldr differs";
   EXPECT_TRUE(one.hiz == async.hiz) << "hiz differs";
   EXPECT_TRUE(one.dof == async.dof) << "dof_out differs";
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+  EXPECT_EQ(ctx.validation_counts().warnings, 0) << test::validation_text(ctx);
+}
+
+// The barriers as the two-queue path records them (compute batches' sources cut to the compute
+// queue's stages, cross-queue ones chained after the waits), on lavapipe's one queue, each batch
+// its own submission with the plan's semaphores: valid Vulkan with validation on, and the same
+// images. (Whether the semaphores cover every dependency the cut barriers leave out is the
+// independent checker's job, test_queues.cpp: this layer does not track hazards between
+// submissions here.)
+TEST(VkAsyncCompute, TwoQueueBarriersOnOneQueueRenderTheSameImages) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  const auto one = render(ctx, load("default.yaml"), 4);
+  const auto split = render(ctx, load("async.yaml"), 4, true);
+  EXPECT_TRUE(split.batched);
+  EXPECT_TRUE(split.split);
+  ASSERT_FALSE(one.ldr.empty());
+  EXPECT_TRUE(one.ldr == split.ldr) << "ldr differs";
+  EXPECT_TRUE(one.hiz == split.hiz) << "hiz differs";
+  EXPECT_TRUE(one.dof == split.dof) << "dof_out differs";
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
   EXPECT_EQ(ctx.validation_counts().warnings, 0) << test::validation_text(ctx);
 }
