@@ -288,7 +288,7 @@ void GpuGraph::record_batch(VkCommandBuffer cmd, std::uint64_t frame_index, int 
   if (im.res.per_frame_count() > 0) throw Error("GpuGraph::record_batch: the graph binds images per frame");
   if (batch < 0 || static_cast<std::size_t>(batch) >= bs.size())
     throw Error("GpuGraph::record_batch: no batch " + std::to_string(batch));
-  if (batch != (batch == 0 ? 0 : im.rec.next_batch) || (batch > 0 && im.rec.frame_index != frame_index))
+  if (batch != im.rec.next_batch || (batch > 0 && im.rec.frame_index != frame_index))
     throw Error("GpuGraph::record_batch: batch " + std::to_string(batch) + " of frame " + std::to_string(frame_index) +
                 " out of order (batch " + std::to_string(im.rec.next_batch) + " of frame " +
                 std::to_string(im.rec.frame_index) + " expected)");
