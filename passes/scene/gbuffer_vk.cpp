@@ -3,6 +3,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <iterator>
 #include <memory>
@@ -133,7 +134,9 @@ class GBuffer : public vk::PassImpl {
       u.clip_plane = *rt_->mirror;
       u.flags.x = 1.0f;
     }
-    u.sampling.x = frame_lod_bias();
+    // Below the display size, textures are sampled as sharp as the display would sample them:
+    // log2(render / display) more (FSR 2's rule), on top of the param.
+    u.sampling.x = frame_lod_bias() + (scaled ? static_cast<float>(std::log2(1.0 / ratio)) : 0.0f);
     ubo_[rc.frame.parity].write(&u, sizeof(u));
 
     VkRenderingAttachmentInfo colors[3];

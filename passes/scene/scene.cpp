@@ -32,8 +32,9 @@ void register_scene(Registry& reg) {
                 "does (8 at the display size)"),
       param_bool(kObjectMotion, true, "include object motion in the motion vectors (else camera only)"),
       param_float(kLodBias, 0.0, -4.0, 4.0,
-                  "added to the mip level of every material texture, log2 texels: negative sharpens; an upscaler "
-                  "sets log2(render width / display width)"),
+                  "added to the mip level of every material texture, log2 texels: negative sharpens; below the "
+                  "display size, log2(render width / display width) is added to it (textures as sharp as at the "
+                  "display size, as FSR 2 asks)"),
   };
   reg.add(std::move(g));
 
