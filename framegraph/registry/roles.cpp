@@ -91,6 +91,11 @@ bool take_out_estimators(GraphDesc& g, const Registry& reg, std::string& output,
     if (output == from) output = to;
     if (auto* r = g.find_resource(from)) r->history = false;
   }
+  // A reference is of the display: with the upscaler gone, what rendered at the render size
+  // renders at the display size (graphs without two sizes are left as they are).
+  for (auto& r : g.resources) r.extent.render = false;
+  g.render_scale = 1.0f;
+  g.max_render_scale = 0.0f;
   return true;
 }
 

@@ -42,7 +42,8 @@ std::optional<scene::ThinLens> graph_lens(const GraphRoles& roles, Diagnostics& 
 
 /// Takes every estimator (PassRoles::estimate_from) out of `g`: what read its output reads its
 /// input instead, `output` (the resource a caller scores) included. False with an error at the
-/// pass when one reads its input as `@prev` or lacks a slot its role names.
+/// pass when one reads its input as `@prev` or lacks a slot its role names. What rendered at the
+/// render size then renders at the display size, as a reference does.
 bool take_out_estimators(GraphDesc& g, const Registry& reg, std::string& output, Diagnostics& diags);
 
 }  // namespace fg

@@ -66,7 +66,7 @@ Options parse_options(int argc, char** argv) {
               })
       .option("--cameras", "comma-separated camera paths, default static,translating,rotating",
               [&](const std::string& s) { return !(o.cameras = split(s)).empty(); })
-      .option("--param", "NAME=VALUE: a param of taa.upscale (repeatable)",
+      .option("--param", "NAME=VALUE: a param of taa.upscale, PASS.NAME=VALUE another pass's (repeatable)",
               [&](const std::string& s) {
                 const auto eq = s.find('=');
                 if (eq == std::string::npos || eq == 0) return false;
@@ -106,9 +106,13 @@ int main(int argc, char** argv) {
   auto native = load("taa_only.yaml", reg, d);
   auto upscale = load("taa_upscale.yaml", reg, d);
   if (!native || !upscale) return 1;
+  // NAME=VALUE sets taa.upscale's param; PASS.NAME=VALUE another pass's of the upscaled graph.
   for (auto& p : upscale->passes)
-    if (p.type == "taa.upscale")
-      for (const auto& [k, v] : o.params) p.params[k] = v;
+    for (const auto& [k, v] : o.params) {
+      const auto dot = k.find('.');
+      if (dot == std::string::npos ? p.type == "taa.upscale" : k.substr(0, dot) == p.name)
+        p.params[dot == std::string::npos ? k : k.substr(dot + 1)] = v;
+    }
   fg::vk::Context ctx;
   const auto lib = fg::passes::builtin_pass_library();
   std::printf("device: %s, display %ux%u, room scene, %d frames, references of 64 samples per pixel\n",

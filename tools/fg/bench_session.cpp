@@ -418,6 +418,7 @@ std::optional<std::string> Session::signature(const Combination& c, Diagnostics&
   if (!g) return std::nullopt;
   std::ostringstream s;
   Diagnostics scratch;
+  s << "render_scale " << g->render_scale << " " << g->allocated_render_scale() << "\n";
   for (const auto& p : g->passes) {
     s << p.name << " " << p.type.str() << ":";
     if (const PassType* t = reg_.find(p.type))
