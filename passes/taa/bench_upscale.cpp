@@ -8,6 +8,9 @@
 //
 //   ./build/tools/bench/fg_bench_upscale [--size 1280x720] [--frames 32] [--scales 0.5,0.667,1]
 //       [--param NAME=VALUE ...] [--cameras static,translating,rotating] [--images on] [--out bench_out]
+//   ./build/tools/bench/fg_bench_upscale --crops bench_out --out passes/taa/images
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +40,7 @@ struct Options {
   std::vector<double> scales{0.5, 0.667, 1.0};
   std::vector<std::string> cameras{"static", "translating", "rotating"};
   std::map<std::string, fg::ParamValue> params;  // taa.upscale's, over the graph's
+  std::string crops;  // a folder of --images PNGs to cut crops from, instead of measuring
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -76,6 +80,9 @@ Options parse_options(int argc, char** argv) {
       .option("--images", "on: write the last displayed frames and the reference as PNGs",
               [&](const std::string& s) { return (o.images = s == "on") || s == "off"; })
       .option("--out", "output directory, default bench_out", [&](const std::string& s) { return !(o.out = s).empty(); })
+      .option("--crops", "DIR: from the PNGs --images wrote there, per camera a strip of 2x crops (reference, native, "
+              "each scale, bilinear at 0.667) into --out; nothing is measured",
+              [&](const std::string& s) { return !(o.crops = s).empty(); })
       .parse(argc, argv);
   return o;
 }
@@ -96,11 +103,59 @@ fg::io::Image8 to_png(const fg::io::Image& shown) {
   return out;
 }
 
+// A strip of the same region of each image, magnified 2x (nearest), 4 white pixels apart.
+int write_crops(const Options& o) {
+  constexpr std::uint32_t kX = 820, kY = 250, kW = 160, kH = 120, kZoom = 2, kGap = 4;
+  fg::Diagnostics d;
+  for (const auto& cam : o.cameras) {
+    std::vector<std::string> names{"reference", "native"};
+    for (const double s : o.scales) {
+      char tag[32];
+      std::snprintf(tag, sizeof tag, "%.3g", s);
+      names.push_back(tag);
+    }
+    names.push_back("0.667_bilinear");
+    std::vector<fg::io::Image> images;
+    for (const auto& n : names) {
+      auto img = fg::io::read_image(o.crops + "/upscale_" + cam + "_" + n + ".png", d);
+      if (!img || img->width < kX + kW || img->height < kY + kH) {
+        std::fprintf(stderr, "%sfg_bench_upscale: no %s image of 1280x720 or more for %s\n", d.format().c_str(),
+                     n.c_str(), cam.c_str());
+        return 1;
+      }
+      images.push_back(std::move(*img));
+    }
+    const std::uint32_t panel = kW * kZoom;
+    fg::io::Image8 out{static_cast<std::uint32_t>(images.size()) * (panel + kGap) - kGap, kH * kZoom, 3, {}};
+    out.pixels.assign(std::size_t{out.width} * out.height * 3, 255);
+    for (std::size_t k = 0; k < images.size(); ++k)
+      for (std::uint32_t y = 0; y < kH * kZoom; ++y)
+        for (std::uint32_t x = 0; x < panel; ++x)
+          for (std::uint32_t c = 0; c < 3; ++c) {
+            const auto& img = images[k];
+            const float v = img.pixels[(std::size_t{kY + y / kZoom} * img.width + kX + x / kZoom) * img.channels +
+                                       std::min(c, img.channels - 1)];
+            out.pixels[(std::size_t{y} * out.width + k * (panel + kGap) + x) * 3 + c] =
+                static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+          }
+    std::string legend;
+    for (const auto& n : names) legend += (legend.empty() ? "" : ", ") + n;
+    const std::string path = o.out + "/upscale_" + cam + "_crops.png";
+    if (!fg::io::write_png(path, out, d)) {
+      std::fprintf(stderr, "%s", d.format().c_str());
+      return 1;
+    }
+    std::printf("%s: %s (x %u..%u, y %u..%u, 2x)\n", path.c_str(), legend.c_str(), kX, kX + kW, kY, kY + kH);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const Options o = parse_options(argc, argv);
   std::filesystem::create_directories(o.out);
+  if (!o.crops.empty()) return write_crops(o);
   const fg::Registry reg = fg::passes::builtin_registry();
   fg::Diagnostics d;
   auto native = load("taa_only.yaml", reg, d);

@@ -856,3 +856,36 @@ TEST_F(CliExpect, InputsThatAreNotRegularFilesAreRefusedNamingThem) {
 
 }  // namespace
 }  // namespace fg
+
+namespace fg {
+namespace {
+
+TEST_F(Cli, PlanOfTheUpscaledGraphNamesBothSizes) {
+  const auto r = fg("plan " + quoted(std::string(FG_SOURCE_DIR) + "/graphs/upscale.yaml") + " --json --size 1280x720");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  EXPECT_EQ(j["output_size"], json::array({1280, 720}));
+  EXPECT_EQ(j["render_size"], json::array({853, 480}));
+  for (const auto& res : j["resources"]) {
+    if (res["name"] == "ssr_hit") {
+      EXPECT_EQ(res["extent"], json::array({853, 480}));
+    }
+    if (res["name"] == "dof_out") {
+      EXPECT_EQ(res["extent"], json::array({1280, 720}));
+    }
+  }
+}
+
+TEST_F(Cli, TheRenderScaleKnobIsCheckedBeforeAnythingRuns) {
+  const std::string graph = quoted(std::string(FG_SOURCE_DIR) + "/graphs/taa_upscale.yaml");
+  const auto zero = fg("bench " + graph + " --sweep graph.render_scale=0,1 --out " + quoted(dir_ + "/b"));
+  EXPECT_EQ(zero.code, 2) << zero.err;
+  EXPECT_THAT(zero.err, HasSubstr("the render scale must be a number in (0, 4]"));
+  const auto other = fg("bench " + graph + " --sweep graph.scale=1 --out " + quoted(dir_ + "/b"));
+  EXPECT_EQ(other.code, 2) << other.err;
+  EXPECT_THAT(other.err, HasSubstr("the graph's own knob is `graph.render_scale`"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/b"));
+}
+
+}  // namespace
+}  // namespace fg
