@@ -35,6 +35,8 @@
 
 namespace {
 
+using fg::passes::taa_study::display_png;
+
 // A TAA setting: the pass type and the params that differ from graphs/taa_only.yaml's, with the
 // depth disocclusion test (depth kept as history, motion carrying last frame's depth) or not.
 struct Variant {
@@ -92,16 +94,6 @@ std::vector<Variant> variants() {
   return out;
 }
 
-// A display image (floats in [0, 1], already encoded) as 8-bit RGB.
-fg::io::Image8 to_png(const fg::io::Image& shown) {
-  fg::io::Image8 out{shown.width, shown.height, 3, {}};
-  out.pixels.resize(std::size_t{shown.width} * shown.height * 3);
-  for (std::size_t i = 0; i < std::size_t{shown.width} * shown.height; ++i)
-    for (std::size_t c = 0; c < 3; ++c)
-      out.pixels[i * 3 + c] = static_cast<std::uint8_t>(
-          std::lround(std::clamp(shown.pixels[i * shown.channels + c], 0.0f, 1.0f) * 255.0f));
-  return out;
-}
 
 std::string file_name(std::string s) {
   for (char& c : s)
@@ -173,9 +165,9 @@ struct Row {
 // FLIP heat map between the first two, as PNGs.
 void write_images(const std::string& out, const std::string& cam, const std::string& variant,
                   const fg::passes::taa_study::Camera& study, fg::Diagnostics& d) {
-  fg::io::write_png(out + "/taa_" + cam + "_" + file_name(variant) + ".png", to_png(study.last_scored()), d);
-  fg::io::write_png(out + "/taa_" + cam + "_reference.png", to_png(study.reference()), d);
-  fg::io::write_png(out + "/taa_" + cam + "_aliased.png", to_png(study.aliased_image()), d);
+  fg::io::write_png(out + "/taa_" + cam + "_" + file_name(variant) + ".png", display_png(study.last_scored()), d);
+  fg::io::write_png(out + "/taa_" + cam + "_reference.png", display_png(study.reference()), d);
+  fg::io::write_png(out + "/taa_" + cam + "_aliased.png", display_png(study.aliased_image()), d);
   fg::io::Image map;
   fg::metrics::flip(study.reference(), study.last_scored(), 67.0, &map);
   fg::io::write_png(out + "/taa_" + cam + "_" + file_name(variant) + "_flip.png", fg::metrics::heat_map(map), d);

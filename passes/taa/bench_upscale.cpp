@@ -32,6 +32,8 @@
 
 namespace {
 
+using fg::passes::taa_study::display_png;
+
 struct Options {
   std::string out = "bench_out";
   bool images = false;
@@ -93,15 +95,6 @@ std::optional<fg::GraphDesc> load(const std::string& name, const fg::Registry& r
   return g;
 }
 
-fg::io::Image8 to_png(const fg::io::Image& shown) {
-  fg::io::Image8 out{shown.width, shown.height, 3, {}};
-  out.pixels.resize(std::size_t{shown.width} * shown.height * 3);
-  for (std::size_t i = 0; i < std::size_t{shown.width} * shown.height; ++i)
-    for (std::size_t c = 0; c < 3; ++c)
-      out.pixels[i * 3 + c] = static_cast<std::uint8_t>(
-          std::lround(std::clamp(shown.pixels[i * shown.channels + c], 0.0f, 1.0f) * 255.0f));
-  return out;
-}
 
 // A strip of the same region of each image, magnified 2x (nearest), 4 white pixels apart.
 int write_crops(const Options& o) {
@@ -197,8 +190,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     if (o.images) {
-      fg::io::write_png(o.out + "/upscale_" + cam + "_reference.png", to_png(study.reference()), d);
-      fg::io::write_png(o.out + "/upscale_" + cam + "_native.png", to_png(study.last_scored()), d);
+      fg::io::write_png(o.out + "/upscale_" + cam + "_reference.png", display_png(study.reference()), d);
+      fg::io::write_png(o.out + "/upscale_" + cam + "_native.png", display_png(study.last_scored()), d);
     }
     csv << cam << ",1,," << ",native," << base->psnr << ',' << base->flip << ',' << base->temporal_error << '\n';
     for (const double s : o.scales) {
@@ -212,7 +205,7 @@ int main(int argc, char** argv) {
       }
       char tag[32];
       std::snprintf(tag, sizeof tag, "%.3g", s);
-      if (o.images) fg::io::write_png(o.out + "/upscale_" + cam + "_" + tag + ".png", to_png(study.last_scored()), d);
+      if (o.images) fg::io::write_png(o.out + "/upscale_" + cam + "_" + tag + ".png", display_png(study.last_scored()), d);
       const fg::Extent2D render = fg::render_size_of(o.extent, static_cast<float>(s));
       const auto bil = study.score_resized(*native, render, lib, d);
       if (!bil) {
@@ -220,7 +213,7 @@ int main(int argc, char** argv) {
         return 1;
       }
       if (o.images)
-        fg::io::write_png(o.out + "/upscale_" + cam + "_" + tag + "_bilinear.png", to_png(study.last_scored()), d);
+        fg::io::write_png(o.out + "/upscale_" + cam + "_" + tag + "_bilinear.png", display_png(study.last_scored()), d);
       std::printf("| %s | %s | %ux%u | %.2f / %.4f / %.5f | %.2f / %.4f / %.5f | %.2f / %.4f / %.5f | %+.2f | %+.2f | %.2f |\n",
                   cam.c_str(), tag, render.width, render.height, base->psnr, base->flip, base->temporal_error, up->psnr,
                   up->flip, up->temporal_error, bil->psnr, bil->flip, bil->temporal_error, up->psnr - base->psnr,

@@ -1,6 +1,7 @@
 #include "passes/taa/study.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "framegraph/metrics/metrics.hpp"
@@ -84,6 +85,16 @@ Scores Camera::scores(const std::vector<io::Image>& window, const io::Image& hdr
   s.temporal_error = metrics::temporal_error(window, display_);
   s.instability = metrics::temporal_instability(window);
   return s;
+}
+
+io::Image8 display_png(const io::Image& shown) {
+  io::Image8 out{shown.width, shown.height, 3, {}};
+  out.pixels.resize(std::size_t{shown.width} * shown.height * 3);
+  for (std::size_t i = 0; i < std::size_t{shown.width} * shown.height; ++i)
+    for (std::size_t c = 0; c < 3; ++c)
+      out.pixels[i * 3 + c] = static_cast<std::uint8_t>(
+          std::lround(std::clamp(shown.pixels[i * shown.channels + c], 0.0f, 1.0f) * 255.0f));
+  return out;
 }
 
 io::Image resize_bilinear(const io::Image& image, Extent2D size) {

@@ -50,6 +50,8 @@ struct Scores {
 /// motion_blend 0) and the usual 1.25-sigma variance box: the TAA this project had before them,
 /// which the quality tests and the benchmark compare against.
 std::map<std::string, ParamValue> classic_params();
+/// A displayed image (floats in [0, 1], already encoded) as 8-bit RGB, for a PNG.
+io::Image8 display_png(const io::Image& shown);
 /// `image` resized to `size` by bilinear interpolation between texel centres (edges clamped).
 io::Image resize_bilinear(const io::Image& image, Extent2D size);
 /// `graph` with every `taa` pass given classic_params().
