@@ -5,12 +5,8 @@
 // compile time of the placement's hard shapes is in fg_bench_compile (BM_GatherCompile,
 // BM_LongLifetimesCompile).
 //
-// With `-t` it also prints how long the DAGs with history take to compile: the sum over graphs of
-// the fastest of 7 compiles each (run it under taskset -c 1 on a quiet core).
-//
-//   fg_bench_placement [graphs=300] [-v (each graph above 1.01) | -t]
+//   fg_bench_placement [graphs=300]
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -31,8 +27,6 @@ double ratio(const fg::MemoryPlan& m) {
 
 int main(int argc, char** argv) {
   const int graphs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 300;
-  const bool verbose = argc > 2 && std::string(argv[2]) == "-v";
-  const bool timed = argc > 2 && std::string(argv[2]) == "-t";
   const fg::Registry reg = fg::passes::builtin_registry();
   fg::Diagnostics diags;
   const auto g = fg::yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/default.yaml", reg, diags);
@@ -49,49 +43,17 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(m.aliased_bytes), static_cast<unsigned long long>(m.peak_live_bytes),
                 ratio(m));
   }
-  // With and without history and cached resources (the second: the general heap alone).
-  for (const bool slots : {true, false}) {
-    fg::test::RandomGraphOptions gopt;
-    gopt.history = gopt.cached = slots;
-    std::vector<double> r;
-    for (int k = 0; k < graphs; ++k) {
-      const auto seed = static_cast<std::uint32_t>(k + 1);
-      fg::Diagnostics d;
-      const auto plan = fg::compile(fg::test::random_graph(seed, fg::test::random_pass_count(seed), gopt), {}, d);
-      r.push_back(ratio(plan.memory));
-      if (verbose && r.back() > 1.01) std::printf("  seed %d: %.4f\n", k + 1, r.back());
-    }
-    const auto above = [&r](double limit) {
-      return static_cast<int>(std::count_if(r.begin(), r.end(), [limit](double x) { return x > limit; }));
-    };
-    const auto worst = std::max_element(r.begin(), r.end());
-    std::vector<double> sorted = r;
-    std::sort(sorted.begin(), sorted.end());
-    std::printf(
-        "random DAGs%s: %d graphs, %d at the bound; aliased/peak-live median %.4f, worst %.4f (seed %d); %d above "
-        "1.01\n",
-        slots ? "" : " without history or cached", graphs, graphs - above(1.0), sorted[sorted.size() / 2], *worst,
-        static_cast<int>(worst - r.begin()) + 1, above(1.01));
+  std::vector<double> r;
+  for (int k = 0; k < graphs; ++k) {
+    const auto seed = static_cast<std::uint32_t>(k + 1);
+    fg::Diagnostics d;
+    r.push_back(ratio(fg::compile(fg::test::random_graph(seed, fg::test::random_pass_count(seed)), {}, d).memory));
   }
-  if (timed) {
-    double total = 0, slowest = 0;
-    int slowest_seed = 0;
-    for (int k = 0; k < graphs; ++k) {
-      const auto seed = static_cast<std::uint32_t>(k + 1);
-      const fg::GraphDesc dag = fg::test::random_graph(seed, fg::test::random_pass_count(seed));
-      double best = 0;
-      for (int rep = 0; rep < 7; ++rep) {
-        fg::Diagnostics d;
-        const auto t0 = std::chrono::steady_clock::now();
-        const auto plan = fg::compile(dag, {}, d);
-        const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-        best = rep == 0 ? us : std::min(best, us);
-      }
-      total += best;
-      if (best > slowest) slowest = best, slowest_seed = k + 1;
-    }
-    std::printf("compile time of the random DAGs: %.0f us in all, the slowest %.0f us (seed %d)\n", total, slowest,
-                slowest_seed);
-  }
+  const auto at_bound = std::count_if(r.begin(), r.end(), [](double x) { return x <= 1.0; });
+  const auto worst = std::max_element(r.begin(), r.end());
+  std::vector<double> sorted = r;
+  std::sort(sorted.begin(), sorted.end());
+  std::printf("random DAGs: %d graphs, %d at the bound; aliased/peak-live median %.4f, worst %.4f (seed %d)\n", graphs,
+              static_cast<int>(at_bound), sorted[sorted.size() / 2], *worst, static_cast<int>(worst - r.begin()) + 1);
   return 0;
 }
