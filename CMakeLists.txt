@@ -35,6 +35,17 @@ find_package(CLI11 CONFIG QUIET)
 
 set(FG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+# Code whose speed is not measured (the test programs, the fg command line's own sources, the
+# examples) is built for build speed: in RelWithDebInfo -O1 with line tables compiles in about
+# half the time of -O2 -g and runs as fast, since the work is in the libraries, which keep the
+# build type's flags. Under the sanitizers (tools/sanitize.sh) it is -O0: instrumented code at
+# -O1 compiles twice as slowly, and the suite's time is in the libraries there too.
+if(FG_SANITIZE)
+  set(FG_UNMEASURED_FLAGS -O0)
+else()
+  set(FG_UNMEASURED_FLAGS "$<$<CONFIG:RelWithDebInfo>:-O1;-g1>")
+endif()
+
 include(GNUInstallDirs)
 # Headers are included as "framegraph/...", "passes/..." and "shaders/..." from the source tree,
 # and from <prefix>/include once installed (cmake/install.cmake).

@@ -1,10 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# The test programs' own code is built for build speed: in RelWithDebInfo, -O1 with line tables
-# compiles in about half the time of -O2 -g (a third of the build is test code) and runs the suite
-# as fast, since the work is in the libraries under test, which keep the build type's flags.
-set(FG_TEST_FLAGS "$<$<CONFIG:RelWithDebInfo>:-O1;-g1>")
+# The test programs' own code is built for build speed (FG_UNMEASURED_FLAGS, top-level CMakeLists).
+set(FG_TEST_FLAGS ${FG_UNMEASURED_FLAGS})
 # Each build's tests keep their temporary files in its own folder (TMPDIR for the programs and
 # the fg runs they start, TEST_TMPDIR for GoogleTest's TempDir()), so two builds' suites, or two
 # checkouts', never meet in /tmp.

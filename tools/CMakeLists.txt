@@ -1,7 +1,7 @@
 # The commands' shared helpers (loading a graph and its scene, printing plans), compiled once for
 # fg and the GPU benchmark.
 add_library(fg_commands STATIC fg/commands.cpp)
-target_compile_options(fg_commands PRIVATE ${FG_WARNINGS} -Wno-missing-field-initializers)
+target_compile_options(fg_commands PRIVATE ${FG_WARNINGS} ${FG_UNMEASURED_FLAGS} -Wno-missing-field-initializers)
 target_link_libraries(fg_commands PUBLIC fg_passes_vk fg_scene fg_yaml fg_passes fg_core
                       PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
 
@@ -23,7 +23,7 @@ add_executable(fg
   fg/sweep.cpp
   fg/set_param.cpp
 )
-target_compile_options(fg PRIVATE ${FG_WARNINGS})
+target_compile_options(fg PRIVATE ${FG_WARNINGS} ${FG_UNMEASURED_FLAGS})
 target_compile_options(fg PRIVATE -Wno-missing-field-initializers)
 target_link_libraries(fg PRIVATE fg_commands fg_truth fg_reload fg_passes_vk fg_metrics fg_io fg_passes fg_yaml fg_core spdlog::spdlog nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)

@@ -11,8 +11,12 @@ jobs="${FG_JOBS:-$(nproc)}"
 "$root/tools/setup.sh" --sanitize
 if [ ! -f "$build/CMakeCache.txt" ]; then
   # -O1 with line tables: symbolised reports at a fraction of a full debug build's compile time.
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" \
-    -DCMAKE_CXX_COMPILER=clang++-15 -DCMAKE_C_COMPILER=clang-15 -DCMAKE_C_FLAGS="-O1 -gline-tables-only" -DFG_SANITIZE=ON -DFG_FUZZ=ON -DFG_BUILD_BENCHMARKS=OFF >/dev/null
+  # (The build type's own flags are replaced: an empty build type becomes RelWithDebInfo, whose
+  # -O2 -g would come after these and win.) Test code is -O0 (FG_UNMEASURED_FLAGS).
+  flags="-O1 -gline-tables-only -DNDEBUG"
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" -DCMAKE_C_FLAGS_RELWITHDEBINFO="$flags" \
+    -DCMAKE_CXX_COMPILER=clang++-15 -DCMAKE_C_COMPILER=clang-15 -DFG_SANITIZE=ON -DFG_FUZZ=ON -DFG_BUILD_BENCHMARKS=OFF >/dev/null
 fi
 cmake --build "$build" -j "$jobs" --target fg fg_unit_tests fg_vulkan_tests fg_example_engine_host fg_example_engine_gbuffer \
   fg_fuzz_graph fg_fuzz_gltf fg_fuzz_image fg_fuzz_compare fg_fuzz_expect fg_fuzz_bench_log \
