@@ -38,10 +38,11 @@ set(FG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-convers
 # Code whose speed is not measured (the test programs, the fg command line's own sources, the
 # examples) is built for build speed: in RelWithDebInfo -O1 with line tables compiles in about
 # half the time of -O2 -g and runs as fast, since the work is in the libraries, which keep the
-# build type's flags. Under the sanitizers (tools/sanitize.sh) it is -O0: instrumented code at
-# -O1 compiles twice as slowly, and the suite's time is in the libraries there too.
+# build type's flags. The sanitizer build (tools/sanitize.sh) is -O1 throughout already; -O0 there
+# compiles the tests in half the time but runs the property tests' checkers and the metrics'
+# definitions in the test code up to 3x as slowly, which costs more than it saves.
 if(FG_SANITIZE)
-  set(FG_UNMEASURED_FLAGS -O0)
+  set(FG_UNMEASURED_FLAGS)
 else()
   set(FG_UNMEASURED_FLAGS "$<$<CONFIG:RelWithDebInfo>:-O1;-g1>")
 endif()

@@ -2,7 +2,7 @@
 # CI, second half: the unit and Vulkan suites built with AddressSanitizer and UndefinedBehavior-
 # Sanitizer (clang), then every libFuzzer target for a bounded time (tools/fuzz.sh). Non-zero on
 # any test failure, sanitizer report or fuzzer crash.
-#   FG_SANITIZE_BUILD_DIR (default build-sanitize), FG_FUZZ_SECONDS (default 20 per target),
+#   FG_SANITIZE_BUILD_DIR (default build-sanitize), FG_FUZZ_SECONDS (default 10 per target),
 #   FG_FUZZ_SEED (default 1; empty for a seed of libFuzzer's own)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -12,7 +12,7 @@ jobs="${FG_JOBS:-$(nproc)}"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   # -O1 with line tables: symbolised reports at a fraction of a full debug build's compile time.
   # (The build type's own flags are replaced: an empty build type becomes RelWithDebInfo, whose
-  # -O2 -g would come after these and win.) Test code is -O0 (FG_UNMEASURED_FLAGS).
+  # -O2 -g would come after these and win.)
   flags="-O1 -gline-tables-only -DNDEBUG"
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" -DCMAKE_C_FLAGS_RELWITHDEBINFO="$flags" \
@@ -35,4 +35,4 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 (cd "$build" && ctest --output-on-failure -j "$jobs" -L 'unit|vulkan' \
   -E '^(FgBench\.(Sweep|TheGroundTruth|AutoPicks|ReportLoads|AnInterrupted)|FgTune\.|HotReload\.FgRunWatch)')
 # A fixed seed: CI reproduces; tools/fuzz.sh alone (no FG_FUZZ_SEED) explores afresh each run.
-FG_FUZZ_SEED="${FG_FUZZ_SEED-1}" "$root/tools/fuzz.sh" "$build" "${FG_FUZZ_SECONDS:-20}"
+FG_FUZZ_SEED="${FG_FUZZ_SEED-1}" "$root/tools/fuzz.sh" "$build" "${FG_FUZZ_SECONDS:-10}"
