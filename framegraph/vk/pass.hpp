@@ -7,6 +7,8 @@
 
 #include <vulkan/vulkan.h>
 
+#include <algorithm>
+#include <bit>
 #include <functional>
 #include <map>
 #include <source_location>
@@ -134,6 +136,17 @@ class PassResources {
     const BoundImage* b = image(slot, frame.phase);
     return b ? b->extent : Extent2D{};
   }
+  /// How many mips of a slot's image this frame covers: its mips, but no more than the full chain
+  /// of extent() (1 + floor(log2 of the larger side), as the validator counts `mips: full`), so a
+  /// frame below the largest render scale has the chain a graph compiled for that scale has. Mip
+  /// k covers extent() >> k (at least 1) of the image's larger mip k. 0 for an unbound handle.
+  std::uint32_t mips(const SlotRef& slot, const FrameInfo& frame) const {
+    const BoundImage* b = image(slot, frame.phase);
+    if (!b) return 0;
+    const Extent2D e = extent(slot, frame);
+    const auto full = std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::bit_width(std::max(e.width, e.height))));
+    return std::min(b->mips, full);
+  }
   /// How many images a slot's resource can be from frame to frame beside its frame parity: the
   /// engine's ring for a per-frame import (GpuGraphOptions::per_frame_imports), 1 for the rest.
   /// A pass that writes descriptors once writes one per ring image and phase and picks this
@@ -160,6 +173,8 @@ struct RecordContext {
 
   /// The part of a slot's image this frame covers (PassResources::extent).
   Extent2D extent(const SlotRef& slot) const { return res.extent(slot, frame); }
+  /// How many of a slot's mips this frame covers (PassResources::mips).
+  std::uint32_t mips(const SlotRef& slot) const { return res.mips(slot, frame); }
   /// This frame's view, or nullptr when the frame has none.
   const View* view() const { return frame_view && *frame_view ? &**frame_view : nullptr; }
   /// Makes `v` this frame's view for the passes recorded after this one (a G-buffer pass).

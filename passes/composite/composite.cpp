@@ -9,6 +9,7 @@ void register_composite(Registry& reg) {
   PassType t;
   t.name = "composite";
   t.family = "composite";
+  t.dynamic_resolution = true;
   t.doc =
       "Adds reflections to lit colour, weighted by Schlick Fresnel from the material and faded by roughness; "
       "where SSR is not confident, a probe's (optional) reflection fills in";

@@ -82,6 +82,8 @@ class Composite : public vk::ComputePass {
     gpu::CompositePush p = push_;
     const scene::ViewCamera cam = scene::view_camera(*view);
     p.inv_proj = glm::inverse(cam.proj_jittered);
+    const Extent2D e = dispatch_extent(rc);
+    p.size = glm::ivec4(static_cast<int>(e.width), static_cast<int>(e.height), 0, 0);
     std::memcpy(push.data(), &p, sizeof(p));
     if (has_probe_) {
       gpu::CompositeProbeUniforms u = probe_;

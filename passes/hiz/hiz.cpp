@@ -7,6 +7,7 @@ void register_hiz(Registry& reg) {
   PassType t;
   t.name = "hiz.build";
   t.family = "hiz";
+  t.dynamic_resolution = true;  // the chain of the part of the image a frame covers
   t.doc = "Builds the full mip chain of a reverse-Z depth pyramid: each texel keeps the closest depth of its "
           "footprint (and the farthest in g for rg32f); odd sizes covered exactly";
   t.inputs = {in_texture("depth", kDepthFormats, "reverse-Z depth (a depth buffer, or an r32f copy of one)")};

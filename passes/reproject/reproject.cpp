@@ -10,6 +10,7 @@ void register_reproject(Registry& reg) {
   PassType t;
   t.name = "reflect.reproject";
   t.family = "reproject";
+  t.dynamic_resolution = true;
   t.doc = "Resolves SSR hits into reflected colour and accumulates it on history found by a reprojection method";
   t.inputs = {
       in_texture("hit", {Format::rgba32f, Format::rgba16f}, "SSR hits, one layer per ray (ssr.linear, ssr.hiz)"),

@@ -39,15 +39,14 @@ class Reproject : public vk::PassImpl {
                {cc.output("reflection"), Kind::storage_image},
                {cc.optional_output("vector"), Kind::storage_image, 0, cc.output("reflection")},
                {{}, Kind::uniform_buffer, 0, {}, false, uniforms_.buffers()}}) {
-    extent_ = cc.image(cc.output("reflection")).extent;
+    out_ = cc.output("reflection");
+    const Extent2D extent = cc.image(out_).extent;
     group_ = vk::local_size(shaders::reproject::reproject_comp());
     const Extent2D hit = cc.image(cc.input("hit")).extent;
-    if (!(hit == extent_))
+    if (!(hit == extent))
       throw vk::Error("pass '" + name_ + "': the hits are " + std::to_string(hit.width) + "x" +
-                      std::to_string(hit.height) + ", the reflection " + std::to_string(extent_.width) + "x" +
-                      std::to_string(extent_.height));
-    u_.size = glm::vec4(static_cast<float>(extent_.width), static_cast<float>(extent_.height),
-                        1.0f / static_cast<float>(extent_.width), 1.0f / static_cast<float>(extent_.height));
+                      std::to_string(hit.height) + ", the reflection " + std::to_string(extent.width) + "x" +
+                      std::to_string(extent.height));
     u_.params = glm::vec4(cc.params[kBlend], cc.params[kVarianceGamma], cc.params[kParallaxK], 0);
     u_.modes = glm::ivec4(cc.params[kMethod], cc.params[kClamp], cc.params[kRayVectors],
                           cc.optional_output("vector") ? gpu::kReprojectWriteVector : 0);
@@ -67,6 +66,12 @@ class Reproject : public vk::PassImpl {
                       " has no view: draw a G-buffer before it, or set the engine's (GpuGraph::set_view)");
     const scene::ViewCamera cur = scene::view_camera(*view), prev = scene::view_camera(*view, true);
     gpu::ReprojectUniforms u = u_;
+    // The part of the images this frame covers: every size and clamp of the shader is this one.
+    // Last frame's reflection and depth share it whenever they are valid (history_valid: a copy
+    // written at another render scale is not).
+    const Extent2D extent = rc.extent(out_);
+    u.size = glm::vec4(static_cast<float>(extent.width), static_cast<float>(extent.height),
+                       1.0f / static_cast<float>(extent.width), 1.0f / static_cast<float>(extent.height));
     u.inv_view_proj = glm::inverse(cur.view_proj_jittered);
     u.prev_view_proj = prev.view_proj;
     u.prev_inv_view_proj = glm::inverse(prev.view_proj);
@@ -78,7 +83,7 @@ class Reproject : public vk::PassImpl {
     if (rc.res.history_valid(depth_history_, rc.frame)) u.modes.w |= gpu::kReprojectDepthHistoryValid;
     uniforms_.write(rc.frame.parity, &u, sizeof(u));
     program_.bind(rc.cmd, sets_.get(rc.frame.phase), nullptr);
-    vk::dispatch_groups(rc.cmd, extent_, group_);
+    vk::dispatch_groups(rc.cmd, extent, group_);
   }
 
  private:
@@ -88,7 +93,7 @@ class Reproject : public vk::PassImpl {
   vk::ComputeProgram program_;
   vk::ComputeSets sets_;
   gpu::ReprojectUniforms u_{};
-  Extent2D extent_{};
+  vk::SlotRef out_;
   Extent2D group_{};  // the shader's workgroup size
 };
 

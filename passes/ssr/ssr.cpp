@@ -51,6 +51,7 @@ void register_ssr(Registry& reg) {
   PassType lin;
   lin.name = "ssr.linear";
   lin.family = "ssr";
+  lin.dynamic_resolution = true;
   lin.doc = "Screen-space reflections by a perspective-correct DDA march in screen space (McGuire and Mara 2014)";
   lin.inputs = {in_texture("depth", kDepthFormats, "reverse-Z depth"),
                 in_texture("normal", kNormalFormats, "view-space normal + roughness")};
@@ -64,6 +65,7 @@ void register_ssr(Registry& reg) {
   PassType hiz;
   hiz.name = "ssr.hiz";
   hiz.family = "ssr";
+  hiz.dynamic_resolution = true;
   hiz.doc = "Screen-space reflections traced through the Hi-Z depth pyramid (closest-depth tracing, cell crossing)";
   hiz.inputs = {in_texture("depth", kDepthFormats, "reverse-Z depth"),
                 in_texture("normal", kNormalFormats, "view-space normal + roughness"),

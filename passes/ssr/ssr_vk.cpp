@@ -27,10 +27,9 @@ class Ssr : public vk::PassImpl {
         uniforms_(cc.ctx, sizeof(gpu::SsrUniforms)),
         program_(cc.ctx, hiz ? shaders::ssr::ssr_hiz_comp() : shaders::ssr::ssr_linear_comp(), kinds(hiz), 0),
         sets_(cc, program_, bindings(cc, hiz)) {
-    const vk::BoundImage& hit = cc.image(cc.output("hit"));
-    extent_ = hit.extent;
-    u_.size = glm::vec4(static_cast<float>(extent_.width), static_cast<float>(extent_.height),
-                        1.0f / static_cast<float>(extent_.width), 1.0f / static_cast<float>(extent_.height));
+    hit_ = cc.output("hit");
+    const vk::BoundImage& hit = cc.image(hit_);
+    const Extent2D extent = hit.extent;
     u_.ray = glm::vec4(cc.params[kThickness], cc.params[kMaxDistance], cc.params[kEdgeFade],
                        static_cast<float>(cc.params[kMaxRoughness]));
     const int rays = cc.params[kRaysPerPixel];
@@ -40,13 +39,13 @@ class Ssr : public vk::PassImpl {
     u_.counts = glm::ivec4(cc.params[kMaxSteps], rays, 0, cc.params[kJitter] ? gpu::kSsrJitter : 0);
     seed_ = cc.params[kSeed];
     if (hiz) {
-      const vk::BoundImage& pyramid = cc.image(cc.input("hiz"));
-      const int levels = static_cast<int>(pyramid.mips);
-      u_.hiz = glm::ivec4(std::min(cc.params[kStartLevel], levels - 1), levels, 0, 0);
-      if (!(pyramid.extent == extent_))
+      hiz_ = cc.input("hiz");
+      const vk::BoundImage& pyramid = cc.image(hiz_);
+      start_level_ = cc.params[kStartLevel];
+      if (!(pyramid.extent == extent))
         throw vk::Error("pass '" + name_ + "': the Hi-Z pyramid is " + std::to_string(pyramid.extent.width) + "x" +
-                        std::to_string(pyramid.extent.height) + ", the hits " + std::to_string(extent_.width) + "x" +
-                        std::to_string(extent_.height));
+                        std::to_string(pyramid.extent.height) + ", the hits " + std::to_string(extent.width) + "x" +
+                        std::to_string(extent.height));
     } else {
       u_.march.x = cc.params[kStride];
     }
@@ -57,6 +56,15 @@ class Ssr : public vk::PassImpl {
     if (!view) throw vk::Error("pass '" + name_ + "': frame " + std::to_string(rc.frame.index) + " has no view" + kNoView);
     const scene::ViewCamera cam = scene::view_camera(*view);
     gpu::SsrUniforms u = u_;
+    // The part of the images this frame covers (below the largest render scale, a part of them):
+    // the screen the rays are traced on, and the pyramid's levels over it.
+    const Extent2D extent = rc.extent(hit_);
+    u.size = glm::vec4(static_cast<float>(extent.width), static_cast<float>(extent.height),
+                       1.0f / static_cast<float>(extent.width), 1.0f / static_cast<float>(extent.height));
+    if (hiz_) {
+      const int levels = static_cast<int>(rc.mips(hiz_));
+      u.hiz = glm::ivec4(std::min(start_level_, levels - 1), levels, 0, 0);
+    }
     u.proj = cam.proj_jittered;
     u.inv_proj = glm::inverse(cam.proj_jittered);
     u.depth_to_z = glm::vec4(u.inv_proj[2][2], u.inv_proj[3][2], u.inv_proj[2][3], u.inv_proj[3][3]);
@@ -65,7 +73,7 @@ class Ssr : public vk::PassImpl {
     u.counts.z = static_cast<int>((frame + static_cast<std::uint64_t>(seed_)) & 0x7fffffff);
     uniforms_.write(rc.frame.parity, &u, sizeof(u));
     program_.bind(rc.cmd, sets_.get(rc.frame.phase), nullptr);
-    vk::dispatch_8x8(rc.cmd, extent_);
+    vk::dispatch_8x8(rc.cmd, extent);
   }
 
  private:
@@ -88,7 +96,8 @@ class Ssr : public vk::PassImpl {
   vk::ComputeProgram program_;
   vk::ComputeSets sets_;
   gpu::SsrUniforms u_{};
-  Extent2D extent_{};
+  vk::SlotRef hit_, hiz_;  // hiz_: ssr.hiz's pyramid, unbound for ssr.linear
+  int start_level_ = 0;
   int seed_ = 0;
 };
 

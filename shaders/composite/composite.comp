@@ -17,7 +17,7 @@ layout(push_constant) uniform PushBlock { CompositePush pc; };
 
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  const ivec2 size = imageSize(dst);
+  const ivec2 size = pc.size.xy;
   if (any(greaterThanEqual(p, size))) return;
   const vec3 lit = texelFetch(color_tex, p, 0).rgb;
   const vec4 refl = texelFetch(reflection_tex, p, 0);

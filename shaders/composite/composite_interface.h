@@ -10,9 +10,12 @@ FG_GPU_BEGIN
 struct CompositePush {
   mat4 inv_proj;  // this frame's clip to view (jittered): view directions through pixel centres
   vec4 params;    // x: reflection_intensity, y: roughness where the fade starts, z: where it ends, w: unused
+  ivec4 size;     // xy: the part of the images this frame covers (texels; below the largest render
+                  // scale a part of them), zw unused
 };
-FG_CHECK_SIZE(CompositePush, 80)
+FG_CHECK_SIZE(CompositePush, 96)
 FG_CHECK_OFFSET(CompositePush, params, 64)
+FG_CHECK_OFFSET(CompositePush, size, 80)
 
 // composite_probe.comp: the probe fallback (uniform buffer, binding 8).
 FG_CONST(int, kCompositeProbeBox, 1)         // the probe has a box: parallax-correct its lookups

@@ -12,7 +12,7 @@ layout(push_constant) uniform PushBlock { HizPush pc; };
 
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (any(greaterThanEqual(p, pc.src.xy))) return;
+  if (any(greaterThanEqual(p, pc.src.zw))) return;
   const float d = texelFetch(depth_tex, p, 0).r;
   imageStore(dst, p, vec4(d, d, 0.0, 0.0));
 }

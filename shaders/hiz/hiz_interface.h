@@ -6,9 +6,11 @@
 
 FG_GPU_BEGIN
 
-// One level of the pyramid from the level below (or from the depth buffer for level 0).
+// One level of the pyramid from the level below (or from the depth buffer for level 0). The sizes
+// are the part of each level the frame covers (below the largest render scale, a part of the
+// image's level), never the image's own.
 struct HizPush {
-  ivec4 src;  // xy: size of the level read (texels); zw unused
+  ivec4 src;  // xy: size of the level read (texels); zw: size of the level written
 };
 FG_CHECK_SIZE(HizPush, 16)
 

@@ -18,7 +18,7 @@ FG_LOOP(1, 0)   // its columns
 
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  const ivec2 size = imageSize(dst);
+  const ivec2 size = pc.src.zw;
   if (any(greaterThanEqual(p, size))) return;
   const ivec2 lo = min(2 * p, pc.src.xy - 1);
   // The last texel also takes the odd texel left over at the end of the level below.

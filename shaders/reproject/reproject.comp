@@ -52,7 +52,7 @@ vec4 history_at(vec2 pos, out bool ok) {
   const vec2 t = pos - 0.5;
   const ivec2 i = ivec2(floor(t));
   const vec2 f = t - vec2(i);
-  const ivec2 size = textureSize(history_tex, 0);
+  const ivec2 size = ivec2(u.size.xy);  // this frame's part of the image, which valid history shares
   vec4 c[4];
   ok = true;
   for (int k = 0; k < 4; ++k) {
