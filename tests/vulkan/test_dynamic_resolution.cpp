@@ -1,12 +1,16 @@
 // Dynamic resolution on lavapipe, with validation and synchronization validation on: a graph
 // allocated for its largest render scale renders any lower one into the part of its render-size
 // images that scale covers, exactly as a graph compiled for that scale does, and changing the
-// scale between frames allocates nothing and keeps the display-size history.
+// scale between frames allocates nothing and keeps the display-size history. Both the temporal
+// upscaler alone (graphs/taa_upscale.yaml) and the upscaled default graph (graphs/upscale.yaml:
+// Hi-Z, SSR, the reflections' reprojection and the composite at the render size too).
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "framegraph/metrics/metrics.hpp"
@@ -35,6 +39,42 @@ GraphDesc upscale_graph(float scale, float largest) {
   return *g;
 }
 
+std::string file_text(const std::string& path) {
+  std::ifstream f(std::string(FG_SOURCE_DIR) + "/" + path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// graphs/upscale.yaml allocated for `largest` (0: for `scale`) and starting at `scale`, its
+// reflections found by `method` (depth_history binds depth@prev, which makes depth a history).
+// Its render-size images are outputs too, so that they can be read after a frame.
+GraphDesc default_upscaled(float scale, float largest, const std::string& method = "candidates") {
+  std::string text = file_text("graphs/upscale.yaml");
+  const auto replace = [&text](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << "graphs/upscale.yaml no longer has: " << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  };
+  replace("method: candidates", "method: " + method);
+  if (method == "depth_history") {
+    replace("depth:      { resolution: render, format: d32f }", "depth: { resolution: render, format: d32f, history: true }");
+    replace("      history: reflection@prev\n", "      history: reflection@prev\n      depth_history: depth@prev\n");
+  }
+  Diagnostics d;
+  const Registry reg = passes::builtin_registry();
+  auto g = yaml::load_graph_string(text, "graphs/upscale.yaml", reg, d);
+  EXPECT_TRUE(g.has_value()) << d.format();
+  if (!g) return {};
+  g->render_scale = scale;
+  g->max_render_scale = largest;
+  g->outputs = {"ldr", "taa_out", "hiz", "ssr_hit", "reflection", "lit", "reflection_blend"};
+  return *g;
+}
+
+// The render-size images of graphs/upscale.yaml a frame writes (hiz: its mip 0).
+const char* const kRenderSize[] = {"hiz", "ssr_hit", "reflection", "lit", "reflection_blend"};
+
 struct Scene {
   scene::Runtime rt;
   explicit Scene(const std::string& camera) {
@@ -57,6 +97,51 @@ std::vector<std::uint8_t> bytes_of(vk::GpuGraph& g, const std::string& name, std
   return r ? r->bytes : std::vector<std::uint8_t>{};
 }
 
+// The first `e` texels of a read-back image (its top left part), row by row.
+std::vector<std::uint8_t> top_left(const vk::Readback& r, Extent2D e) {
+  const std::size_t texel = r.bytes.size() / (static_cast<std::size_t>(r.extent.width) * r.extent.height);
+  std::vector<std::uint8_t> out;
+  out.reserve(texel * e.width * e.height);
+  for (std::uint32_t y = 0; y < e.height && y < r.extent.height; ++y) {
+    const auto row = r.bytes.begin() + static_cast<std::ptrdiff_t>(texel * y * r.extent.width);
+    out.insert(out.end(), row, row + static_cast<std::ptrdiff_t>(texel * std::min(e.width, r.extent.width)));
+  }
+  return out;
+}
+
+// How many texels of the two equal-sized byte images differ, of `texel` bytes each.
+std::size_t texels_differing(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, std::size_t texel) {
+  if (a.size() != b.size()) return std::max(a.size(), b.size()) / texel;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); i += texel)
+    if (!std::equal(a.begin() + static_cast<std::ptrdiff_t>(i), a.begin() + static_cast<std::ptrdiff_t>(i + texel),
+                    b.begin() + static_cast<std::ptrdiff_t>(i)))
+      ++n;
+  return n;
+}
+
+// Every render-size image of graphs/upscale.yaml after `frame`, in the part of `dynamic`'s larger
+// images its scale covers, byte for byte against `fixed`'s (allocated for that scale); `display`
+// compares the display-size outputs too. What differs is reported as a count of texels.
+void expect_same_render_size(vk::GpuGraph& dynamic, vk::GpuGraph& fixed, std::uint64_t frame, const std::string& what,
+                             bool display) {
+  for (const char* name : kRenderSize) {
+    const auto a = dynamic.read(name, frame), b = fixed.read(name, frame);
+    ASSERT_TRUE(a && b) << name;
+    const std::size_t texel = b->bytes.size() / (static_cast<std::size_t>(b->extent.width) * b->extent.height);
+    EXPECT_EQ(texels_differing(top_left(*a, b->extent), b->bytes, texel), 0u)
+        << name << " (" << b->extent.width << "x" << b->extent.height << " of " << a->extent.width << "x"
+        << a->extent.height << "), " << what << ", frame " << frame;
+  }
+  if (!display) return;
+  for (const char* name : {"taa_out", "ldr"}) {
+    const auto a = dynamic.read(name, frame), b = fixed.read(name, frame);
+    ASSERT_TRUE(a && b) << name;
+    const std::size_t texel = b->bytes.size() / (static_cast<std::size_t>(b->extent.width) * b->extent.height);
+    EXPECT_EQ(texels_differing(a->bytes, b->bytes, texel), 0u) << name << ", " << what << ", frame " << frame;
+  }
+}
+
 TEST(VkDynamicResolution, ALowerScaleRendersAsAGraphCompiledForIt) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
@@ -77,6 +162,110 @@ TEST(VkDynamicResolution, ALowerScaleRendersAsAGraphCompiledForIt) {
       EXPECT_EQ(bytes_of(*dynamic, "ldr", f), bytes_of(*fixed, "ldr", f)) << "scale " << scale << ", frame " << f;
       EXPECT_EQ(bytes_of(*dynamic, "taa_out", f), bytes_of(*fixed, "taa_out", f)) << "scale " << scale << ", frame " << f;
     }
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+TEST(VkDynamicResolution, TheUpscaledDefaultGraphAtALowerScaleRendersAsOneCompiledForIt) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  for (const float scale : {0.5f, 0.6f, 0.83f}) {
+    Scene a("translating"), b("translating");
+    Diagnostics d;
+    auto dynamic = build(default_upscaled(1.0f, 1.0f), a, d);
+    auto fixed = build(default_upscaled(scale, 0.0f), b, d);
+    ASSERT_TRUE(dynamic->ok() && fixed->ok()) << d.format();
+    std::string why;
+    ASSERT_TRUE(dynamic->set_render_scale(scale, &why)) << why;
+    vk::Runner run(ctx);
+    for (std::uint64_t f = 0; f < 4; ++f) {
+      run.run_frame(*dynamic, f);
+      run.run_frame(*fixed, f);
+      expect_same_render_size(*dynamic, *fixed, f, "scale " + std::to_string(scale), true);
+    }
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+// The texels beyond a lower scale's part of the images hold what a larger scale wrote: a pass
+// that read there (a size taken from the image, a uv over the whole image, a clamp to its edge)
+// would differ from a graph compiled for the lower scale. Two frames at 1.0, three at the lower
+// scale (the first with the reflection history invalid, the others on history of that scale, as a
+// graph compiled for it starting there has), two back at 1.0; each reprojection method.
+TEST(VkDynamicResolution, TheUpscaledDefaultGraphNeverReadsWhatALargerScaleLeft) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  struct Case {
+    const char* method;
+    float scale;
+  };
+  const Case cases[] = {{"candidates", 0.5f},    {"candidates", 0.6f},          {"candidates", 0.83f},
+                        {"surface", 0.6f},       {"depth_history", 0.6f},       {"parallax_candidates", 0.6f},
+                        {"depth_history", 0.5f}, {"parallax_candidates", 0.83f}};
+  for (const Case& c : cases) {
+    const std::string what = std::string(c.method) + " at " + std::to_string(c.scale);
+    Scene a("translating"), b("translating"), e("translating");
+    Diagnostics d;
+    auto dynamic = build(default_upscaled(1.0f, 1.0f, c.method), a, d);
+    auto lower = build(default_upscaled(c.scale, 0.0f, c.method), b, d);
+    auto full = build(default_upscaled(1.0f, 0.0f, c.method), e, d);
+    ASSERT_TRUE(dynamic->ok() && lower->ok() && full->ok()) << d.format();
+    vk::Runner run(ctx);
+    std::uint64_t f = 0;
+    for (; f < 2; ++f) run.run_frame(*dynamic, f);
+    ASSERT_TRUE(dynamic->set_render_scale(c.scale));
+    for (; f < 5; ++f) {
+      run.run_frame(*dynamic, f);
+      run.run_frame(*lower, f);
+      expect_same_render_size(*dynamic, *lower, f, what, false);
+    }
+    // What is compared holds reflections: SSR hit, and the reprojection accumulated them.
+    const auto r = lower->read("reflection", f - 1);
+    ASSERT_TRUE(r);
+    const std::vector<std::uint8_t> zero(8, 0);
+    std::size_t lit = 0;
+    for (std::size_t i = 0; i + 8 <= r->bytes.size(); i += 8)
+      lit += std::equal(zero.begin(), zero.end(), r->bytes.begin() + static_cast<std::ptrdiff_t>(i)) ? 0 : 1;
+    EXPECT_GT(lit, r->bytes.size() / 8 / 20) << what << ": fewer than 1 in 20 texels reflect";
+    ASSERT_TRUE(dynamic->set_render_scale(1.0f));
+    for (; f < 7; ++f) {
+      run.run_frame(*dynamic, f);
+      run.run_frame(*full, f);
+      expect_same_render_size(*dynamic, *full, f, what + ", back at 1.0", false);
+    }
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
+TEST(VkDynamicResolution, ASineOfScalesOnTheUpscaledDefaultGraphAllocatesNothing) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Scene s("translating"), t("translating");
+  Diagnostics d;
+  auto g = build(default_upscaled(1.0f, 1.0f), s, d);
+  ASSERT_TRUE(g->ok()) << d.format();
+  vk::Runner run(ctx);
+  run.run_frame(*g, 0);
+  const std::uint64_t allocations = ctx.memory_allocations();
+  constexpr std::uint64_t kFrames = 120;
+  for (std::uint64_t f = 1; f < kFrames; ++f) {
+    // A sine between 0.5 and 1.0, a period of 30 frames, a new scale every frame.
+    const float scale = 0.75f + 0.25f * std::sin(static_cast<float>(f) * 0.20944f);
+    ASSERT_TRUE(g->set_render_scale(scale));
+    run.run_frame(*g, f);
+  }
+  EXPECT_EQ(ctx.memory_allocations(), allocations) << "a frame after the first allocated device memory";
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+
+  // After every scale of the sine has left its texels behind, three frames at 0.5 are those of a
+  // graph compiled for 0.5 starting there.
+  auto fixed = build(default_upscaled(0.5f, 0.0f), t, d);
+  ASSERT_TRUE(fixed->ok()) << d.format();
+  ASSERT_TRUE(g->set_render_scale(0.5f));
+  for (std::uint64_t f = kFrames; f < kFrames + 3; ++f) {
+    run.run_frame(*g, f);
+    run.run_frame(*fixed, f);
+    expect_same_render_size(*g, *fixed, f, "0.5 after the sine", false);
   }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
@@ -130,23 +319,37 @@ TEST(VkDynamicResolution, ScalesOutsideTheAllocationAndPassesThatCannotAreRefuse
   EXPECT_FLOAT_EQ(g->render_scale(), 0.5f);
   EXPECT_TRUE(g->set_render_scale(0.8f, &why)) << why;
 
-  // The default graph's Hi-Z, SSR, reprojection and composite render only at the largest scale:
-  // at render_scale 1 it builds, and refuses any other scale, naming them.
+  // A pass on render-size images whose type renders only at the largest scale (tonemap, here on
+  // the render-size colour as a preview): at render_scale 1 the graph builds, and refuses any
+  // other scale, naming it.
   const Registry reg = passes::builtin_registry();
-  auto def = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/upscale.yaml", reg, d);
-  ASSERT_TRUE(def.has_value()) << d.format();
-  def->max_render_scale = 0;
+  std::string text = file_text("graphs/taa_upscale.yaml");
+  text.replace(text.find("  ldr:"), 0, "  preview: { format: rgba8, resolution: render }\n");
+  text.replace(text.find("\noutputs:"), 0,
+               "  - name: preview\n    type: tonemap\n    inputs: { color: hdr }\n    outputs: { color: preview }\n");
+  auto fixed = yaml::load_graph_string(text, "taa_upscale_preview.yaml", reg, d);
+  ASSERT_TRUE(fixed.has_value()) << d.format() << text;
+  fixed->outputs = {"ldr", "preview"};
+  fixed->max_render_scale = 0;
   Scene s2("static");
-  auto full = build(*def, s2, d);
+  auto full = build(*fixed, s2, d);
   ASSERT_TRUE(full->ok()) << d.format();
   EXPECT_FALSE(full->set_render_scale(0.5f, &why));
-  EXPECT_NE(why.find("ssr (ssr.hiz)"), std::string::npos) << why;
+  EXPECT_NE(why.find("preview (tonemap)"), std::string::npos) << why;
   // Asked to start below its largest, it does not build.
-  def->max_render_scale = 1.0f;
+  fixed->max_render_scale = 1.0f;
   Diagnostics d2;
-  auto below = build(*def, s2, d2);
+  auto below = build(*fixed, s2, d2);
   EXPECT_FALSE(below->ok());
   EXPECT_NE(d2.format().find("render only at the largest"), std::string::npos) << d2.format();
+
+  // graphs/upscale.yaml has none: every scale up to its allocation is taken.
+  auto def = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/upscale.yaml", reg, d);
+  ASSERT_TRUE(def.has_value()) << d.format();
+  def->max_render_scale = 1.0f;
+  auto upscaled = build(*def, s2, d);
+  ASSERT_TRUE(upscaled->ok()) << d.format();
+  EXPECT_TRUE(upscaled->set_render_scale(0.5f, &why)) << why;
 }
 
 }  // namespace
