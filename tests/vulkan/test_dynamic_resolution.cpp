@@ -189,9 +189,10 @@ TEST(VkDynamicResolution, TheUpscaledDefaultGraphAtALowerScaleRendersAsOneCompil
 
 // The texels beyond a lower scale's part of the images hold what a larger scale wrote: a pass
 // that read there (a size taken from the image, a uv over the whole image, a clamp to its edge)
-// would differ from a graph compiled for the lower scale. Two frames at 1.0, three at the lower
-// scale (the first with the reflection history invalid, the others on history of that scale, as a
-// graph compiled for it starting there has), two back at 1.0; each reprojection method.
+// would differ from a graph compiled for the lower scale. Two frames at 1.0 seen from another
+// camera (near the floor, so what they leave differs the most), three at the lower scale (the
+// first with the reflection history invalid, the others on history of that scale, as a graph
+// compiled for it starting there has), two back at 1.0; each reprojection method.
 TEST(VkDynamicResolution, TheUpscaledDefaultGraphNeverReadsWhatALargerScaleLeft) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
@@ -204,7 +205,7 @@ TEST(VkDynamicResolution, TheUpscaledDefaultGraphNeverReadsWhatALargerScaleLeft)
                         {"depth_history", 0.5f}, {"parallax_candidates", 0.83f}};
   for (const Case& c : cases) {
     const std::string what = std::string(c.method) + " at " + std::to_string(c.scale);
-    Scene a("translating"), b("translating"), e("translating");
+    Scene a("grazing"), b("translating"), e("translating");
     Diagnostics d;
     auto dynamic = build(default_upscaled(1.0f, 1.0f, c.method), a, d);
     auto lower = build(default_upscaled(c.scale, 0.0f, c.method), b, d);
@@ -213,6 +214,7 @@ TEST(VkDynamicResolution, TheUpscaledDefaultGraphNeverReadsWhatALargerScaleLeft)
     vk::Runner run(ctx);
     std::uint64_t f = 0;
     for (; f < 2; ++f) run.run_frame(*dynamic, f);
+    a.rt.path = b.rt.path;  // from frame 2 on, the camera the others see
     ASSERT_TRUE(dynamic->set_render_scale(c.scale));
     for (; f < 5; ++f) {
       run.run_frame(*dynamic, f);
