@@ -1,9 +1,11 @@
 // Phase 5: the memory plan. Greedy placement: each resource in turn goes where it overlaps in
 // memory no placed resource whose lifetime overlaps its own, in one of a few orders (largest,
-// longest or largest-area first) with first or best fit; the smallest layout is kept, and the
-// search stops at the peak-live lower bound. History copies sit alone at the start of slot heaps
-// (one per copy) whose physical memory rotates at each frame boundary; transients fill the slots'
-// dead windows (after the last read of the oldest copy, before the first write of the new copy).
+// longest or largest-area first) with first or best fit, then a bounded improving search that
+// places first the resources that set a heap's top; the smallest layout is kept, and the search
+// stops at the peak-live lower bound. History copies sit alone at the start of slot heaps (one
+// per copy) whose physical memory rotates at each frame boundary; transients fill the slots'
+// dead windows (after the last read of the oldest copy, before the first write of the new copy),
+// and best fit may grow a resource's slots together past the copy where that costs less.
 #include <algorithm>
 #include <climits>
 #include <cstdint>
@@ -360,6 +362,12 @@ constexpr std::size_t kSearchedPlaceable = 64;
 constexpr Strategy kLargeStrategies[] = {{PlaceOrder::largest_first, Fit::first},
                                          {PlaceOrder::largest_first, Fit::best}};
 constexpr double kLargeSlack = 0.01;
+/// Rounds of the improving search (plan_memory), each one greedy placement, only where the ways
+/// above leave a graph short of the bound: on the 300 random DAGs of fg_bench_placement, 8 rounds
+/// for large graphs left 98 above 1.01, 16 left 93 and 32 left 89, at 1.0x, 1.35x and 3.4x the
+/// time of the bench's compiles with 8.
+constexpr int kSmallRounds = 32;
+constexpr int kLargeRounds = 8;
 
 // The order the aliased layout places what `placeable` has not placed yet, ties broken by
 // earliest first use, then index (`placeable` is in index order). The keys are copied beside
@@ -437,6 +445,13 @@ struct Placer {
     pl.heap = heap;
     pl.offset = offset;
     auto& h = plan.heaps[static_cast<std::size_t>(heap)];
+    if (h.copies > 0 && h.bytes > 0 && offset + pl.size > h.bytes) {
+      // A history slot grows with the others of its resource: their memory goes round them all.
+      const std::uint64_t bytes = offset + pl.size;
+      for (auto& other : plan.heaps)
+        if (other.copies > 0 && other.history_resource == h.history_resource) other.bytes = bytes;
+      return;
+    }
     h.bytes = std::max(h.bytes, offset + pl.size);
   }
   // Each history resource's copies sit alone at the start of a slot heap each, whatever the
@@ -489,7 +504,8 @@ struct Placer {
 
   // Greedy in `how.order`: each resource where `how.fit` puts it among the placed resources alive
   // at the same time (first fit: the lowest offset in the first heap, slots first, that misses
-  // them; best fit: the smallest gap between them in any heap, else where its heap grows least).
+  // them; best fit: the smallest gap between them in any heap, else where the heaps grow least,
+  // a history slot's growth counted once for each of its resource's slots, which grow together).
   //
   // Without walking every position of every lifetime: the placed resources whose lifetimes meet
   // [first, last] are those alive at `first` (a stabbing query on a segment tree over schedule
@@ -501,6 +517,14 @@ struct Placer {
   // lifetime spans the frame.
   void aliased(const std::vector<int>& placeable, int last_pos, Strategy how) {
     place_history(placeable);
+    aliased_in(placeable, last_pos, placement_order(phys, plan.placements, placeable, how.order), how.fit);
+  }
+  // The same in a given order of the resources place_history leaves (the improving search's).
+  void aliased(const std::vector<int>& placeable, int last_pos, const std::vector<int>& order, Fit fit) {
+    place_history(placeable);
+    aliased_in(placeable, last_pos, order, fit);
+  }
+  void aliased_in(const std::vector<int>& placeable, int last_pos, const std::vector<int>& order, Fit fit) {
     LifetimeIndex index(phys, placeable, last_pos);
     std::vector<HeapResidents> heaps;
     const auto record = [&](int i) {
@@ -511,11 +535,10 @@ struct Placer {
     };
     for (int i : placeable)
       if (placed(i)) record(i);
-    const std::vector<int> order = placement_order(phys, plan.placements, placeable, how.order);
     Overlaps overlaps{std::vector<int>(phys.size(), -1), {}, false};
     for (int i : order) {
       overlaps.found = false;
-      const auto [chosen, offset] = choose(i, how.fit, heaps, index, overlaps);
+      const auto [chosen, offset] = choose(i, fit, heaps, index, overlaps);
       // No room anywhere: a new heap (sized to this resource if beyond the limit).
       place(i, chosen >= 0 ? chosen : new_heap(HeapRole::general, -1), chosen >= 0 ? offset : 0);
       record(i);
@@ -537,7 +560,10 @@ struct Placer {
     for (std::size_t h = 0; h < plan.heaps.size(); ++h) {
       if (plan.heaps[h].role == HeapRole::cached) continue;
       const std::uint64_t bytes = plan.heaps[h].bytes;
-      const std::uint64_t cap = h < capacity.size() ? capacity[h] : std::max(opts.max_heap_bytes, bytes);
+      // Best fit may grow a history slot (the copies' heaps grow together) where that costs less.
+      const bool grows = fit == Fit::best && plan.heaps[h].copies > 0;
+      const std::uint64_t cap =
+          h < capacity.size() && !grows ? capacity[h] : std::max(opts.max_heap_bytes, bytes);
       GapSearch s{pl.size, pl.alignment, fit == Fit::best};
       search_gaps(h, h < heaps.size() ? &heaps[h] : nullptr, i, index, overlaps, s);
       if (!s.found) {  // the free space above every resident
@@ -546,12 +572,15 @@ struct Placer {
         s.gap = add_saturating(kAbove, std::max(bytes, s.off + pl.size) - s.off);  // after any gap; the tighter first
       }
       if (fit == Fit::first) return {static_cast<int>(h), s.at};
-      const std::uint64_t growth = s.at + pl.size > bytes ? s.at + pl.size - bytes : 0;
+      std::uint64_t growth = s.at + pl.size > bytes ? s.at + pl.size - bytes : 0;
+      if (grows && growth > 0) growth = growth > UINT64_MAX / plan.heaps[h].copies ? UINT64_MAX : growth * plan.heaps[h].copies;
       if (chosen < 0 || growth < best_growth || (growth == best_growth && s.gap < best_gap)) {
         chosen = static_cast<int>(h), offset = s.at, best_growth = growth, best_gap = s.gap;
         if (growth == 0 && s.gap == pl.size) break;  // an exact fit: nothing beats it
       }
     }
+    // Growing history slots by more than the resource's size costs more than a heap of its own.
+    if (chosen >= 0 && best_growth > pl.size) return {-1, 0};
     return {chosen, offset};
   }
 
@@ -671,18 +700,65 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
     // What a larger graph accepts without a second try: the bound plus kLargeSlack.
     const auto enough =
         small ? bound : add_saturating(bound, static_cast<std::uint64_t>(static_cast<double>(bound) * kLargeSlack));
-    packed.aliased(placeable, last_pos, ways[0]);
-    // The other ways, in turn, until one is enough; the smallest layout wins (the earlier way on a
-    // tie, so the plan stays deterministic).
-    for (std::size_t k = 1; k < tries && packed.total() > enough; ++k) {
+    std::vector<int> general;  // what the greedy orders: every placed resource outside the slots
+    general.reserve(placeable.size());
+    for (int i : placeable)
+      if (!in_slot(phys, life, i)) general.push_back(i);
+    std::vector<int> best_order = placement_order(phys, packed.plan.placements, general, ways[0].order);
+    Fit best_fit = ways[0].fit;
+    packed.aliased(placeable, last_pos, best_order, best_fit);
+    const auto keep = [&](const Placer& other) {  // copied into packed's arrays, which are reused
+      packed.plan.placements = other.plan.placements;
+      packed.plan.heaps = other.plan.heaps;
+      packed.capacity = other.capacity;
+    };
+    const auto fresh = [&] {
       Placer other{phys, life, opts, {}, {}};
       other.plan.placements = packed.plan.placements;
       for (auto& pl : other.plan.placements) pl.heap = -1, pl.offset = 0;
-      other.aliased(placeable, last_pos, ways[k]);
-      if (other.total() < packed.total()) {  // copied into packed's arrays, which are reused
-        packed.plan.placements = other.plan.placements;
-        packed.plan.heaps = other.plan.heaps;
-        packed.capacity = other.capacity;
+      return other;
+    };
+    // The other ways, in turn, until one is enough; the smallest layout wins (the earlier way on a
+    // tie, so the plan stays deterministic).
+    for (std::size_t k = 1; k < tries && packed.total() > enough; ++k) {
+      Placer other = fresh();
+      std::vector<int> order = placement_order(phys, other.plan.placements, general, ways[k].order);
+      other.aliased(placeable, last_pos, order, ways[k].fit);
+      if (other.total() < packed.total()) keep(other), best_order = std::move(order), best_fit = ways[k].fit;
+    }
+    // The improving search, when the ways above leave the layout short of the bound: the resource
+    // whose end is the top of its heap goes first in the order and the greedy runs again; round
+    // after round, the resources that set the top gather at the front. The smallest layout wins
+    // (the earlier on a tie); a bounded number of rounds, each one greedy placement.
+    if (packed.total() > enough) {
+      std::vector<int> order = std::move(best_order);
+      std::vector<int> position(phys.size(), -1);
+      const Placer* last = &packed;
+      Placer trial = fresh();
+      const int rounds = small ? kSmallRounds : kLargeRounds;
+      for (int round = 0; round < rounds && packed.total() > enough; ++round) {
+        for (std::size_t k = 0; k < order.size(); ++k) position[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+        // The highest resource at the top of a heap, the latest placed of equals, and not one
+        // already first.
+        int culprit = -1;
+        std::uint64_t top = 0;
+        for (int i : general) {
+          const auto& pl = last->plan.placements[static_cast<std::size_t>(i)];
+          const std::uint64_t end = pl.offset + pl.size;
+          const int at = position[static_cast<std::size_t>(i)];
+          if (end != last->plan.heaps[static_cast<std::size_t>(pl.heap)].bytes || at == 0) continue;
+          if (culprit < 0 || end > top || (end == top && at > position[static_cast<std::size_t>(culprit)]))
+            culprit = i, top = end;
+        }
+        if (culprit < 0) break;
+        const auto at = order.begin() + position[static_cast<std::size_t>(culprit)];
+        std::rotate(order.begin(), at, at + 1);
+        for (auto& pl : trial.plan.placements) pl.heap = -1, pl.offset = 0;
+        trial.plan.heaps.clear();
+        trial.capacity.clear();
+        trial.aliased(placeable, last_pos, order, best_fit);
+        if (trial.total() < packed.total()) keep(trial);
+        last = &trial;
       }
     }
     // Aliasing that saves nothing (odd alignments can cost padding) is not worth its barriers.

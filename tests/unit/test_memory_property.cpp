@@ -620,6 +620,37 @@ TEST(Memory, TransientsLargerThanTheHeapLimitAliasAmongThemselves) {
   EXPECT_EQ(plan.memory.aliased_bytes, plan.memory.peak_live_bytes);
 }
 
+TEST(Memory, AHistorySlotGrowsWhereThatCostsLessThanTheGeneralHeap) {
+  // x (8 MiB) is read as x@prev at position 0 and written at 3: its prev slot is dead from 1 on,
+  // its current slot until 2. `big` (10 MiB) lives at 1 and 2, in neither slot as they are;
+  // growing both slots by 2 MiB (4 MiB in all) costs less than 10 MiB more of the general heap.
+  GraphBuilder b({1024, 1024});
+  b.texture("x", Format::rgba16f).history();
+  b.texture("big", Format::rgba16f).extent(1024, 1280);
+  for (const char* n : {"a", "c", "out"}) b.texture(n, Format::r8);
+  b.pass("p0").read_prev("x").write("a");
+  b.pass("p1").read("a").write("big");
+  b.pass("p2").read("big").write("c");
+  b.pass("p3").read("c").write("x");
+  b.pass("p4").read("x").write("out");
+  b.output("out");
+  CompileOptions o;
+  const auto plan = compile_ok(b.build(), o, "slot growth");
+  const auto bad = memory_violations(plan, o);  // the slots of x the same size, x alone at offset 0
+  EXPECT_TRUE(bad.empty()) << (bad.empty() ? "" : bad.front());
+  const auto* big = plan.placement("big");
+  const auto* x = plan.placement("x");
+  ASSERT_NE(big, nullptr);
+  ASSERT_NE(x, nullptr);
+  const auto& heap = plan.memory.heaps[static_cast<std::size_t>(big->heap)];
+  EXPECT_GT(heap.copies, 0);
+  EXPECT_EQ(heap.history_resource, plan.physical("x")->logical);
+  EXPECT_EQ(heap.bytes, big->size);
+  EXPECT_EQ(plan.memory.heaps[static_cast<std::size_t>(x->heap)].bytes, big->size);
+  // Both slots at 8 MiB and `big` in the general heap would take 26 MiB before the rest.
+  EXPECT_LT(plan.memory.aliased_bytes, 2 * x->size + big->size);
+}
+
 TEST(Memory, ByteTotalsSaturateInsteadOfWrapping) {
   // A requirements callback may report anything; four resources of 2^62 bytes alive together
   // total 2^64. Before, the sweep overflowed signed arithmetic and release builds reported 0.
@@ -817,9 +848,10 @@ double bound_ratio(const MemoryPlan& m) {
 
 // Placement at the bound: aliased_bytes at most 1.01x peak_live_bytes (both over every placed
 // resource, history slots and cached heaps included) on the default graph at three sizes. On the
-// 300 seeded random DAGs the plan is not at that bound yet: their median and worst ratios are
-// held where they stand (1.0029 and 1.3806) so that a placer that packs worse fails. A property
-// of the plan, deterministic; fg_bench_placement (tools/bench/placement.cpp) prints the same ratios.
+// 300 seeded random DAGs the plan is not at that bound on every graph: their median, worst and
+// count above 1.01 are held where they stand (1.0000, 1.1363, 98; 1.0029, 1.3806 and 119 before
+// the improving search and slot growth) so that a placer that packs worse fails. A property of
+// the plan, deterministic; fg_bench_placement (tools/bench/placement.cpp) prints the same ratios.
 TEST(MemoryProperty, AliasedIsWithinOnePercentOfPeakLiveOnTheDefaultGraphAndHeldOnRandomDags) {
   const Registry reg = passes::builtin_registry();
   Diagnostics d;
@@ -839,8 +871,9 @@ TEST(MemoryProperty, AliasedIsWithinOnePercentOfPeakLiveOnTheDefaultGraphAndHeld
     ratios.push_back(bound_ratio(compile_ok(test::random_graph(seed, n), {}, describe(seed, n)).memory));
   }
   std::sort(ratios.begin(), ratios.end());
-  EXPECT_LE(ratios[ratios.size() / 2], 1.0030);
-  EXPECT_LE(ratios.back(), 1.3807);
+  EXPECT_LE(ratios[ratios.size() / 2], 1.0001);
+  EXPECT_LE(ratios.back(), 1.1364);
+  EXPECT_LE(std::count_if(ratios.begin(), ratios.end(), [](double r) { return r > 1.01; }), 98);
 }
 
 }  // namespace

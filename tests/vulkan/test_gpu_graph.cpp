@@ -179,6 +179,54 @@ TEST(VkGpuGraph, HistoryReadsExactlyThePreviousFrameAndSwapsWithoutCopies) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// x (64x40) is written late; `big` (64x48) lives before, where x's current slot is dead, and is
+// larger than the slot: the placer grows x's two slots to hold it, and the memory beyond x's copy
+// goes round with them from frame to frame, without touching the history.
+TEST(VkGpuGraph, ATransientInGrownHistorySlotsLeavesTheHistoryIntact) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  GraphBuilder b({kW, kH});
+  b.texture("x", Format::r32f).history(FirstFrame::clear).extent(kW, 40);
+  for (const char* n : {"big", "c", "out"}) b.texture(n, Format::r32f);
+  b.texture("a", Format::r32f).extent(kW, 40);
+  b.pass("acc", "test.accumulate").read_prev("x", Access::sampled, "prev").write("a", Access::storage_write, "out");
+  b.pass("fill", "test.fill").param("base", {5.0, {}}).write("big", Access::storage_write, "out");
+  b.pass("copy", "test.mad").read("big", Access::sampled, "in").write("c", Access::storage_write, "out");
+  b.pass("keep", "test.mad").read("a", Access::sampled, "in").write("x", Access::storage_write, "out");
+  b.pass("last", "test.mad").read("c", Access::sampled, "in").write("out", Access::storage_write, "out");
+  b.output("out");
+  b.output("x");
+  Diagnostics d;
+  const auto lib = test_library();
+  vk::GpuGraph g(ctx, std::move(b).build(), lib, {}, d);
+  ASSERT_TRUE(g.ok()) << d.format();
+  const auto& plan = g.plan();
+  const auto* big = plan.placement("big");
+  const auto* x = plan.placement("x");
+  ASSERT_NE(big, nullptr);
+  ASSERT_NE(x, nullptr);
+  const auto& heap = plan.memory.heaps[static_cast<std::size_t>(big->heap)];
+  ASSERT_GT(heap.copies, 0) << "big is not in a history slot";
+  ASSERT_GT(heap.bytes, x->size) << "the slot did not grow";
+  EXPECT_EQ(plan.memory.heaps[static_cast<std::size_t>(x->heap)].bytes, heap.bytes);
+  vk::Runner run(ctx);
+  for (std::uint64_t f = 0; f < 6; ++f) {
+    run.run_frame(g, f);
+    EXPECT_EQ(uniform_value(g, "x", f), static_cast<float>(f + 1)) << "frame " << f;
+    EXPECT_EQ(uniform_value(g, "x@prev", f), static_cast<float>(f)) << "frame " << f;
+    auto r = g.read("out", f);
+    ASSERT_TRUE(r.has_value());
+    const auto v = test::floats_of(*r);
+    ASSERT_EQ(v.size(), std::size_t{kW} * kH);
+    int wrong = 0;
+    for (std::uint32_t y = 0; y < kH; ++y)
+      for (std::uint32_t px = 0; px < kW; ++px)
+        if (v[y * kW + px] != pattern(px, y, 5.0f) && wrong++ < 5)
+          ADD_FAILURE() << "out(" << px << ", " << y << ") = " << v[y * kW + px] << " on frame " << f;
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 TEST(VkGpuGraph, InvalidFirstFrameHistoryMakesTheReaderReset) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();

@@ -27,6 +27,7 @@ double ratio(const fg::MemoryPlan& m) {
 
 int main(int argc, char** argv) {
   const int graphs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 300;
+  const bool verbose = argc > 2 && std::string(argv[2]) == "-v";
   const fg::Registry reg = fg::passes::builtin_registry();
   fg::Diagnostics diags;
   const auto g = fg::yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/default.yaml", reg, diags);
@@ -43,17 +44,29 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(m.aliased_bytes), static_cast<unsigned long long>(m.peak_live_bytes),
                 ratio(m));
   }
-  std::vector<double> r;
-  for (int k = 0; k < graphs; ++k) {
-    const auto seed = static_cast<std::uint32_t>(k + 1);
-    fg::Diagnostics d;
-    r.push_back(ratio(fg::compile(fg::test::random_graph(seed, fg::test::random_pass_count(seed)), {}, d).memory));
+  // With and without history and cached resources (the second: the general heap alone).
+  for (const bool slots : {true, false}) {
+    fg::test::RandomGraphOptions gopt;
+    gopt.history = gopt.cached = slots;
+    std::vector<double> r;
+    for (int k = 0; k < graphs; ++k) {
+      const auto seed = static_cast<std::uint32_t>(k + 1);
+      fg::Diagnostics d;
+      const auto plan = fg::compile(fg::test::random_graph(seed, fg::test::random_pass_count(seed), gopt), {}, d);
+      r.push_back(ratio(plan.memory));
+      if (verbose && r.back() > 1.01) std::printf("  seed %d: %.4f\n", k + 1, r.back());
+    }
+    const auto above = [&r](double limit) {
+      return static_cast<int>(std::count_if(r.begin(), r.end(), [limit](double x) { return x > limit; }));
+    };
+    const auto worst = std::max_element(r.begin(), r.end());
+    std::vector<double> sorted = r;
+    std::sort(sorted.begin(), sorted.end());
+    std::printf(
+        "random DAGs%s: %d graphs, %d at the bound; aliased/peak-live median %.4f, worst %.4f (seed %d); %d above "
+        "1.01\n",
+        slots ? "" : " without history or cached", graphs, graphs - above(1.0), sorted[sorted.size() / 2], *worst,
+        static_cast<int>(worst - r.begin()) + 1, above(1.01));
   }
-  const auto at_bound = std::count_if(r.begin(), r.end(), [](double x) { return x <= 1.0; });
-  const auto worst = std::max_element(r.begin(), r.end());
-  std::vector<double> sorted = r;
-  std::sort(sorted.begin(), sorted.end());
-  std::printf("random DAGs: %d graphs, %d at the bound; aliased/peak-live median %.4f, worst %.4f (seed %d)\n", graphs,
-              static_cast<int>(at_bound), sorted[sorted.size() / 2], *worst, static_cast<int>(worst - r.begin()) + 1);
   return 0;
 }

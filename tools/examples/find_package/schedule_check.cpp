@@ -40,8 +40,10 @@ int main() {
   check(expect::culled(plan, "debug_view"), "an unread pass is culled");
   check(expect::runs_before(plan, "lighting", "bloom"), "passes run after what they read");
   check(expect::runs_before(plan, "temporal", "tonemap"), "the tonemap reads TAA's output");
-  // The G-buffer is dead before TAA writes this frame's output: it borrows that memory.
-  check(expect::share_memory(plan, "gbuffer", "taa"), "the G-buffer lives in TAA's memory until TAA writes it");
+  // The lit image is dead before TAA writes this frame's output: it borrows that memory (and the
+  // G-buffer and bloom share theirs), so the frame takes no more than its peak: 24.75 MiB.
+  check(expect::share_memory(plan, "lit", "taa"), "the lit image lives in TAA's memory until TAA writes it");
+  check(expect::share_memory(plan, "gbuffer", "bloom"), "bloom reuses the G-buffer's memory");
   check(expect::never_share_memory(plan, "taa", "taa@prev"), "this frame's TAA output never overwrites last frame's");
   check(expect::two_copies(plan, "taa"), "last frame's TAA output is kept beside this frame's");
   check(expect::memory_at_most(plan, 40u << 20), "the frame fits in 40 MiB");
