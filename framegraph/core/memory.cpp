@@ -363,11 +363,12 @@ constexpr Strategy kLargeStrategies[] = {{PlaceOrder::largest_first, Fit::first}
                                          {PlaceOrder::largest_first, Fit::best}};
 constexpr double kLargeSlack = 0.01;
 /// Rounds of the improving search (plan_memory), each one greedy placement, only where the ways
-/// above leave a graph short of the bound: on the 300 random DAGs of fg_bench_placement, 8 rounds
-/// for large graphs left 98 above 1.01, 16 left 93 and 32 left 89, at 1.0x, 1.35x and 3.4x the
-/// time of the bench's compiles with 8.
-constexpr int kSmallRounds = 32;
-constexpr int kLargeRounds = 8;
+/// above leave a graph short of the bound. On the 300 random DAGs of fg_bench_placement (small /
+/// large rounds: graphs above 1.01, their compile time in all against the six ways alone): 8 / 2:
+/// 103, 1.36x; 16 / 4: 100, 1.7x; 32 / 8: 98, 2.4x. The first keeps the slowest graph within
+/// 1.5x of before.
+constexpr int kSmallRounds = 8;
+constexpr int kLargeRounds = 2;
 
 // The order the aliased layout places what `placeable` has not placed yet, ties broken by
 // earliest first use, then index (`placeable` is in index order). The keys are copied beside
@@ -562,8 +563,7 @@ struct Placer {
       const std::uint64_t bytes = plan.heaps[h].bytes;
       // Best fit may grow a history slot (the copies' heaps grow together) where that costs less.
       const bool grows = fit == Fit::best && plan.heaps[h].copies > 0;
-      const std::uint64_t cap =
-          h < capacity.size() && !grows ? capacity[h] : std::max(opts.max_heap_bytes, bytes);
+      const std::uint64_t cap = h < capacity.size() && !grows ? capacity[h] : std::max(opts.max_heap_bytes, bytes);
       GapSearch s{pl.size, pl.alignment, fit == Fit::best};
       search_gaps(h, h < heaps.size() ? &heaps[h] : nullptr, i, index, overlaps, s);
       if (!s.found) {  // the free space above every resident
@@ -573,7 +573,8 @@ struct Placer {
       }
       if (fit == Fit::first) return {static_cast<int>(h), s.at};
       std::uint64_t growth = s.at + pl.size > bytes ? s.at + pl.size - bytes : 0;
-      if (grows && growth > 0) growth = growth > UINT64_MAX / plan.heaps[h].copies ? UINT64_MAX : growth * plan.heaps[h].copies;
+      if (grows && growth > 0)
+        growth = growth > UINT64_MAX / plan.heaps[h].copies ? UINT64_MAX : growth * plan.heaps[h].copies;
       if (chosen < 0 || growth < best_growth || (growth == best_growth && s.gap < best_gap)) {
         chosen = static_cast<int>(h), offset = s.at, best_growth = growth, best_gap = s.gap;
         if (growth == 0 && s.gap == pl.size) break;  // an exact fit: nothing beats it
@@ -737,7 +738,8 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
       Placer trial = fresh();
       const int rounds = small ? kSmallRounds : kLargeRounds;
       for (int round = 0; round < rounds && packed.total() > enough; ++round) {
-        for (std::size_t k = 0; k < order.size(); ++k) position[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+        for (std::size_t k = 0; k < order.size(); ++k)
+          position[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
         // The highest resource at the top of a heap, the latest placed of equals, and not one
         // already first.
         int culprit = -1;

@@ -5,8 +5,12 @@
 // compile time of the placement's hard shapes is in fg_bench_compile (BM_GatherCompile,
 // BM_LongLifetimesCompile).
 //
-//   fg_bench_placement [graphs=300]
+// With `-t` it also prints how long the DAGs with history take to compile: the sum over graphs of
+// the fastest of 7 compiles each (run it under taskset -c 1 on a quiet core).
+//
+//   fg_bench_placement [graphs=300] [-v (each graph above 1.01) | -t]
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -28,6 +32,7 @@ double ratio(const fg::MemoryPlan& m) {
 int main(int argc, char** argv) {
   const int graphs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 300;
   const bool verbose = argc > 2 && std::string(argv[2]) == "-v";
+  const bool timed = argc > 2 && std::string(argv[2]) == "-t";
   const fg::Registry reg = fg::passes::builtin_registry();
   fg::Diagnostics diags;
   const auto g = fg::yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/default.yaml", reg, diags);
@@ -67,6 +72,26 @@ int main(int argc, char** argv) {
         "1.01\n",
         slots ? "" : " without history or cached", graphs, graphs - above(1.0), sorted[sorted.size() / 2], *worst,
         static_cast<int>(worst - r.begin()) + 1, above(1.01));
+  }
+  if (timed) {
+    double total = 0, slowest = 0;
+    int slowest_seed = 0;
+    for (int k = 0; k < graphs; ++k) {
+      const auto seed = static_cast<std::uint32_t>(k + 1);
+      const fg::GraphDesc dag = fg::test::random_graph(seed, fg::test::random_pass_count(seed));
+      double best = 0;
+      for (int rep = 0; rep < 7; ++rep) {
+        fg::Diagnostics d;
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto plan = fg::compile(dag, {}, d);
+        const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+        best = rep == 0 ? us : std::min(best, us);
+      }
+      total += best;
+      if (best > slowest) slowest = best, slowest_seed = k + 1;
+    }
+    std::printf("compile time of the random DAGs: %.0f us in all, the slowest %.0f us (seed %d)\n", total, slowest,
+                slowest_seed);
   }
   return 0;
 }
