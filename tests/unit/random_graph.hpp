@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "framegraph/core/builder.hpp"
@@ -59,14 +61,18 @@ inline GraphDesc random_graph(std::uint32_t seed, int passes, RandomGraphOptions
     auto rb = b.texture(r.name, depth ? kDepth[pick(0, 2)] : kColor[pick(0, 7)]);
     const int e = pick(0, 9);
     bool base = true;
+    // Each draw is a statement of its own: the order in which a call's arguments are evaluated is
+    // unspecified (g++ goes right to left, clang++ left to right), and two draws in one call gave
+    // each compiler a different graph for the same seed. The order here is the one g++ gave.
     if (e < 2) {
-      rb.extent(static_cast<std::uint32_t>(pick(16, 1500)), static_cast<std::uint32_t>(pick(16, 1500)));
+      const auto height = static_cast<std::uint32_t>(pick(16, 1500));
+      const auto width = static_cast<std::uint32_t>(pick(16, 1500));
+      rb.extent(width, height);
     } else if (e < 4 && !textures.empty()) {
       // One level deep, at most halving: never collapses to zero texels.
-      rb.scale_of(res[static_cast<std::size_t>(
-                          textures[static_cast<std::size_t>(pick(0, static_cast<int>(textures.size()) - 1))])]
-                      .name,
-                  kScales[pick(2, 3)]);
+      const float scale = kScales[pick(2, 3)];
+      const int of = textures[static_cast<std::size_t>(pick(0, static_cast<int>(textures.size()) - 1))];
+      rb.scale_of(res[static_cast<std::size_t>(of)].name, scale);
       base = false;
     } else {
       rb.scale(kScales[pick(0, 3)]);
@@ -303,6 +309,68 @@ inline int random_pass_count(std::uint32_t seed) {
   std::mt19937 rng(seed * 2654435761u + 1);
   const double t = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
   return 10 + static_cast<int>(490.0 * t * t * t);
+}
+
+/// A digest of everything the generator draws into a graph (FNV-1a over the fields, floats by
+/// their bits): equal digests, the same graph. The property tests hold ratios and counts measured
+/// on these graphs, so a seed must give the same graph whatever compiler built the generator.
+inline std::uint64_t graph_digest(const GraphDesc& g) {
+  std::uint64_t h = 14695981039346656037ull;
+  const auto mix = [&h](std::uint64_t v) {
+    for (int k = 0; k < 8; ++k, v >>= 8) h = (h ^ (v & 0xffu)) * 1099511628211ull;
+  };
+  const auto mix_text = [&](std::string_view s) {
+    mix(s.size());
+    for (const char c : s) mix(static_cast<unsigned char>(c));
+  };
+  const auto mix_float = [&](float f) {
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &f, sizeof bits);
+    mix(bits);
+  };
+  const auto mix_state = [&](const ExternalState& e) {
+    mix(static_cast<std::uint64_t>(e.layout));
+    mix(static_cast<std::uint64_t>(e.stages));
+    mix(static_cast<std::uint64_t>(e.access));
+  };
+  mix(g.output_size.width);
+  mix(g.output_size.height);
+  for (const auto& r : g.resources) {
+    mix_text(r.name.view());
+    mix(static_cast<std::uint64_t>(r.kind));
+    mix(static_cast<std::uint64_t>(r.format));
+    mix(r.layers);
+    mix(r.buffer_bytes);
+    mix(static_cast<std::uint64_t>(r.history) | static_cast<std::uint64_t>(r.imported) << 1 |
+        static_cast<std::uint64_t>(r.exported) << 2 | static_cast<std::uint64_t>(r.keep_contents) << 3 |
+        static_cast<std::uint64_t>(r.cached) << 4 | static_cast<std::uint64_t>(r.extent.relative) << 5);
+    mix(static_cast<std::uint64_t>(r.first_frame));
+    mix(static_cast<std::uint64_t>(r.update));
+    mix(r.every);
+    mix_state(r.entry);
+    mix_state(r.exit);
+    mix(r.extent.absolute.width);
+    mix(r.extent.absolute.height);
+    mix_float(r.extent.scale_x);
+    mix_float(r.extent.scale_y);
+    mix_text(r.extent.relative_to.view());
+    mix(r.mips);
+  }
+  for (const auto& p : g.passes) {
+    mix_text(p.name.view());
+    mix(static_cast<std::uint64_t>(p.queue));
+    mix(static_cast<std::uint64_t>(p.side_effect));
+    for (const auto* list : {&p.reads, &p.writes}) {
+      mix(list->size());
+      for (const auto& a : *list) {
+        mix_text(a.resource.view());
+        mix(static_cast<std::uint64_t>(a.access));
+        mix(a.prev);
+      }
+    }
+  }
+  for (const auto& o : g.outputs) mix_text(o);
+  return h;
 }
 
 }  // namespace fg::test

@@ -562,6 +562,23 @@ TEST(MemoryProperty, CompilingTwiceGivesIdenticalPlacements) {
   }
 }
 
+// The ratios held below and fg_bench_placement's figures are measured on these graphs; a seed
+// must draw the same graph whatever compiler built the generator. Two draws as arguments of one
+// call once gave g++ (right to left) and clang++ (left to right) different extents and scales,
+// and the two builds different placement figures for a placement that did not differ. The
+// digests are of the graphs g++ and clang++ both draw now, with and without history and cached.
+TEST(MemoryProperty, GeneratorDrawsTheSameGraphsOnEveryCompiler) {
+  for (const bool slots : {true, false}) {
+    test::RandomGraphOptions opt;
+    opt.history = opt.cached = slots;
+    std::uint64_t digest = 0;
+    for (std::uint32_t seed = 1; seed <= 300; ++seed)
+      digest = digest * 31 + test::graph_digest(test::random_graph(seed, test::random_pass_count(seed), opt));
+    EXPECT_EQ(digest, slots ? 0xa20961b590dddfdfull : 0x60c819b4498b6e59ull)
+        << (slots ? "with" : "without") << " history and cached";
+  }
+}
+
 TEST(MemoryProperty, GeneratorCoversWhatThePropertiesAreAbout) {
   // Guard against a generator that quietly stops producing the interesting cases.
   int history = 0, imported = 0, big = 0, aliased = 0, culled = 0;
