@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -355,4 +357,71 @@ TEST(VkDynamicResolution, ScalesOutsideTheAllocationAndPassesThatCannotAreRefuse
 }
 
 }  // namespace
+// `fg run --render-scale-path`: each frame at the path's scale, the render-size images allocated
+// once for the largest (the same bytes as a run at that scale alone), no validation error, and
+// report.json lists the scales.
+TEST(VkDynamicResolution, FgRunFollowsARenderScalePath) {
+  const std::string out = ::testing::TempDir() + "fg_run_scale_path";
+  const std::string graph = std::string(FG_SOURCE_DIR) + "/graphs/upscale.yaml --size 96x54 --validate";
+  auto report = [&out] {
+    std::ifstream in(out + "/report.json");
+    return nlohmann::json::parse(in);
+  };
+  std::string text;
+  ASSERT_EQ(test::run_fg("run " + graph + " --frames 10 --render-scale-path sine:0.5:1:8 --out " + out, &text), 0)
+      << text;
+  const auto r = report();
+  ASSERT_EQ(r["render_scales"].size(), 10u) << r.dump();
+  for (int f = 0; f < 10; ++f) {
+    const double want = 0.5 + 0.5 * (0.5 - 0.5 * std::cos(2.0 * 3.14159265358979 * (f % 8) / 8.0));
+    EXPECT_NEAR(r["render_scales"][f].get<double>(), want, 1e-6) << "frame " << f;
+  }
+  EXPECT_EQ(r["validation"]["errors"], 0) << r.dump();
+  const auto allocated = r["memory"]["allocated_bytes"].get<std::uint64_t>();
+  ASSERT_EQ(test::run_fg("run " + graph + " --frames 1 --set graph.render_scale=1 --out " + out, &text), 0) << text;
+  EXPECT_EQ(allocated, report()["memory"]["allocated_bytes"].get<std::uint64_t>())
+      << "the path's images are allocated for its largest scale, once";
+  EXPECT_FALSE(report().contains("render_scales"));
+
+  ASSERT_EQ(test::run_fg("run " + graph + " --frames 4 --render-scale-path 0.5,0.75 --out " + out, &text), 0) << text;
+  EXPECT_EQ(report()["render_scales"], nlohmann::json({0.5, 0.75, 0.5, 0.75}));
+  EXPECT_EQ(report()["validation"]["errors"], 0);
+}
+
+// What --render-scale-path cannot do is refused before a frame is written: a malformed path (exit
+// 2), a graph with one size, a graph whose passes render only at its largest scale (exit 1).
+TEST(VkDynamicResolution, FgRunRefusesRenderScalePathsItCannotFollow) {
+  const std::string out = ::testing::TempDir() + "fg_run_scale_path_refused";
+  std::filesystem::remove_all(out);
+  const std::string upscale = std::string(FG_SOURCE_DIR) + "/graphs/upscale.yaml --size 64x36 --out " + out;
+  std::string text;
+  for (const char* bad : {"0.5,x", "5", "0", "sine:0.5", "sine:1:0.5", "sine:0.5:1:1", "sine:0.5:1:z"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_EQ(test::run_fg("run " + upscale + " --render-scale-path '" + bad + "'", &text), 2) << text;
+  }
+  EXPECT_EQ(test::run_fg("run " + upscale + " --render-scale-path sine:1:0.5", &text), 2);
+  EXPECT_NE(text.find("LO <= HI"), std::string::npos) << text;
+  EXPECT_EQ(test::run_fg("run " + std::string(FG_SOURCE_DIR) + "/graphs/default.yaml --size 64x36 --out " + out +
+                             " --render-scale-path 0.5",
+                         &text),
+            1);
+  EXPECT_NE(text.find("no render-size images"), std::string::npos) << text;
+
+  // A tonemap preview of the render-size colour renders only at the largest scale: starting
+  // below it the graph does not build, starting at it the second frame's scale is refused.
+  std::string yaml = file_text("graphs/taa_upscale.yaml");
+  yaml.replace(yaml.find("  ldr:"), 0, "  preview: { format: rgba8, resolution: render }\n");
+  yaml.replace(yaml.find("\noutputs:"), 0,
+               "  - name: preview\n    type: tonemap\n    inputs: { color: hdr }\n    outputs: { color: preview }\n");
+  const std::string path = ::testing::TempDir() + "taa_upscale_preview.yaml";
+  std::ofstream(path) << yaml;
+  const std::string preview = path + " --size 64x36 --frames 3 --dump preview --out " + out;
+  EXPECT_EQ(test::run_fg("run " + preview + " --render-scale-path 0.5,1", &text), 1);
+  EXPECT_NE(text.find("render only at the largest"), std::string::npos) << text;
+  EXPECT_EQ(test::run_fg("run " + preview + " --render-scale-path 1,0.5", &text), 1);
+  EXPECT_NE(text.find("frame 1: render scale 0.5"), std::string::npos) << text;
+  EXPECT_NE(text.find("preview (tonemap)"), std::string::npos) << text;
+  EXPECT_FALSE(std::filesystem::exists(out + "/report.json")) << "nothing is written by a refused run";
+}
+
 }  // namespace fg

@@ -306,17 +306,7 @@ TEST(VkRun, RendersTheDefaultGraphToPngAndReport) {
   EXPECT_NE(text.find("\"bypassed\": []"), std::string::npos) << "every pass of the default graph is real\n" << text;
 }
 
-int run_fg(const std::string& args, std::string* output = nullptr) {
-  // One log per test: ctest runs the tests as parallel processes.
-  const std::string log =
-      ::testing::TempDir() + "fg_run_cli_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log";
-  const int status = std::system((std::string(FG_BINARY_DIR) + "/fg " + args + " > " + log + " 2>&1").c_str());
-  if (output) {
-    std::ifstream in(log);
-    *output = std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using test::run_fg;
 
 TEST(VkRun, SetAndDumpOverrideParamsAndWriteExr) {
   const std::string out = ::testing::TempDir() + "fg_run_set";

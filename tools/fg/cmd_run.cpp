@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <chrono>
@@ -253,8 +254,23 @@ struct RunGraph {
   GraphDesc graph;
   Reference ref;
   std::vector<std::string> kept_only;  ///< outputs added for the reference, not written as images
+  RenderScalePath scale_path;          ///< --render-scale-path; empty without it
   bool usage = false;                  ///< an error in the options' form (exit 2), not in the graph
 };
+
+// Under --render-scale-path the graph starts at the path's first scale and its render-size
+// images are allocated for the path's largest, so that every frame's scale is a viewport change.
+void apply_scale_path(const RenderScalePath& path, GraphDesc& g) {
+  if (path.empty()) return;
+  g.render_scale = path.at(0);
+  g.max_render_scale = path.largest();
+}
+
+// Whether any resource of `g` follows the render size.
+bool has_render_size(const GraphDesc& g) {
+  return std::any_of(g.resources.begin(), g.resources.end(),
+                     [&g](const ResourceDesc& r) { return g.resolution_of(r) == Resolution::render; });
+}
 
 // Reads the options and the graph into `out`; kExitOk, or the exit code with the errors on stderr.
 int prepare_graph(const RunArgs& args, const Registry& reg, RunGraph& out, Diagnostics& diags) {
@@ -287,6 +303,20 @@ int prepare_graph(const RunArgs& args, const Registry& reg, RunGraph& out, Diagn
   GraphDesc& g = out.graph;
   for (const auto& s : args.sets) apply_set(s, g, reg, diags, out.usage);
   if (!args.sets.empty()) resolve_slot_layers(g, reg, diags, true);  // a layer count may follow a param set here
+  if (!args.render_scale_path.empty()) {
+    std::string why;
+    if (!parse_render_scale_path(args.render_scale_path, out.scale_path, why)) {
+      std::cerr << "fg: --render-scale-path " << args.render_scale_path << ": " << why << "\n";
+      return kExitUsage;
+    }
+    if (!has_render_size(g)) {
+      diags.error({args.graph, 0, 0}, "--render-scale-path: the graph has no render-size images, so its render scale changes nothing",
+                  "give the scene's images `resolution: render` and an upscaler (graphs/upscale.yaml), or leave the option out");
+      std::cerr << diags.format();
+      return kExitInvalid;
+    }
+    apply_scale_path(out.scale_path, g);
+  }
   for (const auto& d : args.dumps) {
     if (!g.find_resource(d)) {
       std::vector<std::string> names;
@@ -345,11 +375,12 @@ DeviceGraph build_device_graph(vk::Context& ctx, const RunArgs& args, const Regi
     dg.fixed = std::make_unique<vk::GpuGraph>(ctx, rg.graph, lib, go, diags);
     return dg;
   }
-  auto edit = [&args, &reg, kept = rg.kept_only](GraphDesc& g, Diagnostics& d) {
+  auto edit = [&args, &reg, kept = rg.kept_only, path = rg.scale_path](GraphDesc& g, Diagnostics& d) {
     bool u = false;
     for (const auto& s : args.sets)
       if (!apply_set(s, g, reg, d, u)) return false;
     if (!args.sets.empty()) resolve_slot_layers(g, reg, d, true);
+    apply_scale_path(path, g);
     for (const auto* extras : {&args.dumps, &kept})
       for (const auto& extra : *extras)
         if (g.find_resource(extra) && std::find(g.outputs.begin(), g.outputs.end(), extra) == g.outputs.end())
@@ -385,9 +416,12 @@ void poll_edits(const RunArgs& args, reload::LiveGraph& live, int frame,
   }
 }
 
-// Renders the frames (until Ctrl-C under --watch); each frame's per-pass GPU milliseconds.
-nlohmann::ordered_json render_frames(vk::Runner& runner, const RunArgs& args, DeviceGraph& dg, int& rendered,
-                                     nlohmann::ordered_json& conditional) {
+// Renders the frames (until Ctrl-C under --watch); each frame's per-pass GPU milliseconds. Under
+// --render-scale-path each frame first takes its scale (`scales` lists them); a scale the graph
+// refuses stops the frames with the reason in `failure`.
+nlohmann::ordered_json render_frames(vk::Runner& runner, const RunArgs& args, const RenderScalePath& path,
+                                     DeviceGraph& dg, int& rendered, nlohmann::ordered_json& conditional,
+                                     std::vector<float>& scales, std::string& failure) {
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
   conditional = nlohmann::ordered_json::array();
   static std::atomic<bool> stop{false};
@@ -401,6 +435,13 @@ nlohmann::ordered_json render_frames(vk::Runner& runner, const RunArgs& args, De
     if (dg.live) poll_edits(args, *dg.live, f, last_poll);
     vk::GpuGraph& gpu = dg.get();
     const auto& plan = gpu.plan();
+    if (!path.empty()) {
+      if (std::string why; !gpu.set_render_scale(path.at(f), &why)) {
+        failure = "frame " + std::to_string(f) + ": render scale " + std::to_string(path.at(f)) + ": " + why;
+        break;
+      }
+      scales.push_back(gpu.render_scale());
+    }
     runner.run_frame(gpu, static_cast<std::uint64_t>(f));
     ++rendered;
     const auto ms = gpu.pass_milliseconds();
@@ -555,7 +596,13 @@ int render_and_write(const RunArgs& args, const Registry& reg, RunGraph& rg, sce
   vk::Runner runner(ctx);
   int rendered = 0;
   nlohmann::ordered_json conditional;
-  nlohmann::ordered_json frames = render_frames(runner, args, dg, rendered, conditional);
+  std::vector<float> scales;
+  std::string failure;
+  nlohmann::ordered_json frames = render_frames(runner, args, rg.scale_path, dg, rendered, conditional, scales, failure);
+  if (!failure.empty()) {
+    std::cerr << "fg: --render-scale-path: " << failure << "\nfg: nothing was written to " << args.out << "\n";
+    return kExitInvalid;
+  }
   if (dg.live) rg.graph = dg.live->desc();
   vk::GpuGraph& gpu = dg.get();
   const auto last = static_cast<std::uint64_t>(rendered - 1);
@@ -577,6 +624,8 @@ int render_and_write(const RunArgs& args, const Registry& reg, RunGraph& rg, sce
   auto report = run_report(args, ctx, rt, dg, rendered, std::move(frames), images, ref_report);
   // Per frame, the conditional passes (those writing cached resources): ran or skipped, and why.
   if (!conditional.empty()) report["conditional"] = std::move(conditional);
+  // Under --render-scale-path, each frame's render scale.
+  if (!scales.empty()) report["render_scales"] = scales;
   // Async compute: how the batches were submitted (on two queues where the device has a
   // compute-only queue family, else in plan order on one).
   if (dg.get().plan().queues.any())

@@ -62,7 +62,22 @@ struct RunArgs {
   const vk::PluginHost* plugins = nullptr;  ///< loaded plugins, whose implementations join the pass library
   bool watch = false;  ///< re-read the graph between frames and swap edits in (reload::LiveGraph)
   std::string shader_source;  ///< --watch: read the shaders from this copy of shaders/ (default: as built)
+  std::string render_scale_path;  ///< the render scale frame by frame (RenderScalePath), dynamic resolution
 };
+
+/// `fg run --render-scale-path`: the render scale of each frame. `S1,S2,...` cycles through the
+/// scales, one a frame; `sine:LO:HI[:PERIOD]` runs from LO up to HI and back every PERIOD frames
+/// (default 60), starting at LO.
+struct RenderScalePath {
+  std::vector<float> scales;  ///< the cycle; empty for a sine
+  float lo = 0, hi = 0;
+  int period = 60;
+  bool empty() const { return scales.empty() && hi <= 0; }
+  float at(int frame) const;
+  float largest() const;
+};
+/// Parses `text` into `out`; false with the reason in `why`. Every scale is in (0, kMaxRenderScale].
+bool parse_render_scale_path(const std::string& text, RenderScalePath& out, std::string& why);
 
 struct CompareArgs {
   std::string a;

@@ -145,6 +145,11 @@ CLI::App* add_run_command(CLI::App& app, CommandLine& args) {
   run_cmd->add_option("--shader-source", run.shader_source,
                       "with --watch: read the shaders from this folder (a copy of shaders/) instead of the source "
                       "tree the program was built from");
+  run_cmd->add_option("--render-scale-path", run.render_scale_path,
+                      "change the render scale every frame without reallocating (dynamic resolution), for graphs "
+                      "with render-size images: S1,S2,... cycles through the scales, sine:LO:HI[:PERIOD] goes from "
+                      "LO to HI and back every PERIOD frames (default 60); render-size images are allocated for the "
+                      "largest scale and report.json lists each frame's");
   run_cmd->add_flag("--validate", run.validate, "enable the Vulkan validation layer (synchronization included)");
   run_cmd->add_option("--device", run.device, "pick the device whose name contains this (or set FG_DEVICE)");
   run_cmd->add_flag("--no-skip", run.no_skip,

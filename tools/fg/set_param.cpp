@@ -1,6 +1,8 @@
 // `--set pass.param=value`: one param of one pass of a loaded graph, typed like YAML and checked
 // against the param's schema and the type's checks across params.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "framegraph/core/compile.hpp"
@@ -9,6 +11,75 @@
 #include "tools/fg/commands.hpp"
 
 namespace fg::cli {
+
+namespace {
+
+// A render scale: a number in (0, kMaxRenderScale], the whole text.
+bool parse_scale(const std::string& text, float& out) {
+  char* end = nullptr;
+  const double s = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(s > 0 && s <= kMaxRenderScale)) return false;
+  out = static_cast<float>(s);
+  return true;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto at = text.find(sep, start);
+    parts.push_back(text.substr(start, at == std::string::npos ? std::string::npos : at - start));
+    if (at == std::string::npos) return parts;
+    start = at + 1;
+  }
+}
+
+}  // namespace
+
+float RenderScalePath::at(int frame) const {
+  if (!scales.empty()) return scales[static_cast<std::size_t>(frame) % scales.size()];
+  const double phase = 2.0 * 3.14159265358979 * static_cast<double>(frame % period) / period;
+  return static_cast<float>(lo + (hi - lo) * (0.5 - 0.5 * std::cos(phase)));
+}
+
+float RenderScalePath::largest() const {
+  return scales.empty() ? hi : *std::max_element(scales.begin(), scales.end());
+}
+
+bool parse_render_scale_path(const std::string& text, RenderScalePath& out, std::string& why) {
+  const std::string range = "a render scale is a number in (0, " + std::to_string(static_cast<int>(kMaxRenderScale)) + "]";
+  out = {};
+  if (text.rfind("sine:", 0) == 0) {
+    const auto parts = split(text.substr(5), ':');
+    if (parts.size() < 2 || parts.size() > 3 || !parse_scale(parts[0], out.lo) || !parse_scale(parts[1], out.hi)) {
+      why = "sine takes sine:LO:HI[:PERIOD] (" + range + ")";
+      return false;
+    }
+    if (out.lo > out.hi) {
+      why = "sine:LO:HI needs LO <= HI";
+      return false;
+    }
+    if (parts.size() == 3) {
+      char* end = nullptr;
+      const long n = std::strtol(parts[2].c_str(), &end, 10);
+      if (parts[2].empty() || *end != '\0' || n < 2 || n > 100000) {
+        why = "the sine's PERIOD is a whole number of frames in 2..100000";
+        return false;
+      }
+      out.period = static_cast<int>(n);
+    }
+    return true;
+  }
+  for (const auto& part : split(text, ',')) {
+    float s = 0;
+    if (!parse_scale(part, s)) {
+      why = "'" + part + "' is not a render scale (" + range + "; give S1,S2,... or sine:LO:HI[:PERIOD])";
+      out = {};
+      return false;
+    }
+    out.scales.push_back(s);
+  }
+  return true;
+}
 
 bool is_graph_knob(const GraphDesc& g, const std::string& pass) {
   return pass == kGraphKnobs && std::none_of(g.passes.begin(), g.passes.end(), [](const PassDesc& p) {
@@ -32,15 +103,14 @@ bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagn
                   "set a pass's param as pass.param=value");
       return false;
     }
-    char* end = nullptr;
-    const double s = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !(s > 0 && s <= kMaxRenderScale)) {
+    float s = 0;
+    if (!parse_scale(value, s)) {
       diags.error({}, flag + " " + text + ": the render scale must be a number in (0, " +
                           std::to_string(static_cast<int>(kMaxRenderScale)) + "]",
                   "for example " + flag + " graph.render_scale=0.667");
       return false;
     }
-    g.render_scale = static_cast<float>(s);
+    g.render_scale = s;
     g.max_render_scale = 0;  // allocated for the scale set
     return true;
   }
