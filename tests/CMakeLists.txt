@@ -40,7 +40,7 @@ gtest_discover_tests(fg_vulkan_tests PROPERTIES LABELS vulkan ${FG_TEST_ENV} DIS
 file(GLOB FG_QUALITY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/quality/test_*.cpp)
 add_executable(fg_quality_tests ${FG_QUALITY_TEST_SOURCES})
 target_compile_options(fg_quality_tests PRIVATE ${FG_WARNINGS} ${FG_TEST_FLAGS} -Wno-missing-field-initializers)
-target_compile_definitions(fg_quality_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(fg_quality_tests PRIVATE FG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FG_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_include_directories(fg_quality_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/vulkan)
 target_link_libraries(fg_quality_tests PRIVATE fg_studies fg_passes_vk fg_metrics fg_io fg_vk fg_passes fg_yaml fg_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(fg_quality_tests PROPERTIES LABELS quality ${FG_TEST_ENV} DISCOVERY_TIMEOUT 120)
