@@ -9,9 +9,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -60,7 +60,8 @@ GraphDesc default_upscaled(float scale, float largest, const std::string& method
   };
   replace("method: candidates", "method: " + method);
   if (method == "depth_history") {
-    replace("depth:      { resolution: render, format: d32f }", "depth: { resolution: render, format: d32f, history: true }");
+    replace("depth:      { resolution: render, format: d32f }",
+            "depth: { resolution: render, format: d32f, history: true }");
     replace("      history: reflection@prev\n", "      history: reflection@prev\n      depth_history: depth@prev\n");
   }
   Diagnostics d;
@@ -112,7 +113,8 @@ std::vector<std::uint8_t> top_left(const vk::Readback& r, Extent2D e) {
 }
 
 // How many texels of the two equal-sized byte images differ, of `texel` bytes each.
-std::size_t texels_differing(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, std::size_t texel) {
+std::size_t texels_differing(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
+                             std::size_t texel) {
   if (a.size() != b.size()) return std::max(a.size(), b.size()) / texel;
   std::size_t n = 0;
   for (std::size_t i = 0; i < a.size(); i += texel)
@@ -144,49 +146,45 @@ void expect_same_render_size(vk::GpuGraph& dynamic, vk::GpuGraph& fixed, std::ui
   }
 }
 
-TEST(VkDynamicResolution, ALowerScaleRendersAsAGraphCompiledForIt) {
+// At 0.5, 0.6 and 0.83, `graph(1, 1)` allocated for 1.0 and set to the scale against
+// `graph(scale, 0)` compiled for it, four frames each from the first on (each pass sees the same
+// sizes, so every byte matches, though the dynamic graph's render-size images are larger):
+// `compare(dynamic, fixed, frame, scale)` after each frame.
+template <class MakeGraph, class Compare>
+void at_lower_scales_as_compiled(MakeGraph graph, Compare compare) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   for (const float scale : {0.5f, 0.6f, 0.83f}) {
     Scene a("translating"), b("translating");
     Diagnostics d;
-    auto dynamic = build(upscale_graph(1.0f, 1.0f), a, d);
-    auto fixed = build(upscale_graph(scale, 0.0f), b, d);
+    auto dynamic = build(graph(1.0f, 1.0f), a, d);
+    auto fixed = build(graph(scale, 0.0f), b, d);
     ASSERT_TRUE(dynamic->ok() && fixed->ok()) << d.format();
     std::string why;
     ASSERT_TRUE(dynamic->set_render_scale(scale, &why)) << why;
     vk::Runner run(ctx);
-    // Frames at the same scale from the first on: each pass sees the same sizes, so every byte
-    // matches, though the dynamic graph's render-size images are larger than the fixed one's.
     for (std::uint64_t f = 0; f < 4; ++f) {
       run.run_frame(*dynamic, f);
       run.run_frame(*fixed, f);
-      EXPECT_EQ(bytes_of(*dynamic, "ldr", f), bytes_of(*fixed, "ldr", f)) << "scale " << scale << ", frame " << f;
-      EXPECT_EQ(bytes_of(*dynamic, "taa_out", f), bytes_of(*fixed, "taa_out", f)) << "scale " << scale << ", frame " << f;
+      compare(*dynamic, *fixed, f, scale);
     }
   }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+TEST(VkDynamicResolution, ALowerScaleRendersAsAGraphCompiledForIt) {
+  at_lower_scales_as_compiled(upscale_graph, [](vk::GpuGraph& dynamic, vk::GpuGraph& fixed, std::uint64_t f,
+                                                float scale) {
+    EXPECT_EQ(bytes_of(dynamic, "ldr", f), bytes_of(fixed, "ldr", f)) << "scale " << scale << ", frame " << f;
+    EXPECT_EQ(bytes_of(dynamic, "taa_out", f), bytes_of(fixed, "taa_out", f)) << "scale " << scale << ", frame " << f;
+  });
+}
+
 TEST(VkDynamicResolution, TheUpscaledDefaultGraphAtALowerScaleRendersAsOneCompiledForIt) {
-  auto& ctx = test::vk_context();
-  ctx.reset_validation_counts();
-  for (const float scale : {0.5f, 0.6f, 0.83f}) {
-    Scene a("translating"), b("translating");
-    Diagnostics d;
-    auto dynamic = build(default_upscaled(1.0f, 1.0f), a, d);
-    auto fixed = build(default_upscaled(scale, 0.0f), b, d);
-    ASSERT_TRUE(dynamic->ok() && fixed->ok()) << d.format();
-    std::string why;
-    ASSERT_TRUE(dynamic->set_render_scale(scale, &why)) << why;
-    vk::Runner run(ctx);
-    for (std::uint64_t f = 0; f < 4; ++f) {
-      run.run_frame(*dynamic, f);
-      run.run_frame(*fixed, f);
-      expect_same_render_size(*dynamic, *fixed, f, "scale " + std::to_string(scale), true);
-    }
-  }
-  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+  at_lower_scales_as_compiled([](float scale, float largest) { return default_upscaled(scale, largest); },
+                              [](vk::GpuGraph& dynamic, vk::GpuGraph& fixed, std::uint64_t f, float scale) {
+                                expect_same_render_size(dynamic, fixed, f, "scale " + std::to_string(scale), true);
+                              });
 }
 
 // The texels beyond a lower scale's part of the images hold what a larger scale wrote: a pass
@@ -291,7 +289,8 @@ TEST(VkDynamicResolution, ASineOfScalesAllocatesNothingAndKeepsDisplayHistory) {
     const float scale = f + 24 >= kFrames ? 0.667f : 0.75f + 0.25f * std::sin(static_cast<float>(f) * 0.10472f);
     const auto t0 = std::chrono::steady_clock::now();
     ASSERT_TRUE(g->set_render_scale(scale));
-    slowest_ms = std::max(slowest_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    slowest_ms =
+        std::max(slowest_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     EXPECT_FLOAT_EQ(g->render_scale(), scale);
     run.run_frame(*g, f);
   }
