@@ -483,6 +483,59 @@ TEST(FgTune, GenerousTightAndImpossibleBudgets) {
   EXPECT_EQ(label_of(tuned_params()), fastest_label) << "the fastest graph is offered";
 }
 
+// The graph's own knob end to end: fg tune searches graph.render_scale on an upscaled graph and
+// writes the choice into tuned.yaml's top-level `render_scale:`, with the frame time and error
+// it measured, the rest of the file as it was. A generous budget takes the least error, a budget
+// that only the lowest scale fits takes that scale.
+TEST(FgTune, TheRenderScaleIsTunedAndWrittenAtTheTop) {
+  const std::string out = fresh_dir("fg_tune_render_scale");
+  const std::string cmd = kFg + " tune " + kGraphs +
+                          "taa_upscale.yaml --knob graph.render_scale --size 320x180 --frames 8 --camera translating "
+                          "--time model --out " +
+                          out + " --budget-ms ";
+  const fg::Registry reg = fg::passes::builtin_registry();
+  auto tuned_scale = [&]() {
+    fg::Diagnostics d;
+    auto g = fg::yaml::load_graph_file(out + "/tuned.yaml", reg, d);
+    EXPECT_TRUE(g) << d.format();
+    return g ? g->render_scale : -1.0f;
+  };
+  std::string log;
+  ASSERT_EQ(sh(cmd + "100000", &log), 0) << log;
+  auto doc = results(out);
+  ASSERT_EQ(doc["results"].size(), 4u) << "as written (0.667) and 0.5, 0.75, 1" << doc.dump(1);
+  double least = INFINITY, cheapest = INFINITY;
+  std::string cheapest_label;
+  for (const auto& r : doc["results"]) {
+    least = std::min(least, error_of(r));
+    if (r["frame_ms"].get<double>() < cheapest) cheapest = r["frame_ms"].get<double>(), cheapest_label = r["combination"];
+  }
+  const std::string generous = doc["chosen"];
+  EXPECT_EQ(error_of(*find_result(doc, generous)), least);
+  EXPECT_EQ(cheapest_label, "graph.render_scale=0.5") << "the lowest scale costs least under the model";
+  const std::string text = read_text(out + "/tuned.yaml");
+  if (generous != "as written") {
+    EXPECT_FLOAT_EQ(tuned_scale(), std::stof(generous.substr(generous.find('=') + 1))) << text;
+    EXPECT_TRUE(std::regex_search(text, std::regex("# fg tune: render_scale was 0.667; frame [0-9.]+ ms \\(was "
+                                                   "[0-9.]+\\), FLIP [0-9.]+ \\(was [0-9.]+\\)\n"
+                                                   "render_scale: ")))
+        << text;
+  }
+  const std::string source = read_text(std::string(FG_SOURCE_DIR) + "/graphs/taa_upscale.yaml");
+  EXPECT_EQ(text.substr(text.find("\nresources:")), source.substr(source.find("\nresources:")))
+      << "only the render scale changes";
+
+  // Only the lowest scale fits.
+  double second = INFINITY;
+  for (const auto& r : doc["results"])
+    if (r["combination"] != cheapest_label) second = std::min(second, r["frame_ms"].get<double>());
+  char budget[64];
+  std::snprintf(budget, sizeof budget, "%.9g", 0.5 * (cheapest + second));
+  ASSERT_EQ(sh(cmd + budget, &log), 0) << log;
+  EXPECT_EQ(results(out)["chosen"], cheapest_label) << log;
+  EXPECT_FLOAT_EQ(tuned_scale(), 0.5f) << read_text(out + "/tuned.yaml");
+}
+
 // With measured time the verdict is the re-measured interval's: it says the budget is met only
 // when the whole interval is under it. A budget far above any time is met; one far below is not.
 TEST(FgTune, AMeasuredVerdictFollowsTheInterval) {

@@ -331,10 +331,18 @@ ParamChanges tuned_changes(const Row& chosen, const Row& base, const GraphDesc& 
   ParamChanges changes;
   char buf[640];
   for (const auto& st : chosen.combo.settings) {
-    const double pass_ms = bench::row_pass_ms(chosen, st.pass), was_ms = bench::row_pass_ms(base, st.pass);
-    std::snprintf(buf, sizeof buf, "fg tune: %s was %s; pass %.4f ms (was %.4f), frame %.4f ms, FLIP %.5f (was %.5f)",
-                  st.param.c_str(), bench::current_value(g, reg, st.pass, st.param).c_str(), pass_ms, was_ms,
-                  bench::row_frame_ms(chosen), bench::row_error(chosen), bench::row_error(base));
+    if (is_graph_knob(g, st.pass)) {  // the graph's own knob moves the frame, no one pass
+      std::snprintf(buf, sizeof buf, "fg tune: %s was %s; frame %.4f ms (was %.4f), FLIP %.5f (was %.5f)",
+                    st.param.c_str(), bench::current_value(g, reg, st.pass, st.param).c_str(),
+                    bench::row_frame_ms(chosen), bench::row_frame_ms(base), bench::row_error(chosen),
+                    bench::row_error(base));
+    } else {
+      const double pass_ms = bench::row_pass_ms(chosen, st.pass), was_ms = bench::row_pass_ms(base, st.pass);
+      std::snprintf(buf, sizeof buf,
+                    "fg tune: %s was %s; pass %.4f ms (was %.4f), frame %.4f ms, FLIP %.5f (was %.5f)",
+                    st.param.c_str(), bench::current_value(g, reg, st.pass, st.param).c_str(), pass_ms, was_ms,
+                    bench::row_frame_ms(chosen), bench::row_error(chosen), bench::row_error(base));
+    }
     changes[st.pass][st.param] = {st.value, buf};
   }
   return changes;
