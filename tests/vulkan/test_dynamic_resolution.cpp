@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+#include "framegraph/io/image.hpp"
 #include "framegraph/metrics/metrics.hpp"
 #include "framegraph/scene/builtin_scenes.hpp"
 #include "framegraph/truth/reference.hpp"
@@ -382,9 +383,18 @@ TEST(VkDynamicResolution, FgRunFollowsARenderScalePath) {
       << "the path's images are allocated for its largest scale, once";
   EXPECT_FALSE(report().contains("render_scales"));
 
-  ASSERT_EQ(test::run_fg("run " + graph + " --frames 4 --render-scale-path 0.5,0.75 --out " + out, &text), 0) << text;
-  EXPECT_EQ(report()["render_scales"], nlohmann::json({0.5, 0.75, 0.5, 0.75}));
+  // A render-size image written out is the part its last frame covered: at 0.5 of 96x54, 48x27
+  // of the 72x40 allocated for 0.75.
+  ASSERT_EQ(test::run_fg("run " + graph + " --frames 4 --render-scale-path 0.75,0.5 --dump hdr --out " + out, &text),
+            0)
+      << text;
+  EXPECT_EQ(report()["render_scales"], nlohmann::json({0.75, 0.5, 0.75, 0.5}));
   EXPECT_EQ(report()["validation"]["errors"], 0);
+  Diagnostics d;
+  const auto hdr = io::read_image(out + "/hdr.exr", d);
+  ASSERT_TRUE(hdr) << d.format();
+  EXPECT_EQ(hdr->width, 48u);
+  EXPECT_EQ(hdr->height, 27u);
 }
 
 // What --render-scale-path cannot do is refused before a frame is written: a malformed path (exit

@@ -544,6 +544,24 @@ bool write_reference(vk::Context& ctx, const vk::PassLibrary& lib, const RunGrap
   return ok;
 }
 
+// Below the largest render scale a render-size image is written only in part (the texels beyond
+// it hold what a larger scale left): what is written out is that part.
+void crop_to_active(vk::Readback& r, const vk::GpuGraph& gpu, const std::string& name) {
+  const auto& g = gpu.plan().graph;
+  const auto it = std::find_if(g.resources.begin(), g.resources.end(),
+                               [&name](const ResolvedResource& x) { return x.name == name; });
+  if (it == g.resources.end() || r.extent.width == 0 || r.extent.height == 0) return;
+  const Extent2D e = render_extent_at(g, *it, gpu.render_scale());
+  if (e.width >= r.extent.width && e.height >= r.extent.height) return;
+  const std::size_t texel = r.bytes.size() / (static_cast<std::size_t>(r.extent.width) * r.extent.height);
+  std::vector<std::uint8_t> part(static_cast<std::size_t>(e.width) * e.height * texel);
+  for (std::uint32_t y = 0; y < e.height; ++y)
+    std::copy_n(r.bytes.begin() + static_cast<std::ptrdiff_t>(y * r.extent.width * texel), e.width * texel,
+                part.begin() + static_cast<std::ptrdiff_t>(y * e.width * texel));
+  r.bytes = std::move(part);
+  r.extent = e;
+}
+
 nlohmann::ordered_json run_report(const RunArgs& args, vk::Context& ctx, const scene::Runtime& rt, DeviceGraph& dg,
                                   int rendered, nlohmann::ordered_json frames, const std::vector<std::string>& images,
                                   const nlohmann::ordered_json& ref_report) {
@@ -613,6 +631,7 @@ int render_and_write(const RunArgs& args, const Registry& reg, RunGraph& rg, sce
     if (std::find(rg.kept_only.begin(), rg.kept_only.end(), name) != rg.kept_only.end()) continue;
     auto r = gpu.read(name, last);
     if (!r) continue;
+    crop_to_active(*r, gpu, name);
     const bool dumped = std::find(args.dumps.begin(), args.dumps.end(), name) != args.dumps.end();
     ok = write_resource(*r, stage.dir(), name, dumped, written, diags) && ok;
   }
