@@ -550,7 +550,8 @@ void crop_to_active(vk::Readback& r, const vk::GpuGraph& gpu, const std::string&
   const auto& g = gpu.plan().graph;
   const auto it = std::find_if(g.resources.begin(), g.resources.end(),
                                [&name](const ResolvedResource& x) { return x.name == name; });
-  if (it == g.resources.end() || r.extent.width == 0 || r.extent.height == 0) return;
+  if (it == g.resources.end() || it->resolution != Resolution::render || r.extent.width == 0 || r.extent.height == 0)
+    return;
   const Extent2D e = render_extent_at(g, *it, gpu.render_scale());
   if (e.width >= r.extent.width && e.height >= r.extent.height) return;
   const std::size_t texel = r.bytes.size() / (static_cast<std::size_t>(r.extent.width) * r.extent.height);
