@@ -266,12 +266,6 @@ void apply_scale_path(const RenderScalePath& path, GraphDesc& g) {
   g.max_render_scale = path.largest();
 }
 
-// Whether any resource of `g` follows the render size.
-bool has_render_size(const GraphDesc& g) {
-  return std::any_of(g.resources.begin(), g.resources.end(),
-                     [&g](const ResourceDesc& r) { return g.resolution_of(r) == Resolution::render; });
-}
-
 // Reads the options and the graph into `out`; kExitOk, or the exit code with the errors on stderr.
 int prepare_graph(const RunArgs& args, const Registry& reg, RunGraph& out, Diagnostics& diags) {
   if (!args.size.empty()) {

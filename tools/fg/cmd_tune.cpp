@@ -137,10 +137,7 @@ std::vector<Axis> tune_axes(const TuneArgs& args, const GraphDesc& g, const Regi
   }
   // The render scale is a knob of a graph that renders below its display size (an upscaler's).
   const std::string scale_knob = std::string(kGraphKnobs) + "." + kRenderScaleKnob;
-  const bool two_sizes = std::any_of(g.resources.begin(), g.resources.end(), [&](const ResourceDesc& r) {
-    return g.resolution_of(r) == Resolution::render;
-  });
-  if (two_sizes && is_graph_knob(g, kGraphKnobs) &&
+  if (has_render_size(g) && is_graph_knob(g, kGraphKnobs) &&
       (args.knobs.empty() || std::find(args.knobs.begin(), args.knobs.end(), scale_knob) != args.knobs.end()))
     axes.push_back({kGraphKnobs, kRenderScaleKnob, kRenderScaleSweep});
   for (const auto& k : args.knobs)

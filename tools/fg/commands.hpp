@@ -172,6 +172,8 @@ inline constexpr const char* kRenderScaleKnob = "render_scale";
 inline const std::vector<std::string> kRenderScaleSweep{"0.5", "0.667", "0.75", "1"};
 /// Whether `pass` names the graph's own knobs in `g` (`graph`, when no pass is called that).
 bool is_graph_knob(const GraphDesc& g, const std::string& pass);
+/// Whether any resource of `g` follows the render size (the graph renders below its display size).
+bool has_render_size(const GraphDesc& g);
 /// Applies `pass.param=value` (the value typed like YAML: bool, int, float, [x, y], else a string)
 /// to `g`, checked against the param's schema and the type's checks across params; or
 /// `graph.render_scale=S`, the render scale (render-size images allocated for it). False with an

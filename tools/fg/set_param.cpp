@@ -87,6 +87,11 @@ bool is_graph_knob(const GraphDesc& g, const std::string& pass) {
          });
 }
 
+bool has_render_size(const GraphDesc& g) {
+  return std::any_of(g.resources.begin(), g.resources.end(),
+                     [&g](const ResourceDesc& r) { return g.resolution_of(r) == Resolution::render; });
+}
+
 bool apply_set(const std::string& text, GraphDesc& g, const Registry& reg, Diagnostics& diags, bool& usage,
                const std::string& flag) {
   const auto eq = text.find('=');
