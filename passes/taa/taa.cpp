@@ -139,6 +139,10 @@ void register_taa(Registry& reg) {
                                "this frame's share where resampling blurs history most (half-pixel offsets), rising "
                                "from `blend` where history lands on pixel centres; at or below `blend`: off"),
                    {0.3, 0.5, 0.7}),
+      quality_knob(param_float(kMotionBox, 2.0, 0.0, 4.0,
+                               "with aabb_clamp, where history moves it is also held within this many standard "
+                               "deviations of the render samples nearest the pixel (inside the 3x3 box); 0: off"),
+                   {0.0, 2.0, 3.0}),
       param_bool(kLumaWeighting, true, "weight samples by 1/(1+luma) against HDR fireflies"),
       param_bool(kDilateMotion, true, "take motion from the closest depth in the 3x3 render texels"),
       disocclusion_param(),

@@ -21,6 +21,7 @@ inline constexpr Param<float> kMotionBlend{"motion_blend"};
 // taa.upscale (with kRectification, kVarianceGamma, kBlend and kHistorySharpness).
 inline constexpr Param<Choice> kKernel{"kernel"};
 inline constexpr Param<float> kSigma{"sigma"};
+inline constexpr Param<float> kMotionBox{"motion_box"};
 // taa.fast.
 inline constexpr Param<float> kFeedbackMin{"feedback_min"};
 inline constexpr Param<float> kFeedbackMax{"feedback_max"};

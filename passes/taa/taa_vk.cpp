@@ -154,6 +154,7 @@ class TaaUpscale : public vk::ComputePass {
     push_.kernel = cc.params[kKernel];
     push_.sigma = cc.params[kSigma];
     push_.motion_blend = cc.params[kMotionBlend];
+    push_.motion_box = cc.params[kMotionBox];
   }
   static std::vector<ComputeBinding> bindings(const TaaSlots& s, vk::SlotRef depth_out) {
     auto b = s.bindings();

@@ -83,12 +83,17 @@ struct TaaUpscalePush {
   float sigma;        // the Gaussian's standard deviation, display pixels
   float frame_weight;  // the weight of one sample per display pixel: the kernel's integral
   float motion_blend;  // this frame's share where resampled history is most blurred (half-pixel offsets)
+  float motion_box;    // moving: history also within this many standard deviations of the samples near the pixel; 0: off
+  float pad0;
+  float pad1;
+  float pad2;
 };
-FG_CHECK_SIZE(TaaUpscalePush, 64)
+FG_CHECK_SIZE(TaaUpscalePush, 80)
 FG_CHECK_OFFSET(TaaUpscalePush, flags, 24)
 FG_CHECK_OFFSET(TaaUpscalePush, sigma, 52)
 FG_CHECK_OFFSET(TaaUpscalePush, frame_weight, 56)
 FG_CHECK_OFFSET(TaaUpscalePush, motion_blend, 60)
+FG_CHECK_OFFSET(TaaUpscalePush, motion_box, 64)
 
 FG_GPU_END
 

@@ -56,10 +56,15 @@ void main() {
   const ivec2 base = ivec2(floor(q + jitter - 0.5));
   const ivec2 nearest = clamp(ivec2(floor(q + jitter)), ivec2(0), render - 1);
   const float inv_two_sigma2 = 0.5 / max(pc.sigma * pc.sigma, 1e-6);
+  // The samples near the pixel, for the box history is held to where it moves: a Gaussian twice
+  // the kernel's width, so that it takes the nearest few render samples whatever the jitter.
+  const float inv_two_near2 = 0.125 / max(pc.sigma * pc.sigma, 1e-6);
 
   vec3 sum = vec3(0.0), lo = vec3(1e30), hi = vec3(-1e30), m1 = vec3(0.0), m2 = vec3(0.0);
   float wsum = 0.0, confidence = 0.0, closest = -1.0, neighbours = 0.0, spatial_w = 0.0;
   vec3 spatial = vec3(0.0);
+  vec3 near1 = vec3(0.0), near2 = vec3(0.0);  // the near samples' weighted moments
+  float near_w = 0.0;
   ivec2 closest_at = nearest;
   for (int y = -1; y <= 2; ++y)
     for (int x = -1; x <= 2; ++x) {
@@ -91,6 +96,10 @@ void main() {
         m1 += t.rgb;
         m2 += t.rgb * t.rgb;
         neighbours += 1.0;
+        const float n = exp(-dot(d_display, d_display) * inv_two_near2);
+        near1 += n * t.rgb;
+        near2 += n * t.rgb * t.rgb;
+        near_w += n;
         if (dilating() && t.w > closest) {  // reverse-Z: closest is largest
           closest = t.w;
           closest_at = i;
@@ -112,12 +121,28 @@ void main() {
   const bool valid = (taa_flags() & kTaaHistoryValid) != 0 && on_screen && !g_history_bad && !disoccluded &&
                      all_finite(h) && !(isnan(h_weight) || isinf(h_weight));
 
+  // How much resampling blurs history here: 0 where it lands on display pixel centres (at rest),
+  // 1 at half-pixel offsets on both axes.
+  const vec2 frac_pos = fract(hist_pos - 0.5);
+  const vec2 blur = frac_pos * (1.0 - frac_pos);
+  const float moving = clamp(4.0 * (blur.x + blur.y), 0.0, 1.0);
+
   vec3 result = estimate;
   float weight = confidence;
   if (valid) {
     vec3 hc = rgb_to_ycocg(to_perceptual(clamp(h, vec3(0.0), vec3(kHalfMax)), luma));
     if (rectification() == kTaaRectAabbClamp) {
-      hc = clamp(hc, lo, hi);
+      // Moving, the 3x3 box (4.5 display pixels wide at 0.667) lets through what history
+      // smeared across an edge: history is also held within `motion_box` standard deviations of
+      // the samples near the pixel, inside the box, as far as it moves.
+      vec3 box_lo = lo, box_hi = hi;
+      if (pc.motion_box > 0.0 && near_w > 1e-6) {
+        const vec3 mu = near1 / near_w;
+        const vec3 sd = sqrt(max(near2 / near_w - mu * mu, vec3(0.0)));
+        box_lo = mix(lo, max(lo, mu - pc.motion_box * sd), moving);
+        box_hi = mix(hi, min(hi, mu + pc.motion_box * sd), moving);
+      }
+      hc = clamp(hc, box_lo, box_hi);
     } else if (rectification() == kTaaRectAabbClip) {
       hc = clip_to_box(hc, 0.5 * (lo + hi), lo, hi);
     } else if (rectification() == kTaaRectVarianceClip) {
@@ -128,9 +153,6 @@ void main() {
     // History keeps at most (1 / share - 1) frames' mean weight, so at rest this frame's share
     // is `blend`; where history is resampled between pixels (moving), which blurs it, the share
     // rises towards `motion_blend`.
-    const vec2 frac_pos = fract(hist_pos - 0.5);
-    const vec2 blur = frac_pos * (1.0 - frac_pos);
-    const float moving = clamp(4.0 * (blur.x + blur.y), 0.0, 1.0);
     const float share = clamp(mix(pc.blend, max(pc.blend, pc.motion_blend), moving), 1e-3, 1.0);
     const float kept = clamp(h_weight, 0.0, (1.0 / share - 1.0) * pc.frame_weight);
     result = (hc * kept + estimate * confidence) / max(kept + confidence, 1e-6);
