@@ -12,24 +12,15 @@
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/plan.hpp"
 #include "random_graph.hpp"
+#include "unit_util.hpp"
 
 namespace fg {
 namespace {
 
+using test::compile_ok;
+using test::joined;
+
 using test::BarrierChecker;
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += "  " + x + "\n";
-  return s;
-}
-
-CompiledGraph compile_ok(const GraphDesc& g, const CompileOptions& opts = {}) {
-  Diagnostics d;
-  CompiledGraph plan = compile(g, opts, d);
-  EXPECT_FALSE(d.has_errors()) << d.format();
-  return plan;
-}
 
 // Compiles and runs the checker; fails the test with every violation.
 CompiledGraph checked(const GraphDesc& g, const CompileOptions& opts = {}) {

@@ -13,24 +13,16 @@
 #include "framegraph/yaml/expect_rules.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
+#include "unit_util.hpp"
 
 namespace fg {
 namespace {
 
+using test::compile_ok;
+using test::joined;
+using test::registry;
+
 using ::testing::HasSubstr;
-
-CompiledGraph compile_ok(const GraphDesc& g, const CompileOptions& opts = {}) {
-  Diagnostics d;
-  CompiledGraph plan = compile(g, opts, d);
-  EXPECT_FALSE(d.has_errors()) << d.format();
-  return plan;
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += "  " + x + "\n";
-  return s;
-}
 
 // The probe shape: a capture feeding only the prefilter that writes the cached probe; the
 // lighting reads it every frame, beside a scene that changes every frame.
@@ -288,11 +280,6 @@ TEST(Cached, BadCombinationsAreErrorsAtTheResource) {
 
 // ---------------------------------------------------------------------------------------------
 // YAML
-
-const Registry& registry() {
-  static const Registry reg = passes::builtin_registry();
-  return reg;
-}
 
 constexpr const char* kProbeYaml = R"(framegraph: 1
 resources:

@@ -10,16 +10,12 @@
 
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/plan.hpp"
+#include "unit_util.hpp"
 
 namespace fg {
 namespace {
 
-CompiledGraph compile_ok(const GraphDesc& g, const CompileOptions& opts = {}) {
-  Diagnostics d;
-  CompiledGraph plan = compile(g, opts, d);
-  EXPECT_FALSE(d.has_errors()) << d.format();
-  return plan;
-}
+using test::compile_ok;
 
 // Compiles a graph that must be rejected; returns every error message joined by newlines.
 std::string compile_errors(const GraphDesc& g, const CompileOptions& opts = {}) {

@@ -8,16 +8,12 @@
 #include "barrier_checker.hpp"
 #include "framegraph/core/builder.hpp"
 #include "framegraph/core/plan.hpp"
+#include "unit_util.hpp"
 
 namespace fg {
 namespace {
 
-CompiledGraph compile_ok(const GraphDesc& g, const CompileOptions& opts = {}) {
-  Diagnostics d;
-  CompiledGraph plan = compile(g, opts, d);
-  EXPECT_FALSE(d.has_errors()) << d.format();
-  return plan;
-}
+using test::compile_ok;
 
 int logical_index(const CompiledGraph& plan, const std::string& name) {
   for (std::size_t i = 0; i < plan.graph.resources.size(); ++i)

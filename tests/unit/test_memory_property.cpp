@@ -20,7 +20,7 @@ namespace {
 
 std::uint64_t align_up(std::uint64_t x, std::uint64_t a) { return a <= 1 ? x : (x + a - 1) / a * a; }
 
-CompiledGraph compile_ok(const GraphDesc& g, const CompileOptions& opts, const std::string& what) {
+CompiledGraph compile_checked(const GraphDesc& g, const CompileOptions& opts, const std::string& what) {
   Diagnostics d;
   CompiledGraph plan = compile(g, opts, d);
   EXPECT_FALSE(d.has_errors()) << what << "\n" << d.format();
@@ -191,7 +191,7 @@ std::vector<std::string> memory_violations(const CompiledGraph& plan, const Comp
   return bad;
 }
 
-void expect_same_plan(const CompiledGraph& a, const CompiledGraph& b, const std::string& what) {
+void expect_same_placement(const CompiledGraph& a, const CompiledGraph& b, const std::string& what) {
   ASSERT_EQ(a.order, b.order) << what;
   ASSERT_EQ(a.lifetimes.phys.size(), b.lifetimes.phys.size()) << what;
   for (std::size_t i = 0; i < a.lifetimes.phys.size(); ++i) {
@@ -248,7 +248,7 @@ TEST(Memory, DisjointTransientsShareMemoryAndOverlappingOnesDoNot) {
   b.pass("pd").read("c").write("out");
   b.output("out");
   CompileOptions o;
-  const auto plan = compile_ok(b.build(), o, "chain");
+  const auto plan = compile_checked(b.build(), o, "chain");
   EXPECT_TRUE(memory_violations(plan, o).empty());
   const auto* a = plan.placement("a");
   const auto* c = plan.placement("c");
@@ -273,7 +273,7 @@ TEST(Memory, OutputsAreNeverReusedBeforeOrAfterTheirWrite) {
   b.pass("p3").read("late").write("final");
   b.output("out").output("final");
   CompileOptions o;
-  const auto plan = compile_ok(b.build(), o, "outputs");
+  const auto plan = compile_checked(b.build(), o, "outputs");
   EXPECT_TRUE(memory_violations(plan, o).empty());
   const auto* out = plan.placement("out");
   for (const char* other : {"early", "late", "final"}) {
@@ -294,7 +294,7 @@ TEST(Memory, ExportedResourcesKeepTheirMemoryAllFrame) {
   b.pass("p3").read("late").write("out");
   b.output("out");
   CompileOptions o;
-  const auto plan = compile_ok(b.build(), o, "exported");
+  const auto plan = compile_checked(b.build(), o, "exported");
   EXPECT_TRUE(memory_violations(plan, o).empty());
   const auto* exp = plan.physical("exp");
   ASSERT_NE(exp, nullptr);
@@ -319,7 +319,7 @@ TEST(Memory, ImportedResourcesAreNotPlacedAndLiveToTheLastPosition) {
   b.pass("p2").read("out", Access::storage_read).write("out", Access::storage_write);
   b.output("out");
   CompileOptions o;
-  const auto plan = compile_ok(b.build(), o, "imported");
+  const auto plan = compile_checked(b.build(), o, "imported");
   const auto* env = plan.physical("env");
   ASSERT_NE(env, nullptr);
   EXPECT_EQ(env->role, Role::imported);
@@ -341,7 +341,7 @@ TEST(Memory, NoAliasingGivesEveryResourceItsOwnBytes) {
   b.output("out");
   CompileOptions o;
   o.alias = false;
-  const auto plan = compile_ok(b.build(), o, "no alias");
+  const auto plan = compile_checked(b.build(), o, "no alias");
   EXPECT_TRUE(memory_violations(plan, o).empty());
   EXPECT_EQ(plan.memory.aliased_bytes, plan.memory.unaliased_bytes);
 }
@@ -358,7 +358,7 @@ TEST(Memory, HeapsAreSplitAtTheLimitAndOversizeResourcesGetTheirOwn) {
     CompileOptions o;
     o.alias = alias;
     o.max_heap_bytes = 2 * 65536;  // two small resources per heap
-    const auto plan = compile_ok(b.peek(), o, "limits");
+    const auto plan = compile_checked(b.peek(), o, "limits");
     const auto bad = memory_violations(plan, o);
     EXPECT_TRUE(bad.empty()) << (bad.empty() ? "" : bad.front());
     const auto* big = plan.placement("big");
@@ -383,7 +383,7 @@ TEST(Memory, CustomRequirementsSetSizesAndAlignments) {
     if (r.kind == ResourceKind::buffer) return MemoryRequirements{1000, 256};
     return MemoryRequirements{r.extent.width * r.extent.height * 4ull + 3, 4096};
   };
-  const auto plan = compile_ok(b.build(), o, "custom");
+  const auto plan = compile_checked(b.build(), o, "custom");
   EXPECT_TRUE(memory_violations(plan, o).empty());
   EXPECT_EQ(plan.placement("buf")->size, 1024u);
   EXPECT_EQ(plan.placement("buf")->alignment, 256u);
@@ -400,7 +400,7 @@ TEST(MemoryChecker, RejectsOverlapsMisalignmentAndWrongTotals) {
   b.pass("pd").read("c").write("out");
   b.output("out");
   CompileOptions o;
-  const auto good = compile_ok(b.build(), o, "chain");
+  const auto good = compile_checked(b.build(), o, "chain");
   ASSERT_TRUE(memory_violations(good, o).empty());
   const auto ia = static_cast<std::size_t>(good.physical_index("a"));
   const auto ib = static_cast<std::size_t>(good.physical_index("b"));
@@ -446,7 +446,7 @@ TEST(Memory, AliasedNeverExceedsUnaliasedWithMixedAlignments) {
     o.requirements = [](const ResolvedResource& r) {
       return r.name == "a" ? MemoryRequirements{5, 1} : MemoryRequirements{4, 4};
     };
-    const auto plan = compile_ok(b.peek(), o, "mixed alignments");
+    const auto plan = compile_checked(b.peek(), o, "mixed alignments");
     EXPECT_TRUE(memory_violations(plan, o, false).empty());
     EXPECT_EQ(plan.memory.unaliased_bytes, 9u);
     EXPECT_LE(plan.memory.aliased_bytes, plan.memory.unaliased_bytes) << "alias " << alias;
@@ -472,7 +472,7 @@ TEST(MemoryProperty, RandomDagsWithoutAliasingNeverShareAByte) {
   run_property(1000, 120, o);
   for (std::uint32_t seed = 1000; seed < 1040; ++seed) {
     const GraphDesc g = test::random_graph(seed, test::random_pass_count(seed));
-    const auto plan = compile_ok(g, o, describe(seed, 0));
+    const auto plan = compile_checked(g, o, describe(seed, 0));
     EXPECT_EQ(plan.memory.aliased_bytes, plan.memory.unaliased_bytes) << "seed " << seed;
   }
 }
@@ -530,8 +530,8 @@ TEST(MemoryProperty, UnaliasedTotalMatchesTheUnaliasedPlan) {
         const int n = test::random_pass_count(seed);
         const GraphDesc g = test::random_graph(seed, n);
         const std::string what = describe(seed, n) + ", limit " + std::to_string(limit) + (odd ? ", odd" : "");
-        const auto a = compile_ok(g, aliased, what);
-        const auto f = compile_ok(g, flat, what);
+        const auto a = compile_checked(g, aliased, what);
+        const auto f = compile_checked(g, flat, what);
         std::uint64_t heaps = 0;
         for (const auto& h : f.memory.heaps) heaps += h.bytes;
         ASSERT_EQ(f.memory.unaliased_bytes, heaps) << what;
@@ -552,11 +552,11 @@ TEST(MemoryProperty, CompilingTwiceGivesIdenticalPlacements) {
       CompileOptions o;
       o.alias = alias;
       o.max_heap_bytes = 32u << 20;
-      const auto a = compile_ok(g, o, describe(seed, n));
-      const auto b = compile_ok(g, o, describe(seed, n));
-      const auto c = compile_ok(g2, o, describe(seed, n));
-      expect_same_plan(a, b, describe(seed, n));
-      expect_same_plan(a, c, describe(seed, n));
+      const auto a = compile_checked(g, o, describe(seed, n));
+      const auto b = compile_checked(g, o, describe(seed, n));
+      const auto c = compile_checked(g2, o, describe(seed, n));
+      expect_same_placement(a, b, describe(seed, n));
+      expect_same_placement(a, c, describe(seed, n));
       if (HasFailure()) return;
     }
   }
@@ -585,7 +585,7 @@ TEST(MemoryProperty, GeneratorCoversWhatThePropertiesAreAbout) {
   for (std::uint32_t seed = 1; seed <= 300; ++seed) {
     const int n = test::random_pass_count(seed);
     big += n >= 300;
-    const auto plan = compile_ok(test::random_graph(seed, n), {}, describe(seed, n));
+    const auto plan = compile_checked(test::random_graph(seed, n), {}, describe(seed, n));
     for (const auto& p : plan.lifetimes.phys) {
       history += p.role == Role::history_prev;
       imported += p.role == Role::imported;
@@ -629,7 +629,7 @@ TEST(Memory, TransientsLargerThanTheHeapLimitAliasAmongThemselves) {
   b.pass("last").read("b32", Access::storage_read).read("b31", Access::storage_read).write("out");
   b.output("out");
   CompileOptions o;
-  const auto plan = compile_ok(b.build(), o, "oversized");
+  const auto plan = compile_checked(b.build(), o, "oversized");
   const auto bad = memory_violations(plan, o);
   EXPECT_TRUE(bad.empty()) << (bad.empty() ? "" : bad.front());
   EXPECT_EQ(plan.memory.unaliased_bytes, 33 * kFour + 65536);
@@ -652,7 +652,7 @@ TEST(Memory, AHistorySlotGrowsWhereThatCostsLessThanTheGeneralHeap) {
   b.pass("p4").read("x").write("out");
   b.output("out");
   CompileOptions o;
-  const auto plan = compile_ok(b.build(), o, "slot growth");
+  const auto plan = compile_checked(b.build(), o, "slot growth");
   const auto bad = memory_violations(plan, o);  // the slots of x the same size, x alone at offset 0
   EXPECT_TRUE(bad.empty()) << (bad.empty() ? "" : bad.front());
   const auto* big = plan.placement("big");
@@ -681,7 +681,7 @@ TEST(Memory, ByteTotalsSaturateInsteadOfWrapping) {
   for (const char* r : {"a", "b", "c", "d"}) b.output(r);
   CompileOptions o;
   o.requirements = [](const ResolvedResource&) { return MemoryRequirements{1ull << 62, 256}; };
-  const auto plan = compile_ok(b.build(), o, "huge");
+  const auto plan = compile_checked(b.build(), o, "huge");
   EXPECT_EQ(plan.memory.peak_live_bytes, UINT64_MAX);
   EXPECT_EQ(plan.memory.aliased_bytes, UINT64_MAX);
   EXPECT_EQ(plan.memory.unaliased_bytes, UINT64_MAX);
@@ -831,7 +831,7 @@ void expect_no_worse_than_greedy_scan(const CompiledGraph& plan, const CompileOp
 TEST(MemoryProperty, PlacementsAreNeverLargerThanTheGreedyScansOnRandomDagsAndBenchmarkShapes) {
   for (std::uint32_t seed = 1; seed <= 200; ++seed) {
     const int n = test::random_pass_count(seed);
-    expect_no_worse_than_greedy_scan(compile_ok(test::random_graph(seed, n), {}, describe(seed, n)), {},
+    expect_no_worse_than_greedy_scan(compile_checked(test::random_graph(seed, n), {}, describe(seed, n)), {},
                                      describe(seed, n));
     if (HasFailure()) return;
   }
@@ -839,7 +839,7 @@ TEST(MemoryProperty, PlacementsAreNeverLargerThanTheGreedyScansOnRandomDagsAndBe
   small_heaps.max_heap_bytes = 8u << 20;
   for (std::uint32_t seed = 2000; seed < 2040; ++seed) {
     const int n = test::random_pass_count(seed);
-    expect_no_worse_than_greedy_scan(compile_ok(test::random_graph(seed, n), small_heaps, describe(seed, n)),
+    expect_no_worse_than_greedy_scan(compile_checked(test::random_graph(seed, n), small_heaps, describe(seed, n)),
                                      small_heaps, "8 MiB heaps, " + describe(seed, n));
     if (HasFailure()) return;
   }
@@ -847,15 +847,15 @@ TEST(MemoryProperty, PlacementsAreNeverLargerThanTheGreedyScansOnRandomDagsAndBe
   aligned.requirements = odd_requirements;
   for (std::uint32_t seed = 3000; seed < 3100; ++seed) {
     const int n = test::random_pass_count(seed);
-    expect_no_worse_than_greedy_scan(compile_ok(test::random_graph(seed, n), aligned, describe(seed, n)), aligned,
+    expect_no_worse_than_greedy_scan(compile_checked(test::random_graph(seed, n), aligned, describe(seed, n)), aligned,
                                      "odd alignments, " + describe(seed, n));
     if (HasFailure()) return;
   }
-  expect_no_worse_than_greedy_scan(compile_ok(bench::synthetic_gather(300), {}, "gather"), {}, "gather");
-  expect_no_worse_than_greedy_scan(compile_ok(bench::synthetic_long_lifetimes(400), {}, "long lifetimes"), {},
+  expect_no_worse_than_greedy_scan(compile_checked(bench::synthetic_gather(300), {}, "gather"), {}, "gather");
+  expect_no_worse_than_greedy_scan(compile_checked(bench::synthetic_long_lifetimes(400), {}, "long lifetimes"), {},
                                    "long lifetimes");
-  expect_no_worse_than_greedy_scan(compile_ok(bench::synthetic_chain(600), {}, "chain"), {}, "chain");
-  expect_no_worse_than_greedy_scan(compile_ok(bench::synthetic_gather(200), small_heaps, "gather"), small_heaps,
+  expect_no_worse_than_greedy_scan(compile_checked(bench::synthetic_chain(600), {}, "chain"), {}, "chain");
+  expect_no_worse_than_greedy_scan(compile_checked(bench::synthetic_gather(200), small_heaps, "gather"), small_heaps,
                                    "gather, 8 MiB heaps");
 }
 
@@ -877,7 +877,7 @@ TEST(MemoryProperty, AliasedIsWithinOnePercentOfPeakLiveOnTheDefaultGraphAndHeld
   for (const Extent2D size : {Extent2D{1280, 720}, Extent2D{1920, 1080}, Extent2D{3840, 2160}}) {
     CompileOptions o;
     o.output_size = size;
-    const auto plan = compile_ok(*g, o, "default.yaml");
+    const auto plan = compile_checked(*g, o, "default.yaml");
     EXPECT_LE(bound_ratio(plan.memory), 1.01) << "default.yaml at " << size.width << "x" << size.height << ": "
                                               << plan.memory.aliased_bytes << " / " << plan.memory.peak_live_bytes;
     EXPECT_TRUE(memory_violations(plan, o).empty());
@@ -885,7 +885,7 @@ TEST(MemoryProperty, AliasedIsWithinOnePercentOfPeakLiveOnTheDefaultGraphAndHeld
   std::vector<double> ratios;
   for (std::uint32_t seed = 1; seed <= 300; ++seed) {
     const int n = test::random_pass_count(seed);
-    ratios.push_back(bound_ratio(compile_ok(test::random_graph(seed, n), {}, describe(seed, n)).memory));
+    ratios.push_back(bound_ratio(compile_checked(test::random_graph(seed, n), {}, describe(seed, n)).memory));
   }
   std::sort(ratios.begin(), ratios.end());
   EXPECT_LE(ratios[ratios.size() / 2], 1.0008);

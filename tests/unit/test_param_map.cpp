@@ -17,7 +17,7 @@ namespace {
 ParamValue real(double v) { return {v, {}}; }
 double real_of(const ParamValue& v) { return std::get<double>(v.value); }
 
-std::vector<std::string> keys(const ParamMap& m) {
+std::vector<std::string> names_of(const ParamMap& m) {
   std::vector<std::string> out;
   for (const auto& [k, v] : m) out.push_back(k);
   return out;
@@ -42,7 +42,7 @@ TEST(ParamMap, AnEmptyOneHoldsNoMapAndReadsAsAnEmptyMap) {
   EXPECT_THROW((void)c.at("blend"), std::out_of_range);
   EXPECT_THROW((void)m.at("blend"), std::out_of_range);
   EXPECT_EQ(size_through_map(m), 0u);
-  EXPECT_TRUE(keys(m).empty());
+  EXPECT_TRUE(names_of(m).empty());
   m.clear();
   EXPECT_TRUE(m.empty());
   // Copying or assigning nothing makes no map either; reading never does.
@@ -58,7 +58,7 @@ TEST(ParamMap, WritesAndReadsAsTheMapInNameOrder) {
   m.emplace("gamma", real(3.0));
   EXPECT_FALSE(m.emplace("gamma", real(9.0)).second);  // a map's emplace keeps the first value
   m.insert_or_assign("blend", real(0.2));
-  EXPECT_EQ(keys(m), (std::vector<std::string>{"blend", "gamma", "sharpness"}));
+  EXPECT_EQ(names_of(m), (std::vector<std::string>{"blend", "gamma", "sharpness"}));
   EXPECT_EQ(m.size(), 3u);
   EXPECT_EQ(size_through_map(m), 3u);
   EXPECT_DOUBLE_EQ(real_of(m.at("blend")), 0.2);
@@ -71,7 +71,7 @@ TEST(ParamMap, WritesAndReadsAsTheMapInNameOrder) {
   EXPECT_EQ(m.count("sharpness"), 1u);
   m.erase(m.find("gamma"));
   EXPECT_EQ(m.erase("sharpness"), 1u);
-  EXPECT_EQ(keys(m), (std::vector<std::string>{"blend"}));
+  EXPECT_EQ(names_of(m), (std::vector<std::string>{"blend"}));
   // Node handles move between it and a std::map, as the recycling builder moves them.
   std::map<std::string, ParamValue> spare{{"mode", {std::string("exact"), {}}}};
   EXPECT_TRUE(m.insert(spare.extract("mode")).inserted);
@@ -88,7 +88,7 @@ TEST(ParamMap, CopiesShareNothingAndMovesLeaveNothing) {
   EXPECT_EQ(a.size(), 2u);
   EXPECT_EQ(b.size(), 1u);
   b = a;
-  EXPECT_EQ(keys(b), keys(a));
+  EXPECT_EQ(names_of(b), names_of(a));
   EXPECT_NE(&b.map(), &a.map());
 
   ParamMap moved = std::move(b);
@@ -99,7 +99,7 @@ TEST(ParamMap, CopiesShareNothingAndMovesLeaveNothing) {
   // From and to a std::map.
   std::map<std::string, ParamValue> plain{{"x", real(1.0)}};
   moved = plain;
-  EXPECT_EQ(keys(moved), std::vector<std::string>{"x"});
+  EXPECT_EQ(names_of(moved), std::vector<std::string>{"x"});
   moved = std::map<std::string, ParamValue>{};
   EXPECT_TRUE(moved.empty());
   const std::map<std::string, ParamValue> back = a;
@@ -124,7 +124,7 @@ TEST(ParamMap, BuilderPassesHoldOnlyTheParamsDeclared) {
   b.pass("typed", "taa").param("blend", real(0.25)).read("a");
   GraphDesc g = std::move(b).build();
   EXPECT_TRUE(g.passes[0].params.empty());
-  EXPECT_EQ(keys(g.passes[1].params), std::vector<std::string>{"blend"});
+  EXPECT_EQ(names_of(g.passes[1].params), std::vector<std::string>{"blend"});
 
   GraphBuilder again(std::move(g), {64, 64});
   again.texture("a", Format::rgba8);
@@ -132,7 +132,7 @@ TEST(ParamMap, BuilderPassesHoldOnlyTheParamsDeclared) {
   again.pass("plain").param("gamma", real(2.0)).write("a", Access::storage_write);
   const GraphDesc h = std::move(again).build();
   EXPECT_TRUE(h.passes[0].params.empty());
-  EXPECT_EQ(keys(h.passes[1].params), std::vector<std::string>{"gamma"});
+  EXPECT_EQ(names_of(h.passes[1].params), std::vector<std::string>{"gamma"});
 }
 
 }  // namespace

@@ -14,33 +14,20 @@
 #include "passes/builtin.hpp"
 #include "queue_checker.hpp"
 #include "random_graph.hpp"
+#include "unit_util.hpp"
 
 namespace fg {
 namespace {
 
-const Registry& registry() {
-  static const Registry reg = passes::builtin_registry();
-  return reg;
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += x + "\n";
-  return s;
-}
+using test::compile_ok;
+using test::joined;
+using test::registry;
 
 GraphDesc load(const std::string& name) {
   Diagnostics d;
   auto g = yaml::load_graph_file(std::string(FG_SOURCE_DIR) + "/graphs/" + name, registry(), d);
   EXPECT_TRUE(g && !d.has_errors()) << d.format();
   return g ? *g : GraphDesc{};
-}
-
-CompiledGraph compile_ok(const GraphDesc& g, const CompileOptions& o = {}) {
-  Diagnostics d;
-  auto plan = compile(g, o, d);
-  EXPECT_FALSE(d.has_errors()) << d.format();
-  return plan;
 }
 
 std::vector<std::string> names_on(const CompiledGraph& plan, SubmitQueue q) {

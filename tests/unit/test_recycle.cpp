@@ -193,7 +193,7 @@ TEST(RecycleBuilder, TheSameShapeDeclaredAgainKeepsItsBuffers) {
   EXPECT_EQ(again.passes[0].reads.size(), 1u);
 }
 
-CompiledGraph compile_ok(const GraphDesc& g, CompiledGraph storage = {}) {
+CompiledGraph compile_into(const GraphDesc& g, CompiledGraph storage = {}) {
   Diagnostics d;
   CompiledGraph plan = compile(g, {}, d, std::move(storage));
   EXPECT_FALSE(d.has_errors()) << d.format();
@@ -234,8 +234,8 @@ TEST(RecycleCompile, APlanCompiledIntoAnotherGraphsPlanIsThePlanCompiledFresh) {
     const int n = seed % 3 == 0 ? 12 : test::random_pass_count(seed);
     const test::RandomGraphOptions opt{seed % 2 == 0, seed % 5 != 0};
     const GraphDesc g = test::random_graph(seed, n, opt);
-    const CompiledGraph fresh = compile_ok(g);
-    CompiledGraph recycled = compile_ok(g, std::move(last));
+    const CompiledGraph fresh = compile_into(g);
+    CompiledGraph recycled = compile_into(g, std::move(last));
     expect_same_plan(recycled, fresh, "seed " + std::to_string(seed));
     last = std::move(recycled);
   }
@@ -250,7 +250,7 @@ TEST(RecycleCompile, ErrorsAreTheSameWithStorage) {
   Diagnostics fresh;
   (void)compile(bad, {}, fresh);
   Diagnostics recycled;
-  (void)compile(bad, {}, recycled, compile_ok(test::random_graph(7, 80)));
+  (void)compile(bad, {}, recycled, compile_into(test::random_graph(7, 80)));
   ASSERT_TRUE(fresh.has_errors());
   EXPECT_EQ(recycled.format(), fresh.format());
 }
@@ -259,7 +259,7 @@ TEST(RecycleCompile, AGraphOfTheSameShapeCompiledAgainReusesThePlansArrays) {
   // Without cached resources: this seed's graph with them needs more room in the recycled edge
   // pool while its last pass's edges are sorted than the trimmed pool keeps (validate.cpp).
   const GraphDesc g = test::random_graph(11, 200, {true, true, false});
-  CompiledGraph first = compile_ok(g);
+  CompiledGraph first = compile_into(g);
   const auto* resources = first.graph.resources.data();
   const auto* accesses = first.graph.access_pool.data();
   const auto* edges = first.graph.edge_pool.data();
@@ -269,8 +269,8 @@ TEST(RecycleCompile, AGraphOfTheSameShapeCompiledAgainReusesThePlansArrays) {
   ASSERT_FALSE(first.barriers.pool.empty());
   const auto* barriers = first.barriers.pool.data();
 
-  const CompiledGraph fresh = compile_ok(g);
-  const CompiledGraph again = compile_ok(g, std::move(first));
+  const CompiledGraph fresh = compile_into(g);
+  const CompiledGraph again = compile_into(g, std::move(first));
   expect_same_plan(again, fresh, "same graph");
   EXPECT_EQ(again.graph.resources.data(), resources);
   EXPECT_EQ(again.graph.access_pool.data(), accesses);
@@ -313,8 +313,8 @@ TEST(RecycleCompile, BarrierListsOfOtherLengthsAtTheSameNumberOfPassesAreThoseCo
     bool longer;  // a list of the new plan is longer than the last plan's at the same position
   };
   for (const auto& [from, to, want_longer] : {Case{&a, &b, true}, Case{&b, &a, true}, Case{&c, &a, false}}) {
-    CompiledGraph last = compile_ok(*from);
-    const CompiledGraph fresh = compile_ok(*to);
+    CompiledGraph last = compile_into(*from);
+    const CompiledGraph fresh = compile_into(*to);
     ASSERT_EQ(last.barriers.before_pass.size(), fresh.barriers.before_pass.size());
     bool longer = false, shorter = false;
     for (std::size_t pos = 0; pos < fresh.barriers.before_pass.size(); ++pos) {
@@ -323,7 +323,7 @@ TEST(RecycleCompile, BarrierListsOfOtherLengthsAtTheSameNumberOfPassesAreThoseCo
     }
     ASSERT_TRUE(shorter) << "the new graph should need fewer barriers before some pass";
     ASSERT_EQ(longer, want_longer) << "the new graph should need more barriers before some pass, or before none";
-    const CompiledGraph recycled = compile_ok(*to, std::move(last));
+    const CompiledGraph recycled = compile_into(*to, std::move(last));
     expect_same_plan(recycled, fresh, "recycled into the other graph's plan");
     ASSERT_EQ(recycled.barriers.before_pass.size(), fresh.barriers.before_pass.size());
     std::size_t total = 0;
@@ -353,10 +353,10 @@ TEST(RecycleCompile, AFrameLoopOfBuilderAndPlanRecyclingCompilesLikeFreshOnes) {
     const std::uint32_t seed = 900 + static_cast<std::uint32_t>(frame / 3);
     const int n = 40 + 30 * (frame / 3);
     desc = test::random_graph(seed, n, {}, &desc);
-    plan = compile_ok(desc, std::move(plan));
+    plan = compile_into(desc, std::move(plan));
     const GraphDesc want_desc = test::random_graph(seed, n);
     EXPECT_TRUE(same_desc(desc, want_desc)) << "frame " << frame;
-    expect_same_plan(plan, compile_ok(want_desc), "frame " + std::to_string(frame));
+    expect_same_plan(plan, compile_into(want_desc), "frame " + std::to_string(frame));
   }
 }
 

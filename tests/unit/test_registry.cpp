@@ -13,16 +13,14 @@
 #include "framegraph/core/plan.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
+#include "unit_util.hpp"
 
 namespace fg {
 namespace {
 
-using ::testing::HasSubstr;
+using test::registry;
 
-const Registry& registry() {
-  static const Registry reg = passes::builtin_registry();
-  return reg;
-}
+using ::testing::HasSubstr;
 
 struct Compiled {
   Diagnostics diags;
@@ -30,7 +28,7 @@ struct Compiled {
   bool loaded = false;
 };
 
-Compiled load_and_compile(const std::string& text, std::optional<Extent2D> size = std::nullopt) {
+Compiled compile_text(const std::string& text, std::optional<Extent2D> size = std::nullopt) {
   Compiled c;
   auto g = yaml::load_graph_string(text, "graph.yaml", registry(), c.diags);
   c.loaded = g.has_value();
@@ -366,20 +364,20 @@ std::string ssr_variant(const std::string& type, const std::string& inputs) {
 }
 
 TEST(Registry, SsrLinearAndHizSwapWithOnlyTheHizInput) {
-  const auto linear = load_and_compile(ssr_variant("ssr.linear", ""));
+  const auto linear = compile_text(ssr_variant("ssr.linear", ""));
   EXPECT_TRUE(linear.loaded);
   EXPECT_FALSE(linear.diags.has_errors()) << linear.diags.format();
   EXPECT_GE(linear.plan.position_of("ssr"), 0);
   EXPECT_TRUE(linear.plan.is_culled("hiz"));  // nothing reads the pyramid
 
-  const auto hiz = load_and_compile(ssr_variant("ssr.hiz", ", hiz: hiz"));
+  const auto hiz = compile_text(ssr_variant("ssr.hiz", ", hiz: hiz"));
   EXPECT_TRUE(hiz.loaded);
   EXPECT_FALSE(hiz.diags.has_errors()) << hiz.diags.format();
   EXPECT_GE(hiz.plan.position_of("ssr"), 0);
   EXPECT_LT(hiz.plan.position_of("hiz"), hiz.plan.position_of("ssr"));
 
   // The hiz input is what ssr.hiz needs; without it the error says so.
-  const auto missing = load_and_compile(ssr_variant("ssr.hiz", ""));
+  const auto missing = compile_text(ssr_variant("ssr.hiz", ""));
   EXPECT_TRUE(missing.diags.has_errors());
   EXPECT_THAT(missing.diags.format(), HasSubstr("needs input slot 'hiz'"));
 }
@@ -404,7 +402,7 @@ outputs: [ ldr ]
 
 TEST(Registry, DofGatherAndNaiveSwapWithNoOtherEdits) {
   for (const char* type : {"dof.gather", "dof.naive"}) {
-    const auto c = load_and_compile(replace_all(kDofGraph, "TYPE", type));
+    const auto c = compile_text(replace_all(kDofGraph, "TYPE", type));
     EXPECT_TRUE(c.loaded) << type << "\n" << c.diags.format();
     EXPECT_FALSE(c.diags.has_errors()) << type << "\n" << c.diags.format();
     EXPECT_EQ(c.plan.position_of("dof"), 0) << type;
@@ -416,7 +414,7 @@ TEST(Registry, ALensThatCannotFocusThereIsAnErrorAtItsParam) {
   for (const char* type : {"dof.gather", "dof.naive"}) {
     std::string text = replace_all(kDofGraph, "TYPE", type);
     text = replace_all(text, "focus_distance: 3.0", "focus_distance: 0.03");
-    const auto c = load_and_compile(text);
+    const auto c = compile_text(text);
     EXPECT_TRUE(c.diags.has_errors()) << type;
     EXPECT_THAT(c.diags.format(), HasSubstr("focuses at 0.03 m, inside its focal length of 35 mm")) << type;
     EXPECT_THAT(c.diags.format(), HasSubstr("graph.yaml:9:15: error")) << "the error names the param\n" << c.diags.format();
@@ -424,13 +422,13 @@ TEST(Registry, ALensThatCannotFocusThereIsAnErrorAtItsParam) {
 }
 
 TEST(Registry, DofScratchImagesAreBoundPerPassAndPlanned) {
-  const auto c = load_and_compile(replace_all(kDofGraph, "TYPE", "dof.gather"));
+  const auto c = compile_text(replace_all(kDofGraph, "TYPE", "dof.gather"));
   ASSERT_FALSE(c.diags.has_errors()) << c.diags.format();
   // coc (full size, r16f), tiles (a quarter, rg32f, near and dilated layers), layers and the
   // median's output: transients of the pass like any other, aliased with the rest.
   for (const char* name : {"dof.coc", "dof.tiles", "dof.layers", "dof.filtered"})
     EXPECT_GE(c.plan.physical_index(name), 0) << name;
-  const auto no_median = load_and_compile(
+  const auto no_median = compile_text(
       replace_all(replace_all(kDofGraph, "TYPE", "dof.gather"), "background_range: 3", "background_range: 3, median: false"));
   ASSERT_FALSE(no_median.diags.has_errors()) << no_median.diags.format();
   EXPECT_LT(no_median.plan.physical_index("dof.filtered"), 0) << "no median, no memory for its output";
@@ -465,8 +463,8 @@ std::string taa_variant(const std::string& type, const std::string& params) {
 }
 
 TEST(Registry, TaaAndTaaFastSwapWithOnlyTheirParams) {
-  const auto taa = load_and_compile(taa_variant("taa", "params: { history_filter: bilinear, blend: 0.2 }"));
-  const auto fast = load_and_compile(taa_variant("taa.fast", "params: { feedback_min: 0.8 }"));
+  const auto taa = compile_text(taa_variant("taa", "params: { history_filter: bilinear, blend: 0.2 }"));
+  const auto fast = compile_text(taa_variant("taa.fast", "params: { feedback_min: 0.8 }"));
   for (const auto* c : {&taa, &fast}) {
     EXPECT_TRUE(c->loaded) << c->diags.format();
     EXPECT_FALSE(c->diags.has_errors()) << c->diags.format();
@@ -479,7 +477,7 @@ TEST(Registry, TaaAndTaaFastSwapWithOnlyTheirParams) {
   EXPECT_EQ(taa.plan.order.size(), fast.plan.order.size());
 
   // Keeping the old type's params is an error that names the param and the new type's own.
-  const auto kept = load_and_compile(taa_variant("taa.fast", "params: { history_filter: bilinear }"));
+  const auto kept = compile_text(taa_variant("taa.fast", "params: { history_filter: bilinear }"));
   EXPECT_TRUE(kept.diags.has_errors());
   EXPECT_THAT(kept.diags.format(), HasSubstr("history_filter"));
   EXPECT_THAT(kept.diags.format(), HasSubstr("feedback_min"));
@@ -603,7 +601,7 @@ std::string doc_example(const std::string& hdr_decl, const std::string& extra_pa
 
 TEST(Registry, DocumentedExampleNeedsHdrProduced) {
   // As written nothing produces `hdr`, and that is the only complaint.
-  const auto as_is = load_and_compile(doc_example("", ""));
+  const auto as_is = compile_text(doc_example("", ""));
   EXPECT_TRUE(as_is.loaded) << as_is.diags.format();
   EXPECT_TRUE(as_is.diags.has_errors());
   for (const auto& d : as_is.diags.items())
@@ -613,7 +611,7 @@ TEST(Registry, DocumentedExampleNeedsHdrProduced) {
 }
 
 TEST(Registry, DocumentedExamplePlansWithHdrImported) {
-  const auto c = load_and_compile(doc_example(", imported: true", ""));
+  const auto c = compile_text(doc_example(", imported: true", ""));
   ASSERT_TRUE(c.loaded) << c.diags.format();
   EXPECT_FALSE(c.diags.has_errors()) << c.diags.format();
   EXPECT_EQ(c.plan.position_of("taa"), 0);
@@ -623,7 +621,7 @@ TEST(Registry, DocumentedExamplePlansWithHdrImported) {
 }
 
 TEST(Registry, DocumentedExamplePlansWithHdrWrittenByAPass) {
-  const auto c = load_and_compile(doc_example("", "  - name: render\n    writes: { hdr: color }\n"));
+  const auto c = compile_text(doc_example("", "  - name: render\n    writes: { hdr: color }\n"));
   ASSERT_TRUE(c.loaded) << c.diags.format();
   EXPECT_FALSE(c.diags.has_errors()) << c.diags.format();
   EXPECT_EQ(c.plan.position_of("render"), 0);

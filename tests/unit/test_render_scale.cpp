@@ -14,18 +14,16 @@
 #include "framegraph/registry/registry.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
+#include "unit_util.hpp"
 
 namespace fg {
 namespace {
 
+using test::registry;
+
 using ::testing::HasSubstr;
 
-constexpr const char* kFile = "upscale.yaml";
-
-const Registry& registry() {
-  static const Registry reg = passes::builtin_registry();
-  return reg;
-}
+constexpr const char* kUpscaleFile = "upscale.yaml";
 
 struct Loaded {
   Diagnostics diags;
@@ -33,9 +31,9 @@ struct Loaded {
   std::optional<CompiledGraph> plan;
 };
 
-Loaded load(const std::string& text, Extent2D size = {1280, 720}) {
+Loaded load_text(const std::string& text, Extent2D size = {1280, 720}) {
   Loaded r;
-  r.graph = yaml::load_graph_string(text, kFile, registry(), r.diags);
+  r.graph = yaml::load_graph_string(text, kUpscaleFile, registry(), r.diags);
   if (r.graph) {
     CompileOptions o;
     o.output_size = size;
@@ -53,16 +51,16 @@ const ResolvedResource& resource(const CompiledGraph& plan, const std::string& n
   return none;
 }
 
-const Diagnostic* find_error(const Diagnostics& d, std::string_view needle) {
+const Diagnostic* error_with(const Diagnostics& d, std::string_view needle) {
   for (const auto& x : d.items())
     if (x.severity == Severity::error && x.message.find(needle) != std::string::npos) return &x;
   return nullptr;
 }
 
 ::testing::AssertionResult ErrorAt(const Diagnostics& d, std::string_view needle, int line, int column) {
-  const Diagnostic* e = find_error(d, needle);
+  const Diagnostic* e = error_with(d, needle);
   if (!e) return ::testing::AssertionFailure() << "no error containing \"" << needle << "\"; got:\n" << d.format();
-  if (e->loc.file != kFile || e->loc.line != line || e->loc.column != column)
+  if (e->loc.file != kUpscaleFile || e->loc.line != line || e->loc.column != column)
     return ::testing::AssertionFailure() << "error \"" << e->message << "\" is at " << e->loc.line << ":"
                                          << e->loc.column << ", expected " << line << ":" << column;
   return ::testing::AssertionSuccess();
@@ -100,7 +98,7 @@ outputs: [ ldr, display_depth ]
 )";
 
 TEST(RenderScale, ResourcesFollowTheRenderSizeOrTheDisplaySize) {
-  const auto r = load(kUpscale);
+  const auto r = load_text(kUpscale);
   ASSERT_TRUE(r.plan) << r.diags.format();
   const auto& g = r.plan->graph;
   EXPECT_EQ(g.output_size, (Extent2D{1280, 720}));
@@ -125,7 +123,7 @@ TEST(RenderScale, ResourcesFollowTheRenderSizeOrTheDisplaySize) {
 }
 
 TEST(RenderScale, PlansShowBothSizes) {
-  const auto r = load(kUpscale);
+  const auto r = load_text(kUpscale);
   ASSERT_TRUE(r.plan) << r.diags.format();
   const std::string text = to_text(*r.plan);
   EXPECT_THAT(text, HasSubstr("output 1280x720 (display), render 853x480 (scale 0.667)"));
@@ -143,7 +141,7 @@ TEST(RenderScale, PlansShowBothSizes) {
 
 TEST(RenderScale, AGraphAtOneSizeSaysNothingOfTwo) {
   // No render_scale, no render-size resource: the plan reads as it did before there were two.
-  const auto r = load(R"(framegraph: 1
+  const auto r = load_text(R"(framegraph: 1
 resources:
   a: { format: rgba16f, imported: true }
   b: { format: rgba16f }
@@ -164,7 +162,7 @@ outputs: [ b ]
 
 TEST(RenderScale, APassThatMixesTheSizesIsRefusedAtTheBinding) {
   // lighting reads render-size depth and writes a display-size hdr.
-  const auto r = load(R"(framegraph: 1
+  const auto r = load_text(R"(framegraph: 1
 render_scale: 0.5
 resources:
   depth:  { format: d32f, resolution: render }
@@ -183,15 +181,15 @@ outputs: [ hdr ]
 )");
   EXPECT_FALSE(r.graph);
   EXPECT_TRUE(ErrorAt(r.diags, "pass 'lighting' (scene.lighting) works at one size", 15, 23));
-  EXPECT_THAT(find_error(r.diags, "works at one size")->message,
+  EXPECT_THAT(error_with(r.diags, "works at one size")->message,
               HasSubstr("'depth' is at the render size and 'hdr' at the display size"));
-  EXPECT_THAT(find_error(r.diags, "works at one size")->hint, HasSubstr("taa.upscale"));
+  EXPECT_THAT(error_with(r.diags, "works at one size")->hint, HasSubstr("taa.upscale"));
   EXPECT_EQ(r.diags.error_count(), 1) << r.diags.format();
 }
 
 TEST(RenderScale, AnUpscalerBoundTheWrongWayRoundIsRefused) {
   // Its colour at the display size, its output at the render size.
-  const auto r = load(R"(framegraph: 1
+  const auto r = load_text(R"(framegraph: 1
 render_scale: 0.5
 resources:
   hdr:     { format: rgba16f, imported: true }
@@ -205,7 +203,7 @@ outputs: [ taa_out ]
 )");
   EXPECT_FALSE(r.graph);
   EXPECT_TRUE(ErrorAt(r.diags, "slot 'color' of pass 'up' (taa.upscale) takes a texture at the render size", 9, 22));
-  EXPECT_THAT(find_error(r.diags, "takes a texture at the render size")->hint, HasSubstr("resolution: render"));
+  EXPECT_THAT(error_with(r.diags, "takes a texture at the render size")->hint, HasSubstr("resolution: render"));
   EXPECT_TRUE(ErrorAt(r.diags, "slot 'history' of pass 'up' (taa.upscale) takes a texture at the display size", 9, 36));
   EXPECT_TRUE(ErrorAt(r.diags, "slot 'color' of pass 'up' (taa.upscale) takes a texture at the display size", 10, 23));
   EXPECT_EQ(r.diags.error_count(), 3) << r.diags.format();
@@ -213,7 +211,7 @@ outputs: [ taa_out ]
 
 TEST(RenderScale, FixedExtentsSuitEitherSize) {
   // A lookup table of its own extent beside render-size inputs is no mismatch.
-  const auto r = load(R"(framegraph: 1
+  const auto r = load_text(R"(framegraph: 1
 render_scale: 0.5
 resources:
   depth:  { format: d32f, resolution: render }
@@ -230,14 +228,14 @@ passes:
     outputs: { color: hdr }
 outputs: [ hdr ]
 )");
-  EXPECT_EQ(find_error(r.diags, "pass 'lighting'"), nullptr) << r.diags.format();
+  EXPECT_EQ(error_with(r.diags, "pass 'lighting'"), nullptr) << r.diags.format();
   // The G-buffer's undeclared albedo takes the size of the pass's other textures: there are no
   // inputs, so the display size, and it then mixes with the render-size depth.
   EXPECT_TRUE(ErrorAt(r.diags, "pass 'gbuffer' (scene.gbuffer) works at one size", 11, 54));
 }
 
 TEST(RenderScale, UndeclaredOutputsAndScratchFollowThePassSize) {
-  const auto r = load(R"(framegraph: 1
+  const auto r = load_text(R"(framegraph: 1
 render_scale: 0.5
 resources:
   depth:  { format: d32f, resolution: render }
@@ -259,15 +257,15 @@ outputs: [ hdr ]
 }
 
 TEST(RenderScale, BadScalesAreErrorsAtTheirLine) {
-  const auto zero = load("framegraph: 1\nrender_scale: 0\nresources:\n  a: { format: rgba16f, imported: true }\n"
+  const auto zero = load_text("framegraph: 1\nrender_scale: 0\nresources:\n  a: { format: rgba16f, imported: true }\n"
                          "passes:\n  - name: t\n    type: tonemap\n    inputs: { color: a }\n    outputs: { color: b }\n"
                          "outputs: [ b ]\n");
   EXPECT_TRUE(ErrorAt(zero.diags, "render_scale must be in (0, 4]", 2, 15));
-  const auto below = load("framegraph: 1\nrender_scale: { scale: 0.8, max: 0.5 }\nresources:\n"
+  const auto below = load_text("framegraph: 1\nrender_scale: { scale: 0.8, max: 0.5 }\nresources:\n"
                           "  a: { format: rgba16f, imported: true }\npasses:\n  - name: t\n    type: tonemap\n"
                           "    inputs: { color: a }\n    outputs: { color: b }\noutputs: [ b ]\n");
   EXPECT_TRUE(ErrorAt(below.diags, "render_scale's max is below its scale", 2, 34));
-  const auto word = load("framegraph: 1\nresources:\n  a: { format: rgba16f, resolution: half }\npasses:\n"
+  const auto word = load_text("framegraph: 1\nresources:\n  a: { format: rgba16f, resolution: half }\npasses:\n"
                          "  - name: t\n    type: tonemap\n    inputs: { color: a }\n    outputs: { color: b }\n"
                          "outputs: [ b ]\n");
   EXPECT_TRUE(ErrorAt(word.diags, "resolution of resource 'a' must be `render` or `display`", 3, 37));

@@ -12,7 +12,7 @@ namespace {
 
 constexpr Extent2D kSize{640, 360};
 constexpr float kFov = 1.0f;  // radians
-constexpr float kNear = 0.1f;
+constexpr float kNearPlane = 0.1f;
 constexpr float kFar = 50.0f;
 
 Scene build(const std::string& name) {
@@ -74,23 +74,23 @@ TEST(SceneCamera, JitterIsHaltonMinusHalfIndexedFromOneAndRepeats) {
 }
 
 TEST(SceneCamera, ReverseZMapsNearToOneAndFarToZero) {
-  const glm::mat4 p = reverse_z_perspective(kFov, 16.0f / 9.0f, kNear, kFar);
+  const glm::mat4 p = reverse_z_perspective(kFov, 16.0f / 9.0f, kNearPlane, kFar);
   auto depth = [&](float d) {
     const glm::vec4 c = p * glm::vec4(0.3f, -0.2f, -d, 1.0f);
     return c.z / c.w;
   };
-  EXPECT_NEAR(depth(kNear), 1.0f, 1e-6f);
+  EXPECT_NEAR(depth(kNearPlane), 1.0f, 1e-6f);
   EXPECT_NEAR(depth(kFar), 0.0f, 1e-6f);
   EXPECT_GT(depth(1.0f), depth(2.0f));  // nearer is larger
-  const glm::mat4 inf = reverse_z_perspective(kFov, 1.0f, kNear, std::numeric_limits<float>::infinity());
-  const glm::vec4 c = inf * glm::vec4(0, 0, -kNear, 1);
+  const glm::mat4 inf = reverse_z_perspective(kFov, 1.0f, kNearPlane, std::numeric_limits<float>::infinity());
+  const glm::vec4 c = inf * glm::vec4(0, 0, -kNearPlane, 1);
   EXPECT_NEAR(c.z / c.w, 1.0f, 1e-6f);
   const glm::vec4 far = inf * glm::vec4(0, 0, -1e6f, 1);
   EXPECT_NEAR(far.z / far.w, 0.0f, 1e-6f);
 }
 
 TEST(SceneCamera, VulkanClipConventions) {
-  const glm::mat4 p = reverse_z_perspective(kFov, 1.0f, kNear, kFar);
+  const glm::mat4 p = reverse_z_perspective(kFov, 1.0f, kNearPlane, kFar);
   // View-space up lands in the upper half of the image: NDC y negative.
   const glm::vec4 up = p * glm::vec4(0, 1, -5, 1);
   EXPECT_LT(up.y / up.w, 0.0f);
@@ -104,7 +104,7 @@ TEST(SceneCamera, TargetProjectsToTheImageCentre) {
     for (const auto& name : camera_path_names()) {
       const CameraPath cp = path(name, s);
       for (int frame : {0, 17, 240}) {
-        const FrameCamera cam = frame_camera(cp, frame, kSize, kFov, kNear, kFar, false, 8);
+        const FrameCamera cam = frame_camera(cp, frame, kSize, kFov, kNearPlane, kFar, false, 8);
         const CameraPose pose = cp.pose_at(frame_time(frame));
         const glm::vec3 px = project_to_pixel(cam.view_proj, pose.target, kSize);
         EXPECT_NEAR(px.x, 320.0f, 1e-3f) << name << " frame " << frame;
@@ -118,14 +118,14 @@ TEST(SceneCamera, TargetProjectsToTheImageCentre) {
 TEST(SceneCamera, ProjectionAgreesWithAnIndependentPinholeModel) {
   const Scene s = build("room");
   const CameraPath cp = path("rotating", s);
-  const FrameCamera cam = frame_camera(cp, 90, kSize, kFov, kNear, kFar, false, 8);
+  const FrameCamera cam = frame_camera(cp, 90, kSize, kFov, kNearPlane, kFar, false, 8);
   const CameraPose pose = cp.pose_at(90.0 / 60.0);
   for (glm::vec3 p : {glm::vec3(1, 0, -2), glm::vec3(-2, 1.5f, 0.5f), glm::vec3(0.3f, 0.1f, -4)}) {
     const glm::vec3 got = project_to_pixel(cam.view_proj, p, kSize);
     const glm::vec3 want = pinhole(pose, p, kSize, kFov);
     EXPECT_NEAR(got.x, want.x, 2e-3f);
     EXPECT_NEAR(got.y, want.y, 2e-3f);
-    EXPECT_NEAR(linearize_depth(got.z, kNear, kFar), want.z, 1e-3f * want.z);
+    EXPECT_NEAR(linearize_depth(got.z, kNearPlane, kFar), want.z, 1e-3f * want.z);
   }
   // Behind the camera there is no pixel.
   const glm::vec3 behind = project_to_pixel(cam.view_proj, pose.position * 2.0f - pose.target, kSize);
@@ -134,22 +134,22 @@ TEST(SceneCamera, ProjectionAgreesWithAnIndependentPinholeModel) {
 
 TEST(SceneCamera, LinearizeDepthInvertsTheProjection) {
   for (float far : {kFar, std::numeric_limits<float>::infinity()}) {
-    const glm::mat4 p = reverse_z_perspective(kFov, 1.5f, kNear, far);
-    for (float d : {kNear, 0.5f, 1.0f, 7.25f, 30.0f, kFar}) {
+    const glm::mat4 p = reverse_z_perspective(kFov, 1.5f, kNearPlane, far);
+    for (float d : {kNearPlane, 0.5f, 1.0f, 7.25f, 30.0f, kFar}) {
       const glm::vec4 c = p * glm::vec4(0.1f, 0.2f, -d, 1.0f);
-      EXPECT_NEAR(linearize_depth(c.z / c.w, kNear, far), d, 1e-4f * d) << d;
+      EXPECT_NEAR(linearize_depth(c.z / c.w, kNearPlane, far), d, 1e-4f * d) << d;
     }
   }
-  EXPECT_NEAR(linearize_depth(1.0f, kNear, kFar), kNear, 1e-6f);
-  EXPECT_NEAR(linearize_depth(0.0f, kNear, kFar), kFar, 1e-3f);
-  EXPECT_TRUE(std::isinf(linearize_depth(0.0f, kNear, std::numeric_limits<float>::infinity())));
+  EXPECT_NEAR(linearize_depth(1.0f, kNearPlane, kFar), kNearPlane, 1e-6f);
+  EXPECT_NEAR(linearize_depth(0.0f, kNearPlane, kFar), kFar, 1e-3f);
+  EXPECT_TRUE(std::isinf(linearize_depth(0.0f, kNearPlane, std::numeric_limits<float>::infinity())));
 }
 
 TEST(SceneCamera, JitterMovesEveryPixelByJitterPx) {
   const Scene s = build("room");
   const CameraPath cp = path("static", s);
   for (int frame = 0; frame < 8; ++frame) {
-    const FrameCamera cam = frame_camera(cp, frame, kSize, kFov, kNear, kFar, true, 8);
+    const FrameCamera cam = frame_camera(cp, frame, kSize, kFov, kNearPlane, kFar, true, 8);
     EXPECT_EQ(cam.jitter_px, halton_jitter(frame, 8));
     for (glm::vec3 p : {glm::vec3(0, 0.8f, 0), glm::vec3(2, 0, -3), glm::vec3(-1, 2, 1)}) {
       const glm::vec3 plain = project_to_pixel(cam.view_proj, p, kSize);
@@ -159,7 +159,7 @@ TEST(SceneCamera, JitterMovesEveryPixelByJitterPx) {
       EXPECT_NEAR(jit.z, plain.z, 1e-7f);  // jitter never changes depth
     }
   }
-  const FrameCamera off = frame_camera(cp, 3, kSize, kFov, kNear, kFar, false, 8);
+  const FrameCamera off = frame_camera(cp, 3, kSize, kFov, kNearPlane, kFar, false, 8);
   EXPECT_EQ(off.jitter_px, glm::vec2(0.0f));
   EXPECT_EQ(off.proj_jittered, off.proj);
 }
@@ -171,8 +171,8 @@ TEST(SceneCamera, StaticPointMotionUnderCameraStrafeMatchesHandComputation) {
   Object still;  // identity transform, no motion: object space is world space
   for (int frame : {1, 30, 200}) {
     // jitter on, to show motion ignores it
-    const FrameCamera prev = frame_camera(cp, frame - 1, kSize, kFov, kNear, kFar, true, 8);
-    const FrameCamera cur = frame_camera(cp, frame, kSize, kFov, kNear, kFar, true, 8);
+    const FrameCamera prev = frame_camera(cp, frame - 1, kSize, kFov, kNearPlane, kFar, true, 8);
+    const FrameCamera cur = frame_camera(cp, frame, kSize, kFov, kNearPlane, kFar, true, 8);
     // The strafe slides the eye along its right vector with a fixed orientation, so a point at view
     // depth d moves on screen by focal_px * (offset_cur - offset_prev) / d, against the camera.
     const double w = cp.angular_frequency;
@@ -189,8 +189,8 @@ TEST(SceneCamera, StaticPointMotionUnderCameraStrafeMatchesHandComputation) {
     }
   }
   // Camera moving right at frame 1 (sin rising): static points slide left, so prev - cur > 0.
-  const FrameCamera f0 = frame_camera(cp, 0, kSize, kFov, kNear, kFar, false, 8);
-  const FrameCamera f1 = frame_camera(cp, 1, kSize, kFov, kNear, kFar, false, 8);
+  const FrameCamera f0 = frame_camera(cp, 0, kSize, kFov, kNearPlane, kFar, false, 8);
+  const FrameCamera f1 = frame_camera(cp, 1, kSize, kFov, kNearPlane, kFar, false, 8);
   EXPECT_GT(motion_px(f0, f1, still, glm::vec3(0)).x, 0.0f);
 }
 
@@ -204,8 +204,8 @@ TEST(SceneCamera, MovingObjectMotionUnderAStaticCamera) {
   ASSERT_NE(sphere, nullptr);
   const CameraPose pose = cp.pose_at(0.0);
   for (int frame : {1, 50, 100}) {
-    const FrameCamera prev = frame_camera(cp, frame - 1, kSize, kFov, kNear, kFar, true, 8);
-    const FrameCamera cur = frame_camera(cp, frame, kSize, kFov, kNear, kFar, true, 8);
+    const FrameCamera prev = frame_camera(cp, frame - 1, kSize, kFov, kNearPlane, kFar, true, 8);
+    const FrameCamera cur = frame_camera(cp, frame, kSize, kFov, kNearPlane, kFar, true, 8);
     // The sphere's centre is at rest position + amplitude * sin(w t); project both by hand.
     const glm::vec3 rest = glm::vec3(sphere->transform[3]);
     auto centre = [&](double t) {
@@ -266,7 +266,7 @@ TEST(SceneCamera, FrontFacesAreCounterClockwiseInVulkansFramebufferArea) {
   // Vulkan: a = -1/2 * sum(x_i * y_(i+1) - x_(i+1) * y_i) in framebuffer coordinates; a > 0 is
   // front-facing with VK_FRONT_FACE_COUNTER_CLOCKWISE. The plane seen from above must be front-facing.
   const Scene s = build("plane");
-  const FrameCamera cam = frame_camera(path("static", s), 0, kSize, kFov, kNear, kFar, false, 1);
+  const FrameCamera cam = frame_camera(path("static", s), 0, kSize, kFov, kNearPlane, kFar, false, 1);
   const Mesh& m = s.meshes[0];
   // The plane's corners are far outside the view; take a small triangle in the plane with the
   // mesh's own winding (first triangle's edge directions) near the target.
@@ -283,7 +283,7 @@ TEST(SceneCamera, FrontFacesAreCounterClockwiseInVulkansFramebufferArea) {
 
 TEST(SceneCamera, ViewSpaceNormalOfTheFloorPointsUpInView) {
   const Scene s = build("plane");
-  const FrameCamera cam = frame_camera(path("static", s), 0, kSize, kFov, kNear, kFar, false, 1);
+  const FrameCamera cam = frame_camera(path("static", s), 0, kSize, kFov, kNearPlane, kFar, false, 1);
   const glm::vec3 n = view_space_normal(cam.view, glm::mat4(1.0f), glm::vec3(0, 1, 0));
   EXPECT_NEAR(glm::length(n), 1.0f, 1e-6f);
   EXPECT_GT(n.y, 0.0f);  // up in view space

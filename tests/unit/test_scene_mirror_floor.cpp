@@ -32,7 +32,7 @@ std::string apply(Scene& s, const std::vector<std::string>& options) {
   return d.has_errors() ? d.format() : std::string();
 }
 
-void expect_near(glm::vec3 a, glm::vec3 b, float tol = 1e-4f) {
+void expect_close(glm::vec3 a, glm::vec3 b, float tol = 1e-4f) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[i], b[i], tol) << "component " << i;
 }
 
@@ -43,9 +43,9 @@ bool inside(glm::vec3 p, const Aabb& b) {
 TEST(SceneMirrorFloor, AGltfSceneGetsOneProbeAtTheCentreOfItsBoundsBoxedByThem) {
   const Scene s = two_boxes();
   ASSERT_EQ(s.probes.size(), 1u);
-  expect_near(s.probes[0].position, {-1.0f, 0.0f, 0.0f});
-  expect_near(s.probes[0].box.min, s.bounds.min);
-  expect_near(s.probes[0].box.max, s.bounds.max);
+  expect_close(s.probes[0].position, {-1.0f, 0.0f, 0.0f});
+  expect_close(s.probes[0].box.min, s.bounds.min);
+  expect_close(s.probes[0].box.max, s.bounds.max);
   EXPECT_FALSE(s.mirror_plane.has_value()) << "a glTF file says nothing of mirrors";
 }
 
@@ -64,15 +64,15 @@ TEST(SceneMirrorFloor, TheOptionStandsTheModelOnAMirrorWithAProbeBoxedByBoth) {
   // from the model's centre (-1, 0).
   for (const auto& v : quad.vertices) {
     EXPECT_FLOAT_EQ(v.position.y, -2.0f);
-    expect_near(v.normal, {0.0f, 1.0f, 0.0f});
+    expect_close(v.normal, {0.0f, 1.0f, 0.0f});
     EXPECT_FLOAT_EQ(std::abs(v.position.x + 1.0f), 24.0f);
     EXPECT_FLOAT_EQ(std::abs(v.position.z), 24.0f);
   }
   EXPECT_EQ(s.materials[static_cast<std::size_t>(quad.material)].name, "floor_mirror");
   EXPECT_FLOAT_EQ(static_cast<float>(*smoothest_roughness(s)), 0.02f);
   // The bounds hold the floor; the model's height is the top. The camera still frames the model.
-  expect_near(s.bounds.min, {-25.0f, -2.0f, -24.0f});
-  expect_near(s.bounds.max, {23.0f, 2.0f, 24.0f});
+  expect_close(s.bounds.min, {-25.0f, -2.0f, -24.0f});
+  expect_close(s.bounds.max, {23.0f, 2.0f, 24.0f});
   EXPECT_EQ(s.camera_home.eye, home.eye);
   EXPECT_EQ(s.camera_home.target, home.target);
   // One probe, boxed by the floor and open above as high as the floor reaches (24 m over it),
@@ -80,9 +80,9 @@ TEST(SceneMirrorFloor, TheOptionStandsTheModelOnAMirrorWithAProbeBoxedByBoth) {
   // straight down between the two boxes, the floor.
   ASSERT_EQ(s.probes.size(), 1u);
   const Probe& p = s.probes[0];
-  expect_near(p.box.min, s.bounds.min);
-  expect_near(p.box.max, {23.0f, 22.0f, 24.0f});
-  expect_near(p.position, {-1.0f, 4.0f, 0.0f});
+  expect_close(p.box.min, s.bounds.min);
+  expect_close(p.box.max, {23.0f, 22.0f, 24.0f});
+  expect_close(p.position, {-1.0f, 4.0f, 0.0f});
   EXPECT_TRUE(inside(p.position, p.box));
   EXPECT_FALSE(inside(p.position, model));
   const SceneGeometry geometry(s, 0.0);
@@ -104,8 +104,8 @@ TEST(SceneMirrorFloor, AScaleResizesEveryLengthAndTheFloorGoesUnderTheScaledMode
   const Scene before = s;
   ASSERT_EQ(apply(s, {"scale=0.5", "mirror_floor=true"}), "");
   EXPECT_EQ(*s.mirror_plane, glm::vec4(0.0f, 1.0f, 0.0f, 1.0f));
-  expect_near(s.camera_home.eye, before.camera_home.eye * 0.5f);
-  expect_near(s.camera_home.target, before.camera_home.target * 0.5f);
+  expect_close(s.camera_home.eye, before.camera_home.eye * 0.5f);
+  expect_close(s.camera_home.target, before.camera_home.target * 0.5f);
   for (std::size_t i = 0; i < before.objects.size(); ++i) {
     const Mesh& m = s.meshes[static_cast<std::size_t>(s.objects[i].mesh)];
     for (const auto& v : m.vertices)
@@ -120,9 +120,9 @@ TEST(SceneMirrorFloor, AScaleResizesEveryLengthAndTheFloorGoesUnderTheScaledMode
   }
   ASSERT_EQ(apply(room, {"scale=2"}), "");
   EXPECT_EQ(*room.mirror_plane, glm::vec4(0.0f, 1.0f, 0.0f, 0.0f));
-  expect_near(room.probes[0].position, {0.0f, 2.4f, 0.0f});
-  expect_near(room.probes[0].box.max, {10.0f, 6.0f, 10.0f});
-  expect_near(room.bounds.max, room.probes[0].box.max);
+  expect_close(room.probes[0].position, {0.0f, 2.4f, 0.0f});
+  expect_close(room.probes[0].box.max, {10.0f, 6.0f, 10.0f});
+  expect_close(room.bounds.max, room.probes[0].box.max);
 }
 
 TEST(SceneMirrorFloor, BadOptionsAreErrorsSayingWhy) {

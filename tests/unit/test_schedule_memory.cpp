@@ -14,9 +14,12 @@
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
 #include "random_graph.hpp"
+#include "unit_util.hpp"
 
 namespace fg {
 namespace {
+
+using test::registry;
 
 constexpr std::uint64_t kMiB = 1 << 20;
 constexpr std::uint64_t kSmall = 65536;  // one alignment unit of the texel size model
@@ -107,11 +110,6 @@ TEST(ScheduleMemory, SideEffectsKeepTheirDeclaredOrder) {
   const auto at = [&](const std::string& n) { return std::find(order.begin(), order.end(), n) - order.begin(); };
   EXPECT_LT(at("first_effect"), at("second_effect"));
   EXPECT_LT(at("second_effect"), at("use_y"));
-}
-
-const Registry& registry() {
-  static const Registry reg = passes::builtin_registry();
-  return reg;
 }
 
 constexpr const char* kPipeline = R"(framegraph: 1

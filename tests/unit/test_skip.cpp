@@ -18,7 +18,7 @@ GraphDesc default_graph(const Registry& reg) {
   return *g;
 }
 
-std::vector<std::string> names(const std::vector<SkippedPass>& s) {
+std::vector<std::string> skipped_names(const std::vector<SkippedPass>& s) {
   std::vector<std::string> n;
   for (const auto& x : s) n.push_back(x.pass);
   return n;
@@ -35,7 +35,7 @@ TEST(Skip, ARoughSceneDropsSsrAndEverythingOnlyItNeeded) {
   const GraphDesc g = default_graph(reg);
   const auto r = skip_unneeded_passes(g, reg, SceneFacts{0.7});
   // The probe chain, which only composite reads, goes with SSR: nothing is smooth enough to show it.
-  EXPECT_EQ(names(r.skipped),
+  EXPECT_EQ(skipped_names(r.skipped),
             (std::vector<std::string>{"ssr", "reflections", "probe", "probe_filter", "brdf_lut", "composite"}));
   EXPECT_NE(r.skipped[0].reason.find("smoother than max_roughness 0.6"), std::string::npos) << r.skipped[0].reason;
   EXPECT_NE(r.skipped[1].reason.find("input 'hit' comes from skipped pass 'ssr'"), std::string::npos)
@@ -63,7 +63,7 @@ TEST(Skip, APinholeLensDropsDepthOfFieldAndItsScratchImages) {
     for (auto& p : g.passes)
       if (p.name == "dof") p.params[param] = ParamValue{value, {}};
     const auto r = skip_unneeded_passes(g, reg, SceneFacts{0.02});
-    ASSERT_EQ(names(r.skipped), (std::vector<std::string>{"dof"})) << param;
+    ASSERT_EQ(skipped_names(r.skipped), (std::vector<std::string>{"dof"})) << param;
     EXPECT_NE(r.skipped[0].reason.find("pinhole"), std::string::npos) << r.skipped[0].reason;
     const PassDesc* tonemap = find_pass(r.graph, "tonemap");
     ASSERT_NE(tonemap, nullptr);
@@ -170,7 +170,7 @@ TEST(Skip, ForwardsOnlyBetweenLikeResourcesAndDropsOptionalInputs) {
       .write("c", Access::storage_write, "out");
   b.output("c");
   const auto r = skip_unneeded_passes(std::move(b).build(), reg2, {});
-  EXPECT_EQ(names(r.skipped), std::vector<std::string>{"gen"});
+  EXPECT_EQ(skipped_names(r.skipped), std::vector<std::string>{"gen"});
   const PassDesc* use = find_pass(r.graph, "use");
   ASSERT_NE(use, nullptr);
   ASSERT_EQ(use->reads.size(), 1u);

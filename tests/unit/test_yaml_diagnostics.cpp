@@ -20,18 +20,16 @@
 #include "framegraph/core/plan.hpp"
 #include "framegraph/yaml/loader.hpp"
 #include "passes/builtin.hpp"
+#include "unit_util.hpp"
 
 namespace fg {
 namespace {
 
+using test::registry;
+
 using ::testing::HasSubstr;
 
 constexpr const char* kFile = "pipeline.yaml";
-
-const Registry& registry() {
-  static const Registry reg = passes::builtin_registry();
-  return reg;
-}
 
 struct LoadRun {
   Diagnostics diags;
