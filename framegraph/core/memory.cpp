@@ -99,12 +99,27 @@ struct Span {
   int last_use = -1;
 };
 
-// Lists of ints in one pool: prepend, walk. One allocation for many short lists.
+// One entry of a ListPool: a value and the entry after it in its list (-1: none).
+struct ListEntry {
+  int value;
+  int next;
+};
+
+// Lists of ints in one pool: prepend, walk. One allocation for many short lists, in arrays
+// taken over from the caller and given back (so that the placer's tries share them).
 class ListPool {
  public:
   // `entries`: how many pushes the lists will take in all, counted beforehand; a push only
   // stores, with no growth to check for.
-  ListPool(std::size_t lists, std::size_t entries) : head_(lists, -1), entries_(entries) {}
+  ListPool(std::size_t lists, std::size_t entries, std::vector<int>&& head, std::vector<ListEntry>&& pool)
+      : head_(std::move(head)), entries_(std::move(pool)) {
+    head_.assign(lists, -1);
+    if (entries_.size() < entries) entries_.resize(entries);
+  }
+  void give_back(std::vector<int>& head, std::vector<ListEntry>& pool) {
+    head = std::move(head_);
+    pool = std::move(entries_);
+  }
   void push(std::size_t list, int value) {
     entries_[used_] = {value, head_[list]};
     head_[list] = static_cast<int>(used_++);
@@ -116,12 +131,8 @@ class ListPool {
   int value(int e) const { return entries_[static_cast<std::size_t>(e)].value; }
 
  private:
-  struct Entry {
-    int value;
-    int next;
-  };
   std::vector<int> head_;
-  std::vector<Entry> entries_;
+  std::vector<ListEntry> entries_;
   std::size_t used_ = 0;
 };
 
@@ -202,6 +213,15 @@ struct HeapResidents {
   int max_first = -1, min_last = INT32_MAX;
   bool all_live = true;  // every resident has a lifetime
 
+  // Empty again, keeping the arrays' room (the next try of the placer reuses it).
+  void reset() {
+    by_offset.clear();
+    sorted = 0;
+    merged.clear();
+    unioned = 0;
+    max_first = -1, min_last = INT32_MAX;
+    all_live = true;
+  }
   void add(int i, const Span& p) {
     if (by_offset.empty()) by_offset.reserve(kFirstRoom);
     by_offset.push_back(i);  // sorted when a walk needs it, in the union when that is read
@@ -255,11 +275,14 @@ class LifetimeIndex {
  public:
   // The pool at the size it ends at, counted first: add() pushes each placeable resource with a
   // lifetime once, into its start list and its covering nodes.
-  LifetimeIndex(const std::vector<Span>& phys, const std::vector<int>& placeable, int last_pos)
+  // `head` and `pool`: the arrays the lists live in, taken over until give_back.
+  LifetimeIndex(const std::vector<Span>& phys, const std::vector<int>& placeable, int last_pos, std::vector<int>& head,
+                std::vector<ListEntry>& pool)
       : positions_(static_cast<std::size_t>(last_pos) + 1),
         leaves_(leaves_for(positions_)),
         start_lists_(2 * leaves_),
-        lists_(start_lists_ + positions_, entries_for(phys, placeable, leaves_)) {}
+        lists_(start_lists_ + positions_, entries_for(phys, placeable, leaves_), std::move(head), std::move(pool)) {}
+  void give_back(std::vector<int>& head, std::vector<ListEntry>& pool) { lists_.give_back(head, pool); }
 
   void add(int i, const Span& p) {
     if (!lives(p)) return;
@@ -425,6 +448,15 @@ struct Overlaps {
   }
 };
 
+// The working arrays of a greedy placement (Placer::aliased_in), kept between the tries of one
+// plan_memory: each try empties them and keeps their room, so only the first allocates.
+struct PlaceScratch {
+  std::vector<int> list_heads;       // LifetimeIndex's lists
+  std::vector<ListEntry> list_pool;  // and their entries
+  std::vector<HeapResidents> heaps;  // per heap: its residents
+  Overlaps overlaps;
+};
+
 // Placement state shared by the two strategies.
 struct Placer {
   const std::vector<Span>& phys;
@@ -432,6 +464,7 @@ struct Placer {
   const CompileOptions& opts;
   MemoryPlan plan;
   std::vector<std::uint64_t> capacity;  // slot heaps: their fixed size; general heaps are not listed
+  PlaceScratch* scratch;                 // the arrays aliased_in works in (null: its own)
 
   int new_heap(HeapRole role, int history) {
     Heap h;
@@ -526,8 +559,11 @@ struct Placer {
     aliased_in(placeable, last_pos, order, fit);
   }
   void aliased_in(const std::vector<int>& placeable, int last_pos, const std::vector<int>& order, Fit fit) {
-    LifetimeIndex index(phys, placeable, last_pos);
-    std::vector<HeapResidents> heaps;
+    PlaceScratch own;
+    PlaceScratch& work = scratch ? *scratch : own;
+    LifetimeIndex index(phys, placeable, last_pos, work.list_heads, work.list_pool);
+    std::vector<HeapResidents>& heaps = work.heaps;
+    for (auto& h : heaps) h.reset();
     const auto record = [&](int i) {
       const auto& p = phys[static_cast<std::size_t>(i)];
       index.add(i, p);
@@ -536,7 +572,9 @@ struct Placer {
     };
     for (int i : placeable)
       if (placed(i)) record(i);
-    Overlaps overlaps{std::vector<int>(phys.size(), -1), {}, false};
+    Overlaps& overlaps = work.overlaps;
+    overlaps.stamp.assign(phys.size(), -1);
+    overlaps.found = false;
     for (int i : order) {
       overlaps.found = false;
       const auto [chosen, offset] = choose(i, fit, heaps, index, overlaps);
@@ -544,6 +582,7 @@ struct Placer {
       place(i, chosen >= 0 ? chosen : new_heap(HeapRole::general, -1), chosen >= 0 ? offset : 0);
       record(i);
     }
+    index.give_back(work.list_heads, work.list_pool);
   }
 
   // Where resource i goes: a heap and offset, or heap -1 where no heap has room.
@@ -625,7 +664,12 @@ struct Placer {
 // may report anything.
 std::uint64_t peak_live(const std::vector<Span>& phys, const std::vector<Placement>& sized,
                         const std::vector<int>& placeable, int last_pos) {
-  std::vector<std::uint64_t> starts(static_cast<std::size_t>(last_pos) + 1, 0), ends(starts.size(), 0);
+  // Per position: the bytes that start there, then (from `ends` on) the bytes that end there, in
+  // one array.
+  const std::size_t positions = static_cast<std::size_t>(last_pos) + 1;
+  std::vector<std::uint64_t> bytes(2 * positions, 0);
+  std::uint64_t* const starts = bytes.data();
+  std::uint64_t* const ends = starts + positions;
   for (int i : placeable) {
     const auto& p = phys[static_cast<std::size_t>(i)];
     const auto size = sized[static_cast<std::size_t>(i)].size;
@@ -633,7 +677,7 @@ std::uint64_t peak_live(const std::vector<Span>& phys, const std::vector<Placeme
     ends[static_cast<std::size_t>(p.last_use)] = add_saturating(ends[static_cast<std::size_t>(p.last_use)], size);
   }
   std::uint64_t live = 0, peak = 0;
-  for (std::size_t t = 0; t < starts.size(); ++t) {
+  for (std::size_t t = 0; t < positions; ++t) {
     live = add_saturating(live, starts[t]);
     peak = std::max(peak, live);
     live = live >= ends[t] ? live - ends[t] : 0;
@@ -678,7 +722,7 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
 
   // Without aliasing: the reference the aliased plan is measured against (padding included).
   const auto unaliased_plan = [&](std::vector<Placement> placements) {
-    Placer flat{phys, life, opts, {}, {}};
+    Placer flat{phys, life, opts, {}, {}, nullptr};
     flat.plan.placements = std::move(placements);
     flat.unaliased(placeable);
     flat.plan.unaliased_bytes = flat.total();
@@ -692,7 +736,8 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
     // in the rare case that they win.
     const std::uint64_t unaliased = unaliased_total(phys, life, sized, opts, placeable);
     const std::uint64_t bound = peak_live(phys, sized, placeable, last_pos);
-    Placer packed{phys, life, opts, {}, {}};
+    PlaceScratch scratch;
+    Placer packed{phys, life, opts, {}, {}, &scratch};
     packed.plan.placements = std::move(sized);
     detail::reuse(packed.plan.heaps, std::move(storage.heaps));
     const bool small = placeable.size() <= kSearchedPlaceable;
@@ -714,7 +759,7 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
       packed.capacity = other.capacity;
     };
     const auto fresh = [&] {
-      Placer other{phys, life, opts, {}, {}};
+      Placer other{phys, life, opts, {}, {}, &scratch};
       other.plan.placements = packed.plan.placements;
       for (auto& pl : other.plan.placements) pl.heap = -1, pl.offset = 0;
       return other;
