@@ -500,10 +500,14 @@ void check_layouts(Ctx& c, const PassDesc& p, const ResolvedPass& rp) {
   // Every pair in order (i, j), i < j: directly when the pass has few accesses.
   constexpr std::size_t kDirect = 16;
   if (count <= kDirect) {
-    std::array<Use, kDirect> small;  // the first `count` are set; no need to clear the rest
-    for (std::size_t i = 0; i < count; ++i) small[i] = use_of(i);
+    // Only a pair of the same resource can break a rule: the resources compared first, from an
+    // array of them alone, and a pair's uses made only when they match.
+    std::array<int, kDirect> res;  // the first `count` are set; no need to clear the rest
+    for (std::size_t i = 0; i < rp.reads.size(); ++i) res[i] = rp.reads[i].resource;
+    for (std::size_t i = 0; i < rp.writes.size(); ++i) res[rp.reads.size() + i] = rp.writes[i].resource;
     for (std::size_t i = 0; i < count; ++i)
-      for (std::size_t j = i + 1; j < count; ++j) check_pair(small[i], small[j]);
+      for (std::size_t j = i + 1; j < count; ++j)
+        if (res[i] == res[j]) check_pair(use_of(i), use_of(j));
     return;
   }
   std::vector<Use> uses(count);
@@ -657,6 +661,31 @@ void resolve_versions(Ctx& c) {
   }
 }
 
+// The edges from `first` to the end of `pool` sorted, without repeats or `self`. Declared
+// inline (as a lambda it was a call, twice per pass).
+inline void tidy_edges(std::vector<int>& pool, std::size_t first, int self) {
+  const std::size_t count = pool.size() - first;
+  if (count <= 16) {
+    // The usual few edges: insertion sort (no std::sort set-up), then repeats and the pass
+    // itself dropped in one walk, and the pool cut once.
+    int* const b = pool.data() + first;
+    detail::insertion_sort(b, b + count, std::less<>());
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const int x = b[k];
+      if (x == self || (k > 0 && x == b[k - 1])) continue;
+      b[kept++] = x;
+    }
+    pool.resize(first + kept);
+    return;
+  }
+  const auto b = pool.begin() + static_cast<std::ptrdiff_t>(first);
+  std::sort(b, pool.end());
+  auto e = std::unique(b, pool.end());
+  e = std::remove(b, e, self);
+  pool.erase(e, pool.end());
+}
+
 void build_edges(ValidatedGraph& v, bool fresh_pool) {
   // Passes reading each version of each resource, flattened: slot base[r] + version + 1 (version
   // -1: the imported contents) holds readers[offset[slot] .. offset[slot + 1]).
@@ -698,18 +727,6 @@ void build_edges(ValidatedGraph& v, bool fresh_pool) {
   std::vector<std::pair<std::size_t, std::size_t>> at(v.passes.size());  // producers' start, deps' start
   for (std::size_t i = 0; i < v.passes.size(); ++i) {
     const auto& rp = v.passes[i];
-    // The list from `first` to the end of the pool, sorted, without repeats or the pass itself.
-    auto tidy = [&](std::size_t first) {
-      const auto b = pool.begin() + static_cast<std::ptrdiff_t>(first);
-      if (pool.size() - first <= 16) {  // the usual few edges: insertion sort, no std::sort set-up
-        detail::insertion_sort(b, pool.end(), std::less<>());
-      } else {
-        std::sort(b, pool.end());
-      }
-      auto e = std::unique(b, pool.end());
-      e = std::remove(b, e, static_cast<int>(i));
-      pool.erase(e, pool.end());
-    };
     const std::size_t producers = pool.size();
     for (const auto& a : rp.reads) {
       if (!a.prev && a.version >= 0)
@@ -718,14 +735,14 @@ void build_edges(ValidatedGraph& v, bool fresh_pool) {
     for (const auto& w : rp.writes)
       if (w.version > 0)
         pool.push_back(v.writers[static_cast<std::size_t>(w.resource)][static_cast<std::size_t>(w.version - 1)]);
-    tidy(producers);
+    tidy_edges(pool, producers, static_cast<int>(i));
     const std::size_t deps = pool.size();
     for (const auto& w : rp.writes) {
       const std::size_t s = base[static_cast<std::size_t>(w.resource)] + static_cast<std::size_t>(w.version);
       for (std::size_t k = offset[s]; k < offset[s + 1]; ++k) pool.push_back(readers[k]);  // write after read
     }
     for (std::size_t k = producers; k < deps; ++k) pool.push_back(pool[k]);
-    tidy(deps);
+    tidy_edges(pool, deps, static_cast<int>(i));
     at[i] = {producers, deps};
   }
   if (fresh_pool) pool.shrink_to_fit();
