@@ -404,6 +404,23 @@ std::vector<int> placement_order(const std::vector<Span>& phys, const std::vecto
     int first_use;
     int index;
   };
+  if (how == PlaceOrder::largest_first) {
+    // The primary key is the size: the order is (size, first use, index), the size descending,
+    // packed into two words that compare as one (the first use's sign bit flipped so that it
+    // compares as signed). The keys are distinct (the index is), so any sort gives this order.
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> packed;
+    packed.reserve(placeable.size());
+    for (int i : placeable) {
+      const auto& pl = placements[static_cast<std::size_t>(i)];
+      if (pl.heap >= 0) continue;
+      const auto first = static_cast<std::uint32_t>(phys[static_cast<std::size_t>(i)].first_use) ^ 0x80000000u;
+      packed.emplace_back(~pl.size, static_cast<std::uint64_t>(first) << 32 | static_cast<std::uint32_t>(i));
+    }
+    std::sort(packed.begin(), packed.end());
+    std::vector<int> order(packed.size());
+    for (std::size_t k = 0; k < packed.size(); ++k) order[k] = static_cast<int>(packed[k].second & 0xffffffffu);
+    return order;
+  }
   std::vector<Key> keys;
   keys.reserve(placeable.size());
   for (int i : placeable) {
