@@ -255,8 +255,8 @@ UseLists collect_uses(const ValidatedGraph& g, const std::vector<int>& order, co
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     if (skipped(pos)) continue;
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
-    for (const auto* list : {&rp.reads, &rp.writes})
-      for (const auto& a : *list) {
+    for (int w = 0; w < 2; ++w)
+      for (const auto& a : w ? rp.writes : rp.reads) {
         const int pi = life.physical_of(a);
         if (pi >= 0) ++use_begin[static_cast<std::size_t>(pi) + 1];
       }
@@ -266,25 +266,27 @@ UseLists collect_uses(const ValidatedGraph& g, const std::vector<int>& order, co
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     if (skipped(pos)) continue;
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
-    auto add = [&](const ResolvedAccess& a, bool write) {
-      const int pi = life.physical_of(a);
-      if (pi < 0) return;
-      const bool image = g.resources[static_cast<std::size_t>(a.resource)].kind == ResourceKind::texture;
-      const AccessState s = access_state(a.access, rp.queue, image);
-      const auto i = static_cast<std::size_t>(pi);
-      Use* list = use_list.data() + use_begin[i];
-      if (use_count[i] > 0 && list[use_count[i] - 1].pos == pos) {
-        auto& m = list[use_count[i] - 1];
-        m.set(detail::merge_layouts(m.layout(), s.layout).value_or(s.layout), m.write() || write);
-        m.stages = static_cast<std::uint8_t>(m.stages | s.stages);
-        m.access = static_cast<std::uint16_t>(m.access | s.access);
-      } else {
-        list[use_count[i]++] = {static_cast<std::uint32_t>(pos), static_cast<std::uint16_t>(s.access),
-                                static_cast<std::uint8_t>(s.stages), s.layout, write};
+    // The reads, then the writes; the body written once, inline (a lambda called for each
+    // access was a call each).
+    for (int w = 0; w < 2; ++w)
+      for (const auto& a : w ? rp.writes : rp.reads) {
+        const bool write = w != 0;
+        const int pi = life.physical_of(a);
+        if (pi < 0) continue;
+        const bool image = g.resources[static_cast<std::size_t>(a.resource)].kind == ResourceKind::texture;
+        const AccessState s = access_state(a.access, rp.queue, image);
+        const auto i = static_cast<std::size_t>(pi);
+        Use* list = use_list.data() + use_begin[i];
+        if (use_count[i] > 0 && list[use_count[i] - 1].pos == pos) {
+          auto& m = list[use_count[i] - 1];
+          m.set(detail::merge_layouts(m.layout(), s.layout).value_or(s.layout), m.write() || write);
+          m.stages = static_cast<std::uint8_t>(m.stages | s.stages);
+          m.access = static_cast<std::uint16_t>(m.access | s.access);
+        } else {
+          list[use_count[i]++] = {static_cast<std::uint32_t>(pos), static_cast<std::uint16_t>(s.access),
+                                  static_cast<std::uint8_t>(s.stages), s.layout, write};
+        }
       }
-    };
-    for (const auto& a : rp.reads) add(a, false);
-    for (const auto& a : rp.writes) add(a, true);
   }
   // Accesses merged into one use leave a list short of its room: the lists closed up.
   std::uint32_t at = 0;
