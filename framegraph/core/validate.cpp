@@ -576,25 +576,32 @@ void resolve_passes(Ctx& c) {
   // Each resource's writers in declaration order, a pass once however often it writes the
   // resource (writing it twice is an error reported above): counted, then filled, into one array.
   // A write's version is its pass's place among them.
+  // The starts are made in the table's own array (a recycled one's room), which it then takes
+  // over; the last writer seen and the fill cursors share one array.
   const std::size_t n = v.resources.size();
-  std::vector<std::size_t> begin(n + 1, 0);
-  std::vector<int> last(n, -1);
+  std::vector<std::uint32_t> begin = v.writers.take_starts();
+  begin.assign(n + 1, 0);
+  constexpr std::uint32_t kNone = UINT32_MAX;
+  std::vector<std::uint32_t> work(2 * n, kNone);
+  std::uint32_t* const last = work.data();
+  std::uint32_t* const fill = last + n;
   for (std::size_t i = 0; i < v.passes.size(); ++i)
     for (const auto& w : v.passes[i].writes) {
       const auto r = static_cast<std::size_t>(w.resource);
-      if (last[r] != static_cast<int>(i)) ++begin[r + 1], last[r] = static_cast<int>(i);
+      if (last[r] != static_cast<std::uint32_t>(i)) ++begin[r + 1], last[r] = static_cast<std::uint32_t>(i);
     }
   for (std::size_t r = 0; r < n; ++r) begin[r + 1] += begin[r];
   v.writer_pool.assign(begin[n], -1);
-  std::vector<std::size_t> fill(begin.begin(), begin.end() - 1);
-  std::fill(last.begin(), last.end(), -1);
+  std::copy(begin.begin(), begin.end() - 1, fill);
+  std::fill(last, last + n, kNone);
   for (std::size_t i = 0; i < v.passes.size(); ++i)
     for (auto& w : v.passes[i].writes) {
       const auto r = static_cast<std::size_t>(w.resource);
-      if (last[r] != static_cast<int>(i)) v.writer_pool[fill[r]++] = static_cast<int>(i), last[r] = static_cast<int>(i);
+      if (last[r] != static_cast<std::uint32_t>(i))
+        v.writer_pool[fill[r]++] = static_cast<int>(i), last[r] = static_cast<std::uint32_t>(i);
       w.version = static_cast<int>(fill[r] - begin[r]) - 1;
     }
-  v.writers.assign(v.writer_pool.data(), begin);
+  v.writers.assign(v.writer_pool.data(), std::move(begin));
 }
 
 // A pass on the compute queue must need nothing a compute-only queue lacks: no colour or depth
@@ -661,9 +668,10 @@ void resolve_versions(Ctx& c) {
   }
 }
 
-// The edges from `first` to the end of `pool` sorted, without repeats or `self`. Declared
-// inline (as a lambda it was a call, twice per pass).
-inline void tidy_edges(std::vector<int>& pool, std::size_t first, int self) {
+// The edges from `first` to the end of `pool` sorted, without repeats or `self`. Always inlined:
+// as a lambda, and as a plain inline function once build_edges grew, GCC made it a call, twice
+// per pass.
+[[gnu::always_inline]] inline void tidy_edges(std::vector<int>& pool, std::size_t first, int self) {
   const std::size_t count = pool.size() - first;
   if (count <= 16) {
     // The usual few edges: insertion sort (no std::sort set-up), then repeats and the pass
@@ -689,24 +697,31 @@ inline void tidy_edges(std::vector<int>& pool, std::size_t first, int self) {
 void build_edges(ValidatedGraph& v, bool fresh_pool) {
   // Passes reading each version of each resource, flattened: slot base[r] + version + 1 (version
   // -1: the imported contents) holds readers[offset[slot] .. offset[slot + 1]).
-  std::vector<std::size_t> base(v.resources.size() + 1, 0);
-  for (std::size_t r = 0; r < v.resources.size(); ++r) base[r + 1] = base[r] + v.writers[r].size() + 1;
+  //
+  // base (a start per resource and the end), offset (a start per slot and the end), the fill
+  // cursors (one per slot) and each pass's two starts in the pool (`at`) share one array: there
+  // are as many slots as resources and writes of them.
+  const std::size_t nr = v.resources.size();
+  const std::size_t slots = nr + v.writer_pool.size();
+  std::vector<std::size_t> index((nr + 1) + (slots + 1) + slots + 2 * v.passes.size(), 0);
+  std::size_t* const base = index.data();
+  std::size_t* const offset = base + (nr + 1);
+  std::size_t* const fill = offset + (slots + 1);
+  std::size_t* const at = fill + slots;  // producers' start, deps' start: at[2 i], at[2 i + 1]
+  for (std::size_t r = 0; r < nr; ++r) base[r + 1] = base[r] + v.writers[r].size() + 1;
   const auto slot_of = [&](const ResolvedAccess& a) {
     return base[static_cast<std::size_t>(a.resource)] + static_cast<std::size_t>(a.version + 1);
   };
   const auto counted = [](const ResolvedAccess& a) { return !a.prev && a.resource >= 0 && a.version >= -1; };
-  std::vector<std::size_t> offset(base.back() + 1, 0);
   for (const auto& rp : v.passes)
     for (const auto& a : rp.reads)
       if (counted(a)) ++offset[slot_of(a) + 1];
-  for (std::size_t s = 1; s < offset.size(); ++s) offset[s] += offset[s - 1];
-  std::vector<int> readers(offset.back());
-  {
-    std::vector<std::size_t> fill(offset.begin(), offset.end() - 1);
-    for (std::size_t i = 0; i < v.passes.size(); ++i)
-      for (const auto& a : v.passes[i].reads)
-        if (counted(a)) readers[fill[slot_of(a)]++] = static_cast<int>(i);
-  }
+  for (std::size_t s = 1; s <= slots; ++s) offset[s] += offset[s - 1];
+  std::vector<int> readers(offset[slots]);
+  std::copy(offset, offset + slots, fill);
+  for (std::size_t i = 0; i < v.passes.size(); ++i)
+    for (const auto& a : v.passes[i].reads)
+      if (counted(a)) readers[fill[slot_of(a)]++] = static_cast<int>(i);
   // Every pass's producers, then its deps, into one array: reserved at a bound first (a
   // producer per access, the readers each write waits for, the producers again), so that it
   // grows once; trimmed to its length at the end, and the slices taken from where it ends up. A
@@ -724,7 +739,6 @@ void build_edges(ValidatedGraph& v, bool fresh_pool) {
     }
     pool.reserve(bound);
   }
-  std::vector<std::pair<std::size_t, std::size_t>> at(v.passes.size());  // producers' start, deps' start
   for (std::size_t i = 0; i < v.passes.size(); ++i) {
     const auto& rp = v.passes[i];
     const std::size_t producers = pool.size();
@@ -743,12 +757,13 @@ void build_edges(ValidatedGraph& v, bool fresh_pool) {
     }
     for (std::size_t k = producers; k < deps; ++k) pool.push_back(pool[k]);
     tidy_edges(pool, deps, static_cast<int>(i));
-    at[i] = {producers, deps};
+    at[2 * i] = producers;
+    at[2 * i + 1] = deps;
   }
   if (fresh_pool) pool.shrink_to_fit();
   for (std::size_t i = 0; i < v.passes.size(); ++i) {
-    const auto [producers, deps] = at[i];
-    const std::size_t end = i + 1 < v.passes.size() ? at[i + 1].first : pool.size();
+    const std::size_t producers = at[2 * i], deps = at[2 * i + 1];
+    const std::size_t end = i + 1 < v.passes.size() ? at[2 * (i + 1)] : pool.size();
     v.passes[i].producers = {pool.data() + producers, deps - producers};
     v.passes[i].deps = {pool.data() + deps, end - deps};
   }
