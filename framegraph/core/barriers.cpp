@@ -251,7 +251,10 @@ UseLists collect_uses(const ValidatedGraph& g, const std::vector<int>& order, co
   const std::size_t n = life.phys.size();
   const auto skipped = [&](std::size_t pos) { return !skip.empty() && skip[pos] != 0; };
   // While they are made, resource i's are use_list[use_begin[i] .. use_begin[i] + use_count[i]).
-  std::vector<std::uint32_t> use_begin(n + 1, 0), use_count(n, 0);
+  // use_count lives past the end of use_begin's first n + 1 entries, one allocation for both,
+  // and is cut off when the lists are closed up.
+  std::vector<std::uint32_t> use_begin(2 * n + 1, 0);
+  std::uint32_t* const use_count = use_begin.data() + n + 1;
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
     if (skipped(pos)) continue;
     const auto& rp = g.passes[static_cast<std::size_t>(order[pos])];
@@ -297,6 +300,7 @@ UseLists collect_uses(const ValidatedGraph& g, const std::vector<int>& order, co
     at += use_count[i];
   }
   use_begin[n] = at;
+  use_begin.resize(n + 1);
   return {std::move(use_begin), std::move(use_list)};
 }
 
@@ -535,17 +539,24 @@ struct Skipping {
 Incoming find_incoming(const std::vector<PhysicalResource>& phys, const MemoryPlan& mem,
                        std::vector<Pending> final_pending, const Skipping* skipping = nullptr) {
   const std::size_t n = phys.size();
-  std::vector<int> by_first(n);
-  for (std::size_t i = 0; i < n; ++i) by_first[i] = static_cast<int>(i);
   const auto first_of = [&](int a) {
     return skipping ? skipping->first[static_cast<std::size_t>(a)] : phys[static_cast<std::size_t>(a)].first_use;
   };
   const auto earlier = [&](int a, int b) { return first_of(a) < first_of(b); };
-  // Often in order already (resources declared as they are first used); a stable sort would keep it.
-  if (!std::is_sorted(by_first.begin(), by_first.end(), earlier))
+  // Often in order already (resources declared as they are first used), when a stable sort would
+  // keep the index order: then the indexes are walked as they are, with no array of them.
+  bool in_order = true;
+  for (std::size_t i = 1; i < n && in_order; ++i) in_order = !earlier(static_cast<int>(i), static_cast<int>(i - 1));
+  std::vector<int> by_first;
+  if (!in_order) {
+    by_first.resize(n);
+    for (std::size_t i = 0; i < n; ++i) by_first[i] = static_cast<int>(i);
     std::stable_sort(by_first.begin(), by_first.end(), earlier);
+  }
   std::vector<Painter> painters(mem.heaps.size());
-  Incoming incoming{std::vector<Pending>(n), std::vector<unsigned char>(n, 0)};
+  // The gaps (below) live past the end of `aliased`, one allocation for both, cut off at the end.
+  Incoming incoming{std::vector<Pending>(n), std::vector<unsigned char>(2 * n, 0)};
+  unsigned char* const gaps = incoming.aliased.data() + n;  // bytes, not bits: set and tested once per resource
   std::vector<int> found;  // one query's resources, reused
   found.reserve(16);       // room for the usual few at once rather than by doubling
   auto fold = [&](std::size_t i) {
@@ -557,11 +568,11 @@ Incoming find_incoming(const std::vector<PhysicalResource>& phys, const MemoryPl
       if (q != static_cast<int>(i)) incoming.aliased[i] = 1;
     }
   };
-  std::vector<unsigned char> gaps(n, 0);  // bytes, not bits: set and tested once per resource
   const auto left_out = [&](std::size_t i) {
     return skipping && (phys[i].role == Role::cached || skipping->first[i] < 0);
   };
-  for (int i : by_first) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const int i = in_order ? static_cast<int>(k) : by_first[k];
     const auto& pl = mem.placements[static_cast<std::size_t>(i)];
     if (pl.heap < 0 || left_out(static_cast<std::size_t>(i))) continue;
     auto& painter = painters[static_cast<std::size_t>(pl.heap)];
@@ -592,6 +603,7 @@ Incoming find_incoming(const std::vector<PhysicalResource>& phys, const MemoryPl
     // The resource itself counts: last frame's accesses to it must finish before this frame's.
     fold(i);
   }
+  incoming.aliased.resize(n);  // the gaps off
   return incoming;
 }
 
