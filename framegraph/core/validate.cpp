@@ -215,6 +215,37 @@ void resolve_extent(Ctx& c, int i, std::vector<int>& state) {
   state[static_cast<std::size_t>(i)] = 2;
 }
 
+// resolve_extent for the usual texture, without its reports or the recursion: an absolute extent,
+// or a finite positive scale of the output or render size. Sets what resolve_extent sets and
+// returns true when the extent breaks no rule; false (setting nothing that matters: resolve_extent
+// sets it all again) for anything else, which resolve_extent then resolves and reports. Inline,
+// so that the usual texture makes no call.
+inline bool resolve_plain_extent(Ctx& c, std::size_t i) {
+  const auto& r = c.g.resources[i];
+  const auto& e = r.extent;
+  if (e.relative && !e.relative_to.empty()) return false;
+  auto& out = c.v.resources[i];
+  const Extent2D base = e.render ? c.v.render_size : c.v.output_size;
+  Extent2D extent = e.absolute;
+  if (e.relative) {
+    if (!(std::isfinite(e.scale_x) && std::isfinite(e.scale_y)) || e.scale_x <= 0 || e.scale_y <= 0) return false;
+    const std::uint32_t least = e.at_least_one ? 1 : 0;
+    const auto side = [least](double x) {
+      return x >= 4294967295.0 ? std::uint32_t{4294967295u} : std::max(least, static_cast<std::uint32_t>(x));
+    };
+    extent = {side(static_cast<double>(base.width) * e.scale_x), side(static_cast<double>(base.height) * e.scale_y)};
+  }
+  const bool base_ok = base.width > 0 && base.height > 0;
+  if (((extent.width == 0 || extent.height == 0) && base_ok) || extent.width > c.opts.max_extent ||
+      extent.height > c.opts.max_extent)
+    return false;
+  out.resolution = !e.relative ? Resolution::fixed : e.render ? Resolution::render : Resolution::display;
+  out.render_fraction_x = e.scale_x;
+  out.render_fraction_y = e.scale_y;
+  out.extent = extent;
+  return true;
+}
+
 // A cached resource is one copy the graph keeps across frames and rewrites when stale: it cannot
 // also be a two-copy history resource or the engine's. Every resource comes through here, so the
 // quoted name is made for an error only, not for each resource.
@@ -321,7 +352,10 @@ void resolve_resources(Ctx& c) {
   std::vector<int> state(g.resources.size(), 0);
   for (std::size_t i = 0; i < g.resources.size(); ++i) {
     if (g.resources[i].kind != ResourceKind::texture) continue;
-    resolve_extent(c, static_cast<int>(i), state);
+    if (state[i] == 0 && resolve_plain_extent(c, i))
+      state[i] = 2;
+    else
+      resolve_extent(c, static_cast<int>(i), state);
     auto& o = v.resources[i];
     if (o.cube && o.extent.width != o.extent.height)
       c.d.error(c.loc(g.resources[i].loc),
