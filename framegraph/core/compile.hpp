@@ -177,8 +177,10 @@ struct MemoryRequirements {
 /// Supplies memory requirements; the Vulkan backend passes vkGet*MemoryRequirements values.
 using RequirementsFn = std::function<MemoryRequirements(const ResolvedResource&)>;
 
+/// texel_size_model's alignment unless told otherwise.
+inline constexpr std::uint64_t kTexelModelAlignment = 65536;
 /// The CPU default: texels times texel size over the mip chain and layers, rounded to `alignment`.
-MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t alignment = 65536);
+MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t alignment = kTexelModelAlignment);
 
 /// What a heap is for. History slot heaps rotate their physical memory at each frame boundary.
 /// A cached heap holds one cached resource and nothing else, ever.

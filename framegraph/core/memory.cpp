@@ -68,7 +68,9 @@ void walk_busy(std::vector<std::pair<std::uint64_t, std::uint64_t>>& busy, GapSe
 
 }  // namespace
 
-MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t alignment) {
+namespace {
+// texel_size_model, declared inline so that plan_memory's loop over the resources makes no call.
+inline MemoryRequirements texel_size(const ResolvedResource& r, std::uint64_t alignment) {
   std::uint64_t bytes = 0;
   if (r.kind == ResourceKind::buffer) {
     bytes = r.buffer_bytes;
@@ -87,6 +89,11 @@ MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t ali
     bytes *= std::max(r.layers, 1u);
   }
   return {align_up(bytes, alignment), alignment};
+}
+}  // namespace
+
+MemoryRequirements texel_size_model(const ResolvedResource& r, std::uint64_t alignment) {
+  return texel_size(r, alignment);
 }
 
 namespace {
@@ -730,7 +737,7 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
   for (std::size_t i = 0; i < n; ++i) {
     if (phys[i].role == Role::imported) continue;
     const auto& res = g.resources[static_cast<std::size_t>(phys[i].logical)];
-    MemoryRequirements req = opts.requirements ? opts.requirements(res) : texel_size_model(res);
+    MemoryRequirements req = opts.requirements ? opts.requirements(res) : texel_size(res, kTexelModelAlignment);
     req.alignment = std::max<std::uint64_t>(req.alignment, 1);
     sized[i].size = align_up(std::max<std::uint64_t>(req.size, 1), req.alignment);
     sized[i].alignment = req.alignment;

@@ -373,8 +373,13 @@ void resolve_resources(Ctx& c) {
                 "use `mips: full` for the whole chain, or fewer mips");
     }
     // Within the extent and layer limits the product cannot overflow (at most about 2^46 bytes).
+    // A bound first: every level is at most the first's texels, and a texel at most 16 bytes, so
+    // an extent whose first level times its levels and layers at 16 bytes a texel is within the
+    // limit needs no sum (the usual texture).
+    const auto most = [](std::uint32_t x) { return static_cast<std::uint64_t>(std::max(x, 1u)); };
     if (o.extent.width <= c.opts.max_extent && o.extent.height <= c.opts.max_extent && o.layers <= kMaxLayers &&
-        o.mips <= 32) {
+        o.mips <= 32 &&
+        16 * most(o.extent.width) * most(o.extent.height) * most(o.layers) * most(o.mips) > kMaxResourceBytes) {
       const std::uint64_t bytes = texel_size_model(o, 1).size;
       if (bytes > kMaxResourceBytes)
         c.d.error(c.loc(g.resources[i].loc),
