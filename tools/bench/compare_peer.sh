@@ -8,7 +8,8 @@
 # $FG_PEER_DIR, else a clone of https://github.com/skaarj1989/FrameGraph into the work folder.
 # None of the peer's code is in this tree. ROUNDS (default 11) rounds alternate the two, REPS
 # repetitions each (default 200, fewer at 1000 passes and more). FG_COMPARE_CPU=N pins the run to
-# CPU N (taskset), as compare_compile.sh does.
+# CPU N (taskset), as compare_compile.sh does. FG_COMPARE_HANDLES=1 adds, after each size's line, one
+# with this tree's chain declared by handle (the peer declares by handle too), marked "handles".
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 peer=${1:-${FG_PEER_DIR:-}}
@@ -42,4 +43,5 @@ for n in 10 100 1000 10000; do
   [ "$n" -ge 1000 ] && r=$(( reps / 10 > 5 ? reps / 10 : 5 ))
   [ "$n" -ge 10000 ] && r=5
   "${pin[@]}" "$work/peer_compare" "$n" "$rounds" "$r"
+  if [ -n "${FG_COMPARE_HANDLES:-}" ]; then "${pin[@]}" "$work/peer_compare" "$n" "$rounds" "$r" handles; fi
 done

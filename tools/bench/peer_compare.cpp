@@ -6,8 +6,11 @@
 // so its culling keeps the chain as ours does). The peer's execute runs empty callbacks and a
 // texture whose create and destroy do nothing; it does no validation, aliasing or barriers.
 //
-//   peer_compare PASSES ROUNDS REPETITIONS
+//   peer_compare PASSES ROUNDS REPETITIONS [handles]
 //     -> "passes N ours_us X (lo..hi) peer_us Y (lo..hi) ratio R (lo..hi)"
+//
+// With `handles`, ours declares the chain's accesses by handle (synthetic_chain_by_handle), as
+// the peer declares its own: the same graph, without a name made and looked up per access.
 //
 // Each round times REPETITIONS of ours then REPETITIONS of the peer's, alternating, and keeps
 // each side's median; the line gives the median over rounds and the lowest and highest round
@@ -66,9 +69,13 @@ std::size_t peer_frame(int n) {
   return ran;
 }
 
-/// The chain declared in this tree's builder and compiled; returns the plan's pass count.
+bool g_by_handle = false;
+
+/// The chain declared in this tree's builder (by name, or by handle) and compiled; returns the
+/// plan's pass count.
 std::size_t our_frame(int n) {
-  const fg::GraphDesc g = fg::bench::synthetic_chain(n, {1920, 1080});
+  const fg::GraphDesc g = g_by_handle ? fg::bench::synthetic_chain_by_handle(n, {1920, 1080})
+                                      : fg::bench::synthetic_chain(n, {1920, 1080});
   fg::Diagnostics diags;
   const fg::CompiledGraph plan = fg::compile(g, {}, diags);
   if (diags.has_errors()) {
@@ -106,10 +113,11 @@ int main(int argc, char** argv) {
   // Fixed malloc thresholds, as compile_compare.cpp sets them and for the same reason.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: peer_compare PASSES ROUNDS REPETITIONS\n");
+  if (argc != 4 && !(argc == 5 && std::string(argv[4]) == "handles")) {
+    std::fprintf(stderr, "usage: peer_compare PASSES ROUNDS REPETITIONS [handles]\n");
     return 2;
   }
+  g_by_handle = argc == 5;
   const int n = std::atoi(argv[1]);
   const int rounds = std::atoi(argv[2]);
   const int reps = std::atoi(argv[3]);
@@ -126,7 +134,8 @@ int main(int argc, char** argv) {
     ratio.push_back(ours.back() / peer.back());
   }
   const Spread o = spread(ours), p = spread(peer), q = spread(ratio);
-  std::printf("passes %d ours_us %.2f (%.2f..%.2f) peer_us %.2f (%.2f..%.2f) ratio %.3f (%.3f..%.3f)%s\n", n, o.median,
+  std::printf("%spasses %d ours_us %.2f (%.2f..%.2f) peer_us %.2f (%.2f..%.2f) ratio %.3f (%.3f..%.3f)%s\n",
+              g_by_handle ? "handles " : "", n, o.median,
               o.lo, o.hi, p.median, p.lo, p.hi, q.median, q.lo, q.hi, sink == 0 ? " (empty)" : "");
   return 0;
 }
