@@ -76,9 +76,9 @@ TEST(Handles, AGraphDeclaredByHandleIsTheGraphDeclaredByName) {
   EXPECT_EQ(by_handle.passes[2].writes[0].declared_index, 3);  // counts
   for (const auto& p : by_name.passes)
     for (const auto& a : p.reads) EXPECT_EQ(a.declared_index, -1);
-  const std::string json = plan_json(by_handle);
-  ASSERT_FALSE(json.empty());
-  EXPECT_EQ(json, plan_json(by_name));
+  const std::string text = plan_json(by_handle);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text, plan_json(by_name));
 
   const GraphDesc chain = bench::synthetic_chain(300);
   const GraphDesc chain_by_handle = bench::synthetic_chain_by_handle(300);
@@ -93,10 +93,10 @@ TEST(Handles, AHintThatNoLongerNamesItsResourceIsNotTaken) {
   GraphDesc renamed_by_name = mixed(false);
   for (auto* g : {&renamed, &renamed_by_name}) g->passes[3].reads[0].resource = "hdr";
   EXPECT_EQ(renamed.passes[3].reads[0].declared_index, 2);
-  const std::string json = plan_json(renamed);
-  ASSERT_FALSE(json.empty());
-  EXPECT_EQ(json, plan_json(renamed_by_name));
-  EXPECT_NE(json, plan_json(mixed(true)));
+  const std::string text = plan_json(renamed);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text, plan_json(renamed_by_name));
+  EXPECT_NE(text, plan_json(mixed(true)));
 
   // A resource taken out of the list in front of the others: every later hint is one off.
   GraphDesc shifted = mixed(true);

@@ -559,9 +559,9 @@ TEST(HistoryDepth, PlanTextAndJsonShowTheCopies) {
   const std::string text = to_text(plan);
   EXPECT_NE(text.find("x@prev2"), std::string::npos) << text;
   EXPECT_NE(text.find("copy 2 of 3 (2 frames old)"), std::string::npos) << text;
-  const std::string json = to_json(plan);
-  EXPECT_NE(json.find("\"name\": \"x@prev2\""), std::string::npos);
-  EXPECT_NE(json.find("\"copies\": 3"), std::string::npos);
+  const std::string plan_json = to_json(plan);
+  EXPECT_NE(plan_json.find("\"name\": \"x@prev2\""), std::string::npos);
+  EXPECT_NE(plan_json.find("\"copies\": 3"), std::string::npos);
   EXPECT_NE(to_dot(plan).find("res:x@prev2"), std::string::npos);
   // Two copies print as before: no copy numbers.
   EXPECT_EQ(to_text(compile_ok(taa_graph())).find("copy "), std::string::npos);
