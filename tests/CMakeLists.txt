@@ -21,7 +21,7 @@ target_link_libraries(fg_unit_tests PRIVATE fg_scene fg_metrics fg_io fg_passes 
 gtest_discover_tests(fg_unit_tests PROPERTIES LABELS unit ${FG_TEST_ENV} DISCOVERY_TIMEOUT 60)
 # Twelve files to a translation unit: the unit tests' own code is little beside the headers each
 # parses (GoogleTest, the core's), so batching them cuts the program's compile time from 113 to 50
-# CPU seconds here. Their file-local helpers must not share names (CONTRIBUTING.md).
+# CPU seconds here. Each file's helpers sit in a namespace of its own (CONTRIBUTING.md).
 set_target_properties(fg_unit_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
 
 # The test pass families (tests/passes/), in a pass library of their own.
@@ -39,6 +39,8 @@ target_include_directories(fg_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/v
 target_link_libraries(fg_vulkan_tests PRIVATE fg_studies fg_test_passes_vk fg_passes_vk fg_reload fg_io fg_vk fg_passes fg_yaml fg_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 add_dependencies(fg_vulkan_tests fg)  # the VkRun tests run the command line
 gtest_discover_tests(fg_vulkan_tests PROPERTIES LABELS vulkan ${FG_TEST_ENV} DISCOVERY_TIMEOUT 120)
+# Ten files to a translation unit, as the unit tests (116 -> 45 CPU seconds here).
+set_target_properties(fg_vulkan_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 10)
 
 # Quality tests: passes against ground truth (supersampled references, CPU models), small sizes.
 file(GLOB FG_QUALITY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/quality/test_*.cpp)

@@ -11,6 +11,7 @@
 
 namespace fg {
 namespace {
+namespace arena_test {
 
 GraphDesc small_graph() {
   GraphBuilder b({64, 64});
@@ -150,5 +151,6 @@ TEST(ListArena, ARecycledBuildersNewListsGoToItsOwnArena) {
   EXPECT_EQ(g.passes[3].reads[0].resource, "b");
 }
 
+}  // namespace arena_test
 }  // namespace
 }  // namespace fg

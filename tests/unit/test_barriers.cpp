@@ -16,6 +16,7 @@
 
 namespace fg {
 namespace {
+namespace barriers_test {
 
 using test::compile_ok;
 using test::joined;
@@ -602,5 +603,6 @@ TEST(BarrierProperty, CompilingTwiceGivesIdenticalBarriers) {
   }
 }
 
+}  // namespace barriers_test
 }  // namespace
 }  // namespace fg

@@ -17,6 +17,7 @@
 
 namespace fg {
 namespace {
+namespace cached_test {
 
 using test::compile_ok;
 using test::joined;
@@ -398,5 +399,6 @@ TEST(CachedPrint, TextJsonAndDotShowConditionalPassesAndTheSteadyPlan) {
   EXPECT_THAT(to_text(plain), ::testing::Not(HasSubstr("steady")));
 }
 
+}  // namespace cached_test
 }  // namespace
 }  // namespace fg

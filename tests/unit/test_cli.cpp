@@ -22,6 +22,7 @@
 
 namespace fg {
 namespace {
+namespace cli_test {
 
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
@@ -766,11 +767,13 @@ TEST_F(CliCompare, AHeatMapThatIsAnInputIsRefusedHoweverItIsSpelt) {
 }
 
 
+}  // namespace cli_test
 }  // namespace
 }  // namespace fg
 
 namespace fg {
 namespace {
+namespace cli_test {
 
 class CliExpect : public Cli {};
 
@@ -854,11 +857,13 @@ TEST_F(CliExpect, InputsThatAreNotRegularFilesAreRefusedNamingThem) {
               HasSubstr("--measured: " + fifo + ": cannot read: it is a FIFO (named pipe), not a regular file"));
 }
 
+}  // namespace cli_test
 }  // namespace
 }  // namespace fg
 
 namespace fg {
 namespace {
+namespace cli_test {
 
 TEST_F(Cli, PlanOfTheUpscaledGraphNamesBothSizes) {
   const auto r = fg("plan " + quoted(std::string(FG_SOURCE_DIR) + "/graphs/upscale.yaml") + " --json --size 1280x720");
@@ -887,5 +892,6 @@ TEST_F(Cli, TheRenderScaleKnobIsCheckedBeforeAnythingRuns) {
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/b"));
 }
 
+}  // namespace cli_test
 }  // namespace
 }  // namespace fg

@@ -14,6 +14,7 @@
 
 namespace fg {
 namespace {
+namespace compile_cull_order_test {
 
 using test::compile_ok;
 
@@ -781,5 +782,6 @@ TEST(Extents, ScaleOfAChainAboveMaxExtent) {
       << e;
 }
 
+}  // namespace compile_cull_order_test
 }  // namespace
 }  // namespace fg

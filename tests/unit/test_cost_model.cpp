@@ -7,6 +7,7 @@
 
 namespace fg::cost {
 namespace {
+namespace cost_model_test {
 
 // A made-up GPU with round figures: 10 CUs x 2 SIMDs at 1000 MHz, 100 GB/s, 10 ROPs.
 GpuModel round_gpu() {
@@ -134,5 +135,6 @@ TEST(CostModel, TheGpuTableHasTheDefaultFirstAndPublishedFigures) {
   }
 }
 
+}  // namespace cost_model_test
 }  // namespace
 }  // namespace fg::cost

@@ -17,6 +17,7 @@
 
 namespace fg {
 namespace {
+namespace expect_test {
 
 using ::testing::HasSubstr;
 
@@ -317,5 +318,6 @@ TEST(ExpectRules, OnlyARegularFileWithinTheLimitIsRead) {
   fs::remove_all(dir);
 }
 
+}  // namespace expect_test
 }  // namespace
 }  // namespace fg

@@ -4,6 +4,7 @@
 
 namespace fg {
 namespace {
+namespace format_test {
 
 TEST(Format, NamesRoundTripAndSizesMatchTheTexelLayout) {
   for (Format f : all_formats()) {
@@ -21,5 +22,6 @@ TEST(Format, NamesRoundTripAndSizesMatchTheTexelLayout) {
   EXPECT_FALSE(parse_format("rgba16").has_value());
 }
 
+}  // namespace format_test
 }  // namespace
 }  // namespace fg

@@ -11,6 +11,7 @@
 
 namespace fg {
 namespace {
+namespace handles_test {
 
 // One graph of each kind of access, declared by handle or by name.
 GraphDesc mixed(bool by_handle) {
@@ -176,5 +177,6 @@ TEST(Handles, ARecycledBuilderResetsTheHintAndCountsOnlyWhatIsDeclared) {
   EXPECT_EQ(g.passes[0].writes[0].declared_index, 0);
 }
 
+}  // namespace handles_test
 }  // namespace
 }  // namespace fg

@@ -12,6 +12,7 @@
 
 namespace fg {
 namespace {
+namespace history_test {
 
 using test::compile_ok;
 
@@ -584,5 +585,6 @@ TEST(HistoryDepth, SplitsReferences) {
   EXPECT_EQ(history_suffix(3), "@prev3");
 }
 
+}  // namespace history_test
 }  // namespace
 }  // namespace fg

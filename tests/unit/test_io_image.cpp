@@ -18,6 +18,7 @@
 
 namespace fg::io {
 namespace {
+namespace io_image_test {
 
 namespace fs = std::filesystem;
 
@@ -707,11 +708,13 @@ TEST(IoRead, CorruptedBytesNeverCrash) {
   }
 }
 
+}  // namespace io_image_test
 }  // namespace
 }  // namespace fg::io
 
 namespace fg::io {
 namespace {
+namespace io_image_test {
 
 TEST(IoExr, AHeaderClaimingMoreThanTheFileCanHoldIsRefusedBeforeDecoding) {
   // Found by the image fuzzer: 593 bytes whose header claims a data window the decoder then
@@ -723,5 +726,6 @@ TEST(IoExr, AHeaderClaimingMoreThanTheFileCanHoldIsRefusedBeforeDecoding) {
       << d.format();
 }
 
+}  // namespace io_image_test
 }  // namespace
 }  // namespace fg::io

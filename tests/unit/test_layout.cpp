@@ -16,6 +16,7 @@
 
 namespace fg {
 namespace {
+namespace layout_test {
 
 // `text` without its comments (// to the end of a line, /* ... */), which may name anything.
 std::string code_of(const std::string& text) {
@@ -114,5 +115,6 @@ TEST(Layout, NoFamilysFolderNamesAnotherFamily) {
                              << listed(found);
 }
 
+}  // namespace layout_test
 }  // namespace
 }  // namespace fg

@@ -17,6 +17,7 @@
 
 namespace fg {
 namespace {
+namespace memory_property_test {
 
 std::uint64_t align_up(std::uint64_t x, std::uint64_t a) { return a <= 1 ? x : (x + a - 1) / a * a; }
 
@@ -603,6 +604,7 @@ TEST(MemoryProperty, GeneratorCoversWhatThePropertiesAreAbout) {
   EXPECT_GT(culled, 200) << counts;
 }
 
+}  // namespace memory_property_test
 }  // namespace
 }  // namespace fg
 
@@ -611,6 +613,7 @@ TEST(MemoryProperty, GeneratorCoversWhatThePropertiesAreAbout) {
 
 namespace fg {
 namespace {
+namespace memory_property_test {
 
 TEST(Memory, TransientsLargerThanTheHeapLimitAliasAmongThemselves) {
   // 33 buffers of 4 GiB, twice the default heap limit, at most 3 alive at a time: they share 3
@@ -706,11 +709,13 @@ TEST(Memory, ResourcesBeyondTheDocumentedLimitAreErrors) {
   EXPECT_NE(all.find("'many' has 2049 layers, beyond the limit of 2048"), std::string::npos) << all;
 }
 
+}  // namespace memory_property_test
 }  // namespace
 }  // namespace fg
 
 namespace fg {
 namespace {
+namespace memory_property_test {
 
 // The placement as first written, kept here as the reference: greedy in one order (by decreasing
 // size, ties by first use of its placement interval, or another key first), each resource at the lowest aligned offset,
@@ -893,5 +898,6 @@ TEST(MemoryProperty, AliasedIsWithinOnePercentOfPeakLiveOnTheDefaultGraphAndHeld
   EXPECT_LE(std::count_if(ratios.begin(), ratios.end(), [](double r) { return r > 1.01; }), 103);
 }
 
+}  // namespace memory_property_test
 }  // namespace
 }  // namespace fg

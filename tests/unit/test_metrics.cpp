@@ -17,6 +17,8 @@
 #include "framegraph/metrics/metrics.hpp"
 
 namespace {
+namespace metrics_test {
+
 
 using fg::io::Image;
 
@@ -68,7 +70,6 @@ double expected_uniform_flip(std::array<double, 3> ref_srgb, std::array<double, 
   return pt + (e - pc * cmax) / (cmax - pc * cmax) * (1.0 - pt);
 }
 
-}  // namespace
 
 TEST(MetricsPsnr, IdenticalImagesAreInfinite) {
   const Image a = noise(16, 12, 1);
@@ -329,7 +330,6 @@ TEST(MetricsHeatMap, DarkToBrightRamp) {
 // --- HDR-FLIP -----------------------------------------------------------------------------------
 // The definition re-derived here step by step (Andersson, Nilsson, Shirley, Akenine-Möller 2021).
 
-namespace {
 
 // Narkowicz's ACES fit with the 0.6 pre-exposure folded in, unclamped.
 double aces(double x) {
@@ -367,7 +367,6 @@ Image hdr_noise(std::uint32_t w, std::uint32_t h, unsigned seed, float lo, float
   return img;
 }
 
-}  // namespace
 
 TEST(MetricsHdrFlip, ExposureRangeOfGreysByHand) {
   const double x_max = aces_x_max();
@@ -533,7 +532,6 @@ TEST(MetricsHdrFlip, BadInputIsNaNOrSanitisedNeverACrash) {
 
 // --- fg compare --------------------------------------------------------------------------------
 
-namespace {
 
 int run_fg(const std::string& args, const std::string& out_file) {
   const std::string cmd = std::string(FG_BINARY_DIR) + "/fg " + args + " > '" + out_file + "' 2>&1";
@@ -557,7 +555,6 @@ std::string write_test_png(const std::string& name, const Image& image) {
   return path;
 }
 
-}  // namespace
 
 TEST(MetricsCompareCli, ExitCodesAndOutput) {
   const std::string dir = ::testing::TempDir();
@@ -589,3 +586,6 @@ TEST(MetricsCompareCli, ExitCodesAndOutput) {
   EXPECT_EQ(run_fg("compare --ppd 0 '" + a + "' '" + b + "'", out), 2);
   EXPECT_EQ(run_fg("compare --bogus '" + a + "' '" + b + "'", out), 2);
 }
+
+}  // namespace metrics_test
+}  // namespace

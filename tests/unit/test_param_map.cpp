@@ -13,6 +13,7 @@
 
 namespace fg {
 namespace {
+namespace param_map_test {
 
 ParamValue real(double v) { return {v, {}}; }
 double real_of(const ParamValue& v) { return std::get<double>(v.value); }
@@ -135,5 +136,6 @@ TEST(ParamMap, BuilderPassesHoldOnlyTheParamsDeclared) {
   EXPECT_EQ(names_of(h.passes[1].params), std::vector<std::string>{"gamma"});
 }
 
+}  // namespace param_map_test
 }  // namespace
 }  // namespace fg

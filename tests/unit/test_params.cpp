@@ -9,6 +9,7 @@
 
 namespace fg {
 namespace {
+namespace params_test {
 
 PassType sample_type() {
   PassType t;
@@ -144,5 +145,6 @@ TEST(Params, BindParamsChecksValuesAndFillsDefaults) {
   EXPECT_DOUBLE_EQ(std::get<double>(v.at("blend").value), 0.25);
 }
 
+}  // namespace params_test
 }  // namespace
 }  // namespace fg

@@ -18,6 +18,7 @@
 
 namespace fg {
 namespace {
+namespace queues_test {
 
 using test::compile_ok;
 using test::joined;
@@ -289,5 +290,6 @@ TEST(AsyncComputeProperty, TheQueuesChangeNeitherOrderNorBarriers) {
   }
 }
 
+}  // namespace queues_test
 }  // namespace
 }  // namespace fg

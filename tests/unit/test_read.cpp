@@ -11,6 +11,7 @@
 
 namespace fg {
 namespace {
+namespace read_test {
 
 namespace fs = std::filesystem;
 
@@ -88,5 +89,6 @@ TEST(ReadBounded, RegularFileProblemIsEmptyForARegularFileAndGivesItsSize) {
   EXPECT_EQ(size, 5u);
 }
 
+}  // namespace read_test
 }  // namespace
 }  // namespace fg

@@ -14,6 +14,7 @@
 
 namespace fg {
 namespace {
+namespace recycle_test {
 
 bool same_loc(const SourceLoc& a, const SourceLoc& b) {
   return a.file == b.file && a.line == b.line && a.column == b.column;
@@ -360,5 +361,6 @@ TEST(RecycleCompile, AFrameLoopOfBuilderAndPlanRecyclingCompilesLikeFreshOnes) {
   }
 }
 
+}  // namespace recycle_test
 }  // namespace
 }  // namespace fg

@@ -9,6 +9,7 @@
 #include "framegraph/metrics/reflection_score.hpp"
 
 namespace {
+namespace reflection_score_test {
 
 using fg::io::Image;
 
@@ -92,4 +93,5 @@ TEST(ReflectionScore, AnEmptyMaskOrAMismatchIsNaNNotAPlausibleNumber) {
   EXPECT_TRUE(std::isnan(m[0].psnr) && std::isnan(m[0].pixel_share));
 }
 
+}  // namespace reflection_score_test
 }  // namespace

@@ -17,6 +17,7 @@
 
 namespace fg {
 namespace {
+namespace registry_test {
 
 using test::registry;
 
@@ -685,5 +686,6 @@ outputs: [ z ]
   EXPECT_NE(none.format().find("no pass 'q'"), std::string::npos) << none.format();
 }
 
+}  // namespace registry_test
 }  // namespace
 }  // namespace fg

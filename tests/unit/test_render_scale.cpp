@@ -18,6 +18,7 @@
 
 namespace fg {
 namespace {
+namespace render_scale_test {
 
 using test::registry;
 
@@ -313,5 +314,6 @@ TEST(RenderScale, ALargestScaleAllocatesForItAndExtentsAtLowerScalesArePartsOfIt
   EXPECT_EQ(p2.graph.render_size, (Extent2D{750, 750}));
 }
 
+}  // namespace render_scale_test
 }  // namespace
 }  // namespace fg

@@ -8,6 +8,7 @@
 
 namespace fg {
 namespace {
+namespace roles_test {
 
 GraphDesc graph_file(const Registry& reg, const std::string& name) {
   Diagnostics d;
@@ -101,5 +102,6 @@ TEST(Roles, EstimatorsAreTakenOutAndTheirReadersRewired) {
   EXPECT_EQ(scored, "hdr");
 }
 
+}  // namespace roles_test
 }  // namespace
 }  // namespace fg

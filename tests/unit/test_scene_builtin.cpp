@@ -9,6 +9,7 @@
 
 namespace fg::scene {
 namespace {
+namespace scene_builtin_test {
 
 Scene must_build(const std::string& name) {
   Diagnostics d;
@@ -196,5 +197,6 @@ TEST(SceneBuiltin, SceneWithoutProbesGetsOneAtTheCentreOfItsBounds) {
   EXPECT_EQ(p.box.max, s.bounds.max);
 }
 
+}  // namespace scene_builtin_test
 }  // namespace
 }  // namespace fg::scene

@@ -9,6 +9,7 @@
 
 namespace fg::scene {
 namespace {
+namespace scene_camera_test {
 
 constexpr Extent2D kSize{640, 360};
 constexpr float kFov = 1.0f;  // radians
@@ -295,5 +296,6 @@ TEST(SceneCamera, ViewSpaceNormalOfTheFloorPointsUpInView) {
   EXPECT_NEAR(glm::dot(nw, glm::vec3(stretch * glm::vec4(1, 1, 0, 0))), 0.0f, 1e-5f);
 }
 
+}  // namespace scene_camera_test
 }  // namespace
 }  // namespace fg::scene

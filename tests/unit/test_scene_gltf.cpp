@@ -18,6 +18,7 @@
 
 namespace fg::scene {
 namespace {
+namespace scene_gltf_test {
 
 // Assets written by tests/data/gltf/make_assets.py, which documents the scene these tests expect.
 std::string asset(const std::string& name) { return std::string(FG_SOURCE_DIR) + "/tests/data/gltf/" + name; }
@@ -642,5 +643,6 @@ INSTANTIATE_TEST_SUITE_P(
                    "the file looks like glTF 1.0 (its top-level collections are objects keyed by id)"}),
     [](const testing::TestParamInfo<SchemaCase>& param) { return std::string(param.param.name); });
 
+}  // namespace scene_gltf_test
 }  // namespace
 }  // namespace fg::scene

@@ -11,6 +11,7 @@
 
 namespace fg::scene {
 namespace {
+namespace scene_mips_test {
 
 std::uint8_t at(const MipLevel& l, std::uint32_t x, std::uint32_t y, int c) {
   return l.rgba8[(std::size_t{y} * l.width + x) * 4 + static_cast<std::size_t>(c)];
@@ -143,5 +144,6 @@ TEST(SceneMips, ScenesCarryTheChainsTheirMaterialsSample) {
   EXPECT_EQ(stored_mip_chain(base, TextureEncoding::linear), nullptr);
 }
 
+}  // namespace scene_mips_test
 }  // namespace
 }  // namespace fg::scene

@@ -15,6 +15,7 @@
 
 namespace fg::scene {
 namespace {
+namespace scene_mirror_floor_test {
 
 Scene two_boxes() {
   Diagnostics d;
@@ -109,7 +110,7 @@ TEST(SceneMirrorFloor, AScaleResizesEveryLengthAndTheFloorGoesUnderTheScaledMode
   for (std::size_t i = 0; i < before.objects.size(); ++i) {
     const Mesh& m = s.meshes[static_cast<std::size_t>(s.objects[i].mesh)];
     for (const auto& v : m.vertices)
-      expect_near(glm::vec3(s.objects[i].model_at(0.0) * glm::vec4(v.position, 1.0f)),
+      expect_close(glm::vec3(s.objects[i].model_at(0.0) * glm::vec4(v.position, 1.0f)),
                   0.5f * glm::vec3(before.objects[i].model_at(0.0) * glm::vec4(v.position, 1.0f)));
   }
   // The room scaled keeps its probe inside its box and its mirror plane on its floor.
@@ -139,5 +140,6 @@ TEST(SceneMirrorFloor, BadOptionsAreErrorsSayingWhy) {
   EXPECT_NE(apply(s, {"mirror_flor=true"}).find("mirror_floor"), std::string::npos) << "a close name is suggested";
 }
 
+}  // namespace scene_mirror_floor_test
 }  // namespace
 }  // namespace fg::scene

@@ -18,6 +18,7 @@
 
 namespace fg {
 namespace {
+namespace schedule_memory_test {
 
 using test::registry;
 
@@ -187,5 +188,6 @@ TEST(ScheduleMemory, RandomDagsGetAValidOrderNeverAboveTheDeclarationsPeak) {
   EXPECT_GE(lower, 60);
 }
 
+}  // namespace schedule_memory_test
 }  // namespace
 }  // namespace fg

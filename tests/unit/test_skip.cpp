@@ -10,6 +10,7 @@
 
 namespace fg {
 namespace {
+namespace skip_test {
 
 GraphDesc default_graph(const Registry& reg) {
   Diagnostics d;
@@ -177,5 +178,6 @@ TEST(Skip, ForwardsOnlyBetweenLikeResourcesAndDropsOptionalInputs) {
   EXPECT_EQ(use->reads.front().slot, "color");
 }
 
+}  // namespace skip_test
 }  // namespace
 }  // namespace fg

@@ -11,6 +11,7 @@
 
 namespace fg {
 namespace {
+namespace slice_table_test {
 
 TEST(SliceTable, ReadsAsTheSlicesItsStartsMark) {
   std::vector<int> pool{1, 2, 3, 4, 5, 6};
@@ -88,5 +89,6 @@ TEST(SliceTable, APlansBarrierListsAndWritersFollowItsCopies) {
   }
 }
 
+}  // namespace slice_table_test
 }  // namespace
 }  // namespace fg

@@ -13,6 +13,7 @@
 
 namespace fg {
 namespace {
+namespace text_test {
 
 using ::testing::HasSubstr;
 
@@ -205,5 +206,6 @@ TEST(Text, NoSuggestionForAWordFarLongerThanEveryCandidate) {
   EXPECT_EQ(nearest_names("hrd", {"hdr", "taa_out"}), std::vector<std::string>{"hdr"});
 }
 
+}  // namespace text_test
 }  // namespace
 }  // namespace fg

@@ -12,6 +12,7 @@
 
 namespace fg {
 namespace {
+namespace view_test {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNear = 0.1f;
@@ -175,5 +176,6 @@ TEST(View, ProblemsAreNamed) {
   EXPECT_NE(view_problem(bad).find("motion scale"), std::string::npos);
 }
 
+}  // namespace view_test
 }  // namespace
 }  // namespace fg

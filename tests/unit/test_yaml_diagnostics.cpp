@@ -24,6 +24,7 @@
 
 namespace fg {
 namespace {
+namespace yaml_diagnostics_test {
 
 using test::registry;
 
@@ -764,6 +765,7 @@ outputs: [ ldr, b, blurred ]
   EXPECT_EQ(r.diags.error_count(), 4) << r.diags.format();
 }
 
+}  // namespace yaml_diagnostics_test
 }  // namespace
 }  // namespace fg
 
@@ -772,6 +774,7 @@ outputs: [ ldr, b, blurred ]
 
 namespace fg {
 namespace {
+namespace yaml_diagnostics_test {
 
 TEST(YamlDiagnostics, InvalidUtf8InAValueIsAnErrorAtIt) {
   const auto r = load_and_compile(
@@ -818,11 +821,13 @@ TEST(YamlDiagnostics, AHugeUnknownValueIsQuotedShort) {
   EXPECT_LT(e->message.size() + e->hint.size(), 1000u);
 }
 
+}  // namespace yaml_diagnostics_test
 }  // namespace
 }  // namespace fg
 
 namespace fg {
 namespace {
+namespace yaml_diagnostics_test {
 
 TEST(YamlDiagnostics, ABufferSizeBeyondTheLimitIsAnErrorAtItsValue) {
   const auto r = load_and_compile(R"(framegraph: 1
@@ -930,11 +935,13 @@ TEST(YamlDiagnostics, AGraphThatIsNotARegularFileIsRefusedNamingWhatItIs) {
   EXPECT_TRUE(ErrorAt(d, "the pipeline file is larger than the limit of 64 bytes", 0, 0, big));
 }
 
+}  // namespace yaml_diagnostics_test
 }  // namespace
 }  // namespace fg
 
 namespace fg {
 namespace {
+namespace yaml_diagnostics_test {
 
 // A cube map is six square layers: `cube: true` gives them, a contrary layer count or a
 // non-square extent is refused at the resource's line, and a good one compiles with six layers.
@@ -967,5 +974,6 @@ outputs: [ c ]
   EXPECT_EQ(good.graph->resources.at(0).layers, 6u);
 }
 
+}  // namespace yaml_diagnostics_test
 }  // namespace
 }  // namespace fg

@@ -17,6 +17,7 @@
 
 namespace fg {
 namespace {
+namespace async_compute_test {
 
 scene::Runtime room_runtime() {
   scene::Runtime rt;
@@ -124,5 +125,6 @@ TEST(VkAsyncCompute, BatchesMustBeRecordedInPlanOrder) {
   EXPECT_THROW(one.record_batch(VK_NULL_HANDLE, 0, 0, false), vk::Error);
 }
 
+}  // namespace async_compute_test
 }  // namespace
 }  // namespace fg

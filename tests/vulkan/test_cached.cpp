@@ -16,6 +16,7 @@
 
 namespace fg {
 namespace {
+namespace cached_test {
 
 constexpr std::uint32_t kW = 32, kH = 24;
 
@@ -190,5 +191,6 @@ TEST(VkCached, EveryNFramesAndOnce) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+}  // namespace cached_test
 }  // namespace
 }  // namespace fg

@@ -16,6 +16,7 @@
 
 namespace fg {
 namespace {
+namespace composite_test {
 
 constexpr std::uint32_t kW = 24, kH = 16;
 
@@ -109,5 +110,6 @@ TEST(VkComposite, MatchesTheCpuFresnelAndFade) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+}  // namespace composite_test
 }  // namespace
 }  // namespace fg

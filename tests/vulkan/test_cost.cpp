@@ -20,6 +20,7 @@
 
 namespace fg {
 namespace {
+namespace cost_test {
 
 TEST(VkSpirv, ReflectsBindingsTheirAccessAndTheWorkgroup) {
   const auto info = vk::reflect_spirv(shaders::util::copy_comp());
@@ -215,5 +216,6 @@ TEST(FgCost, TheDefaultGraphOnTwoGpusTheSameTwice) {
             2);
 }
 
+}  // namespace cost_test
 }  // namespace
 }  // namespace fg

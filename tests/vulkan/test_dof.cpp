@@ -18,6 +18,7 @@
 
 namespace fg {
 namespace {
+namespace dof_test {
 
 using Values = std::map<std::string, ParamValue>;
 namespace ref = test::dof;
@@ -477,5 +478,6 @@ TEST(VkDof, OneByOneAndThreeByThreeTargets) {
   }
 }
 
+}  // namespace dof_test
 }  // namespace
 }  // namespace fg

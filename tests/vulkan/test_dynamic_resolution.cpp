@@ -27,6 +27,7 @@
 
 namespace fg {
 namespace {
+namespace dynamic_resolution_test {
 
 constexpr Extent2D kDisplay{320, 180};
 
@@ -356,6 +357,7 @@ TEST(VkDynamicResolution, ScalesOutsideTheAllocationAndPassesThatCannotAreRefuse
   EXPECT_TRUE(upscaled->set_render_scale(0.5f, &why)) << why;
 }
 
+}  // namespace dynamic_resolution_test
 }  // namespace
 // `fg run --render-scale-path`: each frame at the path's scale, the render-size images allocated
 // once for the largest (the same bytes as a run at that scale alone), no validation error, and
@@ -418,7 +420,7 @@ TEST(VkDynamicResolution, FgRunRefusesRenderScalePathsItCannotFollow) {
 
   // A tonemap preview of the render-size colour renders only at the largest scale: starting
   // below it the graph does not build, starting at it the second frame's scale is refused.
-  std::string yaml = file_text("graphs/taa_upscale.yaml");
+  std::string yaml = dynamic_resolution_test::file_text("graphs/taa_upscale.yaml");
   yaml.replace(yaml.find("  ldr:"), 0, "  preview: { format: rgba8, resolution: render }\n");
   yaml.replace(yaml.find("\noutputs:"), 0,
                "  - name: preview\n    type: tonemap\n    inputs: { color: hdr }\n    outputs: { color: preview }\n");

@@ -13,6 +13,7 @@
 
 namespace fg {
 namespace {
+namespace engine_import_test {
 
 constexpr std::uint32_t kW = 40, kH = 24;
 
@@ -157,11 +158,13 @@ TEST(VkEngineImport, MissingOrMismatchedImportsAreErrors) {
   }
 }
 
+}  // namespace engine_import_test
 }  // namespace
 }  // namespace fg
 
 namespace fg {
 namespace {
+namespace engine_import_test {
 
 // Per-frame imports (GpuGraphOptions::per_frame_imports): the engine image changes every frame
 // (one of a ring given at build) without rebuilding the graph, and is bound directly.
@@ -283,5 +286,6 @@ TEST(VkEngineImport, RingsThatNeedTooManyDescriptorSetsAreRefused) {
       << d.format();
 }
 
+}  // namespace engine_import_test
 }  // namespace
 }  // namespace fg

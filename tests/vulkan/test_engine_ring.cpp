@@ -60,6 +60,7 @@ VKAPI_ATTR void VKAPI_CALL vkCmdBlitImage2(VkCommandBuffer cmd, const VkBlitImag
 
 namespace fg {
 namespace {
+namespace engine_ring_test {
 
 constexpr std::uint32_t kW = 64, kH = 48;
 constexpr int kInFlight = 2, kRing = 3, kFrames = 300;
@@ -360,5 +361,6 @@ TEST(VkEngineRing, APluginsPassSeesThisFramesImageOfEachRing) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+}  // namespace engine_ring_test
 }  // namespace
 }  // namespace fg

@@ -20,6 +20,7 @@
 
 namespace fg {
 namespace {
+namespace external_device_test {
 
 struct Messages {
   std::mutex mutex;
@@ -189,5 +190,6 @@ TEST(VkExternalDevice, ADeviceWithoutAFeatureThePassesNeedIsRefusedByName) {
   }
 }
 
+}  // namespace external_device_test
 }  // namespace
 }  // namespace fg

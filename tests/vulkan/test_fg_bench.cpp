@@ -21,6 +21,7 @@
 #include "passes/builtin.hpp"
 
 namespace {
+namespace fg_bench_test {
 
 const std::string kFg = std::string(FG_BINARY_DIR) + "/fg";
 const std::string kGraphs = std::string(FG_SOURCE_DIR) + "/graphs/";
@@ -595,4 +596,5 @@ TEST(FgBench, AnInterruptDuringTheReferencesExits130) {
   EXPECT_FALSE(std::filesystem::exists(out + "/results.json")) << "no measurement was made";
 }
 
+}  // namespace fg_bench_test
 }  // namespace

@@ -14,6 +14,7 @@
 #include <string>
 
 namespace {
+namespace fg_bench_files_test {
 
 namespace fs = std::filesystem;
 
@@ -359,4 +360,5 @@ TEST(FgBenchFiles, TunedYamlKeepsTheGraphsComments) {
   EXPECT_NE(tuned2.find("      # fg tune: rectification was variance_clip;"), std::string::npos) << tuned2;
 }
 
+}  // namespace fg_bench_files_test
 }  // namespace

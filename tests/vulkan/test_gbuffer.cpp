@@ -21,6 +21,7 @@
 
 namespace fg {
 namespace {
+namespace gbuffer_test {
 
 constexpr std::uint32_t kW = 160, kH = 96;
 
@@ -356,11 +357,13 @@ TEST(VkRun, TheLensReferenceTakesTheDepthOfFieldPassesLens) {
   EXPECT_NE(text.find("inside its focal length"), std::string::npos) << text;
 }
 
+}  // namespace gbuffer_test
 }  // namespace
 }  // namespace fg
 
 namespace fg {
 namespace {
+namespace gbuffer_test {
 
 TEST(VkRun, AFailedRunLeavesThePreviousOutputsNotAMix) {
   // The previous run's ldr.png stays when this run cannot write its report (report.json is a
@@ -388,5 +391,6 @@ TEST(VkRun, AFailedRunLeavesThePreviousOutputsNotAMix) {
   EXPECT_TRUE(std::filesystem::is_regular_file(out + "/report.json"));
 }
 
+}  // namespace gbuffer_test
 }  // namespace
 }  // namespace fg

@@ -14,6 +14,7 @@
 
 namespace fg {
 namespace {
+namespace gpu_graph_test {
 
 vk::PassLibrary test_library() { return test::test_pass_library(); }
 
@@ -376,11 +377,13 @@ TEST(VkGpuGraph, AbstractPassesAreRefused) {
   EXPECT_NE(d.format().find("abstract"), std::string::npos) << d.format();
 }
 
+}  // namespace gpu_graph_test
 }  // namespace
 }  // namespace fg
 
 namespace fg {
 namespace {
+namespace gpu_graph_test {
 
 TEST(VkGpuGraph, APlanLargerThanDeviceMemoryIsRefusedBeforeAnyAllocation) {
   // 256 outputs of 1 GiB each, all alive at the end of the frame: 256 GiB, more than any device
@@ -403,5 +406,6 @@ TEST(VkGpuGraph, APlanLargerThanDeviceMemoryIsRefusedBeforeAnyAllocation) {
   EXPECT_EQ(g.allocated_bytes(), 0u);
 }
 
+}  // namespace gpu_graph_test
 }  // namespace
 }  // namespace fg

@@ -15,6 +15,7 @@
 
 namespace fg {
 namespace {
+namespace graphs_run_test {
 
 TEST(VkGraphs, EveryGraphRunsFramesWithoutValidationErrors) {
   auto& ctx = test::vk_context();
@@ -63,5 +64,6 @@ TEST(VkGraphs, EveryGraphRunsFramesWithoutValidationErrors) {
   EXPECT_GE(ran, 6);
 }
 
+}  // namespace graphs_run_test
 }  // namespace
 }  // namespace fg

@@ -16,6 +16,7 @@
 
 namespace fg {
 namespace {
+namespace hiz_test {
 
 struct Level {
   std::uint32_t w, h;
@@ -119,5 +120,6 @@ TEST(VkHiz, AnRg32fPyramidAlsoKeepsTheFarthestDepth) {
   check_size(3, 3, Format::rg32f);
 }
 
+}  // namespace hiz_test
 }  // namespace
 }  // namespace fg

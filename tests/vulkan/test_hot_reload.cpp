@@ -24,6 +24,7 @@
 #include "passes/vk_builtin.hpp"
 
 namespace {
+namespace hot_reload_test {
 
 std::string taa_graph(const std::string& comment, double exposure) {
   return "# " + comment +
@@ -359,4 +360,5 @@ TEST(HotReload, FgRunRefusesAShaderSourceThatIsNoCopyOfTheShaders) {
   }
 }
 
+}  // namespace hot_reload_test
 }  // namespace

@@ -16,6 +16,7 @@
 
 namespace fg {
 namespace {
+namespace mirror_masks_test {
 
 using test::ssr::Pipeline;
 using test::ssr::Settings;
@@ -132,5 +133,6 @@ TEST(MirrorMasks, AGltfModelOnAMirrorFloorHasAMirrorReference) {
   EXPECT_TRUE(std::filesystem::exists(out + "/reference_floor_mask.png"));
 }
 
+}  // namespace mirror_masks_test
 }  // namespace
 }  // namespace fg

@@ -20,6 +20,7 @@
 
 namespace fg {
 namespace {
+namespace pass_library_test {
 
 using Kind = vk::ComputeBinding::Kind;
 constexpr std::uint32_t kW = 24, kH = 16;
@@ -321,5 +322,6 @@ TEST(PassLibrary, ACallbackPassRunsFromALambdaWithItsSlotsResolvedOnce) {
   EXPECT_THROW(vk::add_callback_pass(again, lib, "copy", {}, {}, nullptr), vk::RegistrationError);
 }
 
+}  // namespace pass_library_test
 }  // namespace
 }  // namespace fg

@@ -25,6 +25,7 @@
 #include "passes/builtin.hpp"
 
 namespace {
+namespace plugins_test {
 
 const std::string kFg = std::string(FG_BINARY_DIR) + "/fg";
 const std::string kPlugins = std::string(FG_BINARY_DIR) + "/plugins/";
@@ -439,4 +440,5 @@ TEST(Plugins, APluginDeclaresItsLensByTheParamsThatHoldIt) {
   }
 }
 
+}  // namespace plugins_test
 }  // namespace

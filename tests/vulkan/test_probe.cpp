@@ -26,6 +26,7 @@
 
 namespace fg {
 namespace {
+namespace probe_test {
 
 // shaders/common/lit_shading.glsl, on the CPU.
 glm::vec3 lit_shading(glm::vec3 n, glm::vec3 v, glm::vec3 l, float roughness_in, glm::vec3 base, float metal,
@@ -509,5 +510,6 @@ TEST(VkProbe, BrdfLutMatchesACpuIntegration) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+}  // namespace probe_test
 }  // namespace
 }  // namespace fg

@@ -18,6 +18,7 @@
 
 namespace fg {
 namespace {
+namespace probe_cached_test {
 
 constexpr Extent2D kSize{160, 96};
 const std::vector<std::string> kConditional = {"probe", "probe_filter", "brdf_lut"};
@@ -157,5 +158,6 @@ TEST(VkProbeCached, AnInvalidatedProbeIsRewrittenOnTheNextFrameAndTheTableIsNot)
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+}  // namespace probe_cached_test
 }  // namespace
 }  // namespace fg

@@ -11,6 +11,7 @@
 
 namespace fg {
 namespace {
+namespace program_cache_test {
 
 using vk::ProgramCache;
 using vk::ProgramKey;
@@ -97,5 +98,6 @@ TEST(ProgramCache, ClearLetsGoOfIdleProgramsAndLeavesThoseInUseToTheirHolders) {
   EXPECT_EQ(cache.stats().held, 0u);
 }
 
+}  // namespace program_cache_test
 }  // namespace
 }  // namespace fg

@@ -18,6 +18,7 @@
 
 namespace fg {
 namespace {
+namespace reproject_test {
 
 // Not a multiple of the shader's 8x8 workgroup: the edge groups' tiles reach beyond the image.
 constexpr int kW = 27, kH = 19;
@@ -278,5 +279,6 @@ TEST(VkReproject, ADegeneratePlaneSolveFallsBackToTheSurfaceVector) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+}  // namespace reproject_test
 }  // namespace
 }  // namespace fg

@@ -18,6 +18,7 @@
 
 namespace fg {
 namespace {
+namespace resize_test {
 
 // graphs/taa_only.yaml over the room scene, seen along `camera`: what these tests build.
 struct TaaOnly {
@@ -100,5 +101,6 @@ TEST(VkResize, ABuildAtAnotherSizeCompilesNoPipelineAndRendersTheSame) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+}  // namespace resize_test
 }  // namespace
 }  // namespace fg

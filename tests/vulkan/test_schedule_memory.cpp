@@ -16,6 +16,7 @@
 
 namespace fg {
 namespace {
+namespace schedule_memory_test {
 
 struct Ran {
   std::vector<int> order;
@@ -72,5 +73,6 @@ TEST(VkScheduleMemory, ReorderedPassesGiveTheSameImages) {
   }
 }
 
+}  // namespace schedule_memory_test
 }  // namespace
 }  // namespace fg

@@ -15,6 +15,7 @@
 
 namespace fg {
 namespace {
+namespace ssr_test {
 
 using test::ssr::Pipeline;
 using test::ssr::Settings;
@@ -472,5 +473,6 @@ TEST(VkSsr, ARoughRoomSkipsSsrAndRendersTheSameImage) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+}  // namespace ssr_test
 }  // namespace
 }  // namespace fg

@@ -18,6 +18,7 @@
 
 namespace fg {
 namespace {
+namespace taa_test {
 
 // Not a multiple of the shaders' workgroup size (8x8) in either direction: the groups at the right
 // and bottom edges are partly outside the image, and their tiles read texels beyond it.
@@ -359,5 +360,6 @@ TEST(VkTaa, NonFiniteHistoryIsRejectedAndHdrStaysBounded) {
   }
 }
 
+}  // namespace taa_test
 }  // namespace
 }  // namespace fg

@@ -22,6 +22,7 @@
 
 namespace fg {
 namespace {
+namespace texture_mips_test {
 
 constexpr std::uint32_t kW = 160, kH = 96;
 constexpr float kDistance = 10.0f;  // metres from the eye to the wall
@@ -202,5 +203,6 @@ TEST(VkTextureMips, TextureLevelsOfTheWrongSizeAreRefused) {
   EXPECT_THROW(vk::Texture2D(ctx, VK_FORMAT_R8G8B8A8_UNORM, bad), vk::Error);
 }
 
+}  // namespace texture_mips_test
 }  // namespace
 }  // namespace fg

@@ -13,6 +13,7 @@
 
 namespace fg {
 namespace {
+namespace tonemap_test {
 
 float srgb(float c) {
   c = std::clamp(c, 0.0f, 1.0f);
@@ -77,5 +78,6 @@ TEST(VkTonemap, MatchesTheCpuCurveForEveryOperator) {
   }
 }
 
+}  // namespace tonemap_test
 }  // namespace
 }  // namespace fg

@@ -24,6 +24,7 @@
 
 namespace fg {
 namespace {
+namespace view_test {
 
 constexpr std::uint32_t kW = 19, kH = 11;
 
@@ -258,5 +259,6 @@ TEST(VkView, PluginsGetTheFramesViewInTheirRecordInfo) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+}  // namespace view_test
 }  // namespace
 }  // namespace fg
