@@ -1,7 +1,9 @@
 # The default graph (graphs/default.yaml) rendered at 2/3 of the display size per axis, FSR 2's
 # quality mode: the G-buffer, lighting, Hi-Z, SSR, reflections and composite at the render size,
 # taa.upscale reconstructing the display size from their jittered frames, and depth of field and
-# tonemapping at the display size (depth of field reads the upscaler's display-size depth).
+# tonemapping at the display size (depth of field reads the upscaler's display-size depth). The
+# upscaler also reads last frame's lit colour (lit@prev): its render samples, gathered again
+# where they lie this frame, count beside this frame's.
 framegraph: 1
 size: [1920, 1080]
 render_scale: 0.667
@@ -15,7 +17,7 @@ resources:
   hiz:        { resolution: render, format: r32f, mips: full }
   ssr_hit:    { resolution: render, format: rgba32f }
   reflection: { resolution: render, format: rgba16f, history: true, first_frame: invalid }
-  lit:        { resolution: render, format: rgba16f }
+  lit:        { resolution: render, format: rgba16f, history: true, first_frame: invalid }
   taa_out:    { format: rgba16f, history: true, first_frame: invalid }
   dof_out:    { format: rgba16f }
   ldr:        { format: rgba8 }
@@ -88,7 +90,8 @@ passes:
 
   - name: taa
     type: taa.upscale
-    inputs: { color: lit, history: taa_out@prev, depth: depth, motion: motion }
+    params: { motion_blend: 0.4 }   # with last frame's samples beside this frame's (0.5 without)
+    inputs: { color: lit, history: taa_out@prev, depth: depth, motion: motion, color_history: lit@prev }
     outputs: { color: taa_out, depth: display_depth }
 
   - name: dof

@@ -110,6 +110,10 @@ void register_taa(Registry& reg) {
       render(in_texture("depth", kDepthFormats, "reverse-Z depth, render size: closest-depth motion dilation", true)),
       render(in_texture("motion", kMotionFormats, "motion in render pixels; without it the camera is taken as static", true)),
       render(in_history("depth_history", kDepthFormats, "last frame's depth (depth@prev), render size: rejects disoccluded history", true)),
+      render(in_history("color_history", kHdrFormats,
+                        "last frame's colour (color@prev), render size: its samples gathered again where they lie this "
+                        "frame, unblurred by history's resampling",
+                        true)),
   };
   SlotSchema depth_out = display(out_texture("depth", Access::storage_write, Format::r32f, {Format::r32f},
                                              "the depth of the render sample nearest each display pixel, for passes "
@@ -143,6 +147,11 @@ void register_taa(Registry& reg) {
                                "with aabb_clamp, where history moves it is also held within this many standard "
                                "deviations of the render samples nearest the pixel (inside the 3x3 box); 0: off"),
                    {0.0, 2.0, 3.0}),
+      quality_knob(param_float(kPreviousWeight, 1.0, 0.0, 2.0,
+                               "with `color_history` bound, how much last frame's render samples count, gathered where "
+                               "they lie this frame (moved by the pixel's motion, held to the box history is): a "
+                               "frame's samples that no resampling has blurred; 0: off"),
+                   {0.0, 1.0, 1.5}),
       param_bool(kLumaWeighting, true, "weight samples by 1/(1+luma) against HDR fireflies"),
       param_bool(kDilateMotion, true, "take motion from the closest depth in the 3x3 render texels"),
       disocclusion_param(),

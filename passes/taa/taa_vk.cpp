@@ -120,12 +120,14 @@ class TaaFast : public TaaPass<gpu::TaaFastPush> {
 // The upscaler: TAA's slots (this frame at the render size) plus a display-size depth output.
 class TaaUpscale : public vk::ComputePass {
  public:
-  explicit TaaUpscale(vk::CreateContext& cc) : TaaUpscale(cc, TaaSlots(cc), cc.optional_output("depth")) {}
+  explicit TaaUpscale(vk::CreateContext& cc)
+      : TaaUpscale(cc, TaaSlots(cc), cc.optional_output("depth"), cc.optional_input("color_history")) {}
 
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
     gpu::TaaUpscalePush p = push_;
     const View* view = rc.view();
     p.jitter = view ? glm::vec2(view->jitter_px[0], view->jitter_px[1]) : glm::vec2(0.0f);
+    p.prev_jitter = view ? glm::vec2(view->prev_jitter_px[0], view->prev_jitter_px[1]) : glm::vec2(0.0f);
     const Extent2D render = rc.extent(slots_.color);
     const Extent2D display = rc.extent(slots_.out);
     p.render_size = glm::vec2(static_cast<float>(render.width), static_cast<float>(render.height));
@@ -137,15 +139,18 @@ class TaaUpscale : public vk::ComputePass {
     p.frame_weight = p.kernel == gpu::kTaaKernelBox ? 1.0f : 2.0f * 3.14159265f * p.sigma * p.sigma;
     if (rc.res.history_valid(slots_.history, rc.frame)) p.flags |= gpu::kTaaHistoryValid;
     if (rc.res.history_valid(slots_.depth_history, rc.frame)) p.flags |= gpu::kTaaHasDepthHistory;
+    if (rc.res.history_valid(color_history_, rc.frame)) p.flags |= gpu::kTaaHasColorHistory;
     std::memcpy(push.data(), &p, sizeof(p));
   }
 
  private:
-  TaaUpscale(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out)
-      : ComputePass(cc, shaders::taa::taa_upscale_comp(), bindings(s, depth_out), sizeof(gpu::TaaUpscalePush), s.out, 0,
-                    spec(cc, s, depth_out)),
-        slots_(s) {
-    push_.flags = static_flags(cc, s) | (depth_out ? gpu::kTaaWriteDepth : 0);
+  TaaUpscale(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out, vk::SlotRef color_history)
+      : ComputePass(cc, shaders::taa::taa_upscale_comp(), bindings(s, depth_out, color_history),
+                    sizeof(gpu::TaaUpscalePush), s.out, 0, spec(cc, s, depth_out, color_history)),
+        slots_(s),
+        color_history_(color_history) {
+    push_.flags = static_flags(cc, s) | (depth_out ? gpu::kTaaWriteDepth : 0) |
+                  (color_history ? gpu::kTaaColorHistoryBound : 0);
     push_.disocclusion = cc.params[kDisocclusion];
     push_.rectification = cc.params[kRectification];
     push_.gamma = cc.params[kVarianceGamma];
@@ -155,21 +160,26 @@ class TaaUpscale : public vk::ComputePass {
     push_.sigma = cc.params[kSigma];
     push_.motion_blend = cc.params[kMotionBlend];
     push_.motion_box = cc.params[kMotionBox];
+    push_.previous_weight = cc.params[kPreviousWeight];
   }
-  static std::vector<ComputeBinding> bindings(const TaaSlots& s, vk::SlotRef depth_out) {
+  static std::vector<ComputeBinding> bindings(const TaaSlots& s, vk::SlotRef depth_out, vk::SlotRef color_history) {
     auto b = s.bindings();
     b.push_back({depth_out, Kind::storage_image, 0, s.out});
+    b.push_back({color_history, Kind::sampled, 0, s.color});
     return b;
   }
   // Constant 0: the static flags; 1 and 2: the kernel and the rectification.
-  static vk::SpecConstants spec(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out) {
+  static vk::SpecConstants spec(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out,
+                                vk::SlotRef color_history) {
     auto v = static_spec(cc, s);
     v[0] |= depth_out ? static_cast<std::uint32_t>(gpu::kTaaWriteDepth) : 0u;
+    v[0] |= color_history ? static_cast<std::uint32_t>(gpu::kTaaColorHistoryBound) : 0u;
     v.push_back(static_cast<std::uint32_t>(cc.params[kKernel]));
     v.push_back(static_cast<std::uint32_t>(cc.params[kRectification]));
     return v;
   }
   TaaSlots slots_;
+  vk::SlotRef color_history_;
   gpu::TaaUpscalePush push_{};
 };
 

@@ -18,7 +18,7 @@ FG_CONST(int, kTaaMotionDepth, 64)      // motion.b holds the surface's reverse-
 FG_CONST(int, kTaaDepthHistoryBound, 128)  // a last-frame depth is bound (specialization only)
 // The bits known when the pass is created, which it folds into the shader as specialization
 // constant 0 (the others come with the push constants each frame).
-FG_CONST(int, kTaaStaticFlags, 1 | 2 | 8 | 16 | 64 | 128 | 256)
+FG_CONST(int, kTaaStaticFlags, 1 | 2 | 8 | 16 | 64 | 128 | 256 | 512)
 
 // taa's `history_filter`.
 FG_CONST(int, kTaaFilterBilinear, 0)
@@ -68,6 +68,8 @@ FG_CONST(int, kTaaKernelLanczos2, 1)
 FG_CONST(int, kTaaKernelBox, 2)
 // taa.upscale's flags beyond the shared ones.
 FG_CONST(int, kTaaWriteDepth, 256)  // the display-size depth output is bound
+FG_CONST(int, kTaaColorHistoryBound, 512)  // last frame's render-size colour is bound (specialization only)
+FG_CONST(int, kTaaHasColorHistory, 1024)   // bound, and it holds last frame
 
 struct TaaUpscalePush {
   vec2 jitter;        // render pixels: a scene point at x is drawn at x + jitter
@@ -84,9 +86,8 @@ struct TaaUpscalePush {
   float frame_weight;  // the weight of one sample per display pixel: the kernel's integral
   float motion_blend;  // this frame's share where resampled history is most blurred (half-pixel offsets)
   float motion_box;    // moving: history also within this many standard deviations of the samples near the pixel; 0: off
-  float pad0;
-  float pad1;
-  float pad2;
+  float previous_weight;  // how much last frame's regathered render samples count (with kTaaHasColorHistory)
+  vec2 prev_jitter;       // last frame's jitter, render pixels
 };
 FG_CHECK_SIZE(TaaUpscalePush, 80)
 FG_CHECK_OFFSET(TaaUpscalePush, flags, 24)
@@ -94,6 +95,8 @@ FG_CHECK_OFFSET(TaaUpscalePush, sigma, 52)
 FG_CHECK_OFFSET(TaaUpscalePush, frame_weight, 56)
 FG_CHECK_OFFSET(TaaUpscalePush, motion_blend, 60)
 FG_CHECK_OFFSET(TaaUpscalePush, motion_box, 64)
+FG_CHECK_OFFSET(TaaUpscalePush, previous_weight, 68)
+FG_CHECK_OFFSET(TaaUpscalePush, prev_jitter, 72)
 
 FG_GPU_END
 

@@ -5,6 +5,8 @@
 // (the jitter moves them a little each frame, so over the jitter sequence every display pixel is
 // covered), and accumulates them into its reprojected, rectified history. History's alpha holds
 // the weight it has accumulated, capped so that at rest this frame counts for about `blend`.
+// With last frame's render-size colour bound (color_history), its samples, gathered again where
+// they lie this frame, count beside this frame's.
 //
 // Units: motion in render pixels (history of a texel i is at i + motion); the jitter in render
 // pixels (a scene point at x is drawn at x + jitter, so texel i holds the point at i + 0.5 -
@@ -22,7 +24,7 @@ layout(push_constant) uniform PushBlock { TaaUpscalePush pc; };
 #include "taa/taa_common.glsl"
 
 layout(set = 0, binding = 6) writeonly uniform image2D depth_dst;  // display size; unused without kTaaWriteDepth
-
+layout(set = 0, binding = 7) uniform sampler2D color_history_tex;
 // Specialization constants 1 and 2: kernel and rectification (kTaa* values); -1, unspecialised,
 // reads them from the push constants.
 layout(constant_id = 1) const int kSpecKernel = -1;
@@ -127,10 +129,39 @@ void main() {
   const vec2 blur = frac_pos * (1.0 - frac_pos);
   const float moving = clamp(4.0 * (blur.x + blur.y), 0.0, 1.0);
 
+  // Last frame's render samples (color_history), gathered again where they lie this frame: the
+  // texels around where the pixel was last frame (its centre moved by its motion), each at its own
+  // jittered position then (texel j held the scene at j + 0.5 - last frame's jitter), weighted as
+  // this frame's count (the Gaussian; with the box kernel, the box). History holds them too, but
+  // blurred by its resampling; these are not.
+  vec3 prev_sum = vec3(0.0);
+  float prev_w = 0.0;
+  if ((taa_flags() & kTaaHasColorHistory) != 0 && pc.previous_weight > 0.0 && on_screen && !disoccluded) {
+    const vec2 qp = q + motion_texel.xy;
+    const vec2 pj = clamp(pc.prev_jitter, vec2(-0.5), vec2(0.5));
+    const ivec2 pbase = ivec2(floor(qp + pj - 0.5));
+    for (int y = -1; y <= 2; ++y)
+      for (int x = -1; x <= 2; ++x) {
+        const ivec2 j = pbase + ivec2(x, y);
+        if (any(lessThan(j, ivec2(0))) || any(greaterThanEqual(j, render))) continue;
+        const vec3 c = texelFetch(color_history_tex, j, 0).rgb;
+        if (!all_finite(c)) continue;
+        const vec2 d_display = (vec2(j) + 0.5 - pj - qp) / per_display;
+        const vec2 inside = clamp((0.55 - abs(d_display)) * 10.0, 0.0, 1.0);
+        const float g = kernel() == kTaaKernelBox ? inside.x * inside.y : exp(-dot(d_display, d_display) * inv_two_sigma2);
+        prev_sum += g * rgb_to_ycocg(to_perceptual(clamp(c, vec3(0.0), vec3(kHalfMax)), luma));
+        prev_w += g;
+      }
+    prev_sum *= pc.previous_weight;
+    prev_w *= pc.previous_weight;
+  }
+
   vec3 result = estimate;
   float weight = confidence;
   if (valid) {
     vec3 hc = rgb_to_ycocg(to_perceptual(clamp(h, vec3(0.0), vec3(kHalfMax)), luma));
+    // Last frame's samples are rectified as history is: they are last frame's too.
+    vec3 pe = prev_w > 1e-6 ? prev_sum / prev_w : vec3(0.0);
     if (rectification() == kTaaRectAabbClamp) {
       // Moving, the 3x3 box (4.5 display pixels wide at 0.667) lets through what history
       // smeared across an edge: history is also held within `motion_box` standard deviations of
@@ -143,20 +174,24 @@ void main() {
         box_hi = mix(hi, min(hi, mu + pc.motion_box * sd), moving);
       }
       hc = clamp(hc, box_lo, box_hi);
+      pe = clamp(pe, box_lo, box_hi);
     } else if (rectification() == kTaaRectAabbClip) {
       hc = clip_to_box(hc, 0.5 * (lo + hi), lo, hi);
+      pe = clip_to_box(pe, 0.5 * (lo + hi), lo, hi);
     } else if (rectification() == kTaaRectVarianceClip) {
       const vec3 mu = m1 / max(neighbours, 1.0);
       const vec3 sigma = sqrt(max(m2 / max(neighbours, 1.0) - mu * mu, vec3(0.0)));
       hc = clip_to_box(hc, mu, mu - pc.gamma * sigma, mu + pc.gamma * sigma);
+      pe = clip_to_box(pe, mu, mu - pc.gamma * sigma, mu + pc.gamma * sigma);
     }
     // History keeps at most (1 / share - 1) frames' mean weight, so at rest this frame's share
     // is `blend`; where history is resampled between pixels (moving), which blurs it, the share
     // rises towards `motion_blend`.
     const float share = clamp(mix(pc.blend, max(pc.blend, pc.motion_blend), moving), 1e-3, 1.0);
+    // Last frame's samples count beside this frame's; history's cap does not include them.
     const float kept = clamp(h_weight, 0.0, (1.0 / share - 1.0) * pc.frame_weight);
-    result = (hc * kept + estimate * confidence) / max(kept + confidence, 1e-6);
-    weight = kept + confidence;
+    result = (hc * kept + estimate * confidence + pe * prev_w) / max(kept + confidence + prev_w, 1e-6);
+    weight = kept + confidence + prev_w;
   }
   const vec3 rgb = from_perceptual(max(ycocg_to_rgb(result), vec3(0.0)), luma);
   imageStore(dst, p, vec4(min(finite_or_zero(rgb), vec3(kHalfMax)), min(weight, kHalfMax)));

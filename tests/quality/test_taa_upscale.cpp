@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <map>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "framegraph/scene/builtin_scenes.hpp"
@@ -59,10 +62,10 @@ Measured measure(const std::string& camera, float scale) {
 }
 
 // Measured at 320x180, 32 frames, scale 0.667, textures with mips and the upscaler's LOD bias
-// (native / upscaled / bilinear, dB): static 43.46 / 43.34 / 34.36, translating 40.29 / 39.03 /
-// 33.69, rotating 39.60 / 37.43 / 33.24; temporal error upscaled / native 0.61, 1.14, 1.16. Under
-// motion the upscaler is short of native by more than half a decibel (passes/taa/README.md has
-// 1280x720): the bounds below hold what it does.
+// (native / upscaled / bilinear, dB): static 43.46 / 43.20 / 34.36, translating 40.29 / 40.01 /
+// 33.69, rotating 39.60 / 38.07 / 33.24; temporal error upscaled / native 0.72, 1.13, 1.11.
+// Rotating, the upscaler is short of native by more than half a decibel (passes/taa/README.md
+// has 1280x720): the bounds below hold what it does.
 void expect_close_to_native(const std::string& camera, double within_db) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
@@ -76,48 +79,90 @@ void expect_close_to_native(const std::string& camera, double within_db) {
 }
 
 TEST(QualityTaaUpscale, AtRestTwoThirdsOfTheSizeIsWithinHalfADecibelOfNative) { expect_close_to_native("static", 0.5); }
-TEST(QualityTaaUpscale, TranslatingItIsWithinOneAndAHalfDecibelsOfNative) {
-  expect_close_to_native("translating", 1.5);
+TEST(QualityTaaUpscale, TranslatingItIsWithinHalfADecibelOfNative) {
+  expect_close_to_native("translating", 0.5);
 }
-TEST(QualityTaaUpscale, RotatingItIsWithinTwoAndAHalfDecibelsOfNative) { expect_close_to_native("rotating", 2.5); }
+TEST(QualityTaaUpscale, RotatingItIsWithinTwoDecibelsOfNative) { expect_close_to_native("rotating", 2.0); }
+
+// graphs/taa_upscale.yaml at `scale` with the upscaler's params set, scored by `study`.
+std::optional<passes::taa_study::Scores> upscaled(passes::taa_study::Camera& study, float scale,
+                                                  const std::map<std::string, double>& params, Diagnostics& d) {
+  GraphDesc g = graph("taa_upscale.yaml");
+  g.render_scale = scale;
+  int set = 0;
+  for (auto& p : g.passes)
+    if (p.type == "taa.upscale") {
+      for (const auto& [name, value] : params) p.params[name] = ParamValue{value, {}};
+      ++set;
+    }
+  EXPECT_EQ(set, 1);
+  return study.score(g, passes::builtin_pass_library(), d);
+}
+
+struct Study {
+  Diagnostics d;
+  scene::Runtime rt;
+  std::optional<passes::taa_study::Camera> camera;
+};
+
+std::unique_ptr<Study> study_of(const std::string& path) {
+  auto s = std::make_unique<Study>();
+  s->rt.scene = *scene::make_builtin_scene("room", s->d);
+  s->rt.path = *scene::camera_path(path, s->rt.scene, s->d);
+  passes::taa_study::Options o;
+  o.size = {320, 180};
+  s->camera.emplace(test::vk_context(), graph("taa_only.yaml"), s->rt, o, s->d);
+  EXPECT_TRUE(s->camera->ok()) << s->d.format();
+  return s;
+}
 
 // `motion_box`: where history moves, it is held to the render samples nearest the pixel as well
 // as the 3x3 box. At half the size, rotating (where a render texel is two display pixels and the
 // 3x3 box six wide), that measured 0.56 dB closer to the reference than the box alone (-3.83
-// against -4.39 dB from native at 320x180; 1.6 dB at 1280x720). Where history lands on pixel
-// centres (nothing moves there) the box is the 3x3 one either way.
+// against -4.39 dB from native at 320x180; 1.6 dB at 1280x720), without last frame's samples
+// (previous_weight 0, motion_blend 0.5: the upscaler as it was measured then). Where history
+// lands on pixel centres (nothing moves there) the box is the 3x3 one either way.
 TEST(QualityTaaUpscale, HoldingMovedHistoryToTheNearestSamplesGainsAtHalfTheSize) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
-  Diagnostics d;
-  scene::Runtime rt;
-  rt.scene = *scene::make_builtin_scene("room", d);
-  rt.path = *scene::camera_path("rotating", rt.scene, d);
-  passes::taa_study::Options o;
-  o.size = {320, 180};
-  const GraphDesc native = graph("taa_only.yaml");
-  passes::taa_study::Camera study(ctx, native, rt, o, d);
-  ASSERT_TRUE(study.ok()) << d.format();
-  const auto lib = passes::builtin_pass_library();
-  auto upscaled = [&](double motion_box) {
-    GraphDesc g = graph("taa_upscale.yaml");
-    g.render_scale = 0.5f;
-    int set = 0;
-    for (auto& p : g.passes)
-      if (p.type == "taa.upscale") {
-        p.params["motion_box"] = ParamValue{motion_box, {}};
-        ++set;
-      }
-    EXPECT_EQ(set, 1);
-    return study.score(g, lib, d);
+  auto s = study_of("rotating");
+  ASSERT_TRUE(s->camera->ok());
+  const std::map<std::string, double> alone = {{"previous_weight", 0.0}, {"motion_blend", 0.5}};
+  auto with_box = [&](double motion_box) {
+    auto params = alone;
+    params["motion_box"] = motion_box;
+    return upscaled(*s->camera, 0.5f, params, s->d);
   };
-  const auto with = upscaled(2.0), without = upscaled(0.0);
-  ASSERT_TRUE(with && without) << d.format();
+  const auto with = with_box(2.0), without = with_box(0.0);
+  ASSERT_TRUE(with && without) << s->d.format();
   std::printf("rotating, scale 0.5: motion_box 2 %.2f dB, 0 %.2f dB\n", with->psnr, without->psnr);
   EXPECT_GT(with->psnr, without->psnr + 0.3);
   EXPECT_LT(with->flip, without->flip + 0.001);
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
+
+// `color_history` (hdr@prev in graphs/taa_upscale.yaml): last frame's render samples, gathered
+// again where they lie this frame, count beside this frame's. Against the upscaler without them
+// (previous_weight 0, and motion_blend 0.5, its best without them), under motion at 0.667,
+// 320x180: translating 40.01 against 39.03 dB, rotating 38.07 against 37.43 (native 40.29 and
+// 39.60), with less flicker (temporal error 0.00098 against 0.00099, 0.00128 against 0.00133).
+void expect_previous_samples_gain(const std::string& path, double db) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  auto s = study_of(path);
+  ASSERT_TRUE(s->camera->ok());
+  const auto with = upscaled(*s->camera, 0.667f, {}, s->d);
+  const auto without = upscaled(*s->camera, 0.667f, {{"previous_weight", 0.0}, {"motion_blend", 0.5}}, s->d);
+  ASSERT_TRUE(with && without) << s->d.format();
+  std::printf("%s, scale 0.667: with last frame's samples %.2f dB (temporal %.5f), without %.2f dB (%.5f)\n",
+              path.c_str(), with->psnr, with->temporal_error, without->psnr, without->temporal_error);
+  EXPECT_GT(with->psnr, without->psnr + db);
+  EXPECT_LT(with->flip, without->flip + 0.001);
+  EXPECT_LT(with->temporal_error, without->temporal_error * 1.05);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+TEST(QualityTaaUpscale, LastFramesSamplesGainTranslating) { expect_previous_samples_gain("translating", 0.3); }
+TEST(QualityTaaUpscale, LastFramesSamplesGainRotating) { expect_previous_samples_gain("rotating", 0.3); }
 
 }  // namespace
 }  // namespace fg

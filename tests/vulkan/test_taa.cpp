@@ -360,6 +360,147 @@ TEST(VkTaa, NonFiniteHistoryIsRejectedAndHdrStaysBounded) {
   }
 }
 
+
+// taa.upscale with last frame's render-size colour bound (color_history): against the upscaler's
+// accumulation computed here, on images where every other term is known. This frame and history
+// are flat (so this frame's estimate is its colour, and history's cubic returns it), last frame's
+// colour is random with non-finite texels, motion is uniform and fractional, rectification is
+// off and luma weighting too (every step is then linear). Each display pixel must hold
+// (history x kept + this frame x its weight + last frame's samples, each at its jittered position
+// last frame moved by the motion, x their Gaussian weights x previous_weight) over the weights.
+TEST(VkTaaUpscale, LastFramesSamplesAreGatheredWhereTheyLieThisFrame) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  constexpr int rw = 18, rh = 12, dw = 27, dh = 18;  // render scale 2/3
+  const std::array<float, 3> now{0.8f, 0.5f, 0.2f}, then{0.1f, 0.3f, 0.9f};
+  const float then_weight = 0.3f;  // history's accumulated weight (its alpha)
+  const std::array<float, 2> motion{0.6f, -0.4f}, jitter{0.2f, -0.3f}, prev_jitter{-0.25f, 0.15f};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> col(0.0f, 2.0f);
+  std::vector<float> cur, last, mv, hist;
+  std::vector<bool> last_finite;
+  for (int i = 0; i < rw * rh; ++i) {
+    const bool bad = i % 11 == 3;
+    for (int c = 0; c < 3; ++c) {
+      cur.push_back(now[static_cast<std::size_t>(c)]);
+      last.push_back(bad ? (c == 1 ? std::nanf("") : INFINITY) : rounded(col(rng)));
+    }
+    cur.push_back(1.0f);
+    last.push_back(1.0f);
+    last_finite.push_back(!bad);
+    mv.push_back(motion[0]);
+    mv.push_back(motion[1]);
+  }
+  for (int i = 0; i < dw * dh; ++i) {
+    for (int c = 0; c < 3; ++c) hist.push_back(then[static_cast<std::size_t>(c)]);
+    hist.push_back(then_weight);
+  }
+  vk::Texture2D tc(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(cur));
+  vk::Texture2D tl(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(last));
+  vk::Texture2D tm(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv));
+  vk::Texture2D th(ctx, dw, dh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(hist));
+  const float sigma = 0.3f;
+  auto gaussian = [&](float dx, float dy) { return std::exp(-(dx * dx + dy * dy) / (2.0f * sigma * sigma)); };
+
+  for (const float previous_weight : {1.0f, 0.0f, 1.5f}) {
+    const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
+    GraphBuilder b({dw, dh});
+    b.texture("cur", Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
+    b.texture("last", Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
+    b.texture("mv", Format::rg16f).extent(rw, rh).imported(ready, ready, true);
+    b.texture("hist", Format::rgba16f).extent(dw, dh).imported(ready, ready, true);
+    b.texture("out", Format::rgba16f).extent(dw, dh);
+    b.pass("taa", "taa.upscale")
+        .param("rectification", {std::string("none"), {}})
+        .param("luma_weighting", {false, {}})
+        .param("previous_weight", {static_cast<double>(previous_weight), {}})
+        .read("cur", Access::sampled, "color")
+        .read("hist", Access::sampled, "history")
+        .read("mv", Access::sampled, "motion")
+        .read("last", Access::sampled, "color_history")
+        .write("out", Access::storage_write, "color");
+    b.output("out");
+    vk::GpuGraphOptions o;
+    o.imports["cur"] = {tc.image(), tc.view(), {rw, rh}, 1};
+    o.imports["last"] = {tl.image(), tl.view(), {rw, rh}, 1};
+    o.imports["mv"] = {tm.image(), tm.view(), {rw, rh}, 1};
+    o.imports["hist"] = {th.image(), th.view(), {dw, dh}, 1};
+    Diagnostics d;
+    const auto lib = passes::builtin_pass_library();
+    vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
+    ASSERT_TRUE(g.ok()) << d.format();
+    View view;
+    view.size = {rw, rh};
+    view.jitter_px = jitter;
+    view.prev_jitter_px = prev_jitter;
+    g.set_view(view);
+    vk::Runner run(ctx);
+    run.run_frame(g, 0);
+    const auto r = g.read("out", 0);
+    ASSERT_TRUE(r);
+
+    // Defaults: blend 0.1, motion_blend 0.5; every pixel's history lands 0.9, 0.4 of a display
+    // pixel off a centre, so history moves fully there: this frame's share is motion_blend and
+    // history keeps at most (1 / 0.5 - 1) x the kernel's integral.
+    const float per = 2.0f / 3.0f, cap = 2.0f * 3.14159265f * sigma * sigma;
+    float worst = 0.0f, prev_total = 0.0f;
+    for (int y = 0; y < dh; ++y)
+      for (int x = 0; x < dw; ++x) {
+        const float qx = (static_cast<float>(x) + 0.5f) * per, qy = (static_cast<float>(y) + 0.5f) * per;
+        float conf = 0.0f;
+        const int bx = static_cast<int>(std::floor(qx + jitter[0] - 0.5f)),
+                  by = static_cast<int>(std::floor(qy + jitter[1] - 0.5f));
+        for (int j = -1; j <= 2; ++j)
+          for (int i = -1; i <= 2; ++i) {
+            const int tx = bx + i, ty = by + j;
+            if (tx < 0 || ty < 0 || tx >= rw || ty >= rh) continue;
+            conf += gaussian((static_cast<float>(tx) + 0.5f - jitter[0] - qx) / per,
+                             (static_cast<float>(ty) + 0.5f - jitter[1] - qy) / per);
+          }
+        const float hx = static_cast<float>(x) + 0.5f + motion[0] / per, hy = static_cast<float>(y) + 0.5f + motion[1] / per;
+        const bool on_screen = hx >= 0.0f && hy >= 0.0f && hx <= dw && hy <= dh;
+        std::array<float, 3> want = now;
+        if (on_screen) {
+          const float px = qx + motion[0], py = qy + motion[1];
+          const int pbx = static_cast<int>(std::floor(px + prev_jitter[0] - 0.5f)),
+                    pby = static_cast<int>(std::floor(py + prev_jitter[1] - 0.5f));
+          std::array<float, 3> psum{0, 0, 0};
+          float pw = 0.0f;
+          for (int j = -1; j <= 2; ++j)
+            for (int i = -1; i <= 2; ++i) {
+              const int tx = pbx + i, ty = pby + j;
+              if (tx < 0 || ty < 0 || tx >= rw || ty >= rh || !last_finite[static_cast<std::size_t>(ty * rw + tx)])
+                continue;
+              const float w = gaussian((static_cast<float>(tx) + 0.5f - prev_jitter[0] - px) / per,
+                                      (static_cast<float>(ty) + 0.5f - prev_jitter[1] - py) / per);
+              for (int c = 0; c < 3; ++c) psum[static_cast<std::size_t>(c)] += w * last[static_cast<std::size_t>((ty * rw + tx) * 4 + c)];
+              pw += w;
+            }
+          pw *= previous_weight;
+          prev_total += pw;
+          const float kept = std::min(then_weight, cap);
+          for (int c = 0; c < 3; ++c) {
+            const auto k = static_cast<std::size_t>(c);
+            want[k] = (then[k] * kept + now[k] * conf + psum[k] * previous_weight) / (kept + conf + pw);
+          }
+        }
+        for (int c = 0; c < 3; ++c) {
+          std::uint16_t h;
+          std::memcpy(&h, r->bytes.data() + ((static_cast<std::size_t>(y) * dw + static_cast<std::size_t>(x)) * 4 + static_cast<std::size_t>(c)) * 2, 2);
+          const float got = io::half_to_float(h);
+          ASSERT_TRUE(std::isfinite(got)) << "pixel " << x << "," << y;
+          worst = std::max(worst, std::abs(got - want[static_cast<std::size_t>(c)]) /
+                                      std::max(std::abs(want[static_cast<std::size_t>(c)]), 0.05f));
+        }
+      }
+    EXPECT_LT(worst, 4e-3f) << "previous_weight " << previous_weight;
+    if (previous_weight > 0.0f) {
+      EXPECT_GT(prev_total, 0.1f * dw * dh) << "last frame's samples weigh something";
+    }
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 }  // namespace taa_test
 }  // namespace
 }  // namespace fg
