@@ -10,6 +10,7 @@ add_library(fg_core
   core/expect.cpp
   core/format.cpp
   core/memory.cpp
+  core/pack_search.cpp
   core/name.cpp
   core/plan.cpp
   core/queues.cpp

@@ -332,6 +332,10 @@ struct CompileOptions {
   std::optional<float> max_render_scale;      ///< overrides the graph's largest render scale
   RequirementsFn requirements;                ///< empty: texel_size_model
   bool one_queue = false;                     ///< every pass on the main queue, `queue: compute` ignored
+  /// The exact layout search (plan_memory) that a graph of up to 128 placed resources gets where
+  /// the greedy placement leaves it short of the peak-live bound: this many nodes per placed
+  /// resource (each node places one). 0: none, the greedy's layout as it is.
+  std::uint64_t placement_search_nodes = 4;
 };
 
 /// Parses an output size `WxH` (each side 1..CompileOptions::max_extent); false when malformed.
