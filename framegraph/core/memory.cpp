@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "framegraph/core/compile.hpp"
+#include "framegraph/core/detail/pack_search.hpp"
 #include "framegraph/core/detail/recycle.hpp"
 #include "framegraph/core/detail/small_sort.hpp"
 
@@ -399,6 +400,12 @@ constexpr double kLargeSlack = 0.01;
 /// 1.5x of before.
 constexpr int kSmallRounds = 8;
 constexpr int kLargeRounds = 2;
+/// The largest graph (placed resources) the exact search runs on after the greedy: its nodes
+/// cost O(n) each, CompileOptions::placement_search_nodes per placed resource. On the 300 random
+/// DAGs of fg_bench_placement (up to / nodes a resource: their compile time against the greedy's,
+/// graphs above 1.01 without history or cached resources, of the greedy's 57): 128 / 4: 1.30x,
+/// 49; 128 / 8: 1.5x, 47; 200 / 2: 1.6x, 47; every graph / 4: 4.6x, 39.
+constexpr std::size_t kExactPlaceable = 128;
 
 // The order the aliased layout places what `placeable` has not placed yet, ties broken by
 // earliest first use, then index (`placeable` is in index order). The keys are copied beside
@@ -683,6 +690,83 @@ struct Placer {
   }
 };
 
+// The exact search (detail/pack_search.hpp) over the greedy's layout: the slot heaps end to end at
+// the sizes the greedy left them, each history copy fixed at its start, the general heap above
+// them, and every other resource free to move among them. A lower layout found replaces the
+// greedy's (the slot heaps keep their sizes, the general heap is what its residents need). Only
+// for one general heap, which the search leaves nonempty (else it would need another shape of
+// plan). Searching at the copies' sizes instead (no slot growth) left as many random DAGs above
+// 1.01 (101), and trying both cost 1.4x the compile time of one.
+void search_layout(Placer& packed, const std::vector<Span>& phys, const Lifetimes& life,
+                   const std::vector<int>& placeable, int last_pos, std::uint64_t nodes) {
+  auto& heaps = packed.plan.heaps;
+  auto& placements = packed.plan.placements;
+  // Each heap starts at a multiple of every alignment, so that an offset aligned end to end is
+  // aligned in its heap; the padding between is held by a resource alive throughout.
+  std::uint64_t alignment = 1;
+  for (int i : placeable) alignment = std::max(alignment, placements[static_cast<std::size_t>(i)].alignment);
+  std::vector<detail::PackItem> items;
+  std::vector<int> resource;  // per item: the resource it is, -1 for padding
+  int general = -1;
+  std::vector<std::uint64_t> start(heaps.size(), 0);
+  std::vector<std::uint64_t> walls;
+  std::uint64_t base = 0, padding = 0, now = 0;  // now: the heaps' sum, the cached ones left out
+  const auto next_heap = [&] {
+    const std::uint64_t at = align_up(base, alignment);
+    if (at > base) items.push_back({at - base, 1, 0, last_pos, true, base}), resource.push_back(-1);
+    padding += at - base;
+    if (at > 0) walls.push_back(at);
+    base = at;
+  };
+  for (std::size_t h = 0; h < heaps.size(); ++h) {
+    if (heaps[h].role == HeapRole::cached) continue;
+    now += heaps[h].bytes;
+    if (heaps[h].role == HeapRole::general) {
+      if (general >= 0) return;
+      general = static_cast<int>(h);
+      continue;
+    }
+    next_heap();
+    start[h] = base;
+    base += heaps[h].bytes;
+  }
+  if (general < 0) return;
+  next_heap();
+  start[static_cast<std::size_t>(general)] = base;
+  for (int i : placeable) {
+    const auto& pl = placements[static_cast<std::size_t>(i)];
+    if (heaps[static_cast<std::size_t>(pl.heap)].role == HeapRole::cached) continue;
+    const auto& p = phys[static_cast<std::size_t>(i)];
+    const bool fixed = in_slot(phys, life, i);
+    if (!fixed && !lives(p)) return;
+    items.push_back({pl.size, pl.alignment, p.first_use, p.last_use, fixed, start[static_cast<std::size_t>(pl.heap)] + pl.offset});
+    resource.push_back(i);
+  }
+  // Lower than now, the padding left out.
+  const detail::PackResult found = detail::pack_search(items, walls, add_saturating(now, padding), nodes);
+  if (!found.found || found.height <= base) return;
+  std::uint64_t top = 0;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    if (items[k].fixed) continue;  // the copies and the padding
+    auto& pl = placements[static_cast<std::size_t>(resource[k])];
+    const std::uint64_t at = found.offsets[k];
+    if (at >= base) {
+      pl.heap = general, pl.offset = at - base;
+      top = std::max(top, pl.offset + pl.size);
+      continue;
+    }
+    for (std::size_t h = 0; h < heaps.size(); ++h) {
+      const auto role = heaps[h].role;
+      if (role == HeapRole::general || role == HeapRole::cached) continue;
+      if (start[h] <= at && at < start[h] + heaps[h].bytes) {
+        pl.heap = static_cast<int>(h), pl.offset = at - start[h];
+        break;
+      }
+    }
+  }
+  heaps[static_cast<std::size_t>(general)].bytes = top;
+}
+
 // Peak live bytes, the lower bound of any placement: a sweep over schedule positions. Unsigned
 // and saturating: validate bounds every resource (kMaxResourceBytes), but a requirements callback
 // may report anything.
@@ -832,6 +916,9 @@ MemoryPlan plan_memory(const ValidatedGraph& g, const Lifetimes& life, const Com
         last = &trial;
       }
     }
+    // What the greedy leaves short of the bound, the exact search may lower, within its nodes.
+    if (opts.placement_search_nodes > 0 && packed.total() > enough && placeable.size() <= kExactPlaceable)
+      search_layout(packed, phys, life, placeable, last_pos, opts.placement_search_nodes * placeable.size());
     // Aliasing that saves nothing (odd alignments can cost padding) is not worth its barriers.
     if (packed.total() <= unaliased) {
       plan = std::move(packed.plan);

@@ -39,7 +39,12 @@ class Search {
       } else if (lives(items[i])) {
         live_.push_back(static_cast<int>(i));
       } else {
-        base_ = std::max(base_, items[i].size);  // at offset 0, beside nothing
+        // Beside nothing: as low as the walls let it be.
+        std::uint64_t at = 0;
+        for (const std::uint64_t w : walls)
+          if (at < w && w < at + items[i].size) at = align_up(w, items[i].alignment);
+        idle_.emplace_back(static_cast<int>(i), at);
+        base_ = std::max(base_, at + items[i].size);
       }
     }
     n_ = live_.size();
@@ -109,6 +114,7 @@ class Search {
       r.height = best_;
       r.offsets.assign(items_.size(), 0);
       for (std::size_t k = 0; k < n_; ++k) r.offsets[static_cast<std::size_t>(live_[k])] = best_offsets_[k];
+      for (const auto& [i, at] : idle_) r.offsets[static_cast<std::size_t>(i)] = at;
     }
     return r;
   }
@@ -220,7 +226,8 @@ class Search {
   std::size_t to_place_ = 0;  // live_[0, to_place_): the items searched; the fixed ones after them
   std::vector<int> live_;  // the items with a lifetime, searched
   std::size_t n_ = 0;
-  std::uint64_t base_ = 0;  // the largest item without a lifetime: the layout's least height
+  std::uint64_t base_ = 0;  // the top of the fixed items and those without a lifetime: the least height
+  std::vector<std::pair<int, std::uint64_t>> idle_;  // the items without a lifetime, and where they go
   std::vector<int> span_first_, span_last_;  // lifetimes over the start positions
   std::size_t positions_ = 0;
   std::vector<std::vector<int>> overlaps_;
