@@ -2,10 +2,12 @@
 // memory no placed resource whose lifetime overlaps its own, in one of a few orders (largest,
 // longest or largest-area first) with first or best fit, then a bounded improving search that
 // places first the resources that set a heap's top; the smallest layout is kept, and the search
-// stops at the peak-live lower bound. History copies sit alone at the start of slot heaps (one
-// per copy) whose physical memory rotates at each frame boundary; transients fill the slots'
-// dead windows (after the last read of the oldest copy, before the first write of the new copy),
-// and best fit may grow a resource's slots together past the copy where that costs less.
+// stops at the peak-live lower bound. A small graph still short of it gets a bounded exact search
+// (detail/pack_search.hpp) over the layout the greedy left. History copies sit alone at the start
+// of slot heaps (one per copy) whose physical memory rotates at each frame boundary; transients
+// fill the slots' dead windows (after the last read of the oldest copy, before the first write of
+// the new copy), and best fit may grow a resource's slots together past the copy where that costs
+// less.
 #include <algorithm>
 #include <climits>
 #include <cstdint>
@@ -403,7 +405,7 @@ constexpr int kLargeRounds = 2;
 /// The largest graph (placed resources) the exact search runs on after the greedy: its nodes
 /// cost O(n) each, CompileOptions::placement_search_nodes per placed resource. On the 300 random
 /// DAGs of fg_bench_placement (up to / nodes a resource: their compile time against the greedy's,
-/// graphs above 1.01 without history or cached resources, of the greedy's 57): 128 / 4: 1.30x,
+/// graphs above 1.01 without history or cached resources, of the greedy's 57): 128 / 4: 1.26x,
 /// 49; 128 / 8: 1.5x, 47; 200 / 2: 1.6x, 47; every graph / 4: 4.6x, 39.
 constexpr std::size_t kExactPlaceable = 128;
 
@@ -739,7 +741,8 @@ void search_layout(Placer& packed, const std::vector<Span>& phys, const Lifetime
     const auto& p = phys[static_cast<std::size_t>(i)];
     const bool fixed = in_slot(phys, life, i);
     if (!fixed && !lives(p)) return;
-    items.push_back({pl.size, pl.alignment, p.first_use, p.last_use, fixed, start[static_cast<std::size_t>(pl.heap)] + pl.offset});
+    items.push_back(
+        {pl.size, pl.alignment, p.first_use, p.last_use, fixed, start[static_cast<std::size_t>(pl.heap)] + pl.offset});
     resource.push_back(i);
   }
   // Lower than now, the padding left out.

@@ -102,7 +102,7 @@ class Search {
   PackResult run() {
     PackResult r;
     if (base_ >= best_) {
-      r.complete = true;  // nothing can be lower than the largest resource without a lifetime
+      r.complete = true;  // nothing is lower than the fixed resources and those without a lifetime
       return r;
     }
     complete_ = true;
@@ -115,6 +115,8 @@ class Search {
       r.offsets.assign(items_.size(), 0);
       for (std::size_t k = 0; k < n_; ++k) r.offsets[static_cast<std::size_t>(live_[k])] = best_offsets_[k];
       for (const auto& [i, at] : idle_) r.offsets[static_cast<std::size_t>(i)] = at;
+      for (std::size_t i = 0; i < items_.size(); ++i)
+        if (items_[i].fixed) r.offsets[i] = items_[i].offset;  // those without a lifetime too
     }
     return r;
   }
@@ -155,8 +157,8 @@ class Search {
     std::sort(ranges_.begin(), ranges_.end());
     std::uint64_t at = from;
     const auto past_walls = [&] {  // into the next heap where it would straddle a wall
-      for (auto wall = std::upper_bound(walls_.begin(), walls_.end(), at);
-           wall != walls_.end() && *wall < at + p.size; wall = std::upper_bound(walls_.begin(), walls_.end(), at))
+      for (auto wall = std::upper_bound(walls_.begin(), walls_.end(), at); wall != walls_.end() && *wall < at + p.size;
+           wall = std::upper_bound(walls_.begin(), walls_.end(), at))
         at = align_up(*wall, p.alignment);
     };
     past_walls();
@@ -224,11 +226,11 @@ class Search {
   const std::vector<std::uint64_t>& walls_;
   std::vector<int> fixed_;
   std::size_t to_place_ = 0;  // live_[0, to_place_): the items searched; the fixed ones after them
-  std::vector<int> live_;  // the items with a lifetime, searched
+  std::vector<int> live_;     // the items with a lifetime, searched
   std::size_t n_ = 0;
   std::uint64_t base_ = 0;  // the top of the fixed items and those without a lifetime: the least height
   std::vector<std::pair<int, std::uint64_t>> idle_;  // the items without a lifetime, and where they go
-  std::vector<int> span_first_, span_last_;  // lifetimes over the start positions
+  std::vector<int> span_first_, span_last_;          // lifetimes over the start positions
   std::size_t positions_ = 0;
   std::vector<std::vector<int>> overlaps_;
   std::vector<int> twin_;  // an interchangeable item of lower index, or -1
@@ -249,8 +251,8 @@ class Search {
 
 }  // namespace
 
-PackResult pack_search(const std::vector<PackItem>& items, const std::vector<std::uint64_t>& walls,
-                       std::uint64_t below, std::uint64_t node_budget) {
+PackResult pack_search(const std::vector<PackItem>& items, const std::vector<std::uint64_t>& walls, std::uint64_t below,
+                       std::uint64_t node_budget) {
   return Search(items, walls, below, node_budget).run();
 }
 

@@ -95,9 +95,9 @@ TEST(PackSearch, AgreesWithBruteForceOnTinyInstances) {
       if (rng() % 9 == 0) p.first = -1;  // no lifetime
       items.push_back(p);
     }
-    if (trial % 3 == 0) {  // two heaps end to end, the first holding a fixed resource
+    if (trial % 3 == 0) {  // two heaps end to end, the first holding a fixed resource (with a lifetime or not)
       PackItem copy;
-      copy.size = 4, copy.first = 1, copy.last = 3, copy.fixed = true, copy.offset = 0;
+      copy.size = 4, copy.first = trial % 2 ? 1 : -1, copy.last = 3, copy.fixed = true, copy.offset = 0;
       items.push_back(copy);
       walls.push_back(8);
     }
@@ -123,7 +123,7 @@ TEST(PackSearch, AgreesWithBruteForceOnTinyInstances) {
 TEST(PackSearch, ReachesTheBoundWhereTheGreedyOrdersDoNot) {
   const std::vector<PackItem> items = {{4, 1, 2, 2}, {2, 1, 3, 3}, {3, 1, 3, 5}, {3, 1, 2, 3}};
   std::vector<std::uint64_t> offsets;
-  EXPECT_EQ(detail::first_fit(items, {0, 3, 2, 1}, offsets), 9u);  // largest first
+  EXPECT_EQ(detail::first_fit(items, {0, 3, 2, 1}, offsets), 9u);   // largest first
   EXPECT_EQ(detail::first_fit(items, {2, 3, 0, 1}, offsets), 10u);  // longest first, and largest area first
   EXPECT_EQ(detail::pack_peak(items), 8u);
   const auto r = detail::pack_search(items, {}, 9, 1000);

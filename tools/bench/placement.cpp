@@ -9,10 +9,10 @@
 // the fastest of 7 compiles each (run it under taskset -c 1 on a quiet core).
 //
 // With `--exact [nodes=1000000]` it measures how far the bound is reachable: for each random DAG
-// the greedy placement alone (no search in compile) leaves above 1.01, an exact search (detail/pack_search.hpp) over the layouts of its general heap, the
-// slot and cached heaps as the plan left them, first for one within 1.01 of the bound, then for
-// any lower than the plan's, each within `nodes` nodes. Without history or cached resources the
-// general heap is the whole layout and the answer is exact.
+// the greedy placement (compiled without the exact search) leaves above 1.01, the exact search
+// (detail/pack_search.hpp) over its layouts (layout_of says which), first for one within 1.01 of
+// the bound, then for any lower than the greedy's, each within `nodes` nodes. Without history or
+// cached resources the general heap is the whole layout and the answers are exact.
 //
 // `--nodes=N`, last, compiles the random DAGs with CompileOptions::placement_search_nodes = N
 // (0: the greedy alone).
@@ -66,7 +66,8 @@ Layout layout_of(const fg::CompiledGraph& plan) {
   };
   std::vector<std::uint64_t> copy_bytes(m.heaps.size(), 0);  // a slot heap at its copy's size: no growth
   for (std::size_t i = 0; i < m.placements.size(); ++i)
-    if (m.placements[i].heap >= 0 && is_copy(i)) copy_bytes[static_cast<std::size_t>(m.placements[i].heap)] = m.placements[i].size;
+    if (m.placements[i].heap >= 0 && is_copy(i))
+      copy_bytes[static_cast<std::size_t>(m.placements[i].heap)] = m.placements[i].size;
   for (std::size_t h = 0; h < m.heaps.size(); ++h) {
     const auto role = m.heaps[h].role;
     if (role == fg::HeapRole::cached) {
@@ -126,7 +127,8 @@ int exact(int graphs, std::uint64_t nodes, bool verbose) {
       if (own > limit) ++by_rule;
       const std::uint64_t target = possible ? limit - lay.cached : 0;
       const auto t0 = std::chrono::steady_clock::now();
-      auto within = possible ? fg::detail::pack_search(lay.items, lay.walls, target + 1, nodes) : fg::detail::PackResult{};
+      auto within =
+          possible ? fg::detail::pack_search(lay.items, lay.walls, target + 1, nodes) : fg::detail::PackResult{};
       if (!possible) within.complete = true;
       const char* verdict = "undecided";
       std::uint64_t lowest = lay.height;
@@ -150,15 +152,14 @@ int exact(int graphs, std::uint64_t nodes, bool verbose) {
       total_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (lowest < lay.height) ++better;
       if (proved) ++optimal;
-      const double best_ratio = static_cast<double>(lay.cached + lowest) /
-                                static_cast<double>(std::max<std::uint64_t>(m.peak_live_bytes, 1));
+      const double best_ratio =
+          static_cast<double>(lay.cached + lowest) / static_cast<double>(std::max<std::uint64_t>(m.peak_live_bytes, 1));
       after.push_back(best_ratio);
       if (verbose)
-        std::printf("  seed %d: %zu resources, %zu slot heaps, plan %.4f, %s within 1.01 (%llu nodes), lowest found %.4f%s\n",
-                    k + 1, lay.items.size(), lay.walls.size(), r, verdict, static_cast<unsigned long long>(within.nodes), best_ratio, proved ? " (optimal)" : "");
-      if (std::getenv("FG_EXACT_DEBUG"))
-        std::printf("    peak %llu limit %llu cached %llu base %llu own %llu plan %llu\n", (unsigned long long)m.peak_live_bytes,
-                    (unsigned long long)limit, (unsigned long long)lay.cached, (unsigned long long)lay.base, (unsigned long long)own, (unsigned long long)m.aliased_bytes), std::printf("    items peak %llu\n", (unsigned long long)fg::detail::pack_peak(lay.items));
+        std::printf(
+            "  seed %d: %zu resources, %zu slot heaps, plan %.4f, %s within 1.01 (%llu nodes), lowest found %.4f%s\n",
+            k + 1, lay.items.size(), lay.walls.size(), r, verdict, static_cast<unsigned long long>(within.nodes),
+            best_ratio, proved ? " (optimal)" : "");
     }
     std::sort(after.begin(), after.end());
     std::printf(
@@ -166,10 +167,9 @@ int exact(int graphs, std::uint64_t nodes, bool verbose) {
         "and cached resources alone), reachable %d, "
         "undecided %d; a lower layout found for %d, proved optimal %d; with the lowest found: median %.4f, worst "
         "%.4f, %d above 1.01 (%.1f s)\n",
-        slots ? "" : " without history or cached", static_cast<unsigned long long>(nodes), above, graphs,
-        unreachable, by_rule, reachable, undecided, better, optimal, after[after.size() / 2], after.back(),
-        static_cast<int>(std::count_if(after.begin(), after.end(), [](double x) { return x > 1.01; })),
-        total_seconds);
+        slots ? "" : " without history or cached", static_cast<unsigned long long>(nodes), above, graphs, unreachable,
+        by_rule, reachable, undecided, better, optimal, after[after.size() / 2], after.back(),
+        static_cast<int>(std::count_if(after.begin(), after.end(), [](double x) { return x > 1.01; })), total_seconds);
   }
   return 0;
 }
@@ -203,6 +203,7 @@ int main(int argc, char** argv) {
                 ratio(m));
   }
   // With and without history and cached resources (the second: the general heap alone).
+  std::uint64_t digest = 14695981039346656037ull;  // of every placement: compilers and builds compared
   for (const bool slots : {true, false}) {
     fg::test::RandomGraphOptions gopt;
     gopt.history = gopt.cached = slots;
@@ -213,6 +214,10 @@ int main(int argc, char** argv) {
       const auto plan =
           fg::compile(fg::test::random_graph(seed, fg::test::random_pass_count(seed), gopt), dag_options, d);
       r.push_back(ratio(plan.memory));
+      for (const auto& pl : plan.memory.placements) {  // FNV-1a over every heap and offset
+        for (const std::uint64_t v : {static_cast<std::uint64_t>(pl.heap), pl.offset})
+          digest = (digest ^ v) * 1099511628211ull;
+      }
       if (verbose && r.back() > 1.01) std::printf("  seed %d: %.4f\n", k + 1, r.back());
     }
     const auto above = [&r](double limit) {
@@ -227,6 +232,7 @@ int main(int argc, char** argv) {
         slots ? "" : " without history or cached", graphs, graphs - above(1.0), sorted[sorted.size() / 2], *worst,
         static_cast<int>(worst - r.begin()) + 1, above(1.01));
   }
+  std::printf("placement digest of the random DAGs: %016llx\n", static_cast<unsigned long long>(digest));
   if (timed) {
     double total = 0, slowest = 0;
     int slowest_seed = 0;

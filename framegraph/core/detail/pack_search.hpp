@@ -26,11 +26,11 @@ struct PackItem {
 
 /// What pack_search found.
 struct PackResult {
-  bool found = false;                 ///< a layout lower than `below` was found
-  bool complete = false;              ///< the search ran to its end: `height` is the lowest, or none is below `below`
-  std::uint64_t height = 0;           ///< the lowest layout found (when found)
+  bool found = false;                  ///< a layout lower than `below` was found
+  bool complete = false;               ///< the search ran to its end: `height` is the lowest, or none is below `below`
+  std::uint64_t height = 0;            ///< the lowest layout found (when found)
   std::vector<std::uint64_t> offsets;  ///< its offsets, parallel to the items (when found)
-  std::uint64_t nodes = 0;            ///< the search's nodes, each one resource placed
+  std::uint64_t nodes = 0;             ///< the search's nodes, each one resource placed
 };
 
 /// The lowest layout of `items` lower than `below` (UINT64_MAX: any), searched depth first, the
@@ -38,8 +38,8 @@ struct PackResult {
 /// `walls` (several heaps laid end to end as one: a resource lies in one of them). The height is
 /// the top of the highest resource, fixed ones included. Deterministic: integers throughout, ties
 /// broken by a fixed order of the resources.
-PackResult pack_search(const std::vector<PackItem>& items, const std::vector<std::uint64_t>& walls,
-                       std::uint64_t below, std::uint64_t node_budget);
+PackResult pack_search(const std::vector<PackItem>& items, const std::vector<std::uint64_t>& walls, std::uint64_t below,
+                       std::uint64_t node_budget);
 
 /// A lower bound of any layout's height: the largest sum of sizes alive at one position.
 std::uint64_t pack_peak(const std::vector<PackItem>& items);
