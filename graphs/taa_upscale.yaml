@@ -1,7 +1,8 @@
 # Temporal upscaling alone: the scene at the render size (2/3 of the display per axis, FSR 2's
 # quality mode), accumulated by taa.upscale into display-size history (taa_out@prev). The TAA
-# study measures it against graphs/taa_only.yaml at the display size. hdr@prev, last frame's
-# render-size colour, gives the upscaler a second frame of samples that no resampling has blurred.
+# study measures it against graphs/taa_only.yaml at the display size. hdr@prev and hdr@prev2, the
+# last two frames' render-size colour (and motion@prev, to follow the older one), give the
+# upscaler two more frames of samples that no resampling has blurred.
 framegraph: 1
 size: [1920, 1080]
 render_scale: 0.667
@@ -10,7 +11,7 @@ resources:
   depth:   { format: d32f, resolution: render }
   normal:  { format: rgba16f, resolution: render }
   albedo:  { format: rgba8, resolution: render }
-  motion:  { format: rg16f, resolution: render }
+  motion:  { format: rg16f, resolution: render, history: true, first_frame: invalid }
   hdr:     { format: rgba16f, resolution: render, history: true, first_frame: invalid }
   taa_out: { format: rgba16f, history: true, first_frame: invalid }
   ldr:     { format: rgba8 }
@@ -26,8 +27,9 @@ passes:
     outputs: { color: hdr }
   - name: taa
     type: taa.upscale
-    params: { motion_blend: 0.4 }   # with last frame's samples beside this frame's (0.5 without)
-    inputs: { color: hdr, history: taa_out@prev, depth: depth, motion: motion, color_history: hdr@prev }
+    params: { motion_blend: 0.4 }   # with earlier frames' samples beside this frame's (0.5 without)
+    inputs: { color: hdr, history: taa_out@prev, depth: depth, motion: motion,
+              color_history: hdr@prev, color_history2: hdr@prev2, motion_history: motion@prev }
     outputs: { color: taa_out }
   - name: tonemap
     type: tonemap

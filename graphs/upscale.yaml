@@ -2,8 +2,9 @@
 # quality mode: the G-buffer, lighting, Hi-Z, SSR, reflections and composite at the render size,
 # taa.upscale reconstructing the display size from their jittered frames, and depth of field and
 # tonemapping at the display size (depth of field reads the upscaler's display-size depth). The
-# upscaler also reads last frame's lit colour (lit@prev): its render samples, gathered again
-# where they lie this frame, count beside this frame's.
+# upscaler also reads the last two frames' lit colour (lit@prev, lit@prev2, and motion@prev to
+# follow the older): their render samples, gathered again where they lie this frame, count
+# beside this frame's.
 framegraph: 1
 size: [1920, 1080]
 render_scale: 0.667
@@ -12,7 +13,7 @@ resources:
   depth:      { resolution: render, format: d32f }
   normal:     { resolution: render, format: rgba16f }
   albedo:     { resolution: render, format: rgba8 }
-  motion:     { resolution: render, format: rg16f }
+  motion:     { resolution: render, format: rg16f, history: true, first_frame: invalid }
   hdr:        { resolution: render, format: rgba16f }
   hiz:        { resolution: render, format: r32f, mips: full }
   ssr_hit:    { resolution: render, format: rgba32f }
@@ -90,8 +91,9 @@ passes:
 
   - name: taa
     type: taa.upscale
-    params: { motion_blend: 0.4 }   # with last frame's samples beside this frame's (0.5 without)
-    inputs: { color: lit, history: taa_out@prev, depth: depth, motion: motion, color_history: lit@prev }
+    params: { motion_blend: 0.4 }   # with earlier frames' samples beside this frame's (0.5 without)
+    inputs: { color: lit, history: taa_out@prev, depth: depth, motion: motion,
+              color_history: lit@prev, color_history2: lit@prev2, motion_history: motion@prev }
     outputs: { color: taa_out, depth: display_depth }
 
   - name: dof

@@ -114,6 +114,13 @@ void register_taa(Registry& reg) {
                         "last frame's colour (color@prev), render size: its samples gathered again where they lie this "
                         "frame, unblurred by history's resampling",
                         true)),
+      render(in_history("color_history2", kHdrFormats,
+                        "the frame before last's colour (color@prev2), render size: its samples gathered too, with "
+                        "color_history and motion_history",
+                        true)),
+      render(in_history("motion_history", kMotionFormats,
+                        "last frame's motion (motion@prev), render size: where the frame before last's samples lie",
+                        true)),
   };
   SlotSchema depth_out = display(out_texture("depth", Access::storage_write, Format::r32f, {Format::r32f},
                                              "the depth of the render sample nearest each display pixel, for passes "
@@ -152,6 +159,10 @@ void register_taa(Registry& reg) {
                                "they lie this frame (moved by the pixel's motion, held to the box history is): a "
                                "frame's samples that no resampling has blurred; 0: off"),
                    {0.0, 1.0, 1.5}),
+      quality_knob(param_float(kBeforeLastWeight, 0.5, 0.0, 2.0,
+                               "with `color_history2` and `motion_history` bound as well, how much the frame before "
+                               "last's render samples count, gathered where they lie this frame; 0: off"),
+                   {0.0, 0.5, 1.0}),
       param_bool(kLumaWeighting, true, "weight samples by 1/(1+luma) against HDR fireflies"),
       param_bool(kDilateMotion, true, "take motion from the closest depth in the 3x3 render texels"),
       disocclusion_param(),

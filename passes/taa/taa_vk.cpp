@@ -2,7 +2,9 @@
 // (taa_out@prev). Both shaders share bindings, flags and rejection (shaders/taa/taa_common.glsl);
 // push constants, flags and enum values are shaders/taa/taa_interface.h, included by both sides.
 #include <algorithm>
+#include <array>
 #include <cstring>
+#include <utility>
 
 #include "framegraph/vk/compute.hpp"
 #include "passes/taa/taa_params.hpp"
@@ -121,13 +123,21 @@ class TaaFast : public TaaPass<gpu::TaaFastPush> {
 class TaaUpscale : public vk::ComputePass {
  public:
   explicit TaaUpscale(vk::CreateContext& cc)
-      : TaaUpscale(cc, TaaSlots(cc), cc.optional_output("depth"), cc.optional_input("color_history")) {}
+      : TaaUpscale(cc, TaaSlots(cc), cc.optional_output("depth"),
+                   {cc.optional_input("color_history"), cc.optional_input("color_history2"),
+                    cc.optional_input("motion_history")}) {}
 
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
     gpu::TaaUpscalePush p = push_;
     const View* view = rc.view();
     p.jitter = view ? glm::vec2(view->jitter_px[0], view->jitter_px[1]) : glm::vec2(0.0f);
     p.prev_jitter = view ? glm::vec2(view->prev_jitter_px[0], view->prev_jitter_px[1]) : glm::vec2(0.0f);
+    // No view carries the frame before last's jitter: each frame's is remembered as it is
+    // recorded, by frame number (a frame recorded again overwrites its own).
+    jitters_[rc.frame.index % jitters_.size()] = {rc.frame.index, p.jitter};
+    const auto& before_last = jitters_[(rc.frame.index + jitters_.size() - 2) % jitters_.size()];
+    const bool known = rc.frame.index >= 2 && before_last.first == rc.frame.index - 2;
+    p.prev2_jitter = known ? before_last.second : glm::vec2(0.0f);
     const Extent2D render = rc.extent(slots_.color);
     const Extent2D display = rc.extent(slots_.out);
     p.render_size = glm::vec2(static_cast<float>(render.width), static_cast<float>(render.height));
@@ -139,18 +149,27 @@ class TaaUpscale : public vk::ComputePass {
     p.frame_weight = p.kernel == gpu::kTaaKernelBox ? 1.0f : 2.0f * 3.14159265f * p.sigma * p.sigma;
     if (rc.res.history_valid(slots_.history, rc.frame)) p.flags |= gpu::kTaaHistoryValid;
     if (rc.res.history_valid(slots_.depth_history, rc.frame)) p.flags |= gpu::kTaaHasDepthHistory;
-    if (rc.res.history_valid(color_history_, rc.frame)) p.flags |= gpu::kTaaHasColorHistory;
+    if (rc.res.history_valid(earlier_.color, rc.frame)) p.flags |= gpu::kTaaHasColorHistory;
+    if (earlier_.before_last() && known && rc.res.history_valid(earlier_.color2, rc.frame) &&
+        rc.res.history_valid(earlier_.motion, rc.frame))
+      p.flags |= gpu::kTaaHasColorHistory2;
     std::memcpy(push.data(), &p, sizeof(p));
   }
 
  private:
-  TaaUpscale(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out, vk::SlotRef color_history)
-      : ComputePass(cc, shaders::taa::taa_upscale_comp(), bindings(s, depth_out, color_history),
-                    sizeof(gpu::TaaUpscalePush), s.out, 0, spec(cc, s, depth_out, color_history)),
+  // The earlier frames' slots: last frame's colour, the frame before last's, last frame's motion.
+  struct Earlier {
+    vk::SlotRef color, color2, motion;
+    bool before_last() const { return color && color2 && motion; }
+  };
+  TaaUpscale(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out, const Earlier& earlier)
+      : ComputePass(cc, shaders::taa::taa_upscale_comp(), bindings(s, depth_out, earlier),
+                    sizeof(gpu::TaaUpscalePush), s.out, 0, spec(cc, s, depth_out, earlier)),
         slots_(s),
-        color_history_(color_history) {
+        earlier_(earlier) {
     push_.flags = static_flags(cc, s) | (depth_out ? gpu::kTaaWriteDepth : 0) |
-                  (color_history ? gpu::kTaaColorHistoryBound : 0);
+                  (earlier.color ? gpu::kTaaColorHistoryBound : 0) |
+                  (earlier.before_last() ? gpu::kTaaColorHistory2Bound : 0);
     push_.disocclusion = cc.params[kDisocclusion];
     push_.rectification = cc.params[kRectification];
     push_.gamma = cc.params[kVarianceGamma];
@@ -161,25 +180,30 @@ class TaaUpscale : public vk::ComputePass {
     push_.motion_blend = cc.params[kMotionBlend];
     push_.motion_box = cc.params[kMotionBox];
     push_.previous_weight = cc.params[kPreviousWeight];
+    push_.before_last_weight = cc.params[kBeforeLastWeight];
   }
-  static std::vector<ComputeBinding> bindings(const TaaSlots& s, vk::SlotRef depth_out, vk::SlotRef color_history) {
+  static std::vector<ComputeBinding> bindings(const TaaSlots& s, vk::SlotRef depth_out, const Earlier& earlier) {
     auto b = s.bindings();
     b.push_back({depth_out, Kind::storage_image, 0, s.out});
-    b.push_back({color_history, Kind::sampled, 0, s.color});
+    b.push_back({earlier.color, Kind::sampled, 0, s.color});
+    b.push_back({earlier.color2, Kind::sampled, 0, s.color});
+    b.push_back({earlier.motion, Kind::sampled, 0, s.color});
     return b;
   }
   // Constant 0: the static flags; 1 and 2: the kernel and the rectification.
   static vk::SpecConstants spec(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out,
-                                vk::SlotRef color_history) {
+                                const Earlier& earlier) {
     auto v = static_spec(cc, s);
     v[0] |= depth_out ? static_cast<std::uint32_t>(gpu::kTaaWriteDepth) : 0u;
-    v[0] |= color_history ? static_cast<std::uint32_t>(gpu::kTaaColorHistoryBound) : 0u;
+    v[0] |= earlier.color ? static_cast<std::uint32_t>(gpu::kTaaColorHistoryBound) : 0u;
+    v[0] |= earlier.before_last() ? static_cast<std::uint32_t>(gpu::kTaaColorHistory2Bound) : 0u;
     v.push_back(static_cast<std::uint32_t>(cc.params[kKernel]));
     v.push_back(static_cast<std::uint32_t>(cc.params[kRectification]));
     return v;
   }
   TaaSlots slots_;
-  vk::SlotRef color_history_;
+  Earlier earlier_;
+  std::array<std::pair<std::uint64_t, glm::vec2>, 3> jitters_{};  // (frame number, jitter) by number mod 3
   gpu::TaaUpscalePush push_{};
 };
 

@@ -18,7 +18,7 @@ FG_CONST(int, kTaaMotionDepth, 64)      // motion.b holds the surface's reverse-
 FG_CONST(int, kTaaDepthHistoryBound, 128)  // a last-frame depth is bound (specialization only)
 // The bits known when the pass is created, which it folds into the shader as specialization
 // constant 0 (the others come with the push constants each frame).
-FG_CONST(int, kTaaStaticFlags, 1 | 2 | 8 | 16 | 64 | 128 | 256 | 512)
+FG_CONST(int, kTaaStaticFlags, 1 | 2 | 8 | 16 | 64 | 128 | 256 | 512 | 2048)
 
 // taa's `history_filter`.
 FG_CONST(int, kTaaFilterBilinear, 0)
@@ -70,6 +70,8 @@ FG_CONST(int, kTaaKernelBox, 2)
 FG_CONST(int, kTaaWriteDepth, 256)  // the display-size depth output is bound
 FG_CONST(int, kTaaColorHistoryBound, 512)  // last frame's render-size colour is bound (specialization only)
 FG_CONST(int, kTaaHasColorHistory, 1024)   // bound, and it holds last frame
+FG_CONST(int, kTaaColorHistory2Bound, 2048)  // the frame before last's colour and last frame's motion are bound (specialization only)
+FG_CONST(int, kTaaHasColorHistory2, 4096)    // bound, both hold their frames, and that frame's jitter is known
 
 struct TaaUpscalePush {
   vec2 jitter;        // render pixels: a scene point at x is drawn at x + jitter
@@ -88,8 +90,11 @@ struct TaaUpscalePush {
   float motion_box;    // moving: history also within this many standard deviations of the samples near the pixel; 0: off
   float previous_weight;  // how much last frame's regathered render samples count (with kTaaHasColorHistory)
   vec2 prev_jitter;       // last frame's jitter, render pixels
+  vec2 prev2_jitter;      // the frame before last's
+  float before_last_weight;  // how much the frame before last's samples count (with kTaaHasColorHistory2)
+  float pad0;
 };
-FG_CHECK_SIZE(TaaUpscalePush, 80)
+FG_CHECK_SIZE(TaaUpscalePush, 96)
 FG_CHECK_OFFSET(TaaUpscalePush, flags, 24)
 FG_CHECK_OFFSET(TaaUpscalePush, sigma, 52)
 FG_CHECK_OFFSET(TaaUpscalePush, frame_weight, 56)
@@ -97,6 +102,8 @@ FG_CHECK_OFFSET(TaaUpscalePush, motion_blend, 60)
 FG_CHECK_OFFSET(TaaUpscalePush, motion_box, 64)
 FG_CHECK_OFFSET(TaaUpscalePush, previous_weight, 68)
 FG_CHECK_OFFSET(TaaUpscalePush, prev_jitter, 72)
+FG_CHECK_OFFSET(TaaUpscalePush, prev2_jitter, 80)
+FG_CHECK_OFFSET(TaaUpscalePush, before_last_weight, 88)
 
 FG_GPU_END
 

@@ -6,7 +6,8 @@
 // covered), and accumulates them into its reprojected, rectified history. History's alpha holds
 // the weight it has accumulated, capped so that at rest this frame counts for about `blend`.
 // With last frame's render-size colour bound (color_history), its samples, gathered again where
-// they lie this frame, count beside this frame's.
+// they lie this frame, count beside this frame's; with the frame before last's colour and last
+// frame's motion (color_history2, motion_history), that frame's too.
 //
 // Units: motion in render pixels (history of a texel i is at i + motion); the jitter in render
 // pixels (a scene point at x is drawn at x + jitter, so texel i holds the point at i + 0.5 -
@@ -24,7 +25,9 @@ layout(push_constant) uniform PushBlock { TaaUpscalePush pc; };
 #include "taa/taa_common.glsl"
 
 layout(set = 0, binding = 6) writeonly uniform image2D depth_dst;  // display size; unused without kTaaWriteDepth
-layout(set = 0, binding = 7) uniform sampler2D color_history_tex;
+layout(set = 0, binding = 7) uniform sampler2D color_history_tex;   // last frame's colour, render size; unused without kTaaHasColorHistory
+layout(set = 0, binding = 8) uniform sampler2D color_history2_tex;  // the frame before last's; unused without kTaaHasColorHistory2
+layout(set = 0, binding = 9) uniform sampler2D motion_history_tex;  // last frame's motion; unused without kTaaHasColorHistory2
 // Specialization constants 1 and 2: kernel and rectification (kTaa* values); -1, unspecialised,
 // reads them from the push constants.
 layout(constant_id = 1) const int kSpecKernel = -1;
@@ -41,6 +44,28 @@ float lanczos2(float x) {
   if (x >= 2.0) return 0.0;
   const float a = kPi * x;
   return 2.0 * sin(a) * sin(0.5 * a) / (a * a);
+}
+
+// The render samples of an earlier frame (`tex`, drawn with `jitter`) around `at` (render
+// pixels, in that frame) weighted by the Gaussian (the box with the box kernel) of their
+// distance in display pixels: their weighted sum, in perceptual YCoCg, and their weight. Texels
+// that are not finite are left out.
+void gather_earlier(sampler2D tex, vec2 at, vec2 jitter, vec2 per_display, ivec2 render, float inv_two_sigma2, bool luma,
+                    inout vec3 sum, inout float weight) {
+  const vec2 j = clamp(jitter, vec2(-0.5), vec2(0.5));
+  const ivec2 base = ivec2(floor(at + j - 0.5));
+  for (int y = -1; y <= 2; ++y)
+    for (int x = -1; x <= 2; ++x) {
+      const ivec2 t = base + ivec2(x, y);
+      if (any(lessThan(t, ivec2(0))) || any(greaterThanEqual(t, render))) continue;
+      const vec3 c = texelFetch(tex, t, 0).rgb;
+      if (!all_finite(c)) continue;
+      const vec2 d_display = (vec2(t) + 0.5 - j - at) / per_display;
+      const vec2 inside = clamp((0.55 - abs(d_display)) * 10.0, 0.0, 1.0);
+      const float g = kernel() == kTaaKernelBox ? inside.x * inside.y : exp(-dot(d_display, d_display) * inv_two_sigma2);
+      sum += g * rgb_to_ycocg(to_perceptual(clamp(c, vec3(0.0), vec3(kHalfMax)), luma));
+      weight += g;
+    }
 }
 
 void main() {
@@ -133,27 +158,29 @@ void main() {
   // texels around where the pixel was last frame (its centre moved by its motion), each at its own
   // jittered position then (texel j held the scene at j + 0.5 - last frame's jitter), weighted as
   // this frame's count (the Gaussian; with the box kernel, the box). History holds them too, but
-  // blurred by its resampling; these are not.
+  // blurred by its resampling; these are not. With color_history2 and motion_history, the frame
+  // before last's as well.
   vec3 prev_sum = vec3(0.0);
   float prev_w = 0.0;
-  if ((taa_flags() & kTaaHasColorHistory) != 0 && pc.previous_weight > 0.0 && on_screen && !disoccluded) {
+  if ((taa_flags() & kTaaHasColorHistory) != 0 && on_screen && !disoccluded) {
     const vec2 qp = q + motion_texel.xy;
-    const vec2 pj = clamp(pc.prev_jitter, vec2(-0.5), vec2(0.5));
-    const ivec2 pbase = ivec2(floor(qp + pj - 0.5));
-    for (int y = -1; y <= 2; ++y)
-      for (int x = -1; x <= 2; ++x) {
-        const ivec2 j = pbase + ivec2(x, y);
-        if (any(lessThan(j, ivec2(0))) || any(greaterThanEqual(j, render))) continue;
-        const vec3 c = texelFetch(color_history_tex, j, 0).rgb;
-        if (!all_finite(c)) continue;
-        const vec2 d_display = (vec2(j) + 0.5 - pj - qp) / per_display;
-        const vec2 inside = clamp((0.55 - abs(d_display)) * 10.0, 0.0, 1.0);
-        const float g = kernel() == kTaaKernelBox ? inside.x * inside.y : exp(-dot(d_display, d_display) * inv_two_sigma2);
-        prev_sum += g * rgb_to_ycocg(to_perceptual(clamp(c, vec3(0.0), vec3(kHalfMax)), luma));
-        prev_w += g;
-      }
-    prev_sum *= pc.previous_weight;
-    prev_w *= pc.previous_weight;
+    if (pc.previous_weight > 0.0) {
+      vec3 s1 = vec3(0.0);
+      float w1 = 0.0;
+      gather_earlier(color_history_tex, qp, pc.prev_jitter, per_display, render, inv_two_sigma2, luma, s1, w1);
+      prev_sum += s1 * pc.previous_weight;
+      prev_w += w1 * pc.previous_weight;
+    }
+    // The frame before last's: from where the pixel was last frame, by last frame's motion there.
+    if ((taa_flags() & kTaaHasColorHistory2) != 0 && pc.before_last_weight > 0.0) {
+      const vec2 m2 = texelFetch(motion_history_tex, clamp(ivec2(floor(qp)), ivec2(0), render - 1), 0).xy;
+      vec3 s2 = vec3(0.0);
+      float w2 = 0.0;
+      if (all(lessThan(abs(m2), vec2(1e4))))
+        gather_earlier(color_history2_tex, qp + m2, pc.prev2_jitter, per_display, render, inv_two_sigma2, luma, s2, w2);
+      prev_sum += s2 * pc.before_last_weight;
+      prev_w += w2 * pc.before_last_weight;
+    }
   }
 
   vec3 result = estimate;

@@ -62,8 +62,8 @@ Measured measure(const std::string& camera, float scale) {
 }
 
 // Measured at 320x180, 32 frames, scale 0.667, textures with mips and the upscaler's LOD bias
-// (native / upscaled / bilinear, dB): static 43.46 / 43.20 / 34.36, translating 40.29 / 40.01 /
-// 33.69, rotating 39.60 / 38.07 / 33.24; temporal error upscaled / native 0.72, 1.13, 1.11.
+// (native / upscaled / bilinear, dB): static 43.46 / 43.24 / 34.36, translating 40.29 / 40.33 /
+// 33.69, rotating 39.60 / 38.53 / 33.24; temporal error upscaled / native 0.67, 0.93, 0.95.
 // Rotating, the upscaler is short of native by more than half a decibel (passes/taa/README.md
 // has 1280x720): the bounds below hold what it does.
 void expect_close_to_native(const std::string& camera, double within_db) {
@@ -82,7 +82,7 @@ TEST(QualityTaaUpscale, AtRestTwoThirdsOfTheSizeIsWithinHalfADecibelOfNative) { 
 TEST(QualityTaaUpscale, TranslatingItIsWithinHalfADecibelOfNative) {
   expect_close_to_native("translating", 0.5);
 }
-TEST(QualityTaaUpscale, RotatingItIsWithinTwoDecibelsOfNative) { expect_close_to_native("rotating", 2.0); }
+TEST(QualityTaaUpscale, RotatingItIsWithinOneAndAHalfDecibelsOfNative) { expect_close_to_native("rotating", 1.5); }
 
 // graphs/taa_upscale.yaml at `scale` with the upscaler's params set, scored by `study`.
 std::optional<passes::taa_study::Scores> upscaled(passes::taa_study::Camera& study, float scale,
@@ -120,14 +120,16 @@ std::unique_ptr<Study> study_of(const std::string& path) {
 // as the 3x3 box. At half the size, rotating (where a render texel is two display pixels and the
 // 3x3 box six wide), that measured 0.56 dB closer to the reference than the box alone (-3.83
 // against -4.39 dB from native at 320x180; 1.6 dB at 1280x720), without last frame's samples
-// (previous_weight 0, motion_blend 0.5: the upscaler as it was measured then). Where history
+// (previous_weight and before_last_weight 0, motion_blend 0.5: the upscaler as it was measured
+// then). Where history
 // lands on pixel centres (nothing moves there) the box is the 3x3 one either way.
 TEST(QualityTaaUpscale, HoldingMovedHistoryToTheNearestSamplesGainsAtHalfTheSize) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   auto s = study_of("rotating");
   ASSERT_TRUE(s->camera->ok());
-  const std::map<std::string, double> alone = {{"previous_weight", 0.0}, {"motion_blend", 0.5}};
+  const std::map<std::string, double> alone = {
+      {"previous_weight", 0.0}, {"before_last_weight", 0.0}, {"motion_blend", 0.5}};
   auto with_box = [&](double motion_box) {
     auto params = alone;
     params["motion_box"] = motion_box;
@@ -141,28 +143,35 @@ TEST(QualityTaaUpscale, HoldingMovedHistoryToTheNearestSamplesGainsAtHalfTheSize
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
-// `color_history` (hdr@prev in graphs/taa_upscale.yaml): last frame's render samples, gathered
-// again where they lie this frame, count beside this frame's. Against the upscaler without them
-// (previous_weight 0, and motion_blend 0.5, its best without them), under motion at 0.667,
-// 320x180: translating 40.01 against 39.03 dB, rotating 38.07 against 37.43 (native 40.29 and
-// 39.60), with less flicker (temporal error 0.00098 against 0.00099, 0.00128 against 0.00133).
-void expect_previous_samples_gain(const std::string& path, double db) {
+// The earlier frames' render samples (graphs/taa_upscale.yaml binds hdr@prev, hdr@prev2 and
+// motion@prev), gathered again where they lie this frame, count beside this frame's. At 0.667,
+// 320x180, against the upscaler without them (previous_weight and before_last_weight 0, and
+// motion_blend 0.5, its best without them), and against last frame's alone (before_last_weight
+// 0): translating 40.33 against 39.03 and 39.91 dB, rotating 38.53 against 37.43 and 38.08
+// (native 40.29 and 39.60), with less flicker (temporal error 0.00081 against 0.00099 and
+// 0.00089, 0.00109 against 0.00133 and 0.00117).
+void expect_earlier_samples_gain(const std::string& path, double db_all, double db_before_last) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   auto s = study_of(path);
   ASSERT_TRUE(s->camera->ok());
   const auto with = upscaled(*s->camera, 0.667f, {}, s->d);
-  const auto without = upscaled(*s->camera, 0.667f, {{"previous_weight", 0.0}, {"motion_blend", 0.5}}, s->d);
-  ASSERT_TRUE(with && without) << s->d.format();
-  std::printf("%s, scale 0.667: with last frame's samples %.2f dB (temporal %.5f), without %.2f dB (%.5f)\n",
-              path.c_str(), with->psnr, with->temporal_error, without->psnr, without->temporal_error);
-  EXPECT_GT(with->psnr, without->psnr + db);
+  const auto last_only = upscaled(*s->camera, 0.667f, {{"before_last_weight", 0.0}}, s->d);
+  const auto without = upscaled(
+      *s->camera, 0.667f, {{"previous_weight", 0.0}, {"before_last_weight", 0.0}, {"motion_blend", 0.5}}, s->d);
+  ASSERT_TRUE(with && last_only && without) << s->d.format();
+  std::printf("%s, scale 0.667: with the earlier frames' samples %.2f dB (temporal %.5f), last frame's alone %.2f dB "
+              "(%.5f), without %.2f dB (%.5f)\n",
+              path.c_str(), with->psnr, with->temporal_error, last_only->psnr, last_only->temporal_error,
+              without->psnr, without->temporal_error);
+  EXPECT_GT(with->psnr, without->psnr + db_all);
+  EXPECT_GT(with->psnr, last_only->psnr + db_before_last);
   EXPECT_LT(with->flip, without->flip + 0.001);
   EXPECT_LT(with->temporal_error, without->temporal_error * 1.05);
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
-TEST(QualityTaaUpscale, LastFramesSamplesGainTranslating) { expect_previous_samples_gain("translating", 0.3); }
-TEST(QualityTaaUpscale, LastFramesSamplesGainRotating) { expect_previous_samples_gain("rotating", 0.3); }
+TEST(QualityTaaUpscale, EarlierFramesSamplesGainTranslating) { expect_earlier_samples_gain("translating", 0.8, 0.2); }
+TEST(QualityTaaUpscale, EarlierFramesSamplesGainRotating) { expect_earlier_samples_gain("rotating", 0.6, 0.2); }
 
 }  // namespace
 }  // namespace fg

@@ -361,35 +361,37 @@ TEST(VkTaa, NonFiniteHistoryIsRejectedAndHdrStaysBounded) {
 }
 
 
-// taa.upscale with last frame's render-size colour bound (color_history): against the upscaler's
-// accumulation computed here, on images where every other term is known. This frame and history
-// are flat (so this frame's estimate is its colour, and history's cubic returns it), last frame's
-// colour is random with non-finite texels, motion is uniform and fractional, rectification is
-// off and luma weighting too (every step is then linear). Each display pixel must hold
-// (history x kept + this frame x its weight + last frame's samples, each at its jittered position
-// last frame moved by the motion, x their Gaussian weights x previous_weight) over the weights.
-TEST(VkTaaUpscale, LastFramesSamplesAreGatheredWhereTheyLieThisFrame) {
+// taa.upscale with the earlier frames' render-size colour bound (color_history, color_history2
+// and motion_history): against the upscaler's accumulation computed here, on images where every
+// other term is known. This frame and history are flat (so this frame's estimate is its colour,
+// and history's cubic returns it), the earlier frames' colours are random with non-finite texels,
+// both motions are uniform and fractional, rectification is off and luma weighting too (every
+// step is then linear). On the third frame, each display pixel must hold (history x kept + this
+// frame x its weight + each earlier frame's samples, at their jittered positions in that frame
+// followed back by the motions, x their Gaussian weights x that frame's weight) over the weights.
+TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   constexpr int rw = 18, rh = 12, dw = 27, dh = 18;  // render scale 2/3
   const std::array<float, 3> now{0.8f, 0.5f, 0.2f}, then{0.1f, 0.3f, 0.9f};
   const float then_weight = 0.3f;  // history's accumulated weight (its alpha)
-  const std::array<float, 2> motion{0.6f, -0.4f}, jitter{0.2f, -0.3f}, prev_jitter{-0.25f, 0.15f};
+  // Motion this frame and last (render pixels), and each frame's jitter, frames 0, 1, 2.
+  const std::array<float, 2> motion{0.6f, -0.4f}, last_motion{-0.35f, 0.55f};
+  const std::array<std::array<float, 2>, 3> jitters{{{-0.1f, 0.35f}, {-0.25f, 0.15f}, {0.2f, -0.3f}}};
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> col(0.0f, 2.0f);
-  std::vector<float> cur, last, mv, hist;
-  std::vector<bool> last_finite;
+  std::vector<float> cur, last, last2, mv, mv_last, hist;
   for (int i = 0; i < rw * rh; ++i) {
-    const bool bad = i % 11 == 3;
     for (int c = 0; c < 3; ++c) {
       cur.push_back(now[static_cast<std::size_t>(c)]);
-      last.push_back(bad ? (c == 1 ? std::nanf("") : INFINITY) : rounded(col(rng)));
+      last.push_back(i % 11 == 3 ? (c == 1 ? std::nanf("") : INFINITY) : rounded(col(rng)));
+      last2.push_back(i % 13 == 5 ? std::nanf("") : rounded(col(rng)));
     }
     cur.push_back(1.0f);
     last.push_back(1.0f);
-    last_finite.push_back(!bad);
-    mv.push_back(motion[0]);
-    mv.push_back(motion[1]);
+    last2.push_back(1.0f);
+    mv.insert(mv.end(), motion.begin(), motion.end());
+    mv_last.insert(mv_last.end(), last_motion.begin(), last_motion.end());
   }
   for (int i = 0; i < dw * dh; ++i) {
     for (int c = 0; c < 3; ++c) hist.push_back(then[static_cast<std::size_t>(c)]);
@@ -397,53 +399,84 @@ TEST(VkTaaUpscale, LastFramesSamplesAreGatheredWhereTheyLieThisFrame) {
   }
   vk::Texture2D tc(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(cur));
   vk::Texture2D tl(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(last));
+  vk::Texture2D tl2(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(last2));
   vk::Texture2D tm(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv));
+  vk::Texture2D tml(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv_last));
   vk::Texture2D th(ctx, dw, dh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(hist));
-  const float sigma = 0.3f;
+  const float sigma = 0.3f, per = 2.0f / 3.0f;
   auto gaussian = [&](float dx, float dy) { return std::exp(-(dx * dx + dy * dy) / (2.0f * sigma * sigma)); };
+  // An earlier frame's samples around `at` (render pixels in it), drawn with `jitter`: their
+  // Gaussian-weighted sum and weight, non-finite texels left out.
+  auto gather = [&](const std::vector<float>& img, float ax, float ay, const std::array<float, 2>& jitter,
+                    std::array<float, 3>& sum, float& weight) {
+    const int bx = static_cast<int>(std::floor(ax + jitter[0] - 0.5f)),
+              by = static_cast<int>(std::floor(ay + jitter[1] - 0.5f));
+    for (int j = -1; j <= 2; ++j)
+      for (int i = -1; i <= 2; ++i) {
+        const int tx = bx + i, ty = by + j;
+        if (tx < 0 || ty < 0 || tx >= rw || ty >= rh) continue;
+        const auto at = static_cast<std::size_t>((ty * rw + tx) * 4);
+        if (!std::isfinite(img[at]) || !std::isfinite(img[at + 1]) || !std::isfinite(img[at + 2])) continue;
+        const float w = gaussian((static_cast<float>(tx) + 0.5f - jitter[0] - ax) / per,
+                                 (static_cast<float>(ty) + 0.5f - jitter[1] - ay) / per);
+        for (std::size_t c = 0; c < 3; ++c) sum[c] += w * img[at + c];
+        weight += w;
+      }
+  };
 
-  for (const float previous_weight : {1.0f, 0.0f, 1.5f}) {
+  struct Case {
+    float previous_weight, before_last_weight;
+  };
+  for (const Case k : {Case{1.0f, 0.5f}, Case{0.0f, 0.0f}, Case{1.5f, 1.0f}, Case{0.0f, 0.5f}}) {
     const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
     GraphBuilder b({dw, dh});
-    b.texture("cur", Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
-    b.texture("last", Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
-    b.texture("mv", Format::rg16f).extent(rw, rh).imported(ready, ready, true);
+    for (const char* name : {"cur", "last", "last2"}) b.texture(name, Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
+    for (const char* name : {"mv", "mv_last"}) b.texture(name, Format::rg16f).extent(rw, rh).imported(ready, ready, true);
     b.texture("hist", Format::rgba16f).extent(dw, dh).imported(ready, ready, true);
     b.texture("out", Format::rgba16f).extent(dw, dh);
     b.pass("taa", "taa.upscale")
         .param("rectification", {std::string("none"), {}})
         .param("luma_weighting", {false, {}})
-        .param("previous_weight", {static_cast<double>(previous_weight), {}})
+        .param("previous_weight", {static_cast<double>(k.previous_weight), {}})
+        .param("before_last_weight", {static_cast<double>(k.before_last_weight), {}})
         .read("cur", Access::sampled, "color")
         .read("hist", Access::sampled, "history")
         .read("mv", Access::sampled, "motion")
         .read("last", Access::sampled, "color_history")
+        .read("last2", Access::sampled, "color_history2")
+        .read("mv_last", Access::sampled, "motion_history")
         .write("out", Access::storage_write, "color");
     b.output("out");
     vk::GpuGraphOptions o;
     o.imports["cur"] = {tc.image(), tc.view(), {rw, rh}, 1};
     o.imports["last"] = {tl.image(), tl.view(), {rw, rh}, 1};
+    o.imports["last2"] = {tl2.image(), tl2.view(), {rw, rh}, 1};
     o.imports["mv"] = {tm.image(), tm.view(), {rw, rh}, 1};
+    o.imports["mv_last"] = {tml.image(), tml.view(), {rw, rh}, 1};
     o.imports["hist"] = {th.image(), th.view(), {dw, dh}, 1};
     Diagnostics d;
     const auto lib = passes::builtin_pass_library();
     vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
     ASSERT_TRUE(g.ok()) << d.format();
-    View view;
-    view.size = {rw, rh};
-    view.jitter_px = jitter;
-    view.prev_jitter_px = prev_jitter;
-    g.set_view(view);
+    // Three frames: the frame before last's jitter is the one frame 0 was recorded with.
     vk::Runner run(ctx);
-    run.run_frame(g, 0);
-    const auto r = g.read("out", 0);
+    for (std::uint64_t f = 0; f < 3; ++f) {
+      View view;
+      view.size = {rw, rh};
+      view.jitter_px = jitters[f];
+      view.prev_jitter_px = jitters[f > 0 ? f - 1 : 0];
+      g.set_view(view);
+      run.run_frame(g, f);
+    }
+    const auto r = g.read("out", 2);
     ASSERT_TRUE(r);
 
     // Defaults: blend 0.1, motion_blend 0.5; every pixel's history lands 0.9, 0.4 of a display
     // pixel off a centre, so history moves fully there: this frame's share is motion_blend and
     // history keeps at most (1 / 0.5 - 1) x the kernel's integral.
-    const float per = 2.0f / 3.0f, cap = 2.0f * 3.14159265f * sigma * sigma;
-    float worst = 0.0f, prev_total = 0.0f;
+    const std::array<float, 2>& jitter = jitters[2];
+    const float cap = 2.0f * 3.14159265f * sigma * sigma;
+    float worst = 0.0f, earlier_total = 0.0f;
     for (int y = 0; y < dh; ++y)
       for (int x = 0; x < dw; ++x) {
         const float qx = (static_cast<float>(x) + 0.5f) * per, qy = (static_cast<float>(y) + 0.5f) * per;
@@ -457,45 +490,34 @@ TEST(VkTaaUpscale, LastFramesSamplesAreGatheredWhereTheyLieThisFrame) {
             conf += gaussian((static_cast<float>(tx) + 0.5f - jitter[0] - qx) / per,
                              (static_cast<float>(ty) + 0.5f - jitter[1] - qy) / per);
           }
-        const float hx = static_cast<float>(x) + 0.5f + motion[0] / per, hy = static_cast<float>(y) + 0.5f + motion[1] / per;
+        const float hx = static_cast<float>(x) + 0.5f + motion[0] / per,
+                    hy = static_cast<float>(y) + 0.5f + motion[1] / per;
         const bool on_screen = hx >= 0.0f && hy >= 0.0f && hx <= dw && hy <= dh;
         std::array<float, 3> want = now;
         if (on_screen) {
-          const float px = qx + motion[0], py = qy + motion[1];
-          const int pbx = static_cast<int>(std::floor(px + prev_jitter[0] - 0.5f)),
-                    pby = static_cast<int>(std::floor(py + prev_jitter[1] - 0.5f));
-          std::array<float, 3> psum{0, 0, 0};
-          float pw = 0.0f;
-          for (int j = -1; j <= 2; ++j)
-            for (int i = -1; i <= 2; ++i) {
-              const int tx = pbx + i, ty = pby + j;
-              if (tx < 0 || ty < 0 || tx >= rw || ty >= rh || !last_finite[static_cast<std::size_t>(ty * rw + tx)])
-                continue;
-              const float w = gaussian((static_cast<float>(tx) + 0.5f - prev_jitter[0] - px) / per,
-                                      (static_cast<float>(ty) + 0.5f - prev_jitter[1] - py) / per);
-              for (int c = 0; c < 3; ++c) psum[static_cast<std::size_t>(c)] += w * last[static_cast<std::size_t>((ty * rw + tx) * 4 + c)];
-              pw += w;
-            }
-          pw *= previous_weight;
-          prev_total += pw;
+          const float px = qx + motion[0], py = qy + motion[1];  // where the pixel was last frame
+          std::array<float, 3> s1{0, 0, 0}, s2{0, 0, 0};
+          float w1 = 0.0f, w2 = 0.0f;
+          gather(last, px, py, jitters[1], s1, w1);
+          gather(last2, px + last_motion[0], py + last_motion[1], jitters[0], s2, w2);
+          const float pw = w1 * k.previous_weight + w2 * k.before_last_weight;
+          earlier_total += pw;
           const float kept = std::min(then_weight, cap);
-          for (int c = 0; c < 3; ++c) {
-            const auto k = static_cast<std::size_t>(c);
-            want[k] = (then[k] * kept + now[k] * conf + psum[k] * previous_weight) / (kept + conf + pw);
-          }
+          for (std::size_t c = 0; c < 3; ++c)
+            want[c] = (then[c] * kept + now[c] * conf + s1[c] * k.previous_weight + s2[c] * k.before_last_weight) /
+                      (kept + conf + pw);
         }
-        for (int c = 0; c < 3; ++c) {
+        for (std::size_t c = 0; c < 3; ++c) {
           std::uint16_t h;
-          std::memcpy(&h, r->bytes.data() + ((static_cast<std::size_t>(y) * dw + static_cast<std::size_t>(x)) * 4 + static_cast<std::size_t>(c)) * 2, 2);
+          std::memcpy(&h, r->bytes.data() + ((static_cast<std::size_t>(y) * dw + static_cast<std::size_t>(x)) * 4 + c) * 2, 2);
           const float got = io::half_to_float(h);
           ASSERT_TRUE(std::isfinite(got)) << "pixel " << x << "," << y;
-          worst = std::max(worst, std::abs(got - want[static_cast<std::size_t>(c)]) /
-                                      std::max(std::abs(want[static_cast<std::size_t>(c)]), 0.05f));
+          worst = std::max(worst, std::abs(got - want[c]) / std::max(std::abs(want[c]), 0.05f));
         }
       }
-    EXPECT_LT(worst, 4e-3f) << "previous_weight " << previous_weight;
-    if (previous_weight > 0.0f) {
-      EXPECT_GT(prev_total, 0.1f * dw * dh) << "last frame's samples weigh something";
+    EXPECT_LT(worst, 4e-3f) << "previous_weight " << k.previous_weight << ", before_last_weight " << k.before_last_weight;
+    if (k.previous_weight + k.before_last_weight > 0.0f) {
+      EXPECT_GT(earlier_total, 0.05f * dw * dh) << "the earlier frames' samples weigh something";
     }
   }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
