@@ -405,7 +405,7 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
   vk::Texture2D th(ctx, dw, dh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(hist));
   const float sigma = 0.3f, per = 2.0f / 3.0f;
   auto gaussian = [&](float dx, float dy) { return std::exp(-(dx * dx + dy * dy) / (2.0f * sigma * sigma)); };
-  // An earlier frame's samples around `at` (render pixels in it), drawn with `jitter`: their
+  // A frame's samples around `at` (render pixels in it), drawn with `jitter`: their
   // Gaussian-weighted sum and weight, non-finite texels left out.
   auto gather = [&](const std::vector<float>& img, float ax, float ay, const std::array<float, 2>& jitter,
                     std::array<float, 3>& sum, float& weight) {
@@ -480,16 +480,10 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
     for (int y = 0; y < dh; ++y)
       for (int x = 0; x < dw; ++x) {
         const float qx = (static_cast<float>(x) + 0.5f) * per, qy = (static_cast<float>(y) + 0.5f) * per;
+        // This frame's weight: its samples' Gaussian weights, gathered as the earlier frames' are.
+        std::array<float, 3> unused{0, 0, 0};
         float conf = 0.0f;
-        const int bx = static_cast<int>(std::floor(qx + jitter[0] - 0.5f)),
-                  by = static_cast<int>(std::floor(qy + jitter[1] - 0.5f));
-        for (int j = -1; j <= 2; ++j)
-          for (int i = -1; i <= 2; ++i) {
-            const int tx = bx + i, ty = by + j;
-            if (tx < 0 || ty < 0 || tx >= rw || ty >= rh) continue;
-            conf += gaussian((static_cast<float>(tx) + 0.5f - jitter[0] - qx) / per,
-                             (static_cast<float>(ty) + 0.5f - jitter[1] - qy) / per);
-          }
+        gather(cur, qx, qy, jitter, unused, conf);
         const float hx = static_cast<float>(x) + 0.5f + motion[0] / per,
                     hy = static_cast<float>(y) + 0.5f + motion[1] / per;
         const bool on_screen = hx >= 0.0f && hy >= 0.0f && hx <= dw && hy <= dh;
