@@ -50,6 +50,13 @@ float lanczos2(float x) {
 // pixels, in that frame) weighted by the Gaussian (the box with the box kernel) of their
 // distance in display pixels: their weighted sum, in perceptual YCoCg, and their weight. Texels
 // that are not finite are left out.
+// The box kernel's weight of a sample `d_display` display pixels from the pixel's centre: 1 inside
+// the pixel, its edges softened by a tenth of a pixel.
+float box_weight(vec2 d_display) {
+  const vec2 inside = clamp((0.55 - abs(d_display)) * 10.0, 0.0, 1.0);
+  return inside.x * inside.y;
+}
+
 void gather_earlier(sampler2D tex, vec2 at, vec2 jitter, vec2 per_display, ivec2 render, float inv_two_sigma2, bool luma,
                     inout vec3 sum, inout float weight) {
   const vec2 j = clamp(jitter, vec2(-0.5), vec2(0.5));
@@ -61,8 +68,7 @@ void gather_earlier(sampler2D tex, vec2 at, vec2 jitter, vec2 per_display, ivec2
       const vec3 c = texelFetch(tex, t, 0).rgb;
       if (!all_finite(c)) continue;
       const vec2 d_display = (vec2(t) + 0.5 - j - at) / per_display;
-      const vec2 inside = clamp((0.55 - abs(d_display)) * 10.0, 0.0, 1.0);
-      const float g = kernel() == kTaaKernelBox ? inside.x * inside.y : exp(-dot(d_display, d_display) * inv_two_sigma2);
+      const float g = kernel() == kTaaKernelBox ? box_weight(d_display) : exp(-dot(d_display, d_display) * inv_two_sigma2);
       sum += g * rgb_to_ycocg(to_perceptual(clamp(c, vec3(0.0), vec3(kHalfMax)), luma));
       weight += g;
     }
@@ -103,8 +109,7 @@ void main() {
       const float g = exp(-dot(d_display, d_display) * inv_two_sigma2);
       // The box: the samples inside the display pixel (edges softened by a tenth of a pixel), as
       // the pixel's box filter at rest takes them.
-      const vec2 inside = clamp((0.55 - abs(d_display)) * 10.0, 0.0, 1.0);
-      const float b = inside.x * inside.y;
+      const float b = box_weight(d_display);
       const float w = kernel() == kTaaKernelLanczos2 ? lanczos2(d_render.x) * lanczos2(d_render.y)
                       : kernel() == kTaaKernelBox    ? b
                                                      : g;
@@ -154,40 +159,41 @@ void main() {
   const vec2 blur = frac_pos * (1.0 - frac_pos);
   const float moving = clamp(4.0 * (blur.x + blur.y), 0.0, 1.0);
 
-  // Last frame's render samples (color_history), gathered again where they lie this frame: the
-  // texels around where the pixel was last frame (its centre moved by its motion), each at its own
-  // jittered position then (texel j held the scene at j + 0.5 - last frame's jitter), weighted as
-  // this frame's count (the Gaussian; with the box kernel, the box). History holds them too, but
-  // blurred by its resampling; these are not. With color_history2 and motion_history, the frame
-  // before last's as well.
-  vec3 prev_sum = vec3(0.0);
-  float prev_w = 0.0;
-  if ((taa_flags() & kTaaHasColorHistory) != 0 && on_screen && !disoccluded) {
-    const vec2 qp = q + motion_texel.xy;
-    if (pc.previous_weight > 0.0) {
-      vec3 s1 = vec3(0.0);
-      float w1 = 0.0;
-      gather_earlier(color_history_tex, qp, pc.prev_jitter, per_display, render, inv_two_sigma2, luma, s1, w1);
-      prev_sum += s1 * pc.previous_weight;
-      prev_w += w1 * pc.previous_weight;
-    }
-    // The frame before last's: from where the pixel was last frame, by last frame's motion there.
-    if ((taa_flags() & kTaaHasColorHistory2) != 0 && pc.before_last_weight > 0.0) {
-      const vec2 m2 = texelFetch(motion_history_tex, clamp(ivec2(floor(qp)), ivec2(0), render - 1), 0).xy;
-      vec3 s2 = vec3(0.0);
-      float w2 = 0.0;
-      if (all(lessThan(abs(m2), vec2(1e4))))
-        gather_earlier(color_history2_tex, qp + m2, pc.prev2_jitter, per_display, render, inv_two_sigma2, luma, s2, w2);
-      prev_sum += s2 * pc.before_last_weight;
-      prev_w += w2 * pc.before_last_weight;
-    }
-  }
-
   vec3 result = estimate;
   float weight = confidence;
   if (valid) {
+    // Last frame's render samples (color_history), gathered again where they lie this frame:
+    // the texels around where the pixel was last frame (its centre moved by its motion), each at
+    // its own jittered position then (texel j held the scene at j + 0.5 - last frame's jitter),
+    // weighted as this frame's count (the Gaussian; with the box kernel, the box). History holds
+    // them too, but blurred by its resampling; these are not. With color_history2 and
+    // motion_history, the frame before last's as well. Only where history is valid, the only
+    // place they are used (on screen, not disoccluded).
+    vec3 prev_sum = vec3(0.0);
+    float prev_w = 0.0;
+    if ((taa_flags() & kTaaHasColorHistory) != 0) {
+      const vec2 qp = q + motion_texel.xy;
+      if (pc.previous_weight > 0.0) {
+        vec3 s1 = vec3(0.0);
+        float w1 = 0.0;
+        gather_earlier(color_history_tex, qp, pc.prev_jitter, per_display, render, inv_two_sigma2, luma, s1, w1);
+        prev_sum += s1 * pc.previous_weight;
+        prev_w += w1 * pc.previous_weight;
+      }
+      // The frame before last's: from where the pixel was last frame, by last frame's motion there.
+      if ((taa_flags() & kTaaHasColorHistory2) != 0 && pc.before_last_weight > 0.0) {
+        const vec2 m2 = texelFetch(motion_history_tex, clamp(ivec2(floor(qp)), ivec2(0), render - 1), 0).xy;
+        vec3 s2 = vec3(0.0);
+        float w2 = 0.0;
+        if (all(lessThan(abs(m2), vec2(1e4))))
+          gather_earlier(color_history2_tex, qp + m2, pc.prev2_jitter, per_display, render, inv_two_sigma2, luma, s2, w2);
+        prev_sum += s2 * pc.before_last_weight;
+        prev_w += w2 * pc.before_last_weight;
+      }
+    }
+
     vec3 hc = rgb_to_ycocg(to_perceptual(clamp(h, vec3(0.0), vec3(kHalfMax)), luma));
-    // Last frame's samples are rectified as history is: they are last frame's too.
+    // The earlier frames' samples are rectified as history is: they are earlier frames' too.
     vec3 pe = prev_w > 1e-6 ? prev_sum / prev_w : vec3(0.0);
     if (rectification() == kTaaRectAabbClamp) {
       // Moving, the 3x3 box (4.5 display pixels wide at 0.667) lets through what history
@@ -215,7 +221,7 @@ void main() {
     // is `blend`; where history is resampled between pixels (moving), which blurs it, the share
     // rises towards `motion_blend`.
     const float share = clamp(mix(pc.blend, max(pc.blend, pc.motion_blend), moving), 1e-3, 1.0);
-    // Last frame's samples count beside this frame's; history's cap does not include them.
+    // The earlier frames' samples count beside this frame's; history's cap does not include them.
     const float kept = clamp(h_weight, 0.0, (1.0 / share - 1.0) * pc.frame_weight);
     result = (hc * kept + estimate * confidence + pe * prev_w) / max(kept + confidence + prev_w, 1e-6);
     weight = kept + confidence + prev_w;
