@@ -142,8 +142,9 @@ void register_taa(Registry& reg) {
       quality_knob(param_float(kVarianceGamma, 3.0, 0.25, 4.0, "variance box half-width in standard deviations"),
                    {1.5, 2.0, 3.0}),
       quality_knob(param_float(kBlend, 0.1, 0.01, 1.0,
-                               "this frame's share at rest once history is full (history keeps at most 1 / blend - 1 "
-                               "samples' weight, as TAA at the display size does)"), {0.05, 0.1, 0.2}),
+                               "this frame's share once history is full where the pixel moves half a display pixel or "
+                               "more a frame (history keeps at most 1 / blend - 1 samples' weight, as TAA at the "
+                               "display size does)"), {0.05, 0.1, 0.2}),
       quality_knob(param_float(kHistorySharpness, 0.5, 0.0, 1.0,
                                "history resampling: 0 is Catmull-Rom; up to 1, a sharper cubic"), {0.0, 0.5, 1.0}),
       quality_knob(param_float(kMotionBlend, 0.5, 0.0, 1.0,
@@ -163,6 +164,11 @@ void register_taa(Registry& reg) {
                                "with `color_history2` and `motion_history` bound as well, how much the frame before "
                                "last's render samples count, gathered where they lie this frame; 0: off"),
                    {0.0, 0.5, 1.0}),
+      quality_knob(param_float(kStillBlend, 0.05, 0.01, 1.0,
+                               "this frame's share once history is full where the pixel does not move (history keeps "
+                               "at most 1 / still_blend - 1 samples' weight there), nearing `blend` as the motion "
+                               "nears half a display pixel a frame"),
+                   {0.03, 0.05, 0.1}),
       param_bool(kLumaWeighting, true, "weight samples by 1/(1+luma) against HDR fireflies"),
       param_bool(kDilateMotion, true, "take motion from the closest depth in the 3x3 render texels"),
       disocclusion_param(),

@@ -24,6 +24,7 @@ inline constexpr Param<float> kSigma{"sigma"};
 inline constexpr Param<float> kMotionBox{"motion_box"};
 inline constexpr Param<float> kPreviousWeight{"previous_weight"};
 inline constexpr Param<float> kBeforeLastWeight{"before_last_weight"};
+inline constexpr Param<float> kStillBlend{"still_blend"};
 // taa.fast.
 inline constexpr Param<float> kFeedbackMin{"feedback_min"};
 inline constexpr Param<float> kFeedbackMax{"feedback_max"};

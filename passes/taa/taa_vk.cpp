@@ -181,6 +181,7 @@ class TaaUpscale : public vk::ComputePass {
     push_.motion_box = cc.params[kMotionBox];
     push_.previous_weight = cc.params[kPreviousWeight];
     push_.before_last_weight = cc.params[kBeforeLastWeight];
+    push_.still_blend = cc.params[kStillBlend];
   }
   static std::vector<ComputeBinding> bindings(const TaaSlots& s, vk::SlotRef depth_out, const Earlier& earlier) {
     auto b = s.bindings();

@@ -31,6 +31,9 @@ FG_CONST(int, kTaaRectNone, 0)
 FG_CONST(int, kTaaRectAabbClamp, 1)
 FG_CONST(int, kTaaRectAabbClip, 2)
 FG_CONST(int, kTaaRectVarianceClip, 3)
+// taa.upscale: the motion (display pixels per frame) from which history's cap is `blend`'s; below
+// it, down to rest, it nears `still_blend`'s.
+FG_CONST(float, kTaaStillSpeed, 0.5)
 
 struct TaaPush {
   int history_filter;  // kTaaFilter*
@@ -81,7 +84,7 @@ struct TaaUpscalePush {
   float disocclusion; // relative reverse-Z tolerance of the disocclusion test
   int rectification;  // kTaaRect*
   float gamma;        // variance box half-width in standard deviations
-  float blend;        // the current frame's weight at rest, once history is full
+  float blend;        // the current frame's weight at rest, once history is full, where the pixel moves
   float cubic_a;      // the history cubic's parameter (-0.5: Catmull-Rom)
   int kernel;         // kTaaKernel*
   float sigma;        // the Gaussian's standard deviation, display pixels
@@ -92,7 +95,7 @@ struct TaaUpscalePush {
   vec2 prev_jitter;       // last frame's jitter, render pixels
   vec2 prev2_jitter;      // the frame before last's
   float before_last_weight;  // how much the frame before last's samples count (with kTaaHasColorHistory2)
-  float pad0;
+  float still_blend;  // the current frame's weight at rest where the pixel does not move (blend from kTaaStillSpeed)
 };
 FG_CHECK_SIZE(TaaUpscalePush, 96)
 FG_CHECK_OFFSET(TaaUpscalePush, flags, 24)

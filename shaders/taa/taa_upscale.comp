@@ -4,7 +4,8 @@
 // pixel takes this frame's render samples around its centre, weighted by their distance to it
 // (the jitter moves them a little each frame, so over the jitter sequence every display pixel is
 // covered), and accumulates them into its reprojected, rectified history. History's alpha holds
-// the weight it has accumulated, capped so that at rest this frame counts for about `blend`.
+// the weight it has accumulated, capped so that at rest this frame counts for about `still_blend` (`blend` once
+// the pixel moves).
 // With last frame's render-size colour bound (color_history), its samples, gathered again where
 // they lie this frame, count beside this frame's; with the frame before last's colour and last
 // frame's motion (color_history2, motion_history), that frame's too.
@@ -217,10 +218,13 @@ void main() {
       hc = clip_to_box(hc, mu, mu - pc.gamma * sigma, mu + pc.gamma * sigma);
       pe = clip_to_box(pe, mu, mu - pc.gamma * sigma, mu + pc.gamma * sigma);
     }
-    // History keeps at most (1 / share - 1) frames' mean weight, so at rest this frame's share
-    // is `blend`; where history is resampled between pixels (moving), which blurs it, the share
-    // rises towards `motion_blend`.
-    const float share = clamp(mix(pc.blend, max(pc.blend, pc.motion_blend), moving), 1e-3, 1.0);
+    // History keeps at most (1 / share - 1) samples' weight. Where the pixel does not move this
+    // frame's share is `still_blend`, rising to `blend` as its motion reaches half a display pixel
+    // (what history holds of a moving pixel came from elsewhere: a long one lags); where history
+    // is resampled between pixels (moving), which blurs it, the share rises towards `motion_blend`.
+    const float speed = length(motion_texel.xy / per_display);  // display pixels per frame
+    const float rest = mix(pc.still_blend, pc.blend, clamp(speed / kTaaStillSpeed, 0.0, 1.0));
+    const float share = clamp(mix(rest, max(rest, pc.motion_blend), moving), 1e-3, 1.0);
     // The earlier frames' samples count beside this frame's; history's cap does not include them.
     const float kept = clamp(h_weight, 0.0, (1.0 / share - 1.0) * pc.frame_weight);
     result = (hc * kept + estimate * confidence + pe * prev_w) / max(kept + confidence + prev_w, 1e-6);

@@ -173,5 +173,24 @@ void expect_earlier_samples_gain(const std::string& path, double db_all, double 
 TEST(QualityTaaUpscale, EarlierFramesSamplesGainTranslating) { expect_earlier_samples_gain("translating", 0.8, 0.2); }
 TEST(QualityTaaUpscale, EarlierFramesSamplesGainRotating) { expect_earlier_samples_gain("rotating", 0.6, 0.2); }
 
+// `still_blend`: where nothing moves, history keeps twice `blend`'s samples (1 / 0.05 - 1 against
+// 1 / 0.1 - 1). At rest, 0.667, 320x180: 43.46 dB against 43.24 with still_blend at `blend`'s
+// 0.1 (native 43.46), and less flicker (temporal error 0.00017 against 0.00024).
+TEST(QualityTaaUpscale, AtRestALongerHistoryGains) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  auto s = study_of("static");
+  ASSERT_TRUE(s->camera->ok());
+  const auto with = upscaled(*s->camera, 0.667f, {}, s->d);
+  const auto without = upscaled(*s->camera, 0.667f, {{"still_blend", 0.1}}, s->d);
+  ASSERT_TRUE(with && without) << s->d.format();
+  std::printf("static, scale 0.667: still_blend 0.05 %.2f dB (temporal %.5f), 0.1 %.2f dB (%.5f)\n", with->psnr,
+              with->temporal_error, without->psnr, without->temporal_error);
+  EXPECT_GT(with->psnr, without->psnr + 0.1);
+  EXPECT_LT(with->flip, without->flip + 0.001);
+  EXPECT_LT(with->temporal_error, without->temporal_error);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 }  // namespace
 }  // namespace fg

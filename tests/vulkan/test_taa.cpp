@@ -517,6 +517,107 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// taa.upscale's history cap at rest and moving: a flat frame over a flat history whose weight is
+// past any cap, with uniform motion, motion_blend 0 (so the share does not depend on where history
+// lands between pixels) and rectification off. Each display pixel must hold (history x cap + this
+// frame x its weight) over their sum, the cap (1 / share - 1) x the kernel's integral, the share
+// `still_blend` without motion, `blend` from half a display pixel a frame, and between them in
+// proportion to the motion.
+TEST(VkTaaUpscale, HistoryKeepsStillBlendsCapAtRestAndBlendsMoving) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  constexpr int rw = 18, rh = 12, dw = 27, dh = 18;  // render scale 2/3
+  const std::array<float, 3> now{0.8f, 0.5f, 0.2f}, then{0.1f, 0.3f, 0.9f};
+  const float sigma = 0.3f, per = 2.0f / 3.0f, still_blend = 0.05f, blend = 0.1f;
+  const std::array<float, 2> jitter{0.15f, -0.2f};
+  std::vector<float> cur, hist;
+  for (int i = 0; i < rw * rh; ++i) cur.insert(cur.end(), {now[0], now[1], now[2], 1.0f});
+  for (int i = 0; i < dw * dh; ++i) hist.insert(hist.end(), {then[0], then[1], then[2], 1000.0f});
+  vk::Texture2D tc(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(cur));
+  vk::Texture2D th(ctx, dw, dh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(hist));
+  // Motion in display pixels per frame: none, a quarter (half way to blend's), one and a half.
+  for (const float speed : {0.0f, 0.25f, 1.5f}) {
+    const float mx = rounded(speed * per * 0.6f), my = rounded(-speed * per * 0.8f);  // render pixels
+    std::vector<float> mv;
+    for (int i = 0; i < rw * rh; ++i) mv.insert(mv.end(), {mx, my});
+    vk::Texture2D tm(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv));
+    const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
+    GraphBuilder b({dw, dh});
+    b.texture("cur", Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
+    b.texture("mv", Format::rg16f).extent(rw, rh).imported(ready, ready, true);
+    b.texture("hist", Format::rgba16f).extent(dw, dh).imported(ready, ready, true);
+    b.texture("out", Format::rgba16f).extent(dw, dh);
+    b.pass("taa", "taa.upscale")
+        .param("rectification", {std::string("none"), {}})
+        .param("luma_weighting", {false, {}})
+        .param("motion_blend", {0.0, {}})
+        .param("blend", {static_cast<double>(blend), {}})
+        .param("still_blend", {static_cast<double>(still_blend), {}})
+        .read("cur", Access::sampled, "color")
+        .read("hist", Access::sampled, "history")
+        .read("mv", Access::sampled, "motion")
+        .write("out", Access::storage_write, "color");
+    b.output("out");
+    vk::GpuGraphOptions o;
+    o.imports["cur"] = {tc.image(), tc.view(), {rw, rh}, 1};
+    o.imports["mv"] = {tm.image(), tm.view(), {rw, rh}, 1};
+    o.imports["hist"] = {th.image(), th.view(), {dw, dh}, 1};
+    Diagnostics d;
+    const auto lib = passes::builtin_pass_library();
+    vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
+    ASSERT_TRUE(g.ok()) << d.format();
+    vk::Runner run(ctx);
+    for (std::uint64_t f = 0; f < 2; ++f) {
+      View view;
+      view.size = {rw, rh};
+      view.jitter_px = jitter;
+      view.prev_jitter_px = jitter;
+      g.set_view(view);
+      run.run_frame(g, f);
+    }
+    const auto r = g.read("out", 1);
+    ASSERT_TRUE(r);
+
+    const float moved = std::min(std::hypot(mx, my) / per / 0.5f, 1.0f);
+    const float share = still_blend + (blend - still_blend) * moved;
+    const float cap = (1.0f / share - 1.0f) * 2.0f * 3.14159265f * sigma * sigma;
+    float worst = 0.0f;
+    int kept_pixels = 0;
+    for (int y = 0; y < dh; ++y)
+      for (int x = 0; x < dw; ++x) {
+        const float qx = (static_cast<float>(x) + 0.5f) * per, qy = (static_cast<float>(y) + 0.5f) * per;
+        // This frame's weight: the Gaussian weights of its samples in the 4x4 render texels around.
+        const int bx = static_cast<int>(std::floor(qx + jitter[0] - 0.5f)),
+                  by = static_cast<int>(std::floor(qy + jitter[1] - 0.5f));
+        float conf = 0.0f;
+        for (int j = -1; j <= 2; ++j)
+          for (int i = -1; i <= 2; ++i) {
+            const int tx = bx + i, ty = by + j;
+            if (tx < 0 || ty < 0 || tx >= rw || ty >= rh) continue;
+            const float dx = (static_cast<float>(tx) + 0.5f - jitter[0] - qx) / per,
+                        dy = (static_cast<float>(ty) + 0.5f - jitter[1] - qy) / per;
+            conf += std::exp(-(dx * dx + dy * dy) / (2.0f * sigma * sigma));
+          }
+        const float hx = static_cast<float>(x) + 0.5f + mx / per, hy = static_cast<float>(y) + 0.5f + my / per;
+        std::array<float, 3> want = now;
+        if (hx >= 0.0f && hy >= 0.0f && hx <= dw && hy <= dh) {
+          ++kept_pixels;
+          for (std::size_t c = 0; c < 3; ++c) want[c] = (then[c] * cap + now[c] * conf) / (cap + conf);
+        }
+        for (std::size_t c = 0; c < 3; ++c) {
+          std::uint16_t h;
+          std::memcpy(&h, r->bytes.data() + ((static_cast<std::size_t>(y) * dw + static_cast<std::size_t>(x)) * 4 + c) * 2, 2);
+          const float got = io::half_to_float(h);
+          ASSERT_TRUE(std::isfinite(got)) << "pixel " << x << "," << y;
+          worst = std::max(worst, std::abs(got - want[c]) / std::max(std::abs(want[c]), 0.05f));
+        }
+      }
+    EXPECT_LT(worst, 4e-3f) << "motion " << speed << " display pixels a frame";
+    EXPECT_GT(kept_pixels, dw * dh / 2) << "most pixels keep history";
+  }
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 }  // namespace taa_test
 }  // namespace
 }  // namespace fg
