@@ -27,7 +27,7 @@ passes:
     outputs: { color: hdr }
   - name: taa
     type: taa.upscale
-    params: { motion_blend: 0.4 }   # with earlier frames' samples beside this frame's (0.5 without)
+    params: { motion_blend: 0.3 }   # with earlier frames' samples beside this frame's (0.5 without)
     inputs: { color: hdr, history: taa_out@prev, depth: depth, motion: motion,
               color_history: hdr@prev, color_history2: hdr@prev2, motion_history: motion@prev }
     outputs: { color: taa_out }

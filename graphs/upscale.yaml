@@ -91,7 +91,7 @@ passes:
 
   - name: taa
     type: taa.upscale
-    params: { motion_blend: 0.4 }   # with earlier frames' samples beside this frame's (0.5 without)
+    params: { motion_blend: 0.3 }   # with earlier frames' samples beside this frame's (0.5 without)
     inputs: { color: lit, history: taa_out@prev, depth: depth, motion: motion,
               color_history: lit@prev, color_history2: lit@prev2, motion_history: motion@prev }
     outputs: { color: taa_out, depth: display_depth }

@@ -145,16 +145,25 @@ void register_taa(Registry& reg) {
                                "this frame's share once history is full where the pixel moves half a display pixel or "
                                "more a frame (history keeps at most 1 / blend - 1 samples' weight, as TAA at the "
                                "display size does)"), {0.05, 0.1, 0.2}),
+      quality_knob(param_enum(kHistoryFilter, "lanczos3", {"lanczos3", "cubic"},
+                              "how history is resampled where it moves: Lanczos 3 over 6x6 display pixels, or the "
+                              "cubic of `history_sharpness` over 4x4 without corners; either held within the 2x2 "
+                              "pixels around")),
       quality_knob(param_float(kHistorySharpness, 0.5, 0.0, 1.0,
-                               "history resampling: 0 is Catmull-Rom; up to 1, a sharper cubic"), {0.0, 0.5, 1.0}),
+                               "with history_filter: cubic, 0 is Catmull-Rom; up to 1, a sharper cubic"), {0.0, 0.5, 1.0}),
       quality_knob(param_float(kMotionBlend, 0.5, 0.0, 1.0,
                                "this frame's share where resampling blurs history most (half-pixel offsets), rising "
                                "from `blend` where history lands on pixel centres; at or below `blend`: off"),
                    {0.3, 0.5, 0.7}),
-      quality_knob(param_float(kMotionBox, 2.0, 0.0, 4.0,
+      quality_knob(param_float(kMotionBox, 2.5, 0.0, 4.0,
                                "with aabb_clamp, where history moves it is also held within this many standard "
                                "deviations of the render samples nearest the pixel (inside the 3x3 box); 0: off"),
-                   {0.0, 2.0, 3.0}),
+                   {0.0, 2.0, 2.5, 3.0}),
+      quality_knob(param_float(kEdgeBox, 1.5, 0.0, 4.0,
+                               "with motion_box, where history moves across a depth edge (the 3x3 render texels' "
+                               "depths differ by more than 3 %) the width of that box instead, in standard deviations; "
+                               "0: motion_box's there too"),
+                   {0.0, 1.0, 1.5}),
       quality_knob(param_float(kPreviousWeight, 1.0, 0.0, 2.0,
                                "with `color_history` bound, how much last frame's render samples count, gathered where "
                                "they lie this frame (moved by the pixel's motion, held to the box history is): a "

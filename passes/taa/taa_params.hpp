@@ -18,13 +18,15 @@ inline constexpr Param<float> kBlend{"blend"};
 inline constexpr Param<float> kHistorySharpness{"history_sharpness"};
 inline constexpr Param<Choice> kReconstruction{"reconstruction"};
 inline constexpr Param<float> kMotionBlend{"motion_blend"};
-// taa.upscale (with kRectification, kVarianceGamma, kBlend and kHistorySharpness).
+// taa.upscale (with kHistoryFilter, kRectification, kVarianceGamma, kBlend, kHistorySharpness and
+// kMotionBlend).
 inline constexpr Param<Choice> kKernel{"kernel"};
 inline constexpr Param<float> kSigma{"sigma"};
 inline constexpr Param<float> kMotionBox{"motion_box"};
 inline constexpr Param<float> kPreviousWeight{"previous_weight"};
 inline constexpr Param<float> kBeforeLastWeight{"before_last_weight"};
 inline constexpr Param<float> kStillBlend{"still_blend"};
+inline constexpr Param<float> kEdgeBox{"edge_box"};
 // taa.fast.
 inline constexpr Param<float> kFeedbackMin{"feedback_min"};
 inline constexpr Param<float> kFeedbackMax{"feedback_max"};

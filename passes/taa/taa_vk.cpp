@@ -182,6 +182,8 @@ class TaaUpscale : public vk::ComputePass {
     push_.previous_weight = cc.params[kPreviousWeight];
     push_.before_last_weight = cc.params[kBeforeLastWeight];
     push_.still_blend = cc.params[kStillBlend];
+    push_.history_filter = cc.params[kHistoryFilter];
+    push_.edge_box = cc.params[kEdgeBox];
   }
   static std::vector<ComputeBinding> bindings(const TaaSlots& s, vk::SlotRef depth_out, const Earlier& earlier) {
     auto b = s.bindings();
@@ -191,15 +193,14 @@ class TaaUpscale : public vk::ComputePass {
     b.push_back({earlier.motion, Kind::sampled, 0, s.color});
     return b;
   }
-  // Constant 0: the static flags; 1 and 2: the kernel and the rectification.
+  // Constant 0: the static flags; 1 to 3: the kernel, the rectification and the history filter.
   static vk::SpecConstants spec(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out,
                                 const Earlier& earlier) {
     auto v = static_spec(cc, s);
     v[0] |= depth_out ? static_cast<std::uint32_t>(gpu::kTaaWriteDepth) : 0u;
     v[0] |= earlier.color ? static_cast<std::uint32_t>(gpu::kTaaColorHistoryBound) : 0u;
     v[0] |= earlier.before_last() ? static_cast<std::uint32_t>(gpu::kTaaColorHistory2Bound) : 0u;
-    v.push_back(static_cast<std::uint32_t>(cc.params[kKernel]));
-    v.push_back(static_cast<std::uint32_t>(cc.params[kRectification]));
+    for (const auto key : {kKernel, kRectification, kHistoryFilter}) v.push_back(static_cast<std::uint32_t>(cc.params[key]));
     return v;
   }
   TaaSlots slots_;
@@ -227,7 +228,8 @@ void register_taa_vk(vk::PassLibrary& lib) {
             {{"none", gpu::kTaaRectNone},
              {"aabb_clamp", gpu::kTaaRectAabbClamp},
              {"aabb_clip", gpu::kTaaRectAabbClip},
-             {"variance_clip", gpu::kTaaRectVarianceClip}}}});
+             {"variance_clip", gpu::kTaaRectVarianceClip}}},
+           {kHistoryFilter, {{"lanczos3", gpu::kTaaUpscaleFilterLanczos3}, {"cubic", gpu::kTaaUpscaleFilterCubic}}}});
 }
 
 }  // namespace fg::passes

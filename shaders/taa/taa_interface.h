@@ -34,6 +34,12 @@ FG_CONST(int, kTaaRectVarianceClip, 3)
 // taa.upscale: the motion (display pixels per frame) from which history's cap is `blend`'s; below
 // it, down to rest, it nears `still_blend`'s.
 FG_CONST(float, kTaaStillSpeed, 0.5)
+// taa.upscale's `history_filter`.
+FG_CONST(int, kTaaUpscaleFilterLanczos3, 0)  // 6x6 display pixels
+FG_CONST(int, kTaaUpscaleFilterCubic, 1)     // 4x4 without corners, the cubic of cubic_a
+// taa.upscale: the 3x3 render texels span a depth edge where their reverse-Z depths differ by more
+// than this fraction of the closest.
+FG_CONST(float, kTaaEdgeDepth, 0.03)
 
 struct TaaPush {
   int history_filter;  // kTaaFilter*
@@ -96,8 +102,11 @@ struct TaaUpscalePush {
   vec2 prev2_jitter;      // the frame before last's
   float before_last_weight;  // how much the frame before last's samples count (with kTaaHasColorHistory2)
   float still_blend;  // the current frame's weight at rest where the pixel does not move (blend from kTaaStillSpeed)
+  int history_filter;  // kTaaUpscaleFilter*
+  float edge_box;      // moving across a depth edge: motion_box's width there; 0: motion_box's
+  vec2 pad0;
 };
-FG_CHECK_SIZE(TaaUpscalePush, 96)
+FG_CHECK_SIZE(TaaUpscalePush, 112)
 FG_CHECK_OFFSET(TaaUpscalePush, flags, 24)
 FG_CHECK_OFFSET(TaaUpscalePush, sigma, 52)
 FG_CHECK_OFFSET(TaaUpscalePush, frame_weight, 56)
@@ -107,6 +116,7 @@ FG_CHECK_OFFSET(TaaUpscalePush, previous_weight, 68)
 FG_CHECK_OFFSET(TaaUpscalePush, prev_jitter, 72)
 FG_CHECK_OFFSET(TaaUpscalePush, prev2_jitter, 80)
 FG_CHECK_OFFSET(TaaUpscalePush, before_last_weight, 88)
+FG_CHECK_OFFSET(TaaUpscalePush, history_filter, 96)
 
 FG_GPU_END
 

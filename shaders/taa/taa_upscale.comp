@@ -29,12 +29,14 @@ layout(set = 0, binding = 6) writeonly uniform image2D depth_dst;  // display si
 layout(set = 0, binding = 7) uniform sampler2D color_history_tex;   // last frame's colour, render size; unused without kTaaHasColorHistory
 layout(set = 0, binding = 8) uniform sampler2D color_history2_tex;  // the frame before last's; unused without kTaaHasColorHistory2
 layout(set = 0, binding = 9) uniform sampler2D motion_history_tex;  // last frame's motion; unused without kTaaHasColorHistory2
-// Specialization constants 1 and 2: kernel and rectification (kTaa* values); -1, unspecialised,
+// Specialization constants 1 to 3: kernel, rectification and history filter (kTaa* values); -1, unspecialised,
 // reads them from the push constants.
 layout(constant_id = 1) const int kSpecKernel = -1;
 layout(constant_id = 2) const int kSpecRectification = -1;
+layout(constant_id = 3) const int kSpecHistoryFilter = -1;
 int kernel() { return kSpecKernel >= 0 ? kSpecKernel : pc.kernel; }
 int rectification() { return kSpecRectification >= 0 ? kSpecRectification : pc.rectification; }
+int history_filter() { return kSpecHistoryFilter >= 0 ? kSpecHistoryFilter : pc.history_filter; }
 
 const float kPi = 3.14159265358979;
 
@@ -75,6 +77,42 @@ void gather_earlier(sampler2D tex, vec2 at, vec2 jitter, vec2 per_display, ivec2
     }
 }
 
+// Lanczos 3 at distance x (pixels): sinc(x) sinc(x / 3) within 3, else 0.
+float lanczos3(float x) {
+  x = abs(x);
+  if (x < 1e-4) return 1.0;
+  if (x >= 3.0) return 0.0;
+  const float a = kPi * x;
+  return 3.0 * sin(a) * sin(a / 3.0) / (a * a);
+}
+
+// History at `pos` (display pixels) by Lanczos 3 over the 6x6 pixels around, held within the
+// 2x2 around it as the cubic is (its rings would otherwise come back as overshoot). Resampled
+// every frame where the pixel moves, it blurs history less than the cubic.
+vec3 history_lanczos3(vec2 pos) {
+  const vec2 f = pos - 0.5;
+  const ivec2 base = ivec2(floor(f));
+  const vec2 t = f - vec2(base);
+  float wx[6];
+  for (int x = 0; x < 6; ++x) wx[x] = lanczos3(float(x - 2) - t.x);
+  vec3 sum = vec3(0.0), lo = vec3(1e30), hi = vec3(-1e30);
+  float wsum = 0.0;
+  for (int y = -2; y <= 3; ++y) {
+    const float wy = lanczos3(float(y) - t.y);
+    for (int x = -2; x <= 3; ++x) {
+      const float wt = wx[x + 2] * wy;
+      const vec3 c = fetch_history(base + ivec2(x, y));
+      sum += wt * c;
+      wsum += wt;
+      if ((x == 0 || x == 1) && (y == 0 || y == 1)) {
+        lo = min(lo, c);
+        hi = max(hi, c);
+      }
+    }
+  }
+  return clamp(sum / (abs(wsum) > 1e-6 ? wsum : 1.0), lo, hi);
+}
+
 void main() {
   const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   const ivec2 display = ivec2(pc.display_size);
@@ -99,6 +137,7 @@ void main() {
   vec3 spatial = vec3(0.0);
   vec3 near1 = vec3(0.0), near2 = vec3(0.0);  // the near samples' weighted moments
   float near_w = 0.0;
+  float z_far = 1e30, z_near = -1e30;  // the 3x3 texels' farthest and closest reverse-Z depths
   ivec2 closest_at = nearest;
   for (int y = -1; y <= 2; ++y)
     for (int x = -1; x <= 2; ++x) {
@@ -133,6 +172,8 @@ void main() {
         near1 += n * t.rgb;
         near2 += n * t.rgb * t.rgb;
         near_w += n;
+        z_far = min(z_far, t.w);
+        z_near = max(z_near, t.w);
         if (dilating() && t.w > closest) {  // reverse-Z: closest is largest
           closest = t.w;
           closest_at = i;
@@ -148,7 +189,8 @@ void main() {
   const vec4 motion_texel = (taa_flags() & kTaaHasMotion) != 0 ? texelFetch(motion_tex, closest_at, 0) : vec4(0.0);
   const vec2 hist_pos = vec2(p) + 0.5 + motion_texel.xy / per_display;
   const bool on_screen = all(greaterThanEqual(hist_pos, vec2(0.0))) && all(lessThanEqual(hist_pos, vec2(display)));
-  const vec3 h = history_catmull_rom(hist_pos, pc.cubic_a);
+  const vec3 h = history_filter() == kTaaUpscaleFilterLanczos3 ? history_lanczos3(hist_pos)
+                                                               : history_catmull_rom(hist_pos, pc.cubic_a);
   const float h_weight = texelFetch(history_tex, clamp(ivec2(floor(hist_pos)), ivec2(0), display - 1), 0).a;
   const bool disoccluded = on_screen && history_disoccluded(closest_at, motion_texel);
   const bool valid = (taa_flags() & kTaaHistoryValid) != 0 && on_screen && !g_history_bad && !disoccluded &&
@@ -199,13 +241,17 @@ void main() {
     if (rectification() == kTaaRectAabbClamp) {
       // Moving, the 3x3 box (4.5 display pixels wide at 0.667) lets through what history
       // smeared across an edge: history is also held within `motion_box` standard deviations of
-      // the samples near the pixel, inside the box, as far as it moves.
+      // the samples near the pixel, inside the box, as far as it moves. Across a depth edge,
+      // where the closest depth's motion (dilation) moves the farther surface's history wrongly,
+      // within `edge_box`.
       vec3 box_lo = lo, box_hi = hi;
       if (pc.motion_box > 0.0 && near_w > 1e-6) {
         const vec3 mu = near1 / near_w;
         const vec3 sd = sqrt(max(near2 / near_w - mu * mu, vec3(0.0)));
-        box_lo = mix(lo, max(lo, mu - pc.motion_box * sd), moving);
-        box_hi = mix(hi, min(hi, mu + pc.motion_box * sd), moving);
+        const bool edge = pc.edge_box > 0.0 && z_near - z_far > kTaaEdgeDepth * z_near;
+        const float k = edge ? pc.edge_box : pc.motion_box;
+        box_lo = mix(lo, max(lo, mu - k * sd), moving);
+        box_hi = mix(hi, min(hi, mu + k * sd), moving);
       }
       hc = clamp(hc, box_lo, box_hi);
       pe = clamp(pe, box_lo, box_hi);

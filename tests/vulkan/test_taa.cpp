@@ -618,6 +618,147 @@ TEST(VkTaaUpscale, HistoryKeepsStillBlendsCapAtRestAndBlendsMoving) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// taa.upscale's history resampling where the pixel moves: a flat frame over a random history
+// whose weight is past any cap, with a uniform fractional motion (0.7 display pixels a frame, so
+// the cap is blend's), motion_blend 0 and rectification off. With history_filter lanczos3 (the
+// default) each display pixel must hold history resampled here by Lanczos 3 over the 6x6 pixels
+// around where it was (edges clamped), held within the 2x2 around, blended with this frame by
+// their weights; the cubic must give another image.
+TEST(VkTaaUpscale, MovedHistoryIsResampledByLanczos3) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  constexpr int rw = 18, rh = 12, dw = 27, dh = 18;  // render scale 2/3
+  const std::array<float, 3> now{0.8f, 0.5f, 0.2f};
+  const float sigma = 0.3f, per = 2.0f / 3.0f, blend = 0.1f;
+  const std::array<float, 2> jitter{-0.2f, 0.1f};
+  const float mx = rounded(0.37f * per), my = rounded(-0.61f * per);  // render pixels
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> col(0.0f, 1.0f);
+  std::vector<float> cur, hist, mv;
+  for (int i = 0; i < rw * rh; ++i) {
+    cur.insert(cur.end(), {now[0], now[1], now[2], 1.0f});
+    mv.insert(mv.end(), {mx, my});
+  }
+  for (int i = 0; i < dw * dh; ++i) hist.insert(hist.end(), {rounded(col(rng)), rounded(col(rng)), rounded(col(rng)), 1000.0f});
+  vk::Texture2D tc(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(cur));
+  vk::Texture2D th(ctx, dw, dh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(hist));
+  vk::Texture2D tm(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv));
+  auto run_with = [&](const std::string& filter) -> std::vector<float> {
+    const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
+    GraphBuilder b({dw, dh});
+    b.texture("cur", Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
+    b.texture("mv", Format::rg16f).extent(rw, rh).imported(ready, ready, true);
+    b.texture("hist", Format::rgba16f).extent(dw, dh).imported(ready, ready, true);
+    b.texture("out", Format::rgba16f).extent(dw, dh);
+    b.pass("taa", "taa.upscale")
+        .param("rectification", {std::string("none"), {}})
+        .param("luma_weighting", {false, {}})
+        .param("motion_blend", {0.0, {}})
+        .param("blend", {static_cast<double>(blend), {}})
+        .param("history_filter", {filter, {}})
+        .read("cur", Access::sampled, "color")
+        .read("hist", Access::sampled, "history")
+        .read("mv", Access::sampled, "motion")
+        .write("out", Access::storage_write, "color");
+    b.output("out");
+    vk::GpuGraphOptions o;
+    o.imports["cur"] = {tc.image(), tc.view(), {rw, rh}, 1};
+    o.imports["mv"] = {tm.image(), tm.view(), {rw, rh}, 1};
+    o.imports["hist"] = {th.image(), th.view(), {dw, dh}, 1};
+    Diagnostics d;
+    const auto lib = passes::builtin_pass_library();
+    vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
+    EXPECT_TRUE(g.ok()) << d.format();
+    if (!g.ok()) return {};
+    vk::Runner run(ctx);
+    for (std::uint64_t f = 0; f < 2; ++f) {
+      View view;
+      view.size = {rw, rh};
+      view.jitter_px = jitter;
+      view.prev_jitter_px = jitter;
+      g.set_view(view);
+      run.run_frame(g, f);
+    }
+    const auto r = g.read("out", 1);
+    EXPECT_TRUE(r);
+    std::vector<float> out;
+    if (!r) return out;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(dw * dh * 4); ++i) {
+      std::uint16_t h;
+      std::memcpy(&h, r->bytes.data() + i * 2, 2);
+      out.push_back(io::half_to_float(h));
+    }
+    return out;
+  };
+  const auto lanczos = run_with("lanczos3"), cubic = run_with("cubic");
+  ASSERT_EQ(lanczos.size(), static_cast<std::size_t>(dw * dh * 4));
+  ASSERT_EQ(cubic.size(), lanczos.size());
+
+  auto l3 = [](float x) {
+    x = std::abs(x);
+    if (x < 1e-4f) return 1.0f;
+    if (x >= 3.0f) return 0.0f;
+    const float a = 3.14159265f * x;
+    return 3.0f * std::sin(a) * std::sin(a / 3.0f) / (a * a);
+  };
+  auto hist_at = [&](int x, int y, std::size_t c) {
+    x = std::clamp(x, 0, dw - 1);
+    y = std::clamp(y, 0, dh - 1);
+    return hist[static_cast<std::size_t>((y * dw + x) * 4) + c];
+  };
+  const float cap = (1.0f / blend - 1.0f) * 2.0f * 3.14159265f * sigma * sigma;
+  float worst = 0.0f, apart = 0.0f;
+  int kept_pixels = 0;
+  for (int y = 0; y < dh; ++y)
+    for (int x = 0; x < dw; ++x) {
+      const float qx = (static_cast<float>(x) + 0.5f) * per, qy = (static_cast<float>(y) + 0.5f) * per;
+      const int bx = static_cast<int>(std::floor(qx + jitter[0] - 0.5f)),
+                by = static_cast<int>(std::floor(qy + jitter[1] - 0.5f));
+      float conf = 0.0f;
+      for (int j = -1; j <= 2; ++j)
+        for (int i = -1; i <= 2; ++i) {
+          const int tx = bx + i, ty = by + j;
+          if (tx < 0 || ty < 0 || tx >= rw || ty >= rh) continue;
+          const float dx = (static_cast<float>(tx) + 0.5f - jitter[0] - qx) / per,
+                      dy = (static_cast<float>(ty) + 0.5f - jitter[1] - qy) / per;
+          conf += std::exp(-(dx * dx + dy * dy) / (2.0f * sigma * sigma));
+        }
+      const float hx = static_cast<float>(x) + 0.5f + mx / per, hy = static_cast<float>(y) + 0.5f + my / per;
+      std::array<float, 3> want = now;
+      if (hx >= 0.0f && hy >= 0.0f && hx <= dw && hy <= dh) {
+        ++kept_pixels;
+        const int ix = static_cast<int>(std::floor(hx - 0.5f)), iy = static_cast<int>(std::floor(hy - 0.5f));
+        const float fx = hx - 0.5f - static_cast<float>(ix), fy = hy - 0.5f - static_cast<float>(iy);
+        for (std::size_t c = 0; c < 3; ++c) {
+          float sum = 0.0f, wsum = 0.0f, lo = 1e30f, hi = -1e30f;
+          for (int j = -2; j <= 3; ++j)
+            for (int i = -2; i <= 3; ++i) {
+              const float w = l3(static_cast<float>(i) - fx) * l3(static_cast<float>(j) - fy);
+              const float v = hist_at(ix + i, iy + j, c);
+              sum += w * v;
+              wsum += w;
+              if ((i == 0 || i == 1) && (j == 0 || j == 1)) {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+              }
+            }
+          const float h = std::clamp(sum / wsum, lo, hi);
+          want[c] = (h * cap + now[c] * conf) / (cap + conf);
+        }
+      }
+      for (std::size_t c = 0; c < 3; ++c) {
+        const std::size_t at = static_cast<std::size_t>((y * dw + x) * 4) + c;
+        ASSERT_TRUE(std::isfinite(lanczos[at])) << "pixel " << x << "," << y;
+        worst = std::max(worst, std::abs(lanczos[at] - want[c]) / std::max(std::abs(want[c]), 0.05f));
+        apart = std::max(apart, std::abs(cubic[at] - lanczos[at]));
+      }
+    }
+  EXPECT_LT(worst, 4e-3f);
+  EXPECT_GT(kept_pixels, dw * dh / 2) << "most pixels keep history";
+  EXPECT_GT(apart, 0.02f) << "history_filter: cubic resamples history otherwise";
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 }  // namespace taa_test
 }  // namespace
 }  // namespace fg
