@@ -136,6 +136,25 @@ TEST(QualityTaaUpscale, HoldingMovedHistoryToTheNearestSamplesGainsAtHalfTheSize
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// `edge_box`: where history moves across a depth edge, the near samples' box is 1.5 standard
+// deviations instead of motion_box's 2.5 (the closest depth's motion moves the farther surface's
+// history wrongly there). Rotating at 0.667, 640x360: 41.83 against 41.60 dB with edge_box 0
+// (at 1280x720 -1.59 against -1.83 from native).
+TEST(QualityTaaUpscale, HoldingHistoryTighterAcrossDepthEdgesGainsRotating) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  auto s = study_of("rotating", {640, 360});
+  ASSERT_TRUE(s->camera->ok());
+  const auto with = upscaled(*s->camera, 0.667f, {}, s->d);
+  const auto without = upscaled(*s->camera, 0.667f, {{"edge_box", 0.0}}, s->d);
+  ASSERT_TRUE(with && without) << s->d.format();
+  std::printf("rotating, scale 0.667, 640x360: edge_box 1.5 %.2f dB (temporal %.5f), 0 %.2f dB (%.5f)\n", with->psnr,
+              with->temporal_error, without->psnr, without->temporal_error);
+  EXPECT_GT(with->psnr, without->psnr + 0.1);
+  EXPECT_LT(with->flip, without->flip + 0.001);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
+}
+
 // The earlier frames' render samples (graphs/taa_upscale.yaml binds hdr@prev, hdr@prev2 and
 // motion@prev), gathered again where they lie this frame, count beside this frame's. At 0.667,
 // 320x180, against the upscaler without them (previous_weight and before_last_weight 0, and
