@@ -517,6 +517,85 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
+// taa.upscale at render scale 2/3 (render rw x rh, display dw x dh) on imported colour and
+// motion (render size) and history (display size), rectification and luma weighting off, with
+// `params`, two frames drawn with `jitter`: frame 1's output, RGBA as floats (empty on failure).
+constexpr int kUpRw = 18, kUpRh = 12, kUpDw = 27, kUpDh = 18;
+constexpr float kUpPer = 2.0f / 3.0f;  // render pixels per display pixel
+constexpr float kUpSigma = 0.3f;       // the Gaussian's default, display pixels
+std::vector<float> run_upscaler(const vk::Texture2D& cur, const vk::Texture2D& mv, const vk::Texture2D& hist,
+                                const std::vector<std::pair<std::string, ParamValue>>& params,
+                                const std::array<float, 2>& jitter) {
+  auto& ctx = test::vk_context();
+  const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
+  GraphBuilder b({kUpDw, kUpDh});
+  b.texture("cur", Format::rgba16f).extent(kUpRw, kUpRh).imported(ready, ready, true);
+  b.texture("mv", Format::rg16f).extent(kUpRw, kUpRh).imported(ready, ready, true);
+  b.texture("hist", Format::rgba16f).extent(kUpDw, kUpDh).imported(ready, ready, true);
+  b.texture("out", Format::rgba16f).extent(kUpDw, kUpDh);
+  auto pass = b.pass("taa", "taa.upscale");
+  pass.param("rectification", {std::string("none"), {}}).param("luma_weighting", {false, {}});
+  for (const auto& [name, value] : params) pass.param(name, value);
+  pass.read("cur", Access::sampled, "color")
+      .read("hist", Access::sampled, "history")
+      .read("mv", Access::sampled, "motion")
+      .write("out", Access::storage_write, "color");
+  b.output("out");
+  vk::GpuGraphOptions o;
+  o.imports["cur"] = {cur.image(), cur.view(), {kUpRw, kUpRh}, 1};
+  o.imports["mv"] = {mv.image(), mv.view(), {kUpRw, kUpRh}, 1};
+  o.imports["hist"] = {hist.image(), hist.view(), {kUpDw, kUpDh}, 1};
+  Diagnostics d;
+  const auto lib = passes::builtin_pass_library();
+  vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
+  EXPECT_TRUE(g.ok()) << d.format();
+  if (!g.ok()) return {};
+  vk::Runner run(ctx);
+  for (std::uint64_t f = 0; f < 2; ++f) {
+    View view;
+    view.size = {kUpRw, kUpRh};
+    view.jitter_px = jitter;
+    view.prev_jitter_px = jitter;
+    g.set_view(view);
+    run.run_frame(g, f);
+  }
+  const auto r = g.read("out", 1);
+  EXPECT_TRUE(r);
+  std::vector<float> out;
+  if (!r) return out;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kUpDw * kUpDh * 4); ++i) {
+    std::uint16_t h;
+    std::memcpy(&h, r->bytes.data() + i * 2, 2);
+    out.push_back(io::half_to_float(h));
+  }
+  return out;
+}
+
+// The weight of this frame's samples at display pixel (x, y) in run_upscaler's images: the
+// Gaussians of the 4x4 render texels' jittered samples around its centre.
+float frame_weight_at(int x, int y, const std::array<float, 2>& jitter) {
+  const float qx = (static_cast<float>(x) + 0.5f) * kUpPer, qy = (static_cast<float>(y) + 0.5f) * kUpPer;
+  const int bx = static_cast<int>(std::floor(qx + jitter[0] - 0.5f)),
+            by = static_cast<int>(std::floor(qy + jitter[1] - 0.5f));
+  float w = 0.0f;
+  for (int j = -1; j <= 2; ++j)
+    for (int i = -1; i <= 2; ++i) {
+      const int tx = bx + i, ty = by + j;
+      if (tx < 0 || ty < 0 || tx >= kUpRw || ty >= kUpRh) continue;
+      const float dx = (static_cast<float>(tx) + 0.5f - jitter[0] - qx) / kUpPer,
+                  dy = (static_cast<float>(ty) + 0.5f - jitter[1] - qy) / kUpPer;
+      w += std::exp(-(dx * dx + dy * dy) / (2.0f * kUpSigma * kUpSigma));
+    }
+  return w;
+}
+
+// Flat colour and uniform motion (render pixels) at run_upscaler's render size.
+std::vector<float> flat_texels(const std::vector<float>& texel, int count) {
+  std::vector<float> v;
+  for (int i = 0; i < count; ++i) v.insert(v.end(), texel.begin(), texel.end());
+  return v;
+}
+
 // taa.upscale's history cap at rest and moving: a flat frame over a flat history whose weight is
 // past any cap, with uniform motion, motion_blend 0 (so the share does not depend on where history
 // lands between pixels) and rectification off. Each display pixel must hold (history x cap + this
@@ -526,94 +605,46 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
 TEST(VkTaaUpscale, HistoryKeepsStillBlendsCapAtRestAndBlendsMoving) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
-  constexpr int rw = 18, rh = 12, dw = 27, dh = 18;  // render scale 2/3
   const std::array<float, 3> now{0.8f, 0.5f, 0.2f}, then{0.1f, 0.3f, 0.9f};
-  const float sigma = 0.3f, per = 2.0f / 3.0f, still_blend = 0.05f, blend = 0.1f;
+  const float still_blend = 0.05f, blend = 0.1f;
   const std::array<float, 2> jitter{0.15f, -0.2f};
-  std::vector<float> cur, hist;
-  for (int i = 0; i < rw * rh; ++i) cur.insert(cur.end(), {now[0], now[1], now[2], 1.0f});
-  for (int i = 0; i < dw * dh; ++i) hist.insert(hist.end(), {then[0], then[1], then[2], 1000.0f});
-  vk::Texture2D tc(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(cur));
-  vk::Texture2D th(ctx, dw, dh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(hist));
+  vk::Texture2D tc(ctx, kUpRw, kUpRh, VK_FORMAT_R16G16B16A16_SFLOAT,
+                   halves_of(flat_texels({now[0], now[1], now[2], 1.0f}, kUpRw * kUpRh)));
+  vk::Texture2D th(ctx, kUpDw, kUpDh, VK_FORMAT_R16G16B16A16_SFLOAT,
+                   halves_of(flat_texels({then[0], then[1], then[2], 1000.0f}, kUpDw * kUpDh)));
   // Motion in display pixels per frame: none, a quarter (half way to blend's), one and a half.
   for (const float speed : {0.0f, 0.25f, 1.5f}) {
-    const float mx = rounded(speed * per * 0.6f), my = rounded(-speed * per * 0.8f);  // render pixels
-    std::vector<float> mv;
-    for (int i = 0; i < rw * rh; ++i) mv.insert(mv.end(), {mx, my});
-    vk::Texture2D tm(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv));
-    const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
-    GraphBuilder b({dw, dh});
-    b.texture("cur", Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
-    b.texture("mv", Format::rg16f).extent(rw, rh).imported(ready, ready, true);
-    b.texture("hist", Format::rgba16f).extent(dw, dh).imported(ready, ready, true);
-    b.texture("out", Format::rgba16f).extent(dw, dh);
-    b.pass("taa", "taa.upscale")
-        .param("rectification", {std::string("none"), {}})
-        .param("luma_weighting", {false, {}})
-        .param("motion_blend", {0.0, {}})
-        .param("blend", {static_cast<double>(blend), {}})
-        .param("still_blend", {static_cast<double>(still_blend), {}})
-        .read("cur", Access::sampled, "color")
-        .read("hist", Access::sampled, "history")
-        .read("mv", Access::sampled, "motion")
-        .write("out", Access::storage_write, "color");
-    b.output("out");
-    vk::GpuGraphOptions o;
-    o.imports["cur"] = {tc.image(), tc.view(), {rw, rh}, 1};
-    o.imports["mv"] = {tm.image(), tm.view(), {rw, rh}, 1};
-    o.imports["hist"] = {th.image(), th.view(), {dw, dh}, 1};
-    Diagnostics d;
-    const auto lib = passes::builtin_pass_library();
-    vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
-    ASSERT_TRUE(g.ok()) << d.format();
-    vk::Runner run(ctx);
-    for (std::uint64_t f = 0; f < 2; ++f) {
-      View view;
-      view.size = {rw, rh};
-      view.jitter_px = jitter;
-      view.prev_jitter_px = jitter;
-      g.set_view(view);
-      run.run_frame(g, f);
-    }
-    const auto r = g.read("out", 1);
-    ASSERT_TRUE(r);
+    const float mx = rounded(speed * kUpPer * 0.6f), my = rounded(-speed * kUpPer * 0.8f);  // render pixels
+    vk::Texture2D tm(ctx, kUpRw, kUpRh, VK_FORMAT_R16G16_SFLOAT, halves_of(flat_texels({mx, my}, kUpRw * kUpRh)));
+    const auto out = run_upscaler(tc, tm, th,
+                                  {{"motion_blend", {0.0, {}}},
+                                   {"blend", {static_cast<double>(blend), {}}},
+                                   {"still_blend", {static_cast<double>(still_blend), {}}}},
+                                  jitter);
+    ASSERT_EQ(out.size(), static_cast<std::size_t>(kUpDw * kUpDh * 4));
 
-    const float moved = std::min(std::hypot(mx, my) / per / 0.5f, 1.0f);
+    const float moved = std::min(std::hypot(mx, my) / kUpPer / 0.5f, 1.0f);
     const float share = still_blend + (blend - still_blend) * moved;
-    const float cap = (1.0f / share - 1.0f) * 2.0f * 3.14159265f * sigma * sigma;
+    const float cap = (1.0f / share - 1.0f) * 2.0f * 3.14159265f * kUpSigma * kUpSigma;
     float worst = 0.0f;
     int kept_pixels = 0;
-    for (int y = 0; y < dh; ++y)
-      for (int x = 0; x < dw; ++x) {
-        const float qx = (static_cast<float>(x) + 0.5f) * per, qy = (static_cast<float>(y) + 0.5f) * per;
-        // This frame's weight: the Gaussian weights of its samples in the 4x4 render texels around.
-        const int bx = static_cast<int>(std::floor(qx + jitter[0] - 0.5f)),
-                  by = static_cast<int>(std::floor(qy + jitter[1] - 0.5f));
-        float conf = 0.0f;
-        for (int j = -1; j <= 2; ++j)
-          for (int i = -1; i <= 2; ++i) {
-            const int tx = bx + i, ty = by + j;
-            if (tx < 0 || ty < 0 || tx >= rw || ty >= rh) continue;
-            const float dx = (static_cast<float>(tx) + 0.5f - jitter[0] - qx) / per,
-                        dy = (static_cast<float>(ty) + 0.5f - jitter[1] - qy) / per;
-            conf += std::exp(-(dx * dx + dy * dy) / (2.0f * sigma * sigma));
-          }
-        const float hx = static_cast<float>(x) + 0.5f + mx / per, hy = static_cast<float>(y) + 0.5f + my / per;
+    for (int y = 0; y < kUpDh; ++y)
+      for (int x = 0; x < kUpDw; ++x) {
+        const float conf = frame_weight_at(x, y, jitter);
+        const float hx = static_cast<float>(x) + 0.5f + mx / kUpPer, hy = static_cast<float>(y) + 0.5f + my / kUpPer;
         std::array<float, 3> want = now;
-        if (hx >= 0.0f && hy >= 0.0f && hx <= dw && hy <= dh) {
+        if (hx >= 0.0f && hy >= 0.0f && hx <= kUpDw && hy <= kUpDh) {
           ++kept_pixels;
           for (std::size_t c = 0; c < 3; ++c) want[c] = (then[c] * cap + now[c] * conf) / (cap + conf);
         }
         for (std::size_t c = 0; c < 3; ++c) {
-          std::uint16_t h;
-          std::memcpy(&h, r->bytes.data() + ((static_cast<std::size_t>(y) * dw + static_cast<std::size_t>(x)) * 4 + c) * 2, 2);
-          const float got = io::half_to_float(h);
+          const float got = out[static_cast<std::size_t>((y * kUpDw + x) * 4) + c];
           ASSERT_TRUE(std::isfinite(got)) << "pixel " << x << "," << y;
           worst = std::max(worst, std::abs(got - want[c]) / std::max(std::abs(want[c]), 0.05f));
         }
       }
     EXPECT_LT(worst, 4e-3f) << "motion " << speed << " display pixels a frame";
-    EXPECT_GT(kept_pixels, dw * dh / 2) << "most pixels keep history";
+    EXPECT_GT(kept_pixels, kUpDw * kUpDh / 2) << "most pixels keep history";
   }
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
@@ -627,71 +658,28 @@ TEST(VkTaaUpscale, HistoryKeepsStillBlendsCapAtRestAndBlendsMoving) {
 TEST(VkTaaUpscale, MovedHistoryIsResampledByLanczos3) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
-  constexpr int rw = 18, rh = 12, dw = 27, dh = 18;  // render scale 2/3
   const std::array<float, 3> now{0.8f, 0.5f, 0.2f};
-  const float sigma = 0.3f, per = 2.0f / 3.0f, blend = 0.1f;
+  const float blend = 0.1f;
   const std::array<float, 2> jitter{-0.2f, 0.1f};
-  const float mx = rounded(0.37f * per), my = rounded(-0.61f * per);  // render pixels
+  const float mx = rounded(0.37f * kUpPer), my = rounded(-0.61f * kUpPer);  // render pixels
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> col(0.0f, 1.0f);
-  std::vector<float> cur, hist, mv;
-  for (int i = 0; i < rw * rh; ++i) {
-    cur.insert(cur.end(), {now[0], now[1], now[2], 1.0f});
-    mv.insert(mv.end(), {mx, my});
-  }
-  for (int i = 0; i < dw * dh; ++i) hist.insert(hist.end(), {rounded(col(rng)), rounded(col(rng)), rounded(col(rng)), 1000.0f});
-  vk::Texture2D tc(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(cur));
-  vk::Texture2D th(ctx, dw, dh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(hist));
-  vk::Texture2D tm(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv));
-  auto run_with = [&](const std::string& filter) -> std::vector<float> {
-    const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
-    GraphBuilder b({dw, dh});
-    b.texture("cur", Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
-    b.texture("mv", Format::rg16f).extent(rw, rh).imported(ready, ready, true);
-    b.texture("hist", Format::rgba16f).extent(dw, dh).imported(ready, ready, true);
-    b.texture("out", Format::rgba16f).extent(dw, dh);
-    b.pass("taa", "taa.upscale")
-        .param("rectification", {std::string("none"), {}})
-        .param("luma_weighting", {false, {}})
-        .param("motion_blend", {0.0, {}})
-        .param("blend", {static_cast<double>(blend), {}})
-        .param("history_filter", {filter, {}})
-        .read("cur", Access::sampled, "color")
-        .read("hist", Access::sampled, "history")
-        .read("mv", Access::sampled, "motion")
-        .write("out", Access::storage_write, "color");
-    b.output("out");
-    vk::GpuGraphOptions o;
-    o.imports["cur"] = {tc.image(), tc.view(), {rw, rh}, 1};
-    o.imports["mv"] = {tm.image(), tm.view(), {rw, rh}, 1};
-    o.imports["hist"] = {th.image(), th.view(), {dw, dh}, 1};
-    Diagnostics d;
-    const auto lib = passes::builtin_pass_library();
-    vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
-    EXPECT_TRUE(g.ok()) << d.format();
-    if (!g.ok()) return {};
-    vk::Runner run(ctx);
-    for (std::uint64_t f = 0; f < 2; ++f) {
-      View view;
-      view.size = {rw, rh};
-      view.jitter_px = jitter;
-      view.prev_jitter_px = jitter;
-      g.set_view(view);
-      run.run_frame(g, f);
-    }
-    const auto r = g.read("out", 1);
-    EXPECT_TRUE(r);
-    std::vector<float> out;
-    if (!r) return out;
-    for (std::size_t i = 0; i < static_cast<std::size_t>(dw * dh * 4); ++i) {
-      std::uint16_t h;
-      std::memcpy(&h, r->bytes.data() + i * 2, 2);
-      out.push_back(io::half_to_float(h));
-    }
-    return out;
+  std::vector<float> hist;
+  for (int i = 0; i < kUpDw * kUpDh; ++i)
+    hist.insert(hist.end(), {rounded(col(rng)), rounded(col(rng)), rounded(col(rng)), 1000.0f});
+  vk::Texture2D tc(ctx, kUpRw, kUpRh, VK_FORMAT_R16G16B16A16_SFLOAT,
+                   halves_of(flat_texels({now[0], now[1], now[2], 1.0f}, kUpRw * kUpRh)));
+  vk::Texture2D th(ctx, kUpDw, kUpDh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(hist));
+  vk::Texture2D tm(ctx, kUpRw, kUpRh, VK_FORMAT_R16G16_SFLOAT, halves_of(flat_texels({mx, my}, kUpRw * kUpRh)));
+  auto run_with = [&](const std::string& filter) {
+    return run_upscaler(tc, tm, th,
+                        {{"motion_blend", {0.0, {}}},
+                         {"blend", {static_cast<double>(blend), {}}},
+                         {"history_filter", {filter, {}}}},
+                        jitter);
   };
   const auto lanczos = run_with("lanczos3"), cubic = run_with("cubic");
-  ASSERT_EQ(lanczos.size(), static_cast<std::size_t>(dw * dh * 4));
+  ASSERT_EQ(lanczos.size(), static_cast<std::size_t>(kUpDw * kUpDh * 4));
   ASSERT_EQ(cubic.size(), lanczos.size());
 
   auto l3 = [](float x) {
@@ -702,30 +690,19 @@ TEST(VkTaaUpscale, MovedHistoryIsResampledByLanczos3) {
     return 3.0f * std::sin(a) * std::sin(a / 3.0f) / (a * a);
   };
   auto hist_at = [&](int x, int y, std::size_t c) {
-    x = std::clamp(x, 0, dw - 1);
-    y = std::clamp(y, 0, dh - 1);
-    return hist[static_cast<std::size_t>((y * dw + x) * 4) + c];
+    x = std::clamp(x, 0, kUpDw - 1);
+    y = std::clamp(y, 0, kUpDh - 1);
+    return hist[static_cast<std::size_t>((y * kUpDw + x) * 4) + c];
   };
-  const float cap = (1.0f / blend - 1.0f) * 2.0f * 3.14159265f * sigma * sigma;
+  const float cap = (1.0f / blend - 1.0f) * 2.0f * 3.14159265f * kUpSigma * kUpSigma;
   float worst = 0.0f, apart = 0.0f;
   int kept_pixels = 0;
-  for (int y = 0; y < dh; ++y)
-    for (int x = 0; x < dw; ++x) {
-      const float qx = (static_cast<float>(x) + 0.5f) * per, qy = (static_cast<float>(y) + 0.5f) * per;
-      const int bx = static_cast<int>(std::floor(qx + jitter[0] - 0.5f)),
-                by = static_cast<int>(std::floor(qy + jitter[1] - 0.5f));
-      float conf = 0.0f;
-      for (int j = -1; j <= 2; ++j)
-        for (int i = -1; i <= 2; ++i) {
-          const int tx = bx + i, ty = by + j;
-          if (tx < 0 || ty < 0 || tx >= rw || ty >= rh) continue;
-          const float dx = (static_cast<float>(tx) + 0.5f - jitter[0] - qx) / per,
-                      dy = (static_cast<float>(ty) + 0.5f - jitter[1] - qy) / per;
-          conf += std::exp(-(dx * dx + dy * dy) / (2.0f * sigma * sigma));
-        }
-      const float hx = static_cast<float>(x) + 0.5f + mx / per, hy = static_cast<float>(y) + 0.5f + my / per;
+  for (int y = 0; y < kUpDh; ++y)
+    for (int x = 0; x < kUpDw; ++x) {
+      const float conf = frame_weight_at(x, y, jitter);
+      const float hx = static_cast<float>(x) + 0.5f + mx / kUpPer, hy = static_cast<float>(y) + 0.5f + my / kUpPer;
       std::array<float, 3> want = now;
-      if (hx >= 0.0f && hy >= 0.0f && hx <= dw && hy <= dh) {
+      if (hx >= 0.0f && hy >= 0.0f && hx <= kUpDw && hy <= kUpDh) {
         ++kept_pixels;
         const int ix = static_cast<int>(std::floor(hx - 0.5f)), iy = static_cast<int>(std::floor(hy - 0.5f));
         const float fx = hx - 0.5f - static_cast<float>(ix), fy = hy - 0.5f - static_cast<float>(iy);
@@ -747,14 +724,14 @@ TEST(VkTaaUpscale, MovedHistoryIsResampledByLanczos3) {
         }
       }
       for (std::size_t c = 0; c < 3; ++c) {
-        const std::size_t at = static_cast<std::size_t>((y * dw + x) * 4) + c;
+        const std::size_t at = static_cast<std::size_t>((y * kUpDw + x) * 4) + c;
         ASSERT_TRUE(std::isfinite(lanczos[at])) << "pixel " << x << "," << y;
         worst = std::max(worst, std::abs(lanczos[at] - want[c]) / std::max(std::abs(want[c]), 0.05f));
         apart = std::max(apart, std::abs(cubic[at] - lanczos[at]));
       }
     }
   EXPECT_LT(worst, 4e-3f);
-  EXPECT_GT(kept_pixels, dw * dh / 2) << "most pixels keep history";
+  EXPECT_GT(kept_pixels, kUpDw * kUpDh / 2) << "most pixels keep history";
   EXPECT_GT(apart, 0.02f) << "history_filter: cubic resamples history otherwise";
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
