@@ -30,6 +30,8 @@ if(TARGET CLI11::CLI11)
   target_link_libraries(fg PRIVATE CLI11::CLI11)
 endif()
 set_target_properties(fg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# In batches, as framegraph/CMakeLists.txt says for fg_core: the commands share heavy headers.
+set_target_properties(fg PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
 
 add_subdirectory(examples/plugins)
 add_subdirectory(examples/engine_host)

@@ -33,3 +33,7 @@ target_compile_definitions(fg_scene PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_ST
 target_compile_options(fg_scene PRIVATE ${FG_WARNINGS})
 target_link_libraries(fg_scene PUBLIC fg_core glm::glm PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 add_library(fg::scene ALIAS fg_scene)
+# In batches (as fg_vk and fg_core), but for the files that compile a library's implementation
+# (tinygltf's, the image decoders'): their macros must not reach the other files.
+set_target_properties(fg_scene PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+set_source_files_properties(detail/tiny_gltf_impl.cpp detail/image_decode.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

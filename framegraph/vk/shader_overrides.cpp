@@ -7,7 +7,7 @@
 namespace fg::vk {
 namespace {
 
-struct Table {
+struct OverrideTable {
   std::mutex mutex;
   std::vector<ShaderSource> sources;
   // Overrides are never freed while the program runs: a span handed out stays valid.
@@ -15,8 +15,8 @@ struct Table {
   std::vector<std::shared_ptr<const std::vector<std::uint32_t>>> retired;
 };
 
-Table& table() {
-  static Table t;
+OverrideTable& override_table() {
+  static OverrideTable t;
   return t;
 }
 
@@ -35,7 +35,7 @@ bool register_shader(const char* path, const char* includes) {
     }
   }
   if (!cur.empty()) s.includes.push_back(cur);
-  auto& t = table();
+  auto& t = override_table();
   std::lock_guard lock(t.mutex);
   for (const auto& x : t.sources)
     if (x.path == s.path) return true;
@@ -44,13 +44,13 @@ bool register_shader(const char* path, const char* includes) {
 }
 
 std::vector<ShaderSource> registered_shaders() {
-  auto& t = table();
+  auto& t = override_table();
   std::lock_guard lock(t.mutex);
   return t.sources;
 }
 
 std::span<const std::uint32_t> shader_words(const char* path, std::span<const std::uint32_t> built_in) {
-  auto& t = table();
+  auto& t = override_table();
   std::lock_guard lock(t.mutex);
   if (t.overrides.empty()) return built_in;
   const auto it = t.overrides.find(path);
@@ -58,7 +58,7 @@ std::span<const std::uint32_t> shader_words(const char* path, std::span<const st
 }
 
 void set_shader_override(const std::string& path, std::vector<std::uint32_t> words) {
-  auto& t = table();
+  auto& t = override_table();
   std::lock_guard lock(t.mutex);
   auto& slot = t.overrides[path];
   if (slot) t.retired.push_back(slot);
@@ -66,7 +66,7 @@ void set_shader_override(const std::string& path, std::vector<std::uint32_t> wor
 }
 
 std::string override_path(std::span<const std::uint32_t> words) {
-  auto& t = table();
+  auto& t = override_table();
   std::lock_guard lock(t.mutex);
   for (const auto& [path, w] : t.overrides)
     if (w->data() == words.data()) return path;
@@ -74,7 +74,7 @@ std::string override_path(std::span<const std::uint32_t> words) {
 }
 
 void clear_shader_overrides() {
-  auto& t = table();
+  auto& t = override_table();
   std::lock_guard lock(t.mutex);
   for (auto& [p, w] : t.overrides) t.retired.push_back(w);
   t.overrides.clear();

@@ -12,13 +12,13 @@ struct Built {
   std::span<const std::uint32_t> words, counting;  // both point into the program's static data
 };
 
-struct Table {
+struct VariantTable {
   std::mutex mutex;
   std::unordered_multimap<std::uint64_t, Built> shaders;
 };
 
-Table& table() {
-  static Table t;
+VariantTable& variant_table() {
+  static VariantTable t;
   return t;
 }
 
@@ -32,7 +32,7 @@ bool same(std::span<const std::uint32_t> a, std::span<const std::uint32_t> b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
 }
 
-const Built* find(const Table& t, std::span<const std::uint32_t> words) {
+const Built* find(const VariantTable& t, std::span<const std::uint32_t> words) {
   const auto [b, e] = t.shaders.equal_range(hash_words(words));
   for (auto it = b; it != e; ++it)
     if (same(it->second.words, words)) return &it->second;
@@ -43,7 +43,7 @@ const Built* find(const Table& t, std::span<const std::uint32_t> words) {
 
 bool register_built_shader(const char* path, std::span<const std::uint32_t> words,
                            std::span<const std::uint32_t> counting) {
-  auto& t = table();
+  auto& t = variant_table();
   std::lock_guard lock(t.mutex);
   if (find(t, words)) return true;  // the same shader built into two libraries
   t.shaders.emplace(hash_words(words),
@@ -52,14 +52,14 @@ bool register_built_shader(const char* path, std::span<const std::uint32_t> word
 }
 
 std::span<const std::uint32_t> counting_variant(std::span<const std::uint32_t> words) {
-  auto& t = table();
+  auto& t = variant_table();
   std::lock_guard lock(t.mutex);
   const Built* b = find(t, words);
   return b ? b->counting : std::span<const std::uint32_t>{};
 }
 
 std::string built_shader_name(std::span<const std::uint32_t> words) {
-  auto& t = table();
+  auto& t = variant_table();
   std::lock_guard lock(t.mutex);
   const Built* b = find(t, words);
   return b ? b->path : std::string();
