@@ -175,7 +175,10 @@ class GpuGraph {
   std::optional<std::vector<double>> try_pass_milliseconds(std::uint64_t frame_index, bool wait = false);
 
   /// Copies mip 0 of `layer` of a physical resource (`x`, `x@prev`, `x@prevK`) as it stands after frame
-  /// `frame_index` completed; submits and waits. nullopt for an unknown name or layer.
+  /// `frame_index` completed; submits and waits. nullopt for an unknown name or layer. Below the
+  /// largest render scale (set_render_scale), a render-size image reads as the part of it the frame
+  /// that wrote it covered (its top left, that frame's render size), which is what a graph compiled
+  /// for that scale reads whole; for a frame older than the last eight recorded, the whole image.
   std::optional<Readback> read(const std::string& physical_name, std::uint64_t frame_index, std::uint32_t layer = 0);
 
   /// The bytes of a physical buffer resource as they stand after frame `frame_index` completed;

@@ -317,6 +317,7 @@ void GpuGraph::begin_frame(VkCommandBuffer cmd, std::uint64_t frame_index) {
                         im.recorded && im.prev_render_scale == scale ? im.frames_at_scale : 0u};
   im.frames_at_scale = frame.frames_at_scale + 1;
   im.prev_render_scale = scale;
+  im.frame_scales[frame_index % im.frame_scales.size()] = {frame_index, scale};
   if (frame.first) start_history(cmd, phase);
   if (frame.first) start_cached(cmd, phase);
   frame_view_ = std::exchange(pending_view_, std::nullopt);
@@ -414,7 +415,17 @@ std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t fr
       plan_.graph.resources[static_cast<std::size_t>(plan_.lifetimes.phys[static_cast<std::size_t>(i)].logical)];
   const BoundImage* img = image(name, frame_index);
   if (!img || r.format == Format::d24s8 || r.format == Format::d32fs8 || layer >= img->layers) return std::nullopt;
-  const VkDeviceSize bytes = VkDeviceSize{img->extent.width} * img->extent.height * texel_bytes(r.format);
+  // A render-size image below the largest scale: the part the frame that wrote this copy covered
+  // (the copy `age` frames old was written `age` frames before), as a graph compiled for that
+  // scale would give. A frame no longer among the last recorded: the whole image.
+  Extent2D extent = img->extent;
+  const std::uint32_t age = plan_.lifetimes.phys[static_cast<std::size_t>(i)].age;
+  if (r.resolution == Resolution::render && frame_index >= age)
+    if (const float scale = impl_->scale_of_frame(frame_index - age); scale > 0) {
+      const Extent2D part = render_extent_at(plan_.graph, r, scale);
+      extent = {std::min(part.width, extent.width), std::min(part.height, extent.height)};
+    }
+  const VkDeviceSize bytes = VkDeviceSize{extent.width} * extent.height * texel_bytes(r.format);
   HostBuffer staging(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   const VkImageLayout layout = to_vk(plan_.barriers.final_layout[static_cast<std::size_t>(i)]);
   const VkImageAspectFlags aspect = is_depth(r.format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
@@ -424,7 +435,7 @@ std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t fr
                   VK_ACCESS_2_TRANSFER_READ_BIT);
     VkBufferImageCopy copy{};
     copy.imageSubresource = {aspect, 0, layer, 1};
-    copy.imageExtent = {img->extent.width, img->extent.height, 1};
+    copy.imageExtent = {extent.width, extent.height, 1};
     vkCmdCopyImageToBuffer(cmd, img->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.get(), 1, &copy);
     // Back to where the plan left it, so the next frame's barriers still hold.
     image_barrier(cmd, img->image, aspect_of(r.format), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
@@ -432,7 +443,7 @@ std::optional<Readback> GpuGraph::read(const std::string& name, std::uint64_t fr
                   VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
   });
   Readback out;
-  out.extent = img->extent;
+  out.extent = extent;
   out.format = r.format;
   out.bytes.resize(bytes);
   std::memcpy(out.bytes.data(), staging.data(), bytes);

@@ -102,18 +102,6 @@ std::vector<std::uint8_t> bytes_of(vk::GpuGraph& g, const std::string& name, std
   return r ? r->bytes : std::vector<std::uint8_t>{};
 }
 
-// The first `e` texels of a read-back image (its top left part), row by row.
-std::vector<std::uint8_t> top_left(const vk::Readback& r, Extent2D e) {
-  const std::size_t texel = r.bytes.size() / (static_cast<std::size_t>(r.extent.width) * r.extent.height);
-  std::vector<std::uint8_t> out;
-  out.reserve(texel * e.width * e.height);
-  for (std::uint32_t y = 0; y < e.height && y < r.extent.height; ++y) {
-    const auto row = r.bytes.begin() + static_cast<std::ptrdiff_t>(texel * y * r.extent.width);
-    out.insert(out.end(), row, row + static_cast<std::ptrdiff_t>(texel * std::min(e.width, r.extent.width)));
-  }
-  return out;
-}
-
 // How many texels of the two equal-sized byte images differ, of `texel` bytes each.
 std::size_t texels_differing(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
                              std::size_t texel) {
@@ -126,18 +114,19 @@ std::size_t texels_differing(const std::vector<std::uint8_t>& a, const std::vect
   return n;
 }
 
-// Every render-size image of graphs/upscale.yaml after `frame`, in the part of `dynamic`'s larger
-// images its scale covers, byte for byte against `fixed`'s (allocated for that scale); `display`
-// compares the display-size outputs too. What differs is reported as a count of texels.
+// Every render-size image of graphs/upscale.yaml after `frame`, byte for byte against `fixed`'s
+// (allocated for that scale): `dynamic`'s images are larger, and read() gives the part its scale
+// covers. `display` compares the display-size outputs too. What differs is reported as a count of
+// texels.
 void expect_same_render_size(vk::GpuGraph& dynamic, vk::GpuGraph& fixed, std::uint64_t frame, const std::string& what,
                              bool display) {
   for (const char* name : kRenderSize) {
     const auto a = dynamic.read(name, frame), b = fixed.read(name, frame);
     ASSERT_TRUE(a && b) << name;
+    ASSERT_EQ(a->extent, b->extent) << name << ", " << what << ", frame " << frame;
     const std::size_t texel = b->bytes.size() / (static_cast<std::size_t>(b->extent.width) * b->extent.height);
-    EXPECT_EQ(texels_differing(top_left(*a, b->extent), b->bytes, texel), 0u)
-        << name << " (" << b->extent.width << "x" << b->extent.height << " of " << a->extent.width << "x"
-        << a->extent.height << "), " << what << ", frame " << frame;
+    EXPECT_EQ(texels_differing(a->bytes, b->bytes, texel), 0u)
+        << name << " (" << b->extent.width << "x" << b->extent.height << "), " << what << ", frame " << frame;
   }
   if (!display) return;
   for (const char* name : {"taa_out", "ldr"}) {
@@ -310,6 +299,55 @@ TEST(VkDynamicResolution, ASineOfScalesAllocatesNothingAndKeepsDisplayHistory) {
   const double psnr = metrics::psnr(a, b);
   std::printf("after the sine, against 300 frames at 0.667: %.2f dB\n", psnr);
   EXPECT_GT(psnr, 40.0);
+}
+
+// read() of a render-size image below the largest scale gives the part the frame that wrote it
+// covered: this frame's copy at this frame's size, `lit@prev` at last frame's, `lit@prev2` at the
+// frame before last's, across two changes of scale; display-size images stay whole. (That the
+// part holds what a graph compiled for the scale writes, byte for byte, is the tests above.)
+TEST(VkDynamicResolution, ReadGivesEachCopyThePartItsFrameWrote) {
+  auto& ctx = test::vk_context();
+  ctx.reset_validation_counts();
+  Scene a("translating");
+  Diagnostics d;
+  auto g = build(default_upscaled(1.0f, 1.0f), a, d);
+  ASSERT_TRUE(g->ok()) << d.format();
+  const float scales[] = {1.0f, 0.5f, 0.6f, 0.6f};
+  const auto size_at = [](float s) { return render_size_of(kDisplay, s); };
+  vk::Runner run(ctx);
+  for (std::uint64_t f = 0; f < std::size(scales); ++f) {
+    ASSERT_TRUE(g->set_render_scale(scales[f]));
+    run.run_frame(*g, f);
+    const auto lit = g->read("lit", f);
+    ASSERT_TRUE(lit);
+    EXPECT_EQ(lit->extent, size_at(scales[f])) << "frame " << f;
+    EXPECT_EQ(lit->bytes.size(), std::size_t{8} * lit->extent.width * lit->extent.height) << "frame " << f;
+    if (f >= 1) {
+      const auto prev = g->read("lit@prev", f);
+      ASSERT_TRUE(prev);
+      EXPECT_EQ(prev->extent, size_at(scales[f - 1])) << "frame " << f;
+    }
+    if (f >= 2) {
+      const auto prev2 = g->read("lit@prev2", f);
+      ASSERT_TRUE(prev2);
+      EXPECT_EQ(prev2->extent, size_at(scales[f - 2])) << "frame " << f;
+    }
+    const auto out = g->read("taa_out", f);
+    ASSERT_TRUE(out);
+    EXPECT_EQ(out->extent, kDisplay) << "frame " << f;
+  }
+  // Back at the largest scale: this frame's copy whole, last frame's (at 0.6) the bytes it read as.
+  const auto part = g->read("lit", 3);
+  ASSERT_TRUE(g->set_render_scale(1.0f));
+  run.run_frame(*g, 4);
+  const auto whole = g->read("lit@prev", 4);
+  ASSERT_TRUE(part && whole);
+  EXPECT_EQ(whole->extent, size_at(0.6f)) << "lit@prev holds the frame at 0.6";
+  const auto now = g->read("lit", 4);
+  ASSERT_TRUE(now);
+  EXPECT_EQ(now->extent, size_at(1.0f));
+  EXPECT_EQ(part->bytes, whole->bytes);
+  EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
 TEST(VkDynamicResolution, ScalesOutsideTheAllocationAndPassesThatCannotAreRefused) {

@@ -2,6 +2,7 @@
 // What a GpuGraph holds beside its plan, shared by the file that builds it (gpu_graph.cpp) and
 // the one that records it (gpu_graph_record.cpp).
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -27,6 +28,18 @@ struct GpuGraph::Impl {
   float render_scale = 0;       // set_render_scale's; 0: the graph's
   float prev_render_scale = 0;  // the last recorded frame's
   std::uint32_t frames_at_scale = 0;  // frames recorded at prev_render_scale in a row
+  // The render scale of each of the last frames recorded, by frame index modulo the size: what
+  // part of a render-size image a frame wrote (read() copies that part).
+  struct ScaleOfFrame {
+    std::uint64_t frame = 0;
+    float scale = 0;  // 0: no frame recorded in this entry
+  };
+  std::array<ScaleOfFrame, 8> frame_scales{};
+  // The scale frame `f` was recorded at, or 0 when it is not one of the last frames recorded.
+  float scale_of_frame(std::uint64_t f) const {
+    const auto& e = frame_scales[f % frame_scales.size()];
+    return e.scale > 0 && e.frame == f ? e.scale : 0.0f;
+  }
   // Live passes on render-size images whose types cannot render below the largest scale
   // (PassType::dynamic_resolution): set_render_scale refuses while there is one.
   std::vector<std::string> fixed_scale_passes;
