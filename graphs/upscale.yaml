@@ -2,9 +2,9 @@
 # quality mode: the G-buffer, lighting, Hi-Z, SSR, reflections and composite at the render size,
 # taa.upscale reconstructing the display size from their jittered frames, and depth of field and
 # tonemapping at the display size (depth of field reads the upscaler's display-size depth). The
-# upscaler also reads the last two frames' lit colour (lit@prev, lit@prev2, and motion@prev to
-# follow the older): their render samples, gathered again where they lie this frame, count
-# beside this frame's.
+# upscaler also reads the last three frames' lit colour (lit@prev, lit@prev2, lit@prev3, and
+# motion@prev, motion@prev2 to follow the older): their render samples, gathered again where
+# they lie this frame, count beside this frame's.
 framegraph: 1
 size: [1920, 1080]
 render_scale: 0.667
@@ -93,7 +93,8 @@ passes:
     type: taa.upscale
     params: { motion_blend: 0.3 }   # with earlier frames' samples beside this frame's (0.5 without)
     inputs: { color: lit, history: taa_out@prev, depth: depth, motion: motion,
-              color_history: lit@prev, color_history2: lit@prev2, motion_history: motion@prev }
+              color_history: lit@prev, color_history2: lit@prev2, motion_history: motion@prev,
+              color_history3: lit@prev3, motion_history2: motion@prev2 }
     outputs: { color: taa_out, depth: display_depth }
 
   - name: dof

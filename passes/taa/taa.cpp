@@ -121,6 +121,14 @@ void register_taa(Registry& reg) {
       render(in_history("motion_history", kMotionFormats,
                         "last frame's motion (motion@prev), render size: where the frame before last's samples lie",
                         true)),
+      render(in_history("color_history3", kHdrFormats,
+                        "the colour three frames back (color@prev3), render size: its samples gathered too, with "
+                        "color_history2, motion_history and motion_history2",
+                        true)),
+      render(in_history("motion_history2", kMotionFormats,
+                        "the frame before last's motion (motion@prev2), render size: where the samples three frames "
+                        "back lie",
+                        true)),
   };
   SlotSchema depth_out = display(out_texture("depth", Access::storage_write, Format::r32f, {Format::r32f},
                                              "the depth of the render sample nearest each display pixel, for passes "
@@ -172,6 +180,10 @@ void register_taa(Registry& reg) {
       quality_knob(param_float(kBeforeLastWeight, 0.5, 0.0, 2.0,
                                "with `color_history2` and `motion_history` bound as well, how much the frame before "
                                "last's render samples count, gathered where they lie this frame; 0: off"),
+                   {0.0, 0.5, 1.0}),
+      quality_knob(param_float(kThirdBackWeight, 0.5, 0.0, 2.0,
+                               "with `color_history3` and `motion_history2` bound as well, how much the render samples "
+                               "of three frames back count, gathered where they lie this frame; 0: off"),
                    {0.0, 0.5, 1.0}),
       quality_knob(param_float(kStillBlend, 0.05, 0.01, 1.0,
                                "this frame's share once history is full where the pixel does not move (history keeps "

@@ -27,6 +27,7 @@ inline constexpr Param<float> kPreviousWeight{"previous_weight"};
 inline constexpr Param<float> kBeforeLastWeight{"before_last_weight"};
 inline constexpr Param<float> kStillBlend{"still_blend"};
 inline constexpr Param<float> kEdgeBox{"edge_box"};
+inline constexpr Param<float> kThirdBackWeight{"third_back_weight"};
 // taa.fast.
 inline constexpr Param<float> kFeedbackMin{"feedback_min"};
 inline constexpr Param<float> kFeedbackMax{"feedback_max"};

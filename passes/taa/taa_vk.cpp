@@ -125,7 +125,8 @@ class TaaUpscale : public vk::ComputePass {
   explicit TaaUpscale(vk::CreateContext& cc)
       : TaaUpscale(cc, TaaSlots(cc), cc.optional_output("depth"),
                    {cc.optional_input("color_history"), cc.optional_input("color_history2"),
-                    cc.optional_input("motion_history")}) {}
+                    cc.optional_input("motion_history"), cc.optional_input("color_history3"),
+                    cc.optional_input("motion_history2")}) {}
 
   void fill_push(vk::RecordContext& rc, std::vector<std::uint8_t>& push) override {
     gpu::TaaUpscalePush p = push_;
@@ -138,6 +139,9 @@ class TaaUpscale : public vk::ComputePass {
     const auto& before_last = jitters_[(rc.frame.index + jitters_.size() - 2) % jitters_.size()];
     const bool known = rc.frame.index >= 2 && before_last.first == rc.frame.index - 2;
     p.prev2_jitter = known ? before_last.second : glm::vec2(0.0f);
+    const auto& third_back = jitters_[(rc.frame.index + jitters_.size() - 3) % jitters_.size()];
+    const bool known3 = rc.frame.index >= 3 && third_back.first == rc.frame.index - 3;
+    p.prev3_jitter = known3 ? third_back.second : glm::vec2(0.0f);
     const Extent2D render = rc.extent(slots_.color);
     const Extent2D display = rc.extent(slots_.out);
     p.render_size = glm::vec2(static_cast<float>(render.width), static_cast<float>(render.height));
@@ -153,14 +157,18 @@ class TaaUpscale : public vk::ComputePass {
     if (earlier_.before_last() && known && rc.res.history_valid(earlier_.color2, rc.frame) &&
         rc.res.history_valid(earlier_.motion, rc.frame))
       p.flags |= gpu::kTaaHasColorHistory2;
+    if ((p.flags & gpu::kTaaHasColorHistory2) && earlier_.third_back() && known3 &&
+        rc.res.history_valid(earlier_.color3, rc.frame) && rc.res.history_valid(earlier_.motion2, rc.frame))
+      p.flags |= gpu::kTaaHasColorHistory3;
     std::memcpy(push.data(), &p, sizeof(p));
   }
 
  private:
   // The earlier frames' slots: last frame's colour, the frame before last's, last frame's motion.
   struct Earlier {
-    vk::SlotRef color, color2, motion;
+    vk::SlotRef color, color2, motion, color3, motion2;
     bool before_last() const { return color && color2 && motion; }
+    bool third_back() const { return before_last() && color3 && motion2; }
   };
   TaaUpscale(vk::CreateContext& cc, const TaaSlots& s, vk::SlotRef depth_out, const Earlier& earlier)
       : ComputePass(cc, shaders::taa::taa_upscale_comp(), bindings(s, depth_out, earlier),
@@ -169,7 +177,8 @@ class TaaUpscale : public vk::ComputePass {
         earlier_(earlier) {
     push_.flags = static_flags(cc, s) | (depth_out ? gpu::kTaaWriteDepth : 0) |
                   (earlier.color ? gpu::kTaaColorHistoryBound : 0) |
-                  (earlier.before_last() ? gpu::kTaaColorHistory2Bound : 0);
+                  (earlier.before_last() ? gpu::kTaaColorHistory2Bound : 0) |
+                  (earlier.third_back() ? gpu::kTaaColorHistory3Bound : 0);
     push_.disocclusion = cc.params[kDisocclusion];
     push_.rectification = cc.params[kRectification];
     push_.gamma = cc.params[kVarianceGamma];
@@ -184,6 +193,7 @@ class TaaUpscale : public vk::ComputePass {
     push_.still_blend = cc.params[kStillBlend];
     push_.history_filter = cc.params[kHistoryFilter];
     push_.edge_box = cc.params[kEdgeBox];
+    push_.third_back_weight = cc.params[kThirdBackWeight];
   }
   static std::vector<ComputeBinding> bindings(const TaaSlots& s, vk::SlotRef depth_out, const Earlier& earlier) {
     auto b = s.bindings();
@@ -191,6 +201,8 @@ class TaaUpscale : public vk::ComputePass {
     b.push_back({earlier.color, Kind::sampled, 0, s.color});
     b.push_back({earlier.color2, Kind::sampled, 0, s.color});
     b.push_back({earlier.motion, Kind::sampled, 0, s.color});
+    b.push_back({earlier.color3, Kind::sampled, 0, s.color});
+    b.push_back({earlier.motion2, Kind::sampled, 0, s.color});
     return b;
   }
   // Constant 0: the static flags; 1 to 3: the kernel, the rectification and the history filter.
@@ -200,12 +212,13 @@ class TaaUpscale : public vk::ComputePass {
     v[0] |= depth_out ? static_cast<std::uint32_t>(gpu::kTaaWriteDepth) : 0u;
     v[0] |= earlier.color ? static_cast<std::uint32_t>(gpu::kTaaColorHistoryBound) : 0u;
     v[0] |= earlier.before_last() ? static_cast<std::uint32_t>(gpu::kTaaColorHistory2Bound) : 0u;
+    v[0] |= earlier.third_back() ? static_cast<std::uint32_t>(gpu::kTaaColorHistory3Bound) : 0u;
     for (const auto key : {kKernel, kRectification, kHistoryFilter}) v.push_back(static_cast<std::uint32_t>(cc.params[key]));
     return v;
   }
   TaaSlots slots_;
   Earlier earlier_;
-  std::array<std::pair<std::uint64_t, glm::vec2>, 3> jitters_{};  // (frame number, jitter) by number mod 3
+  std::array<std::pair<std::uint64_t, glm::vec2>, 4> jitters_{};  // (frame number, jitter) by number mod 4
   gpu::TaaUpscalePush push_{};
 };
 

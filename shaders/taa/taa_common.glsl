@@ -17,7 +17,8 @@ int taa_flags() {
   if (kSpecStaticFlags < 0) return pc.flags;
   const int runtime = kTaaHistoryValid | ((kSpecStaticFlags & kTaaDepthHistoryBound) != 0 ? kTaaHasDepthHistory : 0) |
                       ((kSpecStaticFlags & kTaaColorHistoryBound) != 0 ? kTaaHasColorHistory : 0) |
-                      ((kSpecStaticFlags & kTaaColorHistory2Bound) != 0 ? kTaaHasColorHistory2 : 0);
+                      ((kSpecStaticFlags & kTaaColorHistory2Bound) != 0 ? kTaaHasColorHistory2 : 0) |
+                      ((kSpecStaticFlags & kTaaColorHistory3Bound) != 0 ? kTaaHasColorHistory3 : 0);
   return (kSpecStaticFlags & kTaaStaticFlags) | (pc.flags & runtime);
 }
 

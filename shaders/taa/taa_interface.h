@@ -18,7 +18,7 @@ FG_CONST(int, kTaaMotionDepth, 64)      // motion.b holds the surface's reverse-
 FG_CONST(int, kTaaDepthHistoryBound, 128)  // a last-frame depth is bound (specialization only)
 // The bits known when the pass is created, which it folds into the shader as specialization
 // constant 0 (the others come with the push constants each frame).
-FG_CONST(int, kTaaStaticFlags, 1 | 2 | 8 | 16 | 64 | 128 | 256 | 512 | 2048)
+FG_CONST(int, kTaaStaticFlags, 1 | 2 | 8 | 16 | 64 | 128 | 256 | 512 | 2048 | 8192)
 
 // taa's `history_filter`.
 FG_CONST(int, kTaaFilterBilinear, 0)
@@ -81,6 +81,8 @@ FG_CONST(int, kTaaColorHistoryBound, 512)  // last frame's render-size colour is
 FG_CONST(int, kTaaHasColorHistory, 1024)   // bound, and it holds last frame
 FG_CONST(int, kTaaColorHistory2Bound, 2048)  // the frame before last's colour and last frame's motion are bound (specialization only)
 FG_CONST(int, kTaaHasColorHistory2, 4096)    // bound, both hold their frames, and that frame's jitter is known
+FG_CONST(int, kTaaColorHistory3Bound, 8192)   // three frames back's colour and the frame before last's motion are bound too (specialization only)
+FG_CONST(int, kTaaHasColorHistory3, 16384)    // bound, both hold their frames, and that frame's jitter is known
 
 struct TaaUpscalePush {
   vec2 jitter;        // render pixels: a scene point at x is drawn at x + jitter
@@ -104,9 +106,12 @@ struct TaaUpscalePush {
   float still_blend;  // the current frame's weight at rest where the pixel does not move (blend from kTaaStillSpeed)
   int history_filter;  // kTaaUpscaleFilter*
   float edge_box;      // moving across a depth edge: motion_box's width there; 0: motion_box's
-  vec2 pad0;
+  vec2 prev3_jitter;   // three frames back's jitter
+  float third_back_weight;  // how much three frames back's samples count (with kTaaHasColorHistory3)
+  float pad0;
+  vec2 pad1;
 };
-FG_CHECK_SIZE(TaaUpscalePush, 112)
+FG_CHECK_SIZE(TaaUpscalePush, 128)
 FG_CHECK_OFFSET(TaaUpscalePush, flags, 24)
 FG_CHECK_OFFSET(TaaUpscalePush, sigma, 52)
 FG_CHECK_OFFSET(TaaUpscalePush, frame_weight, 56)
@@ -117,6 +122,8 @@ FG_CHECK_OFFSET(TaaUpscalePush, prev_jitter, 72)
 FG_CHECK_OFFSET(TaaUpscalePush, prev2_jitter, 80)
 FG_CHECK_OFFSET(TaaUpscalePush, before_last_weight, 88)
 FG_CHECK_OFFSET(TaaUpscalePush, history_filter, 96)
+FG_CHECK_OFFSET(TaaUpscalePush, prev3_jitter, 104)
+FG_CHECK_OFFSET(TaaUpscalePush, third_back_weight, 112)
 
 FG_GPU_END
 

@@ -8,7 +8,8 @@
 // the pixel moves).
 // With last frame's render-size colour bound (color_history), its samples, gathered again where
 // they lie this frame, count beside this frame's; with the frame before last's colour and last
-// frame's motion (color_history2, motion_history), that frame's too.
+// frame's motion (color_history2, motion_history), that frame's too; with three frames back's
+// colour and the frame before last's motion (color_history3, motion_history2), that one's.
 //
 // Units: motion in render pixels (history of a texel i is at i + motion); the jitter in render
 // pixels (a scene point at x is drawn at x + jitter, so texel i holds the point at i + 0.5 -
@@ -29,6 +30,8 @@ layout(set = 0, binding = 6) writeonly uniform image2D depth_dst;  // display si
 layout(set = 0, binding = 7) uniform sampler2D color_history_tex;   // last frame's colour, render size; unused without kTaaHasColorHistory
 layout(set = 0, binding = 8) uniform sampler2D color_history2_tex;  // the frame before last's; unused without kTaaHasColorHistory2
 layout(set = 0, binding = 9) uniform sampler2D motion_history_tex;  // last frame's motion; unused without kTaaHasColorHistory2
+layout(set = 0, binding = 10) uniform sampler2D color_history3_tex;  // three frames back's; unused without kTaaHasColorHistory3
+layout(set = 0, binding = 11) uniform sampler2D motion_history2_tex;  // the frame before last's motion; unused without kTaaHasColorHistory3
 // Specialization constants 1 to 3: kernel, rectification and history filter (kTaa* values); -1, unspecialised,
 // reads them from the push constants.
 layout(constant_id = 1) const int kSpecKernel = -1;
@@ -223,15 +226,30 @@ void main() {
         prev_sum += s1 * pc.previous_weight;
         prev_w += w1 * pc.previous_weight;
       }
-      // The frame before last's: from where the pixel was last frame, by last frame's motion there.
-      if ((taa_flags() & kTaaHasColorHistory2) != 0 && pc.before_last_weight > 0.0) {
+      // The frame before last's: from where the pixel was last frame, by last frame's motion there;
+      // three frames back's from where it was the frame before last, by that frame's motion there.
+      const bool third = (taa_flags() & kTaaHasColorHistory3) != 0 && pc.third_back_weight > 0.0;
+      if ((taa_flags() & kTaaHasColorHistory2) != 0 && (pc.before_last_weight > 0.0 || third)) {
         const vec2 m2 = texelFetch(motion_history_tex, clamp(ivec2(floor(qp)), ivec2(0), render - 1), 0).xy;
-        vec3 s2 = vec3(0.0);
-        float w2 = 0.0;
-        if (all(lessThan(abs(m2), vec2(1e4))))
-          gather_earlier(color_history2_tex, qp + m2, pc.prev2_jitter, per_display, render, inv_two_sigma2, luma, s2, w2);
-        prev_sum += s2 * pc.before_last_weight;
-        prev_w += w2 * pc.before_last_weight;
+        if (all(lessThan(abs(m2), vec2(1e4)))) {
+          const vec2 qp2 = qp + m2;
+          if (pc.before_last_weight > 0.0) {
+            vec3 s2 = vec3(0.0);
+            float w2 = 0.0;
+            gather_earlier(color_history2_tex, qp2, pc.prev2_jitter, per_display, render, inv_two_sigma2, luma, s2, w2);
+            prev_sum += s2 * pc.before_last_weight;
+            prev_w += w2 * pc.before_last_weight;
+          }
+          const vec2 m3 = third ? texelFetch(motion_history2_tex, clamp(ivec2(floor(qp2)), ivec2(0), render - 1), 0).xy
+                                : vec2(1e30);
+          if (all(lessThan(abs(m3), vec2(1e4)))) {
+            vec3 s3 = vec3(0.0);
+            float w3 = 0.0;
+            gather_earlier(color_history3_tex, qp2 + m3, pc.prev3_jitter, per_display, render, inv_two_sigma2, luma, s3, w3);
+            prev_sum += s3 * pc.third_back_weight;
+            prev_w += w3 * pc.third_back_weight;
+          }
+        }
       }
     }
 

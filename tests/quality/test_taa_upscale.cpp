@@ -62,8 +62,8 @@ Measured measure(const std::string& camera, float scale) {
 }
 
 // Measured at 320x180, 32 frames, scale 0.667, textures with mips and the upscaler's LOD bias
-// (native / upscaled / bilinear, dB): static 43.46 / 43.47 / 34.36, translating 40.29 / 40.27 /
-// 33.69, rotating 39.60 / 38.48 / 33.24; temporal error upscaled / native 0.44, 0.85, 0.90.
+// (native / upscaled / bilinear, dB): static 43.46 / 43.48 / 34.36, translating 40.29 / 40.54 /
+// 33.69, rotating 39.60 / 38.74 / 33.24; temporal error upscaled / native 0.44, 0.86, 0.88.
 // Rotating, the upscaler is short of native by more than half a decibel (passes/taa/README.md
 // has 1280x720): the bounds below hold what it does.
 void expect_close_to_native(const std::string& camera, double within_db) {
@@ -155,35 +155,40 @@ TEST(QualityTaaUpscale, HoldingHistoryTighterAcrossDepthEdgesGainsRotating) {
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
 
-// The earlier frames' render samples (graphs/taa_upscale.yaml binds hdr@prev, hdr@prev2 and
-// motion@prev), gathered again where they lie this frame, count beside this frame's. At 0.667,
-// 320x180, against the upscaler without them (previous_weight and before_last_weight 0, and
-// motion_blend 0.5, its best without them), and against last frame's alone (before_last_weight
-// 0): translating 40.27 against 39.36 and 39.87 dB, rotating 38.48 against 37.74 and 38.06
-// (native 40.29 and 39.60), with less flicker (temporal error 0.00074 against 0.00097 and
-// 0.00079, 0.00103 against 0.00133 and 0.00109).
-void expect_earlier_samples_gain(const std::string& path, double db_all, double db_before_last) {
+// The earlier frames' render samples (graphs/taa_upscale.yaml binds hdr@prev, hdr@prev2, hdr@prev3,
+// motion@prev and motion@prev2), gathered again where they lie this frame, count beside this
+// frame's. At 0.667, 320x180, with all three, with the last two (third_back_weight 0), last
+// frame's alone (before_last_weight 0 too) and without them (previous_weight 0 as well, and
+// motion_blend 0.5, its best without them): translating 40.54, 40.27, 39.87 and 39.36 dB,
+// rotating 38.74, 38.48, 38.06 and 37.74 (native 40.29 and 39.60), with less flicker (temporal
+// error 0.00075, 0.00074, 0.00079, 0.00097 translating; 0.00101, 0.00103, 0.00109, 0.00133
+// rotating).
+void expect_earlier_samples_gain(const std::string& path, double db_all, double db_before_last, double db_third) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   auto s = study_of(path);
   ASSERT_TRUE(s->camera->ok());
   const auto with = upscaled(*s->camera, 0.667f, {}, s->d);
-  const auto last_only = upscaled(*s->camera, 0.667f, {{"before_last_weight", 0.0}}, s->d);
-  const auto without = upscaled(
-      *s->camera, 0.667f, {{"previous_weight", 0.0}, {"before_last_weight", 0.0}, {"motion_blend", 0.5}}, s->d);
-  ASSERT_TRUE(with && last_only && without) << s->d.format();
-  std::printf("%s, scale 0.667: with the earlier frames' samples %.2f dB (temporal %.5f), last frame's alone %.2f dB "
-              "(%.5f), without %.2f dB (%.5f)\n",
-              path.c_str(), with->psnr, with->temporal_error, last_only->psnr, last_only->temporal_error,
-              without->psnr, without->temporal_error);
+  const auto two = upscaled(*s->camera, 0.667f, {{"third_back_weight", 0.0}}, s->d);
+  const auto last_only = upscaled(*s->camera, 0.667f, {{"before_last_weight", 0.0}, {"third_back_weight", 0.0}}, s->d);
+  const auto without = upscaled(*s->camera, 0.667f,
+                                {{"previous_weight", 0.0}, {"before_last_weight", 0.0}, {"third_back_weight", 0.0},
+                                 {"motion_blend", 0.5}},
+                                s->d);
+  ASSERT_TRUE(with && two && last_only && without) << s->d.format();
+  std::printf("%s, scale 0.667: with the three earlier frames' samples %.2f dB (temporal %.5f), the last two's %.2f dB "
+              "(%.5f), last frame's alone %.2f dB (%.5f), without %.2f dB (%.5f)\n",
+              path.c_str(), with->psnr, with->temporal_error, two->psnr, two->temporal_error, last_only->psnr,
+              last_only->temporal_error, without->psnr, without->temporal_error);
   EXPECT_GT(with->psnr, without->psnr + db_all);
-  EXPECT_GT(with->psnr, last_only->psnr + db_before_last);
+  EXPECT_GT(two->psnr, last_only->psnr + db_before_last);
+  EXPECT_GT(with->psnr, two->psnr + db_third);
   EXPECT_LT(with->flip, without->flip + 0.001);
   EXPECT_LT(with->temporal_error, without->temporal_error * 1.05);
   EXPECT_EQ(ctx.validation_counts().errors, 0) << test::validation_text(ctx);
 }
-TEST(QualityTaaUpscale, EarlierFramesSamplesGainTranslating) { expect_earlier_samples_gain("translating", 0.6, 0.2); }
-TEST(QualityTaaUpscale, EarlierFramesSamplesGainRotating) { expect_earlier_samples_gain("rotating", 0.5, 0.2); }
+TEST(QualityTaaUpscale, EarlierFramesSamplesGainTranslating) { expect_earlier_samples_gain("translating", 0.6, 0.2, 0.15); }
+TEST(QualityTaaUpscale, EarlierFramesSamplesGainRotating) { expect_earlier_samples_gain("rotating", 0.5, 0.2, 0.15); }
 
 // `still_blend`: where nothing moves, history keeps twice `blend`'s samples (1 / 0.05 - 1 against
 // 1 / 0.1 - 1). At rest, 0.667, 320x180: 43.47 dB against 43.24 with still_blend at `blend`'s

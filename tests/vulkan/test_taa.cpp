@@ -361,37 +361,41 @@ TEST(VkTaa, NonFiniteHistoryIsRejectedAndHdrStaysBounded) {
 }
 
 
-// taa.upscale with the earlier frames' render-size colour bound (color_history, color_history2
-// and motion_history): against the upscaler's accumulation computed here, on images where every
-// other term is known. This frame and history are flat (so this frame's estimate is its colour,
-// and history's cubic returns it), the earlier frames' colours are random with non-finite texels,
-// both motions are uniform and fractional, rectification is off and luma weighting too (every
-// step is then linear). On the third frame, each display pixel must hold (history x kept + this
-// frame x its weight + each earlier frame's samples, at their jittered positions in that frame
-// followed back by the motions, x their Gaussian weights x that frame's weight) over the weights.
+// taa.upscale with the earlier frames' render-size colour bound (color_history, color_history2,
+// color_history3, motion_history and motion_history2): against the upscaler's accumulation
+// computed here, on images where every other term is known. This frame and history are flat (so
+// this frame's estimate is its colour, and history's resampling returns it), the earlier frames'
+// colours are random with non-finite texels, the three motions are uniform and fractional,
+// rectification is off and luma weighting too (every step is then linear). On the fourth frame,
+// each display pixel must hold (history x kept + this frame x its weight + each earlier frame's
+// samples, at their jittered positions in that frame followed back by the motions, x their
+// Gaussian weights x that frame's weight) over the weights.
 TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
   auto& ctx = test::vk_context();
   ctx.reset_validation_counts();
   constexpr int rw = 18, rh = 12, dw = 27, dh = 18;  // render scale 2/3
   const std::array<float, 3> now{0.8f, 0.5f, 0.2f}, then{0.1f, 0.3f, 0.9f};
   const float then_weight = 0.3f;  // history's accumulated weight (its alpha)
-  // Motion this frame and last (render pixels), and each frame's jitter, frames 0, 1, 2.
-  const std::array<float, 2> motion{0.6f, -0.4f}, last_motion{-0.35f, 0.55f};
-  const std::array<std::array<float, 2>, 3> jitters{{{-0.1f, 0.35f}, {-0.25f, 0.15f}, {0.2f, -0.3f}}};
+  // Motion this frame, last and the frame before (render pixels), and each frame's jitter, frames 0 to 3.
+  const std::array<float, 2> motion{0.6f, -0.4f}, last_motion{-0.35f, 0.55f}, last2_motion{0.45f, 0.3f};
+  const std::array<std::array<float, 2>, 4> jitters{{{0.3f, -0.2f}, {-0.1f, 0.35f}, {-0.25f, 0.15f}, {0.2f, -0.3f}}};
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> col(0.0f, 2.0f);
-  std::vector<float> cur, last, last2, mv, mv_last, hist;
+  std::vector<float> cur, last, last2, last3, mv, mv_last, mv_last2, hist;
   for (int i = 0; i < rw * rh; ++i) {
     for (int c = 0; c < 3; ++c) {
       cur.push_back(now[static_cast<std::size_t>(c)]);
       last.push_back(i % 11 == 3 ? (c == 1 ? std::nanf("") : INFINITY) : rounded(col(rng)));
       last2.push_back(i % 13 == 5 ? std::nanf("") : rounded(col(rng)));
+      last3.push_back(i % 7 == 2 ? -INFINITY : rounded(col(rng)));
     }
     cur.push_back(1.0f);
     last.push_back(1.0f);
     last2.push_back(1.0f);
+    last3.push_back(1.0f);
     mv.insert(mv.end(), motion.begin(), motion.end());
     mv_last.insert(mv_last.end(), last_motion.begin(), last_motion.end());
+    mv_last2.insert(mv_last2.end(), last2_motion.begin(), last2_motion.end());
   }
   for (int i = 0; i < dw * dh; ++i) {
     for (int c = 0; c < 3; ++c) hist.push_back(then[static_cast<std::size_t>(c)]);
@@ -400,8 +404,10 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
   vk::Texture2D tc(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(cur));
   vk::Texture2D tl(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(last));
   vk::Texture2D tl2(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(last2));
+  vk::Texture2D tl3(ctx, rw, rh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(last3));
   vk::Texture2D tm(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv));
   vk::Texture2D tml(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv_last));
+  vk::Texture2D tml2(ctx, rw, rh, VK_FORMAT_R16G16_SFLOAT, halves_of(mv_last2));
   vk::Texture2D th(ctx, dw, dh, VK_FORMAT_R16G16B16A16_SFLOAT, halves_of(hist));
   const float sigma = 0.3f, per = 2.0f / 3.0f;
   auto gaussian = [&](float dx, float dy) { return std::exp(-(dx * dx + dy * dy) / (2.0f * sigma * sigma)); };
@@ -425,13 +431,15 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
   };
 
   struct Case {
-    float previous_weight, before_last_weight;
+    float previous_weight, before_last_weight, third_back_weight;
   };
-  for (const Case k : {Case{1.0f, 0.5f}, Case{0.0f, 0.0f}, Case{1.5f, 1.0f}, Case{0.0f, 0.5f}}) {
+  for (const Case k : {Case{1.0f, 0.5f, 0.5f}, Case{0.0f, 0.0f, 0.0f}, Case{1.5f, 1.0f, 0.0f}, Case{0.0f, 0.5f, 1.0f},
+                       Case{0.0f, 0.0f, 0.75f}}) {
     const ExternalState ready{Layout::shader_read_only, kStageComputeShader, kAccessNone};
     GraphBuilder b({dw, dh});
-    for (const char* name : {"cur", "last", "last2"}) b.texture(name, Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
-    for (const char* name : {"mv", "mv_last"}) b.texture(name, Format::rg16f).extent(rw, rh).imported(ready, ready, true);
+    for (const char* name : {"cur", "last", "last2", "last3"})
+      b.texture(name, Format::rgba16f).extent(rw, rh).imported(ready, ready, true);
+    for (const char* name : {"mv", "mv_last", "mv_last2"}) b.texture(name, Format::rg16f).extent(rw, rh).imported(ready, ready, true);
     b.texture("hist", Format::rgba16f).extent(dw, dh).imported(ready, ready, true);
     b.texture("out", Format::rgba16f).extent(dw, dh);
     b.pass("taa", "taa.upscale")
@@ -439,28 +447,34 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
         .param("luma_weighting", {false, {}})
         .param("previous_weight", {static_cast<double>(k.previous_weight), {}})
         .param("before_last_weight", {static_cast<double>(k.before_last_weight), {}})
+        .param("third_back_weight", {static_cast<double>(k.third_back_weight), {}})
         .read("cur", Access::sampled, "color")
         .read("hist", Access::sampled, "history")
         .read("mv", Access::sampled, "motion")
         .read("last", Access::sampled, "color_history")
         .read("last2", Access::sampled, "color_history2")
         .read("mv_last", Access::sampled, "motion_history")
+        .read("last3", Access::sampled, "color_history3")
+        .read("mv_last2", Access::sampled, "motion_history2")
         .write("out", Access::storage_write, "color");
     b.output("out");
     vk::GpuGraphOptions o;
     o.imports["cur"] = {tc.image(), tc.view(), {rw, rh}, 1};
     o.imports["last"] = {tl.image(), tl.view(), {rw, rh}, 1};
     o.imports["last2"] = {tl2.image(), tl2.view(), {rw, rh}, 1};
+    o.imports["last3"] = {tl3.image(), tl3.view(), {rw, rh}, 1};
     o.imports["mv"] = {tm.image(), tm.view(), {rw, rh}, 1};
     o.imports["mv_last"] = {tml.image(), tml.view(), {rw, rh}, 1};
+    o.imports["mv_last2"] = {tml2.image(), tml2.view(), {rw, rh}, 1};
     o.imports["hist"] = {th.image(), th.view(), {dw, dh}, 1};
     Diagnostics d;
     const auto lib = passes::builtin_pass_library();
     vk::GpuGraph g(ctx, std::move(b).build(), lib, o, d);
     ASSERT_TRUE(g.ok()) << d.format();
-    // Three frames: the frame before last's jitter is the one frame 0 was recorded with.
+    // Four frames: the frame before last's jitter is the one frame 1 was recorded with, three
+    // frames back's frame 0's.
     vk::Runner run(ctx);
-    for (std::uint64_t f = 0; f < 3; ++f) {
+    for (std::uint64_t f = 0; f < 4; ++f) {
       View view;
       view.size = {rw, rh};
       view.jitter_px = jitters[f];
@@ -468,13 +482,13 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
       g.set_view(view);
       run.run_frame(g, f);
     }
-    const auto r = g.read("out", 2);
+    const auto r = g.read("out", 3);
     ASSERT_TRUE(r);
 
     // Defaults: blend 0.1, motion_blend 0.5; every pixel's history lands 0.9, 0.4 of a display
     // pixel off a centre, so history moves fully there: this frame's share is motion_blend and
     // history keeps at most (1 / 0.5 - 1) x the kernel's integral.
-    const std::array<float, 2>& jitter = jitters[2];
+    const std::array<float, 2>& jitter = jitters[3];
     const float cap = 2.0f * 3.14159265f * sigma * sigma;
     float worst = 0.0f, earlier_total = 0.0f;
     for (int y = 0; y < dh; ++y)
@@ -490,15 +504,18 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
         std::array<float, 3> want = now;
         if (on_screen) {
           const float px = qx + motion[0], py = qy + motion[1];  // where the pixel was last frame
-          std::array<float, 3> s1{0, 0, 0}, s2{0, 0, 0};
-          float w1 = 0.0f, w2 = 0.0f;
-          gather(last, px, py, jitters[1], s1, w1);
-          gather(last2, px + last_motion[0], py + last_motion[1], jitters[0], s2, w2);
-          const float pw = w1 * k.previous_weight + w2 * k.before_last_weight;
+          std::array<float, 3> s1{0, 0, 0}, s2{0, 0, 0}, s3{0, 0, 0};
+          float w1 = 0.0f, w2 = 0.0f, w3 = 0.0f;
+          gather(last, px, py, jitters[2], s1, w1);
+          gather(last2, px + last_motion[0], py + last_motion[1], jitters[1], s2, w2);
+          gather(last3, px + last_motion[0] + last2_motion[0], py + last_motion[1] + last2_motion[1], jitters[0], s3,
+                 w3);
+          const float pw = w1 * k.previous_weight + w2 * k.before_last_weight + w3 * k.third_back_weight;
           earlier_total += pw;
           const float kept = std::min(then_weight, cap);
           for (std::size_t c = 0; c < 3; ++c)
-            want[c] = (then[c] * kept + now[c] * conf + s1[c] * k.previous_weight + s2[c] * k.before_last_weight) /
+            want[c] = (then[c] * kept + now[c] * conf + s1[c] * k.previous_weight + s2[c] * k.before_last_weight +
+                       s3[c] * k.third_back_weight) /
                       (kept + conf + pw);
         }
         for (std::size_t c = 0; c < 3; ++c) {
@@ -509,8 +526,9 @@ TEST(VkTaaUpscale, EarlierFramesSamplesAreGatheredWhereTheyLieThisFrame) {
           worst = std::max(worst, std::abs(got - want[c]) / std::max(std::abs(want[c]), 0.05f));
         }
       }
-    EXPECT_LT(worst, 4e-3f) << "previous_weight " << k.previous_weight << ", before_last_weight " << k.before_last_weight;
-    if (k.previous_weight + k.before_last_weight > 0.0f) {
+    EXPECT_LT(worst, 4e-3f) << "previous_weight " << k.previous_weight << ", before_last_weight " << k.before_last_weight
+                            << ", third_back_weight " << k.third_back_weight;
+    if (k.previous_weight + k.before_last_weight + k.third_back_weight > 0.0f) {
       EXPECT_GT(earlier_total, 0.05f * dw * dh) << "the earlier frames' samples weigh something";
     }
   }
