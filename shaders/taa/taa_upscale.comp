@@ -67,8 +67,15 @@ void gather_earlier(sampler2D tex, vec2 at, vec2 jitter, vec2 per_display, ivec2
                     inout vec3 sum, inout float weight) {
   const vec2 j = clamp(jitter, vec2(-0.5), vec2(0.5));
   const ivec2 base = ivec2(floor(at + j - 0.5));
-  for (int y = -1; y <= 2; ++y)
-    for (int x = -1; x <= 2; ++x) {
+  // The outer ring of the 4x4 lies more than a render pixel from `at` on an axis: where the
+  // Gaussian weighs that distance below 1e-3 (at 0.667 and the default sigma, e^-12.5), the
+  // 2x2 around `at` is all that counts; the box kernel takes only the pixel's own samples.
+  const vec2 ring = 1.0 / per_display;  // a render pixel, in display pixels
+  const bool inner = kernel() == kTaaKernelBox ? ring.x > 0.55 && ring.y > 0.55
+                                                : min(ring.x, ring.y) * min(ring.x, ring.y) * inv_two_sigma2 > 6.9;
+  const int lo = inner ? 0 : -1, hi = inner ? 1 : 2;
+  for (int y = lo; y <= hi; ++y)
+    for (int x = lo; x <= hi; ++x) {
       const ivec2 t = base + ivec2(x, y);
       if (any(lessThan(t, ivec2(0))) || any(greaterThanEqual(t, render))) continue;
       const vec3 c = texelFetch(tex, t, 0).rgb;
