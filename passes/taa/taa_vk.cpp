@@ -133,15 +133,18 @@ class TaaUpscale : public vk::ComputePass {
     const View* view = rc.view();
     p.jitter = view ? glm::vec2(view->jitter_px[0], view->jitter_px[1]) : glm::vec2(0.0f);
     p.prev_jitter = view ? glm::vec2(view->prev_jitter_px[0], view->prev_jitter_px[1]) : glm::vec2(0.0f);
-    // No view carries the frame before last's jitter: each frame's is remembered as it is
-    // recorded, by frame number (a frame recorded again overwrites its own).
+    // No view carries the older frames' jitters: each frame's is remembered as it is recorded,
+    // by frame number (a frame recorded again overwrites its own). `back` frames before this one:
+    // whether it was recorded, and its jitter (0 when not).
     jitters_[rc.frame.index % jitters_.size()] = {rc.frame.index, p.jitter};
-    const auto& before_last = jitters_[(rc.frame.index + jitters_.size() - 2) % jitters_.size()];
-    const bool known = rc.frame.index >= 2 && before_last.first == rc.frame.index - 2;
-    p.prev2_jitter = known ? before_last.second : glm::vec2(0.0f);
-    const auto& third_back = jitters_[(rc.frame.index + jitters_.size() - 3) % jitters_.size()];
-    const bool known3 = rc.frame.index >= 3 && third_back.first == rc.frame.index - 3;
-    p.prev3_jitter = known3 ? third_back.second : glm::vec2(0.0f);
+    const auto jitter_back = [&](std::uint64_t back, glm::vec2& jitter) {
+      const auto& e = jitters_[(rc.frame.index + jitters_.size() - back) % jitters_.size()];
+      const bool known = rc.frame.index >= back && e.first == rc.frame.index - back;
+      jitter = known ? e.second : glm::vec2(0.0f);
+      return known;
+    };
+    const bool known = jitter_back(2, p.prev2_jitter);
+    const bool known3 = jitter_back(3, p.prev3_jitter);
     const Extent2D render = rc.extent(slots_.color);
     const Extent2D display = rc.extent(slots_.out);
     p.render_size = glm::vec2(static_cast<float>(render.width), static_cast<float>(render.height));
@@ -164,7 +167,7 @@ class TaaUpscale : public vk::ComputePass {
   }
 
  private:
-  // The earlier frames' slots: last frame's colour, the frame before last's, last frame's motion.
+  // The earlier frames' slots: the colour of the last three frames, the motion of the last two.
   struct Earlier {
     vk::SlotRef color, color2, motion, color3, motion2;
     bool before_last() const { return color && color2 && motion; }

@@ -39,7 +39,7 @@ FG_CONST(int, kTaaUpscaleFilterLanczos3, 0)  // 6x6 display pixels
 FG_CONST(int, kTaaUpscaleFilterCubic, 1)     // 4x4 without corners, the cubic of cubic_a
 // taa.upscale: the 3x3 render texels span a depth edge where their reverse-Z depths differ by more
 // than this fraction of the closest.
-FG_CONST(float, kTaaEdgeDepth, 0.03)
+FG_CONST(float, kTaaEdgeDepth, 0.03f)
 
 struct TaaPush {
   int history_filter;  // kTaaFilter*
