@@ -31,8 +31,11 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:dete
 export LSAN_OPTIONS="suppressions=$root/tests/sanitize/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # The command-line tests that run fg bench, fg tune and fg run --watch for many frames run in the
-# main suite; here fg bench's refusals stand for them, to keep CI within its time.
+# main suite; here fg bench's refusals stand for them, to keep CI within its time. So do the
+# dynamic-resolution tests that run the upscaled default graph for 120 to 300 frames: here the
+# ones that change the scale over a few frames (read(), fg run's path, a lower scale against a
+# graph compiled for it) take our code through the same steps.
 (cd "$build" && ctest --output-on-failure -j "$jobs" -L 'unit|vulkan' \
-  -E '^(FgBench\.(Sweep|TheGroundTruth|AutoPicks|ReportLoads|AnInterrupted)|FgTune\.|HotReload\.FgRunWatch)')
+  -E '^(FgBench\.(Sweep|TheGroundTruth|AutoPicks|ReportLoads|AnInterrupted)|FgTune\.|HotReload\.FgRunWatch|VkDynamicResolution\.(ASineOfScales|TheUpscaledDefaultGraphNeverReads))')
 # A fixed seed: CI reproduces; tools/fuzz.sh alone (no FG_FUZZ_SEED) explores afresh each run.
 FG_FUZZ_SEED="${FG_FUZZ_SEED-1}" "$root/tools/fuzz.sh" "$build" "${FG_FUZZ_SECONDS:-10}"
