@@ -82,7 +82,7 @@ TEST(QualityTaaUpscale, AtRestTwoThirdsOfTheSizeIsWithinHalfADecibelOfNative) { 
 TEST(QualityTaaUpscale, TranslatingItIsWithinHalfADecibelOfNative) {
   expect_close_to_native("translating", 0.5);
 }
-TEST(QualityTaaUpscale, RotatingItIsWithinOneAndAHalfDecibelsOfNative) { expect_close_to_native("rotating", 1.5); }
+TEST(QualityTaaUpscale, RotatingItIsWithinOneDecibelOfNative) { expect_close_to_native("rotating", 1.0); }
 
 // graphs/taa_upscale.yaml at `scale` with the upscaler's params set, scored by `study`.
 std::optional<passes::taa_study::Scores> upscaled(passes::taa_study::Camera& study, float scale,
