@@ -145,6 +145,18 @@ double psnr_masked(const io::Image& a, const io::Image& b, const std::vector<std
   return psnr_where(a, b, peak, &mask);
 }
 
+double psnr_over(const std::vector<io::Image>& test, const std::vector<io::Image>& reference, double peak) {
+  if (test.empty() || test.size() != reference.size()) return kNaN;
+  double mse = 0.0;  // the frames' mean, each as a fraction of peak^2
+  for (std::size_t f = 0; f < test.size(); ++f) {
+    const double db = psnr_where(test[f], reference[f], peak, nullptr);
+    if (std::isnan(db)) return kNaN;
+    if (!std::isinf(db)) mse += std::pow(10.0, -db / 10.0);
+  }
+  if (mse == 0.0) return std::numeric_limits<double>::infinity();
+  return -10.0 * std::log10(mse / static_cast<double>(test.size()));
+}
+
 double ssim(const io::Image& a, const io::Image& b) {
   if (!detail::same_shape(a, b)) return kNaN;
   const int w = static_cast<int>(a.width), h = static_cast<int>(a.height);

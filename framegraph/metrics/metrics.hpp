@@ -37,6 +37,11 @@ double psnr(const io::Image& a, const io::Image& b, double peak = 1.0);
 /// psnr over the pixels where `mask` (one byte per pixel) is not zero; NaN when no pixel is
 /// masked in or the mask's size is not the images'.
 double psnr_masked(const io::Image& a, const io::Image& b, const std::vector<std::uint8_t>& mask, double peak = 1.0);
+/// psnr of a sequence against its reference: 10 log10(peak^2 / the mean over the frames of each
+/// frame's MSE), so each frame counts by its squared error. Unlike one frame's PSNR it does not
+/// hang on where that frame's jitter fell. +infinity when every frame matches; NaN when the
+/// sequences are empty or differ in length, or any frame's psnr is NaN.
+double psnr_over(const std::vector<io::Image>& test, const std::vector<io::Image>& reference, double peak = 1.0);
 
 /// Mean SSIM (Wang et al. 2004: Gaussian window 11x11, sigma 1.5, K1 0.01, K2 0.03, L 1) of the
 /// Rec. 709 luminance of values clamped to [0, 1], over window positions fully inside the image.

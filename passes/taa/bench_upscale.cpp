@@ -1,6 +1,7 @@
 // Temporal upscaling against native TAA on three camera paths of the room. For each render scale,
-// per camera path: PSNR, FLIP and temporal error of the last frames against the display-space
-// 64-sample reference (the TAA study's), for
+// per camera path: PSNR (of the last frame, and of the last 8 frames' mean squared error), FLIP
+// and temporal error of the last frames against the display-space 64-sample reference (the TAA
+// study's), for
 // - native TAA at the display size (graphs/taa_only.yaml),
 // - taa.upscale at the scale (graphs/taa_upscale.yaml with its render_scale set),
 // - native TAA at the render size, its displayed frames resized bilinearly to the display size.
@@ -170,9 +171,10 @@ int main(int argc, char** argv) {
   so.size = o.extent;
   so.frames = static_cast<std::uint64_t>(o.frames);
   std::ofstream csv(o.out + "/upscale.csv");
-  csv << "camera,scale,render_w,render_h,method,psnr,flip,temporal_error\n";
-  std::printf("\n| camera | scale | render | native PSNR / FLIP / temporal | upscaled PSNR / FLIP / temporal | "
-              "bilinear PSNR / FLIP / temporal | upscaled - native dB | upscaled - bilinear dB | temporal / native |\n"
+  csv << "camera,scale,render_w,render_h,method,psnr,flip,temporal_error,psnr_window\n";
+  std::printf("\n| camera | scale | render | native PSNR / window / FLIP / temporal | upscaled PSNR / window / FLIP / "
+              "temporal | bilinear PSNR / window / FLIP / temporal | upscaled - native dB (last / window) | upscaled - "
+              "bilinear dB (last / window) | temporal / native |\n"
               "|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& cam : o.cameras) {
     fg::scene::Runtime rt;
@@ -193,7 +195,8 @@ int main(int argc, char** argv) {
       fg::io::write_png(o.out + "/upscale_" + cam + "_reference.png", display_png(study.reference()), d);
       fg::io::write_png(o.out + "/upscale_" + cam + "_native.png", display_png(study.last_scored()), d);
     }
-    csv << cam << ",1,," << ",native," << base->psnr << ',' << base->flip << ',' << base->temporal_error << '\n';
+    csv << cam << ",1,," << ",native," << base->psnr << ',' << base->flip << ',' << base->temporal_error << ','
+        << base->psnr_window << '\n';
     for (const double s : o.scales) {
       fg::GraphDesc g = *upscale;
       g.render_scale = static_cast<float>(s);
@@ -214,15 +217,18 @@ int main(int argc, char** argv) {
       }
       if (o.images)
         fg::io::write_png(o.out + "/upscale_" + cam + "_" + tag + "_bilinear.png", display_png(study.last_scored()), d);
-      std::printf("| %s | %s | %ux%u | %.2f / %.4f / %.5f | %.2f / %.4f / %.5f | %.2f / %.4f / %.5f | %+.2f | %+.2f | %.2f |\n",
-                  cam.c_str(), tag, render.width, render.height, base->psnr, base->flip, base->temporal_error, up->psnr,
-                  up->flip, up->temporal_error, bil->psnr, bil->flip, bil->temporal_error, up->psnr - base->psnr,
-                  up->psnr - bil->psnr, up->temporal_error / std::max(base->temporal_error, 1e-9));
+      std::printf("| %s | %s | %ux%u | %.2f / %.2f / %.4f / %.5f | %.2f / %.2f / %.4f / %.5f | %.2f / %.2f / %.4f / "
+                  "%.5f | %+.2f / %+.2f | %+.2f / %+.2f | %.2f |\n",
+                  cam.c_str(), tag, render.width, render.height, base->psnr, base->psnr_window, base->flip,
+                  base->temporal_error, up->psnr, up->psnr_window, up->flip, up->temporal_error, bil->psnr,
+                  bil->psnr_window, bil->flip, bil->temporal_error, up->psnr - base->psnr,
+                  up->psnr_window - base->psnr_window, up->psnr - bil->psnr, up->psnr_window - bil->psnr_window,
+                  up->temporal_error / std::max(base->temporal_error, 1e-9));
       std::fflush(stdout);
       csv << cam << ',' << tag << ',' << render.width << ',' << render.height << ",upscaled," << up->psnr << ','
-          << up->flip << ',' << up->temporal_error << '\n';
+          << up->flip << ',' << up->temporal_error << ',' << up->psnr_window << '\n';
       csv << cam << ',' << tag << ',' << render.width << ',' << render.height << ",bilinear," << bil->psnr << ','
-          << bil->flip << ',' << bil->temporal_error << '\n';
+          << bil->flip << ',' << bil->temporal_error << ',' << bil->psnr_window << '\n';
     }
   }
   std::printf("\nwrote %s/upscale.csv\n", o.out.c_str());

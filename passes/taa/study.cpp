@@ -80,6 +80,7 @@ Scores Camera::scores(const std::vector<io::Image>& window, const io::Image& hdr
   Scores s;
   const io::Image& test = window.back();
   s.psnr = metrics::psnr(test, display_.back());
+  s.psnr_window = metrics::psnr_over(window, display_);
   s.flip = metrics::flip(display_.back(), test);
   s.psnr_hdr = metrics::psnr(hdr_last, hdr_);
   s.temporal_error = metrics::temporal_error(window, display_);

@@ -40,6 +40,7 @@ struct Options {
 /// A sequence's scores at one camera.
 struct Scores {
   double psnr = 0;            ///< dB, last displayed frame against the display-space reference
+  double psnr_window = 0;     ///< dB, metrics::psnr_over the window's displayed frames, same references
   double flip = 0;            ///< LDR FLIP, same pair
   double psnr_hdr = 0;        ///< dB, last frame's HDR output against the HDR-averaged reference
   double temporal_error = 0;  ///< metrics::temporal_error over the window, against the display-space references

@@ -288,6 +288,24 @@ TEST(MetricsTemporal, ErrorCountsOnlyTheChangeTheReferenceDoesNotHave) {
   EXPECT_TRUE(std::isnan(fg::metrics::temporal_error({a, b}, {a, uniform(4, 4, 0, 0, 0)})));
 }
 
+// A sequence's PSNR is of its frames' mean squared error: one frame off by 0.1 everywhere (MSE
+// 0.01) and one exact give 10 log10(1 / 0.005) = 23.01 dB, where the frames' mean PSNR would be
+// infinite and the last frame's alone either 20 dB or infinite.
+TEST(MetricsPsnrOver, CountsEachFrameBySquaredError) {
+  const Image a = uniform(8, 8, 0.2f, 0.2f, 0.2f);
+  const Image off = uniform(8, 8, 0.3f, 0.3f, 0.3f);
+  const double mse = std::pow(static_cast<double>(0.3f) - static_cast<double>(0.2f), 2.0);
+  EXPECT_NEAR(fg::metrics::psnr_over({off, a}, {a, a}), -10.0 * std::log10(mse / 2.0), 1e-6);
+  EXPECT_NEAR(fg::metrics::psnr_over({a, off}, {a, a}), -10.0 * std::log10(mse / 2.0), 1e-6);
+  EXPECT_NEAR(fg::metrics::psnr_over({off}, {a}), fg::metrics::psnr(off, a), 1e-9);
+  // The peak scales as for one frame.
+  EXPECT_NEAR(fg::metrics::psnr_over({off, a}, {a, a}, 2.0), -10.0 * std::log10(mse / 2.0 / 4.0), 1e-6);
+  EXPECT_TRUE(std::isinf(fg::metrics::psnr_over({a, a}, {a, a})));
+  EXPECT_TRUE(std::isnan(fg::metrics::psnr_over({}, {})));
+  EXPECT_TRUE(std::isnan(fg::metrics::psnr_over({a, a}, {a})));
+  EXPECT_TRUE(std::isnan(fg::metrics::psnr_over({a, a}, {a, uniform(4, 4, 0, 0, 0)})));
+}
+
 TEST(MetricsNonFinite, CountsPixelsNotSamples) {
   Image a = uniform(4, 4, 0.5f, 0.5f, 0.5f);
   EXPECT_EQ(fg::metrics::non_finite(a), 0u);
