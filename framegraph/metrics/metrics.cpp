@@ -137,6 +137,20 @@ double psnr_where(const io::Image& a, const io::Image& b, double peak, const std
   return 10.0 * std::log10(peak * peak / mse);
 }
 
+// psnr_over(_masked): the frames' MSEs, each from its psnr_where, averaged.
+double psnr_over_where(const std::vector<io::Image>& test, const std::vector<io::Image>& reference, double peak,
+                       const std::vector<std::uint8_t>* keep) {
+  if (test.empty() || test.size() != reference.size()) return kNaN;
+  double mse = 0.0;  // the frames' mean, each as a fraction of peak^2
+  for (std::size_t f = 0; f < test.size(); ++f) {
+    const double db = psnr_where(test[f], reference[f], peak, keep);
+    if (std::isnan(db)) return kNaN;
+    if (!std::isinf(db)) mse += std::pow(10.0, -db / 10.0);
+  }
+  if (mse == 0.0) return std::numeric_limits<double>::infinity();
+  return -10.0 * std::log10(mse / static_cast<double>(test.size()));
+}
+
 }  // namespace
 
 double psnr(const io::Image& a, const io::Image& b, double peak) { return psnr_where(a, b, peak, nullptr); }
@@ -146,15 +160,12 @@ double psnr_masked(const io::Image& a, const io::Image& b, const std::vector<std
 }
 
 double psnr_over(const std::vector<io::Image>& test, const std::vector<io::Image>& reference, double peak) {
-  if (test.empty() || test.size() != reference.size()) return kNaN;
-  double mse = 0.0;  // the frames' mean, each as a fraction of peak^2
-  for (std::size_t f = 0; f < test.size(); ++f) {
-    const double db = psnr_where(test[f], reference[f], peak, nullptr);
-    if (std::isnan(db)) return kNaN;
-    if (!std::isinf(db)) mse += std::pow(10.0, -db / 10.0);
-  }
-  if (mse == 0.0) return std::numeric_limits<double>::infinity();
-  return -10.0 * std::log10(mse / static_cast<double>(test.size()));
+  return psnr_over_where(test, reference, peak, nullptr);
+}
+
+double psnr_over_masked(const std::vector<io::Image>& test, const std::vector<io::Image>& reference,
+                        const std::vector<std::uint8_t>& mask, double peak) {
+  return psnr_over_where(test, reference, peak, &mask);
 }
 
 double ssim(const io::Image& a, const io::Image& b) {

@@ -42,6 +42,10 @@ double psnr_masked(const io::Image& a, const io::Image& b, const std::vector<std
 /// hang on where that frame's jitter fell. +infinity when every frame matches; NaN when the
 /// sequences are empty or differ in length, or any frame's psnr is NaN.
 double psnr_over(const std::vector<io::Image>& test, const std::vector<io::Image>& reference, double peak = 1.0);
+/// psnr_over with each frame's squared error taken over the pixels where `mask` is not zero (one
+/// mask for every frame, as psnr_masked).
+double psnr_over_masked(const std::vector<io::Image>& test, const std::vector<io::Image>& reference,
+                        const std::vector<std::uint8_t>& mask, double peak = 1.0);
 
 /// Mean SSIM (Wang et al. 2004: Gaussian window 11x11, sigma 1.5, K1 0.01, K2 0.03, L 1) of the
 /// Rec. 709 luminance of values clamped to [0, 1], over window positions fully inside the image.

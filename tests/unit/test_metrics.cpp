@@ -304,6 +304,18 @@ TEST(MetricsPsnrOver, CountsEachFrameBySquaredError) {
   EXPECT_TRUE(std::isnan(fg::metrics::psnr_over({}, {})));
   EXPECT_TRUE(std::isnan(fg::metrics::psnr_over({a, a}, {a})));
   EXPECT_TRUE(std::isnan(fg::metrics::psnr_over({a, a}, {a, uniform(4, 4, 0, 0, 0)})));
+  // Masked: each frame's error over the kept pixels only. Half the pixels kept, the frame off
+  // there by 0.1 and off by 0.5 elsewhere: as if the whole frame were off by 0.1.
+  Image half = off;
+  std::vector<std::uint8_t> keep(64, 0);
+  for (std::size_t p = 0; p < 64; ++p) {
+    keep[p] = p < 32;
+    if (p >= 32)
+      for (std::size_t c = 0; c < 3; ++c) half.pixels[p * 3 + c] = 0.7f;
+  }
+  EXPECT_NEAR(fg::metrics::psnr_over_masked({half, a}, {a, a}, keep), -10.0 * std::log10(mse / 2.0), 1e-6);
+  EXPECT_NEAR(fg::metrics::psnr_over_masked({half}, {a}, keep), fg::metrics::psnr_masked(half, a, keep), 1e-9);
+  EXPECT_TRUE(std::isnan(fg::metrics::psnr_over_masked({half, a}, {a, a}, std::vector<std::uint8_t>(64, 0))));
 }
 
 TEST(MetricsNonFinite, CountsPixelsNotSamples) {

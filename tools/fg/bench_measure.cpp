@@ -286,11 +286,13 @@ std::optional<Measurement> Session::measure(const Combination& combo, std::size_
         last_ref = r;
       }
     }
+    // PSNR over the window's frames (their mean squared error; on a still camera the window is
+    // the last frame): one frame's PSNR under motion hangs on where its jitter fell.
     if (mask) {
       s.pixel_share = share(*mask);
-      s.psnr = metrics::psnr_masked(refs.back(), scored.back(), *mask);
+      s.psnr = metrics::psnr_over_masked(scored, refs, *mask);
     } else {
-      s.psnr = metrics::psnr(refs.back(), scored.back());
+      s.psnr = metrics::psnr_over(scored, refs);
     }
     s.ssim = metrics::ssim(refs.back(), scored.back());
     s.temporal = cam.moving && win >= 2 ? metrics::temporal_error(scored, refs) : NAN;

@@ -308,6 +308,8 @@ bool Session::make_identity(const scene::Scene& sc, Diagnostics& diags) {
   id << " speed " << o_.camera_speed;
   id << "\nframes " << o_.frames << " warmup " << o_.warmup << "\ntime " << time_name() << "\nreferences";
   for (const auto& r : refs_) id << " " << r.name();
+  // How a moving path's PSNR is scored: a log scored otherwise (of the last frame alone) is not resumed.
+  id << "\npsnr over the window";
   identity_ = id.str();
   return true;
 }
