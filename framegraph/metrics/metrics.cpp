@@ -114,8 +114,9 @@ bool comparable(const io::Image& a, const io::Image& b, Diagnostics& diags, cons
 
 namespace {
 
-// PSNR over the pixels `keep` accepts (all when it is null).
-double psnr_where(const io::Image& a, const io::Image& b, double peak, const std::vector<std::uint8_t>* keep) {
+// The mean squared error over the first 3 channels of the pixels `keep` accepts (all when it is
+// null); NaN when not comparable or no pixel is kept.
+double mse_where(const io::Image& a, const io::Image& b, const std::vector<std::uint8_t>* keep) {
   if (!detail::same_shape(a, b)) return kNaN;
   const std::size_t used = std::min<std::size_t>(a.channels, 3);
   const std::size_t count = static_cast<std::size_t>(a.width) * a.height;
@@ -131,24 +132,26 @@ double psnr_where(const io::Image& a, const io::Image& b, double peak, const std
     }
   }
   if (kept == 0) return kNaN;
-  const double mse = sum / static_cast<double>(kept * used);
+  return sum / static_cast<double>(kept * used);
+}
+
+double db_of(double mse, double peak) {
   if (std::isnan(mse)) return kNaN;
   if (mse == 0.0) return std::numeric_limits<double>::infinity();
   return 10.0 * std::log10(peak * peak / mse);
 }
 
-// psnr_over(_masked): the frames' MSEs, each from its psnr_where, averaged.
+double psnr_where(const io::Image& a, const io::Image& b, double peak, const std::vector<std::uint8_t>* keep) {
+  return db_of(mse_where(a, b, keep), peak);
+}
+
+// psnr_over(_masked): the PSNR of the frames' mean MSE.
 double psnr_over_where(const std::vector<io::Image>& test, const std::vector<io::Image>& reference, double peak,
                        const std::vector<std::uint8_t>* keep) {
   if (test.empty() || test.size() != reference.size()) return kNaN;
-  double mse = 0.0;  // the frames' mean, each as a fraction of peak^2
-  for (std::size_t f = 0; f < test.size(); ++f) {
-    const double db = psnr_where(test[f], reference[f], peak, keep);
-    if (std::isnan(db)) return kNaN;
-    if (!std::isinf(db)) mse += std::pow(10.0, -db / 10.0);
-  }
-  if (mse == 0.0) return std::numeric_limits<double>::infinity();
-  return -10.0 * std::log10(mse / static_cast<double>(test.size()));
+  double sum = 0.0;
+  for (std::size_t f = 0; f < test.size(); ++f) sum += mse_where(test[f], reference[f], keep);
+  return db_of(sum / static_cast<double>(test.size()), peak);
 }
 
 }  // namespace

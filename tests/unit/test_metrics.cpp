@@ -304,6 +304,11 @@ TEST(MetricsPsnrOver, CountsEachFrameBySquaredError) {
   EXPECT_TRUE(std::isnan(fg::metrics::psnr_over({}, {})));
   EXPECT_TRUE(std::isnan(fg::metrics::psnr_over({a, a}, {a})));
   EXPECT_TRUE(std::isnan(fg::metrics::psnr_over({a, a}, {a, uniform(4, 4, 0, 0, 0)})));
+  // A frame infinitely off is as one frame's PSNR says (-infinity), never dropped as if exact.
+  Image inf = a;
+  inf.pixels[0] = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(fg::metrics::psnr(inf, a), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(fg::metrics::psnr_over({inf, a}, {a, a}), -std::numeric_limits<double>::infinity());
   // Masked: each frame's error over the kept pixels only. Half the pixels kept, the frame off
   // there by 0.1 and off by 0.5 elsewhere: as if the whole frame were off by 0.1.
   Image half = off;
